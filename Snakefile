@@ -1,0 +1,27 @@
+# brakefiv: friction-induced vibration of brakes, reproduced end to end.
+# Paper A: Wang et al. (2026), Lubricants 14(6) 236. Paper B: Hassan et al. (2016), ARPN JEAS 11(17).
+from snakemake.utils import min_version
+
+min_version("9.0")
+
+
+configfile: "config/config.yaml"
+
+
+report: "workflow/report/workflow.rst"
+
+
+include: "workflow/rules/common.smk"
+include: "workflow/rules/rig.smk"
+include: "workflow/rules/preprocess.smk"
+include: "workflow/rules/identify.smk"
+include: "workflow/rules/simulate.smk"
+include: "workflow/rules/paperb.smk"
+include: "workflow/rules/diagnose.smk"
+include: "workflow/rules/report.smk"
+
+
+rule all:
+    default_target: True
+    input:
+        all_targets(),

@@ -1,0 +1,177 @@
+# common.smk: config validation, campaign enumeration, wildcard constraints and
+# every input function of the workflow. Stage files (rules/<stage>.smk) hold rules only.
+import math
+from pathlib import Path
+
+from snakemake.utils import validate
+
+
+validate(config, "../schemas/config.schema.yaml")
+
+REPO = Path(workflow.basedir)
+PKG = REPO / "src" / "brakefiv"
+CAMPAIGNS = config["campaigns"]
+
+
+wildcard_constraints:
+    campaign=r"[A-Za-z][A-Za-z0-9_\-]*",
+    temp=r"-?\d+(\.\d+)?",
+    speed=r"\d+(\.\d+)?",
+    mode=r"stop|drag",
+    run=r"\d+",
+    seed=r"\d+",
+
+
+def fmt(x):
+    """Number -> wildcard string: 20 -> '20', -20.0 -> '-20', 12.5 -> '12.5'."""
+    x = float(x)
+    return str(int(x)) if x.is_integer() else repr(x)
+
+
+def pkg(*modules):
+    """Package modules a rule depends on, declared as inputs so that editing the
+    physics reruns what it affects (Snakemake does not track imports)."""
+    return [str(PKG / m) for m in modules]
+
+
+def resource(path):
+    """A shipped input under resources/ (absolute, independent of --directory)."""
+    return str(REPO / "resources" / path)
+
+
+# ---------------------------------------------------------------- campaigns
+def _scan_files_campaign(name):
+    """Group the *.nc files of a files campaign by (temperature, mode, speed).
+
+    Parse-time and tolerant: a file whose attributes cannot be read is not
+    grouped here; the campaign's ``rig_index`` job validates every file and
+    fails with an error that names it, so a broken campaign never blocks the
+    parsing of the others.
+    """
+    from brakefiv.rig.format import scan_directory
+
+    return scan_directory(CAMPAIGNS[name]["path"])
+
+
+_FILE_INDEX = {
+    name: _scan_files_campaign(name)
+    for name, c in CAMPAIGNS.items()
+    if c["source"] == "files"
+}
+
+
+def is_files(campaign):
+    return CAMPAIGNS[campaign]["source"] == "files"
+
+
+def conditions(campaign):
+    """List of (temp, mode, speed, [run ids]) of a campaign, all as wildcard strings."""
+    c = CAMPAIGNS[campaign]
+    if is_files(campaign):
+        return [
+            (fmt(t), mode, fmt(v), [str(i) for i in range(1, len(files) + 1)])
+            for (t, mode, v), files in sorted(_FILE_INDEX[campaign].items())
+        ]
+    out = []
+    for tcfg in c["temperatures"]:
+        t = fmt(tcfg["ambient"])
+        stops = c["stops"]
+        if stops["runs"] > 0:
+            out.append(
+                (t, "stop", fmt(stops["speed"]), [str(r) for r in range(1, stops["runs"] + 1)])
+            )
+        drags = c["drags"]
+        for v in drags["speeds"]:
+            if drags["runs"] > 0:
+                out.append(
+                    (t, "drag", fmt(v), [str(r) for r in range(1, drags["runs"] + 1)])
+                )
+    return out
+
+
+def temperatures(campaign):
+    """Ambient temperatures of a campaign (wildcard strings), in config/file order."""
+    seen = []
+    for t, _, _, _ in conditions(campaign):
+        if t not in seen:
+            seen.append(t)
+    return seen
+
+
+def condition_runs(campaign, temp, mode, speed):
+    for t, m, v, runs in conditions(campaign):
+        if (t, m, v) == (temp, mode, speed):
+            return runs
+    return []
+
+
+def stop_speed(campaign, temp):
+    """Nominal speed (wildcard string) of the stops at a temperature, or None."""
+    for t, m, v, _ in conditions(campaign):
+        if t == temp and m == "stop":
+            return v
+    return None
+
+
+def drag_speeds(campaign, temp):
+    return [v for t, m, v, _ in conditions(campaign) if t == temp and m == "drag"]
+
+
+# ---------------------------------------------------------------- paths
+RIG = "results/{campaign}/rig/T{temp}/{mode}_v{speed}/run{run}.nc"
+TRUTH = "results/{campaign}/truth/T{temp}/{mode}_v{speed}/run{run}.json"
+RIG_INDEX = "results/{campaign}/rig/index.json"
+PRE_RUN = "results/{campaign}/preprocessed/runs/T{temp}/{mode}_v{speed}/run{run}.nc"
+PRE_COND = "results/{campaign}/preprocessed/T{temp}/{mode}_v{speed}.nc"
+
+
+def rig_file(wildcards):
+    """Input function: the rig file of one run (virtual-rig output or a user's file)."""
+    if is_files(wildcards.campaign):
+        key = (float(wildcards.temp), wildcards.mode, float(wildcards.speed))
+        files = _FILE_INDEX[wildcards.campaign].get(key, [])
+        i = int(wildcards.run) - 1
+        if not 0 <= i < len(files):
+            raise ValueError(
+                f"campaign {wildcards.campaign!r} has no run {wildcards.run} for "
+                f"T={wildcards.temp} degC, {wildcards.mode}, {wildcards.speed} km/h"
+            )
+        return files[i]
+    return RIG.format(**wildcards)
+
+
+def rig_index(wildcards):
+    """Files campaigns depend on their validated index; synthetic ones need none."""
+    return [RIG_INDEX.format(campaign=wildcards.campaign)] if is_files(wildcards.campaign) else []
+
+
+def run_preprocessed(wildcards):
+    """Input function: all per-run preprocessed files of one condition."""
+    runs = condition_runs(wildcards.campaign, wildcards.temp, wildcards.mode, wildcards.speed)
+    return [PRE_RUN.format(run=r, **wildcards) for r in runs]
+
+
+def condition_files(campaign, mode=None):
+    """All per-condition preprocessed files of a campaign (optionally one mode)."""
+    return [
+        PRE_COND.format(campaign=campaign, temp=t, mode=m, speed=v)
+        for t, m, v, _ in conditions(campaign)
+        if mode is None or m == mode
+    ]
+
+
+# ---------------------------------------------------------------- targets
+_TARGETS = []
+
+
+def register_targets(fn):
+    """Stage files register a function () -> list of paths for ``rule all``."""
+    _TARGETS.append(fn)
+    return fn
+
+
+def all_targets():
+    out = []
+    for fn in _TARGETS:
+        out.extend(fn())
+    return out

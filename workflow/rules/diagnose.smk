@@ -1,0 +1,1 @@
+# diagnose stage rules (see common.smk for paths and input functions)

@@ -1,0 +1,1 @@
+# identify stage rules (see common.smk for paths and input functions)

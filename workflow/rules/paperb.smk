@@ -1,0 +1,1 @@
+# paperb stage rules (see common.smk for paths and input functions)

@@ -1,0 +1,1 @@
+# preprocess stage rules (see common.smk for paths and input functions)

@@ -1,0 +1,1 @@
+# report stage rules (see common.smk for paths and input functions)

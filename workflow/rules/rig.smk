@@ -1,0 +1,1 @@
+# rig stage rules (see common.smk for paths and input functions)

@@ -1,0 +1,1 @@
+# simulate stage rules (see common.smk for paths and input functions)

@@ -1,0 +1,3 @@
+$schema: "https://json-schema.org/draft/2020-12/schema"
+description: section 'identify' of the config (placeholder, to be specified by its stage)
+type: object
