@@ -32,7 +32,7 @@ bench: $(STAMP)
 	$(BIN)/python benchmarks/run_all.py
 
 test-slurm: $(STAMP)
-	bash benchmarks/../tests/slurm/run.sh
+	bash tests/slurm/run.sh
 
 # Regenerate the lock (needs network access to PyPI and the `uv` tool).
 lock:
