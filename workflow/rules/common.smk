@@ -3,10 +3,18 @@
 import math
 from pathlib import Path
 
+from snakemake.exceptions import WorkflowError
 from snakemake.utils import validate
 
+from brakefiv.config import explain_validation_error, find_validation_error
 
-validate(config, "../schemas/config.schema.yaml")
+try:
+    validate(config, "../schemas/config.schema.yaml")
+except WorkflowError as err:
+    _verr = find_validation_error(err)
+    if _verr is None:
+        raise
+    raise WorkflowError(explain_validation_error(_verr)) from None
 
 REPO = Path(workflow.basedir)
 PKG = REPO / "src" / "brakefiv"
