@@ -45,7 +45,7 @@ CASES = {
     "out of range": (_mutate_out_of_range, "campaigns.test.stops.runs", "less than the minimum"),
     "unknown top-level key": (_mutate_unknown_top, "<top level>", "bogus_section"),
     "unknown campaign key": (_mutate_unknown_campaign_key, "campaigns.test.temperatures.0", "frobnicate"),
-    "bad source": (_mutate_bad_source, "campaigns.test", "source"),
+    "bad source": (_mutate_bad_source, "campaigns.test.source", "'database' is not one of"),
     "files campaign without path": (_mutate_files_without_path, "campaigns.lab", "path"),
 }
 

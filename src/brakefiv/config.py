@@ -20,6 +20,16 @@ def _leaf(err: jsonschema.ValidationError) -> jsonschema.ValidationError:
         right = [
             subs for subs in branches.values() if not any(s.validator == "const" for s in subs)
         ]
+        if not right:
+            consts = [s for s in err.context if s.validator == "const"]
+            if consts and len({tuple(s.absolute_path) for s in consts}) == 1:
+                allowed = ", ".join(sorted(repr(s.validator_value) for s in consts))
+                first = consts[0]
+                return jsonschema.ValidationError(
+                    f"{first.instance!r} is not one of {allowed}",
+                    validator="enum",
+                    path=first.absolute_path,
+                )
         pool = [s for subs in right for s in subs] or list(err.context)
         return _leaf(max(pool, key=lambda e: len(e.absolute_path)))
     return err
