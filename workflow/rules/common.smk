@@ -86,7 +86,12 @@ def conditions(campaign):
         stops = c["stops"]
         if stops["runs"] > 0:
             out.append(
-                (t, "stop", fmt(stops["speed"]), [str(r) for r in range(1, stops["runs"] + 1)])
+                (
+                    t,
+                    "stop",
+                    fmt(stops["speed"]),
+                    [str(r) for r in range(1, stops["runs"] + 1)],
+                )
             )
         drags = c["drags"]
         for v in drags["speeds"]:
@@ -150,12 +155,18 @@ def rig_file(wildcards):
 
 def rig_index(wildcards):
     """Files campaigns depend on their validated index; synthetic ones need none."""
-    return [RIG_INDEX.format(campaign=wildcards.campaign)] if is_files(wildcards.campaign) else []
+    return (
+        [RIG_INDEX.format(campaign=wildcards.campaign)]
+        if is_files(wildcards.campaign)
+        else []
+    )
 
 
 def run_preprocessed(wildcards):
     """Input function: all per-run preprocessed files of one condition."""
-    runs = condition_runs(wildcards.campaign, wildcards.temp, wildcards.mode, wildcards.speed)
+    runs = condition_runs(
+        wildcards.campaign, wildcards.temp, wildcards.mode, wildcards.speed
+    )
     return [PRE_RUN.format(run=r, **wildcards) for r in runs]
 
 

@@ -1,0 +1,1 @@
+"""Report stage: manifests of outputs and the reproduction scorecard."""
