@@ -1,0 +1,110 @@
+"""Determinism and interruption: a rebuild from scratch with -j1, and a build killed with
+SIGKILL and resumed with --rerun-incomplete, both give bit-identical results."""
+
+from __future__ import annotations
+
+import os
+import signal
+import subprocess
+import sys
+import time
+from pathlib import Path
+
+import pytest
+from conftest import REPO, SNAKEMAKE, TEST_CONFIG, run_snakemake
+
+
+def manifests(workdir: Path) -> dict[str, str]:
+    out = {}
+    for m in sorted((workdir / "results").glob("*/MANIFEST.sha256")):
+        out[m.parent.name] = m.read_text()
+    return out
+
+
+def _no_half_files(workdir: Path) -> list[Path]:
+    """Temporary files of atomic writes that were left behind."""
+    return [p for p in (workdir / "results").rglob(".*.tmp*")]
+
+
+@pytest.fixture(scope="module")
+def interrupted_then_resumed(tmp_path_factory: pytest.TempPathFactory) -> Path:
+    """Build killed (SIGKILL, snakemake and its jobs) mid-way, then resumed with -j1."""
+    wd = tmp_path_factory.mktemp("interrupted")
+    cmd = [
+        str(SNAKEMAKE),
+        "--snakefile",
+        str(REPO / "Snakefile"),
+        "--directory",
+        str(wd),
+        "--configfile",
+        str(TEST_CONFIG),
+        "--replace-workflow-config",
+        "--cores",
+        "2",
+    ]
+    proc = subprocess.Popen(
+        cmd,
+        cwd=REPO,
+        stdout=subprocess.DEVNULL,
+        stderr=subprocess.DEVNULL,
+        start_new_session=True,
+        env=dict(os.environ, PYTHONHASHSEED="0"),
+    )
+    # wait until some but not all of the rig runs exist, then kill the whole group
+    deadline = time.time() + 300
+    while time.time() < deadline and proc.poll() is None:
+        if len(list((wd / "results").rglob("run*.nc"))) >= 3:
+            break
+        time.sleep(0.2)
+    if proc.poll() is None:
+        os.killpg(proc.pid, signal.SIGKILL)
+    proc.wait()
+    run_snakemake(wd, "--rerun-incomplete", cores=1)
+    return wd
+
+
+def test_rebuild_is_bit_identical_and_job_count_independent(
+    built: Path, interrupted_then_resumed: Path
+) -> None:
+    a, b = manifests(built), manifests(interrupted_then_resumed)
+    assert a, "the build wrote no manifests"
+    assert a.keys() == b.keys()
+    for name in a:
+        la, lb = a[name].splitlines(), b[name].splitlines()
+        diff = sorted(set(la) ^ set(lb))
+        assert not diff, f"{name}: {len(diff)} differing manifest lines, e.g. {diff[:4]}"
+
+
+def test_no_half_written_files_remain(interrupted_then_resumed: Path) -> None:
+    assert _no_half_files(interrupted_then_resumed) == []
+
+
+def test_manifest_lists_every_result(built: Path) -> None:
+    for name, text in manifests(built).items():
+        listed = {line.split("  ", 1)[1] for line in text.splitlines()}
+        root = built / "results" / name
+        files = {
+            p.relative_to(root).as_posix()
+            for p in root.rglob("*")
+            if p.is_file()
+            and p.relative_to(root).parts[0] not in ("logs", "benchmarks")
+            and p.name != "MANIFEST.sha256"
+        }
+        assert listed == files, name
+        for line in text.splitlines():
+            digest, _ = line.split("  ", 1)
+            assert len(digest) == 64
+
+
+def test_outputs_carry_no_host_or_time_stamps(built: Path) -> None:
+    host = os.uname().nodename.encode()
+    year = time.strftime("%Y-%m-%d").encode()
+    for p in (built / "results").rglob("*"):
+        if p.is_file() and "logs" not in p.parts and p.stat().st_size < 50_000_000:
+            data = p.read_bytes()
+            assert host not in data or len(host) < 4, p
+            assert year not in data, p
+
+
+if __name__ == "__main__":  # pragma: no cover
+    sys.exit(pytest.main([__file__]))
