@@ -1,0 +1,461 @@
+"""The ``brakefiv-rig/1`` rig data format (one NetCDF4 file per test run).
+
+The format is specified in ``docs/rig-data-format.md``. In short, a file holds:
+
+* coordinate ``time`` [s], strictly increasing and uniformly sampled;
+* variables on ``time`` with these exact ``units`` strings: ``speed`` [km/h],
+  ``normal_force`` [N] (clamp force on one pad, > 0), ``torque`` [N m],
+  ``acc_tangential`` [m s-2], ``acc_normal`` [m s-2], ``sound_pressure`` [Pa] and the
+  optional ``disc_temperature`` [degC];
+* global attributes ``format`` (= ``"brakefiv-rig/1"``), ``ambient_temperature`` [degC],
+  ``test_mode`` (``"stop"`` or ``"drag"``), ``nominal_speed`` [km/h],
+  ``nominal_normal_force`` [N], ``run`` (integer >= 1), ``friction_radius`` [m],
+  ``wheel_radius`` [m] and ``pads`` (number of pad faces).
+
+Derived quantities used downstream (Wang et al. 2026, sec. 3.2):
+
+* sliding speed at the friction radius ``v_r = speed / 3.6 * friction_radius / wheel_radius``
+  [m s-1] -- the velocity of the Stribeck law, eq. (1);
+* friction coefficient ``mu = torque / (pads * friction_radius * normal_force)``
+  (paper: mu = T / (2 R F) with two pad faces).
+
+Files are parsed as data only (netCDF4/HDF5 through xarray; no pickle, no eval). Every
+defect raises :class:`brakefiv.errors.RigFormatError` naming the file and the variable or
+attribute at fault; campaign-level inconsistencies raise
+:class:`brakefiv.errors.CampaignError`.
+"""
+
+from __future__ import annotations
+
+import logging
+import math
+import os
+from collections.abc import Iterable, Mapping
+from pathlib import Path
+from typing import Any
+
+import numpy as np
+import xarray as xr
+
+from brakefiv.errors import CampaignError, RigFormatError
+from brakefiv.io import atomic_path
+
+log = logging.getLogger(__name__)
+
+FORMAT = "brakefiv-rig/1"
+"""Value of the global attribute ``format``."""
+
+TIME_UNITS = "s"
+"""Units of the ``time`` coordinate."""
+
+VARIABLES: dict[str, str] = {
+    "speed": "km/h",
+    "normal_force": "N",
+    "torque": "N m",
+    "acc_tangential": "m s-2",
+    "acc_normal": "m s-2",
+    "sound_pressure": "Pa",
+}
+"""Required variables on ``time`` and their exact ``units`` strings."""
+
+OPTIONAL_VARIABLES: dict[str, str] = {"disc_temperature": "degC"}
+"""Optional variables on ``time`` and their exact ``units`` strings."""
+
+LONG_NAMES: dict[str, str] = {
+    "time": "time since start of record",
+    "speed": "vehicle-equivalent speed (disc angular speed x wheel_radius)",
+    "normal_force": "clamp force on one pad",
+    "torque": "braking torque on the disc shaft",
+    "acc_tangential": "pad tangential acceleration",
+    "acc_normal": "pad normal acceleration",
+    "sound_pressure": "microphone sound pressure",
+    "disc_temperature": "disc surface temperature",
+}
+
+TEST_MODES = ("stop", "drag")
+
+ATTRIBUTES = (
+    "format",
+    "ambient_temperature",
+    "test_mode",
+    "nominal_speed",
+    "nominal_normal_force",
+    "run",
+    "friction_radius",
+    "wheel_radius",
+    "pads",
+)
+"""Required global attributes."""
+
+CAMPAIGN_CONSTANT = ("friction_radius", "wheel_radius", "pads")
+"""Attributes all runs of one campaign must share."""
+
+UNIFORM_RTOL = 1e-3
+"""Tolerance on the sampling interval: |dt_i - dt_median| <= UNIFORM_RTOL * dt_median."""
+
+
+# ---------------------------------------------------------------- attributes
+def _scalar(value: Any) -> Any:
+    """Attribute value -> Python scalar (netCDF gives numpy scalars or 1-element arrays)."""
+    if isinstance(value, np.ndarray):
+        if value.size != 1:
+            raise ValueError(f"has {value.size} values, expected one")
+        value = value.reshape(()).item()
+    if isinstance(value, np.generic):
+        value = value.item()
+    if isinstance(value, bytes):
+        value = value.decode("utf-8", errors="replace")
+    return value
+
+
+def _number(path: object, attrs: Mapping[str, Any], name: str, *, positive: bool = False) -> float:
+    try:
+        value = _scalar(attrs[name])
+    except KeyError:
+        raise RigFormatError(path, f"missing global attribute {name!r}") from None
+    except ValueError as exc:
+        raise RigFormatError(path, f"global attribute {name!r} {exc}") from None
+    if isinstance(value, bool) or not isinstance(value, int | float):
+        raise RigFormatError(path, f"global attribute {name!r} must be a number, got {value!r}")
+    value = float(value)
+    if not math.isfinite(value):
+        raise RigFormatError(path, f"global attribute {name!r} is not finite ({value})")
+    if positive and value <= 0:
+        raise RigFormatError(path, f"global attribute {name!r} must be > 0, got {value}")
+    return value
+
+
+def _integer(path: object, attrs: Mapping[str, Any], name: str, minimum: int) -> int:
+    value = _number(path, attrs, name)
+    if not value.is_integer() or value < minimum:
+        raise RigFormatError(path, f"global attribute {name!r} must be an integer >= {minimum}, got {value}")
+    return int(value)
+
+
+def _string(path: object, attrs: Mapping[str, Any], name: str) -> str:
+    try:
+        value = _scalar(attrs[name])
+    except KeyError:
+        raise RigFormatError(path, f"missing global attribute {name!r}") from None
+    except ValueError as exc:
+        raise RigFormatError(path, f"global attribute {name!r} {exc}") from None
+    if not isinstance(value, str):
+        raise RigFormatError(path, f"global attribute {name!r} must be a string, got {value!r}")
+    return value
+
+
+def parse_attributes(attrs: Mapping[str, Any], path: object = "<dataset>") -> dict[str, Any]:
+    """Validate the global attributes of a rig file and return them as Python values.
+
+    Returns a dict with ``format`` (str), ``ambient_temperature`` [degC], ``test_mode``
+    (str), ``nominal_speed`` [km/h], ``nominal_normal_force`` [N], ``run`` (int),
+    ``friction_radius`` [m], ``wheel_radius`` [m], ``pads`` (int). Raises
+    :class:`RigFormatError` naming the attribute on any defect.
+    """
+    fmt = _string(path, attrs, "format")
+    if fmt != FORMAT:
+        raise RigFormatError(path, f"global attribute 'format' is {fmt!r}, expected {FORMAT!r}")
+    mode = _string(path, attrs, "test_mode")
+    if mode not in TEST_MODES:
+        raise RigFormatError(path, f"global attribute 'test_mode' is {mode!r}, expected one of {TEST_MODES}")
+    return {
+        "format": fmt,
+        "ambient_temperature": _number(path, attrs, "ambient_temperature"),
+        "test_mode": mode,
+        "nominal_speed": _number(path, attrs, "nominal_speed", positive=True),
+        "nominal_normal_force": _number(path, attrs, "nominal_normal_force", positive=True),
+        "run": _integer(path, attrs, "run", 1),
+        "friction_radius": _number(path, attrs, "friction_radius", positive=True),
+        "wheel_radius": _number(path, attrs, "wheel_radius", positive=True),
+        "pads": _integer(path, attrs, "pads", 1),
+    }
+
+
+# ---------------------------------------------------------------- validation
+def _check_units(path: object, name: str, da: xr.DataArray, expected: str) -> None:
+    units = da.attrs.get("units", da.encoding.get("units"))
+    if units is None:
+        raise RigFormatError(path, f"variable {name!r} has no 'units' attribute (expected {expected!r})")
+    if units != expected:
+        raise RigFormatError(path, f"variable {name!r} has units {units!r}, expected {expected!r}")
+
+
+def _check_time(path: object, ds: xr.Dataset) -> None:
+    if "time" not in ds.variables:
+        raise RigFormatError(path, "missing coordinate 'time'")
+    t = ds["time"]
+    if t.dims != ("time",):
+        raise RigFormatError(path, f"coordinate 'time' has dims {t.dims}, expected ('time',)")
+    _check_units(path, "time", t, TIME_UNITS)
+    if not np.issubdtype(t.dtype, np.floating) and not np.issubdtype(t.dtype, np.integer):
+        raise RigFormatError(path, f"coordinate 'time' has non-numeric dtype {t.dtype}")
+    values = np.asarray(t.values, dtype=np.float64)
+    if values.size < 2:
+        raise RigFormatError(path, f"coordinate 'time' has {values.size} samples, need at least 2")
+    if not np.all(np.isfinite(values)):
+        raise RigFormatError(path, "coordinate 'time' contains NaN or Inf")
+    dt = np.diff(values)
+    if np.any(dt <= 0):
+        i = int(np.argmax(dt <= 0))
+        raise RigFormatError(
+            path,
+            f"coordinate 'time' is not strictly increasing (sample {i + 1}: {values[i]} -> {values[i + 1]})",
+        )
+    med = float(np.median(dt))
+    dev = np.abs(dt - med)
+    if np.any(dev > UNIFORM_RTOL * med):
+        i = int(np.argmax(dev))
+        raise RigFormatError(
+            path,
+            f"coordinate 'time' is not uniformly sampled (interval {dt[i]:.6g} s at sample {i + 1}, "
+            f"median {med:.6g} s)",
+        )
+
+
+def _check_variable(path: object, ds: xr.Dataset, name: str, units: str) -> None:
+    da = ds[name]
+    if da.dims != ("time",):
+        raise RigFormatError(path, f"variable {name!r} has dims {da.dims}, expected ('time',)")
+    if not (np.issubdtype(da.dtype, np.floating) or np.issubdtype(da.dtype, np.integer)):
+        raise RigFormatError(path, f"variable {name!r} has non-numeric dtype {da.dtype}")
+    _check_units(path, name, da, units)
+    values = np.asarray(da.values)
+    finite = np.isfinite(values)
+    if not np.all(finite):
+        n_nan = int(np.count_nonzero(np.isnan(values)))
+        n_inf = int(values.size - np.count_nonzero(finite) - n_nan)
+        raise RigFormatError(path, f"variable {name!r} contains {n_nan} NaN and {n_inf} Inf values")
+
+
+def validate_rig(ds: xr.Dataset, path: object = "<dataset>") -> dict[str, Any]:
+    """Check an in-memory Dataset against ``brakefiv-rig/1``; return its parsed attributes.
+
+    Checks, in order: global attributes (presence, type, ``format``, ``test_mode``,
+    ``run`` >= 1, positive radii/speed/force, integer ``pads``), the ``time`` coordinate
+    (units ``s``, finite, strictly increasing, uniform within :data:`UNIFORM_RTOL`), every
+    required and present optional variable (dims ``(time,)``, numeric, exact units, no NaN
+    or Inf) and a strictly positive ``normal_force``. Raises :class:`RigFormatError`
+    whose message starts with ``path`` and names the variable or attribute.
+    """
+    attrs = parse_attributes(ds.attrs, path)
+    _check_time(path, ds)
+    for name, units in VARIABLES.items():
+        if name not in ds.variables:
+            raise RigFormatError(path, f"missing variable {name!r}")
+        _check_variable(path, ds, name, units)
+    for name, units in OPTIONAL_VARIABLES.items():
+        if name in ds.variables:
+            _check_variable(path, ds, name, units)
+    force = np.asarray(ds["normal_force"].values)
+    if np.any(force <= 0):
+        i = int(np.argmax(force <= 0))
+        raise RigFormatError(
+            path,
+            f"variable 'normal_force' is not positive ({force[i]} N at sample {i}, "
+            f"t = {float(ds.time[i])} s)",
+        )
+    return attrs
+
+
+# ---------------------------------------------------------------- reading / writing
+def _open(path: str | os.PathLike[str]) -> xr.Dataset:
+    p = Path(path)
+    if not p.exists():
+        raise RigFormatError(p, "file does not exist")
+    if not p.is_file():
+        raise RigFormatError(p, "not a regular file")
+    try:
+        with xr.open_dataset(
+            p, engine="netcdf4", decode_times=False, decode_timedelta=False, cache=False
+        ) as ds:
+            return ds.load()
+    except RigFormatError:
+        raise
+    except Exception as exc:  # netCDF4/HDF5 raise OSError, RuntimeError, ValueError, ...
+        raise RigFormatError(p, f"not a readable NetCDF4 file (truncated or wrong format): {exc}") from None
+
+
+def read_rig(path: str | os.PathLike[str]) -> xr.Dataset:
+    """Read one rig file into memory and validate it (see :func:`validate_rig`).
+
+    Returns the Dataset with ``time`` [s] as coordinate and the data variables as
+    stored (float32 or float64). Raises :class:`RigFormatError` naming the file on any
+    defect, including a file that is missing, truncated or not NetCDF.
+    """
+    ds = _open(path)
+    validate_rig(ds, path)
+    return ds
+
+
+def write_rig(ds: xr.Dataset, path: str | os.PathLike[str]) -> None:
+    """Validate ``ds`` and write it as a ``brakefiv-rig/1`` NetCDF4 file, atomically.
+
+    Deterministic: no ``history`` attribute, no ``_FillValue``, fixed variable order
+    (time, the required variables, the optional ones, then any extras), so writing the
+    same Dataset twice gives identical bytes. A Dataset that fails validation raises
+    :class:`RigFormatError` and nothing is written.
+    """
+    validate_rig(ds, path)
+    order = [*VARIABLES, *(v for v in OPTIONAL_VARIABLES if v in ds.data_vars)]
+    order += sorted(v for v in ds.data_vars if v not in order)
+    out = ds[order].copy()
+    out.attrs = {k: ds.attrs[k] for k in ATTRIBUTES} | {
+        k: v for k, v in sorted(ds.attrs.items()) if k not in ATTRIBUTES and k != "history"
+    }
+    encoding: dict[str, dict[str, Any]] = {name: {"_FillValue": None} for name in [*order, "time"]}
+    with atomic_path(path) as tmp:
+        out.to_netcdf(tmp, engine="netcdf4", format="NETCDF4", encoding=encoding)
+
+
+# ---------------------------------------------------------------- directories
+def _inside(root: Path, path: Path) -> bool:
+    try:
+        path.resolve().relative_to(root)
+    except (ValueError, OSError):
+        return False
+    return True
+
+
+def list_rig_files(directory: str | os.PathLike[str]) -> list[str]:
+    """All ``*.nc`` files below ``directory`` (recursive), sorted, as paths joined onto
+    ``directory`` as given (relative stays relative). Symlinks are listed even if they
+    leave the directory, so that :func:`check_campaign` can reject them by name.
+    Returns ``[]`` if the directory does not exist."""
+    root = Path(directory)
+    if not root.is_dir():
+        return []
+    out = []
+    for p in sorted(root.rglob("*.nc")):
+        if p.name.startswith(".") or not (p.is_file() or p.is_symlink()):
+            continue
+        out.append(os.path.join(os.fspath(directory), os.fspath(p.relative_to(root))))
+    return out
+
+
+def read_attributes(path: str | os.PathLike[str]) -> dict[str, Any]:
+    """Read and validate only the global attributes of a rig file (no data loaded)."""
+    import netCDF4
+
+    try:
+        with netCDF4.Dataset(os.fspath(path), "r") as nc:
+            attrs = {k: nc.getncattr(k) for k in nc.ncattrs()}
+    except Exception as exc:
+        raise RigFormatError(
+            path, f"not a readable NetCDF4 file (truncated or wrong format): {exc}"
+        ) from None
+    return parse_attributes(attrs, path)
+
+
+ConditionKey = tuple[float, str, float]
+
+
+def scan_directory(directory: str | os.PathLike[str]) -> dict[ConditionKey, list[str]]:
+    """Group the rig files of a campaign directory by test condition.
+
+    Returns ``{(ambient_temperature [degC], test_mode, nominal_speed [km/h]): [paths]}``
+    with the paths of each condition sorted by the ``run`` attribute, then by path.
+    Tolerant, for use at workflow parse time: files whose attributes cannot be read or
+    are invalid, and files resolving outside ``directory`` (symlink escape), are skipped
+    (the ``rig_index`` job validates every file and names the bad ones). A missing
+    directory gives ``{}``.
+    """
+    root = Path(directory)
+    if not root.is_dir():
+        return {}
+    real_root = root.resolve()
+    groups: dict[ConditionKey, list[tuple[int, str]]] = {}
+    for p in list_rig_files(directory):
+        if not _inside(real_root, Path(p)):
+            log.warning("%s: resolves outside the campaign directory, skipped", p)
+            continue
+        try:
+            a = read_attributes(p)
+        except RigFormatError as exc:
+            log.warning("%s", exc)
+            continue
+        key = (a["ambient_temperature"], a["test_mode"], a["nominal_speed"])
+        groups.setdefault(key, []).append((a["run"], p))
+    return {k: [p for _, p in sorted(v)] for k, v in sorted(groups.items())}
+
+
+def check_campaign(
+    source: str | os.PathLike[str] | Iterable[str | os.PathLike[str]],
+) -> dict[str, Any]:
+    """Validate every file of a files campaign and the campaign's consistency.
+
+    ``source`` is the campaign directory (read recursively for ``*.nc``) or an explicit
+    list of files. Each file is fully read and validated (:func:`read_rig`, one at a
+    time) and must resolve inside the directory. Raises :class:`CampaignError` if the
+    directory does not exist, holds no runs, the runs disagree in ``friction_radius``,
+    ``wheel_radius`` or ``pads``, or two files of one condition carry the same ``run``;
+    :class:`RigFormatError` for a defective file.
+
+    Returns the campaign index: shared attributes and, per condition, the runs in the
+    order the workflow numbers them (the order of :func:`scan_directory`).
+    """
+    if isinstance(source, str | os.PathLike):
+        root = Path(source)
+        if not root.exists():
+            raise CampaignError(f"campaign directory {os.fspath(source)!r} does not exist")
+        if not root.is_dir():
+            raise CampaignError(f"campaign path {os.fspath(source)!r} is not a directory")
+        files = list_rig_files(source)
+        real_root: Path | None = root.resolve()
+        where = f"campaign directory {os.fspath(source)!r}"
+    else:
+        files = [os.fspath(p) for p in source]
+        real_root = None
+        where = "campaign file list"
+    if not files:
+        raise CampaignError(f"{where} holds no rig runs (*.nc)")
+    shared: dict[str, Any] = {}
+    first: str | None = None
+    groups: dict[ConditionKey, list[tuple[int, str, dict[str, Any]]]] = {}
+    for p in files:
+        if real_root is not None and not _inside(real_root, Path(p)):
+            raise RigFormatError(p, f"resolves outside the campaign directory {os.fspath(source)!r}")
+        ds = read_rig(p)
+        a = parse_attributes(ds.attrs, p)
+        info = {
+            "path": p,
+            "run": a["run"],
+            "samples": int(ds.sizes["time"]),
+            "duration": float(ds.time[-1] - ds.time[0]),
+            "sample_rate": float((ds.sizes["time"] - 1) / (ds.time[-1] - ds.time[0])),
+            "disc_temperature": "disc_temperature" in ds.data_vars,
+        }
+        ds.close()
+        del ds
+        if first is None:
+            first = p
+            shared = {k: a[k] for k in CAMPAIGN_CONSTANT}
+        else:
+            for k in CAMPAIGN_CONSTANT:
+                if a[k] != shared[k]:
+                    raise CampaignError(
+                        f"{where}: runs disagree in {k!r}: {first} has {shared[k]}, {p} has {a[k]}"
+                    )
+        key = (a["ambient_temperature"], a["test_mode"], a["nominal_speed"])
+        groups.setdefault(key, []).append(
+            (a["run"], p, info | {"nominal_normal_force": a["nominal_normal_force"]})
+        )
+    conditions = []
+    for (temp, mode, speed), runs in sorted(groups.items()):
+        runs.sort(key=lambda r: (r[0], r[1]))
+        numbers = [r[0] for r in runs]
+        dup = sorted({n for n in numbers if numbers.count(n) > 1})
+        if dup:
+            names = [r[1] for r in runs if r[0] in dup]
+            raise CampaignError(
+                f"{where}: condition T={temp} degC {mode} {speed} km/h has duplicate "
+                f"run numbers {dup}: {names}"
+            )
+        conditions.append(
+            {
+                "ambient_temperature": temp,
+                "test_mode": mode,
+                "nominal_speed": speed,
+                "runs": [r[2] for r in runs],
+            }
+        )
+    return {"format": "brakefiv-rig-index/1", **shared, "conditions": conditions}
