@@ -194,3 +194,22 @@ def all_targets():
     for fn in _TARGETS:
         out.extend(fn())
     return out
+
+
+# ---------------------------------------------------------------- report
+def results_dir_outputs(wildcards):
+    """Every registered final output under results/<campaign>/ (manifest excluded)."""
+    prefix = f"results/{wildcards.campaign}/"
+    return [
+        t
+        for t in all_targets()
+        if t.startswith(prefix) and not t.endswith("MANIFEST.sha256")
+    ]
+
+
+@register_targets
+def _manifest_targets():
+    dirs = list(CAMPAIGNS)
+    if config.get("paperB", {}).get("enabled", False):
+        dirs.append("paperB")
+    return [f"results/{d}/MANIFEST.sha256" for d in dirs]
