@@ -1,0 +1,111 @@
+"""High-level identification API: GA + refinement + uncertainty + identifiability.
+
+Used by the workflow scripts and by ``python -m brakefiv identify``; knows nothing
+about Snakemake. All settings arrive as an :class:`IdentifySettings`.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass, field
+from typing import Any
+
+import numpy as np
+from numpy.typing import ArrayLike, NDArray
+
+from brakefiv.identify.ga import GAConfig, GAResult, run_ga
+from brakefiv.identify.identifiability import assess
+from brakefiv.identify.models import FrictionModel
+from brakefiv.identify.refine import RefineResult, fit_ls, refine
+from brakefiv.identify.stats import fit_measures
+from brakefiv.identify.uncertainty import bootstrap_runs, profile_likelihood
+
+Array = NDArray[np.float64]
+
+
+@dataclass(frozen=True)
+class IdentifySettings:
+    """Everything but the data: GA, uncertainty and identifiability settings."""
+
+    ga: GAConfig = field(default_factory=GAConfig)
+    bootstrap: int = 100
+    profile_steps: int = 25
+    min_points: int = 3
+    max_relative_width: float = 1.0
+    max_correlation: float = 0.99
+
+
+def fit(
+    model: FrictionModel,
+    v: ArrayLike,
+    mu: ArrayLike,
+    ga: GAConfig,
+    rng: np.random.Generator,
+    bounds: tuple[Array, Array],
+    starts: list[ArrayLike] | None = None,
+) -> tuple[GAResult, RefineResult]:
+    """Paper A's GA, then least-squares polishing of its best.
+
+    ``starts`` are extra starting points for the polishing (e.g. the nested
+    model's optimum padded with zeros); the best polished result wins.
+    """
+    g = run_ga(model, v, mu, ga, rng, bounds)
+    best = refine(model, v, mu, g.params, bounds)
+    for x0 in starts or []:
+        th, s, _ = fit_ls(model, v, mu, np.asarray(x0, dtype=float), bounds)
+        if s < best.ssr:
+            best = refine(model, v, mu, th, bounds)
+    return g, best
+
+
+def identify(
+    model: FrictionModel,
+    v: ArrayLike,
+    mu: ArrayLike,
+    runs: ArrayLike | None,
+    settings: IdentifySettings,
+    rng: np.random.Generator,
+    bounds: tuple[Array, Array] | None = None,
+    uncertainty: bool = True,
+) -> dict[str, Any]:
+    """Identify ``model`` on ``(v [m/s], mu [1])`` points labelled by ``runs``.
+
+    Returns a JSON-ready dict: GA result (with convergence history), refined
+    parameters with standard errors, fit measures (paper A's e and R2 for both),
+    profile-likelihood intervals, bootstrap over runs and identifiability flags.
+    """
+    v = np.asarray(v, dtype=float)
+    mu = np.asarray(mu, dtype=float)
+    runs = np.zeros(v.size, dtype=int) if runs is None else np.asarray(runs)
+    bounds = bounds or model.bounds()
+    g, ref = fit(model, v, mu, settings.ga, rng, bounds)
+    out: dict[str, Any] = {
+        "model": model.name,
+        "params_order": list(model.params),
+        "units": dict(zip(model.params, model.units, strict=True)),
+        "bounds": {p: [float(a), float(b)] for p, a, b in zip(model.params, *bounds, strict=True)},
+        "n_points": int(v.size),
+        "n_runs": int(np.unique(runs).size),
+        "ga": g.to_dict(model),
+        "ga_fit": fit_measures(mu, model(g.params, v), model.k),
+        "refined": ref.to_dict(model),
+        "refined_fit": fit_measures(mu, model(ref.params, v), model.k),
+    }
+    profile = None
+    if uncertainty:
+        profile = profile_likelihood(
+            model, v, mu, ref.params, bounds, ref.se, max_steps=settings.profile_steps
+        )
+        out["profile"] = profile
+        if settings.bootstrap > 0:
+            out["bootstrap"] = bootstrap_runs(model, v, mu, runs, ref.params, bounds, settings.bootstrap, rng)
+    out["identifiability"] = assess(
+        model,
+        v,
+        ref.params,
+        profile,
+        ref.corr,
+        min_points=settings.min_points,
+        max_relative_width=settings.max_relative_width,
+        max_correlation=settings.max_correlation,
+    )
+    return out

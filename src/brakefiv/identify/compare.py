@@ -1,0 +1,115 @@
+"""Model comparison on held-out runs plus information criteria (beyond paper A).
+
+The runs (test stops) are split into ``folds`` groups. Each model is fitted (GA +
+least squares) on the other groups and predicts the held-out runs; the held-out
+mean squared error of every run is kept. A more complex model is *preferred* over
+a simpler one only when the paired per-run improvement in held-out MSE is
+positive and larger than ``z`` standard errors of the mean improvement; otherwise
+the simpler model stands (parsimony). AIC and BIC of the fits on all data are
+reported alongside (Gaussian likelihood, see :func:`stats.fit_measures`).
+
+With fewer than two runs the points are split into folds instead.
+"""
+
+from __future__ import annotations
+
+from typing import Any
+
+import numpy as np
+from numpy.typing import ArrayLike
+
+from brakefiv.identify.api import fit
+from brakefiv.identify.ga import GAConfig
+from brakefiv.identify.models import FrictionModel
+from brakefiv.identify.stats import fit_measures
+
+
+def _starts(model: FrictionModel, fitted: dict[str, np.ndarray], models: dict[str, FrictionModel]):
+    """Starting points from the nested model's optimum, extra parameters at 0 (or their bound)."""
+    if model.nested_in and model.nested_in in fitted:
+        base = models[model.nested_in]
+        x0 = np.zeros(model.k)
+        lo, hi = model.bounds()
+        for i, p in enumerate(model.params):
+            x0[i] = fitted[model.nested_in][base.index(p)] if p in base.params else np.clip(0.0, lo[i], hi[i])
+        return [x0]
+    return []
+
+
+def heldout_compare(
+    models: list[FrictionModel],
+    v: ArrayLike,
+    mu: ArrayLike,
+    runs: ArrayLike,
+    ga: GAConfig,
+    rng: np.random.Generator,
+    folds: int = 5,
+    z: float = 2.0,
+) -> dict[str, Any]:
+    """Compare ``models`` (simplest first) on held-out runs; see module docstring."""
+    v = np.asarray(v, dtype=float)
+    mu = np.asarray(mu, dtype=float)
+    runs = np.asarray(runs)
+    by_name = {m.name: m for m in models}
+    labels = np.unique(runs)
+    if labels.size >= 2:
+        unit_of = np.searchsorted(labels, runs)
+        n_units, unit = labels.size, "run"
+    else:
+        n_units = min(folds * 4, v.size)
+        unit_of = rng.permutation(v.size) % n_units
+        unit = "point block"
+    k_folds = int(min(folds, n_units))
+    fold_of_unit = rng.permutation(n_units) % k_folds
+    fold = fold_of_unit[unit_of]
+    mse = {m.name: np.full(n_units, np.nan) for m in models}
+    for f in range(k_folds):
+        tr, te = fold != f, fold == f
+        fitted: dict[str, np.ndarray] = {}
+        for m in models:
+            _, ref = fit(m, v[tr], mu[tr], ga, rng, m.bounds(), _starts(m, fitted, by_name))
+            fitted[m.name] = ref.params
+            r = m(ref.params, v[te]) - mu[te]
+            for u in np.unique(unit_of[te]):
+                sel = unit_of[te] == u
+                mse[m.name][u] = float(np.mean(r[sel] ** 2))
+    # fits on all data for the information criteria
+    full: dict[str, Any] = {}
+    fitted_all: dict[str, np.ndarray] = {}
+    for m in models:
+        _, ref = fit(m, v, mu, ga, rng, m.bounds(), _starts(m, fitted_all, by_name))
+        fitted_all[m.name] = ref.params
+        full[m.name] = {"params": m.as_dict(ref.params), **fit_measures(mu, m(ref.params, v), m.k)}
+    preferred = models[0].name
+    pairs = []
+    for m in models[1:]:
+        d = mse[preferred] - mse[m.name]
+        d = d[np.isfinite(d)]
+        mean_d = float(np.mean(d))
+        se_d = float(np.std(d, ddof=1) / np.sqrt(d.size)) if d.size > 1 else float("inf")
+        better = mean_d > 0 and mean_d > z * se_d
+        pairs.append(
+            {
+                "simple": preferred,
+                "complex": m.name,
+                "mean_improvement_mse": mean_d,
+                "se_improvement_mse": se_d,
+                "z": float(z),
+                "complex_preferred": bool(better),
+            }
+        )
+        if better:
+            preferred = m.name
+    return {
+        "unit": unit,
+        "n_units": int(n_units),
+        "folds": k_folds,
+        "heldout_mse": {k: float(np.nanmean(x)) for k, x in mse.items()},
+        "heldout_rmse": {k: float(np.sqrt(np.nanmean(x))) for k, x in mse.items()},
+        "heldout_mse_per_unit": {k: [float(q) for q in x] for k, x in mse.items()},
+        "full_fit": full,
+        "aic_preferred": min(full, key=lambda k: full[k]["aic"]),
+        "bic_preferred": min(full, key=lambda k: full[k]["bic"]),
+        "pairs": pairs,
+        "preferred": preferred,
+    }
