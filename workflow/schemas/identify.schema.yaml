@@ -1,3 +1,97 @@
 $schema: "https://json-schema.org/draft/2020-12/schema"
-description: section 'identify' of the config (placeholder, to be specified by its stage)
+description: >
+  Section 'identify' of the config: Stribeck friction identification of paper A
+  sec. 3.2 (Wang et al. 2026). Every key is explained in docs/identification.md.
 type: object
+additionalProperties: false
+required: [seed, model, seeds, velocity, ga, bounds, uncertainty, identifiability, compare, de, consistency]
+properties:
+  seed:
+    type: integer
+    minimum: 0
+    description: root seed of every random stream of the stage (keyed by campaign, temperature, seed/run)
+  model:
+    enum: [stribeck, stribeck_viscous]
+    description: friction law of the contract output params.json
+  seeds:
+    type: integer
+    minimum: 1
+    description: number of GA runs with independent seeds on the pooled data (seed spread)
+  velocity:
+    enum: [bin_mean, bin_centre]
+    description: abscissa of a mu-v bin; bin_mean = mean sliding speed of its samples (mu_v_sliding_speed)
+  ga:
+    type: object
+    additionalProperties: false
+    description: the paper's GA; defaults are paper A's values
+    properties:
+      population: {type: integer, minimum: 2, description: population size N}
+      generations: {type: integer, minimum: 0, description: maximum number of generations T}
+      elites: {type: integer, minimum: 0, description: best individuals kept unchanged}
+      crossover_rate: {type: number, minimum: 0, maximum: 1, description: arithmetic crossover probability Pc}
+      mutation_rate: {type: number, minimum: 0, maximum: 1, description: boundary mutation probability Pm per gene}
+      stall_generations: {type: integer, minimum: 0, description: "convergence window in generations (0 = off)"}
+      stall_rtol: {type: number, minimum: 0, description: relative best-SSR improvement over the window below which the GA stops}
+  bounds:
+    type: object
+    additionalProperties: false
+    description: per model, lower bounds L and spans U of eq. (2); the search box is [L, L + U]
+    patternProperties:
+      "^(stribeck|stribeck_viscous)$":
+        type: object
+        additionalProperties: false
+        required: [lower, span]
+        properties:
+          lower: {type: array, items: {type: number}, minItems: 4, maxItems: 5}
+          span: {type: array, items: {type: number, exclusiveMinimum: 0}, minItems: 4, maxItems: 5}
+  uncertainty:
+    type: object
+    additionalProperties: false
+    properties:
+      bootstrap: {type: integer, minimum: 0, description: bootstrap resamples of whole runs (0 = off)}
+      profile_steps: {type: integer, minimum: 1, description: maximum profile-likelihood steps per side}
+  identifiability:
+    type: object
+    additionalProperties: false
+    properties:
+      min_points: {type: integer, minimum: 1, description: points needed below 1/beta and within the decay}
+      max_relative_width: {type: number, exclusiveMinimum: 0, description: largest relative 95 % interval width}
+      max_correlation: {type: number, minimum: 0, maximum: 1, description: largest tolerated |correlation|}
+  compare:
+    type: object
+    additionalProperties: false
+    properties:
+      folds: {type: integer, minimum: 2, description: folds of runs for the held-out comparison}
+      z: {type: number, minimum: 0, description: standard errors the held-out gain of a richer model must exceed}
+      ga:
+        type: object
+        description: GA settings of the comparison fits (keys as in ga)
+        additionalProperties: false
+        properties:
+          population: {type: integer, minimum: 2}
+          generations: {type: integer, minimum: 0}
+          elites: {type: integer, minimum: 0}
+          crossover_rate: {type: number, minimum: 0, maximum: 1}
+          mutation_rate: {type: number, minimum: 0, maximum: 1}
+          stall_generations: {type: integer, minimum: 0}
+          stall_rtol: {type: number, minimum: 0}
+  de:
+    type: object
+    additionalProperties: false
+    description: scipy.optimize.differential_evolution settings of the comparison
+    properties:
+      maxiter: {type: integer, minimum: 1}
+      popsize: {type: integer, minimum: 1}
+      tol: {type: number, minimum: 0}
+  consistency:
+    type: object
+    additionalProperties: false
+    required: [friction_radius, wheel_radius, top_speed, max_tolerance, rise_fraction, rise_factor]
+    description: consistency check of paper A's Table 1 against its text
+    properties:
+      friction_radius: {type: number, exclusiveMinimum: 0, description: "m, paper A sec. 2.2 (130 mm)"}
+      wheel_radius: {type: number, exclusiveMinimum: 0, description: "m, not given in paper A"}
+      top_speed: {type: number, exclusiveMinimum: 0, description: "km/h, initial braking speed"}
+      max_tolerance: {type: number, minimum: 0, description: tolerated |max eq.(1) - measured maximum|}
+      rise_fraction: {type: number, exclusiveMinimum: 0, exclusiveMaximum: 1, description: fraction of the Stribeck excess that marks the rise}
+      rise_factor: {type: number, minimum: 1, description: factor around 30 km/h within which the rise counts as near}

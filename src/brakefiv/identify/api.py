@@ -66,18 +66,27 @@ def identify(
     rng: np.random.Generator,
     bounds: tuple[Array, Array] | None = None,
     uncertainty: bool = True,
+    ga_start: ArrayLike | None = None,
 ) -> dict[str, Any]:
     """Identify ``model`` on ``(v [m/s], mu [1])`` points labelled by ``runs``.
 
     Returns a JSON-ready dict: GA result (with convergence history), refined
     parameters with standard errors, fit measures (paper A's e and R2 for both),
     profile-likelihood intervals, bootstrap over runs and identifiability flags.
+    With ``ga_start`` (a GA best found elsewhere, e.g. the best of several seeds)
+    the GA is not run again and only the polishing starts from it.
     """
     v = np.asarray(v, dtype=float)
     mu = np.asarray(mu, dtype=float)
     runs = np.zeros(v.size, dtype=int) if runs is None else np.asarray(runs)
     bounds = bounds or model.bounds()
-    g, ref = fit(model, v, mu, settings.ga, rng, bounds)
+    if ga_start is None:
+        g, ref = fit(model, v, mu, settings.ga, rng, bounds)
+        x_ga = g.params
+    else:
+        g = None
+        x_ga = np.asarray(ga_start, dtype=float)
+        ref = refine(model, v, mu, x_ga, bounds)
     out: dict[str, Any] = {
         "model": model.name,
         "params_order": list(model.params),
@@ -85,8 +94,8 @@ def identify(
         "bounds": {p: [float(a), float(b)] for p, a, b in zip(model.params, *bounds, strict=True)},
         "n_points": int(v.size),
         "n_runs": int(np.unique(runs).size),
-        "ga": g.to_dict(model),
-        "ga_fit": fit_measures(mu, model(g.params, v), model.k),
+        "ga": g.to_dict(model) if g is not None else {"params": model.as_dict(x_ga), "start_only": True},
+        "ga_fit": fit_measures(mu, model(x_ga, v), model.k),
         "refined": ref.to_dict(model),
         "refined_fit": fit_measures(mu, model(ref.params, v), model.k),
     }

@@ -1,0 +1,308 @@
+"""Workflow-facing functions of the identification stage (no Snakemake import).
+
+Each rule script of ``workflow/rules/identify.smk`` calls one function here:
+
+* :func:`seed_job` -- one GA run on the pooled mu-v data of a temperature (seed spread);
+* :func:`run_job` -- one identification on a single stop (run spread);
+* :func:`de_job` -- ``differential_evolution`` on the pooled data;
+* :func:`compare_job` -- held-out model comparison;
+* :func:`summary_job` -- statistics, refinement, uncertainty, identifiability and the
+  contract output ``params.json`` consumed by the dynamics stage.
+
+Input is the per-condition preprocessed stop file (``PRE_COND``): variable
+``mu_v(run, sliding_speed)`` [1]; pooled data = all finite (v, mu) points of all runs.
+"""
+
+from __future__ import annotations
+
+import logging
+import time
+from dataclasses import dataclass, field
+from pathlib import Path
+from typing import Any
+
+import numpy as np
+import xarray as xr
+
+from brakefiv.errors import ConfigError, InputDataError
+from brakefiv.identify.api import IdentifySettings, fit, identify
+from brakefiv.identify.compare import heldout_compare
+from brakefiv.identify.de import run_de
+from brakefiv.identify.ga import GAConfig, run_ga
+from brakefiv.identify.models import MODELS, FrictionModel, with_bounds
+from brakefiv.identify.stats import describe, fit_measures
+from brakefiv.seeds import rng as make_rng
+
+log = logging.getLogger("brakefiv.identify")
+
+VELOCITY = "sliding speed at the friction radius, m/s"
+
+
+@dataclass(frozen=True)
+class StageConfig:
+    """The ``identify:`` section of the config (see ``workflow/schemas/identify.schema.yaml``)."""
+
+    seed: int = 20260612
+    model: str = "stribeck"
+    seeds: int = 20
+    velocity: str = "bin_mean"
+    ga: GAConfig = field(default_factory=GAConfig)
+    bounds: dict[str, dict[str, list[float]]] = field(default_factory=dict)
+    settings: IdentifySettings = field(default_factory=IdentifySettings)
+    compare_ga: GAConfig = field(default_factory=lambda: GAConfig(population=50, generations=300))
+    folds: int = 5
+    z: float = 2.0
+    de: dict[str, Any] = field(default_factory=dict)
+
+    @classmethod
+    def from_dict(cls, d: dict[str, Any] | None) -> StageConfig:
+        d = dict(d or {})
+        ga = GAConfig.from_dict(d.get("ga"))
+        unc = d.get("uncertainty", {})
+        idf = d.get("identifiability", {})
+        cmp_ = d.get("compare", {})
+        settings = IdentifySettings(
+            ga=ga,
+            bootstrap=int(unc.get("bootstrap", 100)),
+            profile_steps=int(unc.get("profile_steps", 25)),
+            min_points=int(idf.get("min_points", 3)),
+            max_relative_width=float(idf.get("max_relative_width", 1.0)),
+            max_correlation=float(idf.get("max_correlation", 0.99)),
+        )
+        model = d.get("model", "stribeck")
+        if model not in MODELS:
+            raise ConfigError(f"identify.model: unknown model {model!r}; choose one of {sorted(MODELS)}")
+        return cls(
+            seed=int(d.get("seed", 20260612)),
+            model=model,
+            seeds=int(d.get("seeds", 20)),
+            velocity=d.get("velocity", "bin_mean"),
+            ga=ga,
+            bounds=dict(d.get("bounds", {})),
+            settings=settings,
+            compare_ga=GAConfig.from_dict({**cmp_.get("ga", {})}),
+            folds=int(cmp_.get("folds", 5)),
+            z=float(cmp_.get("z", 2.0)),
+            de=dict(d.get("de", {})),
+        )
+
+    def model_obj(self, name: str | None = None) -> FrictionModel:
+        m = MODELS[name or self.model]
+        b = self.bounds.get(m.name)
+        return with_bounds(m, b.get("lower"), b.get("span")) if b else m
+
+
+# ------------------------------------------------------------------ data
+def load_mu_v(path: str | Path, velocity: str = "bin_mean") -> dict[str, Any]:
+    """Pooled (v, mu, run) points of a per-condition preprocessed stop file.
+
+    ``velocity = "bin_mean"`` uses ``mu_v_sliding_speed(run, sliding_speed)`` (mean
+    sliding speed of the samples in each bin) when the file has it, else the bin
+    centres ``sliding_speed``; ``"bin_centre"`` always uses the centres.
+    """
+    path = Path(path)
+    with xr.open_dataset(path) as ds:
+        if "mu_v" not in ds:
+            raise InputDataError(f"{path}: variable 'mu_v' missing")
+        mu = ds["mu_v"].transpose("run", "sliding_speed").values.astype(float)
+        centres = ds["sliding_speed"].values.astype(float)
+        if velocity == "bin_mean" and "mu_v_sliding_speed" in ds:
+            vv = ds["mu_v_sliding_speed"].transpose("run", "sliding_speed").values.astype(float)
+        else:
+            vv = np.broadcast_to(centres, mu.shape)
+        run_ids = ds["run"].values if "run" in ds.coords else np.arange(1, mu.shape[0] + 1)
+        attrs = dict(ds.attrs)
+    ok = np.isfinite(mu) & np.isfinite(vv)
+    runs = np.broadcast_to(np.asarray(run_ids)[:, None], mu.shape)
+    if not ok.any():
+        raise InputDataError(f"{path}: 'mu_v' holds no finite values")
+    return {
+        "v": vv[ok],
+        "mu": mu[ok],
+        "runs": runs[ok].astype(int),
+        "run_ids": [int(r) for r in run_ids],
+        "attrs": attrs,
+        "centres": centres,
+    }
+
+
+def _rng(cfg: StageConfig, campaign: str, temp: str, *keys: object) -> np.random.Generator:
+    return make_rng(cfg.seed, "identify", campaign, float(temp), *keys)
+
+
+def _int_seed(rng: np.random.Generator) -> int:
+    return int(rng.integers(0, 2**31 - 1))
+
+
+# ------------------------------------------------------------------ jobs
+def seed_job(cond: str, cfg: StageConfig, campaign: str, temp: str, seed_index: int) -> dict[str, Any]:
+    """One GA run (paper A, sec. 3.2) with independent seed ``seed_index`` on the pooled data."""
+    d = load_mu_v(cond, cfg.velocity)
+    model = cfg.model_obj()
+    rng = _rng(cfg, campaign, temp, "seed", int(seed_index))
+    t0 = time.perf_counter()
+    g = run_ga(model, d["v"], d["mu"], cfg.ga, rng, model.bounds())
+    log.info(
+        "GA seed %s: SSR %.6g after %d generations in %.2f s",
+        seed_index,
+        g.ssr,
+        g.generations,
+        time.perf_counter() - t0,
+    )
+    out = g.to_dict(model)
+    out.update(
+        {
+            "model": model.name,
+            "seed_index": int(seed_index),
+            "n_points": int(d["v"].size),
+            "fit": fit_measures(d["mu"], model(g.params, d["v"]), model.k),
+        }
+    )
+    return out
+
+
+def run_job(cond: str, cfg: StageConfig, campaign: str, temp: str, run: int) -> dict[str, Any]:
+    """GA + least-squares identification on the data of one stop (run spread)."""
+    d = load_mu_v(cond, cfg.velocity)
+    model = cfg.model_obj()
+    sel = d["runs"] == int(run)
+    if sel.sum() < model.k:
+        raise InputDataError(
+            f"{cond}: run {run} has {int(sel.sum())} finite mu_v points, fewer than the {model.k} parameters"
+        )
+    v, mu = d["v"][sel], d["mu"][sel]
+    rng = _rng(cfg, campaign, temp, "run", int(run))
+    g, ref = fit(model, v, mu, cfg.ga, rng, model.bounds())
+    return {
+        "model": model.name,
+        "run": int(run),
+        "n_points": int(v.size),
+        "ga": {"params": model.as_dict(g.params), "ssr": g.ssr, "generations": g.generations},
+        "refined": ref.to_dict(model),
+        "fit": fit_measures(mu, model(ref.params, v), model.k),
+    }
+
+
+def de_job(cond: str, cfg: StageConfig, campaign: str, temp: str) -> dict[str, Any]:
+    """``differential_evolution`` on the pooled data (same SSR and bounds as the GA).
+
+    The wall time is logged, not returned (outputs stay bit-identical).
+    """
+    d = load_mu_v(cond, cfg.velocity)
+    model = cfg.model_obj()
+    seed = _int_seed(_rng(cfg, campaign, temp, "de"))
+    res = run_de(model, d["v"], d["mu"], model.bounds(), seed, **cfg.de)
+    log.info("DE: SSR %.6g, %d evaluations, %.2f s", res["ssr"], res["evaluations"], res["wall_time_s"])
+    res.pop("wall_time_s")
+    res["model"] = model.name
+    res["seed"] = seed
+    res["settings"] = dict(cfg.de)
+    return res
+
+
+def compare_job(cond: str, cfg: StageConfig, campaign: str, temp: str) -> dict[str, Any]:
+    """Held-out comparison of all registered models (simplest first) on the stops."""
+    d = load_mu_v(cond, cfg.velocity)
+    models = sorted((cfg.model_obj(n) for n in MODELS), key=lambda m: m.k)
+    rng = _rng(cfg, campaign, temp, "compare")
+    out = heldout_compare(models, d["v"], d["mu"], d["runs"], cfg.compare_ga, rng, folds=cfg.folds, z=cfg.z)
+    out["settings"] = {
+        "folds": cfg.folds,
+        "z": cfg.z,
+        "ga": {"population": cfg.compare_ga.population, "generations": cfg.compare_ga.generations},
+    }
+    return out
+
+
+def _spread(model: FrictionModel, items: list[dict[str, Any]], key: str, best_i: int) -> dict[str, Any]:
+    out: dict[str, Any] = {}
+    for p in model.params:
+        vals = [it[key]["params"][p] if key else it["params"][p] for it in items]
+        out[p] = describe(vals, best=vals[best_i])
+    return out
+
+
+def summary_job(
+    cond: str,
+    seeds: list[dict[str, Any]],
+    runs: list[dict[str, Any]],
+    de: dict[str, Any],
+    compare: dict[str, Any],
+    cfg: StageConfig,
+    campaign: str,
+    temp: str,
+) -> tuple[dict[str, Any], dict[str, Any]]:
+    """Statistics of both spreads, refinement of the best GA seed, uncertainty, identifiability.
+
+    Returns ``(summary, params)``; ``params`` is the dynamics-stage contract: the
+    least-squares refinement of the best of the seed-spread GA runs on the pooled data.
+    """
+    d = load_mu_v(cond, cfg.velocity)
+    model = cfg.model_obj()
+    v, mu = d["v"], d["mu"]
+    best_seed = int(np.argmin([s["ssr"] for s in seeds]))
+    x_best = np.array([seeds[best_seed]["params"][p] for p in model.params])
+    rng = _rng(cfg, campaign, temp, "summary")
+    # GA is not rerun: refine + uncertainty from the best GA individual of the seeds
+    settings = cfg.settings
+    res = identify(model, v, mu, d["runs"], settings, rng, model.bounds(), ga_start=x_best)
+    seed_fit = [s["fit"] for s in seeds]
+    run_fit = [r["fit"] for r in runs]
+    best_run = int(np.argmin([r["fit"]["ssr"] / r["fit"]["n"] for r in runs])) if runs else 0
+    summary: dict[str, Any] = {
+        "model": model.name,
+        "campaign": campaign,
+        "temperature": float(temp),
+        "velocity": VELOCITY,
+        "n_points": int(v.size),
+        "n_runs": len(d["run_ids"]),
+        "seed_spread": {
+            "n": len(seeds),
+            "best_seed": int(seeds[best_seed]["seed_index"]),
+            "params": _spread(model, seeds, "", best_seed),
+            "e_pct": describe([f["e_pct"] for f in seed_fit], best=seed_fit[best_seed]["e_pct"]),
+            "r2_pct": describe([f["r2_pct"] for f in seed_fit], best=seed_fit[best_seed]["r2_pct"]),
+            "ssr": describe([s["ssr"] for s in seeds], best=seeds[best_seed]["ssr"]),
+            "generations": describe([s["generations"] for s in seeds]),
+            "evaluations": describe([s["evaluations"] for s in seeds]),
+        },
+        "run_spread": {
+            "n": len(runs),
+            "params": _spread(model, runs, "refined", best_run) if runs else {},
+            "e_pct": describe([f["e_pct"] for f in run_fit]) if runs else {},
+            "r2_pct": describe([f["r2_pct"] for f in run_fit]) if runs else {},
+        },
+        "ga_best": {"params": model.as_dict(x_best), "fit": seeds[best_seed]["fit"]},
+        "refined": res["refined"],
+        "refined_fit": res["refined_fit"],
+        "profile": res.get("profile"),
+        "bootstrap": res.get("bootstrap"),
+        "identifiability": res["identifiability"],
+        "differential_evolution": {
+            k: de[k] for k in ("params", "ssr", "evaluations", "iterations", "success")
+        },
+        "ga_vs_de": {
+            "ga_best_ssr": seeds[best_seed]["ssr"],
+            "ga_evaluations": seeds[best_seed]["evaluations"],
+            "de_ssr": de["ssr"],
+            "de_evaluations": de["evaluations"],
+            "refined_ssr": res["refined"]["ssr"],
+        },
+        "model_comparison": {
+            k: compare[k]
+            for k in ("preferred", "aic_preferred", "bic_preferred", "heldout_rmse", "pairs", "unit", "folds")
+        },
+    }
+    params = {
+        "model": model.name,
+        "params": res["refined"]["params"],
+        "velocity": VELOCITY,
+        "estimate": "least-squares refinement of the best of the seed-spread GA runs on the pooled mu-v data",
+        "se": res["refined"]["se"],
+        "ga_best": model.as_dict(x_best),
+        "fit": {k: res["refined_fit"][k] for k in ("e_pct", "r2_pct", "rmse", "n")},
+        "identifiable": {p: res["identifiability"][p]["identifiable"] for p in model.params},
+        "temperature": float(temp),
+        "campaign": campaign,
+    }
+    return summary, params
