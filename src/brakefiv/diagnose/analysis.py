@@ -1,0 +1,177 @@
+"""Steps 2-5 of the diagnosis for the friction-law causes: candidate tests, forward selection,
+extension and held-out gain.
+
+Procedure (documented in ``docs/diagnosis.md``):
+
+1. Refit the baseline Stribeck law per temperature on the fit runs, starting from the
+   GA-identified parameters of the identification stage.
+2. For every friction cause: fit baseline + extension on the fit runs, measure the error of
+   mu(t) on the held-out runs of all temperatures (paired with the baseline) and run the cause's
+   signature test.
+3. A cause is *eligible* when its held-out gain is significant and its signature test passes
+   (z >= ``signature_z``) or cannot be run with the test programme at hand (then it is flagged).
+4. Forward selection: the eligible cause with the largest gain is named first; every further
+   eligible cause is named only if adding it to the named ones gives a further significant
+   held-out gain.
+5. Nothing eligible -> no cause is named.
+"""
+
+from __future__ import annotations
+
+from collections.abc import Mapping, Sequence
+
+import numpy as np
+
+from brakefiv.diagnose.candidates import CAUSES
+from brakefiv.diagnose.friction import FRICTION_CAUSES, FitResult, FrictionModel, fit_friction
+from brakefiv.diagnose.heldout import paired_gain
+from brakefiv.diagnose.series import Condition
+
+METRIC = "RMS error of mu(t) on held-out runs (stops and drags), 1"
+
+
+def _errors(fits: Mapping[float, FitResult], conds: Mapping[float, Sequence[Condition]]) -> list[dict]:
+    out = []
+    for temp, cs in conds.items():
+        for e in fits[temp].run_errors(cs, heldout=True):
+            out.append({**e, "temperature": temp})
+    return out
+
+
+def _fit_all(terms, conds, starts, use_temp) -> dict[float, FitResult]:
+    model = FrictionModel(frozenset(terms), use_disc_temperature=use_temp)
+    return {temp: fit_friction(model, cs, starts[temp]) for temp, cs in conds.items()}
+
+
+def _gain(base_err, ext_err, cfg, key) -> dict:
+    b = {(e["temperature"], e["condition"], e["run"]): e["mse"] for e in base_err}
+    x = {(e["temperature"], e["condition"], e["run"]): e["mse"] for e in ext_err}
+    keys = sorted(set(b) & set(x))
+    return paired_gain(
+        [b[k] for k in keys],
+        [x[k] for k in keys],
+        METRIC,
+        n_boot=cfg["bootstrap"],
+        seed=cfg["seed"],
+        key=key,
+        min_relative_reduction=cfg["min_relative_reduction"],
+        confidence=cfg["confidence"],
+    )
+
+
+def _estimate(name: str, fits: Mapping[float, FitResult]) -> tuple[dict, dict]:
+    """Estimate of a cause's parameters (mean over temperatures) and the per-temperature values."""
+    per_t: dict[str, dict[str, float]] = {}
+    keys = {
+        "viscous_friction": ["c_v"],
+        "thermal_fade": ["gamma", "kappa", "tau_thermal"],
+        "friction_memory": ["tau"],
+    }[name]
+    for temp, f in fits.items():
+        per_t[f"{temp:g}"] = {k: f.params[k] for k in keys if k in f.params}
+        per_t[f"{temp:g}"].update({f"{k}_stderr": f.stderr[k] for k in keys if k in f.stderr})
+    est = {}
+    for k in keys:
+        vals = [f.params[k] for f in fits.values() if k in f.params]
+        if vals:
+            est[k] = float(np.exp(np.mean(np.log(vals)))) if k.startswith("tau") else float(np.mean(vals))
+    return est, per_t
+
+
+def diagnose_friction(
+    conds: Mapping[float, Sequence[Condition]],
+    starts: Mapping[float, Mapping[str, float]],
+    cfg: Mapping,
+) -> dict:
+    """Run the friction-law diagnosis; returns findings, candidate table and fitted models.
+
+    ``conds`` maps ambient temperature -> its conditions, ``starts`` maps temperature -> the
+    baseline Stribeck parameters of the identification stage (start of the refit).
+    """
+    use_temp = all(c.disc_temperature is not None for cs in conds.values() for c in cs)
+    base = _fit_all((), conds, starts, use_temp)
+    base_err = _errors(base, conds)
+    starts2 = {t: base[t].params for t in conds}
+    table = {}
+    singles = {}
+    for name in FRICTION_CAUSES:
+        cause = CAUSES[name]
+        fits = _fit_all((name,), conds, starts2, use_temp)
+        singles[name] = fits
+        gain = _gain(base_err, _errors(fits, conds), cfg, name)
+        sig = cause.signature(conds, base, cfg)
+        sig_ok = (not sig["testable"]) or (np.isfinite(sig["z"]) and sig["z"] >= cfg["signature_z"])
+        table[name] = {
+            "gain": gain,
+            "signature": sig,
+            "signature_passed": bool(sig["testable"] and sig_ok),
+            "eligible": bool(gain["significant"] and sig_ok),
+            "params": {f"{t:g}": f.params for t, f in fits.items()},
+        }
+    order = sorted(
+        (n for n in FRICTION_CAUSES if table[n]["eligible"]),
+        key=lambda n: -table[n]["gain"]["relative_reduction"],
+    )
+    selected: list[str] = []
+    current = base
+    current_err = base_err
+    added: dict[str, dict] = {}
+    for name in order:
+        if not selected:
+            selected.append(name)
+            current = singles[name]
+            current_err = _errors(current, conds)
+            added[name] = table[name]["gain"]
+            continue
+        trial = _fit_all((*selected, name), conds, {t: current[t].params for t in conds}, use_temp)
+        trial_err = _errors(trial, conds)
+        g = _gain(current_err, trial_err, cfg, "+".join((*selected, name)))
+        table[name]["gain_over_named"] = g
+        if g["significant"]:
+            selected.append(name)
+            current, current_err = trial, trial_err
+            added[name] = g
+    findings = []
+    for name in selected:
+        est, per_t = _estimate(name, current)
+        ev = {
+            "signature": table[name]["signature"],
+            "signature_passed": table[name]["signature_passed"],
+            "gain_added_to_named": added[name],
+            "estimate_per_temperature": per_t,
+            "extension": CAUSES[name].description,
+            "rank_by_gain": order.index(name) + 1,
+        }
+        if not table[name]["signature"]["testable"]:
+            ev["not_separable"] = (
+                "the signature of this cause cannot be tested with the runs at hand; "
+                f"extra test that separates it: {CAUSES[name].separating_test}"
+            )
+        gain = {k: table[name]["gain"][k] for k in ("metric", "baseline", "extended", "relative_reduction")}
+        gain.update({k: v for k, v in table[name]["gain"].items() if k not in gain})
+        findings.append(
+            {"cause": name, "ambient_temperature": None, "estimate": est, "gain": gain, "evidence": ev}
+        )
+    # candidates with significant gain that were not named because their signature failed
+    lookalikes = [
+        {
+            "cause": n,
+            "reason": "held-out gain significant but signature test failed",
+            "separating_test": CAUSES[n].separating_test,
+        }
+        for n in FRICTION_CAUSES
+        if table[n]["gain"]["significant"] and not table[n]["eligible"]
+    ]
+    combined = None
+    if selected:
+        combined = _gain(base_err, current_err, cfg, "combined-friction")
+    return {
+        "findings": findings,
+        "candidates": table,
+        "lookalikes": lookalikes,
+        "combined_gain": combined,
+        "baseline_fits": base,
+        "final_fits": current,
+        "selected": selected,
+        "uses_disc_temperature": use_temp,
+    }

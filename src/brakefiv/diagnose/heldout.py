@@ -1,0 +1,68 @@
+"""Held-out gain of an extended model over the baseline, with its uncertainty.
+
+Errors are given per held-out run (runs never used in any fit). The pooled error of a model is
+the root of the mean per-run error (every run weighs the same); its uncertainty and that of the
+relative reduction ``1 - error_extended / error_baseline`` come from a paired bootstrap over the
+held-out runs (the same resampled runs for both models). A gain is *significant* when the
+relative reduction is at least ``min_relative_reduction`` and the lower end of its two-sided
+``confidence`` bootstrap interval is above zero.
+"""
+
+from __future__ import annotations
+
+from collections.abc import Sequence
+
+import numpy as np
+
+from brakefiv.seeds import rng
+
+
+def paired_gain(
+    baseline: Sequence[float],
+    extended: Sequence[float],
+    metric: str,
+    n_boot: int,
+    seed: int,
+    key: str,
+    min_relative_reduction: float,
+    confidence: float = 0.95,
+    squared: bool = True,
+) -> dict:
+    """Gain document (``metric``, ``baseline``, ``extended``, ``relative_reduction``, ...).
+
+    ``baseline``/``extended`` are per-run errors of the same held-out runs; with ``squared``
+    they are mean squared errors and the pooled error is sqrt(mean); otherwise absolute errors
+    pooled by their mean.
+    """
+    b = np.asarray(baseline, dtype=float)
+    e = np.asarray(extended, dtype=float)
+    if b.shape != e.shape or b.size == 0:
+        raise ValueError("paired_gain needs the same, non-empty set of held-out runs for both models")
+
+    def pool(x: np.ndarray) -> np.ndarray:
+        m = x.mean(axis=-1)
+        return np.sqrt(m) if squared else m
+
+    eb, ee = float(pool(b)), float(pool(e))
+    rel = 1.0 - ee / eb if eb > 0 else 0.0
+    g = rng(seed, "diagnose-bootstrap", key)
+    idx = g.integers(0, b.size, size=(n_boot, b.size))
+    bb, be = pool(b[idx]), pool(e[idx])
+    with np.errstate(invalid="ignore", divide="ignore"):
+        rb = 1.0 - be / bb
+    rb = rb[np.isfinite(rb)]
+    lo_q, hi_q = (1 - confidence) / 2, 1 - (1 - confidence) / 2
+    lo, hi = np.quantile(rb, [lo_q, hi_q]) if rb.size else (np.nan, np.nan)
+    significant = bool(rel >= min_relative_reduction and lo > 0)
+    return {
+        "metric": metric,
+        "baseline": eb,
+        "extended": ee,
+        "relative_reduction": float(rel),
+        "baseline_std": float(np.std(bb)),
+        "extended_std": float(np.std(be)),
+        "relative_reduction_std": float(np.std(rb)) if rb.size else float("nan"),
+        "relative_reduction_ci": [float(lo), float(hi)],
+        "heldout_runs": int(b.size),
+        "significant": significant,
+    }

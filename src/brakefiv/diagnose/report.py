@@ -1,0 +1,250 @@
+"""The diagnosis of one campaign: the ``brakefiv-diagnosis/1`` JSON document, the residual
+Dataset for the figures, and a Markdown section for the report.
+
+Schema (see ``docs/diagnosis.md``)::
+
+    {"format": "brakefiv-diagnosis/1", "campaign": "<name>",
+     "findings": [{"cause", "ambient_temperature", "estimate", "gain", "evidence"}],
+     ... extra keys: "baseline", "candidates", "combined_gain", "lookalikes", "unexplained",
+     "settings"}
+
+``findings`` is empty when nothing is found. Extra top-level keys never change the meaning
+of the required ones.
+"""
+
+from __future__ import annotations
+
+import os
+from collections.abc import Mapping, Sequence
+from typing import Any
+
+import numpy as np
+import xarray as xr
+
+from brakefiv.diagnose import FORMAT, VOCABULARY
+from brakefiv.diagnose.analysis import diagnose_friction
+from brakefiv.diagnose.residuals import drag_residuals, drag_summary, mu_v_residuals, rms_residuals
+from brakefiv.diagnose.series import condition_from_dataset, group_by_temperature
+from brakefiv.errors import InputDataError
+from brakefiv.io import read_json
+
+
+def load_baseline_params(
+    path: str | os.PathLike[str],
+) -> tuple[float | None, dict[str, float], dict[str, float]]:
+    """(temperature, identified params, GA start) from an identification ``params.json``."""
+    d = read_json(path)
+    if "params" not in d:
+        raise InputDataError(f"{path}: identification result lacks key 'params'")
+    p = {k: float(d["params"][k]) for k in ("mu_k", "mu_s", "alpha", "beta")}
+    ga = {k: float(d.get("ga_best", d["params"])[k]) for k in ("mu_k", "mu_s", "alpha", "beta")}
+    temp = d.get("temperature")
+    return (None if temp is None else float(temp)), p, ga
+
+
+def load_simulated_rms(path: str | os.PathLike[str], window: float, speed_bins: np.ndarray) -> dict | None:
+    """Baseline simulation of a stop: RMS of the pad tangential acceleration against speed.
+
+    Reads ``pad_acceleration`` [m s-2] and a speed variable (``speed`` [km/h]) on ``time``
+    from the simulate stage's ``stop.nc``; returns None when the file lacks them.
+    """
+    with xr.open_dataset(path, engine="netcdf4") as ds:
+        ds = ds.load()
+    if "pad_acceleration" not in ds or "time" not in ds.coords:
+        return None
+    spd_name = next((n for n in ("speed", "vehicle_speed", "train_speed") if n in ds), None)
+    if spd_name is None:
+        return None
+    t = ds["time"].values.astype(float)
+    a = ds["pad_acceleration"].values.astype(float)
+    spd = ds[spd_name].values.astype(float)
+    if t.size < 4:
+        return None
+    n = max(int(round(window / (t[1] - t[0]))), 2)
+    k = t.size // n
+    a_w = a[: k * n].reshape(k, n)
+    rms = np.sqrt(np.mean((a_w - a_w.mean(axis=1, keepdims=True)) ** 2, axis=1))
+    sp = spd[: k * n].reshape(k, n).mean(axis=1)
+    idx = np.digitize(sp, 0.5 * (speed_bins[1:] + speed_bins[:-1]))
+    out = np.full(speed_bins.size, np.nan)
+    for i in range(speed_bins.size):
+        m = idx == i
+        if m.any():
+            out[i] = float(np.sqrt(np.mean(rms[m] ** 2)))
+    return {"speed": speed_bins, "rms": out}
+
+
+def diagnose_campaign(
+    campaign: str,
+    condition_paths: Sequence[str | os.PathLike[str]],
+    params_paths: Sequence[str | os.PathLike[str]],
+    simulation_paths: Mapping[float, str | os.PathLike[str]],
+    cfg: Mapping[str, Any],
+) -> tuple[dict, xr.Dataset, str]:
+    """Diagnose one campaign from its preprocessed condition files and baseline outputs.
+
+    Returns the JSON document, a Dataset of residuals (for the figures) and the Markdown
+    section. Nothing here reads truth files or the virtual rig's configuration.
+    """
+    datasets = []
+    for p in condition_paths:
+        with xr.open_dataset(p, engine="netcdf4") as ds:
+            datasets.append((os.fspath(p), ds.load()))
+    conds = [
+        condition_from_dataset(
+            ds, cfg["heldout_every"], cfg["min_sliding_speed"], cfg["min_force_fraction"], src
+        )
+        for src, ds in datasets
+    ]
+    by_t = group_by_temperature(conds)
+    params: dict[float, dict[str, float]] = {}
+    starts: dict[float, dict[str, float]] = {}
+    temps = list(by_t)
+    for i, p in enumerate(params_paths):
+        temp, prm, ga = load_baseline_params(p)
+        temp = temps[i] if temp is None else temp
+        params[temp], starts[temp] = prm, ga
+    missing = [t for t in temps if t not in params]
+    if missing:
+        raise InputDataError(f"no identification params.json for ambient temperature(s) {missing}")
+
+    baseline: dict[str, Any] = {}
+    res_parts = []
+    unexplained = []
+    for temp, cs in by_t.items():
+        tkey = f"{temp:g}"
+        stop = next((c.ds for c in cs if c.mode == "stop"), None)
+        drags = [c.ds for c in cs if c.mode == "drag"]
+        entry: dict[str, Any] = {"params": params[temp]}
+        if stop is not None:
+            rds, summ = mu_v_residuals(stop, params[temp])
+            entry["mu_v"] = summ
+            sim = None
+            if temp in simulation_paths:
+                sim = load_simulated_rms(simulation_paths[temp], cfg["rms_window"], stop["speed_bin"].values)
+            vds, vsum = rms_residuals(
+                stop, None if sim is None else sim["speed"], None if sim is None else sim["rms"]
+            )
+            entry["vibration_rms"] = vsum
+            res_parts.append(xr.merge([rds, vds]).expand_dims(ambient_temperature=[temp]))
+            if vsum["bins_compared"] and abs(vsum["mean_level_difference_db"]) > cfg["unexplained_db"]:
+                unexplained.append(
+                    {
+                        "label": "unexplained",
+                        "quantity": "RMS of pad tangential acceleration against speed (stops), "
+                        "measured - baseline",
+                        "ambient_temperature": temp,
+                        "size": {
+                            "mean_level_difference_db": vsum["mean_level_difference_db"],
+                            "rms_level_difference_db": vsum["rms_level_difference_db"],
+                            "run_to_run_std_db": vsum["run_to_run_std_db"],
+                        },
+                    }
+                )
+        rows = drag_residuals(drags, params[temp])
+        entry["drag"] = {"runs": rows, "summary": drag_summary(rows)}
+        baseline[tkey] = entry
+
+    fr = diagnose_friction(by_t, starts, cfg)
+    findings = fr["findings"]
+    assert all(f["cause"] in VOCABULARY for f in findings)
+    candidates = {
+        n: {k: v for k, v in c.items() if k != "params"} | {"params_per_temperature": c["params"]}
+        for n, c in fr["candidates"].items()
+    }
+    doc = {
+        "format": FORMAT,
+        "campaign": campaign,
+        "findings": findings,
+        "baseline": baseline,
+        "candidates": candidates,
+        "combined_gain": fr["combined_gain"],
+        "lookalikes": fr["lookalikes"],
+        "unexplained": unexplained,
+        "uses_disc_temperature": fr["uses_disc_temperature"],
+        "heldout_runs": {
+            f"{t:g}": {c.name: [int(r) for r in c.runs[c.heldout]] for c in cs} for t, cs in by_t.items()
+        },
+        "settings": dict(cfg),
+    }
+    resid = xr.concat(res_parts, dim="ambient_temperature") if res_parts else xr.Dataset()
+    resid.attrs = {"campaign": campaign, "format": "brakefiv-diagnosis-residuals/1"}
+    return doc, resid, markdown(doc)
+
+
+def _fmt(x: Any) -> str:
+    if isinstance(x, float):
+        return f"{x:.4g}"
+    return str(x)
+
+
+def markdown(doc: Mapping[str, Any]) -> str:
+    """Markdown section of the report for one diagnosis document."""
+    lines = [f"## Discrepancy analysis: campaign `{doc['campaign']}`", ""]
+    lines.append("Baseline: Stribeck law identified by the GA (Wang et al. 2026 eq. 1) per temperature.")
+    lines.append("")
+    lines.append(
+        "| T [degC] | mu-v RMS residual | chi2 / dof (p) | drag residual (z) | vibration level diff [dB] |"
+    )
+    lines.append("|---|---|---|---|---|")
+    nan = float("nan")
+    for t, e in doc["baseline"].items():
+        mv = e.get("mu_v", {})
+        dr = e["drag"]["summary"]
+        vr = e.get("vibration_rms", {})
+        lines.append(
+            f"| {t} | {_fmt(mv.get('rms_residual', float('nan')))} | "
+            f"{_fmt(mv.get('chi2', nan))} / {mv.get('dof', 0)} ({_fmt(mv.get('p_value', nan))}) | "
+            f"{_fmt(dr.get('mean_residual', nan))} ({_fmt(dr.get('z_mean_residual', nan))}) | "
+            f"{_fmt(vr.get('mean_level_difference_db', float('nan')))} |"
+        )
+    lines.append("")
+    lines.append("### Candidate causes (held-out gain, signature)")
+    lines.append("")
+    lines.append(
+        "| cause | held-out baseline | extended | relative reduction [95% CI] | signature z | named |"
+    )
+    lines.append("|---|---|---|---|---|---|")
+    named = {f["cause"] for f in doc["findings"]}
+    for n, c in doc["candidates"].items():
+        g = c["gain"]
+        ci = g.get("relative_reduction_ci", [float("nan")] * 2)
+        lines.append(
+            f"| {n} | {_fmt(g['baseline'])} | {_fmt(g['extended'])} | {_fmt(g['relative_reduction'])} "
+            f"[{_fmt(ci[0])}, {_fmt(ci[1])}] | {_fmt(c['signature']['z'])} | "
+            f"{'yes' if n in named else 'no'} |"
+        )
+    lines.append("")
+    if doc["findings"]:
+        lines.append("### Findings")
+        lines.append("")
+        for f in doc["findings"]:
+            est = ", ".join(f"{k} = {_fmt(v)}" for k, v in f["estimate"].items())
+            g = f["gain"]
+            lines.append(
+                f"- **{f['cause']}** ({est}): {g['metric']} {_fmt(g['baseline'])} -> {_fmt(g['extended'])} "
+                f"(relative reduction {_fmt(g['relative_reduction'])})."
+            )
+        if doc.get("combined_gain") and len(doc["findings"]) > 1:
+            g = doc["combined_gain"]
+            lines.append(
+                f"- All named extensions together: {_fmt(g['baseline'])} -> {_fmt(g['extended'])} "
+                f"(relative reduction {_fmt(g['relative_reduction'])})."
+            )
+    else:
+        lines.append("No cause of the catalogue improves the held-out error significantly: none is named.")
+    for lk in doc.get("lookalikes", []):
+        lines.append(f"- {lk['cause']}: {lk['reason']}; separating test: {lk['separating_test']}.")
+    if doc.get("unexplained"):
+        lines.append("")
+        lines.append("### Unexplained residuals")
+        lines.append("")
+        for u in doc["unexplained"]:
+            s = u["size"]
+            lines.append(
+                f"- T = {u['ambient_temperature']:g} degC, {u['quantity']}: "
+                f"{_fmt(s['mean_level_difference_db'])} dB mean level difference "
+                f"(run-to-run std {_fmt(s['run_to_run_std_db'])} dB); no catalogue cause explains it."
+            )
+    lines.append("")
+    return "\n".join(lines)

@@ -1,0 +1,148 @@
+"""Per-run friction time series from preprocessed condition files, and the fit / held-out split.
+
+A *condition* file (``PRE_COND``) holds all runs of one ambient temperature, test mode and
+nominal speed. The diagnosis works on the window means ``mu_t``, ``sliding_speed_t`` [m s-1],
+``friction_power_t`` [W] and, when the rig recorded it, ``disc_temperature_t`` [degC], all on
+the common time grid ``t`` [s] (NaN after a run ends).
+
+Held-out runs are chosen by run number only (``run % heldout_every == 0``), so that the split
+is the same for a synthetic campaign and for a ``source: files`` campaign of the same runs.
+"""
+
+from __future__ import annotations
+
+from collections.abc import Iterable, Sequence
+from dataclasses import dataclass, field
+
+import numpy as np
+import xarray as xr
+
+from brakefiv.errors import InputDataError
+
+REQUIRED_TIME_VARS = ("mu_t", "sliding_speed_t", "friction_power_t", "normal_force_t")
+
+
+@dataclass
+class Condition:
+    """All runs of one (ambient temperature, mode, nominal speed), as arrays (run, t).
+
+    Attributes are in SI units except ``nominal_speed`` [km/h] and temperatures [degC].
+    ``mask`` marks windows used in fits (finite, sliding, braked); ``heldout`` flags runs
+    that no fit may use.
+    """
+
+    name: str
+    ambient_temperature: float
+    mode: str
+    nominal_speed: float
+    runs: np.ndarray
+    t: np.ndarray
+    mu: np.ndarray
+    v: np.ndarray
+    power: np.ndarray
+    normal_force: np.ndarray
+    disc_temperature: np.ndarray | None
+    mask: np.ndarray
+    heldout: np.ndarray
+    ds: xr.Dataset = field(repr=False)
+
+    @property
+    def dt(self) -> float:
+        """Time step of the window grid [s]."""
+        return float(self.t[1] - self.t[0]) if self.t.size > 1 else 1.0
+
+    def select(self, heldout: bool) -> Condition:
+        """The runs of this condition that are (not) held out."""
+        keep = self.heldout == heldout
+        return Condition(
+            name=self.name,
+            ambient_temperature=self.ambient_temperature,
+            mode=self.mode,
+            nominal_speed=self.nominal_speed,
+            runs=self.runs[keep],
+            t=self.t,
+            mu=self.mu[keep],
+            v=self.v[keep],
+            power=self.power[keep],
+            normal_force=self.normal_force[keep],
+            disc_temperature=None if self.disc_temperature is None else self.disc_temperature[keep],
+            mask=self.mask[keep],
+            heldout=self.heldout[keep],
+            ds=self.ds,
+        )
+
+
+def _require(ds: xr.Dataset, names: Iterable[str], source: str) -> None:
+    for name in names:
+        if name not in ds.variables:
+            raise InputDataError(f"{source}: preprocessed condition file lacks variable {name!r}")
+
+
+def condition_from_dataset(
+    ds: xr.Dataset,
+    heldout_every: int,
+    min_sliding_speed: float,
+    min_force_fraction: float,
+    source: str = "<dataset>",
+) -> Condition:
+    """Build a :class:`Condition` from one preprocessed condition Dataset.
+
+    Windows are used when mu, sliding speed and power are finite, the sliding speed exceeds
+    ``min_sliding_speed`` [m s-1] and the normal force exceeds ``min_force_fraction`` times
+    the nominal normal force (brake applied).
+    """
+    _require(ds, REQUIRED_TIME_VARS, source)
+    for attr in ("ambient_temperature", "test_mode", "nominal_speed", "nominal_normal_force"):
+        if attr not in ds.attrs:
+            raise InputDataError(f"{source}: preprocessed condition file lacks attribute {attr!r}")
+    runs = (
+        np.asarray(ds["run"].values, dtype=int) if "run" in ds.coords else np.arange(1, ds.sizes["run"] + 1)
+    )
+    mu = np.asarray(ds["mu_t"].transpose("run", "t").values, dtype=float)
+    v = np.asarray(ds["sliding_speed_t"].transpose("run", "t").values, dtype=float)
+    p = np.asarray(ds["friction_power_t"].transpose("run", "t").values, dtype=float)
+    fn = np.asarray(ds["normal_force_t"].transpose("run", "t").values, dtype=float)
+    temp = None
+    if "disc_temperature_t" in ds.variables:
+        temp = np.asarray(ds["disc_temperature_t"].transpose("run", "t").values, dtype=float)
+    f_nom = float(ds.attrs["nominal_normal_force"])
+    with np.errstate(invalid="ignore"):
+        mask = (
+            np.isfinite(mu)
+            & np.isfinite(v)
+            & np.isfinite(p)
+            & (v > min_sliding_speed)
+            & (np.nan_to_num(fn) > min_force_fraction * f_nom)
+        )
+    if temp is not None:
+        mask &= np.isfinite(temp)
+    mode = str(ds.attrs["test_mode"])
+    speed = float(ds.attrs["nominal_speed"])
+    return Condition(
+        name=f"{mode}_v{speed:g}",
+        ambient_temperature=float(ds.attrs["ambient_temperature"]),
+        mode=mode,
+        nominal_speed=speed,
+        runs=runs,
+        t=np.asarray(ds["t"].values, dtype=float),
+        mu=mu,
+        v=v,
+        power=p,
+        normal_force=fn,
+        disc_temperature=temp,
+        mask=mask,
+        heldout=(runs % int(heldout_every)) == 0,
+        ds=ds,
+    )
+
+
+def group_by_temperature(conditions: Sequence[Condition]) -> dict[float, list[Condition]]:
+    """Conditions grouped by ambient temperature (sorted, warm first as in the config)."""
+    out: dict[float, list[Condition]] = {}
+    for c in conditions:
+        out.setdefault(c.ambient_temperature, []).append(c)
+    for temp, conds in out.items():
+        conds.sort(key=lambda c: (c.mode != "stop", c.nominal_speed))
+        if not any((~c.heldout).any() for c in conds):
+            raise InputDataError(f"T={temp:g} degC: no run is left for fitting after the held-out split")
+    return dict(sorted(out.items(), key=lambda kv: -kv[0]))

@@ -1,0 +1,140 @@
+"""Unit tests of the diagnosis on contract-conforming synthetic preprocessed data (no workflow)."""
+
+from __future__ import annotations
+
+import json
+
+import numpy as np
+import pytest
+
+from brakefiv.diagnose import FORMAT, VOCABULARY
+from brakefiv.diagnose.friction import FrictionModel, energy_state, first_order_lag, fit_friction, stribeck
+from brakefiv.diagnose.heldout import paired_gain
+from brakefiv.diagnose.report import diagnose_campaign
+from brakefiv.diagnose.series import condition_from_dataset
+from brakefiv.diagnose.synthetic import BASE, make_condition
+from brakefiv.errors import InputDataError
+from brakefiv.io import write_json, write_netcdf
+
+CFG = {
+    "heldout_every": 2,
+    "min_sliding_speed": 0.05,
+    "min_force_fraction": 0.5,
+    "kinetic_speed_factor": 2.0,
+    "drift_skip": 0.2,
+    "signature_z": 3.0,
+    "min_relative_reduction": 0.03,
+    "confidence": 0.95,
+    "bootstrap": 500,
+    "seed": 3,
+    "rms_window": 0.1,
+    "unexplained_db": 1.0,
+}
+
+
+def _campaign(tmp_path, effects, seed):
+    paths, params = [], []
+    for temp in (20.0, -20.0):
+        for mode, speed in (("stop", 70.0), ("drag", 8.0), ("drag", 30.0)):
+            ds = make_condition(
+                mode, speed, temp, runs=6 if mode == "stop" else 4, effects=effects, seed=seed, duration=3.0
+            )
+            p = tmp_path / f"T{temp:g}_{mode}_v{speed:g}.nc"
+            write_netcdf(ds, p)
+            paths.append(p)
+        pj = tmp_path / f"params_T{temp:g}.json"
+        write_json(
+            pj,
+            {
+                "model": "stribeck",
+                "params": {"mu_k": 0.42, "mu_s": 0.78, "alpha": 1.1, "beta": 20.0},
+                "temperature": temp,
+            },
+        )
+        params.append(pj)
+    return paths, params
+
+
+def test_first_order_lag_and_energy_state_are_exact():
+    dt = 0.01
+    s = np.ones((1, 500))
+    s[0, :100] = 0.0
+    y = first_order_lag(s, dt, 0.2)
+    # step response 1 - exp(-t/tau) after the step
+    k = np.arange(400)
+    assert np.allclose(y[0, 100:], 1 - np.exp(-(k + 1) * dt / 0.2), atol=1e-12)
+    q = energy_state(np.full((1, 100), 1000.0), dt, 1e12)
+    assert q[0, -1] == pytest.approx(1.0, rel=1e-6)  # 1 kW for 1 s = 1 kJ
+
+
+def test_stribeck_limits():
+    assert stribeck(np.array([1e6]), **BASE)[0] == pytest.approx(BASE["mu_k"])
+    assert stribeck(np.array([0.0]), **BASE)[0] == 0.0
+
+
+@pytest.mark.parametrize("c_v", [0.015, 0.03])
+def test_viscous_term_is_recovered(c_v):
+    conds = [
+        condition_from_dataset(
+            make_condition(m, s, 20.0, runs=6, effects={"viscous_friction": {"c_v": c_v}}), 2, 0.05, 0.5
+        )
+        for m, s in (("stop", 70.0), ("drag", 8.0), ("drag", 30.0))
+    ]
+    fit = fit_friction(FrictionModel(frozenset({"viscous_friction"})), conds, dict(BASE))
+    assert fit.params["c_v"] == pytest.approx(c_v, abs=0.005)
+
+
+def test_paired_gain_flags_only_real_improvement():
+    b = np.array([1.0, 1.2, 0.9, 1.1, 1.0, 0.95])
+    g = paired_gain(b, 0.5 * b, "m", 500, 1, "k", 0.03)
+    assert g["relative_reduction"] == pytest.approx(1 - np.sqrt(0.5))
+    assert g["significant"]
+    g0 = paired_gain(b, b * np.array([1.02, 0.97, 1.01, 0.99, 1.03, 0.98]), "m", 500, 1, "k", 0.03)
+    assert not g0["significant"]
+    with pytest.raises(ValueError):
+        paired_gain([], [], "m", 10, 1, "k", 0.0)
+
+
+def test_missing_variable_is_named(tmp_path):
+    ds = make_condition("drag", 30.0, 20.0, runs=2).drop_vars("friction_power_t")
+    with pytest.raises(InputDataError, match="friction_power_t"):
+        condition_from_dataset(ds, 2, 0.05, 0.5, source="x.nc")
+
+
+@pytest.mark.parametrize(
+    ("effects", "expected"),
+    [
+        ({}, set()),
+        ({"viscous_friction": {"c_v": 0.025}}, {"viscous_friction"}),
+        ({"thermal_fade": {"gamma": 0.015}}, {"thermal_fade"}),
+        ({"friction_memory": {"tau": 0.8}}, {"friction_memory"}),
+    ],
+)
+def test_synthetic_campaign_names_hidden_cause(tmp_path, effects, expected):
+    paths, params = _campaign(tmp_path, effects, seed=11)
+    doc, resid, md = diagnose_campaign("synthetic", paths, params, {}, CFG)
+    assert doc["format"] == FORMAT
+    named = {f["cause"] for f in doc["findings"]}
+    assert named == expected
+    assert set(doc["candidates"]) <= set(VOCABULARY)
+    for f in doc["findings"]:
+        assert 0 < f["gain"]["relative_reduction"] <= 1
+        assert f["gain"]["extended"] < f["gain"]["baseline"]
+    json.dumps(doc, default=float)  # serialisable
+    assert "Discrepancy analysis" in md
+    assert "mu_v_residual_mean" in resid
+
+
+def test_figures_are_written(tmp_path):
+    from brakefiv.figures.diagnosis import draw_all
+    from brakefiv.io import write_text
+
+    paths, params = _campaign(tmp_path, {"viscous_friction": {"c_v": 0.025}}, seed=5)
+    doc, resid, md = diagnose_campaign("synthetic", paths, params, {}, CFG)
+    write_json(tmp_path / "d.json", doc)
+    write_netcdf(resid, tmp_path / "r.nc")
+    write_text(tmp_path / "d.md", md)
+    out = {n: str(tmp_path / f"{n}.png") for n in ("residuals_mu_v", "residuals_vibration", "gains")}
+    draw_all(str(tmp_path / "d.json"), str(tmp_path / "r.nc"), out)
+    for p in out.values():
+        assert open(p, "rb").read(8) == b"\x89PNG\r\n\x1a\n"
