@@ -27,7 +27,20 @@ simulate: {}
 paperB: {}
 
 # ----------------------------------------------------------------- diagnose
-diagnose: {}
+diagnose:
+  # Discrepancy analysis (docs/diagnosis.md): inputs are preprocessed files + baseline outputs only.
+  heldout_every: 2            # runs 2, 4, ... of every condition are held out of every fit
+  min_sliding_speed: 0.05     # m/s; mu(t) windows below are not fitted (stick / standstill)
+  min_force_fraction: 0.5     # windows below 0.5 x nominal normal force are not fitted
+  kinetic_speed_factor: 2.0   # viscous signature: stop windows with v_r > 2/alpha (exp(-2) = 0.14)
+  drift_skip: 0.2             # s; start of drag runs left out of the thermal drift test
+  signature_z: 3.0            # a signature passes at z >= 3 (one-sided p ~ 1e-3)
+  min_relative_reduction: 0.03  # a cause needs >= 3 % held-out error reduction ...
+  confidence: 0.95            # ... and a 95 % paired-bootstrap interval above zero
+  bootstrap: 2000             # resamples over held-out runs
+  seed: 7                     # bootstrap seed
+  rms_window: 0.1             # s; RMS window of the simulated pad acceleration (= preprocess rms.window)
+  unexplained_db: 1.0         # dB; a larger baseline vibration-level mismatch is reported "unexplained"
 
 # ----------------------------------------------------------------- report
 report: {}

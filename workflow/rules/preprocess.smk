@@ -1,1 +1,173 @@
 # preprocess stage rules (see common.smk for paths and input functions)
+# Rig runs -> per-run NetCDF (PRE_RUN) -> per-condition NetCDF (PRE_COND) -> paper A Figs 3-6.
+# Definitions: docs/preprocessing.md.
+
+PRE_PKG = pkg(
+    "preprocess/__init__.py",
+    "preprocess/signals.py",
+    "preprocess/settings.py",
+    "preprocess/run.py",
+    "rig/format.py",
+)
+PRE_COND_PKG = pkg("preprocess/__init__.py", "preprocess/condition.py")
+FIG_PKG = pkg("figures/experiment.py", "figures/style.py")
+FIG_EXPERIMENT = "results/{campaign}/figures/paperA_fig{n}.png"
+
+
+def stop_condition_files(wildcards):
+    """Input function: the stop condition (PRE_COND) of every temperature of a campaign."""
+    return [
+        PRE_COND.format(
+            campaign=wildcards.campaign,
+            temp=t,
+            mode="stop",
+            speed=stop_speed(wildcards.campaign, t),
+        )
+        for t in temperatures(wildcards.campaign)
+        if stop_speed(wildcards.campaign, t) is not None
+    ]
+
+
+rule preprocess_run:
+    input:
+        rig=rig_file,
+        index=rig_index,
+        pkg=PRE_PKG,
+    output:
+        PRE_RUN,
+    log:
+        "results/{campaign}/logs/preprocess_run/T{temp}/{mode}_v{speed}/run{run}.log",
+    threads: 1
+    resources:
+        mem_mb=1000,
+        runtime=10,
+    params:
+        settings=config["preprocess"],
+        campaign="{campaign}",
+    script:
+        "../scripts/preprocess_run.py"
+
+
+rule preprocess_condition:
+    input:
+        runs=run_preprocessed,
+        pkg=PRE_COND_PKG,
+    output:
+        PRE_COND,
+    log:
+        "results/{campaign}/logs/preprocess_condition/T{temp}/{mode}_v{speed}.log",
+    threads: 1
+    resources:
+        mem_mb=1000,
+        runtime=10,
+    params:
+        campaign="{campaign}",
+    script:
+        "../scripts/preprocess_condition.py"
+
+
+rule fig_experiment_3:
+    input:
+        conditions=stop_condition_files,
+        pkg=FIG_PKG,
+    output:
+        report(
+            "results/{campaign}/figures/paperA_fig3.png",
+            caption="../report/paperA_fig3.rst",
+            category="Paper A",
+            subcategory="Experiment (Figs 3-6)",
+        ),
+    log:
+        "results/{campaign}/logs/fig_experiment/paperA_fig3.log",
+    threads: 1
+    resources:
+        mem_mb=1000,
+        runtime=5,
+    params:
+        figure=3,
+        settings=config["preprocess"]["figures"],
+    script:
+        "../scripts/fig_experiment.py"
+
+
+rule fig_experiment_4:
+    input:
+        conditions=stop_condition_files,
+        pkg=FIG_PKG,
+    output:
+        report(
+            "results/{campaign}/figures/paperA_fig4.png",
+            caption="../report/paperA_fig4.rst",
+            category="Paper A",
+            subcategory="Experiment (Figs 3-6)",
+        ),
+    log:
+        "results/{campaign}/logs/fig_experiment/paperA_fig4.log",
+    threads: 1
+    resources:
+        mem_mb=1000,
+        runtime=5,
+    params:
+        figure=4,
+        settings=config["preprocess"]["figures"],
+    script:
+        "../scripts/fig_experiment.py"
+
+
+rule fig_experiment_5:
+    input:
+        conditions=stop_condition_files,
+        pkg=FIG_PKG,
+    output:
+        report(
+            "results/{campaign}/figures/paperA_fig5.png",
+            caption="../report/paperA_fig5.rst",
+            category="Paper A",
+            subcategory="Experiment (Figs 3-6)",
+        ),
+    log:
+        "results/{campaign}/logs/fig_experiment/paperA_fig5.log",
+    threads: 1
+    resources:
+        mem_mb=1000,
+        runtime=5,
+    params:
+        figure=5,
+        settings=config["preprocess"]["figures"],
+    script:
+        "../scripts/fig_experiment.py"
+
+
+rule fig_experiment_6:
+    input:
+        conditions=stop_condition_files,
+        pkg=FIG_PKG,
+    output:
+        report(
+            "results/{campaign}/figures/paperA_fig6.png",
+            caption="../report/paperA_fig6.rst",
+            category="Paper A",
+            subcategory="Experiment (Figs 3-6)",
+        ),
+    log:
+        "results/{campaign}/logs/fig_experiment/paperA_fig6.log",
+    threads: 1
+    resources:
+        mem_mb=1000,
+        runtime=5,
+    params:
+        figure=6,
+        settings=config["preprocess"]["figures"],
+    script:
+        "../scripts/fig_experiment.py"
+
+
+@register_targets
+def _preprocess_targets():
+    """Every condition of every campaign, and Figs 3-6 of each campaign with stop runs."""
+    out = []
+    for c in CAMPAIGNS:
+        out.extend(condition_files(c))
+        if any(stop_speed(c, t) is not None for t in temperatures(c)):
+            out.extend(FIG_EXPERIMENT.format(campaign=c, n=n) for n in (3, 4, 5, 6))
+    return out
