@@ -15,7 +15,26 @@ campaigns:
     drags: {runs: 3, speeds: [8, 30, 50], duration: 3.0, normal_force: 500}
 
 # ----------------------------------------------------------------- preprocess
-preprocess: {}
+preprocess:
+  # Wang et al. (2026) sec. 3.1-3.2; every key is explained in docs/preprocessing.md.
+  onset_force_fraction: 0.5   # brake onset: normal_force >= 0.5 x nominal_normal_force
+  transient: 0.5              # s after the onset excluded (clamp-force build-up)
+  min_force_fraction: 0.2     # samples below 0.2 x nominal force excluded (mu undefined)
+  min_sliding_speed: 0.01     # m/s; standstill excluded (mu undefined)
+  time_window: 0.05           # s; time grid t of mu_t, speed_t, ... (window means)
+  min_valid_fraction: 0.5     # mu_t of a window needs >= 50 % analysed samples
+  rms:
+    window: 0.1               # s; window mean removed before the RMS
+    speed_bins: {min: 0, max: 75, width: 2.5}          # km/h
+  mu_v:                       # sliding-speed bins [m/s]: 25 x 20 stops ~ 500 points
+    min: 0.01
+    max: 6.5
+    bins: 25
+    spacing: geometric        # narrow bins at low speed where mu changes fast
+    min_samples: 100
+  psd: {segment: 0.1024, overlap: 0.5, window: hann}  # 2048 samples at 20 kHz
+  stft: {segment: 0.0512, hop: 0.05, window: hann, max_frequency: 10000}
+  figures: {stft_max_frequency: 10000, stft_db_range: 60, fig6_min_runs: 2}
 
 # ----------------------------------------------------------------- identify
 identify: {}
