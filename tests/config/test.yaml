@@ -37,7 +37,34 @@ preprocess:
   figures: {stft_max_frequency: 10000, stft_db_range: 60, fig6_min_runs: 2}
 
 # ----------------------------------------------------------------- identify
-identify: {}
+identify:
+  # Wang et al. (2026) sec. 3.2; every key is explained in docs/identification.md.
+  seed: 20260612
+  model: stribeck             # law written to params.json (dynamics stage input)
+  seeds: 3                    # seed spread: independent GA runs on the pooled data
+  velocity: bin_mean          # abscissa of a mu-v bin: mean sliding speed of its samples
+  ga:                         # paper A: N = 100, 5 elites, Pc = 0.8, Pm = 0.05, T = 2000
+    population: 40
+    generations: 150
+    elites: 5
+    crossover_rate: 0.8
+    mutation_rate: 0.05
+    stall_generations: 50     # convergence: best SSR improved < stall_rtol in the window
+    stall_rtol: 1.0e-9
+  bounds:                     # eq. (2): L and U; search box [L, L + U]
+    stribeck: {lower: [0.3, 0.5, 0.1, 0.1], span: [0.2, 1.5, 9.9, 29.9]}
+    stribeck_viscous: {lower: [0.3, 0.5, 0.1, 0.1, -0.05], span: [0.2, 1.5, 9.9, 29.9, 0.15]}
+  uncertainty: {bootstrap: 10, profile_steps: 10}
+  identifiability: {min_points: 3, max_relative_width: 1.0, max_correlation: 0.99}
+  compare: {folds: 3, z: 2.0, ga: {population: 30, generations: 60}}
+  de: {maxiter: 100, popsize: 10, tol: 1.0e-10}
+  consistency:
+    friction_radius: 0.13     # m, paper A sec. 2.2
+    wheel_radius: 0.43        # m, CRH-type wheel (not given in paper A)
+    top_speed: 70             # km/h, initial braking speed
+    max_tolerance: 0.03       # |max eq. (1) - measured maximum| that counts as agreement
+    rise_fraction: 0.1        # onset of the rise: 10 % of the Stribeck excess
+    rise_factor: 1.5          # "near 30 km/h" = within 20-45 km/h
 
 # ----------------------------------------------------------------- simulate
 simulate: {}
