@@ -1,3 +1,160 @@
 $schema: "https://json-schema.org/draft/2020-12/schema"
-description: section 'paperb' of the config (placeholder, to be specified by its stage)
+description: >
+  Section 'paperB' of the config: reproduction of Hassan et al. (2016), campaign
+  independent, results under results/paperB/. See docs/greens-function.md.
 type: object
+additionalProperties: false
+properties:
+  enabled:
+    description: build the paper B targets in rule all
+    type: boolean
+    default: true
+  disc:
+    description: disc travelling-wave model (eqs 1-5, Tables 1-4, Figs 2-5)
+    type: object
+    additionalProperties: false
+    required: [diameter, pi_hand, x_obs, sample_rate, duration, plot_duration, peak_rel_height, fmax]
+    properties:
+      diameter:
+        description: disc diameter [m] (paper B text before Table 3)
+        type: number
+        exclusiveMinimum: 0
+      pi_hand:
+        description: rounded pi with which the printed Table 3 wavenumbers are reproduced (truncated)
+        type: number
+        minimum: 3.0
+        maximum: 3.2
+      x_obs:
+        description: position x [m] at which w_d(x, t) is observed for Figs 2-4
+        type: number
+        minimum: 0
+      sample_rate:
+        description: sampling rate of the disc signal [Hz]
+        type: number
+        exclusiveMinimum: 0
+      duration:
+        description: signal duration [s] (frequency resolution 1/duration)
+        type: number
+        exclusiveMinimum: 0
+      plot_duration:
+        description: time span shown in Fig. 2 [s]
+        type: number
+        exclusiveMinimum: 0
+      peak_rel_height:
+        description: spectral peaks must exceed this fraction of the largest peak [1]
+        type: number
+        exclusiveMinimum: 0
+        maximum: 1
+      fmax:
+        description: upper end of the analysed band [Hz]
+        type: number
+        exclusiveMinimum: 0
+  pad:
+    description: pad model (eqs 6-20, Tables 5-6, Figs 7 and 9)
+    type: object
+    additionalProperties: false
+    required: [sample_rate, duration, n_flex_modes, x_obs, peak_rel_height, fmax, shear_stiffness,
+               shear_damping, variants]
+    properties:
+      sample_rate:
+        description: time step 1/sample_rate of the closed-loop simulation [Hz]
+        type: number
+        exclusiveMinimum: 0
+      duration:
+        description: simulated time [s]
+        type: number
+        exclusiveMinimum: 0
+      n_flex_modes:
+        description: flexural free-free modes kept in the time simulation (plus 2 rigid-body modes)
+        type: integer
+        minimum: 1
+        maximum: 200
+      x_obs:
+        description: pad position x [m] whose motion is analysed (Fig. 9)
+        type: number
+        minimum: 0
+      peak_rel_height:
+        description: FFT peaks must exceed this fraction of the largest peak in the band [1]
+        type: number
+        exclusiveMinimum: 0
+        maximum: 1
+      fmax:
+        description: upper end of the analysed band [Hz]
+        type: number
+        exclusiveMinimum: 0
+      shear_stiffness:
+        description: Pasternak shear stiffness K_G [N] (eq. 8; not given in Table 6)
+        type: number
+        minimum: 0
+      shear_damping:
+        description: shear damping c_ds [N s] (eq. 10; not given in Table 6)
+        type: number
+        minimum: 0
+      variants:
+        description: pad parameter sets run side by side (name -> how Table 6 is read)
+        type: object
+        minProperties: 1
+        propertyNames:
+          pattern: "^[A-Za-z][A-Za-z0-9_]*$"
+        additionalProperties:
+          type: object
+          additionalProperties: false
+          properties:
+            description:
+              type: string
+            cross_section:
+              description: table6 = printed A and I; rectangle = A = b h, I = b h^3/12
+              enum: [table6, rectangle]
+            width:
+              description: pad width b [m] (rectangle cross-section and per_area foundation)
+              type: number
+              exclusiveMinimum: 0
+            thickness:
+              description: pad thickness h [m] (rectangle cross-section)
+              type: number
+              exclusiveMinimum: 0
+            foundation:
+              description: per_length = k_p used as printed [N m-2]; per_area = k_p [N m-3] times width
+              enum: [per_length, per_area]
+            damping:
+              description: per_length = c_d used as printed; total = c_d of the whole pad spread over L
+              enum: [per_length, total]
+  matching:
+    description: nearest-peak matching to Table 7 and the null baselines
+    type: object
+    additionalProperties: false
+    required: [band, n_random, n_offsets, seed]
+    properties:
+      band:
+        description: frequency band [Hz] of predicted lines and of the baselines
+        type: array
+        items: {type: number, minimum: 0}
+        minItems: 2
+        maxItems: 2
+      n_random:
+        description: draws of the random-line baseline
+        type: integer
+        minimum: 10
+      n_offsets:
+        description: comb offsets averaged in the comb baseline
+        type: integer
+        minimum: 1
+      seed:
+        description: seed of the random-line baseline (brakefiv.seeds.rng)
+        type: integer
+        minimum: 0
+  verification:
+    description: Green's-function verification table
+    type: object
+    additionalProperties: false
+    required: [n_modal, frequency_fractions]
+    properties:
+      n_modal:
+        description: flexural modes in the modal-sum reference
+        type: integer
+        minimum: 10
+      frequency_fractions:
+        description: check frequencies as fractions of the first flexural frequency (avoid 1, 2.76, ...)
+        type: array
+        items: {type: number, exclusiveMinimum: 0}
+        minItems: 1
