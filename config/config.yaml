@@ -70,7 +70,48 @@ identify:
 simulate: {}
 
 # ----------------------------------------------------------------- paperB
-paperB: {}
+# Paper B (Hassan et al. 2016), campaign independent: results/paperB/ (docs/greens-function.md).
+paperB:
+  enabled: true
+  disc:
+    diameter: 0.237            # [m] disc diameter (paper B, text before Table 3)
+    pi_hand: 3.142             # pi as rounded by the authors: reproduces the printed Table 3 (truncated)
+    x_obs: 0.0                 # [m] point of the pad contact where w_d(x, t) is observed (leading edge)
+    sample_rate: 8192          # [Hz] Nyquist 4096 Hz, far above the 880+20 Hz top line
+    duration: 4.0              # [s] resolution 0.25 Hz, well below the 13.3 Hz sideband offset
+    plot_duration: 0.25        # [s] shown in Fig. 2: > 3 periods of the slowest rotation (R1, 75 ms)
+    peak_rel_height: 0.05      # smallest sideband A_4/2 is 0.2 x the largest; Hann sidelobes < 0.03
+    fmax: 1000.0               # [Hz] paper B Figs 3-4 band
+  pad:
+    sample_rate: 8192          # [Hz] exact modal propagation; sinusoid error ~(w dt)^2/12 < 1e-3 at 300 Hz
+    duration: 2.0              # [s] resolution 0.5 Hz
+    n_flex_modes: 8            # flexural modes besides heave and pitch (converged: tests)
+    x_obs: 0.0                 # [m] leading edge of the pad (sees heave, pitch and bending)
+    peak_rel_height: 1.0e-3    # FFT peaks down to -60 dB of the largest in the band
+    fmax: 1000.0               # [Hz] Table 7 lines lie in 40-900 Hz
+    shear_stiffness: 0.0       # K_G [N]: not given in Table 6
+    shear_damping: 0.0         # c_ds [N s]: not given in Table 6
+    variants:
+      printed:
+        description: Table 6 as printed, k_p and c_d used per unit length
+        cross_section: table6
+        foundation: per_length
+        damping: per_length
+      consistent:
+        description: 50 mm x 17 mm pad section (friction layer + backplate); k_p per area x width; c_d spread over L
+        cross_section: rectangle
+        width: 0.05
+        thickness: 0.017
+        foundation: per_area
+        damping: total
+  matching:
+    band: [0.0, 1000.0]        # [Hz] predicted lines and baselines
+    n_random: 10000            # random-line draws per speed and density
+    n_offsets: 64              # comb offsets averaged
+    seed: 2016
+  verification:
+    n_modal: 10000             # modal-sum truncation error ~ N^-3: < 1e-9 relative
+    frequency_fractions: [0.05, 0.5, 1.5, 2.0, 4.1]   # x first flexural frequency (avoid the roots)
 
 # ----------------------------------------------------------------- diagnose
 diagnose:

@@ -70,7 +70,46 @@ identify:
 simulate: {}
 
 # ----------------------------------------------------------------- paperB
-paperB: {}
+# Paper B, cheap: short signals, few modes, few random draws (full settings: config/config.yaml).
+paperB:
+  enabled: true
+  disc:
+    diameter: 0.237
+    pi_hand: 3.142
+    x_obs: 0.0
+    sample_rate: 4096
+    duration: 1.0
+    plot_duration: 0.1
+    peak_rel_height: 0.05
+    fmax: 1000.0
+  pad:
+    sample_rate: 4096
+    duration: 0.5
+    n_flex_modes: 4
+    x_obs: 0.0
+    peak_rel_height: 1.0e-3
+    fmax: 1000.0
+    shear_stiffness: 0.0
+    shear_damping: 0.0
+    variants:
+      printed:
+        cross_section: table6
+        foundation: per_length
+        damping: per_length
+      consistent:
+        cross_section: rectangle
+        width: 0.05
+        thickness: 0.017
+        foundation: per_area
+        damping: total
+  matching:
+    band: [0.0, 1000.0]
+    n_random: 200
+    n_offsets: 8
+    seed: 2016
+  verification:
+    n_modal: 500
+    frequency_fractions: [0.5, 1.5]
 
 # ----------------------------------------------------------------- diagnose
 diagnose:
