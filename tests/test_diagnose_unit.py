@@ -29,6 +29,20 @@ CFG = {
     "seed": 3,
     "rms_window": 0.1,
     "unexplained_db": 1.0,
+    "spectral": {
+        "background_bins": 15,
+        "line_db": 10.0,
+        "line_min_frequency": 15.0,
+        "line_max_frequency": 2500.0,
+        "harmonic_tolerance_bins": 0.6,
+        "line_half_width": 12.0,
+        "max_order": 12,
+        "min_window_gain": 0.5,
+        "runout_z": 6.0,
+        "runout_min_amplitude": 0.005,
+        "dominant_min_frequency": 100.0,
+        "dominant_max_frequency": 5000.0,
+    },
 }
 
 
@@ -108,6 +122,20 @@ def test_missing_variable_is_named(tmp_path):
         ({"viscous_friction": {"c_v": 0.025}}, {"viscous_friction"}),
         ({"thermal_fade": {"gamma": 0.015}}, {"thermal_fade"}),
         ({"friction_memory": {"tau": 0.8}}, {"friction_memory"}),
+        ({"sensor_hum": {"frequency": 50.0, "amplitude": 0.5}}, {"sensor_hum"}),
+        ({"disc_runout": {"order": 3, "amplitude": 0.05}}, {"disc_runout"}),
+        ({"pad_stiffness_temperature": {"coefficient": 0.008}}, {"pad_stiffness_temperature"}),
+        (
+            {"viscous_friction": {"c_v": 0.025}, "sensor_hum": {"frequency": 60.0, "amplitude": 1.0}},
+            {"viscous_friction", "sensor_hum"},
+        ),
+        (
+            {
+                "disc_runout": {"order": 2, "amplitude": 0.08},
+                "pad_stiffness_temperature": {"coefficient": 0.01},
+            },
+            {"disc_runout", "pad_stiffness_temperature"},
+        ),
     ],
 )
 def test_synthetic_campaign_names_hidden_cause(tmp_path, effects, expected):
@@ -123,6 +151,15 @@ def test_synthetic_campaign_names_hidden_cause(tmp_path, effects, expected):
     json.dumps(doc, default=float)  # serialisable
     assert "Discrepancy analysis" in md
     assert "mu_v_residual_mean" in resid
+    est = {f["cause"]: f["estimate"] for f in doc["findings"]}
+    if "sensor_hum" in est:
+        assert est["sensor_hum"]["frequency"] == pytest.approx(effects["sensor_hum"]["frequency"], abs=1.5)
+    if "disc_runout" in est:
+        assert est["disc_runout"]["order"] == effects["disc_runout"]["order"]
+        assert est["disc_runout"]["amplitude"] == pytest.approx(effects["disc_runout"]["amplitude"], rel=0.2)
+    if "pad_stiffness_temperature" in est:
+        ratio = 1 + effects["pad_stiffness_temperature"]["coefficient"] * 40.0
+        assert est["pad_stiffness_temperature"]["stiffness_ratio"] == pytest.approx(ratio, rel=0.03)
 
 
 def test_figures_are_written(tmp_path):

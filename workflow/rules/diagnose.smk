@@ -45,6 +45,7 @@ rule diagnose:
             "diagnose/heldout.py",
             "diagnose/residuals.py",
             "diagnose/report.py",
+            "diagnose/spectral.py",
         ),
     output:
         json=f"{DIAGNOSIS}/diagnosis.json",

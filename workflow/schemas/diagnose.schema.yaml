@@ -5,7 +5,7 @@ description: >
 type: object
 additionalProperties: false
 required: [heldout_every, min_sliding_speed, min_force_fraction, kinetic_speed_factor, drift_skip,
-           signature_z, min_relative_reduction, confidence, bootstrap, seed, rms_window, unexplained_db]
+           signature_z, min_relative_reduction, confidence, bootstrap, seed, rms_window, unexplained_db, spectral]
 properties:
   heldout_every:
     type: integer
@@ -58,3 +58,23 @@ properties:
     type: number
     minimum: 0
     description: dB; a baseline vibration level mismatch larger than this is reported as "unexplained"
+  spectral:
+    type: object
+    additionalProperties: false
+    description: spectral features of the vibration causes and measurement artefacts
+    required: [background_bins, line_db, line_min_frequency, line_max_frequency, harmonic_tolerance_bins,
+               line_half_width, max_order, min_window_gain, runout_z, runout_min_amplitude,
+               dominant_min_frequency, dominant_max_frequency]
+    properties:
+      background_bins: {type: integer, minimum: 3, description: running-median width of the spectral background (bins)}
+      line_db: {type: number, exclusiveMinimum: 0, description: dB above the background for a line}
+      line_min_frequency: {type: number, minimum: 0, description: Hz, lowest frequency searched for fixed lines}
+      line_max_frequency: {type: number, exclusiveMinimum: 0, description: Hz, highest frequency searched for fixed lines}
+      harmonic_tolerance_bins: {type: number, exclusiveMinimum: 0, description: tolerance of a harmonic k f0 (bins)}
+      line_half_width: {type: number, exclusiveMinimum: 0, description: Hz, half width of line removal and LSD band}
+      max_order: {type: integer, minimum: 2, description: highest order of the clamp-force order analysis}
+      min_window_gain: {type: number, exclusiveMinimum: 0, maximum: 1, description: smallest window-mean sinc gain used}
+      runout_z: {type: number, exclusiveMinimum: 0, description: robust z of an order line above the other orders}
+      runout_min_amplitude: {type: number, minimum: 0, description: smallest relative clamp-force ripple named}
+      dominant_min_frequency: {type: number, minimum: 0, description: Hz, band of the dominant frequency}
+      dominant_max_frequency: {type: number, exclusiveMinimum: 0, description: Hz, band of the dominant frequency}

@@ -25,6 +25,13 @@ from brakefiv.diagnose import FORMAT, VOCABULARY
 from brakefiv.diagnose.analysis import diagnose_friction
 from brakefiv.diagnose.residuals import drag_residuals, drag_summary, mu_v_residuals, rms_residuals
 from brakefiv.diagnose.series import condition_from_dataset, group_by_temperature
+from brakefiv.diagnose.spectral import (
+    detect_fixed_lines,
+    detect_runout,
+    hum_gain,
+    runout_gain,
+    stiffness_analysis,
+)
 from brakefiv.errors import InputDataError
 from brakefiv.io import read_json
 
@@ -146,12 +153,14 @@ def diagnose_campaign(
         baseline[tkey] = entry
 
     fr = diagnose_friction(by_t, starts, cfg)
-    findings = fr["findings"]
+    vib = diagnose_vibration(by_t, cfg)
+    findings = fr["findings"] + vib["findings"]
     assert all(f["cause"] in VOCABULARY for f in findings)
     candidates = {
         n: {k: v for k, v in c.items() if k != "params"} | {"params_per_temperature": c["params"]}
         for n, c in fr["candidates"].items()
     }
+    candidates.update(vib["candidates"])
     doc = {
         "format": FORMAT,
         "campaign": campaign,
@@ -170,6 +179,133 @@ def diagnose_campaign(
     resid = xr.concat(res_parts, dim="ambient_temperature") if res_parts else xr.Dataset()
     resid.attrs = {"campaign": campaign, "format": "brakefiv-diagnosis-residuals/1"}
     return doc, resid, markdown(doc)
+
+
+def _spectral_cfg(cfg: Mapping[str, Any]) -> dict[str, Any]:
+    keys = ("bootstrap", "seed", "min_relative_reduction", "confidence", "signature_z")
+    return {**cfg["spectral"], **{k: cfg[k] for k in keys}}
+
+
+def diagnose_vibration(by_t: Mapping[float, Sequence], cfg: Mapping[str, Any]) -> dict:
+    """Spectral causes (issue 7): sensor hum, disc runout, temperature-dependent pad stiffness."""
+    sc = _spectral_cfg(cfg)
+    conds = [c for cs in by_t.values() for c in cs]
+    findings: list[dict] = []
+    table: dict[str, dict] = {}
+    none_gain = {
+        "metric": "n/a",
+        "baseline": float("nan"),
+        "extended": float("nan"),
+        "relative_reduction": 0.0,
+    }
+
+    # --- fixed lines (artefact)
+    lines = detect_fixed_lines(conds, sc)
+    hum_lines: list[float] = lines.get("harmonic_frequencies", []) if lines["fundamental"] else []
+    if hum_lines:
+        g = hum_gain(conds, hum_lines, sc)
+        sig = {
+            "test": "narrow line in both accelerometer PSDs in every condition, not in sound",
+            "z": float("inf"),
+            "testable": True,
+            **{k: v for k, v in lines.items() if k != "lines"},
+            "lines": lines["lines"],
+        }
+        ok = bool(g["significant"])
+    else:
+        g = none_gain | {"significant": False}
+        sig = {"test": "fixed lines in every condition", "z": 0.0, "testable": True, "lines": lines["lines"]}
+        ok = False
+    table["sensor_hum"] = {"gain": g, "signature": sig, "eligible": ok, "signature_passed": bool(hum_lines)}
+    if ok:
+        findings.append(
+            {
+                "cause": "sensor_hum",
+                "ambient_temperature": None,
+                "estimate": {"frequency": lines["fundamental"], "harmonics": lines["harmonics"]},
+                "gain": g,
+                "evidence": {
+                    "artefact": True,
+                    "interpretation": "measurement artefact, not physics: remove it in preprocessing",
+                    "extension": "line removal (notch) at the estimated harmonics before spectral analysis",
+                    "signature": sig,
+                },
+            }
+        )
+    else:
+        hum_lines = []
+
+    # --- order tracking (disc runout)
+    det = detect_runout(conds, sc)
+    n_speeds = len({round(c.nominal_speed, 6) for c in conds if c.mode == "drag"})
+    tracked = det["testable"] and len(det.get("speeds_km_h", [])) >= min(2, max(n_speeds, 1))
+    sig = {k: v for k, v in det.items() if k not in ("rows", "orders")}
+    sig["test"] = "clamp-force ripple at an order of the disc rotation (angle-domain order analysis)"
+    sig["tracks_speed"] = bool(tracked)
+    passed = bool(
+        det["testable"]
+        and det["z"] >= sc["runout_z"]
+        and det["amplitude"] >= sc["runout_min_amplitude"]
+        and tracked
+    )
+    g = runout_gain(det, sc) if det["testable"] else none_gain | {"significant": False}
+    table["disc_runout"] = {
+        "gain": g,
+        "signature": sig,
+        "signature_passed": passed,
+        "eligible": bool(passed and g["significant"]),
+    }
+    if table["disc_runout"]["eligible"]:
+        findings.append(
+            {
+                "cause": "disc_runout",
+                "ambient_temperature": None,
+                "estimate": {"order": det["order"], "amplitude": det["amplitude"]},
+                "gain": g,
+                "evidence": {
+                    "signature": sig,
+                    "extension": "clamp-force forcing F_b (1 + A cos(n theta)): travelling-wave disc "
+                    "excitation "
+                    "(Hassan et al. 2016 eqs 1-5) with n waves, as normal-force input of the pad model",
+                },
+            }
+        )
+
+    # --- dominant frequency against temperature (pad stiffness)
+    st = stiffness_analysis(by_t, sc, hum_lines)
+    if st["testable"]:
+        g = st["gain"]
+        passed = bool(np.isfinite(st["z"]) and st["z"] >= sc["signature_z"])
+    else:
+        g, passed = none_gain | {"significant": False}, False
+    sig = {k: v for k, v in st.items() if k != "gain"}
+    sig["test"] = (
+        "dominant frequency of acc_tangential differs between temperatures (single-stiffness baseline)"
+    )
+    table["pad_stiffness_temperature"] = {
+        "gain": g,
+        "signature": sig,
+        "signature_passed": passed,
+        "eligible": bool(passed and g["significant"]),
+    }
+    if table["pad_stiffness_temperature"]["eligible"]:
+        findings.append(
+            {
+                "cause": "pad_stiffness_temperature",
+                "ambient_temperature": None,
+                "estimate": {
+                    "stiffness_ratio": st["stiffness_ratio"],
+                    "cold_temperature": st["cold_temperature"],
+                    "warm_temperature": st["warm_temperature"],
+                },
+                "gain": g,
+                "evidence": {
+                    "signature": sig,
+                    "extension": "one pad stiffness per temperature, k_cold / k_warm = (f_cold/f_warm)^2",
+                },
+            }
+        )
+    return {"findings": findings, "candidates": table}
 
 
 def _fmt(x: Any) -> str:

@@ -58,6 +58,7 @@ def make_condition(
         omega = speed / 3.6 / wheel_radius
         mu_state = None
         temp = 0.0
+        theta = 0.0
         for k in range(n_t):
             v = omega * friction_radius
             s = stribeck(v, **base) * scale
@@ -75,10 +76,15 @@ def make_condition(
             out["mu"][r, k] = mu + noise * g.standard_normal()
             out["speed"][r, k] = omega * wheel_radius * 3.6
             out["v"][r, k] = v
-            out["fn"][r, k] = normal_force
+            fn_k = normal_force
+            if "disc_runout" in effects:
+                e = effects["disc_runout"]
+                fn_k = normal_force * (1.0 + e["amplitude"] * np.cos(e["order"] * theta))
+            out["fn"][r, k] = fn_k + 0.5 * g.standard_normal()
             out["p"][r, k] = power
             out["td"][r, k] = ambient + temp
             temp += dt * (power - cooling * temp) / heat_capacity
+            theta += omega * dt
             if mode == "stop":
                 omega -= dt * torque / inertia
                 if omega <= 0.02:
@@ -120,6 +126,31 @@ def make_condition(
     for name in ("acc_tangential", "acc_normal", "sound_pressure"):
         data[f"rms_{name}"] = (("run", "speed_bin"), rms, {"units": "m s-2", "long_name": f"RMS of {name}"})
     coords["sliding_speed"] = centres
+    # Welch PSDs: one structural pad mode (frequency scaled by sqrt of a stiffness ratio) on a
+    # noise floor, plus optional fixed hum lines in the accelerometer channels
+    freq = np.arange(0.0, 2500.0, 1.0 / 0.1024)
+    f_mode = 900.0
+    if "pad_stiffness_temperature" in effects:
+        e = effects["pad_stiffness_temperature"]
+        f_mode *= np.sqrt(max(1.0 + e["coefficient"] * (20.0 - ambient), 0.2))
+    psd = {}
+    for name in ("psd_acc_tangential", "psd_acc_normal", "psd_sound_pressure"):
+        arr = np.empty((runs, freq.size))
+        for r in range(runs):
+            g = rng(seed, "synthetic-psd", name, mode, speed, ambient, r + 1)
+            fm = f_mode * (1.0 + 0.003 * g.standard_normal())
+            shape = 1e-4 + 1e-2 / (1.0 + ((freq - fm) / 30.0) ** 2)
+            arr[r] = shape * g.gamma(20.0, 1.0 / 20.0, size=freq.size)
+            if "sensor_hum" in effects and name != "psd_sound_pressure":
+                e = effects["sensor_hum"]
+                for h in range(int(e.get("harmonics", 3))):
+                    fh = (h + 1) * e["frequency"]
+                    w = np.exp(-0.5 * ((freq - fh) / 4.0) ** 2)
+                    arr[r] += (e["amplitude"] * 0.5**h) ** 2 / 2 * w / (4.0 * np.sqrt(2 * np.pi))
+        psd[name] = arr
+    coords["frequency"] = freq
+    for name, arr in psd.items():
+        data[name] = (("run", "frequency"), arr, {"units": "m2 s-4 Hz-1", "long_name": f"Welch PSD {name}"})
     coords["speed_bin"] = sb
     ds = xr.Dataset(data, coords=coords)
     ds["t"].attrs = {"units": "s", "long_name": "time"}
