@@ -8,7 +8,13 @@ import numpy as np
 import pytest
 
 from brakefiv.diagnose import FORMAT, VOCABULARY
-from brakefiv.diagnose.friction import FrictionModel, energy_state, first_order_lag, fit_friction, stribeck
+from brakefiv.diagnose.friction import (
+    FrictionModel,
+    energy_state,
+    first_order_lag,
+    fit_friction,
+    stribeck,
+)
 from brakefiv.diagnose.heldout import paired_gain
 from brakefiv.diagnose.report import diagnose_campaign
 from brakefiv.diagnose.series import condition_from_dataset
@@ -51,7 +57,13 @@ def _campaign(tmp_path, effects, seed):
     for temp in (20.0, -20.0):
         for mode, speed in (("stop", 70.0), ("drag", 8.0), ("drag", 30.0)):
             ds = make_condition(
-                mode, speed, temp, runs=6 if mode == "stop" else 4, effects=effects, seed=seed, duration=3.0
+                mode,
+                speed,
+                temp,
+                runs=6 if mode == "stop" else 4,
+                effects=effects,
+                seed=seed,
+                duration=3.0,
             )
             p = tmp_path / f"T{temp:g}_{mode}_v{speed:g}.nc"
             write_netcdf(ds, p)
@@ -90,7 +102,10 @@ def test_stribeck_limits():
 def test_viscous_term_is_recovered(c_v):
     conds = [
         condition_from_dataset(
-            make_condition(m, s, 20.0, runs=6, effects={"viscous_friction": {"c_v": c_v}}), 2, 0.05, 0.5
+            make_condition(m, s, 20.0, runs=6, effects={"viscous_friction": {"c_v": c_v}}),
+            2,
+            0.05,
+            0.5,
         )
         for m, s in (("stop", 70.0), ("drag", 8.0), ("drag", 30.0))
     ]
@@ -126,7 +141,10 @@ def test_missing_variable_is_named(tmp_path):
         ({"disc_runout": {"order": 3, "amplitude": 0.05}}, {"disc_runout"}),
         ({"pad_stiffness_temperature": {"coefficient": 0.008}}, {"pad_stiffness_temperature"}),
         (
-            {"viscous_friction": {"c_v": 0.025}, "sensor_hum": {"frequency": 60.0, "amplitude": 1.0}},
+            {
+                "viscous_friction": {"c_v": 0.025},
+                "sensor_hum": {"frequency": 60.0, "amplitude": 1.0},
+            },
             {"viscous_friction", "sensor_hum"},
         ),
         (

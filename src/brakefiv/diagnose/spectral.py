@@ -1,0 +1,324 @@
+"""Spectral part of the diagnosis (vibration causes and measurement artefacts).
+
+Features, all from preprocessed condition files (``psd_*`` Welch spectra, window means on
+the grid ``t``):
+
+* **fixed lines** (``sensor_hum``): narrow lines of the accelerometer PSDs, measured against
+  the local spectral background (running median), at the same frequency in every condition
+  (speed, temperature, mode) and absent from the microphone; harmonics at integer multiples.
+  Extension = removing the lines (notch / line removal, :func:`remove_lines`); gain = the
+  log-spectral distance (:func:`log_spectral_distance`) between held-out spectra and their
+  line-free background, in bands around the lines, before and after removal.
+* **order tracking** (``disc_runout``): the relative clamp-force ripple
+  ``normal_force_t / mean - 1`` of each run regressed on cos(n theta), sin(n theta) with the
+  disc angle theta(t) = integral of speed / wheel_radius (angle-domain order analysis; window
+  averaging corrected by its sinc attenuation). A line at the same order n at every speed is a
+  speed-proportional line. Extension = the clamp-force forcing F_b (1 + A cos(n theta + phi)),
+  the travelling-wave disc excitation of Hassan et al. (2016, eqs 1-5) with n waves on the disc
+  evaluated at the pad; gain = the error of the predicted order spectrum on held-out runs.
+* **dominant frequency** (``pad_stiffness_temperature``): the peak of the tangential
+  acceleration PSD per run (parabolic interpolation in log power). The baseline has one
+  stiffness, so its mode frequency is the same at every temperature (one calibration constant);
+  the extension gives each temperature its own stiffness, k_T / k_ref = (f_T / f_ref)^2.
+  Gain = the error of the dominant frequency on held-out runs.
+"""
+
+from __future__ import annotations
+
+from collections.abc import Mapping, Sequence
+
+import numpy as np
+from scipy.ndimage import median_filter
+
+from brakefiv.diagnose.heldout import paired_gain
+from brakefiv.diagnose.series import Condition
+
+ACC = ("psd_acc_tangential", "psd_acc_normal")
+
+
+def line_spectrum_db(psd: np.ndarray, width: int) -> np.ndarray:
+    """10 log10(psd / running median over ``width`` bins) along the last axis [dB]."""
+    p = np.maximum(np.asarray(psd, float), 1e-300)
+    size = [1] * (p.ndim - 1) + [int(width) | 1]
+    bg = median_filter(p, size=size, mode="nearest")
+    return 10 * np.log10(p / np.maximum(bg, 1e-300))
+
+
+def peak_frequency(f: np.ndarray, p: np.ndarray, i: int) -> float:
+    """Frequency of the peak at bin ``i`` refined by a parabola through log power [Hz]."""
+    if i <= 0 or i >= p.size - 1:
+        return float(f[i])
+    y0, y1, y2 = np.log(np.maximum(p[i - 1 : i + 2], 1e-300))
+    den = y0 - 2 * y1 + y2
+    d = 0.5 * (y0 - y2) / den if den != 0 else 0.0
+    return float(f[i] + np.clip(d, -0.5, 0.5) * (f[1] - f[0]))
+
+
+def log_spectral_distance(p: np.ndarray, q: np.ndarray, mask: np.ndarray) -> float:
+    """RMS of 10 log10(p / q) over the bins in ``mask`` [dB]."""
+    d = 10 * np.log10(np.maximum(p[mask], 1e-300) / np.maximum(q[mask], 1e-300))
+    return float(np.sqrt(np.mean(d**2))) if d.size else float("nan")
+
+
+def remove_lines(
+    f: np.ndarray, psd: np.ndarray, lines: Sequence[float], half_width: float, width: int
+) -> np.ndarray:
+    """Line removal: PSD bins within ``half_width`` Hz of each line replaced by the background."""
+    out = np.array(psd, float, copy=True)
+    bg = median_filter(np.maximum(out, 1e-300), size=[1] * (out.ndim - 1) + [int(width) | 1], mode="nearest")
+    for fl in lines:
+        m = np.abs(f - fl) <= half_width
+        out[..., m] = bg[..., m]
+    return out
+
+
+# ---------------------------------------------------------------- sensor hum
+def detect_fixed_lines(conds: Sequence[Condition], cfg: Mapping) -> dict:
+    """Fixed lines common to the accelerometer PSDs of every condition (fit runs only).
+
+    A bin is a line in a condition when the across-fit-run median of its line spectrum exceeds
+    ``line_db`` in both accelerometer channels; a fixed line is one found in every condition.
+    Lines that also appear in the sound pressure, and lines at the same bin as the condition's
+    structural peak, are not counted as artefacts.
+    """
+    f = np.asarray(conds[0].ds["frequency"].values, float)
+    band = (f >= cfg["line_min_frequency"]) & (f <= cfg["line_max_frequency"])
+    votes = np.zeros(f.size, int)
+    sound_votes = np.zeros(f.size, int)
+    per_cond_level = []
+    for c in conds:
+        fit = ~c.heldout
+        ls = []
+        for name in ACC:
+            psd = c.ds[name].transpose("run", "frequency").values[fit]
+            ls.append(np.median(line_spectrum_db(psd, cfg["background_bins"]), axis=0))
+        is_line = (ls[0] > cfg["line_db"]) & (ls[1] > cfg["line_db"]) & band
+        votes += is_line
+        if "psd_sound_pressure" in c.ds:
+            psd = c.ds["psd_sound_pressure"].transpose("run", "frequency").values[fit]
+            sound_votes += np.median(line_spectrum_db(psd, cfg["background_bins"]), axis=0) > cfg["line_db"]
+        per_cond_level.append(ls[0])
+    n = len(conds)
+    fixed = np.flatnonzero((votes == n) & (sound_votes < n))
+    # group adjacent bins; keep the strongest bin of each group
+    lines = []
+    level = np.mean(per_cond_level, axis=0)
+    for grp in np.split(fixed, np.flatnonzero(np.diff(fixed) > 1) + 1) if fixed.size else []:
+        i = int(grp[np.argmax(level[grp])])
+        mean_psd = np.mean(
+            [c.ds[ACC[0]].transpose("run", "frequency").values[~c.heldout].mean(0) for c in conds], 0
+        )
+        lines.append({"frequency": peak_frequency(f, mean_psd, i), "bin": i, "line_db": float(level[i])})
+    out = {"lines": lines, "conditions": n, "fundamental": None, "harmonics": 0}
+    if lines:
+        f_lines = np.array([x["frequency"] for x in lines])
+        df = f[1] - f[0]
+        best = None
+        for f0 in f_lines:
+            k = f_lines / f0
+            harm = np.abs(k - np.round(k)) * f0 < cfg["harmonic_tolerance_bins"] * df
+            harm &= np.round(k) >= 1
+            score = int(harm.sum())
+            if best is None or score > best[1] or (score == best[1] and f0 < best[0]):
+                best = (float(f0), score, f_lines[harm])
+        assert best is not None
+        k = np.round(best[2] / best[0])
+        # fundamental from all harmonics (least squares through the origin)
+        out["fundamental"] = float(np.sum(k * best[2]) / np.sum(k * k))
+        out["harmonics"] = int(best[1])
+        out["harmonic_frequencies"] = [float(x) for x in best[2]]
+    return out
+
+
+def hum_gain(conds: Sequence[Condition], lines: Sequence[float], cfg: Mapping) -> dict:
+    """Held-out gain of line removal: LSD to the background near the lines, before/after."""
+    base, ext = [], []
+    for c in conds:
+        f = np.asarray(c.ds["frequency"].values, float)
+        near = np.zeros(f.size, bool)
+        for fl in lines:
+            near |= np.abs(f - fl) <= cfg["line_half_width"]
+        for name in ACC:
+            psd = c.ds[name].transpose("run", "frequency").values[c.heldout]
+            bg = median_filter(
+                np.maximum(psd, 1e-300), size=(1, int(cfg["background_bins"]) | 1), mode="nearest"
+            )
+            cleaned = remove_lines(f, psd, lines, cfg["line_half_width"], cfg["background_bins"])
+            for i in range(psd.shape[0]):
+                base.append(log_spectral_distance(psd[i], bg[i], near))
+                ext.append(log_spectral_distance(cleaned[i], bg[i], near))
+    return paired_gain(
+        base,
+        ext,
+        "log-spectral distance to the line-free background near the lines (held-out runs), dB",
+        n_boot=cfg["bootstrap"],
+        seed=cfg["seed"],
+        key="sensor_hum",
+        min_relative_reduction=cfg["min_relative_reduction"],
+        confidence=cfg["confidence"],
+        squared=False,
+    )
+
+
+# ---------------------------------------------------------------- disc runout
+def order_amplitudes(c: Condition, orders: np.ndarray, window: float, min_gain: float) -> np.ndarray:
+    """Relative clamp-force ripple amplitude A_n per run (run, order); NaN where unresolved.
+
+    theta(t) = cumulative integral of speed_t / 3.6 / wheel_radius over the window grid.
+    The window means attenuate a line of frequency n f_rot by sinc(n f_rot T_w); orders with a
+    mean attenuation below ``min_gain`` are not estimated.
+    """
+    rw = float(c.ds.attrs["wheel_radius"])
+    spd = c.ds["speed_t"].transpose("run", "t").values
+    out = np.full((c.runs.size, orders.size), np.nan)
+    for i in range(c.runs.size):
+        m = np.isfinite(c.normal_force[i]) & np.isfinite(spd[i]) & c.mask[i]
+        if m.sum() < 10:
+            continue
+        omega = np.nan_to_num(spd[i]) / 3.6 / rw
+        theta = np.cumsum(omega) * c.dt
+        fn = c.normal_force[i, m]
+        y = fn / fn.mean() - 1.0
+        th = theta[m]
+        if (th.max() - th.min()) < 2 * np.pi:
+            continue
+        om = omega[m]
+        for j, n in enumerate(orders):
+            att = np.sinc(n * om / (2 * np.pi) * window)
+            if np.mean(np.abs(att)) < min_gain:
+                continue
+            X = np.column_stack([np.ones_like(th), att * np.cos(n * th), att * np.sin(n * th)])
+            coef, *_ = np.linalg.lstsq(X, y, rcond=None)
+            out[i, j] = float(np.hypot(coef[1], coef[2]))
+    return out
+
+
+def detect_runout(conds: Sequence[Condition], cfg: Mapping) -> dict:
+    """Order-tracked clamp-force line: its order, amplitude and significance (fit runs)."""
+    orders = np.arange(1, int(cfg["max_order"]) + 1)
+    rows = []
+    for c in conds:
+        amp = order_amplitudes(c, orders, c.dt, cfg["min_window_gain"])
+        rows.append((c, amp))
+    fit_amp = np.concatenate([a[~c.heldout] for c, a in rows], axis=0) if rows else np.zeros((0, orders.size))
+    speeds = {}
+    for c, a in rows:
+        for i in np.flatnonzero(~c.heldout):
+            for j in range(orders.size):
+                if np.isfinite(a[i, j]):
+                    speeds.setdefault(j, set()).add(round(float(c.nominal_speed), 6))
+    with np.errstate(invalid="ignore"):
+        med = np.nanmedian(fit_amp, axis=0) if fit_amp.size else np.full(orders.size, np.nan)
+    ok = np.isfinite(med)
+    if ok.sum() < 3:
+        return {
+            "testable": False,
+            "z": float("nan"),
+            "order": None,
+            "amplitude": None,
+            "rows": rows,
+            "orders": orders,
+        }
+    j = int(np.nanargmax(np.where(ok, med, -np.inf)))
+    others = med[ok & (np.arange(orders.size) != j)]
+    floor = float(np.median(others))
+    spread = float(np.median(np.abs(others - floor))) * 1.4826 + 1e-12
+    z = (med[j] - floor) / spread
+    return {
+        "testable": True,
+        "order": int(orders[j]),
+        "amplitude": float(med[j]),
+        "noise_floor": floor,
+        "z": float(z),
+        "speeds_km_h": sorted(speeds.get(j, set())),
+        "order_spectrum_median": [float(x) for x in med],
+        "rows": rows,
+        "orders": orders,
+    }
+
+
+def runout_gain(det: Mapping, cfg: Mapping) -> dict:
+    """Held-out error of the predicted order spectrum: baseline (no ripple) vs extension."""
+    orders = det["orders"]
+    pred = np.zeros(orders.size)
+    pred[det["order"] - 1] = det["amplitude"]
+    base, ext = [], []
+    for c, a in det["rows"]:
+        for i in np.flatnonzero(c.heldout):
+            ok = np.isfinite(a[i])
+            if ok.sum() == 0:
+                continue
+            base.append(float(np.mean(a[i, ok] ** 2)))
+            ext.append(float(np.mean((a[i, ok] - pred[ok]) ** 2)))
+    return paired_gain(
+        base,
+        ext,
+        "RMS error of the relative clamp-force order spectrum (held-out runs), 1",
+        n_boot=cfg["bootstrap"],
+        seed=cfg["seed"],
+        key="disc_runout",
+        min_relative_reduction=cfg["min_relative_reduction"],
+        confidence=cfg["confidence"],
+    )
+
+
+# ---------------------------------------------------------------- dominant frequency
+def dominant_frequencies(c: Condition, cfg: Mapping, lines: Sequence[float]) -> np.ndarray:
+    """Dominant frequency of the tangential acceleration PSD of every run [Hz] (lines removed)."""
+    f = np.asarray(c.ds["frequency"].values, float)
+    psd = c.ds["psd_acc_tangential"].transpose("run", "frequency").values
+    if lines:
+        psd = remove_lines(f, psd, lines, cfg["line_half_width"], cfg["background_bins"])
+    band = (f >= cfg["dominant_min_frequency"]) & (f <= cfg["dominant_max_frequency"])
+    idx = np.flatnonzero(band)
+    out = np.full(psd.shape[0], np.nan)
+    for i in range(psd.shape[0]):
+        k = idx[int(np.argmax(psd[i, idx]))]
+        out[i] = peak_frequency(f, psd[i], k)
+    return out
+
+
+def stiffness_analysis(
+    by_t: Mapping[float, Sequence[Condition]], cfg: Mapping, lines: Sequence[float]
+) -> dict:
+    """Dominant frequency per temperature; single-stiffness baseline vs per-temperature stiffness."""
+    temps = list(by_t)
+    fit_f: dict[float, list[float]] = {}
+    held: list[tuple[float, float]] = []
+    for t, cs in by_t.items():
+        for c in cs:
+            fd = dominant_frequencies(c, cfg, lines)
+            fit_f.setdefault(t, []).extend(fd[~c.heldout].tolist())
+            held.extend((t, x) for x in fd[c.heldout])
+    if len(temps) < 2 or not held:
+        return {"testable": False, "z": float("nan")}
+    mean = {t: float(np.median(v)) for t, v in fit_f.items()}
+    common = float(np.median(np.concatenate([np.asarray(v) for v in fit_f.values()])))
+    warm, cold = max(temps), min(temps)
+    a, b = np.asarray(fit_f[cold]), np.asarray(fit_f[warm])
+    se = np.sqrt(a.var(ddof=1) / a.size + b.var(ddof=1) / b.size) if a.size > 1 and b.size > 1 else np.nan
+    df = float(np.mean(a) - np.mean(b))
+    z = abs(df) / max(se, 1e-9 * abs(np.mean(b))) if np.isfinite(se) else float("nan")
+    base = [abs(x - common) for _, x in held]
+    ext = [abs(x - mean[t]) for t, x in held]
+    gain = paired_gain(
+        base,
+        ext,
+        "mean absolute error of the dominant frequency of acc_tangential (held-out runs), Hz",
+        n_boot=cfg["bootstrap"],
+        seed=cfg["seed"],
+        key="pad_stiffness_temperature",
+        min_relative_reduction=cfg["min_relative_reduction"],
+        confidence=cfg["confidence"],
+        squared=False,
+    )
+    return {
+        "testable": True,
+        "z": float(z),
+        "dominant_frequency_hz": {f"{t:g}": mean[t] for t in temps},
+        "frequency_shift_hz": df,
+        "stiffness_ratio": float((mean[cold] / mean[warm]) ** 2),
+        "cold_temperature": cold,
+        "warm_temperature": warm,
+        "gain": gain,
+    }
