@@ -131,3 +131,16 @@ diagnose:
 
 # ----------------------------------------------------------------- report
 report: {}
+  spectral:                   # vibration causes and artefacts (issue 7), docs/diagnosis.md
+    background_bins: 15       # running-median width of the line-free spectral background [bins]
+    line_db: 10.0             # a bin is a line when it is 10 dB above the background ...
+    line_min_frequency: 15.0  # Hz; ... between these frequencies
+    line_max_frequency: 2500.0
+    harmonic_tolerance_bins: 0.6  # a line is a harmonic within 0.6 bin of k f0
+    line_half_width: 12.0     # Hz; half width of the line removal (and of the LSD band)
+    max_order: 12             # order analysis of the clamp-force ripple up to this order
+    min_window_gain: 0.5      # orders attenuated more than this by the window means are skipped
+    runout_z: 6.0             # robust z of an order line above the other orders
+    runout_min_amplitude: 0.005  # smallest relative clamp-force ripple named
+    dominant_min_frequency: 100.0  # Hz; band of the dominant vibration frequency
+    dominant_max_frequency: 5000.0
