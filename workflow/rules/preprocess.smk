@@ -14,18 +14,15 @@ FIG_PKG = pkg("figures/experiment.py", "figures/style.py")
 FIG_EXPERIMENT = "results/{campaign}/figures/paperA_fig{n}.png"
 
 
-def stop_condition_files(wildcards):
-    """Input function: the stop condition (PRE_COND) of every temperature of a campaign."""
-    return [
-        PRE_COND.format(
-            campaign=wildcards.campaign,
-            temp=t,
-            mode="stop",
-            speed=stop_speed(wildcards.campaign, t),
-        )
-        for t in temperatures(wildcards.campaign)
-        if stop_speed(wildcards.campaign, t) is not None
-    ]
+# input function (a lambda: rule files hold no function definitions): the stop
+# condition (PRE_COND) of every temperature of a campaign that has stop runs
+STOP_CONDITIONS = lambda wc: [
+    PRE_COND.format(
+        campaign=wc.campaign, temp=t, mode="stop", speed=stop_speed(wc.campaign, t)
+    )
+    for t in temperatures(wc.campaign)
+    if stop_speed(wc.campaign, t) is not None
+]
 
 
 rule preprocess_run:
@@ -68,7 +65,7 @@ rule preprocess_condition:
 
 rule fig_experiment_3:
     input:
-        conditions=stop_condition_files,
+        conditions=STOP_CONDITIONS,
         pkg=FIG_PKG,
     output:
         report(
@@ -92,7 +89,7 @@ rule fig_experiment_3:
 
 rule fig_experiment_4:
     input:
-        conditions=stop_condition_files,
+        conditions=STOP_CONDITIONS,
         pkg=FIG_PKG,
     output:
         report(
@@ -116,7 +113,7 @@ rule fig_experiment_4:
 
 rule fig_experiment_5:
     input:
-        conditions=stop_condition_files,
+        conditions=STOP_CONDITIONS,
         pkg=FIG_PKG,
     output:
         report(
@@ -140,7 +137,7 @@ rule fig_experiment_5:
 
 rule fig_experiment_6:
     input:
-        conditions=stop_condition_files,
+        conditions=STOP_CONDITIONS,
         pkg=FIG_PKG,
     output:
         report(
@@ -162,12 +159,16 @@ rule fig_experiment_6:
         "../scripts/fig_experiment.py"
 
 
-@register_targets
-def _preprocess_targets():
-    """Every condition of every campaign, and Figs 3-6 of each campaign with stop runs."""
-    out = []
-    for c in CAMPAIGNS:
-        out.extend(condition_files(c))
-        if any(stop_speed(c, t) is not None for t in temperatures(c)):
-            out.extend(FIG_EXPERIMENT.format(campaign=c, n=n) for n in (3, 4, 5, 6))
-    return out
+# every condition of every campaign, and Figs 3-6 of each campaign with stop runs
+register_targets(
+    lambda: [
+        path
+        for c in CAMPAIGNS
+        for path in condition_files(c)
+        + (
+            [FIG_EXPERIMENT.format(campaign=c, n=n) for n in (3, 4, 5, 6)]
+            if any(stop_speed(c, t) is not None for t in temperatures(c))
+            else []
+        )
+    ]
+)
