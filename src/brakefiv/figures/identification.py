@@ -44,7 +44,7 @@ def fig8(
             ha="right",
             va="top",
         )
-        ax.legend(loc="lower left", fontsize=7)
+        ax.legend(loc="best", fontsize=7)
     axes[0][0].set_ylabel("friction coefficient μ [1]")
     fig.tight_layout()
     save_figure(fig, path)

@@ -109,7 +109,7 @@ def table1(
                 ga_best = s["ga_best"]["fit"][name]
                 seed = s["seed_spread"][name]
                 run = s["run_spread"].get(name, {})
-                boot, prof, ident, tv = {}, {}, True, float("nan")
+                boot, prof, ident, tv = {}, {}, None, float("nan")
             rows.append(
                 {
                     "temperature": float(temp),
@@ -128,7 +128,7 @@ def table1(
                     "bootstrap_std": boot.get("std", math.nan),
                     "profile_low": prof.get("low", math.nan),
                     "profile_high": prof.get("high", math.nan),
-                    "identifiable": bool(ident),
+                    "identifiable": "" if ident is None else bool(ident),
                     "truth": tv,
                     "ours_minus_paper": ours - pv,
                     "ours_minus_truth": ours - tv,

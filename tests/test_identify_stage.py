@@ -1,0 +1,210 @@
+"""Identification stage on synthetic per-condition files (PRE_COND contract), package and workflow.
+
+The workflow test plants PRE_COND and truth files of a small synthetic campaign in a
+work directory and runs only the identification rules (``--allowed-rules``), so it
+does not depend on the rig and preprocessing stages.
+"""
+
+from __future__ import annotations
+
+import json
+import shutil
+from pathlib import Path
+
+import numpy as np
+import pandas as pd
+import pytest
+import xarray as xr
+import yaml
+from conftest import REPO, TEST_CONFIG, run_snakemake
+
+from brakefiv.identify.models import stribeck
+from brakefiv.identify.stage import (
+    StageConfig,
+    compare_job,
+    de_job,
+    load_mu_v,
+    run_job,
+    seed_job,
+    summary_job,
+)
+from brakefiv.identify.tables import _find_params, consistency, eq1_max, read_paper_table, truth_friction
+
+TRUTH = {
+    "20": [0.4012, 0.8965, 1.0803, 15.62],
+    "-20": [0.4223, 0.8367, 2.1402, 2.3361],
+}  # mu_k, mu_s, alpha, beta
+
+
+def make_condition(path: Path, theta, runs=3, bins=25, noise=0.01, seed=0) -> Path:
+    rng = np.random.default_rng(seed)
+    edges = np.geomspace(0.01, 6.5, bins + 1)
+    centres = np.sqrt(edges[:-1] * edges[1:])
+    vmean = centres[None, :] * (1 + 0.02 * rng.standard_normal((runs, bins)))
+    mu = stribeck(theta, vmean) + rng.normal(0, noise, (runs, bins))
+    mu[0, 0] = np.nan  # an empty bin
+    ds = xr.Dataset(
+        {
+            "mu_v": (
+                ("run", "sliding_speed"),
+                mu,
+                {"units": "1", "long_name": "binned mean friction coefficient"},
+            ),
+            "mu_v_sliding_speed": (("run", "sliding_speed"), vmean, {"units": "m s-1"}),
+        },
+        coords={
+            "run": np.arange(1, runs + 1),
+            "sliding_speed": ("sliding_speed", centres, {"units": "m s-1"}),
+        },
+        attrs={
+            "ambient_temperature": 20.0,
+            "test_mode": "stop",
+            "nominal_speed": 70.0,
+            "friction_radius": 0.13,
+            "wheel_radius": 0.43,
+            "pads": 2,
+            "campaign": "test",
+        },
+    )
+    path.parent.mkdir(parents=True, exist_ok=True)
+    ds.to_netcdf(path)
+    return path
+
+
+@pytest.fixture(scope="module")
+def cfg() -> StageConfig:
+    d = yaml.safe_load(TEST_CONFIG.read_text())["identify"]
+    return StageConfig.from_dict(d)
+
+
+def test_load_mu_v_pools_finite_points(tmp_path):
+    p = make_condition(tmp_path / "c.nc", TRUTH["20"], runs=3)
+    d = load_mu_v(p)
+    assert d["v"].size == d["mu"].size == d["runs"].size == 3 * 25 - 1
+    assert np.all(np.isfinite(d["mu"])) and d["run_ids"] == [1, 2, 3]
+    c = load_mu_v(p, "bin_centre")
+    assert set(np.round(c["v"], 12)) <= set(np.round(d["centres"], 12))
+
+
+def test_stage_jobs_and_params_contract(tmp_path, cfg):
+    p = make_condition(tmp_path / "c.nc", TRUTH["20"], runs=3)
+    seeds = [seed_job(p, cfg, "test", "20", s) for s in range(1, cfg.seeds + 1)]
+    assert seed_job(p, cfg, "test", "20", 1) == seeds[0]  # same seed, same result
+    assert seeds[0]["params"] != seeds[1]["params"]  # independent seeds
+    runs = [run_job(p, cfg, "test", "20", r) for r in (1, 2, 3)]
+    assert runs[0]["n_points"] == 24 and runs[1]["n_points"] == 25
+    de = de_job(p, cfg, "test", "20")
+    assert "wall_time_s" not in de
+    cmp_ = compare_job(p, cfg, "test", "20")
+    summary, params = summary_job(p, seeds, runs, de, cmp_, cfg, "test", "20")
+    assert params["model"] == "stribeck"
+    assert params["velocity"] == "sliding speed at the friction radius, m/s"
+    assert set(params["params"]) == {"mu_s", "mu_k", "alpha", "beta"}
+    assert params["params"]["mu_k"] == pytest.approx(0.4012, abs=0.01)
+    assert params["params"]["mu_s"] == pytest.approx(0.8965, rel=0.05)
+    sp = summary["seed_spread"]["params"]["mu_k"]
+    assert set(sp) == {"n", "mean", "std", "min", "max", "best"} and sp["n"] == cfg.seeds
+    assert sp["min"] <= sp["best"] <= sp["max"]
+    assert summary["run_spread"]["params"]["alpha"]["n"] == 3
+    assert summary["refined"]["ssr"] <= min(s["ssr"] for s in seeds) + 1e-15
+    assert 0 < summary["refined_fit"]["e_pct"] < 10 and summary["refined_fit"]["r2_pct"] > 80
+
+
+def test_truth_lookup_is_tolerant_of_layout(tmp_path):
+    a = tmp_path / "a.json"
+    a.write_text(
+        json.dumps(
+            {
+                "run": 1,
+                "friction": {"law": "stribeck", "mu_s": 0.9, "mu_k": 0.4, "alpha": 1.0, "beta": 15.0},
+                "effects": [],
+            }
+        )
+    )
+    b = tmp_path / "b.json"
+    b.write_text(json.dumps({"params": {"stribeck": {"mu_s": 0.8, "mu_k": 0.4, "alpha": 1.0, "beta": 15.0}}}))
+    t = truth_friction([a, b])
+    assert t["params"]["mu_s"] == pytest.approx(0.85) and t["n_files"] == 2
+    assert _find_params({"x": 1}) is None
+    assert truth_friction([]) is None
+
+
+def test_consistency_of_the_paper():
+    paper = read_paper_table(REPO / "resources" / "paperA_table1.csv")
+    m20, _ = eq1_max([0.8965, 0.4012, 1.0803, 15.62])
+    assert m20 == pytest.approx(0.807, abs=1e-3)  # paper: 0.81 measured at 20 degC
+    # unit independence of the maximum: v -> c v with alpha, beta -> alpha/c, beta/c
+    m20b, _ = eq1_max([0.8965, 0.4012, 1.0803 / 3.6, 15.62 / 3.6])
+    assert m20b == pytest.approx(m20, abs=1e-6)
+    df, info = consistency(paper, 0.13, 0.43)
+    assert info["supported_velocity_reading"] == "sliding speed at friction radius [m/s]"
+    row = df[
+        (df["check"].str.startswith("max of eq"))
+        & (df["temperature"] == -20)
+        & df["reading"].str.contains("primary")
+    ]
+    assert not bool(row["holds"].iloc[0]) and float(row["value"].iloc[0]) == pytest.approx(0.477, abs=2e-3)
+    alt = info["beta_reading_mean_abs_max_error"]
+    assert alt["alternative"] < alt["primary"]
+
+
+@pytest.mark.workflow
+def test_identify_rules_on_planted_conditions(tmp_path):
+    """Run the identification rules on planted PRE_COND and truth files of campaign 'test'."""
+    conf = yaml.safe_load(TEST_CONFIG.read_text())
+    camp = conf["campaigns"]["test"]
+    n_runs, speed = camp["stops"]["runs"], camp["stops"]["speed"]
+    for t, theta in TRUTH.items():
+        make_condition(
+            tmp_path / f"results/test/preprocessed/T{t}/stop_v{speed}.nc",
+            theta,
+            runs=n_runs,
+            seed=int(t) + 50,
+        )
+        for r in range(1, n_runs + 1):
+            tp = tmp_path / f"results/test/truth/T{t}/stop_v{speed}/run{r}.json"
+            tp.parent.mkdir(parents=True, exist_ok=True)
+            tp.write_text(
+                json.dumps({"friction": dict(zip(["mu_k", "mu_s", "alpha", "beta"], theta, strict=True))})
+            )
+    rules = [
+        "identify_seed",
+        "identify_run",
+        "identify_de",
+        "identify_compare",
+        "identify_summary",
+        "identify_table1",
+        "identify_consistency",
+        "identify_fig8",
+        "identify_convergence",
+    ]
+    targets = [
+        "results/test/identify/T20/params.json",
+        "results/test/identify/T-20/params.json",
+        "results/test/tables/paperA_table1.csv",
+        "results/test/tables/paperA_consistency.csv",
+        "results/test/figures/paperA_fig8.png",
+        "results/test/figures/ga_convergence.png",
+    ]
+    run_snakemake(tmp_path, "--allowed-rules", *rules, "--", *targets)
+    for t in TRUTH:
+        p = json.loads((tmp_path / f"results/test/identify/T{t}/params.json").read_text())
+        assert p["model"] == "stribeck" and set(p["params"]) == {"mu_s", "mu_k", "alpha", "beta"}
+        assert p["params"]["mu_k"] == pytest.approx(TRUTH[t][0], abs=0.01)
+        for s in range(1, conf["identify"]["seeds"] + 1):
+            assert (tmp_path / f"results/test/identify/T{t}/seed{s}.json").exists()
+        for r in range(1, n_runs + 1):
+            assert (tmp_path / f"results/test/identify/T{t}/run{r}.json").exists()
+    tab = pd.read_csv(tmp_path / "results/test/tables/paperA_table1.csv")
+    assert len(tab) == 2 * 6
+    mu_s20 = tab[(tab.temperature == 20) & (tab.parameter == "mu_s")].iloc[0]
+    assert mu_s20["paper"] == 0.8965 and mu_s20["truth"] == 0.8965
+    assert mu_s20["ours_minus_truth"] == pytest.approx(mu_s20["ours"] - 0.8965)
+    assert (tmp_path / "results/test/tables/paperA_table1.md").read_text().startswith("## Paper A Table 1")
+    # determinism: a second build in another directory gives bit-identical JSON and tables
+    other = tmp_path / "again"
+    shutil.copytree(tmp_path / "results/test/preprocessed", other / "results/test/preprocessed")
+    shutil.copytree(tmp_path / "results/test/truth", other / "results/test/truth")
+    run_snakemake(other, "--allowed-rules", *rules, "--", *targets[:3])
+    for rel in ("identify/T20/params.json", "identify/T-20/summary.json", "tables/paperA_table1.csv"):
+        assert (tmp_path / "results/test" / rel).read_bytes() == (other / "results/test" / rel).read_bytes()
