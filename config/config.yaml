@@ -5,14 +5,48 @@
 # ----------------------------------------------------------------- campaigns
 campaigns:
   # Paper A's test programme (Wang et al. 2026, sec. 2.2) on the virtual rig.
+  # Every key and its justification: docs/virtual-rig.md (schema: workflow/schemas/campaign.schema.yaml).
   paper:
     source: synthetic
     seed: 20260611
-    temperatures:
+    sample_rate: 20000          # Hz, paper A sec. 2.1
+    record_disc_temperature: false
+    effects: []                 # no hidden effect: the paper's reproduction
+    temperatures:               # ground truth = paper A Table 1 (eq. 1, v = sliding speed in m/s)
       - ambient: 20
+        friction: {mu_s: 0.8965, mu_k: 0.4012, alpha: 1.0803, beta: 15.62}
       - ambient: -20
-    stops: {runs: 20, speed: 70, normal_force: 500}
+        friction: {mu_s: 0.8367, mu_k: 0.4223, alpha: 2.1402, beta: 2.3361}
+    stops: {runs: 20, speed: 70, normal_force: 500, end_speed: 0.5, max_duration: 60}
     drags: {runs: 3, speeds: [8, 30, 50], duration: 3.0, normal_force: 500}
+    rig:
+      friction_radius: 0.13     # m, paper A sec. 2.2
+      wheel_radius: 0.46        # m, 920 mm high-speed train wheel (rig speed = omega x this)
+      pads: 2
+      inertia: 25.0             # kg m2: 70 -> 0 km/h at 500 N in ~18-20 s
+      integration_rate: 80000   # Hz, internal step 12.5 us (4 steps per sample at 20 kHz)
+      table_size: 65536         # points per revolution (12.5 um along the friction track)
+      pad_tangential: {mass: 0.5, frequency: 950, damping_ratio: 0.05}
+      pad_normal: {mass: 0.5, frequency: 1450, damping_ratio: 0.03, contact_share: 0.85}
+      disc_mode: {mass: 3.0, frequency: 1750, damping_ratio: 0.005, friction_coupling: 0.115}
+      roughness: {rms: 3.0e-7, min_wavelength: 1.0e-4, max_wavelength: 0.05, exponent: -2.0}
+      friction_fluctuation: {rms: 0.02, min_wavelength: 5.0e-5, max_wavelength: 0.01, exponent: 0.0}
+      thermal: {heat_capacity: 1500.0, cooling: 15.0}
+    sensors:
+      antialias_cutoff: 0.4     # x sample_rate
+      antialias_order: 8
+      accelerometer: {noise: 0.01}
+      microphone: {noise: 0.0005, radiation: 0.0019}
+      torque: {noise: 0.5, bandwidth: 200.0}
+      normal_force: {noise: 1.0, bandwidth: 1000.0}
+      speed: {noise: 0.01}
+      disc_temperature: {noise: 0.1}
+    scatter:                    # calibrated: Stribeck fit e ~ 3-4 %, R2 ~ 94 % (docs/virtual-rig.md)
+      friction_run: 0.03
+      friction_drift: 0.025
+      friction_drift_time: 1.0
+      normal_force_run: 0.01
+      roughness_run: 0.1
 
 # ----------------------------------------------------------------- preprocess
 preprocess:

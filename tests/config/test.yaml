@@ -5,12 +5,16 @@
 # ----------------------------------------------------------------- campaigns
 campaigns:
   # Paper A's test programme (Wang et al. 2026, sec. 2.2) on the virtual rig.
+  # Small and fast: full 70 km/h stops, sampled at 5 kHz; other rig keys take the schema defaults.
   test:
     source: synthetic
     seed: 20260611
+    sample_rate: 5000
     temperatures:
       - ambient: 20
+        friction: {mu_s: 0.8965, mu_k: 0.4012, alpha: 1.0803, beta: 15.62}
       - ambient: -20
+        friction: {mu_s: 0.8367, mu_k: 0.4223, alpha: 2.1402, beta: 2.3361}
     stops: {runs: 3, speed: 70, normal_force: 500}
     drags: {runs: 2, speeds: [8, 30], duration: 1.0, normal_force: 500}
 

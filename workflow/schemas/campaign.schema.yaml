@@ -1,37 +1,215 @@
 $schema: "https://json-schema.org/draft/2020-12/schema"
-description: one campaign, either virtual-rig (synthetic) or a directory of rig files
+description: >
+  One campaign, the unit of input data: either a directory of brakefiv-rig/1 files
+  (source: files) or the virtual rig (source: synthetic). Every key of the virtual rig is
+  explained, with its justification, in docs/virtual-rig.md; defaults below are those of
+  config/config.yaml (campaign `paper`).
 type: object
 required: [source]
-oneOf:
-  - properties:
-      source: {const: files}
-      path: {type: string, minLength: 1, description: directory read recursively for *.nc}
-    required: [source, path]
+properties:
+  source: {enum: [files, synthetic], description: "where the runs come from"}
+$defs:
+  positive: {type: number, exclusiveMinimum: 0}
+  nonnegative: {type: number, minimum: 0}
+  track:
+    type: object
     additionalProperties: false
-  - properties:
-      source: {const: synthetic}
-      seed: {type: integer, minimum: 0}
-      temperatures:
-        type: array
-        minItems: 1
-        items:
+    properties:
+      rms: {type: number, minimum: 0, description: "rms of the track (m for roughness, 1 for friction)"}
+      min_wavelength: {type: number, exclusiveMinimum: 0, description: "shortest wavelength on the track [m]"}
+      max_wavelength: {type: number, exclusiveMinimum: 0, description: "longest wavelength on the track [m]"}
+      exponent: {type: number, minimum: -4, maximum: 2, description: "PSD ~ k^exponent (k wavenumber)"}
+    required: [rms, min_wavelength, max_wavelength, exponent]
+if:
+  properties: {source: {const: files}}
+then:
+  additionalProperties: false
+  required: [source, path]
+  properties:
+    source: {const: files}
+    path: {type: string, minLength: 1, description: "directory read recursively for *.nc (brakefiv-rig/1)"}
+else:
+  additionalProperties: false
+  required: [source, seed, temperatures, stops, drags]
+  properties:
+    source: {const: synthetic}
+    seed: {type: integer, minimum: 0, description: "campaign seed of brakefiv.seeds.rng"}
+    sample_rate:
+      type: number
+      exclusiveMinimum: 0
+      maximum: 200000
+      default: 20000
+      description: "data acquisition rate [Hz] (paper A: 20 kHz); rig.integration_rate must be a multiple"
+    record_disc_temperature:
+      type: boolean
+      default: false
+      description: "write the optional disc_temperature channel"
+    effects:
+      type: array
+      default: []
+      description: "switchable effects [{name: ..., <params>}] (docs/virtual-rig.md); empty = none"
+      items:
+        type: object
+        required: [name]
+        properties:
+          name:
+            enum: [viscous_friction, thermal_fade, friction_memory, pad_stiffness_temperature,
+                   disc_runout, sensor_hum]
+        additionalProperties: {type: number}
+    temperatures:
+      type: array
+      minItems: 1
+      items:
+        type: object
+        additionalProperties: false
+        required: [ambient, friction]
+        properties:
+          ambient: {type: number, minimum: -60, maximum: 60, description: "ambient temperature [degC]"}
+          friction:
+            type: object
+            description: "ground-truth Stribeck law, paper A eq. (1); v = sliding speed [m/s]"
+            additionalProperties: false
+            required: [mu_s, mu_k, alpha, beta]
+            properties:
+              mu_s: {type: number, exclusiveMinimum: 0, maximum: 2}
+              mu_k: {type: number, exclusiveMinimum: 0, maximum: 2}
+              alpha: {type: number, minimum: 0, maximum: 100, description: "decay factor [s/m]"}
+              beta: {type: number, exclusiveMinimum: 0, maximum: 1000, description: "smoothing factor [s/m]"}
+    stops:
+      type: object
+      additionalProperties: false
+      required: [runs, speed, normal_force]
+      properties:
+        runs: {type: integer, minimum: 0, description: "stops per temperature"}
+        speed: {type: number, exclusiveMinimum: 0, maximum: 400, description: "initial speed [km/h]"}
+        normal_force: {type: number, exclusiveMinimum: 0, description: "clamp force per pad [N]"}
+        end_speed: {type: number, exclusiveMinimum: 0, default: 0.5, description: "record ends below [km/h]"}
+        max_duration: {type: number, exclusiveMinimum: 0, default: 60, description: "longest stop [s]"}
+    drags:
+      type: object
+      additionalProperties: false
+      required: [runs, speeds, duration, normal_force]
+      properties:
+        runs: {type: integer, minimum: 0, description: "drag runs per speed and temperature"}
+        speeds:
+          type: array
+          items: {type: number, exclusiveMinimum: 0, maximum: 400}
+          description: "held speeds [km/h]"
+        duration: {type: number, exclusiveMinimum: 0, maximum: 600, description: "length of a drag run [s]"}
+        normal_force: {type: number, exclusiveMinimum: 0, description: "clamp force per pad [N]"}
+    rig:
+      type: object
+      default: {}
+      additionalProperties: false
+      description: "mechanics of the virtual bench (docs/virtual-rig.md)"
+      properties:
+        friction_radius: {type: number, exclusiveMinimum: 0, default: 0.13, description: "[m] paper A"}
+        wheel_radius: {type: number, exclusiveMinimum: 0, default: 0.46, description: "[m] speed = omega x this"}
+        pads: {type: integer, const: 2, default: 2, description: "two opposed pads"}
+        inertia: {type: number, exclusiveMinimum: 0, default: 25.0, description: "disc + flywheel [kg m2]"}
+        integration_rate: {type: number, exclusiveMinimum: 0, default: 80000, description: "internal rate [Hz]"}
+        table_size: {type: integer, minimum: 1024, maximum: 4194304, default: 65536,
+                     description: "points per revolution of the surface tables"}
+        pad_tangential:
           type: object
-          required: [ambient]
+          default: {}
+          additionalProperties: false
           properties:
-            ambient: {type: number, minimum: -60, maximum: 60}
-      stops:
-        type: object
-        required: [runs, speed, normal_force]
-        properties:
-          runs: {type: integer, minimum: 0}
-          speed: {type: number, exclusiveMinimum: 0}
-          normal_force: {type: number, exclusiveMinimum: 0}
-      drags:
-        type: object
-        required: [runs, speeds, duration, normal_force]
-        properties:
-          runs: {type: integer, minimum: 0}
-          speeds: {type: array, items: {type: number, exclusiveMinimum: 0}}
-          duration: {type: number, exclusiveMinimum: 0}
-          normal_force: {type: number, exclusiveMinimum: 0}
-    required: [source, seed, temperatures, stops, drags]
+            mass: {type: number, exclusiveMinimum: 0, default: 0.5, description: "[kg]"}
+            frequency: {type: number, exclusiveMinimum: 0, default: 950, description: "[Hz]"}
+            damping_ratio: {type: number, minimum: 0, maximum: 1, default: 0.05}
+        pad_normal:
+          type: object
+          default: {}
+          additionalProperties: false
+          properties:
+            mass: {type: number, exclusiveMinimum: 0, default: 0.5, description: "[kg]"}
+            frequency: {type: number, exclusiveMinimum: 0, default: 1450, description: "[Hz]"}
+            damping_ratio: {type: number, minimum: 0, maximum: 1, default: 0.03}
+            contact_share: {type: number, exclusiveMinimum: 0, maximum: 1, default: 0.85,
+                            description: "contact stiffness / total normal stiffness"}
+        disc_mode:
+          type: object
+          default: {}
+          additionalProperties: false
+          properties:
+            mass: {type: number, exclusiveMinimum: 0, default: 3.0, description: "modal mass [kg]"}
+            frequency: {type: number, exclusiveMinimum: 0, default: 1750, description: "[Hz]"}
+            damping_ratio: {type: number, minimum: 0, maximum: 1, default: 0.005}
+            friction_coupling: {type: number, minimum: 0, maximum: 1, default: 0.115,
+                                description: "half disc thickness / friction radius"}
+        roughness:
+          $ref: "#/$defs/track"
+          default: {rms: 3.0e-7, min_wavelength: 1.0e-4, max_wavelength: 0.05, exponent: -2.0}
+        friction_fluctuation:
+          $ref: "#/$defs/track"
+          default: {rms: 0.02, min_wavelength: 5.0e-5, max_wavelength: 0.01, exponent: 0.0}
+        thermal:
+          type: object
+          default: {}
+          additionalProperties: false
+          properties:
+            heat_capacity: {type: number, exclusiveMinimum: 0, default: 1500.0, description: "[J/K]"}
+            cooling: {type: number, minimum: 0, default: 15.0, description: "[W/K]"}
+    sensors:
+      type: object
+      default: {}
+      additionalProperties: false
+      properties:
+        antialias_cutoff: {type: number, exclusiveMinimum: 0, maximum: 0.5, default: 0.4,
+                           description: "anti-alias cutoff / sample_rate"}
+        antialias_order: {type: integer, minimum: 1, maximum: 16, default: 8}
+        accelerometer:
+          type: object
+          default: {}
+          additionalProperties: false
+          properties:
+            noise: {type: number, minimum: 0, default: 0.01, description: "rms [m s-2]"}
+        microphone:
+          type: object
+          default: {}
+          additionalProperties: false
+          properties:
+            noise: {type: number, minimum: 0, default: 0.0005, description: "rms [Pa]"}
+            radiation: {type: number, minimum: 0, default: 0.0019, description: "[Pa per m s-2]"}
+        torque:
+          type: object
+          default: {}
+          additionalProperties: false
+          properties:
+            noise: {type: number, minimum: 0, default: 0.5, description: "rms [N m]"}
+            bandwidth: {type: number, exclusiveMinimum: 0, default: 200.0, description: "[Hz]"}
+        normal_force:
+          type: object
+          default: {}
+          additionalProperties: false
+          properties:
+            noise: {type: number, minimum: 0, default: 1.0, description: "rms [N]"}
+            bandwidth: {type: number, exclusiveMinimum: 0, default: 1000.0, description: "[Hz]"}
+        speed:
+          type: object
+          default: {}
+          additionalProperties: false
+          properties:
+            noise: {type: number, minimum: 0, default: 0.01, description: "rms [km/h]"}
+        disc_temperature:
+          type: object
+          default: {}
+          additionalProperties: false
+          properties:
+            noise: {type: number, minimum: 0, default: 0.1, description: "rms [K]"}
+    scatter:
+      type: object
+      default: {}
+      additionalProperties: false
+      description: "run-to-run variation, calibrated to the paper's fit measures"
+      properties:
+        friction_run: {type: number, minimum: 0, maximum: 0.5, default: 0.03,
+                       description: "relative std of the per-run friction factor"}
+        friction_drift: {type: number, minimum: 0, maximum: 0.5, default: 0.025,
+                         description: "relative std of the slow friction drift in a run"}
+        friction_drift_time: {type: number, exclusiveMinimum: 0, default: 1.0, description: "[s]"}
+        normal_force_run: {type: number, minimum: 0, maximum: 0.5, default: 0.01,
+                           description: "relative std of the per-run clamp force"}
+        roughness_run: {type: number, minimum: 0, maximum: 2, default: 0.1,
+                        description: "log-std of the per-run excitation level"}
