@@ -101,7 +101,73 @@ identify:
     rise_factor: 1.5          # "near 30 km/h" = within 20-45 km/h
 
 # ----------------------------------------------------------------- simulate
-simulate: {}
+# Paper A sec. 4 brake dynamics (docs/brake-model.md). Train parameters: a high-speed
+# trailer axle with three axle-mounted discs; reference [36] of paper A is not available,
+# so each value is a plausible choice with its reason.
+simulate:
+  train:
+    rolling_radius: 0.46        # R0 [m]: new 920 mm high-speed wheel
+    axle_load: 14000.0          # W/g [kg]: ~14 t per axle of a trailer car (W = 137 kN)
+    discs: 3                    # three axle-mounted discs (paper A: equivalent disc 3 Jd)
+    disc_inertia: 7.5           # Jd [kg m2] per disc: 640 mm forged-steel disc, 5-10 kg m2
+    wheelset_inertia: 100.0     # Jw [kg m2]: two wheels + axle of a high-speed wheelset
+    pad_mass: 12.0              # m [kg]: pad pair + calliper share, 7-17 kg
+    pad_stiffness: 1.0e+7        # k1 [N/m]: calliper tangential stiffness, pad mode ~145 Hz
+    pad_damping: 440.0          # c1 [N s/m]: 2 % of critical (2*0.02*sqrt(k1 m))
+    torsional_stiffness: 2.0e+6  # k2 [N m/rad]: disc hub on axle seat, torsion mode ~50 Hz
+    torsional_damping: 240.0    # c2 [N m s/rad]: 2 % of critical on the reduced inertia
+    friction_radius: 0.245      # r [m]: mean pad radius on a 640 mm disc
+    clamp_force: 12000.0        # Fb [N] per pad face: service brake, 10-25 kN
+    adhesion:
+      mu_m: 0.25                # peak adhesion: dry rail 0.2-0.3
+      s_m: 0.02                 # critical slip: peak at 1-3 % creep
+      k_mu: -0.1                # falling slope of the sliding regime (mu_a(1) = 0.15)
+      branch: adhesion          # mean slip on the stable (s0 <= s_m) root of T_g(s0) = braking torque
+  # Rig configuration (Fig. 11): r, wheel_radius, pads and Fb come from the rig files'
+  # attributes; these are the rig's remaining mechanical parameters.
+  rig:
+    pad_mass: 1.5               # [kg]: 793 mm2 x 17 mm pad specimen + holder and loading arm share
+    pad_stiffness: 2.0e+6        # [N/m]: holder tangential stiffness, pad mode ~180 Hz
+    pad_damping: 70.0           # [N s/m]: 2 % of critical
+    disc_inertia: 0.3           # [kg m2]: 320 x 30 mm steel disc (0.24) plus hub
+    flywheel_inertia: 30.0      # [kg m2]: a 70 -> 0 km/h stop at 500 N lasts ~20 s (issue 2)
+    shaft_stiffness: 5.0e+4      # [N m/rad]: disc-flywheel shaft and coupling, mode ~65 Hz
+    shaft_damping: 5.0          # [N m s/rad]: ~2 % of critical
+  numerics:
+    rtol: 1.0e-6                # Dormand-Prince 5(4) relative tolerance
+    atol: 1.0e-6                # absolute tolerance [m/s, rad/s]; x 1e-3 s for z and q
+    max_step: 1.0e-4            # largest step [s]
+    output_step: 1.0e-4         # output sampling [s] (10 kHz)
+  constant:
+    high_speed: 30              # [km/h] Figs 12-13
+    low_speed: 8                # [km/h] Figs 14-15
+    duration: 2.0               # [s] per run
+    discard: 1.0                # [s] transient dropped before RMS / amplitudes
+    perturbation: 1.0e-3        # [m/s] initial pad velocity offset from steady sliding
+    stick_tolerance: 0.01       # stick when |v_r| < 1 % of the mean sliding speed
+  stop:
+    end_speed: 1.0              # [km/h] the stop simulation ends here
+    max_duration: 120.0         # [s] safety limit
+    output_step: 2.0e-4         # [s] output sampling of the 70 -> 0 stop (5 kHz)
+  sweep:
+    start: -40                  # [degC] the rig's range (paper A sec. 2.1)
+    stop: 20
+    step: 5
+    extrapolation: linear       # beyond the identified temperatures (flagged): linear | constant
+    space: {mu_s: linear, mu_k: linear, alpha: log, beta: log}
+  stability:
+    speeds: {start: 2.0, stop: 60.0, num: 59}      # [km/h]
+    slopes: {start: -0.5, stop: 0.1, num: 61}      # friction slope d mu/d v_r [s/m]
+    dampings: {start: 0.0, stop: 3000.0, num: 61}  # pad damping c1 [N s/m]
+    map_speed: 8                # [km/h] operating point of the slope x damping map
+  bifurcation:
+    speeds: {start: 2.0, stop: 40.0, num: 39}      # [km/h]
+    duration: 2.0               # [s]
+    discard: 1.0                # [s]
+  claims:
+    low_speed_threshold: 30     # [km/h] paper A: vibration rises below ~30 km/h
+    jump_ratio: 2.0             # "sudden increase": low-speed RMS > 2 x high-speed RMS
+    rmse_threshold: 10.0        # [%] "favourable credibility" (paper A: 6-8 %)
 
 # ----------------------------------------------------------------- paperB
 # Paper B (Hassan et al. 2016), campaign independent: results/paperB/ (docs/greens-function.md).

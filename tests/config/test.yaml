@@ -71,7 +71,55 @@ identify:
     rise_factor: 1.5          # "near 30 km/h" = within 20-45 km/h
 
 # ----------------------------------------------------------------- simulate
-simulate: {}
+# Same model parameters as config/config.yaml; short runs and coarse grids.
+simulate:
+  train:
+    rolling_radius: 0.46
+    axle_load: 14000.0
+    discs: 3
+    disc_inertia: 7.5
+    wheelset_inertia: 100.0
+    pad_mass: 12.0
+    pad_stiffness: 1.0e+7
+    pad_damping: 440.0
+    torsional_stiffness: 2.0e+6
+    torsional_damping: 240.0
+    friction_radius: 0.245
+    clamp_force: 12000.0
+    adhesion: {mu_m: 0.25, s_m: 0.02, k_mu: -0.1, branch: adhesion}
+  rig:
+    pad_mass: 1.5
+    pad_stiffness: 2.0e+6
+    pad_damping: 70.0
+    disc_inertia: 0.3
+    flywheel_inertia: 30.0
+    shaft_stiffness: 5.0e+4
+    shaft_damping: 5.0
+  numerics: {rtol: 1.0e-6, atol: 1.0e-6, max_step: 1.0e-4, output_step: 1.0e-4}
+  constant:
+    high_speed: 30
+    low_speed: 8
+    duration: 0.6
+    discard: 0.3
+    perturbation: 1.0e-3
+    stick_tolerance: 0.01
+  stop: {end_speed: 1.0, max_duration: 120.0, output_step: 5.0e-4}
+  sweep:
+    start: -40
+    stop: 20
+    step: 20
+    extrapolation: linear
+    space: {mu_s: linear, mu_k: linear, alpha: log, beta: log}
+  stability:
+    speeds: {start: 2.0, stop: 60.0, num: 12}
+    slopes: {start: -0.5, stop: 0.1, num: 13}
+    dampings: {start: 0.0, stop: 3000.0, num: 11}
+    map_speed: 8
+  bifurcation:
+    speeds: {start: 2.0, stop: 40.0, num: 6}
+    duration: 0.6
+    discard: 0.3
+  claims: {low_speed_threshold: 30, jump_ratio: 2.0, rmse_threshold: 10.0}
 
 # ----------------------------------------------------------------- paperB
 # Paper B, cheap: short signals, few modes, few random draws (full settings: config/config.yaml).

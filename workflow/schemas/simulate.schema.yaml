@@ -1,3 +1,132 @@
 $schema: "https://json-schema.org/draft/2020-12/schema"
-description: section 'simulate' of the config (placeholder, to be specified by its stage)
+description: >
+  section 'simulate' of the config: paper A brake dynamics (Wang et al. 2026, sec. 4).
+  See docs/brake-model.md for the model and the reasons for each parameter.
 type: object
+additionalProperties: false
+required: [train, rig, numerics, constant, stop, sweep, stability, bifurcation, claims]
+$defs:
+  pos: {type: number, exclusiveMinimum: 0}
+  nonneg: {type: number, minimum: 0}
+  grid:
+    type: object
+    additionalProperties: false
+    required: [start, stop, num]
+    properties:
+      start: {type: number}
+      stop: {type: number}
+      num: {type: integer, minimum: 2, maximum: 2000}
+properties:
+  train:
+    description: train configuration (three axle-mounted discs, wheel-rail adhesion)
+    type: object
+    additionalProperties: false
+    required: [rolling_radius, axle_load, discs, disc_inertia, wheelset_inertia, pad_mass, pad_stiffness,
+               pad_damping, torsional_stiffness, torsional_damping, friction_radius, clamp_force, adhesion]
+    properties:
+      rolling_radius: {$ref: "#/$defs/pos", maximum: 1.0, description: "wheel rolling radius R0 [m]"}
+      axle_load: {$ref: "#/$defs/pos", maximum: 40000, description: "axle load as mass [kg]; W = axle_load * g"}
+      discs: {type: integer, minimum: 1, maximum: 4, description: "axle-mounted discs (2 pad faces each)"}
+      disc_inertia: {$ref: "#/$defs/pos", description: "moment of inertia of one disc Jd [kg m2]"}
+      wheelset_inertia: {$ref: "#/$defs/pos", description: "wheelset moment of inertia Jw [kg m2]"}
+      pad_mass: {$ref: "#/$defs/pos", description: "pad-calliper equivalent mass m [kg]"}
+      pad_stiffness: {$ref: "#/$defs/pos", description: "pad tangential stiffness k1 [N/m]"}
+      pad_damping: {$ref: "#/$defs/nonneg", description: "pad tangential damping c1 [N s/m]"}
+      torsional_stiffness: {$ref: "#/$defs/pos", description: "disc-wheelset torsional stiffness k2 [N m/rad]"}
+      torsional_damping: {$ref: "#/$defs/nonneg", description: "disc-wheelset torsional damping c2 [N m s/rad]"}
+      friction_radius: {$ref: "#/$defs/pos", maximum: 1.0, description: "friction radius r [m]"}
+      clamp_force: {$ref: "#/$defs/pos", description: "clamp force per pad face Fb [N]"}
+      adhesion:
+        type: object
+        additionalProperties: false
+        required: [mu_m, s_m, k_mu, branch]
+        properties:
+          mu_m: {type: number, exclusiveMinimum: 0, maximum: 1, description: "peak adhesion coefficient"}
+          s_m: {type: number, exclusiveMinimum: 0, exclusiveMaximum: 1, description: "critical slip ratio"}
+          k_mu: {type: number, maximum: 0, minimum: -1, description: "slope of the sliding regime (<= 0)"}
+          branch: {enum: [adhesion, sliding], description: "root of T_g(s0) = braking torque used as mean slip"}
+  rig:
+    description: rig configuration (no wheel-rail contact); geometry and force come from the rig files
+    type: object
+    additionalProperties: false
+    required: [pad_mass, pad_stiffness, pad_damping, disc_inertia, flywheel_inertia, shaft_stiffness, shaft_damping]
+    properties:
+      pad_mass: {$ref: "#/$defs/pos", description: "[kg]"}
+      pad_stiffness: {$ref: "#/$defs/pos", description: "[N/m]"}
+      pad_damping: {$ref: "#/$defs/nonneg", description: "[N s/m]"}
+      disc_inertia: {$ref: "#/$defs/pos", description: "[kg m2]"}
+      flywheel_inertia: {$ref: "#/$defs/pos", description: "[kg m2] inertia behind the shaft"}
+      shaft_stiffness: {$ref: "#/$defs/pos", description: "[N m/rad]"}
+      shaft_damping: {$ref: "#/$defs/nonneg", description: "[N m s/rad]"}
+  numerics:
+    description: Dormand-Prince 5(4) integrator settings
+    type: object
+    additionalProperties: false
+    required: [rtol, atol, max_step, output_step]
+    properties:
+      rtol: {type: number, exclusiveMinimum: 0, maximum: 0.01}
+      atol: {type: number, exclusiveMinimum: 0, maximum: 0.01}
+      max_step: {type: number, exclusiveMinimum: 0, maximum: 0.01, description: "[s]"}
+      output_step: {type: number, exclusiveMinimum: 0, maximum: 0.01, description: "[s]"}
+  constant:
+    type: object
+    additionalProperties: false
+    required: [high_speed, low_speed, duration, discard, perturbation, stick_tolerance]
+    properties:
+      high_speed: {type: number, exclusiveMinimum: 0, maximum: 400, description: "[km/h] Figs 12-13"}
+      low_speed: {type: number, exclusiveMinimum: 0, maximum: 400, description: "[km/h] Figs 14-15"}
+      duration: {type: number, exclusiveMinimum: 0, maximum: 60, description: "[s]"}
+      discard: {type: number, minimum: 0, description: "[s] transient before the analysis window"}
+      perturbation: {type: number, minimum: 0, maximum: 1, description: "[m/s] initial pad velocity offset"}
+      stick_tolerance: {type: number, exclusiveMinimum: 0, maximum: 0.5, description: "fraction of v_r0"}
+  stop:
+    type: object
+    additionalProperties: false
+    required: [end_speed, max_duration, output_step]
+    properties:
+      end_speed: {type: number, exclusiveMinimum: 0, description: "[km/h]"}
+      max_duration: {type: number, exclusiveMinimum: 0, maximum: 600, description: "[s]"}
+      output_step: {type: number, exclusiveMinimum: 0, maximum: 0.01, description: "[s]"}
+  sweep:
+    type: object
+    additionalProperties: false
+    required: [start, stop, step, extrapolation, space]
+    properties:
+      start: {type: number, minimum: -80, maximum: 80, description: "[degC]"}
+      stop: {type: number, minimum: -80, maximum: 80, description: "[degC]"}
+      step: {type: number, exclusiveMinimum: 0, description: "[degC]"}
+      extrapolation: {enum: [linear, constant]}
+      space:
+        type: object
+        additionalProperties: false
+        required: [mu_s, mu_k, alpha, beta]
+        properties:
+          mu_s: {enum: [linear, log]}
+          mu_k: {enum: [linear, log]}
+          alpha: {enum: [linear, log]}
+          beta: {enum: [linear, log]}
+  stability:
+    type: object
+    additionalProperties: false
+    required: [speeds, slopes, dampings, map_speed]
+    properties:
+      speeds: {$ref: "#/$defs/grid", description: "[km/h]"}
+      slopes: {$ref: "#/$defs/grid", description: "[s/m]"}
+      dampings: {$ref: "#/$defs/grid", description: "[N s/m]"}
+      map_speed: {type: number, exclusiveMinimum: 0, description: "[km/h]"}
+  bifurcation:
+    type: object
+    additionalProperties: false
+    required: [speeds, duration, discard]
+    properties:
+      speeds: {$ref: "#/$defs/grid", description: "[km/h]"}
+      duration: {type: number, exclusiveMinimum: 0, maximum: 60}
+      discard: {type: number, minimum: 0}
+  claims:
+    type: object
+    additionalProperties: false
+    required: [low_speed_threshold, jump_ratio, rmse_threshold]
+    properties:
+      low_speed_threshold: {type: number, exclusiveMinimum: 0, description: "[km/h]"}
+      jump_ratio: {type: number, exclusiveMinimum: 1}
+      rmse_threshold: {type: number, exclusiveMinimum: 0, description: "[%]"}

@@ -1,0 +1,264 @@
+"""Figures of paper A sec. 4 (Figs 10-15), the stability map and the bifurcation diagram.
+
+Each function takes already-computed datasets and returns a matplotlib Figure; the
+rule scripts save it with :func:`brakefiv.figures.style.save_figure`.
+"""
+
+from __future__ import annotations
+
+from typing import Any
+
+import numpy as np
+import xarray as xr
+
+from brakefiv.figures.style import plt, temperature_colour
+from brakefiv.simulate import adhesion as adh
+
+
+def fig10_adhesion(mu_m: float, s_m: float, k_mu: float) -> Any:
+    """Wheel-rail adhesion characteristic mu_a(s) (paper A Fig. 10, eq. 13)."""
+    s = np.linspace(0.0, 1.0, 2001)
+    s = np.union1d(s, [s_m])
+    mu = adh.adhesion_coefficient(s, mu_m, s_m, k_mu)
+    fig, ax = plt.subplots(figsize=(5, 3.5))
+    ax.plot(s, mu, "k-")
+    ax.plot([s_m], [mu_m], "ro")
+    ax.annotate(f"A (s_m={s_m:g}, mu_m={mu_m:g})", (s_m, mu_m), textcoords="offset points", xytext=(8, 6))
+    ax.set_xscale("symlog", linthresh=s_m)
+    ax.set_xlabel("slip ratio s [1] (linear below s_m, log above)")
+    ax.set_ylabel("adhesion coefficient mu_a [1]")
+    ax.set_title("Wheel-rail adhesion law (O-A adhesion, A-B sliding)")
+    return fig
+
+
+def fig11_stop(stops: dict[float, xr.Dataset]) -> Any:
+    """Simulated vs measured RMS pad tangential acceleration against speed (Fig. 11)."""
+    temps = sorted(stops)
+    fig, axes = plt.subplots(len(temps), 1, figsize=(6.5, 3.0 * len(temps)), squeeze=False)
+    for ax, t in zip(axes[:, 0], temps, strict=True):
+        ds = stops[t]
+        vb = ds["speed_bin"].values
+        ax.errorbar(
+            vb,
+            ds["rms_acc_tangential_exp"].values,
+            yerr=ds["rms_acc_tangential_exp_std"].values,
+            fmt="o-",
+            ms=3,
+            color="0.4",
+            label="rig, measured (mean +- std over runs)",
+        )
+        ax.plot(
+            vb,
+            ds["rms_acc_tangential_sim"].values,
+            "s-",
+            ms=3,
+            color=temperature_colour(t),
+            label="model, rig configuration",
+        )
+        ax.set_title(f"{t:g} degC: range-normalised RMSE {ds.attrs['nrmse_range_percent']:.3g} %")
+        ax.set_xlabel("speed [km/h]")
+        ax.set_ylabel("RMS pad tangential acc. [m s-2]")
+        ax.set_xlim(vb.max() + 1, 0)
+        ax.legend(fontsize=7)
+    fig.tight_layout()
+    return fig
+
+
+def fig_time_signals(
+    runs: dict[float, xr.Dataset], variable: str, ylabel: str, title: str, window: float = 0.2
+) -> Any:
+    """Time signals of one variable at each temperature (Figs 12 and 14)."""
+    temps = sorted(runs)
+    fig, axes = plt.subplots(len(temps), 1, figsize=(6.5, 2.4 * len(temps)), squeeze=False, sharex=True)
+    for ax, t in zip(axes[:, 0], temps, strict=True):
+        ds = runs[t]
+        tt = ds["time"].values
+        sel = tt >= tt[-1] - window
+        ax.plot(tt[sel], ds[variable].values[sel], color=temperature_colour(t), lw=0.8)
+        ax.set_ylabel(ylabel)
+        ax.set_title(f"{t:g} degC", fontsize=8)
+    axes[-1, 0].set_xlabel("time [s]")
+    fig.suptitle(title)
+    fig.tight_layout()
+    return fig
+
+
+def fig14_stick_slip(runs: dict[float, xr.Dataset], window: float = 0.2) -> Any:
+    """Pad velocity and disc surface speed at low speed: stick-slip (Fig. 14)."""
+    temps = sorted(runs)
+    fig, axes = plt.subplots(len(temps), 1, figsize=(6.5, 2.4 * len(temps)), squeeze=False, sharex=True)
+    for ax, t in zip(axes[:, 0], temps, strict=True):
+        ds = runs[t]
+        tt = ds["time"].values
+        sel = tt >= tt[-1] - window
+        zd = ds["pad_velocity"].values[sel]
+        vdisc = zd + ds["sliding_speed"].values[sel]
+        ax.plot(tt[sel], zd, color=temperature_colour(t), lw=0.8, label="pad velocity dz/dt")
+        ax.plot(tt[sel], vdisc, "k--", lw=0.6, label="disc surface speed (omega0 + dtheta1/dt) r")
+        ax.set_ylabel("velocity [m s-1]")
+        ax.set_title(
+            f"{t:g} degC: sliding-velocity amplitude {ds.attrs['slide_amplitude']:.3g} m/s, "
+            f"stick fraction {ds.attrs['stick_fraction']:.2f}",
+            fontsize=8,
+        )
+        ax.legend(fontsize=6, loc="lower right")
+    axes[-1, 0].set_xlabel("time [s]")
+    fig.suptitle(f"Pad tangential velocity at {float(runs[temps[0]].attrs['speed']):g} km/h")
+    fig.tight_layout()
+    return fig
+
+
+def fig_rms_vs_temperature(sweep: xr.Dataset, speed: float, constant: dict[float, xr.Dataset]) -> Any:
+    """RMS of pad, disc and wheelset accelerations against temperature (Figs 13, 15)."""
+    sw = sweep.sel(speed=speed)
+    t = sw["temperature"].values
+    ext = sw["extrapolated"].values.astype(bool)
+    fig, axes = plt.subplots(1, 3, figsize=(10, 3.2))
+    for ax, (name, label) in zip(
+        axes,
+        [
+            ("rms_pad", "pad tangential [m s-2]"),
+            ("rms_disc", "disc torsional [rad s-2]"),
+            ("rms_wheel", "wheelset torsional [rad s-2]"),
+        ],
+        strict=True,
+    ):
+        y = sw[name].values
+        ax.plot(t, y, "-", color="0.5", lw=1, label="sweep (interpolated friction)")
+        ax.plot(t[~ext], y[~ext], "o", color="k", ms=3, label="interpolated")
+        if ext.any():
+            ax.plot(t[ext], y[ext], "x", color="tab:orange", label="extrapolated friction")
+        for tt, ds in sorted(constant.items()):
+            ax.plot(
+                [tt],
+                [ds.attrs[name]],
+                "s",
+                color=temperature_colour(tt),
+                ms=7,
+                mfc="none",
+                label=f"identified {tt:g} degC",
+            )
+        ax.set_yscale("log")
+        ax.set_xlabel("ambient temperature [degC]")
+        ax.set_ylabel(f"RMS {label}")
+    axes[0].legend(fontsize=6)
+    fig.suptitle(f"RMS vibration of brake components at {speed:g} km/h")
+    fig.tight_layout()
+    return fig
+
+
+def fig_stability_map(st: xr.Dataset) -> Any:
+    """Largest real eigenvalue part: speed x temperature, and friction slope x damping."""
+    fig, axes = plt.subplots(1, 2, figsize=(10, 3.8))
+    g = st["growth_rate"]
+    lim = float(np.nanmax(np.abs(g.values))) or 1.0
+    im = axes[0].pcolormesh(
+        st["temperature"].values,
+        st["speed"].values,
+        g.values,
+        cmap="RdBu_r",
+        vmin=-lim,
+        vmax=lim,
+        shading="nearest",
+    )
+    axes[0].contour(st["temperature"].values, st["speed"].values, g.values, levels=[0.0], colors="k")
+    ext = st["extrapolated"].values.astype(bool)
+    tt = st["temperature"].values
+    if ext.any():
+        for x in tt[ext]:
+            axes[0].axvline(x, color="0.3", lw=0.3, ls=":")
+    axes[0].set_xlabel("ambient temperature [degC] (dotted: extrapolated friction)")
+    axes[0].set_ylabel("train speed [km/h]")
+    axes[0].set_title("max Re(lambda) [1/s]; black: stability boundary")
+    fig.colorbar(im, ax=axes[0])
+    h = st["growth_rate_slope_damping"]
+    lim2 = float(np.nanmax(np.abs(h.values))) or 1.0
+    im2 = axes[1].pcolormesh(
+        st["damping"].values,
+        st["slope"].values,
+        h.values,
+        cmap="RdBu_r",
+        vmin=-lim2,
+        vmax=lim2,
+        shading="nearest",
+    )
+    axes[1].contour(st["damping"].values, st["slope"].values, h.values, levels=[0.0], colors="k")
+    axes[1].set_xlabel("pad damping c1 [N s m-1]")
+    axes[1].set_ylabel("friction slope d mu / d v_r [s m-1]")
+    axes[1].set_title(f"at {st.attrs['slope_damping_speed']:g} km/h; max Re(lambda) [1/s]")
+    fig.colorbar(im2, ax=axes[1])
+    fig.tight_layout()
+    return fig
+
+
+def fig_bifurcation(bif: xr.Dataset) -> Any:
+    """Peak-to-peak pad velocity vs speed (nonlinear) with the linear stability boundary."""
+    fig, axes = plt.subplots(2, 1, figsize=(6.5, 6), sharex=True)
+    v = bif["speed"].values
+    for t in bif["temperature"].values:
+        c = temperature_colour(float(t))
+        b = bif.sel(temperature=t)
+        axes[0].plot(v, b["pad_velocity_max"].values, "^-", color=c, ms=3, label=f"{t:g} degC max")
+        axes[0].plot(v, b["pad_velocity_min"].values, "v--", color=c, ms=3, label=f"{t:g} degC min")
+        axes[1].plot(v, b["growth_rate"].values, "o-", color=c, ms=3, label=f"{t:g} degC")
+        unstable = b["growth_rate"].values > 0
+        if unstable.any():
+            axes[0].fill_between(
+                v, 0, 1, where=unstable, color=c, alpha=0.08, transform=axes[0].get_xaxis_transform()
+            )
+    axes[0].set_ylabel("pad velocity extremes [m s-1]")
+    axes[0].set_title("Nonlinear runs (shaded: linearly unstable speeds)")
+    axes[0].legend(fontsize=6, ncol=2)
+    axes[1].axhline(0, color="k", lw=0.8)
+    axes[1].set_yscale("symlog", linthresh=1.0)
+    axes[1].set_ylabel("max Re(lambda) [1/s]")
+    axes[1].set_xlabel("train speed [km/h]")
+    axes[1].legend(fontsize=7)
+    fig.tight_layout()
+    return fig
+
+
+def _open_by_temperature(paths: Any) -> dict[float, xr.Dataset]:
+    if isinstance(paths, str):
+        paths = [paths]
+    out = {}
+    for p in paths:
+        with xr.open_dataset(p) as ds:
+            ds.load()
+        out[float(ds.attrs["ambient_temperature"])] = ds
+    return out
+
+
+def _open(path: str) -> xr.Dataset:
+    with xr.open_dataset(path) as ds:
+        ds.load()
+    return ds
+
+
+def draw(figure: str, inputs: dict[str, Any], cfg: dict[str, Any], temps: list[float]) -> Any:
+    """Dispatch for the figure rules: ``figure`` is fig10 ... fig15, stability or bifurcation;
+    ``inputs`` maps the rule's named inputs to paths, ``cfg`` is the simulate config section."""
+    hi, lo = float(cfg["constant"]["high_speed"]), float(cfg["constant"]["low_speed"])
+    if figure == "fig10":
+        a = cfg["train"]["adhesion"]
+        return fig10_adhesion(a["mu_m"], a["s_m"], a["k_mu"])
+    if figure == "fig11":
+        return fig11_stop(_open_by_temperature(inputs["stops"]))
+    if figure == "fig12":
+        return fig_time_signals(
+            _open_by_temperature(inputs["high"]),
+            "pad_acceleration",
+            "pad acc. [m s-2]",
+            f"Pad tangential acceleration at {hi:g} km/h",
+        )
+    if figure == "fig13":
+        return fig_rms_vs_temperature(_open(inputs["sweep"]), hi, _open_by_temperature(inputs["high"]))
+    if figure == "fig14":
+        return fig14_stick_slip(_open_by_temperature(inputs["low"]))
+    if figure == "fig15":
+        return fig_rms_vs_temperature(_open(inputs["sweep"]), lo, _open_by_temperature(inputs["low"]))
+    if figure == "stability":
+        return fig_stability_map(_open(inputs["stability"]))
+    if figure == "bifurcation":
+        return fig_bifurcation(_open(inputs["bifurcation"]))
+    raise ValueError(f"unknown figure {figure!r}")

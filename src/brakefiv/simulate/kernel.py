@@ -1,0 +1,247 @@
+"""Compiled right-hand side and adaptive Dormand-Prince 5(4) integrator (numba).
+
+The state of the brake model (paper A eqs 6-11, see :mod:`brakefiv.simulate.model`)
+is ``y = [z, z', q, w1, w2, omega0]``:
+
+* ``z`` [m], ``z'`` [m/s]: pad tangential displacement and velocity;
+* ``q = theta1 - theta2`` [rad]: disc-wheelset twist; ``w1 = theta1'``, ``w2 = theta2'``
+  [rad/s]: fluctuating angular velocities of the equivalent disc and of the wheelset
+  (or rig flywheel), relative to the mean motion;
+* ``omega0`` [rad/s]: mean angular velocity of the disc (mean motion).
+
+Parameters travel as one float64 vector ``p`` (layout: the ``P_*`` indices below),
+built by :meth:`brakefiv.simulate.model.BrakeModel.to_array`. The pure-Python
+reference of the same equations is :func:`brakefiv.simulate.model.rhs_reference`;
+``tests/test_simulate_kernel.py`` ties the two together.
+
+Integrator: explicit embedded Runge-Kutta 5(4) of Dormand & Prince (FSAL), error
+control on ``max_i |err_i| / (atol_i + rtol |y_i|)`` with per-component absolute
+tolerances, step-size controller ``h *= clip(0.9 err^-1/5, 0.2, 5)``, step capped at
+``h_max``. Output on a uniform grid by cubic Hermite interpolation between accepted
+steps (4th order, consistent with the 5th-order solution). Accelerations at the
+output times are evaluated from the right-hand side.
+"""
+
+from __future__ import annotations
+
+import math
+
+import numba
+import numpy as np
+
+# ----------------------------------------------------------------- parameter layout
+P_M = 0  # pad-calliper mass m [kg]
+P_C1 = 1  # pad tangential damping c1 [N s/m]
+P_K1 = 2  # pad tangential stiffness k1 [N/m]
+P_J1 = 3  # equivalent disc inertia (n_discs * J_d) [kg m2]
+P_J2 = 4  # wheelset (train) or flywheel (rig) inertia [kg m2]
+P_C2 = 5  # disc-wheelset torsional damping c2 [N m s/rad]
+P_K2 = 6  # disc-wheelset torsional stiffness k2 [N m/rad]
+P_R = 7  # friction radius r [m]
+P_NF = 8  # number of pad faces on the discs (6 for three discs)
+P_FB = 9  # clamp force per pad face F_b [N]
+P_MUS = 10  # Stribeck mu_s
+P_MUK = 11  # Stribeck mu_k
+P_ALPHA = 12  # Stribeck alpha [s/m]
+P_BETA = 13  # Stribeck beta [s/m]
+P_ADH = 14  # 1: wheel-rail adhesion acts on the wheelset, 0: none
+P_MUM = 15  # peak adhesion mu_m
+P_SM = 16  # critical slip s_m
+P_KMU = 17  # sliding-regime slope k_mu
+P_W = 18  # axle load W [N]
+P_R0 = 19  # rolling radius R0 (train) / wheel radius (rig) [m]
+P_BRANCH = 20  # 0: adhesion-regime root s0 <= s_m, 1: sliding-regime root
+P_MODE = 21  # 0: constant mean speed, 1: free deceleration (exact inertia split)
+P_HELD = 22  # 1: wheelset/flywheel speed held by the drive (w2 = 0)
+P_OMEND = 23  # mode 1: stop when omega0 falls below this [rad/s]
+N_PARAMS = 24
+
+NSTATE = 6
+
+
+@numba.njit(cache=True)
+def _stribeck(v, mus, muk, alpha, beta):
+    return (muk + (mus - muk) * math.exp(-alpha * abs(v))) * math.tanh(beta * v)
+
+
+@numba.njit(cache=True)
+def _adh(s, mum, sm, kmu):
+    a = min(abs(s), 1.0)
+    if a <= sm:
+        mu = mum * a / sm
+    else:
+        mu = mum + kmu * (a - sm)
+    return mu if s >= 0.0 else -mu
+
+
+@numba.njit(cache=True)
+def _static_slip(demand, mum, sm, kmu, branch):
+    if demand > mum:
+        return sm
+    if branch < 0.5 or kmu >= 0.0:
+        return sm * demand / mum
+    s0 = sm + (demand - mum) / kmu
+    return min(s0, 1.0)
+
+
+@numba.njit(cache=True)
+def rhs(t, y, p, out):
+    """Right-hand side dy/dt of paper A eqs (6)-(11) and (17)-(18) (see module doc)."""
+    zd = y[1]
+    q = y[2]
+    w1 = y[3]
+    w2 = y[4]
+    om0 = y[5]
+    r = p[P_R]
+    fb = p[P_FB]
+    nf = p[P_NF]
+    vr = (om0 + w1) * r - zd
+    mu = _stribeck(vr, p[P_MUS], p[P_MUK], p[P_ALPHA], p[P_BETA])
+    ff = fb * mu
+    c2 = p[P_C2] * (w1 - w2) + p[P_K2] * q
+    out[0] = zd
+    out[1] = (ff - p[P_C1] * zd - p[P_K1] * y[0]) / p[P_M]
+    out[2] = w1 - w2
+    j1 = p[P_J1]
+    j2 = p[P_J2]
+    if p[P_MODE] > 0.5:
+        # free deceleration: omega0 carries the rigid-body rotation exactly
+        torque = nf * fb * r * mu
+        jt = j1 + j2
+        out[5] = -torque / jt
+        out[3] = (-torque * j2 / jt - c2) / j1
+        out[4] = (torque * j2 / jt + c2) / j2
+    else:
+        mu0 = _stribeck(om0 * r, p[P_MUS], p[P_MUK], p[P_ALPHA], p[P_BETA])
+        out[5] = 0.0
+        out[3] = (-nf * fb * r * (mu - mu0) - c2) / j1
+        tw = 0.0
+        if p[P_ADH] > 0.5 and om0 > 0.0:
+            wr = p[P_W] * p[P_R0]
+            demand = nf * fb * r * mu0 / wr
+            s0 = _static_slip(demand, p[P_MUM], p[P_SM], p[P_KMU], p[P_BRANCH])
+            s = s0 - (1.0 - s0) * w2 / om0
+            tw = (_adh(s, p[P_MUM], p[P_SM], p[P_KMU]) - _adh(s0, p[P_MUM], p[P_SM], p[P_KMU])) * wr
+        if p[P_HELD] > 0.5:
+            out[4] = 0.0
+        else:
+            out[4] = (tw + c2) / j2
+
+
+# Dormand-Prince 5(4) tableau
+_C2, _C3, _C4, _C5 = 1.0 / 5.0, 3.0 / 10.0, 4.0 / 5.0, 8.0 / 9.0
+_A21 = 1.0 / 5.0
+_A31, _A32 = 3.0 / 40.0, 9.0 / 40.0
+_A41, _A42, _A43 = 44.0 / 45.0, -56.0 / 15.0, 32.0 / 9.0
+_A51, _A52, _A53, _A54 = 19372.0 / 6561.0, -25360.0 / 2187.0, 64448.0 / 6561.0, -212.0 / 729.0
+_A61, _A62, _A63, _A64, _A65 = (
+    9017.0 / 3168.0,
+    -355.0 / 33.0,
+    46732.0 / 5247.0,
+    49.0 / 176.0,
+    -5103.0 / 18656.0,
+)
+_B1, _B3, _B4, _B5, _B6 = 35.0 / 384.0, 500.0 / 1113.0, 125.0 / 192.0, -2187.0 / 6784.0, 11.0 / 84.0
+_E1, _E3, _E4, _E5, _E6, _E7 = (
+    71.0 / 57600.0,
+    -71.0 / 16695.0,
+    71.0 / 1920.0,
+    -17253.0 / 339200.0,
+    22.0 / 525.0,
+    -1.0 / 40.0,
+)
+
+
+@numba.njit(cache=True)
+def integrate(y0, p, t_end, dt_out, rtol, atol, h_max):
+    """Integrate from t = 0 to ``t_end`` [s]; return (t, y, dydt, n_steps, n_rejected).
+
+    ``atol`` is an array of absolute tolerances per state; output every ``dt_out`` [s].
+    In mode 1 (deceleration) integration ends early when omega0 < p[P_OMEND]; the
+    returned arrays are then truncated to the last output time reached.
+    """
+    n = y0.shape[0]
+    n_out = int(math.floor(t_end / dt_out + 1e-9)) + 1
+    tout = np.empty(n_out)
+    yout = np.empty((n_out, n))
+    fout = np.empty((n_out, n))
+    y = y0.copy()
+    f = np.empty(n)
+    rhs(0.0, y, p, f)
+    tout[0] = 0.0
+    yout[0] = y
+    fout[0] = f
+    k2 = np.empty(n)
+    k3 = np.empty(n)
+    k4 = np.empty(n)
+    k5 = np.empty(n)
+    k6 = np.empty(n)
+    k7 = np.empty(n)
+    yt = np.empty(n)
+    ynew = np.empty(n)
+    t = 0.0
+    h = min(h_max, dt_out)
+    i_out = 1
+    nsteps = 0
+    nrej = 0
+    stop = False
+    while i_out < n_out and not stop:
+        if t + h > t_end:
+            h = t_end - t
+        for i in range(n):
+            yt[i] = y[i] + h * _A21 * f[i]
+        rhs(t + _C2 * h, yt, p, k2)
+        for i in range(n):
+            yt[i] = y[i] + h * (_A31 * f[i] + _A32 * k2[i])
+        rhs(t + _C3 * h, yt, p, k3)
+        for i in range(n):
+            yt[i] = y[i] + h * (_A41 * f[i] + _A42 * k2[i] + _A43 * k3[i])
+        rhs(t + _C4 * h, yt, p, k4)
+        for i in range(n):
+            yt[i] = y[i] + h * (_A51 * f[i] + _A52 * k2[i] + _A53 * k3[i] + _A54 * k4[i])
+        rhs(t + _C5 * h, yt, p, k5)
+        for i in range(n):
+            yt[i] = y[i] + h * (_A61 * f[i] + _A62 * k2[i] + _A63 * k3[i] + _A64 * k4[i] + _A65 * k5[i])
+        rhs(t + h, yt, p, k6)
+        for i in range(n):
+            ynew[i] = y[i] + h * (_B1 * f[i] + _B3 * k3[i] + _B4 * k4[i] + _B5 * k5[i] + _B6 * k6[i])
+        rhs(t + h, ynew, p, k7)
+        err = 0.0
+        for i in range(n):
+            e = h * (_E1 * f[i] + _E3 * k3[i] + _E4 * k4[i] + _E5 * k5[i] + _E6 * k6[i] + _E7 * k7[i])
+            sc = atol[i] + rtol * max(abs(y[i]), abs(ynew[i]))
+            e = abs(e) / sc
+            if e > err:
+                err = e
+        if err <= 1.0:
+            tn = t + h
+            # dense output on the uniform grid: cubic Hermite on [t, tn]
+            while i_out < n_out and i_out * dt_out <= tn + 1e-12:
+                to = i_out * dt_out
+                th = (to - t) / h
+                h00 = (1.0 + 2.0 * th) * (1.0 - th) ** 2
+                h10 = th * (1.0 - th) ** 2
+                h01 = th * th * (3.0 - 2.0 * th)
+                h11 = th * th * (th - 1.0)
+                for i in range(n):
+                    yt[i] = h00 * y[i] + h10 * h * f[i] + h01 * ynew[i] + h11 * h * k7[i]
+                tout[i_out] = to
+                yout[i_out] = yt
+                rhs(to, yt, p, k2)
+                fout[i_out] = k2
+                i_out += 1
+            t = tn
+            for i in range(n):
+                y[i] = ynew[i]
+                f[i] = k7[i]
+            nsteps += 1
+            if p[P_MODE] > 0.5 and y[5] < p[P_OMEND]:
+                stop = True
+            fac = 5.0 if err == 0.0 else min(5.0, max(0.2, 0.9 * err**-0.2))
+        else:
+            nrej += 1
+            fac = max(0.2, 0.9 * err**-0.2)
+        h = min(h * fac, h_max)
+        if h < 1e-14:
+            break
+    return tout[:i_out], yout[:i_out], fout[:i_out], nsteps, nrej

@@ -1,0 +1,414 @@
+"""Stage functions of the simulate rules: one call per rule script, no Snakemake here.
+
+Each function takes input paths / config dicts and returns what the rule writes.
+"""
+
+from __future__ import annotations
+
+from typing import Any
+
+import numpy as np
+import xarray as xr
+
+from brakefiv.errors import InputDataError
+from brakefiv.io import read_json
+from brakefiv.simulate import runs, stability, sweep
+from brakefiv.simulate.model import Friction, rig_model, train_model
+
+
+def load_friction(path: str) -> Friction:
+    """Stribeck parameters from an identify params.json (raises InputDataError)."""
+    try:
+        data = read_json(path)
+    except (OSError, ValueError) as exc:
+        raise InputDataError(f"{path}: cannot read identification result ({exc})") from exc
+    if not isinstance(data, dict):
+        raise InputDataError(f"{path}: expected a JSON object")
+    return Friction.from_identify(data, path)
+
+
+def load_identified(paths: dict[float, str]) -> dict[float, Friction]:
+    return {float(t): load_friction(p) for t, p in paths.items()}
+
+
+def _constant_measures(
+    cfg: dict[str, Any],
+    model: Any,
+    friction: Friction,
+    speed: float,
+    duration: float | None = None,
+    discard: float | None = None,
+) -> tuple[dict, dict]:
+    c = cfg["constant"]
+    num = runs.Numerics.from_config(cfg["numerics"])
+    res = runs.run_constant(model, friction, speed, duration or c["duration"], num, c["perturbation"])
+    meas = runs.response_measures(
+        model, res, c["discard"] if discard is None else discard, c["stick_tolerance"]
+    )
+    return res, meas
+
+
+def simulate_constant(
+    params_path: str, cfg: dict[str, Any], temp: float, speed: float, campaign: str
+) -> xr.Dataset:
+    """Constant-speed run of the train configuration (paper A Figs 12-15)."""
+    friction = load_friction(params_path)
+    model = train_model(cfg["train"])
+    res, meas = _constant_measures(cfg, model, friction, speed)
+    op = stability.operating_point(model, friction, speed)
+    meas["growth_rate"] = stability.growth_rate(model, friction, speed)
+    meas["friction_slope"] = op["slope"]
+    return runs.constant_dataset(
+        model,
+        friction,
+        speed,
+        res,
+        meas,
+        {"campaign": campaign, "ambient_temperature": float(temp), "discard": cfg["constant"]["discard"]},
+    )
+
+
+def rmse_percent(sim: np.ndarray, exp: np.ndarray) -> dict[str, float]:
+    """Error measure of the simulated against the measured RMS-vs-speed curve (Fig 11).
+
+    ``rmse = sqrt(mean_b (sim_b - exp_b)^2)`` over the speed bins b where both are finite;
+    reported as a percentage of the range of the measured curve (``nrmse_range``, our
+    reading of paper A's "RMSE ... %") and of its mean (``nrmse_mean``).
+    """
+    ok = np.isfinite(sim) & np.isfinite(exp)
+    if ok.sum() < 2:
+        return {
+            "rmse": float("nan"),
+            "nrmse_range": float("nan"),
+            "nrmse_mean": float("nan"),
+            "bins": int(ok.sum()),
+        }
+    d = sim[ok] - exp[ok]
+    rmse = float(np.sqrt(np.mean(d**2)))
+    rng = float(exp[ok].max() - exp[ok].min())
+    return {
+        "rmse": rmse,
+        "nrmse_range": 100.0 * rmse / rng if rng > 0 else float("nan"),
+        "nrmse_mean": 100.0 * rmse / float(np.mean(exp[ok])),
+        "bins": int(ok.sum()),
+    }
+
+
+def simulate_stop(
+    params_path: str, pre_cond_path: str, cfg: dict[str, Any], temp: float, campaign: str
+) -> xr.Dataset:
+    """Deceleration of the rig configuration against the measured stop (paper A Fig 11)."""
+    friction = load_friction(params_path)
+    with xr.open_dataset(pre_cond_path) as pre:
+        pre.load()
+    for var in ("rms_acc_tangential_mean", "rms_acc_tangential_std"):
+        if var not in pre:
+            raise InputDataError(f"{pre_cond_path}: missing variable {var!r}")
+    if "speed_bin" not in pre.coords:
+        raise InputDataError(f"{pre_cond_path}: missing coordinate 'speed_bin'")
+    attrs = dict(pre.attrs)
+    model = rig_model(cfg["rig"], attrs, pre_cond_path)
+    s = cfg["stop"]
+    v_start = float(attrs.get("nominal_speed", s.get("start_speed", 70.0)))
+    num = runs.Numerics.from_config({**cfg["numerics"], "output_step": s["output_step"]})
+    res = runs.run_stop(
+        model, friction, v_start, s["end_speed"], s["max_duration"], num, cfg["constant"]["perturbation"]
+    )
+    t, y, f = res["t"], res["y"], res["f"]
+    speed = y[:, 5] * model.rolling_radius * 3.6
+    centres = np.asarray(pre["speed_bin"].values, dtype=float)
+    sim_rms = runs.bin_rms(speed, f[:, 1], centres)
+    exp_rms = np.asarray(pre["rms_acc_tangential_mean"].values, dtype=float)
+    err = rmse_percent(sim_rms, exp_rms)
+    ds = xr.Dataset(
+        {
+            "speed": (
+                "time",
+                speed,
+                {"units": "km/h", "long_name": "mean-motion speed omega0 * wheel_radius"},
+            ),
+            "pad_velocity": ("time", y[:, 1], {"units": "m s-1", "long_name": "pad tangential velocity"}),
+            "pad_acceleration": (
+                "time",
+                f[:, 1],
+                {"units": "m s-2", "long_name": "pad tangential acceleration"},
+            ),
+            "disc_acceleration": (
+                "time",
+                f[:, 3],
+                {"units": "rad s-2", "long_name": "disc torsional acceleration"},
+            ),
+            "sliding_speed": (
+                "time",
+                runs.sliding_speed(model, y),
+                {"units": "m s-1", "long_name": "disc-pad relative velocity"},
+            ),
+            "rms_acc_tangential_sim": (
+                "speed_bin",
+                sim_rms,
+                {"units": "m s-2", "long_name": "simulated RMS pad tangential acceleration per speed bin"},
+            ),
+            "rms_acc_tangential_exp": (
+                "speed_bin",
+                exp_rms,
+                {"units": "m s-2", "long_name": "measured RMS pad tangential acceleration (mean over runs)"},
+            ),
+            "rms_acc_tangential_exp_std": (
+                "speed_bin",
+                np.asarray(pre["rms_acc_tangential_std"].values, dtype=float),
+                {"units": "m s-2", "long_name": "measured RMS pad tangential acceleration, std over runs"},
+            ),
+        },
+        coords={
+            "time": ("time", t, {"units": "s", "long_name": "time"}),
+            "speed_bin": ("speed_bin", centres, {"units": "km/h", "long_name": "speed bin centre"}),
+        },
+    )
+    ds.attrs.update(
+        {
+            "campaign": campaign,
+            "ambient_temperature": float(temp),
+            "model": model.name,
+            "start_speed": v_start,
+            "end_speed": float(s["end_speed"]),
+            "stop_duration": float(t[-1]),
+            "integrator_steps": res["steps"],
+            "integrator_rejected": res["rejected"],
+            "rmse": err["rmse"],
+            "nrmse_range_percent": err["nrmse_range"],
+            "nrmse_mean_percent": err["nrmse_mean"],
+            "rmse_bins": err["bins"],
+            "friction_radius": model.friction_radius,
+            "wheel_radius": model.rolling_radius,
+            "pads": model.faces,
+            "clamp_force": model.clamp_force,
+            **{f"friction_{k}": float(getattr(friction, k)) for k in ("mu_s", "mu_k", "alpha", "beta")},
+        }
+    )
+    return ds
+
+
+def temperature_sweep(params_paths: dict[float, str], cfg: dict[str, Any], campaign: str) -> xr.Dataset:
+    """RMS measures over a temperature grid x {high, low} speed (Figs 13, 15 as curves)."""
+    ident = load_identified(params_paths)
+    sw = cfg["sweep"]
+    temps = np.union1d(sweep.sweep_temperatures(sw), np.array(sorted(ident)))
+    fr, extrap, clipped = sweep.interpolate_friction(ident, temps, sw["space"], sw["extrapolation"])
+    speeds = np.array([cfg["constant"]["high_speed"], cfg["constant"]["low_speed"]], dtype=float)
+    model = train_model(cfg["train"])
+    names = ["rms_pad", "rms_disc", "rms_wheel", "slide_amplitude", "stick_fraction", "p2p_pad_velocity"]
+    out = {n: np.full((temps.size, speeds.size), np.nan) for n in names}
+    growth = np.full((temps.size, speeds.size), np.nan)
+    for i, f in enumerate(fr):
+        for j, v in enumerate(speeds):
+            _, meas = _constant_measures(cfg, model, f, float(v))
+            for n in names:
+                out[n][i, j] = meas[n]
+            growth[i, j] = stability.growth_rate(model, f, float(v))
+    units = {
+        "rms_pad": "m s-2",
+        "rms_disc": "rad s-2",
+        "rms_wheel": "rad s-2",
+        "slide_amplitude": "m s-1",
+        "stick_fraction": "1",
+        "p2p_pad_velocity": "m s-1",
+    }
+    ds = xr.Dataset(
+        {
+            n: (("temperature", "speed"), out[n], {"units": units[n], "long_name": n.replace("_", " ")})
+            for n in names
+        },
+        coords={
+            "temperature": ("temperature", temps, {"units": "degC", "long_name": "ambient temperature"}),
+            "speed": ("speed", speeds, {"units": "km/h", "long_name": "train speed"}),
+        },
+    )
+    ds["growth_rate"] = (
+        ("temperature", "speed"),
+        growth,
+        {"units": "s-1", "long_name": "largest real part of the linear eigenvalues"},
+    )
+    ds["extrapolated"] = (
+        "temperature",
+        extrap.astype(np.int8),
+        {"units": "1", "long_name": "1: friction parameters extrapolated beyond the identified temperatures"},
+    )
+    ds["clipped"] = (
+        "temperature",
+        clipped.astype(np.int8),
+        {"units": "1", "long_name": "1: interpolated friction parameters clipped to physical bounds"},
+    )
+    ds["identified"] = (
+        "temperature",
+        np.isin(temps, list(ident)).astype(np.int8),
+        {"units": "1", "long_name": "1: identified temperature"},
+    )
+    for k in ("mu_s", "mu_k", "alpha", "beta"):
+        ds[k] = (
+            "temperature",
+            np.array([getattr(f, k) for f in fr]),
+            {"units": "s m-1" if k in ("alpha", "beta") else "1", "long_name": f"Stribeck {k}"},
+        )
+    ds.attrs.update(
+        {"campaign": campaign, "interpolation": str(sw["space"]), "extrapolation": sw["extrapolation"]}
+    )
+    return ds
+
+
+def stability_maps(params_paths: dict[float, str], cfg: dict[str, Any], campaign: str) -> xr.Dataset:
+    """Eigenvalue maps: speed x temperature, and friction slope x pad damping."""
+    ident = load_identified(params_paths)
+    st = cfg["stability"]
+    sw = cfg["sweep"]
+    temps = np.union1d(sweep.sweep_temperatures(sw), np.array(sorted(ident)))
+    fr, extrap, _ = sweep.interpolate_friction(ident, temps, sw["space"], sw["extrapolation"])
+    speeds = np.linspace(st["speeds"]["start"], st["speeds"]["stop"], st["speeds"]["num"])
+    model = train_model(cfg["train"])
+    grow = np.empty((speeds.size, temps.size))
+    slope = np.empty_like(grow)
+    for j, f in enumerate(fr):
+        for i, v in enumerate(speeds):
+            grow[i, j] = stability.growth_rate(model, f, float(v))
+            slope[i, j] = stability.operating_point(model, f, float(v))["slope"]
+    slopes = np.linspace(st["slopes"]["start"], st["slopes"]["stop"], st["slopes"]["num"])
+    damps = np.linspace(st["dampings"]["start"], st["dampings"]["stop"], st["dampings"]["num"])
+    # adhesion damping at the reference operating point (warmest identified temperature)
+    tref = max(ident)
+    gw = stability.operating_point(model, ident[tref], float(st["map_speed"]))["adhesion_damping"]
+    sd = stability.slope_damping_map(model, slopes, damps, gw)
+    crit = np.array([stability.critical_slope(model.replace(pad_damping=float(c)), gw) for c in damps])
+    ds = xr.Dataset(
+        {
+            "growth_rate": (
+                ("speed", "temperature"),
+                grow,
+                {"units": "s-1", "long_name": "largest real part of the eigenvalues"},
+            ),
+            "friction_slope": (
+                ("speed", "temperature"),
+                slope,
+                {"units": "s m-1", "long_name": "d mu / d v_r at steady sliding"},
+            ),
+            "growth_rate_slope_damping": (
+                ("slope", "damping"),
+                sd,
+                {"units": "s-1", "long_name": "largest real part of the eigenvalues"},
+            ),
+            "critical_slope": (
+                "damping",
+                crit,
+                {"units": "s m-1", "long_name": "friction slope at the linear stability boundary"},
+            ),
+            "extrapolated": (
+                "temperature",
+                extrap.astype(np.int8),
+                {"units": "1", "long_name": "1: extrapolated friction parameters"},
+            ),
+        },
+        coords={
+            "speed": ("speed", speeds, {"units": "km/h", "long_name": "train speed"}),
+            "temperature": ("temperature", temps, {"units": "degC", "long_name": "ambient temperature"}),
+            "slope": ("slope", slopes, {"units": "s m-1", "long_name": "friction slope d mu / d v_r"}),
+            "damping": ("damping", damps, {"units": "N s m-1", "long_name": "pad damping c1"}),
+        },
+    )
+    ds.attrs.update(
+        {
+            "campaign": campaign,
+            "slope_damping_reference_temperature": float(tref),
+            "slope_damping_speed": float(st["map_speed"]),
+            "adhesion_damping": float(gw),
+        }
+    )
+    return ds
+
+
+def bifurcation(params_paths: dict[float, str], cfg: dict[str, Any], campaign: str) -> xr.Dataset:
+    """Peak-to-peak pad velocity of nonlinear runs against speed, with the linear growth rate."""
+    ident = load_identified(params_paths)
+    b = cfg["bifurcation"]
+    speeds = np.linspace(b["speeds"]["start"], b["speeds"]["stop"], b["speeds"]["num"])
+    temps = np.array(sorted(ident))
+    model = train_model(cfg["train"])
+    p2p = np.empty((temps.size, speeds.size))
+    vmin = np.empty_like(p2p)
+    vmax = np.empty_like(p2p)
+    grow = np.empty_like(p2p)
+    for i, t in enumerate(temps):
+        for j, v in enumerate(speeds):
+            res, meas = _constant_measures(cfg, model, ident[t], float(v), b["duration"], b["discard"])
+            sel = res["t"] >= b["discard"]
+            zd = res["y"][sel, 1]
+            p2p[i, j] = zd.max() - zd.min()
+            vmin[i, j], vmax[i, j] = zd.min(), zd.max()
+            grow[i, j] = stability.growth_rate(model, ident[t], float(v))
+    dims = ("temperature", "speed")
+    ds = xr.Dataset(
+        {
+            "p2p_pad_velocity": (
+                dims,
+                p2p,
+                {"units": "m s-1", "long_name": "peak-to-peak pad velocity (second half of run)"},
+            ),
+            "pad_velocity_min": (dims, vmin, {"units": "m s-1", "long_name": "minimum pad velocity"}),
+            "pad_velocity_max": (dims, vmax, {"units": "m s-1", "long_name": "maximum pad velocity"}),
+            "growth_rate": (
+                dims,
+                grow,
+                {"units": "s-1", "long_name": "largest real part of the linear eigenvalues"},
+            ),
+            "self_excited": (
+                dims,
+                (p2p > 2.0 * cfg["constant"]["perturbation"]).astype(np.int8),
+                {
+                    "units": "1",
+                    "long_name": "1: peak-to-peak pad velocity after the transient exceeds that of the "
+                    "initial perturbation",
+                },
+            ),
+        },
+        coords={
+            "temperature": (
+                "temperature",
+                temps,
+                {"units": "degC", "long_name": "ambient temperature (identified)"},
+            ),
+            "speed": ("speed", speeds, {"units": "km/h", "long_name": "train speed"}),
+        },
+    )
+    ds.attrs.update(
+        {
+            "campaign": campaign,
+            "duration": float(b["duration"]),
+            "discard": float(b["discard"]),
+            "perturbation": float(cfg["constant"]["perturbation"]),
+        }
+    )
+    return ds
+
+
+def _open(path: str) -> xr.Dataset:
+    with xr.open_dataset(path) as ds:
+        ds.load()
+    return ds
+
+
+def claims_table(
+    inputs: dict[str, Any], cfg: dict[str, Any], temps: list[float], stop_temps: list[float]
+) -> tuple[Any, str]:
+    """Claims table (DataFrame, markdown) from the rule's named inputs:
+    params / high / low (one per temperature in ``temps``), stops (``stop_temps``), sweep."""
+    from brakefiv.simulate.claims import build_claims, to_markdown
+
+    def aslist(x: Any) -> list[str]:
+        return [x] if isinstance(x, str) else list(x)
+
+    ident = {t: load_friction(p) for t, p in zip(temps, aslist(inputs["params"]), strict=True)}
+    hi, lo = float(cfg["constant"]["high_speed"]), float(cfg["constant"]["low_speed"])
+    constant = {}
+    for key, speed in (("high", hi), ("low", lo)):
+        for t, p in zip(temps, aslist(inputs[key]), strict=True):
+            constant[(t, speed)] = _open(p)
+    stops = {t: _open(p) for t, p in zip(stop_temps, aslist(inputs.get("stops", [])), strict=True)}
+    df = build_claims(constant, stops, _open(inputs["sweep"]), ident, cfg)
+    return df, to_markdown(df)
