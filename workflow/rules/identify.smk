@@ -3,15 +3,12 @@
 # preprocessed stop mu-v curves, repeated over seeds and over runs, refined, compared.
 # Definitions and readings: docs/identification.md.
 
-ID_DIR = "results/{campaign}/identify/T{temp}"
-ID_SEED = ID_DIR + "/seed{seed}.json"
-ID_RUN = ID_DIR + "/run{run}.json"
-ID_DE = ID_DIR + "/de.json"
-ID_COMPARE = ID_DIR + "/compare.json"
-ID_SUMMARY = ID_DIR + "/summary.json"
-ID_PARAMS = ID_DIR + "/params.json"
-ID_TABLES = "results/{campaign}/tables"
-ID_FIGURES = "results/{campaign}/figures"
+ID_SEED = "results/{campaign}/identify/T{temp}/seed{seed}.json"
+ID_RUN = "results/{campaign}/identify/T{temp}/run{run}.json"
+ID_DE = "results/{campaign}/identify/T{temp}/de.json"
+ID_COMPARE = "results/{campaign}/identify/T{temp}/compare.json"
+ID_SUMMARY = "results/{campaign}/identify/T{temp}/summary.json"
+ID_PARAMS = "results/{campaign}/identify/T{temp}/params.json"
 
 ID_CORE = pkg(
     "identify/__init__.py",
@@ -30,90 +27,19 @@ ID_TABLE_PKG = pkg("identify/tables.py", "identify/models.py")
 ID_FIG_PKG = pkg("figures/identification.py", "figures/style.py", "identify/stage.py")
 
 
-def identify_stop_path(campaign, temp):
-    """The preprocessed stop condition (PRE_COND) of one temperature."""
-    speed = stop_speed(campaign, temp)
-    if speed is None:
-        raise ValueError(f"campaign {campaign!r} has no stop runs at T={temp} degC")
-    return PRE_COND.format(campaign=campaign, temp=temp, mode="stop", speed=speed)
-
-
-def identify_stop_file(wildcards):
-    """Input function: the preprocessed stop condition of the job's temperature."""
-    return identify_stop_path(wildcards.campaign, wildcards.temp)
-
-
-def identify_stop_files(wildcards):
-    """Input function: the preprocessed stop condition of every stop temperature."""
-    return [
-        identify_stop_path(wildcards.campaign, t)
-        for t in identify_temperatures(wildcards.campaign)
-    ]
-
-
-def identify_stop_runs(campaign, temp):
-    speed = stop_speed(campaign, temp)
-    return [] if speed is None else condition_runs(campaign, temp, "stop", speed)
-
-
-def identify_temperatures(campaign):
-    return [t for t in temperatures(campaign) if stop_speed(campaign, t) is not None]
-
-
-def identify_seed_files(wildcards):
-    n = config["identify"]["seeds"]
-    return [
-        ID_SEED.format(campaign=wildcards.campaign, temp=wildcards.temp, seed=s)
-        for s in range(1, n + 1)
-    ]
-
-
-def identify_run_files(wildcards):
-    return [
-        ID_RUN.format(campaign=wildcards.campaign, temp=wildcards.temp, run=r)
-        for r in identify_stop_runs(wildcards.campaign, wildcards.temp)
-    ]
-
-
-def identify_per_temp(path):
-    """Input function factory: one file per stop temperature of the campaign."""
-
-    def fn(wildcards):
-        return [
-            path.format(campaign=wildcards.campaign, temp=t)
-            for t in identify_temperatures(wildcards.campaign)
-        ]
-
-    return fn
-
-
-def identify_seed_histories(wildcards):
-    out = []
-    for t in identify_temperatures(wildcards.campaign):
-        for s in range(1, config["identify"]["seeds"] + 1):
-            out.append(ID_SEED.format(campaign=wildcards.campaign, temp=t, seed=s))
-    return out
-
-
-def identify_truth_files(wildcards):
-    """Truth files of the stops (synthetic campaigns only). Read by the table rule only."""
-    if is_files(wildcards.campaign):
-        return []
-    out = []
-    for t in identify_temperatures(wildcards.campaign):
-        speed = stop_speed(wildcards.campaign, t)
-        for r in identify_stop_runs(wildcards.campaign, t):
-            out.append(
-                TRUTH.format(
-                    campaign=wildcards.campaign, temp=t, mode="stop", speed=speed, run=r
-                )
-            )
-    return out
+# helpers as lambdas (rule files hold no function definitions; snakemake --lint)
+# stop temperatures of a campaign, the stop condition file and the stop runs of one
+ID_TEMPS = lambda c: [t for t in temperatures(c) if stop_speed(c, t) is not None]
+ID_STOP = lambda c, t: PRE_COND.format(
+    campaign=c, temp=t, mode="stop", speed=stop_speed(c, t)
+)
+ID_STOP_RUNS = lambda c, t: condition_runs(c, t, "stop", stop_speed(c, t))
+ID_SEEDS = list(range(1, config["identify"]["seeds"] + 1))
 
 
 rule identify_seed:
     input:
-        cond=identify_stop_file,
+        cond=lambda wc: ID_STOP(wc.campaign, wc.temp),
         pkg=ID_CORE,
     output:
         ID_SEED,
@@ -131,7 +57,7 @@ rule identify_seed:
 
 rule identify_run:
     input:
-        cond=identify_stop_file,
+        cond=lambda wc: ID_STOP(wc.campaign, wc.temp),
         pkg=ID_CORE + ID_FIT,
     output:
         ID_RUN,
@@ -149,7 +75,7 @@ rule identify_run:
 
 rule identify_de:
     input:
-        cond=identify_stop_file,
+        cond=lambda wc: ID_STOP(wc.campaign, wc.temp),
         pkg=ID_CORE + pkg("identify/de.py"),
     output:
         ID_DE,
@@ -167,7 +93,7 @@ rule identify_de:
 
 rule identify_compare:
     input:
-        cond=identify_stop_file,
+        cond=lambda wc: ID_STOP(wc.campaign, wc.temp),
         pkg=ID_CORE + ID_FIT + pkg("identify/compare.py"),
     output:
         ID_COMPARE,
@@ -185,9 +111,15 @@ rule identify_compare:
 
 rule identify_summary:
     input:
-        cond=identify_stop_file,
-        seeds=identify_seed_files,
-        runs=identify_run_files,
+        cond=lambda wc: ID_STOP(wc.campaign, wc.temp),
+        seeds=lambda wc: [
+            ID_SEED.format(campaign=wc.campaign, temp=wc.temp, seed=s)
+            for s in ID_SEEDS
+        ],
+        runs=lambda wc: [
+            ID_RUN.format(campaign=wc.campaign, temp=wc.temp, run=r)
+            for r in ID_STOP_RUNS(wc.campaign, wc.temp)
+        ],
         de=ID_DE,
         compare=ID_COMPARE,
         pkg=ID_CORE + ID_FIT,
@@ -208,20 +140,38 @@ rule identify_summary:
 
 rule identify_table1:
     input:
-        summaries=identify_per_temp(ID_SUMMARY),
+        summaries=lambda wc: [
+            ID_SUMMARY.format(campaign=wc.campaign, temp=t)
+            for t in ID_TEMPS(wc.campaign)
+        ],
         paper=resource("paperA_table1.csv"),
-        truth=identify_truth_files,
+        # truth files of the stops (synthetic campaigns only); read by this rule only
+        truth=lambda wc: (
+            []
+            if is_files(wc.campaign)
+            else [
+                TRUTH.format(
+                    campaign=wc.campaign,
+                    temp=t,
+                    mode="stop",
+                    speed=stop_speed(wc.campaign, t),
+                    run=r,
+                )
+                for t in ID_TEMPS(wc.campaign)
+                for r in ID_STOP_RUNS(wc.campaign, t)
+            ]
+        ),
         pkg=ID_TABLE_PKG,
     output:
         csv=report(
-            ID_TABLES + "/paperA_table1.csv",
+            "results/{campaign}/tables/paperA_table1.csv",
             caption="../report/paperA_table1.rst",
             category="Paper A",
             subcategory="Identification (Table 1, Figs 7-8)",
         ),
-        md=ID_TABLES + "/paperA_table1.md",
-        methods=ID_TABLES + "/identify_methods.csv",
-        methods_md=ID_TABLES + "/identify_methods.md",
+        md="results/{campaign}/tables/paperA_table1.md",
+        methods="results/{campaign}/tables/identify_methods.csv",
+        methods_md="results/{campaign}/tables/identify_methods.md",
     log:
         "results/{campaign}/logs/identify_table1/table1.log",
     threads: 1
@@ -229,7 +179,7 @@ rule identify_table1:
         mem_mb=500,
         runtime=5,
     params:
-        temps=lambda wc: identify_temperatures(wc.campaign),
+        temps=lambda wc: ID_TEMPS(wc.campaign),
     script:
         "../scripts/identify_table1.py"
 
@@ -240,12 +190,12 @@ rule identify_consistency:
         pkg=ID_TABLE_PKG,
     output:
         csv=report(
-            ID_TABLES + "/paperA_consistency.csv",
+            "results/{campaign}/tables/paperA_consistency.csv",
             caption="../report/paperA_consistency.rst",
             category="Paper A",
             subcategory="Identification (Table 1, Figs 7-8)",
         ),
-        md=ID_TABLES + "/paperA_consistency.md",
+        md="results/{campaign}/tables/paperA_consistency.md",
     log:
         "results/{campaign}/logs/identify_consistency/consistency.log",
     threads: 1
@@ -260,12 +210,15 @@ rule identify_consistency:
 
 rule identify_fig8:
     input:
-        conds=identify_stop_files,
-        summaries=identify_per_temp(ID_SUMMARY),
+        conds=lambda wc: [ID_STOP(wc.campaign, t) for t in ID_TEMPS(wc.campaign)],
+        summaries=lambda wc: [
+            ID_SUMMARY.format(campaign=wc.campaign, temp=t)
+            for t in ID_TEMPS(wc.campaign)
+        ],
         pkg=ID_FIG_PKG,
     output:
         report(
-            ID_FIGURES + "/paperA_fig8.png",
+            "results/{campaign}/figures/paperA_fig8.png",
             caption="../report/paperA_fig8.rst",
             category="Paper A",
             subcategory="Identification (Table 1, Figs 7-8)",
@@ -277,7 +230,7 @@ rule identify_fig8:
         mem_mb=1000,
         runtime=5,
     params:
-        temps=lambda wc: identify_temperatures(wc.campaign),
+        temps=lambda wc: ID_TEMPS(wc.campaign),
         settings=config["identify"],
     script:
         "../scripts/identify_fig8.py"
@@ -285,11 +238,15 @@ rule identify_fig8:
 
 rule identify_convergence:
     input:
-        seeds=identify_seed_histories,
+        seeds=lambda wc: [
+            ID_SEED.format(campaign=wc.campaign, temp=t, seed=s)
+            for t in ID_TEMPS(wc.campaign)
+            for s in ID_SEEDS
+        ],
         pkg=ID_FIG_PKG,
     output:
         report(
-            ID_FIGURES + "/ga_convergence.png",
+            "results/{campaign}/figures/ga_convergence.png",
             caption="../report/ga_convergence.rst",
             category="Paper A",
             subcategory="Identification (Table 1, Figs 7-8)",
@@ -301,31 +258,33 @@ rule identify_convergence:
         mem_mb=1000,
         runtime=5,
     params:
-        temps=lambda wc: identify_temperatures(wc.campaign),
+        temps=lambda wc: ID_TEMPS(wc.campaign),
         seeds=config["identify"]["seeds"],
     script:
         "../scripts/identify_convergence.py"
 
 
-@register_targets
-def _identify_targets():
-    """params.json + summary per stop temperature; Table 1, consistency, Figs 8 and GA convergence."""
-    out = []
-    for c in CAMPAIGNS:
-        temps = identify_temperatures(c)
-        if not temps:
-            continue
-        for t in temps:
-            out.append(ID_PARAMS.format(campaign=c, temp=t))
-            out.append(ID_SUMMARY.format(campaign=c, temp=t))
-        tables = ID_TABLES.format(campaign=c)
-        figures = ID_FIGURES.format(campaign=c)
-        out += [
-            f"{tables}/paperA_table1.csv",
-            f"{tables}/paperA_table1.md",
-            f"{tables}/identify_methods.csv",
-            f"{tables}/paperA_consistency.csv",
-            f"{figures}/paperA_fig8.png",
-            f"{figures}/ga_convergence.png",
+# params.json + summary per stop temperature; Table 1, methods, consistency, Fig. 8 and
+# the GA convergence figure of every campaign with stop runs
+register_targets(
+    lambda: [
+        path
+        for c in CAMPAIGNS
+        if ID_TEMPS(c)
+        for path in [
+            *(ID_PARAMS.format(campaign=c, temp=t) for t in ID_TEMPS(c)),
+            *(ID_SUMMARY.format(campaign=c, temp=t) for t in ID_TEMPS(c)),
+            *(
+                f"results/{c}/tables/{name}"
+                for name in (
+                    "paperA_table1.csv",
+                    "paperA_table1.md",
+                    "identify_methods.csv",
+                    "paperA_consistency.csv",
+                )
+            ),
+            f"results/{c}/figures/paperA_fig8.png",
+            f"results/{c}/figures/ga_convergence.png",
         ]
-    return out
+    ]
+)
