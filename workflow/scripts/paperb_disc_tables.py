@@ -13,7 +13,8 @@ with brakefiv.runlog.job_log(snakemake.log[0]):
         o.t3md,
         "Paper B Table 3 recomputed from D = 0.237 m and the mode orders",
         "`wavenumber_hand_truncated`: 2 pi / lambda with pi = 3.142 truncated to 2 decimals, "
-        "the computation that reproduces the printed column.",
+        "the computation that reproduces the printed column; the printed wavelengths are "
+        "truncated (not rounded) to 2 decimals.",
     )
     write_table(
         t4,

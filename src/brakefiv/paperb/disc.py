@@ -36,9 +36,10 @@ def wave_table(modes: np.ndarray, diameter: float, pi: float = np.pi) -> pd.Data
 def table3_check(printed: pd.DataFrame, diameter: float, pi_hand: float) -> pd.DataFrame:
     """Recompute Table 3 and compare with the printed values at their precision (2 decimals).
 
-    Columns: ours with exact pi (full precision, rounded to 2 decimals), ours with
-    ``pi_hand`` truncated to 2 decimals (the computation that reproduces the print), the
-    printed values, and whether each agrees with the print.
+    Columns: ours with exact pi (full precision, rounded to 2 decimals, truncated to 2
+    decimals), the wavenumber with ``pi_hand`` truncated to 2 decimals (the computation that
+    reproduces the print), the printed values, and whether each agrees with the print.
+    The printed wavelengths are truncated, not rounded (0.158 is printed 0.15).
     """
     ours = wave_table(printed["mode"].to_numpy(), diameter)
     hand = wave_table(printed["mode"].to_numpy(), diameter, pi=pi_hand)
@@ -50,6 +51,7 @@ def table3_check(printed: pd.DataFrame, diameter: float, pi_hand: float) -> pd.D
             "waves_printed": printed["waves"].to_numpy(),
             "wavelength_m": ours["wavelength_m"],
             "wavelength_rounded": np.round(ours["wavelength_m"], 2),
+            "wavelength_truncated": np.floor(ours["wavelength_m"] * 100.0 + 1e-9) / 100.0,
             "wavelength_printed": printed["wavelength_m"].to_numpy(),
             "wavenumber_rad_m": ours["wavenumber_rad_m"],
             "wavenumber_rounded": np.round(ours["wavenumber_rad_m"], 2),
@@ -58,7 +60,8 @@ def table3_check(printed: pd.DataFrame, diameter: float, pi_hand: float) -> pd.D
         }
     )
     out["waves_match"] = np.isclose(out["waves"], out["waves_printed"])
-    out["wavelength_match"] = np.isclose(out["wavelength_rounded"], out["wavelength_printed"])
+    out["wavelength_match_rounded"] = np.isclose(out["wavelength_rounded"], out["wavelength_printed"])
+    out["wavelength_match_truncated"] = np.isclose(out["wavelength_truncated"], out["wavelength_printed"])
     out["wavenumber_match_rounded"] = np.isclose(out["wavenumber_rounded"], out["wavenumber_printed"])
     out["wavenumber_match_hand"] = np.isclose(out["wavenumber_hand_truncated"], out["wavenumber_printed"])
     out["wavenumber_diff_rad_m"] = out["wavenumber_rad_m"] - out["wavenumber_printed"]
