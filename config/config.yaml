@@ -126,11 +126,11 @@ simulate:
   # Rig configuration (Fig. 11): r, wheel_radius, pads and Fb come from the rig files'
   # attributes; these are the rig's remaining mechanical parameters.
   rig:
-    pad_mass: 1.5               # [kg]: 793 mm2 x 17 mm pad specimen + holder and loading arm share
-    pad_stiffness: 2.0e+6        # [N/m]: holder tangential stiffness, pad mode ~180 Hz
-    pad_damping: 70.0           # [N s/m]: 2 % of critical
+    pad_mass: 0.5               # [kg]: pad specimen + holder (rig hardware, docs/virtual-rig.md)
+    pad_stiffness: 1.78e+7       # [N/m]: holder tangential mode at ~950 Hz (docs/virtual-rig.md)
+    pad_damping: 300.0          # [N s/m]: 5 % of critical
     disc_inertia: 0.3           # [kg m2]: 320 x 30 mm steel disc (0.24) plus hub
-    flywheel_inertia: 30.0      # [kg m2]: a 70 -> 0 km/h stop at 500 N lasts ~20 s (issue 2)
+    flywheel_inertia: 25.0      # [kg m2]: rig inertia, a 70 -> 0 km/h stop at 500 N in ~20 s
     shaft_stiffness: 5.0e+4      # [N m/rad]: disc-flywheel shaft and coupling, mode ~65 Hz
     shaft_damping: 5.0          # [N m s/rad]: ~2 % of critical
   numerics:

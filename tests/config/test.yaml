@@ -88,11 +88,11 @@ simulate:
     clamp_force: 12000.0
     adhesion: {mu_m: 0.25, s_m: 0.02, k_mu: -0.1, branch: adhesion}
   rig:
-    pad_mass: 1.5
-    pad_stiffness: 2.0e+6
-    pad_damping: 70.0
+    pad_mass: 0.5
+    pad_stiffness: 1.78e+7
+    pad_damping: 300.0
     disc_inertia: 0.3
-    flywheel_inertia: 30.0
+    flywheel_inertia: 25.0
     shaft_stiffness: 5.0e+4
     shaft_damping: 5.0
   numerics: {rtol: 1.0e-6, atol: 1.0e-6, max_step: 1.0e-4, output_step: 1.0e-4}

@@ -54,7 +54,11 @@ P_BRANCH = 20  # 0: adhesion-regime root s0 <= s_m, 1: sliding-regime root
 P_MODE = 21  # 0: constant mean speed, 1: free deceleration (exact inertia split)
 P_HELD = 22  # 1: wheelset/flywheel speed held by the drive (w2 = 0)
 P_OMEND = 23  # mode 1: stop when omega0 falls below this [rad/s]
-N_PARAMS = 24
+P_CACHED = 24  # set by integrate (mode 0): 1 when P_MU0 / P_S0 / P_TG0 hold the steady-sliding values
+P_MU0 = 25  # cached mu(omega0 r)
+P_S0 = 26  # cached mean slip s0
+P_TG0 = 27  # cached mu_a(s0)
+N_PARAMS = 28
 
 NSTATE = 6
 
@@ -112,16 +116,24 @@ def rhs(t, y, p, out):
         out[3] = (-torque * j2 / jt - c2) / j1
         out[4] = (torque * j2 / jt + c2) / j2
     else:
-        mu0 = _stribeck(om0 * r, p[P_MUS], p[P_MUK], p[P_ALPHA], p[P_BETA])
+        cached = p[P_CACHED] > 0.5
+        if cached:
+            mu0 = p[P_MU0]
+        else:
+            mu0 = _stribeck(om0 * r, p[P_MUS], p[P_MUK], p[P_ALPHA], p[P_BETA])
         out[5] = 0.0
         out[3] = (-nf * fb * r * (mu - mu0) - c2) / j1
         tw = 0.0
         if p[P_ADH] > 0.5 and om0 > 0.0:
             wr = p[P_W] * p[P_R0]
-            demand = nf * fb * r * mu0 / wr
-            s0 = _static_slip(demand, p[P_MUM], p[P_SM], p[P_KMU], p[P_BRANCH])
+            if cached:
+                s0 = p[P_S0]
+                a0 = p[P_TG0]
+            else:
+                s0 = _static_slip(nf * fb * r * mu0 / wr, p[P_MUM], p[P_SM], p[P_KMU], p[P_BRANCH])
+                a0 = _adh(s0, p[P_MUM], p[P_SM], p[P_KMU])
             s = s0 - (1.0 - s0) * w2 / om0
-            tw = (_adh(s, p[P_MUM], p[P_SM], p[P_KMU]) - _adh(s0, p[P_MUM], p[P_SM], p[P_KMU])) * wr
+            tw = (_adh(s, p[P_MUM], p[P_SM], p[P_KMU]) - a0) * wr
         if p[P_HELD] > 0.5:
             out[4] = 0.0
         else:
@@ -161,6 +173,18 @@ def integrate(y0, p, t_end, dt_out, rtol, atol, h_max):
     returned arrays are then truncated to the last output time reached.
     """
     n = y0.shape[0]
+    if p[P_MODE] < 0.5:
+        # constant mean speed: the steady-sliding terms are constants of the run
+        p = p.copy()
+        om0 = y0[5]
+        r = p[P_R]
+        p[P_MU0] = _stribeck(om0 * r, p[P_MUS], p[P_MUK], p[P_ALPHA], p[P_BETA])
+        if p[P_ADH] > 0.5:
+            wr = p[P_W] * p[P_R0]
+            demand = p[P_NF] * p[P_FB] * r * p[P_MU0] / wr
+            p[P_S0] = _static_slip(demand, p[P_MUM], p[P_SM], p[P_KMU], p[P_BRANCH])
+            p[P_TG0] = _adh(p[P_S0], p[P_MUM], p[P_SM], p[P_KMU])
+        p[P_CACHED] = 1.0
     n_out = int(math.floor(t_end / dt_out + 1e-9)) + 1
     tout = np.empty(n_out)
     yout = np.empty((n_out, n))
