@@ -1,0 +1,130 @@
+"""Rig rules in the workflow: rig_run outputs of the test build, rig_index on files campaigns."""
+
+from __future__ import annotations
+
+import copy
+import json
+from pathlib import Path
+
+import numpy as np
+import pytest
+import yaml
+from conftest import TEST_CONFIG, run_snakemake
+from test_rig_virtual import campaign, run
+
+from brakefiv.rig import format as rf
+
+pytestmark = pytest.mark.workflow
+
+
+def _test_campaign() -> dict:
+    return yaml.safe_load(TEST_CONFIG.read_text())["campaigns"]["test"]
+
+
+def test_rig_outputs_of_the_test_build(built: Path) -> None:
+    c = _test_campaign()
+    rig = built / "results" / "test" / "rig"
+    files = sorted(rig.rglob("*.nc"))
+    per_temp = c["stops"]["runs"] + c["drags"]["runs"] * len(c["drags"]["speeds"])
+    n_expected = len(c["temperatures"]) * per_temp
+    assert len(files) == n_expected
+    for path in files:
+        ds = rf.read_rig(path)
+        a = rf.parse_attributes(ds.attrs, path)
+        assert path.parent.name == f"{a['test_mode']}_v{a['nominal_speed']:g}"
+        assert path.parent.parent.name == f"T{a['ambient_temperature']:g}"
+        assert path.name == f"run{a['run']}.nc"
+        assert float(ds.time[1] - ds.time[0]) == pytest.approx(1 / c["sample_rate"])
+        truth_path = built / "results" / "test" / "truth" / path.relative_to(rig).with_suffix(".json")
+        truth = json.loads(truth_path.read_text())
+        assert truth["run"] == a["run"] and truth["test_mode"] == a["test_mode"]
+        assert "friction" not in ds.attrs and "effects" not in ds.attrs
+        if a["test_mode"] == "stop":
+            assert 10 <= truth["duration"] <= 30
+        else:
+            assert truth["duration"] == pytest.approx(c["drags"]["duration"])
+
+
+def _files_campaign(root: Path) -> None:
+    c = campaign()
+    c["drags"]["speeds"] = [30.0]
+    for temp in (20.0, -20.0):
+        for r in (1, 2):
+            ds, _ = run(c, "drag", 30.0, temp=temp, r=r)
+            rf.write_rig(ds.isel(time=slice(0, 2000)), root / f"T{temp:g}" / f"drag30_{r}.nc")
+
+
+def _files_config(tmp_path: Path, path: Path, name: str = "lab") -> Path:
+    cfg = yaml.safe_load(TEST_CONFIG.read_text())
+    cfg["campaigns"][name] = {"source": "files", "path": str(path)}
+    out = tmp_path / f"{name}.yaml"
+    out.write_text(yaml.safe_dump(cfg, sort_keys=False))
+    return out
+
+
+def test_rig_index_of_a_files_campaign(tmp_path: Path) -> None:
+    root = tmp_path / "lab"
+    _files_campaign(root)
+    config = _files_config(tmp_path, root)
+    wd = tmp_path / "wd"
+    run_snakemake(wd, "results/lab/rig/index.json", config=config)
+    index = json.loads((wd / "results" / "lab" / "rig" / "index.json").read_text())
+    assert index["campaign"] == "lab" and index["friction_radius"] == 0.13 and index["pads"] == 2
+    conds = {(c["ambient_temperature"], c["test_mode"], c["nominal_speed"]): c for c in index["conditions"]}
+    assert sorted(conds) == [(-20.0, "drag", 30.0), (20.0, "drag", 30.0)]
+    assert [r["run"] for r in conds[(20.0, "drag", 30.0)]["runs"]] == [1, 2]
+    # the DAG adapts to what the files hold: the user's files are preprocessed, nothing generated
+    proc = run_snakemake(wd, "-n", "results/lab/preprocessed/T-20/drag_v30.nc", config=config)
+    assert "rig_run" not in proc.stdout
+    assert proc.stdout.count("rule preprocess_run") == 2, proc.stdout[-3000:]
+
+
+@pytest.mark.parametrize(
+    ("defect", "fragment"),
+    [
+        ("nan", "'torque' contains"),
+        ("truncated", "truncated"),
+        ("radius", "friction_radius"),
+    ],
+)
+def test_rig_index_names_a_bad_file_and_writes_nothing(tmp_path: Path, defect: str, fragment: str) -> None:
+    root = tmp_path / "lab"
+    _files_campaign(root)
+    bad = root / "T20" / "bad.nc"
+    ds = rf.read_rig(root / "T20" / "drag30_1.nc")
+    if defect == "nan":
+        t = ds.torque.values.copy()
+        t[5] = np.nan
+        ds["torque"] = ("time", t, ds.torque.attrs)
+        ds.attrs["run"] = np.int32(3)
+        ds.to_netcdf(bad)
+    elif defect == "truncated":
+        data = (root / "T20" / "drag30_1.nc").read_bytes()
+        bad.write_bytes(data[: len(data) // 3])
+    else:
+        ds = copy.deepcopy(ds)
+        ds.attrs["friction_radius"] = 0.2
+        ds.attrs["run"] = np.int32(3)
+        rf.write_rig(ds, bad)
+    wd = tmp_path / "wd"
+    proc = run_snakemake(wd, "results/lab/rig/index.json", config=_files_config(tmp_path, root), check=False)
+    out = proc.stdout + proc.stderr + "".join(p.read_text() for p in (wd / "results").rglob("*.log"))
+    assert proc.returncode != 0
+    assert fragment in out, out[-3000:]
+    if defect != "radius":
+        assert "bad.nc" in out
+    assert not (wd / "results" / "lab" / "rig" / "index.json").exists()
+
+
+@pytest.mark.parametrize("case", ["empty", "missing"])
+def test_rig_index_rejects_empty_or_missing_campaign(tmp_path: Path, case: str) -> None:
+    root = tmp_path / "lab"
+    if case == "empty":
+        root.mkdir()
+    wd = tmp_path / "wd"
+    proc = run_snakemake(wd, "results/lab/rig/index.json", config=_files_config(tmp_path, root), check=False)
+    out = proc.stdout + proc.stderr + "".join(p.read_text() for p in (wd / "results").rglob("*.log"))
+    assert proc.returncode != 0
+    assert "CampaignError" in out
+    assert ("no rig runs" if case == "empty" else "does not exist") in out
+    assert not (wd / "results" / "lab" / "rig" / "index.json").exists()
