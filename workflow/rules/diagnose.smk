@@ -19,6 +19,8 @@ def diagnose_params_files(wildcards):
 
 def diagnose_sim_temperatures(campaign):
     """Temperatures with a baseline stop simulation (when the simulate stage provides it)."""
+    if not config["diagnose"]["use_simulation"]:
+        return []
     if not _produced("results/{campaign}/simulate/T{temp}/stop.nc"):
         return []
     return [float(t) for t in temperatures(campaign)]

@@ -5,7 +5,8 @@ description: >
 type: object
 additionalProperties: false
 required: [heldout_every, min_sliding_speed, min_force_fraction, kinetic_speed_factor, drift_skip,
-           signature_z, min_relative_reduction, confidence, bootstrap, seed, rms_window, unexplained_db, spectral]
+           signature_z, min_relative_reduction, confidence, bootstrap, seed, rms_window, unexplained_db, spectral,
+           use_simulation]
 properties:
   heldout_every:
     type: integer
@@ -54,6 +55,9 @@ properties:
     type: number
     exclusiveMinimum: 0
     description: s; window of the RMS of the simulated pad acceleration (as in preprocessing)
+  use_simulation:
+    type: boolean
+    description: compare vibration RMS with the simulate stage's stop.nc (when that stage provides it)
   unexplained_db:
     type: number
     minimum: 0

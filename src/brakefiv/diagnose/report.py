@@ -238,7 +238,9 @@ def diagnose_vibration(by_t: Mapping[float, Sequence], cfg: Mapping[str, Any]) -
     # --- order tracking (disc runout)
     det = detect_runout(conds, sc)
     n_speeds = len({round(c.nominal_speed, 6) for c in conds if c.mode == "drag"})
-    tracked = det["testable"] and len(det.get("speeds_km_h", [])) >= min(2, max(n_speeds, 1))
+    tracked = det["testable"] and (
+        det.get("from_stops", False) or len(det.get("drag_speeds_km_h", [])) >= min(2, max(n_speeds, 1))
+    )
     sig = {k: v for k, v in det.items() if k not in ("rows", "orders")}
     sig["test"] = "clamp-force ripple at an order of the disc rotation (angle-domain order analysis)"
     sig["tracks_speed"] = bool(tracked)

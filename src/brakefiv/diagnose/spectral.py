@@ -165,29 +165,31 @@ def order_amplitudes(c: Condition, orders: np.ndarray, window: float, min_gain: 
     """Relative clamp-force ripple amplitude A_n per run (run, order); NaN where unresolved.
 
     theta(t) = cumulative integral of speed_t / 3.6 / wheel_radius over the window grid.
-    The window means attenuate a line of frequency n f_rot by sinc(n f_rot T_w); orders with a
-    mean attenuation below ``min_gain`` are not estimated.
+    A window mean over T_w attenuates a line of frequency n f_rot by sinc(n f_rot T_w); for each
+    order only the windows with a gain of at least ``min_gain`` are used (the slow part of a
+    stop, or a slow drag run), and at least two revolutions of such windows are required.
     """
     rw = float(c.ds.attrs["wheel_radius"])
     spd = c.ds["speed_t"].transpose("run", "t").values
     out = np.full((c.runs.size, orders.size), np.nan)
     for i in range(c.runs.size):
-        m = np.isfinite(c.normal_force[i]) & np.isfinite(spd[i]) & c.mask[i]
-        if m.sum() < 10:
+        valid = np.isfinite(c.normal_force[i]) & np.isfinite(spd[i])
+        m0 = valid & c.mask[i]
+        if m0.sum() < 10:
             continue
-        omega = np.nan_to_num(spd[i]) / 3.6 / rw
+        omega = np.where(valid, spd[i], 0.0) / 3.6 / rw
         theta = np.cumsum(omega) * c.dt
-        fn = c.normal_force[i, m]
-        y = fn / fn.mean() - 1.0
-        th = theta[m]
-        if (th.max() - th.min()) < 2 * np.pi:
-            continue
-        om = omega[m]
         for j, n in enumerate(orders):
-            att = np.sinc(n * om / (2 * np.pi) * window)
-            if np.mean(np.abs(att)) < min_gain:
+            att = np.sinc(n * omega / (2 * np.pi) * window)
+            m = m0 & (att >= min_gain)
+            if m.sum() < 10:
                 continue
-            X = np.column_stack([np.ones_like(th), att * np.cos(n * th), att * np.sin(n * th)])
+            th = theta[m]
+            if th.max() - th.min() < 4 * np.pi:
+                continue
+            fn = c.normal_force[i, m]
+            y = fn / fn.mean() - 1.0
+            X = np.column_stack([np.ones_like(th), att[m] * np.cos(n * th), att[m] * np.sin(n * th)])
             coef, *_ = np.linalg.lstsq(X, y, rcond=None)
             out[i, j] = float(np.hypot(coef[1], coef[2]))
     return out
@@ -206,9 +208,14 @@ def detect_runout(conds: Sequence[Condition], cfg: Mapping) -> dict:
         for i in np.flatnonzero(~c.heldout):
             for j in range(orders.size):
                 if np.isfinite(a[i, j]):
-                    speeds.setdefault(j, set()).add(round(float(c.nominal_speed), 6))
-    with np.errstate(invalid="ignore"):
-        med = np.nanmedian(fit_amp, axis=0) if fit_amp.size else np.full(orders.size, np.nan)
+                    # a stop sweeps speed, so its order estimate tracks speed by construction
+                    key = "stop" if c.mode == "stop" else round(float(c.nominal_speed), 6)
+                    speeds.setdefault(j, set()).add(key)
+    med = np.full(orders.size, np.nan)
+    for j in range(orders.size):
+        col = fit_amp[:, j][np.isfinite(fit_amp[:, j])] if fit_amp.size else np.zeros(0)
+        if col.size:
+            med[j] = float(np.median(col))
     ok = np.isfinite(med)
     if ok.sum() < 3:
         return {
@@ -230,7 +237,8 @@ def detect_runout(conds: Sequence[Condition], cfg: Mapping) -> dict:
         "amplitude": float(med[j]),
         "noise_floor": floor,
         "z": float(z),
-        "speeds_km_h": sorted(speeds.get(j, set())),
+        "drag_speeds_km_h": sorted(x for x in speeds.get(j, set()) if x != "stop"),
+        "from_stops": "stop" in speeds.get(j, set()),
         "order_spectrum_median": [float(x) for x in med],
         "rows": rows,
         "orders": orders,
@@ -263,18 +271,51 @@ def runout_gain(det: Mapping, cfg: Mapping) -> dict:
 
 
 # ---------------------------------------------------------------- dominant frequency
-def dominant_frequencies(c: Condition, cfg: Mapping, lines: Sequence[float]) -> np.ndarray:
-    """Dominant frequency of the tangential acceleration PSD of every run [Hz] (lines removed)."""
+def _peaks(p: np.ndarray, k: int) -> np.ndarray:
+    """Indices of the ``k`` highest local maxima of ``p``."""
+    i = np.flatnonzero((p[1:-1] > p[:-2]) & (p[1:-1] >= p[2:])) + 1
+    return i[np.argsort(p[i])[::-1][:k]]
+
+
+def reference_mode(conds: Sequence[Condition], cfg: Mapping, lines: Sequence[float]) -> float:
+    """Frequency of the friction-excited tangential pad mode [Hz] in ``conds`` (fit runs).
+
+    Among the highest peaks of the across-run mean PSD of ``acc_tangential`` (band
+    ``dominant_min/max_frequency``), the mode is the one with the largest ratio of tangential
+    to normal acceleration PSD, i.e. the most tangential of the strong modes.
+    """
+    f = np.asarray(conds[0].ds["frequency"].values, float)
+    band = (f >= cfg["dominant_min_frequency"]) & (f <= cfg["dominant_max_frequency"])
+    pt = np.mean(
+        [c.ds["psd_acc_tangential"].transpose("run", "frequency").values[~c.heldout].mean(0) for c in conds],
+        0,
+    )
+    pn = np.mean(
+        [c.ds["psd_acc_normal"].transpose("run", "frequency").values[~c.heldout].mean(0) for c in conds], 0
+    )
+    if lines:
+        pt = remove_lines(f, pt, lines, cfg["line_half_width"], cfg["background_bins"])
+        pn = remove_lines(f, pn, lines, cfg["line_half_width"], cfg["background_bins"])
+    pt_b = np.where(band, pt, 0.0)
+    cand = _peaks(pt_b, int(cfg.get("mode_candidates", 3)))
+    ratio = pt[cand] / np.maximum(pn[cand], 1e-300)
+    return peak_frequency(f, pt, int(cand[int(np.argmax(ratio))]))
+
+
+def dominant_frequencies(c: Condition, cfg: Mapping, lines: Sequence[float], f_ref: float) -> np.ndarray:
+    """Frequency of the tracked pad mode in every run [Hz]: the PSD peak of acc_tangential
+    within a factor ``mode_search_factor`` of the reference mode ``f_ref`` (lines removed)."""
     f = np.asarray(c.ds["frequency"].values, float)
     psd = c.ds["psd_acc_tangential"].transpose("run", "frequency").values
     if lines:
         psd = remove_lines(f, psd, lines, cfg["line_half_width"], cfg["background_bins"])
-    band = (f >= cfg["dominant_min_frequency"]) & (f <= cfg["dominant_max_frequency"])
+    k = float(cfg.get("mode_search_factor", 1.35))
+    band = (f >= f_ref / k) & (f <= f_ref * k)
     idx = np.flatnonzero(band)
     out = np.full(psd.shape[0], np.nan)
     for i in range(psd.shape[0]):
-        k = idx[int(np.argmax(psd[i, idx]))]
-        out[i] = peak_frequency(f, psd[i], k)
+        j = idx[int(np.argmax(psd[i, idx]))]
+        out[i] = peak_frequency(f, psd[i], j)
     return out
 
 
@@ -285,9 +326,12 @@ def stiffness_analysis(
     temps = list(by_t)
     fit_f: dict[float, list[float]] = {}
     held: list[tuple[float, float]] = []
+    if len(temps) < 2:
+        return {"testable": False, "z": float("nan")}
+    f_ref = reference_mode(by_t[max(temps)], cfg, lines)
     for t, cs in by_t.items():
         for c in cs:
-            fd = dominant_frequencies(c, cfg, lines)
+            fd = dominant_frequencies(c, cfg, lines, f_ref)
             fit_f.setdefault(t, []).extend(fd[~c.heldout].tolist())
             held.extend((t, x) for x in fd[c.heldout])
     if len(temps) < 2 or not held:
@@ -315,6 +359,7 @@ def stiffness_analysis(
     return {
         "testable": True,
         "z": float(z),
+        "reference_mode_hz": f_ref,
         "dominant_frequency_hz": {f"{t:g}": mean[t] for t in temps},
         "frequency_shift_hz": df,
         "stiffness_ratio": float((mean[cold] / mean[warm]) ** 2),

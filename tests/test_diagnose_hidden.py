@@ -1,0 +1,156 @@
+"""Hidden-effect tests of the diagnosis (issues 6 and 7).
+
+All cases of ``tests/config/diagnose_matrix.yaml`` become small synthetic campaigns of one
+generated config, built with ONE snakemake call up to the diagnose outputs (module fixture).
+Each test reads the diagnosis (analysis side) and the truth files (test side only) and asserts
+that exactly the hidden causes are named (nothing on the null cases), that the estimates are
+within tolerance of the truth and that the held-out gains exceed their thresholds.
+"""
+
+from __future__ import annotations
+
+import json
+import os
+from pathlib import Path
+
+import numpy as np
+import pytest
+import yaml
+from conftest import TEST_CONFIG, run_snakemake
+
+from brakefiv.seeds import rng
+
+HERE = Path(__file__).resolve().parent
+MATRIX = yaml.safe_load((HERE / "config" / "diagnose_matrix.yaml").read_text())
+SEED = int(os.environ.get("BRAKEFIV_DIAGNOSE_SEED", MATRIX["master_seed"]))
+CASES = {name: effects for name, effects, _ in MATRIX["cases"]}
+N_TEMPS = {name: n for name, _, n in MATRIX["cases"]}
+
+#: tolerances of the estimates against the truth
+TOL = {
+    "c_v": 0.3,  # relative
+    "gamma": 0.35,  # relative
+    "tau": 0.4,  # relative
+    "stiffness_ratio": 0.03,  # relative
+    "amplitude": 0.25,  # relative
+    "frequency": 1.5,  # Hz
+}
+MIN_GAIN = 0.05  # held-out relative reduction every named cause must reach
+
+
+def _draw(case: str, effect: str) -> dict:
+    g = rng(SEED, "diagnose-matrix", case, effect)
+    out = {"name": effect}
+    for key, (lo, hi) in MATRIX["ranges"][effect].items():
+        out[key] = (
+            int(g.integers(lo, hi + 1))
+            if isinstance(lo, int) and isinstance(hi, int)
+            else float(g.uniform(lo, hi))
+        )
+    return out
+
+
+def matrix_config(path: Path) -> dict:
+    """Write the generated config (test.yaml with the matrix campaigns) to ``path``."""
+    cfg = yaml.safe_load(TEST_CONFIG.read_text())
+    template = next(iter(cfg["campaigns"].values()))
+    prog = MATRIX["programme"]
+    campaigns = {}
+    for case, effects in CASES.items():
+        c = json.loads(json.dumps(template))
+        c.update({k: json.loads(json.dumps(v)) for k, v in prog.items()})
+        c["seed"] = int(rng(SEED, "diagnose-matrix-seed", case).integers(0, 2**31))
+        c["effects"] = [_draw(case, e) for e in effects]
+        c["temperatures"] = c["temperatures"][: N_TEMPS[case]]
+        c["record_disc_temperature"] = any(e in MATRIX["record_disc_temperature"] for e in effects)
+        campaigns[f"dm_{case}"] = c
+    cfg["campaigns"] = campaigns
+    cfg["diagnose"]["use_simulation"] = False
+    cfg["identify"]["seeds"] = 1  # the seed spread is not what these tests are about
+    path.write_text(yaml.safe_dump(cfg, sort_keys=False))
+    return cfg
+
+
+@pytest.fixture(scope="module")
+def matrix_build(tmp_path_factory):
+    work = tmp_path_factory.mktemp("diagnose_matrix")
+    cfg_path = work / "matrix.yaml"
+    cfg = matrix_config(cfg_path)
+    targets = [f"results/{c}/diagnosis/diagnosis.json" for c in cfg["campaigns"]]
+    run_snakemake(work, *targets, config=cfg_path, timeout=3000)
+    return work, cfg
+
+
+def _truth(work: Path, campaign: str) -> dict:
+    files = sorted((work / "results" / campaign / "truth").rglob("*.json"))
+    assert files, f"no truth files for {campaign}"
+    return json.loads(files[0].read_text())
+
+
+def _truth_ratio(work: Path, campaign: str) -> float:
+    """Cold/warm stiffness ratio from the truth files."""
+    ratios = {}
+    for f in (work / "results" / campaign / "truth").rglob("*.json"):
+        t = json.loads(f.read_text())
+        ratios[t["ambient_temperature"]] = t["derived"].get("stiffness_ratio", 1.0)
+    return ratios[min(ratios)] / ratios[max(ratios)]
+
+
+@pytest.mark.slow
+@pytest.mark.workflow
+@pytest.mark.parametrize("case", list(CASES))
+def test_hidden_effects_are_named_estimated_and_gain(matrix_build, case):
+    work, cfg = matrix_build
+    campaign = f"dm_{case}"
+    doc = json.loads((work / "results" / campaign / "diagnosis" / "diagnosis.json").read_text())
+    assert doc["format"] == "brakefiv-diagnosis/1"
+    truth = _truth(work, campaign)
+    hidden = {e["name"]: e["params"] for e in truth["effects"]}
+    named = {f["cause"]: f for f in doc["findings"]}
+    assert set(named) == set(hidden), f"{case}: hidden {sorted(hidden)}, named {sorted(named)}"
+    for cause, f in named.items():
+        p, est = hidden[cause], f["estimate"]
+        assert f["gain"]["relative_reduction"] >= MIN_GAIN
+        assert f["gain"]["extended"] < f["gain"]["baseline"]
+        if cause == "viscous_friction":
+            assert est["c_v"] == pytest.approx(p["c_v"], rel=TOL["c_v"])
+        elif cause == "thermal_fade":
+            assert est["gamma"] == pytest.approx(p["gamma"], rel=TOL["gamma"])
+        elif cause == "friction_memory":
+            assert est["tau"] == pytest.approx(p["tau"], rel=TOL["tau"])
+        elif cause == "pad_stiffness_temperature":
+            assert est["stiffness_ratio"] == pytest.approx(
+                _truth_ratio(work, campaign), rel=TOL["stiffness_ratio"]
+            )
+        elif cause == "disc_runout":
+            assert est["order"] == p["order"]
+            assert est["amplitude"] == pytest.approx(p["amplitude"], rel=TOL["amplitude"])
+        elif cause == "sensor_hum":
+            assert est["frequency"] == pytest.approx(p["frequency"], abs=TOL["frequency"])
+            assert f["evidence"]["artefact"] is True
+
+
+def confusion(work: Path, cfg: dict) -> dict:
+    """Confusion counts hidden cause -> named causes over the matrix (``none`` for null)."""
+    out: dict[str, dict[str, int]] = {}
+    for campaign in cfg["campaigns"]:
+        truth = _truth(work, campaign)
+        doc = json.loads((work / "results" / campaign / "diagnosis" / "diagnosis.json").read_text())
+        hidden = [e["name"] for e in truth["effects"]] or ["none"]
+        named = [f["cause"] for f in doc["findings"]] or ["none"]
+        for h in hidden:
+            row = out.setdefault(h, {})
+            for n in named:
+                row[n] = row.get(n, 0) + 1
+    return out
+
+
+@pytest.mark.slow
+@pytest.mark.workflow
+def test_null_cases_name_nothing_and_report_confusion(matrix_build):
+    work, cfg = matrix_build
+    table = confusion(work, cfg)
+    (work / "confusion.json").write_text(json.dumps(table, indent=1, sort_keys=True))
+    print(json.dumps(table, sort_keys=True))
+    assert set(table.get("none", {"none": 1})) == {"none"}
+    assert np.all([v > 0 for v in table.get("none", {"none": 1}).values()])
