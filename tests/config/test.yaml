@@ -178,9 +178,7 @@ diagnose:
   seed: 7                     # bootstrap seed
   rms_window: 0.1             # s; RMS window of the simulated pad acceleration (= preprocess rms.window)
   unexplained_db: 1.0         # dB; a larger baseline vibration-level mismatch is reported "unexplained"
-
-# ----------------------------------------------------------------- report
-report: {}
+  use_simulation: true        # compare vibration RMS with the baseline simulation of a stop
   spectral:                   # vibration causes and artefacts (issue 7), docs/diagnosis.md
     background_bins: 15       # running-median width of the line-free spectral background [bins]
     line_db: 10.0             # a bin is a line when it is 10 dB above the background ...
