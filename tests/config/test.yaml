@@ -192,3 +192,6 @@ diagnose:
     runout_min_amplitude: 0.005  # smallest relative clamp-force ripple named
     dominant_min_frequency: 100.0  # Hz; band of the dominant vibration frequency
     dominant_max_frequency: 5000.0
+
+# ----------------------------------------------------------------- report
+report: {}
