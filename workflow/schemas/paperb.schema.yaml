@@ -147,7 +147,7 @@ properties:
     description: Green's-function verification table
     type: object
     additionalProperties: false
-    required: [n_modal, frequency_fractions]
+    required: [n_modal, frequency_fractions, band_frequencies_hz]
     properties:
       n_modal:
         description: flexural modes in the modal-sum reference
@@ -158,3 +158,7 @@ properties:
         type: array
         items: {type: number, exclusiveMinimum: 0}
         minItems: 1
+      band_frequencies_hz:
+        description: further check frequencies [Hz] inside the measured band (small qL for the printed set)
+        type: array
+        items: {type: number, exclusiveMinimum: 0}

@@ -351,7 +351,12 @@ def run_verification(pad_csv: Path, points_csv: Path, cfg: Mapping[str, Any]) ->
     for name, var in cfg["pad"]["variants"].items():
         m = audit_mod.build_model(t6, u, var, 0.0, 0.0)
         wn = greens.natural_frequencies(bl, m.length, m.rho_a, m.ei)
-        om = np.concatenate([np.asarray(c["frequency_fractions"], dtype=float) * wn[0]])
+        om = np.concatenate(
+            [
+                np.asarray(c["frequency_fractions"], dtype=float) * wn[0],
+                2 * np.pi * np.asarray(c["band_frequencies_hz"], dtype=float),
+            ]
+        )
         g = greens.greens(u, u, om, m.length, m.rho_a, m.ei)
         gm = greens.greens_modal(u, u, om, m.length, m.rho_a, m.ei, n_flex=int(c["n_modal"]))
         rel = np.abs(g - gm).max(axis=(1, 2)) / np.abs(gm).max(axis=(1, 2))
