@@ -212,6 +212,7 @@ paperB:
   verification:
     n_modal: 10000             # modal-sum truncation error ~ N^-3: < 1e-9 relative
     frequency_fractions: [0.05, 0.5, 1.5, 2.0, 4.1]   # x first flexural frequency (avoid the roots)
+    band_frequencies_hz: [40.0, 500.0, 900.0]         # [Hz] the measured band of Table 7
 
 # ----------------------------------------------------------------- diagnose
 diagnose:

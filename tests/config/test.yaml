@@ -162,6 +162,7 @@ paperB:
   verification:
     n_modal: 500
     frequency_fractions: [0.5, 1.5]
+    band_frequencies_hz: [500.0]
 
 # ----------------------------------------------------------------- diagnose
 diagnose:
