@@ -164,6 +164,7 @@ simulate:
     speeds: {start: 2.0, stop: 40.0, num: 39}      # [km/h]
     duration: 2.0               # [s]
     discard: 1.0                # [s]
+    large_perturbation: 1.0     # second start: pad velocity offset = 1 x v_r0 (pad moving with the disc)
   claims:
     low_speed_threshold: 30     # [km/h] paper A: vibration rises below ~30 km/h
     jump_ratio: 2.0             # "sudden increase": low-speed RMS > 2 x high-speed RMS

@@ -119,6 +119,7 @@ simulate:
     speeds: {start: 2.0, stop: 40.0, num: 6}
     duration: 0.6
     discard: 0.3
+    large_perturbation: 1.0
   claims: {low_speed_threshold: 30, jump_ratio: 2.0, rmse_threshold: 10.0}
 
 # ----------------------------------------------------------------- paperB

@@ -196,6 +196,7 @@ rule simulate_claims:
         low=sim_const_all(SIM_SPEEDS[1]),
         stops=sim_stops_all,
         sweep="results/{campaign}/simulate/sweep.nc",
+        bifurcation="results/{campaign}/simulate/bifurcation.nc",
         code=pkg("simulate/claims.py", "simulate/stage.py"),
     output:
         csv=report(

@@ -117,11 +117,12 @@ properties:
   bifurcation:
     type: object
     additionalProperties: false
-    required: [speeds, duration, discard]
+    required: [speeds, duration, discard, large_perturbation]
     properties:
       speeds: {$ref: "#/$defs/grid", description: "[km/h]"}
       duration: {type: number, exclusiveMinimum: 0, maximum: 60}
       discard: {type: number, minimum: 0}
+      large_perturbation: {type: number, minimum: 0, maximum: 2, description: "second start, x v_r0 [1]"}
   claims:
     type: object
     additionalProperties: false

@@ -192,22 +192,25 @@ def fig_stability_map(st: xr.Dataset) -> Any:
 
 
 def fig_bifurcation(bif: xr.Dataset) -> Any:
-    """Peak-to-peak pad velocity vs speed (nonlinear) with the linear stability boundary."""
-    fig, axes = plt.subplots(2, 1, figsize=(6.5, 6), sharex=True)
+    """Pad velocity extremes vs speed (nonlinear, two starts) with the linear growth rate."""
+    fig, axes = plt.subplots(2, 1, figsize=(6.5, 6.5), sharex=True)
     v = bif["speed"].values
     for t in bif["temperature"].values:
         c = temperature_colour(float(t))
         b = bif.sel(temperature=t)
-        axes[0].plot(v, b["pad_velocity_max"].values, "^-", color=c, ms=3, label=f"{t:g} degC max")
-        axes[0].plot(v, b["pad_velocity_min"].values, "v--", color=c, ms=3, label=f"{t:g} degC min")
+        for start, mk, ls in (("small", "o", "-"), ("large", "x", ":")):
+            bs = b.sel(start=start)
+            lab = f"{t:g} degC, {start} start"
+            axes[0].plot(v, bs["pad_velocity_max"].values, mk + ls, color=c, ms=3, lw=0.8, label=lab)
+            axes[0].plot(v, bs["pad_velocity_min"].values, mk + ls, color=c, ms=3, lw=0.8)
         axes[1].plot(v, b["growth_rate"].values, "o-", color=c, ms=3, label=f"{t:g} degC")
         unstable = b["growth_rate"].values > 0
         if unstable.any():
             axes[0].fill_between(
                 v, 0, 1, where=unstable, color=c, alpha=0.08, transform=axes[0].get_xaxis_transform()
             )
-    axes[0].set_ylabel("pad velocity extremes [m s-1]")
-    axes[0].set_title("Nonlinear runs (shaded: linearly unstable speeds)")
+    axes[0].set_ylabel("pad velocity max / min [m s-1]")
+    axes[0].set_title("Nonlinear runs after the transient (shaded: linearly unstable speeds)")
     axes[0].legend(fontsize=6, ncol=2)
     axes[1].axhline(0, color="k", lw=0.8)
     axes[1].set_yscale("symlog", linthresh=1.0)

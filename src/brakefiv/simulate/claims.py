@@ -59,6 +59,7 @@ def build_claims(
     sweep: xr.Dataset,
     identified: dict[float, Friction],
     cfg: dict[str, Any],
+    onset: list[dict[str, Any]] | None = None,
 ) -> pd.DataFrame:
     """Claims table. ``constant[(temp, speed)]`` are the constant-speed runs,
     ``stops[temp]`` the rig-configuration decelerations, ``cfg`` the simulate section."""
@@ -314,6 +315,30 @@ def build_claims(
                 float(y[0]),
                 "non-increasing in T",
                 mono,
+            )
+        )
+    # --- sec. 4.1: linear stability vs onset of self-excited vibration (not shown in the paper)
+    for o in onset or []:
+        t = o["temperature"]
+        sub = o["subcritical_speeds"]
+        rows.append(
+            _row(
+                f"A4.1-1@{t:g}",
+                "4.1 (stability, bifurcation)",
+                "The linear stability boundary predicts the onset of self-excited vibration (small start)",
+                "share of speeds where linear instability = nonlinear self-excitation"
+                + (
+                    f"; subcritical (large start only) at {', '.join(f'{x:g}' for x in sub)} km/h"
+                    if sub
+                    else ""
+                ),
+                "1",
+                t,
+                o["agree_small"],
+                nan,
+                nan,
+                "= 1",
+                bool(o["agree_small"] == 1.0),
             )
         )
     df = pd.DataFrame(rows, columns=COLUMNS)

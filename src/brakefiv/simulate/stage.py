@@ -324,46 +324,68 @@ def stability_maps(params_paths: dict[float, str], cfg: dict[str, Any], campaign
 
 
 def bifurcation(params_paths: dict[float, str], cfg: dict[str, Any], campaign: str) -> xr.Dataset:
-    """Peak-to-peak pad velocity of nonlinear runs against speed, with the linear growth rate."""
+    """Nonlinear runs against speed at each identified temperature, from two starts.
+
+    ``small``: steady sliding with the pad velocity perturbed by ``constant.perturbation``
+    (finds supercritical onset, agrees with the linear boundary); ``large``: pad velocity
+    offset ``bifurcation.large_perturbation`` x v_r0 (a pad moving with the disc, i.e. a
+    stuck start) which can find stick-slip cycles that coexist with a linearly stable
+    steady sliding (subcritical range). Also the linear growth rate at each speed.
+    """
     ident = load_identified(params_paths)
     b = cfg["bifurcation"]
     speeds = np.linspace(b["speeds"]["start"], b["speeds"]["stop"], b["speeds"]["num"])
     temps = np.array(sorted(ident))
     model = train_model(cfg["train"])
-    p2p = np.empty((temps.size, speeds.size))
-    vmin = np.empty_like(p2p)
-    vmax = np.empty_like(p2p)
-    grow = np.empty_like(p2p)
+    num = runs.Numerics.from_config(cfg["numerics"])
+    starts = ("small", "large")
+    shape = (temps.size, len(starts), speeds.size)
+    p2p, vmin, vmax = np.empty(shape), np.empty(shape), np.empty(shape)
+    grow = np.empty((temps.size, speeds.size))
+    sustained = np.zeros(shape, dtype=np.int8)
     for i, t in enumerate(temps):
         for j, v in enumerate(speeds):
-            res, meas = _constant_measures(cfg, model, ident[t], float(v), b["duration"], b["discard"])
-            sel = res["t"] >= b["discard"]
-            zd = res["y"][sel, 1]
-            p2p[i, j] = zd.max() - zd.min()
-            vmin[i, j], vmax[i, j] = zd.min(), zd.max()
+            op = stability.operating_point(model, ident[t], float(v))
             grow[i, j] = stability.growth_rate(model, ident[t], float(v))
-    dims = ("temperature", "speed")
+            for k, pert in enumerate((cfg["constant"]["perturbation"], b["large_perturbation"] * op["vr0"])):
+                res = runs.run_constant(model, ident[t], float(v), b["duration"], num, pert)
+                sel = res["t"] >= b["discard"]
+                zd = res["y"][sel, 1]
+                p2p[i, k, j] = zd.max() - zd.min()
+                vmin[i, k, j], vmax[i, k, j] = zd.min(), zd.max()
+                half = zd.size // 2
+                early, late = np.ptp(zd[:half]), np.ptp(zd[half:])
+                sustained[i, k, j] = late > 2.0 * cfg["constant"]["perturbation"] and late >= 0.9 * early
+    dims = ("temperature", "start", "speed")
     ds = xr.Dataset(
         {
             "p2p_pad_velocity": (
                 dims,
                 p2p,
-                {"units": "m s-1", "long_name": "peak-to-peak pad velocity (second half of run)"},
+                {"units": "m s-1", "long_name": "peak-to-peak pad velocity after discard"},
             ),
-            "pad_velocity_min": (dims, vmin, {"units": "m s-1", "long_name": "minimum pad velocity"}),
-            "pad_velocity_max": (dims, vmax, {"units": "m s-1", "long_name": "maximum pad velocity"}),
-            "growth_rate": (
+            "pad_velocity_min": (
                 dims,
+                vmin,
+                {"units": "m s-1", "long_name": "minimum pad velocity after discard"},
+            ),
+            "pad_velocity_max": (
+                dims,
+                vmax,
+                {"units": "m s-1", "long_name": "maximum pad velocity after discard"},
+            ),
+            "growth_rate": (
+                ("temperature", "speed"),
                 grow,
                 {"units": "s-1", "long_name": "largest real part of the linear eigenvalues"},
             ),
             "self_excited": (
                 dims,
-                (p2p > 2.0 * cfg["constant"]["perturbation"]).astype(np.int8),
+                sustained,
                 {
                     "units": "1",
-                    "long_name": "1: peak-to-peak pad velocity after the transient exceeds that of the "
-                    "initial perturbation",
+                    "long_name": "1: oscillation after discard exceeds 2 x perturbation (peak-to-peak pad "
+                    "velocity) and does not decay (second half >= 0.9 x first half)",
                 },
             ),
         },
@@ -373,6 +395,7 @@ def bifurcation(params_paths: dict[float, str], cfg: dict[str, Any], campaign: s
                 temps,
                 {"units": "degC", "long_name": "ambient temperature (identified)"},
             ),
+            "start": ("start", list(starts), {"long_name": "initial condition: small or large perturbation"}),
             "speed": ("speed", speeds, {"units": "km/h", "long_name": "train speed"}),
         },
     )
@@ -382,9 +405,31 @@ def bifurcation(params_paths: dict[float, str], cfg: dict[str, Any], campaign: s
             "duration": float(b["duration"]),
             "discard": float(b["discard"]),
             "perturbation": float(cfg["constant"]["perturbation"]),
+            "large_perturbation": float(b["large_perturbation"]),
         }
     )
     return ds
+
+
+def onset_table(bif: xr.Dataset) -> list[dict[str, Any]]:
+    """Where the linear stability boundary and the nonlinear onset agree, per temperature."""
+    out = []
+    v = bif["speed"].values
+    for t in bif["temperature"].values:
+        b = bif.sel(temperature=t)
+        lin = b["growth_rate"].values > 0
+        small = b["self_excited"].sel(start="small").values.astype(bool)
+        large = b["self_excited"].sel(start="large").values.astype(bool)
+        out.append(
+            {
+                "temperature": float(t),
+                "agree_small": float(np.mean(lin == small)),
+                "linear_unstable_speeds": v[lin].tolist(),
+                "disagree_small_speeds": v[lin != small].tolist(),
+                "subcritical_speeds": v[~lin & large].tolist(),
+            }
+        )
+    return out
 
 
 def _open(path: str) -> xr.Dataset:
@@ -410,5 +455,6 @@ def claims_table(
         for t, p in zip(temps, aslist(inputs[key]), strict=True):
             constant[(t, speed)] = _open(p)
     stops = {t: _open(p) for t, p in zip(stop_temps, aslist(inputs.get("stops", [])), strict=True)}
-    df = build_claims(constant, stops, _open(inputs["sweep"]), ident, cfg)
+    onset = onset_table(_open(inputs["bifurcation"])) if "bifurcation" in inputs else None
+    df = build_claims(constant, stops, _open(inputs["sweep"]), ident, cfg, onset)
     return df, to_markdown(df)
