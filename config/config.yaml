@@ -84,7 +84,7 @@ identify:
     crossover_rate: 0.8
     mutation_rate: 0.05
     stall_generations: 200    # convergence: best SSR improved < stall_rtol in the window
-    stall_rtol: 1.0e-9
+    stall_rtol: 1.0e-4
   bounds:                     # eq. (2): L and U; search box [L, L + U]
     stribeck: {lower: [0.3, 0.5, 0.1, 0.1], span: [0.2, 1.5, 9.9, 29.9]}
     stribeck_viscous: {lower: [0.3, 0.5, 0.1, 0.1, -0.05], span: [0.2, 1.5, 9.9, 29.9, 0.15]}
