@@ -196,7 +196,7 @@ def test_identify_rules_on_planted_conditions(tmp_path):
         for r in range(1, n_runs + 1):
             assert (tmp_path / f"results/test/identify/T{t}/run{r}.json").exists()
     tab = pd.read_csv(tmp_path / "results/test/tables/paperA_table1.csv")
-    assert len(tab) == 2 * 6
+    assert len(tab) == 2 * 7
     mu_s20 = tab[(tab.temperature == 20) & (tab.parameter == "mu_s")].iloc[0]
     assert mu_s20["paper"] == 0.8965 and mu_s20["truth"] == 0.8965
     assert mu_s20["ours_minus_truth"] == pytest.approx(mu_s20["ours"] - 0.8965)

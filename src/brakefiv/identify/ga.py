@@ -53,7 +53,7 @@ class GAConfig:
     crossover_rate: float = 0.8
     mutation_rate: float = 0.05
     stall_generations: int = 200
-    stall_rtol: float = 1e-9
+    stall_rtol: float = 1e-4
 
     def __post_init__(self) -> None:
         if self.population < 2:

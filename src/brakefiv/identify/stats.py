@@ -5,6 +5,8 @@ their formulas. Our reading (``docs/identification.md``):
 
 * relative error ``e = 100 % * mean_i |mu_exp,i - mu_model,i| / |mu_exp,i|``
   (mean absolute relative error over the data points);
+* (beyond the paper) ``e_sum = 100 % * sum_i |r_i| / sum_i |mu_exp,i|``, a relative
+  error that stays finite where ``mu_exp -> 0`` (the tanh rise at ``v -> 0``);
 * coefficient of determination ``R2 = 100 % * (1 - SSR / SST)`` with
   ``SST = sum_i (mu_exp,i - mean(mu_exp))^2`` and SSR of eq. (3).
 """
@@ -30,6 +32,13 @@ def relative_error_pct(y: ArrayLike, yhat: ArrayLike) -> float:
     return float(100.0 * np.mean(np.abs(y - yhat) / np.abs(y)))
 
 
+def relative_error_sum_pct(y: ArrayLike, yhat: ArrayLike) -> float:
+    """Aggregate relative error [%]: ``sum |y - yhat| / sum |y|`` (well conditioned near mu = 0)."""
+    y = np.asarray(y, dtype=float)
+    yhat = np.asarray(yhat, dtype=float)
+    return float(100.0 * np.sum(np.abs(y - yhat)) / np.sum(np.abs(y)))
+
+
 def r2_pct(y: ArrayLike, yhat: ArrayLike) -> float:
     """Paper A's coefficient of determination ``R2`` [%] = 100 (1 - SSR/SST)."""
     y = np.asarray(y, dtype=float)
@@ -42,7 +51,7 @@ def r2_pct(y: ArrayLike, yhat: ArrayLike) -> float:
 def fit_measures(y: ArrayLike, yhat: ArrayLike, k: int) -> dict[str, float]:
     """All fit measures of one fit with ``k`` free parameters.
 
-    Returns SSR, RMSE, e [%], R2 [%], AIC and BIC (Gaussian likelihood,
+    Returns SSR, RMSE, e [%], e_sum [%], R2 [%], AIC and BIC (Gaussian likelihood,
     ``n ln(SSR/n) + 2k`` and ``n ln(SSR/n) + k ln n``) and n.
     """
     y = np.asarray(y, dtype=float)
@@ -54,6 +63,7 @@ def fit_measures(y: ArrayLike, yhat: ArrayLike, k: int) -> dict[str, float]:
         "ssr": s,
         "rmse": math.sqrt(s / n),
         "e_pct": relative_error_pct(y, yhat),
+        "e_sum_pct": relative_error_sum_pct(y, yhat),
         "r2_pct": r2_pct(y, yhat),
         "aic": ll + 2 * k,
         "bic": ll + k * math.log(n),

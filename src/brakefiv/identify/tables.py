@@ -19,7 +19,7 @@ from brakefiv.errors import InputDataError
 from brakefiv.identify.models import stribeck
 
 PARAMS = ("mu_s", "mu_k", "alpha", "beta")
-MEASURES = ("e_pct", "r2_pct")
+MEASURES = ("e_pct", "e_sum_pct", "r2_pct")
 
 
 def read_paper_table(path: str | Path) -> pd.DataFrame:
@@ -422,7 +422,7 @@ def table1_outputs(
         "seed_*: spread over independent GA seeds (algorithm);",
         "run_*: spread over one identification per stop (data).",
         "truth: virtual-rig ground truth (mean over the stops' truth files; empty for a files campaign).",
-        "e_pct / r2_pct: paper A's fit measures (docs/identification.md).",
+        "e_pct / r2_pct: paper A's fit measures; e_sum_pct: sum|r| / sum|mu| (docs/identification.md).",
     ]
     show = df[
         [

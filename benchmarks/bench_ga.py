@@ -1,0 +1,177 @@
+"""Benchmark of the identification stage (issue 3, Performance).
+
+Part 1 (always): one GA run of paper A (N = 100, T = 2000, no early stop) on ~500
+mu-v points, vectorised over the population vs the per-individual reference loop,
+and scipy's differential_evolution on the same data and bounds -- wall times,
+ratios, SSR and evaluations, measured in one run.
+
+Part 2 (``--stage``): wall time of the whole identification stage of the default
+config (``config/config.yaml``, campaign ``paper``: 2 temperatures x (20 seeds +
+20 runs + DE + comparison + summary) + tables and figures) with ``snakemake -j2``
+on planted preprocessed stop files (20 runs x 25 bins, Table 1 parameters), so the
+rig and preprocessing stages are not part of the timing.
+
+    .venv/bin/python benchmarks/bench_ga.py [--stage] [--points 500] [--repeat 1]
+"""
+
+from __future__ import annotations
+
+import argparse
+import json
+import resource
+import shutil
+import subprocess
+import sys
+import tempfile
+import time
+from pathlib import Path
+
+import numpy as np
+import xarray as xr
+import yaml
+
+from brakefiv.identify.de import run_de
+from brakefiv.identify.ga import GAConfig, run_ga, run_ga_reference
+from brakefiv.identify.models import MODELS, stribeck
+
+REPO = Path(__file__).resolve().parents[1]
+TABLE1 = {"20": [0.4012, 0.8965, 1.0803, 15.62], "-20": [0.4223, 0.8367, 2.1402, 2.3361]}
+
+
+def data(n: int, seed: int = 0):
+    rng = np.random.default_rng(seed)
+    runs = max(n // 25, 1)
+    v = np.tile(np.geomspace(0.01, 6.5, 25), runs)[:n]
+    mu = stribeck(TABLE1["20"], v) + rng.normal(0, 0.02, v.size)
+    return v, mu
+
+
+def bench_ga(n_points: int, repeat: int) -> dict:
+    model = MODELS["stribeck"]
+    v, mu = data(n_points)
+    cfg = GAConfig(population=100, generations=2000, stall_generations=0)
+    out = {"points": int(v.size), "population": cfg.population, "generations": cfg.generations}
+    for name, fn in (("vectorised", run_ga), ("reference_loop", run_ga_reference)):
+        times = []
+        for _ in range(repeat):
+            t0 = time.perf_counter()
+            res = fn(model, v, mu, cfg, np.random.default_rng(1))
+            times.append(time.perf_counter() - t0)
+        out[name] = {"wall_s": min(times), "ssr": res.ssr, "evaluations": res.evaluations}
+    de_times, de = [], None
+    for _ in range(repeat):
+        de = run_de(model, v, mu, model.bounds(), seed=1, maxiter=1000, popsize=25, tol=1e-10)
+        de_times.append(de["wall_time_s"])
+    out["differential_evolution"] = {
+        "wall_s": min(de_times),
+        "ssr": de["ssr"],
+        "evaluations": de["evaluations"],
+        "iterations": de["iterations"],
+    }
+    out["ratio_loop_over_vectorised"] = out["reference_loop"]["wall_s"] / out["vectorised"]["wall_s"]
+    out["ratio_de_over_vectorised"] = out["differential_evolution"]["wall_s"] / out["vectorised"]["wall_s"]
+    out["peak_rss_mb"] = resource.getrusage(resource.RUSAGE_SELF).ru_maxrss / 1024
+    return out
+
+
+def plant(workdir: Path, conf: dict) -> None:
+    """Preprocessed stop files (PRE_COND layout) and truth files for campaign 'paper'."""
+    camp = conf["campaigns"]["paper"]
+    runs, speed = camp["stops"]["runs"], camp["stops"]["speed"]
+    rng = np.random.default_rng(2)
+    edges = np.geomspace(0.01, 6.5, 26)
+    centres = np.sqrt(edges[:-1] * edges[1:])
+    for t, theta in TABLE1.items():
+        mu = stribeck(theta, centres)[None, :] + rng.normal(0, 0.02, (runs, 25))
+        ds = xr.Dataset(
+            {"mu_v": (("run", "sliding_speed"), mu, {"units": "1"})},
+            coords={
+                "run": np.arange(1, runs + 1),
+                "sliding_speed": ("sliding_speed", centres, {"units": "m s-1"}),
+            },
+        )
+        p = workdir / f"results/paper/preprocessed/T{t}/stop_v{speed}.nc"
+        p.parent.mkdir(parents=True, exist_ok=True)
+        ds.to_netcdf(p)
+        for r in range(1, runs + 1):
+            tp = workdir / f"results/paper/truth/T{t}/stop_v{speed}/run{r}.json"
+            tp.parent.mkdir(parents=True, exist_ok=True)
+            tp.write_text(
+                json.dumps({"friction": dict(zip(("mu_k", "mu_s", "alpha", "beta"), theta, strict=True))})
+            )
+
+
+def bench_stage(cores: int = 2) -> dict:
+    conf = yaml.safe_load((REPO / "config" / "config.yaml").read_text())
+    rules = [
+        "identify_seed",
+        "identify_run",
+        "identify_de",
+        "identify_compare",
+        "identify_summary",
+        "identify_table1",
+        "identify_consistency",
+        "identify_fig8",
+        "identify_convergence",
+    ]
+    temps = [str(int(t["ambient"])) for t in conf["campaigns"]["paper"]["temperatures"]]
+    targets = [f"results/paper/identify/T{t}/params.json" for t in temps] + [
+        "results/paper/tables/paperA_table1.csv",
+        "results/paper/tables/paperA_consistency.csv",
+        "results/paper/figures/paperA_fig8.png",
+        "results/paper/figures/ga_convergence.png",
+    ]
+    work = Path(tempfile.mkdtemp(prefix="bench_identify_"))
+    try:
+        plant(work, conf)
+        cmd = [
+            str(Path(sys.executable).with_name("snakemake")),
+            "--snakefile",
+            str(REPO / "Snakefile"),
+            "--directory",
+            str(work),
+            "--configfile",
+            str(REPO / "config" / "config.yaml"),
+            "--cores",
+            str(cores),
+            "--allowed-rules",
+            *rules,
+            "--",
+            *targets,
+        ]
+        t0 = time.perf_counter()
+        proc = subprocess.run(cmd, cwd=REPO, capture_output=True, text=True)
+        wall = time.perf_counter() - t0
+        if proc.returncode:
+            raise SystemExit(proc.stderr[-4000:])
+        seeds = sorted((work / "results/paper/identify").glob("T*/seed*.json"))
+        gens = [json.loads(p.read_text())["generations"] for p in seeds]
+        summ = {
+            t: json.loads((work / f"results/paper/identify/T{t}/summary.json").read_text()) for t in temps
+        }
+        return {
+            "wall_s": wall,
+            "cores": cores,
+            "jobs": proc.stderr.count("Finished jobid"),
+            "seed_generations_mean": float(np.mean(gens)),
+            "refined": {t: s["refined"]["params"] for t, s in summ.items()},
+            "fit": {t: {k: s["refined_fit"][k] for k in ("e_pct", "r2_pct")} for t, s in summ.items()},
+        }
+    finally:
+        shutil.rmtree(work, ignore_errors=True)
+
+
+def main() -> None:
+    ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    ap.add_argument("--points", type=int, default=500)
+    ap.add_argument("--repeat", type=int, default=1)
+    ap.add_argument("--stage", action="store_true", help="also time the identification stage (snakemake -j2)")
+    args = ap.parse_args()
+    res = {"ga": bench_ga(args.points, args.repeat)}
+    if args.stage:
+        res["stage"] = bench_stage()
+    print(json.dumps(res, indent=2))
+
+
+if __name__ == "__main__":
+    main()
