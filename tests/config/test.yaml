@@ -64,7 +64,7 @@ identify:
   de: {maxiter: 100, popsize: 10, tol: 1.0e-10}
   consistency:
     friction_radius: 0.13     # m, paper A sec. 2.2
-    wheel_radius: 0.43        # m, CRH-type wheel (not given in paper A)
+    wheel_radius: 0.46        # m, 920 mm wheel as the virtual rig (not given in paper A)
     top_speed: 70             # km/h, initial braking speed
     max_tolerance: 0.03       # |max eq. (1) - measured maximum| that counts as agreement
     rise_fraction: 0.1        # onset of the rise: 10 % of the Stribeck excess
