@@ -213,3 +213,30 @@ def _manifest_targets():
     if config.get("paperB", {}).get("enabled", False):
         dirs.append("paperB")
     return [f"results/{d}/MANIFEST.sha256" for d in dirs]
+
+
+def scorecard_stop_files():
+    """temperature -> preprocessed stop condition of the scorecard campaign."""
+    c = config["report"]["scorecard_campaign"]
+    return {
+        t: PRE_COND.format(campaign=c, temp=t, mode="stop", speed=stop_speed(c, t))
+        for t in temperatures(c)
+        if stop_speed(c, t) is not None
+    }
+
+
+def scorecard_inputs(wildcards):
+    """Every final output of the scorecard campaign and of paper B."""
+    c = config["report"]["scorecard_campaign"]
+    prefixes = (f"results/{c}/", "results/paperB/")
+    outs = [
+        t
+        for t in all_targets()
+        if t.startswith(prefixes) and not t.endswith("MANIFEST.sha256")
+    ]
+    return outs + list(scorecard_stop_files().values())
+
+
+@register_targets
+def _scorecard_targets():
+    return ["results/REPRODUCTION.md", "results/REPRODUCTION.csv"]

@@ -17,3 +17,30 @@ rule manifest:
         runtime=5,
     script:
         "../scripts/report_manifest.py"
+
+
+rule scorecard:
+    input:
+        outputs=scorecard_inputs,
+        resources=[resource("paperA_table1.csv"), resource("paperA_reported.csv")],
+        pkg=pkg("report/scorecard.py"),
+    output:
+        md=report(
+            "results/REPRODUCTION.md",
+            caption="../report/scorecard.rst",
+            category="Scorecard",
+        ),
+        csv="results/REPRODUCTION.csv",
+    log:
+        "results/logs/scorecard.log",
+    localrule: True
+    params:
+        campaign=config["report"]["scorecard_campaign"],
+        resources=str(REPO / "resources"),
+        stop_files=scorecard_stop_files(),
+    threads: 1
+    resources:
+        mem_mb=500,
+        runtime=5,
+    script:
+        "../scripts/report_scorecard.py"

@@ -46,7 +46,9 @@ def manifest_lines(root: str | os.PathLike[str], exclude: tuple[str, ...] = ()) 
 def write_manifest(root: str | os.PathLike[str], output: str | os.PathLike[str]) -> int:
     """Write the manifest of ``root`` to ``output`` (which is itself excluded); return the file count."""
     out = Path(output)
-    exclude = (out.relative_to(root).as_posix(),) if out.resolve().is_relative_to(Path(root).resolve()) else ()
+    exclude = (
+        (out.relative_to(root).as_posix(),) if out.resolve().is_relative_to(Path(root).resolve()) else ()
+    )
     lines = manifest_lines(root, exclude=exclude)
     write_text(out, "\n".join(lines) + ("\n" if lines else ""))
     return len(lines)
