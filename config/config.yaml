@@ -42,8 +42,8 @@ campaigns:
       speed: {noise: 0.01}
       disc_temperature: {noise: 0.1}
     scatter:                    # calibrated: Stribeck fit e ~ 3-4 %, R2 ~ 94 % (docs/virtual-rig.md)
-      friction_run: 0.045
-      friction_drift: 0.03
+      friction_run: 0.035
+      friction_drift: 0.025
       friction_drift_time: 1.0
       normal_force_run: 0.01
       roughness_run: 0.1

@@ -204,9 +204,9 @@ else:
       additionalProperties: false
       description: "run-to-run variation, calibrated to the paper's fit measures"
       properties:
-        friction_run: {type: number, minimum: 0, maximum: 0.5, default: 0.045,
+        friction_run: {type: number, minimum: 0, maximum: 0.5, default: 0.035,
                        description: "relative std of the per-run friction factor"}
-        friction_drift: {type: number, minimum: 0, maximum: 0.5, default: 0.03,
+        friction_drift: {type: number, minimum: 0, maximum: 0.5, default: 0.025,
                          description: "relative std of the slow friction drift in a run"}
         friction_drift_time: {type: number, exclusiveMinimum: 0, default: 1.0, description: "[s]"}
         normal_force_run: {type: number, minimum: 0, maximum: 0.5, default: 0.01,
