@@ -246,4 +246,5 @@ diagnose:
     dominant_max_frequency: 5000.0
 
 # ----------------------------------------------------------------- report
-report: {}
+report:
+  scorecard_campaign: paper  # campaign compared with paper A in results/REPRODUCTION.md

@@ -196,4 +196,5 @@ diagnose:
     dominant_max_frequency: 5000.0
 
 # ----------------------------------------------------------------- report
-report: {}
+report:
+  scorecard_campaign: test
