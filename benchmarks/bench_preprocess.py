@@ -141,7 +141,7 @@ def main() -> None:
             cond = tmp / f"cond_T{temp:g}.nc"
             res_c = child("condition", runs=runs, out=str(cond))
             conds.append(str(cond))
-            report[f"T{temp:g}"] = {
+            report["rig_dir" if a.rig_dir is not None else f"T{temp:g}"] = {
                 "runs": len(rigs),
                 "rig_file_mb": round(sum(Path(r).stat().st_size for r in rigs) / len(rigs) / 2**20, 2),
                 "pre_run_file_mb": round(sum(Path(r).stat().st_size for r in runs) / len(runs) / 2**20, 3),

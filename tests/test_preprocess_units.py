@@ -308,3 +308,43 @@ def test_files_roundtrip(tmp_path: Path):
     back = xr.open_dataset(tmp_path / "cond.nc")
     xr.testing.assert_identical(back.load(), cond)
     assert back.attrs["campaign"] == "unit"
+
+
+def test_settings_defaults_equal_default_config():
+    import yaml
+
+    repo = Path(__file__).resolve().parents[1]
+    cfg = yaml.safe_load((repo / "config" / "config.yaml").read_text())["preprocess"]
+    assert Settings.from_config(cfg) == Settings()
+
+
+def test_bad_rig_file_gives_named_error_and_no_output(tmp_path: Path):
+    bad = tmp_path / "broken.nc"
+    bad.write_bytes(b"CDF\x01 truncated")
+    out = tmp_path / "out.nc"
+    with pytest.raises(RigFormatError, match="broken.nc"):
+        preprocess_run_file(bad, out, SETTINGS, "unit")
+    assert not out.exists()
+    assert list(tmp_path.iterdir()) == [bad]
+
+
+@pytest.mark.parametrize("temps", [(20.0, -20.0), (20.0,)])
+def test_experiment_figures(tmp_path: Path, temps):
+    from brakefiv.figures.experiment import experiment_figure
+    from brakefiv.io import write_netcdf
+
+    paths = []
+    for temp in temps:
+        runs = [
+            preprocess_run(make_rig(run=i, seed=i, temp=temp, torque_noise=2.0), SETTINGS) for i in (1, 2)
+        ]
+        p = tmp_path / f"cond{temp:g}.nc"
+        write_netcdf(aggregate_runs(runs, ["a", "b"], "unit"), p)
+        paths.append(p)
+    figs = {"stft_max_frequency": 2000, "stft_db_range": 60, "fig6_min_runs": 2}
+    for n in (3, 4, 5, 6):
+        out = tmp_path / f"fig{n}.png"
+        experiment_figure(n, paths, out, figs)
+        assert out.read_bytes()[:8] == b"\x89PNG\r\n\x1a\n"
+    with pytest.raises(ValueError, match="3-6"):
+        experiment_figure(7, paths, tmp_path / "x.png", figs)

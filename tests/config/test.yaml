@@ -31,8 +31,8 @@ preprocess:
     window: 0.1               # s; window mean removed before the RMS
     speed_bins: {min: 0, max: 75, width: 2.5}          # km/h
   mu_v:                       # sliding-speed bins [m/s]: 25 x 20 stops ~ 500 points
-    min: 0.01
-    max: 6.5
+    min: 0.04                 # stop records end at 0.5 km/h = 0.042 m/s
+    max: 6.0                  # 70 km/h = 5.88 m/s (R = 0.13 m, wheel radius 0.43 m)
     bins: 25
     spacing: geometric        # narrow bins at low speed where mu changes fast
     min_samples: 100

@@ -82,12 +82,12 @@ properties:
         description: "lower edge of the first bin [m/s]"
         type: number
         minimum: 0
-        default: 0.01
+        default: 0.04
       max:
         description: "upper edge of the last bin [m/s]; samples above are not binned"
         type: number
         exclusiveMinimum: 0
-        default: 6.5
+        default: 6.0
       bins:
         description: number of bins
         type: integer

@@ -59,7 +59,8 @@ def _attr(ds: xr.Dataset, name: str) -> Any:
     return v
 
 
-def _da(values: Any, dims: tuple[str, ...], units: str, long_name: str, **coords: Any) -> xr.DataArray:
+def _da(values: Any, dims: tuple[str, ...], units: str, long_name: str) -> xr.DataArray:
+    """A DataArray with CF-style ``units`` and ``long_name``."""
     return xr.DataArray(np.asarray(values), dims=dims, attrs={"units": units, "long_name": long_name})
 
 

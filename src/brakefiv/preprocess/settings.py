@@ -32,7 +32,7 @@ class Settings:
     speed_bin_min: float = 0.0
     speed_bin_max: float = 75.0
     speed_bin_width: float = 2.5
-    mu_v_min: float = 0.01
+    mu_v_min: float = 0.04
     mu_v_max: float = 6.0
     mu_v_bins: int = 25
     mu_v_spacing: str = "geometric"
