@@ -209,3 +209,14 @@ def test_paper_predictions_form_a_40hz_comb():
     t7 = tables.load_dynamometer(RES / "paperB_table7.csv")
     sp = matching.paper_comb_spacing(t7)
     assert 38 < sp < 42
+
+
+def test_paper_numbers_lie_on_fft_bin_grids():
+    """Finding documented in docs/greens-function.md: the paper's Table 4 values are (29 of 32)
+    multiples of 2100/1024 Hz and all Table 7 predictions multiples of 1050/1024 Hz."""
+    t4 = tables.load_table4(RES / "paperB_table4.csv")
+    v = t4[[f"{s}_hz" for s in tables.SPEEDS]].to_numpy().ravel() / (2100 / 1024)
+    assert (np.abs(v - np.round(v)) < 0.02).sum() == 29
+    t7 = tables.load_dynamometer(RES / "paperB_table7.csv")
+    b = t7["prediction_hz"].to_numpy() / (1050 / 1024)
+    assert np.abs(b - np.round(b)).max() < 0.01
