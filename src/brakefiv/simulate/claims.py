@@ -345,10 +345,11 @@ def build_claims(
     notes: dict[str, str] = {}
     groups = ((hi, ["A4.2-4", "A4.2-5", "A4.2-6"]), (lo, ["A4.2-8", "A4.2-9", "A4.2-10", "A4.2-11"]))
     for speed, ids in groups:
-        g = [float(constant[(t, speed)].attrs["growth_rate"]) for t in temps if (t, speed) in constant]
-        if not g:
+        tg = [(t, float(constant[(t, speed)].attrs["growth_rate"])) for t in temps if (t, speed) in constant]
+        if not tg:
             continue
-        rates = ", ".join(f"{x:.3g}" for x in g)
+        g = [x for _, x in tg]
+        rates = ", ".join(f"{x:.3g} at {t:g} degC" for t, x in tg)
         if all(x < 0 for x in g):
             note = (
                 f"steady sliding linearly stable at all temperatures (max Re lambda {rates} 1/s): "
