@@ -29,8 +29,8 @@ campaigns:
       pad_tangential: {mass: 0.5, frequency: 950, damping_ratio: 0.05}
       pad_normal: {mass: 0.5, frequency: 1450, damping_ratio: 0.03, contact_share: 0.85}
       disc_mode: {mass: 3.0, frequency: 1750, damping_ratio: 0.005, friction_coupling: 0.115}
-      roughness: {rms: 3.0e-7, min_wavelength: 1.0e-4, max_wavelength: 0.05, exponent: -2.0}
-      friction_fluctuation: {rms: 0.02, min_wavelength: 5.0e-5, max_wavelength: 0.01, exponent: 0.0}
+      roughness: {rms: 1.5e-7, min_wavelength: 1.0e-4, max_wavelength: 0.05, exponent: -2.0}
+      friction_fluctuation: {rms: 0.01, min_wavelength: 5.0e-5, max_wavelength: 0.01, exponent: 0.0}
       thermal: {heat_capacity: 1500.0, cooling: 15.0}
     sensors:
       antialias_cutoff: 0.4     # x sample_rate

@@ -140,10 +140,10 @@ else:
                                 description: "half disc thickness / friction radius"}
         roughness:
           $ref: "#/$defs/track"
-          default: {rms: 3.0e-7, min_wavelength: 1.0e-4, max_wavelength: 0.05, exponent: -2.0}
+          default: {rms: 1.5e-7, min_wavelength: 1.0e-4, max_wavelength: 0.05, exponent: -2.0}
         friction_fluctuation:
           $ref: "#/$defs/track"
-          default: {rms: 0.02, min_wavelength: 5.0e-5, max_wavelength: 0.01, exponent: 0.0}
+          default: {rms: 0.01, min_wavelength: 5.0e-5, max_wavelength: 0.01, exponent: 0.0}
         thermal:
           type: object
           default: {}
