@@ -348,3 +348,11 @@ def test_experiment_figures(tmp_path: Path, temps):
         assert out.read_bytes()[:8] == b"\x89PNG\r\n\x1a\n"
     with pytest.raises(ValueError, match="3-6"):
         experiment_figure(7, paths, tmp_path / "x.png", figs)
+
+
+def test_condition_rejects_mixed_sampling_rates():
+    a = preprocess_run(make_rig(run=1, fs=4000.0), SETTINGS)
+    b = preprocess_run(make_rig(run=2, fs=5000.0), SETTINGS)
+    with pytest.raises(CampaignError, match="sampling rate") as exc:
+        aggregate_runs([a, b], ["slow.nc", "fast.nc"], "unit")
+    assert "slow.nc" in str(exc.value) and "fast.nc" in str(exc.value)

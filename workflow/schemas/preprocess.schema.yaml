@@ -164,7 +164,7 @@ properties:
         exclusiveMinimum: 0
         default: 10000
       stft_db_range:
-        description: "colour range [dB] below the maximum of each Fig. 4 panel"
+        description: "colour range [dB] below the maximum over the Fig. 4 panels (one shared colour scale)"
         type: number
         exclusiveMinimum: 0
         default: 60

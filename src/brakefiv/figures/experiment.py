@@ -90,10 +90,10 @@ def figure4(conds: Sequence[xr.Dataset], settings: Mapping[str, Any]) -> Any:
     fmax = float(settings["stft_max_frequency"])
     db_range = float(settings["stft_db_range"])
     fig, axes = plt.subplots(1, len(conds), figsize=(4.6 * len(conds), 3.6), squeeze=False)
-    for i, (ax, ds) in enumerate(zip(axes[0], conds, strict=True)):
-        sel = ds.stft_acc_tangential.where(ds.stft_frequency <= fmax, drop=True)
+    sels = [ds.stft_acc_tangential.where(ds.stft_frequency <= fmax, drop=True) for ds in conds]
+    top = max(float(np.nanmax(sel.values)) for sel in sels)  # one colour scale: panels compare
+    for i, (ax, ds, sel) in enumerate(zip(axes[0], conds, sels, strict=True)):
         db = sel.values.astype(np.float64)
-        top = float(np.nanmax(db))
         mesh = ax.pcolormesh(
             sel.stft_time.values,
             sel.stft_frequency.values / 1000.0,
