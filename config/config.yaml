@@ -231,6 +231,9 @@ diagnose:
   rms_window: 0.1             # s; RMS window of the simulated pad acceleration (= preprocess rms.window)
   unexplained_db: 1.0         # dB; a larger baseline vibration-level mismatch is reported "unexplained"
   use_simulation: true        # compare vibration RMS with the baseline simulation of a stop
+  level_adjusted: true        # held-out mu(t) error with each run's friction level matched
+  baseline_from_identify: true  # baseline = the identification stage's GA + least-squares params
+  baseline_start: {mu_k: 0.4, mu_s: 0.8, alpha: 1.0, beta: 10.0}  # only without identification
   spectral:                   # vibration causes and artefacts (issue 7), docs/diagnosis.md
     background_bins: 15       # running-median width of the line-free spectral background [bins]
     line_db: 10.0             # a bin is a line when it is 10 dB above the background ...
