@@ -64,9 +64,13 @@ def matrix_config(path: Path) -> dict:
         c["temperatures"] = c["temperatures"][: N_TEMPS[case]]
         c["record_disc_temperature"] = any(e in MATRIX["record_disc_temperature"] for e in effects)
         campaigns[f"dm_{case}"] = c
-    cfg["campaigns"] = campaigns
+    # keep the test config's own campaigns (other stages may refer to them at parse time);
+    # only the matrix campaigns are targeted, so they are not built
+    cfg["campaigns"] = {**cfg["campaigns"], **campaigns}
     cfg["diagnose"]["use_simulation"] = False
-    cfg["identify"]["seeds"] = 1  # the seed spread is not what these tests are about
+    # the GA baseline is tested by the `built` fixture; here the baseline is the least-squares
+    # refit of the fit runs, which saves the identification jobs of every campaign
+    cfg["diagnose"]["baseline_from_identify"] = False
     path.write_text(yaml.safe_dump(cfg, sort_keys=False))
     return cfg
 
@@ -76,7 +80,7 @@ def matrix_build(tmp_path_factory):
     work = tmp_path_factory.mktemp("diagnose_matrix")
     cfg_path = work / "matrix.yaml"
     cfg = matrix_config(cfg_path)
-    targets = [f"results/{c}/diagnosis/diagnosis.json" for c in cfg["campaigns"]]
+    targets = [f"results/{c}/diagnosis/diagnosis.json" for c in cfg["campaigns"] if c.startswith("dm_")]
     run_snakemake(work, *targets, config=cfg_path, timeout=3000)
     return work, cfg
 
@@ -133,7 +137,7 @@ def test_hidden_effects_are_named_estimated_and_gain(matrix_build, case):
 def confusion(work: Path, cfg: dict) -> dict:
     """Confusion counts hidden cause -> named causes over the matrix (``none`` for null)."""
     out: dict[str, dict[str, int]] = {}
-    for campaign in cfg["campaigns"]:
+    for campaign in (c for c in cfg["campaigns"] if c.startswith("dm_")):
         truth = _truth(work, campaign)
         doc = json.loads((work / "results" / campaign / "diagnosis" / "diagnosis.json").read_text())
         hidden = [e["name"] for e in truth["effects"]] or ["none"]

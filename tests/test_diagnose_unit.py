@@ -35,6 +35,10 @@ CFG = {
     "seed": 3,
     "rms_window": 0.1,
     "unexplained_db": 1.0,
+    "use_simulation": True,
+    "level_adjusted": True,
+    "baseline_from_identify": True,
+    "baseline_start": {"mu_k": 0.4, "mu_s": 0.8, "alpha": 1.0, "beta": 10.0},
     "spectral": {
         "background_bins": 15,
         "line_db": 10.0,
@@ -193,3 +197,10 @@ def test_figures_are_written(tmp_path):
     draw_all(str(tmp_path / "d.json"), str(tmp_path / "r.nc"), out)
     for p in out.values():
         assert open(p, "rb").read(8) == b"\x89PNG\r\n\x1a\n"
+
+
+def test_baseline_without_identification_is_a_refit(tmp_path):
+    paths, _ = _campaign(tmp_path, {"viscous_friction": {"c_v": 0.025}}, seed=7)
+    doc, _, _ = diagnose_campaign("synthetic", paths, [], {}, {**CFG, "baseline_from_identify": False})
+    assert doc["baseline"]["source"] == "least-squares refit of fit runs"
+    assert {f["cause"] for f in doc["findings"]} == {"viscous_friction"}

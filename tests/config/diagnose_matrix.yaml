@@ -6,10 +6,10 @@
 master_seed: 20261213
 programme:                    # small test programme of every campaign
   sample_rate: 5000
-  stops: {runs: 4, speed: 70, normal_force: 500}
-  drags: {runs: 2, speeds: [8, 30], duration: 3.0, normal_force: 500}
+  stops: {runs: 6, speed: 70, normal_force: 500}
+  drags: {runs: 4, speeds: [10], duration: 3.0, normal_force: 500}
 ranges:
-  viscous_friction: {c_v: [0.015, 0.03]}
+  viscous_friction: {c_v: [0.02, 0.035]}
   thermal_fade: {gamma: [0.006, 0.01]}
   friction_memory: {tau: [0.4, 1.0]}
   pad_stiffness_temperature: {coefficient: [0.006, 0.015]}
@@ -19,7 +19,7 @@ record_disc_temperature: [thermal_fade]   # cases with these effects record the 
 # Cases: [name, [hidden effects], number of ambient temperatures (first n of tests/config/test.yaml)].
 # One temperature is enough for every cause but pad_stiffness_temperature (a between-temperature
 # cause), so the null case and the stiffness case get two; this keeps the build to 12
-# temperature blocks of 8 runs.
+# temperature blocks of 10 runs (6 stops, 4 drags).
 cases:
   - [none, [], 2]
   - [viscous, [viscous_friction], 1]

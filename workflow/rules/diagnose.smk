@@ -11,6 +11,8 @@ def _produced(pattern):
 
 
 def diagnose_params_files(wildcards):
+    if not config["diagnose"]["baseline_from_identify"]:
+        return []
     return [
         f"results/{wildcards.campaign}/identify/T{t}/params.json"
         for t in temperatures(wildcards.campaign)

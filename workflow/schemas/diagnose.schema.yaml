@@ -6,7 +6,8 @@ type: object
 additionalProperties: false
 required: [heldout_every, min_sliding_speed, min_force_fraction, kinetic_speed_factor, drift_skip,
            signature_z, min_relative_reduction, confidence, bootstrap, seed, rms_window, unexplained_db, spectral,
-           use_simulation]
+           use_simulation, level_adjusted,
+           baseline_from_identify, baseline_start]
 properties:
   heldout_every:
     type: integer
@@ -55,6 +56,26 @@ properties:
     type: number
     exclusiveMinimum: 0
     description: s; window of the RMS of the simulated pad acceleration (as in preprocessing)
+  baseline_from_identify:
+    type: boolean
+    description: >
+      start the baseline from the identification stage's params.json (GA + least squares); when
+      false the baseline is a least-squares Stribeck refit of the fit runs from baseline_start
+  baseline_start:
+    type: object
+    additionalProperties: false
+    required: [mu_k, mu_s, alpha, beta]
+    description: Stribeck start values (Wang et al. 2026 eq. 1) when baseline_from_identify is false
+    properties:
+      mu_k: {type: number, exclusiveMinimum: 0}
+      mu_s: {type: number, exclusiveMinimum: 0}
+      alpha: {type: number, exclusiveMinimum: 0, description: s m-1}
+      beta: {type: number, exclusiveMinimum: 0, description: s m-1}
+  level_adjusted:
+    type: boolean
+    description: >
+      held-out mu(t) error after matching each run's overall friction level (one factor per run),
+      so that the run-to-run level scatter no model predicts does not mask the shape of mu(t)
   use_simulation:
     type: boolean
     description: compare vibration RMS with the simulate stage's stop.nc (when that stage provides it)

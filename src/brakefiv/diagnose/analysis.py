@@ -30,10 +30,12 @@ from brakefiv.diagnose.series import Condition
 METRIC = "RMS error of mu(t) on held-out runs (stops and drags), 1"
 
 
-def _errors(fits: Mapping[float, FitResult], conds: Mapping[float, Sequence[Condition]]) -> list[dict]:
+def _errors(
+    fits: Mapping[float, FitResult], conds: Mapping[float, Sequence[Condition]], level_adjusted: bool
+) -> list[dict]:
     out = []
     for temp, cs in conds.items():
-        for e in fits[temp].run_errors(cs, heldout=True):
+        for e in fits[temp].run_errors(cs, heldout=True, level_adjusted=level_adjusted):
             out.append({**e, "temperature": temp})
     return out
 
@@ -43,6 +45,12 @@ def _fit_all(terms, conds, starts, use_temp) -> dict[float, FitResult]:
     return {temp: fit_friction(model, cs, starts[temp]) for temp, cs in conds.items()}
 
 
+def _metric(cfg: Mapping) -> str:
+    if cfg["level_adjusted"]:
+        return METRIC.replace("RMS error of mu(t)", "RMS error of mu(t), each run's level matched,")
+    return METRIC
+
+
 def _gain(base_err, ext_err, cfg, key) -> dict:
     b = {(e["temperature"], e["condition"], e["run"]): e["mse"] for e in base_err}
     x = {(e["temperature"], e["condition"], e["run"]): e["mse"] for e in ext_err}
@@ -50,12 +58,13 @@ def _gain(base_err, ext_err, cfg, key) -> dict:
     return paired_gain(
         [b[k] for k in keys],
         [x[k] for k in keys],
-        METRIC,
+        _metric(cfg),
         n_boot=cfg["bootstrap"],
         seed=cfg["seed"],
         key=key,
         min_relative_reduction=cfg["min_relative_reduction"],
         confidence=cfg["confidence"],
+        strata=[f"{k[0]:g}/{k[1]}" for k in keys],
     )
 
 
@@ -90,7 +99,7 @@ def diagnose_friction(
     """
     use_temp = all(c.disc_temperature is not None for cs in conds.values() for c in cs)
     base = _fit_all((), conds, starts, use_temp)
-    base_err = _errors(base, conds)
+    base_err = _errors(base, conds, cfg["level_adjusted"])
     starts2 = {t: base[t].params for t in conds}
     table = {}
     singles = {}
@@ -98,7 +107,7 @@ def diagnose_friction(
         cause = CAUSES[name]
         fits = _fit_all((name,), conds, starts2, use_temp)
         singles[name] = fits
-        gain = _gain(base_err, _errors(fits, conds), cfg, name)
+        gain = _gain(base_err, _errors(fits, conds, cfg["level_adjusted"]), cfg, name)
         sig = cause.signature(conds, base, cfg)
         sig_ok = (not sig["testable"]) or (np.isfinite(sig["z"]) and sig["z"] >= cfg["signature_z"])
         table[name] = {
@@ -120,11 +129,11 @@ def diagnose_friction(
         if not selected:
             selected.append(name)
             current = singles[name]
-            current_err = _errors(current, conds)
+            current_err = _errors(current, conds, cfg["level_adjusted"])
             added[name] = table[name]["gain"]
             continue
         trial = _fit_all((*selected, name), conds, {t: current[t].params for t in conds}, use_temp)
-        trial_err = _errors(trial, conds)
+        trial_err = _errors(trial, conds, cfg["level_adjusted"])
         g = _gain(current_err, trial_err, cfg, "+".join((*selected, name)))
         table[name]["gain_over_named"] = g
         if g["significant"]:

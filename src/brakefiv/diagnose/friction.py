@@ -116,8 +116,16 @@ class FitResult:
     n_points: int
     at_bound: list[str]
 
-    def run_errors(self, conds: Sequence[Condition], heldout: bool) -> list[dict]:
-        """Mean squared mu error of every run (held out or not) of ``conds``."""
+    def run_errors(
+        self, conds: Sequence[Condition], heldout: bool, level_adjusted: bool = False
+    ) -> list[dict]:
+        """Mean squared mu error of every run (held out or not) of ``conds``.
+
+        With ``level_adjusted`` the prediction of each run is first scaled by the one factor
+        that matches its overall level (least squares, g = sum(p mu) / sum(p^2)): the
+        run-to-run scatter of the friction level, which no model predicts, is then not part of
+        the error, and what is compared is the shape of mu(t).
+        """
         out = []
         for c in conds:
             sub = c.select(heldout)
@@ -128,7 +136,10 @@ class FitResult:
                 m = sub.mask[i]
                 if m.sum() == 0:
                     continue
-                r = pred[i, m] - sub.mu[i, m]
+                p = pred[i, m]
+                if level_adjusted:
+                    p = p * float(np.sum(p * sub.mu[i, m]) / max(float(np.sum(p * p)), 1e-300))
+                r = p - sub.mu[i, m]
                 out.append(
                     {"condition": c.name, "run": int(run), "mse": float(np.mean(r**2)), "n": int(m.sum())}
                 )

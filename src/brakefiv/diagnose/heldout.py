@@ -27,12 +27,15 @@ def paired_gain(
     min_relative_reduction: float,
     confidence: float = 0.95,
     squared: bool = True,
+    strata: Sequence[object] | None = None,
 ) -> dict:
     """Gain document (``metric``, ``baseline``, ``extended``, ``relative_reduction``, ...).
 
     ``baseline``/``extended`` are per-run errors of the same held-out runs; with ``squared``
     they are mean squared errors and the pooled error is sqrt(mean); otherwise absolute errors
-    pooled by their mean.
+    pooled by their mean. ``strata`` (one label per run, e.g. its condition) makes the
+    bootstrap resample within each stratum, so that every resample keeps the design of the
+    held-out set (as many stops and drag runs as it has).
     """
     b = np.asarray(baseline, dtype=float)
     e = np.asarray(extended, dtype=float)
@@ -46,11 +49,20 @@ def paired_gain(
     eb, ee = float(pool(b)), float(pool(e))
     rel = 1.0 - ee / eb if eb > 0 else 0.0
     g = rng(seed, "diagnose-bootstrap", key)
-    idx = g.integers(0, b.size, size=(n_boot, b.size))
+    if strata is None:
+        idx = g.integers(0, b.size, size=(n_boot, b.size))
+    else:
+        labels = np.asarray([str(x) for x in strata])
+        cols = []
+        for lab in sorted(set(labels.tolist())):
+            members = np.flatnonzero(labels == lab)
+            cols.append(members[g.integers(0, members.size, size=(n_boot, members.size))])
+        idx = np.concatenate(cols, axis=1)
     bb, be = pool(b[idx]), pool(e[idx])
     with np.errstate(invalid="ignore", divide="ignore"):
         rb = 1.0 - be / bb
     rb = rb[np.isfinite(rb)]
+    strat = "stratified by condition" if strata is not None else "over runs"
     lo_q, hi_q = (1 - confidence) / 2, 1 - (1 - confidence) / 2
     lo, hi = np.quantile(rb, [lo_q, hi_q]) if rb.size else (np.nan, np.nan)
     significant = bool(rel >= min_relative_reduction and lo > 0)
@@ -64,5 +76,6 @@ def paired_gain(
         "relative_reduction_std": float(np.std(rb)) if rb.size else float("nan"),
         "relative_reduction_ci": [float(lo), float(hi)],
         "heldout_runs": int(b.size),
+        "bootstrap": f"paired, {n_boot} resamples, {strat}",
         "significant": significant,
     }

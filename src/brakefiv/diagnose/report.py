@@ -57,6 +57,22 @@ def load_simulated_rms(path: str | os.PathLike[str], window: float, speed_bins: 
     """
     with xr.open_dataset(path, engine="netcdf4") as ds:
         ds = ds.load()
+    dom = None
+    if "pad_acceleration" in ds and "time" in ds.coords and ds["time"].size > 256:
+        t = ds["time"].values.astype(float)
+        a = ds["pad_acceleration"].values.astype(float)
+        from scipy.signal import welch
+
+        fs = 1.0 / float(t[1] - t[0])
+        f, p = welch(a - a.mean(), fs=fs, nperseg=min(4096, a.size))
+        band = f >= 1.0
+        dom = float(f[band][np.argmax(p[band])])
+    if "rms_acc_tangential_sim" in ds and "speed_bin" in ds.coords:
+        return {
+            "speed": ds["speed_bin"].values.astype(float),
+            "rms": ds["rms_acc_tangential_sim"].values.astype(float),
+            "dominant_frequency": dom,
+        }
     if "pad_acceleration" not in ds or "time" not in ds.coords:
         return None
     spd_name = next((n for n in ("speed", "vehicle_speed", "train_speed") if n in ds), None)
@@ -78,7 +94,7 @@ def load_simulated_rms(path: str | os.PathLike[str], window: float, speed_bins: 
         m = idx == i
         if m.any():
             out[i] = float(np.sqrt(np.mean(rms[m] ** 2)))
-    return {"speed": speed_bins, "rms": out}
+    return {"speed": speed_bins, "rms": out, "dominant_frequency": dom}
 
 
 def diagnose_campaign(
@@ -111,11 +127,21 @@ def diagnose_campaign(
         temp, prm, ga = load_baseline_params(p)
         temp = temps[i] if temp is None else temp
         params[temp], starts[temp] = prm, ga
+    if not params_paths:
+        # no identification stage in the loop (config diagnose.baseline_from_identify: false):
+        # the baseline is the least-squares Stribeck refit of the fit runs from baseline_start
+        starts = {t: {k: float(v) for k, v in cfg["baseline_start"].items()} for t in temps}
+        fr = diagnose_friction(by_t, starts, cfg)
+        params = {t: dict(fr["baseline_fits"][t].params) for t in temps}
     missing = [t for t in temps if t not in params]
     if missing:
         raise InputDataError(f"no identification params.json for ambient temperature(s) {missing}")
 
-    baseline: dict[str, Any] = {}
+    baseline: dict[str, Any] = {
+        "source": "identification stage (GA + least squares)"
+        if params_paths
+        else "least-squares refit of fit runs"
+    }
     res_parts = []
     unexplained = []
     for temp, cs in by_t.items():
@@ -148,11 +174,34 @@ def diagnose_campaign(
                         },
                     }
                 )
+            if sim is not None and sim.get("dominant_frequency"):
+                f = stop["frequency"].values
+                pm = stop["psd_acc_tangential"].mean("run").values
+                band = f >= cfg["spectral"]["dominant_min_frequency"]
+                f_meas = float(f[band][np.argmax(pm[band])])
+                entry["dominant_frequency"] = {
+                    "measured_hz": f_meas,
+                    "baseline_hz": sim["dominant_frequency"],
+                }
+                unexplained.append(
+                    {
+                        "label": "unexplained",
+                        "quantity": "dominant frequency of the pad tangential acceleration (stops), "
+                        "measured vs baseline",
+                        "ambient_temperature": temp,
+                        "size": {
+                            "measured_hz": f_meas,
+                            "baseline_hz": sim["dominant_frequency"],
+                            "difference_hz": f_meas - sim["dominant_frequency"],
+                        },
+                    }
+                )
         rows = drag_residuals(drags, params[temp])
         entry["drag"] = {"runs": rows, "summary": drag_summary(rows)}
         baseline[tkey] = entry
 
-    fr = diagnose_friction(by_t, starts, cfg)
+    if params_paths:
+        fr = diagnose_friction(by_t, starts, cfg)
     vib = diagnose_vibration(by_t, cfg)
     findings = fr["findings"] + vib["findings"]
     assert all(f["cause"] in VOCABULARY for f in findings)
@@ -327,6 +376,8 @@ def markdown(doc: Mapping[str, Any]) -> str:
     lines.append("|---|---|---|---|---|")
     nan = float("nan")
     for t, e in doc["baseline"].items():
+        if t == "source":
+            continue
         mv = e.get("mu_v", {})
         dr = e["drag"]["summary"]
         vr = e.get("vibration_rms", {})
@@ -379,10 +430,10 @@ def markdown(doc: Mapping[str, Any]) -> str:
         lines.append("")
         for u in doc["unexplained"]:
             s = u["size"]
+            size = ", ".join(f"{k} = {_fmt(v)}" for k, v in s.items())
             lines.append(
-                f"- T = {u['ambient_temperature']:g} degC, {u['quantity']}: "
-                f"{_fmt(s['mean_level_difference_db'])} dB mean level difference "
-                f"(run-to-run std {_fmt(s['run_to_run_std_db'])} dB); no catalogue cause explains it."
+                f"- T = {u['ambient_temperature']:g} degC, {u['quantity']}: {size}; "
+                "no catalogue cause explains it."
             )
     lines.append("")
     return "\n".join(lines)

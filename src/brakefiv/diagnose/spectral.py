@@ -132,7 +132,7 @@ def detect_fixed_lines(conds: Sequence[Condition], cfg: Mapping) -> dict:
 
 def hum_gain(conds: Sequence[Condition], lines: Sequence[float], cfg: Mapping) -> dict:
     """Held-out gain of line removal: LSD to the background near the lines, before/after."""
-    base, ext = [], []
+    base, ext, strata = [], [], []
     for c in conds:
         f = np.asarray(c.ds["frequency"].values, float)
         near = np.zeros(f.size, bool)
@@ -147,6 +147,7 @@ def hum_gain(conds: Sequence[Condition], lines: Sequence[float], cfg: Mapping) -
             for i in range(psd.shape[0]):
                 base.append(log_spectral_distance(psd[i], bg[i], near))
                 ext.append(log_spectral_distance(cleaned[i], bg[i], near))
+                strata.append(f"{c.ambient_temperature:g}/{c.name}/{name}")
     return paired_gain(
         base,
         ext,
@@ -154,6 +155,7 @@ def hum_gain(conds: Sequence[Condition], lines: Sequence[float], cfg: Mapping) -
         n_boot=cfg["bootstrap"],
         seed=cfg["seed"],
         key="sensor_hum",
+        strata=strata,
         min_relative_reduction=cfg["min_relative_reduction"],
         confidence=cfg["confidence"],
         squared=False,
@@ -250,7 +252,7 @@ def runout_gain(det: Mapping, cfg: Mapping) -> dict:
     orders = det["orders"]
     pred = np.zeros(orders.size)
     pred[det["order"] - 1] = det["amplitude"]
-    base, ext = [], []
+    base, ext, strata = [], [], []
     for c, a in det["rows"]:
         for i in np.flatnonzero(c.heldout):
             ok = np.isfinite(a[i])
@@ -258,6 +260,7 @@ def runout_gain(det: Mapping, cfg: Mapping) -> dict:
                 continue
             base.append(float(np.mean(a[i, ok] ** 2)))
             ext.append(float(np.mean((a[i, ok] - pred[ok]) ** 2)))
+            strata.append(f"{c.ambient_temperature:g}/{c.name}")
     return paired_gain(
         base,
         ext,
@@ -265,6 +268,7 @@ def runout_gain(det: Mapping, cfg: Mapping) -> dict:
         n_boot=cfg["bootstrap"],
         seed=cfg["seed"],
         key="disc_runout",
+        strata=strata,
         min_relative_reduction=cfg["min_relative_reduction"],
         confidence=cfg["confidence"],
     )
@@ -352,6 +356,7 @@ def stiffness_analysis(
         n_boot=cfg["bootstrap"],
         seed=cfg["seed"],
         key="pad_stiffness_temperature",
+        strata=[f"{t:g}" for t, _ in held],
         min_relative_reduction=cfg["min_relative_reduction"],
         confidence=cfg["confidence"],
         squared=False,
