@@ -197,3 +197,32 @@ def test_reproducible_from_config(tmp_path):
     assert a.attrs == b.attrs
     assert a["pad_acceleration"].attrs["units"] == "m s-2"
     assert a.sizes["time"] == round(CFG["constant"]["duration"] / CFG["numerics"]["output_step"]) + 1
+
+
+def test_bad_preprocessed_stop_is_named(tmp_path):
+    import xarray as xr
+
+    from brakefiv.io import write_netcdf
+    from brakefiv.simulate.stage import simulate_stop
+
+    p = tmp_path / "params.json"
+    write_json(p, {"model": "stribeck", "params": {"mu_s": 0.9, "mu_k": 0.4, "alpha": 1.0, "beta": 15.0}})
+    vb = np.arange(1.25, 75, 2.5)
+    ok = {
+        "rms_acc_tangential_mean": ("speed_bin", 10 + 0 * vb),
+        "rms_acc_tangential_std": ("speed_bin", 0 * vb),
+    }
+    pre = xr.Dataset(
+        {"rms_acc_tangential_mean": ok["rms_acc_tangential_mean"]}, coords={"speed_bin": vb}, attrs=RIG_ATTRS
+    )
+    write_netcdf(pre, tmp_path / "a.nc")
+    with pytest.raises(InputDataError, match="rms_acc_tangential_std"):
+        simulate_stop(str(p), str(tmp_path / "a.nc"), CFG, 20.0, "test")
+    write_netcdf(xr.Dataset(ok, coords={"speed_bin": vb}, attrs=RIG_ATTRS), tmp_path / "b.nc")
+    with pytest.raises(InputDataError, match="nominal_speed"):
+        simulate_stop(str(p), str(tmp_path / "b.nc"), CFG, 20.0, "test")
+    attrs = {**RIG_ATTRS, "nominal_speed": 30.0}
+    write_netcdf(xr.Dataset(ok, coords={"speed_bin": vb}, attrs=attrs), tmp_path / "c.nc")
+    ds = simulate_stop(str(p), str(tmp_path / "c.nc"), CFG, 20.0, "test")
+    assert ds["speed"].values[0] == pytest.approx(30.0)
+    assert ds.attrs["pads"] == 2 and ds.attrs["friction_radius"] == pytest.approx(0.13)

@@ -28,6 +28,11 @@ SIM_MODULES = (
 )
 
 
+def sim_cfg(*keys):
+    """The parts of the simulate config a rule uses (params changes rerun only what they affect)."""
+    return {k: config["simulate"][k] for k in keys}
+
+
 def sim_stop_temps(campaign):
     """Temperatures of a campaign that have a stop condition (Fig 11 needs one)."""
     return [t for t in temperatures(campaign) if stop_speed(campaign, t) is not None]
@@ -105,7 +110,7 @@ rule simulate_constant:
         mem_mb=1000,
         runtime=10,
     params:
-        cfg=config["simulate"],
+        cfg=sim_cfg("train", "numerics", "constant"),
         temp="{temp}",
         speed="{speed}",
         campaign="{campaign}",
@@ -127,7 +132,7 @@ rule simulate_stop:
         mem_mb=2000,
         runtime=20,
     params:
-        cfg=config["simulate"],
+        cfg=sim_cfg("rig", "numerics", "constant", "stop"),
         temp="{temp}",
         campaign="{campaign}",
     script:
@@ -154,7 +159,9 @@ rule simulate_campaign:
         mem_mb=1000,
         runtime=30,
     params:
-        cfg=config["simulate"],
+        cfg=sim_cfg(
+            "train", "numerics", "constant", "sweep", "stability", "bifurcation"
+        ),
         temps=lambda wc: temperatures(wc.campaign),
         kind="{kind}",
         campaign="{campaign}",
@@ -182,7 +189,7 @@ for _name, _fig in SIM_FIGURES.items():
             mem_mb=1500,
             runtime=10,
         params:
-            cfg=config["simulate"],
+            cfg=sim_cfg("train", "constant"),
             figure=_fig,
             temps=lambda wc: temperatures(wc.campaign),
         script:
@@ -212,7 +219,7 @@ rule simulate_claims:
         mem_mb=1000,
         runtime=5,
     params:
-        cfg=config["simulate"],
+        cfg=sim_cfg("constant", "claims"),
         temps=lambda wc: temperatures(wc.campaign),
         stop_temps=lambda wc: sim_stop_temps(wc.campaign),
     script:

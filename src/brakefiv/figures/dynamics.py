@@ -16,18 +16,18 @@ from brakefiv.simulate import adhesion as adh
 
 
 def fig10_adhesion(mu_m: float, s_m: float, k_mu: float) -> Any:
-    """Wheel-rail adhesion characteristic mu_a(s) (paper A Fig. 10, eq. 13)."""
-    s = np.linspace(0.0, 1.0, 2001)
-    s = np.union1d(s, [s_m])
-    mu = adh.adhesion_coefficient(s, mu_m, s_m, k_mu)
-    fig, ax = plt.subplots(figsize=(5, 3.5))
-    ax.plot(s, mu, "k-")
-    ax.plot([s_m], [mu_m], "ro")
-    ax.annotate(f"A (s_m={s_m:g}, mu_m={mu_m:g})", (s_m, mu_m), textcoords="offset points", xytext=(8, 6))
-    ax.set_xscale("symlog", linthresh=s_m)
-    ax.set_xlabel("slip ratio s [1] (linear below s_m, log above)")
-    ax.set_ylabel("adhesion coefficient mu_a [1]")
-    ax.set_title("Wheel-rail adhesion law (O-A adhesion, A-B sliding)")
+    """Wheel-rail adhesion characteristic mu_a(s) (paper A Fig. 10, eq. 13): full range and zoom."""
+    fig, axes = plt.subplots(1, 2, figsize=(8, 3.4))
+    for ax, smax in zip(axes, (1.0, 5.0 * s_m), strict=True):
+        s = np.union1d(np.linspace(0.0, smax, 1001), [s_m])
+        ax.plot(s, adh.adhesion_coefficient(s, mu_m, s_m, k_mu), "k-")
+        ax.plot([s_m], [mu_m], "ro")
+        ax.set_xlabel("slip ratio s [1]")
+        ax.set_ylabel("adhesion coefficient mu_a [1]")
+        ax.set_ylim(0, 1.15 * mu_m)
+    axes[0].set_title("O-A adhesion regime, A-B sliding regime", fontsize=8)
+    axes[1].set_title(f"zoom: A at s_m = {s_m:g}, mu_m = {mu_m:g}; k_mu = {k_mu:g}", fontsize=8)
+    fig.tight_layout()
     return fig
 
 

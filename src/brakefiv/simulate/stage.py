@@ -109,7 +109,9 @@ def simulate_stop(
     attrs = dict(pre.attrs)
     model = rig_model(cfg["rig"], attrs, pre_cond_path)
     s = cfg["stop"]
-    v_start = float(attrs.get("nominal_speed", s.get("start_speed", 70.0)))
+    if "nominal_speed" not in attrs:
+        raise InputDataError(f"{pre_cond_path}: missing global attribute 'nominal_speed' (stop start speed)")
+    v_start = float(attrs["nominal_speed"])
     num = runs.Numerics.from_config({**cfg["numerics"], "output_step": s["output_step"]})
     res = runs.run_stop(
         model, friction, v_start, s["end_speed"], s["max_duration"], num, cfg["constant"]["perturbation"]
