@@ -15,9 +15,11 @@ PB = Path("results/paperB")
 
 
 @pytest.fixture(scope="module")
-def pbuild(built: Path) -> Path:
-    """The session build of the test config (paperB.enabled registers the paper B targets)."""
-    return built
+def pbuild(tmp_path_factory: pytest.TempPathFactory) -> Path:
+    """Paper B targets only, built on the test config: independent of the campaign stages."""
+    wd = tmp_path_factory.mktemp("paperb")
+    run_snakemake(wd, "paperb_all")
+    return wd
 
 
 def test_all_targets_exist(pbuild: Path):
@@ -80,7 +82,7 @@ def test_rerun_is_bit_identical(pbuild: Path):
     p = pbuild / PB / "tables" / "paperB_null_baseline.csv"
     before = p.read_bytes()
     fig = (pbuild / PB / "figures" / "paperB_fig11.png").read_bytes()
-    run_snakemake(pbuild, "--forcerun", "paperb_match", "paperb_all")
+    run_snakemake(pbuild, "paperb_all", "--forcerun", "paperb_match")
     assert p.read_bytes() == before
     assert (pbuild / PB / "figures" / "paperB_fig11.png").read_bytes() == fig
 

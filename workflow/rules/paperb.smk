@@ -1,14 +1,15 @@
 # paperb stage rules: paper B (Hassan et al. 2016), campaign independent, cached per
-# rotational speed R1-R4 (and per pad variant) under results/paperB/.
-PB = "results/paperB"
-PB_TABLES = PB + "/tables"
-PB_FIGURES = PB + "/figures"
+# rotational speed R1-R4 (and per pad variant) under results/paperB/ (docs/greens-function.md).
+# Helpers are constants and lambdas (rule files hold no function definitions; snakemake --lint).
 PB_SPEEDS = ["R1", "R2", "R3", "R4"]
 PB_CFG = config["paperB"]
 PB_VARIANTS = list(PB_CFG.get("pad", {}).get("variants", {}))
-PB_DISC = PB + "/disc/{rspeed}.nc"
-PB_PAD = PB + "/pad/{variant}/{rspeed}.nc"
-PB_CAT = "Paper B"
+PB_DISC_FILES = {s: f"results/paperB/disc/{s}.nc" for s in PB_SPEEDS}
+PB_PAD_FILES = {
+    f"{v}__{s}": f"results/paperB/pad/{v}/{s}.nc"
+    for v in PB_VARIANTS
+    for s in PB_SPEEDS
+}
 PB_DISC_PKG = pkg("paperb/tables.py", "paperb/disc.py", "paperb/stage.py")
 PB_PAD_PKG = pkg(
     "paperb/tables.py",
@@ -20,27 +21,23 @@ PB_PAD_PKG = pkg(
 )
 PB_MATCH_PKG = pkg("paperb/tables.py", "paperb/matching.py", "paperb/stage.py")
 PB_FIG_PKG = pkg("figures/paperb.py", "figures/style.py")
-
-
-def pb_disc_files(wildcards=None):
-    return {s: PB_DISC.format(rspeed=s) for s in PB_SPEEDS}
-
-
-def pb_pad_files(wildcards=None):
-    return {
-        f"{v}__{s}": PB_PAD.format(variant=v, rspeed=s)
-        for v in PB_VARIANTS
-        for s in PB_SPEEDS
-    }
-
-
-def pb_report(path, name, sub):
-    return report(
-        path,
-        caption=f"../report/paperB_{name}.rst",
-        category=PB_CAT,
-        subcategory=sub,
-    )
+PB_TARGETS = (
+    [f"results/paperB/figures/paperB_fig{i}.png" for i in range(1, 12)]
+    + ["results/paperB/figures/paperB_null_baseline.png"]
+    + [
+        f"results/paperB/tables/paperB_{t}.{ext}"
+        for t in [
+            "table3",
+            "table4",
+            "table7",
+            "table7_summary",
+            "null_baseline",
+            "audit",
+            "greens_verification",
+        ]
+        for ext in ("csv", "md")
+    ]
+)
 
 
 rule paperb_disc:
@@ -50,9 +47,9 @@ rule paperb_disc:
         modes=resource("paperB_table3.csv"),
         pkg=PB_DISC_PKG,
     output:
-        PB_DISC,
+        "results/paperB/disc/{rspeed}.nc",
     log:
-        PB + "/logs/paperb_disc/{rspeed}.log",
+        "results/paperB/logs/paperb_disc/{rspeed}.log",
     wildcard_constraints:
         rspeed="R[1-4]",
     threads: 1
@@ -67,22 +64,28 @@ rule paperb_disc:
 
 rule paperb_disc_tables:
     input:
-        unpack(pb_disc_files),
+        **PB_DISC_FILES,
         ema=resource("paperB_table1.csv"),
         modes=resource("paperB_table3.csv"),
         table4=resource("paperB_table4.csv"),
         pkg=PB_DISC_PKG,
     output:
-        t3=pb_report(
-            PB_TABLES + "/paperB_table3.csv", "table3", "Disc (Tables 3-4, Figs 2-5)"
+        t3=report(
+            "results/paperB/tables/paperB_table3.csv",
+            caption="../report/paperB_table3.rst",
+            category="Paper B",
+            subcategory="Disc (Tables 3-4, Figs 2-5)",
         ),
-        t3md=PB_TABLES + "/paperB_table3.md",
-        t4=pb_report(
-            PB_TABLES + "/paperB_table4.csv", "table4", "Disc (Tables 3-4, Figs 2-5)"
+        t3md="results/paperB/tables/paperB_table3.md",
+        t4=report(
+            "results/paperB/tables/paperB_table4.csv",
+            caption="../report/paperB_table4.rst",
+            category="Paper B",
+            subcategory="Disc (Tables 3-4, Figs 2-5)",
         ),
-        t4md=PB_TABLES + "/paperB_table4.md",
+        t4md="results/paperB/tables/paperB_table4.md",
     log:
-        PB + "/logs/paperb_disc_tables/tables.log",
+        "results/paperB/logs/paperb_disc_tables/tables.log",
     threads: 1
     resources:
         mem_mb=1000,
@@ -96,28 +99,43 @@ rule paperb_disc_tables:
 
 rule paperb_disc_figures:
     input:
-        unpack(pb_disc_files),
+        **PB_DISC_FILES,
         ema=resource("paperB_table1.csv"),
-        t4=PB_TABLES + "/paperB_table4.csv",
+        t4="results/paperB/tables/paperB_table4.csv",
         pkg=PB_FIG_PKG,
     output:
-        fig1=pb_report(
-            PB_FIGURES + "/paperB_fig1.png", "fig1", "Disc (Tables 3-4, Figs 2-5)"
+        fig1=report(
+            "results/paperB/figures/paperB_fig1.png",
+            caption="../report/paperB_fig1.rst",
+            category="Paper B",
+            subcategory="Disc (Tables 3-4, Figs 2-5)",
         ),
-        fig2=pb_report(
-            PB_FIGURES + "/paperB_fig2.png", "fig2", "Disc (Tables 3-4, Figs 2-5)"
+        fig2=report(
+            "results/paperB/figures/paperB_fig2.png",
+            caption="../report/paperB_fig2.rst",
+            category="Paper B",
+            subcategory="Disc (Tables 3-4, Figs 2-5)",
         ),
-        fig3=pb_report(
-            PB_FIGURES + "/paperB_fig3.png", "fig3", "Disc (Tables 3-4, Figs 2-5)"
+        fig3=report(
+            "results/paperB/figures/paperB_fig3.png",
+            caption="../report/paperB_fig3.rst",
+            category="Paper B",
+            subcategory="Disc (Tables 3-4, Figs 2-5)",
         ),
-        fig4=pb_report(
-            PB_FIGURES + "/paperB_fig4.png", "fig4", "Disc (Tables 3-4, Figs 2-5)"
+        fig4=report(
+            "results/paperB/figures/paperB_fig4.png",
+            caption="../report/paperB_fig4.rst",
+            category="Paper B",
+            subcategory="Disc (Tables 3-4, Figs 2-5)",
         ),
-        fig5=pb_report(
-            PB_FIGURES + "/paperB_fig5.png", "fig5", "Disc (Tables 3-4, Figs 2-5)"
+        fig5=report(
+            "results/paperB/figures/paperB_fig5.png",
+            caption="../report/paperB_fig5.rst",
+            category="Paper B",
+            subcategory="Disc (Tables 3-4, Figs 2-5)",
         ),
     log:
-        PB + "/logs/paperb_disc_figures/figures.log",
+        "results/paperB/logs/paperb_disc_figures/figures.log",
     threads: 1
     resources:
         mem_mb=1500,
@@ -138,9 +156,9 @@ rule paperb_pad:
         pad=resource("paperB_table6.csv"),
         pkg=PB_PAD_PKG,
     output:
-        PB_PAD,
+        "results/paperB/pad/{variant}/{rspeed}.nc",
     log:
-        PB + "/logs/paperb_pad/{variant}_{rspeed}.log",
+        "results/paperB/logs/paperb_pad/{variant}_{rspeed}.log",
     wildcard_constraints:
         rspeed="R[1-4]",
         variant=r"[A-Za-z][A-Za-z0-9_]*",
@@ -156,29 +174,34 @@ rule paperb_pad:
 
 rule paperb_match:
     input:
-        unpack(pb_pad_files),
+        **PB_PAD_FILES,
         table7=resource("paperB_table7.csv"),
         pkg=PB_MATCH_PKG,
     output:
-        t7=pb_report(
-            PB_TABLES + "/paperB_table7.csv", "table7", "Pad (Table 7, Figs 9-11)"
+        t7=report(
+            "results/paperB/tables/paperB_table7.csv",
+            caption="../report/paperB_table7.rst",
+            category="Paper B",
+            subcategory="Pad (Table 7, Figs 9-11)",
         ),
-        t7md=PB_TABLES + "/paperB_table7.md",
-        summary=pb_report(
-            PB_TABLES + "/paperB_table7_summary.csv",
-            "table7_summary",
-            "Pad (Table 7, Figs 9-11)",
+        t7md="results/paperB/tables/paperB_table7.md",
+        summary=report(
+            "results/paperB/tables/paperB_table7_summary.csv",
+            caption="../report/paperB_table7_summary.rst",
+            category="Paper B",
+            subcategory="Pad (Table 7, Figs 9-11)",
         ),
-        summary_md=PB_TABLES + "/paperB_table7_summary.md",
-        baseline=pb_report(
-            PB_TABLES + "/paperB_null_baseline.csv",
-            "null_baseline",
-            "Honest error analysis",
+        summary_md="results/paperB/tables/paperB_table7_summary.md",
+        baseline=report(
+            "results/paperB/tables/paperB_null_baseline.csv",
+            caption="../report/paperB_null_baseline.rst",
+            category="Paper B",
+            subcategory="Honest error analysis",
         ),
-        baseline_md=PB_TABLES + "/paperB_null_baseline.md",
-        dist=PB + "/matching/random_baseline.nc",
+        baseline_md="results/paperB/tables/paperB_null_baseline.md",
+        dist="results/paperB/matching/random_baseline.nc",
     log:
-        PB + "/logs/paperb_match/match.log",
+        "results/paperB/logs/paperb_match/match.log",
     threads: 1
     resources:
         mem_mb=2000,
@@ -197,10 +220,15 @@ rule paperb_audit:
         table7=resource("paperB_table7.csv"),
         pkg=pkg("paperb/audit.py", "paperb/greens.py", "paperb/stage.py"),
     output:
-        csv=pb_report(PB_TABLES + "/paperB_audit.csv", "audit", "Honest error analysis"),
-        md=PB_TABLES + "/paperB_audit.md",
+        csv=report(
+            "results/paperB/tables/paperB_audit.csv",
+            caption="../report/paperB_audit.rst",
+            category="Paper B",
+            subcategory="Honest error analysis",
+        ),
+        md="results/paperB/tables/paperB_audit.md",
     log:
-        PB + "/logs/paperb_audit/audit.log",
+        "results/paperB/logs/paperb_audit/audit.log",
     threads: 1
     resources:
         mem_mb=500,
@@ -217,14 +245,15 @@ rule paperb_verify:
         points=resource("paperB_table5.csv"),
         pkg=pkg("paperb/greens.py", "paperb/audit.py", "paperb/stage.py"),
     output:
-        csv=pb_report(
-            PB_TABLES + "/paperB_greens_verification.csv",
-            "greens_verification",
-            "Pad (Table 7, Figs 9-11)",
+        csv=report(
+            "results/paperB/tables/paperB_greens_verification.csv",
+            caption="../report/paperB_greens_verification.rst",
+            category="Paper B",
+            subcategory="Pad (Table 7, Figs 9-11)",
         ),
-        md=PB_TABLES + "/paperB_greens_verification.md",
+        md="results/paperB/tables/paperB_greens_verification.md",
     log:
-        PB + "/logs/paperb_verify/verify.log",
+        "results/paperB/logs/paperb_verify/verify.log",
     threads: 1
     resources:
         mem_mb=1500,
@@ -237,41 +266,60 @@ rule paperb_verify:
 
 rule paperb_pad_figures:
     input:
-        unpack(pb_pad_files),
+        **PB_PAD_FILES,
         pad=resource("paperB_table6.csv"),
         points=resource("paperB_table5.csv"),
         speeds=resource("paperB_table2.csv"),
         table7=resource("paperB_table7.csv"),
-        match=PB_TABLES + "/paperB_table7.csv",
-        summary=PB_TABLES + "/paperB_table7_summary.csv",
-        dist=PB + "/matching/random_baseline.nc",
+        match="results/paperB/tables/paperB_table7.csv",
+        summary="results/paperB/tables/paperB_table7_summary.csv",
+        dist="results/paperB/matching/random_baseline.nc",
         pkg=PB_FIG_PKG,
     output:
-        fig6=pb_report(
-            PB_FIGURES + "/paperB_fig6.png", "fig6", "Pad (Table 7, Figs 9-11)"
+        fig6=report(
+            "results/paperB/figures/paperB_fig6.png",
+            caption="../report/paperB_fig6.rst",
+            category="Paper B",
+            subcategory="Pad (Table 7, Figs 9-11)",
         ),
-        fig7=pb_report(
-            PB_FIGURES + "/paperB_fig7.png", "fig7", "Pad (Table 7, Figs 9-11)"
+        fig7=report(
+            "results/paperB/figures/paperB_fig7.png",
+            caption="../report/paperB_fig7.rst",
+            category="Paper B",
+            subcategory="Pad (Table 7, Figs 9-11)",
         ),
-        fig8=pb_report(
-            PB_FIGURES + "/paperB_fig8.png", "fig8", "Pad (Table 7, Figs 9-11)"
+        fig8=report(
+            "results/paperB/figures/paperB_fig8.png",
+            caption="../report/paperB_fig8.rst",
+            category="Paper B",
+            subcategory="Pad (Table 7, Figs 9-11)",
         ),
-        fig9=pb_report(
-            PB_FIGURES + "/paperB_fig9.png", "fig9", "Pad (Table 7, Figs 9-11)"
+        fig9=report(
+            "results/paperB/figures/paperB_fig9.png",
+            caption="../report/paperB_fig9.rst",
+            category="Paper B",
+            subcategory="Pad (Table 7, Figs 9-11)",
         ),
-        fig10=pb_report(
-            PB_FIGURES + "/paperB_fig10.png", "fig10", "Pad (Table 7, Figs 9-11)"
+        fig10=report(
+            "results/paperB/figures/paperB_fig10.png",
+            caption="../report/paperB_fig10.rst",
+            category="Paper B",
+            subcategory="Pad (Table 7, Figs 9-11)",
         ),
-        fig11=pb_report(
-            PB_FIGURES + "/paperB_fig11.png", "fig11", "Pad (Table 7, Figs 9-11)"
+        fig11=report(
+            "results/paperB/figures/paperB_fig11.png",
+            caption="../report/paperB_fig11.rst",
+            category="Paper B",
+            subcategory="Pad (Table 7, Figs 9-11)",
         ),
-        null=pb_report(
-            PB_FIGURES + "/paperB_null_baseline.png",
-            "null_baseline_fig",
-            "Honest error analysis",
+        null=report(
+            "results/paperB/figures/paperB_null_baseline.png",
+            caption="../report/paperB_null_baseline_fig.rst",
+            category="Paper B",
+            subcategory="Honest error analysis",
         ),
     log:
-        PB + "/logs/paperb_pad_figures/figures.log",
+        "results/paperB/logs/paperb_pad_figures/figures.log",
     threads: 1
     resources:
         mem_mb=1500,
@@ -284,21 +332,10 @@ rule paperb_pad_figures:
         "../scripts/paperb_pad_figures.py"
 
 
-def pb_targets():
-    figs = [f"fig{i}" for i in range(1, 12)] + ["null_baseline"]
-    tabs = ["table3", "table4", "table7", "table7_summary", "null_baseline", "audit"]
-    tabs.append("greens_verification")
-    out = [f"{PB_FIGURES}/paperB_{f}.png" for f in figs]
-    out += [f"{PB_TABLES}/paperB_{t}.{ext}" for t in tabs for ext in ("csv", "md")]
-    return out
-
-
 rule paperb_all:
     input:
-        pb_targets(),
+        PB_TARGETS,
 
 
-@register_targets
-def _paperb_targets():
-    """Paper B outputs when config paperB.enabled is true."""
-    return pb_targets() if PB_CFG.get("enabled", False) else []
+# paper B outputs in rule all when config paperB.enabled is true
+register_targets(lambda: PB_TARGETS if PB_CFG.get("enabled", False) else [])

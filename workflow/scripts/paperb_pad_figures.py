@@ -12,7 +12,7 @@ with brakefiv.runlog.job_log(snakemake.log[0]):
     pads = {(v, s): xr.load_dataset(i[f"{v}__{s}"]) for v in p.variants for s in p.speeds}
     t7 = load_dynamometer(i.table7)
     fig.fig6_schematic(load_pad(i.pad), load_points(i.points), o.fig6)
-    fig.fig7_loop({s: pads[(p.variants[-1], s)] for s in p.speeds}, o.fig7)
+    fig.fig7_loop(pads, o.fig7)
     fig.fig8_conditions(load_speeds(i.speeds), o.fig8)
     fig.fig9_pad_spectra(pads, t7, o.fig9)
     fig.fig10_experiment(t7, o.fig10)

@@ -121,15 +121,32 @@ def fig6_schematic(t6: PadParameters, points: np.ndarray, path: Path) -> None:
     save_figure(fig, path)
 
 
-def fig7_loop(pad: Mapping[str, xr.Dataset], path: Path) -> None:
-    """Fig. 7 analogue: the closed-loop time simulation, w_b(x_obs, t) per speed (flow in title)."""
-    fig, axes = plt.subplots(len(pad), 1, figsize=(7, 1.8 * len(pad)), sharex=True)
-    for ax, (s, ds) in zip(np.atleast_1d(axes), pad.items(), strict=True):
-        ax.plot(ds["time"], ds["w_b"] * 1e6, lw=0.6, color=SPEED_COLOURS.get(s))
-        st = "stable" if ds.attrs["stable"] else f"UNSTABLE, growth {ds.attrs['max_growth_rate_s-1']:.3g} 1/s"
-        ax.set_title(f"{s} ({ds.attrs['variant']}): {st}", fontsize=8)
-        ax.set_ylabel("w_b [µm]")
-    np.atleast_1d(axes)[-1].set_xlabel("time [s]")
+def fig7_loop(pad: Mapping[tuple[str, str], xr.Dataset], path: Path) -> None:
+    """Fig. 7 analogue: the closed-loop time simulation, w_b(x_obs, t) per speed and variant."""
+    speeds = sorted({s for _, s in pad})
+    variants = sorted({v for v, _ in pad})
+    fig, axes = plt.subplots(
+        len(speeds),
+        len(variants),
+        figsize=(3.6 * len(variants), 1.8 * len(speeds)),
+        sharex=True,
+        squeeze=False,
+    )
+    for i, s in enumerate(speeds):
+        for j, v in enumerate(variants):
+            ds, ax = pad[(v, s)], axes[i, j]
+            if ds.attrs["stable"]:
+                st = "stable"
+                ax.plot(ds["time"], ds["w_b"] * 1e6, lw=0.6, color=SPEED_COLOURS.get(s))
+                ax.set_ylabel("w_b [µm]")
+            else:
+                rate, freq = ds.attrs["max_growth_rate_s-1"], ds.attrs["growth_frequency_hz"]
+                st = f"UNSTABLE: +{rate:.3g} 1/s at {freq:.0f} Hz"
+                ax.semilogy(ds["time"], np.abs(ds["w_b"]) * 1e6 + 1e-12, lw=0.6, color=SPEED_COLOURS.get(s))
+                ax.set_ylabel("|w_b| [µm]")
+            ax.set_title(f"{s}, {v}: {st}", fontsize=7)
+    for ax in axes[-1]:
+        ax.set_xlabel("time [s]")
     fig.suptitle("closed loop: w_d - w_b -> forces (eqs 6-11) -> Green's function -> w_b", fontsize=8)
     save_figure(fig, path)
 
