@@ -105,9 +105,7 @@ def main() -> None:
             ]
             t0 = time.perf_counter()
             subprocess.run(cmd, cwd=REPO, check=True, capture_output=True)
-            print(
-                f"snakemake paperb_all (19 jobs, default config): {time.perf_counter() - t0:.1f} s wall"
-            )
+            print(f"snakemake paperb_all (19 jobs, default config): {time.perf_counter() - t0:.1f} s wall")
 
 
 if __name__ == "__main__":
