@@ -32,10 +32,11 @@ def fig10_adhesion(mu_m: float, s_m: float, k_mu: float) -> Any:
 
 
 def fig11_stop(stops: dict[float, xr.Dataset]) -> Any:
-    """Simulated vs measured RMS pad tangential acceleration against speed (Fig. 11)."""
+    """Fig. 11: simulated vs measured RMS pad tangential acceleration against speed (left) and the
+    simulated pad tangential acceleration signal over the stop (right)."""
     temps = sorted(stops)
-    fig, axes = plt.subplots(len(temps), 1, figsize=(6.5, 3.0 * len(temps)), squeeze=False)
-    for ax, t in zip(axes[:, 0], temps, strict=True):
+    fig, axes = plt.subplots(len(temps), 2, figsize=(10, 3.0 * len(temps)), squeeze=False)
+    for (ax, ax2), t in zip(axes, temps, strict=True):
         ds = stops[t]
         vb = ds["speed_bin"].values
         ax.errorbar(
@@ -60,6 +61,13 @@ def fig11_stop(stops: dict[float, xr.Dataset]) -> Any:
         ax.set_ylabel("RMS pad tangential acc. [m s-2]")
         ax.set_xlim(vb.max() + 1, 0)
         ax.legend(fontsize=7)
+        ax2.plot(ds["speed"].values, ds["pad_acceleration"].values, color=temperature_colour(t), lw=0.4)
+        ax2.set_xlim(vb.max() + 1, 0)
+        ax2.set_xlabel("speed [km/h]")
+        ax2.set_ylabel("simulated pad tangential acc. [m s-2]")
+        ax2.set_title(
+            f"{t:g} degC: simulated signal over the stop ({ds.attrs['stop_duration']:.3g} s)", fontsize=8
+        )
     fig.tight_layout()
     return fig
 
