@@ -94,7 +94,10 @@ def sim_figure_inputs(wildcards, fig):
             "bifurcation": SIM_CAMPAIGN.format(campaign=c, kind="bifurcation")
         },
     }[fig]
-    return {**need, "code": pkg("figures/dynamics.py", "simulate/adhesion.py")}
+    return {
+        **need,
+        "code": pkg("figures/dynamics.py", "figures/style.py", "simulate/adhesion.py"),
+    }
 
 
 rule simulate_constant:
