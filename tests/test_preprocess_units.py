@@ -356,3 +356,17 @@ def test_condition_rejects_mixed_sampling_rates():
     with pytest.raises(CampaignError, match="sampling rate") as exc:
         aggregate_runs([a, b], ["slow.nc", "fast.nc"], "unit")
     assert "slow.nc" in str(exc.value) and "fast.nc" in str(exc.value)
+
+
+def test_regeneration_is_bit_identical(tmp_path: Path):
+    rig = pytest.importorskip("brakefiv.rig.format")
+    src = tmp_path / "rig.nc"
+    rig.write_rig(make_rig(torque_noise=1.0), src)
+    outs = [tmp_path / "a" / "run1.nc", tmp_path / "b" / "run1.nc"]
+    for out in outs:
+        preprocess_run_file(src, out, SETTINGS, "unit")
+    assert outs[0].read_bytes() == outs[1].read_bytes()
+    conds = [tmp_path / "a" / "cond.nc", tmp_path / "b" / "cond.nc"]
+    for out, run in zip(conds, outs, strict=True):
+        aggregate_condition_files([run], out, "unit")
+    assert conds[0].read_bytes() == conds[1].read_bytes()
