@@ -226,3 +226,22 @@ def test_bad_preprocessed_stop_is_named(tmp_path):
     ds = simulate_stop(str(p), str(tmp_path / "c.nc"), CFG, 20.0, "test")
     assert ds["speed"].values[0] == pytest.approx(30.0)
     assert ds.attrs["pads"] == 2 and ds.attrs["friction_radius"] == pytest.approx(0.13)
+
+
+def test_locked_wheel_is_a_named_config_error(train):
+    with pytest.raises(ConfigError, match="locks the wheel"):
+        train.replace(branch="sliding", k_mu=-0.1).omega0(30.0, FLAT)
+
+
+def test_stop_converges_under_tolerance():
+    rig = rig_model(CFG["rig"], RIG_ATTRS)
+    a = runs.run_stop(rig, FALLING, 20.0, 2.0, 60.0, runs.Numerics(1e-6, 1e-6, 1e-4, 2e-4))
+    b = runs.run_stop(rig, FALLING, 20.0, 2.0, 60.0, runs.Numerics(1e-9, 1e-9, 5e-5, 2e-4))
+    n = min(a["t"].size, b["t"].size)
+    assert abs(a["t"][-1] - b["t"][-1]) <= 2e-4
+    va, vb = a["y"][:n, 5], b["y"][:n, 5]
+    assert np.max(np.abs(va - vb)) < 1e-6 * va[0]
+    centres = np.arange(2.5, 20, 2.5)
+    ra = runs.bin_rms(va * rig.rolling_radius * 3.6, a["f"][:n, 1], centres)
+    rb = runs.bin_rms(vb * rig.rolling_radius * 3.6, b["f"][:n, 1], centres)
+    assert np.allclose(ra, rb, rtol=1e-3, atol=1e-9)

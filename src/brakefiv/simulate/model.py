@@ -114,6 +114,11 @@ class BrakeModel:
                 om = om_new
                 break
             om = om_new
+        if om <= 0.0:
+            raise ConfigError(
+                f"model {self.name!r} at {speed_kmh} km/h: mean slip s0 = {s0:g} locks the wheel; check "
+                "simulate.train.adhesion (branch 'sliding' needs a root s0 < 1, i.e. a steeper k_mu)"
+            )
         return om, s0, slide
 
     def static_slip(self, omega0: float, friction: Friction) -> tuple[float, bool]:
