@@ -10,11 +10,18 @@ import numpy as np
 import pandas as pd
 import xarray as xr
 
-from brakefiv.figures.style import plt, save_figure
+from brakefiv.figures.style import plt
+from brakefiv.figures.style import save_figure as _save_figure
 from brakefiv.paperb.tables import PadParameters
 
 Path = str | os.PathLike[str]
 SPEED_COLOURS = {"R1": "tab:blue", "R2": "tab:orange", "R3": "tab:green", "R4": "tab:red"}
+
+
+def save_figure(fig: plt.Figure, path: Path) -> None:
+    """Tight layout (no clipped labels), then the shared reproducible PNG writer."""
+    fig.tight_layout()
+    _save_figure(fig, path)
 
 
 def fig1_ema(ema: pd.DataFrame, path: Path) -> None:
@@ -242,10 +249,17 @@ def fig_null_baseline(dist: xr.Dataset, summary: pd.DataFrame, variants: list[st
         ax.axvline(
             row["comb_paper_offset_mean_percent"], color="tab:purple", ls="--", label="comb (paper density)"
         )
-        for v in variants:
+        xmax = 1.3 * max(np.percentile(d, 99.5), row["paper_average_recomputed_percent"])
+        off = []
+        for v, ls in zip(variants, [":", "-."], strict=False):
             val = row[f"{v}_average_percent"]
-            if np.isfinite(val) and val < 5 * d.max():
-                ax.axvline(val, ls=":", lw=1.2, label=f"ours {v}", color=SPEED_COLOURS.get(s))
+            if np.isfinite(val) and val <= xmax:
+                ax.axvline(val, ls=ls, lw=1.2, label=f"ours {v}", color=SPEED_COLOURS.get(s))
+            else:
+                off.append(f"ours {v}: {val:.0f} % (off scale)")
+        if off:
+            ax.text(0.98, 0.5, "\n".join(off), transform=ax.transAxes, ha="right", fontsize=6)
+        ax.set_xlim(0, xmax)
         ax.set_xlabel("mean nearest-peak error [%]")
         ax.set_ylabel("density [1/%]")
         ax.set_title(s, fontsize=8)
