@@ -205,7 +205,9 @@ def table4_analogue(
                     "sideband_error_percent": fr / f * 100.0,
                     "paper_hz": pv,
                     "paper_error_percent": abs(pv - f) / f * 100.0,
+                    "ours_minus_paper_hz": near - pv,
                     "paper_minus_lower_sideband_hz": pv - (f - fr),
+                    "paper_minus_upper_sideband_hz": pv - (f + fr),
                 }
             )
     return pd.DataFrame(rows)
