@@ -5,11 +5,6 @@ DIAGNOSIS = "results/{campaign}/diagnosis"
 DIAGNOSIS_FIGURES = ("residuals_mu_v", "residuals_vibration", "gains")
 
 
-def _produced(pattern):
-    """True when some rule of the workflow writes ``pattern``."""
-    return any(str(o) == pattern for r in workflow.rules for o in r.output)
-
-
 def diagnose_params_files(wildcards):
     if not config["diagnose"]["baseline_from_identify"]:
         return []
@@ -20,12 +15,12 @@ def diagnose_params_files(wildcards):
 
 
 def diagnose_sim_temperatures(campaign):
-    """Temperatures with a baseline stop simulation (when the simulate stage provides it)."""
+    """Temperatures whose baseline stop simulation (simulate stage, SIM_STOP) is compared."""
     if not config["diagnose"]["use_simulation"]:
         return []
-    if not _produced("results/{campaign}/simulate/T{temp}/stop.nc"):
-        return []
-    return [float(t) for t in temperatures(campaign)]
+    return [
+        float(t) for t in temperatures(campaign) if stop_speed(campaign, t) is not None
+    ]
 
 
 def diagnose_sim_files(wildcards):
@@ -74,7 +69,14 @@ rule diagnose_figures:
         residuals=f"{DIAGNOSIS}/residuals.nc",
         code=pkg("figures/diagnosis.py"),
     output:
-        **{name: f"{DIAGNOSIS}/{name}.png" for name in DIAGNOSIS_FIGURES},
+        **{
+            name: report(
+                f"{DIAGNOSIS}/{name}.png",
+                caption=f"../report/diagnosis_{name}.rst",
+                category="Discrepancy analysis",
+            )
+            for name in DIAGNOSIS_FIGURES
+        },
     log:
         "results/{campaign}/logs/diagnose_figures/diagnose_figures.log",
     threads: 1
