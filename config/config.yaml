@@ -48,6 +48,26 @@ campaigns:
       normal_force_run: 0.01
       roughness_run: 0.1
 
+  # demo_discrepancy: the paper's rig with two hidden effects, one friction-law effect and one
+  # vibration effect, so that the report shows the whole discrepancy chain (docs/diagnosis.md):
+  # baseline error, named causes, extensions and held-out gains. Small: 5 kHz, 6 stops and 4 drag
+  # runs per temperature; other rig keys take the schema defaults (= campaign paper).
+  demo_discrepancy:
+    source: synthetic
+    seed: 20261214
+    sample_rate: 5000
+    record_disc_temperature: false
+    effects:
+      - {name: viscous_friction, c_v: 0.03}
+      - {name: pad_stiffness_temperature, coefficient: 0.01}
+    temperatures:
+      - ambient: 20
+        friction: {mu_s: 0.8965, mu_k: 0.4012, alpha: 1.0803, beta: 15.62}
+      - ambient: -20
+        friction: {mu_s: 0.8367, mu_k: 0.4223, alpha: 2.1402, beta: 2.3361}
+    stops: {runs: 6, speed: 70, normal_force: 500}
+    drags: {runs: 4, speeds: [10], duration: 3.0, normal_force: 500}
+
 # ----------------------------------------------------------------- preprocess
 preprocess:
   # Wang et al. (2026) sec. 3.1-3.2; every key is explained in docs/preprocessing.md.
