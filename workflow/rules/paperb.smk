@@ -1,6 +1,8 @@
 # paperb stage rules: paper B (Hassan et al. 2016), campaign independent, cached per
 # rotational speed R1-R4 (and per pad variant) under results/paperB/ (docs/greens-function.md).
 # Helpers are constants and lambdas (rule files hold no function definitions; snakemake --lint).
+# Each rule gets only the config subsections it uses, so that e.g. changing the number of
+# random draws reruns the matching but not the simulations.
 PB_SPEEDS = ["R1", "R2", "R3", "R4"]
 PB_CFG = config["paperB"]
 PB_VARIANTS = list(PB_CFG.get("pad", {}).get("variants", {}))
@@ -57,7 +59,7 @@ rule paperb_disc:
         mem_mb=1000,
         runtime=5,
     params:
-        cfg=PB_CFG,
+        cfg={"disc": PB_CFG.get("disc")},
     script:
         "../scripts/paperb_disc.py"
 
@@ -91,7 +93,7 @@ rule paperb_disc_tables:
         mem_mb=1000,
         runtime=5,
     params:
-        cfg=PB_CFG,
+        cfg={"disc": PB_CFG.get("disc")},
         speeds=PB_SPEEDS,
     script:
         "../scripts/paperb_disc_tables.py"
@@ -141,7 +143,7 @@ rule paperb_disc_figures:
         mem_mb=1500,
         runtime=5,
     params:
-        cfg=PB_CFG,
+        cfg={"disc": PB_CFG.get("disc")},
         speeds=PB_SPEEDS,
     script:
         "../scripts/paperb_disc_figures.py"
@@ -167,7 +169,7 @@ rule paperb_pad:
         mem_mb=2000,
         runtime=10,
     params:
-        cfg=PB_CFG,
+        cfg={k: PB_CFG.get(k) for k in ("disc", "pad")},
     script:
         "../scripts/paperb_pad.py"
 
@@ -207,7 +209,7 @@ rule paperb_match:
         mem_mb=2000,
         runtime=10,
     params:
-        cfg=PB_CFG,
+        cfg={"matching": PB_CFG.get("matching")},
         variants=PB_VARIANTS,
     script:
         "../scripts/paperb_match.py"
@@ -234,7 +236,7 @@ rule paperb_audit:
         mem_mb=500,
         runtime=5,
     params:
-        cfg=PB_CFG,
+        cfg={"pad": PB_CFG.get("pad")},
     script:
         "../scripts/paperb_audit.py"
 
@@ -259,7 +261,7 @@ rule paperb_verify:
         mem_mb=1500,
         runtime=5,
     params:
-        cfg=PB_CFG,
+        cfg={k: PB_CFG.get(k) for k in ("pad", "verification")},
     script:
         "../scripts/paperb_verify.py"
 
@@ -325,7 +327,7 @@ rule paperb_pad_figures:
         mem_mb=1500,
         runtime=5,
     params:
-        cfg=PB_CFG,
+        cfg={"pad": PB_CFG.get("pad")},
         variants=PB_VARIANTS,
         speeds=PB_SPEEDS,
     script:
