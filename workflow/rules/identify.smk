@@ -15,6 +15,7 @@ ID_CORE = pkg(
     "identify/models.py",
     "identify/ga.py",
     "identify/stats.py",
+    "identify/settings.py",
     "identify/stage.py",
 )
 ID_FIT = pkg(

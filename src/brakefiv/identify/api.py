@@ -6,7 +6,6 @@ about Snakemake. All settings arrive as an :class:`IdentifySettings`.
 
 from __future__ import annotations
 
-from dataclasses import dataclass, field
 from typing import Any
 
 import numpy as np
@@ -16,22 +15,11 @@ from brakefiv.identify.ga import GAConfig, GAResult, run_ga
 from brakefiv.identify.identifiability import assess
 from brakefiv.identify.models import FrictionModel
 from brakefiv.identify.refine import RefineResult, fit_ls, refine
+from brakefiv.identify.settings import IdentifySettings
 from brakefiv.identify.stats import fit_measures
 from brakefiv.identify.uncertainty import bootstrap_runs, profile_likelihood
 
 Array = NDArray[np.float64]
-
-
-@dataclass(frozen=True)
-class IdentifySettings:
-    """Everything but the data: GA, uncertainty and identifiability settings."""
-
-    ga: GAConfig = field(default_factory=GAConfig)
-    bootstrap: int = 100
-    profile_steps: int = 25
-    min_points: int = 3
-    max_relative_width: float = 1.0
-    max_correlation: float = 0.99
 
 
 def fit(

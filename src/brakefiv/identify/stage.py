@@ -25,15 +25,16 @@ import numpy as np
 import xarray as xr
 
 from brakefiv.errors import ConfigError, InputDataError
-from brakefiv.identify.api import IdentifySettings, fit, identify
-from brakefiv.identify.compare import heldout_compare
-from brakefiv.identify.de import run_de
 from brakefiv.identify.ga import GAConfig, run_ga
 from brakefiv.identify.models import MODELS, FrictionModel, with_bounds
+from brakefiv.identify.settings import IdentifySettings
 from brakefiv.identify.stats import describe, fit_measures
 from brakefiv.seeds import rng as make_rng
 
 log = logging.getLogger("brakefiv.identify")
+
+# scipy.optimize (refinement, DE, comparison) is imported inside the jobs that need it:
+# the 40 seed jobs of a default build then start ~0.2 s faster each.
 
 VELOCITY = "sliding speed at the friction radius, m/s"
 
@@ -172,6 +173,8 @@ def run_job(cond: str, cfg: StageConfig, campaign: str, temp: str, run: int) -> 
         )
     v, mu = d["v"][sel], d["mu"][sel]
     rng = _rng(cfg, campaign, temp, "run", int(run))
+    from brakefiv.identify.api import fit
+
     g, ref = fit(model, v, mu, cfg.ga, rng, model.bounds())
     return {
         "model": model.name,
@@ -191,6 +194,8 @@ def de_job(cond: str, cfg: StageConfig, campaign: str, temp: str) -> dict[str, A
     d = load_mu_v(cond, cfg.velocity)
     model = cfg.model_obj()
     seed = _int_seed(_rng(cfg, campaign, temp, "de"))
+    from brakefiv.identify.de import run_de
+
     res = run_de(model, d["v"], d["mu"], model.bounds(), seed, **cfg.de)
     log.info("DE: SSR %.6g, %d evaluations, %.2f s", res["ssr"], res["evaluations"], res["wall_time_s"])
     res.pop("wall_time_s")
@@ -205,6 +210,8 @@ def compare_job(cond: str, cfg: StageConfig, campaign: str, temp: str) -> dict[s
     d = load_mu_v(cond, cfg.velocity)
     models = sorted((cfg.model_obj(n) for n in MODELS), key=lambda m: m.k)
     rng = _rng(cfg, campaign, temp, "compare")
+    from brakefiv.identify.compare import heldout_compare
+
     out = heldout_compare(models, d["v"], d["mu"], d["runs"], cfg.compare_ga, rng, folds=cfg.folds, z=cfg.z)
     out["settings"] = {
         "folds": cfg.folds,
@@ -245,6 +252,8 @@ def summary_job(
     rng = _rng(cfg, campaign, temp, "summary")
     # GA is not rerun: refine + uncertainty from the best GA individual of the seeds
     settings = cfg.settings
+    from brakefiv.identify.api import identify
+
     res = identify(model, v, mu, d["runs"], settings, rng, model.bounds(), ga_start=x_best)
     seed_fit = [s["fit"] for s in seeds]
     run_fit = [r["fit"] for r in runs]
