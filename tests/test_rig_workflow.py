@@ -128,3 +128,75 @@ def test_rig_index_rejects_empty_or_missing_campaign(tmp_path: Path, case: str) 
     assert "CampaignError" in out
     assert ("no rig runs" if case == "empty" else "does not exist") in out
     assert not (wd / "results" / "lab" / "rig" / "index.json").exists()
+
+
+# ---------------------------------------------------------------- partial reruns of the rig branch
+@pytest.fixture(scope="module")
+def rig_built(tmp_path_factory: pytest.TempPathFactory) -> Path:
+    """A work directory where only the rig jobs of the test config have run."""
+    wd = tmp_path_factory.mktemp("rig_built")
+    run_snakemake(wd, "--until", "rig_run")
+    return wd
+
+
+def _rig_jobs(wd: Path, config: Path) -> list[dict[str, str]]:
+    from test_workflow import planned_jobs
+
+    targets = sorted(str(p.relative_to(wd)) for p in (wd / "results" / "test" / "rig").rglob("*.nc"))
+    proc = run_snakemake(wd, "-n", *targets, config=config)
+    return [wc for rule, wc in planned_jobs(proc.stdout) if rule == "rig_run"]
+
+
+def _edited(tmp_path: Path, edit) -> Path:
+    cfg = yaml.safe_load(TEST_CONFIG.read_text())
+    edit(cfg["campaigns"]["test"])
+    path = tmp_path / "edited.yaml"
+    path.write_text(yaml.safe_dump(cfg, sort_keys=False))
+    return path
+
+
+def test_rig_build_is_complete_and_up_to_date(rig_built: Path, tmp_path: Path) -> None:
+    c = _test_campaign()
+    per_temp = c["stops"]["runs"] + c["drags"]["runs"] * len(c["drags"]["speeds"])
+    assert len(list((rig_built / "results" / "test" / "rig").rglob("*.nc"))) == 2 * per_temp
+    assert len(list((rig_built / "results" / "test" / "truth").rglob("*.json"))) == 2 * per_temp
+    assert _rig_jobs(rig_built, TEST_CONFIG) == []
+
+
+def test_editing_one_temperature_reruns_only_its_runs(rig_built: Path, tmp_path: Path) -> None:
+    def edit(c):
+        next(t for t in c["temperatures"] if t["ambient"] == -20)["friction"]["alpha"] = 2.2
+
+    jobs = _rig_jobs(rig_built, _edited(tmp_path, edit))
+    c = _test_campaign()
+    assert len(jobs) == c["stops"]["runs"] + c["drags"]["runs"] * len(c["drags"]["speeds"])
+    assert {wc["temp"] for wc in jobs} == {"-20"}
+
+
+def test_editing_the_drags_reruns_only_drag_runs(rig_built: Path, tmp_path: Path) -> None:
+    def edit(c):
+        c["drags"]["duration"] = 1.5
+
+    jobs = _rig_jobs(rig_built, _edited(tmp_path, edit))
+    c = _test_campaign()
+    assert len(jobs) == 2 * c["drags"]["runs"] * len(c["drags"]["speeds"])
+    assert {wc["mode"] for wc in jobs} == {"drag"}
+
+
+def test_editing_an_effect_reruns_every_run(rig_built: Path, tmp_path: Path) -> None:
+    def edit(c):
+        c["effects"] = [{"name": "sensor_hum", "frequency": 60.0}]
+
+    jobs = _rig_jobs(rig_built, _edited(tmp_path, edit))
+    c = _test_campaign()
+    assert len(jobs) == 2 * (c["stops"]["runs"] + c["drags"]["runs"] * len(c["drags"]["speeds"]))
+
+
+def test_rig_run_declares_its_package_modules(rig_built: Path) -> None:
+    """Editing the physics reruns the rig: rig_run lists the rig modules as inputs."""
+    target = "results/test/rig/T20/stop_v70/run1.nc"
+    proc = run_snakemake(rig_built, "-n", "--forcerun", target, target)
+    block = proc.stdout[proc.stdout.index("rule rig_run:") :]
+    inputs = block[block.index("input:") : block.index("output:")]
+    for module in ("format.py", "virtual.py", "effects.py", "kernel.py"):
+        assert str(Path(rf.__file__).with_name(module)) in inputs, inputs
