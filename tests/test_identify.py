@@ -271,3 +271,13 @@ def test_differential_evolution_reaches_ga_refined_optimum():
     a = run_de(STRIBECK, v, mu, STRIBECK.bounds(), seed=1, maxiter=50, popsize=10)
     b = run_de(STRIBECK, v, mu, STRIBECK.bounds(), seed=1, maxiter=50, popsize=10)
     assert a["params"] == b["params"]
+
+
+def test_heldout_falls_back_to_point_blocks_with_one_run():
+    v, mu, _ = synthetic([0.40, 0.90, 1.1, 15.0], runs=4)
+    cfg = G.GAConfig(population=20, generations=30, stall_generations=0)
+    res = heldout_compare(
+        [STRIBECK, VISCOUS], v, mu, np.zeros(v.size), cfg, np.random.default_rng(1), folds=3
+    )
+    assert res["unit"] == "point block" and res["folds"] == 3
+    assert all(np.isfinite(x) for x in res["heldout_mse"].values())

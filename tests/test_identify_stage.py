@@ -93,10 +93,15 @@ def test_stage_jobs_and_params_contract(tmp_path, cfg):
     assert seeds[0]["params"] != seeds[1]["params"]  # independent seeds
     runs = [run_job(p, cfg, "test", "20", r) for r in (1, 2, 3)]
     assert runs[0]["n_points"] == 24 and runs[1]["n_points"] == 25
+    # a stop with fewer points than parameters is recorded as skipped, not fatal
+    short = make_condition(tmp_path / "short.nc", TRUTH["20"], runs=2, bins=3)
+    skipped = run_job(short, cfg, "test", "20", 1)
+    assert skipped["n_points"] == 2 and "fewer than the 4 parameters" in skipped["skipped"]
     de = de_job(p, cfg, "test", "20")
     assert "wall_time_s" not in de
     cmp_ = compare_job(p, cfg, "test", "20")
-    summary, params = summary_job(p, seeds, runs, de, cmp_, cfg, "test", "20")
+    summary, params = summary_job(p, seeds, [*runs, {**skipped, "run": 9}], de, cmp_, cfg, "test", "20")
+    assert summary["run_spread"]["skipped_runs"] == [9]
     assert params["model"] == "stribeck"
     assert params["velocity"] == "sliding speed at the friction radius, m/s"
     assert set(params["params"]) == {"mu_s", "mu_k", "alpha", "beta"}

@@ -168,9 +168,11 @@ def run_job(cond: str, cfg: StageConfig, campaign: str, temp: str, run: int) -> 
     model = cfg.model_obj()
     sel = d["runs"] == int(run)
     if sel.sum() < model.k:
-        raise InputDataError(
-            f"{cond}: run {run} has {int(sel.sum())} finite mu_v points, fewer than the {model.k} parameters"
-        )
+        # a stop too short to identify the law alone is recorded, not fatal: the pooled
+        # identification still uses its points
+        reason = f"{int(sel.sum())} finite mu_v points, fewer than the {model.k} parameters"
+        log.warning("run %s skipped: %s", run, reason)
+        return {"model": model.name, "run": int(run), "n_points": int(sel.sum()), "skipped": reason}
     v, mu = d["v"][sel], d["mu"][sel]
     rng = _rng(cfg, campaign, temp, "run", int(run))
     from brakefiv.identify.api import fit
@@ -247,6 +249,8 @@ def summary_job(
     d = load_mu_v(cond, cfg.velocity)
     model = cfg.model_obj()
     v, mu = d["v"], d["mu"]
+    skipped = [r["run"] for r in runs if "skipped" in r]
+    runs = [r for r in runs if "skipped" not in r]
     best_seed = int(np.argmin([s["ssr"] for s in seeds]))
     x_best = np.array([seeds[best_seed]["params"][p] for p in model.params])
     rng = _rng(cfg, campaign, temp, "summary")
@@ -278,6 +282,7 @@ def summary_job(
         },
         "run_spread": {
             "n": len(runs),
+            "skipped_runs": skipped,
             "params": _spread(model, runs, "refined", best_run) if runs else {},
             "e_pct": describe([f["e_pct"] for f in run_fit]) if runs else {},
             "e_sum_pct": describe([f["e_sum_pct"] for f in run_fit]) if runs else {},
