@@ -19,7 +19,10 @@ control on ``max_i |err_i| / (atol_i + rtol |y_i|)`` with per-component absolute
 tolerances, step-size controller ``h *= clip(0.9 err^-1/5, 0.2, 5)``, step capped at
 ``h_max``. Output on a uniform grid by cubic Hermite interpolation between accepted
 steps (4th order, consistent with the 5th-order solution). Accelerations at the
-output times are evaluated from the right-hand side.
+output times are evaluated from the right-hand side. At constant mean speed (mode 0)
+``integrate`` evaluates the steady-sliding terms mu(omega0 r), s0 and mu_a(s0) once and
+passes them to ``rhs`` in the ``P_MU0``/``P_S0``/``P_TG0`` slots (``P_CACHED`` = 1); called
+on its own, ``rhs`` computes them.
 """
 
 from __future__ import annotations
