@@ -20,6 +20,7 @@ import json
 import re
 import subprocess
 import sys
+from datetime import datetime
 from pathlib import Path
 
 JOB_STATS = re.compile(r"^Job stats:\n.*?\n-+\s+-+\n(?P<body>.*?)^total\s+(?P<total>\d+)", re.M | re.S)
@@ -47,19 +48,25 @@ def job_stats(log: str, name: str) -> dict[str, int]:
     return counts
 
 
-def slurm_jobs(run_id: str) -> list[tuple[str, str, str]]:
-    """(jobid, state, rule) of every SLURM job of one executor run, from squeue."""
+def slurm_jobs(run_id: str) -> list[tuple[str, str, str, float, float]]:
+    """(jobid, state, rule, queue wait [s], run time [s]) of every SLURM job of one
+    executor run, from squeue (submit, start and end times have 1 s resolution)."""
     out = subprocess.run(
-        ["squeue", "-h", "--states=all", "--name", run_id, "-o", "%i|%T|%k"],
+        ["squeue", "-h", "--states=all", "--name", run_id, "-o", "%i|%T|%V|%S|%e|%k"],
         capture_output=True,
         text=True,
         check=True,
     ).stdout
     jobs = []
     for line in out.splitlines():
-        jobid, state, comment = line.strip().split("|", 2)
+        jobid, state, submit, start, end, comment = line.strip().split("|", 5)
         rule = comment.removeprefix("rule_").split("_wildcards_", 1)[0]
-        jobs.append((jobid, state, rule))
+        try:
+            t_submit, t_start, t_end = (datetime.fromisoformat(t) for t in (submit, start, end))
+            wait, run = (t_start - t_submit).total_seconds(), (t_end - t_start).total_seconds()
+        except ValueError:
+            wait = run = float("nan")
+        jobs.append((jobid, state, rule, wait, run))
     return jobs
 
 
@@ -101,7 +108,7 @@ def check(args: argparse.Namespace) -> dict:
     bad = [j for j in jobs if j[1] != "COMPLETED"]
     if bad:
         raise CheckError(f"SLURM jobs not COMPLETED: {bad}")
-    by_rule = collections.Counter(rule for _, _, rule in jobs)
+    by_rule = collections.Counter(j[2] for j in jobs)
     expected = {r: n for r, n in local.items() if r not in local_rules}
     if dict(by_rule) != expected:
         raise CheckError(
@@ -129,6 +136,9 @@ def check(args: argparse.Namespace) -> dict:
         "jobs": sum(local.values()),
         "jobs_per_rule": local,
         "slurm_jobs": len(jobs),
+        "slurm_job_run_s_sum": sum(j[4] for j in jobs),
+        "slurm_job_run_s_max": max(j[4] for j in jobs),
+        "slurm_queue_wait_s_mean": sum(j[3] for j in jobs) / len(jobs),
         "local_rule_jobs": dict(local_rules),
         "identical_files": len(a),
         "wall_s_local": args.local_seconds,

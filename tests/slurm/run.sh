@@ -11,6 +11,7 @@
 #   TEST_SLURM_POLL    seconds between the executor's status checks (default 5)
 #   TEST_SLURM_KEEP=1  keep the work directories (printed at the end)
 #   TEST_SLURM_SUMMARY write the JSON summary (job counts, wall times) to this file
+#   TEST_SLURM_TARGETS targets to build instead of the default `all` (space separated)
 #   VENV               virtual environment to use (default .venv of the repository)
 set -euo pipefail
 
@@ -57,18 +58,19 @@ slurm_check_sbatch
 
 export PYTHONHASHSEED=0 MPLBACKEND=Agg
 common=(--snakefile "$REPO/Snakefile" --configfile "$CONFIG" --replace-workflow-config)
+read -r -a targets <<<"${TEST_SLURM_TARGETS:-}"
 
 now() { date +%s.%N; }
 
 slurm_log "local build (-j2, profiles/default) into $WORK/local"
 t0=$(now)
-"$SNAKEMAKE" "${common[@]}" --directory "$WORK/local" --cores 2 >"$WORK/local.log" 2>&1 \
+"$SNAKEMAKE" "${common[@]}" --directory "$WORK/local" --cores 2 "${targets[@]}" >"$WORK/local.log" 2>&1 \
     || { tail -50 "$WORK/local.log" >&2; slurm_die "local build failed (log $WORK/local.log)"; }
 t1=$(now)
 
 slurm_log "SLURM build (--profile profiles/slurm) into $WORK/slurm"
 "$SNAKEMAKE" "${common[@]}" --directory "$WORK/slurm" --profile profiles/slurm \
-    --slurm-init-seconds-before-status-checks "$POLL" >"$WORK/slurm.log" 2>&1 \
+    --slurm-init-seconds-before-status-checks "$POLL" "${targets[@]}" >"$WORK/slurm.log" 2>&1 \
     || { tail -80 "$WORK/slurm.log" >&2; slurm_die "SLURM build failed (log $WORK/slurm.log)"; }
 t2=$(now)
 
