@@ -125,25 +125,27 @@ def main() -> None:
         conds = []
         report: dict[str, object] = {"settings": str(a.config)}
         for temp in (20.0, -20.0):
-            if a.rig_dir is not None:
-                rigs = sorted(a.rig_dir.glob("*.nc"))
-            else:
-                rigs = []
-                for r in range(1, a.runs + 1):
-                    p = tmp / f"rig_T{temp:g}_{r}.nc"
-                    make_stop(p, r, a.fs, a.duration, temp)
-                    rigs.append(p)
-            runs, per_run = [], []
+            rigs: list[Path | None] = (
+                list(sorted(a.rig_dir.glob("*.nc"))) if a.rig_dir is not None else [None] * a.runs
+            )
+            runs, per_run, sizes = [], [], []
             for i, rig in enumerate(rigs):
+                path = rig
+                if path is None:  # made here, one at a time (a 30 s run is 20 MB)
+                    path = tmp / f"rig_T{temp:g}_{i + 1}.nc"
+                    make_stop(path, i + 1, a.fs, a.duration, temp)
+                sizes.append(path.stat().st_size)
                 out = tmp / f"pre_T{temp:g}_{i}.nc"
-                per_run.append(child("run", rig=str(rig), out=str(out), settings=cfg))
+                per_run.append(child("run", rig=str(path), out=str(out), settings=cfg))
                 runs.append(str(out))
+                if rig is None:
+                    path.unlink()
             cond = tmp / f"cond_T{temp:g}.nc"
             res_c = child("condition", runs=runs, out=str(cond))
             conds.append(str(cond))
             report["rig_dir" if a.rig_dir is not None else f"T{temp:g}"] = {
                 "runs": len(rigs),
-                "rig_file_mb": round(sum(Path(r).stat().st_size for r in rigs) / len(rigs) / 2**20, 2),
+                "rig_file_mb": round(float(np.mean(sizes)) / 2**20, 2),
                 "pre_run_file_mb": round(sum(Path(r).stat().st_size for r in runs) / len(runs) / 2**20, 3),
                 "pre_cond_file_mb": round(cond.stat().st_size / 2**20, 3),
                 "preprocess_run_wall_s_median": float(np.median([r["wall_s"] for r in per_run])),
