@@ -370,3 +370,17 @@ def test_regeneration_is_bit_identical(tmp_path: Path):
     for out, run in zip(conds, outs, strict=True):
         aggregate_condition_files([run], out, "unit")
     assert conds[0].read_bytes() == conds[1].read_bytes()
+
+
+def test_common_time_grid_for_different_record_lengths():
+    fs = 7000.0  # (n - 1) / span differs in the last bits for these record lengths
+    runs = []
+    for i, n in enumerate((38806, 37933, 40111), start=1):
+        ds = make_rig(run=i, fs=fs, duration=n / fs, disc_temperature=False)
+        runs.append(preprocess_run(ds, SETTINGS))
+    cond = aggregate_runs(runs, ["a", "b", "c"], "unit")
+    assert cond.t.size == max(r.t.size for r in runs)
+    for r in runs:
+        np.testing.assert_array_equal(cond.t.values[: r.t.size], r.t.values)
+        row = cond.speed_t.sel(run=r.attrs["run"]).values
+        assert np.isfinite(row[: r.t.size]).all() and np.isnan(row[r.t.size :]).all()

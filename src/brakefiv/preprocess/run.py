@@ -128,7 +128,9 @@ def preprocess_run(ds: xr.Dataset, settings: Settings, path: object = "<dataset>
     # ---- time grid (window means)
     nt = s.samples(s.time_window, fs)
     kt = signals.n_windows(n, nt)
-    t_grid = (np.arange(kt) + 0.5) * nt / fs
+    # rounded to 1 ns so that runs of different lengths share exactly the same grid values
+    # (fs estimated from different record lengths differs in the last bits)
+    t_grid = np.round((np.arange(kt) + 0.5) * nt / fs, 9)
     series: dict[str, xr.DataArray] = {
         "mu_t": _da(
             signals.masked_window_means(mu, mask, nt, s.min_valid_fraction),
