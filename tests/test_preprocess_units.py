@@ -380,6 +380,8 @@ def test_common_time_grid_for_different_record_lengths():
         runs.append(preprocess_run(ds, SETTINGS))
     cond = aggregate_runs(runs, ["a", "b", "c"], "unit")
     assert cond.t.size == max(r.t.size for r in runs)
+    assert cond.frequency.size == runs[0].frequency.size  # no union of near-equal frequencies
+    assert np.isfinite(cond.psd_acc_tangential.values).all()
     for r in runs:
         np.testing.assert_array_equal(cond.t.values[: r.t.size], r.t.values)
         row = cond.speed_t.sel(run=r.attrs["run"]).values

@@ -99,7 +99,13 @@ def aggregate_runs(runs: Sequence[xr.Dataset], names: Sequence[str], campaign: s
     runs = [runs[i] for i in order]
     numbers = [numbers[i] for i in order]
     stft = runs[0][["stft_acc_tangential"]]
-    body = [ds.drop_vars(["stft_acc_tangential", "stft_frequency", "stft_time"]) for ds in runs]
+    # bins and frequencies were checked equal to within rounding: use the first run's values,
+    # so that the outer join below aligns only the time grid
+    shared = {c: runs[0][c] for c in ("sliding_speed", "speed_bin", "frequency")}
+    body = [
+        ds.drop_vars(["stft_acc_tangential", "stft_frequency", "stft_time"]).assign_coords(shared)
+        for ds in runs
+    ]
     stacked = xr.concat(
         body,
         dim=xr.DataArray(numbers, dims="run", name="run"),
