@@ -1,0 +1,492 @@
+"""Case definitions of the bad-input matrix (issue 8, "Reliability"), used by
+tests/test_reliability_inputs.py and rendered into docs/reliability.md.
+
+Each case names its input defect, the expected named error class and a message fragment
+that names the file, variable, column or key at fault.
+"""
+
+from __future__ import annotations
+
+import os
+import re
+import shutil
+from collections.abc import Callable
+from dataclasses import dataclass
+from pathlib import Path
+
+import numpy as np
+import xarray as xr
+
+from brakefiv.rig import format as rf
+
+# ---------------------------------------------------------------- a small valid run
+FS = 2000.0
+"""Sample rate of the hand-made runs [Hz] (low: fast to write, read and preprocess)."""
+N = 2000
+"""Samples per run (1 s drag)."""
+TEMP, MODE, SPEED = 20.0, "drag", 30.0
+"""The one condition of every files campaign of the matrix."""
+CODE = "__import__('pathlib').Path('PWNED').touch()"
+"""Python code put into rig attributes and CSV cells: it must never be executed."""
+
+
+def valid_run(run: int = 1, friction_radius: float = 0.13, comment: str | None = None) -> xr.Dataset:
+    """A 1 s constant-speed drag at 30 km/h and 500 N that passes ``validate_rig``
+    (smooth deterministic signals; a format fixture, not a physical run)."""
+    t = np.arange(N) / FS
+    rng = np.random.default_rng(run)
+    mu = 0.45 + 0.01 * np.sin(2 * np.pi * 3 * t)
+    data = {
+        "speed": np.full(N, SPEED),
+        "normal_force": np.full(N, 500.0),
+        "torque": 2 * friction_radius * 500.0 * mu + rng.normal(0, 0.2, N),
+        "acc_tangential": np.sin(2 * np.pi * 180 * t) + rng.normal(0, 0.1, N),
+        "acc_normal": 0.5 * np.sin(2 * np.pi * 240 * t) + rng.normal(0, 0.1, N),
+        "sound_pressure": 0.1 * np.sin(2 * np.pi * 180 * t) + rng.normal(0, 0.01, N),
+    }
+    attrs: dict[str, object] = {
+        "format": rf.FORMAT,
+        "ambient_temperature": TEMP,
+        "test_mode": MODE,
+        "nominal_speed": SPEED,
+        "nominal_normal_force": 500.0,
+        "run": np.int32(run),
+        "friction_radius": friction_radius,
+        "wheel_radius": 0.46,
+        "pads": np.int32(2),
+    }
+    if comment is not None:
+        attrs["comment"] = comment
+    return xr.Dataset(
+        {k: ("time", v, {"units": rf.VARIABLES[k]}) for k, v in data.items()},
+        coords={"time": ("time", t, {"units": "s"})},
+        attrs=attrs,
+    )
+
+
+def raw_write(ds: xr.Dataset, path: Path) -> None:
+    """Write a Dataset without validation (to produce defective files)."""
+    path.parent.mkdir(parents=True, exist_ok=True)
+    ds.to_netcdf(path, engine="netcdf4")
+
+
+# ---------------------------------------------------------------- rig-file defects
+def _attr(name: str, value: object) -> Callable[[xr.Dataset], xr.Dataset]:
+    def f(ds: xr.Dataset) -> xr.Dataset:
+        ds.attrs[name] = value
+        return ds
+
+    return f
+
+
+def _drop_attr(name: str) -> Callable[[xr.Dataset], xr.Dataset]:
+    def f(ds: xr.Dataset) -> xr.Dataset:
+        del ds.attrs[name]
+        return ds
+
+    return f
+
+
+def _value(name: str, index: int | slice, value: float) -> Callable[[xr.Dataset], xr.Dataset]:
+    def f(ds: xr.Dataset) -> xr.Dataset:
+        v = ds[name].values.copy()
+        v[index] = value
+        ds[name] = ("time", v, ds[name].attrs)
+        return ds
+
+    return f
+
+
+def _units(name: str, units: str | None) -> Callable[[xr.Dataset], xr.Dataset]:
+    def f(ds: xr.Dataset) -> xr.Dataset:
+        if units is None:
+            ds[name].attrs.pop("units")
+        else:
+            ds[name].attrs["units"] = units
+        return ds
+
+    return f
+
+
+def _time(edit: Callable[[np.ndarray], None]) -> Callable[[xr.Dataset], xr.Dataset]:
+    def f(ds: xr.Dataset) -> xr.Dataset:
+        t = ds.time.values.copy()
+        edit(t)
+        return ds.assign_coords(time=("time", t, {"units": "s"}))
+
+    return f
+
+
+def _repeat_sample(t: np.ndarray) -> None:
+    t[100] = t[99]
+
+
+def _gap(t: np.ndarray) -> None:
+    t[1000:] += 0.5 / FS
+
+
+def _strings(ds: xr.Dataset) -> xr.Dataset:
+    ds["torque"] = ("time", ds["torque"].values.astype(str), {"units": "N m"})
+    return ds
+
+
+def _truncated(path: Path) -> None:
+    rf.write_rig(valid_run(3), path)
+    data = path.read_bytes()
+    path.write_bytes(data[: len(data) // 3])
+
+
+def _text(path: Path) -> None:
+    path.parent.mkdir(parents=True, exist_ok=True)
+    path.write_text("time,speed\n0.0,30\n")
+
+
+def _pickle(path: Path) -> None:
+    import pickle
+
+    path.parent.mkdir(parents=True, exist_ok=True)
+    path.write_bytes(pickle.dumps({"run": CODE}))
+
+
+def _empty(path: Path) -> None:
+    path.parent.mkdir(parents=True, exist_ok=True)
+    path.write_bytes(b"")
+
+
+@dataclass(frozen=True)
+class RigCase:
+    """A defective rig file ``run3.nc`` (beside two valid runs in the workflow case)."""
+
+    name: str
+    description: str
+    fragment: str
+    error: str = "RigFormatError"
+    mutate: Callable[[xr.Dataset], xr.Dataset] | None = None
+    writer: Callable[[Path], None] | None = None
+
+    def write(self, path: Path) -> None:
+        if self.writer is not None:
+            self.writer(path)
+        else:
+            assert self.mutate is not None
+            raw_write(self.mutate(valid_run(3)), path)
+
+
+RIG_CASES: list[RigCase] = [
+    RigCase(
+        "missing-variable",
+        "variable `torque` dropped",
+        "missing variable 'torque'",
+        mutate=lambda ds: ds.drop_vars("torque"),
+    ),
+    RigCase(
+        "missing-attribute",
+        "global attribute `friction_radius` dropped",
+        "missing global attribute 'friction_radius'",
+        mutate=_drop_attr("friction_radius"),
+    ),
+    RigCase(
+        "wrong-units",
+        "`speed` has units `m/s`",
+        "variable 'speed' has units 'm/s', expected 'km/h'",
+        mutate=_units("speed", "m/s"),
+    ),
+    RigCase(
+        "missing-units",
+        "`acc_normal` has no `units`",
+        "variable 'acc_normal' has no 'units' attribute",
+        mutate=_units("acc_normal", None),
+    ),
+    RigCase(
+        "nan",
+        "one NaN in `acc_tangential`",
+        "variable 'acc_tangential' contains 1 NaN and 0 Inf",
+        mutate=_value("acc_tangential", 10, np.nan),
+    ),
+    RigCase(
+        "inf",
+        "one Inf in `sound_pressure`",
+        "variable 'sound_pressure' contains 0 NaN and 1 Inf",
+        mutate=_value("sound_pressure", 3, np.inf),
+    ),
+    RigCase(
+        "time-not-increasing",
+        "`time` repeats a sample",
+        "coordinate 'time' is not strictly increasing",
+        mutate=_time(_repeat_sample),
+    ),
+    RigCase(
+        "time-not-uniform",
+        "`time` has a half-sample gap",
+        "coordinate 'time' is not uniformly sampled",
+        mutate=_time(_gap),
+    ),
+    RigCase(
+        "normal-force-zero",
+        "`normal_force` is 0 N at one sample",
+        "variable 'normal_force' is not positive",
+        mutate=_value("normal_force", 7, 0.0),
+    ),
+    RigCase(
+        "normal-force-negative",
+        "`normal_force` < 0 at the start",
+        "variable 'normal_force' is not positive",
+        mutate=_value("normal_force", slice(0, 5), -1.0),
+    ),
+    RigCase(
+        "truncated",
+        "valid file cut to a third of its bytes",
+        "not a readable NetCDF4 file (truncated or wrong format)",
+        writer=_truncated,
+    ),
+    RigCase(
+        "not-netcdf",
+        "a CSV text file named `.nc`",
+        "not a readable NetCDF4 file (truncated or wrong format)",
+        writer=_text,
+    ),
+    RigCase(
+        "empty-file",
+        "a 0-byte `.nc` file",
+        "not a readable NetCDF4 file (truncated or wrong format)",
+        writer=_empty,
+    ),
+    RigCase(
+        "pickle",
+        "a Python pickle named `.nc` (never unpickled)",
+        "not a readable NetCDF4 file (truncated or wrong format)",
+        writer=_pickle,
+    ),
+    RigCase(
+        "wrong-format",
+        "`format = brakefiv-rig/2`",
+        "global attribute 'format' is 'brakefiv-rig/2', expected 'brakefiv-rig/1'",
+        mutate=_attr("format", "brakefiv-rig/2"),
+    ),
+    RigCase(
+        "bad-test-mode",
+        "`test_mode = coast`",
+        "global attribute 'test_mode' is 'coast'",
+        mutate=_attr("test_mode", "coast"),
+    ),
+    RigCase(
+        "run-zero",
+        "`run = 0`",
+        "global attribute 'run' must be an integer >= 1",
+        mutate=_attr("run", np.int32(0)),
+    ),
+    RigCase(
+        "pads-fractional",
+        "`pads = 1.5`",
+        "global attribute 'pads' must be an integer >= 1",
+        mutate=_attr("pads", 1.5),
+    ),
+    RigCase(
+        "radius-negative",
+        "`wheel_radius = -0.46`",
+        "global attribute 'wheel_radius' must be > 0",
+        mutate=_attr("wheel_radius", -0.46),
+    ),
+    RigCase(
+        "number-as-string",
+        '`nominal_speed = "30"` (a string where a number is expected)',
+        "global attribute 'nominal_speed' must be a number, got '30'",
+        mutate=_attr("nominal_speed", "30"),
+    ),
+    RigCase(
+        "run-path",
+        '`run = "../../x"` (a path in an attribute)',
+        "global attribute 'run' must be a number, got '../../x'",
+        mutate=_attr("run", "../../x"),
+    ),
+    RigCase(
+        "run-code",
+        "`run` holds Python code (never evaluated)",
+        "global attribute 'run' must be a number, got \"__import__(",
+        mutate=_attr("run", CODE),
+    ),
+    RigCase(
+        "string-variable",
+        "`torque` stored as strings",
+        "variable 'torque' has non-numeric dtype",
+        mutate=_strings,
+    ),
+]
+
+
+# ---------------------------------------------------------------- campaign-level defects
+def write_valid_runs(directory: Path, runs: tuple[int, ...] = (1, 2)) -> None:
+    """Write valid runs ``run<r>.nc`` into ``directory``."""
+    directory.mkdir(parents=True, exist_ok=True)
+    for r in runs:
+        rf.write_rig(valid_run(r), directory / f"run{r}.nc")
+
+
+def _radius(root: Path) -> None:
+    write_valid_runs(root)
+    rf.write_rig(valid_run(3, friction_radius=0.2), root / "run3.nc")
+
+
+def _duplicate(root: Path) -> None:
+    write_valid_runs(root)
+    rf.write_rig(valid_run(2), root / "sub" / "again2.nc")
+
+
+def _escape(root: Path) -> None:
+    write_valid_runs(root)
+    outside = root.parent / "_outside" / "escape"
+    rf.write_rig(valid_run(3), outside / "run3.nc")
+    os.symlink(outside / "run3.nc", root / "run3.nc")
+
+
+def _missing(root: Path) -> None:
+    shutil.rmtree(root, ignore_errors=True)
+
+
+def _empty_dir(root: Path) -> None:
+    root.mkdir(parents=True, exist_ok=True)
+    (root / "notes.txt").write_text("no rig runs here\n")
+
+
+@dataclass(frozen=True)
+class CampaignCase:
+    name: str
+    description: str
+    fragment: str
+    error: str
+    make: Callable[[Path], None]
+    has_condition: bool = True
+
+
+CAMPAIGN_CASES: list[CampaignCase] = [
+    CampaignCase(
+        "missing-path",
+        "campaign `path` does not exist",
+        "does not exist",
+        "CampaignError",
+        _missing,
+        has_condition=False,
+    ),
+    CampaignCase(
+        "empty",
+        "directory holds no `*.nc`",
+        "holds no rig runs (*.nc)",
+        "CampaignError",
+        _empty_dir,
+        has_condition=False,
+    ),
+    CampaignCase(
+        "friction-radius",
+        "`run3.nc` has `friction_radius = 0.2`, the others 0.13",
+        "runs disagree in 'friction_radius'",
+        "CampaignError",
+        _radius,
+    ),
+    CampaignCase(
+        "duplicate-run",
+        "two files carry `run = 2`",
+        "has duplicate run numbers [2]",
+        "CampaignError",
+        _duplicate,
+    ),
+    CampaignCase(
+        "symlink-escape",
+        "`run3.nc` is a symlink to a file outside the directory",
+        "resolves outside the campaign directory",
+        "RigFormatError",
+        _escape,
+    ),
+]
+
+
+def campaign_name(kind: str, name: str) -> str:
+    """Campaign name (a valid wildcard) of a matrix case."""
+    return f"{kind}_{name}".replace("-", "_")
+
+
+# ---------------------------------------------------------------- CSV defects
+@dataclass(frozen=True)
+class CsvCase:
+    name: str
+    description: str
+    text: str
+    fragment: str
+    error: str = "InputDataError"
+
+
+def _rows(rows: list[tuple[object, ...]]) -> str:
+    return "".join(",".join(str(x) for x in r) + "\n" for r in rows)
+
+
+_GOOD = [(0.1 * i, 0.4 + 0.01 * i) for i in range(1, 7)]
+
+CSV_CASES: list[CsvCase] = [
+    CsvCase(
+        "missing-velocity", "no `velocity` column", "speed,mu\n" + _rows(_GOOD), "missing column 'velocity'"
+    ),
+    CsvCase(
+        "missing-mu",
+        "neither `mu` nor `friction_force`",
+        "velocity,torque\n" + _rows(_GOOD),
+        "missing column 'mu' or 'friction_force'",
+    ),
+    CsvCase(
+        "nan",
+        "`nan` in column `mu`, line 3",
+        "velocity,mu\n" + _rows([_GOOD[0], (0.2, "nan"), *_GOOD[2:]]),
+        "line 3, column 'mu': NaN",
+    ),
+    CsvCase(
+        "inf",
+        "`inf` in column `velocity`, line 4",
+        "velocity,mu\n" + _rows([*_GOOD[:2], ("inf", 0.4), *_GOOD[3:]]),
+        "line 4, column 'velocity': infinite",
+    ),
+    CsvCase(
+        "non-numeric",
+        "`fast` in column `velocity`, line 2",
+        "velocity,mu\n" + _rows([("fast", 0.4), *_GOOD[1:]]),
+        "line 2, column 'velocity': non-numeric value 'fast'",
+    ),
+    CsvCase(
+        "empty-cell",
+        "empty `mu` cell, line 5",
+        "velocity,mu\n" + _rows([*_GOOD[:3], (0.4, ""), *_GOOD[4:]]),
+        "line 5, column 'mu': missing value",
+    ),
+    CsvCase(
+        "too-few-points",
+        "3 rows for the 4 Stribeck parameters",
+        "velocity,mu\n" + _rows(_GOOD[:3]),
+        "3 data rows are fewer than the 4 parameters of stribeck",
+    ),
+    CsvCase(
+        "ragged-row",
+        "line 2 has 3 fields",
+        "velocity,mu\n" + _rows([(0.1, 0.4, 7), *_GOOD[1:]]),
+        "line 2 has 3 fields, the header has 2",
+    ),
+    CsvCase(
+        "code-cell",
+        "a Python expression in column `mu` (never evaluated)",
+        "velocity,mu\n" + _rows([(0.1, CODE.replace(",", ";")), *_GOOD[1:]]),
+        "line 2, column 'mu': non-numeric value \"__import__(",
+    ),
+    CsvCase(
+        "formula-cell",
+        "a spreadsheet formula `=1+1` in column `mu`",
+        "velocity,mu\n" + _rows([(0.1, "=1+1"), *_GOOD[1:]]),
+        "line 2, column 'mu': non-numeric value '=1+1'",
+    ),
+    CsvCase("empty", "0-byte file", "", "empty file, expected a header line"),
+]
+
+
+# ---------------------------------------------------------------- message normalisation
+def normalise(message: str, roots: dict[str, str]) -> str:
+    """Replace temporary directories by placeholders and drop the netCDF library's
+    detail (which varies between library versions) from a message, for the docs."""
+    for path, label in sorted(roots.items(), key=lambda kv: -len(kv[0])):
+        message = message.replace(path, label)
+    message = re.sub(r"\(truncated or wrong format\): .*", "(truncated or wrong format): ...", message)
+    return message.replace("|", "\\|").replace("\n", " ")

@@ -1,0 +1,498 @@
+"""Bad-input matrix and untrusted input (issue 8, "Reliability").
+
+Every case gives a named error (class from :mod:`brakefiv.errors`, message naming the
+file, variable, column or key) and leaves no partial output. The case definitions are in
+``tests/reliability_cases.py``; the table of cases and messages in ``docs/reliability.md``
+is generated from them and checked here (regenerate with ``BRAKEFIV_REGEN_DOCS=1``).
+
+Rig-file and campaign defects are tested twice: directly (``read_rig`` /
+``check_campaign``) and through the workflow, where one config holds a valid files
+campaign ``good`` and one broken files campaign per case. ``good`` is built first, on
+its own; then every broken campaign is targeted in one ``--keep-going`` build and each
+campaign's ``rig_index`` log must carry its named error. Config defects of the JSON
+schema (wrong type, out of range, unknown key) are run through snakemake in
+``tests/test_config.py``; here they are only rendered into the docs table.
+"""
+
+from __future__ import annotations
+
+import copy
+import hashlib
+import io
+import os
+import re
+from contextlib import redirect_stderr, redirect_stdout
+from dataclasses import dataclass
+from pathlib import Path
+
+import pytest
+import yaml
+from conftest import REPO, TEST_CONFIG, run_snakemake
+from reliability_cases import (
+    CAMPAIGN_CASES,
+    CODE,
+    CSV_CASES,
+    MODE,
+    RIG_CASES,
+    SPEED,
+    TEMP,
+    campaign_name,
+    normalise,
+    valid_run,
+    write_valid_runs,
+)
+
+from brakefiv.errors import BrakefivError, CampaignError, RigFormatError
+from brakefiv.rig import format as rf
+
+DOC = REPO / "docs" / "reliability.md"
+BEGIN = "<!-- BEGIN GENERATED: bad-input matrix (tests/test_reliability_inputs.py) -->"
+END = "<!-- END GENERATED: bad-input matrix -->"
+COND = f"T{TEMP:g}/{MODE}_v{SPEED:g}"
+GOOD_RUNS = (5, 7)
+"""``run`` attributes of the valid campaign: outputs are numbered run1, run2 regardless."""
+
+
+def _index(c: str) -> str:
+    return f"results/{c}/rig/index.json"
+
+
+def _pre_cond(c: str) -> str:
+    return f"results/{c}/preprocessed/{COND}.nc"
+
+
+def _tmp_files(root: Path) -> list[Path]:
+    """Temporary files of atomic writes left behind (``brakefiv.io.atomic_path``)."""
+    return sorted(root.rglob(".*.tmp*")) if root.exists() else []
+
+
+def _outputs(wd: Path, campaign: str) -> list[Path]:
+    """Every file a job of ``campaign`` wrote, logs excepted."""
+    base = wd / "results" / campaign
+    if not base.exists():
+        return []
+    return sorted(p for p in base.rglob("*") if p.is_file() and "logs" not in p.relative_to(base).parts)
+
+
+# ---------------------------------------------------------------- the workflow matrix
+@dataclass
+class Matrix:
+    wd: Path
+    data: Path
+    good_returncode: int
+    good_output: str
+    good_hashes: dict[str, str]
+    bad_returncode: int
+    bad_output: str
+
+
+def _hashes(wd: Path, campaign: str) -> dict[str, str]:
+    return {
+        str(p.relative_to(wd)): hashlib.sha256(p.read_bytes()).hexdigest() for p in _outputs(wd, campaign)
+    }
+
+
+def _make_good(root: Path, outside: Path) -> None:
+    """Valid campaign: runs with ``run`` = 5 and 7 (one carrying Python code in an extra
+    attribute), plus a symlinked directory pointing outside that must not be followed."""
+    root.mkdir(parents=True)
+    rf.write_rig(valid_run(GOOD_RUNS[0]), root / "a" / "first.nc")
+    rf.write_rig(valid_run(GOOD_RUNS[1], comment=CODE), root / "b" / "second.nc")
+    other = valid_run(1)
+    other.attrs["ambient_temperature"] = -20.0
+    rf.write_rig(other, outside / "linked" / "cold.nc")
+    os.symlink(outside / "linked", root / "linked", target_is_directory=True)
+
+
+@pytest.fixture(scope="module")
+def matrix(tmp_path_factory: pytest.TempPathFactory) -> Matrix:
+    top = tmp_path_factory.mktemp("matrix")
+    data, wd = top / "data", top / "wd"
+    campaigns: dict[str, dict[str, str]] = {}
+    _make_good(data / "good", data / "_outside")
+    campaigns["good"] = {"source": "files", "path": str(data / "good")}
+    for case in RIG_CASES:
+        name = campaign_name("rig", case.name)
+        write_valid_runs(data / name)
+        case.write(data / name / "run3.nc")
+        campaigns[name] = {"source": "files", "path": str(data / name)}
+    for ccase in CAMPAIGN_CASES:
+        name = campaign_name("campaign", ccase.name)
+        ccase.make(data / name)
+        campaigns[name] = {"source": "files", "path": str(data / name)}
+    cfg = yaml.safe_load(TEST_CONFIG.read_text())
+    cfg["campaigns"].update(campaigns)
+    config = top / "matrix.yaml"
+    config.write_text(yaml.safe_dump(cfg, sort_keys=False))
+
+    good = run_snakemake(wd, _index("good"), _pre_cond("good"), config=config, check=False)
+    hashes = _hashes(wd, "good")
+    targets = []
+    for name in campaigns:
+        if name == "good":
+            continue
+        targets.append(_index(name))
+        if (
+            not name.startswith("campaign_")
+            or next(c for c in CAMPAIGN_CASES if campaign_name("campaign", c.name) == name).has_condition
+        ):
+            targets.append(_pre_cond(name))
+    bad = run_snakemake(wd, "--keep-going", *targets, config=config, check=False)
+    return Matrix(
+        wd,
+        data,
+        good.returncode,
+        good.stdout + good.stderr,
+        hashes,
+        bad.returncode,
+        bad.stdout + bad.stderr,
+    )
+
+
+def _log(m: Matrix, campaign: str) -> str:
+    path = m.wd / "results" / campaign / "logs" / "rig_index" / "index.log"
+    assert path.exists(), f"no rig_index log for {campaign}\n{m.bad_output[-3000:]}"
+    return path.read_text()
+
+
+@pytest.mark.workflow
+def test_valid_campaign_beside_broken_ones_builds_on_its_own(matrix: Matrix) -> None:
+    m = matrix
+    assert m.good_returncode == 0, m.good_output[-6000:]
+    index = json_load(m.wd / _index("good"))
+    assert [(c["ambient_temperature"], c["test_mode"], c["nominal_speed"]) for c in index["conditions"]] == [
+        (TEMP, MODE, SPEED)
+    ], "the symlinked directory pointing outside the campaign must not be followed"
+    assert [r["run"] for r in index["conditions"][0]["runs"]] == list(GOOD_RUNS)
+    assert all(
+        str(m.data / "good") in r["path"] and "linked" not in r["path"]
+        for r in index["conditions"][0]["runs"]
+    )
+    # outputs are numbered by the workflow (run1, run2), not named from the run attribute
+    runs = sorted(p.name for p in (m.wd / "results" / "good" / "preprocessed" / "runs" / COND).glob("*.nc"))
+    assert runs == ["run1.nc", "run2.nc"]
+    assert (m.wd / _pre_cond("good")).exists()
+    # the broken campaigns did not stop the build of the good one, nor touched it afterwards
+    assert m.bad_returncode != 0
+    assert _hashes(m.wd, "good") == m.good_hashes
+    assert _tmp_files(m.wd / "results") == []
+
+
+def json_load(path: Path) -> dict:
+    import json
+
+    return json.loads(path.read_text())
+
+
+@pytest.mark.workflow
+@pytest.mark.parametrize("case", RIG_CASES, ids=lambda c: c.name)
+def test_rig_defect_fails_its_campaign_build_with_named_error(matrix: Matrix, case) -> None:
+    name = campaign_name("rig", case.name)
+    log = _log(matrix, name)
+    bad = str(matrix.data / name / "run3.nc")
+    assert f"brakefiv.errors.{case.error}: {bad}: " in log, log[-3000:]
+    assert case.fragment in log, log[-3000:]
+    assert _outputs(matrix.wd, name) == [], "no output of the failing job or of its dependants"
+    assert _tmp_files(matrix.wd / "results" / name) == []
+
+
+@pytest.mark.workflow
+@pytest.mark.parametrize("case", CAMPAIGN_CASES, ids=lambda c: c.name)
+def test_campaign_defect_fails_its_build_with_named_error(matrix: Matrix, case) -> None:
+    name = campaign_name("campaign", case.name)
+    log = _log(matrix, name)
+    assert f"brakefiv.errors.{case.error}: " in log, log[-3000:]
+    assert case.fragment in log, log[-3000:]
+    if case.name == "friction-radius":  # names both files
+        assert str(matrix.data / name / "run1.nc") in log and str(matrix.data / name / "run3.nc") in log
+    elif case.name != "empty":
+        assert str(matrix.data / name) in log
+    assert _outputs(matrix.wd, name) == []
+    assert _tmp_files(matrix.wd / "results" / name) == []
+
+
+@pytest.mark.workflow
+def test_nothing_in_the_matrix_executed_code_from_the_inputs(matrix: Matrix) -> None:
+    for root in (matrix.wd, matrix.data, REPO):
+        assert not list(root.rglob("PWNED")), f"code from an input was executed (PWNED under {root})"
+
+
+# ---------------------------------------------------------------- direct (library) checks
+@pytest.mark.parametrize("case", RIG_CASES, ids=lambda c: c.name)
+def test_rig_defect_named_by_read_rig(tmp_path: Path, case) -> None:
+    path = tmp_path / "run3.nc"
+    case.write(path)
+    with pytest.raises(BrakefivError) as err:
+        rf.read_rig(path)
+    assert type(err.value).__name__ == case.error
+    assert str(err.value).startswith(f"{path}: ")
+    assert case.fragment in str(err.value)
+    # and write_rig refuses the same in-memory defect without leaving anything
+    if case.mutate is not None:
+        out = tmp_path / "out"
+        with pytest.raises(RigFormatError):
+            rf.write_rig(case.mutate(valid_run(3)), out / "run3.nc")
+        assert not out.exists() or list(out.iterdir()) == []
+    assert not list(Path.cwd().glob("PWNED"))
+
+
+@pytest.mark.parametrize("case", CAMPAIGN_CASES, ids=lambda c: c.name)
+def test_campaign_defect_named_by_check_campaign(tmp_path: Path, case) -> None:
+    root = tmp_path / "camp"
+    case.make(root)
+    with pytest.raises((CampaignError, RigFormatError)) as err:
+        rf.check_campaign(root)
+    assert type(err.value).__name__ == case.error
+    assert case.fragment in str(err.value)
+
+
+def test_symlinked_directory_is_not_followed(tmp_path: Path) -> None:
+    _make_good(tmp_path / "good", tmp_path / "outside")
+    assert rf.list_rig_files(tmp_path / "good") == [
+        str(tmp_path / "good" / "a" / "first.nc"),
+        str(tmp_path / "good" / "b" / "second.nc"),
+    ]
+    assert list(rf.scan_directory(tmp_path / "good")) == [(TEMP, MODE, SPEED)]
+
+
+def test_attribute_with_code_is_data(tmp_path: Path) -> None:
+    path = tmp_path / "run1.nc"
+    rf.write_rig(valid_run(1, comment=CODE), path)
+    ds = rf.read_rig(path)
+    assert ds.attrs["comment"] == CODE
+    assert not list(tmp_path.glob("PWNED")) and not list(Path.cwd().glob("PWNED"))
+
+
+FORBIDDEN = re.compile(
+    r"\bimport pickle\b|\bpickle\.|\bcloudpickle\b|\bdill\b|(?<![\w.])eval\(|(?<![\w.])exec\(|"
+    r"allow_pickle\s*=\s*True|yaml\.load\(|yaml\.unsafe_load|read_pickle|\bmarshal\.|\bshelve\."
+)
+
+
+def test_package_parses_inputs_as_data_only() -> None:
+    """No pickle/eval/exec/unsafe YAML anywhere in the package or the rule scripts."""
+    hits = []
+    for path in sorted(
+        [*(REPO / "src" / "brakefiv").rglob("*.py"), *(REPO / "workflow" / "scripts").glob("*.py")]
+    ):
+        for i, line in enumerate(path.read_text().splitlines(), 1):
+            if FORBIDDEN.search(line):
+                hits.append(f"{path.relative_to(REPO)}:{i}: {line.strip()}")
+    assert hits == []
+    # rig files are opened with the netCDF4 engine only (never a pickle-capable backend)
+    src = (REPO / "src" / "brakefiv" / "rig" / "format.py").read_text()
+    assert re.findall(r"engine=\"(\w+)\"", src) and set(re.findall(r"engine=\"(\w+)\"", src)) == {"netcdf4"}
+
+
+# ---------------------------------------------------------------- CSV defects of the CLI
+def _identify(csv: Path, out: Path) -> tuple[int, str]:
+    from brakefiv.__main__ import main as dispatch
+
+    err, std = io.StringIO(), io.StringIO()
+    with redirect_stderr(err), redirect_stdout(std):
+        code = dispatch(
+            [
+                "identify",
+                "--input",
+                str(csv),
+                "--output",
+                str(out),
+                "--population",
+                "10",
+                "--generations",
+                "5",
+                "--bootstrap",
+                "0",
+            ]
+        )
+    return code, err.getvalue()
+
+
+@pytest.mark.parametrize("case", CSV_CASES, ids=lambda c: c.name)
+def test_csv_defect_named_by_identify(tmp_path: Path, case) -> None:
+    csv = tmp_path / "data.csv"
+    csv.write_text(case.text)
+    out = tmp_path / "out" / "result.json"
+    code, err = _identify(csv, out)
+    assert code == 2
+    assert err.startswith(f"error: {case.error}: {csv}: "), err
+    assert case.fragment in err, err
+    assert not out.exists() and _tmp_files(tmp_path) == []
+    assert not list(tmp_path.glob("PWNED")) and not list(Path.cwd().glob("PWNED"))
+
+
+def test_csv_defect_through_python_dash_m(tmp_path: Path) -> None:
+    import subprocess
+    import sys
+
+    case = next(c for c in CSV_CASES if c.name == "code-cell")
+    csv = tmp_path / "data.csv"
+    csv.write_text(case.text)
+    out = tmp_path / "result.json"
+    proc = subprocess.run(
+        [sys.executable, "-m", "brakefiv", "identify", "--input", str(csv), "--output", str(out)],
+        capture_output=True,
+        text=True,
+        cwd=tmp_path,
+        timeout=300,
+    )
+    assert proc.returncode == 2
+    assert proc.stderr.startswith(f"error: InputDataError: {csv}: ") and case.fragment in proc.stderr
+    assert not out.exists() and not (tmp_path / "PWNED").exists() and _tmp_files(tmp_path) == []
+
+
+# ---------------------------------------------------------------- config defects (rendered only)
+def _config_message(cfg: dict) -> str:
+    """The parse-time message of common.smk for a config (same validation call)."""
+    from snakemake.exceptions import WorkflowError
+    from snakemake.utils import validate
+
+    from brakefiv.config import explain_validation_error, find_validation_error
+
+    try:
+        validate(cfg, str(REPO / "workflow" / "schemas" / "config.schema.yaml"))
+    except WorkflowError as exc:
+        verr = find_validation_error(exc)
+        assert verr is not None
+        return explain_validation_error(verr)
+    raise AssertionError("config unexpectedly valid")
+
+
+def _config_rows() -> list[tuple[str, str, str, str]]:
+    import test_config
+
+    base = yaml.safe_load(TEST_CONFIG.read_text())
+    rows = []
+    for name, (mutate, key, fragment) in test_config.CASES.items():
+        cfg = copy.deepcopy(base)
+        mutate(cfg)
+        msg = _config_message(cfg)
+        assert f"key '{key}'" in msg and fragment in msg
+        rows.append((name, "tests/test_config.py (snakemake -n)", "WorkflowError", msg))
+    cfg = copy.deepcopy(base)
+    cfg["campaigns"]["../escape"] = {"source": "files", "path": "/tmp"}
+    msg = _config_message(cfg)
+    assert "'../escape' does not match" in msg
+    rows.append(("campaign name with a path (`../escape`)", "this file (schema)", "WorkflowError", msg))
+    return rows
+
+
+def test_campaign_name_cannot_be_a_path() -> None:
+    rows = _config_rows()
+    assert rows[-1][3].startswith("invalid config: key 'campaigns': '../escape' does not match")
+
+
+# ---------------------------------------------------------------- docs/reliability.md
+def _table(header: tuple[str, ...], rows: list[tuple[str, ...]]) -> list[str]:
+    out = ["| " + " | ".join(header) + " |", "|" + "---|" * len(header)]
+    out += ["| " + " | ".join(r) + " |" for r in rows]
+    return out + [""]
+
+
+def generated_block(tmp: Path) -> str:
+    """The generated part of docs/reliability.md: every case with its error and message."""
+    roots = {str(tmp): "<dir>"}
+    lines = [
+        BEGIN,
+        "",
+        "### Rig-file defects",
+        "",
+        "Input: a files campaign with two valid runs and one defective `run3.nc`. Checked with "
+        "`read_rig` and by building `results/<campaign>/rig/index.json` and "
+        f"`results/<campaign>/preprocessed/{COND}.nc` (`rig_index` fails; no output, no "
+        "`.*.tmp*`).",
+        "",
+    ]
+    rows = []
+    for case in RIG_CASES:
+        path = tmp / case.name / "run3.nc"
+        case.write(path)
+        try:
+            rf.read_rig(path)
+        except BrakefivError as exc:
+            rows.append(
+                (
+                    f"`{case.name}`",
+                    case.description,
+                    type(exc).__name__,
+                    normalise(str(exc), {str(tmp / case.name): "<campaign>"}),
+                )
+            )
+        else:
+            raise AssertionError(f"{case.name}: no error")
+    lines += _table(("case", "defect", "error", "message"), rows)
+
+    lines += [
+        "### Campaign defects",
+        "",
+        "Input: a files campaign directory. Checked with `check_campaign` and by building the "
+        "campaign's `rig/index.json` (no output, no `.*.tmp*`).",
+        "",
+    ]
+    rows = []
+    for ccase in CAMPAIGN_CASES:
+        root = tmp / "campaigns" / ccase.name
+        ccase.make(root)
+        try:
+            rf.check_campaign(root)
+        except BrakefivError as exc:
+            rows.append(
+                (
+                    f"`{ccase.name}`",
+                    ccase.description,
+                    type(exc).__name__,
+                    normalise(str(exc), {str(root): "<campaign>", **roots}),
+                )
+            )
+        else:
+            raise AssertionError(f"{ccase.name}: no error")
+    lines += _table(("case", "defect", "error", "message"), rows)
+
+    lines += [
+        "### CSV defects of `python -m brakefiv identify`",
+        "",
+        "Command: `python -m brakefiv identify --input data.csv --output result.json`; exit status 2, "
+        "one line `error: <class>: <message>` on stderr, no `result.json`.",
+        "",
+    ]
+    rows = []
+    for csv_case in CSV_CASES:
+        csv = tmp / "csv" / csv_case.name / "data.csv"
+        csv.parent.mkdir(parents=True)
+        csv.write_text(csv_case.text)
+        code, err = _identify(csv, csv.parent / "result.json")
+        assert code == 2, err
+        cls, msg = err.strip().removeprefix("error: ").split(": ", 1)
+        rows.append((f"`{csv_case.name}`", csv_case.description, cls, normalise(msg, {str(csv): "data.csv"})))
+    lines += _table(("case", "defect", "error", "message"), rows)
+
+    lines += [
+        "### Config defects (parse time, before any job)",
+        "",
+        "Snakemake stops with a `WorkflowError` carrying this message; `results/` is not created.",
+        "",
+    ]
+    lines += _table(
+        ("case", "tested in", "error", "message"),
+        [(name, where, cls, msg.replace("|", "\\|")) for name, where, cls, msg in _config_rows()],
+    )
+    lines.append(END)
+    return "\n".join(lines)
+
+
+def test_docs_table_is_current(tmp_path: Path) -> None:
+    block = generated_block(tmp_path)
+    text = DOC.read_text() if DOC.exists() else ""
+    if os.environ.get("BRAKEFIV_REGEN_DOCS") == "1":
+        if BEGIN in text and END in text:
+            head, rest = text.split(BEGIN, 1)
+            text = head + block + rest.split(END, 1)[1]
+        else:
+            text = text.rstrip("\n") + "\n\n" + block + "\n"
+        DOC.write_text(text)
+    assert BEGIN in text and END in text, f"{DOC} lacks the generated block; run BRAKEFIV_REGEN_DOCS=1 pytest"
+    current = BEGIN + text.split(BEGIN, 1)[1].split(END, 1)[0] + END
+    assert current == block, (
+        f"{DOC.relative_to(REPO)} is out of date with tests/reliability_cases.py; regenerate with "
+        "BRAKEFIV_REGEN_DOCS=1 .venv/bin/pytest tests/test_reliability_inputs.py -k docs"
+    )
