@@ -409,9 +409,16 @@ def campaign_name(kind: str, name: str) -> str:
 class CsvCase:
     name: str
     description: str
-    text: str
+    text: str | bytes
     fragment: str
     error: str = "InputDataError"
+
+    def write(self, path: Path) -> None:
+        path.parent.mkdir(parents=True, exist_ok=True)
+        if isinstance(self.text, bytes):
+            path.write_bytes(self.text)
+        else:
+            path.write_text(self.text)
 
 
 def _rows(rows: list[tuple[object, ...]]) -> str:
@@ -479,6 +486,12 @@ CSV_CASES: list[CsvCase] = [
         "line 2, column 'mu': non-numeric value '=1+1'",
     ),
     CsvCase("empty", "0-byte file", "", "empty file, expected a header line"),
+    CsvCase(
+        "not-utf8",
+        "binary (non-UTF-8) bytes, e.g. a spreadsheet file renamed `.csv`",
+        b"velocity,mu\n0.1,0.4\xff\xfe\n",
+        "not a UTF-8 text file (byte 19",
+    ),
 ]
 
 

@@ -311,7 +311,7 @@ def _identify(csv: Path, out: Path) -> tuple[int, str]:
 @pytest.mark.parametrize("case", CSV_CASES, ids=lambda c: c.name)
 def test_csv_defect_named_by_identify(tmp_path: Path, case) -> None:
     csv = tmp_path / "data.csv"
-    csv.write_text(case.text)
+    case.write(csv)
     out = tmp_path / "out" / "result.json"
     code, err = _identify(csv, out)
     assert code == 2
@@ -321,13 +321,22 @@ def test_csv_defect_named_by_identify(tmp_path: Path, case) -> None:
     assert not list(tmp_path.glob("PWNED")) and not list(Path.cwd().glob("PWNED"))
 
 
+def test_csv_with_byte_order_mark_is_read(tmp_path: Path) -> None:
+    from brakefiv.identify.cli import read_table
+
+    csv = tmp_path / "excel.csv"
+    csv.write_bytes(b"\xef\xbb\xbfvelocity,mu\n0.1,0.4\n0.2,0.5\n")
+    table = read_table(csv)
+    assert table["columns"] == ["velocity", "mu"] and table["y"].tolist() == [0.4, 0.5]
+
+
 def test_csv_defect_through_python_dash_m(tmp_path: Path) -> None:
     import subprocess
     import sys
 
     case = next(c for c in CSV_CASES if c.name == "code-cell")
     csv = tmp_path / "data.csv"
-    csv.write_text(case.text)
+    case.write(csv)
     out = tmp_path / "result.json"
     proc = subprocess.run(
         [sys.executable, "-m", "brakefiv", "identify", "--input", str(csv), "--output", str(out)],
@@ -459,7 +468,7 @@ def generated_block(tmp: Path) -> str:
     for csv_case in CSV_CASES:
         csv = tmp / "csv" / csv_case.name / "data.csv"
         csv.parent.mkdir(parents=True)
-        csv.write_text(csv_case.text)
+        csv_case.write(csv)
         code, err = _identify(csv, csv.parent / "result.json")
         assert code == 2, err
         cls, msg = err.strip().removeprefix("error: ").split(": ", 1)

@@ -46,9 +46,13 @@ def read_table(path: str | Path) -> dict[str, Any]:
     """
     path = Path(path)
     try:
-        text = path.read_text()
+        text = path.read_text(encoding="utf-8-sig")  # a spreadsheet's byte-order mark is not a column name
     except OSError as exc:
         raise InputDataError(f"{path}: cannot read input file ({exc.strerror})") from None
+    except UnicodeDecodeError as exc:
+        raise InputDataError(
+            f"{path}: not a UTF-8 text file (byte {exc.start}: {exc.object[exc.start : exc.start + 1]!r})"
+        ) from None
     rows = list(csv.reader(text.splitlines()))
     if not rows:
         raise InputDataError(f"{path}: empty file, expected a header line with column 'velocity'")
