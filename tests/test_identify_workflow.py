@@ -103,7 +103,7 @@ def test_changing_seed_count_plans_only_identify_reruns(built: Path, tmp_path: P
     conf = yaml.safe_load(TEST_CONFIG.read_text())
     conf["identify"]["seeds"] = conf["identify"]["seeds"] + 1
     cfg = tmp_path / "more_seeds.yaml"
-    cfg.write_text(yaml.safe_dump(conf))
+    cfg.write_text(yaml.safe_dump(conf, sort_keys=False))  # key order is part of the params hash
     target = f"results/test/identify/T{TEMPS[0]}/summary.json"
     proc = run_snakemake(built, "-n", target, config=cfg)
     planned = set()
