@@ -52,7 +52,15 @@ def paired_gain(
     if strata is None:
         idx = g.integers(0, b.size, size=(n_boot, b.size))
     else:
-        labels = np.asarray([str(x) for x in strata])
+        labels = np.asarray([str(x) for x in strata], dtype=object)
+        # a stratum of one run has no resampling variance: pool such runs into one stratum
+        # (and a lone leftover run into the largest stratum)
+        counts = {lab: int(np.sum(labels == lab)) for lab in set(labels.tolist())}
+        small = [lab for lab, n in counts.items() if n < 2]
+        labels = np.array(["<pooled>" if lab in small else lab for lab in labels], dtype=object)
+        if np.sum(labels == "<pooled>") == 1:
+            big = max((lab for lab in counts if lab not in small), key=lambda x: counts[x], default=None)
+            labels[labels == "<pooled>"] = big if big is not None else "<pooled>"
         cols = []
         for lab in sorted(set(labels.tolist())):
             members = np.flatnonzero(labels == lab)

@@ -131,27 +131,36 @@ def detect_fixed_lines(conds: Sequence[Condition], cfg: Mapping) -> dict:
 
 
 def hum_gain(conds: Sequence[Condition], lines: Sequence[float], cfg: Mapping) -> dict:
-    """Held-out gain of line removal: LSD to the background near the lines, before/after."""
+    """Held-out gain of the hum model, measured on the spectra near the lines.
+
+    Baseline: the accelerometer spectrum is its line-free background (running median). Extended:
+    background plus the line power at the harmonics, estimated on the fit runs of the same
+    condition and channel. The error of each held-out run is the log-spectral distance between
+    its measured PSD and the prediction in the bands within ``line_half_width`` of the lines. The
+    line removal applied in preprocessing is the same line model subtracted
+    (:func:`remove_lines`).
+    """
     base, ext, strata = [], [], []
+    width = int(cfg["background_bins"]) | 1
     for c in conds:
         f = np.asarray(c.ds["frequency"].values, float)
         near = np.zeros(f.size, bool)
         for fl in lines:
             near |= np.abs(f - fl) <= cfg["line_half_width"]
         for name in ACC:
-            psd = c.ds[name].transpose("run", "frequency").values[c.heldout]
-            bg = median_filter(
-                np.maximum(psd, 1e-300), size=(1, int(cfg["background_bins"]) | 1), mode="nearest"
-            )
-            cleaned = remove_lines(f, psd, lines, cfg["line_half_width"], cfg["background_bins"])
-            for i in range(psd.shape[0]):
+            psd = c.ds[name].transpose("run", "frequency").values
+            bg = median_filter(np.maximum(psd, 1e-300), size=(1, width), mode="nearest")
+            fit = ~c.heldout
+            excess = np.where(near, np.mean(psd[fit] - bg[fit], axis=0), 0.0) if fit.any() else 0.0
+            for i in np.flatnonzero(c.heldout):
+                pred = np.maximum(bg[i] + excess, 1e-300)
                 base.append(log_spectral_distance(psd[i], bg[i], near))
-                ext.append(log_spectral_distance(cleaned[i], bg[i], near))
+                ext.append(log_spectral_distance(psd[i], pred, near))
                 strata.append(f"{c.ambient_temperature:g}/{c.name}/{name}")
     return paired_gain(
         base,
         ext,
-        "log-spectral distance to the line-free background near the lines (held-out runs), dB",
+        "log-spectral distance of held-out accelerometer PSDs to the model near the lines, dB",
         n_boot=cfg["bootstrap"],
         seed=cfg["seed"],
         key="sensor_hum",

@@ -68,8 +68,9 @@ def gains(doc: Mapping, path: str | os.PathLike[str]) -> None:
     names = list(doc["candidates"])
     rr = [doc["candidates"][n]["gain"]["relative_reduction"] for n in names]
     ci = [doc["candidates"][n]["gain"].get("relative_reduction_ci", [np.nan, np.nan]) for n in names]
-    lo = [r - (c[0] if c[0] is not None else r) for r, c in zip(rr, ci, strict=True)]
-    hi = [(c[1] if c[1] is not None else r) - r for r, c in zip(rr, ci, strict=True)]
+    # percentile intervals need not contain the point estimate: clip the bar errors at zero
+    lo = [max(r - (c[0] if c[0] is not None else r), 0.0) for r, c in zip(rr, ci, strict=True)]
+    hi = [max((c[1] if c[1] is not None else r) - r, 0.0) for r, c in zip(rr, ci, strict=True)]
     named = {f["cause"] for f in doc["findings"]}
     colours = ["tab:green" if n in named else "tab:grey" for n in names]
     y = np.arange(len(names))
