@@ -1,0 +1,66 @@
+"""The diagnose rule in the small test build (campaign `test`: the paper's rig, no hidden effect)."""
+
+from __future__ import annotations
+
+import json
+
+import pytest
+import xarray as xr
+from conftest import run_snakemake
+
+from brakefiv.diagnose import FORMAT, VOCABULARY
+
+pytestmark = pytest.mark.workflow
+
+
+def _doc(built):
+    return json.loads((built / "results" / "test" / "diagnosis" / "diagnosis.json").read_text())
+
+
+def test_schema_and_no_cause_without_hidden_effect(built):
+    doc = _doc(built)
+    assert doc["format"] == FORMAT
+    assert doc["campaign"] == "test"
+    assert isinstance(doc["findings"], list)
+    # the paper's rig carries no catalogue effect: nothing may be named
+    assert doc["findings"] == []
+    assert set(doc["candidates"]) == set(VOCABULARY)
+    for c in doc["candidates"].values():
+        g = c["gain"]
+        assert {"metric", "baseline", "extended", "relative_reduction"} <= set(g)
+
+
+def test_unexplained_vibration_mismatch_is_reported_with_its_size(built):
+    doc = _doc(built)
+    # the baseline simulation of a stop is compared with the measured vibration
+    rms = [u for u in doc["unexplained"] if u["quantity"].startswith("RMS of pad tangential")]
+    assert rms, "no unexplained vibration residual reported"
+    for u in rms:
+        assert u["label"] == "unexplained"
+        assert abs(u["size"]["mean_level_difference_db"]) > 0
+
+
+def test_outputs_and_figures(built):
+    d = built / "results" / "test" / "diagnosis"
+    for name in ("residuals_mu_v", "residuals_vibration", "gains"):
+        assert (d / f"{name}.png").read_bytes()[:8] == b"\x89PNG\r\n\x1a\n"
+    md = (d / "diagnosis.md").read_text()
+    assert "Discrepancy analysis" in md and "Candidate causes" in md
+    with xr.open_dataset(d / "residuals.nc") as ds:
+        assert ds["mu_v_residual_mean"].dims == ("ambient_temperature", "sliding_speed")
+        assert ds["sliding_speed"].attrs["units"] == "m s-1"
+        assert set(ds["ambient_temperature"].values.tolist()) == {20.0, -20.0}
+
+
+def test_inputs_are_only_preprocessed_data_and_baseline_outputs(built):
+    proc = run_snakemake(built, "--detailed-summary", "results/test/diagnosis/diagnosis.json")
+    rows = [
+        line.split("\t") for line in proc.stdout.splitlines() if line.startswith("results/test/diagnosis/")
+    ]
+    assert rows
+    inputs = [p for r in rows for p in r[4].split(",") if p]
+    data = [p for p in inputs if p.startswith("results/")]
+    assert data
+    for p in data:
+        assert "/truth/" not in p and "/rig/" not in p, p
+        assert "/preprocessed/" in p or "/identify/" in p or "/simulate/" in p or "/diagnosis/" in p, p
