@@ -1,5 +1,6 @@
 # rig stage rules (see common.smk for paths and input functions)
-
+from brakefiv.rig.format import list_rig_files
+from brakefiv.rig.settings import run_settings
 
 # Fill the virtual-rig defaults of campaign.schema.yaml into every synthetic campaign
 # (snakemake's validate does not set defaults through the $ref of config.schema.yaml).
@@ -8,16 +9,9 @@ for _name, _campaign in CAMPAIGNS.items():
         validate(_campaign, "../schemas/campaign.schema.yaml")
 
 
-def rig_campaign_files(wildcards):
-    """All *.nc files of a files campaign (validated by rig_index, also unreadable ones)."""
-    from brakefiv.rig.format import list_rig_files
-
-    return list_rig_files(CAMPAIGNS[wildcards.campaign]["path"])
-
-
 rule rig_index:
     input:
-        rig_campaign_files,
+        lambda wc: list_rig_files(CAMPAIGNS[wc.campaign]["path"]),
         pkg("rig/format.py"),
     output:
         RIG_INDEX,
@@ -34,35 +28,22 @@ rule rig_index:
         "../scripts/rig_index.py"
 
 
-@register_targets
-def _rig_targets():
-    """Every files campaign builds its validated index, so that an empty, missing or
-    inconsistent campaign directory fails the build with a named error."""
-    return [RIG_INDEX.format(campaign=c) for c in CAMPAIGNS if is_files(c)]
+# Every files campaign builds its validated index, so that an empty, missing or
+# inconsistent campaign directory fails the build with a named error.
+register_targets(
+    lambda: [RIG_INDEX.format(campaign=c) for c in CAMPAIGNS if is_files(c)]
+)
 
 
 RIG_PKG = pkg(
     "rig/__init__.py",
     "rig/format.py",
+    "rig/settings.py",
     "rig/virtual.py",
     "rig/effects.py",
     "rig/kernel.py",
     "seeds.py",
 )
-
-
-def rig_run_settings(wildcards):
-    """Only this run's campaign and temperature settings (editing one temperature, or
-    the drags, reruns only the runs that depend on it)."""
-    from brakefiv.rig.virtual import run_settings
-
-    return run_settings(
-        CAMPAIGNS[wildcards.campaign],
-        float(wildcards.temp),
-        wildcards.mode,
-        float(wildcards.speed),
-        int(wildcards.run),
-    )
 
 
 rule rig_run:
@@ -78,7 +59,15 @@ rule rig_run:
         mem_mb=1000,
         runtime=10,
     params:
-        settings=rig_run_settings,
+        # only this run's campaign and temperature settings: editing one temperature,
+        # or the drags, reruns only the runs that depend on it
+        settings=lambda wc: run_settings(
+            CAMPAIGNS[wc.campaign],
+            float(wc.temp),
+            wc.mode,
+            float(wc.speed),
+            int(wc.run),
+        ),
         campaign="{campaign}",
         mode="{mode}",
         speed=lambda wc: float(wc.speed),

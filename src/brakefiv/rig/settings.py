@@ -1,0 +1,43 @@
+"""Settings of one virtual-rig run, picked from a campaign's config (light: no heavy imports,
+used by the workflow at parse time)."""
+
+from __future__ import annotations
+
+from collections.abc import Mapping
+from typing import Any
+
+from brakefiv.errors import ConfigError
+
+__all__ = ["run_settings"]
+
+
+def run_settings(
+    campaign: Mapping[str, Any],
+    ambient: float,
+    mode: str,
+    speed: float | None = None,
+    run: int | None = None,
+) -> dict[str, Any]:
+    """The settings of one campaign that one run depends on (and nothing else).
+
+    Picks the temperature entry with ``ambient`` and the ``stops`` or ``drags`` block, so that
+    a rule's params change only when that run's inputs change. With ``speed`` [km/h] and
+    ``run`` given, checks that the campaign schedules that run (else :class:`ConfigError`).
+    """
+    temps = [t for t in campaign["temperatures"] if float(t["ambient"]) == float(ambient)]
+    if len(temps) != 1:
+        raise ConfigError(f"campaign has {len(temps)} temperature entries with ambient = {ambient}")
+    if mode not in ("stop", "drag"):
+        raise ConfigError(f"test mode {mode!r} is not 'stop' or 'drag'")
+    keep = ("seed", "sample_rate", "record_disc_temperature", "effects", "rig", "sensors", "scatter")
+    out = {k: campaign[k] for k in keep if k in campaign}
+    out["temperature"] = dict(temps[0])
+    test = dict(campaign["stops" if mode == "stop" else "drags"])
+    out["test"] = test
+    if speed is not None:
+        speeds = [test["speed"]] if mode == "stop" else list(test["speeds"])
+        if not any(float(v) == float(speed) for v in speeds):
+            raise ConfigError(f"campaign schedules no {mode} at {speed} km/h (configured: {speeds})")
+    if run is not None and not 1 <= int(run) <= int(test["runs"]):
+        raise ConfigError(f"campaign schedules {test['runs']} {mode} runs, not run {run}")
+    return out
