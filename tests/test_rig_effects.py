@@ -178,9 +178,17 @@ def test_pad_stiffness_temperature_shifts_mode_only_away_from_reference() -> Non
     f, pb = psd(bm.acc_tangential.values)
     _, pe = psd(em.acc_tangential.values)
     band = f > 300
-    assert f[band][np.argmax(pe[band])] / f[band][np.argmax(pb[band])] == pytest.approx(
-        math.sqrt(ratio), rel=0.03
-    )
+    shift = f[band][np.argmax(pe[band])] / f[band][np.argmax(pb[band])]
+    assert shift == pytest.approx(tm["derived"]["frequency_ratio_normal"], rel=0.02)
+    assert tm["derived"]["frequency_ratio_tangential"] == pytest.approx(math.sqrt(ratio))
+    # at low speed the tangential pad mode dominates; it moves by sqrt(r)
+    bl, _ = run(campaign(), "drag", 8.0, temp=-20.0)
+    el, _ = run(campaign(effects=eff), "drag", 8.0, temp=-20.0)
+    f, pb = psd(bl.acc_tangential.values)
+    _, pe = psd(el.acc_tangential.values)
+    band = (f > 700) & (f < 1400)
+    shift = f[band][np.argmax(pe[band])] / f[band][np.argmax(pb[band])]
+    assert shift == pytest.approx(math.sqrt(ratio), rel=0.03)
     # friction curve unchanged
     assert mu_of(em).mean() == pytest.approx(mu_of(bm).mean(), rel=0.01)
 

@@ -189,8 +189,9 @@ class PadStiffnessTemperature(Effect):
     name = "pad_stiffness_temperature"
     kind = "vibration"
     signature = (
-        "frequencies of the friction-excited pad modes shifted between temperatures by "
-        "sqrt(k(T)/k(T_ref)) (higher in the cold); the mu-v curve is unchanged"
+        "frequencies of the friction-excited pad modes shifted between temperatures (higher in the "
+        "cold): tangential by sqrt(r), normal by sqrt(0.85 r + 0.15) with r = k(T)/k(T_ref) and the "
+        "default contact share 0.85; the mu-v curve is unchanged"
     )
     PARAMS = {
         "coefficient": Param(
@@ -218,13 +219,13 @@ class PadStiffnessTemperature(Effect):
 
     def inject(self, setup: RigSetup) -> None:
         r = self.ratio(setup.ambient)
+        k_c, k_n = setup.p["k_c"], setup.p["k_n"]
         setup.p["k_t"] *= r
         setup.p["k_c"] *= r
         setup.derived["stiffness_ratio"] = r
         setup.derived["frequency_ratio_tangential"] = math.sqrt(r)
-
-    def truth(self) -> dict[str, Any]:
-        return super().truth()
+        # the normal mode has the (unchanged) calliper stiffness in parallel with the contact
+        setup.derived["frequency_ratio_normal"] = math.sqrt((r * k_c + k_n) / (k_c + k_n))
 
 
 class DiscRunout(Effect):
