@@ -23,10 +23,15 @@ default-resources:
   mem_mb: 1000
   cpus_per_task: threads
 
-# Per-rule requests where a rule differs from the defaults (measured with the
-# benchmark: directive, docs/performance-cluster.md).
-# set-resources:
-#   <rule>: {mem_mb: ..., runtime: ...}
+# Per-rule requests where a cluster run should differ from the rule's own
+# declaration. Measured with the benchmark: directive (BRAKEFIV_BENCHMARK=1,
+# docs/performance-cluster.md): no job of the test config exceeds 374 MB or 8 s, so
+# every declared request is enough; these rules ask for 2000 MB but peak below
+# 260 MB (also in the default config), and a smaller request packs more jobs per node.
+set-resources:
+  paperb_pad: {mem_mb: 750}
+  paperb_match: {mem_mb: 750}
+  simulate_stop: {mem_mb: 750}
 
 # The executor's own options.
 # squeue works without slurmdbd (sacct does not) as long as slurmctld keeps
