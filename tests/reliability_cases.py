@@ -30,19 +30,27 @@ CODE = "__import__('pathlib').Path('PWNED').touch()"
 """Python code put into rig attributes and CSV cells: it must never be executed."""
 
 
-def valid_run(run: int = 1, friction_radius: float = 0.13, comment: str | None = None) -> xr.Dataset:
-    """A 1 s constant-speed drag at 30 km/h and 500 N that passes ``validate_rig``
-    (smooth deterministic signals; a format fixture, not a physical run)."""
-    t = np.arange(N) / FS
+def valid_run(
+    run: int = 1,
+    friction_radius: float = 0.13,
+    comment: str | None = None,
+    fs: float = FS,
+    n: int = N,
+    force: float = 500.0,
+) -> xr.Dataset:
+    """A constant-speed drag at 30 km/h (``n`` samples at ``fs`` Hz, 1 s by default) and
+    ``force`` N, nominal 500 N, that passes ``validate_rig`` (smooth deterministic
+    signals; a format fixture, not a physical run)."""
+    t = np.arange(n) / fs
     rng = np.random.default_rng(run)
     mu = 0.45 + 0.01 * np.sin(2 * np.pi * 3 * t)
     data = {
-        "speed": np.full(N, SPEED),
-        "normal_force": np.full(N, 500.0),
-        "torque": 2 * friction_radius * 500.0 * mu + rng.normal(0, 0.2, N),
-        "acc_tangential": np.sin(2 * np.pi * 180 * t) + rng.normal(0, 0.1, N),
-        "acc_normal": 0.5 * np.sin(2 * np.pi * 240 * t) + rng.normal(0, 0.1, N),
-        "sound_pressure": 0.1 * np.sin(2 * np.pi * 180 * t) + rng.normal(0, 0.01, N),
+        "speed": np.full(n, SPEED),
+        "normal_force": np.full(n, force),
+        "torque": 2 * friction_radius * force * mu + rng.normal(0, 0.2, n),
+        "acc_tangential": np.sin(2 * np.pi * 180 * t) + rng.normal(0, 0.1, n),
+        "acc_normal": 0.5 * np.sin(2 * np.pi * 240 * t) + rng.normal(0, 0.1, n),
+        "sound_pressure": 0.1 * np.sin(2 * np.pi * 180 * t) + rng.normal(0, 0.01, n),
     }
     attrs: dict[str, object] = {
         "format": rf.FORMAT,
@@ -163,6 +171,9 @@ class RigCase:
     error: str = "RigFormatError"
     mutate: Callable[[xr.Dataset], xr.Dataset] | None = None
     writer: Callable[[Path], None] | None = None
+    workflow: bool = True
+    """Also built as a broken files campaign (the defects issue 2 lists, and paths/code in
+    attributes); the others share their code path and are checked with ``read_rig`` only."""
 
     def write(self, path: Path) -> None:
         if self.writer is not None:
@@ -196,6 +207,7 @@ RIG_CASES: list[RigCase] = [
         "`acc_normal` has no `units`",
         "variable 'acc_normal' has no 'units' attribute",
         mutate=_units("acc_normal", None),
+        workflow=False,
     ),
     RigCase(
         "nan",
@@ -220,6 +232,7 @@ RIG_CASES: list[RigCase] = [
         "`time` has a half-sample gap",
         "coordinate 'time' is not uniformly sampled",
         mutate=_time(_gap),
+        workflow=False,
     ),
     RigCase(
         "normal-force-zero",
@@ -232,6 +245,7 @@ RIG_CASES: list[RigCase] = [
         "`normal_force` < 0 at the start",
         "variable 'normal_force' is not positive",
         mutate=_value("normal_force", slice(0, 5), -1.0),
+        workflow=False,
     ),
     RigCase(
         "truncated",
@@ -250,12 +264,14 @@ RIG_CASES: list[RigCase] = [
         "a 0-byte `.nc` file",
         "not a readable NetCDF4 file (truncated or wrong format)",
         writer=_empty,
+        workflow=False,
     ),
     RigCase(
         "pickle",
         "a Python pickle named `.nc` (never unpickled)",
         "not a readable NetCDF4 file (truncated or wrong format)",
         writer=_pickle,
+        workflow=False,
     ),
     RigCase(
         "wrong-format",
@@ -268,30 +284,35 @@ RIG_CASES: list[RigCase] = [
         "`test_mode = coast`",
         "global attribute 'test_mode' is 'coast'",
         mutate=_attr("test_mode", "coast"),
+        workflow=False,
     ),
     RigCase(
         "run-zero",
         "`run = 0`",
         "global attribute 'run' must be an integer >= 1",
         mutate=_attr("run", np.int32(0)),
+        workflow=False,
     ),
     RigCase(
         "pads-fractional",
         "`pads = 1.5`",
         "global attribute 'pads' must be an integer >= 1",
         mutate=_attr("pads", 1.5),
+        workflow=False,
     ),
     RigCase(
         "radius-negative",
         "`wheel_radius = -0.46`",
         "global attribute 'wheel_radius' must be > 0",
         mutate=_attr("wheel_radius", -0.46),
+        workflow=False,
     ),
     RigCase(
         "number-as-string",
         '`nominal_speed = "30"` (a string where a number is expected)',
         "global attribute 'nominal_speed' must be a number, got '30'",
         mutate=_attr("nominal_speed", "30"),
+        workflow=False,
     ),
     RigCase(
         "run-path",
@@ -310,6 +331,7 @@ RIG_CASES: list[RigCase] = [
         "`torque` stored as strings",
         "variable 'torque' has non-numeric dtype",
         mutate=_strings,
+        workflow=False,
     ),
 ]
 
@@ -395,6 +417,49 @@ CAMPAIGN_CASES: list[CampaignCase] = [
         "resolves outside the campaign directory",
         "RigFormatError",
         _escape,
+    ),
+]
+
+
+# ---------------------------------------------------------------- valid format, unusable content
+@dataclass(frozen=True)
+class AnalysisCase:
+    """A files campaign whose files pass the format but whose ``run3.nc`` (or the set of
+    runs) cannot be analysed: the preprocessing job named by ``rule`` fails."""
+
+    name: str
+    description: str
+    fragment: str
+    error: str
+    rule: str
+    """``preprocess_run`` (fails on run3) or ``preprocess_condition``."""
+    run3: Callable[[], xr.Dataset]
+
+
+ANALYSIS_CASES: list[AnalysisCase] = [
+    AnalysisCase(
+        "no-brake-onset",
+        "`normal_force` stays at 100 N, below 0.5 x `nominal_normal_force`",
+        "variable 'normal_force' never reaches the brake-onset threshold",
+        "RigFormatError",
+        "preprocess_run",
+        lambda: valid_run(3, force=100.0),
+    ),
+    AnalysisCase(
+        "too-short",
+        "a 0.15 s record, shorter than the 0.2 s onset transient",
+        "no sample left to analyse after the brake onset",
+        "RigFormatError",
+        "preprocess_run",
+        lambda: valid_run(3, n=int(0.15 * FS)),
+    ),
+    AnalysisCase(
+        "sample-rate",
+        "`run3.nc` sampled at 1 kHz, the others at 2 kHz",
+        "runs of one condition differ in sampling rate",
+        "CampaignError",
+        "preprocess_condition",
+        lambda: valid_run(3, fs=FS / 2, n=N // 2),
     ),
 ]
 

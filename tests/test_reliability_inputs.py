@@ -29,6 +29,7 @@ import pytest
 import yaml
 from conftest import REPO, TEST_CONFIG, run_snakemake
 from reliability_cases import (
+    ANALYSIS_CASES,
     CAMPAIGN_CASES,
     CODE,
     CSV_CASES,
@@ -43,12 +44,16 @@ from reliability_cases import (
 )
 
 from brakefiv.errors import BrakefivError, CampaignError, RigFormatError
+from brakefiv.preprocess.condition import aggregate_runs
+from brakefiv.preprocess.run import preprocess_run
+from brakefiv.preprocess.settings import Settings
 from brakefiv.rig import format as rf
 
 DOC = REPO / "docs" / "reliability.md"
 BEGIN = "<!-- BEGIN GENERATED: bad-input matrix (tests/test_reliability_inputs.py) -->"
 END = "<!-- END GENERATED: bad-input matrix -->"
 COND = f"T{TEMP:g}/{MODE}_v{SPEED:g}"
+WORKFLOW_RIG_CASES = [c for c in RIG_CASES if c.workflow]
 GOOD_RUNS = (5, 7)
 """``run`` attributes of the valid campaign: outputs are numbered run1, run2 regardless."""
 
@@ -111,7 +116,7 @@ def matrix(tmp_path_factory: pytest.TempPathFactory) -> Matrix:
     campaigns: dict[str, dict[str, str]] = {}
     _make_good(data / "good", data / "_outside")
     campaigns["good"] = {"source": "files", "path": str(data / "good")}
-    for case in RIG_CASES:
+    for case in WORKFLOW_RIG_CASES:
         name = campaign_name("rig", case.name)
         write_valid_runs(data / name)
         case.write(data / name / "run3.nc")
@@ -120,6 +125,11 @@ def matrix(tmp_path_factory: pytest.TempPathFactory) -> Matrix:
         name = campaign_name("campaign", ccase.name)
         ccase.make(data / name)
         campaigns[name] = {"source": "files", "path": str(data / name)}
+    for acase in ANALYSIS_CASES:
+        name = campaign_name("analysis", acase.name)
+        write_valid_runs(data / name)
+        rf.write_rig(acase.run3(), data / name / "run3.nc")
+        campaigns[name] = {"source": "files", "path": str(data / name)}
     cfg = yaml.safe_load(TEST_CONFIG.read_text())
     cfg["campaigns"].update(campaigns)
     config = top / "matrix.yaml"
@@ -127,15 +137,13 @@ def matrix(tmp_path_factory: pytest.TempPathFactory) -> Matrix:
 
     good = run_snakemake(wd, _index("good"), _pre_cond("good"), config=config, check=False)
     hashes = _hashes(wd, "good")
+    no_condition = {campaign_name("campaign", c.name) for c in CAMPAIGN_CASES if not c.has_condition}
     targets = []
     for name in campaigns:
         if name == "good":
             continue
         targets.append(_index(name))
-        if (
-            not name.startswith("campaign_")
-            or next(c for c in CAMPAIGN_CASES if campaign_name("campaign", c.name) == name).has_condition
-        ):
+        if name not in no_condition:
             targets.append(_pre_cond(name))
     bad = run_snakemake(wd, "--keep-going", *targets, config=config, check=False)
     return Matrix(
@@ -185,7 +193,7 @@ def json_load(path: Path) -> dict:
 
 
 @pytest.mark.workflow
-@pytest.mark.parametrize("case", RIG_CASES, ids=lambda c: c.name)
+@pytest.mark.parametrize("case", WORKFLOW_RIG_CASES, ids=lambda c: c.name)
 def test_rig_defect_fails_its_campaign_build_with_named_error(matrix: Matrix, case) -> None:
     name = campaign_name("rig", case.name)
     log = _log(matrix, name)
@@ -208,6 +216,27 @@ def test_campaign_defect_fails_its_build_with_named_error(matrix: Matrix, case) 
     elif case.name != "empty":
         assert str(matrix.data / name) in log
     assert _outputs(matrix.wd, name) == []
+    assert _tmp_files(matrix.wd / "results" / name) == []
+
+
+@pytest.mark.workflow
+@pytest.mark.parametrize("case", ANALYSIS_CASES, ids=lambda c: c.name)
+def test_unusable_content_fails_its_preprocessing_job_with_named_error(matrix: Matrix, case) -> None:
+    name = campaign_name("analysis", case.name)
+    logs = matrix.wd / "results" / name / "logs" / case.rule / COND
+    log_path = logs / "run3.log" if case.rule == "preprocess_run" else logs.with_suffix(".log")
+    assert log_path.exists(), matrix.bad_output[-3000:]
+    log = log_path.read_text()
+    assert f"brakefiv.errors.{case.error}: " in log, log[-3000:]
+    assert case.fragment in log, log[-3000:]
+    if case.rule == "preprocess_run":
+        assert f"{matrix.data / name / 'run3.nc'}: " in log
+    # the failing job wrote nothing; only the jobs that succeeded have outputs
+    runs = ["run1.nc", "run2.nc"] + (["run3.nc"] if case.rule == "preprocess_condition" else [])
+    expected = [matrix.wd / _index(name)]
+    expected += [matrix.wd / "results" / name / "preprocessed" / "runs" / COND / r for r in runs]
+    assert _outputs(matrix.wd, name) == sorted(expected)
+    assert not (matrix.wd / _pre_cond(name)).exists()
     assert _tmp_files(matrix.wd / "results" / name) == []
 
 
@@ -407,9 +436,11 @@ def generated_block(tmp: Path) -> str:
         "### Rig-file defects",
         "",
         "Input: a files campaign with two valid runs and one defective `run3.nc`. Checked with "
-        "`read_rig` and by building `results/<campaign>/rig/index.json` and "
+        "`read_rig` (every case) and, where *build* is listed, by building "
+        "`results/<campaign>/rig/index.json` and "
         f"`results/<campaign>/preprocessed/{COND}.nc` (`rig_index` fails; no output, no "
-        "`.*.tmp*`).",
+        "`.*.tmp*`). The cases checked with `read_rig` only go through the same validation "
+        "code as a listed one (same check, another variable or attribute).",
         "",
     ]
     rows = []
@@ -423,13 +454,14 @@ def generated_block(tmp: Path) -> str:
                 (
                     f"`{case.name}`",
                     case.description,
+                    "read_rig, build" if case.workflow else "read_rig",
                     type(exc).__name__,
                     normalise(str(exc), {str(tmp / case.name): "<campaign>"}),
                 )
             )
         else:
             raise AssertionError(f"{case.name}: no error")
-    lines += _table(("case", "defect", "error", "message"), rows)
+    lines += _table(("case", "defect", "checked by", "error", "message"), rows)
 
     lines += [
         "### Campaign defects",
@@ -456,6 +488,37 @@ def generated_block(tmp: Path) -> str:
         else:
             raise AssertionError(f"{ccase.name}: no error")
     lines += _table(("case", "defect", "error", "message"), rows)
+
+    lines += [
+        "### Valid format, unusable content",
+        "",
+        "Input: a files campaign with two valid runs and a `run3.nc` that passes the format but cannot "
+        f"be analysed (settings of `tests/config/test.yaml`). Checked by building "
+        f"`results/<campaign>/preprocessed/{COND}.nc`: the named job fails, its output and the "
+        "condition file are not written (the runs that could be preprocessed are).",
+        "",
+    ]
+    rows = []
+    settings = Settings.from_config(yaml.safe_load(TEST_CONFIG.read_text())["preprocess"])
+    pre = f"results/<campaign>/preprocessed/runs/{COND}"
+    for acase in ANALYSIS_CASES:
+        try:
+            third = preprocess_run(acase.run3(), settings, "<campaign>/run3.nc")
+            good = [preprocess_run(valid_run(r), settings, f"<campaign>/run{r}.nc") for r in (1, 2)]
+            aggregate_runs([*good, third], [f"{pre}/run{r}.nc" for r in (1, 2, 3)], "<campaign>")
+        except BrakefivError as exc:
+            rows.append(
+                (
+                    f"`{acase.name}`",
+                    acase.description,
+                    f"`{acase.rule}`",
+                    type(exc).__name__,
+                    normalise(str(exc), {}),
+                )
+            )
+        else:
+            raise AssertionError(f"{acase.name}: no error")
+    lines += _table(("case", "content", "failing job", "error", "message"), rows)
 
     lines += [
         "### CSV defects of `python -m brakefiv identify`",
