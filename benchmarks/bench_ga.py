@@ -18,6 +18,7 @@ from __future__ import annotations
 
 import argparse
 import json
+import os
 import resource
 import shutil
 import subprocess
@@ -140,8 +141,11 @@ def bench_stage(cores: int = 2) -> dict:
             *targets,
         ]
         t0 = time.perf_counter()
+        c0 = resource.getrusage(resource.RUSAGE_CHILDREN)
         proc = subprocess.run(cmd, cwd=REPO, capture_output=True, text=True)
         wall = time.perf_counter() - t0
+        c1 = resource.getrusage(resource.RUSAGE_CHILDREN)
+        cpu = (c1.ru_utime - c0.ru_utime) + (c1.ru_stime - c0.ru_stime)
         if proc.returncode:
             raise SystemExit(proc.stderr[-4000:])
         seeds = sorted((work / "results/paper/identify").glob("T*/seed*.json"))
@@ -151,6 +155,8 @@ def bench_stage(cores: int = 2) -> dict:
         }
         return {
             "wall_s": wall,
+            "cpu_s": cpu,
+            "load_average_1min": os.getloadavg()[0],
             "cores": cores,
             "jobs": proc.stderr.count("Finished jobid"),
             "seed_generations_mean": float(np.mean(gens)),
