@@ -115,3 +115,21 @@ def test_changing_seed_count_plans_only_identify_reruns(built: Path, tmp_path: P
     # one new seed job only; the per-run identifications are unaffected by the seed count
     assert f"seed{conf['identify']['seeds']}.json" in proc.stdout
     assert not {r for r in planned if r.startswith(("rig_", "preprocess_"))}, planned
+
+
+def test_files_campaign_table_needs_no_truth(built: Path, tmp_path: Path) -> None:
+    """A files campaign (rig files from elsewhere) plans the identification without any truth file."""
+    lab = tmp_path / "lab"
+    for src in sorted((built / "results/test/rig").glob("T*/stop_v*/run*.nc")):
+        dst = lab / src.parent.parent.name / src.parent.name / src.name
+        dst.parent.mkdir(parents=True, exist_ok=True)
+        dst.write_bytes(src.read_bytes())
+    conf = yaml.safe_load(TEST_CONFIG.read_text())
+    conf["campaigns"]["lab"] = {"source": "files", "path": str(lab)}
+    cfg = tmp_path / "lab.yaml"
+    cfg.write_text(yaml.safe_dump(conf, sort_keys=False))
+    work = tmp_path / "work"
+    proc = run_snakemake(work, "-n", "--", "results/lab/tables/paperA_table1.csv", config=cfg)
+    assert "rule identify_table1:" in proc.stdout and "rule identify_seed:" in proc.stdout
+    assert "results/lab/truth" not in proc.stdout
+    assert "rule rig_run:" not in proc.stdout
