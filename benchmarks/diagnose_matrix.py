@@ -22,6 +22,38 @@ VOCAB = [
 ]
 
 
+def confusion(cases) -> dict[str, dict[str, int]]:
+    """Multi-label confusion counts over cases of (hidden causes, named causes).
+
+    Per hidden cause h: column h when it is named; otherwise every wrongly named cause of that
+    case (misattribution) or "nothing". A null case counts its named causes (or "nothing") in
+    row "null case"; causes named in addition to all hidden ones go to row "(not hidden)".
+    """
+    conf: dict[str, dict[str, int]] = {}
+
+    def add(r: str, c: str) -> None:
+        conf.setdefault(r, {})
+        conf[r][c] = conf[r].get(c, 0) + 1
+
+    for hidden, named in cases:
+        hidden, named = set(hidden), set(named)
+        wrong = named - hidden
+        if not hidden:
+            for n in sorted(named) or ["nothing"]:
+                add("null case", n)
+            continue
+        for h in sorted(hidden):
+            if h in named:
+                add(h, h)
+            else:
+                for n in sorted(wrong) or ["nothing"]:
+                    add(h, n)
+        if hidden <= named:
+            for n in sorted(wrong):
+                add("(not hidden)", n)
+    return conf
+
+
 def _rounded(d: dict) -> dict:
     return {p: round(v, 4) if isinstance(v, float) else v for p, v in d.items()}
 
@@ -42,16 +74,13 @@ def main(work: Path) -> None:
             ratios[t["ambient_temperature"]] = t["derived"].get("stiffness_ratio", 1.0)
         named = {f["cause"]: f for f in doc["findings"]}
         rows.append((d.name, hidden, named, ratios, doc))
-    conf = {h: dict.fromkeys([*VOCAB, "none"], 0) for h in [*VOCAB, "none"]}
-    for _, hidden, named, _, _ in rows:
-        for h in hidden or ["none"]:
-            for n in named or ["none"]:
-                conf[h][n] += 1
-    print("| hidden \\ named | " + " | ".join([*VOCAB, "none"]) + " |")
-    print("|---" * (len(VOCAB) + 2) + "|")
-    for h in [*VOCAB, "none"]:
-        if any(conf[h].values()):
-            print(f"| {h} | " + " | ".join(str(conf[h][n]) for n in [*VOCAB, "none"]) + " |")
+    conf = confusion([(hidden, named) for _, hidden, named, _, _ in rows])
+    cols = [*VOCAB, "nothing"]
+    print("| hidden \\ named | " + " | ".join(cols) + " |")
+    print("|---" * (len(cols) + 1) + "|")
+    for h in [*VOCAB, "null case", "(not hidden)"]:
+        if h in conf:
+            print(f"| {h} | " + " | ".join(str(conf[h].get(n, 0)) for n in cols) + " |")
     print()
     print("| case | hidden (truth) | named (estimate) | held-out relative reduction |")
     print("|---|---|---|---|")

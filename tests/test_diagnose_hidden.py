@@ -11,14 +11,17 @@ from __future__ import annotations
 
 import json
 import os
+import sys
 from pathlib import Path
 
-import numpy as np
 import pytest
 import yaml
 from conftest import TEST_CONFIG, run_snakemake
 
 from brakefiv.seeds import rng
+
+sys.path.insert(0, str(Path(__file__).resolve().parents[1] / "benchmarks"))
+from diagnose_matrix import confusion  # noqa: E402
 
 HERE = Path(__file__).resolve().parent
 MATRIX = yaml.safe_load((HERE / "config" / "diagnose_matrix.yaml").read_text())
@@ -30,7 +33,7 @@ N_TEMPS = {name: n for name, _, n in MATRIX["cases"]}
 TOL = {
     "c_v": 0.3,  # relative
     "gamma": 0.35,  # relative
-    "tau": 0.4,  # relative
+    "tau": 0.5,  # relative: tau is weakly identified with one deceleration rate (docs/diagnosis.md)
     "stiffness_ratio": 0.03,  # relative
     "amplitude": 0.25,  # relative
     "frequency": 1.5,  # Hz
@@ -134,18 +137,12 @@ def test_hidden_effects_are_named_estimated_and_gain(matrix_build, case):
             assert f["evidence"]["artefact"] is True
 
 
-def confusion(work: Path, cfg: dict) -> dict:
-    """Confusion counts hidden cause -> named causes over the matrix (``none`` for null)."""
-    out: dict[str, dict[str, int]] = {}
+def _cases(work: Path, cfg: dict) -> list[tuple[list[str], list[str]]]:
+    out = []
     for campaign in (c for c in cfg["campaigns"] if c.startswith("dm_")):
         truth = _truth(work, campaign)
         doc = json.loads((work / "results" / campaign / "diagnosis" / "diagnosis.json").read_text())
-        hidden = [e["name"] for e in truth["effects"]] or ["none"]
-        named = [f["cause"] for f in doc["findings"]] or ["none"]
-        for h in hidden:
-            row = out.setdefault(h, {})
-            for n in named:
-                row[n] = row.get(n, 0) + 1
+        out.append(([e["name"] for e in truth["effects"]], [f["cause"] for f in doc["findings"]]))
     return out
 
 
@@ -153,8 +150,16 @@ def confusion(work: Path, cfg: dict) -> dict:
 @pytest.mark.workflow
 def test_null_cases_name_nothing_and_report_confusion(matrix_build):
     work, cfg = matrix_build
-    table = confusion(work, cfg)
+    cases = _cases(work, cfg)
+    table = confusion(cases)
     (work / "confusion.json").write_text(json.dumps(table, indent=1, sort_keys=True))
     print(json.dumps(table, sort_keys=True))
-    assert set(table.get("none", {"none": 1})) == {"none"}
-    assert np.all([v > 0 for v in table.get("none", {"none": 1}).values()])
+    nulls = [named for hidden, named in cases if not hidden]
+    assert len(nulls) >= 3, "the matrix needs several null seeds"
+    assert all(not n for n in nulls), f"false positives on null cases: {nulls}"
+    assert set(table["null case"]) == {"nothing"}
+    # no misattribution or extra cause anywhere in the matrix
+    assert "(not hidden)" not in table
+    for h, row in table.items():
+        if h != "null case":
+            assert set(row) == {h}, f"{h}: {row}"

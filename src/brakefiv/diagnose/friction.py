@@ -184,6 +184,7 @@ def fit_friction(
     conds: Sequence[Condition],
     start: dict[str, float],
     max_nfev: int = 400,
+    level_nuisance: bool = False,
 ) -> FitResult:
     """Fit ``model`` to the runs of ``conds`` that are not held out.
 
@@ -201,7 +202,16 @@ def fit_friction(
         p = _from_x(names, x)
         parts = []
         for c, w in zip(fit, weights, strict=True):
-            r = (model.predict(p, c) - np.nan_to_num(c.mu)) * w
+            pred = model.predict(p, c)
+            if level_nuisance:
+                # every run's overall level is a nuisance factor (profiled out, least squares)
+                y = np.where(c.mask, np.nan_to_num(c.mu), 0.0)
+                q = np.where(c.mask, pred, 0.0)
+                g = np.sum(q * y, axis=1, keepdims=True) / np.maximum(
+                    np.sum(q * q, axis=1, keepdims=True), 1e-300
+                )
+                pred = pred * g
+            r = (pred - np.nan_to_num(c.mu)) * w
             parts.append(r[c.mask])
         return np.concatenate(parts)
 
