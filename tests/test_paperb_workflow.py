@@ -15,11 +15,9 @@ PB = Path("results/paperB")
 
 
 @pytest.fixture(scope="module")
-def pbuild(tmp_path_factory: pytest.TempPathFactory) -> Path:
-    """Paper B targets only, built on the test config: independent of the campaign stages."""
-    wd = tmp_path_factory.mktemp("paperb")
-    run_snakemake(wd, "paperb_all")
-    return wd
+def pbuild(built: Path) -> Path:
+    """The session build of the test config (its paperB section is cheap)."""
+    return built
 
 
 def test_all_targets_exist(pbuild: Path):
@@ -82,7 +80,8 @@ def test_rerun_is_bit_identical(pbuild: Path):
     p = pbuild / PB / "tables" / "paperB_null_baseline.csv"
     before = p.read_bytes()
     fig = (pbuild / PB / "figures" / "paperB_fig11.png").read_bytes()
-    run_snakemake(pbuild, "paperb_all", "--forcerun", "paperb_match")
+    # rerun with the default target, so that the shared build is left complete and up to date
+    run_snakemake(pbuild, "--forcerun", "paperb_match")
     assert p.read_bytes() == before
     assert (pbuild / PB / "figures" / "paperB_fig11.png").read_bytes() == fig
 
