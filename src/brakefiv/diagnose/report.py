@@ -23,6 +23,7 @@ import xarray as xr
 
 from brakefiv.diagnose import FORMAT, VOCABULARY
 from brakefiv.diagnose.analysis import diagnose_friction
+from brakefiv.diagnose.friction import FRICTION_CAUSES
 from brakefiv.diagnose.residuals import drag_residuals, drag_summary, mu_v_residuals, rms_residuals
 from brakefiv.diagnose.series import condition_from_dataset, group_by_temperature
 from brakefiv.diagnose.spectral import (
@@ -410,11 +411,20 @@ def markdown(doc: Mapping[str, Any]) -> str:
         for f in doc["findings"]:
             est = ", ".join(f"{k} = {_fmt(v)}" for k, v in f["estimate"].items())
             g = f["gain"]
+            ext = f["evidence"].get("extension", "")
+            art = " Measurement artefact, not physics." if f["evidence"].get("artefact") else ""
             lines.append(
-                f"- **{f['cause']}** ({est}): {g['metric']} {_fmt(g['baseline'])} -> {_fmt(g['extended'])} "
+                f"- **{f['cause']}** ({est}).{art} Extension: {ext}. Gain on held-out runs: "
+                f"{g['metric']} {_fmt(g['baseline'])} -> {_fmt(g['extended'])} "
                 f"(relative reduction {_fmt(g['relative_reduction'])})."
             )
-        if doc.get("combined_gain") and len(doc["findings"]) > 1:
+        n_friction = sum(f["cause"] in FRICTION_CAUSES for f in doc["findings"])
+        if len(doc["findings"]) > n_friction and n_friction:
+            lines.append(
+                "- Friction-law and vibration extensions act on different observables (mu(t) and "
+                "spectra): each gain above holds with the other extension in place."
+            )
+        if doc.get("combined_gain") and n_friction > 1:
             g = doc["combined_gain"]
             lines.append(
                 f"- All named extensions together: {_fmt(g['baseline'])} -> {_fmt(g['extended'])} "
