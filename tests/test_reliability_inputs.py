@@ -407,17 +407,66 @@ def _config_rows() -> list[tuple[str, str, str, str]]:
         msg = _config_message(cfg)
         assert f"key '{key}'" in msg and fragment in msg
         rows.append((name, "tests/test_config.py (snakemake -n)", "WorkflowError", msg))
-    cfg = copy.deepcopy(base)
-    cfg["campaigns"]["../escape"] = {"source": "files", "path": "/tmp"}
-    msg = _config_message(cfg)
-    assert "'../escape' does not match" in msg
-    rows.append(("campaign name with a path (`../escape`)", "this file (schema)", "WorkflowError", msg))
+    for name, campaigns, key, fragment in CONFIG_CASES:
+        cfg = copy.deepcopy(base)
+        cfg["campaigns"].update(copy.deepcopy(campaigns))
+        msg = _config_message(cfg)
+        assert f"key '{key}'" in msg and fragment in msg, msg
+        rows.append((name, "this file (schema)", "WorkflowError", msg))
     return rows
 
 
-def test_campaign_name_cannot_be_a_path() -> None:
+CONFIG_CASES = [
+    (
+        "files campaign `path` not a string",
+        {"lab": {"source": "files", "path": 5}},
+        "campaigns.lab.path",
+        "5 is not of type 'string'",
+    ),
+    (
+        "files campaign `path` empty",
+        {"lab": {"source": "files", "path": ""}},
+        "campaigns.lab.path",
+        "should be non-empty",
+    ),
+    (
+        "unknown key in a files campaign (`seed`)",
+        {"lab": {"source": "files", "path": "/x", "seed": 1}},
+        "campaigns.lab",
+        "'seed' was unexpected",
+    ),
+    (
+        "campaign name with a path (`../escape`)",
+        {"../escape": {"source": "files", "path": "/tmp"}},
+        "campaigns",
+        "'../escape' does not match",
+    ),
+    (
+        "campaign name `paperB` (paper B's results directory)",
+        {"paperB": {"source": "files", "path": "/tmp"}},
+        "campaigns",
+        "'paperB' should not be valid",
+    ),
+]
+"""Config defects of files campaigns and campaign names: (case, campaigns added, key, fragment)."""
+
+
+def test_config_defects_of_files_campaigns_are_named() -> None:
     rows = _config_rows()
-    assert rows[-1][3].startswith("invalid config: key 'campaigns': '../escape' does not match")
+    assert len(rows) >= len(CONFIG_CASES)
+
+
+@pytest.mark.workflow
+def test_campaign_name_with_a_path_stops_before_any_job(tmp_path: Path) -> None:
+    cfg = yaml.safe_load(TEST_CONFIG.read_text())
+    cfg["campaigns"]["../escape"] = {"source": "files", "path": str(tmp_path / "data")}
+    path = tmp_path / "escape.yaml"
+    path.write_text(yaml.safe_dump(cfg, sort_keys=False))
+    proc = run_snakemake(tmp_path / "wd", "-n", config=path, check=False)
+    out = proc.stdout + proc.stderr
+    assert proc.returncode != 0
+    assert "invalid config: key 'campaigns': '../escape' does not match" in out, out[-3000:]
+    assert not (tmp_path / "wd" / "results").exists() and not (tmp_path / "escape").exists()
 
 
 # ---------------------------------------------------------------- docs/reliability.md
@@ -568,3 +617,22 @@ def test_docs_table_is_current(tmp_path: Path) -> None:
         f"{DOC.relative_to(REPO)} is out of date with tests/reliability_cases.py; regenerate with "
         "BRAKEFIV_REGEN_DOCS=1 .venv/bin/pytest tests/test_reliability_inputs.py -k docs"
     )
+
+
+# ---------------------------------------------------------------- atomic writes
+def test_atomic_write_failing_midway_leaves_the_old_file_and_no_temporary(tmp_path: Path) -> None:
+    """A writer that fails after writing part of its output (as a killed or crashing job
+    would) leaves neither a file under the final name nor a temporary file."""
+    from brakefiv.io import atomic_path, write_text
+
+    target = tmp_path / "out" / "result.json"
+    with pytest.raises(RuntimeError), atomic_path(target) as tmp:
+        tmp.write_text('{"half": ')
+        assert tmp.name.startswith(".result.") and ".tmp" in tmp.name and tmp.parent == target.parent
+        raise RuntimeError("crash while writing")
+    assert not target.exists() and _tmp_files(tmp_path) == []
+    write_text(target, "old\n")
+    with pytest.raises(RuntimeError), atomic_path(target) as tmp:
+        tmp.write_text("new, incomplete")
+        raise RuntimeError("crash while writing")
+    assert target.read_text() == "old\n" and _tmp_files(tmp_path) == []
