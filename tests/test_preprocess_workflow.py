@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import json
+import re
 from pathlib import Path
 
 import numpy as np
@@ -240,3 +241,17 @@ def test_files_campaign_matches_synthetic(built: Path, tmp_path: Path) -> None:
             xr.testing.assert_identical(ra, rb)
     # the synthetic campaign was not built in the second work directory
     assert not (work / "results" / CAMPAIGN).exists()
+
+
+def test_figure_setting_reruns_only_that_figure(built: Path, tmp_path: Path) -> None:
+    """Presentation is separate from computation: a Fig. 4 setting replans only Fig. 4."""
+    cfg = yaml.safe_load(TEST_CONFIG.read_text())
+    cfg["preprocess"]["figures"]["stft_db_range"] = cfg["preprocess"]["figures"]["stft_db_range"] + 5
+    config = tmp_path / "fig.yaml"
+    config.write_text(yaml.safe_dump(cfg, sort_keys=False))
+    proc = run_snakemake(built, "-n", config=config)
+    planned = set(re.findall(r"^(?:local)?rule (\S+):", proc.stdout, re.M))
+    assert "fig_experiment_4" in planned, proc.stdout[-3000:]
+    assert not planned & {"preprocess_run", "preprocess_condition", "fig_experiment_3", "fig_experiment_6"}, (
+        planned
+    )

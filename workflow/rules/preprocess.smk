@@ -12,6 +12,9 @@ PRE_PKG = pkg(
 PRE_COND_PKG = pkg("preprocess/__init__.py", "preprocess/condition.py")
 FIG_PKG = pkg("figures/experiment.py", "figures/style.py")
 FIG_EXPERIMENT = "results/{campaign}/figures/paperA_fig{n}.png"
+# the data settings only: a figure setting must not rerun the preprocessing (and each
+# figure rule gets only its own figure settings)
+PRE_SETTINGS = {k: v for k, v in config["preprocess"].items() if k != "figures"}
 
 
 # input function (a lambda: rule files hold no function definitions): the stop
@@ -39,7 +42,7 @@ rule preprocess_run:
         mem_mb=1000,
         runtime=10,
     params:
-        settings=config["preprocess"],
+        settings=PRE_SETTINGS,
         campaign="{campaign}",
     script:
         "../scripts/preprocess_run.py"
@@ -82,7 +85,7 @@ rule fig_experiment_3:
         runtime=5,
     params:
         figure=3,
-        settings=config["preprocess"]["figures"],
+        settings={},
     script:
         "../scripts/fig_experiment.py"
 
@@ -106,7 +109,10 @@ rule fig_experiment_4:
         runtime=5,
     params:
         figure=4,
-        settings=config["preprocess"]["figures"],
+        settings={
+            k: config["preprocess"]["figures"][k]
+            for k in ("stft_max_frequency", "stft_db_range")
+        },
     script:
         "../scripts/fig_experiment.py"
 
@@ -130,7 +136,7 @@ rule fig_experiment_5:
         runtime=5,
     params:
         figure=5,
-        settings=config["preprocess"]["figures"],
+        settings={},
     script:
         "../scripts/fig_experiment.py"
 
@@ -154,7 +160,7 @@ rule fig_experiment_6:
         runtime=5,
     params:
         figure=6,
-        settings=config["preprocess"]["figures"],
+        settings={"fig6_min_runs": config["preprocess"]["figures"]["fig6_min_runs"]},
     script:
         "../scripts/fig_experiment.py"
 
