@@ -636,3 +636,46 @@ def test_atomic_write_failing_midway_leaves_the_old_file_and_no_temporary(tmp_pa
         tmp.write_text("new, incomplete")
         raise RuntimeError("crash while writing")
     assert target.read_text() == "old\n" and _tmp_files(tmp_path) == []
+
+
+# ---------------------------------------------------------------- known gaps (strict xfail: fix -> update)
+def _dry_run_with(tmp_path: Path, runs: list) -> tuple[int, str]:
+    """``snakemake -n`` (rule all) of the test config plus a files campaign ``lab``."""
+    for i, ds in enumerate(runs, 1):
+        rf.write_rig(ds, tmp_path / "lab" / f"run{i}.nc")
+    cfg = yaml.safe_load(TEST_CONFIG.read_text())
+    cfg["campaigns"]["lab"] = {"source": "files", "path": str(tmp_path / "lab")}
+    path = tmp_path / "lab.yaml"
+    path.write_text(yaml.safe_dump(cfg, sort_keys=False))
+    proc = run_snakemake(tmp_path / "wd", "-n", "--quiet", "rules", config=path, check=False)
+    return proc.returncode, proc.stdout + proc.stderr
+
+
+@pytest.mark.workflow
+@pytest.mark.xfail(
+    strict=True,
+    reason="known gap (reported to the lead): a files campaign with drag runs only makes the default "
+    "DAG fail (MissingInputException in identify_seed for preprocessed/T20/stop_vNone.nc, requested "
+    "through the diagnosis targets), which blocks `snakemake` for every campaign",
+)
+def test_drag_only_files_campaign_does_not_block_the_default_build(tmp_path: Path) -> None:
+    code, out = _dry_run_with(tmp_path, [valid_run(1), valid_run(2)])
+    assert code == 0, out[-3000:]
+
+
+@pytest.mark.workflow
+@pytest.mark.xfail(
+    strict=True,
+    reason="known gap (reported to the lead): common.smk fmt() writes 1e-07 as '1e-07', which the "
+    "temp/speed wildcard patterns reject (MissingRuleException), so a rig file with such an "
+    "ambient_temperature or nominal_speed blocks the default build",
+)
+def test_tiny_attribute_values_give_buildable_paths(tmp_path: Path) -> None:
+    runs = []
+    for r in (1, 2):
+        ds = valid_run(r)
+        ds.attrs["test_mode"] = "stop"
+        ds.attrs["ambient_temperature"] = 1e-7
+        runs.append(ds)
+    code, out = _dry_run_with(tmp_path, runs)
+    assert code == 0, out[-3000:]
