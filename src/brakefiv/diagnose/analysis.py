@@ -87,6 +87,49 @@ def _estimate(name: str, fits: Mapping[float, FitResult]) -> tuple[dict, dict]:
     return est, per_t
 
 
+def _separate_thermal_memory(table: dict, singles: dict, cfg: Mapping) -> list[dict]:
+    """Tell thermal fade and friction memory apart, or say that the programme cannot.
+
+    In stops at one deceleration rate both lower mu at low speed and both move the stops off the
+    drag runs; the separating evidence is the drift of mu with dissipated energy at constant
+    speed (or with the recorded disc temperature). Thermal fade is *confirmed* when that drift is
+    significant, and *ruled out* when the measured drift is significantly smaller than the one
+    the fitted thermal extension predicts (slope -gamma or -kappa). When both extensions have a
+    significant held-out gain and thermal fade is neither confirmed nor ruled out, neither is
+    named and the separating test is reported.
+    """
+    th, mem = table["thermal_fade"], table["friction_memory"]
+    sig = th["signature"]
+    key = "gamma" if sig.get("slope_units") == "K-1" else "kappa"
+    pred = [f.params[key] for f in singles["thermal_fade"].values() if key in f.params]
+    predicted = -float(np.mean(pred)) if pred else float("nan")
+    se = sig.get("slope_se", float("nan"))
+    z_rule = (sig["slope"] - predicted) / se if np.isfinite(se) and se > 0 else float("nan")
+    confirmed = bool(th["signature_passed"])
+    ruled_out = bool(np.isfinite(z_rule) and z_rule >= cfg["signature_z"])
+    sig["predicted_slope"] = predicted
+    sig["z_ruled_out"] = float(z_rule)
+    th["thermal_confirmed"], th["thermal_ruled_out"] = confirmed, ruled_out
+    if not (th["gain"]["significant"] and mem["gain"]["significant"]):
+        return []
+    if confirmed:
+        return []
+    if ruled_out:
+        return []
+    mem["eligible"] = False
+    th["eligible"] = False
+    return [
+        {
+            "cause": "thermal_fade / friction_memory",
+            "reason": "both extensions reduce the held-out error, and the drift of mu at constant "
+            "speed can neither confirm nor rule out thermal fade: not separable with these runs",
+            "separating_test": CAUSES["thermal_fade"].separating_test
+            + "; "
+            + CAUSES["friction_memory"].separating_test,
+        }
+    ]
+
+
 def diagnose_friction(
     conds: Mapping[float, Sequence[Condition]],
     starts: Mapping[float, Mapping[str, float]],
@@ -117,6 +160,7 @@ def diagnose_friction(
             "eligible": bool(gain["significant"] and sig_ok),
             "params": {f"{t:g}": f.params for t, f in fits.items()},
         }
+    ambiguous = _separate_thermal_memory(table, singles, cfg)
     order = sorted(
         (n for n in FRICTION_CAUSES if table[n]["eligible"]),
         key=lambda n: -table[n]["gain"]["relative_reduction"],
@@ -125,14 +169,23 @@ def diagnose_friction(
     current = base
     current_err = base_err
     added: dict[str, dict] = {}
+    # an unresolved look-alike pair is not named, but its better member stays in the model, so
+    # that no other cause is named for the residual that pair explains
+    silent: list[str] = []
+    if ambiguous:
+        best = max(("thermal_fade", "friction_memory"), key=lambda n: table[n]["gain"]["relative_reduction"])
+        silent = [best]
+        current = singles[best]
+        current_err = _errors(current, conds, cfg["level_adjusted"])
     for name in order:
-        if not selected:
+        if not selected and not silent:
             selected.append(name)
             current = singles[name]
             current_err = _errors(current, conds, cfg["level_adjusted"])
             added[name] = table[name]["gain"]
             continue
-        trial = _fit_all((*selected, name), conds, {t: current[t].params for t in conds}, use_temp)
+        terms = (*silent, *selected, name)
+        trial = _fit_all(terms, conds, {t: current[t].params for t in conds}, use_temp)
         trial_err = _errors(trial, conds, cfg["level_adjusted"])
         g = _gain(current_err, trial_err, cfg, "+".join((*selected, name)))
         table[name]["gain_over_named"] = g
@@ -169,9 +222,12 @@ def diagnose_friction(
             "separating_test": CAUSES[n].separating_test,
         }
         for n in FRICTION_CAUSES
-        if table[n]["gain"]["significant"] and not table[n]["eligible"]
+        if table[n]["gain"]["significant"]
+        and not table[n]["eligible"]
+        and not (ambiguous and n in ("thermal_fade", "friction_memory"))
     ]
     combined = None
+    lookalikes += ambiguous
     if selected:
         combined = _gain(base_err, current_err, cfg, "combined-friction")
     return {

@@ -152,6 +152,7 @@ class ThermalFade(Cause):
                 else "relative drift of mu at constant speed against dissipated energy (drag runs)"
             ),
             "slope": mean,
+            "slope_se": float(abs(mean / z)) if np.isfinite(z) and z != 0 else float("nan"),
             "slope_units": "K-1" if use_temp else "kJ-1",
             "z": -z if np.isfinite(z) else z,
             "runs": n,
