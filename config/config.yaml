@@ -50,8 +50,8 @@ campaigns:
 
   # demo_discrepancy: the paper's rig with two hidden effects, one friction-law effect and one
   # vibration effect, so that the report shows the whole discrepancy chain (docs/diagnosis.md):
-  # baseline error, named causes, extensions and held-out gains. Small: 5 kHz, 6 stops and 4 drag
-  # runs per temperature; other rig keys take the schema defaults (= campaign paper).
+  # baseline error, named causes, extensions and held-out gains. Small: 5 kHz, 6 stops and 2 x 2
+  # drag runs (10 and 40 km/h) per temperature; other rig keys take the schema defaults (= campaign paper).
   demo_discrepancy:
     source: synthetic
     seed: 20261214
@@ -66,7 +66,7 @@ campaigns:
       - ambient: -20
         friction: {mu_s: 0.8367, mu_k: 0.4223, alpha: 2.1402, beta: 2.3361}
     stops: {runs: 6, speed: 70, normal_force: 500}
-    drags: {runs: 4, speeds: [10], duration: 3.0, normal_force: 500}
+    drags: {runs: 2, speeds: [10, 40], duration: 3.0, normal_force: 500}
 
 # ----------------------------------------------------------------- preprocess
 preprocess:
