@@ -342,9 +342,11 @@ def stiffness_analysis(
     if len(temps) < 2:
         return {"testable": False, "z": float("nan")}
     f_ref = reference_mode(by_t[max(temps)], cfg, lines)
+    by_condition: dict[str, float] = {}
     for t, cs in by_t.items():
         for c in cs:
             fd = dominant_frequencies(c, cfg, lines, f_ref)
+            by_condition[f"{t:g}/{c.name}"] = float(np.median(fd))
             fit_f.setdefault(t, []).extend(fd[~c.heldout].tolist())
             held.extend((t, x) for x in fd[c.heldout])
     if len(temps) < 2 or not held:
@@ -374,6 +376,7 @@ def stiffness_analysis(
         "testable": True,
         "z": float(z),
         "reference_mode_hz": f_ref,
+        "mode_frequency_by_condition_hz": by_condition,
         "dominant_frequency_hz": {f"{t:g}": mean[t] for t in temps},
         "frequency_shift_hz": df,
         "stiffness_ratio": float((mean[cold] / mean[warm]) ** 2),
