@@ -21,6 +21,10 @@ include: "workflow/rules/diagnose.smk"
 include: "workflow/rules/report.smk"
 
 
+onstart:
+    remove_stale_temporaries("results")
+
+
 rule all:
     default_target: True
     input:

@@ -107,3 +107,21 @@ def write_text(path: str | os.PathLike[str], text: str) -> None:
     """Write text atomically."""
     with atomic_path(path) as tmp:
         tmp.write_text(text)
+
+
+def remove_stale_temporaries(root: str | os.PathLike[str]) -> list[Path]:
+    """Delete temporary files of :func:`atomic_path` left under ``root`` by a killed run.
+
+    A SIGKILL between ``mkstemp`` and the rename leaves ``.<stem>.<random>.tmp<suffix>``
+    behind (never under the final name). The workflow calls this when it starts,
+    while no job of it is running.
+    """
+    removed = []
+    base = Path(root)
+    if not base.is_dir():
+        return removed
+    for p in base.rglob(".*.tmp*"):
+        if p.is_file():
+            p.unlink()
+            removed.append(p)
+    return removed

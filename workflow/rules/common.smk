@@ -3,10 +3,14 @@
 import math
 from pathlib import Path
 
+import numpy as np
+
 from snakemake.exceptions import WorkflowError
 from snakemake.utils import validate
 
 from brakefiv.config import explain_validation_error, find_validation_error
+from brakefiv.errors import ConfigError
+from brakefiv.io import remove_stale_temporaries
 
 try:
     validate(config, "../schemas/config.schema.yaml")
@@ -14,7 +18,7 @@ except WorkflowError as err:
     _verr = find_validation_error(err)
     if _verr is None:
         raise
-    raise WorkflowError(explain_validation_error(_verr)) from None
+    raise ConfigError(explain_validation_error(_verr)) from None
 
 REPO = Path(workflow.basedir)
 PKG = REPO / "src" / "brakefiv"
@@ -31,9 +35,11 @@ wildcard_constraints:
 
 
 def fmt(x):
-    """Number -> wildcard string: 20 -> '20', -20.0 -> '-20', 12.5 -> '12.5'."""
+    """Number -> wildcard string: 20 -> '20', -20.0 -> '-20', 12.5 -> '12.5', 1e-7 -> '0.0000001'."""
     x = float(x)
-    return str(int(x)) if x.is_integer() else repr(x)
+    if x.is_integer():
+        return str(int(x))
+    return np.format_float_positional(x, trim="-")
 
 
 def pkg(*modules):
@@ -294,7 +300,7 @@ def sim_stop_condition(wildcards):
 def sim_friction_all(wildcards):
     return [
         SIM_FRICTION.format(campaign=wildcards.campaign, temp=t)
-        for t in temperatures(wildcards.campaign)
+        for t in sim_stop_temps(wildcards.campaign)
     ]
 
 
@@ -302,7 +308,7 @@ def sim_const_all(speed):
     def fn(wildcards):
         return [
             SIM_CONST.format(campaign=wildcards.campaign, temp=t, speed=speed)
-            for t in temperatures(wildcards.campaign)
+            for t in sim_stop_temps(wildcards.campaign)
         ]
 
     return fn
@@ -347,7 +353,7 @@ def _simulate_targets():
     """Every campaign has identification inputs (one params.json per temperature)."""
     out = []
     for c in CAMPAIGNS:
-        if not temperatures(c):
+        if not sim_stop_temps(c):
             continue
         names = [n for n in SIM_FIGURES if n != "paperA_fig11" or sim_stop_temps(c)]
         out += [SIM_FIG.format(campaign=c, name=n) for n in names]

@@ -67,7 +67,7 @@ rule simulate_campaign:
         cfg=sim_cfg(
             "train", "numerics", "constant", "sweep", "stability", "bifurcation"
         ),
-        temps=lambda wc: temperatures(wc.campaign),
+        temps=lambda wc: sim_stop_temps(wc.campaign),
         kind="{kind}",
         campaign="{campaign}",
     script:
@@ -96,7 +96,7 @@ for _name, _fig in SIM_FIGURES.items():
         params:
             cfg=sim_cfg("train", "constant"),
             figure=_fig,
-            temps=lambda wc: temperatures(wc.campaign),
+            temps=lambda wc: sim_stop_temps(wc.campaign),
         script:
             "../scripts/simulate_figure.py"
 
@@ -125,7 +125,7 @@ rule simulate_claims:
         runtime=5,
     params:
         cfg=sim_cfg("constant", "claims"),
-        temps=lambda wc: temperatures(wc.campaign),
+        temps=lambda wc: sim_stop_temps(wc.campaign),
         stop_temps=lambda wc: sim_stop_temps(wc.campaign),
     script:
         "../scripts/simulate_claims.py"
