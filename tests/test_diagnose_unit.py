@@ -2,8 +2,6 @@
 
 from __future__ import annotations
 
-import json
-
 import numpy as np
 import pytest
 
@@ -52,6 +50,40 @@ CFG = {
         "runout_min_amplitude": 0.005,
         "dominant_min_frequency": 100.0,
         "dominant_max_frequency": 5000.0,
+    },
+}
+
+
+#: the output schema of issue 6 (docs/diagnosis.md), as JSON schema
+OUTPUT_SCHEMA = {
+    "type": "object",
+    "required": ["format", "campaign", "findings"],
+    "properties": {
+        "format": {"const": "brakefiv-diagnosis/1"},
+        "campaign": {"type": "string"},
+        "findings": {
+            "type": "array",
+            "items": {
+                "type": "object",
+                "required": ["cause", "ambient_temperature", "estimate", "gain", "evidence"],
+                "properties": {
+                    "cause": {"enum": list(VOCABULARY)},
+                    "ambient_temperature": {"type": ["number", "null"]},
+                    "estimate": {"type": "object", "additionalProperties": {"type": ["number", "integer"]}},
+                    "gain": {
+                        "type": "object",
+                        "required": ["metric", "baseline", "extended", "relative_reduction"],
+                        "properties": {
+                            "metric": {"type": "string"},
+                            "baseline": {"type": "number"},
+                            "extended": {"type": "number"},
+                            "relative_reduction": {"type": "number", "minimum": 0, "maximum": 1},
+                        },
+                    },
+                    "evidence": {"type": "object"},
+                },
+            },
+        },
     },
 }
 
@@ -170,7 +202,12 @@ def test_synthetic_campaign_names_hidden_cause(tmp_path, effects, expected):
     for f in doc["findings"]:
         assert 0 < f["gain"]["relative_reduction"] <= 1
         assert f["gain"]["extended"] < f["gain"]["baseline"]
-    json.dumps(doc, default=float)  # serialisable
+    import jsonschema
+
+    from brakefiv.io import read_json
+
+    write_json(tmp_path / "diagnosis.json", doc)
+    jsonschema.validate(read_json(tmp_path / "diagnosis.json"), OUTPUT_SCHEMA)
     assert "Discrepancy analysis" in md
     assert "mu_v_residual_mean" in resid
     est = {f["cause"]: f["estimate"] for f in doc["findings"]}
