@@ -664,12 +664,6 @@ def test_drag_only_files_campaign_does_not_block_the_default_build(tmp_path: Pat
 
 
 @pytest.mark.workflow
-@pytest.mark.xfail(
-    strict=True,
-    reason="known gap (reported to the lead): common.smk fmt() writes 1e-07 as '1e-07', which the "
-    "temp/speed wildcard patterns reject (MissingRuleException), so a rig file with such an "
-    "ambient_temperature or nominal_speed blocks the default build",
-)
 def test_tiny_attribute_values_give_buildable_paths(tmp_path: Path) -> None:
     runs = []
     for r in (1, 2):
