@@ -111,8 +111,10 @@ def test_changing_seed_count_plans_only_identify_reruns(built: Path, tmp_path: P
         line = line.strip()
         if line.startswith("rule ") or line.startswith("localrule "):
             planned.add(line.split()[1].rstrip(":"))
-    assert {"identify_seed", "identify_summary"} <= planned
-    # one new seed job only; the per-run identifications are unaffected by the seed count
+    # one new seed job and the summary; the other seeds, the per-run identifications, DE and the
+    # comparison do not depend on the seed count
+    assert planned == {"identify_seed", "identify_summary"}, planned
+    assert proc.stdout.count("rule identify_seed:") == 1
     assert f"seed{conf['identify']['seeds']}.json" in proc.stdout
     assert not {r for r in planned if r.startswith(("rig_", "preprocess_"))}, planned
 

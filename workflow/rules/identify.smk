@@ -36,6 +36,10 @@ ID_STOP = lambda c, t: PRE_COND.format(
 )
 ID_STOP_RUNS = lambda c, t: condition_runs(c, t, "stop", stop_speed(c, t))
 ID_SEEDS = list(range(1, config["identify"]["seeds"] + 1))
+# the part of the identify section a job uses: editing e.g. the seed count or the
+# bootstrap size reruns only the jobs that depend on it
+ID_CFG = lambda *keys: {k: config["identify"][k] for k in keys}
+ID_FIT_KEYS = ("seed", "model", "velocity", "ga", "bounds")
 
 
 rule identify_seed:
@@ -51,7 +55,7 @@ rule identify_seed:
         mem_mb=500,
         runtime=10,
     params:
-        settings=config["identify"],
+        settings=ID_CFG(*ID_FIT_KEYS),
     script:
         "../scripts/identify_seed.py"
 
@@ -69,7 +73,7 @@ rule identify_run:
         mem_mb=500,
         runtime=10,
     params:
-        settings=config["identify"],
+        settings=ID_CFG(*ID_FIT_KEYS),
     script:
         "../scripts/identify_run.py"
 
@@ -87,7 +91,7 @@ rule identify_de:
         mem_mb=500,
         runtime=10,
     params:
-        settings=config["identify"],
+        settings=ID_CFG("seed", "model", "velocity", "bounds", "de"),
     script:
         "../scripts/identify_de.py"
 
@@ -105,7 +109,7 @@ rule identify_compare:
         mem_mb=500,
         runtime=20,
     params:
-        settings=config["identify"],
+        settings=ID_CFG("seed", "velocity", "bounds", "compare"),
     script:
         "../scripts/identify_compare.py"
 
@@ -134,7 +138,7 @@ rule identify_summary:
         mem_mb=1000,
         runtime=20,
     params:
-        settings=config["identify"],
+        settings=ID_CFG(*ID_FIT_KEYS, "uncertainty", "identifiability"),
     script:
         "../scripts/identify_summary.py"
 
@@ -232,7 +236,7 @@ rule identify_fig8:
         runtime=5,
     params:
         temps=lambda wc: ID_TEMPS(wc.campaign),
-        settings=config["identify"],
+        settings=ID_CFG("velocity"),
     script:
         "../scripts/identify_fig8.py"
 
