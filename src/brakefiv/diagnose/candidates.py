@@ -195,12 +195,15 @@ class FrictionMemory(Cause):
                         - stribeck(v - h, **{k: p[k] for k in ("mu_k", "mu_s", "alpha", "beta")})
                     ) / (2 * h)
                     d = c.mu[i, m] - pred[i, m]
-                    vals.append(float(np.mean(d)) * float(np.sign(-slope) or 1.0))
-                    ses.append(float(np.std(d, ddof=1) / np.sqrt(m.sum())))
+                    # matched filter: a lag offsets the steady level by ~ tau |dv/dt| (-dS/dv), so
+                    # each run's offset is divided by -dS/dv (runs where the curve is flat weigh little)
+                    x = -slope if abs(slope) > 1e-6 else 1e-6
+                    vals.append(float(np.mean(d)) / x)
+                    ses.append(float(np.std(d, ddof=1) / np.sqrt(m.sum())) / abs(x))
         mean, z, n = across_run_z(vals, ses)
         return {
-            "test": "drag-run mu against the Stribeck curve of the stops alone (signed by -dS/dv)",
-            "mean_offset": mean,
+            "test": "drag-run mu against the Stribeck curve of the stops alone, per unit of -dS/dv",
+            "offset_per_slope_m_s": mean,
             "z": z,
             "runs": n,
             "testable": n >= 2,
