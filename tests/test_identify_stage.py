@@ -105,6 +105,7 @@ def test_stage_jobs_and_params_contract(tmp_path, cfg):
     assert params["model"] == "stribeck"
     assert params["velocity"] == "sliding speed at the friction radius, m/s"
     assert set(params["params"]) == {"mu_s", "mu_k", "alpha", "beta"}
+    assert params["units"] == {"mu_k": "1", "mu_s": "1", "alpha": "s m-1", "beta": "s m-1"}
     assert params["params"]["mu_k"] == pytest.approx(0.4012, abs=0.01)
     assert params["params"]["mu_s"] == pytest.approx(0.8965, rel=0.05)
     sp = summary["seed_spread"]["params"]["mu_k"]

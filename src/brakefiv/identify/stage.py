@@ -313,6 +313,7 @@ def summary_job(
         "model": model.name,
         "params": res["refined"]["params"],
         "velocity": VELOCITY,
+        "units": dict(zip(model.params, model.units, strict=True)),
         "estimate": "least-squares refinement of the best of the seed-spread GA runs on the pooled mu-v data",
         "se": res["refined"]["se"],
         "ga_best": model.as_dict(x_best),
