@@ -36,7 +36,7 @@ rule scorecard:
     localrule: True
     params:
         campaign=config["report"]["scorecard_campaign"],
-        resources=str(REPO / "resources"),
+        resources=lambda w, input: str(Path(input.resources[0]).parent),
         stop_files=scorecard_stop_files(),
     threads: 1
     resources:
