@@ -34,13 +34,13 @@ rule scorecard:
     log:
         "results/logs/scorecard.log",
     localrule: True
-    params:
-        campaign=config["report"]["scorecard_campaign"],
-        resources=lambda w, input: str(Path(input.resources[0]).parent),
-        stop_files=scorecard_stop_files(),
     threads: 1
     resources:
         mem_mb=500,
         runtime=5,
+    params:
+        campaign=config["report"]["scorecard_campaign"],
+        resources=lambda w, input: str(Path(input.resources[0]).parent),
+        stop_files=scorecard_stop_files(),
     script:
         "../scripts/report_scorecard.py"
