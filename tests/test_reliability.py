@@ -59,6 +59,9 @@ def interrupted_then_resumed(tmp_path_factory: pytest.TempPathFactory) -> Path:
     if proc.poll() is None:
         os.killpg(proc.pid, signal.SIGKILL)
     proc.wait()
+    # SIGKILL leaves Snakemake's directory lock behind (it cannot tell the process died):
+    # release it, then resume.
+    run_snakemake(wd, "--unlock")
     run_snakemake(wd, "--rerun-incomplete", cores=1)
     return wd
 
