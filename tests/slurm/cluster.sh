@@ -128,6 +128,17 @@ slurm_start() {
     [ "$state" = idle ] || [ "$state" = mixed ] || [ "$state" = allocated ] \
         || slurm_die "node $SLURM_NODE not idle after 60 s (state '${state}'); see /var/log/slurm/*.log"
     slurm_log "node $SLURM_NODE is $state"
+    # A slurmctld started here restores the jobs of earlier runs from its state
+    # directory; unfinished ones (an interrupted run) would hold the node.
+    if [[ " ${SLURM_STARTED[*]} " == *" slurmctld:"* ]]; then
+        local stale
+        stale="$(squeue -h -t PENDING,RUNNING,SUSPENDED -o '%i' | tr '\n' ' ')"
+        if [ -n "${stale// /}" ]; then
+            slurm_log "cancelling unfinished jobs of earlier runs: $stale"
+            # shellcheck disable=SC2086
+            scancel $stale || true
+        fi
+    fi
 }
 
 # Submit a trivial batch job and wait for it to complete.
