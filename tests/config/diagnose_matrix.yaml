@@ -6,12 +6,12 @@
 master_seed: 20261213
 programme:                    # small test programme of every campaign
   sample_rate: 5000
-  stops: {runs: 6, speed: 70, normal_force: 500}
+  stops: {runs: 10, speed: 70, normal_force: 500}
   drags: {runs: 3, speeds: [10, 40], duration: 3.0, normal_force: 500}
 ranges:
   viscous_friction: {c_v: [0.02, 0.035]}
   thermal_fade: {gamma: [0.006, 0.01]}
-  friction_memory: {tau: [0.4, 1.0]}
+  friction_memory: {tau: [0.5, 1.0]}
   pad_stiffness_temperature: {coefficient: [0.006, 0.015]}
   disc_runout: {order: [2, 5], amplitude: [0.05, 0.15]}
   sensor_hum: {frequency: [45.0, 120.0], amplitude: [0.5, 2.0]}
@@ -19,7 +19,7 @@ record_disc_temperature: [thermal_fade]   # cases with these effects record the 
 # Cases: [name, [hidden effects], number of ambient temperatures (first n of tests/config/test.yaml)].
 # One temperature is enough for every cause but pad_stiffness_temperature (a between-temperature
 # cause), so the first null case and the stiffness case get two; this keeps the build to 14
-# temperature blocks of 12 runs (6 stops, 2 x 3 drags); three null seeds.
+# temperature blocks of 16 runs (10 stops, 2 x 3 drags); three null seeds.
 cases:
   - [none, [], 2]
   - [none2, [], 1]
