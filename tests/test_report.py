@@ -8,7 +8,7 @@ from pathlib import Path
 import pandas as pd
 import pytest
 
-from brakefiv.report.scorecard import STATUSES
+from brakefiv.report.scorecard import STATUSES, STRIBECK_PARAMETERS
 
 PAPER_A_ITEMS = [f"Fig. {i}" for i in range(1, 16)] + ["Table 1"]
 PAPER_B_ITEMS = [f"Fig. {i}" for i in range(1, 12)] + [f"Table {i}" for i in range(1, 8)]
@@ -37,7 +37,7 @@ def test_no_row_is_missing_and_statuses_are_known(card: pd.DataFrame) -> None:
 def test_table1_numbers_are_read_from_the_identification_table(built: Path, card: pd.DataFrame) -> None:
     t1 = pd.read_csv(built / "results" / "test" / "tables" / "paperA_table1.csv")
     rows = card[card["item"].str.startswith("Table 1 ")]
-    assert len(rows) == len(t1[~t1["parameter"].isin(["e_pct", "r2_pct"])])
+    assert len(rows) == len(t1[t1["parameter"].isin(STRIBECK_PARAMETERS)]) == 8
     for _, r in rows.iterrows():
         param, temp = r["item"].removeprefix("Table 1 ").split(" (")
         temp = temp.removesuffix(" degC)")

@@ -30,6 +30,9 @@ import numpy as np
 import pandas as pd
 import xarray as xr
 
+#: the parameters of paper A Table 1 (eq. 1)
+STRIBECK_PARAMETERS = ("mu_s", "mu_k", "alpha", "beta")
+
 STATUSES = ("reproduced", "differs", "cannot be reproduced", "input", "missing")
 
 
@@ -214,7 +217,7 @@ def _a_table1(src: Sources) -> list[Row]:
     out = _rel(src, src.camp / "tables" / "paperA_table1.csv")
     t1 = _table1(src)
     rows = []
-    for _, r in t1[~t1["parameter"].isin(["e_pct", "r2_pct"])].iterrows():
+    for _, r in t1[t1["parameter"].isin(STRIBECK_PARAMETERS)].iterrows():
         paper, ours = float(r["paper"]), float(r["ours"])
         spread = float(r.get("run_std", float("nan")))
         tol = max(2.0 * spread if math.isfinite(spread) else 0.0, 0.05 * abs(paper))
