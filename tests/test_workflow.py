@@ -5,7 +5,6 @@ from __future__ import annotations
 import collections
 import os
 import re
-import time
 from pathlib import Path
 
 import pytest
@@ -115,16 +114,19 @@ def test_up_to_date_build_plans_nothing(built: Path) -> None:
 
 @pytest.mark.parametrize(
     ("module", "rule"),
-    [("preprocess/__init__.py", "preprocess_run"), ("report/manifest.py", "manifest")],
+    [("preprocess/signals.py", "preprocess_run"), ("report/manifest.py", "manifest")],
 )
 def test_editing_a_package_module_reruns_its_rules(built: Path, module: str, rule: str) -> None:
+    """An edit (new content, not only a new mtime: Snakemake compares input checksums)
+    of a module a rule declares as input plans that rule again."""
     path = REPO / "src" / "brakefiv" / module
+    original = path.read_bytes()
     st = path.stat()
     try:
-        future = time.time() + 3600
-        os.utime(path, (future, future))
+        path.write_bytes(original + b"\n# edited by test_editing_a_package_module_reruns_its_rules\n")
         proc = run_snakemake(built, "-n")
     finally:
+        path.write_bytes(original)
         os.utime(path, ns=(st.st_atime_ns, st.st_mtime_ns))
     rules = {r for r, _ in planned_jobs(proc.stdout)}
     assert rule in rules, proc.stdout[-3000:]
