@@ -50,17 +50,24 @@ else:
       description: "switchable effects [{name: ..., <params>}] (docs/virtual-rig.md); empty = none"
       items:
         type: object
+        description: "one effect: its name and its parameters"
         required: [name]
         properties:
           name:
             enum: [viscous_friction, thermal_fade, friction_memory, pad_stiffness_temperature,
                    disc_runout, sensor_hum]
-        additionalProperties: {type: number}
+            description: "effect from the catalogue of src/brakefiv/rig/effects.py (each name at most once)"
+        additionalProperties:
+          type: number
+          description: "effect parameter, e.g. c_v [s/m]; names, units, defaults and ranges per effect in
+            docs/virtual-rig.md (effects catalogue); unknown names or out-of-range values raise ConfigError"
     temperatures:
       type: array
       minItems: 1
+      description: "test temperatures, one entry per ambient temperature with its ground-truth friction law"
       items:
         type: object
+        description: "one test temperature"
         additionalProperties: false
         required: [ambient, friction]
         properties:
@@ -71,13 +78,14 @@ else:
             additionalProperties: false
             required: [mu_s, mu_k, alpha, beta]
             properties:
-              mu_s: {type: number, exclusiveMinimum: 0, maximum: 2}
-              mu_k: {type: number, exclusiveMinimum: 0, maximum: 2}
+              mu_s: {type: number, exclusiveMinimum: 0, maximum: 2, description: "static friction coefficient [1]"}
+              mu_k: {type: number, exclusiveMinimum: 0, maximum: 2, description: "kinetic friction coefficient [1]"}
               alpha: {type: number, minimum: 0, maximum: 100, description: "decay factor [s/m]"}
               beta: {type: number, exclusiveMinimum: 0, maximum: 1000, description: "smoothing factor [s/m]"}
     stops:
       type: object
       additionalProperties: false
+      description: "stop (deceleration) runs: the flywheel is braked from speed until end_speed"
       required: [runs, speed, normal_force]
       properties:
         runs: {type: integer, minimum: 0, description: "stops per temperature"}
@@ -88,6 +96,7 @@ else:
     drags:
       type: object
       additionalProperties: false
+      description: "drag runs: the drive holds the speed constant while the brake is applied"
       required: [runs, speeds, duration, normal_force]
       properties:
         runs: {type: integer, minimum: 0, description: "drag runs per speed and temperature"}
@@ -114,40 +123,49 @@ else:
           type: object
           default: {}
           additionalProperties: false
+          description: "pad tangential mode (pad + holder on its tangential stiffness k_t = m (2 pi f)^2)"
           properties:
             mass: {type: number, exclusiveMinimum: 0, default: 0.5, description: "[kg]"}
             frequency: {type: number, exclusiveMinimum: 0, default: 950, description: "[Hz]"}
-            damping_ratio: {type: number, minimum: 0, maximum: 1, default: 0.05}
+            damping_ratio: {type: number, minimum: 0, maximum: 1, default: 0.05,
+                            description: "modal damping ratio zeta_t [1]; c_t = 2 zeta_t sqrt(k_t m_t)"}
         pad_normal:
           type: object
           default: {}
           additionalProperties: false
+          description: "pad normal mode (contact spring in series with the calliper stiffness)"
           properties:
             mass: {type: number, exclusiveMinimum: 0, default: 0.5, description: "[kg]"}
             frequency: {type: number, exclusiveMinimum: 0, default: 1450, description: "[Hz]"}
-            damping_ratio: {type: number, minimum: 0, maximum: 1, default: 0.03}
+            damping_ratio: {type: number, minimum: 0, maximum: 1, default: 0.03,
+                            description: "modal damping ratio zeta_n [1] on the total normal stiffness"}
             contact_share: {type: number, exclusiveMinimum: 0, maximum: 1, default: 0.85,
                             description: "contact stiffness / total normal stiffness"}
         disc_mode:
           type: object
           default: {}
           additionalProperties: false
+          description: "one out-of-plane disc mode, forced by the pads' normal-force imbalance and friction forces"
           properties:
             mass: {type: number, exclusiveMinimum: 0, default: 3.0, description: "modal mass [kg]"}
             frequency: {type: number, exclusiveMinimum: 0, default: 1750, description: "[Hz]"}
-            damping_ratio: {type: number, minimum: 0, maximum: 1, default: 0.005}
+            damping_ratio: {type: number, minimum: 0, maximum: 1, default: 0.005,
+                            description: "modal damping ratio [1]"}
             friction_coupling: {type: number, minimum: 0, maximum: 1, default: 0.115,
                                 description: "half disc thickness / friction radius"}
         roughness:
           $ref: "#/$defs/track"
+          description: "surface height track s(theta) of each disc face over one revolution"
           default: {rms: 1.5e-7, min_wavelength: 1.0e-4, max_wavelength: 0.05, exponent: -2.0}
         friction_fluctuation:
           $ref: "#/$defs/track"
+          description: "track e(theta) of the relative friction fluctuation of each face over one revolution"
           default: {rms: 0.01, min_wavelength: 5.0e-5, max_wavelength: 0.01, exponent: 0.0}
         thermal:
           type: object
           default: {}
           additionalProperties: false
+          description: "lumped rubbing-track temperature, heated by the friction power, cooled to ambient"
           properties:
             heat_capacity: {type: number, exclusiveMinimum: 0, default: 1500.0, description: "[J/K]"}
             cooling: {type: number, minimum: 0, default: 15.0, description: "[W/K]"}
@@ -155,20 +173,24 @@ else:
       type: object
       default: {}
       additionalProperties: false
+      description: "sensor models: filters, then sampling at sample_rate, then Gaussian white noise"
       properties:
         antialias_cutoff: {type: number, exclusiveMinimum: 0, maximum: 0.5, default: 0.4,
                            description: "anti-alias cutoff / sample_rate"}
-        antialias_order: {type: integer, minimum: 1, maximum: 16, default: 8}
+        antialias_order: {type: integer, minimum: 1, maximum: 16, default: 8,
+                          description: "order of the Butterworth anti-alias filter (accelerometer, microphone)"}
         accelerometer:
           type: object
           default: {}
           additionalProperties: false
+          description: "acc_tangential, acc_normal: pad 0 acceleration"
           properties:
             noise: {type: number, minimum: 0, default: 0.01, description: "rms [m s-2]"}
         microphone:
           type: object
           default: {}
           additionalProperties: false
+          description: "sound_pressure: radiation x disc modal acceleration"
           properties:
             noise: {type: number, minimum: 0, default: 0.0005, description: "rms [Pa]"}
             radiation: {type: number, minimum: 0, default: 0.0019, description: "[Pa per m s-2]"}
@@ -176,6 +198,7 @@ else:
           type: object
           default: {}
           additionalProperties: false
+          description: "torque sensor R (F_0 + F_1), 2nd-order low-pass"
           properties:
             noise: {type: number, minimum: 0, default: 0.5, description: "rms [N m]"}
             bandwidth: {type: number, exclusiveMinimum: 0, default: 200.0, description: "[Hz]"}
@@ -183,6 +206,7 @@ else:
           type: object
           default: {}
           additionalProperties: false
+          description: "force sensor on the pad 0 contact force, 2nd-order low-pass"
           properties:
             noise: {type: number, minimum: 0, default: 1.0, description: "rms [N]"}
             bandwidth: {type: number, exclusiveMinimum: 0, default: 1000.0, description: "[Hz]"}
@@ -190,12 +214,14 @@ else:
           type: object
           default: {}
           additionalProperties: false
+          description: "speed encoder: omega x wheel_radius"
           properties:
             noise: {type: number, minimum: 0, default: 0.01, description: "rms [km/h]"}
         disc_temperature:
           type: object
           default: {}
           additionalProperties: false
+          description: "rubbing-track temperature channel (written only with record_disc_temperature)"
           properties:
             noise: {type: number, minimum: 0, default: 0.1, description: "rms [K]"}
     scatter:

@@ -40,19 +40,24 @@ properties:
       "^(stribeck|stribeck_viscous)$":
         type: object
         additionalProperties: false
+        description: "search box of this model, in its parameter order: mu_k, mu_s, alpha, beta (+ sigma for stribeck_viscous)"
         required: [lower, span]
         properties:
-          lower: {type: array, items: {type: number}, minItems: 4, maxItems: 5}
-          span: {type: array, items: {type: number, exclusiveMinimum: 0}, minItems: 4, maxItems: 5}
+          lower: {type: array, items: {type: number}, minItems: 4, maxItems: 5,
+                  description: "lower bounds L: mu_k [1], mu_s [1], alpha [s/m], beta [s/m] (, sigma [s/m])"}
+          span: {type: array, items: {type: number, exclusiveMinimum: 0}, minItems: 4, maxItems: 5,
+                 description: "spans U in the same order and units as lower; upper bounds = L + U"}
   uncertainty:
     type: object
     additionalProperties: false
+    description: parameter uncertainty of the refined fit, profile likelihood and bootstrap over runs (uncertainty.py)
     properties:
       bootstrap: {type: integer, minimum: 0, description: bootstrap resamples of whole runs (0 = off)}
       profile_steps: {type: integer, minimum: 1, description: maximum profile-likelihood steps per side}
   identifiability:
     type: object
     additionalProperties: false
+    description: thresholds that flag a parameter as not identifiable from the data (identifiability.py)
     properties:
       min_points: {type: integer, minimum: 1, description: points needed below 1/beta and within the decay}
       max_relative_width: {type: number, exclusiveMinimum: 0, description: largest relative 95 % interval width}
@@ -60,6 +65,7 @@ properties:
   compare:
     type: object
     additionalProperties: false
+    description: held-out comparison of the friction models on folds of whole runs (compare.py)
     properties:
       folds: {type: integer, minimum: 2, description: folds of runs for the held-out comparison}
       z: {type: number, minimum: 0, description: standard errors the held-out gain of a richer model must exceed}
@@ -68,21 +74,21 @@ properties:
         description: GA settings of the comparison fits (keys as in ga)
         additionalProperties: false
         properties:
-          population: {type: integer, minimum: 2}
-          generations: {type: integer, minimum: 0}
-          elites: {type: integer, minimum: 0}
-          crossover_rate: {type: number, minimum: 0, maximum: 1}
-          mutation_rate: {type: number, minimum: 0, maximum: 1}
-          stall_generations: {type: integer, minimum: 0}
-          stall_rtol: {type: number, minimum: 0}
+          population: {type: integer, minimum: 2, description: population size N of the comparison GA}
+          generations: {type: integer, minimum: 0, description: maximum number of generations T of the comparison GA}
+          elites: {type: integer, minimum: 0, description: "as ga.elites (unset: 5)"}
+          crossover_rate: {type: number, minimum: 0, maximum: 1, description: "as ga.crossover_rate (unset: 0.8)"}
+          mutation_rate: {type: number, minimum: 0, maximum: 1, description: "as ga.mutation_rate (unset: 0.05)"}
+          stall_generations: {type: integer, minimum: 0, description: "as ga.stall_generations (unset: 200)"}
+          stall_rtol: {type: number, minimum: 0, description: "as ga.stall_rtol (unset: 1e-4)"}
   de:
     type: object
     additionalProperties: false
     description: scipy.optimize.differential_evolution settings of the comparison
     properties:
-      maxiter: {type: integer, minimum: 1}
-      popsize: {type: integer, minimum: 1}
-      tol: {type: number, minimum: 0}
+      maxiter: {type: integer, minimum: 1, description: maximum number of DE generations}
+      popsize: {type: integer, minimum: 1, description: "population size multiplier: popsize x number of parameters individuals"}
+      tol: {type: number, minimum: 0, description: "relative convergence tolerance: stop when std(SSR) <= tol x |mean SSR| of the population"}
   consistency:
     type: object
     additionalProperties: false

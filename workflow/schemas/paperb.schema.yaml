@@ -99,9 +99,11 @@ properties:
         additionalProperties:
           type: object
           additionalProperties: false
+          description: one pad parameter set (variant name -> its reading of Table 6)
           properties:
             description:
               type: string
+              description: free-text note on the variant's reading of Table 6 (documentation only, not used by the code)
             cross_section:
               description: table6 = printed A and I; rectangle = A = b h, I = b h^3/12
               enum: [table6, rectangle]

@@ -61,14 +61,17 @@ properties:
         default: {}
         properties:
           min:
+            description: "lower edge of the first speed bin [km/h]"
             type: number
             minimum: 0
             default: 0
           max:
+            description: "the last speed bin ends at or above this speed [km/h]"
             type: number
             exclusiveMinimum: 0
             default: 75
           width:
+            description: "width of every speed bin [km/h]"
             type: number
             exclusiveMinimum: 0
             default: 2.5

@@ -13,9 +13,9 @@ $defs:
     additionalProperties: false
     required: [start, stop, num]
     properties:
-      start: {type: number}
-      stop: {type: number}
-      num: {type: integer, minimum: 2, maximum: 2000}
+      start: {type: number, description: "first grid value (unit of the grid)"}
+      stop: {type: number, description: "last grid value, included (unit of the grid)"}
+      num: {type: integer, minimum: 2, maximum: 2000, description: "number of equally spaced grid values"}
 properties:
   train:
     description: train configuration (three axle-mounted discs, wheel-rail adhesion)
@@ -39,6 +39,7 @@ properties:
       adhesion:
         type: object
         additionalProperties: false
+        description: "wheel-rail adhesion law mu_a(s) of the slip ratio s, paper A eq. (13)"
         required: [mu_m, s_m, k_mu, branch]
         properties:
           mu_m: {type: number, exclusiveMinimum: 0, maximum: 1, description: "peak adhesion coefficient"}
@@ -64,11 +65,13 @@ properties:
     additionalProperties: false
     required: [rtol, atol, max_step, output_step]
     properties:
-      rtol: {type: number, exclusiveMinimum: 0, maximum: 0.01}
-      atol: {type: number, exclusiveMinimum: 0, maximum: 0.01}
+      rtol: {type: number, exclusiveMinimum: 0, maximum: 0.01, description: "relative tolerance [1]"}
+      atol: {type: number, exclusiveMinimum: 0, maximum: 0.01,
+             description: "absolute tolerance [m/s, rad/s]; x 1e-3 s for the displacement z and twist q [m, rad]"}
       max_step: {type: number, exclusiveMinimum: 0, maximum: 0.01, description: "[s]"}
       output_step: {type: number, exclusiveMinimum: 0, maximum: 0.01, description: "[s]"}
   constant:
+    description: "constant-speed runs of the train configuration (Figs 12-15); perturbation also starts the stop and bifurcation runs"
     type: object
     additionalProperties: false
     required: [high_speed, low_speed, duration, discard, perturbation, stick_tolerance]
@@ -80,6 +83,7 @@ properties:
       perturbation: {type: number, minimum: 0, maximum: 1, description: "[m/s] initial pad velocity offset"}
       stick_tolerance: {type: number, exclusiveMinimum: 0, maximum: 0.5, description: "fraction of v_r0"}
   stop:
+    description: "deceleration (stop) run of the rig configuration from the stop condition's nominal speed (Fig. 11)"
     type: object
     additionalProperties: false
     required: [end_speed, max_duration, output_step]
@@ -88,6 +92,7 @@ properties:
       max_duration: {type: number, exclusiveMinimum: 0, maximum: 600, description: "[s]"}
       output_step: {type: number, exclusiveMinimum: 0, maximum: 0.01, description: "[s]"}
   sweep:
+    description: "ambient-temperature sweep: identified friction parameters interpolated between the identified temperatures"
     type: object
     additionalProperties: false
     required: [start, stop, step, extrapolation, space]
@@ -95,39 +100,45 @@ properties:
       start: {type: number, minimum: -80, maximum: 80, description: "[degC]"}
       stop: {type: number, minimum: -80, maximum: 80, description: "[degC]"}
       step: {type: number, exclusiveMinimum: 0, description: "[degC]"}
-      extrapolation: {enum: [linear, constant]}
+      extrapolation: {enum: [linear, constant],
+                      description: "beyond the identified temperatures (flagged): continue the end segment (linear) or hold the end value (constant)"}
       space:
+        description: "interpolation space per Stribeck parameter: linear (the value) or log (its logarithm, keeps it positive)"
         type: object
         additionalProperties: false
         required: [mu_s, mu_k, alpha, beta]
         properties:
-          mu_s: {enum: [linear, log]}
-          mu_k: {enum: [linear, log]}
-          alpha: {enum: [linear, log]}
-          beta: {enum: [linear, log]}
+          mu_s: {enum: [linear, log], description: "interpolation space of mu_s"}
+          mu_k: {enum: [linear, log], description: "interpolation space of mu_k"}
+          alpha: {enum: [linear, log], description: "interpolation space of alpha"}
+          beta: {enum: [linear, log], description: "interpolation space of beta"}
   stability:
+    description: "linear stability maps of steady sliding (train configuration): speed x temperature, friction slope x pad damping"
     type: object
     additionalProperties: false
     required: [speeds, slopes, dampings, map_speed]
     properties:
-      speeds: {$ref: "#/$defs/grid", description: "[km/h]"}
-      slopes: {$ref: "#/$defs/grid", description: "[s/m]"}
-      dampings: {$ref: "#/$defs/grid", description: "[N s/m]"}
-      map_speed: {type: number, exclusiveMinimum: 0, description: "[km/h]"}
+      speeds: {$ref: "#/$defs/grid", description: "train speed grid of the speed x temperature map [km/h]"}
+      slopes: {$ref: "#/$defs/grid", description: "friction slope d mu/d v_r grid of the slope x damping map [s/m]"}
+      dampings: {$ref: "#/$defs/grid", description: "pad damping c1 grid of the slope x damping map [N s/m]"}
+      map_speed: {type: number, exclusiveMinimum: 0, description: "train speed of the slope x damping map (adhesion damping at the warmest identified temperature) [km/h]"}
   bifurcation:
+    description: "nonlinear constant-speed runs of the train configuration over speed, from a small and a large start, per identified temperature"
     type: object
     additionalProperties: false
     required: [speeds, duration, discard, large_perturbation]
     properties:
-      speeds: {$ref: "#/$defs/grid", description: "[km/h]"}
-      duration: {type: number, exclusiveMinimum: 0, maximum: 60}
-      discard: {type: number, minimum: 0}
+      speeds: {$ref: "#/$defs/grid", description: "train speed grid [km/h]"}
+      duration: {type: number, exclusiveMinimum: 0, maximum: 60, description: "length of each run [s]"}
+      discard: {type: number, minimum: 0, description: "transient dropped before the pad-velocity measures [s]"}
       large_perturbation: {type: number, minimum: 0, maximum: 2, description: "second start, x v_r0 [1]"}
   claims:
+    description: "thresholds of the paper A claims table (tables/paperA_claims.csv)"
     type: object
     additionalProperties: false
     required: [low_speed_threshold, jump_ratio, rmse_threshold]
     properties:
       low_speed_threshold: {type: number, exclusiveMinimum: 0, description: "[km/h]"}
-      jump_ratio: {type: number, exclusiveMinimum: 1}
+      jump_ratio: {type: number, exclusiveMinimum: 1,
+                   description: "\"sudden increase\": low-speed RMS / high-speed RMS must exceed this [1]"}
       rmse_threshold: {type: number, exclusiveMinimum: 0, description: "[%]"}
