@@ -78,6 +78,6 @@ summary="${TEST_SLURM_SUMMARY:-$WORK/summary.json}"
 "$PYTHON" tests/slurm/check_run.py \
     --local "$WORK/local" --local-log "$WORK/local.log" \
     --slurm "$WORK/slurm" --slurm-log "$WORK/slurm.log" \
-    --local-seconds "$(echo "$t1 - $t0" | bc)" --slurm-seconds "$(echo "$t2 - $t1" | bc)" \
+    --local-seconds "$(awk "BEGIN {print $t1 - $t0}")" --slurm-seconds "$(awk "BEGIN {print $t2 - $t1}")" \
     --summary "$summary" \
     || slurm_die "local and SLURM builds disagree (logs in $WORK)"
