@@ -1,11 +1,14 @@
 # brakefiv: friction-induced vibration of brakes, reproduced end to end.
 # Paper A: Wang et al. (2026), Lubricants 14(6) 236. Paper B: Hassan et al. (2016), ARPN JEAS 11(17).
+from pathlib import Path
+
 from snakemake.utils import min_version
 
 min_version("9.0")
 
 
-configfile: "config/config.yaml"
+# absolute, so that --directory elsewhere still finds the default config
+configfile: str(Path(workflow.basedir) / "config" / "config.yaml")
 
 
 report: "workflow/report/workflow.rst"
@@ -19,6 +22,7 @@ include: "workflow/rules/simulate.smk"
 include: "workflow/rules/paperb.smk"
 include: "workflow/rules/diagnose.smk"
 include: "workflow/rules/report.smk"
+include: "workflow/rules/cluster.smk"
 
 
 onstart:
