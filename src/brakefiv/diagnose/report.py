@@ -50,7 +50,9 @@ def load_baseline_params(
     return (None if temp is None else float(temp)), p, ga
 
 
-def load_simulated_rms(path: str | os.PathLike[str], window: float, speed_bins: np.ndarray) -> dict | None:
+def load_simulated_rms(
+    path: str | os.PathLike[str], window: float, speed_bins: np.ndarray, min_frequency: float = 1.0
+) -> dict | None:
     """Baseline simulation of a stop: RMS of the pad tangential acceleration against speed.
 
     Reads ``pad_acceleration`` [m s-2] and a speed variable (``speed`` [km/h]) on ``time``
@@ -66,7 +68,7 @@ def load_simulated_rms(path: str | os.PathLike[str], window: float, speed_bins: 
 
         fs = 1.0 / float(t[1] - t[0])
         f, p = welch(a - a.mean(), fs=fs, nperseg=min(4096, a.size))
-        band = f >= 1.0
+        band = f >= min_frequency
         dom = float(f[band][np.argmax(p[band])])
     if "rms_acc_tangential_sim" in ds and "speed_bin" in ds.coords:
         return {
@@ -155,7 +157,12 @@ def diagnose_campaign(
             entry["mu_v"] = summ
             sim = None
             if temp in simulation_paths:
-                sim = load_simulated_rms(simulation_paths[temp], cfg["rms_window"], stop["speed_bin"].values)
+                sim = load_simulated_rms(
+                    simulation_paths[temp],
+                    cfg["rms_window"],
+                    stop["speed_bin"].values,
+                    cfg["spectral"]["dominant_min_frequency"],
+                )
             vds, vsum = rms_residuals(
                 stop, None if sim is None else sim["speed"], None if sim is None else sim["rms"]
             )
