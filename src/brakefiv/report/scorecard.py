@@ -219,11 +219,15 @@ def _a_table1(src: Sources) -> list[Row]:
     rows = []
     for _, r in t1[t1["parameter"].isin(STRIBECK_PARAMETERS)].iterrows():
         paper, ours = float(r["paper"]), float(r["ours"])
-        spread = float(r.get("run_std", float("nan")))
-        tol = max(2.0 * spread if math.isfinite(spread) else 0.0, 0.05 * abs(paper))
+        # uncertainty of the pooled estimate: bootstrap over test runs (else the per-run spread)
+        spread = float(r.get("bootstrap_std", float("nan")))
+        label = "3 bootstrap s.d."
+        if not math.isfinite(spread):
+            spread, label = float(r.get("run_std", float("nan"))), "3 run s.d."
+        tol = max(3.0 * spread if math.isfinite(spread) else 0.0, 0.02 * abs(paper))
         ident = str(r.get("identifiable", "yes"))
         status = "reproduced" if abs(ours - paper) <= tol else "differs"
-        note = f"tolerance max(2 run s.d., 5 %) = {_fmt(tol, 3)}"
+        note = f"tolerance max({label}, 2 %) = {_fmt(tol, 3)}"
         if ident not in ("yes", "True", "true"):
             status = "differs"
             note += "; flagged not identifiable from the data, so no value is claimed"
@@ -461,9 +465,7 @@ def _b_audit(src: Sources) -> list[Row]:
 
 ITEMS: list[Callable[[Sources], list[Row]]] = [
     _schematic("A", "Fig. 1", "docs/virtual-rig.md", "experimental set-up (schematic)"),
-    _schematic(
-        "A", "Fig. 2", "docs/virtual-rig.md, config/config.yaml (campaigns.paper)", "specimen geometry"
-    ),
+    _schematic("A", "Fig. 2", "docs/virtual-rig.md", "specimen geometry (the rig settings are in config)"),
     _a_fig3,
     _a_fig4,
     _a_fig5,
@@ -490,14 +492,15 @@ ITEMS: list[Callable[[Sources], list[Row]]] = [
     _b_input("Table 5", "paperB_table5.csv", "selected points u"),
     _b_input("Table 6", "paperB_table6.csv", "pad parameters"),
     _b_audit,
-    _b_figure("Fig. 6", "paperB_fig6.png", "schematic; stand-in", schematic=True),
+    _b_figure("Fig. 6", "paperB_fig6.png", "friction-pair modelling (schematic)", schematic=True),
     _b_figure("Fig. 7", "paperB_fig7.png", "closed-loop block diagram (schematic)", schematic=True),
-    _b_figure("Fig. 8", "paperB_fig8.png", "schematic; stand-in", schematic=True),
+    _b_figure("Fig. 8", "paperB_fig8.png", "dynamometer overview (picture)", schematic=True),
     _b_figure("Fig. 9", "paperB_fig9.png", "pad FFT spectra per speed"),
     _b_figure(
         "Fig. 10",
         "paperB_fig10.png",
-        "dynamometer set-up (schematic); the Table 7 experimental lines drawn as a spectrum",
+        "dynamometer spectra, published as a picture only; "
+        "the Table 7 experimental lines drawn as a spectrum",
         schematic=True,
     ),
     _b_table7,
