@@ -23,6 +23,12 @@ except WorkflowError as err:
 REPO = Path(workflow.basedir)
 PKG = REPO / "src" / "brakefiv"
 CAMPAIGNS = config["campaigns"]
+if config["report"]["scorecard_campaign"] not in CAMPAIGNS:
+    raise ConfigError(
+        f"invalid config: key 'report.scorecard_campaign': campaign "
+        f"{config['report']['scorecard_campaign']!r} is not in 'campaigns' "
+        f"({', '.join(CAMPAIGNS)})"
+    )
 
 
 wildcard_constraints:
@@ -359,4 +365,46 @@ def _simulate_targets():
         out += [SIM_FIG.format(campaign=c, name=n) for n in names]
         out.append(f"results/{c}/tables/paperA_claims.csv")
         out.append(f"results/{c}/tables/paperA_claims.md")
+    return out
+
+
+# ---------------------------------------------------------------- diagnose
+DIAGNOSIS = "results/{campaign}/diagnosis"
+DIAGNOSIS_FIGURES = ("residuals_mu_v", "residuals_vibration", "gains")
+
+
+def diagnose_params_files(wildcards):
+    if not config["diagnose"]["baseline_from_identify"]:
+        return []
+    return [
+        f"results/{wildcards.campaign}/identify/T{t}/params.json"
+        for t in sim_stop_temps(wildcards.campaign)
+    ]
+
+
+def diagnose_sim_temperatures(campaign):
+    """Temperatures whose baseline stop simulation (simulate stage, SIM_STOP) is compared."""
+    if not config["diagnose"]["use_simulation"]:
+        return []
+    return [
+        float(t) for t in temperatures(campaign) if stop_speed(campaign, t) is not None
+    ]
+
+
+def diagnose_sim_files(wildcards):
+    return [
+        f"results/{wildcards.campaign}/simulate/T{fmt(t)}/stop.nc"
+        for t in diagnose_sim_temperatures(wildcards.campaign)
+    ]
+
+
+@register_targets
+def _diagnose_targets():
+    out = []
+    for c in CAMPAIGNS:
+        out += [
+            f"results/{c}/diagnosis/diagnosis.json",
+            f"results/{c}/diagnosis/diagnosis.md",
+        ]
+        out += [f"results/{c}/diagnosis/{n}.png" for n in DIAGNOSIS_FIGURES]
     return out

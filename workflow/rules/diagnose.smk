@@ -1,34 +1,6 @@
 # diagnose stage rules (see common.smk for paths and input functions): discrepancy analysis
 # from preprocessed data and baseline outputs only (never truth files or the rig config).
 
-DIAGNOSIS = "results/{campaign}/diagnosis"
-DIAGNOSIS_FIGURES = ("residuals_mu_v", "residuals_vibration", "gains")
-
-
-def diagnose_params_files(wildcards):
-    if not config["diagnose"]["baseline_from_identify"]:
-        return []
-    return [
-        f"results/{wildcards.campaign}/identify/T{t}/params.json"
-        for t in temperatures(wildcards.campaign)
-    ]
-
-
-def diagnose_sim_temperatures(campaign):
-    """Temperatures whose baseline stop simulation (simulate stage, SIM_STOP) is compared."""
-    if not config["diagnose"]["use_simulation"]:
-        return []
-    return [
-        float(t) for t in temperatures(campaign) if stop_speed(campaign, t) is not None
-    ]
-
-
-def diagnose_sim_files(wildcards):
-    return [
-        f"results/{wildcards.campaign}/simulate/T{fmt(t)}/stop.nc"
-        for t in diagnose_sim_temperatures(wildcards.campaign)
-    ]
-
 
 rule diagnose:
     input:
@@ -85,15 +57,3 @@ rule diagnose_figures:
         runtime=5,
     script:
         "../scripts/diagnose_figures.py"
-
-
-@register_targets
-def _diagnose_targets():
-    out = []
-    for c in CAMPAIGNS:
-        out += [
-            f"results/{c}/diagnosis/diagnosis.json",
-            f"results/{c}/diagnosis/diagnosis.md",
-        ]
-        out += [f"results/{c}/diagnosis/{n}.png" for n in DIAGNOSIS_FIGURES]
-    return out
