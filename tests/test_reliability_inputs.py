@@ -652,12 +652,6 @@ def _dry_run_with(tmp_path: Path, runs: list) -> tuple[int, str]:
 
 
 @pytest.mark.workflow
-@pytest.mark.xfail(
-    strict=True,
-    reason="known gap (reported to the lead): a files campaign with drag runs only makes the default "
-    "DAG fail (MissingInputException in identify_seed for preprocessed/T20/stop_vNone.nc, requested "
-    "through the diagnosis targets), which blocks `snakemake` for every campaign",
-)
 def test_drag_only_files_campaign_does_not_block_the_default_build(tmp_path: Path) -> None:
     code, out = _dry_run_with(tmp_path, [valid_run(1), valid_run(2)])
     assert code == 0, out[-3000:]
