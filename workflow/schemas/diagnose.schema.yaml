@@ -67,10 +67,10 @@ properties:
     required: [mu_k, mu_s, alpha, beta]
     description: Stribeck start values (Wang et al. 2026 eq. 1) when baseline_from_identify is false
     properties:
-      mu_k: {type: number, exclusiveMinimum: 0}
-      mu_s: {type: number, exclusiveMinimum: 0}
-      alpha: {type: number, exclusiveMinimum: 0, description: s m-1}
-      beta: {type: number, exclusiveMinimum: 0, description: s m-1}
+      mu_k: {type: number, exclusiveMinimum: 0, description: "start value of the kinetic friction coefficient [1]"}
+      mu_s: {type: number, exclusiveMinimum: 0, description: "start value of the static friction coefficient [1]"}
+      alpha: {type: number, exclusiveMinimum: 0, description: "start value of the decay factor alpha [s m-1]"}
+      beta: {type: number, exclusiveMinimum: 0, description: "start value of the smoothing factor beta [s m-1]"}
   level_adjusted:
     type: boolean
     description: >
