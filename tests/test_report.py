@@ -49,3 +49,21 @@ def test_table1_numbers_are_read_from_the_identification_table(built: Path, card
 def test_markdown_matches_csv(built: Path, card: pd.DataFrame) -> None:
     md = (built / "results" / "REPRODUCTION.md").read_text()
     assert md.count("\n| A |") + md.count("\n| B |") == len(card)
+
+
+def test_snakemake_report_embeds_every_annotated_output(built: Path, tmp_path: Path) -> None:
+    """``snakemake --report`` works on a complete build and carries the captions."""
+    from conftest import run_snakemake
+
+    report = tmp_path / "report.html"
+    run_snakemake(built, "--report", str(report))
+    html = report.read_text(errors="replace")
+    assert report.stat().st_size > 100_000
+    for name in (
+        "paperA_fig3.png",
+        "paperA_fig8.png",
+        "paperA_fig11.png",
+        "paperB_fig9.png",
+        "REPRODUCTION.md",
+    ):
+        assert name in html, name
