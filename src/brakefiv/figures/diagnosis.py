@@ -78,7 +78,7 @@ def gains(doc: Mapping, path: str | os.PathLike[str]) -> None:
     ax.set_yticks(y, names)
     ax.axvline(doc["settings"].get("min_relative_reduction", 0.0), color="k", ls="--", lw=0.8)
     ax.set_xlabel("held-out relative error reduction [1] (95% bootstrap interval)")
-    ax.set_title(f"Candidate causes, campaign {doc['campaign']} (green: named)")
+    ax.set_title(f"Candidate causes, campaign {doc['campaign']}\n(green: named cause)")
     fig.tight_layout()
     save_figure(fig, path)
 
