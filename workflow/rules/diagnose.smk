@@ -20,7 +20,12 @@ rule diagnose:
         ),
     output:
         json=f"{DIAGNOSIS}/diagnosis.json",
-        md=f"{DIAGNOSIS}/diagnosis.md",
+        md=report(
+            f"{DIAGNOSIS}/diagnosis.md",
+            caption="../report/diagnosis_section.rst",
+            category="Discrepancy analysis",
+            subcategory="{campaign}",
+        ),
         residuals=f"{DIAGNOSIS}/residuals.nc",
     log:
         "results/{campaign}/logs/diagnose/diagnose.log",
