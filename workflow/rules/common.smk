@@ -138,6 +138,12 @@ def stop_speed(campaign, temp):
     return None
 
 
+def stop_temperatures(campaign):
+    """Temperatures (wildcard strings) that have a stop condition: what is identified,
+    simulated and compared with the rig's stops."""
+    return [t for t in temperatures(campaign) if stop_speed(campaign, t) is not None]
+
+
 def drag_speeds(campaign, temp):
     return [v for t, m, v, _ in conditions(campaign) if t == temp and m == "drag"]
 
@@ -196,7 +202,7 @@ _TARGETS = []
 
 
 def register_targets(fn):
-    """Stage files register a function () -> list of paths for ``rule all``."""
+    """Register a function () -> list of paths for ``rule all`` (one per stage)."""
     _TARGETS.append(fn)
     return fn
 
@@ -232,8 +238,7 @@ def scorecard_stop_files():
     c = config["report"]["scorecard_campaign"]
     return {
         t: PRE_COND.format(campaign=c, temp=t, mode="stop", speed=stop_speed(c, t))
-        for t in temperatures(c)
-        if stop_speed(c, t) is not None
+        for t in stop_temperatures(c)
     }
 
 
@@ -289,7 +294,7 @@ def sim_cfg(*keys):
 
 def sim_stop_temps(campaign):
     """Temperatures of a campaign that have a stop condition (Fig 11 needs one)."""
-    return [t for t in temperatures(campaign) if stop_speed(campaign, t) is not None]
+    return stop_temperatures(campaign)
 
 
 def sim_stop_condition(wildcards):
@@ -386,9 +391,7 @@ def diagnose_sim_temperatures(campaign):
     """Temperatures whose baseline stop simulation (simulate stage, SIM_STOP) is compared."""
     if not config["diagnose"]["use_simulation"]:
         return []
-    return [
-        float(t) for t in temperatures(campaign) if stop_speed(campaign, t) is not None
-    ]
+    return [float(t) for t in stop_temperatures(campaign)]
 
 
 def diagnose_sim_files(wildcards):

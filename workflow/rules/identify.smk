@@ -30,7 +30,7 @@ ID_FIG_PKG = pkg("figures/identification.py", "figures/style.py", "identify/stag
 
 # helpers as lambdas (rule files hold no function definitions; snakemake --lint)
 # stop temperatures of a campaign, the stop condition file and the stop runs of one
-ID_TEMPS = lambda c: [t for t in temperatures(c) if stop_speed(c, t) is not None]
+ID_TEMPS = stop_temperatures
 ID_STOP = lambda c, t: PRE_COND.format(
     campaign=c, temp=t, mode="stop", speed=stop_speed(c, t)
 )
