@@ -155,21 +155,18 @@ def fig_rms_vs_temperature(sweep: xr.Dataset, speed: float, constant: dict[float
     return fig
 
 
+def _growth_map(ax: Any, x: np.ndarray, y: np.ndarray, growth: np.ndarray) -> Any:
+    """Growth-rate map on a symmetric diverging scale, with the stability boundary (growth 0) in black."""
+    lim = float(np.nanmax(np.abs(growth))) or 1.0
+    im = ax.pcolormesh(x, y, growth, cmap="RdBu_r", vmin=-lim, vmax=lim, shading="nearest")
+    ax.contour(x, y, growth, levels=[0.0], colors="k")
+    return im
+
+
 def fig_stability_map(st: xr.Dataset) -> Any:
     """Largest real eigenvalue part: speed x temperature, and friction slope x damping."""
     fig, axes = plt.subplots(1, 2, figsize=(10, 3.8))
-    g = st["growth_rate"]
-    lim = float(np.nanmax(np.abs(g.values))) or 1.0
-    im = axes[0].pcolormesh(
-        st["temperature"].values,
-        st["speed"].values,
-        g.values,
-        cmap="RdBu_r",
-        vmin=-lim,
-        vmax=lim,
-        shading="nearest",
-    )
-    axes[0].contour(st["temperature"].values, st["speed"].values, g.values, levels=[0.0], colors="k")
+    im = _growth_map(axes[0], st["temperature"].values, st["speed"].values, st["growth_rate"].values)
     ext = st["extrapolated"].values.astype(bool)
     tt = st["temperature"].values
     if ext.any():
@@ -179,18 +176,9 @@ def fig_stability_map(st: xr.Dataset) -> Any:
     axes[0].set_ylabel("train speed [km/h]")
     axes[0].set_title("max Re(lambda) [1/s]; black: stability boundary")
     fig.colorbar(im, ax=axes[0])
-    h = st["growth_rate_slope_damping"]
-    lim2 = float(np.nanmax(np.abs(h.values))) or 1.0
-    im2 = axes[1].pcolormesh(
-        st["damping"].values,
-        st["slope"].values,
-        h.values,
-        cmap="RdBu_r",
-        vmin=-lim2,
-        vmax=lim2,
-        shading="nearest",
+    im2 = _growth_map(
+        axes[1], st["damping"].values, st["slope"].values, st["growth_rate_slope_damping"].values
     )
-    axes[1].contour(st["damping"].values, st["slope"].values, h.values, levels=[0.0], colors="k")
     axes[1].set_xlabel("pad damping c1 [N s m-1]")
     axes[1].set_ylabel("friction slope d mu / d v_r [s m-1]")
     axes[1].set_title(f"at {st.attrs['slope_damping_speed']:g} km/h; max Re(lambda) [1/s]")
