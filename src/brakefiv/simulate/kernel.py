@@ -23,6 +23,16 @@ output times are evaluated from the right-hand side. At constant mean speed (mod
 ``integrate`` evaluates the steady-sliding terms mu(omega0 r), s0 and mu_a(s0) once and
 passes them to ``rhs`` in the ``P_MU0``/``P_S0``/``P_TG0`` slots (``P_CACHED`` = 1); called
 on its own, ``rhs`` computes them.
+
+Optional clamp-force forcing (disc runout as paper B's travelling wave, see
+:mod:`brakefiv.simulate.forcing` and docs/brake-model.md section 8): with
+``p[P_RO_AMP] = A != 0`` the clamp force per face is
+``F_b(t) = F_b (1 + A cos(n theta + phi))``, ``n = p[P_RO_ORDER]``, ``phi = p[P_RO_PHASE]``,
+with the disc angle approximated by the mean rotation ``theta = omega0 t`` (constant mean
+speed, mode 0 only; ``integrate`` and ``rhs`` raise ValueError in mode 1). The pad sees
+``F_b(t) mu(v_r)`` and the disc the fluctuating torque ``-n_f r (F_b(t) mu(v_r) - F_b mu(v_r0))``
+(the mean torque ``n_f r F_b mu(v_r0)`` stays carried by the mean motion). With ``A = 0`` the
+arithmetic is exactly the unforced one (bit-identical results).
 """
 
 from __future__ import annotations
@@ -61,7 +71,10 @@ P_CACHED = 24  # set by integrate (mode 0): 1 when P_MU0 / P_S0 / P_TG0 hold the
 P_MU0 = 25  # cached mu(omega0 r)
 P_S0 = 26  # cached mean slip s0
 P_TG0 = 27  # cached mu_a(s0)
-N_PARAMS = 28
+P_RO_ORDER = 28  # clamp-force forcing: order n (multiples of the rotation frequency) [1]
+P_RO_AMP = 29  # clamp-force forcing: relative amplitude A [1] (0 = off)
+P_RO_PHASE = 30  # clamp-force forcing: phase phi at t = 0 [rad]
+N_PARAMS = 31
 
 NSTATE = 6
 
@@ -104,7 +117,12 @@ def rhs(t, y, p, out):
     nf = p[P_NF]
     vr = (om0 + w1) * r - zd
     mu = _stribeck(vr, p[P_MUS], p[P_MUK], p[P_ALPHA], p[P_BETA])
-    ff = fb * mu
+    forced = p[P_RO_AMP] != 0.0
+    fbt = fb
+    if forced:
+        # clamp force F_b (1 + A cos(n omega0 t + phi)); theta = omega0 t (mean rotation)
+        fbt = fb * (1.0 + p[P_RO_AMP] * math.cos(p[P_RO_ORDER] * om0 * t + p[P_RO_PHASE]))
+    ff = fbt * mu
     c2 = p[P_C2] * (w1 - w2) + p[P_K2] * q
     out[0] = zd
     out[1] = (ff - p[P_C1] * zd - p[P_K1] * y[0]) / p[P_M]
@@ -112,6 +130,8 @@ def rhs(t, y, p, out):
     j1 = p[P_J1]
     j2 = p[P_J2]
     if p[P_MODE] > 0.5:
+        if forced:
+            raise ValueError("clamp-force forcing (P_RO_AMP != 0): constant speed (mode 0) only")
         # free deceleration: omega0 carries the rigid-body rotation exactly
         torque = nf * fb * r * mu
         jt = j1 + j2
@@ -125,7 +145,10 @@ def rhs(t, y, p, out):
         else:
             mu0 = _stribeck(om0 * r, p[P_MUS], p[P_MUK], p[P_ALPHA], p[P_BETA])
         out[5] = 0.0
-        out[3] = (-nf * fb * r * (mu - mu0) - c2) / j1
+        if forced:
+            out[3] = (-nf * r * (fbt * mu - fb * mu0) - c2) / j1
+        else:
+            out[3] = (-nf * fb * r * (mu - mu0) - c2) / j1
         tw = 0.0
         if p[P_ADH] > 0.5 and om0 > 0.0:
             wr = p[P_W] * p[P_R0]
@@ -176,6 +199,8 @@ def integrate(y0, p, t_end, dt_out, rtol, atol, h_max):
     returned arrays are then truncated to the last output time reached.
     """
     n = y0.shape[0]
+    if p[P_MODE] > 0.5 and p[P_RO_AMP] != 0.0:
+        raise ValueError("clamp-force forcing (P_RO_AMP != 0) is only supported at constant speed (mode 0)")
     if p[P_MODE] < 0.5:
         # constant mean speed: the steady-sliding terms are constants of the run
         p = p.copy()

@@ -16,6 +16,13 @@ rigid-body deceleration ``(J1 + J2) omega0' = -n F_b r mu(v_r)`` with the inerti
 load shared exactly between the two fluctuating equations. The rig configuration has
 no wheel-rail contact (``adhesion=False``); during a drag run the rig drive holds the
 flywheel speed (``held=True``).
+
+Optional clamp-force forcing (disc runout, paper B's travelling wave, docs/brake-model.md
+section 8): ``F_b(t) = F_b (1 + A cos(n theta + phi))`` with ``theta = omega0 t`` at constant
+speed, set by :meth:`BrakeModel.with_runout` (``runout_amplitude = 0`` = off, the default)::
+
+    m z'' + c1 z' + k1 z         = F_b(t) mu(v_r)
+    J1 w1' + c2 (w1 - w2) + k2 q = -n r [F_b(t) mu(v_r) - F_b mu(v_r0)]
 """
 
 from __future__ import annotations
@@ -28,10 +35,73 @@ from typing import Any
 import numpy as np
 
 from brakefiv.errors import ConfigError, InputDataError
+from brakefiv.paperb.disc import disc_response
 from brakefiv.simulate import adhesion as adh
 from brakefiv.simulate import kernel as K
 
 G = 9.81  # standard gravity [m s-2]
+
+
+class ForcingError(ConfigError, ValueError):
+    """Invalid clamp-force forcing (runout order, amplitude, phase, or an unsupported run).
+
+    A :class:`~brakefiv.errors.ConfigError` and a ``ValueError``; the message names the
+    parameter and the problem.
+    """
+
+
+def runout_wave(
+    t: float | np.ndarray,
+    order: int,
+    omega0: float,
+    amplitude: float,
+    phase: float,
+    friction_radius: float,
+) -> np.ndarray:
+    """Disc surface wave under the pad, ``a cos(n omega0 t + phi)``, from paper B's eq. 5.
+
+    Reading (Hassan et al. 2016, eqs 1-5): w_d(x, t) = A sin(k x - w2 t) cos(w1 t). A runout or
+    thickness-variation wave of ``n`` nodal diameters is frozen in the disc and convected by
+    the rotation: along the friction circle its wavelength is 2 pi r / n, so k = n / r (eq. 4);
+    it passes a pad at arc position x with the surface speed r omega0, i.e. w2 = k r omega0 =
+    n omega0 (f = n f_rot in place of the EMA frequency f_n); and it has no vibration of its
+    own, so paper B's rotation factor cos(w1 t) is 1 (w1 = 0: the rotation is already in the
+    travelling wave). The pad position x = ((pi/2 - phi) mod 2 pi) / k makes
+    sin(k x - n omega0 t) = cos(n omega0 t + phi). Evaluated with
+    :func:`brakefiv.paperb.disc.disc_response`.
+
+    ``t`` [s]; ``omega0`` [rad/s]; ``amplitude`` in the unit of the wave (m for a height, 1
+    for the relative clamp-force ripple A = k_c a / F_b); ``phase`` [rad];
+    ``friction_radius`` [m]. Returns the wave at ``t`` (same shape as ``t``).
+    """
+    k = order / friction_radius
+    x = ((0.5 * math.pi - phase) % (2.0 * math.pi)) / k
+    tt = np.atleast_1d(np.asarray(t, dtype=float))
+    w = disc_response(
+        x,
+        tt,
+        np.array([amplitude], dtype=float),
+        np.array([k]),
+        np.array([order * omega0 / (2.0 * math.pi)]),
+        0.0,
+    )
+    return w.reshape(np.shape(t))
+
+
+def _check_runout(order: Any, amplitude: Any, phase: Any) -> tuple[int, float, float]:
+    """Validate a clamp-force forcing; raise ForcingError naming the parameter."""
+    for name, v in (("order", order), ("amplitude", amplitude), ("phase", phase)):
+        if isinstance(v, bool) or not isinstance(v, int | float | np.integer | np.floating):
+            raise ForcingError(f"runout {name} must be a number, got {v!r}")
+        if not math.isfinite(float(v)):
+            raise ForcingError(f"runout {name} must be finite, got {v!r}")
+    if float(order) != int(order) or int(order) < 1:
+        raise ForcingError(f"runout order must be an integer >= 1, got {order!r}")
+    if not 0.0 <= float(amplitude) < 1.0:
+        raise ForcingError(
+            f"runout amplitude (relative clamp-force ripple A) must satisfy 0 <= A < 1, got {amplitude!r}"
+        )
+    return int(order), float(amplitude), float(phase)
 
 
 @dataclass(frozen=True)
@@ -91,9 +161,21 @@ class BrakeModel:
     axle_load: float = 0.0  # W [N]
     branch: str = "adhesion"
     held: bool = False
+    runout_order: int = 0  # n: clamp-force forcing at n x rotation frequency (0 with A = 0: off)
+    runout_amplitude: float = 0.0  # A: relative clamp-force ripple, 0 <= A < 1 (0 = off)
+    runout_phase: float = 0.0  # phi [rad]: phase of the forcing at t = 0
 
     def replace(self, **kw: Any) -> BrakeModel:
         return dataclasses.replace(self, **kw)
+
+    def with_runout(self, order: int, amplitude: float, phase: float = 0.0) -> BrakeModel:
+        """Copy with the clamp-force forcing F_b (1 + A cos(n omega0 t + phi)).
+
+        Raises :class:`ForcingError` (a ValueError) for order < 1 or not an integer,
+        amplitude outside [0, 1), or non-finite values.
+        """
+        n, a, ph = _check_runout(order, amplitude, phase)
+        return self.replace(runout_order=n, runout_amplitude=a, runout_phase=ph)
 
     def omega0(self, speed_kmh: float, friction: Friction) -> tuple[float, float, bool]:
         """Mean disc angular velocity [rad/s], mean slip s0 and wheel-slide flag at a speed.
@@ -165,6 +247,16 @@ class BrakeModel:
         p[K.P_MODE] = 1.0 if deceleration else 0.0
         p[K.P_HELD] = 1.0 if (self.held and not deceleration) else 0.0
         p[K.P_OMEND] = omega_end
+        if self.runout_amplitude != 0.0:
+            if deceleration:
+                raise ForcingError(
+                    f"model {self.name!r}: clamp-force (runout) forcing is only supported at constant "
+                    "speed (theta = omega0 t); set runout_amplitude = 0 for a deceleration run"
+                )
+            n, a, ph = _check_runout(self.runout_order, self.runout_amplitude, self.runout_phase)
+            p[K.P_RO_ORDER] = n
+            p[K.P_RO_AMP] = a
+            p[K.P_RO_PHASE] = ph
         return p
 
     def equilibrium(self, speed_kmh: float, friction: Friction) -> np.ndarray:
@@ -240,13 +332,27 @@ def rig_model(cfg: dict[str, Any], attrs: dict[str, Any], path: str = "<rig>") -
 def rhs_reference(
     t: float, y: np.ndarray, model: BrakeModel, friction: Friction, deceleration: bool = False
 ) -> np.ndarray:
-    """Pure-Python right-hand side of the model equations (readable reference of the kernel)."""
+    """Pure-Python right-hand side of the model equations (readable reference of the kernel).
+
+    With a clamp-force forcing (``model.runout_amplitude`` != 0, constant speed only) the
+    clamp force is ``F_b (1 + w(t))`` with ``w`` paper B's travelling wave
+    (:func:`runout_wave`, amplitude A); a deceleration run with forcing raises ForcingError.
+    """
     z, zd, q, w1, w2, om0 = (float(v) for v in y)
     r, fb, n = model.friction_radius, model.clamp_force, model.faces
     vr = (om0 + w1) * r - zd
     mu = float(friction.mu(vr))
+    forced = model.runout_amplitude != 0.0
+    if forced and deceleration:
+        raise ForcingError(
+            f"model {model.name!r}: clamp-force (runout) forcing is only supported at constant speed"
+        )
+    fbt = fb
+    if forced:
+        wave = runout_wave(float(t), model.runout_order, om0, model.runout_amplitude, model.runout_phase, r)
+        fbt = fb * (1.0 + float(wave))
     coupling = model.torsional_damping * (w1 - w2) + model.torsional_stiffness * q
-    zdd = (fb * mu - model.pad_damping * zd - model.pad_stiffness * z) / model.pad_mass
+    zdd = (fbt * mu - model.pad_damping * zd - model.pad_stiffness * z) / model.pad_mass
     if deceleration:
         torque = n * fb * r * mu
         jt = model.disc_inertia + model.wheel_inertia
@@ -255,7 +361,10 @@ def rhs_reference(
         w2d = (torque * model.wheel_inertia / jt + coupling) / model.wheel_inertia
         return np.array([zd, zdd, w1 - w2, w1d, w2d, om0d])
     mu0 = float(friction.mu(om0 * r))
-    w1d = (-n * fb * r * (mu - mu0) - coupling) / model.disc_inertia
+    if forced:
+        w1d = (-n * r * (fbt * mu - fb * mu0) - coupling) / model.disc_inertia
+    else:
+        w1d = (-n * fb * r * (mu - mu0) - coupling) / model.disc_inertia
     tw = 0.0
     if model.adhesion and om0 > 0:
         s0, _ = model.static_slip(om0, friction)
