@@ -177,4 +177,13 @@ slurm_stop() {
         fi
     done
     SLURM_STARTED=()
+    # A slurm.conf whose slurmctld is down makes every SLURM client call wait for the
+    # controller (scontrol ~9 s), and so every snakemake start: the SLURM executor plugin runs
+    # `scontrol show config` when it is imported. Remove the file this script wrote, unless a
+    # controller it did not start is still running.
+    if [ -f "$SLURM_CONF_PATH" ] && grep -qF "$SLURM_MARKER" "$SLURM_CONF_PATH" \
+        && ! pgrep -x slurmctld >/dev/null 2>&1; then
+        rm -f "$SLURM_CONF_PATH"
+        slurm_log "removed $SLURM_CONF_PATH (written by this script)"
+    fi
 }
