@@ -90,7 +90,14 @@ else:
       properties:
         runs: {type: integer, minimum: 0, description: "stops per temperature"}
         speed: {type: number, exclusiveMinimum: 0, maximum: 400, description: "initial speed [km/h]"}
-        normal_force: {type: number, exclusiveMinimum: 0, description: "clamp force per pad [N]"}
+        normal_force:
+          type: [number, array]
+          exclusiveMinimum: 0
+          minItems: 1
+          items: {type: number, exclusiveMinimum: 0}
+          description: >-
+            clamp force per pad [N]; a list gives stops at several clamp forces, i.e. deceleration
+            rates, that the runs cycle through (run r uses entry (r - 1) mod n)
         end_speed: {type: number, exclusiveMinimum: 0, default: 0.5, description: "record ends below [km/h]"}
         max_duration: {type: number, exclusiveMinimum: 0, default: 60, description: "longest stop [s]"}
     drags:

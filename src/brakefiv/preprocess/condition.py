@@ -130,7 +130,16 @@ def aggregate_runs(runs: Sequence[xr.Dataset], names: Sequence[str], campaign: s
     out = stacked.assign(extra)
     out["stft_acc_tangential"] = stft["stft_acc_tangential"]
     out["stft_acc_tangential"].attrs["long_name"] += f" (representative run {numbers[0]})"
-    out.attrs = {k: runs[0].attrs[k] for k in (*CONDITION_KEYS, "nominal_normal_force", *MUST_AGREE)}
+    # a condition may hold stops at several clamp forces (deceleration rates): every run's
+    # nominal force is kept, and the attribute is their median (the common value when they agree)
+    forces = np.array([float(ds.attrs["nominal_normal_force"]) for ds in runs])
+    out["nominal_normal_force_run"] = xr.DataArray(
+        forces,
+        dims="run",
+        attrs={"units": "N", "long_name": "nominal clamp force per pad of the run"},
+    )
+    out.attrs = {k: runs[0].attrs[k] for k in (*CONDITION_KEYS, *MUST_AGREE)}
+    out.attrs["nominal_normal_force"] = float(np.median(forces))
     out.attrs["campaign"] = campaign
     out.attrs["runs"] = len(runs)
     out.attrs["stft_run"] = numbers[0]

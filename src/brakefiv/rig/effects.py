@@ -156,6 +156,11 @@ class ThermalFade(Effect):
 
     def inject(self, setup: RigSetup) -> None:
         setup.p["gamma"] += self.params["gamma"]
+        # truth in the units of the diagnosis without a disc-temperature channel: fade per
+        # dissipated energy kappa = gamma / C [kJ-1] and the cooling time C / h [s]
+        setup.derived["fade_per_energy_kJ"] = 1e3 * setup.p["gamma"] / setup.p["C_th"]
+        h = setup.p["h_th"]
+        setup.derived["cooling_time_s"] = setup.p["C_th"] / h if h > 0 else None
 
 
 class FrictionMemory(Effect):

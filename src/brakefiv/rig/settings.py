@@ -8,7 +8,21 @@ from typing import Any
 
 from brakefiv.errors import ConfigError
 
-__all__ = ["run_settings"]
+__all__ = ["run_normal_force", "run_settings"]
+
+
+def run_normal_force(test: Mapping[str, Any], run: int) -> float:
+    """Clamp force per pad [N] of run ``run`` (1-based) of a ``stops``/``drags`` block.
+
+    ``normal_force`` is one number, or a list of forces that the runs cycle through (run r
+    uses entry (r - 1) mod n), e.g. stops at two deceleration rates.
+    """
+    f = test["normal_force"]
+    if isinstance(f, (list, tuple)):
+        if not f:
+            raise ConfigError("normal_force: the list of clamp forces is empty")
+        return float(f[(int(run) - 1) % len(f)])
+    return float(f)
 
 
 def run_settings(
@@ -40,4 +54,7 @@ def run_settings(
             raise ConfigError(f"campaign schedules no {mode} at {speed} km/h (configured: {speeds})")
     if run is not None and not 1 <= int(run) <= int(test["runs"]):
         raise ConfigError(f"campaign schedules {test['runs']} {mode} runs, not run {run}")
+    if run is not None:
+        # this run's own clamp force only: editing another entry of a force list does not rerun it
+        test["normal_force"] = run_normal_force(test, int(run))
     return out

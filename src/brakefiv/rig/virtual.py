@@ -27,7 +27,7 @@ from brakefiv.errors import ConfigError
 from brakefiv.rig import kernel
 from brakefiv.rig.effects import RigSetup, build_effects
 from brakefiv.rig.format import FORMAT, LONG_NAMES, OPTIONAL_VARIABLES, VARIABLES
-from brakefiv.rig.settings import run_settings
+from brakefiv.rig.settings import run_normal_force, run_settings
 from brakefiv.seeds import rng as make_rng
 
 __all__ = ["TRUTH_FORMAT", "run_settings", "simulate_run"]
@@ -111,7 +111,7 @@ def simulate_run(
     pads = int(rig["pads"])
     if pads != 2:
         raise ConfigError("rig.pads must be 2 (the virtual rig models two opposed pads)")
-    F_nom = float(test["normal_force"])
+    F_nom = run_normal_force(test, int(run))
 
     # ---- per-run random draws (fixed order: never reorder, it changes every file)
     g = 1.0 + float(scat["friction_run"]) * float(rng.standard_normal())
