@@ -33,7 +33,10 @@ N_TEMPS = {name: n for name, _, n in MATRIX["cases"]}
 TOL = {
     "c_v": 0.3,  # relative
     "gamma": 0.35,  # relative
-    "tau": 0.5,  # relative: tau is weakly identified with one deceleration rate (docs/diagnosis.md)
+    "tau": 0.25,  # relative
+    # relative: fade per dissipated energy without the disc-temperature channel; kappa trades
+    # off against the cooling time tau_thermal in 20 s drags (docs/diagnosis.md: profile)
+    "kappa": 0.6,
     "stiffness_ratio": 0.03,  # relative
     "amplitude": 0.25,  # relative
     "frequency": 1.5,  # Hz
@@ -65,7 +68,7 @@ def matrix_config(path: Path) -> dict:
         c["seed"] = int(rng(SEED, "diagnose-matrix-seed", case).integers(0, 2**31))
         c["effects"] = [_draw(case, e) for e in effects]
         c["temperatures"] = c["temperatures"][: N_TEMPS[case]]
-        c["record_disc_temperature"] = any(e in MATRIX["record_disc_temperature"] for e in effects)
+        c["record_disc_temperature"] = case in MATRIX["record_disc_temperature"]
         campaigns[f"dm_{case}"] = c
     # keep the test config's own campaigns (other stages may refer to them at parse time);
     # only the matrix campaigns are targeted, so they are not built
@@ -103,23 +106,9 @@ def _truth_ratio(work: Path, campaign: str) -> float:
     return ratios[min(ratios)] / ratios[max(ratios)]
 
 
-#: cases at the edge of what the test programme can detect (measured, docs/diagnosis.md): they
-#: run and are reported, and an unexpected pass is not an error
-EDGE = {
-    "memory": "friction memory (tau <= 1 s) with one deceleration rate: the signature passes but the "
-    "held-out gain interval over 5 held-out stops reaches below zero in 3 of 4 measured builds",
-}
-
-
 @pytest.mark.slow
 @pytest.mark.workflow
-@pytest.mark.parametrize(
-    "case",
-    [
-        pytest.param(c, marks=pytest.mark.xfail(reason=EDGE[c], strict=False)) if c in EDGE else c
-        for c in CASES
-    ],
-)
+@pytest.mark.parametrize("case", list(CASES))
 def test_hidden_effects_are_named_estimated_and_gain(matrix_build, case):
     work, cfg = matrix_build
     campaign = f"dm_{case}"
@@ -136,7 +125,11 @@ def test_hidden_effects_are_named_estimated_and_gain(matrix_build, case):
         if cause == "viscous_friction":
             assert est["c_v"] == pytest.approx(p["c_v"], rel=TOL["c_v"])
         elif cause == "thermal_fade":
-            assert est["gamma"] == pytest.approx(p["gamma"], rel=TOL["gamma"])
+            if doc["uses_disc_temperature"]:
+                assert est["gamma"] == pytest.approx(p["gamma"], rel=TOL["gamma"])
+            else:
+                kappa = truth["derived"]["fade_per_energy_kJ"]
+                assert est["kappa"] == pytest.approx(kappa, rel=TOL["kappa"])
         elif cause == "friction_memory":
             assert est["tau"] == pytest.approx(p["tau"], rel=TOL["tau"])
         elif cause == "pad_stiffness_temperature":
@@ -149,6 +142,14 @@ def test_hidden_effects_are_named_estimated_and_gain(matrix_build, case):
         elif cause == "sensor_hum":
             assert est["frequency"] == pytest.approx(p["frequency"], abs=TOL["frequency"])
             assert f["evidence"]["artefact"] is True
+    if len(hidden) >= 2:
+        # the gain of each extension alone and of both together, on every named cause's metric
+        comb = doc["combined"]
+        assert set(comb["causes"]) == set(hidden)
+        assert {c for r in comb["metrics"] for c in r["of"]} == set(hidden)
+        for r in comb["metrics"]:
+            assert r["together"]["relative_reduction"] >= MIN_GAIN
+            assert set(r["alone"]) == set(hidden)
 
 
 def _cases(work: Path, cfg: dict) -> list[tuple[list[str], list[str]]]:
@@ -172,11 +173,8 @@ def test_null_cases_name_nothing_and_report_confusion(matrix_build):
     assert len(nulls) >= 3, "the matrix needs several null seeds"
     assert all(not n for n in nulls), f"false positives on null cases: {nulls}"
     assert set(table["null case"]) == {"nothing"}
-    # no misattribution or extra cause anywhere in the matrix (a miss is allowed only for the
-    # edge cases, which their own test reports)
+    # no miss, misattribution or extra cause anywhere in the matrix
     assert "(not hidden)" not in table
-    edge_causes = {e for c in EDGE for e in CASES[c]}
     for h, row in table.items():
         if h != "null case":
-            allowed = {h, "nothing"} if h in edge_causes else {h}
-            assert set(row) <= allowed, f"{h}: {row}"
+            assert set(row) == {h}, f"{h}: {row}"

@@ -2,8 +2,11 @@
 
 from __future__ import annotations
 
+from pathlib import Path
+
 import numpy as np
 import pytest
+import yaml
 
 from brakefiv.diagnose import FORMAT, VOCABULARY
 from brakefiv.diagnose.friction import (
@@ -20,38 +23,11 @@ from brakefiv.diagnose.synthetic import BASE, make_condition
 from brakefiv.errors import InputDataError
 from brakefiv.io import write_json, write_netcdf
 
-CFG = {
-    "heldout_every": 2,
-    "min_sliding_speed": 0.05,
-    "min_force_fraction": 0.5,
-    "kinetic_speed_factor": 2.0,
-    "drift_skip": 0.2,
-    "signature_z": 3.0,
-    "min_relative_reduction": 0.03,
-    "confidence": 0.95,
-    "bootstrap": 500,
-    "seed": 3,
-    "rms_window": 0.1,
-    "unexplained_db": 1.0,
-    "use_simulation": True,
-    "level_adjusted": True,
-    "baseline_from_identify": True,
-    "baseline_start": {"mu_k": 0.4, "mu_s": 0.8, "alpha": 1.0, "beta": 10.0},
-    "spectral": {
-        "background_bins": 15,
-        "line_db": 10.0,
-        "line_min_frequency": 15.0,
-        "line_max_frequency": 2500.0,
-        "harmonic_tolerance_bins": 0.6,
-        "line_half_width": 12.0,
-        "max_order": 12,
-        "min_window_gain": 0.5,
-        "runout_z": 6.0,
-        "runout_min_amplitude": 0.005,
-        "dominant_min_frequency": 100.0,
-        "dominant_max_frequency": 5000.0,
-    },
-}
+_TEST_CONFIG = yaml.safe_load((Path(__file__).parent / "config" / "test.yaml").read_text())
+#: the diagnose settings of the test config (one source of the numbers), bootstrap kept small
+CFG = {**_TEST_CONFIG["diagnose"], "bootstrap": 500, "seed": 3}
+#: the baseline model's settings (rig parameters, numerics) for the pad-model extension
+MODEL = {k: _TEST_CONFIG["simulate"][k] for k in ("rig", "numerics")}
 
 
 #: the output schema of issue 6 (docs/diagnosis.md), as JSON schema
@@ -88,7 +64,8 @@ OUTPUT_SCHEMA = {
 }
 
 
-def _campaign(tmp_path, effects, seed):
+def _campaign(tmp_path, effects, seed, stop_forces=(500.0, 1500.0)):
+    """Stops at two clamp forces (deceleration rates) and drags at two speeds per temperature."""
     paths, params = [], []
     for temp in (20.0, -20.0):
         for mode, speed in (("stop", 70.0), ("drag", 8.0), ("drag", 30.0)):
@@ -96,10 +73,11 @@ def _campaign(tmp_path, effects, seed):
                 mode,
                 speed,
                 temp,
-                runs=6 if mode == "stop" else 4,
+                runs=8 if mode == "stop" else 4,
                 effects=effects,
                 seed=seed,
                 duration=3.0,
+                normal_force=stop_forces if mode == "stop" else 500.0,
             )
             p = tmp_path / f"T{temp:g}_{mode}_v{speed:g}.nc"
             write_netcdf(ds, p)
@@ -194,7 +172,7 @@ def test_missing_variable_is_named(tmp_path):
 )
 def test_synthetic_campaign_names_hidden_cause(tmp_path, effects, expected):
     paths, params = _campaign(tmp_path, effects, seed=11)
-    doc, resid, md = diagnose_campaign("synthetic", paths, params, {}, CFG)
+    doc, resid, md = diagnose_campaign("synthetic", paths, params, {}, CFG, MODEL)
     assert doc["format"] == FORMAT
     named = {f["cause"] for f in doc["findings"]}
     assert named == expected
@@ -216,9 +194,36 @@ def test_synthetic_campaign_names_hidden_cause(tmp_path, effects, expected):
     if "disc_runout" in est:
         assert est["disc_runout"]["order"] == effects["disc_runout"]["order"]
         assert est["disc_runout"]["amplitude"] == pytest.approx(effects["disc_runout"]["amplitude"], rel=0.2)
+        # the gain is that of paper A's pad model re-simulated with the runout forcing: its
+        # torque ripple (quasi-static here, far below the rig's modes) matches the held-out runs
+        (f,) = [f for f in doc["findings"] if f["cause"] == "disc_runout"]
+        assert "pad model" in f["gain"]["metric"]
+        rows = f["gain"]["pad_model"]
+        assert {r["condition"] for r in rows} == {"drag_v8", "drag_v30"}
+        for r in rows:
+            assert r["predicted_power_ripple"] == pytest.approx(est["disc_runout"]["amplitude"], rel=0.02)
+            assert r["measured_power_ripple_heldout"] == pytest.approx(
+                [effects["disc_runout"]["amplitude"]] * len(r["measured_power_ripple_heldout"]), rel=0.2
+            )
+        assert f["gain"]["relative_reduction"] > 0.5
+        assert f["evidence"]["clamp_force_gain"]["significant"]
     if "pad_stiffness_temperature" in est:
         ratio = 1 + effects["pad_stiffness_temperature"]["coefficient"] * 40.0
         assert est["pad_stiffness_temperature"]["stiffness_ratio"] == pytest.approx(ratio, rel=0.03)
+    comb = doc["combined"]
+    if len(expected) < 2:
+        assert comb is None
+    else:
+        # every named cause's metric, with the gain of each extension alone and of all together
+        assert set(comb["causes"]) == expected
+        covered = {c for r in comb["metrics"] for c in r["of"]}
+        assert covered == expected
+        for r in comb["metrics"]:
+            assert set(r["alone"]) == expected
+            assert r["together"]["relative_reduction"] >= 0.05
+            for c in expected - set(r["of"]):
+                assert r["alone"][c]["relative_reduction"] == 0.0  # acts on another observable
+        assert f"{sorted(expected)[0]} alone" in md
 
 
 def test_figures_are_written(tmp_path):
@@ -241,3 +246,21 @@ def test_baseline_without_identification_is_a_refit(tmp_path):
     doc, _, _ = diagnose_campaign("synthetic", paths, [], {}, {**CFG, "baseline_from_identify": False})
     assert doc["baseline"]["source"] == "least-squares refit of fit runs"
     assert {f["cause"] for f in doc["findings"]} == {"viscous_friction"}
+
+
+def test_memory_signature_uses_the_deceleration_rates(tmp_path):
+    """Stops at two clamp forces: the memory signature is the shift of each stop's mu-v curve
+    with its deceleration rate, whose slope estimates tau; with one force the signature falls
+    back to the weaker drag-run offset (docs/diagnosis.md)."""
+    paths, params = _campaign(tmp_path, {"friction_memory": {"tau": 0.8}}, seed=11, stop_forces=(500.0,))
+    doc, _, _ = diagnose_campaign("synthetic", paths, params, {}, CFG)
+    assert doc["candidates"]["friction_memory"]["signature"]["deceleration_rates"] is False
+    paths2, params2 = _campaign(tmp_path / "two", {"friction_memory": {"tau": 0.8}}, seed=11)
+    doc2, _, _ = diagnose_campaign("synthetic", paths2, params2, {}, CFG)
+    (mem,) = [f for f in doc2["findings"] if f["cause"] == "friction_memory"]
+    assert mem["estimate"]["tau"] == pytest.approx(0.8, rel=0.15)
+    sig = doc2["candidates"]["friction_memory"]["signature"]
+    assert sig["deceleration_rates"] is True
+    assert sig["z"] >= CFG["signature_z"]
+    assert sig["deceleration_rates_m_s2"][1] / sig["deceleration_rates_m_s2"][0] > 2.0
+    assert sig["tau_from_slope_s"] == pytest.approx(0.8, rel=0.5)

@@ -6,8 +6,11 @@
 master_seed: 20261213
 programme:                    # small test programme of every campaign
   sample_rate: 5000
-  stops: {runs: 10, speed: 70, normal_force: 500}
-  drags: {runs: 3, speeds: [10, 40], duration: 3.0, normal_force: 500}
+  # stops at two clamp forces, i.e. two deceleration rates (x ~2.8): a lag of friction shifts
+  # the mu-v curve by tau x deceleration, which only a second rate separates from the Stribeck
+  # shape; 20 s drags at two speeds: fade drifts mu by some 5-10 % at constant speed
+  stops: {runs: 12, speed: 70, normal_force: [500, 1500]}
+  drags: {runs: 3, speeds: [10, 40], duration: 20.0, normal_force: 500}
 ranges:
   viscous_friction: {c_v: [0.02, 0.035]}
   thermal_fade: {gamma: [0.006, 0.01]}
@@ -15,17 +18,18 @@ ranges:
   pad_stiffness_temperature: {coefficient: [0.006, 0.015]}
   disc_runout: {order: [2, 5], amplitude: [0.05, 0.15]}
   sensor_hum: {frequency: [45.0, 120.0], amplitude: [0.5, 2.0]}
-record_disc_temperature: [thermal_fade]   # cases with these effects record the channel
+record_disc_temperature: [thermal, thermalrunout]   # these cases record the channel; thermalnc does not
 # Cases: [name, [hidden effects], number of ambient temperatures (first n of tests/config/test.yaml)].
 # One temperature is enough for every cause but pad_stiffness_temperature (a between-temperature
-# cause), so the first null case and the stiffness case get two; this keeps the build to 14
-# temperature blocks of 16 runs (10 stops, 2 x 3 drags); three null seeds.
+# cause), so the first null case and the stiffness case get two; this keeps the build to 15
+# temperature blocks of 18 runs (12 stops, 2 x 3 drags); three null seeds.
 cases:
   - [none, [], 2]
   - [none2, [], 1]
   - [none3, [], 1]
   - [viscous, [viscous_friction], 1]
   - [thermal, [thermal_fade], 1]
+  - [thermalnc, [thermal_fade], 1]
   - [memory, [friction_memory], 1]
   - [stiffness, [pad_stiffness_temperature], 2]
   - [runout, [disc_runout], 1]

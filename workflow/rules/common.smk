@@ -284,6 +284,7 @@ SIM_MODULES = (
     "simulate/model.py",
     "simulate/kernel.py",
     "simulate/runs.py",
+    "paperb/disc.py",  # the model's clamp-force forcing is paper B's travelling wave
 )
 
 

@@ -17,6 +17,9 @@ rule diagnose:
             "diagnose/residuals.py",
             "diagnose/report.py",
             "diagnose/spectral.py",
+            *SIM_MODULES,
+            "simulate/forcing.py",
+            "simulate/stability.py",
         ),
     output:
         json=f"{DIAGNOSIS}/diagnosis.json",
@@ -35,6 +38,9 @@ rule diagnose:
         runtime=20,
     params:
         cfg=config["diagnose"],
+        # the baseline model's rig parameters and numerics: the disc-runout extension
+        # re-simulates paper A's pad model with the diagnosed clamp-force forcing
+        model={k: config["simulate"][k] for k in ("rig", "numerics")},
         sim_temperatures=lambda w: diagnose_sim_temperatures(w.campaign),
     script:
         "../scripts/diagnose_campaign.py"

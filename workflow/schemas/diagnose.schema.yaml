@@ -5,6 +5,7 @@ description: >
 type: object
 additionalProperties: false
 required: [heldout_every, min_sliding_speed, min_force_fraction, kinetic_speed_factor, drift_skip,
+           memory_rate_ratio, level_scatter_floor,
            signature_z, min_relative_reduction, confidence, bootstrap, seed, rms_window, unexplained_db, spectral,
            use_simulation, level_adjusted,
            baseline_from_identify, baseline_start]
@@ -12,7 +13,9 @@ properties:
   heldout_every:
     type: integer
     minimum: 2
-    description: run r of every condition is held out (used in no fit) when r % heldout_every == 0
+    description: >-
+      within every condition and nominal clamp force, every heldout_every-th run (by run number) is
+      held out (used in no fit): runs 2, 4, ... of a condition with one force
   min_sliding_speed:
     type: number
     minimum: 0
@@ -30,6 +33,18 @@ properties:
     type: number
     minimum: 0
     description: s; start of a drag run left out of the drift (thermal fade) signature
+  memory_rate_ratio:
+    type: number
+    exclusiveMinimum: 1
+    description: >-
+      friction-memory signature: the stops' deceleration rates must span at least this factor for
+      the shift-with-deceleration test (else the weaker drag-run test is used)
+  level_scatter_floor:
+    type: number
+    exclusiveMinimum: 0
+    description: >-
+      smallest run-to-run scatter of the friction level (relative std) assumed by the fits when
+      level_adjusted; the scatter is measured on the drag runs
   signature_z:
     type: number
     exclusiveMinimum: 0

@@ -12,6 +12,7 @@ with brakefiv.runlog.job_log(snakemake.log[0]) as log:
         list(snakemake.input.params),
         sims,
         dict(snakemake.params.cfg),
+        dict(snakemake.params.model),
     )
     log.info("named causes: %s", [f["cause"] for f in doc["findings"]])
     write_netcdf(resid, snakemake.output.residuals)

@@ -23,7 +23,13 @@ from collections.abc import Mapping, Sequence
 import numpy as np
 
 from brakefiv.diagnose.candidates import CAUSES
-from brakefiv.diagnose.friction import FRICTION_CAUSES, FitResult, FrictionModel, fit_friction
+from brakefiv.diagnose.friction import (
+    FRICTION_CAUSES,
+    FitResult,
+    FrictionModel,
+    fit_friction,
+    level_scatter_estimate,
+)
 from brakefiv.diagnose.heldout import paired_gain
 from brakefiv.diagnose.series import Condition
 
@@ -40,9 +46,16 @@ def _errors(
     return out
 
 
-def _fit_all(terms, conds, starts, use_temp) -> dict[float, FitResult]:
+def _fit_all(terms, conds, starts, use_temp, cfg) -> dict[float, FitResult]:
+    """Fit baseline + ``terms`` per temperature; with ``level_adjusted`` (the held-out errors
+    match every run's level) every run's level is a random effect of the fits as well, with the
+    run-to-run scatter measured on the drag runs (:func:`level_scatter_estimate`)."""
     model = FrictionModel(frozenset(terms), use_disc_temperature=use_temp)
-    return {temp: fit_friction(model, cs, starts[temp]) for temp, cs in conds.items()}
+    out = {}
+    for temp, cs in conds.items():
+        scatter = level_scatter_estimate(cs, cfg["level_scatter_floor"]) if cfg["level_adjusted"] else None
+        out[temp] = fit_friction(model, cs, starts[temp], level_scatter=scatter)
+    return out
 
 
 def _metric(cfg: Mapping) -> str:
@@ -54,6 +67,7 @@ def _metric(cfg: Mapping) -> str:
 def _gain(base_err, ext_err, cfg, key) -> dict:
     b = {(e["temperature"], e["condition"], e["run"]): e["mse"] for e in base_err}
     x = {(e["temperature"], e["condition"], e["run"]): e["mse"] for e in ext_err}
+    force = {(e["temperature"], e["condition"], e["run"]): e["nominal_force"] for e in base_err}
     keys = sorted(set(b) & set(x))
     return paired_gain(
         [b[k] for k in keys],
@@ -64,7 +78,8 @@ def _gain(base_err, ext_err, cfg, key) -> dict:
         key=key,
         min_relative_reduction=cfg["min_relative_reduction"],
         confidence=cfg["confidence"],
-        strata=[f"{k[0]:g}/{k[1]}" for k in keys],
+        # resample within every condition and clamp force: each resample keeps the design
+        strata=[f"{k[0]:g}/{k[1]}/{force[k]:g}" for k in keys],
     )
 
 
@@ -112,6 +127,10 @@ def _separate_thermal_memory(table: dict, singles: dict, cfg: Mapping) -> list[d
     th["thermal_confirmed"], th["thermal_ruled_out"] = confirmed, ruled_out
     if not (th["gain"]["significant"] and mem["gain"]["significant"]):
         return []
+    if mem["signature"].get("deceleration_rates"):
+        # stops at several deceleration rates: memory's own signature (the shift of the mu-v
+        # curve with deceleration rate, which fade does not produce) tells the two apart
+        return []
     if confirmed:
         return []
     if ruled_out:
@@ -141,14 +160,14 @@ def diagnose_friction(
     baseline Stribeck parameters of the identification stage (start of the refit).
     """
     use_temp = all(c.disc_temperature is not None for cs in conds.values() for c in cs)
-    base = _fit_all((), conds, starts, use_temp)
+    base = _fit_all((), conds, starts, use_temp, cfg)
     base_err = _errors(base, conds, cfg["level_adjusted"])
     starts2 = {t: base[t].params for t in conds}
     table = {}
     singles = {}
     for name in FRICTION_CAUSES:
         cause = CAUSES[name]
-        fits = _fit_all((name,), conds, starts2, use_temp)
+        fits = _fit_all((name,), conds, starts2, use_temp, cfg)
         singles[name] = fits
         gain = _gain(base_err, _errors(fits, conds, cfg["level_adjusted"]), cfg, name)
         sig = cause.signature(conds, base, cfg)
@@ -185,7 +204,7 @@ def diagnose_friction(
             added[name] = table[name]["gain"]
             continue
         terms = (*silent, *selected, name)
-        trial = _fit_all(terms, conds, {t: current[t].params for t in conds}, use_temp)
+        trial = _fit_all(terms, conds, {t: current[t].params for t in conds}, use_temp, cfg)
         trial_err = _errors(trial, conds, cfg["level_adjusted"])
         g = _gain(current_err, trial_err, cfg, "+".join((*selected, name)))
         table[name]["gain_over_named"] = g

@@ -119,35 +119,37 @@ class ViscousFriction(Cause):
 
 
 class ThermalFade(Cause):
-    """mu drifts down at constant speed with the dissipated energy (or with disc temperature)."""
+    """mu drifts down at constant speed with the dissipated energy (or with disc temperature).
+
+    Only drag runs are tested: at constant speed the Stribeck curve cannot absorb a drift, while
+    in a stop the disc temperature is a smooth function of the falling speed, which a Stribeck
+    curve of other parameters largely absorbs. The regressor is the recorded disc temperature
+    rise when the campaign has the channel, else the dissipated energy of the run (the drift of
+    mu per kJ).
+    """
 
     def signature(self, conds, base, cfg):
         slopes, ses = [], []
         use_temp = all(c.disc_temperature is not None for cs in conds.values() for c in cs)
-        for temp, cs in conds.items():
-            fit = base[temp]
+        for cs in conds.values():
             for c in cs:
-                if not use_temp and c.mode != "drag":
+                if c.mode != "drag":
                     continue
-                pred = fit.model.predict(fit.params, c)
                 q = energy_state(c.power, c.dt, 1e12)
                 for i in range(c.runs.size):
                     m = c.mask[i] & (c.t - c.t[0] >= cfg["drift_skip"])
                     if m.sum() < 5:
                         continue
-                    if use_temp:
-                        x = c.disc_temperature[i, m] - c.ambient_temperature
-                        y = (c.mu[i, m] - pred[i, m]) / np.maximum(pred[i, m], 1e-6)
-                    else:
-                        x = q[i, m]
-                        y = c.mu[i, m] / np.mean(c.mu[i, m])
+                    x = c.disc_temperature[i, m] - c.ambient_temperature if use_temp else q[i, m]
+                    y = c.mu[i, m] / np.mean(c.mu[i, m])
                     s, e = _ols_slope(x, y)
                     slopes.append(s)
                     ses.append(e)
         mean, z, n = across_run_z(slopes, ses)
         return {
             "test": (
-                "relative baseline residual against recorded disc temperature rise"
+                "relative drift of mu at constant speed against the recorded disc temperature rise "
+                "(drag runs)"
                 if use_temp
                 else "relative drift of mu at constant speed against dissipated energy (drag runs)"
             ),
@@ -160,18 +162,107 @@ class ThermalFade(Cause):
         }
 
 
-class FrictionMemory(Cause):
-    """mu lags the steady curve: the stops' mu-v curve lies off the steady (drag-run) level.
+def stop_shifts(conds: Mapping[float, Sequence[Condition]], base: Mapping[float, FitResult]) -> list[dict]:
+    """Speed shift of every stop's mu-v curve against the baseline, and its deceleration rate.
 
-    A lag shifts the mu-v curve of a stop to mu(v) = S(v + tau |dv/dt|), below the steady
-    value where the Stribeck slope is negative; drag runs at constant speed sit on the steady
-    curve. The test fits the Stribeck law to the stops alone and measures how far every drag
-    run lies from it, signed by the expected direction (-dS/dv), against run-to-run scatter.
-    Thermal fade moves the stop curve in the same direction; it is told apart by the drift of
-    mu at constant speed (its own signature), which memory does not produce.
+    Each stop run's fitted windows are matched to the baseline curve displaced along v and
+    scaled, mu = g S(v + shift) (least squares over g and ``shift``): ``g`` absorbs the run's
+    friction level and ``shift`` [m s-1] is how far the run's curve lies along v from the
+    baseline. The deceleration ``rate`` [m s-2] is the run's mean -dv_r/dt over the same
+    windows.
+    """
+    from scipy.optimize import least_squares
+
+    from brakefiv.diagnose.friction import stribeck
+
+    out = []
+    for temp, cs in conds.items():
+        p = {k: base[temp].params[k] for k in ("mu_k", "mu_s", "alpha", "beta")}
+        for c in cs:
+            if c.mode != "stop":
+                continue
+            for i in range(c.runs.size):
+                m = c.mask[i]
+                if m.sum() < 10:
+                    continue
+                v, mu, t = c.v[i, m], c.mu[i, m], c.t[m]
+
+                def resid(x: np.ndarray, v=v, mu=mu, p=p) -> np.ndarray:
+                    return x[0] * stribeck(np.maximum(v + x[1], 0.0), **p) - mu
+
+                sol = least_squares(resid, np.array([1.0, 0.0]), x_scale=np.array([0.1, 0.1]))
+                s2 = 2.0 * float(sol.cost) / max(v.size - 2, 1)
+                try:
+                    cov = np.linalg.inv(sol.jac.T @ sol.jac) * s2
+                    se = float(np.sqrt(max(cov[1, 1], 0.0)))
+                except np.linalg.LinAlgError:
+                    se = float("nan")
+                out.append(
+                    {
+                        "temperature": temp,
+                        "condition": c.name,
+                        "run": int(c.runs[i]),
+                        "rate": float((v[0] - v[-1]) / max(t[-1] - t[0], 1e-9)),
+                        "shift": float(sol.x[1]),
+                        "shift_se": se,
+                        "level": float(sol.x[0]),
+                    }
+                )
+    return out
+
+
+class FrictionMemory(Cause):
+    """mu lags the steady curve: a stop's mu-v curve shifts with its deceleration rate.
+
+    A first-order lag of time constant tau gives, during a stop, mu(v) ~ S(v + tau |dv/dt|):
+    the curve is displaced along v by tau times the deceleration rate. With stops at two or more
+    deceleration rates (clamp forces) the test regresses each stop's speed shift against the
+    baseline (:func:`stop_shifts`) on its deceleration rate across runs; the slope estimates tau
+    and is judged against the across-run scatter of the shifts. Thermal fade does not produce
+    this slope (a stop dissipates the same energy at any deceleration rate, so the disc is about
+    as hot at the same speed), nor does viscous friction. With one deceleration rate the test
+    falls back to the drag runs: their mu against the Stribeck curve of the stops alone, per
+    unit of -dS/dv (a weaker test that thermal fade also passes).
     """
 
     def signature(self, conds, base, cfg):
+        rows = stop_shifts(conds, base)
+        rates = np.array([r["rate"] for r in rows])
+        if rates.size >= 4 and rates.min() > 0 and rates.max() / rates.min() >= cfg["memory_rate_ratio"]:
+            zs, slopes, ses, n = [], [], [], 0
+            for temp in conds:
+                sub = [r for r in rows if r["temperature"] == temp]
+                if len(sub) < 4:
+                    continue
+                x = np.array([r["rate"] for r in sub])
+                y = np.array([r["shift"] for r in sub])
+                if x.max() / x.min() < cfg["memory_rate_ratio"]:
+                    continue
+                sl, se = _ols_slope(x, y)
+                if np.isfinite(sl) and se > 0:
+                    slopes.append(sl)
+                    ses.append(se)
+                    zs.append(sl / se)
+                    n += len(sub)
+            z = float(np.sum(zs) / np.sqrt(len(zs))) if zs else float("nan")
+            return {
+                "test": "speed shift of each stop's mu-v curve against its deceleration rate "
+                "(slope = tau)",
+                "tau_from_slope_s": float(np.mean(slopes)) if slopes else float("nan"),
+                "tau_from_slope_se_s": (
+                    float(np.sqrt(np.sum(np.square(ses))) / len(ses)) if ses else float("nan")
+                ),
+                "deceleration_rates_m_s2": [float(rates.min()), float(rates.max())],
+                "z": z,
+                "runs": n,
+                "testable": bool(zs),
+                "deceleration_rates": True,
+            }
+        sig = self._drag_offset(conds, base, cfg)
+        sig["deceleration_rates"] = False
+        return sig
+
+    def _drag_offset(self, conds, base, cfg):
         from brakefiv.diagnose.friction import FrictionModel, fit_friction, stribeck
 
         vals, ses = [], []
@@ -202,7 +293,8 @@ class FrictionMemory(Cause):
                     ses.append(float(np.std(d, ddof=1) / np.sqrt(m.sum())) / abs(x))
         mean, z, n = across_run_z(vals, ses)
         return {
-            "test": "drag-run mu against the Stribeck curve of the stops alone, per unit of -dS/dv",
+            "test": "drag-run mu against the Stribeck curve of the stops alone, per unit of -dS/dv "
+            "(one deceleration rate)",
             "offset_per_slope_m_s": mean,
             "z": z,
             "runs": n,

@@ -140,8 +140,15 @@ class FitResult:
                 if level_adjusted:
                     p = p * float(np.sum(p * sub.mu[i, m]) / max(float(np.sum(p * p)), 1e-300))
                 r = p - sub.mu[i, m]
+                force = float(sub.nominal_force[i]) if sub.nominal_force is not None else float("nan")
                 out.append(
-                    {"condition": c.name, "run": int(run), "mse": float(np.mean(r**2)), "n": int(m.sum())}
+                    {
+                        "condition": c.name,
+                        "run": int(run),
+                        "mse": float(np.mean(r**2)),
+                        "n": int(m.sum()),
+                        "nominal_force": force,
+                    }
                 )
         return out
 
@@ -169,6 +176,43 @@ def _weights(conds: Sequence[Condition]) -> list[np.ndarray]:
     return out
 
 
+def window_noise_variance(conds: Sequence[Condition]) -> float:
+    """Variance of the window noise of mu(t) [1]: half the mean squared difference of
+    neighbouring fitted windows, pooled over runs (insensitive to a smooth misfit)."""
+    num, den = 0.0, 0
+    for c in conds:
+        both = c.mask[:, 1:] & c.mask[:, :-1]
+        d = np.diff(np.nan_to_num(c.mu), axis=1)[both]
+        num += float(np.sum(d**2))
+        den += int(d.size)
+    return num / (2.0 * den) if den else 1e-6
+
+
+def level_scatter_estimate(conds: Sequence[Condition], floor: float) -> float:
+    """Run-to-run scatter of the friction level, relative std [1], at least ``floor``.
+
+    From the drag runs not held out: the relative sample std of the runs' mean mu within each
+    drag condition, pooled over conditions (drags at one speed have the same history, so their
+    levels differ only by the run-to-run scatter). ``floor`` when no drag condition has two runs.
+    """
+    ss, dof = 0.0, 0
+    for c in conds:
+        if c.mode != "drag":
+            continue
+        sub = c.select(False)
+        means = [
+            float(np.mean(sub.mu[i, sub.mask[i]])) for i in range(sub.runs.size) if sub.mask[i].sum() >= 5
+        ]
+        if len(means) >= 2:
+            m = np.asarray(means)
+            ss += float(np.sum((m / m.mean() - 1.0) ** 2))
+            dof += m.size - 1
+    return max(float(np.sqrt(ss / dof)) if dof else 0.0, floor)
+
+
+#: parameters that scale with the friction level (the prediction is linear in them jointly)
+SCALE_PARAMETERS = ("mu_k", "mu_s", "c_v")
+
 #: start values of the extension parameters (several for the time constants)
 STARTS: dict[str, Sequence[float]] = {
     "c_v": (0.0,),
@@ -184,13 +228,25 @@ def fit_friction(
     conds: Sequence[Condition],
     start: dict[str, float],
     max_nfev: int = 400,
-    level_nuisance: bool = False,
+    level_scatter: float | None = None,
 ) -> FitResult:
     """Fit ``model`` to the runs of ``conds`` that are not held out.
 
     ``start`` gives the Stribeck start values (e.g. the GA-identified baseline of the
     identification stage); extension parameters start from :data:`STARTS` (every
     combination of the listed values; the best local optimum is kept).
+
+    ``level_scatter`` treats every run's overall friction level as a random effect: the
+    prediction of run i is g_i times the model, with a Gaussian prior g_i ~ N(1, level_scatter^2)
+    (relative std). The g_i are profiled out in closed form (penalised least squares, the penalty
+    weighted by the window-noise variance of the fit runs, :func:`window_noise_variance`, so that
+    prior and data weigh as in the likelihood). A run's level can then follow the run-to-run
+    scatter, which no model predicts and which otherwise pulls the shape parameters (a chance
+    level difference between two groups of stops biases tau of friction memory by some 50 % in
+    the hidden-effect tests), but a systematic offset many times that scatter (the stops of a
+    fading disc against its cold drag runs) is still explained by the model. ``None``: levels
+    fixed at one; ``math.inf``: free levels (the overall scale is then fixed so that the model
+    predicts the mean level of the fit runs).
     """
     fit = [c.select(False) for c in conds]
     fit = [c for c in fit if c.runs.size]
@@ -198,21 +254,33 @@ def fit_friction(
     names = model.param_names
     lo, hi = _bounds(names)
 
+    lam = []
+    if level_scatter is not None:
+        var_e = window_noise_variance(fit)
+        for c in fit:
+            n = np.maximum(c.mask.sum(axis=1), 1)
+            lam.append(var_e / (n * level_scatter**2) if np.isfinite(level_scatter) else np.zeros(n.shape))
+
+    def levels(pred: np.ndarray, c: Condition, w: np.ndarray, lam_c: np.ndarray) -> np.ndarray:
+        """Penalised least-squares level g of every run (run, 1)."""
+        y = np.where(c.mask, np.nan_to_num(c.mu), 0.0)
+        q = np.where(c.mask, pred, 0.0)
+        num = np.sum(w**2 * q * y, axis=1) + lam_c
+        den = np.maximum(np.sum(w**2 * q * q, axis=1) + lam_c, 1e-300)
+        return (num / den)[:, None]
+
     def resid(x: np.ndarray) -> np.ndarray:
         p = _from_x(names, x)
         parts = []
-        for c, w in zip(fit, weights, strict=True):
+        for k, (c, w) in enumerate(zip(fit, weights, strict=True)):
             pred = model.predict(p, c)
-            if level_nuisance:
-                # every run's overall level is a nuisance factor (profiled out, least squares)
-                y = np.where(c.mask, np.nan_to_num(c.mu), 0.0)
-                q = np.where(c.mask, pred, 0.0)
-                g = np.sum(q * y, axis=1, keepdims=True) / np.maximum(
-                    np.sum(q * q, axis=1, keepdims=True), 1e-300
-                )
+            if level_scatter is not None:
+                g = levels(pred, c, w, lam[k])
                 pred = pred * g
             r = (pred - np.nan_to_num(c.mu)) * w
             parts.append(r[c.mask])
+            if level_scatter is not None and np.isfinite(level_scatter):
+                parts.append(np.sqrt(lam[k]) * (g[:, 0] - 1.0))
         return np.concatenate(parts)
 
     ext = [n for n in names if n in STARTS]
@@ -242,6 +310,18 @@ def fit_friction(
     for i, nme in enumerate(names):
         # delta method for log-scaled parameters
         stderr[nme] = float(sd_x[i] * params[nme] * np.log(10)) if PARAMETERS[nme][2] else float(sd_x[i])
+    if level_scatter is not None and not np.isfinite(level_scatter):
+        # free run levels leave the overall scale free: fix it so that the model predicts the
+        # mean level of the fit runs (the prediction is linear in mu_k, mu_s, c_v jointly)
+        gs = []
+        for k, (c, w) in enumerate(zip(fit, weights, strict=True)):
+            ok = c.mask.sum(axis=1) > 0
+            gs.append(levels(model.predict(params, c), c, w, lam[k])[ok, 0])
+        g_mean = float(np.mean(np.concatenate(gs))) if gs else 1.0
+        for nme in SCALE_PARAMETERS:
+            if nme in params:
+                params[nme] *= g_mean
+                stderr[nme] *= abs(g_mean)
     span = hi - lo
     at_bound = [
         nme for i, nme in enumerate(names) if min(best.x[i] - lo[i], hi[i] - best.x[i]) < 1e-3 * span[i]

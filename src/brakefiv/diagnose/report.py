@@ -31,6 +31,7 @@ from brakefiv.diagnose.spectral import (
     detect_runout,
     hum_gain,
     runout_gain,
+    runout_model_gain,
     stiffness_analysis,
 )
 from brakefiv.errors import InputDataError
@@ -106,9 +107,13 @@ def diagnose_campaign(
     params_paths: Sequence[str | os.PathLike[str]],
     simulation_paths: Mapping[float, str | os.PathLike[str]],
     cfg: Mapping[str, Any],
+    model_cfg: Mapping[str, Any] | None = None,
 ) -> tuple[dict, xr.Dataset, str]:
     """Diagnose one campaign from its preprocessed condition files and baseline outputs.
 
+    ``model_cfg`` is the ``simulate`` config section (the baseline model's rig parameters and
+    numerics), used to re-simulate paper A's pad model with a diagnosed disc runout; without
+    it that extension is measured on the clamp force only.
     Returns the JSON document, a Dataset of residuals (for the figures) and the Markdown
     section. Nothing here reads truth files or the virtual rig's configuration.
     """
@@ -210,7 +215,7 @@ def diagnose_campaign(
 
     if params_paths:
         fr = diagnose_friction(by_t, starts, cfg)
-    vib = diagnose_vibration(by_t, cfg)
+    vib = diagnose_vibration(by_t, cfg, params, model_cfg)
     findings = fr["findings"] + vib["findings"]
     assert all(f["cause"] in VOCABULARY for f in findings)
     candidates = {
@@ -225,6 +230,7 @@ def diagnose_campaign(
         "baseline": baseline,
         "candidates": candidates,
         "combined_gain": fr["combined_gain"],
+        "combined": combined_gains(findings, fr, vib),
         "lookalikes": fr["lookalikes"],
         "unexplained": unexplained,
         "uses_disc_temperature": fr["uses_disc_temperature"],
@@ -243,8 +249,16 @@ def _spectral_cfg(cfg: Mapping[str, Any]) -> dict[str, Any]:
     return {**cfg["spectral"], **{k: cfg[k] for k in keys}}
 
 
-def diagnose_vibration(by_t: Mapping[float, Sequence], cfg: Mapping[str, Any]) -> dict:
-    """Spectral causes (issue 7): sensor hum, disc runout, temperature-dependent pad stiffness."""
+def diagnose_vibration(
+    by_t: Mapping[float, Sequence],
+    cfg: Mapping[str, Any],
+    friction: Mapping[float, Mapping[str, float]] | None = None,
+    model_cfg: Mapping[str, Any] | None = None,
+) -> dict:
+    """Spectral causes (issue 7): sensor hum, disc runout, temperature-dependent pad stiffness.
+
+    ``friction`` (baseline Stribeck parameters per temperature) and ``model_cfg`` (the
+    ``simulate`` section) let the disc-runout extension re-simulate paper A's pad model."""
     sc = _spectral_cfg(cfg)
     conds = [c for cs in by_t.values() for c in cs]
     findings: list[dict] = []
@@ -315,23 +329,34 @@ def diagnose_vibration(by_t: Mapping[float, Sequence], cfg: Mapping[str, Any]) -
         "eligible": bool(passed and g["significant"]),
     }
     if table["disc_runout"]["eligible"]:
+        model_gain = None
+        if friction is not None and model_cfg is not None:
+            model_gain = runout_model_gain(det, by_t, friction, model_cfg, sc)
+        table["disc_runout"]["pad_model_gain"] = model_gain
+        evidence = {
+            "signature": sig,
+            "extension": "clamp-force forcing F_b (1 + A cos(n theta)): travelling-wave disc "
+            "excitation (Hassan et al. 2016 eqs 1-5) with n waves, as normal-force input of "
+            "the pad model (Wang et al. 2026), re-simulated at every drag speed",
+            "clamp_force_gain": g,
+        }
+        if model_gain is None:
+            evidence["pad_model"] = "not simulated: no drag run resolves the order, or no model settings"
         findings.append(
             {
                 "cause": "disc_runout",
                 "ambient_temperature": None,
                 "estimate": {"order": det["order"], "amplitude": det["amplitude"]},
-                "gain": g,
-                "evidence": {
-                    "signature": sig,
-                    "extension": "clamp-force forcing F_b (1 + A cos(n theta)): travelling-wave disc "
-                    "excitation "
-                    "(Hassan et al. 2016 eqs 1-5) with n waves, as normal-force input of the pad model",
-                },
+                # the pad model's torque ripple on held-out runs when it could be simulated
+                "gain": model_gain if model_gain is not None else g,
+                "evidence": evidence,
             }
         )
 
-    # --- dominant frequency against temperature (pad stiffness)
+    # --- dominant frequency against temperature (pad stiffness), after the removal of any
+    # named hum (the artefact extension); without it as well, for the gain "alone"
     st = stiffness_analysis(by_t, sc, hum_lines)
+    st_alone = stiffness_analysis(by_t, sc, []) if hum_lines else st
     if st["testable"]:
         g = st["gain"]
         passed = bool(np.isfinite(st["z"]) and st["z"] >= sc["signature_z"])
@@ -364,7 +389,75 @@ def diagnose_vibration(by_t: Mapping[float, Sequence], cfg: Mapping[str, Any]) -
                 },
             }
         )
-    return {"findings": findings, "candidates": table}
+    alone = {"pad_stiffness_temperature": st_alone.get("gain")} if st_alone.get("testable") else {}
+    return {"findings": findings, "candidates": table, "alone": alone}
+
+
+def combined_gains(doc_findings: Sequence[Mapping], fr: Mapping, vib: Mapping) -> dict | None:
+    """Gain of every named extension alone and of all of them together, on every metric.
+
+    Each named cause has its own held-out metric (mu(t) for the friction causes, a spectral or
+    order metric for the vibration causes and the artefact). "Together" is the model with all
+    named extensions:
+
+    * on the mu(t) metric, the joint fit of all named friction causes (``combined_gain``);
+      the vibration extensions leave the predicted mu(t) unchanged (the hum removal acts on the
+      accelerometer spectra, the runout forcing on clamp force and torque with mu = torque /
+      (pads r N) unchanged, the stiffness on mode frequencies), so alone they give the
+      baseline error, reduction 0;
+    * on the dominant-frequency metric of ``pad_stiffness_temperature``, the analysis after the
+      removal of a named sensor hum, against the same analysis without the removal (alone);
+    * on the hum and runout metrics, no other extension changes the predicted quantity, so
+      together equals alone.
+
+    None with fewer than two named causes.
+    """
+    names = [f["cause"] for f in doc_findings]
+    if len(names) < 2:
+        return None
+    friction = [n for n in names if n in FRICTION_CAUSES]
+    rows = []
+
+    def entry(g: Mapping | None) -> dict | None:
+        if g is None:
+            return None
+        return {k: g[k] for k in ("extended", "relative_reduction") if k in g} | {
+            "relative_reduction_ci": g.get("relative_reduction_ci")
+        }
+
+    if friction:
+        together = fr["combined_gain"]
+        alone = {n: entry(fr["candidates"][n]["gain"]) for n in friction}
+        for n in names:
+            if n not in friction:
+                alone[n] = {"extended": together["baseline"], "relative_reduction": 0.0}
+        rows.append(
+            {
+                "metric": together["metric"],
+                "of": friction,
+                "baseline": together["baseline"],
+                "alone": alone,
+                "together": entry(together),
+            }
+        )
+    by_cause = {f["cause"]: f for f in doc_findings}
+    for n in names:
+        if n in friction:
+            continue
+        g = by_cause[n]["gain"]
+        alone = {m: {"extended": g["baseline"], "relative_reduction": 0.0} for m in names if m != n}
+        own = vib.get("alone", {}).get(n) or g
+        alone[n] = entry(own)
+        rows.append(
+            {
+                "metric": g["metric"],
+                "of": [n],
+                "baseline": own["baseline"],
+                "alone": alone,
+                "together": entry(g),
+            }
+        )
+    return {"causes": names, "metrics": rows}
 
 
 def _fmt(x: Any) -> str:
@@ -425,18 +518,21 @@ def markdown(doc: Mapping[str, Any]) -> str:
                 f"{g['metric']} {_fmt(g['baseline'])} -> {_fmt(g['extended'])} "
                 f"(relative reduction {_fmt(g['relative_reduction'])})."
             )
-        n_friction = sum(f["cause"] in FRICTION_CAUSES for f in doc["findings"])
-        if len(doc["findings"]) > n_friction and n_friction:
-            lines.append(
-                "- Friction-law and vibration extensions act on different observables (mu(t) and "
-                "spectra): each gain above holds with the other extension in place."
-            )
-        if doc.get("combined_gain") and n_friction > 1:
-            g = doc["combined_gain"]
-            lines.append(
-                f"- All named extensions together: {_fmt(g['baseline'])} -> {_fmt(g['extended'])} "
-                f"(relative reduction {_fmt(g['relative_reduction'])})."
-            )
+        comb = doc.get("combined")
+        if comb:
+            lines.append("")
+            lines.append("### Each extension alone and all together (held-out relative reduction)")
+            lines.append("")
+            heads = " | ".join(f"{n} alone" for n in comb["causes"])
+            lines.append(f"| metric | baseline | {heads} | together |")
+            lines.append("|---|---|" + "---|" * len(comb["causes"]) + "---|")
+            for r in comb["metrics"]:
+                cells = " | ".join(
+                    _fmt((r["alone"].get(n) or {}).get("relative_reduction", float("nan")))
+                    for n in comb["causes"]
+                )
+                together = _fmt(r["together"]["relative_reduction"])
+                lines.append(f"| {r['metric']} | {_fmt(r['baseline'])} | {cells} | {together} |")
     else:
         lines.append("No cause of the catalogue improves the held-out error significantly: none is named.")
     for lk in doc.get("lookalikes", []):

@@ -5,8 +5,12 @@ nominal speed. The diagnosis works on the window means ``mu_t``, ``sliding_speed
 ``friction_power_t`` [W] and, when the rig recorded it, ``disc_temperature_t`` [degC], all on
 the common time grid ``t`` [s] (NaN after a run ends).
 
-Held-out runs are chosen by run number only (``run % heldout_every == 0``), so that the split
-is the same for a synthetic campaign and for a ``source: files`` campaign of the same runs.
+Held-out runs are chosen by run number only, so that the split is the same for a synthetic
+campaign and for a ``source: files`` campaign of the same runs: within each group of runs of the
+same nominal clamp force (``nominal_normal_force_run``; one group when the condition has one
+force), sorted by run number, every ``heldout_every``-th run is held out. With one force this is
+``run % heldout_every == 0`` for runs numbered 1..n; with stops at several forces (deceleration
+rates) every force keeps runs for fitting and for holding out.
 """
 
 from __future__ import annotations
@@ -45,6 +49,7 @@ class Condition:
     mask: np.ndarray
     heldout: np.ndarray
     ds: xr.Dataset = field(repr=False)
+    nominal_force: np.ndarray | None = None
 
     @property
     def dt(self) -> float:
@@ -69,6 +74,7 @@ class Condition:
             mask=self.mask[keep],
             heldout=self.heldout[keep],
             ds=self.ds,
+            nominal_force=None if self.nominal_force is None else self.nominal_force[keep],
         )
 
 
@@ -105,14 +111,21 @@ def condition_from_dataset(
     temp = None
     if "disc_temperature_t" in ds.variables:
         temp = np.asarray(ds["disc_temperature_t"].transpose("run", "t").values, dtype=float)
-    f_nom = float(ds.attrs["nominal_normal_force"])
+    if "nominal_normal_force_run" in ds.variables:
+        f_nom = np.asarray(ds["nominal_normal_force_run"].values, dtype=float)
+        if f_nom.shape != runs.shape or not np.all(np.isfinite(f_nom) & (f_nom > 0)):
+            raise InputDataError(
+                f"{source}: variable 'nominal_normal_force_run' must hold one positive force per run"
+            )
+    else:
+        f_nom = np.full(runs.shape, float(ds.attrs["nominal_normal_force"]))
     with np.errstate(invalid="ignore"):
         mask = (
             np.isfinite(mu)
             & np.isfinite(v)
             & np.isfinite(p)
             & (v > min_sliding_speed)
-            & (np.nan_to_num(fn) > min_force_fraction * f_nom)
+            & (np.nan_to_num(fn) > min_force_fraction * f_nom[:, None])
         )
     if temp is not None:
         mask &= np.isfinite(temp)
@@ -131,9 +144,20 @@ def condition_from_dataset(
         normal_force=fn,
         disc_temperature=temp,
         mask=mask,
-        heldout=(runs % int(heldout_every)) == 0,
+        heldout=heldout_split(runs, f_nom, int(heldout_every)),
         ds=ds,
+        nominal_force=f_nom,
     )
+
+
+def heldout_split(runs: np.ndarray, nominal_force: np.ndarray, every: int) -> np.ndarray:
+    """Held-out flags: every ``every``-th run (by run number) within each nominal force."""
+    out = np.zeros(runs.shape, dtype=bool)
+    for f in np.unique(nominal_force):
+        idx = np.flatnonzero(nominal_force == f)
+        idx = idx[np.argsort(runs[idx], kind="stable")]
+        out[idx[every - 1 :: every]] = True
+    return out
 
 
 def group_by_temperature(conditions: Sequence[Condition]) -> dict[float, list[Condition]]:

@@ -172,8 +172,13 @@ def hum_gain(conds: Sequence[Condition], lines: Sequence[float], cfg: Mapping) -
 
 
 # ---------------------------------------------------------------- disc runout
-def order_amplitudes(c: Condition, orders: np.ndarray, window: float, min_gain: float) -> np.ndarray:
-    """Relative clamp-force ripple amplitude A_n per run (run, order); NaN where unresolved.
+def order_amplitudes(
+    c: Condition, orders: np.ndarray, window: float, min_gain: float, signal: str = "normal_force"
+) -> np.ndarray:
+    """Relative ripple amplitude A_n of ``signal`` per run (run, order); NaN where unresolved.
+
+    ``signal`` is ``normal_force`` (the clamp force, ``normal_force_t``) or ``power`` (the
+    friction power ``friction_power_t``; at the held speed of a drag run, the torque ripple).
 
     theta(t) = cumulative integral of speed_t / 3.6 / wheel_radius over the window grid.
     A window mean over T_w attenuates a line of frequency n f_rot by sinc(n f_rot T_w); for each
@@ -184,7 +189,8 @@ def order_amplitudes(c: Condition, orders: np.ndarray, window: float, min_gain: 
     spd = c.ds["speed_t"].transpose("run", "t").values
     out = np.full((c.runs.size, orders.size), np.nan)
     for i in range(c.runs.size):
-        valid = np.isfinite(c.normal_force[i]) & np.isfinite(spd[i])
+        sig = c.normal_force if signal == "normal_force" else c.power
+        valid = np.isfinite(sig[i]) & np.isfinite(spd[i])
         m0 = valid & c.mask[i]
         if m0.sum() < 10:
             continue
@@ -198,7 +204,7 @@ def order_amplitudes(c: Condition, orders: np.ndarray, window: float, min_gain: 
             th = theta[m]
             if th.max() - th.min() < 4 * np.pi:
                 continue
-            fn = c.normal_force[i, m]
+            fn = (c.normal_force if signal == "normal_force" else c.power)[i, m]
             y = fn / fn.mean() - 1.0
             X = np.column_stack([np.ones_like(th), att[m] * np.cos(n * th), att[m] * np.sin(n * th)])
             coef, *_ = np.linalg.lstsq(X, y, rcond=None)
@@ -281,6 +287,82 @@ def runout_gain(det: Mapping, cfg: Mapping) -> dict:
         min_relative_reduction=cfg["min_relative_reduction"],
         confidence=cfg["confidence"],
     )
+
+
+def runout_model_gain(
+    det: Mapping,
+    by_t: Mapping[float, Sequence[Condition]],
+    friction: Mapping[float, Mapping[str, float]],
+    model_cfg: Mapping,
+    cfg: Mapping,
+) -> dict | None:
+    """Held-out torque ripple of paper A's pad model driven by the estimated runout.
+
+    The extension joins the two papers' models: the disc's runout wave of ``det["order"]``
+    nodal diameters, passing the pad as Hassan et al. (2016)'s travelling wave, modulates the
+    clamp force of Wang et al. (2026)'s pad model (rig configuration,
+    :func:`brakefiv.simulate.forcing.runout_response`), with the estimated relative amplitude.
+    The model is simulated at the speed of every drag condition with that temperature's
+    baseline friction law; its predicted friction-power (torque) ripple at the order is
+    compared with the ripple measured on the held-out drag runs (``friction_power_t``). The
+    baseline model (constant clamp force) predicts no line. ``model_cfg`` holds the
+    ``simulate`` config section (``rig`` and ``numerics``). None when no drag run resolves
+    the order.
+    """
+    from brakefiv.simulate.forcing import runout_response
+    from brakefiv.simulate.model import rig_model
+    from brakefiv.simulate.runs import Numerics
+
+    n, amp = int(det["order"]), float(det["amplitude"])
+    orders = np.array([n])
+    numerics = Numerics.from_config(model_cfg["numerics"])
+    base, ext, strata, rows = [], [], [], []
+    for temp, cs in by_t.items():
+        for c in cs:
+            if c.mode != "drag":
+                continue
+            a = order_amplitudes(c, orders, c.dt, cfg["min_window_gain"], signal="power")[:, 0]
+            held = c.heldout & np.isfinite(a)
+            if not held.any():
+                continue
+            model = rig_model(dict(model_cfg["rig"]), dict(c.ds.attrs), c.name)
+            f_rot = c.nominal_speed / 3.6 / float(c.ds.attrs["wheel_radius"]) / (2 * np.pi)
+            discard = 0.3
+            duration = discard + max(0.5, 2.0 / (n * f_rot))
+            r = runout_response(model, friction[temp], c.nominal_speed, n, amp, numerics, duration, discard)
+            pred = float(r["power_ripple"])
+            rows.append(
+                {
+                    "ambient_temperature": temp,
+                    "condition": c.name,
+                    "frequency_hz": float(r["frequency"]),
+                    "predicted_power_ripple": pred,
+                    "quasi_static_ripple": float(r["quasi_static_ripple"]),
+                    "predicted_shaft_torque_ripple": float(r["shaft_torque_ripple"]),
+                    "predicted_pad_acceleration_m_s2": float(r["pad_acceleration_amplitude"]),
+                    "measured_power_ripple_heldout": [float(x) for x in a[held]],
+                }
+            )
+            for x in a[held]:
+                base.append(float(x**2))
+                ext.append(float((x - pred) ** 2))
+                strata.append(f"{temp:g}/{c.name}")
+    if not base:
+        return None
+    g = paired_gain(
+        base,
+        ext,
+        f"RMS error of the friction-power (torque) ripple at order {n} (held-out drag runs), "
+        "pad model with the runout forcing vs constant clamp force, 1",
+        n_boot=cfg["bootstrap"],
+        seed=cfg["seed"],
+        key="disc_runout-pad-model",
+        strata=strata,
+        min_relative_reduction=cfg["min_relative_reduction"],
+        confidence=cfg["confidence"],
+    )
+    g["pad_model"] = rows
+    return g
 
 
 # ---------------------------------------------------------------- dominant frequency

@@ -10,7 +10,7 @@ effects, run-to-run scatter and window noise, sampled directly as the window mea
 
 from __future__ import annotations
 
-from collections.abc import Mapping
+from collections.abc import Mapping, Sequence
 
 import numpy as np
 import xarray as xr
@@ -32,7 +32,7 @@ def make_condition(
     duration: float = 2.0,
     dt: float = 0.05,
     inertia: float = 18.0,
-    normal_force: float = 500.0,
+    normal_force: float | Sequence[float] = 500.0,
     friction_radius: float = 0.13,
     wheel_radius: float = 0.46,
     pads: int = 2,
@@ -44,6 +44,8 @@ def make_condition(
 ) -> xr.Dataset:
     """One synthetic preprocessed condition (``mode`` stop|drag at ``speed`` km/h).
 
+    ``normal_force`` [N] is one clamp force or a list that the runs cycle through (run r uses
+    entry (r - 1) mod n: stops at several deceleration rates).
     ``effects`` maps cause names to parameters: ``viscous_friction: {c_v}``,
     ``thermal_fade: {gamma}`` (disc of ``heat_capacity`` [J K-1], convection ``cooling``
     [W K-1]), ``friction_memory: {tau}``.
@@ -52,8 +54,11 @@ def make_condition(
     n_t = int(round((40.0 if mode == "stop" else duration) / dt))
     t = np.arange(n_t) * dt + dt / 2
     out = {k: np.full((runs, n_t), np.nan) for k in ("mu", "speed", "v", "fn", "p", "td")}
+    forces = np.atleast_1d(np.asarray(normal_force, dtype=float))
+    run_force = forces[np.arange(runs) % forces.size]
     for r in range(runs):
         g = rng(seed, "synthetic", mode, speed, ambient, r + 1)
+        f_run = float(run_force[r])
         scale = 1.0 + run_scatter * g.standard_normal()
         omega = speed / 3.6 / wheel_radius
         mu_state = None
@@ -71,15 +76,18 @@ def make_condition(
             if "thermal_fade" in effects:
                 s *= 1.0 - effects["thermal_fade"]["gamma"] * temp
             mu = s
-            torque = mu * normal_force * pads * friction_radius
+            fn_k = f_run
+            if "disc_runout" in effects:
+                e = effects["disc_runout"]
+                # window mean over dt of the ripple (the contract's variables are window means)
+                att = np.sinc(e["order"] * omega * dt / (2 * np.pi))
+                fn_k = f_run * (1.0 + e["amplitude"] * att * np.cos(e["order"] * (theta + omega * dt / 2)))
+            # the clamp-force ripple passes to the friction torque (mu N)
+            torque = mu * fn_k * pads * friction_radius
             power = torque * omega
             out["mu"][r, k] = mu + noise * g.standard_normal()
             out["speed"][r, k] = omega * wheel_radius * 3.6
             out["v"][r, k] = v
-            fn_k = normal_force
-            if "disc_runout" in effects:
-                e = effects["disc_runout"]
-                fn_k = normal_force * (1.0 + e["amplitude"] * np.cos(e["order"] * theta))
             out["fn"][r, k] = fn_k + 0.5 * g.standard_normal()
             out["p"][r, k] = power
             out["td"][r, k] = ambient + temp
@@ -152,13 +160,18 @@ def make_condition(
     for name, arr in psd.items():
         data[name] = (("run", "frequency"), arr, {"units": "m2 s-4 Hz-1", "long_name": f"Welch PSD {name}"})
     coords["speed_bin"] = sb
+    data["nominal_normal_force_run"] = (
+        ("run",),
+        run_force,
+        {"units": "N", "long_name": "nominal clamp force per pad of the run"},
+    )
     ds = xr.Dataset(data, coords=coords)
     ds["t"].attrs = {"units": "s", "long_name": "time"}
     ds.attrs = {
         "ambient_temperature": float(ambient),
         "test_mode": mode,
         "nominal_speed": float(speed),
-        "nominal_normal_force": float(normal_force),
+        "nominal_normal_force": float(np.median(run_force)),
         "friction_radius": friction_radius,
         "wheel_radius": wheel_radius,
         "pads": pads,
