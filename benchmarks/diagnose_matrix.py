@@ -73,6 +73,12 @@ def main(work: Path) -> None:
             t = json.loads(f.read_text())
             ratios[t["ambient_temperature"]] = t["derived"].get("stiffness_ratio", 1.0)
         named = {f["cause"]: f for f in doc["findings"]}
+        if "thermal_fade" in hidden and not doc.get("uses_disc_temperature", True):
+            hidden["thermal_fade"] = {
+                **hidden["thermal_fade"],
+                "kappa": t0["derived"]["fade_per_energy_kJ"],
+                "tau_thermal": t0["derived"]["cooling_time_s"],
+            }
         rows.append((d.name, hidden, named, ratios, doc))
     conf = confusion([(hidden, named) for _, hidden, named, _, _ in rows])
     cols = [*VOCAB, "nothing"]

@@ -33,6 +33,21 @@ from scipy.ndimage import median_filter
 from brakefiv.diagnose.heldout import paired_gain
 from brakefiv.diagnose.series import Condition
 
+
+def _paired(baseline, extended, metric: str, cfg: Mapping, key: str, **kw) -> dict:
+    """:func:`paired_gain` with the bootstrap and significance settings of ``cfg``."""
+    return paired_gain(
+        baseline,
+        extended,
+        metric,
+        n_boot=cfg["bootstrap"],
+        seed=cfg["seed"],
+        key=key,
+        min_relative_reduction=cfg["min_relative_reduction"],
+        confidence=cfg["confidence"],
+        **kw,
+    )
+
 ACC = ("psd_acc_tangential", "psd_acc_normal")
 
 
@@ -157,16 +172,13 @@ def hum_gain(conds: Sequence[Condition], lines: Sequence[float], cfg: Mapping) -
                 base.append(log_spectral_distance(psd[i], bg[i], near))
                 ext.append(log_spectral_distance(psd[i], pred, near))
                 strata.append(f"{c.ambient_temperature:g}/{c.name}/{name}")
-    return paired_gain(
+    return _paired(
         base,
         ext,
         "log-spectral distance of held-out accelerometer PSDs to the model near the lines, dB",
-        n_boot=cfg["bootstrap"],
-        seed=cfg["seed"],
+        cfg=cfg,
         key="sensor_hum",
         strata=strata,
-        min_relative_reduction=cfg["min_relative_reduction"],
-        confidence=cfg["confidence"],
         squared=False,
     )
 
@@ -276,16 +288,13 @@ def runout_gain(det: Mapping, cfg: Mapping) -> dict:
             base.append(float(np.mean(a[i, ok] ** 2)))
             ext.append(float(np.mean((a[i, ok] - pred[ok]) ** 2)))
             strata.append(f"{c.ambient_temperature:g}/{c.name}")
-    return paired_gain(
+    return _paired(
         base,
         ext,
         "RMS error of the relative clamp-force order spectrum (held-out runs), 1",
-        n_boot=cfg["bootstrap"],
-        seed=cfg["seed"],
+        cfg=cfg,
         key="disc_runout",
         strata=strata,
-        min_relative_reduction=cfg["min_relative_reduction"],
-        confidence=cfg["confidence"],
     )
 
 
@@ -349,17 +358,14 @@ def runout_model_gain(
                 strata.append(f"{temp:g}/{c.name}")
     if not base:
         return None
-    g = paired_gain(
+    g = _paired(
         base,
         ext,
         f"RMS error of the friction-power (torque) ripple at order {n} (held-out drag runs), "
         "pad model with the runout forcing vs constant clamp force, 1",
-        n_boot=cfg["bootstrap"],
-        seed=cfg["seed"],
+        cfg=cfg,
         key="disc_runout-pad-model",
         strata=strata,
-        min_relative_reduction=cfg["min_relative_reduction"],
-        confidence=cfg["confidence"],
     )
     g["pad_model"] = rows
     return g
@@ -442,16 +448,13 @@ def stiffness_analysis(
     z = abs(df) / max(se, 1e-9 * abs(np.mean(b))) if np.isfinite(se) else float("nan")
     base = [abs(x - common) for _, x in held]
     ext = [abs(x - mean[t]) for t, x in held]
-    gain = paired_gain(
+    gain = _paired(
         base,
         ext,
         "mean absolute error of the dominant frequency of acc_tangential (held-out runs), Hz",
-        n_boot=cfg["bootstrap"],
-        seed=cfg["seed"],
+        cfg=cfg,
         key="pad_stiffness_temperature",
         strata=[f"{t:g}" for t, _ in held],
-        min_relative_reduction=cfg["min_relative_reduction"],
-        confidence=cfg["confidence"],
         squared=False,
     )
     return {
