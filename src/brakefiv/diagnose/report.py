@@ -533,6 +533,7 @@ def markdown(doc: Mapping[str, Any]) -> str:
                 )
                 together = _fmt(r["together"]["relative_reduction"])
                 lines.append(f"| {r['metric']} | {_fmt(r['baseline'])} | {cells} | {together} |")
+            lines.append("")
     else:
         lines.append("No cause of the catalogue improves the held-out error significantly: none is named.")
     for lk in doc.get("lookalikes", []):
