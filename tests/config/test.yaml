@@ -174,7 +174,7 @@ diagnose:
   kinetic_speed_factor: 2.0   # viscous signature: stop windows with v_r > 2/alpha (exp(-2) = 0.14)
   drift_skip: 0.2             # s; start of drag runs left out of the thermal drift test
   memory_rate_ratio: 1.3      # memory signature: stop deceleration rates must span >= 1.3x
-  level_scatter_floor: 0.003  # fits: run levels scatter by >= 0.3 % (measured on the drags)
+  level_scatter_floor: 0.003  # memory/fade fits: run levels scatter >= 0.3 % (measured on drags)
   signature_z: 3.0            # a signature passes at z >= 3 (one-sided p ~ 1e-3)
   min_relative_reduction: 0.03  # a cause needs >= 3 % held-out error reduction ...
   confidence: 0.95            # ... and a 95 % paired-bootstrap interval above zero

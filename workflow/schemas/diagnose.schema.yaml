@@ -43,8 +43,9 @@ properties:
     type: number
     exclusiveMinimum: 0
     description: >-
-      smallest run-to-run scatter of the friction level (relative std) assumed by the fits when
-      level_adjusted; the scatter is measured on the drag runs
+      smallest run-to-run scatter of the friction level (relative std) assumed by the fits that
+      involve friction memory or thermal fade (run levels as a random effect, with level_adjusted); the scatter
+      is measured on the drag runs
   signature_z:
     type: number
     exclusiveMinimum: 0

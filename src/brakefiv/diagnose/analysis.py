@@ -12,7 +12,7 @@ Procedure (documented in ``docs/diagnosis.md``):
    (z >= ``signature_z``) or cannot be run with the test programme at hand (then it is flagged).
 4. Forward selection: the eligible cause with the largest gain is named first; every further
    eligible cause is named only if adding it to the named ones gives a further significant
-   held-out gain.
+   held-out gain and its signature still passes against the named model.
 5. Nothing eligible -> no cause is named.
 """
 
@@ -46,14 +46,29 @@ def _errors(
     return out
 
 
-def _fit_all(terms, conds, starts, use_temp, cfg) -> dict[float, FitResult]:
-    """Fit baseline + ``terms`` per temperature; with ``level_adjusted`` (the held-out errors
-    match every run's level) every run's level is a random effect of the fits as well, with the
-    run-to-run scatter measured on the drag runs (:func:`level_scatter_estimate`)."""
+def _free_levels(terms, cfg: Mapping) -> bool:
+    """Whether the fits of a comparison involving ``terms`` profile the run levels out.
+
+    Models with friction memory or thermal fade do, as a random effect (with
+    ``level_adjusted``; run-to-run scatter measured on the drag runs,
+    :func:`level_scatter_estimate`): their evidence is the shape of each run's mu(t) (the shift
+    of a stop's curve with deceleration, the drift at constant speed), while a chance level
+    difference between groups of runs biases them (memory's tau 1.36 s fitted for a truth of
+    0.87 s; fade's held-out gain interval reaching below zero in one of three seeds). Viscous
+    friction keeps the levels fixed: its evidence is the level of the drag runs against speed,
+    which free levels would absorb (its c_v at -20 degC then traded off against the Stribeck
+    alpha: 0.049 for a truth of 0.03). Both sides of a comparison are fitted the same way, so
+    that a gain is that of the extension, not of the fitting method.
+    """
+    return bool(cfg["level_adjusted"]) and bool({"friction_memory", "thermal_fade"} & set(terms))
+
+
+def _fit_all(terms, conds, starts, use_temp, cfg, free_levels: bool = False) -> dict[float, FitResult]:
+    """Fit baseline + ``terms`` per temperature (run levels fixed, or a random effect)."""
     model = FrictionModel(frozenset(terms), use_disc_temperature=use_temp)
     out = {}
     for temp, cs in conds.items():
-        scatter = level_scatter_estimate(cs, cfg["level_scatter_floor"]) if cfg["level_adjusted"] else None
+        scatter = level_scatter_estimate(cs, cfg["level_scatter_floor"]) if free_levels else None
         out[temp] = fit_friction(model, cs, starts[temp], level_scatter=scatter)
     return out
 
@@ -160,16 +175,29 @@ def diagnose_friction(
     baseline Stribeck parameters of the identification stage (start of the refit).
     """
     use_temp = all(c.disc_temperature is not None for cs in conds.values() for c in cs)
+    lvl = cfg["level_adjusted"]
     base = _fit_all((), conds, starts, use_temp, cfg)
-    base_err = _errors(base, conds, cfg["level_adjusted"])
+    base_err = _errors(base, conds, lvl)
     starts2 = {t: base[t].params for t in conds}
+    refits: dict[tuple, tuple] = {}
+
+    def reference(terms) -> tuple[dict, list]:
+        """Fits and held-out errors of ``terms`` fitted the way a comparison with memory needs."""
+        key = tuple(sorted(terms))
+        if key not in refits:
+            f = _fit_all(key, conds, starts2, use_temp, cfg, free_levels=True)
+            refits[key] = (f, _errors(f, conds, lvl))
+        return refits[key]
+
     table = {}
     singles = {}
     for name in FRICTION_CAUSES:
         cause = CAUSES[name]
-        fits = _fit_all((name,), conds, starts2, use_temp, cfg)
+        free = _free_levels((name,), cfg)
+        fits = _fit_all((name,), conds, starts2, use_temp, cfg, free_levels=free)
         singles[name] = fits
-        gain = _gain(base_err, _errors(fits, conds, cfg["level_adjusted"]), cfg, name)
+        ref_err = reference(())[1] if free else base_err
+        gain = _gain(ref_err, _errors(fits, conds, lvl), cfg, name)
         sig = cause.signature(conds, base, cfg)
         sig_ok = (not sig["testable"]) or (np.isfinite(sig["z"]) and sig["z"] >= cfg["signature_z"])
         table[name] = {
@@ -195,20 +223,30 @@ def diagnose_friction(
         best = max(("thermal_fade", "friction_memory"), key=lambda n: table[n]["gain"]["relative_reduction"])
         silent = [best]
         current = singles[best]
-        current_err = _errors(current, conds, cfg["level_adjusted"])
+        current_err = _errors(current, conds, lvl)
     for name in order:
         if not selected and not silent:
             selected.append(name)
             current = singles[name]
-            current_err = _errors(current, conds, cfg["level_adjusted"])
+            current_err = _errors(current, conds, lvl)
             added[name] = table[name]["gain"]
             continue
         terms = (*silent, *selected, name)
-        trial = _fit_all(terms, conds, {t: current[t].params for t in conds}, use_temp, cfg)
-        trial_err = _errors(trial, conds, cfg["level_adjusted"])
-        g = _gain(current_err, trial_err, cfg, "+".join((*selected, name)))
+        free = _free_levels(terms, cfg)
+        trial = _fit_all(terms, conds, {t: current[t].params for t in conds}, use_temp, cfg, free_levels=free)
+        trial_err = _errors(trial, conds, lvl)
+        # the named model fitted the same way as the trial (free levels when memory enters)
+        ref_err = current_err
+        if free and not _free_levels((*silent, *selected), cfg):
+            ref_err = reference((*silent, *selected))[1]
+        g = _gain(ref_err, trial_err, cfg, "+".join((*selected, name)))
         table[name]["gain_over_named"] = g
-        if g["significant"]:
+        # the signature must hold in what the named causes leave, not only against the
+        # baseline: fade, for instance, also makes the baseline residual rise with speed
+        sig = CAUSES[name].signature(conds, current, cfg)
+        table[name]["signature_over_named"] = sig
+        sig_ok = (not sig["testable"]) or (np.isfinite(sig["z"]) and sig["z"] >= cfg["signature_z"])
+        if g["significant"] and sig_ok:
             selected.append(name)
             current, current_err = trial, trial_err
             added[name] = g
@@ -248,7 +286,9 @@ def diagnose_friction(
     combined = None
     lookalikes += ambiguous
     if selected:
-        combined = _gain(base_err, current_err, cfg, "combined-friction")
+        final_terms = (*silent, *selected)
+        ref_err = reference(())[1] if _free_levels(final_terms, cfg) else base_err
+        combined = _gain(ref_err, current_err, cfg, "combined-friction")
     return {
         "findings": findings,
         "candidates": table,

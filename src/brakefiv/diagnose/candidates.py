@@ -227,17 +227,19 @@ class FrictionMemory(Cause):
 
     def signature(self, conds, base, cfg):
         rows = stop_shifts(conds, base)
-        rates = np.array([r["rate"] for r in rows])
-        if rates.size >= 4 and rates.min() > 0 and rates.max() / rates.min() >= cfg["memory_rate_ratio"]:
+        # temperatures whose stops span deceleration rates of at least memory_rate_ratio
+        groups = {}
+        for temp in conds:
+            sub = [r for r in rows if r["temperature"] == temp]
+            x = np.array([r["rate"] for r in sub])
+            if len(sub) >= 4 and x.min() > 0 and x.max() / x.min() >= cfg["memory_rate_ratio"]:
+                groups[temp] = sub
+        if groups:
+            rates = np.array([r["rate"] for sub in groups.values() for r in sub])
             zs, slopes, ses, n = [], [], [], 0
-            for temp in conds:
-                sub = [r for r in rows if r["temperature"] == temp]
-                if len(sub) < 4:
-                    continue
+            for sub in groups.values():
                 x = np.array([r["rate"] for r in sub])
                 y = np.array([r["shift"] for r in sub])
-                if x.max() / x.min() < cfg["memory_rate_ratio"]:
-                    continue
                 sl, se = _ols_slope(x, y)
                 if np.isfinite(sl) and se > 0:
                     slopes.append(sl)
