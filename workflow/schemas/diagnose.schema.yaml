@@ -105,7 +105,7 @@ properties:
     description: spectral features of the vibration causes and measurement artefacts
     required: [background_bins, line_db, line_min_frequency, line_max_frequency, harmonic_tolerance_bins,
                line_half_width, max_order, min_window_gain, runout_z, runout_min_amplitude,
-               dominant_min_frequency, dominant_max_frequency]
+               dominant_min_frequency, dominant_max_frequency, runout_simulation]
     properties:
       background_bins: {type: integer, minimum: 3, description: running-median width of the spectral background (bins)}
       line_db: {type: number, exclusiveMinimum: 0, description: dB above the background for a line}
@@ -119,3 +119,15 @@ properties:
       runout_min_amplitude: {type: number, minimum: 0, description: smallest relative clamp-force ripple named}
       dominant_min_frequency: {type: number, minimum: 0, description: Hz, band of the dominant frequency}
       dominant_max_frequency: {type: number, exclusiveMinimum: 0, description: Hz, band of the dominant frequency}
+      runout_simulation:
+        type: object
+        additionalProperties: false
+        description: >-
+          re-simulation of paper A's pad model with a diagnosed disc runout, per drag speed
+          (docs/brake-model.md section 8): each run lasts discard + max(min_duration, periods
+          forcing periods)
+        required: [discard, min_duration, periods]
+        properties:
+          discard: {type: number, minimum: 0, description: s, start of the run left out of the line fit}
+          min_duration: {type: number, exclusiveMinimum: 0, description: s, shortest fitted span}
+          periods: {type: number, exclusiveMinimum: 0, description: forcing periods fitted at least}

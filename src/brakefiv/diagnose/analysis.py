@@ -63,6 +63,11 @@ def _free_levels(terms, cfg: Mapping) -> bool:
     return bool(cfg["level_adjusted"]) and bool({"friction_memory", "thermal_fade"} & set(terms))
 
 
+def _signature_ok(sig: Mapping, cfg: Mapping) -> bool:
+    """A signature passes (z >= ``signature_z``) or cannot be tested with the runs at hand."""
+    return (not sig["testable"]) or bool(np.isfinite(sig["z"]) and sig["z"] >= cfg["signature_z"])
+
+
 def _fit_all(terms, conds, starts, use_temp, cfg, free_levels: bool = False) -> dict[float, FitResult]:
     """Fit baseline + ``terms`` per temperature (run levels fixed, or a random effect)."""
     model = FrictionModel(frozenset(terms), use_disc_temperature=use_temp)
@@ -179,14 +184,14 @@ def diagnose_friction(
     base = _fit_all((), conds, starts, use_temp, cfg)
     base_err = _errors(base, conds, lvl)
     starts2 = {t: base[t].params for t in conds}
-    refits: dict[tuple, tuple] = {}
+    refits: dict[tuple, list] = {}
 
-    def reference(terms) -> tuple[dict, list]:
-        """Fits and held-out errors of ``terms`` fitted the way a comparison with memory needs."""
+    def reference(terms) -> list[dict]:
+        """Held-out errors of ``terms`` fitted with the run levels as a random effect, as the
+        reference of a comparison with memory or fade (cached)."""
         key = tuple(sorted(terms))
         if key not in refits:
-            f = _fit_all(key, conds, starts2, use_temp, cfg, free_levels=True)
-            refits[key] = (f, _errors(f, conds, lvl))
+            refits[key] = _errors(_fit_all(key, conds, starts2, use_temp, cfg, free_levels=True), conds, lvl)
         return refits[key]
 
     table = {}
@@ -196,10 +201,10 @@ def diagnose_friction(
         free = _free_levels((name,), cfg)
         fits = _fit_all((name,), conds, starts2, use_temp, cfg, free_levels=free)
         singles[name] = fits
-        ref_err = reference(())[1] if free else base_err
+        ref_err = reference(()) if free else base_err
         gain = _gain(ref_err, _errors(fits, conds, lvl), cfg, name)
         sig = cause.signature(conds, base, cfg)
-        sig_ok = (not sig["testable"]) or (np.isfinite(sig["z"]) and sig["z"] >= cfg["signature_z"])
+        sig_ok = _signature_ok(sig, cfg)
         table[name] = {
             "gain": gain,
             "signature": sig,
@@ -238,15 +243,14 @@ def diagnose_friction(
         # the named model fitted the same way as the trial (free levels when memory enters)
         ref_err = current_err
         if free and not _free_levels((*silent, *selected), cfg):
-            ref_err = reference((*silent, *selected))[1]
+            ref_err = reference((*silent, *selected))
         g = _gain(ref_err, trial_err, cfg, "+".join((*selected, name)))
         table[name]["gain_over_named"] = g
         # the signature must hold in what the named causes leave, not only against the
         # baseline: fade, for instance, also makes the baseline residual rise with speed
         sig = CAUSES[name].signature(conds, current, cfg)
         table[name]["signature_over_named"] = sig
-        sig_ok = (not sig["testable"]) or (np.isfinite(sig["z"]) and sig["z"] >= cfg["signature_z"])
-        if g["significant"] and sig_ok:
+        if g["significant"] and _signature_ok(sig, cfg):
             selected.append(name)
             current, current_err = trial, trial_err
             added[name] = g
@@ -287,7 +291,7 @@ def diagnose_friction(
     lookalikes += ambiguous
     if selected:
         final_terms = (*silent, *selected)
-        ref_err = reference(())[1] if _free_levels(final_terms, cfg) else base_err
+        ref_err = reference(()) if _free_levels(final_terms, cfg) else base_err
         combined = _gain(ref_err, current_err, cfg, "combined-friction")
     return {
         "findings": findings,

@@ -21,8 +21,9 @@ from collections.abc import Mapping, Sequence
 from dataclasses import dataclass
 
 import numpy as np
+from scipy.optimize import least_squares
 
-from brakefiv.diagnose.friction import FitResult, energy_state
+from brakefiv.diagnose.friction import FitResult, FrictionModel, energy_state, fit_friction, stribeck
 from brakefiv.diagnose.series import Condition
 
 
@@ -135,7 +136,7 @@ class ThermalFade(Cause):
             for c in cs:
                 if c.mode != "drag":
                     continue
-                q = energy_state(c.power, c.dt, 1e12)
+                q = None if use_temp else energy_state(c.power, c.dt, 1e12)
                 for i in range(c.runs.size):
                     m = c.mask[i] & (c.t - c.t[0] >= cfg["drift_skip"])
                     if m.sum() < 5:
@@ -171,10 +172,6 @@ def stop_shifts(conds: Mapping[float, Sequence[Condition]], base: Mapping[float,
     baseline. The deceleration ``rate`` [m s-2] is the run's mean -dv_r/dt over the same
     windows.
     """
-    from scipy.optimize import least_squares
-
-    from brakefiv.diagnose.friction import stribeck
-
     out = []
     for temp, cs in conds.items():
         p = {k: base[temp].params[k] for k in ("mu_k", "mu_s", "alpha", "beta")}
@@ -265,8 +262,6 @@ class FrictionMemory(Cause):
         return sig
 
     def _drag_offset(self, conds, base, cfg):
-        from brakefiv.diagnose.friction import FrictionModel, fit_friction, stribeck
-
         vals, ses = [], []
         for temp, cs in conds.items():
             stops = [c for c in cs if c.mode == "stop"]

@@ -140,14 +140,13 @@ class FitResult:
                 if level_adjusted:
                     p = p * float(np.sum(p * sub.mu[i, m]) / max(float(np.sum(p * p)), 1e-300))
                 r = p - sub.mu[i, m]
-                force = float(sub.nominal_force[i]) if sub.nominal_force is not None else float("nan")
                 out.append(
                     {
                         "condition": c.name,
                         "run": int(run),
                         "mse": float(np.mean(r**2)),
                         "n": int(m.sum()),
-                        "nominal_force": force,
+                        "nominal_force": float(sub.nominal_force[i]),
                     }
                 )
         return out
@@ -210,9 +209,6 @@ def level_scatter_estimate(conds: Sequence[Condition], floor: float) -> float:
     return max(float(np.sqrt(ss / dof)) if dof else 0.0, floor)
 
 
-#: parameters that scale with the friction level (the prediction is linear in them jointly)
-SCALE_PARAMETERS = ("mu_k", "mu_s", "c_v")
-
 #: start values of the extension parameters (several for the time constants)
 STARTS: dict[str, Sequence[float]] = {
     "c_v": (0.0,),
@@ -245,8 +241,7 @@ def fit_friction(
     level difference between two groups of stops biases tau of friction memory by some 50 % in
     the hidden-effect tests), but a systematic offset many times that scatter (the stops of a
     fading disc against its cold drag runs) is still explained by the model. ``None``: levels
-    fixed at one; ``math.inf``: free levels (the overall scale is then fixed so that the model
-    predicts the mean level of the fit runs).
+    fixed at one.
     """
     fit = [c.select(False) for c in conds]
     fit = [c for c in fit if c.runs.size]
@@ -259,7 +254,7 @@ def fit_friction(
         var_e = window_noise_variance(fit)
         for c in fit:
             n = np.maximum(c.mask.sum(axis=1), 1)
-            lam.append(var_e / (n * level_scatter**2) if np.isfinite(level_scatter) else np.zeros(n.shape))
+            lam.append(var_e / (n * level_scatter**2))
 
     def levels(pred: np.ndarray, c: Condition, w: np.ndarray, lam_c: np.ndarray) -> np.ndarray:
         """Penalised least-squares level g of every run (run, 1)."""
@@ -279,7 +274,7 @@ def fit_friction(
                 pred = pred * g
             r = (pred - np.nan_to_num(c.mu)) * w
             parts.append(r[c.mask])
-            if level_scatter is not None and np.isfinite(level_scatter):
+            if level_scatter is not None:
                 parts.append(np.sqrt(lam[k]) * (g[:, 0] - 1.0))
         return np.concatenate(parts)
 
@@ -310,18 +305,6 @@ def fit_friction(
     for i, nme in enumerate(names):
         # delta method for log-scaled parameters
         stderr[nme] = float(sd_x[i] * params[nme] * np.log(10)) if PARAMETERS[nme][2] else float(sd_x[i])
-    if level_scatter is not None and not np.isfinite(level_scatter):
-        # free run levels leave the overall scale free: fix it so that the model predicts the
-        # mean level of the fit runs (the prediction is linear in mu_k, mu_s, c_v jointly)
-        gs = []
-        for k, (c, w) in enumerate(zip(fit, weights, strict=True)):
-            ok = c.mask.sum(axis=1) > 0
-            gs.append(levels(model.predict(params, c), c, w, lam[k])[ok, 0])
-        g_mean = float(np.mean(np.concatenate(gs))) if gs else 1.0
-        for nme in SCALE_PARAMETERS:
-            if nme in params:
-                params[nme] *= g_mean
-                stderr[nme] *= abs(g_mean)
     span = hi - lo
     at_bound = [
         nme for i, nme in enumerate(names) if min(best.x[i] - lo[i], hi[i] - best.x[i]) < 1e-3 * span[i]

@@ -418,19 +418,21 @@ def combined_gains(doc_findings: Sequence[Mapping], fr: Mapping, vib: Mapping) -
     friction = [n for n in names if n in FRICTION_CAUSES]
     rows = []
 
-    def entry(g: Mapping | None) -> dict | None:
-        if g is None:
-            return None
+    def entry(g: Mapping) -> dict:
         return {k: g[k] for k in ("extended", "relative_reduction") if k in g} | {
             "relative_reduction_ci": g.get("relative_reduction_ci")
         }
 
+    def unchanged(baseline: float) -> dict:
+        """Entry of an extension that leaves this metric's prediction as the baseline's."""
+        return {"extended": baseline, "relative_reduction": 0.0}
+
     if friction:
         together = fr["combined_gain"]
-        alone = {n: entry(fr["candidates"][n]["gain"]) for n in friction}
-        for n in names:
-            if n not in friction:
-                alone[n] = {"extended": together["baseline"], "relative_reduction": 0.0}
+        alone = {
+            n: entry(fr["candidates"][n]["gain"]) if n in friction else unchanged(together["baseline"])
+            for n in names
+        }
         rows.append(
             {
                 "metric": together["metric"],
@@ -445,9 +447,8 @@ def combined_gains(doc_findings: Sequence[Mapping], fr: Mapping, vib: Mapping) -
         if n in friction:
             continue
         g = by_cause[n]["gain"]
-        alone = {m: {"extended": g["baseline"], "relative_reduction": 0.0} for m in names if m != n}
         own = vib.get("alone", {}).get(n) or g
-        alone[n] = entry(own)
+        alone = {m: entry(own) if m == n else unchanged(g["baseline"]) for m in names}
         rows.append(
             {
                 "metric": g["metric"],

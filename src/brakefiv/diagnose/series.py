@@ -32,7 +32,7 @@ class Condition:
 
     Attributes are in SI units except ``nominal_speed`` [km/h] and temperatures [degC].
     ``mask`` marks windows used in fits (finite, sliding, braked); ``heldout`` flags runs
-    that no fit may use.
+    that no fit may use; ``nominal_force`` [N] is every run's nominal clamp force.
     """
 
     name: str
@@ -49,7 +49,7 @@ class Condition:
     mask: np.ndarray
     heldout: np.ndarray
     ds: xr.Dataset = field(repr=False)
-    nominal_force: np.ndarray | None = None
+    nominal_force: np.ndarray
 
     @property
     def dt(self) -> float:
@@ -74,7 +74,7 @@ class Condition:
             mask=self.mask[keep],
             heldout=self.heldout[keep],
             ds=self.ds,
-            nominal_force=None if self.nominal_force is None else self.nominal_force[keep],
+            nominal_force=self.nominal_force[keep],
         )
 
 

@@ -200,8 +200,8 @@ def order_amplitudes(
     rw = float(c.ds.attrs["wheel_radius"])
     spd = c.ds["speed_t"].transpose("run", "t").values
     out = np.full((c.runs.size, orders.size), np.nan)
+    sig = c.normal_force if signal == "normal_force" else c.power
     for i in range(c.runs.size):
-        sig = c.normal_force if signal == "normal_force" else c.power
         valid = np.isfinite(sig[i]) & np.isfinite(spd[i])
         m0 = valid & c.mask[i]
         if m0.sum() < 10:
@@ -216,7 +216,7 @@ def order_amplitudes(
             th = theta[m]
             if th.max() - th.min() < 4 * np.pi:
                 continue
-            fn = (c.normal_force if signal == "normal_force" else c.power)[i, m]
+            fn = sig[i, m]
             y = fn / fn.mean() - 1.0
             X = np.column_stack([np.ones_like(th), att[m] * np.cos(n * th), att[m] * np.sin(n * th)])
             coef, *_ = np.linalg.lstsq(X, y, rcond=None)
@@ -316,7 +316,8 @@ def runout_model_gain(
     compared with the ripple measured on the held-out drag runs (``friction_power_t``). The
     baseline model (constant clamp force) predicts no line. ``model_cfg`` holds the
     ``simulate`` config section (``rig`` and ``numerics``). None when no drag run resolves
-    the order.
+    the order. Each run lasts ``runout_simulation.discard`` plus the longer of ``min_duration``
+    and ``periods`` forcing periods, of which the first ``discard`` seconds are dropped.
     """
     from brakefiv.simulate.forcing import runout_response
     from brakefiv.simulate.model import rig_model
@@ -336,9 +337,11 @@ def runout_model_gain(
                 continue
             model = rig_model(dict(model_cfg["rig"]), dict(c.ds.attrs), c.name)
             f_rot = c.nominal_speed / 3.6 / float(c.ds.attrs["wheel_radius"]) / (2 * np.pi)
-            discard = 0.3
-            duration = discard + max(0.5, 2.0 / (n * f_rot))
-            r = runout_response(model, friction[temp], c.nominal_speed, n, amp, numerics, duration, discard)
+            sim = cfg["runout_simulation"]
+            duration = sim["discard"] + max(sim["min_duration"], sim["periods"] / (n * f_rot))
+            r = runout_response(
+                model, friction[temp], c.nominal_speed, n, amp, numerics, duration, sim["discard"]
+            )
             pred = float(r["power_ripple"])
             rows.append(
                 {
