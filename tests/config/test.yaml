@@ -160,6 +160,25 @@ paperB:
     n_random: 200
     n_offsets: 8
     seed: 2016
+  forensics:                   # Tables 4 and 7 traced to FFT grids (docs/greens-function.md sec. 1, 5)
+    seed: 2016
+    table4:
+      sample_rate: 2100          # [Hz] 29 of 32 printed values are multiples of 2100/1024 Hz
+      n_fft: 1024
+      decimals: 2                # Table 4 prints two decimals
+      on_grid_bins: 0.02         # a print within 0.02 bin of a centre is on the grid (0.04 Hz)
+      scale: [0.95, 1.0, 0.0005]   # factor on f_n searched
+      order: [18.0, 24.0, 0.01]    # multiple of f_rot searched (17 bins per 100 rpm = 21 f_rot)
+      n_null: 2                 # chance baseline: whole search repeated on random prints
+    table7:
+      sample_rate: 1050          # [Hz] all 37 predictions are multiples of 1050/1024 Hz
+      n_fft: 1024
+      decimals: 3                # Table 7 prints three decimals (R3 n1 four)
+      on_grid_bins: 0.02
+      spacing: [39.5, 41.5, 0.005]  # [Hz] comb spacing searched (R2, R3 steps ~40.35 Hz)
+      offset: [-5.0, 5.0, 0.05]     # [Hz]
+      fmax: 1000.0               # [Hz] analysed band (as paperB.matching.band)
+      n_null: 2
   verification:
     n_modal: 500
     frequency_fractions: [0.5, 1.5]

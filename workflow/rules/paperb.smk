@@ -37,6 +37,15 @@ PB_TARGETS = (
             "audit",
             "greens_verification",
         ]
+        + (
+            [
+                "table4_paper_procedure",
+                "table7_paper_procedure",
+                "paper_procedure_summary",
+            ]
+            if "forensics" in PB_CFG
+            else []
+        )
         for ext in ("csv", "md")
     ]
 )
@@ -239,6 +248,36 @@ rule paperb_audit:
         cfg={"pad": PB_CFG.get("pad")},
     script:
         "../scripts/paperb_audit.py"
+
+
+rule paperb_forensics:
+    input:
+        table4=resource("paperB_table4.csv"),
+        speeds=resource("paperB_table2.csv"),
+        table7=resource("paperB_table7.csv"),
+        pkg=pkg("paperb/tables.py", "paperb/forensics.py", "paperb/stage.py"),
+    output:
+        t4="results/paperB/tables/paperB_table4_paper_procedure.csv",
+        t4md="results/paperB/tables/paperB_table4_paper_procedure.md",
+        t7="results/paperB/tables/paperB_table7_paper_procedure.csv",
+        t7md="results/paperB/tables/paperB_table7_paper_procedure.md",
+        summary=report(
+            "results/paperB/tables/paperB_paper_procedure_summary.csv",
+            caption="../report/paperB_paper_procedure.rst",
+            category="Paper B",
+            subcategory="Honest error analysis",
+        ),
+        summary_md="results/paperB/tables/paperB_paper_procedure_summary.md",
+    log:
+        "results/paperB/logs/paperb_forensics/forensics.log",
+    threads: 1
+    resources:
+        mem_mb=1000,
+        runtime=10,
+    params:
+        cfg={"forensics": PB_CFG.get("forensics")},
+    script:
+        "../scripts/paperb_forensics.py"
 
 
 rule paperb_verify:

@@ -164,3 +164,76 @@ properties:
         description: further check frequencies [Hz] inside the measured band (small qL for the printed set)
         type: array
         items: {type: number, exclusiveMinimum: 0}
+  forensics:
+    description: >
+      "paper procedure" variants of Tables 4 and 7: the printed frequencies traced to FFT bin
+      grids and two-parameter line models, each with a chance baseline (docs/greens-function.md)
+    type: object
+    additionalProperties: false
+    required: [seed, table4, table7]
+    properties:
+      seed:
+        description: seed of the chance baseline (random printed values)
+        type: integer
+        minimum: 0
+      table4:
+        description: disc lines fold(scale f_n -/+ order f_rot) on the grid sample_rate / n_fft
+        type: object
+        additionalProperties: false
+        required: [sample_rate, n_fft, decimals, on_grid_bins, scale, order, n_null]
+        properties: &forensic_grid
+          sample_rate:
+            description: sampling rate [Hz] of the reconstructed FFT (its Nyquist frequency folds lines)
+            type: number
+            exclusiveMinimum: 0
+          n_fft:
+            description: FFT length; the bin grid is sample_rate / n_fft [Hz]
+            type: integer
+            minimum: 2
+          decimals:
+            description: decimals of the printed values (a print is a bin centre truncated or rounded to them)
+            type: integer
+            minimum: 0
+          on_grid_bins:
+            description: largest distance [bins] of a print from a bin centre that counts as on the grid
+            type: number
+            minimum: 0
+            maximum: 0.5
+          scale:
+            description: search grid [start, stop, step] of the factor on f_n [1]
+            type: array
+            items: {type: number}
+            minItems: 3
+            maxItems: 3
+          order:
+            description: search grid [start, stop, step] of the multiple of f_rot [1]
+            type: array
+            items: {type: number}
+            minItems: 3
+            maxItems: 3
+          spacing:
+            description: search grid [start, stop, step] of the comb spacing [Hz]
+            type: array
+            items: {type: number}
+            minItems: 3
+            maxItems: 3
+          offset:
+            description: search grid [start, stop, step] of the comb offset [Hz]
+            type: array
+            items: {type: number}
+            minItems: 3
+            maxItems: 3
+          fmax:
+            description: highest comb line [Hz]
+            type: number
+            exclusiveMinimum: 0
+          n_null:
+            description: random draws of the chance baseline (each repeats the whole parameter search)
+            type: integer
+            minimum: 1
+      table7:
+        description: pad predictions as a comb offset + j spacing on the grid sample_rate / n_fft
+        type: object
+        additionalProperties: false
+        required: [sample_rate, n_fft, decimals, on_grid_bins, spacing, offset, fmax, n_null]
+        properties: *forensic_grid

@@ -16,7 +16,7 @@ import xarray as xr
 
 from brakefiv import io
 from brakefiv.paperb import audit as audit_mod
-from brakefiv.paperb import disc, greens, matching, pad, tables
+from brakefiv.paperb import disc, forensics, greens, matching, pad, tables
 from brakefiv.seeds import rng
 
 Path = str | os.PathLike[str]
@@ -383,3 +383,25 @@ def run_verification(pad_csv: Path, points_csv: Path, cfg: Mapping[str, Any]) ->
             }
         )
     return pd.DataFrame(rows)
+
+
+# ---------------------------------------------------------------- forensics of Tables 4 and 7
+def run_forensics(
+    table4_csv: Path, speeds_csv: Path, table7_csv: Path, cfg: Mapping[str, Any]
+) -> tuple[pd.DataFrame, pd.DataFrame, pd.DataFrame]:
+    """The "paper procedure" variants of Tables 4 and 7 (:mod:`brakefiv.paperb.forensics`).
+
+    Returns (Table 4 per value, Table 7 per value, summary with one row per table).
+    """
+    c = cfg["forensics"]
+    t4 = tables.load_table4(table4_csv)
+    omegas = tables.load_speeds(speeds_csv)
+    omegas = {s: omegas[s] for s in tables.SPEEDS}
+    seed = int(c["seed"])
+    v4, s4 = forensics.table4_forensics(
+        t4, t4["ema_hz"].to_numpy(float), omegas, c["table4"], rng(seed, "paperB", "forensics", "table4")
+    )
+    v7, s7 = forensics.table7_forensics(
+        tables.load_dynamometer(table7_csv), c["table7"], rng(seed, "paperB", "forensics", "table7")
+    )
+    return v4, v7, pd.DataFrame([s4, s7])

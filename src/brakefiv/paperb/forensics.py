@@ -1,0 +1,359 @@
+"""Forensics of paper B's printed disc and pad frequencies (Hassan et al. 2016, Tables 4 and 7).
+
+The printed frequencies of Tables 4 and 7 are FFT bin centres: multiples of a resolution
+``df = fs / n_fft`` [Hz], written with a fixed number of decimals. This module
+
+* audits the grid: the bin index of every printed value, its distance from the bin
+  centre [bins], and whether the print is the centre truncated or rounded
+  (:func:`grid_audit`);
+* reconstructs a "paper procedure" for Table 4 as a line model with two parameters,
+  lines at ``scale x f_n -/+ order x f_rot`` (f_rot = w1 / 2 pi) aliased into
+  [0, fs/2] (folded at 0 and at the Nyquist frequency) and quantised to the nearest bin
+  (:func:`table4_lines`), whose parameters are searched on a grid from config
+  (:func:`fit_table4`);
+* reconstructs Table 7's predictions as an equally spaced comb ``offset + j x spacing``
+  quantised to the bin grid (:func:`fit_comb`);
+* gives every fit a chance baseline: the same search on random printed values (uniform
+  bins in the printed range, same count per speed), so that a count of matched values
+  can be compared with what two free parameters buy by chance (:func:`null_counts`).
+
+A printed value is **reproduced** by a model when its bin is one of the model's bins and
+the print is that bin's centre to the printed precision (truncated or rounded); it is
+**within one bin** when its (fractional) bin index is at most one bin from a model line.
+"""
+
+from __future__ import annotations
+
+from collections.abc import Callable, Mapping, Sequence
+from dataclasses import dataclass
+
+import numpy as np
+import pandas as pd
+
+from brakefiv.errors import InputDataError
+
+
+def bin_index(values_hz: np.ndarray, resolution: float) -> np.ndarray:
+    """Fractional bin index f / df of frequencies [Hz] on a grid of resolution df [Hz]."""
+    return np.asarray(values_hz, dtype=float) / float(resolution)
+
+
+def grid_audit(values_hz: np.ndarray, resolution: float, decimals: int, on_grid_bins: float) -> pd.DataFrame:
+    """Bin audit of printed frequencies [Hz] against a grid of ``resolution`` [Hz].
+
+    Columns: ``bin`` (nearest integer bin), ``bin_centre_hz``, ``deviation_bins`` (printed
+    minus centre, in bins), ``on_grid`` (|deviation| <= ``on_grid_bins``), ``truncated`` and
+    ``rounded`` (the print equals the centre truncated / rounded to ``decimals``).
+    """
+    v = np.asarray(values_hz, dtype=float)
+    k = bin_index(v, resolution)
+    kb = np.round(k)
+    centre = kb * resolution
+    scale = 10.0**decimals
+    half_ulp = 0.5 / scale
+    trunc = np.floor(centre * scale + 1e-9) / scale
+    rnd = np.round(centre, decimals)
+    return pd.DataFrame(
+        {
+            "printed_hz": v,
+            "bin": kb.astype(int),
+            "bin_centre_hz": centre,
+            "deviation_bins": k - kb,
+            "on_grid": np.abs(k - kb) <= on_grid_bins,
+            "truncated": np.abs(trunc - v) < half_ulp,
+            "rounded": np.abs(rnd - v) < half_ulp,
+        }
+    )
+
+
+def fold(f_hz: np.ndarray, sample_rate: float) -> np.ndarray:
+    """Alias frequencies [Hz] into [0, fs/2]: what an FFT at ``sample_rate`` shows (folded at
+    0 Hz and at the Nyquist frequency)."""
+    x = np.mod(np.asarray(f_hz, dtype=float), sample_rate)
+    return np.where(x > sample_rate / 2.0, sample_rate - x, x)
+
+
+def table4_lines(
+    ema_hz: np.ndarray, f_rot_hz: float, scale: np.ndarray, order: np.ndarray, sample_rate: float
+) -> np.ndarray:
+    """Lines [Hz] of the reconstructed Table 4 procedure: fold(scale f_n -/+ order f_rot).
+
+    ``scale`` and ``order`` broadcast against each other (parameter grids); the result has
+    their broadcast shape plus a last axis of 2 x len(ema_hz) lines (lower then upper).
+    """
+    f = np.asarray(ema_hz, dtype=float)
+    a = np.asarray(scale, dtype=float)[..., None]
+    b = np.asarray(order, dtype=float)[..., None]
+    lo = a * f - b * f_rot_hz
+    hi = a * f + b * f_rot_hz
+    return fold(np.concatenate(np.broadcast_arrays(lo, hi), axis=-1), sample_rate)
+
+
+def match_counts(target_bins: np.ndarray, exact: np.ndarray, model_bins: np.ndarray) -> tuple[np.ndarray, ...]:
+    """How many targets a model's bins reproduce.
+
+    ``target_bins`` (T,) fractional bin indices of the printed values, ``exact`` (T,) whether
+    a print is a bin centre to its precision, ``model_bins`` (..., L) integer bins of the
+    model lines. Returns (reproduced count, within-one-bin count, per-target distance to the
+    nearest model line [bins] from the print's nearest bin, shape (..., T)).
+    """
+    d = np.abs(np.round(target_bins)[..., None] - model_bins[..., None, :]).min(axis=-1)
+    hit = (d == 0) & exact  # the nearest model bin is the printed value's bin
+    return hit.sum(axis=-1), (d <= 1).sum(axis=-1), d
+
+
+@dataclass(frozen=True)
+class Fit:
+    """Best parameters of a line-model search and what they reproduce."""
+
+    params: dict[str, float]
+    reproduced: int
+    within_one_bin: int
+    total: int
+    distance_bins: np.ndarray  #: per target distance to the nearest model line [bins]
+
+
+def _grid(spec: Sequence[float]) -> np.ndarray:
+    lo, hi, step = (float(x) for x in spec)
+    if step <= 0 or hi < lo:
+        raise InputDataError(f"parameter grid [start, stop, step] = {list(spec)}: needs stop >= start, step > 0")
+    return lo + step * np.arange(int(np.floor((hi - lo) / step + 1e-9)) + 1)
+
+
+def _best(
+    counts: np.ndarray, near: np.ndarray, grids: Mapping[str, np.ndarray]
+) -> tuple[dict[str, float], tuple[int, ...]]:
+    """Arg-best of (reproduced, within one bin), first in grid order on ties."""
+    key = counts.astype(float) * (near.max() + 1.0) + near
+    idx = np.unravel_index(int(np.argmax(key)), key.shape)
+    return {k: float(g[i]) for (k, g), i in zip(grids.items(), idx, strict=True)}, idx
+
+
+def _table4_search(
+    targets: np.ndarray,
+    exact: np.ndarray,
+    ema_hz: np.ndarray,
+    f_rot: np.ndarray,
+    scales: np.ndarray,
+    orders: np.ndarray,
+    sample_rate: float,
+    resolution: float,
+) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+    """Counts over the grid (A, B) for targets (S, T) at speeds f_rot (S,)."""
+    rep = np.zeros((scales.size, orders.size), dtype=int)
+    near = np.zeros_like(rep)
+    dist = []
+    for s in range(f_rot.size):
+        lines = table4_lines(ema_hz, float(f_rot[s]), scales[:, None], orders[None, :], sample_rate)
+        r, w, d = match_counts(targets[s], exact[s], np.round(lines / resolution))
+        rep += r
+        near += w
+        dist.append(d)
+    return rep, near, np.stack(dist, axis=-2)  # (A, B, S, T)
+
+
+def fit_table4(
+    paper: np.ndarray,
+    ema_hz: np.ndarray,
+    f_rot_hz: np.ndarray,
+    cfg: Mapping[str, object],
+) -> Fit:
+    """Search the Table 4 line model over the config grids.
+
+    ``paper`` (S, T) printed values per speed (rows) and mode, ``f_rot_hz`` (S,) rotation
+    frequencies. ``cfg``: ``sample_rate``, ``n_fft``, ``decimals``, ``on_grid_bins``,
+    ``scale`` and ``order`` grids ``[start, stop, step]``.
+    """
+    fs, res = float(cfg["sample_rate"]), float(cfg["sample_rate"]) / int(cfg["n_fft"])
+    p = np.asarray(paper, dtype=float)
+    aud = grid_audit(p.ravel(), res, int(cfg["decimals"]), float(cfg["on_grid_bins"]))
+    exact = (aud["on_grid"] & (aud["truncated"] | aud["rounded"])).to_numpy().reshape(p.shape)
+    grids = {"scale": _grid(cfg["scale"]), "order": _grid(cfg["order"])}
+    rep, near, dist = _table4_search(
+        bin_index(p, res), exact, ema_hz, np.asarray(f_rot_hz, float), grids["scale"], grids["order"], fs, res
+    )
+    params, idx = _best(rep, near, grids)
+    return Fit(params, int(rep[idx]), int(near[idx]), p.size, dist[idx])
+
+
+def comb_lines(spacing: np.ndarray, offset: np.ndarray, fmax: float, j_max: int) -> np.ndarray:
+    """Comb lines offset + j spacing [Hz], j = 1..j_max, broadcast over parameter grids; lines
+    above ``fmax`` are set to -inf (never matched)."""
+    j = np.arange(1, j_max + 1)
+    lines = np.asarray(offset, float)[..., None] + np.asarray(spacing, float)[..., None] * j
+    return np.where(lines <= fmax, lines, -np.inf)
+
+
+def fit_comb(paper: Sequence[np.ndarray], cfg: Mapping[str, object]) -> Fit:
+    """Search an equally spaced comb (one for all speeds) that best reproduces the printed
+    predictions ``paper`` (one array per speed). ``cfg``: ``sample_rate``, ``n_fft``,
+    ``decimals``, ``on_grid_bins``, ``spacing`` and ``offset`` grids, ``fmax`` [Hz]."""
+    res = float(cfg["sample_rate"]) / int(cfg["n_fft"])
+    grids = {"spacing": _grid(cfg["spacing"]), "offset": _grid(cfg["offset"])}
+    fmax = float(cfg["fmax"])
+    j_max = int(np.ceil(fmax / grids["spacing"].min())) + 1
+    lines = np.round(comb_lines(grids["spacing"][:, None], grids["offset"][None, :], fmax, j_max) / res)
+    allp = np.concatenate([np.asarray(x, float) for x in paper])
+    aud = grid_audit(allp, res, int(cfg["decimals"]), float(cfg["on_grid_bins"]))
+    exact = (aud["on_grid"] & (aud["truncated"] | aud["rounded"])).to_numpy()
+    tb = bin_index(allp, res)
+    rep = np.zeros(lines.shape[:2], dtype=int)
+    near = np.zeros_like(rep)
+    dist = np.empty(lines.shape[:2] + (tb.size,))
+    for i in range(tb.size):  # one target at a time keeps memory at grid x lines
+        r, w, d = match_counts(tb[i : i + 1], exact[i : i + 1], lines)
+        rep += r
+        near += w
+        dist[..., i] = d[..., 0]
+    params, idx = _best(rep, near, grids)
+    return Fit(params, int(rep[idx]), int(near[idx]), tb.size, dist[idx])
+
+
+def null_counts(
+    fit: Callable[[np.ndarray], Fit],
+    shape: tuple[int, ...],
+    bin_range: tuple[int, int],
+    n_draws: int,
+    rng: np.random.Generator,
+) -> np.ndarray:
+    """Chance baseline of a fit: the reproduced count the same search reaches on random
+    printed values, ``n_draws`` draws of integer bins uniform in ``bin_range`` (inclusive),
+    sorted per speed (row), printed exactly. ``fit`` maps bins (shape) to a :class:`Fit`.
+    Returns the counts, shape (n_draws,)."""
+    out = np.empty(n_draws, dtype=int)
+    for i in range(n_draws):
+        b = np.sort(rng.integers(bin_range[0], bin_range[1] + 1, size=shape), axis=-1)
+        out[i] = fit(b).reproduced
+    return out
+
+
+def _print_truncated(bins: np.ndarray, resolution: float, decimals: int) -> np.ndarray:
+    scale = 10.0**decimals
+    return np.floor(bins * resolution * scale + 1e-9) / scale
+
+
+def table4_forensics(
+    paper: pd.DataFrame, ema_hz: np.ndarray, omegas: Mapping[str, float], cfg: Mapping[str, object], seed_rng
+) -> tuple[pd.DataFrame, dict[str, object]]:
+    """The Table 4 "paper procedure": per printed value, its grid audit and the fitted line
+    model's nearest line; and a summary (parameters, counts, chance baseline).
+
+    ``paper`` is the transcribed Table 4 (columns ``n``, ``{speed}_hz``), ``omegas`` the
+    rotation [rad/s] per speed (Table 2), ``seed_rng`` a :class:`numpy.random.Generator`.
+    The slot rule assigns to mode n the model line nearest to its EMA frequency f_n.
+    """
+    speeds = list(omegas)
+    p = np.stack([paper[f"{s}_hz"].to_numpy(float) for s in speeds])  # (S, T)
+    f_rot = np.array([omegas[s] / (2.0 * np.pi) for s in speeds])
+    fit = fit_table4(p, ema_hz, f_rot, cfg)
+    fs, res, dec = float(cfg["sample_rate"]), float(cfg["sample_rate"]) / int(cfg["n_fft"]), int(cfg["decimals"])
+    aud = grid_audit(p.ravel(), res, dec, float(cfg["on_grid_bins"]))
+    rows = []
+    slot_hits = 0
+    for si, s in enumerate(speeds):
+        lines = table4_lines(ema_hz, float(f_rot[si]), fit.params["scale"], fit.params["order"], fs)
+        mb = np.round(lines / res)
+        for ti in range(p.shape[1]):
+            a = aud.iloc[si * p.shape[1] + ti]
+            k = p[si, ti] / res
+            j = int(np.argmin(np.abs(mb - k)))
+            slot = mb[int(np.argmin(np.abs(mb * res - ema_hz[ti])))]
+            exact = bool(a["on_grid"] and (a["truncated"] or a["rounded"]))
+            slot_ok = exact and int(slot) == int(a["bin"])
+            slot_hits += slot_ok
+            rows.append(
+                {
+                    "speed": s,
+                    "n": ti + 1,
+                    "ema_hz": ema_hz[ti],
+                    "printed_hz": p[si, ti],
+                    "bin": int(a["bin"]),
+                    "deviation_bins": a["deviation_bins"],
+                    "on_grid": bool(a["on_grid"]),
+                    "truncated": bool(a["truncated"]),
+                    "rounded": bool(a["rounded"]),
+                    "model_line_hz": lines[j],
+                    "model_bin": int(mb[j]),
+                    "model_line_source": f"n{j % ema_hz.size + 1} {'-' if j < ema_hz.size else '+'}",
+                    "distance_bins": float(fit.distance_bins[si, ti]),
+                    "bin_matched": bool(fit.distance_bins[si, ti] == 0 and a["on_grid"]),
+                    "reproduced": bool(fit.distance_bins[si, ti] == 0 and exact),
+                    "within_one_bin": bool(fit.distance_bins[si, ti] <= 1),
+                    "slot_rule_reproduced": bool(slot_ok),
+                }
+            )
+    table = pd.DataFrame(rows)
+    kmin, kmax = int(aud["bin"].min()), int(aud["bin"].max())
+
+    def refit(bins: np.ndarray) -> Fit:
+        return fit_table4(_print_truncated(bins, res, dec), ema_hz, f_rot, cfg)
+
+    null = null_counts(refit, p.shape, (kmin, kmax), int(cfg["n_null"]), seed_rng)
+    summary = {
+        "table": "Table 4",
+        "procedure": "lines fold(scale f_n -/+ order f_rot) on the fs/n_fft grid, set match",
+        "sample_rate_hz": fs,
+        "n_fft": int(cfg["n_fft"]),
+        "resolution_hz": res,
+        **{f"param_{k}": v for k, v in fit.params.items()},
+        "n_values": fit.total,
+        "on_grid": int(aud["on_grid"].sum()),
+        "on_grid_truncated": int((aud["on_grid"] & aud["truncated"]).sum()),
+        "on_grid_rounded_only": int((aud["on_grid"] & aud["rounded"] & ~aud["truncated"]).sum()),
+        "reproduced": fit.reproduced,
+        "bin_matched": int(table["bin_matched"].sum()),
+        "within_one_bin": fit.within_one_bin,
+        "slot_rule_reproduced": int(slot_hits),
+        "null_draws": int(null.size),
+        "null_mean_reproduced": float(null.mean()),
+        "null_max_reproduced": int(null.max()),
+        "null_fraction_ge": float(np.mean(null >= fit.reproduced)),
+    }
+    return table, summary
+
+
+def table7_forensics(
+    table7: pd.DataFrame, cfg: Mapping[str, object], seed_rng
+) -> tuple[pd.DataFrame, dict[str, object]]:
+    """Table 7 predictions against the pad FFT grid and a fitted comb (one for all speeds)."""
+    res, dec = float(cfg["sample_rate"]) / int(cfg["n_fft"]), int(cfg["decimals"])
+    groups = {s: g for s, g in table7.groupby("speed", sort=True)}
+    paper = [g["prediction_hz"].to_numpy(float) for g in groups.values()]
+    fit = fit_comb(paper, cfg)
+    allp = np.concatenate(paper)
+    aud = grid_audit(allp, res, dec, float(cfg["on_grid_bins"]))
+    t = pd.concat(list(groups.values()), ignore_index=True)[["speed", "n", "prediction_hz"]]
+    t = pd.concat([t, aud.drop(columns="printed_hz")], axis=1)
+    t["comb_distance_bins"] = fit.distance_bins
+    t["comb_bin_matched"] = (fit.distance_bins == 0) & t["on_grid"]
+    t["comb_reproduced"] = t["comb_bin_matched"] & (t["truncated"] | t["rounded"])
+    t["comb_index"] = np.round((allp - fit.params["offset"]) / fit.params["spacing"]).astype(int)
+    kmin, kmax = int(aud["bin"].min()), int(aud["bin"].max())
+    sizes = [x.size for x in paper]
+
+    def refit(bins: np.ndarray) -> Fit:
+        v = _print_truncated(bins.ravel(), res, dec)
+        return fit_comb(np.split(v, np.cumsum(sizes)[:-1]), cfg)
+
+    null = null_counts(refit, (1, allp.size), (kmin, kmax), int(cfg["n_null"]), seed_rng)
+    summary = {
+        "table": "Table 7",
+        "procedure": "comb offset + j spacing on the fs/n_fft grid, one comb for all speeds",
+        "sample_rate_hz": float(cfg["sample_rate"]),
+        "n_fft": int(cfg["n_fft"]),
+        "resolution_hz": res,
+        **{f"param_{k}": v for k, v in fit.params.items()},
+        "n_values": fit.total,
+        "on_grid": int(aud["on_grid"].sum()),
+        "on_grid_truncated": int((aud["on_grid"] & aud["truncated"]).sum()),
+        "on_grid_rounded_only": int((aud["on_grid"] & aud["rounded"] & ~aud["truncated"]).sum()),
+        "reproduced": fit.reproduced,
+        "bin_matched": int(t["comb_bin_matched"].sum()),
+        "within_one_bin": fit.within_one_bin,
+        "slot_rule_reproduced": -1,
+        "null_draws": int(null.size),
+        "null_mean_reproduced": float(null.mean()),
+        "null_max_reproduced": int(null.max()),
+        "null_fraction_ge": float(np.mean(null >= fit.reproduced)),
+    }
+    return t, summary
