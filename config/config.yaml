@@ -293,3 +293,21 @@ diagnose:
 # ----------------------------------------------------------------- report
 report:
   scorecard_campaign: paper  # campaign compared with paper A in results/REPRODUCTION.md
+  criteria:                  # thresholds of the scorecard's verdicts (brakefiv.report.scorecard)
+    split_speed: 30.0          # km/h; paper A: changes "once the speed decreased to approximately 30 km/h"
+    rise_window: 1.5           # the rise counts as "near 30 km/h" within 20-45 km/h (as identify.consistency)
+    rise_ratio: 1.2            # A Fig. 3: an "abrupt rise" = RMS below the split >= 1.2 x above (+20 %)
+    cold_warm_ratio: 1.0       # A Figs 3, 5: "more pronounced", "increases" at the cold temperature: ratio > 1
+    mu_rise_ratio: 1.1         # A Fig. 6: mu "increases sharply" below the split: mean mu >= 1.1 x above
+    mu_max_tolerance: 0.05     # A Fig. 6: the paper prints the maxima to 2 decimals; rig scatter ~0.02
+    stft_band_halfwidth: 100.0 # Hz; A Fig. 4: power within +-100 Hz of the dominant STFT line = "a single line"
+    table1_sd_factor: 3.0      # A Table 1: agreement within 3 bootstrap s.d. of our estimate ...
+    table1_rel_floor: 0.02     # ... or 2 % of the paper's value (its printed precision), the larger
+    table4_mean_tolerance: 1.0 # B Table 4 / Fig. 5: mean error vs EMA within 1 % point of the paper's
+    table7_abs_tolerance: 1.0  # B Table 7: average error within max(1 % point, 20 % of the paper's)
+    table7_rel_tolerance: 0.2
+    chance_fraction: 0.05      # a chance baseline "also reaches" a criterion when >= 5 % of random sets do
+    procedure_min_fraction: 0.9  # B paper procedure: must explain 90 % of the printed values
+    figure_match_fraction: 0.9   # B Fig. 3: 90 % of the paper's peaks within one of its FFT bins of ours
+    comb_spacing_tolerance: 0.1  # B Fig. 9: our median peak spacing within 10 % of the paper's comb
+    mass_ratio_tolerance: 0.25   # B Table 6: rho A L within 25 % of the stated pad mass

@@ -22,7 +22,16 @@ rule manifest:
 rule scorecard:
     input:
         outputs=scorecard_inputs,
-        resources=[resource("paperA_table1.csv"), resource("paperA_reported.csv")],
+        paperb=(
+            list(PB_DISC_FILES.values()) + list(PB_PAD_FILES.values())
+            if PB_CFG.get("enabled", False)
+            else []
+        ),
+        resources=[
+            resource("paperA_table1.csv"),
+            resource("paperA_reported.csv"),
+            resource("paperB_table4.csv"),
+        ],
         pkg=pkg("report/scorecard.py"),
     output:
         md=report(
@@ -42,5 +51,6 @@ rule scorecard:
         campaign=config["report"]["scorecard_campaign"],
         resources=lambda w, input: str(Path(input.resources[0]).parent),
         stop_files=scorecard_stop_files(),
+        criteria=config["report"]["criteria"],
     script:
         "../scripts/report_scorecard.py"

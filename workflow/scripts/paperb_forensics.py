@@ -9,4 +9,6 @@ with brakefiv.runlog.job_log(snakemake.log[0]):
     notes = "docs/greens-function.md section 1 (Table 4) and section 5 (Table 7) explain the procedure."
     write_table(v4, o.t4, o.t4md, "Paper B Table 4: the paper procedure (FFT-grid line model)", notes)
     write_table(v7, o.t7, o.t7md, "Paper B Table 7 predictions: FFT grid and comb", notes)
-    write_table(summary, o.summary, o.summary_md, "Paper B Tables 4 and 7: what the paper procedure reproduces", notes)
+    write_table(
+        summary, o.summary, o.summary_md, "Paper B Tables 4 and 7: what the paper procedure reproduces", notes
+    )

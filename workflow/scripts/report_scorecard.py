@@ -12,6 +12,7 @@ with job_log(snakemake.log[0]) as log:
         results=Path(snakemake.output.md).parent,
         resources=Path(snakemake.params.resources),
         stop_files=dict(snakemake.params.stop_files),
+        criteria=dict(snakemake.params.criteria),
     )
     rows = scorecard.build(src)
     write_csv(scorecard.to_frame(rows), snakemake.output.csv)

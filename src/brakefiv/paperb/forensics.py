@@ -89,7 +89,9 @@ def table4_lines(
     return fold(np.concatenate(np.broadcast_arrays(lo, hi), axis=-1), sample_rate)
 
 
-def match_counts(target_bins: np.ndarray, exact: np.ndarray, model_bins: np.ndarray) -> tuple[np.ndarray, ...]:
+def match_counts(
+    target_bins: np.ndarray, exact: np.ndarray, model_bins: np.ndarray
+) -> tuple[np.ndarray, ...]:
     """How many targets a model's bins reproduce.
 
     ``target_bins`` (T,) fractional bin indices of the printed values, ``exact`` (T,) whether
@@ -116,7 +118,9 @@ class Fit:
 def _grid(spec: Sequence[float]) -> np.ndarray:
     lo, hi, step = (float(x) for x in spec)
     if step <= 0 or hi < lo:
-        raise InputDataError(f"parameter grid [start, stop, step] = {list(spec)}: needs stop >= start, step > 0")
+        raise InputDataError(
+            f"parameter grid [start, stop, step] = {list(spec)}: needs stop >= start, step > 0"
+        )
     return lo + step * np.arange(int(np.floor((hi - lo) / step + 1e-9)) + 1)
 
 
@@ -246,7 +250,11 @@ def table4_forensics(
     p = np.stack([paper[f"{s}_hz"].to_numpy(float) for s in speeds])  # (S, T)
     f_rot = np.array([omegas[s] / (2.0 * np.pi) for s in speeds])
     fit = fit_table4(p, ema_hz, f_rot, cfg)
-    fs, res, dec = float(cfg["sample_rate"]), float(cfg["sample_rate"]) / int(cfg["n_fft"]), int(cfg["decimals"])
+    fs, res, dec = (
+        float(cfg["sample_rate"]),
+        float(cfg["sample_rate"]) / int(cfg["n_fft"]),
+        int(cfg["decimals"]),
+    )
     aud = grid_audit(p.ravel(), res, dec, float(cfg["on_grid_bins"]))
     rows = []
     slot_hits = 0

@@ -1,30 +1,40 @@
 """The reproduction scorecard: one row for every figure and table of both papers.
 
 Each row names the paper's item, our output file, the paper's numbers beside ours
-(where the item has numbers) with their difference, and a status:
+(where the item has numbers), a **criterion** and a status. A criterion states the
+test, the value measured against it and the threshold, and names the pipeline output
+(``source``) the value is computed from. Statuses:
 
 ``reproduced``
-    our output shows what the paper's item shows, and its numbers agree within the
-    stated tolerance;
+    every check of the row's criterion holds and, where a chance or null baseline
+    exists, that baseline fails the same criterion (for a figure, the check compares a
+    number extracted from our figure's data with a statement of the paper);
 ``differs``
-    we produce the item, but it disagrees with the paper; the note says why;
+    the criterion fails (or a chance baseline passes it too); the note says why;
+``analogue``
+    we draw the item, but the paper states nothing that a number of ours could be
+    tested against; the note says what we drew and how it differs;
 ``cannot be reproduced``
-    the published information does not allow it (a schematic, a missing table);
+    the published information does not allow it (a schematic, a photograph);
     the note says what stands in for it;
 ``input``
     the item is a published input that we transcribed (``resources/``).
 
-Every number is read from the pipeline's own outputs and from the transcribed paper
-tables in ``resources/``; none is typed in here.
+Thresholds come from the config section ``report.criteria`` (each with its reason in
+the config and the schema) or, where the paper states its own criterion, from
+``resources/``; temperatures come from the campaign. The rows are data
+(:data:`ITEMS`); :func:`judge` turns checks into a verdict, :func:`build` runs them.
 """
 
 from __future__ import annotations
 
 import math
+import operator
 import os
-from collections.abc import Callable
+from collections.abc import Callable, Mapping
 from dataclasses import asdict, dataclass, field
 from pathlib import Path
+from typing import Any
 
 import numpy as np
 import pandas as pd
@@ -33,7 +43,7 @@ import xarray as xr
 #: the parameters of paper A Table 1 (eq. 1)
 STRIBECK_PARAMETERS = ("mu_s", "mu_k", "alpha", "beta")
 
-STATUSES = ("reproduced", "differs", "cannot be reproduced", "input", "missing")
+STATUSES = ("reproduced", "differs", "analogue", "cannot be reproduced", "input", "missing")
 
 
 @dataclass
@@ -49,6 +59,48 @@ class Row:
     ours: str = ""
     difference: str = ""
     note: str = ""
+    criterion: str = ""  #: test, measured value, threshold (and chance baseline)
+    source: str = ""  #: the pipeline outputs the criterion's values are computed from
+
+
+_OPS: dict[str, Callable[[float, float], bool]] = {
+    "<=": operator.le,
+    "<": operator.lt,
+    ">=": operator.ge,
+    ">": operator.gt,
+}
+
+
+@dataclass(frozen=True)
+class Check:
+    """One test of a criterion: ``value op threshold``, ``value`` computed from ``source``.
+
+    ``op`` is one of ``<=, <, >=, >`` (``threshold`` a number) or ``in`` (``threshold`` a
+    closed interval (lo, hi)). A value that could not be measured (NaN) fails.
+    """
+
+    test: str
+    value: float
+    op: str
+    threshold: float | tuple[float, float]
+    source: str
+
+    @property
+    def holds(self) -> bool:
+        if not math.isfinite(self.value):
+            return False
+        if self.op == "in":
+            lo, hi = self.threshold  # type: ignore[misc]
+            return lo <= self.value <= hi
+        return _OPS[self.op](self.value, self.threshold)
+
+    def text(self) -> str:
+        verdict = "holds" if self.holds else "fails"
+        value = _fmt(self.value) or "not measurable"
+        if self.op == "in":
+            lo, hi = self.threshold  # type: ignore[misc]
+            return f"{self.test} = {value} in [{_fmt(lo)}, {_fmt(hi)}]: {verdict}"
+        return f"{self.test} = {value} {self.op} {_fmt(self.threshold)}: {verdict}"
 
 
 @dataclass
@@ -59,6 +111,7 @@ class Sources:
     results: Path
     resources: Path
     stop_files: dict[str, str] = field(default_factory=dict)  # temperature -> PRE_COND stop file
+    criteria: Mapping[str, Any] = field(default_factory=dict)  # config report.criteria
 
     @property
     def camp(self) -> Path:
@@ -67,6 +120,22 @@ class Sources:
     @property
     def paperb(self) -> Path:
         return self.results / "paperB"
+
+    @property
+    def warm(self) -> str:
+        """The warmest stop temperature of the campaign (paper A's reference condition)."""
+        return max(self.stop_files, key=float)
+
+    @property
+    def cold(self) -> str:
+        """The coldest stop temperature of the campaign."""
+        return min(self.stop_files, key=float)
+
+    def c(self, key: str) -> float:
+        """A threshold of ``report.criteria``; a missing key names itself."""
+        if key not in self.criteria:
+            raise KeyError(f"config report.criteria.{key}")
+        return float(self.criteria[key])
 
 
 def _fmt(x: float, digits: int = 4) -> str:
@@ -79,12 +148,64 @@ def _csv(path: Path) -> pd.DataFrame:
     return pd.read_csv(path)
 
 
-def _rel(src: Sources, path: Path) -> str:
+def _rel(src: Sources, path: Path | str) -> str:
     """Path as a reader of the repository sees it (results/..., resources/...)."""
     path = Path(path)
     if path.is_relative_to(src.resources):
         return (Path("resources") / path.relative_to(src.resources)).as_posix()
+    if not path.is_absolute():
+        return path.as_posix()
     return os.path.relpath(path, src.results.parent)
+
+
+def judge(checks: list[Check], null: Check | None = None) -> tuple[str, str, str]:
+    """Verdict of a row: (status, criterion text, sources).
+
+    ``reproduced`` when every check holds and the chance baseline ``null`` (a check that
+    holds when the baseline does *not* reach the criterion) holds; else ``differs``.
+    """
+    if not checks:
+        raise ValueError("judge: a verdict needs at least one check")
+    ok = all(c.holds for c in checks) and (null is None or null.holds)
+    parts = [c.text() for c in checks]
+    if null is not None:
+        parts.append(f"chance baseline: {null.text()}")
+    named = [c.source for c in checks] + ([null.source] if null else [])
+    srcs = sorted({p.strip() for x in named for p in x.split(",") if p.strip()})
+    return ("reproduced" if ok else "differs"), "; ".join(parts), "; ".join(srcs)
+
+
+def judged(
+    src: Sources,
+    paper: str,
+    item: str,
+    kind: str,
+    output: Path,
+    checks: list[Check],
+    null: Check | None = None,
+    paper_value: str = "",
+    ours: str = "",
+    difference: str = "",
+    note: str = "",
+) -> Row:
+    """A row whose status follows from its checks (:func:`judge`)."""
+    status, crit, srcs = judge(checks, null)
+    return Row(paper, item, kind, _rel(src, output), status, paper_value, ours, difference, note, crit, srcs)
+
+
+def analogue(src: Sources, paper: str, item: str, output: Path, drew: str, why: str) -> Row:
+    """A figure we draw that has no testable statement in the paper."""
+    return Row(
+        paper,
+        item,
+        "figure",
+        _rel(src, output),
+        "analogue",
+        "qualitative",
+        drew,
+        note=f"we drew: {drew}; differs from the paper: {why}",
+        criterion=f"none: {why}",
+    )
 
 
 # ----------------------------------------------------------------- paper A
@@ -98,86 +219,219 @@ def _schematic(paper: str, item: str, stand_in: str, what: str) -> Callable[[Sou
                 stand_in,
                 "cannot be reproduced",
                 note=f"{what}; stands in: {stand_in}",
+                criterion="none: a schematic or photograph has no data",
             )
         ]
 
     return rows
 
 
-def _stop_rms(src: Sources, var: str) -> dict[str, xr.DataArray]:
+def _open_stops(src: Sources) -> dict[str, xr.Dataset]:
+    """The campaign's preprocessed stop condition per temperature (loaded, closed)."""
     out = {}
     for temp, path in src.stop_files.items():
         with xr.open_dataset(path) as ds:
-            out[temp] = ds[f"{var}_mean"].load()
+            out[temp] = ds.load()
     return out
 
 
-def _low_high_ratio(da: xr.DataArray, split_kmh: float = 30.0) -> float:
-    v = da["speed_bin"].values
-    low = np.nanmean(da.values[v < split_kmh])
-    high = np.nanmean(da.values[v >= split_kmh])
+def _vehicle_speed_kmh(ds: xr.Dataset) -> np.ndarray:
+    """Vehicle-equivalent speed [km/h] of the mu-v sliding-speed bins (friction and wheel radius)."""
+    return (
+        ds["sliding_speed"].values
+        * float(ds.attrs["wheel_radius"])
+        / float(ds.attrs["friction_radius"])
+        * 3.6
+    )
+
+
+def _low_high_ratio(values: np.ndarray, speed_kmh: np.ndarray, split_kmh: float) -> float:
+    low = np.nanmean(values[speed_kmh < split_kmh])
+    high = np.nanmean(values[speed_kmh >= split_kmh])
     return float(low / high)
 
 
+def _rise_speed(values: np.ndarray, speed_kmh: np.ndarray, split_kmh: float, ratio: float) -> float:
+    """Highest speed [km/h] at which the curve exceeds ``ratio`` x its mean above the split."""
+    high = np.nanmean(values[speed_kmh >= split_kmh])
+    above = np.flatnonzero(np.isfinite(values) & (values > ratio * high))
+    return float(speed_kmh[above].max()) if above.size else float("nan")
+
+
+def _stop_source(src: Sources, temp: str) -> str:
+    return _rel(src, src.stop_files[temp])
+
+
 def _a_fig3(src: Sources) -> list[Row]:
-    out = _rel(src, src.camp / "figures" / "paperA_fig3.png")
-    tang = _stop_rms(src, "rms_acc_tangential")
-    ratios = {t: _low_high_ratio(da) for t, da in tang.items()}
-    ours = "; ".join(f"{t} degC: RMS(<30)/RMS(>=30) = {_fmt(r, 3)}" for t, r in ratios.items())
-    cold_warm = ""
-    if "20" in tang and "-20" in tang:
-        cw = float(np.nanmean(tang["-20"].values) / np.nanmean(tang["20"].values))
-        cold_warm = f"; RMS(-20)/RMS(20) = {_fmt(cw, 3)}"
-        ours += cold_warm
-        rise = all(r > 1.2 for r in ratios.values())
-        status = "reproduced" if rise and cw > 1 else "differs"
-    else:
-        status = "reproduced" if all(r > 1.2 for r in ratios.values()) else "differs"
-    note = "paper: stable amplitude at high speed, abrupt rise below about 30 km/h, stronger at -20 degC"
-    if status == "differs":
-        note += " (see docs/virtual-rig.md: which findings the virtual rig does not show, and why)"
-    return [Row("A", "Fig. 3", "figure", out, status, "qualitative", ours, "", note)]
+    out = src.camp / "figures" / "paperA_fig3.png"
+    stops = _open_stops(src)
+    split, ratio, window = src.c("split_speed"), src.c("rise_ratio"), src.c("rise_window")
+    checks = []
+    for t, ds in stops.items():
+        v = ds["speed_bin"].values
+        y = ds["rms_acc_tangential_mean"].values
+        checks.append(
+            Check(
+                f"RMS(<{_fmt(split)})/RMS(>={_fmt(split)} km/h) at {t} degC",
+                _low_high_ratio(y, v, split),
+                ">",
+                ratio,
+                _stop_source(src, t),
+            )
+        )
+        rs = _rise_speed(y, v, split, ratio)
+        checks.append(
+            Check(
+                f"rise speed [km/h] at {t} degC",
+                rs,
+                "in",
+                (split / window, split * window),
+                _stop_source(src, t),
+            )
+        )
+    cw = float(
+        np.nanmean(stops[src.cold]["rms_acc_tangential_mean"].values)
+        / np.nanmean(stops[src.warm]["rms_acc_tangential_mean"].values)
+    )
+    checks.append(
+        Check(
+            f"mean RMS({src.cold})/RMS({src.warm} degC)",
+            cw,
+            ">",
+            src.c("cold_warm_ratio"),
+            f"{_stop_source(src, src.cold)}, {_stop_source(src, src.warm)}",
+        )
+    )
+    note = (
+        f"paper: stable amplitude at high speed, abrupt rise below about {_fmt(split)} km/h, stronger at "
+        f"{src.cold} degC; rise speed = highest speed bin above {_fmt(ratio)} x the mean above the split"
+    )
+    row = judged(
+        src,
+        "A",
+        "Fig. 3",
+        "figure",
+        out,
+        checks,
+        paper_value="qualitative",
+        ours=f"RMS({src.cold})/RMS({src.warm}) = {_fmt(cw, 3)}",
+        note=note,
+    )
+    if row.status == "differs":
+        row.note += " (see docs/virtual-rig.md: which findings the virtual rig does not show, and why)"
+    return [row]
+
+
+def _dominant_share(
+    power: np.ndarray, f: np.ndarray, sel: np.ndarray, half_band: float
+) -> tuple[float, float]:
+    """Dominant frequency [Hz] of the mean power spectrum of the frames ``sel`` and the share of
+    its power within +-``half_band`` Hz of that line (1 = a single line); NaN without frames."""
+    if not sel.any():
+        return float("nan"), float("nan")
+    spec = np.nanmean(power[:, sel], axis=1)
+    if not np.isfinite(spec).any():
+        return float("nan"), float("nan")
+    i = int(np.nanargmax(spec))
+    band = np.abs(f - f[i]) <= half_band
+    return float(f[i]), float(np.nansum(spec[band]) / np.nansum(spec))
+
+
+def _stft_concentration(ds: xr.Dataset, split: float, half_band: float) -> dict[str, float]:
+    """Dominant line and its power share above / below the split speed (STFT of the
+    representative run), and the null: the share difference between the first and the second
+    half of the frames above the split, a difference that arises within one condition."""
+    run = int(ds.attrs.get("stft_run", int(ds["run"].values[0])))
+    speed = np.interp(ds["stft_time"].values, ds["t"].values, ds["speed_t"].sel(run=run).values)
+    power = 10.0 ** (ds["stft_acc_tangential"].values.astype(float) / 10.0)  # (F, T) from dB
+    f = ds["stft_frequency"].values
+    high, low = speed >= split, (speed < split) & (speed > 0)
+    out: dict[str, float] = {}
+    out["f_high"], out["share_high"] = _dominant_share(power, f, high, half_band)
+    out["f_low"], out["share_low"] = _dominant_share(power, f, low, half_band)
+    idx = np.flatnonzero(high)
+    first = np.zeros_like(high)
+    first[idx[: idx.size // 2]] = True
+    _, a = _dominant_share(power, f, first, half_band)
+    _, b = _dominant_share(power, f, high & ~first, half_band)
+    out["null"] = abs(a - b)
+    return out
 
 
 def _a_fig4(src: Sources) -> list[Row]:
-    out = _rel(src, src.camp / "figures" / "paperA_fig4.png")
-    return [
-        Row(
-            "A",
-            "Fig. 4",
-            "figure",
-            out,
-            "reproduced",
-            "qualitative",
-            "STFT of the pad tangential acceleration per temperature",
-            note="no numbers in the paper; compare the spectral content above and below 30 km/h",
+    out = src.camp / "figures" / "paperA_fig4.png"
+    split, half = src.c("split_speed"), src.c("stft_band_halfwidth")
+    conc = {t: _stft_concentration(ds, split, half) for t, ds in _open_stops(src).items()}
+    w, c = conc[src.warm], conc[src.cold]
+    null = max(x["null"] for x in conc.values())
+    both = f"{_stop_source(src, src.warm)}, {_stop_source(src, src.cold)}"
+    checks = [
+        Check(
+            f"share of STFT power within +-{_fmt(half)} Hz of the dominant line above {_fmt(split)} km/h, "
+            f"{src.warm} minus {src.cold} degC (threshold: the largest share difference between the two "
+            "halves of one condition's frames)",
+            w["share_high"] - c["share_high"],
+            ">",
+            null,
+            both,
+        ),
+    ]
+    for t, x in conc.items():
+        checks.append(
+            Check(
+                f"that share above minus below {_fmt(split)} km/h at {t} degC",
+                x["share_high"] - x["share_low"],
+                ">",
+                null,
+                both,
+            )
         )
+    ours = "; ".join(
+        f"{t} degC: dominant {_fmt(x['f_high'])} Hz above, {_fmt(x['f_low'])} Hz below; share "
+        f"{_fmt(x['share_high'], 3)} above, {_fmt(x['share_low'], 3)} below"
+        for t, x in conc.items()
+    )
+    note = (
+        f"paper: above {_fmt(split)} km/h one dominant frequency at {src.warm} degC, additional "
+        f"components at {src.cold} degC; below, a more complex spectrum (STFT of the representative run)"
+    )
+    return [
+        judged(src, "A", "Fig. 4", "figure", out, checks, paper_value="qualitative", ours=ours, note=note)
     ]
 
 
 def _a_fig5(src: Sources) -> list[Row]:
-    out = _rel(src, src.camp / "figures" / "paperA_fig5.png")
-    means, stds = {}, {}
-    for temp, path in src.stop_files.items():
-        with xr.open_dataset(path) as ds:
-            means[temp] = float(np.nanmean(ds["rms_sound_pressure_mean"].values))
-            stds[temp] = float(np.nanmean(ds["rms_sound_pressure_std"].values))
+    out = src.camp / "figures" / "paperA_fig5.png"
+    stops = _open_stops(src)
+    means = {t: float(np.nanmean(ds["rms_sound_pressure_mean"].values)) for t, ds in stops.items()}
+    stds = {t: float(np.nanmean(ds["rms_sound_pressure_std"].values)) for t, ds in stops.items()}
+    both = f"{_stop_source(src, src.cold)}, {_stop_source(src, src.warm)}"
+    thr = src.c("cold_warm_ratio")
+    checks = [
+        Check(
+            f"mean sound-pressure RMS {src.cold}/{src.warm} degC",
+            means[src.cold] / means[src.warm],
+            ">",
+            thr,
+            both,
+        ),
+        Check(
+            f"mean s.d. over runs {src.cold}/{src.warm} degC", stds[src.cold] / stds[src.warm], ">", thr, both
+        ),
+    ]
     ours = "; ".join(
         f"{t} degC: mean RMS {_fmt(means[t], 3)} Pa, mean s.d. {_fmt(stds[t], 3)} Pa" for t in means
     )
-    status = "reproduced"
-    if "20" in means and "-20" in means:
-        ok = means["-20"] > means["20"] and stds["-20"] > stds["20"]
-        status = "reproduced" if ok else "differs"
     return [
-        Row(
+        judged(
+            src,
             "A",
             "Fig. 5",
             "figure",
             out,
-            status,
-            "sound pressure higher and more scattered at -20 degC",
-            ours,
+            checks,
+            paper_value=f"sound pressure higher and more scattered at {src.cold} degC",
+            ours=ours,
         )
     ]
 
@@ -187,25 +441,42 @@ def _paper_a_table(src: Sources) -> pd.DataFrame:
 
 
 def _a_fig6(src: Sources) -> list[Row]:
-    out = _rel(src, src.camp / "figures" / "paperA_fig6.png")
+    out = src.camp / "figures" / "paperA_fig6.png"
     ref = _paper_a_table(src)
+    split, tol = src.c("split_speed"), src.c("mu_max_tolerance")
     rows = []
-    for temp, path in src.stop_files.items():
-        with xr.open_dataset(path) as ds:
-            ours = float(np.nanmax(ds["mu_v_mean"].values))
-        sel = ref[(ref["parameter"] == "mu_max_measured") & (ref["temperature"].astype(float) == float(temp))]
-        if sel.empty:
-            rows.append(
-                Row("A", "Fig. 6", "figure", out, "reproduced", "", _fmt(ours), note=f"max mu, {temp} degC")
+    for temp, ds in _open_stops(src).items():
+        mu = ds["mu_v_mean"].values
+        ours = float(np.nanmax(mu))
+        v = _vehicle_speed_kmh(ds)
+        checks = [
+            Check(
+                f"mu(<{_fmt(split)})/mu(>={_fmt(split)} km/h)",
+                _low_high_ratio(mu, v, split),
+                ">",
+                src.c("mu_rise_ratio"),
+                _stop_source(src, temp),
             )
-            continue
-        paper = float(sel["value"].iloc[0])
-        diff = ours - paper
-        status = "reproduced" if abs(diff) <= 0.05 else "differs"
-        note = f"maximum of the across-run mean mu-v curve at {temp} degC (tolerance 0.05)"
-        if status == "differs":
-            note += "; see the consistency table: eq. (1) with Table 1 cannot reach the stated maximum"
-        rows.append(Row("A", "Fig. 6", "figure", out, status, _fmt(paper), _fmt(ours), _fmt(diff, 3), note))
+        ]
+        sel = ref[(ref["parameter"] == "mu_max_measured") & (ref["temperature"].astype(float) == float(temp))]
+        paper = float(sel["value"].iloc[0]) if not sel.empty else float("nan")
+        if not sel.empty:
+            checks.append(Check("|max mu - paper|", abs(ours - paper), "<=", tol, _stop_source(src, temp)))
+        row = judged(
+            src,
+            "A",
+            f"Fig. 6 ({temp} degC)",
+            "figure",
+            out,
+            checks,
+            paper_value=_fmt(paper),
+            ours=_fmt(ours),
+            difference=_fmt(ours - paper, 3),
+            note=f"maximum of the across-run mean mu-v curve at {temp} degC; rise below {_fmt(split)} km/h",
+        )
+        if row.status == "differs":
+            row.note += "; see the consistency table: eq. (1) with Table 1 cannot reach the stated maximum"
+        rows.append(row)
     return rows
 
 
@@ -214,61 +485,83 @@ def _table1(src: Sources) -> pd.DataFrame:
 
 
 def _a_table1(src: Sources) -> list[Row]:
-    out = _rel(src, src.camp / "tables" / "paperA_table1.csv")
+    """Table 1: every Stribeck parameter against the paper within max(k s.d., floor x paper)."""
+    path = src.camp / "tables" / "paperA_table1.csv"
     t1 = _table1(src)
+    k, floor = src.c("table1_sd_factor"), src.c("table1_rel_floor")
     rows = []
     for _, r in t1[t1["parameter"].isin(STRIBECK_PARAMETERS)].iterrows():
         paper, ours = float(r["paper"]), float(r["ours"])
         # uncertainty of the pooled estimate: bootstrap over test runs (else the per-run spread)
         spread = float(r.get("bootstrap_std", float("nan")))
-        label = "3 bootstrap s.d."
+        label = "bootstrap s.d."
         if not math.isfinite(spread):
-            spread, label = float(r.get("run_std", float("nan"))), "3 run s.d."
-        tol = max(3.0 * spread if math.isfinite(spread) else 0.0, 0.02 * abs(paper))
+            spread, label = float(r.get("run_std", float("nan"))), "run s.d."
+        tol = max(k * spread if math.isfinite(spread) else 0.0, floor * abs(paper))
+        checks = [
+            Check(
+                f"|ours - paper| (tolerance max({_fmt(k)} {label}, {_fmt(100 * floor)} % of paper))",
+                abs(ours - paper),
+                "<=",
+                tol,
+                _rel(src, path),
+            )
+        ]
         ident = str(r.get("identifiable", "yes"))
-        status = "reproduced" if abs(ours - paper) <= tol else "differs"
-        note = f"tolerance max({label}, 2 %) = {_fmt(tol, 3)}"
-        if ident not in ("yes", "True", "true"):
-            status = "differs"
-            note += "; flagged not identifiable from the data, so no value is claimed"
-        if status == "differs":
-            note += "; docs/identification.md discusses the difference"
-        rows.append(
-            Row(
-                "A",
-                f"Table 1 {r['parameter']} ({r['temperature']} degC)",
-                "table",
-                out,
-                status,
-                _fmt(paper),
-                _fmt(ours),
-                _fmt(ours - paper, 3),
-                note,
+        checks.append(
+            Check(
+                "identifiable from the data (1 = yes)",
+                float(ident in ("yes", "True", "true")),
+                ">=",
+                1.0,
+                _rel(src, path),
             )
         )
+        row = judged(
+            src,
+            "A",
+            f"Table 1 {r['parameter']} ({r['temperature']} degC)",
+            "table",
+            path,
+            checks,
+            paper_value=_fmt(paper),
+            ours=_fmt(ours),
+            difference=_fmt(ours - paper, 3),
+        )
+        if row.status == "differs":
+            row.note = "docs/identification.md discusses the difference"
+        rows.append(row)
     return rows
 
 
 def _a_fig8(src: Sources) -> list[Row]:
-    out = _rel(src, src.camp / "figures" / "paperA_fig8.png")
+    out = src.camp / "figures" / "paperA_fig8.png"
+    path = src.camp / "tables" / "paperA_table1.csv"
     t1 = _table1(src)
+    rep = _csv(src.resources / "paperA_reported.csv")
+    rep = rep[rep["item"] == "Fig. 8"]
+    limits = {
+        "e_pct": ("<", float(rep[rep["quantity"].str.contains("error")]["value"].iloc[0])),
+        "r2_pct": (">", float(rep[rep["quantity"].str.contains("R2")]["value"].iloc[0])),
+    }
     rows = []
-    for _, r in t1[t1["parameter"].isin(["e_pct", "r2_pct"])].iterrows():
+    for _, r in t1[t1["parameter"].isin(list(limits))].iterrows():
         paper, ours = float(r["paper"]), float(r["ours"])
         name = "relative error e [%]" if r["parameter"] == "e_pct" else "R2 [%]"
-        good = ours < 5.0 if r["parameter"] == "e_pct" else ours > 90.0
-        status = "reproduced" if good else "differs"
+        op, lim = limits[r["parameter"]]
         rows.append(
-            Row(
+            judged(
+                src,
                 "A",
                 f"Fig. 8 {name} ({r['temperature']} degC)",
                 "figure",
                 out,
-                status,
-                _fmt(paper),
-                _fmt(ours),
-                _fmt(ours - paper, 3),
-                "paper's criterion: e < 5 % and R2 > 90 %; ours measured on the virtual rig's data",
+                [Check(name, ours, op, lim, _rel(src, path))],
+                paper_value=_fmt(paper),
+                ours=_fmt(ours),
+                difference=_fmt(ours - paper, 3),
+                note="the paper's own criterion (resources/paperA_reported.csv); ours measured on the "
+                "virtual rig's data; a constant-mean fit has R2 = 0 and fails it",
             )
         )
     return rows
@@ -302,6 +595,8 @@ def _a_fig11(src: Sources) -> list[Row]:
                 _fmt(ours),
                 _fmt(ours - paper, 3),
                 "our RMSE is defined in docs/brake-model.md; the paper does not define its normalisation",
+                criterion=f"RMSE = {_fmt(ours)} <= 2 x paper = {_fmt(2 * paper)}",
+                source=_rel(src, src.camp / "tables" / "paperA_claims.csv"),
             )
         )
     return rows
@@ -312,7 +607,17 @@ def _a_claims(src: Sources, item: str, figure: str, pattern: str) -> list[Row]:
     cl = _claims(src)
     sel = cl[cl["section"].astype(str).str.contains(pattern, regex=False)]
     if sel.empty:
-        return [Row("A", item, "figure", out, "reproduced", note="figure drawn; no testable claim")]
+        return [
+            Row(
+                "A",
+                item,
+                "figure",
+                out,
+                "analogue",
+                note="figure drawn; no testable claim",
+                criterion="none: no testable claim",
+            )
+        ]
     holds = (sel["holds"].astype(str) == "yes").sum()
     status = "reproduced" if holds == len(sel) else "differs"
     ids = ", ".join(f"{i}: {h}" for i, h in zip(sel["id"], sel["holds"], strict=True))
@@ -327,13 +632,24 @@ def _a_claims(src: Sources, item: str, figure: str, pattern: str) -> list[Row]:
             f"{holds} of {len(sel)} hold",
             "",
             f"tables/paperA_claims.csv ({ids}); failures are explained in docs/brake-model.md",
+            criterion=f"claims holding = {holds} of {len(sel)}, all must hold",
+            source=_rel(src, src.camp / "tables" / "paperA_claims.csv"),
         )
     ]
 
 
 def _a_fig10(src: Sources) -> list[Row]:
-    out = _rel(src, src.camp / "figures" / "paperA_fig10.png")
-    return [Row("A", "Fig. 10", "figure", out, "reproduced", "curve", "piecewise adhesion law, eq. (13)")]
+    out = src.camp / "figures" / "paperA_fig10.png"
+    return [
+        analogue(
+            src,
+            "A",
+            "Fig. 10",
+            out,
+            "piecewise adhesion law, eq. (13), with the paper's parameters",
+            "the paper prints no number read off its curve to compare with",
+        )
+    ]
 
 
 # ----------------------------------------------------------------- paper B
@@ -341,74 +657,288 @@ def _b_input(item: str, resource: str, what: str) -> Callable[[Sources], list[Ro
     def rows(src: Sources) -> list[Row]:
         path = src.resources / resource
         return [
-            Row("B", item, "table", _rel(src, path), "input", note=f"{what}, transcribed with its source")
+            Row(
+                "B",
+                item,
+                "table",
+                _rel(src, path),
+                "input",
+                note=f"{what}, transcribed with its source",
+                criterion="none: a published input",
+            )
         ]
 
     return rows
 
 
-def _b_figure(item: str, name: str, what: str, schematic: bool = False) -> Callable[[Sources], list[Row]]:
+def _b_schematic(item: str, name: str, what: str) -> Callable[[Sources], list[Row]]:
     def rows(src: Sources) -> list[Row]:
         out = _rel(src, src.paperb / "figures" / name)
         if not (src.paperb / "figures" / name).exists():
             raise FileNotFoundError(out)
-        if schematic:
-            return [
-                Row("B", item, "schematic", out, "cannot be reproduced", note=f"{what}; stands in: {out}")
-            ]
-        return [Row("B", item, "figure", out, "reproduced", note=what)]
+        return [
+            Row(
+                "B",
+                item,
+                "schematic",
+                out,
+                "cannot be reproduced",
+                note=f"{what}; stands in: {out}",
+                criterion="none: a schematic or photograph has no data",
+            )
+        ]
 
     return rows
+
+
+def _pb_files(src: Sources, sub: str) -> dict[str, Path]:
+    """Per-speed result files of paper B (``disc`` or ``pad/<variant>``), speed -> path."""
+    return {p.stem: p for p in sorted((src.paperb / sub).glob("R*.nc"))}
+
+
+def _variants(src: Sources) -> list[str]:
+    return sorted(p.name for p in (src.paperb / "pad").iterdir() if p.is_dir())
 
 
 def _b_table3(src: Sources) -> list[Row]:
     path = src.paperb / "tables" / "paperB_table3.csv"
     t = _csv(path)
-    match_cols = [c for c in t.columns if c.endswith("_match") or c.endswith("_match_hand")]
-    best = {c: bool(t[c].astype(str).str.lower().eq("true").all()) for c in match_cols}
-    n_ok = sum(best.values())
-    status = (
-        "reproduced"
-        if n_ok == len(match_cols)
-        or all(t[c].astype(str).str.lower().eq("true").all() for c in ("waves_match",) if c in t)
-        else "differs"
-    )
+    hand = ("wavenumber_match_hand", "wavelength_match_truncated")
+    naive = ("wavenumber_match_rounded", "wavelength_match_rounded")
+
+    def count(cols: tuple[str, ...]) -> int:
+        return int(sum(t[c].astype(str).str.lower().eq("true").sum() for c in cols))
+
+    n = 2 * len(t)
+    checks = [
+        Check(
+            "printed wavenumbers and wavelengths reproduced (pi = pi_hand, truncated)",
+            count(hand),
+            ">=",
+            n,
+            _rel(src, path),
+        )
+    ]
     return [
-        Row(
+        judged(
+            src,
             "B",
             "Table 3",
             "table",
-            _rel(src, path),
-            status,
-            f"{len(t)} modes",
-            ", ".join(f"{c}: {'all' if v else 'not all'}" for c, v in best.items()),
-            note="recomputed from the disc diameter and mode orders; rounding of the printed values in docs",
+            path,
+            checks,
+            paper_value=f"{len(t)} modes",
+            ours=f"{count(hand)} of {n} printed values; exact pi and rounding: {count(naive)} of {n}",
+            note="recomputed from the disc diameter and mode orders; docs/greens-function.md",
+        )
+    ]
+
+
+def _b_fig2(src: Sources) -> list[Row]:
+    out = src.paperb / "figures" / "paperB_fig2.png"
+    return [
+        analogue(
+            src,
+            "B",
+            "Fig. 2",
+            out,
+            "w_d(x_obs, t) of eq. (5) per speed",
+            "the paper shows the time signal without a number or feature to compare",
+        )
+    ]
+
+
+def _table4_bins(src: Sources) -> float:
+    """Resolution [Hz] of the paper's Table 4 grid, from the paper-procedure summary."""
+    s = _csv(src.paperb / "tables" / "paperB_paper_procedure_summary.csv")
+    return float(s.loc[s["table"] == "Table 4", "resolution_hz"].iloc[0])
+
+
+def _b_fig3(src: Sources) -> list[Row]:
+    out = src.paperb / "figures" / "paperB_fig3.png"
+    paper = _csv(src.resources / "paperB_table4.csv")
+    res = _table4_bins(src)
+    hits = total = 0
+    for s, p in _pb_files(src, "disc").items():
+        with xr.open_dataset(p) as ds:
+            pk = ds["peak_frequency"].values
+        v = paper[f"{s}_hz"].to_numpy(float)
+        hits += int((np.abs(v[:, None] - pk[None, :]).min(axis=1) <= res).sum())
+        total += v.size
+    srcs = ", ".join(_rel(src, p) for p in _pb_files(src, "disc").values())
+    checks = [
+        Check(
+            f"share of Table 4 peaks within one paper bin ({_fmt(res)} Hz) of a peak of our spectra",
+            hits / total,
+            ">=",
+            src.c("figure_match_fraction"),
+            srcs,
+        )
+    ]
+    return [
+        judged(
+            src,
+            "B",
+            "Fig. 3",
+            "figure",
+            out,
+            checks,
+            paper_value=f"{total} peaks (Table 4)",
+            ours=f"{hits} of {total}",
+            note="our disc spectra have lines at f_n -/+ w1/2pi",
+        )
+    ]
+
+
+def _b_fig4(src: Sources) -> list[Row]:
+    out = src.paperb / "figures" / "paperB_fig4.png"
+    cent, files = {}, _pb_files(src, "disc")
+    for s, p in files.items():
+        with xr.open_dataset(p) as ds:
+            a, f = ds["amplitude"].values, ds["frequency"].values
+            df = float(f[1] - f[0])
+        cent[s] = float((a * f).sum() / a.sum())
+    lo, hi = min(files), max(files)
+    checks = [
+        Check(
+            f"amplitude-weighted centroid of the spectrum, {hi} minus {lo} [Hz] (one bin = {_fmt(df)} Hz)",
+            cent[hi] - cent[lo],
+            ">",
+            df,
+            ", ".join(_rel(src, p) for p in files.values()),
+        )
+    ]
+    return [
+        judged(
+            src,
+            "B",
+            "Fig. 4",
+            "figure",
+            out,
+            checks,
+            paper_value="the whole spectrum shifts to higher frequency with speed",
+            ours="; ".join(f"{s}: {_fmt(c)} Hz" for s, c in cent.items()),
+            note="eq. (5) moves the two sidebands of each mode apart symmetrically",
+        )
+    ]
+
+
+def _t4_checks(src: Sources) -> tuple[pd.DataFrame, list[Check], Path]:
+    path = src.paperb / "tables" / "paperB_table4.csv"
+    t = _csv(path)
+    tol = src.c("table4_mean_tolerance")
+    checks = []
+    for speed, g in t.groupby("speed", sort=True):
+        d = float(g["ours_error_percent"].mean() - g["paper_error_percent"].mean())
+        checks.append(
+            Check(f"|mean error ours - paper| {speed} [% points]", abs(d), "<=", tol, _rel(src, path))
+        )
+    return t, checks, path
+
+
+def _b_fig5(src: Sources) -> list[Row]:
+    out = src.paperb / "figures" / "paperB_fig5.png"
+    t, checks, _ = _t4_checks(src)
+    return [
+        judged(
+            src,
+            "B",
+            "Fig. 5",
+            "figure",
+            out,
+            checks,
+            paper_value="errors of Table 4",
+            ours=f"mean error {_fmt(float(t['ours_error_percent'].mean()))} %",
+            note="we plot our errors against EMA (Table 4 analogue), not the paper's",
         )
     ]
 
 
 def _b_table4(src: Sources) -> list[Row]:
-    path = src.paperb / "tables" / "paperB_table4.csv"
-    t = _csv(path)
+    t, checks, path = _t4_checks(src)
     rows = []
-    for speed, g in t.groupby("speed", sort=True):
+    for (speed, g), chk in zip(t.groupby("speed", sort=True), checks, strict=True):
         paper = float(g["paper_error_percent"].mean())
         ours = float(g["ours_error_percent"].mean())
         rows.append(
-            Row(
+            judged(
+                src,
                 "B",
                 f"Table 4 mean error vs EMA ({speed})",
                 "table",
-                _rel(src, path),
-                "differs" if abs(ours - paper) > 1.0 else "reproduced",
-                _fmt(paper),
-                _fmt(ours),
-                _fmt(ours - paper, 3),
-                "ours: spectral lines of eq. (5) at f_n +- f_rot; "
-                "docs/greens-function.md explains the paper's values",
+                path,
+                [chk],
+                paper_value=_fmt(paper),
+                ours=_fmt(ours),
+                difference=_fmt(ours - paper, 3),
+                note="ours: spectral lines of eq. (5) at f_n +- f_rot; docs/greens-function.md "
+                "explains the paper's values",
             )
         )
     return rows
+
+
+def _b_procedure(table: str) -> Callable[[Sources], list[Row]]:
+    def rows(src: Sources) -> list[Row]:
+        path = src.paperb / "tables" / "paperB_paper_procedure_summary.csv"
+        s = _csv(path)
+        r = s[s["table"] == table].iloc[0]
+        n, rep = int(r["n_values"]), int(r["reproduced"])
+        params = ", ".join(
+            f"{c.removeprefix('param_')} = {_fmt(float(r[c]), 6)}"
+            for c in s.columns
+            if c.startswith("param_") and math.isfinite(float(r[c]))
+        )
+        checks = [
+            Check(
+                "share of printed values reproduced (bin centre to the printed digits)",
+                rep / n,
+                ">=",
+                src.c("procedure_min_fraction"),
+                _rel(src, path),
+            )
+        ]
+        null = Check(
+            "share of random printed tables the same search fits as well",
+            float(r["null_fraction_ge"]),
+            "<=",
+            src.c("chance_fraction"),
+            _rel(src, path),
+        )
+        return [
+            judged(
+                src,
+                "B",
+                f"{table} paper procedure",
+                "table",
+                path,
+                checks,
+                null,
+                paper_value=f"{n} values",
+                ours=f"{rep} reproduced, {int(r['within_one_bin'])} within one bin",
+                note=f"{r['procedure']}; fs = {_fmt(float(r['sample_rate_hz']))} Hz, "
+                f"n_fft = {int(r['n_fft'])}, {params}; docs/greens-function.md",
+            )
+        ]
+
+    return rows
+
+
+def _t7_check(src: Sources, r: pd.Series, col: str, v: str, path: Path) -> tuple[Check, Check]:
+    paper = float(r["paper_average_printed_percent"])
+    ours = float(r[col])
+    tol = max(src.c("table7_abs_tolerance"), src.c("table7_rel_tolerance") * paper)
+    chk = Check(
+        f"|average error ours - paper| {r['speed']} [% points]", abs(ours - paper), "<=", tol, _rel(src, path)
+    )
+    null = Check(
+        f"share of random line sets at least as good as ours ({r['speed']})",
+        float(r[f"random_{v}_fraction_le_{v}"]),
+        "<=",
+        src.c("chance_fraction"),
+        _rel(src, path),
+    )
+    return chk, null
 
 
 def _b_table7(src: Sources) -> list[Row]:
@@ -417,48 +947,126 @@ def _b_table7(src: Sources) -> list[Row]:
     rows = []
     for _, r in t.iterrows():
         paper = float(r["paper_average_printed_percent"])
-        for col, label in (
-            ("printed_average_percent", "printed Table 6"),
-            ("consistent_average_percent", "consistent"),
-        ):
-            if col not in t:
-                continue
+        for v in _variants(src):
+            col = f"{v}_average_percent"
+            chk, null = _t7_check(src, r, col, v, path)
             ours = float(r[col])
             rows.append(
-                Row(
+                judged(
+                    src,
                     "B",
-                    f"Table 7 average error ({r['speed']}, {label} parameters)",
+                    f"Table 7 average error ({r['speed']}, {v} parameters)",
                     "table",
-                    _rel(src, path),
-                    "reproduced" if abs(ours - paper) <= max(1.0, 0.2 * paper) else "differs",
-                    _fmt(paper),
-                    _fmt(ours),
-                    _fmt(ours - paper, 3),
-                    "nearest-peak rule of the paper; null baselines in paperB_null_baseline.csv; "
+                    path,
+                    [chk],
+                    null,
+                    paper_value=_fmt(paper),
+                    ours=_fmt(ours),
+                    difference=_fmt(ours - paper, 3),
+                    note="nearest-peak rule of the paper; null baselines in paperB_null_baseline.csv; "
                     "docs/greens-function.md",
                 )
             )
     return rows
 
 
+def _b_fig9(src: Sources) -> list[Row]:
+    out = src.paperb / "figures" / "paperB_fig9.png"
+    base = src.paperb / "tables" / "paperB_null_baseline.csv"
+    spacing = float(_csv(base)["paper_density_spacing_hz"].median())
+    rows = []
+    for v in _variants(src):
+        files = _pb_files(src, f"pad/{v}")
+        gaps, counts = [], []
+        for p in files.values():
+            with xr.open_dataset(p) as ds:
+                pk = np.sort(ds["peak_frequency"].values)
+            counts.append(pk.size)
+            gaps.extend(np.diff(pk).tolist())
+        med = float(np.median(gaps)) if gaps else float("nan")
+        srcs = ", ".join(_rel(src, p) for p in files.values())
+        checks = [
+            Check(
+                f"|median peak spacing / paper comb spacing ({_fmt(spacing)} Hz) - 1|",
+                abs(med / spacing - 1.0) if gaps else float("nan"),
+                "<=",
+                src.c("comb_spacing_tolerance"),
+                f"{srcs}, {_rel(src, base)}",
+            )
+        ]
+        rows.append(
+            judged(
+                src,
+                "B",
+                f"Fig. 9 ({v} parameters)",
+                "figure",
+                out,
+                checks,
+                paper_value=f"comb of spacing {_fmt(spacing)} Hz (Table 7 predictions)",
+                ours=f"{min(counts)}-{max(counts)} peaks per speed, median spacing {_fmt(med)} Hz",
+                note="FFT of the closed-loop pad signal; docs/greens-function.md section 3",
+            )
+        )
+    return rows
+
+
+def _b_fig11(src: Sources) -> list[Row]:
+    out = src.paperb / "figures" / "paperB_fig11.png"
+    path = src.paperb / "tables" / "paperB_table7_summary.csv"
+    t = _csv(path)
+    rows = []
+    for v in _variants(src):
+        ok = 0
+        for _, r in t.iterrows():
+            chk, null = _t7_check(src, r, f"{v}_average_percent", v, path)
+            ok += int(chk.holds and null.holds)
+        checks = [
+            Check("speeds whose Table 7 criterion holds and beats chance", ok, ">=", len(t), _rel(src, path))
+        ]
+        rows.append(
+            judged(
+                src,
+                "B",
+                f"Fig. 11 ({v} parameters)",
+                "figure",
+                out,
+                checks,
+                paper_value=f"{len(t)} speeds",
+                ours=f"{ok} of {len(t)}",
+                note="accuracy against the dynamometer, as the Table 7 rows",
+            )
+        )
+    return rows
+
+
 def _b_audit(src: Sources) -> list[Row]:
     path = src.paperb / "tables" / "paperB_audit.csv"
-    t = _csv(path)
+    t = _csv(path).set_index("quantity")
+    ratio = float(t.loc["mass_ratio", "printed"])
+    tol = src.c("mass_ratio_tolerance")
+    checks = [
+        Check(
+            "|rho A L / stated pad mass - 1| with Table 6 as printed",
+            abs(ratio - 1.0),
+            "<=",
+            tol,
+            _rel(src, path),
+        )
+    ]
     desc = "; ".join(
-        f"{r['quantity']}: printed {_fmt(float(r['printed']))}, consistent {_fmt(float(r['consistent']))}"
-        for _, r in t.head(4).iterrows()
+        f"{q}: printed {_fmt(float(t.loc[q, 'printed']))}, consistent {_fmt(float(t.loc[q, 'consistent']))}"
+        for q in ("rho_A_L_kg", "radius_of_gyration_m", "flexural_1_hz")
     )
     return [
-        Row(
+        judged(
+            src,
             "B",
             "Table 6 (audit)",
             "table",
-            _rel(src, path),
-            "differs",
-            "",
-            desc,
-            "",
-            "Table 6 is internally inconsistent; a physically consistent variant is run beside it",
+            path,
+            checks,
+            ours=desc,
+            note="Table 6 is internally inconsistent; a physically consistent variant is run beside it",
         )
     ]
 
@@ -480,36 +1088,40 @@ ITEMS: list[Callable[[Sources], list[Row]]] = [
     lambda s: _a_claims(s, "Fig. 13", "paperA_fig13.png", "Fig. 13"),
     lambda s: _a_claims(s, "Fig. 14", "paperA_fig14.png", "Fig. 14"),
     lambda s: _a_claims(s, "Fig. 15", "paperA_fig15.png", "Fig. 15"),
-    _b_figure("Fig. 1", "paperB_fig1.png", "disc-pad set-up (schematic)", schematic=True),
+    _b_schematic("Fig. 1", "paperB_fig1.png", "disc-pad set-up (schematic)"),
     _b_input("Table 1", "paperB_table1.csv", "EMA modes"),
     _b_input("Table 2", "paperB_table2.csv", "rotational speeds"),
     _b_table3,
-    _b_figure("Fig. 2", "paperB_fig2.png", "disc oscillation over time, eqs 1-5"),
-    _b_figure("Fig. 3", "paperB_fig3.png", "disc spectra for R1-R4"),
-    _b_figure("Fig. 4", "paperB_fig4.png", "combined disc spectrum"),
-    _b_figure("Fig. 5", "paperB_fig5.png", "accuracy against EMA"),
+    _b_fig2,
+    _b_fig3,
+    _b_fig4,
+    _b_fig5,
     _b_table4,
+    _b_procedure("Table 4"),
     _b_input("Table 5", "paperB_table5.csv", "selected points u"),
     _b_input("Table 6", "paperB_table6.csv", "pad parameters"),
     _b_audit,
-    _b_figure("Fig. 6", "paperB_fig6.png", "friction-pair modelling (schematic)", schematic=True),
-    _b_figure("Fig. 7", "paperB_fig7.png", "closed-loop block diagram (schematic)", schematic=True),
-    _b_figure("Fig. 8", "paperB_fig8.png", "dynamometer overview (picture)", schematic=True),
-    _b_figure("Fig. 9", "paperB_fig9.png", "pad FFT spectra per speed"),
-    _b_figure(
+    _b_schematic("Fig. 6", "paperB_fig6.png", "friction-pair modelling (schematic)"),
+    _b_schematic("Fig. 7", "paperB_fig7.png", "closed-loop block diagram (schematic)"),
+    _b_schematic("Fig. 8", "paperB_fig8.png", "dynamometer overview (picture)"),
+    _b_fig9,
+    _b_schematic(
         "Fig. 10",
         "paperB_fig10.png",
         "dynamometer spectra, published as a picture only; "
         "the Table 7 experimental lines drawn as a spectrum",
-        schematic=True,
     ),
     _b_table7,
-    _b_figure("Fig. 11", "paperB_fig11.png", "accuracy against the dynamometer"),
+    _b_procedure("Table 7"),
+    _b_fig11,
 ]
 
 
 def build(src: Sources) -> list[Row]:
-    """All scorecard rows; an item whose output cannot be read becomes a ``missing`` row."""
+    """All scorecard rows; an item whose output cannot be read becomes a ``missing`` row.
+
+    Raises ``ValueError`` if a row is ``reproduced`` without a criterion (an engine guard).
+    """
     rows: list[Row] = []
     for fn in ITEMS:
         try:
@@ -517,6 +1129,9 @@ def build(src: Sources) -> list[Row]:
         except (OSError, KeyError, ValueError, IndexError) as err:
             name = getattr(fn, "__name__", "item")
             rows.append(Row("?", name, "?", "", "missing", note=f"{type(err).__name__}: {err}"))
+    bad = [r.item for r in rows if r.status == "reproduced" and not r.criterion]
+    if bad:
+        raise ValueError(f"scorecard rows 'reproduced' without a criterion: {bad}")
     return rows
 
 
@@ -531,16 +1146,18 @@ def to_markdown(rows: list[Row], campaign: str) -> str:
         "# Reproduction scorecard",
         "",
         f"Campaign `{campaign}` (paper A) and `paperB`. Generated from the pipeline's outputs "
-        "(`workflow/rules/report.smk`, `brakefiv.report.scorecard`); paper values from `resources/`.",
+        "(`workflow/rules/report.smk`, `brakefiv.report.scorecard`); paper values from `resources/`; "
+        "thresholds from the config section `report.criteria`. A row is *reproduced* only when every "
+        "check of its criterion holds and a chance baseline, where one exists, fails it.",
         "",
         "Status counts: " + ", ".join(f"{k}: {int(v)}" for k, v in counts.items()),
         "",
-        "| paper | item | kind | output | paper's value | ours | difference | status | note |",
-        "|---|---|---|---|---|---|---|---|---|",
+        "| paper | item | kind | output | paper's value | ours | difference | status | criterion | note |",
+        "|---|---|---|---|---|---|---|---|---|---|",
     ]
     body = [
         f"| {r.paper} | {r.item} | {r.kind} | `{r.output}` | {r.paper_value} | {r.ours} | {r.difference} | "
-        f"{r.status} | {r.note} |"
+        f"{r.status} | {r.criterion} | {r.note} |"
         for r in rows
     ]
     return "\n".join(head + body) + "\n"
