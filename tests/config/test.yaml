@@ -171,7 +171,7 @@ paperB:
       order: [18.0, 24.0, 0.01]    # multiple of f_rot searched (17 bins per 100 rpm = 21 f_rot)
       n_null: 2                 # chance baseline: whole search repeated on random prints
     table7:
-      sample_rate: 1050          # [Hz] all 37 predictions are multiples of 1050/1024 Hz
+      sample_rates: [1050, 2100] # [Hz] all 37 predictions are multiples of 1050/1024 Hz; R3's of 2100/1024
       n_fft: 1024
       decimals: 3                # Table 7 prints three decimals (R3 n1 four)
       on_grid_bins: 0.02

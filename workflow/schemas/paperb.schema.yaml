@@ -186,6 +186,11 @@ properties:
             description: sampling rate [Hz] of the reconstructed FFT (its Nyquist frequency folds lines)
             type: number
             exclusiveMinimum: 0
+          sample_rates:
+            description: candidate sampling rates [Hz]; each speed takes the grid on which its comb fits best
+            type: array
+            items: {type: number, exclusiveMinimum: 0}
+            minItems: 1
           n_fft:
             description: FFT length; the bin grid is sample_rate / n_fft [Hz]
             type: integer
@@ -232,8 +237,8 @@ properties:
             type: integer
             minimum: 1
       table7:
-        description: pad predictions as a comb offset + j spacing on the grid sample_rate / n_fft
+        description: pad predictions as one comb offset + j spacing per speed on a grid sample_rate / n_fft
         type: object
         additionalProperties: false
-        required: [sample_rate, n_fft, decimals, on_grid_bins, spacing, offset, fmax, n_null]
+        required: [sample_rates, n_fft, decimals, on_grid_bins, spacing, offset, fmax, n_null]
         properties: *forensic_grid

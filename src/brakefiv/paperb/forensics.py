@@ -11,8 +11,8 @@ The printed frequencies of Tables 4 and 7 are FFT bin centres: multiples of a re
   [0, fs/2] (folded at 0 and at the Nyquist frequency) and quantised to the nearest bin
   (:func:`table4_lines`), whose parameters are searched on a grid from config
   (:func:`fit_table4`);
-* reconstructs Table 7's predictions as an equally spaced comb ``offset + j x spacing``
-  quantised to the bin grid (:func:`fit_comb`);
+* reconstructs Table 7's predictions as an equally spaced comb ``offset + j x spacing`` per
+  speed, quantised to a bin grid chosen per speed (:func:`fit_comb`, :func:`table7_forensics`);
 * gives every fit a chance baseline: the same search on random printed values (uniform
   bins in the printed range, same count per speed), so that a count of matched values
   can be compared with what two free parameters buy by chance (:func:`null_counts`).
@@ -64,6 +64,38 @@ def grid_audit(values_hz: np.ndarray, resolution: float, decimals: int, on_grid_
             "rounded": np.abs(rnd - v) < half_ulp,
         }
     )
+
+
+def _decimals(value: float, at_least: int) -> int:
+    """Decimals of a printed value as transcribed (at least ``at_least``)."""
+    text = np.format_float_positional(float(value), trim="-")
+    return max(at_least, len(text.split(".")[1]) if "." in text else 0)
+
+
+def digit_swap(value: float, resolution: float, decimals: int) -> bool:
+    """Whether the print is off the grid but swapping two adjacent digits of it gives a bin
+    centre truncated or rounded to ``decimals`` (a transcription slip such as 38.9648 ->
+    38.9684)."""
+    text = f"{float(value):.{decimals}f}"
+    scale = 10.0**decimals
+
+    def on_grid(v: float) -> bool:
+        c = np.round(v / resolution) * resolution
+        return bool(
+            abs(np.floor(c * scale + 1e-9) / scale - v) < 0.5 / scale
+            or abs(round(c, decimals) - v) < 0.5 / scale
+        )
+
+    if on_grid(float(value)):
+        return False
+    digits = [i for i, ch in enumerate(text) if ch.isdigit()]
+    for i, j in zip(digits, digits[1:], strict=False):
+        if j != i + 1 or text[i] == text[j]:
+            continue
+        swapped = text[:i] + text[j] + text[i] + text[j + 1 :]
+        if on_grid(float(swapped)):
+            return True
+    return False
 
 
 def fold(f_hz: np.ndarray, sample_rate: float) -> np.ndarray:
@@ -284,6 +316,8 @@ def table4_forensics(
                     "model_bin": int(mb[j]),
                     "model_line_source": f"n{j % ema_hz.size + 1} {'-' if j < ema_hz.size else '+'}",
                     "distance_bins": float(fit.distance_bins[si, ti]),
+                    "offset_bins": int(a["bin"]) - int(mb[j]),
+                    "adjacent_digit_swap": digit_swap(p[si, ti], res, dec),
                     "bin_matched": bool(fit.distance_bins[si, ti] == 0 and a["on_grid"]),
                     "reproduced": bool(fit.distance_bins[si, ti] == 0 and exact),
                     "within_one_bin": bool(fit.distance_bins[si, ti] <= 1),
@@ -310,6 +344,7 @@ def table4_forensics(
         "on_grid_rounded_only": int((aud["on_grid"] & aud["rounded"] & ~aud["truncated"]).sum()),
         "reproduced": fit.reproduced,
         "bin_matched": int(table["bin_matched"].sum()),
+        "adjacent_digit_swaps": int(table["adjacent_digit_swap"].sum()),
         "within_one_bin": fit.within_one_bin,
         "slot_rule_reproduced": int(slot_hits),
         "null_draws": int(null.size),
@@ -320,48 +355,87 @@ def table4_forensics(
     return table, summary
 
 
+def _best_comb(values: np.ndarray, cfg: Mapping[str, object]) -> tuple[float, Fit]:
+    """The best comb for one speed over the candidate grids ``cfg['sample_rates']``:
+    (sample rate, fit), ranked by reproduced then within-one-bin count (first rate on ties)."""
+    best: tuple[float, Fit] | None = None
+    for fs in cfg["sample_rates"]:
+        fit = fit_comb([values], {**cfg, "sample_rate": float(fs)})
+        if best is None or (fit.reproduced, fit.within_one_bin) > (
+            best[1].reproduced,
+            best[1].within_one_bin,
+        ):
+            best = (float(fs), fit)
+    assert best is not None
+    return best
+
+
 def table7_forensics(
     table7: pd.DataFrame, cfg: Mapping[str, object], seed_rng
 ) -> tuple[pd.DataFrame, dict[str, object]]:
-    """Table 7 predictions against the pad FFT grid and a fitted comb (one for all speeds)."""
-    res, dec = float(cfg["sample_rate"]) / int(cfg["n_fft"]), int(cfg["decimals"])
+    """Table 7 predictions traced to an equally spaced comb per speed, quantised to the bin grid
+    sample_rate / n_fft with the sample rate chosen per speed among ``cfg['sample_rates']``.
+
+    Returns the per-value table (grid audit on the chosen grid, comb distance, digit swaps) and
+    a summary with the chance baseline (the same per-speed search on random prints drawn on the
+    finest grid)."""
+    dec, n_fft = int(cfg["decimals"]), int(cfg["n_fft"])
     groups = {s: g for s, g in table7.groupby("speed", sort=True)}
-    paper = [g["prediction_hz"].to_numpy(float) for g in groups.values()]
-    fit = fit_comb(paper, cfg)
-    allp = np.concatenate(paper)
-    aud = grid_audit(allp, res, dec, float(cfg["on_grid_bins"]))
-    t = pd.concat(list(groups.values()), ignore_index=True)[["speed", "n", "prediction_hz"]]
-    t = pd.concat([t, aud.drop(columns="printed_hz")], axis=1)
-    t["comb_distance_bins"] = fit.distance_bins
-    t["comb_bin_matched"] = (fit.distance_bins == 0) & t["on_grid"]
-    t["comb_reproduced"] = t["comb_bin_matched"] & (t["truncated"] | t["rounded"])
-    t["comb_index"] = np.round((allp - fit.params["offset"]) / fit.params["spacing"]).astype(int)
-    kmin, kmax = int(aud["bin"].min()), int(aud["bin"].max())
-    sizes = [x.size for x in paper]
+    parts, fits, desc = [], {}, []
+    for s, g in groups.items():
+        v = g["prediction_hz"].to_numpy(float)
+        fs, fit = _best_comb(v, cfg)
+        res = fs / n_fft
+        fits[s] = fit
+        aud = grid_audit(v, res, dec, float(cfg["on_grid_bins"])).drop(columns="printed_hz")
+        t = pd.concat([g[["speed", "n", "prediction_hz"]].reset_index(drop=True), aud], axis=1)
+        t["sample_rate_hz"] = fs
+        t["comb_spacing_hz"] = fit.params["spacing"]
+        t["comb_offset_hz"] = fit.params["offset"]
+        t["comb_index"] = np.round((v - fit.params["offset"]) / fit.params["spacing"]).astype(int)
+        t["comb_distance_bins"] = fit.distance_bins
+        t["comb_bin_matched"] = (fit.distance_bins == 0) & t["on_grid"]
+        t["comb_reproduced"] = t["comb_bin_matched"] & (t["truncated"] | t["rounded"])
+        t["adjacent_digit_swap"] = [digit_swap(x, res, _decimals(x, dec)) for x in v]
+        parts.append(t)
+        desc.append(
+            f"{s}: fs {fs:g} Hz, spacing {fit.params['spacing']:.4g} Hz, "
+            f"offset {fit.params['offset']:.3g} Hz, {fit.reproduced}/{fit.total}"
+        )
+    table = pd.concat(parts, ignore_index=True)
+    fine = min(float(x) for x in cfg["sample_rates"]) / n_fft
+    kb = np.round(table["prediction_hz"].to_numpy(float) / fine)
+    sizes = [g.shape[0] for g in groups.values()]
 
     def refit(bins: np.ndarray) -> Fit:
-        v = _print_truncated(bins.ravel(), res, dec)
-        return fit_comb(np.split(v, np.cumsum(sizes)[:-1]), cfg)
+        vals = np.split(_print_truncated(bins.ravel(), fine, dec), np.cumsum(sizes)[:-1])
+        fs = [_best_comb(x, cfg)[1] for x in vals]
+        return Fit(
+            {}, sum(f.reproduced for f in fs), sum(f.within_one_bin for f in fs), int(bins.size), np.array([])
+        )
 
-    null = null_counts(refit, (1, allp.size), (kmin, kmax), int(cfg["n_null"]), seed_rng)
+    rep = int(sum(f.reproduced for f in fits.values()))
+    null = null_counts(
+        refit, (1, int(table.shape[0])), (int(kb.min()), int(kb.max())), int(cfg["n_null"]), seed_rng
+    )
     summary = {
         "table": "Table 7",
-        "procedure": "comb offset + j spacing on the fs/n_fft grid, one comb for all speeds",
-        "sample_rate_hz": float(cfg["sample_rate"]),
-        "n_fft": int(cfg["n_fft"]),
-        "resolution_hz": res,
-        **{f"param_{k}": v for k, v in fit.params.items()},
-        "n_values": fit.total,
-        "on_grid": int(aud["on_grid"].sum()),
-        "on_grid_truncated": int((aud["on_grid"] & aud["truncated"]).sum()),
-        "on_grid_rounded_only": int((aud["on_grid"] & aud["rounded"] & ~aud["truncated"]).sum()),
-        "reproduced": fit.reproduced,
-        "bin_matched": int(t["comb_bin_matched"].sum()),
-        "within_one_bin": fit.within_one_bin,
+        "procedure": "one comb offset + j spacing per speed on the fs/n_fft grid; " + "; ".join(desc),
+        "sample_rate_hz": min(float(x) for x in cfg["sample_rates"]),
+        "n_fft": n_fft,
+        "resolution_hz": fine,
+        "n_values": int(table.shape[0]),
+        "on_grid": int(table["on_grid"].sum()),
+        "on_grid_truncated": int((table["on_grid"] & table["truncated"]).sum()),
+        "on_grid_rounded_only": int((table["on_grid"] & table["rounded"] & ~table["truncated"]).sum()),
+        "reproduced": rep,
+        "bin_matched": int(table["comb_bin_matched"].sum()),
+        "adjacent_digit_swaps": int(table["adjacent_digit_swap"].sum()),
+        "within_one_bin": int(sum(f.within_one_bin for f in fits.values())),
         "slot_rule_reproduced": -1,
         "null_draws": int(null.size),
         "null_mean_reproduced": float(null.mean()),
         "null_max_reproduced": int(null.max()),
-        "null_fraction_ge": float(np.mean(null >= fit.reproduced)),
+        "null_fraction_ge": float(np.mean(null >= rep)),
     }
-    return t, summary
+    return table, summary

@@ -899,7 +899,7 @@ def _b_procedure(table: str) -> Callable[[Sources], list[Row]]:
             )
         ]
         null = Check(
-            "share of random printed tables the same search fits as well",
+            f"share of {int(r['null_draws'])} random printed tables the same search fits as well",
             float(r["null_fraction_ge"]),
             "<=",
             src.c("chance_fraction"),
@@ -917,7 +917,7 @@ def _b_procedure(table: str) -> Callable[[Sources], list[Row]]:
                 paper_value=f"{n} values",
                 ours=f"{rep} reproduced, {int(r['within_one_bin'])} within one bin",
                 note=f"{r['procedure']}; fs = {_fmt(float(r['sample_rate_hz']))} Hz, "
-                f"n_fft = {int(r['n_fft'])}, {params}; docs/greens-function.md",
+                f"n_fft = {int(r['n_fft'])}{', ' + params if params else ''}; docs/greens-function.md",
             )
         ]
 
