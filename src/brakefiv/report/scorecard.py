@@ -595,7 +595,7 @@ def _a_fig11(src: Sources) -> list[Row]:
                 _fmt(ours),
                 _fmt(ours - paper, 3),
                 "our RMSE is defined in docs/brake-model.md; the paper does not define its normalisation",
-                criterion=f"RMSE = {_fmt(ours)} <= 2 x paper = {_fmt(2 * paper)}",
+                criterion=Check("RMSE (2 x paper)", ours, "<=", 2 * paper, "").text(),
                 source=_rel(src, src.camp / "tables" / "paperA_claims.csv"),
             )
         )
@@ -632,7 +632,7 @@ def _a_claims(src: Sources, item: str, figure: str, pattern: str) -> list[Row]:
             f"{holds} of {len(sel)} hold",
             "",
             f"tables/paperA_claims.csv ({ids}); failures are explained in docs/brake-model.md",
-            criterion=f"claims holding = {holds} of {len(sel)}, all must hold",
+            criterion=Check(f"claims holding of {len(sel)}", float(holds), ">=", len(sel), "").text(),
             source=_rel(src, src.camp / "tables" / "paperA_claims.csv"),
         )
     ]
@@ -755,42 +755,51 @@ def _table4_bins(src: Sources) -> float:
 
 
 def _b_fig3(src: Sources) -> list[Row]:
+    """Per speed: the paper's Table 4 peaks against the peaks of our disc spectrum."""
     out = src.paperb / "figures" / "paperB_fig3.png"
     paper = _csv(src.resources / "paperB_table4.csv")
     res = _table4_bins(src)
-    hits = total = 0
+    rows = []
     for s, p in _pb_files(src, "disc").items():
         with xr.open_dataset(p) as ds:
             pk = ds["peak_frequency"].values
         v = paper[f"{s}_hz"].to_numpy(float)
-        hits += int((np.abs(v[:, None] - pk[None, :]).min(axis=1) <= res).sum())
-        total += v.size
-    srcs = ", ".join(_rel(src, p) for p in _pb_files(src, "disc").values())
-    checks = [
-        Check(
-            f"share of Table 4 peaks within one paper bin ({_fmt(res)} Hz) of a peak of our spectra",
-            hits / total,
-            ">=",
-            src.c("figure_match_fraction"),
-            srcs,
+        dist = np.abs(v[:, None] - pk[None, :]).min(axis=1)
+        hits = int((dist <= res).sum())
+        checks = [
+            Check(
+                f"share of the paper's {s} peaks within one paper bin ({_fmt(res)} Hz) of a peak of ours",
+                hits / v.size,
+                ">=",
+                src.c("figure_match_fraction"),
+                _rel(src, p),
+            ),
+            Check(
+                "mean distance [Hz] of the paper's peaks to our nearest",
+                float(dist.mean()),
+                "<=",
+                res,
+                _rel(src, p),
+            ),
+        ]
+        rows.append(
+            judged(
+                src,
+                "B",
+                f"Fig. 3 ({s})",
+                "figure",
+                out,
+                checks,
+                paper_value=f"{v.size} peaks (Table 4)",
+                ours=f"{hits} of {v.size}",
+                note="our disc spectra have lines at f_n -/+ w1/2pi",
+            )
         )
-    ]
-    return [
-        judged(
-            src,
-            "B",
-            "Fig. 3",
-            "figure",
-            out,
-            checks,
-            paper_value=f"{total} peaks (Table 4)",
-            ours=f"{hits} of {total}",
-            note="our disc spectra have lines at f_n -/+ w1/2pi",
-        )
-    ]
+    return rows
 
 
 def _b_fig4(src: Sources) -> list[Row]:
+    """The paper: the whole spectrum shifts up with speed; ours: centroid per speed."""
     out = src.paperb / "figures" / "paperB_fig4.png"
     cent, files = {}, _pb_files(src, "disc")
     for s, p in files.items():
@@ -798,15 +807,16 @@ def _b_fig4(src: Sources) -> list[Row]:
             a, f = ds["amplitude"].values, ds["frequency"].values
             df = float(f[1] - f[0])
         cent[s] = float((a * f).sum() / a.sum())
-    lo, hi = min(files), max(files)
+    names = list(files)
     checks = [
         Check(
-            f"amplitude-weighted centroid of the spectrum, {hi} minus {lo} [Hz] (one bin = {_fmt(df)} Hz)",
-            cent[hi] - cent[lo],
+            f"amplitude-weighted spectral centroid {b} minus {a} [Hz] (threshold one bin)",
+            cent[b] - cent[a],
             ">",
             df,
-            ", ".join(_rel(src, p) for p in files.values()),
+            f"{_rel(src, files[a])}, {_rel(src, files[b])}",
         )
+        for a, b in zip(names, names[1:], strict=False)
     ]
     return [
         judged(
@@ -974,15 +984,19 @@ def _b_fig9(src: Sources) -> list[Row]:
     out = src.paperb / "figures" / "paperB_fig9.png"
     base = src.paperb / "tables" / "paperB_null_baseline.csv"
     spacing = float(_csv(base)["paper_density_spacing_hz"].median())
+    pred = _csv(src.resources / "paperB_table7.csv")
     rows = []
     for v in _variants(src):
         files = _pb_files(src, f"pad/{v}")
-        gaps, counts = [], []
-        for p in files.values():
+        gaps, counts, dist = [], [], []
+        for s, p in files.items():
             with xr.open_dataset(p) as ds:
                 pk = np.sort(ds["peak_frequency"].values)
             counts.append(pk.size)
             gaps.extend(np.diff(pk).tolist())
+            lines = pred.loc[pred["speed"] == s, "prediction_hz"].to_numpy(float)
+            if pk.size:
+                dist.extend(np.abs(lines[:, None] - pk[None, :]).min(axis=1).tolist())
         med = float(np.median(gaps)) if gaps else float("nan")
         srcs = ", ".join(_rel(src, p) for p in files.values())
         checks = [
@@ -992,7 +1006,15 @@ def _b_fig9(src: Sources) -> list[Row]:
                 "<=",
                 src.c("comb_spacing_tolerance"),
                 f"{srcs}, {_rel(src, base)}",
-            )
+            ),
+            Check(
+                "mean distance of the paper's Fig. 9 lines (Table 7 predictions) to our nearest peak "
+                "/ paper comb spacing",
+                float(np.mean(dist)) / spacing if dist else float("nan"),
+                "<=",
+                src.c("comb_spacing_tolerance"),
+                f"{srcs}, {_rel(src, base)}",
+            ),
         ]
         rows.append(
             judged(
@@ -1016,13 +1038,17 @@ def _b_fig11(src: Sources) -> list[Row]:
     t = _csv(path)
     rows = []
     for v in _variants(src):
-        ok = 0
-        for _, r in t.iterrows():
-            chk, null = _t7_check(src, r, f"{v}_average_percent", v, path)
-            ok += int(chk.holds and null.holds)
-        checks = [
-            Check("speeds whose Table 7 criterion holds and beats chance", ok, ">=", len(t), _rel(src, path))
-        ]
+        pairs = [_t7_check(src, r, f"{v}_average_percent", v, path) for _, r in t.iterrows()]
+        checks = [chk for chk, _ in pairs]
+        worst = max((null for _, null in pairs), key=lambda c: c.value)  # the chance level nearest to ours
+        ok = sum(int(chk.holds and null.holds) for chk, null in pairs)
+        null = Check(
+            f"largest {worst.test.split(' (')[0]} over the speeds",
+            worst.value,
+            worst.op,
+            worst.threshold,
+            worst.source,
+        )
         rows.append(
             judged(
                 src,
@@ -1031,6 +1057,7 @@ def _b_fig11(src: Sources) -> list[Row]:
                 "figure",
                 out,
                 checks,
+                null,
                 paper_value=f"{len(t)} speeds",
                 ours=f"{ok} of {len(t)}",
                 note="accuracy against the dynamometer, as the Table 7 rows",
