@@ -94,3 +94,19 @@ def test_bad_config_is_rejected(tmp_path: Path):
     proc = run_snakemake(tmp_path / "wd", "paperb_all", "-n", config=bad, check=False)
     assert proc.returncode != 0
     assert "bogus" in proc.stdout + proc.stderr
+
+
+def test_paper_procedure_outputs(pbuild: Path):
+    """Rule paperb_forensics: per-value tables for Tables 4 and 7 and a summary row for each."""
+    t = pbuild / PB / "tables"
+    v4 = pd.read_csv(t / "paperB_table4_paper_procedure.csv")
+    v7 = pd.read_csv(t / "paperB_table7_paper_procedure.csv")
+    s = pd.read_csv(t / "paperB_paper_procedure_summary.csv").set_index("table")
+    assert len(v4) == 32 and len(v7) == 37
+    assert s.loc["Table 4", "reproduced"] == v4["reproduced"].sum()
+    assert s.loc["Table 7", "reproduced"] == v7["comb_reproduced"].sum()
+    for tab in ("Table 4", "Table 7"):
+        r = s.loc[tab]
+        assert r["reproduced"] <= r["bin_matched"] <= r["within_one_bin"] <= r["n_values"]
+        assert r["null_draws"] >= 1 and 0.0 <= r["null_fraction_ge"] <= 1.0
+    assert (t / "paperB_paper_procedure_summary.md").read_text().startswith("# ")
