@@ -181,25 +181,20 @@ properties:
         type: object
         additionalProperties: false
         required: [sample_rate, n_fft, decimals, on_grid_bins, scale, order, n_null]
-        properties: &forensic_grid
+        properties:
           sample_rate:
             description: sampling rate [Hz] of the reconstructed FFT (its Nyquist frequency folds lines)
             type: number
             exclusiveMinimum: 0
-          sample_rates:
-            description: candidate sampling rates [Hz]; each speed takes the grid on which its comb fits best
-            type: array
-            items: {type: number, exclusiveMinimum: 0}
-            minItems: 1
-          n_fft:
+          n_fft: &n_fft
             description: FFT length; the bin grid is sample_rate / n_fft [Hz]
             type: integer
             minimum: 2
-          decimals:
+          decimals: &decimals
             description: decimals of the printed values (a print is a bin centre truncated or rounded to them)
             type: integer
             minimum: 0
-          on_grid_bins:
+          on_grid_bins: &on_grid
             description: largest distance [bins] of a print from a bin centre that counts as on the grid
             type: number
             minimum: 0
@@ -216,6 +211,24 @@ properties:
             items: {type: number}
             minItems: 3
             maxItems: 3
+          n_null: &n_null
+            description: random draws of the chance baseline (each repeats the whole parameter search)
+            type: integer
+            minimum: 1
+      table7:
+        description: pad predictions as one comb offset + j spacing per speed on a grid sample_rate / n_fft
+        type: object
+        additionalProperties: false
+        required: [sample_rates, n_fft, decimals, on_grid_bins, spacing, offset, fmax, n_null]
+        properties:
+          sample_rates:
+            description: candidate sampling rates [Hz]; each speed takes the grid on which its comb fits best
+            type: array
+            items: {type: number, exclusiveMinimum: 0}
+            minItems: 1
+          n_fft: *n_fft
+          decimals: *decimals
+          on_grid_bins: *on_grid
           spacing:
             description: search grid [start, stop, step] of the comb spacing [Hz]
             type: array
@@ -232,13 +245,4 @@ properties:
             description: highest comb line [Hz]
             type: number
             exclusiveMinimum: 0
-          n_null:
-            description: random draws of the chance baseline (each repeats the whole parameter search)
-            type: integer
-            minimum: 1
-      table7:
-        description: pad predictions as one comb offset + j spacing per speed on a grid sample_rate / n_fft
-        type: object
-        additionalProperties: false
-        required: [sample_rates, n_fft, decimals, on_grid_bins, spacing, offset, fmax, n_null]
-        properties: *forensic_grid
+          n_null: *n_null
