@@ -1182,9 +1182,13 @@ def to_markdown(rows: list[Row], campaign: str) -> str:
         "| paper | item | kind | output | paper's value | ours | difference | status | criterion | note |",
         "|---|---|---|---|---|---|---|---|---|---|",
     ]
+
+    def cell(x: str) -> str:
+        return str(x).replace("|", "\\|")
+
     body = [
-        f"| {r.paper} | {r.item} | {r.kind} | `{r.output}` | {r.paper_value} | {r.ours} | {r.difference} | "
-        f"{r.status} | {r.criterion} | {r.note} |"
+        f"| {r.paper} | {cell(r.item)} | {r.kind} | `{r.output}` | {cell(r.paper_value)} | {cell(r.ours)} | "
+        f"{r.difference} | {r.status} | {cell(r.criterion)} | {cell(r.note)} |"
         for r in rows
     ]
     return "\n".join(head + body) + "\n"
