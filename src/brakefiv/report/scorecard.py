@@ -235,16 +235,6 @@ def _open_stops(src: Sources) -> dict[str, xr.Dataset]:
     return out
 
 
-def _vehicle_speed_kmh(ds: xr.Dataset) -> np.ndarray:
-    """Vehicle-equivalent speed [km/h] of the mu-v sliding-speed bins (friction and wheel radius)."""
-    return (
-        ds["sliding_speed"].values
-        * float(ds.attrs["wheel_radius"])
-        / float(ds.attrs["friction_radius"])
-        * 3.6
-    )
-
-
 def _low_high_ratio(values: np.ndarray, speed_kmh: np.ndarray, split_kmh: float) -> float:
     low = np.nanmean(values[speed_kmh < split_kmh])
     high = np.nanmean(values[speed_kmh >= split_kmh])
@@ -448,11 +438,12 @@ def _a_fig6(src: Sources) -> list[Row]:
     for temp, ds in _open_stops(src).items():
         mu = ds["mu_v_mean"].values
         ours = float(np.nanmax(mu))
-        v = _vehicle_speed_kmh(ds)
+        # mu against the vehicle-equivalent speed over time (window means of all runs)
+        mu_t, v = ds["mu_t"].values.ravel(), ds["speed_t"].values.ravel()
         checks = [
             Check(
                 f"mu(<{_fmt(split)})/mu(>={_fmt(split)} km/h)",
-                _low_high_ratio(mu, v, split),
+                _low_high_ratio(mu_t, v, split),
                 ">",
                 src.c("mu_rise_ratio"),
                 _stop_source(src, temp),
