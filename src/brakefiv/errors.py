@@ -36,3 +36,27 @@ class InputDataError(BrakefivError):
 
     The message names the column or row and the problem.
     """
+
+
+class ImplausibleDataError(RigFormatError):
+    """A rig file passes the format but its content cannot be physically right.
+
+    Raised by the plausibility checks of :mod:`brakefiv.preprocess.plausibility` (catalogue
+    in ``docs/rig-data-format.md``). ``check`` is the catalogue code (e.g.
+    ``"speed_units"``); the message starts with the file path and names the check, the
+    variable or attribute, the expected value and the value found.
+    """
+
+    def __init__(self, path: object, check: str, problem: str) -> None:
+        self.check = check
+        super().__init__(path, f"implausible [{check}]: {problem}")
+
+
+class ImplausibleCampaignError(CampaignError):
+    """Runs of a campaign are each plausible but cannot all be right together (e.g. two
+    files with the same content, torque signs that disagree). ``check`` is the catalogue
+    code of :mod:`brakefiv.preprocess.plausibility`."""
+
+    def __init__(self, check: str, problem: str) -> None:
+        self.check = check
+        super().__init__(f"implausible [{check}]: {problem}")

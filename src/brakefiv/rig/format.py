@@ -30,7 +30,7 @@ from __future__ import annotations
 import logging
 import math
 import os
-from collections.abc import Iterable, Mapping
+from collections.abc import Callable, Iterable, Mapping
 from pathlib import Path
 from typing import Any
 
@@ -203,13 +203,43 @@ def _check_time(path: object, ds: xr.Dataset) -> None:
         )
     med = float(np.median(dt))
     dev = np.abs(dt - med)
-    if np.any(dev > UNIFORM_RTOL * med):
+    tol = UNIFORM_RTOL * med + time_precision(t.values)
+    if np.any(dev > tol):
         i = int(np.argmax(dev))
         raise RigFormatError(
             path,
             f"coordinate 'time' is not uniformly sampled (interval {dt[i]:.6g} s at sample {i + 1}, "
             f"median {med:.6g} s)",
         )
+
+
+def time_precision(time: Any) -> float:
+    """Uncertainty [s] of one sampling interval from its stored values: two units in the
+    last place of the largest time value in its own dtype (float32 axes, or an epoch
+    offset such as 1.7e9 s, carry the interval to a few parts in 10^3 only)."""
+    t = np.asarray(time)
+    if not np.issubdtype(t.dtype, np.floating):
+        return 0.0
+    return 2.0 * float(np.spacing(np.max(np.abs(t)).astype(t.dtype)))
+
+
+def sample_rate(time: Any) -> float:
+    """Sampling rate [Hz] of a uniformly sampled ``time`` axis [s].
+
+    ``(n - 1) / (t[-1] - t[0])``, rounded to the significant digits the stored values
+    support (:func:`time_precision`), so that records of different lengths on a float32 or
+    epoch-offset axis give the same rate. A float64 axis starting near 0 keeps full
+    precision (no rounding).
+    """
+    t = np.asarray(time)
+    t64 = t.astype(np.float64)
+    duration = float(t64[-1] - t64[0])
+    fs = (t.size - 1) / duration
+    rel = time_precision(t) / duration
+    if rel > 1e-12:
+        digits = max(int(np.floor(-np.log10(rel))), 1)
+        fs = float(f"{fs:.{digits}g}")
+    return fs
 
 
 def _check_variable(path: object, ds: xr.Dataset, name: str, units: str) -> None:
@@ -311,25 +341,72 @@ def write_rig(ds: xr.Dataset, path: str | os.PathLike[str]) -> None:
 def _inside(root: Path, path: Path) -> bool:
     try:
         path.resolve().relative_to(root)
-    except (ValueError, OSError):
+    except (ValueError, OSError, RuntimeError):  # RuntimeError: symlink loop (Python < 3.13)
         return False
     return True
 
 
 def list_rig_files(directory: str | os.PathLike[str]) -> list[str]:
-    """All ``*.nc`` files below ``directory`` (recursive), sorted, as paths joined onto
-    ``directory`` as given (relative stays relative). Symlinks are listed even if they
-    leave the directory, so that :func:`check_campaign` can reject them by name.
-    Returns ``[]`` if the directory does not exist."""
+    """All ``*.nc`` entries below ``directory`` (recursive), sorted, as paths joined onto
+    ``directory`` as given (relative stays relative).
+
+    Only lists (never opens or resolves): symlinks are listed even if they leave the
+    directory, dangle or loop, so that :func:`check_campaign` can reject them by name.
+    Returns ``[]`` if the directory does not exist or cannot be listed.
+    """
     root = Path(directory)
-    if not root.is_dir():
+    try:
+        if not root.is_dir():
+            return []
+        found = sorted(root.rglob("*.nc"))
+    except (OSError, RuntimeError):
         return []
     out = []
-    for p in sorted(root.rglob("*.nc")):
-        if p.name.startswith(".") or not (p.is_file() or p.is_symlink()):
-            continue
+    for p in found:
+        try:
+            if p.name.startswith(".") or not (p.is_symlink() or p.is_file()):
+                continue
+        except (OSError, RuntimeError):
+            pass  # listed: check_campaign names the entry
         out.append(os.path.join(os.fspath(directory), os.fspath(p.relative_to(root))))
     return out
+
+
+def entry_problem(path: str | os.PathLike[str], real_root: Path | None) -> str | None:
+    """Why a listed ``*.nc`` entry cannot be a run (``None`` if it can be read).
+
+    Names: braces in the name (the workflow cannot use such a path), a symlink loop, a
+    dangling symlink, not a regular file, or a path resolving outside ``real_root``.
+    """
+    name = os.fspath(path)
+    if "{" in name or "}" in name:
+        return "file name contains '{' or '}', which the workflow cannot use in a path; rename the file"
+    p = Path(name)
+    try:
+        p.resolve(strict=True)
+    except RuntimeError:
+        return "is a symlink loop"
+    except OSError as exc:
+        if p.is_symlink():
+            return "is a dangling symlink (its target does not exist)"
+        return f"cannot be resolved ({exc.strerror or exc})"
+    if not p.is_file():
+        return "not a regular file"
+    if real_root is not None and not _inside(real_root, p):
+        return "resolves outside the campaign directory"
+    return None
+
+
+def usable_rig_files(directory: str | os.PathLike[str]) -> list[str]:
+    """The entries of :func:`list_rig_files` that can be read as runs (no
+    :func:`entry_problem`): the input files of the ``rig_index`` job, which names the
+    others in its error."""
+    root = Path(directory)
+    try:
+        real_root = root.resolve()
+    except (OSError, RuntimeError):
+        return []
+    return [p for p in list_rig_files(directory) if entry_problem(p, real_root) is None]
 
 
 def read_attributes(path: str | os.PathLike[str]) -> dict[str, Any]:
@@ -348,50 +425,115 @@ def read_attributes(path: str | os.PathLike[str]) -> dict[str, Any]:
 
 ConditionKey = tuple[float, str, float]
 
+TEMPERATURE_TOLERANCE = 1.0
+"""Default half-width [K] of a condition's temperature (``preprocess.temperature_tolerance``)."""
 
-def scan_directory(directory: str | os.PathLike[str]) -> dict[ConditionKey, list[str]]:
+
+def temperature_groups(
+    values: Iterable[float], tolerance: float = TEMPERATURE_TOLERANCE
+) -> tuple[dict[float, float], list[list[float]]]:
+    """Group measured chamber temperatures [degC] into conditions.
+
+    Sorted temperatures closer than ``tolerance`` [K] to their neighbour form one group,
+    labelled by its nominal value: the group median rounded to the decade of
+    ``tolerance`` (1 K -> whole degrees, so 19.96 / 20.02 / 20.04 give 20). Returns
+    ``(label of each value, groups spanning more than 2 x tolerance)``; the second list is
+    empty unless the temperatures do not separate into conditions within the tolerance.
+    """
+    vals = sorted({float(v) for v in values})
+    groups: list[list[float]] = []
+    for v in vals:
+        if groups and v - groups[-1][-1] <= tolerance:
+            groups[-1].append(v)
+        else:
+            groups.append([v])
+    labels: dict[float, float] = {}
+    wide = []
+    for g in groups:
+        if tolerance > 0:
+            step = 10.0 ** math.floor(math.log10(tolerance))
+            label = float(f"{round(float(np.median(g)) / step) * step:.12g}") + 0.0
+        else:
+            label = g[0]
+        labels.update({v: label for v in g})
+        if g[-1] - g[0] > 2 * tolerance:
+            wide.append(g)
+    return labels, wide
+
+
+def scan_directory(
+    directory: str | os.PathLike[str], temperature_tolerance: float = TEMPERATURE_TOLERANCE
+) -> dict[ConditionKey, list[str]]:
     """Group the rig files of a campaign directory by test condition.
 
-    Returns ``{(ambient_temperature [degC], test_mode, nominal_speed [km/h]): [paths]}``
-    with the paths of each condition sorted by the ``run`` attribute, then by path.
-    Tolerant, for use at workflow parse time: files whose attributes cannot be read or
-    are invalid, and files resolving outside ``directory`` (symlink escape), are skipped
-    (the ``rig_index`` job validates every file and names the bad ones). A missing
-    directory gives ``{}``.
+    Returns ``{(nominal ambient temperature [degC], test_mode, nominal_speed [km/h]):
+    [paths]}`` with the paths of each condition sorted by the ``run`` attribute, then by
+    path; temperatures are grouped by :func:`temperature_groups`. Tolerant, for use at
+    workflow parse time: entries that cannot be runs (:func:`entry_problem`: braces in
+    the name, symlink loops, dangling links, escapes) and files whose attributes cannot be
+    read are skipped, and nothing here raises (the ``rig_index`` job validates every entry
+    and names the bad ones). Only the global attributes are read. A missing directory
+    gives ``{}``.
     """
-    root = Path(directory)
-    if not root.is_dir():
-        return {}
-    real_root = root.resolve()
-    groups: dict[ConditionKey, list[tuple[int, str]]] = {}
-    for p in list_rig_files(directory):
-        if not _inside(real_root, Path(p)):
-            log.warning("%s: resolves outside the campaign directory, skipped", p)
-            continue
+    found: list[tuple[float, str, float, int, str]] = []
+    for p in usable_rig_files(directory):
         try:
             a = read_attributes(p)
         except RigFormatError as exc:
             log.warning("%s", exc)
             continue
-        key = (a["ambient_temperature"], a["test_mode"], a["nominal_speed"])
-        groups.setdefault(key, []).append((a["run"], p))
+        except Exception as exc:  # noqa: BLE001 -- parse time must never fail on one file
+            log.warning("%s: %s", p, exc)
+            continue
+        found.append((a["ambient_temperature"], a["test_mode"], a["nominal_speed"], a["run"], p))
+    labels, _ = temperature_groups((f[0] for f in found), temperature_tolerance)
+    groups: dict[ConditionKey, list[tuple[int, str]]] = {}
+    for temp, mode, speed, run, p in found:
+        groups.setdefault((labels[temp], mode, speed), []).append((run, p))
     return {k: [p for _, p in sorted(v)] for k, v in sorted(groups.items())}
+
+
+Inspector = Callable[[xr.Dataset, Mapping[str, Any], str], Mapping[str, Any]]
+"""Per-file hook of :func:`check_campaign`: ``(dataset, parsed attributes, path) -> extra
+entries of the run's index record`` (e.g. plausibility findings); may raise."""
 
 
 def check_campaign(
     source: str | os.PathLike[str] | Iterable[str | os.PathLike[str]],
+    temperature_tolerance: float = TEMPERATURE_TOLERANCE,
+    inspect: Inspector | None = None,
 ) -> dict[str, Any]:
     """Validate every file of a files campaign and the campaign's consistency.
 
-    ``source`` is the campaign directory (read recursively for ``*.nc``) or an explicit
-    list of files. Each file is fully read and validated (:func:`read_rig`, one at a
-    time) and must resolve inside the directory. Raises :class:`CampaignError` if the
-    directory does not exist, holds no runs, the runs disagree in ``friction_radius``,
-    ``wheel_radius`` or ``pads``, or two files of one condition carry the same ``run``;
-    :class:`RigFormatError` for a defective file.
+    Parameters
+    ----------
+    source
+        The campaign directory (read recursively for ``*.nc``) or an explicit list of files.
+    temperature_tolerance
+        Half-width [K] within which measured ambient temperatures form one condition
+        (:func:`temperature_groups`).
+    inspect
+        Optional per-file hook (:data:`Inspector`) called on every validated file while it
+        is in memory (one file at a time); its result is merged into the run's record.
 
-    Returns the campaign index: shared attributes and, per condition, the runs in the
-    order the workflow numbers them (the order of :func:`scan_directory`).
+    Returns
+    -------
+    dict
+        The campaign index: shared attributes and, per condition (nominal temperature,
+        mode, speed), the runs in the order the workflow numbers them (that of
+        :func:`scan_directory`), each with its ``measured_ambient_temperature``.
+
+    Raises
+    ------
+    RigFormatError
+        For a defective file, or an entry that cannot be a run (:func:`entry_problem`:
+        braces in the name, symlink loop, dangling link, escape from the directory).
+    CampaignError
+        If the directory does not exist, holds no runs, the runs disagree in
+        ``friction_radius``, ``wheel_radius`` or ``pads``, two files of one condition carry
+        the same ``run``, the temperatures do not separate into conditions within the
+        tolerance, or one temperature holds stops at two nominal speeds (identification
+        takes one stop condition per temperature; the second would be left out).
     """
     if isinstance(source, str | os.PathLike):
         root = Path(source)
@@ -410,10 +552,13 @@ def check_campaign(
         raise CampaignError(f"{where} holds no rig runs (*.nc)")
     shared: dict[str, Any] = {}
     first: str | None = None
-    groups: dict[ConditionKey, list[tuple[int, str, dict[str, Any]]]] = {}
+    found: list[tuple[dict[str, Any], dict[str, Any]]] = []
     for p in files:
-        if real_root is not None and not _inside(real_root, Path(p)):
-            raise RigFormatError(p, f"resolves outside the campaign directory {os.fspath(source)!r}")
+        problem = entry_problem(p, real_root)
+        if problem is not None:
+            if problem.startswith("resolves outside"):
+                problem = f"resolves outside the campaign directory {os.fspath(source)!r}"
+            raise RigFormatError(p, problem)
         ds = read_rig(p)
         a = parse_attributes(ds.attrs, p)
         info = {
@@ -421,9 +566,11 @@ def check_campaign(
             "run": a["run"],
             "samples": int(ds.sizes["time"]),
             "duration": float(ds.time[-1] - ds.time[0]),
-            "sample_rate": float((ds.sizes["time"] - 1) / (ds.time[-1] - ds.time[0])),
+            "sample_rate": sample_rate(ds["time"].values),
             "disc_temperature": "disc_temperature" in ds.data_vars,
         }
+        if inspect is not None:
+            info.update(inspect(ds, a, p))
         ds.close()
         del ds
         if first is None:
@@ -435,11 +582,25 @@ def check_campaign(
                     raise CampaignError(
                         f"{where}: runs disagree in {k!r}: {first} has {shared[k]}, {p} has {a[k]}"
                     )
-        key = (a["ambient_temperature"], a["test_mode"], a["nominal_speed"])
-        groups.setdefault(key, []).append(
-            (a["run"], p, info | {"nominal_normal_force": a["nominal_normal_force"]})
+        found.append((a, info))
+    labels, wide = temperature_groups((a["ambient_temperature"] for a, _ in found), temperature_tolerance)
+    if wide:
+        g = wide[0]
+        raise CampaignError(
+            f"{where}: measured ambient temperatures {g[0]:g} ... {g[-1]:g} degC chain into one group "
+            f"wider than 2 x preprocess.temperature_tolerance ({temperature_tolerance:g} K): they do not "
+            "separate into conditions; set the tolerance to the chamber's control accuracy"
         )
+    groups: dict[ConditionKey, list[tuple[int, str, dict[str, Any]]]] = {}
+    for a, info in found:
+        key = (labels[a["ambient_temperature"]], a["test_mode"], a["nominal_speed"])
+        record = info | {
+            "nominal_normal_force": a["nominal_normal_force"],
+            "measured_ambient_temperature": a["ambient_temperature"],
+        }
+        groups.setdefault(key, []).append((a["run"], info["path"], record))
     conditions = []
+    stop_speeds: dict[float, list[float]] = {}
     for (temp, mode, speed), runs in sorted(groups.items()):
         runs.sort(key=lambda r: (r[0], r[1]))
         numbers = [r[0] for r in runs]
@@ -450,6 +611,8 @@ def check_campaign(
                 f"{where}: condition T={temp} degC {mode} {speed} km/h has duplicate "
                 f"run numbers {dup}: {names}"
             )
+        if mode == "stop":
+            stop_speeds.setdefault(temp, []).append(speed)
         conditions.append(
             {
                 "ambient_temperature": temp,
@@ -458,4 +621,20 @@ def check_campaign(
                 "runs": [r[2] for r in runs],
             }
         )
+    for temp, speeds in stop_speeds.items():
+        if len(speeds) > 1:
+            example = next(
+                r["path"]
+                for c in conditions
+                if c["ambient_temperature"] == temp
+                and c["test_mode"] == "stop"
+                and c["nominal_speed"] == speeds[1]
+                for r in c["runs"]
+            )
+            raise CampaignError(
+                f"{where}: T={temp:g} degC holds stops at {len(speeds)} nominal speeds "
+                f"({', '.join(f'{v:g}' for v in speeds)} km/h, e.g. {example}): identification and "
+                "simulation take one stop condition per temperature, so all but one would be left "
+                "out; put each stop speed in its own campaign"
+            )
     return {"format": "brakefiv-rig-index/1", **shared, "conditions": conditions}
