@@ -27,12 +27,23 @@ preprocess:
   min_sliding_speed: 0.01     # m/s; standstill excluded (mu undefined)
   time_window: 0.05           # s; time grid t of mu_t, speed_t, ... (window means)
   min_valid_fraction: 0.5     # mu_t of a window needs >= 50 % analysed samples
+  temperature_tolerance: 1.0 # K; files campaigns: measured chamber temperatures within +-1 K = one condition
+  plausibility:               # data acceptance of files campaigns (docs/rig-data-format.md, "Plausibility")
+    ambient_temperature: {min: -60, max: 80}         # degC: climate chambers of brake rigs
+    friction_radius: {min: 0.02, max: 1.0}           # m: road and rail brake discs
+    wheel_radius: {min: 0.1, max: 1.5}               # m
+    sample_rate: {min: 500, max: 1.0e+6, min_window_samples: 32}  # Hz; samples per RMS window
+    normal_force: {tolerance: 0.25}                  # median clamp force within +-25 % of nominal
+    speed: {tolerance: 0.1, rest_fraction: 0.1}      # stop/drag within +-10 % of nominal; rest < 0.1 x
+    mu: {min: 0.0, max: 2.0, outlier_fraction: 0.01} # 0 < mu < 2 over the analysed samples
+    constant_rtol: 1.0e-6     # dead channel: peak-to-peak <= 1e-6 x max |value|
+    unit_tolerance: 0.15      # within 15 % of a unit factor (1/3.6, 1/1000) x nominal: a unit error
   rms:
     window: 0.1               # s; window mean removed before the RMS
     speed_bins: {min: 0, max: 75, width: 2.5}          # km/h
   mu_v:                       # sliding-speed bins [m/s]: 25 x 20 stops ~ 500 points
-    min: 0.04                 # stop records end at 0.5 km/h = 0.042 m/s
-    max: 6.0                  # 70 km/h = 5.88 m/s (R = 0.13 m, wheel radius 0.43 m)
+    min: 0.04                 # stop records end at 0.5 km/h = 0.039 m/s
+    max: 6.0                  # 70 km/h = 5.49 m/s (R = 0.13 m, wheel radius 0.46 m)
     bins: 25
     spacing: geometric        # narrow bins at low speed where mu changes fast
     min_samples: 100

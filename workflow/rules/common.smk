@@ -60,24 +60,35 @@ def resource(path):
 
 
 # ---------------------------------------------------------------- campaigns
-def _scan_files_campaign(name):
-    """Group the *.nc files of a files campaign by (temperature, mode, speed).
+# the data settings of preprocess_run only: figure settings, the plausibility tolerances
+# and the condition grouping must not rerun the preprocessing
+PRE_SETTINGS = {
+    k: v
+    for k, v in config["preprocess"].items()
+    if k not in ("figures", "plausibility", "temperature_tolerance")
+}
 
-    Parse-time and tolerant: a file whose attributes cannot be read is not
-    grouped here; the campaign's ``rig_index`` job validates every file and
-    fails with an error that names it, so a broken campaign never blocks the
-    parsing of the others.
+
+def temperature_tolerance():
+    """Half-width [K] of a files campaign's condition temperature (schema default if unset)."""
+    from brakefiv.rig.format import TEMPERATURE_TOLERANCE
+
+    return config["preprocess"].get("temperature_tolerance", TEMPERATURE_TOLERANCE)
+
+
+def _scan_files_campaign(name):
+    """Group the *.nc files of a files campaign by (nominal temperature, mode, speed).
+
+    Parse-time and tolerant: only the directory listing and the files' global
+    attributes are read, and nothing raises. An entry that cannot be a run (braces in
+    its name, a symlink loop, a dangling link) or a file whose attributes cannot be
+    read is not grouped here; the campaign's ``rig_index`` job validates every entry
+    and fails with an error that names it, so a broken campaign never blocks the
+    parsing or the build of the others.
     """
     from brakefiv.rig.format import scan_directory
 
-    return scan_directory(CAMPAIGNS[name]["path"])
-
-
-_FILE_INDEX = {
-    name: _scan_files_campaign(name)
-    for name, c in CAMPAIGNS.items()
-    if c["source"] == "files"
-}
+    return scan_directory(CAMPAIGNS[name]["path"], temperature_tolerance())
 
 
 def is_files(campaign):

@@ -12,11 +12,14 @@ PRE_PKG = pkg(
 PRE_COND_PKG = pkg("preprocess/__init__.py", "preprocess/condition.py")
 FIG_PKG = pkg("figures/experiment.py", "figures/style.py")
 FIG_EXPERIMENT = "results/{campaign}/figures/paperA_fig{n}.png"
-# the data settings only: a figure setting must not rerun the preprocessing (and each
-# figure rule gets only its own figure settings)
-PRE_SETTINGS = {k: v for k, v in config["preprocess"].items() if k != "figures"}
-
-
+# paper A Figs 3-6 and the figure settings each one gets (only its own: a figure
+# setting reruns only its figure; PRE_SETTINGS in common.smk holds the data settings)
+FIG_EXPERIMENT_SETTINGS = {
+    3: (),
+    4: ("stft_max_frequency", "stft_db_range"),
+    5: (),
+    6: ("fig6_min_runs",),
+}
 # input function (a lambda: rule files hold no function definitions): the stop
 # condition (PRE_COND) of every temperature of a campaign that has stop runs
 STOP_CONDITIONS = lambda wc: [
@@ -44,6 +47,8 @@ rule preprocess_run:
     params:
         settings=PRE_SETTINGS,
         campaign="{campaign}",
+        # the condition's nominal temperature (files campaigns group measured ones)
+        temperature=lambda wc: float(wc.temp),
     script:
         "../scripts/preprocess_run.py"
 
@@ -66,103 +71,32 @@ rule preprocess_condition:
         "../scripts/preprocess_condition.py"
 
 
-rule fig_experiment_3:
-    input:
-        conditions=STOP_CONDITIONS,
-        pkg=FIG_PKG,
-    output:
-        report(
-            "results/{campaign}/figures/paperA_fig3.png",
-            caption="../report/paperA_fig3.rst",
-            category="Paper A",
-            subcategory="Experiment (Figs 3-6)",
-        ),
-    log:
-        "results/{campaign}/logs/fig_experiment/paperA_fig3.log",
-    threads: 1
-    resources:
-        mem_mb=1000,
-        runtime=5,
-    params:
-        figure=3,
-        settings={},
-    script:
-        "../scripts/fig_experiment.py"
+for _n, _keys in FIG_EXPERIMENT_SETTINGS.items():
 
-
-rule fig_experiment_4:
-    input:
-        conditions=STOP_CONDITIONS,
-        pkg=FIG_PKG,
-    output:
-        report(
-            "results/{campaign}/figures/paperA_fig4.png",
-            caption="../report/paperA_fig4.rst",
-            category="Paper A",
-            subcategory="Experiment (Figs 3-6)",
-        ),
-    log:
-        "results/{campaign}/logs/fig_experiment/paperA_fig4.log",
-    threads: 1
-    resources:
-        mem_mb=1000,
-        runtime=5,
-    params:
-        figure=4,
-        settings={
-            k: config["preprocess"]["figures"][k]
-            for k in ("stft_max_frequency", "stft_db_range")
-        },
-    script:
-        "../scripts/fig_experiment.py"
-
-
-rule fig_experiment_5:
-    input:
-        conditions=STOP_CONDITIONS,
-        pkg=FIG_PKG,
-    output:
-        report(
-            "results/{campaign}/figures/paperA_fig5.png",
-            caption="../report/paperA_fig5.rst",
-            category="Paper A",
-            subcategory="Experiment (Figs 3-6)",
-        ),
-    log:
-        "results/{campaign}/logs/fig_experiment/paperA_fig5.log",
-    threads: 1
-    resources:
-        mem_mb=1000,
-        runtime=5,
-    params:
-        figure=5,
-        settings={},
-    script:
-        "../scripts/fig_experiment.py"
-
-
-rule fig_experiment_6:
-    input:
-        conditions=STOP_CONDITIONS,
-        pkg=FIG_PKG,
-    output:
-        report(
-            "results/{campaign}/figures/paperA_fig6.png",
-            caption="../report/paperA_fig6.rst",
-            category="Paper A",
-            subcategory="Experiment (Figs 3-6)",
-        ),
-    log:
-        "results/{campaign}/logs/fig_experiment/paperA_fig6.log",
-    threads: 1
-    resources:
-        mem_mb=1000,
-        runtime=5,
-    params:
-        figure=6,
-        settings={"fig6_min_runs": config["preprocess"]["figures"]["fig6_min_runs"]},
-    script:
-        "../scripts/fig_experiment.py"
+    rule:
+        name:
+            f"fig_experiment_{_n}"
+        input:
+            conditions=STOP_CONDITIONS,
+            pkg=FIG_PKG,
+        output:
+            report(
+                f"results/{{campaign}}/figures/paperA_fig{_n}.png",
+                caption=f"../report/paperA_fig{_n}.rst",
+                category="Paper A",
+                subcategory="Experiment (Figs 3-6)",
+            ),
+        log:
+            f"results/{{campaign}}/logs/fig_experiment/paperA_fig{_n}.log",
+        threads: 1
+        resources:
+            mem_mb=1000,
+            runtime=5,
+        params:
+            figure=_n,
+            settings={k: config["preprocess"]["figures"][k] for k in _keys},
+        script:
+            "../scripts/fig_experiment.py"
 
 
 # every condition of every campaign, and Figs 3-6 of each campaign with stop runs
@@ -172,7 +106,7 @@ register_targets(
         for c in CAMPAIGNS
         for path in condition_files(c)
         + (
-            [FIG_EXPERIMENT.format(campaign=c, n=n) for n in (3, 4, 5, 6)]
+            [FIG_EXPERIMENT.format(campaign=c, n=n) for n in FIG_EXPERIMENT_SETTINGS]
             if any(stop_speed(c, t) is not None for t in temperatures(c))
             else []
         )

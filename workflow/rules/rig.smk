@@ -1,5 +1,5 @@
 # rig stage rules (see common.smk for paths and input functions)
-from brakefiv.rig.format import list_rig_files
+from brakefiv.rig.format import usable_rig_files
 from brakefiv.rig.settings import run_settings
 
 # Fill the virtual-rig defaults of campaign.schema.yaml into every synthetic campaign
@@ -11,8 +11,16 @@ for _name, _campaign in CAMPAIGNS.items():
 
 rule rig_index:
     input:
-        lambda wc: list_rig_files(CAMPAIGNS[wc.campaign]["path"]),
-        pkg("rig/format.py"),
+        # only the entries that can be read: the job names the others (a dangling link
+        # or a loop among the inputs would stop the DAG of every campaign)
+        lambda wc: usable_rig_files(CAMPAIGNS[wc.campaign]["path"]),
+        pkg(
+            "rig/format.py",
+            "preprocess/plausibility.py",
+            "preprocess/run.py",
+            "preprocess/signals.py",
+            "preprocess/settings.py",
+        ),
     output:
         RIG_INDEX,
     log:
@@ -24,6 +32,10 @@ rule rig_index:
     params:
         campaign="{campaign}",
         path=lambda wc: CAMPAIGNS[wc.campaign]["path"],
+        settings=PRE_SETTINGS,
+        plausibility=config["preprocess"].get("plausibility", {}),
+        accept=lambda wc: CAMPAIGNS[wc.campaign].get("accept", {}),
+        temperature_tolerance=temperature_tolerance(),
     script:
         "../scripts/rig_index.py"
 

@@ -28,6 +28,17 @@ then:
   properties:
     source: {const: files}
     path: {type: string, minLength: 1, description: "directory read recursively for *.nc (brakefiv-rig/1)"}
+    accept:
+      type: object
+      description: >-
+        plausibility checks this campaign lets through, {check code: reason} (codes in
+        docs/rig-data-format.md); each failure is kept as a warning in results/<campaign>/rig/index.json
+      propertyNames:
+        enum: [temperature_units, ambient_temperature, radius_units, radius_range, time_units,
+               sample_rate, channel_dead, normal_force_units, normal_force_nominal, speed_units,
+               test_mode, stop_speed, drag_speed, torque_sign, mu_range, duplicate_content,
+               torque_sign_mixed]
+      additionalProperties: {type: string, minLength: 1, description: "why the data are right anyway"}
 else:
   additionalProperties: false
   required: [source, seed, temperatures, stops, drags]

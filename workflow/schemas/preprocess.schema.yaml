@@ -176,3 +176,112 @@ properties:
         type: integer
         minimum: 1
         default: 2
+  temperature_tolerance:
+    description: >-
+      files campaigns: measured ambient temperatures [degC] closer than this [K] to their
+      neighbour form one condition, labelled by the group median rounded to the decade of the
+      tolerance (1 K -> whole degrees: 19.96 / 20.02 / 20.04 give T20); a climate chamber holds
+      its set point to about +-1 K
+    type: number
+    minimum: 0
+    maximum: 20
+    default: 1.0
+  plausibility:
+    description: >-
+      tolerances of the physical plausibility checks of files campaigns (rig_index job,
+      src/brakefiv/preprocess/plausibility.py; catalogue and reasons in docs/rig-data-format.md).
+      A campaign lets a check through with campaigns.<name>.accept
+    type: object
+    additionalProperties: false
+    default: {}
+    properties:
+      ambient_temperature:
+        description: "plausible chamber temperatures [degC]: brake climate chambers run at about -60 to +80 degC"
+        type: object
+        additionalProperties: false
+        default: {}
+        properties:
+          min: {type: number, default: -60, description: "lowest plausible ambient temperature [degC]"}
+          max: {type: number, default: 80, description: "highest plausible ambient temperature [degC]"}
+      friction_radius:
+        description: "plausible friction radii [m] of brake discs (road and rail: 0.02-1 m)"
+        type: object
+        additionalProperties: false
+        default: {}
+        properties:
+          min: {type: number, exclusiveMinimum: 0, default: 0.02, description: "smallest friction radius [m]"}
+          max: {type: number, exclusiveMinimum: 0, default: 1.0, description: "largest friction radius [m]"}
+      wheel_radius:
+        description: "plausible wheel radii [m] (scooter to locomotive wheels: 0.1-1.5 m)"
+        type: object
+        additionalProperties: false
+        default: {}
+        properties:
+          min: {type: number, exclusiveMinimum: 0, default: 0.1, description: "smallest wheel radius [m]"}
+          max: {type: number, exclusiveMinimum: 0, default: 1.5, description: "largest wheel radius [m]"}
+      sample_rate:
+        description: "plausible acquisition rates [Hz] of vibration data, and samples an RMS window must hold"
+        type: object
+        additionalProperties: false
+        default: {}
+        properties:
+          min: {type: number, exclusiveMinimum: 0, default: 500, description: "lowest rate [Hz]: pad modes of 0.1-5 kHz need at least this"}
+          max: {type: number, exclusiveMinimum: 0, default: 1.0e+6, description: "highest rate [Hz] of acquisition systems"}
+          min_window_samples:
+            type: integer
+            minimum: 1
+            default: 32
+            description: "an RMS window (preprocess.rms.window) must hold at least this many samples for a meaningful RMS"
+      normal_force:
+        description: "clamp force against nominal_normal_force"
+        type: object
+        additionalProperties: false
+        default: {}
+        properties:
+          tolerance:
+            type: number
+            exclusiveMinimum: 0
+            default: 0.25
+            description: "relative: the median clamp force from the brake onset on lies within +-25 % of nominal (the rig controls it)"
+      speed:
+        description: "speed against nominal_speed"
+        type: object
+        additionalProperties: false
+        default: {}
+        properties:
+          tolerance:
+            type: number
+            exclusiveMinimum: 0
+            default: 0.1
+            description: "relative: a stop starts, and a drag runs, within +-10 % of nominal_speed (the rig's drive controls it)"
+          rest_fraction:
+            type: number
+            exclusiveMinimum: 0
+            maximum: 1
+            default: 0.1
+            description: "a stop ends below this x nominal_speed (at rest; records stop at a small end speed)"
+      mu:
+        description: "friction coefficient T/(pads R F) over the analysed samples"
+        type: object
+        additionalProperties: false
+        default: {}
+        properties:
+          min: {type: number, default: 0.0, description: "mu must exceed this (friction opposes sliding)"}
+          max: {type: number, default: 2.0, description: "mu must stay below this (dry brake pairs: 0.1-1)"}
+          outlier_fraction:
+            type: number
+            minimum: 0
+            maximum: 1
+            default: 0.01
+            description: "fraction of analysed samples allowed outside (min, max) (noise spikes)"
+      constant_rtol:
+        type: number
+        minimum: 0
+        default: 1.0e-6
+        description: "a channel is dead if its peak-to-peak is at most this x its largest |value| (float32 resolves ~6e-8)"
+      unit_tolerance:
+        type: number
+        exclusiveMinimum: 0
+        maximum: 1
+        default: 0.15
+        description: "relative: a value this close to a unit factor (1/3.6, 1/1000, 1000) x nominal is named as a unit error"

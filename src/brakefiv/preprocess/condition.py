@@ -19,6 +19,18 @@ import xarray as xr
 from brakefiv.errors import CampaignError
 
 FORMAT = "brakefiv-preprocessed-condition/1"
+"""Value of the global attribute ``format`` of a ``PRE_COND`` file."""
+
+__all__ = [
+    "CONDITION_KEYS",
+    "CURVES",
+    "FORMAT",
+    "MUST_AGREE",
+    "PSDS",
+    "TOTALS",
+    "aggregate_condition_files",
+    "aggregate_runs",
+]
 
 CURVES = ("mu_v", "rms_acc_tangential", "rms_acc_normal", "rms_sound_pressure")
 """Binned curves that get ``_mean``, ``_std`` and ``_count`` across runs."""
@@ -68,10 +80,30 @@ def _stats(da: xr.DataArray, name: str) -> dict[str, xr.DataArray]:
 def aggregate_runs(runs: Sequence[xr.Dataset], names: Sequence[str], campaign: str) -> xr.Dataset:
     """Stack per-run Datasets (same condition) into one condition Dataset.
 
-    ``names`` name the sources in error messages. Raises :class:`CampaignError` if
-    there are no runs, two runs carry the same ``run`` number, the runs disagree in
-    ``friction_radius``/``wheel_radius``/``pads``, in the condition attributes, in the
-    sampling rate or in the bin/frequency coordinates.
+    Parameters
+    ----------
+    runs
+        ``PRE_RUN`` Datasets of one condition (:func:`brakefiv.preprocess.run.preprocess_run`).
+    names
+        Their sources, named in error messages.
+    campaign
+        Campaign name, stored as the ``campaign`` attribute.
+
+    Returns
+    -------
+    xr.Dataset
+        The ``PRE_COND`` Dataset: per-run variables along ``run`` and the across-run
+        ``_mean`` / ``_std`` / ``_count`` of :data:`CURVES` and :data:`TOTALS` (units of the
+        curve), the PSD means, the STFT of the first run, ``nominal_normal_force_run`` [N]
+        and, for a files campaign with measured temperatures, ``measured_ambient_temperature_run``
+        [degC].
+
+    Raises
+    ------
+    CampaignError
+        If there are no runs, two runs carry the same ``run`` number, the runs disagree in
+        ``friction_radius``/``wheel_radius``/``pads``, in the condition attributes, in the
+        sampling rate or in the bin/frequency coordinates.
     """
     if not runs:
         raise CampaignError(f"campaign {campaign!r}: a condition has no preprocessed runs")
@@ -138,6 +170,16 @@ def aggregate_runs(runs: Sequence[xr.Dataset], names: Sequence[str], campaign: s
         dims="run",
         attrs={"units": "N", "long_name": "nominal clamp force per pad of the run"},
     )
+    if any("measured_ambient_temperature" in ds.attrs for ds in runs):
+        # a files campaign groups measured chamber temperatures into one nominal condition
+        out["measured_ambient_temperature_run"] = xr.DataArray(
+            [
+                float(ds.attrs.get("measured_ambient_temperature", ds.attrs["ambient_temperature"]))
+                for ds in runs
+            ],
+            dims="run",
+            attrs={"units": "degC", "long_name": "measured ambient (chamber) temperature of the run"},
+        )
     out.attrs = {k: runs[0].attrs[k] for k in (*CONDITION_KEYS, *MUST_AGREE)}
     out.attrs["nominal_normal_force"] = float(np.median(forces))
     out.attrs["campaign"] = campaign
@@ -155,7 +197,22 @@ def aggregate_runs(runs: Sequence[xr.Dataset], names: Sequence[str], campaign: s
 def aggregate_condition_files(
     paths: Sequence[str | os.PathLike[str]], out_path: str | os.PathLike[str], campaign: str
 ) -> xr.Dataset:
-    """Read the per-run files of one condition, aggregate them, write ``out_path``."""
+    """Read the per-run files of one condition, aggregate them, write ``out_path``.
+
+    Parameters
+    ----------
+    paths
+        The ``PRE_RUN`` files of the condition.
+    out_path
+        The ``PRE_COND`` file written (atomically; nothing on error).
+    campaign
+        Campaign name.
+
+    Returns
+    -------
+    xr.Dataset
+        The Dataset written (:func:`aggregate_runs`).
+    """
     from brakefiv.io import write_netcdf
 
     runs = []

@@ -17,6 +17,8 @@ import numpy as np
 from brakefiv.errors import ConfigError
 from brakefiv.preprocess import signals
 
+__all__ = ["Settings"]
+
 
 @dataclass(frozen=True)
 class Settings:

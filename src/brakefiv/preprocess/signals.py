@@ -15,6 +15,26 @@ from numpy.typing import ArrayLike, NDArray
 
 FloatArray = NDArray[np.float64]
 
+__all__ = [
+    "bin_centres",
+    "bin_edges",
+    "bin_index",
+    "binned_mean",
+    "binned_rms",
+    "brake_onset_index",
+    "disc_angular_speed",
+    "friction_coefficient",
+    "masked_window_means",
+    "n_windows",
+    "sliding_speed",
+    "stft_power_db",
+    "welch_psd",
+    "width_edges",
+    "window_all",
+    "window_means",
+    "window_rms",
+]
+
 
 # ---------------------------------------------------------------- physics
 def friction_coefficient(

@@ -42,6 +42,34 @@ from brakefiv.io import atomic_path
 
 log = logging.getLogger(__name__)
 
+__all__ = [
+    "ATTRIBUTES",
+    "CAMPAIGN_CONSTANT",
+    "ConditionKey",
+    "FORMAT",
+    "Inspector",
+    "LONG_NAMES",
+    "OPTIONAL_VARIABLES",
+    "TEMPERATURE_TOLERANCE",
+    "TEST_MODES",
+    "TIME_UNITS",
+    "UNIFORM_RTOL",
+    "VARIABLES",
+    "check_campaign",
+    "entry_problem",
+    "list_rig_files",
+    "parse_attributes",
+    "read_attributes",
+    "read_rig",
+    "sample_rate",
+    "scan_directory",
+    "temperature_groups",
+    "time_precision",
+    "usable_rig_files",
+    "validate_rig",
+    "write_rig",
+]
+
 FORMAT = "brakefiv-rig/1"
 """Value of the global attribute ``format``."""
 
