@@ -91,6 +91,13 @@ def _scan_files_campaign(name):
     return scan_directory(CAMPAIGNS[name]["path"], temperature_tolerance())
 
 
+_FILE_INDEX = {
+    name: _scan_files_campaign(name)
+    for name, c in CAMPAIGNS.items()
+    if c["source"] == "files"
+}
+
+
 def is_files(campaign):
     return CAMPAIGNS[campaign]["source"] == "files"
 
