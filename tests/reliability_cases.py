@@ -568,3 +568,502 @@ def normalise(message: str, roots: dict[str, str]) -> str:
         message = message.replace(path, label)
     message = re.sub(r"\(truncated or wrong format\): .*", "(truncated or wrong format): ...", message)
     return message.replace("|", "\\|").replace("\n", " ")
+
+
+# ---------------------------------------------------------------- physical plausibility (issue 20)
+STOP_SPEED = 70.0
+"""Nominal speed of the hand-made stops [km/h]."""
+
+
+def stop_run(
+    run: int = 1,
+    fs: float = FS,
+    n: int = 2 * N,
+    start: float = STOP_SPEED,
+    end: float = 0.5,
+    nominal: float = STOP_SPEED,
+) -> xr.Dataset:
+    """A 2 s stop from ``start`` to ``end`` km/h (nominal ``nominal``) that passes every
+    plausibility check with the settings of ``tests/config/test.yaml``."""
+    ds = valid_run(run, fs=fs, n=n)
+    ds["speed"] = ("time", np.linspace(start, end, n), {"units": "km/h"})
+    ds.attrs.update(test_mode="stop", nominal_speed=nominal)
+    return ds
+
+
+def _campaign(*runs: xr.Dataset) -> Callable[[Path], None]:
+    def make(root: Path) -> None:
+        for i, ds in enumerate(runs, 1):
+            rf.write_rig(ds, root / f"run{i}.nc")
+
+    return make
+
+
+def _runs3(
+    third: Callable[[], xr.Dataset], base: Callable[[int], xr.Dataset] = valid_run
+) -> Callable[[Path], None]:
+    """Two valid runs and a third made by ``third`` (``run3.nc``)."""
+
+    def make(root: Path) -> None:
+        _campaign(base(1), base(2), third())(root)
+
+    return make
+
+
+def _scaled(ds: xr.Dataset, name: str, factor: float) -> xr.Dataset:
+    ds[name] = ("time", ds[name].values * factor, ds[name].attrs)
+    return ds
+
+
+def _with_attrs(ds: xr.Dataset, **attrs: object) -> xr.Dataset:
+    ds.attrs.update(attrs)
+    return ds
+
+
+def _with_time(ds: xr.Dataset, t: np.ndarray) -> xr.Dataset:
+    return ds.assign_coords(time=("time", t, {"units": "s"}))
+
+
+def _copy_of_run1(root: Path) -> None:
+    _campaign(valid_run(1), valid_run(2))(root)
+    ds = valid_run(1)
+    ds.attrs["run"] = np.int32(3)
+    rf.write_rig(ds, root / "copy" / "run3.nc")
+
+
+def _all_reversed(root: Path) -> None:
+    _campaign(*(_scaled(valid_run(r), "torque", -1.0) for r in (1, 2, 3)))(root)
+
+
+def _measured_temperatures(root: Path) -> None:
+    _campaign(
+        *(_with_attrs(valid_run(r), ambient_temperature=t) for r, t in ((1, 19.96), (2, 20.02), (3, 20.04)))
+    )(root)
+
+
+def _second_stop_speed(root: Path) -> None:
+    _campaign(stop_run(1), stop_run(2), stop_run(3, start=50.0, nominal=50.0))(root)
+
+
+def _temperature_chain(root: Path) -> None:
+    temps = (18.5, 19.4, 20.3, 21.2)
+    _campaign(*(_with_attrs(valid_run(r), ambient_temperature=t) for r, t in enumerate(temps, 1)))(root)
+
+
+def _symlink_loop(root: Path) -> None:
+    write_valid_runs(root)
+    os.symlink("loop.nc", root / "loop.nc")
+
+
+def _dangling(root: Path) -> None:
+    write_valid_runs(root)
+    os.symlink(root / "nowhere" / "gone.nc", root / "gone.nc")
+
+
+def _braces(root: Path) -> None:
+    write_valid_runs(root)
+    rf.write_rig(valid_run(3), root / "run{x}.nc")
+
+
+def _float32_time(root: Path) -> None:
+    _campaign(
+        *(_with_time(valid_run(r, n=4 * N), (np.arange(4 * N) / FS + 7.0).astype(np.float32)) for r in (1, 2))
+    )(root)
+
+
+def _epoch_time(root: Path) -> None:
+    _campaign(
+        *(_with_time(valid_run(r, n=4 * N), 1.7e9 + np.arange(4 * N) / (10 * FS) * 10) for r in (1, 2))
+    )(root)
+
+
+@dataclass(frozen=True)
+class PlausibilityCase:
+    """A files campaign (``make`` writes its directory) checked by the ``rig_index`` job
+    (:func:`brakefiv.preprocess.plausibility.accept_campaign`).
+
+    ``error`` is the named error class (``""``: accepted) and ``check`` the catalogue code;
+    ``before`` is what the code of the base commit bf680a1 did with the same input
+    (``silent``, ``named``, ``named (wrong cause)`` or ``crash``), with ``before_detail``
+    saying where (measured with ``tests/reliability_before.py``; the downstream symptom of a
+    silently accepted input is the one measured in issue 20).
+    """
+
+    name: str
+    description: str
+    make: Callable[[Path], None]
+    error: str
+    check: str
+    fragment: str
+    before: str
+    before_detail: str
+    accept: dict[str, str] | None = None
+    workflow: bool = False
+    """Also built through snakemake in the workflow matrix (rig_index of its campaign)."""
+
+
+PLAUSIBILITY_CASES: list[PlausibilityCase] = [
+    PlausibilityCase(
+        "speed-m-s-as-km-h",
+        "a stop's `speed` in m/s under the label `km/h` (19.4 against `nominal_speed` 70)",
+        _runs3(lambda: _scaled(stop_run(3), "speed", 1 / 3.6), stop_run),
+        "ImplausibleDataError",
+        "speed_units",
+        "variable 'speed' at the brake onset: expected 70 km/h +- 10 % (nominal_speed), found 18.96 km/h; "
+        "m/s written as km/h?",
+        "silent",
+        "accepted; alpha 4.5 x too large, identifiability green, R2 98 %",
+        workflow=True,
+    ),
+    PlausibilityCase(
+        "torque-reversed-one",
+        "`torque` sign reversed in one of three runs",
+        _runs3(lambda: _scaled(valid_run(3), "torque", -1.0)),
+        "ImplausibleDataError",
+        "torque_sign",
+        "variable 'torque' (median mu over the analysed samples): expected mu > 0, found -0.4476",
+        "silent",
+        "accepted; mu of the condition averaged towards 0",
+    ),
+    PlausibilityCase(
+        "torque-reversed-all",
+        "`torque` sign reversed in every run",
+        _all_reversed,
+        "ImplausibleDataError",
+        "torque_sign",
+        "expected mu > 0, found -0.4476",
+        "silent",
+        "accepted; negative mu identified",
+    ),
+    PlausibilityCase(
+        "torque-sign-mixed-accepted",
+        "one reversed run in a campaign that accepts `torque_sign` (a reversed sensor convention)",
+        _runs3(lambda: _scaled(valid_run(3), "torque", -1.0)),
+        "ImplausibleCampaignError",
+        "torque_sign_mixed",
+        "median torque: expected one sign in every run, found 2 positive and 1 negative runs",
+        "silent",
+        "accepted (no override existed)",
+        accept={"torque_sign": "the rig's torque cell counts braking torque negative"},
+    ),
+    PlausibilityCase(
+        "force-kN-as-N",
+        "`normal_force` in kN under the label `N` (0.5 against `nominal_normal_force` 500)",
+        _runs3(lambda: _scaled(valid_run(3), "normal_force", 1e-3)),
+        "ImplausibleDataError",
+        "normal_force_units",
+        "variable 'normal_force' (median): expected 500 N +- 25 % (nominal_normal_force), found 0.5 N; "
+        "kN written as N?",
+        "named (wrong cause)",
+        "preprocess_run: 'never reaches the brake-onset threshold'",
+        workflow=True,
+    ),
+    PlausibilityCase(
+        "force-and-nominal-kN",
+        "`normal_force` and `nominal_normal_force` both in kN (mu x 1000)",
+        _runs3(lambda: _with_attrs(_scaled(valid_run(3), "normal_force", 1e-3), nominal_normal_force=0.5)),
+        "ImplausibleDataError",
+        "mu_range",
+        "expected 0 < mu < 2 (at most 1 % outside), found median 447.6",
+        "silent",
+        "accepted; mu x 1000",
+    ),
+    PlausibilityCase(
+        "force-off-nominal",
+        "clamp force 300 N against `nominal_normal_force` 500 N",
+        _runs3(lambda: valid_run(3, force=300.0)),
+        "ImplausibleDataError",
+        "normal_force_nominal",
+        "expected 500 N +- 25 % (nominal_normal_force), found 300 N",
+        "silent",
+        "accepted",
+    ),
+    PlausibilityCase(
+        "no-brake-onset",
+        "`normal_force` stays at 100 N, below 0.5 x `nominal_normal_force` 500 N",
+        _runs3(lambda: valid_run(3, force=100.0)),
+        "ImplausibleDataError",
+        "normal_force_nominal",
+        "expected 500 N +- 25 % (nominal_normal_force), found 100 N",
+        "named",
+        "preprocess_run: 'never reaches the brake-onset threshold' (still raised there if accepted)",
+    ),
+    PlausibilityCase(
+        "radii-in-mm",
+        "`friction_radius` 130 and `wheel_radius` 460 (mm under the label m)",
+        _campaign(*(_with_attrs(valid_run(r), friction_radius=130.0, wheel_radius=460.0) for r in (1, 2))),
+        "ImplausibleDataError",
+        "radius_units",
+        "global attribute 'friction_radius': expected 0.02 to 1 m, found 130; mm written as m? (0.13 m)",
+        "silent",
+        "accepted; mu / 1000, vibration level nan, no 'unexplained' finding",
+    ),
+    PlausibilityCase(
+        "wheel-radius-range",
+        "`wheel_radius` 5 m",
+        _campaign(*(_with_attrs(valid_run(r), wheel_radius=5.0) for r in (1, 2))),
+        "ImplausibleDataError",
+        "radius_range",
+        "global attribute 'wheel_radius': expected 0.1 to 1.5 m, found 5",
+        "silent",
+        "accepted",
+    ),
+    PlausibilityCase(
+        "time-ms-as-s",
+        "`time` in ms under the label `s` (2 kHz record read as 2 Hz)",
+        _runs3(lambda: _with_time(valid_run(3), np.arange(N) / FS * 1000.0)),
+        "ImplausibleDataError",
+        "time_units",
+        "coordinate 'time' (sampling rate): expected 500 to 1e+06 Hz, found 2 Hz; time in ms written as s?",
+        "named (wrong cause)",
+        "preprocess_condition: 'runs of one condition differ in sampling rate' (alone: RMS 0, "
+        "ZeroDivisionError in simulate/stage.py)",
+        workflow=True,
+    ),
+    PlausibilityCase(
+        "time-s-as-ms",
+        "`time` in s scaled as if ms (2 kHz record read as 2 MHz)",
+        _runs3(lambda: _with_time(valid_run(3), np.arange(N) / FS / 1000.0)),
+        "ImplausibleDataError",
+        "time_units",
+        "found 2e+06 Hz; time in s written as ms?",
+        "named (wrong cause)",
+        "preprocess_run: 'no sample left to analyse after the brake onset'",
+    ),
+    PlausibilityCase(
+        "sample-rate-range",
+        "a record at 0.1 Hz",
+        _campaign(*(_with_time(valid_run(r), np.arange(N) * 10.0) for r in (1, 2))),
+        "ImplausibleDataError",
+        "sample_rate",
+        "coordinate 'time' (sampling rate): expected 500 to 1e+06 Hz, found 0.1 Hz",
+        "named (wrong cause)",
+        "preprocess_run: 'analysed part of the run holds no complete RMS window'",
+    ),
+    PlausibilityCase(
+        "dead-accelerometer",
+        "`acc_tangential` all zero (dead sensor)",
+        _runs3(lambda: _scaled(valid_run(3), "acc_tangential", 0.0)),
+        "ImplausibleDataError",
+        "channel_dead",
+        "variable 'acc_tangential': expected a live signal, found all samples 0",
+        "crash",
+        "accepted by rig_index and preprocessing; ZeroDivisionError downstream",
+        workflow=True,
+    ),
+    PlausibilityCase(
+        "constant-microphone",
+        "`sound_pressure` constant 0.2 Pa",
+        _runs3(
+            lambda: _scaled(valid_run(3), "sound_pressure", 0.0).assign(
+                sound_pressure=("time", np.full(N, 0.2), {"units": "Pa"})
+            )
+        ),
+        "ImplausibleDataError",
+        "channel_dead",
+        "variable 'sound_pressure': expected a live signal, found constant 0.2",
+        "silent",
+        "accepted; RMS 0",
+    ),
+    PlausibilityCase(
+        "kelvin",
+        "`ambient_temperature` 293.15 (kelvin)",
+        _campaign(*(_with_attrs(valid_run(r), ambient_temperature=293.15) for r in (1, 2))),
+        "ImplausibleDataError",
+        "temperature_units",
+        "global attribute 'ambient_temperature': expected -60 to 80 degC, found 293.15; kelvin written as",
+        "silent",
+        "accepted as a condition at 293.15 degC",
+        workflow=True,
+    ),
+    PlausibilityCase(
+        "kelvin-accepted",
+        "`ambient_temperature` 293.15 in a campaign that accepts `temperature_units`",
+        _campaign(*(_with_attrs(valid_run(r), ambient_temperature=293.15) for r in (1, 2))),
+        "",
+        "temperature_units",
+        "accepted with a warning in index.json: temperature_units",
+        "silent",
+        "accepted, no warning",
+        accept={"temperature_units": "the chamber of this test really ran at 293 degC"},
+    ),
+    PlausibilityCase(
+        "ambient-range",
+        "`ambient_temperature` 150 degC",
+        _campaign(*(_with_attrs(valid_run(r), ambient_temperature=150.0) for r in (1, 2))),
+        "ImplausibleDataError",
+        "ambient_temperature",
+        "global attribute 'ambient_temperature': expected -60 to 80 degC, found 150",
+        "silent",
+        "accepted",
+    ),
+    PlausibilityCase(
+        "duplicate-content",
+        "`run1.nc` copied as `copy/run3.nc` with `run = 3`",
+        _copy_of_run1,
+        "ImplausibleCampaignError",
+        "duplicate_content",
+        "hold the same samples (expected one file per run, found a copy; remove one)",
+        "silent",
+        "accepted; the run counted twice",
+        workflow=True,
+    ),
+    PlausibilityCase(
+        "drag-labelled-stop",
+        "a drag at 70 km/h with `test_mode = stop`, beside two stops",
+        _runs3(
+            lambda: _with_attrs(
+                valid_run(3).assign(speed=("time", 70.0 + 0.02 * np.sin(np.arange(N)), {"units": "km/h"})),
+                test_mode="stop",
+                nominal_speed=70.0,
+            ),
+            stop_run,
+        ),
+        "ImplausibleDataError",
+        "test_mode",
+        "global attribute 'test_mode' = 'stop': expected speed decelerating to < 7 km/h, found 70 km/h "
+        "at the end of the record (a drag)",
+        "silent",
+        "accepted; used as a fourth stop",
+        workflow=True,
+    ),
+    PlausibilityCase(
+        "stop-labelled-drag",
+        "a stop from 30 km/h with `test_mode = drag`",
+        _runs3(lambda: _with_attrs(stop_run(3, start=30.0, nominal=30.0), test_mode="drag")),
+        "ImplausibleDataError",
+        "test_mode",
+        "global attribute 'test_mode' = 'drag': expected speed held at 30 km/h +- 10 % (nominal_speed)",
+        "silent",
+        "accepted as a drag",
+    ),
+    PlausibilityCase(
+        "stop-start-off-nominal",
+        "a stop starting at 50 km/h with `nominal_speed` 70",
+        _runs3(lambda: stop_run(3, start=50.0), stop_run),
+        "ImplausibleDataError",
+        "stop_speed",
+        "variable 'speed' at the brake onset: expected 70 km/h +- 10 % (nominal_speed), found 48.77",
+        "silent",
+        "accepted",
+    ),
+    PlausibilityCase(
+        "stop-not-at-rest",
+        "a stop from 70 ending at 40 km/h",
+        _runs3(lambda: stop_run(3, end=40.0), stop_run),
+        "ImplausibleDataError",
+        "stop_speed",
+        "variable 'speed' at the end of the record: expected < 7 km/h",
+        "silent",
+        "accepted",
+    ),
+    PlausibilityCase(
+        "drag-off-nominal",
+        "a drag at 20 km/h with `nominal_speed` 30",
+        _runs3(lambda: _scaled(valid_run(3), "speed", 2 / 3)),
+        "ImplausibleDataError",
+        "drag_speed",
+        "variable 'speed' (median from the brake onset): expected 30 km/h +- 10 % (nominal_speed), found 20",
+        "silent",
+        "accepted",
+    ),
+    PlausibilityCase(
+        "mu-out-of-range",
+        "`torque` 5 x too large (mu 2.25)",
+        _runs3(lambda: _scaled(valid_run(3), "torque", 5.0)),
+        "ImplausibleDataError",
+        "mu_range",
+        "found median 2.238",
+        "silent",
+        "accepted",
+    ),
+    # ------------------------------------------------ conditions from tolerant grouping
+    PlausibilityCase(
+        "measured-temperatures",
+        "chamber temperatures 19.96 / 20.02 / 20.04 degC",
+        _measured_temperatures,
+        "",
+        "",
+        "one condition T20 with 3 runs",
+        "named (wrong cause)",
+        "three conditions of one run each, then an InputDataError downstream",
+        workflow=True,
+    ),
+    PlausibilityCase(
+        "temperature-chain",
+        "temperatures 18.5 / 19.4 / 20.3 / 21.2 degC (steps of 0.9 K chain over 2.7 K)",
+        _temperature_chain,
+        "CampaignError",
+        "",
+        "measured ambient temperatures 18.5 ... 21.2 degC chain into one group wider than 2 x "
+        "preprocess.temperature_tolerance (1 K)",
+        "silent",
+        "four conditions of one run each",
+    ),
+    PlausibilityCase(
+        "second-stop-speed",
+        "stops at 70 and at 50 km/h at one temperature",
+        _second_stop_speed,
+        "CampaignError",
+        "",
+        "T=20 degC holds stops at 2 nominal speeds (50 km/h (e.g. ",
+        "silent",
+        "the stops at one speed dropped from identification without a word",
+    ),
+    # ------------------------------------------------ one bad entry stops only its campaign
+    PlausibilityCase(
+        "symlink-loop",
+        "`loop.nc -> loop.nc` beside two valid runs",
+        _symlink_loop,
+        "RigFormatError",
+        "",
+        "loop.nc: is a symlink loop",
+        "crash",
+        "RuntimeError at parse time (common.smk): every target of every campaign failed",
+        workflow=True,
+    ),
+    PlausibilityCase(
+        "dangling-symlink",
+        "`gone.nc` a symlink to a missing file",
+        _dangling,
+        "RigFormatError",
+        "",
+        "gone.nc: is a dangling symlink (its target does not exist)",
+        "crash",
+        "MissingInputException of rig_index: the default target of every campaign failed",
+        workflow=True,
+    ),
+    PlausibilityCase(
+        "braces-in-name",
+        "a valid run named `run{x}.nc`",
+        _braces,
+        "RigFormatError",
+        "",
+        "file name contains '{' or '}'",
+        "crash",
+        "wildcard error while building the DAG: the default target of every campaign failed",
+        workflow=True,
+    ),
+    # ------------------------------------------------ valid data accepted
+    PlausibilityCase(
+        "float32-time",
+        "`time` stored as float32 from t = 7 s (interval resolved to ~0.5 %)",
+        _float32_time,
+        "",
+        "",
+        "accepted, sample rate 2000 Hz",
+        "named (wrong cause)",
+        "RigFormatError 'not uniformly sampled'",
+    ),
+    PlausibilityCase(
+        "epoch-time",
+        "`time` in s since 1970 (1.7e9 + t)",
+        _epoch_time,
+        "",
+        "",
+        "accepted, sample rate 2000 Hz",
+        "named (wrong cause)",
+        "RigFormatError 'not uniformly sampled'",
+    ),
+]
+"""Cases of issue 20 at the ``rig_index`` stage, with their behaviour before and after."""

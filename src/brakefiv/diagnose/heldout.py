@@ -39,8 +39,19 @@ def paired_gain(
     """
     b = np.asarray(baseline, dtype=float)
     e = np.asarray(extended, dtype=float)
-    if b.shape != e.shape or b.size == 0:
-        raise ValueError("paired_gain needs the same, non-empty set of held-out runs for both models")
+    if b.shape != e.shape:
+        raise ValueError("paired_gain needs the same set of held-out runs for both models")
+    if b.size == 0:  # too few runs per condition to hold any out: no gain can be measured
+        nan = float("nan")
+        return {
+            "metric": metric,
+            **dict.fromkeys(("baseline", "extended", "relative_reduction"), nan),
+            **dict.fromkeys(("baseline_std", "extended_std", "relative_reduction_std"), nan),
+            "relative_reduction_ci": [nan, nan],
+            "heldout_runs": 0,
+            "bootstrap": "none: no held-out runs (too few runs per condition to split; see heldout_every)",
+            "significant": False,
+        }
 
     def pool(x: np.ndarray) -> np.ndarray:
         m = x.mean(axis=-1)

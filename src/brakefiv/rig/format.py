@@ -651,18 +651,14 @@ def check_campaign(
         )
     for temp, speeds in stop_speeds.items():
         if len(speeds) > 1:
-            example = next(
-                r["path"]
+            examples = [
+                f"{c['nominal_speed']:g} km/h (e.g. {c['runs'][0]['path']})"
                 for c in conditions
-                if c["ambient_temperature"] == temp
-                and c["test_mode"] == "stop"
-                and c["nominal_speed"] == speeds[1]
-                for r in c["runs"]
-            )
+                if c["ambient_temperature"] == temp and c["test_mode"] == "stop"
+            ]
             raise CampaignError(
                 f"{where}: T={temp:g} degC holds stops at {len(speeds)} nominal speeds "
-                f"({', '.join(f'{v:g}' for v in speeds)} km/h, e.g. {example}): identification and "
-                "simulation take one stop condition per temperature, so all but one would be left "
-                "out; put each stop speed in its own campaign"
+                f"({', '.join(examples)}): identification and simulation take one stop condition "
+                "per temperature, so all but one would be left out; put each stop speed in its own campaign"
             )
     return {"format": "brakefiv-rig-index/1", **shared, "conditions": conditions}
