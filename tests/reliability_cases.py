@@ -666,15 +666,15 @@ def _braces(root: Path) -> None:
 
 
 def _float32_time(root: Path) -> None:
-    _campaign(
-        *(_with_time(valid_run(r, n=4 * N), (np.arange(4 * N) / FS + 7.0).astype(np.float32)) for r in (1, 2))
-    )(root)
+    for r in (1, 2):  # written raw: the old code's write_rig refused these valid axes
+        t = (np.arange(4 * N) / FS + 7.0).astype(np.float32)
+        raw_write(_with_time(valid_run(r, n=4 * N), t), root / f"run{r}.nc")
 
 
 def _epoch_time(root: Path) -> None:
-    _campaign(
-        *(_with_time(valid_run(r, n=4 * N), 1.7e9 + np.arange(4 * N) / (10 * FS) * 10) for r in (1, 2))
-    )(root)
+    for r in (1, 2):
+        ds = valid_run(r, fs=10 * FS, n=4 * N)  # 20 kHz: intervals of 50 us on a 1.7e9 s axis
+        raw_write(_with_time(ds, 1.7e9 + np.arange(4 * N) / (10 * FS)), root / f"run{r}.nc")
 
 
 @dataclass(frozen=True)
@@ -1030,7 +1030,7 @@ PLAUSIBILITY_CASES: list[PlausibilityCase] = [
         "",
         "gone.nc: is a dangling symlink (its target does not exist)",
         "crash",
-        "MissingInputException of rig_index: the default target of every campaign failed",
+        "MissingInputException of rig_index while building the DAG: the default target of every campaign failed",
         workflow=True,
     ),
     PlausibilityCase(
@@ -1041,7 +1041,7 @@ PLAUSIBILITY_CASES: list[PlausibilityCase] = [
         "",
         "file name contains '{' or '}'",
         "crash",
-        "wildcard error while building the DAG: the default target of every campaign failed",
+        "WildcardError of rig_index while building the DAG: the default target of every campaign failed",
         workflow=True,
     ),
     # ------------------------------------------------ valid data accepted
@@ -1057,11 +1057,11 @@ PLAUSIBILITY_CASES: list[PlausibilityCase] = [
     ),
     PlausibilityCase(
         "epoch-time",
-        "`time` in s since 1970 (1.7e9 + t)",
+        "`time` in s since 1970 (1.7e9 + t) at 20 kHz (interval resolved to ~1 %)",
         _epoch_time,
         "",
         "",
-        "accepted, sample rate 2000 Hz",
+        "accepted, sample rate 20000 Hz",
         "named (wrong cause)",
         "RigFormatError 'not uniformly sampled'",
     ),

@@ -535,6 +535,11 @@ def markdown(doc: Mapping[str, Any]) -> str:
                 together = _fmt(r["together"]["relative_reduction"])
                 lines.append(f"| {r['metric']} | {_fmt(r['baseline'])} | {cells} | {together} |")
             lines.append("")
+    elif not any(r for cs in doc.get("heldout_runs", {}).values() for r in cs.values()):
+        lines.append(
+            "No held-out gain can be measured: no condition has enough runs to hold one out "
+            "(`diagnose.heldout_every`), so no cause is named. Record more runs per condition."
+        )
     else:
         lines.append("No cause of the catalogue improves the held-out error significantly: none is named.")
     for lk in doc.get("lookalikes", []):
