@@ -21,13 +21,14 @@ from pathlib import Path
 import yaml
 
 sys.path.insert(0, str(Path(__file__).parent))
+from reliability_cases import PLAUSIBILITY_CASES  # noqa: E402
+
 import brakefiv  # noqa: E402
 from brakefiv.errors import BrakefivError  # noqa: E402
 from brakefiv.preprocess.condition import aggregate_runs  # noqa: E402
 from brakefiv.preprocess.run import preprocess_run  # noqa: E402
 from brakefiv.preprocess.settings import Settings  # noqa: E402
 from brakefiv.rig import format as rf  # noqa: E402
-from reliability_cases import PLAUSIBILITY_CASES  # noqa: E402
 
 
 def outcome(root: Path, settings: Settings) -> str:
@@ -41,7 +42,10 @@ def outcome(root: Path, settings: Settings) -> str:
             runs = [preprocess_run(rf.read_rig(r["path"]), settings, r["path"]) for r in cond["runs"]]
             stage = "preprocess_condition"
             aggregate_runs(runs, [r["path"] for r in cond["runs"]], "c")
-        n = [(c["ambient_temperature"], c["test_mode"], c["nominal_speed"], len(c["runs"])) for c in index["conditions"]]
+        n = [
+            (c["ambient_temperature"], c["test_mode"], c["nominal_speed"], len(c["runs"]))
+            for c in index["conditions"]
+        ]
         return f"silent: accepted as {n}"
     except BrakefivError as exc:
         return f"named at {stage}: {type(exc).__name__}: {str(exc).replace(str(root), '<campaign>')[:160]}"

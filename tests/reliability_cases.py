@@ -172,8 +172,9 @@ class RigCase:
     mutate: Callable[[xr.Dataset], xr.Dataset] | None = None
     writer: Callable[[Path], None] | None = None
     workflow: bool = True
-    """Also built as a broken files campaign (the defects issue 2 lists, and paths/code in
-    attributes); the others share their code path and are checked with ``read_rig`` only."""
+    """Also built as a broken files campaign (one defect of each kind: variable, units, values,
+    time, bytes, code in attributes); the others share their code path in ``read_rig`` and are
+    checked in process only."""
 
     def write(self, path: Path) -> None:
         if self.writer is not None:
@@ -195,6 +196,7 @@ RIG_CASES: list[RigCase] = [
         "global attribute `friction_radius` dropped",
         "missing global attribute 'friction_radius'",
         mutate=_drop_attr("friction_radius"),
+        workflow=False,
     ),
     RigCase(
         "wrong-units",
@@ -220,6 +222,7 @@ RIG_CASES: list[RigCase] = [
         "one Inf in `sound_pressure`",
         "variable 'sound_pressure' contains 0 NaN and 1 Inf",
         mutate=_value("sound_pressure", 3, np.inf),
+        workflow=False,
     ),
     RigCase(
         "time-not-increasing",
@@ -239,6 +242,7 @@ RIG_CASES: list[RigCase] = [
         "`normal_force` is 0 N at one sample",
         "variable 'normal_force' is not positive",
         mutate=_value("normal_force", 7, 0.0),
+        workflow=False,
     ),
     RigCase(
         "normal-force-negative",
@@ -258,6 +262,7 @@ RIG_CASES: list[RigCase] = [
         "a CSV text file named `.nc`",
         "not a readable NetCDF4 file (truncated or wrong format)",
         writer=_text,
+        workflow=False,
     ),
     RigCase(
         "empty-file",
@@ -278,6 +283,7 @@ RIG_CASES: list[RigCase] = [
         "`format = brakefiv-rig/2`",
         "global attribute 'format' is 'brakefiv-rig/2', expected 'brakefiv-rig/1'",
         mutate=_attr("format", "brakefiv-rig/2"),
+        workflow=False,
     ),
     RigCase(
         "bad-test-mode",
@@ -319,6 +325,7 @@ RIG_CASES: list[RigCase] = [
         '`run = "../../x"` (a path in an attribute)',
         "global attribute 'run' must be a number, got '../../x'",
         mutate=_attr("run", "../../x"),
+        workflow=False,
     ),
     RigCase(
         "run-code",
@@ -434,6 +441,8 @@ class AnalysisCase:
     rule: str
     """``preprocess_run`` (fails on run3) or ``preprocess_condition``."""
     run3: Callable[[], xr.Dataset]
+    accept: dict[str, str] | None = None
+    """Plausibility checks the campaign accepts (else ``rig_index`` stops it first)."""
 
 
 ANALYSIS_CASES: list[AnalysisCase] = [
@@ -444,6 +453,7 @@ ANALYSIS_CASES: list[AnalysisCase] = [
         "RigFormatError",
         "preprocess_run",
         lambda: valid_run(3, force=100.0),
+        accept={"normal_force_nominal": "the test of a clamp-force drop-out"},
     ),
     AnalysisCase(
         "too-short",
@@ -700,6 +710,8 @@ class PlausibilityCase:
     accept: dict[str, str] | None = None
     workflow: bool = False
     """Also built through snakemake in the workflow matrix (rig_index of its campaign)."""
+    condition: str = f"T{TEMP:g}/{MODE}_v{SPEED:g}"
+    """The one condition an accepted campaign (``error`` empty) is grouped into."""
 
 
 PLAUSIBILITY_CASES: list[PlausibilityCase] = [
@@ -756,7 +768,6 @@ PLAUSIBILITY_CASES: list[PlausibilityCase] = [
         "kN written as N?",
         "named (wrong cause)",
         "preprocess_run: 'never reaches the brake-onset threshold'",
-        workflow=True,
     ),
     PlausibilityCase(
         "force-and-nominal-kN",
@@ -818,7 +829,6 @@ PLAUSIBILITY_CASES: list[PlausibilityCase] = [
         "named (wrong cause)",
         "preprocess_condition: 'runs of one condition differ in sampling rate' (alone: RMS 0, "
         "ZeroDivisionError in simulate/stage.py)",
-        workflow=True,
     ),
     PlausibilityCase(
         "time-s-as-ms",
@@ -874,7 +884,6 @@ PLAUSIBILITY_CASES: list[PlausibilityCase] = [
         "global attribute 'ambient_temperature': expected -60 to 80 degC, found 293.15; kelvin written as",
         "silent",
         "accepted as a condition at 293.15 degC",
-        workflow=True,
     ),
     PlausibilityCase(
         "kelvin-accepted",
@@ -886,6 +895,8 @@ PLAUSIBILITY_CASES: list[PlausibilityCase] = [
         "silent",
         "accepted, no warning",
         accept={"temperature_units": "the chamber of this test really ran at 293 degC"},
+        condition=f"T293/{MODE}_v{SPEED:g}",
+        workflow=True,
     ),
     PlausibilityCase(
         "ambient-range",
@@ -925,7 +936,6 @@ PLAUSIBILITY_CASES: list[PlausibilityCase] = [
         "at the end of the record (a drag)",
         "silent",
         "accepted; used as a fourth stop",
-        workflow=True,
     ),
     PlausibilityCase(
         "stop-labelled-drag",
@@ -1030,7 +1040,7 @@ PLAUSIBILITY_CASES: list[PlausibilityCase] = [
         "",
         "gone.nc: is a dangling symlink (its target does not exist)",
         "crash",
-        "MissingInputException of rig_index while building the DAG: the default target of every campaign failed",
+        "MissingInputException of rig_index while building the DAG: every campaign's default target failed",
         workflow=True,
     ),
     PlausibilityCase(

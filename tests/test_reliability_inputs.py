@@ -26,6 +26,7 @@ from dataclasses import dataclass
 from pathlib import Path
 
 import pytest
+import xarray as xr
 import yaml
 from conftest import REPO, TEST_CONFIG, run_snakemake
 from reliability_cases import (
@@ -34,6 +35,7 @@ from reliability_cases import (
     CODE,
     CSV_CASES,
     MODE,
+    PLAUSIBILITY_CASES,
     RIG_CASES,
     SPEED,
     TEMP,
@@ -45,6 +47,7 @@ from reliability_cases import (
 
 from brakefiv.errors import BrakefivError, CampaignError, RigFormatError
 from brakefiv.preprocess.condition import aggregate_runs
+from brakefiv.preprocess.plausibility import Limits, accept_campaign
 from brakefiv.preprocess.run import preprocess_run
 from brakefiv.preprocess.settings import Settings
 from brakefiv.rig import format as rf
@@ -54,6 +57,7 @@ BEGIN = "<!-- BEGIN GENERATED: bad-input matrix (tests/test_reliability_inputs.p
 END = "<!-- END GENERATED: bad-input matrix -->"
 COND = f"T{TEMP:g}/{MODE}_v{SPEED:g}"
 WORKFLOW_RIG_CASES = [c for c in RIG_CASES if c.workflow]
+WORKFLOW_PLAUSIBILITY_CASES = [c for c in PLAUSIBILITY_CASES if c.workflow]
 GOOD_RUNS = (5, 7)
 """``run`` attributes of the valid campaign: outputs are numbered run1, run2 regardless."""
 
@@ -130,6 +134,14 @@ def matrix(tmp_path_factory: pytest.TempPathFactory) -> Matrix:
         write_valid_runs(data / name)
         rf.write_rig(acase.run3(), data / name / "run3.nc")
         campaigns[name] = {"source": "files", "path": str(data / name)}
+        if acase.accept:
+            campaigns[name]["accept"] = dict(acase.accept)
+    for pcase in WORKFLOW_PLAUSIBILITY_CASES:
+        name = campaign_name("plausibility", pcase.name)
+        pcase.make(data / name)
+        campaigns[name] = {"source": "files", "path": str(data / name)}
+        if pcase.accept:
+            campaigns[name]["accept"] = dict(pcase.accept)
     cfg = yaml.safe_load(TEST_CONFIG.read_text())
     cfg["campaigns"].update(campaigns)
     config = top / "matrix.yaml"
@@ -138,12 +150,18 @@ def matrix(tmp_path_factory: pytest.TempPathFactory) -> Matrix:
     good = run_snakemake(wd, _index("good"), _pre_cond("good"), config=config, check=False)
     hashes = _hashes(wd, "good")
     no_condition = {campaign_name("campaign", c.name) for c in CAMPAIGN_CASES if not c.has_condition}
+    no_condition |= {campaign_name("plausibility", c.name) for c in PLAUSIBILITY_CASES if c.error}
+    accepted = {campaign_name("plausibility", c.name): c.condition for c in PLAUSIBILITY_CASES if not c.error}
+    # the good campaign was built while every broken one was in the config: one bad entry
+    # (a symlink loop, a dangling link, braces in a name) stops only its own campaign
     targets = []
     for name in campaigns:
         if name == "good":
             continue
         targets.append(_index(name))
-        if name not in no_condition:
+        if name in accepted:
+            targets.append(f"results/{name}/preprocessed/{accepted[name]}.nc")
+        elif name not in no_condition:
             targets.append(_pre_cond(name))
     bad = run_snakemake(wd, "--keep-going", *targets, config=config, check=False)
     return Matrix(
@@ -244,6 +262,72 @@ def test_unusable_content_fails_its_preprocessing_job_with_named_error(matrix: M
 def test_nothing_in_the_matrix_executed_code_from_the_inputs(matrix: Matrix) -> None:
     for root in (matrix.wd, matrix.data, REPO):
         assert not list(root.rglob("PWNED")), f"code from an input was executed (PWNED under {root})"
+
+
+@pytest.mark.workflow
+@pytest.mark.parametrize("case", WORKFLOW_PLAUSIBILITY_CASES, ids=lambda c: c.name)
+def test_implausible_campaign_fails_its_rig_index_alone(matrix: Matrix, case) -> None:
+    name = campaign_name("plausibility", case.name)
+    log = _log(matrix, name)
+    if case.error:
+        assert f"brakefiv.errors.{case.error}: " in log, log[-3000:]
+        assert case.fragment in log, log[-3000:]
+        if case.check:
+            assert f"implausible [{case.check}]" in log
+        assert _outputs(matrix.wd, name) == []
+    else:  # valid data: the index and the condition are built
+        index = json_load(matrix.wd / _index(name))
+        assert len(index["conditions"]) == 1
+        cond = matrix.wd / "results" / name / "preprocessed" / f"{case.condition}.nc"
+        assert cond.exists(), matrix.bad_output[-3000:]
+        with xr.open_dataset(cond) as ds:
+            assert f"T{ds.attrs['ambient_temperature']:g}/" in case.condition
+            assert ds.sizes["run"] == len(index["conditions"][0]["runs"])
+        accepted = [w["check"] for w in index["plausibility"]["accepted"]]
+        assert accepted == ([case.check] * 2 if case.accept else []), accepted
+    assert _tmp_files(matrix.wd / "results" / name) == []
+
+
+def _acceptance(root: Path, accept: dict[str, str] | None = None) -> dict:
+    cfg = yaml.safe_load(TEST_CONFIG.read_text())["preprocess"]
+    return accept_campaign(
+        root,
+        Settings.from_config(cfg),
+        Limits.from_config(cfg["plausibility"]),
+        accept,
+        cfg["temperature_tolerance"],
+    )
+
+
+@pytest.mark.parametrize("case", PLAUSIBILITY_CASES, ids=lambda c: c.name)
+def test_plausibility_case_named_by_rig_index(tmp_path: Path, case) -> None:
+    """Every case of issue 20 at the rig_index stage, in process: a named error with the
+    catalogue code, the file, the variable, the expected value and the value found."""
+    root = tmp_path / "camp"
+    case.make(root)
+    if not case.error:
+        index = _acceptance(root, case.accept)
+        assert len(index["conditions"]) == 1
+        cond = index["conditions"][0]
+        assert cond["ambient_temperature"] == (293.0 if case.accept else TEMP)
+        rates = {r["sample_rate"] for r in cond["runs"]}
+        assert len(rates) == 1 and rates.pop() in (2000.0, 20000.0)
+        accepted = index["plausibility"]["accepted"]
+        if case.accept:
+            assert {w["check"] for w in accepted} == set(case.accept)
+            assert all(w["accepted_because"] == case.accept[w["check"]] and w["file"] for w in accepted)
+        else:
+            assert accepted == []
+        return
+    with pytest.raises(BrakefivError) as err:
+        _acceptance(root, case.accept)
+    msg = str(err.value)
+    assert type(err.value).__name__ == case.error, msg
+    assert case.fragment in msg, msg
+    if case.check:
+        assert err.value.check == case.check and f"implausible [{case.check}]: " in msg
+    if case.error == "ImplausibleDataError":
+        assert msg.startswith(str(root)) and ": expected " in msg and ", found " in msg
 
 
 # ---------------------------------------------------------------- direct (library) checks
