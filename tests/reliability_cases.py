@@ -448,7 +448,8 @@ class AnalysisCase:
 ANALYSIS_CASES: list[AnalysisCase] = [
     AnalysisCase(
         "no-brake-onset",
-        "`normal_force` stays at 100 N, below 0.5 x `nominal_normal_force`",
+        "`normal_force` stays at 100 N, below 0.5 x `nominal_normal_force` (the campaign accepts "
+        "`normal_force_nominal`; else `rig_index` stops it first)",
         "variable 'normal_force' never reaches the brake-onset threshold",
         "RigFormatError",
         "preprocess_run",
@@ -749,7 +750,7 @@ PLAUSIBILITY_CASES: list[PlausibilityCase] = [
     ),
     PlausibilityCase(
         "torque-sign-mixed-accepted",
-        "one reversed run in a campaign that accepts `torque_sign` (a reversed sensor convention)",
+        "one reversed run, `torque_sign` accepted (a reversed sensor convention)",
         _runs3(lambda: _scaled(valid_run(3), "torque", -1.0)),
         "ImplausibleCampaignError",
         "torque_sign_mixed",
@@ -887,7 +888,7 @@ PLAUSIBILITY_CASES: list[PlausibilityCase] = [
     ),
     PlausibilityCase(
         "kelvin-accepted",
-        "`ambient_temperature` 293.15 in a campaign that accepts `temperature_units`",
+        "`ambient_temperature` 293.15",
         _campaign(*(_with_attrs(valid_run(r), ambient_temperature=293.15) for r in (1, 2))),
         "",
         "temperature_units",

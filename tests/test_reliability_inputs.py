@@ -654,6 +654,53 @@ def generated_block(tmp: Path) -> str:
     lines += _table(("case", "content", "failing job", "error", "message"), rows)
 
     lines += [
+        "### Physical plausibility, conditions and directory entries (issue 20): before and after",
+        "",
+        "Input: a files campaign directory (usually two valid runs and a third one with the defect). "
+        "*After*: `accept_campaign` of the `rig_index` job with the settings of `tests/config/test.yaml` "
+        "(every case in process; the ones marked *build* also through snakemake, beside the other "
+        "campaigns of the matrix). *Before*: the code of the base commit bf680a1 "
+        "(`tests/reliability_before.py` runs the same stages in process; the effect further "
+        "downstream of an input that went through is the one measured in issue 20). "
+        "`silent` = turned into a number without a word, `named` = a named error of the right "
+        "cause, `named (wrong cause)`, `crash` = a traceback of an unnamed exception; valid data "
+        "must be `accepted`. The catalogue of checks is in `docs/rig-data-format.md`.",
+        "",
+    ]
+    rows = []
+    limits_cfg = yaml.safe_load(TEST_CONFIG.read_text())["preprocess"]
+    limits = Limits.from_config(limits_cfg["plausibility"])
+    for pcase in PLAUSIBILITY_CASES:
+        root = tmp / "plausibility" / pcase.name
+        pcase.make(root)
+        try:
+            index = accept_campaign(root, settings, limits, pcase.accept, limits_cfg["temperature_tolerance"])
+        except BrakefivError as exc:
+            after, cls = "named", type(exc).__name__
+            msg = normalise(str(exc), {str(root): "<campaign>"})
+        else:
+            after, cls = "accepted", "-"
+            conds = ", ".join(
+                f"T{c['ambient_temperature']:g} {c['test_mode']} {c['nominal_speed']:g} km/h "
+                f"({len(c['runs'])} runs, {c['runs'][0]['sample_rate']:g} Hz)"
+                for c in index["conditions"]
+            )
+            warned = sorted({w["check"] for w in index["plausibility"]["accepted"]})
+            msg = f"{conds}" + (f"; warnings in index.json: {', '.join(warned)}" if warned else "")
+        assert (after == "named") == bool(pcase.error), pcase.name
+        rows.append(
+            (
+                f"`{pcase.name}`",
+                pcase.description + (f" (accepts `{', '.join(pcase.accept)}`)" if pcase.accept else ""),
+                f"{pcase.before}: {pcase.before_detail}",
+                after + (", build" if pcase.workflow else ""),
+                cls + (f" `{pcase.check}`" if pcase.check and pcase.error else ""),
+                msg.replace("|", "\\|"),
+            )
+        )
+    lines += _table(("case", "input", "before (bf680a1)", "after", "error [check]", "message"), rows)
+
+    lines += [
         "### CSV defects of `python -m brakefiv identify`",
         "",
         "Command: `python -m brakefiv identify --input data.csv --output result.json`; exit status 2, "

@@ -193,3 +193,43 @@ def test_heldout_gain_without_heldout_runs_says_so() -> None:
     assert np.isnan(gain["relative_reduction"]) and re.search(r"no held-out runs", gain["bootstrap"])
     with pytest.raises(ValueError, match="same set of held-out runs"):
         paired_gain([1.0], [1.0, 2.0], "m", n_boot=10, seed=1, key="k", min_relative_reduction=0.05)
+
+
+# ---------------------------------------------------------------- docs/rig-data-format.md
+DOC = REPO / "docs" / "rig-data-format.md"
+BEGIN = "<!-- BEGIN GENERATED: plausibility catalogue (tests/test_reliability_plausibility.py) -->"
+END = "<!-- END GENERATED: plausibility catalogue -->"
+
+
+def catalogue_block() -> str:
+    """The catalogue table: code, what fails, why it cannot be right, the error class and
+    the test case(s)."""
+    cases: dict[str, list[str]] = {}
+    errors: dict[str, str] = {}
+    for c in PLAUSIBILITY_CASES:
+        if c.check and c.error:
+            cases.setdefault(c.check, []).append(f"`{c.name}`")
+            errors[c.check] = c.error
+    lines = [
+        BEGIN,
+        "",
+        "| code | fails when | why it cannot be right | error | cases |",
+        "|---|---|---|---|---|",
+    ]
+    for code, (what, why) in CHECKS.items():
+        lines.append(f"| `{code}` | {what} | {why} | {errors[code]} | {', '.join(cases[code])} |")
+    return "\n".join([*lines, "", END])
+
+
+def test_catalogue_table_is_current() -> None:
+    text = DOC.read_text()
+    block = catalogue_block()
+    if os.environ.get("BRAKEFIV_REGEN_DOCS") == "1":
+        head, rest = text.split(BEGIN, 1)
+        text = head + block + rest.split(END, 1)[1]
+        DOC.write_text(text)
+    current = BEGIN + text.split(BEGIN, 1)[1].split(END, 1)[0] + END
+    assert current == block, (
+        "docs/rig-data-format.md is out of date; regenerate with "
+        "BRAKEFIV_REGEN_DOCS=1 .venv/bin/pytest tests/test_reliability_plausibility.py -k table"
+    )
