@@ -203,6 +203,7 @@ RIG_CASES: list[RigCase] = [
         "`speed` has units `m/s`",
         "variable 'speed' has units 'm/s', expected 'km/h'",
         mutate=_units("speed", "m/s"),
+        workflow=False,
     ),
     RigCase(
         "missing-units",
@@ -229,6 +230,7 @@ RIG_CASES: list[RigCase] = [
         "`time` repeats a sample",
         "coordinate 'time' is not strictly increasing",
         mutate=_time(_repeat_sample),
+        workflow=False,
     ),
     RigCase(
         "time-not-uniform",
@@ -385,6 +387,8 @@ class CampaignCase:
     error: str
     make: Callable[[Path], None]
     has_condition: bool = True
+    workflow: bool = True
+    """Also built through the workflow matrix (else ``check_campaign`` in process only)."""
 
 
 CAMPAIGN_CASES: list[CampaignCase] = [
@@ -403,6 +407,7 @@ CAMPAIGN_CASES: list[CampaignCase] = [
         "CampaignError",
         _empty_dir,
         has_condition=False,
+        workflow=False,
     ),
     CampaignCase(
         "friction-radius",
@@ -417,6 +422,7 @@ CAMPAIGN_CASES: list[CampaignCase] = [
         "has duplicate run numbers [2]",
         "CampaignError",
         _duplicate,
+        workflow=False,
     ),
     CampaignCase(
         "symlink-escape",
@@ -860,7 +866,6 @@ PLAUSIBILITY_CASES: list[PlausibilityCase] = [
         "variable 'acc_tangential': expected a live signal, found all samples 0",
         "crash",
         "accepted by rig_index and preprocessing; ZeroDivisionError downstream",
-        workflow=True,
     ),
     PlausibilityCase(
         "constant-microphone",
@@ -918,7 +923,6 @@ PLAUSIBILITY_CASES: list[PlausibilityCase] = [
         "hold the same samples (expected one file per run, found a copy; remove one)",
         "silent",
         "accepted; the run counted twice",
-        workflow=True,
     ),
     PlausibilityCase(
         "drag-labelled-stop",

@@ -58,6 +58,7 @@ END = "<!-- END GENERATED: bad-input matrix -->"
 COND = f"T{TEMP:g}/{MODE}_v{SPEED:g}"
 WORKFLOW_RIG_CASES = [c for c in RIG_CASES if c.workflow]
 WORKFLOW_PLAUSIBILITY_CASES = [c for c in PLAUSIBILITY_CASES if c.workflow]
+WORKFLOW_CAMPAIGN_CASES = [c for c in CAMPAIGN_CASES if c.workflow]
 GOOD_RUNS = (5, 7)
 """``run`` attributes of the valid campaign: outputs are numbered run1, run2 regardless."""
 
@@ -125,7 +126,7 @@ def matrix(tmp_path_factory: pytest.TempPathFactory) -> Matrix:
         write_valid_runs(data / name)
         case.write(data / name / "run3.nc")
         campaigns[name] = {"source": "files", "path": str(data / name)}
-    for ccase in CAMPAIGN_CASES:
+    for ccase in WORKFLOW_CAMPAIGN_CASES:
         name = campaign_name("campaign", ccase.name)
         ccase.make(data / name)
         campaigns[name] = {"source": "files", "path": str(data / name)}
@@ -151,7 +152,13 @@ def matrix(tmp_path_factory: pytest.TempPathFactory) -> Matrix:
     hashes = _hashes(wd, "good")
     no_condition = {campaign_name("campaign", c.name) for c in CAMPAIGN_CASES if not c.has_condition}
     no_condition |= {campaign_name("plausibility", c.name) for c in PLAUSIBILITY_CASES if c.error}
-    accepted = {campaign_name("plausibility", c.name): c.condition for c in PLAUSIBILITY_CASES if not c.error}
+    # accepted campaigns: the condition is built (an accepted check: its index only)
+    accepted = {
+        campaign_name("plausibility", c.name): c.condition
+        for c in PLAUSIBILITY_CASES
+        if not c.error and not c.accept
+    }
+    no_condition |= {campaign_name("plausibility", c.name) for c in PLAUSIBILITY_CASES if c.accept}
     # the good campaign was built while every broken one was in the config: one bad entry
     # (a symlink loop, a dangling link, braces in a name) stops only its own campaign
     targets = []
@@ -223,7 +230,7 @@ def test_rig_defect_fails_its_campaign_build_with_named_error(matrix: Matrix, ca
 
 
 @pytest.mark.workflow
-@pytest.mark.parametrize("case", CAMPAIGN_CASES, ids=lambda c: c.name)
+@pytest.mark.parametrize("case", WORKFLOW_CAMPAIGN_CASES, ids=lambda c: c.name)
 def test_campaign_defect_fails_its_build_with_named_error(matrix: Matrix, case) -> None:
     name = campaign_name("campaign", case.name)
     log = _log(matrix, name)
@@ -275,6 +282,12 @@ def test_implausible_campaign_fails_its_rig_index_alone(matrix: Matrix, case) ->
         if case.check:
             assert f"implausible [{case.check}]" in log
         assert _outputs(matrix.wd, name) == []
+    elif case.accept:  # an accepted check: the index carries the warning for the report
+        index = json_load(matrix.wd / _index(name))
+        accepted = index["plausibility"]["accepted"]
+        assert [w["check"] for w in accepted] == [case.check] * 2, accepted
+        assert all(w["accepted_because"] == case.accept[case.check] for w in accepted)
+        assert f"accepted implausible data [{case.check}]" in log
     else:  # valid data: the index and the condition are built
         index = json_load(matrix.wd / _index(name))
         assert len(index["conditions"]) == 1
@@ -283,8 +296,7 @@ def test_implausible_campaign_fails_its_rig_index_alone(matrix: Matrix, case) ->
         with xr.open_dataset(cond) as ds:
             assert f"T{ds.attrs['ambient_temperature']:g}/" in case.condition
             assert ds.sizes["run"] == len(index["conditions"][0]["runs"])
-        accepted = [w["check"] for w in index["plausibility"]["accepted"]]
-        assert accepted == ([case.check] * 2 if case.accept else []), accepted
+        assert index["plausibility"]["accepted"] == []
     assert _tmp_files(matrix.wd / "results" / name) == []
 
 
@@ -599,8 +611,8 @@ def generated_block(tmp: Path) -> str:
     lines += [
         "### Campaign defects",
         "",
-        "Input: a files campaign directory. Checked with `check_campaign` and by building the "
-        "campaign's `rig/index.json` (no output, no `.*.tmp*`).",
+        "Input: a files campaign directory. Checked with `check_campaign` and, where *build* is "
+        "listed, by building the campaign's `rig/index.json` (no output, no `.*.tmp*`).",
         "",
     ]
     rows = []
@@ -614,13 +626,14 @@ def generated_block(tmp: Path) -> str:
                 (
                     f"`{ccase.name}`",
                     ccase.description,
+                    "check_campaign, build" if ccase.workflow else "check_campaign",
                     type(exc).__name__,
                     normalise(str(exc), {str(root): "<campaign>", **roots}),
                 )
             )
         else:
             raise AssertionError(f"{ccase.name}: no error")
-    lines += _table(("case", "defect", "error", "message"), rows)
+    lines += _table(("case", "defect", "checked by", "error", "message"), rows)
 
     lines += [
         "### Valid format, unusable content",
