@@ -10,7 +10,6 @@ from __future__ import annotations
 from typing import Literal
 
 import numpy as np
-import scipy.signal
 from numpy.typing import ArrayLike, NDArray
 
 FloatArray = NDArray[np.float64]
@@ -232,6 +231,8 @@ def welch_psd(
     if a.size < nperseg:
         raise ValueError(f"signal of {a.size} samples is shorter than one Welch segment ({nperseg})")
     noverlap = int(round(overlap * nperseg))
+    import scipy.signal  # imported on use: the rig_index job needs no spectra
+
     f, p = scipy.signal.welch(
         a, fs=fs, window=window, nperseg=nperseg, noverlap=noverlap, detrend="constant", scaling="density"
     )
@@ -257,6 +258,8 @@ def stft_power_db(
     if a.size < nperseg:
         raise ValueError(f"signal of {a.size} samples is shorter than one STFT segment ({nperseg})")
     noverlap = max(nperseg - int(hop), 0)
+    import scipy.signal
+
     f, t, s = scipy.signal.spectrogram(
         a,
         fs=fs,
