@@ -134,8 +134,10 @@ def test_paired_gain_flags_only_real_improvement():
     assert g["significant"]
     g0 = paired_gain(b, b * np.array([1.02, 0.97, 1.01, 0.99, 1.03, 0.98]), "m", 500, 1, "k", 0.03)
     assert not g0["significant"]
+    empty = paired_gain([], [], "m", 10, 1, "k", 0.0)  # nothing held out: no gain, no crash
+    assert empty["heldout_runs"] == 0 and not empty["significant"]
     with pytest.raises(ValueError):
-        paired_gain([], [], "m", 10, 1, "k", 0.0)
+        paired_gain([1.0], [1.0, 2.0], "m", 10, 1, "k", 0.0)
 
 
 def test_missing_variable_is_named(tmp_path):
