@@ -26,6 +26,7 @@ from dataclasses import dataclass
 from pathlib import Path
 
 import pytest
+import xarray as xr
 import yaml
 from conftest import REPO, TEST_CONFIG, run_snakemake
 from reliability_cases import (
@@ -34,6 +35,7 @@ from reliability_cases import (
     CODE,
     CSV_CASES,
     MODE,
+    PLAUSIBILITY_CASES,
     RIG_CASES,
     SPEED,
     TEMP,
@@ -45,6 +47,7 @@ from reliability_cases import (
 
 from brakefiv.errors import BrakefivError, CampaignError, RigFormatError
 from brakefiv.preprocess.condition import aggregate_runs
+from brakefiv.preprocess.plausibility import Limits, accept_campaign
 from brakefiv.preprocess.run import preprocess_run
 from brakefiv.preprocess.settings import Settings
 from brakefiv.rig import format as rf
@@ -54,6 +57,8 @@ BEGIN = "<!-- BEGIN GENERATED: bad-input matrix (tests/test_reliability_inputs.p
 END = "<!-- END GENERATED: bad-input matrix -->"
 COND = f"T{TEMP:g}/{MODE}_v{SPEED:g}"
 WORKFLOW_RIG_CASES = [c for c in RIG_CASES if c.workflow]
+WORKFLOW_PLAUSIBILITY_CASES = [c for c in PLAUSIBILITY_CASES if c.workflow]
+WORKFLOW_CAMPAIGN_CASES = [c for c in CAMPAIGN_CASES if c.workflow]
 GOOD_RUNS = (5, 7)
 """``run`` attributes of the valid campaign: outputs are numbered run1, run2 regardless."""
 
@@ -121,7 +126,7 @@ def matrix(tmp_path_factory: pytest.TempPathFactory) -> Matrix:
         write_valid_runs(data / name)
         case.write(data / name / "run3.nc")
         campaigns[name] = {"source": "files", "path": str(data / name)}
-    for ccase in CAMPAIGN_CASES:
+    for ccase in WORKFLOW_CAMPAIGN_CASES:
         name = campaign_name("campaign", ccase.name)
         ccase.make(data / name)
         campaigns[name] = {"source": "files", "path": str(data / name)}
@@ -130,6 +135,14 @@ def matrix(tmp_path_factory: pytest.TempPathFactory) -> Matrix:
         write_valid_runs(data / name)
         rf.write_rig(acase.run3(), data / name / "run3.nc")
         campaigns[name] = {"source": "files", "path": str(data / name)}
+        if acase.accept:
+            campaigns[name]["accept"] = dict(acase.accept)
+    for pcase in WORKFLOW_PLAUSIBILITY_CASES:
+        name = campaign_name("plausibility", pcase.name)
+        pcase.make(data / name)
+        campaigns[name] = {"source": "files", "path": str(data / name)}
+        if pcase.accept:
+            campaigns[name]["accept"] = dict(pcase.accept)
     cfg = yaml.safe_load(TEST_CONFIG.read_text())
     cfg["campaigns"].update(campaigns)
     config = top / "matrix.yaml"
@@ -138,12 +151,24 @@ def matrix(tmp_path_factory: pytest.TempPathFactory) -> Matrix:
     good = run_snakemake(wd, _index("good"), _pre_cond("good"), config=config, check=False)
     hashes = _hashes(wd, "good")
     no_condition = {campaign_name("campaign", c.name) for c in CAMPAIGN_CASES if not c.has_condition}
+    no_condition |= {campaign_name("plausibility", c.name) for c in PLAUSIBILITY_CASES if c.error}
+    # accepted campaigns: the condition is built (an accepted check: its index only)
+    accepted = {
+        campaign_name("plausibility", c.name): c.condition
+        for c in PLAUSIBILITY_CASES
+        if not c.error and not c.accept
+    }
+    no_condition |= {campaign_name("plausibility", c.name) for c in PLAUSIBILITY_CASES if c.accept}
+    # the good campaign was built while every broken one was in the config: one bad entry
+    # (a symlink loop, a dangling link, braces in a name) stops only its own campaign
     targets = []
     for name in campaigns:
         if name == "good":
             continue
         targets.append(_index(name))
-        if name not in no_condition:
+        if name in accepted:
+            targets.append(f"results/{name}/preprocessed/{accepted[name]}.nc")
+        elif name not in no_condition:
             targets.append(_pre_cond(name))
     bad = run_snakemake(wd, "--keep-going", *targets, config=config, check=False)
     return Matrix(
@@ -205,7 +230,7 @@ def test_rig_defect_fails_its_campaign_build_with_named_error(matrix: Matrix, ca
 
 
 @pytest.mark.workflow
-@pytest.mark.parametrize("case", CAMPAIGN_CASES, ids=lambda c: c.name)
+@pytest.mark.parametrize("case", WORKFLOW_CAMPAIGN_CASES, ids=lambda c: c.name)
 def test_campaign_defect_fails_its_build_with_named_error(matrix: Matrix, case) -> None:
     name = campaign_name("campaign", case.name)
     log = _log(matrix, name)
@@ -244,6 +269,77 @@ def test_unusable_content_fails_its_preprocessing_job_with_named_error(matrix: M
 def test_nothing_in_the_matrix_executed_code_from_the_inputs(matrix: Matrix) -> None:
     for root in (matrix.wd, matrix.data, REPO):
         assert not list(root.rglob("PWNED")), f"code from an input was executed (PWNED under {root})"
+
+
+@pytest.mark.workflow
+@pytest.mark.parametrize("case", WORKFLOW_PLAUSIBILITY_CASES, ids=lambda c: c.name)
+def test_implausible_campaign_fails_its_rig_index_alone(matrix: Matrix, case) -> None:
+    name = campaign_name("plausibility", case.name)
+    log = _log(matrix, name)
+    if case.error:
+        assert f"brakefiv.errors.{case.error}: " in log, log[-3000:]
+        assert case.fragment in log, log[-3000:]
+        if case.check:
+            assert f"implausible [{case.check}]" in log
+        assert _outputs(matrix.wd, name) == []
+    elif case.accept:  # an accepted check: the index carries the warning for the report
+        index = json_load(matrix.wd / _index(name))
+        accepted = index["plausibility"]["accepted"]
+        assert [w["check"] for w in accepted] == [case.check] * 2, accepted
+        assert all(w["accepted_because"] == case.accept[case.check] for w in accepted)
+        assert f"accepted implausible data [{case.check}]" in log
+    else:  # valid data: the index and the condition are built
+        index = json_load(matrix.wd / _index(name))
+        assert len(index["conditions"]) == 1
+        cond = matrix.wd / "results" / name / "preprocessed" / f"{case.condition}.nc"
+        assert cond.exists(), matrix.bad_output[-3000:]
+        with xr.open_dataset(cond) as ds:
+            assert f"T{ds.attrs['ambient_temperature']:g}/" in case.condition
+            assert ds.sizes["run"] == len(index["conditions"][0]["runs"])
+        assert index["plausibility"]["accepted"] == []
+    assert _tmp_files(matrix.wd / "results" / name) == []
+
+
+def _acceptance(root: Path, accept: dict[str, str] | None = None) -> dict:
+    cfg = yaml.safe_load(TEST_CONFIG.read_text())["preprocess"]
+    return accept_campaign(
+        root,
+        Settings.from_config(cfg),
+        Limits.from_config(cfg["plausibility"]),
+        accept,
+        cfg["temperature_tolerance"],
+    )
+
+
+@pytest.mark.parametrize("case", PLAUSIBILITY_CASES, ids=lambda c: c.name)
+def test_plausibility_case_named_by_rig_index(tmp_path: Path, case) -> None:
+    """Every case of issue 20 at the rig_index stage, in process: a named error with the
+    catalogue code, the file, the variable, the expected value and the value found."""
+    root = tmp_path / "camp"
+    case.make(root)
+    if not case.error:
+        index = _acceptance(root, case.accept)
+        assert len(index["conditions"]) == 1
+        cond = index["conditions"][0]
+        assert cond["ambient_temperature"] == (293.0 if case.accept else TEMP)
+        rates = {r["sample_rate"] for r in cond["runs"]}
+        assert len(rates) == 1 and rates.pop() in (2000.0, 20000.0)
+        accepted = index["plausibility"]["accepted"]
+        if case.accept:
+            assert {w["check"] for w in accepted} == set(case.accept)
+            assert all(w["accepted_because"] == case.accept[w["check"]] and w["file"] for w in accepted)
+        else:
+            assert accepted == []
+        return
+    with pytest.raises(BrakefivError) as err:
+        _acceptance(root, case.accept)
+    msg = str(err.value)
+    assert type(err.value).__name__ == case.error, msg
+    assert case.fragment in msg, msg
+    if case.check:
+        assert err.value.check == case.check and f"implausible [{case.check}]: " in msg
+    if case.error == "ImplausibleDataError":
+        assert msg.startswith(str(root)) and ": expected " in msg and ", found " in msg
 
 
 # ---------------------------------------------------------------- direct (library) checks
@@ -515,8 +611,8 @@ def generated_block(tmp: Path) -> str:
     lines += [
         "### Campaign defects",
         "",
-        "Input: a files campaign directory. Checked with `check_campaign` and by building the "
-        "campaign's `rig/index.json` (no output, no `.*.tmp*`).",
+        "Input: a files campaign directory. Checked with `check_campaign` and, where *build* is "
+        "listed, by building the campaign's `rig/index.json` (no output, no `.*.tmp*`).",
         "",
     ]
     rows = []
@@ -530,13 +626,14 @@ def generated_block(tmp: Path) -> str:
                 (
                     f"`{ccase.name}`",
                     ccase.description,
+                    "check_campaign, build" if ccase.workflow else "check_campaign",
                     type(exc).__name__,
                     normalise(str(exc), {str(root): "<campaign>", **roots}),
                 )
             )
         else:
             raise AssertionError(f"{ccase.name}: no error")
-    lines += _table(("case", "defect", "error", "message"), rows)
+    lines += _table(("case", "defect", "checked by", "error", "message"), rows)
 
     lines += [
         "### Valid format, unusable content",
@@ -568,6 +665,53 @@ def generated_block(tmp: Path) -> str:
         else:
             raise AssertionError(f"{acase.name}: no error")
     lines += _table(("case", "content", "failing job", "error", "message"), rows)
+
+    lines += [
+        "### Physical plausibility, conditions and directory entries (issue 20): before and after",
+        "",
+        "Input: a files campaign directory (usually two valid runs and a third one with the defect). "
+        "*After*: `accept_campaign` of the `rig_index` job with the settings of `tests/config/test.yaml` "
+        "(every case in process; the ones marked *build* also through snakemake, beside the other "
+        "campaigns of the matrix). *Before*: the code of the base commit bf680a1 "
+        "(`tests/reliability_before.py` runs the same stages in process; the effect further "
+        "downstream of an input that went through is the one measured in issue 20). "
+        "`silent` = turned into a number without a word, `named` = a named error of the right "
+        "cause, `named (wrong cause)`, `crash` = a traceback of an unnamed exception; valid data "
+        "must be `accepted`. The catalogue of checks is in `docs/rig-data-format.md`.",
+        "",
+    ]
+    rows = []
+    limits_cfg = yaml.safe_load(TEST_CONFIG.read_text())["preprocess"]
+    limits = Limits.from_config(limits_cfg["plausibility"])
+    for pcase in PLAUSIBILITY_CASES:
+        root = tmp / "plausibility" / pcase.name
+        pcase.make(root)
+        try:
+            index = accept_campaign(root, settings, limits, pcase.accept, limits_cfg["temperature_tolerance"])
+        except BrakefivError as exc:
+            after, cls = "named", type(exc).__name__
+            msg = normalise(str(exc), {str(root): "<campaign>"})
+        else:
+            after, cls = "accepted", "-"
+            conds = ", ".join(
+                f"T{c['ambient_temperature']:g} {c['test_mode']} {c['nominal_speed']:g} km/h "
+                f"({len(c['runs'])} runs, {c['runs'][0]['sample_rate']:g} Hz)"
+                for c in index["conditions"]
+            )
+            warned = sorted({w["check"] for w in index["plausibility"]["accepted"]})
+            msg = f"{conds}" + (f"; warnings in index.json: {', '.join(warned)}" if warned else "")
+        assert (after == "named") == bool(pcase.error), pcase.name
+        rows.append(
+            (
+                f"`{pcase.name}`",
+                pcase.description + (f" (accepts `{', '.join(pcase.accept)}`)" if pcase.accept else ""),
+                f"{pcase.before}: {pcase.before_detail}",
+                after + (", build" if pcase.workflow else ""),
+                cls + (f" `{pcase.check}`" if pcase.check and pcase.error else ""),
+                msg.replace("|", "\\|"),
+            )
+        )
+    lines += _table(("case", "input", "before (bf680a1)", "after", "error [check]", "message"), rows)
 
     lines += [
         "### CSV defects of `python -m brakefiv identify`",

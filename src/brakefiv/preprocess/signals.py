@@ -10,10 +10,29 @@ from __future__ import annotations
 from typing import Literal
 
 import numpy as np
-import scipy.signal
 from numpy.typing import ArrayLike, NDArray
 
 FloatArray = NDArray[np.float64]
+
+__all__ = [
+    "bin_centres",
+    "bin_edges",
+    "bin_index",
+    "binned_mean",
+    "binned_rms",
+    "brake_onset_index",
+    "disc_angular_speed",
+    "friction_coefficient",
+    "masked_window_means",
+    "n_windows",
+    "sliding_speed",
+    "stft_power_db",
+    "welch_psd",
+    "width_edges",
+    "window_all",
+    "window_means",
+    "window_rms",
+]
 
 
 # ---------------------------------------------------------------- physics
@@ -212,6 +231,8 @@ def welch_psd(
     if a.size < nperseg:
         raise ValueError(f"signal of {a.size} samples is shorter than one Welch segment ({nperseg})")
     noverlap = int(round(overlap * nperseg))
+    import scipy.signal  # imported on use: the rig_index job needs no spectra
+
     f, p = scipy.signal.welch(
         a, fs=fs, window=window, nperseg=nperseg, noverlap=noverlap, detrend="constant", scaling="density"
     )
@@ -237,6 +258,8 @@ def stft_power_db(
     if a.size < nperseg:
         raise ValueError(f"signal of {a.size} samples is shorter than one STFT segment ({nperseg})")
     noverlap = max(nperseg - int(hop), 0)
+    import scipy.signal
+
     f, t, s = scipy.signal.spectrogram(
         a,
         fs=fs,
