@@ -5,8 +5,11 @@ Used by the thin adapters in ``workflow/scripts``::
     with job_log(snakemake.log[0]):
         main()
 
-Exceptions are written with their traceback to the log and re-raised, so the
-job fails with the named error and Snakemake removes its outputs.
+A named error of brakefiv (:class:`brakefiv.errors.BrakefivError`: bad input, bad
+config) is written as one line, ``error: <ClassName>: <message>``, to the log and to
+stderr, and the job exits with status 1: the user sees what is wrong with which file,
+not a traceback. Any other exception is a bug: it is written with its traceback and
+re-raised. Either way the job fails and Snakemake removes its outputs.
 """
 
 from __future__ import annotations
@@ -17,6 +20,8 @@ import os
 import sys
 import warnings
 from collections.abc import Iterator
+
+from brakefiv.errors import BrakefivError
 
 
 @contextlib.contextmanager
@@ -34,6 +39,9 @@ def job_log(path: str | os.PathLike[str] | None) -> Iterator[logging.Logger]:
     log = logging.getLogger("brakefiv")
     try:
         yield log
+    except BrakefivError as exc:
+        log.error("error: %s: %s", type(exc).__name__, exc)
+        raise SystemExit(1) from None
     except BaseException:
         log.exception("job failed")
         raise
