@@ -34,9 +34,9 @@ from scipy.optimize import curve_fit
 REPO = Path(__file__).resolve().parents[1]
 sys.path.insert(0, str(REPO / "src"))
 
+from brakefiv.laws import stribeck  # noqa: E402
 from brakefiv.rig import kernel  # noqa: E402
 from brakefiv.rig.format import write_rig  # noqa: E402
-from brakefiv.rig.kernel import stribeck  # noqa: E402
 from brakefiv.rig.virtual import run_settings, simulate_run  # noqa: E402
 
 
@@ -72,7 +72,7 @@ def fit_measures(points: list[tuple[float, float]]) -> tuple[float, float]:
     v, y = np.array(points).T
 
     def f(v, mk, ms, a, b):
-        return stribeck(v, ms, mk, a, b)
+        return stribeck(v, mk, ms, a, b)
 
     popt, _ = curve_fit(f, v, y, p0=[0.4, 0.85, 1.5, 5.0], bounds=([0.3, 0.5, 0.1, 0.1], [0.5, 2.0, 10, 30]))
     fit = f(v, *popt)

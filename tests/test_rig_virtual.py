@@ -13,9 +13,9 @@ import yaml
 from scipy.optimize import curve_fit
 
 from brakefiv.errors import ConfigError
+from brakefiv.laws import stribeck
 from brakefiv.rig import format as rf
 from brakefiv.rig import kernel
-from brakefiv.rig.kernel import stribeck
 from brakefiv.rig.virtual import run_settings, simulate_run
 
 REPO = Path(__file__).resolve().parents[1]
@@ -90,7 +90,7 @@ def test_mu_recovers_ground_truth(stops) -> None:
         edges = np.linspace(0.3, 5.4, 18)
         for lo, hi in zip(edges[:-1], edges[1:], strict=True):
             m = (vr >= lo) & (vr < hi)
-            expected = g * stribeck(vr[m], p["mu_s"], p["mu_k"], p["alpha"], p["beta"]).mean()
+            expected = g * stribeck(vr[m], p["mu_k"], p["mu_s"], p["alpha"], p["beta"]).mean()
             assert mu[m].mean() == pytest.approx(expected, rel=0.08), (lo, hi)
 
 
@@ -165,7 +165,7 @@ def _fit_stats(c: dict, temp: float, runs: int) -> tuple[float, float]:
     v, y = np.array(v_pts), np.array(mu_pts)
 
     def f(v, mk, ms, a, b):
-        return stribeck(v, ms, mk, a, b)
+        return stribeck(v, mk, ms, a, b)
 
     popt, _ = curve_fit(f, v, y, p0=[0.4, 0.85, 1.5, 5.0], bounds=([0.3, 0.5, 0.1, 0.1], [0.5, 2.0, 10, 30]))
     fit = f(v, *popt)

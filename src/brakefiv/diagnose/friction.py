@@ -31,6 +31,7 @@ from scipy.optimize import least_squares
 from scipy.signal import lfilter
 
 from brakefiv.diagnose.series import Condition
+from brakefiv.laws import stribeck  # Wang et al. (2026) eq. (1), (v, mu_k, mu_s, alpha, beta)
 
 FRICTION_CAUSES = ("viscous_friction", "thermal_fade", "friction_memory")
 
@@ -46,12 +47,6 @@ PARAMETERS: dict[str, tuple[float, float, bool, str]] = {
     "gamma": (-0.1, 0.1, False, "K-1"),
     "tau": (1e-3, 30.0, True, "s"),
 }
-
-
-def stribeck(v: np.ndarray, mu_k: float, mu_s: float, alpha: float, beta: float) -> np.ndarray:
-    """Stribeck law of Wang et al. (2026) eq. (1); v [m s-1] sliding speed, returns mu [1]."""
-    v = np.asarray(v, dtype=float)
-    return (mu_k + (mu_s - mu_k) * np.exp(-alpha * np.abs(v))) * np.tanh(beta * v)
 
 
 def energy_state(power: np.ndarray, dt: float, tau_thermal: float) -> np.ndarray:

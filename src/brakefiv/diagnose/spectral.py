@@ -32,6 +32,7 @@ from scipy.ndimage import median_filter
 
 from brakefiv.diagnose.heldout import paired_gain
 from brakefiv.diagnose.series import Condition
+from brakefiv.units import angular_speed
 
 
 def _paired(baseline, extended, metric: str, cfg: Mapping, key: str, **kw) -> dict:
@@ -206,7 +207,7 @@ def order_amplitudes(
         m0 = valid & c.mask[i]
         if m0.sum() < 10:
             continue
-        omega = np.where(valid, spd[i], 0.0) / 3.6 / rw
+        omega = angular_speed(np.where(valid, spd[i], 0.0), rw)
         theta = np.cumsum(omega) * c.dt
         for j, n in enumerate(orders):
             att = np.sinc(n * omega / (2 * np.pi) * window)
@@ -336,7 +337,7 @@ def runout_model_gain(
             if not held.any():
                 continue
             model = rig_model(dict(model_cfg["rig"]), dict(c.ds.attrs), c.name)
-            f_rot = c.nominal_speed / 3.6 / float(c.ds.attrs["wheel_radius"]) / (2 * np.pi)
+            f_rot = angular_speed(c.nominal_speed, float(c.ds.attrs["wheel_radius"])) / (2 * np.pi)
             sim = cfg["runout_simulation"]
             duration = sim["discard"] + max(sim["min_duration"], sim["periods"] / (n * f_rot))
             r = runout_response(

@@ -25,6 +25,7 @@ import numpy as np
 import xarray as xr
 
 from brakefiv.figures.style import plt, save_figure, temperature_colour
+from brakefiv.units import kmh_to_ms, ms_to_kmh
 
 
 def load_conditions(paths: Sequence[str | os.PathLike[str]]) -> list[xr.Dataset]:
@@ -194,7 +195,9 @@ def figure6(conds: Sequence[xr.Dataset], settings: Mapping[str, Any]) -> Any:
     ax.set_ylabel("friction coefficient μ = T/(pads·R·F) [-]")
     ax.set_xlim(left=0.0)
     ratio = float(conds[0].attrs["wheel_radius"]) / float(conds[0].attrs["friction_radius"])
-    sec = ax.secondary_xaxis("top", functions=(lambda v: v * 3.6 * ratio, lambda s: s / 3.6 / ratio))
+    sec = ax.secondary_xaxis(
+        "top", functions=(lambda v: ms_to_kmh(v) * ratio, lambda s: kmh_to_ms(s) / ratio)
+    )
     sec.set_xlabel("speed [km/h]")
     ax.legend(title="mean ± 1 s.d.; dots: single runs")
     fig.tight_layout()

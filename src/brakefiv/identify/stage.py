@@ -26,7 +26,7 @@ import xarray as xr
 
 from brakefiv.errors import ConfigError, InputDataError
 from brakefiv.identify.ga import GAConfig, run_ga
-from brakefiv.identify.models import MODELS, FrictionModel, with_bounds
+from brakefiv.identify.models import MODELS, PAPER_MODELS, FrictionModel, with_bounds
 from brakefiv.identify.settings import IdentifySettings
 from brakefiv.identify.stats import describe, fit_measures
 from brakefiv.seeds import rng as make_rng
@@ -210,7 +210,7 @@ def de_job(cond: str, cfg: StageConfig, campaign: str, temp: str) -> dict[str, A
 def compare_job(cond: str, cfg: StageConfig, campaign: str, temp: str) -> dict[str, Any]:
     """Held-out comparison of all registered models (simplest first) on the stops."""
     d = load_mu_v(cond, cfg.velocity)
-    models = sorted((cfg.model_obj(n) for n in MODELS), key=lambda m: m.k)
+    models = sorted((cfg.model_obj(n) for n in PAPER_MODELS), key=lambda m: m.k)
     rng = _rng(cfg, campaign, temp, "compare")
     from brakefiv.identify.compare import heldout_compare
 

@@ -17,6 +17,7 @@ import pandas as pd
 
 from brakefiv.errors import InputDataError
 from brakefiv.identify.models import stribeck
+from brakefiv.units import KMH_PER_MS
 
 PARAMS = ("mu_s", "mu_k", "alpha", "beta")
 MEASURES = ("e_pct", "e_sum_pct", "r2_pct")
@@ -168,11 +169,11 @@ def to_markdown(
 def velocity_readings(friction_radius: float, wheel_radius: float) -> dict[str, float]:
     """Factors ``v = factor * V`` from vehicle speed ``V`` [km/h] to each reading of eq. (1)'s v."""
     return {
-        "sliding speed at friction radius [m/s]": friction_radius / (3.6 * wheel_radius),
-        "vehicle speed [m/s]": 1.0 / 3.6,
+        "sliding speed at friction radius [m/s]": friction_radius / (KMH_PER_MS * wheel_radius),
+        "vehicle speed [m/s]": 1.0 / KMH_PER_MS,
         "vehicle speed [km/h]": 1.0,
-        "disc angular speed [rad/s]": 1.0 / (3.6 * wheel_radius),
-        "disc speed [rpm]": 60.0 / (2.0 * math.pi * 3.6 * wheel_radius),
+        "disc angular speed [rad/s]": 1.0 / (KMH_PER_MS * wheel_radius),
+        "disc speed [rpm]": 60.0 / (2.0 * math.pi * KMH_PER_MS * wheel_radius),
     }
 
 

@@ -13,6 +13,9 @@ import numpy as np
 import scipy.signal
 from numpy.typing import ArrayLike, NDArray
 
+from brakefiv.units import angular_speed
+from brakefiv.units import sliding_speed as _sliding_speed
+
 FloatArray = NDArray[np.float64]
 
 
@@ -39,13 +42,12 @@ def sliding_speed(speed_kmh: ArrayLike, friction_radius: float, wheel_radius: fl
     wheel radius ``r_w``), so the disc angular speed is ``speed/3.6/r_w`` [rad s-1] and
     the pad sees ``omega * R``. This is the velocity of the Stribeck law, eq. (1).
     """
-    v = np.asarray(speed_kmh, dtype=np.float64)
-    return v / 3.6 * float(friction_radius) / float(wheel_radius)
+    return _sliding_speed(speed_kmh, friction_radius, wheel_radius)
 
 
 def disc_angular_speed(speed_kmh: ArrayLike, wheel_radius: float) -> FloatArray:
     """Disc angular speed ``omega = speed/3.6 / r_w`` [rad s-1]."""
-    return np.asarray(speed_kmh, dtype=np.float64) / 3.6 / float(wheel_radius)
+    return angular_speed(np.asarray(speed_kmh, dtype=np.float64), float(wheel_radius))
 
 
 # ---------------------------------------------------------------- windows

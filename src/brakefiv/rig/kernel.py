@@ -37,6 +37,8 @@ import math
 
 import numpy as np
 
+from brakefiv.laws import stribeck, stribeck_jit  # noqa: F401 - stribeck re-exported for tests
+
 # indices of the scalar parameter vector ``p``
 P_NAMES = (
     "dt",  # internal time step [s]
@@ -73,16 +75,6 @@ P_NAMES = (
 P = {name: i for i, name in enumerate(P_NAMES)}
 N_OUT = 7
 OUT_NAMES = ("acc_t", "acc_n", "normal_force", "torque", "acc_disc", "omega", "disc_temperature")
-
-
-def stribeck(
-    v: np.ndarray | float, mu_s: float, mu_k: float, alpha: float, beta: float
-) -> np.ndarray | float:
-    """Wang et al. (2026) eq. (1): ``(mu_k + (mu_s - mu_k) exp(-alpha |v|)) tanh(beta v)``.
-
-    ``v`` is the sliding speed at the friction radius [m s-1]; ``alpha``, ``beta`` in [s m-1].
-    """
-    return (mu_k + (mu_s - mu_k) * np.exp(-alpha * np.abs(v))) * np.tanh(beta * v)
 
 
 def _integrate(
@@ -140,7 +132,7 @@ def _integrate(
     T_d = T_amb
     # start at static equilibrium under the initial friction force
     v0 = omega * R
-    mu0 = g * (1.0 + drift[0]) * (mu_k + (mu_s - mu_k) * math.exp(-alpha * abs(v0))) * math.tanh(beta * v0)
+    mu0 = g * (1.0 + drift[0]) * stribeck_jit(v0, mu_k, mu_s, alpha, beta)
     mu0 += c_v * v0
     x = np.full(2, F_b * mu0 / k_t)
     xd = np.zeros(2)
@@ -177,7 +169,7 @@ def _integrate(
                     n_i = 0.0
                 vr = omega * R - xd[i]
                 e = mu_track[i, i0] * (1.0 - fr) + mu_track[i, i1] * fr
-                mu_st = (mu_k + (mu_s - mu_k) * math.exp(-alpha * abs(vr))) * math.tanh(beta * vr)
+                mu_st = stribeck_jit(vr, mu_k, mu_s, alpha, beta)
                 mu_ss = g * d_k * (1.0 + e) * mu_st + c_v * vr
                 if tau > 0.0:
                     m_state[i] += dt * (mu_ss - m_state[i]) / tau

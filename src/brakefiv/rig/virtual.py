@@ -29,6 +29,7 @@ from brakefiv.rig.effects import RigSetup, build_effects
 from brakefiv.rig.format import FORMAT, LONG_NAMES, OPTIONAL_VARIABLES, VARIABLES
 from brakefiv.rig.settings import run_normal_force, run_settings
 from brakefiv.seeds import rng as make_rng
+from brakefiv.units import angular_speed, speed_from_angular
 
 __all__ = ["TRUTH_FORMAT", "run_settings", "simulate_run"]
 
@@ -142,7 +143,7 @@ def simulate_run(
 
     if mode == "stop":
         n_max = int(math.ceil(float(test["max_duration"]) * fs))
-        omega_end = float(test["end_speed"]) / 3.6 / rw
+        omega_end = angular_speed(float(test["end_speed"]), rw)
     else:
         n_max = int(round(float(test["duration"]) * fs))
         omega_end = 0.0
@@ -161,7 +162,7 @@ def simulate_run(
         "dt": dt,
         "substeps": float(sub),
         "drag": 1.0 if mode == "drag" else 0.0,
-        "omega0": float(speed) / 3.6 / rw,
+        "omega0": angular_speed(float(speed), rw),
         "omega_end": omega_end,
         "R": R,
         "J": float(rig["inertia"]),
@@ -233,7 +234,7 @@ def simulate_run(
         "normal_force": sample(out[2], lowpass(float(nf_s["bandwidth"]))),
         "torque": sample(out[3], lowpass(float(tq_s["bandwidth"]))),
         "sound_pressure": float(mic_s["radiation"]) * sample(out[4], aa),
-        "speed": sample(out[5], None) * rw * 3.6,
+        "speed": speed_from_angular(sample(out[5], None), rw),
         "disc_temperature": sample(out[6], None),
     }
     del out

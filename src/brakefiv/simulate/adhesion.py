@@ -4,8 +4,10 @@ Friction, eqs (1), (8)-(9)::
 
     mu(v_r) = [mu_k + (mu_s - mu_k) exp(-alpha |v_r|)] tanh(beta v_r)
 
-with ``v_r`` the disc-pad sliding speed [m/s]. Adhesion, eqs (10)-(18): the
-piecewise law (13) of the creep (slip) ratio ``s`` [1]::
+with ``v_r`` the disc-pad sliding speed [m/s]; :func:`stribeck` and :func:`stribeck_slope`
+are the registry's (:mod:`brakefiv.laws`, arguments ``(v, mu_k, mu_s, alpha, beta)``).
+
+Adhesion, eqs (10)-(18): the piecewise law (13) of the creep (slip) ratio ``s`` [1]::
 
     mu_a(s) = mu_m s / s_m                    0 <= s <= s_m   (adhesion regime, OA)
     mu_a(s) = mu_m + k_mu (s - s_m)           s_m < s <= 1    (sliding regime, AB)
@@ -22,21 +24,17 @@ from __future__ import annotations
 import numpy as np
 from numpy.typing import ArrayLike
 
+from brakefiv.laws import stribeck, stribeck_slope
 
-def stribeck(v: ArrayLike, mu_s: float, mu_k: float, alpha: float, beta: float) -> np.ndarray:
-    """Friction coefficient [1] at sliding speed ``v`` [m/s] (paper A eq. 1 / eq. 8)."""
-    v = np.asarray(v, dtype=float)
-    return (mu_k + (mu_s - mu_k) * np.exp(-alpha * np.abs(v))) * np.tanh(beta * v)
-
-
-def stribeck_slope(v: ArrayLike, mu_s: float, mu_k: float, alpha: float, beta: float) -> np.ndarray:
-    """d mu / d v_r [s/m] of :func:`stribeck` (used by the linearisation)."""
-    v = np.asarray(v, dtype=float)
-    e = np.exp(-alpha * np.abs(v))
-    g = mu_k + (mu_s - mu_k) * e
-    dg = -alpha * (mu_s - mu_k) * e * np.sign(v)
-    th = np.tanh(beta * v)
-    return dg * th + g * beta * (1.0 - th * th)
+__all__ = [
+    "adhesion_coefficient",
+    "adhesion_slope",
+    "adhesion_torque",
+    "slip_ratio",
+    "static_slip",
+    "stribeck",
+    "stribeck_slope",
+]
 
 
 def adhesion_coefficient(s: ArrayLike, mu_m: float, s_m: float, k_mu: float) -> np.ndarray:

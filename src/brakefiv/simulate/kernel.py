@@ -42,6 +42,8 @@ import math
 import numba
 import numpy as np
 
+from brakefiv.laws import stribeck_jit  # paper A eq. (1), arguments (v, mu_k, mu_s, alpha, beta)
+
 # ----------------------------------------------------------------- parameter layout
 P_M = 0  # pad-calliper mass m [kg]
 P_C1 = 1  # pad tangential damping c1 [N s/m]
@@ -80,11 +82,6 @@ NSTATE = 6
 
 
 @numba.njit(cache=True)
-def _stribeck(v, mus, muk, alpha, beta):
-    return (muk + (mus - muk) * math.exp(-alpha * abs(v))) * math.tanh(beta * v)
-
-
-@numba.njit(cache=True)
 def _adh(s, mum, sm, kmu):
     a = min(abs(s), 1.0)
     if a <= sm:
@@ -116,7 +113,7 @@ def rhs(t, y, p, out):
     fb = p[P_FB]
     nf = p[P_NF]
     vr = (om0 + w1) * r - zd
-    mu = _stribeck(vr, p[P_MUS], p[P_MUK], p[P_ALPHA], p[P_BETA])
+    mu = stribeck_jit(vr, p[P_MUK], p[P_MUS], p[P_ALPHA], p[P_BETA])
     forced = p[P_RO_AMP] != 0.0
     fbt = fb
     if forced:
@@ -143,7 +140,7 @@ def rhs(t, y, p, out):
         if cached:
             mu0 = p[P_MU0]
         else:
-            mu0 = _stribeck(om0 * r, p[P_MUS], p[P_MUK], p[P_ALPHA], p[P_BETA])
+            mu0 = stribeck_jit(om0 * r, p[P_MUK], p[P_MUS], p[P_ALPHA], p[P_BETA])
         out[5] = 0.0
         if forced:
             out[3] = (-nf * r * (fbt * mu - fb * mu0) - c2) / j1
@@ -206,7 +203,7 @@ def integrate(y0, p, t_end, dt_out, rtol, atol, h_max):
         p = p.copy()
         om0 = y0[5]
         r = p[P_R]
-        p[P_MU0] = _stribeck(om0 * r, p[P_MUS], p[P_MUK], p[P_ALPHA], p[P_BETA])
+        p[P_MU0] = stribeck_jit(om0 * r, p[P_MUK], p[P_MUS], p[P_ALPHA], p[P_BETA])
         if p[P_ADH] > 0.5:
             wr = p[P_W] * p[P_R0]
             demand = p[P_NF] * p[P_FB] * r * p[P_MU0] / wr

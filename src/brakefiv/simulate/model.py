@@ -38,6 +38,7 @@ from brakefiv.errors import ConfigError, InputDataError
 from brakefiv.paperb.disc import disc_response
 from brakefiv.simulate import adhesion as adh
 from brakefiv.simulate import kernel as K
+from brakefiv.units import kmh_to_ms
 
 G = 9.81  # standard gravity [m s-2]
 
@@ -132,10 +133,10 @@ class Friction:
         return cls(**vals)
 
     def mu(self, v: Any) -> np.ndarray:
-        return adh.stribeck(v, self.mu_s, self.mu_k, self.alpha, self.beta)
+        return adh.stribeck(v, self.mu_k, self.mu_s, self.alpha, self.beta)
 
     def slope(self, v: Any) -> np.ndarray:
-        return adh.stribeck_slope(v, self.mu_s, self.mu_k, self.alpha, self.beta)
+        return adh.stribeck_slope(v, self.mu_k, self.mu_s, self.alpha, self.beta)
 
 
 @dataclass(frozen=True)
@@ -184,7 +185,7 @@ class BrakeModel:
         solved by fixed-point iteration (s0 ~ 1e-3, converges in a few steps). Rig:
         omega0 = V / wheel_radius, s0 = 0.
         """
-        v0 = speed_kmh / 3.6
+        v0 = kmh_to_ms(speed_kmh)
         om = v0 / self.rolling_radius
         if not self.adhesion:
             return om, 0.0, False

@@ -11,6 +11,7 @@ import xarray as xr
 
 from brakefiv.simulate import kernel as K
 from brakefiv.simulate.model import BrakeModel, Friction
+from brakefiv.units import angular_speed
 
 #: scale of each state used for its absolute tolerance: atol_i = atol * SCALE_i
 #: (displacements/angles in units of 1 ms of the corresponding velocity)
@@ -73,8 +74,8 @@ def run_stop(
     perturbation: float = 1e-3,
 ) -> dict[str, Any]:
     """Free deceleration from ``v_start_kmh`` until ``v_end_kmh`` (or ``t_max`` [s])."""
-    om_start = v_start_kmh / 3.6 / model.rolling_radius
-    om_end = v_end_kmh / 3.6 / model.rolling_radius
+    om_start = angular_speed(v_start_kmh, model.rolling_radius)
+    om_end = angular_speed(v_end_kmh, model.rolling_radius)
     mu0 = float(friction.mu(om_start * model.friction_radius))
     jt = model.disc_inertia + model.wheel_inertia
     torque = model.faces * model.clamp_force * model.friction_radius * mu0

@@ -14,6 +14,7 @@ from brakefiv.errors import InputDataError
 from brakefiv.io import read_json
 from brakefiv.simulate import runs, stability, sweep
 from brakefiv.simulate.model import Friction, rig_model, train_model
+from brakefiv.units import speed_from_angular
 
 
 def load_friction(path: str) -> Friction:
@@ -117,7 +118,7 @@ def simulate_stop(
         model, friction, v_start, s["end_speed"], s["max_duration"], num, cfg["constant"]["perturbation"]
     )
     t, y, f = res["t"], res["y"], res["f"]
-    speed = y[:, 5] * model.rolling_radius * 3.6
+    speed = speed_from_angular(y[:, 5], model.rolling_radius)
     centres = np.asarray(pre["speed_bin"].values, dtype=float)
     sim_rms = runs.bin_rms(speed, f[:, 1], centres)
     exp_rms = np.asarray(pre["rms_acc_tangential_mean"].values, dtype=float)
