@@ -108,6 +108,13 @@ identify:
   bounds:                     # eq. (2): L and U; search box [L, L + U]
     stribeck: {lower: [0.3, 0.5, 0.1, 0.1], span: [0.2, 1.5, 9.9, 29.9]}
     stribeck_viscous: {lower: [0.3, 0.5, 0.1, 0.1, -0.05], span: [0.2, 1.5, 9.9, 29.9, 0.15]}
+  box: paper                  # search box: paper = eq. (2) box above; data = from the data's scale
+  quality:                    # fit gates (identify/quality.py), written to params.json 'quality'
+    min_r2_pct: 90.0          # the law must explain 90 % of the variance of mu
+    bound_rtol: 1.0e-3        # within 0.1 % of the box width of a bound = on the bound
+    start_rtol: 1.0e-6        # comparison fit that moved less than this from its start
+    max_bias_rmse: 1.0        # binned mean residual > 1 RMSE: the noise cannot explain it
+    bias_bins: 20             # velocity bins of equal counts for that check
   uncertainty: {bootstrap: 100, profile_steps: 25}
   identifiability: {min_points: 3, max_relative_width: 1.0, max_correlation: 0.99}
   compare: {folds: 5, z: 2.0, ga: {population: 50, generations: 300}}

@@ -47,6 +47,19 @@ properties:
                   description: "lower bounds L: mu_k [1], mu_s [1], alpha [s/m], beta [s/m] (, sigma [s/m])"}
           span: {type: array, items: {type: number, exclusiveMinimum: 0}, minItems: 4, maxItems: 5,
                  description: "spans U in the same order and units as lower; upper bounds = L + U"}
+  box:
+    enum: [paper, data]
+    description: "search box of the stage's fits: paper = eq. (2) box of 'bounds'; data = from the data's scale (brakefiv.laws)"
+  quality:
+    type: object
+    additionalProperties: false
+    description: quality gates of the refined fit, written to params.json as quality {passed, reasons} (quality.py)
+    properties:
+      min_r2_pct: {type: number, maximum: 100, description: "smallest acceptable R2 [%]; below it the fit is marked failed"}
+      bound_rtol: {type: number, minimum: 0, exclusiveMaximum: 0.5, description: "a parameter within this fraction of its box width from a bound is on it (fit failed)"}
+      start_rtol: {type: number, minimum: 0, exclusiveMaximum: 0.5, description: "a comparison fit whose parameters all moved less than this fraction of the box width from the start failed"}
+      max_bias_rmse: {type: number, exclusiveMinimum: 0, description: "largest velocity-binned mean residual in units of the RMSE; above it a term of the law is missing (fit failed)"}
+      bias_bins: {type: integer, minimum: 2, description: "velocity bins of equal counts of that check"}
   uncertainty:
     type: object
     additionalProperties: false

@@ -27,6 +27,7 @@ import xarray as xr
 from brakefiv.errors import ConfigError, InputDataError
 from brakefiv.identify.ga import GAConfig, run_ga
 from brakefiv.identify.models import MODELS, PAPER_MODELS, FrictionModel, with_bounds
+from brakefiv.identify.quality import QualitySettings, binned_bias, gate_fit
 from brakefiv.identify.settings import IdentifySettings
 from brakefiv.identify.stats import describe, fit_measures
 from brakefiv.seeds import rng as make_rng
@@ -54,6 +55,8 @@ class StageConfig:
     folds: int = 5
     z: float = 2.0
     de: dict[str, Any] = field(default_factory=dict)
+    box: str = "paper"
+    quality: QualitySettings = field(default_factory=QualitySettings)
 
     @classmethod
     def from_dict(cls, d: dict[str, Any] | None) -> StageConfig:
@@ -85,12 +88,21 @@ class StageConfig:
             folds=int(cmp_.get("folds", 5)),
             z=float(cmp_.get("z", 2.0)),
             de=dict(d.get("de", {})),
+            box=str(d.get("box", "paper")),
+            quality=QualitySettings.from_dict(d.get("quality")),
         )
 
     def model_obj(self, name: str | None = None) -> FrictionModel:
+        """The model ``name`` (default ``model``) with the config's paper box."""
         m = MODELS[name or self.model]
         b = self.bounds.get(m.name)
         return with_bounds(m, b.get("lower"), b.get("span")) if b else m
+
+    def search_box(
+        self, model: FrictionModel, v: np.ndarray, mu: np.ndarray
+    ) -> tuple[np.ndarray, np.ndarray]:
+        """Search box of a fit: the config's eq. (2) box (``box: paper``) or the data's scale (``data``)."""
+        return model.data_bounds(v, mu) if self.box == "data" else model.bounds()
 
 
 # ------------------------------------------------------------------ data
@@ -142,7 +154,7 @@ def seed_job(cond: str, cfg: StageConfig, campaign: str, temp: str, seed_index: 
     model = cfg.model_obj()
     rng = _rng(cfg, campaign, temp, "seed", int(seed_index))
     t0 = time.perf_counter()
-    g = run_ga(model, d["v"], d["mu"], cfg.ga, rng, model.bounds())
+    g = run_ga(model, d["v"], d["mu"], cfg.ga, rng, cfg.search_box(model, d["v"], d["mu"]))
     log.info(
         "GA seed %s: SSR %.6g after %d generations in %.2f s",
         seed_index,
@@ -177,7 +189,7 @@ def run_job(cond: str, cfg: StageConfig, campaign: str, temp: str, run: int) -> 
     rng = _rng(cfg, campaign, temp, "run", int(run))
     from brakefiv.identify.api import fit
 
-    g, ref = fit(model, v, mu, cfg.ga, rng, model.bounds())
+    g, ref = fit(model, v, mu, cfg.ga, rng, cfg.search_box(model, v, mu))
     return {
         "model": model.name,
         "run": int(run),
@@ -198,7 +210,7 @@ def de_job(cond: str, cfg: StageConfig, campaign: str, temp: str) -> dict[str, A
     seed = _int_seed(_rng(cfg, campaign, temp, "de"))
     from brakefiv.identify.de import run_de
 
-    res = run_de(model, d["v"], d["mu"], model.bounds(), seed, **cfg.de)
+    res = run_de(model, d["v"], d["mu"], cfg.search_box(model, d["v"], d["mu"]), seed, **cfg.de)
     log.info("DE: SSR %.6g, %d evaluations, %.2f s", res["ssr"], res["evaluations"], res["wall_time_s"])
     res.pop("wall_time_s")
     res["model"] = model.name
@@ -258,7 +270,19 @@ def summary_job(
     settings = cfg.settings
     from brakefiv.identify.api import identify
 
-    res = identify(model, v, mu, d["runs"], settings, rng, model.bounds(), ga_start=x_best)
+    box = cfg.search_box(model, v, mu)
+    res = identify(model, v, mu, d["runs"], settings, rng, box, ga_start=x_best)
+    quality = gate_fit(
+        model.params,
+        np.array([res["refined"]["params"][p] for p in model.params]),
+        box,
+        res["refined_fit"]["r2_pct"],
+        bool(res["refined"]["success"]),
+        cfg.quality,
+        bias=binned_bias(
+            v, mu - model(np.array(list(res["refined"]["params"].values())), v), cfg.quality.bias_bins
+        ),
+    )
     seed_fit = [s["fit"] for s in seeds]
     run_fit = [r["fit"] for r in runs]
     best_run = int(np.argmin([r["fit"]["ssr"] / r["fit"]["n"] for r in runs])) if runs else 0
@@ -294,6 +318,7 @@ def summary_job(
         "profile": res.get("profile"),
         "bootstrap": res.get("bootstrap"),
         "identifiability": res["identifiability"],
+        "quality": quality,
         "differential_evolution": {
             k: de[k] for k in ("params", "ssr", "evaluations", "iterations", "success")
         },
@@ -319,6 +344,7 @@ def summary_job(
         "ga_best": model.as_dict(x_best),
         "fit": {k: res["refined_fit"][k] for k in ("e_pct", "e_sum_pct", "r2_pct", "rmse", "n")},
         "identifiable": {p: res["identifiability"][p]["identifiable"] for p in model.params},
+        "quality": {"passed": quality["passed"], "reasons": quality["reasons"]},
         "temperature": float(temp),
         "campaign": campaign,
     }

@@ -1,0 +1,272 @@
+"""Reading friction data from CSV files as users have them (``python -m brakefiv identify``).
+
+Accepted:
+
+* column names in any case, with surrounding blanks, optionally with a unit in the
+  header (``Velocity [m/s]``, ``friction_force (N)``);
+* separator ``,``, ``;`` or tab, detected from the header line (or given);
+* LF or CRLF line endings, a UTF-8 byte-order mark, blank lines;
+* an optional units row directly below the header (``m/s,N``);
+* velocity units ``m/s`` (also ``m s-1``), ``mm/s``, ``km/h``; force units ``N``,
+  ``kN``; ``mu`` dimensionless (``1``, ``-`` or empty). Values are converted to m/s
+  and N (:mod:`brakefiv.units`).
+
+Every defect is an :class:`~brakefiv.errors.InputDataError` naming the file, the line
+(1-based, as an editor shows it) and the column. A million rows parse in about a
+second: pandas' C parser reads the cells as text, numpy converts and checks them.
+"""
+
+from __future__ import annotations
+
+import csv
+import io
+import re
+from pathlib import Path
+from typing import Any
+
+import numpy as np
+import pandas as pd
+
+from brakefiv.errors import InputDataError
+from brakefiv.units import KMH_PER_MS
+
+__all__ = ["SEPARATORS", "UNITS", "read_table"]
+
+SEPARATORS = {",": "comma", ";": "semicolon", "\t": "tab"}
+KNOWN = ("velocity", "mu", "friction_force", "normal_force", "run")
+
+#: unit spelling -> (column kind, factor to the internal unit)
+UNITS: dict[str, tuple[str, float]] = {
+    "m/s": ("velocity", 1.0),
+    "m s-1": ("velocity", 1.0),
+    "m s^-1": ("velocity", 1.0),
+    "mm/s": ("velocity", 1e-3),
+    "km/h": ("velocity", 1.0 / KMH_PER_MS),
+    "kmh": ("velocity", 1.0 / KMH_PER_MS),
+    "n": ("force", 1.0),
+    "kn": ("force", 1e3),
+    "1": ("mu", 1.0),
+    "-": ("mu", 1.0),
+    "": ("mu", 1.0),
+}
+_KIND = {"velocity": "velocity", "mu": "mu", "friction_force": "force", "normal_force": "force"}
+_HEADER_UNIT = re.compile(r"^(?P<name>[^\[\(]*?)\s*[\[\(](?P<unit>[^\]\)]*)[\]\)]\s*$")
+
+
+def _detect_sep(header: str) -> str:
+    counts = {s: header.count(s) for s in SEPARATORS}
+    best = max(counts, key=lambda s: counts[s])
+    return best if counts[best] > 0 else ","
+
+
+def _split_header(raw: list[str]) -> tuple[list[str], dict[str, str]]:
+    names, units = [], {}
+    for h in raw:
+        h = h.strip()
+        m = _HEADER_UNIT.match(h)
+        if m:
+            name = m.group("name").strip().lower()
+            units[name] = m.group("unit").strip()
+        else:
+            name = h.lower()
+        names.append(name)
+    return names, units
+
+
+def _unit_factor(path: Path, line: int | None, col: str, unit: str) -> float:
+    key = unit.strip().lower().replace("·", " ").replace("[", "").replace("]", "")
+    where = f"line {line}, column '{col}'" if line else f"column '{col}'"
+    if key not in UNITS:
+        raise InputDataError(
+            f"{path}: {where}: unknown unit {unit!r} (velocity: m/s, mm/s or km/h; force: N or kN; mu: 1)"
+        )
+    kind, factor = UNITS[key]
+    if kind != _KIND[col] and not (key == "" and _KIND[col] == "mu"):
+        raise InputDataError(f"{path}: {where}: unit {unit!r} is not a unit of {_KIND[col]}")
+    return factor
+
+
+def _field_counts(text: str, sep: str) -> tuple[np.ndarray, np.ndarray]:
+    """Fields per line and whether each line is blank (vectorised over the text)."""
+    if '"' in text:  # quoted fields: let the csv module count (slower, exact)
+        csv.field_size_limit(2**31 - 1)
+        rows = list(csv.reader(io.StringIO(text), delimiter=sep))
+        n = np.array([len(r) for r in rows], dtype=np.int64)
+        blank = np.array([all(not c.strip() for c in r) for r in rows], dtype=bool)
+        return n, blank
+    lines = text.split("\n")
+    if lines and lines[-1] == "":
+        lines.pop()
+    arr = np.array(lines, dtype=object)
+    s = pd.Series(arr, dtype=object)
+    n = s.str.count(re.escape(sep)).to_numpy(dtype=np.int64) + 1
+    blank = s.str.strip().replace(re.escape(sep), "", regex=True).str.strip().eq("").to_numpy()
+    return n, blank
+
+
+def read_table(path: str | Path, sep: str | None = None) -> dict[str, Any]:
+    """Read and validate an identification CSV.
+
+    Parameters
+    ----------
+    path
+        CSV file with ``velocity`` and ``mu`` or ``friction_force`` (optional
+        ``normal_force`` and ``run``).
+    sep
+        field separator; ``None`` detects ``,``, ``;`` or tab from the header.
+
+    Returns
+    -------
+    ``{"velocity" [m/s], "y", "runs", "quantity", "columns", "sep", "units", "lines"}``
+    with ``y`` = mu [1] or friction force [N] and ``lines`` the file line of every row.
+
+    Raises
+    ------
+    InputDataError
+        naming the file, line and column of the first defect.
+    """
+    path = Path(path)
+    try:
+        raw = path.read_bytes()
+    except OSError as exc:
+        raise InputDataError(f"{path}: cannot read input file ({exc.strerror})") from None
+    try:
+        text = raw.decode("utf-8-sig")  # a spreadsheet's byte-order mark is not a column name
+    except UnicodeDecodeError as exc:
+        raise InputDataError(
+            f"{path}: not a UTF-8 text file (byte {exc.start}: {exc.object[exc.start : exc.start + 1]!r})"
+        ) from None
+    text = text.replace("\r\n", "\n").replace("\r", "\n")
+    if not text.strip():
+        raise InputDataError(f"{path}: empty file, expected a header line with column 'velocity'")
+    # header = first non-blank line; leading blank lines keep their numbers
+    lead = len(text) - len(text.lstrip("\n"))
+    first_line = text[:lead].count("\n") + 1
+    text = text[lead:]
+    header_line = text.split("\n", 1)[0]
+    sep_used = sep if sep is not None else _detect_sep(header_line)
+    if sep_used == "\\t":
+        sep_used = "\t"
+    header, header_units = _split_header(header_line.split(sep_used))
+    found = [h for h in header]
+    hint = ""
+    if len(header) == 1 and any(s in header_line for s in SEPARATORS if s != sep_used):
+        other = next(s for s in SEPARATORS if s in header_line and s != sep_used)
+        hint = f"; the header looks {SEPARATORS[other]}-separated: try --sep {other!r}"
+    if "velocity" not in header:
+        raise InputDataError(
+            f"{path}: missing column 'velocity' (found columns {found}; names are matched "
+            f"case-insensitively, separator {SEPARATORS.get(sep_used, repr(sep_used))}{hint})"
+        )
+    if "mu" in header:
+        quantity = "mu"
+    elif "friction_force" in header:
+        quantity = "friction_force"
+    else:
+        raise InputDataError(
+            f"{path}: missing column 'mu' or 'friction_force' (found columns {found}; names are "
+            f"matched case-insensitively{hint})"
+        )
+    dup = sorted({h for h in header if h in KNOWN and header.count(h) > 1})
+    if dup:
+        raise InputDataError(f"{path}: column {dup[0]!r} appears more than once in the header")
+    n_fields, blank = _field_counts(text, sep_used)
+    bad = np.flatnonzero((n_fields != len(header)) & ~blank)
+    if bad.size:
+        i = int(bad[0])
+        raise InputDataError(
+            f"{path}: line {i + first_line} has {int(n_fields[i])} fields, the header has {len(header)}"
+        )
+    try:
+        df = pd.read_csv(
+            io.StringIO(text),
+            sep=sep_used,
+            header=None,
+            skiprows=1,
+            dtype=str,
+            na_filter=False,
+            skip_blank_lines=False,
+            engine="c",
+            quoting=csv.QUOTE_MINIMAL,
+        )
+    except pd.errors.EmptyDataError:
+        df = pd.DataFrame(columns=range(len(header)))
+    except (pd.errors.ParserError, ValueError) as exc:
+        raise InputDataError(f"{path}: cannot parse the file: {exc}") from None
+    lines = np.arange(df.shape[0]) + first_line + 1
+    keep = ~blank[1 : df.shape[0] + 1] if blank.size > 1 else np.ones(df.shape[0], dtype=bool)
+    df, lines = df[keep], lines[keep]
+    wanted = ["velocity", quantity]
+    if quantity == "friction_force" and "normal_force" in header:
+        wanted.append("normal_force")
+    cells = {c: df.iloc[:, header.index(c)].astype(str).str.strip() for c in wanted}
+    units = {c: header_units.get(c) for c in wanted}
+    # optional units row: the first row's velocity is not a number but a known unit
+    if len(df) and not _is_number(cells["velocity"].iloc[0]) and _looks_like_unit(cells["velocity"].iloc[0]):
+        for c in wanted:
+            units[c] = cells[c].iloc[0]
+        cells = {c: s.iloc[1:] for c, s in cells.items()}
+        unit_line = int(lines[0])
+        lines = lines[1:]
+        df = df.iloc[1:]
+    else:
+        unit_line = None
+    factors = {
+        c: (_unit_factor(path, unit_line, c, units[c]) if units[c] is not None else 1.0) for c in wanted
+    }
+    cols = {c: _to_float(path, c, cells[c], lines) * factors[c] for c in wanted}
+    runs = df.iloc[:, header.index("run")].astype(str).str.strip().to_numpy() if "run" in header else None
+    v = cols["velocity"]
+    y = cols[quantity]
+    if "normal_force" in cols:
+        fn = cols["normal_force"]
+        badn = np.flatnonzero(fn <= 0)
+        if badn.size:
+            raise InputDataError(
+                f"{path}: line {int(lines[badn[0]])}, column 'normal_force': not positive ({fn[badn[0]]})"
+            )
+        y = y / fn
+        quantity = "mu"
+    return {
+        "velocity": v,
+        "y": y,
+        "runs": runs,
+        "quantity": quantity,
+        "columns": header,
+        "sep": sep_used,
+        "units": {c: (units[c] if units[c] is not None else "default") for c in wanted},
+        "lines": lines,
+    }
+
+
+def _is_number(s: str) -> bool:
+    try:
+        float(s)
+    except ValueError:
+        return False
+    return True
+
+
+def _looks_like_unit(s: str) -> bool:
+    key = s.strip().lower().strip("[]()")
+    return key in UNITS and key != ""
+
+
+def _to_float(path: Path, col: str, cells: pd.Series, lines: np.ndarray) -> np.ndarray:
+    """Cells -> float64; the first bad cell raises with its line and column."""
+    x = pd.to_numeric(cells, errors="coerce").to_numpy(dtype=float)
+    bad = ~np.isfinite(x)
+    if bad.any():
+        i = int(np.flatnonzero(bad)[0])
+        raw = cells.iloc[i]
+        where = f"{path}: line {int(lines[i])}, column '{col}'"
+        low = raw.lower()
+        if raw == "":
+            raise InputDataError(f"{where}: missing value")
+        if low in ("nan", "+nan", "-nan"):
+            raise InputDataError(f"{where}: NaN")
+        if low.lstrip("+-") in ("inf", "infinity"):
+            raise InputDataError(f"{where}: infinite value")
+        shown = repr(raw) if len(raw) <= 200 else f"{raw[:40]!r}... ({len(raw)} characters)"
+        raise InputDataError(f"{where}: non-numeric value {shown}")
+    return x

@@ -1,0 +1,72 @@
+"""``--plot``: data, fitted law and residuals against velocity (matplotlib, Agg backend)."""
+
+from __future__ import annotations
+
+from pathlib import Path
+
+import numpy as np
+from numpy.typing import ArrayLike
+
+from brakefiv.identify.models import FrictionModel
+
+__all__ = ["plot_fit"]
+
+
+def plot_fit(
+    path: str | Path,
+    v: ArrayLike,
+    y: ArrayLike,
+    fits: list[tuple[FrictionModel, np.ndarray]],
+    quantity: str,
+    title: str = "",
+    max_points: int = 20000,
+) -> None:
+    """Write a two-panel PNG: ``y`` and the fitted laws against ``v``, residuals of the first fit.
+
+    Parameters
+    ----------
+    path
+        output file (PNG); written atomically.
+    v, y
+        sliding speed [m/s] and friction coefficient [1] or force [N].
+    fits
+        ``(model, theta)`` pairs; the first is the reported fit, its residuals are plotted.
+    quantity
+        ``"mu"`` or ``"friction_force"`` (axis label).
+    title
+        figure title (e.g. the quality verdict).
+    max_points
+        at most this many data points are drawn (evenly strided), every point is used in the fit.
+    """
+    import matplotlib
+
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+
+    from brakefiv.io import atomic_path
+
+    v = np.asarray(v, dtype=float)
+    y = np.asarray(y, dtype=float)
+    step = max(1, v.size // max_points)
+    vs, ys = v[::step], y[::step]
+    grid = np.linspace(v.min(), v.max(), 801)
+    if v.min() < 0 < v.max():
+        grid = np.union1d(grid, [-1e-9, 1e-9])
+    label = "friction force [N]" if quantity == "friction_force" else "friction coefficient μ [1]"
+    fig, (ax, axr) = plt.subplots(2, 1, figsize=(7.0, 6.0), sharex=True, height_ratios=(2, 1))
+    ax.plot(vs, ys, ".", ms=2, alpha=0.4, color="0.5", label=f"data ({v.size} points)")
+    for i, (m, th) in enumerate(fits):
+        ax.plot(grid, m(th, grid), lw=2.0 if i == 0 else 1.2, ls="-" if i == 0 else "--", label=m.name)
+    ax.set_ylabel(label)
+    ax.legend(fontsize=8)
+    if title:
+        ax.set_title(title, fontsize=9)
+    m0, th0 = fits[0]
+    axr.plot(vs, ys - m0(th0, vs), ".", ms=2, alpha=0.4, color="C0")
+    axr.axhline(0.0, color="k", lw=0.8)
+    axr.set_xlabel("sliding speed v [m/s]")
+    axr.set_ylabel(f"residual of {m0.name}")
+    fig.tight_layout()
+    with atomic_path(path) as tmp:
+        fig.savefig(tmp, dpi=120, format="png")
+    plt.close(fig)
