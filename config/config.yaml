@@ -115,6 +115,7 @@ identify:
     start_rtol: 1.0e-6        # comparison fit that moved less than this from its start
     max_bias_rmse: 1.0        # binned mean residual > 1 RMSE: the noise cannot explain it
     bias_bins: 20             # velocity bins of equal counts for that check
+    bias_floor: 1.0e-3        # ... unless below 0.1 % of max |mu| (noise-free data)
   uncertainty: {bootstrap: 100, profile_steps: 25}
   identifiability: {min_points: 3, max_relative_width: 1.0, max_correlation: 0.99}
   compare: {folds: 5, z: 2.0, ga: {population: 50, generations: 300}}

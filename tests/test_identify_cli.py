@@ -13,7 +13,7 @@ from brakefiv.__main__ import main as dispatch
 from brakefiv.errors import ConfigError, InputDataError
 from brakefiv.identify.cli import main as identify_main
 from brakefiv.identify.cli import parse_bounds, read_table
-from brakefiv.identify.models import stribeck
+from brakefiv.identify.models import MODELS, stribeck
 
 TRUE = [0.40, 0.90, 1.1, 15.0]
 FAST = ["--population", "40", "--generations", "150", "--bootstrap", "10"]
@@ -57,7 +57,8 @@ def test_cli_compare_and_model_choice(mu_csv, capsys):
     assert res["model"] == "stribeck_viscous"
     assert "sigma" in res["refined"]["params"]
     assert res["comparison"]["preferred"] == "stribeck"  # no viscous term in the data
-    assert set(res["comparison"]["heldout_rmse"]) == {"stribeck", "stribeck_viscous"}
+    assert set(res["comparison"]["heldout_rmse"]) == set(MODELS)  # every law of the registry
+    assert res["comparison"]["unit"] == "run" and res["preferred"]["model"] == "stribeck"
 
 
 def test_cli_friction_force_with_and_without_normal_force(tmp_path, capsys):
@@ -76,7 +77,8 @@ def test_cli_friction_force_with_and_without_normal_force(tmp_path, capsys):
     res = json.loads(capsys.readouterr().out)
     assert res["input"]["quantity"] == "friction_force" and res["input"]["level_units"] == "N"
     assert res["refined"]["params"]["mu_k"] == pytest.approx(200.0, rel=0.01)  # 0.4 x 500 N
-    assert res["bounds"]["mu_s"][1] == pytest.approx(3.0 * ff.max())
+    assert res["bounds"]["mu_s"][1] == pytest.approx(4.0 * ff.max())  # box from the data's scale
+    assert res["units"]["mu_k"] == "N"
 
 
 def test_cli_bounds_option(mu_csv, capsys):

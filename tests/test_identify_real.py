@@ -9,6 +9,7 @@ from __future__ import annotations
 
 import json
 import math
+from pathlib import Path
 
 import numpy as np
 import pytest
@@ -335,3 +336,49 @@ def test_kmh_velocities_are_not_silently_identifiable(tmp_path, capsys):
     assert identify_main(["--input", str(p), *FAST, "--bootstrap", "0", "--velocity-unit", "km/h"]) == 0
     res = json.loads(capsys.readouterr().out)
     assert res["refined"]["params"]["mu_k"] == pytest.approx(0.4, rel=0.03)
+
+
+# ------------------------------------------------------------------ the workflow stage on the same footing
+def _two_sided_condition(path, mu_of_v, runs=3, bins=24, noise=0.005, seed=0, v_max=6.5):
+    import xarray as xr
+
+    rng = np.random.default_rng(seed)
+    half = np.geomspace(0.005, v_max, bins // 2)
+    centres = np.concatenate([-half[::-1], half])
+    mu = mu_of_v(centres)[None, :] + rng.normal(0, noise, (runs, centres.size))
+    ds = xr.Dataset(
+        {"mu_v": (("run", "sliding_speed"), mu, {"units": "1"})},
+        coords={"run": np.arange(1, runs + 1), "sliding_speed": centres},
+    )
+    ds.to_netcdf(path)
+    return path
+
+
+def _summary(path, cfg):
+    from brakefiv.identify.stage import seed_job, summary_job
+
+    seeds = [seed_job(path, cfg, "files", "20", 1)]
+    de = {"params": seeds[0]["params"], "ssr": 1.0, "evaluations": 1, "iterations": 1, "success": True}
+    cmp_ = {
+        k: None
+        for k in ("preferred", "aic_preferred", "bic_preferred", "heldout_rmse", "pairs", "unit", "folds")
+    }
+    return summary_job(path, seeds, [], de, cmp_, cfg, "files", "20")
+
+
+def test_stage_writes_quality_into_params(tmp_path):
+    import yaml
+
+    from brakefiv.identify.stage import StageConfig
+
+    d = yaml.safe_load((Path(__file__).parent / "config" / "test.yaml").read_text())["identify"]
+    cfg = StageConfig.from_dict({**d, "uncertainty": {"bootstrap": 0, "profile_steps": 3}})
+    good = _two_sided_condition(tmp_path / "good.nc", lambda v: stribeck(v, 0.4, 0.9, 1.1, 15.0))
+    summary, params = _summary(good, cfg)
+    assert params["quality"] == {"passed": True, "reasons": []}, params["quality"]
+    assert summary["quality"]["criteria"]["r2_pct"]["threshold"] == cfg.quality.min_r2_pct
+    # mostly viscous friction, both directions: paper A's box cannot hold it, and it says so
+    visc = _two_sided_condition(tmp_path / "visc.nc", lambda v: 0.05 * np.sign(v) + 1.5 * v, v_max=0.4)
+    _, params = _summary(visc, cfg)
+    assert params["quality"]["passed"] is False and params["quality"]["reasons"]
+    assert any("bound" in r or "R2" in r for r in params["quality"]["reasons"])

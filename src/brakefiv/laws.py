@@ -302,44 +302,53 @@ class FrictionLaw:
         return np.array(lo, dtype=float), np.array(hi, dtype=float)
 
     def starts(self, v: ArrayLike, y: ArrayLike, scale: DataScale | None = None) -> list[Array]:
-        """A few starting points from the data: levels from a Coulomb + viscous line fit.
+        """Starting points from the data: levels from a Coulomb + viscous line, rates on a grid.
 
         The line ``y = F_c sgn(v) + F_v v`` (closed-form least squares) gives the
-        kinetic level and the viscous slope; the static level starts 1.0 to 1.6 times
-        the peak of ``|y|`` at low speed; rates and speeds span the resolved range.
+        kinetic level and the viscous slope; the static level starts at 1.3 times the
+        peak of ``|y|`` among the slowest fifth of the points. Decay rates
+        (``{1, 5, 25} / V``), ``tanh`` steepness (geometric from ``3/V`` to ``3/v_low``),
+        Stribeck velocities (``{0.03, 0.15, 0.5} V``) and shape exponents (``{1, 2}``)
+        are crossed, so a local optimiser starts from every regime the data can show.
         """
+        import itertools
+
         v = np.asarray(v, dtype=float)
         y = np.asarray(y, dtype=float)
         sc = scale or data_scale(v, y)
-        s = np.sign(v)
-        a = np.column_stack([s, v])
+        a = np.column_stack([np.sign(v), v])
         (f_c, f_v), *_ = np.linalg.lstsq(a, y, rcond=None)
         low = np.abs(v) <= np.quantile(np.abs(v), 0.2)
         peak = float(np.max(np.abs(y[low]))) if low.any() else sc.y
         lo, hi = self.default_bounds(sc)
+        b_lo, b_hi = 3.0 / sc.v, 3.0 / sc.v_low
+        grid = {
+            "alpha": [1.0 / sc.v, 5.0 / sc.v, 25.0 / sc.v],
+            "beta": sorted({b_lo, float(np.sqrt(b_lo * b_hi)), b_hi}),
+            "speed": [0.03 * sc.v, 0.15 * sc.v, 0.5 * sc.v],
+            "shape": [1.0, 2.0],
+        }
+
+        def key(p: Param) -> str | None:
+            if p.name in ("alpha", "beta"):
+                return p.name
+            return p.kind if p.kind in ("speed", "shape") else None
+
+        axes = [grid[k] if (k := key(p)) else [None] for p in self.params]
+        eps = 1e-6 * (hi - lo)
         out: list[Array] = []
-        for fs_fac, rate in ((1.0, 3.0), (1.3, 10.0), (1.0, 1.0), (1.6, 30.0)):
+        for combo in itertools.product(*axes):
             x = []
-            for p in self.params:
-                if p.name in ("mu_k", "F_c", "F_c_pos", "F_c_neg"):
-                    x.append(max(abs(f_c), 1e-3 * sc.y))
+            for p, g in zip(self.params, combo, strict=True):
+                if g is not None:
+                    x.append(g)
                 elif p.name in ("mu_s", "F_s"):
-                    x.append(max(fs_fac * peak, abs(f_c) * 1.05))
-                elif p.kind == "viscous":
+                    x.append(max(1.3 * peak, abs(f_c) * 1.05))
+                elif p.kind == "level":
+                    x.append(max(abs(f_c), 1e-3 * sc.y))
+                else:  # viscous
                     x.append(f_v)
-                elif p.name == "alpha":
-                    x.append(rate / sc.v)
-                elif p.name == "beta":
-                    x.append(20.0 / sc.v_low)
-                elif p.kind == "speed":
-                    x.append(sc.v / rate)
-                elif p.kind == "shape":
-                    x.append(1.0 if rate < 5 else 2.0)
-                else:  # pragma: no cover - every kind is handled above
-                    x.append(0.5 * (lo[len(x)] + hi[len(x)]))
-            xa = np.array(x, dtype=float)
-            eps = 1e-6 * (hi - lo)
-            out.append(np.clip(xa, lo + eps, hi - eps))
+            out.append(np.clip(np.array(x, dtype=float), lo + eps, hi - eps))
         return out
 
 

@@ -60,6 +60,7 @@ properties:
       start_rtol: {type: number, minimum: 0, exclusiveMaximum: 0.5, description: "a comparison fit whose parameters all moved less than this fraction of the box width from the start failed"}
       max_bias_rmse: {type: number, exclusiveMinimum: 0, description: "largest velocity-binned mean residual in units of the RMSE; above it a term of the law is missing (fit failed)"}
       bias_bins: {type: integer, minimum: 2, description: "velocity bins of equal counts of that check"}
+      bias_floor: {type: number, minimum: 0, description: "binned mean residuals below this fraction of max |mu| never fail (noise-free fits)"}
   uncertainty:
     type: object
     additionalProperties: false

@@ -231,7 +231,7 @@ def _fit_model(
         out["bootstrap"] = bootstrap_runs(model, vs, ys, r_sub, ref.params, bounds, args.bootstrap, rng)
     prof = {k: v_ for k, v_ in profile.items() if k in model.params}
     out["identifiability"] = assess(model, v, ref.params, prof, ref.corr)
-    bias = binned_bias(v, y - model(ref.params, v), quality.bias_bins)
+    bias = binned_bias(v, y - model(ref.params, v), quality.bias_bins, quality.bias_floor * np.abs(y).max())
     out["quality"] = gate_fit(
         model.params, ref.params, bounds, fm["r2_pct"], ref.success, quality, extra=extra_reasons, bias=bias
     )

@@ -3,7 +3,8 @@
 A fit fails, with every reason listed, when
 
 * a parameter sits on a bound of its search box (within ``bound_rtol`` of the box
-  width): the optimum lies outside the box, so the value is the box's, not the data's;
+  width; of its width on a log scale for a positive box over more than two decades):
+  the optimum lies outside the box, so the value is the box's, not the data's;
 * ``R2 < min_r2_pct``: the law explains too little of the data's variance;
 * the optimiser did not converge (``scipy.optimize.least_squares`` status <= 0);
 * the residuals depend on velocity: over ``bias_bins`` bins of equal counts in ``v``,
@@ -29,7 +30,10 @@ from numpy.typing import ArrayLike
 
 from brakefiv.errors import ConfigError
 
-__all__ = ["QualitySettings", "binned_bias", "gate_fit", "on_bounds", "unmoved"]
+__all__ = ["MIN_BIN_POINTS", "QualitySettings", "binned_bias", "gate_fit", "on_bounds", "unmoved"]
+
+MIN_BIN_POINTS = 30
+"""Fewest points per velocity bin of :func:`binned_bias`."""
 
 
 @dataclass(frozen=True)
@@ -41,7 +45,9 @@ class QualitySettings:
     ``start_rtol`` [1]: a comparison fit whose parameters all stay within this fraction of
     the box width of their start did not move;
     ``max_bias_rmse`` [1]: largest tolerated velocity-binned mean residual in units of the RMSE;
-    ``bias_bins``: number of velocity bins of equal counts for that check.
+    ``bias_bins``: number of velocity bins of equal counts for that check;
+    ``bias_floor`` [1]: binned mean residuals below this fraction of ``max |y|`` never fail
+    (a noise-free fit has a tiny RMSE, its optimiser tolerance is no missing term).
     """
 
     min_r2_pct: float = 90.0
@@ -49,6 +55,7 @@ class QualitySettings:
     start_rtol: float = 1e-6
     max_bias_rmse: float = 1.0
     bias_bins: int = 20
+    bias_floor: float = 1e-3
 
     def __post_init__(self) -> None:
         if not (math.isfinite(self.min_r2_pct) and self.min_r2_pct <= 100.0):
@@ -78,27 +85,40 @@ def on_bounds(
     """Reasons ``"<name> = x on its lower/upper bound b"`` for parameters on a bound."""
     th = np.asarray(theta, dtype=float)
     lo, hi = (np.asarray(b, dtype=float) for b in bounds)
-    tol = rtol * (hi - lo)
     out = []
     for i, name in enumerate(names):
-        if th[i] - lo[i] <= tol[i]:
+        if lo[i] > 0 and hi[i] > 100 * lo[i] and th[i] > 0:
+            # a box over decades (rates, speeds): distances on a log scale
+            span = np.log(hi[i] / lo[i])
+            d_lo, d_hi = np.log(th[i] / lo[i]) / span, np.log(hi[i] / th[i]) / span
+        else:
+            d_lo, d_hi = (th[i] - lo[i]) / (hi[i] - lo[i]), (hi[i] - th[i]) / (hi[i] - lo[i])
+        if d_lo <= rtol:
             out.append(f"{name} = {th[i]:.6g} on its lower bound {lo[i]:.6g}")
-        elif hi[i] - th[i] <= tol[i]:
+        elif d_hi <= rtol:
             out.append(f"{name} = {th[i]:.6g} on its upper bound {hi[i]:.6g}")
     return out
 
 
-def binned_bias(v: ArrayLike, residual: ArrayLike, bins: int) -> float:
-    """Largest ``|mean residual|`` over ``bins`` velocity bins of equal counts, divided by the RMSE."""
+def binned_bias(v: ArrayLike, residual: ArrayLike, bins: int, floor: float = 0.0) -> float:
+    """Largest ``|mean residual|`` over ``bins`` velocity bins of equal counts, divided by the RMSE.
+
+    Every bin holds at least :data:`MIN_BIN_POINTS` points (fewer bins on small data, so
+    that white noise alone leaves a largest bin mean of about half the RMSE); returns 0
+    with fewer than 4 such bins or when the largest mean is below ``floor`` (same units
+    as the residual).
+    """
     v = np.asarray(v, dtype=float)
     r = np.asarray(residual, dtype=float)
     rms = float(np.sqrt(np.mean(r * r)))
-    if v.size < 2 * bins or rms == 0.0:
+    bins = min(int(bins), v.size // MIN_BIN_POINTS)
+    if bins < 4 or rms == 0.0:
         return 0.0
     order = np.argsort(v, kind="stable")
     b = (np.arange(v.size) * bins) // v.size
     means = np.bincount(b, weights=r[order]) / np.bincount(b)
-    return float(np.max(np.abs(means)) / rms)
+    top = float(np.max(np.abs(means)))
+    return 0.0 if top < floor else top / rms
 
 
 def unmoved(theta: ArrayLike, start: ArrayLike, bounds: tuple[ArrayLike, ArrayLike], rtol: float) -> bool:

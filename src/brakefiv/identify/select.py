@@ -120,7 +120,7 @@ def block_select(
         starts = m.law.starts(v, y)
         th, _, sol, x0 = fit_multistart(m, v, y, bounds[m.name], starts)
         fm = fit_measures(y, m(th, v), m.k)
-        bias = binned_bias(v, y - m(th, v), quality.bias_bins)
+        bias = binned_bias(v, y - m(th, v), quality.bias_bins, quality.bias_floor * np.abs(y).max())
         gate = gate_fit(
             m.params, th, bounds[m.name], fm["r2_pct"], sol.status > 0, quality, start=x0, bias=bias
         )

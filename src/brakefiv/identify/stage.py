@@ -280,7 +280,10 @@ def summary_job(
         bool(res["refined"]["success"]),
         cfg.quality,
         bias=binned_bias(
-            v, mu - model(np.array(list(res["refined"]["params"].values())), v), cfg.quality.bias_bins
+            v,
+            mu - model(np.array(list(res["refined"]["params"].values())), v),
+            cfg.quality.bias_bins,
+            cfg.quality.bias_floor * float(np.max(np.abs(mu))),
         ),
     )
     seed_fit = [s["fit"] for s in seeds]
