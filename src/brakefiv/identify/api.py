@@ -19,6 +19,8 @@ from brakefiv.identify.settings import IdentifySettings
 from brakefiv.identify.stats import fit_measures
 from brakefiv.identify.uncertainty import bootstrap_runs, profile_likelihood
 
+__all__ = ["fit", "identify"]
+
 Array = NDArray[np.float64]
 
 
@@ -33,8 +35,25 @@ def fit(
 ) -> tuple[GAResult, RefineResult]:
     """Paper A's GA, then least-squares polishing of its best.
 
-    ``starts`` are extra starting points for the polishing (e.g. the nested
-    model's optimum padded with zeros); the best polished result wins.
+    Parameters
+    ----------
+    model
+        friction law (:data:`brakefiv.identify.models.MODELS`).
+    v, mu
+        sliding speed [m s-1] and friction coefficient [1] (or force [N]), 1-D.
+    ga
+        GA settings.
+    rng
+        random generator (``brakefiv.seeds.rng``).
+    bounds
+        ``(lo, hi)`` search box in the law's parameter units.
+    starts
+        extra starting points for the polishing (e.g. the nested model's optimum
+        padded with zeros); the best polished result wins.
+
+    Returns
+    -------
+    ``(GAResult, RefineResult)``.
     """
     g = run_ga(model, v, mu, ga, rng, bounds)
     best = refine(model, v, mu, g.params, bounds)
@@ -58,11 +77,31 @@ def identify(
 ) -> dict[str, Any]:
     """Identify ``model`` on ``(v [m/s], mu [1])`` points labelled by ``runs``.
 
-    Returns a JSON-ready dict: GA result (with convergence history), refined
-    parameters with standard errors, fit measures (paper A's e and R2 for both),
-    profile-likelihood intervals, bootstrap over runs and identifiability flags.
-    With ``ga_start`` (a GA best found elsewhere, e.g. the best of several seeds)
-    the GA is not run again and only the polishing starts from it.
+    Parameters
+    ----------
+    model
+        friction law.
+    v, mu
+        sliding speed [m s-1] and friction coefficient [1] (or force [N]).
+    runs
+        run label per point (bootstrap over runs), or ``None`` (one run).
+    settings
+        GA, uncertainty and identifiability settings.
+    rng
+        random generator.
+    bounds
+        search box; default the model's paper box (:meth:`FrictionModel.bounds`).
+    uncertainty
+        compute profile likelihood and bootstrap.
+    ga_start
+        a GA best found elsewhere (e.g. the best of several seeds): the GA is not
+        run again and only the polishing starts from it.
+
+    Returns
+    -------
+    JSON-ready dict: GA result (with convergence history), refined parameters with
+    standard errors, fit measures (paper A's e and R2 for both), profile-likelihood
+    intervals, bootstrap over runs and identifiability flags.
     """
     v = np.asarray(v, dtype=float)
     mu = np.asarray(mu, dtype=float)

@@ -23,6 +23,8 @@ from brakefiv.identify.ga import GAConfig
 from brakefiv.identify.models import FrictionModel
 from brakefiv.identify.stats import fit_measures
 
+__all__ = ["heldout_compare"]
+
 
 def _starts(model: FrictionModel, fitted: dict[str, np.ndarray], models: dict[str, FrictionModel]):
     """Starting points from the nested model's optimum, extra parameters at 0 (or their bound)."""
@@ -46,7 +48,30 @@ def heldout_compare(
     folds: int = 5,
     z: float = 2.0,
 ) -> dict[str, Any]:
-    """Compare ``models`` (simplest first) on held-out runs; see module docstring."""
+    """Compare ``models`` (simplest first) on held-out runs; see module docstring.
+
+    Parameters
+    ----------
+    models
+        laws with paper boxes, simplest first.
+    v, mu
+        sliding speed [m s-1] and friction coefficient [1].
+    runs
+        run label of each point (fewer than 2 runs: random point blocks).
+    ga
+        GA settings of the comparison fits.
+    rng
+        random generator.
+    folds
+        folds of runs.
+    z
+        standard errors a richer model's held-out gain must exceed.
+
+    Returns
+    -------
+    JSON-ready dict: held-out MSE/RMSE per model and unit, all-data fits with AIC/BIC,
+    the pairwise tests and ``preferred``.
+    """
     v = np.asarray(v, dtype=float)
     mu = np.asarray(mu, dtype=float)
     runs = np.asarray(runs)

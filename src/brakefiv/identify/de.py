@@ -16,6 +16,8 @@ from scipy.optimize import differential_evolution
 
 from brakefiv.identify.models import FrictionModel
 
+__all__ = ["run_de"]
+
 
 def run_de(
     model: FrictionModel,

@@ -38,6 +38,20 @@ from numpy.typing import ArrayLike, NDArray
 from brakefiv.errors import ConfigError
 from brakefiv.identify.models import FrictionModel
 
+__all__ = [
+    "GAConfig",
+    "GAResult",
+    "boundary_mutation",
+    "config_dict",
+    "crossover",
+    "population_ssr",
+    "rank_probabilities",
+    "repair_order",
+    "run_ga",
+    "run_ga_reference",
+    "select",
+]
+
 Array = NDArray[np.float64]
 
 _TINY = 1e-300

@@ -24,6 +24,8 @@ from numpy.typing import ArrayLike
 
 from brakefiv.identify.models import FrictionModel
 
+__all__ = ["assess"]
+
 
 def assess(
     model: FrictionModel,
@@ -35,7 +37,27 @@ def assess(
     max_relative_width: float = 1.0,
     max_correlation: float = 0.99,
 ) -> dict[str, dict[str, Any]]:
-    """Identifiability flags per parameter: ``{"identifiable": bool, "reasons": [...]}``."""
+    """Identifiability flags per parameter.
+
+    Parameters
+    ----------
+    model
+        friction law.
+    v
+        sliding speed of the data [m s-1].
+    theta
+        fitted parameters.
+    profile
+        output of :func:`brakefiv.identify.uncertainty.profile_likelihood` (or ``None``).
+    corr
+        Gauss-Newton correlation matrix (or ``None``).
+    min_points, max_relative_width, max_correlation
+        thresholds (config ``identify.identifiability``).
+
+    Returns
+    -------
+    ``{name: {"identifiable": bool, "reasons": [...]}}``.
+    """
     av = np.abs(np.asarray(v, dtype=float))
     th = np.asarray(theta, dtype=float)
     p = model.as_dict(th)

@@ -17,6 +17,8 @@ from scipy.optimize import least_squares
 
 from brakefiv.identify.models import FrictionModel
 
+__all__ = ["RefineResult", "fit_ls", "order_ok", "refine", "residuals_fn"]
+
 Array = NDArray[np.float64]
 
 
@@ -71,9 +73,26 @@ def fit_ls(
     fixed: dict[int, float] | None = None,
     max_nfev: int | None = None,
 ) -> tuple[Array, float, Any]:
-    """Least-squares fit from ``x0`` within ``bounds``; ``fixed`` pins parameters by index.
+    """Least-squares fit from ``x0`` within ``bounds``.
 
-    Returns ``(theta, ssr, scipy_result)``.
+    Parameters
+    ----------
+    model
+        friction law.
+    v, mu
+        sliding speed [m s-1] and friction coefficient [1] (or force [N]).
+    x0
+        start, in the law's parameter order and units.
+    bounds
+        ``(lo, hi)`` search box.
+    fixed
+        parameters pinned by index (profile likelihood).
+    max_nfev
+        evaluation limit of ``least_squares`` (``None``: scipy's default).
+
+    Returns
+    -------
+    ``(theta, ssr, scipy_result)``; ``scipy_result.status > 0`` means converged.
     """
     v = np.asarray(v, dtype=float)
     mu = np.asarray(mu, dtype=float)
@@ -116,7 +135,24 @@ def refine(
     x0: ArrayLike,
     bounds: tuple[ArrayLike, ArrayLike],
 ) -> RefineResult:
-    """Polish ``x0`` (GA best) with ``least_squares``; never returns a worse SSR than ``x0``."""
+    """Polish ``x0`` (GA best) with ``least_squares``; never returns a worse SSR than ``x0``.
+
+    Parameters
+    ----------
+    model
+        friction law.
+    v, mu
+        sliding speed [m s-1] and friction coefficient [1] (or force [N]).
+    x0
+        start (GA best).
+    bounds
+        ``(lo, hi)`` search box.
+
+    Returns
+    -------
+    :class:`RefineResult` with parameters, SSR [unit of mu squared], Gauss-Newton
+    covariance, standard errors and correlations.
+    """
     v = np.asarray(v, dtype=float)
     mu = np.asarray(mu, dtype=float)
     x0 = np.asarray(x0, dtype=float)

@@ -6,6 +6,8 @@ from dataclasses import dataclass, field
 
 from brakefiv.identify.ga import GAConfig
 
+__all__ = ["IdentifySettings"]
+
 
 @dataclass(frozen=True)
 class IdentifySettings:

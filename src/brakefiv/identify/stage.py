@@ -32,6 +32,17 @@ from brakefiv.identify.settings import IdentifySettings
 from brakefiv.identify.stats import describe, fit_measures
 from brakefiv.seeds import rng as make_rng
 
+__all__ = [
+    "StageConfig",
+    "VELOCITY",
+    "compare_job",
+    "de_job",
+    "load_mu_v",
+    "run_job",
+    "seed_job",
+    "summary_job",
+]
+
 log = logging.getLogger("brakefiv.identify")
 
 # scipy.optimize (refinement, DE, comparison) is imported inside the jobs that need it:
@@ -149,7 +160,23 @@ def _int_seed(rng: np.random.Generator) -> int:
 
 # ------------------------------------------------------------------ jobs
 def seed_job(cond: str, cfg: StageConfig, campaign: str, temp: str, seed_index: int) -> dict[str, Any]:
-    """One GA run (paper A, sec. 3.2) with independent seed ``seed_index`` on the pooled data."""
+    """One GA run (paper A, sec. 3.2) with independent seed ``seed_index`` on the pooled data.
+
+    Parameters
+    ----------
+    cond
+        per-condition preprocessed stop file (``mu_v(run, sliding_speed)``).
+    cfg
+        the ``identify:`` section.
+    campaign, temp
+        wildcards (seed keys).
+    seed_index
+        index of the independent seed (1-based).
+
+    Returns
+    -------
+    JSON-ready GA result (best parameters, SSR, generations, evaluations, fit measures).
+    """
     d = load_mu_v(cond, cfg.velocity)
     model = cfg.model_obj()
     rng = _rng(cfg, campaign, temp, "seed", int(seed_index))
@@ -175,7 +202,24 @@ def seed_job(cond: str, cfg: StageConfig, campaign: str, temp: str, seed_index: 
 
 
 def run_job(cond: str, cfg: StageConfig, campaign: str, temp: str, run: int) -> dict[str, Any]:
-    """GA + least-squares identification on the data of one stop (run spread)."""
+    """GA + least-squares identification on the data of one stop (run spread).
+
+    Parameters
+    ----------
+    cond
+        per-condition preprocessed stop file (``mu_v(run, sliding_speed)``).
+    cfg
+        the ``identify:`` section.
+    campaign, temp
+        wildcards (seed keys).
+    run
+        run number of the stop.
+
+    Returns
+    -------
+    JSON-ready GA and refined result, or ``{"skipped": reason}`` for a stop with fewer
+    points than parameters.
+    """
     d = load_mu_v(cond, cfg.velocity)
     model = cfg.model_obj()
     sel = d["runs"] == int(run)
@@ -220,7 +264,21 @@ def de_job(cond: str, cfg: StageConfig, campaign: str, temp: str) -> dict[str, A
 
 
 def compare_job(cond: str, cfg: StageConfig, campaign: str, temp: str) -> dict[str, Any]:
-    """Held-out comparison of all registered models (simplest first) on the stops."""
+    """Held-out comparison of paper A's law and its viscous extension (simplest first) on the stops.
+
+    Parameters
+    ----------
+    cond
+        per-condition preprocessed stop file (``mu_v(run, sliding_speed)``).
+    cfg
+        the ``identify:`` section.
+    campaign, temp
+        wildcards (seed keys).
+
+    Returns
+    -------
+    Output of :func:`brakefiv.identify.compare.heldout_compare` plus its settings.
+    """
     d = load_mu_v(cond, cfg.velocity)
     models = sorted((cfg.model_obj(n) for n in PAPER_MODELS), key=lambda m: m.k)
     rng = _rng(cfg, campaign, temp, "compare")
@@ -253,10 +311,27 @@ def summary_job(
     campaign: str,
     temp: str,
 ) -> tuple[dict[str, Any], dict[str, Any]]:
-    """Statistics of both spreads, refinement of the best GA seed, uncertainty, identifiability.
+    """Statistics of both spreads, refinement of the best GA seed, uncertainty, identifiability, gates.
 
-    Returns ``(summary, params)``; ``params`` is the dynamics-stage contract: the
-    least-squares refinement of the best of the seed-spread GA runs on the pooled data.
+    Parameters
+    ----------
+    cond
+        per-condition preprocessed stop file.
+    seeds, runs
+        outputs of :func:`seed_job` and :func:`run_job`.
+    de, compare
+        outputs of :func:`de_job` and :func:`compare_job`.
+    cfg
+        the ``identify:`` section.
+    campaign, temp
+        wildcards.
+
+    Returns
+    -------
+    ``(summary, params)``; ``params`` is the dynamics-stage contract: the least-squares
+    refinement of the best of the seed-spread GA runs on the pooled data, with its
+    quality gate ``quality: {passed, reasons}`` (:mod:`brakefiv.identify.quality`;
+    ``summary["quality"]`` adds the criteria and measured values).
     """
     d = load_mu_v(cond, cfg.velocity)
     model = cfg.model_obj()

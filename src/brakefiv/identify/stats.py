@@ -18,6 +18,8 @@ import math
 import numpy as np
 from numpy.typing import ArrayLike
 
+__all__ = ["describe", "fit_measures", "r2_pct", "relative_error_pct", "relative_error_sum_pct", "ssr"]
+
 
 def ssr(y: ArrayLike, yhat: ArrayLike) -> float:
     """Sum of squared residuals, paper A eq. (3) [1]."""
@@ -51,8 +53,19 @@ def r2_pct(y: ArrayLike, yhat: ArrayLike) -> float:
 def fit_measures(y: ArrayLike, yhat: ArrayLike, k: int) -> dict[str, float]:
     """All fit measures of one fit with ``k`` free parameters.
 
-    Returns SSR, RMSE, e [%], e_sum [%], R2 [%], AIC and BIC (Gaussian likelihood,
-    ``n ln(SSR/n) + 2k`` and ``n ln(SSR/n) + k ln n``) and n.
+    Parameters
+    ----------
+    y
+        data (friction coefficient [1] or force [N]).
+    yhat
+        model prediction, same shape.
+    k
+        number of free parameters.
+
+    Returns
+    -------
+    SSR [unit of y squared], RMSE [unit of y], e [%], e_sum [%], R2 [%], AIC and BIC
+    (Gaussian likelihood, ``n ln(SSR/n) + 2k`` and ``n ln(SSR/n) + k ln n``) and n.
     """
     y = np.asarray(y, dtype=float)
     n = int(y.size)

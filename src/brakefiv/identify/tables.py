@@ -19,6 +19,23 @@ from brakefiv.errors import InputDataError
 from brakefiv.identify.models import stribeck
 from brakefiv.units import KMH_PER_MS
 
+__all__ = [
+    "MEASURES",
+    "PARAMS",
+    "consistency",
+    "consistency_outputs",
+    "eq1_max",
+    "methods_table",
+    "onset_speed",
+    "paper_value",
+    "read_paper_table",
+    "table1",
+    "table1_outputs",
+    "to_markdown",
+    "truth_friction",
+    "velocity_readings",
+]
+
 PARAMS = ("mu_s", "mu_k", "alpha", "beta")
 MEASURES = ("e_pct", "e_sum_pct", "r2_pct")
 

@@ -22,6 +22,8 @@ from numpy.typing import ArrayLike
 from brakefiv.identify.models import FrictionModel
 from brakefiv.identify.refine import fit_ls
 
+__all__ = ["CHI2_1_95", "bootstrap_runs", "profile_likelihood"]
+
 CHI2_1_95 = 3.841458820694124
 
 
@@ -37,8 +39,28 @@ def profile_likelihood(
 ) -> dict[str, dict[str, Any]]:
     """Profile-likelihood 95 % intervals of every parameter.
 
-    Returns per parameter ``{"low", "high", "open_low", "open_high", "grid", "deviance"}``;
-    ``low``/``high`` are interpolated crossings of ``threshold`` (the bound when open).
+    Parameters
+    ----------
+    model
+        friction law.
+    v, mu
+        sliding speed [m s-1] and friction coefficient [1] (or force [N]).
+    best
+        optimum (refined parameters).
+    bounds
+        ``(lo, hi)`` search box; the profile stops there (interval *open*).
+    se
+        standard errors (first step sizes); ``None``: 1 % of the box width.
+    max_steps
+        steps per side.
+    threshold
+        deviance of the interval (chi2_1 95 % = 3.841).
+
+    Returns
+    -------
+    Per parameter ``{"low", "high", "open_low", "open_high", "grid", "deviance"}``;
+    ``low``/``high`` are interpolated crossings of ``threshold`` (the bound when open),
+    in the parameter's units.
     """
     v = np.asarray(v, dtype=float)
     mu = np.asarray(mu, dtype=float)
@@ -104,9 +126,28 @@ def bootstrap_runs(
 ) -> dict[str, Any]:
     """Bootstrap over test runs (case resampling of whole runs).
 
-    ``runs`` labels each data point with its run. With fewer than 2 runs the points
-    themselves are resampled. Returns per parameter mean, std, 2.5 / 97.5 % quantiles
-    and the raw samples.
+    Parameters
+    ----------
+    model
+        friction law.
+    v, mu
+        sliding speed [m s-1] and friction coefficient [1] (or force [N]).
+    runs
+        run label of each point; with fewer than 2 runs the points themselves are
+        resampled.
+    best
+        start of every re-fit (the refined optimum).
+    bounds
+        ``(lo, hi)`` search box.
+    n_boot
+        resamples.
+    rng
+        random generator.
+
+    Returns
+    -------
+    ``{"n_boot", "unit", "n_units", "params": {name: {mean, std, q025, q975, samples}}}``
+    in the parameters' units.
     """
     v = np.asarray(v, dtype=float)
     mu = np.asarray(mu, dtype=float)
