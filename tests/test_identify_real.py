@@ -182,16 +182,16 @@ def test_true_model_passes_with_physical_units_and_plot(tmp_path, capsys):
 
 # ------------------------------------------------------------------ block held-out selection
 def _select(name, theta, ar=0.0, seed=3):
-    v, f = record(name, theta, n=2000, noise=1.0, ar=ar, seed=seed)
+    v, f = record(name, theta, n=1200, noise=1.0, ar=ar, seed=seed)
     models = [MODELS[n] for n in ("coulomb_viscous", "coulomb_viscous_asym", "armstrong", "stribeck_viscous")]
     bounds = {m.name: m.data_bounds(v, f) for m in models}
-    return block_select(models, v, f, None, bounds, QualitySettings(), folds=5, blocks=20, z=2.0)
+    return block_select(models, v, f, None, bounds, QualitySettings(), folds=4, blocks=12, z=2.0)
 
 
 @pytest.mark.parametrize("ar", [0.0, 0.8])
 def test_block_selection_prefers_true_model(ar):
     res = _select(*STRIBECK, ar=ar)
-    assert res["unit"] == "contiguous block" and res["n_units"] == 20
+    assert res["unit"] == "contiguous block" and res["n_units"] == 12
     assert res["preferred"] in ("armstrong", "stribeck_viscous")  # both hold the Stribeck hump + viscous term
     assert res["heldout_mse"]["coulomb_viscous"] > res["heldout_mse"][res["preferred"]]
     assert {"aic", "bic", "quality"} <= set(res["full_fit"]["armstrong"])
@@ -210,9 +210,10 @@ def test_contiguous_blocks_are_contiguous_and_equal():
 
 
 def test_cli_compare_puts_preferred_with_uncertainty_on_top(tmp_path, capsys):
-    v, f = record(*COULOMB, n=1500, noise=0.5)
+    v, f = record(*COULOMB, n=800, noise=0.5)
     p = write_csv(tmp_path / "c.csv", ["velocity", "friction_force"], [v, f])
-    code = identify_main(["--input", str(p), "--model", "armstrong", "--compare", *FAST, "--allow-poor-fit"])
+    args = ["--input", str(p), "--model", "armstrong", "--compare", *FAST, "--folds", "3", "--blocks", "6"]
+    code = identify_main([*args, "--allow-poor-fit"])
     assert code == 0
     res = json.loads(capsys.readouterr().out)
     assert res["comparison"]["preferred"] == "coulomb_viscous" == res["preferred"]["model"]

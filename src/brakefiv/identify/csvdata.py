@@ -87,21 +87,52 @@ def _unit_factor(path: Path, line: int | None, col: str, unit: str) -> float:
 
 
 def _field_counts(text: str, sep: str) -> tuple[np.ndarray, np.ndarray]:
-    """Fields per line and whether each line is blank (vectorised over the text)."""
-    if '"' in text:  # quoted fields: let the csv module count (slower, exact)
+    """Fields per line and whether each line is blank (vectorised over the bytes of the text)."""
+    if '"' in text or len(sep) != 1 or ord(sep) > 127:  # quoted fields: the csv module counts
         csv.field_size_limit(2**31 - 1)
         rows = list(csv.reader(io.StringIO(text), delimiter=sep))
         n = np.array([len(r) for r in rows], dtype=np.int64)
         blank = np.array([all(not c.strip() for c in r) for r in rows], dtype=bool)
         return n, blank
-    lines = text.split("\n")
-    if lines and lines[-1] == "":
-        lines.pop()
-    arr = np.array(lines, dtype=object)
-    s = pd.Series(arr, dtype=object)
-    n = s.str.count(re.escape(sep)).to_numpy(dtype=np.int64) + 1
-    blank = s.str.strip().replace(re.escape(sep), "", regex=True).str.strip().eq("").to_numpy()
-    return n, blank
+    b = np.frombuffer(text.encode("utf-8"), dtype=np.uint8)
+    nl = np.flatnonzero(b == 10)
+    ends = nl if (b.size == 0 or b[-1] == 10) else np.append(nl, b.size)
+    starts = np.concatenate([[0], ends[:-1] + 1])
+    s_b = ord(sep)
+    n_lines = ends.size
+
+    def per_line(mask: np.ndarray) -> np.ndarray:
+        pos = np.flatnonzero(mask)
+        return np.bincount(np.searchsorted(ends, pos), minlength=n_lines)[:n_lines]
+
+    seps = per_line(b == s_b)
+    blanks = per_line(np.isin(b, np.array([c for c in (32, 9, 13) if c != s_b], dtype=np.uint8)))
+    return seps + 1, (ends - starts) == seps + blanks
+
+
+def _fast_columns(
+    text: str, sep: str, skip: int, usecols: list[int], n_rows: int
+) -> dict[int, np.ndarray] | None:
+    """All wanted columns as float64 with pandas' C parser, or ``None`` if any cell is not a finite number."""
+    try:
+        df = pd.read_csv(
+            io.StringIO(text),
+            sep=sep,
+            header=None,
+            skiprows=skip,
+            usecols=usecols,
+            dtype=np.float64,
+            skip_blank_lines=True,
+            engine="c",
+        )
+    except (ValueError, pd.errors.ParserError, pd.errors.EmptyDataError):
+        return None
+    if df.shape[0] != n_rows:
+        return None
+    out = {c: df[c].to_numpy(dtype=np.float64) for c in usecols}
+    if not all(np.all(np.isfinite(x)) for x in out.values()):
+        return None
+    return out
 
 
 def read_table(path: str | Path, sep: str | None = None) -> dict[str, Any]:
@@ -177,45 +208,69 @@ def read_table(path: str | Path, sep: str | None = None) -> dict[str, Any]:
         raise InputDataError(
             f"{path}: line {i + first_line} has {int(n_fields[i])} fields, the header has {len(header)}"
         )
-    try:
-        df = pd.read_csv(
-            io.StringIO(text),
-            sep=sep_used,
-            header=None,
-            skiprows=1,
-            dtype=str,
-            na_filter=False,
-            skip_blank_lines=False,
-            engine="c",
-            quoting=csv.QUOTE_MINIMAL,
-        )
-    except pd.errors.EmptyDataError:
-        df = pd.DataFrame(columns=range(len(header)))
-    except (pd.errors.ParserError, ValueError) as exc:
-        raise InputDataError(f"{path}: cannot parse the file: {exc}") from None
-    lines = np.arange(df.shape[0]) + first_line + 1
-    keep = ~blank[1 : df.shape[0] + 1] if blank.size > 1 else np.ones(df.shape[0], dtype=bool)
-    df, lines = df[keep], lines[keep]
     wanted = ["velocity", quantity]
     if quantity == "friction_force" and "normal_force" in header:
         wanted.append("normal_force")
-    cells = {c: df.iloc[:, header.index(c)].astype(str).str.strip() for c in wanted}
     units = {c: header_units.get(c) for c in wanted}
-    # optional units row: the first row's velocity is not a number but a known unit
-    if len(df) and not _is_number(cells["velocity"].iloc[0]) and _looks_like_unit(cells["velocity"].iloc[0]):
-        for c in wanted:
-            units[c] = cells[c].iloc[0]
-        cells = {c: s.iloc[1:] for c, s in cells.items()}
-        unit_line = int(lines[0])
-        lines = lines[1:]
-        df = df.iloc[1:]
-    else:
-        unit_line = None
+    data_idx = np.flatnonzero(~blank)
+    data_idx = data_idx[data_idx > 0]  # line 0 is the header
+    # optional units row directly below the header: its velocity is not a number but a known unit
+    unit_line = None
+    skip = 1
+    if data_idx.size and data_idx[0] == 1:
+        row1 = text.split("\n", 2)[1].split(sep_used)
+        cell = row1[header.index("velocity")].strip()
+        if not _is_number(cell) and _looks_like_unit(cell):
+            for c in wanted:
+                units[c] = row1[header.index(c)].strip()
+            unit_line = first_line + 1
+            data_idx = data_idx[1:]
+            skip = 2
+    lines = data_idx + first_line
     factors = {
         c: (_unit_factor(path, unit_line, c, units[c]) if units[c] is not None else 1.0) for c in wanted
     }
-    cols = {c: _to_float(path, c, cells[c], lines) * factors[c] for c in wanted}
-    runs = df.iloc[:, header.index("run")].astype(str).str.strip().to_numpy() if "run" in header else None
+    idx = sorted({header.index(c) for c in wanted})
+    fast = _fast_columns(text, sep_used, skip, idx, lines.size)
+    if fast is not None:
+        cols = {c: fast[header.index(c)] * factors[c] for c in wanted}
+    else:  # some cell is not a finite number: read as text and name the first defect
+        try:
+            df = pd.read_csv(
+                io.StringIO(text),
+                sep=sep_used,
+                header=None,
+                skiprows=skip,
+                usecols=idx,
+                dtype=str,
+                na_filter=False,
+                skip_blank_lines=False,
+                engine="c",
+            )
+        except pd.errors.EmptyDataError:
+            df = pd.DataFrame({i: pd.Series([], dtype=str) for i in idx})
+        except (pd.errors.ParserError, ValueError) as exc:
+            raise InputDataError(f"{path}: cannot parse the file: {exc}") from None
+        df = df.iloc[: blank.size - skip][~blank[skip : skip + df.shape[0]]]
+        cols = {
+            c: _to_float(path, c, df[header.index(c)].astype(str).str.strip(), lines) * factors[c]
+            for c in wanted
+        }
+    runs = None
+    if "run" in header:
+        ri = header.index("run")
+        rdf = pd.read_csv(
+            io.StringIO(text),
+            sep=sep_used,
+            header=None,
+            skiprows=skip,
+            usecols=[ri],
+            dtype=str,
+            na_filter=False,
+            skip_blank_lines=True,
+            engine="c",
+        )
+        runs = rdf[ri].astype(str).str.strip().to_numpy()
     v = cols["velocity"]
     y = cols[quantity]
     if "normal_force" in cols:
