@@ -285,6 +285,8 @@ SIM_MODULES = (
     "simulate/kernel.py",
     "simulate/runs.py",
     "paperb/disc.py",  # the model's clamp-force forcing is paper B's travelling wave
+    "laws.py",
+    "units.py",
 )
 
 
@@ -356,7 +358,7 @@ def sim_figure_inputs(wildcards, fig):
     }[fig]
     return {
         **need,
-        "code": pkg("figures/dynamics.py", "figures/style.py", "simulate/adhesion.py"),
+        "code": pkg("figures/dynamics.py", "figures/style.py", "simulate/adhesion.py", "laws.py"),
     }
 
 

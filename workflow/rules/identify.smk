@@ -17,6 +17,8 @@ ID_CORE = pkg(
     "identify/stats.py",
     "identify/settings.py",
     "identify/stage.py",
+    "identify/quality.py",
+    "laws.py",
 )
 ID_FIT = pkg(
     "identify/refine.py",
@@ -24,7 +26,7 @@ ID_FIT = pkg(
     "identify/uncertainty.py",
     "identify/identifiability.py",
 )
-ID_TABLE_PKG = pkg("identify/tables.py", "identify/models.py")
+ID_TABLE_PKG = pkg("identify/tables.py", "identify/models.py", "laws.py", "units.py")
 ID_FIG_PKG = pkg("figures/identification.py", "figures/style.py", "identify/stage.py")
 
 
@@ -38,8 +40,10 @@ ID_STOP_RUNS = lambda c, t: condition_runs(c, t, "stop", stop_speed(c, t))
 ID_SEEDS = list(range(1, config["identify"]["seeds"] + 1))
 # the part of the identify section a job uses: editing e.g. the seed count or the
 # bootstrap size reruns only the jobs that depend on it
-ID_CFG = lambda *keys: {k: config["identify"][k] for k in keys}
-ID_FIT_KEYS = ("seed", "model", "velocity", "ga", "bounds")
+ID_CFG = lambda *keys: {
+    k: config["identify"][k] for k in keys if k in config["identify"]
+}
+ID_FIT_KEYS = ("seed", "model", "velocity", "ga", "bounds", "box")
 
 
 rule identify_seed:
@@ -91,7 +95,7 @@ rule identify_de:
         mem_mb=500,
         runtime=10,
     params:
-        settings=ID_CFG("seed", "model", "velocity", "bounds", "de"),
+        settings=ID_CFG("seed", "model", "velocity", "bounds", "box", "de"),
     script:
         "../scripts/identify_de.py"
 
@@ -138,7 +142,7 @@ rule identify_summary:
         mem_mb=1000,
         runtime=20,
     params:
-        settings=ID_CFG(*ID_FIT_KEYS, "uncertainty", "identifiability"),
+        settings=ID_CFG(*ID_FIT_KEYS, "uncertainty", "identifiability", "quality"),
     script:
         "../scripts/identify_summary.py"
 

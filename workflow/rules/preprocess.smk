@@ -8,9 +8,10 @@ PRE_PKG = pkg(
     "preprocess/settings.py",
     "preprocess/run.py",
     "rig/format.py",
+    "units.py",
 )
 PRE_COND_PKG = pkg("preprocess/__init__.py", "preprocess/condition.py")
-FIG_PKG = pkg("figures/experiment.py", "figures/style.py")
+FIG_PKG = pkg("figures/experiment.py", "figures/style.py", "units.py")
 FIG_EXPERIMENT = "results/{campaign}/figures/paperA_fig{n}.png"
 # the data settings only: a figure setting must not rerun the preprocessing (and each
 # figure rule gets only its own figure settings)

@@ -42,6 +42,8 @@ RIG_PKG = pkg(
     "rig/virtual.py",
     "rig/effects.py",
     "rig/kernel.py",
+    "laws.py",
+    "units.py",
     "seeds.py",
 )
 

@@ -84,6 +84,8 @@ class StageConfig:
             max_relative_width=float(idf.get("max_relative_width", 1.0)),
             max_correlation=float(idf.get("max_correlation", 0.99)),
         )
+        if d.get("box", "paper") not in ("paper", "data"):
+            raise ConfigError(f"identify.box must be 'paper' or 'data', got {d.get('box')!r}")
         model = d.get("model", "stribeck")
         if model not in MODELS:
             raise ConfigError(f"identify.model: unknown model {model!r}; choose one of {sorted(MODELS)}")
