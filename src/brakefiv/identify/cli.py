@@ -369,7 +369,7 @@ def run(args: argparse.Namespace) -> dict[str, Any]:
         fits = [(get_model(preferred["model"]), np.array(list(preferred["refined"]["params"].values())))]
         if preferred is not result:
             fits.append((model, np.array(list(result["refined"]["params"].values()))))
-        verdict = "passed" if not reasons else "FAILED: " + "; ".join(reasons)[:150]
+        verdict = "passed" if not reasons else "FAILED: " + "; ".join(reasons)
         plot_fit(args.plot, v, y, fits, table["quantity"], title=f"{Path(args.input).name}: {verdict}")
     progress("done")
     return result

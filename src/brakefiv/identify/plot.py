@@ -60,7 +60,9 @@ def plot_fit(
     ax.set_ylabel(label)
     ax.legend(fontsize=8)
     if title:
-        ax.set_title(title, fontsize=9)
+        import textwrap
+
+        ax.set_title(textwrap.shorten(title, 270, placeholder=" ..."), fontsize=8, wrap=True)
     m0, th0 = fits[0]
     axr.plot(vs, ys - m0(th0, vs), ".", ms=2, alpha=0.4, color="C0")
     axr.axhline(0.0, color="k", lw=0.8)
