@@ -20,7 +20,7 @@ from brakefiv.identify.cli import EXIT_POOR_FIT
 from brakefiv.identify.cli import main as identify_main
 from brakefiv.identify.csvdata import read_table
 from brakefiv.identify.models import MODELS
-from brakefiv.identify.quality import QualitySettings, gate_fit
+from brakefiv.identify.quality import QualitySettings, binned_bias, gate_fit
 from brakefiv.identify.select import block_select, contiguous_blocks, fit_multistart
 from brakefiv.laws import LAWS, data_scale, get_law, stribeck, stribeck_jit, stribeck_scalar
 from brakefiv.units import angular_speed, kmh_to_ms, ms_to_kmh, sliding_speed, speed_from_angular
@@ -137,6 +137,16 @@ def test_gate_names_every_reason():
     assert "did not converge" in text and "did not move from its start" in text
     ok = gate_fit(("a",), [0.5], ([0.0], [1.0]), 99.0, True, q)
     assert ok["passed"] and ok["reasons"] == [] and ok["criteria"]["r2_pct"]["value"] == 99.0
+    # the bias check needs 4 bins of 30 points; below that it is reported as not checked
+    assert math.isnan(binned_bias(np.arange(100.0), np.ones(100), 20))
+    v = np.linspace(-1, 1, 600)
+    assert binned_bias(v, np.sign(v) + 0.01 * np.cos(50 * v), 20) > 0.9  # systematic
+    nc = gate_fit(("a",), [0.5], ([0.0], [1.0]), 99.0, True, q, bias=float("nan"))
+    assert nc["passed"] and nc["criteria"]["binned_bias_rmse"] == {
+        "threshold": 1.0,
+        "value": None,
+        "checked": False,
+    }
     with pytest.raises(ConfigError, match="min_r2_pct"):
         QualitySettings(min_r2_pct=120.0)
     with pytest.raises(ConfigError, match="unknown keys"):

@@ -104,16 +104,16 @@ def binned_bias(v: ArrayLike, residual: ArrayLike, bins: int, floor: float = 0.0
     """Largest ``|mean residual|`` over ``bins`` velocity bins of equal counts, divided by the RMSE.
 
     Every bin holds at least :data:`MIN_BIN_POINTS` points (fewer bins on small data, so
-    that white noise alone leaves a largest bin mean of about half the RMSE); returns 0
-    with fewer than 4 such bins or when the largest mean is below ``floor`` (same units
-    as the residual).
+    that white noise alone leaves a largest bin mean of about half the RMSE); returns NaN
+    (not checked) with fewer than 4 such bins or a zero RMSE, and 0 when the largest mean
+    is below ``floor`` (same units as the residual).
     """
     v = np.asarray(v, dtype=float)
     r = np.asarray(residual, dtype=float)
     rms = float(np.sqrt(np.mean(r * r)))
     bins = min(int(bins), v.size // MIN_BIN_POINTS)
     if bins < 4 or rms == 0.0:
-        return 0.0
+        return float("nan")
     order = np.argsort(v, kind="stable")
     b = (np.arange(v.size) * bins) // v.size
     means = np.bincount(b, weights=r[order]) / np.bincount(b)
@@ -161,7 +161,8 @@ def gate_fit(
     extra
         further reasons found elsewhere (e.g. a plausibility check of the data).
     bias
-        :func:`binned_bias` of the fit's residuals (``None``: not checked).
+        :func:`binned_bias` of the fit's residuals (``None`` or NaN: not checked, e.g.
+        fewer than ``4 * MIN_BIN_POINTS`` points).
 
     Returns
     -------
@@ -173,7 +174,8 @@ def gate_fit(
         reasons.append(f"R2 = {r2_pct:.4g} % below the threshold {settings.min_r2_pct:g} %")
     if not converged:
         reasons.append("the least-squares optimiser did not converge")
-    if bias is not None and bias > settings.max_bias_rmse:
+    checked = bias is not None and math.isfinite(bias)
+    if checked and bias > settings.max_bias_rmse:
         reasons.append(
             f"residuals depend on velocity: largest binned mean residual {bias:.3g} x RMSE "
             f"> {settings.max_bias_rmse:g} (a term of the friction law is missing)"
@@ -186,7 +188,11 @@ def gate_fit(
         "criteria": {
             "r2_pct": {"threshold": settings.min_r2_pct, "value": float(r2_pct)},
             "bound_rtol": settings.bound_rtol,
-            "binned_bias_rmse": {"threshold": settings.max_bias_rmse, "value": bias},
+            "binned_bias_rmse": {
+                "threshold": settings.max_bias_rmse,
+                "value": float(bias) if checked else None,
+                "checked": bool(checked),
+            },
             "converged": bool(converged),
         },
     }
