@@ -40,10 +40,13 @@ def test_params_contract_and_recovery(built: Path, temp: str) -> None:
     assert p["params"]["mu_k"] == pytest.approx(truth["mu_k"], rel=0.05)
     assert p["params"]["alpha"] == pytest.approx(truth["alpha"], rel=0.25)
     assert p["fit"]["r2_pct"] > 90
+    # quality gate of the fit (identify/quality.py), for the diagnosis and the scorecard
+    assert set(p["quality"]) == {"passed", "reasons"} and p["quality"]["passed"] is True
     n_seeds, n_runs = CONF["identify"]["seeds"], CAMP["stops"]["runs"]
     assert len(list(d.glob("seed*.json"))) == n_seeds
     assert len(list(d.glob("run*.json"))) == n_runs
     s = json.loads((d / "summary.json").read_text())
+    assert s["quality"]["criteria"]["r2_pct"]["value"] == pytest.approx(p["fit"]["r2_pct"])
     assert s["seed_spread"]["n"] == n_seeds and s["run_spread"]["n"] == n_runs
     for name in ("mu_s", "mu_k", "alpha", "beta"):
         st = s["seed_spread"]["params"][name]
