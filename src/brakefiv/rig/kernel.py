@@ -37,7 +37,7 @@ import math
 
 import numpy as np
 
-from brakefiv.laws import stribeck, stribeck_jit  # noqa: F401 - stribeck re-exported for tests
+from brakefiv.laws import stribeck_jit  # Wang et al. (2026) eq. (1), (v, mu_k, mu_s, alpha, beta)
 
 # indices of the scalar parameter vector ``p``
 P_NAMES = (
