@@ -393,3 +393,10 @@ def test_stage_writes_quality_into_params(tmp_path):
     _, params = _summary(visc, cfg)
     assert params["quality"]["passed"] is False and params["quality"]["reasons"]
     assert any("bound" in r or "R2" in r for r in params["quality"]["reasons"])
+
+
+def test_block_selection_finds_direction_dependence():
+    res = _select("coulomb_viscous_asym", [35.0, 120.0, 25.0, 100.0], seed=7)
+    assert res["preferred"] == "coulomb_viscous_asym"
+    p = res["full_fit"]["coulomb_viscous_asym"]["params"]
+    assert p["F_c_pos"] == pytest.approx(35.0, rel=0.03) and p["F_c_neg"] == pytest.approx(25.0, rel=0.03)
