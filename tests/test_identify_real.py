@@ -400,3 +400,22 @@ def test_block_selection_finds_direction_dependence():
     assert res["preferred"] == "coulomb_viscous_asym"
     p = res["full_fit"]["coulomb_viscous_asym"]["params"]
     assert p["F_c_pos"] == pytest.approx(35.0, rel=0.03) and p["F_c_neg"] == pytest.approx(25.0, rel=0.03)
+
+
+def test_stage_box_from_the_data_for_every_fit(tmp_path):
+    import yaml
+
+    from brakefiv.identify.stage import StageConfig, compare_job, load_mu_v
+
+    d = yaml.safe_load((Path(__file__).parent / "config" / "test.yaml").read_text())["identify"]
+    cfg = StageConfig.from_dict({**d, "box": "data", "uncertainty": {"bootstrap": 0, "profile_steps": 3}})
+    visc = _two_sided_condition(tmp_path / "visc.nc", lambda v: 0.05 * np.sign(v) + 1.5 * v, v_max=0.4)
+    data = load_mu_v(visc)
+    lo, hi = cfg.search_box(cfg.model_obj(), data["v"], data["mu"])
+    np.testing.assert_allclose((lo, hi), MODELS["stribeck"].data_bounds(data["v"], data["mu"]))
+    out = compare_job(visc, cfg, "files", "20")
+    # the viscous law, fitted in a box from the data's scale, wins on held-out stops
+    assert out["preferred"] == "stribeck_viscous"
+    assert out["full_fit"]["stribeck_viscous"]["params"]["sigma"] == pytest.approx(1.5, rel=0.05)
+    with pytest.raises(ConfigError, match="identify.box must be 'paper' or 'data'"):
+        StageConfig.from_dict({**d, "box": "wide"})

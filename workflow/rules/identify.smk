@@ -113,7 +113,7 @@ rule identify_compare:
         mem_mb=500,
         runtime=20,
     params:
-        settings=ID_CFG("seed", "velocity", "bounds", "compare"),
+        settings=ID_CFG("seed", "velocity", "bounds", "box", "compare"),
     script:
         "../scripts/identify_compare.py"
 

@@ -13,6 +13,7 @@ With fewer than two runs the points are split into folds instead.
 
 from __future__ import annotations
 
+from collections.abc import Callable
 from typing import Any
 
 import numpy as np
@@ -26,12 +27,17 @@ from brakefiv.identify.stats import fit_measures
 __all__ = ["heldout_compare"]
 
 
-def _starts(model: FrictionModel, fitted: dict[str, np.ndarray], models: dict[str, FrictionModel]):
+def _starts(
+    model: FrictionModel,
+    fitted: dict[str, np.ndarray],
+    models: dict[str, FrictionModel],
+    box: tuple[np.ndarray, np.ndarray],
+):
     """Starting points from the nested model's optimum, extra parameters at 0 (or their bound)."""
     if model.nested_in and model.nested_in in fitted:
         base = models[model.nested_in]
         x0 = np.zeros(model.k)
-        lo, hi = model.bounds()
+        lo, hi = box
         for i, p in enumerate(model.params):
             x0[i] = fitted[model.nested_in][base.index(p)] if p in base.params else np.clip(0.0, lo[i], hi[i])
         return [x0]
@@ -47,6 +53,7 @@ def heldout_compare(
     rng: np.random.Generator,
     folds: int = 5,
     z: float = 2.0,
+    box: Callable[[FrictionModel, np.ndarray, np.ndarray], tuple[np.ndarray, np.ndarray]] | None = None,
 ) -> dict[str, Any]:
     """Compare ``models`` (simplest first) on held-out runs; see module docstring.
 
@@ -66,6 +73,9 @@ def heldout_compare(
         folds of runs.
     z
         standard errors a richer model's held-out gain must exceed.
+    box
+        ``box(model, v, mu) -> (lo, hi)``, the search box of every fit (from its
+        training data); default the model's paper box (:meth:`FrictionModel.bounds`).
 
     Returns
     -------
@@ -76,6 +86,7 @@ def heldout_compare(
     mu = np.asarray(mu, dtype=float)
     runs = np.asarray(runs)
     by_name = {m.name: m for m in models}
+    box_of = box or (lambda m, _v, _mu: m.bounds())
     labels = np.unique(runs)
     if labels.size >= 2:
         unit_of = np.searchsorted(labels, runs)
@@ -92,7 +103,8 @@ def heldout_compare(
         tr, te = fold != f, fold == f
         fitted: dict[str, np.ndarray] = {}
         for m in models:
-            _, ref = fit(m, v[tr], mu[tr], ga, rng, m.bounds(), _starts(m, fitted, by_name))
+            b = box_of(m, v[tr], mu[tr])
+            _, ref = fit(m, v[tr], mu[tr], ga, rng, b, _starts(m, fitted, by_name, b))
             fitted[m.name] = ref.params
             r = m(ref.params, v[te]) - mu[te]
             for u in np.unique(unit_of[te]):
@@ -102,7 +114,8 @@ def heldout_compare(
     full: dict[str, Any] = {}
     fitted_all: dict[str, np.ndarray] = {}
     for m in models:
-        _, ref = fit(m, v, mu, ga, rng, m.bounds(), _starts(m, fitted_all, by_name))
+        b = box_of(m, v, mu)
+        _, ref = fit(m, v, mu, ga, rng, b, _starts(m, fitted_all, by_name, b))
         fitted_all[m.name] = ref.params
         full[m.name] = {"params": m.as_dict(ref.params), **fit_measures(mu, m(ref.params, v), m.k)}
     preferred = models[0].name

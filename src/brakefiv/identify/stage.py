@@ -286,7 +286,9 @@ def compare_job(cond: str, cfg: StageConfig, campaign: str, temp: str) -> dict[s
     rng = _rng(cfg, campaign, temp, "compare")
     from brakefiv.identify.compare import heldout_compare
 
-    out = heldout_compare(models, d["v"], d["mu"], d["runs"], cfg.compare_ga, rng, folds=cfg.folds, z=cfg.z)
+    out = heldout_compare(
+        models, d["v"], d["mu"], d["runs"], cfg.compare_ga, rng, folds=cfg.folds, z=cfg.z, box=cfg.search_box
+    )
     out["settings"] = {
         "folds": cfg.folds,
         "z": cfg.z,
