@@ -8,9 +8,10 @@ PRE_PKG = pkg(
     "preprocess/settings.py",
     "preprocess/run.py",
     "rig/format.py",
+    "units.py",
 )
 PRE_COND_PKG = pkg("preprocess/__init__.py", "preprocess/condition.py")
-FIG_PKG = pkg("figures/experiment.py", "figures/style.py")
+FIG_PKG = pkg("figures/experiment.py", "figures/style.py", "units.py")
 FIG_EXPERIMENT = "results/{campaign}/figures/paperA_fig{n}.png"
 # paper A Figs 3-6 and the figure settings each one gets (only its own: a figure
 # setting reruns only its figure; PRE_SETTINGS in common.smk holds the data settings)

@@ -26,10 +26,22 @@ import xarray as xr
 
 from brakefiv.errors import ConfigError, InputDataError
 from brakefiv.identify.ga import GAConfig, run_ga
-from brakefiv.identify.models import MODELS, FrictionModel, with_bounds
+from brakefiv.identify.models import MODELS, PAPER_MODELS, FrictionModel, with_bounds
+from brakefiv.identify.quality import QualitySettings, binned_bias, gate_fit
 from brakefiv.identify.settings import IdentifySettings
 from brakefiv.identify.stats import describe, fit_measures
 from brakefiv.seeds import rng as make_rng
+
+__all__ = [
+    "StageConfig",
+    "VELOCITY",
+    "compare_job",
+    "de_job",
+    "load_mu_v",
+    "run_job",
+    "seed_job",
+    "summary_job",
+]
 
 log = logging.getLogger("brakefiv.identify")
 
@@ -54,6 +66,8 @@ class StageConfig:
     folds: int = 5
     z: float = 2.0
     de: dict[str, Any] = field(default_factory=dict)
+    box: str = "paper"
+    quality: QualitySettings = field(default_factory=QualitySettings)
 
     @classmethod
     def from_dict(cls, d: dict[str, Any] | None) -> StageConfig:
@@ -70,6 +84,8 @@ class StageConfig:
             max_relative_width=float(idf.get("max_relative_width", 1.0)),
             max_correlation=float(idf.get("max_correlation", 0.99)),
         )
+        if d.get("box", "paper") not in ("paper", "data"):
+            raise ConfigError(f"identify.box must be 'paper' or 'data', got {d.get('box')!r}")
         model = d.get("model", "stribeck")
         if model not in MODELS:
             raise ConfigError(f"identify.model: unknown model {model!r}; choose one of {sorted(MODELS)}")
@@ -85,12 +101,21 @@ class StageConfig:
             folds=int(cmp_.get("folds", 5)),
             z=float(cmp_.get("z", 2.0)),
             de=dict(d.get("de", {})),
+            box=str(d.get("box", "paper")),
+            quality=QualitySettings.from_dict(d.get("quality")),
         )
 
     def model_obj(self, name: str | None = None) -> FrictionModel:
+        """The model ``name`` (default ``model``) with the config's paper box."""
         m = MODELS[name or self.model]
         b = self.bounds.get(m.name)
         return with_bounds(m, b.get("lower"), b.get("span")) if b else m
+
+    def search_box(
+        self, model: FrictionModel, v: np.ndarray, mu: np.ndarray
+    ) -> tuple[np.ndarray, np.ndarray]:
+        """Search box of a fit: the config's eq. (2) box (``box: paper``) or the data's scale (``data``)."""
+        return model.data_bounds(v, mu) if self.box == "data" else model.bounds()
 
 
 # ------------------------------------------------------------------ data
@@ -137,12 +162,28 @@ def _int_seed(rng: np.random.Generator) -> int:
 
 # ------------------------------------------------------------------ jobs
 def seed_job(cond: str, cfg: StageConfig, campaign: str, temp: str, seed_index: int) -> dict[str, Any]:
-    """One GA run (paper A, sec. 3.2) with independent seed ``seed_index`` on the pooled data."""
+    """One GA run (paper A, sec. 3.2) with independent seed ``seed_index`` on the pooled data.
+
+    Parameters
+    ----------
+    cond
+        per-condition preprocessed stop file (``mu_v(run, sliding_speed)``).
+    cfg
+        the ``identify:`` section.
+    campaign, temp
+        wildcards (seed keys).
+    seed_index
+        index of the independent seed (1-based).
+
+    Returns
+    -------
+    JSON-ready GA result (best parameters, SSR, generations, evaluations, fit measures).
+    """
     d = load_mu_v(cond, cfg.velocity)
     model = cfg.model_obj()
     rng = _rng(cfg, campaign, temp, "seed", int(seed_index))
     t0 = time.perf_counter()
-    g = run_ga(model, d["v"], d["mu"], cfg.ga, rng, model.bounds())
+    g = run_ga(model, d["v"], d["mu"], cfg.ga, rng, cfg.search_box(model, d["v"], d["mu"]))
     log.info(
         "GA seed %s: SSR %.6g after %d generations in %.2f s",
         seed_index,
@@ -163,7 +204,24 @@ def seed_job(cond: str, cfg: StageConfig, campaign: str, temp: str, seed_index: 
 
 
 def run_job(cond: str, cfg: StageConfig, campaign: str, temp: str, run: int) -> dict[str, Any]:
-    """GA + least-squares identification on the data of one stop (run spread)."""
+    """GA + least-squares identification on the data of one stop (run spread).
+
+    Parameters
+    ----------
+    cond
+        per-condition preprocessed stop file (``mu_v(run, sliding_speed)``).
+    cfg
+        the ``identify:`` section.
+    campaign, temp
+        wildcards (seed keys).
+    run
+        run number of the stop.
+
+    Returns
+    -------
+    JSON-ready GA and refined result, or ``{"skipped": reason}`` for a stop with fewer
+    points than parameters.
+    """
     d = load_mu_v(cond, cfg.velocity)
     model = cfg.model_obj()
     sel = d["runs"] == int(run)
@@ -177,7 +235,7 @@ def run_job(cond: str, cfg: StageConfig, campaign: str, temp: str, run: int) -> 
     rng = _rng(cfg, campaign, temp, "run", int(run))
     from brakefiv.identify.api import fit
 
-    g, ref = fit(model, v, mu, cfg.ga, rng, model.bounds())
+    g, ref = fit(model, v, mu, cfg.ga, rng, cfg.search_box(model, v, mu))
     return {
         "model": model.name,
         "run": int(run),
@@ -198,7 +256,7 @@ def de_job(cond: str, cfg: StageConfig, campaign: str, temp: str) -> dict[str, A
     seed = _int_seed(_rng(cfg, campaign, temp, "de"))
     from brakefiv.identify.de import run_de
 
-    res = run_de(model, d["v"], d["mu"], model.bounds(), seed, **cfg.de)
+    res = run_de(model, d["v"], d["mu"], cfg.search_box(model, d["v"], d["mu"]), seed, **cfg.de)
     log.info("DE: SSR %.6g, %d evaluations, %.2f s", res["ssr"], res["evaluations"], res["wall_time_s"])
     res.pop("wall_time_s")
     res["model"] = model.name
@@ -208,13 +266,29 @@ def de_job(cond: str, cfg: StageConfig, campaign: str, temp: str) -> dict[str, A
 
 
 def compare_job(cond: str, cfg: StageConfig, campaign: str, temp: str) -> dict[str, Any]:
-    """Held-out comparison of all registered models (simplest first) on the stops."""
+    """Held-out comparison of paper A's law and its viscous extension (simplest first) on the stops.
+
+    Parameters
+    ----------
+    cond
+        per-condition preprocessed stop file (``mu_v(run, sliding_speed)``).
+    cfg
+        the ``identify:`` section.
+    campaign, temp
+        wildcards (seed keys).
+
+    Returns
+    -------
+    Output of :func:`brakefiv.identify.compare.heldout_compare` plus its settings.
+    """
     d = load_mu_v(cond, cfg.velocity)
-    models = sorted((cfg.model_obj(n) for n in MODELS), key=lambda m: m.k)
+    models = sorted((cfg.model_obj(n) for n in PAPER_MODELS), key=lambda m: m.k)
     rng = _rng(cfg, campaign, temp, "compare")
     from brakefiv.identify.compare import heldout_compare
 
-    out = heldout_compare(models, d["v"], d["mu"], d["runs"], cfg.compare_ga, rng, folds=cfg.folds, z=cfg.z)
+    out = heldout_compare(
+        models, d["v"], d["mu"], d["runs"], cfg.compare_ga, rng, folds=cfg.folds, z=cfg.z, box=cfg.search_box
+    )
     out["settings"] = {
         "folds": cfg.folds,
         "z": cfg.z,
@@ -241,10 +315,27 @@ def summary_job(
     campaign: str,
     temp: str,
 ) -> tuple[dict[str, Any], dict[str, Any]]:
-    """Statistics of both spreads, refinement of the best GA seed, uncertainty, identifiability.
+    """Statistics of both spreads, refinement of the best GA seed, uncertainty, identifiability, gates.
 
-    Returns ``(summary, params)``; ``params`` is the dynamics-stage contract: the
-    least-squares refinement of the best of the seed-spread GA runs on the pooled data.
+    Parameters
+    ----------
+    cond
+        per-condition preprocessed stop file.
+    seeds, runs
+        outputs of :func:`seed_job` and :func:`run_job`.
+    de, compare
+        outputs of :func:`de_job` and :func:`compare_job`.
+    cfg
+        the ``identify:`` section.
+    campaign, temp
+        wildcards.
+
+    Returns
+    -------
+    ``(summary, params)``; ``params`` is the dynamics-stage contract: the least-squares
+    refinement of the best of the seed-spread GA runs on the pooled data, with its
+    quality gate ``quality: {passed, reasons}`` (:mod:`brakefiv.identify.quality`;
+    ``summary["quality"]`` adds the criteria and measured values).
     """
     d = load_mu_v(cond, cfg.velocity)
     model = cfg.model_obj()
@@ -258,7 +349,22 @@ def summary_job(
     settings = cfg.settings
     from brakefiv.identify.api import identify
 
-    res = identify(model, v, mu, d["runs"], settings, rng, model.bounds(), ga_start=x_best)
+    box = cfg.search_box(model, v, mu)
+    res = identify(model, v, mu, d["runs"], settings, rng, box, ga_start=x_best)
+    quality = gate_fit(
+        model.params,
+        np.array([res["refined"]["params"][p] for p in model.params]),
+        box,
+        res["refined_fit"]["r2_pct"],
+        bool(res["refined"]["success"]),
+        cfg.quality,
+        bias=binned_bias(
+            v,
+            mu - model(np.array(list(res["refined"]["params"].values())), v),
+            cfg.quality.bias_bins,
+            cfg.quality.bias_floor * float(np.max(np.abs(mu))),
+        ),
+    )
     seed_fit = [s["fit"] for s in seeds]
     run_fit = [r["fit"] for r in runs]
     best_run = int(np.argmin([r["fit"]["ssr"] / r["fit"]["n"] for r in runs])) if runs else 0
@@ -294,6 +400,7 @@ def summary_job(
         "profile": res.get("profile"),
         "bootstrap": res.get("bootstrap"),
         "identifiability": res["identifiability"],
+        "quality": quality,
         "differential_evolution": {
             k: de[k] for k in ("params", "ssr", "evaluations", "iterations", "success")
         },
@@ -319,6 +426,7 @@ def summary_job(
         "ga_best": model.as_dict(x_best),
         "fit": {k: res["refined_fit"][k] for k in ("e_pct", "e_sum_pct", "r2_pct", "rmse", "n")},
         "identifiable": {p: res["identifiability"][p]["identifiable"] for p in model.params},
+        "quality": {"passed": quality["passed"], "reasons": quality["reasons"]},
         "temperature": float(temp),
         "campaign": campaign,
     }
