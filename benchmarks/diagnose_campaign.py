@@ -2,7 +2,7 @@
 
 Two temperatures, per temperature 6 stops from 70 km/h and 4 drag runs of 3 s (the hidden-effect
 test programme), with one friction-law effect and one spectral effect. Reports the wall time and
-the peak resident memory of :func:`brakefiv.diagnose.report.diagnose_campaign`.
+the peak resident memory of :func:`brakefiv.diagnose.document.diagnose_campaign`.
 
 Run: ``.venv/bin/python benchmarks/diagnose_campaign.py``
 """
@@ -10,17 +10,20 @@ Run: ``.venv/bin/python benchmarks/diagnose_campaign.py``
 from __future__ import annotations
 
 import resource
+import sys
 import tempfile
 import time
 from pathlib import Path
 
 import yaml
 
-from brakefiv.diagnose.report import diagnose_campaign
-from brakefiv.diagnose.synthetic import make_condition
+from brakefiv.diagnose.document import diagnose_campaign
 from brakefiv.io import write_json, write_netcdf
 
 REPO = Path(__file__).resolve().parents[1]
+# the synthetic preprocessed-data fixture is a test helper (tests/diagnose_synthetic.py)
+sys.path.insert(0, str(REPO / "tests"))
+from diagnose_synthetic import make_condition  # noqa: E402
 
 
 def main() -> None:

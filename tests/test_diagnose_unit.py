@@ -7,8 +7,10 @@ from pathlib import Path
 import numpy as np
 import pytest
 import yaml
+from diagnose_synthetic import BASE, make_condition
 
 from brakefiv.diagnose import FORMAT, VOCABULARY
+from brakefiv.diagnose.document import diagnose_campaign
 from brakefiv.diagnose.friction import (
     FrictionModel,
     energy_state,
@@ -17,9 +19,7 @@ from brakefiv.diagnose.friction import (
     stribeck,
 )
 from brakefiv.diagnose.heldout import paired_gain
-from brakefiv.diagnose.report import diagnose_campaign
 from brakefiv.diagnose.series import condition_from_dataset
-from brakefiv.diagnose.synthetic import BASE, make_condition
 from brakefiv.errors import InputDataError
 from brakefiv.io import write_json, write_netcdf
 

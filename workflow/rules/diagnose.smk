@@ -15,7 +15,7 @@ rule diagnose:
             "diagnose/analysis.py",
             "diagnose/heldout.py",
             "diagnose/residuals.py",
-            "diagnose/report.py",
+            "diagnose/document.py",
             "diagnose/spectral.py",
             *SIM_MODULES,
             "simulate/forcing.py",

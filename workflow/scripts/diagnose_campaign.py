@@ -1,7 +1,7 @@
 """Rule diagnose: preprocessed condition files + baseline outputs -> diagnosis.json/.md + residuals.nc."""
 
 import brakefiv.runlog
-from brakefiv.diagnose.report import diagnose_campaign
+from brakefiv.diagnose.document import diagnose_campaign
 from brakefiv.io import write_json, write_netcdf, write_text
 
 with brakefiv.runlog.job_log(snakemake.log[0]) as log:

@@ -12,7 +12,7 @@ virtual rig's configuration. Modules:
 * :mod:`.candidates` -- one small object per cause of the fixed vocabulary;
 * :mod:`.heldout`    -- held-out error, paired uncertainty and relative reduction;
 * :mod:`.spectral`   -- dominant frequencies, order tracking, fixed lines, spectral distance;
-* :mod:`.report`     -- the ``brakefiv-diagnosis/1`` JSON document and its Markdown section.
+* :mod:`.document`   -- the ``brakefiv-diagnosis/1`` JSON document and its Markdown section.
 """
 
 from __future__ import annotations

@@ -1,4 +1,4 @@
-"""Contract-conforming synthetic *preprocessed* condition Datasets for unit tests and benchmarks.
+"""Contract-conforming synthetic *preprocessed* condition Datasets (a test fixture, not package code).
 
 A deliberately small stand-in for virtual rig + preprocessing: a flywheel stop (or a drag run
 at constant speed) with Stribeck friction (Wang et al. 2026 eq. 1), optional friction-law

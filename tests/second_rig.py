@@ -1,0 +1,232 @@
+"""A second, structurally different brake-rig data generator for the diagnosis tests.
+
+It shares no physics code with ``brakefiv.rig`` (only the format helper
+:func:`brakefiv.rig.format.write_rig`, which validates and writes ``brakefiv-rig/1`` files), so
+that the hidden-effect matrix of the diagnosis is not tuned to the virtual rig. Differences from
+the virtual rig, on purpose:
+
+* friction law: a rational (Lorentzian) decay from the breakaway level ``mu_0`` to the sliding
+  level ``mu_d`` with a creep regulariser, mu(v) = (mu_d + (mu_0 - mu_d) / (1 + (v / v_s)^2))
+  (1 - exp(-v / v_e)), not the exponential Stribeck law the diagnosis uses as baseline;
+* rig dynamics: the disc decelerates under its own friction torque (inertia ``inertia``), the
+  clamp force rises through a first-order actuator (``actuator_tau``), drags are speed-held;
+* pad: two modes of its own frequencies and dampings, excited by the friction-force
+  fluctuation; the microphone hears both modes (radiation) plus room noise;
+* noise: run-to-run level scatter drawn log-normally, an AR(1) wander of mu, coloured torque
+  noise, white force noise, a quantised speed encoder;
+* hidden effects: viscous friction (+ c_v v_r), thermal fade as an exponential factor
+  exp(-gamma (T_disc - T_amb)) of a one-node disc with its own heat capacity and cooling, a
+  first-order friction lag of time constant ``tau``.
+
+Ground truth is returned apart from the files (``truth`` dict); the analysis never sees it.
+Everything is computed on a coarse integration grid ``dt_int`` and interpolated to the sample
+rate, which keeps a 10 kHz campaign cheap.
+"""
+
+from __future__ import annotations
+
+import math
+from collections.abc import Mapping, Sequence
+from pathlib import Path
+from typing import Any
+
+import numpy as np
+import xarray as xr
+
+from brakefiv.rig.format import write_rig
+
+UNITS = {
+    "speed": "km/h",
+    "normal_force": "N",
+    "torque": "N m",
+    "acc_tangential": "m s-2",
+    "acc_normal": "m s-2",
+    "sound_pressure": "Pa",
+    "disc_temperature": "degC",
+}
+
+
+def friction_law(v: np.ndarray, mu_0: float, mu_d: float, v_s: float, v_e: float) -> np.ndarray:
+    """Steady friction coefficient [1] at sliding speed ``v`` [m s-1] (rational decay law)."""
+    v = np.abs(np.asarray(v, float))
+    return (mu_d + (mu_0 - mu_d) / (1.0 + (v / v_s) ** 2)) * (1.0 - np.exp(-v / v_e))
+
+
+def _ar1(g: np.random.Generator, n: int, dt: float, sigma: float, tau: float) -> np.ndarray:
+    """Stationary AR(1) sequence of std ``sigma`` and correlation time ``tau`` [s]."""
+    from scipy.signal import lfilter
+
+    a = math.exp(-dt / tau)
+    e = g.normal(0.0, sigma * math.sqrt(1 - a * a), n)
+    x, _ = lfilter([1.0], [1.0, -a], e, zi=[a * g.normal(0.0, sigma)])
+    return x
+
+
+def _mode(force: np.ndarray, fs: float, f0: float, zeta: float) -> np.ndarray:
+    """Response of a damped oscillator (unit mass-normalised gain) to ``force``, exact recursion."""
+    from scipy.signal import lfilter
+
+    w = 2 * math.pi * f0
+    wd = w * math.sqrt(1 - zeta * zeta)
+    dt = 1.0 / fs
+    r = math.exp(-zeta * w * dt)
+    b = [0.0, r * math.sin(wd * dt) / wd * w * w]
+    a = [1.0, -2 * r * math.cos(wd * dt), r * r]
+    return lfilter(b, a, force)
+
+
+def simulate_run(
+    rig: Mapping[str, Any],
+    temp: Mapping[str, Any],
+    mode: str,
+    speed: float,
+    force: float,
+    effects: Mapping[str, Mapping[str, float]],
+    seed: int,
+    duration: float = 0.0,
+) -> tuple[xr.Dataset, dict]:
+    """One run: (``brakefiv-rig/1`` Dataset without the ``run`` attribute, its truth).
+
+    ``rig``: sample_rate [Hz], friction_radius, wheel_radius [m], pads, inertia [kg m2],
+    actuator_tau [s], preload [N], lead [s], modes [[f Hz, zeta], ...], heat_capacity [J K-1],
+    cooling [W K-1], scatter (run level, relative), wander (relative), record_disc_temperature.
+    ``temp``: ambient [degC] and the friction law's parameters. ``mode`` stop|drag at
+    ``speed`` [km/h], clamp force ``force`` [N]; ``duration`` [s] of a drag.
+    """
+    g = np.random.default_rng(seed)
+    fs = float(rig["sample_rate"])
+    dt = float(rig["dt_int"])
+    rf, rw, pads = float(rig["friction_radius"]), float(rig["wheel_radius"]), int(rig["pads"])
+    amb = float(temp["ambient"])
+    law = {k: float(temp[k]) for k in ("mu_0", "mu_d", "v_s", "v_e")}
+    level = float(np.exp(g.normal(0.0, rig["scatter"])))
+    lead = float(rig["lead"])
+    t_max = lead + (duration if mode == "drag" else 600.0)
+    n_max = int(t_max / dt) + 2
+    wander = _ar1(g, n_max, dt, rig["wander"], 0.7)
+    omega = speed / 3.6 / rw  # disc angular speed [rad s-1]
+    n_act = 0.0
+    mu_lag = None
+    temp_disc = amb
+    rows = []
+    tau_m = effects.get("friction_memory", {}).get("tau")
+    c_v = effects.get("viscous_friction", {}).get("c_v", 0.0)
+    gamma = effects.get("thermal_fade", {}).get("gamma", 0.0)
+    for i in range(n_max):
+        t = i * dt
+        target = force if t >= lead else 0.0
+        n_act += (target - n_act) * (1 - math.exp(-dt / rig["actuator_tau"]))
+        nf = float(rig["preload"]) + n_act
+        v_r = omega * rf
+        mu_ss = (law["mu_d"] + (law["mu_0"] - law["mu_d"]) / (1.0 + (v_r / law["v_s"]) ** 2)) * (
+            1.0 - math.exp(-v_r / law["v_e"])
+        ) + c_v * v_r
+        if tau_m:
+            mu_lag = (
+                mu_ss
+                if mu_lag is None or n_act < 0.05 * force
+                else (mu_lag + (mu_ss - mu_lag) * (1 - math.exp(-dt / tau_m)))
+            )
+            mu = mu_lag
+        else:
+            mu = mu_ss
+        mu = mu * level * (1 + wander[i]) * math.exp(-gamma * (temp_disc - amb))
+        torque = pads * mu * nf * rf
+        power = torque * omega
+        temp_disc += dt * (power - rig["cooling"] * (temp_disc - amb)) / rig["heat_capacity"]
+        rows.append((t, omega, nf, torque, temp_disc, mu))
+        if mode == "stop" and t > lead:
+            omega = max(omega - dt * torque / rig["inertia"], 0.0)
+            if omega * rw * 3.6 < 0.3:
+                break
+        if mode == "drag" and t >= t_max:
+            break
+    arr = np.array(rows)
+    n = int(arr[-1, 0] * fs) + 1
+    time = np.arange(n) / fs
+    col = {
+        k: np.interp(time, arr[:, 0], arr[:, j]) for j, k in enumerate(("t", "w", "n", "T", "disc", "mu"), 0)
+    }
+    spd = col["w"] * rw * 3.6
+    spd = np.round(spd / 0.02) * 0.02  # encoder quantisation, 0.02 km/h
+    nf = col["n"] * (1 + g.normal(0, 0.004, n))
+    nf = np.maximum(nf, 1.0)
+    tq_noise = _ar1(g, n, 1 / fs, 0.02 * force * rf * 0.4, 0.002) + g.normal(0, 0.01 * force * rf * 0.4, n)
+    tq = col["T"] + tq_noise
+    # friction-force fluctuation drives the pad modes; more excitation at higher sliding speed
+    excite = g.normal(0, 1, n) * (0.2 + col["w"] * rf) * np.sqrt(np.maximum(col["n"], 0) / 1000)
+    accs = [_mode(excite, fs, f, z) for f, z in rig["modes"]]
+    acc_t = 0.8 * accs[0] + 0.3 * accs[1] + g.normal(0, 0.05, n)
+    acc_n = 0.3 * accs[0] + 0.9 * accs[1] + g.normal(0, 0.05, n)
+    sound = 0.02 * (accs[0] + accs[1]) + g.normal(0, 0.002, n)
+    data = {
+        "speed": spd,
+        "normal_force": nf,
+        "torque": tq,
+        "acc_tangential": acc_t,
+        "acc_normal": acc_n,
+        "sound_pressure": sound,
+    }
+    if rig["record_disc_temperature"]:
+        # thermocouple: first-order lag of 0.3 s, 0.1 K noise
+        from scipy.signal import lfilter
+
+        a = 1 - math.exp(-1 / fs / 0.3)
+        lag, _ = lfilter([a], [1, -(1 - a)], col["disc"], zi=[(1 - a) * col["disc"][0]])
+        data["disc_temperature"] = lag + g.normal(0, 0.1, n)
+    ds = xr.Dataset(
+        {k: ("time", v.astype("f4"), {"units": UNITS[k], "long_name": k}) for k, v in data.items()},
+        coords={"time": ("time", time, {"units": "s"})},
+        attrs={
+            "format": "brakefiv-rig/1",
+            "ambient_temperature": amb,
+            "test_mode": mode,
+            "nominal_speed": float(speed),
+            "nominal_normal_force": float(force),
+            "friction_radius": rf,
+            "wheel_radius": rw,
+            "pads": pads,
+            "source": "second test generator (tests/second_rig.py)",
+        },
+    )
+    return ds, {"level": level, "max_disc_rise": float(col["disc"].max() - amb)}
+
+
+def write_campaign(
+    directory: Path,
+    rig: Mapping[str, Any],
+    temps: Sequence[Mapping[str, Any]],
+    programme: Mapping[str, Any],
+    effects: Mapping[str, Mapping[str, float]],
+    seed: int,
+) -> dict:
+    """Write every run of the programme as ``brakefiv-rig/1`` files under ``directory``.
+
+    ``programme``: stops {runs, speed, normal_force: [N, ...] alternating}, drags {runs,
+    speeds, duration, normal_force}. Returns the truth (effects and per-run draws), which the
+    caller keeps apart from the files.
+    """
+    directory.mkdir(parents=True, exist_ok=True)
+    truth = {"effects": [{"name": k, "params": dict(v)} for k, v in effects.items()], "runs": []}
+    k = 0
+    for temp in temps:
+        st = programme["stops"]
+        forces = st["normal_force"] if isinstance(st["normal_force"], list) else [st["normal_force"]]
+        jobs = [
+            ("stop", float(st["speed"]), r, forces[(r - 1) % len(forces)], 0.0)
+            for r in range(1, st["runs"] + 1)
+        ]
+        dr = programme["drags"]
+        for v in dr["speeds"]:
+            jobs += [
+                ("drag", float(v), r, float(dr["normal_force"]), float(dr["duration"]))
+                for r in range(1, dr["runs"] + 1)
+            ]
+        for mode, v, r, f, dur in jobs:
+            k += 1
+            ds, tr = simulate_run(rig, temp, mode, v, f, effects, seed * 7919 + k, dur)
+            ds.attrs["run"] = r
+            path = directory / f"T{temp['ambient']:g}" / f"{mode}_v{v:g}_run{r}.nc"
+            write_rig(ds, path)
+            truth["runs"].append({"file": str(path.relative_to(directory)), **tr})
+    return truth
