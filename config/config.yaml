@@ -246,6 +246,9 @@ diagnose:
   memory_rate_ratio: 1.3      # memory signature: stop deceleration rates must span >= 1.3x
   level_scatter_floor: 0.003  # memory/fade fits: run levels scatter >= 0.3 % (measured on drags)
   signature_z: 3.0            # a signature passes at z >= 3 (one-sided p ~ 1e-3)
+  contradiction_z: 2.0         # a test with z <= -2 contradicts a cause (each test judged alone)
+  min_response: 0.2            # a direct test must respond to its cause by >= 0.2 per unit (probe)
+  detectability_probe: {c_v: 0.02, gamma: 0.005, kappa: 0.005, tau: 0.5}  # probe effects of the detection limits
   min_relative_reduction: 0.03  # a cause needs >= 3 % held-out error reduction ...
   confidence: 0.95            # ... and a 95 % paired-bootstrap interval above zero
   bootstrap: 2000             # resamples over held-out runs

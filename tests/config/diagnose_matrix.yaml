@@ -37,3 +37,73 @@ cases:
   - [viscoushum, [viscous_friction, sensor_hum], 1]
   - [thermalrunout, [thermal_fade, disc_runout], 1]
   - [runouthum, [disc_runout, sensor_hum], 1]
+
+# Second generator (tests/second_rig.py, no physics shared with the virtual rig): the same
+# question on other rigs' data, built in-process (generator -> brakefiv-rig/1 files ->
+# preprocess -> diagnose) by tests/test_diagnose_second_rig.py. Master seeds: the test runs
+# the first BRAKEFIV_SECOND_RIG_SEEDS of them (default 1 in CI; docs/diagnosis.md: all three).
+second_rig:
+  master_seeds: [20261215, 31, 32]
+  rigs:
+    # 10 kHz, two temperatures (15 and -30 degC), two pads, disc temperature recorded
+    a:
+      sample_rate: 10000
+      dt_int: 0.001
+      friction_radius: 0.16
+      wheel_radius: 0.5
+      pads: 2
+      inertia: 30.0
+      actuator_tau: 0.08
+      preload: 5.0
+      lead: 0.3
+      modes: [[730.0, 0.03], [2650.0, 0.025]]
+      heat_capacity: 2500.0
+      cooling: 8.0
+      scatter: 0.03
+      wander: 0.004
+      record_disc_temperature: true
+      temperatures:
+        - {ambient: 15.0, mu_0: 0.72, mu_d: 0.36, v_s: 0.9, v_e: 0.01}
+        - {ambient: -30.0, mu_0: 0.66, mu_d: 0.41, v_s: 1.4, v_e: 0.02}
+      programme:
+        stops: {runs: 8, speed: 60, normal_force: [900, 2600]}
+        drags: {runs: 3, speeds: [12, 45], duration: 15.0, normal_force: 900}
+    # 4 kHz, one temperature, one pad, other radii, speeds and forces, no disc-temperature channel
+    b:
+      sample_rate: 4000
+      dt_int: 0.001
+      friction_radius: 0.2
+      wheel_radius: 0.42
+      pads: 1
+      inertia: 22.0
+      actuator_tau: 0.05
+      preload: 8.0
+      lead: 0.25
+      modes: [[610.0, 0.04], [1480.0, 0.03]]
+      heat_capacity: 1800.0
+      cooling: 5.0
+      scatter: 0.025
+      wander: 0.005
+      record_disc_temperature: false
+      temperatures:
+        - {ambient: 15.0, mu_0: 0.58, mu_d: 0.33, v_s: 0.6, v_e: 0.015}
+      programme:
+        stops: {runs: 8, speed: 44, normal_force: [1200, 3400]}
+        drags: {runs: 3, speeds: [18, 40], duration: 12.0, normal_force: 1200}
+  ranges:
+    viscous_friction: {c_v: [0.02, 0.04]}
+    thermal_fade: {gamma: [0.004, 0.008]}
+    friction_memory: {tau: [0.3, 0.8]}
+  # [name, rig, [hidden effects], overrides of the rig]
+  cases:
+    - [none_a, a, [], {}]
+    - [none_b, b, [], {}]
+    - [viscous_a, a, [viscous_friction], {}]
+    - [viscous_b, b, [viscous_friction], {}]
+    - [fade_a, a, [thermal_fade], {}]
+    - [fadenc_a, a, [thermal_fade], {record_disc_temperature: false}]
+    - [fade_b, b, [thermal_fade], {}]
+    - [memory_a, a, [friction_memory], {}]
+    - [memory_b, b, [friction_memory], {}]
+    # one clamp force: one deceleration rate, the memory's direct test cannot run
+    - [memory1_b, b, [friction_memory], {programme: {stops: {runs: 6, speed: 44, normal_force: 2200}}}]

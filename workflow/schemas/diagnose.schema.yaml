@@ -6,7 +6,7 @@ type: object
 additionalProperties: false
 required: [heldout_every, min_sliding_speed, min_force_fraction, kinetic_speed_factor, drift_skip,
            memory_rate_ratio, level_scatter_floor,
-           signature_z, min_relative_reduction, confidence, bootstrap, seed, rms_window, unexplained_db, spectral,
+           signature_z, contradiction_z, min_response, detectability_probe, min_relative_reduction, confidence, bootstrap, seed, rms_window, unexplained_db, spectral,
            use_simulation, level_adjusted,
            baseline_from_identify, baseline_start]
 properties:
@@ -50,6 +50,31 @@ properties:
     type: number
     exclusiveMinimum: 0
     description: a signature test passes when its z statistic reaches this value
+  contradiction_z:
+    type: number
+    exclusiveMinimum: 0
+    description: >-
+      a test of a cause whose z statistic is at or below minus this value contradicts the cause,
+      which is then not named; every test is judged on its own (docs/diagnosis.md, naming rule)
+  min_response:
+    type: number
+    exclusiveMinimum: 0
+    description: >-
+      a direct test is usable only when the probe of its cause moves its statistic by at least this
+      much per unit of the cause's parameter on the campaign's own programme (else "does not respond")
+  detectability_probe:
+    type: object
+    additionalProperties: false
+    required: [c_v, gamma, kappa, tau]
+    description: >-
+      probe magnitudes of the friction causes' parameters used to measure each direct test's
+      response on the campaign's own test programme (detection limit = signature_z x standard
+      error / response); c_v [s m-1], gamma [K-1], kappa [kJ-1], tau [s]
+    properties:
+      c_v: {type: number, exclusiveMinimum: 0}
+      gamma: {type: number, exclusiveMinimum: 0}
+      kappa: {type: number, exclusiveMinimum: 0}
+      tau: {type: number, exclusiveMinimum: 0}
   min_relative_reduction:
     type: number
     minimum: 0

@@ -19,10 +19,11 @@ Procedure (documented in ``docs/diagnosis.md``):
 from __future__ import annotations
 
 from collections.abc import Mapping, Sequence
+from dataclasses import replace
 
 import numpy as np
 
-from brakefiv.diagnose.candidates import CAUSES
+from brakefiv.diagnose.candidates import CAUSES, judge
 from brakefiv.diagnose.friction import (
     FRICTION_CAUSES,
     FitResult,
@@ -122,51 +123,112 @@ def _estimate(name: str, fits: Mapping[float, FitResult]) -> tuple[dict, dict]:
     return est, per_t
 
 
-def _separate_thermal_memory(table: dict, singles: dict, cfg: Mapping) -> list[dict]:
-    """Tell thermal fade and friction memory apart, or say that the programme cannot.
+def _predicted_drift_test(table: dict, singles: dict, cfg: Mapping) -> None:
+    """Add fade's contradiction test: the measured drift against the one its fit predicts.
 
-    In stops at one deceleration rate both lower mu at low speed and both move the stops off the
-    drag runs; the separating evidence is the drift of mu with dissipated energy at constant
-    speed (or with the recorded disc temperature). Thermal fade is *confirmed* when that drift is
-    significant, and *ruled out* when the measured drift is significantly smaller than the one
-    the fitted thermal extension predicts (slope -gamma or -kappa). When both extensions have a
-    significant held-out gain and thermal fade is neither confirmed nor ruled out, neither is
-    named and the separating test is reported.
+    The fitted thermal extension predicts a drift of mu at constant speed of slope -gamma (per K
+    of the recorded disc temperature rise) or -kappa (per kJ). When the measured drift is
+    significantly smaller (z_ruled_out = (measured - predicted) / se), the data contradict the
+    fitted fade (``thermal_ruled_out``, reported; fade's own direct test is the drift).
     """
-    th, mem = table["thermal_fade"], table["friction_memory"]
+    th = table["thermal_fade"]
     sig = th["signature"]
     key = "gamma" if sig.get("slope_units") == "K-1" else "kappa"
     pred = [f.params[key] for f in singles["thermal_fade"].values() if key in f.params]
     predicted = -float(np.mean(pred)) if pred else float("nan")
     se = sig.get("slope_se", float("nan"))
     z_rule = (sig["slope"] - predicted) / se if np.isfinite(se) and se > 0 else float("nan")
-    confirmed = bool(th["signature_passed"])
-    ruled_out = bool(np.isfinite(z_rule) and z_rule >= cfg["signature_z"])
     sig["predicted_slope"] = predicted
     sig["z_ruled_out"] = float(z_rule)
-    th["thermal_confirmed"], th["thermal_ruled_out"] = confirmed, ruled_out
-    if not (th["gain"]["significant"] and mem["gain"]["significant"]):
-        return []
-    if mem["signature"].get("deceleration_rates"):
-        # stops at several deceleration rates: memory's own signature (the shift of the mu-v
-        # curve with deceleration rate, which fade does not produce) tells the two apart
-        return []
-    if confirmed:
-        return []
-    if ruled_out:
-        return []
-    mem["eligible"] = False
-    th["eligible"] = False
-    return [
-        {
-            "cause": "thermal_fade / friction_memory",
-            "reason": "both extensions reduce the held-out error, and the drift of mu at constant "
-            "speed can neither confirm nor rule out thermal fade: not separable with these runs",
-            "separating_test": CAUSES["thermal_fade"].separating_test
-            + "; "
-            + CAUSES["friction_memory"].separating_test,
-        }
-    ]
+    th["thermal_confirmed"] = bool(
+        sig["testable"] and np.isfinite(sig["z"]) and sig["z"] >= cfg["signature_z"]
+    )
+    th["thermal_ruled_out"] = bool(np.isfinite(z_rule) and z_rule >= cfg["signature_z"])
+
+
+def _probe_conditions(model: FrictionModel, params: Mapping, cs: Sequence[Condition]) -> list[Condition]:
+    """The conditions with mu replaced by the noise-free prediction of ``model``."""
+    return [replace(c, mu=np.where(c.mask, model.predict(dict(params), c), np.nan)) for c in cs]
+
+
+def detectability(
+    name: str,
+    conds: Mapping[float, Sequence[Condition]],
+    base: Mapping[float, FitResult],
+    sig: Mapping,
+    use_temp: bool,
+    cfg: Mapping,
+) -> dict:
+    """Smallest effect of cause ``name`` that its direct test can detect in this campaign.
+
+    The direct test's statistic (``sig["statistic"]``: drag-level slope for viscous friction,
+    drift per K or kJ for thermal fade, the deceleration-shift slope for friction memory) has a
+    standard error measured on the campaign's own runs (run-to-run scatter, number of runs).
+    Its response to the cause is measured on the campaign's own test programme: the baseline
+    prediction of every run plus the extension at the probe magnitude
+    ``detectability_probe[<parameter>]``, noise free, the baseline refitted to it and the test
+    rerun; the response per unit of the parameter is k = statistic / probe. The limit is
+    ``signature_z`` x se / |k|, in the parameter's units: an effect below it is "not named"
+    because it is below the limit, not because it is absent.
+
+    Parameters
+    ----------
+    name : str
+        A friction cause of the vocabulary.
+    conds : mapping of float to sequence of Condition
+        Conditions per ambient temperature [degC].
+    base : mapping of float to FitResult
+        The baseline fit per temperature.
+    sig : mapping
+        The cause's signature against the baseline (with ``statistic``).
+    use_temp : bool
+        Whether the campaign records the disc temperature.
+    cfg : mapping
+        The ``diagnose`` config section.
+
+    Returns
+    -------
+    dict
+        ``parameter``, ``units``, ``limit`` (NaN when the direct test cannot run),
+        ``statistic_se``, ``response_per_unit``, ``probe`` and a plain-language ``test``.
+    """
+    st = sig.get("statistic", {})
+    par = st.get("parameter")
+    probe_cfg = cfg["detectability_probe"]
+    out = {
+        "parameter": par,
+        "units": st.get("units"),
+        "limit": float("nan"),
+        "statistic_se": st.get("se", float("nan")),
+        "response_per_unit": float("nan"),
+        "probe": probe_cfg.get(par),
+        "test": next((t["measures"] for t in sig.get("tests", []) if t["role"] == "direct"), None),
+    }
+    se = st.get("se", float("nan"))
+    out["response"] = {}
+    if par is None or not np.isfinite(se) or se <= 0:
+        out["reason"] = "the direct test cannot be run with these runs"
+        return out
+    model = FrictionModel(frozenset((name,)), use_disc_temperature=use_temp)
+    probe_conds, probe_base = {}, {}
+    for temp, cs in conds.items():
+        params = {**base[temp].params, par: probe_cfg[par]}
+        if name == "thermal_fade" and not use_temp:
+            # the drift test integrates the dissipated energy without cooling
+            params["tau_thermal"] = 1e12
+        probe_conds[temp] = _probe_conditions(model, params, cs)
+        probe_base[temp] = fit_friction(FrictionModel(), probe_conds[temp], base[temp].params)
+    psig = CAUSES[name].signature(probe_conds, probe_base, cfg)
+    value = psig.get("statistic", {}).get("value", float("nan"))
+    k = value / probe_cfg[par] if np.isfinite(value) else float("nan")
+    out["response_per_unit"] = float(k)
+    out["response"] = {t["name"]: float(t["value"] / probe_cfg[par]) for t in psig.get("tests", [])}
+    out["test_response_per_unit"] = dict(out["response"])
+    if np.isfinite(k) and abs(k) >= cfg["min_response"]:
+        out["limit"] = float(cfg["signature_z"] * se / abs(k))
+    else:
+        out["reason"] = "the direct test does not respond to the cause with this programme"
+    return out
 
 
 def diagnose_friction(
@@ -176,130 +238,180 @@ def diagnose_friction(
 ) -> dict:
     """Run the friction-law diagnosis; returns findings, candidate table and fitted models.
 
-    ``conds`` maps ambient temperature -> its conditions, ``starts`` maps temperature -> the
-    baseline Stribeck parameters of the identification stage (start of the refit).
+    Naming rule (``docs/diagnosis.md``): every friction cause is fitted alone (its held-out gain
+    against the baseline) and its tests are judged one by one (:func:`judge`: the direct test
+    agrees, no test contradicts beyond ``contradiction_z``). The causes with a significant gain
+    alone are the competitors; they are fitted jointly, and each competitor is named only if
+    (a) its tests pass against the baseline, (b) dropping it from the joint model loses a
+    significant held-out gain, and (c) its tests still pass against the model of the other
+    competitors. Competitors that are not named and whose tests are not contradicted, while
+    together they add a significant gain to the named model, are reported as ``unresolved``:
+    "one of {A, B}" with the gain and the tests that would separate them.
+
+    Parameters
+    ----------
+    conds : mapping of float to sequence of Condition
+        Ambient temperature [degC] -> its conditions.
+    starts : mapping of float to mapping of str to float
+        Ambient temperature -> start values of the baseline Stribeck refit (mu_k, mu_s [1];
+        alpha, beta [s m-1]).
+    cfg : mapping
+        The ``diagnose`` config section.
+
+    Returns
+    -------
+    dict
+        ``findings``, ``candidates``, ``lookalikes``, ``unresolved``, ``detectability``,
+        ``combined_gain``, ``baseline_fits``, ``final_fits``, ``selected``,
+        ``uses_disc_temperature``.
     """
     use_temp = all(c.disc_temperature is not None for cs in conds.values() for c in cs)
     lvl = cfg["level_adjusted"]
     base = _fit_all((), conds, starts, use_temp, cfg)
     base_err = _errors(base, conds, lvl)
     starts2 = {t: base[t].params for t in conds}
-    refits: dict[tuple, list] = {}
+    fits_cache: dict[tuple, tuple[dict, list]] = {}
 
-    def reference(terms) -> list[dict]:
-        """Held-out errors of ``terms`` fitted with the run levels as a random effect, as the
-        reference of a comparison with memory or fade (cached)."""
-        key = tuple(sorted(terms))
-        if key not in refits:
-            refits[key] = _errors(_fit_all(key, conds, starts2, use_temp, cfg, free_levels=True), conds, lvl)
-        return refits[key]
+    def fitted(terms, free: bool) -> tuple[dict[float, FitResult], list[dict]]:
+        """Fits and held-out errors of baseline + ``terms`` (cached)."""
+        key = (tuple(sorted(terms)), bool(free))
+        if not key[0]:
+            if not free:
+                return base, base_err
+        if key not in fits_cache:
+            f = _fit_all(key[0], conds, starts2, use_temp, cfg, free_levels=free)
+            fits_cache[key] = (f, _errors(f, conds, lvl))
+        return fits_cache[key]
 
     table = {}
     singles = {}
     for name in FRICTION_CAUSES:
         cause = CAUSES[name]
         free = _free_levels((name,), cfg)
-        fits = _fit_all((name,), conds, starts2, use_temp, cfg, free_levels=free)
+        fits, err = fitted((name,), free)
         singles[name] = fits
-        ref_err = reference(()) if free else base_err
-        gain = _gain(ref_err, _errors(fits, conds, lvl), cfg, name)
+        ref_err = fitted((), free)[1]
+        gain = _gain(ref_err, err, cfg, name)
         sig = cause.signature(conds, base, cfg)
-        sig_ok = _signature_ok(sig, cfg)
-        table[name] = {
-            "gain": gain,
-            "signature": sig,
-            "signature_passed": bool(sig["testable"] and sig_ok),
-            "eligible": bool(gain["significant"] and sig_ok),
-            "params": {f"{t:g}": f.params for t, f in fits.items()},
-        }
-    ambiguous = _separate_thermal_memory(table, singles, cfg)
-    order = sorted(
-        (n for n in FRICTION_CAUSES if table[n]["eligible"]),
-        key=lambda n: -table[n]["gain"]["relative_reduction"],
-    )
+        params = {f"{t:g}": f.params for t, f in fits.items()}
+        table[name] = {"gain": gain, "signature": sig, "params": params}
+    _predicted_drift_test(table, singles, cfg)
+    # the direction and size of every test's response to each cause, on this programme
+    detect = {n: detectability(n, conds, base, table[n]["signature"], use_temp, cfg) for n in FRICTION_CAUSES}
+    for name in FRICTION_CAUSES:
+        v = judge(table[name]["signature"], cfg, detect[name]["response"])
+        table[name]["tests"] = v
+        table[name]["signature_passed"] = v["passed"]
+        table[name]["eligible"] = bool(table[name]["gain"]["significant"] and v["passed"])
+    competitors = [n for n in FRICTION_CAUSES if table[n]["gain"]["significant"]]
+    order = sorted(competitors, key=lambda n: -table[n]["gain"]["relative_reduction"])
     selected: list[str] = []
-    current = base
-    current_err = base_err
-    added: dict[str, dict] = {}
-    # an unresolved look-alike pair is not named, but its better member stays in the model, so
-    # that no other cause is named for the residual that pair explains
-    silent: list[str] = []
-    if ambiguous:
-        best = max(("thermal_fade", "friction_memory"), key=lambda n: table[n]["gain"]["relative_reduction"])
-        silent = [best]
-        current = singles[best]
-        current_err = _errors(current, conds, lvl)
-    for name in order:
-        if not selected and not silent:
-            selected.append(name)
-            current = singles[name]
-            current_err = _errors(current, conds, lvl)
-            added[name] = table[name]["gain"]
-            continue
-        terms = (*silent, *selected, name)
+    if len(competitors) == 1:
+        selected = [n for n in competitors if table[n]["eligible"]]
+    elif len(competitors) >= 2:
+        free = _free_levels(competitors, cfg)
+        _, joint_err = fitted(competitors, free)
+        for name in order:
+            others = [n for n in competitors if n != name]
+            o_fits, o_err = fitted(others, free)
+            g = _gain(o_err, joint_err, cfg, "drop-one:" + name)
+            sig = CAUSES[name].signature(conds, o_fits, cfg)
+            v = judge(sig, cfg, detect[name]["response"])
+            table[name]["gain_drop_one"] = g
+            table[name]["signature_over_others"] = sig
+            table[name]["tests_over_others"] = v
+            if table[name]["eligible"] and g["significant"] and v["passed"]:
+                selected.append(name)
+    if selected:
+        final, final_err = fitted(selected, _free_levels(selected, cfg))
+        if len(selected) == 1:
+            final = singles[selected[0]]
+            final_err = _errors(final, conds, lvl)
+    else:
+        final, final_err = base, base_err
+    # competitors not named: contradicted ones are look-alikes; the others, when together they
+    # still add a significant gain to the named model, are "one of {...}"
+    rest = [n for n in order if n not in selected]
+    open_set = [n for n in rest if not table[n]["tests"]["contradicted_by"]]
+    unresolved = []
+    if open_set:
+        terms = (*selected, *open_set)
         free = _free_levels(terms, cfg)
-        trial = _fit_all(terms, conds, {t: current[t].params for t in conds}, use_temp, cfg, free_levels=free)
-        trial_err = _errors(trial, conds, lvl)
-        # the named model fitted the same way as the trial (free levels when memory enters)
-        ref_err = current_err
-        if free and not _free_levels((*silent, *selected), cfg):
-            ref_err = reference((*silent, *selected))
-        g = _gain(ref_err, trial_err, cfg, "+".join((*selected, name)))
-        table[name]["gain_over_named"] = g
-        # the signature must hold in what the named causes leave, not only against the
-        # baseline: fade, for instance, also makes the baseline residual rise with speed
-        sig = CAUSES[name].signature(conds, current, cfg)
-        table[name]["signature_over_named"] = sig
-        if g["significant"] and _signature_ok(sig, cfg):
-            selected.append(name)
-            current, current_err = trial, trial_err
-            added[name] = g
+        ref_err = fitted(tuple(selected), free)[1]
+        g = _gain(ref_err, fitted(terms, free)[1], cfg, "unresolved:" + "+".join(open_set))
+        if g["significant"]:
+            unresolved.append(
+                {
+                    "one_of": open_set,
+                    "gain": g,
+                    "reason": (
+                        "the data cannot separate these causes: "
+                        + "; ".join(f"{n}: {_why_not(table[n])}" for n in open_set)
+                    ),
+                    "separating_test": "; ".join(CAUSES[n].separating_test for n in open_set),
+                }
+            )
     findings = []
     for name in selected:
-        est, per_t = _estimate(name, current)
+        est, per_t = _estimate(name, final)
         ev = {
             "signature": table[name]["signature"],
             "signature_passed": table[name]["signature_passed"],
-            "gain_added_to_named": added[name],
+            "tests": table[name]["tests"],
+            "gain_added_to_named": table[name].get("gain_drop_one", table[name]["gain"]),
             "estimate_per_temperature": per_t,
             "extension": CAUSES[name].description,
             "rank_by_gain": order.index(name) + 1,
         }
-        if not table[name]["signature"]["testable"]:
-            ev["not_separable"] = (
-                "the signature of this cause cannot be tested with the runs at hand; "
-                f"extra test that separates it: {CAUSES[name].separating_test}"
-            )
         gain = {k: table[name]["gain"][k] for k in ("metric", "baseline", "extended", "relative_reduction")}
         gain.update({k: v for k, v in table[name]["gain"].items() if k not in gain})
         findings.append(
             {"cause": name, "ambient_temperature": None, "estimate": est, "gain": gain, "evidence": ev}
         )
-    # candidates with significant gain that were not named because their signature failed
     lookalikes = [
         {
             "cause": n,
-            "reason": "held-out gain significant but signature test failed",
+            "reason": "held-out gain significant but not named: " + _why_not(table[n]),
             "separating_test": CAUSES[n].separating_test,
         }
-        for n in FRICTION_CAUSES
-        if table[n]["gain"]["significant"]
-        and not table[n]["eligible"]
-        and not (ambiguous and n in ("thermal_fade", "friction_memory"))
+        for n in rest
     ]
+    for u in unresolved:
+        if len(u["one_of"]) >= 2:
+            lookalikes.append(
+                {
+                    "cause": " / ".join(u["one_of"]),
+                    "reason": "together they reduce the held-out error, and no test tells them apart: "
+                    "not separable with these runs",
+                    "separating_test": u["separating_test"],
+                }
+            )
     combined = None
-    lookalikes += ambiguous
     if selected:
-        final_terms = (*silent, *selected)
-        ref_err = reference(()) if _free_levels(final_terms, cfg) else base_err
-        combined = _gain(ref_err, current_err, cfg, "combined-friction")
+        ref_err = fitted((), _free_levels(selected, cfg))[1]
+        combined = _gain(ref_err, final_err, cfg, "combined-friction")
+    detect = {n: {k: v for k, v in d.items() if k != "response"} for n, d in detect.items()}
     return {
         "findings": findings,
         "candidates": table,
         "lookalikes": lookalikes,
+        "unresolved": unresolved,
+        "detectability": detect,
         "combined_gain": combined,
         "baseline_fits": base,
-        "final_fits": current,
+        "final_fits": final,
         "selected": selected,
         "uses_disc_temperature": use_temp,
     }
+
+
+def _why_not(entry: Mapping) -> str:
+    """Plain-language reason why a competitor with a significant gain was not named."""
+    v = entry["tests"]
+    if not v["passed"]:
+        return v["verdict"] + f" (direct test {v['direct']}, z = {v['direct_z']:.3g})"
+    if "gain_drop_one" in entry and not entry["gain_drop_one"]["significant"]:
+        return "no significant held-out gain with the other candidates in the model (drop-one)"
+    if "tests_over_others" in entry and not entry["tests_over_others"]["passed"]:
+        return "against the model of the other candidates: " + entry["tests_over_others"]["verdict"]
+    return "not named"

@@ -61,6 +61,79 @@ def across_run_z(slopes: Sequence[float], ses: Sequence[float]) -> tuple[float, 
     return mean, mean / se, int(s.size)
 
 
+def _test(name: str, role: str, z: float, what: str, value: float = float("nan")) -> dict:
+    """One test of a cause: ``role`` direct (isolates the cause) or indirect.
+
+    ``value`` is the test's statistic and ``z`` = value / its standard error; which sign
+    supports the cause is measured on the campaign's own programme (:func:`judge`).
+    """
+    z = float(z)
+    return {
+        "name": name,
+        "role": role,
+        "z": z,
+        "value": float(value),
+        "testable": bool(np.isfinite(z)),
+        "measures": what,
+    }
+
+
+def judge(sig: Mapping, cfg: Mapping, response: Mapping[str, float] | None = None) -> dict:
+    """Verdict of a cause's tests: the direct test must agree and no test may contradict.
+
+    ``response`` maps a test's name to its response per unit of the cause's parameter on this
+    campaign's programme (:func:`brakefiv.diagnose.analysis.detectability`): its sign is the
+    direction the cause moves the test, so z is read as ``sign(response) z`` (z > 0 supports the
+    cause). The direct test agrees when it is testable, responds to the cause (|response| >=
+    ``min_response``) and reaches ``signature_z``; any test contradicts when it lies at or
+    beyond ``contradiction_z`` standard errors the other way. Tests are judged one by one: a
+    combined statistic never averages a contradiction away.
+
+    Returns ``{"passed", "direct", "direct_z", "direct_testable", "contradicted_by", "verdict",
+    "z_oriented"}``.
+    """
+    tests = sig.get("tests", [])
+    response = response or {}
+    oriented = {}
+    for t in tests:
+        k = response.get(t["name"], 1.0)
+        oriented[t["name"]] = float(np.sign(k) * t["z"]) if np.isfinite(k) and k != 0 else float("nan")
+    direct = next((t for t in tests if t["role"] == "direct"), None)
+    responsive = True
+    if direct is not None:
+        k = response.get(direct["name"], 1.0)
+        responsive = bool(np.isfinite(k) and abs(k) >= cfg["min_response"])
+    contra = [
+        t["name"]
+        for t in tests
+        if t["testable"]
+        and np.isfinite(oriented[t["name"]])
+        and oriented[t["name"]] <= -cfg["contradiction_z"]
+    ]
+    testable = bool(direct is not None and direct["testable"] and responsive)
+    dz = oriented.get(direct["name"], float("nan")) if direct is not None else float("nan")
+    d_ok = bool(testable and dz >= cfg["signature_z"])
+    if contra:
+        verdict = "contradicted by " + ", ".join(contra)
+    elif direct is None or not direct["testable"]:
+        verdict = "direct test not possible with these runs"
+    elif not responsive:
+        verdict = "direct test does not respond to the cause with this programme"
+    elif not d_ok:
+        verdict = "direct test not significant"
+    else:
+        verdict = "direct test agrees, no test contradicts"
+    return {
+        "passed": bool(d_ok and not contra),
+        "direct": None if direct is None else direct["name"],
+        "direct_z": dz,
+        "direct_testable": testable,
+        "contradicted_by": contra,
+        "verdict": verdict,
+        "z_oriented": oriented,
+    }
+
+
 @dataclass(frozen=True)
 class Cause:
     """A cause of the vocabulary (base class; subclasses implement :meth:`signature`)."""
@@ -76,7 +149,7 @@ class Cause:
         raise NotImplementedError
 
 
-class ViscousFriction(Cause):
+class ViscousFrictionCause(Cause):
     """mu grows linearly with sliding speed: baseline residual rises with v at high speed."""
 
     def signature(self, conds, base, cfg):
@@ -97,10 +170,25 @@ class ViscousFriction(Cause):
                             s, e = _ols_slope(c.v[i, m][hi], r[hi])
                             slopes.append(s)
                             ses.append(e)
-                    else:
-                        drag_pts.append((float(np.mean(c.v[i, m])), float(np.mean(r)), temp))
+        for temp, cs in conds.items():
+            # drag levels against the steady curve the stops imply (a Stribeck law fitted to the
+            # stops alone): the drags are then out of sample, and no refit absorbs their levels
+            stops = [c for c in cs if c.mode == "stop"]
+            drags = [c for c in cs if c.mode == "drag"]
+            if not stops or not drags:
+                continue
+            fs = fit_friction(FrictionModel(), stops, base[temp].params)
+            for c in drags:
+                pred = fs.model.predict(fs.params, c)
+                for i in range(c.runs.size):
+                    m = c.mask[i]
+                    if m.sum() < 5:
+                        continue
+                    drag_pts.append(
+                        (float(np.mean(c.v[i, m])), float(np.mean(c.mu[i, m] - pred[i, m])), temp)
+                    )
         mean, z, n = across_run_z(slopes, ses)
-        zd = float("nan")
+        zd, sd, ed = float("nan"), float("nan"), float("nan")
         if len({round(p[0], 6) for p in drag_pts}) >= 2 and len(drag_pts) >= 3:
             x = np.array([p[0] for p in drag_pts])
             y = np.array([p[1] for p in drag_pts])
@@ -113,13 +201,22 @@ class ViscousFriction(Cause):
             "residual_slope_per_m_s": mean,
             "z_stops": z,
             "z_drag_levels": zd,
+            "drag_level_slope": sd,
+            "drag_level_slope_se": ed,
             "z": zc,
             "runs": n,
             "testable": bool(zs),
+            "tests": [
+                _test(
+                    "drag_levels", "direct", zd, "friction level of drags at different constant speeds", sd
+                ),
+                _test("stop_slope", "indirect", z, "residual slope against v_r within the stops", mean),
+            ],
+            "statistic": {"value": sd, "se": ed, "units": "s m-1", "parameter": "c_v"},
         }
 
 
-class ThermalFade(Cause):
+class ThermalFadeCause(Cause):
     """mu drifts down at constant speed with the dissipated energy (or with disc temperature).
 
     Only drag runs are tested: at constant speed the Stribeck curve cannot absorb a drift, while
@@ -147,6 +244,8 @@ class ThermalFade(Cause):
                     slopes.append(s)
                     ses.append(e)
         mean, z, n = across_run_z(slopes, ses)
+        zf = -z if np.isfinite(z) else z
+        se = float(abs(mean / z)) if np.isfinite(z) and z != 0 else float("nan")
         return {
             "test": (
                 "relative drift of mu at constant speed against the recorded disc temperature rise "
@@ -155,11 +254,27 @@ class ThermalFade(Cause):
                 else "relative drift of mu at constant speed against dissipated energy (drag runs)"
             ),
             "slope": mean,
-            "slope_se": float(abs(mean / z)) if np.isfinite(z) and z != 0 else float("nan"),
+            "slope_se": se,
             "slope_units": "K-1" if use_temp else "kJ-1",
-            "z": -z if np.isfinite(z) else z,
+            "z": zf,
             "runs": n,
             "testable": n >= 2,
+            "tests": [
+                _test(
+                    "drift",
+                    "direct",
+                    zf if n >= 2 else float("nan"),
+                    "drift of mu at constant speed with the disc temperature"
+                    + (" (recorded channel)" if use_temp else " (dissipated energy)"),
+                    -mean,
+                )
+            ],
+            "statistic": {
+                "value": -mean,
+                "se": se,
+                "units": "K-1" if use_temp else "kJ-1",
+                "parameter": "gamma" if use_temp else "kappa",
+            },
         }
 
 
@@ -208,7 +323,7 @@ def stop_shifts(conds: Mapping[float, Sequence[Condition]], base: Mapping[float,
     return out
 
 
-class FrictionMemory(Cause):
+class FrictionMemoryCause(Cause):
     """mu lags the steady curve: a stop's mu-v curve shifts with its deceleration rate.
 
     A first-order lag of time constant tau gives, during a stop, mu(v) ~ S(v + tau |dv/dt|):
@@ -244,21 +359,47 @@ class FrictionMemory(Cause):
                     zs.append(sl / se)
                     n += len(sub)
             z = float(np.sum(zs) / np.sqrt(len(zs))) if zs else float("nan")
+            tau_s = float(np.mean(slopes)) if slopes else float("nan")
+            tau_se = float(np.sqrt(np.sum(np.square(ses))) / len(ses)) if ses else float("nan")
             return {
-                "test": "speed shift of each stop's mu-v curve against its deceleration rate "
-                "(slope = tau)",
-                "tau_from_slope_s": float(np.mean(slopes)) if slopes else float("nan"),
-                "tau_from_slope_se_s": (
-                    float(np.sqrt(np.sum(np.square(ses))) / len(ses)) if ses else float("nan")
-                ),
+                "test": "speed shift of each stop's mu-v curve against its deceleration rate (slope = tau)",
+                "tau_from_slope_s": tau_s,
+                "tau_from_slope_se_s": tau_se,
                 "deceleration_rates_m_s2": [float(rates.min()), float(rates.max())],
                 "z": z,
                 "runs": n,
                 "testable": bool(zs),
                 "deceleration_rates": True,
+                "tests": [
+                    _test(
+                        "deceleration_shift",
+                        "direct",
+                        z,
+                        "shift of the stops' mu-v curve with their deceleration rate",
+                        tau_s,
+                    )
+                ],
+                "statistic": {"value": tau_s, "se": tau_se, "units": "s", "parameter": "tau"},
             }
         sig = self._drag_offset(conds, base, cfg)
         sig["deceleration_rates"] = False
+        sig["tests"] = [
+            _test(
+                "deceleration_shift",
+                "direct",
+                float("nan"),
+                "shift of the stops' mu-v curve with their deceleration rate (needs stops at two "
+                "or more deceleration rates)",
+            ),
+            _test(
+                "drag_offset",
+                "indirect",
+                sig["z"],
+                "drag-run mu against the stops' Stribeck curve",
+                sig["offset_per_slope_m_s"],
+            ),
+        ]
+        sig["statistic"] = {"value": float("nan"), "se": float("nan"), "units": "s", "parameter": "tau"}
         return sig
 
     def _drag_offset(self, conds, base, cfg):
@@ -302,19 +443,19 @@ class FrictionMemory(Cause):
 CAUSES: dict[str, Cause] = {
     c.name: c
     for c in (
-        ViscousFriction(
+        ViscousFrictionCause(
             "viscous_friction",
             "friction",
             "mu gains a term linear in sliding speed, c_v v_r",
             "drag runs at two or more speeds above the Stribeck region",
         ),
-        ThermalFade(
+        ThermalFadeCause(
             "thermal_fade",
             "friction",
             "mu falls with disc temperature, which rises with the dissipated friction energy",
             "longer drag runs at constant speed (mu drifts with energy), or recording disc_temperature",
         ),
-        FrictionMemory(
+        FrictionMemoryCause(
             "friction_memory",
             "friction",
             "mu relaxes to the steady Stribeck curve with a first-order lag of time constant tau",

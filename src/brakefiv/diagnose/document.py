@@ -232,6 +232,8 @@ def diagnose_campaign(
         "combined_gain": fr["combined_gain"],
         "combined": combined_gains(findings, fr, vib),
         "lookalikes": fr["lookalikes"],
+        "unresolved": fr["unresolved"],
+        "detectability": {**fr["detectability"], **vib.get("detectability", {})},
         "unexplained": unexplained,
         "uses_disc_temperature": fr["uses_disc_temperature"],
         "heldout_runs": {
