@@ -9,7 +9,8 @@ virtual rig's configuration. Modules:
 * :mod:`.friction`   -- the time-domain friction model (Stribeck, Wang et al. 2026 eq. 1) and
   its extensions, fitted by least squares;
 * :mod:`.residuals`  -- step 1, baseline residuals against run-to-run scatter;
-* :mod:`.candidates` -- one small object per cause of the fixed vocabulary;
+* :mod:`.candidates` -- the friction causes: their tests, extensions and gains;
+* :mod:`.registry`   -- the registry of all causes (friction, vibration, artefact);
 * :mod:`.heldout`    -- held-out error, paired uncertainty and relative reduction;
 * :mod:`.spectral`   -- dominant frequencies, order tracking, fixed lines, spectral distance;
 * :mod:`.document`   -- the ``brakefiv-diagnosis/1`` JSON document and its Markdown section.
@@ -17,14 +18,14 @@ virtual rig's configuration. Modules:
 
 from __future__ import annotations
 
-#: the fixed, stable vocabulary of causes (shared with the rig's effect catalogue)
-VOCABULARY = (
-    "viscous_friction",
-    "thermal_fade",
-    "friction_memory",
-    "pad_stiffness_temperature",
-    "disc_runout",
-    "sensor_hum",
-)
-
 FORMAT = "brakefiv-diagnosis/1"
+
+from brakefiv.diagnose.registry import REGISTRY  # noqa: E402
+
+#: the fixed, stable vocabulary of causes (shared with the rig's effect catalogue), derived
+#: from the cause registry
+VOCABULARY: tuple[str, ...] = tuple(REGISTRY)
+
+from brakefiv.diagnose.document import diagnose_campaign  # noqa: E402
+
+__all__ = ["FORMAT", "REGISTRY", "VOCABULARY", "diagnose_campaign"]

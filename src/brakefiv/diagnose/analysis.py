@@ -23,7 +23,7 @@ from dataclasses import replace
 
 import numpy as np
 
-from brakefiv.diagnose.candidates import CAUSES, judge
+from brakefiv.diagnose.candidates import CAUSES, friction_gain, judge
 from brakefiv.diagnose.friction import (
     FRICTION_CAUSES,
     FitResult,
@@ -31,10 +31,7 @@ from brakefiv.diagnose.friction import (
     fit_friction,
     level_scatter_estimate,
 )
-from brakefiv.diagnose.heldout import paired_gain
 from brakefiv.diagnose.series import Condition
-
-METRIC = "RMS error of mu(t) on held-out runs (stops and drags), 1"
 
 
 def _errors(
@@ -77,50 +74,6 @@ def _fit_all(terms, conds, starts, use_temp, cfg, free_levels: bool = False) -> 
         scatter = level_scatter_estimate(cs, cfg["level_scatter_floor"]) if free_levels else None
         out[temp] = fit_friction(model, cs, starts[temp], level_scatter=scatter)
     return out
-
-
-def _metric(cfg: Mapping) -> str:
-    if cfg["level_adjusted"]:
-        return METRIC.replace("RMS error of mu(t)", "RMS error of mu(t), each run's level matched,")
-    return METRIC
-
-
-def _gain(base_err, ext_err, cfg, key) -> dict:
-    b = {(e["temperature"], e["condition"], e["run"]): e["mse"] for e in base_err}
-    x = {(e["temperature"], e["condition"], e["run"]): e["mse"] for e in ext_err}
-    force = {(e["temperature"], e["condition"], e["run"]): e["nominal_force"] for e in base_err}
-    keys = sorted(set(b) & set(x))
-    return paired_gain(
-        [b[k] for k in keys],
-        [x[k] for k in keys],
-        _metric(cfg),
-        n_boot=cfg["bootstrap"],
-        seed=cfg["seed"],
-        key=key,
-        min_relative_reduction=cfg["min_relative_reduction"],
-        confidence=cfg["confidence"],
-        # resample within every condition and clamp force: each resample keeps the design
-        strata=[f"{k[0]:g}/{k[1]}/{force[k]:g}" for k in keys],
-    )
-
-
-def _estimate(name: str, fits: Mapping[float, FitResult]) -> tuple[dict, dict]:
-    """Estimate of a cause's parameters (mean over temperatures) and the per-temperature values."""
-    per_t: dict[str, dict[str, float]] = {}
-    keys = {
-        "viscous_friction": ["c_v"],
-        "thermal_fade": ["gamma", "kappa", "tau_thermal"],
-        "friction_memory": ["tau"],
-    }[name]
-    for temp, f in fits.items():
-        per_t[f"{temp:g}"] = {k: f.params[k] for k in keys if k in f.params}
-        per_t[f"{temp:g}"].update({f"{k}_stderr": f.stderr[k] for k in keys if k in f.stderr})
-    est = {}
-    for k in keys:
-        vals = [f.params[k] for f in fits.values() if k in f.params]
-        if vals:
-            est[k] = float(np.exp(np.mean(np.log(vals)))) if k.startswith("tau") else float(np.mean(vals))
-    return est, per_t
 
 
 def _predicted_drift_test(table: dict, singles: dict, cfg: Mapping) -> None:
@@ -291,7 +244,7 @@ def diagnose_friction(
         fits, err = fitted((name,), free)
         singles[name] = fits
         ref_err = fitted((), free)[1]
-        gain = _gain(ref_err, err, cfg, name)
+        gain = cause.gain(ref_err, err, cfg)
         sig = cause.signature(conds, base, cfg)
         params = {f"{t:g}": f.params for t, f in fits.items()}
         table[name] = {"gain": gain, "signature": sig, "params": params}
@@ -314,7 +267,7 @@ def diagnose_friction(
         for name in order:
             others = [n for n in competitors if n != name]
             o_fits, o_err = fitted(others, free)
-            g = _gain(o_err, joint_err, cfg, "drop-one:" + name)
+            g = friction_gain(o_err, joint_err, cfg, "drop-one:" + name)
             sig = CAUSES[name].signature(conds, o_fits, cfg)
             v = judge(sig, cfg, detect[name]["response"])
             table[name]["gain_drop_one"] = g
@@ -334,11 +287,11 @@ def diagnose_friction(
     rest = [n for n in order if n not in selected]
     open_set = [n for n in rest if not table[n]["tests"]["contradicted_by"]]
     unresolved = []
-    if open_set:
+    if len(open_set) >= 2:
         terms = (*selected, *open_set)
         free = _free_levels(terms, cfg)
         ref_err = fitted(tuple(selected), free)[1]
-        g = _gain(ref_err, fitted(terms, free)[1], cfg, "unresolved:" + "+".join(open_set))
+        g = friction_gain(ref_err, fitted(terms, free)[1], cfg, "unresolved:" + "+".join(open_set))
         if g["significant"]:
             unresolved.append(
                 {
@@ -353,21 +306,14 @@ def diagnose_friction(
             )
     findings = []
     for name in selected:
-        est, per_t = _estimate(name, final)
         ev = {
             "signature": table[name]["signature"],
             "signature_passed": table[name]["signature_passed"],
             "tests": table[name]["tests"],
             "gain_added_to_named": table[name].get("gain_drop_one", table[name]["gain"]),
-            "estimate_per_temperature": per_t,
-            "extension": CAUSES[name].description,
             "rank_by_gain": order.index(name) + 1,
         }
-        gain = {k: table[name]["gain"][k] for k in ("metric", "baseline", "extended", "relative_reduction")}
-        gain.update({k: v for k, v in table[name]["gain"].items() if k not in gain})
-        findings.append(
-            {"cause": name, "ambient_temperature": None, "estimate": est, "gain": gain, "evidence": ev}
-        )
+        findings.append(CAUSES[name].finding(final, table[name]["gain"], ev))
     lookalikes = [
         {
             "cause": n,
@@ -389,7 +335,7 @@ def diagnose_friction(
     combined = None
     if selected:
         ref_err = fitted((), _free_levels(selected, cfg))[1]
-        combined = _gain(ref_err, final_err, cfg, "combined-friction")
+        combined = friction_gain(ref_err, final_err, cfg, "combined-friction")
     detect = {n: {k: v for k, v in d.items() if k != "response"} for n, d in detect.items()}
     return {
         "findings": findings,

@@ -19,11 +19,13 @@ from __future__ import annotations
 
 from collections.abc import Mapping, Sequence
 from dataclasses import dataclass
+from typing import Any
 
 import numpy as np
 from scipy.optimize import least_squares
 
 from brakefiv.diagnose.friction import FitResult, FrictionModel, energy_state, fit_friction, stribeck
+from brakefiv.diagnose.heldout import paired_gain
 from brakefiv.diagnose.series import Condition
 
 
@@ -136,21 +138,128 @@ def judge(sig: Mapping, cfg: Mapping, response: Mapping[str, float] | None = Non
 
 @dataclass(frozen=True)
 class Cause:
-    """A cause of the vocabulary (base class; subclasses implement :meth:`signature`)."""
+    """A cause of the vocabulary (base class).
+
+    Subclasses implement :meth:`signature` (its tests), :meth:`extend` (the baseline model
+    extended by the cause), :meth:`gain` (the held-out gain of the extension) and
+    :meth:`finding` (the ``findings`` entry when the cause is named). The registry of all
+    causes is :data:`brakefiv.diagnose.registry.REGISTRY`.
+    """
 
     name: str
     kind: str
     description: str
     separating_test: str
 
-    def signature(
-        self, conds: Mapping[float, Sequence[Condition]], base: Mapping[float, FitResult], cfg: Mapping
-    ) -> dict:
+    def signature(self, *args: Any, **kwargs: Any) -> dict:
+        """The cause's tests (``tests``: one direct, any indirect) and their statistics."""
+        raise NotImplementedError
+
+    def extend(self, *args: Any, **kwargs: Any) -> Any:
+        """The baseline model extended by this cause."""
+        raise NotImplementedError
+
+    def gain(self, *args: Any, **kwargs: Any) -> dict:
+        """Held-out gain of the extension over the baseline (``paired_gain`` record)."""
+        raise NotImplementedError
+
+    def finding(self, *args: Any, **kwargs: Any) -> dict:
+        """The ``findings`` entry of the named cause."""
         raise NotImplementedError
 
 
-class ViscousFrictionCause(Cause):
+#: the metric of the friction causes' held-out gain
+METRIC = "RMS error of mu(t) on held-out runs (stops and drags), 1"
+
+
+def friction_metric(cfg: Mapping) -> str:
+    """Name of the held-out mu(t) metric (level-adjusted or not)."""
+    if cfg["level_adjusted"]:
+        return METRIC.replace("RMS error of mu(t)", "RMS error of mu(t), each run's level matched,")
+    return METRIC
+
+
+def friction_gain(base_err: Sequence[Mapping], ext_err: Sequence[Mapping], cfg: Mapping, key: str) -> dict:
+    """Paired held-out gain of per-run mu(t) errors, resampled within condition and force.
+
+    Parameters
+    ----------
+    base_err, ext_err : sequence of mapping
+        Per held-out run: ``temperature`` [degC], ``condition``, ``run``, ``mse`` [1],
+        ``nominal_force`` [N] (from :meth:`FitResult.run_errors`), of the reference and the
+        extended model.
+    cfg : mapping
+        The ``diagnose`` config section (bootstrap, seed, thresholds).
+    key : str
+        Label of the comparison (seeds the bootstrap).
+
+    Returns
+    -------
+    dict
+        The :func:`brakefiv.diagnose.heldout.paired_gain` record (relative reduction [1] ...).
+    """
+    b = {(e["temperature"], e["condition"], e["run"]): e["mse"] for e in base_err}
+    x = {(e["temperature"], e["condition"], e["run"]): e["mse"] for e in ext_err}
+    force = {(e["temperature"], e["condition"], e["run"]): e["nominal_force"] for e in base_err}
+    keys = sorted(set(b) & set(x))
+    return paired_gain(
+        [b[k] for k in keys],
+        [x[k] for k in keys],
+        friction_metric(cfg),
+        n_boot=cfg["bootstrap"],
+        seed=cfg["seed"],
+        key=key,
+        min_relative_reduction=cfg["min_relative_reduction"],
+        confidence=cfg["confidence"],
+        # resample within every condition and clamp force: each resample keeps the design
+        strata=[f"{k[0]:g}/{k[1]}/{force[k]:g}" for k in keys],
+    )
+
+
+class FrictionCause(Cause):
+    """A friction-law cause: its extension is a term of :class:`FrictionModel` of its name."""
+
+    #: the parameters of the term, estimated when the cause is named
+    estimate_keys: tuple[str, ...] = ()
+
+    def extend(self, model: FrictionModel) -> FrictionModel:
+        """``model`` with this cause's term added."""
+        return FrictionModel(model.terms | {self.name}, use_disc_temperature=model.use_disc_temperature)
+
+    def gain(
+        self, ref_err: Sequence[Mapping], ext_err: Sequence[Mapping], cfg: Mapping, key: str = ""
+    ) -> dict:
+        """Held-out gain of the extended model's errors over the reference's (:func:`friction_gain`)."""
+        return friction_gain(ref_err, ext_err, cfg, key or self.name)
+
+    def estimate(self, fits: Mapping[float, FitResult]) -> tuple[dict, dict]:
+        """(estimate, per-temperature values): the mean over temperatures (geometric for times)."""
+        per_t: dict[str, dict[str, float]] = {}
+        for temp, f in fits.items():
+            per_t[f"{temp:g}"] = {k: f.params[k] for k in self.estimate_keys if k in f.params}
+            per_t[f"{temp:g}"].update(
+                {f"{k}_stderr": f.stderr[k] for k in self.estimate_keys if k in f.stderr}
+            )
+        est = {}
+        for k in self.estimate_keys:
+            vals = [f.params[k] for f in fits.values() if k in f.params]
+            if vals:
+                est[k] = float(np.exp(np.mean(np.log(vals)))) if k.startswith("tau") else float(np.mean(vals))
+        return est, per_t
+
+    def finding(self, fits: Mapping[float, FitResult], gain: Mapping, evidence: Mapping) -> dict:
+        """The ``findings`` entry: estimate from ``fits``, the gain alone, the evidence."""
+        est, per_t = self.estimate(fits)
+        g = {k: gain[k] for k in ("metric", "baseline", "extended", "relative_reduction")}
+        g.update({k: v for k, v in gain.items() if k not in g})
+        ev = {**evidence, "estimate_per_temperature": per_t, "extension": self.description}
+        return {"cause": self.name, "ambient_temperature": None, "estimate": est, "gain": g, "evidence": ev}
+
+
+class ViscousFrictionCause(FrictionCause):
     """mu grows linearly with sliding speed: baseline residual rises with v at high speed."""
+
+    estimate_keys = ("c_v",)
 
     def signature(self, conds, base, cfg):
         slopes, ses = [], []
@@ -216,7 +325,7 @@ class ViscousFrictionCause(Cause):
         }
 
 
-class ThermalFadeCause(Cause):
+class ThermalFadeCause(FrictionCause):
     """mu drifts down at constant speed with the dissipated energy (or with disc temperature).
 
     Only drag runs are tested: at constant speed the Stribeck curve cannot absorb a drift, while
@@ -225,6 +334,8 @@ class ThermalFadeCause(Cause):
     rise when the campaign has the channel, else the dissipated energy of the run (the drift of
     mu per kJ).
     """
+
+    estimate_keys = ("gamma", "kappa", "tau_thermal")
 
     def signature(self, conds, base, cfg):
         slopes, ses = [], []
@@ -323,7 +434,7 @@ def stop_shifts(conds: Mapping[float, Sequence[Condition]], base: Mapping[float,
     return out
 
 
-class FrictionMemoryCause(Cause):
+class FrictionMemoryCause(FrictionCause):
     """mu lags the steady curve: a stop's mu-v curve shifts with its deceleration rate.
 
     A first-order lag of time constant tau gives, during a stop, mu(v) ~ S(v + tau |dv/dt|):
@@ -336,6 +447,8 @@ class FrictionMemoryCause(Cause):
     falls back to the drag runs: their mu against the Stribeck curve of the stops alone, per
     unit of -dS/dv (a weaker test that thermal fade also passes).
     """
+
+    estimate_keys = ("tau",)
 
     def signature(self, conds, base, cfg):
         rows = stop_shifts(conds, base)

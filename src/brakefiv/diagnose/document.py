@@ -23,17 +23,10 @@ import xarray as xr
 
 from brakefiv.diagnose import FORMAT, VOCABULARY
 from brakefiv.diagnose.analysis import diagnose_friction
-from brakefiv.diagnose.friction import FRICTION_CAUSES
+from brakefiv.diagnose.registry import VibrationContext, evaluate_vibration
+from brakefiv.diagnose.registry import names as cause_names
 from brakefiv.diagnose.residuals import drag_residuals, drag_summary, mu_v_residuals, rms_residuals
 from brakefiv.diagnose.series import condition_from_dataset, group_by_temperature
-from brakefiv.diagnose.spectral import (
-    detect_fixed_lines,
-    detect_runout,
-    hum_gain,
-    runout_gain,
-    runout_model_gain,
-    stiffness_analysis,
-)
 from brakefiv.errors import InputDataError
 from brakefiv.io import read_json
 
@@ -261,138 +254,8 @@ def diagnose_vibration(
 
     ``friction`` (baseline Stribeck parameters per temperature) and ``model_cfg`` (the
     ``simulate`` section) let the disc-runout extension re-simulate paper A's pad model."""
-    sc = _spectral_cfg(cfg)
-    conds = [c for cs in by_t.values() for c in cs]
-    findings: list[dict] = []
-    table: dict[str, dict] = {}
-    none_gain = {
-        "metric": "n/a",
-        "baseline": float("nan"),
-        "extended": float("nan"),
-        "relative_reduction": 0.0,
-    }
-
-    # --- fixed lines (artefact)
-    lines = detect_fixed_lines(conds, sc)
-    hum_lines: list[float] = lines.get("harmonic_frequencies", []) if lines["fundamental"] else []
-    if hum_lines:
-        g = hum_gain(conds, hum_lines, sc)
-        sig = {
-            "test": "narrow line in both accelerometer PSDs in every condition, not in sound",
-            "z": float("inf"),
-            "testable": True,
-            **{k: v for k, v in lines.items() if k != "lines"},
-            "lines": lines["lines"],
-        }
-        ok = bool(g["significant"])
-    else:
-        g = none_gain | {"significant": False}
-        sig = {"test": "fixed lines in every condition", "z": 0.0, "testable": True, "lines": lines["lines"]}
-        ok = False
-    table["sensor_hum"] = {"gain": g, "signature": sig, "eligible": ok, "signature_passed": bool(hum_lines)}
-    if ok:
-        findings.append(
-            {
-                "cause": "sensor_hum",
-                "ambient_temperature": None,
-                "estimate": {"frequency": lines["fundamental"], "harmonics": lines["harmonics"]},
-                "gain": g,
-                "evidence": {
-                    "artefact": True,
-                    "interpretation": "measurement artefact, not physics: remove it in preprocessing",
-                    "extension": "line removal (notch) at the estimated harmonics before spectral analysis",
-                    "signature": sig,
-                },
-            }
-        )
-    else:
-        hum_lines = []
-
-    # --- order tracking (disc runout)
-    det = detect_runout(conds, sc)
-    n_speeds = len({round(c.nominal_speed, 6) for c in conds if c.mode == "drag"})
-    tracked = det["testable"] and (
-        det.get("from_stops", False) or len(det.get("drag_speeds_km_h", [])) >= min(2, max(n_speeds, 1))
-    )
-    sig = {k: v for k, v in det.items() if k not in ("rows", "orders")}
-    sig["test"] = "clamp-force ripple at an order of the disc rotation (angle-domain order analysis)"
-    sig["tracks_speed"] = bool(tracked)
-    passed = bool(
-        det["testable"]
-        and det["z"] >= sc["runout_z"]
-        and det["amplitude"] >= sc["runout_min_amplitude"]
-        and tracked
-    )
-    g = runout_gain(det, sc) if det["testable"] else none_gain | {"significant": False}
-    table["disc_runout"] = {
-        "gain": g,
-        "signature": sig,
-        "signature_passed": passed,
-        "eligible": bool(passed and g["significant"]),
-    }
-    if table["disc_runout"]["eligible"]:
-        model_gain = None
-        if friction is not None and model_cfg is not None:
-            model_gain = runout_model_gain(det, by_t, friction, model_cfg, sc)
-        table["disc_runout"]["pad_model_gain"] = model_gain
-        evidence = {
-            "signature": sig,
-            "extension": "clamp-force forcing F_b (1 + A cos(n theta)): travelling-wave disc "
-            "excitation (Hassan et al. 2016 eqs 1-5) with n waves, as normal-force input of "
-            "the pad model (Wang et al. 2026), re-simulated at every drag speed",
-            "clamp_force_gain": g,
-        }
-        if model_gain is None:
-            evidence["pad_model"] = "not simulated: no drag run resolves the order, or no model settings"
-        findings.append(
-            {
-                "cause": "disc_runout",
-                "ambient_temperature": None,
-                "estimate": {"order": det["order"], "amplitude": det["amplitude"]},
-                # the pad model's torque ripple on held-out runs when it could be simulated
-                "gain": model_gain if model_gain is not None else g,
-                "evidence": evidence,
-            }
-        )
-
-    # --- dominant frequency against temperature (pad stiffness), after the removal of any
-    # named hum (the artefact extension); without it as well, for the gain "alone"
-    st = stiffness_analysis(by_t, sc, hum_lines)
-    st_alone = stiffness_analysis(by_t, sc, []) if hum_lines else st
-    if st["testable"]:
-        g = st["gain"]
-        passed = bool(np.isfinite(st["z"]) and st["z"] >= sc["signature_z"])
-    else:
-        g, passed = none_gain | {"significant": False}, False
-    sig = {k: v for k, v in st.items() if k != "gain"}
-    sig["test"] = (
-        "dominant frequency of acc_tangential differs between temperatures (single-stiffness baseline)"
-    )
-    table["pad_stiffness_temperature"] = {
-        "gain": g,
-        "signature": sig,
-        "signature_passed": passed,
-        "eligible": bool(passed and g["significant"]),
-    }
-    if table["pad_stiffness_temperature"]["eligible"]:
-        findings.append(
-            {
-                "cause": "pad_stiffness_temperature",
-                "ambient_temperature": None,
-                "estimate": {
-                    "stiffness_ratio": st["stiffness_ratio"],
-                    "cold_temperature": st["cold_temperature"],
-                    "warm_temperature": st["warm_temperature"],
-                },
-                "gain": g,
-                "evidence": {
-                    "signature": sig,
-                    "extension": "one pad stiffness per temperature, k_cold / k_warm = (f_cold/f_warm)^2",
-                },
-            }
-        )
-    alone = {"pad_stiffness_temperature": st_alone.get("gain")} if st_alone.get("testable") else {}
-    return {"findings": findings, "candidates": table, "alone": alone}
+    ctx = VibrationContext(by_t, _spectral_cfg(cfg), friction, model_cfg)
+    return evaluate_vibration(ctx)
 
 
 def combined_gains(doc_findings: Sequence[Mapping], fr: Mapping, vib: Mapping) -> dict | None:
@@ -414,10 +277,11 @@ def combined_gains(doc_findings: Sequence[Mapping], fr: Mapping, vib: Mapping) -
 
     None with fewer than two named causes.
     """
+    friction_names = cause_names("friction")
     names = [f["cause"] for f in doc_findings]
     if len(names) < 2:
         return None
-    friction = [n for n in names if n in FRICTION_CAUSES]
+    friction = [n for n in names if n in friction_names]
     rows = []
 
     def entry(g: Mapping) -> dict:

@@ -1,0 +1,362 @@
+"""The registry of causes: one object per cause of the fixed vocabulary.
+
+Every cause is one :class:`~brakefiv.diagnose.candidates.Cause` object with
+
+* ``signature(...)``: the cause's tests (a direct test that isolates it, indirect tests);
+* ``extend(...)``: the baseline model extended by the cause;
+* ``gain(...)``: the held-out gain of that extension;
+* ``finding(...)``: the ``findings`` entry when the cause is named.
+
+The friction causes (kind ``friction``: :mod:`.candidates`) share a joint fit and are named by
+:func:`brakefiv.diagnose.analysis.diagnose_friction`; the vibration causes and the artefact
+(kinds ``vibration`` and ``artefact``, below) are evaluated one after the other by
+:func:`evaluate_vibration` on a shared :class:`VibrationContext` (the hum lines a named
+``sensor_hum`` removes are used by the later causes). :data:`REGISTRY` lists them in the order
+of the vocabulary; :data:`brakefiv.diagnose.VOCABULARY` is derived from it. The names are those
+of the virtual rig's effect catalogue (``brakefiv.rig.effects.CATALOGUE``); a test ties the two
+without either package importing the other.
+"""
+
+from __future__ import annotations
+
+from collections.abc import Mapping, Sequence
+from dataclasses import dataclass, field
+from typing import Any
+
+import numpy as np
+
+from brakefiv.diagnose.candidates import CAUSES as FRICTION_REGISTRY
+from brakefiv.diagnose.candidates import Cause
+from brakefiv.diagnose.series import Condition
+from brakefiv.diagnose.spectral import (
+    detect_fixed_lines,
+    detect_runout,
+    hum_gain,
+    runout_gain,
+    runout_model_gain,
+    stiffness_analysis,
+)
+
+__all__ = [
+    "REGISTRY",
+    "DiscRunoutCause",
+    "PadStiffnessTemperatureCause",
+    "SensorHumCause",
+    "VibrationContext",
+    "evaluate_vibration",
+    "names",
+]
+
+
+def _none_gain() -> dict:
+    """Gain record of a cause whose extension could not be evaluated."""
+    return {
+        "metric": "n/a",
+        "baseline": float("nan"),
+        "extended": float("nan"),
+        "relative_reduction": 0.0,
+        "significant": False,
+    }
+
+
+@dataclass
+class VibrationContext:
+    """What the vibration causes share: the conditions, settings and earlier results.
+
+    ``sc`` is the spectral settings (``diagnose.spectral`` plus the gain and signature keys),
+    ``friction`` the baseline Stribeck parameters per temperature and ``model_cfg`` the
+    ``simulate`` section (for the disc-runout re-simulation); ``hum_lines`` [Hz] are the lines
+    of a named sensor hum (removed by the later analyses), ``alone`` the gains of extensions
+    alone where they differ from their named gain.
+    """
+
+    by_t: Mapping[float, Sequence[Condition]]
+    sc: Mapping[str, Any]
+    friction: Mapping[float, Mapping[str, float]] | None = None
+    model_cfg: Mapping[str, Any] | None = None
+    hum_lines: list[float] = field(default_factory=list)
+    alone: dict[str, dict] = field(default_factory=dict)
+    state: dict[str, Any] = field(default_factory=dict)
+
+    @property
+    def conds(self) -> list[Condition]:
+        """All conditions of all temperatures."""
+        return [c for cs in self.by_t.values() for c in cs]
+
+
+class SensorHumCause(Cause):
+    """Narrow lines in both accelerometers in every condition, absent from sound (artefact)."""
+
+    def signature(self, ctx: VibrationContext) -> dict:
+        lines = detect_fixed_lines(ctx.conds, ctx.sc)
+        ctx.state["lines"] = lines
+        found = lines.get("harmonic_frequencies", []) if lines["fundamental"] else []
+        ctx.state["candidate_lines"] = found
+        if found:
+            return {
+                "test": "narrow line in both accelerometer PSDs in every condition, not in sound",
+                "z": float("inf"),
+                "testable": True,
+                **{k: v for k, v in lines.items() if k != "lines"},
+                "lines": lines["lines"],
+            }
+        return {"test": "fixed lines in every condition", "z": 0.0, "testable": True, "lines": lines["lines"]}
+
+    def extend(self, ctx: VibrationContext) -> list[float]:
+        """The extension: line removal at these harmonic frequencies [Hz] before spectral analysis."""
+        return list(ctx.state["candidate_lines"])
+
+    def gain(self, ctx: VibrationContext) -> dict:
+        lines = self.extend(ctx)
+        return hum_gain(ctx.conds, lines, ctx.sc) if lines else _none_gain()
+
+    def evaluate(self, ctx: VibrationContext) -> tuple[dict, dict | None]:
+        sig = self.signature(ctx)
+        g = self.gain(ctx)
+        ok = bool(ctx.state["candidate_lines"]) and bool(g["significant"])
+        entry = {
+            "gain": g,
+            "signature": sig,
+            "eligible": ok,
+            "signature_passed": bool(ctx.state["candidate_lines"]),
+        }
+        ctx.hum_lines = list(ctx.state["candidate_lines"]) if ok else []
+        return entry, self.finding(ctx, entry) if ok else None
+
+    def finding(self, ctx: VibrationContext, entry: Mapping) -> dict:
+        lines = ctx.state["lines"]
+        return {
+            "cause": self.name,
+            "ambient_temperature": None,
+            "estimate": {"frequency": lines["fundamental"], "harmonics": lines["harmonics"]},
+            "gain": entry["gain"],
+            "evidence": {
+                "artefact": True,
+                "interpretation": "measurement artefact, not physics: remove it in preprocessing",
+                "extension": "line removal (notch) at the estimated harmonics before spectral analysis",
+                "signature": entry["signature"],
+            },
+        }
+
+    def detectability(self, ctx: VibrationContext) -> dict:
+        return {
+            "parameter": "line level above the spectral background",
+            "units": "dB",
+            "limit": float(ctx.sc["line_db"]),
+            "test": "a line must stand line_db above the running-median background in both "
+            "accelerometers in every condition",
+        }
+
+
+class DiscRunoutCause(Cause):
+    """Clamp-force ripple at an order of the disc rotation (angle-domain order analysis)."""
+
+    def signature(self, ctx: VibrationContext) -> dict:
+        det = detect_runout(ctx.conds, ctx.sc)
+        ctx.state["runout"] = det
+        n_speeds = len({round(c.nominal_speed, 6) for c in ctx.conds if c.mode == "drag"})
+        tracked = det["testable"] and (
+            det.get("from_stops", False) or len(det.get("drag_speeds_km_h", [])) >= min(2, max(n_speeds, 1))
+        )
+        sig = {k: v for k, v in det.items() if k not in ("rows", "orders")}
+        sig["test"] = "clamp-force ripple at an order of the disc rotation (angle-domain order analysis)"
+        sig["tracks_speed"] = bool(tracked)
+        ctx.state["runout_passed"] = bool(
+            det["testable"]
+            and det["z"] >= ctx.sc["runout_z"]
+            and det["amplitude"] >= ctx.sc["runout_min_amplitude"]
+            and tracked
+        )
+        return sig
+
+    def extend(self, ctx: VibrationContext) -> dict:
+        """The extension: clamp-force forcing F_b (1 + A cos(n theta)) of order n, amplitude A [1]."""
+        det = ctx.state["runout"]
+        return {"order": det["order"], "amplitude": det["amplitude"]}
+
+    def gain(self, ctx: VibrationContext) -> dict:
+        det = ctx.state["runout"]
+        return runout_gain(det, ctx.sc) if det["testable"] else _none_gain()
+
+    def evaluate(self, ctx: VibrationContext) -> tuple[dict, dict | None]:
+        sig = self.signature(ctx)
+        passed = ctx.state["runout_passed"]
+        g = self.gain(ctx)
+        entry = {
+            "gain": g,
+            "signature": sig,
+            "signature_passed": passed,
+            "eligible": bool(passed and g["significant"]),
+        }
+        if not entry["eligible"]:
+            return entry, None
+        model_gain = None
+        if ctx.friction is not None and ctx.model_cfg is not None:
+            model_gain = runout_model_gain(ctx.state["runout"], ctx.by_t, ctx.friction, ctx.model_cfg, ctx.sc)
+        entry["pad_model_gain"] = model_gain
+        return entry, self.finding(ctx, entry)
+
+    def finding(self, ctx: VibrationContext, entry: Mapping) -> dict:
+        model_gain = entry.get("pad_model_gain")
+        evidence = {
+            "signature": entry["signature"],
+            "extension": "clamp-force forcing F_b (1 + A cos(n theta)): travelling-wave disc "
+            "excitation (Hassan et al. 2016 eqs 1-5) with n waves, as normal-force input of "
+            "the pad model (Wang et al. 2026), re-simulated at every drag speed",
+            "clamp_force_gain": entry["gain"],
+        }
+        if model_gain is None:
+            evidence["pad_model"] = "not simulated: no drag run resolves the order, or no model settings"
+        return {
+            "cause": self.name,
+            "ambient_temperature": None,
+            "estimate": self.extend(ctx),
+            # the pad model's torque ripple on held-out runs when it could be simulated
+            "gain": model_gain if model_gain is not None else entry["gain"],
+            "evidence": evidence,
+        }
+
+    def detectability(self, ctx: VibrationContext) -> dict:
+        det = ctx.state.get("runout", {"testable": False})
+        out = {"parameter": "amplitude", "units": "1", "limit": float("nan"), "test": self.description}
+        if det.get("testable"):
+            # the robust spread of the other orders' amplitudes times the order-line threshold
+            spread = (det["amplitude"] - det["noise_floor"]) / det["z"] if det["z"] > 0 else float("nan")
+            floor = det["noise_floor"] + ctx.sc["runout_z"] * spread if np.isfinite(spread) else float("nan")
+            out["limit"] = float(max(ctx.sc["runout_min_amplitude"], floor)) if np.isfinite(floor) else float(
+                ctx.sc["runout_min_amplitude"]
+            )
+        return out
+
+
+class PadStiffnessTemperatureCause(Cause):
+    """The friction-excited pad mode moves with temperature: one stiffness per temperature."""
+
+    def signature(self, ctx: VibrationContext) -> dict:
+        # after the removal of any named hum (the artefact extension); without it as well, for
+        # the gain "alone"
+        st = stiffness_analysis(ctx.by_t, ctx.sc, ctx.hum_lines)
+        st_alone = stiffness_analysis(ctx.by_t, ctx.sc, []) if ctx.hum_lines else st
+        ctx.state["stiffness"], ctx.state["stiffness_alone"] = st, st_alone
+        sig = {k: v for k, v in st.items() if k != "gain"}
+        sig["test"] = (
+            "dominant frequency of acc_tangential differs between temperatures (single-stiffness baseline)"
+        )
+        return sig
+
+    def extend(self, ctx: VibrationContext) -> dict:
+        """The extension: k_cold / k_warm = (f_cold / f_warm)^2 between the two temperatures [degC]."""
+        st = ctx.state["stiffness"]
+        return {
+            "stiffness_ratio": st["stiffness_ratio"],
+            "cold_temperature": st["cold_temperature"],
+            "warm_temperature": st["warm_temperature"],
+        }
+
+    def gain(self, ctx: VibrationContext) -> dict:
+        st = ctx.state["stiffness"]
+        return st["gain"] if st["testable"] else _none_gain()
+
+    def evaluate(self, ctx: VibrationContext) -> tuple[dict, dict | None]:
+        sig = self.signature(ctx)
+        st = ctx.state["stiffness"]
+        g = self.gain(ctx)
+        passed = bool(st["testable"] and np.isfinite(st["z"]) and st["z"] >= ctx.sc["signature_z"])
+        entry = {
+            "gain": g,
+            "signature": sig,
+            "signature_passed": passed,
+            "eligible": bool(passed and g["significant"]),
+        }
+        alone = ctx.state["stiffness_alone"]
+        if alone.get("testable"):
+            ctx.alone[self.name] = alone.get("gain")
+        return entry, self.finding(ctx, entry) if entry["eligible"] else None
+
+    def finding(self, ctx: VibrationContext, entry: Mapping) -> dict:
+        return {
+            "cause": self.name,
+            "ambient_temperature": None,
+            "estimate": self.extend(ctx),
+            "gain": entry["gain"],
+            "evidence": {
+                "signature": entry["signature"],
+                "extension": "one pad stiffness per temperature, k_cold / k_warm = (f_cold/f_warm)^2",
+            },
+        }
+
+    def detectability(self, ctx: VibrationContext) -> dict:
+        st = ctx.state.get("stiffness", {"testable": False})
+        out = {"parameter": "stiffness_ratio", "units": "1", "limit": float("nan"), "test": self.description}
+        if st.get("testable") and np.isfinite(st["z"]) and st["z"] > 0:
+            se = abs(st["frequency_shift_hz"]) / st["z"]
+            f_warm = st["dominant_frequency_hz"][f"{st['warm_temperature']:g}"]
+            df = ctx.sc["signature_z"] * se
+            # smallest ratio (either way) whose frequency shift reaches signature_z standard errors
+            out["limit"] = float(((f_warm + df) / f_warm) ** 2)
+            out["frequency_shift_limit_hz"] = float(df)
+        else:
+            out["reason"] = "needs two or more ambient temperatures"
+        return out
+
+
+VIBRATION_REGISTRY: dict[str, Cause] = {
+    c.name: c
+    for c in (
+        PadStiffnessTemperatureCause(
+            "pad_stiffness_temperature",
+            "vibration",
+            "the pad's tangential mode frequency differs between ambient temperatures",
+            "runs at a further ambient temperature; the mode frequency against temperature",
+        ),
+        DiscRunoutCause(
+            "disc_runout",
+            "vibration",
+            "clamp-force ripple at an order of the disc rotation (travelling-wave disc excitation)",
+            "drag runs at two or more speeds: the ripple follows the disc rotation order",
+        ),
+        SensorHumCause(
+            "sensor_hum",
+            "artefact",
+            "fixed-frequency lines (and harmonics) in both accelerometers, not in sound",
+            "a run with the brake released (lines stay), or the microphone (lines absent)",
+        ),
+    )
+}
+
+#: every cause of the vocabulary, in the vocabulary's order
+REGISTRY: dict[str, Cause] = {**FRICTION_REGISTRY, **VIBRATION_REGISTRY}
+
+#: evaluation order of the vibration causes: a named hum is removed before the others
+VIBRATION_ORDER = ("sensor_hum", "disc_runout", "pad_stiffness_temperature")
+
+
+def names(kind: str | None = None) -> tuple[str, ...]:
+    """Names of the registered causes (of one ``kind``: friction, vibration, artefact)."""
+    return tuple(n for n, c in REGISTRY.items() if kind is None or c.kind == kind)
+
+
+def evaluate_vibration(ctx: VibrationContext) -> dict:
+    """Evaluate every vibration cause and the artefact, in :data:`VIBRATION_ORDER`.
+
+    Parameters
+    ----------
+    ctx : VibrationContext
+        Conditions per temperature, spectral settings and the baseline's friction parameters.
+
+    Returns
+    -------
+    dict
+        ``findings`` (list), ``candidates`` (name -> gain, signature, eligibility),
+        ``alone`` (gains of extensions alone where they differ) and ``detectability``
+        (name -> smallest detectable effect of its test).
+    """
+    findings, table, detect = [], {}, {}
+    for name in VIBRATION_ORDER:
+        cause = VIBRATION_REGISTRY[name]
+        entry, finding = cause.evaluate(ctx)
+        table[name] = entry
+        detect[name] = cause.detectability(ctx)
+        if finding is not None:
+            findings.append(finding)
+    return {"findings": findings, "candidates": table, "alone": dict(ctx.alone), "detectability": detect}
