@@ -264,3 +264,82 @@ def test_memory_signature_uses_the_deceleration_rates(tmp_path):
     assert sig["z"] >= CFG["signature_z"]
     assert sig["deceleration_rates_m_s2"][1] / sig["deceleration_rates_m_s2"][0] > 2.0
     assert sig["tau_from_slope_s"] == pytest.approx(0.8, rel=0.5)
+
+
+def _sig(*tests):
+    return {
+        "tests": [
+            {"name": n, "role": r, "z": z, "value": z, "testable": np.isfinite(z), "measures": n}
+            for n, r, z in tests
+        ]
+    }
+
+
+def test_judge_never_averages_a_contradiction_away():
+    """Each test is judged alone: a strong indirect test cannot outvote a contradicting direct one."""
+    from brakefiv.diagnose.candidates import judge
+
+    cfg = {"signature_z": 3.0, "contradiction_z": 2.0, "min_response": 0.2}
+    # the issue's pattern: within-stop slope z 17.5, drag levels (direct) -0.6 -> not named
+    v = judge(_sig(("drag_levels", "direct", -0.6), ("stop_slope", "indirect", 17.5)), cfg)
+    assert not v["passed"] and v["verdict"] == "direct test not significant"
+    # direct agrees but an indirect test contradicts beyond contradiction_z -> not named
+    v = judge(_sig(("drag_levels", "direct", 5.0), ("stop_slope", "indirect", -2.5)), cfg)
+    assert not v["passed"] and v["contradicted_by"] == ["stop_slope"]
+    v = judge(_sig(("drag_levels", "direct", 5.0), ("stop_slope", "indirect", -1.5)), cfg)
+    assert v["passed"]
+    # the sign that supports a cause is the sign of its measured response on the programme
+    v = judge(_sig(("drag_levels", "direct", -5.0)), cfg, {"drag_levels": -0.4})
+    assert v["passed"] and v["direct_z"] == pytest.approx(5.0)
+    # a direct test that hardly responds to its cause cannot name it
+    v = judge(_sig(("drag_levels", "direct", 5.0)), cfg, {"drag_levels": 0.05})
+    assert not v["passed"] and "does not respond" in v["verdict"]
+    # no direct test possible (one deceleration rate) -> not named
+    v = judge(_sig(("deceleration_shift", "direct", float("nan")), ("drag_offset", "indirect", 9.0)), cfg)
+    assert not v["passed"] and v["verdict"] == "direct test not possible with these runs"
+
+
+def test_registry_names_match_the_rig_catalogue_without_imports():
+    """One registry: VOCABULARY is its names, equal to the rig's effect catalogue; neither
+    package imports the other (the tie is this test)."""
+    import ast
+
+    from brakefiv.diagnose.candidates import Cause
+    from brakefiv.diagnose.registry import REGISTRY, names
+    from brakefiv.rig.effects import CATALOGUE
+
+    assert VOCABULARY == tuple(REGISTRY)
+    assert set(VOCABULARY) == set(CATALOGUE)
+    assert set(names("friction")) == {"viscous_friction", "thermal_fade", "friction_memory"}
+    for name, cause in REGISTRY.items():
+        assert cause.name == name
+        assert cause.kind in {"friction", "vibration", "artefact"}
+        for method in ("signature", "extend", "gain", "finding"):
+            assert getattr(type(cause), method) is not getattr(Cause, method), (name, method)
+    src = Path(__file__).resolve().parents[1] / "src" / "brakefiv"
+    for pkg, other in (("rig", "brakefiv.diagnose"), ("diagnose", "brakefiv.rig")):
+        for f in (src / pkg).glob("*.py"):
+            for node in ast.walk(ast.parse(f.read_text())):
+                if isinstance(node, ast.ImportFrom) and node.module:
+                    assert not node.module.startswith(other), f"{f} imports {node.module}"
+                if isinstance(node, ast.Import):
+                    assert not any(a.name.startswith(other) for a in node.names), f"{f} imports {other}"
+
+
+def test_detection_limit_grows_with_run_to_run_scatter(tmp_path):
+    """The detection limit comes from the campaign's own scatter: noisier runs, larger limit."""
+    limits = []
+    for k, noise in enumerate((0.002, 0.008)):
+        paths = []
+        for temp in (20.0,):
+            for mode, speed in (("stop", 70.0), ("drag", 10.0), ("drag", 40.0)):
+                ds = make_condition(mode, speed, temp, runs=6, effects={}, seed=11, noise=noise, duration=8.0)
+                p = tmp_path / f"{k}_{mode}_{speed:g}.nc"
+                write_netcdf(ds, p)
+                paths.append(p)
+        doc, _, _ = diagnose_campaign("s", paths, [], {}, {**CFG, "baseline_from_identify": False})
+        limits.append(doc["detectability"]["thermal_fade"]["limit"])
+        assert doc["findings"] == []
+        for n in ("viscous_friction", "thermal_fade", "friction_memory"):
+            assert n in doc["detectability"]
+    assert 0 < limits[0] < limits[1]

@@ -252,10 +252,17 @@ def diagnose_friction(
     # the direction and size of every test's response to each cause, on this programme
     detect = {n: detectability(n, conds, base, table[n]["signature"], use_temp, cfg) for n in FRICTION_CAUSES}
     for name in FRICTION_CAUSES:
+        _fitted_prediction_test(name, conds, singles[name], table[name]["signature"], detect[name], cfg)
+    for name in FRICTION_CAUSES:
         v = judge(table[name]["signature"], cfg, detect[name]["response"])
         table[name]["tests"] = v
         table[name]["signature_passed"] = v["passed"]
-        table[name]["eligible"] = bool(table[name]["gain"]["significant"] and v["passed"])
+    for name in FRICTION_CAUSES:
+        # named by its direct test, or by elimination of its look-alikes (see _eliminated)
+        v = table[name]["tests"]
+        v["eliminated"] = _eliminated(name, table, cfg)
+        v["named_by"] = "direct test" if v["passed"] else ("elimination" if v["eliminated"] else None)
+        table[name]["eligible"] = bool(table[name]["gain"]["significant"] and v["named_by"])
     competitors = [n for n in FRICTION_CAUSES if table[n]["gain"]["significant"]]
     order = sorted(competitors, key=lambda n: -table[n]["gain"]["relative_reduction"])
     selected: list[str] = []
@@ -273,7 +280,8 @@ def diagnose_friction(
             table[name]["gain_drop_one"] = g
             table[name]["signature_over_others"] = sig
             table[name]["tests_over_others"] = v
-            if table[name]["eligible"] and g["significant"] and v["passed"]:
+            v["eliminated"] = _eliminated(name, {**table, name: {**table[name], "tests": v}}, cfg)
+            if table[name]["eligible"] and g["significant"] and (v["passed"] or v["eliminated"]):
                 selected.append(name)
     if selected:
         final, final_err = fitted(selected, _free_levels(selected, cfg))
@@ -349,6 +357,81 @@ def diagnose_friction(
         "selected": selected,
         "uses_disc_temperature": use_temp,
     }
+
+
+def _fitted_prediction_test(
+    name: str,
+    conds: Mapping[float, Sequence[Condition]],
+    fits: Mapping[float, FitResult],
+    sig: dict,
+    detect: Mapping,
+    cfg: Mapping,
+) -> None:
+    """Add the test ``fitted_prediction`` to a cause's signature: does the direct test show
+    what the cause's own fitted extension predicts?
+
+    The direct test is rerun on the noise-free prediction of the fitted extension (the
+    baseline refitted to it, as for :func:`detectability`). When that predicted signal reaches
+    ``signature_z`` standard errors of the measured test and the measured one lies
+    ``contradiction_z`` or more below it, the fitted extension is contradicted by the test that
+    isolates it: z = (measured - predicted) / se, read in the direction of the cause.
+    """
+    st = sig.get("statistic", {})
+    se = st.get("se", float("nan"))
+    direct = next((t for t in sig.get("tests", []) if t["role"] == "direct"), None)
+    z = float("nan")
+    z_pred = float("nan")
+    if direct is not None and direct["testable"] and np.isfinite(se) and se > 0:
+        k = detect.get("response", {}).get(direct["name"], float("nan"))
+        if np.isfinite(k) and abs(k) >= cfg["min_response"]:
+            probe, probe_base = {}, {}
+            for temp, cs in conds.items():
+                probe[temp] = _probe_conditions(fits[temp].model, fits[temp].params, cs)
+                probe_base[temp] = fit_friction(FrictionModel(), probe[temp], fits[temp].params)
+            psig = CAUSES[name].signature(probe, probe_base, cfg)
+            pv = psig.get("statistic", {}).get("value", float("nan"))
+            if np.isfinite(pv):
+                z_pred = float(np.sign(k) * pv / se)
+                if z_pred >= cfg["signature_z"]:
+                    z = float(np.sign(k) * direct["z"]) - z_pred
+    sig["fitted_prediction_z"] = z_pred
+    sig["tests"] = [t for t in sig["tests"] if t["name"] != "fitted_prediction"] + [
+        {
+            "name": "fitted_prediction",
+            "role": "indirect",
+            "z": z,
+            "value": z,
+            "testable": bool(np.isfinite(z)),
+            "measures": "the direct test against the signal the cause's fitted extension predicts in it",
+        }
+    ]
+
+
+def _eliminated(name: str, table: Mapping, cfg: Mapping) -> bool:
+    """Whether ``name`` may be named by elimination when its direct test does not agree.
+
+    Allowed only when (a) no test contradicts it, (b) its indirect tests that can be run all
+    reach ``signature_z`` (at least one), and (c) every look-alike (the causes that produce the
+    same indirect pattern, ``CAUSES[name].lookalikes``) either has no significant held-out
+    gain alone (its extension does not explain the residual) or is contradicted by its own
+    direct test (``fitted_prediction``: its fitted extension predicts a signal there that the
+    data do not show).
+    """
+    v = table[name]["tests"]
+    if v["contradicted_by"] or v["passed"]:
+        return False
+    ind = [
+        z
+        for t, z in v["z_oriented"].items()
+        if t != v["direct"] and t != "fitted_prediction" and np.isfinite(z)
+    ]
+    if not ind or min(ind) < cfg["signature_z"]:
+        return False
+    for other in CAUSES[name].lookalikes:
+        o = table[other]
+        if o["gain"]["significant"] and "fitted_prediction" not in o["tests"]["contradicted_by"]:
+            return False
+    return True
 
 
 def _why_not(entry: Mapping) -> str:

@@ -221,6 +221,8 @@ class FrictionCause(Cause):
 
     #: the parameters of the term, estimated when the cause is named
     estimate_keys: tuple[str, ...] = ()
+    #: causes that produce the same indirect pattern (see ``analysis._eliminated``)
+    lookalikes: tuple[str, ...] = ()
 
     def extend(self, model: FrictionModel) -> FrictionModel:
         """``model`` with this cause's term added."""
@@ -260,6 +262,8 @@ class ViscousFrictionCause(FrictionCause):
     """mu grows linearly with sliding speed: baseline residual rises with v at high speed."""
 
     estimate_keys = ("c_v",)
+    #: causes that also make the stops' residual rise with speed (the indirect test)
+    lookalikes = ("thermal_fade", "friction_memory")
 
     def signature(self, conds, base, cfg):
         slopes, ses = [], []
@@ -336,6 +340,7 @@ class ThermalFadeCause(FrictionCause):
     """
 
     estimate_keys = ("gamma", "kappa", "tau_thermal")
+    lookalikes: tuple[str, ...] = ()  # no indirect test: named by its direct test only
 
     def signature(self, conds, base, cfg):
         slopes, ses = [], []
@@ -449,6 +454,8 @@ class FrictionMemoryCause(FrictionCause):
     """
 
     estimate_keys = ("tau",)
+    #: with one deceleration rate, fade also moves the drag runs off the stops' curve
+    lookalikes = ("thermal_fade",)
 
     def signature(self, conds, base, cfg):
         rows = stop_shifts(conds, base)
