@@ -16,6 +16,7 @@ rule diagnose:
             "diagnose/heldout.py",
             "diagnose/residuals.py",
             "diagnose/document.py",
+            "diagnose/registry.py",
             "diagnose/spectral.py",
             *SIM_MODULES,
             "simulate/forcing.py",

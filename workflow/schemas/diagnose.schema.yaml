@@ -71,10 +71,10 @@ properties:
       response on the campaign's own test programme (detection limit = signature_z x standard
       error / response); c_v [s m-1], gamma [K-1], kappa [kJ-1], tau [s]
     properties:
-      c_v: {type: number, exclusiveMinimum: 0}
-      gamma: {type: number, exclusiveMinimum: 0}
-      kappa: {type: number, exclusiveMinimum: 0}
-      tau: {type: number, exclusiveMinimum: 0}
+      c_v: {type: number, exclusiveMinimum: 0, description: "s m-1; viscous friction coefficient of the probe"}
+      gamma: {type: number, exclusiveMinimum: 0, description: "K-1; fade per kelvin of disc temperature rise"}
+      kappa: {type: number, exclusiveMinimum: 0, description: "kJ-1; fade per dissipated energy (no channel)"}
+      tau: {type: number, exclusiveMinimum: 0, description: "s; time constant of the friction lag"}
   min_relative_reduction:
     type: number
     minimum: 0

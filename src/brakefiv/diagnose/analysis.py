@@ -33,6 +33,8 @@ from brakefiv.diagnose.friction import (
 )
 from brakefiv.diagnose.series import Condition
 
+__all__ = ["detectability", "diagnose_friction"]
+
 
 def _errors(
     fits: Mapping[float, FitResult], conds: Mapping[float, Sequence[Condition]], level_adjusted: bool
@@ -372,9 +374,10 @@ def _fitted_prediction_test(
 
     The direct test is rerun on the noise-free prediction of the fitted extension (the
     baseline refitted to it, as for :func:`detectability`). When that predicted signal reaches
-    ``signature_z`` standard errors of the measured test and the measured one lies
-    ``contradiction_z`` or more below it, the fitted extension is contradicted by the test that
-    isolates it: z = (measured - predicted) / se, read in the direction of the cause.
+    ``signature_z`` standard errors of the measured test while the measured one does not, and
+    the measured one lies ``contradiction_z`` or more below the prediction, the fitted extension
+    is ruled out by the test that isolates it: z = (measured - predicted) / se, read in the
+    direction of the cause.
     """
     st = sig.get("statistic", {})
     se = st.get("se", float("nan"))
@@ -392,8 +395,11 @@ def _fitted_prediction_test(
             pv = psig.get("statistic", {}).get("value", float("nan"))
             if np.isfinite(pv):
                 z_pred = float(np.sign(k) * pv / se)
-                if z_pred >= cfg["signature_z"]:
-                    z = float(np.sign(k) * direct["z"]) - z_pred
+                z_meas = float(np.sign(k) * direct["z"])
+                # a ruling-out test: only when the direct test does not itself agree (a large
+                # effect measured a little below a prediction of another law is no contradiction)
+                if z_pred >= cfg["signature_z"] and z_meas < cfg["signature_z"]:
+                    z = z_meas - z_pred
     sig["fitted_prediction_z"] = z_pred
     sig["tests"] = [t for t in sig["tests"] if t["name"] != "fitted_prediction"] + [
         {

@@ -28,6 +28,19 @@ from brakefiv.diagnose.friction import FitResult, FrictionModel, energy_state, f
 from brakefiv.diagnose.heldout import paired_gain
 from brakefiv.diagnose.series import Condition
 
+__all__ = [
+    "CAUSES",
+    "Cause",
+    "FrictionCause",
+    "FrictionMemoryCause",
+    "ThermalFadeCause",
+    "ViscousFrictionCause",
+    "across_run_z",
+    "friction_gain",
+    "judge",
+    "stop_shifts",
+]
+
 
 def _ols_slope(x: np.ndarray, y: np.ndarray) -> tuple[float, float]:
     """Slope of y on x and its standard error (white-noise OLS)."""

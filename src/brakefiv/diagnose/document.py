@@ -30,11 +30,35 @@ from brakefiv.diagnose.series import condition_from_dataset, group_by_temperatur
 from brakefiv.errors import InputDataError
 from brakefiv.io import read_json
 
+__all__ = [
+    "combined_gains",
+    "diagnose_campaign",
+    "diagnose_vibration",
+    "load_baseline_params",
+    "load_simulated_rms",
+    "markdown",
+]
+
 
 def load_baseline_params(
     path: str | os.PathLike[str],
 ) -> tuple[float | None, dict[str, float], dict[str, float]]:
-    """(temperature, identified params, GA start) from an identification ``params.json``."""
+    """Baseline Stribeck parameters from an identification ``params.json``.
+
+    Parameters
+    ----------
+    path : path
+        The identification stage's ``params.json``.
+
+    Returns
+    -------
+    temperature : float or None
+        Ambient temperature [degC] of the file, None when it does not say.
+    params : dict
+        Identified mu_k, mu_s [1], alpha, beta [s m-1].
+    ga_start : dict
+        The GA's best parameters (same keys and units), the refit's start.
+    """
     d = read_json(path)
     if "params" not in d:
         raise InputDataError(f"{path}: identification result lacks key 'params'")
@@ -104,11 +128,36 @@ def diagnose_campaign(
 ) -> tuple[dict, xr.Dataset, str]:
     """Diagnose one campaign from its preprocessed condition files and baseline outputs.
 
-    ``model_cfg`` is the ``simulate`` config section (the baseline model's rig parameters and
-    numerics), used to re-simulate paper A's pad model with a diagnosed disc runout; without
-    it that extension is measured on the clamp force only.
-    Returns the JSON document, a Dataset of residuals (for the figures) and the Markdown
-    section. Nothing here reads truth files or the virtual rig's configuration.
+    Nothing here reads truth files or the virtual rig's configuration. The document is
+    assembled in one place (``doc = {...}`` below, the hook for further sections).
+
+    Parameters
+    ----------
+    campaign : str
+        Campaign name (written into the document).
+    condition_paths : sequence of path
+        Preprocessed per-condition files ``PRE_COND`` (``mu_t`` [1], ``sliding_speed_t``
+        [m s-1], ``friction_power_t`` [W], ``normal_force_t`` [N], PSDs, ...).
+    params_paths : sequence of path
+        The identification stage's ``params.json`` per temperature (Stribeck mu_k, mu_s [1],
+        alpha, beta [s m-1]); empty with ``baseline_from_identify: false``.
+    simulation_paths : mapping of float to path
+        Ambient temperature [degC] -> the simulate stage's ``stop.nc`` (may be empty).
+    cfg : mapping
+        The ``diagnose`` config section.
+    model_cfg : mapping, optional
+        The ``simulate`` section's ``rig`` and ``numerics``: lets the disc-runout extension
+        re-simulate paper A's pad model; without it that extension is measured on the clamp
+        force only.
+
+    Returns
+    -------
+    doc : dict
+        The ``brakefiv-diagnosis/1`` document (``docs/diagnosis.md``).
+    residuals : xarray.Dataset
+        Binned baseline residuals for the figures.
+    markdown : str
+        The report section.
     """
     datasets = []
     for p in condition_paths:
@@ -250,10 +299,26 @@ def diagnose_vibration(
     friction: Mapping[float, Mapping[str, float]] | None = None,
     model_cfg: Mapping[str, Any] | None = None,
 ) -> dict:
-    """Spectral causes (issue 7): sensor hum, disc runout, temperature-dependent pad stiffness.
+    """Spectral causes: sensor hum, disc runout, temperature-dependent pad stiffness.
 
-    ``friction`` (baseline Stribeck parameters per temperature) and ``model_cfg`` (the
-    ``simulate`` section) let the disc-runout extension re-simulate paper A's pad model."""
+    Every cause is a registry object (:mod:`brakefiv.diagnose.registry`), evaluated in order.
+
+    Parameters
+    ----------
+    by_t : mapping of float to sequence of Condition
+        Ambient temperature [degC] -> its conditions.
+    cfg : mapping
+        The ``diagnose`` config section.
+    friction : mapping, optional
+        Baseline Stribeck parameters per temperature (for the runout re-simulation).
+    model_cfg : mapping, optional
+        The ``simulate`` section's ``rig`` and ``numerics``.
+
+    Returns
+    -------
+    dict
+        ``findings``, ``candidates``, ``alone`` and ``detectability`` of the vibration causes.
+    """
     ctx = VibrationContext(by_t, _spectral_cfg(cfg), friction, model_cfg)
     return evaluate_vibration(ctx)
 
