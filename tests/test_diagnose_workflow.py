@@ -25,6 +25,10 @@ def test_schema_and_no_cause_without_hidden_effect(built):
     # the paper's rig carries no catalogue effect: nothing may be named
     assert doc["findings"] == []
     assert set(doc["candidates"]) == set(VOCABULARY)
+    # issue 19: a detection limit for every cause, nothing unresolved without a hidden effect
+    assert set(doc["detectability"]) == set(VOCABULARY)
+    assert doc["unresolved"] == []
+    assert doc["detectability"]["friction_memory"]["limit"] is None  # one deceleration rate
     for c in doc["candidates"].values():
         g = c["gain"]
         assert {"metric", "baseline", "extended", "relative_reduction"} <= set(g)

@@ -470,6 +470,24 @@ def markdown(doc: Mapping[str, Any]) -> str:
         lines.append("No cause of the catalogue improves the held-out error significantly: none is named.")
     for lk in doc.get("lookalikes", []):
         lines.append(f"- {lk['cause']}: {lk['reason']}; separating test: {lk['separating_test']}.")
+    for u in doc.get("unresolved", []):
+        g = u["gain"]
+        lines.append(
+            f"- **one of {{{', '.join(u['one_of'])}}}** (not separable with these runs): held-out "
+            f"relative reduction {_fmt(g['relative_reduction'])}; separating test: {u['separating_test']}."
+        )
+    det = doc.get("detectability", {})
+    if det:
+        lines.append("")
+        lines.append("### Detection limits (smallest effect each cause's test can detect here)")
+        lines.append("")
+        lines.append("| cause | parameter | limit | test |")
+        lines.append("|---|---|---|---|")
+        for n, d in det.items():
+            lim = d.get("limit")
+            lim_s = "-" if lim is None or not np.isfinite(lim) else f"{_fmt(float(lim))} {d.get('units', '')}"
+            why = f" ({d['reason']})" if d.get("reason") else ""
+            lines.append(f"| {n} | {d.get('parameter')} | {lim_s}{why} | {d.get('test')} |")
     if doc.get("unexplained"):
         lines.append("")
         lines.append("### Unexplained residuals")

@@ -21,6 +21,8 @@ from scipy import stats
 
 from brakefiv.diagnose.friction import stribeck
 
+__all__ = ["drag_residuals", "drag_summary", "mu_v_residuals", "rms_residuals"]
+
 
 def _params(p: Mapping[str, float]) -> dict[str, float]:
     return {k: float(p[k]) for k in ("mu_k", "mu_s", "alpha", "beta")}

@@ -23,6 +23,8 @@ import xarray as xr
 
 from brakefiv.errors import InputDataError
 
+__all__ = ["Condition", "condition_from_dataset", "group_by_temperature", "heldout_split"]
+
 REQUIRED_TIME_VARS = ("mu_t", "sliding_speed_t", "friction_power_t", "normal_force_t")
 
 

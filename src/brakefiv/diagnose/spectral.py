@@ -33,6 +33,22 @@ from scipy.ndimage import median_filter
 from brakefiv.diagnose.heldout import paired_gain
 from brakefiv.diagnose.series import Condition
 
+__all__ = [
+    "detect_fixed_lines",
+    "detect_runout",
+    "dominant_frequencies",
+    "hum_gain",
+    "line_spectrum_db",
+    "log_spectral_distance",
+    "order_amplitudes",
+    "peak_frequency",
+    "reference_mode",
+    "remove_lines",
+    "runout_gain",
+    "runout_model_gain",
+    "stiffness_analysis",
+]
+
 
 def _paired(baseline, extended, metric: str, cfg: Mapping, key: str, **kw) -> dict:
     """:func:`paired_gain` with the bootstrap and significance settings of ``cfg``."""
@@ -47,6 +63,7 @@ def _paired(baseline, extended, metric: str, cfg: Mapping, key: str, **kw) -> di
         confidence=cfg["confidence"],
         **kw,
     )
+
 
 ACC = ("psd_acc_tangential", "psd_acc_normal")
 
