@@ -260,11 +260,18 @@ def diagnose_friction(
         table[name]["tests"] = v
         table[name]["signature_passed"] = v["passed"]
     for name in FRICTION_CAUSES:
+        # the fitted extension must be the cause it names: c_v > 0 (friction rising with speed),
+        # gamma or kappa > 0 (friction falling as the disc heats); tau is positive by its bounds
+        est, _ = CAUSES[name].estimate(singles[name])
+        table[name]["tests"]["physical_sign"] = bool(est) and all(v > 0 for v in est.values())
+    for name in FRICTION_CAUSES:
         # named by its direct test, or by elimination of its look-alikes (see _eliminated)
         v = table[name]["tests"]
         v["eliminated"] = _eliminated(name, table, cfg)
         v["named_by"] = "direct test" if v["passed"] else ("elimination" if v["eliminated"] else None)
-        table[name]["eligible"] = bool(table[name]["gain"]["significant"] and v["named_by"])
+        table[name]["eligible"] = bool(
+            table[name]["gain"]["significant"] and v["named_by"] and v["physical_sign"]
+        )
     competitors = [n for n in FRICTION_CAUSES if table[n]["gain"]["significant"]]
     order = sorted(competitors, key=lambda n: -table[n]["gain"]["relative_reduction"])
     selected: list[str] = []
@@ -416,15 +423,29 @@ def _fitted_prediction_test(
 def _eliminated(name: str, table: Mapping, cfg: Mapping) -> bool:
     """Whether ``name`` may be named by elimination when its direct test does not agree.
 
-    Allowed only when (a) no test contradicts it, (b) its indirect tests that can be run all
-    reach ``signature_z`` (at least one), and (c) every look-alike (the causes that produce the
+    Allowed only when (a) no test contradicts it and its fitted extension has the cause's
+    sign; (b) its direct test can be run and responds to the cause, and what it measures
+    agrees in sign and size (within ``contradiction_z``) with what the fitted extension
+    predicts there, an effect too small for the direct test alone (predicted z between 0 and
+    ``signature_z``); (c) its indirect tests that can be run all reach ``signature_z`` (at
+    least one); and (d) every look-alike (the causes that produce the
     same indirect pattern, ``CAUSES[name].lookalikes``) either has no significant held-out
     gain alone (its extension does not explain the residual) or is contradicted by its own
     direct test (``fitted_prediction``: its fitted extension predicts a signal there that the
     data do not show).
     """
     v = table[name]["tests"]
-    if v["contradicted_by"] or v["passed"]:
+    if v["contradicted_by"] or v["passed"] or not table[name]["tests"].get("physical_sign", True):
+        return False
+    # the direct test must be able to see the cause, and see what the fitted extension
+    # predicts there (same sign, within contradiction_z), an effect below its detection limit
+    z_pred = table[name]["signature"].get("fitted_prediction_z", float("nan"))
+    z_meas = v["direct_z"]
+    if not (v["direct_testable"] and np.isfinite(z_pred) and np.isfinite(z_meas)):
+        return False
+    if not (
+        0 < z_pred < cfg["signature_z"] and z_meas >= 0 and abs(z_meas - z_pred) < cfg["contradiction_z"]
+    ):
         return False
     ind = [
         z
@@ -443,7 +464,9 @@ def _eliminated(name: str, table: Mapping, cfg: Mapping) -> bool:
 def _why_not(entry: Mapping) -> str:
     """Plain-language reason why a competitor with a significant gain was not named."""
     v = entry["tests"]
-    if not v["passed"]:
+    if not v.get("physical_sign", True):
+        return "the fitted extension has the wrong sign for this cause"
+    if not v["passed"] and not v.get("eliminated"):
         return v["verdict"] + f" (direct test {v['direct']}, z = {v['direct_z']:.3g})"
     if "gain_drop_one" in entry and not entry["gain_drop_one"]["significant"]:
         return "no significant held-out gain with the other candidates in the model (drop-one)"
