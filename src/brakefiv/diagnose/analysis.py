@@ -275,23 +275,48 @@ def diagnose_friction(
     competitors = [n for n in FRICTION_CAUSES if table[n]["gain"]["significant"]]
     order = sorted(competitors, key=lambda n: -table[n]["gain"]["relative_reduction"])
     selected: list[str] = []
-    if len(competitors) == 1:
-        selected = [n for n in competitors if table[n]["eligible"]]
-    elif len(competitors) >= 2:
-        free = _free_levels(competitors, cfg)
-        _, joint_err = fitted(competitors, free)
-        for name in order:
-            others = [n for n in competitors if n != name]
-            o_fits, o_err = fitted(others, free)
-            g = friction_gain(o_err, joint_err, cfg, "drop-one:" + name)
+    # look-alikes no test can exclude (direct test impossible or unresponsive) stay in every
+    # reference model; causes a test has excluded do not
+    untestable = [
+        n
+        for n in competitors
+        if not table[n]["tests"]["direct_testable"] and not table[n]["tests"]["contradicted_by"]
+    ]
+    plausible = [n for n in order if table[n]["eligible"]]
+    while plausible:
+        # every plausible cause's tests against the model of the other competitors still in play;
+        # the one whose direct test fails worst there leaves, and the rest are judged again
+        worst: tuple[str, float] | None = None
+        for name in plausible:
+            others = [n for n in (*plausible, *untestable) if n != name]
+            if not others:
+                continue
+            o_fits, _ = fitted(others, _free_levels((*others, name), cfg))
             sig = CAUSES[name].signature(conds, o_fits, cfg)
             v = judge(sig, cfg, detect[name]["response"])
-            table[name]["gain_drop_one"] = g
+            v["eliminated"] = _eliminated(name, {**table, name: {**table[name], "tests": v}}, cfg)
             table[name]["signature_over_others"] = sig
             table[name]["tests_over_others"] = v
-            v["eliminated"] = _eliminated(name, {**table, name: {**table[name], "tests": v}}, cfg)
-            if table[name]["eligible"] and g["significant"] and (v["passed"] or v["eliminated"]):
-                selected.append(name)
+            if not (v["passed"] or v["eliminated"]):
+                z = v["direct_z"] if np.isfinite(v["direct_z"]) else -np.inf
+                if worst is None or z < worst[1]:
+                    worst = (name, z)
+        if worst is None:
+            break
+        plausible.remove(worst[0])
+    for name in plausible:
+        # drop-one: the cause must keep a significant held-out gain with the others in the model
+        others = [n for n in (*plausible, *untestable) if n != name]
+        if others:
+            free = _free_levels((*others, name), cfg)
+            g = friction_gain(
+                fitted(others, free)[1], fitted((*others, name), free)[1], cfg, "drop-one:" + name
+            )
+            table[name]["gain_drop_one"] = g
+        else:
+            g = table[name]["gain"]
+        if g["significant"]:
+            selected.append(name)
     if selected:
         final, final_err = fitted(selected, _free_levels(selected, cfg))
         if len(selected) == 1:

@@ -303,7 +303,8 @@ class ViscousFrictionCause(FrictionCause):
             drags = [c for c in cs if c.mode == "drag"]
             if not stops or not drags:
                 continue
-            fs = fit_friction(FrictionModel(), stops, base[temp].params)
+            # (the model passed in: the baseline, or the model of other causes)
+            fs = fit_friction(base[temp].model, stops, base[temp].params)
             for c in drags:
                 pred = fs.model.predict(fs.params, c)
                 for i in range(c.runs.size):
