@@ -451,9 +451,8 @@ def _eliminated(name: str, table: Mapping, cfg: Mapping) -> bool:
     Allowed only when (a) no test contradicts it and its fitted extension has the cause's
     sign; (b) its direct test can be run and responds to the cause, and what it measures
     agrees in sign and size (within ``contradiction_z``) with what the fitted extension
-    predicts there, an effect too small for the direct test alone (predicted z between 0 and
-    ``signature_z``); (c) its indirect tests that can be run all reach ``signature_z`` (at
-    least one); and (d) every look-alike (the causes that produce the
+    predicts there (predicted z > 0); (c) its indirect tests that can be run all reach
+    ``signature_z`` (at least one); and (d) every look-alike (the causes that produce the
     same indirect pattern, ``CAUSES[name].lookalikes``) either has no significant held-out
     gain alone (its extension does not explain the residual) or is contradicted by its own
     direct test (``fitted_prediction``: its fitted extension predicts a signal there that the
@@ -463,14 +462,12 @@ def _eliminated(name: str, table: Mapping, cfg: Mapping) -> bool:
     if v["contradicted_by"] or v["passed"] or not table[name]["tests"].get("physical_sign", True):
         return False
     # the direct test must be able to see the cause, and see what the fitted extension
-    # predicts there (same sign, within contradiction_z), an effect below its detection limit
+    # predicts there (same sign, within contradiction_z)
     z_pred = table[name]["signature"].get("fitted_prediction_z", float("nan"))
     z_meas = v["direct_z"]
     if not (v["direct_testable"] and np.isfinite(z_pred) and np.isfinite(z_meas)):
         return False
-    if not (
-        0 < z_pred < cfg["signature_z"] and z_meas >= 0 and abs(z_meas - z_pred) < cfg["contradiction_z"]
-    ):
+    if not (z_pred > 0 and z_meas >= 0 and abs(z_meas - z_pred) < cfg["contradiction_z"]):
         return False
     ind = [
         z
