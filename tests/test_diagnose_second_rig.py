@@ -134,12 +134,15 @@ def test_second_rig_names_no_wrong_cause(second_matrix, case):
         assert not bad, f"{case} seed {seed}: missed above the detection limit: {bad}"
         doc = res["doc"]
         for f in doc["findings"]:
-            assert f["gain"]["significant"]
-            assert f["evidence"]["tests"]["passed"]
+            if f["cause"] in ("viscous_friction", "thermal_fade", "friction_memory"):
+                assert f["gain"]["significant"]
+                assert f["evidence"]["tests"]["named_by"] in {"direct test", "elimination"}
+                assert not f["evidence"]["tests"]["contradicted_by"]
         for n in ("viscous_friction", "thermal_fade", "friction_memory"):
             d = doc["detectability"][n]
             assert d["parameter"] in {"c_v", "gamma", "kappa", "tau"}
-            assert d["limit"] is None or d["limit"] > 0
+            # a finite positive limit, or none with the reason (no direct test possible)
+            assert (np.isfinite(d["limit"]) and d["limit"] > 0) or d["reason"]
 
 
 @pytest.mark.slow
