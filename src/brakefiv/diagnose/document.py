@@ -23,25 +23,42 @@ import xarray as xr
 
 from brakefiv.diagnose import FORMAT, VOCABULARY
 from brakefiv.diagnose.analysis import diagnose_friction
-from brakefiv.diagnose.friction import FRICTION_CAUSES
+from brakefiv.diagnose.registry import VibrationContext, evaluate_vibration
+from brakefiv.diagnose.registry import names as cause_names
 from brakefiv.diagnose.residuals import drag_residuals, drag_summary, mu_v_residuals, rms_residuals
 from brakefiv.diagnose.series import condition_from_dataset, group_by_temperature
-from brakefiv.diagnose.spectral import (
-    detect_fixed_lines,
-    detect_runout,
-    hum_gain,
-    runout_gain,
-    runout_model_gain,
-    stiffness_analysis,
-)
 from brakefiv.errors import InputDataError
 from brakefiv.io import read_json
+
+__all__ = [
+    "combined_gains",
+    "diagnose_campaign",
+    "diagnose_vibration",
+    "load_baseline_params",
+    "load_simulated_rms",
+    "markdown",
+]
 
 
 def load_baseline_params(
     path: str | os.PathLike[str],
 ) -> tuple[float | None, dict[str, float], dict[str, float]]:
-    """(temperature, identified params, GA start) from an identification ``params.json``."""
+    """Baseline Stribeck parameters from an identification ``params.json``.
+
+    Parameters
+    ----------
+    path : path
+        The identification stage's ``params.json``.
+
+    Returns
+    -------
+    temperature : float or None
+        Ambient temperature [degC] of the file, None when it does not say.
+    params : dict
+        Identified mu_k, mu_s [1], alpha, beta [s m-1].
+    ga_start : dict
+        The GA's best parameters (same keys and units), the refit's start.
+    """
     d = read_json(path)
     if "params" not in d:
         raise InputDataError(f"{path}: identification result lacks key 'params'")
@@ -111,11 +128,36 @@ def diagnose_campaign(
 ) -> tuple[dict, xr.Dataset, str]:
     """Diagnose one campaign from its preprocessed condition files and baseline outputs.
 
-    ``model_cfg`` is the ``simulate`` config section (the baseline model's rig parameters and
-    numerics), used to re-simulate paper A's pad model with a diagnosed disc runout; without
-    it that extension is measured on the clamp force only.
-    Returns the JSON document, a Dataset of residuals (for the figures) and the Markdown
-    section. Nothing here reads truth files or the virtual rig's configuration.
+    Nothing here reads truth files or the virtual rig's configuration. The document is
+    assembled in one place (``doc = {...}`` below, the hook for further sections).
+
+    Parameters
+    ----------
+    campaign : str
+        Campaign name (written into the document).
+    condition_paths : sequence of path
+        Preprocessed per-condition files ``PRE_COND`` (``mu_t`` [1], ``sliding_speed_t``
+        [m s-1], ``friction_power_t`` [W], ``normal_force_t`` [N], PSDs, ...).
+    params_paths : sequence of path
+        The identification stage's ``params.json`` per temperature (Stribeck mu_k, mu_s [1],
+        alpha, beta [s m-1]); empty with ``baseline_from_identify: false``.
+    simulation_paths : mapping of float to path
+        Ambient temperature [degC] -> the simulate stage's ``stop.nc`` (may be empty).
+    cfg : mapping
+        The ``diagnose`` config section.
+    model_cfg : mapping, optional
+        The ``simulate`` section's ``rig`` and ``numerics``: lets the disc-runout extension
+        re-simulate paper A's pad model; without it that extension is measured on the clamp
+        force only.
+
+    Returns
+    -------
+    doc : dict
+        The ``brakefiv-diagnosis/1`` document (``docs/diagnosis.md``).
+    residuals : xarray.Dataset
+        Binned baseline residuals for the figures.
+    markdown : str
+        The report section.
     """
     datasets = []
     for p in condition_paths:
@@ -232,6 +274,8 @@ def diagnose_campaign(
         "combined_gain": fr["combined_gain"],
         "combined": combined_gains(findings, fr, vib),
         "lookalikes": fr["lookalikes"],
+        "unresolved": fr["unresolved"],
+        "detectability": {**fr["detectability"], **vib.get("detectability", {})},
         "unexplained": unexplained,
         "uses_disc_temperature": fr["uses_disc_temperature"],
         "heldout_runs": {
@@ -255,142 +299,28 @@ def diagnose_vibration(
     friction: Mapping[float, Mapping[str, float]] | None = None,
     model_cfg: Mapping[str, Any] | None = None,
 ) -> dict:
-    """Spectral causes (issue 7): sensor hum, disc runout, temperature-dependent pad stiffness.
+    """Spectral causes: sensor hum, disc runout, temperature-dependent pad stiffness.
 
-    ``friction`` (baseline Stribeck parameters per temperature) and ``model_cfg`` (the
-    ``simulate`` section) let the disc-runout extension re-simulate paper A's pad model."""
-    sc = _spectral_cfg(cfg)
-    conds = [c for cs in by_t.values() for c in cs]
-    findings: list[dict] = []
-    table: dict[str, dict] = {}
-    none_gain = {
-        "metric": "n/a",
-        "baseline": float("nan"),
-        "extended": float("nan"),
-        "relative_reduction": 0.0,
-    }
+    Every cause is a registry object (:mod:`brakefiv.diagnose.registry`), evaluated in order.
 
-    # --- fixed lines (artefact)
-    lines = detect_fixed_lines(conds, sc)
-    hum_lines: list[float] = lines.get("harmonic_frequencies", []) if lines["fundamental"] else []
-    if hum_lines:
-        g = hum_gain(conds, hum_lines, sc)
-        sig = {
-            "test": "narrow line in both accelerometer PSDs in every condition, not in sound",
-            "z": float("inf"),
-            "testable": True,
-            **{k: v for k, v in lines.items() if k != "lines"},
-            "lines": lines["lines"],
-        }
-        ok = bool(g["significant"])
-    else:
-        g = none_gain | {"significant": False}
-        sig = {"test": "fixed lines in every condition", "z": 0.0, "testable": True, "lines": lines["lines"]}
-        ok = False
-    table["sensor_hum"] = {"gain": g, "signature": sig, "eligible": ok, "signature_passed": bool(hum_lines)}
-    if ok:
-        findings.append(
-            {
-                "cause": "sensor_hum",
-                "ambient_temperature": None,
-                "estimate": {"frequency": lines["fundamental"], "harmonics": lines["harmonics"]},
-                "gain": g,
-                "evidence": {
-                    "artefact": True,
-                    "interpretation": "measurement artefact, not physics: remove it in preprocessing",
-                    "extension": "line removal (notch) at the estimated harmonics before spectral analysis",
-                    "signature": sig,
-                },
-            }
-        )
-    else:
-        hum_lines = []
+    Parameters
+    ----------
+    by_t : mapping of float to sequence of Condition
+        Ambient temperature [degC] -> its conditions.
+    cfg : mapping
+        The ``diagnose`` config section.
+    friction : mapping, optional
+        Baseline Stribeck parameters per temperature (for the runout re-simulation).
+    model_cfg : mapping, optional
+        The ``simulate`` section's ``rig`` and ``numerics``.
 
-    # --- order tracking (disc runout)
-    det = detect_runout(conds, sc)
-    n_speeds = len({round(c.nominal_speed, 6) for c in conds if c.mode == "drag"})
-    tracked = det["testable"] and (
-        det.get("from_stops", False) or len(det.get("drag_speeds_km_h", [])) >= min(2, max(n_speeds, 1))
-    )
-    sig = {k: v for k, v in det.items() if k not in ("rows", "orders")}
-    sig["test"] = "clamp-force ripple at an order of the disc rotation (angle-domain order analysis)"
-    sig["tracks_speed"] = bool(tracked)
-    passed = bool(
-        det["testable"]
-        and det["z"] >= sc["runout_z"]
-        and det["amplitude"] >= sc["runout_min_amplitude"]
-        and tracked
-    )
-    g = runout_gain(det, sc) if det["testable"] else none_gain | {"significant": False}
-    table["disc_runout"] = {
-        "gain": g,
-        "signature": sig,
-        "signature_passed": passed,
-        "eligible": bool(passed and g["significant"]),
-    }
-    if table["disc_runout"]["eligible"]:
-        model_gain = None
-        if friction is not None and model_cfg is not None:
-            model_gain = runout_model_gain(det, by_t, friction, model_cfg, sc)
-        table["disc_runout"]["pad_model_gain"] = model_gain
-        evidence = {
-            "signature": sig,
-            "extension": "clamp-force forcing F_b (1 + A cos(n theta)): travelling-wave disc "
-            "excitation (Hassan et al. 2016 eqs 1-5) with n waves, as normal-force input of "
-            "the pad model (Wang et al. 2026), re-simulated at every drag speed",
-            "clamp_force_gain": g,
-        }
-        if model_gain is None:
-            evidence["pad_model"] = "not simulated: no drag run resolves the order, or no model settings"
-        findings.append(
-            {
-                "cause": "disc_runout",
-                "ambient_temperature": None,
-                "estimate": {"order": det["order"], "amplitude": det["amplitude"]},
-                # the pad model's torque ripple on held-out runs when it could be simulated
-                "gain": model_gain if model_gain is not None else g,
-                "evidence": evidence,
-            }
-        )
-
-    # --- dominant frequency against temperature (pad stiffness), after the removal of any
-    # named hum (the artefact extension); without it as well, for the gain "alone"
-    st = stiffness_analysis(by_t, sc, hum_lines)
-    st_alone = stiffness_analysis(by_t, sc, []) if hum_lines else st
-    if st["testable"]:
-        g = st["gain"]
-        passed = bool(np.isfinite(st["z"]) and st["z"] >= sc["signature_z"])
-    else:
-        g, passed = none_gain | {"significant": False}, False
-    sig = {k: v for k, v in st.items() if k != "gain"}
-    sig["test"] = (
-        "dominant frequency of acc_tangential differs between temperatures (single-stiffness baseline)"
-    )
-    table["pad_stiffness_temperature"] = {
-        "gain": g,
-        "signature": sig,
-        "signature_passed": passed,
-        "eligible": bool(passed and g["significant"]),
-    }
-    if table["pad_stiffness_temperature"]["eligible"]:
-        findings.append(
-            {
-                "cause": "pad_stiffness_temperature",
-                "ambient_temperature": None,
-                "estimate": {
-                    "stiffness_ratio": st["stiffness_ratio"],
-                    "cold_temperature": st["cold_temperature"],
-                    "warm_temperature": st["warm_temperature"],
-                },
-                "gain": g,
-                "evidence": {
-                    "signature": sig,
-                    "extension": "one pad stiffness per temperature, k_cold / k_warm = (f_cold/f_warm)^2",
-                },
-            }
-        )
-    alone = {"pad_stiffness_temperature": st_alone.get("gain")} if st_alone.get("testable") else {}
-    return {"findings": findings, "candidates": table, "alone": alone}
+    Returns
+    -------
+    dict
+        ``findings``, ``candidates``, ``alone`` and ``detectability`` of the vibration causes.
+    """
+    ctx = VibrationContext(by_t, _spectral_cfg(cfg), friction, model_cfg)
+    return evaluate_vibration(ctx)
 
 
 def combined_gains(doc_findings: Sequence[Mapping], fr: Mapping, vib: Mapping) -> dict | None:
@@ -412,10 +342,11 @@ def combined_gains(doc_findings: Sequence[Mapping], fr: Mapping, vib: Mapping) -
 
     None with fewer than two named causes.
     """
+    friction_names = cause_names("friction")
     names = [f["cause"] for f in doc_findings]
     if len(names) < 2:
         return None
-    friction = [n for n in names if n in FRICTION_CAUSES]
+    friction = [n for n in names if n in friction_names]
     rows = []
 
     def entry(g: Mapping) -> dict:
@@ -544,6 +475,24 @@ def markdown(doc: Mapping[str, Any]) -> str:
         lines.append("No cause of the catalogue improves the held-out error significantly: none is named.")
     for lk in doc.get("lookalikes", []):
         lines.append(f"- {lk['cause']}: {lk['reason']}; separating test: {lk['separating_test']}.")
+    for u in doc.get("unresolved", []):
+        g = u["gain"]
+        lines.append(
+            f"- **one of {{{', '.join(u['one_of'])}}}** (not separable with these runs): held-out "
+            f"relative reduction {_fmt(g['relative_reduction'])}; separating test: {u['separating_test']}."
+        )
+    det = doc.get("detectability", {})
+    if det:
+        lines.append("")
+        lines.append("### Detection limits (smallest effect each cause's test can detect here)")
+        lines.append("")
+        lines.append("| cause | parameter | limit | test |")
+        lines.append("|---|---|---|---|")
+        for n, d in det.items():
+            lim = d.get("limit")
+            lim_s = "-" if lim is None or not np.isfinite(lim) else f"{_fmt(float(lim))} {d.get('units', '')}"
+            why = f" ({d['reason']})" if d.get("reason") else ""
+            lines.append(f"| {n} | {d.get('parameter')} | {lim_s}{why} | {d.get('test')} |")
     if doc.get("unexplained"):
         lines.append("")
         lines.append("### Unexplained residuals")
