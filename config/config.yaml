@@ -189,6 +189,46 @@ simulate:
     low_speed_threshold: 30     # [km/h] paper A: vibration rises below ~30 km/h
     jump_ratio: 2.0             # "sudden increase": low-speed RMS > 2 x high-speed RMS
     rmse_threshold: 10.0        # [%] "favourable credibility" (paper A: 6-8 %)
+    # Below these RMS values a run has no sustained vibration (the decayed start transient is
+    # 1e-8 ... 1e-15): 0.01 m s-2 = 1 mg, below an accelerometer's noise floor and 1000x below the
+    # rig's measured 14-39 m s-2; 0.01 rad s-2 is 2.5 mm s-2 at the friction radius. Claims and
+    # figures say "no sustained vibration" there (docs/plausible-space.md).
+    rms_floor: {pad: 0.01, angular: 0.01}
+  # Paper A sec. 4.2 over the plausible parameter space (docs/plausible-space.md): every range
+  # has its source or reason there; paper A's own values (its ref. [36]) are not available.
+  plausible:
+    seed: 20260614              # Sobol scrambling seed
+    samples: 2048               # parameter sets per reading (2^11 keeps the Sobol balance)
+    beta_splits: [primary, alternative]   # Table 1 beta cell '15.622.3361': 15.62 | 2.3361 or 15.6 | 22.3361
+    velocity_readings:          # the velocity Table 1's law is a function of
+      sliding_ms: {variable: sliding, unit: m/s}   # disc-pad sliding speed in m/s (the pipeline's contract)
+      vehicle_kmh: {variable: vehicle, unit: km/h} # vehicle (train) speed in km/h, the abscissa of Figs 6 and 8
+      vehicle_ms: {variable: vehicle, unit: m/s}   # vehicle speed in m/s
+    branches: [adhesion, sliding]  # root of the mean slip s0 (eq. 17: s0 <= s_m, eq. 18: s0 > s_m)
+    ranges:                     # [low, high], scale: linear or log (uniform in the logarithm)
+      pad_mass: {low: 5.0, high: 20.0, scale: linear}            # m [kg]
+      pad_stiffness: {low: 3.0e+6, high: 5.0e+7, scale: log}     # k1 [N/m]
+      pad_damping: {low: 100.0, high: 3000.0, scale: log}        # c1 [N s/m]
+      torsional_stiffness: {low: 1.0e+6, high: 2.0e+7, scale: log}  # k2 [N m/rad]
+      torsional_damping: {low: 50.0, high: 2000.0, scale: log}   # c2 [N m s/rad]
+      disc_inertia: {low: 5.0, high: 10.0, scale: linear}        # J_d [kg m2] per disc
+      wheelset_inertia: {low: 60.0, high: 150.0, scale: linear}  # J_w [kg m2]
+      axle_load: {low: 10000.0, high: 17000.0, scale: linear}    # W/g [kg]
+      rolling_radius: {low: 0.415, high: 0.46, scale: linear}    # R0 [m]: worn 830 mm to new 920 mm wheel
+      friction_radius: {low: 0.20, high: 0.26, scale: linear}    # r [m]
+      clamp_force: {low: 5000.0, high: 20000.0, scale: linear}   # F_b [N] per face
+      mu_m: {low: 0.10, high: 0.35, scale: linear}               # peak adhesion
+      s_m: {low: 0.005, high: 0.04, scale: log}                  # critical slip
+      k_mu: {low: -0.3, high: -0.01, scale: linear}              # sliding-regime slope
+    run:                        # nonlinear runs of the linearly unstable sets only
+      duration: 1.5             # [s]
+      discard: 1.0              # [s] measures over the last 0.5 s
+      start: 1.0                # pad velocity offset x v_r0 (pad moving with the disc): reaches the cycle fast
+    confidence: 0.95            # Wilson interval of each fraction
+    drivers: 3                  # parameters listed per claim (largest |Spearman rho|)
+    verdict:                    # on the pooled fraction's interval
+      supported: 0.9            # lower bound >= 0.9: holds in (almost) all of the plausible space
+      not_supported: 0.01       # upper bound <= 0.01: holds (almost) nowhere
 
 # ----------------------------------------------------------------- paperB
 # Paper B (Hassan et al. 2016), campaign independent: results/paperB/ (docs/greens-function.md).

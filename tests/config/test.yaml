@@ -120,7 +120,33 @@ simulate:
     duration: 0.6
     discard: 0.3
     large_perturbation: 1.0
-  claims: {low_speed_threshold: 30, jump_ratio: 2.0, rmse_threshold: 10.0}
+  claims: {low_speed_threshold: 30, jump_ratio: 2.0, rmse_threshold: 10.0, rms_floor: {pad: 0.01, angular: 0.01}}
+  plausible:                  # small: 16 sets per reading, two readings, short runs
+    seed: 20260614
+    samples: 16
+    beta_splits: [primary, alternative]
+    velocity_readings:
+      sliding_ms: {variable: sliding, unit: m/s}
+    branches: [adhesion]
+    ranges:
+      pad_mass: {low: 5.0, high: 20.0, scale: linear}
+      pad_stiffness: {low: 3.0e+6, high: 5.0e+7, scale: log}
+      pad_damping: {low: 100.0, high: 3000.0, scale: log}
+      torsional_stiffness: {low: 1.0e+6, high: 2.0e+7, scale: log}
+      torsional_damping: {low: 50.0, high: 2000.0, scale: log}
+      disc_inertia: {low: 5.0, high: 10.0, scale: linear}
+      wheelset_inertia: {low: 60.0, high: 150.0, scale: linear}
+      axle_load: {low: 10000.0, high: 17000.0, scale: linear}
+      rolling_radius: {low: 0.415, high: 0.46, scale: linear}
+      friction_radius: {low: 0.20, high: 0.26, scale: linear}
+      clamp_force: {low: 5000.0, high: 20000.0, scale: linear}
+      mu_m: {low: 0.10, high: 0.35, scale: linear}
+      s_m: {low: 0.005, high: 0.04, scale: log}
+      k_mu: {low: -0.3, high: -0.01, scale: linear}
+    run: {duration: 0.5, discard: 0.3, start: 1.0}
+    confidence: 0.95
+    drivers: 3
+    verdict: {supported: 0.9, not_supported: 0.01}
 
 # ----------------------------------------------------------------- paperB
 # Paper B, cheap: short signals, few modes, few random draws (full settings: config/config.yaml).

@@ -245,7 +245,7 @@ def scorecard_stop_files():
 def scorecard_inputs(wildcards):
     """Every final output of the scorecard campaign and of paper B."""
     c = config["report"]["scorecard_campaign"]
-    prefixes = (f"results/{c}/", "results/paperB/")
+    prefixes = (f"results/{c}/", "results/paperB/", PLAUSIBLE + "/")
     outs = [
         t
         for t in all_targets()
@@ -339,16 +339,11 @@ def sim_figure_inputs(wildcards, fig):
     need = {
         "fig10": {},
         "fig11": {"stops": sim_stops_all(wildcards)},
-        "fig12": {"high": sim_const_all(SIM_SPEEDS[0])(wildcards)},
-        "fig13": {
-            "high": sim_const_all(SIM_SPEEDS[0])(wildcards),
-            "sweep": SIM_CAMPAIGN.format(campaign=c, kind="sweep"),
-        },
-        "fig14": {"low": sim_const_all(SIM_SPEEDS[1])(wildcards)},
-        "fig15": {
-            "low": sim_const_all(SIM_SPEEDS[1])(wildcards),
-            "sweep": SIM_CAMPAIGN.format(campaign=c, kind="sweep"),
-        },
+        # Figs 12-15: the most claim-consistent plausible set (docs/plausible-space.md)
+        "fig12": {"best": PLAUSIBLE_BEST},
+        "fig13": {"best": PLAUSIBLE_BEST},
+        "fig14": {"best": PLAUSIBLE_BEST},
+        "fig15": {"best": PLAUSIBLE_BEST},
         "stability": {"stability": SIM_CAMPAIGN.format(campaign=c, kind="stability")},
         "bifurcation": {
             "bifurcation": SIM_CAMPAIGN.format(campaign=c, kind="bifurcation")
@@ -372,6 +367,38 @@ def _simulate_targets():
         out.append(f"results/{c}/tables/paperA_claims.csv")
         out.append(f"results/{c}/tables/paperA_claims.md")
     return out
+
+
+# ------------------------------------------------ simulate: plausible parameter space
+# Paper A sec. 4.2 over the plausible space (docs/plausible-space.md); campaign independent
+# (paper A's Table 1 laws), one job per reading so that the readings run in parallel and a
+# change of one reading's factors reruns only that reading.
+PLAUSIBLE = "results/plausible"
+PLAUSIBLE_READING = PLAUSIBLE + "/readings/{reading}.nc"
+PLAUSIBLE_BEST = PLAUSIBLE + "/best.nc"
+PLAUSIBLE_FIG = PLAUSIBLE + "/figures/claim_fractions.png"
+PLAUSIBLE_MODULES = (*SIM_MODULES, "simulate/plausible.py", "simulate/claims.py")
+
+
+def plausible_readings():
+    """Reading names <beta split>-<velocity reading>-<adhesion branch>, in config order."""
+    pc = config["simulate"]["plausible"]
+    return [
+        f"{s}-{v}-{b}"
+        for s in pc["beta_splits"]
+        for v in pc["velocity_readings"]
+        for b in pc["branches"]
+    ]
+
+
+@register_targets
+def _plausible_targets():
+    return [
+        PLAUSIBLE + "/claims.csv",
+        PLAUSIBLE + "/claims.md",
+        PLAUSIBLE_FIG,
+        PLAUSIBLE + "/MANIFEST.sha256",
+    ]
 
 
 # ---------------------------------------------------------------- diagnose

@@ -129,3 +129,90 @@ rule simulate_claims:
         stop_temps=lambda wc: sim_stop_temps(wc.campaign),
     script:
         "../scripts/simulate_claims.py"
+
+
+# ---- paper A sec. 4.2 over the plausible parameter space (docs/plausible-space.md)
+rule simulate_plausible_reading:
+    input:
+        table1=resource("paperA_table1.csv"),
+        code=pkg(*PLAUSIBLE_MODULES, "simulate/stability.py"),
+    output:
+        PLAUSIBLE_READING,
+    log:
+        PLAUSIBLE + "/logs/reading/{reading}.log",
+    wildcard_constraints:
+        reading=r"[A-Za-z0-9_]+-[A-Za-z0-9_]+-[A-Za-z0-9_]+",
+    threads: 1
+    resources:
+        mem_mb=1500,
+        runtime=30,
+    params:
+        cfg=sim_cfg("train", "numerics", "constant", "claims", "plausible"),
+        reading="{reading}",
+    script:
+        "../scripts/simulate_plausible_reading.py"
+
+
+rule simulate_plausible_claims:
+    input:
+        readings=expand(PLAUSIBLE_READING, reading=plausible_readings()),
+        code=pkg("simulate/plausible.py", "simulate/claims.py"),
+    output:
+        csv=report(
+            PLAUSIBLE + "/claims.csv",
+            caption="../report/plausible_claims.rst",
+            category="Paper A dynamics",
+        ),
+        md=PLAUSIBLE + "/claims.md",
+        best=PLAUSIBLE + "/best.json",
+    log:
+        PLAUSIBLE + "/logs/claims.log",
+    threads: 1
+    resources:
+        mem_mb=2000,
+        runtime=10,
+    params:
+        cfg=sim_cfg("constant", "claims", "plausible"),
+    script:
+        "../scripts/simulate_plausible_claims.py"
+
+
+rule simulate_plausible_best:
+    input:
+        table1=resource("paperA_table1.csv"),
+        best=PLAUSIBLE + "/best.json",
+        code=pkg(*PLAUSIBLE_MODULES),
+    output:
+        PLAUSIBLE_BEST,
+    log:
+        PLAUSIBLE + "/logs/best.log",
+    threads: 1
+    resources:
+        mem_mb=1000,
+        runtime=5,
+    params:
+        cfg=sim_cfg("train", "numerics", "constant", "claims", "plausible"),
+    script:
+        "../scripts/simulate_plausible_best.py"
+
+
+rule simulate_plausible_figure:
+    input:
+        csv=PLAUSIBLE + "/claims.csv",
+        code=pkg("figures/plausible.py", "figures/style.py"),
+    output:
+        report(
+            PLAUSIBLE_FIG,
+            caption="../report/plausible_fractions.rst",
+            category="Paper A dynamics",
+        ),
+    log:
+        PLAUSIBLE + "/logs/figure.log",
+    threads: 1
+    resources:
+        mem_mb=1000,
+        runtime=5,
+    params:
+        cfg=sim_cfg("plausible"),
+    script:
+        "../scripts/simulate_plausible_figure.py"

@@ -4,9 +4,17 @@ description: >
   See docs/brake-model.md for the model and the reasons for each parameter.
 type: object
 additionalProperties: false
-required: [train, rig, numerics, constant, stop, sweep, stability, bifurcation, claims]
+required: [train, rig, numerics, constant, stop, sweep, stability, bifurcation, claims, plausible]
 $defs:
   pos: {type: number, exclusiveMinimum: 0}
+  range:
+    type: object
+    additionalProperties: false
+    required: [low, high, scale]
+    properties:
+      low: {type: number, description: "lower end of the range"}
+      high: {type: number, description: "upper end of the range"}
+      scale: {enum: [linear, log], description: "uniform in the value or in its logarithm"}
   nonneg: {type: number, minimum: 0}
   grid:
     type: object
@@ -136,9 +144,88 @@ properties:
     description: "thresholds of the paper A claims table (tables/paperA_claims.csv)"
     type: object
     additionalProperties: false
-    required: [low_speed_threshold, jump_ratio, rmse_threshold]
+    required: [low_speed_threshold, jump_ratio, rmse_threshold, rms_floor]
     properties:
       low_speed_threshold: {type: number, exclusiveMinimum: 0, description: "[km/h]"}
       jump_ratio: {type: number, exclusiveMinimum: 1,
                    description: "\"sudden increase\": low-speed RMS / high-speed RMS must exceed this [1]"}
       rmse_threshold: {type: number, exclusiveMinimum: 0, description: "[%]"}
+      rms_floor:
+        description: "below these RMS values a run has no sustained vibration (claims and figures say so, never a trend)"
+        type: object
+        additionalProperties: false
+        required: [pad, angular]
+        properties:
+          pad: {type: number, exclusiveMinimum: 0, description: "pad tangential acceleration floor [m s-2]"}
+          angular: {type: number, exclusiveMinimum: 0, description: "disc and wheelset torsional acceleration floor [rad s-2]"}
+  plausible:
+    description: "paper A sec. 4.2 over the plausible parameter space of the train configuration (docs/plausible-space.md)"
+    type: object
+    additionalProperties: false
+    required: [seed, samples, beta_splits, velocity_readings, branches, ranges, run, confidence, drivers, verdict]
+    properties:
+      seed: {type: integer, minimum: 0, description: "seed of the scrambled Sobol sequence"}
+      samples: {type: integer, minimum: 2, maximum: 1048576, description: "parameter sets per reading"}
+      beta_splits:
+        description: "Table 1 beta readings (the reading column of resources/paperA_table1.csv)"
+        type: array
+        minItems: 1
+        uniqueItems: true
+        items: {enum: [primary, alternative]}
+      velocity_readings:
+        description: "velocity the friction law of Table 1 is a function of, by name"
+        type: object
+        minProperties: 1
+        additionalProperties:
+          type: object
+          additionalProperties: false
+          required: [variable, unit]
+          properties:
+            variable: {enum: [sliding, vehicle], description: "disc-pad sliding speed v_r or vehicle speed V = v_r R0 / r"}
+            unit: {enum: [m/s, km/h], description: "unit of that velocity"}
+      branches:
+        description: "adhesion branch of the mean slip s0"
+        type: array
+        minItems: 1
+        uniqueItems: true
+        items: {enum: [adhesion, sliding]}
+      ranges:
+        description: "plausible range of each sampled parameter (units of simulate.train)"
+        type: object
+        additionalProperties: false
+        required: [pad_mass, pad_stiffness, pad_damping, torsional_stiffness, torsional_damping, disc_inertia,
+                   wheelset_inertia, axle_load, rolling_radius, friction_radius, clamp_force, mu_m, s_m, k_mu]
+        properties:
+          pad_mass: {$ref: "#/$defs/range", description: "m [kg]"}
+          pad_stiffness: {$ref: "#/$defs/range", description: "k1 [N/m]"}
+          pad_damping: {$ref: "#/$defs/range", description: "c1 [N s/m]"}
+          torsional_stiffness: {$ref: "#/$defs/range", description: "k2 [N m/rad]"}
+          torsional_damping: {$ref: "#/$defs/range", description: "c2 [N m s/rad]"}
+          disc_inertia: {$ref: "#/$defs/range", description: "J_d per disc [kg m2]"}
+          wheelset_inertia: {$ref: "#/$defs/range", description: "J_w [kg m2]"}
+          axle_load: {$ref: "#/$defs/range", description: "W/g [kg]"}
+          rolling_radius: {$ref: "#/$defs/range", description: "R0 [m]"}
+          friction_radius: {$ref: "#/$defs/range", description: "r [m]"}
+          clamp_force: {$ref: "#/$defs/range", description: "F_b per face [N]"}
+          mu_m: {$ref: "#/$defs/range", description: "peak adhesion [1]"}
+          s_m: {$ref: "#/$defs/range", description: "critical slip [1]"}
+          k_mu: {$ref: "#/$defs/range", description: "sliding-regime slope [1]"}
+      run:
+        description: "nonlinear runs of the linearly unstable sets"
+        type: object
+        additionalProperties: false
+        required: [duration, discard, start]
+        properties:
+          duration: {type: number, exclusiveMinimum: 0, maximum: 60, description: "run length [s]"}
+          discard: {type: number, minimum: 0, description: "transient dropped before the measures [s]"}
+          start: {type: number, minimum: 0, maximum: 2, description: "pad velocity offset of the start, x v_r0 [1]"}
+      confidence: {type: number, exclusiveMinimum: 0, exclusiveMaximum: 1, description: "level of the Wilson interval of each fraction"}
+      drivers: {type: integer, minimum: 0, maximum: 14, description: "parameters listed per claim (largest |Spearman rho|)"}
+      verdict:
+        description: "verdict thresholds on the pooled fraction's interval"
+        type: object
+        additionalProperties: false
+        required: [supported, not_supported]
+        properties:
+          supported: {type: number, minimum: 0, maximum: 1, description: "'supported' when the lower bound is at least this"}
+          not_supported: {type: number, minimum: 0, maximum: 1, description: "'not supported by the paper's own model' when the upper bound is at most this"}

@@ -72,56 +72,94 @@ def fig11_stop(stops: dict[float, xr.Dataset]) -> Any:
     return fig
 
 
+NO_VIBRATION = "no sustained vibration"
+
+
+def _set_label(best: xr.Dataset) -> str:
+    return f"plausible set {best.attrs['reading']} #{best.attrs['sample']}"
+
+
+def _quiet(ax: Any, best: xr.Dataset, t: float, speed: float) -> None:
+    """Say "no sustained vibration" in a panel instead of plotting the decayed residue."""
+    b = best.sel(temperature=t, speed=speed)
+    ax.text(
+        0.5,
+        0.5,
+        f"{NO_VIBRATION}\n(steady sliding stable: max Re lambda {float(b['growth_rate']):.3g} 1/s;\n"
+        f"RMS {float(b['rms_pad']):.2g} m s-2 < floor {best.attrs['rms_floor_pad']:g})",
+        ha="center",
+        va="center",
+        transform=ax.transAxes,
+        fontsize=8,
+    )
+    ax.set_yticks([])
+
+
 def fig_time_signals(
-    runs: dict[float, xr.Dataset], variable: str, ylabel: str, title: str, window: float = 0.2
+    best: xr.Dataset, speed: float, variable: str, ylabel: str, title: str, window: float = 0.2
 ) -> Any:
-    """Time signals of one variable at each temperature (Figs 12 and 14)."""
-    temps = sorted(runs)
+    """Time signals of one variable at each Table 1 temperature (Fig. 12), linear axis.
+
+    ``best`` is the most claim-consistent plausible set (``plausible.best_runs``); a run
+    without sustained vibration gets the statement, not its residue.
+    """
+    temps = sorted(float(t) for t in best["temperature"].values)
     fig, axes = plt.subplots(len(temps), 1, figsize=(6.5, 2.4 * len(temps)), squeeze=False, sharex=True)
+    tt = best["time"].values
+    sel = tt >= tt[-1] - window
     for ax, t in zip(axes[:, 0], temps, strict=True):
-        ds = runs[t]
-        tt = ds["time"].values
-        sel = tt >= tt[-1] - window
-        ax.plot(tt[sel], ds[variable].values[sel], color=temperature_colour(t), lw=0.8)
+        b = best.sel(temperature=t, speed=speed)
+        if int(b["sustained"]):
+            ax.plot(tt[sel], b[variable].values[sel], color=temperature_colour(t), lw=0.8)
+            ax.set_title(f"{t:g} degC: RMS {float(b['rms_pad']):.3g} m s-2", fontsize=8)
+        else:
+            _quiet(ax, best, t, speed)
+            ax.set_title(f"{t:g} degC", fontsize=8)
         ax.set_ylabel(ylabel)
-        ax.set_title(f"{t:g} degC", fontsize=8)
     axes[-1, 0].set_xlabel("time [s]")
-    fig.suptitle(title)
+    fig.suptitle(f"{title} ({_set_label(best)})", fontsize=9)
     fig.tight_layout()
     return fig
 
 
-def fig14_stick_slip(runs: dict[float, xr.Dataset], window: float = 0.2) -> Any:
-    """Pad velocity and disc surface speed at low speed: stick-slip (Fig. 14)."""
-    temps = sorted(runs)
+def fig14_stick_slip(best: xr.Dataset, speed: float, window: float = 0.2) -> Any:
+    """Pad velocity and disc surface speed at low speed: stick-slip (Fig. 14), linear axes."""
+    temps = sorted(float(t) for t in best["temperature"].values)
     fig, axes = plt.subplots(len(temps), 1, figsize=(6.5, 2.4 * len(temps)), squeeze=False, sharex=True)
+    tt = best["time"].values
+    sel = tt >= tt[-1] - window
     for ax, t in zip(axes[:, 0], temps, strict=True):
-        ds = runs[t]
-        tt = ds["time"].values
-        sel = tt >= tt[-1] - window
-        zd = ds["pad_velocity"].values[sel]
-        vdisc = zd + ds["sliding_speed"].values[sel]
+        b = best.sel(temperature=t, speed=speed)
+        if not int(b["sustained"]):
+            _quiet(ax, best, t, speed)
+            ax.set_title(f"{t:g} degC", fontsize=8)
+            continue
+        zd = b["pad_velocity"].values[sel]
+        vdisc = zd + b["sliding_speed"].values[sel]
         ax.plot(tt[sel], zd, color=temperature_colour(t), lw=0.8, label="pad velocity dz/dt")
         ax.plot(tt[sel], vdisc, "k--", lw=0.6, label="disc surface speed (omega0 + dtheta1/dt) r")
         ax.set_ylabel("velocity [m s-1]")
         ax.set_title(
-            f"{t:g} degC: sliding-velocity amplitude {ds.attrs['slide_amplitude']:.3g} m/s, "
-            f"stick fraction {ds.attrs['stick_fraction']:.2f}",
+            f"{t:g} degC: sliding-velocity amplitude {float(b['slide_amplitude']):.3g} m/s, "
+            f"stick fraction {float(b['stick_fraction']):.2f}",
             fontsize=8,
         )
         ax.legend(fontsize=6, loc="lower right")
     axes[-1, 0].set_xlabel("time [s]")
-    fig.suptitle(f"Pad tangential velocity at {float(runs[temps[0]].attrs['speed']):g} km/h")
+    fig.suptitle(f"Pad tangential velocity at {speed:g} km/h ({_set_label(best)})", fontsize=9)
     fig.tight_layout()
     return fig
 
 
-def fig_rms_vs_temperature(sweep: xr.Dataset, speed: float, constant: dict[float, xr.Dataset]) -> Any:
-    """RMS of pad, disc and wheelset accelerations against temperature (Figs 13, 15)."""
-    sw = sweep.sel(speed=speed)
-    t = sw["temperature"].values
-    ext = sw["extrapolated"].values.astype(bool)
+def fig_rms_vs_temperature(best: xr.Dataset, speed: float) -> Any:
+    """RMS of pad, disc and wheelset accelerations at the Table 1 temperatures (Figs 13, 15).
+
+    Linear axes; a temperature without sustained vibration (RMS below the floor) gets no bar,
+    only the statement "no sustained vibration".
+    """
+    temps = sorted(float(t) for t in best["temperature"].values)
     fig, axes = plt.subplots(1, 3, figsize=(10, 3.2))
+    floors = {"rms_pad": best.attrs["rms_floor_pad"]}
     for ax, (name, label) in zip(
         axes,
         [
@@ -131,26 +169,21 @@ def fig_rms_vs_temperature(sweep: xr.Dataset, speed: float, constant: dict[float
         ],
         strict=True,
     ):
-        y = sw[name].values
-        ax.plot(t, y, "-", color="0.5", lw=1, label="sweep (interpolated friction)")
-        ax.plot(t[~ext], y[~ext], "o", color="k", ms=3, label="interpolated")
-        if ext.any():
-            ax.plot(t[ext], y[ext], "x", color="tab:orange", label="extrapolated friction")
-        for tt, ds in sorted(constant.items()):
-            ax.plot(
-                [tt],
-                [ds.attrs[name]],
-                "s",
-                color=temperature_colour(tt),
-                ms=7,
-                mfc="none",
-                label=f"identified {tt:g} degC",
-            )
-        ax.set_yscale("log")
-        ax.set_xlabel("ambient temperature [degC]")
+        floor = floors.get(name, best.attrs["rms_floor_angular"])
+        top = 0.0
+        for i, t in enumerate(temps):
+            b = best.sel(temperature=t, speed=speed)
+            y = float(b[name])
+            if int(b["sustained"]) and y >= floor:
+                ax.bar([i], [y], color=temperature_colour(t), width=0.6)
+                top = max(top, y)
+            else:
+                ax.text(i, 0.0, NO_VIBRATION.replace(" vib", "\nvib"), ha="center", va="bottom", fontsize=7)
+        ax.set_ylim(0, 1.15 * top if top > 0 else 1.0)
+        ax.set_xticks(range(len(temps)))
+        ax.set_xticklabels([f"{t:g} degC" for t in temps])
         ax.set_ylabel(f"RMS {label}")
-    axes[0].legend(fontsize=6)
-    fig.suptitle(f"RMS vibration of brake components at {speed:g} km/h")
+    fig.suptitle(f"RMS vibration of brake components at {speed:g} km/h ({_set_label(best)})", fontsize=9)
     fig.tight_layout()
     return fig
 
@@ -245,17 +278,18 @@ def draw(figure: str, inputs: dict[str, Any], cfg: dict[str, Any], temps: list[f
         return fig11_stop(_open_by_temperature(inputs["stops"]))
     if figure == "fig12":
         return fig_time_signals(
-            _open_by_temperature(inputs["high"]),
+            _open(inputs["best"]),
+            hi,
             "pad_acceleration",
             "pad acc. [m s-2]",
             f"Pad tangential acceleration at {hi:g} km/h",
         )
     if figure == "fig13":
-        return fig_rms_vs_temperature(_open(inputs["sweep"]), hi, _open_by_temperature(inputs["high"]))
+        return fig_rms_vs_temperature(_open(inputs["best"]), hi)
     if figure == "fig14":
-        return fig14_stick_slip(_open_by_temperature(inputs["low"]))
+        return fig14_stick_slip(_open(inputs["best"]), lo)
     if figure == "fig15":
-        return fig_rms_vs_temperature(_open(inputs["sweep"]), lo, _open_by_temperature(inputs["low"]))
+        return fig_rms_vs_temperature(_open(inputs["best"]), lo)
     if figure == "stability":
         return fig_stability_map(_open(inputs["stability"]))
     if figure == "bifurcation":

@@ -1,12 +1,32 @@
-"""Testable claims of paper A sections 4.2 and 5 (Wang et al. 2026), checked on our runs.
+"""Testable claims of paper A sections 4.1, 4.2 and 5 (Wang et al. 2026), as data.
 
-Each claim compares the coldest with the warmest identified temperature of a campaign
-(paper A: -20 and 20 degC). A claim that needs two temperatures, or a stop condition,
-is "not testable" when the campaign lacks them. Nothing is tuned to make a claim hold.
+Each claim is one :class:`Claim` record (its id, the paper's statement, the quantity it is
+about, the predicate and the config key of its threshold) in :data:`CLAIMS`. A small engine
+(:func:`evaluate`) evaluates the records on a *context* that supplies the quantities:
+
+* :class:`RunContext` - one parameter set: the constant-speed runs, the rig stops, the
+  temperature sweep, the identified laws and the onset table of one campaign
+  (``tables/paperA_claims.csv``, :func:`build_claims`);
+* ``plausible.SpaceContext`` - arrays over the sampled plausible parameter space (one value
+  per sample), the same predicates evaluated element-wise (:mod:`brakefiv.simulate.plausible`).
+
+Adding a claim is one entry in :data:`CLAIMS` (plus, for a new quantity, one entry in
+:data:`QUANTITIES`). A claim that compares temperatures compares the coldest with the warmest
+temperature of the context (paper A: -20 and 20 degC).
+
+**No sustained vibration.** A vibration quantity (RMS accelerations, sliding-velocity amplitude,
+stick fraction) counts only where the vibration is sustained: where its RMS is at least the
+floor ``simulate.claims.rms_floor`` (pad: m s-2, disc and wheelset: rad s-2). Below the floor the
+value is the decaying start transient, numerical residue; the engine treats it as 0 (no
+vibration) in the predicates and the table says "no sustained vibration". So "cold > warm" with
+silence at both temperatures does not hold, and a ratio of two residues is never a claim's
+evidence. Nothing is tuned to make a claim hold.
 """
 
 from __future__ import annotations
 
+from collections.abc import Callable
+from dataclasses import dataclass
 from typing import Any
 
 import numpy as np
@@ -14,6 +34,19 @@ import pandas as pd
 import xarray as xr
 
 from brakefiv.simulate.model import Friction
+
+__all__ = [
+    "CLAIMS",
+    "COLUMNS",
+    "Claim",
+    "Quantity",
+    "QUANTITIES",
+    "RunContext",
+    "build_claims",
+    "evaluate",
+    "holds",
+    "to_markdown",
+]
 
 RMSE_CLAIM = (
     "Simulation matches the measured stop vibration (paper: RMSE 6.08 % at 20 degC, 7.95 % at -20 degC)"
@@ -31,26 +64,563 @@ COLUMNS = [
     "criterion",
     "holds",
 ]
+#: columns after COLUMNS in paperA_claims.csv: the sustained-vibration statement and the stability note
+EXTRA_COLUMNS = ["vibration", "note"]
+NO_VIBRATION = "no sustained vibration"
 
 
-def _row(
-    cid: str,
-    section: str,
-    claim: str,
-    quantity: str,
-    units: str,
-    tw: float,
-    vw: float,
-    tc: float,
-    vc: float,
-    criterion: str,
-    holds: Any,
-) -> dict:
-    if isinstance(holds, bool | np.bool_):
-        holds = "yes" if holds else "no"
-    return dict(
-        zip(COLUMNS, [cid, section, claim, quantity, units, tw, vw, tc, vc, criterion, holds], strict=True)
+# ----------------------------------------------------------------- records
+@dataclass(frozen=True)
+class Quantity:
+    """A measured quantity a claim is about.
+
+    ``label`` and ``units`` are written to the table (``label`` may use ``{hi}``, ``{lo}``,
+    ``{threshold}`` of the claims config); ``source`` names what the context must provide
+    (``constant``, ``stop``, ``sweep``, ``identified``, ``onset``); ``vibration`` names the
+    floor channel (``pad`` or ``angular``) of a vibration quantity, "" for other quantities;
+    ``speed`` is ``hi`` or ``lo`` for a constant-speed quantity.
+    """
+
+    label: str
+    units: str
+    source: str
+    name: str = ""
+    speed: str = ""
+    vibration: str = ""
+
+
+@dataclass(frozen=True)
+class Claim:
+    """One testable claim of paper A.
+
+    Parameters
+    ----------
+    id : str
+        Claim id (``A4.2-4``; a per-temperature claim gets ``@<T>`` appended).
+    section : str
+        Section / figure of paper A the claim is from.
+    text : str
+        The paper's statement in our words (may use ``{hi}``/``{lo}``, the speeds in km/h).
+    quantity : str
+        Key of :data:`QUANTITIES`.
+    predicate : str
+        Key of :data:`PREDICATES`: ``cold_gt_warm``, ``cold_lt_warm``, ``above``, ``at_most``,
+        ``positive``, ``equals_one``, ``raised_by_cooling``.
+    threshold : str, optional
+        Key of ``simulate.claims`` holding the predicate's threshold (``above``, ``at_most``).
+    per_temperature : bool
+        Evaluated at each temperature on its own (one row each) instead of cold vs warm.
+    """
+
+    id: str
+    section: str
+    text: str
+    quantity: str
+    predicate: str
+    threshold: str | None = None
+    per_temperature: bool = False
+
+
+def _stop_rms(ctx: RunContext, t: float) -> float:
+    ds = ctx.stops.get(t)
+    return float(np.sqrt(np.mean(ds["pad_acceleration"].values ** 2))) if ds is not None else np.nan
+
+
+def _stop_jump(ctx: RunContext, t: float) -> float:
+    ds = ctx.stops[t]
+    v, a = ds["speed"].values, ds["pad_acceleration"].values
+    low = v < ctx.cfg["claims"]["low_speed_threshold"]
+    if not (low.any() and (~low).any()):
+        return np.nan
+    return float(np.sqrt(np.mean(a[low] ** 2)) / np.sqrt(np.mean(a[~low] ** 2)))
+
+
+QUANTITIES: dict[str, Quantity] = {
+    "stop_rms_pad": Quantity("RMS pad tangential acceleration over the whole stop", "m s-2", "stop"),
+    "stop_jump": Quantity(
+        "RMS(v < {low_speed_threshold:g} km/h) / RMS(v >= {low_speed_threshold:g} km/h)", "1", "stop"
+    ),
+    "stop_nrmse": Quantity("range-normalised RMSE of the RMS-vs-speed curve", "%", "stop"),
+    "rms_pad@hi": Quantity("RMS pad tangential acceleration", "m s-2", "constant", "rms_pad", "hi", "pad"),
+    "rms_wheel@hi": Quantity(
+        "RMS wheelset torsional acceleration", "rad s-2", "constant", "rms_wheel", "hi", "angular"
+    ),
+    "rms_disc@hi": Quantity(
+        "RMS disc torsional acceleration", "rad s-2", "constant", "rms_disc", "hi", "angular"
+    ),
+    "stick_fraction@lo": Quantity(
+        "stick fraction (|v_r| < tol v_r0)", "1", "constant", "stick_fraction", "lo", "pad"
+    ),
+    "slide_amplitude@lo": Quantity(
+        "half peak-to-peak pad velocity", "m s-1", "constant", "slide_amplitude", "lo", "pad"
+    ),
+    "rms_pad@lo": Quantity("RMS pad tangential acceleration", "m s-2", "constant", "rms_pad", "lo", "pad"),
+    "rms_wheel@lo": Quantity(
+        "RMS wheelset torsional acceleration", "rad s-2", "constant", "rms_wheel", "lo", "angular"
+    ),
+    "rms_disc@lo": Quantity(
+        "RMS disc torsional acceleration", "rad s-2", "constant", "rms_disc", "lo", "angular"
+    ),
+    "rms_pad_ratio": Quantity(
+        "RMS pad acc. at {lo:g} / at {hi:g} km/h", "1", "constant", "rms_pad", "", "pad"
+    ),
+    "mu_k": Quantity("mu_k", "1", "identified", "mu_k"),
+    "alpha": Quantity("alpha", "s m-1", "identified", "alpha"),
+    "mu_s": Quantity("mu_s", "1", "identified", "mu_s"),
+    "sweep_rms_pad@hi": Quantity("RMS pad acc. over the sweep", "1", "sweep", "rms_pad", "hi", "pad"),
+    "sweep_rms_pad@lo": Quantity("RMS pad acc. over the sweep", "1", "sweep", "rms_pad", "lo", "pad"),
+    "onset_agreement": Quantity(
+        "share of speeds where linear instability = nonlinear self-excitation", "1", "onset"
+    ),
+}
+
+CLAIMS: list[Claim] = [
+    # --- section 4.2, Fig. 11 (deceleration, rig configuration)
+    Claim(
+        "A4.2-1",
+        "4.2 / Fig. 11",
+        "Simulated pad tangential vibration over the stop is more severe at low temperature",
+        "stop_rms_pad",
+        "cold_gt_warm",
+    ),
+    Claim(
+        "A4.2-2",
+        "4.2 / Fig. 11",
+        "Simulated stop vibration rises suddenly at low speed",
+        "stop_jump",
+        "above",
+        "jump_ratio",
+        per_temperature=True,
+    ),
+    Claim(
+        "A4.2-3", "4.2 / Fig. 11", RMSE_CLAIM, "stop_nrmse", "at_most", "rmse_threshold", per_temperature=True
+    ),
+    # --- section 4.2, Figs 12-15 (train configuration, constant speed)
+    Claim(
+        "A4.2-4",
+        "4.2 / Fig. 12",
+        "Pad tangential vibration at {hi:g} km/h increases at low temperature",
+        "rms_pad@hi",
+        "cold_gt_warm",
+    ),
+    Claim(
+        "A4.2-5",
+        "4.2 / Fig. 13",
+        "Wheelset torsional vibration at {hi:g} km/h is greater at low temperature",
+        "rms_wheel@hi",
+        "cold_gt_warm",
+    ),
+    Claim(
+        "A4.2-6",
+        "4.2 / Fig. 13",
+        "Disc torsional vibration at {hi:g} km/h is greater at low temperature",
+        "rms_disc@hi",
+        "cold_gt_warm",
+    ),
+    Claim(
+        "A4.2-7",
+        "4.2 / Fig. 14",
+        "The pad undergoes stick-slip at {lo:g} km/h",
+        "stick_fraction@lo",
+        "positive",
+        per_temperature=True,
+    ),
+    Claim(
+        "A4.2-8",
+        "4.2 / Fig. 14",
+        "Sliding-phase velocity amplitude at {lo:g} km/h is larger at low temperature",
+        "slide_amplitude@lo",
+        "cold_gt_warm",
+    ),
+    Claim(
+        "A4.2-9",
+        "4.2 / Fig. 15",
+        "Pad tangential vibration at {lo:g} km/h is greater at low temperature",
+        "rms_pad@lo",
+        "cold_gt_warm",
+    ),
+    Claim(
+        "A4.2-10",
+        "4.2 / Fig. 15",
+        "Wheelset torsional vibration at {lo:g} km/h is greater at low temperature",
+        "rms_wheel@lo",
+        "cold_gt_warm",
+    ),
+    Claim(
+        "A4.2-11",
+        "4.2 / Fig. 15",
+        "Disc torsional vibration at {lo:g} km/h is greater at low temperature",
+        "rms_disc@lo",
+        "cold_gt_warm",
+    ),
+    # --- section 5 (conclusions)
+    Claim(
+        "A5-1",
+        "5 (1), (3)",
+        "Vibration is much stronger at low speed ({lo:g} km/h) than at high speed ({hi:g} km/h)",
+        "rms_pad_ratio",
+        "above",
+        "jump_ratio",
+        per_temperature=True,
+    ),
+    Claim(
+        "A5-2-mu_k",
+        "5 (2) (input)",
+        "At low temperature the identified dynamic friction coefficient mu_k rises",
+        "mu_k",
+        "cold_gt_warm",
+    ),
+    Claim(
+        "A5-2-alpha",
+        "5 (2) (input)",
+        "At low temperature the identified decay factor alpha rises",
+        "alpha",
+        "cold_gt_warm",
+    ),
+    Claim(
+        "A5-2-mu_s",
+        "5 (2) (input)",
+        "At low temperature the identified static friction coefficient mu_s falls",
+        "mu_s",
+        "cold_lt_warm",
+    ),
+    Claim(
+        "A5-3@{hi:g}",
+        "5 (3) / Figs 13, 15 sweep",
+        "A temperature drop raises the pad vibration at {hi:g} km/h (over the sweep)",
+        "sweep_rms_pad@hi",
+        "raised_by_cooling",
+    ),
+    Claim(
+        "A5-3@{lo:g}",
+        "5 (3) / Figs 13, 15 sweep",
+        "A temperature drop raises the pad vibration at {lo:g} km/h (over the sweep)",
+        "sweep_rms_pad@lo",
+        "raised_by_cooling",
+    ),
+    # --- sec. 4.1: linear stability vs onset of self-excited vibration (not shown in the paper)
+    Claim(
+        "A4.1-1",
+        "4.1 (stability, bifurcation)",
+        "The linear stability boundary predicts the onset of self-excited vibration (small start)",
+        "onset_agreement",
+        "equals_one",
+        per_temperature=True,
+    ),
+]
+
+
+# ----------------------------------------------------------------- predicates
+def _gt(a: Any, b: Any) -> Any:
+    return np.asarray(a) > np.asarray(b)
+
+
+#: predicate name -> (criterion text, function). Pair predicates take (warm, cold, threshold),
+#: single ones (value, threshold); both work element-wise on arrays (plausible space).
+PREDICATES: dict[str, tuple[str, Callable[..., Any]]] = {
+    "cold_gt_warm": ("cold > warm", lambda w, c, thr: _gt(c, w)),
+    "cold_lt_warm": ("cold < warm", lambda w, c, thr: _gt(w, c)),
+    "above": ("> {threshold:g}", lambda v, thr: _gt(v, thr)),
+    "at_most": ("<= {threshold:g} %", lambda v, thr: np.asarray(v) <= thr),
+    "positive": ("> 0", lambda v, thr: _gt(v, 0.0)),
+    "equals_one": ("= 1", lambda v, thr: np.asarray(v) == 1.0),
+}
+PAIR_PREDICATES = ("cold_gt_warm", "cold_lt_warm")
+
+
+def holds(claim: Claim, ctx: Any) -> Any:
+    """Truth of ``claim`` on a context: bool (one set) or bool array (one per sample).
+
+    Raises KeyError when the context lacks the claim's quantity (the caller reports it).
+    """
+    q = QUANTITIES[claim.quantity]
+    thr = ctx.cfg["claims"][claim.threshold] if claim.threshold else None
+    if claim.predicate == "raised_by_cooling":
+        y = np.asarray(ctx.series(q))  # (..., temperature) ascending in temperature, residue = 0
+        d = np.diff(y, axis=-1)
+        return np.all(d <= 0, axis=-1) & (y[..., 0] > y[..., -1])
+    fn = PREDICATES[claim.predicate][1]
+    if claim.predicate in PAIR_PREDICATES:
+        return fn(ctx.value(q, ctx.warm), ctx.value(q, ctx.cold), thr)
+    raise ValueError(f"claim {claim.id}: predicate {claim.predicate!r} needs a temperature")
+
+
+def holds_at(claim: Claim, ctx: Any, t: float) -> Any:
+    """Truth of a per-temperature claim at temperature ``t``."""
+    q = QUANTITIES[claim.quantity]
+    thr = ctx.cfg["claims"][claim.threshold] if claim.threshold else None
+    return PREDICATES[claim.predicate][1](ctx.value(q, t), thr)
+
+
+# ----------------------------------------------------------------- one parameter set
+@dataclass
+class RunContext:
+    """Quantities of one parameter set (one campaign's runs), for :func:`evaluate`.
+
+    ``constant[(temp, speed)]`` are the constant-speed runs (attributes ``rms_pad`` ...),
+    ``stops[temp]`` the rig-configuration decelerations, ``sweep`` the temperature sweep,
+    ``identified`` the identified laws, ``onset`` the rows of ``stage.onset_table``, ``cfg``
+    the simulate config section (``constant``, ``claims``).
+    """
+
+    constant: dict[tuple[float, float], xr.Dataset]
+    stops: dict[float, xr.Dataset]
+    sweep: xr.Dataset | None
+    identified: dict[float, Friction]
+    cfg: dict[str, Any]
+    onset: list[dict[str, Any]] | None = None
+
+    @property
+    def temps(self) -> list[float]:
+        return sorted(self.identified)
+
+    @property
+    def warm(self) -> float:
+        return self.temps[-1]
+
+    @property
+    def cold(self) -> float:
+        return self.temps[0]
+
+    def speed(self, key: str) -> float:
+        return float(self.cfg["constant"]["high_speed" if key == "hi" else "low_speed"])
+
+    def floor(self, channel: str) -> float:
+        return float(self.cfg["claims"]["rms_floor"][channel])
+
+    def _attr(self, t: float, speed: float, name: str) -> float:
+        ds = self.constant.get((t, speed))
+        return float(ds.attrs[name]) if ds is not None else np.nan
+
+    def sustained(self, q: Quantity, t: float, speed_key: str | None = None) -> bool:
+        """Vibration of ``q`` at ``t`` is sustained (its RMS channel reaches the floor)."""
+        speed = self.speed(speed_key or q.speed)
+        rms = "rms_pad" if q.vibration == "pad" else q.name
+        return bool(self._attr(t, speed, rms) >= self.floor(q.vibration))
+
+    def raw(self, q: Quantity, t: float) -> float:
+        """The measured value (residue included), as written to the table."""
+        if q.source == "constant":
+            if q.name == "rms_pad" and not q.speed:
+                return self._ratio(t, residue=True)
+            return self._attr(t, self.speed(q.speed), q.name)
+        if q.source == "stop":
+            if t not in self.stops:
+                raise KeyError("no stop")
+            return {
+                "stop_rms_pad": _stop_rms,
+                "stop_jump": _stop_jump,
+                "stop_nrmse": lambda c, tt: float(c.stops[tt].attrs["nrmse_range_percent"]),
+            }[_qkey(q)](self, t)
+        if q.source == "identified":
+            return float(getattr(self.identified[t], q.name))
+        if q.source == "onset":
+            row = next((o for o in self.onset or [] if o["temperature"] == t), None)
+            if row is None:
+                raise KeyError("no onset table")
+            return float(row["agree_small"])
+        raise KeyError(q.source)
+
+    def _ratio(self, t: float, residue: bool) -> float:
+        hi, lo = self.speed("hi"), self.speed("lo")
+        rh, rl = self._attr(t, hi, "rms_pad"), self._attr(t, lo, "rms_pad")
+        if not residue:
+            fl = self.floor("pad")
+            rh, rl = (rh if rh >= fl else 0.0), (rl if rl >= fl else 0.0)
+            if rh == 0.0 and rl == 0.0:
+                return np.nan
+        return rl / rh if rh > 0 else float("inf")
+
+    def value(self, q: Quantity, t: float) -> float:
+        """The value the predicate sees: a vibration quantity below the floor is 0."""
+        if q.vibration and q.source == "constant":
+            if not q.speed:
+                return self._ratio(t, residue=False)
+            return self.raw(q, t) if self.sustained(q, t) else 0.0
+        return self.raw(q, t)
+
+    def series(self, q: Quantity) -> np.ndarray:
+        if self.sweep is None:
+            raise KeyError("no sweep")
+        y = np.asarray(self.sweep[q.name].sel(speed=self.speed(q.speed)).values, dtype=float)
+        return np.where(y >= self.floor(q.vibration), y, 0.0)
+
+    def vibration_note(self, q: Quantity, temps: list[float]) -> str:
+        """ "no sustained vibration at ..." for the temperatures where ``q`` is residue."""
+        if not (q.vibration and q.source in ("constant", "sweep")):
+            return ""
+        speeds = ("hi", "lo") if not q.speed else (q.speed,)
+        parts = []
+        for sk in speeds:
+            quiet = [
+                t for t in temps if (t, self.speed(sk)) in self.constant and not self.sustained(q, t, sk)
+            ]
+            if quiet:
+                fl = self.floor(q.vibration)
+                unit = "m s-2" if q.vibration == "pad" else "rad s-2"
+                parts.append(
+                    f"{NO_VIBRATION} at {self.speed(sk):g} km/h, "
+                    f"{', '.join(f'{t:g}' for t in quiet)} degC (RMS < floor {fl:g} {unit})"
+                )
+        return "; ".join(parts)
+
+
+def _qkey(q: Quantity) -> str:
+    return next(k for k, v in QUANTITIES.items() if v is q)
+
+
+def _fmt_cfg(text: str, ctx: RunContext, thr: float | None = None) -> str:
+    c = ctx.cfg["claims"]
+    return text.format(
+        hi=ctx.speed("hi"),
+        lo=ctx.speed("lo"),
+        threshold=thr if thr is not None else float("nan"),
+        low_speed_threshold=float(c["low_speed_threshold"]),
     )
+
+
+def _yes(x: Any) -> str:
+    return "yes" if bool(x) else "no"
+
+
+def evaluate(claims: list[Claim], ctx: RunContext) -> pd.DataFrame:
+    """Evaluate claim records on one parameter set: one table row per claim (and temperature).
+
+    Parameters
+    ----------
+    claims : list of Claim
+        The records (usually :data:`CLAIMS`).
+    ctx : RunContext
+        The runs of one campaign.
+
+    Returns
+    -------
+    pandas.DataFrame
+        Columns :data:`COLUMNS` + ``vibration``: values in the quantity's units, ``holds``
+        ``yes``/``no`` or ``not testable (...)``, ``vibration`` the "no sustained vibration"
+        statement where a vibration quantity is below the RMS floor.
+    """
+    nan = float("nan")
+    temps = ctx.temps
+    two = len(temps) >= 2
+    rows: list[dict[str, Any]] = []
+    for cl in claims:
+        q = QUANTITIES[cl.quantity]
+        thr = float(ctx.cfg["claims"][cl.threshold]) if cl.threshold else None
+        pred = "non-increasing in T, cold end higher" if cl.predicate == "raised_by_cooling" else None
+        crit = pred or _fmt_cfg(PREDICATES[cl.predicate][0], ctx, thr)
+        base = {
+            "section": cl.section,
+            "claim": _fmt_cfg(cl.text, ctx),
+            "quantity": _fmt_cfg(q.label, ctx),
+            "units": q.units,
+            "criterion": crit,
+        }
+        if q.source == "onset" and not ctx.onset:
+            continue
+        if (
+            q.source == "stop"
+            and not cl.per_temperature
+            and not all(t in ctx.stops for t in {temps[0], temps[-1]})
+        ):
+            continue
+        if cl.predicate == "raised_by_cooling":
+            if ctx.sweep is None:
+                continue
+            t = ctx.sweep["temperature"].values
+            y = ctx.sweep[q.name].sel(speed=ctx.speed(q.speed)).values
+            mono = bool(np.all(np.diff(y) <= 0))
+            row = {
+                **base,
+                "id": _fmt_cfg(cl.id, ctx),
+                "quantity": f"RMS pad acc. at {t.min():g} / at {t.max():g} degC; monotone: {mono}",
+                "T_warm": float(t.max()),
+                "value_warm": float(y[-1]),
+                "T_cold": float(t.min()),
+                "value_cold": float(y[0]),
+                "holds": _yes(holds(cl, ctx)),
+                "vibration": _sweep_note(ctx, q, t, y),
+            }
+            rows.append(row)
+            continue
+        if cl.per_temperature:
+            for t in temps:
+                row = {**base, "id": f"{cl.id}@{t:g}", "T_warm": t, "T_cold": nan, "value_cold": nan}
+                try:
+                    row["value_warm"] = ctx.raw(q, t)
+                except KeyError as err:
+                    why = "no stop" if q.source == "stop" else str(err).strip("'")
+                    rows.append({**row, "value_warm": nan, "criterion": "", "holds": f"not testable ({why})"})
+                    continue
+                if cl.quantity == "onset_agreement":
+                    sub = next(o for o in ctx.onset or [] if o["temperature"] == t)["subcritical_speeds"]
+                    if sub:
+                        row["quantity"] += (
+                            f"; subcritical (large start only) at {', '.join(f'{x:g}' for x in sub)} km/h"
+                        )
+                v = ctx.value(q, t)
+                row["holds"] = _yes(holds_at(cl, ctx, t)) if np.isfinite(v) or np.isinf(v) else "no"
+                row["vibration"] = ctx.vibration_note(q, [t])
+                rows.append(row)
+            continue
+        if q.source == "identified" and not two:
+            continue
+        tw = ctx.warm
+        row = {**base, "id": cl.id, "T_warm": tw, "value_warm": ctx.raw(q, tw)}
+        if not two:
+            rows.append({**row, "T_cold": nan, "value_cold": nan, "holds": "not testable (one temperature)"})
+            continue
+        tc = ctx.cold
+        row.update({"T_cold": tc, "value_cold": ctx.raw(q, tc), "holds": _yes(holds(cl, ctx))})
+        row["vibration"] = ctx.vibration_note(q, [tw, tc])
+        rows.append(row)
+    df = pd.DataFrame(rows, columns=COLUMNS + ["vibration"])
+    df["vibration"] = df["vibration"].fillna("")
+    return df
+
+
+def _sweep_note(ctx: RunContext, q: Quantity, t: np.ndarray, y: np.ndarray) -> str:
+    quiet = t[y < ctx.floor(q.vibration)]
+    if quiet.size == 0:
+        return ""
+    return (
+        f"{NO_VIBRATION} at {ctx.speed(q.speed):g} km/h, {', '.join(f'{x:g}' for x in quiet)} degC "
+        f"(RMS < floor {ctx.floor(q.vibration):g} m s-2)"
+    )
+
+
+def _stability_notes(ctx: RunContext) -> dict[str, str]:
+    """Linear-stability note per constant-speed claim (from the runs' ``growth_rate``)."""
+    notes: dict[str, str] = {}
+    for sk in ("hi", "lo"):
+        speed = ctx.speed(sk)
+        ids = [
+            c.id
+            for c in CLAIMS
+            if not c.per_temperature
+            and QUANTITIES[c.quantity].source == "constant"
+            and QUANTITIES[c.quantity].speed == sk
+        ]
+        tg = [
+            (t, float(ctx.constant[(t, speed)].attrs["growth_rate"]))
+            for t in ctx.temps
+            if (t, speed) in ctx.constant
+        ]
+        if not tg:
+            continue
+        g = [x for _, x in tg]
+        rates = ", ".join(f"{x:.3g} at {t:g} degC" for t, x in tg)
+        if all(x < 0 for x in g):
+            note = (
+                f"steady sliding linearly stable at all temperatures (max Re lambda {rates} 1/s): "
+                "the RMS is the decaying start transient"
+            )
+        elif all(x > 0 for x in g):
+            note = f"self-excited at all temperatures (max Re lambda {rates} 1/s): limit cycles compared"
+        else:
+            note = f"stable at some temperatures, unstable at others (max Re lambda {rates} 1/s)"
+        notes.update(dict.fromkeys(ids, note))
+    return notes
 
 
 def build_claims(
@@ -61,306 +631,31 @@ def build_claims(
     cfg: dict[str, Any],
     onset: list[dict[str, Any]] | None = None,
 ) -> pd.DataFrame:
-    """Claims table. ``constant[(temp, speed)]`` are the constant-speed runs,
-    ``stops[temp]`` the rig-configuration decelerations, ``cfg`` the simulate section."""
-    cc = cfg["claims"]
-    hi, lo = float(cfg["constant"]["high_speed"]), float(cfg["constant"]["low_speed"])
-    temps = sorted(identified)
-    rows: list[dict] = []
-    nan = float("nan")
-    two = len(temps) >= 2
-    tw, tc = (temps[-1], temps[0]) if two else (temps[0], nan)
+    """Claims table of one campaign (``tables/paperA_claims.csv``): :data:`CLAIMS` on its runs.
 
-    def cmp(cid: str, section: str, claim: str, get, quantity: str, units: str) -> None:
-        if not two:
-            rows.append(
-                _row(
-                    cid,
-                    section,
-                    claim,
-                    quantity,
-                    units,
-                    tw,
-                    get(tw),
-                    nan,
-                    nan,
-                    "cold > warm",
-                    "not testable (one temperature)",
-                )
-            )
-            return
-        vw, vc = get(tw), get(tc)
-        rows.append(_row(cid, section, claim, quantity, units, tw, vw, tc, vc, "cold > warm", bool(vc > vw)))
+    Parameters
+    ----------
+    constant : dict
+        ``(temperature [degC], speed [km/h]) -> `` constant-speed run dataset.
+    stops : dict
+        ``temperature -> `` rig-configuration stop dataset.
+    sweep : xarray.Dataset
+        Temperature sweep (``stage.temperature_sweep``).
+    identified : dict
+        ``temperature -> `` identified :class:`Friction`.
+    cfg : dict
+        The ``simulate`` config section (needs ``constant`` and ``claims``).
+    onset : list of dict, optional
+        Rows of ``stage.onset_table``.
 
-    # --- section 4.2, Fig. 11 (deceleration, rig configuration)
-    def stop_rms(t: float) -> float:
-        ds = stops.get(t)
-        return float(np.sqrt(np.mean(ds["pad_acceleration"].values ** 2))) if ds is not None else nan
-
-    if all(t in stops for t in temps[:1] + temps[-1:]):
-        cmp(
-            "A4.2-1",
-            "4.2 / Fig. 11",
-            "Simulated pad tangential vibration over the stop is more severe at low temperature",
-            stop_rms,
-            "RMS pad tangential acceleration over the whole stop",
-            "m s-2",
-        )
-    for t in temps:
-        ds = stops.get(t)
-        if ds is None:
-            rows.append(
-                _row(
-                    f"A4.2-2@{t:g}",
-                    "4.2 / Fig. 11",
-                    "Simulated stop vibration rises suddenly at low speed",
-                    "ratio",
-                    "1",
-                    t,
-                    nan,
-                    nan,
-                    nan,
-                    "",
-                    "not testable (no stop)",
-                )
-            )
-            rows.append(
-                _row(
-                    f"A4.2-3@{t:g}",
-                    "4.2 / Fig. 11",
-                    RMSE_CLAIM,
-                    "NRMSE",
-                    "%",
-                    t,
-                    nan,
-                    nan,
-                    nan,
-                    "",
-                    "not testable (no stop)",
-                )
-            )
-            continue
-        v = ds["speed"].values
-        a = ds["pad_acceleration"].values
-        low = v < cc["low_speed_threshold"]
-        ratio = (
-            float(np.sqrt(np.mean(a[low] ** 2)) / np.sqrt(np.mean(a[~low] ** 2)))
-            if low.any() and (~low).any()
-            else nan
-        )
-        rows.append(
-            _row(
-                f"A4.2-2@{t:g}",
-                "4.2 / Fig. 11",
-                "Simulated stop vibration rises suddenly at low speed",
-                f"RMS(v < {cc['low_speed_threshold']:g} km/h) / RMS(v >= {cc['low_speed_threshold']:g} km/h)",
-                "1",
-                t,
-                ratio,
-                nan,
-                nan,
-                f"> {cc['jump_ratio']:g}",
-                bool(ratio > cc["jump_ratio"]),
-            )
-        )
-        e = float(ds.attrs["nrmse_range_percent"])
-        rows.append(
-            _row(
-                f"A4.2-3@{t:g}",
-                "4.2 / Fig. 11",
-                RMSE_CLAIM,
-                "range-normalised RMSE of the RMS-vs-speed curve",
-                "%",
-                t,
-                e,
-                nan,
-                nan,
-                f"<= {cc['rmse_threshold']:g} %",
-                bool(e <= cc["rmse_threshold"]),
-            )
-        )
-
-    def meas(speed: float, name: str):
-        return lambda t: float(constant[(t, speed)].attrs[name]) if (t, speed) in constant else nan
-
-    cmp(
-        "A4.2-4",
-        "4.2 / Fig. 12",
-        f"Pad tangential vibration at {hi:g} km/h increases at low temperature",
-        meas(hi, "rms_pad"),
-        "RMS pad tangential acceleration",
-        "m s-2",
-    )
-    cmp(
-        "A4.2-5",
-        "4.2 / Fig. 13",
-        f"Wheelset torsional vibration at {hi:g} km/h is greater at low temperature",
-        meas(hi, "rms_wheel"),
-        "RMS wheelset torsional acceleration",
-        "rad s-2",
-    )
-    cmp(
-        "A4.2-6",
-        "4.2 / Fig. 13",
-        f"Disc torsional vibration at {hi:g} km/h is greater at low temperature",
-        meas(hi, "rms_disc"),
-        "RMS disc torsional acceleration",
-        "rad s-2",
-    )
-    for t in temps:
-        sf = meas(lo, "stick_fraction")(t)
-        rows.append(
-            _row(
-                f"A4.2-7@{t:g}",
-                "4.2 / Fig. 14",
-                f"The pad undergoes stick-slip at {lo:g} km/h",
-                "stick fraction (|v_r| < tol v_r0)",
-                "1",
-                t,
-                sf,
-                nan,
-                nan,
-                "> 0",
-                bool(sf > 0),
-            )
-        )
-    cmp(
-        "A4.2-8",
-        "4.2 / Fig. 14",
-        f"Sliding-phase velocity amplitude at {lo:g} km/h is larger at low temperature",
-        meas(lo, "slide_amplitude"),
-        "half peak-to-peak pad velocity",
-        "m s-1",
-    )
-    cmp(
-        "A4.2-9",
-        "4.2 / Fig. 15",
-        f"Pad tangential vibration at {lo:g} km/h is greater at low temperature",
-        meas(lo, "rms_pad"),
-        "RMS pad tangential acceleration",
-        "m s-2",
-    )
-    cmp(
-        "A4.2-10",
-        "4.2 / Fig. 15",
-        f"Wheelset torsional vibration at {lo:g} km/h is greater at low temperature",
-        meas(lo, "rms_wheel"),
-        "RMS wheelset torsional acceleration",
-        "rad s-2",
-    )
-    cmp(
-        "A4.2-11",
-        "4.2 / Fig. 15",
-        f"Disc torsional vibration at {lo:g} km/h is greater at low temperature",
-        meas(lo, "rms_disc"),
-        "RMS disc torsional acceleration",
-        "rad s-2",
-    )
-
-    # --- section 5 (conclusions)
-    for t in temps:
-        rh, rl = meas(hi, "rms_pad")(t), meas(lo, "rms_pad")(t)
-        rows.append(
-            _row(
-                f"A5-1@{t:g}",
-                "5 (1), (3)",
-                f"Vibration is much stronger at low speed ({lo:g} km/h) than at high speed ({hi:g} km/h)",
-                f"RMS pad acc. at {lo:g} / at {hi:g} km/h",
-                "1",
-                t,
-                rl / rh if rh > 0 else float("inf"),
-                nan,
-                nan,
-                f"> {cc['jump_ratio']:g}",
-                bool(rl > cc["jump_ratio"] * rh),
-            )
-        )
-    for k, word, sign in (
-        ("mu_k", "dynamic friction coefficient mu_k rises", 1),
-        ("alpha", "decay factor alpha rises", 1),
-        ("mu_s", "static friction coefficient mu_s falls", -1),
-    ):
-        if two:
-            vw, vc = getattr(identified[tw], k), getattr(identified[tc], k)
-            rows.append(
-                _row(
-                    f"A5-2-{k}",
-                    "5 (2) (input)",
-                    f"At low temperature the identified {word}",
-                    k,
-                    "s m-1" if k == "alpha" else "1",
-                    tw,
-                    vw,
-                    tc,
-                    vc,
-                    "cold > warm" if sign > 0 else "cold < warm",
-                    bool(sign * (vc - vw) > 0),
-                )
-            )
-    for name, spd in (("rms_pad", hi), ("rms_pad", lo)):
-        y = sweep[name].sel(speed=spd).values
-        t = sweep["temperature"].values
-        d = np.diff(y)
-        mono = bool(np.all(d <= 0))
-        rows.append(
-            _row(
-                f"A5-3@{spd:g}",
-                "5 (3) / Figs 13, 15 sweep",
-                f"A temperature drop raises the pad vibration at {spd:g} km/h (over the sweep)",
-                f"RMS pad acc. at {t.min():g} / at {t.max():g} degC; monotone: {mono}",
-                "1",
-                float(t.max()),
-                float(y[-1]),
-                float(t.min()),
-                float(y[0]),
-                "non-increasing in T",
-                mono,
-            )
-        )
-    # --- sec. 4.1: linear stability vs onset of self-excited vibration (not shown in the paper)
-    for o in onset or []:
-        t = o["temperature"]
-        sub = o["subcritical_speeds"]
-        rows.append(
-            _row(
-                f"A4.1-1@{t:g}",
-                "4.1 (stability, bifurcation)",
-                "The linear stability boundary predicts the onset of self-excited vibration (small start)",
-                "share of speeds where linear instability = nonlinear self-excitation"
-                + (
-                    f"; subcritical (large start only) at {', '.join(f'{x:g}' for x in sub)} km/h"
-                    if sub
-                    else ""
-                ),
-                "1",
-                t,
-                o["agree_small"],
-                nan,
-                nan,
-                "= 1",
-                bool(o["agree_small"] == 1.0),
-            )
-        )
-    df = pd.DataFrame(rows, columns=COLUMNS)
-    notes: dict[str, str] = {}
-    groups = ((hi, ["A4.2-4", "A4.2-5", "A4.2-6"]), (lo, ["A4.2-8", "A4.2-9", "A4.2-10", "A4.2-11"]))
-    for speed, ids in groups:
-        tg = [(t, float(constant[(t, speed)].attrs["growth_rate"])) for t in temps if (t, speed) in constant]
-        if not tg:
-            continue
-        g = [x for _, x in tg]
-        rates = ", ".join(f"{x:.3g} at {t:g} degC" for t, x in tg)
-        if all(x < 0 for x in g):
-            note = (
-                f"steady sliding linearly stable at all temperatures (max Re lambda {rates} 1/s): "
-                "RMS is the decaying start transient"
-            )
-        elif all(x > 0 for x in g):
-            note = f"self-excited at all temperatures (max Re lambda {rates} 1/s): limit cycles compared"
-        else:
-            note = f"stable at some temperatures, unstable at others (max Re lambda {rates} 1/s)"
-        notes.update(dict.fromkeys(ids, note))
-    df["note"] = df["id"].map(notes).fillna("")
+    Returns
+    -------
+    pandas.DataFrame
+        Columns :data:`COLUMNS` + :data:`EXTRA_COLUMNS`.
+    """
+    ctx = RunContext(constant, stops, sweep, identified, cfg, onset)
+    df = evaluate(CLAIMS, ctx)
+    df["note"] = df["id"].map(_stability_notes(ctx)).fillna("")
     return df
 
 
