@@ -82,11 +82,16 @@ def _set_label(best: xr.Dataset) -> str:
 def _quiet(ax: Any, best: xr.Dataset, t: float, speed: float) -> None:
     """Say "no sustained vibration" in a panel instead of plotting the decayed residue."""
     b = best.sel(temperature=t, speed=speed)
+    g, rms, floor = float(b["growth_rate"]), float(b["rms_pad"]), best.attrs["rms_floor_pad"]
+    why = (
+        f"steady sliding stable (max Re lambda {g:.3g} 1/s): the start transient decays"
+        if g <= 0
+        else f"RMS {rms:.2g} m s-2 below the floor {floor:g} m s-2"
+    )
     ax.text(
         0.5,
         0.5,
-        f"{NO_VIBRATION}\n(steady sliding stable: max Re lambda {float(b['growth_rate']):.3g} 1/s;\n"
-        f"RMS {float(b['rms_pad']):.2g} m s-2 < floor {best.attrs['rms_floor_pad']:g})",
+        f"{NO_VIBRATION}\n({why})",
         ha="center",
         va="center",
         transform=ax.transAxes,

@@ -307,28 +307,51 @@ def _a_fig11(src: Sources) -> list[Row]:
     return rows
 
 
+def _plausible_claims(src: Sources) -> pd.DataFrame:
+    """Pooled rows of the plausible-space claims table (``results/plausible/claims.csv``)."""
+    df = _csv(src.results / "plausible" / "claims.csv")
+    return df[df["reading"] == "all"]
+
+
+def _plausible_row(src: Sources, item: str, out: str, r: pd.Series) -> Row:
+    """One claim over the plausible space: fraction, Wilson interval and verdict."""
+    interval = f"[{100 * r['ci_low']:.1f}, {100 * r['ci_high']:.1f}] %"
+    note = (
+        f"{r['id']}: {r['claim']}; criterion: the claim's predicate holds in the share of the "
+        f"plausible space shown (n = {r['n']} valid sets; verdict thresholds simulate.plausible.verdict); "
+        f"no sustained vibration in {100 * r['no_vibration']:.1f} %"
+    )
+    if isinstance(r.get("drivers"), str) and r["drivers"]:
+        note += f"; drivers: {r['drivers']}"
+    if isinstance(r.get("argument"), str) and r["argument"]:
+        note += f"; {r['argument']}"
+    return Row(
+        "A",
+        f"{item} {r['id']}",
+        "claim",
+        out,
+        "reproduced" if r["verdict"] == "supported" else "differs",
+        "holds (qualitative)",
+        f"{100 * r['fraction']:.1f} % {interval}: {r['verdict']}",
+        "",
+        note + "; docs/plausible-space.md",
+    )
+
+
 def _a_claims(src: Sources, item: str, figure: str, pattern: str) -> list[Row]:
-    out = _rel(src, src.camp / "figures" / figure)
-    cl = _claims(src)
-    sel = cl[cl["section"].astype(str).str.contains(pattern, regex=False)]
+    """Rows of the claims of one figure (or of section 5): the fraction of the plausible
+    parameter space in which each holds, its interval and verdict; the one-set claims table of
+    the campaign is named beside it."""
+    out = (
+        _rel(src, src.camp / "figures" / figure)
+        if figure
+        else _rel(src, src.results / "plausible" / "figures" / "claim_fractions.png")
+    )
+    pl = _plausible_claims(src)
+    sel = pl[pl["section"].astype(str).str.contains(pattern, regex=False)]
     if sel.empty:
         return [Row("A", item, "figure", out, "reproduced", note="figure drawn; no testable claim")]
-    holds = (sel["holds"].astype(str) == "yes").sum()
-    status = "reproduced" if holds == len(sel) else "differs"
-    ids = ", ".join(f"{i}: {h}" for i, h in zip(sel["id"], sel["holds"], strict=True))
-    return [
-        Row(
-            "A",
-            item,
-            "figure",
-            out,
-            status,
-            f"{len(sel)} claim(s)",
-            f"{holds} of {len(sel)} hold",
-            "",
-            f"tables/paperA_claims.csv ({ids}); failures are explained in docs/brake-model.md",
-        )
-    ]
+    return [_plausible_row(src, item, out, r) for _, r in sel.iterrows()]
 
 
 def _a_fig10(src: Sources) -> list[Row]:
@@ -480,6 +503,7 @@ ITEMS: list[Callable[[Sources], list[Row]]] = [
     lambda s: _a_claims(s, "Fig. 13", "paperA_fig13.png", "Fig. 13"),
     lambda s: _a_claims(s, "Fig. 14", "paperA_fig14.png", "Fig. 14"),
     lambda s: _a_claims(s, "Fig. 15", "paperA_fig15.png", "Fig. 15"),
+    lambda s: _a_claims(s, "Sec. 5", "", "5 ("),
     _b_figure("Fig. 1", "paperB_fig1.png", "disc-pad set-up (schematic)", schematic=True),
     _b_input("Table 1", "paperB_table1.csv", "EMA modes"),
     _b_input("Table 2", "paperB_table2.csv", "rotational speeds"),

@@ -551,7 +551,14 @@ def wilson(k: int, n: int, confidence: float) -> tuple[float, float]:
 
 
 def verdict(lo: float, hi: float, frac: float, k: int, vcfg: dict[str, Any]) -> str:
-    """Verdict of a claim from its interval (thresholds ``simulate.plausible.verdict``)."""
+    """Verdict of a claim from its interval (thresholds ``simulate.plausible.verdict``).
+
+    "not supported by the paper's own model" when it holds in no sampled set or the upper bound
+    is at most ``not_supported``; "supported" when the lower bound is at least ``supported``;
+    otherwise "depends on the parameters (X %)" with X the fraction.
+    """
+    if k == 0:
+        return "not supported by the paper's own model"
     if lo >= float(vcfg["supported"]):
         return "supported"
     if hi <= float(vcfg["not_supported"]):
@@ -685,7 +692,19 @@ def _row(cid, c, text, reading, n, k, frac, lo, hi, pc, drivers, factors, quiet)
         "drivers": "; ".join(f"{p} (rho {r:+.2f})" for p, r in drivers),
         "factors": factors,
         "no_vibration": float(np.mean(quiet)) if quiet.size else float("nan"),
+        "argument": _argument(k, n, quiet),
     }
+
+
+def _argument(k: int, n: int, quiet: np.ndarray) -> str:
+    """Why a claim holds nowhere: the share of sets that do not vibrate at all in its quantity."""
+    if k > 0 or n == 0:
+        return ""
+    share = 100.0 * float(np.mean(quiet)) if quiet.size else float("nan")
+    return (
+        f"holds in none of {n} valid sets: {share:.1f} % have no sustained vibration in the quantity "
+        "(steady sliding linearly stable), in the others the model does not order it as the paper says"
+    )
 
 
 def best_set(datasets: list[xr.Dataset], cfg: dict[str, Any]) -> dict[str, Any]:
