@@ -283,22 +283,27 @@ def batched_growth(
     om = v0 / r0
     s0 = np.zeros(n)
     slide = np.zeros(n, dtype=bool)
-    for _ in range(60):  # fixed point of BrakeModel.omega0, vectorised
+    active = np.ones(n, dtype=bool)
+    om = np.full(n, om) if np.ndim(om) else np.full(n, float(om))
+    for _ in range(50):  # the fixed point of BrakeModel.omega0, per sample, same stopping rule
         mu0 = _stribeck(om * r, mus, muk, al, be)
         demand = np.abs(nf * fb * r * mu0 / (w * r0))
-        slide = demand > mum
+        sl = demand > mum
         if branch == "sliding":
-            s0 = np.where(kmu < 0, sm + (demand - mum) / np.where(kmu < 0, kmu, -1.0), sm * demand / mum)
-            lock = s0 > 1.0
-            s0 = np.where(lock, 1.0, s0)
-            slide = slide | lock
+            s = np.where(kmu < 0, sm + (demand - mum) / np.where(kmu < 0, kmu, -1.0), sm * demand / mum)
+            lock = s > 1.0
+            s = np.where(lock, 1.0, s)
+            sl = sl | lock
         else:
-            s0 = sm * demand / mum
-        s0 = np.where(demand > mum, sm, s0)
-        om_new = v0 * (1.0 - s0) / r0
-        done = np.all(np.abs(om_new - om) < 1e-13 * np.maximum(om, 1.0))
-        om = om_new
-        if done:
+            s = sm * demand / mum
+        s = np.where(demand > mum, sm, s)
+        s0 = np.where(active, s, s0)
+        slide = np.where(active, sl, slide)
+        om_new = v0 * (1.0 - s) / r0
+        conv = np.abs(om_new - om) < 1e-13 * np.maximum(om, 1.0)
+        om = np.where(active, om_new, om)
+        active = active & ~conv
+        if not active.any():
             break
     vr0 = om * r
     slope = c * _stribeck_slope(c * vr0, mus, muk, law.alpha, law.beta)
