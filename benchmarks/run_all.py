@@ -36,7 +36,14 @@ import yaml
 REPO = Path(__file__).resolve().parents[1]
 OUT = REPO / "benchmarks" / "out"
 BIN = Path(sys.executable).parent
-STAGE_BENCHMARKS = ["bench_ode.py", "bench_ga.py", "bench_rig.py", "bench_preprocess.py", "bench_paperb.py"]
+STAGE_BENCHMARKS = [
+    "bench_ode.py",
+    "bench_ga.py",
+    "bench_rig.py",
+    "bench_preprocess.py",
+    "bench_paperb.py",
+    "bench_plausible.py",
+]
 
 
 def _tree_rss(proc: psutil.Process) -> int:

@@ -111,3 +111,47 @@ def test_claims_table(built):
     assert set(df["holds"]) <= {"yes", "no"} | {h for h in df["holds"] if str(h).startswith("not testable")}
     rm = df[df["id"].str.startswith("A4.2-3")]
     assert len(rm) == 2 and np.all(np.isfinite(rm["value_warm"]))
+
+
+def test_plausible_outputs_recompute_exactly(built):
+    """results/plausible: the claims table is the engine's output on the per-reading files
+    (bit-identical), fractions lie in their intervals, and Figs 12-15 draw the chosen set."""
+    from brakefiv.io import read_json
+    from brakefiv.simulate import plausible as P
+
+    r = built / "results" / "plausible"
+    names = P.readings(SIM["plausible"])
+    paths = [str(r / "readings" / f"{n.name}.nc") for n in names]
+    dss = P.open_readings(paths)
+    df = pd.read_csv(r / "claims.csv")
+    again = P.claim_fractions(dss, SIM)
+    assert np.array_equal(df["holds"].values, again["holds"].values)
+    assert np.array_equal(df["n"].values, again["n"].values)
+    ok = df["n"] > 0
+    assert np.all(
+        (df.loc[ok, "ci_low"] <= df.loc[ok, "fraction"]) & (df.loc[ok, "fraction"] <= df.loc[ok, "ci_high"])
+    )
+    pooled = df[df["reading"] == "all"]
+    assert {"A4.2-4", "A4.2-9", "A5-1@20"} <= set(pooled["id"])
+    best = read_json(r / "best.json")
+    assert best == P.best_set(dss, SIM)
+    b = _open(r / "best.nc")
+    assert b.attrs["reading"] == best["reading"] and b.attrs["sample"] == best["sample"]
+    assert set(np.unique(b["sustained"].values)) <= {0, 1}
+    assert (r / "figures" / "claim_fractions.png").read_bytes()[:8] == b"\x89PNG\r\n\x1a\n"
+
+
+def test_claims_table_says_no_sustained_vibration(built):
+    df = pd.read_csv(built / "results" / "test" / "tables" / "paperA_claims.csv")
+    df["vibration"] = df["vibration"].fillna("")
+    assert list(df.columns[11:]) == ["vibration", "note"]
+    floor = SIM["claims"]["rms_floor"]["pad"]
+    for _, row in df[df["id"].isin(["A4.2-4", "A4.2-9"])].iterrows():
+        quiet = [
+            t
+            for t, v in ((row["T_warm"], row["value_warm"]), (row["T_cold"], row["value_cold"]))
+            if v < floor
+        ]
+        assert ("no sustained vibration" in row["vibration"]) == bool(quiet)
+        if len(quiet) == 2:
+            assert row["holds"] == "no"

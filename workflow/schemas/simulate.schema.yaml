@@ -177,6 +177,7 @@ properties:
         type: object
         minProperties: 1
         additionalProperties:
+          description: "one velocity reading: which velocity and in which unit"
           type: object
           additionalProperties: false
           required: [variable, unit]

@@ -402,7 +402,7 @@ class RunContext:
         """The measured value (residue included), as written to the table."""
         if q.source == "constant":
             if q.name == "rms_pad" and not q.speed:
-                return self._ratio(t, residue=True)
+                return self._ratio(t, residue=False)  # a ratio of residues is never shown
             return self._attr(t, self.speed(q.speed), q.name)
         if q.source == "stop":
             if t not in self.stops:
@@ -422,6 +422,8 @@ class RunContext:
         raise KeyError(q.source)
 
     def _ratio(self, t: float, residue: bool) -> float:
+        """Low- over high-speed pad RMS; with ``residue=False`` a run below the floor is 0
+        (inf: vibration at low speed only; nan: none at either speed)."""
         hi, lo = self.speed("hi"), self.speed("lo")
         rh, rl = self._attr(t, hi, "rms_pad"), self._attr(t, lo, "rms_pad")
         if not residue:
