@@ -391,6 +391,20 @@ def plausible_readings():
     ]
 
 
+def plausible_reading_cfg():
+    """The config one reading's job uses (a verdict threshold change reruns no reading)."""
+    sim = config["simulate"]
+    pc = sim["plausible"]
+    keep = ("seed", "samples", "beta_splits", "velocity_readings", "branches", "ranges", "run")
+    return {
+        "train": {"discs": sim["train"]["discs"]},
+        "numerics": sim["numerics"],
+        "constant": sim["constant"],
+        "claims": {"rms_floor": sim["claims"]["rms_floor"]},
+        "plausible": {k: pc[k] for k in keep},
+    }
+
+
 @register_targets
 def _plausible_targets():
     return [

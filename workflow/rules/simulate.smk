@@ -147,7 +147,7 @@ rule simulate_plausible_reading:
         mem_mb=1500,
         runtime=30,
     params:
-        cfg=sim_cfg("train", "numerics", "constant", "claims", "plausible"),
+        cfg=plausible_reading_cfg(),
         reading="{reading}",
     script:
         "../scripts/simulate_plausible_reading.py"

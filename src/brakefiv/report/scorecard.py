@@ -323,6 +323,12 @@ def _plausible_row(src: Sources, item: str, out: str, r: pd.Series) -> Row:
     )
     if isinstance(r.get("drivers"), str) and r["drivers"]:
         note += f"; drivers: {r['drivers']}"
+    both = r.get("both_vibrating", float("nan"))
+    if isinstance(both, float) and math.isfinite(both) and both > 0:
+        note += (
+            f"; among the {int(both)} sets vibrating at both temperatures it holds in "
+            f"{100 * r['fraction_both']:.1f} % (chance 50 %, one-sided binomial p = {r['p_null']:.2g})"
+        )
     if isinstance(r.get("argument"), str) and r["argument"]:
         note += f"; {r['argument']}"
     return Row(

@@ -38,6 +38,9 @@ from brakefiv.simulate.model import Friction
 __all__ = [
     "CLAIMS",
     "COLUMNS",
+    "EXTRA_COLUMNS",
+    "NO_VIBRATION",
+    "PREDICATES",
     "Claim",
     "Quantity",
     "QUANTITIES",
@@ -45,6 +48,7 @@ __all__ = [
     "build_claims",
     "evaluate",
     "holds",
+    "holds_at",
     "to_markdown",
 ]
 

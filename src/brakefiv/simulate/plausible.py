@@ -50,18 +50,28 @@ from brakefiv.simulate.claims import CLAIMS, QUANTITIES, Claim, Quantity, holds,
 from brakefiv.simulate.model import BrakeModel, Friction, G
 
 __all__ = [
+    "MEASURES",
     "PARAMETERS",
     "Reading",
     "SpaceContext",
     "batched_growth",
+    "best_runs",
     "best_set",
     "claim_fractions",
+    "claim_holds",
     "evaluate_reading",
+    "model_of",
+    "open_readings",
+    "read_table1",
+    "reading_by_name",
     "readings",
     "sample_parameters",
+    "scaled_law",
     "simulate_set",
     "space_claims",
     "table1_laws",
+    "to_markdown",
+    "verdict",
     "wilson",
 ]
 
@@ -665,7 +675,41 @@ def claim_fractions(datasets: list[xr.Dataset], cfg: dict[str, Any]) -> pd.DataF
                 np.concatenate(pooled_q),
             )
         )
-    return pd.DataFrame(rows)
+    df = pd.DataFrame(rows)
+    return _null_baseline(df, datasets, cfg, meta)
+
+
+def _null_baseline(
+    df: pd.DataFrame, datasets: list[xr.Dataset], cfg: dict[str, Any], meta: dict[str, tuple]
+) -> pd.DataFrame:
+    """Chance baseline of the temperature comparisons (pooled rows).
+
+    Among the valid sets that vibrate (sustained) at both temperatures, a claim "cold > warm"
+    would hold in half of them if temperature did not order the vibration. ``both_vibrating``
+    is that count, ``fraction_both`` the claim's fraction among them and ``p_null`` the one-sided
+    binomial p-value against 1/2 (small: the model orders the vibration as the paper says).
+    """
+    df = df.copy()
+    df["both_vibrating"] = np.nan
+    df["fraction_both"] = np.nan
+    df["p_null"] = np.nan
+    for cid, (c, q, _text, t) in meta.items():
+        if t is not None or c.predicate not in ("cold_gt_warm", "cold_lt_warm", "raised_by_cooling"):
+            continue
+        k = n = 0
+        for ds in datasets:
+            ok = ds["valid"].values.astype(bool).all(axis=(1, 2))
+            temps = [float(x) for x in ds["temperature"].values]
+            both = ok & ~_quiet(ds, q, cfg, temps[0]) & ~_quiet(ds, q, cfg, temps[-1])
+            h = claim_holds(ds, cfg)[cid]
+            k += int(h[both].sum())
+            n += int(both.sum())
+        sel = (df["id"] == cid) & (df["reading"] == "all")
+        df.loc[sel, "both_vibrating"] = n
+        if n:
+            df.loc[sel, "fraction_both"] = k / n
+            df.loc[sel, "p_null"] = float(stats.binomtest(k, n, 0.5, alternative="greater").pvalue)
+    return df
 
 
 def _quiet(ds: xr.Dataset, q: Quantity, cfg: dict[str, Any], t: float | None) -> np.ndarray:
@@ -869,15 +913,20 @@ def to_markdown(df: pd.DataFrame, best: dict[str, Any]) -> str:
         "'no vibration': share with no sustained vibration in the claim's quantity",
         "(docs/plausible-space.md).",
         "",
-        "| id | claim | n | fraction | interval | verdict | no vibration | drivers (Spearman rho) "
-        "| by factor level |",
-        "|---|---|---|---|---|---|---|---|---|",
+        "| id | claim | n | fraction | interval | verdict | no vibration | among sets vibrating at both "
+        "temperatures (chance 50 %) | drivers (Spearman rho) | by factor level |",
+        "|---|---|---|---|---|---|---|---|---|---|",
     ]
     for _, r in pooled.iterrows():
+        both = ""
+        if np.isfinite(r.get("both_vibrating", np.nan)):
+            both = f"{int(r['both_vibrating'])} sets"
+            if r["both_vibrating"] > 0:
+                both += f": {100 * r['fraction_both']:.1f} % (p = {r['p_null']:.2g})"
         lines.append(
             f"| {r['id']} | {r['claim']} | {r['n']} | {100 * r['fraction']:.1f} % | "
             f"[{100 * r['ci_low']:.1f}, {100 * r['ci_high']:.1f}] % | {r['verdict']} | "
-            f"{100 * r['no_vibration']:.1f} % | {r['drivers']} | {r['factors']} |"
+            f"{100 * r['no_vibration']:.1f} % | {both} | {r['drivers']} | {r['factors']} |"
         )
     lines += [
         "",
