@@ -70,7 +70,7 @@ def test_default_plan_has_expected_job_counts(tmp_path: Path) -> None:
         assert counts["identify_run"] == sum(
             len(c["temperatures"]) * c["stops"]["runs"] for c in syn.values()
         )
-    n_dirs = len(cfg["campaigns"]) + bool(cfg["paperB"].get("enabled", False))
+    n_dirs = len(cfg["campaigns"]) + bool(cfg["paperB"].get("enabled", False)) + 1  # + results/plausible
     assert counts["manifest"] == n_dirs
     assert counts["all"] == 1
 

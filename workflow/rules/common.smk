@@ -410,6 +410,7 @@ def _plausible_targets():
     return [
         PLAUSIBLE + "/claims.csv",
         PLAUSIBLE + "/claims.md",
+        PLAUSIBLE_BEST,
         PLAUSIBLE_FIG,
         PLAUSIBLE + "/MANIFEST.sha256",
     ]
