@@ -245,7 +245,7 @@ def scorecard_stop_files():
 def scorecard_inputs(wildcards):
     """Every final output of the scorecard campaign and of paper B."""
     c = config["report"]["scorecard_campaign"]
-    prefixes = (f"results/{c}/", "results/paperB/", PLAUSIBLE + "/")
+    prefixes = (f"results/{c}/", "results/paperB/", "results/plausible/")
     outs = [
         t
         for t in all_targets()
@@ -374,9 +374,12 @@ def _simulate_targets():
 # (paper A's Table 1 laws), one job per reading so that the readings run in parallel and a
 # change of one reading's factors reruns only that reading.
 PLAUSIBLE = "results/plausible"
-PLAUSIBLE_READING = PLAUSIBLE + "/readings/{reading}.nc"
-PLAUSIBLE_BEST = PLAUSIBLE + "/best.nc"
-PLAUSIBLE_FIG = PLAUSIBLE + "/figures/claim_fractions.png"
+PLAUSIBLE_READING = "results/plausible/readings/{reading}.nc"
+PLAUSIBLE_CLAIMS = "results/plausible/claims.csv"
+PLAUSIBLE_CLAIMS_MD = "results/plausible/claims.md"
+PLAUSIBLE_BEST_JSON = "results/plausible/best.json"
+PLAUSIBLE_BEST = "results/plausible/best.nc"
+PLAUSIBLE_FIG = "results/plausible/figures/claim_fractions.png"
 PLAUSIBLE_MODULES = (*SIM_MODULES, "simulate/plausible.py", "simulate/claims.py")
 
 
@@ -395,7 +398,15 @@ def plausible_reading_cfg():
     """The config one reading's job uses (a verdict threshold change reruns no reading)."""
     sim = config["simulate"]
     pc = sim["plausible"]
-    keep = ("seed", "samples", "beta_splits", "velocity_readings", "branches", "ranges", "run")
+    keep = (
+        "seed",
+        "samples",
+        "beta_splits",
+        "velocity_readings",
+        "branches",
+        "ranges",
+        "run",
+    )
     return {
         "train": {"discs": sim["train"]["discs"]},
         "numerics": sim["numerics"],
@@ -408,11 +419,11 @@ def plausible_reading_cfg():
 @register_targets
 def _plausible_targets():
     return [
-        PLAUSIBLE + "/claims.csv",
-        PLAUSIBLE + "/claims.md",
+        PLAUSIBLE_CLAIMS,
+        PLAUSIBLE_CLAIMS_MD,
         PLAUSIBLE_BEST,
         PLAUSIBLE_FIG,
-        PLAUSIBLE + "/MANIFEST.sha256",
+        "results/plausible/MANIFEST.sha256",
     ]
 
 

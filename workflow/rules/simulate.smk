@@ -139,7 +139,7 @@ rule simulate_plausible_reading:
     output:
         PLAUSIBLE_READING,
     log:
-        PLAUSIBLE + "/logs/reading/{reading}.log",
+        "results/plausible/logs/reading/{reading}.log",
     wildcard_constraints:
         reading=r"[A-Za-z0-9_]+-[A-Za-z0-9_]+-[A-Za-z0-9_]+",
     threads: 1
@@ -159,14 +159,14 @@ rule simulate_plausible_claims:
         code=pkg("simulate/plausible.py", "simulate/claims.py"),
     output:
         csv=report(
-            PLAUSIBLE + "/claims.csv",
+            PLAUSIBLE_CLAIMS,
             caption="../report/plausible_claims.rst",
             category="Paper A dynamics",
         ),
-        md=PLAUSIBLE + "/claims.md",
-        best=PLAUSIBLE + "/best.json",
+        md=PLAUSIBLE_CLAIMS_MD,
+        best=PLAUSIBLE_BEST_JSON,
     log:
-        PLAUSIBLE + "/logs/claims.log",
+        "results/plausible/logs/claims.log",
     threads: 1
     resources:
         mem_mb=2000,
@@ -180,12 +180,12 @@ rule simulate_plausible_claims:
 rule simulate_plausible_best:
     input:
         table1=resource("paperA_table1.csv"),
-        best=PLAUSIBLE + "/best.json",
+        best=PLAUSIBLE_BEST_JSON,
         code=pkg(*PLAUSIBLE_MODULES),
     output:
         PLAUSIBLE_BEST,
     log:
-        PLAUSIBLE + "/logs/best.log",
+        "results/plausible/logs/best.log",
     threads: 1
     resources:
         mem_mb=1000,
@@ -198,7 +198,7 @@ rule simulate_plausible_best:
 
 rule simulate_plausible_figure:
     input:
-        csv=PLAUSIBLE + "/claims.csv",
+        csv=PLAUSIBLE_CLAIMS,
         code=pkg("figures/plausible.py", "figures/style.py"),
     output:
         report(
@@ -207,7 +207,7 @@ rule simulate_plausible_figure:
             category="Paper A dynamics",
         ),
     log:
-        PLAUSIBLE + "/logs/figure.log",
+        "results/plausible/logs/figure.log",
     threads: 1
     resources:
         mem_mb=1000,
