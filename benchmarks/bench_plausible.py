@@ -4,9 +4,9 @@ For readings of ``config/config.yaml`` (``simulate.plausible``; default 2048 par
 reading) times :func:`brakefiv.simulate.plausible.evaluate_reading`: linear stability of every
 set (batched eigenvalues) and the compiled DOPRI5 run of the linearly unstable ones. The kernel
 is compiled (and cached) before timing. Reports per reading the CPU time of the process, the wall
-time, the sets simulated, and the wall time of two readings run side by side in two processes
-(the 2-core machine, as Snakemake runs one job per reading). Target: >= 2000 sets per reading in
-under 2 minutes. Writes ``benchmarks/out/bench_plausible.json``.
+time and the sets simulated, with the two readings run side by side in two processes (the
+2-core machine, as Snakemake runs one job per reading), and the load average. Target: >= 2000
+sets per reading in under 2 minutes. Writes ``benchmarks/out/bench_plausible.json``.
 
 Run: .venv/bin/python benchmarks/bench_plausible.py [reading ...]
 """
@@ -14,6 +14,7 @@ Run: .venv/bin/python benchmarks/bench_plausible.py [reading ...]
 from __future__ import annotations
 
 import json
+import os
 import sys
 import time
 from concurrent.futures import ProcessPoolExecutor
@@ -44,17 +45,20 @@ def one(reading: str) -> dict:
     }
 
 
+def _warm(reading: str) -> None:
+    """Compile / load the numba cache in the worker, outside the timing."""
+    P.evaluate_reading(TABLE1, dict(SIM, plausible=dict(SIM["plausible"], samples=4)), reading)
+
+
 def main(readings: list[str]) -> None:
-    warm = dict(SIM, plausible=dict(SIM["plausible"], samples=4))
-    for r in readings:  # compile / load the numba cache outside the timing
-        P.evaluate_reading(TABLE1, warm, r)
-    serial = [one(r) for r in readings]
     w0 = time.perf_counter()
     with ProcessPoolExecutor(max_workers=2) as ex:
+        list(ex.map(_warm, readings))
+        w0 = time.perf_counter()
         side = list(ex.map(one, readings))
     both = round(time.perf_counter() - w0, 2)
-    out = {"serial": serial, "two_processes": side, "two_processes_wall_s": both}
-    for row in serial:
+    out = {"two_processes": side, "two_processes_wall_s": both, "load_average": list(os.getloadavg())}
+    for row in side:
         print(
             f"{row['reading']}: {row['sets']} sets, "
             f"{row['runs_simulated']}/{row['runs_total']} runs simulated, "

@@ -221,8 +221,8 @@ simulate:
       s_m: {low: 0.005, high: 0.04, scale: log}                  # critical slip
       k_mu: {low: -0.3, high: -0.01, scale: linear}              # sliding-regime slope
     run:                        # nonlinear runs of the linearly unstable sets only
-      duration: 1.5             # [s]
-      discard: 1.0              # [s] measures over the last 0.5 s
+      duration: 1.0             # [s]
+      discard: 0.5              # [s] measures over the last 0.5 s (the stuck start reaches the cycle within it)
       start: 1.0                # pad velocity offset x v_r0 (pad moving with the disc): reaches the cycle fast
     confidence: 0.95            # Wilson interval of each fraction
     drivers: 3                  # parameters listed per claim (largest |Spearman rho|)
