@@ -687,7 +687,8 @@ def _null_baseline(
     Among the valid sets that vibrate (sustained) at both temperatures, a claim "cold > warm"
     would hold in half of them if temperature did not order the vibration. ``both_vibrating``
     is that count, ``fraction_both`` the claim's fraction among them and ``p_null`` the one-sided
-    binomial p-value against 1/2 (small: the model orders the vibration as the paper says).
+    binomial p-value against 1/2 (small: the model orders the vibration as the paper says). A
+    "supported" verdict needs ``p_null < 1 - confidence`` as well.
     """
     df = df.copy()
     df["both_vibrating"] = np.nan
@@ -707,8 +708,13 @@ def _null_baseline(
         sel = (df["id"] == cid) & (df["reading"] == "all")
         df.loc[sel, "both_vibrating"] = n
         if n:
+            p_null = float(stats.binomtest(k, n, 0.5, alternative="greater").pvalue)
             df.loc[sel, "fraction_both"] = k / n
-            df.loc[sel, "p_null"] = float(stats.binomtest(k, n, 0.5, alternative="greater").pvalue)
+            df.loc[sel, "p_null"] = p_null
+            # "supported" must also beat chance where the model vibrates at both temperatures
+            if p_null >= 1.0 - float(cfg["plausible"]["confidence"]):
+                for i in df.index[sel & (df["verdict"] == "supported")]:
+                    df.loc[i, "verdict"] = f"depends on the parameters ({100 * df.loc[i, 'fraction']:.1f} %)"
     return df
 
 
