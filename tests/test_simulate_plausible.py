@@ -137,6 +137,8 @@ def test_unstable_sets_vibrate_and_fractions_are_bit_identical():
     assert not np.any(sus & ~sim)
     assert np.all(a["rms_pad"].values[sus] >= cfg["claims"]["rms_floor"]["pad"])
     assert np.all(a["rms_pad"].values[~sus] == 0.0)
+    lock = a["wheel_lock"].values.astype(bool)
+    assert not np.any(lock & sus) and not np.any(lock & a["valid"].values.astype(bool))
     fa = P.claim_fractions([a], cfg)
     fb = P.claim_fractions([b], cfg)
     pd.testing.assert_frame_equal(fa, fb)
@@ -232,3 +234,13 @@ def test_space_context_uses_the_same_records():
     pad = ds["rms_pad"]
     expect = (pad.sel(temperature=-20.0, speed=8.0) > pad.sel(temperature=20.0, speed=8.0)).values
     assert np.array_equal(h["A4.2-9"], expect)
+
+
+def test_wheel_lock_is_detected_after_the_discard():
+    t = np.linspace(0.0, 1.0, 11)
+    y = np.zeros((11, 6))
+    y[:, 5] = 5.0  # omega0
+    y[:, 4] = np.where(t > 0.8, -5.0, -1.0)  # the wheelset stops at t = 0.9 s
+    assert P.wheel_locked({"t": t, "y": y}, 0.5)
+    y[:, 4] = np.where(t < 0.3, -6.0, -1.0)  # stopped only during the discarded start
+    assert not P.wheel_locked({"t": t, "y": y}, 0.5)

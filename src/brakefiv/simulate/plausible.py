@@ -27,7 +27,9 @@ Method per sample, temperature and speed (constant speed, as Figs 12-15):
    sustained if the pad RMS reaches ``simulate.claims.rms_floor.pad``.
 
 Samples whose braking demand exceeds the adhesion peak (wheel slide) or lock the wheel on the
-sliding branch have no steady sliding; they are excluded (``valid = 0``) and counted.
+sliding branch have no steady sliding; runs that end in a wheel skid (the wheelset speed reaches 0,
+:func:`wheel_locked`: the falling adhesion beyond its peak decelerates the wheelset to a lock) have
+left steady braking. Both are excluded (``valid = 0``) and counted (``wheel_lock``).
 Subcritical stick-slip (a cycle coexisting with stable steady sliding, reached only from a large
 start) is not searched: the figures' start is steady sliding.
 """
@@ -72,6 +74,7 @@ __all__ = [
     "table1_laws",
     "to_markdown",
     "verdict",
+    "wheel_locked",
     "wilson",
 ]
 
@@ -351,6 +354,16 @@ def batched_growth(
 
 
 # ----------------------------------------------------------------- nonlinear runs
+def wheel_locked(res: dict[str, Any], discard: float) -> bool:
+    """The run left steady braking for a wheel skid: the wheelset speed ``omega0 + w2`` reaches 0
+    (slip ratio >= 1) after ``discard`` [s]. Beyond the adhesion peak the falling adhesion law lets
+    the wheelset decelerate to a lock (a skid that wheel-slide protection would release), not a
+    vibration about steady braking, so such runs are excluded like a wheel slide."""
+    sel = res["t"] >= discard
+    y = res["y"][sel]
+    return bool(np.min(y[:, 5] + y[:, 4]) <= 0.0)
+
+
 def simulate_set(
     model: BrakeModel,
     law: Friction,
@@ -414,6 +427,7 @@ def evaluate_reading(
     valid = np.zeros(shape, dtype=bool)
     simulated = np.zeros(shape, dtype=bool)
     sustained = np.zeros(shape, dtype=bool)
+    locked = np.zeros(shape, dtype=bool)
     meas = {k: np.zeros(shape) for k in MEASURES}
     for it, t in enumerate(temps):
         for iv, v in enumerate(speeds):
@@ -422,10 +436,14 @@ def evaluate_reading(
             valid[:, it, iv] = op["valid"]
             for i in np.flatnonzero(op["valid"] & (op["growth"] > 0)):
                 model = model_of(prm, int(i), discs, rd.branch)
-                _, m = simulate_set(
+                res, m = simulate_set(
                     model, scaled_law(laws[float(t)], float(c[i])), float(v), pc["run"], num, tol
                 )
                 simulated[i, it, iv] = True
+                if wheel_locked(res, float(pc["run"]["discard"])):
+                    locked[i, it, iv] = True
+                    valid[i, it, iv] = False
+                    continue
                 if m["rms_pad"] >= floor:
                     sustained[i, it, iv] = True
                     for k in MEASURES:
@@ -463,7 +481,15 @@ def evaluate_reading(
             "valid": (
                 dims,
                 valid.astype(np.int8),
-                {"units": "1", "long_name": "1: steady sliding exists (no wheel slide, wheel not locked)"},
+                {
+                    "units": "1",
+                    "long_name": "1: steady braking exists and holds (no wheel slide, no wheel lock)",
+                },
+            ),
+            "wheel_lock": (
+                dims,
+                locked.astype(np.int8),
+                {"units": "1", "long_name": "1: the run ends in a wheel skid (wheelset speed reaches 0)"},
             ),
             **{
                 p: ("sample", prm[p], {"units": UNITS[p], "long_name": f"sampled {p.replace('_', ' ')}"})
@@ -827,7 +853,11 @@ def best_runs(
                 )
                 m = runs.response_measures(model, res, float(pc["run"]["discard"]), tol)
             tt = res["t"]
-            ok = m["rms_pad"] >= float(floor["pad"]) and g > 0
+            ok = (
+                m["rms_pad"] >= float(floor["pad"])
+                and g > 0
+                and not wheel_locked(res, float(pc["run"]["discard"]))
+            )
             sus[it, iv] = int(ok)
             for k in MEASURES:
                 mv[k][it, iv] = m[k]
