@@ -224,6 +224,7 @@ simulate:
       duration: 1.0             # [s]
       discard: 0.5              # [s] measures over the last 0.5 s (the stuck start reaches the cycle within it)
       start: 1.0                # pad velocity offset x v_r0 (pad moving with the disc): reaches the cycle fast
+      skid_fraction: 0.5        # mean wheelset speed < 0.5 x steady (mean slip > ~50 %, steady: ~1 %): a skid, excluded
     confidence: 0.95            # Wilson interval of each fraction
     drivers: 3                  # parameters listed per claim (largest |Spearman rho|)
     verdict:                    # on the pooled fraction's interval

@@ -244,3 +244,7 @@ def test_wheel_lock_is_detected_after_the_discard():
     assert P.wheel_locked({"t": t, "y": y}, 0.5)
     y[:, 4] = np.where(t < 0.3, -6.0, -1.0)  # stopped only during the discarded start
     assert not P.wheel_locked({"t": t, "y": y}, 0.5)
+    y[:, 4] = -4.99  # creeping at 0.2 % of the steady speed: a skid, though never at 0
+    assert P.wheel_locked({"t": t, "y": y}, 0.5, 0.5)
+    y[:, 4] = -2.0  # mean wheel speed 60 % of steady: not a skid at 0.5, a skid at 0.7
+    assert not P.wheel_locked({"t": t, "y": y}, 0.5, 0.5) and P.wheel_locked({"t": t, "y": y}, 0.5, 0.7)

@@ -143,7 +143,7 @@ simulate:
       mu_m: {low: 0.10, high: 0.35, scale: linear}
       s_m: {low: 0.005, high: 0.04, scale: log}
       k_mu: {low: -0.3, high: -0.01, scale: linear}
-    run: {duration: 0.5, discard: 0.3, start: 1.0}
+    run: {duration: 0.5, discard: 0.3, start: 1.0, skid_fraction: 0.5}
     confidence: 0.95
     drivers: 3
     verdict: {supported: 0.9, not_supported: 0.01}

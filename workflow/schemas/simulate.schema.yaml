@@ -215,11 +215,12 @@ properties:
         description: "nonlinear runs of the linearly unstable sets"
         type: object
         additionalProperties: false
-        required: [duration, discard, start]
+        required: [duration, discard, start, skid_fraction]
         properties:
           duration: {type: number, exclusiveMinimum: 0, maximum: 60, description: "run length [s]"}
           discard: {type: number, minimum: 0, description: "transient dropped before the measures [s]"}
           start: {type: number, minimum: 0, maximum: 2, description: "pad velocity offset of the start, x v_r0 [1]"}
+          skid_fraction: {type: number, exclusiveMinimum: 0, maximum: 1, description: "a run whose mean wheelset speed falls below this share of the steady speed is a wheel skid (excluded) [1]"}
       confidence: {type: number, exclusiveMinimum: 0, exclusiveMaximum: 1, description: "level of the Wilson interval of each fraction"}
       drivers: {type: integer, minimum: 0, maximum: 14, description: "parameters listed per claim (largest |Spearman rho|)"}
       verdict:

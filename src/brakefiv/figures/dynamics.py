@@ -183,8 +183,19 @@ def fig_rms_vs_temperature(best: xr.Dataset, speed: float) -> Any:
                 ax.bar([i], [y], color=temperature_colour(t), width=0.6)
                 top = max(top, y)
             else:
-                ax.text(i, 0.0, NO_VIBRATION.replace(" vib", "\nvib"), ha="center", va="bottom", fontsize=7)
+                ax.text(
+                    i,
+                    0.5,
+                    NO_VIBRATION.replace(" vib", "\nvib"),
+                    ha="center",
+                    va="center",
+                    fontsize=7,
+                    transform=ax.get_xaxis_transform(),
+                )
         ax.set_ylim(0, 1.15 * top if top > 0 else 1.0)
+        if top == 0:
+            ax.set_yticks([])
+        ax.set_xlim(-0.6, len(temps) - 0.4)
         ax.set_xticks(range(len(temps)))
         ax.set_xticklabels([f"{t:g} degC" for t in temps])
         ax.set_ylabel(f"RMS {label}")

@@ -354,14 +354,16 @@ def batched_growth(
 
 
 # ----------------------------------------------------------------- nonlinear runs
-def wheel_locked(res: dict[str, Any], discard: float) -> bool:
-    """The run left steady braking for a wheel skid: the wheelset speed ``omega0 + w2`` reaches 0
-    (slip ratio >= 1) after ``discard`` [s]. Beyond the adhesion peak the falling adhesion law lets
-    the wheelset decelerate to a lock (a skid that wheel-slide protection would release), not a
+def wheel_locked(res: dict[str, Any], discard: float, skid_fraction: float = 0.5) -> bool:
+    """The run left steady braking for a wheel skid: after ``discard`` [s] the mean wheelset speed
+    ``omega0 + w2`` is below ``skid_fraction`` x ``omega0`` (``simulate.plausible.run.skid_fraction``),
+    or the wheelset stops (slip ratio >= 1). Beyond the adhesion peak the falling adhesion law lets the
+    wheelset decelerate towards a lock (a skid that wheel-slide protection would release), not a
     vibration about steady braking, so such runs are excluded like a wheel slide."""
     sel = res["t"] >= discard
     y = res["y"][sel]
-    return bool(np.min(y[:, 5] + y[:, 4]) <= 0.0)
+    wheel = y[:, 5] + y[:, 4]
+    return bool(np.min(wheel) <= 0.0 or np.mean(wheel) < skid_fraction * np.mean(y[:, 5]))
 
 
 def simulate_set(
@@ -440,7 +442,7 @@ def evaluate_reading(
                     model, scaled_law(laws[float(t)], float(c[i])), float(v), pc["run"], num, tol
                 )
                 simulated[i, it, iv] = True
-                if wheel_locked(res, float(pc["run"]["discard"])):
+                if wheel_locked(res, float(pc["run"]["discard"]), float(pc["run"]["skid_fraction"])):
                     locked[i, it, iv] = True
                     valid[i, it, iv] = False
                     continue
@@ -856,7 +858,7 @@ def best_runs(
             ok = (
                 m["rms_pad"] >= float(floor["pad"])
                 and g > 0
-                and not wheel_locked(res, float(pc["run"]["discard"]))
+                and not wheel_locked(res, float(pc["run"]["discard"]), float(pc["run"]["skid_fraction"]))
             )
             sus[it, iv] = int(ok)
             for k in MEASURES:
