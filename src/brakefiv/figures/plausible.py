@@ -25,7 +25,8 @@ def fig_claim_fractions(df: pd.DataFrame, pcfg: dict[str, Any]) -> Any:
     Returns
     -------
     matplotlib.figure.Figure
-        One row per claim: the pooled fraction (black, with interval) and each reading (dots).
+        One row per claim: the pooled fraction (black, with interval) and each reading (dots;
+        hollow where the reading has fewer than 100 valid sets).
     """
     pooled = df[df["reading"] == "all"].reset_index(drop=True)
     per = df[df["reading"] != "all"]
@@ -38,13 +39,15 @@ def fig_claim_fractions(df: pd.DataFrame, pcfg: dict[str, Any]) -> Any:
     ax.axvspan(0, 100 * float(v["not_supported"]), color="tab:red", alpha=0.12, lw=0, label="not supported")
     for j, name in enumerate(names):
         sub = per[per["reading"] == name].set_index("id").reindex(pooled["id"])
+        few = int(sub["n"].max()) < 100  # few valid sets: a noisy fraction, drawn hollow
         ax.plot(
             100 * sub["fraction"].values,
             y + 0.3 * (j / max(len(names) - 1, 1) - 0.5),
             "o",
             ms=3,
             color=cmap(j % 20),
-            label=name,
+            mfc="none" if few else cmap(j % 20),
+            label=f"{name} (n = {int(sub['n'].max())})",
         )
     f = 100 * pooled["fraction"].values
     err = np.vstack([f - 100 * pooled["ci_low"].values, 100 * pooled["ci_high"].values - f])
