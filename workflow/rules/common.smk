@@ -260,10 +260,20 @@ def scorecard_stop_files():
     }
 
 
+def scorecard_criteria():
+    """Thresholds of the scorecard's verdicts: report.criteria, plus the plausible-space
+    verdict threshold of simulate.plausible (one home for each number)."""
+    crit = dict(config["report"]["criteria"])
+    plausible = config["simulate"].get("plausible")
+    if plausible:
+        crit["plausible_supported"] = plausible["verdict"]["supported"]
+    return crit
+
+
 def scorecard_inputs(wildcards):
     """Every final output of the scorecard campaign and of paper B."""
     c = config["report"]["scorecard_campaign"]
-    prefixes = (f"results/{c}/", "results/paperB/")
+    prefixes = (f"results/{c}/", "results/paperB/", "results/plausible/")
     outs = [
         t
         for t in all_targets()
@@ -359,16 +369,11 @@ def sim_figure_inputs(wildcards, fig):
     need = {
         "fig10": {},
         "fig11": {"stops": sim_stops_all(wildcards)},
-        "fig12": {"high": sim_const_all(SIM_SPEEDS[0])(wildcards)},
-        "fig13": {
-            "high": sim_const_all(SIM_SPEEDS[0])(wildcards),
-            "sweep": SIM_CAMPAIGN.format(campaign=c, kind="sweep"),
-        },
-        "fig14": {"low": sim_const_all(SIM_SPEEDS[1])(wildcards)},
-        "fig15": {
-            "low": sim_const_all(SIM_SPEEDS[1])(wildcards),
-            "sweep": SIM_CAMPAIGN.format(campaign=c, kind="sweep"),
-        },
+        # Figs 12-15: the most claim-consistent plausible set (docs/plausible-space.md)
+        "fig12": {"best": PLAUSIBLE_BEST},
+        "fig13": {"best": PLAUSIBLE_BEST},
+        "fig14": {"best": PLAUSIBLE_BEST},
+        "fig15": {"best": PLAUSIBLE_BEST},
         "stability": {"stability": SIM_CAMPAIGN.format(campaign=c, kind="stability")},
         "bifurcation": {
             "bifurcation": SIM_CAMPAIGN.format(campaign=c, kind="bifurcation")
@@ -376,7 +381,9 @@ def sim_figure_inputs(wildcards, fig):
     }[fig]
     return {
         **need,
-        "code": pkg("figures/dynamics.py", "figures/style.py", "simulate/adhesion.py", "laws.py"),
+        "code": pkg(
+            "figures/dynamics.py", "figures/style.py", "simulate/adhesion.py", "laws.py"
+        ),
     }
 
 
@@ -392,6 +399,64 @@ def _simulate_targets():
         out.append(f"results/{c}/tables/paperA_claims.csv")
         out.append(f"results/{c}/tables/paperA_claims.md")
     return out
+
+
+# ------------------------------------------------ simulate: plausible parameter space
+# Paper A sec. 4.2 over the plausible space (docs/plausible-space.md); campaign independent
+# (paper A's Table 1 laws), one job per reading so that the readings run in parallel and a
+# change of one reading's factors reruns only that reading.
+PLAUSIBLE = "results/plausible"
+PLAUSIBLE_READING = "results/plausible/readings/{reading}.nc"
+PLAUSIBLE_CLAIMS = "results/plausible/claims.csv"
+PLAUSIBLE_CLAIMS_MD = "results/plausible/claims.md"
+PLAUSIBLE_BEST_JSON = "results/plausible/best.json"
+PLAUSIBLE_BEST = "results/plausible/best.nc"
+PLAUSIBLE_FIG = "results/plausible/figures/claim_fractions.png"
+PLAUSIBLE_MODULES = (*SIM_MODULES, "simulate/plausible.py", "simulate/claims.py")
+
+
+def plausible_readings():
+    """Reading names <beta split>-<velocity reading>-<adhesion branch>, in config order."""
+    pc = config["simulate"]["plausible"]
+    return [
+        f"{s}-{v}-{b}"
+        for s in pc["beta_splits"]
+        for v in pc["velocity_readings"]
+        for b in pc["branches"]
+    ]
+
+
+def plausible_reading_cfg():
+    """The config one reading's job uses (a verdict threshold change reruns no reading)."""
+    sim = config["simulate"]
+    pc = sim["plausible"]
+    keep = (
+        "seed",
+        "samples",
+        "beta_splits",
+        "velocity_readings",
+        "branches",
+        "ranges",
+        "run",
+    )
+    return {
+        "train": {"discs": sim["train"]["discs"]},
+        "numerics": sim["numerics"],
+        "constant": sim["constant"],
+        "claims": {"rms_floor": sim["claims"]["rms_floor"]},
+        "plausible": {k: pc[k] for k in keep},
+    }
+
+
+@register_targets
+def _plausible_targets():
+    return [
+        PLAUSIBLE_CLAIMS,
+        PLAUSIBLE_CLAIMS_MD,
+        PLAUSIBLE_BEST,
+        PLAUSIBLE_FIG,
+        "results/plausible/MANIFEST.sha256",
+    ]
 
 
 # ---------------------------------------------------------------- diagnose

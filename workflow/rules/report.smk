@@ -51,6 +51,6 @@ rule scorecard:
         campaign=config["report"]["scorecard_campaign"],
         resources=lambda w, input: str(Path(input.resources[0]).parent),
         stop_files=scorecard_stop_files(),
-        criteria=config["report"]["criteria"],
+        criteria=scorecard_criteria(),
     script:
         "../scripts/report_scorecard.py"
