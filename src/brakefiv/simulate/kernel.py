@@ -33,6 +33,17 @@ speed, mode 0 only; ``integrate`` and ``rhs`` raise ValueError in mode 1). The p
 ``F_b(t) mu(v_r)`` and the disc the fluctuating torque ``-n_f r (F_b(t) mu(v_r) - F_b mu(v_r0))``
 (the mean torque ``n_f r F_b mu(v_r0)`` stays carried by the mean motion). With ``A = 0`` the
 arithmetic is exactly the unforced one (bit-identical results).
+
+Optional stochastic pad forcing (calibrated vibration baseline, docs/brake-model.md section
+"Calibrated vibration baseline"): :func:`integrate_forced` takes an extra array ``u``
+[m s-2] of an acceleration-equivalent force on the pad tangential degree of freedom
+(roughness / friction fluctuation, ``F_ex / m``), sampled every ``p[P_FX_DT]`` seconds from
+t = 0 and linearly interpolated (held at its last value beyond the end)::
+
+    z'' = (F_b(t) mu(v_r) - c1 z' - k1 z) / m + u(t)
+
+An empty ``u`` (what :func:`integrate` and :func:`rhs` pass) adds nothing: the arithmetic
+is exactly the unforced one (bit-identical results).
 """
 
 from __future__ import annotations
@@ -74,7 +85,8 @@ P_TG0 = 27  # cached mu_a(s0)
 P_RO_ORDER = 28  # clamp-force forcing: order n (multiples of the rotation frequency) [1]
 P_RO_AMP = 29  # clamp-force forcing: relative amplitude A [1] (0 = off)
 P_RO_PHASE = 30  # clamp-force forcing: phase phi at t = 0 [rad]
-N_PARAMS = 31
+P_FX_DT = 31  # stochastic pad forcing: sample step of u [s] (used only with a non-empty u)
+N_PARAMS = 32
 
 NSTATE = 6
 
@@ -105,8 +117,27 @@ def _static_slip(demand, mum, sm, kmu, branch):
 
 
 @numba.njit(cache=True)
+def _forcing_at(t, u, dt):
+    """Linear interpolation of the forcing samples ``u`` (step ``dt`` [s]) at ``t`` [s]."""
+    x = t / dt
+    i = int(math.floor(x))
+    if i < 0:
+        return u[0]
+    if i >= u.shape[0] - 1:
+        return u[u.shape[0] - 1]
+    w = x - i
+    return u[i] + w * (u[i + 1] - u[i])
+
+
+@numba.njit(cache=True)
 def rhs(t, y, p, out):
     """Right-hand side dy/dt of paper A eqs (6)-(11) and (17)-(18) (see module doc)."""
+    rhs_forced(t, y, p, np.empty(0), out)
+
+
+@numba.njit(cache=True)
+def rhs_forced(t, y, p, u, out):
+    """:func:`rhs` plus the pad forcing ``u`` [m s-2] (step ``p[P_FX_DT]``; empty: none)."""
     zd = y[1]
     q = y[2]
     w1 = y[3]
@@ -126,6 +157,8 @@ def rhs(t, y, p, out):
     c2 = p[P_C2] * (w1 - w2) + p[P_K2] * q
     out[0] = zd
     out[1] = (ff - p[P_C1] * zd - p[P_K1] * y[0]) / p[P_M]
+    if u.shape[0] > 0:
+        out[1] += _forcing_at(t, u, p[P_FX_DT])
     out[2] = w1 - w2
     j1 = p[P_J1]
     j2 = p[P_J2]
@@ -194,6 +227,18 @@ _E1, _E3, _E4, _E5, _E6, _E7 = (
 def integrate(y0, p, t_end, dt_out, rtol, atol, h_max):
     """Integrate from t = 0 to ``t_end`` [s]; return (t, y, dydt, n_steps, n_rejected).
 
+    Unforced: :func:`integrate_forced` with an empty forcing array (see there).
+    """
+    return integrate_forced(y0, p, np.empty(0), t_end, dt_out, rtol, atol, h_max)
+
+
+@numba.njit(cache=True)
+def integrate_forced(y0, p, u, t_end, dt_out, rtol, atol, h_max):
+    """Integrate from t = 0 to ``t_end`` [s]; return (t, y, dydt, n_steps, n_rejected).
+
+    ``u``: pad forcing samples [m s-2] every ``p[P_FX_DT]`` s (empty: unforced). The
+    forcing is piecewise linear, so ``h_max`` should not exceed its sample step.
+
     ``atol`` is an array of absolute tolerances per state; output every ``dt_out`` [s].
     In mode 1 (deceleration) integration ends early when omega0 < p[P_OMEND]; the
     returned arrays are then truncated to the last output time reached.
@@ -219,7 +264,7 @@ def integrate(y0, p, t_end, dt_out, rtol, atol, h_max):
     fout = np.empty((n_out, n))
     y = y0.copy()
     f = np.empty(n)
-    rhs(0.0, y, p, f)
+    rhs_forced(0.0, y, p, u, f)
     tout[0] = 0.0
     yout[0] = y
     fout[0] = f
@@ -242,22 +287,22 @@ def integrate(y0, p, t_end, dt_out, rtol, atol, h_max):
             h = t_end - t
         for i in range(n):
             yt[i] = y[i] + h * _A21 * f[i]
-        rhs(t + _C2 * h, yt, p, k2)
+        rhs_forced(t + _C2 * h, yt, p, u, k2)
         for i in range(n):
             yt[i] = y[i] + h * (_A31 * f[i] + _A32 * k2[i])
-        rhs(t + _C3 * h, yt, p, k3)
+        rhs_forced(t + _C3 * h, yt, p, u, k3)
         for i in range(n):
             yt[i] = y[i] + h * (_A41 * f[i] + _A42 * k2[i] + _A43 * k3[i])
-        rhs(t + _C4 * h, yt, p, k4)
+        rhs_forced(t + _C4 * h, yt, p, u, k4)
         for i in range(n):
             yt[i] = y[i] + h * (_A51 * f[i] + _A52 * k2[i] + _A53 * k3[i] + _A54 * k4[i])
-        rhs(t + _C5 * h, yt, p, k5)
+        rhs_forced(t + _C5 * h, yt, p, u, k5)
         for i in range(n):
             yt[i] = y[i] + h * (_A61 * f[i] + _A62 * k2[i] + _A63 * k3[i] + _A64 * k4[i] + _A65 * k5[i])
-        rhs(t + h, yt, p, k6)
+        rhs_forced(t + h, yt, p, u, k6)
         for i in range(n):
             ynew[i] = y[i] + h * (_B1 * f[i] + _B3 * k3[i] + _B4 * k4[i] + _B5 * k5[i] + _B6 * k6[i])
-        rhs(t + h, ynew, p, k7)
+        rhs_forced(t + h, ynew, p, u, k7)
         err = 0.0
         for i in range(n):
             e = h * (_E1 * f[i] + _E3 * k3[i] + _E4 * k4[i] + _E5 * k5[i] + _E6 * k6[i] + _E7 * k7[i])
@@ -279,7 +324,7 @@ def integrate(y0, p, t_end, dt_out, rtol, atol, h_max):
                     yt[i] = h00 * y[i] + h10 * h * f[i] + h01 * ynew[i] + h11 * h * k7[i]
                 tout[i_out] = to
                 yout[i_out] = yt
-                rhs(to, yt, p, k2)
+                rhs_forced(to, yt, p, u, k2)
                 fout[i_out] = k2
                 i_out += 1
             t = tn

@@ -329,10 +329,31 @@ def rig_model(cfg: dict[str, Any], attrs: dict[str, Any], path: str = "<rig>") -
     )
 
 
+def pad_forcing_at(t: float, dt: float, u: np.ndarray) -> float:
+    """Stochastic pad forcing [m s-2] at ``t`` [s]: linear interpolation of the samples ``u``
+    taken every ``dt`` [s] from t = 0, held at the end values outside them (the kernel's rule)."""
+    x = t / dt
+    i = math.floor(x)
+    if i < 0:
+        return float(u[0])
+    if i >= u.size - 1:
+        return float(u[-1])
+    w = x - i
+    return float(u[i] + w * (u[i + 1] - u[i]))
+
+
 def rhs_reference(
-    t: float, y: np.ndarray, model: BrakeModel, friction: Friction, deceleration: bool = False
+    t: float,
+    y: np.ndarray,
+    model: BrakeModel,
+    friction: Friction,
+    deceleration: bool = False,
+    forcing: tuple[float, np.ndarray] | None = None,
 ) -> np.ndarray:
     """Pure-Python right-hand side of the model equations (readable reference of the kernel).
+
+    ``forcing = (dt, u)``: the calibrated stochastic pad forcing, acceleration-equivalent
+    samples ``u`` [m s-2] every ``dt`` [s], added to z'' (:func:`pad_forcing_at`); None: none.
 
     With a clamp-force forcing (``model.runout_amplitude`` != 0, constant speed only) the
     clamp force is ``F_b (1 + w(t))`` with ``w`` paper B's travelling wave
@@ -353,6 +374,8 @@ def rhs_reference(
         fbt = fb * (1.0 + float(wave))
     coupling = model.torsional_damping * (w1 - w2) + model.torsional_stiffness * q
     zdd = (fbt * mu - model.pad_damping * zd - model.pad_stiffness * z) / model.pad_mass
+    if forcing is not None and len(forcing[1]) > 0:
+        zdd += pad_forcing_at(float(t), float(forcing[0]), np.asarray(forcing[1], dtype=float))
     if deceleration:
         torque = n * fb * r * mu
         jt = model.disc_inertia + model.wheel_inertia
