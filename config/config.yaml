@@ -169,6 +169,19 @@ simulate:
     end_speed: 1.0              # [km/h] the stop simulation ends here
     max_duration: 120.0         # [s] safety limit
     output_step: 2.0e-4         # [s] output sampling of the 70 -> 0 stop (5 kHz)
+  calibration:                # calibrated vibration baseline, docs/brake-model.md "Calibrated vibration baseline"
+    enabled: true
+    seed: 20260614
+    bootstrap: 50               # resamples over the training runs: the parameters' uncertainties
+    band: {low: 0.5, high: 2.0}   # fit and forcing band: 0.5 x lowest .. 2 x highest mode frequency
+    max_frequency_fraction: 0.35  # band cap, x sampling rate: below a rig's anti-alias filter (~0.4 fs)
+    min_frequency: 100.0        # Hz; search band of the dominant peak (as diagnose.spectral)
+    max_frequency: 5000.0
+    stable_damping_fraction: 0.5  # forcing level fitted where zeta_eff(v) >= 0.5 zeta_s (stable sliding)
+    stops: 10                    # calibrated stops per temperature (the run-to-run spread)
+    forcing_samples_per_period: 10  # forcing step = 1 / (10 x band top); the integrator step is capped at it
+    rms_window: 0.1             # s; only if a condition file lacks preprocess_settings
+    psd_segment: 0.1024         # s; likewise
   sweep:
     start: -40                  # [degC] the rig's range (paper A sec. 2.1)
     stop: 20
@@ -189,6 +202,7 @@ simulate:
     low_speed_threshold: 30     # [km/h] paper A: vibration rises below ~30 km/h
     jump_ratio: 2.0             # "sudden increase": low-speed RMS > 2 x high-speed RMS
     rmse_threshold: 10.0        # [%] "favourable credibility" (paper A: 6-8 %)
+    zero_margin: 0.5            # Fig. 11: model RMSE < 0.5 x the zero predictor's (a silent model scores 1)
 
 # ----------------------------------------------------------------- paperB
 # Paper B (Hassan et al. 2016), campaign independent: results/paperB/ (docs/greens-function.md).

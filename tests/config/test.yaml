@@ -104,6 +104,19 @@ simulate:
     perturbation: 1.0e-3
     stick_tolerance: 0.01
   stop: {end_speed: 1.0, max_duration: 120.0, output_step: 5.0e-4}
+  calibration:                # calibrated vibration baseline, docs/brake-model.md "Calibrated vibration baseline"
+    enabled: true
+    seed: 20260614
+    bootstrap: 10               # resamples over the training runs: the parameters' uncertainties
+    band: {low: 0.5, high: 2.0}   # fit and forcing band: 0.5 x lowest .. 2 x highest mode frequency
+    max_frequency_fraction: 0.35  # band cap, x sampling rate: below a rig's anti-alias filter (~0.4 fs)
+    min_frequency: 100.0        # Hz; search band of the dominant peak (as diagnose.spectral)
+    max_frequency: 5000.0
+    stable_damping_fraction: 0.5  # forcing level fitted where zeta_eff(v) >= 0.5 zeta_s (stable sliding)
+    stops: 3                    # calibrated stops per temperature (the run-to-run spread)
+    forcing_samples_per_period: 10  # forcing step = 1 / (10 x band top); the integrator step is capped at it
+    rms_window: 0.1             # s; only if a condition file lacks preprocess_settings
+    psd_segment: 0.1024         # s; likewise
   sweep:
     start: -40
     stop: 20
@@ -120,7 +133,7 @@ simulate:
     duration: 0.6
     discard: 0.3
     large_perturbation: 1.0
-  claims: {low_speed_threshold: 30, jump_ratio: 2.0, rmse_threshold: 10.0}
+  claims: {low_speed_threshold: 30, jump_ratio: 2.0, rmse_threshold: 10.0, zero_margin: 0.5}
 
 # ----------------------------------------------------------------- paperB
 # Paper B, cheap: short signals, few modes, few random draws (full settings: config/config.yaml).

@@ -263,6 +263,7 @@ def _scorecard_targets():
 SIM_FRICTION = "results/{campaign}/identify/T{temp}/params.json"
 SIM_CONST = "results/{campaign}/simulate/T{temp}/v{speed}.nc"
 SIM_STOP = "results/{campaign}/simulate/T{temp}/stop.nc"
+SIM_VIB = "results/{campaign}/identify/T{temp}/vibration.json"
 SIM_CAMPAIGN = "results/{campaign}/simulate/{kind}.nc"
 SIM_FIG = "results/{campaign}/figures/{name}.png"
 SIM_SPEEDS = [
@@ -307,6 +308,13 @@ def sim_stop_condition(wildcards):
     return PRE_COND.format(
         campaign=wildcards.campaign, temp=wildcards.temp, mode="stop", speed=v
     )
+
+
+def sim_vibration(wildcards):
+    """The stop's vibration calibration, if simulate.calibration.enabled (else no input)."""
+    if not config["simulate"]["calibration"]["enabled"]:
+        return []
+    return SIM_VIB.format(campaign=wildcards.campaign, temp=wildcards.temp)
 
 
 def sim_friction_all(wildcards):

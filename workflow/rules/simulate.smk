@@ -23,21 +23,51 @@ rule simulate_constant:
         "../scripts/simulate_constant.py"
 
 
+rule calibrate_vibration:
+    input:
+        params=SIM_FRICTION,
+        pre=sim_stop_condition,
+        code=pkg("identify/vibration.py", "simulate/adhesion.py", "simulate/stage.py"),
+    output:
+        SIM_VIB,
+    log:
+        "results/{campaign}/logs/calibrate_vibration/T{temp}.log",
+    threads: 1
+    resources:
+        mem_mb=1000,
+        runtime=10,
+    params:
+        cfg=lambda wc: {
+            **config["simulate"]["calibration"],
+            "pad_mass": config["simulate"]["rig"]["pad_mass"],
+        },
+        heldout_every=config["diagnose"]["heldout_every"],
+        campaign="{campaign}",
+    script:
+        "../scripts/calibrate_vibration.py"
+
+
 rule simulate_stop:
     input:
         params=SIM_FRICTION,
         pre=sim_stop_condition,
-        code=pkg(*SIM_MODULES, "simulate/stage.py"),
+        calibration=sim_vibration,
+        code=pkg(
+            *SIM_MODULES,
+            "simulate/calibrated.py",
+            "identify/vibration.py",
+            "simulate/stage.py",
+        ),
     output:
         SIM_STOP,
     log:
         "results/{campaign}/logs/simulate_stop/T{temp}.log",
     threads: 1
     resources:
-        mem_mb=2000,
-        runtime=20,
+        mem_mb=3000,
+        runtime=30,
     params:
-        cfg=sim_cfg("rig", "numerics", "constant", "stop"),
+        cfg=sim_cfg("rig", "numerics", "constant", "stop", "calibration"),
         temp="{temp}",
         campaign="{campaign}",
     script:

@@ -4,7 +4,7 @@ description: >
   See docs/brake-model.md for the model and the reasons for each parameter.
 type: object
 additionalProperties: false
-required: [train, rig, numerics, constant, stop, sweep, stability, bifurcation, claims]
+required: [train, rig, numerics, constant, stop, calibration, sweep, stability, bifurcation, claims]
 $defs:
   pos: {type: number, exclusiveMinimum: 0}
   nonneg: {type: number, minimum: 0}
@@ -91,6 +91,39 @@ properties:
       end_speed: {type: number, exclusiveMinimum: 0, description: "[km/h]"}
       max_duration: {type: number, exclusiveMinimum: 0, maximum: 600, description: "[s]"}
       output_step: {type: number, exclusiveMinimum: 0, maximum: 0.01, description: "[s]"}
+  calibration:
+    description: >-
+      calibrated vibration baseline (docs/brake-model.md, "Calibrated vibration baseline"): pad tangential
+      mode and stochastic pad forcing identified per campaign and temperature from the training runs of
+      the stop condition (rule calibrate_vibration, identify/T<t>/vibration.json), then simulated in the
+      stops of Fig. 11 (rule simulate_stop)
+    type: object
+    additionalProperties: false
+    required: [enabled, seed, bootstrap, band, max_frequency_fraction, min_frequency, max_frequency,
+               stable_damping_fraction, stops, forcing_samples_per_period, rms_window, psd_segment]
+    properties:
+      enabled: {type: boolean, description: "false: Fig. 11 shows the model as published only (no calibration rule)"}
+      seed: {type: integer, minimum: 0, description: "seed of the bootstrap and of the forcing realisations"}
+      bootstrap: {type: integer, minimum: 0, maximum: 1000, description: "bootstrap resamples over the training runs (uncertainties)"}
+      band:
+        type: object
+        additionalProperties: false
+        required: [low, high]
+        description: "fit and forcing band, x the mode frequency (lowest mode for low, highest for high)"
+        properties:
+          low: {type: number, exclusiveMinimum: 0, exclusiveMaximum: 1, description: "[1]"}
+          high: {type: number, exclusiveMinimum: 1, maximum: 10, description: "[1]"}
+      max_frequency_fraction: {type: number, exclusiveMinimum: 0, maximum: 0.5,
+                               description: "band cap, x sampling rate (below a rig's anti-alias filter) [1]"}
+      min_frequency: {type: number, minimum: 0, description: "[Hz] search band of the dominant peak"}
+      max_frequency: {type: number, exclusiveMinimum: 0, description: "[Hz] search band of the dominant peak"}
+      stable_damping_fraction: {type: number, exclusiveMinimum: 0, maximum: 1,
+                                description: "speed bins with zeta_eff >= this x zeta_s count as stable sliding (forcing-level fit) [1]"}
+      stops: {type: integer, minimum: 1, maximum: 100, description: "calibrated stops simulated per temperature (run-to-run spread)"}
+      forcing_samples_per_period: {type: number, minimum: 4, maximum: 100,
+                                   description: "forcing samples per period of the band's top frequency [1]"}
+      rms_window: {type: number, exclusiveMinimum: 0, description: "[s] RMS window if the condition file lacks preprocess_settings"}
+      psd_segment: {type: number, exclusiveMinimum: 0, description: "[s] Welch segment if the condition file lacks preprocess_settings"}
   sweep:
     description: "ambient-temperature sweep: identified friction parameters interpolated between the identified temperatures"
     type: object
@@ -136,9 +169,11 @@ properties:
     description: "thresholds of the paper A claims table (tables/paperA_claims.csv)"
     type: object
     additionalProperties: false
-    required: [low_speed_threshold, jump_ratio, rmse_threshold]
+    required: [low_speed_threshold, jump_ratio, rmse_threshold, zero_margin]
     properties:
       low_speed_threshold: {type: number, exclusiveMinimum: 0, description: "[km/h]"}
       jump_ratio: {type: number, exclusiveMinimum: 1,
                    description: "\"sudden increase\": low-speed RMS / high-speed RMS must exceed this [1]"}
       rmse_threshold: {type: number, exclusiveMinimum: 0, description: "[%]"}
+      zero_margin: {type: number, exclusiveMinimum: 0, maximum: 1,
+                    description: "Fig. 11: the model's RMSE must be below this fraction of the zero predictor's [1]"}

@@ -32,42 +32,97 @@ def fig10_adhesion(mu_m: float, s_m: float, k_mu: float) -> Any:
 
 
 def fig11_stop(stops: dict[float, xr.Dataset]) -> Any:
-    """Fig. 11: simulated vs measured RMS pad tangential acceleration against speed (left) and the
-    simulated pad tangential acceleration signal over the stop (right)."""
+    """Fig. 11: measured vs simulated RMS pad tangential acceleration against speed, as
+    distributions over runs (left), and the mean PSDs (right).
+
+    Left: measured across-run mean +- std (band) and the held-out runs' mean; the calibrated
+    model's mean +- std over its simulated stops; the constant-mean predictor. The model as
+    published (config modes, no forcing) is silent: it is reported in the title with its
+    RMSE and largest bin RMS, not drawn as a trend. Right: measured and simulated mean PSD of
+    the pad tangential acceleration with the published model's pad frequency marked.
+    """
     temps = sorted(stops)
-    fig, axes = plt.subplots(len(temps), 2, figsize=(10, 3.0 * len(temps)), squeeze=False)
+    fig, axes = plt.subplots(len(temps), 2, figsize=(11, 3.4 * len(temps)), squeeze=False)
     for (ax, ax2), t in zip(axes, temps, strict=True):
         ds = stops[t]
+        a = ds.attrs
+        col = temperature_colour(t)
         vb = ds["speed_bin"].values
-        ax.errorbar(
-            vb,
-            ds["rms_acc_tangential_exp"].values,
-            yerr=ds["rms_acc_tangential_exp_std"].values,
-            fmt="o-",
-            ms=3,
-            color="0.4",
-            label="rig, measured (mean +- std over runs)",
-        )
-        ax.plot(
-            vb,
-            ds["rms_acc_tangential_sim"].values,
-            "s-",
-            ms=3,
-            color=temperature_colour(t),
-            label="model, rig configuration",
-        )
-        ax.set_title(f"{t:g} degC: range-normalised RMSE {ds.attrs['nrmse_range_percent']:.3g} %")
+        m = ds["rms_acc_tangential_exp"].values
+        sd = ds["rms_acc_tangential_exp_std"].values
+        ax.fill_between(vb, m - sd, m + sd, color="0.8", label="rig, measured: mean +- std over runs")
+        ax.plot(vb, m, "-", color="0.35", lw=1)
+        calibrated = a.get("prediction") == "calibrated"
+        if calibrated:
+            if np.isfinite(ds["rms_acc_tangential_exp_heldout"].values).any():
+                ax.plot(
+                    vb,
+                    ds["rms_acc_tangential_exp_heldout"].values,
+                    "k.",
+                    ms=4,
+                    label="rig, held-out runs (mean)",
+                )
+            sm = ds["rms_acc_tangential_sim"].values
+            ss = np.nan_to_num(ds["rms_acc_tangential_sim_std"].values)
+            ax.fill_between(vb, sm - ss, sm + ss, color=col, alpha=0.25)
+            ax.plot(
+                vb,
+                sm,
+                "s-",
+                ms=3,
+                color=col,
+                label=f"calibrated model: mean +- std over {a['calibrated_stops']} stops",
+            )
+            ax.axhline(a["constant_predictor"], color="0.5", ls="--", lw=0.8, label="constant-mean predictor")
+            pub = ds["rms_acc_tangential_published"].values
+            ax.set_title(
+                f"{t:g} degC: RMSE {a['nrmse_range_percent']:.3g} % (held-out "
+                f"{a.get('nrmse_range_percent_calibrated_heldout', float('nan')):.3g} %); zero predictor "
+                f"{a['nrmse_range_percent_zero_all']:.3g} %, "
+                f"constant {a['nrmse_range_percent_constant_all']:.3g} %\n"
+                f"as published (config modes, no forcing): no sustained vibration, max bin RMS "
+                f"{np.nanmax(pub):.2g} m s-2, RMSE {a['nrmse_range_percent_published_all']:.3g} %",
+                fontsize=7,
+            )
+            f = ds["frequency"].values
+            ax2.semilogy(
+                f, ds["psd_acc_tangential_exp"].values, color="0.35", lw=0.8, label="rig, mean over runs"
+            )
+            ax2.semilogy(
+                f,
+                ds["psd_acc_tangential_sim"].values,
+                color=col,
+                lw=0.8,
+                label="calibrated model, mean over stops",
+            )
+            ax2.axvline(
+                a["published_pad_frequency"], color="k", ls=":", lw=0.8, label="pad mode as published"
+            )
+            ax2.set_xlabel("frequency [Hz]")
+            ax2.set_ylabel("PSD pad tangential acc. [m2 s-4 Hz-1]")
+            ax2.set_title(
+                f"dominant frequency: measured {a['dominant_frequency_measured_all']:.4g} Hz, calibrated "
+                f"{a['dominant_frequency_calibrated']:.4g} Hz, "
+                f"as published {a['published_pad_frequency']:.4g} Hz",
+                fontsize=7,
+            )
+            ax2.legend(fontsize=6)
+        else:
+            ax.set_title(
+                f"{t:g} degC, model as published: no sustained vibration (max bin RMS "
+                f"{np.nanmax(ds['rms_acc_tangential_sim'].values):.2g} m s-2); RMSE "
+                f"{a['nrmse_range_percent']:.3g} %, zero predictor {a['nrmse_range_percent_zero_all']:.3g} %",
+                fontsize=7,
+            )
+            ax2.plot(ds["speed"].values, ds["pad_acceleration"].values, color=col, lw=0.4)
+            ax2.set_xlim(vb.max() + 1, 0)
+            ax2.set_xlabel("speed [km/h]")
+            ax2.set_ylabel("simulated pad tangential acc. [m s-2]")
         ax.set_xlabel("speed [km/h]")
         ax.set_ylabel("RMS pad tangential acc. [m s-2]")
         ax.set_xlim(vb.max() + 1, 0)
-        ax.legend(fontsize=7)
-        ax2.plot(ds["speed"].values, ds["pad_acceleration"].values, color=temperature_colour(t), lw=0.4)
-        ax2.set_xlim(vb.max() + 1, 0)
-        ax2.set_xlabel("speed [km/h]")
-        ax2.set_ylabel("simulated pad tangential acc. [m s-2]")
-        ax2.set_title(
-            f"{t:g} degC: simulated signal over the stop ({ds.attrs['stop_duration']:.3g} s)", fontsize=8
-        )
+        ax.set_ylim(bottom=0)
+        ax.legend(fontsize=6)
     fig.tight_layout()
     return fig
 

@@ -71,8 +71,14 @@ def run_stop(
     t_max: float,
     numerics: Numerics,
     perturbation: float = 1e-3,
+    forcing: tuple[float, np.ndarray] | None = None,
 ) -> dict[str, Any]:
-    """Free deceleration from ``v_start_kmh`` until ``v_end_kmh`` (or ``t_max`` [s])."""
+    """Free deceleration from ``v_start_kmh`` until ``v_end_kmh`` (or ``t_max`` [s]).
+
+    ``forcing = (dt, u)``: stochastic pad forcing samples ``u`` [m s-2] every ``dt`` [s]
+    (:func:`brakefiv.simulate.kernel.integrate_forced`; the step is capped at ``dt``);
+    None: unforced (exactly the run without forcing).
+    """
     om_start = v_start_kmh / 3.6 / model.rolling_radius
     om_end = v_end_kmh / 3.6 / model.rolling_radius
     mu0 = float(friction.mu(om_start * model.friction_radius))
@@ -89,9 +95,23 @@ def run_stop(
         ]
     )
     p = model.to_array(friction, deceleration=True, omega_end=om_end)
-    t, y, f, nsteps, nrej = K.integrate(
-        y0, p, float(t_max), numerics.dt_out, numerics.rtol, numerics.atol_vector(), numerics.h_max
-    )
+    if forcing is None:
+        t, y, f, nsteps, nrej = K.integrate(
+            y0, p, float(t_max), numerics.dt_out, numerics.rtol, numerics.atol_vector(), numerics.h_max
+        )
+    else:
+        dt_f, u = float(forcing[0]), np.ascontiguousarray(forcing[1], dtype=float)
+        p[K.P_FX_DT] = dt_f
+        t, y, f, nsteps, nrej = K.integrate_forced(
+            y0,
+            p,
+            u,
+            float(t_max),
+            numerics.dt_out,
+            numerics.rtol,
+            numerics.atol_vector(),
+            min(numerics.h_max, dt_f),
+        )
     return {"t": t, "y": y, "f": f, "steps": int(nsteps), "rejected": int(nrej), "y0": y0}
 
 
@@ -179,6 +199,54 @@ def constant_dataset(
         }
     )
     return ds
+
+
+def mean_motion_stop(
+    model: BrakeModel, friction: Friction, v_start_kmh: float, v_end_kmh: float, t_max: float, dt: float
+) -> np.ndarray:
+    """Speed [km/h] of the rigid-body deceleration ``(J1 + J2) omega0' = -n F_b r mu(omega0 r)``
+    on the grid ``k dt`` from 0 until it falls below ``v_end_kmh`` (or ``t_max`` [s]), one
+    value past the end. Classical RK4 with the step ``dt`` (the mean motion is slow)."""
+    jt = model.disc_inertia + model.wheel_inertia
+    a = model.faces * model.clamp_force * model.friction_radius / jt
+    r = model.friction_radius
+
+    def d(om: float) -> float:
+        return -a * float(friction.mu(om * r))
+
+    om = v_start_kmh / 3.6 / model.rolling_radius
+    om_end = v_end_kmh / 3.6 / model.rolling_radius
+    n_max = int(t_max / dt) + 2
+    out = np.empty(n_max)
+    for i in range(n_max):
+        out[i] = om
+        if om < om_end:
+            return out[: i + 1] * model.rolling_radius * 3.6
+        k1 = d(om)
+        k2 = d(om + 0.5 * dt * k1)
+        k3 = d(om + 0.5 * dt * k2)
+        k4 = d(om + dt * k3)
+        om = om + dt * (k1 + 2 * k2 + 2 * k3 + k4) / 6.0
+    return out * model.rolling_radius * 3.6
+
+
+def window_rms_bins(
+    t: np.ndarray, speed: np.ndarray, signal: np.ndarray, window: float, centres: np.ndarray
+) -> np.ndarray:
+    """Windowed RMS against speed as the preprocessing computes it (docs/preprocessing.md):
+    non-overlapping windows of ``window`` [s], mean removed in each, placed in the speed bin
+    (centres ``centres`` [km/h], edges at the midpoints) of their mean speed; bin value
+    sqrt(mean of the windows' rms^2); empty bins NaN."""
+    dt = float(t[1] - t[0])
+    n = max(int(round(window / dt)), 2)
+    k = t.size // n
+    out = np.full(np.asarray(centres).size, np.nan)
+    if k < 1:
+        return out
+    a = signal[: k * n].reshape(k, n)
+    rms2 = np.mean((a - a.mean(axis=1, keepdims=True)) ** 2, axis=1)
+    sp = speed[: k * n].reshape(k, n).mean(axis=1)
+    return bin_rms(sp, np.sqrt(rms2), centres)
 
 
 def bin_rms(speed: np.ndarray, signal: np.ndarray, centres: np.ndarray) -> np.ndarray:

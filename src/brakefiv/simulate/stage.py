@@ -5,13 +5,16 @@ Each function takes input paths / config dicts and returns what the rule writes.
 
 from __future__ import annotations
 
+import json
 from typing import Any
 
 import numpy as np
 import xarray as xr
 
 from brakefiv.errors import InputDataError
+from brakefiv.identify.vibration import calibrate_condition, read_calibration
 from brakefiv.io import read_json
+from brakefiv.simulate import calibrated as cal_mod
 from brakefiv.simulate import runs, stability, sweep
 from brakefiv.simulate.model import Friction, rig_model, train_model
 
@@ -68,36 +71,23 @@ def simulate_constant(
     )
 
 
-def rmse_percent(sim: np.ndarray, exp: np.ndarray) -> dict[str, float]:
-    """Error measure of the simulated against the measured RMS-vs-speed curve (Fig 11).
-
-    ``rmse = sqrt(mean_b (sim_b - exp_b)^2)`` over the speed bins b where both are finite;
-    reported as a percentage of the range of the measured curve (``nrmse_range``, our
-    reading of paper A's "RMSE ... %") and of its mean (``nrmse_mean``).
-    """
-    ok = np.isfinite(sim) & np.isfinite(exp)
-    if ok.sum() < 2:
-        return {
-            "rmse": float("nan"),
-            "nrmse_range": float("nan"),
-            "nrmse_mean": float("nan"),
-            "bins": int(ok.sum()),
-        }
-    d = sim[ok] - exp[ok]
-    rmse = float(np.sqrt(np.mean(d**2)))
-    rng = float(exp[ok].max() - exp[ok].min())
-    return {
-        "rmse": rmse,
-        "nrmse_range": 100.0 * rmse / rng if rng > 0 else float("nan"),
-        "nrmse_mean": 100.0 * rmse / float(np.mean(exp[ok])),
-        "bins": int(ok.sum()),
-    }
-
-
 def simulate_stop(
-    params_path: str, pre_cond_path: str, cfg: dict[str, Any], temp: float, campaign: str
+    params_path: str,
+    pre_cond_path: str,
+    cfg: dict[str, Any],
+    temp: float,
+    campaign: str,
+    calibration_path: str | None = None,
 ) -> xr.Dataset:
-    """Deceleration of the rig configuration against the measured stop (paper A Fig 11)."""
+    """Deceleration of the rig configuration against the measured stop (paper A Fig 11).
+
+    Always: the model as published (modes from config ``simulate.rig``, no forcing) and the
+    zero and constant-mean predictors. With ``calibration_path`` (a vibration.json of
+    :mod:`brakefiv.identify.vibration`) also ``cfg['calibration']['stops']`` stops of the
+    calibrated model (:mod:`brakefiv.simulate.calibrated`); the time series are then those
+    of the first calibrated stop, and the Fig. 11 RMSE (``nrmse_range_percent``) is the
+    calibrated model's. The held-out runs (scored apart) are those of the calibration.
+    """
     friction = load_friction(params_path)
     with xr.open_dataset(pre_cond_path) as pre:
         pre.load()
@@ -116,12 +106,155 @@ def simulate_stop(
     res = runs.run_stop(
         model, friction, v_start, s["end_speed"], s["max_duration"], num, cfg["constant"]["perturbation"]
     )
+    centres = np.asarray(pre["speed_bin"].values, dtype=float)
+    pub_speed = res["y"][:, 5] * model.rolling_radius * 3.6
+    pub_rms = runs.bin_rms(pub_speed, res["f"][:, 1], centres)
+    exp_rms = np.asarray(pre["rms_acc_tangential_mean"].values, dtype=float)
+    extra: dict[str, Any] = {}
+    extra_attrs: dict[str, Any] = {"published_pad_frequency": cal_mod.published_frequency(model)}
+    sims = None
+    if calibration_path is not None:
+        cal = read_calibration(calibration_path)
+        for var in ("rms_acc_tangential", "psd_acc_tangential", "sampling_rate"):
+            if var not in pre:
+                raise InputDataError(f"{pre_cond_path}: missing variable {var!r} (calibrated stop)")
+        fs = float(np.nanmedian(pre["sampling_rate"].values))
+        sims = cal_mod.simulate_stops(
+            model,
+            friction,
+            cal,
+            v_start,
+            s["end_speed"],
+            s["max_duration"],
+            num,
+            cfg["constant"]["perturbation"],
+            cfg["calibration"],
+            campaign,
+            temp,
+            fs,
+        )
+        settings = json.loads(attrs.get("preprocess_settings", "{}") or "{}")
+        window = float(settings.get("rms", {}).get("window", cfg["calibration"]["rms_window"]))
+        psd_cfg = settings.get("psd", {})
+        seg = float(psd_cfg.get("segment", cfg["calibration"]["psd_segment"]))
+        ovl = float(psd_cfg.get("overlap", 0.5))
+        freq = np.asarray(pre["frequency"].values, dtype=float)
+        sim_runs = np.array(
+            [runs.window_rms_bins(r["t"], r["speed"], r["f"][:, 1], window, centres) for r in sims]
+        )
+        sim_psd = np.array([cal_mod.welch_psd(r["t"], r["f"][:, 1], seg, ovl, freq) for r in sims])
+        meas_runs = np.asarray(pre["rms_acc_tangential"].transpose("run", "speed_bin").values, dtype=float)
+        held = np.isin(np.asarray(pre["run"].values, dtype=int), cal["heldout_runs"])
+        train = ~held
+        sim_mean = np.nanmean(np.where(np.isfinite(sim_runs), sim_runs, np.nan), axis=0)
+        const = float(np.nanmean(cal_mod.run_mean(meas_runs, train)))
+        curves = {
+            "calibrated": sim_mean,
+            "published": pub_rms,
+            "zero": np.zeros_like(exp_rms),
+            "constant": np.full_like(exp_rms, const),
+        }
+        ref = {"all": exp_rms, "train": cal_mod.run_mean(meas_runs, train)}
+        if held.any():
+            ref["heldout"] = cal_mod.run_mean(meas_runs, held)
+        for rname, rcurve in ref.items():
+            for pname, sc in cal_mod.scores(curves, rcurve).items():
+                extra_attrs[f"nrmse_range_percent_{pname}_{rname}"] = sc["nrmse_range"]
+                extra_attrs[f"nrmse_mean_percent_{pname}_{rname}"] = sc["nrmse_mean"]
+        psd_meas = np.asarray(pre["psd_acc_tangential"].transpose("run", "frequency").values, dtype=float)
+        c = cfg["calibration"]
+        for rname, rows in (("all", np.ones(held.size, bool)), ("train", train), ("heldout", held)):
+            if rows.any():
+                pm = np.nanmean(psd_meas[rows], axis=0)
+                extra_attrs[f"dominant_frequency_measured_{rname}"] = cal_mod.dominant(
+                    freq, pm, c["min_frequency"], c["max_frequency"]
+                )
+                lv = cal_mod.level_difference_db(meas_runs[rows], sim_runs)
+                extra_attrs[f"level_difference_db_{rname}"] = lv["mean_db"]
+        extra_attrs["dominant_frequency_calibrated"] = cal_mod.dominant(
+            freq, np.nanmean(sim_psd, axis=0), c["min_frequency"], c["max_frequency"]
+        )
+        extra_attrs["constant_predictor"] = const
+        extra_attrs["calibrated_stops"] = len(sims)
+        extra_attrs["calibration"] = json.dumps(cal, sort_keys=True)
+        extra_attrs["heldout_runs"] = json.dumps(cal["heldout_runs"])
+        sim_std = np.nanstd(sim_runs, axis=0, ddof=1) if len(sims) > 1 else np.full_like(sim_mean, np.nan)
+        extra = {
+            "rms_acc_tangential_sim_runs": (
+                ("sim_run", "speed_bin"),
+                sim_runs,
+                {
+                    "units": "m s-2",
+                    "long_name": "RMS pad tangential acceleration per speed bin, each calibrated stop",
+                },
+            ),
+            "rms_acc_tangential_sim_std": (
+                "speed_bin",
+                sim_std,
+                {"units": "m s-2", "long_name": "std over the calibrated stops of the RMS per speed bin"},
+            ),
+            "rms_acc_tangential_published": (
+                "speed_bin",
+                pub_rms,
+                {
+                    "units": "m s-2",
+                    "long_name": "RMS pad tangential acceleration, model as published (no forcing)",
+                },
+            ),
+            "rms_acc_tangential_exp_heldout": (
+                "speed_bin",
+                ref.get("heldout", np.full_like(exp_rms, np.nan)),
+                {
+                    "units": "m s-2",
+                    "long_name": "measured RMS pad tangential acceleration, mean over held-out runs",
+                },
+            ),
+            "psd_acc_tangential_sim": (
+                "frequency",
+                np.nanmean(sim_psd, axis=0),
+                {
+                    "units": "m2 s-4 Hz-1",
+                    "long_name": "Welch PSD of the pad tangential acceleration, mean over calibrated stops",
+                },
+            ),
+            "psd_acc_tangential_exp": (
+                "frequency",
+                np.nanmean(psd_meas, axis=0),
+                {"units": "m2 s-4 Hz-1", "long_name": "measured Welch PSD of acc_tangential, mean over runs"},
+            ),
+        }
+        res = sims[0]
+        sim_rms = sim_mean
+    else:
+        sim_rms = pub_rms
+        for pname, sc in cal_mod.scores(
+            {
+                "published": pub_rms,
+                "zero": np.zeros_like(exp_rms),
+                "constant": np.full_like(exp_rms, float(np.nanmean(exp_rms))),
+            },
+            exp_rms,
+        ).items():
+            extra_attrs[f"nrmse_range_percent_{pname}_all"] = sc["nrmse_range"]
     t, y, f = res["t"], res["y"], res["f"]
     speed = y[:, 5] * model.rolling_radius * 3.6
-    centres = np.asarray(pre["speed_bin"].values, dtype=float)
-    sim_rms = runs.bin_rms(speed, f[:, 1], centres)
-    exp_rms = np.asarray(pre["rms_acc_tangential_mean"].values, dtype=float)
-    err = rmse_percent(sim_rms, exp_rms)
+    err = cal_mod.rmse_percent(sim_rms, exp_rms)
+    coords = {
+        "time": ("time", t, {"units": "s", "long_name": "time"}),
+        "speed_bin": ("speed_bin", centres, {"units": "km/h", "long_name": "speed bin centre"}),
+    }
+    if sims is not None:
+        coords["frequency"] = (
+            "frequency",
+            pre["frequency"].values,
+            {"units": "Hz", "long_name": "frequency"},
+        )
+        coords["sim_run"] = (
+            "sim_run",
+            np.arange(1, len(sims) + 1),
+            {"units": "1", "long_name": "calibrated stop"},
+        )
+    which = "calibrated model, first stop" if sims is not None else "model as published"
     ds = xr.Dataset(
         {
             "speed": (
@@ -129,11 +262,15 @@ def simulate_stop(
                 speed,
                 {"units": "km/h", "long_name": "mean-motion speed omega0 * wheel_radius"},
             ),
-            "pad_velocity": ("time", y[:, 1], {"units": "m s-1", "long_name": "pad tangential velocity"}),
+            "pad_velocity": (
+                "time",
+                y[:, 1],
+                {"units": "m s-1", "long_name": f"pad tangential velocity ({which})"},
+            ),
             "pad_acceleration": (
                 "time",
                 f[:, 1],
-                {"units": "m s-2", "long_name": "pad tangential acceleration"},
+                {"units": "m s-2", "long_name": f"pad tangential acceleration ({which})"},
             ),
             "disc_acceleration": (
                 "time",
@@ -142,13 +279,17 @@ def simulate_stop(
             ),
             "sliding_speed": (
                 "time",
-                runs.sliding_speed(model, y),
+                (y[:, 5] + y[:, 3]) * model.friction_radius - y[:, 1],
                 {"units": "m s-1", "long_name": "disc-pad relative velocity"},
             ),
             "rms_acc_tangential_sim": (
                 "speed_bin",
                 sim_rms,
-                {"units": "m s-2", "long_name": "simulated RMS pad tangential acceleration per speed bin"},
+                {
+                    "units": "m s-2",
+                    "long_name": "simulated RMS pad tangential acceleration per speed bin "
+                    f"({which.split(',')[0]}; calibrated: mean over stops)",
+                },
             ),
             "rms_acc_tangential_exp": (
                 "speed_bin",
@@ -160,17 +301,16 @@ def simulate_stop(
                 np.asarray(pre["rms_acc_tangential_std"].values, dtype=float),
                 {"units": "m s-2", "long_name": "measured RMS pad tangential acceleration, std over runs"},
             ),
+            **extra,
         },
-        coords={
-            "time": ("time", t, {"units": "s", "long_name": "time"}),
-            "speed_bin": ("speed_bin", centres, {"units": "km/h", "long_name": "speed bin centre"}),
-        },
+        coords=coords,
     )
     ds.attrs.update(
         {
             "campaign": campaign,
             "ambient_temperature": float(temp),
             "model": model.name,
+            "prediction": "calibrated" if sims is not None else "published",
             "start_speed": v_start,
             "end_speed": float(s["end_speed"]),
             "stop_duration": float(t[-1]),
@@ -185,9 +325,19 @@ def simulate_stop(
             "pads": model.faces,
             "clamp_force": model.clamp_force,
             **{f"friction_{k}": float(getattr(friction, k)) for k in ("mu_s", "mu_k", "alpha", "beta")},
+            **extra_attrs,
         }
     )
     return ds
+
+
+def calibrate_vibration(
+    params_path: str, pre_cond_path: str, cfg: dict[str, Any], campaign: str, heldout_every: int
+) -> dict[str, Any]:
+    """Vibration calibration of one stop condition (rule calibrate_vibration)."""
+    friction = load_friction(params_path)
+    prm = {k: float(getattr(friction, k)) for k in ("mu_s", "mu_k", "alpha", "beta")}
+    return calibrate_condition(pre_cond_path, prm, cfg, campaign, heldout_every)
 
 
 def temperature_sweep(params_paths: dict[float, str], cfg: dict[str, Any], campaign: str) -> xr.Dataset:
