@@ -194,7 +194,8 @@ diagnose:
   bootstrap: 2000             # resamples over held-out runs
   seed: 7                     # bootstrap seed
   rms_window: 0.1             # s; RMS window of the simulated pad acceleration (= preprocess rms.window)
-  unexplained_db: 1.0         # dB; a larger baseline vibration-level mismatch is reported "unexplained"
+  unexplained_db: 3.0         # dB; a larger vibration-level mismatch against the (calibrated) baseline is "unexplained"
+  unexplained_frequency: 0.05 # a larger relative dominant-frequency mismatch is "unexplained" (issue 13: 3 dB, 5 %)
   use_simulation: true        # compare vibration RMS with the baseline simulation of a stop
   level_adjusted: true        # held-out mu(t) error with each run's friction level matched
   baseline_from_identify: true  # baseline = the identification stage's GA + least-squares params

@@ -13,6 +13,7 @@ rule diagnose:
             "diagnose/friction.py",
             "diagnose/candidates.py",
             "diagnose/analysis.py",
+            "diagnose/calibration.py",
             "diagnose/heldout.py",
             "diagnose/residuals.py",
             "diagnose/report.py",

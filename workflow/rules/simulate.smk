@@ -67,7 +67,14 @@ rule simulate_stop:
         mem_mb=3000,
         runtime=30,
     params:
-        cfg=sim_cfg("rig", "numerics", "constant", "stop", "calibration"),
+        cfg=lambda wc: {
+            **sim_cfg("rig", "numerics", "constant", "stop", "calibration"),
+            # the Fig. 11 criterion, recorded in stop.nc next to the scores
+            "verdict": {
+                k: config["simulate"]["claims"][k]
+                for k in ("rmse_threshold", "zero_margin")
+            },
+        },
         temp="{temp}",
         campaign="{campaign}",
     script:

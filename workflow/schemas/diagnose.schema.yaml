@@ -6,7 +6,7 @@ type: object
 additionalProperties: false
 required: [heldout_every, min_sliding_speed, min_force_fraction, kinetic_speed_factor, drift_skip,
            memory_rate_ratio, level_scatter_floor,
-           signature_z, min_relative_reduction, confidence, bootstrap, seed, rms_window, unexplained_db, spectral,
+           signature_z, min_relative_reduction, confidence, bootstrap, seed, rms_window, unexplained_db, unexplained_frequency, spectral,
            use_simulation, level_adjusted,
            baseline_from_identify, baseline_start]
 properties:
@@ -99,6 +99,13 @@ properties:
     type: number
     minimum: 0
     description: dB; a baseline vibration level mismatch larger than this is reported as "unexplained"
+  unexplained_frequency:
+    type: number
+    exclusiveMinimum: 0
+    maximum: 1
+    description: >-
+      relative; a dominant-frequency mismatch of the pad tangential acceleration (measured vs baseline
+      stop simulation) larger than this is reported as "unexplained"
   spectral:
     type: object
     additionalProperties: false

@@ -23,8 +23,9 @@ import xarray as xr
 
 from brakefiv.diagnose import FORMAT, VOCABULARY
 from brakefiv.diagnose.analysis import diagnose_friction
+from brakefiv.diagnose.calibration import calibration_section, compare_vibration
 from brakefiv.diagnose.friction import FRICTION_CAUSES
-from brakefiv.diagnose.residuals import drag_residuals, drag_summary, mu_v_residuals, rms_residuals
+from brakefiv.diagnose.residuals import drag_residuals, drag_summary, mu_v_residuals
 from brakefiv.diagnose.series import condition_from_dataset, group_by_temperature
 from brakefiv.diagnose.spectral import (
     detect_fixed_lines,
@@ -49,56 +50,6 @@ def load_baseline_params(
     ga = {k: float(d.get("ga_best", d["params"])[k]) for k in ("mu_k", "mu_s", "alpha", "beta")}
     temp = d.get("temperature")
     return (None if temp is None else float(temp)), p, ga
-
-
-def load_simulated_rms(
-    path: str | os.PathLike[str], window: float, speed_bins: np.ndarray, min_frequency: float = 1.0
-) -> dict | None:
-    """Baseline simulation of a stop: RMS of the pad tangential acceleration against speed.
-
-    Reads ``pad_acceleration`` [m s-2] and a speed variable (``speed`` [km/h]) on ``time``
-    from the simulate stage's ``stop.nc``; returns None when the file lacks them.
-    """
-    with xr.open_dataset(path, engine="netcdf4") as ds:
-        ds = ds.load()
-    dom = None
-    if "pad_acceleration" in ds and "time" in ds.coords and ds["time"].size > 256:
-        t = ds["time"].values.astype(float)
-        a = ds["pad_acceleration"].values.astype(float)
-        from scipy.signal import welch
-
-        fs = 1.0 / float(t[1] - t[0])
-        f, p = welch(a - a.mean(), fs=fs, nperseg=min(4096, a.size))
-        band = f >= min_frequency
-        dom = float(f[band][np.argmax(p[band])])
-    if "rms_acc_tangential_sim" in ds and "speed_bin" in ds.coords:
-        return {
-            "speed": ds["speed_bin"].values.astype(float),
-            "rms": ds["rms_acc_tangential_sim"].values.astype(float),
-            "dominant_frequency": dom,
-        }
-    if "pad_acceleration" not in ds or "time" not in ds.coords:
-        return None
-    spd_name = next((n for n in ("speed", "vehicle_speed", "train_speed") if n in ds), None)
-    if spd_name is None:
-        return None
-    t = ds["time"].values.astype(float)
-    a = ds["pad_acceleration"].values.astype(float)
-    spd = ds[spd_name].values.astype(float)
-    if t.size < 4:
-        return None
-    n = max(int(round(window / (t[1] - t[0]))), 2)
-    k = t.size // n
-    a_w = a[: k * n].reshape(k, n)
-    rms = np.sqrt(np.mean((a_w - a_w.mean(axis=1, keepdims=True)) ** 2, axis=1))
-    sp = spd[: k * n].reshape(k, n).mean(axis=1)
-    idx = np.digitize(sp, 0.5 * (speed_bins[1:] + speed_bins[:-1]))
-    out = np.full(speed_bins.size, np.nan)
-    for i in range(speed_bins.size):
-        m = idx == i
-        if m.any():
-            out[i] = float(np.sqrt(np.mean(rms[m] ** 2)))
-    return {"speed": speed_bins, "rms": out, "dominant_frequency": dom}
 
 
 def diagnose_campaign(
@@ -160,55 +111,10 @@ def diagnose_campaign(
         if stop is not None:
             rds, summ = mu_v_residuals(stop, params[temp])
             entry["mu_v"] = summ
-            sim = None
-            if temp in simulation_paths:
-                sim = load_simulated_rms(
-                    simulation_paths[temp],
-                    cfg["rms_window"],
-                    stop["speed_bin"].values,
-                    cfg["spectral"]["dominant_min_frequency"],
-                )
-            vds, vsum = rms_residuals(
-                stop, None if sim is None else sim["speed"], None if sim is None else sim["rms"]
-            )
-            entry["vibration_rms"] = vsum
+            vds, vib_entry, vib_unexplained = compare_vibration(stop, simulation_paths.get(temp), temp, cfg)
+            entry.update(vib_entry)
+            unexplained += vib_unexplained
             res_parts.append(xr.merge([rds, vds]).expand_dims(ambient_temperature=[temp]))
-            if vsum["bins_compared"] and abs(vsum["mean_level_difference_db"]) > cfg["unexplained_db"]:
-                unexplained.append(
-                    {
-                        "label": "unexplained",
-                        "quantity": "RMS of pad tangential acceleration against speed (stops), "
-                        "measured - baseline",
-                        "ambient_temperature": temp,
-                        "size": {
-                            "mean_level_difference_db": vsum["mean_level_difference_db"],
-                            "rms_level_difference_db": vsum["rms_level_difference_db"],
-                            "run_to_run_std_db": vsum["run_to_run_std_db"],
-                        },
-                    }
-                )
-            if sim is not None and sim.get("dominant_frequency"):
-                f = stop["frequency"].values
-                pm = stop["psd_acc_tangential"].mean("run").values
-                band = f >= cfg["spectral"]["dominant_min_frequency"]
-                f_meas = float(f[band][np.argmax(pm[band])])
-                entry["dominant_frequency"] = {
-                    "measured_hz": f_meas,
-                    "baseline_hz": sim["dominant_frequency"],
-                }
-                unexplained.append(
-                    {
-                        "label": "unexplained",
-                        "quantity": "dominant frequency of the pad tangential acceleration (stops), "
-                        "measured vs baseline",
-                        "ambient_temperature": temp,
-                        "size": {
-                            "measured_hz": f_meas,
-                            "baseline_hz": sim["dominant_frequency"],
-                            "difference_hz": f_meas - sim["dominant_frequency"],
-                        },
-                    }
-                )
         rows = drag_residuals(drags, params[temp])
         entry["drag"] = {"runs": rows, "summary": drag_summary(rows)}
         baseline[tkey] = entry
@@ -233,6 +139,7 @@ def diagnose_campaign(
         "combined": combined_gains(findings, fr, vib),
         "lookalikes": fr["lookalikes"],
         "unexplained": unexplained,
+        "calibration": calibration_section(simulation_paths),
         "uses_disc_temperature": fr["uses_disc_temperature"],
         "heldout_runs": {
             f"{t:g}": {c.name: [int(r) for r in c.runs[c.heldout]] for c in cs} for t, cs in by_t.items()

@@ -279,29 +279,43 @@ def _claims(src: Sources) -> pd.DataFrame:
 
 
 def _a_fig11(src: Sources) -> list[Row]:
+    """Fig. 11 rows: the model's RMSE next to the zero and constant-mean predictors (and the
+    model as published), read from the simulate stage's stop.nc; the criterion (config
+    simulate.claims.rmse_threshold and zero_margin) is recorded in the file."""
     out = _rel(src, src.camp / "figures" / "paperA_fig11.png")
     rep = _csv(src.resources / "paperA_reported.csv")
     rep = rep[rep["item"] == "Fig. 11"]
-    cl = _claims(src)
-    rmse = cl[cl["quantity"].astype(str).str.contains("RMSE")]
     rows = []
     for _, r in rep.iterrows():
         temp = float(r["temperature"])
-        sel = rmse[rmse["T_warm"].astype(float) == temp]
-        ours = float(sel["value_warm"].iloc[0]) if not sel.empty else float("nan")
         paper = float(r["value"])
-        status = "reproduced" if math.isfinite(ours) and ours <= 2 * paper else "differs"
+        path = src.camp / "simulate" / f"T{temp:g}" / "stop.nc"
+        if not path.exists():
+            rows.append(Row("A", f"Fig. 11 RMSE ({_fmt(temp)} degC)", "figure", out, "missing", _fmt(paper)))
+            continue
+        with xr.open_dataset(path) as ds:
+            a = dict(ds.attrs)
+        ours = float(a["nrmse_range_percent"])
+        zero = float(a.get("nrmse_range_percent_zero_all", float("nan")))
+        const = float(a.get("nrmse_range_percent_constant_all", float("nan")))
+        pub = float(a.get("nrmse_range_percent_published_all", float("nan")))
+        held = float(a.get("nrmse_range_percent_calibrated_heldout", float("nan")))
+        thr, margin = float(a.get("rmse_threshold", float("nan"))), float(a.get("zero_margin", float("nan")))
+        ok = math.isfinite(ours) and ours <= thr and ours < margin * zero
         rows.append(
             Row(
                 "A",
                 f"Fig. 11 RMSE ({_fmt(temp)} degC)",
                 "figure",
                 out,
-                status,
+                "reproduced" if ok else "differs",
                 _fmt(paper),
                 _fmt(ours),
                 _fmt(ours - paper, 3),
-                "our RMSE is defined in docs/brake-model.md; the paper does not define its normalisation",
+                f"{a.get('prediction', '?')} model {_fmt(ours, 3)} % (held-out runs {_fmt(held, 3)} %) vs "
+                f"zero predictor {_fmt(zero, 3)} %, constant-mean {_fmt(const, 3)} %, model as published "
+                f"{_fmt(pub, 3)} %; criterion <= {_fmt(thr)} % and < {_fmt(margin)} x zero; RMSE range-"
+                "normalised (docs/brake-model.md), the paper does not define its normalisation",
             )
         )
     return rows

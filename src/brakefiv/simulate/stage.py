@@ -326,6 +326,7 @@ def simulate_stop(
             "clamp_force": model.clamp_force,
             **{f"friction_{k}": float(getattr(friction, k)) for k in ("mu_s", "mu_k", "alpha", "beta")},
             **extra_attrs,
+            **{k: float(v) for k, v in cfg.get("verdict", {}).items()},
         }
     )
     return ds

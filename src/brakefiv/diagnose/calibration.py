@@ -1,0 +1,242 @@
+"""The mission chain on paper A's own model (section ``calibration`` of brakefiv-diagnosis/1),
+and the vibration comparison against the calibrated baseline.
+
+Chain, per temperature with a stop, read from the simulate stage's ``stop.nc`` (which holds
+both the model as published and the calibrated model, docs/brake-model.md section
+"Calibrated vibration baseline"):
+
+* ``baseline``: the model as published (pad mode from config ``simulate.rig``, no forcing):
+  its pad frequency, its largest bin RMS, its Fig. 11 RMSE;
+* ``wrong``: what it gets wrong, each with its size: ``silence`` (level of the measured
+  vibration above the published model's, dB) and ``frequency`` (measured dominant frequency
+  minus the published pad frequency, Hz and relative);
+* ``causes``: ``uncalibrated_modes`` (the config's pad mode against the identified one) and
+  ``missing_excitation`` (no forcing: the model is linearly stable and falls silent);
+* ``extension``: the calibrated model (identified modal and forcing parameters with their
+  bootstrap uncertainties);
+* ``gain``: on the held-out runs, the RMSE, level and frequency errors of the published
+  against the calibrated model.
+
+:func:`compare_vibration` is the diagnosis' vibration-level / dominant-frequency comparison:
+measured stop against the baseline simulation (the calibrated one when present), reported
+``unexplained`` only beyond ``unexplained_db`` [dB] in level or ``unexplained_frequency``
+(relative) in dominant frequency.
+"""
+
+from __future__ import annotations
+
+import json
+import os
+from collections.abc import Mapping
+from typing import Any
+
+import numpy as np
+import xarray as xr
+
+from brakefiv.diagnose.residuals import rms_residuals
+
+
+def _open(path: str | os.PathLike[str]) -> xr.Dataset:
+    with xr.open_dataset(path, engine="netcdf4") as ds:
+        return ds.load()
+
+
+def _welch_peak(ds: xr.Dataset, min_frequency: float) -> float | None:
+    """Dominant frequency [Hz] of the stop file's pad acceleration trace (older files)."""
+    if "pad_acceleration" not in ds or ds["time"].size <= 256:
+        return None
+    from scipy.signal import welch
+
+    t = ds["time"].values.astype(float)
+    a = ds["pad_acceleration"].values.astype(float)
+    f, p = welch(a - a.mean(), fs=1.0 / float(t[1] - t[0]), nperseg=min(4096, a.size))
+    band = f >= min_frequency
+    return float(f[band][np.argmax(p[band])])
+
+
+def compare_vibration(
+    stop: xr.Dataset, sim_path: str | os.PathLike[str] | None, temp: float, cfg: Mapping[str, Any]
+) -> tuple[xr.Dataset, dict[str, Any], list[dict[str, Any]]]:
+    """Measured stop vibration against the baseline simulation ``sim_path`` (None: none).
+
+    Returns (residual Dataset of :func:`brakefiv.diagnose.residuals.rms_residuals`, entries
+    for the diagnosis' ``baseline`` section, ``unexplained`` items). ``cfg`` the diagnose
+    config (``unexplained_db``, ``unexplained_frequency``, ``spectral.dominant_min_frequency``).
+    """
+    sim = None if sim_path is None else _open(sim_path)
+    has = sim is not None and "rms_acc_tangential_sim" in sim
+    vds, vsum = rms_residuals(
+        stop,
+        sim["speed_bin"].values if has else None,
+        sim["rms_acc_tangential_sim"].values if has else None,
+    )
+    which = sim.attrs.get("prediction", "published") if sim is not None else None
+    vsum["baseline_model"] = which
+    entry: dict[str, Any] = {"vibration_rms": vsum}
+    unexplained: list[dict[str, Any]] = []
+    if vsum["bins_compared"] and abs(vsum["mean_level_difference_db"]) > cfg["unexplained_db"]:
+        unexplained.append(
+            {
+                "label": "unexplained",
+                "quantity": "RMS of pad tangential acceleration against speed (stops), measured - baseline",
+                "ambient_temperature": temp,
+                "baseline_model": which,
+                "criterion": f"|mean level difference| > {cfg['unexplained_db']:g} dB",
+                "size": {
+                    "mean_level_difference_db": vsum["mean_level_difference_db"],
+                    "rms_level_difference_db": vsum["rms_level_difference_db"],
+                    "run_to_run_std_db": vsum["run_to_run_std_db"],
+                },
+            }
+        )
+    if sim is None:
+        return vds, entry, unexplained
+    fmin = cfg["spectral"]["dominant_min_frequency"]
+    f_base = sim.attrs.get("dominant_frequency_calibrated")
+    f_base = float(f_base) if f_base is not None else _welch_peak(sim, fmin)
+    if f_base is None or not np.isfinite(f_base):
+        return vds, entry, unexplained
+    f = stop["frequency"].values
+    pm = stop["psd_acc_tangential"].mean("run").values
+    band = (f >= fmin) & (f <= cfg["spectral"]["dominant_max_frequency"])
+    f_meas = float(f[band][np.argmax(pm[band])])
+    rel = (f_meas - f_base) / f_base
+    entry["dominant_frequency"] = {
+        "measured_hz": f_meas,
+        "baseline_hz": f_base,
+        "relative_difference": rel,
+        "baseline_model": which,
+    }
+    if abs(rel) > cfg["unexplained_frequency"]:
+        unexplained.append(
+            {
+                "label": "unexplained",
+                "quantity": "dominant frequency of the pad tangential acceleration (stops), "
+                "measured vs baseline",
+                "ambient_temperature": temp,
+                "baseline_model": which,
+                "criterion": f"|relative difference| > {cfg['unexplained_frequency']:g}",
+                "size": {
+                    "measured_hz": f_meas,
+                    "baseline_hz": f_base,
+                    "difference_hz": f_meas - f_base,
+                    "relative_difference": rel,
+                },
+            }
+        )
+    return vds, entry, unexplained
+
+
+def _db(a: float, b: float) -> float:
+    return float(20.0 * np.log10(a / b)) if a > 0 and b > 0 else float("inf")
+
+
+def _mean_rms(ds: xr.Dataset, var: str) -> float:
+    x = ds[var].values.astype(float)
+    return float(np.sqrt(np.nanmean(x**2))) if np.isfinite(x).any() else float("nan")
+
+
+def calibration_section(simulation_paths: Mapping[float, str | os.PathLike[str]]) -> dict[str, Any]:
+    """The ``calibration`` section: baseline -> wrong -> causes -> extension -> gain, per
+    temperature (keys ``"<T>"``), from the simulate stage's stop files. Temperatures whose
+    stop file has no calibrated model get ``{"calibrated": false}``."""
+    out: dict[str, Any] = {
+        "chain": ["baseline", "wrong", "causes", "extension", "gain"],
+        "baseline_model": "paper A's rig configuration as published: pad mode from config simulate.rig, "
+        "no forcing",
+        "extended_model": "the same model with the pad mode and the stochastic pad forcing identified "
+        "from the training runs (docs/brake-model.md, 'Calibrated vibration baseline')",
+    }
+    for temp, path in sorted(simulation_paths.items(), key=lambda kv: -kv[0]):
+        ds = _open(path)
+        a = ds.attrs
+        key = f"{temp:g}"
+        if a.get("prediction") != "calibrated":
+            out[key] = {"calibrated": False}
+            continue
+        cal = json.loads(a["calibration"])
+        t = cal["tangential"]
+        unc = cal.get("uncertainty", {})
+        meas = _mean_rms(ds, "rms_acc_tangential_exp")
+        pub = _mean_rms(ds, "rms_acc_tangential_published")
+        f_meas = float(a["dominant_frequency_measured_all"])
+        f_pub = float(a["published_pad_frequency"])
+        f_cal = float(a["dominant_frequency_calibrated"])
+        f_held = float(a.get("dominant_frequency_measured_heldout", float("nan")))
+        held_meas = _mean_rms(ds, "rms_acc_tangential_exp_heldout")
+        sim = _mean_rms(ds, "rms_acc_tangential_sim")
+
+        def score(name: str, ref: str, a: Mapping[str, Any] = a) -> float:
+            return float(a.get(f"nrmse_range_percent_{name}_{ref}", float("nan")))
+
+        gain = {
+            "runs": cal["heldout_runs"],
+            "metric": "range-normalised RMSE of the RMS-vs-speed curve against the held-out runs' mean, %",
+            "published": score("published", "heldout"),
+            "calibrated": score("calibrated", "heldout"),
+            "zero_predictor": score("zero", "heldout"),
+            "constant_predictor": score("constant", "heldout"),
+            "level_difference_db": {
+                "published": _db(held_meas, pub),
+                "calibrated": float(a.get("level_difference_db_heldout", float("nan"))),
+            },
+            "dominant_frequency_error_hz": {
+                "published": f_held - f_pub,
+                "calibrated": f_held - f_cal,
+            },
+        }
+        gain["relative_reduction"] = (
+            1.0 - gain["calibrated"] / gain["published"] if gain["published"] > 0 else float("nan")
+        )
+        out[key] = {
+            "calibrated": True,
+            "baseline": {
+                "pad_frequency_hz": f_pub,
+                "max_bin_rms": float(np.nanmax(ds["rms_acc_tangential_published"].values)),
+                "nrmse_range_percent": score("published", "all"),
+                "zero_predictor_nrmse_range_percent": score("zero", "all"),
+            },
+            "wrong": {
+                "silence": {
+                    "measured_rms": meas,
+                    "baseline_rms": pub,
+                    "level_difference_db": _db(meas, pub),
+                    "units": "m s-2 (RMS over the speed bins)",
+                },
+                "frequency": {
+                    "measured_hz": f_meas,
+                    "baseline_hz": f_pub,
+                    "difference_hz": f_meas - f_pub,
+                    "relative_difference": (f_meas - f_pub) / f_pub,
+                },
+            },
+            "causes": {
+                "uncalibrated_modes": {
+                    "config_pad_frequency_hz": f_pub,
+                    "identified_pad_frequency_hz": t["frequency"],
+                    "identified_pad_frequency_std_hz": unc.get("frequency"),
+                    "identified_damping_ratio": t["damping_ratio"],
+                    "identified_structural_damping_ratio": t["structural_damping_ratio"],
+                    "normal_frequency_hz": t.get("normal_frequency"),
+                },
+                "missing_excitation": {
+                    "baseline_forcing": 0.0,
+                    "identified_forcing_level": t["forcing_level"],
+                    "identified_forcing_level_std": unc.get("forcing_level"),
+                    "speed_exponent": t["speed_exponent"],
+                    "gamma": t["gamma"],
+                    "units": "m2 s-4 Hz-1 at f_n and the stop's start speed",
+                },
+            },
+            "extension": {
+                "nrmse_range_percent": score("calibrated", "all"),
+                "constant_predictor_nrmse_range_percent": score("constant", "all"),
+                "simulated_rms": sim,
+                "dominant_frequency_hz": f_cal,
+                "stops": int(a["calibrated_stops"]),
+                "parameters": t,
+                "uncertainty": unc,
+            },
+            "gain": gain,
+        }
+    return out
