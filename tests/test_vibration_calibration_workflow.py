@@ -93,6 +93,7 @@ def null_build(tmp_path_factory):
         "results/nullgeo/diagnosis/diagnosis.json",
         "results/nullgeo/identify/T5/vibration.json",
         config=path,
+        cores=1,
     )
     return work
 

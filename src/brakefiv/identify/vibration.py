@@ -293,8 +293,15 @@ def _estimate(
     # rms^2 = S0 (v/v_ref)^b I(zeta_eff(v)): linear least squares in (log S0, b)
     a = np.column_stack([np.ones_like(xv), xv])
     (log_s0, b), *_ = np.linalg.lstsq(a, lr - np.log(i_w), rcond=None)
-    level = {"forcing_level": float(math.exp(log_s0)), "speed_exponent": float(b)}
+    level: dict[str, Any] = {"forcing_level": float(math.exp(log_s0)), "speed_exponent": float(b)}
     resid = lr - np.log(i_w) - a @ np.array([log_s0, b])
+    level["components"] = [[level["forcing_level"], level["speed_exponent"]]]
+    level["level_model"] = "power law"
+    two = _two_mechanisms(xv, lr - np.log(i_w), log_s0, b, float(cfg["fluctuation_speed_exponent"]))
+    if two is not None and _bic(two["resid"], 3) < _bic(resid, 2):
+        resid = two["resid"]
+        level["components"] = two["components"]
+        level["level_model"] = "roughness + friction fluctuation"
     out: dict[str, Any] = {
         "frequency": fn,
         "damping_ratio": zeta,
@@ -319,6 +326,35 @@ def _estimate(
         out["normal_damping_ratio"] = nfit["damping_ratio"]
         out["normal_psd_log_rms_residual"] = nfit["log_rms_residual"]
     return out
+
+
+def _bic(resid: np.ndarray, k: int) -> float:
+    """Bayesian information criterion of a least-squares fit with ``k`` parameters."""
+    n = resid.size
+    return float(n * math.log(max(float(np.mean(resid**2)), 1e-300)) + k * math.log(n))
+
+
+def _two_mechanisms(
+    x: np.ndarray, y: np.ndarray, log_s0: float, b: float, b_fluct: float
+) -> dict[str, Any] | None:
+    """Forcing level against speed as two spatial processes (docs/brake-model.md):
+
+    ``S(v) = S_r (v/v_ref)^b_r + S_f (v/v_ref)^b_f`` (``y = log(rms^2 / I)``, ``x = log(v/v_ref)``):
+    surface roughness with a power-law wavenumber spectrum (free exponent ``b_r``) and a
+    friction fluctuation white in space, whose temporal PSD scales as ``1/v`` (``b_f`` from
+    config, -1). Least squares in log space; None when fewer than 4 bins."""
+    if x.size < 4:
+        return None
+
+    def res(p: np.ndarray) -> np.ndarray:
+        return np.log(np.exp(p[0] + p[1] * x) + np.exp(p[2] + b_fluct * x)) - y
+
+    x0 = np.array([log_s0, max(b, 0.5), log_s0 - 2.0])
+    sol = least_squares(res, x0, bounds=([-np.inf, b_fluct + 0.5, -np.inf], [np.inf, 6.0, np.inf]))
+    return {
+        "resid": sol.fun,
+        "components": [[float(math.exp(sol.x[0])), float(sol.x[1])], [float(math.exp(sol.x[2])), b_fluct]],
+    }
 
 
 def calibrate_condition(
@@ -463,6 +499,10 @@ def forcing_series(
     normal = (t["normal_frequency"], t["normal_damping_ratio"]) if "normal_frequency" in t else None
     shape = np.zeros_like(fr)
     shape[band] = forcing_shape(fr[band], t["frequency"], t["gamma"], t.get("normal_ratio", 0.0), normal)
-    # one-sided PSD of unit-variance white noise at step dt is 2 dt: scale to S0 * shape
-    spec = np.fft.rfft(rng.standard_normal(nfft)) * np.sqrt(shape * float(t["forcing_level"]) / (2.0 * dt))
-    return np.fft.irfft(spec, nfft)[:n] * v ** (0.5 * float(t["speed_exponent"]))
+    comps = t.get("components") or [[t["forcing_level"], t["speed_exponent"]]]
+    out = np.zeros(n)
+    for level, expo in comps:
+        # one-sided PSD of unit-variance white noise at step dt is 2 dt: scale to level * shape
+        spec = np.fft.rfft(rng.standard_normal(nfft)) * np.sqrt(shape * float(level) / (2.0 * dt))
+        out += np.fft.irfft(spec, nfft)[:n] * v ** (0.5 * float(expo))
+    return out
