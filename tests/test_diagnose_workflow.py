@@ -30,14 +30,18 @@ def test_schema_and_no_cause_without_hidden_effect(built):
         assert {"metric", "baseline", "extended", "relative_reduction"} <= set(g)
 
 
-def test_unexplained_vibration_mismatch_is_reported_with_its_size(built):
+def test_vibration_compared_with_calibrated_baseline_leaves_nothing_unexplained(built):
     doc = _doc(built)
-    # the baseline simulation of a stop is compared with the measured vibration
-    rms = [u for u in doc["unexplained"] if u["quantity"].startswith("RMS of pad tangential")]
-    assert rms, "no unexplained vibration residual reported"
-    for u in rms:
-        assert u["label"] == "unexplained"
-        assert abs(u["size"]["mean_level_difference_db"]) > 0
+    cfg = doc["settings"]
+    for temp in ("20", "-20"):
+        b = doc["baseline"][temp]
+        # the comparison is carried with its size, against the calibrated stop simulation
+        assert b["vibration_rms"]["baseline_model"] == "calibrated"
+        assert b["vibration_rms"]["bins_compared"] > 10
+        assert abs(b["vibration_rms"]["mean_level_difference_db"]) <= cfg["unexplained_db"]
+        assert abs(b["dominant_frequency"]["relative_difference"]) <= cfg["unexplained_frequency"]
+    # the test campaign has no hidden effect: no unexplained vibration residual
+    assert [u for u in doc["unexplained"] if "pad tangential" in u["quantity"]] == []
 
 
 def test_outputs_and_figures(built):

@@ -221,10 +221,10 @@ def test_calibrated_stops_reproduce_the_synthetic_level(synthetic, tmp_path):
     with xr.open_dataset(synthetic) as ds:
         ds = ds.load()
     centres = ds["speed_bin"].values
-    sim_runs = np.array([runs.window_rms_bins(r["t"], r["speed"], r["f"][:, 1], 0.1, centres) for r in sims])
+    sim_runs = np.array([runs.window_rms_bins(r["t"], r["speed"], r["acc"], 0.1, centres) for r in sims])
     lv = C.level_difference_db(ds["rms_acc_tangential"].values, sim_runs)
     assert lv["bins"] >= 5
     assert abs(lv["mean_db"]) < 1.0
     f = ds["frequency"].values
-    psd = np.nanmean([C.welch_psd(r["t"], r["f"][:, 1], 0.1024, 0.5, f) for r in sims], axis=0)
+    psd = np.nanmean([C.welch_psd(r["t"], r["acc"], 0.1024, 0.5, f) for r in sims], axis=0)
     assert C.dominant(f, psd, 100.0, 5000.0) == pytest.approx(TRUTH["frequency"], rel=0.01)

@@ -65,7 +65,9 @@ def simulate_stops(
     sampling_rate: float,
 ) -> list[dict[str, Any]]:
     """``cfg['stops']`` calibrated stops, each with its forcing realisation; returns the
-    :func:`brakefiv.simulate.runs.run_stop` results plus ``speed`` [km/h]."""
+    :func:`brakefiv.simulate.runs.run_stop` results plus ``speed`` [km/h] and ``acc`` (pad
+    tangential acceleration [m s-2]). Only the first stop keeps its whole state (``y``,
+    ``f``); the others keep ``t``, ``speed``, ``acc`` (bounded memory for long records)."""
     from brakefiv.identify.vibration import forcing_series
 
     cm = calibrated_model(model, cal)
@@ -80,6 +82,9 @@ def simulate_stops(
         u = forcing_series(cal, v_hist, dt_f, gen)
         res = runs.run_stop(cm, friction, v_start, v_end, t_max, num, perturbation, forcing=(dt_f, u))
         res["speed"] = res["y"][:, 5] * cm.rolling_radius * 3.6
+        res["acc"] = res["f"][:, 1].copy()
+        if k > 0:
+            res = {key: res[key] for key in ("t", "speed", "acc", "steps", "rejected")}
         out.append(res)
     return out
 

@@ -140,9 +140,9 @@ def simulate_stop(
         ovl = float(psd_cfg.get("overlap", 0.5))
         freq = np.asarray(pre["frequency"].values, dtype=float)
         sim_runs = np.array(
-            [runs.window_rms_bins(r["t"], r["speed"], r["f"][:, 1], window, centres) for r in sims]
+            [runs.window_rms_bins(r["t"], r["speed"], r["acc"], window, centres) for r in sims]
         )
-        sim_psd = np.array([cal_mod.welch_psd(r["t"], r["f"][:, 1], seg, ovl, freq) for r in sims])
+        sim_psd = np.array([cal_mod.welch_psd(r["t"], r["acc"], seg, ovl, freq) for r in sims])
         meas_runs = np.asarray(pre["rms_acc_tangential"].transpose("run", "speed_bin").values, dtype=float)
         held = np.isin(np.asarray(pre["run"].values, dtype=int), cal["heldout_runs"])
         train = ~held
