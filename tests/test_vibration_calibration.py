@@ -122,6 +122,7 @@ def test_calibration_recovers_known_mode_damping_and_forcing(synthetic):
     assert t["forcing_level"] == pytest.approx(equivalent, rel=0.05)
     assert t["speed_exponent"] == pytest.approx(TRUTH["speed_exponent"], abs=0.15)
     assert abs(t["gamma"]) < 0.3  # white forcing
+    assert t["level_model"] == "power law"  # one mechanism: BIC keeps the single law
     # the bootstrap spread is a real, finite uncertainty, and the truth lies within a few of it
     for k in ("frequency", "damping_ratio", "forcing_level", "speed_exponent"):
         assert math.isfinite(u[k]) and u[k] > 0
@@ -228,3 +229,42 @@ def test_calibrated_stops_reproduce_the_synthetic_level(synthetic, tmp_path):
     f = ds["frequency"].values
     psd = np.nanmean([C.welch_psd(r["t"], r["acc"], 0.1024, 0.5, f) for r in sims], axis=0)
     assert C.dominant(f, psd, 100.0, 5000.0) == pytest.approx(TRUTH["frequency"], rel=0.01)
+
+
+@pytest.mark.parametrize(
+    ("gain_db", "f_sim", "flags"),
+    [(1.0, 1000.0, set()), (4.0, 1000.0, {"RMS"}), (-4.0, 1000.0, {"RMS"}), (0.0, 1060.0, {"dominant"})],
+)
+def test_unexplained_vibration_criterion(tmp_path, gain_db, f_sim, flags):
+    """compare_vibration flags a level beyond unexplained_db and a frequency beyond
+    unexplained_frequency, and nothing inside them."""
+    from brakefiv.diagnose.calibration import compare_vibration
+
+    vb = np.arange(1.25, 75, 2.5)
+    f = np.arange(0.0, 2500.0, 10.0)
+    psd = 1.0 / ((1 - (f / 1000.0) ** 2) ** 2 + (0.1 * f / 1000.0) ** 2)
+    rms = np.tile(8.0 + 0.02 * vb, (4, 1))
+    stop = xr.Dataset(
+        {
+            "rms_acc_tangential": (("run", "speed_bin"), rms),
+            "psd_acc_tangential": (("run", "frequency"), np.tile(psd, (4, 1))),
+        },
+        coords={"run": [1, 2, 3, 4], "speed_bin": vb, "frequency": f},
+    )
+    sim = xr.Dataset(
+        {"rms_acc_tangential_sim": ("speed_bin", rms[0] * 10 ** (-gain_db / 20))},
+        coords={"speed_bin": vb},
+        attrs={"prediction": "calibrated", "dominant_frequency_calibrated": f_sim},
+    )
+    write_netcdf(sim, tmp_path / "stop.nc")
+    cfg = {
+        "unexplained_db": TEST_CFG["diagnose"]["unexplained_db"],
+        "unexplained_frequency": TEST_CFG["diagnose"]["unexplained_frequency"],
+        "spectral": {"dominant_min_frequency": 100.0, "dominant_max_frequency": 5000.0},
+    }
+    _, entry, unexplained = compare_vibration(stop, tmp_path / "stop.nc", 20.0, cfg)
+    assert entry["vibration_rms"]["mean_level_difference_db"] == pytest.approx(gain_db, abs=1e-9)
+    assert entry["dominant_frequency"]["relative_difference"] == pytest.approx(1000.0 / f_sim - 1.0)
+    assert {u["quantity"].split()[0] for u in unexplained} == flags
+    for u in unexplained:
+        assert u["label"] == "unexplained" and u["baseline_model"] == "calibrated" and u["criterion"]
