@@ -7,33 +7,35 @@ training runs of the stop condition (held-out split of the diagnosis, ``heldout_
 what the model needs to predict the measured vibration as a distribution over runs
 (method and reading: docs/brake-model.md, section "Calibrated vibration baseline"):
 
-* **Pad tangential mode** (and the normal one where the file has ``acc_normal``): natural
-  frequency ``f_n`` [Hz], effective damping ratio ``zeta_eff`` and spectral exponent
-  ``gamma`` of the forcing, from a least-squares fit in log space of the acceleration PSD of
-  a single-degree-of-freedom oscillator driven by a coloured force,
+* **Normal mode** (where the file has ``acc_normal``): ``f_nn``, ``zeta_n`` from an SDOF fit
+  of its PSD.
+* **Pad tangential mode**: natural frequency ``f_n`` [Hz], effective damping ratio ``zeta``
+  and the forcing's spectral shape, from a least-squares fit in log space of
 
-      S_a(f) = |H_a(f)|^2 S_ex(f),   H_a = w^2 / (w_n^2 - w^2 + 2 i zeta w_n w),
-      S_ex(f) = L (f / f_n)^(-gamma)                       [m2 s-4 Hz-1]
+      S_a(f) = |H_a(f)|^2 L [(f / f_n)^(-gamma) + rho G_n(f)]          [m2 s-4 Hz-1]
+      |H_a|^2 = r^4 / ((1 - r^2)^2 + (2 zeta r)^2),  r = f / f_n
+      G_n = 1 / ((1 - r_n^2)^2 + (2 zeta_n r_n)^2),  r_n = f / f_nn  (normal-mode imprint on mu N)
 
-  to the across-run mean Welch PSD of ``acc_tangential`` in the band
-  ``[band.low, band.high] x f_peak`` (capped at ``max_frequency_fraction`` x sampling rate,
-  below a rig's anti-alias filter), with ``f_peak`` the dominant peak.
+  to the training runs' mean Welch PSD of ``acc_tangential`` in the band
+  ``band.low x min(f_n, f_nn) .. band.high x max(f_n, f_nn)`` (capped at
+  ``max_frequency_fraction`` x sampling rate, below a rig's anti-alias filter).
 * **Structural damping**: the stop PSD averages the effective damping of the pad mode over
   the stop. Linearising ``F_b mu(v_r)`` about sliding (v_r = omega r - z') gives
   ``c_eff(v) = c1 + F_b mu'(v_r)`` (the identified Stribeck law, paper A eq. 1), so
-  ``c1 = 2 zeta_eff m w_n - F_b <mu'>``, with ``<mu'>`` the mean slope weighted by the measured
+  ``c1 = 2 zeta m w_n - F_b <mu'>``, with ``<mu'>`` the mean slope weighted by the measured
   vibration energy of each speed bin (rms^2 x windows), the weight of that bin in the PSD.
   ``m`` is the model's pad mass (config ``simulate.rig.pad_mass``: the accelerometer data fix
   ``w_n``, ``zeta`` and the forcing per unit mass, not the mass); ``k1 = m w_n^2``.
 * **Forcing level against speed**: an acceleration-equivalent force ``u = F_ex / m`` on the
-  pad (roughness and friction fluctuation) with the PSD
-  ``S_ex(f, v) = S0 (v / v_ref)^b (f / f_n)^(-gamma)`` in the band above, ``v`` the vehicle
-  speed [km/h] and ``v_ref`` the stop's nominal speed. ``S0`` and ``b`` come from the
-  measured RMS against speed in the bins where sliding is stable (``zeta_eff(v) >=
-  stable_damping_fraction x zeta_s``): there the linear response holds,
-  ``rms^2(v) = S0 (v/v_ref)^b I(zeta_eff(v))``, ``I = int |H_a|^2 (f/f_n)^-gamma df``, a linear
-  least-squares problem in ``(log S0, b)``. Where the slope makes the damping smaller, the
-  simulation adds the self-excitation itself (the model's mu(v_r) feedback).
+  pad with the PSD ``S(v) x shape(f)`` in the band, ``v`` the vehicle speed [km/h]. In the
+  speed bins where sliding is stable (``zeta_eff(v) >= stable_damping_fraction x zeta_s``) the
+  linear response holds, ``rms^2(v) = S(v) I(zeta_eff(v))``, ``I = int |H_a|^2 shape df``; two
+  laws are fitted and the one with the smaller BIC kept: a power law ``S0 (v/v_ref)^b``
+  (``v_ref`` = the stop's start speed), or roughness + friction fluctuation
+  ``S_r (v/v_ref)^b_r + S_f (v/v_ref)^b_f`` (two spatial processes: a power-law wavenumber
+  spectrum, and a fluctuation white in space, ``b_f`` = ``fluctuation_speed_exponent`` = -1).
+  Where the slope lowers the damping further, the simulation adds the self-excitation itself
+  (the model's mu(v_r) feedback).
 
 Uncertainties: bootstrap over the training runs (``bootstrap`` resamples, seeded from config
 and the campaign/temperature). Nothing measured is copied into a prediction: the
