@@ -224,6 +224,8 @@ def calibration_section(simulation_paths: Mapping[float, str | os.PathLike[str]]
                     "identified_forcing_level": t["forcing_level"],
                     "identified_forcing_level_std": unc.get("forcing_level"),
                     "speed_exponent": t["speed_exponent"],
+                    "level_model": t.get("level_model", "power law"),
+                    "components": t.get("components"),
                     "gamma": t["gamma"],
                     "units": "m2 s-4 Hz-1 at f_n and the stop's start speed",
                 },
