@@ -18,6 +18,7 @@ a constant at the training runs' mean.
 from __future__ import annotations
 
 import math
+import warnings
 from collections.abc import Mapping
 from typing import Any
 
@@ -144,12 +145,26 @@ def scores(curves: Mapping[str, np.ndarray], measured: np.ndarray) -> dict[str, 
     return {name: rmse_percent(np.asarray(c, dtype=float), measured) for name, c in curves.items()}
 
 
+def nanmean(x: np.ndarray, axis: int = 0) -> np.ndarray:
+    """``np.nanmean`` without the warning for all-NaN slices (bins no run reaches: NaN)."""
+    with warnings.catch_warnings():
+        warnings.simplefilter("ignore", RuntimeWarning)
+        return np.nanmean(x, axis=axis)
+
+
+def nanstd(x: np.ndarray, axis: int = 0) -> np.ndarray:
+    """Sample std (ddof = 1) ignoring NaN, NaN (no warning) where fewer than two values."""
+    with warnings.catch_warnings():
+        warnings.simplefilter("ignore", RuntimeWarning)
+        return np.nanstd(x, axis=axis, ddof=1)
+
+
 def level_difference_db(measured_runs: np.ndarray, sim_runs: np.ndarray) -> dict[str, float]:
     """Measured minus simulated level [dB]: mean over runs of 20 log10 RMS in each bin, then
     the mean (and RMS) over the bins where both have a value."""
     with np.errstate(divide="ignore", invalid="ignore"):
-        md = np.nanmean(np.where(measured_runs > 0, 20 * np.log10(measured_runs), np.nan), axis=0)
-        sd = np.nanmean(np.where(sim_runs > 0, 20 * np.log10(sim_runs), np.nan), axis=0)
+        md = nanmean(np.where(measured_runs > 0, 20 * np.log10(measured_runs), np.nan))
+        sd = nanmean(np.where(sim_runs > 0, 20 * np.log10(sim_runs), np.nan))
     d = md - sd
     ok = np.isfinite(d)
     if not ok.any():

@@ -146,8 +146,8 @@ def simulate_stop(
         meas_runs = np.asarray(pre["rms_acc_tangential"].transpose("run", "speed_bin").values, dtype=float)
         held = np.isin(np.asarray(pre["run"].values, dtype=int), cal["heldout_runs"])
         train = ~held
-        sim_mean = np.nanmean(np.where(np.isfinite(sim_runs), sim_runs, np.nan), axis=0)
-        const = float(np.nanmean(cal_mod.run_mean(meas_runs, train)))
+        sim_mean = cal_mod.nanmean(sim_runs)
+        const = float(np.nanmean(cal_mod.run_mean(meas_runs, train)))  # finite: calibration has bins
         curves = {
             "calibrated": sim_mean,
             "published": pub_rms,
@@ -165,20 +165,20 @@ def simulate_stop(
         c = cfg["calibration"]
         for rname, rows in (("all", np.ones(held.size, bool)), ("train", train), ("heldout", held)):
             if rows.any():
-                pm = np.nanmean(psd_meas[rows], axis=0)
+                pm = cal_mod.nanmean(psd_meas[rows])
                 extra_attrs[f"dominant_frequency_measured_{rname}"] = cal_mod.dominant(
                     freq, pm, c["min_frequency"], c["max_frequency"]
                 )
                 lv = cal_mod.level_difference_db(meas_runs[rows], sim_runs)
                 extra_attrs[f"level_difference_db_{rname}"] = lv["mean_db"]
         extra_attrs["dominant_frequency_calibrated"] = cal_mod.dominant(
-            freq, np.nanmean(sim_psd, axis=0), c["min_frequency"], c["max_frequency"]
+            freq, cal_mod.nanmean(sim_psd), c["min_frequency"], c["max_frequency"]
         )
         extra_attrs["constant_predictor"] = const
         extra_attrs["calibrated_stops"] = len(sims)
         extra_attrs["calibration"] = json.dumps(cal, sort_keys=True)
         extra_attrs["heldout_runs"] = json.dumps(cal["heldout_runs"])
-        sim_std = np.nanstd(sim_runs, axis=0, ddof=1) if len(sims) > 1 else np.full_like(sim_mean, np.nan)
+        sim_std = cal_mod.nanstd(sim_runs) if len(sims) > 1 else np.full_like(sim_mean, np.nan)
         extra = {
             "rms_acc_tangential_sim_runs": (
                 ("sim_run", "speed_bin"),
@@ -211,7 +211,7 @@ def simulate_stop(
             ),
             "psd_acc_tangential_sim": (
                 "frequency",
-                np.nanmean(sim_psd, axis=0),
+                cal_mod.nanmean(sim_psd),
                 {
                     "units": "m2 s-4 Hz-1",
                     "long_name": "Welch PSD of the pad tangential acceleration, mean over calibrated stops",
@@ -219,7 +219,7 @@ def simulate_stop(
             ),
             "psd_acc_tangential_exp": (
                 "frequency",
-                np.nanmean(psd_meas, axis=0),
+                cal_mod.nanmean(psd_meas),
                 {"units": "m2 s-4 Hz-1", "long_name": "measured Welch PSD of acc_tangential, mean over runs"},
             ),
         }
