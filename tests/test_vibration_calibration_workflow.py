@@ -104,6 +104,9 @@ def test_null_campaign_with_other_rig_has_no_unexplained_vibration(null_build):
     # the identified modes are the rig's (truth known to the test only, never to the analysis)
     assert cal["tangential"]["frequency"] == pytest.approx(1250.0, rel=0.03)
     assert cal["tangential"]["normal_frequency"] == pytest.approx(1900.0, rel=0.03)
+    # damping: the stop PSD mixes the speeds (friction feedback) and the normal-mode imprint,
+    # so the structural damping is recovered to within 30 % only
+    assert cal["tangential"]["structural_damping_ratio"] == pytest.approx(0.04, rel=0.3)
     assert cal["geometry"]["sampling_rate"] == 8000.0 and cal["geometry"]["friction_radius"] == 0.15
     doc = json.loads((r / "diagnosis" / "diagnosis.json").read_text())
     base = doc["baseline"]["5"]
