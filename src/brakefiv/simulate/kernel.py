@@ -42,8 +42,9 @@ t = 0 and linearly interpolated (held at its last value beyond the end)::
 
     z'' = (F_b(t) mu(v_r) - c1 z' - k1 z) / m + u(t)
 
-An empty ``u`` (what :func:`integrate` and :func:`rhs` pass) adds nothing: the arithmetic
-is exactly the unforced one (bit-identical results).
+``u = None`` (what :func:`integrate` and :func:`rhs` pass: numba compiles that case without
+the forcing branch) or an empty ``u`` adds nothing: the arithmetic is exactly the unforced
+one (bit-identical results).
 """
 
 from __future__ import annotations
@@ -132,7 +133,7 @@ def _forcing_at(t, u, dt):
 @numba.njit(cache=True)
 def rhs(t, y, p, out):
     """Right-hand side dy/dt of paper A eqs (6)-(11) and (17)-(18) (see module doc)."""
-    rhs_forced(t, y, p, np.empty(0), out)
+    rhs_forced(t, y, p, None, out)
 
 
 @numba.njit(cache=True)
@@ -157,8 +158,9 @@ def rhs_forced(t, y, p, u, out):
     c2 = p[P_C2] * (w1 - w2) + p[P_K2] * q
     out[0] = zd
     out[1] = (ff - p[P_C1] * zd - p[P_K1] * y[0]) / p[P_M]
-    if u.shape[0] > 0:
-        out[1] += _forcing_at(t, u, p[P_FX_DT])
+    if u is not None:  # resolved at compile time: the unforced specialisation has no branch
+        if u.shape[0] > 0:
+            out[1] += _forcing_at(t, u, p[P_FX_DT])
     out[2] = w1 - w2
     j1 = p[P_J1]
     j2 = p[P_J2]
@@ -229,14 +231,14 @@ def integrate(y0, p, t_end, dt_out, rtol, atol, h_max):
 
     Unforced: :func:`integrate_forced` with an empty forcing array (see there).
     """
-    return integrate_forced(y0, p, np.empty(0), t_end, dt_out, rtol, atol, h_max)
+    return integrate_forced(y0, p, None, t_end, dt_out, rtol, atol, h_max)
 
 
 @numba.njit(cache=True)
 def integrate_forced(y0, p, u, t_end, dt_out, rtol, atol, h_max):
     """Integrate from t = 0 to ``t_end`` [s]; return (t, y, dydt, n_steps, n_rejected).
 
-    ``u``: pad forcing samples [m s-2] every ``p[P_FX_DT]`` s (empty: unforced). The
+    ``u``: pad forcing samples [m s-2] every ``p[P_FX_DT]`` s (None or empty: unforced). The
     forcing is piecewise linear, so ``h_max`` should not exceed its sample step.
 
     ``atol`` is an array of absolute tolerances per state; output every ``dt_out`` [s].
