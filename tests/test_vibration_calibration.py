@@ -268,3 +268,15 @@ def test_unexplained_vibration_criterion(tmp_path, gain_db, f_sim, flags):
     assert {u["quantity"].split()[0] for u in unexplained} == flags
     for u in unexplained:
         assert u["label"] == "unexplained" and u["baseline_model"] == "calibrated" and u["criterion"]
+
+
+def test_normal_channel_seeing_the_tangential_mode_is_not_taken_for_a_second_mode(synthetic, tmp_path):
+    """A rig whose normal accelerometer records the tangential mode: the plain fit is kept."""
+    with xr.open_dataset(synthetic) as ds:
+        ds = ds.load()
+    ds["psd_acc_normal"] = 0.3 * ds["psd_acc_tangential"]
+    write_netcdf(ds, tmp_path / "n.nc")
+    t = V.calibrate_condition(tmp_path / "n.nc", FLAT, CAL_CFG, "synth", 2)["tangential"]
+    assert t["frequency"] == pytest.approx(TRUTH["frequency"], rel=0.005)
+    assert t["damping_ratio"] == pytest.approx(TRUTH["damping_ratio"], rel=0.15)
+    assert t["normal_ratio"] == 0.0

@@ -114,6 +114,7 @@ simulate:
     max_frequency: 5000.0
     stable_damping_fraction: 0.5  # forcing level fitted where zeta_eff(v) >= 0.5 zeta_s (stable sliding)
     fluctuation_speed_exponent: -1.0  # friction fluctuation white in space: temporal PSD ~ 1/v
+    peak_prominence_db: 6.0     # dB; a second tangential peak beside the normal imprint: 4x the Welch scatter
     stops: 3                    # calibrated stops per temperature (the run-to-run spread)
     forcing_samples_per_period: 10  # forcing step = 1 / (10 x band top); the integrator step is capped at it
     rms_window: 0.1             # s; only if a condition file lacks preprocess_settings

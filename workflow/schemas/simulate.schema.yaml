@@ -100,7 +100,7 @@ properties:
     type: object
     additionalProperties: false
     required: [enabled, seed, bootstrap, band, max_frequency_fraction, min_frequency, max_frequency,
-               stable_damping_fraction, fluctuation_speed_exponent, stops, forcing_samples_per_period, rms_window, psd_segment]
+               stable_damping_fraction, fluctuation_speed_exponent, peak_prominence_db, stops, forcing_samples_per_period, rms_window, psd_segment]
     properties:
       enabled: {type: boolean, description: "false: Fig. 11 shows the model as published only (no calibration rule)"}
       seed: {type: integer, minimum: 0, description: "seed of the bootstrap and of the forcing realisations"}
@@ -121,6 +121,8 @@ properties:
                                 description: "speed bins with zeta_eff >= this x zeta_s count as stable sliding (forcing-level fit) [1]"}
       fluctuation_speed_exponent: {type: number, minimum: -3, maximum: 0,
                                    description: "speed exponent of the friction-fluctuation forcing PSD (white in space: -1); the roughness exponent is fitted [1]"}
+      peak_prominence_db: {type: number, exclusiveMinimum: 0,
+                           description: "[dB] a tangential PSD peak beside the normal mode's imprint needs this prominence to be taken for the tangential mode"}
       stops: {type: integer, minimum: 1, maximum: 100, description: "calibrated stops simulated per temperature (run-to-run spread)"}
       forcing_samples_per_period: {type: number, minimum: 4, maximum: 100,
                                    description: "forcing samples per period of the band's top frequency [1]"}

@@ -177,18 +177,29 @@ def fit_mode(
 
 
 def tangential_peak(
-    f: np.ndarray, psd: np.ndarray, fmin: float, fmax: float, normal: tuple[float, float] | None
-) -> float:
-    """Start of the tangential mode [Hz]: the dominant PSD peak in ``[fmin, fmax]``, outside
-    ``f_nn (1 +- max(5 zeta_n, 0.03))`` when a normal mode is known (its friction-force
-    imprint can dominate the tangential spectrum)."""
-    ok = np.ones(f.shape, dtype=bool)
-    if normal is not None:
-        ok = np.abs(f - normal[0]) > max(5.0 * normal[1], 0.03) * normal[0]
-    band = ok & (f >= fmin) & (f <= fmax) & np.isfinite(psd)
-    if not band.any():
-        return dominant_peak(f, psd, fmin, fmax)
-    return float(f[band][np.argmax(psd[band])])
+    f: np.ndarray,
+    psd: np.ndarray,
+    fmin: float,
+    fmax: float,
+    normal: tuple[float, float] | None,
+    prominence_db: float,
+) -> float | None:
+    """Start of the tangential mode [Hz] when a normal mode is known: the highest PSD peak in
+    ``[fmin, fmax]`` with a prominence of at least ``prominence_db`` [dB] outside
+    ``f_nn (1 +- max(5 zeta_n, 0.03))`` (the normal mode's friction-force imprint can dominate
+    the tangential spectrum). None when there is no such peak (the tangential spectrum has
+    one mode only: the normal channel sees the same one)."""
+    from scipy.signal import find_peaks
+
+    if normal is None:
+        return None
+    band = (f >= fmin) & (f <= fmax) & np.isfinite(psd) & (psd > 0)
+    ff, pp = f[band], 10.0 * np.log10(psd[band])
+    idx, _ = find_peaks(pp, prominence=prominence_db)
+    idx = [i for i in idx if abs(ff[i] - normal[0]) > max(5.0 * normal[1], 0.03) * normal[0]]
+    if not idx:
+        return None
+    return float(ff[max(idx, key=lambda i: pp[i])])
 
 
 def dominant_peak(f: np.ndarray, psd: np.ndarray, fmin: float, fmax: float) -> float:
@@ -255,17 +266,40 @@ def _estimate(
     normal = None
     nfit = None
     if normal_runs is not None:
-        pn = np.nanmean(normal_runs, axis=0)
+        with warnings.catch_warnings():
+            warnings.simplefilter("ignore", RuntimeWarning)
+            pn = np.nanmean(normal_runs, axis=0)
         if np.isfinite(pn).any() and np.nanmax(pn) > 0:
-            fpn = dominant_peak(f, pn, cfg["min_frequency"], cfg["max_frequency"])
-            nfit = fit_mode(f, pn, fpn, fit_band(fpn, cfg, fs))
-            normal = (nfit["frequency"], nfit["damping_ratio"])
+            try:
+                fpn = dominant_peak(f, pn, cfg["min_frequency"], cfg["max_frequency"])
+                nfit = fit_mode(f, pn, fpn, fit_band(fpn, cfg, fs))
+                normal = (nfit["frequency"], nfit["damping_ratio"])
+            except InputDataError:  # no usable normal spectrum: the tangential model alone
+                nfit = None
     psd = np.nanmean(psd_runs, axis=0)
-    f_peak = tangential_peak(f, psd, cfg["min_frequency"], cfg["max_frequency"], normal)
-    lo_f = min(f_peak, normal[0]) if normal else f_peak
-    hi_f = max(f_peak, normal[0]) if normal else f_peak
+    f_dom = dominant_peak(f, psd, cfg["min_frequency"], cfg["max_frequency"])
+    f_peak = tangential_peak(
+        f, psd, cfg["min_frequency"], cfg["max_frequency"], normal, float(cfg["peak_prominence_db"])
+    )
+    if f_peak is None:
+        normal = None
+        f_peak = f_dom
+    lo_f = min(f_peak, f_dom, normal[0]) if normal else f_dom
+    hi_f = max(f_peak, f_dom, normal[0]) if normal else f_dom
     band = (fit_band(lo_f, cfg, fs)[0], fit_band(hi_f, cfg, fs)[1])
-    mode = fit_mode(f, psd, f_peak, band, normal)
+    mode = fit_mode(f, psd, f_dom, band)
+    if normal is not None:
+        # with the normal-mode imprint, started off the normal peak; kept if the BIC (same
+        # band, one parameter more) says so (a rig whose normal accelerometer sees the
+        # tangential mode keeps the plain fit)
+        with_n = fit_mode(f, psd, f_peak, band, normal)
+        n_bins = int(np.sum((f >= band[0]) & (f <= band[1]) & np.isfinite(psd) & (psd > 0)))
+        if n_bins * math.log(with_n["log_rms_residual"] ** 2) + 5 * math.log(n_bins) < n_bins * math.log(
+            mode["log_rms_residual"] ** 2
+        ) + 4 * math.log(n_bins):
+            mode = with_n
+        else:
+            normal = None
     fn, zeta, gamma, ratio = mode["frequency"], mode["damping_ratio"], mode["gamma"], mode["ratio"]
     m, fb = float(cfg["pad_mass"]), geom["clamp_force"]
     vr = speed / 3.6 * geom["friction_radius"] / geom["wheel_radius"]
