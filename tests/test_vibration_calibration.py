@@ -218,7 +218,9 @@ def test_calibrated_stops_reproduce_the_synthetic_level(synthetic, tmp_path):
     model = rig_model(SIM["rig"], RIG_ATTRS)
     fr = Friction(**FLAT)
     cfg = {**SIM["calibration"], "stops": 2}
-    sims = C.simulate_stops(model, fr, doc, V0, 20.0, 30.0, runs.Numerics(), 0.0, cfg, "synth", 5.0, FS)
+    pub = runs.run_stop(model, fr, V0, 20.0, 30.0, runs.Numerics(dt_out=1e-3))
+    hist = (pub["t"], pub["y"][:, 5] * model.rolling_radius * 3.6)
+    sims = C.simulate_stops(model, fr, doc, V0, 20.0, 30.0, runs.Numerics(), 0.0, cfg, "synth", 5.0, FS, hist)
     with xr.open_dataset(synthetic) as ds:
         ds = ds.load()
     centres = ds["speed_bin"].values

@@ -64,11 +64,16 @@ def simulate_stops(
     campaign: str,
     temp: float,
     sampling_rate: float,
+    speed_history: tuple[np.ndarray, np.ndarray],
 ) -> list[dict[str, Any]]:
     """``cfg['stops']`` calibrated stops, each with its forcing realisation; returns the
     :func:`brakefiv.simulate.runs.run_stop` results plus ``speed`` [km/h] and ``acc`` (pad
     tangential acceleration [m s-2]). Only the first stop keeps its whole state (``y``,
-    ``f``); the others keep ``t``, ``speed``, ``acc`` (bounded memory for long records)."""
+    ``f``); the others keep ``t``, ``speed``, ``acc`` (bounded memory for long records).
+
+    ``speed_history = (t [s], speed [km/h])``: the mean-motion speed along which the forcing
+    envelope is laid (the unforced stop of the same rig, whose rigid-body deceleration the
+    small vibration hardly changes); held at its last value beyond its end."""
     from brakefiv.identify.vibration import forcing_series
 
     cm = calibrated_model(model, cal)
@@ -76,7 +81,8 @@ def simulate_stops(
     num = runs.Numerics(
         rtol=numerics.rtol, atol=numerics.atol, h_max=min(numerics.h_max, dt_f), dt_out=dt_out
     )
-    v_hist = runs.mean_motion_stop(cm, friction, v_start, v_end, t_max, dt_f)
+    th, vh = (np.asarray(x, dtype=float) for x in speed_history)
+    v_hist = np.interp(np.arange(int(math.ceil(th[-1] / dt_f)) + 2) * dt_f, th, vh)
     out = []
     for k in range(int(cfg["stops"])):
         gen = make_rng(int(cfg["seed"]), "calibrated-stop", campaign, float(temp), k)

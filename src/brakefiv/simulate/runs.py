@@ -201,35 +201,6 @@ def constant_dataset(
     return ds
 
 
-def mean_motion_stop(
-    model: BrakeModel, friction: Friction, v_start_kmh: float, v_end_kmh: float, t_max: float, dt: float
-) -> np.ndarray:
-    """Speed [km/h] of the rigid-body deceleration ``(J1 + J2) omega0' = -n F_b r mu(omega0 r)``
-    on the grid ``k dt`` from 0 until it falls below ``v_end_kmh`` (or ``t_max`` [s]), one
-    value past the end. Classical RK4 with the step ``dt`` (the mean motion is slow)."""
-    jt = model.disc_inertia + model.wheel_inertia
-    a = model.faces * model.clamp_force * model.friction_radius / jt
-    r = model.friction_radius
-
-    def d(om: float) -> float:
-        return -a * float(friction.mu(om * r))
-
-    om = v_start_kmh / 3.6 / model.rolling_radius
-    om_end = v_end_kmh / 3.6 / model.rolling_radius
-    n_max = int(t_max / dt) + 2
-    out = np.empty(n_max)
-    for i in range(n_max):
-        out[i] = om
-        if om < om_end:
-            return out[: i + 1] * model.rolling_radius * 3.6
-        k1 = d(om)
-        k2 = d(om + 0.5 * dt * k1)
-        k3 = d(om + 0.5 * dt * k2)
-        k4 = d(om + dt * k3)
-        om = om + dt * (k1 + 2 * k2 + 2 * k3 + k4) / 6.0
-    return out * model.rolling_radius * 3.6
-
-
 def window_rms_bins(
     t: np.ndarray, speed: np.ndarray, signal: np.ndarray, window: float, centres: np.ndarray
 ) -> np.ndarray:

@@ -132,6 +132,7 @@ def simulate_stop(
             campaign,
             temp,
             fs,
+            (res["t"], pub_speed),
         )
         settings = json.loads(attrs.get("preprocess_settings", "{}") or "{}")
         window = float(settings.get("rms", {}).get("window", cfg["calibration"]["rms_window"]))
