@@ -234,24 +234,43 @@ def test_calibrated_stops_reproduce_the_synthetic_level(synthetic, tmp_path):
 
 
 @pytest.mark.parametrize(
-    ("gain_db", "f_sim", "flags"),
-    [(1.0, 1000.0, set()), (4.0, 1000.0, {"RMS"}), (-4.0, 1000.0, {"RMS"}), (0.0, 1060.0, {"dominant"})],
+    ("gain_db", "f_sim", "second", "flags"),
+    [
+        (1.0, 1000.0, 0.1, set()),
+        (4.0, 1000.0, 0.1, {"RMS"}),
+        (-4.0, 1000.0, 0.1, {"RMS"}),
+        (0.0, 1060.0, 0.1, {"dominant"}),
+        (0.0, 1500.0, 0.1, {"dominant"}),  # the measured peak at 1000 Hz is 10 dB higher
+        (0.0, 1500.0, 0.97, set()),  # two peaks equally high within the run-to-run scatter
+    ],
 )
-def test_unexplained_vibration_criterion(tmp_path, gain_db, f_sim, flags):
+def test_unexplained_vibration_criterion(tmp_path, gain_db, f_sim, second, flags):
     """compare_vibration flags a level beyond unexplained_db and a frequency beyond
-    unexplained_frequency, and nothing inside them."""
+    unexplained_frequency (when the measured dominant peak is significantly the higher),
+    and nothing inside them."""
     from brakefiv.diagnose.calibration import compare_vibration
 
     vb = np.arange(1.25, 75, 2.5)
     f = np.arange(0.0, 2500.0, 10.0)
-    psd = 1.0 / ((1 - (f / 1000.0) ** 2) ** 2 + (0.1 * f / 1000.0) ** 2)
-    rms = np.tile(8.0 + 0.02 * vb, (4, 1))
+
+    def mode(f0: float) -> np.ndarray:
+        return 1.0 / ((1 - (f / f0) ** 2) ** 2 + (0.1 * f / f0) ** 2)
+
+    rng = np.random.default_rng(2)
+    n = 6  # peak heights scatter over runs by ~1.3 dB (lognormal 0.3)
+    psd = np.array(
+        [
+            mode(1000.0) * rng.lognormal(0, 0.3) + second * mode(1500.0) * rng.lognormal(0, 0.3)
+            for _ in range(n)
+        ]
+    )
+    rms = np.tile(8.0 + 0.02 * vb, (n, 1))
     stop = xr.Dataset(
         {
             "rms_acc_tangential": (("run", "speed_bin"), rms),
-            "psd_acc_tangential": (("run", "frequency"), np.tile(psd, (4, 1))),
+            "psd_acc_tangential": (("run", "frequency"), psd),
         },
-        coords={"run": [1, 2, 3, 4], "speed_bin": vb, "frequency": f},
+        coords={"run": np.arange(1, n + 1), "speed_bin": vb, "frequency": f},
     )
     sim = xr.Dataset(
         {"rms_acc_tangential_sim": ("speed_bin", rms[0] * 10 ** (-gain_db / 20))},
@@ -259,17 +278,23 @@ def test_unexplained_vibration_criterion(tmp_path, gain_db, f_sim, flags):
         attrs={"prediction": "calibrated", "dominant_frequency_calibrated": f_sim},
     )
     write_netcdf(sim, tmp_path / "stop.nc")
+    d = TEST_CFG["diagnose"]
     cfg = {
-        "unexplained_db": TEST_CFG["diagnose"]["unexplained_db"],
-        "unexplained_frequency": TEST_CFG["diagnose"]["unexplained_frequency"],
+        "unexplained_db": d["unexplained_db"],
+        "unexplained_frequency": d["unexplained_frequency"],
+        "signature_z": d["signature_z"],
         "spectral": {"dominant_min_frequency": 100.0, "dominant_max_frequency": 5000.0},
     }
     _, entry, unexplained = compare_vibration(stop, tmp_path / "stop.nc", 20.0, cfg)
+    f_meas = entry["dominant_frequency"]["measured_hz"]
+    assert f_meas == 1000.0
     assert entry["vibration_rms"]["mean_level_difference_db"] == pytest.approx(gain_db, abs=1e-9)
     assert entry["dominant_frequency"]["relative_difference"] == pytest.approx(1000.0 / f_sim - 1.0)
     assert {u["quantity"].split()[0] for u in unexplained} == flags
     for u in unexplained:
         assert u["label"] == "unexplained" and u["baseline_model"] == "calibrated" and u["criterion"]
+    if f_sim == 1500.0:
+        assert entry["dominant_frequency"]["ambiguous"] is (second > 0.5)
 
 
 def test_normal_channel_seeing_the_tangential_mode_is_not_taken_for_a_second_mode(synthetic, tmp_path):

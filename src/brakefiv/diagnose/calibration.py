@@ -61,7 +61,10 @@ def compare_vibration(
 
     Returns (residual Dataset of :func:`brakefiv.diagnose.residuals.rms_residuals`, entries
     for the diagnosis' ``baseline`` section, ``unexplained`` items). ``cfg`` the diagnose
-    config (``unexplained_db``, ``unexplained_frequency``, ``spectral.dominant_min_frequency``).
+    config (``unexplained_db``, ``unexplained_frequency``, ``signature_z``,
+    ``spectral.dominant_min/max_frequency``). A frequency mismatch counts only when the
+    measured dominant peak is significantly higher (over runs) than the measured PSD at the
+    baseline's dominant frequency: two nearly equal peaks make the dominant frequency ambiguous.
     """
     sim = None if sim_path is None else _open(sim_path)
     has = sim is not None and "rms_acc_tangential_sim" in sim
@@ -97,17 +100,37 @@ def compare_vibration(
     if f_base is None or not np.isfinite(f_base):
         return vds, entry, unexplained
     f = stop["frequency"].values
-    pm = stop["psd_acc_tangential"].mean("run").values
+    runs_psd = stop["psd_acc_tangential"].transpose("run", "frequency").values
+    pm = np.nanmean(runs_psd, axis=0)
     band = (f >= fmin) & (f <= cfg["spectral"]["dominant_max_frequency"])
     f_meas = float(f[band][np.argmax(pm[band])])
     rel = (f_meas - f_base) / f_base
+    tol = cfg["unexplained_frequency"]
     entry["dominant_frequency"] = {
         "measured_hz": f_meas,
         "baseline_hz": f_base,
         "relative_difference": rel,
         "baseline_model": which,
     }
-    if abs(rel) > cfg["unexplained_frequency"]:
+    if abs(rel) <= tol:
+        return vds, entry, unexplained
+
+    # is the measured preference for f_meas over f_base real? Per run, the level of the PSD
+    # peak near f_meas over the one near f_base [dB]; its mean must exceed signature_z
+    # standard errors, else the two peaks are equally high within the run-to-run scatter
+    # and the "dominant" frequency is ambiguous (no unexplained mismatch)
+    def peak(f0: float) -> np.ndarray:
+        sel = np.abs(f - f0) <= 0.5 * tol * f0  # disjoint windows: |f_meas - f_base| > tol f_base
+        return np.nanmax(runs_psd[:, sel], axis=1)
+
+    with np.errstate(divide="ignore", invalid="ignore"):
+        d = 10.0 * np.log10(peak(f_meas) / peak(f_base))
+    d = d[np.isfinite(d)]
+    z = float(np.mean(d) / (np.std(d, ddof=1) / np.sqrt(d.size))) if d.size > 1 else float("inf")
+    entry["dominant_frequency"]["peak_preference_db"] = float(np.mean(d)) if d.size else float("nan")
+    entry["dominant_frequency"]["peak_preference_z"] = z
+    entry["dominant_frequency"]["ambiguous"] = bool(z < cfg["signature_z"])
+    if z >= cfg["signature_z"]:
         unexplained.append(
             {
                 "label": "unexplained",
@@ -115,12 +138,15 @@ def compare_vibration(
                 "measured vs baseline",
                 "ambient_temperature": temp,
                 "baseline_model": which,
-                "criterion": f"|relative difference| > {cfg['unexplained_frequency']:g}",
+                "criterion": f"|relative difference| > {tol:g} and the measured peak higher than the one at "
+                f"the baseline's frequency by more than {cfg['signature_z']:g} standard errors over runs",
                 "size": {
                     "measured_hz": f_meas,
                     "baseline_hz": f_base,
                     "difference_hz": f_meas - f_base,
                     "relative_difference": rel,
+                    "peak_preference_db": float(np.mean(d)),
+                    "peak_preference_z": z,
                 },
             }
         )
