@@ -234,17 +234,19 @@ def test_calibrated_stops_reproduce_the_synthetic_level(synthetic, tmp_path):
 
 
 @pytest.mark.parametrize(
-    ("gain_db", "f_sim", "second", "flags"),
+    ("gain_db", "f_sim", "second", "sim_peaks", "flags"),
     [
-        (1.0, 1000.0, 0.1, set()),
-        (4.0, 1000.0, 0.1, {"RMS"}),
-        (-4.0, 1000.0, 0.1, {"RMS"}),
-        (0.0, 1060.0, 0.1, {"dominant"}),
-        (0.0, 1500.0, 0.1, {"dominant"}),  # the measured peak at 1000 Hz is 10 dB higher
-        (0.0, 1500.0, 0.97, set()),  # two peaks equally high within the run-to-run scatter
+        (1.0, 1000.0, 0.1, None, set()),
+        (4.0, 1000.0, 0.1, None, {"RMS"}),
+        (-4.0, 1000.0, 0.1, None, {"RMS"}),
+        (0.0, 1060.0, 0.1, None, {"dominant"}),
+        (0.0, 1500.0, 0.1, None, {"dominant"}),  # the measured peak at 1000 Hz is 10 dB higher
+        (0.0, 1500.0, 0.97, None, set()),  # two peaks equally high within the run-to-run scatter
+        (0.0, 1500.0, 0.1, 0.8, set()),  # the baseline has the 1000 Hz peak 1 dB below its maximum
+        (0.0, 1500.0, 0.1, 0.2, {"dominant"}),  # ... 7 dB below: a real mismatch
     ],
 )
-def test_unexplained_vibration_criterion(tmp_path, gain_db, f_sim, second, flags):
+def test_unexplained_vibration_criterion(tmp_path, gain_db, f_sim, second, sim_peaks, flags):
     """compare_vibration flags a level beyond unexplained_db and a frequency beyond
     unexplained_frequency (when the measured dominant peak is significantly the higher),
     and nothing inside them."""
@@ -277,6 +279,9 @@ def test_unexplained_vibration_criterion(tmp_path, gain_db, f_sim, second, flags
         coords={"speed_bin": vb},
         attrs={"prediction": "calibrated", "dominant_frequency_calibrated": f_sim},
     )
+    if sim_peaks is not None:  # simulated mean PSD: peak at f_sim, a second one at 1000 Hz
+        sim["psd_acc_tangential_sim"] = ("frequency", mode(f_sim) + sim_peaks * mode(1000.0))
+        sim = sim.assign_coords(frequency=f)
     write_netcdf(sim, tmp_path / "stop.nc")
     d = TEST_CFG["diagnose"]
     cfg = {

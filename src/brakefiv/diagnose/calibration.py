@@ -64,7 +64,9 @@ def compare_vibration(
     config (``unexplained_db``, ``unexplained_frequency``, ``signature_z``,
     ``spectral.dominant_min/max_frequency``). A frequency mismatch counts only when the
     measured dominant peak is significantly higher (over runs) than the measured PSD at the
-    baseline's dominant frequency: two nearly equal peaks make the dominant frequency ambiguous.
+    baseline's dominant frequency (two nearly equal peaks make the dominant frequency
+    ambiguous) and the baseline's PSD has no peak at the measured frequency within
+    ``unexplained_db`` of its maximum.
     """
     sim = None if sim_path is None else _open(sim_path)
     has = sim is not None and "rms_acc_tangential_sim" in sim
@@ -130,7 +132,17 @@ def compare_vibration(
     entry["dominant_frequency"]["peak_preference_db"] = float(np.mean(d)) if d.size else float("nan")
     entry["dominant_frequency"]["peak_preference_z"] = z
     entry["dominant_frequency"]["ambiguous"] = bool(z < cfg["signature_z"])
-    if z >= cfg["signature_z"]:
+    # does the baseline have the measured dominant peak, within unexplained_db of its own maximum?
+    # (then the mismatch is one of relative peak heights, a level residual below the criterion)
+    has_peak = False
+    if "psd_acc_tangential_sim" in sim and "frequency" in sim.coords:
+        fs_, ps_ = sim["frequency"].values, sim["psd_acc_tangential_sim"].values
+        near = (np.abs(fs_ - f_meas) <= 0.5 * tol * f_meas) & np.isfinite(ps_)
+        if near.any():
+            lvl = float(10.0 * np.log10(np.nanmax(ps_[near]) / np.nanmax(ps_)))
+            entry["dominant_frequency"]["baseline_level_at_measured_db"] = lvl
+            has_peak = lvl >= -cfg["unexplained_db"]
+    if z >= cfg["signature_z"] and not has_peak:
         unexplained.append(
             {
                 "label": "unexplained",
@@ -138,8 +150,9 @@ def compare_vibration(
                 "measured vs baseline",
                 "ambient_temperature": temp,
                 "baseline_model": which,
-                "criterion": f"|relative difference| > {tol:g} and the measured peak higher than the one at "
-                f"the baseline's frequency by more than {cfg['signature_z']:g} standard errors over runs",
+                "criterion": f"|relative difference| > {tol:g}, the measured peak higher than the one at "
+                f"the baseline's frequency by more than {cfg['signature_z']:g} standard errors over runs, "
+                f"and no baseline peak there within {cfg['unexplained_db']:g} dB of its maximum",
                 "size": {
                     "measured_hz": f_meas,
                     "baseline_hz": f_base,
