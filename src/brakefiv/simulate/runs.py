@@ -72,8 +72,14 @@ def run_stop(
     t_max: float,
     numerics: Numerics,
     perturbation: float = 1e-3,
+    forcing: tuple[float, np.ndarray] | None = None,
 ) -> dict[str, Any]:
-    """Free deceleration from ``v_start_kmh`` until ``v_end_kmh`` (or ``t_max`` [s])."""
+    """Free deceleration from ``v_start_kmh`` until ``v_end_kmh`` (or ``t_max`` [s]).
+
+    ``forcing = (dt, u)``: stochastic pad forcing samples ``u`` [m s-2] every ``dt`` [s]
+    (:func:`brakefiv.simulate.kernel.integrate_forced`; the step is capped at ``dt``);
+    None: unforced (exactly the run without forcing).
+    """
     om_start = angular_speed(v_start_kmh, model.rolling_radius)
     om_end = angular_speed(v_end_kmh, model.rolling_radius)
     mu0 = float(friction.mu(om_start * model.friction_radius))
@@ -90,9 +96,23 @@ def run_stop(
         ]
     )
     p = model.to_array(friction, deceleration=True, omega_end=om_end)
-    t, y, f, nsteps, nrej = K.integrate(
-        y0, p, float(t_max), numerics.dt_out, numerics.rtol, numerics.atol_vector(), numerics.h_max
-    )
+    if forcing is None:
+        t, y, f, nsteps, nrej = K.integrate(
+            y0, p, float(t_max), numerics.dt_out, numerics.rtol, numerics.atol_vector(), numerics.h_max
+        )
+    else:
+        dt_f, u = float(forcing[0]), np.ascontiguousarray(forcing[1], dtype=float)
+        p[K.P_FX_DT] = dt_f
+        t, y, f, nsteps, nrej = K.integrate_forced(
+            y0,
+            p,
+            u,
+            float(t_max),
+            numerics.dt_out,
+            numerics.rtol,
+            numerics.atol_vector(),
+            min(numerics.h_max, dt_f),
+        )
     return {"t": t, "y": y, "f": f, "steps": int(nsteps), "rejected": int(nrej), "y0": y0}
 
 
@@ -180,6 +200,25 @@ def constant_dataset(
         }
     )
     return ds
+
+
+def window_rms_bins(
+    t: np.ndarray, speed: np.ndarray, signal: np.ndarray, window: float, centres: np.ndarray
+) -> np.ndarray:
+    """Windowed RMS against speed as the preprocessing computes it (docs/preprocessing.md):
+    non-overlapping windows of ``window`` [s], mean removed in each, placed in the speed bin
+    (centres ``centres`` [km/h], edges at the midpoints) of their mean speed; bin value
+    sqrt(mean of the windows' rms^2); empty bins NaN."""
+    dt = float(t[1] - t[0])
+    n = max(int(round(window / dt)), 2)
+    k = t.size // n
+    out = np.full(np.asarray(centres).size, np.nan)
+    if k < 1:
+        return out
+    a = signal[: k * n].reshape(k, n)
+    rms2 = np.mean((a - a.mean(axis=1, keepdims=True)) ** 2, axis=1)
+    sp = speed[: k * n].reshape(k, n).mean(axis=1)
+    return bin_rms(sp, np.sqrt(rms2), centres)
 
 
 def bin_rms(speed: np.ndarray, signal: np.ndarray, centres: np.ndarray) -> np.ndarray:
