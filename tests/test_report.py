@@ -134,6 +134,7 @@ def _sources(root: Path, criteria: dict | None = None):
     import yaml
     from conftest import TEST_CONFIG
 
+    from brakefiv.config import criteria_from_config
     from brakefiv.report import scorecard as sc
 
     cfg = yaml.safe_load(TEST_CONFIG.read_text())
@@ -141,7 +142,7 @@ def _sources(root: Path, criteria: dict | None = None):
     speed = cfg["campaigns"][camp]["stops"]["speed"]
     temps = [str(int(x["ambient"])) for x in cfg["campaigns"][camp]["temperatures"]]
     stops = {t: str(root / f"results/{camp}/preprocessed/T{t}/stop_v{speed}.nc") for t in temps}
-    crit = cfg["report"]["criteria"] if criteria is None else criteria
+    crit = criteria_from_config(cfg) if criteria is None else criteria
     return sc.Sources(camp, root / "results", Path(sc.__file__).parents[3] / "resources", stops, crit), cfg
 
 
@@ -213,10 +214,11 @@ def test_every_criterion_value_is_computed_from_its_named_sources(
 
 def test_thresholds_come_from_config(built: Path, card: pd.DataFrame) -> None:
     """Raising a threshold in report.criteria turns the rows that use it to 'differs'."""
+    from brakefiv.config import criteria_from_config
     from brakefiv.report import scorecard as sc
 
     _, cfg = _sources(built)
-    strict = dict(cfg["report"]["criteria"], table1_sd_factor=0.0, table1_rel_floor=0.0)
+    strict = dict(criteria_from_config(cfg), table1_sd_factor=0.0, table1_rel_floor=0.0)
     rows = [r for r in sc.build(_sources(built, strict)[0]) if r.item.startswith("Table 1 ")]
     assert rows and all(r.status == "differs" for r in rows)
     del strict["split_speed"]

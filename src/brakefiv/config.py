@@ -4,6 +4,7 @@ than the minimum of 0``)."""
 
 from __future__ import annotations
 
+from collections.abc import Mapping
 from typing import Any
 
 import jsonschema
@@ -64,3 +65,17 @@ def find_validation_error(exc: BaseException) -> jsonschema.ValidationError | No
         if isinstance(e, BaseException):
             todo.extend([*e.args, e.__cause__, e.__context__])
     return None
+
+
+def criteria_from_config(cfg: Mapping[str, Any]) -> dict[str, Any]:
+    """The scorecard's verdict thresholds from the whole config.
+
+    ``report.criteria``, plus ``plausible_supported``, the plausible-space verdict threshold
+    ``simulate.plausible.verdict.supported`` (one home for that number: the plausible stage
+    judges with it, the scorecard states it).
+    """
+    crit = dict(cfg["report"]["criteria"])
+    plausible = cfg.get("simulate", {}).get("plausible")
+    if plausible:
+        crit["plausible_supported"] = plausible["verdict"]["supported"]
+    return crit

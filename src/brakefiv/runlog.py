@@ -6,7 +6,7 @@ Used by the thin adapters in ``workflow/scripts``::
         main()
 
 A named error of brakefiv (:class:`brakefiv.errors.BrakefivError`: bad input, bad
-config) is written as one line, ``error: <ClassName>: <message>``, to the log and to
+config) is written as one line, ``error: brakefiv.errors.<ClassName>: <message>``, to the log and to
 stderr, and the job exits with status 1: the user sees what is wrong with which file,
 not a traceback. Any other exception is a bug: it is written with its traceback and
 re-raised. Either way the job fails and Snakemake removes its outputs.
@@ -40,7 +40,7 @@ def job_log(path: str | os.PathLike[str] | None) -> Iterator[logging.Logger]:
     try:
         yield log
     except BrakefivError as exc:
-        log.error("error: %s: %s", type(exc).__name__, exc)
+        log.error("error: %s.%s: %s", type(exc).__module__, type(exc).__qualname__, exc)
         raise SystemExit(1) from None
     except BaseException:
         log.exception("job failed")

@@ -8,7 +8,11 @@ import numpy as np
 from snakemake.exceptions import WorkflowError
 from snakemake.utils import validate
 
-from brakefiv.config import explain_validation_error, find_validation_error
+from brakefiv.config import (
+    criteria_from_config,
+    explain_validation_error,
+    find_validation_error,
+)
 from brakefiv.errors import ConfigError
 from brakefiv.io import remove_stale_temporaries
 
@@ -258,16 +262,6 @@ def scorecard_stop_files():
         t: PRE_COND.format(campaign=c, temp=t, mode="stop", speed=stop_speed(c, t))
         for t in stop_temperatures(c)
     }
-
-
-def scorecard_criteria():
-    """Thresholds of the scorecard's verdicts: report.criteria, plus the plausible-space
-    verdict threshold of simulate.plausible (one home for each number)."""
-    crit = dict(config["report"]["criteria"])
-    plausible = config["simulate"].get("plausible")
-    if plausible:
-        crit["plausible_supported"] = plausible["verdict"]["supported"]
-    return crit
 
 
 def scorecard_inputs(wildcards):

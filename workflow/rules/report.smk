@@ -51,6 +51,6 @@ rule scorecard:
         campaign=config["report"]["scorecard_campaign"],
         resources=lambda w, input: str(Path(input.resources[0]).parent),
         stop_files=scorecard_stop_files(),
-        criteria=scorecard_criteria(),
+        criteria=criteria_from_config(config),
     script:
         "../scripts/report_scorecard.py"

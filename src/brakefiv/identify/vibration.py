@@ -225,9 +225,11 @@ def fit_band(f_peak: float, cfg: Mapping[str, Any], sampling_rate: float) -> tup
 # ------------------------------------------------------------------ friction slope
 def stribeck_slope(v: np.ndarray, prm: Mapping[str, float]) -> np.ndarray:
     """d mu / d v_r [s/m] of paper A eq. 1 (v_r [m/s])."""
-    from brakefiv.simulate.adhesion import stribeck_slope as _s
+    from brakefiv.laws import stribeck_slope as _s
 
-    return np.asarray(_s(v, prm["mu_s"], prm["mu_k"], prm["alpha"], prm["beta"]), dtype=float)
+    return np.asarray(
+        _s(v, mu_k=prm["mu_k"], mu_s=prm["mu_s"], alpha=prm["alpha"], beta=prm["beta"]), dtype=float
+    )
 
 
 def effective_damping(zeta_s: float, mass: float, fn: float, force: float, slope: np.ndarray) -> np.ndarray:
