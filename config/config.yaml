@@ -14,9 +14,9 @@ campaigns:
     effects: []                 # no hidden effect: the paper's reproduction
     temperatures:               # ground truth = paper A Table 1 (eq. 1, v = sliding speed in m/s)
       - ambient: 20
-        friction: {mu_s: 0.8965, mu_k: 0.4012, alpha: 1.0803, beta: 15.62}
+        friction: {mu_s: 0.8965, mu_k: 0.4012, alpha: 1.0803, beta: 15.6}
       - ambient: -20
-        friction: {mu_s: 0.8367, mu_k: 0.4223, alpha: 2.1402, beta: 2.3361}
+        friction: {mu_s: 0.8367, mu_k: 0.4223, alpha: 2.1402, beta: 22.3361}
     stops: {runs: 20, speed: 70, normal_force: 500, end_speed: 0.5, max_duration: 60}
     drags: {runs: 3, speeds: [8, 30, 50], duration: 3.0, normal_force: 500}
     rig:
@@ -62,9 +62,9 @@ campaigns:
       - {name: pad_stiffness_temperature, coefficient: 0.01}
     temperatures:
       - ambient: 20
-        friction: {mu_s: 0.8965, mu_k: 0.4012, alpha: 1.0803, beta: 15.62}
+        friction: {mu_s: 0.8965, mu_k: 0.4012, alpha: 1.0803, beta: 15.6}
       - ambient: -20
-        friction: {mu_s: 0.8367, mu_k: 0.4223, alpha: 2.1402, beta: 2.3361}
+        friction: {mu_s: 0.8367, mu_k: 0.4223, alpha: 2.1402, beta: 22.3361}
     stops: {runs: 6, speed: 70, normal_force: 500}
     drags: {runs: 2, speeds: [10, 40], duration: 3.0, normal_force: 500}
 
@@ -119,6 +119,7 @@ identify:
     max_tolerance: 0.03       # |max eq. (1) - measured maximum| that counts as agreement
     rise_fraction: 0.1        # onset of the rise: 10 % of the Stribeck excess
     rise_factor: 1.5          # "near 30 km/h" = within 20-45 km/h
+    beta_cell: "15.622.3361"  # Table 1 beta row as extracted; its splits are the readings
 
 # ----------------------------------------------------------------- simulate
 # Paper A sec. 4 brake dynamics (docs/brake-model.md). Train parameters: a high-speed

@@ -22,15 +22,15 @@ campaigns:
     effects: []
     temperatures:
       - ambient: -20
-        friction: {mu_s: 0.8367, mu_k: 0.4223, alpha: 2.1402, beta: 2.3361}
+        friction: {mu_s: 0.8367, mu_k: 0.4223, alpha: 2.1402, beta: 22.3361}
       - ambient: -10
-        friction: {mu_s: 0.8517, mu_k: 0.4170, alpha: 1.8752, beta: 5.6571}
+        friction: {mu_s: 0.8517, mu_k: 0.4170, alpha: 1.8752, beta: 20.6521}
       - ambient: 0
-        friction: {mu_s: 0.8666, mu_k: 0.4118, alpha: 1.6103, beta: 8.9781}
+        friction: {mu_s: 0.8666, mu_k: 0.4118, alpha: 1.6103, beta: 18.9680}
       - ambient: 10
-        friction: {mu_s: 0.8816, mu_k: 0.4065, alpha: 1.3453, beta: 12.2992}
+        friction: {mu_s: 0.8816, mu_k: 0.4065, alpha: 1.3453, beta: 17.2840}
       - ambient: 20
-        friction: {mu_s: 0.8965, mu_k: 0.4012, alpha: 1.0803, beta: 15.62}
+        friction: {mu_s: 0.8965, mu_k: 0.4012, alpha: 1.0803, beta: 15.6}
     stops: {runs: 20, speed: 70, normal_force: 500}
     drags: {runs: 3, speeds: [8, 30, 50], duration: 3.0, normal_force: 500}
   sweep_fade:
@@ -40,15 +40,15 @@ campaigns:
     record_disc_temperature: false
     temperatures:
       - ambient: -20
-        friction: {mu_s: 0.8367, mu_k: 0.4223, alpha: 2.1402, beta: 2.3361}
+        friction: {mu_s: 0.8367, mu_k: 0.4223, alpha: 2.1402, beta: 22.3361}
       - ambient: -10
-        friction: {mu_s: 0.8517, mu_k: 0.4170, alpha: 1.8752, beta: 5.6571}
+        friction: {mu_s: 0.8517, mu_k: 0.4170, alpha: 1.8752, beta: 20.6521}
       - ambient: 0
-        friction: {mu_s: 0.8666, mu_k: 0.4118, alpha: 1.6103, beta: 8.9781}
+        friction: {mu_s: 0.8666, mu_k: 0.4118, alpha: 1.6103, beta: 18.9680}
       - ambient: 10
-        friction: {mu_s: 0.8816, mu_k: 0.4065, alpha: 1.3453, beta: 12.2992}
+        friction: {mu_s: 0.8816, mu_k: 0.4065, alpha: 1.3453, beta: 17.2840}
       - ambient: 20
-        friction: {mu_s: 0.8965, mu_k: 0.4012, alpha: 1.0803, beta: 15.62}
+        friction: {mu_s: 0.8965, mu_k: 0.4012, alpha: 1.0803, beta: 15.6}
     stops: {runs: 20, speed: 70, normal_force: 500}
     drags: {runs: 3, speeds: [8, 30, 50], duration: 3.0, normal_force: 500}
 

@@ -18,6 +18,7 @@ import xarray as xr
 import yaml
 from conftest import REPO, TEST_CONFIG, run_snakemake
 
+from brakefiv.errors import InputDataError
 from brakefiv.identify.models import stribeck
 from brakefiv.identify.stage import (
     StageConfig,
@@ -28,7 +29,15 @@ from brakefiv.identify.stage import (
     seed_job,
     summary_job,
 )
-from brakefiv.identify.tables import _find_params, consistency, eq1_max, read_paper_table, truth_friction
+from brakefiv.identify.tables import (
+    _find_params,
+    beta_splits,
+    consistency,
+    eq1_max,
+    read_paper_table,
+    reading_evidence,
+    truth_friction,
+)
 
 TRUTH = {
     "20": [0.4012, 0.8965, 1.0803, 15.62],
@@ -144,14 +153,65 @@ def test_consistency_of_the_paper():
     assert m20b == pytest.approx(m20, abs=1e-6)
     df, info = consistency(paper, 0.13, 0.43)
     assert info["supported_velocity_reading"] == "sliding speed at friction radius [m/s]"
-    row = df[
-        (df["check"].str.startswith("max of eq"))
-        & (df["temperature"] == -20)
-        & df["reading"].str.contains("primary")
-    ]
-    assert not bool(row["holds"].iloc[0]) and float(row["value"].iloc[0]) == pytest.approx(0.477, abs=2e-3)
-    alt = info["beta_reading_mean_abs_max_error"]
-    assert alt["alternative"] < alt["primary"]
+    maxima = df[(df["check"].str.startswith("max of eq")) & (df["temperature"] == -20)]
+    value = {r.split(" (")[0]: v for r, v in zip(maxima["reading"], maxima["value"], strict=True)}
+    assert value["beta primary"] == pytest.approx(0.740, abs=2e-3)  # adopted 22.3361
+    assert value["beta split_15.62|2.3361"] == pytest.approx(0.477, abs=2e-3)  # the named variant
+    err = info["beta_reading_mean_abs_max_error"]
+    assert err["primary"] == min(err.values())
+
+
+CONSISTENCY = {
+    "friction_radius": 0.13,
+    "wheel_radius": 0.46,
+    "top_speed": 70.0,
+    "max_tolerance": 0.03,
+    "rise_fraction": 0.1,
+    "rise_factor": 1.5,
+    "beta_cell": "15.622.3361",
+}
+
+
+def test_beta_splits_enumerates_every_reading():
+    assert beta_splits("15.622.3361") == [("15.", "622.3361"), ("15.6", "22.3361"), ("15.62", "2.3361"),
+                                          ("15.622", ".3361")]  # fmt: skip
+    assert beta_splits("1.52.5") == [("1.", "52.5"), ("1.5", "2.5"), ("1.52", ".5")]
+    assert beta_splits("12") == [("1", "2")]
+
+
+def test_reading_evidence_decides_from_the_text():
+    """Every split is evaluated on every statement; the adopted reading is the resource's primary."""
+    paper = read_paper_table(REPO / "resources" / "paperA_table1.csv")
+    ev, info = reading_evidence(paper, CONSISTENCY, (0.1, 30.0))
+    assert set(ev["split"]) == {"15. | 622.3361", "15.6 | 22.3361", "15.62 | 2.3361", "15.622 | .3361"}
+    per = ev.groupby("reading")["statement"].apply(lambda s: tuple(sorted(s)))
+    assert per.nunique() == 1  # the same statements for every reading
+    assert info["adopted"] == "primary" and info["adopted_split"] == "15.6 | 22.3361"
+    assert info["holds"]["primary"] > max(v for k, v in info["holds"].items() if k != "primary")
+
+    def get(reading: str, statement: str, temp: float = -20.0) -> pd.Series:
+        sel = ev[(ev["reading"] == reading) & (ev["statement"] == statement) & (ev["temperature"] == temp)]
+        assert len(sel) == 1, (reading, statement, temp)
+        return sel.iloc[0]
+
+    assert get("split_15.62|2.3361", "fig6_max")["value"] == pytest.approx(0.477, abs=2e-3)
+    assert not get("split_15.62|2.3361", "slope_cold_steepest")["holds"]
+    assert get("primary", "slope_cold_steepest")["holds"]
+    assert get("primary", "slope_cold_steepest")["value"] == pytest.approx(0.584 / 0.389, rel=0.01)
+    assert not get("split_15.|622.3361", "ga_box")["holds"]
+    assert not get("split_15.622|0.3361", "negative_slope")["holds"]  # tanh(0.34 v) rises over the stop
+    # statements that hold for every reading or for none do not decide
+    assert {"fig8_fit", "fig12_high_speed_mu", "table_decimals"} <= set(ev.loc[~ev["decides"], "statement"])
+    assert get("primary", "fig6_max")["decides"] and get("primary", "abstract_high_speed_mu")["decides"]
+
+
+def test_reading_evidence_names_a_table_without_the_split():
+    paper = read_paper_table(REPO / "resources" / "paperA_table1.csv")
+    short = paper[paper["reading"] != "split_15.622|0.3361"]
+    with pytest.raises(InputDataError, match=r"15\.622 \| \.3361"):
+        reading_evidence(short, CONSISTENCY, (0.1, 30.0))
+    with pytest.raises(InputDataError, match="not a split"):
+        reading_evidence(paper, {**CONSISTENCY, "beta_cell": "15.622.3362"}, (0.1, 30.0))
 
 
 @pytest.mark.workflow

@@ -73,10 +73,16 @@ def test_truth_only_in_truth(stops) -> None:
     text = json.dumps({k: str(v) for k, v in ds.attrs.items()}) + json.dumps(
         {v: ds[v].attrs for v in ds.variables}
     )
-    for secret in ("0.8965", "0.4012", "1.0803", "15.62", "mu_s", "friction_factor", "effects"):
+    law = PAPER["temperatures"][0]["friction"]
+    for secret in (
+        *(str(law[k]) for k in ("mu_s", "mu_k", "alpha", "beta")),
+        "mu_s",
+        "friction_factor",
+        "effects",
+    ):
         assert secret not in text
     assert set(ds.attrs) == set(rf.ATTRIBUTES) | {"source"}
-    assert truth["friction"]["params"] == {"mu_s": 0.8965, "mu_k": 0.4012, "alpha": 1.0803, "beta": 15.62}
+    assert truth["friction"]["params"] == {k: float(law[k]) for k in ("mu_s", "mu_k", "alpha", "beta")}
     assert truth["effects"] == []
     assert {"friction_factor", "clamp_force", "roughness_factor"} <= set(truth["draws"])
 

@@ -12,9 +12,9 @@ campaigns:
     sample_rate: 5000
     temperatures:
       - ambient: 20
-        friction: {mu_s: 0.8965, mu_k: 0.4012, alpha: 1.0803, beta: 15.62}
+        friction: {mu_s: 0.8965, mu_k: 0.4012, alpha: 1.0803, beta: 15.6}
       - ambient: -20
-        friction: {mu_s: 0.8367, mu_k: 0.4223, alpha: 2.1402, beta: 2.3361}
+        friction: {mu_s: 0.8367, mu_k: 0.4223, alpha: 2.1402, beta: 22.3361}
     stops: {runs: 3, speed: 70, normal_force: 500}
     drags: {runs: 2, speeds: [8, 30], duration: 1.0, normal_force: 500}
 
@@ -69,6 +69,7 @@ identify:
     max_tolerance: 0.03       # |max eq. (1) - measured maximum| that counts as agreement
     rise_fraction: 0.1        # onset of the rise: 10 % of the Stribeck excess
     rise_factor: 1.5          # "near 30 km/h" = within 20-45 km/h
+    beta_cell: "15.622.3361"  # Table 1 beta row as extracted; its splits are the readings
 
 # ----------------------------------------------------------------- simulate
 # Same model parameters as config/config.yaml; short runs and coarse grids.

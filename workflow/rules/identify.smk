@@ -201,6 +201,13 @@ rule identify_consistency:
             subcategory="Identification (Table 1, Figs 7-8)",
         ),
         md="results/{campaign}/tables/paperA_consistency.md",
+        readings_csv=report(
+            "results/{campaign}/tables/paperA_table1_readings.csv",
+            caption="../report/paperA_table1_readings.rst",
+            category="Paper A",
+            subcategory="Identification (Table 1, Figs 7-8)",
+        ),
+        readings_md="results/{campaign}/tables/paperA_table1_readings.md",
     log:
         "results/{campaign}/logs/identify_consistency/consistency.log",
     threads: 1
@@ -209,6 +216,12 @@ rule identify_consistency:
         runtime=5,
     params:
         settings=config["identify"]["consistency"],
+        # GA interval of beta, eq. (2): [L, L + U]
+        beta_box=[
+            config["identify"]["bounds"]["stribeck"]["lower"][3],
+            config["identify"]["bounds"]["stribeck"]["lower"][3]
+            + config["identify"]["bounds"]["stribeck"]["span"][3],
+        ],
     script:
         "../scripts/identify_consistency.py"
 
@@ -286,6 +299,7 @@ register_targets(
                     "paperA_table1.md",
                     "identify_methods.csv",
                     "paperA_consistency.csv",
+                    "paperA_table1_readings.csv",
                 )
             ),
             f"results/{c}/figures/paperA_fig8.png",

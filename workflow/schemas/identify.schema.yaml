@@ -92,7 +92,7 @@ properties:
   consistency:
     type: object
     additionalProperties: false
-    required: [friction_radius, wheel_radius, top_speed, max_tolerance, rise_fraction, rise_factor]
+    required: [friction_radius, wheel_radius, top_speed, max_tolerance, rise_fraction, rise_factor, beta_cell]
     description: consistency check of paper A's Table 1 against its text
     properties:
       friction_radius: {type: number, exclusiveMinimum: 0, description: "m, paper A sec. 2.2 (130 mm)"}
@@ -101,3 +101,4 @@ properties:
       max_tolerance: {type: number, minimum: 0, description: tolerated |max eq.(1) - measured maximum|}
       rise_fraction: {type: number, exclusiveMinimum: 0, exclusiveMaximum: 1, description: fraction of the Stribeck excess that marks the rise}
       rise_factor: {type: number, minimum: 1, description: factor around 30 km/h within which the rise counts as near}
+      beta_cell: {type: string, pattern: "^[0-9.]+$", description: "extracted text of Table 1's beta row (both columns run together); every split is a reading"}

@@ -5,5 +5,8 @@ from brakefiv.runlog import job_log
 
 with job_log(snakemake.log[0]):
     consistency_outputs(
-        read_paper_table(snakemake.input.paper), snakemake.params.settings, dict(snakemake.output)
+        read_paper_table(snakemake.input.paper),
+        snakemake.params.settings,
+        dict(snakemake.output),
+        tuple(snakemake.params.beta_box),
     )

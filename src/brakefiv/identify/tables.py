@@ -222,8 +222,8 @@ def consistency(
     readings = velocity_readings(friction_radius, wheel_radius)
     maxima: dict[tuple[float, str], float] = {}
     for t in temps:
-        for rd in ("primary", "alternative"):
-            th = [paper_value(paper, t, p, rd if p == "beta" else "primary") for p in PARAMS]
+        for rd in table_readings(paper):
+            th = reading_theta(paper, t, rd)
             if not np.isfinite(th[3]):
                 continue
             m, x = eq1_max(th)
@@ -272,7 +272,7 @@ def consistency(
             "note": f"{mm_w:g} -> {mm_c:g}",
         }
     )
-    for rd in ("primary", "alternative"):
+    for rd in table_readings(paper):
         if (warm, rd) in maxima and (cold, rd) in maxima:
             rows.append(
                 {
@@ -332,7 +332,7 @@ def consistency(
                 [abs(maxima[(t, rd)] - paper_value(paper, t, "mu_max_measured", "statement")) for t in temps]
             )
         )
-        for rd in ("primary", "alternative")
+        for rd in table_readings(paper)
         if all((t, rd) in maxima for t in temps)
     }
     info = {
@@ -451,9 +451,30 @@ def table1_outputs(
     write_text(outputs["methods_md"], to_markdown(mt, digits=6, title=f"Identification methods ({campaign})"))
 
 
-def consistency_outputs(paper: pd.DataFrame, settings: Mapping[str, Any], outputs: Mapping[str, str]) -> None:
-    """Write ``paperA_consistency.csv/.md`` (rule identify_consistency)."""
+def consistency_outputs(
+    paper: pd.DataFrame,
+    settings: Mapping[str, Any],
+    outputs: Mapping[str, str],
+    beta_box: tuple[float, float],
+) -> None:
+    """Write ``paperA_consistency.csv/.md`` and ``paperA_table1_readings.csv/.md``.
+
+    Rule ``identify_consistency``.
+
+    Parameters
+    ----------
+    paper
+        Transcribed Table 1 (:func:`read_paper_table`).
+    settings
+        Config ``identify.consistency``.
+    outputs
+        Paths ``csv``, ``md``, ``readings_csv``, ``readings_md``.
+    beta_box
+        GA interval of beta ``(L, L + U)`` [s m-1].
+    """
     from brakefiv.io import write_csv, write_text
+
+    ev, ev_info = reading_evidence(paper, settings, beta_box)
 
     df, info = consistency(
         paper,
@@ -475,3 +496,425 @@ def consistency_outputs(paper: pd.DataFrame, settings: Mapping[str, Any], output
         f"{info['wheel_radius']} m (config identify.consistency; not given in paper A).",
     ]
     write_text(outputs["md"], to_markdown(df, title="Consistency of paper A Table 1", notes=notes))
+    write_csv(ev, outputs["readings_csv"])
+    write_text(outputs["readings_md"], readings_markdown(ev, ev_info))
+
+
+# ------------------------------------------------------------------ Table 1 readings
+#: quoted statements of paper A (Wang et al. 2026) that the readings of Table 1 are tested on
+STATEMENTS: dict[str, tuple[str, str]] = {
+    "fig6_max": (
+        "sec. 3.2 (Fig. 6)",
+        "the maximum friction coefficients (static friction) during braking under the two temperature "
+        "conditions are 0.81 and 0.71, respectively",
+    ),
+    "fig6_max_order": (
+        "sec. 3.2 (Fig. 6)",
+        "indicating that low environmental temperature reduces the braking friction coefficient",
+    ),
+    "fig6_sharp_rise": (
+        "sec. 3.2 (Fig. 6)",
+        "when the speed drops to approximately 30 km/h, the friction coefficient increases sharply",
+    ),
+    "negative_slope": (
+        "abstract",
+        "During the relatively low-speed braking phase, the friction coefficient exhibits an obvious "
+        "negative-slope relationship with vehicle speed",
+    ),
+    "slope_cold_steepest": (
+        "sec. 3.2 (Table 1)",
+        "its increase indicates that the negative slope effect is more pronounced under low-temperature "
+        "conditions",
+    ),
+    "slope_cold_below_30": (
+        "sec. 3.1 (Fig. 3)",
+        "Once the vehicle speed decreased to approximately 30 km/h, an abrupt rise in vibration amplitude "
+        "was observed, with the enhancement being more pronounced under the low-temperature condition",
+    ),
+    "fig3_fig5_cold_stronger": (
+        "sec. 3.1 (Figs 3, 5) and sec. 5",
+        "the braking friction-induced vibration and noise under the low-temperature condition of -20 degC "
+        "exhibit higher intensity",
+    ),
+    "fig14_stick_slip": (
+        "sec. 4.2 (Fig. 14)",
+        "the brake pad undergoes stick-slip oscillation at both environmental temperatures",
+    ),
+    "fig14_cold_stronger": (
+        "sec. 4.2 (Fig. 14)",
+        "low temperatures intensify disc-pad stick-slip vibration in the low-speed regime",
+    ),
+    "fig12_high_speed_mu": (
+        "sec. 4.2 (Fig. 12)",
+        "a decrease in environmental temperature leads to an increase in the dynamic friction coefficient "
+        "mu_k during the high-speed braking phase",
+    ),
+    "abstract_high_speed_mu": (
+        "abstract",
+        "as the environmental temperature decreases, the dynamic friction coefficient increases during the "
+        "relatively high-speed braking phase",
+    ),
+    "ga_box": (
+        "sec. 3.2 (eq. 2)",
+        "the lower bounds L = [0.3, 0.5, 0.1, 0.1] and parameter ranges were predefined as "
+        "U = [0.2, 1.5, 9.9, 29.9]",
+    ),
+    "fig8_fit": (
+        "sec. 3.2 (Fig. 8, Table 1)",
+        "the relative error remains consistently below 5%, while the coefficient of determination R2 "
+        "exceeds 90%",
+    ),
+    "table_decimals": (
+        "Table 1",
+        "mu_s, mu_k and alpha are printed with four decimals in both columns",
+    ),
+}
+
+
+def beta_splits(cell: str) -> list[tuple[str, str]]:
+    """Every split of a run-together table cell into two numbers (left column, right column).
+
+    ``"15.622.3361"`` gives ``15. | 622.3361``, ``15.6 | 22.3361``, ``15.62 | 2.3361`` and
+    ``15.622 | .3361``: each part must parse as a number with at most one decimal point.
+    """
+    out = []
+    for i in range(1, len(cell)):
+        a, b = cell[:i], cell[i:]
+        if a.count(".") > 1 or b.count(".") > 1:
+            continue
+        try:
+            float(a), float(b)
+        except ValueError:
+            continue
+        if a.strip(".") and b.strip("."):
+            out.append((a, b))
+    return out
+
+
+def table_readings(paper: pd.DataFrame) -> list[str]:
+    """Readings of the beta row in the transcribed table: ``primary`` first, then the named variants."""
+    names = list(dict.fromkeys(paper.loc[paper["parameter"] == "beta", "reading"].astype(str)))
+    return sorted(names, key=lambda n: (n != "primary", n))
+
+
+def reading_theta(paper: pd.DataFrame, temp: float, reading: str) -> list[float]:
+    """``[mu_s, mu_k, alpha, beta]`` of one temperature with the beta of ``reading``."""
+    return [paper_value(paper, temp, p, reading if p == "beta" else "primary") for p in PARAMS]
+
+
+def eq1_slope(theta: Iterable[float], v: np.ndarray) -> np.ndarray:
+    """Slope ``d mu / d v`` of eq. (1) [velocity^-1] at ``v > 0``; ``theta = [mu_s, mu_k, alpha, beta]``."""
+    mu_s, mu_k, alpha, beta = theta
+    v = np.asarray(v, dtype=float)
+    dec = (mu_s - mu_k) * np.exp(-alpha * v)
+    th = np.tanh(beta * v)
+    return -alpha * dec * th + (mu_k + dec) * beta * (1.0 - th * th)
+
+
+def _mu(theta: list[float], v: float) -> float:
+    """Eq. (1) at one sliding speed ``v``; ``theta = [mu_s, mu_k, alpha, beta]``."""
+    mu_s, mu_k, alpha, beta = theta
+    return float(stribeck([mu_k, mu_s, alpha, beta], np.array([v]))[0])
+
+
+def _decimals(s: str) -> int:
+    return len(s.split(".", 1)[1]) if "." in s else 0
+
+
+def reading_evidence(
+    paper: pd.DataFrame,
+    settings: Mapping[str, Any],
+    beta_box: tuple[float, float],
+) -> tuple[pd.DataFrame, dict[str, Any]]:
+    """Evaluate every beta reading of Table 1 against every statement of :data:`STATEMENTS`.
+
+    Parameters
+    ----------
+    paper
+        Transcribed Table 1 with its readings and the text's numbers
+        (``resources/paperA_table1.csv``, :func:`read_paper_table`).
+    settings
+        Config ``identify.consistency``: ``friction_radius`` and ``wheel_radius`` [m] (v of
+        eq. (1) = sliding speed at the friction radius [m s-1]), ``top_speed`` [km/h],
+        ``max_tolerance`` [1], ``rise_fraction``, ``rise_factor`` and ``beta_cell`` (the
+        extracted text of the beta row).
+    beta_box
+        GA search interval of beta ``(L, L + U)`` [s m-1] (config ``identify.bounds.stribeck``).
+
+    Returns
+    -------
+    table
+        One row per reading x statement (x temperature where the statement is per
+        temperature): ``reading, split, statement, source, quote, temperature, quantity, unit,
+        value, paper_value, criterion, holds, decides`` (``decides``: the statement holds for
+        some readings and fails for others).
+    info
+        ``holds`` and ``decides`` counts per reading, the ``adopted`` reading (most
+        deciding statements hold) and the splits of ``beta_cell``.
+
+    Raises
+    ------
+    InputDataError
+        If a split of ``beta_cell`` has no reading in the table, or a reading's beta values
+        are not a split of the cell.
+    """
+    cell = str(settings["beta_cell"])
+    splits = beta_splits(cell)
+    temps = sorted({float(t) for t in paper["temperature"]}, reverse=True)
+    warm, cold = max(temps), min(temps)
+    readings = table_readings(paper)
+    split_of: dict[str, str] = {}
+    for rd in readings:
+        bw, bc = paper_value(paper, warm, "beta", rd), paper_value(paper, cold, "beta", rd)
+        match = [s for s in splits if float(s[0]) == bw and float(s[1]) == bc]
+        if not match:
+            raise InputDataError(
+                f"Table 1 reading {rd!r}: beta {bw:g} | {bc:g} is not a split of the cell {cell!r}"
+            )
+        split_of[rd] = f"{match[0][0]} | {match[0][1]}"
+    missing = [f"{a} | {b}" for a, b in splits if f"{a} | {b}" not in split_of.values()]
+    if missing:
+        raise InputDataError(f"resources Table 1: no reading for the split(s) {missing} of {cell!r}")
+
+    R, rw = float(settings["friction_radius"]), float(settings["wheel_radius"])
+    kmh = R / (3.6 * rw)  # v [m/s] per km/h of vehicle speed
+    top = float(settings["top_speed"])
+    tol = float(settings["max_tolerance"])
+    frac, fac = float(settings["rise_fraction"]), float(settings["rise_factor"])
+    speeds = np.linspace(top / 70000.0, top, 70000)  # km/h
+    rows: list[dict[str, Any]] = []
+
+    def row(rd: str, sid: str, temp: float, qty: str, unit: str, val: float, ref: float, crit: str, ok: bool):
+        src, quote = STATEMENTS[sid]
+        rows.append(
+            {
+                "reading": rd,
+                "split": split_of[rd],
+                "statement": sid,
+                "source": src,
+                "quote": quote,
+                "temperature": temp,
+                "quantity": qty,
+                "unit": unit,
+                "value": float(val),
+                "paper_value": float(ref),
+                "criterion": crit,
+                "holds": bool(ok),
+            }
+        )
+
+    lo_b, hi_b = beta_box
+    for rd in readings:
+        th = {t: reading_theta(paper, t, rd) for t in temps}
+        mx = {t: eq1_max(th[t])[0] for t in temps}
+        slope = {t: eq1_slope(th[t], speeds * kmh) for t in temps}
+        steep = {t: float(max(0.0, -slope[t].min())) for t in temps}
+        for t in temps:
+            ref = paper_value(paper, t, "mu_max_measured", "statement")
+            row(
+                rd,
+                "fig6_max",
+                t,
+                "max of eq. (1) over v",
+                "1",
+                mx[t],
+                ref,
+                f"|value - paper| <= {tol:g}",
+                abs(mx[t] - ref) <= tol,
+            )
+        ref = paper_value(paper, cold, "mu_max_measured", "statement") - paper_value(
+            paper, warm, "mu_max_measured", "statement"
+        )
+        row(
+            rd,
+            "fig6_max_order",
+            cold,
+            "max eq. (1) cold - warm",
+            "1",
+            mx[cold] - mx[warm],
+            ref,
+            "value < 0",
+            mx[cold] < mx[warm],
+        )
+        for t in temps:
+            ref = paper_value(paper, t, "sharp_rise_speed", "statement")
+            vq = onset_speed(th[t], kmh, top, frac)
+            row(
+                rd,
+                "fig6_sharp_rise",
+                t,
+                f"speed below which mu exceeds mu({top:g} km/h) by {frac:.0%} of the Stribeck excess",
+                "km/h",
+                vq,
+                ref,
+                f"{ref / fac:g} <= value <= {ref * fac:g}",
+                bool(np.isfinite(vq) and ref / fac <= vq <= ref * fac),
+            )
+        for t in temps:
+            row(
+                rd,
+                "negative_slope",
+                t,
+                f"steepest negative slope -d mu/dv below {top:g} km/h",
+                "s m-1",
+                steep[t],
+                float("nan"),
+                "value > 0 (a falling branch exists)",
+                steep[t] > 0,
+            )
+        ratio = steep[cold] / steep[warm] if steep[warm] > 0 else float("nan")
+        row(
+            rd,
+            "slope_cold_steepest",
+            cold,
+            "steepest negative slope, cold / warm",
+            "1",
+            ratio,
+            float("nan"),
+            "value > 1",
+            bool(ratio > 1),
+        )
+        # mean slope over the low-speed stage of Figs 3 and 14: from the Figs 14-15 speed to 30 km/h
+        v_lo = paper_value(paper, cold, "stick_slip_speed", "statement")
+        v_hi = paper_value(paper, cold, "sharp_rise_speed", "statement")
+        mean_slope = {
+            t: (_mu(th[t], v_lo * kmh) - _mu(th[t], v_hi * kmh)) / ((v_hi - v_lo) * kmh) for t in temps
+        }
+        ratio = mean_slope[cold] / mean_slope[warm] if mean_slope[warm] > 0 else float("nan")
+        row(
+            rd,
+            "slope_cold_below_30",
+            cold,
+            f"mean negative slope (mu({v_lo:g}) - mu({v_hi:g} km/h)) / dv, cold / warm",
+            "1",
+            ratio,
+            float("nan"),
+            "value > 1",
+            bool(ratio > 1),
+        )
+        low = speeds[speeds <= v_hi] * kmh
+        de_damp = {t: float(max(0.0, -eq1_slope(th[t], low).min())) for t in temps}
+        ratio = de_damp[cold] / de_damp[warm] if de_damp[warm] > 0 else float("nan")
+        row(
+            rd,
+            "fig3_fig5_cold_stronger",
+            cold,
+            f"pad-mode de-damping N max|d mu/dv| below {v_hi:g} km/h, cold / warm",
+            "1",
+            ratio,
+            float("nan"),
+            "value > 1",
+            bool(ratio > 1),
+        )
+        s8 = {t: float(eq1_slope(th[t], np.array([v_lo * kmh]))[0]) for t in temps}
+        for t in temps:
+            row(
+                rd,
+                "fig14_stick_slip",
+                t,
+                f"d mu/dv at {v_lo:g} km/h",
+                "s m-1",
+                s8[t],
+                float("nan"),
+                "value < 0 (falling branch drives stick-slip)",
+                s8[t] < 0,
+            )
+        ratio = s8[cold] / s8[warm] if s8[warm] < 0 else float("nan")
+        row(
+            rd,
+            "fig14_cold_stronger",
+            cold,
+            f"d mu/dv at {v_lo:g} km/h, cold / warm",
+            "1",
+            ratio,
+            float("nan"),
+            "value > 1 (both negative)",
+            bool(s8[cold] < 0 and ratio > 1),
+        )
+        v_fig12 = paper_value(paper, cold, "high_speed", "statement")
+        for sid, vq in (("fig12_high_speed_mu", v_fig12), ("abstract_high_speed_mu", top)):
+            d = _mu(th[cold], vq * kmh) - _mu(th[warm], vq * kmh)
+            row(rd, sid, cold, f"mu({vq:g} km/h) cold - warm", "1", d, float("nan"), "value > 0", d > 0)
+        for t in temps:
+            b = th[t][3]
+            row(
+                rd,
+                "ga_box",
+                t,
+                "beta",
+                "s m-1",
+                b,
+                float("nan"),
+                f"{lo_b:g} <= value <= {hi_b:g}",
+                lo_b <= b <= hi_b,
+            )
+        for t in temps:
+            e = paper_value(paper, t, "e_pct")
+            row(
+                rd,
+                "fig8_fit",
+                t,
+                "Table 1 e (not computable from eq. (1) alone)",
+                "%",
+                e,
+                5.0,
+                "value < 5",
+                e < 5.0,
+            )
+        a, b = split_of[rd].split(" | ")
+        row(
+            rd,
+            "table_decimals",
+            cold,
+            "decimals of the warm | cold parts (warm * 10 + cold)",
+            "1",
+            10 * _decimals(a) + _decimals(b),
+            44.0,
+            "value == 44",
+            _decimals(a) == 4 and _decimals(b) == 4,
+        )
+
+    df = pd.DataFrame(rows)
+    # a statement decides between readings when it holds for some and fails for others
+    split_holds = df.groupby(["statement", "temperature"])["holds"].transform("nunique") > 1
+    df["decides"] = split_holds.to_numpy()
+    dec = df[df["decides"]]
+    score = {rd: int(dec.loc[dec["reading"] == rd, "holds"].sum()) for rd in readings}
+    adopted = max(readings, key=lambda r: (score[r], r == "primary"))
+    info = {
+        "beta_cell": cell,
+        "splits": [f"{a} | {b}" for a, b in splits],
+        "split_of": split_of,
+        "holds": score,
+        "deciding_statements": int(len(dec) / max(1, len(readings))),
+        "non_deciding": sorted(set(df["statement"]) - set(dec["statement"])),
+        "adopted": adopted,
+        "adopted_split": split_of[adopted],
+    }
+    return df, info
+
+
+def readings_markdown(ev: pd.DataFrame, info: Mapping[str, Any]) -> str:
+    """Markdown of :func:`reading_evidence`: holds per reading x statement, then every row."""
+    key = ev["statement"] + ev["temperature"].map(lambda t: f" ({t:g} degC)")
+    piv = (
+        ev.assign(item=key, mark=ev["holds"].map({True: "holds", False: "fails"}))
+        .pivot_table(index="item", columns="split", values="mark", aggfunc="first", sort=False)
+        .reset_index()
+    )
+    counts = ", ".join(f"{info['split_of'][r]}: {n}" for r, n in info["holds"].items())
+    notes = [
+        f"Extracted beta cell {info['beta_cell']!r}; its splits: {', '.join(info['splits'])}.",
+        f"Deciding statements that hold ({info['deciding_statements']} per reading): {counts}.",
+        f"Adopted (most deciding statements hold): **{info['adopted_split']}** "
+        f"(reading {info['adopted']!r}).",
+        "Statements that hold for all readings or for none do not decide: "
+        + ", ".join(info["non_deciding"])
+        + ".",
+    ]
+    full = ev[["split", "statement", "temperature", "quantity", "value", "paper_value", "criterion", "holds"]]
+    return (
+        to_markdown(piv, title="Paper A Table 1: beta readings against the text", notes=notes)
+        + "\n"
+        + to_markdown(full, title="Evidence rows")
+    )
