@@ -74,3 +74,34 @@ rule rig_run:
         run=lambda wc: int(wc.run),
     script:
         "../scripts/rig_run.py"
+
+
+# Truth side: the pad mode's linear stability under the campaign's own friction laws
+# (docs/virtual-rig.md, "Self-excitation"); only tests and docs read it.
+rule rig_stability:
+    input:
+        pkg("rig/stability.py", "io.py"),
+    output:
+        "results/{campaign}/truth/pad_stability.csv",
+    log:
+        "results/{campaign}/logs/rig_stability/stability.log",
+    threads: 1
+    resources:
+        mem_mb=500,
+        runtime=5,
+    params:
+        campaign=lambda wc: {
+            k: CAMPAIGNS[wc.campaign][k]
+            for k in ("rig", "stops", "scatter", "temperatures")
+        },
+    script:
+        "../scripts/rig_stability.py"
+
+
+register_targets(
+    lambda: [
+        f"results/{c}/truth/pad_stability.csv"
+        for c in CAMPAIGNS
+        if CAMPAIGNS[c]["source"] == "synthetic"
+    ]
+)

@@ -6,6 +6,16 @@ or a drag run held at ``speed``) as a ``brakefiv-rig/1`` Dataset, plus its groun
 the truth file. The model and every parameter are documented in ``docs/virtual-rig.md``;
 the hot loop is :func:`brakefiv.rig.kernel.integrate`.
 
+:func:`simulate_run` is a pipeline of one function per concern:
+
+1. :func:`parse_run` -- config parsing and checks (:class:`RunConfig`, no random numbers);
+2. :func:`draw_run` -- the per-run random draws in their fixed order (:class:`RunDraws`);
+3. :func:`mechanics` -- kernel parameters from the config and the draws, then the effects
+   (:func:`brakefiv.rig.effects.build_effects`) and the damping from the damping ratios;
+4. :func:`integrate_run` -- the compiled kernel;
+5. :func:`record` -- sensor filters, sampling and noise; :func:`to_dataset` and
+   :func:`truth_record` -- the two outputs.
+
 Settings (one campaign, one temperature, one test type; see
 ``workflow/schemas/campaign.schema.yaml``):
 
@@ -17,6 +27,7 @@ from __future__ import annotations
 
 import math
 from collections.abc import Mapping
+from dataclasses import dataclass
 from typing import Any
 
 import numpy as np
@@ -25,12 +36,25 @@ import xarray as xr
 
 from brakefiv.errors import ConfigError
 from brakefiv.rig import kernel
-from brakefiv.rig.effects import RigSetup, build_effects
+from brakefiv.rig.effects import Effect, RigSetup, build_effects
 from brakefiv.rig.format import FORMAT, LONG_NAMES, OPTIONAL_VARIABLES, VARIABLES
 from brakefiv.rig.settings import run_normal_force, run_settings
 from brakefiv.seeds import rng as make_rng
 
-__all__ = ["TRUTH_FORMAT", "run_settings", "simulate_run"]
+__all__ = [
+    "TRUTH_FORMAT",
+    "RunConfig",
+    "RunDraws",
+    "draw_run",
+    "integrate_run",
+    "mechanics",
+    "parse_run",
+    "record",
+    "run_settings",
+    "simulate_run",
+    "to_dataset",
+    "truth_record",
+]
 
 TRUTH_FORMAT = "brakefiv-truth/1"
 
@@ -77,24 +101,94 @@ def _ou(rng: np.random.Generator, n: int, dt: float, sigma: float, tau: float) -
     return scipy.signal.lfilter([1.0], [1.0, -a], w)
 
 
-def simulate_run(
-    settings: Mapping[str, Any], mode: str, speed: float, run: int, campaign: str
-) -> tuple[xr.Dataset, dict[str, Any]]:
-    """Generate one virtual-rig run.
+@dataclass(frozen=True)
+class RunConfig:
+    """The parsed settings of one run (no random numbers).
 
-    ``settings`` from :func:`run_settings`; ``mode`` ``"stop"``/``"drag"``; ``speed`` the
-    nominal speed [km/h]; ``run`` >= 1. Returns ``(dataset, truth)``: the dataset holds
-    only what a real rig records (``brakefiv-rig/1``); ``truth`` holds the friction law,
-    the effects and every per-run random draw. Random numbers come from
-    ``brakefiv.seeds.rng(seed, campaign, ambient, mode, speed, run)``, in a fixed order,
-    so the same settings give bit-identical output.
+    Attributes: ``mode`` ``"stop"``/``"drag"``; ``speed`` nominal speed [km/h]; ``run``
+    (1-based); ``ambient`` [degC]; ``fs`` sample rate and ``f_int`` integration rate [Hz];
+    ``sub`` internal steps per sample; ``R`` friction and ``rw`` wheel radius [m]; ``pads``;
+    ``F_nom`` nominal clamp force per pad [N]; ``n_max`` most samples of the run;
+    ``omega_end`` end of a stop [rad s-1]; ``L`` table points per revolution; and the
+    setting blocks ``rig``, ``sens``, ``scat``, ``test``, ``fric``, ``effects``,
+    ``record_temp``.
+    """
+
+    mode: str
+    speed: float
+    run: int
+    ambient: float
+    fs: float
+    f_int: float
+    sub: int
+    R: float
+    rw: float
+    pads: int
+    F_nom: float
+    n_max: int
+    omega_end: float
+    L: int
+    rig: Mapping[str, Any]
+    sens: Mapping[str, Any]
+    scat: Mapping[str, Any]
+    test: Mapping[str, Any]
+    fric: Mapping[str, Any]
+    effects: list[Any]
+    record_temp: bool
+
+    @property
+    def dt(self) -> float:
+        """Internal time step [s]."""
+        return 1.0 / self.f_int
+
+
+@dataclass(frozen=True)
+class RunDraws:
+    """The per-run random draws (before the effects' own draws).
+
+    ``g`` run friction factor [1]; ``f_dev`` relative clamp-force deviation [1];
+    ``rough_factor`` excitation level factor [1]; ``surface`` (2, L) roughness height [m];
+    ``mu_track`` (2, L) relative friction fluctuation [1]; ``drift`` (n_max,) slow friction
+    drift [1].
+    """
+
+    g: float
+    f_dev: float
+    rough_factor: float
+    surface: np.ndarray
+    mu_track: np.ndarray
+    drift: np.ndarray
+
+
+def parse_run(settings: Mapping[str, Any], mode: str, speed: float, run: int) -> RunConfig:
+    """Read and check the settings of one run.
+
+    Parameters
+    ----------
+    settings
+        Output of :func:`run_settings` (one campaign, temperature and test type).
+    mode
+        ``"stop"`` or ``"drag"``.
+    speed
+        Nominal speed [km/h].
+    run
+        Run number (1-based).
+
+    Returns
+    -------
+    The :class:`RunConfig`.
+
+    Raises
+    ------
+    ConfigError
+        A missing setting (named), an integration rate that is not an integer multiple of
+        the sample rate, or a pad count other than 2.
     """
     rig = _get(settings, "rig", "campaign")
     sens = _get(settings, "sensors", "campaign")
     scat = _get(settings, "scatter", "campaign")
     temp = _get(settings, "temperature", "campaign")
     test = _get(settings, "test", "campaign")
-    ambient = float(temp["ambient"])
     fric = _get(temp, "friction", "temperature")
     fs = float(settings["sample_rate"])
     f_int = float(rig["integration_rate"])
@@ -103,27 +197,65 @@ def simulate_run(
         raise ConfigError(
             f"rig.integration_rate ({f_int} Hz) must be an integer multiple of sample_rate ({fs} Hz)"
         )
-    dt = 1.0 / f_int
-    rng = make_rng(int(settings["seed"]), campaign, ambient, mode, float(speed), int(run))
-
-    R = float(rig["friction_radius"])
-    rw = float(rig["wheel_radius"])
     pads = int(rig["pads"])
     if pads != 2:
         raise ConfigError("rig.pads must be 2 (the virtual rig models two opposed pads)")
-    F_nom = run_normal_force(test, int(run))
+    rw = float(rig["wheel_radius"])
+    if mode == "stop":
+        n_max = int(math.ceil(float(test["max_duration"]) * fs))
+        omega_end = float(test["end_speed"]) / 3.6 / rw
+    else:
+        n_max = int(round(float(test["duration"]) * fs))
+        omega_end = 0.0
+    return RunConfig(
+        mode=mode,
+        speed=float(speed),
+        run=int(run),
+        ambient=float(temp["ambient"]),
+        fs=fs,
+        f_int=f_int,
+        sub=sub,
+        R=float(rig["friction_radius"]),
+        rw=rw,
+        pads=pads,
+        F_nom=run_normal_force(test, int(run)),
+        n_max=n_max,
+        omega_end=omega_end,
+        L=int(rig["table_size"]),
+        rig=rig,
+        sens=sens,
+        scat=scat,
+        test=test,
+        fric=fric,
+        effects=list(settings.get("effects", [])),
+        record_temp=bool(settings.get("record_disc_temperature", False)),
+    )
 
-    # ---- per-run random draws (fixed order: never reorder, it changes every file)
+
+def draw_run(rng: np.random.Generator, cfg: RunConfig) -> RunDraws:
+    """The run's random draws, in the fixed order (never reorder: it changes every file).
+
+    Parameters
+    ----------
+    rng
+        The run's stream ``brakefiv.seeds.rng(seed, campaign, ambient, mode, speed, run)``.
+    cfg
+        The parsed run settings.
+
+    Returns
+    -------
+    :class:`RunDraws`: run factor, clamp-force deviation, excitation level, the roughness
+    and friction-fluctuation tracks over one revolution, the friction drift.
+    """
+    scat = cfg.scat
     g = 1.0 + float(scat["friction_run"]) * float(rng.standard_normal())
     f_dev = float(scat["normal_force_run"]) * float(rng.standard_normal())
     rough_factor = math.exp(float(scat["roughness_run"]) * float(rng.standard_normal()))
-    pad_t, pad_n, disc = rig["pad_tangential"], rig["pad_normal"], rig["disc_mode"]
-    L = int(rig["table_size"])
-    circ = 2 * math.pi * R
-    surf_cfg, mut_cfg = rig["roughness"], rig["friction_fluctuation"]
+    circ = 2 * math.pi * cfg.R
+    surf_cfg, mut_cfg = cfg.rig["roughness"], cfg.rig["friction_fluctuation"]
     surface = _track(
         rng,
-        L,
+        cfg.L,
         circ,
         float(surf_cfg["rms"]) * rough_factor,
         float(surf_cfg["min_wavelength"]),
@@ -132,40 +264,66 @@ def simulate_run(
     )
     mu_track = _track(
         rng,
-        L,
+        cfg.L,
         circ,
         float(mut_cfg["rms"]) * rough_factor,
         float(mut_cfg["min_wavelength"]),
         float(mut_cfg["max_wavelength"]),
         float(mut_cfg["exponent"]),
     )
+    drift = _ou(
+        rng, cfg.n_max, 1.0 / cfg.fs, float(scat["friction_drift"]), float(scat["friction_drift_time"])
+    )
+    return RunDraws(g, f_dev, rough_factor, surface, mu_track, drift)
 
-    if mode == "stop":
-        n_max = int(math.ceil(float(test["max_duration"]) * fs))
-        omega_end = float(test["end_speed"]) / 3.6 / rw
-    else:
-        n_max = int(round(float(test["duration"]) * fs))
-        omega_end = 0.0
-    drift = _ou(rng, n_max, 1.0 / fs, float(scat["friction_drift"]), float(scat["friction_drift_time"]))
 
-    def stiff(m: float, f: float) -> float:
-        return m * (2 * math.pi * f) ** 2
+def _stiff(m: float, f: float) -> float:
+    """Stiffness [N m-1] of mass ``m`` [kg] with natural frequency ``f`` [Hz]."""
+    return m * (2 * math.pi * f) ** 2
 
-    m_t, k_t = float(pad_t["mass"]), stiff(float(pad_t["mass"]), float(pad_t["frequency"]))
+
+def mechanics(
+    cfg: RunConfig, draws: RunDraws, rng: np.random.Generator
+) -> tuple[dict[str, float], RigSetup, list[Effect]]:
+    """Kernel parameters of the run, with the effects injected.
+
+    Parameters
+    ----------
+    cfg
+        The parsed run settings.
+    draws
+        The run's draws (friction factor, clamp-force deviation).
+    rng
+        The run's stream, passed on to the effects (they draw after :func:`draw_run`).
+
+    Returns
+    -------
+    ``(p, setup, effects)``: the kernel parameters by name
+    (:data:`brakefiv.rig.kernel.P_NAMES`, SI units), the :class:`RigSetup` the effects
+    modified (clamp modulation, derived truth values) and the effect objects.
+
+    Raises
+    ------
+    ConfigError
+        If the effects make the clamp force non-positive somewhere on the disc.
+    """
+    rig, fric = cfg.rig, cfg.fric
+    pad_t, pad_n, disc = rig["pad_tangential"], rig["pad_normal"], rig["disc_mode"]
+    m_t, k_t = float(pad_t["mass"]), _stiff(float(pad_t["mass"]), float(pad_t["frequency"]))
     m_n = float(pad_n["mass"])
-    k_ntot = stiff(m_n, float(pad_n["frequency"]))
+    k_ntot = _stiff(m_n, float(pad_n["frequency"]))
     k_c = float(pad_n["contact_share"]) * k_ntot
     k_n = k_ntot - k_c
-    m_d, k_d = float(disc["mass"]), stiff(float(disc["mass"]), float(disc["frequency"]))
+    m_d, k_d = float(disc["mass"]), _stiff(float(disc["mass"]), float(disc["frequency"]))
     p = {
-        "dt": dt,
-        "substeps": float(sub),
-        "drag": 1.0 if mode == "drag" else 0.0,
-        "omega0": float(speed) / 3.6 / rw,
-        "omega_end": omega_end,
-        "R": R,
+        "dt": cfg.dt,
+        "substeps": float(cfg.sub),
+        "drag": 1.0 if cfg.mode == "drag" else 0.0,
+        "omega0": cfg.speed / 3.6 / cfg.rw,
+        "omega_end": cfg.omega_end,
+        "R": cfg.R,
         "J": float(rig["inertia"]),
-        "F_b": F_nom * (1.0 + f_dev),
+        "F_b": cfg.F_nom * (1.0 + draws.f_dev),
         "m_t": m_t,
         "c_t": 0.0,
         "k_t": k_t,
@@ -181,17 +339,17 @@ def simulate_run(
         "mu_k": float(fric["mu_k"]),
         "alpha": float(fric["alpha"]),
         "beta": float(fric["beta"]),
-        "g": g,
+        "g": draws.g,
         "c_v": 0.0,
         "tau": 0.0,
         "gamma": 0.0,
         "C_th": float(rig["thermal"]["heat_capacity"]),
         "h_th": float(rig["thermal"]["cooling"]),
-        "T_amb": ambient,
+        "T_amb": cfg.ambient,
     }
-    angles = np.arange(L) * (2 * math.pi / L)
-    setup = RigSetup(p=p, clamp_mod=np.zeros(L), ambient=ambient, rng=rng, angles=angles)
-    effects = build_effects(settings.get("effects", []))
+    angles = np.arange(cfg.L) * (2 * math.pi / cfg.L)
+    setup = RigSetup(p=p, clamp_mod=np.zeros(cfg.L), ambient=cfg.ambient, rng=rng, angles=angles)
+    effects = build_effects(cfg.effects)
     for eff in effects:
         eff.inject(setup)
     # damping from ratios, after effects may have changed stiffnesses
@@ -199,18 +357,80 @@ def simulate_run(
     p["c_n"] = 2 * float(pad_n["damping_ratio"]) * math.sqrt((p["k_c"] + p["k_n"]) * m_n)
     if np.any(1.0 + setup.clamp_mod <= 0):
         raise ConfigError("effects make the clamp force non-positive somewhere on the disc")
+    return p, setup, effects
 
+
+def integrate_run(
+    cfg: RunConfig, p: Mapping[str, float], draws: RunDraws, clamp_mod: np.ndarray
+) -> tuple[np.ndarray, int]:
+    """Run the compiled kernel (:func:`brakefiv.rig.kernel.integrate`).
+
+    Parameters
+    ----------
+    cfg
+        The parsed run settings.
+    p
+        Kernel parameters by name (:func:`mechanics`).
+    draws
+        The run's tracks and drift.
+    clamp_mod
+        Relative clamp-force modulation over one revolution (L,) [1].
+
+    Returns
+    -------
+    ``(out, n)``: the internal-rate channels (:data:`brakefiv.rig.kernel.OUT_NAMES`,
+    shape ``(N_OUT, n * sub)``, float32) and the number of recorded samples ``n``.
+
+    Raises
+    ------
+    ConfigError
+        If a stop does not reach ``stops.end_speed`` within ``stops.max_duration``.
+    """
     pvec = np.array([p[name] for name in kernel.P_NAMES], dtype=np.float64)
-    out = np.zeros((kernel.N_OUT, n_max * sub), dtype=np.float32)
-    steps = kernel.integrate(pvec, n_max, surface, mu_track, setup.clamp_mod, drift, out)
-    n = steps // sub
-    if mode == "stop" and n >= n_max:
+    out = np.zeros((kernel.N_OUT, cfg.n_max * cfg.sub), dtype=np.float32)
+    steps = kernel.integrate(pvec, cfg.n_max, draws.surface, draws.mu_track, clamp_mod, draws.drift, out)
+    n = steps // cfg.sub
+    if cfg.mode == "stop" and n >= cfg.n_max:
         raise ConfigError(
-            f"stop did not reach stops.end_speed within stops.max_duration = {test['max_duration']} s"
+            f"stop did not reach stops.end_speed within stops.max_duration = {cfg.test['max_duration']} s"
         )
-    out = out[:, : n * sub]
+    return out[:, : n * cfg.sub], n
 
-    # ---- sensors: anti-alias / bandwidth filters at the internal rate, then sampling
+
+#: recorded channels in the order their sensor noise is drawn (never reorder)
+_NOISE_ORDER = (
+    "speed",
+    "normal_force",
+    "torque",
+    "acc_tangential",
+    "acc_normal",
+    "sound_pressure",
+    "disc_temperature",
+)
+
+
+def record(
+    cfg: RunConfig, out: np.ndarray, n: int, rng: np.random.Generator
+) -> tuple[dict[str, np.ndarray], dict[str, np.ndarray]]:
+    """Sensor models: filters at the internal rate, sampling, then white noise.
+
+    Parameters
+    ----------
+    cfg
+        The parsed run settings (``sens``: anti-alias filter, bandwidths, noise levels).
+    out
+        Internal-rate channels of :func:`integrate_run`.
+    n
+        Number of samples.
+    rng
+        The run's stream (noise is drawn channel by channel in :data:`_NOISE_ORDER`).
+
+    Returns
+    -------
+    ``(signals, clean)``: the recorded channels with noise and without, each ``(n,)`` in
+    the units of :data:`brakefiv.rig.format.VARIABLES` (speed in km/h).
+    """
+    sens, fs, f_int, sub = cfg.sens, cfg.fs, cfg.f_int, cfg.sub
     aa = scipy.signal.butter(
         int(sens["antialias_order"]), float(sens["antialias_cutoff"]) * fs, fs=f_int, output="sos"
     )
@@ -225,7 +445,6 @@ def simulate_run(
     def lowpass(bw: float) -> np.ndarray:
         return scipy.signal.butter(2, min(bw, float(sens["antialias_cutoff"]) * fs), fs=f_int, output="sos")
 
-    time = np.arange(n) / fs
     acc_s, mic_s, tq_s, nf_s = sens["accelerometer"], sens["microphone"], sens["torque"], sens["normal_force"]
     clean = {
         "acc_tangential": sample(out[0], aa),
@@ -233,10 +452,9 @@ def simulate_run(
         "normal_force": sample(out[2], lowpass(float(nf_s["bandwidth"]))),
         "torque": sample(out[3], lowpass(float(tq_s["bandwidth"]))),
         "sound_pressure": float(mic_s["radiation"]) * sample(out[4], aa),
-        "speed": sample(out[5], None) * rw * 3.6,
+        "speed": sample(out[5], None) * cfg.rw * 3.6,
         "disc_temperature": sample(out[6], None),
     }
-    del out
     noise = {
         "acc_tangential": float(acc_s["noise"]),
         "acc_normal": float(acc_s["noise"]),
@@ -246,24 +464,31 @@ def simulate_run(
         "speed": float(sens["speed"]["noise"]),
         "disc_temperature": float(sens["disc_temperature"]["noise"]),
     }
-    signals = {}
-    for name in (
-        "speed",
-        "normal_force",
-        "torque",
-        "acc_tangential",
-        "acc_normal",
-        "sound_pressure",
-        "disc_temperature",
-    ):
-        signals[name] = clean[name] + noise[name] * rng.standard_normal(n)
+    signals = {name: clean[name] + noise[name] * rng.standard_normal(n) for name in _NOISE_ORDER}
     signals["speed"] = np.maximum(signals["speed"], 0.0)
-    for eff in effects:
-        eff.post(signals, time, setup)
+    return signals, clean
 
-    record_temp = bool(settings.get("record_disc_temperature", False))
-    units = dict(VARIABLES) | (dict(OPTIONAL_VARIABLES) if record_temp else {})
-    ds = xr.Dataset(
+
+def to_dataset(cfg: RunConfig, signals: Mapping[str, np.ndarray], n: int) -> xr.Dataset:
+    """The ``brakefiv-rig/1`` Dataset of the run: only what a real rig records.
+
+    Parameters
+    ----------
+    cfg
+        The parsed run settings.
+    signals
+        Recorded channels (:func:`record`, after the effects' post-processing).
+    n
+        Number of samples.
+
+    Returns
+    -------
+    Dataset with the variables of :data:`brakefiv.rig.format.VARIABLES` (float32, CF
+    ``units``/``long_name``), ``disc_temperature`` if recorded, and the rig attributes.
+    """
+    time = np.arange(n) / cfg.fs
+    units = dict(VARIABLES) | (dict(OPTIONAL_VARIABLES) if cfg.record_temp else {})
+    return xr.Dataset(
         {
             name: ("time", signals[name].astype(np.float32), {"units": u, "long_name": LONG_NAMES[name]})
             for name, u in units.items()
@@ -271,36 +496,65 @@ def simulate_run(
         coords={"time": ("time", time, {"units": "s", "long_name": LONG_NAMES["time"]})},
         attrs={
             "format": FORMAT,
-            "ambient_temperature": ambient,
-            "test_mode": mode,
-            "nominal_speed": float(speed),
-            "nominal_normal_force": F_nom,
-            "run": np.int32(run),
-            "friction_radius": R,
-            "wheel_radius": rw,
-            "pads": np.int32(pads),
+            "ambient_temperature": cfg.ambient,
+            "test_mode": cfg.mode,
+            "nominal_speed": cfg.speed,
+            "nominal_normal_force": cfg.F_nom,
+            "run": np.int32(cfg.run),
+            "friction_radius": cfg.R,
+            "wheel_radius": cfg.rw,
+            "pads": np.int32(cfg.pads),
             "source": "brakefiv virtual rig",
         },
     )
-    truth = {
+
+
+def truth_record(
+    cfg: RunConfig,
+    campaign: str,
+    draws: RunDraws,
+    p: Mapping[str, float],
+    setup: RigSetup,
+    effects: list[Effect],
+    clean: Mapping[str, np.ndarray],
+    n: int,
+) -> dict[str, Any]:
+    """The run's ground truth (``brakefiv-truth/1``), kept apart from the data.
+
+    Parameters
+    ----------
+    cfg, campaign, draws, p, setup, effects
+        The run's settings, campaign name, draws, kernel parameters and effects.
+    clean
+        Noise-free channels (for the peak rubbing-track temperature).
+    n
+        Number of samples.
+
+    Returns
+    -------
+    JSON-serialisable dict: friction law, effects, derived values, draws, modal
+    stiffnesses [N m-1] and frequencies [Hz], duration [s], samples.
+    """
+    m_t, m_n = float(p["m_t"]), float(p["m_n"])
+    return {
         "format": TRUTH_FORMAT,
         "campaign": campaign,
-        "ambient_temperature": ambient,
-        "test_mode": mode,
-        "nominal_speed": float(speed),
-        "run": int(run),
+        "ambient_temperature": cfg.ambient,
+        "test_mode": cfg.mode,
+        "nominal_speed": cfg.speed,
+        "run": cfg.run,
         "friction": {
             "model": "stribeck",
             "velocity": "sliding speed at the friction radius, m/s",
-            "params": {k: float(fric[k]) for k in ("mu_s", "mu_k", "alpha", "beta")},
+            "params": {k: float(cfg.fric[k]) for k in ("mu_s", "mu_k", "alpha", "beta")},
         },
         "effects": [e.truth() for e in effects],
         "derived": dict(setup.derived),
         "draws": {
-            "friction_factor": g,
-            "normal_force_deviation": f_dev,
+            "friction_factor": draws.g,
+            "normal_force_deviation": draws.f_dev,
             "clamp_force": p["F_b"],
-            "roughness_factor": rough_factor,
+            "roughness_factor": draws.rough_factor,
         },
         "mechanics": {
             "stiffness_tangential": p["k_t"],
@@ -308,10 +562,54 @@ def simulate_run(
             "stiffness_caliper": p["k_n"],
             "frequency_tangential": math.sqrt(p["k_t"] / m_t) / (2 * math.pi),
             "frequency_normal": math.sqrt((p["k_c"] + p["k_n"]) / m_n) / (2 * math.pi),
-            "frequency_disc": math.sqrt(k_d / m_d) / (2 * math.pi),
+            "frequency_disc": math.sqrt(p["k_d"] / p["m_d"]) / (2 * math.pi),
         },
-        "duration": float(n / fs),
+        "duration": float(n / cfg.fs),
         "samples": int(n),
-        "disc_temperature_max": float(np.max(clean["disc_temperature"])) if n else ambient,
+        "disc_temperature_max": float(np.max(clean["disc_temperature"])) if n else cfg.ambient,
     }
-    return ds, truth
+
+
+def simulate_run(
+    settings: Mapping[str, Any], mode: str, speed: float, run: int, campaign: str
+) -> tuple[xr.Dataset, dict[str, Any]]:
+    """Generate one virtual-rig run.
+
+    Parameters
+    ----------
+    settings
+        Output of :func:`run_settings` (one campaign, temperature and test type).
+    mode
+        ``"stop"`` (free deceleration from ``speed``) or ``"drag"`` (held at ``speed``).
+    speed
+        Nominal speed [km/h].
+    run
+        Run number, >= 1.
+    campaign
+        Campaign name (part of the random stream's key).
+
+    Returns
+    -------
+    ``(dataset, truth)``: the dataset holds only what a real rig records
+    (``brakefiv-rig/1``, :func:`to_dataset`); ``truth`` the friction law, the effects and
+    every per-run random draw (:func:`truth_record`). Random numbers come from
+    ``brakefiv.seeds.rng(seed, campaign, ambient, mode, speed, run)``, in a fixed order,
+    so the same settings give bit-identical output.
+
+    Raises
+    ------
+    ConfigError
+        Bad or missing settings (:func:`parse_run`, :func:`mechanics`) or a stop that does
+        not end in time (:func:`integrate_run`).
+    """
+    cfg = parse_run(settings, mode, speed, run)
+    rng = make_rng(int(settings["seed"]), campaign, cfg.ambient, mode, float(speed), int(run))
+    draws = draw_run(rng, cfg)
+    p, setup, effects = mechanics(cfg, draws, rng)
+    out, n = integrate_run(cfg, p, draws, setup.clamp_mod)
+    signals, clean = record(cfg, out, n, rng)
+    del out
+    time = np.arange(n) / cfg.fs
+    for eff in effects:
+        eff.post(signals, time, setup)
+    return to_dataset(cfg, signals, n), truth_record(cfg, campaign, draws, p, setup, effects, clean, n)
