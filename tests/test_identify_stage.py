@@ -156,7 +156,7 @@ def test_consistency_of_the_paper():
     maxima = df[(df["check"].str.startswith("max of eq")) & (df["temperature"] == -20)]
     value = {r.split(" (")[0]: v for r, v in zip(maxima["reading"], maxima["value"], strict=True)}
     assert value["beta primary"] == pytest.approx(0.740, abs=2e-3)  # adopted 22.3361
-    assert value["beta split_15.62|2.3361"] == pytest.approx(0.477, abs=2e-3)  # the named variant
+    assert value["beta split_15.62_2.3361"] == pytest.approx(0.477, abs=2e-3)  # the named variant
     err = info["beta_reading_mean_abs_max_error"]
     assert err["primary"] == min(err.values())
 
@@ -183,10 +183,10 @@ def test_reading_evidence_decides_from_the_text():
     """Every split is evaluated on every statement; the adopted reading is the resource's primary."""
     paper = read_paper_table(REPO / "resources" / "paperA_table1.csv")
     ev, info = reading_evidence(paper, CONSISTENCY, (0.1, 30.0))
-    assert set(ev["split"]) == {"15. | 622.3361", "15.6 | 22.3361", "15.62 | 2.3361", "15.622 | .3361"}
+    assert set(ev["split"]) == {"15. / 622.3361", "15.6 / 22.3361", "15.62 / 2.3361", "15.622 / .3361"}
     per = ev.groupby("reading")["statement"].apply(lambda s: tuple(sorted(s)))
     assert per.nunique() == 1  # the same statements for every reading
-    assert info["adopted"] == "primary" and info["adopted_split"] == "15.6 | 22.3361"
+    assert info["adopted"] == "primary" and info["adopted_split"] == "15.6 / 22.3361"
     assert info["holds"]["primary"] > max(v for k, v in info["holds"].items() if k != "primary")
 
     def get(reading: str, statement: str, temp: float = -20.0) -> pd.Series:
@@ -194,12 +194,12 @@ def test_reading_evidence_decides_from_the_text():
         assert len(sel) == 1, (reading, statement, temp)
         return sel.iloc[0]
 
-    assert get("split_15.62|2.3361", "fig6_max")["value"] == pytest.approx(0.477, abs=2e-3)
-    assert not get("split_15.62|2.3361", "slope_cold_steepest")["holds"]
+    assert get("split_15.62_2.3361", "fig6_max")["value"] == pytest.approx(0.477, abs=2e-3)
+    assert not get("split_15.62_2.3361", "slope_cold_steepest")["holds"]
     assert get("primary", "slope_cold_steepest")["holds"]
     assert get("primary", "slope_cold_steepest")["value"] == pytest.approx(0.584 / 0.389, rel=0.01)
-    assert not get("split_15.|622.3361", "ga_box")["holds"]
-    assert not get("split_15.622|0.3361", "negative_slope")["holds"]  # tanh(0.34 v) rises over the stop
+    assert not get("split_15._622.3361", "ga_box")["holds"]
+    assert not get("split_15.622_0.3361", "negative_slope")["holds"]  # tanh(0.34 v) rises over the stop
     # statements that hold for every reading or for none do not decide
     assert {"fig8_fit", "fig12_high_speed_mu", "table_decimals"} <= set(ev.loc[~ev["decides"], "statement"])
     assert get("primary", "fig6_max")["decides"] and get("primary", "abstract_high_speed_mu")["decides"]
@@ -207,8 +207,8 @@ def test_reading_evidence_decides_from_the_text():
 
 def test_reading_evidence_names_a_table_without_the_split():
     paper = read_paper_table(REPO / "resources" / "paperA_table1.csv")
-    short = paper[paper["reading"] != "split_15.622|0.3361"]
-    with pytest.raises(InputDataError, match=r"15\.622 \| \.3361"):
+    short = paper[paper["reading"] != "split_15.622_0.3361"]
+    with pytest.raises(InputDataError, match=r"15\.622 / \.3361"):
         reading_evidence(short, CONSISTENCY, (0.1, 30.0))
     with pytest.raises(InputDataError, match="not a split"):
         reading_evidence(paper, {**CONSISTENCY, "beta_cell": "15.622.3362"}, (0.1, 30.0))

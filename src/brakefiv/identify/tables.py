@@ -419,7 +419,9 @@ def table1_outputs(
     df = table1(summaries, paper, truth)
     write_csv(df, outputs["csv"])
     notes = [
-        "paper: Wang et al. 2026, Table 1 (resources/paperA_table1.csv; beta read as 15.62 | 2.3361).",
+        "paper: Wang et al. 2026, Table 1 (resources/paperA_table1.csv; beta: the adopted reading "
+        + " / ".join(f"{paper_value(paper, float(t), 'beta'):g}" for t in summaries)
+        + ", see paperA_table1_readings.csv).",
         "ours: least-squares refinement of the best GA seed on the pooled mu-v data (params.json);",
         "seed_*: spread over independent GA seeds (algorithm);",
         "run_*: spread over one identification per stop (data).",
@@ -669,10 +671,10 @@ def reading_evidence(
         match = [s for s in splits if float(s[0]) == bw and float(s[1]) == bc]
         if not match:
             raise InputDataError(
-                f"Table 1 reading {rd!r}: beta {bw:g} | {bc:g} is not a split of the cell {cell!r}"
+                f"Table 1 reading {rd!r}: beta {bw:g} / {bc:g} is not a split of the cell {cell!r}"
             )
-        split_of[rd] = f"{match[0][0]} | {match[0][1]}"
-    missing = [f"{a} | {b}" for a, b in splits if f"{a} | {b}" not in split_of.values()]
+        split_of[rd] = f"{match[0][0]} / {match[0][1]}"
+    missing = [f"{a} / {b}" for a, b in splits if f"{a} / {b}" not in split_of.values()]
     if missing:
         raise InputDataError(f"resources Table 1: no reading for the split(s) {missing} of {cell!r}")
 
@@ -861,7 +863,7 @@ def reading_evidence(
                 "value < 5",
                 e < 5.0,
             )
-        a, b = split_of[rd].split(" | ")
+        a, b = split_of[rd].split(" / ")
         row(
             rd,
             "table_decimals",
@@ -883,7 +885,7 @@ def reading_evidence(
     adopted = max(readings, key=lambda r: (score[r], r == "primary"))
     info = {
         "beta_cell": cell,
-        "splits": [f"{a} | {b}" for a, b in splits],
+        "splits": [f"{a} / {b}" for a, b in splits],
         "split_of": split_of,
         "holds": score,
         "deciding_statements": int(len(dec) / max(1, len(readings))),
