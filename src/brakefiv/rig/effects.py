@@ -29,6 +29,20 @@ import numpy as np
 
 from brakefiv.errors import ConfigError
 
+__all__ = [
+    "CATALOGUE",
+    "DiscRunout",
+    "Effect",
+    "FrictionMemory",
+    "PadStiffnessTemperature",
+    "Param",
+    "RigSetup",
+    "SensorHum",
+    "ThermalFade",
+    "ViscousFriction",
+    "build_effects",
+]
+
 
 @dataclass(frozen=True)
 class Param:
@@ -323,9 +337,22 @@ CATALOGUE: dict[str, type[Effect]] = {
 
 
 def build_effects(specs: Sequence[Mapping[str, Any]] | None) -> list[Effect]:
-    """Effect objects from a campaign's ``effects`` list (``[{name: ..., <params>}]``).
+    """Effect objects from a campaign's ``effects`` list.
 
-    Raises :class:`ConfigError` for an unknown name, a duplicate, or a bad parameter.
+    Parameters
+    ----------
+    specs
+        ``[{name: ..., <param>: <value>, ...}]`` (parameters in the units of each effect's
+        :class:`Param`); ``None`` or ``[]`` for none.
+
+    Returns
+    -------
+    The effects in the given order (they inject in this order).
+
+    Raises
+    ------
+    ConfigError
+        For an unknown name, a duplicate, or a bad parameter.
     """
     out: list[Effect] = []
     seen: set[str] = set()

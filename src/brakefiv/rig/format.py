@@ -42,6 +42,27 @@ from brakefiv.io import atomic_path
 
 log = logging.getLogger(__name__)
 
+__all__ = [
+    "ATTRIBUTES",
+    "CAMPAIGN_CONSTANT",
+    "FORMAT",
+    "LONG_NAMES",
+    "OPTIONAL_VARIABLES",
+    "TEST_MODES",
+    "TIME_UNITS",
+    "UNIFORM_RTOL",
+    "VARIABLES",
+    "ConditionKey",
+    "check_campaign",
+    "list_rig_files",
+    "parse_attributes",
+    "read_attributes",
+    "read_rig",
+    "scan_directory",
+    "validate_rig",
+    "write_rig",
+]
+
 FORMAT = "brakefiv-rig/1"
 """Value of the global attribute ``format``."""
 
@@ -147,10 +168,23 @@ def _string(path: object, attrs: Mapping[str, Any], name: str) -> str:
 def parse_attributes(attrs: Mapping[str, Any], path: object = "<dataset>") -> dict[str, Any]:
     """Validate the global attributes of a rig file and return them as Python values.
 
-    Returns a dict with ``format`` (str), ``ambient_temperature`` [degC], ``test_mode``
-    (str), ``nominal_speed`` [km/h], ``nominal_normal_force`` [N], ``run`` (int),
-    ``friction_radius`` [m], ``wheel_radius`` [m], ``pads`` (int). Raises
-    :class:`RigFormatError` naming the attribute on any defect.
+    Parameters
+    ----------
+    attrs
+        Global attributes as read (NumPy scalars allowed).
+    path
+        File (or label) named in error messages.
+
+    Returns
+    -------
+    ``format`` (str), ``ambient_temperature`` [degC], ``test_mode`` (str),
+    ``nominal_speed`` [km/h], ``nominal_normal_force`` [N], ``run`` (int),
+    ``friction_radius`` [m], ``wheel_radius`` [m], ``pads`` (int).
+
+    Raises
+    ------
+    RigFormatError
+        Naming the attribute on any defect.
     """
     fmt = _string(path, attrs, "format")
     if fmt != FORMAT:
@@ -234,8 +268,23 @@ def validate_rig(ds: xr.Dataset, path: object = "<dataset>") -> dict[str, Any]:
     ``run`` >= 1, positive radii/speed/force, integer ``pads``), the ``time`` coordinate
     (units ``s``, finite, strictly increasing, uniform within :data:`UNIFORM_RTOL`), every
     required and present optional variable (dims ``(time,)``, numeric, exact units, no NaN
-    or Inf) and a strictly positive ``normal_force``. Raises :class:`RigFormatError`
-    whose message starts with ``path`` and names the variable or attribute.
+    or Inf) and a strictly positive ``normal_force``.
+
+    Parameters
+    ----------
+    ds
+        The Dataset.
+    path
+        File (or label) named in error messages.
+
+    Returns
+    -------
+    The parsed global attributes (:func:`parse_attributes`).
+
+    Raises
+    ------
+    RigFormatError
+        Whose message starts with ``path`` and names the variable or attribute.
     """
     attrs = parse_attributes(ds.attrs, path)
     _check_time(path, ds)
@@ -278,9 +327,21 @@ def _open(path: str | os.PathLike[str]) -> xr.Dataset:
 def read_rig(path: str | os.PathLike[str]) -> xr.Dataset:
     """Read one rig file into memory and validate it (see :func:`validate_rig`).
 
-    Returns the Dataset with ``time`` [s] as coordinate and the data variables as
-    stored (float32 or float64). Raises :class:`RigFormatError` naming the file on any
-    defect, including a file that is missing, truncated or not NetCDF.
+    Parameters
+    ----------
+    path
+        A ``brakefiv-rig/1`` NetCDF4 file.
+
+    Returns
+    -------
+    The Dataset with ``time`` [s] as coordinate and the data variables as stored
+    (float32 or float64) in the units of :data:`VARIABLES`.
+
+    Raises
+    ------
+    RigFormatError
+        Naming the file on any defect, including a file that is missing, truncated or
+        not NetCDF.
     """
     ds = _open(path)
     validate_rig(ds, path)
@@ -292,8 +353,19 @@ def write_rig(ds: xr.Dataset, path: str | os.PathLike[str]) -> None:
 
     Deterministic: no ``history`` attribute, no ``_FillValue``, fixed variable order
     (time, the required variables, the optional ones, then any extras), so writing the
-    same Dataset twice gives identical bytes. A Dataset that fails validation raises
-    :class:`RigFormatError` and nothing is written.
+    same Dataset twice gives identical bytes.
+
+    Parameters
+    ----------
+    ds
+        A Dataset in the ``brakefiv-rig/1`` layout.
+    path
+        Output file.
+
+    Raises
+    ------
+    RigFormatError
+        If ``ds`` fails validation; nothing is written.
     """
     validate_rig(ds, path)
     order = [*VARIABLES, *(v for v in OPTIONAL_VARIABLES if v in ds.data_vars)]
@@ -317,10 +389,21 @@ def _inside(root: Path, path: Path) -> bool:
 
 
 def list_rig_files(directory: str | os.PathLike[str]) -> list[str]:
-    """All ``*.nc`` files below ``directory`` (recursive), sorted, as paths joined onto
-    ``directory`` as given (relative stays relative). Symlinks are listed even if they
-    leave the directory, so that :func:`check_campaign` can reject them by name.
-    Returns ``[]`` if the directory does not exist."""
+    """All ``*.nc`` files below ``directory`` (recursive), sorted.
+
+    Symlinks are listed even if they leave the directory, so that :func:`check_campaign`
+    can reject them by name.
+
+    Parameters
+    ----------
+    directory
+        Campaign directory.
+
+    Returns
+    -------
+    Paths joined onto ``directory`` as given (relative stays relative); ``[]`` if the
+    directory does not exist.
+    """
     root = Path(directory)
     if not root.is_dir():
         return []
@@ -333,7 +416,22 @@ def list_rig_files(directory: str | os.PathLike[str]) -> list[str]:
 
 
 def read_attributes(path: str | os.PathLike[str]) -> dict[str, Any]:
-    """Read and validate only the global attributes of a rig file (no data loaded)."""
+    """Read and validate only the global attributes of a rig file (no data loaded).
+
+    Parameters
+    ----------
+    path
+        A ``brakefiv-rig/1`` NetCDF4 file.
+
+    Returns
+    -------
+    The parsed attributes (:func:`parse_attributes`).
+
+    Raises
+    ------
+    RigFormatError
+        If the file is unreadable or an attribute is bad.
+    """
     import netCDF4
 
     try:
@@ -352,12 +450,20 @@ ConditionKey = tuple[float, str, float]
 def scan_directory(directory: str | os.PathLike[str]) -> dict[ConditionKey, list[str]]:
     """Group the rig files of a campaign directory by test condition.
 
-    Returns ``{(ambient_temperature [degC], test_mode, nominal_speed [km/h]): [paths]}``
-    with the paths of each condition sorted by the ``run`` attribute, then by path.
     Tolerant, for use at workflow parse time: files whose attributes cannot be read or
     are invalid, and files resolving outside ``directory`` (symlink escape), are skipped
-    (the ``rig_index`` job validates every file and names the bad ones). A missing
-    directory gives ``{}``.
+    (the ``rig_index`` job validates every file and names the bad ones).
+
+    Parameters
+    ----------
+    directory
+        Campaign directory.
+
+    Returns
+    -------
+    ``{(ambient_temperature [degC], test_mode, nominal_speed [km/h]): [paths]}`` with the
+    paths of each condition sorted by the ``run`` attribute, then by path; ``{}`` for a
+    missing directory.
     """
     root = Path(directory)
     if not root.is_dir():
@@ -385,13 +491,27 @@ def check_campaign(
 
     ``source`` is the campaign directory (read recursively for ``*.nc``) or an explicit
     list of files. Each file is fully read and validated (:func:`read_rig`, one at a
-    time) and must resolve inside the directory. Raises :class:`CampaignError` if the
-    directory does not exist, holds no runs, the runs disagree in ``friction_radius``,
-    ``wheel_radius`` or ``pads``, or two files of one condition carry the same ``run``;
-    :class:`RigFormatError` for a defective file.
+    time) and must resolve inside the directory.
 
-    Returns the campaign index: shared attributes and, per condition, the runs in the
-    order the workflow numbers them (the order of :func:`scan_directory`).
+    Parameters
+    ----------
+    source
+        The campaign directory (read recursively for ``*.nc``) or an explicit list of files.
+
+    Returns
+    -------
+    The campaign index: shared attributes (``friction_radius``, ``wheel_radius`` [m],
+    ``pads``) and, per condition, the runs in the order the workflow numbers them (the
+    order of :func:`scan_directory`).
+
+    Raises
+    ------
+    CampaignError
+        If the directory does not exist, holds no runs, the runs disagree in
+        ``friction_radius``, ``wheel_radius`` or ``pads``, or two files of one condition
+        carry the same ``run``.
+    RigFormatError
+        For a defective file.
     """
     if isinstance(source, str | os.PathLike):
         root = Path(source)

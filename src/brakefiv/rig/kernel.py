@@ -37,6 +37,8 @@ import math
 
 import numpy as np
 
+__all__ = ["N_OUT", "OUT_NAMES", "P", "P_NAMES", "integrate", "integrate_reference", "stribeck"]
+
 # indices of the scalar parameter vector ``p``
 P_NAMES = (
     "dt",  # internal time step [s]
@@ -80,7 +82,18 @@ def stribeck(
 ) -> np.ndarray | float:
     """Wang et al. (2026) eq. (1): ``(mu_k + (mu_s - mu_k) exp(-alpha |v|)) tanh(beta v)``.
 
-    ``v`` is the sliding speed at the friction radius [m s-1]; ``alpha``, ``beta`` in [s m-1].
+    Parameters
+    ----------
+    v
+        Sliding speed at the friction radius [m s-1].
+    mu_s, mu_k
+        Static and kinetic friction coefficients [1].
+    alpha, beta
+        Decay and smoothing factors [s m-1].
+
+    Returns
+    -------
+    Friction coefficient [1], the shape of ``v``.
     """
     return (mu_k + (mu_s - mu_k) * np.exp(-alpha * np.abs(v))) * np.tanh(beta * v)
 
@@ -96,12 +109,28 @@ def _integrate(
 ) -> int:
     """Advance the rig for up to ``n_samples`` recorded samples; fill ``out``.
 
-    ``surface`` (2, L) [m] and ``mu_track`` (2, L) [1] are per-pad tables over one disc
-    revolution, ``clamp_mod`` (L,) [1] the relative clamp-force modulation over one
-    revolution, ``drift`` (n_samples,) [1] the slow friction drift at the sample rate.
-    ``out`` (N_OUT, n_samples * substeps) receives the internal-rate channels
-    (:data:`OUT_NAMES`). Returns the number of internal steps taken (a stop ends early
-    once ``omega <= omega_end``).
+    Parameters
+    ----------
+    p
+        Scalar parameters in the order of :data:`P_NAMES` (SI units as listed there).
+    n_samples
+        Most recorded samples.
+    surface
+        (2, L) surface height of each pad's track over one disc revolution [m].
+    mu_track
+        (2, L) relative friction fluctuation over one revolution [1].
+    clamp_mod
+        (L,) relative clamp-force modulation over one revolution [1].
+    drift
+        (n_samples,) slow friction drift at the sample rate [1].
+    out
+        (N_OUT, n_samples * substeps) float32, receives the internal-rate channels
+        (:data:`OUT_NAMES`: accelerations [m s-2], force [N], torque [N m], omega
+        [rad s-1], temperature [degC]).
+
+    Returns
+    -------
+    The number of internal steps taken (a stop ends early once ``omega <= omega_end``).
     """
     dt = p[0]
     sub = int(p[1])

@@ -12,10 +12,25 @@ __all__ = ["run_normal_force", "run_settings"]
 
 
 def run_normal_force(test: Mapping[str, Any], run: int) -> float:
-    """Clamp force per pad [N] of run ``run`` (1-based) of a ``stops``/``drags`` block.
+    """Clamp force per pad of one run of a ``stops``/``drags`` block.
 
-    ``normal_force`` is one number, or a list of forces that the runs cycle through (run r
-    uses entry (r - 1) mod n), e.g. stops at two deceleration rates.
+    Parameters
+    ----------
+    test
+        The block; its ``normal_force`` [N] is one number, or a list of forces that the
+        runs cycle through (run r uses entry (r - 1) mod n), e.g. stops at two
+        deceleration rates.
+    run
+        Run number (1-based).
+
+    Returns
+    -------
+    Clamp force per pad [N].
+
+    Raises
+    ------
+    ConfigError
+        If the list of forces is empty.
     """
     f = test["normal_force"]
     if isinstance(f, (list, tuple)):
@@ -35,8 +50,31 @@ def run_settings(
     """The settings of one campaign that one run depends on (and nothing else).
 
     Picks the temperature entry with ``ambient`` and the ``stops`` or ``drags`` block, so that
-    a rule's params change only when that run's inputs change. With ``speed`` [km/h] and
-    ``run`` given, checks that the campaign schedules that run (else :class:`ConfigError`).
+    a rule's params change only when that run's inputs change.
+
+    Parameters
+    ----------
+    campaign
+        A synthetic campaign (schema defaults filled).
+    ambient
+        Ambient temperature [degC] of the run.
+    mode
+        ``"stop"`` or ``"drag"``.
+    speed
+        Nominal speed [km/h]; with ``run``, checked against the schedule.
+    run
+        Run number (1-based); the block's ``normal_force`` becomes this run's force.
+
+    Returns
+    -------
+    ``{"seed", "sample_rate", "record_disc_temperature", "effects", "rig", "sensors",
+    "scatter", "temperature", "test"}`` (those present in the campaign).
+
+    Raises
+    ------
+    ConfigError
+        No or several temperature entries with ``ambient``, a bad ``mode``, or a speed or
+        run the campaign does not schedule.
     """
     temps = [t for t in campaign["temperatures"] if float(t["ambient"]) == float(ambient)]
     if len(temps) != 1:

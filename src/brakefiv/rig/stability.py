@@ -33,7 +33,13 @@ import pandas as pd
 
 from brakefiv.errors import ConfigError
 
-__all__ = ["pad_mode_stability", "stability_summary", "stribeck_slope"]
+__all__ = [
+    "campaign_stability",
+    "pad_mode_stability",
+    "stability_outputs",
+    "stability_summary",
+    "stribeck_slope",
+]
 
 
 def stribeck_slope(
