@@ -96,3 +96,17 @@ def test_campaign_table_and_errors() -> None:
     del bad["pad_tangential"]["frequency"]
     with pytest.raises(ConfigError, match="pad_tangential"):
         pad_mode_stability(bad, LAW, 500.0, [10.0])
+
+
+def test_campaign_paper_cold_law_is_closer_to_self_excitation() -> None:
+    """The adopted Table 1 reading: the cold law de-damps the pad more, near 2 km/h, and
+    leaves it linearly stable at g = 1; a run friction factor a few per cent high crosses."""
+    tab = campaign_stability(PAPER, np.linspace(0.5, 70.0, 277))
+    first = tab.groupby("temperature").first()
+    warm, cold = first.loc[20.0], first.loc[-20.0]
+    assert 0.0 < cold["summary_zeta_eff_min"] < warm["summary_zeta_eff_min"]
+    assert cold["summary_speed_at_min"] < 5.0 and cold["summary_g_crit"] < 1.0 + 3 * 0.035
+    assert warm["summary_g_crit"] > 1.0 + 3 * 0.035  # no warm run crosses (3 sigma)
+    # near 30 km/h the slope hardly matters: at least 90 % of the pad damping is left
+    at30 = tab[np.isclose(tab["speed"], tab["speed"].iloc[(tab["speed"] - 30.0).abs().argmin()])]
+    assert (at30["zeta_eff"] > 0.9 * PAPER["rig"]["pad_tangential"]["damping_ratio"]).all()
