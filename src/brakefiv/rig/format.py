@@ -175,10 +175,23 @@ def _string(path: object, attrs: Mapping[str, Any], name: str) -> str:
 def parse_attributes(attrs: Mapping[str, Any], path: object = "<dataset>") -> dict[str, Any]:
     """Validate the global attributes of a rig file and return them as Python values.
 
-    Returns a dict with ``format`` (str), ``ambient_temperature`` [degC], ``test_mode``
-    (str), ``nominal_speed`` [km/h], ``nominal_normal_force`` [N], ``run`` (int),
-    ``friction_radius`` [m], ``wheel_radius`` [m], ``pads`` (int). Raises
-    :class:`RigFormatError` naming the attribute on any defect.
+    Parameters
+    ----------
+    attrs
+        Global attributes as read (NumPy scalars allowed).
+    path
+        File (or label) named in error messages.
+
+    Returns
+    -------
+    ``format`` (str), ``ambient_temperature`` [degC], ``test_mode`` (str),
+    ``nominal_speed`` [km/h], ``nominal_normal_force`` [N], ``run`` (int),
+    ``friction_radius`` [m], ``wheel_radius`` [m], ``pads`` (int).
+
+    Raises
+    ------
+    RigFormatError
+        Naming the attribute on any defect.
     """
     fmt = _string(path, attrs, "format")
     if fmt != FORMAT:
@@ -292,8 +305,23 @@ def validate_rig(ds: xr.Dataset, path: object = "<dataset>") -> dict[str, Any]:
     ``run`` >= 1, positive radii/speed/force, integer ``pads``), the ``time`` coordinate
     (units ``s``, finite, strictly increasing, uniform within :data:`UNIFORM_RTOL`), every
     required and present optional variable (dims ``(time,)``, numeric, exact units, no NaN
-    or Inf) and a strictly positive ``normal_force``. Raises :class:`RigFormatError`
-    whose message starts with ``path`` and names the variable or attribute.
+    or Inf) and a strictly positive ``normal_force``.
+
+    Parameters
+    ----------
+    ds
+        The Dataset.
+    path
+        File (or label) named in error messages.
+
+    Returns
+    -------
+    The parsed global attributes (:func:`parse_attributes`).
+
+    Raises
+    ------
+    RigFormatError
+        Whose message starts with ``path`` and names the variable or attribute.
     """
     attrs = parse_attributes(ds.attrs, path)
     _check_time(path, ds)
@@ -336,9 +364,21 @@ def _open(path: str | os.PathLike[str]) -> xr.Dataset:
 def read_rig(path: str | os.PathLike[str]) -> xr.Dataset:
     """Read one rig file into memory and validate it (see :func:`validate_rig`).
 
-    Returns the Dataset with ``time`` [s] as coordinate and the data variables as
-    stored (float32 or float64). Raises :class:`RigFormatError` naming the file on any
-    defect, including a file that is missing, truncated or not NetCDF.
+    Parameters
+    ----------
+    path
+        A ``brakefiv-rig/1`` NetCDF4 file.
+
+    Returns
+    -------
+    The Dataset with ``time`` [s] as coordinate and the data variables as stored
+    (float32 or float64) in the units of :data:`VARIABLES`.
+
+    Raises
+    ------
+    RigFormatError
+        Naming the file on any defect, including a file that is missing, truncated or
+        not NetCDF.
     """
     ds = _open(path)
     validate_rig(ds, path)
@@ -350,8 +390,19 @@ def write_rig(ds: xr.Dataset, path: str | os.PathLike[str]) -> None:
 
     Deterministic: no ``history`` attribute, no ``_FillValue``, fixed variable order
     (time, the required variables, the optional ones, then any extras), so writing the
-    same Dataset twice gives identical bytes. A Dataset that fails validation raises
-    :class:`RigFormatError` and nothing is written.
+    same Dataset twice gives identical bytes.
+
+    Parameters
+    ----------
+    ds
+        A Dataset in the ``brakefiv-rig/1`` layout.
+    path
+        Output file.
+
+    Raises
+    ------
+    RigFormatError
+        If ``ds`` fails validation; nothing is written.
     """
     validate_rig(ds, path)
     order = [*VARIABLES, *(v for v in OPTIONAL_VARIABLES if v in ds.data_vars)]
@@ -438,7 +489,22 @@ def usable_rig_files(directory: str | os.PathLike[str]) -> list[str]:
 
 
 def read_attributes(path: str | os.PathLike[str]) -> dict[str, Any]:
-    """Read and validate only the global attributes of a rig file (no data loaded)."""
+    """Read and validate only the global attributes of a rig file (no data loaded).
+
+    Parameters
+    ----------
+    path
+        A ``brakefiv-rig/1`` NetCDF4 file.
+
+    Returns
+    -------
+    The parsed attributes (:func:`parse_attributes`).
+
+    Raises
+    ------
+    RigFormatError
+        If the file is unreadable or an attribute is bad.
+    """
     import netCDF4
 
     try:
