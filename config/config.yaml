@@ -235,7 +235,7 @@ simulate:
   plausible:
     seed: 20260614              # Sobol scrambling seed
     samples: 2048               # parameter sets per reading (2^11 keeps the Sobol balance)
-    beta_splits: [primary, alternative]   # Table 1 beta cell '15.622.3361': 15.62 | 2.3361 or 15.6 | 22.3361
+    beta_splits: [primary, split_15.62_2.3361]   # Table 1 beta cell '15.622.3361': adopted 15.6 / 22.3361, variant 15.62 / 2.3361
     velocity_readings:          # the velocity Table 1's law is a function of
       sliding_ms: {variable: sliding, unit: m/s}   # disc-pad sliding speed in m/s (the pipeline's contract)
       vehicle_kmh: {variable: vehicle, unit: km/h} # vehicle (train) speed in km/h, the abscissa of Figs 6 and 8

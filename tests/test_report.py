@@ -224,3 +224,39 @@ def test_thresholds_come_from_config(built: Path, card: pd.DataFrame) -> None:
     del strict["split_speed"]
     fig3 = [r for r in sc.build(_sources(built, strict)[0]) if r.paper == "?" and r.item == "_a_fig3"]
     assert fig3 and "report.criteria.split_speed" in fig3[0].note
+
+
+def test_table1_reading_rows_follow_the_evidence(tmp_path: Path) -> None:
+    """A known answer: the reading that satisfies more deciding statements is 'reproduced', the
+    other 'differs' and names what fails under it; non-deciding rows do not count."""
+    from brakefiv.report import scorecard as sc
+
+    tables = tmp_path / "results" / "camp" / "tables"
+    tables.mkdir(parents=True)
+    rows = [
+        # reading, statement, temperature, holds, decides
+        ("primary", "fig6_max", -20, True, True),
+        ("primary", "slope", -20, True, True),
+        ("primary", "rise", -20, False, False),
+        ("variant", "fig6_max", -20, False, True),
+        ("variant", "slope", -20, True, True),
+        ("variant", "rise", -20, True, False),
+    ]
+    pd.DataFrame(
+        [{"reading": r, "split": f"{r} split", "statement": s, "temperature": t, "holds": h, "decides": d}
+         for r, s, t, h, d in rows]
+    ).to_csv(tables / "paperA_table1_readings.csv", index=False)
+    src = sc.Sources("camp", tmp_path / "results", tmp_path, {}, {})
+    out = {r.item: r for r in sc._a_table1_readings(src)}
+    prim = out["Table 1 beta reading primary (primary split)"]
+    var = out["Table 1 beta reading variant (variant split)"]
+    assert (prim.status, prim.ours) == ("reproduced", "2 of 2 hold")
+    assert (var.status, var.ours) == ("differs", "1 of 2 hold")
+    assert "fig6_max (-20 degC)" in var.note and "rise" not in var.note
+    assert prim.criterion.endswith(": holds") and "chance baseline" in prim.criterion
+    # a tie: the adopted reading no longer beats its alternative, so it is not 'reproduced'
+    df = pd.read_csv(tables / "paperA_table1_readings.csv")
+    df.loc[(df["reading"] == "variant") & (df["statement"] == "fig6_max"), "holds"] = True
+    df.to_csv(tables / "paperA_table1_readings.csv", index=False)
+    out = {r.item: r for r in sc._a_table1_readings(src)}
+    assert out["Table 1 beta reading primary (primary split)"].status == "differs"

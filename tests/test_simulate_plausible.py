@@ -57,14 +57,14 @@ def test_bad_ranges_and_readings_are_named():
     with pytest.raises(ConfigError, match="unknown reading"):
         P.reading_by_name(SIM["plausible"], "primary-nowhere-adhesion")
     with pytest.raises(InputDataError, match="beta"):
-        P.table1_laws(TABLE1[TABLE1["reading"] == "primary"], "alternative", "t1.csv")
+        P.table1_laws(TABLE1[TABLE1["reading"] == "primary"], "split_15.62_2.3361", "t1.csv")
 
 
 def test_table1_beta_split_and_velocity_factor():
     prim = P.table1_laws(TABLE1, "primary")
-    alt = P.table1_laws(TABLE1, "alternative")
-    assert (prim[-20.0].beta, alt[-20.0].beta) == (2.3361, 22.3361)
-    assert (prim[20.0].beta, alt[20.0].beta) == (15.62, 15.6)
+    alt = P.table1_laws(TABLE1, "split_15.62_2.3361")
+    assert (prim[-20.0].beta, alt[-20.0].beta) == (22.3361, 2.3361)
+    assert (prim[20.0].beta, alt[20.0].beta) == (15.6, 15.62)
     assert prim[-20.0].mu_k == alt[-20.0].mu_k
     rd = P.Reading("primary", "vehicle_kmh", "vehicle", "km/h", "adhesion")
     c = rd.factor(np.array([0.46]), np.array([0.23]))

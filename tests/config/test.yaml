@@ -159,7 +159,7 @@ simulate:
   plausible:                  # small: 16 sets per reading, two readings, short runs
     seed: 20260614
     samples: 16
-    beta_splits: [primary, alternative]
+    beta_splits: [primary, split_15.62_2.3361]
     velocity_readings:
       sliding_ms: {variable: sliding, unit: m/s}
     branches: [adhesion]

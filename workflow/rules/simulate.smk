@@ -178,7 +178,7 @@ rule simulate_plausible_reading:
     log:
         "results/plausible/logs/reading/{reading}.log",
     wildcard_constraints:
-        reading=r"[A-Za-z0-9_]+-[A-Za-z0-9_]+-[A-Za-z0-9_]+",
+        reading=r"[A-Za-z0-9_.]+-[A-Za-z0-9_]+-[A-Za-z0-9_]+",
     threads: 1
     resources:
         mem_mb=1500,

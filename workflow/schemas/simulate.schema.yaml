@@ -210,7 +210,7 @@ properties:
         type: array
         minItems: 1
         uniqueItems: true
-        items: {enum: [primary, alternative]}
+        items: {type: string, pattern: "^[A-Za-z0-9_.]+$", description: "a reading name of resources/paperA_table1.csv (primary = the adopted split)"}
       velocity_readings:
         description: "velocity the friction law of Table 1 is a function of, by name"
         type: object

@@ -466,7 +466,7 @@ def _a_fig6(src: Sources) -> list[Row]:
             note=f"maximum of the across-run mean mu-v curve at {temp} degC; rise below {_fmt(split)} km/h",
         )
         if row.status == "differs":
-            row.note += "; see the consistency table: eq. (1) with Table 1 cannot reach the stated maximum"
+            row.note += "; tables/paperA_table1_readings.csv: the maximum of eq. (1) per beta reading"
         rows.append(row)
     return rows
 
@@ -521,6 +521,57 @@ def _a_table1(src: Sources) -> list[Row]:
         )
         if row.status == "differs":
             row.note = "docs/identification.md discusses the difference"
+        rows.append(row)
+    return rows
+
+
+def _truthy(x: Any) -> bool:
+    return str(x).strip().lower() in ("true", "yes", "1", "1.0")
+
+
+def _a_table1_readings(src: Sources) -> list[Row]:
+    """Table 1's run-together beta cell: one row per reading of it (identify_consistency's
+    ``paperA_table1_readings.csv``), with the statements of paper A that decide between them.
+
+    The adopted reading (``primary``) is "reproduced" when it satisfies the most deciding
+    statements and every other reading (the alternatives, its null baseline) satisfies fewer;
+    each row names the deciding statements that fail under that reading (what it implies).
+    """
+    path = src.camp / "tables" / "paperA_table1_readings.csv"
+    ev = _csv(path)
+    dec = ev[ev["decides"].map(_truthy)]
+    counts = {r: int(g["holds"].map(_truthy).sum()) for r, g in dec.groupby("reading", sort=False)}
+    n = {r: len(g) for r, g in dec.groupby("reading", sort=False)}
+    rows = []
+    best = float(max(counts.values()))
+    for reading, k in counts.items():
+        g = dec[dec["reading"] == reading]
+        failing = [
+            f"{st} ({t} degC)"
+            for st, t, h in zip(g["statement"], g["temperature"], g["holds"], strict=True)
+            if not _truthy(h)
+        ]
+        others = max((v for r, v in counts.items() if r != reading), default=-1)
+        where = _rel(src, path)
+        check = Check(f"deciding statements holding (of {n[reading]})", float(k), ">=", best, where)
+        null = Check("the most that another reading satisfies", float(others), "<", float(k), where)
+        split = str(ev[ev["reading"] == reading]["split"].iloc[0])
+        role = "adopted as the truth of the synthetic campaigns" if reading == "primary" else "named variant"
+        fails = "fails: " + ", ".join(failing) if failing else "no deciding statement fails"
+        row = judged(
+            src,
+            "A",
+            f"Table 1 beta reading {reading} ({split})",
+            "reading",
+            path,
+            [check],
+            null,
+            paper_value="'15.622.3361' (extracted)",
+            ours=f"{k} of {n[reading]} hold",
+            note=f"{role}; {fails}; docs/identification.md",
+        )
+        if reading != "primary" and row.status == "reproduced":
+            row.note += "; the text supports this reading better than the adopted one"
         rows.append(row)
     return rows
 
@@ -1156,6 +1207,7 @@ ITEMS: list[Callable[[Sources], list[Row]]] = [
     _schematic("A", "Fig. 7", "results/<campaign>/figures/ga_convergence.png", "GA flowchart"),
     _a_fig8,
     _a_table1,
+    _a_table1_readings,
     _schematic("A", "Fig. 9", "docs/brake-model.md", "brake-system model (schematic)"),
     _a_fig10,
     _a_fig11,

@@ -119,7 +119,9 @@ MEASURES = ("rms_pad", "rms_disc", "rms_wheel", "slide_amplitude", "stick_fracti
 class Reading:
     """One combination of the reading factors.
 
-    ``split``: Table 1 beta reading (``primary`` or ``alternative``); ``velocity``: name of a
+    ``split``: Table 1 beta reading (a ``reading`` of ``resources/paperA_table1.csv``:
+    ``primary`` = the adopted split, or a named variant such as ``split_15.62_2.3361``);
+    ``velocity``: name of a
     ``simulate.plausible.velocity_readings`` entry; ``variable``: ``sliding`` (v_r) or
     ``vehicle`` (train speed V = v_r R0 / r); ``unit``: ``m/s`` or ``km/h``; ``branch``:
     adhesion-regime or sliding-regime root of the mean slip.
