@@ -20,9 +20,10 @@ from typing import Any
 import numpy as np
 import pandas as pd
 
+from brakefiv import laws
 from brakefiv.errors import InputDataError
 from brakefiv.identify.models import stribeck
-from brakefiv.units import KMH_PER_MS
+from brakefiv.units import KMH_PER_MS, sliding_speed
 
 __all__ = [
     "MEASURES",
@@ -630,10 +631,7 @@ def reading_theta(paper: pd.DataFrame, temp: float, reading: str) -> list[float]
 def eq1_slope(theta: Iterable[float], v: np.ndarray) -> np.ndarray:
     """Slope ``d mu / d v`` of eq. (1) [velocity^-1] at ``v > 0``; ``theta = [mu_s, mu_k, alpha, beta]``."""
     mu_s, mu_k, alpha, beta = theta
-    v = np.asarray(v, dtype=float)
-    dec = (mu_s - mu_k) * np.exp(-alpha * v)
-    th = np.tanh(beta * v)
-    return -alpha * dec * th + (mu_k + dec) * beta * (1.0 - th * th)
+    return laws.stribeck_slope(v, mu_k=mu_k, mu_s=mu_s, alpha=alpha, beta=beta)
 
 
 def _mu(theta: list[float], v: float) -> float:
@@ -702,7 +700,7 @@ def reading_evidence(
         raise InputDataError(f"resources Table 1: no reading for the split(s) {missing} of {cell!r}")
 
     R, rw = float(settings["friction_radius"]), float(settings["wheel_radius"])
-    kmh = R / (3.6 * rw)  # v [m/s] per km/h of vehicle speed
+    kmh = float(sliding_speed(1.0, R, rw))  # v [m/s] per km/h of vehicle speed
     top = float(settings["top_speed"])
     tol = float(settings["max_tolerance"])
     frac, fac = float(settings["rise_fraction"]), float(settings["rise_factor"])

@@ -56,6 +56,7 @@ from scipy.optimize import least_squares
 
 from brakefiv.errors import InputDataError
 from brakefiv.seeds import rng as make_rng
+from brakefiv.units import sliding_speed
 
 FORMAT = "brakefiv-vibration-calibration/1"
 
@@ -304,7 +305,7 @@ def _estimate(
             normal = None
     fn, zeta, gamma, ratio = mode["frequency"], mode["damping_ratio"], mode["gamma"], mode["ratio"]
     m, fb = float(cfg["pad_mass"]), geom["clamp_force"]
-    vr = speed / 3.6 * geom["friction_radius"] / geom["wheel_radius"]
+    vr = sliding_speed(speed, geom["friction_radius"], geom["wheel_radius"])
     slope = stribeck_slope(vr, friction)
     e = np.nansum(rms_runs**2 * windows, axis=0)
     ok = np.isfinite(slope) & (e > 0)

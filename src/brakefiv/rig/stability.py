@@ -33,6 +33,7 @@ import pandas as pd
 
 from brakefiv.errors import ConfigError
 from brakefiv.laws import stribeck_slope
+from brakefiv.units import sliding_speed
 
 __all__ = [
     "campaign_stability",
@@ -85,7 +86,7 @@ def pad_mode_stability(
     m, k, c = _pad(rig)
     R, rw = float(rig["friction_radius"]), float(rig["wheel_radius"])
     V = np.asarray(list(speeds), dtype=float)
-    v = V / 3.6 * R / rw
+    v = sliding_speed(V, R, rw)
     p = {name: float(friction[name]) for name in ("mu_s", "mu_k", "alpha", "beta")}
     slope = np.asarray(stribeck_slope(v, **p))
     mu = (p["mu_k"] + (p["mu_s"] - p["mu_k"]) * np.exp(-p["alpha"] * v)) * np.tanh(p["beta"] * v)

@@ -28,6 +28,7 @@ from scipy.signal import welch
 from brakefiv.seeds import rng as make_rng
 from brakefiv.simulate import runs
 from brakefiv.simulate.model import BrakeModel, Friction
+from brakefiv.units import speed_from_angular
 
 PREDICTORS = ("calibrated", "published", "zero", "constant")
 
@@ -88,7 +89,7 @@ def simulate_stops(
         gen = make_rng(int(cfg["seed"]), "calibrated-stop", campaign, float(temp), k)
         u = forcing_series(cal, v_hist, dt_f, gen)
         res = runs.run_stop(cm, friction, v_start, v_end, t_max, num, perturbation, forcing=(dt_f, u))
-        res["speed"] = res["y"][:, 5] * cm.rolling_radius * 3.6
+        res["speed"] = speed_from_angular(res["y"][:, 5], cm.rolling_radius)
         res["acc"] = res["f"][:, 1].copy()
         if k > 0:
             res = {key: res[key] for key in ("t", "speed", "acc", "steps", "rejected")}

@@ -45,11 +45,13 @@ import xarray as xr
 from scipy import stats
 from scipy.stats import qmc
 
+from brakefiv import laws
 from brakefiv.errors import ConfigError, InputDataError
 from brakefiv.simulate import kernel as K
 from brakefiv.simulate import runs
 from brakefiv.simulate.claims import CLAIMS, QUANTITIES, Claim, Quantity, holds, holds_at
 from brakefiv.simulate.model import BrakeModel, Friction, G
+from brakefiv.units import KMH_PER_MS, kmh_to_ms
 
 __all__ = [
     "MEASURES",
@@ -142,7 +144,7 @@ class Reading:
         c = np.ones_like(np.asarray(rolling_radius, dtype=float))
         if self.variable == "vehicle":
             c = c * np.asarray(rolling_radius) / np.asarray(friction_radius)
-        return c * (3.6 if self.unit == "km/h" else 1.0)
+        return c * (KMH_PER_MS if self.unit == "km/h" else 1.0)
 
 
 def readings(pcfg: dict[str, Any]) -> list[Reading]:
@@ -253,13 +255,13 @@ def scaled_law(law: Friction, c: float) -> Friction:
 
 # ----------------------------------------------------------------- batched linear stability
 def _stribeck(v, mus, muk, alpha, beta):
-    return (muk + (mus - muk) * np.exp(-alpha * np.abs(v))) * np.tanh(beta * v)
+    """Eq. (1) from the law registry, in this module's argument order (arrays of sets)."""
+    return laws.stribeck(v, mu_k=muk, mu_s=mus, alpha=alpha, beta=beta)
 
 
 def _stribeck_slope(v, mus, muk, alpha, beta):
-    e = np.exp(-alpha * np.abs(v))
-    th = np.tanh(beta * v)
-    return -alpha * (mus - muk) * e * np.sign(v) * th + (muk + (mus - muk) * e) * beta * (1.0 - th * th)
+    """Slope of eq. (1) from the law registry (arrays of parameter sets)."""
+    return laws.stribeck_slope(v, mu_k=muk, mu_s=mus, alpha=alpha, beta=beta)
 
 
 def batched_growth(
@@ -294,7 +296,7 @@ def batched_growth(
     fb, w = prm["clamp_force"], prm["axle_load"] * G
     mum, sm, kmu = prm["mu_m"], prm["s_m"], prm["k_mu"]
     nf = 2 * discs
-    v0 = speed_kmh / 3.6
+    v0 = kmh_to_ms(speed_kmh)
     om = v0 / r0
     s0 = np.zeros(n)
     slide = np.zeros(n, dtype=bool)

@@ -108,7 +108,7 @@ def simulate_stop(
         model, friction, v_start, s["end_speed"], s["max_duration"], num, cfg["constant"]["perturbation"]
     )
     centres = np.asarray(pre["speed_bin"].values, dtype=float)
-    pub_speed = res["y"][:, 5] * model.rolling_radius * 3.6
+    pub_speed = speed_from_angular(res["y"][:, 5], model.rolling_radius)
     pub_rms = runs.bin_rms(pub_speed, res["f"][:, 1], centres)
     exp_rms = np.asarray(pre["rms_acc_tangential_mean"].values, dtype=float)
     extra: dict[str, Any] = {}
