@@ -165,6 +165,22 @@ def _perturb(path: Path) -> None:
                 moved = num * (1.0 + 0.3 * np.sin(np.arange(len(col)) + 1.0)) + 0.1
                 df[c] = moved.where(num.notna(), col) if num.notna().any() else col
         df.to_csv(path, index=False)
+    elif path.suffix == ".json":
+        import json
+
+        def move(x, i=[0]):  # noqa: B006 - a running index over the document
+            if isinstance(x, bool):
+                return not x
+            if isinstance(x, int | float):
+                i[0] += 1
+                return x * (1.0 + 0.3 * np.sin(i[0])) + 0.1
+            if isinstance(x, dict):
+                return {k: move(v) for k, v in x.items()}
+            if isinstance(x, list):
+                return [move(v) for v in x]
+            return x
+
+        path.write_text(json.dumps(move(json.loads(path.read_text()))))
     else:
         import xarray as xr
 

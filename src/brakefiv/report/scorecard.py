@@ -475,6 +475,28 @@ def _table1(src: Sources) -> pd.DataFrame:
     return _csv(src.camp / "tables" / "paperA_table1.csv")
 
 
+def _quality_gate(src: Sources, temperature: Any) -> Check | None:
+    """The identification stage's quality gate at one temperature (``params.json``
+    ``quality``: a parameter on a bound, R2 below the threshold, no convergence, ...) as a
+    check; None when the file carries no gate."""
+    path = src.camp / "identify" / f"T{float(temperature):g}" / "params.json"
+    if not path.exists():
+        return None
+    import json
+
+    gate = json.loads(path.read_text()).get("quality")
+    if gate is None:
+        return None
+    reasons = "; ".join(gate.get("reasons", [])) or "none"
+    return Check(
+        f"identification quality gate passed (1 = yes; reasons: {reasons})",
+        float(bool(gate.get("passed"))),
+        ">=",
+        1.0,
+        _rel(src, path),
+    )
+
+
 def _a_table1(src: Sources) -> list[Row]:
     """Table 1: every Stribeck parameter against the paper within max(k s.d., floor x paper)."""
     path = src.camp / "tables" / "paperA_table1.csv"
@@ -498,6 +520,9 @@ def _a_table1(src: Sources) -> list[Row]:
                 _rel(src, path),
             )
         ]
+        gate = _quality_gate(src, r["temperature"])
+        if gate is not None:
+            checks.append(gate)
         ident = str(r.get("identifiable", "yes"))
         checks.append(
             Check(
