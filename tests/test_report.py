@@ -37,8 +37,10 @@ def test_no_row_is_missing_and_statuses_are_known(card: pd.DataFrame) -> None:
 
 def test_table1_numbers_are_read_from_the_identification_table(built: Path, card: pd.DataFrame) -> None:
     t1 = pd.read_csv(built / "results" / "test" / "tables" / "paperA_table1.csv")
-    rows = card[card["item"].str.startswith("Table 1 ")]
+    rows = card[card["item"].str.startswith("Table 1 ") & (card["kind"] == "table")]
     assert len(rows) == len(t1[t1["parameter"].isin(STRIBECK_PARAMETERS)]) == 8
+    readings = card[card["kind"] == "reading"]
+    assert len(readings) >= 2 and (readings["item"].str.startswith("Table 1 beta reading ")).all()
     for _, r in rows.iterrows():
         param, temp = r["item"].removeprefix("Table 1 ").split(" (")
         temp = temp.removesuffix(" degC)")
