@@ -193,6 +193,10 @@ def _perturb(path: Path) -> None:
             if np.issubdtype(a.dtype, np.floating):
                 w = 1.0 + 0.3 * np.sin(np.arange(a.size) + 1.0).reshape(a.shape)
                 ds[v].values = (a * w + 0.1 * np.nanmax(np.abs(a))).astype(a.dtype)
+        # numbers stored as global attributes (e.g. the Fig. 11 scores of stop.nc) move too
+        for i, (k, x) in enumerate(list(ds.attrs.items())):
+            if isinstance(x, float | np.floating) and not isinstance(x, bool):
+                ds.attrs[k] = float(x) * (1.0 + 0.3 * np.sin(i + 1.0)) + 0.1
         ds.to_netcdf(path)
 
 
@@ -237,7 +241,9 @@ def test_thresholds_come_from_config(built: Path, card: pd.DataFrame) -> None:
 
     _, cfg = _sources(built)
     strict = dict(criteria_from_config(cfg), table1_sd_factor=0.0, table1_rel_floor=0.0)
-    rows = [r for r in sc.build(_sources(built, strict)[0]) if r.item.startswith("Table 1 ")]
+    rows = [
+        r for r in sc.build(_sources(built, strict)[0]) if r.kind == "table" and r.item.startswith("Table 1 ")
+    ]
     assert rows and all(r.status == "differs" for r in rows)
     del strict["split_speed"]
     fig3 = [r for r in sc.build(_sources(built, strict)[0]) if r.paper == "?" and r.item == "_a_fig3"]
