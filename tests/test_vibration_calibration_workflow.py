@@ -16,17 +16,9 @@ pytestmark = pytest.mark.workflow
 
 CFG = yaml.safe_load(TEST_CONFIG.read_text())
 
-#: Known open result of issue 13, measured on the test build: under the adopted Table 1 reading
-#: (beta = 22.3361 s/m at -20 degC) the identified mu-v slope makes the calibrated pad mode linearly
-#: unstable at the lowest speeds, and the model's limit cycle over-predicts the cold low-speed RMS
-#: (Fig. 11 RMSE 910 % of the range at -20 degC, against 32 % for the zero predictor). The 20 degC
-#: branch meets the goal. Strict: the marker must go once the calibration handles the self-excited
-#: regime.
-COLD_SELF_EXCITED = pytest.mark.xfail(
-    strict=True,
-    reason="issue 13: calibrated model unstable at low speed under the adopted -20 degC law (RMSE 910 %)",
-)
-TEMPS = [pytest.param(20.0, id="20"), pytest.param(-20.0, id="-20", marks=COLD_SELF_EXCITED)]
+# both temperatures: at -20 degC the adopted law (beta = 22.3361 s/m) takes the pad mode to the edge of
+# self-excitation at 2-3 km/h, which the calibration must carry into the model without a limit cycle
+TEMPS = [pytest.param(20.0, id="20"), pytest.param(-20.0, id="-20")]
 
 # a null campaign (no hidden effect) on a rig unlike the default one: geometry, clamp force,
 # start speed, pad modes and sample rate all differ from the defaults
@@ -122,8 +114,9 @@ def test_null_campaign_with_other_rig_has_no_unexplained_vibration(null_build):
     # the identified modes are the rig's (truth known to the test only, never to the analysis)
     assert cal["tangential"]["frequency"] == pytest.approx(1250.0, rel=0.03)
     assert cal["tangential"]["normal_frequency"] == pytest.approx(1900.0, rel=0.03)
-    # damping: the stop PSD mixes the speeds (friction feedback) and the normal-mode imprint,
-    # so the structural damping is recovered to within 30 % only
+    # damping: profiled against the stop's PSD as the mixture of the speeds' spectra and its
+    # RMS against speed (the friction feedback removed through the identified slope); the
+    # forcing shape's slope trades off against the mode's width (measured: 0.051, +28 %)
     assert cal["tangential"]["structural_damping_ratio"] == pytest.approx(0.04, rel=0.3)
     assert cal["geometry"]["sampling_rate"] == 8000.0 and cal["geometry"]["friction_radius"] == 0.15
     doc = json.loads((r / "diagnosis" / "diagnosis.json").read_text())

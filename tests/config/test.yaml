@@ -139,6 +139,8 @@ simulate:
     forcing_samples_per_period: 10  # forcing step = 1 / (10 x band top); the integrator step is capped at it
     rms_window: 0.1             # s; only if a condition file lacks preprocess_settings
     psd_segment: 0.1024         # s; likewise
+    speed_subdivisions: 12      # friction slope averaged over 12 speeds per RMS bin (it changes sign within 0-2.5 km/h)
+    damping_search: {min: 1.0e-3, max: 0.5, points: 40}  # log grid of the structural damping ratio zeta_s (then refined)
   sweep:
     start: -40
     stop: 20

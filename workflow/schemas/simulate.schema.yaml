@@ -108,7 +108,8 @@ properties:
     type: object
     additionalProperties: false
     required: [enabled, seed, bootstrap, band, max_frequency_fraction, min_frequency, max_frequency,
-               stable_damping_fraction, fluctuation_speed_exponent, peak_prominence_db, stops, forcing_samples_per_period, rms_window, psd_segment]
+               stable_damping_fraction, fluctuation_speed_exponent, peak_prominence_db, stops, forcing_samples_per_period, rms_window, psd_segment,
+               speed_subdivisions, damping_search]
     properties:
       enabled: {type: boolean, description: "false: Fig. 11 shows the model as published only (no calibration rule)"}
       seed: {type: integer, minimum: 0, description: "seed of the bootstrap and of the forcing realisations"}
@@ -135,6 +136,17 @@ properties:
       forcing_samples_per_period: {type: number, minimum: 4, maximum: 100,
                                    description: "forcing samples per period of the band's top frequency [1]"}
       rms_window: {type: number, exclusiveMinimum: 0, description: "[s] RMS window if the condition file lacks preprocess_settings"}
+      speed_subdivisions: {type: integer, minimum: 1, maximum: 200,
+                           description: "speeds per RMS speed bin over which the friction slope and the mode's response are averaged (the slope of eq. 1 changes within one low-speed bin)"}
+      damping_search:
+        type: object
+        additionalProperties: false
+        required: [min, max, points]
+        description: "log grid of the structural damping ratio zeta_s profiled against the stop's PSD and RMS-vs-speed (then refined)"
+        properties:
+          min: {type: number, exclusiveMinimum: 0, maximum: 1, description: "[1]"}
+          max: {type: number, exclusiveMinimum: 0, maximum: 1, description: "[1]"}
+          points: {type: integer, minimum: 3, maximum: 500, description: "[1]"}
       psd_segment: {type: number, exclusiveMinimum: 0, description: "[s] Welch segment if the condition file lacks preprocess_settings"}
   sweep:
     description: "ambient-temperature sweep: identified friction parameters interpolated between the identified temperatures"

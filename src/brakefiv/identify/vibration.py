@@ -238,6 +238,227 @@ def effective_damping(zeta_s: float, mass: float, fn: float, force: float, slope
     return zeta_s + force * np.asarray(slope, dtype=float) / (2.0 * mass * 2.0 * math.pi * fn)
 
 
+def sub_speed_slopes(
+    lower: np.ndarray,
+    upper: np.ndarray,
+    span: tuple[float, float],
+    geom: Mapping[str, float],
+    friction: Mapping[str, float],
+    n: int,
+) -> np.ndarray:
+    """Friction slope d mu / d v_r [s/m] at ``n`` speeds spread evenly over each RMS speed
+    bin ``[lower, upper]`` [km/h] (clipped to the speeds the records cover, ``span``), shape
+    (bins, n): the slope of eq. 1 changes sign and size within one low-speed bin, so a bin's
+    response is averaged over its speeds (a stop spends equal time at each speed when it
+    decelerates uniformly). Bins outside ``span`` get NaN."""
+    lo = np.maximum(np.asarray(lower, dtype=float), span[0])
+    hi = np.minimum(np.asarray(upper, dtype=float), span[1])
+    frac = (np.arange(n) + 0.5) / n
+    v = lo[:, None] + frac[None, :] * (hi - lo)[:, None]
+    out = stribeck_slope(sliding_speed(v, geom["friction_radius"], geom["wheel_radius"]), friction)
+    inside = (hi > lo) | ((hi == lo) & (lo >= span[0]) & (lo <= span[1]))
+    return np.where(inside[:, None], out, np.nan)
+
+
+class ResponseTable:
+    """``I(zeta) = int_band |H_a|^2 forcing_shape df`` [Hz] of :func:`response_integral`,
+    tabulated on a log grid of damping ratios and interpolated in log-log (the calibration
+    evaluates it for thousands of damping values)."""
+
+    def __init__(
+        self,
+        fn: float,
+        gamma: float,
+        band: tuple[float, float],
+        ratio: float = 0.0,
+        normal: tuple[float, float] | None = None,
+        zmin: float = 1e-5,
+        zmax: float = 1.0,
+        points: int = 61,
+    ) -> None:
+        self.lz = np.linspace(math.log(zmin), math.log(zmax), points)
+        self.li = np.log(
+            [response_integral(fn, math.exp(z), gamma, band, ratio, normal, n=1001) for z in self.lz]
+        )
+
+    def __call__(self, zeta: np.ndarray) -> np.ndarray:
+        lz = np.log(np.clip(np.asarray(zeta, dtype=float), math.exp(self.lz[0]), math.exp(self.lz[-1])))
+        return np.exp(np.interp(lz, self.lz, self.li))
+
+
+def bin_response(
+    zeta_s: float,
+    slopes: np.ndarray,
+    coupling: float,
+    floor: np.ndarray,
+    table: ResponseTable,
+) -> tuple[np.ndarray, np.ndarray]:
+    """Damping ratios at the sub-speeds of each bin, ``max(zeta_s + coupling mu', floor)``
+    (``coupling = F_b / (2 m w_n)``; ``floor`` per bin, see :func:`build_up_floor`), and the
+    bin's mean response integral ``<I(zeta)>`` [Hz] (NaN for bins without speeds)."""
+    z = np.maximum(zeta_s + coupling * slopes, floor[:, None])
+    with warnings.catch_warnings():
+        warnings.simplefilter("ignore", RuntimeWarning)
+        return z, np.nanmean(
+            table(np.where(np.isfinite(z), z, 1.0)) * np.where(np.isfinite(z), 1.0, np.nan), axis=1
+        )
+
+
+def build_up_floor(fn: float, bin_time: np.ndarray) -> np.ndarray:
+    """Lowest effective damping ratio a speed bin's response can show [1]:
+    ``1 / (2 w_n T_bin)``, ``T_bin`` [s] the time a stop spends in the bin. The stationary
+    variance of a mode grows as ``1 / zeta`` only if the stop stays ``1 / (2 zeta w_n)``
+    long; where it passes faster the variance stays at the level that time lets it build
+    (and a linearly unstable bin is crossed before a limit cycle can grow). 0 where the
+    time is unknown."""
+    t = np.asarray(bin_time, dtype=float)
+    with np.errstate(divide="ignore"):
+        return np.where(t > 0, 1.0 / (2.0 * 2.0 * math.pi * fn * np.where(t > 0, t, 1.0)), 0.0)
+
+
+def mixture_psd(
+    f: np.ndarray, fn: float, zeta: np.ndarray, i_bins: np.ndarray, energy: np.ndarray
+) -> np.ndarray:
+    """Stop PSD without the forcing shape [arbitrary level]: ``sum_b E_b <|H_a(f; zeta)|^2>_b
+    / <I>_b`` over bins b (``zeta`` (bins, speeds) with NaN for speeds the records miss)."""
+    r = np.asarray(f, dtype=float) / fn
+    zz = np.where(np.isfinite(zeta), zeta, 1.0)
+    w = np.where(np.isfinite(zeta), 1.0, 0.0)
+    gain = r[None, None, :] ** 4 / (
+        (1.0 - r[None, None, :] ** 2) ** 2 + (2.0 * zz[:, :, None] * r[None, None, :]) ** 2
+    )
+    mean_gain = np.sum(gain * w[:, :, None], axis=1) / np.maximum(w.sum(axis=1), 1.0)[:, None]
+    return np.sum(np.asarray(energy)[:, None] * mean_gain / np.asarray(i_bins)[:, None], axis=0)
+
+
+def refit_shape(
+    f: np.ndarray,
+    psd: np.ndarray,
+    band: tuple[float, float],
+    mode: Mapping[str, float],
+    normal: tuple[float, float] | None,
+    zeta_s: float,
+    slopes: np.ndarray,
+    coupling: float,
+    floor: np.ndarray,
+    energy: np.ndarray,
+) -> dict[str, float]:
+    """``mode`` with its frequency, forcing exponent ``gamma`` and normal-mode ratio refitted
+    to the stop PSD as the mixture of the bins' spectra at structural damping ``zeta_s``
+    (log residuals, level free): the single-SDOF fit of :func:`fit_mode` lends the mode the
+    narrow width of the low-speed bins, and its forcing shape compensates for it."""
+    sel = (f >= band[0]) & (f <= band[1]) & np.isfinite(psd) & (psd > 0)
+    ff, lp = f[sel], np.log(psd[sel])
+    table = ResponseTable(float(mode["frequency"]), float(mode["gamma"]), band, float(mode["ratio"]), normal)
+    use = (energy > 0) & np.isfinite(slopes).any(axis=1)
+    use_n = normal is not None and float(mode["ratio"]) > 0.0
+
+    def res(x: np.ndarray) -> np.ndarray:
+        fn = math.exp(x[0])
+        z, ib = bin_response(zeta_s, slopes[use], coupling * float(mode["frequency"]) / fn, floor[use], table)
+        model = mixture_psd(ff, fn, z, ib, energy[use]) * forcing_shape(
+            ff, fn, x[1], math.exp(x[2]) if use_n else 0.0, normal
+        )
+        r = np.log(model) - lp
+        return r - r.mean()
+
+    x0 = [math.log(float(mode["frequency"])), float(mode["gamma"]), math.log(max(float(mode["ratio"]), 1e-8))]
+    lb = [math.log(band[0]), -4.0, math.log(1e-8)]
+    ub = [math.log(band[1]), 4.0, math.log(1e4)]
+    x0 = list(np.clip(x0, lb, ub))
+    sol = least_squares(res, np.array(x0), bounds=(lb, ub), method="trf", x_scale="jac")
+    out = dict(mode)
+    out.update(
+        frequency=float(math.exp(sol.x[0])),
+        gamma=float(sol.x[1]),
+        ratio=float(math.exp(sol.x[2])) if use_n else 0.0,
+        mixture_log_rms_residual=float(np.sqrt(np.mean(sol.fun**2))),
+    )
+    return out
+
+
+def profile_structural_damping(
+    f: np.ndarray,
+    psd: np.ndarray,
+    band: tuple[float, float],
+    mode: Mapping[str, float],
+    normal: tuple[float, float] | None,
+    slopes: np.ndarray,
+    coupling: float,
+    floor: np.ndarray,
+    energy: np.ndarray,
+    rms2: np.ndarray,
+    x: np.ndarray,
+    b_fluct: float,
+    grid: np.ndarray,
+) -> dict[str, Any]:
+    """Structural damping ratio ``zeta_s`` [1] of the pad tangential mode from one stop.
+
+    A stop sweeps the effective damping ``zeta_eff(v) = zeta_s + F_b mu'(v_r) / (2 m w_n)``
+    through the identified friction slope, so the stop's data constrain ``zeta_s`` twice:
+
+    * the mean PSD is the energy-weighted mixture of the bins' spectra,
+      ``S(f) ~ sum_b E_b <|H_a(f; zeta)|^2>_b shape(f) / <I(zeta)>_b`` (``E_b`` the measured
+      energy of bin b, ``<>_b`` the mean over its speeds);
+    * the RMS against speed is ``rms^2(v) = S_ex(v) <I(zeta)>_b`` with the forcing law
+      ``S_ex = S_r (v/v_ref)^b_r + S_f (v/v_ref)^b_f`` (roughness, friction fluctuation).
+
+    ``zeta_s`` maximises the joint Gaussian likelihood of the two sets of log residuals
+    (levels free): ``n_1 log s_1^2 + n_2 log s_2^2`` is minimised over the log ``grid``,
+    then refined between the neighbours of the best grid point. Returns ``zeta_s``, the
+    two residual RMS values and the profile (``grid``, objective).
+    """
+    from scipy.optimize import minimize_scalar
+
+    sel = (f >= band[0]) & (f <= band[1]) & np.isfinite(psd) & (psd > 0)
+    ff, lp = f[sel], np.log(psd[sel])
+    fn = float(mode["frequency"])
+    shape = forcing_shape(ff, fn, float(mode["gamma"]), float(mode["ratio"]), normal)
+    table = ResponseTable(fn, float(mode["gamma"]), band, float(mode["ratio"]), normal)
+    use = np.isfinite(rms2) & (rms2 > 0) & (energy > 0) & np.isfinite(slopes).any(axis=1)
+    if use.sum() < 3:
+        raise InputDataError(f"only {int(use.sum())} speed bin(s) with vibration energy (need 3)")
+
+    def terms(log_z: float) -> tuple[float, float, int, int]:
+        z, ib = bin_response(math.exp(log_z), slopes[use], coupling, floor[use], table)
+        model = mixture_psd(ff, fn, z, ib, energy[use]) * shape
+        r1 = np.log(model) - lp
+        r1 = r1 - r1.mean()
+        y = np.log(rms2[use]) - np.log(ib)
+        xx = x[use]
+        two = _two_mechanisms(xx, y, float(np.mean(y)), 1.0, b_fluct)
+        if two is None:
+            a = np.column_stack([np.ones_like(xx), xx])
+            coef, *_ = np.linalg.lstsq(a, y, rcond=None)
+            r2 = y - a @ coef
+        else:
+            r2 = two["resid"]
+        return float(np.mean(r1**2)), float(np.mean(r2**2)), r1.size, r2.size
+
+    def objective(log_z: float) -> float:
+        s1, s2, n1, n2 = terms(log_z)
+        return n1 * math.log(max(s1, 1e-300)) + n2 * math.log(max(s2, 1e-300))
+
+    lg = np.log(np.asarray(grid, dtype=float))
+    prof = np.array([objective(v) for v in lg])
+    i = int(np.argmin(prof))
+    lo, hi = lg[max(i - 1, 0)], lg[min(i + 1, lg.size - 1)]
+    best = lg[i]
+    if hi > lo:
+        sol = minimize_scalar(objective, bounds=(lo, hi), method="bounded", options={"xatol": 1e-3})
+        if sol.fun <= prof[i]:
+            best = float(sol.x)
+    s1, s2, _, _ = terms(best)
+    return {
+        "zeta_s": float(math.exp(best)),
+        "psd_mixture_log_rms_residual": math.sqrt(s1),
+        "rms_shape_log_rms_residual": math.sqrt(s2),
+        "profile_grid": [float(v) for v in np.asarray(grid, dtype=float)],
+        "profile_objective": [float(v) for v in prof],
+        "table": table,
+    }
+
+
 # ------------------------------------------------------------------ one calibration
 def _train_mask(ds: xr.Dataset, every: int, path: str) -> np.ndarray:
     from brakefiv.diagnose.series import heldout_split
@@ -263,8 +484,11 @@ def _estimate(
     friction: Mapping[str, float],
     cfg: Mapping[str, Any],
     normal_runs: np.ndarray | None = None,
+    bins: Mapping[str, Any] | None = None,
 ) -> dict[str, Any]:
-    """One estimate from a set of runs (rows of the arrays)."""
+    """One estimate from a set of runs (rows of the arrays). ``bins``: the speed bins'
+    ``lower``/``upper`` edges [km/h], the covered speed ``span`` [km/h] and the RMS
+    ``window`` [s] (defaults: point bins at ``speed``)."""
     fs = geom["sampling_rate"]
     normal = None
     nfit = None
@@ -313,22 +537,82 @@ def _estimate(
         raise InputDataError("no speed bin with measured vibration energy")
     mean_slope = float(np.sum(e[ok] * slope[ok]) / np.sum(e[ok]))
     wn = 2.0 * math.pi * fn
-    c1 = max(2.0 * zeta * m * wn - fb * mean_slope, 0.0)
-    zeta_s = c1 / (2.0 * m * wn)
-    z_eff = effective_damping(zeta_s, m, fn, fb, slope)
     with warnings.catch_warnings():
         warnings.simplefilter("ignore", RuntimeWarning)  # bins no run reaches: NaN
         rms2 = np.nanmean(np.where(windows > 0, rms_runs**2, np.nan), axis=0)
+    if bins is None:
+        bins = {
+            "lower": speed,
+            "upper": speed,
+            "span": (float(np.min(speed)), float(np.max(speed))),
+            "window": 0.0,
+        }
+    slopes = sub_speed_slopes(
+        np.asarray(bins["lower"]),
+        np.asarray(bins["upper"]),
+        bins["span"],
+        geom,
+        friction,
+        int(cfg["speed_subdivisions"]),
+    )
+    # time per run in each bin [s]: its RMS windows per run x the window length
+    n_runs = max(int(np.sum(np.any(windows > 0, axis=1))), 1)
+    floor = build_up_floor(fn, np.sum(windows, axis=0) / n_runs * float(bins["window"]))
+    coupling = fb / (2.0 * m * wn)
+    v_ref = geom["nominal_speed"]
+    dgrid = cfg["damping_search"]
+    prof = profile_structural_damping(
+        f,
+        psd,
+        band,
+        mode,
+        normal,
+        slopes,
+        coupling,
+        floor,
+        e,
+        rms2,
+        np.log(speed / v_ref),
+        float(cfg["fluctuation_speed_exponent"]),
+        np.geomspace(float(dgrid["min"]), float(dgrid["max"]), int(dgrid["points"])),
+    )
+    # the mode's frequency and forcing shape refitted as the mixture at that damping, then the
+    # damping profiled once more with them (one step of coordinate descent)
+    mode = refit_shape(f, psd, band, mode, normal, prof["zeta_s"], slopes, coupling, floor, e)
+    fn, gamma, ratio = mode["frequency"], mode["gamma"], mode["ratio"]
+    wn = 2.0 * math.pi * fn
+    coupling = fb / (2.0 * m * wn)
+    floor = build_up_floor(fn, np.sum(windows, axis=0) / n_runs * float(bins["window"]))
+    prof = profile_structural_damping(
+        f,
+        psd,
+        band,
+        mode,
+        normal,
+        slopes,
+        coupling,
+        floor,
+        e,
+        rms2,
+        np.log(speed / v_ref),
+        float(cfg["fluctuation_speed_exponent"]),
+        np.geomspace(float(dgrid["min"]), float(dgrid["max"]), int(dgrid["points"])),
+    )
+    zeta_s = prof["zeta_s"]
+    c1 = 2.0 * zeta_s * m * wn
+    z_sub, i_bins = bin_response(zeta_s, slopes, coupling, floor, prof["table"])
+    with warnings.catch_warnings():
+        warnings.simplefilter("ignore", RuntimeWarning)  # bins outside the records: NaN
+        z_eff = np.nanmin(np.where(np.isfinite(slopes), zeta_s + coupling * slopes, np.nan), axis=1)
     stable = ok & np.isfinite(rms2) & (rms2 > 0) & (z_eff >= cfg["stable_damping_fraction"] * zeta_s)
     if stable.sum() < 2:
         raise InputDataError(
             f"only {int(stable.sum())} speed bin(s) with stable sliding (zeta_eff >= "
             f"{cfg['stable_damping_fraction']} x zeta_s); cannot fit the forcing level against speed"
         )
-    v_ref = geom["nominal_speed"]
     xv = np.log(speed[stable] / v_ref)
     lr = np.log(rms2[stable])
-    i_w = np.array([response_integral(fn, float(z), gamma, band, ratio, normal) for z in z_eff[stable]])
+    i_w = i_bins[stable]
     # rms^2 = S0 (v/v_ref)^b I(zeta_eff(v)): linear least squares in (log S0, b)
     a = np.column_stack([np.ones_like(xv), xv])
     (log_s0, b), *_ = np.linalg.lstsq(a, lr - np.log(i_w), rcond=None)
@@ -354,11 +638,15 @@ def _estimate(
         "mean_friction_slope": mean_slope,
         "structural_damping": c1,
         "structural_damping_ratio": zeta_s,
+        "apparent_damping_ratio": zeta,
+        "damping_psd_mixture_log_rms_residual": prof["psd_mixture_log_rms_residual"],
+        "damping_rms_shape_log_rms_residual": prof["rms_shape_log_rms_residual"],
         "stiffness": m * wn**2,
         **level,
         "level_log_rms_residual": float(np.sqrt(np.mean(resid**2))),
         "stable_bins": int(stable.sum()),
         "min_effective_damping_ratio": float(np.nanmin(z_eff[ok])),
+        "damping_profile": {"grid": prof["profile_grid"], "objective": prof["profile_objective"]},
     }
     if nfit is not None:
         out["normal_frequency"] = nfit["frequency"]
@@ -394,6 +682,44 @@ def _two_mechanisms(
         "resid": sol.fun,
         "components": [[float(math.exp(sol.x[0])), float(sol.x[1])], [float(math.exp(sol.x[2])), b_fluct]],
     }
+
+
+def _bin_edges(ds: xr.Dataset, speed: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+    """Edges [km/h] of the RMS speed bins: the file's ``speed_bin_lower``/``upper``, else the
+    midpoints between the centres (the end bins as wide as their neighbours)."""
+    if "speed_bin_lower" in ds.variables and "speed_bin_upper" in ds.variables:
+        return (
+            np.asarray(ds["speed_bin_lower"].values, dtype=float),
+            np.asarray(ds["speed_bin_upper"].values, dtype=float),
+        )
+    c = np.asarray(speed, dtype=float)
+    if c.size < 2:
+        return c.copy(), c.copy()
+    mid = 0.5 * (c[1:] + c[:-1])
+    return np.concatenate([[c[0] - (mid[0] - c[0])], mid]), np.concatenate([mid, [c[-1] + (c[-1] - mid[-1])]])
+
+
+def _speed_span(ds: xr.Dataset, speed: np.ndarray) -> tuple[float, float]:
+    """Speeds [km/h] the stop records cover: the range of the window means ``speed_t``
+    (the bin centres' range if the file lacks them)."""
+    if "speed_t" in ds:
+        v = np.asarray(ds["speed_t"].values, dtype=float)
+        v = v[np.isfinite(v)]
+        if v.size:
+            return float(v.min()), float(v.max())
+    return float(np.min(speed)), float(np.max(speed))
+
+
+def _rms_window(ds: xr.Dataset, cfg: Mapping[str, Any]) -> float:
+    """RMS window [s] of the preprocessing that wrote ``ds`` (``cfg['rms_window']`` if the
+    file does not record its settings)."""
+    import json
+
+    try:
+        settings = json.loads(ds.attrs.get("preprocess_settings", "{}") or "{}")
+    except ValueError:
+        settings = {}
+    return float(settings.get("rms", {}).get("window", cfg["rms_window"]))
 
 
 def calibrate_condition(
@@ -441,6 +767,13 @@ def calibrate_condition(
     win = np.asarray(ds["rms_window_count"].transpose("run", "speed_bin").values, dtype=float)
     win = np.where(np.isfinite(win), win, 0.0)
     rms_w = np.where(np.isfinite(rms) & (win > 0), rms, 0.0)
+    lower, upper = _bin_edges(ds, speed)
+    bins = {
+        "lower": lower,
+        "upper": upper,
+        "span": _speed_span(ds, speed),
+        "window": _rms_window(ds, cfg),
+    }
     pnorm = None
     if "psd_acc_normal" in ds:
         pnorm = np.asarray(ds["psd_acc_normal"].transpose("run", "frequency").values, dtype=float)
@@ -456,6 +789,7 @@ def calibrate_condition(
             friction,
             cfg,
             None if pnorm is None else pnorm[rows],
+            bins,
         )
 
     try:
