@@ -7,6 +7,7 @@ from __future__ import annotations
 import json
 from pathlib import Path
 
+import numpy as np
 import pytest
 import xarray as xr
 import yaml
@@ -69,6 +70,26 @@ def test_fig11_calibrated_model_beats_zero_and_constant_predictors(built, temp):
 
 
 @pytest.mark.parametrize("temp", TEMPS)
+def test_calibrated_drags_predict_the_measured_drags(built, temp):
+    # the calibration sees the stop condition only: every drag is a prediction at constant speed
+    with xr.open_dataset(built / "results" / "test" / "simulate" / f"T{temp:g}" / "drags.nc") as ds:
+        ds = ds.load()
+    assert list(ds["drag_speed"].values) == sorted(CFG["campaigns"]["test"]["drags"]["speeds"])
+    assert ds.sizes["sim_run"] == CFG["simulate"]["calibration"]["drags"]
+    assert ds["rms_acc_tangential_sim_runs"].attrs["units"] == "m s-2"
+    sim = ds["rms_acc_tangential_sim_runs"].values
+    assert np.all(np.isfinite(sim)) and np.all(sim > 1.0)  # a forced response, not residue (m s-2)
+    lev = ds["level_difference_db"].values
+    assert np.all(np.abs(lev) <= 3.0), lev
+    rel = np.abs(ds["dominant_frequency_exp"].values / ds["dominant_frequency_sim"].values - 1.0)
+    assert np.all(rel <= 0.05), rel
+    doc = json.loads((built / "results" / "test" / "diagnosis" / "diagnosis.json").read_text())
+    dv = doc["baseline"][f"{temp:g}"]["drag_vibration"]
+    assert set(dv) == {f"{v:g}" for v in CFG["campaigns"]["test"]["drags"]["speeds"]}
+    assert [u for u in doc["unexplained"] if "drags" in u["quantity"]] == []
+
+
+@pytest.mark.parametrize("temp", TEMPS)
 def test_diagnosis_has_the_calibration_chain(built, temp):
     doc = json.loads((built / "results" / "test" / "diagnosis" / "diagnosis.json").read_text())
     cal = doc["calibration"]
@@ -124,6 +145,10 @@ def test_null_campaign_with_other_rig_has_no_unexplained_vibration(null_build):
     assert abs(base["vibration_rms"]["mean_level_difference_db"]) <= 3.0
     assert abs(base["dominant_frequency"]["relative_difference"]) <= 0.05
     assert [u for u in doc["unexplained"] if "pad tangential" in u["quantity"]] == []
+    # the drags (20 km/h, never seen by the calibration) are predicted within the criterion too
+    drag = base["drag_vibration"]["20"]
+    assert abs(drag["level_difference_db"]) <= 3.0, drag
+    assert abs(drag["dominant_frequency"]["relative_difference"]) <= 0.05, drag
     chain = doc["calibration"]["5"]
     assert chain["gain"]["calibrated"] < chain["gain"]["published"]
     assert abs(chain["wrong"]["frequency"]["relative_difference"]) > 0.05  # config mode 950 Hz is wrong here

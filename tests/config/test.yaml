@@ -136,6 +136,7 @@ simulate:
     fluctuation_speed_exponent: -1.0  # friction fluctuation white in space: temporal PSD ~ 1/v
     peak_prominence_db: 6.0     # dB; a second tangential peak beside the normal imprint: 4x the Welch scatter
     stops: 3                    # calibrated stops per temperature (the run-to-run spread)
+    drags: 3                    # calibrated drags per drag condition (rule simulate_drags; 0 = none)
     forcing_samples_per_period: 10  # forcing step = 1 / (10 x band top); the integrator step is capped at it
     rms_window: 0.1             # s; only if a condition file lacks preprocess_settings
     psd_segment: 0.1024         # s; likewise

@@ -47,6 +47,42 @@ rule calibrate_vibration:
         "../scripts/calibrate_vibration.py"
 
 
+# the calibrated drags of one temperature (every drag condition of that temperature), or
+# no job input when the campaign has no drags or the calibration is off
+SIM_DRAGS = "results/{campaign}/simulate/T{temp}/drags.nc"
+SIM_DRAG_CONDITIONS = lambda wc: [
+    PRE_COND.format(campaign=wc.campaign, temp=wc.temp, mode="drag", speed=v)
+    for v in drag_speeds(wc.campaign, wc.temp)
+]
+
+
+rule simulate_drags:
+    input:
+        params=SIM_FRICTION,
+        drags=SIM_DRAG_CONDITIONS,
+        calibration=SIM_VIB,
+        code=pkg(
+            *SIM_MODULES,
+            "simulate/calibrated.py",
+            "identify/vibration.py",
+            "simulate/stage.py",
+        ),
+    output:
+        SIM_DRAGS,
+    log:
+        "results/{campaign}/logs/simulate_drags/T{temp}.log",
+    threads: 1
+    resources:
+        mem_mb=2000,
+        runtime=20,
+    params:
+        cfg=lambda wc: sim_cfg("rig", "numerics", "constant", "calibration"),
+        temp="{temp}",
+        campaign="{campaign}",
+    script:
+        "../scripts/simulate_drags.py"
+
+
 rule simulate_stop:
     input:
         params=SIM_FRICTION,

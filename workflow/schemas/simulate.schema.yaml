@@ -109,7 +109,7 @@ properties:
     additionalProperties: false
     required: [enabled, seed, bootstrap, band, max_frequency_fraction, min_frequency, max_frequency,
                stable_damping_fraction, fluctuation_speed_exponent, peak_prominence_db, stops, forcing_samples_per_period, rms_window, psd_segment,
-               speed_subdivisions, damping_search]
+               speed_subdivisions, damping_search, drags]
     properties:
       enabled: {type: boolean, description: "false: Fig. 11 shows the model as published only (no calibration rule)"}
       seed: {type: integer, minimum: 0, description: "seed of the bootstrap and of the forcing realisations"}
@@ -133,6 +133,7 @@ properties:
       peak_prominence_db: {type: number, exclusiveMinimum: 0,
                            description: "[dB] a tangential PSD peak beside the normal mode's imprint needs this prominence to be taken for the tangential mode"}
       stops: {type: integer, minimum: 1, maximum: 100, description: "calibrated stops simulated per temperature (run-to-run spread)"}
+      drags: {type: integer, minimum: 0, maximum: 100, description: "calibrated drags simulated per drag condition (0: none; rule simulate_drags)"}
       forcing_samples_per_period: {type: number, minimum: 4, maximum: 100,
                                    description: "forcing samples per period of the band's top frequency [1]"}
       rms_window: {type: number, exclusiveMinimum: 0, description: "[s] RMS window if the condition file lacks preprocess_settings"}

@@ -13,6 +13,7 @@ with brakefiv.runlog.job_log(snakemake.log[0]) as log:
         sims,
         dict(snakemake.params.cfg),
         dict(snakemake.params.model),
+        dict(zip(snakemake.params.drag_temperatures, snakemake.input.drags, strict=True)),
     )
     log.info("named causes: %s", [f["cause"] for f in doc["findings"]])
     write_netcdf(resid, snakemake.output.residuals)

@@ -281,3 +281,71 @@ def calibration_section(simulation_paths: Mapping[float, str | os.PathLike[str]]
             "gain": gain,
         }
     return out
+
+
+def compare_drags(
+    drag_path: str | os.PathLike[str], temp: float, cfg: Mapping[str, Any]
+) -> tuple[dict[str, Any], list[dict[str, Any]]]:
+    """Measured drags against the calibrated drags of one temperature (``simulate/T<t>/drags.nc``).
+
+    Per drag speed: the level difference measured - calibrated [dB] (means over runs of
+    20 log10 RMS) with the measured run-to-run std, and the dominant frequencies. Unexplained
+    (same criterion as the stops, ``unexplained_db``, ``unexplained_frequency``): a level
+    difference beyond the criterion, or a dominant-frequency difference beyond it where the
+    calibrated PSD has no peak at the measured frequency within ``unexplained_db`` of its
+    maximum (two nearly equal peaks make the dominant frequency ambiguous).
+    """
+    ds = _open(drag_path)
+    out: dict[str, Any] = {}
+    unexplained: list[dict[str, Any]] = []
+    tol, db = float(cfg["unexplained_frequency"]), float(cfg["unexplained_db"])
+    f = ds["frequency"].values
+    for i, v in enumerate(ds["drag_speed"].values):
+        meas = ds["rms_acc_tangential_exp_runs"].values[i]
+        meas = meas[np.isfinite(meas) & (meas > 0)]
+        lev = float(ds["level_difference_db"].values[i])
+        fm, fs_ = float(ds["dominant_frequency_exp"].values[i]), float(ds["dominant_frequency_sim"].values[i])
+        rel = (fm - fs_) / fs_ if fs_ > 0 else float("nan")
+        ps = ds["psd_acc_tangential_sim"].values[i]
+        near = (np.abs(f - fm) <= 0.5 * tol * fm) & np.isfinite(ps)
+        lvl_at = float(10.0 * np.log10(np.nanmax(ps[near]) / np.nanmax(ps))) if near.any() else float("-inf")
+        key = f"{v:g}"
+        out[key] = {
+            "speed_kmh": float(v),
+            "level_difference_db": lev,
+            "run_to_run_std_db": float(np.std(20 * np.log10(meas), ddof=1))
+            if meas.size > 1
+            else float("nan"),
+            "measured_runs": int(meas.size),
+            "calibrated_drags": int(ds.sizes["sim_run"]),
+            "dominant_frequency": {
+                "measured_hz": fm,
+                "baseline_hz": fs_,
+                "relative_difference": rel,
+                "baseline_level_at_measured_db": lvl_at,
+            },
+        }
+        common = {"ambient_temperature": temp, "baseline_model": "calibrated", "drag_speed_kmh": float(v)}
+        if abs(lev) > db:
+            unexplained.append(
+                {
+                    "label": "unexplained",
+                    "quantity": "RMS of pad tangential acceleration (drags), measured - baseline",
+                    **common,
+                    "criterion": f"|level difference| > {db:g} dB",
+                    "size": {"level_difference_db": lev, "run_to_run_std_db": out[key]["run_to_run_std_db"]},
+                }
+            )
+        if abs(rel) > tol and lvl_at < -db:
+            unexplained.append(
+                {
+                    "label": "unexplained",
+                    "quantity": "dominant frequency of the pad tangential acceleration (drags), "
+                    "measured vs baseline",
+                    **common,
+                    "criterion": f"|relative difference| > {tol:g} and no baseline peak there within "
+                    f"{db:g} dB of its maximum",
+                    "size": {"measured_hz": fm, "baseline_hz": fs_, "relative_difference": rel},
+                }
+            )
+    return out, unexplained

@@ -23,7 +23,7 @@ import xarray as xr
 
 from brakefiv.diagnose import FORMAT, VOCABULARY
 from brakefiv.diagnose.analysis import diagnose_friction
-from brakefiv.diagnose.calibration import calibration_section, compare_vibration
+from brakefiv.diagnose.calibration import calibration_section, compare_drags, compare_vibration
 from brakefiv.diagnose.registry import VibrationContext, evaluate_vibration
 from brakefiv.diagnose.registry import names as cause_names
 from brakefiv.diagnose.residuals import drag_residuals, drag_summary, mu_v_residuals
@@ -75,6 +75,7 @@ def diagnose_campaign(
     simulation_paths: Mapping[float, str | os.PathLike[str]],
     cfg: Mapping[str, Any],
     model_cfg: Mapping[str, Any] | None = None,
+    drag_paths: Mapping[float, str | os.PathLike[str]] | None = None,
 ) -> tuple[dict, xr.Dataset, str]:
     """Diagnose one campaign from its preprocessed condition files and baseline outputs.
 
@@ -99,6 +100,9 @@ def diagnose_campaign(
         The ``simulate`` section's ``rig`` and ``numerics``: lets the disc-runout extension
         re-simulate paper A's pad model; without it that extension is measured on the clamp
         force only.
+    drag_paths : mapping of float to path, optional
+        Ambient temperature [degC] -> the simulate stage's calibrated ``drags.nc``: the drag
+        conditions are then compared with the calibrated baseline as the stops are.
 
     Returns
     -------
@@ -167,6 +171,9 @@ def diagnose_campaign(
             res_parts.append(xr.merge([rds, vds]).expand_dims(ambient_temperature=[temp]))
         rows = drag_residuals(drags, params[temp])
         entry["drag"] = {"runs": rows, "summary": drag_summary(rows)}
+        if drag_paths and temp in drag_paths:
+            entry["drag_vibration"], drag_unexplained = compare_drags(drag_paths[temp], temp, cfg)
+            unexplained += drag_unexplained
         baseline[tkey] = entry
 
     if params_paths:

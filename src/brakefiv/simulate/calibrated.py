@@ -186,3 +186,54 @@ def level_difference_db(measured_runs: np.ndarray, sim_runs: np.ndarray) -> dict
 def published_frequency(model: BrakeModel) -> float:
     """Undamped pad tangential natural frequency sqrt(k1/m)/(2 pi) [Hz] of a model."""
     return math.sqrt(model.pad_stiffness / model.pad_mass) / (2.0 * math.pi)
+
+
+def simulate_drags(
+    model: BrakeModel,
+    friction: Friction,
+    cal: Mapping[str, Any],
+    speed_kmh: float,
+    duration: float,
+    settle: float,
+    numerics: runs.Numerics,
+    perturbation: float,
+    cfg: Mapping[str, Any],
+    campaign: str,
+    temp: float,
+    sampling_rate: float,
+) -> list[dict[str, Any]]:
+    """``cfg['drags']`` calibrated drags at constant ``speed_kmh``, each with its own forcing
+    realisation (seed: config, campaign, temperature, drag speed, drag number): the stop's
+    calibrated pad mode and forcing, with the friction feedback at that speed. Each lasts
+    ``settle + duration`` [s]; the first ``settle`` seconds (the measured records' excluded
+    transient) are dropped. Returns per drag ``t`` [s] and ``acc`` (pad tangential
+    acceleration [m s-2]) sampled at ``sampling_rate``."""
+    from brakefiv.identify.vibration import forcing_series
+
+    cm = calibrated_model(model, cal)
+    dt_f, dt_out = steps(cal, sampling_rate, cfg)
+    num = runs.Numerics(
+        rtol=numerics.rtol, atol=numerics.atol, h_max=min(numerics.h_max, dt_f), dt_out=dt_out
+    )
+    total = float(settle) + float(duration)
+    n_f = int(math.ceil(total / dt_f)) + 2
+    out = []
+    for k in range(int(cfg["drags"])):
+        gen = make_rng(int(cfg["seed"]), "calibrated-drag", campaign, float(temp), float(speed_kmh), k)
+        u = forcing_series(cal, np.full(n_f, float(speed_kmh)), dt_f, gen)
+        res = runs.run_constant(cm, friction, speed_kmh, total, num, perturbation, forcing=(dt_f, u))
+        keep = res["t"] >= float(settle) - 0.5 * dt_out
+        out.append({"t": res["t"][keep] - res["t"][keep][0], "acc": res["f"][keep, 1].copy()})
+    return out
+
+
+def run_rms(t: np.ndarray, a: np.ndarray, window: float) -> float:
+    """RMS [m s-2] of a constant-speed record as the preprocessing computes it: windows of
+    ``window`` [s] with their mean removed, ``sqrt(mean of the windows' rms^2)``."""
+    dt = float(t[1] - t[0])
+    n = max(int(round(window / dt)), 2)
+    k = a.size // n
+    if k < 1:
+        return float("nan")
+    x = a[: k * n].reshape(k, n)
+    return float(np.sqrt(np.mean((x - x.mean(axis=1, keepdims=True)) ** 2)))

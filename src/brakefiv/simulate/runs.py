@@ -42,15 +42,33 @@ def run_constant(
     duration: float,
     numerics: Numerics,
     perturbation: float = 1e-3,
+    forcing: tuple[float, np.ndarray] | None = None,
 ) -> dict[str, Any]:
     """Constant-speed run from steady sliding with the pad velocity perturbed by
-    ``perturbation`` [m/s]; returns time series and integrator statistics."""
+    ``perturbation`` [m/s]; returns time series and integrator statistics.
+
+    ``forcing = (dt, u)``: stochastic pad forcing as in :func:`run_stop` (None: unforced,
+    exactly the run without forcing)."""
     y0 = model.equilibrium(speed_kmh, friction)
     y0[1] += perturbation
     p = model.to_array(friction)
-    t, y, f, nsteps, nrej = K.integrate(
-        y0, p, float(duration), numerics.dt_out, numerics.rtol, numerics.atol_vector(), numerics.h_max
-    )
+    if forcing is None:
+        t, y, f, nsteps, nrej = K.integrate(
+            y0, p, float(duration), numerics.dt_out, numerics.rtol, numerics.atol_vector(), numerics.h_max
+        )
+    else:
+        dt_f, u = float(forcing[0]), np.ascontiguousarray(forcing[1], dtype=float)
+        p[K.P_FX_DT] = dt_f
+        t, y, f, nsteps, nrej = K.integrate_forced(
+            y0,
+            p,
+            u,
+            float(duration),
+            numerics.dt_out,
+            numerics.rtol,
+            numerics.atol_vector(),
+            min(numerics.h_max, dt_f),
+        )
     _, s0, slide = model.omega0(speed_kmh, friction)
     return {
         "t": t,

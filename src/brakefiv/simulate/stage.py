@@ -334,6 +334,178 @@ def simulate_stop(
     return ds
 
 
+def _drag_measured(pre: xr.Dataset, path: str) -> tuple[np.ndarray, float]:
+    """Per-run RMS [m s-2] of a drag condition (``sqrt`` of the window-count-weighted mean of
+    its bins' rms^2) and the mean analysed duration per run in windows."""
+    for var in ("rms_acc_tangential", "rms_window_count", "psd_acc_tangential"):
+        if var not in pre:
+            raise InputDataError(f"{path}: missing variable {var!r} (calibrated drag)")
+    rms = np.asarray(pre["rms_acc_tangential"].transpose("run", "speed_bin").values, dtype=float)
+    cnt = np.asarray(pre["rms_window_count"].transpose("run", "speed_bin").values, dtype=float)
+    cnt = np.where(np.isfinite(cnt) & np.isfinite(rms), cnt, 0.0)
+    n = cnt.sum(axis=1)
+    with np.errstate(invalid="ignore", divide="ignore"):
+        per_run = np.sqrt(np.where(n > 0, np.sum(np.where(cnt > 0, rms, 0.0) ** 2 * cnt, axis=1) / n, np.nan))
+    if not np.isfinite(per_run).any():
+        raise InputDataError(f"{path}: no RMS window in any run (calibrated drag)")
+    return per_run, float(np.mean(n[n > 0]))
+
+
+def simulate_drags(
+    params_path: str,
+    drag_paths: list[str],
+    cfg: dict[str, Any],
+    temp: float,
+    campaign: str,
+    calibration_path: str,
+) -> xr.Dataset:
+    """Calibrated drags of one temperature against the measured drag conditions.
+
+    For every drag condition file (constant speed), ``cfg['calibration']['drags']`` drags
+    of the calibrated model (:func:`brakefiv.simulate.calibrated.simulate_drags`) as long
+    as the measured records' analysed part; compared as distributions over runs: per-run
+    RMS (the preprocessing's windows), level difference [dB] and the mean PSD's dominant
+    frequency. The calibration comes from the stop condition only, so every drag is a
+    prediction at a speed the calibration did not see as a stationary record.
+    """
+    friction = load_friction(params_path)
+    cal = read_calibration(calibration_path)
+    c = cfg["calibration"]
+    speeds, meas, sims, psd_m, psd_s, fdom_m, fdom_s, lev = [], [], [], [], [], [], [], []
+    freq = None
+    for path in drag_paths:
+        with xr.open_dataset(path) as pre:
+            pre.load()
+        attrs = dict(pre.attrs)
+        if "nominal_speed" not in attrs:
+            raise InputDataError(f"{path}: missing global attribute 'nominal_speed' (drag speed)")
+        v = float(attrs["nominal_speed"])
+        settings = json.loads(attrs.get("preprocess_settings", "{}") or "{}")
+        window = float(settings.get("rms", {}).get("window", c["rms_window"]))
+        psd_cfg = settings.get("psd", {})
+        seg = float(psd_cfg.get("segment", c["psd_segment"]))
+        ovl = float(psd_cfg.get("overlap", 0.5))
+        settle = float(settings.get("transient", 0.0))
+        per_run, n_win = _drag_measured(pre, path)
+        f = np.asarray(pre["frequency"].values, dtype=float)
+        if freq is None:
+            freq = f
+        elif f.size != freq.size or not np.allclose(f, freq):
+            raise InputDataError(f"{path}: frequency grid differs from the other drag conditions")
+        model = rig_model(cfg["rig"], attrs, path)
+        fs = float(np.nanmedian(pre["sampling_rate"].values))
+        num = runs.Numerics.from_config({**cfg["numerics"], "output_step": 1.0 / fs})
+        res = cal_mod.simulate_drags(
+            model,
+            friction,
+            cal,
+            v,
+            n_win * window,
+            settle,
+            num,
+            cfg["constant"]["perturbation"],
+            c,
+            campaign,
+            temp,
+            fs,
+        )
+        sim_rms = np.array([cal_mod.run_rms(r["t"], r["acc"], window) for r in res])
+        sp = np.array([cal_mod.welch_psd(r["t"], r["acc"], seg, ovl, freq) for r in res])
+        pm = cal_mod.nanmean(
+            np.asarray(pre["psd_acc_tangential"].transpose("run", "frequency").values, dtype=float)
+        )
+        speeds.append(v)
+        meas.append(per_run)
+        sims.append(sim_rms)
+        psd_m.append(pm)
+        psd_s.append(cal_mod.nanmean(sp))
+        fdom_m.append(cal_mod.dominant(freq, pm, c["min_frequency"], c["max_frequency"]))
+        fdom_s.append(cal_mod.dominant(freq, psd_s[-1], c["min_frequency"], c["max_frequency"]))
+        with np.errstate(divide="ignore", invalid="ignore"):
+            lev.append(
+                float(
+                    np.nanmean(20 * np.log10(per_run[per_run > 0]))
+                    - np.nanmean(20 * np.log10(sim_rms[sim_rms > 0]))
+                )
+            )
+    order = np.argsort(speeds)
+    n_meas = max(x.size for x in meas)
+    m_arr = np.full((len(meas), n_meas), np.nan)
+    for i, x in enumerate(meas):
+        m_arr[i, : x.size] = x
+    pick = lambda seq: [seq[i] for i in order]  # noqa: E731
+    ds = xr.Dataset(
+        {
+            "rms_acc_tangential_exp_runs": (
+                ("drag_speed", "run_index"),
+                m_arr[order],
+                {"units": "m s-2", "long_name": "measured RMS pad tangential acceleration of each drag run"},
+            ),
+            "rms_acc_tangential_sim_runs": (
+                ("drag_speed", "sim_run"),
+                np.array(pick(sims)),
+                {"units": "m s-2", "long_name": "RMS pad tangential acceleration of each calibrated drag"},
+            ),
+            "psd_acc_tangential_exp": (
+                ("drag_speed", "frequency"),
+                np.array(pick(psd_m)),
+                {"units": "m2 s-4 Hz-1", "long_name": "measured Welch PSD of acc_tangential, mean over runs"},
+            ),
+            "psd_acc_tangential_sim": (
+                ("drag_speed", "frequency"),
+                np.array(pick(psd_s)),
+                {
+                    "units": "m2 s-4 Hz-1",
+                    "long_name": "Welch PSD of the calibrated drags' pad acceleration, mean",
+                },
+            ),
+            "level_difference_db": (
+                "drag_speed",
+                np.array(pick(lev)),
+                {"units": "dB", "long_name": "measured - calibrated mean level of 20 log10 RMS over runs"},
+            ),
+            "dominant_frequency_exp": (
+                "drag_speed",
+                np.array(pick(fdom_m)),
+                {"units": "Hz", "long_name": "dominant frequency of the measured mean PSD"},
+            ),
+            "dominant_frequency_sim": (
+                "drag_speed",
+                np.array(pick(fdom_s)),
+                {"units": "Hz", "long_name": "dominant frequency of the calibrated drags' mean PSD"},
+            ),
+        },
+        coords={
+            "drag_speed": (
+                "drag_speed",
+                np.array(pick(speeds)),
+                {"units": "km/h", "long_name": "drag speed"},
+            ),
+            "frequency": ("frequency", freq, {"units": "Hz", "long_name": "frequency"}),
+            "sim_run": (
+                "sim_run",
+                np.arange(1, int(c["drags"]) + 1),
+                {"units": "1", "long_name": "calibrated drag"},
+            ),
+            "run_index": (
+                "run_index",
+                np.arange(1, n_meas + 1),
+                {"units": "1", "long_name": "measured run (order)"},
+            ),
+        },
+    )
+    ds.attrs.update(
+        {
+            "campaign": campaign,
+            "ambient_temperature": float(temp),
+            "prediction": "calibrated",
+            "calibration_source": "stop condition (identify/T<t>/vibration.json)",
+            "calibrated_drags": int(c["drags"]),
+        }
+    )
+    return ds
+
+
 def calibrate_vibration(
     params_path: str, pre_cond_path: str, cfg: dict[str, Any], campaign: str, heldout_every: int
 ) -> dict[str, Any]:
