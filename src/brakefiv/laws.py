@@ -51,6 +51,7 @@ __all__ = [
     "Param",
     "data_scale",
     "get_law",
+    "kernel_slots",
     "stribeck",
     "stribeck_jit",
     "stribeck_scalar",
@@ -436,3 +437,26 @@ def get_law(name: str) -> FrictionLaw:
         return LAWS[name]
     except KeyError:
         raise ConfigError(f"unknown friction law {name!r}; choose one of {sorted(LAWS)}") from None
+
+
+def kernel_slots(name: str, start: int) -> dict[str, int]:
+    """Indices of law ``name``'s parameters in a compiled kernel's parameter vector.
+
+    The kernels keep their model parameters in one float vector; a law's parameters occupy
+    ``len(law.params)`` consecutive slots from ``start``, in the law's argument order (for
+    eq. (1): ``mu_k, mu_s, alpha, beta``), so that a kernel reads them in the order it passes
+    them to the law's compiled evaluator.
+
+    Parameters
+    ----------
+    name
+        Registered law (:data:`LAWS`).
+    start
+        Index of the first slot.
+
+    Returns
+    -------
+    dict
+        Parameter name -> slot index.
+    """
+    return {p: start + i for i, p in enumerate(get_law(name).names)}

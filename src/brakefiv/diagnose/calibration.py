@@ -33,6 +33,7 @@ from typing import Any
 import numpy as np
 import xarray as xr
 
+from brakefiv.diagnose.registry import CALIBRATION_REGISTRY, CALIBRATION_WRONG, CalibrationContext
 from brakefiv.diagnose.residuals import rms_residuals
 
 
@@ -196,37 +197,23 @@ def calibration_section(simulation_paths: Mapping[float, str | os.PathLike[str]]
         cal = json.loads(a["calibration"])
         t = cal["tangential"]
         unc = cal.get("uncertainty", {})
-        meas = _mean_rms(ds, "rms_acc_tangential_exp")
-        pub = _mean_rms(ds, "rms_acc_tangential_published")
-        f_meas = float(a["dominant_frequency_measured_all"])
-        f_pub = float(a["published_pad_frequency"])
-        f_cal = float(a["dominant_frequency_calibrated"])
-        f_held = float(a.get("dominant_frequency_measured_heldout", float("nan")))
-        held_meas = _mean_rms(ds, "rms_acc_tangential_exp_heldout")
+        ctx = CalibrationContext(
+            attrs=a,
+            calibration=cal,
+            measured_rms=_mean_rms(ds, "rms_acc_tangential_exp"),
+            published_rms=_mean_rms(ds, "rms_acc_tangential_published"),
+            measured_hz=float(a["dominant_frequency_measured_all"]),
+            published_hz=float(a["published_pad_frequency"]),
+            heldout_rms=_mean_rms(ds, "rms_acc_tangential_exp_heldout"),
+        )
+        f_pub, f_cal = ctx.published_hz, float(a["dominant_frequency_calibrated"])
         sim = _mean_rms(ds, "rms_acc_tangential_sim")
 
         def score(name: str, ref: str, a: Mapping[str, Any] = a) -> float:
             return float(a.get(f"nrmse_range_percent_{name}_{ref}", float("nan")))
 
-        gain = {
-            "runs": cal["heldout_runs"],
-            "metric": "range-normalised RMSE of the RMS-vs-speed curve against the held-out runs' mean, %",
-            "published": score("published", "heldout"),
-            "calibrated": score("calibrated", "heldout"),
-            "zero_predictor": score("zero", "heldout"),
-            "constant_predictor": score("constant", "heldout"),
-            "level_difference_db": {
-                "published": _db(held_meas, pub),
-                "calibrated": float(a.get("level_difference_db_heldout", float("nan"))),
-            },
-            "dominant_frequency_error_hz": {
-                "published": f_held - f_pub,
-                "calibrated": f_held - f_cal,
-            },
-        }
-        gain["relative_reduction"] = (
-            1.0 - gain["calibrated"] / gain["published"] if gain["published"] > 0 else float("nan")
-        )
+        # one gain for the chain: the calibrated model carries both causes' extensions
+        gain = next(iter(CALIBRATION_REGISTRY.values())).gain(ctx)
         out[key] = {
             "calibrated": True,
             "baseline": {
@@ -235,40 +222,8 @@ def calibration_section(simulation_paths: Mapping[float, str | os.PathLike[str]]
                 "nrmse_range_percent": score("published", "all"),
                 "zero_predictor_nrmse_range_percent": score("zero", "all"),
             },
-            "wrong": {
-                "silence": {
-                    "measured_rms": meas,
-                    "baseline_rms": pub,
-                    "level_difference_db": _db(meas, pub),
-                    "units": "m s-2 (RMS over the speed bins)",
-                },
-                "frequency": {
-                    "measured_hz": f_meas,
-                    "baseline_hz": f_pub,
-                    "difference_hz": f_meas - f_pub,
-                    "relative_difference": (f_meas - f_pub) / f_pub,
-                },
-            },
-            "causes": {
-                "uncalibrated_modes": {
-                    "config_pad_frequency_hz": f_pub,
-                    "identified_pad_frequency_hz": t["frequency"],
-                    "identified_pad_frequency_std_hz": unc.get("frequency"),
-                    "identified_damping_ratio": t["damping_ratio"],
-                    "identified_structural_damping_ratio": t["structural_damping_ratio"],
-                    "normal_frequency_hz": t.get("normal_frequency"),
-                },
-                "missing_excitation": {
-                    "baseline_forcing": 0.0,
-                    "identified_forcing_level": t["forcing_level"],
-                    "identified_forcing_level_std": unc.get("forcing_level"),
-                    "speed_exponent": t["speed_exponent"],
-                    "level_model": t.get("level_model", "power law"),
-                    "components": t.get("components"),
-                    "gamma": t["gamma"],
-                    "units": "m2 s-4 Hz-1 at f_n and the stop's start speed",
-                },
-            },
+            "wrong": {w: CALIBRATION_REGISTRY[n].signature(ctx) for n, w in CALIBRATION_WRONG.items()},
+            "causes": {n: c.finding(ctx) for n, c in CALIBRATION_REGISTRY.items()},
             "extension": {
                 "nrmse_range_percent": score("calibrated", "all"),
                 "constant_predictor_nrmse_range_percent": score("constant", "all"),

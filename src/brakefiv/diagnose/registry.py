@@ -15,6 +15,12 @@ The friction causes (kind ``friction``: :mod:`.candidates`) share a joint fit an
 of the vocabulary; :data:`brakefiv.diagnose.VOCABULARY` is derived from it. The names are those
 of the virtual rig's effect catalogue (``brakefiv.rig.effects.CATALOGUE``); a test ties the two
 without either package importing the other.
+
+The causes of the calibration chain (kind ``calibration``: what the model as published lacks
+against the measured vibration, :data:`CALIBRATION_REGISTRY`) are objects of the same kind,
+evaluated per temperature on a :class:`CalibrationContext` by
+:func:`brakefiv.diagnose.calibration.calibration_section`. They are not in the vocabulary of
+findings: they explain the baseline, and ``findings`` stay the effects beyond it.
 """
 
 from __future__ import annotations
@@ -38,7 +44,11 @@ from brakefiv.diagnose.spectral import (
 )
 
 __all__ = [
+    "CALIBRATION_REGISTRY",
     "REGISTRY",
+    "CalibrationContext",
+    "MissingExcitationCause",
+    "UncalibratedModesCause",
     "DiscRunoutCause",
     "PadStiffnessTemperatureCause",
     "SensorHumCause",
@@ -223,8 +233,10 @@ class DiscRunoutCause(Cause):
             # the robust spread of the other orders' amplitudes times the order-line threshold
             spread = (det["amplitude"] - det["noise_floor"]) / det["z"] if det["z"] > 0 else float("nan")
             floor = det["noise_floor"] + ctx.sc["runout_z"] * spread if np.isfinite(spread) else float("nan")
-            out["limit"] = float(max(ctx.sc["runout_min_amplitude"], floor)) if np.isfinite(floor) else float(
-                ctx.sc["runout_min_amplitude"]
+            out["limit"] = (
+                float(max(ctx.sc["runout_min_amplitude"], floor))
+                if np.isfinite(floor)
+                else float(ctx.sc["runout_min_amplitude"])
             )
         return out
 
@@ -360,3 +372,158 @@ def evaluate_vibration(ctx: VibrationContext) -> dict:
         if finding is not None:
             findings.append(finding)
     return {"findings": findings, "candidates": table, "alone": dict(ctx.alone), "detectability": detect}
+
+
+# ---------------------------------------------------------------- calibration chain
+@dataclass
+class CalibrationContext:
+    """One temperature's calibration chain: the stop file's attributes (``stop.nc`` of the
+    simulate stage: scores and frequencies), the calibration document (``vibration.json``)
+    and the measured (all runs, held-out runs) and published levels [m s-2] and frequencies [Hz]."""
+
+    attrs: Mapping[str, Any]
+    calibration: Mapping[str, Any]
+    measured_rms: float
+    published_rms: float
+    measured_hz: float
+    published_hz: float
+    heldout_rms: float
+
+    @property
+    def tangential(self) -> Mapping[str, Any]:
+        """The identified pad tangential mode and forcing."""
+        return self.calibration["tangential"]
+
+    @property
+    def uncertainty(self) -> Mapping[str, Any]:
+        """Bootstrap standard deviations of the identified parameters."""
+        return self.calibration.get("uncertainty", {})
+
+
+def _db_ratio(a: float, b: float) -> float:
+    return float(20.0 * np.log10(a / b)) if a > 0 and b > 0 else float("inf")
+
+
+class MissingExcitationCause(Cause):
+    """The published model has no excitation: linearly stable, it falls silent."""
+
+    def signature(self, ctx: CalibrationContext) -> dict:
+        """What it gets wrong: the level of the measured vibration above the model's [dB]."""
+        return {
+            "measured_rms": ctx.measured_rms,
+            "baseline_rms": ctx.published_rms,
+            "level_difference_db": _db_ratio(ctx.measured_rms, ctx.published_rms),
+            "units": "m s-2 (RMS over the speed bins)",
+        }
+
+    def extend(self, ctx: CalibrationContext) -> dict:
+        """The identified stochastic pad forcing (level, speed and frequency laws)."""
+        t, unc = ctx.tangential, ctx.uncertainty
+        return {
+            "baseline_forcing": 0.0,
+            "identified_forcing_level": t["forcing_level"],
+            "identified_forcing_level_std": unc.get("forcing_level"),
+            "speed_exponent": t["speed_exponent"],
+            "level_model": t.get("level_model", "power law"),
+            "components": t.get("components"),
+            "gamma": t["gamma"],
+            "units": "m2 s-4 Hz-1 at f_n and the stop's start speed",
+        }
+
+    def gain(self, ctx: CalibrationContext) -> dict:
+        """The calibrated model's held-out gain (shared by the chain's causes)."""
+        return calibration_gain(ctx)
+
+    def finding(self, ctx: CalibrationContext) -> dict:
+        """The chain's ``causes`` entry."""
+        return self.extend(ctx)
+
+
+class UncalibratedModesCause(Cause):
+    """The published model's pad mode comes from config, not from the measured spectra."""
+
+    def signature(self, ctx: CalibrationContext) -> dict:
+        """What it gets wrong: measured dominant frequency minus the config's pad mode."""
+        return {
+            "measured_hz": ctx.measured_hz,
+            "baseline_hz": ctx.published_hz,
+            "difference_hz": ctx.measured_hz - ctx.published_hz,
+            "relative_difference": (ctx.measured_hz - ctx.published_hz) / ctx.published_hz,
+        }
+
+    def extend(self, ctx: CalibrationContext) -> dict:
+        """The identified pad modes (frequency, effective and structural damping)."""
+        t, unc = ctx.tangential, ctx.uncertainty
+        return {
+            "config_pad_frequency_hz": ctx.published_hz,
+            "identified_pad_frequency_hz": t["frequency"],
+            "identified_pad_frequency_std_hz": unc.get("frequency"),
+            "identified_damping_ratio": t["damping_ratio"],
+            "identified_structural_damping_ratio": t["structural_damping_ratio"],
+            "normal_frequency_hz": t.get("normal_frequency"),
+        }
+
+    def gain(self, ctx: CalibrationContext) -> dict:
+        """The calibrated model's held-out gain (shared by the chain's causes)."""
+        return calibration_gain(ctx)
+
+    def finding(self, ctx: CalibrationContext) -> dict:
+        """The chain's ``causes`` entry."""
+        return self.extend(ctx)
+
+
+def calibration_gain(ctx: CalibrationContext) -> dict:
+    """Held-out gain of the calibrated over the published model: range-normalised RMSE of the
+    RMS-vs-speed curve against the held-out runs' mean [%], level [dB] and dominant-frequency
+    [Hz] errors (read from the stop file's attributes)."""
+    a = ctx.attrs
+
+    def score(name: str, ref: str) -> float:
+        return float(a.get(f"nrmse_range_percent_{name}_{ref}", float("nan")))
+
+    held_meas, pub = ctx.heldout_rms, ctx.published_rms
+    f_held = float(a.get("dominant_frequency_measured_heldout", float("nan")))
+    gain = {
+        "runs": ctx.calibration["heldout_runs"],
+        "metric": "range-normalised RMSE of the RMS-vs-speed curve against the held-out runs' mean, %",
+        "published": score("published", "heldout"),
+        "calibrated": score("calibrated", "heldout"),
+        "zero_predictor": score("zero", "heldout"),
+        "constant_predictor": score("constant", "heldout"),
+        "level_difference_db": {
+            "published": _db_ratio(held_meas, pub),
+            "calibrated": float(a.get("level_difference_db_heldout", float("nan"))),
+        },
+        "dominant_frequency_error_hz": {
+            "published": f_held - ctx.published_hz,
+            "calibrated": f_held - float(a["dominant_frequency_calibrated"]),
+        },
+    }
+    gain["relative_reduction"] = (
+        1.0 - gain["calibrated"] / gain["published"] if gain["published"] > 0 else float("nan")
+    )
+    return gain
+
+
+#: the causes of the calibration chain, in the order of its ``causes`` section; ``wrong``
+#: holds their signatures under these keys
+CALIBRATION_REGISTRY: dict[str, Cause] = {
+    c.name: c
+    for c in (
+        UncalibratedModesCause(
+            "uncalibrated_modes",
+            "calibration",
+            "the model's pad mode is the config's, not the one the measured spectra show",
+            "the pad mode identified from the training runs' spectra",
+        ),
+        MissingExcitationCause(
+            "missing_excitation",
+            "calibration",
+            "the model has no excitation: linearly stable, it predicts silence",
+            "a stochastic pad forcing identified where sliding is stable",
+        ),
+    )
+}
+#: key of each calibration cause's signature in the chain's ``wrong`` section
+CALIBRATION_WRONG = {"missing_excitation": "silence", "uncalibrated_modes": "frequency"}
+assert set(CALIBRATION_WRONG) == set(CALIBRATION_REGISTRY)

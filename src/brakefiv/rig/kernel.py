@@ -37,7 +37,7 @@ import math
 
 import numpy as np
 
-from brakefiv.laws import stribeck_jit  # Wang et al. (2026) eq. (1), (v, mu_k, mu_s, alpha, beta)
+from brakefiv.laws import get_law, stribeck_jit  # Wang et al. (2026) eq. (1), (v, mu_k, mu_s, alpha, beta)
 
 __all__ = ["N_OUT", "OUT_NAMES", "P", "P_NAMES", "integrate", "integrate_reference"]
 
@@ -62,10 +62,7 @@ P_NAMES = (
     "c_d",
     "k_d",  # disc modal mass, damping, stiffness
     "kappa",  # friction -> disc-mode coupling (half thickness / friction radius) [1]
-    "mu_s",
-    "mu_k",
-    "alpha",
-    "beta",  # Stribeck eq. (1) [1], [1], [s m-1], [s m-1]
+    *get_law("stribeck").names,  # eq. (1) in the registry's order: mu_k, mu_s [1], alpha, beta [s m-1]
     "g",  # run friction factor [1]
     "c_v",  # viscous friction coefficient [s m-1]
     "tau",  # friction memory time constant [s] (0 = off)
@@ -75,6 +72,8 @@ P_NAMES = (
     "T_amb",  # ambient temperature [degC]
 )
 P = {name: i for i, name in enumerate(P_NAMES)}
+# the law's slots (compile-time constants of the kernel)
+_MU_K, _MU_S, _ALPHA, _BETA = (P[n] for n in get_law("stribeck").names)
 N_OUT = 7
 OUT_NAMES = ("acc_t", "acc_n", "normal_force", "torque", "acc_disc", "omega", "disc_temperature")
 
@@ -132,10 +131,10 @@ def _integrate(
     c_d = p[16]
     k_d = p[17]
     kappa = p[18]
-    mu_s = p[19]
-    mu_k = p[20]
-    alpha = p[21]
-    beta = p[22]
+    mu_k = p[_MU_K]
+    mu_s = p[_MU_S]
+    alpha = p[_ALPHA]
+    beta = p[_BETA]
     g = p[23]
     c_v = p[24]
     tau = p[25]

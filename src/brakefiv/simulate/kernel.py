@@ -54,7 +54,10 @@ import math
 import numba
 import numpy as np
 
-from brakefiv.laws import stribeck_jit  # paper A eq. (1), arguments (v, mu_k, mu_s, alpha, beta)
+from brakefiv.laws import (
+    kernel_slots,
+    stribeck_jit,
+)  # paper A eq. (1), arguments (v, mu_k, mu_s, alpha, beta)
 
 # ----------------------------------------------------------------- parameter layout
 P_M = 0  # pad-calliper mass m [kg]
@@ -67,10 +70,12 @@ P_K2 = 6  # disc-wheelset torsional stiffness k2 [N m/rad]
 P_R = 7  # friction radius r [m]
 P_NF = 8  # number of pad faces on the discs (6 for three discs)
 P_FB = 9  # clamp force per pad face F_b [N]
-P_MUS = 10  # Stribeck mu_s
-P_MUK = 11  # Stribeck mu_k
-P_ALPHA = 12  # Stribeck alpha [s/m]
-P_BETA = 13  # Stribeck beta [s/m]
+# Stribeck eq. (1) in slots 10-13, in the registry's argument order (brakefiv.laws)
+_LAW = kernel_slots("stribeck", 10)
+P_MUK = _LAW["mu_k"]  # Stribeck mu_k [1]
+P_MUS = _LAW["mu_s"]  # Stribeck mu_s [1]
+P_ALPHA = _LAW["alpha"]  # Stribeck alpha [s/m]
+P_BETA = _LAW["beta"]  # Stribeck beta [s/m]
 P_ADH = 14  # 1: wheel-rail adhesion acts on the wheelset, 0: none
 P_MUM = 15  # peak adhesion mu_m
 P_SM = 16  # critical slip s_m
