@@ -6,6 +6,7 @@ from pathlib import Path
 
 import numpy as np
 import pytest
+import xarray as xr
 import yaml
 from diagnose_synthetic import BASE, make_condition
 
@@ -345,3 +346,59 @@ def test_detection_limit_grows_with_run_to_run_scatter(tmp_path):
         for n in ("viscous_friction", "thermal_fade", "friction_memory"):
             assert n in doc["detectability"]
     assert 0 < limits[0] < limits[1]
+
+
+def test_vibration_causes_are_judged_against_the_calibrated_baseline(tmp_path):
+    """With a calibrated baseline per temperature, the runout extension re-simulates the
+    calibrated pad model and the stiffness evidence carries the calibrated modes."""
+    from brakefiv.diagnose.document import _spectral_cfg
+    from brakefiv.diagnose.registry import VibrationContext, evaluate_vibration
+    from brakefiv.diagnose.series import condition_from_dataset, group_by_temperature
+
+    effects = {
+        "disc_runout": {"order": 2, "amplitude": 0.08},
+        "pad_stiffness_temperature": {"coefficient": 0.01},
+    }
+    paths, _ = _campaign(tmp_path, effects, seed=11)
+    conds = []
+    for p in paths:
+        with xr.open_dataset(p) as ds:
+            ds = ds.load()
+        conds.append(
+            condition_from_dataset(
+                ds, CFG["heldout_every"], CFG["min_sliding_speed"], CFG["min_force_fraction"], str(p)
+            )
+        )
+    by_t = group_by_temperature(conds)
+    friction = {t: {"mu_k": 0.42, "mu_s": 0.78, "alpha": 1.1, "beta": 20.0} for t in by_t}
+    # calibrated baselines of a stiffer cold pad (identified modes 1000 / 1040 Hz, own damping)
+    cal = {
+        t: {
+            "pad_mass": MODEL["rig"]["pad_mass"],
+            "tangential": {
+                "frequency": f,
+                "stiffness": MODEL["rig"]["pad_mass"] * (2 * np.pi * f) ** 2,
+                "structural_damping": 400.0,
+            },
+            "uncertainty": {"frequency": 0.5},
+        }
+        for t, f in ((20.0, 1000.0), (-20.0, 1040.0))
+    }
+    plain = evaluate_vibration(VibrationContext(by_t, _spectral_cfg(CFG), friction, MODEL))
+    out = evaluate_vibration(VibrationContext(by_t, _spectral_cfg(CFG), friction, MODEL, calibration=cal))
+    assert {f["cause"] for f in out["findings"]} == {"disc_runout", "pad_stiffness_temperature"}
+    (run,) = [f for f in out["findings"] if f["cause"] == "disc_runout"]
+    rows = run["gain"]["pad_model"]
+    assert rows and {r["pad_model"] for r in rows} == {"calibrated"}
+    (run0,) = [f for f in plain["findings"] if f["cause"] == "disc_runout"]
+    assert {r["pad_model"] for r in run0["gain"]["pad_model"]} == {"published"}
+    # the ripple is quasi-static (far below the pad modes): the calibrated pad model predicts
+    # the same torque ripple to within 1 %, and the pad's own response at the order differs
+    for a, b in zip(rows, run0["gain"]["pad_model"], strict=True):
+        assert a["predicted_power_ripple"] == pytest.approx(b["predicted_power_ripple"], rel=0.01)
+        assert a["predicted_pad_acceleration_m_s2"] != b["predicted_pad_acceleration_m_s2"]
+    sig = out["candidates"]["pad_stiffness_temperature"]["signature"]["calibrated_baseline"]
+    assert sig["modes"]["-20"]["frequency_hz"] == 1040.0 and sig["modes"]["20"]["std_hz"] == 0.5
+    assert sig["stiffness_ratio"] == pytest.approx((1040.0 / 1000.0) ** 2)
+    assert sig["relative_shift"] == pytest.approx(0.04)
+    assert "calibrated_baseline" not in plain["candidates"]["pad_stiffness_temperature"]["signature"]

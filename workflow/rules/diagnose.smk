@@ -30,6 +30,7 @@ rule diagnose:
             *SIM_MODULES,
             "simulate/forcing.py",
             "simulate/stability.py",
+            "simulate/calibrated.py",
         ),
     output:
         json=f"{DIAGNOSIS}/diagnosis.json",

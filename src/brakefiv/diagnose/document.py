@@ -178,7 +178,7 @@ def diagnose_campaign(
 
     if params_paths:
         fr = diagnose_friction(by_t, starts, cfg)
-    vib = diagnose_vibration(by_t, cfg, params, model_cfg)
+    vib = diagnose_vibration(by_t, cfg, params, model_cfg, _calibrations(simulation_paths))
     findings = fr["findings"] + vib["findings"]
     assert all(f["cause"] in VOCABULARY for f in findings)
     candidates = {
@@ -221,6 +221,7 @@ def diagnose_vibration(
     cfg: Mapping[str, Any],
     friction: Mapping[float, Mapping[str, float]] | None = None,
     model_cfg: Mapping[str, Any] | None = None,
+    calibration: Mapping[float, Mapping[str, Any]] | None = None,
 ) -> dict:
     """Spectral causes: sensor hum, disc runout, temperature-dependent pad stiffness.
 
@@ -236,14 +237,31 @@ def diagnose_vibration(
         Baseline Stribeck parameters per temperature (for the runout re-simulation).
     model_cfg : mapping, optional
         The ``simulate`` section's ``rig`` and ``numerics``.
+    calibration : mapping, optional
+        Ambient temperature [degC] -> the calibrated baseline's ``vibration.json`` document:
+        the causes are judged against it.
 
     Returns
     -------
     dict
         ``findings``, ``candidates``, ``alone`` and ``detectability`` of the vibration causes.
     """
-    ctx = VibrationContext(by_t, _spectral_cfg(cfg), friction, model_cfg)
+    ctx = VibrationContext(by_t, _spectral_cfg(cfg), friction, model_cfg, calibration=dict(calibration or {}))
     return evaluate_vibration(ctx)
+
+
+def _calibrations(simulation_paths: Mapping[float, str | os.PathLike[str]]) -> dict[float, dict[str, Any]]:
+    """The calibrated baseline per temperature: the ``vibration.json`` document each calibrated
+    stop file carries (attribute ``calibration``); temperatures without one are left out."""
+    import json
+
+    out: dict[float, dict[str, Any]] = {}
+    for temp, path in simulation_paths.items():
+        with xr.open_dataset(path, engine="netcdf4") as ds:
+            attrs = dict(ds.attrs)
+        if attrs.get("prediction") == "calibrated" and "calibration" in attrs:
+            out[float(temp)] = json.loads(attrs["calibration"])
+    return out
 
 
 def combined_gains(doc_findings: Sequence[Mapping], fr: Mapping, vib: Mapping) -> dict | None:

@@ -77,7 +77,10 @@ class VibrationContext:
     ``friction`` the baseline Stribeck parameters per temperature and ``model_cfg`` the
     ``simulate`` section (for the disc-runout re-simulation); ``hum_lines`` [Hz] are the lines
     of a named sensor hum (removed by the later analyses), ``alone`` the gains of extensions
-    alone where they differ from their named gain.
+    alone where they differ from their named gain. ``calibration`` holds the calibrated
+    baseline per temperature (``vibration.json`` documents, from the stop files): the causes
+    are then judged against it (the runout re-simulation runs the calibrated pad model, the
+    stiffness evidence carries the calibrated modes).
     """
 
     by_t: Mapping[float, Sequence[Condition]]
@@ -87,6 +90,7 @@ class VibrationContext:
     hum_lines: list[float] = field(default_factory=list)
     alone: dict[str, dict] = field(default_factory=dict)
     state: dict[str, Any] = field(default_factory=dict)
+    calibration: Mapping[float, Mapping[str, Any]] = field(default_factory=dict)
 
     @property
     def conds(self) -> list[Condition]:
@@ -202,7 +206,9 @@ class DiscRunoutCause(Cause):
             return entry, None
         model_gain = None
         if ctx.friction is not None and ctx.model_cfg is not None:
-            model_gain = runout_model_gain(ctx.state["runout"], ctx.by_t, ctx.friction, ctx.model_cfg, ctx.sc)
+            model_gain = runout_model_gain(
+                ctx.state["runout"], ctx.by_t, ctx.friction, ctx.model_cfg, ctx.sc, ctx.calibration
+            )
         entry["pad_model_gain"] = model_gain
         return entry, self.finding(ctx, entry)
 
@@ -241,6 +247,32 @@ class DiscRunoutCause(Cause):
         return out
 
 
+def calibrated_mode_shift(calibration: Mapping[float, Mapping[str, Any]]) -> dict:
+    """The calibrated baseline's pad modes per temperature and their shift, coldest against
+    warmest: the calibration identifies one tangential mode per temperature from the training
+    stops, so a pad stiffness that changes with temperature shows as a mode shift of the
+    calibrated model (frequency [Hz], bootstrap std [Hz], shift [Hz] and relative, stiffness
+    ratio ``(f_cold / f_warm)^2`` [1]). Evidence beside the held-out test: the bootstrap over
+    a few stops understates the run-to-run scatter, so the verdict stays the held-out one."""
+    modes = {
+        f"{t:g}": {
+            "frequency_hz": float(c["tangential"]["frequency"]),
+            "std_hz": float(c.get("uncertainty", {}).get("frequency", float("nan"))),
+        }
+        for t, c in sorted(calibration.items())
+    }
+    cold, warm = min(calibration), max(calibration)
+    fc, fw = modes[f"{cold:g}"]["frequency_hz"], modes[f"{warm:g}"]["frequency_hz"]
+    return {
+        "modes": modes,
+        "cold_temperature": float(cold),
+        "warm_temperature": float(warm),
+        "shift_hz": fc - fw,
+        "relative_shift": (fc - fw) / fw,
+        "stiffness_ratio": (fc / fw) ** 2,
+    }
+
+
 class PadStiffnessTemperatureCause(Cause):
     """The friction-excited pad mode moves with temperature: one stiffness per temperature."""
 
@@ -254,6 +286,8 @@ class PadStiffnessTemperatureCause(Cause):
         sig["test"] = (
             "dominant frequency of acc_tangential differs between temperatures (single-stiffness baseline)"
         )
+        if len(ctx.calibration) >= 2:
+            sig["calibrated_baseline"] = calibrated_mode_shift(ctx.calibration)
         return sig
 
     def extend(self, ctx: VibrationContext) -> dict:

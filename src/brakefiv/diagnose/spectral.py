@@ -26,6 +26,7 @@ the grid ``t``):
 from __future__ import annotations
 
 from collections.abc import Mapping, Sequence
+from typing import Any
 
 import numpy as np
 from scipy.ndimage import median_filter
@@ -322,6 +323,7 @@ def runout_model_gain(
     friction: Mapping[float, Mapping[str, float]],
     model_cfg: Mapping,
     cfg: Mapping,
+    calibration: Mapping[float, Mapping[str, Any]] | None = None,
 ) -> dict | None:
     """Held-out torque ripple of paper A's pad model driven by the estimated runout.
 
@@ -336,7 +338,12 @@ def runout_model_gain(
     ``simulate`` config section (``rig`` and ``numerics``). None when no drag run resolves
     the order. Each run lasts ``runout_simulation.discard`` plus the longer of ``min_duration``
     and ``periods`` forcing periods, of which the first ``discard`` seconds are dropped.
+    With ``calibration`` (temperature -> ``vibration.json`` document) the pad model is the
+    calibrated baseline of that temperature (identified pad stiffness and structural
+    damping, :func:`brakefiv.simulate.calibrated.calibrated_model`), so the extension is
+    judged against the calibrated baseline; each row names the pad model it used.
     """
+    from brakefiv.simulate.calibrated import calibrated_model
     from brakefiv.simulate.forcing import runout_response
     from brakefiv.simulate.model import rig_model
     from brakefiv.simulate.runs import Numerics
@@ -354,6 +361,10 @@ def runout_model_gain(
             if not held.any():
                 continue
             model = rig_model(dict(model_cfg["rig"]), dict(c.ds.attrs), c.name)
+            pad_model = "published"
+            if calibration and temp in calibration:
+                model = calibrated_model(model, calibration[temp])
+                pad_model = "calibrated"
             f_rot = angular_speed(c.nominal_speed, float(c.ds.attrs["wheel_radius"])) / (2 * np.pi)
             sim = cfg["runout_simulation"]
             duration = sim["discard"] + max(sim["min_duration"], sim["periods"] / (n * f_rot))
@@ -365,6 +376,7 @@ def runout_model_gain(
                 {
                     "ambient_temperature": temp,
                     "condition": c.name,
+                    "pad_model": pad_model,
                     "frequency_hz": float(r["frequency"]),
                     "predicted_power_ripple": pred,
                     "quasi_static_ripple": float(r["quasi_static_ripple"]),
