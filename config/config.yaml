@@ -66,7 +66,10 @@ campaigns:
       - ambient: -20
         friction: {mu_s: 0.8367, mu_k: 0.4223, alpha: 2.1402, beta: 22.3361}
     stops: {runs: 6, speed: 70, normal_force: 500}
-    drags: {runs: 2, speeds: [10, 40], duration: 3.0, normal_force: 500}
+    # drags above the Stribeck region (v_r 3.1 and 5.5 m/s): the viscous cause's direct test
+    # (drag levels against the stops' Stribeck curve) needs two such speeds; a 10 km/h drag sits
+    # on the falling branch, where the stops' shape error outweighs c_v (docs/diagnosis.md)
+    drags: {runs: 2, speeds: [40, 70], duration: 3.0, normal_force: 500}
 
 # ----------------------------------------------------------------- preprocess
 preprocess:

@@ -7,13 +7,10 @@ rule diagnose:
         conditions=lambda w: condition_files(w.campaign),
         params=diagnose_params_files,
         simulation=diagnose_sim_files,
-        # the calibrated drags of every compared temperature that has drag conditions
+        # the calibrated drags of every compared temperature (empty files where there are none)
         drags=lambda w: [
             SIM_DRAGS.format(campaign=w.campaign, temp=fmt(t))
             for t in diagnose_sim_temperatures(w.campaign)
-            if config["simulate"]["calibration"]["enabled"]
-            and config["simulate"]["calibration"]["drags"] > 0
-            and drag_speeds(w.campaign, fmt(t))
         ],
         code=pkg(
             "diagnose/__init__.py",
@@ -53,13 +50,7 @@ rule diagnose:
         # re-simulates paper A's pad model with the diagnosed clamp-force forcing
         model={k: config["simulate"][k] for k in ("rig", "numerics")},
         sim_temperatures=lambda w: diagnose_sim_temperatures(w.campaign),
-        drag_temperatures=lambda w: [
-            t
-            for t in diagnose_sim_temperatures(w.campaign)
-            if config["simulate"]["calibration"]["enabled"]
-            and config["simulate"]["calibration"]["drags"] > 0
-            and drag_speeds(w.campaign, fmt(t))
-        ],
+        drag_temperatures=lambda w: diagnose_sim_temperatures(w.campaign),
     script:
         "../scripts/diagnose_campaign.py"
 

@@ -47,8 +47,9 @@ rule calibrate_vibration:
         "../scripts/calibrate_vibration.py"
 
 
-# the calibrated drags of one temperature (every drag condition of that temperature), or
-# no job input when the campaign has no drags or the calibration is off
+# the calibrated drags of one temperature (every drag condition of that temperature), made
+# by the stop's job (same calibration, one job per temperature); drags.nc is empty when the
+# campaign has no drags at that temperature or the calibration is off
 SIM_DRAGS = "results/{campaign}/simulate/T{temp}/drags.nc"
 SIM_DRAG_CONDITIONS = lambda wc: [
     PRE_COND.format(campaign=wc.campaign, temp=wc.temp, mode="drag", speed=v)
@@ -56,38 +57,16 @@ SIM_DRAG_CONDITIONS = lambda wc: [
 ]
 
 
-rule simulate_drags:
-    input:
-        params=SIM_FRICTION,
-        drags=SIM_DRAG_CONDITIONS,
-        calibration=SIM_VIB,
-        code=pkg(
-            *SIM_MODULES,
-            "simulate/calibrated.py",
-            "identify/vibration.py",
-            "simulate/stage.py",
-        ),
-    output:
-        SIM_DRAGS,
-    log:
-        "results/{campaign}/logs/simulate_drags/T{temp}.log",
-    threads: 1
-    resources:
-        mem_mb=2000,
-        runtime=20,
-    params:
-        cfg=lambda wc: sim_cfg("rig", "numerics", "constant", "calibration"),
-        temp="{temp}",
-        campaign="{campaign}",
-    script:
-        "../scripts/simulate_drags.py"
-
-
 rule simulate_stop:
     input:
         params=SIM_FRICTION,
         pre=sim_stop_condition,
         calibration=sim_vibration,
+        drags=lambda wc: (
+            SIM_DRAG_CONDITIONS(wc)
+            if sim_vibration(wc) and config["simulate"]["calibration"]["drags"] > 0
+            else []
+        ),
         code=pkg(
             *SIM_MODULES,
             "simulate/calibrated.py",
@@ -95,7 +74,8 @@ rule simulate_stop:
             "simulate/stage.py",
         ),
     output:
-        SIM_STOP,
+        stop=SIM_STOP,
+        drags=SIM_DRAGS,
     log:
         "results/{campaign}/logs/simulate_stop/T{temp}.log",
     threads: 1

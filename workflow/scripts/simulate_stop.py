@@ -1,11 +1,12 @@
-"""Rule simulate_stop: deceleration of the rig model against the measured stop (Fig 11)."""
+"""Rule simulate_stop: deceleration of the rig model against the measured stop (Fig 11), and
+the calibrated drags of the same temperature against the measured drags."""
 
 import brakefiv.runlog
 from brakefiv.io import write_netcdf
-from brakefiv.simulate.stage import simulate_stop
+from brakefiv.simulate.stage import no_drags, simulate_drags, simulate_stop
 
 with brakefiv.runlog.job_log(snakemake.log[0]) as log:  # noqa: F821
-    i, p = snakemake.input, snakemake.params  # noqa: F821
+    i, p, o = snakemake.input, snakemake.params, snakemake.output  # noqa: F821
     cal = i.calibration if len(i.calibration) else None
     ds = simulate_stop(i.params, i.pre, p.cfg, float(p.temp), p.campaign, cal)
     log.info(
@@ -16,4 +17,26 @@ with brakefiv.runlog.job_log(snakemake.log[0]) as log:  # noqa: F821
         ds.attrs["nrmse_range_percent"],
         ds.attrs["nrmse_range_percent_zero_all"],
     )
-    write_netcdf(ds, snakemake.output[0], compress=4)  # noqa: F821
+    if cal is not None and len(i.drags):
+        dr = simulate_drags(i.params, list(i.drags), p.cfg, float(p.temp), p.campaign, cal)
+        for v, d, fm, fs in zip(
+            dr["drag_speed"].values,
+            dr["level_difference_db"].values,
+            dr["dominant_frequency_exp"].values,
+            dr["dominant_frequency_sim"].values,
+            strict=True,
+        ):
+            log.info(
+                "T=%s degC, drag %g km/h: measured - calibrated %.2f dB, f_dom %.1f / %.1f Hz",
+                p.temp,
+                v,
+                d,
+                fm,
+                fs,
+            )
+    else:
+        reason = "no calibration" if cal is None else "no drag condition (or simulate.calibration.drags = 0)"
+        dr = no_drags(float(p.temp), p.campaign, reason)
+    # the drags first: stop.nc, the figures' input, is written last
+    write_netcdf(dr, o.drags, compress=4)
+    write_netcdf(ds, o.stop, compress=4)

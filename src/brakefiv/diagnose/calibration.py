@@ -253,6 +253,8 @@ def compare_drags(
     ds = _open(drag_path)
     out: dict[str, Any] = {}
     unexplained: list[dict[str, Any]] = []
+    if ds.sizes.get("drag_speed", 0) == 0:  # no calibrated drags at this temperature
+        return out, unexplained
     tol, db = float(cfg["unexplained_frequency"]), float(cfg["unexplained_db"])
     f = ds["frequency"].values
     for i, v in enumerate(ds["drag_speed"].values):

@@ -172,7 +172,9 @@ def diagnose_campaign(
         rows = drag_residuals(drags, params[temp])
         entry["drag"] = {"runs": rows, "summary": drag_summary(rows)}
         if drag_paths and temp in drag_paths:
-            entry["drag_vibration"], drag_unexplained = compare_drags(drag_paths[temp], temp, cfg)
+            dv, drag_unexplained = compare_drags(drag_paths[temp], temp, cfg)
+            if dv:
+                entry["drag_vibration"] = dv
             unexplained += drag_unexplained
         baseline[tkey] = entry
 

@@ -351,6 +351,18 @@ def _drag_measured(pre: xr.Dataset, path: str) -> tuple[np.ndarray, float]:
     return per_run, float(np.mean(n[n > 0]))
 
 
+def no_drags(temp: float, campaign: str, reason: str) -> xr.Dataset:
+    """The calibrated-drags file of a temperature without calibrated drags (``reason``):
+    zero drag speeds, so that every temperature's stop job has the same outputs."""
+    ds = xr.Dataset(
+        coords={"drag_speed": ("drag_speed", np.zeros(0), {"units": "km/h", "long_name": "drag speed"})}
+    )
+    ds.attrs.update(
+        {"campaign": campaign, "ambient_temperature": float(temp), "prediction": "none", "reason": reason}
+    )
+    return ds
+
+
 def simulate_drags(
     params_path: str,
     drag_paths: list[str],
