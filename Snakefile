@@ -25,6 +25,10 @@ include: "workflow/rules/report.smk"
 include: "workflow/rules/cluster.smk"
 
 
+# every rule's code inputs, derived from what its script imports (common.smk)
+declare_script_imports()
+
+
 onstart:
     remove_stale_temporaries("results")
 

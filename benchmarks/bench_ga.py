@@ -105,11 +105,7 @@ def plant(workdir: Path, conf: dict) -> None:
 def bench_stage(cores: int = 2) -> dict:
     conf = yaml.safe_load((REPO / "config" / "config.yaml").read_text())
     rules = [
-        "identify_seed",
-        "identify_run",
-        "identify_de",
-        "identify_compare",
-        "identify_summary",
+        "identify_temperature_paper",
         "identify_table1",
         "identify_consistency",
         "identify_fig8",

@@ -438,14 +438,16 @@ CAMPAIGN_CASES: list[CampaignCase] = [
 @dataclass(frozen=True)
 class AnalysisCase:
     """A files campaign whose files pass the format but whose ``run3.nc`` (or the set of
-    runs) cannot be analysed: the preprocessing job named by ``rule`` fails."""
+    runs) cannot be analysed: the preprocessing step named by ``rule`` fails, and with it
+    the condition's job."""
 
     name: str
     description: str
     fragment: str
     error: str
     rule: str
-    """``preprocess_run`` (fails on run3) or ``preprocess_condition``."""
+    """The step of the condition job: ``preprocess_run`` (fails on run3) or
+    ``preprocess_condition`` (the aggregation of the runs)."""
     run3: Callable[[], xr.Dataset]
     accept: dict[str, str] | None = None
     """Plausibility checks the campaign accepts (else ``rig_index`` stops it first)."""

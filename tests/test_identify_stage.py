@@ -234,11 +234,7 @@ def test_identify_rules_on_planted_conditions(tmp_path):
                 json.dumps({"friction": dict(zip(["mu_k", "mu_s", "alpha", "beta"], theta, strict=True))})
             )
     rules = [
-        "identify_seed",
-        "identify_run",
-        "identify_de",
-        "identify_compare",
-        "identify_summary",
+        "identify_temperature_test",
         "identify_table1",
         "identify_consistency",
         "identify_fig8",

@@ -114,11 +114,12 @@ def test_changing_seed_count_plans_only_identify_reruns(built: Path, tmp_path: P
         line = line.strip()
         if line.startswith("rule ") or line.startswith("localrule "):
             planned.add(line.split()[1].rstrip(":"))
-    # one new seed job and the summary; the other seeds, the per-run identifications, DE and the
-    # comparison do not depend on the seed count
-    assert planned == {"identify_seed", "identify_summary"}, planned
-    assert proc.stdout.count("rule identify_seed:") == 1
+    # the identification of that temperature (one job: seeds, runs, DE, comparison, summary),
+    # nothing upstream and no other temperature
+    assert planned == {"identify_temperature_test"}, planned
+    assert proc.stdout.count("rule identify_temperature_test:") == 1
     assert f"seed{conf['identify']['seeds']}.json" in proc.stdout
+    assert f"wildcards: campaign=test, temp={TEMPS[0]}" in proc.stdout
     assert not {r for r in planned if r.startswith(("rig_", "preprocess_"))}, planned
 
 
@@ -135,6 +136,6 @@ def test_files_campaign_table_needs_no_truth(built: Path, tmp_path: Path) -> Non
     cfg.write_text(yaml.safe_dump(conf, sort_keys=False))
     work = tmp_path / "work"
     proc = run_snakemake(work, "-n", "--", "results/lab/tables/paperA_table1.csv", config=cfg)
-    assert "rule identify_table1:" in proc.stdout and "rule identify_seed:" in proc.stdout
+    assert "rule identify_table1:" in proc.stdout and "rule identify_temperature_lab:" in proc.stdout
     assert "results/lab/truth" not in proc.stdout
-    assert "rule rig_run:" not in proc.stdout
+    assert "results/lab/rig/T" not in proc.stdout

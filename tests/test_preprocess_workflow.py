@@ -252,6 +252,5 @@ def test_figure_setting_reruns_only_that_figure(built: Path, tmp_path: Path) -> 
     proc = run_snakemake(built, "-n", config=config)
     planned = set(re.findall(r"^(?:local)?rule (\S+):", proc.stdout, re.M))
     assert "fig_experiment_4" in planned, proc.stdout[-3000:]
-    assert not planned & {"preprocess_run", "preprocess_condition", "fig_experiment_3", "fig_experiment_6"}, (
-        planned
-    )
+    assert not {r for r in planned if r.startswith("condition_")}, planned
+    assert not planned & {"fig_experiment_3", "fig_experiment_6"}, planned

@@ -248,19 +248,16 @@ def test_campaign_defect_fails_its_build_with_named_error(matrix: Matrix, case) 
 @pytest.mark.parametrize("case", ANALYSIS_CASES, ids=lambda c: c.name)
 def test_unusable_content_fails_its_preprocessing_job_with_named_error(matrix: Matrix, case) -> None:
     name = campaign_name("analysis", case.name)
-    logs = matrix.wd / "results" / name / "logs" / case.rule / COND
-    log_path = logs / "run3.log" if case.rule == "preprocess_run" else logs.with_suffix(".log")
+    log_path = (matrix.wd / "results" / name / "logs" / "condition" / COND).with_suffix(".log")
     assert log_path.exists(), matrix.bad_output[-3000:]
     log = log_path.read_text()
     assert f"brakefiv.errors.{case.error}: " in log, log[-3000:]
     assert case.fragment in log, log[-3000:]
     if case.rule == "preprocess_run":
         assert f"{matrix.data / name / 'run3.nc'}: " in log
-    # the failing job wrote nothing; only the jobs that succeeded have outputs
-    runs = ["run1.nc", "run2.nc"] + (["run3.nc"] if case.rule == "preprocess_condition" else [])
-    expected = [matrix.wd / _index(name)]
-    expected += [matrix.wd / "results" / name / "preprocessed" / "runs" / COND / r for r in runs]
-    assert _outputs(matrix.wd, name) == sorted(expected)
+    # the failing condition job left none of its outputs (not even the runs it had
+    # preprocessed before the failure); only the campaign's index remains
+    assert _outputs(matrix.wd, name) == [matrix.wd / _index(name)]
     assert not (matrix.wd / _pre_cond(name)).exists()
     assert _tmp_files(matrix.wd / "results" / name) == []
 

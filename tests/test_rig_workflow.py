@@ -1,4 +1,4 @@
-"""Rig rules in the workflow: rig_run outputs of the test build, rig_index on files campaigns."""
+"""Rig rules in the workflow: rig outputs of the test build's condition jobs, rig_index on files campaigns."""
 
 from __future__ import annotations
 
@@ -75,8 +75,9 @@ def test_rig_index_of_a_files_campaign(tmp_path: Path) -> None:
     assert [r["run"] for r in conds[(20.0, "drag", 30.0)]["runs"]] == [1, 2]
     # the DAG adapts to what the files hold: the user's files are preprocessed, nothing generated
     proc = run_snakemake(wd, "-n", "results/lab/preprocessed/T-20/drag_v30.nc", config=config)
-    assert "rig_run" not in proc.stdout
-    assert proc.stdout.count("rule preprocess_run") == 2, proc.stdout[-3000:]
+    assert "results/lab/rig/T" not in proc.stdout and "results/lab/truth" not in proc.stdout
+    assert proc.stdout.count("rule condition_lab_drag:") == 1, proc.stdout[-3000:]
+    assert "results/lab/preprocessed/runs/T-20/drag_v30/run2.nc" in proc.stdout
 
 
 @pytest.mark.parametrize(
@@ -133,9 +134,9 @@ def test_rig_index_rejects_empty_or_missing_campaign(tmp_path: Path, case: str) 
 # ---------------------------------------------------------------- partial reruns of the rig branch
 @pytest.fixture(scope="module")
 def rig_built(tmp_path_factory: pytest.TempPathFactory) -> Path:
-    """A work directory where only the rig jobs of the test config have run."""
+    """A work directory where only the condition jobs (rig + preprocessing) of the test config have run."""
     wd = tmp_path_factory.mktemp("rig_built")
-    run_snakemake(wd, "--until", "rig_run")
+    run_snakemake(wd, "--until", "condition_test_stop", "condition_test_drag")
     return wd
 
 
@@ -144,7 +145,7 @@ def _rig_jobs(wd: Path, config: Path) -> list[dict[str, str]]:
 
     targets = sorted(str(p.relative_to(wd)) for p in (wd / "results" / "test" / "rig").rglob("*.nc"))
     proc = run_snakemake(wd, "-n", *targets, config=config)
-    return [wc for rule, wc in planned_jobs(proc.stdout) if rule == "rig_run"]
+    return [wc for rule, wc in planned_jobs(proc.stdout) if rule.startswith("condition_")]
 
 
 def _edited(tmp_path: Path, edit) -> Path:
@@ -169,7 +170,8 @@ def test_editing_one_temperature_reruns_only_its_runs(rig_built: Path, tmp_path:
 
     jobs = _rig_jobs(rig_built, _edited(tmp_path, edit))
     c = _test_campaign()
-    assert len(jobs) == c["stops"]["runs"] + c["drags"]["runs"] * len(c["drags"]["speeds"])
+    # that temperature's conditions: its stop and each drag speed
+    assert len(jobs) == 1 + len(c["drags"]["speeds"])
     assert {wc["temp"] for wc in jobs} == {"-20"}
 
 
@@ -179,7 +181,7 @@ def test_editing_the_drags_reruns_only_drag_runs(rig_built: Path, tmp_path: Path
 
     jobs = _rig_jobs(rig_built, _edited(tmp_path, edit))
     c = _test_campaign()
-    assert len(jobs) == 2 * c["drags"]["runs"] * len(c["drags"]["speeds"])
+    assert len(jobs) == 2 * len(c["drags"]["speeds"])
     assert {wc["mode"] for wc in jobs} == {"drag"}
 
 
@@ -189,14 +191,15 @@ def test_editing_an_effect_reruns_every_run(rig_built: Path, tmp_path: Path) -> 
 
     jobs = _rig_jobs(rig_built, _edited(tmp_path, edit))
     c = _test_campaign()
-    assert len(jobs) == 2 * (c["stops"]["runs"] + c["drags"]["runs"] * len(c["drags"]["speeds"]))
+    assert len(jobs) == 2 * (1 + len(c["drags"]["speeds"]))
 
 
-def test_rig_run_declares_its_package_modules(rig_built: Path) -> None:
-    """Editing the physics reruns the rig: rig_run lists the rig modules as inputs."""
+def test_condition_job_declares_its_package_modules(rig_built: Path) -> None:
+    """Editing the physics reruns the rig: the condition job lists the rig modules as inputs
+    (and one run's rig file is still a target of its own)."""
     target = "results/test/rig/T20/stop_v70/run1.nc"
     proc = run_snakemake(rig_built, "-n", "--forcerun", target, target)
-    block = proc.stdout[proc.stdout.index("rule rig_run:") :]
+    block = proc.stdout[proc.stdout.index("rule condition_test_stop:") :]
     inputs = block[block.index("input:") : block.index("output:")]
     for module in ("format.py", "virtual.py", "effects.py", "kernel.py"):
         assert str(Path(rf.__file__).with_name(module)) in inputs, inputs

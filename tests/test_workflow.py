@@ -46,7 +46,7 @@ def _default_config() -> dict:
 
 
 def test_default_plan_has_expected_job_counts(tmp_path: Path) -> None:
-    """``snakemake -n`` on the default config plans one job per run, condition, seed, ..."""
+    """``snakemake -n`` on the default config plans one job per condition and per stop temperature."""
     cfg = _default_config()
     proc = run_snakemake(tmp_path, "-n", config=REPO / "config" / "config.yaml")
     counts = job_counts(proc.stdout)
@@ -60,16 +60,18 @@ def test_default_plan_has_expected_job_counts(tmp_path: Path) -> None:
         * ((c["stops"]["runs"] > 0) + len(c["drags"]["speeds"]) * (c["drags"]["runs"] > 0))
         for c in syn.values()
     )
-    assert counts["rig_run"] == n_runs
-    assert counts["preprocess_run"] == n_runs
-    assert counts["preprocess_condition"] == n_cond
-    n_temps = sum(len(c["temperatures"]) for c in syn.values())
-    if "identify_seed" in counts:
-        assert counts["identify_seed"] == n_temps * cfg["identify"]["seeds"]
-    if "identify_run" in counts:
-        assert counts["identify_run"] == sum(
-            len(c["temperatures"]) * c["stops"]["runs"] for c in syn.values()
-        )
+    assert n_runs > n_cond  # one job per condition, not per run
+    # one job per condition generates and preprocesses all its runs; no per-run jobs
+    assert sum(n for r, n in counts.items() if r.startswith("condition_")) == n_cond
+    assert not {"rig_run", "preprocess_run", "preprocess_condition"} & set(counts)
+    # one identification job per stop temperature (seeds, per-run fits, DE, comparison, summary)
+    n_stop_temps = sum(len(c["temperatures"]) for c in syn.values() if c["stops"]["runs"] > 0)
+    assert sum(n for r, n in counts.items() if r.startswith("identify_temperature_")) == n_stop_temps
+    assert not {"identify_seed", "identify_run", "identify_de", "identify_compare", "identify_summary"} & set(
+        counts
+    )
+    # issue 16: the default build plans at most 120 jobs
+    assert sum(n for r, n in counts.items()) <= 120, counts
     n_dirs = len(cfg["campaigns"]) + bool(cfg["paperB"].get("enabled", False)) + 1  # + results/plausible
     assert counts["manifest"] == n_dirs
     assert counts["all"] == 1
@@ -80,8 +82,8 @@ def test_targeting_one_temperature_builds_only_that_branch(tmp_path: Path) -> No
     jobs = planned_jobs(proc.stdout)
     rules = collections.Counter(r for r, _ in jobs)
     cfg = yaml.safe_load(TEST_CONFIG.read_text())
-    assert rules["rig_run"] == cfg["campaigns"]["test"]["stops"]["runs"]
-    assert rules["preprocess_condition"] == 1
+    assert cfg["campaigns"]["test"]["stops"]["runs"] > 1
+    assert rules == {"condition_test_stop": 1}, rules
     for rule, wc in jobs:
         assert wc.get("temp") == "-20", (rule, wc)
         assert wc.get("mode") == "stop", (rule, wc)
@@ -100,8 +102,12 @@ def test_changing_one_temperature_reruns_only_that_branch(built: Path, tmp_path:
     proc = run_snakemake(built, "-n", config=_changed_temperature_config(tmp_path))
     jobs = planned_jobs(proc.stdout)
     assert jobs, proc.stdout[-2000:]
-    rig = [wc for r, wc in jobs if r == "rig_run"]
-    assert rig, "changing a rig setting must regenerate that temperature's runs"
+    cond = [wc for r, wc in jobs if r.startswith("condition_")]
+    assert cond, "changing a rig setting must regenerate that temperature's runs"
+    # exactly that temperature's conditions (its stop and every drag speed) and its identification
+    c = yaml.safe_load(TEST_CONFIG.read_text())["campaigns"]["test"]
+    assert len(cond) == 1 + len(c["drags"]["speeds"]), cond
+    assert [r for r, _ in jobs].count("identify_temperature_test") == 1
     for rule, wc in jobs:
         if "temp" in wc:
             assert wc["temp"] == "-20", (rule, wc)
@@ -114,7 +120,7 @@ def test_up_to_date_build_plans_nothing(built: Path) -> None:
 
 @pytest.mark.parametrize(
     ("module", "rule"),
-    [("preprocess/signals.py", "preprocess_run"), ("report/manifest.py", "manifest")],
+    [("preprocess/signals.py", "condition_test_stop"), ("report/manifest.py", "manifest")],
 )
 def test_editing_a_package_module_reruns_its_rules(built: Path, module: str, rule: str) -> None:
     """An edit (new content, not only a new mtime: Snakemake compares input checksums)

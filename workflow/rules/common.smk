@@ -1,6 +1,7 @@
 # common.smk: config validation, campaign enumeration, wildcard constraints and
 # every input function of the workflow. Stage files (rules/<stage>.smk) hold rules only.
 import math
+import re
 from pathlib import Path
 
 import numpy as np
@@ -53,8 +54,9 @@ def fmt(x):
 
 
 def pkg(*modules):
-    """Package modules a rule depends on, declared as inputs so that editing the
-    physics reruns what it affects (Snakemake does not track imports)."""
+    """Package modules a rule depends on, as input paths. Every rule with a script
+    already gets the modules its script imports (declare_script_imports, below); this
+    is only for code a rule uses otherwise."""
     return [str(PKG / m) for m in modules]
 
 
@@ -64,7 +66,7 @@ def resource(path):
 
 
 # ---------------------------------------------------------------- campaigns
-# the data settings of preprocess_run only: figure settings, the plausibility tolerances
+# the data settings of the condition jobs only: figure settings, the plausibility tolerances
 # and the condition grouping must not rerun the preprocessing
 PRE_SETTINGS = {
     k: v
@@ -208,6 +210,117 @@ def run_preprocessed(wildcards):
         wildcards.campaign, wildcards.temp, wildcards.mode, wildcards.speed
     )
     return [PRE_RUN.format(run=r, **wildcards) for r in runs]
+
+
+# ------------------------------------------------ condition jobs (docs/performance.md)
+# The job unit is the condition: one job generates (synthetic) or reads (files) and
+# preprocesses every run of one campaign x temperature x mode x speed. A rule's outputs
+# are fixed lists, so the conditions are grouped into rules whose conditions have the
+# same runs; each rule's wildcard constraints select exactly its conditions.
+CONDITION_LOG = "results/{campaign}/logs/condition/T{temp}/{mode}_v{speed}.log"
+
+
+def _rule_part(s):
+    return re.sub(r"\W", "_", str(s).replace("-", "m").replace(".", "p"))
+
+
+def condition_groups():
+    """Rules of the condition jobs: [(rule name, campaign, wildcard constraints, run ids)].
+
+    One rule per campaign and mode when all its conditions have the same runs (the
+    synthetic campaigns), else one rule per condition (files campaigns with different
+    run counts per condition).
+    """
+    groups, names = [], set()
+    for c in CAMPAIGNS:
+        conds = conditions(c)
+        for mode in ("stop", "drag"):
+            cm = [x for x in conds if x[1] == mode]
+            runsets = {tuple(x[3]) for x in cm}
+            if len(runsets) == 1:
+                parts = [(f"{c}_{mode}", {"mode": mode}, list(runsets.pop()))]
+            else:
+                parts = [
+                    (
+                        f"{c}_T{t}_{mode}_v{v}",
+                        {"temp": re.escape(t), "mode": mode, "speed": re.escape(v)},
+                        list(runs),
+                    )
+                    for t, _, v, runs in cm
+                ]
+            for label, constraints, runs in parts:
+                name = "condition_" + _rule_part(label)
+                while name in names:
+                    name += "_"
+                names.add(name)
+                constraints = {"campaign": re.escape(c), **constraints}
+                groups.append((name, c, constraints, runs))
+    return groups
+
+
+def condition_rig_inputs(runs):
+    """Input function: the rig files (files campaign) of the runs of a condition."""
+
+    def fn(wildcards):
+        return [rig_file(Wildcards(wildcards, r)) for r in runs]
+
+    return fn
+
+
+def condition_run_settings(runs):
+    """Params function: the virtual-rig settings of every run of a condition (only
+    this temperature's and this mode's settings: editing one reruns only its conditions).
+    """
+
+    def fn(wildcards):
+        return [
+            run_settings(
+                CAMPAIGNS[wildcards.campaign],
+                float(wildcards.temp),
+                wildcards.mode,
+                float(wildcards.speed),
+                int(r),
+            )
+            for r in runs
+        ]
+
+    return fn
+
+
+def stop_groups():
+    """Rules of the identification jobs: [(rule name, campaign, wildcard constraints, stop runs)].
+
+    One rule per campaign when the stops of all its temperatures have the same runs,
+    else one rule per temperature.
+    """
+    groups, names = [], set()
+    for c in CAMPAIGNS:
+        temps = stop_temperatures(c)
+        runs = {t: condition_runs(c, t, "stop", stop_speed(c, t)) for t in temps}
+        if not temps:
+            continue
+        if len({tuple(r) for r in runs.values()}) == 1:
+            parts = [(c, {}, runs[temps[0]])]
+        else:
+            parts = [(f"{c}_T{t}", {"temp": re.escape(t)}, runs[t]) for t in temps]
+        for label, constraints, rr in parts:
+            name = "identify_temperature_" + _rule_part(label)
+            while name in names:
+                name += "_"
+            names.add(name)
+            groups.append((name, c, {"campaign": re.escape(c), **constraints}, rr))
+    return groups
+
+
+class Wildcards:
+    """The wildcards of one run of a condition (for :func:`rig_file`)."""
+
+    def __init__(self, wildcards, run):
+        self.campaign = wildcards.campaign
+        self.temp = wildcards.temp
+        self.mode = wildcards.mode
+        self.speed = wildcards.speed
+        self.run = str(run)
 
 
 def condition_files(campaign, mode=None):
@@ -499,3 +612,19 @@ def _diagnose_targets():
         ]
         out += [f"results/{c}/diagnosis/{n}.png" for n in DIAGNOSIS_FIGURES]
     return out
+
+
+# ---------------------------------------------------------------- code inputs
+def declare_script_imports():
+    """Declare, as inputs of every rule with a script, the package modules that script
+    imports, transitively (brakefiv.deps): editing a module reruns exactly the rules
+    whose code it is part of. Called by the Snakefile after every rule is defined."""
+    from brakefiv.deps import module_closure
+
+    for r in workflow.rules:
+        if r.script is None:
+            continue
+        script = Path(r.basedir.get_path_or_uri(secret_free=True)) / r.script
+        if r.input_modifier is None:  # a rule without an input: directive (as cluster.smk does)
+            r.input_modifier = workflow.modifier.path_modifier
+        r.set_input(imports=module_closure(script, REPO / "src"))

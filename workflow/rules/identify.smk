@@ -10,24 +10,7 @@ ID_COMPARE = "results/{campaign}/identify/T{temp}/compare.json"
 ID_SUMMARY = "results/{campaign}/identify/T{temp}/summary.json"
 ID_PARAMS = "results/{campaign}/identify/T{temp}/params.json"
 
-ID_CORE = pkg(
-    "identify/__init__.py",
-    "identify/models.py",
-    "identify/ga.py",
-    "identify/stats.py",
-    "identify/settings.py",
-    "identify/stage.py",
-    "identify/quality.py",
-    "laws.py",
-)
-ID_FIT = pkg(
-    "identify/refine.py",
-    "identify/api.py",
-    "identify/uncertainty.py",
-    "identify/identifiability.py",
-)
-ID_TABLE_PKG = pkg("identify/tables.py", "identify/models.py", "laws.py", "units.py")
-ID_FIG_PKG = pkg("figures/identification.py", "figures/style.py", "identify/stage.py")
+# code inputs: derived from each rule's script (declare_script_imports, common.smk)
 
 
 # helpers as lambdas (rule files hold no function definitions; snakemake --lint)
@@ -46,105 +29,43 @@ ID_CFG = lambda *keys: {
 ID_FIT_KEYS = ("seed", "model", "velocity", "ga", "bounds", "box")
 
 
-rule identify_seed:
-    input:
-        cond=lambda wc: ID_STOP(wc.campaign, wc.temp),
-        pkg=ID_CORE,
-    output:
-        ID_SEED,
-    log:
-        "results/{campaign}/logs/identify_seed/T{temp}/seed{seed}.log",
-    threads: 1
-    resources:
-        mem_mb=500,
-        runtime=10,
-    params:
-        settings=ID_CFG(*ID_FIT_KEYS),
-    script:
-        "../scripts/identify_seed.py"
+# One job per stop temperature (common.smk, stop_groups): every GA seed, every per-run
+# fit, DE, the model comparison, the summary and params.json. Each step gets only its
+# part of the identify section (as the former per-step jobs did).
+for _name, _campaign, _constraints, _runs in stop_groups():
 
-
-rule identify_run:
-    input:
-        cond=lambda wc: ID_STOP(wc.campaign, wc.temp),
-        pkg=ID_CORE + ID_FIT,
-    output:
-        ID_RUN,
-    log:
-        "results/{campaign}/logs/identify_run/T{temp}/run{run}.log",
-    threads: 1
-    resources:
-        mem_mb=500,
-        runtime=10,
-    params:
-        settings=ID_CFG(*ID_FIT_KEYS),
-    script:
-        "../scripts/identify_run.py"
-
-
-rule identify_de:
-    input:
-        cond=lambda wc: ID_STOP(wc.campaign, wc.temp),
-        pkg=ID_CORE + pkg("identify/de.py"),
-    output:
-        ID_DE,
-    log:
-        "results/{campaign}/logs/identify_de/T{temp}.log",
-    threads: 1
-    resources:
-        mem_mb=500,
-        runtime=10,
-    params:
-        settings=ID_CFG("seed", "model", "velocity", "bounds", "box", "de"),
-    script:
-        "../scripts/identify_de.py"
-
-
-rule identify_compare:
-    input:
-        cond=lambda wc: ID_STOP(wc.campaign, wc.temp),
-        pkg=ID_CORE + ID_FIT + pkg("identify/compare.py"),
-    output:
-        ID_COMPARE,
-    log:
-        "results/{campaign}/logs/identify_compare/T{temp}.log",
-    threads: 1
-    resources:
-        mem_mb=500,
-        runtime=20,
-    params:
-        settings=ID_CFG("seed", "velocity", "bounds", "box", "compare"),
-    script:
-        "../scripts/identify_compare.py"
-
-
-rule identify_summary:
-    input:
-        cond=lambda wc: ID_STOP(wc.campaign, wc.temp),
-        seeds=lambda wc: [
-            ID_SEED.format(campaign=wc.campaign, temp=wc.temp, seed=s)
-            for s in ID_SEEDS
-        ],
-        runs=lambda wc: [
-            ID_RUN.format(campaign=wc.campaign, temp=wc.temp, run=r)
-            for r in ID_STOP_RUNS(wc.campaign, wc.temp)
-        ],
-        de=ID_DE,
-        compare=ID_COMPARE,
-        pkg=ID_CORE + ID_FIT,
-    output:
-        summary=ID_SUMMARY,
-        params=ID_PARAMS,
-    log:
-        "results/{campaign}/logs/identify_summary/T{temp}.log",
-    threads: 1
-    resources:
-        mem_mb=1000,
-        runtime=20,
-    params:
-        settings=ID_CFG(*ID_FIT_KEYS, "uncertainty", "identifiability", "quality"),
-    script:
-        "../scripts/identify_summary.py"
+    rule:
+        name:
+            _name
+        input:
+            cond=lambda wc: ID_STOP(wc.campaign, wc.temp),
+        output:
+            seeds=[ID_SEED.replace("{seed}", str(s)) for s in ID_SEEDS],
+            runs=[ID_RUN.replace("{run}", r) for r in _runs],
+            de=ID_DE,
+            compare=ID_COMPARE,
+            summary=ID_SUMMARY,
+            params=ID_PARAMS,
+        log:
+            "results/{campaign}/logs/identify/T{temp}.log",
+        wildcard_constraints:
+            **_constraints,
+        threads: 1
+        resources:
+            mem_mb=1000,
+            runtime=30,
+        params:
+            runs=_runs,
+            settings={
+                "fit": ID_CFG(*ID_FIT_KEYS),
+                "de": ID_CFG("seed", "model", "velocity", "bounds", "box", "de"),
+                "compare": ID_CFG("seed", "velocity", "bounds", "box", "compare"),
+                "summary": ID_CFG(
+                    *ID_FIT_KEYS, "uncertainty", "identifiability", "quality"
+                ),
+            },
+        script:
+            "../scripts/identify_temperature.py"
 
 
 rule identify_table1:
@@ -170,7 +91,6 @@ rule identify_table1:
                 for r in ID_STOP_RUNS(wc.campaign, t)
             ]
         ),
-        pkg=ID_TABLE_PKG,
     output:
         csv=report(
             "results/{campaign}/tables/paperA_table1.csv",
@@ -196,7 +116,6 @@ rule identify_table1:
 rule identify_consistency:
     input:
         paper=resource("paperA_table1.csv"),
-        pkg=ID_TABLE_PKG,
     output:
         csv=report(
             "results/{campaign}/tables/paperA_consistency.csv",
@@ -237,7 +156,6 @@ rule identify_fig8:
             ID_SUMMARY.format(campaign=wc.campaign, temp=t)
             for t in ID_TEMPS(wc.campaign)
         ],
-        pkg=ID_FIG_PKG,
     output:
         report(
             "results/{campaign}/figures/paperA_fig8.png",
@@ -265,7 +183,6 @@ rule identify_convergence:
             for t in ID_TEMPS(wc.campaign)
             for s in ID_SEEDS
         ],
-        pkg=ID_FIG_PKG,
     output:
         report(
             "results/{campaign}/figures/ga_convergence.png",

@@ -2,16 +2,6 @@
 # Rig runs -> per-run NetCDF (PRE_RUN) -> per-condition NetCDF (PRE_COND) -> paper A Figs 3-6.
 # Definitions: docs/preprocessing.md.
 
-PRE_PKG = pkg(
-    "preprocess/__init__.py",
-    "preprocess/signals.py",
-    "preprocess/settings.py",
-    "preprocess/run.py",
-    "rig/format.py",
-    "units.py",
-)
-PRE_COND_PKG = pkg("preprocess/__init__.py", "preprocess/condition.py")
-FIG_PKG = pkg("figures/experiment.py", "figures/style.py", "units.py")
 FIG_EXPERIMENT = "results/{campaign}/figures/paperA_fig{n}.png"
 # paper A Figs 3-6 and the figure settings each one gets (only its own: a figure
 # setting reruns only its figure; PRE_SETTINGS in common.smk holds the data settings)
@@ -32,44 +22,49 @@ STOP_CONDITIONS = lambda wc: [
 ]
 
 
-rule preprocess_run:
-    input:
-        rig=rig_file,
-        index=rig_index,
-        pkg=PRE_PKG,
-    output:
-        PRE_RUN,
-    log:
-        "results/{campaign}/logs/preprocess_run/T{temp}/{mode}_v{speed}/run{run}.log",
-    threads: 1
-    resources:
-        mem_mb=1000,
-        runtime=10,
-    params:
-        settings=PRE_SETTINGS,
-        campaign="{campaign}",
-        # the condition's nominal temperature (files campaigns group measured ones)
-        temperature=lambda wc: float(wc.temp),
-    script:
-        "../scripts/preprocess_run.py"
+# One job per condition (common.smk, condition_groups): the rig files and truth files
+# of a synthetic campaign's runs, every run's PRE_RUN and the condition's PRE_COND.
+for _name, _campaign, _constraints, _runs in condition_groups():
+    _gen = not is_files(_campaign)
 
-
-rule preprocess_condition:
-    input:
-        runs=run_preprocessed,
-        pkg=PRE_COND_PKG,
-    output:
-        PRE_COND,
-    log:
-        "results/{campaign}/logs/preprocess_condition/T{temp}/{mode}_v{speed}.log",
-    threads: 1
-    resources:
-        mem_mb=1000,
-        runtime=10,
-    params:
-        campaign="{campaign}",
-    script:
-        "../scripts/preprocess_condition.py"
+    rule:
+        name:
+            _name
+        input:
+            rig=condition_rig_inputs(_runs) if not _gen else [],
+            index=rig_index,
+        output:
+            **(
+                {
+                    "rig": [RIG.replace("{run}", r) for r in _runs],
+                    "truth": [TRUTH.replace("{run}", r) for r in _runs],
+                }
+                if _gen
+                else {}
+            ),
+            runs=[PRE_RUN.replace("{run}", r) for r in _runs],
+            cond=PRE_COND,
+        log:
+            CONDITION_LOG,
+        wildcard_constraints:
+            **_constraints,
+        threads: 1
+        resources:
+            mem_mb=1000,
+            runtime=10,
+        params:
+            generate=_gen,
+            runs=_runs,
+            # only this condition's campaign and temperature settings (see run_settings)
+            run_settings=condition_run_settings(_runs) if _gen else [],
+            settings=PRE_SETTINGS,
+            campaign="{campaign}",
+            mode="{mode}",
+            speed=lambda wc: float(wc.speed),
+            # the condition's nominal temperature (files campaigns group measured ones)
+            temperature=lambda wc: float(wc.temp),
+        script:
+            "../scripts/condition.py"
 
 
 for _n, _keys in FIG_EXPERIMENT_SETTINGS.items():
@@ -79,7 +74,6 @@ for _n, _keys in FIG_EXPERIMENT_SETTINGS.items():
             f"fig_experiment_{_n}"
         input:
             conditions=STOP_CONDITIONS,
-            pkg=FIG_PKG,
         output:
             report(
                 f"results/{{campaign}}/figures/paperA_fig{_n}.png",

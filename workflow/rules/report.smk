@@ -5,7 +5,6 @@
 rule manifest:
     input:
         results_dir_outputs,
-        pkg("report/manifest.py"),
     output:
         "results/{campaign}/MANIFEST.sha256",
     log:
@@ -32,7 +31,6 @@ rule scorecard:
             resource("paperA_reported.csv"),
             resource("paperB_table4.csv"),
         ],
-        pkg=pkg("report/scorecard.py"),
     output:
         md=report(
             "results/REPRODUCTION.md",

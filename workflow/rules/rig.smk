@@ -14,13 +14,6 @@ rule rig_index:
         # only the entries that can be read: the job names the others (a dangling link
         # or a loop among the inputs would stop the DAG of every campaign)
         lambda wc: usable_rig_files(CAMPAIGNS[wc.campaign]["path"]),
-        pkg(
-            "rig/format.py",
-            "preprocess/plausibility.py",
-            "preprocess/run.py",
-            "preprocess/signals.py",
-            "preprocess/settings.py",
-        ),
     output:
         RIG_INDEX,
     log:
@@ -47,54 +40,9 @@ register_targets(
 )
 
 
-RIG_PKG = pkg(
-    "rig/__init__.py",
-    "rig/format.py",
-    "rig/settings.py",
-    "rig/virtual.py",
-    "rig/effects.py",
-    "rig/kernel.py",
-    "laws.py",
-    "units.py",
-    "seeds.py",
-)
-
-
-rule rig_run:
-    input:
-        RIG_PKG,
-    output:
-        rig=RIG,
-        truth=TRUTH,
-    log:
-        "results/{campaign}/logs/rig_run/T{temp}/{mode}_v{speed}/run{run}.log",
-    threads: 1
-    resources:
-        mem_mb=1000,
-        runtime=10,
-    params:
-        # only this run's campaign and temperature settings: editing one temperature,
-        # or the drags, reruns only the runs that depend on it
-        settings=lambda wc: run_settings(
-            CAMPAIGNS[wc.campaign],
-            float(wc.temp),
-            wc.mode,
-            float(wc.speed),
-            int(wc.run),
-        ),
-        campaign="{campaign}",
-        mode="{mode}",
-        speed=lambda wc: float(wc.speed),
-        run=lambda wc: int(wc.run),
-    script:
-        "../scripts/rig_run.py"
-
-
 # Truth side: the pad mode's linear stability under the campaign's own friction laws
 # (docs/virtual-rig.md, "Self-excitation"); only tests and docs read it.
 rule rig_stability:
-    input:
-        pkg("rig/stability.py", "io.py"),
     output:
         "results/{campaign}/truth/pad_stability.csv",
     log:

@@ -431,3 +431,83 @@ def summary_job(
         "campaign": campaign,
     }
     return summary, params
+
+
+@dataclass(frozen=True)
+class TemperatureFiles:
+    """The output files of the identification of one temperature (:func:`temperature_job`).
+
+    Attributes
+    ----------
+    seeds, runs
+        One JSON per GA seed (1..n) and per stop run, in order.
+    de, compare, summary, params
+        The JSON outputs of :func:`de_job`, :func:`compare_job` and :func:`summary_job`.
+    """
+
+    seeds: list[str]
+    runs: list[str]
+    de: str
+    compare: str
+    summary: str
+    params: str
+
+
+def temperature_job(
+    cond: str,
+    configs: dict[str, StageConfig],
+    campaign: str,
+    temp: str,
+    run_ids: list[int],
+    files: TemperatureFiles,
+) -> dict[str, Any]:
+    """Identify one temperature in one process: every seed, every run, DE, comparison, summary.
+
+    The steps are those of :func:`seed_job`, :func:`run_job`, :func:`de_job`,
+    :func:`compare_job` and :func:`summary_job`, each with its own part of the config
+    (``configs`` keys ``"fit"``, ``"de"``, ``"compare"``, ``"summary"``) and each with its
+    own keyed random stream, so the files written are those the separate steps write;
+    :func:`summary_job` reads the intermediate files back, as a separate job would.
+
+    Parameters
+    ----------
+    cond
+        per-condition preprocessed stop file.
+    configs
+        the parts of the ``identify:`` section each step uses.
+    campaign, temp
+        campaign name and temperature (wildcard string).
+    run_ids
+        the stop runs of the condition (one fit each).
+    files
+        where to write (``files.seeds`` has one entry per seed, 1-based).
+
+    Returns
+    -------
+    dict
+        The ``params.json`` content.
+    """
+    from brakefiv.io import read_json, write_json
+
+    if len(files.runs) != len(run_ids):
+        raise ConfigError(f"{len(run_ids)} runs but {len(files.runs)} run files for T={temp}")
+    fit = configs["fit"]
+    for i, path in enumerate(files.seeds, start=1):
+        write_json(path, seed_job(cond, fit, campaign, temp, i))
+    for r, path in zip(run_ids, files.runs, strict=True):
+        write_json(path, run_job(cond, fit, campaign, temp, r))
+    write_json(files.de, de_job(cond, configs["de"], campaign, temp))
+    write_json(files.compare, compare_job(cond, configs["compare"], campaign, temp))
+    summary, params = summary_job(
+        cond,
+        [read_json(p) for p in files.seeds],
+        [read_json(p) for p in files.runs],
+        read_json(files.de),
+        read_json(files.compare),
+        configs["summary"],
+        campaign,
+        temp,
+    )
+    write_json(files.summary, summary)
+    write_json(files.params, params)
+    return params
