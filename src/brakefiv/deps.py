@@ -45,7 +45,7 @@ def _module_name(root: Path, path: Path) -> str:
     return ".".join(parts)
 
 
-@functools.lru_cache(maxsize=None)
+@functools.cache
 def _parse(path: Path, mtime_ns: int) -> ast.Module:
     return ast.parse(path.read_text(), filename=str(path))
 
@@ -72,7 +72,7 @@ def _imported(root: Path, path: Path) -> frozenset[str]:
     return _imported_cached(root, path, path.stat().st_mtime_ns)
 
 
-@functools.lru_cache(maxsize=None)
+@functools.cache
 def _imported_cached(root: Path, path: Path, mtime_ns: int) -> frozenset[str]:
     is_pkg = path.name == "__init__.py"
     inside = path.is_relative_to(root / PACKAGE)

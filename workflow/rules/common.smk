@@ -625,6 +625,8 @@ def declare_script_imports():
         if r.script is None:
             continue
         script = Path(r.basedir.get_path_or_uri(secret_free=True)) / r.script
-        if r.input_modifier is None:  # a rule without an input: directive (as cluster.smk does)
+        if (
+            r.input_modifier is None
+        ):  # a rule without an input: directive (as cluster.smk does)
             r.input_modifier = workflow.modifier.path_modifier
         r.set_input(imports=module_closure(script, REPO / "src"))
