@@ -144,8 +144,8 @@ def bench_stage(cores: int = 2) -> dict:
         cpu = (c1.ru_utime - c0.ru_utime) + (c1.ru_stime - c0.ru_stime)
         if proc.returncode:
             raise SystemExit(proc.stderr[-4000:])
-        seeds = sorted((work / "results/paper/identify").glob("T*/seed*.json"))
-        gens = [json.loads(p.read_text())["generations"] for p in seeds]
+        seeds = sorted((work / "results/paper/identify").glob("T*/seeds.json"))
+        gens = [s["generations"] for p in seeds for s in json.loads(p.read_text())]
         summ = {
             t: json.loads((work / f"results/paper/identify/T{t}/summary.json").read_text()) for t in temps
         }

@@ -2,19 +2,25 @@
 
 Measures, in one run on this machine:
 
-1. the full default build (config/config.yaml) from scratch with ``-j2`` and with
-   ``-j1``: wall time, peak memory (sum of the resident sets of snakemake and its jobs,
-   sampled every 0.2 s) and the speed-up;
-2. a partial rerun after changing one temperature's setting in one campaign: which
+1. the full build of a config (default: config/config.yaml) from scratch with ``-j2``
+   (optionally also ``-j1``): jobs, wall time, CPU time of every process (snakemake and
+   its jobs), CPU per job, the peak memory of the build (sum of the resident sets,
+   sampled every 0.2 s) and of the largest single job (Snakemake's ``benchmark:``
+   files, ``BRAKEFIV_BENCHMARK=1``, max_rss);
+2. the start-up of an empty job (a rule whose script imports only ``brakefiv.runlog``)
+   and of a job that imports what the stage jobs import (numpy, scipy, xarray, netCDF4,
+   numba, matplotlib): the start-up share of the build's CPU and the physics-only CPU
+   (build CPU minus jobs x the import job's start-up, minus snakemake's own CPU);
+3. a partial rerun after changing one temperature's setting in one campaign: which
    jobs rerun and how long it takes;
-3. the stage benchmarks of ``benchmarks/bench_*.py`` (ODE kernel against solve_ivp,
+4. the stage benchmarks of ``benchmarks/bench_*.py`` (ODE kernel against solve_ivp,
    GA against the per-individual loop and differential evolution, rig, preprocessing,
    paper B), each run as its own process.
 
 Results go to ``benchmarks/out/`` (git-ignored) as JSON; ``docs/performance.md``
 reports them. Usage::
 
-    .venv/bin/python benchmarks/run_all.py [--skip-builds] [--skip-stages] [--jobs1]
+    .venv/bin/python benchmarks/run_all.py [--config FILE] [--skip-builds] [--skip-stages] [--jobs1]
 """
 
 from __future__ import annotations
@@ -23,6 +29,7 @@ import argparse
 import json
 import os
 import re
+import resource
 import shutil
 import subprocess
 import sys
@@ -60,22 +67,112 @@ def _tree_rss(proc: psutil.Process) -> int:
     return total
 
 
-def timed(cmd: list[str], cwd: Path, log: Path) -> dict:
-    """Run ``cmd``; return wall time, peak tree RSS and exit code."""
+def _children_cpu() -> float:
+    r = resource.getrusage(resource.RUSAGE_CHILDREN)
+    return r.ru_utime + r.ru_stime
+
+
+def timed(cmd: list[str], cwd: Path, log: Path, env: dict | None = None) -> dict:
+    """Run ``cmd``; return wall time, CPU time of the process tree, peak tree RSS and exit code."""
+    cpu0 = _children_cpu()
     t0 = time.perf_counter()
     with open(log, "w") as fh:
-        p = subprocess.Popen(cmd, cwd=cwd, stdout=fh, stderr=subprocess.STDOUT)
+        p = subprocess.Popen(cmd, cwd=cwd, stdout=fh, stderr=subprocess.STDOUT, env=env)
         ps = psutil.Process(p.pid)
         peak = 0
+        own = 0.0
         while p.poll() is None:
             peak = max(peak, _tree_rss(ps))
+            try:
+                t = ps.cpu_times()
+                own = t.user + t.system  # the top process itself (snakemake's scheduler)
+            except psutil.NoSuchProcess:
+                pass
             time.sleep(0.2)
     return {
         "cmd": " ".join(cmd),
         "wall_s": round(time.perf_counter() - t0, 1),
+        # every descendant is waited for (snakemake waits for its jobs): RUSAGE_CHILDREN
+        "cpu_s": round(_children_cpu() - cpu0, 1),
+        "snakemake_own_cpu_s": round(own, 1),
         "peak_rss_mb": round(peak / 2**20),
         "returncode": p.returncode,
     }
+
+
+def job_benchmarks(workdir: Path) -> dict:
+    """Per-job records of Snakemake's ``benchmark:`` files (BRAKEFIV_BENCHMARK=1)."""
+    rows = []
+    for f in sorted((workdir / "benchmarks").rglob("*.tsv")):
+        lines = f.read_text().splitlines()
+        if len(lines) < 2:
+            continue
+        rec = dict(zip(lines[0].split("\t"), lines[1].split("\t"), strict=False))
+        rows.append((f.relative_to(workdir / "benchmarks").as_posix(), rec))
+
+    def num(rec: dict, key: str) -> float:
+        try:
+            return float(rec.get(key, "nan"))
+        except ValueError:
+            return float("nan")
+
+    rss = [(num(r, "max_rss"), name) for name, r in rows if num(r, "max_rss") == num(r, "max_rss")]
+    cpu = [num(r, "cpu_time") for _, r in rows if num(r, "cpu_time") == num(r, "cpu_time")]
+    top = max(rss) if rss else (float("nan"), "")
+    return {
+        "jobs_benchmarked": len(rows),
+        "max_job_rss_mb": round(top[0]),
+        "max_job_rss_job": top[1],
+        "jobs_over_1GB": sorted(n for m, n in rss if m > 1000),
+        "sum_job_cpu_s": round(sum(cpu), 1),
+    }
+
+
+EMPTY_SNAKEFILE = """
+rule all:
+    input: expand("out/{i}.txt", i=range(1, config["count"] + 1))
+
+rule job:
+    output: "out/{i}.txt"
+    log: "logs/{i}.log"
+    params: imports=config["imports"]
+    script: "job.py"
+"""
+EMPTY_SCRIPT = """
+import importlib
+import brakefiv.runlog
+with brakefiv.runlog.job_log(snakemake.log[0]):
+    for m in snakemake.params.imports.split(":"):
+        if m != "none":
+            importlib.import_module(m)
+    open(snakemake.output[0], "w").write("ok")
+"""
+STAGE_IMPORTS = ["numpy", "scipy.signal", "scipy.optimize", "xarray", "netCDF4", "numba", "matplotlib.pyplot"]
+
+
+def bench_startup(n: int = 6) -> dict:
+    """CPU of one empty job and of one job importing the stage jobs' libraries.
+
+    Runs ``n`` jobs and 1 job of a tiny workflow (-j1); the difference over ``n - 1`` is
+    the per-job cost (interpreter, Snakemake's script wrapper, the imports), free of
+    Snakemake's own start-up.
+    """
+    res = {}
+    base = Path(tempfile.mkdtemp(prefix="brakefiv-startup-"))
+    try:
+        (base / "Snakefile").write_text(EMPTY_SNAKEFILE)
+        (base / "job.py").write_text(EMPTY_SCRIPT)
+        for label, imports in (("empty_job", []), ("import_job", STAGE_IMPORTS)):
+            cpu = {}
+            for k in (1, n):
+                wd = base / f"{label}_{k}"
+                cmd = [str(BIN / "snakemake"), "-s", str(base / "Snakefile"), "-d", str(wd), "-j1"]
+                cmd += ["--config", f"count={k}", "imports=" + (":".join(imports) or "none")]
+                cpu[k] = timed(cmd, base, OUT / f"startup_{label}_{k}.log")["cpu_s"]
+            res[f"{label}_cpu_s"] = round((cpu[n] - cpu[1]) / (n - 1), 2)
+    finally:
+        shutil.rmtree(base, ignore_errors=True)
+    return res
 
 
 def snakemake_cmd(workdir: Path, cores: int, config: Path, *extra: str) -> list[str]:
@@ -105,33 +202,52 @@ def job_stats(text: str) -> dict[str, int]:
     return counts
 
 
-def bench_builds(jobs1: bool) -> dict:
-    config = REPO / "config" / "config.yaml"
+def bench_builds(config: Path, jobs1: bool, campaign: str, temperature: float) -> dict:
     res: dict = {}
     base = Path(tempfile.mkdtemp(prefix="brakefiv-bench-"))
+    env = dict(os.environ, BRAKEFIV_BENCHMARK="1", PYTHONHASHSEED="0")
     try:
+        dry = snakemake_cmd(base / "plan", 1, config, "-n")
+        plan = subprocess.run(dry, cwd=REPO, capture_output=True, text=True)
+        res["jobs"] = sum(job_stats(plan.stdout).values())
         runs = [("j2", 2)] + ([("j1", 1)] if jobs1 else [])
         for name, cores in runs:
             wd = base / name
             wd.mkdir()
-            res[f"full_{name}"] = timed(snakemake_cmd(wd, cores, config), REPO, OUT / f"full_{name}.log")
-            print(name, res[f"full_{name}"], flush=True)
+            r = timed(snakemake_cmd(wd, cores, config), REPO, OUT / f"full_{name}.log", env)
+            r.update(job_benchmarks(wd))
+            r["cpu_per_job_s"] = round(r["cpu_s"] / max(res["jobs"], 1), 2)
+            res[f"full_{name}"] = r
+            print(name, r, flush=True)
         if jobs1:
             res["speedup_j2_over_j1"] = round(res["full_j1"]["wall_s"] / res["full_j2"]["wall_s"], 2)
-        # partial rerun: one temperature's friction setting in campaign 'paper'
+        # partial rerun: one temperature's friction setting in one campaign
         cfg = yaml.safe_load(config.read_text())
-        tcfg = next(t for t in cfg["campaigns"]["paper"]["temperatures"] if t["ambient"] == -20)
+        tcfg = next(t for t in cfg["campaigns"][campaign]["temperatures"] if t["ambient"] == temperature)
         tcfg["friction"]["mu_s"] = round(tcfg["friction"]["mu_s"] + 0.01, 6)
         changed = base / "changed.yaml"
         changed.write_text(yaml.safe_dump(cfg, sort_keys=False))
         wd = base / "j2"
         plan = subprocess.run(snakemake_cmd(wd, 2, changed, "-n"), cwd=REPO, capture_output=True, text=True)
         res["partial_plan"] = job_stats(plan.stdout)
-        res["partial_rerun"] = timed(snakemake_cmd(wd, 2, changed), REPO, OUT / "partial.log")
+        res["partial_rerun"] = timed(snakemake_cmd(wd, 2, changed), REPO, OUT / "partial.log", env)
         print("partial", res["partial_plan"], res["partial_rerun"], flush=True)
     finally:
         shutil.rmtree(base, ignore_errors=True)
     return res
+
+
+def shares(builds: dict, startup: dict) -> dict:
+    """Start-up share of the -j2 build's CPU and the physics-only CPU."""
+    full = builds["full_j2"]
+    jobs = builds["jobs"]
+    start = jobs * startup["import_job_cpu_s"]
+    physics = full["cpu_s"] - start - full["snakemake_own_cpu_s"]
+    return {
+        "startup_cpu_s": round(start, 1),
+        "startup_share": round(start / full["cpu_s"], 3),
+        "physics_only_cpu_s": round(physics, 1),
+    }
 
 
 def bench_stages() -> dict:
@@ -149,19 +265,37 @@ def bench_stages() -> dict:
 
 def main() -> int:
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    ap.add_argument("--config", type=Path, default=REPO / "config" / "config.yaml")
+    ap.add_argument("--campaign", default="paper", help="campaign of the partial rerun")
+    ap.add_argument("--temperature", type=float, default=-20.0, help="its temperature changed")
     ap.add_argument("--skip-builds", action="store_true")
     ap.add_argument("--skip-stages", action="store_true")
-    ap.add_argument("--jobs1", action="store_true", default=True, help="also time the -j1 build")
+    ap.add_argument("--jobs1", action="store_true", help="also time the -j1 build")
     args = ap.parse_args()
     OUT.mkdir(parents=True, exist_ok=True)
     result: dict = {"machine": {"cpus": os.cpu_count(), "load_avg_start": os.getloadavg()}}
+    result["startup"] = bench_startup()
+    print("startup", result["startup"], flush=True)
     if not args.skip_builds:
-        result["builds"] = bench_builds(args.jobs1)
+        result["config"] = str(args.config)
+        result["builds"] = bench_builds(args.config, args.jobs1, args.campaign, args.temperature)
+        result["shares"] = shares(result["builds"], result["startup"])
     if not args.skip_stages:
         result["stages"] = bench_stages()
     result["machine"]["load_avg_end"] = os.getloadavg()
     (OUT / "summary.json").write_text(json.dumps(result, indent=2))
-    print(json.dumps({k: v for k, v in result.items() if k != "stages"}, indent=2))
+    summary = {k: v for k, v in result.items() if k != "stages"}
+    print(json.dumps(summary, indent=2))
+    if "builds" in result:
+        b, sh = result["builds"], result["shares"]
+        f, p = b["full_j2"], b["partial_rerun"]
+        print(
+            f"\njobs {b['jobs']} | -j2 wall {f['wall_s']} s | CPU {f['cpu_s']} s"
+            f" | CPU/job {f['cpu_per_job_s']} s"
+            f" | physics-only CPU {sh['physics_only_cpu_s']} s | start-up share {sh['startup_share']:.0%}"
+            f" | peak job RSS {f['max_job_rss_mb']} MB | partial rerun {p['wall_s']} s"
+            f" ({sum(b['partial_plan'].values())} jobs)"
+        )
     return 0
 
 

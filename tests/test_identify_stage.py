@@ -253,10 +253,9 @@ def test_identify_rules_on_planted_conditions(tmp_path):
         p = json.loads((tmp_path / f"results/test/identify/T{t}/params.json").read_text())
         assert p["model"] == "stribeck" and set(p["params"]) == {"mu_s", "mu_k", "alpha", "beta"}
         assert p["params"]["mu_k"] == pytest.approx(TRUTH[t][0], abs=0.01)
-        for s in range(1, conf["identify"]["seeds"] + 1):
-            assert (tmp_path / f"results/test/identify/T{t}/seed{s}.json").exists()
-        for r in range(1, n_runs + 1):
-            assert (tmp_path / f"results/test/identify/T{t}/run{r}.json").exists()
+        seeds = json.loads((tmp_path / f"results/test/identify/T{t}/seeds.json").read_text())
+        runs = json.loads((tmp_path / f"results/test/identify/T{t}/runs.json").read_text())
+        assert len(seeds) == conf["identify"]["seeds"] and len(runs) == n_runs
     tab = pd.read_csv(tmp_path / "results/test/tables/paperA_table1.csv")
     assert len(tab) == 2 * 7
     mu_s20 = tab[(tab.temperature == 20) & (tab.parameter == "mu_s")].iloc[0]

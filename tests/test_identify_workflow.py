@@ -43,8 +43,10 @@ def test_params_contract_and_recovery(built: Path, temp: str) -> None:
     # quality gate of the fit (identify/quality.py), for the diagnosis and the scorecard
     assert set(p["quality"]) == {"passed", "reasons"} and p["quality"]["passed"] is True
     n_seeds, n_runs = CONF["identify"]["seeds"], CAMP["stops"]["runs"]
-    assert len(list(d.glob("seed*.json"))) == n_seeds
-    assert len(list(d.glob("run*.json"))) == n_runs
+    seeds, runs = (json.loads((d / f).read_text()) for f in ("seeds.json", "runs.json"))
+    assert len(seeds) == n_seeds and len(runs) == n_runs
+    assert [s["seed_index"] for s in seeds] == list(range(1, n_seeds + 1))
+    assert not list(d.glob("seed[0-9]*.json")) and not list(d.glob("run[0-9]*.json"))
     s = json.loads((d / "summary.json").read_text())
     assert s["quality"]["criteria"]["r2_pct"]["value"] == pytest.approx(p["fit"]["r2_pct"])
     assert s["seed_spread"]["n"] == n_seeds and s["run_spread"]["n"] == n_runs
@@ -118,7 +120,7 @@ def test_changing_seed_count_plans_only_identify_reruns(built: Path, tmp_path: P
     # nothing upstream and no other temperature
     assert planned == {"identify_temperature_test"}, planned
     assert proc.stdout.count("rule identify_temperature_test:") == 1
-    assert f"seed{conf['identify']['seeds']}.json" in proc.stdout
+    assert "Params have changed since last execution" in proc.stdout, proc.stdout[-3000:]
     assert f"wildcards: campaign=test, temp={TEMPS[0]}" in proc.stdout
     assert not {r for r in planned if r.startswith(("rig_", "preprocess_"))}, planned
 

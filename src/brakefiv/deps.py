@@ -18,9 +18,9 @@ executed, so deriving them at parse time costs milliseconds):
 
 from __future__ import annotations
 
-import ast
 import functools
 import os
+import re
 from pathlib import Path
 
 PACKAGE = "brakefiv"
@@ -45,26 +45,41 @@ def _module_name(root: Path, path: Path) -> str:
     return ".".join(parts)
 
 
+_STRING = re.compile(r"(\"\"\"|\'\'\')(?:.|\n)*?\1")
+_IMPORT = re.compile(
+    r"^[ \t]*(?:from[ \t]+(\.*[\w.]*)[ \t]+import[ \t]+(\([^)]*\)|[^\n#;]*)|import[ \t]+([^\n#;]+))",
+    re.M,
+)
+_LAZY = re.compile(r"[\"'](\w+)[\"']\s*:\s*[\"'](\w+)[\"']")
+
+
 @functools.cache
-def _parse(path: Path, mtime_ns: int) -> ast.Module:
-    return ast.parse(path.read_text(), filename=str(path))
+def _statements(path: Path, mtime_ns: int) -> tuple[tuple[str, tuple[str, ...]], ...]:
+    """(module, names) of every import statement of a file: ``("x.y", ())`` for
+    ``import x.y``, ``(".x", ("a", "b"))`` for ``from .x import a, b``.
 
-
-def _tree(path: Path) -> ast.Module:
-    return _parse(path, path.stat().st_mtime_ns)
+    A regular expression over the source without its triple-quoted strings (docstrings):
+    about a hundred times faster than :func:`ast.parse`, which keeps the workflow's parse
+    cheap; ``tests/test_deps.py`` checks the result against :mod:`modulefinder`.
+    """
+    text = _STRING.sub("", path.read_text())
+    out = []
+    for mod, names, plain in _IMPORT.findall(text):
+        if plain:
+            for part in plain.split(","):
+                name = part.split(" as ")[0].strip()
+                if name:
+                    out.append((name, ()))
+        else:
+            items = names.strip("()").replace("\\", " ").replace("\n", " ").split(",")
+            out.append((mod, tuple(n.split(" as ")[0].strip() for n in items if n.strip())))
+    return tuple(out)
 
 
 def _lazy_names(init: Path) -> dict[str, str]:
-    """Name -> submodule of the module-level ``{"Name": "submodule"}`` dicts of a package ``__init__``."""
-    out: dict[str, str] = {}
-    for node in _tree(init).body:
-        value = node.value if isinstance(node, ast.Assign | ast.AnnAssign) else None
-        if isinstance(value, ast.Dict):
-            for k, v in zip(value.keys, value.values, strict=True):
-                if isinstance(k, ast.Constant) and isinstance(v, ast.Constant):
-                    if isinstance(k.value, str) and isinstance(v.value, str):
-                        out[k.value] = v.value
-    return out
+    """Name -> submodule of ``{"Name": "submodule"}`` dict entries of a package ``__init__``
+    (the lazy ``__getattr__`` API of ``brakefiv.rig`` and ``brakefiv.preprocess``)."""
+    return dict(_LAZY.findall(_STRING.sub("", init.read_text())))
 
 
 def _imported(root: Path, path: Path) -> frozenset[str]:
@@ -78,31 +93,32 @@ def _imported_cached(root: Path, path: Path, mtime_ns: int) -> frozenset[str]:
     inside = path.is_relative_to(root / PACKAGE)
     here = _module_name(root, path) if inside else ""
     found: set[str] = set()
-    for node in ast.walk(_tree(path)):
-        if isinstance(node, ast.Import):
-            found |= {a.name for a in node.names if a.name.split(".")[0] == PACKAGE}
-        elif isinstance(node, ast.ImportFrom):
-            if node.level:
-                if not inside:
-                    continue
-                parts = here.split(".")
-                parts = parts if is_pkg else parts[:-1]
-                parts = parts[: len(parts) - (node.level - 1)]
-                mod = ".".join([*parts, node.module] if node.module else parts)
-            else:
-                mod = node.module or ""
-            if mod.split(".")[0] != PACKAGE:
+    for mod, names in _statements(path, mtime_ns):
+        if not names:  # import x.y
+            if mod.split(".")[0] == PACKAGE:
+                found.add(mod)
+            continue
+        level = len(mod) - len(mod.lstrip("."))
+        if level:
+            if not inside:
                 continue
-            found.add(mod)
-            init = _module_file(root, mod)
-            for a in node.names:
-                sub = f"{mod}.{a.name}"
-                if _module_file(root, sub) is not None:
-                    found.add(sub)
-                elif init is not None and init.name == "__init__.py":
-                    lazy = _lazy_names(init).get(a.name)
-                    if lazy and _module_file(root, f"{mod}.{lazy}") is not None:
-                        found.add(f"{mod}.{lazy}")
+            parts = here.split(".")
+            parts = parts if is_pkg else parts[:-1]
+            parts = parts[: len(parts) - (level - 1)]
+            rest = mod[level:]
+            mod = ".".join([*parts, rest] if rest else parts)
+        if mod.split(".")[0] != PACKAGE:
+            continue
+        found.add(mod)
+        init = _module_file(root, mod)
+        for name in names:
+            sub = f"{mod}.{name}"
+            if _module_file(root, sub) is not None:
+                found.add(sub)
+            elif init is not None and init.name == "__init__.py":
+                lazy = _lazy_names(init).get(name)
+                if lazy and _module_file(root, f"{mod}.{lazy}") is not None:
+                    found.add(f"{mod}.{lazy}")
     return frozenset(found)
 
 

@@ -3,8 +3,8 @@
 # preprocessed stop mu-v curves, repeated over seeds and over runs, refined, compared.
 # Definitions and readings: docs/identification.md.
 
-ID_SEED = "results/{campaign}/identify/T{temp}/seed{seed}.json"
-ID_RUN = "results/{campaign}/identify/T{temp}/run{run}.json"
+ID_SEEDS_JSON = "results/{campaign}/identify/T{temp}/seeds.json"
+ID_RUNS_JSON = "results/{campaign}/identify/T{temp}/runs.json"
 ID_DE = "results/{campaign}/identify/T{temp}/de.json"
 ID_COMPARE = "results/{campaign}/identify/T{temp}/compare.json"
 ID_SUMMARY = "results/{campaign}/identify/T{temp}/summary.json"
@@ -40,8 +40,8 @@ for _name, _campaign, _constraints, _runs in stop_groups():
         input:
             cond=lambda wc: ID_STOP(wc.campaign, wc.temp),
         output:
-            seeds=[ID_SEED.replace("{seed}", str(s)) for s in ID_SEEDS],
-            runs=[ID_RUN.replace("{run}", r) for r in _runs],
+            seeds=ID_SEEDS_JSON,
+            runs=ID_RUNS_JSON,
             de=ID_DE,
             compare=ID_COMPARE,
             summary=ID_SUMMARY,
@@ -55,6 +55,8 @@ for _name, _campaign, _constraints, _runs in stop_groups():
             mem_mb=1000,
             runtime=30,
         params:
+            # the seeds and runs identified (a new seed changes the summary: it reruns)
+            seeds=ID_SEEDS,
             runs=_runs,
             settings={
                 "fit": ID_CFG(*ID_FIT_KEYS),
@@ -179,9 +181,8 @@ rule identify_fig8:
 rule identify_convergence:
     input:
         seeds=lambda wc: [
-            ID_SEED.format(campaign=wc.campaign, temp=t, seed=s)
+            ID_SEEDS_JSON.format(campaign=wc.campaign, temp=t)
             for t in ID_TEMPS(wc.campaign)
-            for s in ID_SEEDS
         ],
     output:
         report(

@@ -6,8 +6,8 @@ from brakefiv.runlog import job_log
 
 with job_log(snakemake.log[0]):
     temps, n = snakemake.params.temps, int(snakemake.params.seeds)
-    files = list(snakemake.input.seeds)
-    histories = {
-        t: [read_json(p)["history"] for p in files[i * n : (i + 1) * n]] for i, t in enumerate(temps)
-    }
+    files = list(snakemake.input.seeds)  # one seeds.json (a list of n GA runs) per temperature
+    histories = {t: [s["history"] for s in read_json(p)] for t, p in zip(temps, files, strict=True)}
+    if any(len(h) != n for h in histories.values()):
+        raise ValueError(f"expected {n} seeds per temperature in {files}")
     ga_convergence(histories, snakemake.output[0])

@@ -8,11 +8,12 @@ with job_log(snakemake.log[0]):
     w, p, out = snakemake.wildcards, snakemake.params, snakemake.output
     configs = {k: StageConfig.from_dict(v) for k, v in p.settings.items()}
     files = TemperatureFiles(
-        seeds=list(out.seeds),
-        runs=list(out.runs),
+        seeds=out.seeds,
+        runs=out.runs,
         de=out.de,
         compare=out.compare,
         summary=out.summary,
         params=out.params,
     )
-    temperature_job(snakemake.input.cond, configs, w.campaign, w.temp, [int(r) for r in p.runs], files)
+    run_ids = [int(r) for r in p.runs]
+    temperature_job(snakemake.input.cond, configs, w.campaign, w.temp, len(p.seeds), run_ids, files)

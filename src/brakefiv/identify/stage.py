@@ -440,13 +440,16 @@ class TemperatureFiles:
     Attributes
     ----------
     seeds, runs
-        One JSON per GA seed (1..n) and per stop run, in order.
+        JSON lists: the :func:`seed_job` result of every GA seed (1..n) and the
+        :func:`run_job` result of every stop run, in order. One file each, so that the
+        job's outputs do not depend on the seed and run counts (a new count then reruns
+        the job through its params, whatever the target).
     de, compare, summary, params
         The JSON outputs of :func:`de_job`, :func:`compare_job` and :func:`summary_job`.
     """
 
-    seeds: list[str]
-    runs: list[str]
+    seeds: str
+    runs: str
     de: str
     compare: str
     summary: str
@@ -458,6 +461,7 @@ def temperature_job(
     configs: dict[str, StageConfig],
     campaign: str,
     temp: str,
+    n_seeds: int,
     run_ids: list[int],
     files: TemperatureFiles,
 ) -> dict[str, Any]:
@@ -467,7 +471,8 @@ def temperature_job(
     :func:`compare_job` and :func:`summary_job`, each with its own part of the config
     (``configs`` keys ``"fit"``, ``"de"``, ``"compare"``, ``"summary"``) and each with its
     own keyed random stream, so the files written are those the separate steps write;
-    :func:`summary_job` reads the intermediate files back, as a separate job would.
+    :func:`summary_job` reads the intermediate files back, as a separate job would
+    (the results are those of the former per-seed and per-run jobs, bit for bit).
 
     Parameters
     ----------
@@ -477,10 +482,12 @@ def temperature_job(
         the parts of the ``identify:`` section each step uses.
     campaign, temp
         campaign name and temperature (wildcard string).
+    n_seeds
+        number of GA seeds (1 ... n_seeds).
     run_ids
         the stop runs of the condition (one fit each).
     files
-        where to write (``files.seeds`` has one entry per seed, 1-based).
+        where to write.
 
     Returns
     -------
@@ -489,19 +496,17 @@ def temperature_job(
     """
     from brakefiv.io import read_json, write_json
 
-    if len(files.runs) != len(run_ids):
-        raise ConfigError(f"{len(run_ids)} runs but {len(files.runs)} run files for T={temp}")
+    if n_seeds < 1 or not run_ids:
+        raise ConfigError(f"T={temp}: identification needs >= 1 seed and >= 1 run ({n_seeds}, {run_ids})")
     fit = configs["fit"]
-    for i, path in enumerate(files.seeds, start=1):
-        write_json(path, seed_job(cond, fit, campaign, temp, i))
-    for r, path in zip(run_ids, files.runs, strict=True):
-        write_json(path, run_job(cond, fit, campaign, temp, r))
+    write_json(files.seeds, [seed_job(cond, fit, campaign, temp, i) for i in range(1, n_seeds + 1)])
+    write_json(files.runs, [run_job(cond, fit, campaign, temp, r) for r in run_ids])
     write_json(files.de, de_job(cond, configs["de"], campaign, temp))
     write_json(files.compare, compare_job(cond, configs["compare"], campaign, temp))
     summary, params = summary_job(
         cond,
-        [read_json(p) for p in files.seeds],
-        [read_json(p) for p in files.runs],
+        read_json(files.seeds),
+        read_json(files.runs),
         read_json(files.de),
         read_json(files.compare),
         configs["summary"],
