@@ -37,3 +37,4 @@ rule all:
     default_target: True
     input:
         all_targets(),
+        condition_run_outputs(),

@@ -267,5 +267,5 @@ def test_identify_rules_on_planted_conditions(tmp_path):
     shutil.copytree(tmp_path / "results/test/preprocessed", other / "results/test/preprocessed")
     shutil.copytree(tmp_path / "results/test/truth", other / "results/test/truth")
     run_snakemake(other, "--allowed-rules", *rules, "--", targets[0])  # one temperature suffices
-    for rel in ("identify/T20/params.json", "identify/T20/summary.json", "identify/T20/seed1.json"):
+    for rel in ("identify/T20/params.json", "identify/T20/summary.json", "identify/T20/seeds.json"):
         assert (tmp_path / "results/test" / rel).read_bytes() == (other / "results/test" / rel).read_bytes()

@@ -136,3 +136,18 @@ def test_editing_a_package_module_reruns_its_rules(built: Path, module: str, rul
         os.utime(path, ns=(st.st_atime_ns, st.st_mtime_ns))
     rules = {r for r, _ in planned_jobs(proc.stdout)}
     assert rule in rules, proc.stdout[-3000:]
+
+
+def test_one_more_drag_run_reruns_only_the_drag_conditions(built: Path, tmp_path: Path) -> None:
+    """A condition job's outputs grow with its runs: the default target requests every run,
+    so a new run reruns the drag conditions (and what reads them), no stop condition."""
+    cfg = yaml.safe_load(TEST_CONFIG.read_text())
+    c = cfg["campaigns"]["test"]
+    c["drags"]["runs"] += 1
+    path = tmp_path / "more_drags.yaml"
+    path.write_text(yaml.safe_dump(cfg, sort_keys=False))
+    jobs = planned_jobs(run_snakemake(built, "-n", config=path).stdout)
+    cond = [wc for r, wc in jobs if r.startswith("condition_")]
+    assert len(cond) == len(c["temperatures"]) * len(c["drags"]["speeds"]), cond
+    assert {wc["mode"] for wc in cond} == {"drag"}
+    assert not [r for r, _ in jobs if r.startswith("identify_temperature_")]

@@ -312,6 +312,22 @@ def stop_groups():
     return groups
 
 
+def condition_run_outputs():
+    """Every per-run output of the condition jobs (rig and truth files of synthetic
+    campaigns, PRE_RUN files of all). ``rule all`` requests them: a job whose outputs
+    change (a new run) reruns only when one of its new outputs is requested (Snakemake
+    compares params and inputs only while every output has its metadata)."""
+    out = []
+    for c in CAMPAIGNS:
+        for t, m, v, runs in conditions(c):
+            for r in runs:
+                wc = dict(campaign=c, temp=t, mode=m, speed=v, run=r)
+                out.append(PRE_RUN.format(**wc))
+                if not is_files(c):
+                    out += [RIG.format(**wc), TRUTH.format(**wc)]
+    return out
+
+
 class Wildcards:
     """The wildcards of one run of a condition (for :func:`rig_file`)."""
 
