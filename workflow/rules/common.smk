@@ -249,9 +249,9 @@ def condition_groups():
                     for t, _, v, runs in cm
                 ]
             for label, constraints, runs in parts:
-                name = "condition_" + _rule_part(label)
+                name = f"condition_{_rule_part(label)}"
                 while name in names:
-                    name += "_"
+                    name = f"{name}_"
                 names.add(name)
                 constraints = {"campaign": re.escape(c), **constraints}
                 groups.append((name, c, constraints, runs))
@@ -304,9 +304,9 @@ def stop_groups():
         else:
             parts = [(f"{c}_T{t}", {"temp": re.escape(t)}, runs[t]) for t in temps]
         for label, constraints, rr in parts:
-            name = "identify_temperature_" + _rule_part(label)
+            name = f"identify_temperature_{_rule_part(label)}"
             while name in names:
-                name += "_"
+                name = f"{name}_"
             names.add(name)
             groups.append((name, c, {"campaign": re.escape(c), **constraints}, rr))
     return groups
@@ -314,7 +314,7 @@ def stop_groups():
 
 def condition_run_outputs():
     """Every per-run output of the condition jobs (rig and truth files of synthetic
-    campaigns, PRE_RUN files of all). ``rule all`` requests them: a job whose outputs
+    campaigns, PRE_RUN files of all), requested by the default target; a job whose outputs
     change (a new run) reruns only when one of its new outputs is requested (Snakemake
     compares params and inputs only while every output has its metadata)."""
     out = []
@@ -641,8 +641,7 @@ def declare_script_imports():
         if r.script is None:
             continue
         script = Path(r.basedir.get_path_or_uri(secret_free=True)) / r.script
-        if (
-            r.input_modifier is None
-        ):  # a rule without an input: directive (as cluster.smk does)
+        # a step without inputs has no input modifier yet (cluster.smk sets one likewise)
+        if r.input_modifier is None:
             r.input_modifier = workflow.modifier.path_modifier
         r.set_input(imports=module_closure(script, REPO / "src"))
