@@ -133,11 +133,9 @@ def test_rig_index_rejects_empty_or_missing_campaign(tmp_path: Path, case: str) 
 
 # ---------------------------------------------------------------- partial reruns of the rig branch
 @pytest.fixture(scope="module")
-def rig_built(tmp_path_factory: pytest.TempPathFactory) -> Path:
-    """A work directory where only the condition jobs (rig + preprocessing) of the test config have run."""
-    wd = tmp_path_factory.mktemp("rig_built")
-    run_snakemake(wd, "--until", "condition_test_stop", "condition_test_drag")
-    return wd
+def rig_built(built: Path) -> Path:
+    """The session build of the test config (its condition jobs made the rig files)."""
+    return built
 
 
 def _rig_jobs(wd: Path, config: Path) -> list[dict[str, str]]:
@@ -203,3 +201,21 @@ def test_condition_job_declares_its_package_modules(rig_built: Path) -> None:
     inputs = block[block.index("input:") : block.index("output:")]
     for module in ("format.py", "virtual.py", "effects.py", "kernel.py"):
         assert str(Path(rf.__file__).with_name(module)) in inputs, inputs
+
+
+def test_conditions_with_different_run_counts_get_one_rule_each(tmp_path: Path) -> None:
+    """A files campaign whose conditions hold different numbers of runs: one condition rule per
+    condition, each selecting exactly its condition and listing exactly its runs."""
+    from test_workflow import planned_jobs
+
+    root = tmp_path / "lab"
+    _files_campaign(root)
+    (root / "T-20" / "drag30_2.nc").unlink()  # -20 degC keeps one run, 20 degC two
+    config = _files_config(tmp_path, root)
+    targets = ["results/lab/preprocessed/T20/drag_v30.nc", "results/lab/preprocessed/T-20/drag_v30.nc"]
+    proc = run_snakemake(tmp_path / "wd", "-n", *targets, config=config)
+    jobs = [(r, wc) for r, wc in planned_jobs(proc.stdout) if r.startswith("condition_")]
+    assert sorted(r for r, _ in jobs) == ["condition_lab_T20_drag_v30", "condition_lab_Tm20_drag_v30"], jobs
+    assert "results/lab/preprocessed/runs/T20/drag_v30/run2.nc" in proc.stdout
+    assert "results/lab/preprocessed/runs/T-20/drag_v30/run1.nc" in proc.stdout
+    assert "results/lab/preprocessed/runs/T-20/drag_v30/run2.nc" not in proc.stdout
