@@ -120,6 +120,7 @@ def job_benchmarks(workdir: Path) -> dict:
     cpu = [num(r, "cpu_time") for _, r in rows if num(r, "cpu_time") == num(r, "cpu_time")]
     top = max(rss) if rss else (float("nan"), "")
     return {
+        "per_job_cpu": [(name.split("/")[0], num(r, "cpu_time")) for name, r in rows],
         "jobs_benchmarked": len(rows),
         "max_job_rss_mb": round(top[0]),
         "max_job_rss_job": top[1],
@@ -237,16 +238,66 @@ def bench_builds(config: Path, jobs1: bool, campaign: str, temperature: float) -
     return res
 
 
-def shares(builds: dict, startup: dict) -> dict:
-    """Start-up share of the -j2 build's CPU and the physics-only CPU."""
+def rule_scripts(config: Path) -> dict[str, str]:
+    """rule name -> its script (absolute), from the workflow loaded through Snakemake's API."""
+    from snakemake.api import SnakemakeApi
+    from snakemake.settings.types import ConfigSettings, OutputSettings, ResourceSettings, StorageSettings
+
+    with SnakemakeApi(OutputSettings()) as api:
+        wf = api.workflow(
+            resource_settings=ResourceSettings(cores=1),
+            config_settings=ConfigSettings(configfiles=[config], replace_workflow_config=True),
+            storage_settings=StorageSettings(),
+            snakefile=REPO / "Snakefile",
+            workdir=REPO,
+        )
+        return {
+            r.name: str(Path(r.basedir.get_path_or_uri(secret_free=True)) / r.script)
+            for r in wf._workflow.rules
+            if r.script is not None
+        }
+
+
+def import_cpu(script: str) -> float:
+    """CPU [s] of importing every package module a script can import (brakefiv.deps) and
+    thereby every library they import: the start-up of its job beyond the empty job."""
+    sys.path.insert(0, str(REPO / "src"))
+    from brakefiv.deps import module_closure
+
+    mods = []
+    for f in module_closure(script, REPO / "src"):
+        rel = Path(f).relative_to(REPO / "src").with_suffix("")
+        parts = rel.parts[:-1] if rel.name == "__init__" else rel.parts
+        mods.append(".".join(parts))
+    code = "import time, importlib\nt = time.process_time()\n"
+    code += "".join(f"importlib.import_module({m!r})\n" for m in sorted(mods))
+    code += "print(time.process_time() - t)\n"
+    out = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, cwd=REPO)
+    return float(out.stdout.strip() or "nan")
+
+
+def shares(builds: dict, startup: dict, config: Path) -> dict:
+    """Start-up share of the -j2 build's CPU and the physics-only CPU.
+
+    Start-up of a job = the empty job's CPU + importing everything its script can import
+    (:func:`import_cpu`, per rule); physics-only CPU = the jobs' CPU (benchmark files)
+    minus their start-up; the rest of the build's CPU is Snakemake's own.
+    """
     full = builds["full_j2"]
-    jobs = builds["jobs"]
-    start = jobs * startup["import_job_cpu_s"]
-    physics = full["cpu_s"] - start - full["snakemake_own_cpu_s"]
+    scripts = rule_scripts(config)
+    per_rule = {r: import_cpu(s) for r, s in scripts.items()}
+    start = 0.0
+    job_cpu = 0.0
+    for rule, cpu in full["per_job_cpu"]:
+        job_cpu += cpu
+        start += startup["empty_job_cpu_s"] + per_rule.get(rule, 0.0)
     return {
+        "import_cpu_per_rule_s": {r: round(v, 2) for r, v in sorted(per_rule.items())},
+        "jobs_cpu_s": round(job_cpu, 1),
         "startup_cpu_s": round(start, 1),
         "startup_share": round(start / full["cpu_s"], 3),
-        "physics_only_cpu_s": round(physics, 1),
+        "physics_only_cpu_s": round(job_cpu - start, 1),
+        "snakemake_cpu_s": round(full["cpu_s"] - job_cpu, 1),
     }
 
 
@@ -279,7 +330,7 @@ def main() -> int:
     if not args.skip_builds:
         result["config"] = str(args.config)
         result["builds"] = bench_builds(args.config, args.jobs1, args.campaign, args.temperature)
-        result["shares"] = shares(result["builds"], result["startup"])
+        result["shares"] = shares(result["builds"], result["startup"], args.config)
     if not args.skip_stages:
         result["stages"] = bench_stages()
     result["machine"]["load_avg_end"] = os.getloadavg()
