@@ -22,12 +22,14 @@ from brakefiv.errors import InputDataError
 from brakefiv.identify.models import stribeck
 from brakefiv.identify.stage import (
     StageConfig,
+    TemperatureFiles,
     compare_job,
     de_job,
     load_mu_v,
     run_job,
     seed_job,
     summary_job,
+    temperature_job,
 )
 from brakefiv.identify.tables import (
     _find_params,
@@ -93,6 +95,26 @@ def test_load_mu_v_pools_finite_points(tmp_path):
     assert np.all(np.isfinite(d["mu"])) and d["run_ids"] == [1, 2, 3]
     c = load_mu_v(p, "bin_centre")
     assert set(np.round(c["v"], 12)) <= set(np.round(d["centres"], 12))
+
+
+def test_temperature_job_equals_the_separate_steps_and_ignores_workers(tmp_path, cfg):
+    """One job per temperature writes what the separate steps give, whatever its process count."""
+    p = make_condition(tmp_path / "c.nc", TRUTH["20"], runs=3)
+    configs = {k: cfg for k in ("fit", "de", "compare", "summary")}
+    out = {}
+    for workers in (1, 2):
+        d = tmp_path / f"w{workers}"
+        names = ("seeds", "runs", "de", "compare", "summary", "params")
+        files = TemperatureFiles(*(str(d / f"{n}.json") for n in names))
+        temperature_job(str(p), configs, "test", "20", 2, [1, 3], files, workers)
+        out[workers] = {n: (d / f"{n}.json").read_bytes() for n in ("seeds", "runs", "summary", "params")}
+    assert out[1] == out[2]
+    from brakefiv.io import write_json
+
+    write_json(tmp_path / "separate.json", [seed_job(p, cfg, "test", "20", s) for s in (1, 2)])
+    assert out[1]["seeds"] == (tmp_path / "separate.json").read_bytes()
+    runs = json.loads(out[1]["runs"])
+    assert [r["run"] for r in runs] == [1, 3]
 
 
 def test_stage_jobs_and_params_contract(tmp_path, cfg):

@@ -50,7 +50,8 @@ for _name, _campaign, _constraints, _runs in stop_groups():
             "results/{campaign}/logs/identify/T{temp}.log",
         wildcard_constraints:
             **_constraints,
-        threads: 1
+        # the seed and run fits run in parallel processes (results independent of it)
+        threads: 2
         resources:
             mem_mb=1000,
             runtime=30,

@@ -16,4 +16,6 @@ with job_log(snakemake.log[0]):
         params=out.params,
     )
     run_ids = [int(r) for r in p.runs]
-    temperature_job(snakemake.input.cond, configs, w.campaign, w.temp, len(p.seeds), run_ids, files)
+    temperature_job(
+        snakemake.input.cond, configs, w.campaign, w.temp, len(p.seeds), run_ids, files, snakemake.threads
+    )

@@ -456,6 +456,13 @@ class TemperatureFiles:
     params: str
 
 
+def _fit_step(step: tuple[str, int], args: tuple[str, StageConfig, str, str]) -> dict[str, Any]:
+    """One seed (``("seed", i)``) or run (``("run", r)``) fit of :func:`temperature_job`."""
+    cond, fit, campaign, temp = args
+    kind, k = step
+    return (seed_job if kind == "seed" else run_job)(cond, fit, campaign, temp, k)
+
+
 def temperature_job(
     cond: str,
     configs: dict[str, StageConfig],
@@ -464,6 +471,7 @@ def temperature_job(
     n_seeds: int,
     run_ids: list[int],
     files: TemperatureFiles,
+    workers: int = 1,
 ) -> dict[str, Any]:
     """Identify one temperature in one process: every seed, every run, DE, comparison, summary.
 
@@ -488,6 +496,9 @@ def temperature_job(
         the stop runs of the condition (one fit each).
     files
         where to write.
+    workers
+        processes for the seed and run fits (``threads`` of the rule); the results do not
+        depend on it (each fit draws from its own keyed stream; tested).
 
     Returns
     -------
@@ -499,8 +510,27 @@ def temperature_job(
     if n_seeds < 1 or not run_ids:
         raise ConfigError(f"T={temp}: identification needs >= 1 seed and >= 1 run ({n_seeds}, {run_ids})")
     fit = configs["fit"]
-    write_json(files.seeds, [seed_job(cond, fit, campaign, temp, i) for i in range(1, n_seeds + 1)])
-    write_json(files.runs, [run_job(cond, fit, campaign, temp, r) for r in run_ids])
+    seeds = list(range(1, n_seeds + 1))
+    if workers > 1:
+        import multiprocessing
+        from concurrent.futures import ProcessPoolExecutor
+
+        ctx = multiprocessing.get_context("fork")  # the workers inherit the imports
+        with ProcessPoolExecutor(max_workers=workers, mp_context=ctx) as pool:
+            n = len(seeds)
+            fits = list(
+                pool.map(
+                    _fit_step,
+                    [("seed", i) for i in seeds] + [("run", r) for r in run_ids],
+                    [(cond, fit, campaign, temp)] * (n + len(run_ids)),
+                )
+            )
+        seed_fits, run_fits = fits[:n], fits[n:]
+    else:
+        seed_fits = [seed_job(cond, fit, campaign, temp, i) for i in seeds]
+        run_fits = [run_job(cond, fit, campaign, temp, r) for r in run_ids]
+    write_json(files.seeds, seed_fits)
+    write_json(files.runs, run_fits)
     write_json(files.de, de_job(cond, configs["de"], campaign, temp))
     write_json(files.compare, compare_job(cond, configs["compare"], campaign, temp))
     summary, params = summary_job(
