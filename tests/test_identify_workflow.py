@@ -43,8 +43,10 @@ def test_params_contract_and_recovery(built: Path, temp: str) -> None:
     # quality gate of the fit (identify/quality.py), for the diagnosis and the scorecard
     assert set(p["quality"]) == {"passed", "reasons"} and p["quality"]["passed"] is True
     n_seeds, n_runs = CONF["identify"]["seeds"], CAMP["stops"]["runs"]
-    assert len(list(d.glob("seed*.json"))) == n_seeds
-    assert len(list(d.glob("run*.json"))) == n_runs
+    seeds, runs = (json.loads((d / f).read_text()) for f in ("seeds.json", "runs.json"))
+    assert len(seeds) == n_seeds and len(runs) == n_runs
+    assert [s["seed_index"] for s in seeds] == list(range(1, n_seeds + 1))
+    assert not list(d.glob("seed[0-9]*.json")) and not list(d.glob("run[0-9]*.json"))
     s = json.loads((d / "summary.json").read_text())
     assert s["quality"]["criteria"]["r2_pct"]["value"] == pytest.approx(p["fit"]["r2_pct"])
     assert s["seed_spread"]["n"] == n_seeds and s["run_spread"]["n"] == n_runs
@@ -114,11 +116,12 @@ def test_changing_seed_count_plans_only_identify_reruns(built: Path, tmp_path: P
         line = line.strip()
         if line.startswith("rule ") or line.startswith("localrule "):
             planned.add(line.split()[1].rstrip(":"))
-    # one new seed job and the summary; the other seeds, the per-run identifications, DE and the
-    # comparison do not depend on the seed count
-    assert planned == {"identify_seed", "identify_summary"}, planned
-    assert proc.stdout.count("rule identify_seed:") == 1
-    assert f"seed{conf['identify']['seeds']}.json" in proc.stdout
+    # the identification of that temperature (one job: seeds, runs, DE, comparison, summary),
+    # nothing upstream and no other temperature
+    assert planned == {"identify_temperature_test"}, planned
+    assert proc.stdout.count("rule identify_temperature_test:") == 1
+    assert "Params have changed since last execution" in proc.stdout, proc.stdout[-3000:]
+    assert f"wildcards: campaign=test, temp={TEMPS[0]}" in proc.stdout
     assert not {r for r in planned if r.startswith(("rig_", "preprocess_"))}, planned
 
 
@@ -135,6 +138,6 @@ def test_files_campaign_table_needs_no_truth(built: Path, tmp_path: Path) -> Non
     cfg.write_text(yaml.safe_dump(conf, sort_keys=False))
     work = tmp_path / "work"
     proc = run_snakemake(work, "-n", "--", "results/lab/tables/paperA_table1.csv", config=cfg)
-    assert "rule identify_table1:" in proc.stdout and "rule identify_seed:" in proc.stdout
+    assert "rule identify_table1:" in proc.stdout and "rule identify_temperature_lab:" in proc.stdout
     assert "results/lab/truth" not in proc.stdout
-    assert "rule rig_run:" not in proc.stdout
+    assert "results/lab/rig/T" not in proc.stdout

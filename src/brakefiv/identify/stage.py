@@ -431,3 +431,118 @@ def summary_job(
         "campaign": campaign,
     }
     return summary, params
+
+
+@dataclass(frozen=True)
+class TemperatureFiles:
+    """The output files of the identification of one temperature (:func:`temperature_job`).
+
+    Attributes
+    ----------
+    seeds, runs
+        JSON lists: the :func:`seed_job` result of every GA seed (1..n) and the
+        :func:`run_job` result of every stop run, in order. One file each, so that the
+        job's outputs do not depend on the seed and run counts (a new count then reruns
+        the job through its params, whatever the target).
+    de, compare, summary, params
+        The JSON outputs of :func:`de_job`, :func:`compare_job` and :func:`summary_job`.
+    """
+
+    seeds: str
+    runs: str
+    de: str
+    compare: str
+    summary: str
+    params: str
+
+
+def _fit_step(step: tuple[str, int], args: tuple[str, StageConfig, str, str]) -> dict[str, Any]:
+    """One seed (``("seed", i)``) or run (``("run", r)``) fit of :func:`temperature_job`."""
+    cond, fit, campaign, temp = args
+    kind, k = step
+    return (seed_job if kind == "seed" else run_job)(cond, fit, campaign, temp, k)
+
+
+def temperature_job(
+    cond: str,
+    configs: dict[str, StageConfig],
+    campaign: str,
+    temp: str,
+    n_seeds: int,
+    run_ids: list[int],
+    files: TemperatureFiles,
+    workers: int = 1,
+) -> dict[str, Any]:
+    """Identify one temperature in one process: every seed, every run, DE, comparison, summary.
+
+    The steps are those of :func:`seed_job`, :func:`run_job`, :func:`de_job`,
+    :func:`compare_job` and :func:`summary_job`, each with its own part of the config
+    (``configs`` keys ``"fit"``, ``"de"``, ``"compare"``, ``"summary"``) and each with its
+    own keyed random stream, so the files written are those the separate steps write;
+    :func:`summary_job` reads the intermediate files back, as a separate job would
+    (the results are those of the former per-seed and per-run jobs, bit for bit).
+
+    Parameters
+    ----------
+    cond
+        per-condition preprocessed stop file.
+    configs
+        the parts of the ``identify:`` section each step uses.
+    campaign, temp
+        campaign name and temperature (wildcard string).
+    n_seeds
+        number of GA seeds (1 ... n_seeds).
+    run_ids
+        the stop runs of the condition (one fit each).
+    files
+        where to write.
+    workers
+        processes for the seed and run fits (``threads`` of the rule); the results do not
+        depend on it (each fit draws from its own keyed stream; tested).
+
+    Returns
+    -------
+    dict
+        The ``params.json`` content.
+    """
+    from brakefiv.io import read_json, write_json
+
+    if n_seeds < 1 or not run_ids:
+        raise ConfigError(f"T={temp}: identification needs >= 1 seed and >= 1 run ({n_seeds}, {run_ids})")
+    fit = configs["fit"]
+    seeds = list(range(1, n_seeds + 1))
+    if workers > 1:
+        import multiprocessing
+        from concurrent.futures import ProcessPoolExecutor
+
+        ctx = multiprocessing.get_context("fork")  # the workers inherit the imports
+        with ProcessPoolExecutor(max_workers=workers, mp_context=ctx) as pool:
+            n = len(seeds)
+            fits = list(
+                pool.map(
+                    _fit_step,
+                    [("seed", i) for i in seeds] + [("run", r) for r in run_ids],
+                    [(cond, fit, campaign, temp)] * (n + len(run_ids)),
+                )
+            )
+        seed_fits, run_fits = fits[:n], fits[n:]
+    else:
+        seed_fits = [seed_job(cond, fit, campaign, temp, i) for i in seeds]
+        run_fits = [run_job(cond, fit, campaign, temp, r) for r in run_ids]
+    write_json(files.seeds, seed_fits)
+    write_json(files.runs, run_fits)
+    write_json(files.de, de_job(cond, configs["de"], campaign, temp))
+    write_json(files.compare, compare_job(cond, configs["compare"], campaign, temp))
+    summary, params = summary_job(
+        cond,
+        read_json(files.seeds),
+        read_json(files.runs),
+        read_json(files.de),
+        read_json(files.compare),
+        configs["summary"],
+        campaign,
+        temp,
+    )
+    write_json(files.summary, summary)
+    write_json(files.params, params)
+    return params
