@@ -219,6 +219,11 @@ def bench_builds(config: Path, jobs1: bool, campaign: str, temperature: float) -
             r.update(job_benchmarks(wd))
             r["cpu_per_job_s"] = round(r["cpu_s"] / max(res["jobs"], 1), 2)
             res[f"full_{name}"] = r
+            # the build's digests, kept for comparisons across code versions (identical results)
+            for m in (wd / "results").glob("*/MANIFEST.sha256"):
+                keep = OUT / "manifests" / name / m.parent.name / m.name
+                keep.parent.mkdir(parents=True, exist_ok=True)
+                shutil.copyfile(m, keep)
             print(name, r, flush=True)
         if jobs1:
             res["speedup_j2_over_j1"] = round(res["full_j1"]["wall_s"] / res["full_j2"]["wall_s"], 2)
