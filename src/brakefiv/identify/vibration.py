@@ -19,11 +19,14 @@ what the model needs to predict the measured vibration as a distribution over ru
   to the training runs' mean Welch PSD of ``acc_tangential`` in the band
   ``band.low x min(f_n, f_nn) .. band.high x max(f_n, f_nn)`` (capped at
   ``max_frequency_fraction`` x sampling rate, below a rig's anti-alias filter).
-* **Structural damping**: the stop PSD averages the effective damping of the pad mode over
-  the stop. Linearising ``F_b mu(v_r)`` about sliding (v_r = omega r - z') gives
-  ``c_eff(v) = c1 + F_b mu'(v_r)`` (the identified Stribeck law, paper A eq. 1), so
-  ``c1 = 2 zeta m w_n - F_b <mu'>``, with ``<mu'>`` the mean slope weighted by the measured
-  vibration energy of each speed bin (rms^2 x windows), the weight of that bin in the PSD.
+* **Structural damping** (:func:`profile_structural_damping`): a stop sweeps the effective
+  damping ``zeta_eff(v) = zeta_s + F_b mu'(v_r) / (2 m w_n)`` through the identified Stribeck
+  law (paper A eq. 1; linearising ``F_b mu(v_r)`` about sliding, v_r = omega r - z'). ``zeta_s``
+  maximises the joint likelihood of the stop PSD as the energy-weighted mixture of the speed
+  bins' spectra and of the RMS against speed (forcing law below), the slope averaged over
+  ``speed_subdivisions`` speeds within each bin and the damping floored at the build-up limit
+  ``1 / (2 w_n T_bin)``; the mode's frequency and forcing shape are then refitted as that
+  mixture (:func:`refit_shape`) and ``zeta_s`` profiled once more. ``c1 = 2 zeta_s m w_n``.
   ``m`` is the model's pad mass (config ``simulate.rig.pad_mass``: the accelerometer data fix
   ``w_n``, ``zeta`` and the forcing per unit mass, not the mass); ``k1 = m w_n^2``.
 * **Forcing level against speed**: an acceleration-equivalent force ``u = F_ex / m`` on the
