@@ -236,11 +236,6 @@ def stribeck_slope(v: np.ndarray, prm: Mapping[str, float]) -> np.ndarray:
     )
 
 
-def effective_damping(zeta_s: float, mass: float, fn: float, force: float, slope: np.ndarray) -> np.ndarray:
-    """zeta_eff = zeta_s + F_b mu'(v_r) / (2 m w_n) [1] (linearised friction feedback)."""
-    return zeta_s + force * np.asarray(slope, dtype=float) / (2.0 * mass * 2.0 * math.pi * fn)
-
-
 def sub_speed_slopes(
     lower: np.ndarray,
     upper: np.ndarray,
