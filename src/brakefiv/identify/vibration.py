@@ -555,47 +555,40 @@ def _estimate(
     )
     # time per run in each bin [s]: its RMS windows per run x the window length
     n_runs = max(int(np.sum(np.any(windows > 0, axis=1))), 1)
-    floor = build_up_floor(fn, np.sum(windows, axis=0) / n_runs * float(bins["window"]))
-    coupling = fb / (2.0 * m * wn)
+    bin_time = np.sum(windows, axis=0) / n_runs * float(bins["window"])
     v_ref = geom["nominal_speed"]
     dgrid = cfg["damping_search"]
-    prof = profile_structural_damping(
-        f,
-        psd,
-        band,
-        mode,
-        normal,
-        slopes,
-        coupling,
-        floor,
-        e,
-        rms2,
-        np.log(speed / v_ref),
-        float(cfg["fluctuation_speed_exponent"]),
-        np.geomspace(float(dgrid["min"]), float(dgrid["max"]), int(dgrid["points"])),
-    )
+    grid = np.geomspace(float(dgrid["min"]), float(dgrid["max"]), int(dgrid["points"]))
+
+    def profile(mode: Mapping[str, float]) -> tuple[dict[str, Any], float, np.ndarray]:
+        """The damping profile with ``mode``'s frequency: (profile, coupling, floor)."""
+        fn_m = float(mode["frequency"])
+        coupling = fb / (2.0 * m * (2.0 * math.pi * fn_m))  # the same rounding as with w_n
+        floor = build_up_floor(fn_m, bin_time)
+        prof = profile_structural_damping(
+            f,
+            psd,
+            band,
+            mode,
+            normal,
+            slopes,
+            coupling,
+            floor,
+            e,
+            rms2,
+            np.log(speed / v_ref),
+            float(cfg["fluctuation_speed_exponent"]),
+            grid,
+        )
+        return prof, coupling, floor
+
+    prof, coupling, floor = profile(mode)
     # the mode's frequency and forcing shape refitted as the mixture at that damping, then the
     # damping profiled once more with them (one step of coordinate descent)
     mode = refit_shape(f, psd, band, mode, normal, prof["zeta_s"], slopes, coupling, floor, e)
     fn, gamma, ratio = mode["frequency"], mode["gamma"], mode["ratio"]
     wn = 2.0 * math.pi * fn
-    coupling = fb / (2.0 * m * wn)
-    floor = build_up_floor(fn, np.sum(windows, axis=0) / n_runs * float(bins["window"]))
-    prof = profile_structural_damping(
-        f,
-        psd,
-        band,
-        mode,
-        normal,
-        slopes,
-        coupling,
-        floor,
-        e,
-        rms2,
-        np.log(speed / v_ref),
-        float(cfg["fluctuation_speed_exponent"]),
-        np.geomspace(float(dgrid["min"]), float(dgrid["max"]), int(dgrid["points"])),
-    )
+    prof, coupling, floor = profile(mode)
     zeta_s = prof["zeta_s"]
     c1 = 2.0 * zeta_s * m * wn
     z_sub, i_bins = bin_response(zeta_s, slopes, coupling, floor, prof["table"])

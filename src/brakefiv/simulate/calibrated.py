@@ -52,6 +52,18 @@ def steps(cal: Mapping[str, Any], sampling_rate: float, cfg: Mapping[str, Any]) 
     return dt_f, dt_out
 
 
+def forced_numerics(
+    cal: Mapping[str, Any], sampling_rate: float, cfg: Mapping[str, Any], numerics: runs.Numerics
+) -> tuple[float, float, runs.Numerics]:
+    """(forcing step, output step [s], integrator settings) of a calibrated run: :func:`steps`,
+    and ``numerics`` with the output at the data's rate and the step capped at the forcing's."""
+    dt_f, dt_out = steps(cal, sampling_rate, cfg)
+    num = runs.Numerics(
+        rtol=numerics.rtol, atol=numerics.atol, h_max=min(numerics.h_max, dt_f), dt_out=dt_out
+    )
+    return dt_f, dt_out, num
+
+
 def simulate_stops(
     model: BrakeModel,
     friction: Friction,
@@ -78,10 +90,7 @@ def simulate_stops(
     from brakefiv.identify.vibration import forcing_series
 
     cm = calibrated_model(model, cal)
-    dt_f, dt_out = steps(cal, sampling_rate, cfg)
-    num = runs.Numerics(
-        rtol=numerics.rtol, atol=numerics.atol, h_max=min(numerics.h_max, dt_f), dt_out=dt_out
-    )
+    dt_f, dt_out, num = forced_numerics(cal, sampling_rate, cfg, numerics)
     th, vh = (np.asarray(x, dtype=float) for x in speed_history)
     v_hist = np.interp(np.arange(int(math.ceil(th[-1] / dt_f)) + 2) * dt_f, th, vh)
     out = []
@@ -211,10 +220,7 @@ def simulate_drags(
     from brakefiv.identify.vibration import forcing_series
 
     cm = calibrated_model(model, cal)
-    dt_f, dt_out = steps(cal, sampling_rate, cfg)
-    num = runs.Numerics(
-        rtol=numerics.rtol, atol=numerics.atol, h_max=min(numerics.h_max, dt_f), dt_out=dt_out
-    )
+    dt_f, dt_out, num = forced_numerics(cal, sampling_rate, cfg, numerics)
     total = float(settle) + float(duration)
     n_f = int(math.ceil(total / dt_f)) + 2
     out = []

@@ -35,6 +35,34 @@ class Numerics:
         return self.atol * ATOL_SCALE
 
 
+def _integrate(
+    y0: np.ndarray,
+    p: np.ndarray,
+    duration: float,
+    numerics: Numerics,
+    forcing: tuple[float, np.ndarray] | None,
+) -> tuple:
+    """The compiled kernel from ``y0`` for ``duration`` [s]: unforced (``forcing`` None, exactly
+    :func:`brakefiv.simulate.kernel.integrate`) or with the pad forcing ``(dt, u)`` (step capped
+    at ``dt``). Returns ``(t, y, f, steps, rejected)``."""
+    if forcing is None:
+        return K.integrate(
+            y0, p, float(duration), numerics.dt_out, numerics.rtol, numerics.atol_vector(), numerics.h_max
+        )
+    dt_f, u = float(forcing[0]), np.ascontiguousarray(forcing[1], dtype=float)
+    p[K.P_FX_DT] = dt_f
+    return K.integrate_forced(
+        y0,
+        p,
+        u,
+        float(duration),
+        numerics.dt_out,
+        numerics.rtol,
+        numerics.atol_vector(),
+        min(numerics.h_max, dt_f),
+    )
+
+
 def run_constant(
     model: BrakeModel,
     friction: Friction,
@@ -52,23 +80,7 @@ def run_constant(
     y0 = model.equilibrium(speed_kmh, friction)
     y0[1] += perturbation
     p = model.to_array(friction)
-    if forcing is None:
-        t, y, f, nsteps, nrej = K.integrate(
-            y0, p, float(duration), numerics.dt_out, numerics.rtol, numerics.atol_vector(), numerics.h_max
-        )
-    else:
-        dt_f, u = float(forcing[0]), np.ascontiguousarray(forcing[1], dtype=float)
-        p[K.P_FX_DT] = dt_f
-        t, y, f, nsteps, nrej = K.integrate_forced(
-            y0,
-            p,
-            u,
-            float(duration),
-            numerics.dt_out,
-            numerics.rtol,
-            numerics.atol_vector(),
-            min(numerics.h_max, dt_f),
-        )
+    t, y, f, nsteps, nrej = _integrate(y0, p, duration, numerics, forcing)
     _, s0, slide = model.omega0(speed_kmh, friction)
     return {
         "t": t,
@@ -114,23 +126,7 @@ def run_stop(
         ]
     )
     p = model.to_array(friction, deceleration=True, omega_end=om_end)
-    if forcing is None:
-        t, y, f, nsteps, nrej = K.integrate(
-            y0, p, float(t_max), numerics.dt_out, numerics.rtol, numerics.atol_vector(), numerics.h_max
-        )
-    else:
-        dt_f, u = float(forcing[0]), np.ascontiguousarray(forcing[1], dtype=float)
-        p[K.P_FX_DT] = dt_f
-        t, y, f, nsteps, nrej = K.integrate_forced(
-            y0,
-            p,
-            u,
-            float(t_max),
-            numerics.dt_out,
-            numerics.rtol,
-            numerics.atol_vector(),
-            min(numerics.h_max, dt_f),
-        )
+    t, y, f, nsteps, nrej = _integrate(y0, p, t_max, numerics, forcing)
     return {"t": t, "y": y, "f": f, "steps": int(nsteps), "rejected": int(nrej), "y0": y0}
 
 
