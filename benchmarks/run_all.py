@@ -129,6 +129,49 @@ def job_benchmarks(workdir: Path) -> dict:
     }
 
 
+RESOURCE_RE = re.compile(
+    r"job resources: cpu_s=(?P<cpu>[\d.]+) .*?cpu_before_job_s=(?P<before>[\d.]+) "
+    r"wall_in_job_s=(?P<wall>[\d.]+) max_rss_mb=(?P<rss>\d+)"
+)
+
+
+def job_logs(workdir: Path) -> dict:
+    """Exact per-job CPU and memory from the last line of every job log (brakefiv.runlog):
+    the job process from its start plus its forked workers; the CPU before the job's body
+    (interpreter, Snakemake's script wrapper, the script's module imports) is its start-up."""
+    per_rule: dict[str, list[float]] = {}
+    jobs, cpu, before, rss = 0, 0.0, 0.0, []
+    for f in sorted((workdir / "results").glob("*/logs/**/*.log")):
+        found = list(RESOURCE_RE.finditer(f.read_text(errors="replace")))
+        if not found:
+            continue
+        m = found[-1]
+        rule = f.relative_to(workdir / "results").parts[2].removesuffix(".log")
+        c, b = float(m["cpu"]), float(m["before"])
+        r = per_rule.setdefault(rule, [0, 0.0, 0.0, 0.0])
+        r[0] += 1
+        r[1] += c
+        r[2] += b
+        r[3] = max(r[3], float(m["rss"]))
+        jobs += 1
+        cpu += c
+        before += b
+        rss.append((float(m["rss"]), f.relative_to(workdir).as_posix()))
+    top = max(rss) if rss else (float("nan"), "")
+    return {
+        "jobs_logged": jobs,
+        "jobs_cpu_s": round(cpu, 1),
+        "jobs_startup_cpu_s": round(before, 1),
+        "jobs_body_cpu_s": round(cpu - before, 1),
+        "max_job_rss_mb": round(top[0]) if rss else None,
+        "max_job_rss_log": top[1],
+        "per_rule": {
+            k: {"jobs": v[0], "cpu_s": round(v[1], 1), "startup_cpu_s": round(v[2], 1), "max_rss_mb": v[3]}
+            for k, v in sorted(per_rule.items(), key=lambda kv: -kv[1][1])
+        },
+    }
+
+
 EMPTY_SNAKEFILE = """
 rule all:
     input: expand("out/{i}.txt", i=range(1, config["count"] + 1))
@@ -217,6 +260,7 @@ def bench_builds(config: Path, jobs1: bool, campaign: str, temperature: float) -
             wd.mkdir()
             r = timed(snakemake_cmd(wd, cores, config), REPO, OUT / f"full_{name}.log", env)
             r.update(job_benchmarks(wd))
+            r["logs"] = job_logs(wd)
             r["cpu_per_job_s"] = round(r["cpu_s"] / max(res["jobs"], 1), 2)
             res[f"full_{name}"] = r
             # the build's digests, kept for comparisons across code versions (identical results)
@@ -237,10 +281,38 @@ def bench_builds(config: Path, jobs1: bool, campaign: str, temperature: float) -
         plan = subprocess.run(snakemake_cmd(wd, 2, changed, "-n"), cwd=REPO, capture_output=True, text=True)
         res["partial_plan"] = job_stats(plan.stdout)
         res["partial_rerun"] = timed(snakemake_cmd(wd, 2, changed), REPO, OUT / "partial.log", env)
+        res["partial_rerun"]["timeline"] = job_timeline((OUT / "partial.log").read_text())
         print("partial", res["partial_plan"], res["partial_rerun"], flush=True)
     finally:
         shutil.rmtree(base, ignore_errors=True)
     return res
+
+
+def job_timeline(text: str) -> list[tuple[str, float, float]]:
+    """(rule, start, end) [s from the first job's start] of every job in a Snakemake log."""
+    stamp = re.compile(r"^\[(\w{3} \w{3} +\d+ \d\d:\d\d:\d\d \d{4})\]$")
+    t, t0, open_jobs, out = None, None, {}, []
+    pending = None
+    for line in text.splitlines():
+        m = stamp.match(line.strip())
+        if m:
+            t = time.mktime(time.strptime(m[1], "%a %b %d %H:%M:%S %Y"))
+            continue
+        m = re.match(r"^(?:local)?rule (\w+):$", line.strip())
+        if m and t is not None:
+            pending = m[1]
+            t0 = t if t0 is None else t0
+            continue
+        m = re.match(r"^jobid: (\d+)$", line.strip())
+        if m and pending is not None:
+            open_jobs[m[1]] = (pending, t)
+            pending = None
+            continue
+        m = re.match(r"^Finished jobid: (\d+)", line.strip())
+        if m and m[1] in open_jobs and t is not None:
+            rule, start = open_jobs.pop(m[1])
+            out.append((rule, start - t0, t - t0))
+    return out
 
 
 def rule_scripts(config: Path) -> dict[str, str]:
@@ -289,6 +361,7 @@ def shares(builds: dict, startup: dict, config: Path) -> dict:
     minus their start-up; the rest of the build's CPU is Snakemake's own.
     """
     full = builds["full_j2"]
+    logs = full.get("logs", {})
     scripts = rule_scripts(config)
     per_rule = {r: import_cpu(s) for r, s in scripts.items()}
     start = 0.0
@@ -303,6 +376,17 @@ def shares(builds: dict, startup: dict, config: Path) -> dict:
         "startup_share": round(start / full["cpu_s"], 3),
         "physics_only_cpu_s": round(job_cpu - start, 1),
         "snakemake_cpu_s": round(full["cpu_s"] - job_cpu, 1),
+        # exact accounting from the job logs (brakefiv.runlog): the benchmark records above
+        # sample once a second and miss the end of short jobs
+        "logged_jobs_cpu_s": logs.get("jobs_cpu_s"),
+        "logged_startup_cpu_s": logs.get("jobs_startup_cpu_s"),
+        "logged_startup_share": (
+            round(logs["jobs_startup_cpu_s"] / full["cpu_s"], 3) if logs.get("jobs_cpu_s") else None
+        ),
+        "logged_body_cpu_s": logs.get("jobs_body_cpu_s"),
+        "logged_snakemake_cpu_s": (
+            round(full["cpu_s"] - logs["jobs_cpu_s"], 1) if logs.get("jobs_cpu_s") else None
+        ),
     }
 
 

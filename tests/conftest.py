@@ -5,7 +5,10 @@ from __future__ import annotations
 import os
 import subprocess
 import sys
+from collections.abc import Callable
+from concurrent.futures import Future, ThreadPoolExecutor
 from pathlib import Path
+from typing import Any
 
 import pytest
 
@@ -53,9 +56,61 @@ def run_snakemake(
     return proc
 
 
+# ------------------------------------------------------------------ background builds
+# The large workflow builds of the suite (the session build, the interrupted rebuild, the
+# hidden-effect matrices, ...) are independent of one another and of the unit tests. Each
+# is registered with @background under the name of the fixture that returns it; when the
+# tests are collected, every registered build that a selected test needs starts in its own
+# thread (each one a snakemake process, so they run side by side on the cores), and the
+# fixture waits for its build's result. A failure of the build fails the tests that use it,
+# with the build's output, as if the fixture had run it itself.
+_BUILDERS: dict[str, Callable[[Path], Any]] = {}
+_STARTED: dict[str, Future] = {}
+_POOL = ThreadPoolExecutor(max_workers=8, thread_name_prefix="build")
+
+
+def background(name: str) -> Callable[[Callable[[Path], Any]], Callable[[Path], Any]]:
+    """Register ``builder(workdir) -> result`` as the background build of fixture ``name``."""
+
+    def deco(builder: Callable[[Path], Any]) -> Callable[[Path], Any]:
+        _BUILDERS[name] = builder
+        return builder
+
+    return deco
+
+
+def _start(name: str, factory: pytest.TempPathFactory) -> Future:
+    if name not in _STARTED:
+        _STARTED[name] = _POOL.submit(_BUILDERS[name], factory.mktemp(name))
+    return _STARTED[name]
+
+
+def prebuilt(name: str, factory: pytest.TempPathFactory) -> Any:
+    """The result of background build ``name`` (started now if it was not yet)."""
+    return _start(name, factory).result()
+
+
+def pytest_collection_finish(session: pytest.Session) -> None:
+    wanted = set()
+    for item in session.items:
+        wanted.update(getattr(item, "fixturenames", ()))
+    factory = session.config._tmp_path_factory  # type: ignore[attr-defined]
+    for name in _BUILDERS:
+        if name in wanted:
+            _start(name, factory)
+
+
+def pytest_sessionfinish(session: pytest.Session) -> None:
+    _POOL.shutdown(wait=True, cancel_futures=True)
+
+
+@background("built")
+def _build_test_config(workdir: Path) -> Path:
+    run_snakemake(workdir)
+    return workdir
+
+
 @pytest.fixture(scope="session")
 def built(tmp_path_factory: pytest.TempPathFactory) -> Path:
     """Work directory holding a complete build of the small test config."""
-    workdir = tmp_path_factory.mktemp("build")
-    run_snakemake(workdir)
-    return workdir
+    return prebuilt("built", tmp_path_factory)

@@ -16,7 +16,7 @@ from pathlib import Path
 
 import pytest
 import yaml
-from conftest import TEST_CONFIG, run_snakemake
+from conftest import TEST_CONFIG, background, prebuilt, run_snakemake
 
 from brakefiv.seeds import rng
 
@@ -83,7 +83,11 @@ def matrix_config(path: Path) -> dict:
 
 @pytest.fixture(scope="module")
 def matrix_build(tmp_path_factory):
-    work = tmp_path_factory.mktemp("diagnose_matrix")
+    return prebuilt("matrix_build", tmp_path_factory)
+
+
+@background("matrix_build")
+def _build_matrix(work: Path):
     cfg_path = work / "matrix.yaml"
     cfg = matrix_config(cfg_path)
     targets = [f"results/{c}/diagnosis/diagnosis.json" for c in cfg["campaigns"] if c.startswith("dm_")]

@@ -11,7 +11,7 @@ import time
 from pathlib import Path
 
 import pytest
-from conftest import REPO, SNAKEMAKE, TEST_CONFIG, run_snakemake
+from conftest import REPO, SNAKEMAKE, TEST_CONFIG, background, prebuilt, run_snakemake
 
 
 def manifests(workdir: Path) -> dict[str, str]:
@@ -29,7 +29,11 @@ def _no_half_files(workdir: Path) -> list[Path]:
 @pytest.fixture(scope="module")
 def interrupted_then_resumed(tmp_path_factory: pytest.TempPathFactory) -> Path:
     """Build killed (SIGKILL, snakemake and its jobs) mid-way, then resumed with -j1."""
-    wd = tmp_path_factory.mktemp("interrupted")
+    return prebuilt("interrupted_then_resumed", tmp_path_factory)
+
+
+@background("interrupted_then_resumed")
+def _interrupt_and_resume(wd: Path) -> Path:
     cmd = [
         str(SNAKEMAKE),
         "--snakefile",

@@ -134,6 +134,9 @@ def test_calibration_is_deterministic_and_independent_of_the_heldout_runs(synthe
     a = V.calibrate_condition(synthetic, FLAT, CAL_CFG, "synth", 2)
     b = V.calibrate_condition(synthetic, FLAT, CAL_CFG, "synth", 2)
     assert a == b
+    # the bootstrap in two forked processes (the rule's threads) gives the same document
+    assert a["bootstrap_samples"] >= 2
+    assert V.calibrate_condition(synthetic, FLAT, CAL_CFG, "synth", 2, workers=2) == a
     # changing a held-out run's data leaves the calibration unchanged
     with xr.open_dataset(synthetic) as ds:
         ds = ds.load()

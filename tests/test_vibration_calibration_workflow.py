@@ -11,7 +11,7 @@ import numpy as np
 import pytest
 import xarray as xr
 import yaml
-from conftest import TEST_CONFIG, run_snakemake
+from conftest import TEST_CONFIG, background, prebuilt, run_snakemake
 
 pytestmark = pytest.mark.workflow
 
@@ -113,10 +113,14 @@ def test_diagnosis_has_the_calibration_chain(built, temp):
 
 @pytest.fixture(scope="module")
 def null_build(tmp_path_factory):
+    return prebuilt("null_build", tmp_path_factory)
+
+
+@background("null_build")
+def _build_null(work: Path) -> Path:
     cfg = yaml.safe_load(TEST_CONFIG.read_text())
     cfg["campaigns"] = {"nullgeo": NULL}
     cfg["report"]["scorecard_campaign"] = "nullgeo"
-    work = tmp_path_factory.mktemp("nullgeo")
     path = work / "config.yaml"
     path.write_text(yaml.safe_dump(cfg, sort_keys=False))
     run_snakemake(

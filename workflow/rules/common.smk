@@ -45,6 +45,12 @@ wildcard_constraints:
     seed=r"\d+",
 
 
+# Scheduling priority of the chain every temperature's results wait for: its stop
+# condition, identification, calibration and stop simulation (a partial rerun of one
+# temperature is as long as this chain; docs/performance.md). Order only, never results.
+CRITICAL_PATH = 10
+
+
 def fmt(x):
     """Number -> wildcard string: 20 -> '20', -20.0 -> '-20', 12.5 -> '12.5', 1e-7 -> '0.0000001'."""
     x = float(x)

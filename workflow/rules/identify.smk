@@ -50,6 +50,7 @@ for _name, _campaign, _constraints, _runs in stop_groups():
             "results/{campaign}/logs/identify/T{temp}.log",
         wildcard_constraints:
             **_constraints,
+        priority: CRITICAL_PATH
         # the seed and run fits run in parallel processes (results independent of it)
         threads: 2
         resources:

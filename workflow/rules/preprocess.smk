@@ -48,6 +48,8 @@ for _name, _campaign, _constraints, _runs in condition_groups():
             CONDITION_LOG,
         wildcard_constraints:
             **_constraints,
+        # a temperature's stops start its identification, calibration and simulation
+        priority: CRITICAL_PATH if _constraints["mode"] == "stop" else 0
         threads: 1
         resources:
             mem_mb=1000,

@@ -32,7 +32,9 @@ rule calibrate_vibration:
         SIM_VIB,
     log:
         "results/{campaign}/logs/calibrate_vibration/T{temp}.log",
-    threads: 1
+    priority: CRITICAL_PATH
+    # the bootstrap runs in parallel processes (results independent of it, tested)
+    threads: 2
     resources:
         mem_mb=1000,
         runtime=10,
@@ -78,6 +80,7 @@ rule simulate_stop:
         drags=SIM_DRAGS,
     log:
         "results/{campaign}/logs/simulate_stop/T{temp}.log",
+    priority: CRITICAL_PATH
     threads: 1
     resources:
         mem_mb=3000,

@@ -22,7 +22,6 @@ from dataclasses import dataclass
 from typing import Any
 
 import numpy as np
-from scipy.optimize import least_squares
 
 from brakefiv.diagnose.friction import FitResult, FrictionModel, energy_state, fit_friction, stribeck
 from brakefiv.diagnose.heldout import paired_gain
@@ -417,6 +416,8 @@ def stop_shifts(conds: Mapping[float, Sequence[Condition]], base: Mapping[float,
     baseline. The deceleration ``rate`` [m s-2] is the run's mean -dv_r/dt over the same
     windows.
     """
+    from scipy.optimize import least_squares
+
     out = []
     for temp, cs in conds.items():
         p = {k: base[temp].params[k] for k in ("mu_k", "mu_s", "alpha", "beta")}

@@ -27,8 +27,6 @@ from collections.abc import Sequence
 from dataclasses import dataclass
 
 import numpy as np
-from scipy.optimize import least_squares
-from scipy.signal import lfilter
 
 from brakefiv.diagnose.series import Condition
 from brakefiv.laws import stribeck  # Wang et al. (2026) eq. (1), (v, mu_k, mu_s, alpha, beta)
@@ -51,6 +49,8 @@ PARAMETERS: dict[str, tuple[float, float, bool, str]] = {
 
 def energy_state(power: np.ndarray, dt: float, tau_thermal: float) -> np.ndarray:
     """Lumped thermal state Q [kJ] of dQ/dt = P - Q/tau along axis 1 (P [W], NaN read as 0)."""
+    from scipy.signal import lfilter
+
     p = np.nan_to_num(np.asarray(power, dtype=float)) * 1e-3
     decay = np.exp(-dt / tau_thermal)
     return lfilter([dt], [1.0, -decay], p, axis=-1)
@@ -58,6 +58,8 @@ def energy_state(power: np.ndarray, dt: float, tau_thermal: float) -> np.ndarray
 
 def first_order_lag(s: np.ndarray, dt: float, tau: float) -> np.ndarray:
     """Exact first-order lag of ``s`` (run, t) with time constant tau [s], y(0) = s(0)."""
+    from scipy.signal import lfilter
+
     s = np.nan_to_num(np.asarray(s, dtype=float))
     a = 1.0 - np.exp(-dt / tau)
     zi = (1.0 - a) * s[..., :1]
@@ -238,6 +240,8 @@ def fit_friction(
     fading disc against its cold drag runs) is still explained by the model. ``None``: levels
     fixed at one.
     """
+    from scipy.optimize import least_squares
+
     fit = [c.select(False) for c in conds]
     fit = [c for c in fit if c.runs.size]
     weights = _weights(fit)

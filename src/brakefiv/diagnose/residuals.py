@@ -17,7 +17,6 @@ from collections.abc import Mapping, Sequence
 
 import numpy as np
 import xarray as xr
-from scipy import stats
 
 from brakefiv.diagnose.friction import stribeck
 
@@ -30,6 +29,8 @@ def _params(p: Mapping[str, float]) -> dict[str, float]:
 
 def mu_v_residuals(stop: xr.Dataset, params: Mapping[str, float]) -> tuple[xr.Dataset, dict]:
     """Binned mu-v residuals of the stops of one temperature and their significance."""
+    from scipy import stats
+
     v = stop["sliding_speed"].values.astype(float)
     pred = stribeck(v, **_params(params))
     res = stop["mu_v"].transpose("run", "sliding_speed").values - pred[None, :]

@@ -29,7 +29,6 @@ from collections.abc import Mapping, Sequence
 from typing import Any
 
 import numpy as np
-from scipy.ndimage import median_filter
 
 from brakefiv.diagnose.heldout import paired_gain
 from brakefiv.diagnose.series import Condition
@@ -72,6 +71,8 @@ ACC = ("psd_acc_tangential", "psd_acc_normal")
 
 def line_spectrum_db(psd: np.ndarray, width: int) -> np.ndarray:
     """10 log10(psd / running median over ``width`` bins) along the last axis [dB]."""
+    from scipy.ndimage import median_filter
+
     p = np.maximum(np.asarray(psd, float), 1e-300)
     size = [1] * (p.ndim - 1) + [int(width) | 1]
     bg = median_filter(p, size=size, mode="nearest")
@@ -98,6 +99,8 @@ def remove_lines(
     f: np.ndarray, psd: np.ndarray, lines: Sequence[float], half_width: float, width: int
 ) -> np.ndarray:
     """Line removal: PSD bins within ``half_width`` Hz of each line replaced by the background."""
+    from scipy.ndimage import median_filter
+
     out = np.array(psd, float, copy=True)
     bg = median_filter(np.maximum(out, 1e-300), size=[1] * (out.ndim - 1) + [int(width) | 1], mode="nearest")
     for fl in lines:
@@ -174,6 +177,8 @@ def hum_gain(conds: Sequence[Condition], lines: Sequence[float], cfg: Mapping) -
     line removal applied in preprocessing is the same line model subtracted
     (:func:`remove_lines`).
     """
+    from scipy.ndimage import median_filter
+
     base, ext, strata = [], [], []
     width = int(cfg["background_bins"]) | 1
     for c in conds:

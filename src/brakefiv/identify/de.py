@@ -12,7 +12,6 @@ from typing import Any
 
 import numpy as np
 from numpy.typing import ArrayLike
-from scipy.optimize import differential_evolution
 
 from brakefiv.identify.models import FrictionModel
 
@@ -38,6 +37,8 @@ def run_de(
     ``wall_time_s`` is measured here for the docs and logs; it is not reproducible and
     must not be written into cached outputs.
     """
+    from scipy.optimize import differential_evolution
+
     v = np.asarray(v, dtype=float)
     mu = np.asarray(mu, dtype=float)
     lo, hi = (np.asarray(b, dtype=float) for b in bounds)

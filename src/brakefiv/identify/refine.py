@@ -13,7 +13,6 @@ from typing import Any
 
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
-from scipy.optimize import least_squares
 
 from brakefiv.identify.models import FrictionModel
 
@@ -94,6 +93,8 @@ def fit_ls(
     -------
     ``(theta, ssr, scipy_result)``; ``scipy_result.status > 0`` means converged.
     """
+    from scipy.optimize import least_squares
+
     v = np.asarray(v, dtype=float)
     mu = np.asarray(mu, dtype=float)
     lo, hi = (np.asarray(b, dtype=float) for b in bounds)

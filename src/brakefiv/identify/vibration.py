@@ -55,7 +55,6 @@ from typing import Any
 
 import numpy as np
 import xarray as xr
-from scipy.optimize import least_squares
 
 from brakefiv.errors import InputDataError
 from brakefiv.seeds import rng as make_rng
@@ -135,6 +134,8 @@ def fit_mode(
     fitted). Returns ``frequency`` [Hz], ``damping_ratio`` [1], ``level`` [m2 s-4 Hz-1],
     ``gamma`` [1], ``ratio`` [1], ``log_rms_residual`` [1] (RMS natural-log residual).
     """
+    from scipy.optimize import least_squares
+
     sel = (f >= band[0]) & (f <= band[1]) & np.isfinite(psd) & (psd > 0)
     if sel.sum() < 6:
         raise InputDataError(
@@ -345,6 +346,8 @@ def refit_shape(
     to the stop PSD as the mixture of the bins' spectra at structural damping ``zeta_s``
     (log residuals, level free): the single-SDOF fit of :func:`fit_mode` lends the mode the
     narrow width of the low-speed bins, and its forcing shape compensates for it."""
+    from scipy.optimize import least_squares
+
     sel = (f >= band[0]) & (f <= band[1]) & np.isfinite(psd) & (psd > 0)
     ff, lp = f[sel], np.log(psd[sel])
     table = ResponseTable(float(mode["frequency"]), float(mode["gamma"]), band, float(mode["ratio"]), normal)
@@ -661,6 +664,8 @@ def _two_mechanisms(
     surface roughness with a power-law wavenumber spectrum (free exponent ``b_r``) and a
     friction fluctuation white in space, whose temporal PSD scales as ``1/v`` (``b_f`` from
     config, -1). Least squares in log space; None when fewer than 4 bins."""
+    from scipy.optimize import least_squares
+
     if x.size < 4:
         return None
 
@@ -719,12 +724,15 @@ def calibrate_condition(
     cfg: Mapping[str, Any],
     campaign: str,
     heldout_every: int,
+    workers: int = 1,
 ) -> dict[str, Any]:
     """Calibration document (``brakefiv-vibration-calibration/1``) of one stop condition file.
 
     ``friction`` the identified Stribeck parameters (``mu_s, mu_k, alpha, beta``); ``cfg`` the
-    ``simulate.calibration`` section plus ``pad_mass`` [kg]. Raises InputDataError naming
-    the file and the variable for a file that lacks what the calibration needs.
+    ``simulate.calibration`` section plus ``pad_mass`` [kg]; ``workers`` the processes of the
+    bootstrap (``threads`` of the rule; the document does not depend on it, tested). Raises
+    InputDataError naming the file and the variable for a file that lacks what the
+    calibration needs.
     """
     src = os.fspath(path)
     with xr.open_dataset(src) as ds:
@@ -791,13 +799,10 @@ def calibrate_condition(
         int(cfg["seed"]), "vibration-calibration", campaign, float(ds.attrs["ambient_temperature"])
     )
     idx = np.flatnonzero(train)
-    boots: list[dict[str, float]] = []
-    for _ in range(int(cfg["bootstrap"])):
-        pick = gen.choice(idx, size=idx.size, replace=True)
-        try:
-            boots.append(est(pick))
-        except InputDataError:
-            continue
+    # every resample is drawn here, in order, from the one keyed stream; the estimates do
+    # not draw, so they may run in any process: the result does not depend on ``workers``
+    picks = [gen.choice(idx, size=idx.size, replace=True) for _ in range(int(cfg["bootstrap"]))]
+    boots = [b for b in _bootstrap_estimates(est, picks, workers) if b is not None]
     keys = tuple(k for k, v in central.items() if isinstance(v, float))
     unc = {k: float(np.std([b[k] for b in boots], ddof=1)) if len(boots) >= 2 else float("nan") for k in keys}
     return {
@@ -825,6 +830,38 @@ def calibrate_condition(
             "reference_speed": "km/h",
         },
     }
+
+
+_BOOT_ESTIMATE: Any = None
+"""The estimator of the running :func:`_bootstrap_estimates` (inherited by its forked workers)."""
+
+
+def _boot_one(pick: np.ndarray) -> dict[str, Any] | None:
+    try:
+        return _BOOT_ESTIMATE(pick)
+    except InputDataError:
+        return None
+
+
+def _bootstrap_estimates(
+    estimate: Any, picks: Sequence[np.ndarray], workers: int
+) -> list[dict[str, Any] | None]:
+    """``estimate(pick)`` for every resample, in order (None where it raises InputDataError),
+    in ``workers`` forked processes when ``workers > 1`` (they inherit the data; only the
+    row indices and the results cross process boundaries)."""
+    global _BOOT_ESTIMATE
+    _BOOT_ESTIMATE = estimate
+    try:
+        if workers <= 1 or len(picks) < 2:
+            return [_boot_one(p) for p in picks]
+        import multiprocessing
+        from concurrent.futures import ProcessPoolExecutor
+
+        ctx = multiprocessing.get_context("fork")
+        with ProcessPoolExecutor(max_workers=min(workers, len(picks)), mp_context=ctx) as pool:
+            return list(pool.map(_boot_one, picks, chunksize=max(1, len(picks) // (4 * workers))))
+    finally:
+        _BOOT_ESTIMATE = None
 
 
 def read_calibration(path: str | os.PathLike[str]) -> dict[str, Any]:

@@ -14,7 +14,6 @@ from __future__ import annotations
 
 import numpy as np
 import pandas as pd
-from scipy import signal as sps
 
 
 def wave_table(modes: np.ndarray, diameter: float, pi: float = np.pi) -> pd.DataFrame:
@@ -126,6 +125,8 @@ def amplitude_spectrum(y: np.ndarray, fs: float) -> tuple[np.ndarray, np.ndarray
     Scaled so that a sinusoid of amplitude a on a bin gives a peak of height a.
     Returns (frequency [Hz], amplitude [units of y]).
     """
+    from scipy import signal as sps
+
     y = np.asarray(y, dtype=float)
     n = y.shape[-1]
     win = sps.windows.hann(n, sym=False)
@@ -147,6 +148,8 @@ def spectral_peaks(
     the three bins around the maximum (exact to a small fraction of a bin for a Hann
     window). Returns columns ``frequency_hz`` and ``amplitude``.
     """
+    from scipy import signal as sps
+
     band = (freq >= fmin) & (freq <= fmax)
     a = np.where(band, amp, 0.0)
     if not np.any(a > 0):

@@ -26,7 +26,6 @@ from __future__ import annotations
 from dataclasses import dataclass, replace
 
 import numpy as np
-from scipy.linalg import expm
 
 from brakefiv.errors import ConfigError
 from brakefiv.paperb import greens
@@ -217,6 +216,8 @@ def simulate(
     derivative, curvature and curvature rate, shape (P, T), on the uniform grid ``t`` [s].
     Each step is exact for a disc input that is linear within the step.
     """
+    from scipy.linalg import expm
+
     dt = float(t[1] - t[0])
     m = system.omegas.size
     n = 2 * m

@@ -23,7 +23,6 @@ from collections.abc import Mapping
 from typing import Any
 
 import numpy as np
-from scipy.signal import welch
 
 from brakefiv.seeds import rng as make_rng
 from brakefiv.simulate import runs
@@ -109,6 +108,8 @@ def simulate_stops(
 def welch_psd(t: np.ndarray, a: np.ndarray, segment: float, overlap: float, freq: np.ndarray) -> np.ndarray:
     """One-sided Welch PSD [m2 s-4 Hz-1] of ``a`` (Hann, ``segment`` [s], ``overlap`` fraction)
     interpolated onto ``freq`` [Hz] (NaN above the Nyquist frequency)."""
+    from scipy.signal import welch
+
     fs = 1.0 / float(t[1] - t[0])
     nper = min(int(round(segment * fs)), a.size)
     f, p = welch(a - a.mean(), fs=fs, nperseg=nper, noverlap=int(overlap * nper), window="hann")

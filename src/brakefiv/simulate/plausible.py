@@ -42,8 +42,6 @@ from typing import Any
 import numpy as np
 import pandas as pd
 import xarray as xr
-from scipy import stats
-from scipy.stats import qmc
 
 from brakefiv import laws
 from brakefiv.errors import ConfigError, InputDataError
@@ -205,6 +203,8 @@ def sample_parameters(ranges: dict[str, dict[str, Any]], n: int, seed: int) -> d
     dict
         ``name -> array (n,)``.
     """
+    from scipy.stats import qmc
+
     missing = [p for p in PARAMETERS if p not in ranges]
     if missing:
         raise ConfigError(f"simulate.plausible.ranges: missing {missing}")
@@ -591,6 +591,8 @@ def claim_holds(ds: xr.Dataset, cfg: dict[str, Any]) -> dict[str, np.ndarray]:
 
 def wilson(k: int, n: int, confidence: float) -> tuple[float, float]:
     """Wilson score interval of a binomial proportion ``k / n`` (scipy), nan if n = 0."""
+    from scipy import stats
+
     if n == 0:
         return float("nan"), float("nan")
     ci = stats.binomtest(int(k), int(n)).proportion_ci(confidence_level=confidence, method="wilson")
@@ -614,6 +616,8 @@ def verdict(lo: float, hi: float, frac: float, k: int, vcfg: dict[str, Any]) -> 
 
 
 def _drivers(holds_: np.ndarray, prm: dict[str, np.ndarray], top: int) -> list[tuple[str, float]]:
+    from scipy import stats
+
     if holds_.all() or not holds_.any():
         return []
     rho = []
@@ -722,6 +726,8 @@ def _null_baseline(
     binomial p-value against 1/2 (small: the model orders the vibration as the paper says). A
     "supported" verdict needs ``p_null < 1 - confidence`` as well.
     """
+    from scipy import stats
+
     df = df.copy()
     df["both_vibrating"] = np.nan
     df["fraction_both"] = np.nan

@@ -519,12 +519,18 @@ def simulate_drags(
 
 
 def calibrate_vibration(
-    params_path: str, pre_cond_path: str, cfg: dict[str, Any], campaign: str, heldout_every: int
+    params_path: str,
+    pre_cond_path: str,
+    cfg: dict[str, Any],
+    campaign: str,
+    heldout_every: int,
+    workers: int = 1,
 ) -> dict[str, Any]:
-    """Vibration calibration of one stop condition (rule calibrate_vibration)."""
+    """Vibration calibration of one stop condition (rule calibrate_vibration; ``workers``
+    processes for the bootstrap, see :func:`calibrate_condition`)."""
     friction = load_friction(params_path)
     prm = {k: float(getattr(friction, k)) for k in ("mu_s", "mu_k", "alpha", "beta")}
-    return calibrate_condition(pre_cond_path, prm, cfg, campaign, heldout_every)
+    return calibrate_condition(pre_cond_path, prm, cfg, campaign, heldout_every, workers)
 
 
 def temperature_sweep(params_paths: dict[float, str], cfg: dict[str, Any], campaign: str) -> xr.Dataset:
