@@ -223,7 +223,14 @@ def test_calibrated_stops_reproduce_the_synthetic_level(synthetic, tmp_path):
     cfg = {**SIM["calibration"], "stops": 2}
     pub = runs.run_stop(model, fr, V0, 20.0, 30.0, runs.Numerics(dt_out=1e-3))
     hist = (pub["t"], pub["y"][:, 5] * model.rolling_radius * 3.6)
-    sims = C.simulate_stops(model, fr, doc, V0, 20.0, 30.0, runs.Numerics(), 0.0, cfg, "synth", 5.0, FS, hist)
+    args = (model, fr, doc, V0, 20.0, 30.0, runs.Numerics(), 0.0, cfg, "synth", 5.0, FS, hist)
+    sims = C.simulate_stops(*args)
+    # the stops in two forked processes (the rule's threads) are the same, bit for bit
+    par = C.simulate_stops(*args, workers=2)
+    assert [sorted(r) for r in par] == [sorted(r) for r in sims]
+    for a, b in zip(sims, par, strict=True):
+        for key in ("t", "speed", "acc"):
+            np.testing.assert_array_equal(a[key], b[key])
     with xr.open_dataset(synthetic) as ds:
         ds = ds.load()
     centres = ds["speed_bin"].values

@@ -81,7 +81,8 @@ rule simulate_stop:
     log:
         "results/{campaign}/logs/simulate_stop/T{temp}.log",
     priority: CRITICAL_PATH
-    threads: 1
+    # the calibrated stops and drags run in parallel processes (results independent of it)
+    threads: 2
     resources:
         mem_mb=3000,
         runtime=30,

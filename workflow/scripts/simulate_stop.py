@@ -8,7 +8,8 @@ from brakefiv.simulate.stage import no_drags, simulate_drags, simulate_stop
 with brakefiv.runlog.job_log(snakemake.log[0]) as log:  # noqa: F821
     i, p, o = snakemake.input, snakemake.params, snakemake.output  # noqa: F821
     cal = i.calibration if len(i.calibration) else None
-    ds = simulate_stop(i.params, i.pre, p.cfg, float(p.temp), p.campaign, cal)
+    workers = int(snakemake.threads)  # noqa: F821
+    ds = simulate_stop(i.params, i.pre, p.cfg, float(p.temp), p.campaign, cal, workers)
     log.info(
         "T=%s degC: stop %.3g s, %s NRMSE %.4g %% (zero predictor %.4g %%)",
         p.temp,
@@ -18,7 +19,7 @@ with brakefiv.runlog.job_log(snakemake.log[0]) as log:  # noqa: F821
         ds.attrs["nrmse_range_percent_zero_all"],
     )
     if cal is not None and len(i.drags):
-        dr = simulate_drags(i.params, list(i.drags), p.cfg, float(p.temp), p.campaign, cal)
+        dr = simulate_drags(i.params, list(i.drags), p.cfg, float(p.temp), p.campaign, cal, workers)
         for v, d, fm, fs in zip(
             dr["drag_speed"].values,
             dr["level_difference_db"].values,

@@ -511,24 +511,11 @@ def temperature_job(
         raise ConfigError(f"T={temp}: identification needs >= 1 seed and >= 1 run ({n_seeds}, {run_ids})")
     fit = configs["fit"]
     seeds = list(range(1, n_seeds + 1))
-    if workers > 1:
-        import multiprocessing
-        from concurrent.futures import ProcessPoolExecutor
+    from brakefiv.parallel import fork_map
 
-        ctx = multiprocessing.get_context("fork")  # the workers inherit the imports
-        with ProcessPoolExecutor(max_workers=workers, mp_context=ctx) as pool:
-            n = len(seeds)
-            fits = list(
-                pool.map(
-                    _fit_step,
-                    [("seed", i) for i in seeds] + [("run", r) for r in run_ids],
-                    [(cond, fit, campaign, temp)] * (n + len(run_ids)),
-                )
-            )
-        seed_fits, run_fits = fits[:n], fits[n:]
-    else:
-        seed_fits = [seed_job(cond, fit, campaign, temp, i) for i in seeds]
-        run_fits = [run_job(cond, fit, campaign, temp, r) for r in run_ids]
+    steps = [("seed", i) for i in seeds] + [("run", r) for r in run_ids]
+    fits = fork_map(lambda step: _fit_step(step, (cond, fit, campaign, temp)), steps, workers)
+    seed_fits, run_fits = fits[: len(seeds)], fits[len(seeds) :]
     write_json(files.seeds, seed_fits)
     write_json(files.runs, run_fits)
     write_json(files.de, de_job(cond, configs["de"], campaign, temp))

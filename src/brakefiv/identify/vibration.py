@@ -57,6 +57,7 @@ import numpy as np
 import xarray as xr
 
 from brakefiv.errors import InputDataError
+from brakefiv.parallel import fork_map
 from brakefiv.seeds import rng as make_rng
 from brakefiv.units import sliding_speed
 
@@ -802,7 +803,14 @@ def calibrate_condition(
     # every resample is drawn here, in order, from the one keyed stream; the estimates do
     # not draw, so they may run in any process: the result does not depend on ``workers``
     picks = [gen.choice(idx, size=idx.size, replace=True) for _ in range(int(cfg["bootstrap"]))]
-    boots = [b for b in _bootstrap_estimates(est, picks, workers) if b is not None]
+
+    def boot(pick: np.ndarray) -> dict[str, Any] | None:
+        try:
+            return est(pick)
+        except InputDataError:
+            return None
+
+    boots = [b for b in fork_map(boot, picks, workers) if b is not None]
     keys = tuple(k for k, v in central.items() if isinstance(v, float))
     unc = {k: float(np.std([b[k] for b in boots], ddof=1)) if len(boots) >= 2 else float("nan") for k in keys}
     return {
@@ -830,38 +838,6 @@ def calibrate_condition(
             "reference_speed": "km/h",
         },
     }
-
-
-_BOOT_ESTIMATE: Any = None
-"""The estimator of the running :func:`_bootstrap_estimates` (inherited by its forked workers)."""
-
-
-def _boot_one(pick: np.ndarray) -> dict[str, Any] | None:
-    try:
-        return _BOOT_ESTIMATE(pick)
-    except InputDataError:
-        return None
-
-
-def _bootstrap_estimates(
-    estimate: Any, picks: Sequence[np.ndarray], workers: int
-) -> list[dict[str, Any] | None]:
-    """``estimate(pick)`` for every resample, in order (None where it raises InputDataError),
-    in ``workers`` forked processes when ``workers > 1`` (they inherit the data; only the
-    row indices and the results cross process boundaries)."""
-    global _BOOT_ESTIMATE
-    _BOOT_ESTIMATE = estimate
-    try:
-        if workers <= 1 or len(picks) < 2:
-            return [_boot_one(p) for p in picks]
-        import multiprocessing
-        from concurrent.futures import ProcessPoolExecutor
-
-        ctx = multiprocessing.get_context("fork")
-        with ProcessPoolExecutor(max_workers=min(workers, len(picks)), mp_context=ctx) as pool:
-            return list(pool.map(_boot_one, picks, chunksize=max(1, len(picks) // (4 * workers))))
-    finally:
-        _BOOT_ESTIMATE = None
 
 
 def read_calibration(path: str | os.PathLike[str]) -> dict[str, Any]:

@@ -24,6 +24,7 @@ from typing import Any
 
 import numpy as np
 
+from brakefiv.parallel import fork_map
 from brakefiv.seeds import rng as make_rng
 from brakefiv.simulate import runs
 from brakefiv.simulate.model import BrakeModel, Friction
@@ -77,6 +78,7 @@ def simulate_stops(
     temp: float,
     sampling_rate: float,
     speed_history: tuple[np.ndarray, np.ndarray],
+    workers: int = 1,
 ) -> list[dict[str, Any]]:
     """``cfg['stops']`` calibrated stops, each with its forcing realisation; returns the
     :func:`brakefiv.simulate.runs.run_stop` results plus ``speed`` [km/h] and ``acc`` (pad
@@ -85,15 +87,17 @@ def simulate_stops(
 
     ``speed_history = (t [s], speed [km/h])``: the mean-motion speed along which the forcing
     envelope is laid (the unforced stop of the same rig, whose rigid-body deceleration the
-    small vibration hardly changes); held at its last value beyond its end."""
+    small vibration hardly changes); held at its last value beyond its end. ``workers``:
+    processes (:func:`brakefiv.parallel.fork_map`; each stop has its own keyed stream, so the
+    stops do not depend on it)."""
     from brakefiv.identify.vibration import forcing_series
 
     cm = calibrated_model(model, cal)
     dt_f, dt_out, num = forced_numerics(cal, sampling_rate, cfg, numerics)
     th, vh = (np.asarray(x, dtype=float) for x in speed_history)
     v_hist = np.interp(np.arange(int(math.ceil(th[-1] / dt_f)) + 2) * dt_f, th, vh)
-    out = []
-    for k in range(int(cfg["stops"])):
+
+    def one(k: int) -> dict[str, Any]:
         gen = make_rng(int(cfg["seed"]), "calibrated-stop", campaign, float(temp), k)
         u = forcing_series(cal, v_hist, dt_f, gen)
         res = runs.run_stop(cm, friction, v_start, v_end, t_max, num, perturbation, forcing=(dt_f, u))
@@ -101,8 +105,9 @@ def simulate_stops(
         res["acc"] = res["f"][:, 1].copy()
         if k > 0:
             res = {key: res[key] for key in ("t", "speed", "acc", "steps", "rejected")}
-        out.append(res)
-    return out
+        return res
+
+    return fork_map(one, range(int(cfg["stops"])), workers)
 
 
 def welch_psd(t: np.ndarray, a: np.ndarray, segment: float, overlap: float, freq: np.ndarray) -> np.ndarray:
@@ -211,27 +216,29 @@ def simulate_drags(
     campaign: str,
     temp: float,
     sampling_rate: float,
+    workers: int = 1,
 ) -> list[dict[str, Any]]:
     """``cfg['drags']`` calibrated drags at constant ``speed_kmh``, each with its own forcing
     realisation (seed: config, campaign, temperature, drag speed, drag number): the stop's
     calibrated pad mode and forcing, with the friction feedback at that speed. Each lasts
     ``settle + duration`` [s]; the first ``settle`` seconds (the measured records' excluded
     transient) are dropped. Returns per drag ``t`` [s] and ``acc`` (pad tangential
-    acceleration [m s-2]) sampled at ``sampling_rate``."""
+    acceleration [m s-2]) sampled at ``sampling_rate``; ``workers`` as in :func:`simulate_stops`."""
     from brakefiv.identify.vibration import forcing_series
 
     cm = calibrated_model(model, cal)
     dt_f, dt_out, num = forced_numerics(cal, sampling_rate, cfg, numerics)
     total = float(settle) + float(duration)
     n_f = int(math.ceil(total / dt_f)) + 2
-    out = []
-    for k in range(int(cfg["drags"])):
+
+    def one(k: int) -> dict[str, Any]:
         gen = make_rng(int(cfg["seed"]), "calibrated-drag", campaign, float(temp), float(speed_kmh), k)
         u = forcing_series(cal, np.full(n_f, float(speed_kmh)), dt_f, gen)
         res = runs.run_constant(cm, friction, speed_kmh, total, num, perturbation, forcing=(dt_f, u))
         keep = res["t"] >= float(settle) - 0.5 * dt_out
-        out.append({"t": res["t"][keep] - res["t"][keep][0], "acc": res["f"][keep, 1].copy()})
-    return out
+        return {"t": res["t"][keep] - res["t"][keep][0], "acc": res["f"][keep, 1].copy()}
+
+    return fork_map(one, range(int(cfg["drags"])), workers)
 
 
 def run_rms(t: np.ndarray, a: np.ndarray, window: float) -> float:

@@ -79,6 +79,7 @@ def simulate_stop(
     temp: float,
     campaign: str,
     calibration_path: str | None = None,
+    workers: int = 1,
 ) -> xr.Dataset:
     """Deceleration of the rig configuration against the measured stop (paper A Fig 11).
 
@@ -88,6 +89,7 @@ def simulate_stop(
     calibrated model (:mod:`brakefiv.simulate.calibrated`); the time series are then those
     of the first calibrated stop, and the Fig. 11 RMSE (``nrmse_range_percent``) is the
     calibrated model's. The held-out runs (scored apart) are those of the calibration.
+    ``workers``: processes for the calibrated stops (the result does not depend on it).
     """
     friction = load_friction(params_path)
     with xr.open_dataset(pre_cond_path) as pre:
@@ -134,6 +136,7 @@ def simulate_stop(
             temp,
             fs,
             (res["t"], pub_speed),
+            workers,
         )
         settings = json.loads(attrs.get("preprocess_settings", "{}") or "{}")
         window = float(settings.get("rms", {}).get("window", cfg["calibration"]["rms_window"]))
@@ -370,6 +373,7 @@ def simulate_drags(
     temp: float,
     campaign: str,
     calibration_path: str,
+    workers: int = 1,
 ) -> xr.Dataset:
     """Calibrated drags of one temperature against the measured drag conditions.
 
@@ -378,7 +382,8 @@ def simulate_drags(
     as the measured records' analysed part; compared as distributions over runs: per-run
     RMS (the preprocessing's windows), level difference [dB] and the mean PSD's dominant
     frequency. The calibration comes from the stop condition only, so every drag is a
-    prediction at a speed the calibration did not see as a stationary record.
+    prediction at a speed the calibration did not see as a stationary record. ``workers``:
+    processes for the drags of each condition (the result does not depend on it).
     """
     friction = load_friction(params_path)
     cal = read_calibration(calibration_path)
@@ -420,6 +425,7 @@ def simulate_drags(
             campaign,
             temp,
             fs,
+            workers,
         )
         sim_rms = np.array([cal_mod.run_rms(r["t"], r["acc"], window) for r in res])
         sp = np.array([cal_mod.welch_psd(r["t"], r["acc"], seg, ovl, freq) for r in res])
