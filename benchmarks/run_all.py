@@ -433,7 +433,10 @@ def main() -> int:
             f"\njobs {b['jobs']} | -j2 wall {f['wall_s']} s | CPU {f['cpu_s']} s"
             f" | CPU/job {f['cpu_per_job_s']} s"
             f" | physics-only CPU {sh['physics_only_cpu_s']} s | start-up share {sh['startup_share']:.0%}"
-            f" | peak job RSS {f['max_job_rss_mb']} MB | partial rerun {p['wall_s']} s"
+            f" | job logs: CPU {sh['logged_jobs_cpu_s']} s, start-up {sh['logged_startup_cpu_s']} s"
+            f" ({sh['logged_startup_share']:.0%} of all CPU), Snakemake {sh['logged_snakemake_cpu_s']} s"
+            f" | peak job RSS {f['max_job_rss_mb']} MB (job logs: {f['logs']['max_job_rss_mb']} MB)"
+            f" | partial rerun {p['wall_s']} s"
             f" ({sum(b['partial_plan'].values())} jobs)"
         )
     return 0
