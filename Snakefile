@@ -38,3 +38,5 @@ rule all:
     input:
         all_targets(),
         condition_run_outputs(),
+        # a files campaign's targets, once its rig_index checkpoint has grouped its runs
+        **files_targets(),

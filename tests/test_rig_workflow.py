@@ -8,6 +8,7 @@ from pathlib import Path
 
 import numpy as np
 import pytest
+import xarray as xr
 import yaml
 from conftest import TEST_CONFIG, run_snakemake
 from test_rig_virtual import campaign, run
@@ -73,11 +74,15 @@ def test_rig_index_of_a_files_campaign(tmp_path: Path) -> None:
     conds = {(c["ambient_temperature"], c["test_mode"], c["nominal_speed"]): c for c in index["conditions"]}
     assert sorted(conds) == [(-20.0, "drag", 30.0), (20.0, "drag", 30.0)]
     assert [r["run"] for r in conds[(20.0, "drag", 30.0)]["runs"]] == [1, 2]
-    # the DAG adapts to what the files hold: the user's files are preprocessed, nothing generated
+    # the DAG adapts to what the index holds: the user's files are preprocessed, in the
+    # index's run order, into the condition's runs directory; nothing generated
     proc = run_snakemake(wd, "-n", "results/lab/preprocessed/T-20/drag_v30.nc", config=config)
     assert "results/lab/rig/T" not in proc.stdout and "results/lab/truth" not in proc.stdout
     assert proc.stdout.count("rule condition_lab_drag:") == 1, proc.stdout[-3000:]
-    assert "results/lab/preprocessed/runs/T-20/drag_v30/run2.nc" in proc.stdout
+    block = proc.stdout[proc.stdout.index("rule condition_lab_drag:") :]
+    files = [r["path"] for r in conds[(-20.0, "drag", 30.0)]["runs"]]
+    assert f"input: {files[0]}, {files[1]}" in block, block
+    assert "output: results/lab/preprocessed/runs/T-20/drag_v30, results/lab/preprocessed/T-20/drag_v30.nc" in block
 
 
 @pytest.mark.parametrize(
@@ -203,19 +208,43 @@ def test_condition_job_declares_its_package_modules(rig_built: Path) -> None:
         assert str(Path(rf.__file__).with_name(module)) in inputs, inputs
 
 
-def test_conditions_with_different_run_counts_get_one_rule_each(tmp_path: Path) -> None:
-    """A files campaign whose conditions hold different numbers of runs: one condition rule per
-    condition, each selecting exactly its condition and listing exactly its runs."""
+def test_conditions_with_different_run_counts_share_one_rule(tmp_path: Path) -> None:
+    """A files campaign whose conditions hold different numbers of runs: the campaign's one
+    condition rule per mode takes each condition's runs from the index of its rig_index
+    checkpoint, and writes exactly those runs."""
     from test_workflow import planned_jobs
 
     root = tmp_path / "lab"
     _files_campaign(root)
-    (root / "T-20" / "drag30_2.nc").unlink()  # -20 degC keeps one run, 20 degC two
+    spare = tmp_path / "spare.nc"
+    (root / "T-20" / "drag30_2.nc").rename(spare)  # -20 degC keeps one run, 20 degC two
     config = _files_config(tmp_path, root)
     targets = ["results/lab/preprocessed/T20/drag_v30.nc", "results/lab/preprocessed/T-20/drag_v30.nc"]
-    proc = run_snakemake(tmp_path / "wd", "-n", *targets, config=config)
-    jobs = [(r, wc) for r, wc in planned_jobs(proc.stdout) if r.startswith("condition_")]
-    assert sorted(r for r, _ in jobs) == ["condition_lab_T20_drag_v30", "condition_lab_Tm20_drag_v30"], jobs
-    assert "results/lab/preprocessed/runs/T20/drag_v30/run2.nc" in proc.stdout
-    assert "results/lab/preprocessed/runs/T-20/drag_v30/run1.nc" in proc.stdout
-    assert "results/lab/preprocessed/runs/T-20/drag_v30/run2.nc" not in proc.stdout
+    wd = tmp_path / "wd"
+    # before the checkpoint has run, the condition jobs wait for it (their input is the index)
+    proc = run_snakemake(wd, "-n", *targets, config=config)
+    assert [r for r, _ in planned_jobs(proc.stdout)] == ["condition_lab_drag"] * 2, proc.stdout[-3000:]
+    assert proc.stdout.count("checkpoint rig_index:") == 1, proc.stdout[-3000:]
+    block = proc.stdout[proc.stdout.index("rule condition_lab_drag:") :]
+    assert "reason: Input files updated by another job: results/lab/rig/index.json" in block, block
+    run_snakemake(wd, *targets, config=config, cores=1)
+    pre = wd / "results" / "lab" / "preprocessed"
+    assert sorted(p.name for p in (pre / "runs" / "T20" / "drag_v30").glob("*.nc")) == ["run1.nc", "run2.nc"]
+    assert sorted(p.name for p in (pre / "runs" / "T-20" / "drag_v30").glob("*.nc")) == ["run1.nc"]
+    for temp, n in (("20", 2), ("-20", 1)):
+        with xr.open_dataset(pre / f"T{temp}" / "drag_v30.nc") as ds:
+            assert ds.sizes["run"] == n
+    logs = wd / "results" / "lab" / "logs" / "condition"
+    assert sorted(p.parent.name + "/" + p.name for p in logs.rglob("*.log")) == [
+        "T-20/drag_v30.log",
+        "T20/drag_v30.log",
+    ]
+    # adding a run to one condition reruns the index and that condition only
+    before = {t: (pre / f"T{t}" / "drag_v30.nc").stat().st_mtime_ns for t in ("20", "-20")}
+    spare.rename(root / "T-20" / "drag30_2.nc")
+    run_snakemake(wd, *targets, config=config, cores=1)
+    assert sorted(p.name for p in (pre / "runs" / "T-20" / "drag_v30").glob("*.nc")) == ["run1.nc", "run2.nc"]
+    assert (pre / "T20" / "drag_v30.nc").stat().st_mtime_ns == before["20"]
+    assert (pre / "T-20" / "drag_v30.nc").stat().st_mtime_ns > before["-20"]
+    with xr.open_dataset(pre / "T-20" / "drag_v30.nc") as ds:
+        assert ds.sizes["run"] == 2

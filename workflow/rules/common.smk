@@ -82,30 +82,45 @@ def temperature_tolerance():
     return config["preprocess"].get("temperature_tolerance", TEMPERATURE_TOLERANCE)
 
 
-def _scan_files_campaign(name):
-    """Group the *.nc files of a files campaign by (nominal temperature, mode, speed).
-
-    Parse-time and tolerant: only the directory listing and the files' global
-    attributes are read, and nothing raises. An entry that cannot be a run (braces in
-    its name, a symlink loop, a dangling link) or a file whose attributes cannot be
-    read is not grouped here; the campaign's ``rig_index`` job validates every entry
-    and fails with an error that names it, so a broken campaign never blocks the
-    parsing or the build of the others.
-    """
-    from brakefiv.rig.format import scan_directory
-
-    return scan_directory(CAMPAIGNS[name]["path"], temperature_tolerance())
-
-
-_FILE_INDEX = {
-    name: _scan_files_campaign(name)
-    for name, c in CAMPAIGNS.items()
-    if c["source"] == "files"
-}
-
-
 def is_files(campaign):
     return CAMPAIGNS[campaign]["source"] == "files"
+
+
+FILES_CAMPAIGNS = [c for c in CAMPAIGNS if is_files(c)]
+
+# A files campaign's conditions and runs are those of its validated index, written by the
+# rig_index checkpoint (check_campaign reads every file); parsing only lists names. The
+# functions below that need them are called from input and params functions only.
+_INDEX_CACHE = {}
+
+
+def files_index(campaign):
+    """The rig_index checkpoint's index.json of a files campaign, as a dict.
+
+    Raises Snakemake's IncompleteCheckpointException until the checkpoint has run: the
+    job whose input function asks waits for it (and for nothing else of the campaign).
+    """
+    import json
+
+    path = Path(checkpoints.rig_index.get(campaign=campaign).output[0])
+    st = path.stat()
+    key = (str(path), st.st_mtime_ns, st.st_size)
+    if key not in _INDEX_CACHE:
+        _INDEX_CACHE[key] = json.loads(path.read_text())
+    return _INDEX_CACHE[key]
+
+
+def files_conditions(campaign):
+    """[(temp, mode, speed, [rig file paths in run order])] of a files campaign's index."""
+    return [
+        (
+            fmt(c["ambient_temperature"]),
+            c["test_mode"],
+            fmt(c["nominal_speed"]),
+            [r["path"] for r in c["runs"]],
+        )
+        for c in files_index(campaign)["conditions"]
+    ]
 
 
 def conditions(campaign):
@@ -113,8 +128,8 @@ def conditions(campaign):
     c = CAMPAIGNS[campaign]
     if is_files(campaign):
         return [
-            (fmt(t), mode, fmt(v), [str(i) for i in range(1, len(files) + 1)])
-            for (t, mode, v), files in sorted(_FILE_INDEX[campaign].items())
+            (t, mode, v, [str(i) for i in range(1, len(files) + 1)])
+            for t, mode, v, files in files_conditions(campaign)
         ]
     out = []
     for tcfg in c["temperatures"]:
@@ -180,11 +195,18 @@ PRE_RUN = "results/{campaign}/preprocessed/runs/T{temp}/{mode}_v{speed}/run{run}
 PRE_COND = "results/{campaign}/preprocessed/T{temp}/{mode}_v{speed}.nc"
 
 
+def files_condition_paths(wildcards):
+    """The rig files of one condition of a files campaign, in run order (from its index)."""
+    for t, m, v, files in files_conditions(wildcards.campaign):
+        if (t, m, v) == (wildcards.temp, wildcards.mode, wildcards.speed):
+            return files
+    return []
+
+
 def rig_file(wildcards):
     """Input function: the rig file of one run (virtual-rig output or a user's file)."""
     if is_files(wildcards.campaign):
-        key = (float(wildcards.temp), wildcards.mode, float(wildcards.speed))
-        files = _FILE_INDEX[wildcards.campaign].get(key, [])
+        files = files_condition_paths(wildcards)
         i = int(wildcards.run) - 1
         if not 0 <= i < len(files):
             raise ValueError(
@@ -193,15 +215,6 @@ def rig_file(wildcards):
             )
         return files[i]
     return RIG.format(**wildcards)
-
-
-def rig_index(wildcards):
-    """Files campaigns depend on their validated index; synthetic ones need none."""
-    return (
-        [RIG_INDEX.format(campaign=wildcards.campaign)]
-        if is_files(wildcards.campaign)
-        else []
-    )
 
 
 def run_preprocessed(wildcards):
@@ -215,24 +228,39 @@ def run_preprocessed(wildcards):
 # ------------------------------------------------ condition jobs (docs/performance.md)
 # The job unit is the condition: one job generates (synthetic) or reads (files) and
 # preprocesses every run of one campaign x temperature x mode x speed. A rule's outputs
-# are fixed lists, so the conditions are grouped into rules whose conditions have the
-# same runs; each rule's wildcard constraints select exactly its conditions.
+# are fixed lists, so the conditions of a synthetic campaign are grouped into rules whose
+# conditions have the same runs; each rule's wildcard constraints select exactly its
+# conditions. A files campaign's runs are known only after its rig_index checkpoint: one
+# rule per campaign and mode writes the condition's runs into a directory (PRE_RUN_DIR).
 CONDITION_LOG = "results/{campaign}/logs/condition/T{temp}/{mode}_v{speed}.log"
+PRE_RUN_DIR = "results/{campaign}/preprocessed/runs/T{temp}/{mode}_v{speed}"
 
 
 def _rule_part(s):
     return re.sub(r"\W", "_", str(s).replace("-", "m").replace(".", "p"))
 
 
+def _unique(name, names):
+    while name in names:
+        name = f"{name}_"
+    names.add(name)
+    return name
+
+
 def condition_groups():
     """Rules of the condition jobs: [(rule name, campaign, wildcard constraints, run ids)].
 
-    One rule per campaign and mode when all its conditions have the same runs (the
-    synthetic campaigns), else one rule per condition (files campaigns with different
-    run counts per condition).
+    Synthetic campaigns: one rule per campaign and mode when all its conditions have the
+    same runs, else one rule per condition. Files campaigns: one rule per campaign and
+    mode, run ids ``None`` (they come from the campaign's index, :func:`files_runs`).
     """
     groups, names = [], set()
     for c in CAMPAIGNS:
+        if is_files(c):
+            for mode in ("stop", "drag"):
+                name = _unique(f"condition_{_rule_part(f'{c}_{mode}')}", names)
+                groups.append((name, c, {"campaign": re.escape(c), "mode": mode}, None))
+            continue
         conds = conditions(c)
         for mode in ("stop", "drag"):
             cm = [x for x in conds if x[1] == mode]
@@ -249,13 +277,33 @@ def condition_groups():
                     for t, _, v, runs in cm
                 ]
             for label, constraints, runs in parts:
-                name = f"condition_{_rule_part(label)}"
-                while name in names:
-                    name = f"{name}_"
-                names.add(name)
+                name = _unique(f"condition_{_rule_part(label)}", names)
                 constraints = {"campaign": re.escape(c), **constraints}
                 groups.append((name, c, constraints, runs))
     return groups
+
+
+def files_condition_inputs(wildcards):
+    """Input function: the rig files of one condition of a files campaign, in run order."""
+    files = files_condition_paths(wildcards)
+    if not files:
+        raise ValueError(
+            f"campaign {wildcards.campaign!r} has no runs for T={wildcards.temp} degC, "
+            f"{wildcards.mode}, {wildcards.speed} km/h (see {RIG_INDEX.format(**wildcards)})"
+        )
+    return files
+
+
+def files_runs(wildcards):
+    """Params function: the run ids of one condition of a files campaign."""
+    return condition_runs(
+        wildcards.campaign, wildcards.temp, wildcards.mode, wildcards.speed
+    )
+
+
+def files_run_outputs(wildcards):
+    """Params function: the PRE_RUN files (inside PRE_RUN_DIR) of a files condition."""
+    return [PRE_RUN.format(run=r, **wildcards) for r in files_runs(wildcards)]
 
 
 def condition_rig_inputs(runs):
@@ -290,11 +338,16 @@ def condition_run_settings(runs):
 def stop_groups():
     """Rules of the identification jobs: [(rule name, campaign, wildcard constraints, stop runs)].
 
-    One rule per campaign when the stops of all its temperatures have the same runs,
-    else one rule per temperature.
+    Synthetic campaigns: one rule per campaign when the stops of all its temperatures
+    have the same runs, else one rule per temperature. Files campaigns: one rule per
+    campaign, stop runs ``None`` (from the index at job time).
     """
     groups, names = [], set()
     for c in CAMPAIGNS:
+        if is_files(c):
+            name = _unique(f"identify_temperature_{_rule_part(c)}", names)
+            groups.append((name, c, {"campaign": re.escape(c)}, None))
+            continue
         temps = stop_temperatures(c)
         runs = {t: condition_runs(c, t, "stop", stop_speed(c, t)) for t in temps}
         if not temps:
@@ -304,27 +357,27 @@ def stop_groups():
         else:
             parts = [(f"{c}_T{t}", {"temp": re.escape(t)}, runs[t]) for t in temps]
         for label, constraints, rr in parts:
-            name = f"identify_temperature_{_rule_part(label)}"
-            while name in names:
-                name = f"{name}_"
-            names.add(name)
+            name = _unique(f"identify_temperature_{_rule_part(label)}", names)
             groups.append((name, c, {"campaign": re.escape(c), **constraints}, rr))
     return groups
 
 
-def condition_run_outputs():
+def condition_run_outputs(campaigns=None):
     """Every per-run output of the condition jobs (rig and truth files of synthetic
-    campaigns, PRE_RUN files of all), requested by the default target; a job whose outputs
-    change (a new run) reruns only when one of its new outputs is requested (Snakemake
-    compares params and inputs only while every output has its metadata)."""
+    campaigns, PRE_RUN files; a files campaign's PRE_RUN_DIR), requested by the default
+    target; a job whose outputs change (a new run) reruns only when one of its new outputs
+    is requested (Snakemake compares params and inputs only while every output has its
+    metadata). Default: the synthetic campaigns (parse time); a files campaign's come
+    through its checkpoint (:func:`files_targets`)."""
     out = []
-    for c in CAMPAIGNS:
+    for c in [c for c in CAMPAIGNS if not is_files(c)] if campaigns is None else campaigns:
         for t, m, v, runs in conditions(c):
+            if is_files(c):
+                out.append(PRE_RUN_DIR.format(campaign=c, temp=t, mode=m, speed=v))
+                continue
             for r in runs:
                 wc = dict(campaign=c, temp=t, mode=m, speed=v, run=r)
-                out.append(PRE_RUN.format(**wc))
-                if not is_files(c):
-                    out += [RIG.format(**wc), TRUTH.format(**wc)]
+                out += [PRE_RUN.format(**wc), RIG.format(**wc), TRUTH.format(**wc)]
     return out
 
 
@@ -353,16 +406,45 @@ _TARGETS = []
 
 
 def register_targets(fn):
-    """Register a function () -> list of paths for ``rule all`` (one per stage)."""
-    _TARGETS.append(fn)
+    """Register a target function for ``rule all`` (one per stage): ``fn()`` -> paths
+    independent of the campaigns, or ``fn(campaigns)`` -> the paths of those campaigns
+    (a function of one argument)."""
+    _TARGETS.append((fn.__code__.co_argcount == 1, fn))
     return fn
 
 
-def all_targets():
+def targets_of(campaigns, independent=True):
+    """The registered targets of ``campaigns`` (and the campaign-independent ones),
+    in registration order. A files campaign's need its index: input functions only."""
     out = []
-    for fn in _TARGETS:
-        out.extend(fn())
+    for per_campaign, fn in _TARGETS:
+        if per_campaign:
+            out.extend(fn(campaigns))
+        elif independent:
+            out.extend(fn())
     return out
+
+
+def all_targets():
+    """Parse-time targets of ``rule all``: the synthetic campaigns' and the
+    campaign-independent ones (a files campaign's: :func:`files_targets`)."""
+    return targets_of([c for c in CAMPAIGNS if not is_files(c)])
+
+
+def files_targets():
+    """Input functions of ``rule all``, one per files campaign (named items, so that an
+    unfinished or failed rig_index checkpoint holds back only its own campaign)."""
+
+    def targets(campaign):
+        return lambda wildcards: targets_of([campaign], False) + condition_run_outputs(
+            [campaign]
+        )
+
+    return {f"files_campaign_{i}": targets(c) for i, c in enumerate(FILES_CAMPAIGNS)}
+
+
+def _dir_targets(directory):
+    return targets_of([directory] if directory in CAMPAIGNS else [])
 
 
 # ---------------------------------------------------------------- report
@@ -371,17 +453,21 @@ def results_dir_outputs(wildcards):
     prefix = f"results/{wildcards.campaign}/"
     return [
         t
-        for t in all_targets()
+        for t in _dir_targets(wildcards.campaign)
         if t.startswith(prefix) and not t.endswith("MANIFEST.sha256")
     ]
 
 
 @register_targets
-def _manifest_targets():
-    dirs = list(CAMPAIGNS)
+def _manifest_targets(campaigns):
+    return [f"results/{c}/MANIFEST.sha256" for c in campaigns]
+
+
+@register_targets
+def _manifest_paperb_target():
     if config.get("paperB", {}).get("enabled", False):
-        dirs.append("paperB")
-    return [f"results/{d}/MANIFEST.sha256" for d in dirs]
+        return ["results/paperB/MANIFEST.sha256"]
+    return []
 
 
 def scorecard_stop_files():
@@ -399,7 +485,7 @@ def scorecard_inputs(wildcards):
     prefixes = (f"results/{c}/", "results/paperB/", "results/plausible/")
     outs = [
         t
-        for t in all_targets()
+        for t in _dir_targets(c)
         if t.startswith(prefixes) and not t.endswith("MANIFEST.sha256")
     ]
     return outs + list(scorecard_stop_files().values())
@@ -519,10 +605,10 @@ def sim_figure_inputs(wildcards, fig):
 
 
 @register_targets
-def _simulate_targets():
+def _simulate_targets(campaigns):
     """Every campaign has identification inputs (one params.json per temperature)."""
     out = []
-    for c in CAMPAIGNS:
+    for c in campaigns:
         if not sim_stop_temps(c):
             continue
         names = [n for n in SIM_FIGURES if n != "paperA_fig11" or sim_stop_temps(c)]
@@ -619,9 +705,9 @@ def diagnose_sim_files(wildcards):
 
 
 @register_targets
-def _diagnose_targets():
+def _diagnose_targets(campaigns):
     out = []
-    for c in CAMPAIGNS:
+    for c in campaigns:
         out += [
             f"results/{c}/diagnosis/diagnosis.json",
             f"results/{c}/diagnosis/diagnosis.md",

@@ -20,6 +20,8 @@ ID_STOP = lambda c, t: PRE_COND.format(
     campaign=c, temp=t, mode="stop", speed=stop_speed(c, t)
 )
 ID_STOP_RUNS = lambda c, t: condition_runs(c, t, "stop", stop_speed(c, t))
+# params function of a files campaign's rule (its runs are known from its index only)
+ID_STOP_RUNS_WC = lambda wc: ID_STOP_RUNS(wc.campaign, wc.temp)
 ID_SEEDS = list(range(1, config["identify"]["seeds"] + 1))
 # the part of the identify section a job uses: editing e.g. the seed count or the
 # bootstrap size reruns only the jobs that depend on it
@@ -58,7 +60,7 @@ for _name, _campaign, _constraints, _runs in stop_groups():
         params:
             # the seeds and runs identified (a new seed changes the summary: it reruns)
             seeds=ID_SEEDS,
-            runs=_runs,
+            runs=_runs if _runs is not None else ID_STOP_RUNS_WC,
             settings={
                 "fit": ID_CFG(*ID_FIT_KEYS),
                 "de": ID_CFG("seed", "model", "velocity", "bounds", "box", "de"),
@@ -208,9 +210,9 @@ rule identify_convergence:
 # params.json + summary per stop temperature; Table 1, methods, consistency, Fig. 8 and
 # the GA convergence figure of every campaign with stop runs
 register_targets(
-    lambda: [
+    lambda campaigns: [
         path
-        for c in CAMPAIGNS
+        for c in campaigns
         if ID_TEMPS(c)
         for path in [
             *(ID_PARAMS.format(campaign=c, temp=t) for t in ID_TEMPS(c)),

@@ -23,7 +23,9 @@ STOP_CONDITIONS = lambda wc: [
 
 
 # One job per condition (common.smk, condition_groups): the rig files and truth files
-# of a synthetic campaign's runs, every run's PRE_RUN and the condition's PRE_COND.
+# of a synthetic campaign's runs, every run's PRE_RUN and the condition's PRE_COND. A files
+# campaign's runs come from its index (rig_index checkpoint): the condition's PRE_RUN files
+# are the content of its PRE_RUN_DIR.
 for _name, _campaign, _constraints, _runs in condition_groups():
     _gen = not is_files(_campaign)
 
@@ -31,18 +33,17 @@ for _name, _campaign, _constraints, _runs in condition_groups():
         name:
             _name
         input:
-            rig=condition_rig_inputs(_runs) if not _gen else [],
-            index=rig_index,
+            rig=[] if _gen else files_condition_inputs,
         output:
             **(
                 {
                     "rig": [RIG.replace("{run}", r) for r in _runs],
                     "truth": [TRUTH.replace("{run}", r) for r in _runs],
+                    "runs": [PRE_RUN.replace("{run}", r) for r in _runs],
                 }
                 if _gen
-                else {}
+                else {"runs": directory(PRE_RUN_DIR)}
             ),
-            runs=[PRE_RUN.replace("{run}", r) for r in _runs],
             cond=PRE_COND,
         log:
             CONDITION_LOG,
@@ -54,7 +55,9 @@ for _name, _campaign, _constraints, _runs in condition_groups():
             runtime=10,
         params:
             generate=_gen,
-            runs=_runs,
+            runs=_runs if _gen else files_runs,
+            # a files campaign's PRE_RUN files, in run order (inside the runs directory)
+            pre_runs=[] if _gen else files_run_outputs,
             # only this condition's campaign and temperature settings (see run_settings)
             run_settings=condition_run_settings(_runs) if _gen else [],
             settings=PRE_SETTINGS,
@@ -96,9 +99,9 @@ for _n, _keys in FIG_EXPERIMENT_SETTINGS.items():
 
 # every condition of every campaign, and Figs 3-6 of each campaign with stop runs
 register_targets(
-    lambda: [
+    lambda campaigns: [
         path
-        for c in CAMPAIGNS
+        for c in campaigns
         for path in condition_files(c)
         + (
             [FIG_EXPERIMENT.format(campaign=c, n=n) for n in FIG_EXPERIMENT_SETTINGS]

@@ -48,7 +48,7 @@ rule scorecard:
     params:
         campaign=config["report"]["scorecard_campaign"],
         resources=lambda w, input: str(Path(input.resources[0]).parent),
-        stop_files=scorecard_stop_files(),
+        stop_files=lambda w: scorecard_stop_files(),
         criteria=criteria_from_config(config),
     script:
         "../scripts/report_scorecard.py"

@@ -9,7 +9,9 @@ for _name, _campaign in CAMPAIGNS.items():
         validate(_campaign, "../schemas/campaign.schema.yaml")
 
 
-rule rig_index:
+# A checkpoint: a files campaign's conditions and runs are read from the index it writes
+# (common.smk, files_index), so that parsing the workflow only lists the directory.
+checkpoint rig_index:
     input:
         # only the entries that can be read: the job names the others (a dangling link
         # or a loop among the inputs would stop the DAG of every campaign)
@@ -36,7 +38,7 @@ rule rig_index:
 # Every files campaign builds its validated index, so that an empty, missing or
 # inconsistent campaign directory fails the build with a named error.
 register_targets(
-    lambda: [RIG_INDEX.format(campaign=c) for c in CAMPAIGNS if is_files(c)]
+    lambda campaigns: [RIG_INDEX.format(campaign=c) for c in campaigns if is_files(c)]
 )
 
 
@@ -61,9 +63,9 @@ rule rig_stability:
 
 
 register_targets(
-    lambda: [
+    lambda campaigns: [
         f"results/{c}/truth/pad_stability.csv"
-        for c in CAMPAIGNS
+        for c in campaigns
         if CAMPAIGNS[c]["source"] == "synthetic"
     ]
 )
