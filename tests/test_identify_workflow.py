@@ -137,7 +137,12 @@ def test_files_campaign_table_needs_no_truth(built: Path, tmp_path: Path) -> Non
     cfg = tmp_path / "lab.yaml"
     cfg.write_text(yaml.safe_dump(conf, sort_keys=False))
     work = tmp_path / "work"
+    # the identification jobs of a files campaign are planned from its index (rig_index checkpoint)
+    proc = run_snakemake(work, "-n", "--", "results/lab/tables/paperA_table1.csv", config=cfg)
+    assert "checkpoint rig_index:" in proc.stdout and "rule identify_temperature_lab:" not in proc.stdout
+    run_snakemake(work, "results/lab/rig/index.json", config=cfg, cores=1)
     proc = run_snakemake(work, "-n", "--", "results/lab/tables/paperA_table1.csv", config=cfg)
     assert "rule identify_table1:" in proc.stdout and "rule identify_temperature_lab:" in proc.stdout
+    assert proc.stdout.count("rule identify_temperature_lab:") == 2  # both stop temperatures
     assert "results/lab/truth" not in proc.stdout
     assert "results/lab/rig/T" not in proc.stdout

@@ -781,15 +781,19 @@ def test_atomic_write_failing_midway_leaves_the_old_file_and_no_temporary(tmp_pa
 
 # ---------------------------------------------------------------- known gaps (strict xfail: fix -> update)
 def _dry_run_with(tmp_path: Path, runs: list) -> tuple[int, str]:
-    """``snakemake -n`` (rule all) of the test config plus a files campaign ``lab``."""
+    """``snakemake -n`` (rule all) of the test config plus a files campaign ``lab``, once
+    ``lab``'s index (its rig_index checkpoint) is built: the plan holds every job of ``lab``."""
     for i, ds in enumerate(runs, 1):
         rf.write_rig(ds, tmp_path / "lab" / f"run{i}.nc")
     cfg = yaml.safe_load(TEST_CONFIG.read_text())
     cfg["campaigns"]["lab"] = {"source": "files", "path": str(tmp_path / "lab")}
     path = tmp_path / "lab.yaml"
     path.write_text(yaml.safe_dump(cfg, sort_keys=False))
+    run_snakemake(tmp_path / "wd", _index("lab"), config=path, cores=1)
     proc = run_snakemake(tmp_path / "wd", "-n", "--quiet", "rules", config=path, check=False)
-    return proc.returncode, proc.stdout + proc.stderr
+    out = proc.stdout + proc.stderr
+    assert "condition_lab_" in out and "diagnose" in out, out[-3000:]
+    return proc.returncode, out
 
 
 @pytest.mark.workflow
@@ -803,8 +807,9 @@ def test_tiny_attribute_values_give_buildable_paths(tmp_path: Path) -> None:
     runs = []
     for r in (1, 2):
         ds = valid_run(r)
-        ds.attrs["test_mode"] = "stop"
         ds.attrs["ambient_temperature"] = 1e-7
         runs.append(ds)
     code, out = _dry_run_with(tmp_path, runs)
     assert code == 0, out[-3000:]
+    index = json_load(tmp_path / "wd" / _index("lab"))
+    assert [c["ambient_temperature"] for c in index["conditions"]] == [0.0]

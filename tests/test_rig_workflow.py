@@ -82,7 +82,8 @@ def test_rig_index_of_a_files_campaign(tmp_path: Path) -> None:
     block = proc.stdout[proc.stdout.index("rule condition_lab_drag:") :]
     files = [r["path"] for r in conds[(-20.0, "drag", 30.0)]["runs"]]
     assert f"input: {files[0]}, {files[1]}" in block, block
-    assert "output: results/lab/preprocessed/runs/T-20/drag_v30, results/lab/preprocessed/T-20/drag_v30.nc" in block
+    out = "output: results/lab/preprocessed/runs/T-20/drag_v30, results/lab/preprocessed/T-20/drag_v30.nc"
+    assert out in block, block
 
 
 @pytest.mark.parametrize(

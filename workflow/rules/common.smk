@@ -251,8 +251,8 @@ def condition_groups():
     """Rules of the condition jobs: [(rule name, campaign, wildcard constraints, run ids)].
 
     Synthetic campaigns: one rule per campaign and mode when all its conditions have the
-    same runs, else one rule per condition. Files campaigns: one rule per campaign and
-    mode, run ids ``None`` (they come from the campaign's index, :func:`files_runs`).
+    same runs, else one rule per condition. A files campaign has one rule per mode, with
+    run ids ``None`` (from the campaign's index at job time, see files_runs).
     """
     groups, names = [], set()
     for c in CAMPAIGNS:
@@ -339,8 +339,8 @@ def stop_groups():
     """Rules of the identification jobs: [(rule name, campaign, wildcard constraints, stop runs)].
 
     Synthetic campaigns: one rule per campaign when the stops of all its temperatures
-    have the same runs, else one rule per temperature. Files campaigns: one rule per
-    campaign, stop runs ``None`` (from the index at job time).
+    have the same runs, else one rule per temperature. A files campaign has one rule,
+    with stop runs ``None`` (from the campaign's index at job time).
     """
     groups, names = [], set()
     for c in CAMPAIGNS:
@@ -370,7 +370,9 @@ def condition_run_outputs(campaigns=None):
     metadata). Default: the synthetic campaigns (parse time); a files campaign's come
     through its checkpoint (:func:`files_targets`)."""
     out = []
-    for c in [c for c in CAMPAIGNS if not is_files(c)] if campaigns is None else campaigns:
+    if campaigns is None:
+        campaigns = [c for c in CAMPAIGNS if not is_files(c)]
+    for c in campaigns:
         for t, m, v, runs in conditions(c):
             if is_files(c):
                 out.append(PRE_RUN_DIR.format(campaign=c, temp=t, mode=m, speed=v))
@@ -406,9 +408,9 @@ _TARGETS = []
 
 
 def register_targets(fn):
-    """Register a target function for ``rule all`` (one per stage): ``fn()`` -> paths
-    independent of the campaigns, or ``fn(campaigns)`` -> the paths of those campaigns
-    (a function of one argument)."""
+    """Register a target function of the default target (one per stage): ``fn()`` ->
+    paths independent of the campaigns, or ``fn(campaigns)`` -> the paths of those
+    campaigns (a function of one argument)."""
     _TARGETS.append((fn.__code__.co_argcount == 1, fn))
     return fn
 
@@ -426,13 +428,13 @@ def targets_of(campaigns, independent=True):
 
 
 def all_targets():
-    """Parse-time targets of ``rule all``: the synthetic campaigns' and the
-    campaign-independent ones (a files campaign's: :func:`files_targets`)."""
+    """Parse-time targets of the default target: the synthetic campaigns' and the
+    campaign-independent ones (a files campaign's come from files_targets)."""
     return targets_of([c for c in CAMPAIGNS if not is_files(c)])
 
 
 def files_targets():
-    """Input functions of ``rule all``, one per files campaign (named items, so that an
+    """Input functions of the default target, one per files campaign (named items, so that an
     unfinished or failed rig_index checkpoint holds back only its own campaign)."""
 
     def targets(campaign):
