@@ -271,7 +271,7 @@ def test_check_campaign(tmp_path: Path) -> None:
         0
     ]
     assert [r["run"] for r in stop20["runs"]] == [1, 2, 3]
-    # the index order equals the DAG's (scan_directory) order
+    # the index order (the run numbering of the workflow) equals that of scan_directory
     assert [r["path"] for r in stop20["runs"]] == rf.scan_directory(root)[(20.0, "stop", 70.0)]
 
 

@@ -562,12 +562,14 @@ def scan_directory(
 
     Returns ``{(nominal ambient temperature [degC], test_mode, nominal_speed [km/h]):
     [paths]}`` with the paths of each condition sorted by the ``run`` attribute, then by
-    path; temperatures are grouped by :func:`temperature_groups`. Tolerant, for use at
-    workflow parse time: entries that cannot be runs (:func:`entry_problem`: braces in
-    the name, symlink loops, dangling links, escapes) and files whose attributes cannot be
-    read are skipped, and nothing here raises (the ``rig_index`` job validates every entry
-    and names the bad ones). Only the global attributes are read. A missing directory
-    gives ``{}``.
+    path; temperatures are grouped by :func:`temperature_groups`, as
+    :func:`check_campaign` groups them. A quick, tolerant look at a directory (library
+    use and tests): entries that cannot be runs (:func:`entry_problem`: braces in the
+    name, symlink loops, dangling links, escapes) and files whose attributes cannot be
+    read are skipped, and nothing here raises; only the global attributes are read. A
+    missing directory gives ``{}``. The workflow does not call it: it groups a files
+    campaign with :func:`check_campaign` in its ``rig_index`` checkpoint, and parsing the
+    workflow only lists the directory (:func:`usable_rig_files`), never opening a file.
     """
     found: list[tuple[float, str, float, int, str]] = []
     for p in usable_rig_files(directory):
@@ -576,7 +578,7 @@ def scan_directory(
         except RigFormatError as exc:
             log.warning("%s", exc)
             continue
-        except Exception as exc:  # noqa: BLE001 -- parse time must never fail on one file
+        except Exception as exc:  # noqa: BLE001 -- a quick look never fails on one file
             log.warning("%s: %s", p, exc)
             continue
         found.append((a["ambient_temperature"], a["test_mode"], a["nominal_speed"], a["run"], p))
@@ -614,8 +616,9 @@ def check_campaign(
     -------
     dict
         The campaign index: shared attributes and, per condition (nominal temperature,
-        mode, speed), the runs in the order the workflow numbers them (that of
-        :func:`scan_directory`), each with its ``measured_ambient_temperature``.
+        mode, speed), the runs in the order the workflow numbers them (by ``run``
+        attribute, then path; the workflow plans every job of a files campaign from this
+        index), each with its ``measured_ambient_temperature``.
 
     Raises
     ------
