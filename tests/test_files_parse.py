@@ -111,6 +111,9 @@ def test_parsing_and_planning_open_no_file_of_a_files_campaign(tmp_path: Path) -
         proc = run_snakemake(wd, "-n", config=config)
         assert "checkpoint rig_index:" in proc.stdout and "wildcards: campaign=lab" in proc.stdout
         assert str(root / "garbage.nc") in proc.stdout  # listed as an input of rig_index
+        # a target whose params (not inputs) come from the index waits for it as well
+        proc = run_snakemake(wd, "-n", "results/lab/figures/paperA_fig10.png", config=config)
+        assert "checkpoint rig_index:" in proc.stdout and "rule simulate_paperA_fig10:" in proc.stdout
         assert watch.opened() == [], "parsing or planning opened a file of the files campaign"
         assert not (wd / "results").exists()
 

@@ -110,6 +110,14 @@ def files_index(campaign):
     return _INDEX_CACHE[key]
 
 
+def files_index_ready(wildcards):
+    """Input function: no file, but a job of a files campaign whose params (not its
+    inputs) come from the index waits for the campaign's rig_index checkpoint."""
+    if is_files(wildcards.campaign):
+        files_index(wildcards.campaign)
+    return []
+
+
 def files_conditions(campaign):
     """[(temp, mode, speed, [rig file paths in run order])] of a files campaign's index."""
     return [

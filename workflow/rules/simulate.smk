@@ -134,6 +134,8 @@ for _name, _fig in SIM_FIGURES.items():
             f"simulate_{_name}"
         input:
             unpack(lambda wc, fig=_fig: sim_figure_inputs(wc, fig)),
+            # a files campaign's job waits for its index (its params come from it)
+            index=files_index_ready,
         output:
             report(
                 f"results/{{campaign}}/figures/{_name}.png",
