@@ -21,6 +21,7 @@ import pytest
 import yaml
 from conftest import TEST_CONFIG, run_snakemake
 from reliability_cases import valid_run
+from test_workflow import planned_jobs
 
 from brakefiv.rig import format as rf
 
@@ -123,10 +124,15 @@ def test_parsing_and_planning_open_no_file_of_a_files_campaign(tmp_path: Path) -
         run_snakemake(wd, "results/lab/rig/index.json", config=config, cores=1)
         watch.opened()  # the rig_index job itself reads every file
         proc = run_snakemake(wd, "-n", config=config)
-        assert "rule condition_lab_drag:" in proc.stdout, proc.stdout[-3000:]
-        assert "rule diagnose:" in proc.stdout and "wildcards: campaign=lab" in proc.stdout
+        lab = {rule for rule, wc in planned_jobs(proc.stdout) if wc.get("campaign") == "lab"}
+        assert {"condition_lab_drag", "diagnose", "diagnose_figures", "manifest"} <= lab, proc.stdout[-3000:]
+        assert not {r for r in lab if r.startswith("identify_")}, lab  # drags only: nothing to identify
         assert "checkpoint rig_index:" not in proc.stdout
         assert watch.opened() == [], "planning opened a file of the files campaign"
+        # a condition the index does not hold is a named error, not an empty job
+        proc = run_snakemake(wd, "-n", "results/lab/preprocessed/T99/drag_v30.nc", config=config, check=False)
+        assert proc.returncode != 0
+        assert "campaign 'lab' has no runs for T=99 degC, drag, 30 km/h" in proc.stdout + proc.stderr
     finally:
         watch.close()
 
