@@ -54,10 +54,11 @@ for _name, _campaign, _constraints, _runs in condition_groups():
             mem_mb=1000,
             runtime=10,
         params:
+            # a files campaign's PRE_RUN files, in run order, inside its runs directory
+            # (no such param for synthetic ones: their params, and so their outputs, stay)
+            **({} if _gen else {"pre_runs": files_run_outputs}),
             generate=_gen,
             runs=_runs if _gen else files_runs,
-            # a files campaign's PRE_RUN files, in run order (inside the runs directory)
-            pre_runs=[] if _gen else files_run_outputs,
             # only this condition's campaign and temperature settings (see run_settings)
             run_settings=condition_run_settings(_runs) if _gen else [],
             settings=PRE_SETTINGS,
@@ -67,7 +68,7 @@ for _name, _campaign, _constraints, _runs in condition_groups():
             # the condition's nominal temperature (files campaigns group measured ones)
             temperature=lambda wc: float(wc.temp),
         script:
-            "../scripts/condition.py"
+            "../scripts/condition.py" if _gen else "../scripts/condition_files.py"
 
 
 for _n, _keys in FIG_EXPERIMENT_SETTINGS.items():

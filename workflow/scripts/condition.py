@@ -10,7 +10,7 @@ with job_log(snakemake.log[0]):
         RunFiles(
             run=int(r),
             rig=out.rig[i] if p.generate else snakemake.input.rig[i],
-            pre=out.runs[i] if p.generate else p.pre_runs[i],
+            pre=out.runs[i],
             truth=out.truth[i] if p.generate else None,
             settings=p.run_settings[i] if p.generate else None,
         )
