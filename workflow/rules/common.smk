@@ -255,19 +255,25 @@ def _unique(name, names):
     return name
 
 
-def condition_groups():
-    """Rules of the condition jobs: [(rule name, campaign, wildcard constraints, run ids)].
+# condition rule names of the files campaigns (taken first: the synthetic ones yield)
+_FILES_CONDITION_RULES = {}
+for _c in FILES_CAMPAIGNS:
+    for _mode in ("stop", "drag"):
+        _FILES_CONDITION_RULES[
+            _unique(f"condition_{_rule_part(f'{_c}_{_mode}')}", set(_FILES_CONDITION_RULES))
+        ] = (_c, _mode)
 
-    Synthetic campaigns: one rule per campaign and mode when all its conditions have the
-    same runs, else one rule per condition. A files campaign has one rule per mode, with
-    run ids ``None`` (from the campaign's index at job time, see files_runs).
+
+def condition_groups():
+    """Rules of the condition jobs of the synthetic campaigns: [(rule name, campaign,
+    wildcard constraints, run ids)].
+
+    One rule per campaign and mode when all its conditions have the same runs, else one
+    rule per condition (files campaigns: files_condition_groups).
     """
-    groups, names = [], set()
+    groups, names = [], set(_FILES_CONDITION_RULES)
     for c in CAMPAIGNS:
         if is_files(c):
-            for mode in ("stop", "drag"):
-                name = _unique(f"condition_{_rule_part(f'{c}_{mode}')}", names)
-                groups.append((name, c, {"campaign": re.escape(c), "mode": mode}, None))
             continue
         conds = conditions(c)
         for mode in ("stop", "drag"):
@@ -289,6 +295,15 @@ def condition_groups():
                 constraints = {"campaign": re.escape(c), **constraints}
                 groups.append((name, c, constraints, runs))
     return groups
+
+
+def files_condition_groups():
+    """Rules of the condition jobs of the files campaigns: [(rule name, wildcard
+    constraints)], one per campaign and mode (the runs come from the index at job time)."""
+    return [
+        (name, {"campaign": re.escape(c), "mode": mode})
+        for name, (c, mode) in _FILES_CONDITION_RULES.items()
+    ]
 
 
 def files_condition_inputs(wildcards):

@@ -23,27 +23,16 @@ STOP_CONDITIONS = lambda wc: [
 
 
 # One job per condition (common.smk, condition_groups): the rig files and truth files
-# of a synthetic campaign's runs, every run's PRE_RUN and the condition's PRE_COND. A files
-# campaign's runs come from its index (rig_index checkpoint): the condition's PRE_RUN files
-# are the content of its PRE_RUN_DIR.
+# of a synthetic campaign's runs, every run's PRE_RUN and the condition's PRE_COND.
 for _name, _campaign, _constraints, _runs in condition_groups():
-    _gen = not is_files(_campaign)
 
     rule:
         name:
             _name
-        input:
-            rig=[] if _gen else files_condition_inputs,
         output:
-            **(
-                {
-                    "rig": [RIG.replace("{run}", r) for r in _runs],
-                    "truth": [TRUTH.replace("{run}", r) for r in _runs],
-                    "runs": [PRE_RUN.replace("{run}", r) for r in _runs],
-                }
-                if _gen
-                else {"runs": directory(PRE_RUN_DIR)}
-            ),
+            rig=[RIG.replace("{run}", r) for r in _runs],
+            truth=[TRUTH.replace("{run}", r) for r in _runs],
+            runs=[PRE_RUN.replace("{run}", r) for r in _runs],
             cond=PRE_COND,
         log:
             CONDITION_LOG,
@@ -54,21 +43,51 @@ for _name, _campaign, _constraints, _runs in condition_groups():
             mem_mb=1000,
             runtime=10,
         params:
-            # a files campaign's PRE_RUN files, in run order, inside its runs directory
-            # (no such param for synthetic ones: their params, and so their outputs, stay)
-            **({} if _gen else {"pre_runs": files_run_outputs}),
-            generate=_gen,
-            runs=_runs if _gen else files_runs,
+            generate=True,
+            runs=_runs,
             # only this condition's campaign and temperature settings (see run_settings)
-            run_settings=condition_run_settings(_runs) if _gen else [],
+            run_settings=condition_run_settings(_runs),
             settings=PRE_SETTINGS,
             campaign="{campaign}",
             mode="{mode}",
             speed=lambda wc: float(wc.speed),
-            # the condition's nominal temperature (files campaigns group measured ones)
             temperature=lambda wc: float(wc.temp),
         script:
-            "../scripts/condition.py" if _gen else "../scripts/condition_files.py"
+            "../scripts/condition.py"
+
+
+# One job per condition of a files campaign (common.smk, files_condition_groups): its
+# runs come from the campaign's index (rig_index checkpoint), in run order; their
+# PRE_RUN files are the content of the condition's runs directory (PRE_RUN_DIR).
+for _name, _constraints in files_condition_groups():
+
+    rule:
+        name:
+            _name
+        input:
+            rig=files_condition_inputs,
+        output:
+            runs=directory(PRE_RUN_DIR),
+            cond=PRE_COND,
+        log:
+            CONDITION_LOG,
+        wildcard_constraints:
+            **_constraints,
+        threads: 1
+        resources:
+            mem_mb=1000,
+            runtime=10,
+        params:
+            runs=files_runs,
+            pre_runs=files_run_outputs,
+            settings=PRE_SETTINGS,
+            campaign="{campaign}",
+            mode="{mode}",
+            speed=lambda wc: float(wc.speed),
+            # the condition's nominal temperature (the index groups measured ones)
+            temperature=lambda wc: float(wc.temp),
+        script:
+            "../scripts/condition_files.py"
 
 
 for _n, _keys in FIG_EXPERIMENT_SETTINGS.items():
