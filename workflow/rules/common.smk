@@ -255,7 +255,7 @@ def _unique(name, names):
     return name
 
 
-# condition rule names of the files campaigns (taken first: the synthetic ones yield)
+# names of the condition rules of the files campaigns (taken first, the synthetic ones yield)
 _FILES_CONDITION_RULES = {}
 for _c in FILES_CAMPAIGNS:
     for _mode in ("stop", "drag"):
@@ -269,7 +269,7 @@ def condition_groups():
     wildcard constraints, run ids)].
 
     One rule per campaign and mode when all its conditions have the same runs, else one
-    rule per condition (files campaigns: files_condition_groups).
+    rule per condition (for files campaigns see files_condition_groups).
     """
     groups, names = [], set(_FILES_CONDITION_RULES)
     for c in CAMPAIGNS:
