@@ -211,20 +211,6 @@ def files_condition_paths(wildcards):
     return []
 
 
-def rig_file(wildcards):
-    """Input function: the rig file of one run (virtual-rig output or a user's file)."""
-    if is_files(wildcards.campaign):
-        files = files_condition_paths(wildcards)
-        i = int(wildcards.run) - 1
-        if not 0 <= i < len(files):
-            raise ValueError(
-                f"campaign {wildcards.campaign!r} has no run {wildcards.run} for "
-                f"T={wildcards.temp} degC, {wildcards.mode}, {wildcards.speed} km/h"
-            )
-        return files[i]
-    return RIG.format(**wildcards)
-
-
 def run_preprocessed(wildcards):
     """Input function: all per-run preprocessed files of one condition."""
     runs = condition_runs(
@@ -329,15 +315,6 @@ def files_run_outputs(wildcards):
     return [PRE_RUN.format(run=r, **wildcards) for r in files_runs(wildcards)]
 
 
-def condition_rig_inputs(runs):
-    """Input function: the rig files (files campaign) of the runs of a condition."""
-
-    def fn(wildcards):
-        return [rig_file(Wildcards(wildcards, r)) for r in runs]
-
-    return fn
-
-
 def condition_run_settings(runs):
     """Params function: the virtual-rig settings of every run of a condition (only
     this temperature's and this mode's settings: editing one reruns only its conditions).
@@ -404,17 +381,6 @@ def condition_run_outputs(campaigns=None):
                 wc = dict(campaign=c, temp=t, mode=m, speed=v, run=r)
                 out += [PRE_RUN.format(**wc), RIG.format(**wc), TRUTH.format(**wc)]
     return out
-
-
-class Wildcards:
-    """The wildcards of one run of a condition (for :func:`rig_file`)."""
-
-    def __init__(self, wildcards, run):
-        self.campaign = wildcards.campaign
-        self.temp = wildcards.temp
-        self.mode = wildcards.mode
-        self.speed = wildcards.speed
-        self.run = str(run)
 
 
 def condition_files(campaign, mode=None):
