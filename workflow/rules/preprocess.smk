@@ -25,23 +25,13 @@ STOP_CONDITIONS = lambda wc: [
 # One job per condition (common.smk, condition_groups): the rig files and truth files
 # of a synthetic campaign's runs, every run's PRE_RUN and the condition's PRE_COND.
 for _name, _campaign, _constraints, _runs in condition_groups():
-    _gen = not is_files(_campaign)
 
     rule:
         name:
             _name
-        input:
-            rig=condition_rig_inputs(_runs) if not _gen else [],
-            index=rig_index,
         output:
-            **(
-                {
-                    "rig": [RIG.replace("{run}", r) for r in _runs],
-                    "truth": [TRUTH.replace("{run}", r) for r in _runs],
-                }
-                if _gen
-                else {}
-            ),
+            rig=[RIG.replace("{run}", r) for r in _runs],
+            truth=[TRUTH.replace("{run}", r) for r in _runs],
             runs=[PRE_RUN.replace("{run}", r) for r in _runs],
             cond=PRE_COND,
         log:
@@ -55,18 +45,51 @@ for _name, _campaign, _constraints, _runs in condition_groups():
             mem_mb=1000,
             runtime=10,
         params:
-            generate=_gen,
+            generate=True,
             runs=_runs,
             # only this condition's campaign and temperature settings (see run_settings)
-            run_settings=condition_run_settings(_runs) if _gen else [],
+            run_settings=condition_run_settings(_runs),
             settings=PRE_SETTINGS,
             campaign="{campaign}",
             mode="{mode}",
             speed=lambda wc: float(wc.speed),
-            # the condition's nominal temperature (files campaigns group measured ones)
             temperature=lambda wc: float(wc.temp),
         script:
             "../scripts/condition.py"
+
+
+# One job per condition of a files campaign (common.smk, files_condition_groups): its
+# runs come from the campaign's index (rig_index checkpoint), in run order; their
+# PRE_RUN files are the content of the condition's runs directory (PRE_RUN_DIR).
+for _name, _constraints in files_condition_groups():
+
+    rule:
+        name:
+            _name
+        input:
+            rig=files_condition_inputs,
+        output:
+            runs=directory(PRE_RUN_DIR),
+            cond=PRE_COND,
+        log:
+            CONDITION_LOG,
+        wildcard_constraints:
+            **_constraints,
+        threads: 1
+        resources:
+            mem_mb=1000,
+            runtime=10,
+        params:
+            runs=files_runs,
+            pre_runs=files_run_outputs,
+            settings=PRE_SETTINGS,
+            campaign="{campaign}",
+            mode="{mode}",
+            speed=lambda wc: float(wc.speed),
+            # the condition's nominal temperature (the index groups measured ones)
+            temperature=lambda wc: float(wc.temp),
+        script:
+            "../scripts/condition_files.py"
 
 
 for _n, _keys in FIG_EXPERIMENT_SETTINGS.items():
@@ -98,9 +121,9 @@ for _n, _keys in FIG_EXPERIMENT_SETTINGS.items():
 
 # every condition of every campaign, and Figs 3-6 of each campaign with stop runs
 register_targets(
-    lambda: [
+    lambda campaigns: [
         path
-        for c in CAMPAIGNS
+        for c in campaigns
         for path in condition_files(c)
         + (
             [FIG_EXPERIMENT.format(campaign=c, n=n) for n in FIG_EXPERIMENT_SETTINGS]
