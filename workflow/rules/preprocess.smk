@@ -75,6 +75,7 @@ for _name, _constraints in files_condition_groups():
             CONDITION_LOG,
         wildcard_constraints:
             **_constraints,
+        priority: CRITICAL_PATH if _constraints["mode"] == "stop" else 0
         threads: 1
         resources:
             mem_mb=1000,
