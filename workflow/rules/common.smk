@@ -252,7 +252,9 @@ _FILES_CONDITION_RULES = {}
 for _c in FILES_CAMPAIGNS:
     for _mode in ("stop", "drag"):
         _FILES_CONDITION_RULES[
-            _unique(f"condition_{_rule_part(f'{_c}_{_mode}')}", set(_FILES_CONDITION_RULES))
+            _unique(
+                f"condition_{_rule_part(f'{_c}_{_mode}')}", set(_FILES_CONDITION_RULES)
+            )
         ] = (_c, _mode)
 
 
@@ -291,7 +293,8 @@ def condition_groups():
 
 def files_condition_groups():
     """Rules of the condition jobs of the files campaigns: [(rule name, wildcard
-    constraints)], one per campaign and mode (the runs come from the index at job time)."""
+    constraints)], one per campaign and mode (the runs come from the index at job time).
+    """
     return [
         (name, {"campaign": re.escape(c), "mode": mode})
         for name, (c, mode) in _FILES_CONDITION_RULES.items()
