@@ -90,7 +90,22 @@ def prebuilt(name: str, factory: pytest.TempPathFactory) -> Any:
     return _start(name, factory).result()
 
 
+def pytest_collection_modifyitems(session: pytest.Session, config: pytest.Config, items: list) -> None:
+    """Run the modules that need no background build first (while the builds run), then
+    the others, each module contiguous and in its own order (its module fixtures are set
+    up once)."""
+    waits = {
+        item.module.__name__
+        for item in items
+        if getattr(item, "module", None) is not None
+        and set(getattr(item, "fixturenames", ())) & set(_BUILDERS)
+    }
+    items.sort(key=lambda item: getattr(getattr(item, "module", None), "__name__", "") in waits)
+
+
 def pytest_collection_finish(session: pytest.Session) -> None:
+    if session.config.option.collectonly:
+        return
     wanted = set()
     for item in session.items:
         wanted.update(getattr(item, "fixturenames", ()))
