@@ -56,6 +56,18 @@ def run_snakemake(
     return proc
 
 
+def files_config(tmp_path: Path, path: Path, name: str = "lab") -> Path:
+    """The test config plus a files campaign ``name`` reading ``path``; written to
+    ``tmp_path/<name>.yaml``, whose path is returned."""
+    import yaml
+
+    cfg = yaml.safe_load(TEST_CONFIG.read_text())
+    cfg["campaigns"][name] = {"source": "files", "path": str(path)}
+    out = tmp_path / f"{name}.yaml"
+    out.write_text(yaml.safe_dump(cfg, sort_keys=False))
+    return out
+
+
 # ------------------------------------------------------------------ background builds
 # The large workflow builds of the suite (the session build, the interrupted rebuild, the
 # hidden-effect matrices, ...) are independent of one another and of the unit tests. Each

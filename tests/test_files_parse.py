@@ -18,8 +18,7 @@ import sys
 from pathlib import Path
 
 import pytest
-import yaml
-from conftest import TEST_CONFIG, run_snakemake
+from conftest import files_config, run_snakemake
 from reliability_cases import valid_run
 from test_workflow import planned_jobs
 
@@ -83,18 +82,10 @@ def _campaign(root: Path) -> None:
     (root / "README.txt").write_text("lab notes\n")
 
 
-def _config(tmp_path: Path, root: Path) -> Path:
-    cfg = yaml.safe_load(TEST_CONFIG.read_text())
-    cfg["campaigns"]["lab"] = {"source": "files", "path": str(root)}
-    path = tmp_path / "lab.yaml"
-    path.write_text(yaml.safe_dump(cfg, sort_keys=False))
-    return path
-
-
 def test_parsing_and_planning_open_no_file_of_a_files_campaign(tmp_path: Path) -> None:
     root = tmp_path / "lab"
     _campaign(root)
-    config = _config(tmp_path, root)
+    config = files_config(tmp_path, root)
     wd = tmp_path / "wd"
     watch = OpenWatch([root, root / "a"])
     try:
@@ -143,7 +134,7 @@ def test_campaign_with_only_garbage_fails_its_rig_index_alone(tmp_path: Path) ->
     root = tmp_path / "lab"
     root.mkdir()
     (root / "run1.nc").write_bytes(b"\x89HDF\r\n\x1a\n" + b"\0" * 64)  # a truncated HDF5 signature
-    config = _config(tmp_path, root)
+    config = files_config(tmp_path, root)
     wd = tmp_path / "wd"
     target = "results/test/truth/pad_stability.csv"
     proc = run_snakemake(

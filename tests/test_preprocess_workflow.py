@@ -10,7 +10,7 @@ import numpy as np
 import pytest
 import xarray as xr
 import yaml
-from conftest import TEST_CONFIG, run_snakemake
+from conftest import TEST_CONFIG, files_config, run_snakemake
 
 pytestmark = pytest.mark.workflow
 
@@ -208,18 +208,10 @@ def test_mu_matches_ground_truth(built: Path) -> None:
         assert np.max(rel) < 0.15, rel
 
 
-def _files_config(tmp_path: Path, rig_dir: Path) -> Path:
-    cfg = yaml.safe_load(TEST_CONFIG.read_text())
-    cfg["campaigns"]["lab"] = {"source": "files", "path": str(rig_dir)}
-    p = tmp_path / "files.yaml"
-    p.write_text(yaml.safe_dump(cfg, sort_keys=False))
-    return p
-
-
 def test_files_campaign_matches_synthetic(built: Path, tmp_path: Path) -> None:
     """Preprocessing the virtual rig's files as a files campaign gives the synthetic results."""
     rig_dir = built / "results" / CAMPAIGN / "rig"
-    config = _files_config(tmp_path, rig_dir)
+    config = files_config(tmp_path, rig_dir)
     work = tmp_path / "work"
     targets = [str(_cond_path(Path("."), "lab", t, m, v)) for t, m, v, _ in CONDITIONS] + [
         f"results/lab/figures/paperA_fig{n}.png" for n in (3, 4, 5, 6)

@@ -10,7 +10,7 @@ import numpy as np
 import pytest
 import xarray as xr
 import yaml
-from conftest import TEST_CONFIG, run_snakemake
+from conftest import TEST_CONFIG, files_config, run_snakemake
 from test_rig_virtual import campaign, run
 
 from brakefiv.rig import format as rf
@@ -55,18 +55,10 @@ def _files_campaign(root: Path) -> None:
             rf.write_rig(ds.isel(time=slice(0, 2000)), root / f"T{temp:g}" / f"drag30_{r}.nc")
 
 
-def _files_config(tmp_path: Path, path: Path, name: str = "lab") -> Path:
-    cfg = yaml.safe_load(TEST_CONFIG.read_text())
-    cfg["campaigns"][name] = {"source": "files", "path": str(path)}
-    out = tmp_path / f"{name}.yaml"
-    out.write_text(yaml.safe_dump(cfg, sort_keys=False))
-    return out
-
-
 def test_rig_index_of_a_files_campaign(tmp_path: Path) -> None:
     root = tmp_path / "lab"
     _files_campaign(root)
-    config = _files_config(tmp_path, root)
+    config = files_config(tmp_path, root)
     wd = tmp_path / "wd"
     run_snakemake(wd, "results/lab/rig/index.json", config=config)
     index = json.loads((wd / "results" / "lab" / "rig" / "index.json").read_text())
@@ -114,7 +106,7 @@ def test_rig_index_names_a_bad_file_and_writes_nothing(tmp_path: Path, defect: s
         ds.attrs["run"] = np.int32(3)
         rf.write_rig(ds, bad)
     wd = tmp_path / "wd"
-    proc = run_snakemake(wd, "results/lab/rig/index.json", config=_files_config(tmp_path, root), check=False)
+    proc = run_snakemake(wd, "results/lab/rig/index.json", config=files_config(tmp_path, root), check=False)
     out = proc.stdout + proc.stderr + "".join(p.read_text() for p in (wd / "results").rglob("*.log"))
     assert proc.returncode != 0
     assert fragment in out, out[-3000:]
@@ -129,7 +121,7 @@ def test_rig_index_rejects_empty_or_missing_campaign(tmp_path: Path, case: str) 
     if case == "empty":
         root.mkdir()
     wd = tmp_path / "wd"
-    proc = run_snakemake(wd, "results/lab/rig/index.json", config=_files_config(tmp_path, root), check=False)
+    proc = run_snakemake(wd, "results/lab/rig/index.json", config=files_config(tmp_path, root), check=False)
     out = proc.stdout + proc.stderr + "".join(p.read_text() for p in (wd / "results").rglob("*.log"))
     assert proc.returncode != 0
     assert "CampaignError" in out
@@ -219,7 +211,7 @@ def test_conditions_with_different_run_counts_share_one_rule(tmp_path: Path) -> 
     _files_campaign(root)
     spare = tmp_path / "spare.nc"
     (root / "T-20" / "drag30_2.nc").rename(spare)  # -20 degC keeps one run, 20 degC two
-    config = _files_config(tmp_path, root)
+    config = files_config(tmp_path, root)
     targets = ["results/lab/preprocessed/T20/drag_v30.nc", "results/lab/preprocessed/T-20/drag_v30.nc"]
     wd = tmp_path / "wd"
     # before the checkpoint has run, the condition jobs wait for it (their input is the index)
