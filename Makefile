@@ -26,6 +26,7 @@ test: $(STAMP) check
 
 check: $(STAMP)
 	$(BIN)/ruff check src workflow/scripts tests benchmarks
+	$(BIN)/ruff format --check src workflow/scripts tests benchmarks
 	$(BIN)/snakefmt --check Snakefile workflow/rules
 
 bench: $(STAMP)

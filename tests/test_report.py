@@ -267,8 +267,10 @@ def test_table1_reading_rows_follow_the_evidence(tmp_path: Path) -> None:
         ("variant", "rise", -20, True, False),
     ]
     pd.DataFrame(
-        [{"reading": r, "split": f"{r} split", "statement": s, "temperature": t, "holds": h, "decides": d}
-         for r, s, t, h, d in rows]
+        [
+            {"reading": r, "split": f"{r} split", "statement": s, "temperature": t, "holds": h, "decides": d}
+            for r, s, t, h, d in rows
+        ]
     ).to_csv(tables / "paperA_table1_readings.csv", index=False)
     src = sc.Sources("camp", tmp_path / "results", tmp_path, {}, {})
     out = {r.item: r for r in sc._a_table1_readings(src)}

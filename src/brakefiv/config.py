@@ -18,9 +18,7 @@ def _leaf(err: jsonschema.ValidationError) -> jsonschema.ValidationError:
         branches: dict[Any, list[jsonschema.ValidationError]] = {}
         for sub in err.context:
             branches.setdefault(sub.schema_path[0] if sub.schema_path else None, []).append(sub)
-        right = [
-            subs for subs in branches.values() if not any(s.validator == "const" for s in subs)
-        ]
+        right = [subs for subs in branches.values() if not any(s.validator == "const" for s in subs)]
         if not right:
             consts = [s for s in err.context if s.validator == "const"]
             if consts and len({tuple(s.absolute_path) for s in consts}) == 1:

@@ -7,7 +7,12 @@ from brakefiv.simulate.stage import calibrate_vibration
 with brakefiv.runlog.job_log(snakemake.log[0]) as log:  # noqa: F821
     i, p = snakemake.input, snakemake.params  # noqa: F821
     doc = calibrate_vibration(
-        i.params, i.pre, dict(p.cfg), p.campaign, int(p.heldout_every), int(snakemake.threads)  # noqa: F821
+        i.params,
+        i.pre,
+        dict(p.cfg),
+        p.campaign,
+        int(p.heldout_every),
+        int(snakemake.threads),  # noqa: F821
     )
     t = doc["tangential"]
     log.info(
