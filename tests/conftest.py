@@ -3,8 +3,10 @@
 from __future__ import annotations
 
 import os
+import shutil
 import subprocess
 import sys
+import threading
 from collections.abc import Callable
 from concurrent.futures import Future, ThreadPoolExecutor
 from pathlib import Path
@@ -47,7 +49,7 @@ def run_snakemake(
         *args,
     ]
     env = dict(os.environ, PYTHONHASHSEED="0", MPLBACKEND="Agg")
-    proc = subprocess.run(cmd, cwd=REPO, capture_output=True, text=True, env=env, timeout=timeout)
+    proc = subprocess.run(niced(cmd), cwd=REPO, capture_output=True, text=True, env=env, timeout=timeout)
     if check and proc.returncode != 0:
         pytest.fail(
             f"snakemake failed ({proc.returncode}): {' '.join(cmd)}\n"
@@ -76,24 +78,49 @@ def files_config(tmp_path: Path, path: Path, name: str = "lab") -> Path:
 # thread (each one a snakemake process, so they run side by side on the cores), and the
 # fixture waits for its build's result. A failure of the build fails the tests that use it,
 # with the build's output, as if the fixture had run it itself.
+#
+# Priorities (CPU scheduling only, never results): the tests themselves run one after the
+# other in this process, so they keep the default priority; a background build's processes
+# run at its ``nice`` level, so the builds take the CPU the tests leave. The builds most
+# tests wait for (the session build) have the smaller level; modules run in the order of
+# the largest level among the builds they wait for (build-free modules first).
 _BUILDERS: dict[str, Callable[[Path], Any]] = {}
+_NICE: dict[str, int] = {}
 _STARTED: dict[str, Future] = {}
 _POOL = ThreadPoolExecutor(max_workers=8, thread_name_prefix="build")
+_LOCAL = threading.local()
+_NICE_BIN = shutil.which("nice")
 
 
-def background(name: str) -> Callable[[Callable[[Path], Any]], Callable[[Path], Any]]:
-    """Register ``builder(workdir) -> result`` as the background build of fixture ``name``."""
+def niced(cmd: list[str]) -> list[str]:
+    """``cmd`` at the nice level of the background build running in this thread (if any)."""
+    level = getattr(_LOCAL, "nice", 0)
+    return [_NICE_BIN, "-n", str(level), *cmd] if level and _NICE_BIN else list(cmd)
+
+
+def background(name: str, nice: int = 10) -> Callable[[Callable[[Path], Any]], Callable[[Path], Any]]:
+    """Register ``builder(workdir) -> result`` as the background build of fixture ``name``,
+    its processes run at ``nice`` (see above)."""
 
     def deco(builder: Callable[[Path], Any]) -> Callable[[Path], Any]:
         _BUILDERS[name] = builder
+        _NICE[name] = nice
         return builder
 
     return deco
 
 
+def _run_build(name: str, workdir: Path) -> Any:
+    _LOCAL.nice = _NICE[name]
+    try:
+        return _BUILDERS[name](workdir)
+    finally:
+        _LOCAL.nice = 0
+
+
 def _start(name: str, factory: pytest.TempPathFactory) -> Future:
     if name not in _STARTED:
-        _STARTED[name] = _POOL.submit(_BUILDERS[name], factory.mktemp(name))
+        _STARTED[name] = _POOL.submit(_run_build, name, factory.mktemp(name))
     return _STARTED[name]
 
 
@@ -104,15 +131,14 @@ def prebuilt(name: str, factory: pytest.TempPathFactory) -> Any:
 
 def pytest_collection_modifyitems(session: pytest.Session, config: pytest.Config, items: list) -> None:
     """Run the modules that need no background build first (while the builds run), then
-    the others, each module contiguous and in its own order (its module fixtures are set
-    up once)."""
-    waits = {
-        item.module.__name__
-        for item in items
-        if getattr(item, "module", None) is not None
-        and set(getattr(item, "fixturenames", ())) & set(_BUILDERS)
-    }
-    items.sort(key=lambda item: getattr(getattr(item, "module", None), "__name__", "") in waits)
+    the others by the largest nice level of the builds they wait for, each module contiguous
+    and in its own order (its module fixtures are set up once)."""
+    rank: dict[str, int] = {}
+    for item in items:
+        module = getattr(getattr(item, "module", None), "__name__", "")
+        levels = [_NICE[n] + 1 for n in set(getattr(item, "fixturenames", ())) & set(_BUILDERS)]
+        rank[module] = max([rank.get(module, 0), *levels])
+    items.sort(key=lambda item: rank[getattr(getattr(item, "module", None), "__name__", "")])
 
 
 def pytest_collection_finish(session: pytest.Session) -> None:
@@ -131,7 +157,7 @@ def pytest_sessionfinish(session: pytest.Session) -> None:
     _POOL.shutdown(wait=True, cancel_futures=True)
 
 
-@background("built")
+@background("built", nice=5)
 def _build_test_config(workdir: Path) -> Path:
     run_snakemake(workdir)
     return workdir

@@ -11,7 +11,7 @@ import time
 from pathlib import Path
 
 import pytest
-from conftest import REPO, SNAKEMAKE, TEST_CONFIG, background, prebuilt, run_snakemake
+from conftest import REPO, SNAKEMAKE, TEST_CONFIG, background, niced, prebuilt, run_snakemake
 
 
 def manifests(workdir: Path) -> dict[str, str]:
@@ -47,7 +47,7 @@ def _interrupt_and_resume(wd: Path) -> Path:
         "2",
     ]
     proc = subprocess.Popen(
-        cmd,
+        niced(cmd),
         cwd=REPO,
         stdout=subprocess.DEVNULL,
         stderr=subprocess.DEVNULL,

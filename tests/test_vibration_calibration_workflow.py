@@ -116,7 +116,7 @@ def null_build(tmp_path_factory):
     return prebuilt("null_build", tmp_path_factory)
 
 
-@background("null_build")
+@background("null_build", nice=5)
 def _build_null(work: Path) -> Path:
     cfg = yaml.safe_load(TEST_CONFIG.read_text())
     cfg["campaigns"] = {"nullgeo": NULL}
