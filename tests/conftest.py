@@ -49,13 +49,82 @@ def run_snakemake(
         *args,
     ]
     env = dict(os.environ, PYTHONHASHSEED="0", MPLBACKEND="Agg")
-    proc = subprocess.run(niced(cmd), cwd=REPO, capture_output=True, text=True, env=env, timeout=timeout)
+    if getattr(_LOCAL, "nice", 0) == 0 and threading.current_thread() is threading.main_thread():
+        proc = _SERVER.run(cmd, env, timeout)
+    else:
+        proc = subprocess.run(niced(cmd), cwd=REPO, capture_output=True, text=True, env=env, timeout=timeout)
     if check and proc.returncode != 0:
         pytest.fail(
             f"snakemake failed ({proc.returncode}): {' '.join(cmd)}\n"
             f"--- stdout ---\n{proc.stdout[-6000:]}\n--- stderr ---\n{proc.stderr[-12000:]}"
         )
     return proc
+
+
+class _SnakemakeServer:
+    """Client of ``tests/snakemake_server.py``: the tests' own Snakemake calls (main thread)
+    run in children forked from one process that imported Snakemake once (1.1 s of CPU saved
+    per call). Same arguments, working directory, environment, output and exit status as
+    ``subprocess.run`` of the ``snakemake`` command."""
+
+    def __init__(self) -> None:
+        self._proc: subprocess.Popen[str] | None = None
+        self._lock = threading.Lock()
+
+    def _start(self) -> subprocess.Popen[str]:
+        if self._proc is None or self._proc.poll() is not None:
+            self._proc = subprocess.Popen(
+                [sys.executable, str(REPO / "tests" / "snakemake_server.py")],
+                stdin=subprocess.PIPE,
+                stdout=subprocess.PIPE,
+                cwd=REPO,
+                text=True,
+                env=dict(os.environ, PYTHONHASHSEED="0", MPLBACKEND="Agg"),
+            )
+        return self._proc
+
+    def _reply(self, proc: subprocess.Popen[str], timeout: float | None) -> dict[str, int]:
+        import json
+        import select
+
+        assert proc.stdout is not None
+        if timeout is not None and not select.select([proc.stdout], [], [], timeout)[0]:
+            raise TimeoutError
+        line = proc.stdout.readline()
+        if not line:
+            raise RuntimeError(f"tests/snakemake_server.py ended (status {proc.wait()})")
+        return json.loads(line)
+
+    def run(self, cmd: list[str], env: dict[str, str], timeout: float) -> subprocess.CompletedProcess[str]:
+        import json
+        import signal
+        import tempfile
+
+        with self._lock, tempfile.TemporaryDirectory(prefix="smk-call-") as tmp:
+            out, err = Path(tmp) / "stdout", Path(tmp) / "stderr"
+            proc = self._start()
+            assert proc.stdin is not None
+            req = {"args": cmd[1:], "cwd": str(REPO), "env": env, "stdout": str(out), "stderr": str(err)}
+            proc.stdin.write(json.dumps(req) + "\n")
+            proc.stdin.flush()
+            pid = self._reply(proc, 60)["pid"]
+            try:
+                code = self._reply(proc, timeout)["returncode"]
+            except TimeoutError:
+                os.kill(pid, signal.SIGKILL)
+                self._reply(proc, None)
+                raise subprocess.TimeoutExpired(cmd, timeout) from None
+            text = {p: p.read_text(errors="replace") if p.exists() else "" for p in (out, err)}
+            return subprocess.CompletedProcess(cmd, code, text[out], text[err])
+
+    def close(self) -> None:
+        if self._proc is not None and self._proc.poll() is None:
+            assert self._proc.stdin is not None
+            self._proc.stdin.close()
+            self._proc.wait(timeout=60)
+
+
+_SERVER = _SnakemakeServer()
 
 
 def files_config(tmp_path: Path, path: Path, name: str = "lab") -> Path:
@@ -155,6 +224,7 @@ def pytest_collection_finish(session: pytest.Session) -> None:
 
 def pytest_sessionfinish(session: pytest.Session) -> None:
     _POOL.shutdown(wait=True, cancel_futures=True)
+    _SERVER.close()
 
 
 @background("built", nice=5)
