@@ -62,6 +62,30 @@ def _table4_from_model(
     return paper, ema, omegas
 
 
+def test_compiled_nearest_distance_equals_numpy_bit_for_bit() -> None:
+    from brakefiv.paperb.nearest import nearest_distance
+
+    g = np.random.default_rng(7)
+    lines = np.round(g.uniform(-50, 900, size=(300, 27)))
+    lines[g.random(lines.shape) < 0.2] = -np.inf  # comb lines above fmax
+    lines[5, 3] = np.nan
+    targets = np.round(g.uniform(0, 1000, size=13))
+    ref = np.abs(targets[:, None] - lines[:, None, :]).min(axis=-1)
+    got = nearest_distance(targets, lines)
+    assert got.shape == (300, 13)
+    np.testing.assert_array_equal(got, ref)  # NaN where numpy gives NaN
+    assert np.isnan(got[5]).all() and not np.isnan(got[6]).any()
+    # match_counts over a (A, B, L) grid: the counts and distances of the numpy formula
+    grid = lines[:, :6].reshape(20, 15, 6)
+    grid[np.isnan(grid)] = 0.0
+    exact = g.random(13) < 0.7
+    rep, near, d = F.match_counts(targets + g.uniform(-0.4, 0.4, 13), exact, grid)
+    ref = np.abs(targets[:, None] - grid[..., None, :]).min(axis=-1)
+    np.testing.assert_array_equal(d, ref)
+    np.testing.assert_array_equal(rep, ((ref == 0) & exact).sum(axis=-1))
+    np.testing.assert_array_equal(near, (ref <= 1).sum(axis=-1))
+
+
 def test_table4_procedure_recovers_a_generated_table() -> None:
     fs, n_fft = 3000.0, 2048
     paper, ema, omegas = _table4_from_model(0.985, 12.4, fs, n_fft, seed=5)

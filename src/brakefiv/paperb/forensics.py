@@ -131,7 +131,13 @@ def match_counts(
     model lines. Returns (reproduced count, within-one-bin count, per-target distance to the
     nearest model line [bins] from the print's nearest bin, shape (..., T)).
     """
-    d = np.abs(np.round(target_bins)[..., None] - model_bins[..., None, :]).min(axis=-1)
+    from brakefiv.paperb.nearest import nearest_distance
+
+    lines = np.asarray(model_bins, dtype=float)
+    d = nearest_distance(
+        np.ascontiguousarray(np.round(np.asarray(target_bins, dtype=float))),
+        np.ascontiguousarray(lines.reshape(-1, lines.shape[-1])),
+    ).reshape(lines.shape[:-1] + (np.shape(target_bins)[-1],))
     hit = (d == 0) & exact  # the nearest model bin is the printed value's bin
     return hit.sum(axis=-1), (d <= 1).sum(axis=-1), d
 
@@ -233,14 +239,7 @@ def fit_comb(paper: Sequence[np.ndarray], cfg: Mapping[str, object]) -> Fit:
     aud = grid_audit(allp, res, int(cfg["decimals"]), float(cfg["on_grid_bins"]))
     exact = (aud["on_grid"] & (aud["truncated"] | aud["rounded"])).to_numpy()
     tb = bin_index(allp, res)
-    rep = np.zeros(lines.shape[:2], dtype=int)
-    near = np.zeros_like(rep)
-    dist = np.empty(lines.shape[:2] + (tb.size,))
-    for i in range(tb.size):  # one target at a time keeps memory at grid x lines
-        r, w, d = match_counts(tb[i : i + 1], exact[i : i + 1], lines)
-        rep += r
-        near += w
-        dist[..., i] = d[..., 0]
+    rep, near, dist = match_counts(tb, exact, lines)
     params, idx = _best(rep, near, grids)
     return Fit(params, int(rep[idx]), int(near[idx]), tb.size, dist[idx])
 
