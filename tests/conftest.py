@@ -68,31 +68,41 @@ class _SnakemakeServer:
     ``subprocess.run`` of the ``snakemake`` command."""
 
     def __init__(self) -> None:
-        self._proc: subprocess.Popen[str] | None = None
+        self._proc: subprocess.Popen[bytes] | None = None
+        self._buf = b""
         self._lock = threading.Lock()
 
-    def _start(self) -> subprocess.Popen[str]:
+    def _start(self) -> subprocess.Popen[bytes]:
         if self._proc is None or self._proc.poll() is not None:
             self._proc = subprocess.Popen(
                 [sys.executable, str(REPO / "tests" / "snakemake_server.py")],
                 stdin=subprocess.PIPE,
                 stdout=subprocess.PIPE,
+                bufsize=0,
                 cwd=REPO,
-                text=True,
                 env=dict(os.environ, PYTHONHASHSEED="0", MPLBACKEND="Agg"),
             )
+            self._buf = b""
         return self._proc
 
-    def _reply(self, proc: subprocess.Popen[str], timeout: float | None) -> dict[str, int]:
+    def _reply(self, proc: subprocess.Popen[bytes], timeout: float | None) -> dict[str, int]:
+        """The server's next line (unbuffered reads, so that ``select`` sees every byte)."""
         import json
         import select
+        import time
 
         assert proc.stdout is not None
-        if timeout is not None and not select.select([proc.stdout], [], [], timeout)[0]:
-            raise TimeoutError
-        line = proc.stdout.readline()
-        if not line:
-            raise RuntimeError(f"tests/snakemake_server.py ended (status {proc.wait()})")
+        fd = proc.stdout.fileno()
+        deadline = None if timeout is None else time.monotonic() + timeout
+        while b"\n" not in self._buf:
+            left = None if deadline is None else max(0.0, deadline - time.monotonic())
+            if not select.select([fd], [], [], left)[0]:
+                raise TimeoutError
+            chunk = os.read(fd, 4096)
+            if not chunk:
+                raise RuntimeError(f"tests/snakemake_server.py ended (status {proc.wait()})")
+            self._buf += chunk
+        line, self._buf = self._buf.split(b"\n", 1)
         return json.loads(line)
 
     def run(self, cmd: list[str], env: dict[str, str], timeout: float) -> subprocess.CompletedProcess[str]:
@@ -105,15 +115,23 @@ class _SnakemakeServer:
             proc = self._start()
             assert proc.stdin is not None
             req = {"args": cmd[1:], "cwd": str(REPO), "env": env, "stdout": str(out), "stderr": str(err)}
-            proc.stdin.write(json.dumps(req) + "\n")
-            proc.stdin.flush()
-            pid = self._reply(proc, 60)["pid"]
             try:
-                code = self._reply(proc, timeout)["returncode"]
-            except TimeoutError:
-                os.kill(pid, signal.SIGKILL)
-                self._reply(proc, None)
-                raise subprocess.TimeoutExpired(cmd, timeout) from None
+                data = memoryview((json.dumps(req) + "\n").encode())
+                while data:  # a raw pipe may take part of a write
+                    data = data[proc.stdin.write(data) :]
+                pid = self._reply(proc, 60)["pid"]
+                try:
+                    code = self._reply(proc, timeout)["returncode"]
+                except TimeoutError:
+                    os.kill(pid, signal.SIGKILL)
+                    self._reply(proc, 60)
+                    raise subprocess.TimeoutExpired(cmd, timeout) from None
+            except BaseException:
+                # the protocol may be out of step (interrupt, timeout): start a new server next time
+                proc.kill()
+                proc.wait()
+                self._proc = None
+                raise
             text = {p: p.read_text(errors="replace") if p.exists() else "" for p in (out, err)}
             return subprocess.CompletedProcess(cmd, code, text[out], text[err])
 

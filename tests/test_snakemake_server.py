@@ -8,6 +8,7 @@ import re
 import subprocess
 from pathlib import Path
 
+import pytest
 import yaml
 from conftest import _SERVER, REPO, SNAKEMAKE, TEST_CONFIG
 
@@ -59,3 +60,23 @@ def test_served_error_equals_the_command(tmp_path: Path) -> None:
     err = [ln for ln in out_d.splitlines() if "working directory" not in ln]
     assert [ln for ln in out_s.splitlines() if "working directory" not in ln] == err
     assert not (tmp_path / "wd" / "results").exists()
+
+
+def test_a_call_past_its_timeout_is_killed_and_the_next_call_works(tmp_path: Path) -> None:
+    cmd = [
+        str(SNAKEMAKE),
+        "--snakefile",
+        str(REPO / "Snakefile"),
+        "--directory",
+        str(tmp_path / "wd"),
+        "--configfile",
+        str(TEST_CONFIG),
+        "--replace-workflow-config",
+        "-n",
+    ]
+    env = dict(os.environ, PYTHONHASHSEED="0", MPLBACKEND="Agg")
+    with pytest.raises(subprocess.TimeoutExpired):
+        _SERVER.run(cmd, env, 0.05)  # a plan takes about a second
+    again = _SERVER.run(cmd, env, 300)
+    assert again.returncode == 0, again.stderr[-3000:]
+    assert "Job stats" in again.stdout + again.stderr
