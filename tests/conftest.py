@@ -19,6 +19,27 @@ TEST_CONFIG = REPO / "tests" / "config" / "test.yaml"
 SNAKEMAKE = Path(sys.executable).with_name("snakemake")
 
 
+def snakemake_cmd(workdir: Path, *args: str, config: Path | str = TEST_CONFIG) -> list[str]:
+    """The ``snakemake`` command of the repository's workflow in ``workdir``, with ``config``
+    replacing config/config.yaml entirely (``--replace-workflow-config``)."""
+    return [
+        str(SNAKEMAKE),
+        "--snakefile",
+        str(REPO / "Snakefile"),
+        "--directory",
+        str(workdir),
+        "--configfile",
+        str(config),
+        "--replace-workflow-config",
+        *args,
+    ]
+
+
+def snakemake_env() -> dict[str, str]:
+    """The environment of the suite's Snakemake calls (fixed hash seed, Agg backend)."""
+    return dict(os.environ, PYTHONHASHSEED="0", MPLBACKEND="Agg")
+
+
 def run_snakemake(
     workdir: Path,
     *args: str,
@@ -35,20 +56,8 @@ def run_snakemake(
     """
     workdir = Path(workdir)
     workdir.mkdir(parents=True, exist_ok=True)
-    cmd = [
-        str(SNAKEMAKE),
-        "--snakefile",
-        str(REPO / "Snakefile"),
-        "--directory",
-        str(workdir),
-        "--configfile",
-        str(config),
-        "--replace-workflow-config",
-        "--cores",
-        str(cores),
-        *args,
-    ]
-    env = dict(os.environ, PYTHONHASHSEED="0", MPLBACKEND="Agg")
+    cmd = snakemake_cmd(workdir, "--cores", str(cores), *args, config=config)
+    env = snakemake_env()
     if getattr(_LOCAL, "nice", 0) == 0 and threading.current_thread() is threading.main_thread():
         proc = _SERVER.run(cmd, env, timeout)
     else:
@@ -80,7 +89,7 @@ class _SnakemakeServer:
                 stdout=subprocess.PIPE,
                 bufsize=0,
                 cwd=REPO,
-                env=dict(os.environ, PYTHONHASHSEED="0", MPLBACKEND="Agg"),
+                env=snakemake_env(),
             )
             self._buf = b""
         return self._proc

@@ -11,7 +11,7 @@ import time
 from pathlib import Path
 
 import pytest
-from conftest import REPO, SNAKEMAKE, TEST_CONFIG, background, niced, prebuilt, run_snakemake
+from conftest import REPO, background, niced, prebuilt, run_snakemake, snakemake_cmd
 
 
 def manifests(workdir: Path) -> dict[str, str]:
@@ -34,18 +34,7 @@ def interrupted_then_resumed(tmp_path_factory: pytest.TempPathFactory) -> Path:
 
 @background("interrupted_then_resumed")
 def _interrupt_and_resume(wd: Path) -> Path:
-    cmd = [
-        str(SNAKEMAKE),
-        "--snakefile",
-        str(REPO / "Snakefile"),
-        "--directory",
-        str(wd),
-        "--configfile",
-        str(TEST_CONFIG),
-        "--replace-workflow-config",
-        "--cores",
-        "2",
-    ]
+    cmd = snakemake_cmd(wd, "--cores", "2")
     proc = subprocess.Popen(
         niced(cmd),
         cwd=REPO,

@@ -3,31 +3,20 @@ the same exit status, the same plan and the same named error, line for line."""
 
 from __future__ import annotations
 
-import os
 import re
 import subprocess
 from pathlib import Path
 
 import pytest
 import yaml
-from conftest import _SERVER, REPO, SNAKEMAKE, TEST_CONFIG
+from conftest import _SERVER, REPO, TEST_CONFIG, snakemake_cmd, snakemake_env
 
 
 def _both(
     tmp_path: Path, config: Path, *args: str
 ) -> tuple[subprocess.CompletedProcess, subprocess.CompletedProcess]:
-    cmd = [
-        str(SNAKEMAKE),
-        "--snakefile",
-        str(REPO / "Snakefile"),
-        "--directory",
-        str(tmp_path / "wd"),
-        "--configfile",
-        str(config),
-        "--replace-workflow-config",
-        *args,
-    ]
-    env = dict(os.environ, PYTHONHASHSEED="0", MPLBACKEND="Agg")
+    cmd = snakemake_cmd(tmp_path / "wd", *args, config=config)
+    env = snakemake_env()
     direct = subprocess.run(cmd, cwd=REPO, capture_output=True, text=True, env=env, timeout=300)
     served = _SERVER.run(cmd, env, 300)
     return direct, served
@@ -63,18 +52,8 @@ def test_served_error_equals_the_command(tmp_path: Path) -> None:
 
 
 def test_a_call_past_its_timeout_is_killed_and_the_next_call_works(tmp_path: Path) -> None:
-    cmd = [
-        str(SNAKEMAKE),
-        "--snakefile",
-        str(REPO / "Snakefile"),
-        "--directory",
-        str(tmp_path / "wd"),
-        "--configfile",
-        str(TEST_CONFIG),
-        "--replace-workflow-config",
-        "-n",
-    ]
-    env = dict(os.environ, PYTHONHASHSEED="0", MPLBACKEND="Agg")
+    cmd = snakemake_cmd(tmp_path / "wd", "-n")
+    env = snakemake_env()
     with pytest.raises(subprocess.TimeoutExpired):
         _SERVER.run(cmd, env, 0.05)  # a plan takes about a second
     again = _SERVER.run(cmd, env, 300)
