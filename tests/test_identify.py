@@ -257,7 +257,7 @@ def test_heldout_prefers_viscous_only_with_viscous_term():
         assert res["unit"] == "run" and res["n_units"] == 10
         if sigma:
             assert res["heldout_rmse"]["stribeck_viscous"] < res["heldout_rmse"]["stribeck"]
-            assert res["full_fit"]["stribeck_viscous"]["params"]["sigma"] == pytest.approx(sigma, abs=0.005)
+            assert res["full_fit"]["stribeck_viscous"]["params"]["c_v"] == pytest.approx(sigma, abs=0.005)
             assert res["bic_preferred"] == "stribeck_viscous"
 
 

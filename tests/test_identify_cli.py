@@ -55,7 +55,7 @@ def test_cli_compare_and_model_choice(mu_csv, capsys):
     assert identify_main(args) == 0
     res = json.loads(capsys.readouterr().out)
     assert res["model"] == "stribeck_viscous"
-    assert "sigma" in res["refined"]["params"]
+    assert "c_v" in res["refined"]["params"]
     assert res["comparison"]["preferred"] == "stribeck"  # no viscous term in the data
     assert set(res["comparison"]["heldout_rmse"]) == set(MODELS)  # every law of the registry
     assert res["comparison"]["unit"] == "run" and res["preferred"]["model"] == "stribeck"

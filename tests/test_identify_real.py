@@ -78,8 +78,8 @@ def test_every_law_slope_matches_finite_difference_and_shapes(name):
 
 
 def test_registry_units_and_unknown_law():
-    assert LAWS["stribeck_viscous"].units("force")["sigma"] == "N s m-1"
-    assert LAWS["stribeck_viscous"].units("mu")["sigma"] == "s m-1"
+    assert LAWS["stribeck_viscous"].units("force")["c_v"] == "N s m-1"
+    assert LAWS["stribeck_viscous"].units("mu")["c_v"] == "s m-1"
     assert LAWS["armstrong"].units("force")["F_s"] == "N" and LAWS["armstrong"].units()["v_s"] == "m s-1"
     with pytest.raises(ConfigError, match="unknown friction law 'dahl'"):
         get_law("dahl")
@@ -416,6 +416,6 @@ def test_stage_box_from_the_data_for_every_fit(tmp_path):
     out = compare_job(visc, cfg, "files", "20")
     # the viscous law, fitted in a box from the data's scale, wins on held-out stops
     assert out["preferred"] == "stribeck_viscous"
-    assert out["full_fit"]["stribeck_viscous"]["params"]["sigma"] == pytest.approx(1.5, rel=0.05)
+    assert out["full_fit"]["stribeck_viscous"]["params"]["c_v"] == pytest.approx(1.5, rel=0.05)
     with pytest.raises(ConfigError, match="identify.box must be 'paper' or 'data'"):
         StageConfig.from_dict({**d, "box": "wide"})

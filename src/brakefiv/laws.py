@@ -18,7 +18,7 @@ Laws
 ``stribeck``
     Wang et al. (2026) eq. (1): ``(mu_k + (mu_s - mu_k) exp(-alpha |v|)) tanh(beta v)``.
 ``stribeck_viscous``
-    eq. (1) plus a viscous term ``sigma v``.
+    eq. (1) plus a viscous term ``c_v v``.
 ``coulomb_viscous``
     ``F_c sgn(v) + F_v v``.
 ``armstrong``
@@ -29,6 +29,13 @@ Laws
     (``F_c_pos, F_v_pos, F_c_neg, F_v_neg``; ``F_c_neg`` is the magnitude, the
     force at ``v < 0`` is ``-F_c_neg + F_v_neg v``).
 
+A law with values is a :class:`Friction`: the registry entry, its parameter values in
+argument order, and the units of ``y`` (``quantity``: mu [1], force [N], torque [N m]) and of
+``v`` (``velocity``: linear [m/s] or rotary [rad/s]). It evaluates itself and its slope, reads
+and writes the ``{"model", "params"}`` document of ``params.json``, and gives compiled kernels
+its code and padded parameter vector for :func:`law_jit` / :func:`law_slope_jit`, which
+evaluate any registered law inside numba code.
+
 Floating-point operation order of eq. (1) is the one every former copy used, so
 moving to the registry changes no result bit.
 """
@@ -36,7 +43,7 @@ moving to the registry changes no result bit.
 from __future__ import annotations
 
 import math
-from collections.abc import Callable
+from collections.abc import Callable, Mapping, Sequence
 from dataclasses import dataclass, field
 
 import numpy as np
@@ -45,10 +52,18 @@ from numpy.typing import ArrayLike, NDArray
 from brakefiv.errors import ConfigError
 
 __all__ = [
+    "KERNEL_CODES",
     "LAWS",
     "KINDS",
+    "MAX_LAW_PARAMS",
+    "V_UNITS",
+    "Y_UNITS",
+    "Friction",
     "FrictionLaw",
     "Param",
+    "law_jit",
+    "law_slope_jit",
+    "param_unit",
     "data_scale",
     "get_law",
     "kernel_slots",
@@ -108,13 +123,49 @@ def stribeck_slope(v: ArrayLike, mu_k: float, mu_s: float, alpha: float, beta: f
     return dg * th + g * beta * (1.0 - th * th)
 
 
+def _sgn(v: float) -> float:
+    """``np.sign`` for a scalar: 1, -1, or 0 at ``v = 0``."""
+    return 1.0 if v > 0.0 else (-1.0 if v < 0.0 else 0.0)
+
+
+def stribeck_viscous_scalar(
+    v: float, mu_k: float, mu_s: float, alpha: float, beta: float, c_v: float
+) -> float:
+    """Scalar eq. (1) + ``c_v v``."""
+    return (mu_k + (mu_s - mu_k) * math.exp(-alpha * abs(v))) * math.tanh(beta * v) + c_v * v
+
+
+def coulomb_viscous_scalar(v: float, f_c: float, f_v: float) -> float:
+    """Scalar ``F_c sgn(v) + F_v v``."""
+    return f_c * _sgn(v) + f_v * v
+
+
+def coulomb_viscous_asym_scalar(v: float, cp: float, vp: float, cn: float, vn: float) -> float:
+    """Scalar direction-dependent Coulomb + viscous."""
+    if v > 0.0:
+        return cp + vp * v
+    if v < 0.0:
+        return -cn + vn * v
+    return 0.0
+
+
+def armstrong_scalar(v: float, f_c: float, f_s: float, v_s: float, delta: float, f_v: float) -> float:
+    """Scalar exponential Stribeck map of Armstrong-Helouvry (1991)."""
+    return (f_c + (f_s - f_c) * math.exp(-(abs(v / v_s) ** delta))) * _sgn(v) + f_v * v
+
+
 try:  # numba is in the locked environment
     import numba
 
-    stribeck_jit = numba.njit(cache=True)(stribeck_scalar)
-    """:func:`stribeck_scalar` compiled by numba (callable from compiled kernels)."""
+    _njit = numba.njit(cache=True)
 except ImportError:  # pragma: no cover
-    stribeck_jit = stribeck_scalar
+
+    def _njit(f):  # type: ignore[no-redef]
+        return f
+
+
+stribeck_jit = _njit(stribeck_scalar)
+""":func:`stribeck_scalar` compiled by numba (callable from compiled kernels)."""
 
 
 # ------------------------------------------------------------------ other laws (numpy, vectorised)
@@ -379,15 +430,15 @@ LAWS: dict[str, FrictionLaw] = {
             _L("mu_s", "level", "static level"),
             _L("alpha", "inv_speed", "decay rate of the Stribeck hump"),
             _L("beta", "inv_speed", "steepness of tanh(beta v) at v = 0"),
-            _L("sigma", "viscous", "viscous coefficient"),
+            _L("c_v", "viscous", "viscous coefficient"),
         ),
         func=_stribeck_viscous_t,
         slope=_stribeck_viscous_slope_t,
-        description="eq. (1) + sigma v (viscous term linear in sliding speed)",
+        description="eq. (1) + c_v v (viscous term linear in sliding speed)",
         reference="Wang et al. 2026, eq. (1), plus a viscous term",
         greater=(("mu_s", "mu_k"),),
         nested_in="stribeck",
-        reduces_at={"sigma": "0"},
+        reduces_at={"c_v": "0"},
     ),
     "coulomb_viscous": FrictionLaw(
         name="coulomb_viscous",
@@ -437,6 +488,319 @@ def get_law(name: str) -> FrictionLaw:
         return LAWS[name]
     except KeyError:
         raise ConfigError(f"unknown friction law {name!r}; choose one of {sorted(LAWS)}") from None
+
+
+# ------------------------------------------------------------------ compiled dispatch
+#: the code of each law in compiled kernels (:func:`law_jit`, :func:`law_slope_jit`); stable numbers
+KERNEL_CODES: dict[str, int] = {
+    "stribeck": 0,
+    "stribeck_viscous": 1,
+    "coulomb_viscous": 2,
+    "coulomb_viscous_asym": 3,
+    "armstrong": 4,
+}
+#: slots a kernel reserves for a law's parameters (the largest law of the registry)
+MAX_LAW_PARAMS = 5
+
+
+@_njit
+def law_jit(code: int, v: float, p: Array, i0: int) -> float:
+    """Friction of law ``code`` (:data:`KERNEL_CODES`) at sliding speed ``v``, compiled.
+
+    ``p[i0 : i0 + k]`` hold the law's parameters in its argument order (:attr:`Friction.kernel_vector`).
+    Eq. (1) calls :func:`stribeck_jit` with the operation order of every former kernel, so that
+    moving a kernel to this dispatch changes no result bit. The sign function of the Coulomb laws
+    is ``np.sign`` (0 at ``v = 0``), as in the numpy evaluators.
+    """
+    if code == 0:
+        return stribeck_jit(v, p[i0], p[i0 + 1], p[i0 + 2], p[i0 + 3])
+    if code == 1:
+        return stribeck_jit(v, p[i0], p[i0 + 1], p[i0 + 2], p[i0 + 3]) + p[i0 + 4] * v
+    sg = 1.0 if v > 0.0 else (-1.0 if v < 0.0 else 0.0)
+    if code == 2:
+        return p[i0] * sg + p[i0 + 1] * v
+    if code == 3:
+        if v > 0.0:
+            return p[i0] + p[i0 + 1] * v
+        if v < 0.0:
+            return -p[i0 + 2] + p[i0 + 3] * v
+        return 0.0
+    if code == 4:
+        return (p[i0] + (p[i0 + 1] - p[i0]) * math.exp(-(abs(v / p[i0 + 2]) ** p[i0 + 3]))) * sg + p[
+            i0 + 4
+        ] * v
+    return math.nan
+
+
+@_njit
+def law_slope_jit(code: int, v: float, p: Array, i0: int) -> float:
+    """``d y / d v`` of law ``code`` at ``v``, compiled (the numpy ``slope`` of each law).
+
+    The Coulomb laws' sign jump contributes nothing (the slope away from ``v = 0``).
+    """
+    if code == 0 or code == 1:
+        mu_k, mu_s, alpha, beta = p[i0], p[i0 + 1], p[i0 + 2], p[i0 + 3]
+        e = math.exp(-alpha * abs(v))
+        sg = 1.0 if v > 0.0 else (-1.0 if v < 0.0 else 0.0)
+        g = mu_k + (mu_s - mu_k) * e
+        th = math.tanh(beta * v)
+        d = -alpha * (mu_s - mu_k) * e * sg * th + g * beta * (1.0 - th * th)
+        return d + (p[i0 + 4] if code == 1 else 0.0)
+    if code == 2:
+        return p[i0 + 1]
+    if code == 3:
+        return p[i0 + 1] if v >= 0.0 else p[i0 + 3]
+    if code == 4:
+        f_c, f_s, v_s, delta = p[i0], p[i0 + 1], p[i0 + 2], p[i0 + 3]
+        a = abs(v / v_s)
+        if a == 0.0:
+            return p[i0 + 4]
+        return -(f_s - f_c) * math.exp(-(a**delta)) * delta * a ** (delta - 1.0) / v_s + p[i0 + 4]
+    return math.nan
+
+
+# ------------------------------------------------------------------ a law with its values
+#: unit of the friction quantity y
+Y_UNITS = {"mu": "1", "force": "N", "torque": "N m"}
+#: unit of the velocity v
+V_UNITS = {"linear": "m s-1", "rotary": "rad s-1"}
+
+
+def param_unit(kind: str, quantity: str = "mu", velocity: str = "linear") -> str:
+    """Unit of a parameter of ``kind`` (:data:`KINDS`) for ``y`` in ``quantity``, ``v`` in ``velocity``.
+
+    Parameters
+    ----------
+    kind
+        ``level``, ``viscous``, ``inv_speed``, ``speed`` or ``shape``.
+    quantity
+        ``"mu"`` (friction coefficient [1]), ``"force"`` [N] or ``"torque"`` [N m].
+    velocity
+        ``"linear"`` (sliding speed [m s-1]) or ``"rotary"`` (angular speed [rad s-1]).
+
+    Returns
+    -------
+    str
+        UDUNITS-style unit, e.g. ``"N s m-1"``, ``"N m s rad-1"``, ``"s m-1"``.
+    """
+    try:
+        y, vu = Y_UNITS[quantity], V_UNITS[velocity]
+    except KeyError:
+        raise ConfigError(
+            f"unknown quantity {quantity!r} or velocity {velocity!r}; "
+            f"choose {sorted(Y_UNITS)} and {sorted(V_UNITS)}"
+        ) from None
+    inv = "s m-1" if velocity == "linear" else "s rad-1"
+    if kind == "level":
+        return y
+    if kind == "viscous":
+        return inv if y == "1" else f"{y} {inv}"
+    if kind == "inv_speed":
+        return inv
+    if kind == "speed":
+        return vu
+    if kind == "shape":
+        return "1"
+    raise ConfigError(f"unknown parameter kind {kind!r}; choose one of {sorted(KINDS)}")
+
+
+@dataclass(frozen=True)
+class Friction:
+    """A law of the registry together with its parameter values and units.
+
+    The one object every stage passes around once a law has values: the virtual rig's truth,
+    the identification's result (``params.json``), the brake model's friction, the calibration
+    and the diagnosis. ``values`` are in the law's argument order (:attr:`FrictionLaw.names`).
+
+    Parameters
+    ----------
+    law
+        The registry entry (:data:`LAWS`).
+    values
+        Parameter values in ``law.names`` order.
+    quantity
+        What ``y`` is: ``"mu"`` (friction coefficient [1], the pipeline's contract),
+        ``"force"`` [N] or ``"torque"`` [N m].
+    velocity
+        ``"linear"``: ``v`` is the sliding speed [m s-1] (the pipeline's contract);
+        ``"rotary"``: ``v`` is an angular speed [rad s-1].
+
+    Examples
+    --------
+    >>> f = Friction.of("stribeck", {"mu_s": 0.9, "mu_k": 0.4, "alpha": 1.1, "beta": 15.6})
+    >>> round(float(f(1.0)), 4), f.units["alpha"]
+    (0.5665, 's m-1')
+    """
+
+    law: FrictionLaw
+    values: tuple[float, ...]
+    quantity: str = "mu"
+    velocity: str = "linear"
+
+    def __post_init__(self) -> None:
+        if len(self.values) != self.law.k:
+            raise ConfigError(
+                f"friction law {self.law.name!r} needs {self.law.k} values ({list(self.law.names)}), "
+                f"got {len(self.values)}"
+            )
+        for n, x in zip(self.law.names, self.values, strict=True):
+            if not (isinstance(x, float) and math.isfinite(x)):
+                raise ConfigError(
+                    f"friction law {self.law.name!r}: parameter {n!r} must be a finite number, got {x!r}"
+                )
+        param_unit("level", self.quantity, self.velocity)  # validates quantity and velocity
+
+    # -------------------------------------------------------------- construction
+    @classmethod
+    def of(
+        cls,
+        name: str,
+        values: Mapping[str, float] | Sequence[float] | ArrayLike,
+        quantity: str = "mu",
+        velocity: str = "linear",
+        where: str = "friction",
+    ) -> Friction:
+        """Law ``name`` with ``values`` (a mapping by parameter name, or a vector in argument order).
+
+        A mapping must name every parameter of the law and nothing else; ``where`` (a file or a
+        config key) is put in front of the error message. Raises :class:`ConfigError` naming
+        the law and the parameter.
+        """
+        law = get_law(name)
+        if isinstance(values, Mapping):
+            missing = [n for n in law.names if n not in values]
+            extra = [n for n in values if n not in law.names]
+            if missing or extra:
+                raise ConfigError(
+                    f"{where}: law {name!r} has parameters {list(law.names)}; "
+                    + (f"missing {missing}" if missing else "")
+                    + ("; " if missing and extra else "")
+                    + (f"unknown {extra}" if extra else "")
+                )
+            raw = [values[n] for n in law.names]
+        else:
+            raw = list(np.asarray(values, dtype=float).ravel())
+        vals = []
+        for n, x in zip(law.names, raw, strict=False):
+            if isinstance(x, bool) or not isinstance(x, int | float | np.integer | np.floating):
+                raise ConfigError(f"{where}: parameter {n!r} of law {name!r} must be a number, got {x!r}")
+            vals.append(float(x))
+        try:
+            return cls(law, tuple(vals), quantity, velocity)
+        except ConfigError as exc:
+            raise ConfigError(f"{where}: {exc}") from None
+
+    @classmethod
+    def from_document(cls, doc: Mapping[str, object], path: str = "<params>") -> Friction:
+        """From a ``params.json``-style document ``{"model", "params"[, "quantity", "velocity"]}``.
+
+        Raises :class:`~brakefiv.errors.InputDataError` naming ``path`` and the key.
+        """
+        from brakefiv.errors import InputDataError
+
+        name = doc.get("model")
+        if not isinstance(name, str) or name not in LAWS:
+            raise InputDataError(f"{path}: key 'model' must be one of {sorted(LAWS)}, got {name!r}")
+        prm = doc.get("params")
+        if not isinstance(prm, Mapping):
+            raise InputDataError(f"{path}: missing object 'params'")
+        try:
+            return cls.of(
+                name,
+                dict(prm),
+                quantity=str(doc.get("quantity", "mu")),
+                velocity=str(doc.get("velocity", "linear")),
+                where=f"{path}: params",
+            )
+        except ConfigError as exc:
+            raise InputDataError(str(exc)) from None
+
+    def to_document(self) -> dict[str, object]:
+        """``{"model", "params", "units", "quantity", "velocity"}``: the inverse of :meth:`from_document`."""
+        return {
+            "model": self.law.name,
+            "params": self.as_dict(),
+            "units": self.units,
+            "quantity": self.quantity,
+            "velocity": self.velocity,
+        }
+
+    def replace(self, **values: float) -> Friction:
+        """Copy with some parameters changed (by name); raises :class:`ConfigError` for an unknown name."""
+        return Friction.of(self.law.name, self.as_dict() | values, self.quantity, self.velocity)
+
+    # -------------------------------------------------------------- access
+    @property
+    def name(self) -> str:
+        """The law's registry name."""
+        return self.law.name
+
+    @property
+    def names(self) -> tuple[str, ...]:
+        """Parameter names in argument order."""
+        return self.law.names
+
+    @property
+    def theta(self) -> Array:
+        """Parameter vector in argument order (the evaluators' ``theta``)."""
+        return np.array(self.values, dtype=float)
+
+    @property
+    def units(self) -> dict[str, str]:
+        """``{parameter: unit}`` (:func:`param_unit`)."""
+        return {p.name: param_unit(p.kind, self.quantity, self.velocity) for p in self.law.params}
+
+    def as_dict(self) -> dict[str, float]:
+        """``{parameter: value}`` in argument order."""
+        return dict(zip(self.law.names, self.values, strict=True))
+
+    def __getitem__(self, name: str) -> float:
+        try:
+            return self.values[self.law.names.index(name)]
+        except ValueError:
+            raise KeyError(
+                f"law {self.law.name!r} has no parameter {name!r} (has {list(self.law.names)})"
+            ) from None
+
+    def __contains__(self, name: object) -> bool:
+        return name in self.law.names
+
+    def get(self, name: str, default: float | None = None) -> float | None:
+        """Value of ``name``, or ``default`` when the law has no such parameter."""
+        return self[name] if name in self.law.names else default
+
+    # -------------------------------------------------------------- evaluation
+    def __call__(self, v: ArrayLike) -> Array:
+        """Friction ``y(v)`` (numpy, any shape of ``v``)."""
+        vv = np.asarray(v, dtype=float)
+        return np.asarray(self.law.func(self.theta, vv.ravel()), dtype=float).reshape(vv.shape)
+
+    mu = __call__
+
+    def slope(self, v: ArrayLike) -> Array:
+        """``d y / d v`` at ``v`` (numpy, any shape of ``v``)."""
+        vv = np.asarray(v, dtype=float)
+        return np.asarray(self.law.slope(self.theta, vv.ravel()), dtype=float).reshape(vv.shape)
+
+    # -------------------------------------------------------------- compiled kernels
+    @property
+    def kernel_code(self) -> int:
+        """The law's code in :func:`law_jit` / :func:`law_slope_jit`."""
+        return KERNEL_CODES[self.law.name]
+
+    def kernel_vector(self) -> Array:
+        """The values padded to :data:`MAX_LAW_PARAMS` slots (unused: 0), for a kernel's parameter vector."""
+        out = np.zeros(MAX_LAW_PARAMS)
+        out[: self.law.k] = self.values
+        return out
+
+    def describe(self, digits: int = 4) -> str:
+        """One line: ``law: name = value unit, ...``."""
+        u = self.units
+        parts = [
+            f"{n} = {x:.{digits}g}" + ("" if u[n] == "1" else f" {u[n]}") for n, x in self.as_dict().items()
+        ]
+        return f"{self.law.name}: " + ", ".join(parts)
 
 
 def kernel_slots(name: str, start: int) -> dict[str, int]:

@@ -40,11 +40,11 @@ properties:
       "^(stribeck|stribeck_viscous)$":
         type: object
         additionalProperties: false
-        description: "search box of this model, in its parameter order: mu_k, mu_s, alpha, beta (+ sigma for stribeck_viscous)"
+        description: "search box of this model, in its parameter order: mu_k, mu_s, alpha, beta (+ c_v for stribeck_viscous)"
         required: [lower, span]
         properties:
           lower: {type: array, items: {type: number}, minItems: 4, maxItems: 5,
-                  description: "lower bounds L: mu_k [1], mu_s [1], alpha [s/m], beta [s/m] (, sigma [s/m])"}
+                  description: "lower bounds L: mu_k [1], mu_s [1], alpha [s/m], beta [s/m] (, c_v [s/m])"}
           span: {type: array, items: {type: number, exclusiveMinimum: 0}, minItems: 4, maxItems: 5,
                  description: "spans U in the same order and units as lower; upper bounds = L + U"}
   box:

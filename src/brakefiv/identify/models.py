@@ -60,7 +60,7 @@ def stribeck(theta: ArrayLike, v: ArrayLike) -> Array:
 
 
 def stribeck_viscous(theta: ArrayLike, v: ArrayLike) -> Array:
-    """Paper A eq. (1) plus ``sigma v``; ``theta = [mu_k, mu_s, alpha, beta, sigma]``, sigma [s m-1]."""
+    """Paper A eq. (1) plus ``c_v v``; ``theta = [mu_k, mu_s, alpha, beta, c_v]``, c_v [s m-1]."""
     return LAWS["stribeck_viscous"].func(theta, v)
 
 
