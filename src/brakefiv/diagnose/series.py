@@ -5,12 +5,9 @@ nominal speed. The diagnosis works on the window means ``mu_t``, ``sliding_speed
 ``friction_power_t`` [W] and, when the rig recorded it, ``disc_temperature_t`` [degC], all on
 the common time grid ``t`` [s] (NaN after a run ends).
 
-Held-out runs are chosen by run number only, so that the split is the same for a synthetic
-campaign and for a ``source: files`` campaign of the same runs: within each group of runs of the
-same nominal clamp force (``nominal_normal_force_run``; one group when the condition has one
-force), sorted by run number, every ``heldout_every``-th run is held out. With one force this is
-``run % heldout_every == 0`` for runs numbered 1..n; with stops at several forces (deceleration
-rates) every force keeps runs for fitting and for holding out.
+Held-out runs are chosen by run number only (:func:`brakefiv.split.heldout_split`, shared with
+the calibration): within each group of runs of the same nominal clamp force
+(``nominal_normal_force_run``), sorted by run number, every ``heldout_every``-th run is held out.
 """
 
 from __future__ import annotations
@@ -22,8 +19,9 @@ import numpy as np
 import xarray as xr
 
 from brakefiv.errors import InputDataError
+from brakefiv.split import heldout_split
 
-__all__ = ["Condition", "condition_from_dataset", "group_by_temperature", "heldout_split"]
+__all__ = ["Condition", "condition_from_dataset", "group_by_temperature"]
 
 REQUIRED_TIME_VARS = ("mu_t", "sliding_speed_t", "friction_power_t", "normal_force_t")
 
@@ -150,16 +148,6 @@ def condition_from_dataset(
         ds=ds,
         nominal_force=f_nom,
     )
-
-
-def heldout_split(runs: np.ndarray, nominal_force: np.ndarray, every: int) -> np.ndarray:
-    """Held-out flags: every ``every``-th run (by run number) within each nominal force."""
-    out = np.zeros(runs.shape, dtype=bool)
-    for f in np.unique(nominal_force):
-        idx = np.flatnonzero(nominal_force == f)
-        idx = idx[np.argsort(runs[idx], kind="stable")]
-        out[idx[every - 1 :: every]] = True
-    return out
 
 
 def group_by_temperature(conditions: Sequence[Condition]) -> dict[float, list[Condition]]:

@@ -463,7 +463,7 @@ def profile_structural_damping(
 
 # ------------------------------------------------------------------ one calibration
 def _train_mask(ds: xr.Dataset, every: int, path: str) -> np.ndarray:
-    from brakefiv.diagnose.series import heldout_split
+    from brakefiv.split import heldout_split
 
     runs = np.asarray(ds["run"].values, dtype=int)
     if "nominal_normal_force_run" in ds:
