@@ -262,11 +262,19 @@ simulate:
       mu_m: {low: 0.10, high: 0.35, scale: linear}               # peak adhesion
       s_m: {low: 0.005, high: 0.04, scale: log}                  # critical slip
       k_mu: {low: -0.3, high: -0.01, scale: linear}              # sliding-regime slope
-    run:                        # nonlinear runs of the linearly unstable sets only
-      duration: 1.0             # [s]
-      discard: 0.5              # [s] measures over the last 0.5 s (the stuck start reaches the cycle within it)
-      start: 1.0                # pad velocity offset x v_r0 (pad moving with the disc): reaches the cycle fast
-      skid_fraction: 0.5        # mean wheelset speed < 0.5 x steady (mean slip > ~50 %, steady: ~1 %): a skid, excluded
+    run:                        # every set from two starts, batched, early stop (docs/plausible-space.md sec. 3)
+      duration: 1.5             # [s] longest run; most stop far earlier (converged, decayed, skid)
+      discard: 0.5              # [s] a run that reaches `duration` is judged over t >= 0.5 s (two halves)
+      start: 1.0                # stuck start: pad velocity offset x v_r0 (pad moving with the disc)
+      skid_fraction: 0.5        # mean wheelset speed < 0.5 (or > 1.5) x steady: a skid (or spin), excluded
+      window: 0.05              # [s] envelope window: >= 1.5 periods of the slowest mode (torsion >= 35 Hz)
+      converge_windows: 2       # converged: the last 2 x 2 windows within the tolerance below (0.2 s)
+      converge_tolerance: 0.05  # ... max / min of their pad RMS <= 1.05 (an envelope decaying slower than 0.3/s)
+      sustain_ratio: 0.9        # sustained: late-half RMS >= 0.9 x early-half RMS (the bifurcation stage's rule)
+      grow: 2.0                 # a small start converges only after growing 2x over its first window
+      decay: 0.5                # a small start of a linearly stable set has decayed at half its first window
+      max_step: 5.0e-4          # [s] largest step (no output grid to resolve: the error control sets the step) ...
+      stability_margin: 0.8     # ... and h |lambda|_max <= 0.8, far inside DOPRI5's stability region (~3.3)
     confidence: 0.95            # Wilson interval of each fraction
     drivers: 3                  # parameters listed per claim (largest |Spearman rho|)
     verdict:                    # on the pooled fraction's interval

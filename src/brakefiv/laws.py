@@ -108,9 +108,16 @@ def stribeck(v: ArrayLike, mu_k: ArrayLike, mu_s: ArrayLike, alpha: ArrayLike, b
     return (mu_k + (mu_s - mu_k) * np.exp(-alpha * np.abs(v))) * np.tanh(beta * v)
 
 
+#: beyond this |x|, tanh(x) rounds to +-1 in double precision (1 - tanh x < 2 e^-2x < 2^-54 for x > 19.06):
+#: returning +-1 there is bit-identical and skips the library call (a fifth of a kernel step)
+TANH_SATURATION = 19.1
+
+
 def stribeck_scalar(v: float, mu_k: float, mu_s: float, alpha: float, beta: float) -> float:
     """Scalar eq. (1) with :mod:`math` (the body numba compiles into the kernels)."""
-    return (mu_k + (mu_s - mu_k) * math.exp(-alpha * abs(v))) * math.tanh(beta * v)
+    x = beta * v
+    th = 1.0 if x >= TANH_SATURATION else (-1.0 if x <= -TANH_SATURATION else math.tanh(x))
+    return (mu_k + (mu_s - mu_k) * math.exp(-alpha * abs(v))) * th
 
 
 def stribeck_slope(v: ArrayLike, mu_k: float, mu_s: float, alpha: float, beta: float) -> Array:

@@ -181,7 +181,9 @@ simulate:
       mu_m: {low: 0.10, high: 0.35, scale: linear}
       s_m: {low: 0.005, high: 0.04, scale: log}
       k_mu: {low: -0.3, high: -0.01, scale: linear}
-    run: {duration: 0.5, discard: 0.3, start: 1.0, skid_fraction: 0.5}
+    run: {duration: 0.5, discard: 0.3, start: 1.0, skid_fraction: 0.5, window: 0.05, converge_windows: 2,
+          converge_tolerance: 0.05, sustain_ratio: 0.9, grow: 2.0, decay: 0.5, max_step: 5.0e-4,
+          stability_margin: 0.8}
     confidence: 0.95
     drivers: 3
     verdict: {supported: 0.9, not_supported: 0.01}

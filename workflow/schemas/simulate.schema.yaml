@@ -264,15 +264,23 @@ properties:
           s_m: {$ref: "#/$defs/range", description: "critical slip [1]"}
           k_mu: {$ref: "#/$defs/range", description: "sliding-regime slope [1]"}
       run:
-        description: "nonlinear runs of the linearly unstable sets"
+        description: "nonlinear runs of every set from a perturbed and a stuck start (batched, early stop)"
         type: object
         additionalProperties: false
-        required: [duration, discard, start, skid_fraction]
+        required: [duration, discard, start, skid_fraction, window, converge_windows, converge_tolerance, sustain_ratio, grow, decay, max_step, stability_margin]
         properties:
-          duration: {type: number, exclusiveMinimum: 0, maximum: 60, description: "run length [s]"}
-          discard: {type: number, minimum: 0, description: "transient dropped before the measures [s]"}
-          start: {type: number, minimum: 0, maximum: 2, description: "pad velocity offset of the start, x v_r0 [1]"}
-          skid_fraction: {type: number, exclusiveMinimum: 0, maximum: 1, description: "a run whose mean wheelset speed falls below this share of the steady speed is a wheel skid (excluded) [1]"}
+          duration: {type: number, exclusiveMinimum: 0, maximum: 60, description: "longest run [s]"}
+          discard: {type: number, minimum: 0, description: "a run that reaches duration is judged over t >= discard [s]"}
+          start: {type: number, minimum: 0, maximum: 2, description: "pad velocity offset of the stuck start, x v_r0 [1]"}
+          skid_fraction: {type: number, exclusiveMinimum: 0, maximum: 1, description: "a run whose mean wheelset speed falls below this share of the steady speed (or rises above 2 - it) is a wheel skid or spin (excluded) [1]"}
+          window: {type: number, exclusiveMinimum: 0, description: "envelope window of the early stop [s]"}
+          converge_windows: {type: integer, minimum: 1, description: "a converged envelope spans 2 x this many windows [1]"}
+          converge_tolerance: {type: number, exclusiveMinimum: 0, maximum: 0.1, description: "their pad RMS within max / min <= 1 + this [1]"}
+          sustain_ratio: {type: number, exclusiveMinimum: 0, maximum: 1, description: "sustained: late-half RMS >= this x early-half RMS [1]"}
+          grow: {type: number, minimum: 1, description: "a small start converges only after growing by this factor over its first window [1]"}
+          decay: {type: number, exclusiveMinimum: 0, exclusiveMaximum: 1, description: "a small start of a linearly stable set has decayed at this share of its first window [1]"}
+          max_step: {type: number, exclusiveMinimum: 0, maximum: 0.01, description: "largest integrator step [s]"}
+          stability_margin: {type: number, exclusiveMinimum: 0, maximum: 3, description: "largest step x largest |eigenvalue| of the linearisation [1] (DOPRI5 is stable to ~3.3 on the imaginary axis)"}
       confidence: {type: number, exclusiveMinimum: 0, exclusiveMaximum: 1, description: "level of the Wilson interval of each fraction"}
       drivers: {type: integer, minimum: 0, maximum: 14, description: "parameters listed per claim (largest |Spearman rho|)"}
       verdict:

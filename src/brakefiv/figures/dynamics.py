@@ -6,6 +6,7 @@ rule scripts save it with :func:`brakefiv.figures.style.save_figure`.
 
 from __future__ import annotations
 
+import json
 from typing import Any
 
 import numpy as np
@@ -13,6 +14,7 @@ import xarray as xr
 
 from brakefiv.figures.style import plt, temperature_colour
 from brakefiv.simulate import adhesion as adh
+from brakefiv.simulate.plausible import FIGURE_CLAIMS
 
 
 def fig10_adhesion(mu_m: float, s_m: float, k_mu: float) -> Any:
@@ -134,15 +136,57 @@ def _set_label(best: xr.Dataset) -> str:
     return f"plausible set {best.attrs['reading']} #{best.attrs['sample']}"
 
 
+def _claims(best: xr.Dataset) -> dict[str, dict[str, Any]]:
+    return json.loads(best.attrs.get("claims_json", "{}"))
+
+
+def rank_line(best: xr.Dataset, claim_ids: tuple[str, ...]) -> str:
+    """The chosen set's rank and the claims' standing, for a figure's title.
+
+    "rank 1 of N sets sustained at all 4 conditions (V valid sets of reading R); k of 9 Figs
+    12-15 claims hold in it; over the plausible space A4.2-4 holds in X %" (ids starting with
+    each of ``claim_ids``; the per-temperature rows ``id@T`` are listed one by one).
+    """
+    a = best.attrs
+    cl = _claims(best)
+    cond = (
+        f"all {a['conditions']} conditions"
+        if a.get("conditions_sustained") == a.get("conditions")
+        else f"{a.get('conditions_sustained')} of {a.get('conditions')} conditions"
+    )
+    parts = []
+    for cid in claim_ids:
+        for k, v in cl.items():
+            if k == cid or k.startswith(cid + "@"):
+                parts.append(f"{k} {100 * v['fraction']:.1f} %{' (holds here)' if v['holds'] else ''}")
+    return (
+        f"rank {a.get('rank', 1)} of {a.get('candidates', '?')} sets sustained at {cond} "
+        f"({a.get('valid_sets', '?')} valid sets of the reading); {a['fig_claims_holding']} of "
+        f"{a.get('fig_claims_total', 9)} Figs 12-15 claims hold in it\n"
+        f"over the plausible space the claim holds in: " + "; ".join(parts)
+    )
+
+
+def _sustained_sets(best: xr.Dataset, t: float, speed: float) -> int | None:
+    n = json.loads(best.attrs.get("sustained_sets_json", "{}")).get(f"{t:g}@{speed:g}")
+    return None if n is None else int(n)
+
+
 def _quiet(ax: Any, best: xr.Dataset, t: float, speed: float) -> None:
     """Say "no sustained vibration" in a panel instead of plotting the decayed residue."""
     b = best.sel(temperature=t, speed=speed)
-    g, rms, floor = float(b["growth_rate"]), float(b["rms_pad"]), best.attrs["rms_floor_pad"]
-    why = (
-        f"steady sliding stable (max Re lambda {g:.3g} 1/s): the start transient decays"
-        if g <= 0
-        else f"RMS {rms:.2g} m s-2 below the floor {floor:g} m s-2"
-    )
+    g = float(b["growth_rate"])
+    if not int(b["valid"]):
+        why = "no steady braking (wheel slide, skid or spin)"
+    elif int(b["wheel_lock_start"].sel(start="stuck")):
+        why = "the stuck start leaves steady braking (skid or spin), the perturbed start decays"
+    elif g <= 0:
+        why = f"steady sliding stable (max Re lambda {g:.3g} 1/s): both starts decay"
+    else:
+        why = "both starts decay below the floor"
+    n = _sustained_sets(best, t, speed)
+    if n is not None:
+        why += f"\n{n} of {best.attrs.get('valid_sets', '?')} valid sets of the reading vibrate here"
     ax.text(
         0.5,
         0.5,
@@ -155,29 +199,52 @@ def _quiet(ax: Any, best: xr.Dataset, t: float, speed: float) -> None:
     ax.set_yticks([])
 
 
+def _drawn(best: xr.Dataset, t: float, speed: float) -> tuple[xr.Dataset, str, str]:
+    """The record a panel draws (the start whose vibration the set's measures are) and a note."""
+    b = best.sel(temperature=t, speed=speed)
+    start = str(best["start"].values[int(b["drawn"])])
+    other = [s for s in best["start"].values if s != start][0]
+    note = f"{start} start"
+    if int(b["bistable"]):
+        note += f"; bistable: the {other} start decays"
+    return b.sel(start=start), start, note
+
+
+def segment_rms(y: np.ndarray) -> float:
+    """RMS of a plotted segment about zero (the measure of a title)."""
+    return float(np.sqrt(np.mean(np.asarray(y, dtype=float) ** 2)))
+
+
 def fig_time_signals(
     best: xr.Dataset, speed: float, variable: str, ylabel: str, title: str, window: float = 0.2
 ) -> Any:
     """Time signals of one variable at each Table 1 temperature (Fig. 12), linear axis.
 
-    ``best`` is the most claim-consistent plausible set (``plausible.best_runs``); a run
-    without sustained vibration gets the statement, not its residue.
+    ``best`` is the set chosen among the sustained sets of the adopted reading
+    (``plausible.best_runs``); each panel draws the last ``window`` seconds of the start whose
+    vibration is sustained, titled with the RMS of exactly that segment; a condition without
+    sustained vibration gets the statement, not its residue.
     """
     temps = sorted(float(t) for t in best["temperature"].values)
-    fig, axes = plt.subplots(len(temps), 1, figsize=(6.5, 2.4 * len(temps)), squeeze=False, sharex=True)
+    fig, axes = plt.subplots(len(temps), 1, figsize=(7.5, 2.5 * len(temps) + 0.6), squeeze=False, sharex=True)
     tt = best["time"].values
     sel = tt >= tt[-1] - window
     for ax, t in zip(axes[:, 0], temps, strict=True):
-        b = best.sel(temperature=t, speed=speed)
-        if int(b["sustained"]):
-            ax.plot(tt[sel], b[variable].values[sel], color=temperature_colour(t), lw=0.8)
-            ax.set_title(f"{t:g} degC: RMS {float(b['rms_pad']):.3g} m s-2", fontsize=8)
+        if int(best["sustained"].sel(temperature=t, speed=speed)):
+            b, _, note = _drawn(best, t, speed)
+            y = b[variable].values[sel]
+            ax.plot(tt[sel], y, color=temperature_colour(t), lw=0.8)
+            ax.set_title(
+                f"{t:g} degC: RMS {segment_rms(y):.3g} {b[variable].attrs.get('units', '')} over the plotted "
+                f"{window:g} s ({note})",
+                fontsize=8,
+            )
         else:
             _quiet(ax, best, t, speed)
             ax.set_title(f"{t:g} degC", fontsize=8)
         ax.set_ylabel(ylabel)
     axes[-1, 0].set_xlabel("time [s]")
-    fig.suptitle(f"{title} ({_set_label(best)})", fontsize=9)
+    fig.suptitle(f"{title} ({_set_label(best)})\n{rank_line(best, FIGURE_CLAIMS['fig12'])}", fontsize=8)
     fig.tight_layout()
     return fig
 
@@ -185,40 +252,43 @@ def fig_time_signals(
 def fig14_stick_slip(best: xr.Dataset, speed: float, window: float = 0.2) -> Any:
     """Pad velocity and disc surface speed at low speed: stick-slip (Fig. 14), linear axes."""
     temps = sorted(float(t) for t in best["temperature"].values)
-    fig, axes = plt.subplots(len(temps), 1, figsize=(6.5, 2.4 * len(temps)), squeeze=False, sharex=True)
+    fig, axes = plt.subplots(len(temps), 1, figsize=(7.5, 2.5 * len(temps) + 0.6), squeeze=False, sharex=True)
     tt = best["time"].values
     sel = tt >= tt[-1] - window
     for ax, t in zip(axes[:, 0], temps, strict=True):
-        b = best.sel(temperature=t, speed=speed)
-        if not int(b["sustained"]):
+        if not int(best["sustained"].sel(temperature=t, speed=speed)):
             _quiet(ax, best, t, speed)
             ax.set_title(f"{t:g} degC", fontsize=8)
             continue
+        b, _, note = _drawn(best, t, speed)
         zd = b["pad_velocity"].values[sel]
         vdisc = zd + b["sliding_speed"].values[sel]
         ax.plot(tt[sel], zd, color=temperature_colour(t), lw=0.8, label="pad velocity dz/dt")
         ax.plot(tt[sel], vdisc, "k--", lw=0.6, label="disc surface speed (omega0 + dtheta1/dt) r")
         ax.set_ylabel("velocity [m s-1]")
+        bb = best.sel(temperature=t, speed=speed)
         ax.set_title(
-            f"{t:g} degC: sliding-velocity amplitude {float(b['slide_amplitude']):.3g} m/s, "
-            f"stick fraction {float(b['stick_fraction']):.2f}",
+            f"{t:g} degC: sliding-velocity amplitude {float(bb['slide_amplitude']):.3g} m/s, "
+            f"stick fraction {float(bb['stick_fraction']):.2f} ({note})",
             fontsize=8,
         )
         ax.legend(fontsize=6, loc="lower right")
     axes[-1, 0].set_xlabel("time [s]")
-    fig.suptitle(f"Pad tangential velocity at {speed:g} km/h ({_set_label(best)})", fontsize=9)
+    head = f"Pad tangential velocity at {speed:g} km/h ({_set_label(best)})"
+    fig.suptitle(f"{head}\n{rank_line(best, FIGURE_CLAIMS['fig14'])}", fontsize=8)
     fig.tight_layout()
     return fig
 
 
-def fig_rms_vs_temperature(best: xr.Dataset, speed: float) -> Any:
+def fig_rms_vs_temperature(best: xr.Dataset, speed: float, claim_ids: tuple[str, ...] = ()) -> Any:
     """RMS of pad, disc and wheelset accelerations at the Table 1 temperatures (Figs 13, 15).
 
-    Linear axes; a temperature without sustained vibration (RMS below the floor) gets no bar,
-    only the statement "no sustained vibration".
+    Linear axes; the bars are the set's measures of its sustained vibration (the late half of the
+    batched run's judged span: the limit cycle, not the start transient); a temperature without
+    sustained vibration (or with an RMS below the floor) gets no bar, only the statement.
     """
     temps = sorted(float(t) for t in best["temperature"].values)
-    fig, axes = plt.subplots(1, 3, figsize=(10, 3.2))
+    fig, axes = plt.subplots(1, 3, figsize=(11, 3.6))
     floors = {"rms_pad": best.attrs["rms_floor_pad"]}
     for ax, (name, label) in zip(
         axes,
@@ -236,6 +306,8 @@ def fig_rms_vs_temperature(best: xr.Dataset, speed: float) -> Any:
             y = float(b[name])
             if int(b["sustained"]) and y >= floor:
                 ax.bar([i], [y], color=temperature_colour(t), width=0.6)
+                start = str(best["start"].values[int(b["drawn"])])
+                ax.text(i, y, f"{y:.3g}\n({start})", ha="center", va="bottom", fontsize=6)
                 top = max(top, y)
             else:
                 ax.text(
@@ -247,14 +319,15 @@ def fig_rms_vs_temperature(best: xr.Dataset, speed: float) -> Any:
                     fontsize=7,
                     transform=ax.get_xaxis_transform(),
                 )
-        ax.set_ylim(0, 1.15 * top if top > 0 else 1.0)
+        ax.set_ylim(0, 1.3 * top if top > 0 else 1.0)
         if top == 0:
             ax.set_yticks([])
         ax.set_xlim(-0.6, len(temps) - 0.4)
         ax.set_xticks(range(len(temps)))
         ax.set_xticklabels([f"{t:g} degC" for t in temps])
         ax.set_ylabel(f"RMS {label}")
-    fig.suptitle(f"RMS vibration of brake components at {speed:g} km/h ({_set_label(best)})", fontsize=9)
+    head = f"RMS vibration of brake components at {speed:g} km/h ({_set_label(best)})"
+    fig.suptitle(f"{head}\n{rank_line(best, claim_ids)}", fontsize=8)
     fig.tight_layout()
     return fig
 
@@ -356,11 +429,11 @@ def draw(figure: str, inputs: dict[str, Any], cfg: dict[str, Any], temps: list[f
             f"Pad tangential acceleration at {hi:g} km/h",
         )
     if figure == "fig13":
-        return fig_rms_vs_temperature(_open(inputs["best"]), hi)
+        return fig_rms_vs_temperature(_open(inputs["best"]), hi, FIGURE_CLAIMS["fig13"])
     if figure == "fig14":
         return fig14_stick_slip(_open(inputs["best"]), lo)
     if figure == "fig15":
-        return fig_rms_vs_temperature(_open(inputs["best"]), lo)
+        return fig_rms_vs_temperature(_open(inputs["best"]), lo, FIGURE_CLAIMS["fig15"])
     if figure == "stability":
         return fig_stability_map(_open(inputs["stability"]))
     if figure == "bifurcation":

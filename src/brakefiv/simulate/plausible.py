@@ -36,6 +36,7 @@ start) is not searched: the figures' start is steady sliding.
 
 from __future__ import annotations
 
+import json
 from dataclasses import dataclass
 from typing import Any
 
@@ -45,8 +46,8 @@ import xarray as xr
 
 from brakefiv import laws
 from brakefiv.errors import ConfigError, InputDataError
+from brakefiv.simulate import batch, runs
 from brakefiv.simulate import kernel as K
-from brakefiv.simulate import runs
 from brakefiv.simulate.claims import CLAIMS, QUANTITIES, Claim, Quantity, holds, holds_at
 from brakefiv.simulate.model import BrakeModel, Friction, G
 from brakefiv.units import KMH_PER_MS, kmh_to_ms
@@ -56,7 +57,13 @@ __all__ = [
     "PARAMETERS",
     "Reading",
     "SpaceContext",
+    "FIGURE_CLAIMS",
+    "STARTS",
+    "adopted_reading",
     "batched_growth",
+    "cell_runs",
+    "friction_of",
+    "run_starts",
     "best_runs",
     "best_set",
     "claim_fractions",
@@ -69,7 +76,6 @@ __all__ = [
     "readings",
     "sample_parameters",
     "scaled_law",
-    "simulate_set",
     "space_claims",
     "table1_laws",
     "to_markdown",
@@ -254,18 +260,18 @@ def scaled_law(law: Friction, c: float) -> Friction:
 
 
 # ----------------------------------------------------------------- batched linear stability
-def _stribeck(v, mus, muk, alpha, beta):
-    """Eq. (1) from the law registry, in this module's argument order (arrays of sets)."""
-    return laws.stribeck(v, mu_k=muk, mu_s=mus, alpha=alpha, beta=beta)
-
-
-def _stribeck_slope(v, mus, muk, alpha, beta):
-    """Slope of eq. (1) from the law registry (arrays of parameter sets)."""
-    return laws.stribeck_slope(v, mu_k=muk, mu_s=mus, alpha=alpha, beta=beta)
+def friction_of(law: Any) -> laws.Friction:
+    """``law`` as a registry law with its values (:class:`brakefiv.laws.Friction`): returned as
+    it is, or converted from the 4-field Stribeck record of :mod:`brakefiv.simulate.model`."""
+    if isinstance(law, laws.Friction):
+        return law
+    return laws.Friction.of(
+        "stribeck", {"mu_s": law.mu_s, "mu_k": law.mu_k, "alpha": law.alpha, "beta": law.beta}
+    )
 
 
 def batched_growth(
-    prm: dict[str, np.ndarray], law: Friction, c: np.ndarray, speed_kmh: float, discs: int, branch: str
+    prm: dict[str, np.ndarray], law: Any, c: np.ndarray, speed_kmh: float, discs: int, branch: str
 ) -> dict[str, np.ndarray]:
     """Operating point and largest real eigenvalue part of every sample at one speed.
 
@@ -273,8 +279,9 @@ def batched_growth(
     ----------
     prm : dict
         Sampled parameters (:func:`sample_parameters`).
-    law : Friction
-        Friction law in the reading's velocity ``u``; applied as ``mu(c v_r)``.
+    law : brakefiv.laws.Friction (or the 4-field Stribeck record)
+        Friction law in the reading's velocity ``u``; applied as ``mu(c v_r)``, any law of the
+        registry.
     c : array (n,)
         Velocity factor of the reading (:meth:`Reading.factor`).
     speed_kmh : float
@@ -288,10 +295,11 @@ def batched_growth(
     -------
     dict
         ``growth`` [1/s], ``omega0`` [rad/s], ``s0`` [1], ``slope`` d mu/d v_r [s/m],
-        ``adhesion_damping`` [N m s], ``vr0`` [m/s], ``valid`` (bool: steady sliding exists).
+        ``adhesion_damping`` [N m s], ``vr0`` [m/s], ``valid`` (bool: steady sliding exists),
+        ``eigen_modulus`` [1/s] (largest |eigenvalue|: the fastest time scale of the linearisation).
     """
     n = c.size
-    mus, muk, al, be = law.mu_s, law.mu_k, law.alpha * c, law.beta * c
+    f = friction_of(law)
     r, r0 = prm["friction_radius"], prm["rolling_radius"]
     fb, w = prm["clamp_force"], prm["axle_load"] * G
     mum, sm, kmu = prm["mu_m"], prm["s_m"], prm["k_mu"]
@@ -303,7 +311,7 @@ def batched_growth(
     active = np.ones(n, dtype=bool)
     om = np.full(n, om) if np.ndim(om) else np.full(n, float(om))
     for _ in range(50):  # the fixed point of BrakeModel.omega0, per sample, same stopping rule
-        mu0 = _stribeck(om * r, mus, muk, al, be)
+        mu0 = f.mu(c * om * r)
         demand = np.abs(nf * fb * r * mu0 / (w * r0))
         sl = demand > mum
         if branch == "sliding":
@@ -323,7 +331,7 @@ def batched_growth(
         if not active.any():
             break
     vr0 = om * r
-    slope = c * _stribeck_slope(c * vr0, mus, muk, law.alpha, law.beta)
+    slope = c * f.slope(c * vr0)
     a_s = np.abs(s0)
     adh_slope = np.where(a_s < sm, mum / sm, np.where(a_s <= 1.0, kmu, 0.0))
     gw = -(1.0 - s0) * w * r0 * adh_slope / np.where(om > 0, om, 1.0)
@@ -344,10 +352,12 @@ def batched_growth(
     a[:, 4, 2] = k2 / j2
     a[:, 4, 3] = c2 / j2
     a[:, 4, 4] = (-c2 + gw) / j2
-    growth = np.linalg.eigvals(a).real.max(axis=1)
+    ev = np.linalg.eigvals(a)
+    growth = ev.real.max(axis=1)
     valid = ~slide & (om > 0)
     return {
         "growth": growth,
+        "eigen_modulus": np.abs(ev).max(axis=1),
         "omega0": om,
         "s0": s0,
         "slope": slope,
@@ -359,51 +369,159 @@ def batched_growth(
 
 # ----------------------------------------------------------------- nonlinear runs
 def wheel_locked(res: dict[str, Any], discard: float, skid_fraction: float = 0.5) -> bool:
-    """The run left steady braking for a wheel skid: after ``discard`` [s] the mean wheelset speed
-    ``omega0 + w2`` is below ``skid_fraction`` x ``omega0`` (``simulate.plausible.run.skid_fraction``),
-    or the wheelset stops (slip ratio >= 1). Beyond the adhesion peak the falling adhesion law lets the
-    wheelset decelerate towards a lock (a skid that wheel-slide protection would release), not a
-    vibration about steady braking, so such runs are excluded like a wheel slide."""
+    """The record ``res`` (``t``, ``y`` of :func:`brakefiv.simulate.kernel.integrate`) left steady
+    braking after ``discard`` [s]: the wheelset stops or reaches twice its rolling speed (slip
+    ``|s| >= 1``, beyond the adhesion law's range), or its mean speed ``omega0 + w2`` is below
+    ``skid_fraction`` (a skid) or above ``2 - skid_fraction`` (a spin) times ``omega0``
+    (``simulate.plausible.run.skid_fraction``). Beyond the adhesion peak the falling adhesion law
+    lets the wheelset run away from the rolling speed (a skid that wheel-slide protection would
+    release, or a spin-up against the braked disc): not a vibration about steady braking, so
+    such runs are excluded like a wheel slide. The record form of the rule the batched runs
+    apply (:func:`brakefiv.simulate.batch.judge`)."""
     sel = res["t"] >= discard
     y = res["y"][sel]
-    wheel = y[:, 5] + y[:, 4]
-    return bool(np.min(wheel) <= 0.0 or np.mean(wheel) < skid_fraction * np.mean(y[:, 5]))
-
-
-def simulate_set(
-    model: BrakeModel,
-    law: Friction,
-    speed_kmh: float,
-    run: dict[str, Any],
-    numerics: runs.Numerics,
-    tol: float,
-) -> tuple[dict[str, Any], dict[str, float]]:
-    """Run one set at constant speed from the start ``run.start`` x v_r0; (result, measures).
-
-    ``law`` is the friction law in the sliding speed (already scaled to the reading).
-    """
-    y0 = model.equilibrium(speed_kmh, law)
-    y0[1] += float(run["start"]) * y0[5] * model.friction_radius
-    p = model.to_array(law)
-    t, y, f, nsteps, nrej = K.integrate(
-        y0, p, float(run["duration"]), numerics.dt_out, numerics.rtol, numerics.atol_vector(), numerics.h_max
+    rho = (y[:, 5] + y[:, 4]) / y[:, 5]
+    top = 2.0 / (1.0 - res.get("s0", 0.0))
+    mean = float(np.mean(rho))
+    return bool(
+        np.min(rho) <= 0.0 or np.max(rho) >= top or mean < skid_fraction or mean > 2.0 - skid_fraction
     )
-    res = {"t": t, "y": y, "f": f, "steps": int(nsteps), "rejected": int(nrej), "y0": y0}
-    return res, runs.response_measures(model, res, float(run["discard"]), tol)
+
+
+def cell_runs(
+    prm: dict[str, np.ndarray],
+    idx: np.ndarray,
+    op: dict[str, np.ndarray],
+    law: Any,
+    c: np.ndarray,
+    discs: int,
+    branch: str,
+    pad_offset: np.ndarray,
+    small: bool,
+    stick_tolerance: float,
+    max_step: float,
+    stability_margin: float,
+) -> tuple[np.ndarray, int, np.ndarray, np.ndarray]:
+    """Inputs of :func:`brakefiv.simulate.batch.integrate_runs` for the sets ``idx`` at one
+    operating point ``op`` (:func:`batched_growth`): steady sliding with the pad velocity offset
+    by ``pad_offset`` [m s-1] (one per set). The largest step of a run is ``max_step`` [s] or
+    ``stability_margin / |lambda|_max`` (``op["eigen_modulus"]``), whichever is smaller: far
+    inside the stability region of the Dormand-Prince pair (about 3.3 on the imaginary axis), so
+    that the error control sets the step; at the stability limit the controller's oscillation
+    leaves a residue of the order of the tolerances that a decaying run would carry as a
+    "vibration" (docs/plausible-space.md).
+
+    Returns ``(par, law code, law parameters, y0)``.
+    """
+    n = idx.size
+    f = friction_of(law)
+    par = np.zeros((batch.N_FIELDS, n))
+    col = batch.F
+    par[col["m"]] = prm["pad_mass"][idx]
+    par[col["c1"]] = prm["pad_damping"][idx]
+    par[col["k1"]] = prm["pad_stiffness"][idx]
+    par[col["j1"]] = discs * prm["disc_inertia"][idx]
+    par[col["j2"]] = prm["wheelset_inertia"][idx]
+    par[col["c2"]] = prm["torsional_damping"][idx]
+    par[col["k2"]] = prm["torsional_stiffness"][idx]
+    par[col["r"]] = prm["friction_radius"][idx]
+    par[col["nf"]] = 2 * discs
+    par[col["fb"]] = prm["clamp_force"][idx]
+    par[col["mu_m"]] = prm["mu_m"][idx]
+    par[col["s_m"]] = prm["s_m"][idx]
+    par[col["k_mu"]] = prm["k_mu"][idx]
+    par[col["wr0"]] = prm["axle_load"][idx] * G * prm["rolling_radius"][idx]
+    par[col["branch"]] = 1.0 if branch == "sliding" else 0.0
+    par[col["omega0"]] = op["omega0"][idx]
+    par[col["c"]] = c[idx]
+    par[col["stable"]] = op["growth"][idx] < 0
+    par[col["small"]] = 1.0 if small else 0.0
+    par[col["stick_tol"]] = stick_tolerance
+    # largest step: the error control, not the stability limit of the explicit pair, sets the step
+    par[col["h_max"]] = np.minimum(max_step, stability_margin / op["eigen_modulus"][idx])
+    lawp = np.repeat(f.kernel_vector()[:, None], n, axis=1)
+    y0 = np.zeros((5, n))
+    y0[0] = par[col["fb"]] * f.mu(c[idx] * op["vr0"][idx]) / par[col["k1"]]  # z0 = F_b mu(v_r0) / k1
+    y0[1] = pad_offset
+    return par, f.kernel_code, lawp, y0
+
+
+#: the two starts of every set: a small perturbation of steady sliding, and the stuck pad
+STARTS = ("perturbed", "stuck")
+
+
+def run_starts(
+    prm: dict[str, np.ndarray],
+    idx: np.ndarray,
+    op: dict[str, np.ndarray],
+    law: Any,
+    c: np.ndarray,
+    cfg: dict[str, Any],
+    branch: str,
+) -> dict[str, dict[str, np.ndarray]]:
+    """Both starts of the sets ``idx`` at one operating point, integrated in one batched call.
+
+    *perturbed*: steady sliding with the pad velocity offset by ``constant.perturbation``
+    [m s-1] (the figures' start); *stuck*: the pad moving with the disc (offset
+    ``plausible.run.start`` x v_r0, v_r = 0). Returns ``{start: judge(...) + steps}``
+    (:func:`brakefiv.simulate.batch.judge`).
+    """
+    pc = cfg["plausible"]
+    rules = batch.Rules.from_config(pc["run"], float(cfg["claims"]["rms_floor"]["pad"]))
+    num = runs.Numerics.from_config(cfg["numerics"])
+    tol = float(cfg["constant"]["stick_tolerance"])
+    discs = int(cfg["train"]["discs"])
+    offsets = {
+        "perturbed": np.full(idx.size, float(cfg["constant"]["perturbation"])),
+        "stuck": float(pc["run"]["start"]) * op["vr0"][idx],
+    }
+    parts = [
+        cell_runs(
+            prm,
+            idx,
+            op,
+            law,
+            c,
+            discs,
+            branch,
+            offsets[s],
+            s == "perturbed",
+            tol,
+            float(pc["run"]["max_step"]),
+            float(pc["run"]["stability_margin"]),
+        )
+        for s in STARTS
+    ]
+    par = np.concatenate([x[0] for x in parts], axis=1)
+    lawp = np.concatenate([x[2] for x in parts], axis=1)
+    y0 = np.concatenate([x[3] for x in parts], axis=1)
+    small = par[batch.F["small"]] > 0.5
+    stable = par[batch.F["stable"]] > 0.5
+    stats, status, nwin, steps = batch.integrate(
+        par, parts[0][1], lawp, y0, rules, num.rtol, num.atol_vector()
+    )
+    verdict_ = batch.judge(stats, status, nwin, rules, small, stable)
+    out = {}
+    for j, start in enumerate(STARTS):
+        sl = slice(j * idx.size, (j + 1) * idx.size)
+        out[start] = {k: v[sl] for k, v in verdict_.items()}
+        out[start]["status"] = status[sl]
+        out[start]["steps"] = steps[sl].sum(axis=1)
+    return out
 
 
 def evaluate_reading(
     table1: pd.DataFrame, cfg: dict[str, Any], reading: str, path: str = "<table1>"
 ) -> xr.Dataset:
-    """Linear stability and, where unstable, nonlinear response of every sample of one reading.
+    """Linear stability and the nonlinear response from two starts of every sample of one reading.
 
     Parameters
     ----------
     table1 : pandas.DataFrame
         ``resources/paperA_table1.csv`` (paper A Table 1 with both beta readings).
     cfg : dict
-        The ``simulate`` config section (``train.discs``, ``numerics``, ``constant`` speeds and
-        ``stick_tolerance``, ``claims.rms_floor``, ``plausible``).
+        The ``simulate`` config section (``train.discs``, ``numerics``, ``constant`` speeds,
+        ``perturbation`` and ``stick_tolerance``, ``claims.rms_floor``, ``plausible``).
     reading : str
         Reading name ``<split>-<velocity>-<branch>`` (:func:`readings`).
     path : str
@@ -412,50 +530,127 @@ def evaluate_reading(
     Returns
     -------
     xarray.Dataset
-        dims (sample, temperature, speed): ``growth_rate`` [1/s], the measures of
-        :data:`MEASURES` (0 where no sustained vibration), ``sustained``, ``simulated``,
-        ``valid``; the sampled parameters on ``sample``.
+        dims (sample, temperature, speed): ``growth_rate`` [1/s]; per start (``perturbed``,
+        ``stuck``, :data:`STARTS`) ``sustained_<start>``, ``decay_ratio_<start>``,
+        ``rms_pad_<start>``, ``wheel_lock_<start>``, ``stop_<start>``, ``run_time_<start>``,
+        ``steps_<start>``; ``sustained`` (either start), ``bistable`` (the starts disagree); the
+        measures of :data:`MEASURES` of the sustained vibration (the stuck start's cycle where
+        it is sustained, else the perturbed start's; 0 where neither is); ``simulated``,
+        ``valid``, ``wheel_lock``; the sampled parameters on ``sample``.
     """
     pc = cfg["plausible"]
     rd = reading_by_name(pc, reading)
     prm = sample_parameters(pc["ranges"], pc["samples"], pc["seed"])
-    laws = table1_laws(table1, rd.split, path)
-    temps = np.array(sorted(laws))
+    tab = table1_laws(table1, rd.split, path)
+    temps = np.array(sorted(tab))
     speeds = np.array([cfg["constant"]["high_speed"], cfg["constant"]["low_speed"]], dtype=float)
     discs = int(cfg["train"]["discs"])
-    num = runs.Numerics.from_config(cfg["numerics"])
-    tol = float(cfg["constant"]["stick_tolerance"])
-    floor = float(cfg["claims"]["rms_floor"]["pad"])
     n = int(pc["samples"])
     c = rd.factor(prm["rolling_radius"], prm["friction_radius"])
     shape = (n, temps.size, speeds.size)
     growth = np.empty(shape)
-    valid = np.zeros(shape, dtype=bool)
-    simulated = np.zeros(shape, dtype=bool)
-    sustained = np.zeros(shape, dtype=bool)
-    locked = np.zeros(shape, dtype=bool)
-    meas = {k: np.zeros(shape) for k in MEASURES}
+    static = np.zeros(shape, dtype=bool)
+    per = {
+        s: {
+            "sustained": np.zeros(shape, dtype=bool),
+            "left_braking": np.zeros(shape, dtype=bool),
+            "decay_ratio": np.full(shape, np.nan),
+            "rms_pad": np.full(shape, np.nan),
+            "status": np.full(shape, -1, dtype=np.int8),
+            "duration": np.zeros(shape),
+            "steps": np.zeros(shape, dtype=np.int64),
+            **{k: np.zeros(shape) for k in MEASURES if k != "rms_pad"},
+        }
+        for s in STARTS
+    }
     for it, t in enumerate(temps):
         for iv, v in enumerate(speeds):
-            op = batched_growth(prm, laws[float(t)], c, float(v), discs, rd.branch)
+            op = batched_growth(prm, tab[float(t)], c, float(v), discs, rd.branch)
             growth[:, it, iv] = op["growth"]
-            valid[:, it, iv] = op["valid"]
-            for i in np.flatnonzero(op["valid"] & (op["growth"] > 0)):
-                model = model_of(prm, int(i), discs, rd.branch)
-                res, m = simulate_set(
-                    model, scaled_law(laws[float(t)], float(c[i])), float(v), pc["run"], num, tol
-                )
-                simulated[i, it, iv] = True
-                if wheel_locked(res, float(pc["run"]["discard"]), float(pc["run"]["skid_fraction"])):
-                    locked[i, it, iv] = True
-                    valid[i, it, iv] = False
-                    continue
-                if m["rms_pad"] >= floor:
-                    sustained[i, it, iv] = True
-                    for k in MEASURES:
-                        meas[k][i, it, iv] = m[k]
+            static[:, it, iv] = op["valid"]
+            idx = np.flatnonzero(op["valid"])
+            if idx.size == 0:
+                continue
+            res = run_starts(prm, idx, op, tab[float(t)], c, cfg, rd.branch)
+            for s in STARTS:
+                for k, arr in per[s].items():
+                    arr[idx, it, iv] = res[s][k]
+    lock = static & per["perturbed"]["left_braking"]
+    valid = static & ~lock
+    sus = {s: valid & per[s]["sustained"] for s in STARTS}
+    sustained = sus["perturbed"] | sus["stuck"]
+    meas = {}
+    for k in MEASURES:
+        meas[k] = np.where(
+            sus["stuck"],
+            per["stuck"][k],
+            np.where(sus["perturbed"], per["perturbed"][k], 0.0),
+        )
     dims = ("sample", "temperature", "speed")
     units = {"rms_pad": "m s-2", "rms_disc": "rad s-2", "rms_wheel": "rad s-2", "slide_amplitude": "m s-1"}
+    flag = {
+        "flag_values": np.array([-1, *batch.STATUS], dtype=np.int8),
+        "flag_meanings": " ".join(
+            ["not_run"] + [v.split(" (")[0].replace(" ", "_") for v in batch.STATUS.values()]
+        ),
+    }
+    start_vars: dict[str, tuple] = {}
+    for s in STARTS:
+        what = f"{s} start (" + (
+            "steady sliding, pad velocity + constant.perturbation)"
+            if s == "perturbed"
+            else "pad moving with the disc)"
+        )
+        start_vars.update(
+            {
+                f"sustained_{s}": (
+                    dims,
+                    sus[s].astype(np.int8),
+                    {"units": "1", "long_name": f"1: sustained (non-decaying) vibration from the {what}"},
+                ),
+                f"decay_ratio_{s}": (
+                    dims,
+                    per[s]["decay_ratio"],
+                    {
+                        "units": "1",
+                        "long_name": f"pad RMS of the late over the early half of the judged span, {s} start "
+                        "(sustained needs >= plausible.run.sustain_ratio)",
+                    },
+                ),
+                f"rms_pad_{s}": (
+                    dims,
+                    per[s]["rms_pad"],
+                    {
+                        "units": "m s-2",
+                        "long_name": f"pad RMS over the late half of the judged span, {s} start "
+                        f"(not floored: a decaying run's residue; see sustained_{s})",
+                    },
+                ),
+                f"wheel_lock_{s}": (
+                    dims,
+                    (static & per[s]["left_braking"]).astype(np.int8),
+                    {
+                        "units": "1",
+                        "long_name": f"1: the {s} start leaves steady braking (skid or spin)",
+                    },
+                ),
+                f"stop_{s}": (
+                    dims,
+                    per[s]["status"],
+                    {"long_name": f"how the {s} start's run ended", **flag},
+                ),
+                f"run_time_{s}": (
+                    dims,
+                    per[s]["duration"],
+                    {"units": "s", "long_name": f"time integrated from the {s} start (early stop)"},
+                ),
+                f"steps_{s}": (
+                    dims,
+                    per[s]["steps"].astype(np.int32),
+                    {"units": "1", "long_name": f"integrator steps (accepted + rejected), {s} start"},
+                ),
+            }
+        )
     ds = xr.Dataset(
         {
             "growth_rate": (
@@ -469,7 +664,8 @@ def evaluate_reading(
                     meas[k],
                     {
                         "units": units.get(k, "1"),
-                        "long_name": f"{k.replace('_', ' ')} (0: no sustained vibration)",
+                        "long_name": f"{k.replace('_', ' ')} of the sustained vibration (stuck start's "
+                        "where sustained, else perturbed start's; 0: no sustained vibration)",
                     },
                 )
                 for k in MEASURES
@@ -477,25 +673,39 @@ def evaluate_reading(
             "sustained": (
                 dims,
                 sustained.astype(np.int8),
-                {"units": "1", "long_name": "1: sustained vibration"},
+                {"units": "1", "long_name": "1: sustained (non-decaying) vibration from either start"},
             ),
+            "bistable": (
+                dims,
+                (valid & (sus["perturbed"] != sus["stuck"])).astype(np.int8),
+                {
+                    "units": "1",
+                    "long_name": "1: the two starts disagree (one decays, the other ends on a sustained "
+                    "vibration: coexisting attractors)",
+                },
+            ),
+            **start_vars,
             "simulated": (
                 dims,
-                simulated.astype(np.int8),
-                {"units": "1", "long_name": "1: linearly unstable, simulated with the compiled kernel"},
+                static.astype(np.int8),
+                {"units": "1", "long_name": "1: steady braking exists; integrated from both starts"},
             ),
             "valid": (
                 dims,
                 valid.astype(np.int8),
                 {
                     "units": "1",
-                    "long_name": "1: steady braking exists and holds (no wheel slide, no wheel lock)",
+                    "long_name": "1: steady braking exists and holds from the perturbed start (no wheel "
+                    "slide, skid or spin)",
                 },
             ),
             "wheel_lock": (
                 dims,
-                locked.astype(np.int8),
-                {"units": "1", "long_name": "1: the run ends in a wheel skid (wheelset speed reaches 0)"},
+                lock.astype(np.int8),
+                {
+                    "units": "1",
+                    "long_name": "1: the perturbed start leaves steady braking (skid or spin; excluded)",
+                },
             ),
             **{
                 p: ("sample", prm[p], {"units": UNITS[p], "long_name": f"sampled {p.replace('_', ' ')}"})
@@ -512,6 +722,7 @@ def evaluate_reading(
             "speed": ("speed", speeds, {"units": "km/h", "long_name": "train speed"}),
         },
     )
+    rules = batch.Rules.from_config(pc["run"], float(cfg["claims"]["rms_floor"]["pad"]))
     ds.attrs.update(
         {
             "reading": rd.name,
@@ -521,8 +732,13 @@ def evaluate_reading(
             "velocity_unit": rd.unit,
             "adhesion_branch": rd.branch,
             "seed": int(pc["seed"]),
-            "rms_floor_pad": floor,
-            "method": "linear stability for all samples; compiled DOPRI5 run only where linearly unstable",
+            "rms_floor_pad": rules.floor,
+            "sustain_ratio": rules.sustain_ratio,
+            "window": rules.window,
+            "max_duration": rules.duration,
+            "method": "linear stability for all samples; every set with steady braking integrated from a "
+            "perturbed and a stuck start by the batched DOPRI5 kernel with early stop "
+            "(brakefiv.simulate.batch)",
         }
     )
     return ds
@@ -800,101 +1016,210 @@ def _argument(k: int, n: int, quiet: np.ndarray) -> str:
     )
 
 
-def best_set(datasets: list[xr.Dataset], cfg: dict[str, Any]) -> dict[str, Any]:
-    """The most claim-consistent plausible set: most Figs 12-15 claims holding, then most
-    section-5 claims, then the first reading in config order and the lowest sample index.
+def adopted_reading(cfg: dict[str, Any]) -> str:
+    """The reading the pipeline itself adopts; the others are a sensitivity analysis.
 
-    Returns ``{reading, sample, fig_claims, section5_claims, parameters}``.
+    * beta split ``primary``: the split of Table 1's beta cell that the identification adopts
+      (``identify.tables.reading_evidence``: most deciding statements of the text hold) and the
+      truth of the synthetic campaigns;
+    * the velocity reading whose law variable is the sliding speed in m/s (``variable:
+      sliding``, ``unit: m/s``): eq. (1)'s v as every other stage of the pipeline applies it
+      (the contract of ``params.json``);
+    * the adhesion branch of the train model, ``simulate.train.adhesion.branch``.
+
+    Raises ConfigError when the adopted reading is not among the configured ones.
     """
-    best: tuple | None = None
-    for ir, ds in enumerate(datasets):
-        ok = ds["valid"].values.astype(bool).all(axis=(1, 2))
-        h = claim_holds(ds, cfg)
-        fig = sum(v.astype(int) for k, v in h.items() if k.startswith("A4.2"))
-        sec5 = sum(v.astype(int) for k, v in h.items() if k.startswith("A5"))
-        score = np.where(ok, fig * 1000 + sec5, -1)
-        i = int(np.argmax(score))  # first maximum: lowest sample index
-        key = (int(score[i]), -ir, -i)
-        if best is None or key > best[0]:
-            best = (key, ir, i, int(fig[i]), int(sec5[i]))
-    assert best is not None
-    _, ir, i, nf, n5 = best
-    ds = datasets[ir]
+    pc = cfg["plausible"]
+    if "primary" not in pc["beta_splits"]:
+        raise ConfigError("simulate.plausible.beta_splits: the adopted split 'primary' is missing")
+    vel = [k for k, v in pc["velocity_readings"].items() if (v["variable"], v["unit"]) == ("sliding", "m/s")]
+    if not vel:
+        raise ConfigError(
+            "simulate.plausible.velocity_readings: no reading {variable: sliding, unit: m/s} (the pipeline's "
+            "contract for eq. (1)'s v)"
+        )
+    branch = str(cfg["train"]["adhesion"]["branch"])
+    if branch not in pc["branches"]:
+        raise ConfigError(
+            f"simulate.plausible.branches: the train model's branch {branch!r} "
+            "(simulate.train.adhesion.branch) is missing"
+        )
+    return Reading("primary", vel[0], "sliding", "m/s", branch).name
+
+
+#: the claims that Figs 12-15 draw, per figure (ids of :func:`claim_holds`; ``@`` rows per temperature)
+FIGURE_CLAIMS = {
+    "fig12": ("A4.2-4",),
+    "fig13": ("A4.2-4", "A4.2-5", "A4.2-6"),
+    "fig14": ("A4.2-7", "A4.2-8"),
+    "fig15": ("A4.2-9", "A4.2-10", "A4.2-11"),
+}
+
+
+def best_set(datasets: list[xr.Dataset], cfg: dict[str, Any]) -> dict[str, Any]:
+    """The set that Figs 12-15 draw: chosen among the sets *sustained* under the adopted reading.
+
+    Candidates: the valid sets of :func:`adopted_reading` (steady braking at every temperature
+    and speed) that are sustained (``sustained``: non-decaying from either start) at the largest
+    number of the (temperature, speed) conditions, all of them where any set is. Among them the
+    most claim-consistent: most Figs 12-15 claims holding, then most section-5 claims, then the
+    lowest sample index. A set sustained nowhere is drawn only when no candidate vibrates
+    anywhere; the figures then say "no sustained vibration".
+
+    Returns ``{reading, sample, rank, candidates, valid_sets, conditions_sustained, conditions,
+    fig_claims, fig_claims_total, section5_claims, claims, sustained_sets, parameters}``: ``rank``
+    1 of ``candidates`` sets; ``claims``: per claim id whether it holds in the set and the share
+    of the reading's valid sets in which it holds; ``sustained_sets``: per condition
+    ``"<temperature>@<speed>"`` how many valid sets are sustained there.
+    """
+    name = adopted_reading(cfg)
+    ds = next((d for d in datasets if d.attrs.get("reading") == name), None)
+    if ds is None:
+        raise ConfigError(
+            f"simulate.plausible: the adopted reading {name!r} is not among the readings evaluated"
+        )
+    ok = ds["valid"].values.astype(bool).all(axis=(1, 2))
+    if not ok.any():
+        raise ConfigError(f"simulate.plausible: no set of the adopted reading {name!r} has steady braking")
+    sus = ds["sustained"].values.astype(bool)
+    nsus = np.where(ok, sus.sum(axis=(1, 2)), -1)
+    pool = nsus == nsus.max()
+    h = claim_holds(ds, cfg)
+    fig_ids = [k for k in h if k.startswith("A4.2")]
+    fig = sum(h[k].astype(int) for k in fig_ids)
+    sec5 = sum(v.astype(int) for k, v in h.items() if k.startswith("A5"))
+    score = np.where(pool, fig * 1000 + sec5, -1)
+    i = int(np.argmax(score))  # first maximum: lowest sample index
+    temps, speeds = ds["temperature"].values, ds["speed"].values
     return {
-        "reading": ds.attrs["reading"],
+        "reading": name,
         "sample": i,
-        "fig_claims": nf,
-        "section5_claims": n5,
+        "rank": 1,
+        "candidates": int(pool.sum()),
+        "valid_sets": int(ok.sum()),
+        "conditions_sustained": int(nsus[i]),
+        "conditions": int(temps.size * speeds.size),
+        "fig_claims": int(fig[i]),
+        "fig_claims_total": len(fig_ids),
+        "section5_claims": int(sec5[i]),
+        "claims": {
+            k: {"holds": bool(v[i]), "fraction": float(np.mean(v[ok])), "n": int(ok.sum())}
+            for k, v in h.items()
+        },
+        "sustained_sets": {
+            f"{float(t):g}@{float(v):g}": int((sus[:, it, iv] & ok).sum())
+            for it, t in enumerate(temps)
+            for iv, v in enumerate(speeds)
+        },
         "parameters": {p: float(ds[p].values[i]) for p in PARAMETERS},
     }
+
+
+#: time signals of :func:`best_runs` and their units
+SIGNALS = {
+    "pad_acceleration": "m s-2",
+    "pad_velocity": "m s-1",
+    "sliding_speed": "m s-1",
+    "disc_acceleration": "rad s-2",
+    "wheel_acceleration": "rad s-2",
+}
 
 
 def best_runs(
     table1: pd.DataFrame, cfg: dict[str, Any], best: dict[str, Any], path: str = "<table1>"
 ) -> xr.Dataset:
-    """Time signals of the chosen set at each Table 1 temperature and both speeds (Figs 12-15)."""
+    """Time signals of the chosen set (:func:`best_set`) from both starts at each Table 1
+    temperature and both speeds (Figs 12-15).
+
+    The verdicts and measures are those of the reading (:func:`run_starts`, the same batched
+    runs); the signals are dense records of the general kernel
+    (:func:`brakefiv.simulate.kernel.integrate`) over ``plausible.run.duration`` from the same
+    starts. ``drawn`` names the start whose record a figure draws: the stuck start where it is
+    sustained, else the perturbed start.
+    """
     pc = cfg["plausible"]
     rd = reading_by_name(pc, best["reading"])
     prm = {p: np.array([v]) for p, v in best["parameters"].items()}
-    laws = table1_laws(table1, rd.split, path)
+    tab = table1_laws(table1, rd.split, path)
     discs = int(cfg["train"]["discs"])
     model = model_of(prm, 0, discs, rd.branch)
-    c = float(rd.factor(prm["rolling_radius"], prm["friction_radius"])[0])
+    c = rd.factor(prm["rolling_radius"], prm["friction_radius"])
     num = runs.Numerics.from_config(cfg["numerics"])
-    tol = float(cfg["constant"]["stick_tolerance"])
-    floor = cfg["claims"]["rms_floor"]
     speeds = [float(cfg["constant"]["high_speed"]), float(cfg["constant"]["low_speed"])]
-    temps = sorted(laws)
-    sig = ("pad_acceleration", "pad_velocity", "sliding_speed", "disc_acceleration", "wheel_acceleration")
-    data: dict[str, list] = {k: [] for k in sig}
-    mv: dict[str, np.ndarray] = {k: np.zeros((len(temps), 2)) for k in (*MEASURES, "growth_rate")}
-    sus = np.zeros((len(temps), 2), dtype=np.int8)
+    temps = sorted(tab)
+    duration = float(pc["run"]["duration"])
+    nt, nv, ns = len(temps), len(speeds), len(STARTS)
+    data = {k: [[[None] * nv for _ in range(ns)] for _ in range(nt)] for k in SIGNALS}
+    per = {k: np.zeros((nt, ns, nv)) for k in ("decay_ratio", *MEASURES)}
+    sus = np.zeros((nt, ns, nv), dtype=np.int8)
+    left = np.zeros((nt, ns, nv), dtype=np.int8)
+    growth = np.zeros((nt, nv))
+    valid = np.zeros((nt, nv), dtype=np.int8)
     tt = None
     for it, t in enumerate(temps):
-        rows = {k: [] for k in sig}
+        law = scaled_law(tab[t], float(c[0]))
         for iv, v in enumerate(speeds):
-            law = scaled_law(laws[t], c)
-            op = batched_growth(prm, laws[t], np.array([c]), v, discs, rd.branch)
-            g = float(op["growth"][0])
-            mv["growth_rate"][it, iv] = g
-            if g > 0:
-                res, m = simulate_set(model, law, v, pc["run"], num, tol)
-            else:  # the figures' own start (small perturbation) for a stable set
-                res = runs.run_constant(
-                    model, law, v, float(pc["run"]["duration"]), num, cfg["constant"]["perturbation"]
+            op = batched_growth(prm, tab[t], c, v, discs, rd.branch)
+            growth[it, iv] = float(op["growth"][0])
+            if not op["valid"][0]:
+                continue
+            res = run_starts(prm, np.array([0]), op, tab[t], c, cfg, rd.branch)
+            valid[it, iv] = int(not res["perturbed"]["left_braking"][0])
+            y0 = model.equilibrium(v, law)
+            offsets = {
+                "perturbed": float(cfg["constant"]["perturbation"]),
+                "stuck": float(pc["run"]["start"]) * y0[5] * model.friction_radius,
+            }
+            for js, start in enumerate(STARTS):
+                r = res[start]
+                sus[it, js, iv] = int(valid[it, iv] and r["sustained"][0])
+                left[it, js, iv] = int(r["left_braking"][0])
+                for k in per:
+                    per[k][it, js, iv] = r[k][0]
+                y = y0.copy()
+                y[1] += offsets[start]
+                tt, yy, ff, _, _ = K.integrate(
+                    y, model.to_array(law), duration, num.dt_out, num.rtol, num.atol_vector(), num.h_max
                 )
-                m = runs.response_measures(model, res, float(pc["run"]["discard"]), tol)
-            tt = res["t"]
-            ok = (
-                m["rms_pad"] >= float(floor["pad"])
-                and g > 0
-                and not wheel_locked(res, float(pc["run"]["discard"]), float(pc["run"]["skid_fraction"]))
-            )
-            sus[it, iv] = int(ok)
-            for k in MEASURES:
-                mv[k][it, iv] = m[k]
-            rows["pad_acceleration"].append(res["f"][:, 1])
-            rows["pad_velocity"].append(res["y"][:, 1])
-            rows["sliding_speed"].append(runs.sliding_speed(model, res["y"]))
-            rows["disc_acceleration"].append(res["f"][:, 3])
-            rows["wheel_acceleration"].append(res["f"][:, 4])
-        for k in sig:
-            data[k].append(np.stack(rows[k], axis=-1))
-    dims = ("temperature", "time", "speed")
-    units = {
-        "pad_acceleration": "m s-2",
-        "pad_velocity": "m s-1",
-        "sliding_speed": "m s-1",
-        "disc_acceleration": "rad s-2",
-        "wheel_acceleration": "rad s-2",
-    }
+                rec = {
+                    "pad_acceleration": ff[:, 1],
+                    "pad_velocity": yy[:, 1],
+                    "sliding_speed": runs.sliding_speed(model, yy),
+                    "disc_acceleration": ff[:, 3],
+                    "wheel_acceleration": ff[:, 4],
+                }
+                for k in SIGNALS:
+                    data[k][it][js][iv] = rec[k]
+    if tt is None:
+        raise ConfigError(
+            f"simulate.plausible: set {best['sample']} of {best['reading']!r} has no steady braking"
+        )
+    for k in SIGNALS:  # conditions without steady braking: NaN records
+        for it in range(nt):
+            for js in range(ns):
+                for iv in range(nv):
+                    if data[k][it][js][iv] is None:
+                        data[k][it][js][iv] = np.full(tt.size, np.nan)
+    dims = ("temperature", "start", "time", "speed")
     ds = xr.Dataset(
-        {k: (dims, np.stack(data[k]), {"units": units[k], "long_name": k.replace("_", " ")}) for k in sig},
+        {
+            k: (
+                dims,
+                np.array([[np.stack(data[k][it][js], axis=-1) for js in range(ns)] for it in range(nt)]),
+                {"units": u, "long_name": k.replace("_", " ")},
+            )
+            for k, u in SIGNALS.items()
+        },
         coords={
             "temperature": (
                 "temperature",
                 np.array(temps),
                 {"units": "degC", "long_name": "Table 1 temperature"},
+            ),
+            "start": (
+                "start",
+                list(STARTS),
+                {"long_name": "initial condition: perturbed steady sliding or stuck pad"},
             ),
             "time": ("time", tt, {"units": "s", "long_name": "time"}),
             "speed": ("speed", np.array(speeds), {"units": "km/h", "long_name": "train speed"}),
@@ -905,22 +1230,79 @@ def best_runs(
         "rms_disc": "rad s-2",
         "rms_wheel": "rad s-2",
         "slide_amplitude": "m s-1",
-        "growth_rate": "s-1",
     }
-    for k, v in mv.items():
+    for k, v in per.items():
+        ds[k] = (
+            ("temperature", "start", "speed"),
+            v,
+            {"units": mu.get(k, "1"), "long_name": f"{k.replace('_', ' ')} of the batched run (late half)"},
+        )
+    ds["sustained_start"] = (
+        ("temperature", "start", "speed"),
+        sus,
+        {"units": "1", "long_name": "1: sustained (non-decaying) vibration from this start"},
+    )
+    ds["wheel_lock_start"] = (
+        ("temperature", "start", "speed"),
+        left,
+        {"units": "1", "long_name": "1: this start leaves steady braking (wheel skid or spin)"},
+    )
+    ds["sustained"] = (
+        ("temperature", "speed"),
+        sus.max(axis=1),
+        {"units": "1", "long_name": "1: sustained vibration from either start"},
+    )
+    ds["bistable"] = (
+        ("temperature", "speed"),
+        (sus[:, 0, :] != sus[:, 1, :]).astype(np.int8),
+        {"units": "1", "long_name": "1: the two starts disagree (coexisting attractors)"},
+    )
+    drawn = np.where(sus[:, 1, :] > 0, 1, 0)
+    ds["drawn"] = (
+        ("temperature", "speed"),
+        drawn.astype(np.int8),
+        {
+            "long_name": "start whose record the figures draw",
+            "flag_values": np.array([0, 1], dtype=np.int8),
+            "flag_meanings": " ".join(STARTS),
+        },
+    )
+    ds["growth_rate"] = (
+        ("temperature", "speed"),
+        growth,
+        {"units": "s-1", "long_name": "largest real part of the eigenvalues"},
+    )
+    ds["valid"] = (
+        ("temperature", "speed"),
+        valid,
+        {"units": "1", "long_name": "1: steady braking exists and holds"},
+    )
+    for k in MEASURES:  # the set's measures as in the reading dataset (drawn start where sustained)
+        sel = np.take_along_axis(per[k], drawn[:, None, :], axis=1)[:, 0, :]
         ds[k] = (
             ("temperature", "speed"),
-            v,
-            {"units": mu.get(k, "1"), "long_name": f"{k.replace('_', ' ')} (measured)"},
+            np.where(ds["sustained"].values > 0, sel, 0.0),
+            {
+                "units": mu.get(k, "1"),
+                "long_name": f"{k.replace('_', ' ')} of the sustained vibration (0: none)",
+            },
         )
-    ds["sustained"] = (("temperature", "speed"), sus, {"units": "1", "long_name": "1: sustained vibration"})
+    floor = cfg["claims"]["rms_floor"]
     ds.attrs.update(
         {
             "reading": best["reading"],
             "sample": int(best["sample"]),
+            "rank": int(best.get("rank", 1)),
+            "candidates": int(best.get("candidates", 0)),
+            "valid_sets": int(best.get("valid_sets", 0)),
+            "conditions_sustained": int(best.get("conditions_sustained", 0)),
+            "conditions": int(best.get("conditions", 4)),
             "fig_claims_holding": int(best["fig_claims"]),
+            "fig_claims_total": int(best.get("fig_claims_total", 9)),
             "section5_claims_holding": int(best["section5_claims"]),
-            "discard": float(pc["run"]["discard"]),
+            "claims_json": json.dumps(best.get("claims", {}), sort_keys=True),
+            "sustained_sets_json": json.dumps(best.get("sustained_sets", {}), sort_keys=True),
+            "duration": duration,
             "rms_floor_pad": float(floor["pad"]),
             "rms_floor_angular": float(floor["angular"]),
             **{f"param_{p}": float(v) for p, v in best["parameters"].items()},
