@@ -23,7 +23,10 @@ Dormand-Prince 5(4) pair, error norm, step controller and tolerances, but
   self-excited vibration grows); where steady sliding is linearly stable (``stable``) it
   *decayed* once a window's pad RMS is below ``floor`` or, for a small start, once it has fallen
   to ``decay`` x its first window and still falls (a small start is in the linear regime, where
-  a stable equilibrium attracts). Otherwise the run goes on to ``n_windows`` windows.
+  a stable equilibrium attracts); where it is linearly unstable, a pad RMS that falls below the
+  floor means the growing mode does not vibrate the pad: the wheelset *drifts* away from steady
+  braking (the adhesion instability beyond the adhesion peak), which leaves steady braking as
+  a skid does. Otherwise the run goes on to ``n_windows`` windows.
 
 A set that finishes leaves the loop; the next starts. The reference is the general kernel
 :func:`brakefiv.simulate.kernel.integrate` (dense 10 kHz output, fixed duration), whose record,
@@ -103,6 +106,7 @@ STATUS = {
     2: "decayed (steady sliding linearly stable)",
     3: "left steady braking (wheelset locked or at twice its rolling speed)",
     4: "step size underflow",
+    5: "drifts away (steady sliding linearly unstable, no pad vibration above the floor)",
 }
 
 # Dormand-Prince 5(4), as brakefiv.simulate.kernel
@@ -405,6 +409,8 @@ def integrate_runs(par, code, law, y0, window, n_windows, rtol, atol, floor, tol
                     st = 2
                 elif small and a <= decay * rms[0] and a < rms[w - 1]:
                     st = 2
+            elif not stable and w >= 2 and a < floor and a < rms[w - 1]:
+                st = 5  # the instability grows without vibrating the pad: a drift of the wheelset
             if st == 0 and w >= 2 * m_conv and a >= floor:
                 lo = rms[w]
                 hi = rms[w]
@@ -570,7 +576,8 @@ def judge(
     10 % between two halves). Where steady sliding is linearly unstable it repels: a run that
     stays in steady braking cannot decay onto it, however its envelope fluctuates or however
     slowly it grows within the run (its ``decay_ratio`` is still reported). *Left steady braking* =
-    status 3, or a mean wheelset speed over the late half below ``skid_fraction`` (a skid) or
+    status 3 or 5 (a drift: linearly unstable without pad vibration, also at the end of the run),
+    or a mean wheelset speed over the late half below ``skid_fraction`` (a skid) or
     above ``2 - skid_fraction`` (a spin) of the steady speed.
 
     Returns a dict of arrays over runs: ``sustained``, ``left_braking``, ``decay_ratio``,
@@ -595,7 +602,7 @@ def judge(
         )
     }
     sustained = np.zeros(n, dtype=bool)
-    left = status == 3
+    left = (status == 3) | (status == 5)
     for i in range(n):
         k = int(nwin[i])
         if status[i] == 0:
@@ -629,6 +636,7 @@ def judge(
                 continue
             if not stable[i]:  # steady sliding repels: the vibration cannot decay onto it
                 sustained[i] = l_rms >= rules.floor
+                left[i] = not sustained[i]  # ... and without pad vibration the run drifts away
                 continue
             grown = (not small[i]) or l_rms > np.sqrt(s[0, 0] / w)
             sustained[i] = l_rms >= rules.floor and out["decay_ratio"][i] >= rules.sustain_ratio and grown

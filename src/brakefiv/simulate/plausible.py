@@ -17,21 +17,22 @@ claims of Figs 12-15 and section 5 are evaluated over a sampled *plausible space
 Method per sample, temperature and speed (constant speed, as Figs 12-15):
 
 1. operating point (mean slip s0 by fixed-point iteration, friction slope, adhesion damping)
-   and the largest real part of the eigenvalues of the linearisation, batched over samples
-   (same Jacobian as :func:`brakefiv.simulate.stability.jacobian_from_slope`, tested);
-2. where steady sliding is linearly stable the start perturbation decays: "no sustained
-   vibration" (RMS 0), nothing is simulated;
-3. where it is unstable, the compiled kernel runs ``run.duration`` from a start with the pad
-   velocity offset by ``run.start`` x v_r0 (the attractor is reached quickly, not the slow
-   exponential growth from a tiny start), measures over ``t >= run.discard``; the vibration is
-   sustained if the pad RMS reaches ``simulate.claims.rms_floor.pad``.
+   and the eigenvalues of the linearisation, batched over samples (same Jacobian as
+   :func:`brakefiv.simulate.stability.jacobian_from_slope`, tested);
+2. every set with steady braking is integrated from two starts, a small perturbation of steady
+   sliding (``constant.perturbation``) and the stuck pad (``run.start`` x v_r0, the pad moving
+   with the disc), all runs of one (temperature, speed) in one compiled call
+   (:mod:`brakefiv.simulate.batch`: structure of arrays, early stop once the envelope has
+   converged, decayed below the floor, drifted or left steady braking);
+3. a run is *sustained* when it does not decay (late-half RMS >= ``run.sustain_ratio`` x the
+   early half's, the bifurcation stage's rule, where steady sliding is stable) and reaches
+   ``simulate.claims.rms_floor.pad`` (:func:`brakefiv.simulate.batch.judge`); the two starts
+   disagree in *bistable* sets (a subcritical cycle beside a stable steady sliding).
 
 Samples whose braking demand exceeds the adhesion peak (wheel slide) or lock the wheel on the
-sliding branch have no steady sliding; runs that end in a wheel skid (the wheelset speed reaches 0,
-:func:`wheel_locked`: the falling adhesion beyond its peak decelerates the wheelset to a lock) have
-left steady braking. Both are excluded (``valid = 0``) and counted (``wheel_lock``).
-Subcritical stick-slip (a cycle coexisting with stable steady sliding, reached only from a large
-start) is not searched: the figures' start is steady sliding.
+sliding branch have no steady sliding; cells whose small start leaves steady braking (a wheel
+skid, a spin-up, or a drift of a linearly unstable wheelset without pad vibration) have left it.
+Both are excluded (``valid = 0``) and counted (``wheel_lock``).
 """
 
 from __future__ import annotations
