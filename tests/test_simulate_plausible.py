@@ -356,7 +356,7 @@ def test_batched_kernel_matches_the_reference_kernel(start):
     window, nw = 0.05, 6
     # no early stop: floor 0, no converging band, no decay stop
     stats, status, nwin, steps = B.integrate_runs(
-        par, code, lawp, y0, window, nw, num.rtol, num.atol_vector()[:5].copy(), 0.0, 0.0, 1, 1e9, 0.0
+        par, code, lawp, y0, window, nw, num.rtol, num.atol_vector()[:5].copy(), 0.0, 0.0, 1, 1e9, 0.0, 0.0
     )
     assert np.all(status == 0) and np.all(nwin == nw)
     for j, i in enumerate(idx):

@@ -26,7 +26,8 @@ Dormand-Prince 5(4) pair, error norm, step controller and tolerances, but
   a stable equilibrium attracts); where it is linearly unstable, a pad RMS that falls below the
   floor means the growing mode does not vibrate the pad: the wheelset *drifts* away from steady
   braking (the adhesion instability beyond the adhesion peak), which leaves steady braking as
-  a skid does. Otherwise the run goes on to ``n_windows`` windows.
+  a skid does; so do two windows with a mean wheelset speed below ``skid`` (or above ``2 - skid``)
+  times the steady speed. Otherwise the run goes on to ``n_windows`` windows.
 
 A set that finishes leaves the loop; the next starts. The reference is the general kernel
 :func:`brakefiv.simulate.kernel.integrate` (dense 10 kHz output, fixed duration), whose record,
@@ -175,7 +176,7 @@ def _rhs(z, zd, q, w1, w2, cst):
 
 
 @numba.njit(cache=True)
-def integrate_runs(par, code, law, y0, window, n_windows, rtol, atol, floor, tol, m_conv, grow, decay):
+def integrate_runs(par, code, law, y0, window, n_windows, rtol, atol, floor, tol, m_conv, grow, decay, skid):
     """Integrate every run (column) of ``par`` with early stop; see the module docstring.
 
     Parameters
@@ -193,10 +194,12 @@ def integrate_runs(par, code, law, y0, window, n_windows, rtol, atol, floor, tol
     rtol, atol
         Error control as :func:`brakefiv.simulate.kernel.integrate` (``atol``: 5 components); the
         largest step is the run's ``h_max`` field.
-    floor, tol, m_conv, grow, decay
+    floor, tol, m_conv, grow, decay, skid
         Early-stop rules: RMS floor of the pad acceleration [m s-2]; relative band of a converged
         envelope; half the number of windows tested for convergence; growth factor a small start
-        needs before it can converge; relative fall that ends a small start's linear decay.
+        needs before it can converge; relative fall that ends a small start's linear decay; the
+        skid fraction (two windows with a mean wheelset speed below ``skid`` or above ``2 - skid``
+        times the steady speed leave steady braking).
 
     Returns
     -------
@@ -404,7 +407,15 @@ def integrate_runs(par, code, law, y0, window, n_windows, rtol, atol, floor, tol
             # ------------------------------------------------ early stop at the window's end
             a = math.sqrt(sp / window)
             rms[w] = a
-            if stable and w >= 1:
+            rho_w = sr / window
+            away = rho_w < skid or rho_w > 2.0 - skid
+            if away and w >= 1:
+                prev = stats[i, w - 1, 6] / window
+                if prev < skid or prev > 2.0 - skid:
+                    st = 3  # 0.1 s at less than half (or 1.5 times) the steady wheelset speed
+            if st != 0:
+                pass
+            elif stable and w >= 1:
                 if a < floor:
                     st = 2
                 elif small and a <= decay * rms[0] and a < rms[w - 1]:
@@ -551,6 +562,7 @@ def integrate(
         rules.converge_windows,
         rules.grow,
         rules.decay,
+        rules.skid_fraction,
     )
 
 
