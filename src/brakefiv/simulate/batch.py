@@ -3,7 +3,16 @@
 One compiled call integrates many runs (parameter set x temperature x speed x start) of the
 3-DOF train model of :mod:`brakefiv.simulate.kernel` at constant mean speed: the same equations
 (paper A eqs 6-11 and 17-18, no clamp-force or pad forcing, wheelset free, adhesion on), the same
-Dormand-Prince 5(4) pair, error norm, step controller and tolerances, but
+Dormand-Prince 5(4) pair, error norm, step controller and tolerances. With the state
+``z, z', q, w1, w2`` [m, m s-1, rad, rad s-1, rad s-1] and the constant mean speed ``omega0``::
+
+    v_r  = (omega0 + w1) r - z'                                   sliding speed [m s-1]
+    z''  = (F_b mu(c v_r) - c1 z' - k1 z) / m
+    q'   = w1 - w2
+    w1'  = (-n F_b r (mu(c v_r) - mu(c v_r0)) - c2 (w1 - w2) - k2 q) / J1
+    w2'  = ((mu_a(s) - mu_a(s0)) W R0 + c2 (w1 - w2) + k2 q) / J2,   s = s0 - (1 - s0) w2 / omega0
+
+(``mu_a``: the adhesion law, eq. 13). What differs from the general kernel:
 
 * **structure of arrays**: the parameters of all runs travel as one ``(N_FIELDS, n)`` array (one
   row per quantity, one column per run), the friction law as its registry code and a
@@ -18,8 +27,8 @@ Dormand-Prince 5(4) pair, error norm, step controller and tolerances, but
 * **early stop** at the end of each window (``status``, :data:`STATUS`): the run *left steady
   braking* as soon as the wheelset speed reaches 0 or twice the rolling speed (slip ``|s| >= 1``,
   beyond the adhesion law's range); it *converged* on a cycle when the pad RMS of the last
-  ``2 m`` windows (the start window excluded) lies within ``1 +- tol`` of its mean and above the
-  floor (a small start must also have grown ``grow`` times above its first window: a
+  ``2 m`` windows (the start window excluded) varies by at most ``tol`` (max / min <= 1 + tol)
+  and reaches the floor (a small start must also have grown ``grow`` times above its first window: a
   self-excited vibration grows); where steady sliding is linearly stable (``stable``) it
   *decayed* once a window's pad RMS is below ``floor`` or, for a small start, once it has fallen
   to ``decay`` x its first window and still falls (a small start is in the linear regime, where
@@ -111,7 +120,6 @@ STATUS = {
 }
 
 # Dormand-Prince 5(4), as brakefiv.simulate.kernel
-_C2, _C3, _C4, _C5 = 1.0 / 5.0, 3.0 / 10.0, 4.0 / 5.0, 8.0 / 9.0
 _A21 = 1.0 / 5.0
 _A31, _A32 = 3.0 / 40.0, 9.0 / 40.0
 _A41, _A42, _A43 = 44.0 / 45.0, -56.0 / 15.0, 32.0 / 9.0
