@@ -444,6 +444,6 @@ def test_figure_set_is_sustained_under_the_adopted_reading_and_titled_with_its_r
     # a condition without sustained vibration is stated, not drawn
     quiet = runs_.copy()
     quiet["sustained"][:] = 0
-    fig = D.fig_rms_vs_temperature(quiet, 30.0, P.FIGURE_CLAIMS["fig13"])
+    fig = D.fig_rms_vs_temperature(quiet, 30.0, D.FIGURE_CLAIMS["fig13"])
     assert all(not ax.patches for ax in fig.axes)
     assert all(any("no sustained" in x.get_text() for x in ax.texts) for ax in fig.axes)

@@ -14,7 +14,6 @@ import xarray as xr
 
 from brakefiv.figures.style import plt, temperature_colour
 from brakefiv.simulate import adhesion as adh
-from brakefiv.simulate.plausible import FIGURE_CLAIMS
 
 
 def fig10_adhesion(mu_m: float, s_m: float, k_mu: float) -> Any:
@@ -130,6 +129,14 @@ def fig11_stop(stops: dict[float, xr.Dataset]) -> Any:
 
 
 NO_VIBRATION = "no sustained vibration"
+
+#: the claims each of Figs 12-15 draws (ids of ``simulate.plausible.claim_holds``; ``id@T``: per temperature)
+FIGURE_CLAIMS = {
+    "fig12": ("A4.2-4",),
+    "fig13": ("A4.2-4", "A4.2-5", "A4.2-6"),
+    "fig14": ("A4.2-7", "A4.2-8"),
+    "fig15": ("A4.2-9", "A4.2-10", "A4.2-11"),
+}
 
 
 def _set_label(best: xr.Dataset) -> str:

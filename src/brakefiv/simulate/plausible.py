@@ -58,7 +58,6 @@ __all__ = [
     "PARAMETERS",
     "Reading",
     "SpaceContext",
-    "FIGURE_CLAIMS",
     "STARTS",
     "adopted_reading",
     "batched_growth",
@@ -1046,15 +1045,6 @@ def adopted_reading(cfg: dict[str, Any]) -> str:
             "(simulate.train.adhesion.branch) is missing"
         )
     return Reading("primary", vel[0], "sliding", "m/s", branch).name
-
-
-#: the claims that Figs 12-15 draw, per figure (ids of :func:`claim_holds`; ``@`` rows per temperature)
-FIGURE_CLAIMS = {
-    "fig12": ("A4.2-4",),
-    "fig13": ("A4.2-4", "A4.2-5", "A4.2-6"),
-    "fig14": ("A4.2-7", "A4.2-8"),
-    "fig15": ("A4.2-9", "A4.2-10", "A4.2-11"),
-}
 
 
 def best_set(datasets: list[xr.Dataset], cfg: dict[str, Any]) -> dict[str, Any]:
