@@ -25,7 +25,6 @@ evidence. Nothing is tuned to make a claim hold.
 
 from __future__ import annotations
 
-from collections.abc import Callable
 from dataclasses import dataclass
 from typing import Any
 
@@ -33,6 +32,7 @@ import numpy as np
 import pandas as pd
 import xarray as xr
 
+from brakefiv.evidence import Check, holds_all
 from brakefiv.simulate.model import Friction
 
 __all__ = [
@@ -46,6 +46,8 @@ __all__ = [
     "QUANTITIES",
     "RunContext",
     "build_claims",
+    "checks",
+    "duplicates",
     "evaluate",
     "holds",
     "holds_at",
@@ -315,21 +317,70 @@ CLAIMS: list[Claim] = [
 
 
 # ----------------------------------------------------------------- predicates
-def _gt(a: Any, b: Any) -> Any:
-    return np.asarray(a) > np.asarray(b)
-
-
-#: predicate name -> (criterion text, function). Pair predicates take (warm, cold, threshold),
-#: single ones (value, threshold); both work element-wise on arrays (plausible space).
-PREDICATES: dict[str, tuple[str, Callable[..., Any]]] = {
-    "cold_gt_warm": ("cold > warm", lambda w, c, thr: _gt(c, w)),
-    "cold_lt_warm": ("cold < warm", lambda w, c, thr: _gt(w, c)),
-    "above": ("> {threshold:g}", lambda v, thr: _gt(v, thr)),
-    "at_most": ("<= {threshold:g} %", lambda v, thr: np.asarray(v) <= thr),
-    "positive": ("> 0", lambda v, thr: _gt(v, 0.0)),
-    "equals_one": ("= 1", lambda v, thr: np.asarray(v) == 1.0),
+#: predicate name -> (criterion text of the claims table, operator of the engine's check).
+#: Pair predicates compare the coldest with the warmest temperature (the warm value is the
+#: check's threshold), single ones a value with the claim's threshold; the checks of
+#: :func:`checks` work element-wise on arrays too (plausible space).
+PREDICATES: dict[str, tuple[str, str]] = {
+    "cold_gt_warm": ("cold > warm", ">"),
+    "cold_lt_warm": ("cold < warm", "<"),
+    "above": ("> {threshold:g}", ">"),
+    "at_most": ("<= {threshold:g} %", "<="),
+    "positive": ("> 0", ">"),
+    "equals_one": ("= 1", "=="),
 }
 PAIR_PREDICATES = ("cold_gt_warm", "cold_lt_warm")
+#: the fixed thresholds of predicates without a config key
+_FIXED = {"positive": 0.0, "equals_one": 1.0}
+
+
+def checks(claim: Claim, ctx: Any, t: float | None = None) -> list[Check]:
+    """The claim as checks of the evidence engine (:mod:`brakefiv.evidence`) on a context.
+
+    A pair predicate gives one check ``value(cold) op value(warm)``; ``raised_by_cooling`` two
+    (the largest step towards a warmer temperature is <= 0, the coldest value exceeds the
+    warmest); a single predicate one check at temperature ``t``. Values are floats on one
+    parameter set and arrays over the plausible space. Raises KeyError when the context lacks
+    the claim's quantity, ValueError when a single predicate gets no temperature.
+    """
+    q = QUANTITIES[claim.quantity]
+    if claim.predicate == "raised_by_cooling":
+        y = np.asarray(ctx.series(q), dtype=float)  # (..., temperature) ascending, residue = 0
+        return [
+            Check(
+                f"largest rise of {q.label} towards a warmer temperature",
+                np.max(np.diff(y, axis=-1), axis=-1),
+                "<=",
+                0.0,
+                unit=q.units,
+            ),
+            Check(
+                f"{q.label} at the coldest temperature",
+                y[..., 0],
+                ">",
+                y[..., -1],
+                unit=q.units,
+                reference="the warmest",
+            ),
+        ]
+    op = PREDICATES[claim.predicate][1]
+    if claim.predicate in PAIR_PREDICATES:
+        return [
+            Check(
+                f"{q.label} at {ctx.cold:g} degC",
+                ctx.value(q, ctx.cold),
+                op,
+                ctx.value(q, ctx.warm),
+                unit=q.units,
+                reference=f"at {ctx.warm:g} degC",
+            )
+        ]
+    if t is None:
+        raise ValueError(f"claim {claim.id}: predicate {claim.predicate!r} needs a temperature")
+    thr = _FIXED.get(claim.predicate)
+    if thr is None:
+        thr = float(ctx.cfg["claims"][claim.threshold])
+    return [Check(f"{q.label} at {t:g} degC", ctx.value(q, t), op, thr, unit=q.units)]
 
 
 def holds(claim: Claim, ctx: Any) -> Any:
@@ -337,23 +388,39 @@ def holds(claim: Claim, ctx: Any) -> Any:
 
     Raises KeyError when the context lacks the claim's quantity (the caller reports it).
     """
-    q = QUANTITIES[claim.quantity]
-    thr = ctx.cfg["claims"][claim.threshold] if claim.threshold else None
-    if claim.predicate == "raised_by_cooling":
-        y = np.asarray(ctx.series(q))  # (..., temperature) ascending in temperature, residue = 0
-        d = np.diff(y, axis=-1)
-        return np.all(d <= 0, axis=-1) & (y[..., 0] > y[..., -1])
-    fn = PREDICATES[claim.predicate][1]
-    if claim.predicate in PAIR_PREDICATES:
-        return fn(ctx.value(q, ctx.warm), ctx.value(q, ctx.cold), thr)
-    raise ValueError(f"claim {claim.id}: predicate {claim.predicate!r} needs a temperature")
+    return holds_all(checks(claim, ctx))
 
 
 def holds_at(claim: Claim, ctx: Any, t: float) -> Any:
     """Truth of a per-temperature claim at temperature ``t``."""
-    q = QUANTITIES[claim.quantity]
-    thr = ctx.cfg["claims"][claim.threshold] if claim.threshold else None
-    return PREDICATES[claim.predicate][1](ctx.value(q, t), thr)
+    return holds_all(checks(claim, ctx, t))
+
+
+def duplicates(claims: list[Claim], n_temperatures: int) -> dict[str, str]:
+    """Claims that repeat another claim's test on a context with ``n_temperatures`` temperatures.
+
+    With two temperatures, "a temperature drop raises X" (``raised_by_cooling`` over a sweep
+    quantity) is "X is larger at the cold temperature" (``cold_gt_warm`` on the constant-speed
+    quantity of the same variable and speed): the same check on the same values. Returns
+    ``{repeating id: repeated id}`` (ids as written, ``{hi}``/``{lo}`` unformatted).
+    """
+    if n_temperatures != 2:
+        return {}
+    out = {}
+    for c in claims:
+        if c.predicate != "raised_by_cooling":
+            continue
+        q = QUANTITIES[c.quantity]
+        for d in claims:
+            p = QUANTITIES[d.quantity]
+            if (
+                d.predicate == "cold_gt_warm"
+                and p.source == "constant"
+                and (p.name, p.speed, p.vibration) == (q.name, q.speed, q.vibration)
+            ):
+                out[c.id] = d.id
+                break
+    return out
 
 
 # ----------------------------------------------------------------- one parameter set

@@ -43,8 +43,9 @@ import numpy as np
 import pandas as pd
 import xarray as xr
 
-from brakefiv import laws
+from brakefiv import evidence, laws
 from brakefiv.errors import ConfigError, InputDataError
+from brakefiv.simulate import claims as claims_mod
 from brakefiv.simulate import kernel as K
 from brakefiv.simulate import runs
 from brakefiv.simulate.claims import CLAIMS, QUANTITIES, Claim, Quantity, holds, holds_at
@@ -56,16 +57,19 @@ __all__ = [
     "PARAMETERS",
     "Reading",
     "SpaceContext",
+    "adopted_reading",
     "batched_growth",
     "best_runs",
     "best_set",
     "claim_fractions",
     "claim_holds",
+    "dropped_claims",
     "evaluate_reading",
     "model_of",
     "open_readings",
     "read_table1",
     "reading_by_name",
+    "reading_summary",
     "readings",
     "sample_parameters",
     "scaled_law",
@@ -74,6 +78,7 @@ __all__ = [
     "table1_laws",
     "to_markdown",
     "verdict",
+    "vibrating",
     "wheel_locked",
     "wilson",
 ]
@@ -529,11 +534,66 @@ def evaluate_reading(
 
 
 # ----------------------------------------------------------------- claims over the space
+def adopted_reading(cfg: dict[str, Any]) -> str:
+    """The reading the pipeline itself adopts; the others are a sensitivity analysis.
+
+    * beta split ``primary``: the split of Table 1's beta cell that the identification adopts
+      (``identify.tables.reading_evidence``: most deciding statements of the text hold) and the
+      truth of the synthetic campaigns;
+    * the velocity reading whose law variable is the sliding speed in m/s (``variable:
+      sliding``, ``unit: m/s``): eq. (1)'s v as every other stage of the pipeline applies it
+      (the contract of ``params.json``);
+    * the adhesion branch of the train model, ``simulate.train.adhesion.branch``.
+
+    The readings the pipeline rejects stay in the tables as sensitivity rows, each with the
+    measured reason (:func:`reading_summary`: e.g. a branch on which most sets skid, a velocity
+    reading in which no set vibrates). Raises ConfigError when the adopted reading is not
+    among the configured ones.
+    """
+    pc = cfg["plausible"]
+    if "primary" not in pc["beta_splits"]:
+        raise ConfigError("simulate.plausible.beta_splits: the adopted split 'primary' is missing")
+    vel = [k for k, v in pc["velocity_readings"].items() if (v["variable"], v["unit"]) == ("sliding", "m/s")]
+    if not vel:
+        raise ConfigError(
+            "simulate.plausible.velocity_readings: no reading {variable: sliding, unit: m/s} (the pipeline's "
+            "contract for eq. (1)'s v)"
+        )
+    branch = str(cfg["train"]["adhesion"]["branch"])
+    if branch not in pc["branches"]:
+        raise ConfigError(
+            f"simulate.plausible.branches: the train model's branch {branch!r} "
+            "(simulate.train.adhesion.branch) is missing"
+        )
+    return Reading("primary", vel[0], "sliding", "m/s", branch).name
+
+
+def vibrating(ds: xr.Dataset, channel: str, cfg: dict[str, Any]) -> np.ndarray:
+    """Where ``channel`` vibrates: (sample, temperature, speed) bool.
+
+    The RMS reaches its floor (``claims.rms_floor``: ``pad`` for the pad channels, ``angular``
+    for ``rms_disc`` and ``rms_wheel``) and, where the reading carries the per-set variable
+    ``sustained`` (the vibration does not decay, from either start), that holds too.
+    """
+    floors = cfg["claims"]["rms_floor"]
+    floor = float(floors["angular" if channel in ("rms_disc", "rms_wheel") else "pad"])
+    ok = ds[channel].values.astype(float) >= floor
+    if "sustained" in ds:
+        ok &= ds["sustained"].values.astype(bool)
+    return ok
+
+
+def _channel(q: Quantity) -> str:
+    """The RMS channel that decides whether quantity ``q`` vibrates."""
+    return "rms_pad" if q.vibration == "pad" else q.name
+
+
 class SpaceContext:
     """Quantities of one reading's samples for the claims engine (arrays over samples).
 
-    Vibration quantities are 0 where not sustained (``evaluate_reading`` already wrote 0),
-    and the angular channels are additionally floored with ``claims.rms_floor.angular``.
+    A vibration quantity is 0 where its channel does not vibrate (:func:`vibrating`: below the
+    floor, or not sustained), so the claims' checks (:func:`brakefiv.simulate.claims.checks`)
+    see silence as silence.
     """
 
     def __init__(self, ds: xr.Dataset, cfg: dict[str, Any]):
@@ -541,38 +601,52 @@ class SpaceContext:
         self.cfg = cfg
         t = ds["temperature"].values
         self.warm, self.cold = float(t.max()), float(t.min())
+        self._vib: dict[str, np.ndarray] = {}
 
     def _speed(self, key: str) -> float:
         return float(self.cfg["constant"]["high_speed" if key == "hi" else "low_speed"])
 
-    def _get(self, name: str, t: float, speed: float) -> np.ndarray:
-        y = self.ds[name].sel(temperature=t, speed=speed).values.astype(float)
-        if name in ("rms_disc", "rms_wheel"):
-            y = np.where(y >= float(self.cfg["claims"]["rms_floor"]["angular"]), y, 0.0)
-        return y
+    def _get(self, q: Quantity, name: str, t: float, speed: float) -> np.ndarray:
+        ch = _channel(q) if q.vibration else name
+        if ch not in self._vib:
+            self._vib[ch] = vibrating(self.ds, ch, self.cfg)
+        it = int(np.flatnonzero(self.ds["temperature"].values == t)[0])
+        iv = int(np.flatnonzero(self.ds["speed"].values == speed)[0])
+        y = self.ds[name].values[:, it, iv].astype(float)
+        return np.where(self._vib[ch][:, it, iv], y, 0.0) if q.vibration else y
 
     def value(self, q: Quantity, t: float) -> np.ndarray:
-        if q.source != "constant":
+        if q.source not in ("constant", "sweep"):
             raise KeyError(q.source)
         if not q.speed:
-            rh, rl = self._get(q.name, t, self._speed("hi")), self._get(q.name, t, self._speed("lo"))
+            rh = self._get(q, q.name, t, self._speed("hi"))
+            rl = self._get(q, q.name, t, self._speed("lo"))
             with np.errstate(divide="ignore", invalid="ignore"):
                 return np.where(rh > 0, rl / np.where(rh > 0, rh, 1.0), np.where(rl > 0, np.inf, np.nan))
-        return self._get(q.name, t, self._speed(q.speed))
+        return self._get(q, q.name, t, self._speed(q.speed))
 
     def series(self, q: Quantity) -> np.ndarray:
-        spd = self._speed(q.speed)
-        return np.stack([self._get(q.name, float(t), spd) for t in self.ds["temperature"].values], axis=-1)
+        return np.stack([self.value(q, float(t)) for t in np.sort(self.ds["temperature"].values)], axis=-1)
 
 
-def space_claims() -> list[Claim]:
-    """The claims evaluable on the train model at constant speed (Figs 12-15, section 5)."""
-    ok = []
-    for c in CLAIMS:
-        src = QUANTITIES[c.quantity].source
-        if src in ("constant", "sweep"):
-            ok.append(c)
-    return ok
+def space_claims(n_temperatures: int = 2) -> list[Claim]:
+    """The claims evaluable on the train model at constant speed (Figs 12-15, section 5), less
+    those that repeat another claim's test on ``n_temperatures`` temperatures
+    (:func:`brakefiv.simulate.claims.duplicates`: on Table 1's two temperatures A5-3 at 30 and
+    8 km/h is A4.2-4 and A4.2-9)."""
+    ok = [c for c in CLAIMS if QUANTITIES[c.quantity].source in ("constant", "sweep")]
+    dup = claims_mod.duplicates(ok, n_temperatures)
+    return [c for c in ok if c.id not in dup]
+
+
+def dropped_claims(cfg: dict[str, Any], n_temperatures: int = 2) -> dict[str, str]:
+    """``{dropped id: the id of the claim it repeats}`` (speeds formatted), see :func:`space_claims`."""
+    hi, lo = float(cfg["constant"]["high_speed"]), float(cfg["constant"]["low_speed"])
+    ok = [c for c in CLAIMS if QUANTITIES[c.quantity].source in ("constant", "sweep")]
+    return {
+        a.format(hi=hi, lo=lo): b.format(hi=hi, lo=lo)
+        for a, b in claims_mod.duplicates(ok, n_temperatures).items()
+    }
 
 
 def claim_holds(ds: xr.Dataset, cfg: dict[str, Any]) -> dict[str, np.ndarray]:
@@ -580,7 +654,7 @@ def claim_holds(ds: xr.Dataset, cfg: dict[str, Any]) -> dict[str, np.ndarray]:
     ctx = SpaceContext(ds, cfg)
     hi, lo = ctx._speed("hi"), ctx._speed("lo")
     out: dict[str, np.ndarray] = {}
-    for c in space_claims():
+    for c in space_claims(int(ds["temperature"].size)):
         if c.per_temperature:
             for t in ds["temperature"].values:
                 out[f"{c.id}@{float(t):g}"] = np.asarray(holds_at(c, ctx, float(t)), dtype=bool)
@@ -591,12 +665,7 @@ def claim_holds(ds: xr.Dataset, cfg: dict[str, Any]) -> dict[str, np.ndarray]:
 
 def wilson(k: int, n: int, confidence: float) -> tuple[float, float]:
     """Wilson score interval of a binomial proportion ``k / n`` (scipy), nan if n = 0."""
-    from scipy import stats
-
-    if n == 0:
-        return float("nan"), float("nan")
-    ci = stats.binomtest(int(k), int(n)).proportion_ci(confidence_level=confidence, method="wilson")
-    return float(ci.low), float(ci.high)
+    return evidence.wilson(k, n, confidence)
 
 
 def verdict(lo: float, hi: float, frac: float, k: int, vcfg: dict[str, Any]) -> str:
@@ -628,41 +697,56 @@ def _drivers(holds_: np.ndarray, prm: dict[str, np.ndarray], top: int) -> list[t
     return rho[:top]
 
 
+def _claim_meta(
+    cfg: dict[str, Any], temps: np.ndarray
+) -> dict[str, tuple[Claim, Quantity, str, float | None]]:
+    hi, lo = float(cfg["constant"]["high_speed"]), float(cfg["constant"]["low_speed"])
+    meta = {}
+    for c in space_claims(int(np.size(temps))):
+        q = QUANTITIES[c.quantity]
+        text = c.text.format(hi=hi, lo=lo)
+        if c.per_temperature:
+            for t in temps:
+                meta[f"{c.id}@{float(t):g}"] = (c, q, text, float(t))
+        else:
+            meta[c.id.format(hi=hi, lo=lo)] = (c, q, text, None)
+    return meta
+
+
 def claim_fractions(datasets: list[xr.Dataset], cfg: dict[str, Any]) -> pd.DataFrame:
     """Fraction of the plausible space in which each claim holds, per reading and pooled.
 
     A sample counts where steady sliding exists at every temperature and speed of the reading
-    (``valid``). The interval is Wilson's at ``plausible.confidence``; the drivers are the
-    parameters with the largest |Spearman rank correlation| between the parameter and the
-    claim's truth (pooled over readings), and the fraction at each level of each reading factor.
+    (``valid``). The interval is Wilson's at ``plausible.confidence``. The **headline** of a
+    claim is its row of the adopted reading (:func:`adopted_reading`, column ``adopted``); the
+    rows of the other readings and the pooled row (``reading = all``, every valid (reading,
+    set) cell weighing the same) are its sensitivity to the readings the pipeline rejects.
+    The drivers are the parameters with the largest |Spearman rank correlation| between the
+    parameter and the claim's truth, and ``factors`` the fraction at each level of each
+    reading factor (pooled row).
 
     Returns
     -------
     pandas.DataFrame
         One row per (claim, reading) and per claim for ``reading = all``: ``id``, ``section``,
-        ``claim``, ``reading``, ``n``, ``holds``, ``fraction``, ``ci_low``, ``ci_high``,
-        ``verdict``, ``drivers``, ``factors``, ``no_vibration`` (share of valid samples with no
-        sustained vibration in the claim's quantity at every temperature).
+        ``claim``, ``reading``, ``adopted``, ``n``, ``holds``, ``fraction``, ``ci_low``,
+        ``ci_high``, ``verdict``, ``drivers``, ``factors``, ``no_vibration`` (share of valid
+        samples with no sustained vibration in the claim's quantity at every temperature),
+        ``argument``, and the chance baseline of the temperature comparisons
+        (``both_vibrating``, ``fraction_both``, ``p_null``, :func:`_null_baseline`).
     """
     pc = cfg["plausible"]
     conf = float(pc["confidence"])
-    hi, lo = float(cfg["constant"]["high_speed"]), float(cfg["constant"]["low_speed"])
-    meta = {}
-    for c in space_claims():
-        q = QUANTITIES[c.quantity]
-        text = c.text.format(hi=hi, lo=lo)
-        if c.per_temperature:
-            for t in datasets[0]["temperature"].values:
-                meta[f"{c.id}@{float(t):g}"] = (c, q, text, float(t))
-        else:
-            meta[c.id.format(hi=hi, lo=lo)] = (c, q, text, None)
-    per: dict[str, list[tuple[str, tuple, np.ndarray, np.ndarray, dict]]] = {k: [] for k in meta}
-    rows = []
+    adopted = adopted_reading(cfg)
+    meta = _claim_meta(cfg, datasets[0]["temperature"].values)
+    per: dict[str, list[tuple[str, tuple, np.ndarray, np.ndarray, dict, tuple[int, int]]]] = {
+        k: [] for k in meta
+    }
     for ds in datasets:
         ok = ds["valid"].values.astype(bool).all(axis=(1, 2))
         h = claim_holds(ds, cfg)
         prm = {p: ds[p].values for p in PARAMETERS}
-        for cid, (_c, q, _text, t) in meta.items():
+        for cid, (c, q, _text, t) in meta.items():
             quiet = _quiet(ds, q, cfg, t)
             levels = (
                 f"beta {ds.attrs['beta_split']}",
@@ -670,19 +754,35 @@ def claim_fractions(datasets: list[xr.Dataset], cfg: dict[str, Any]) -> pd.DataF
                 f"branch {ds.attrs['adhesion_branch']}",
             )
             per[cid].append(
-                (ds.attrs["reading"], levels, h[cid][ok], quiet[ok], {p: v[ok] for p, v in prm.items()})
+                (
+                    ds.attrs["reading"],
+                    levels,
+                    h[cid][ok],
+                    quiet[ok],
+                    {p: v[ok] for p, v in prm.items()},
+                    _both(ds, c, q, cfg, h[cid], ok),
+                )
             )
     top = int(pc["drivers"])
+    rows = []
     for cid, (c, _q, text, _) in meta.items():
         pooled_h, pooled_p, pooled_q = [], {p: [] for p in PARAMETERS}, []
         factor_counts: dict[str, list[int]] = {}
-        for rname, levels, hv, qv, pv in per[cid]:
+        kb = nb = 0
+        for rname, levels, hv, qv, pv, (k2, n2) in per[cid]:
             k, n = int(hv.sum()), int(hv.size)
             lo_, hi_ = wilson(k, n, conf)
             frac = k / n if n else float("nan")
-            rows.append(_row(cid, c, text, rname, n, k, frac, lo_, hi_, pc, [], "", qv))
+            drivers = _drivers(hv, pv, top) if rname == adopted else []
+            rows.append(
+                _row(
+                    cid, c, text, rname, rname == adopted, n, k, frac, lo_, hi_, pc, drivers, "", qv, (k2, n2)
+                )
+            )
             pooled_h.append(hv)
             pooled_q.append(qv)
+            if n2 >= 0:
+                kb, nb = kb + k2, nb + n2
             for p in PARAMETERS:
                 pooled_p[p].append(pv[p])
             for lev in levels:
@@ -700,6 +800,7 @@ def claim_fractions(datasets: list[xr.Dataset], cfg: dict[str, Any]) -> pd.DataF
                 c,
                 text,
                 "all",
+                False,
                 n,
                 k,
                 k / n if n else float("nan"),
@@ -709,16 +810,30 @@ def claim_fractions(datasets: list[xr.Dataset], cfg: dict[str, Any]) -> pd.DataF
                 _drivers(hv, pv, top),
                 factors,
                 np.concatenate(pooled_q),
+                (kb, nb) if any(b[1] >= 0 for *_, b in per[cid]) else (0, -1),
             )
         )
-    df = pd.DataFrame(rows)
-    return _null_baseline(df, datasets, cfg, meta)
+    return pd.DataFrame(rows)
 
 
-def _null_baseline(
-    df: pd.DataFrame, datasets: list[xr.Dataset], cfg: dict[str, Any], meta: dict[str, tuple]
-) -> pd.DataFrame:
-    """Chance baseline of the temperature comparisons (pooled rows).
+#: predicates that order two temperatures: their chance level is 1/2 among sets vibrating at both
+_ORDERING = ("cold_gt_warm", "cold_lt_warm", "raised_by_cooling")
+
+
+def _both(
+    ds: xr.Dataset, c: Claim, q: Quantity, cfg: dict[str, Any], h: np.ndarray, ok: np.ndarray
+) -> tuple[int, int]:
+    """(holds, n) among the valid sets vibrating at both temperatures (the chance baseline of a
+    temperature comparison); ``(0, -1)`` for a claim that does not compare temperatures."""
+    if c.per_temperature or c.predicate not in _ORDERING:
+        return 0, -1
+    temps = [float(x) for x in ds["temperature"].values]
+    both = ok & ~_quiet(ds, q, cfg, temps[0]) & ~_quiet(ds, q, cfg, temps[-1])
+    return int(h[both].sum()), int(both.sum())
+
+
+def _null_baseline(row: dict[str, Any], k: int, n: int, confidence: float) -> dict[str, Any]:
+    """Chance baseline of a temperature comparison.
 
     Among the valid sets that vibrate (sustained) at both temperatures, a claim "cold > warm"
     would hold in half of them if temperature did not order the vibration. ``both_vibrating``
@@ -728,54 +843,40 @@ def _null_baseline(
     """
     from scipy import stats
 
-    df = df.copy()
-    df["both_vibrating"] = np.nan
-    df["fraction_both"] = np.nan
-    df["p_null"] = np.nan
-    for cid, (c, q, _text, t) in meta.items():
-        if t is not None or c.predicate not in ("cold_gt_warm", "cold_lt_warm", "raised_by_cooling"):
-            continue
-        k = n = 0
-        for ds in datasets:
-            ok = ds["valid"].values.astype(bool).all(axis=(1, 2))
-            temps = [float(x) for x in ds["temperature"].values]
-            both = ok & ~_quiet(ds, q, cfg, temps[0]) & ~_quiet(ds, q, cfg, temps[-1])
-            h = claim_holds(ds, cfg)[cid]
-            k += int(h[both].sum())
-            n += int(both.sum())
-        sel = (df["id"] == cid) & (df["reading"] == "all")
-        df.loc[sel, "both_vibrating"] = n
-        if n:
-            p_null = float(stats.binomtest(k, n, 0.5, alternative="greater").pvalue)
-            df.loc[sel, "fraction_both"] = k / n
-            df.loc[sel, "p_null"] = p_null
-            # "supported" must also beat chance where the model vibrates at both temperatures
-            if p_null >= 1.0 - float(cfg["plausible"]["confidence"]):
-                for i in df.index[sel & (df["verdict"] == "supported")]:
-                    df.loc[i, "verdict"] = f"depends on the parameters ({100 * df.loc[i, 'fraction']:.1f} %)"
-    return df
+    out = {"both_vibrating": float("nan"), "fraction_both": float("nan"), "p_null": float("nan")}
+    if n < 0:
+        return out
+    out["both_vibrating"] = n
+    if n:
+        p_null = float(stats.binomtest(k, n, 0.5, alternative="greater").pvalue)
+        out.update(fraction_both=k / n, p_null=p_null)
+        if p_null >= 1.0 - confidence and row["verdict"] == "supported":
+            out["verdict"] = f"depends on the parameters ({100 * row['fraction']:.1f} %)"
+    return out
 
 
 def _quiet(ds: xr.Dataset, q: Quantity, cfg: dict[str, Any], t: float | None) -> np.ndarray:
-    """Samples with no sustained vibration in ``q`` at every temperature (or at ``t``)."""
+    """Samples with no sustained vibration in ``q`` at every temperature (or at ``t``), at the
+    claim's speed(s)."""
     spd = [
         float(cfg["constant"]["high_speed" if k == "hi" else "low_speed"])
         for k in ([q.speed] if q.speed else ["hi", "lo"])
     ]
-    ch = "rms_pad" if q.vibration == "pad" else q.name
-    floor = float(cfg["claims"]["rms_floor"][q.vibration or "pad"])
-    y = ds[ch].sel(speed=spd).values  # (sample, temperature, speed)
-    if t is not None:
-        y = ds[ch].sel(speed=spd, temperature=[t]).values
-    return np.all(y < floor, axis=(1, 2))
+    vib = vibrating(ds, _channel(q), cfg)
+    iv = np.isin(ds["speed"].values, spd)
+    it = np.ones(ds["temperature"].size, dtype=bool) if t is None else ds["temperature"].values == t
+    return ~np.any(vib[:, it][:, :, iv], axis=(1, 2))
 
 
-def _row(cid, c, text, reading, n, k, frac, lo, hi, pc, drivers, factors, quiet) -> dict[str, Any]:
-    return {
+def _row(
+    cid, c, text, reading, adopted, n, k, frac, lo, hi, pc, drivers, factors, quiet, both
+) -> dict[str, Any]:
+    row = {
         "id": cid,
         "section": c.section,
         "claim": text,
         "reading": reading,
+        "adopted": bool(adopted),
         "n": n,
         "holds": k,
         "fraction": frac,
@@ -787,6 +888,8 @@ def _row(cid, c, text, reading, n, k, frac, lo, hi, pc, drivers, factors, quiet)
         "no_vibration": float(np.mean(quiet)) if quiet.size else float("nan"),
         "argument": _argument(k, n, quiet),
     }
+    row.update(_null_baseline(row, *both, float(pc["confidence"])))
+    return row
 
 
 def _argument(k: int, n: int, quiet: np.ndarray) -> str:
@@ -798,6 +901,39 @@ def _argument(k: int, n: int, quiet: np.ndarray) -> str:
         f"holds in none of {n} valid sets: {share:.1f} % have no sustained vibration in the quantity "
         "(steady sliding linearly stable), in the others the model does not order it as the paper says"
     )
+
+
+def reading_summary(datasets: list[xr.Dataset], cfg: dict[str, Any]) -> pd.DataFrame:
+    """The measured reasons for which the pipeline adopts one reading and rejects the others.
+
+    Per reading: ``adopted``, the sets and the ``valid`` ones (steady braking exists and holds
+    at every temperature and speed), ``skid_share`` (of the sets run with the kernel anywhere,
+    the share whose run ends in a wheel skid somewhere), ``vibrating_share`` (of the valid sets,
+    the share with sustained pad vibration somewhere, :func:`vibrating`) and, where the reading
+    carries the per-set variable ``bistable``, ``bistable_share`` (of the valid sets, the share
+    with two coexisting states somewhere; NaN otherwise).
+    """
+    adopted = adopted_reading(cfg)
+    rows = []
+    for ds in datasets:
+        ok = ds["valid"].values.astype(bool).all(axis=(1, 2))
+        run = ds["simulated"].values.astype(bool).any(axis=(1, 2)) if "simulated" in ds else ok
+        skid = ds["wheel_lock"].values.astype(bool).any(axis=(1, 2)) if "wheel_lock" in ds else ~ok
+        vib = vibrating(ds, "rms_pad", cfg).any(axis=(1, 2))
+        bis = ds["bistable"].values.astype(bool).any(axis=(1, 2)) if "bistable" in ds else None
+        rows.append(
+            {
+                "reading": ds.attrs["reading"],
+                "adopted": ds.attrs["reading"] == adopted,
+                "sets": int(ds["sample"].size),
+                "valid": int(ok.sum()),
+                "simulated": int(run.sum()),
+                "skid_share": float(skid[run].mean()) if run.any() else float("nan"),
+                "vibrating_share": float(vib[ok].mean()) if ok.any() else float("nan"),
+                "bistable_share": float(bis[ok].mean()) if bis is not None and ok.any() else float("nan"),
+            }
+        )
+    return pd.DataFrame(rows)
 
 
 def best_set(datasets: list[xr.Dataset], cfg: dict[str, Any]) -> dict[str, Any]:
@@ -951,31 +1087,89 @@ def open_readings(paths: list[str]) -> list[xr.Dataset]:
     return out
 
 
-def to_markdown(df: pd.DataFrame, best: dict[str, Any]) -> str:
-    """The pooled rows of :func:`claim_fractions` and the chosen set, as markdown."""
-    pooled = df[df["reading"] == "all"]
+def _pct(x: float) -> str:
+    return f"{100 * x:.1f} %" if np.isfinite(x) else "-"
+
+
+def to_markdown(
+    df: pd.DataFrame,
+    best: dict[str, Any],
+    summary: pd.DataFrame | None = None,
+    dropped: dict[str, str] | None = None,
+) -> str:
+    """The claims of :func:`claim_fractions` as markdown: the headline (adopted reading), the
+    sensitivity to the readings the pipeline rejects, the readings' measured reasons
+    (:func:`reading_summary`), the claims dropped as repeats and the chosen set."""
+    head = df[df["adopted"].astype(bool)]
+    reading = str(head["reading"].iloc[0]) if len(head) else "?"
     lines = [
         "# Paper A sec. 4.2 and 5 claims over the plausible parameter space",
         "",
-        "Fraction of the valid (reading x sample) cells in which the claim holds, Wilson interval;",
-        "'no vibration': share with no sustained vibration in the claim's quantity",
-        "(docs/plausible-space.md).",
+        f"Headline: the adopted reading `{reading}` (docs/plausible-space.md). Fraction of its valid sets in",
+        "which the claim holds, Wilson interval; 'no vibration': share with no sustained vibration in the",
+        "claim's quantity; 'both': among the sets vibrating at both temperatures, the share in which a",
+        "temperature comparison holds (chance 50 %, one-sided binomial p).",
         "",
-        "| id | claim | n | fraction | interval | verdict | no vibration | among sets vibrating at both "
-        "temperatures (chance 50 %) | drivers (Spearman rho) | by factor level |",
-        "|---|---|---|---|---|---|---|---|---|---|",
+        "| id | claim | n | fraction | interval | verdict | no vibration | both | drivers (Spearman rho) |",
+        "|---|---|---|---|---|---|---|---|---|",
     ]
-    for _, r in pooled.iterrows():
-        both = ""
-        if np.isfinite(r.get("both_vibrating", np.nan)):
-            both = f"{int(r['both_vibrating'])} sets"
-            if r["both_vibrating"] > 0:
-                both += f": {100 * r['fraction_both']:.1f} % (p = {r['p_null']:.2g})"
+
+    def both(r: pd.Series) -> str:
+        if not np.isfinite(r.get("both_vibrating", np.nan)):
+            return ""
+        out = f"{int(r['both_vibrating'])} sets"
+        if r["both_vibrating"] > 0:
+            out += f": {100 * r['fraction_both']:.1f} % (p = {r['p_null']:.2g})"
+        return out
+
+    for _, r in head.iterrows():
         lines.append(
             f"| {r['id']} | {r['claim']} | {r['n']} | {100 * r['fraction']:.1f} % | "
             f"[{100 * r['ci_low']:.1f}, {100 * r['ci_high']:.1f}] % | {r['verdict']} | "
-            f"{100 * r['no_vibration']:.1f} % | {both} | {r['drivers']} | {r['factors']} |"
+            f"{100 * r['no_vibration']:.1f} % | {both(r)} | {r['drivers']} |"
         )
+    ids = list(dict.fromkeys(df["id"]))
+    lines += [
+        "",
+        "## Sensitivity: the readings the pipeline rejects",
+        "",
+        "Fraction in which each claim holds under every reading (adopted first) and pooled over all",
+        "readings (every valid (reading, set) cell weighing the same; cells of one set are not",
+        "independent). A reading with few valid sets gives a noisy fraction: see its `n`.",
+        "",
+        "| reading | n | " + " | ".join(ids) + " |",
+        "|---|---|" + "---|" * len(ids),
+    ]
+    order = list(dict.fromkeys(df.sort_values("adopted", ascending=False, kind="stable")["reading"]))
+    order = [r for r in order if r != "all"] + ["all"]
+    for name in order:
+        g = df[df["reading"] == name].set_index("id")
+        cells = [f"{100 * g.loc[i, 'fraction']:.1f} %" if g.loc[i, "n"] else "" for i in ids]
+        label = "pooled" if name == "all" else f"{name}{' (adopted)' if bool(g['adopted'].iloc[0]) else ''}"
+        lines.append(f"| {label} | {int(g['n'].max())} | " + " | ".join(cells) + " |")
+    if summary is not None and len(summary):
+        lines += [
+            "",
+            "## The readings and why the pipeline rejects the others",
+            "",
+            "| reading | adopted | valid sets | simulated sets ending in a wheel skid "
+            "| valid sets that vibrate | bistable valid sets |",
+            "|---|---|---|---|---|---|",
+        ]
+        for _, r in summary.iterrows():
+            bi = f"{100 * r['bistable_share']:.1f} %" if np.isfinite(r["bistable_share"]) else "not evaluated"
+            vib = f"{100 * r['vibrating_share']:.1f} %" if np.isfinite(r["vibrating_share"]) else ""
+            lines.append(
+                f"| {r['reading']} | {'yes' if r['adopted'] else ''} | {r['valid']} of {r['sets']} | "
+                f"{_pct(r['skid_share'])} of {r['simulated']} | {vib} | {bi} |"
+            )
+    if dropped:
+        lines += [
+            "",
+            "Dropped as repeats on the two Table 1 temperatures: "
+            + ", ".join(f"{a} (the test of {b})" for a, b in dropped.items())
+            + ".",
+        ]
     lines += [
         "",
         f"Figs 12-15 are drawn with reading `{best['reading']}`, sample {best['sample']}: "
