@@ -322,7 +322,7 @@ paperB:
       on_grid_bins: 0.02         # a print within 0.02 bin of a centre is on the grid (0.04 Hz)
       scale: [0.95, 1.0, 0.0005]   # factor on f_n searched
       order: [18.0, 24.0, 0.01]    # multiple of f_rot searched (17 bins per 100 rpm = 21 f_rot)
-      n_null: 20                 # chance baseline: whole search repeated on random prints
+      n_null: 200                # chance baseline: whole search repeated on random prints (per speed)
     table7:
       sample_rates: [1050, 2100] # [Hz] all 37 predictions are multiples of 1050/1024 Hz; R3's of 2100/1024
       n_fft: 1024
@@ -331,7 +331,7 @@ paperB:
       spacing: [39.5, 41.5, 0.005]  # [Hz] comb spacing searched (R2, R3 steps ~40.35 Hz)
       offset: [-5.0, 5.0, 0.05]     # [Hz]
       fmax: 1000.0               # [Hz] analysed band (as paperB.matching.band)
-      n_null: 20
+      n_null: 200                # drawn per speed; a Clopper-Pearson bound at 5 % needs >= 59 draws
   verification:
     n_modal: 10000             # modal-sum truncation error ~ N^-3: < 1e-9 relative
     frequency_fractions: [0.05, 0.5, 1.5, 2.0, 4.1]   # x first flexural frequency (avoid the roots)

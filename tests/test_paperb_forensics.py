@@ -86,6 +86,24 @@ def test_compiled_nearest_distance_equals_numpy_bit_for_bit() -> None:
     np.testing.assert_array_equal(near, (ref <= 1).sum(axis=-1))
 
 
+def test_sorted_search_equals_the_exhaustive_one() -> None:
+    """The binary search over sorted lines gives numpy's distances and match_counts' counts."""
+    from brakefiv.paperb.nearest import nearest_distance_sorted, sorted_match_counts
+
+    g = np.random.default_rng(11)
+    lines = np.round(g.uniform(-50, 900, size=(400, 21)))
+    lines[g.random(lines.shape) < 0.2] = np.inf  # comb lines above fmax
+    lines = np.sort(lines, axis=-1)
+    targets = np.round(g.uniform(-60, 1000, size=17))
+    ref = np.abs(targets[:, None] - lines[:, None, :]).min(axis=-1)
+    np.testing.assert_array_equal(nearest_distance_sorted(targets, lines), ref)
+    exact = g.random(17) < 0.6
+    rep, near = sorted_match_counts(targets, exact, lines)
+    r0, w0, _ = F.match_counts(targets, exact, lines)
+    np.testing.assert_array_equal(rep, r0)
+    np.testing.assert_array_equal(near, w0)
+
+
 def test_table4_procedure_recovers_a_generated_table() -> None:
     fs, n_fft = 3000.0, 2048
     paper, ema, omegas = _table4_from_model(0.985, 12.4, fs, n_fft, seed=5)
@@ -167,3 +185,34 @@ def test_paper_tables_beat_the_chance_baseline() -> None:
     v7, s7 = F.table7_forensics(t7, dict(CFG["table7"], n_null=1), np.random.default_rng(0))
     assert s7["reproduced"] > s7["null_max_reproduced"]
     assert len(v7) == len(t7)
+
+
+class _Recorder:
+    """A numpy Generator that records the integer draws asked of it."""
+
+    def __init__(self, seed: int) -> None:
+        self.g = np.random.default_rng(seed)
+        self.calls: list[tuple[int, int, int]] = []
+
+    def integers(self, lo: int, hi: int, size: int) -> np.ndarray:
+        self.calls.append((int(lo), int(hi), int(size)))
+        return self.g.integers(lo, hi, size=size)
+
+
+def test_table7_chance_is_drawn_per_speed_with_its_own_count() -> None:
+    """Every draw gives each speed as many random prints as it has, uniform over the whole printed
+    range (not one sorted pool split by speed), each searched as the real speed is; a speed with
+    no more values than its comb's parameters is flagged as carrying no information."""
+    t7 = tables.load_dynamometer(RES / "paperB_table7.csv")
+    rng = _Recorder(0)
+    _, s = F.table7_forensics(t7, dict(CFG["table7"], n_null=3), rng)
+    sizes = t7.groupby("speed").size()
+    lo, hi = (int(x) for x in s["null_range_bins"].split("-"))
+    assert [c[2] for c in rng.calls] == list(sizes.sort_index().values) * 3
+    assert all((a, b) == (lo, hi + 1) for a, b, _ in rng.calls)
+    for sp, n in sizes.items():
+        assert s[f"speed_{sp}_informative"] == (n > F.COMB_PARAMETERS)
+        assert 0 <= s[f"speed_{sp}_null_max"] <= n
+    assert s["informative_speeds"].split() == [sp for sp, n in sizes.items() if n > F.COMB_PARAMETERS]
+    assert s["informative_parameters"] == F.COMB_PARAMETERS * len(s["informative_speeds"].split())
+    assert s["n_parameters"] == F.COMB_PARAMETERS * len(sizes)

@@ -212,7 +212,10 @@ properties:
             minItems: 3
             maxItems: 3
           n_null: &n_null
-            description: random draws of the chance baseline (each repeats the whole parameter search)
+            description: >-
+              random draws of the chance baseline (each repeats the whole parameter search; the scorecard
+              certifies the baseline by a one-sided 95 % Clopper-Pearson bound, which needs >= 59 draws for a
+              5 % limit even with no hit)
             type: integer
             minimum: 1
       table7:

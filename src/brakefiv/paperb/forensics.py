@@ -38,13 +38,8 @@ def bin_index(values_hz: np.ndarray, resolution: float) -> np.ndarray:
     return np.asarray(values_hz, dtype=float) / float(resolution)
 
 
-def grid_audit(values_hz: np.ndarray, resolution: float, decimals: int, on_grid_bins: float) -> pd.DataFrame:
-    """Bin audit of printed frequencies [Hz] against a grid of ``resolution`` [Hz].
-
-    Columns: ``bin`` (nearest integer bin), ``bin_centre_hz``, ``deviation_bins`` (printed
-    minus centre, in bins), ``on_grid`` (|deviation| <= ``on_grid_bins``), ``truncated`` and
-    ``rounded`` (the print equals the centre truncated / rounded to ``decimals``).
-    """
+def _audit_arrays(values_hz: np.ndarray, resolution: float, decimals: int) -> tuple[np.ndarray, ...]:
+    """(fractional bin, nearest bin, truncated, rounded) of printed values on a grid."""
     v = np.asarray(values_hz, dtype=float)
     k = bin_index(v, resolution)
     kb = np.round(k)
@@ -53,15 +48,34 @@ def grid_audit(values_hz: np.ndarray, resolution: float, decimals: int, on_grid_
     half_ulp = 0.5 / scale
     trunc = np.floor(centre * scale + 1e-9) / scale
     rnd = np.round(centre, decimals)
+    return k, kb, np.abs(trunc - v) < half_ulp, np.abs(rnd - v) < half_ulp
+
+
+def exact_prints(values_hz: np.ndarray, resolution: float, decimals: int, on_grid_bins: float) -> np.ndarray:
+    """Whether each print is a bin centre to its printed precision: on the grid (within
+    ``on_grid_bins``) and the centre truncated or rounded to ``decimals`` (as :func:`grid_audit`)."""
+    k, kb, trunc, rnd = _audit_arrays(values_hz, resolution, decimals)
+    return (np.abs(k - kb) <= on_grid_bins) & (trunc | rnd)
+
+
+def grid_audit(values_hz: np.ndarray, resolution: float, decimals: int, on_grid_bins: float) -> pd.DataFrame:
+    """Bin audit of printed frequencies [Hz] against a grid of ``resolution`` [Hz].
+
+    Columns: ``bin`` (nearest integer bin), ``bin_centre_hz``, ``deviation_bins`` (printed
+    minus centre, in bins), ``on_grid`` (|deviation| <= ``on_grid_bins``), ``truncated`` and
+    ``rounded`` (the print equals the centre truncated / rounded to ``decimals``).
+    """
+    v = np.asarray(values_hz, dtype=float)
+    k, kb, trunc, rnd = _audit_arrays(v, resolution, decimals)
     return pd.DataFrame(
         {
             "printed_hz": v,
             "bin": kb.astype(int),
-            "bin_centre_hz": centre,
+            "bin_centre_hz": kb * resolution,
             "deviation_bins": k - kb,
             "on_grid": np.abs(k - kb) <= on_grid_bins,
-            "truncated": np.abs(trunc - v) < half_ulp,
-            "rounded": np.abs(rnd - v) < half_ulp,
+            "truncated": trunc,
+            "rounded": rnd,
         }
     )
 
@@ -142,6 +156,25 @@ def match_counts(
     return hit.sum(axis=-1), (d <= 1).sum(axis=-1), d
 
 
+def _sorted_counts(
+    target_bins: np.ndarray, exact: np.ndarray, sorted_bins: np.ndarray
+) -> tuple[np.ndarray, np.ndarray]:
+    """(reproduced, within one bin) counts of :func:`match_counts` for model bins (G, L) sorted
+    along each row (compiled binary search, no distance array)."""
+    from brakefiv.paperb.nearest import sorted_match_counts
+
+    tb = np.ascontiguousarray(np.round(np.asarray(target_bins, dtype=float)))
+    return sorted_match_counts(tb, np.ascontiguousarray(np.asarray(exact, dtype=np.bool_)), sorted_bins)
+
+
+def _distances(target_bins: np.ndarray, row: np.ndarray) -> np.ndarray:
+    """Distances [bins] of the targets' nearest bins to the nearest line of one sorted row."""
+    from brakefiv.paperb.nearest import nearest_distance_sorted
+
+    tb = np.ascontiguousarray(np.round(np.asarray(target_bins, dtype=float)))
+    return nearest_distance_sorted(tb, np.ascontiguousarray(row[None, :]))[0]
+
+
 @dataclass(frozen=True)
 class Fit:
     """Best parameters of a line-model search and what they reproduce."""
@@ -171,27 +204,54 @@ def _best(
     return {k: float(g[i]) for (k, g), i in zip(grids.items(), idx, strict=True)}, idx
 
 
-def _table4_search(
-    targets: np.ndarray,
-    exact: np.ndarray,
-    ema_hz: np.ndarray,
-    f_rot: np.ndarray,
-    scales: np.ndarray,
-    orders: np.ndarray,
-    sample_rate: float,
-    resolution: float,
-) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
-    """Counts over the grid (A, B) for targets (S, T) at speeds f_rot (S,)."""
-    rep = np.zeros((scales.size, orders.size), dtype=int)
-    near = np.zeros_like(rep)
-    dist = []
-    for s in range(f_rot.size):
-        lines = table4_lines(ema_hz, float(f_rot[s]), scales[:, None], orders[None, :], sample_rate)
-        r, w, d = match_counts(targets[s], exact[s], np.round(lines / resolution))
-        rep += r
-        near += w
-        dist.append(d)
-    return rep, near, np.stack(dist, axis=-2)  # (A, B, S, T)
+class Table4Search:
+    """The Table 4 line-model search over the config grids with its model lines precomputed:
+    per speed the bins of fold(scale f_n -/+ order f_rot) for every (scale, order), sorted along
+    each grid point, so that the real table and every chance draw are searched on the same
+    lines with a binary search (:func:`brakefiv.paperb.nearest.nearest_distance_sorted`).
+
+    ``ema_hz`` (T,) EMA frequencies, ``f_rot_hz`` (S,) rotation frequencies, ``cfg`` as
+    :func:`fit_table4`.
+    """
+
+    def __init__(self, ema_hz: np.ndarray, f_rot_hz: np.ndarray, cfg: Mapping[str, object]):
+        self.fs = float(cfg["sample_rate"])
+        self.res = self.fs / int(cfg["n_fft"])
+        self.decimals = int(cfg["decimals"])
+        self.on_grid = float(cfg["on_grid_bins"])
+        self.grids = {"scale": _grid(cfg["scale"]), "order": _grid(cfg["order"])}
+        self.shape = (self.grids["scale"].size, self.grids["order"].size)
+        self.ema = np.asarray(ema_hz, dtype=float)
+        self.f_rot = np.asarray(f_rot_hz, dtype=float)
+        self.lines = []
+        for fr in self.f_rot:
+            lines = table4_lines(
+                self.ema, float(fr), self.grids["scale"][:, None], self.grids["order"][None, :], self.fs
+            )
+            self.lines.append(
+                np.ascontiguousarray(
+                    np.sort(np.round(lines / self.res).reshape(-1, lines.shape[-1]), axis=-1)
+                )
+            )
+
+    def fit(self, paper: np.ndarray, exact: np.ndarray | None = None) -> Fit:
+        """Best (scale, order) for printed values ``paper`` (S, T) [Hz]; ``exact`` (S, T) whether
+        each print is a bin centre to its digits (computed from the prints if not given)."""
+        p = np.asarray(paper, dtype=float)
+        if exact is None:
+            exact = exact_prints(p.ravel(), self.res, self.decimals, self.on_grid).reshape(p.shape)
+        tb = bin_index(p, self.res)
+        rep = np.zeros(self.shape[0] * self.shape[1], dtype=np.int64)
+        near = np.zeros_like(rep)
+        for si in range(self.f_rot.size):
+            r, w = _sorted_counts(tb[si], exact[si], self.lines[si])
+            rep += r
+            near += w
+        rep, near = rep.reshape(self.shape), near.reshape(self.shape)
+        params, idx = _best(rep, near, self.grids)
+        flat = int(np.ravel_multi_index(idx, self.shape))
+        d = np.stack([_distances(tb[si], self.lines[si][flat]) for si in range(self.f_rot.size)])
+        return Fit(params, int(rep[idx]), int(near[idx]), p.size, d)
 
 
 def fit_table4(
@@ -206,16 +266,7 @@ def fit_table4(
     frequencies. ``cfg``: ``sample_rate``, ``n_fft``, ``decimals``, ``on_grid_bins``,
     ``scale`` and ``order`` grids ``[start, stop, step]``.
     """
-    fs, res = float(cfg["sample_rate"]), float(cfg["sample_rate"]) / int(cfg["n_fft"])
-    p = np.asarray(paper, dtype=float)
-    aud = grid_audit(p.ravel(), res, int(cfg["decimals"]), float(cfg["on_grid_bins"]))
-    exact = (aud["on_grid"] & (aud["truncated"] | aud["rounded"])).to_numpy().reshape(p.shape)
-    grids = {"scale": _grid(cfg["scale"]), "order": _grid(cfg["order"])}
-    rep, near, dist = _table4_search(
-        bin_index(p, res), exact, ema_hz, np.asarray(f_rot_hz, float), grids["scale"], grids["order"], fs, res
-    )
-    params, idx = _best(rep, near, grids)
-    return Fit(params, int(rep[idx]), int(near[idx]), p.size, dist[idx])
+    return Table4Search(ema_hz, f_rot_hz, cfg).fit(paper)
 
 
 def comb_lines(spacing: np.ndarray, offset: np.ndarray, fmax: float, j_max: int) -> np.ndarray:
@@ -226,22 +277,62 @@ def comb_lines(spacing: np.ndarray, offset: np.ndarray, fmax: float, j_max: int)
     return np.where(lines <= fmax, lines, -np.inf)
 
 
+class CombSearch:
+    """The Table 7 comb search over the config grids with its lines precomputed: per candidate
+    sample rate the bins of ``offset + j spacing`` (j = 1..j_max, lines above ``fmax`` at +inf)
+    for every (spacing, offset), sorted along each grid point, shared by the real table and
+    every chance draw. ``cfg``: ``sample_rates`` (or ``sample_rate``), ``n_fft``, ``decimals``,
+    ``on_grid_bins``, ``spacing`` and ``offset`` grids, ``fmax`` [Hz]."""
+
+    def __init__(self, cfg: Mapping[str, object]):
+        rates = cfg.get("sample_rates", [cfg.get("sample_rate")])
+        self.rates = [float(x) for x in rates]  # type: ignore[union-attr]
+        self.n_fft = int(cfg["n_fft"])
+        self.decimals = int(cfg["decimals"])
+        self.on_grid = float(cfg["on_grid_bins"])
+        self.grids = {"spacing": _grid(cfg["spacing"]), "offset": _grid(cfg["offset"])}
+        self.shape = (self.grids["spacing"].size, self.grids["offset"].size)
+        fmax = float(cfg["fmax"])
+        j_max = int(np.ceil(fmax / self.grids["spacing"].min())) + 1
+        lines = comb_lines(self.grids["spacing"][:, None], self.grids["offset"][None, :], fmax, j_max)
+        lines = np.where(np.isfinite(lines), lines, np.inf).reshape(-1, j_max)  # sorted: +inf last
+        self.bins = {fs: np.ascontiguousarray(np.round(lines / (fs / self.n_fft))) for fs in self.rates}
+
+    def fit(self, values: np.ndarray, fs: float) -> Fit:
+        """Best (spacing, offset) on the grid of sample rate ``fs`` for one set of prints [Hz]."""
+        res = fs / self.n_fft
+        v = np.asarray(values, dtype=float)
+        exact = exact_prints(v, res, self.decimals, self.on_grid)
+        tb = bin_index(v, res)
+        rep, near = _sorted_counts(tb, exact, self.bins[fs])
+        rep, near = rep.reshape(self.shape), near.reshape(self.shape)
+        params, idx = _best(rep, near, self.grids)
+        d = _distances(tb, self.bins[fs][int(np.ravel_multi_index(idx, self.shape))])
+        return Fit(params, int(rep[idx]), int(near[idx]), v.size, d)
+
+    def best(self, values: np.ndarray) -> tuple[float, Fit]:
+        """The best comb over the candidate sample rates: (sample rate, fit), ranked by
+        reproduced then within-one-bin count (first rate on ties)."""
+        best: tuple[float, Fit] | None = None
+        for fs in self.rates:
+            fit = self.fit(values, fs)
+            if best is None or (fit.reproduced, fit.within_one_bin) > (
+                best[1].reproduced,
+                best[1].within_one_bin,
+            ):
+                best = (fs, fit)
+        assert best is not None
+        return best
+
+
 def fit_comb(paper: Sequence[np.ndarray], cfg: Mapping[str, object]) -> Fit:
     """Search an equally spaced comb (one for all speeds) that best reproduces the printed
     predictions ``paper`` (one array per speed). ``cfg``: ``sample_rate``, ``n_fft``,
     ``decimals``, ``on_grid_bins``, ``spacing`` and ``offset`` grids, ``fmax`` [Hz]."""
-    res = float(cfg["sample_rate"]) / int(cfg["n_fft"])
-    grids = {"spacing": _grid(cfg["spacing"]), "offset": _grid(cfg["offset"])}
-    fmax = float(cfg["fmax"])
-    j_max = int(np.ceil(fmax / grids["spacing"].min())) + 1
-    lines = np.round(comb_lines(grids["spacing"][:, None], grids["offset"][None, :], fmax, j_max) / res)
     allp = np.concatenate([np.asarray(x, float) for x in paper])
-    aud = grid_audit(allp, res, int(cfg["decimals"]), float(cfg["on_grid_bins"]))
-    exact = (aud["on_grid"] & (aud["truncated"] | aud["rounded"])).to_numpy()
-    tb = bin_index(allp, res)
-    rep, near, dist = match_counts(tb, exact, lines)
-    params, idx = _best(rep, near, grids)
-    return Fit(params, int(rep[idx]), int(near[idx]), tb.size, dist[idx])
+    return CombSearch({**cfg, "sample_rates": [float(cfg["sample_rate"])]}).fit(
+        allp, float(cfg["sample_rate"])
+    )
 
 
 def null_counts(
@@ -280,7 +371,8 @@ def table4_forensics(
     speeds = list(omegas)
     p = np.stack([paper[f"{s}_hz"].to_numpy(float) for s in speeds])  # (S, T)
     f_rot = np.array([omegas[s] / (2.0 * np.pi) for s in speeds])
-    fit = fit_table4(p, ema_hz, f_rot, cfg)
+    search = Table4Search(ema_hz, f_rot, cfg)
+    fit = search.fit(p)
     fs, res, dec = (
         float(cfg["sample_rate"]),
         float(cfg["sample_rate"]) / int(cfg["n_fft"]),
@@ -327,12 +419,19 @@ def table4_forensics(
     kmin, kmax = int(aud["bin"].min()), int(aud["bin"].max())
 
     def refit(bins: np.ndarray) -> Fit:
-        return fit_table4(_print_truncated(bins, res, dec), ema_hz, f_rot, cfg)
+        return search.fit(_print_truncated(bins, res, dec))
 
     null = null_counts(refit, p.shape, (kmin, kmax), int(cfg["n_null"]), seed_rng)
     summary = {
         "table": "Table 4",
         "procedure": "lines fold(scale f_n -/+ order f_rot) on the fs/n_fft grid, set match",
+        "free_continuous": "scale, order",
+        "free_discrete": (
+            f"the grid fs/n_fft = {fs:g}/{int(cfg['n_fft'])} Hz; folding at 0 Hz and at fs/2; each print "
+            f"the bin centre truncated or rounded; which {p.shape[1]} of the {2 * ema_hz.size} lines per "
+            "speed are printed (set matching)"
+        ),
+        "n_parameters": 2,
         "sample_rate_hz": fs,
         "n_fft": int(cfg["n_fft"]),
         "resolution_hz": res,
@@ -349,24 +448,15 @@ def table4_forensics(
         "null_draws": int(null.size),
         "null_mean_reproduced": float(null.mean()),
         "null_max_reproduced": int(null.max()),
+        "null_hits_ge": int(np.sum(null >= fit.reproduced)),
         "null_fraction_ge": float(np.mean(null >= fit.reproduced)),
+        "null_range_bins": f"{kmin}-{kmax}",
     }
     return table, summary
 
 
-def _best_comb(values: np.ndarray, cfg: Mapping[str, object]) -> tuple[float, Fit]:
-    """The best comb for one speed over the candidate grids ``cfg['sample_rates']``:
-    (sample rate, fit), ranked by reproduced then within-one-bin count (first rate on ties)."""
-    best: tuple[float, Fit] | None = None
-    for fs in cfg["sample_rates"]:
-        fit = fit_comb([values], {**cfg, "sample_rate": float(fs)})
-        if best is None or (fit.reproduced, fit.within_one_bin) > (
-            best[1].reproduced,
-            best[1].within_one_bin,
-        ):
-            best = (float(fs), fit)
-    assert best is not None
-    return best
+#: parameters of one speed's comb: a spacing, an offset (continuous) and its grid (a discrete choice)
+COMB_PARAMETERS = 3
 
 
 def table7_forensics(
@@ -376,14 +466,21 @@ def table7_forensics(
     sample_rate / n_fft with the sample rate chosen per speed among ``cfg['sample_rates']``.
 
     Returns the per-value table (grid audit on the chosen grid, comb distance, digit swaps) and
-    a summary with the chance baseline (the same per-speed search on random prints drawn on the
-    finest grid)."""
+    a summary. Each speed spends :data:`COMB_PARAMETERS` parameters (spacing, offset, grid); a
+    speed with no more printed values than that carries no information about a procedure
+    (``speed_<s>_informative``). The chance baseline is drawn **per speed**: in each of
+    ``n_null`` draws every speed gets as many random prints as it has, integer bins of the
+    finest grid uniform in the printed range, sorted within the speed, printed truncated; each
+    speed is searched with the same freedom as the real one (grid, spacing, offset). Reported
+    per speed and pooled over the informative speeds (``null_hits_ge_informative``: draws whose
+    pooled count reaches the real one)."""
     dec, n_fft = int(cfg["decimals"]), int(cfg["n_fft"])
+    search = CombSearch(cfg)
     groups = {s: g for s, g in table7.groupby("speed", sort=True)}
     parts, fits, desc = [], {}, []
     for s, g in groups.items():
         v = g["prediction_hz"].to_numpy(float)
-        fs, fit = _best_comb(v, cfg)
+        fs, fit = search.best(v)
         res = fs / n_fft
         fits[s] = fit
         aud = grid_audit(v, res, dec, float(cfg["on_grid_bins"])).drop(columns="printed_hz")
@@ -402,25 +499,36 @@ def table7_forensics(
             f"offset {fit.params['offset']:.3g} Hz, {fit.reproduced}/{fit.total}"
         )
     table = pd.concat(parts, ignore_index=True)
-    fine = min(float(x) for x in cfg["sample_rates"]) / n_fft
+    fine = min(search.rates) / n_fft
     kb = np.round(table["prediction_hz"].to_numpy(float) / fine)
-    sizes = [g.shape[0] for g in groups.values()]
-
-    def refit(bins: np.ndarray) -> Fit:
-        vals = np.split(_print_truncated(bins.ravel(), fine, dec), np.cumsum(sizes)[:-1])
-        fs = [_best_comb(x, cfg)[1] for x in vals]
-        return Fit(
-            {}, sum(f.reproduced for f in fs), sum(f.within_one_bin for f in fs), int(bins.size), np.array([])
-        )
-
+    lo, hi = int(kb.min()), int(kb.max())
+    speeds = list(groups)
+    sizes = {s: int(g.shape[0]) for s, g in groups.items()}
+    informative = [s for s in speeds if sizes[s] > COMB_PARAMETERS]
+    n_null = int(cfg["n_null"])
+    null = np.empty((n_null, len(speeds)), dtype=int)
+    for i in range(n_null):
+        for j, s in enumerate(speeds):
+            b = np.sort(seed_rng.integers(lo, hi + 1, size=sizes[s]))
+            null[i, j] = search.best(_print_truncated(b, fine, dec))[1].reproduced
     rep = int(sum(f.reproduced for f in fits.values()))
-    null = null_counts(
-        refit, (1, int(table.shape[0])), (int(kb.min()), int(kb.max())), int(cfg["n_null"]), seed_rng
-    )
-    summary = {
+    real = np.array([fits[s].reproduced for s in speeds])
+    inf = np.array([s in informative for s in speeds])
+    total = null.sum(axis=1)
+    pooled = null[:, inf].sum(axis=1)
+    rep_inf = int(real[inf].sum())
+    summary: dict[str, object] = {
         "table": "Table 7",
         "procedure": "one comb offset + j spacing per speed on the fs/n_fft grid; " + "; ".join(desc),
-        "sample_rate_hz": min(float(x) for x in cfg["sample_rates"]),
+        "free_continuous": "spacing and offset per speed",
+        "free_discrete": (
+            "the grid per speed (fs among "
+            + ", ".join(f"{x:g}" for x in search.rates)
+            + f" Hz, n_fft {n_fft}); "
+            "which comb lines are printed; each print the bin centre truncated or rounded"
+        ),
+        "n_parameters": COMB_PARAMETERS * len(speeds),
+        "sample_rate_hz": min(search.rates),
         "n_fft": n_fft,
         "resolution_hz": fine,
         "n_values": int(table.shape[0]),
@@ -432,9 +540,31 @@ def table7_forensics(
         "adjacent_digit_swaps": int(table["adjacent_digit_swap"].sum()),
         "within_one_bin": int(sum(f.within_one_bin for f in fits.values())),
         "slot_rule_reproduced": -1,
-        "null_draws": int(null.size),
-        "null_mean_reproduced": float(null.mean()),
-        "null_max_reproduced": int(null.max()),
-        "null_fraction_ge": float(np.mean(null >= rep)),
+        "null_draws": n_null,
+        "null_mean_reproduced": float(total.mean()),
+        "null_max_reproduced": int(total.max()),
+        "null_hits_ge": int(np.sum(total >= rep)),
+        "null_fraction_ge": float(np.mean(total >= rep)),
+        "null_range_bins": f"{lo}-{hi}",
+        "speeds": " ".join(speeds),
+        "informative_speeds": " ".join(informative),
+        "informative_values": int(sum(sizes[s] for s in informative)),
+        "informative_reproduced": rep_inf,
+        "informative_parameters": COMB_PARAMETERS * len(informative),
+        "null_mean_informative": float(pooled.mean()) if inf.any() else float("nan"),
+        "null_max_informative": int(pooled.max()) if inf.any() else -1,
+        "null_hits_ge_informative": int(np.sum(pooled >= rep_inf)) if inf.any() else n_null,
     }
+    for j, s in enumerate(speeds):
+        summary.update(
+            {
+                f"speed_{s}_values": sizes[s],
+                f"speed_{s}_reproduced": int(real[j]),
+                f"speed_{s}_parameters": COMB_PARAMETERS,
+                f"speed_{s}_informative": bool(inf[j]),
+                f"speed_{s}_null_mean": float(null[:, j].mean()),
+                f"speed_{s}_null_max": int(null[:, j].max()),
+                f"speed_{s}_null_hits_ge": int(np.sum(null[:, j] >= real[j])),
+            }
+        )
     return table, summary

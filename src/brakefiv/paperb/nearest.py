@@ -36,3 +36,75 @@ def nearest_distance(targets: np.ndarray, lines: np.ndarray) -> np.ndarray:
                     break
             out[g, t] = best
     return out
+
+
+@numba.njit(cache=True)
+def nearest_distance_sorted(targets: np.ndarray, lines: np.ndarray) -> np.ndarray:
+    """:func:`nearest_distance` for ``lines`` sorted ascending along each row (no NaN; +-inf
+    allowed): a binary search per target, ``O(T log L)`` instead of ``O(T L)`` per row.
+
+    The nearest line of a sorted row is one of the two around the target's insertion point,
+    so the minimum is over the same exact differences: the distances are bit-identical to
+    :func:`nearest_distance` on the same lines (tested)."""
+    g_n, l_n = lines.shape
+    t_n = targets.shape[0]
+    out = np.empty((g_n, t_n))
+    for g in range(g_n):
+        for t in range(t_n):
+            x = targets[t]
+            lo, hi = 0, l_n
+            while lo < hi:
+                mid = (lo + hi) // 2
+                if lines[g, mid] < x:
+                    lo = mid + 1
+                else:
+                    hi = mid
+            best = np.inf
+            if lo < l_n:
+                best = abs(x - lines[g, lo])
+            if lo > 0:
+                d = abs(x - lines[g, lo - 1])
+                if d < best:
+                    best = d
+            out[g, t] = best
+    return out
+
+
+@numba.njit(cache=True)
+def sorted_match_counts(
+    targets: np.ndarray, exact: np.ndarray, lines: np.ndarray
+) -> tuple[np.ndarray, np.ndarray]:
+    """Per row of ``lines`` (sorted ascending): how many ``targets`` are at distance 0 from a
+    line and ``exact``, and how many within 1 (the counts of
+    :func:`brakefiv.paperb.forensics.match_counts` from :func:`nearest_distance_sorted`'s
+    distances, without the (rows x targets) distance array)."""
+    g_n, l_n = lines.shape
+    t_n = targets.shape[0]
+    rep = np.zeros(g_n, dtype=np.int64)
+    near = np.zeros(g_n, dtype=np.int64)
+    for g in range(g_n):
+        r = 0
+        w = 0
+        for t in range(t_n):
+            x = targets[t]
+            lo, hi = 0, l_n
+            while lo < hi:
+                mid = (lo + hi) // 2
+                if lines[g, mid] < x:
+                    lo = mid + 1
+                else:
+                    hi = mid
+            best = np.inf
+            if lo < l_n:
+                best = abs(x - lines[g, lo])
+            if lo > 0:
+                d = abs(x - lines[g, lo - 1])
+                if d < best:
+                    best = d
+            if best == 0.0 and exact[t]:
+                r += 1
+            if best <= 1.0:
+                w += 1
+        rep[g] = r
+        near[g] = w
+    return rep, near
