@@ -13,7 +13,8 @@ from __future__ import annotations
 
 import json
 import math
-from collections.abc import Iterable, Mapping
+from collections.abc import Callable, Iterable, Mapping
+from dataclasses import dataclass
 from pathlib import Path
 from typing import Any
 
@@ -22,7 +23,7 @@ import pandas as pd
 
 from brakefiv import laws
 from brakefiv.errors import InputDataError
-from brakefiv.identify.models import stribeck
+from brakefiv.evidence import Check
 from brakefiv.units import KMH_PER_MS, sliding_speed
 
 __all__ = [
@@ -42,7 +43,10 @@ __all__ = [
     "velocity_readings",
 ]
 
-PARAMS = ("mu_s", "mu_k", "alpha", "beta")
+#: paper A's eq. (1) in the law registry; its parameters are those of Table 1
+EQ1 = laws.LAWS["stribeck"]
+#: Table 1's parameters: those of eq. (1)
+PARAMS = EQ1.names
 MEASURES = ("e_pct", "e_sum_pct", "r2_pct")
 
 
@@ -117,7 +121,8 @@ def table1(
     rows = []
     for temp, s in summaries.items():
         tr = truth.get(temp)
-        for name in (*PARAMS, *MEASURES):
+        order = [p for p in dict.fromkeys(paper["parameter"]) if p in PARAMS]  # the paper's row order
+        for name in (*order, *MEASURES):
             pv = paper_value(paper, float(temp), name)
             if name in PARAMS:
                 ours = s["refined"]["params"][name]
@@ -200,32 +205,50 @@ def velocity_readings(friction_radius: float, wheel_radius: float) -> dict[str, 
     }
 
 
-def eq1_max(theta: Iterable[float]) -> tuple[float, float]:
-    """Maximum of eq. (1) over v >= 0 and its location (unit-free: scaling v rescales alpha, beta)."""
-    mu_s, mu_k, alpha, beta = theta
-    th = [mu_k, mu_s, alpha, beta]
+def _law(theta: laws.Friction | Iterable[float]) -> laws.Friction:
+    """Eq. (1) as a law object; a sequence is ``[mu_s, mu_k, alpha, beta]`` (Table 1's order)."""
+    if isinstance(theta, laws.Friction):
+        return theta
+    mu_s, mu_k, alpha, beta = (float(x) for x in theta)
+    return laws.Friction.of("stribeck", {"mu_s": mu_s, "mu_k": mu_k, "alpha": alpha, "beta": beta})
+
+
+def eq1_max(theta: laws.Friction | Iterable[float]) -> tuple[float, float]:
+    """Maximum of eq. (1) over v >= 0 and its location (unit-free: scaling v rescales alpha, beta).
+
+    ``theta``: the law (:class:`brakefiv.laws.Friction`) or ``[mu_s, mu_k, alpha, beta]``.
+    """
+    law = _law(theta)
+    alpha, beta = law["alpha"], law["beta"]
     # dimensionless grid in beta v covers the tanh rise and the exponential decay
     x = np.concatenate([np.linspace(0.0, 10.0 / beta, 200001), np.linspace(10.0 / beta, 50.0 / alpha, 20001)])
-    mu = stribeck(th, x)
+    mu = law(x)
     i = int(np.argmax(mu))
     return float(mu[i]), float(x[i])
 
 
-def onset_speed(theta: Iterable[float], factor: float, top_speed: float, fraction: float) -> float:
+def onset_speed(
+    theta: laws.Friction | Iterable[float], factor: float, top_speed: float, fraction: float
+) -> float:
     """Highest vehicle speed [km/h] below ``top_speed`` where the Stribeck excess reaches ``fraction``.
 
     Excess ``mu(V) - mu(V_top)`` relative to ``max mu - mu(V_top)``; ``fraction = 0.1``
-    marks where the rise towards the static level becomes visible.
+    marks where the rise towards the static level becomes visible. ``factor``: v of eq. (1)
+    per km/h of vehicle speed.
     """
-    mu_s, mu_k, alpha, beta = theta
-    th = [mu_k, mu_s, alpha, beta]
+    law = _law(theta)
     vv = np.linspace(0.0, top_speed, 70001)
-    mu = stribeck(th, factor * vv)
+    mu = law(factor * vv)
     span = mu.max() - mu[-1]
     if span <= 0:
         return float("nan")
     above = np.flatnonzero(mu - mu[-1] >= fraction * span)
     return float(vv[above.max()]) if above.size else float("nan")
+
+
+def _held(check: Check) -> dict[str, Any]:
+    """The ``criterion`` and ``holds`` columns of a consistency row from its engine check."""
+    return {"criterion": check.rule(), "holds": bool(check.holds)}
 
 
 def consistency(
@@ -247,9 +270,9 @@ def consistency(
     maxima: dict[tuple[float, str], float] = {}
     for t in temps:
         for rd in table_readings(paper):
-            th = reading_theta(paper, t, rd)
-            if not np.isfinite(th[3]):
+            if not np.isfinite(paper_value(paper, t, "beta", rd)):
                 continue
+            th = reading_theta(paper, t, rd)
             m, x = eq1_max(th)
             maxima[(t, rd)] = m
             meas = paper_value(paper, t, "mu_max_measured", "statement")
@@ -261,7 +284,7 @@ def consistency(
                     "value": m,
                     "reference": meas,
                     "unit": "1",
-                    "holds": bool(abs(m - meas) <= max_tolerance),
+                    **_held(Check("max of eq. (1)", m, "in", (meas - max_tolerance, meas + max_tolerance))),
                     "note": (
                         f"difference {m - meas:+.3f} (tolerance {max_tolerance}); "
                         f"maximum at beta v = {x * th[3]:.3g}"
@@ -278,7 +301,7 @@ def consistency(
             "value": ms_c - ms_w,
             "reference": 0.0,
             "unit": "1",
-            "holds": bool(ms_c < ms_w),
+            **_held(Check("mu_s cold - warm", ms_c - ms_w, "<", 0.0)),
             "note": f"mu_s {ms_w:g} at {warm:g} degC -> {ms_c:g} at {cold:g} degC",
         }
     )
@@ -292,7 +315,7 @@ def consistency(
             "value": mm_c - mm_w,
             "reference": 0.0,
             "unit": "1",
-            "holds": bool(mm_c < mm_w),
+            **_held(Check("measured maximum cold - warm", mm_c - mm_w, "<", 0.0)),
             "note": f"{mm_w:g} -> {mm_c:g}",
         }
     )
@@ -306,7 +329,9 @@ def consistency(
                     "value": maxima[(cold, rd)] - maxima[(warm, rd)],
                     "reference": 0.0,
                     "unit": "1",
-                    "holds": bool(maxima[(cold, rd)] < maxima[(warm, rd)]),
+                    **_held(
+                        Check("max eq. (1) cold - warm", maxima[(cold, rd)] - maxima[(warm, rd)], "<", 0.0)
+                    ),
                     "note": f"{maxima[(warm, rd)]:.3f} -> {maxima[(cold, rd)]:.3f}",
                 }
             )
@@ -320,17 +345,16 @@ def consistency(
                 "value": b - a,
                 "reference": 0.0,
                 "unit": "1" if p == "mu_k" else "velocity^-1",
-                "holds": bool(b > a),
+                **_held(Check(f"{p} cold - warm", b - a, ">", 0.0)),
                 "note": f"{a:g} -> {b:g}",
             }
         )
     score: dict[str, list[float]] = {}
     for t in temps:
-        th = [paper_value(paper, t, p) for p in PARAMS]
+        th = reading_law(paper, t, "primary")
         ref = paper_value(paper, t, "sharp_rise_speed", "statement")
         for name, f in readings.items():
             vq = onset_speed(th, f, top_speed, rise_fraction)
-            ok = bool(np.isfinite(vq) and ref / rise_factor <= vq <= ref * rise_factor)
             score.setdefault(name, []).append(
                 abs(math.log(vq / ref)) if np.isfinite(vq) and vq > 0 else math.inf
             )
@@ -342,7 +366,7 @@ def consistency(
                     "value": vq,
                     "reference": ref,
                     "unit": "km/h",
-                    "holds": ok,
+                    **_held(Check("rise speed", vq, "in", (ref / rise_factor, ref * rise_factor))),
                     "note": (
                         f"speed below which mu exceeds mu(V={top_speed:g}) by {rise_fraction:.0%} of the "
                         f"Stribeck excess; holds within a factor {rise_factor}"
@@ -625,23 +649,210 @@ def table_readings(paper: pd.DataFrame) -> list[str]:
 
 def reading_theta(paper: pd.DataFrame, temp: float, reading: str) -> list[float]:
     """``[mu_s, mu_k, alpha, beta]`` of one temperature with the beta of ``reading``."""
-    return [paper_value(paper, temp, p, reading if p == "beta" else "primary") for p in PARAMS]
+    law = reading_law(paper, temp, reading)
+    return [law["mu_s"], law["mu_k"], law["alpha"], law["beta"]]
 
 
-def eq1_slope(theta: Iterable[float], v: np.ndarray) -> np.ndarray:
-    """Slope ``d mu / d v`` of eq. (1) [velocity^-1] at ``v > 0``; ``theta = [mu_s, mu_k, alpha, beta]``."""
-    mu_s, mu_k, alpha, beta = theta
-    return laws.stribeck_slope(v, mu_k=mu_k, mu_s=mu_s, alpha=alpha, beta=beta)
+def reading_law(paper: pd.DataFrame, temp: float, reading: str) -> laws.Friction:
+    """Eq. (1) of one temperature of Table 1 with the beta of ``reading`` (the other parameters
+    from the ``primary`` rows), as a law object (v = sliding speed in m/s)."""
+    vals = {p: paper_value(paper, temp, p, reading if p == "beta" else "primary") for p in EQ1.names}
+    return laws.Friction.of("stribeck", vals)
 
 
-def _mu(theta: list[float], v: float) -> float:
-    """Eq. (1) at one sliding speed ``v``; ``theta = [mu_s, mu_k, alpha, beta]``."""
-    mu_s, mu_k, alpha, beta = theta
-    return float(stribeck([mu_k, mu_s, alpha, beta], np.array([v]))[0])
+def eq1_slope(theta: laws.Friction | Iterable[float], v: np.ndarray) -> np.ndarray:
+    """Slope ``d mu / d v`` of eq. (1) [velocity^-1] at ``v > 0``."""
+    return _law(theta).slope(v)
 
 
 def _decimals(s: str) -> int:
     return len(s.split(".", 1)[1]) if "." in s else 0
+
+
+@dataclass
+class _ReadingContext:
+    """What the statement tests of one Table 1 reading see: its laws per temperature (v of
+    eq. (1) = sliding speed in m/s), the grid of vehicle speeds and the settings."""
+
+    paper: pd.DataFrame
+    laws: dict[float, laws.Friction]
+    split: str
+    kmh: float  #: sliding speed [m/s] per km/h of vehicle speed
+    speeds: np.ndarray  #: vehicle speeds [km/h] of the slope scans
+    top: float
+    tol: float
+    frac: float
+    fac: float
+    beta_box: tuple[float, float]
+
+    @property
+    def temps(self) -> list[float]:
+        return sorted(self.laws, reverse=True)
+
+    @property
+    def warm(self) -> float:
+        return max(self.laws)
+
+    @property
+    def cold(self) -> float:
+        return min(self.laws)
+
+    def statement(self, name: str, temp: float) -> float:
+        return paper_value(self.paper, temp, name, "statement")
+
+    def mu(self, temp: float, v_kmh: float) -> float:
+        return float(self.laws[temp](np.array([v_kmh * self.kmh]))[0])
+
+    def slope(self, temp: float, v_kmh: np.ndarray) -> np.ndarray:
+        return np.asarray(self.laws[temp].slope(np.asarray(v_kmh) * self.kmh), dtype=float)
+
+    def steepest(self, temp: float, below_kmh: float | None = None) -> float:
+        v = self.speeds if below_kmh is None else self.speeds[self.speeds <= below_kmh]
+        return float(max(0.0, -self.slope(temp, v).min()))
+
+
+#: one evidence row of a statement: (temperature, quantity, unit, the paper's number, the check)
+_Row = tuple[float, str, str, float, Check]
+
+
+def _ratio(a: float, b: float) -> float:
+    return a / b if b > 0 else float("nan")
+
+
+def _t_fig6_max(c: _ReadingContext) -> list[_Row]:
+    out = []
+    for t in c.temps:
+        ref = c.statement("mu_max_measured", t)
+        mx = eq1_max(c.laws[t])[0]
+        out.append(
+            (
+                t,
+                "max of eq. (1) over v",
+                "1",
+                ref,
+                Check("max of eq. (1)", mx, "in", (ref - c.tol, ref + c.tol)),
+            )
+        )
+    return out
+
+
+def _t_fig6_max_order(c: _ReadingContext) -> list[_Row]:
+    ref = c.statement("mu_max_measured", c.cold) - c.statement("mu_max_measured", c.warm)
+    d = eq1_max(c.laws[c.cold])[0] - eq1_max(c.laws[c.warm])[0]
+    return [(c.cold, "max eq. (1) cold - warm", "1", ref, Check("max eq. (1) cold - warm", d, "<", 0.0))]
+
+
+def _t_fig6_sharp_rise(c: _ReadingContext) -> list[_Row]:
+    out = []
+    for t in c.temps:
+        ref = c.statement("sharp_rise_speed", t)
+        vq = onset_speed(c.laws[t], c.kmh, c.top, c.frac)
+        q = f"speed below which mu exceeds mu({c.top:g} km/h) by {c.frac:.0%} of the Stribeck excess"
+        out.append(
+            (t, q, "km/h", ref, Check("rise speed", vq, "in", (ref / c.fac, ref * c.fac), unit="km/h"))
+        )
+    return out
+
+
+def _t_negative_slope(c: _ReadingContext) -> list[_Row]:
+    q = f"steepest negative slope -d mu/dv below {c.top:g} km/h"
+    return [(t, q, "s m-1", float("nan"), Check(q, c.steepest(t), ">", 0.0, unit="s m-1")) for t in c.temps]
+
+
+def _t_slope_cold_steepest(c: _ReadingContext) -> list[_Row]:
+    r = _ratio(c.steepest(c.cold), c.steepest(c.warm))
+    q = "steepest negative slope, cold / warm"
+    return [(c.cold, q, "1", float("nan"), Check(q, r, ">", 1.0))]
+
+
+def _low_stage(c: _ReadingContext) -> tuple[float, float]:
+    """The low-speed stage of Figs 3 and 14: from the Figs 14-15 speed to the sharp-rise speed [km/h]."""
+    return c.statement("stick_slip_speed", c.cold), c.statement("sharp_rise_speed", c.cold)
+
+
+def _t_slope_cold_below_30(c: _ReadingContext) -> list[_Row]:
+    v_lo, v_hi = _low_stage(c)
+    mean = {t: (c.mu(t, v_lo) - c.mu(t, v_hi)) / ((v_hi - v_lo) * c.kmh) for t in c.temps}
+    q = f"mean negative slope (mu({v_lo:g}) - mu({v_hi:g} km/h)) / dv, cold / warm"
+    return [(c.cold, q, "1", float("nan"), Check(q, _ratio(mean[c.cold], mean[c.warm]), ">", 1.0))]
+
+
+def _t_fig3_fig5_cold_stronger(c: _ReadingContext) -> list[_Row]:
+    _, v_hi = _low_stage(c)
+    r = _ratio(c.steepest(c.cold, v_hi), c.steepest(c.warm, v_hi))
+    q = f"pad-mode de-damping N max|d mu/dv| below {v_hi:g} km/h, cold / warm"
+    return [(c.cold, q, "1", float("nan"), Check(q, r, ">", 1.0))]
+
+
+def _t_fig14_stick_slip(c: _ReadingContext) -> list[_Row]:
+    v_lo, _ = _low_stage(c)
+    q = f"d mu/dv at {v_lo:g} km/h"
+    return [
+        (
+            t,
+            q,
+            "s m-1",
+            float("nan"),
+            Check(q, float(c.slope(t, np.array([v_lo]))[0]), "<", 0.0, unit="s m-1"),
+        )
+        for t in c.temps
+    ]
+
+
+def _t_fig14_cold_stronger(c: _ReadingContext) -> list[_Row]:
+    v_lo, _ = _low_stage(c)
+    s8 = {t: float(c.slope(t, np.array([v_lo]))[0]) for t in c.temps}
+    ratio = s8[c.cold] / s8[c.warm] if s8[c.warm] < 0 else float("nan")
+    q = f"d mu/dv at {v_lo:g} km/h, cold / warm"
+    # a ratio > 1 with a negative warm slope means both are negative and the cold one is steeper
+    return [(c.cold, q, "1", float("nan"), Check(q, ratio, ">", 1.0))]
+
+
+def _t_high_speed_mu(speed: Callable[[_ReadingContext], float]) -> Callable[[_ReadingContext], list[_Row]]:
+    def test(c: _ReadingContext) -> list[_Row]:
+        vq = speed(c)
+        d = c.mu(c.cold, vq) - c.mu(c.warm, vq)
+        q = f"mu({vq:g} km/h) cold - warm"
+        return [(c.cold, q, "1", float("nan"), Check(q, d, ">", 0.0))]
+
+    return test
+
+
+def _t_ga_box(c: _ReadingContext) -> list[_Row]:
+    return [
+        (t, "beta", "s m-1", float("nan"), Check("beta", c.laws[t]["beta"], "in", c.beta_box))
+        for t in c.temps
+    ]
+
+
+def _t_fig8_fit(c: _ReadingContext) -> list[_Row]:
+    q = "Table 1 e (not computable from eq. (1) alone)"
+    return [(t, q, "%", 5.0, Check("Table 1 e", paper_value(c.paper, t, "e_pct"), "<", 5.0)) for t in c.temps]
+
+
+def _t_table_decimals(c: _ReadingContext) -> list[_Row]:
+    a, b = c.split.split(" / ")
+    q = "decimals of the warm | cold parts (warm * 10 + cold)"
+    return [(c.cold, q, "1", 44.0, Check(q, 10 * _decimals(a) + _decimals(b), "==", 44.0))]
+
+
+#: statement id -> its test on one reading (every statement of :data:`STATEMENTS` has one)
+STATEMENT_TESTS: dict[str, Callable[[_ReadingContext], list[_Row]]] = {
+    "fig6_max": _t_fig6_max,
+    "fig6_max_order": _t_fig6_max_order,
+    "fig6_sharp_rise": _t_fig6_sharp_rise,
+    "negative_slope": _t_negative_slope,
+    "slope_cold_steepest": _t_slope_cold_steepest,
+    "slope_cold_below_30": _t_slope_cold_below_30,
+    "fig3_fig5_cold_stronger": _t_fig3_fig5_cold_stronger,
+    "fig14_stick_slip": _t_fig14_stick_slip,
+    "fig14_cold_stronger": _t_fig14_cold_stronger,
+    "fig12_high_speed_mu": _t_high_speed_mu(lambda c: c.statement("high_speed", c.cold)),
+    "abstract_high_speed_mu": _t_high_speed_mu(lambda c: c.top),
+    "ga_box": _t_ga_box,
+    "fig8_fit": _t_fig8_fit,
+    "table_decimals": _t_table_decimals,
+}
 
 
 def reading_evidence(
@@ -650,6 +861,9 @@ def reading_evidence(
     beta_box: tuple[float, float],
 ) -> tuple[pd.DataFrame, dict[str, Any]]:
     """Evaluate every beta reading of Table 1 against every statement of :data:`STATEMENTS`.
+
+    Each statement's test (:data:`STATEMENT_TESTS`) gives checks of the evidence engine
+    (:class:`brakefiv.evidence.Check`); a row holds when its check does.
 
     Parameters
     ----------
@@ -699,203 +913,42 @@ def reading_evidence(
     if missing:
         raise InputDataError(f"resources Table 1: no reading for the split(s) {missing} of {cell!r}")
 
-    R, rw = float(settings["friction_radius"]), float(settings["wheel_radius"])
-    kmh = float(sliding_speed(1.0, R, rw))  # v [m/s] per km/h of vehicle speed
     top = float(settings["top_speed"])
-    tol = float(settings["max_tolerance"])
-    frac, fac = float(settings["rise_fraction"]), float(settings["rise_factor"])
-    speeds = np.linspace(top / 70000.0, top, 70000)  # km/h
     rows: list[dict[str, Any]] = []
-
-    def row(rd: str, sid: str, temp: float, qty: str, unit: str, val: float, ref: float, crit: str, ok: bool):
-        src, quote = STATEMENTS[sid]
-        rows.append(
-            {
-                "reading": rd,
-                "split": split_of[rd],
-                "statement": sid,
-                "source": src,
-                "quote": quote,
-                "temperature": temp,
-                "quantity": qty,
-                "unit": unit,
-                "value": float(val),
-                "paper_value": float(ref),
-                "criterion": crit,
-                "holds": bool(ok),
-            }
-        )
-
-    lo_b, hi_b = beta_box
     for rd in readings:
-        th = {t: reading_theta(paper, t, rd) for t in temps}
-        mx = {t: eq1_max(th[t])[0] for t in temps}
-        slope = {t: eq1_slope(th[t], speeds * kmh) for t in temps}
-        steep = {t: float(max(0.0, -slope[t].min())) for t in temps}
-        for t in temps:
-            ref = paper_value(paper, t, "mu_max_measured", "statement")
-            row(
-                rd,
-                "fig6_max",
-                t,
-                "max of eq. (1) over v",
-                "1",
-                mx[t],
-                ref,
-                f"|value - paper| <= {tol:g}",
-                abs(mx[t] - ref) <= tol,
-            )
-        ref = paper_value(paper, cold, "mu_max_measured", "statement") - paper_value(
-            paper, warm, "mu_max_measured", "statement"
+        ctx = _ReadingContext(
+            paper=paper,
+            laws={t: reading_law(paper, t, rd) for t in temps},
+            split=split_of[rd],
+            kmh=float(
+                sliding_speed(1.0, float(settings["friction_radius"]), float(settings["wheel_radius"]))
+            ),
+            speeds=np.linspace(top / 70000.0, top, 70000),
+            top=top,
+            tol=float(settings["max_tolerance"]),
+            frac=float(settings["rise_fraction"]),
+            fac=float(settings["rise_factor"]),
+            beta_box=(float(beta_box[0]), float(beta_box[1])),
         )
-        row(
-            rd,
-            "fig6_max_order",
-            cold,
-            "max eq. (1) cold - warm",
-            "1",
-            mx[cold] - mx[warm],
-            ref,
-            "value < 0",
-            mx[cold] < mx[warm],
-        )
-        for t in temps:
-            ref = paper_value(paper, t, "sharp_rise_speed", "statement")
-            vq = onset_speed(th[t], kmh, top, frac)
-            row(
-                rd,
-                "fig6_sharp_rise",
-                t,
-                f"speed below which mu exceeds mu({top:g} km/h) by {frac:.0%} of the Stribeck excess",
-                "km/h",
-                vq,
-                ref,
-                f"{ref / fac:g} <= value <= {ref * fac:g}",
-                bool(np.isfinite(vq) and ref / fac <= vq <= ref * fac),
-            )
-        for t in temps:
-            row(
-                rd,
-                "negative_slope",
-                t,
-                f"steepest negative slope -d mu/dv below {top:g} km/h",
-                "s m-1",
-                steep[t],
-                float("nan"),
-                "value > 0 (a falling branch exists)",
-                steep[t] > 0,
-            )
-        ratio = steep[cold] / steep[warm] if steep[warm] > 0 else float("nan")
-        row(
-            rd,
-            "slope_cold_steepest",
-            cold,
-            "steepest negative slope, cold / warm",
-            "1",
-            ratio,
-            float("nan"),
-            "value > 1",
-            bool(ratio > 1),
-        )
-        # mean slope over the low-speed stage of Figs 3 and 14: from the Figs 14-15 speed to 30 km/h
-        v_lo = paper_value(paper, cold, "stick_slip_speed", "statement")
-        v_hi = paper_value(paper, cold, "sharp_rise_speed", "statement")
-        mean_slope = {
-            t: (_mu(th[t], v_lo * kmh) - _mu(th[t], v_hi * kmh)) / ((v_hi - v_lo) * kmh) for t in temps
-        }
-        ratio = mean_slope[cold] / mean_slope[warm] if mean_slope[warm] > 0 else float("nan")
-        row(
-            rd,
-            "slope_cold_below_30",
-            cold,
-            f"mean negative slope (mu({v_lo:g}) - mu({v_hi:g} km/h)) / dv, cold / warm",
-            "1",
-            ratio,
-            float("nan"),
-            "value > 1",
-            bool(ratio > 1),
-        )
-        low = speeds[speeds <= v_hi] * kmh
-        de_damp = {t: float(max(0.0, -eq1_slope(th[t], low).min())) for t in temps}
-        ratio = de_damp[cold] / de_damp[warm] if de_damp[warm] > 0 else float("nan")
-        row(
-            rd,
-            "fig3_fig5_cold_stronger",
-            cold,
-            f"pad-mode de-damping N max|d mu/dv| below {v_hi:g} km/h, cold / warm",
-            "1",
-            ratio,
-            float("nan"),
-            "value > 1",
-            bool(ratio > 1),
-        )
-        s8 = {t: float(eq1_slope(th[t], np.array([v_lo * kmh]))[0]) for t in temps}
-        for t in temps:
-            row(
-                rd,
-                "fig14_stick_slip",
-                t,
-                f"d mu/dv at {v_lo:g} km/h",
-                "s m-1",
-                s8[t],
-                float("nan"),
-                "value < 0 (falling branch drives stick-slip)",
-                s8[t] < 0,
-            )
-        ratio = s8[cold] / s8[warm] if s8[warm] < 0 else float("nan")
-        row(
-            rd,
-            "fig14_cold_stronger",
-            cold,
-            f"d mu/dv at {v_lo:g} km/h, cold / warm",
-            "1",
-            ratio,
-            float("nan"),
-            "value > 1 (both negative)",
-            bool(s8[cold] < 0 and ratio > 1),
-        )
-        v_fig12 = paper_value(paper, cold, "high_speed", "statement")
-        for sid, vq in (("fig12_high_speed_mu", v_fig12), ("abstract_high_speed_mu", top)):
-            d = _mu(th[cold], vq * kmh) - _mu(th[warm], vq * kmh)
-            row(rd, sid, cold, f"mu({vq:g} km/h) cold - warm", "1", d, float("nan"), "value > 0", d > 0)
-        for t in temps:
-            b = th[t][3]
-            row(
-                rd,
-                "ga_box",
-                t,
-                "beta",
-                "s m-1",
-                b,
-                float("nan"),
-                f"{lo_b:g} <= value <= {hi_b:g}",
-                lo_b <= b <= hi_b,
-            )
-        for t in temps:
-            e = paper_value(paper, t, "e_pct")
-            row(
-                rd,
-                "fig8_fit",
-                t,
-                "Table 1 e (not computable from eq. (1) alone)",
-                "%",
-                e,
-                5.0,
-                "value < 5",
-                e < 5.0,
-            )
-        a, b = split_of[rd].split(" / ")
-        row(
-            rd,
-            "table_decimals",
-            cold,
-            "decimals of the warm | cold parts (warm * 10 + cold)",
-            "1",
-            10 * _decimals(a) + _decimals(b),
-            44.0,
-            "value == 44",
-            _decimals(a) == 4 and _decimals(b) == 4,
-        )
+        for sid, test in STATEMENT_TESTS.items():
+            src, quote = STATEMENTS[sid]
+            for temp, qty, unit, ref, chk in test(ctx):
+                rows.append(
+                    {
+                        "reading": rd,
+                        "split": split_of[rd],
+                        "statement": sid,
+                        "source": src,
+                        "quote": quote,
+                        "temperature": temp,
+                        "quantity": qty,
+                        "unit": unit,
+                        "value": float(chk.value),
+                        "paper_value": float(ref),
+                        "criterion": chk.rule(),
+                        "holds": bool(chk.holds),
+                    }
+                )
 
     df = pd.DataFrame(rows)
     # a statement decides between readings when it holds for some and fails for others
