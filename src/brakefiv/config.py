@@ -68,12 +68,15 @@ def find_validation_error(exc: BaseException) -> jsonschema.ValidationError | No
 def criteria_from_config(cfg: Mapping[str, Any]) -> dict[str, Any]:
     """The scorecard's verdict thresholds from the whole config.
 
-    ``report.criteria``, plus ``plausible_supported``, the plausible-space verdict threshold
-    ``simulate.plausible.verdict.supported`` (one home for that number: the plausible stage
-    judges with it, the scorecard states it).
+    ``report.criteria``, plus ``plausible_supported``, ``plausible_not_supported`` and
+    ``plausible_confidence``, the plausible-space verdict thresholds and Wilson confidence
+    ``simulate.plausible.verdict`` / ``.confidence`` (one home for those numbers: the plausible
+    stage judges with them, the scorecard states them).
     """
     crit = dict(cfg["report"]["criteria"])
     plausible = cfg.get("simulate", {}).get("plausible")
     if plausible:
         crit["plausible_supported"] = plausible["verdict"]["supported"]
+        crit["plausible_not_supported"] = plausible["verdict"]["not_supported"]
+        crit["plausible_confidence"] = plausible["confidence"]
     return crit

@@ -302,7 +302,7 @@ class Chance:
         share = self.hits / self.draws if self.draws else float("nan")
         verdict = "holds" if self.beaten else "fails"
         return (
-            f"chance baseline: {self.test}: {self.hits} of {self.draws} draws ({fmt(share, 3)}); "
+            f"chance baseline: {self.test}: {self.hits} of {self.draws} draws (share {share:.3f}); "
             f"{100 * self.confidence:g} % Clopper-Pearson upper bound {fmt(self.upper, 3)} <= "
             f"{fmt(self.limit)}: {verdict}"
         )
@@ -354,8 +354,9 @@ def _nulls_text(headline: Check, nulls: Sequence[Null]) -> tuple[bool, str]:
         return False, f"nulls ({others}) not measurable: fails"
     ok = _better(headline.op, float(headline.value), float(best.value))
     sign = "<" if headline.op in ("<=", "<") else ">"
+    of = f" (of {others})" if len(nulls) > 1 else ""
     return ok, (
-        f"strongest null: {best.name} = {fmt(best.value)} (of {others}); value {fmt(headline.value)} "
+        f"strongest null: {best.name} = {fmt(best.value)}{of}; value {fmt(headline.value)} "
         f"{sign} {fmt(best.value)}: {'holds' if ok else 'fails'}"
     )
 
@@ -367,8 +368,9 @@ class Record:
 
     ``id``: the record's name; ``kind``: a key of :data:`KINDS`; ``checks``: the criterion (all
     must hold; the first is the *headline*, the one ``nulls`` are scored against); ``nulls``,
-    ``chance``, ``baselines``: what it must beat; ``refutes``: checks that, when all hold on a
-    record that is not shown, show its opposite (the kind's ``refuted`` status);
+    ``chance``, ``baselines``: what it must beat; ``refutes``: alternative checks, any of which,
+    when it holds on a record that is not shown, shows its opposite (the kind's ``refuted``
+    status);
     ``statement``: the paper's words; ``none``: why a record of a fixed kind has no check.
     """
 
@@ -427,9 +429,9 @@ def evaluate(record: Record) -> Verdict:
     for bl in record.baselines:
         beat &= bl.beaten
         parts.append(bl.text())
-    refuted = bool(record.refutes) and all(bool(np.all(c.holds)) for c in record.refutes)
+    refuted = any(bool(np.all(c.holds)) for c in record.refutes)
     if record.refutes and not (ok and beat):
-        parts.append("refuted if: " + "; ".join(c.text() for c in record.refutes))
+        parts.append("refuted if any: " + "; ".join(c.text() for c in record.refutes))
     named = [c.source for c in record.checks] + [n.source for n in record.nulls]
     named += [c.source for c in record.chance] + [b.check.source for b in record.baselines]
     named += [c.source for c in record.refutes]

@@ -231,7 +231,7 @@ rule simulate_plausible_claims:
         mem_mb=2000,
         runtime=10,
     params:
-        cfg=sim_cfg("constant", "claims", "plausible"),
+        cfg=sim_cfg("constant", "claims", "plausible", "train"),
     script:
         "../scripts/simulate_plausible_claims.py"
 

@@ -16,7 +16,8 @@ properties:
     required: [split_speed, rise_window, rise_ratio, cold_warm_ratio, mu_rise_ratio, mu_max_tolerance,
                stft_band_halfwidth, table1_sd_factor, table1_rel_floor, table4_mean_tolerance,
                table7_abs_tolerance, table7_rel_tolerance, chance_fraction, procedure_min_fraction,
-               figure_match_fraction, comb_spacing_tolerance, mass_ratio_tolerance]
+               figure_match_fraction, comb_spacing_tolerance, mass_ratio_tolerance, chance_confidence,
+               frequency_tolerance, psd_band_tolerance_db]
     properties:
       split_speed:
         description: speed [km/h] below which paper A reports the rise of vibration and friction
@@ -89,3 +90,20 @@ properties:
         description: paper B Table 6 audit, largest |rho A L / stated mass - 1| [1]
         type: number
         minimum: 0
+      chance_confidence:
+        description: >-
+          confidence of the one-sided Clopper-Pearson upper bound of a chance baseline's hit share; the
+          bound, not the observed share, must be below chance_fraction (0 hits of 20 draws: bound 0.139)
+        type: number
+        exclusiveMinimum: 0
+        exclusiveMaximum: 1
+      frequency_tolerance:
+        description: >-
+          paper A Fig. 11 and the drags, largest |predicted - measured| / measured dominant frequency [%]
+        type: number
+        exclusiveMinimum: 0
+      psd_band_tolerance_db:
+        description: >-
+          paper A Fig. 11, largest |predicted - measured| PSD band level [dB] (6 dB = a factor 4 in band power)
+        type: number
+        exclusiveMinimum: 0

@@ -13,6 +13,7 @@ with job_log(snakemake.log[0]) as log:
         resources=Path(snakemake.params.resources),
         stop_files=dict(snakemake.params.stop_files),
         criteria=dict(snakemake.params.criteria),
+        campaign_source=snakemake.params.campaign_source,
     )
     rows = scorecard.build(src)
     write_csv(scorecard.to_frame(rows), snakemake.output.csv)

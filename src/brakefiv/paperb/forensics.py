@@ -425,7 +425,11 @@ def table4_forensics(
     summary = {
         "table": "Table 4",
         "procedure": "lines fold(scale f_n -/+ order f_rot) on the fs/n_fft grid, set match",
-        "free_continuous": "scale, order",
+        "free_continuous": (
+            f"scale (searched {', '.join(f'{x:g}' for x in cfg['scale'])}), order (searched "
+            f"{', '.join(f'{x:g}' for x in cfg['order'])}) [start, stop, step]; the ranges were chosen after "
+            "seeing the printed values"
+        ),
         "free_discrete": (
             f"the grid fs/n_fft = {fs:g}/{int(cfg['n_fft'])} Hz; folding at 0 Hz and at fs/2; each print "
             f"the bin centre truncated or rounded; which {p.shape[1]} of the {2 * ema_hz.size} lines per "
@@ -520,7 +524,11 @@ def table7_forensics(
     summary: dict[str, object] = {
         "table": "Table 7",
         "procedure": "one comb offset + j spacing per speed on the fs/n_fft grid; " + "; ".join(desc),
-        "free_continuous": "spacing and offset per speed",
+        "free_continuous": (
+            f"spacing (searched {', '.join(f'{x:g}' for x in cfg['spacing'])} Hz) and offset (searched "
+            f"{', '.join(f'{x:g}' for x in cfg['offset'])} Hz) per speed [start, stop, step]; the ranges "
+            "were chosen after seeing the printed values"
+        ),
         "free_discrete": (
             "the grid per speed (fs among "
             + ", ".join(f"{x:g}" for x in search.rates)

@@ -1,38 +1,37 @@
 """The reproduction scorecard: one row for every figure and table of both papers.
 
 Each row names the paper's item, our output file, the paper's numbers beside ours
-(where the item has numbers), a **criterion** and a status. A criterion states the
-test, the value measured against it and the threshold, and names the pipeline output
-(``source``) the value is computed from. Statuses:
+(where the item has numbers), a **criterion**, the **kind of evidence** and a **status**.
+Every row is an evidence record of :mod:`brakefiv.evidence` (the project's one engine for
+claims and checks): its checks (the test, the value measured against it, the threshold and
+the pipeline output, ``source``, the value is computed from), the nulls it must beat (the
+strongest competing predictor, a chance baseline with its Clopper-Pearson bound, or another
+null test) and its kind of evidence. The status follows from the kind and the outcome alone
+(:func:`brakefiv.evidence.evaluate`; docs/evidence.md defines every status):
 
-``reproduced``
-    every check of the row's criterion holds and, where a chance or null baseline
-    exists, that baseline fails the same criterion (for a figure, the check compares a
-    number extracted from our figure's data with a statement of the paper);
-``differs``
-    the criterion fails (or a chance baseline passes it too); the note says why;
-``analogue``
-    we draw the item, but the paper states nothing that a number of ours could be
-    tested against; the note says what we drew and how it differs;
-``cannot be reproduced``
-    the published information does not allow it (a schematic, a photograph);
-    the note says what stands in for it;
-``input``
-    the item is a published input that we transcribed (``resources/``).
+* rows computed from a synthetic campaign (the virtual rig, whose truth is paper A's Table 1)
+  are self-consistency: at best *recovered on the virtual rig*, never *reproduced*; the same
+  rows on a files campaign (measured data) can be *reproduced*;
+* a fit to the paper's printed outputs is at best a *description of printed values*, listing
+  its free parameters against the values it matches;
+* the paper's claims over its own model's plausible space are *reproduced*, *not supported by
+  the paper's own model* or *differ* (depend on the parameters);
+* the paper's numbers checked against each other: *reproduced* or *paper internally
+  inconsistent*.
 
 Thresholds come from the config section ``report.criteria`` (each with its reason in
 the config and the schema) or, where the paper states its own criterion, from
-``resources/``; temperatures come from the campaign. The rows are data
-(:data:`ITEMS`); :func:`judge` turns checks into a verdict, :func:`build` runs them.
+``resources/``; temperatures come from the campaign. The rows are data (:data:`ITEMS`);
+:func:`build` runs them, :func:`to_markdown` counts the statuses at the top.
 """
 
 from __future__ import annotations
 
+import json
 import math
-import operator
 import os
 from collections.abc import Callable, Mapping
-from dataclasses import asdict, dataclass, field
+from dataclasses import asdict, dataclass, field, fields
 from pathlib import Path
 from typing import Any
 
@@ -40,15 +39,21 @@ import numpy as np
 import pandas as pd
 import xarray as xr
 
-#: the parameters of paper A Table 1 (eq. 1)
-STRIBECK_PARAMETERS = ("mu_s", "mu_k", "alpha", "beta")
+from brakefiv import evidence as E
+from brakefiv.evidence import Baseline, Chance, Check, Record
+from brakefiv.laws import LAWS
+from brakefiv.report import validation as V
 
-STATUSES = ("reproduced", "differs", "analogue", "cannot be reproduced", "input", "missing")
+#: the parameters of paper A Table 1 (eq. 1), from the law registry
+EQ1_PARAMETERS = LAWS["stribeck"].names
+
+#: every status of the vocabulary (docs/evidence.md), in the order the counts are printed
+STATUSES = tuple(E.STATUSES)
 
 
 @dataclass
 class Row:
-    """One scorecard row."""
+    """One scorecard row (``evidence``: the kind of evidence, a key of :data:`brakefiv.evidence.KINDS`)."""
 
     paper: str
     item: str
@@ -59,59 +64,25 @@ class Row:
     ours: str = ""
     difference: str = ""
     note: str = ""
-    criterion: str = ""  #: test, measured value, threshold (and chance baseline)
+    criterion: str = ""  #: test, measured value, threshold (and the nulls)
     source: str = ""  #: the pipeline outputs the criterion's values are computed from
-
-
-_OPS: dict[str, Callable[[float, float], bool]] = {
-    "<=": operator.le,
-    "<": operator.lt,
-    ">=": operator.ge,
-    ">": operator.gt,
-}
-
-
-@dataclass(frozen=True)
-class Check:
-    """One test of a criterion: ``value op threshold``, ``value`` computed from ``source``.
-
-    ``op`` is one of ``<=, <, >=, >`` (``threshold`` a number) or ``in`` (``threshold`` a
-    closed interval (lo, hi)). A value that could not be measured (NaN) fails.
-    """
-
-    test: str
-    value: float
-    op: str
-    threshold: float | tuple[float, float]
-    source: str
-
-    @property
-    def holds(self) -> bool:
-        if not math.isfinite(self.value):
-            return False
-        if self.op == "in":
-            lo, hi = self.threshold  # type: ignore[misc]
-            return lo <= self.value <= hi
-        return _OPS[self.op](self.value, self.threshold)
-
-    def text(self) -> str:
-        verdict = "holds" if self.holds else "fails"
-        value = _fmt(self.value) or "not measurable"
-        if self.op == "in":
-            lo, hi = self.threshold  # type: ignore[misc]
-            return f"{self.test} = {value} in [{_fmt(lo)}, {_fmt(hi)}]: {verdict}"
-        return f"{self.test} = {value} {self.op} {_fmt(self.threshold)}: {verdict}"
+    evidence: str = ""
 
 
 @dataclass
 class Sources:
-    """Where the scorecard reads from (paths relative to the working directory)."""
+    """Where the scorecard reads from (paths relative to the working directory).
+
+    ``campaign_source``: ``synthetic`` (the virtual rig) or ``files`` (measured rig files): it
+    decides the kind of evidence of every row computed from the campaign.
+    """
 
     campaign: str
     results: Path
     resources: Path
     stop_files: dict[str, str] = field(default_factory=dict)  # temperature -> PRE_COND stop file
     criteria: Mapping[str, Any] = field(default_factory=dict)  # config report.criteria
+    campaign_source: str = "synthetic"
 
     @property
     def camp(self) -> Path:
@@ -131,6 +102,13 @@ class Sources:
         """The coldest stop temperature of the campaign."""
         return min(self.stop_files, key=float)
 
+    @property
+    def data_kind(self) -> str:
+        """Kind of evidence of a row computed from the campaign's data."""
+        if self.campaign_source not in ("synthetic", "files"):
+            raise ValueError(f"scorecard: campaign source {self.campaign_source!r} (synthetic or files)")
+        return "virtual_rig" if self.campaign_source == "synthetic" else "measured"
+
     def c(self, key: str) -> float:
         """A threshold of ``report.criteria``; a missing key names itself."""
         if key not in self.criteria:
@@ -138,10 +116,7 @@ class Sources:
         return float(self.criteria[key])
 
 
-def _fmt(x: float, digits: int = 4) -> str:
-    if x is None or (isinstance(x, float) and not math.isfinite(x)):
-        return ""
-    return f"{float(x):.{digits}g}"
+_fmt = E.fmt
 
 
 def _csv(path: Path) -> pd.DataFrame:
@@ -158,21 +133,42 @@ def _rel(src: Sources, path: Path | str) -> str:
     return os.path.relpath(path, src.results.parent)
 
 
-def judge(checks: list[Check], null: Check | None = None) -> tuple[str, str, str]:
-    """Verdict of a row: (status, criterion text, sources).
+#: note of every row computed from a synthetic campaign
+SELF_CONSISTENCY = (
+    "self-consistency: computed from the virtual rig, whose truth is paper A's Table 1 (docs/evidence.md)"
+)
 
-    ``reproduced`` when every check holds and the chance baseline ``null`` (a check that
-    holds when the baseline does *not* reach the criterion) holds; else ``differs``.
-    """
-    if not checks:
-        raise ValueError("judge: a verdict needs at least one check")
-    ok = all(c.holds for c in checks) and (null is None or null.holds)
-    parts = [c.text() for c in checks]
-    if null is not None:
-        parts.append(f"chance baseline: {null.text()}")
-    named = [c.source for c in checks] + ([null.source] if null else [])
-    srcs = sorted({p.strip() for x in named for p in x.split(",") if p.strip()})
-    return ("reproduced" if ok else "differs"), "; ".join(parts), "; ".join(srcs)
+
+def row(
+    src: Sources,
+    paper: str,
+    item: str,
+    kind: str,
+    output: Path | str,
+    record: Record,
+    paper_value: str = "",
+    ours: str = "",
+    difference: str = "",
+    note: str = "",
+) -> Row:
+    """A row whose status follows from its evidence record (:func:`brakefiv.evidence.evaluate`)."""
+    v = E.evaluate(record)
+    if record.kind == "virtual_rig":
+        note = f"{note}; {SELF_CONSISTENCY}" if note else SELF_CONSISTENCY
+    return Row(
+        paper,
+        item,
+        kind,
+        _rel(src, output) if output else "",
+        v.status,
+        paper_value,
+        ours,
+        difference,
+        note,
+        v.criterion,
+        v.source,
+        record.kind,
+    )
 
 
 def judged(
@@ -182,46 +178,48 @@ def judged(
     kind: str,
     output: Path,
     checks: list[Check],
+    evidence: str,
     null: Check | None = None,
+    chance: tuple[Chance, ...] = (),
     paper_value: str = "",
     ours: str = "",
     difference: str = "",
     note: str = "",
 ) -> Row:
-    """A row whose status follows from its checks (:func:`judge`)."""
-    status, crit, srcs = judge(checks, null)
-    return Row(paper, item, kind, _rel(src, output), status, paper_value, ours, difference, note, crit, srcs)
+    """A row of kind of evidence ``evidence`` from its checks; ``null`` is a null test written as
+    a check that holds when the null is beaten, ``chance`` chance baselines."""
+    rec = Record(
+        f"{paper} {item}",
+        evidence,
+        tuple(checks),
+        chance=tuple(chance),
+        baselines=(Baseline(null),) if null is not None else (),
+    )
+    return row(src, paper, item, kind, output, rec, paper_value, ours, difference, note)
 
 
 def analogue(src: Sources, paper: str, item: str, output: Path, drew: str, why: str) -> Row:
     """A figure we draw that has no testable statement in the paper."""
-    return Row(
+    rec = Record(f"{paper} {item}", "untestable", none=why)
+    r = row(
+        src,
         paper,
         item,
         "figure",
-        _rel(src, output),
-        "analogue",
+        output,
+        rec,
         "qualitative",
         drew,
         note=f"we drew: {drew}; differs from the paper: {why}",
-        criterion=f"none: {why}",
     )
+    return r
 
 
 # ----------------------------------------------------------------- paper A
 def _schematic(paper: str, item: str, stand_in: str, what: str) -> Callable[[Sources], list[Row]]:
-    def rows(_src: Sources) -> list[Row]:
-        return [
-            Row(
-                paper,
-                item,
-                "schematic",
-                stand_in,
-                "cannot be reproduced",
-                note=f"{what}; stands in: {stand_in}",
-                criterion="none: a schematic or photograph has no data",
-            )
-        ]
+    def rows(src: Sources) -> list[Row]:
+        rec = Record(f"{paper} {item}", "schematic", none="a schematic or photograph has no data")
+        return [row(src, paper, item, "schematic", stand_in, rec, note=f"{what}; stands in: {stand_in}")]
 
     return rows
 
@@ -296,20 +294,21 @@ def _a_fig3(src: Sources) -> list[Row]:
         f"paper: stable amplitude at high speed, abrupt rise below about {_fmt(split)} km/h, stronger at "
         f"{src.cold} degC; rise speed = highest speed bin above {_fmt(ratio)} x the mean above the split"
     )
-    row = judged(
+    r = judged(
         src,
         "A",
         "Fig. 3",
         "figure",
         out,
         checks,
+        src.data_kind,
         paper_value="qualitative",
         ours=f"RMS({src.cold})/RMS({src.warm}) = {_fmt(cw, 3)}",
         note=note,
     )
-    if row.status == "differs":
-        row.note += " (see docs/virtual-rig.md: which findings the virtual rig does not show, and why)"
-    return [row]
+    if r.status == E.DIFFERS:
+        r.note += " (see docs/virtual-rig.md: which findings the virtual rig does not show, and why)"
+    return [r]
 
 
 def _dominant_share(
@@ -386,7 +385,18 @@ def _a_fig4(src: Sources) -> list[Row]:
         f"components at {src.cold} degC; below, a more complex spectrum (STFT of the representative run)"
     )
     return [
-        judged(src, "A", "Fig. 4", "figure", out, checks, paper_value="qualitative", ours=ours, note=note)
+        judged(
+            src,
+            "A",
+            "Fig. 4",
+            "figure",
+            out,
+            checks,
+            src.data_kind,
+            paper_value="qualitative",
+            ours=ours,
+            note=note,
+        )
     ]
 
 
@@ -420,6 +430,7 @@ def _a_fig5(src: Sources) -> list[Row]:
             "figure",
             out,
             checks,
+            src.data_kind,
             paper_value=f"sound pressure higher and more scattered at {src.cold} degC",
             ours=ours,
         )
@@ -434,6 +445,7 @@ def _a_fig6(src: Sources) -> list[Row]:
     out = src.camp / "figures" / "paperA_fig6.png"
     ref = _paper_a_table(src)
     split, tol = src.c("split_speed"), src.c("mu_max_tolerance")
+    deciding = _deciding_statements(src)
     rows = []
     for temp, ds in _open_stops(src).items():
         mu = ds["mu_v_mean"].values
@@ -453,22 +465,41 @@ def _a_fig6(src: Sources) -> list[Row]:
         paper = float(sel["value"].iloc[0]) if not sel.empty else float("nan")
         if not sel.empty:
             checks.append(Check("|max mu - paper|", abs(ours - paper), "<=", tol, _stop_source(src, temp)))
-        row = judged(
+        note = f"maximum of the across-run mean mu-v curve at {temp} degC; rise below {_fmt(split)} km/h"
+        if src.data_kind == "virtual_rig" and ("fig6_max", float(temp)) in deciding:
+            note += (
+                f"; circular: the same statement (maximum {_fmt(paper)} at {temp} degC, 'fig6_max') chose "
+                "the "
+                "beta reading of Table 1 that is the virtual rig's truth (paperA_table1_readings.csv)"
+            )
+        r = judged(
             src,
             "A",
             f"Fig. 6 ({temp} degC)",
             "figure",
             out,
             checks,
+            src.data_kind,
             paper_value=_fmt(paper),
             ours=_fmt(ours),
             difference=_fmt(ours - paper, 3),
-            note=f"maximum of the across-run mean mu-v curve at {temp} degC; rise below {_fmt(split)} km/h",
+            note=note,
         )
-        if row.status == "differs":
-            row.note += "; tables/paperA_table1_readings.csv: the maximum of eq. (1) per beta reading"
-        rows.append(row)
+        if r.status == E.DIFFERS:
+            r.note += "; tables/paperA_table1_readings.csv: the maximum of eq. (1) per beta reading"
+        rows.append(r)
     return rows
+
+
+def _deciding_statements(src: Sources) -> set[tuple[str, float]]:
+    """(statement, temperature) pairs of paper A that decided the Table 1 beta reading (empty
+    when the readings table is absent)."""
+    path = src.camp / "tables" / "paperA_table1_readings.csv"
+    if not path.exists():
+        return set()
+    ev = _csv(path)
+    dec = ev[ev["decides"].map(_truthy)]
+    return {(str(a), float(b)) for a, b in zip(dec["statement"], dec["temperature"], strict=True)}
 
 
 def _table1(src: Sources) -> pd.DataFrame:
@@ -503,7 +534,7 @@ def _a_table1(src: Sources) -> list[Row]:
     t1 = _table1(src)
     k, floor = src.c("table1_sd_factor"), src.c("table1_rel_floor")
     rows = []
-    for _, r in t1[t1["parameter"].isin(STRIBECK_PARAMETERS)].iterrows():
+    for _, r in t1[t1["parameter"].isin(EQ1_PARAMETERS)].iterrows():
         paper, ours = float(r["paper"]), float(r["ours"])
         # uncertainty of the pooled estimate: bootstrap over test runs (else the per-run spread)
         spread = float(r.get("bootstrap_std", float("nan")))
@@ -533,20 +564,21 @@ def _a_table1(src: Sources) -> list[Row]:
                 _rel(src, path),
             )
         )
-        row = judged(
+        one = judged(
             src,
             "A",
             f"Table 1 {r['parameter']} ({r['temperature']} degC)",
             "table",
             path,
             checks,
+            src.data_kind,
             paper_value=_fmt(paper),
             ours=_fmt(ours),
             difference=_fmt(ours - paper, 3),
         )
-        if row.status == "differs":
-            row.note = "docs/identification.md discusses the difference"
-        rows.append(row)
+        if one.status == E.DIFFERS:
+            one.note = "docs/identification.md discusses the difference; " + one.note
+        rows.append(one)
     return rows
 
 
@@ -558,9 +590,10 @@ def _a_table1_readings(src: Sources) -> list[Row]:
     """Table 1's run-together beta cell: one row per reading of it (identify_consistency's
     ``paperA_table1_readings.csv``), with the statements of paper A that decide between them.
 
-    The adopted reading (``primary``) is "reproduced" when it satisfies the most deciding
-    statements and every other reading (the alternatives, its null baseline) satisfies fewer;
-    each row names the deciding statements that fail under that reading (what it implies).
+    A reading is our reading of a published input, so every such row is an *input*; its
+    criterion says whether it satisfies the most deciding statements and more than any other
+    reading (which is why ``primary`` is adopted), and it names the deciding statements that
+    fail under it. Whether Table 1 agrees with the text at all is :func:`_a_table1_text`.
     """
     path = src.camp / "tables" / "paperA_table1_readings.csv"
     ev = _csv(path)
@@ -583,22 +616,73 @@ def _a_table1_readings(src: Sources) -> list[Row]:
         split = str(ev[ev["reading"] == reading]["split"].iloc[0])
         role = "adopted as the truth of the synthetic campaigns" if reading == "primary" else "named variant"
         fails = "fails: " + ", ".join(failing) if failing else "no deciding statement fails"
-        row = judged(
+        one = judged(
             src,
             "A",
             f"Table 1 beta reading {reading} ({split})",
             "reading",
             path,
             [check],
+            "input",
             null,
             paper_value="'15.622.3361' (extracted)",
             ours=f"{k} of {n[reading]} hold",
             note=f"{role}; {fails}; docs/identification.md",
         )
-        if reading != "primary" and row.status == "reproduced":
-            row.note += "; the text supports this reading better than the adopted one"
-        rows.append(row)
+        shown = all(c.holds for c in (check, null))
+        if reading != "primary" and shown:
+            one.note += "; the text supports this reading better than the adopted one"
+        rows.append(one)
     return rows
+
+
+def _a_table1_text(src: Sources) -> list[Row]:
+    """Table 1 (adopted reading) against every statement of paper A's text that it can be
+    tested on (``paperA_table1_readings.csv``): the paper's numbers against each other.
+
+    *Reproduced* when every statement holds under the adopted reading, otherwise *paper
+    internally inconsistent*; the note names the statements that fail under every reading
+    (no reading of the cell resolves them).
+    """
+    path = src.camp / "tables" / "paperA_table1_readings.csv"
+    ev = _csv(path)
+    ev["ok"] = ev["holds"].map(_truthy)
+    adopted = ev[ev["reading"] == "primary"]
+    where = _rel(src, path)
+    checks = [
+        Check(
+            f"{r['statement']} ({r['temperature']:g} degC): {r['quantity']} = {_fmt(r['value'])}, "
+            f"{r['criterion']} (1 = holds)",
+            1.0 if r["ok"] else 0.0,
+            ">=",
+            1.0,
+            where,
+        )
+        for _, r in adopted.iterrows()
+    ]
+    by = ev.groupby(["statement", "temperature"])["ok"]
+    never = [f"{a} ({b:g} degC)" for (a, b), v in by.any().items() if not v]
+    split = str(adopted["split"].iloc[0])
+    k, n = int(adopted["ok"].sum()), len(adopted)
+    rec = Record("A Table 1 against the text", "consistency", tuple(checks))
+    note = (
+        f"adopted reading {split}; statements that fail under every reading of the beta cell: "
+        + (", ".join(never) if never else "none")
+        + "; docs/identification.md"
+    )
+    return [
+        row(
+            src,
+            "A",
+            "Table 1 against the text (adopted reading)",
+            "reading",
+            path,
+            rec,
+            "statements of the text",
+            f"{k} of {n} hold",
+            note=note,
+        )
+    ]
 
 
 def _a_fig8(src: Sources) -> list[Row]:
@@ -624,142 +708,195 @@ def _a_fig8(src: Sources) -> list[Row]:
                 "figure",
                 out,
                 [Check(name, ours, op, lim, _rel(src, path))],
+                src.data_kind,
                 paper_value=_fmt(paper),
                 ours=_fmt(ours),
                 difference=_fmt(ours - paper, 3),
-                note="the paper's own criterion (resources/paperA_reported.csv); ours measured on the "
-                "virtual rig's data; a constant-mean fit has R2 = 0 and fails it",
+                note="the paper's own criterion (resources/paperA_reported.csv), measured on the campaign's "
+                "data; a constant-mean fit has R2 = 0 and fails it",
             )
         )
     return rows
 
 
-def _claims(src: Sources) -> pd.DataFrame:
-    return _csv(src.camp / "tables" / "paperA_claims.csv")
+def _validation_document(src: Sources, temp: str) -> tuple[dict[str, Any], Path]:
+    """The Fig. 11 validation document of one temperature and its path: the calibration's
+    ``calibrate/T<t>/validation.json`` where it exists, else the in-sample document built from
+    the simulate stage's ``stop.nc`` and ``drags.nc`` (:func:`brakefiv.report.validation.legacy_document`)."""
+    t = f"T{float(temp):g}"
+    path = src.camp / "calibrate" / t / "validation.json"
+    if path.exists():
+        doc = json.loads(path.read_text())
+        V.validate(doc, _rel(src, path))
+        return doc, path
+    stop = src.camp / "simulate" / t / "stop.nc"
+    drags = src.camp / "simulate" / t / "drags.nc"
+    if drags.exists():
+        with xr.open_dataset(drags) as dd:
+            has = "drag_speed" in dd.dims and dd.sizes["drag_speed"] > 0
+        drags_path: Path | None = drags if has else None
+    else:
+        drags_path = None
+    return V.legacy_document(stop, drags_path, src.criteria, src.campaign_source), stop
 
 
 def _a_fig11(src: Sources) -> list[Row]:
-    """Fig. 11 rows: the model's RMSE next to the zero and constant-mean predictors (and the
-    model as published), read from the simulate stage's stop.nc; the criterion (config
-    simulate.claims.rmse_threshold and zero_margin) is recorded in the file."""
-    out = _rel(src, src.camp / "figures" / "paperA_fig11.png")
+    """Fig. 11 and the drags: one row per criterion of the validation document of each stop
+    temperature (held-out stops, exchangeable with the training runs; drags, never fitted); the
+    model must beat the strongest null of each; the RMSE rows carry the paper's values."""
+    out = src.camp / "figures" / "paperA_fig11.png"
     rep = _csv(src.resources / "paperA_reported.csv")
     rep = rep[rep["item"] == "Fig. 11"]
+    paper = {float(t): float(v) for t, v in zip(rep["temperature"], rep["value"], strict=True)}
     rows = []
-    for _, r in rep.iterrows():
-        temp = float(r["temperature"])
-        paper = float(r["value"])
-        path = src.camp / "simulate" / f"T{temp:g}" / "stop.nc"
-        if not path.exists():
-            rows.append(Row("A", f"Fig. 11 RMSE ({_fmt(temp)} degC)", "figure", out, "missing", _fmt(paper)))
-            continue
-        with xr.open_dataset(path) as ds:
-            a = dict(ds.attrs)
-        ours = float(a["nrmse_range_percent"])
-        zero = float(a.get("nrmse_range_percent_zero_all", float("nan")))
-        const = float(a.get("nrmse_range_percent_constant_all", float("nan")))
-        pub = float(a.get("nrmse_range_percent_published_all", float("nan")))
-        held = float(a.get("nrmse_range_percent_calibrated_heldout", float("nan")))
-        thr, margin = float(a.get("rmse_threshold", float("nan"))), float(a.get("zero_margin", float("nan")))
-        ok = math.isfinite(ours) and ours <= thr and ours < margin * zero and not const <= thr
-        rows.append(
-            Row(
-                "A",
-                f"Fig. 11 RMSE ({_fmt(temp)} degC)",
-                "figure",
-                out,
-                "reproduced" if ok else "differs",
-                _fmt(paper),
-                _fmt(ours),
-                _fmt(ours - paper, 3),
-                f"{a.get('prediction', '?')} model {_fmt(ours, 3)} % (held-out runs {_fmt(held, 3)} %) vs "
-                f"zero predictor {_fmt(zero, 3)} %, constant-mean {_fmt(const, 3)} %, model as published "
-                f"{_fmt(pub, 3)} %; criterion <= {_fmt(thr)} % and < {_fmt(margin)} x zero; RMSE range-"
-                "normalised (docs/brake-model.md), the paper does not define its normalisation",
-                criterion="; ".join(
-                    c.text()
-                    for c in (  # the model, against the zero and the constant-mean predictors
-                        Check("model RMSE [% of the measured range]", ours, "<=", thr, ""),
-                        Check("RMSE / zero predictor's", ours / zero if zero else math.nan, "<", margin, ""),
-                        Check("constant-mean predictor RMSE (null baseline, must fail)", const, ">", thr, ""),
-                    )
-                ),
-                source=_rel(src, path),
+    for temp in sorted(src.stop_files, key=float, reverse=True):
+        doc, path = _validation_document(src, temp)
+        for rec, c in V.records(doc, _rel(src, path)):
+            ours, note = V.describe(c, doc)
+            pv = paper.get(float(temp)) if c["id"].startswith("stop_rms_nrmse") else None
+            if pv is not None:
+                note += "; the paper does not define its RMSE's normalisation"
+            diff = _fmt(float(c["value"]) - pv, 3) if pv is not None and c["value"] is not None else ""
+            rows.append(
+                row(
+                    src,
+                    "A",
+                    V.item_name(c["id"], float(temp)),
+                    "figure",
+                    out,
+                    rec,
+                    _fmt(pv) if pv is not None else "not in the paper",
+                    ours,
+                    diff,
+                    note,
+                )
             )
-        )
     return rows
 
 
 def _plausible_claims(src: Sources) -> pd.DataFrame:
-    """Pooled rows of the plausible-space claims table (``results/plausible/claims.csv``)."""
-    df = _csv(src.results / "plausible" / "claims.csv")
-    return df[df["reading"] == "all"]
+    """The plausible-space claims table (``results/plausible/claims.csv``), every reading."""
+    return _csv(src.results / "plausible" / "claims.csv")
 
 
-def _plausible_row(src: Sources, item: str, out: str, r: pd.Series) -> Row:
-    """One claim over the plausible space: fraction, Wilson interval and verdict."""
+def _repeats() -> dict[str, str]:
+    """``{repeated claim id: the id of the claim dropped as its repeat}`` on two temperatures."""
+    from brakefiv.simulate.claims import CLAIMS, duplicates
+
+    return {b: a.split("@")[0] for a, b in duplicates(CLAIMS, 2).items()}
+
+
+def _plausible_row(src: Sources, item: str, out: str, r: pd.Series, others: pd.DataFrame) -> Row:
+    """One claim over the plausible space, headline = the adopted reading: fraction, Wilson
+    interval, the chance baseline of a temperature comparison and the refutation bound; the
+    other readings as its sensitivity."""
+    where = _rel(src, src.results / "plausible" / "claims.csv")
+    conf = src.c("plausible_confidence")
+    pct = f"{100 * conf:g} %"
     interval = f"[{100 * r['ci_low']:.1f}, {100 * r['ci_high']:.1f}] %"
     note = (
-        f"{r['id']}: {r['claim']}; criterion: the claim's predicate holds in the share of the "
-        f"plausible space shown (n = {r['n']} valid sets; verdict thresholds simulate.plausible.verdict); "
+        f"{r['id']}: {r['claim']}; adopted reading {r['reading']} (n = {r['n']} valid sets); "
         f"no sustained vibration in {100 * r['no_vibration']:.1f} %"
     )
     if isinstance(r.get("drivers"), str) and r["drivers"]:
         note += f"; drivers: {r['drivers']}"
-    both = r.get("both_vibrating", float("nan"))
-    if isinstance(both, float) and math.isfinite(both) and both > 0:
-        note += (
-            f"; among the {int(both)} sets vibrating at both temperatures it holds in "
-            f"{100 * r['fraction_both']:.1f} % (chance 50 %, one-sided binomial p = {r['p_null']:.2g})"
-        )
     if isinstance(r.get("argument"), str) and r["argument"]:
         note += f"; {r['argument']}"
-    check = Check(
-        "lower bound of the 95 % Wilson interval of the share of the plausible space where it holds",
-        float(r["ci_low"]),
-        ">=",
-        src.c("plausible_supported"),
-        "",
+    rest = others[(others["id"] == r["id"]) & (others["reading"] != "all") & (others["n"] > 0)]
+    pooled = others[(others["id"] == r["id"]) & (others["reading"] == "all")]
+    if len(rest):
+        note += (
+            f"; sensitivity, the {len(rest)} readings the pipeline rejects: "
+            f"{100 * rest['fraction'].min():.1f}"
+            f"-{100 * rest['fraction'].max():.1f} %"
+        )
+    if len(pooled):
+        note += f", pooled over all readings {100 * float(pooled['fraction'].iloc[0]):.1f} %"
+    rep = _repeats().get(str(r["id"]))
+    if rep:
+        note += (
+            f"; also tests {rep} (section 5 (3)), dropped as the same check on the two Table 1 temperatures"
+        )
+    checks = [
+        Check(
+            f"lower bound of the {pct} Wilson interval of the share of the plausible space where it holds",
+            float(r["ci_low"]),
+            ">=",
+            src.c("plausible_supported"),
+            where,
+        )
+    ]
+    baselines: tuple[Baseline, ...] = ()
+    both = r.get("both_vibrating", float("nan"))
+    if isinstance(both, float | int) and math.isfinite(float(both)):
+        baselines = (
+            Baseline(
+                Check(
+                    f"one-sided binomial p of holding in {100 * r['fraction_both']:.1f} % of the "
+                    f"{int(both)} sets "
+                    "that vibrate at both temperatures (chance 1/2)"
+                    if both > 0
+                    else "one-sided binomial p (no set vibrates at both temperatures: not testable)",
+                    float(r["p_null"]),
+                    "<",
+                    1.0 - conf,
+                    where,
+                )
+            ),
+        )
+    refutes = [
+        Check(
+            f"upper bound of the {pct} Wilson interval",
+            float(r["ci_high"]),
+            "<=",
+            src.c("plausible_not_supported"),
+            where,
+        )
+    ]
+    if isinstance(both, float | int) and math.isfinite(float(both)) and both > 0 and "p_opposite" in r:
+        refutes.append(
+            Check(
+                f"one-sided binomial p of the opposite order among the {int(both)} sets vibrating at both "
+                "temperatures",
+                float(r["p_opposite"]),
+                "<",
+                1.0 - conf,
+                where,
+            )
+        )
+    rec = Record(
+        f"A {item} {r['id']}", "own_model", tuple(checks), baselines=baselines, refutes=tuple(refutes)
     )
-    return Row(
+    return row(
+        src,
         "A",
         f"{item} {r['id']}",
         "claim",
         out,
-        "reproduced" if r["verdict"] == "supported" and check.holds else "differs",
+        rec,
         "holds (qualitative)",
         f"{100 * r['fraction']:.1f} % {interval}: {r['verdict']}",
         "",
         note + "; docs/plausible-space.md",
-        criterion=check.text(),
-        source=_rel(src, src.results / "plausible" / "claims.csv"),
     )
 
 
 def _a_claims(src: Sources, item: str, figure: str, pattern: str) -> list[Row]:
-    """Rows of the claims of one figure (or of section 5): the fraction of the plausible
-    parameter space in which each holds, its interval and verdict; the one-set claims table of
-    the campaign is named beside it."""
+    """Rows of the claims of one figure (or of section 5): the share of the plausible parameter
+    space in which each holds under the adopted reading, its interval, chance baseline and the
+    other readings as sensitivity."""
     out = (
         _rel(src, src.camp / "figures" / figure)
         if figure
         else _rel(src, src.results / "plausible" / "figures" / "claim_fractions.png")
     )
     pl = _plausible_claims(src)
-    sel = pl[pl["section"].astype(str).str.contains(pattern, regex=False)]
+    head = pl[pl["adopted"].map(_truthy)]
+    sel = head[head["section"].astype(str).str.contains(pattern, regex=False)]
     if sel.empty:
-        return [
-            Row(
-                "A",
-                item,
-                "figure",
-                out,
-                "analogue",
-                note="figure drawn; no testable claim",
-                criterion="none: no testable claim",
-            )
-        ]
-    return [_plausible_row(src, item, out, r) for _, r in sel.iterrows()]
+        rec = Record(f"A {item}", "untestable", none="no testable claim")
+        return [row(src, "A", item, "figure", out, rec, note="figure drawn; no testable claim")]
+    return [_plausible_row(src, item, out, r, pl[~pl["adopted"].map(_truthy)]) for _, r in sel.iterrows()]
 
 
 def _a_fig10(src: Sources) -> list[Row]:
@@ -780,17 +917,8 @@ def _a_fig10(src: Sources) -> list[Row]:
 def _b_input(item: str, resource: str, what: str) -> Callable[[Sources], list[Row]]:
     def rows(src: Sources) -> list[Row]:
         path = src.resources / resource
-        return [
-            Row(
-                "B",
-                item,
-                "table",
-                _rel(src, path),
-                "input",
-                note=f"{what}, transcribed with its source",
-                criterion="none: a published input",
-            )
-        ]
+        rec = Record(f"B {item}", "input", none="a published input")
+        return [row(src, "B", item, "table", path, rec, note=f"{what}, transcribed with its source")]
 
     return rows
 
@@ -800,17 +928,8 @@ def _b_schematic(item: str, name: str, what: str) -> Callable[[Sources], list[Ro
         out = _rel(src, src.paperb / "figures" / name)
         if not (src.paperb / "figures" / name).exists():
             raise FileNotFoundError(out)
-        return [
-            Row(
-                "B",
-                item,
-                "schematic",
-                out,
-                "cannot be reproduced",
-                note=f"{what}; stands in: {out}",
-                criterion="none: a schematic or photograph has no data",
-            )
-        ]
+        rec = Record(f"B {item}", "schematic", none="a schematic or photograph has no data")
+        return [row(src, "B", item, "schematic", out, rec, note=f"{what}; stands in: {out}")]
 
     return rows
 
@@ -851,6 +970,7 @@ def _b_table3(src: Sources) -> list[Row]:
             "table",
             path,
             checks,
+            "published",
             paper_value=f"{len(t)} modes",
             ours=f"{count(hand)} of {n} printed values; exact pi and rounding: {count(naive)} of {n}",
             note="recomputed from the disc diameter and mode orders; docs/greens-function.md",
@@ -914,6 +1034,7 @@ def _b_fig3(src: Sources) -> list[Row]:
                 "figure",
                 out,
                 checks,
+                "published",
                 paper_value=f"{v.size} peaks (Table 4)",
                 ours=f"{hits} of {v.size}",
                 note="our disc spectra have lines at f_n -/+ w1/2pi",
@@ -950,6 +1071,7 @@ def _b_fig4(src: Sources) -> list[Row]:
             "figure",
             out,
             checks,
+            "published",
             paper_value="the whole spectrum shifts to higher frequency with speed",
             ours="; ".join(f"{s}: {_fmt(c)} Hz" for s, c in cent.items()),
             note="eq. (5) moves the two sidebands of each mode apart symmetrically",
@@ -981,6 +1103,7 @@ def _b_fig5(src: Sources) -> list[Row]:
             "figure",
             out,
             checks,
+            "published",
             paper_value="errors of Table 4",
             ours=f"mean error {_fmt(float(t['ours_error_percent'].mean()))} %",
             note="we plot our errors against EMA (Table 4 analogue), not the paper's",
@@ -1002,6 +1125,7 @@ def _b_table4(src: Sources) -> list[Row]:
                 "table",
                 path,
                 [chk],
+                "published",
                 paper_value=_fmt(paper),
                 ours=_fmt(ours),
                 difference=_fmt(ours - paper, 3),
@@ -1013,77 +1137,131 @@ def _b_table4(src: Sources) -> list[Row]:
 
 
 def _b_procedure(table: str) -> Callable[[Sources], list[Row]]:
+    """The "paper procedure" of Table 4 or 7 as what it is: a fit to the printed values. Its
+    status is at best *description of printed values*; the row lists the free parameters
+    (continuous and discrete) against the values matched, says which speeds carry no
+    information (no more values than parameters), and must beat chance: the same search on
+    random printed tables (drawn per speed), certified by a Clopper-Pearson bound."""
+
     def rows(src: Sources) -> list[Row]:
         path = src.paperb / "tables" / "paperB_paper_procedure_summary.csv"
+        where = _rel(src, path)
         s = _csv(path)
         r = s[s["table"] == table].iloc[0]
-        n, rep = int(r["n_values"]), int(r["reproduced"])
+        n, k = int(r["n_values"]), int(r["reproduced"])
+        n_par = int(r["n_parameters"])
         params = ", ".join(
             f"{c.removeprefix('param_')} = {_fmt(float(r[c]), 6)}"
             for c in s.columns
             if c.startswith("param_") and math.isfinite(float(r[c]))
         )
+        hits, draws = int(r["null_hits_ge"]), int(r["null_draws"])
+        k_inf, n_inf, p_inf = k, n, n_par
+        per_speed = ""
+        if isinstance(r.get("speeds"), str) and r["speeds"]:
+            speeds = r["speeds"].split()
+            inform = str(r.get("informative_speeds", "") or "").split()
+            k_inf, n_inf = int(r["informative_reproduced"]), int(r["informative_values"])
+            p_inf = int(r["informative_parameters"])
+            hits = int(r["null_hits_ge_informative"])
+            per_speed = "; ".join(
+                f"{sp}: {int(r[f'speed_{sp}_reproduced'])} of {int(r[f'speed_{sp}_values'])} with "
+                f"{int(r[f'speed_{sp}_parameters'])} parameters (chance mean "
+                f"{_fmt(float(r[f'speed_{sp}_null_mean']), 3)}, max {int(r[f'speed_{sp}_null_max'])})"
+                for sp in speeds
+            )
+            empty = [sp for sp in speeds if sp not in inform]
+            if empty:
+                nv = sum(int(r[f"speed_{sp}_values"]) for sp in empty)
+                npar = sum(int(r[f"speed_{sp}_parameters"]) for sp in empty)
+                per_speed += (
+                    f"; {' and '.join(empty)} carry no information: {nv} values against {npar} parameters, "
+                    "left out of the count below"
+                )
         checks = [
             Check(
-                "share of printed values reproduced (bin centre to the printed digits)",
-                rep / n,
-                ">=",
-                src.c("procedure_min_fraction"),
-                _rel(src, path),
+                f"printed values matched beyond the fit's {p_inf} continuous and grid parameters "
+                f"({k_inf} of {n_inf} matched)",
+                float(k_inf - p_inf),
+                ">",
+                0.0,
+                where,
             )
         ]
-        null = Check(
-            f"share of {int(r['null_draws'])} random printed tables the same search fits as well",
-            float(r["null_fraction_ge"]),
-            "<=",
+        chance = Chance(
+            f"random printed tables (drawn per speed, range {r['null_range_bins']} bins) in which the same "
+            "search "
+            f"matches at least {k_inf} values",
+            hits,
+            draws,
             src.c("chance_fraction"),
-            _rel(src, path),
+            src.c("chance_confidence"),
+            where,
         )
+        rec = Record(f"B {table} paper procedure", "printed", tuple(checks), chance=(chance,))
+        frac = k / n if n else float("nan")
+        note = (
+            f"a fit to the printed values, not a recovered procedure: {r['procedure']}; free continuous "
+            f"parameters: {r['free_continuous']}{' (' + params + ')' if params else ''}; free discrete "
+            "choices: "
+            f"{r['free_discrete']}; {k} of {n} printed values matched ({100 * frac:.0f} %; a procedure that "
+            f"explained the table would match at least {100 * src.c('procedure_min_fraction'):.0f} %, "
+            "report.criteria.procedure_min_fraction)"
+        )
+        if per_speed:
+            note += f"; per speed: {per_speed}"
         return [
-            judged(
+            row(
                 src,
                 "B",
                 f"{table} paper procedure",
                 "table",
                 path,
-                checks,
-                null,
-                paper_value=f"{n} values",
-                ours=f"{rep} reproduced, {int(r['within_one_bin'])} within one bin",
-                note=f"{r['procedure']}; fs = {_fmt(float(r['sample_rate_hz']))} Hz, "
-                f"n_fft = {int(r['n_fft'])}{', ' + params if params else ''}; docs/greens-function.md",
+                rec,
+                f"{n} values",
+                f"{k} matched, {int(r['within_one_bin'])} within one bin, {n_par} parameters",
+                note=note + "; docs/greens-function.md",
             )
         ]
 
     return rows
 
 
-def _t7_check(src: Sources, r: pd.Series, col: str, v: str, path: Path) -> tuple[Check, Check]:
+def _draws(src: Sources) -> int:
+    """Draws per speed of the random-line baseline (``matching/random_baseline.nc``)."""
+    with xr.open_dataset(src.paperb / "matching" / "random_baseline.nc") as ds:
+        return int(ds.sizes["draw"])
+
+
+def _t7_check(src: Sources, r: pd.Series, col: str, v: str, path: Path, draws: int) -> tuple[Check, Chance]:
     paper = float(r["paper_average_printed_percent"])
     ours = float(r[col])
     tol = max(src.c("table7_abs_tolerance"), src.c("table7_rel_tolerance") * paper)
     chk = Check(
         f"|average error ours - paper| {r['speed']} [% points]", abs(ours - paper), "<=", tol, _rel(src, path)
     )
-    null = Check(
-        f"share of random line sets at least as good as ours ({r['speed']})",
-        float(r[f"random_{v}_fraction_le_{v}"]),
-        "<=",
+    base = _rel(src, src.paperb / "matching" / "random_baseline.nc")
+    chance = Chance(
+        f"random line sets of our density at least as good as ours ({r['speed']})",
+        int(round(float(r[f"random_{v}_fraction_le_{v}"]) * draws)),
+        draws,
         src.c("chance_fraction"),
-        _rel(src, path),
+        src.c("chance_confidence"),
+        f"{_rel(src, path)}, {base}",
     )
-    return chk, null
+    return chk, chance
 
 
 def _b_table7(src: Sources) -> list[Row]:
     path = src.paperb / "tables" / "paperB_table7_summary.csv"
     t = _csv(path)
+    draws = _draws(src)
     rows = []
     for _, r in t.iterrows():
         paper = float(r["paper_average_printed_percent"])
         for v in _variants(src):
             col = f"{v}_average_percent"
-            chk, null = _t7_check(src, r, col, v, path)
+            chk, chance = _t7_check(src, r, col, v, path, draws)
             ours = float(r[col])
             rows.append(
                 judged(
@@ -1093,7 +1271,8 @@ def _b_table7(src: Sources) -> list[Row]:
                     "table",
                     path,
                     [chk],
-                    null,
+                    "published",
+                    chance=(chance,),
                     paper_value=_fmt(paper),
                     ours=_fmt(ours),
                     difference=_fmt(ours - paper, 3),
@@ -1101,6 +1280,57 @@ def _b_table7(src: Sources) -> list[Row]:
                     "docs/greens-function.md",
                 )
             )
+    return rows
+
+
+def _b_table7_headline(src: Sources) -> list[Row]:
+    """Paper B's own headline (about 5 % agreement in Table 7), per speed, against chance:
+    random line sets with the density of the paper's predictions, drawn per speed and scored
+    by the paper's nearest-peak rule, must do as well in fewer than ``chance_fraction`` of
+    the draws (one-sided Clopper-Pearson bound)."""
+    path = src.paperb / "tables" / "paperB_table7_summary.csv"
+    base = _rel(src, src.paperb / "matching" / "random_baseline.nc")
+    t = _csv(path)
+    draws = _draws(src)
+    rows = []
+    for _, r in t.iterrows():
+        paper = float(r["paper_average_printed_percent"])
+        recomputed = float(r["paper_average_recomputed_percent"])
+        frac = float(r["random_paper_fraction_le_paper"])
+        check = Check(
+            f"|the paper's average error recomputed from its own pairs - printed| ({r['speed']}) [% points]",
+            abs(recomputed - paper),
+            "<=",
+            max(src.c("table7_abs_tolerance"), src.c("table7_rel_tolerance") * paper),
+            _rel(src, path),
+        )
+        chance = Chance(
+            f"random line sets of the paper's density at least as good as the paper's predictions "
+            f"({r['speed']})",
+            int(round(frac * draws)),
+            draws,
+            src.c("chance_fraction"),
+            src.c("chance_confidence"),
+            f"{_rel(src, path)}, {base}",
+        )
+        rec = Record(f"B Table 7 headline {r['speed']}", "published", (check,), chance=(chance,))
+        rows.append(
+            row(
+                src,
+                "B",
+                f"Table 7 paper's agreement against chance ({r['speed']})",
+                "table",
+                path,
+                rec,
+                _fmt(paper),
+                f"recomputed {_fmt(recomputed)}; random lines as good in {100 * frac:.0f} % of {draws} draws",
+                _fmt(recomputed - paper, 3),
+                note="paper B's own predictions and dynamometer lines (resources/paperB_table7.csv); random "
+                "lines uniform in the band at the density of the paper's predictions "
+                "(paperB_null_baseline.csv); "
+                "docs/greens-function.md section 5",
+            )
+        )
     return rows
 
 
@@ -1148,8 +1378,14 @@ def _b_fig9(src: Sources) -> list[Row]:
                 "figure",
                 out,
                 checks,
+                "published",
                 paper_value=f"comb of spacing {_fmt(spacing)} Hz (Table 7 predictions)",
-                ours=f"{min(counts)}-{max(counts)} peaks per speed, median spacing {_fmt(med)} Hz",
+                ours=f"{min(counts)}-{max(counts)} peaks per speed, "
+                + (
+                    f"median spacing {_fmt(med)} Hz"
+                    if gaps
+                    else "median spacing not measurable (one peak per speed)"
+                ),
                 note="FFT of the closed-loop pad signal; docs/greens-function.md section 3",
             )
         )
@@ -1160,19 +1396,12 @@ def _b_fig11(src: Sources) -> list[Row]:
     out = src.paperb / "figures" / "paperB_fig11.png"
     path = src.paperb / "tables" / "paperB_table7_summary.csv"
     t = _csv(path)
+    draws = _draws(src)
     rows = []
     for v in _variants(src):
-        pairs = [_t7_check(src, r, f"{v}_average_percent", v, path) for _, r in t.iterrows()]
+        pairs = [_t7_check(src, r, f"{v}_average_percent", v, path, draws) for _, r in t.iterrows()]
         checks = [chk for chk, _ in pairs]
-        worst = max((null for _, null in pairs), key=lambda c: c.value)  # the chance level nearest to ours
-        ok = sum(int(chk.holds and null.holds) for chk, null in pairs)
-        null = Check(
-            f"largest {worst.test.split(' (')[0]} over the speeds",
-            worst.value,
-            worst.op,
-            worst.threshold,
-            worst.source,
-        )
+        ok = sum(int(chk.holds and ch.beaten) for chk, ch in pairs)
         rows.append(
             judged(
                 src,
@@ -1181,7 +1410,8 @@ def _b_fig11(src: Sources) -> list[Row]:
                 "figure",
                 out,
                 checks,
-                null,
+                "published",
+                chance=tuple(ch for _, ch in pairs),
                 paper_value=f"{len(t)} speeds",
                 ours=f"{ok} of {len(t)}",
                 note="accuracy against the dynamometer, as the Table 7 rows",
@@ -1216,8 +1446,10 @@ def _b_audit(src: Sources) -> list[Row]:
             "table",
             path,
             checks,
+            "consistency",
             ours=desc,
-            note="Table 6 is internally inconsistent; a physically consistent variant is run beside it",
+            note="the printed A and I contradict the stated pad mass and the pad's length; a physically "
+            "consistent variant is run beside it (docs/greens-function.md section 4)",
         )
     ]
 
@@ -1233,6 +1465,7 @@ ITEMS: list[Callable[[Sources], list[Row]]] = [
     _a_fig8,
     _a_table1,
     _a_table1_readings,
+    _a_table1_text,
     _schematic("A", "Fig. 9", "docs/brake-model.md", "brake-system model (schematic)"),
     _a_fig10,
     _a_fig11,
@@ -1266,6 +1499,7 @@ ITEMS: list[Callable[[Sources], list[Row]]] = [
     ),
     _b_table7,
     _b_procedure("Table 7"),
+    _b_table7_headline,
     _b_fig11,
 ]
 
@@ -1273,7 +1507,8 @@ ITEMS: list[Callable[[Sources], list[Row]]] = [
 def build(src: Sources) -> list[Row]:
     """All scorecard rows; an item whose output cannot be read becomes a ``missing`` row.
 
-    Raises ``ValueError`` if a row is ``reproduced`` without a criterion (an engine guard).
+    Raises ``ValueError`` (an engine guard) if a row is ``reproduced`` without a criterion, or
+    if a row of the virtual rig is ``reproduced``.
     """
     rows: list[Row] = []
     for fn in ITEMS:
@@ -1281,32 +1516,54 @@ def build(src: Sources) -> list[Row]:
             rows.extend(fn(src))
         except (OSError, KeyError, ValueError, IndexError) as err:
             name = getattr(fn, "__name__", "item")
-            rows.append(Row("?", name, "?", "", "missing", note=f"{type(err).__name__}: {err}"))
-    bad = [r.item for r in rows if r.status == "reproduced" and not r.criterion]
+            rows.append(Row("?", name, "?", "", E.MISSING, note=f"{type(err).__name__}: {err}"))
+    bad = [
+        r.item
+        for r in rows
+        if r.status == E.REPRODUCED and (not r.criterion or r.criterion.startswith("none"))
+    ]
     if bad:
         raise ValueError(f"scorecard rows 'reproduced' without a criterion: {bad}")
+    rig = [r.item for r in rows if r.status == E.REPRODUCED and r.evidence == "virtual_rig"]
+    if rig:
+        raise ValueError(f"scorecard rows of the virtual rig called 'reproduced': {rig}")
     return rows
 
 
 def to_frame(rows: list[Row]) -> pd.DataFrame:
-    return pd.DataFrame([asdict(r) for r in rows])
+    return pd.DataFrame([asdict(r) for r in rows], columns=[f.name for f in fields(Row)])
+
+
+def status_counts(rows: list[Row]) -> dict[str, int]:
+    """Rows per status, every status of the vocabulary (zeros included) in :data:`STATUSES` order."""
+    counts = dict.fromkeys(STATUSES, 0)
+    for r in rows:
+        counts[r.status] = counts.get(r.status, 0) + 1
+    return counts
 
 
 def to_markdown(rows: list[Row], campaign: str) -> str:
-    df = to_frame(rows)
-    counts = df["status"].value_counts()
+    """``results/REPRODUCTION.md``: the status counts and their definitions, then every row."""
+    counts = status_counts(rows)
     head = [
         "# Reproduction scorecard",
         "",
         f"Campaign `{campaign}` (paper A) and `paperB`. Generated from the pipeline's outputs "
-        "(`workflow/rules/report.smk`, `brakefiv.report.scorecard`); paper values from `resources/`; "
-        "thresholds from the config section `report.criteria`. A row is *reproduced* only when every "
-        "check of its criterion holds and a chance baseline, where one exists, fails it.",
+        "(`workflow/rules/report.smk`, `brakefiv.report.scorecard`, the evidence engine "
+        "`brakefiv.evidence`); paper values from `resources/`; thresholds from the config section "
+        "`report.criteria`. Every row states "
+        "its criterion (each check and each null it must beat, with the value measured and the threshold), "
+        "its kind of evidence and a status that follows from the two (docs/evidence.md).",
         "",
-        "Status counts: " + ", ".join(f"{k}: {int(v)}" for k, v in counts.items()),
+        "| status | rows | meaning |",
+        "|---|---|---|",
+    ]
+    head += [f"| {k} | {n} | {E.STATUSES[k]} |" for k, n in counts.items() if n or k != E.MISSING]
+    head += [
         "",
-        "| paper | item | kind | output | paper's value | ours | difference | status | criterion | note |",
-        "|---|---|---|---|---|---|---|---|---|---|",
+        "| paper | item | kind | output | paper's value | ours | difference | evidence | status | criterion "
+        "| note |",
+        "|---|---|---|---|---|---|---|---|---|---|---|",
     ]
 
     def cell(x: str) -> str:
@@ -1314,7 +1571,7 @@ def to_markdown(rows: list[Row], campaign: str) -> str:
 
     body = [
         f"| {r.paper} | {cell(r.item)} | {r.kind} | `{r.output}` | {cell(r.paper_value)} | {cell(r.ours)} | "
-        f"{r.difference} | {r.status} | {cell(r.criterion)} | {cell(r.note)} |"
+        f"{r.difference} | {r.evidence} | {r.status} | {cell(r.criterion)} | {cell(r.note)} |"
         for r in rows
     ]
     return "\n".join(head + body) + "\n"

@@ -838,20 +838,30 @@ def _null_baseline(row: dict[str, Any], k: int, n: int, confidence: float) -> di
     Among the valid sets that vibrate (sustained) at both temperatures, a claim "cold > warm"
     would hold in half of them if temperature did not order the vibration. ``both_vibrating``
     is that count, ``fraction_both`` the claim's fraction among them and ``p_null`` the one-sided
-    binomial p-value against 1/2 (small: the model orders the vibration as the paper says). A
-    "supported" verdict needs ``p_null < 1 - confidence`` as well.
+    binomial p-value against 1/2 (small: the model orders the vibration as the paper says),
+    ``p_opposite`` the one-sided p-value of the opposite order. A "supported" verdict needs
+    ``p_null < 1 - confidence`` as well; a claim that "depends on the parameters" is "not
+    supported by the paper's own model" when ``p_opposite < 1 - confidence``: where the model
+    vibrates at both temperatures it orders them the other way.
     """
     from scipy import stats
 
-    out = {"both_vibrating": float("nan"), "fraction_both": float("nan"), "p_null": float("nan")}
+    nan = float("nan")
+    out = {"both_vibrating": nan, "fraction_both": nan, "p_null": nan, "p_opposite": nan}
     if n < 0:
         return out
     out["both_vibrating"] = n
     if n:
         p_null = float(stats.binomtest(k, n, 0.5, alternative="greater").pvalue)
-        out.update(fraction_both=k / n, p_null=p_null)
+        p_opp = float(stats.binomtest(k, n, 0.5, alternative="less").pvalue)
+        out.update(fraction_both=k / n, p_null=p_null, p_opposite=p_opp)
         if p_null >= 1.0 - confidence and row["verdict"] == "supported":
             out["verdict"] = f"depends on the parameters ({100 * row['fraction']:.1f} %)"
+        elif p_opp < 1.0 - confidence and row["verdict"].startswith("depends"):
+            out["verdict"] = (
+                f"not supported by the paper's own model: reversed where it vibrates at both temperatures "
+                f"({100 * k / n:.1f} % of {n} sets)"
+            )
     return out
 
 
