@@ -9,7 +9,8 @@ import numpy as np
 import pandas as pd
 import pytest
 
-from brakefiv.report.scorecard import STATUSES, STRIBECK_PARAMETERS
+from brakefiv import evidence as E
+from brakefiv.report.scorecard import EQ1_PARAMETERS, STATUSES
 
 PAPER_A_ITEMS = [f"Fig. {i}" for i in range(1, 16)] + ["Table 1"]
 PAPER_B_ITEMS = [f"Fig. {i}" for i in range(1, 12)] + [f"Table {i}" for i in range(1, 8)]
@@ -38,9 +39,11 @@ def test_no_row_is_missing_and_statuses_are_known(card: pd.DataFrame) -> None:
 def test_table1_numbers_are_read_from_the_identification_table(built: Path, card: pd.DataFrame) -> None:
     t1 = pd.read_csv(built / "results" / "test" / "tables" / "paperA_table1.csv")
     rows = card[card["item"].str.startswith("Table 1 ") & (card["kind"] == "table")]
-    assert len(rows) == len(t1[t1["parameter"].isin(STRIBECK_PARAMETERS)]) == 8
-    readings = card[card["kind"] == "reading"]
-    assert len(readings) >= 2 and (readings["item"].str.startswith("Table 1 beta reading ")).all()
+    assert len(rows) == len(t1[t1["parameter"].isin(EQ1_PARAMETERS)]) == 8
+    readings = card[card["item"].str.startswith("Table 1 beta reading ")]
+    assert len(readings) >= 2 and (readings["status"] == E.INPUT).all()
+    text = card[card["item"] == "Table 1 against the text (adopted reading)"]
+    assert len(text) == 1 and text["evidence"].iloc[0] == "consistency"
     for _, r in rows.iterrows():
         param, temp = r["item"].removeprefix("Table 1 ").split(" (")
         temp = temp.removesuffix(" degC)")
@@ -73,29 +76,73 @@ def test_snakemake_report_embeds_every_annotated_output(built: Path, tmp_path: P
 
 
 # ----------------------------------------------------------------- criteria
-def test_every_row_states_a_criterion_and_reproduced_means_all_checks_hold(card: pd.DataFrame) -> None:
-    """No row without a criterion; 'reproduced' exactly when no check (or chance baseline) fails."""
+def test_every_row_states_a_criterion_and_its_status_follows_from_kind_and_checks(card: pd.DataFrame) -> None:
+    """No row without a criterion; each judged row's status is its kind's 'shown' status exactly when
+    no check or null of its criterion fails, else the kind's 'not shown' or 'refuted' status."""
     assert (card["criterion"].str.len() > 0).all(), card.loc[card["criterion"] == "", "item"].tolist()
-    judged = card[card["status"].isin(["reproduced", "differs"]) & ~card["criterion"].str.startswith("none")]
-    assert len(judged) >= 40
+    judged = card[~card["criterion"].str.startswith("none") & ~card["evidence"].isin(E.FIXED_KINDS)]
+    assert len(judged) >= 60
     for _, r in judged.iterrows():
-        holds = r["criterion"].count(": holds")
-        fails = r["criterion"].count(": fails")
+        crit = r["criterion"].split("; refuted if any: ")[0]
+        holds, fails = crit.count(": holds"), crit.count(": fails")
         assert holds + fails >= 1, r["item"]
-        assert (r["status"] == "reproduced") == (fails == 0), (r["item"], r["status"], r["criterion"])
+        kind = E.KINDS[r["evidence"]]
+        if fails == 0:
+            assert r["status"] == kind.shown, (r["item"], r["status"], r["criterion"])
+        else:
+            assert r["status"] in {kind.not_shown, kind.refuted}, (r["item"], r["status"])
         assert r["source"], r["item"]
-    rep = card[card["status"] == "reproduced"]
-    assert not rep["criterion"].str.startswith("none").any()
-    # rows without a testable statement are analogues, never 'reproduced'
-    assert (card.loc[card["criterion"].str.startswith("none"), "status"] != "reproduced").all()
+    assert (card.loc[card["criterion"].str.startswith("none"), "status"] != E.REPRODUCED).all()
 
 
-def test_a_chance_baseline_that_passes_makes_a_row_differ(card: pd.DataFrame) -> None:
+def test_a_virtual_rig_row_can_never_be_reproduced(built: Path, card: pd.DataFrame) -> None:
+    """Every row computed from the synthetic campaign is virtual-rig evidence and never
+    'reproduced', even where all its checks hold; the same outputs read as a files campaign
+    are measured evidence; a row forced to 'reproduced' stops the build."""
+    from brakefiv.evidence import Check, Record
+    from brakefiv.report import scorecard as sc
+
+    camp = card[card["source"].str.contains("results/test/", regex=False)]
+    assert len(camp) >= 20 and (camp["evidence"] == "virtual_rig").all()
+    assert not (camp["status"] == E.REPRODUCED).any()
+    assert (camp["note"].str.contains("self-consistency")).all()
+    src, _ = _sources(built)
+    ok = Record("forced", "virtual_rig", (Check("x", 1.0, "<=", 2.0, "results/a.csv"),))
+    assert sc.row(src, "A", "forced", "figure", "", ok).status == E.RECOVERED
+    measured = sc.Sources(**{**vars(src), "campaign_source": "files"})
+    rows = {r.item: r for r in sc.build(measured)}
+    assert rows["Table 1 mu_s (20 degC)"].evidence == "measured"
+    assert rows["Table 1 mu_s (20 degC)"].status in (E.REPRODUCED, E.DIFFERS)
+
+    def forged(_src: sc.Sources) -> list[sc.Row]:
+        return [
+            sc.Row(
+                "A",
+                "forged",
+                "figure",
+                "",
+                E.REPRODUCED,
+                criterion="x = 1 <= 2: holds",
+                evidence="virtual_rig",
+            )
+        ]
+
+    keep = list(sc.ITEMS)
+    try:
+        sc.ITEMS.append(forged)
+        with pytest.raises(ValueError, match="virtual rig called 'reproduced'"):
+            sc.build(src)
+    finally:
+        sc.ITEMS[:] = keep
+
+
+def test_chance_baselines_state_their_bound(card: pd.DataFrame) -> None:
     rows = card[card["criterion"].str.contains("chance baseline: ", regex=False)]
-    assert len(rows) >= 8  # Table 7 per speed and variant, the two paper-procedure rows
+    assert len(rows) >= 14  # Table 7 per speed and variant, its headline per speed, the procedures, Fig. 11
     for _, r in rows.iterrows():
-        if r["criterion"].split("chance baseline: ")[1].endswith("fails"):
-            assert r["status"] == "differs", r["item"]
+        assert "Clopper-Pearson upper bound" in r["criterion"], r["item"]
+        if ": fails" in r["criterion"].split("chance baseline: ")[1]:
+            assert r["status"] == E.DIFFERS, r["item"]
 
 
 def test_criterion_sources_are_pipeline_outputs(built: Path, card: pd.DataFrame) -> None:
@@ -103,22 +150,6 @@ def test_criterion_sources_are_pipeline_outputs(built: Path, card: pd.DataFrame)
         for p in r["source"].split("; "):
             assert p.startswith("results/"), (r["item"], p)
             assert (built / p).exists(), (r["item"], p)
-
-
-def test_judge_needs_checks_and_a_failing_baseline() -> None:
-    from brakefiv.report.scorecard import Check, judge
-
-    ok = Check("x", 1.0, "<=", 2.0, "results/a.csv")
-    null_fails = Check("chance share", 0.01, "<=", 0.05, "results/b.csv")
-    null_passes = Check("chance share", 0.2, "<=", 0.05, "results/b.csv")
-    assert judge([ok])[0] == "reproduced"
-    assert judge([ok], null_fails)[0] == "reproduced"
-    status, text, srcs = judge([ok], null_passes)
-    assert status == "differs" and "chance baseline" in text and srcs == "results/a.csv; results/b.csv"
-    assert judge([Check("y", float("nan"), ">", 0.0, "results/a.csv")])[0] == "differs"
-    assert judge([Check("z", 3.0, "in", (1.0, 2.0), "results/a.csv")])[0] == "differs"
-    with pytest.raises(ValueError, match="at least one check"):
-        judge([])
 
 
 def test_no_temperature_or_threshold_literal_in_the_scorecard() -> None:
@@ -145,7 +176,8 @@ def _sources(root: Path, criteria: dict | None = None):
     temps = [str(int(x["ambient"])) for x in cfg["campaigns"][camp]["temperatures"]]
     stops = {t: str(root / f"results/{camp}/preprocessed/T{t}/stop_v{speed}.nc") for t in temps}
     crit = criteria_from_config(cfg) if criteria is None else criteria
-    return sc.Sources(camp, root / "results", Path(sc.__file__).parents[3] / "resources", stops, crit), cfg
+    res = Path(sc.__file__).parents[3] / "resources"
+    return sc.Sources(camp, root / "results", res, stops, crit, cfg["campaigns"][camp]["source"]), cfg
 
 
 def _perturb(path: Path) -> None:
@@ -251,8 +283,9 @@ def test_thresholds_come_from_config(built: Path, card: pd.DataFrame) -> None:
 
 
 def test_table1_reading_rows_follow_the_evidence(tmp_path: Path) -> None:
-    """A known answer: the reading that satisfies more deciding statements is 'reproduced', the
-    other 'differs' and names what fails under it; non-deciding rows do not count."""
+    """A known answer: every reading is an input whose criterion says whether it satisfies the most
+    deciding statements (and more than any other); the adopted reading against every statement is a
+    consistency row, 'paper internally inconsistent' when one fails."""
     from brakefiv.report import scorecard as sc
 
     tables = tmp_path / "results" / "camp" / "tables"
@@ -264,11 +297,21 @@ def test_table1_reading_rows_follow_the_evidence(tmp_path: Path) -> None:
         ("primary", "rise", -20, False, False),
         ("variant", "fig6_max", -20, False, True),
         ("variant", "slope", -20, True, True),
-        ("variant", "rise", -20, True, False),
+        ("variant", "rise", -20, False, False),
     ]
     pd.DataFrame(
         [
-            {"reading": r, "split": f"{r} split", "statement": s, "temperature": t, "holds": h, "decides": d}
+            {
+                "reading": r,
+                "split": f"{r} split",
+                "statement": s,
+                "temperature": t,
+                "quantity": "q",
+                "value": 1.0,
+                "criterion": "value > 0",
+                "holds": h,
+                "decides": d,
+            }
             for r, s, t, h, d in rows
         ]
     ).to_csv(tables / "paperA_table1_readings.csv", index=False)
@@ -276,13 +319,215 @@ def test_table1_reading_rows_follow_the_evidence(tmp_path: Path) -> None:
     out = {r.item: r for r in sc._a_table1_readings(src)}
     prim = out["Table 1 beta reading primary (primary split)"]
     var = out["Table 1 beta reading variant (variant split)"]
-    assert (prim.status, prim.ours) == ("reproduced", "2 of 2 hold")
-    assert (var.status, var.ours) == ("differs", "1 of 2 hold")
+    assert (prim.status, prim.ours, var.status, var.ours) == (E.INPUT, "2 of 2 hold", E.INPUT, "1 of 2 hold")
+    assert prim.criterion.endswith(": holds") and var.criterion.endswith(": fails")
     assert "fig6_max (-20 degC)" in var.note and "rise" not in var.note
-    assert prim.criterion.endswith(": holds") and "chance baseline" in prim.criterion
-    # a tie: the adopted reading no longer beats its alternative, so it is not 'reproduced'
+    (text,) = sc._a_table1_text(src)
+    assert (text.status, text.ours, text.evidence) == (E.INCONSISTENT, "2 of 3 hold", "consistency")
+    assert "rise (-20 degC)" in text.note  # fails under every reading
     df = pd.read_csv(tables / "paperA_table1_readings.csv")
-    df.loc[(df["reading"] == "variant") & (df["statement"] == "fig6_max"), "holds"] = True
+    df.loc[df["statement"] == "rise", "holds"] = True
     df.to_csv(tables / "paperA_table1_readings.csv", index=False)
-    out = {r.item: r for r in sc._a_table1_readings(src)}
-    assert out["Table 1 beta reading primary (primary split)"].status == "differs"
+    assert sc._a_table1_text(src)[0].status == E.REPRODUCED
+
+
+# ----------------------------------------------------------------- Fig. 11: the validation document
+def _document(**over) -> dict:
+    """A hand-written brakefiv-validation/1 document (the schema the calibration writes)."""
+    doc = {
+        "schema": "brakefiv-validation/1",
+        "campaign": "paper",
+        "temperature": -20.0,
+        "source": "synthetic",
+        "training_runs": [1, 3, 5],
+        "heldout_runs": [2, 4, 6],
+        "friction": {
+            "path": "results/paper/identify/T-20/params_train.json",
+            "fitted_on": "training runs only",
+        },
+        "criteria": [
+            {
+                "id": "stop_rms_nrmse_range",
+                "description": "RMS against speed of the held-out stops, RMSE / range of the measured curve",
+                "scored_on": "held-out stops (runs 2, 4, ...)",
+                "exchangeable": True,
+                "value": 4.2,
+                "unit": "%",
+                "threshold": 10.0,
+                "pass_if": "<=",
+                "interval": [3.1, 5.6],
+                "nulls": [
+                    {"name": "zero", "value": 100.0},
+                    {"name": "constant_mean", "value": 20.1},
+                    {"name": "training_mean_curve", "value": 5.6},
+                    {"name": "exponential_3p", "value": 6.3},
+                ],
+            },
+            {
+                "id": "drag_level_v30",
+                "description": "measured drag level in the predictive interval",
+                "scored_on": "3 drags at 30 km/h",
+                "exchangeable": False,
+                "value": 17.8,
+                "unit": "dB",
+                "threshold": None,
+                "pass_if": "in",
+                "interval": [17.0, 19.0],
+                "nulls": [{"name": "zero", "value": -300.0}],
+                "p_self_excited": 0.02,
+            },
+        ],
+    }
+    doc.update(over)
+    return doc
+
+
+def _validation_rows(doc: dict) -> dict:
+    from brakefiv.report import validation as V
+
+    V.validate(doc, "validation.json")
+    out = {}
+    for rec, c in V.records(doc, "results/paper/calibrate/T-20/validation.json"):
+        v = E.evaluate(rec)
+        out[V.item_name(c["id"], doc["temperature"])] = (v, V.describe(c, doc))
+    return out
+
+
+def test_validation_rows_beat_the_strongest_null_and_are_out_of_sample() -> None:
+    rows = _validation_rows(_document())
+    rmse, (ours, note) = rows["Fig. 11 RMSE, range-normalised (-20 degC)"]
+    assert rmse.status == E.RECOVERED  # synthetic: a model fitted to our generator's runs
+    assert "strongest null: training_mean_curve = 5.6" in rmse.criterion and ours == "4.2 % [3.1, 5.6]"
+    assert "exchangeable with the training runs" in note
+    drag, (_, dnote) = rows["Fig. 11 drag level at 30 km/h (-20 degC)"]
+    assert drag.status == E.RECOVERED and "never fitted" in dnote and "P(self-excited) = 0.02" in dnote
+    # measured data: the same rows are reproductions
+    assert (
+        _validation_rows(_document(source="files"))["Fig. 11 RMSE, range-normalised (-20 degC)"][0].status
+        == E.REPRODUCED
+    )
+    # a null that beats the model (the issue's -20 degC exponential at 4.0 %) makes it differ
+    doc = _document()
+    doc["criteria"][0]["nulls"][3]["value"] = 4.0
+    assert _validation_rows(doc)["Fig. 11 RMSE, range-normalised (-20 degC)"][0].status == E.DIFFERS
+    # a friction law fitted on all runs: the exchangeable criterion is in-sample, the drags are not
+    doc = _document(friction={"path": "x", "fitted_on": "all 20 runs"})
+    rows = _validation_rows(doc)
+    assert rows["Fig. 11 RMSE, range-normalised (-20 degC)"][0].status == E.DIFFERS
+    assert "training runs only (1 = yes" in rows["Fig. 11 RMSE, range-normalised (-20 degC)"][0].criterion
+    assert rows["Fig. 11 drag level at 30 km/h (-20 degC)"][0].status == E.RECOVERED
+    from brakefiv.errors import InputDataError
+
+    bad = _document()
+    bad["criteria"][0]["pass_if"] = "=>"
+    with pytest.raises(InputDataError, match=r"criteria\[0\] \(stop_rms_nrmse_range\): pass_if"):
+        _validation_rows(bad)
+
+
+def _stop_nc(path: Path, **attrs: float) -> None:
+    import json
+
+    import xarray as xr
+
+    a = {
+        "campaign": "paper",
+        "ambient_temperature": 20.0,
+        "prediction": "calibrated",
+        "rmse_threshold": 10.0,
+        "heldout_runs": json.dumps([2, 4]),
+        "published_pad_frequency": 950.0,
+        "dominant_frequency_calibrated": 1445.0,
+        "dominant_frequency_measured_all": 947.0,
+        "dominant_frequency_measured_train": 957.0,
+        "dominant_frequency_measured_heldout": 947.0,
+    }
+    for norm in ("range", "mean"):
+        for pred, base in (("calibrated", 9.0), ("zero", 70.0), ("constant", 22.0), ("published", 68.0)):
+            for runs, d in (("all", 0.1), ("train", 0.3), ("heldout", 0.0)):
+                a[f"nrmse_{norm}_percent_{pred}_{runs}"] = base + d
+    a.update(attrs)
+    v = np.array([5.0, 30.0, 60.0])
+    xr.Dataset(
+        {"rms_acc_tangential_exp": ("speed_bin", np.array([20.0, 10.0, 8.0]))},
+        coords={"speed_bin": v},
+        attrs=a,
+    ).to_netcdf(path)
+
+
+def test_the_headline_is_the_held_out_score(tmp_path: Path) -> None:
+    """From today's stop.nc: the RMSE rows take the held-out score; changing it moves the row,
+    changing the training or all-runs score (what the fit saw) does not; the document is in-sample."""
+    from brakefiv.report import validation as V
+
+    crit = {"frequency_tolerance": 10.0, "psd_band_tolerance_db": 6.0}
+
+    def headline(**attrs: float) -> tuple[float, str]:
+        p = tmp_path / "stop.nc"
+        _stop_nc(p, **attrs)
+        doc = V.legacy_document(p, None, crit, "synthetic")
+        (rec, c), *_ = V.records(doc, "stop.nc")
+        return float(c["value"]), E.evaluate(rec).status
+
+    base, status = headline()
+    assert base == 9.0 and status == E.DIFFERS  # in-sample: the friction law saw every run
+    assert headline(nrmse_range_percent_calibrated_heldout=7.5)[0] == 7.5
+    assert (
+        headline(nrmse_range_percent_calibrated_train=1.0, nrmse_range_percent_calibrated_all=1.0)[0] == base
+    )
+    p = tmp_path / "stop.nc"
+    _stop_nc(p)
+    doc = V.legacy_document(p, None, crit, "synthetic")
+    assert doc["legacy"] and not V.out_of_sample(doc)
+    ids = [c["id"] for c in doc["criteria"]]
+    assert ids[:3] == ["stop_rms_nrmse_range", "stop_rms_nrmse_mean", "stop_dominant_frequency"]
+    freq = doc["criteria"][2]
+    assert freq["value"] == pytest.approx(100 * (1445 - 947) / 947) and freq["nulls"][0][
+        "value"
+    ] == pytest.approx(100 * 3 / 947)
+
+
+# ----------------------------------------------------------------- paper B: descriptions of printed values
+def _summary(tmp_path: Path, draws: int, hits: int) -> object:
+    from brakefiv.report import scorecard as sc
+
+    t = tmp_path / "results" / "paperB" / "tables"
+    t.mkdir(parents=True, exist_ok=True)
+    speeds = {"R1": (2, 1), "R2": (13, 11), "R3": (19, 18), "R4": (3, 3)}
+    row = {
+        "table": "Table 7",
+        "procedure": "one comb per speed",
+        "free_continuous": "spacing and offset per speed",
+        "free_discrete": "the grid per speed",
+        "n_parameters": 12,
+        "n_values": 37,
+        "reproduced": 33,
+        "within_one_bin": 36,
+        "null_draws": draws,
+        "null_hits_ge": hits,
+        "null_range_bins": "6-865",
+        "speeds": " ".join(speeds),
+        "informative_speeds": "R2 R3",
+        "informative_values": 32,
+        "informative_reproduced": 29,
+        "informative_parameters": 6,
+        "null_hits_ge_informative": hits,
+    }
+    for s, (n, k) in speeds.items():
+        row.update({f"speed_{s}_values": n, f"speed_{s}_reproduced": k, f"speed_{s}_parameters": 3,
+                    f"speed_{s}_null_mean": 1.0, f"speed_{s}_null_max": 2})  # fmt: skip
+    pd.DataFrame([row]).to_csv(t / "paperB_paper_procedure_summary.csv", index=False)
+    crit = {"chance_fraction": 0.05, "chance_confidence": 0.95, "procedure_min_fraction": 0.9}
+    return sc.Sources("camp", tmp_path / "results", tmp_path, {}, crit)
+
+
+def test_a_procedure_row_is_a_description_of_printed_values(tmp_path: Path) -> None:
+    """At best a description, never a reproduction, however many values it matches; its free
+    parameters are listed, R1 and R4 carry no information; 20 chance draws certify nothing."""
+    from brakefiv.report import scorecard as sc
+
+    (r,) = sc._b_procedure("Table 7")(_summary(tmp_path, 200, 0))
+    assert (r.status, r.evidence) == (E.DESCRIPTION, "printed")
+    assert "R1 and R4 carry no information: 5 values against 6 parameters" in r.note
+    assert "29 of 32 matched" in r.criterion and "0 of 200 draws" in r.criterion
+    (r,) = sc._b_procedure("Table 7")(_summary(tmp_path, 20, 0))
+    assert r.status == E.DIFFERS and "upper bound 0.139" in r.criterion

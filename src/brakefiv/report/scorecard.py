@@ -1227,27 +1227,29 @@ def _b_procedure(table: str) -> Callable[[Sources], list[Row]]:
     return rows
 
 
-def _draws(src: Sources) -> int:
-    """Draws per speed of the random-line baseline (``matching/random_baseline.nc``)."""
+def _random_hits(src: Sources, density: str, speed: str, value: float) -> tuple[int, int]:
+    """(draws at least as good as ``value``, draws) of the random-line baseline of one density and
+    speed (``matching/random_baseline.nc``: mean nearest-peak errors [%] per draw)."""
     with xr.open_dataset(src.paperb / "matching" / "random_baseline.nc") as ds:
-        return int(ds.sizes["draw"])
+        d = ds["mean_error"].sel(density=density, speed=speed).values
+    return int(np.sum(d <= value)), int(d.size)
 
 
-def _t7_check(src: Sources, r: pd.Series, col: str, v: str, path: Path, draws: int) -> tuple[Check, Chance]:
+def _t7_check(src: Sources, r: pd.Series, col: str, v: str, path: Path) -> tuple[Check, Chance]:
     paper = float(r["paper_average_printed_percent"])
     ours = float(r[col])
     tol = max(src.c("table7_abs_tolerance"), src.c("table7_rel_tolerance") * paper)
     chk = Check(
         f"|average error ours - paper| {r['speed']} [% points]", abs(ours - paper), "<=", tol, _rel(src, path)
     )
-    base = _rel(src, src.paperb / "matching" / "random_baseline.nc")
+    hits, draws = _random_hits(src, v, str(r["speed"]), ours)
     chance = Chance(
         f"random line sets of our density at least as good as ours ({r['speed']})",
-        int(round(float(r[f"random_{v}_fraction_le_{v}"]) * draws)),
+        hits,
         draws,
         src.c("chance_fraction"),
         src.c("chance_confidence"),
-        f"{_rel(src, path)}, {base}",
+        _rel(src, src.paperb / "matching" / "random_baseline.nc"),
     )
     return chk, chance
 
@@ -1255,13 +1257,12 @@ def _t7_check(src: Sources, r: pd.Series, col: str, v: str, path: Path, draws: i
 def _b_table7(src: Sources) -> list[Row]:
     path = src.paperb / "tables" / "paperB_table7_summary.csv"
     t = _csv(path)
-    draws = _draws(src)
     rows = []
     for _, r in t.iterrows():
         paper = float(r["paper_average_printed_percent"])
         for v in _variants(src):
             col = f"{v}_average_percent"
-            chk, chance = _t7_check(src, r, col, v, path, draws)
+            chk, chance = _t7_check(src, r, col, v, path)
             ours = float(r[col])
             rows.append(
                 judged(
@@ -1291,12 +1292,11 @@ def _b_table7_headline(src: Sources) -> list[Row]:
     path = src.paperb / "tables" / "paperB_table7_summary.csv"
     base = _rel(src, src.paperb / "matching" / "random_baseline.nc")
     t = _csv(path)
-    draws = _draws(src)
     rows = []
     for _, r in t.iterrows():
         paper = float(r["paper_average_printed_percent"])
         recomputed = float(r["paper_average_recomputed_percent"])
-        frac = float(r["random_paper_fraction_le_paper"])
+        hits, draws = _random_hits(src, "paper", str(r["speed"]), recomputed)
         check = Check(
             f"|the paper's average error recomputed from its own pairs - printed| ({r['speed']}) [% points]",
             abs(recomputed - paper),
@@ -1307,11 +1307,11 @@ def _b_table7_headline(src: Sources) -> list[Row]:
         chance = Chance(
             f"random line sets of the paper's density at least as good as the paper's predictions "
             f"({r['speed']})",
-            int(round(frac * draws)),
+            hits,
             draws,
             src.c("chance_fraction"),
             src.c("chance_confidence"),
-            f"{_rel(src, path)}, {base}",
+            base,
         )
         rec = Record(f"B Table 7 headline {r['speed']}", "published", (check,), chance=(chance,))
         rows.append(
@@ -1323,7 +1323,8 @@ def _b_table7_headline(src: Sources) -> list[Row]:
                 path,
                 rec,
                 _fmt(paper),
-                f"recomputed {_fmt(recomputed)}; random lines as good in {100 * frac:.0f} % of {draws} draws",
+                f"recomputed {_fmt(recomputed)}; random lines as good in {100 * hits / draws:.0f} % of "
+                f"{draws} draws",
                 _fmt(recomputed - paper, 3),
                 note="paper B's own predictions and dynamometer lines (resources/paperB_table7.csv); random "
                 "lines uniform in the band at the density of the paper's predictions "
@@ -1396,10 +1397,9 @@ def _b_fig11(src: Sources) -> list[Row]:
     out = src.paperb / "figures" / "paperB_fig11.png"
     path = src.paperb / "tables" / "paperB_table7_summary.csv"
     t = _csv(path)
-    draws = _draws(src)
     rows = []
     for v in _variants(src):
-        pairs = [_t7_check(src, r, f"{v}_average_percent", v, path, draws) for _, r in t.iterrows()]
+        pairs = [_t7_check(src, r, f"{v}_average_percent", v, path) for _, r in t.iterrows()]
         checks = [chk for chk, _ in pairs]
         ok = sum(int(chk.holds and ch.beaten) for chk, ch in pairs)
         rows.append(

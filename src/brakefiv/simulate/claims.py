@@ -141,12 +141,24 @@ def _stop_jump(ctx: RunContext, t: float) -> float:
     return float(np.sqrt(np.mean(a[low] ** 2)) / np.sqrt(np.mean(a[~low] ** 2)))
 
 
+def _stop_nrmse(ctx: RunContext, t: float) -> float:
+    """Range-normalised RMSE [%] of the stop: the held-out runs' score where the stop is
+    calibrated (the headline is out of sample), the all-runs score of the model as published
+    otherwise (nothing of it is fitted to the runs)."""
+    a = ctx.stops[t].attrs
+    return float(a.get("nrmse_range_percent_calibrated_heldout", a["nrmse_range_percent"]))
+
+
 QUANTITIES: dict[str, Quantity] = {
     "stop_rms_pad": Quantity("RMS pad tangential acceleration over the whole stop", "m s-2", "stop"),
     "stop_jump": Quantity(
         "RMS(v < {low_speed_threshold:g} km/h) / RMS(v >= {low_speed_threshold:g} km/h)", "1", "stop"
     ),
-    "stop_nrmse": Quantity("range-normalised RMSE of the RMS-vs-speed curve", "%", "stop"),
+    "stop_nrmse": Quantity(
+        "range-normalised RMSE of the RMS-vs-speed curve (held-out runs where the stop is calibrated)",
+        "%",
+        "stop",
+    ),
     "rms_pad@hi": Quantity("RMS pad tangential acceleration", "m s-2", "constant", "rms_pad", "hi", "pad"),
     "rms_wheel@hi": Quantity(
         "RMS wheelset torsional acceleration", "rad s-2", "constant", "rms_wheel", "hi", "angular"
@@ -481,7 +493,7 @@ class RunContext:
             return {
                 "stop_rms_pad": _stop_rms,
                 "stop_jump": _stop_jump,
-                "stop_nrmse": lambda c, tt: float(c.stops[tt].attrs["nrmse_range_percent"]),
+                "stop_nrmse": _stop_nrmse,
             }[_qkey(q)](self, t)
         if q.source == "identified":
             return float(getattr(self.identified[t], q.name))
