@@ -102,7 +102,9 @@ def test_a_virtual_rig_row_can_never_be_reproduced(built: Path, card: pd.DataFra
     from brakefiv.evidence import Check, Record
     from brakefiv.report import scorecard as sc
 
-    camp = card[card["source"].str.contains("results/test/", regex=False)]
+    # rows computed from the campaign's data (the Table 1 reading rows read the paper's own Table 1)
+    data = card["source"].str.contains("results/test/", regex=False)
+    camp = card[data & ~card["source"].str.contains("paperA_table1_readings.csv", regex=False)]
     assert len(camp) >= 20 and (camp["evidence"] == "virtual_rig").all()
     assert not (camp["status"] == E.REPRODUCED).any()
     assert (camp["note"].str.contains("self-consistency")).all()

@@ -90,8 +90,8 @@ STATUSES: dict[str, str] = {
     "(continuous and discrete) against the values it matches: it describes the printed values, it does not "
     "recover the paper's procedure",
     NOT_SUPPORTED: "the paper's claim, evaluated on the paper's own model with its own inputs over the "
-    "plausible space of the parameters it does not give, (almost) never holds, or where the model vibrates at "
-    "both temperatures it orders them the other way",
+    "plausible space of the parameters it does not give, (almost) never holds, or where the model vibrates "
+    "at both temperatures it orders them the other way",
     INCONSISTENT: "the paper's printed numbers contradict each other or its text",
     DIFFERS: "the criterion fails, or a null does as well; the row says which",
     CANNOT: "the published information does not allow it (a schematic, a photograph); the row names what "

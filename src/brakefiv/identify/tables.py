@@ -1,9 +1,10 @@
 """Paper A Table 1 reproduction, ground-truth lookup and the paper's consistency check.
 
 :func:`reading_evidence` evaluates every split of the run-together beta cell of Table 1
-(:func:`beta_splits`) against the quoted statements of the text (:data:`STATEMENTS`); the
-reading most statements support is the ``primary`` row of ``resources/paperA_table1.csv``
-and the truth of campaign ``paper`` (docs/identification.md).
+(:func:`beta_splits`) against the quoted statements of the text (:data:`STATEMENTS`), one small
+test per statement (:data:`STATEMENT_TESTS`) written as checks of the evidence engine
+(:mod:`brakefiv.evidence`); the reading most statements support is the ``primary`` row of
+``resources/paperA_table1.csv`` and the truth of campaign ``paper`` (docs/identification.md).
 
 Only :func:`truth_friction` reads virtual-rig truth files, and only the table rule
 calls it: the identification itself never sees the truth.

@@ -1,8 +1,9 @@
 """Testable claims of paper A sections 4.1, 4.2 and 5 (Wang et al. 2026), as data.
 
 Each claim is one :class:`Claim` record (its id, the paper's statement, the quantity it is
-about, the predicate and the config key of its threshold) in :data:`CLAIMS`. A small engine
-(:func:`evaluate`) evaluates the records on a *context* that supplies the quantities:
+about, the predicate and the config key of its threshold) in :data:`CLAIMS`. :func:`checks`
+turns a record into checks of the project's one evidence engine (:mod:`brakefiv.evidence`) on a
+*context* that supplies the quantities, and :func:`evaluate` writes them as the claims table:
 
 * :class:`RunContext` - one parameter set: the constant-speed runs, the rig stops, the
   temperature sweep, the identified laws and the onset table of one campaign
@@ -496,7 +497,8 @@ class RunContext:
                 "stop_nrmse": _stop_nrmse,
             }[_qkey(q)](self, t)
         if q.source == "identified":
-            return float(getattr(self.identified[t], q.name))
+            law = self.identified[t]  # a law object (law["mu_k"]) or the former 4-field record (.mu_k)
+            return float(law[q.name] if hasattr(law, "__getitem__") else getattr(law, q.name))
         if q.source == "onset":
             row = next((o for o in self.onset or [] if o["temperature"] == t), None)
             if row is None:
