@@ -47,7 +47,9 @@ rule scorecard:
         runtime=5,
     params:
         campaign=config["report"]["scorecard_campaign"],
-        campaign_source=config["campaigns"][config["report"]["scorecard_campaign"]]["source"],
+        campaign_source=config["campaigns"][config["report"]["scorecard_campaign"]][
+            "source"
+        ],
         resources=lambda w, input: str(Path(input.resources[0]).parent),
         stop_files=lambda w: scorecard_stop_files(),
         criteria=criteria_from_config(config),

@@ -156,6 +156,41 @@ def describe(c: Mapping[str, Any], doc: Mapping[str, Any]) -> tuple[str, str]:
 
 
 # ----------------------------------------------------------------- today's outputs as a document
+def _published_document(a: Mapping[str, Any], path: str, source: str) -> dict[str, Any]:
+    """The document of a stop simulated with the model as published (no calibration): its
+    all-runs RMSE against the zero and constant-mean predictors."""
+    crit = [
+        {
+            "id": f"stop_rms_nrmse_{norm}",
+            "description": f"RMS against speed of all stops, model as published, RMSE / {norm} of the "
+            "measured curve",
+            "scored_on": "all stops (nothing of the model is fitted to them; its friction law is)",
+            "exchangeable": True,
+            "value": _attr(a, f"nrmse_{norm}_percent"),
+            "unit": "%",
+            "threshold": _attr(a, "rmse_threshold"),
+            "pass_if": "<=",
+            "nulls": [
+                {"name": "zero", "value": _attr(a, f"nrmse_{norm}_percent_zero_all")},
+                {"name": "constant_mean", "value": _attr(a, f"nrmse_{norm}_percent_constant_all")},
+            ],
+        }
+        for norm in ("range", "mean")
+        if f"nrmse_{norm}_percent" in a
+    ]
+    return {
+        "schema": SCHEMA,
+        "legacy": True,
+        "campaign": a.get("campaign", ""),
+        "temperature": float(a["ambient_temperature"]),
+        "source": source,
+        "training_runs": [],
+        "heldout_runs": [],
+        "friction": {"path": path, "fitted_on": "all runs of the condition (in-sample)"},
+        "criteria": crit,
+    }
+
+
 def _attr(a: Mapping[str, Any], key: str) -> float:
     x = a.get(key)
     return float(x) if x is not None else float("nan")
@@ -191,7 +226,7 @@ def legacy_document(
         ds = ds.load()
     a = dict(ds.attrs)
     if a.get("prediction") != "calibrated":
-        raise InputDataError(f"{stop_path}: no calibrated stops (prediction {a.get('prediction')!r})")
+        return _published_document(a, str(stop_path), source)
     held = json.loads(a.get("heldout_runs", "[]"))
     runs = [int(x) for x in ds.attrs.get("runs", [])] if "runs" in ds.attrs else []
     thr = _attr(a, "rmse_threshold")
