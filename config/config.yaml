@@ -330,7 +330,7 @@ paperB:
       on_grid_bins: 0.02         # a print within 0.02 bin of a centre is on the grid (0.04 Hz)
       scale: [0.95, 1.0, 0.0005]   # factor on f_n searched
       order: [18.0, 24.0, 0.01]    # multiple of f_rot searched (17 bins per 100 rpm = 21 f_rot)
-      n_null: 20                 # chance baseline: whole search repeated on random prints
+      n_null: 200                # chance baseline: whole search repeated on random prints (per speed)
     table7:
       sample_rates: [1050, 2100] # [Hz] all 37 predictions are multiples of 1050/1024 Hz; R3's of 2100/1024
       n_fft: 1024
@@ -339,7 +339,7 @@ paperB:
       spacing: [39.5, 41.5, 0.005]  # [Hz] comb spacing searched (R2, R3 steps ~40.35 Hz)
       offset: [-5.0, 5.0, 0.05]     # [Hz]
       fmax: 1000.0               # [Hz] analysed band (as paperB.matching.band)
-      n_null: 20
+      n_null: 200                # drawn per speed; a Clopper-Pearson bound at 5 % needs >= 59 draws
   verification:
     n_modal: 10000             # modal-sum truncation error ~ N^-3: < 1e-9 relative
     frequency_fractions: [0.05, 0.5, 1.5, 2.0, 4.1]   # x first flexural frequency (avoid the roots)
@@ -406,3 +406,6 @@ report:
     figure_match_fraction: 0.9   # B Fig. 3: 90 % of the paper's peaks within one of its FFT bins of ours
     comb_spacing_tolerance: 0.1  # B Fig. 9: our median peak spacing within 10 % of the paper's comb
     mass_ratio_tolerance: 0.25   # B Table 6: rho A L within 25 % of the stated pad mass
+    chance_confidence: 0.95      # one-sided Clopper-Pearson bound of a chance baseline's hit share (<= chance_fraction)
+    frequency_tolerance: 10.0    # %; A Fig. 11, drags: dominant frequency within 10 % (a mode of the rig, not a side band)
+    psd_band_tolerance_db: 6.0   # dB; A Fig. 11: band level within a factor 4 in power of the measured
