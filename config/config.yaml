@@ -181,6 +181,7 @@ simulate:
     atol: 1.0e-6                # absolute tolerance [m/s, rad/s]; x 1e-3 s for z and q
     max_step: 1.0e-4            # largest step [s]
     output_step: 1.0e-4         # output sampling [s] (10 kHz)
+    regularisation_velocity: 0.01  # [m/s] sgn(v) -> tanh(v / 0.01) in laws with a sign (eq. (1): unused)
   constant:
     high_speed: 30              # [km/h] Figs 12-13
     low_speed: 8                # [km/h] Figs 14-15

@@ -15,7 +15,7 @@ import pytest
 from test_rig_virtual import PAPER
 
 from brakefiv.errors import ConfigError
-from brakefiv.laws import stribeck, stribeck_slope
+from brakefiv.laws import Friction, stribeck, stribeck_slope
 from brakefiv.rig import kernel
 from brakefiv.rig.stability import campaign_stability, pad_mode_stability, stability_summary
 
@@ -65,7 +65,7 @@ def _drag_growth(zeta: float, speed: float) -> float:
         dt=1 / 80000, substeps=8, drag=1.0, omega0=speed / 3.6 / rig["wheel_radius"],
         R=rig["friction_radius"], J=25.0, F_b=500.0, m_t=m, c_t=2 * zeta * math.sqrt(k * m), k_t=k,
         m_n=0.5, c_n=100.0, k_n=6e6, k_c=3.5e7, m_d=3.0, c_d=330.0, k_d=3.6e8, kappa=0.115, g=1.0,
-        C_th=1500.0, h_th=15.0, T_amb=20.0, **LAW,
+        C_th=1500.0, h_th=15.0, T_amb=20.0, **kernel.friction_slots(Friction.of("stribeck", LAW)),
     )  # fmt: skip
     n = 4000  # 0.4 s at 10 kHz
     L = 1024

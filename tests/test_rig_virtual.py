@@ -11,9 +11,10 @@ import numpy as np
 import pytest
 import yaml
 from scipy.optimize import curve_fit
+from test_laws import MU_LAWS
 
 from brakefiv.errors import ConfigError
-from brakefiv.laws import stribeck
+from brakefiv.laws import Friction, stribeck
 from brakefiv.rig import format as rf
 from brakefiv.rig import kernel
 from brakefiv.rig.virtual import run_settings, simulate_run
@@ -113,16 +114,18 @@ def test_bit_identical_regeneration(tmp_path: Path) -> None:
     assert "disc_temperature" in a and a.disc_temperature.attrs["units"] == "degC"
 
 
-def test_kernel_matches_reference() -> None:
-    """The numba kernel and the plain Python reference agree on a short run."""
+@pytest.mark.parametrize("name", sorted(MU_LAWS))
+def test_kernel_matches_reference(name: str) -> None:
+    """The numba kernel and the plain Python reference agree on a short run, for every law."""
+    law = Friction.of(name, MU_LAWS[name])
     rng = np.random.default_rng(0)
     L = 4096
     p = dict.fromkeys(kernel.P_NAMES, 0.0)
     p.update(
         dt=1 / 80000, substeps=4, drag=0.0, omega0=40.0, omega_end=0.1, R=0.13, J=25.0, F_b=500.0,
         m_t=0.5, c_t=300.0, k_t=1.78e7, m_n=0.5, c_n=250.0, k_n=6e6, k_c=3.5e7, m_d=3.0, c_d=330.0,
-        k_d=3.6e8, kappa=0.115, mu_s=0.8965, mu_k=0.4012, alpha=1.0803, beta=15.62, g=1.01,
-        c_v=0.01, tau=0.05, gamma=0.004, C_th=1500.0, h_th=15.0, T_amb=20.0,
+        k_d=3.6e8, kappa=0.115, g=1.01, c_v=0.01, tau=0.05, gamma=0.004, C_th=1500.0, h_th=15.0,
+        T_amb=20.0, v_e=0.01, **kernel.friction_slots(law),
     )  # fmt: skip
     pvec = np.array([p[k] for k in kernel.P_NAMES])
     surface = rng.normal(0, 3e-7, (2, L))

@@ -10,10 +10,11 @@ import yaml
 
 from brakefiv.errors import ConfigError, InputDataError
 from brakefiv.io import write_json
+from brakefiv.laws import Friction
 from brakefiv.simulate import adhesion as adh
 from brakefiv.simulate import kernel as K
 from brakefiv.simulate import runs, stability, sweep
-from brakefiv.simulate.model import Friction, rig_model, train_model
+from brakefiv.simulate.model import rig_model, train_model
 from brakefiv.simulate.stage import load_friction, simulate_constant
 
 REPO = Path(__file__).resolve().parents[1]
@@ -21,8 +22,8 @@ REPO = Path(__file__).resolve().parents[1]
 CFG = yaml.safe_load((REPO / "tests" / "config" / "test.yaml").read_text())["simulate"]
 RIG_ATTRS = {"friction_radius": 0.13, "wheel_radius": 0.46, "pads": 2, "nominal_normal_force": 500.0}
 # generated test parameters (strongly / weakly falling friction), not identified values
-FALLING = Friction(mu_s=0.9, mu_k=0.4, alpha=1.0, beta=15.0)
-FLAT = Friction(mu_s=0.4, mu_k=0.4, alpha=0.0, beta=50.0)
+FALLING = Friction.of("stribeck", {"mu_s": 0.9, "mu_k": 0.4, "alpha": 1.0, "beta": 15.0})
+FLAT = Friction.of("stribeck", {"mu_s": 0.4, "mu_k": 0.4, "alpha": 0.0, "beta": 50.0})
 NUM = runs.Numerics(rtol=1e-8, atol=1e-8, h_max=1e-4, dt_out=1e-4)
 
 
@@ -156,18 +157,21 @@ def test_linearly_unstable_case_grows_and_stable_case_decays(train):
 
 
 def test_interpolation_knots_between_and_flags():
-    ident = {20.0: Friction(0.9, 0.4, 1.0, 16.0), -20.0: Friction(0.8, 0.44, 2.0, 4.0)}
+    ident = {
+        20.0: Friction.of("stribeck", {"mu_s": 0.9, "mu_k": 0.4, "alpha": 1.0, "beta": 16.0}),
+        -20.0: Friction.of("stribeck", {"mu_s": 0.8, "mu_k": 0.44, "alpha": 2.0, "beta": 4.0}),
+    }
     temps = np.array([-40.0, -20.0, 0.0, 20.0, 30.0])
     sp = {"mu_s": "linear", "mu_k": "linear", "alpha": "log", "beta": "log"}
     fr, ext, clip = sweep.interpolate_friction(ident, temps, sp, "linear")
     assert list(ext) == [True, False, False, False, True]
     assert fr[1] == ident[-20.0] and fr[3] == ident[20.0]
     assert (
-        fr[2].mu_s == pytest.approx(0.85)
-        and fr[2].alpha == pytest.approx(np.sqrt(2.0))
-        and fr[2].beta == pytest.approx(8.0)
+        fr[2]["mu_s"] == pytest.approx(0.85)
+        and fr[2]["alpha"] == pytest.approx(np.sqrt(2.0))
+        and fr[2]["beta"] == pytest.approx(8.0)
     )
-    assert fr[0].mu_k == pytest.approx(0.46) and fr[0].beta == pytest.approx(2.0)
+    assert fr[0]["mu_k"] == pytest.approx(0.46) and fr[0]["beta"] == pytest.approx(2.0)
     fr_c, _, _ = sweep.interpolate_friction(ident, temps, sp, "constant")
     assert fr_c[0] == ident[-20.0] and fr_c[4] == ident[20.0]
     assert not clip.any()
@@ -178,7 +182,13 @@ def test_interpolation_knots_between_and_flags():
 def test_bad_identification_input_is_named(tmp_path):
     p = tmp_path / "params.json"
     write_json(p, {"model": "stribeck", "params": {"mu_s": 0.9, "mu_k": 0.4, "alpha": 1.0}})
-    with pytest.raises(InputDataError, match="params.beta"):
+    with pytest.raises(InputDataError, match=r"params\.json: params: .*missing \['beta'\]"):
+        load_friction(str(p))
+    write_json(p, {"model": "stribeck", "params": {"mu_s": 0.9, "mu_k": 0.4, "alpha": 1.0, "beta": 0.0}})
+    with pytest.raises(InputDataError, match="out of physical bounds: beta = 0 < 1e-06"):
+        load_friction(str(p))
+    write_json(p, {"model": "coulomb_viscous", "params": {"F_c": 40.0, "F_v": 2.0}, "quantity": "force"})
+    with pytest.raises(InputDataError, match="quantity 'force'"):
         load_friction(str(p))
     write_json(p, {"model": "coulomb", "params": {}})
     with pytest.raises(InputDataError, match="model"):

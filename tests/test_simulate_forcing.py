@@ -10,10 +10,11 @@ import pytest
 from scipy.integrate import solve_ivp
 
 from brakefiv.errors import ConfigError
+from brakefiv.laws import Friction
 from brakefiv.paperb.disc import disc_response
 from brakefiv.simulate import forcing, runs
 from brakefiv.simulate import kernel as K
-from brakefiv.simulate.model import ForcingError, Friction, rhs_reference, rig_model, runout_wave, train_model
+from brakefiv.simulate.model import ForcingError, rhs_reference, rig_model, runout_wave, train_model
 
 # explicit parameters (the values of config/config.yaml simulate.train / simulate.rig), so that
 # the golden digests below do not depend on a config file
@@ -42,7 +43,7 @@ RIG = {
     "shaft_damping": 5.0,
 }
 ATTRS = {"friction_radius": 0.13, "wheel_radius": 0.46, "pads": 2, "nominal_normal_force": 500.0}
-FALLING = Friction(mu_s=0.9, mu_k=0.4, alpha=1.0, beta=15.0)
+FALLING = Friction.of("stribeck", {"mu_s": 0.9, "mu_k": 0.4, "alpha": 1.0, "beta": 15.0})
 IDENT = {"mu_s": 0.893, "mu_k": 0.405, "alpha": 1.05, "beta": 16.0}  # identified 20 degC law (docs)
 NUM = runs.Numerics(1e-6, 1e-6, 1e-4, 1e-4)
 
@@ -200,7 +201,7 @@ def test_quasi_static_limit_ripple_equals_amplitude(rig):
     assert r["shaft_torque_ripple"] == pytest.approx(a, rel=5e-3)
     assert r["pad_acceleration_amplitude"] == pytest.approx(r["quasi_static_pad_acceleration"], rel=1e-3)
     assert r["mean_torque"] == pytest.approx(
-        2 * 0.13 * 500 * float(Friction(**IDENT).mu(30 / 3.6 * 0.13 / 0.46)), rel=1e-6
+        2 * 0.13 * 500 * float(Friction.of("stribeck", IDENT).mu(30 / 3.6 * 0.13 / 0.46)), rel=1e-6
     )
     assert r["linearly_stable"] and r["torque_residual"] < 1e-4
 
@@ -246,7 +247,7 @@ def _torsion_sdof(model, friction, speed, n):
 def test_amplification_near_torsion_mode_matches_linear_model(rig, order):
     """8 km/h (falling friction, mu' = -0.14 s/m): orders 80 / 88 put n f_rot at 61.5 / 67.7 Hz,
     either side of the disc-shaft mode sqrt(k2/J1)/2pi = 65 Hz."""
-    fr = Friction(**IDENT)
+    fr = Friction.of("stribeck", IDENT)
     a = 0.02
     r = forcing.runout_response(rig, IDENT, 8.0, order, a, NUM, 1.5, 0.5)
     f0 = math.sqrt(rig.torsional_stiffness / rig.disc_inertia) / (2 * math.pi)

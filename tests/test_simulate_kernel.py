@@ -9,14 +9,15 @@ import pytest
 import yaml
 from scipy.integrate import solve_ivp
 
+from brakefiv.laws import Friction
 from brakefiv.simulate import kernel as K
 from brakefiv.simulate import runs
-from brakefiv.simulate.model import Friction, rhs_reference, rig_model, train_model
+from brakefiv.simulate.model import rhs_reference, rig_model, train_model
 
 REPO = Path(__file__).resolve().parents[1]
 CFG = yaml.safe_load((REPO / "tests" / "config" / "test.yaml").read_text())["simulate"]
 RIG_ATTRS = {"friction_radius": 0.13, "wheel_radius": 0.46, "pads": 2, "nominal_normal_force": 500.0}
-FALLING = Friction(mu_s=0.9, mu_k=0.4, alpha=1.0, beta=15.0)
+FALLING = Friction.of("stribeck", {"mu_s": 0.9, "mu_k": 0.4, "alpha": 1.0, "beta": 15.0})
 
 
 def _models():
@@ -72,7 +73,7 @@ def test_integrator_matches_scipy_radau_on_reference(speed):
 
 def _stick_slip(rtol=1e-6, h_max=1e-4, beta=15.0, duration=1.0):
     model = train_model(CFG["train"])
-    f = Friction(FALLING.mu_s, FALLING.mu_k, FALLING.alpha, beta)
+    f = FALLING.replace(beta=beta)
     res = runs.run_constant(model, f, 8.0, duration, runs.Numerics(rtol, rtol, h_max, 1e-4))
     return res, runs.response_measures(model, res, 0.5, 0.01)
 

@@ -63,9 +63,9 @@ def test_bad_ranges_and_readings_are_named():
 def test_table1_beta_split_and_velocity_factor():
     prim = P.table1_laws(TABLE1, "primary")
     alt = P.table1_laws(TABLE1, "split_15.62_2.3361")
-    assert (prim[-20.0].beta, alt[-20.0].beta) == (22.3361, 2.3361)
-    assert (prim[20.0].beta, alt[20.0].beta) == (15.6, 15.62)
-    assert prim[-20.0].mu_k == alt[-20.0].mu_k
+    assert (prim[-20.0]["beta"], alt[-20.0]["beta"]) == (22.3361, 2.3361)
+    assert (prim[20.0]["beta"], alt[20.0]["beta"]) == (15.6, 15.62)
+    assert prim[-20.0]["mu_k"] == alt[-20.0]["mu_k"]
     rd = P.Reading("primary", "vehicle_kmh", "vehicle", "km/h", "adhesion")
     c = rd.factor(np.array([0.46]), np.array([0.23]))
     assert c[0] == pytest.approx(7.2)
@@ -172,7 +172,10 @@ def _run(rms: float, stick: float = 0.0, amp: float = 0.0, growth: float = -1.0)
 
 
 def _ctx(runs: dict) -> C.RunContext:
-    laws = {20.0: Friction(0.9, 0.40, 1.0, 15.0), -20.0: Friction(0.84, 0.42, 2.1, 2.3)}
+    laws = {
+        20.0: Friction.of("stribeck", {"mu_s": 0.9, "mu_k": 0.40, "alpha": 1.0, "beta": 15.0}),
+        -20.0: Friction.of("stribeck", {"mu_s": 0.84, "mu_k": 0.42, "alpha": 2.1, "beta": 2.3}),
+    }
     return C.RunContext(runs, {}, None, laws, SIM)
 
 

@@ -25,7 +25,7 @@ TEST_CFG = yaml.safe_load((REPO / "tests" / "config" / "test.yaml").read_text())
 SIM = TEST_CFG["simulate"]
 CAL_CFG = {**SIM["calibration"], "pad_mass": SIM["rig"]["pad_mass"]}
 RIG_ATTRS = {"friction_radius": 0.15, "wheel_radius": 0.40, "pads": 2, "nominal_normal_force": 700.0}
-FALLING = Friction(mu_s=0.9, mu_k=0.4, alpha=1.0, beta=15.0)
+FALLING = Friction.of("stribeck", {"mu_s": 0.9, "mu_k": 0.4, "alpha": 1.0, "beta": 15.0})
 # friction of the synthetic campaign: flat above ~0.1 m/s (no self-excitation), so the
 # structural damping equals the modal one and the forcing is the only source
 FLAT = {"mu_s": 0.45, "mu_k": 0.45, "alpha": 0.0, "beta": 60.0}
@@ -219,7 +219,7 @@ def test_calibrated_stops_reproduce_the_synthetic_level(synthetic, tmp_path):
     friction is flat (linear forced response), and the dominant frequency within 1 %."""
     doc = V.calibrate_condition(synthetic, FLAT, CAL_CFG, "synth", 2)
     model = rig_model(SIM["rig"], RIG_ATTRS)
-    fr = Friction(**FLAT)
+    fr = Friction.of("stribeck", FLAT)
     cfg = {**SIM["calibration"], "stops": 2}
     pub = runs.run_stop(model, fr, V0, 20.0, 30.0, runs.Numerics(dt_out=1e-3))
     hist = (pub["t"], pub["y"][:, 5] * model.rolling_radius * 3.6)

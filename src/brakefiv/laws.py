@@ -56,13 +56,17 @@ __all__ = [
     "LAWS",
     "KINDS",
     "MAX_LAW_PARAMS",
+    "VELOCITY_DESCRIPTIONS",
     "V_UNITS",
     "Y_UNITS",
     "Friction",
     "FrictionLaw",
-    "Param",
+    "LawParam",
     "law_jit",
     "law_slope_jit",
+    "law_smooth_jit",
+    "law_smooth_slope_jit",
+    "sign_smooth",
     "param_unit",
     "data_scale",
     "get_law",
@@ -186,21 +190,48 @@ def _stribeck_viscous_t(theta: ArrayLike, v: ArrayLike) -> Array:
     return _stribeck_t(th[..., :4], vv) + th[..., 4, None] * vv
 
 
-def _coulomb_viscous_t(theta: ArrayLike, v: ArrayLike) -> Array:
+def sign_smooth(v: ArrayLike, v_e: float = 0.0) -> Array:
+    """The sign function of the Coulomb laws: ``np.sign(v)``, or ``tanh(v / v_e)`` for ``v_e > 0``.
+
+    ``v_e`` [m s-1] is the regularisation velocity of the brake model and the virtual rig
+    (``docs/brake-model.md``, "Laws with a sign function"): the jump of ``sgn`` at ``v = 0``
+    becomes a steep, smooth ramp of width ``~v_e``, the form eq. (1) has with ``tanh(beta v)``.
+    """
+    vv = np.asarray(v, dtype=float)
+    return np.tanh(vv / v_e) if v_e > 0.0 else np.sign(vv)
+
+
+def _sign_smooth_slope(v: ArrayLike, v_e: float) -> Array:
+    """``d/dv tanh(v / v_e)`` [s m-1] (0 for the exact sign, away from ``v = 0``)."""
+    vv = np.asarray(v, dtype=float)
+    if v_e <= 0.0:
+        return np.zeros_like(vv)
+    th = np.tanh(vv / v_e)
+    return (1.0 - th * th) / v_e
+
+
+def _coulomb_viscous_t(theta: ArrayLike, v: ArrayLike, v_e: float = 0.0) -> Array:
     f_c, f_v = _cols(theta, 2)
     vv = np.asarray(v, dtype=float)
-    return f_c * np.sign(vv) + f_v * vv
+    return f_c * sign_smooth(vv, v_e) + f_v * vv
 
 
-def _armstrong_t(theta: ArrayLike, v: ArrayLike) -> Array:
+def _armstrong_level(f_c: Array, f_s: Array, v_s: Array, delta: Array, v: Array) -> Array:
+    return f_c + (f_s - f_c) * np.exp(-(np.abs(v / v_s) ** delta))
+
+
+def _armstrong_t(theta: ArrayLike, v: ArrayLike, v_e: float = 0.0) -> Array:
     f_c, f_s, v_s, delta, f_v = _cols(theta, 5)
     vv = np.asarray(v, dtype=float)
-    return (f_c + (f_s - f_c) * np.exp(-(np.abs(vv / v_s) ** delta))) * np.sign(vv) + f_v * vv
+    return _armstrong_level(f_c, f_s, v_s, delta, vv) * sign_smooth(vv, v_e) + f_v * vv
 
 
-def _coulomb_viscous_asym_t(theta: ArrayLike, v: ArrayLike) -> Array:
+def _coulomb_viscous_asym_t(theta: ArrayLike, v: ArrayLike, v_e: float = 0.0) -> Array:
     cp, vp, cn, vn = _cols(theta, 4)
     vv = np.asarray(v, dtype=float)
+    if v_e > 0.0:  # blend of the two branches with weight (1 + tanh(v / v_e)) / 2
+        w = 0.5 * (1.0 + sign_smooth(vv, v_e))
+        return w * (cp + vp * vv) + (1.0 - w) * (-cn + vn * vv)
     return np.where(vv > 0, cp + vp * vv, np.where(vv < 0, -cn + vn * vv, 0.0))
 
 
@@ -213,32 +244,50 @@ def _stribeck_viscous_slope_t(theta: ArrayLike, v: ArrayLike) -> Array:
     return _stribeck_slope_t(th[..., :4], v) + th[..., 4, None]
 
 
-def _coulomb_viscous_slope_t(theta: ArrayLike, v: ArrayLike) -> Array:
-    _, f_v = _cols(theta, 2)
-    return f_v + 0.0 * np.asarray(v, dtype=float)
+def _coulomb_viscous_slope_t(theta: ArrayLike, v: ArrayLike, v_e: float = 0.0) -> Array:
+    f_c, f_v = _cols(theta, 2)
+    return f_v + f_c * _sign_smooth_slope(v, v_e)
 
 
-def _armstrong_slope_t(theta: ArrayLike, v: ArrayLike) -> Array:
+def _armstrong_slope_t(theta: ArrayLike, v: ArrayLike, v_e: float = 0.0) -> Array:
     f_c, f_s, v_s, delta, f_v = _cols(theta, 5)
-    a = np.abs(np.asarray(v, dtype=float) / v_s)
+    vv = np.asarray(v, dtype=float)
+    a = np.abs(vv / v_s)
     with np.errstate(divide="ignore", invalid="ignore"):
         d = -(f_s - f_c) * np.exp(-(a**delta)) * delta * a ** (delta - 1.0) / v_s
-    return np.where(np.isfinite(d), d, 0.0) + f_v
+    d = np.where(np.isfinite(d), d, 0.0)  # d level / d |v|
+    if v_e <= 0.0:  # sgn(v)^2 = 1 away from v = 0
+        return d + f_v
+    level = _armstrong_level(f_c, f_s, v_s, delta, vv)
+    return d * np.sign(vv) * sign_smooth(vv, v_e) + level * _sign_smooth_slope(vv, v_e) + f_v
 
 
-def _asym_slope_t(theta: ArrayLike, v: ArrayLike) -> Array:
-    _, vp, _, vn = _cols(theta, 4)
-    return np.where(np.asarray(v, dtype=float) >= 0, vp, vn)
+def _asym_slope_t(theta: ArrayLike, v: ArrayLike, v_e: float = 0.0) -> Array:
+    cp, vp, cn, vn = _cols(theta, 4)
+    vv = np.asarray(v, dtype=float)
+    if v_e > 0.0:
+        w = 0.5 * (1.0 + sign_smooth(vv, v_e))
+        dw = 0.5 * _sign_smooth_slope(vv, v_e)
+        return w * vp + (1.0 - w) * vn + (cp + vp * vv + cn - vn * vv) * dw
+    return np.where(vv >= 0, vp, vn)
 
 
 # ------------------------------------------------------------------ registry
 @dataclass(frozen=True)
-class Param:
-    """One parameter of a law: name, kind (:data:`KINDS`) and meaning."""
+class LawParam:
+    """One parameter of a law: name, kind (:data:`KINDS`), meaning and physical lower bound.
+
+    ``floor`` is the smallest physical value (``None``: any sign, e.g. a viscous coefficient);
+    the temperature sweep clips interpolated values to it (:meth:`FrictionLaw.clip`) and the
+    simulate stage rejects an identified value below it (:meth:`FrictionLaw.violations`).
+    Not to be confused with :class:`brakefiv.rig.effects.EffectParam` (a rig effect's
+    parameter, with fixed units, default and detectable range).
+    """
 
     name: str
     kind: str
     description: str = ""
+    floor: float | None = None
 
     def unit(self, quantity: str = "mu") -> str:
         """Unit for ``quantity`` = ``"mu"`` (friction coefficient) or ``"force"`` [N]."""
@@ -295,12 +344,19 @@ class FrictionLaw:
     ``f(v, *params)``. ``greater`` lists order constraints ``(a, b)``: ``a > b``.
     ``nested_in`` names the law this one extends (it reduces to it for some values of
     its extra parameters, given by ``reduces_at``).
+
+    ``sign``: the law contains ``sgn(v)`` and jumps at ``v = 0``; then ``func`` and ``slope``
+    take a third argument ``v_e`` [m s-1], the regularisation velocity of
+    :func:`sign_smooth` (0: the exact sign), which the brake model and the virtual rig set
+    (:meth:`Friction.smooth`, :func:`law_smooth_jit`). ``table_order``: the order in which
+    tables and data files list the parameters (paper A's Table 1 lists ``mu_s`` first);
+    empty: argument order. ``label``: a short name for tables and data files (:attr:`title`).
     """
 
     name: str
-    params: tuple[Param, ...]
-    func: Callable[[ArrayLike, ArrayLike], Array]
-    slope: Callable[[ArrayLike, ArrayLike], Array]
+    params: tuple[LawParam, ...]
+    func: Callable[..., Array]
+    slope: Callable[..., Array]
     description: str
     reference: str
     greater: tuple[tuple[str, str], ...] = ()
@@ -308,6 +364,42 @@ class FrictionLaw:
     reduces_at: dict[str, str] = field(default_factory=dict)
     scalar: Callable[..., float] | None = None
     jit: Callable[..., float] | None = None
+    sign: bool = False
+    table_order: tuple[str, ...] = ()
+    label: str = ""
+
+    @property
+    def title(self) -> str:
+        """Short human name of the law (``label``, else the registry name)."""
+        return self.label or self.name
+
+    @property
+    def table_names(self) -> tuple[str, ...]:
+        """Parameter names in table order (:attr:`table_order`, else argument order)."""
+        return self.table_order or self.names
+
+    def clip(self, values: Sequence[float]) -> tuple[float, ...]:
+        """``values`` (argument order) clipped to the physical bounds of the law.
+
+        Each parameter first to its :attr:`LawParam.floor`, then every order constraint
+        ``(a, b)`` of :attr:`greater` as ``a = max(a, b)`` (for eq. (1): ``mu_k >= 0``,
+        ``mu_s >= mu_k``, ``alpha >= 0``, ``beta >= 1e-6 s m-1``).
+        """
+        out = {
+            p.name: (float(x) if p.floor is None else max(float(x), p.floor))
+            for p, x in zip(self.params, values, strict=True)
+        }
+        for a, b in self.greater:
+            out[a] = max(out[a], out[b])
+        return tuple(out[n] for n in self.names)
+
+    def violations(self, values: Sequence[float]) -> list[str]:
+        """The parameters of ``values`` below their physical floor, as ``"name = x < floor"``."""
+        return [
+            f"{p.name} = {x:g} < {p.floor:g}"
+            for p, x in zip(self.params, values, strict=True)
+            if p.floor is not None and x < p.floor
+        ]
 
     @property
     def names(self) -> tuple[str, ...]:
@@ -381,7 +473,7 @@ class FrictionLaw:
             "shape": [1.0, 2.0],
         }
 
-        def key(p: Param) -> str | None:
+        def key(p: LawParam) -> str | None:
             if p.name in ("alpha", "beta"):
                 return p.name
             return p.kind if p.kind in ("speed", "shape") else None
@@ -404,16 +496,18 @@ class FrictionLaw:
         return out
 
 
-_L = Param  # short alias for the table below
+_L = LawParam  # short alias for the table below
+#: floor of a strictly positive parameter (tanh steepness, Stribeck velocity, shape exponent)
+_POSITIVE = 1e-6
 
 LAWS: dict[str, FrictionLaw] = {
     "stribeck": FrictionLaw(
         name="stribeck",
         params=(
-            _L("mu_k", "level", "kinetic level (v -> infinity)"),
-            _L("mu_s", "level", "static level (v -> 0+, after the tanh)"),
-            _L("alpha", "inv_speed", "decay rate of the Stribeck hump"),
-            _L("beta", "inv_speed", "steepness of tanh(beta v) at v = 0"),
+            _L("mu_k", "level", "kinetic level (v -> infinity)", 0.0),
+            _L("mu_s", "level", "static level (v -> 0+, after the tanh)", 0.0),
+            _L("alpha", "inv_speed", "decay rate of the Stribeck hump", 0.0),
+            _L("beta", "inv_speed", "steepness of tanh(beta v) at v = 0", _POSITIVE),
         ),
         func=_stribeck_t,
         slope=_stribeck_slope_t,
@@ -422,14 +516,16 @@ LAWS: dict[str, FrictionLaw] = {
         greater=(("mu_s", "mu_k"),),
         scalar=stribeck_scalar,
         jit=stribeck_jit,
+        table_order=("mu_s", "mu_k", "alpha", "beta"),
+        label="Stribeck",
     ),
     "stribeck_viscous": FrictionLaw(
         name="stribeck_viscous",
         params=(
-            _L("mu_k", "level", "kinetic level"),
-            _L("mu_s", "level", "static level"),
-            _L("alpha", "inv_speed", "decay rate of the Stribeck hump"),
-            _L("beta", "inv_speed", "steepness of tanh(beta v) at v = 0"),
+            _L("mu_k", "level", "kinetic level", 0.0),
+            _L("mu_s", "level", "static level", 0.0),
+            _L("alpha", "inv_speed", "decay rate of the Stribeck hump", 0.0),
+            _L("beta", "inv_speed", "steepness of tanh(beta v) at v = 0", _POSITIVE),
             _L("c_v", "viscous", "viscous coefficient"),
         ),
         func=_stribeck_viscous_t,
@@ -439,21 +535,25 @@ LAWS: dict[str, FrictionLaw] = {
         greater=(("mu_s", "mu_k"),),
         nested_in="stribeck",
         reduces_at={"c_v": "0"},
+        table_order=("mu_s", "mu_k", "alpha", "beta", "c_v"),
+        label="Stribeck + viscous",
     ),
     "coulomb_viscous": FrictionLaw(
         name="coulomb_viscous",
-        params=(_L("F_c", "level", "Coulomb level"), _L("F_v", "viscous", "viscous coefficient")),
+        params=(_L("F_c", "level", "Coulomb level", 0.0), _L("F_v", "viscous", "viscous coefficient")),
         func=_coulomb_viscous_t,
         slope=_coulomb_viscous_slope_t,
         description="F_c sgn(v) + F_v v",
         reference="Coulomb + viscous friction (e.g. Armstrong-Helouvry 1991)",
+        sign=True,
+        label="Coulomb + viscous",
     ),
     "coulomb_viscous_asym": FrictionLaw(
         name="coulomb_viscous_asym",
         params=(
-            _L("F_c_pos", "level", "Coulomb level for v > 0"),
+            _L("F_c_pos", "level", "Coulomb level for v > 0", 0.0),
             _L("F_v_pos", "viscous", "viscous coefficient for v > 0"),
-            _L("F_c_neg", "level", "Coulomb level magnitude for v < 0"),
+            _L("F_c_neg", "level", "Coulomb level magnitude for v < 0", 0.0),
             _L("F_v_neg", "viscous", "viscous coefficient for v < 0"),
         ),
         func=_coulomb_viscous_asym_t,
@@ -462,14 +562,16 @@ LAWS: dict[str, FrictionLaw] = {
         reference="direction-dependent Coulomb + viscous friction",
         nested_in="coulomb_viscous",
         reduces_at={"F_c_neg": "F_c_pos", "F_v_neg": "F_v_pos"},
+        sign=True,
+        label="direction-dependent Coulomb + viscous",
     ),
     "armstrong": FrictionLaw(
         name="armstrong",
         params=(
-            _L("F_c", "level", "Coulomb level"),
-            _L("F_s", "level", "static (breakaway) level"),
-            _L("v_s", "speed", "Stribeck velocity"),
-            _L("delta", "shape", "Stribeck shape exponent"),
+            _L("F_c", "level", "Coulomb level", 0.0),
+            _L("F_s", "level", "static (breakaway) level", 0.0),
+            _L("v_s", "speed", "Stribeck velocity", _POSITIVE),
+            _L("delta", "shape", "Stribeck shape exponent", _POSITIVE),
             _L("F_v", "viscous", "viscous coefficient"),
         ),
         func=_armstrong_t,
@@ -478,6 +580,8 @@ LAWS: dict[str, FrictionLaw] = {
         reference="exponential Stribeck map, Armstrong-Helouvry 1991",
         nested_in="coulomb_viscous",
         reduces_at={"F_s": "F_c"},
+        sign=True,
+        label="Armstrong",
     ),
 }
 
@@ -504,39 +608,47 @@ MAX_LAW_PARAMS = 5
 
 
 @_njit
-def law_jit(code: int, v: float, p: Array, i0: int) -> float:
+def law_smooth_jit(code: int, v: float, p: Array, i0: int, v_e: float) -> float:
     """Friction of law ``code`` (:data:`KERNEL_CODES`) at sliding speed ``v``, compiled.
 
-    ``p[i0 : i0 + k]`` hold the law's parameters in its argument order (:attr:`Friction.kernel_vector`).
-    Eq. (1) calls :func:`stribeck_jit` with the operation order of every former kernel, so that
-    moving a kernel to this dispatch changes no result bit. The sign function of the Coulomb laws
-    is ``np.sign`` (0 at ``v = 0``), as in the numpy evaluators.
+    ``p[i0 : i0 + k]`` hold the law's parameters in its argument order
+    (:meth:`Friction.kernel_vector`). ``v_e`` [m s-1] regularises the sign function of the
+    Coulomb laws (:func:`sign_smooth`: ``tanh(v / v_e)``; 0: ``np.sign``, 0 at ``v = 0``); eq. (1)
+    has its own ``tanh(beta v)`` and ignores it. Eq. (1) calls :func:`stribeck_jit` with the
+    operation order of every former kernel, so that moving a kernel to this dispatch changes no
+    result bit.
     """
     if code == 0:
         return stribeck_jit(v, p[i0], p[i0 + 1], p[i0 + 2], p[i0 + 3])
     if code == 1:
         return stribeck_jit(v, p[i0], p[i0 + 1], p[i0 + 2], p[i0 + 3]) + p[i0 + 4] * v
-    sg = 1.0 if v > 0.0 else (-1.0 if v < 0.0 else 0.0)
+    if v_e > 0.0:
+        sg = math.tanh(v / v_e)
+    else:
+        sg = 1.0 if v > 0.0 else (-1.0 if v < 0.0 else 0.0)
     if code == 2:
         return p[i0] * sg + p[i0 + 1] * v
     if code == 3:
+        if v_e > 0.0:
+            w = 0.5 * (1.0 + sg)
+            return w * (p[i0] + p[i0 + 1] * v) + (1.0 - w) * (-p[i0 + 2] + p[i0 + 3] * v)
         if v > 0.0:
             return p[i0] + p[i0 + 1] * v
         if v < 0.0:
             return -p[i0 + 2] + p[i0 + 3] * v
         return 0.0
     if code == 4:
-        return (p[i0] + (p[i0 + 1] - p[i0]) * math.exp(-(abs(v / p[i0 + 2]) ** p[i0 + 3]))) * sg + p[
-            i0 + 4
-        ] * v
+        level = p[i0] + (p[i0 + 1] - p[i0]) * math.exp(-(abs(v / p[i0 + 2]) ** p[i0 + 3]))
+        return level * sg + p[i0 + 4] * v
     return math.nan
 
 
 @_njit
-def law_slope_jit(code: int, v: float, p: Array, i0: int) -> float:
-    """``d y / d v`` of law ``code`` at ``v``, compiled (the numpy ``slope`` of each law).
+def law_smooth_slope_jit(code: int, v: float, p: Array, i0: int, v_e: float) -> float:
+    """``d y / d v`` of :func:`law_smooth_jit` at ``v``, compiled (the numpy ``slope`` of each law).
 
-    The Coulomb laws' sign jump contributes nothing (the slope away from ``v = 0``).
+    With ``v_e = 0`` the Coulomb laws' sign jump contributes nothing (the slope away from
+    ``v = 0``); with ``v_e > 0`` the ramp contributes ``level (1 - tanh^2(v / v_e)) / v_e``.
     """
     if code == 0 or code == 1:
         mu_k, mu_s, alpha, beta = p[i0], p[i0 + 1], p[i0 + 2], p[i0 + 3]
@@ -546,17 +658,44 @@ def law_slope_jit(code: int, v: float, p: Array, i0: int) -> float:
         th = math.tanh(beta * v)
         d = -alpha * (mu_s - mu_k) * e * sg * th + g * beta * (1.0 - th * th)
         return d + (p[i0 + 4] if code == 1 else 0.0)
+    sgn = 1.0 if v > 0.0 else (-1.0 if v < 0.0 else 0.0)
+    sm = sgn
+    dsm = 0.0
+    if v_e > 0.0:
+        sm = math.tanh(v / v_e)
+        dsm = (1.0 - sm * sm) / v_e
     if code == 2:
-        return p[i0 + 1]
+        return p[i0 + 1] + p[i0] * dsm
     if code == 3:
+        if v_e > 0.0:
+            w = 0.5 * (1.0 + sm)
+            ramp = (p[i0] + p[i0 + 1] * v + p[i0 + 2] - p[i0 + 3] * v) * 0.5 * dsm
+            return w * p[i0 + 1] + (1.0 - w) * p[i0 + 3] + ramp
         return p[i0 + 1] if v >= 0.0 else p[i0 + 3]
     if code == 4:
         f_c, f_s, v_s, delta = p[i0], p[i0 + 1], p[i0 + 2], p[i0 + 3]
         a = abs(v / v_s)
-        if a == 0.0:
-            return p[i0 + 4]
-        return -(f_s - f_c) * math.exp(-(a**delta)) * delta * a ** (delta - 1.0) / v_s + p[i0 + 4]
+        ea = math.exp(-(a**delta))
+        d = 0.0 if a == 0.0 else -(f_s - f_c) * ea * delta * a ** (delta - 1.0) / v_s
+        if v_e <= 0.0:
+            return d + p[i0 + 4]
+        return d * sgn * sm + (f_c + (f_s - f_c) * ea) * dsm + p[i0 + 4]
     return math.nan
+
+
+@_njit
+def law_jit(code: int, v: float, p: Array, i0: int) -> float:
+    """Friction of law ``code`` at ``v`` with the exact sign function (:func:`law_smooth_jit`, ``v_e = 0``).
+
+    ``p[i0 : i0 + k]`` hold the law's parameters in its argument order (:meth:`Friction.kernel_vector`).
+    """
+    return law_smooth_jit(code, v, p, i0, 0.0)
+
+
+@_njit
+def law_slope_jit(code: int, v: float, p: Array, i0: int) -> float:
+    """``d y / d v`` of law ``code`` at ``v`` (:func:`law_smooth_slope_jit`, ``v_e = 0``)."""
+    return law_smooth_slope_jit(code, v, p, i0, 0.0)
 
 
 # ------------------------------------------------------------------ a law with its values
@@ -564,6 +703,13 @@ def law_slope_jit(code: int, v: float, p: Array, i0: int) -> float:
 Y_UNITS = {"mu": "1", "force": "N", "torque": "N m"}
 #: unit of the velocity v
 V_UNITS = {"linear": "m s-1", "rotary": "rad s-1"}
+#: the ``velocity`` of a document: its key, or a description the pipeline writes (sliding speed in m/s)
+VELOCITY_DESCRIPTIONS = {
+    "linear": "linear",
+    "rotary": "rotary",
+    "sliding speed at the friction radius, m/s": "linear",
+    "sliding speed, m/s": "linear",
+}
 
 
 def param_unit(kind: str, quantity: str = "mu", velocity: str = "linear") -> str:
@@ -694,6 +840,9 @@ class Friction:
     def from_document(cls, doc: Mapping[str, object], path: str = "<params>") -> Friction:
         """From a ``params.json``-style document ``{"model", "params"[, "quantity", "velocity"]}``.
 
+        ``velocity`` is ``"linear"`` or ``"rotary"``, or one of the descriptions the pipeline's
+        writers give the sliding speed in m/s (:data:`VELOCITY_DESCRIPTIONS`: the identification's
+        ``params.json``, the identify CLI, the virtual rig's truth file), read as ``"linear"``.
         Raises :class:`~brakefiv.errors.InputDataError` naming ``path`` and the key.
         """
         from brakefiv.errors import InputDataError
@@ -709,11 +858,34 @@ class Friction:
                 name,
                 dict(prm),
                 quantity=str(doc.get("quantity", "mu")),
-                velocity=str(doc.get("velocity", "linear")),
+                velocity=VELOCITY_DESCRIPTIONS.get(
+                    str(doc.get("velocity", "linear")), str(doc.get("velocity"))
+                ),
                 where=f"{path}: params",
             )
         except ConfigError as exc:
             raise InputDataError(str(exc)) from None
+
+    @classmethod
+    def from_config(
+        cls, cfg: Mapping[str, object], where: str = "friction", default: str = "stribeck"
+    ) -> Friction:
+        """From a config block ``{law: <name>, <parameter>: <value>, ...}`` (a friction coefficient law of
+        the sliding speed [m s-1]).
+
+        ``law`` may be omitted: then the law is ``default`` (eq. (1) for the virtual rig, so that
+        ``{mu_s, mu_k, alpha, beta}`` stays valid). Raises :class:`ConfigError` naming ``where``, the law
+        and the parameter.
+        """
+        if not isinstance(cfg, Mapping):
+            raise ConfigError(
+                f"{where}: expected a mapping {{law: <name>, <parameter>: <value>}}, got {cfg!r}"
+            )
+        values = dict(cfg)
+        name = values.pop("law", default)
+        if not isinstance(name, str) or name not in LAWS:
+            raise ConfigError(f"{where}.law: unknown friction law {name!r}; choose one of {sorted(LAWS)}")
+        return cls.of(name, values, where=where)
 
     def to_document(self) -> dict[str, object]:
         """``{"model", "params", "units", "quantity", "velocity"}``: the inverse of :meth:`from_document`."""
@@ -782,6 +954,34 @@ class Friction:
         vv = np.asarray(v, dtype=float)
         return np.asarray(self.law.slope(self.theta, vv.ravel()), dtype=float).reshape(vv.shape)
 
+    def smooth(self, v: ArrayLike, v_e: float) -> Array:
+        """``y(v)`` with the sign function regularised at ``v_e`` [m s-1] (:func:`sign_smooth`).
+
+        What the brake model and the virtual rig integrate. A law without a sign function
+        (eq. (1) and its viscous extension) is evaluated exactly as :meth:`__call__`.
+        """
+        if not self.law.sign:
+            return self(v)
+        vv = np.asarray(v, dtype=float)
+        y = self.law.func(self.theta, vv.ravel(), float(v_e))
+        return np.asarray(y, dtype=float).reshape(vv.shape)
+
+    def smooth_slope(self, v: ArrayLike, v_e: float) -> Array:
+        """``d y / d v`` of :meth:`smooth` at ``v`` (as :meth:`slope` for a law without a sign function)."""
+        if not self.law.sign:
+            return self.slope(v)
+        vv = np.asarray(v, dtype=float)
+        d = self.law.slope(self.theta, vv.ravel(), float(v_e))
+        return np.asarray(d, dtype=float).reshape(vv.shape)
+
+    def table(self) -> dict[str, float]:
+        """``{parameter: value}`` in table order (:attr:`FrictionLaw.table_names`)."""
+        return {n: self[n] for n in self.law.table_names}
+
+    def clip(self) -> Friction:
+        """Copy with the values clipped to the law's physical bounds (:meth:`FrictionLaw.clip`)."""
+        return Friction(self.law, self.law.clip(self.values), self.quantity, self.velocity)
+
     # -------------------------------------------------------------- compiled kernels
     @property
     def kernel_code(self) -> int:
@@ -793,6 +993,9 @@ class Friction:
         out = np.zeros(MAX_LAW_PARAMS)
         out[: self.law.k] = self.values
         return out
+
+    def __repr__(self) -> str:
+        return f"Friction({self.describe(17)}; quantity={self.quantity!r}, velocity={self.velocity!r})"
 
     def describe(self, digits: int = 4) -> str:
         """One line: ``law: name = value unit, ...``."""

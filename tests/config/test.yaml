@@ -115,7 +115,7 @@ simulate:
     flywheel_inertia: 25.0
     shaft_stiffness: 5.0e+4
     shaft_damping: 5.0
-  numerics: {rtol: 1.0e-6, atol: 1.0e-6, max_step: 1.0e-4, output_step: 1.0e-4}
+  numerics: {rtol: 1.0e-6, atol: 1.0e-6, max_step: 1.0e-4, output_step: 1.0e-4, regularisation_velocity: 0.01}
   constant:
     high_speed: 30
     low_speed: 8

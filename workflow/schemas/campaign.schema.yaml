@@ -10,6 +10,8 @@ properties:
   source: {enum: [files, synthetic], description: "where the runs come from"}
 $defs:
   positive: {type: number, exclusiveMinimum: 0}
+  mu_level: {type: number, exclusiveMinimum: 0, maximum: 2}
+  mu_viscous: {type: number, minimum: -1, maximum: 1}
   nonnegative: {type: number, minimum: 0}
   track:
     type: object
@@ -85,14 +87,53 @@ else:
           ambient: {type: number, minimum: -60, maximum: 60, description: "ambient temperature [degC]"}
           friction:
             type: object
-            description: "ground-truth Stribeck law, paper A eq. (1); v = sliding speed [m/s]"
+            description: >-
+              ground-truth friction law with its values, a friction coefficient mu [1] of the sliding
+              speed v [m/s]: {law: <name>, <parameter>: <value>, ...} with a law of the registry
+              (src/brakefiv/laws.py, docs/virtual-rig.md "Friction laws"); each law takes exactly its
+              own parameters. Without `law`: paper A's eq. (1) (stribeck), {mu_s, mu_k, alpha, beta}.
+              Laws with a sign function (coulomb_viscous, coulomb_viscous_asym, armstrong) are
+              integrated with sgn(v) -> tanh(v / rig.regularisation_velocity).
             additionalProperties: false
-            required: [mu_s, mu_k, alpha, beta]
             properties:
-              mu_s: {type: number, exclusiveMinimum: 0, maximum: 2, description: "static friction coefficient [1]"}
-              mu_k: {type: number, exclusiveMinimum: 0, maximum: 2, description: "kinetic friction coefficient [1]"}
-              alpha: {type: number, minimum: 0, maximum: 100, description: "decay factor [s/m]"}
-              beta: {type: number, exclusiveMinimum: 0, maximum: 1000, description: "smoothing factor [s/m]"}
+              law:
+                enum: [stribeck, stribeck_viscous, coulomb_viscous, coulomb_viscous_asym, armstrong]
+                description: "registry name of the law (absent: stribeck)"
+              mu_s: {$ref: "#/$defs/mu_level", description: "stribeck(_viscous): static friction coefficient [1]"}
+              mu_k: {$ref: "#/$defs/mu_level", description: "stribeck(_viscous): kinetic friction coefficient [1]"}
+              alpha: {type: number, minimum: 0, maximum: 100, description: "stribeck(_viscous): decay factor [s/m]"}
+              beta: {type: number, exclusiveMinimum: 0, maximum: 1000, description: "stribeck(_viscous): smoothing factor [s/m]"}
+              c_v: {$ref: "#/$defs/mu_viscous", description: "stribeck_viscous: viscous coefficient [s/m]"}
+              F_c: {$ref: "#/$defs/mu_level", description: "coulomb_viscous, armstrong: Coulomb level [1]"}
+              F_v: {$ref: "#/$defs/mu_viscous", description: "coulomb_viscous, armstrong: viscous coefficient [s/m]"}
+              F_c_pos: {$ref: "#/$defs/mu_level", description: "coulomb_viscous_asym: Coulomb level for v > 0 [1]"}
+              F_v_pos: {$ref: "#/$defs/mu_viscous", description: "coulomb_viscous_asym: viscous coefficient for v > 0 [s/m]"}
+              F_c_neg: {$ref: "#/$defs/mu_level", description: "coulomb_viscous_asym: Coulomb level magnitude for v < 0 [1]"}
+              F_v_neg: {$ref: "#/$defs/mu_viscous", description: "coulomb_viscous_asym: viscous coefficient for v < 0 [s/m]"}
+              F_s: {$ref: "#/$defs/mu_level", description: "armstrong: static (breakaway) level [1]"}
+              v_s: {type: number, exclusiveMinimum: 0, maximum: 100, description: "armstrong: Stribeck velocity [m/s]"}
+              delta: {type: number, exclusiveMinimum: 0, maximum: 10, description: "armstrong: Stribeck shape exponent [1]"}
+            allOf:
+              - if: {properties: {law: {const: stribeck}}}
+                then:
+                  required: [mu_s, mu_k, alpha, beta]
+                  propertyNames: {enum: [law, mu_s, mu_k, alpha, beta]}
+              - if: {required: [law], properties: {law: {const: stribeck_viscous}}}
+                then:
+                  required: [mu_s, mu_k, alpha, beta, c_v]
+                  propertyNames: {enum: [law, mu_s, mu_k, alpha, beta, c_v]}
+              - if: {required: [law], properties: {law: {const: coulomb_viscous}}}
+                then:
+                  required: [F_c, F_v]
+                  propertyNames: {enum: [law, F_c, F_v]}
+              - if: {required: [law], properties: {law: {const: coulomb_viscous_asym}}}
+                then:
+                  required: [F_c_pos, F_v_pos, F_c_neg, F_v_neg]
+                  propertyNames: {enum: [law, F_c_pos, F_v_pos, F_c_neg, F_v_neg]}
+              - if: {required: [law], properties: {law: {const: armstrong}}}
+                then:
+                  required: [F_c, F_s, v_s, delta, F_v]
+                  propertyNames: {enum: [law, F_c, F_s, v_s, delta, F_v]}
     stops:
       type: object
       additionalProperties: false
@@ -135,6 +176,15 @@ else:
         pads: {type: integer, const: 2, default: 2, description: "two opposed pads"}
         inertia: {type: number, exclusiveMinimum: 0, default: 25.0, description: "disc + flywheel [kg m2]"}
         integration_rate: {type: number, exclusiveMinimum: 0, default: 80000, description: "internal rate [Hz]"}
+        regularisation_velocity:
+          type: number
+          exclusiveMinimum: 0
+          maximum: 1
+          default: 0.01
+          description: >-
+            [m/s] v_e of sgn(v_r) -> tanh(v_r / v_e) in friction laws with a sign function (Coulomb +
+            viscous, Armstrong; eq. (1) has its own tanh(beta v) and ignores it); must exceed
+            dt g N F_c / m_t for the internal step (checked, docs/virtual-rig.md "Friction laws")
         table_size: {type: integer, minimum: 1024, maximum: 4194304, default: 65536,
                      description: "points per revolution of the surface tables"}
         pad_tangential:

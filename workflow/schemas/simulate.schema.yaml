@@ -78,6 +78,15 @@ properties:
              description: "absolute tolerance [m/s, rad/s]; x 1e-3 s for the displacement z and twist q [m, rad]"}
       max_step: {type: number, exclusiveMinimum: 0, maximum: 0.01, description: "[s]"}
       output_step: {type: number, exclusiveMinimum: 0, maximum: 0.01, description: "[s]"}
+      regularisation_velocity:
+        type: number
+        exclusiveMinimum: 0
+        maximum: 1
+        default: 0.01
+        description: >-
+          [m/s] v_e of sgn(v_r) -> tanh(v_r / v_e) in an identified friction law with a sign function
+          (coulomb_viscous, coulomb_viscous_asym, armstrong); eq. (1) has its own tanh(beta v) and
+          ignores it (docs/brake-model.md "Laws with a sign function")
   constant:
     description: "constant-speed runs of the train configuration (Figs 12-15); perturbation also starts the stop and bifurcation runs"
     type: object
@@ -161,15 +170,29 @@ properties:
       extrapolation: {enum: [linear, constant],
                       description: "beyond the identified temperatures (flagged): continue the end segment (linear) or hold the end value (constant)"}
       space:
-        description: "interpolation space per Stribeck parameter: linear (the value) or log (its logarithm, keeps it positive)"
+        description: >-
+          interpolation space per parameter of the identified law: linear (the value) or log (its
+          logarithm, keeps it positive). Keys are the parameter names of the registry laws
+          (src/brakefiv/laws.py); a parameter not named takes the default of its kind (levels,
+          viscous coefficients and shape exponents linear, inverse speeds and speeds log); names of
+          another law's parameters are ignored
         type: object
         additionalProperties: false
-        required: [mu_s, mu_k, alpha, beta]
         properties:
-          mu_s: {enum: [linear, log], description: "interpolation space of mu_s"}
-          mu_k: {enum: [linear, log], description: "interpolation space of mu_k"}
-          alpha: {enum: [linear, log], description: "interpolation space of alpha"}
-          beta: {enum: [linear, log], description: "interpolation space of beta"}
+          mu_s: {enum: [linear, log], description: "eq. (1): static level"}
+          mu_k: {enum: [linear, log], description: "eq. (1): kinetic level"}
+          alpha: {enum: [linear, log], description: "eq. (1): decay rate [s/m]"}
+          beta: {enum: [linear, log], description: "eq. (1): tanh steepness [s/m]"}
+          c_v: {enum: [linear, log], description: "eq. (1) + viscous: viscous coefficient [s/m]"}
+          F_c: {enum: [linear, log], description: "Coulomb level"}
+          F_v: {enum: [linear, log], description: "viscous coefficient [s/m]"}
+          F_c_pos: {enum: [linear, log], description: "Coulomb level for v > 0"}
+          F_v_pos: {enum: [linear, log], description: "viscous coefficient for v > 0 [s/m]"}
+          F_c_neg: {enum: [linear, log], description: "Coulomb level magnitude for v < 0"}
+          F_v_neg: {enum: [linear, log], description: "viscous coefficient for v < 0 [s/m]"}
+          F_s: {enum: [linear, log], description: "Armstrong: static level"}
+          v_s: {enum: [linear, log], description: "Armstrong: Stribeck velocity [m/s]"}
+          delta: {enum: [linear, log], description: "Armstrong: shape exponent"}
   stability:
     description: "linear stability maps of steady sliding (train configuration): speed x temperature, friction slope x pad damping"
     type: object

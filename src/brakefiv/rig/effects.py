@@ -35,7 +35,7 @@ __all__ = [
     "Effect",
     "FrictionMemory",
     "PadStiffnessTemperature",
-    "Param",
+    "EffectParam",
     "RigSetup",
     "SensorHum",
     "ThermalFade",
@@ -45,8 +45,12 @@ __all__ = [
 
 
 @dataclass(frozen=True)
-class Param:
-    """One effect parameter: default, units, meaning and the range the rig can show."""
+class EffectParam:
+    """One effect parameter: default, units, meaning and the range the rig can show.
+
+    Not to be confused with :class:`brakefiv.laws.LawParam` (a friction law's parameter, whose
+    unit follows from its kind and the law's quantity, with no default).
+    """
 
     default: float
     units: str
@@ -83,7 +87,7 @@ class Effect:
     name: ClassVar[str]
     kind: ClassVar[str]  # "friction law", "vibration", "measurement artefact"
     signature: ClassVar[str]
-    PARAMS: ClassVar[dict[str, Param]]
+    PARAMS: ClassVar[dict[str, EffectParam]]
 
     def __init__(self, **params: Any) -> None:
         unknown = sorted(set(params) - set(self.PARAMS))
@@ -134,7 +138,7 @@ class ViscousFriction(Effect):
         "speed sit above the Stribeck curve by c_v v_r"
     )
     PARAMS = {
-        "c_v": Param(
+        "c_v": EffectParam(
             0.01,
             "s m-1",
             "viscous friction coefficient (mu increase per m/s of sliding speed)",
@@ -158,7 +162,7 @@ class ThermalFade(Effect):
         "speed (faster at higher speed), and a stop's mu-v curve below the cold curve at low speed"
     )
     PARAMS = {
-        "gamma": Param(
+        "gamma": EffectParam(
             0.004,
             "K-1",
             "relative loss of mu per kelvin of rubbing-track temperature rise",
@@ -188,7 +192,7 @@ class FrictionMemory(Effect):
         "fluctuations above 1/(2 pi tau) are smoothed"
     )
     PARAMS = {
-        "tau": Param(
+        "tau": EffectParam(
             0.3,
             "s",
             "relaxation time of the friction state towards the steady Stribeck value",
@@ -213,7 +217,7 @@ class PadStiffnessTemperature(Effect):
         "default contact share 0.85; the mu-v curve is unchanged"
     )
     PARAMS = {
-        "coefficient": Param(
+        "coefficient": EffectParam(
             0.008,
             "K-1",
             "relative stiffness increase per kelvin below the reference",
@@ -221,7 +225,7 @@ class PadStiffnessTemperature(Effect):
             minimum=-0.02,
             maximum=0.05,
         ),
-        "reference_temperature": Param(
+        "reference_temperature": EffectParam(
             20.0,
             "degC",
             "temperature at which the rig's stiffnesses hold",
@@ -257,7 +261,7 @@ class DiscRunout(Effect):
         "tracking speed (order tracking); torque ripple of relative amplitude A"
     )
     PARAMS = {
-        "order": Param(
+        "order": EffectParam(
             2,
             "1",
             "order n of the modulation (multiples of the disc rotation frequency)",
@@ -266,7 +270,7 @@ class DiscRunout(Effect):
             maximum=32,
             integer=True,
         ),
-        "amplitude": Param(
+        "amplitude": EffectParam(
             0.05,
             "1",
             "relative amplitude A of the clamp-force modulation",
@@ -274,7 +278,7 @@ class DiscRunout(Effect):
             minimum=0.0,
             maximum=0.9,
         ),
-        "phase": Param(0.0, "rad", "phase phi of the modulation at disc angle 0", (0.0, 6.3)),
+        "phase": EffectParam(0.0, "rad", "phase phi of the modulation at disc angle 0", (0.0, 6.3)),
     }
 
     def inject(self, setup: RigSetup) -> None:
@@ -292,7 +296,7 @@ class SensorHum(Effect):
         "temperature; absent from torque, normal force, sound"
     )
     PARAMS = {
-        "frequency": Param(
+        "frequency": EffectParam(
             50.0,
             "Hz",
             "fundamental frequency f0 (mains: 50 or 60 Hz)",
@@ -300,7 +304,7 @@ class SensorHum(Effect):
             minimum=1.0,
             maximum=5000.0,
         ),
-        "amplitude": Param(
+        "amplitude": EffectParam(
             0.5,
             "m s-2",
             "amplitude A of the fundamental in each accelerometer channel",
@@ -308,10 +312,10 @@ class SensorHum(Effect):
             minimum=0.0,
             maximum=100.0,
         ),
-        "harmonics": Param(
+        "harmonics": EffectParam(
             3, "1", "number of lines (fundamental included)", (1, 5), minimum=1, maximum=20, integer=True
         ),
-        "decay": Param(
+        "decay": EffectParam(
             0.5, "1", "amplitude ratio of successive harmonics d", (0.0, 1.0), minimum=0.0, maximum=1.0
         ),
     }
@@ -343,7 +347,7 @@ def build_effects(specs: Sequence[Mapping[str, Any]] | None) -> list[Effect]:
     ----------
     specs
         ``[{name: ..., <param>: <value>, ...}]`` (parameters in the units of each effect's
-        :class:`Param`); ``None`` or ``[]`` for none.
+        :class:`EffectParam`); ``None`` or ``[]`` for none.
 
     Returns
     -------

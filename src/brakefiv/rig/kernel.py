@@ -12,10 +12,13 @@ Equations (per internal step ``dt``, semi-implicit/symplectic Euler):
 * sliding speed ``v_r = omega R - xdot_i`` [m s-1] (Wang et al. 2026, eq. 7 reading);
 * contact force ``N_i = F_b (1 + c(theta)) + k_c (s_i(theta) - y_i)`` (>= 0), with the
   clamp modulation ``c`` (``disc_runout``) and the surface height ``s_i`` (roughness);
-* steady friction ``mu_ss = g (1 + d(t)) (1 + e_i(theta)) mu_St(v_r) + c_v v_r`` with the
+* steady friction ``mu_ss = g (1 + d(t)) (1 + e_i(theta)) mu_L(v_r) + c_v v_r`` with the
+  campaign's friction law ``mu_L`` of the registry (:mod:`brakefiv.laws`; by default the
   Stribeck law of Wang et al. (2026) eq. (1),
-  ``mu_St = (mu_k + (mu_s - mu_k) exp(-alpha |v_r|)) tanh(beta v_r)``, run factor ``g``,
-  slow drift ``d`` and track fluctuation ``e_i``;
+  ``mu_L = (mu_k + (mu_s - mu_k) exp(-alpha |v_r|)) tanh(beta v_r)``), evaluated by
+  :func:`brakefiv.laws.law_smooth_jit` from the law's code and values in the parameter vector;
+  the sign function of a Coulomb law is ``tanh(v_r / v_e)`` (regularisation velocity ``v_e``,
+  ``docs/virtual-rig.md``); run factor ``g``, slow drift ``d`` and track fluctuation ``e_i``;
 * ``friction_memory``: ``dm_i/dt = (mu_ss - m_i) / tau`` and ``mu = m_i`` (else ``mu = mu_ss``);
 * ``thermal_fade``: ``mu <- mu (1 - gamma (T_d - T_amb))``;
 * friction force ``F_i = mu N_i``; pad tangential ``m_t xddot = F_i - c_t xdot - k_t x``;
@@ -37,9 +40,21 @@ import math
 
 import numpy as np
 
-from brakefiv.laws import get_law, stribeck_jit  # Wang et al. (2026) eq. (1), (v, mu_k, mu_s, alpha, beta)
+from brakefiv.laws import MAX_LAW_PARAMS, Friction, law_smooth_jit
 
-__all__ = ["N_OUT", "OUT_NAMES", "P", "P_NAMES", "integrate", "integrate_reference"]
+__all__ = [
+    "LAW_SLOTS",
+    "N_OUT",
+    "OUT_NAMES",
+    "P",
+    "P_NAMES",
+    "friction_slots",
+    "integrate",
+    "integrate_reference",
+]
+
+#: names of the friction law's value slots (the law's argument order, padded with 0)
+LAW_SLOTS = tuple(f"law_{i}" for i in range(MAX_LAW_PARAMS))
 
 # indices of the scalar parameter vector ``p``
 P_NAMES = (
@@ -62,7 +77,9 @@ P_NAMES = (
     "c_d",
     "k_d",  # disc modal mass, damping, stiffness
     "kappa",  # friction -> disc-mode coupling (half thickness / friction radius) [1]
-    *get_law("stribeck").names,  # eq. (1) in the registry's order: mu_k, mu_s [1], alpha, beta [s m-1]
+    "law",  # code of the friction law (brakefiv.laws.KERNEL_CODES)
+    *LAW_SLOTS,  # its values in argument order (eq. (1): mu_k, mu_s [1], alpha, beta [s m-1])
+    "v_e",  # regularisation velocity of a law's sign function [m s-1] (eq. (1): unused)
     "g",  # run friction factor [1]
     "c_v",  # viscous friction coefficient [s m-1]
     "tau",  # friction memory time constant [s] (0 = off)
@@ -72,9 +89,29 @@ P_NAMES = (
     "T_amb",  # ambient temperature [degC]
 )
 P = {name: i for i, name in enumerate(P_NAMES)}
-# the law's slots (compile-time constants of the kernel)
-_MU_K, _MU_S, _ALPHA, _BETA = (P[n] for n in get_law("stribeck").names)
+# slots (compile-time constants of the kernel)
+_LAW, _LAW0, _V_E = P["law"], P["law_0"], P["v_e"]
+_G, _C_V, _TAU, _GAMMA, _C_TH, _H_TH, _T_AMB = (
+    P[n] for n in ("g", "c_v", "tau", "gamma", "C_th", "h_th", "T_amb")
+)
 N_OUT = 7
+
+
+def friction_slots(friction: Friction) -> dict[str, float]:
+    """The kernel parameters of a friction law by name: ``{"law": code, "law_0": ..., "law_4": ...}``.
+
+    ``friction`` is a friction coefficient [1] of the sliding speed [m s-1]
+    (:class:`brakefiv.laws.Friction`); unused value slots are 0.
+    """
+    if friction.quantity != "mu" or friction.velocity != "linear":
+        raise ValueError(
+            f"the virtual rig needs a friction coefficient law of the sliding speed, got quantity "
+            f"{friction.quantity!r}, velocity {friction.velocity!r}"
+        )
+    values = (float(x) for x in friction.kernel_vector())
+    return {"law": float(friction.kernel_code), **dict(zip(LAW_SLOTS, values, strict=True))}
+
+
 OUT_NAMES = ("acc_t", "acc_n", "normal_force", "torque", "acc_disc", "omega", "disc_temperature")
 
 
@@ -131,17 +168,15 @@ def _integrate(
     c_d = p[16]
     k_d = p[17]
     kappa = p[18]
-    mu_k = p[_MU_K]
-    mu_s = p[_MU_S]
-    alpha = p[_ALPHA]
-    beta = p[_BETA]
-    g = p[23]
-    c_v = p[24]
-    tau = p[25]
-    gamma = p[26]
-    C_th = p[27]
-    h_th = p[28]
-    T_amb = p[29]
+    law = int(p[_LAW])
+    v_e = p[_V_E]
+    g = p[_G]
+    c_v = p[_C_V]
+    tau = p[_TAU]
+    gamma = p[_GAMMA]
+    C_th = p[_C_TH]
+    h_th = p[_H_TH]
+    T_amb = p[_T_AMB]
 
     L = surface.shape[1]
     two_pi = 2.0 * math.pi
@@ -149,7 +184,7 @@ def _integrate(
     T_d = T_amb
     # start at static equilibrium under the initial friction force
     v0 = omega * R
-    mu0 = g * (1.0 + drift[0]) * stribeck_jit(v0, mu_k, mu_s, alpha, beta)
+    mu0 = g * (1.0 + drift[0]) * law_smooth_jit(law, v0, p, _LAW0, v_e)
     mu0 += c_v * v0
     x = np.full(2, F_b * mu0 / k_t)
     xd = np.zeros(2)
@@ -186,7 +221,7 @@ def _integrate(
                     n_i = 0.0
                 vr = omega * R - xd[i]
                 e = mu_track[i, i0] * (1.0 - fr) + mu_track[i, i1] * fr
-                mu_st = stribeck_jit(vr, mu_k, mu_s, alpha, beta)
+                mu_st = law_smooth_jit(law, vr, p, _LAW0, v_e)
                 mu_ss = g * d_k * (1.0 + e) * mu_st + c_v * vr
                 if tau > 0.0:
                     m_state[i] += dt * (mu_ss - m_state[i]) / tau

@@ -6,9 +6,12 @@ The kernel (:mod:`brakefiv.rig.kernel`) evaluates the friction at the sliding sp
 
     ``m_t xddot + (c_t + g N mu'(v)) xdot + k_t x = forcing``,
 
-so the falling branch of eq. (1) of Wang et al. (2026) (``mu' < 0``) takes damping out of
-the mode. The normal pad mode and the disc mode do not feed back on the tangential motion
-in the rig's equations (one-way coupling), and the flywheel's equivalent mass
+so a falling branch of the friction law (``mu' < 0``; for the default law, eq. (1) of Wang et
+al. (2026), the whole Stribeck region) takes damping out of the mode. The law is the campaign's
+(:class:`brakefiv.laws.Friction`); a law with a sign function is taken as the kernel integrates
+it, with ``sgn(v) -> tanh(v / v_e)`` (``rig.regularisation_velocity``). The normal pad mode
+and the disc mode do not feed back on the tangential motion in the rig's equations (one-way
+coupling), and the flywheel's equivalent mass
 ``J / R^2`` (~1500 kg) is far above ``m_t``, so this one-degree-of-freedom criterion is
 the rig's linear stability:
 
@@ -32,7 +35,7 @@ import numpy as np
 import pandas as pd
 
 from brakefiv.errors import ConfigError
-from brakefiv.laws import stribeck_slope
+from brakefiv.laws import Friction
 from brakefiv.units import sliding_speed
 
 __all__ = [
@@ -56,7 +59,7 @@ def _pad(rig: Mapping[str, Any]) -> tuple[float, float, float]:
 
 def pad_mode_stability(
     rig: Mapping[str, Any],
-    friction: Mapping[str, float],
+    friction: Friction | Mapping[str, Any],
     normal_force: float,
     speeds: Iterable[float],
     friction_factor: float = 1.0,
@@ -69,7 +72,9 @@ def pad_mode_stability(
         Campaign ``rig`` settings (``friction_radius``, ``wheel_radius`` [m],
         ``pad_tangential: {mass [kg], frequency [Hz], damping_ratio [1]}``).
     friction
-        Eq. (1) parameters ``mu_s, mu_k`` [1], ``alpha, beta`` [s m-1].
+        The law with its values, or its config block ``{law: <name>, <parameter>: <value>}``
+        (:meth:`brakefiv.laws.Friction.from_config`; default law eq. (1), ``mu_s, mu_k`` [1],
+        ``alpha, beta`` [s m-1]). A friction coefficient of the sliding speed [m s-1].
     normal_force
         Clamp force per pad [N].
     speeds
@@ -87,9 +92,10 @@ def pad_mode_stability(
     R, rw = float(rig["friction_radius"]), float(rig["wheel_radius"])
     V = np.asarray(list(speeds), dtype=float)
     v = sliding_speed(V, R, rw)
-    p = {name: float(friction[name]) for name in ("mu_s", "mu_k", "alpha", "beta")}
-    slope = np.asarray(stribeck_slope(v, **p))
-    mu = (p["mu_k"] + (p["mu_s"] - p["mu_k"]) * np.exp(-p["alpha"] * v)) * np.tanh(p["beta"] * v)
+    f = friction if isinstance(friction, Friction) else Friction.from_config(friction)
+    v_e = float(rig.get("regularisation_velocity", 0.0))
+    slope = np.asarray(f.smooth_slope(v, v_e))
+    mu = np.asarray(f.smooth(v, v_e))
     fd = friction_factor * float(normal_force) * slope
     c_eff = c + fd
     return pd.DataFrame(
@@ -171,7 +177,8 @@ def campaign_stability(campaign: Mapping[str, Any], speeds: Iterable[float]) -> 
     speeds = list(speeds)
     out = []
     for t in campaign["temperatures"]:
-        tab = pad_mode_stability(rig, t["friction"], force, speeds)
+        law = Friction.from_config(t["friction"], where=f"temperatures[ambient={t['ambient']}].friction")
+        tab = pad_mode_stability(rig, law, force, speeds)
         summ = stability_summary(
             tab, float(rig["pad_tangential"]["damping_ratio"]), float(campaign["scatter"]["friction_run"])
         )

@@ -35,6 +35,7 @@ import scipy.signal
 import xarray as xr
 
 from brakefiv.errors import ConfigError
+from brakefiv.laws import Friction
 from brakefiv.rig import kernel
 from brakefiv.rig.effects import Effect, RigSetup, build_effects
 from brakefiv.rig.format import FORMAT, LONG_NAMES, OPTIONAL_VARIABLES, VARIABLES
@@ -45,6 +46,7 @@ from brakefiv.units import angular_speed, speed_from_angular
 __all__ = [
     "TRUTH_FORMAT",
     "RunConfig",
+    "check_friction_step",
     "RunDraws",
     "draw_run",
     "integrate_run",
@@ -54,6 +56,7 @@ __all__ = [
     "run_settings",
     "simulate_run",
     "to_dataset",
+    "truth_friction",
     "truth_record",
 ]
 
@@ -110,8 +113,10 @@ class RunConfig:
     (1-based); ``ambient`` [degC]; ``fs`` sample rate and ``f_int`` integration rate [Hz];
     ``sub`` internal steps per sample; ``R`` friction and ``rw`` wheel radius [m]; ``pads``;
     ``F_nom`` nominal clamp force per pad [N]; ``n_max`` most samples of the run;
-    ``omega_end`` end of a stop [rad s-1]; ``L`` table points per revolution; and the
-    setting blocks ``rig``, ``sens``, ``scat``, ``test``, ``fric``, ``effects``,
+    ``omega_end`` end of a stop [rad s-1]; ``L`` table points per revolution; ``friction``
+    the ground-truth law with its values (:class:`brakefiv.laws.Friction`, a friction coefficient
+    of the sliding speed [m s-1]); ``v_e`` the regularisation velocity of a law's sign function
+    [m s-1]; and the setting blocks ``rig``, ``sens``, ``scat``, ``test``, ``effects``,
     ``record_temp``.
     """
 
@@ -133,7 +138,8 @@ class RunConfig:
     sens: Mapping[str, Any]
     scat: Mapping[str, Any]
     test: Mapping[str, Any]
-    fric: Mapping[str, Any]
+    friction: Friction
+    v_e: float
     effects: list[Any]
     record_temp: bool
 
@@ -182,15 +188,18 @@ def parse_run(settings: Mapping[str, Any], mode: str, speed: float, run: int) ->
     Raises
     ------
     ConfigError
-        A missing setting (named), an integration rate that is not an integer multiple of
-        the sample rate, or a pad count other than 2.
+        A missing setting (named), an unknown friction law or a bad value of it, an
+        integration rate that is not an integer multiple of the sample rate, or a pad count
+        other than 2.
     """
     rig = _get(settings, "rig", "campaign")
     sens = _get(settings, "sensors", "campaign")
     scat = _get(settings, "scatter", "campaign")
     temp = _get(settings, "temperature", "campaign")
     test = _get(settings, "test", "campaign")
-    fric = _get(temp, "friction", "temperature")
+    friction = Friction.from_config(
+        _get(temp, "friction", "temperature"), where=f"temperatures[ambient={temp.get('ambient')}].friction"
+    )
     fs = float(settings["sample_rate"])
     f_int = float(rig["integration_rate"])
     sub = int(round(f_int / fs))
@@ -227,7 +236,8 @@ def parse_run(settings: Mapping[str, Any], mode: str, speed: float, run: int) ->
         sens=sens,
         scat=scat,
         test=test,
-        fric=fric,
+        friction=friction,
+        v_e=float(rig.get("regularisation_velocity", 0.0)),
         effects=list(settings.get("effects", [])),
         record_temp=bool(settings.get("record_disc_temperature", False)),
     )
@@ -306,9 +316,10 @@ def mechanics(
     Raises
     ------
     ConfigError
-        If the effects make the clamp force non-positive somewhere on the disc.
+        If the effects make the clamp force non-positive somewhere on the disc, or the friction
+        law is too steep for the internal step (:func:`check_friction_step`).
     """
-    rig, fric = cfg.rig, cfg.fric
+    rig = cfg.rig
     pad_t, pad_n, disc = rig["pad_tangential"], rig["pad_normal"], rig["disc_mode"]
     m_t, k_t = float(pad_t["mass"]), _stiff(float(pad_t["mass"]), float(pad_t["frequency"]))
     m_n = float(pad_n["mass"])
@@ -336,10 +347,8 @@ def mechanics(
         "c_d": 2 * float(disc["damping_ratio"]) * math.sqrt(k_d * m_d),
         "k_d": k_d,
         "kappa": float(disc["friction_coupling"]),
-        "mu_s": float(fric["mu_s"]),
-        "mu_k": float(fric["mu_k"]),
-        "alpha": float(fric["alpha"]),
-        "beta": float(fric["beta"]),
+        **kernel.friction_slots(cfg.friction),
+        "v_e": cfg.v_e,
         "g": draws.g,
         "c_v": 0.0,
         "tau": 0.0,
@@ -358,7 +367,57 @@ def mechanics(
     p["c_n"] = 2 * float(pad_n["damping_ratio"]) * math.sqrt((p["k_c"] + p["k_n"]) * m_n)
     if np.any(1.0 + setup.clamp_mod <= 0):
         raise ConfigError("effects make the clamp force non-positive somewhere on the disc")
+    check_friction_step(cfg, p, setup.clamp_mod)
     return p, setup, effects
+
+
+def check_friction_step(cfg: RunConfig, p: Mapping[str, float], clamp_mod: np.ndarray) -> None:
+    """Raise :class:`ConfigError` when a law's regularised sign function is too steep for the step.
+
+    A law with a sign function (Coulomb + viscous, Armstrong) is integrated with
+    ``sgn(v) -> tanh(v / v_e)`` (``rig.regularisation_velocity`` = ``v_e``). Linearised about
+    ``v = 0`` this adds the damping ``g N_max y'(0)`` [N s m-1] (``y'(0) ~ F_c / v_e``) to the pad
+    tangential mode; the kernel's explicit (symplectic Euler) step is stable while
+    ``dt g N_max y'(0) / m_t <= 1`` (half the limit 2), with ``N_max = F_b (1 + max clamp_mod)``.
+    Beyond it the pad chatters about ``v_r = 0``. Eq. (1) has its own ``tanh(beta v)`` (the law's
+    value, not a numerical choice) and is not checked.
+    """
+    f = cfg.friction
+    if not f.law.sign:
+        return
+    if not cfg.v_e > 0.0:
+        raise ConfigError(
+            f"friction law {f.name!r} has a sign function: set rig.regularisation_velocity > 0 [m/s] "
+            "(docs/virtual-rig.md, 'Friction laws')"
+        )
+    steep = float(f.smooth_slope(0.0, cfg.v_e)) * abs(float(p["g"]))
+    n_max = float(p["F_b"]) * (1.0 + float(np.max(clamp_mod, initial=0.0)))
+    ratio = cfg.dt * steep * n_max / float(p["m_t"])
+    if ratio > 1.0:
+        raise ConfigError(
+            f"rig.regularisation_velocity = {cfg.v_e:g} m/s is too small for rig.integration_rate = "
+            f"{cfg.f_int:g} Hz with {f.describe()}: the regularised sign rises by {steep:.4g} s/m at v = 0, "
+            f"a friction damping of {steep * n_max:.4g} N s/m on the {p['m_t']:g} kg pad that needs an "
+            f"internal step below {cfg.dt / ratio:.3g} s; raise the velocity to >= {cfg.v_e * ratio:.3g} m/s "
+            "or the integration rate"
+        )
+
+
+def truth_friction(cfg: RunConfig) -> dict[str, Any]:
+    """The ground-truth law of a run for the truth file: ``{"model", "params", "velocity"}``.
+
+    ``model`` is the registry name and ``params`` its values (``brakefiv.laws.Friction.of``
+    reads them back); a law with a sign function also records ``regularisation_velocity``
+    [m s-1], the ``v_e`` of ``tanh(v / v_e)`` the rig integrated.
+    """
+    out: dict[str, Any] = {
+        "model": cfg.friction.name,
+        "velocity": "sliding speed at the friction radius, m/s",
+        "params": cfg.friction.as_dict(),
+    }
+    if cfg.friction.law.sign:
+        out["regularisation_velocity"] = cfg.v_e
+    return out
 
 
 def integrate_run(
@@ -544,11 +603,7 @@ def truth_record(
         "test_mode": cfg.mode,
         "nominal_speed": cfg.speed,
         "run": cfg.run,
-        "friction": {
-            "model": "stribeck",
-            "velocity": "sliding speed at the friction radius, m/s",
-            "params": {k: float(cfg.fric[k]) for k in ("mu_s", "mu_k", "alpha", "beta")},
-        },
+        "friction": truth_friction(cfg),
         "effects": [e.truth() for e in effects],
         "derived": dict(setup.derived),
         "draws": {

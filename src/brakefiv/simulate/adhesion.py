@@ -1,11 +1,7 @@
-"""Disc-pad friction and wheel-rail adhesion laws of paper A (Wang et al. 2026).
+"""Wheel-rail adhesion law of paper A (Wang et al. 2026).
 
-Friction, eqs (1), (8)-(9)::
-
-    mu(v_r) = [mu_k + (mu_s - mu_k) exp(-alpha |v_r|)] tanh(beta v_r)
-
-with ``v_r`` the disc-pad sliding speed [m/s]; :func:`stribeck` and :func:`stribeck_slope`
-are the registry's (:mod:`brakefiv.laws`, arguments ``(v, mu_k, mu_s, alpha, beta)``).
+The disc-pad friction law ``mu(v_r)`` of eqs (1), (8)-(9) is a law of the registry with its
+values (:class:`brakefiv.laws.Friction`, any law; eq. (1) by default).
 
 Adhesion, eqs (10)-(18): the piecewise law (13) of the creep (slip) ratio ``s`` [1]::
 
@@ -24,16 +20,12 @@ from __future__ import annotations
 import numpy as np
 from numpy.typing import ArrayLike
 
-from brakefiv.laws import stribeck, stribeck_slope
-
 __all__ = [
     "adhesion_coefficient",
     "adhesion_slope",
     "adhesion_torque",
     "slip_ratio",
     "static_slip",
-    "stribeck",
-    "stribeck_slope",
 ]
 
 

@@ -417,7 +417,7 @@ class RunContext:
                 "stop_nrmse": lambda c, tt: float(c.stops[tt].attrs["nrmse_range_percent"]),
             }[_qkey(q)](self, t)
         if q.source == "identified":
-            return float(getattr(self.identified[t], q.name))
+            return float(self.identified[t][q.name])
         if q.source == "onset":
             row = next((o for o in self.onset or [] if o["temperature"] == t), None)
             if row is None:

@@ -35,29 +35,26 @@ from typing import Any
 
 import numpy as np
 
+from brakefiv.errors import ConfigError
+from brakefiv.laws import Friction
 from brakefiv.simulate import kernel as K
 from brakefiv.simulate import stability
-from brakefiv.simulate.model import BrakeModel, ForcingError, Friction, _check_runout
+from brakefiv.simulate.model import BrakeModel, ForcingError, _check_runout
 from brakefiv.simulate.runs import Numerics
 
 __all__ = ["ForcingError", "line_fit", "linear_response", "runout_response"]
 
 
-def _friction(friction: Mapping[str, float] | Friction) -> Friction:
-    """Friction law from a mapping ``{"mu_s", "mu_k", "alpha", "beta"}`` (identify params)."""
+def _friction(friction: Mapping[str, Any] | Friction) -> Friction:
+    """The law with its values, or from a config mapping ``{law: <name>, <parameter>: <value>}``
+    (:meth:`brakefiv.laws.Friction.from_config`; without ``law``: eq. (1), the identify params
+    ``mu_s, mu_k, alpha, beta``). Raises :class:`ForcingError` naming the parameter."""
     if isinstance(friction, Friction):
         return friction
-    vals = {}
-    for k in ("mu_s", "mu_k", "alpha", "beta"):
-        if k not in friction:
-            raise ForcingError(f"friction: missing key {k!r} (need mu_s, mu_k, alpha, beta)")
-        v = friction[k]
-        if isinstance(v, bool) or not isinstance(v, int | float | np.floating | np.integer):
-            raise ForcingError(f"friction: {k} must be a number, got {v!r}")
-        if not math.isfinite(float(v)):
-            raise ForcingError(f"friction: {k} must be finite, got {v!r}")
-        vals[k] = float(v)
-    return Friction(**vals)
+    try:
+        return Friction.from_config(friction, where="friction")
+    except ConfigError as exc:
+        raise ForcingError(str(exc)) from None
 
 
 def _positive(name: str, v: Any, allow_zero: bool = False) -> float:
@@ -86,7 +83,7 @@ def line_fit(t: np.ndarray, y: np.ndarray, omega: float, phase: float = 0.0) -> 
 
 def _operating(model: BrakeModel, friction: Friction, speed_kmh: float) -> dict[str, float]:
     op = stability.operating_point(model, friction, speed_kmh)
-    op["mu0"] = float(friction.mu(op["vr0"]))
+    op["mu0"] = float(model.mu(friction, op["vr0"]))
     return op
 
 
@@ -165,7 +162,7 @@ def linear_response(
 
 def runout_response(
     model: BrakeModel,
-    friction: Mapping[str, float],
+    friction: Mapping[str, Any] | Friction,
     speed_kmh: float,
     order: int,
     amplitude: float,
@@ -179,8 +176,9 @@ def runout_response(
     """Simulate the model at constant speed with the clamp force ``F_b (1 + A cos(n omega0 t + phi))``.
 
     Parameters: ``model`` (normally :func:`brakefiv.simulate.model.rig_model`: the drive holds
-    the flywheel speed); ``friction`` the Stribeck parameters ``mu_s, mu_k, alpha [s/m],
-    beta [s/m]`` (identify ``params``, velocity = sliding speed in m/s); ``speed_kmh`` the
+    the flywheel speed); ``friction`` the law with its values (:class:`brakefiv.laws.Friction`,
+    any law of the registry, velocity = sliding speed in m/s) or its config mapping (without
+    ``law``: the Stribeck parameters ``mu_s, mu_k, alpha [s/m], beta [s/m]``); ``speed_kmh`` the
     vehicle-equivalent speed [km/h] (rig: omega0 = speed / 3.6 / wheel_radius);
     ``order`` n >= 1; ``amplitude`` A in [0, 1); ``numerics`` the integrator settings;
     ``duration`` [s] of the run, of which the first ``discard`` [s] are dropped; ``phase``
@@ -258,7 +256,7 @@ def runout_response(
     r, nf, fb = forced.friction_radius, forced.faces, forced.clamp_force
     clamp = fb * (1.0 + a * np.cos(omega * t + ph))
     vr = (y[:, 5] + y[:, 3]) * r - y[:, 1]
-    torque = nf * r * clamp * fr.mu(vr)
+    torque = nf * r * clamp * forced.mu(fr, vr)
     power = torque * (y[:, 5] + y[:, 3])
     t0 = lin["mean_torque"]
     # the shaft carries the braking torque: T0 - k2 q - c2 (w1 - w2) (q about the static twist -T0/k2)

@@ -10,7 +10,12 @@ is ``y = [z, z', q, w1, w2, omega0]``:
 * ``omega0`` [rad/s]: mean angular velocity of the disc (mean motion).
 
 Parameters travel as one float64 vector ``p`` (layout: the ``P_*`` indices below),
-built by :meth:`brakefiv.simulate.model.BrakeModel.to_array`. The pure-Python
+built by :meth:`brakefiv.simulate.model.BrakeModel.to_array`. The friction law ``mu(v_r)`` is
+any law of the registry (:mod:`brakefiv.laws`): its code in ``P_LAW_CODE``, its values in
+``P_LAW ... P_LAW + MAX_LAW_PARAMS - 1`` (argument order, padded with 0), evaluated by
+:func:`brakefiv.laws.law_smooth_jit` with the regularisation velocity ``p[P_VE]`` of a sign
+function (``sgn(v) -> tanh(v / v_e)``; eq. (1) ignores it and is evaluated bit-identically to
+the former eq. (1)-only kernel). The pure-Python
 reference of the same equations is :func:`brakefiv.simulate.model.rhs_reference`;
 ``tests/test_simulate_kernel.py`` ties the two together.
 
@@ -54,10 +59,47 @@ import math
 import numba
 import numpy as np
 
-from brakefiv.laws import (
-    kernel_slots,
-    stribeck_jit,
-)  # paper A eq. (1), arguments (v, mu_k, mu_s, alpha, beta)
+from brakefiv.laws import MAX_LAW_PARAMS, law_smooth_jit
+
+__all__ = [
+    "N_PARAMS",
+    "NSTATE",
+    "P_ADH",
+    "P_BRANCH",
+    "P_C1",
+    "P_C2",
+    "P_CACHED",
+    "P_FB",
+    "P_FX_DT",
+    "P_HELD",
+    "P_J1",
+    "P_J2",
+    "P_K1",
+    "P_K2",
+    "P_KMU",
+    "P_LAW",
+    "P_LAW_CODE",
+    "P_M",
+    "P_MODE",
+    "P_MU0",
+    "P_MUM",
+    "P_NF",
+    "P_OMEND",
+    "P_R",
+    "P_R0",
+    "P_RO_AMP",
+    "P_RO_ORDER",
+    "P_RO_PHASE",
+    "P_S0",
+    "P_SM",
+    "P_TG0",
+    "P_VE",
+    "P_W",
+    "integrate",
+    "integrate_forced",
+    "rhs",
+    "rhs_forced",
+]
 
 # ----------------------------------------------------------------- parameter layout
 P_M = 0  # pad-calliper mass m [kg]
@@ -70,33 +112,37 @@ P_K2 = 6  # disc-wheelset torsional stiffness k2 [N m/rad]
 P_R = 7  # friction radius r [m]
 P_NF = 8  # number of pad faces on the discs (6 for three discs)
 P_FB = 9  # clamp force per pad face F_b [N]
-# Stribeck eq. (1) in slots 10-13, in the registry's argument order (brakefiv.laws)
-_LAW = kernel_slots("stribeck", 10)
-P_MUK = _LAW["mu_k"]  # Stribeck mu_k [1]
-P_MUS = _LAW["mu_s"]  # Stribeck mu_s [1]
-P_ALPHA = _LAW["alpha"]  # Stribeck alpha [s/m]
-P_BETA = _LAW["beta"]  # Stribeck beta [s/m]
-P_ADH = 14  # 1: wheel-rail adhesion acts on the wheelset, 0: none
-P_MUM = 15  # peak adhesion mu_m
-P_SM = 16  # critical slip s_m
-P_KMU = 17  # sliding-regime slope k_mu
-P_W = 18  # axle load W [N]
-P_R0 = 19  # rolling radius R0 (train) / wheel radius (rig) [m]
-P_BRANCH = 20  # 0: adhesion-regime root s0 <= s_m, 1: sliding-regime root
-P_MODE = 21  # 0: constant mean speed, 1: free deceleration (exact inertia split)
-P_HELD = 22  # 1: wheelset/flywheel speed held by the drive (w2 = 0)
-P_OMEND = 23  # mode 1: stop when omega0 falls below this [rad/s]
-P_CACHED = 24  # set by integrate (mode 0): 1 when P_MU0 / P_S0 / P_TG0 hold the steady-sliding values
-P_MU0 = 25  # cached mu(omega0 r)
-P_S0 = 26  # cached mean slip s0
-P_TG0 = 27  # cached mu_a(s0)
-P_RO_ORDER = 28  # clamp-force forcing: order n (multiples of the rotation frequency) [1]
-P_RO_AMP = 29  # clamp-force forcing: relative amplitude A [1] (0 = off)
-P_RO_PHASE = 30  # clamp-force forcing: phase phi at t = 0 [rad]
-P_FX_DT = 31  # stochastic pad forcing: sample step of u [s] (used only with a non-empty u)
-N_PARAMS = 32
+# the friction law (brakefiv.laws): its code, then its values in argument order, padded with 0
+P_LAW_CODE = 10  # brakefiv.laws.KERNEL_CODES of the law
+P_LAW = 11  # first of MAX_LAW_PARAMS value slots (eq. (1): mu_k, mu_s [1], alpha, beta [s/m])
+P_VE = P_LAW + MAX_LAW_PARAMS  # regularisation velocity v_e of a sign function [m/s] (eq. (1): unused)
+P_ADH = P_VE + 1  # 1: wheel-rail adhesion acts on the wheelset, 0: none
+P_MUM = P_ADH + 1  # peak adhesion mu_m
+P_SM = P_ADH + 2  # critical slip s_m
+P_KMU = P_ADH + 3  # sliding-regime slope k_mu
+P_W = P_ADH + 4  # axle load W [N]
+P_R0 = P_ADH + 5  # rolling radius R0 (train) / wheel radius (rig) [m]
+P_BRANCH = P_ADH + 6  # 0: adhesion-regime root s0 <= s_m, 1: sliding-regime root
+P_MODE = P_ADH + 7  # 0: constant mean speed, 1: free deceleration (exact inertia split)
+P_HELD = P_ADH + 8  # 1: wheelset/flywheel speed held by the drive (w2 = 0)
+P_OMEND = P_ADH + 9  # mode 1: stop when omega0 falls below this [rad/s]
+P_CACHED = P_ADH + 10  # set by integrate (mode 0): 1 when P_MU0 / P_S0 / P_TG0 hold the steady values
+P_MU0 = P_ADH + 11  # cached mu(omega0 r)
+P_S0 = P_ADH + 12  # cached mean slip s0
+P_TG0 = P_ADH + 13  # cached mu_a(s0)
+P_RO_ORDER = P_ADH + 14  # clamp-force forcing: order n (multiples of the rotation frequency) [1]
+P_RO_AMP = P_ADH + 15  # clamp-force forcing: relative amplitude A [1] (0 = off)
+P_RO_PHASE = P_ADH + 16  # clamp-force forcing: phase phi at t = 0 [rad]
+P_FX_DT = P_ADH + 17  # stochastic pad forcing: sample step of u [s] (used only with a non-empty u)
+N_PARAMS = P_ADH + 18
 
 NSTATE = 6
+
+
+@numba.njit(cache=True)
+def _mu(v, p):
+    """The friction law of ``p`` at sliding speed ``v`` [m/s] (:func:`brakefiv.laws.law_smooth_jit`)."""
+    return law_smooth_jit(int(p[P_LAW_CODE]), v, p, P_LAW, p[P_VE])
 
 
 @numba.njit(cache=True)
@@ -150,7 +196,7 @@ def rhs_forced(t, y, p, u, out):
     fb = p[P_FB]
     nf = p[P_NF]
     vr = (om0 + w1) * r - zd
-    mu = stribeck_jit(vr, p[P_MUK], p[P_MUS], p[P_ALPHA], p[P_BETA])
+    mu = _mu(vr, p)
     forced = p[P_RO_AMP] != 0.0
     fbt = fb
     if forced:
@@ -180,7 +226,7 @@ def rhs_forced(t, y, p, u, out):
         if cached:
             mu0 = p[P_MU0]
         else:
-            mu0 = stribeck_jit(om0 * r, p[P_MUK], p[P_MUS], p[P_ALPHA], p[P_BETA])
+            mu0 = _mu(om0 * r, p)
         out[5] = 0.0
         if forced:
             out[3] = (-nf * r * (fbt * mu - fb * mu0) - c2) / j1
@@ -255,7 +301,7 @@ def integrate_forced(y0, p, u, t_end, dt_out, rtol, atol, h_max):
         p = p.copy()
         om0 = y0[5]
         r = p[P_R]
-        p[P_MU0] = stribeck_jit(om0 * r, p[P_MUK], p[P_MUS], p[P_ALPHA], p[P_BETA])
+        p[P_MU0] = _mu(om0 * r, p)
         if p[P_ADH] > 0.5:
             wr = p[P_W] * p[P_R0]
             demand = p[P_NF] * p[P_FB] * r * p[P_MU0] / wr

@@ -35,6 +35,7 @@ from typing import Any
 import numpy as np
 
 from brakefiv.errors import ConfigError, InputDataError
+from brakefiv.laws import MAX_LAW_PARAMS, Friction
 from brakefiv.paperb.disc import disc_response
 from brakefiv.simulate import adhesion as adh
 from brakefiv.simulate import kernel as K
@@ -106,40 +107,6 @@ def _check_runout(order: Any, amplitude: Any, phase: Any) -> tuple[int, float, f
 
 
 @dataclass(frozen=True)
-class Friction:
-    """Stribeck parameters (paper A eq. 1); velocity = sliding speed [m/s]."""
-
-    mu_s: float
-    mu_k: float
-    alpha: float  # [s/m]
-    beta: float  # [s/m]
-
-    @classmethod
-    def from_identify(cls, data: dict[str, Any], path: str = "<params>") -> Friction:
-        """From an identify ``params.json`` document; raises InputDataError naming the key."""
-        if data.get("model") != "stribeck":
-            raise InputDataError(f"{path}: key 'model' must be 'stribeck', got {data.get('model')!r}")
-        prm = data.get("params")
-        if not isinstance(prm, dict):
-            raise InputDataError(f"{path}: missing object 'params'")
-        vals = {}
-        for k in ("mu_s", "mu_k", "alpha", "beta"):
-            v = prm.get(k)
-            if not isinstance(v, int | float) or not math.isfinite(v):
-                raise InputDataError(f"{path}: params.{k} must be a finite number, got {v!r}")
-            vals[k] = float(v)
-        if vals["alpha"] < 0 or vals["beta"] <= 0 or vals["mu_k"] < 0:
-            raise InputDataError(f"{path}: params need alpha >= 0, beta > 0, mu_k >= 0, got {vals}")
-        return cls(**vals)
-
-    def mu(self, v: Any) -> np.ndarray:
-        return adh.stribeck(v, self.mu_k, self.mu_s, self.alpha, self.beta)
-
-    def slope(self, v: Any) -> np.ndarray:
-        return adh.stribeck_slope(v, self.mu_k, self.mu_s, self.alpha, self.beta)
-
-
-@dataclass(frozen=True)
 class BrakeModel:
     """Mechanical parameters of one configuration (train or rig) of the model."""
 
@@ -165,6 +132,7 @@ class BrakeModel:
     runout_order: int = 0  # n: clamp-force forcing at n x rotation frequency (0 with A = 0: off)
     runout_amplitude: float = 0.0  # A: relative clamp-force ripple, 0 <= A < 1 (0 = off)
     runout_phase: float = 0.0  # phi [rad]: phase of the forcing at t = 0
+    regularisation_velocity: float = 0.0  # v_e [m/s] of sgn(v) -> tanh(v / v_e) (laws with a sign; 0: unset)
 
     def replace(self, **kw: Any) -> BrakeModel:
         return dataclasses.replace(self, **kw)
@@ -177,6 +145,40 @@ class BrakeModel:
         """
         n, a, ph = _check_runout(order, amplitude, phase)
         return self.replace(runout_order=n, runout_amplitude=a, runout_phase=ph)
+
+    def mu(self, friction: Friction, v: Any) -> np.ndarray:
+        """The friction coefficient the model integrates at sliding speed ``v`` [m/s].
+
+        ``friction(v)`` for a law without a sign function (eq. (1): bit-identical to the law);
+        for a law with one (Coulomb + viscous, Armstrong) the sign is regularised,
+        ``sgn(v) -> tanh(v / v_e)`` with ``v_e`` = :attr:`regularisation_velocity`
+        (:meth:`brakefiv.laws.Friction.smooth`, docs/brake-model.md "Laws with a sign function").
+        """
+        return friction.smooth(v, self.regularisation_velocity)
+
+    def mu_slope(self, friction: Friction, v: Any) -> np.ndarray:
+        """``d mu / d v`` [s/m] of :meth:`mu` at ``v`` [m/s] (the linearisation's friction slope)."""
+        return friction.smooth_slope(v, self.regularisation_velocity)
+
+    def check_friction(self, friction: Friction) -> None:
+        """Raise :class:`ConfigError` unless the model can integrate ``friction``.
+
+        The model needs a friction coefficient [1] of the sliding speed [m/s] (``quantity``
+        ``mu``, ``velocity`` ``linear``), and a law with a sign function needs a regularisation
+        velocity > 0 (``simulate.numerics.regularisation_velocity``).
+        """
+        if friction.quantity != "mu" or friction.velocity != "linear":
+            raise ConfigError(
+                f"model {self.name!r}: the brake model needs a friction coefficient law (quantity 'mu') "
+                f"of the sliding speed in m/s (velocity 'linear'), got {friction.describe()} with "
+                f"quantity {friction.quantity!r}, velocity {friction.velocity!r}"
+            )
+        if friction.law.sign and not self.regularisation_velocity > 0.0:
+            raise ConfigError(
+                f"model {self.name!r}: friction law {friction.name!r} has a sign function; set "
+                "simulate.numerics.regularisation_velocity > 0 [m/s] (docs/brake-model.md, "
+                "'Laws with a sign function')"
+            )
 
     def omega0(self, speed_kmh: float, friction: Friction) -> tuple[float, float, bool]:
         """Mean disc angular velocity [rad/s], mean slip s0 and wheel-slide flag at a speed.
@@ -206,7 +208,7 @@ class BrakeModel:
 
     def static_slip(self, omega0: float, friction: Friction) -> tuple[float, bool]:
         """Mean slip s0 (eq 12, 16): adhesion demand = mean friction torque / (W R0)."""
-        mu0 = float(friction.mu(omega0 * self.friction_radius))
+        mu0 = float(self.mu(friction, omega0 * self.friction_radius))
         demand = (
             self.faces
             * self.clamp_force
@@ -217,7 +219,14 @@ class BrakeModel:
         return adh.static_slip(abs(demand), self.mu_m, self.s_m, self.k_mu, self.branch)
 
     def to_array(self, friction: Friction, deceleration: bool = False, omega_end: float = 0.0) -> np.ndarray:
-        """Flat parameter vector for :mod:`brakefiv.simulate.kernel`."""
+        """Flat parameter vector for :mod:`brakefiv.simulate.kernel` (layout: its ``P_*`` slots).
+
+        The friction law goes in as its code (``P_LAW_CODE``) and values (``P_LAW`` ...,
+        :meth:`brakefiv.laws.Friction.kernel_vector`), with the regularisation velocity in
+        ``P_VE``. Raises :class:`ConfigError` for a law the model cannot integrate
+        (:meth:`check_friction`) or a deceleration run of the train configuration.
+        """
+        self.check_friction(friction)
         if deceleration and self.adhesion:
             raise ConfigError(
                 f"model {self.name!r}: deceleration runs are implemented for the rig configuration "
@@ -234,10 +243,9 @@ class BrakeModel:
         p[K.P_R] = self.friction_radius
         p[K.P_NF] = self.faces
         p[K.P_FB] = self.clamp_force
-        p[K.P_MUS] = friction.mu_s
-        p[K.P_MUK] = friction.mu_k
-        p[K.P_ALPHA] = friction.alpha
-        p[K.P_BETA] = friction.beta
+        p[K.P_LAW_CODE] = friction.kernel_code
+        p[K.P_LAW : K.P_LAW + MAX_LAW_PARAMS] = friction.kernel_vector()
+        p[K.P_VE] = self.regularisation_velocity
         p[K.P_ADH] = 1.0 if self.adhesion else 0.0
         p[K.P_MUM] = self.mu_m
         p[K.P_SM] = self.s_m
@@ -263,7 +271,7 @@ class BrakeModel:
     def equilibrium(self, speed_kmh: float, friction: Friction) -> np.ndarray:
         """Steady sliding state [z, z', q, w1, w2, omega0] at constant speed."""
         om, _, _ = self.omega0(speed_kmh, friction)
-        z0 = self.clamp_force * float(friction.mu(om * self.friction_radius)) / self.pad_stiffness
+        z0 = self.clamp_force * float(self.mu(friction, om * self.friction_radius)) / self.pad_stiffness
         return np.array([z0, 0.0, 0.0, 0.0, 0.0, om])
 
     def energy(self, y: np.ndarray) -> np.ndarray:
@@ -278,8 +286,12 @@ class BrakeModel:
         )
 
 
-def train_model(cfg: dict[str, Any]) -> BrakeModel:
-    """Train configuration (three axle-mounted discs, wheel-rail adhesion) from config."""
+def train_model(cfg: dict[str, Any], regularisation_velocity: float = 0.0) -> BrakeModel:
+    """Train configuration (three axle-mounted discs, wheel-rail adhesion) from config.
+
+    ``cfg`` is ``simulate.train``; ``regularisation_velocity`` [m/s] is
+    ``simulate.numerics.regularisation_velocity`` (needed by laws with a sign function only).
+    """
     a = cfg["adhesion"]
     return BrakeModel(
         name="train",
@@ -301,12 +313,16 @@ def train_model(cfg: dict[str, Any]) -> BrakeModel:
         axle_load=cfg["axle_load"] * G,
         branch=a["branch"],
         held=False,
+        regularisation_velocity=float(regularisation_velocity),
     )
 
 
-def rig_model(cfg: dict[str, Any], attrs: dict[str, Any], path: str = "<rig>") -> BrakeModel:
+def rig_model(
+    cfg: dict[str, Any], attrs: dict[str, Any], path: str = "<rig>", regularisation_velocity: float = 0.0
+) -> BrakeModel:
     """Rig configuration: geometry from the rig attributes (PRE_COND global attributes
-    friction_radius, wheel_radius, pads, nominal_normal_force), the rest from config."""
+    friction_radius, wheel_radius, pads, nominal_normal_force), the rest from config
+    (``simulate.rig``; ``regularisation_velocity`` [m/s] as in :func:`train_model`)."""
     missing = [
         k for k in ("friction_radius", "wheel_radius", "pads", "nominal_normal_force") if k not in attrs
     ]
@@ -327,6 +343,7 @@ def rig_model(cfg: dict[str, Any], attrs: dict[str, Any], path: str = "<rig>") -
         rolling_radius=float(attrs["wheel_radius"]),
         adhesion=False,
         held=True,
+        regularisation_velocity=float(regularisation_velocity),
     )
 
 
@@ -363,7 +380,7 @@ def rhs_reference(
     z, zd, q, w1, w2, om0 = (float(v) for v in y)
     r, fb, n = model.friction_radius, model.clamp_force, model.faces
     vr = (om0 + w1) * r - zd
-    mu = float(friction.mu(vr))
+    mu = float(model.mu(friction, vr))
     forced = model.runout_amplitude != 0.0
     if forced and deceleration:
         raise ForcingError(
@@ -384,7 +401,7 @@ def rhs_reference(
         w1d = (-torque * model.wheel_inertia / jt - coupling) / model.disc_inertia
         w2d = (torque * model.wheel_inertia / jt + coupling) / model.wheel_inertia
         return np.array([zd, zdd, w1 - w2, w1d, w2d, om0d])
-    mu0 = float(friction.mu(om0 * r))
+    mu0 = float(model.mu(friction, om0 * r))
     if forced:
         w1d = (-n * r * (fbt * mu - fb * mu0) - coupling) / model.disc_inertia
     else:

@@ -180,7 +180,7 @@ def table1_laws(table1: pd.DataFrame, split: str, path: str = "<table1>") -> dic
                 raise InputDataError(f"{path}: no {k} row with reading {want!r} at {t} degC")
             vals[k] = float(row["value"].iloc[0])
         if all(k in vals for k in ("mu_s", "mu_k", "alpha", "beta")):
-            out[float(t)] = Friction(**vals)
+            out[float(t)] = Friction.of("stribeck", vals, where=path)
     return out
 
 
@@ -250,7 +250,7 @@ def model_of(prm: dict[str, np.ndarray], i: int, discs: int, branch: str) -> Bra
 
 def scaled_law(law: Friction, c: float) -> Friction:
     """The law mu(c v_r) as a law in v_r: alpha and beta multiplied by ``c``."""
-    return Friction(mu_s=law.mu_s, mu_k=law.mu_k, alpha=law.alpha * c, beta=law.beta * c)
+    return law.replace(alpha=law["alpha"] * c, beta=law["beta"] * c)
 
 
 # ----------------------------------------------------------------- batched linear stability
@@ -291,7 +291,7 @@ def batched_growth(
         ``adhesion_damping`` [N m s], ``vr0`` [m/s], ``valid`` (bool: steady sliding exists).
     """
     n = c.size
-    mus, muk, al, be = law.mu_s, law.mu_k, law.alpha * c, law.beta * c
+    mus, muk, al, be = law["mu_s"], law["mu_k"], law["alpha"] * c, law["beta"] * c
     r, r0 = prm["friction_radius"], prm["rolling_radius"]
     fb, w = prm["clamp_force"], prm["axle_load"] * G
     mum, sm, kmu = prm["mu_m"], prm["s_m"], prm["k_mu"]
@@ -323,7 +323,7 @@ def batched_growth(
         if not active.any():
             break
     vr0 = om * r
-    slope = c * _stribeck_slope(c * vr0, mus, muk, law.alpha, law.beta)
+    slope = c * _stribeck_slope(c * vr0, mus, muk, law["alpha"], law["beta"])
     a_s = np.abs(s0)
     adh_slope = np.where(a_s < sm, mum / sm, np.where(a_s <= 1.0, kmu, 0.0))
     gw = -(1.0 - s0) * w * r0 * adh_slope / np.where(om > 0, om, 1.0)

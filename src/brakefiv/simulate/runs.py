@@ -9,8 +9,9 @@ from typing import Any
 import numpy as np
 import xarray as xr
 
+from brakefiv.laws import Friction
 from brakefiv.simulate import kernel as K
-from brakefiv.simulate.model import BrakeModel, Friction
+from brakefiv.simulate.model import BrakeModel
 from brakefiv.units import angular_speed
 
 #: scale of each state used for its absolute tolerance: atol_i = atol * SCALE_i
@@ -63,6 +64,17 @@ def _integrate(
     )
 
 
+def friction_attrs(friction: Friction) -> dict[str, Any]:
+    """Dataset attributes of the friction law: ``friction_<parameter>`` in table order.
+
+    A law other than eq. (1) also gets ``friction_law`` (its registry name); eq. (1), the
+    default, has none, so that the files of an eq. (1) build keep their bytes.
+    """
+    out: dict[str, Any] = {} if friction.name == "stribeck" else {"friction_law": friction.name}
+    out.update({f"friction_{k}": float(x) for k, x in friction.table().items()})
+    return out
+
+
 def run_constant(
     model: BrakeModel,
     friction: Friction,
@@ -112,7 +124,7 @@ def run_stop(
     """
     om_start = angular_speed(v_start_kmh, model.rolling_radius)
     om_end = angular_speed(v_end_kmh, model.rolling_radius)
-    mu0 = float(friction.mu(om_start * model.friction_radius))
+    mu0 = float(model.mu(friction, om_start * model.friction_radius))
     jt = model.disc_inertia + model.wheel_inertia
     torque = model.faces * model.clamp_force * model.friction_radius * mu0
     y0 = np.array(
@@ -209,7 +221,7 @@ def constant_dataset(
             "wheel_slide": int(bool(res.get("wheel_slide", False))),
             "integrator_steps": res["steps"],
             "integrator_rejected": res["rejected"],
-            **{f"friction_{k}": float(getattr(friction, k)) for k in ("mu_s", "mu_k", "alpha", "beta")},
+            **friction_attrs(friction),
             **{k: float(x) for k, x in measures.items()},
         }
     )

@@ -18,16 +18,17 @@ from __future__ import annotations
 
 import numpy as np
 
+from brakefiv.laws import Friction
 from brakefiv.simulate import adhesion as adh
 from brakefiv.simulate import kernel as K
-from brakefiv.simulate.model import BrakeModel, Friction
+from brakefiv.simulate.model import BrakeModel
 
 
 def operating_point(model: BrakeModel, friction: Friction, speed_kmh: float) -> dict[str, float]:
     """omega0, s0, friction slope mu' and adhesion damping g_w at a speed."""
     om, s0, slide = model.omega0(speed_kmh, friction)
     vr0 = om * model.friction_radius
-    slope = float(friction.slope(vr0))
+    slope = float(model.mu_slope(friction, vr0))
     gw = 0.0
     if model.adhesion and om <= 0:
         raise ValueError(

@@ -14,25 +14,57 @@ import xarray as xr
 from brakefiv.errors import InputDataError
 from brakefiv.identify.vibration import calibrate_condition, read_calibration
 from brakefiv.io import read_json
+from brakefiv.laws import Friction
 from brakefiv.simulate import calibrated as cal_mod
 from brakefiv.simulate import runs, stability, sweep
-from brakefiv.simulate.model import Friction, rig_model, train_model
+from brakefiv.simulate.model import rig_model, train_model
 from brakefiv.units import speed_from_angular
 
 
 def load_friction(path: str) -> Friction:
-    """Stribeck parameters from an identify params.json (raises InputDataError)."""
+    """The identified law with its values from an identify ``params.json``.
+
+    Any law of the registry (:meth:`brakefiv.laws.Friction.from_document`); the brake model
+    needs a friction coefficient (``quantity`` ``mu``) of the sliding speed in m/s
+    (``velocity`` ``linear``), with values inside the law's physical bounds
+    (:meth:`brakefiv.laws.FrictionLaw.violations`; eq. (1): ``mu_k, mu_s, alpha >= 0``,
+    ``beta > 0``).
+
+    Raises
+    ------
+    InputDataError
+        Naming ``path`` and the key: unreadable file, unknown law, missing or non-finite
+        parameter, another quantity or velocity, or a value out of bounds.
+    """
     try:
         data = read_json(path)
     except (OSError, ValueError) as exc:
         raise InputDataError(f"{path}: cannot read identification result ({exc})") from exc
     if not isinstance(data, dict):
         raise InputDataError(f"{path}: expected a JSON object")
-    return Friction.from_identify(data, path)
+    friction = Friction.from_document(data, path)
+    if friction.quantity != "mu" or friction.velocity != "linear":
+        raise InputDataError(
+            f"{path}: the brake model needs a friction coefficient law (quantity 'mu') of the sliding "
+            f"speed in m/s (velocity 'linear'), got quantity {friction.quantity!r}, velocity "
+            f"{friction.velocity!r}"
+        )
+    bad = friction.law.violations(friction.values)
+    if bad:
+        raise InputDataError(
+            f"{path}: params of law {friction.name!r} out of physical bounds: {', '.join(bad)}"
+        )
+    return friction
 
 
 def load_identified(paths: dict[float, str]) -> dict[float, Friction]:
+    """Temperature [degC] -> identified law (:func:`load_friction`) of each ``params.json``."""
     return {float(t): load_friction(p) for t, p in paths.items()}
+
+
+def regularisation(cfg: dict[str, Any]) -> float:
+    """``simulate.numerics.regularisation_velocity`` [m/s] (0 when absent: laws without a sign only)."""
+    return float(cfg["numerics"].get("regularisation_velocity", 0.0))
 
 
 def _constant_measures(
@@ -57,7 +89,7 @@ def simulate_constant(
 ) -> xr.Dataset:
     """Constant-speed run of the train configuration (paper A Figs 12-15)."""
     friction = load_friction(params_path)
-    model = train_model(cfg["train"])
+    model = train_model(cfg["train"], regularisation(cfg))
     res, meas = _constant_measures(cfg, model, friction, speed)
     op = stability.operating_point(model, friction, speed)
     meas["growth_rate"] = stability.growth_rate(model, friction, speed)
@@ -100,7 +132,7 @@ def simulate_stop(
     if "speed_bin" not in pre.coords:
         raise InputDataError(f"{pre_cond_path}: missing coordinate 'speed_bin'")
     attrs = dict(pre.attrs)
-    model = rig_model(cfg["rig"], attrs, pre_cond_path)
+    model = rig_model(cfg["rig"], attrs, pre_cond_path, regularisation(cfg))
     s = cfg["stop"]
     if "nominal_speed" not in attrs:
         raise InputDataError(f"{pre_cond_path}: missing global attribute 'nominal_speed' (stop start speed)")
@@ -329,7 +361,7 @@ def simulate_stop(
             "wheel_radius": model.rolling_radius,
             "pads": model.faces,
             "clamp_force": model.clamp_force,
-            **{f"friction_{k}": float(getattr(friction, k)) for k in ("mu_s", "mu_k", "alpha", "beta")},
+            **runs.friction_attrs(friction),
             **extra_attrs,
             **{k: float(v) for k, v in cfg.get("verdict", {}).items()},
         }
@@ -409,7 +441,7 @@ def simulate_drags(
             freq = f
         elif f.size != freq.size or not np.allclose(f, freq):
             raise InputDataError(f"{path}: frequency grid differs from the other drag conditions")
-        model = rig_model(cfg["rig"], attrs, path)
+        model = rig_model(cfg["rig"], attrs, path, regularisation(cfg))
         fs = float(np.nanmedian(pre["sampling_rate"].values))
         num = runs.Numerics.from_config({**cfg["numerics"], "output_step": 1.0 / fs})
         res = cal_mod.simulate_drags(
@@ -535,7 +567,7 @@ def calibrate_vibration(
     """Vibration calibration of one stop condition (rule calibrate_vibration; ``workers``
     processes for the bootstrap, see :func:`calibrate_condition`)."""
     friction = load_friction(params_path)
-    prm = {k: float(getattr(friction, k)) for k in ("mu_s", "mu_k", "alpha", "beta")}
+    prm = friction.table()
     return calibrate_condition(pre_cond_path, prm, cfg, campaign, heldout_every, workers)
 
 
@@ -546,7 +578,7 @@ def temperature_sweep(params_paths: dict[float, str], cfg: dict[str, Any], campa
     temps = np.union1d(sweep.sweep_temperatures(sw), np.array(sorted(ident)))
     fr, extrap, clipped = sweep.interpolate_friction(ident, temps, sw["space"], sw["extrapolation"])
     speeds = np.array([cfg["constant"]["high_speed"], cfg["constant"]["low_speed"]], dtype=float)
-    model = train_model(cfg["train"])
+    model = train_model(cfg["train"], regularisation(cfg))
     names = ["rms_pad", "rms_disc", "rms_wheel", "slide_amplitude", "stick_fraction", "p2p_pad_velocity"]
     out = {n: np.full((temps.size, speeds.size), np.nan) for n in names}
     growth = np.full((temps.size, speeds.size), np.nan)
@@ -594,14 +626,22 @@ def temperature_sweep(params_paths: dict[float, str], cfg: dict[str, Any], campa
         np.isin(temps, list(ident)).astype(np.int8),
         {"units": "1", "long_name": "1: identified temperature"},
     )
-    for k in ("mu_s", "mu_k", "alpha", "beta"):
+    law = fr[0].law
+    units = fr[0].units
+    for k in law.table_names:
         ds[k] = (
             "temperature",
-            np.array([getattr(f, k) for f in fr]),
-            {"units": "s m-1" if k in ("alpha", "beta") else "1", "long_name": f"Stribeck {k}"},
+            np.array([f[k] for f in fr]),
+            {"units": units[k], "long_name": f"{law.title} {k}"},
         )
+    spaces = sweep.parameter_spaces(fr[0], sw["space"])
     ds.attrs.update(
-        {"campaign": campaign, "interpolation": str(sw["space"]), "extrapolation": sw["extrapolation"]}
+        {
+            "campaign": campaign,
+            **({} if law.name == "stribeck" else {"friction_law": law.name}),
+            "interpolation": str({k: spaces[k] for k in law.table_names}),
+            "extrapolation": sw["extrapolation"],
+        }
     )
     return ds
 
@@ -614,7 +654,7 @@ def stability_maps(params_paths: dict[float, str], cfg: dict[str, Any], campaign
     temps = np.union1d(sweep.sweep_temperatures(sw), np.array(sorted(ident)))
     fr, extrap, _ = sweep.interpolate_friction(ident, temps, sw["space"], sw["extrapolation"])
     speeds = np.linspace(st["speeds"]["start"], st["speeds"]["stop"], st["speeds"]["num"])
-    model = train_model(cfg["train"])
+    model = train_model(cfg["train"], regularisation(cfg))
     grow = np.empty((speeds.size, temps.size))
     slope = np.empty_like(grow)
     for j, f in enumerate(fr):
@@ -687,7 +727,7 @@ def bifurcation(params_paths: dict[float, str], cfg: dict[str, Any], campaign: s
     b = cfg["bifurcation"]
     speeds = np.linspace(b["speeds"]["start"], b["speeds"]["stop"], b["speeds"]["num"])
     temps = np.array(sorted(ident))
-    model = train_model(cfg["train"])
+    model = train_model(cfg["train"], regularisation(cfg))
     num = runs.Numerics.from_config(cfg["numerics"])
     starts = ("small", "large")
     shape = (temps.size, len(starts), speeds.size)
