@@ -28,9 +28,10 @@ import yaml
 from scipy.signal import cont2discrete, lfilter, ss2tf, welch
 
 from brakefiv.io import write_json, write_netcdf
+from brakefiv.laws import Friction
 from brakefiv.simulate import kernel as K
 from brakefiv.simulate import runs, stage
-from brakefiv.simulate.model import Friction, rig_model
+from brakefiv.simulate.model import rig_model
 
 REPO = Path(__file__).resolve().parents[1]
 CFG = yaml.safe_load((REPO / "config" / "config.yaml").read_text())
@@ -41,7 +42,7 @@ FRICTION = {"mu_s": 0.8965, "mu_k": 0.4012, "alpha": 1.0803, "beta": 15.62}
 
 def kernel_speed(repeat: int = 3) -> dict[str, float]:
     model = rig_model(SIM["rig"], ATTRS)
-    fr = Friction(**FRICTION)
+    fr = Friction.of("stribeck", FRICTION)
     p = model.to_array(fr, deceleration=True, omega_end=1.0 / 3.6 / 0.46)
     y0 = model.equilibrium(30.0, fr)
     num = runs.Numerics()

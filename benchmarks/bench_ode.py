@@ -27,13 +27,16 @@ import yaml
 from scipy.integrate import solve_ivp
 
 from brakefiv.io import write_json, write_netcdf
+from brakefiv.laws import Friction
 from brakefiv.simulate import kernel as K
 from brakefiv.simulate import runs, stage
-from brakefiv.simulate.model import Friction, train_model
+from brakefiv.simulate.model import train_model
 
 REPO = Path(__file__).resolve().parents[1]
 CFG = yaml.safe_load((REPO / "config" / "config.yaml").read_text())["simulate"]
-FRICTION = Friction(mu_s=0.9, mu_k=0.4, alpha=1.0, beta=15.0)  # generated, stick-slip at 8 km/h
+# generated, stick-slip at 8 km/h
+FRICTION = Friction.of("stribeck", {"mu_s": 0.9, "mu_k": 0.4, "alpha": 1.0, "beta": 15.0})
+COLD = Friction.of("stribeck", {"mu_s": 0.84, "mu_k": 0.42, "alpha": 2.1, "beta": 2.3})
 SPEED, T_END, DT = 8.0, 2.0, 1e-4
 
 
@@ -80,9 +83,9 @@ def stage_cost() -> dict[str, float]:
     out = {}
     with tempfile.TemporaryDirectory() as d:
         paths = {}
-        for t, fr in ((20.0, FRICTION), (-20.0, Friction(0.84, 0.42, 2.1, 2.3))):
+        for t, fr in ((20.0, FRICTION), (-20.0, COLD)):
             paths[t] = f"{d}/T{t:g}.json"
-            write_json(paths[t], {"model": "stribeck", "params": vars(fr)})
+            write_json(paths[t], fr.to_document())
         import xarray as xr
 
         vb = np.arange(1.25, 75, 2.5)

@@ -34,7 +34,7 @@ from scipy.optimize import curve_fit
 REPO = Path(__file__).resolve().parents[1]
 sys.path.insert(0, str(REPO / "src"))
 
-from brakefiv.laws import stribeck  # noqa: E402
+from brakefiv.laws import Friction, stribeck  # noqa: E402
 from brakefiv.rig import kernel  # noqa: E402
 from brakefiv.rig.format import write_rig  # noqa: E402
 from brakefiv.rig.virtual import run_settings, simulate_run  # noqa: E402
@@ -50,8 +50,8 @@ def kernel_step_times() -> tuple[float, float]:
     p = dict.fromkeys(kernel.P_NAMES, 0.0)
     p.update(dt=1 / 80000, substeps=4, omega0=40.0, omega_end=0.1, R=0.13, J=25.0, F_b=500.0, m_t=0.5,
              c_t=300.0, k_t=1.78e7, m_n=0.5, c_n=250.0, k_n=6e6, k_c=3.5e7, m_d=3.0, c_d=330.0, k_d=3.6e8,
-             kappa=0.115, mu_s=0.9, mu_k=0.4, alpha=1.08, beta=15.6, g=1.0, C_th=1500.0, h_th=15.0,
-             T_amb=20.0)  # fmt: skip
+             kappa=0.115, g=1.0, C_th=1500.0, h_th=15.0, T_amb=20.0,
+             **kernel.friction_slots(Friction.of("stribeck", [0.4, 0.9, 1.08, 15.6])))  # fmt: skip
     pv = np.array([p[k] for k in kernel.P_NAMES])
     surf, mut = rng.normal(0, 3e-7, (2, L)), rng.normal(0, 0.02, (2, L))
     clamp, n = np.zeros(L), 20000

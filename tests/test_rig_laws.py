@@ -56,7 +56,7 @@ def test_drag_mean_friction_is_the_law_at_its_sliding_speed() -> None:
         ok = ds.time.values > 0.5
         vr = vr_of(ds)[ok]
         assert truth["draws"]["friction_factor"] == 1.0
-        assert mu_of(ds)[ok].mean() == pytest.approx(float(f(vr.mean())), rel=2e-3), law["law"]
+        assert mu_of(ds)[ok].mean() == pytest.approx(float(f(vr.mean())), rel=1e-3), law["law"]
 
 
 def test_armstrong_stop_follows_the_law_and_balances_energy() -> None:
