@@ -230,8 +230,7 @@ def runout_response(
 
     forced = model.with_runout(n, a, ph)
     lin = _linear(forced, fr, speed, n, a)
-    om0, mu0 = lin["op"]["omega0"], lin["op"]["mu0"]
-    omega = n * om0
+    omega = n * lin["op"]["omega0"]
     period = 2 * math.pi / omega
     n_per = int(math.floor((dur - disc) / period + 1e-9))
     if n_per < 1:
@@ -239,56 +238,113 @@ def runout_response(
             f"duration - discard = {dur - disc:g} s is shorter than one forcing period "
             f"1/(n f_rot) = {period:g} s at {speed:g} km/h, order {n}; increase duration"
         )
+    run = _forced_run(forced, fr, speed, lin, ph, numerics, dur)
+    out = _fit_lines(forced, run, lin, n, a, ph, n_per, numerics.dt_out)
+    if series:
+        out.update(
+            t=run["t"],
+            torque=run["torque"],
+            power=run["power"],
+            pad_acceleration=run["f"][:, 1].copy(),
+            clamp_force=run["clamp"],
+        )
+    return out
 
+
+def _forced_run(
+    forced: BrakeModel,
+    fr: Friction,
+    speed: float,
+    lin: dict[str, Any],
+    phase: float,
+    numerics: Numerics,
+    duration: float,
+) -> dict[str, Any]:
+    """Integrate the forced model from the linear periodic solution; the channels of the run.
+
+    Returns ``t`` [s], ``y``, ``f`` (states and derivatives), ``steps``, ``rejected``, and the
+    channels ``clamp`` [N], ``torque`` (friction torque n_f r F_b(t) mu(v_r)) [N m], ``power`` [W]
+    and ``shaft`` (T0 - k2 q - c2 (w1 - w2)) [N m].
+    """
     y0 = forced.equilibrium(speed, fr)
-    x0 = np.real(lin["state"] * np.exp(1j * ph))
+    x0 = np.real(lin["state"] * np.exp(1j * phase))
     y0[: x0.size] += x0
     p = forced.to_array(fr)
     t, y, f, nsteps, nrej = K.integrate(
-        y0, p, dur, numerics.dt_out, numerics.rtol, numerics.atol_vector(), numerics.h_max
+        y0, p, duration, numerics.dt_out, numerics.rtol, numerics.atol_vector(), numerics.h_max
     )
-    t_start = t[-1] - n_per * period
-    sel = t >= t_start - 1e-9 * period
-    # a whole number of periods on the sample grid: drop the first sample of a closed span
-    if sel.sum() > 2 and abs(t[sel][0] - t_start) < 1e-6 * numerics.dt_out:
-        sel[np.flatnonzero(sel)[0]] = False
-
+    omega = forced.runout_order * lin["op"]["omega0"]
     r, nf, fb = forced.friction_radius, forced.faces, forced.clamp_force
-    clamp = fb * (1.0 + a * np.cos(omega * t + ph))
+    clamp = fb * (1.0 + forced.runout_amplitude * np.cos(omega * t + phase))
     vr = (y[:, 5] + y[:, 3]) * r - y[:, 1]
     torque = nf * r * clamp * forced.mu(fr, vr)
     power = torque * (y[:, 5] + y[:, 3])
-    t0 = lin["mean_torque"]
     # the shaft carries the braking torque: T0 - k2 q - c2 (w1 - w2) (q about the static twist -T0/k2)
+    t0 = lin["mean_torque"]
     shaft = t0 - forced.torsional_stiffness * y[:, 2] - forced.torsional_damping * (y[:, 3] - y[:, 4])
-    ts = t[sel]
+    return {
+        "t": t,
+        "y": y,
+        "f": f,
+        "steps": int(nsteps),
+        "rejected": int(nrej),
+        "clamp": clamp,
+        "torque": torque,
+        "power": power,
+        "shaft": shaft,
+    }
 
+
+def _fit_lines(
+    forced: BrakeModel,
+    run: dict[str, Any],
+    lin: dict[str, Any],
+    order: int,
+    amplitude: float,
+    phase: float,
+    n_per: int,
+    dt_out: float,
+) -> dict[str, Any]:
+    """The line at n omega0 in every channel of ``run`` over its last ``n_per`` forcing periods,
+    with the linear prediction ``lin`` beside it (the result of :func:`runout_response`)."""
+    t, f = run["t"], run["f"]
+    om0, mu0 = lin["op"]["omega0"], lin["op"]["mu0"]
+    omega = order * om0
+    period = 2 * math.pi / omega
+    t_start = t[-1] - n_per * period
+    sel = t >= t_start - 1e-9 * period
+    # a whole number of periods on the sample grid: drop the first sample of a closed span
+    if sel.sum() > 2 and abs(t[sel][0] - t_start) < 1e-6 * dt_out:
+        sel[np.flatnonzero(sel)[0]] = False
+    ts = t[sel]
     out: dict[str, Any] = {
         "frequency": omega / (2 * math.pi),
         "rotation_frequency": om0 / (2 * math.pi),
         "omega0": om0,
-        "order": n,
-        "amplitude": a,
-        "phase": ph,
+        "order": order,
+        "amplitude": amplitude,
+        "phase": phase,
     }
     for name, sig, relative in (
-        ("torque", torque, True),
-        ("power", power, True),
-        ("shaft_torque", shaft, True),
+        ("torque", run["torque"], True),
+        ("power", run["power"], True),
+        ("shaft_torque", run["shaft"], True),
         ("pad_acceleration", f[:, 1], False),
     ):
-        mean, amp = line_fit(ts, sig[sel], omega, ph)
+        mean, amp = line_fit(ts, sig[sel], omega, phase)
         key = f"{name}_ripple" if relative else f"{name}_amplitude"
         out[key] = float(abs(amp) / abs(mean)) if relative else float(abs(amp))
         out[f"{name}_phase"] = float(np.angle(amp))
         if name == "torque":
             out["mean_torque"] = mean
-            resid = sig[sel] - (mean + np.real(amp * np.exp(1j * (omega * ts + ph))))
+            resid = sig[sel] - (mean + np.real(amp * np.exp(1j * (omega * ts + phase))))
             out["torque_residual"] = float(np.sqrt(np.mean(resid**2)) / abs(mean))
         elif name == "power":
             out["mean_power"] = mean
-    out["quasi_static_ripple"] = a
-    out["quasi_static_pad_acceleration"] = float(omega**2 * fb * mu0 * a / forced.pad_stiffness)
+    out["quasi_static_ripple"] = amplitude
+    out["quasi_static_pad_acceleration"] = float(
+        omega**2 * forced.clamp_force * mu0 * amplitude / forced.pad_stiffness
+    )
     for key in ("torque", "power", "shaft_torque"):
         out[f"linear_{key}_ripple"] = float(abs(lin[key]))
         out[f"linear_{key}_phase"] = float(np.angle(lin[key]))
@@ -297,9 +353,7 @@ def runout_response(
     out["growth_rate"] = lin["growth_rate"]
     out["linearly_stable"] = bool(lin["growth_rate"] < 0.0)
     out["periods"] = n_per
-    out["fit_span"] = float(ts[-1] - ts[0] + numerics.dt_out)
-    out["steps"] = int(nsteps)
-    out["rejected"] = int(nrej)
-    if series:
-        out.update(t=t, torque=torque, power=power, pad_acceleration=f[:, 1].copy(), clamp_force=clamp)
+    out["fit_span"] = float(ts[-1] - ts[0] + dt_out)
+    out["steps"] = run["steps"]
+    out["rejected"] = run["rejected"]
     return out

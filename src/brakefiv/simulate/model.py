@@ -41,6 +41,17 @@ from brakefiv.simulate import adhesion as adh
 from brakefiv.simulate import kernel as K
 from brakefiv.units import kmh_to_ms
 
+__all__ = [
+    "G",
+    "BrakeModel",
+    "ForcingError",
+    "pad_forcing_at",
+    "rhs_reference",
+    "rig_model",
+    "runout_wave",
+    "train_model",
+]
+
 G = 9.81  # standard gravity [m s-2]
 
 
@@ -289,8 +300,17 @@ class BrakeModel:
 def train_model(cfg: dict[str, Any], regularisation_velocity: float = 0.0) -> BrakeModel:
     """Train configuration (three axle-mounted discs, wheel-rail adhesion) from config.
 
-    ``cfg`` is ``simulate.train``; ``regularisation_velocity`` [m/s] is
-    ``simulate.numerics.regularisation_velocity`` (needed by laws with a sign function only).
+    Parameters
+    ----------
+    cfg
+        ``simulate.train`` (SI units as documented in the schema; ``axle_load`` as mass [kg]).
+    regularisation_velocity
+        ``simulate.numerics.regularisation_velocity`` [m/s] (needed by laws with a sign function only).
+
+    Returns
+    -------
+    BrakeModel
+        ``name="train"``, adhesion on, wheelset free.
     """
     a = cfg["adhesion"]
     return BrakeModel(
@@ -320,9 +340,30 @@ def train_model(cfg: dict[str, Any], regularisation_velocity: float = 0.0) -> Br
 def rig_model(
     cfg: dict[str, Any], attrs: dict[str, Any], path: str = "<rig>", regularisation_velocity: float = 0.0
 ) -> BrakeModel:
-    """Rig configuration: geometry from the rig attributes (PRE_COND global attributes
-    friction_radius, wheel_radius, pads, nominal_normal_force), the rest from config
-    (``simulate.rig``; ``regularisation_velocity`` [m/s] as in :func:`train_model`)."""
+    """Rig configuration: geometry from the rig attributes, the rest from config.
+
+    Parameters
+    ----------
+    cfg
+        ``simulate.rig``.
+    attrs
+        Global attributes of a preprocessed condition (PRE_COND): ``friction_radius``,
+        ``wheel_radius`` [m], ``pads``, ``nominal_normal_force`` [N].
+    path
+        The file of ``attrs``, for the error message.
+    regularisation_velocity
+        As in :func:`train_model`.
+
+    Returns
+    -------
+    BrakeModel
+        ``name="rig"``, no adhesion, flywheel held by the drive (drag).
+
+    Raises
+    ------
+    InputDataError
+        A missing attribute, naming ``path``.
+    """
     missing = [
         k for k in ("friction_radius", "wheel_radius", "pads", "nominal_normal_force") if k not in attrs
     ]
@@ -370,12 +411,29 @@ def rhs_reference(
 ) -> np.ndarray:
     """Pure-Python right-hand side of the model equations (readable reference of the kernel).
 
-    ``forcing = (dt, u)``: the calibrated stochastic pad forcing, acceleration-equivalent
-    samples ``u`` [m s-2] every ``dt`` [s], added to z'' (:func:`pad_forcing_at`); None: none.
+    Parameters
+    ----------
+    t
+        Time [s].
+    y
+        State ``[z, z', q, w1, w2, omega0]`` (SI units, module doc).
+    model
+        The brake model.
+    friction
+        The law with its values, evaluated with numpy as the model integrates it
+        (:meth:`BrakeModel.mu`: the sign of a Coulomb law regularised at the model's velocity).
+    deceleration
+        Free deceleration (mode 1) instead of constant mean speed.
+    forcing
+        ``(dt, u)``: the calibrated stochastic pad forcing, acceleration-equivalent samples ``u``
+        [m s-2] every ``dt`` [s], added to z'' (:func:`pad_forcing_at`); None: none.
 
-    With a clamp-force forcing (``model.runout_amplitude`` != 0, constant speed only) the
-    clamp force is ``F_b (1 + w(t))`` with ``w`` paper B's travelling wave
-    (:func:`runout_wave`, amplitude A); a deceleration run with forcing raises ForcingError.
+    Returns
+    -------
+    numpy.ndarray
+        ``dy/dt`` (6,). With a clamp-force forcing (``model.runout_amplitude`` != 0, constant
+        speed only) the clamp force is ``F_b (1 + w(t))`` with ``w`` paper B's travelling wave
+        (:func:`runout_wave`, amplitude A); a deceleration run with forcing raises ForcingError.
     """
     z, zd, q, w1, w2, om0 = (float(v) for v in y)
     r, fb, n = model.friction_radius, model.clamp_force, model.faces

@@ -14,6 +14,19 @@ from brakefiv.simulate import kernel as K
 from brakefiv.simulate.model import BrakeModel
 from brakefiv.units import angular_speed
 
+__all__ = [
+    "ATOL_SCALE",
+    "Numerics",
+    "bin_rms",
+    "constant_dataset",
+    "friction_attrs",
+    "response_measures",
+    "run_constant",
+    "run_stop",
+    "sliding_speed",
+    "window_rms_bins",
+]
+
 #: scale of each state used for its absolute tolerance: atol_i = atol * SCALE_i
 #: (displacements/angles in units of 1 ms of the corresponding velocity)
 ATOL_SCALE = np.array([1e-3, 1.0, 1e-3, 1.0, 1.0, 1.0])
@@ -30,9 +43,11 @@ class Numerics:
 
     @classmethod
     def from_config(cls, cfg: dict[str, Any]) -> Numerics:
+        """From ``simulate.numerics`` (``rtol``, ``atol``, ``max_step`` [s], ``output_step`` [s])."""
         return cls(rtol=cfg["rtol"], atol=cfg["atol"], h_max=cfg["max_step"], dt_out=cfg["output_step"])
 
     def atol_vector(self) -> np.ndarray:
+        """Absolute tolerance of each state, ``atol * ATOL_SCALE``."""
         return self.atol * ATOL_SCALE
 
 
@@ -84,11 +99,32 @@ def run_constant(
     perturbation: float = 1e-3,
     forcing: tuple[float, np.ndarray] | None = None,
 ) -> dict[str, Any]:
-    """Constant-speed run from steady sliding with the pad velocity perturbed by
-    ``perturbation`` [m/s]; returns time series and integrator statistics.
+    """Constant-speed run from steady sliding with the pad velocity perturbed.
 
-    ``forcing = (dt, u)``: stochastic pad forcing as in :func:`run_stop` (None: unforced,
-    exactly the run without forcing)."""
+    Parameters
+    ----------
+    model
+        The brake model (:func:`brakefiv.simulate.model.train_model` or ``rig_model``).
+    friction
+        The law with its values (any law of the registry; a friction coefficient of the sliding speed).
+    speed_kmh
+        Speed [km/h] (train; rig: disc speed x wheel radius).
+    duration
+        Length of the run [s].
+    numerics
+        Integrator settings.
+    perturbation
+        Offset of the initial pad velocity from steady sliding [m/s].
+    forcing
+        ``(dt, u)``: stochastic pad forcing as in :func:`run_stop` (None: unforced, exactly the
+        run without forcing).
+
+    Returns
+    -------
+    dict
+        ``t`` [s], ``y`` (states ``z, z', q, w1, w2, omega0``), ``f`` (their derivatives), ``steps``,
+        ``rejected``, mean slip ``s0``, ``wheel_slide`` and the initial state ``y0``.
+    """
     y0 = model.equilibrium(speed_kmh, friction)
     y0[1] += perturbation
     p = model.to_array(friction)
@@ -118,9 +154,30 @@ def run_stop(
 ) -> dict[str, Any]:
     """Free deceleration from ``v_start_kmh`` until ``v_end_kmh`` (or ``t_max`` [s]).
 
-    ``forcing = (dt, u)``: stochastic pad forcing samples ``u`` [m s-2] every ``dt`` [s]
-    (:func:`brakefiv.simulate.kernel.integrate_forced`; the step is capped at ``dt``);
-    None: unforced (exactly the run without forcing).
+    Parameters
+    ----------
+    model
+        The rig configuration (``rig_model``; a train deceleration raises ConfigError).
+    friction
+        The law with its values.
+    v_start_kmh, v_end_kmh
+        Start and end speed [km/h].
+    t_max
+        Safety limit of the run [s].
+    numerics
+        Integrator settings.
+    perturbation
+        Initial pad velocity [m/s].
+    forcing
+        ``(dt, u)``: stochastic pad forcing samples ``u`` [m s-2] every ``dt`` [s]
+        (:func:`brakefiv.simulate.kernel.integrate_forced`; the step is capped at ``dt``);
+        None: unforced (exactly the run without forcing).
+
+    Returns
+    -------
+    dict
+        ``t``, ``y``, ``f``, ``steps``, ``rejected``, ``y0`` as :func:`run_constant` (truncated
+        at the end speed).
     """
     om_start = angular_speed(v_start_kmh, model.rolling_radius)
     om_end = angular_speed(v_end_kmh, model.rolling_radius)
@@ -189,7 +246,25 @@ def constant_dataset(
     measures: dict[str, float],
     attrs: dict[str, Any],
 ) -> xr.Dataset:
-    """NetCDF-ready dataset of a constant-speed run (paper A Figs 12-15)."""
+    """NetCDF-ready dataset of a constant-speed run (paper A Figs 12-15).
+
+    Parameters
+    ----------
+    model, friction, speed_kmh
+        The model, the law and the speed [km/h] of the run.
+    res
+        Output of :func:`run_constant`.
+    measures
+        Output of :func:`response_measures` (written as attributes).
+    attrs
+        Further attributes (campaign, temperature, ...).
+
+    Returns
+    -------
+    xarray.Dataset
+        Time series with CF ``units``/``long_name``; attributes: the run, the law
+        (:func:`friction_attrs`) and the measures.
+    """
     t, y, f = res["t"], res["y"], res["f"]
     vr = sliding_speed(model, y)
 

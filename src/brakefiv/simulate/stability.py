@@ -23,9 +23,42 @@ from brakefiv.simulate import adhesion as adh
 from brakefiv.simulate import kernel as K
 from brakefiv.simulate.model import BrakeModel
 
+__all__ = [
+    "critical_slope",
+    "eigenvalues",
+    "growth_rate",
+    "jacobian",
+    "jacobian_fd",
+    "jacobian_from_slope",
+    "operating_point",
+    "slope_damping_map",
+]
+
 
 def operating_point(model: BrakeModel, friction: Friction, speed_kmh: float) -> dict[str, float]:
-    """omega0, s0, friction slope mu' and adhesion damping g_w at a speed."""
+    """Steady sliding of ``model`` with ``friction`` at ``speed_kmh`` [km/h].
+
+    Parameters
+    ----------
+    model
+        The brake model.
+    friction
+        The law with its values (its slope is taken as the model integrates it,
+        :meth:`~brakefiv.simulate.model.BrakeModel.mu_slope`).
+    speed_kmh
+        Speed [km/h].
+
+    Returns
+    -------
+    dict
+        ``omega0`` [rad/s], mean slip ``s0``, friction ``slope`` d mu/d v_r at ``vr0`` [s/m],
+        ``adhesion_damping`` g_w [N m s], ``wheel_slide`` (0/1), sliding speed ``vr0`` [m/s].
+
+    Raises
+    ------
+    ValueError
+        If the wheel locks (no steady sliding).
+    """
     om, s0, slide = model.omega0(speed_kmh, friction)
     vr0 = om * model.friction_radius
     slope = float(model.mu_slope(friction, vr0))
@@ -108,7 +141,18 @@ def eigenvalues(model: BrakeModel, friction: Friction, speed_kmh: float) -> np.n
 
 
 def growth_rate(model: BrakeModel, friction: Friction, speed_kmh: float) -> float:
-    """Largest real part of the eigenvalues [1/s] (> 0: unstable)."""
+    """Largest real part of the eigenvalues [1/s] (> 0: unstable).
+
+    Parameters
+    ----------
+    model, friction, speed_kmh
+        As :func:`operating_point`.
+
+    Returns
+    -------
+    float
+        Growth rate of the least stable mode of steady sliding [1/s].
+    """
     return float(eigenvalues(model, friction, speed_kmh)[0].real)
 
 

@@ -20,6 +20,22 @@ from brakefiv.simulate import runs, stability, sweep
 from brakefiv.simulate.model import rig_model, train_model
 from brakefiv.units import speed_from_angular
 
+__all__ = [
+    "bifurcation",
+    "calibrate_vibration",
+    "claims_table",
+    "load_friction",
+    "load_identified",
+    "no_drags",
+    "onset_table",
+    "regularisation",
+    "simulate_constant",
+    "simulate_drags",
+    "simulate_stop",
+    "stability_maps",
+    "temperature_sweep",
+]
+
 
 def load_friction(path: str) -> Friction:
     """The identified law with its values from an identify ``params.json``.
@@ -63,7 +79,11 @@ def load_identified(paths: dict[float, str]) -> dict[float, Friction]:
 
 
 def regularisation(cfg: dict[str, Any]) -> float:
-    """``simulate.numerics.regularisation_velocity`` [m/s] (0 when absent: laws without a sign only)."""
+    """``simulate.numerics.regularisation_velocity`` [m/s] of ``cfg`` (the ``simulate`` section).
+
+    0 when absent (a config without the key, e.g. built before it existed): then only laws without a
+    sign function can be simulated (:meth:`~brakefiv.simulate.model.BrakeModel.check_friction`).
+    """
     return float(cfg["numerics"].get("regularisation_velocity", 0.0))
 
 
@@ -87,7 +107,27 @@ def _constant_measures(
 def simulate_constant(
     params_path: str, cfg: dict[str, Any], temp: float, speed: float, campaign: str
 ) -> xr.Dataset:
-    """Constant-speed run of the train configuration (paper A Figs 12-15)."""
+    """Constant-speed run of the train configuration (paper A Figs 12-15; rule simulate_constant).
+
+    Parameters
+    ----------
+    params_path
+        The identified law (``params.json``, any law of the registry, :func:`load_friction`).
+    cfg
+        The ``simulate`` config section.
+    temp
+        Ambient temperature of the identification [degC] (an attribute).
+    speed
+        Train speed [km/h].
+    campaign
+        Campaign name (an attribute).
+
+    Returns
+    -------
+    xarray.Dataset
+        :func:`brakefiv.simulate.runs.constant_dataset` with the response measures, the linear
+        growth rate [1/s] and the friction slope [s/m] at steady sliding.
+    """
     friction = load_friction(params_path)
     model = train_model(cfg["train"], regularisation(cfg))
     res, meas = _constant_measures(cfg, model, friction, speed)
@@ -572,7 +612,28 @@ def calibrate_vibration(
 
 
 def temperature_sweep(params_paths: dict[float, str], cfg: dict[str, Any], campaign: str) -> xr.Dataset:
-    """RMS measures over a temperature grid x {high, low} speed (Figs 13, 15 as curves)."""
+    """RMS measures over a temperature grid x {high, low} speed (Figs 13, 15 as curves).
+
+    Parameters
+    ----------
+    params_paths
+        Identified temperature [degC] -> ``params.json`` (one law at every temperature).
+    cfg
+        The ``simulate`` config section (``sweep``, ``constant``, ``train``, ``numerics``).
+    campaign
+        Campaign name (an attribute).
+
+    Returns
+    -------
+    xarray.Dataset
+        Measures and growth rate on temperature x speed; the flags ``extrapolated``, ``clipped``,
+        ``identified``; the law's parameters against temperature (units of the law).
+
+    Raises
+    ------
+    ConfigError
+        From :func:`brakefiv.simulate.sweep.interpolate_friction` (e.g. different laws).
+    """
     ident = load_identified(params_paths)
     sw = cfg["sweep"]
     temps = np.union1d(sweep.sweep_temperatures(sw), np.array(sorted(ident)))
@@ -647,7 +708,20 @@ def temperature_sweep(params_paths: dict[float, str], cfg: dict[str, Any], campa
 
 
 def stability_maps(params_paths: dict[float, str], cfg: dict[str, Any], campaign: str) -> xr.Dataset:
-    """Eigenvalue maps: speed x temperature, and friction slope x pad damping."""
+    """Eigenvalue maps: speed x temperature, and friction slope x pad damping (rule simulate_stability).
+
+    Parameters
+    ----------
+    params_paths, cfg, campaign
+        As :func:`temperature_sweep` (``cfg["stability"]`` gives the grids).
+
+    Returns
+    -------
+    xarray.Dataset
+        ``growth_rate`` and ``friction_slope`` (the law's slope d mu/d v_r at steady sliding) on
+        speed x temperature, ``growth_rate_slope_damping`` on slope x damping, ``critical_slope``
+        against damping.
+    """
     ident = load_identified(params_paths)
     st = cfg["stability"]
     sw = cfg["sweep"]
@@ -747,6 +821,22 @@ def bifurcation(params_paths: dict[float, str], cfg: dict[str, Any], campaign: s
                 half = zd.size // 2
                 early, late = np.ptp(zd[:half]), np.ptp(zd[half:])
                 sustained[i, k, j] = late > 2.0 * cfg["constant"]["perturbation"] and late >= 0.9 * early
+    data = {"p2p": p2p, "vmin": vmin, "vmax": vmax, "growth": grow, "sustained": sustained}
+    return _bifurcation_dataset(data, temps, starts, speeds, cfg, campaign)
+
+
+def _bifurcation_dataset(
+    data: dict[str, np.ndarray],
+    temps: np.ndarray,
+    starts: tuple[str, ...],
+    speeds: np.ndarray,
+    cfg: dict[str, Any],
+    campaign: str,
+) -> xr.Dataset:
+    """The ``bifurcation.nc`` Dataset of :func:`bifurcation` from its arrays (``p2p``, ``vmin``,
+    ``vmax``, ``sustained``: temperature x start x speed; ``growth``: temperature x speed)."""
+    b = cfg["bifurcation"]
+    p2p, vmin, vmax, grow, sustained = (data[k] for k in ("p2p", "vmin", "vmax", "growth", "sustained"))
     dims = ("temperature", "start", "speed")
     ds = xr.Dataset(
         {
@@ -803,7 +893,20 @@ def bifurcation(params_paths: dict[float, str], cfg: dict[str, Any], campaign: s
 
 
 def onset_table(bif: xr.Dataset) -> list[dict[str, Any]]:
-    """Where the linear stability boundary and the nonlinear onset agree, per temperature."""
+    """Where the linear stability boundary and the nonlinear onset agree, per temperature.
+
+    Parameters
+    ----------
+    bif
+        Output of :func:`bifurcation`.
+
+    Returns
+    -------
+    list of dict
+        Per temperature: ``agree_small`` (share of speeds where the small start's self-excitation
+        matches the linear instability), the linearly unstable speeds, the disagreeing speeds, and the
+        subcritical speeds (stable linearly, self-excited from the stuck start) [km/h].
+    """
     out = []
     v = bif["speed"].values
     for t in bif["temperature"].values:
@@ -832,8 +935,23 @@ def _open(path: str) -> xr.Dataset:
 def claims_table(
     inputs: dict[str, Any], cfg: dict[str, Any], temps: list[float], stop_temps: list[float]
 ) -> tuple[Any, str]:
-    """Claims table (DataFrame, markdown) from the rule's named inputs:
-    params / high / low (one per temperature in ``temps``), stops (``stop_temps``), sweep."""
+    """Claims table of paper A on this campaign (rule simulate_claims).
+
+    Parameters
+    ----------
+    inputs
+        The rule's named inputs: ``params`` / ``high`` / ``low`` (one per temperature in ``temps``),
+        ``stops`` (one per temperature in ``stop_temps``), ``sweep`` and optionally ``bifurcation``.
+    cfg
+        The ``simulate`` config section.
+    temps, stop_temps
+        Identified temperatures and those with a stop simulation [degC].
+
+    Returns
+    -------
+    (DataFrame, str)
+        The claims table and its markdown.
+    """
     from brakefiv.simulate.claims import build_claims, to_markdown
 
     def aslist(x: Any) -> list[str]:
