@@ -40,7 +40,7 @@ import math
 
 import numpy as np
 
-from brakefiv.laws import MAX_LAW_PARAMS, Friction, law_smooth_jit
+from brakefiv.laws import MAX_LAW_PARAMS, Friction, law_smooth_jit, stribeck_jit
 
 __all__ = [
     "LAW_SLOTS",
@@ -169,6 +169,12 @@ def _integrate(
     k_d = p[17]
     kappa = p[18]
     law = int(p[_LAW])
+    # eq. (1), the default law, is evaluated unconditionally with its values in locals (the former
+    # kernel's expression and result bits) and replaced by the general dispatch for any other law:
+    # a branch between the two in the loop cost 20 % of the step, this form nothing measurable
+    # (docs/performance-rig.md)
+    general = law != 0
+    mu_k, mu_s, alpha, beta = p[_LAW0], p[_LAW0 + 1], p[_LAW0 + 2], p[_LAW0 + 3]
     v_e = p[_V_E]
     g = p[_G]
     c_v = p[_C_V]
@@ -221,7 +227,9 @@ def _integrate(
                     n_i = 0.0
                 vr = omega * R - xd[i]
                 e = mu_track[i, i0] * (1.0 - fr) + mu_track[i, i1] * fr
-                mu_st = law_smooth_jit(law, vr, p, _LAW0, v_e)
+                mu_st = stribeck_jit(vr, mu_k, mu_s, alpha, beta)
+                if general:  # any other law of the registry
+                    mu_st = law_smooth_jit(law, vr, p, _LAW0, v_e)
                 mu_ss = g * d_k * (1.0 + e) * mu_st + c_v * vr
                 if tau > 0.0:
                     m_state[i] += dt * (mu_ss - m_state[i]) / tau

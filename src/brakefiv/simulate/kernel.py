@@ -59,7 +59,7 @@ import math
 import numba
 import numpy as np
 
-from brakefiv.laws import MAX_LAW_PARAMS, law_smooth_jit
+from brakefiv.laws import MAX_LAW_PARAMS, law_smooth_jit, stribeck_jit
 
 __all__ = [
     "N_PARAMS",
@@ -140,8 +140,18 @@ NSTATE = 6
 
 
 @numba.njit(cache=True)
-def _mu(v, p):
-    """The friction law of ``p`` at sliding speed ``v`` [m/s] (:func:`brakefiv.laws.law_smooth_jit`)."""
+def _mu(v, p, general):
+    """The friction law of ``p`` at sliding speed ``v`` [m/s].
+
+    ``general`` is None for eq. (1) (code 0: :func:`brakefiv.laws.stribeck_jit`, the former
+    kernel's expression and result bits) or any array for every other law
+    (:func:`brakefiv.laws.law_smooth_jit`); numba resolves the ``is None`` at compile time, so each
+    specialisation of the integrator has only its own branch: eq. (1) runs as fast as in the former
+    eq. (1)-only kernel, where a run-time branch cost 10-18 % of a step (docs/performance-simulate.md).
+    Not inlined at numba-IR level (``inline="always"`` defeats the pruning).
+    """
+    if general is None:
+        return stribeck_jit(v, p[P_LAW], p[P_LAW + 1], p[P_LAW + 2], p[P_LAW + 3])
     return law_smooth_jit(int(p[P_LAW_CODE]), v, p, P_LAW, p[P_VE])
 
 
@@ -187,6 +197,18 @@ def rhs(t, y, p, out):
 @numba.njit(cache=True)
 def rhs_forced(t, y, p, u, out):
     """:func:`rhs` plus the pad forcing ``u`` [m s-2] (step ``p[P_FX_DT]``; empty: none)."""
+    if p[P_LAW_CODE] == 0.0:
+        _rhs(t, y, p, u, None, out)
+    else:
+        _rhs(t, y, p, u, _GENERAL, out)
+
+
+_GENERAL = np.zeros(0)  # the marker of a law other than eq. (1) (compile-time constant of _rhs)
+
+
+@numba.njit(cache=True)
+def _rhs(t, y, p, u, general, out):
+    """:func:`rhs_forced` for eq. (1) (``general`` None) or any other law (an array)."""
     zd = y[1]
     q = y[2]
     w1 = y[3]
@@ -196,7 +218,7 @@ def rhs_forced(t, y, p, u, out):
     fb = p[P_FB]
     nf = p[P_NF]
     vr = (om0 + w1) * r - zd
-    mu = _mu(vr, p)
+    mu = _mu(vr, p, general)
     forced = p[P_RO_AMP] != 0.0
     fbt = fb
     if forced:
@@ -226,7 +248,7 @@ def rhs_forced(t, y, p, u, out):
         if cached:
             mu0 = p[P_MU0]
         else:
-            mu0 = _mu(om0 * r, p)
+            mu0 = _mu(om0 * r, p, general)
         out[5] = 0.0
         if forced:
             out[3] = (-nf * r * (fbt * mu - fb * mu0) - c2) / j1
@@ -293,6 +315,14 @@ def integrate_forced(y0, p, u, t_end, dt_out, rtol, atol, h_max):
     In mode 1 (deceleration) integration ends early when omega0 < p[P_OMEND]; the
     returned arrays are then truncated to the last output time reached.
     """
+    if p[P_LAW_CODE] == 0.0:
+        return _integrate(y0, p, u, None, t_end, dt_out, rtol, atol, h_max)
+    return _integrate(y0, p, u, _GENERAL, t_end, dt_out, rtol, atol, h_max)
+
+
+@numba.njit(cache=True)
+def _integrate(y0, p, u, general, t_end, dt_out, rtol, atol, h_max):
+    """:func:`integrate_forced` for eq. (1) (``general`` None) or any other law (an array)."""
     n = y0.shape[0]
     if p[P_MODE] > 0.5 and p[P_RO_AMP] != 0.0:
         raise ValueError("clamp-force forcing (P_RO_AMP != 0) is only supported at constant speed (mode 0)")
@@ -301,7 +331,7 @@ def integrate_forced(y0, p, u, t_end, dt_out, rtol, atol, h_max):
         p = p.copy()
         om0 = y0[5]
         r = p[P_R]
-        p[P_MU0] = _mu(om0 * r, p)
+        p[P_MU0] = _mu(om0 * r, p, general)
         if p[P_ADH] > 0.5:
             wr = p[P_W] * p[P_R0]
             demand = p[P_NF] * p[P_FB] * r * p[P_MU0] / wr
@@ -314,7 +344,7 @@ def integrate_forced(y0, p, u, t_end, dt_out, rtol, atol, h_max):
     fout = np.empty((n_out, n))
     y = y0.copy()
     f = np.empty(n)
-    rhs_forced(0.0, y, p, u, f)
+    _rhs(0.0, y, p, u, general, f)
     tout[0] = 0.0
     yout[0] = y
     fout[0] = f
@@ -337,22 +367,22 @@ def integrate_forced(y0, p, u, t_end, dt_out, rtol, atol, h_max):
             h = t_end - t
         for i in range(n):
             yt[i] = y[i] + h * _A21 * f[i]
-        rhs_forced(t + _C2 * h, yt, p, u, k2)
+        _rhs(t + _C2 * h, yt, p, u, general, k2)
         for i in range(n):
             yt[i] = y[i] + h * (_A31 * f[i] + _A32 * k2[i])
-        rhs_forced(t + _C3 * h, yt, p, u, k3)
+        _rhs(t + _C3 * h, yt, p, u, general, k3)
         for i in range(n):
             yt[i] = y[i] + h * (_A41 * f[i] + _A42 * k2[i] + _A43 * k3[i])
-        rhs_forced(t + _C4 * h, yt, p, u, k4)
+        _rhs(t + _C4 * h, yt, p, u, general, k4)
         for i in range(n):
             yt[i] = y[i] + h * (_A51 * f[i] + _A52 * k2[i] + _A53 * k3[i] + _A54 * k4[i])
-        rhs_forced(t + _C5 * h, yt, p, u, k5)
+        _rhs(t + _C5 * h, yt, p, u, general, k5)
         for i in range(n):
             yt[i] = y[i] + h * (_A61 * f[i] + _A62 * k2[i] + _A63 * k3[i] + _A64 * k4[i] + _A65 * k5[i])
-        rhs_forced(t + h, yt, p, u, k6)
+        _rhs(t + h, yt, p, u, general, k6)
         for i in range(n):
             ynew[i] = y[i] + h * (_B1 * f[i] + _B3 * k3[i] + _B4 * k4[i] + _B5 * k5[i] + _B6 * k6[i])
-        rhs_forced(t + h, ynew, p, u, k7)
+        _rhs(t + h, ynew, p, u, general, k7)
         err = 0.0
         for i in range(n):
             e = h * (_E1 * f[i] + _E3 * k3[i] + _E4 * k4[i] + _E5 * k5[i] + _E6 * k6[i] + _E7 * k7[i])
@@ -374,7 +404,7 @@ def integrate_forced(y0, p, u, t_end, dt_out, rtol, atol, h_max):
                     yt[i] = h00 * y[i] + h10 * h * f[i] + h01 * ynew[i] + h11 * h * k7[i]
                 tout[i_out] = to
                 yout[i_out] = yt
-                rhs_forced(to, yt, p, u, k2)
+                _rhs(to, yt, p, u, general, k2)
                 fout[i_out] = k2
                 i_out += 1
             t = tn
