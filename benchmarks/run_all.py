@@ -50,6 +50,7 @@ STAGE_BENCHMARKS = [
     "bench_preprocess.py",
     "bench_paperb.py",
     "bench_plausible.py",
+    "bench_laws.py",
 ]
 
 
