@@ -17,7 +17,8 @@ Dormand-Prince 5(4) pair, error norm, step controller and tolerances. With the s
 * **structure of arrays**: the parameters of all runs travel as one ``(N_FIELDS, n)`` array (one
   row per quantity, one column per run), the friction law as its registry code and a
   ``(MAX_LAW_PARAMS, n)`` array, so that any law of :data:`brakefiv.laws.LAWS` works through
-  :func:`brakefiv.laws.law_jit`; the law is applied to ``c v_r`` (``c``: the reading's velocity
+  :func:`brakefiv.laws.law_smooth_jit` (the regularised sign of the brake model's kernel, field
+  ``v_e``); the law is applied to ``c v_r`` (``c``: the reading's velocity
   factor, :meth:`brakefiv.simulate.plausible.Reading.factor`);
 * **no output grid**: instead of a 10 kHz record, each run accumulates per *window* of
   ``window`` seconds the integrals (trapezoidal rule over the accepted steps, the step clipped
@@ -52,7 +53,7 @@ from dataclasses import dataclass
 import numba
 import numpy as np
 
-from brakefiv.laws import MAX_LAW_PARAMS, law_jit
+from brakefiv.laws import MAX_LAW_PARAMS, law_smooth_jit
 
 __all__ = [
     "FIELDS",
@@ -89,6 +90,7 @@ FIELDS = (
     "small",  # 1: small start (must grow to count as converged; may stop on its linear decay)
     "stick_tol",  # stick when |v_r| < stick_tol x omega0 r [1]
     "h_max",  # largest step [s]
+    "v_e",  # regularisation velocity of a law with a sign function: sgn(v) -> tanh(v / v_e) [m s-1]
 )
 N_FIELDS = len(FIELDS)
 F = {k: i for i, k in enumerate(FIELDS)}
@@ -174,9 +176,10 @@ def _rhs(z, zd, q, w1, w2, cst):
 
     ``cst``: the run's constants, as packed in :func:`integrate_runs`.
     """
-    code, lp, cv, om0, iom0, r, fbm, c1m, k1m, a1, ij1, c2, k2, ij2, mu0, s0, a0, wr0, mum, sm, ksm, kmu = cst
+    (code, lp, cv, om0, iom0, r, fbm, c1m, k1m, a1, ij1, c2, k2, ij2) = cst[:14]
+    (mu0, s0, a0, wr0, mum, sm, ksm, kmu, ve) = cst[14:]
     vr = (om0 + w1) * r - zd
-    mu = law_jit(code, cv * vr, lp, 0)
+    mu = law_smooth_jit(code, cv * vr, lp, 0, ve)
     tq = c2 * (w1 - w2) + k2 * q
     s = s0 - (1.0 - s0) * w2 * iom0
     tw = (_adh_fast(s, mum, sm, ksm, kmu) - a0) * wr0
@@ -238,11 +241,12 @@ def integrate_runs(par, code, law, y0, window, n_windows, rtol, atol, floor, tol
         mum, sm, kmu, wr0, branch = par[10, i], par[11, i], par[12, i], par[13, i], par[14, i]
         om0, cv = par[15, i], par[16, i]
         stable, small, stol, h_max = par[17, i] > 0.5, par[18, i] > 0.5, par[19, i], par[20, i]
+        ve = par[21, i]
         fbm = fb / m
         a1 = nf * fb * r
         ij1, ij2 = 1.0 / j1, 1.0 / j2
         vr0 = om0 * r
-        mu0 = law_jit(code, cv * vr0, lp, 0)
+        mu0 = law_smooth_jit(code, cv * vr0, lp, 0, ve)
         s0 = _static_slip(nf * fb * r * mu0 / wr0, mum, sm, kmu, branch)
         a0 = _adh(s0, mum, sm, kmu)
         rho_top = 2.0 / (1.0 - s0)  # wheelset speed ratio at slip -1
@@ -271,6 +275,7 @@ def integrate_runs(par, code, law, y0, window, n_windows, rtol, atol, floor, tol
             sm,
             ksm,
             kmu,
+            ve,
         )
         z, zd, q, w1, w2 = y0[0, i], y0[1, i], y0[2, i], y0[3, i], y0[4, i]
         f0, f1, f2, f3, f4, vr = _rhs(

@@ -497,8 +497,7 @@ class RunContext:
                 "stop_nrmse": _stop_nrmse,
             }[_qkey(q)](self, t)
         if q.source == "identified":
-            law = self.identified[t]  # a law object (law["mu_k"]) or the former 4-field record (.mu_k)
-            return float(law[q.name] if hasattr(law, "__getitem__") else getattr(law, q.name))
+            return float(self.identified[t][q.name])
         if q.source == "onset":
             row = next((o for o in self.onset or [] if o["temperature"] == t), None)
             if row is None:

@@ -10,7 +10,12 @@ is ``y = [z, z', q, w1, w2, omega0]``:
 * ``omega0`` [rad/s]: mean angular velocity of the disc (mean motion).
 
 Parameters travel as one float64 vector ``p`` (layout: the ``P_*`` indices below),
-built by :meth:`brakefiv.simulate.model.BrakeModel.to_array`. The pure-Python
+built by :meth:`brakefiv.simulate.model.BrakeModel.to_array`. The friction law ``mu(v_r)`` is
+any law of the registry (:mod:`brakefiv.laws`): its code in ``P_LAW_CODE``, its values in
+``P_LAW ... P_LAW + MAX_LAW_PARAMS - 1`` (argument order, padded with 0), evaluated by
+:func:`brakefiv.laws.law_smooth_jit` with the regularisation velocity ``p[P_VE]`` of a sign
+function (``sgn(v) -> tanh(v / v_e)``; eq. (1) ignores it and is evaluated bit-identically to
+the former eq. (1)-only kernel). The pure-Python
 reference of the same equations is :func:`brakefiv.simulate.model.rhs_reference`;
 ``tests/test_simulate_kernel.py`` ties the two together.
 
@@ -54,10 +59,47 @@ import math
 import numba
 import numpy as np
 
-from brakefiv.laws import (
-    kernel_slots,
-    stribeck_jit,
-)  # paper A eq. (1), arguments (v, mu_k, mu_s, alpha, beta)
+from brakefiv.laws import MAX_LAW_PARAMS, law_smooth_jit, stribeck_jit
+
+__all__ = [
+    "N_PARAMS",
+    "NSTATE",
+    "P_ADH",
+    "P_BRANCH",
+    "P_C1",
+    "P_C2",
+    "P_CACHED",
+    "P_FB",
+    "P_FX_DT",
+    "P_HELD",
+    "P_J1",
+    "P_J2",
+    "P_K1",
+    "P_K2",
+    "P_KMU",
+    "P_LAW",
+    "P_LAW_CODE",
+    "P_M",
+    "P_MODE",
+    "P_MU0",
+    "P_MUM",
+    "P_NF",
+    "P_OMEND",
+    "P_R",
+    "P_R0",
+    "P_RO_AMP",
+    "P_RO_ORDER",
+    "P_RO_PHASE",
+    "P_S0",
+    "P_SM",
+    "P_TG0",
+    "P_VE",
+    "P_W",
+    "integrate",
+    "integrate_forced",
+    "rhs",
+    "rhs_forced",
+]
 
 # ----------------------------------------------------------------- parameter layout
 P_M = 0  # pad-calliper mass m [kg]
@@ -70,33 +112,47 @@ P_K2 = 6  # disc-wheelset torsional stiffness k2 [N m/rad]
 P_R = 7  # friction radius r [m]
 P_NF = 8  # number of pad faces on the discs (6 for three discs)
 P_FB = 9  # clamp force per pad face F_b [N]
-# Stribeck eq. (1) in slots 10-13, in the registry's argument order (brakefiv.laws)
-_LAW = kernel_slots("stribeck", 10)
-P_MUK = _LAW["mu_k"]  # Stribeck mu_k [1]
-P_MUS = _LAW["mu_s"]  # Stribeck mu_s [1]
-P_ALPHA = _LAW["alpha"]  # Stribeck alpha [s/m]
-P_BETA = _LAW["beta"]  # Stribeck beta [s/m]
-P_ADH = 14  # 1: wheel-rail adhesion acts on the wheelset, 0: none
-P_MUM = 15  # peak adhesion mu_m
-P_SM = 16  # critical slip s_m
-P_KMU = 17  # sliding-regime slope k_mu
-P_W = 18  # axle load W [N]
-P_R0 = 19  # rolling radius R0 (train) / wheel radius (rig) [m]
-P_BRANCH = 20  # 0: adhesion-regime root s0 <= s_m, 1: sliding-regime root
-P_MODE = 21  # 0: constant mean speed, 1: free deceleration (exact inertia split)
-P_HELD = 22  # 1: wheelset/flywheel speed held by the drive (w2 = 0)
-P_OMEND = 23  # mode 1: stop when omega0 falls below this [rad/s]
-P_CACHED = 24  # set by integrate (mode 0): 1 when P_MU0 / P_S0 / P_TG0 hold the steady-sliding values
-P_MU0 = 25  # cached mu(omega0 r)
-P_S0 = 26  # cached mean slip s0
-P_TG0 = 27  # cached mu_a(s0)
-P_RO_ORDER = 28  # clamp-force forcing: order n (multiples of the rotation frequency) [1]
-P_RO_AMP = 29  # clamp-force forcing: relative amplitude A [1] (0 = off)
-P_RO_PHASE = 30  # clamp-force forcing: phase phi at t = 0 [rad]
-P_FX_DT = 31  # stochastic pad forcing: sample step of u [s] (used only with a non-empty u)
-N_PARAMS = 32
+# the friction law (brakefiv.laws): its code, then its values in argument order, padded with 0
+P_LAW_CODE = 10  # brakefiv.laws.KERNEL_CODES of the law
+P_LAW = 11  # first of MAX_LAW_PARAMS value slots (eq. (1): mu_k, mu_s [1], alpha, beta [s/m])
+P_VE = P_LAW + MAX_LAW_PARAMS  # regularisation velocity v_e of a sign function [m/s] (eq. (1): unused)
+P_ADH = P_VE + 1  # 1: wheel-rail adhesion acts on the wheelset, 0: none
+P_MUM = P_ADH + 1  # peak adhesion mu_m
+P_SM = P_ADH + 2  # critical slip s_m
+P_KMU = P_ADH + 3  # sliding-regime slope k_mu
+P_W = P_ADH + 4  # axle load W [N]
+P_R0 = P_ADH + 5  # rolling radius R0 (train) / wheel radius (rig) [m]
+P_BRANCH = P_ADH + 6  # 0: adhesion-regime root s0 <= s_m, 1: sliding-regime root
+P_MODE = P_ADH + 7  # 0: constant mean speed, 1: free deceleration (exact inertia split)
+P_HELD = P_ADH + 8  # 1: wheelset/flywheel speed held by the drive (w2 = 0)
+P_OMEND = P_ADH + 9  # mode 1: stop when omega0 falls below this [rad/s]
+P_CACHED = P_ADH + 10  # set by integrate (mode 0): 1 when P_MU0 / P_S0 / P_TG0 hold the steady values
+P_MU0 = P_ADH + 11  # cached mu(omega0 r)
+P_S0 = P_ADH + 12  # cached mean slip s0
+P_TG0 = P_ADH + 13  # cached mu_a(s0)
+P_RO_ORDER = P_ADH + 14  # clamp-force forcing: order n (multiples of the rotation frequency) [1]
+P_RO_AMP = P_ADH + 15  # clamp-force forcing: relative amplitude A [1] (0 = off)
+P_RO_PHASE = P_ADH + 16  # clamp-force forcing: phase phi at t = 0 [rad]
+P_FX_DT = P_ADH + 17  # stochastic pad forcing: sample step of u [s] (used only with a non-empty u)
+N_PARAMS = P_ADH + 18
 
 NSTATE = 6
+
+
+@numba.njit(cache=True)
+def _mu(v, p, general):
+    """The friction law of ``p`` at sliding speed ``v`` [m/s].
+
+    ``general`` is None for eq. (1) (code 0: :func:`brakefiv.laws.stribeck_jit`, the former
+    kernel's expression and result bits) or any array for every other law
+    (:func:`brakefiv.laws.law_smooth_jit`); numba resolves the ``is None`` at compile time, so each
+    specialisation of the integrator has only its own branch: eq. (1) runs as fast as in the former
+    eq. (1)-only kernel, where a run-time branch cost 10-18 % of a step (docs/performance-simulate.md).
+    Not inlined at numba-IR level (``inline="always"`` defeats the pruning).
+    """
+    if general is None:
+        return stribeck_jit(v, p[P_LAW], p[P_LAW + 1], p[P_LAW + 2], p[P_LAW + 3])
+    return law_smooth_jit(int(p[P_LAW_CODE]), v, p, P_LAW, p[P_VE])
 
 
 @numba.njit(cache=True)
@@ -141,6 +197,18 @@ def rhs(t, y, p, out):
 @numba.njit(cache=True)
 def rhs_forced(t, y, p, u, out):
     """:func:`rhs` plus the pad forcing ``u`` [m s-2] (step ``p[P_FX_DT]``; empty: none)."""
+    if p[P_LAW_CODE] == 0.0:
+        _rhs(t, y, p, u, None, out)
+    else:
+        _rhs(t, y, p, u, _GENERAL, out)
+
+
+_GENERAL = np.zeros(0)  # the marker of a law other than eq. (1) (compile-time constant of _rhs)
+
+
+@numba.njit(cache=True)
+def _rhs(t, y, p, u, general, out):
+    """:func:`rhs_forced` for eq. (1) (``general`` None) or any other law (an array)."""
     zd = y[1]
     q = y[2]
     w1 = y[3]
@@ -150,7 +218,7 @@ def rhs_forced(t, y, p, u, out):
     fb = p[P_FB]
     nf = p[P_NF]
     vr = (om0 + w1) * r - zd
-    mu = stribeck_jit(vr, p[P_MUK], p[P_MUS], p[P_ALPHA], p[P_BETA])
+    mu = _mu(vr, p, general)
     forced = p[P_RO_AMP] != 0.0
     fbt = fb
     if forced:
@@ -180,7 +248,7 @@ def rhs_forced(t, y, p, u, out):
         if cached:
             mu0 = p[P_MU0]
         else:
-            mu0 = stribeck_jit(om0 * r, p[P_MUK], p[P_MUS], p[P_ALPHA], p[P_BETA])
+            mu0 = _mu(om0 * r, p, general)
         out[5] = 0.0
         if forced:
             out[3] = (-nf * r * (fbt * mu - fb * mu0) - c2) / j1
@@ -247,6 +315,14 @@ def integrate_forced(y0, p, u, t_end, dt_out, rtol, atol, h_max):
     In mode 1 (deceleration) integration ends early when omega0 < p[P_OMEND]; the
     returned arrays are then truncated to the last output time reached.
     """
+    if p[P_LAW_CODE] == 0.0:
+        return _integrate(y0, p, u, None, t_end, dt_out, rtol, atol, h_max)
+    return _integrate(y0, p, u, _GENERAL, t_end, dt_out, rtol, atol, h_max)
+
+
+@numba.njit(cache=True)
+def _integrate(y0, p, u, general, t_end, dt_out, rtol, atol, h_max):
+    """:func:`integrate_forced` for eq. (1) (``general`` None) or any other law (an array)."""
     n = y0.shape[0]
     if p[P_MODE] > 0.5 and p[P_RO_AMP] != 0.0:
         raise ValueError("clamp-force forcing (P_RO_AMP != 0) is only supported at constant speed (mode 0)")
@@ -255,7 +331,7 @@ def integrate_forced(y0, p, u, t_end, dt_out, rtol, atol, h_max):
         p = p.copy()
         om0 = y0[5]
         r = p[P_R]
-        p[P_MU0] = stribeck_jit(om0 * r, p[P_MUK], p[P_MUS], p[P_ALPHA], p[P_BETA])
+        p[P_MU0] = _mu(om0 * r, p, general)
         if p[P_ADH] > 0.5:
             wr = p[P_W] * p[P_R0]
             demand = p[P_NF] * p[P_FB] * r * p[P_MU0] / wr
@@ -268,7 +344,7 @@ def integrate_forced(y0, p, u, t_end, dt_out, rtol, atol, h_max):
     fout = np.empty((n_out, n))
     y = y0.copy()
     f = np.empty(n)
-    rhs_forced(0.0, y, p, u, f)
+    _rhs(0.0, y, p, u, general, f)
     tout[0] = 0.0
     yout[0] = y
     fout[0] = f
@@ -291,22 +367,22 @@ def integrate_forced(y0, p, u, t_end, dt_out, rtol, atol, h_max):
             h = t_end - t
         for i in range(n):
             yt[i] = y[i] + h * _A21 * f[i]
-        rhs_forced(t + _C2 * h, yt, p, u, k2)
+        _rhs(t + _C2 * h, yt, p, u, general, k2)
         for i in range(n):
             yt[i] = y[i] + h * (_A31 * f[i] + _A32 * k2[i])
-        rhs_forced(t + _C3 * h, yt, p, u, k3)
+        _rhs(t + _C3 * h, yt, p, u, general, k3)
         for i in range(n):
             yt[i] = y[i] + h * (_A41 * f[i] + _A42 * k2[i] + _A43 * k3[i])
-        rhs_forced(t + _C4 * h, yt, p, u, k4)
+        _rhs(t + _C4 * h, yt, p, u, general, k4)
         for i in range(n):
             yt[i] = y[i] + h * (_A51 * f[i] + _A52 * k2[i] + _A53 * k3[i] + _A54 * k4[i])
-        rhs_forced(t + _C5 * h, yt, p, u, k5)
+        _rhs(t + _C5 * h, yt, p, u, general, k5)
         for i in range(n):
             yt[i] = y[i] + h * (_A61 * f[i] + _A62 * k2[i] + _A63 * k3[i] + _A64 * k4[i] + _A65 * k5[i])
-        rhs_forced(t + h, yt, p, u, k6)
+        _rhs(t + h, yt, p, u, general, k6)
         for i in range(n):
             ynew[i] = y[i] + h * (_B1 * f[i] + _B3 * k3[i] + _B4 * k4[i] + _B5 * k5[i] + _B6 * k6[i])
-        rhs_forced(t + h, ynew, p, u, k7)
+        _rhs(t + h, ynew, p, u, general, k7)
         err = 0.0
         for i in range(n):
             e = h * (_E1 * f[i] + _E3 * k3[i] + _E4 * k4[i] + _E5 * k5[i] + _E6 * k6[i] + _E7 * k7[i])
@@ -328,7 +404,7 @@ def integrate_forced(y0, p, u, t_end, dt_out, rtol, atol, h_max):
                     yt[i] = h00 * y[i] + h10 * h * f[i] + h01 * ynew[i] + h11 * h * k7[i]
                 tout[i_out] = to
                 yout[i_out] = yt
-                rhs_forced(to, yt, p, u, k2)
+                _rhs(to, yt, p, u, general, k2)
                 fout[i_out] = k2
                 i_out += 1
             t = tn

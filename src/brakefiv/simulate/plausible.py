@@ -45,13 +45,14 @@ import numpy as np
 import pandas as pd
 import xarray as xr
 
-from brakefiv import evidence, laws
+from brakefiv import evidence
 from brakefiv.errors import ConfigError, InputDataError
+from brakefiv.laws import Friction
 from brakefiv.simulate import batch, runs
 from brakefiv.simulate import claims as claims_mod
 from brakefiv.simulate import kernel as K
 from brakefiv.simulate.claims import CLAIMS, QUANTITIES, Claim, Quantity, holds, holds_at
-from brakefiv.simulate.model import BrakeModel, Friction, G
+from brakefiv.simulate.model import BrakeModel, G
 from brakefiv.units import KMH_PER_MS, kmh_to_ms
 
 __all__ = [
@@ -63,7 +64,6 @@ __all__ = [
     "adopted_reading",
     "batched_growth",
     "cell_runs",
-    "friction_of",
     "run_starts",
     "best_runs",
     "best_set",
@@ -190,7 +190,7 @@ def table1_laws(table1: pd.DataFrame, split: str, path: str = "<table1>") -> dic
                 raise InputDataError(f"{path}: no {k} row with reading {want!r} at {t} degC")
             vals[k] = float(row["value"].iloc[0])
         if all(k in vals for k in ("mu_s", "mu_k", "alpha", "beta")):
-            out[float(t)] = Friction(**vals)
+            out[float(t)] = Friction.of("stribeck", vals, where=path)
     return out
 
 
@@ -260,20 +260,10 @@ def model_of(prm: dict[str, np.ndarray], i: int, discs: int, branch: str) -> Bra
 
 def scaled_law(law: Friction, c: float) -> Friction:
     """The law mu(c v_r) as a law in v_r: alpha and beta multiplied by ``c``."""
-    return Friction(mu_s=law.mu_s, mu_k=law.mu_k, alpha=law.alpha * c, beta=law.beta * c)
+    return law.replace(alpha=law["alpha"] * c, beta=law["beta"] * c)
 
 
 # ----------------------------------------------------------------- batched linear stability
-def friction_of(law: Any) -> laws.Friction:
-    """``law`` as a registry law with its values (:class:`brakefiv.laws.Friction`): returned as
-    it is, or converted from the 4-field Stribeck record of :mod:`brakefiv.simulate.model`."""
-    if isinstance(law, laws.Friction):
-        return law
-    return laws.Friction.of(
-        "stribeck", {"mu_s": law.mu_s, "mu_k": law.mu_k, "alpha": law.alpha, "beta": law.beta}
-    )
-
-
 def batched_growth(
     prm: dict[str, np.ndarray], law: Any, c: np.ndarray, speed_kmh: float, discs: int, branch: str
 ) -> dict[str, np.ndarray]:
@@ -283,7 +273,7 @@ def batched_growth(
     ----------
     prm : dict
         Sampled parameters (:func:`sample_parameters`).
-    law : brakefiv.laws.Friction (or the 4-field Stribeck record)
+    law : brakefiv.laws.Friction
         Friction law in the reading's velocity ``u``; applied as ``mu(c v_r)``, any law of the
         registry.
     c : array (n,)
@@ -303,7 +293,7 @@ def batched_growth(
         ``eigen_modulus`` [1/s] (largest |eigenvalue|: the fastest time scale of the linearisation).
     """
     n = c.size
-    f = friction_of(law)
+    f = law
     r, r0 = prm["friction_radius"], prm["rolling_radius"]
     fb, w = prm["clamp_force"], prm["axle_load"] * G
     mum, sm, kmu = prm["mu_m"], prm["s_m"], prm["k_mu"]
@@ -405,6 +395,7 @@ def cell_runs(
     stick_tolerance: float,
     max_step: float,
     stability_margin: float,
+    regularisation_velocity: float = 0.0,
 ) -> tuple[np.ndarray, int, np.ndarray, np.ndarray]:
     """Inputs of :func:`brakefiv.simulate.batch.integrate_runs` for the sets ``idx`` at one
     operating point ``op`` (:func:`batched_growth`): steady sliding with the pad velocity offset
@@ -413,12 +404,13 @@ def cell_runs(
     inside the stability region of the Dormand-Prince pair (about 3.3 on the imaginary axis), so
     that the error control sets the step; at the stability limit the controller's oscillation
     leaves a residue of the order of the tolerances that a decaying run would carry as a
-    "vibration" (docs/plausible-space.md).
+    "vibration" (docs/plausible-space.md). ``regularisation_velocity`` [m s-1] is the brake
+    model's ``sgn(v) -> tanh(v / v_e)`` for a law with a sign function (eq. (1) ignores it).
 
     Returns ``(par, law code, law parameters, y0)``.
     """
     n = idx.size
-    f = friction_of(law)
+    f = law
     par = np.zeros((batch.N_FIELDS, n))
     col = batch.F
     par[col["m"]] = prm["pad_mass"][idx]
@@ -443,6 +435,7 @@ def cell_runs(
     par[col["stick_tol"]] = stick_tolerance
     # largest step: the error control, not the stability limit of the explicit pair, sets the step
     par[col["h_max"]] = np.minimum(max_step, stability_margin / op["eigen_modulus"][idx])
+    par[col["v_e"]] = regularisation_velocity
     lawp = np.repeat(f.kernel_vector()[:, None], n, axis=1)
     y0 = np.zeros((5, n))
     y0[0] = par[col["fb"]] * f.mu(c[idx] * op["vr0"][idx]) / par[col["k1"]]  # z0 = F_b mu(v_r0) / k1
@@ -493,6 +486,7 @@ def run_starts(
             tol,
             float(pc["run"]["max_step"]),
             float(pc["run"]["stability_margin"]),
+            float(cfg["numerics"].get("regularisation_velocity", 0.0)),
         )
         for s in STARTS
     ]
