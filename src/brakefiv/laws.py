@@ -60,6 +60,8 @@ __all__ = [
     "Y_UNITS",
     "Friction",
     "FrictionLaw",
+    "LIMIT_TERMS",
+    "Limit",
     "Param",
     "law_jit",
     "law_slope_jit",
@@ -285,6 +287,61 @@ def data_scale(v: ArrayLike, y: ArrayLike) -> DataScale:
 
 
 @dataclass(frozen=True)
+class Limit:
+    """A limit of one parameter at which a law becomes a simpler law (a nested law).
+
+    Data, not code: the identification (:mod:`brakefiv.identify.candidates`) builds every
+    reduced form of a law from these entries, fits it, and tests the reduction with a
+    likelihood-ratio test; a fitted parameter that runs to one of these limits is the finding
+    ``term`` absent, not a failed fit.
+
+    Attributes
+    ----------
+    param
+        The parameter that goes to its limit.
+    at
+        ``"0"``, ``"inf"`` or the name of another parameter of the law (``F_s -> F_c``). A
+        ``hump`` limit at another parameter is also the law's physical semantics,
+        ``param >= at`` (a Stribeck hump needs ``F_s > F_c``): the identification fits the
+        excess ``param - at >= 0``, so that eq. (1) with ``mu_k > mu_s`` is never a Stribeck law.
+    term
+        What vanishes at the limit (:data:`LIMIT_TERMS`): ``hump`` (the Stribeck hump),
+        ``viscous`` (the viscous term), ``regularisation`` (``tanh(beta v)`` becomes the sign
+        function), ``coulomb`` (the Coulomb level), ``asymmetry`` (direction dependence).
+    law
+        The registry law of the reduced form; ``""``: this law with some parameters held.
+    fixed
+        Parameters of the reduced form's law held at a value (``{"F_v": 0.0}``) or tied to
+        another of its parameters (``{"mu_s": "mu_k"}``), in that law's names.
+    rename
+        For ``law != ""``: this law's parameter -> the reduced law's parameter (same meaning;
+        parameters not named lose their meaning at the limit).
+    """
+
+    param: str
+    at: str
+    term: str
+    law: str = ""
+    fixed: Mapping[str, float | str] = field(default_factory=dict)
+    rename: Mapping[str, str] = field(default_factory=dict)
+
+    @property
+    def tie(self) -> bool:
+        """The limit is another parameter (``param -> at``), not 0 or infinity."""
+        return self.at not in ("0", "inf")
+
+
+#: what a :class:`Limit` removes from a law
+LIMIT_TERMS = {
+    "hump": "the Stribeck hump above the Coulomb level",
+    "viscous": "the viscous term linear in v",
+    "regularisation": "the tanh regularisation at v = 0 (the sign function remains)",
+    "coulomb": "the Coulomb level",
+    "asymmetry": "the direction dependence",
+}
+
+
+@dataclass(frozen=True)
 class FrictionLaw:
     """One friction law of the registry.
 
@@ -294,7 +351,8 @@ class FrictionLaw:
     (eq. (1) only) are the ``math`` and numba-compiled scalar forms
     ``f(v, *params)``. ``greater`` lists order constraints ``(a, b)``: ``a > b``.
     ``nested_in`` names the law this one extends (it reduces to it for some values of
-    its extra parameters, given by ``reduces_at``).
+    its extra parameters, given by ``reduces_at``). ``limits`` lists the parameter limits at
+    which the law becomes a simpler one (:class:`Limit`): the nested laws of the identification.
     """
 
     name: str
@@ -308,6 +366,7 @@ class FrictionLaw:
     reduces_at: dict[str, str] = field(default_factory=dict)
     scalar: Callable[..., float] | None = None
     jit: Callable[..., float] | None = None
+    limits: tuple[Limit, ...] = ()
 
     @property
     def names(self) -> tuple[str, ...]:
@@ -406,6 +465,11 @@ class FrictionLaw:
 
 _L = Param  # short alias for the table below
 
+# eq. (1) without its hump: mu_k tanh(beta v) (alpha has no meaning once mu_s = mu_k)
+_EQ1_FLAT = {"mu_s": "mu_k", "alpha": 0.0}
+_EQ1_TO_EXP = {"mu_k": "F_c", "mu_s": "F_s"}  # eq. (1) as beta -> inf: Armstrong's map, delta = 1
+_EXP_TO_CV = {"F_c": "F_c", "F_v": "F_v"}
+
 LAWS: dict[str, FrictionLaw] = {
     "stribeck": FrictionLaw(
         name="stribeck",
@@ -422,6 +486,13 @@ LAWS: dict[str, FrictionLaw] = {
         greater=(("mu_s", "mu_k"),),
         scalar=stribeck_scalar,
         jit=stribeck_jit,
+        limits=(
+            Limit("mu_s", "mu_k", "hump", fixed=_EQ1_FLAT),
+            Limit("alpha", "inf", "hump", fixed=_EQ1_FLAT),
+            Limit("alpha", "0", "hump", fixed=_EQ1_FLAT),
+            # exp(-alpha |v|) = exp(-|v / v_s|) with v_s = 1 / alpha
+            Limit("beta", "inf", "regularisation", "armstrong", {"delta": 1.0, "F_v": 0.0}, _EQ1_TO_EXP),
+        ),
     ),
     "stribeck_viscous": FrictionLaw(
         name="stribeck_viscous",
@@ -439,6 +510,15 @@ LAWS: dict[str, FrictionLaw] = {
         greater=(("mu_s", "mu_k"),),
         nested_in="stribeck",
         reduces_at={"c_v": "0"},
+        limits=(
+            Limit(
+                "c_v", "0", "viscous", "stribeck", rename={n: n for n in ("mu_k", "mu_s", "alpha", "beta")}
+            ),
+            Limit("mu_s", "mu_k", "hump", fixed=_EQ1_FLAT),
+            Limit("alpha", "inf", "hump", fixed=_EQ1_FLAT),
+            Limit("alpha", "0", "hump", fixed=_EQ1_FLAT),
+            Limit("beta", "inf", "regularisation", "armstrong", {"delta": 1.0}, _EQ1_TO_EXP | {"c_v": "F_v"}),
+        ),
     ),
     "coulomb_viscous": FrictionLaw(
         name="coulomb_viscous",
@@ -447,6 +527,10 @@ LAWS: dict[str, FrictionLaw] = {
         slope=_coulomb_viscous_slope_t,
         description="F_c sgn(v) + F_v v",
         reference="Coulomb + viscous friction (e.g. Armstrong-Helouvry 1991)",
+        limits=(
+            Limit("F_v", "0", "viscous", fixed={"F_v": 0.0}),
+            Limit("F_c", "0", "coulomb", fixed={"F_c": 0.0}),
+        ),
     ),
     "coulomb_viscous_asym": FrictionLaw(
         name="coulomb_viscous_asym",
@@ -462,6 +546,17 @@ LAWS: dict[str, FrictionLaw] = {
         reference="direction-dependent Coulomb + viscous friction",
         nested_in="coulomb_viscous",
         reduces_at={"F_c_neg": "F_c_pos", "F_v_neg": "F_v_pos"},
+        limits=(
+            Limit(
+                "F_c_neg",
+                "F_c_pos",
+                "asymmetry",
+                "coulomb_viscous",
+                rename={"F_c_pos": "F_c", "F_v_pos": "F_v"},
+            ),
+            Limit("F_v_pos", "0", "viscous", fixed={"F_v_pos": 0.0}),
+            Limit("F_v_neg", "0", "viscous", fixed={"F_v_neg": 0.0}),
+        ),
     ),
     "armstrong": FrictionLaw(
         name="armstrong",
@@ -478,6 +573,13 @@ LAWS: dict[str, FrictionLaw] = {
         reference="exponential Stribeck map, Armstrong-Helouvry 1991",
         nested_in="coulomb_viscous",
         reduces_at={"F_s": "F_c"},
+        limits=(
+            Limit("F_s", "F_c", "hump", "coulomb_viscous", rename=_EXP_TO_CV),
+            Limit("v_s", "0", "hump", "coulomb_viscous", rename=_EXP_TO_CV),
+            # the hump's level holds over the whole range: a Coulomb level F_s
+            Limit("v_s", "inf", "hump", "coulomb_viscous", rename={"F_s": "F_c", "F_v": "F_v"}),
+            Limit("F_v", "0", "viscous", fixed={"F_v": 0.0}),
+        ),
     ),
 }
 

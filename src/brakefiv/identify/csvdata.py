@@ -2,17 +2,20 @@
 
 Accepted:
 
-* column names in any case, with surrounding blanks, optionally with a unit in the
-  header (``Velocity [m/s]``, ``friction_force (N)``);
+* column names in any case, with surrounding blanks or quotes (``"velocity","mu"``),
+  optionally with a unit in the header (``Velocity [m/s]``, ``friction_force (N)``);
 * separator ``,``, ``;`` or tab, detected from the header line (or given);
 * LF or CRLF line endings, a UTF-8 byte-order mark, blank lines;
-* an optional units row directly below the header (``m/s,N``);
-* velocity units ``m/s`` (also ``m s-1``), ``mm/s``, ``km/h``; force units ``N``,
-  ``kN``; ``mu`` dimensionless (``1``, ``-`` or empty). Values are converted to m/s
-  and N (:mod:`brakefiv.units`).
+* an optional units row directly below the header (``m/s,N``), or the units given by the
+  caller (``--units``; a file that states other units is an error);
+* linear data: velocity ``m/s`` (also ``m s-1``), ``mm/s``, ``km/h``; force ``N``, ``kN``;
+  rotary data: velocity ``rad/s`` (``rad s-1``), ``deg/s``, ``rpm``; torque (column
+  ``friction_torque``) ``N m`` (``N·m``, ``Nm``), ``mN m``, ``kN m``; ``mu`` dimensionless
+  (``1``, ``-`` or empty). Values are converted to m/s or rad/s and N or N m.
 
 Every defect is an :class:`~brakefiv.errors.InputDataError` naming the file, the line
-(1-based, as an editor shows it) and the column. A million rows parse in about a
+(1-based, as an editor shows it) and the column; a value beyond any physical magnitude
+(``|x| > 1e12`` after conversion, e.g. ``1e300``) is one. A million rows parse in about a
 second: pandas' C parser reads the cells as text, numpy converts and checks them.
 """
 
@@ -20,6 +23,7 @@ from __future__ import annotations
 
 import csv
 import io
+import math
 import re
 from pathlib import Path
 from typing import Any
@@ -30,12 +34,14 @@ import pandas as pd
 from brakefiv.errors import InputDataError
 from brakefiv.units import KMH_PER_MS
 
-__all__ = ["SEPARATORS", "UNITS", "read_table"]
+__all__ = ["MAX_MAGNITUDE", "SEPARATORS", "UNITS", "read_table"]
 
 SEPARATORS = {",": "comma", ";": "semicolon", "\t": "tab"}
-KNOWN = ("velocity", "mu", "friction_force", "normal_force", "run")
+KNOWN = ("velocity", "mu", "friction_force", "friction_torque", "normal_force", "run")
+MAX_MAGNITUDE = 1e12
+"""Largest plausible magnitude of any value after conversion (m/s, rad/s, N, N m, 1)."""
 
-#: unit spelling -> (column kind, factor to the internal unit)
+#: unit spelling -> (column kind, factor to the internal unit); velocities also carry linear/rotary
 UNITS: dict[str, tuple[str, float]] = {
     "m/s": ("velocity", 1.0),
     "m s-1": ("velocity", 1.0),
@@ -43,14 +49,37 @@ UNITS: dict[str, tuple[str, float]] = {
     "mm/s": ("velocity", 1e-3),
     "km/h": ("velocity", 1.0 / KMH_PER_MS),
     "kmh": ("velocity", 1.0 / KMH_PER_MS),
+    "rad/s": ("velocity", 1.0),
+    "rad s-1": ("velocity", 1.0),
+    "deg/s": ("velocity", math.pi / 180.0),
+    "°/s": ("velocity", math.pi / 180.0),
+    "rpm": ("velocity", 2.0 * math.pi / 60.0),
     "n": ("force", 1.0),
     "kn": ("force", 1e3),
+    "n m": ("torque", 1.0),
+    "nm": ("torque", 1.0),
+    "mn m": ("torque", 1e-3),
+    "kn m": ("torque", 1e3),
     "1": ("mu", 1.0),
     "-": ("mu", 1.0),
     "": ("mu", 1.0),
 }
-_KIND = {"velocity": "velocity", "mu": "mu", "friction_force": "force", "normal_force": "force"}
+ROTARY = {"rad/s", "rad s-1", "deg/s", "°/s", "rpm"}
+_KIND = {
+    "velocity": "velocity",
+    "mu": "mu",
+    "friction_force": "force",
+    "friction_torque": "torque",
+    "normal_force": "force",
+}
 _HEADER_UNIT = re.compile(r"^(?P<name>[^\[\(]*?)\s*[\[\(](?P<unit>[^\]\)]*)[\]\)]\s*$")
+
+
+def unit_key(unit: str) -> str:
+    """Normalised spelling of a unit (case, brackets, ``·`` / ``*`` / ``.`` between N and m)."""
+    key = unit.strip().lower().replace("[", "").replace("]", "")
+    key = re.sub(r"\s*[·*.]\s*", " ", key)
+    return re.sub(r"\s+", " ", key)
 
 
 def _detect_sep(header: str) -> str:
@@ -62,7 +91,7 @@ def _detect_sep(header: str) -> str:
 def _split_header(raw: list[str]) -> tuple[list[str], dict[str, str]]:
     names, units = [], {}
     for h in raw:
-        h = h.strip()
+        h = h.strip().strip('"').strip("'").strip()
         m = _HEADER_UNIT.match(h)
         if m:
             name = m.group("name").strip().lower()
@@ -74,15 +103,22 @@ def _split_header(raw: list[str]) -> tuple[list[str], dict[str, str]]:
 
 
 def _unit_factor(path: Path, line: int | None, col: str, unit: str) -> float:
-    key = unit.strip().lower().replace("·", " ").replace("[", "").replace("]", "")
+    key = unit_key(unit)
     where = f"line {line}, column '{col}'" if line else f"column '{col}'"
     if key not in UNITS:
         raise InputDataError(
-            f"{path}: {where}: unknown unit {unit!r} (velocity: m/s, mm/s or km/h; force: N or kN; mu: 1)"
+            f"{path}: {where}: unknown unit {unit!r} (velocity: m/s, mm/s, km/h, rad/s, deg/s or rpm; "
+            "force: N or kN; torque: N m, mN m or kN m; mu: 1)"
         )
     kind, factor = UNITS[key]
     if kind != _KIND[col] and not (key == "" and _KIND[col] == "mu"):
-        raise InputDataError(f"{path}: {where}: unit {unit!r} is not a unit of {_KIND[col]}")
+        hint = {
+            "torque": "; a torque goes in column 'friction_torque'",
+            "force": "; a force goes in column 'friction_force'",
+        }
+        raise InputDataError(
+            f"{path}: {where}: unit {unit!r} is not a unit of {_KIND[col]}{hint.get(kind, '')}"
+        )
     return factor
 
 
@@ -135,21 +171,29 @@ def _fast_columns(
     return out
 
 
-def read_table(path: str | Path, sep: str | None = None) -> dict[str, Any]:
+def read_table(
+    path: str | Path, sep: str | None = None, units: dict[str, str] | None = None
+) -> dict[str, Any]:
     """Read and validate an identification CSV.
 
     Parameters
     ----------
     path
-        CSV file with ``velocity`` and ``mu`` or ``friction_force`` (optional
-        ``normal_force`` and ``run``).
+        CSV file with ``velocity`` and ``mu``, ``friction_force`` or ``friction_torque``
+        (optional ``normal_force`` with ``friction_force``, and ``run``).
     sep
         field separator; ``None`` detects ``,``, ``;`` or tab from the header.
+    units
+        units stated by the caller (``--units``): ``{"velocity": "rad/s", "y": "N m"}``; a file
+        that states another unit for the column is an error.
 
     Returns
     -------
-    ``{"velocity" [m/s], "y", "runs", "quantity", "columns", "sep", "units", "lines"}``
-    with ``y`` = mu [1] or friction force [N] and ``lines`` the file line of every row.
+    ``{"velocity" [m/s or rad/s], "y", "runs", "quantity", "velocity_kind", "columns", "sep",
+    "units", "stated", "lines"}`` with ``y`` = mu [1], friction force [N] or torque [N m],
+    ``quantity`` ``"mu"``, ``"friction_force"`` or ``"friction_torque"``, ``velocity_kind``
+    ``"linear"`` or ``"rotary"``, ``stated`` whether the file or the caller stated the velocity
+    unit, and ``lines`` the file line of every row.
 
     Raises
     ------
@@ -178,7 +222,7 @@ def read_table(path: str | Path, sep: str | None = None) -> dict[str, Any]:
     sep_used = sep if sep is not None else _detect_sep(header_line)
     if sep_used == "\\t":
         sep_used = "\t"
-    header, header_units = _split_header(header_line.split(sep_used))
+    header, header_units = _split_header(next(csv.reader([header_line], delimiter=sep_used), [""]))
     found = [h for h in header]
     hint = ""
     if len(header) == 1 and any(s in header_line for s in SEPARATORS if s != sep_used):
@@ -189,14 +233,11 @@ def read_table(path: str | Path, sep: str | None = None) -> dict[str, Any]:
             f"{path}: missing column 'velocity' (found columns {found}; names are matched "
             f"case-insensitively, separator {SEPARATORS.get(sep_used, repr(sep_used))}{hint})"
         )
-    if "mu" in header:
-        quantity = "mu"
-    elif "friction_force" in header:
-        quantity = "friction_force"
-    else:
+    quantity = next((q for q in ("mu", "friction_force", "friction_torque") if q in header), None)
+    if quantity is None:
         raise InputDataError(
-            f"{path}: missing column 'mu' or 'friction_force' (found columns {found}; names are "
-            f"matched case-insensitively{hint})"
+            f"{path}: missing column 'mu' or 'friction_force' (or 'friction_torque' [N m] for rotary data; "
+            f"found columns {found}; names are matched case-insensitively{hint})"
         )
     dup = sorted({h for h in header if h in KNOWN and header.count(h) > 1})
     if dup:
@@ -211,24 +252,36 @@ def read_table(path: str | Path, sep: str | None = None) -> dict[str, Any]:
     wanted = ["velocity", quantity]
     if quantity == "friction_force" and "normal_force" in header:
         wanted.append("normal_force")
-    units = {c: header_units.get(c) for c in wanted}
+    units_in_file = {c: header_units.get(c) for c in wanted}
     data_idx = np.flatnonzero(~blank)
     data_idx = data_idx[data_idx > 0]  # line 0 is the header
     # optional units row directly below the header: its velocity is not a number but a known unit
     unit_line = None
     skip = 1
     if data_idx.size and data_idx[0] == 1:
-        row1 = text.split("\n", 2)[1].split(sep_used)
+        row1 = next(csv.reader([text.split("\n", 2)[1]], delimiter=sep_used))
         cell = row1[header.index("velocity")].strip()
         if not _is_number(cell) and _looks_like_unit(cell):
             for c in wanted:
-                units[c] = row1[header.index(c)].strip()
+                units_in_file[c] = row1[header.index(c)].strip()
             unit_line = first_line + 1
             data_idx = data_idx[1:]
             skip = 2
+    given = {"velocity": (units or {}).get("velocity")} if units else {}
+    if units and units.get("y"):
+        given[quantity] = units["y"]
+    for c, u in given.items():
+        if u is None:
+            continue
+        if units_in_file[c] is not None and unit_key(units_in_file[c]) != unit_key(u):
+            raise InputDataError(
+                f"{path}: column '{c}': --units says {u!r}, the file states {units_in_file[c]!r}"
+            )
+        units_in_file[c] = u
     lines = data_idx + first_line
     factors = {
-        c: (_unit_factor(path, unit_line, c, units[c]) if units[c] is not None else 1.0) for c in wanted
+        c: (_unit_factor(path, unit_line, c, units_in_file[c]) if units_in_file[c] is not None else 1.0)
+        for c in wanted
     }
     idx = sorted({header.index(c) for c in wanted})
     fast = _fast_columns(text, sep_used, skip, idx, lines.size)
@@ -271,6 +324,14 @@ def read_table(path: str | Path, sep: str | None = None) -> dict[str, Any]:
             engine="c",
         )
         runs = rdf[ri].astype(str).str.strip().to_numpy()
+    for c in wanted:
+        big = np.flatnonzero(~(np.abs(cols[c]) <= MAX_MAGNITUDE))
+        if big.size:
+            i = int(big[0])
+            raise InputDataError(
+                f"{path}: line {int(lines[i])}, column '{c}': value {cols[c][i]:.6g} is beyond any physical "
+                f"magnitude (|x| <= {MAX_MAGNITUDE:g} in SI units)"
+            )
     v = cols["velocity"]
     y = cols[quantity]
     if "normal_force" in cols:
@@ -289,7 +350,13 @@ def read_table(path: str | Path, sep: str | None = None) -> dict[str, Any]:
         "quantity": quantity,
         "columns": header,
         "sep": sep_used,
-        "units": {c: (units[c] if units[c] is not None else "default") for c in wanted},
+        "units": {c: (units_in_file[c] if units_in_file[c] is not None else "default") for c in wanted},
+        "stated": units_in_file["velocity"] is not None,
+        "velocity_kind": (
+            "rotary"
+            if units_in_file["velocity"] is not None and unit_key(units_in_file["velocity"]) in ROTARY
+            else "linear"
+        ),
         "lines": lines,
     }
 
@@ -303,7 +370,7 @@ def _is_number(s: str) -> bool:
 
 
 def _looks_like_unit(s: str) -> bool:
-    key = s.strip().lower().strip("[]()")
+    key = unit_key(s.strip("[]()"))
     return key in UNITS and key != ""
 
 

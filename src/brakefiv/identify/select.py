@@ -1,168 +1,721 @@
-"""Model selection for real records: held-out error over blocks of contiguous samples.
+"""Selection of a friction law as a system-identification tool does it (beyond paper A).
 
-Real friction records are autocorrelated: neighbouring samples share noise, drift
-and temperature. Holding out random points lets a flexible law fit that shared
-noise on the neighbours and overstates the evidence for it. Here the held-out unit
-is a **test run** when the data label at least two runs, else a **block of
-contiguous samples** in file order (``blocks`` equal blocks). Units are dealt to
-``folds`` folds in turn (unit ``u`` -> fold ``u mod folds``), so every fold spans the
-whole record. Each law is fitted on the other folds by multi-start bounded least
-squares (starts and box from the data's scale, :mod:`brakefiv.laws`) and predicts
-the held-out units; the mean squared error of every unit is kept.
+For a record ``(v, y)`` in file order (optional run labels), :func:`select_law`
 
-Rule: the law with the lowest mean held-out MSE is the best; the **preferred** law
-is the one with the fewest parameters whose paired per-unit MSE excess over the best
-is not larger than ``z`` standard errors of its mean (ties in size go to the lower
-held-out MSE). A larger law therefore has to earn its terms on held-out data. AIC and
-BIC of the fits on all data are reported beside it. Every all-data fit passes
-through the quality gates (:mod:`brakefiv.identify.quality`), including the
-comparison's own gate: a fit on a bound or unmoved from its start fails.
+1. estimates the noise once, without any law (:mod:`brakefiv.identify.noise`: AR(1) in file
+   order from the deviations of a saturated model), so that every law meets the same noise;
+2. fits every candidate of :func:`brakefiv.identify.candidates.lattice` (the registry's laws and
+   the nested forms their limits give) by generalised least squares (whitened residuals) from
+   several starts. **Convergence** is agreement: at least ``min_agree`` starts end within
+   ``agree_deviance`` of the best whitened deviance (a fit found once is not confirmed);
+3. tests every **limit** of a candidate's law with a likelihood-ratio test against the reduced
+   form (``D = n ln(S_reduced / S)``, chi2 with the difference in free parameters; one degree of
+   freedom on a boundary of the parameter space: half the chi2_1 tail). A reduction the data do
+   not reject (``p >= alpha_limit``) is a **finding** ("F_s -> F_c: no Stribeck hump"), and the
+   candidate is superseded by its reduced form. A parameter on a bound of its box is a finding
+   when the bound is such a limit and the reduction is accepted, a physical bound (a level at
+   0), or else a failure: a binding bound that is no physical limit, or a limit the data reject;
+4. judges **adequacy** by the residual structure against the noise: the lack-of-fit F-test and
+   the runs test of :mod:`brakefiv.identify.noise` at ``alpha_adequacy`` each. R2 is reported,
+   it decides nothing;
+5. among the candidates that pass (converged, identifiable, no failing bound, adequate, not
+   superseded), takes the best held-out error over ``folds`` folds of whole runs (a ``run``
+   column) or of ``blocks`` contiguous blocks (dealt to the folds in turn), and then the
+   **simplest** candidate whose held-out error is within one standard error of the best (the
+   spread of the fold errors); a tie in size goes to the lower held-out error. AIC and BIC of the
+   whitened fits stand beside it;
+6. gives the selected law's profile-likelihood 95 % intervals (whitened deviance; the hump
+   height and the hump parameter itself included) and one verdict line a user can paste.
+
+Physical semantics come from the laws' limits: a ``hump`` limit at another parameter makes the
+fit use the excess ``F_s - F_c >= 0`` (eq. (1) with ``mu_k > mu_s`` is not a Stribeck law), and
+:meth:`Candidate.terms` says whether a hump, a viscous term and a tanh regularisation are in a form.
 """
 
 from __future__ import annotations
 
+import math
+from collections.abc import Sequence
+from dataclasses import dataclass, field
 from typing import Any
 
 import numpy as np
-from numpy.typing import ArrayLike
+from numpy.typing import ArrayLike, NDArray
 
-from brakefiv.identify.models import FrictionModel
-from brakefiv.identify.quality import QualitySettings, binned_bias, gate_fit
-from brakefiv.identify.refine import fit_ls
-from brakefiv.identify.stats import fit_measures
+from brakefiv.errors import ConfigError
+from brakefiv.identify.candidates import Candidate, Coord, Scale, lattice, reduce
+from brakefiv.identify.noise import NoiseModel, lack_of_fit, noise_model, runs_test
+from brakefiv.laws import LIMIT_TERMS, Friction, Limit, param_unit
 
-__all__ = ["block_select", "contiguous_blocks", "fit_multistart"]
+__all__ = [
+    "CandidateFit",
+    "SelectSettings",
+    "Selection",
+    "contiguous_blocks",
+    "fit_candidate",
+    "select_law",
+]
+
+Array = NDArray[np.float64]
+
+CHI2_1_95 = 3.841458820694124
+SCREEN_POINTS = 400
+"""Points of the subsample on which the starts of a candidate are screened (records > 800 points)."""
+SCREEN_KEEP = 3
+"""Distinct screened optima polished on all points (their agreement is the convergence check)."""
 
 
-def contiguous_blocks(n: int, n_blocks: int) -> np.ndarray:
+@dataclass(frozen=True)
+class SelectSettings:
+    """Settings of :func:`select_law` (CLI options and the ``identify.select`` config).
+
+    ``folds``, ``blocks``: the held-out split; ``alpha_adequacy``: level of each adequacy test;
+    ``alpha_limit``: level of the likelihood-ratio tests of the limits; ``agree_deviance``:
+    starts whose whitened deviance is within this of the best agree; ``min_agree``: starts that
+    must agree; ``bound_rtol``: a coordinate within this fraction of its box width of a bound is
+    on it; ``profile_steps``: profile-likelihood steps per side; ``seed``: of the extra starts.
+    """
+
+    folds: int = 5
+    blocks: int = 20
+    alpha_adequacy: float = 0.01
+    alpha_limit: float = 0.05
+    agree_deviance: float = 0.1
+    min_agree: int = 2
+    bound_rtol: float = 1e-4
+    profile_steps: int = 30
+    seed: int = 0
+
+    def __post_init__(self) -> None:
+        checks = [
+            ("folds", self.folds >= 2, "an integer >= 2"),
+            ("blocks", self.blocks >= 2, "an integer >= 2"),
+            ("alpha_adequacy", 0.0 < self.alpha_adequacy < 0.5, "in (0, 0.5)"),
+            ("alpha_limit", 0.0 < self.alpha_limit < 0.5, "in (0, 0.5)"),
+            ("agree_deviance", self.agree_deviance > 0, "> 0"),
+            ("min_agree", self.min_agree >= 1, ">= 1"),
+            ("bound_rtol", 0.0 <= self.bound_rtol < 0.1, "in [0, 0.1)"),
+            ("profile_steps", self.profile_steps >= 1, ">= 1"),
+        ]
+        for name, ok, what in checks:
+            if not ok:
+                raise ConfigError(f"identify.select.{name} must be {what}, got {getattr(self, name)!r}")
+
+    @classmethod
+    def from_dict(cls, d: dict[str, Any] | None) -> SelectSettings:
+        d = dict(d or {})
+        bad = set(d) - set(cls.__dataclass_fields__)
+        if bad:
+            raise ConfigError(f"identify.select: unknown keys {sorted(bad)}")
+        ints = ("folds", "blocks", "min_agree", "profile_steps", "seed")
+        return cls(**{k: (int(v) if k in ints else float(v)) for k, v in d.items()})
+
+
+def contiguous_blocks(n: int, n_blocks: int) -> NDArray[np.int64]:
     """Block index (0 .. n_blocks-1) of each of ``n`` samples in file order, equal sizes."""
     n_blocks = int(max(1, min(n_blocks, n)))
     return (np.arange(n) * n_blocks) // max(n, 1)
 
 
-def fit_multistart(
-    model: FrictionModel,
-    v: ArrayLike,
-    y: ArrayLike,
-    bounds: tuple[ArrayLike, ArrayLike],
-    starts: list[np.ndarray],
-) -> tuple[np.ndarray, float, Any, np.ndarray]:
-    """Bounded least squares from each start; returns ``(theta, ssr, scipy_result, start)`` of the best."""
-    best = None
-    for x0 in starts:
-        th, s, sol = fit_ls(model, v, y, x0, bounds)
-        if best is None or s < best[1]:
-            best = (th, s, sol, np.asarray(x0, dtype=float))
-    assert best is not None
-    return best
+# ------------------------------------------------------------------ one candidate
+@dataclass
+class CandidateFit:
+    """The fit of one candidate (whitened least squares from several starts)."""
+
+    cand: Candidate
+    z: Array
+    theta: Array
+    ssr_w: float
+    ssr: float
+    n: int
+    starts: int
+    agree: int
+    success: bool
+    at_bounds: list[tuple[Coord, str, float]]
+    unsupported: list[str]
+    jac: Array | None = None
+    second: Array | None = None  # the best start that did not agree (for warm starts)
+    gates: dict[str, Any] = field(default_factory=dict)
+
+    @property
+    def deviance(self) -> float:
+        return self.n * math.log(max(self.ssr_w, 1e-300) / self.n)
+
+    @property
+    def aic(self) -> float:
+        return self.deviance + 2 * self.cand.k
+
+    @property
+    def bic(self) -> float:
+        return self.deviance + self.cand.k * math.log(self.n)
+
+    def params(self) -> dict[str, float]:
+        return {n: float(x) for n, x in zip(self.cand.law.names, self.theta, strict=True)}
 
 
-def block_select(
-    models: list[FrictionModel],
+def _solve(cand: Candidate, coords, v, y, nm: NoiseModel, z0, lo, hi, max_nfev=None, fixed=None):
+    from scipy.optimize import least_squares
+
+    fixed = fixed or {}
+    free = np.array([i for i in range(len(coords)) if i not in fixed], dtype=int)
+    full = np.asarray(z0, dtype=float).copy()
+    for i, x in fixed.items():
+        full[i] = x
+
+    def res(zf: Array) -> Array:
+        z = full.copy()
+        z[free] = zf
+        return nm.whiten(cand(z, v, coords) - y)
+
+    eps = 1e-9 * (hi - lo)
+    x0 = np.clip(full[free], lo[free] + eps[free], hi[free] - eps[free])
+    if free.size == 0:
+        r = res(x0)
+        return full, float(r @ r), None
+    sol = least_squares(res, x0, bounds=(lo[free], hi[free]), method="trf", x_scale="jac", max_nfev=max_nfev)
+    z = full.copy()
+    z[free] = sol.x
+    return z, float(sol.fun @ sol.fun), sol
+
+
+def fit_candidate(
+    cand: Candidate,
     v: ArrayLike,
     y: ArrayLike,
-    runs: ArrayLike | None,
-    bounds: dict[str, tuple[np.ndarray, np.ndarray]],
-    quality: QualitySettings,
-    folds: int = 5,
-    blocks: int = 20,
-    z: float = 2.0,
-) -> dict[str, Any]:
-    """Compare ``models`` on held-out runs or contiguous blocks; see the module docstring.
+    nm: NoiseModel,
+    scale: Scale,
+    settings: SelectSettings = SelectSettings(),
+    starts: Sequence[ArrayLike] | None = None,
+    max_nfev: int | None = None,
+) -> CandidateFit:
+    """Whitened least squares of ``cand`` from several starts; convergence by their agreement."""
+    v = np.asarray(v, dtype=float)
+    y = np.asarray(y, dtype=float)
+    coords = cand.coords()
+    lo, hi = cand.box(scale, coords)
+    z0s = list(starts) if starts is not None else cand.starts(v, y, scale, seed=settings.seed)
+    if len(z0s) > SCREEN_KEEP and v.size > 2 * SCREEN_POINTS:
+        # screen the starts by ordinary least squares on an evenly strided subsample; polish the
+        # best few (distinct) on all points: their agreement is the convergence check
+        idx = np.unique(np.linspace(0, v.size - 1, SCREEN_POINTS).round().astype(np.int64))
+        flat = NoiseModel(0.0, nm.sigma, np.ones(idx.size, dtype=bool), nm.groups, nm.ss_sat, idx.size, 0)
+        screened = sorted(
+            (
+                _solve(cand, coords, v[idx], y[idx], flat, z0, lo, hi, max_nfev=max_nfev)[:2][::-1]
+                for z0 in z0s
+            ),
+            key=lambda t: t[0],
+        )
+        keep: list[Array] = []
+        for _, z in screened:
+            if not any(np.allclose(z, k, rtol=1e-3, atol=1e-6 * float(np.max(hi - lo))) for k in keep):
+                keep.append(z)
+            if len(keep) == SCREEN_KEEP:
+                break
+        z0s = keep + [np.asarray(z0s[0], dtype=float)] if len(keep) < 2 else keep
+    results = []
+    for z0 in z0s:
+        z, s, sol = _solve(cand, coords, v, y, nm, z0, lo, hi, max_nfev=max_nfev)
+        results.append((s, z, sol))
+    results.sort(key=lambda t: t[0])
+    s_best, z_best, sol_best = results[0]
+    n = v.size
+    dev = [n * math.log(max(s, 1e-300) / max(s_best, 1e-300)) for s, _, _ in results]
+    agree = sum(d <= settings.agree_deviance for d in dev)
+    second = next((z for (s, z, _), d in zip(results, dev, strict=True) if d > settings.agree_deviance), None)
+    width = hi - lo
+    at = []
+    for i, c in enumerate(coords):
+        if z_best[i] - lo[i] <= settings.bound_rtol * width[i]:
+            at.append((c, "lower", float(lo[i])))
+        elif hi[i] - z_best[i] <= settings.bound_rtol * width[i]:
+            at.append((c, "upper", float(hi[i])))
+    unsupported = []
+    jac = None
+    if sol_best is not None:
+        jac = np.asarray(sol_best.jac, dtype=float)
+        norms = np.sqrt((jac * jac).sum(axis=0))
+        top = float(norms.max()) if norms.size else 0.0
+        bound_set = {c.param for c, _, _ in at}
+        for i, c in enumerate(coords):
+            if c.param not in bound_set and norms[i] <= 1e-7 * max(top, 1e-300):
+                unsupported.append(c.param)
+    theta = cand.theta(z_best, coords)
+    raw = cand(z_best, v, coords) - y
+    return CandidateFit(
+        cand=cand,
+        z=z_best,
+        theta=theta,
+        ssr_w=s_best,
+        ssr=float(raw @ raw),
+        n=n,
+        starts=len(results),
+        agree=agree,
+        success=bool(sol_best is None or sol_best.status > 0),
+        at_bounds=at,
+        unsupported=unsupported,
+        jac=jac,
+        second=second,
+    )
+
+
+# ------------------------------------------------------------------ limits and gates
+def _limit_text(lim: Limit) -> str:
+    at = {"0": "0", "inf": "infinity"}.get(lim.at, lim.at)
+    return f"{lim.param} -> {at}"
+
+
+def _lr(full: CandidateFit, red: CandidateFit, lim: Limit) -> dict[str, Any]:
+    from scipy.stats import chi2
+
+    df = max(full.cand.k - red.cand.k, 1)
+    d = full.n * math.log(max(red.ssr_w, 1e-300) / max(full.ssr_w, 1e-300))
+    d_eff = max(d, 0.0)
+    p = float(chi2.sf(d_eff, df))
+    boundary = df == 1
+    if boundary:  # the limit is on the boundary of the parameter space: a 50:50 mixture
+        p = 0.5 * p if d_eff > 0 else 1.0
+    return {
+        "limit": _limit_text(lim),
+        "term": lim.term,
+        "meaning": f"no {LIMIT_TERMS[lim.term]}" if lim.term != "regularisation" else LIMIT_TERMS[lim.term],
+        "reduced": red.cand.name,
+        "lr": float(d),
+        "df": int(df),
+        "p": p,
+        "boundary_mixture": bool(boundary),
+    }
+
+
+def _side_limit(c: Coord, side: str) -> Limit | str | None:
+    return c.lower if side == "lower" else c.upper
+
+
+def _gates(
+    f: CandidateFit, fits: dict[str, CandidateFit], nm: NoiseModel, v: Array, y: Array, s: SelectSettings
+):
+    """Limits (LR tests), bounds, convergence, identifiability and adequacy of one fit."""
+    reductions = []
+    for lim in f.cand.applicable():
+        red = reduce(f.cand, lim)
+        if red.name not in fits or red.k == 0:
+            continue
+        t = _lr(f, fits[red.name], lim)
+        t["accepted"] = bool(t["p"] >= s.alpha_limit)
+        reductions.append(t)
+    failures: list[str] = []
+    findings: list[str] = []
+    for c, side, b in f.at_bounds:
+        what = _side_limit(c, side)
+        prm = f.params()
+        if c.kind == "excess":
+            where = f"{c.param} - {c.base} = {prm[c.param] - prm[c.base]:.6g} on its {side} bound"  # type: ignore[index]
+        else:
+            where = f"{c.param} = {prm[c.param]:.6g} on its {side} bound"
+        if isinstance(what, Limit):
+            t = next((r for r in reductions if r["limit"] == _limit_text(what)), None)
+            if t is None or t["accepted"]:
+                findings.append(
+                    f"{where}: the limit {_limit_text(what)} ({t['meaning'] if t else what.term})"
+                )
+            else:
+                failures.append(
+                    f"{where} (the limit {_limit_text(what)}), but the reduced form {t['reduced']} "
+                    f"fits worse (LR {t['lr']:.3g}, p = {t['p']:.2g}): the box binds"
+                )
+        elif what == "physical":
+            findings.append(f"{where}: the physical limit {c.param} >= 0")
+        else:
+            failures.append(f"{where} {math.exp(b) if c.log else b:.6g}, which is no physical limit")
+    if f.agree < s.min_agree:
+        failures.append(
+            f"not converged: {f.agree} of {f.starts} starts reached the best fit (need {s.min_agree})"
+        )
+    if not f.success:
+        failures.append("the optimiser did not converge")
+    if f.unsupported:
+        acc = [t for t in reductions if t["accepted"]]
+        what = f"no sensitivity to {', '.join(f.unsupported)}"
+        if acc:  # the fit went to a limit without reaching the box: it is its reduced form
+            findings.append(f"{what}: the fit is its reduced form {acc[0]['reduced']} ({acc[0]['meaning']})")
+        else:
+            failures.append(f"not identifiable from these data: {what}")
+    w = nm.whiten(f.cand(f.z, v) - y)
+    lof = lack_of_fit(nm, f.ssr_w, f.cand.k)
+    runs = runs_test(v, w)
+    inadequate = []
+    if lof["checked"] and lof["p"] < s.alpha_adequacy:
+        inadequate.append(f"lack of fit: F = {lof['F']:.3g}, p = {lof['p']:.2g} < {s.alpha_adequacy:g}")
+    if runs["checked"] and runs["p"] < s.alpha_adequacy:
+        inadequate.append(
+            f"residual runs: {runs['runs']} runs in velocity order, {runs['expected']:.1f} expected, "
+            f"p = {runs['p']:.2g} < {s.alpha_adequacy:g}"
+        )
+    f.gates = {
+        "reductions": reductions,
+        "findings": findings,
+        "failures": failures,
+        "adequacy": {"lack_of_fit": lof, "runs": runs, "adequate": not inadequate, "reasons": inadequate},
+        "sound": not failures,
+    }
+
+
+# ------------------------------------------------------------------ held-out error
+def _units(n: int, runs: ArrayLike | None, blocks: int) -> tuple[NDArray[np.int64], str]:
+    if runs is not None:
+        labels, inv = np.unique(np.asarray(runs), return_inverse=True)
+        if labels.size >= 2:
+            return inv.astype(np.int64), "run"
+    return contiguous_blocks(n, blocks), "contiguous block"
+
+
+def _subset_noise(nm: NoiseModel, mask: NDArray[np.bool_]) -> NoiseModel:
+    idx = np.flatnonzero(mask)
+    starts = nm.starts[idx].copy()
+    if idx.size:
+        starts[0] = True
+        starts[1:] |= np.diff(idx) != 1
+    return NoiseModel(nm.phi, nm.sigma, starts, nm.groups, nm.ss_sat, int(idx.size), 0)
+
+
+def _heldout(
+    fits: list[CandidateFit],
+    v: Array,
+    y: Array,
+    nm: NoiseModel,
+    scale: Scale,
+    unit: NDArray[np.int64],
+    s: SelectSettings,
+) -> dict[str, dict[str, Any]]:
+    n_units = int(unit.max()) + 1
+    k_folds = int(min(s.folds, n_units))
+    fold = unit % k_folds
+    out = {}
+    for f in fits:
+        per_fold = []
+        sq = np.full(v.size, np.nan)
+        for j in range(k_folds):
+            tr, te = fold != j, fold == j
+            if tr.sum() <= f.cand.k or not te.any():
+                continue
+            z0s = [f.z] + ([f.second] if f.second is not None else [])
+            g = fit_candidate(f.cand, v[tr], y[tr], _subset_noise(nm, tr), scale, s, starts=z0s)
+            r = f.cand(g.z, v[te]) - y[te]
+            sq[te] = r * r
+            per_fold.append(float(np.mean(r * r)))
+        pf = np.array(per_fold)
+        out[f.cand.name] = {
+            "mse": float(np.nanmean(sq)),
+            "fold_mse": [float(x) for x in pf],
+            "se": float(np.std(pf, ddof=1) / math.sqrt(pf.size)) if pf.size > 1 else float("inf"),
+        }
+    return out
+
+
+# ------------------------------------------------------------------ intervals
+def profile_intervals(
+    f: CandidateFit, v: Array, y: Array, nm: NoiseModel, scale: Scale, s: SelectSettings
+) -> dict[str, dict[str, Any]]:
+    """Profile-likelihood 95 % intervals of every free law parameter and of the hump height.
+
+    Deviance ``n ln(S(c) / S_min)`` of the whitened fit with the parameter held at ``c``
+    (others re-fitted), threshold chi2_1(0.95) = 3.84; an interval that reaches the box is
+    open there (its end is the box's).
+    """
+    cand = f.cand
+    out: dict[str, dict[str, Any]] = {}
+    hump = cand.hump()
+    jobs: list[tuple[str, tuple[Coord, ...], int]] = []
+    base = cand.coords()
+    for i, c in enumerate(base):
+        label = f"{c.param} - {c.base}" if c.kind == "excess" else c.param
+        jobs.append((label, base, i))
+    if hump is not None:
+        alt = cand.coords(primary=hump.param)
+        jobs.append((hump.param, alt, next(i for i, c in enumerate(alt) if c.param == hump.param)))
+    for label, coords, j in jobs:
+        lo, hi = cand.box(scale, coords)
+        z_opt = cand.z_of(f.theta, coords)
+        z_opt = np.clip(z_opt, lo, hi)
+        s_min = max(f.ssr_w, 1e-300)
+        c = coords[j]
+        width = hi[j] - lo[j]
+        step0 = 0.01 * width if not c.log else 0.05
+        if f.jac is not None and coords is base:
+            try:
+                cov = np.linalg.pinv(f.jac.T @ f.jac) * s_min / max(f.n - cand.k, 1)
+                se = math.sqrt(max(cov[j, j], 0.0))
+                if se > 0:
+                    step0 = float(np.clip(se, 1e-4 * width, 0.05 * width))
+            except np.linalg.LinAlgError:
+                pass
+        ends = {}
+        for direction in (-1, 1):
+            z = z_opt.copy()
+            x, prev_x, prev_d = float(z_opt[j]), float(z_opt[j]), 0.0
+            h, end, is_open = step0, (lo[j] if direction < 0 else hi[j]), True
+            for _ in range(s.profile_steps):
+                x_new = x + direction * h
+                hit = x_new <= lo[j] if direction < 0 else x_new >= hi[j]
+                if hit:
+                    x_new = float(lo[j] if direction < 0 else hi[j])
+                z[j] = x_new
+                z, ss, _ = _solve(cand, coords, v, y, nm, z, lo, hi, max_nfev=200, fixed={j: x_new})
+                d = f.n * math.log(max(ss, 1e-300) / s_min)
+                if d >= CHI2_1_95:
+                    frac = (CHI2_1_95 - prev_d) / (d - prev_d) if d > prev_d else 1.0
+                    end, is_open = prev_x + frac * (x_new - prev_x), False
+                    break
+                if hit:
+                    break
+                prev_x, prev_d, x = x_new, d, x_new
+                h *= 1.6
+            else:
+                end, is_open = x, True
+            ends[direction] = (end, is_open)
+
+        def nat(zv: float, c: Coord = c) -> float:
+            return math.exp(zv) if c.log else zv
+
+        out[label] = {
+            "value": nat(float(z_opt[j])) if c.kind != "excess" else float(z_opt[j]),
+            "low": nat(ends[-1][0]),
+            "high": nat(ends[1][0]),
+            "open_low": bool(ends[-1][1]),
+            "open_high": bool(ends[1][1]),
+        }
+    return out
+
+
+# ------------------------------------------------------------------ the selection
+@dataclass
+class Selection:
+    """Result of :func:`select_law`; ``to_dict()`` is its JSON, ``verdict`` its pasteable line."""
+
+    fits: dict[str, CandidateFit]
+    noise: NoiseModel
+    heldout: dict[str, dict[str, Any]]
+    unit: str
+    n_units: int
+    selected: str | None
+    rule: dict[str, Any]
+    intervals: dict[str, dict[str, Any]]
+    quantity: str
+    velocity: str
+    r2_pct: float
+    settings: SelectSettings
+
+    @property
+    def best(self) -> CandidateFit | None:
+        return self.fits[self.selected] if self.selected else None
+
+    def friction(self) -> Friction | None:
+        """The selected law with its values and units (``params.json``'s law block)."""
+        f = self.best
+        if f is None:
+            return None
+        return Friction(f.cand.law, tuple(float(x) for x in f.theta), self.quantity, self.velocity)
+
+    def units(self, cand: Candidate) -> dict[str, str]:
+        return {p.name: param_unit(p.kind, self.quantity, self.velocity) for p in cand.law.params}
+
+    @property
+    def passed(self) -> bool:
+        return self.selected is not None
+
+    def verdict(self) -> str:
+        """One line: law, parameters with 95 % intervals and units, hump, viscous, adequacy."""
+        f = self.best
+        if f is None:
+            sound = [k for k, g in self.fits.items() if g.gates.get("sound")]
+            best = min(sound or self.fits, key=lambda k: self.fits[k].ssr_w)
+            g = self.fits[best].gates
+            why = "; ".join(g["failures"] + g["adequacy"]["reasons"])
+            return f"no adequate law: every candidate failed its gates; the closest is {best} ({why})"
+        cand = f.cand
+        u = self.units(cand)
+        held = cand.held
+        parts = []
+        for name, x in f.params().items():
+            unit = "" if u[name] == "1" else f" {u[name]}"
+            if name in held:
+                tie = held[name]
+                if isinstance(tie, str):
+                    continue
+                parts.append(f"{name} = {x:.4g}{unit} (held)")
+                continue
+            iv = self.intervals.get(name)
+            rng = ""
+            if iv:
+                lo = "..." if iv["open_low"] else f"{iv['low']:.4g}"
+                hi = "..." if iv["open_high"] else f"{iv['high']:.4g}"
+                rng = f" [{lo}, {hi}]"
+            parts.append(f"{name} = {x:.4g}{rng}{unit}")
+        terms = cand.terms()
+        hump = cand.hump()
+        if terms["hump"] and hump is not None:
+            iv = self.intervals.get(f"{hump.param} - {hump.at}")
+            h = f.params()[hump.param] - f.params()[hump.at]
+            hu = u[hump.param]
+            hump_txt = (
+                f"hump present ({hump.param} - {hump.at} = {h:.4g}"
+                + (f" [{iv['low']:.4g}, {iv['high']:.4g}]" if iv else "")
+                + ("" if hu == "1" else f" {hu}")
+                + ")"
+            )
+        else:
+            hump_txt = "hump absent"
+        visc = "viscous present" if terms["viscous"] else "viscous absent"
+        ad = f.gates["adequacy"]
+        lof, runs = ad["lack_of_fit"], ad["runs"]
+        lof_txt = f"lack of fit p = {lof['p']:.2g}" if lof["checked"] else "lack of fit not checked"
+        runs_txt = f"runs p = {runs['p']:.2g}" if runs["checked"] else "runs not checked"
+        return (
+            f"{cand.name}: " + ", ".join(parts) + f"; {hump_txt}; {visc}; adequate ({lof_txt}, {runs_txt}, "
+            f"AR(1) noise phi = {self.noise.phi:.2f}); R2 = {self.r2_pct:.4g} %"
+        )
+
+    def to_dict(self) -> dict[str, Any]:
+        cands = {}
+        for name, f in self.fits.items():
+            cands[name] = {
+                "law": f.cand.law.name,
+                "held": f.cand.held,
+                "k": f.cand.k,
+                "params": f.params(),
+                "units": self.units(f.cand),
+                "terms": f.cand.terms(),
+                "ssr": f.ssr,
+                "ssr_whitened": f.ssr_w,
+                "rmse": math.sqrt(f.ssr / f.n),
+                "aic": f.aic,
+                "bic": f.bic,
+                "starts": f.starts,
+                "starts_agreeing": f.agree,
+                "heldout": self.heldout.get(name),
+                **f.gates,
+            }
+        eligible = self.rule.get("eligible", [])
+        doc: dict[str, Any] = {
+            "selected": self.selected,
+            "verdict": self.verdict(),
+            "rule": self.rule,
+            "noise": self.noise.to_dict(),
+            "heldout_unit": self.unit,
+            "n_units": self.n_units,
+            "aic_preferred": min(eligible or self.fits, key=lambda k: self.fits[k].aic),
+            "bic_preferred": min(eligible or self.fits, key=lambda k: self.fits[k].bic),
+            "candidates": cands,
+        }
+        if self.best is not None:
+            fr = self.friction()
+            doc["friction"] = fr.to_document() if fr else None
+            doc["intervals_95"] = self.intervals
+            doc["terms"] = self.best.cand.terms()
+        return doc
+
+
+def _r2(y: Array, yhat: Array) -> float:
+    sst = float(np.sum((y - y.mean()) ** 2))
+    return float(100.0 * (1.0 - float(np.sum((y - yhat) ** 2)) / sst)) if sst > 0 else float("nan")
+
+
+def select_law(
+    v: ArrayLike,
+    y: ArrayLike,
+    runs: ArrayLike | None = None,
+    settings: SelectSettings = SelectSettings(),
+    laws: list[str] | None = None,
+    quantity: str = "mu",
+    velocity: str = "linear",
+    intervals: bool = True,
+) -> Selection:
+    """Select a friction law for ``(v, y)`` (module docstring).
 
     Parameters
     ----------
-    models
-        candidate laws.
     v, y
-        sliding speed [m/s] and friction coefficient [1] or force [N], in file order.
+        velocity [m s-1 or rad s-1] and friction (coefficient [1], force [N] or torque [N m]), in
+        file (time) order.
     runs
-        run label of each sample, or ``None``.
-    bounds
-        search box of each model (from the data's scale, or user overrides).
-    quality
-        gate thresholds applied to the all-data fits.
-    folds, blocks, z
-        number of folds, contiguous blocks (without runs) and the z of the rule.
-
-    Returns
-    -------
-    JSON-ready dict with the held-out MSE per model and unit, the all-data fits with
-    AIC/BIC and gates, the pairwise tests against the best and ``preferred``.
+        run label of each sample (held-out unit and noise segments), or ``None``.
+    settings
+        the selection's settings.
+    laws
+        registry laws to start the lattice from (default all).
+    quantity, velocity
+        what ``y`` and ``v`` are (:func:`brakefiv.laws.param_unit`): the units of the output.
+    intervals
+        compute the profile intervals of the selected law.
     """
+    import time
+
+    clock = {"start": time.perf_counter()}
     v = np.asarray(v, dtype=float)
     y = np.asarray(y, dtype=float)
-    labels = np.unique(runs) if runs is not None else np.array([])
-    if labels.size >= 2:
-        unit_of = np.searchsorted(labels, np.asarray(runs))
-        n_units, unit = int(labels.size), "run"
-    else:
-        unit_of = contiguous_blocks(v.size, blocks)
-        n_units, unit = int(unit_of.max()) + 1, "contiguous block"
-    k_folds = int(max(2, min(folds, n_units)))
-    fold = (unit_of % k_folds) if n_units >= 2 else np.arange(v.size) % 2
-    mse = {m.name: np.full(n_units, np.nan) for m in models}
-    for f in range(k_folds):
-        tr, te = fold != f, fold == f
-        if tr.sum() < max(m.k for m in models) or not te.any():
+    nm = noise_model(v, y, runs)
+    clock["noise"] = time.perf_counter()
+    scale = Scale.of(v, y)
+    fits: dict[str, CandidateFit] = {}
+    for cand in lattice(laws):
+        if cand.k >= v.size:
             continue
-        for m in models:
-            starts = m.law.starts(v[tr], y[tr])
-            th, _, _, _ = fit_multistart(m, v[tr], y[tr], bounds[m.name], starts)
-            r = m(th, v[te]) - y[te]
-            u_te = unit_of[te]
-            sums = np.bincount(u_te, weights=r * r, minlength=n_units)
-            cnt = np.bincount(u_te, minlength=n_units)
-            sel = cnt > 0
-            mse[m.name][sel] = sums[sel] / cnt[sel]
-    full: dict[str, Any] = {}
-    for m in models:
-        starts = m.law.starts(v, y)
-        th, _, sol, x0 = fit_multistart(m, v, y, bounds[m.name], starts)
-        fm = fit_measures(y, m(th, v), m.k)
-        bias = binned_bias(v, y - m(th, v), quality.bias_bins, quality.bias_floor * np.abs(y).max())
-        gate = gate_fit(
-            m.params, th, bounds[m.name], fm["r2_pct"], sol.status > 0, quality, start=x0, bias=bias
-        )
-        full[m.name] = {"params": m.as_dict(th), **fm, "quality": gate}
-    mean = {k: float(np.nanmean(x)) for k, x in mse.items()}
-    best = min(mean, key=lambda k: mean[k])
-    tests = []
-    eligible = []
-    for m in models:
-        d = mse[m.name] - mse[best]
-        d = d[np.isfinite(d)]
-        mean_d = float(np.mean(d)) if d.size else float("nan")
-        se_d = float(np.std(d, ddof=1) / np.sqrt(d.size)) if d.size > 1 else float("inf")
-        worse = m.name != best and mean_d > z * se_d
-        tests.append(
-            {
-                "model": m.name,
-                "k": m.k,
-                "mean_excess_mse_over_best": mean_d,
-                "se_excess_mse": se_d,
-                "z": float(z),
-                "significantly_worse_than_best": bool(worse),
-            }
-        )
-        if not worse:
-            eligible.append(m)
-    preferred = min(eligible, key=lambda m: (m.k, mean[m.name])).name
-    return {
-        "unit": unit,
-        "n_units": n_units,
-        "folds": k_folds,
-        "rule": (
-            f"fewest parameters among the laws whose held-out MSE is within {z:g} standard errors "
-            "(paired over units) of the best"
+        fits[cand.name] = fit_candidate(cand, v, y, nm, scale, settings)
+    clock["fits"] = time.perf_counter()
+    # gates in order of size: a reduced form is judged before the forms it reduces
+    for name in sorted(fits, key=lambda k: fits[k].cand.k):
+        _gates(fits[name], fits, nm, v, y, settings)
+    superseded: dict[str, str] = {}
+    for name in sorted(fits, key=lambda k: fits[k].cand.k):
+        f = fits[name]
+        for t in f.gates["reductions"]:
+            red = t["reduced"]
+            ok = red in fits and fits[red].gates["sound"] and fits[red].gates["adequacy"]["adequate"]
+            ok = ok or (red in superseded)
+            if t["accepted"] and ok:
+                superseded[name] = red
+                f.gates["superseded_by"] = red
+                break
+    eligible = [
+        k
+        for k, f in fits.items()
+        if f.gates["sound"] and f.gates["adequacy"]["adequate"] and k not in superseded
+    ]
+    unit, unit_name = _units(v.size, runs, settings.blocks)
+    n_units = int(unit.max()) + 1
+    heldout = _heldout([fits[k] for k in eligible], v, y, nm, scale, unit, settings) if n_units >= 2 else {}
+    clock["heldout"] = time.perf_counter()
+    selected = None
+    rule: dict[str, Any] = {
+        "text": (
+            "the simplest law (fewest free parameters) among those that converged, are identifiable, "
+            "end on no binding non-physical bound, are adequate and reduce to no simpler form, whose "
+            "held-out mean squared error is within one standard error (spread over folds) of the best"
         ),
-        "heldout_mse": mean,
-        "heldout_rmse": {k: float(np.sqrt(x)) for k, x in mean.items()},
-        "heldout_mse_per_unit": {k: [float(q) for q in x] for k, x in mse.items()},
-        "best_heldout": best,
-        "tests": tests,
-        "full_fit": full,
-        "aic_preferred": min(full, key=lambda k: full[k]["aic"]),
-        "bic_preferred": min(full, key=lambda k: full[k]["bic"]),
-        "preferred": preferred,
+        "eligible": eligible,
+        "superseded": superseded,
     }
+    if eligible:
+        ranked = [k for k in eligible if k in heldout] or eligible
+        if heldout and all(k in heldout for k in ranked):
+            best = min(ranked, key=lambda k: heldout[k]["mse"])
+            limit = heldout[best]["mse"] + heldout[best]["se"]
+            within = [k for k in ranked if heldout[k]["mse"] <= limit]
+            selected = min(within, key=lambda k: (fits[k].cand.k, heldout[k]["mse"]))
+            rule |= {"best_heldout": best, "threshold_mse": limit, "within_one_se": within}
+        else:
+            selected = min(ranked, key=lambda k: (fits[k].cand.k, fits[k].ssr_w))
+            rule |= {"note": "fewer than two held-out units: the simplest eligible law"}
+    ivs = {}
+    r2 = float("nan")
+    if selected is not None:
+        f = fits[selected]
+        r2 = _r2(y, f.cand(f.z, v))
+        if intervals:
+            ivs = profile_intervals(f, v, y, nm, scale, settings)
+    clock["intervals"] = time.perf_counter()
+    keys = list(clock)
+    rule["seconds"] = {b: round(clock[b] - clock[a], 3) for a, b in zip(keys[:-1], keys[1:], strict=True)}
+    return Selection(
+        fits, nm, heldout, unit_name, n_units, selected, rule, ivs, quantity, velocity, r2, settings
+    )
