@@ -60,3 +60,7 @@ class ImplausibleCampaignError(CampaignError):
     def __init__(self, check: str, problem: str) -> None:
         self.check = check
         super().__init__(f"implausible [{check}]: {problem}")
+
+
+class OutputError(BrakefivError):
+    """An output cannot be written (an unwritable path, a failed figure); names the option or file."""

@@ -65,7 +65,7 @@ for _name, _campaign, _constraints, _runs in stop_groups():
             settings={
                 "fit": ID_CFG(*ID_FIT_KEYS),
                 "de": ID_CFG("seed", "model", "velocity", "bounds", "box", "de"),
-                "compare": ID_CFG("seed", "velocity", "bounds", "box", "compare"),
+                "compare": ID_CFG("seed", "velocity", "bounds", "box", "compare", "select"),
                 "summary": ID_CFG(
                     *ID_FIT_KEYS, "uncertainty", "identifiability", "quality"
                 ),

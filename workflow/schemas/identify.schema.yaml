@@ -95,6 +95,20 @@ properties:
           mutation_rate: {type: number, minimum: 0, maximum: 1, description: "as ga.mutation_rate (unset: 0.05)"}
           stall_generations: {type: integer, minimum: 0, description: "as ga.stall_generations (unset: 200)"}
           stall_rtol: {type: number, minimum: 0, description: "as ga.stall_rtol (unset: 1e-4)"}
+  select:
+    type: object
+    additionalProperties: false
+    description: "law selection of identify.box: data (identify/select.py, docs/identification.md); unset keys take the defaults"
+    properties:
+      folds: {type: integer, minimum: 2, description: "folds of whole stops of the held-out error (default 5)"}
+      blocks: {type: integer, minimum: 2, description: "contiguous blocks when there is one run only (default 20)"}
+      alpha_adequacy: {type: number, exclusiveMinimum: 0, exclusiveMaximum: 0.5, description: "level of the lack-of-fit and runs tests (default 0.01)"}
+      alpha_limit: {type: number, exclusiveMinimum: 0, exclusiveMaximum: 0.5, description: "level of the likelihood-ratio tests of the nested limits (default 0.05)"}
+      agree_deviance: {type: number, exclusiveMinimum: 0, description: "starts within this whitened deviance of the best agree (default 0.1)"}
+      min_agree: {type: integer, minimum: 1, description: "starts that must agree for a converged fit (default 2)"}
+      bound_rtol: {type: number, minimum: 0, exclusiveMaximum: 0.1, description: "a coordinate within this fraction of its box width of a bound is on it (default 1e-4)"}
+      profile_steps: {type: integer, minimum: 1, description: "profile-likelihood steps per side (default 30)"}
+      seed: {type: integer, minimum: 0, description: "seed of the extra starts (default 0)"}
   de:
     type: object
     additionalProperties: false

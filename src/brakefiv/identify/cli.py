@@ -3,25 +3,29 @@
 The identifier serves data that did not come from this pipeline. CSV columns
 (names in any case; separator ``,`` ``;`` or tab; see :mod:`brakefiv.identify.csvdata`):
 
-* ``velocity`` -- sliding speed [m/s] (required; another unit in a units row or with
-  ``--velocity-unit``);
-* ``mu`` [1], or ``friction_force`` [N] with an optional ``normal_force`` [N]
-  (then ``mu = friction_force / normal_force``); with ``friction_force`` alone the
-  law is fitted to the force and its level parameters are in N, its viscous
-  coefficient in N s/m;
-* ``run`` -- optional label of the test run of each row (bootstrap and held-out
-  comparison then work on whole runs, else on contiguous blocks of samples).
+* ``velocity`` -- sliding speed (linear) or angular speed (rotary); its unit in a units row,
+  in the header (``velocity [rad/s]``) or given with ``--units``;
+* ``mu`` [1], or ``friction_force`` [N] with an optional ``normal_force`` [N] (then
+  ``mu = friction_force / normal_force``), or ``friction_torque`` [N m];
+* ``run`` -- optional label of the test run of each row (held-out units, bootstrap and noise
+  segments; else contiguous blocks of samples).
 
-Every fit takes its search box and starts from the data's scale
-(:meth:`brakefiv.laws.FrictionLaw.default_bounds`) unless ``--bounds`` gives them.
-Large files: the bootstrap, the profile likelihood and the comparison work on an
-evenly spread subsample of at most ``--max-points`` rows (the GA on at most
-``--ga-points`` of them, paper A's GA is the costly part); the final
-least-squares fit, its standard errors and the fit measures use every row.
+``--compare`` selects a law among the registry's laws and their nested forms
+(:mod:`brakefiv.identify.select`); without it the ``--model`` law (default eq. (1)) is fitted,
+with paper A's GA as one of its starts, and judged by the same gates (its limits, bounds,
+convergence by agreement of several starts, lack-of-fit and runs tests against the noise).
+Large files: the selection works on an evenly spread subsample of at most ``--max-points``
+rows; the selected law is then refitted on every row.
 
-Exit status: 0 fit passed its quality gates; 2 bad input or bad argument (a named
-error on stderr, nothing written); 3 the fit failed its gates
-(:mod:`brakefiv.identify.quality`; the JSON is written and says why) unless
+Safety: ``--output`` and ``--plot`` may not be the input or a directory (checked before any
+work); the JSON is written before the optional figure, and a figure that cannot be written is a
+named error (the JSON stays). A velocity column whose unit nobody states and whose values reach
+the range of km/h is an error until ``--units`` (or a units row) says what it is; friction
+opposite to the velocity and values beyond any physical magnitude are named errors; a file in
+which every row appears several times is read once (said so; ``--keep-duplicates`` keeps them).
+
+Exit status: 0 a law passed; 2 bad input, bad argument or an output that cannot be written (a
+named error on stderr); 3 no law passed its gates (the JSON is written and says why) unless
 ``--allow-poor-fit``.
 """
 
@@ -30,6 +34,7 @@ from __future__ import annotations
 import argparse
 import json
 import math
+import os
 import sys
 import time
 from pathlib import Path
@@ -37,28 +42,26 @@ from typing import Any
 
 import numpy as np
 
-from brakefiv.errors import ConfigError, InputDataError
-from brakefiv.identify.csvdata import read_table
+from brakefiv.errors import ConfigError, InputDataError, OutputError
+from brakefiv.identify.csvdata import UNITS, read_table, unit_key
 from brakefiv.identify.ga import GAConfig, run_ga
-from brakefiv.identify.identifiability import assess
-from brakefiv.identify.models import MODELS, FrictionModel, get_model
-from brakefiv.identify.quality import QualitySettings, binned_bias, gate_fit
-from brakefiv.identify.refine import refine
-from brakefiv.identify.select import block_select, fit_multistart
+from brakefiv.identify.models import MODELS, get_model
+from brakefiv.identify.select import Selection, SelectSettings, bootstrap, refit_all, rows_phi, select_law
 from brakefiv.identify.stats import fit_measures
-from brakefiv.identify.uncertainty import bootstrap_runs, profile_likelihood
-from brakefiv.laws import data_scale
+from brakefiv.laws import LAWS, Y_UNITS, param_unit
 from brakefiv.seeds import rng as make_rng
-from brakefiv.units import KMH_PER_MS
 
 __all__ = [
     "EXIT_BAD_INPUT",
     "EXIT_OK",
     "EXIT_POOR_FIT",
+    "KMH_TYPICAL",
     "build_parser",
     "main",
     "parse_bounds",
+    "parse_units",
     "read_table",
+    "repeated_rows",
     "run",
 ]
 
@@ -66,7 +69,11 @@ EXIT_OK = 0
 EXIT_BAD_INPUT = 2
 EXIT_POOR_FIT = 3
 
-VELOCITY_UNITS = {"m/s": 1.0, "mm/s": 1e-3, "km/h": 1.0 / KMH_PER_MS}
+KMH_TYPICAL = 5.0
+"""A velocity column that states no unit and reaches this value is in the range of km/h (a
+brake stop) as much as of m/s: the unit must be stated (``--units``)."""
+
+_V_UNITS = sorted(k for k, (kind, _) in UNITS.items() if kind == "velocity")
 
 
 def parse_bounds(items: list[str] | None) -> dict[str, tuple[float, float]]:
@@ -84,7 +91,35 @@ def parse_bounds(items: list[str] | None) -> dict[str, tuple[float, float]]:
                 raise ConfigError(
                     f"--bounds: cannot parse {part!r}; expected NAME=LOW:HIGH, e.g. beta=0.1:50"
                 ) from None
+            if not (math.isfinite(a) and math.isfinite(b) and b > a):
+                raise ConfigError(
+                    f"--bounds: parameter {name.strip()!r} needs finite LOW < HIGH, got {a}, {b}"
+                )
             out[name.strip()] = (a, b)
+    return out
+
+
+def parse_units(text: str | None, velocity_unit: str | None = None) -> dict[str, str]:
+    """``--units "rad/s,N m"`` -> ``{"velocity": "rad/s", "y": "N m"}`` (the friction unit optional)."""
+    out: dict[str, str] = {}
+    if text:
+        parts = [p.strip() for p in text.split(",")]
+        if len(parts) > 2 or not parts[0]:
+            raise ConfigError(f"--units: expected VELOCITY[,FRICTION], e.g. 'rad/s,N m', got {text!r}")
+        out["velocity"] = parts[0]
+        if len(parts) == 2 and parts[1]:
+            out["y"] = parts[1]
+    if velocity_unit:
+        if "velocity" in out and unit_key(out["velocity"]) != unit_key(velocity_unit):
+            raise ConfigError(f"--velocity-unit {velocity_unit} contradicts --units {text!r}")
+        out["velocity"] = velocity_unit
+    for key, unit in out.items():
+        k = unit_key(unit)
+        kind = UNITS.get(k, ("", 0.0))[0]
+        if key == "velocity" and kind != "velocity":
+            raise ConfigError(f"--units: {unit!r} is not a velocity unit; choose one of {_V_UNITS}")
+        if key == "y" and (kind in ("velocity", "") and k != ""):
+            raise ConfigError(f"--units: {unit!r} is not a unit of friction (N, kN, N m, mN m, kN m or 1)")
     return out
 
 
@@ -94,46 +129,61 @@ def build_parser(prog: str = "brakefiv identify") -> argparse.ArgumentParser:
         prog=prog,
         description="Identify a friction law (registry brakefiv.laws) from a CSV file.",
     )
-    p.add_argument("--input", required=True, help="CSV with velocity [m/s] and mu or friction_force [N]")
-    p.add_argument("--model", default="stribeck", choices=sorted(MODELS), help="friction law")
-    p.add_argument("--compare", action="store_true", help="select among all laws on held-out blocks/runs")
+    p.add_argument(
+        "--input", required=True, help="CSV with velocity and mu, friction_force or friction_torque"
+    )
+    p.add_argument(
+        "--model",
+        choices=sorted(MODELS),
+        help="law to fit (default stribeck); with --compare also fitted on its own and reported",
+    )
+    p.add_argument("--compare", action="store_true", help="select among all laws and their nested forms")
     p.add_argument(
         "--bounds",
         action="append",
         metavar="NAME=LOW:HIGH",
-        help="search bounds of a parameter (repeatable or comma separated)",
+        help="search bounds of a parameter (repeatable or comma separated); a fit on one has failed",
     )
     p.add_argument("--sep", help="field separator (default: detected among , ; and tab)")
     p.add_argument(
-        "--velocity-unit",
-        choices=sorted(VELOCITY_UNITS),
-        help="unit of the velocity column when the file does not state it (default m/s)",
+        "--units",
+        metavar="VELOCITY[,FRICTION]",
+        help="units of the velocity and friction columns when the file does not state them, e.g. "
+        "'m/s', 'km/h,kN', 'rad/s,N m', 'deg/s' (velocity: " + ", ".join(_V_UNITS) + ")",
     )
+    p.add_argument("--velocity-unit", choices=_V_UNITS, help="the velocity part of --units")
     p.add_argument("--seed", type=int, default=0, help="random seed >= 0 (default 0)")
-    p.add_argument("--population", type=int, default=GAConfig.population, help="GA population N")
-    p.add_argument("--generations", type=int, default=GAConfig.generations, help="GA generations T")
-    p.add_argument("--bootstrap", type=int, default=100, help="bootstrap resamples (0 = off)")
-    p.add_argument("--folds", type=int, default=5, help="folds of the held-out comparison")
-    p.add_argument("--blocks", type=int, default=20, help="contiguous blocks when there is no run column")
-    p.add_argument("--z", type=float, default=2.0, help="standard errors a larger law must win by")
+    p.add_argument("--population", type=int, default=GAConfig.population, help="GA population N (--model)")
     p.add_argument(
-        "--max-points", type=int, default=5000, help="subsample for GA, bootstrap, profile, comparison"
+        "--generations", type=int, default=GAConfig.generations, help="GA generations T (0: no GA)"
     )
-    p.add_argument("--ga-points", type=int, default=1000, help="subsample of the GA (<= --max-points)")
-    p.add_argument("--min-r2", type=float, default=QualitySettings.min_r2_pct, help="R2 gate [%%]")
+    p.add_argument("--bootstrap", type=int, default=0, help="bootstrap resamples of runs or blocks (0 = off)")
+    p.add_argument("--folds", type=int, default=SelectSettings.folds, help="folds of the held-out error")
+    p.add_argument("--blocks", type=int, default=SelectSettings.blocks, help="contiguous blocks without runs")
     p.add_argument(
-        "--max-bias",
+        "--alpha",
         type=float,
-        default=QualitySettings.max_bias_rmse,
-        help="largest velocity-binned mean residual / RMSE of a passed fit",
+        default=SelectSettings.alpha_adequacy,
+        help="level of the lack-of-fit and runs tests (default 0.01)",
     )
+    p.add_argument(
+        "--alpha-limit",
+        type=float,
+        default=SelectSettings.alpha_limit,
+        help="level of the likelihood-ratio tests of the nested limits (default 0.05)",
+    )
+    p.add_argument("--max-points", type=int, default=5000, help="subsample of the selection")
+    p.add_argument("--ga-points", type=int, default=1000, help="subsample of the GA (<= --max-points)")
     p.add_argument(
         "--max-speed",
         type=float,
         default=40.0,
-        help="plausible largest sliding speed [m/s]; beyond it the fit fails (km/h data?)",
+        help="plausible largest linear speed [m/s] or angular speed [rad/s] (x 10); beyond it the fit fails",
     )
-    p.add_argument("--allow-poor-fit", action="store_true", help="exit 0 even when the fit fails its gates")
+    p.add_argument(
+        "--keep-duplicates", action="store_true", help="keep rows that repeat (default: read once)"
+    )
+    p.add_argument("--allow-poor-fit", action="store_true", help="exit 0 even when no law passes its gates")
     p.add_argument("--plot", help="write data, fit and residuals against velocity to this PNG")
     p.add_argument("--output", help="write JSON here instead of stdout")
     p.add_argument("--quiet", action="store_true", help="no progress messages on stderr")
@@ -159,11 +209,14 @@ def _check_args(args: argparse.Namespace) -> None:
         ("--bootstrap", args.bootstrap >= 0, "must be >= 0"),
         ("--folds", args.folds >= 2, "must be >= 2"),
         ("--blocks", args.blocks >= 2, "must be >= 2"),
-        ("--z", math.isfinite(args.z) and args.z >= 0, "must be a finite number >= 0"),
+        ("--alpha", math.isfinite(args.alpha) and 0 < args.alpha < 0.5, "must be in (0, 0.5)"),
+        (
+            "--alpha-limit",
+            math.isfinite(args.alpha_limit) and 0 < args.alpha_limit < 0.5,
+            "must be in (0, 0.5)",
+        ),
         ("--max-points", args.max_points >= 50, "must be >= 50"),
         ("--ga-points", args.ga_points >= 20, "must be >= 20"),
-        ("--min-r2", math.isfinite(args.min_r2) and args.min_r2 <= 100, "must be a number <= 100"),
-        ("--max-bias", math.isfinite(args.max_bias) and args.max_bias > 0, "must be > 0"),
         ("--max-speed", math.isfinite(args.max_speed) and args.max_speed > 0, "must be > 0"),
     ]
     for name, ok, what in checks:
@@ -174,6 +227,37 @@ def _check_args(args: argparse.Namespace) -> None:
         raise ConfigError(f"--sep must be one of ',', ';', tab ('\\t'), '|' or ' ', got {args.sep!r}")
 
 
+def _same_file(a: Path, b: Path) -> bool:
+    try:
+        if a.exists() and b.exists():
+            return os.path.samefile(a, b)
+    except OSError:
+        pass
+    return a.resolve() == b.resolve()
+
+
+def _check_paths(args: argparse.Namespace) -> None:
+    """Refuse an output that is the input, a directory or not writable, before any work."""
+    inp = Path(args.input)
+    outs = [(opt, Path(p)) for opt, p in (("--output", args.output), ("--plot", args.plot)) if p]
+    for opt, q in outs:
+        if q.is_dir():
+            raise ConfigError(f"{opt} {q}: is a directory; give the name of a file to write")
+        if _same_file(q, inp):
+            raise ConfigError(f"{opt} {q}: is the input file {args.input}; it would be overwritten")
+        anc = q.resolve().parent
+        while not anc.exists() and anc != anc.parent:
+            anc = anc.parent
+        if not anc.is_dir():
+            raise ConfigError(f"{opt} {q}: {anc} is not a directory")
+        if not os.access(anc, os.W_OK | os.X_OK):
+            raise ConfigError(f"{opt} {q}: directory {anc} is not writable")
+        if q.exists() and not os.access(q, os.W_OK):
+            raise ConfigError(f"{opt} {q}: the file exists and is not writable")
+    if len(outs) == 2 and _same_file(outs[0][1], outs[1][1]):
+        raise ConfigError(f"--output and --plot are the same file {outs[0][1]}")
+
+
 def _subsample(n: int, m: int) -> np.ndarray:
     """Evenly strided indices (file order kept) of at most ``m`` of ``n`` rows."""
     if n <= m:
@@ -181,214 +265,347 @@ def _subsample(n: int, m: int) -> np.ndarray:
     return np.unique(np.linspace(0, n - 1, m).round().astype(np.int64))
 
 
-def _fit_model(
-    model: FrictionModel,
+def repeated_rows(v: np.ndarray, y: np.ndarray, runs: np.ndarray | None) -> dict[str, Any]:
+    """Exact repeats of whole rows: ``{"rows", "distinct", "repeated", "every_row_times", "first"}``.
+
+    ``every_row_times`` = m when every row appears exactly m >= 2 times (a file pasted m times,
+    or every sample written m times: no new information); ``first`` are the indices of the
+    first occurrences in file order.
+    """
+    cols = [v, y] + ([np.unique(runs, return_inverse=True)[1].astype(float)] if runs is not None else [])
+    key = np.column_stack(cols)
+    _, first, counts = np.unique(key, axis=0, return_index=True, return_counts=True)
+    every = int(counts.min()) if counts.size and counts.min() == counts.max() and counts.min() >= 2 else None
+    return {
+        "rows": int(v.size),
+        "distinct": int(first.size),
+        "repeated": int(v.size - first.size),
+        "every_row_times": every,
+        "first": np.sort(first),
+    }
+
+
+def _plausibility(table: dict[str, Any], v: np.ndarray, y: np.ndarray, args: argparse.Namespace) -> list[str]:
+    """Named errors (raised) for an unstated km/h-like velocity and reversed friction; failing
+    reasons (returned) for implausible speeds and a mu column that holds no friction coefficient."""
+    vmax = float(np.max(np.abs(v)))
+    col = table["quantity"]
+    if not table["stated"] and vmax >= KMH_TYPICAL:
+        raise InputDataError(
+            f"{args.input}: column 'velocity' states no unit and reaches {vmax:.4g}: that is the range "
+            "of km/h (a brake stop) as much as of m/s; say which with --units km/h or --units m/s (or "
+            "rad/s, deg/s, rpm), or with a units row below the header"
+        )
+    moving = (v != 0) & (y != 0)
+    if moving.any():
+        dirn = y[moving] * np.sign(v[moving])
+        opposite = float(np.mean(dirn < 0))
+        if np.mean(dirn) < 0 and opposite >= 0.75:
+            raise InputDataError(
+                f"{args.input}: column '{col}': the friction opposes the velocity's sign in "
+                f"{100 * opposite:.0f} % of the rows; the laws give friction in the direction of sliding "
+                f"({col} > 0 for velocity > 0). If the column holds the force on the moving body (opposite "
+                "sign convention), multiply it by -1"
+            )
+    reasons = []
+    limit = args.max_speed * (10.0 if table["velocity_kind"] == "rotary" else 1.0)
+    unit = "rad/s" if table["velocity_kind"] == "rotary" else "m/s"
+    if vmax > limit:
+        reasons.append(
+            f"largest |velocity| {vmax:.4g} {unit} exceeds the plausible speed {limit:g} {unit} "
+            "(--max-speed); check the velocity unit (--units)"
+        )
+    if col == "mu" and float(np.max(np.abs(y))) >= 2.0:
+        reasons.append(
+            f"largest |mu| {float(np.max(np.abs(y))):.4g} is not a friction coefficient (expected < 2); "
+            "name a force column 'friction_force'"
+        )
+    return reasons
+
+
+def _quantity(table: dict[str, Any]) -> str:
+    return {"mu": "mu", "friction_force": "force", "friction_torque": "torque"}[table["quantity"]]
+
+
+def _ga_start(
+    name: str,
     v: np.ndarray,
     y: np.ndarray,
-    runs: np.ndarray | None,
-    sub: np.ndarray,
-    bounds: tuple[np.ndarray, np.ndarray],
     args: argparse.Namespace,
+    user: dict,
     rng: np.random.Generator,
-    quality: QualitySettings,
-    extra_reasons: list[str],
     progress: _Progress,
-) -> dict[str, Any]:
-    """GA (paper A) + multi-start least squares on the subsample, final fit on all rows, gates."""
-    vs, ys = v[sub], y[sub]
-    gsub = _subsample(vs.size, min(args.ga_points, vs.size))
+) -> tuple[list[np.ndarray], dict[str, Any] | None]:
+    """Paper A's GA on (a subsample of) the data as one more start of the law ``name``."""
+    if args.generations == 0:
+        return [], None
+    model = get_model(name)
+    gsub = _subsample(v.size, min(args.ga_points, v.size))
+    box = model.data_bounds(v, y, {k: b for k, b in user.items() if k in model.params})
     ga = GAConfig(
         population=args.population,
         generations=args.generations,
         elites=min(GAConfig.elites, args.population - 1),
     )
-    progress(f"{model.name}: GA on {gsub.size} points (N={ga.population}, T<={ga.generations})")
-    g = run_ga(model, vs[gsub], ys[gsub], ga, rng, bounds)
-    starts = [g.params, *model.law.starts(vs, ys)]
-    progress(f"{model.name}: least squares from {len(starts)} starts")
-    th_sub, _, _, _ = fit_multistart(model, vs, ys, bounds, starts)
-    progress(f"{model.name}: final least squares on all {v.size} points")
-    ref = refine(model, v, y, th_sub, bounds)
-    fm = fit_measures(y, model(ref.params, v), model.k)
-    out: dict[str, Any] = {
-        "model": model.name,
-        "params_order": list(model.params),
-        "bounds": {p: [float(a), float(b)] for p, a, b in zip(model.params, *bounds, strict=True)},
-        "n_points": int(v.size),
-        "ga": g.to_dict(model) | {"n_points": int(gsub.size)},
-        "ga_fit": fit_measures(ys, model(g.params, vs), model.k),
-        "refined": ref.to_dict(model),
-        "refined_fit": fm,
+    progress(f"{name}: GA on {gsub.size} points (N={ga.population}, T<={ga.generations})")
+    g = run_ga(model, v[gsub], y[gsub], ga, rng, box)
+    return [g.params], g.to_dict(model) | {"n_points": int(gsub.size), "history": None}
+
+
+def _law_block(sel: Selection, fit, intervals: dict, v: np.ndarray, y: np.ndarray) -> dict[str, Any]:
+    cand = fit.cand
+    yhat = cand(fit.z, v)
+    fm = fit_measures(y, yhat, cand.k)
+    fr = sel.friction() if sel.best is fit else None
+    return {
+        "model": cand.law.name,
+        "form": cand.name,
+        "held": cand.held,
+        "params": fit.params(),
+        "units": sel.units(cand),
+        "intervals_95": intervals,
+        "terms": cand.terms(),
+        "fit": {k: fm[k] for k in ("r2_pct", "rmse", "e_sum_pct", "n")}
+        | {"aic_whitened": fit.aic, "bic_whitened": fit.bic},
+        "friction": fr.to_document() if fr is not None else None,
     }
-    progress(f"{model.name}: profile likelihood on {vs.size} points")
-    se_sub = ref.se * math.sqrt(v.size / vs.size)
-    profile = profile_likelihood(model, vs, ys, ref.params, bounds, se_sub, max_steps=25)
-    out["profile"] = profile
-    out["profile"]["n_points"] = int(vs.size)  # type: ignore[assignment]
-    if args.bootstrap > 0:
-        progress(f"{model.name}: bootstrap, {args.bootstrap} resamples of {vs.size} points")
-        r_sub = runs[sub] if runs is not None else np.zeros(vs.size)
-        out["bootstrap"] = bootstrap_runs(model, vs, ys, r_sub, ref.params, bounds, args.bootstrap, rng)
-    prof = {k: v_ for k, v_ in profile.items() if k in model.params}
-    out["identifiability"] = assess(model, v, ref.params, prof, ref.corr)
-    bias = binned_bias(v, y - model(ref.params, v), quality.bias_bins, quality.bias_floor * np.abs(y).max())
-    out["quality"] = gate_fit(
-        model.params, ref.params, bounds, fm["r2_pct"], ref.success, quality, extra=extra_reasons, bias=bias
-    )
-    return out
-
-
-def _plausibility(table: dict[str, Any], v: np.ndarray, y: np.ndarray, args: argparse.Namespace) -> list[str]:
-    reasons = []
-    vmax = float(np.max(np.abs(v)))
-    if vmax > args.max_speed:
-        reasons.append(
-            f"largest |velocity| {vmax:.4g} m/s exceeds the plausible sliding speed {args.max_speed:g} m/s "
-            "(--max-speed); if the velocities are in km/h, say so with --velocity-unit km/h or a units row"
-        )
-    if table["quantity"] == "mu":
-        mmax = float(np.max(np.abs(y)))
-        if mmax >= 2.0:
-            reasons.append(
-                f"largest |mu| {mmax:.4g} is not a friction coefficient (expected < 2); "
-                "name a force column 'friction_force'"
-            )
-    return reasons
 
 
 def run(args: argparse.Namespace) -> dict[str, Any]:
     """Execute an identification from parsed arguments; returns the JSON-ready result.
 
-    The result holds the fit of ``--model`` at the top level (parameters, standard
-    errors, profile and bootstrap intervals, identifiability, ``quality``), with
-    ``--compare`` the block/run held-out ``comparison`` and the full fit of the
-    ``preferred`` law, and ``verdict`` = ``{"passed", "reasons"}`` over all gates.
+    ``preferred`` is the law that passed (selected by ``--compare``, else the ``--model`` law
+    or the simpler form it reduces to), with its parameters, 95 % intervals, units, terms and
+    fit measures; ``selection`` has every candidate with its gates; ``verdict`` =
+    ``{"passed", "line", "reasons", "findings", "warnings"}``.
     """
     _check_args(args)
+    _check_paths(args)
+    units = parse_units(args.units, args.velocity_unit)
+    user = parse_bounds(args.bounds)
+    if args.model and args.model not in LAWS:  # pragma: no cover - argparse choices
+        raise ConfigError(f"--model: unknown law {args.model!r}")
     t_read = time.perf_counter()
-    table = read_table(args.input, args.sep)
+    table = read_table(args.input, args.sep, units=units or None)
     v, y, runs = table["velocity"], table["y"], table["runs"]
-    if args.velocity_unit:
-        if table["units"]["velocity"] != "default":
-            raise ConfigError(
-                f"--velocity-unit {args.velocity_unit}: {args.input} already states the velocity unit "
-                f"{table['units']['velocity']!r}"
-            )
-        v = v * VELOCITY_UNITS[args.velocity_unit]
-    model = get_model(args.model)
-    models = sorted(MODELS.values(), key=lambda m: (m.k, m.name)) if args.compare else [model]
-    k_max = max(m.k for m in models)
+    laws = list(LAWS) if args.compare else [args.model or "stribeck"]
+    unknown = sorted(set(user) - {p for n in laws for p in LAWS[n].names})
+    if unknown:
+        raise ConfigError(
+            f"--bounds: unknown parameter {unknown[0]!r} for {', '.join(laws)} "
+            f"(parameters {sorted({p for n in laws for p in LAWS[n].names})})"
+        )
+    k_max = max(LAWS[n].k for n in laws)
     if v.size < k_max:
         raise InputDataError(
             f"{args.input}: {v.size} data rows are fewer than the {k_max} parameters of "
-            f"{max(models, key=lambda m: m.k).name}"
+            f"{max(laws, key=lambda n: LAWS[n].k)}"
         )
-    col = "mu" if table["quantity"] == "mu" else "friction_force"
-    try:
-        data_scale(v, y)
-    except ValueError as exc:
-        which = "velocity" if "velocities" in str(exc) else col
-        raise InputDataError(f"{args.input}: column '{which}': {exc}") from None
+    col = table["quantity"]
+    if not np.any(y != 0):
+        raise InputDataError(
+            f"{args.input}: column '{col}': the friction data are all zero: no scale to fit a law to"
+        )
+    if not np.any(v != 0):
+        raise InputDataError(
+            f"{args.input}: column 'velocity': the velocities are all zero: no sliding to fit a law to"
+        )
+    reasons = _plausibility(table, v, y, args)
+    warnings: list[str] = []
+    dup = repeated_rows(v, y, runs)
+    if dup["every_row_times"] and not args.keep_duplicates:
+        keep = dup["first"]
+        warnings.append(
+            f"every row appears {dup['every_row_times']} times: the file holds {dup['distinct']} distinct "
+            f"measurements, each is used once (--keep-duplicates keeps the copies)"
+        )
+        v, y = v[keep], y[keep]
+        runs = runs[keep] if runs is not None else None
+    elif dup["repeated"]:
+        warnings.append(
+            f"{dup['repeated']} of {dup['rows']} rows repeat an earlier row exactly (kept: quantised "
+            "data repeat by chance; copies would narrow the intervals)"
+        )
+    for w in warnings:
+        sys.stderr.write(f"warning: {w}\n")
+    quantity, velocity = _quantity(table), table["velocity_kind"]
     progress = _Progress(not args.quiet and v.size > args.max_points)
     progress(f"read {v.size} rows in {time.perf_counter() - t_read:.1f} s")
-    user = parse_bounds(args.bounds)
-    quality = QualitySettings(min_r2_pct=args.min_r2, max_bias_rmse=args.max_bias)
-    extra = _plausibility(table, v, y, args)
+    settings = SelectSettings(
+        folds=args.folds,
+        blocks=args.blocks,
+        alpha_adequacy=args.alpha,
+        alpha_limit=args.alpha_limit,
+        seed=args.seed,
+        bounds=tuple((k, a, b) for k, (a, b) in user.items()),
+    )
     rng = make_rng(args.seed, "cli", "identify")
     sub = _subsample(v.size, args.max_points)
-
-    def bounds_for(m: FrictionModel) -> tuple[np.ndarray, np.ndarray]:
-        over = {k: b for k, b in user.items() if k in m.params or m is model}
-        return m.data_bounds(v, y, over)
-
-    unknown = sorted(set(user) - {p for m in models for p in m.params})
-    if unknown:
-        model.data_bounds(v, y, {unknown[0]: user[unknown[0]]})  # raises the named ConfigError
-    quantity = "force" if table["quantity"] == "friction_force" else "mu"
-    result = _fit_model(model, v, y, runs, sub, bounds_for(model), args, rng, quality, extra, progress)
-    result["units"] = model.units_for(quantity)
-    result["input"] = {
-        "file": str(args.input),
-        "quantity": table["quantity"],
-        "level_units": "N" if quantity == "force" else "1",
-        "velocity": "sliding speed, m/s",
-        "units_in_file": table["units"],
-        "separator": table["sep"],
-        "seed": args.seed,
-        "n_rows": int(v.size),
-        "subsample": int(sub.size),
-        "ga": {"population": args.population, "generations": args.generations},
-    }
-    reasons = [f"{model.name}: {r}" for r in result["quality"]["reasons"]]
-    preferred = result
-    if args.compare:
-        progress(f"comparison of {len(models)} laws on {sub.size} points")
-        bounds = {m.name: bounds_for(m) for m in models}
-        r_sub = runs[sub] if runs is not None else None
-        cmp_ = block_select(
-            models, v[sub], y[sub], r_sub, bounds, quality, folds=args.folds, blocks=args.blocks, z=args.z
-        )
-        result["comparison"] = cmp_
-        gates = {k: f["quality"] for k, f in cmp_["full_fit"].items()}
-        if all(not g["passed"] for g in gates.values()):
-            reasons.append("comparison: every law's fit failed its gates (on a bound, unmoved or poor R2)")
-        pname = cmp_["preferred"]
-        if pname != model.name:
-            pm = get_model(pname)
-            preferred = _fit_model(pm, v, y, runs, sub, bounds[pname], args, rng, quality, extra, progress)
-            preferred["units"] = pm.units_for(quantity)
-            reasons += [f"{pname} (preferred): {r}" for r in preferred["quality"]["reasons"]]
-    result["preferred"] = {
-        "model": preferred["model"],
-        "selected_by": "block/run held-out comparison" if args.compare else "--model",
-        "params": preferred["refined"]["params"],
-        "se": preferred["refined"]["se"],
-        "units": preferred["units"],
-        "profile_95": {
-            p: [preferred["profile"][p]["low"], preferred["profile"][p]["high"]]
-            for p in preferred["params_order"]
+    vs, ys, rs = v[sub], y[sub], (runs[sub] if runs is not None else None)
+    extra, ga_doc = {}, None
+    requested = args.model or (None if args.compare else "stribeck")
+    if requested:
+        starts, ga_doc = _ga_start(requested, vs, ys, args, user, rng, progress)
+        extra = {requested: starts}
+    progress(f"selection over {'all laws' if args.compare else requested} on {vs.size} points")
+    sel = select_law(vs, ys, rs, settings, laws, quantity, velocity, extra_starts=extra)
+    doc = sel.to_dict()
+    findings: list[str] = []
+    fit = sel.best
+    ivs = sel.intervals
+    if fit is not None and sub.size < v.size:
+        progress(f"{fit.cand.name}: final fit on all {v.size} rows")
+        phi_rows = rows_phi(v, y, runs, window=max(args.max_points // 3, 200))
+        progress(f"AR(1) coefficient of consecutive rows {phi_rows:.3f} (3 contiguous windows)")
+        fit, ivs = refit_all(sel, v, y, runs, phi_rows)
+        doc["noise"]["phi_rows"] = phi_rows
+    result: dict[str, Any] = {
+        "input": {
+            "file": str(args.input),
+            "quantity": col,
+            "velocity": velocity,
+            "units": {
+                "velocity": param_unit("speed", quantity, velocity),
+                "friction": Y_UNITS[quantity],
+            },
+            "units_in_file": table["units"],
+            "units_stated": bool(table["stated"]),
+            "separator": table["sep"],
+            "seed": args.seed,
+            "n_rows": int(table["velocity"].size),
+            "n_used": int(v.size),
+            "repeated_rows": {k: x for k, x in dup.items() if k != "first"},
+            "subsample": int(sub.size),
         },
-        "bootstrap_95": (
-            {p: [b["q025"], b["q975"]] for p, b in preferred["bootstrap"]["params"].items()}
-            if "bootstrap" in preferred
-            else None
-        ),
-        "identifiable": {p: f["identifiable"] for p, f in preferred["identifiability"].items()},
-        "fit": {k: preferred["refined_fit"][k] for k in ("r2_pct", "rmse", "aic", "bic", "n")},
-        "quality": preferred["quality"],
+        "selection": doc,
     }
-    if preferred is not result:
-        result["preferred"]["full"] = {
-            k: preferred[k] for k in ("refined", "refined_fit", "profile", "bootstrap")
+    if ga_doc is not None:
+        result["ga"] = ga_doc
+    if requested:
+        req = doc["candidates"][requested]
+        result["requested"] = {
+            "model": requested,
+            "params": req["params"],
+            "units": req["units"],
+            "failures": req["failures"],
+            "findings": req["findings"],
+            "reductions": req["reductions"],
+            "adequacy": req["adequacy"],
+            "superseded_by": req.get("superseded_by"),
         }
+        findings += [f"{requested}: {x}" for x in req["findings"]]
+        for t in req["reductions"]:
+            if t["accepted"]:
+                findings.append(
+                    f"{requested}: {t['limit']} ({t['meaning']}; LR {t['lr']:.3g}, p = {t['p']:.2g}): "
+                    f"reduces to {t['reduced']}"
+                )
+    if fit is not None:
+        result["preferred"] = _law_block(sel, fit, ivs, v, y) | {
+            "selected_by": "held-out one-standard-error rule over the registry's laws and nested forms"
+            if args.compare
+            else f"--model {requested} (or the nested form it reduces to)",
+        }
+        if args.bootstrap > 0:
+            progress(f"{fit.cand.name}: bootstrap, {args.bootstrap} resamples")
+            result["preferred"]["bootstrap_95"] = bootstrap(sel, vs, ys, rs, args.bootstrap, rng)
+        sel_fit = sel.fits[sel.selected]  # type: ignore[index]
+        findings += [f"{sel.selected}: {x}" for x in sel_fit.gates["findings"]]
+    else:
+        reasons.append(doc["verdict"])
+    if requested and not args.compare and sel.selected is not None:
+        if sel.selected != requested and doc["candidates"][requested].get("superseded_by") is None:
+            # the requested law failed; a nested form of it passed
+            req = doc["candidates"][requested]
+            reasons += [f"{requested}: {x}" for x in req["failures"] + req["adequacy"]["reasons"]]
     reasons = list(dict.fromkeys(reasons))
-    result["verdict"] = {"passed": not reasons, "reasons": reasons}
-    if args.plot:
-        from brakefiv.identify.plot import plot_fit
-
-        fits = [(get_model(preferred["model"]), np.array(list(preferred["refined"]["params"].values())))]
-        if preferred is not result:
-            fits.append((model, np.array(list(result["refined"]["params"].values()))))
-        verdict = "passed" if not reasons else "FAILED: " + "; ".join(reasons)
-        plot_fit(args.plot, v, y, fits, table["quantity"], title=f"{Path(args.input).name}: {verdict}")
+    line = (
+        doc["verdict"]
+        if fit is None
+        else sel.verdict()
+        if fit is sel.best
+        else _line_all_rows(sel, fit, ivs, v, y)
+    )
+    result["verdict"] = {
+        "passed": not reasons,
+        "line": line,
+        "reasons": reasons,
+        "findings": list(dict.fromkeys(findings)),
+        "warnings": warnings,
+    }
+    result["_plot"] = (v, y, sel, fit, requested)
     progress("done")
     return result
+
+
+def _line_all_rows(sel: Selection, fit, ivs: dict, v: np.ndarray, y: np.ndarray) -> str:
+    """The verdict line of the all-rows refit (same form as :meth:`Selection.verdict`)."""
+    keep = sel.fits[sel.selected], sel.intervals, sel.r2_pct  # type: ignore[index]
+    sel.fits[sel.selected] = fit  # type: ignore[index]
+    sel.intervals = ivs
+    yhat = fit.cand(fit.z, v)
+    sel.r2_pct = float(100.0 * (1.0 - np.sum((y - yhat) ** 2) / np.sum((y - y.mean()) ** 2)))
+    fit.gates = keep[0].gates
+    try:
+        return sel.verdict() + f" (all {v.size} rows; selection on {keep[0].n})"
+    finally:
+        sel.fits[sel.selected], sel.intervals, sel.r2_pct = keep  # type: ignore[index]
+
+
+def _write_plot(args: argparse.Namespace, result: dict[str, Any], where: str) -> None:
+    from brakefiv.identify.plot import plot_fit
+
+    v, y, sel, fit, requested = result["_plot"]
+    curves = []
+    if fit is not None:
+        curves.append((fit.cand.name, lambda vv, f=fit: f.cand(f.z, vv)))
+    if requested and requested in sel.fits and (fit is None or requested != fit.cand.name):
+        r = sel.fits[requested]
+        curves.append((requested, lambda vv, f=r: f.cand(f.z, vv)))
+    if not curves:
+        best = min(sel.fits.values(), key=lambda f: f.ssr_w)
+        curves.append((best.cand.name + " (failed)", lambda vv, f=best: f.cand(f.z, vv)))
+    units = result["input"]["units"]
+    title = (
+        f"{Path(args.input).name}: "
+        + ("passed: " if result["verdict"]["passed"] else "FAILED: ")
+        + result["verdict"]["line"]
+    )
+    try:
+        plot_fit(args.plot, v, y, curves, result["input"]["quantity"], units, title=title)
+    except (OSError, ValueError, RuntimeError) as exc:
+        raise OutputError(
+            f"--plot {args.plot}: cannot write the figure ({exc}); the JSON result is in {where}"
+        ) from None
 
 
 def main(argv: list[str] | None = None, prog: str = "brakefiv identify") -> int:
     """Entry point of the ``identify`` subcommand; returns the exit status (0, 2 or 3)."""
     args = build_parser(prog).parse_args(argv)
     result = run(args)
+    plot_data = result.pop("_plot")
     text = json.dumps(_clean(result), indent=2, sort_keys=True) + "\n"
     if args.output:
         from brakefiv.io import write_text
 
-        write_text(args.output, text)
+        try:
+            write_text(args.output, text)
+        except OSError as exc:
+            raise OutputError(
+                f"--output {args.output}: cannot write the result ({exc.strerror or exc})"
+            ) from None
+        where = args.output
     else:
         sys.stdout.write(text)
+        sys.stdout.flush()
+        where = "stdout"
+    sys.stderr.write(f"verdict: {result['verdict']['line']}\n")
+    if args.plot:
+        result["_plot"] = plot_data
+        _write_plot(args, result, where)
     if not result["verdict"]["passed"]:
         sys.stderr.write(
-            "warning: the fit failed its quality gates: " + "; ".join(result["verdict"]["reasons"]) + "\n"
+            "warning: no law passed its gates: " + "; ".join(result["verdict"]["reasons"]) + "\n"
         )
         if not args.allow_poor_fit:
             sys.stderr.write(f"exit status {EXIT_POOR_FIT} (poor fit); --allow-poor-fit accepts it\n")

@@ -2,22 +2,28 @@
 
 from __future__ import annotations
 
+from collections.abc import Callable
 from pathlib import Path
 
 import numpy as np
 from numpy.typing import ArrayLike
 
-from brakefiv.identify.models import FrictionModel
-
 __all__ = ["plot_fit"]
+
+_LABEL = {
+    "mu": "friction coefficient μ",
+    "friction_force": "friction force",
+    "friction_torque": "friction torque",
+}
 
 
 def plot_fit(
     path: str | Path,
     v: ArrayLike,
     y: ArrayLike,
-    fits: list[tuple[FrictionModel, np.ndarray]],
+    fits: list[tuple[str, Callable[[np.ndarray], np.ndarray]]],
     quantity: str,
+    units: dict[str, str],
     title: str = "",
     max_points: int = 20000,
 ) -> None:
@@ -28,13 +34,16 @@ def plot_fit(
     path
         output file (PNG); written atomically.
     v, y
-        sliding speed [m/s] and friction coefficient [1] or force [N].
+        velocity and friction (coefficient, force or torque), in the units ``units``.
     fits
-        ``(model, theta)`` pairs; the first is the reported fit, its residuals are plotted.
+        ``(name, f)`` pairs with ``f(v)`` the fitted law; the first is the reported fit, its
+        residuals are plotted.
     quantity
-        ``"mu"`` or ``"friction_force"`` (axis label).
+        ``"mu"``, ``"friction_force"`` or ``"friction_torque"`` (axis label).
+    units
+        ``{"velocity": ..., "friction": ...}`` (axis labels).
     title
-        figure title (e.g. the quality verdict).
+        figure title (e.g. the verdict).
     max_points
         at most this many data points are drawn (evenly strided), every point is used in the fit.
     """
@@ -52,22 +61,22 @@ def plot_fit(
     grid = np.linspace(v.min(), v.max(), 801)
     if v.min() < 0 < v.max():
         grid = np.union1d(grid, [-1e-9, 1e-9])
-    label = "friction force [N]" if quantity == "friction_force" else "friction coefficient μ [1]"
+    label = f"{_LABEL.get(quantity, quantity)} [{units.get('friction', '1')}]"
     fig, (ax, axr) = plt.subplots(2, 1, figsize=(7.0, 6.0), sharex=True, height_ratios=(2, 1))
     ax.plot(vs, ys, ".", ms=2, alpha=0.4, color="0.5", label=f"data ({v.size} points)")
-    for i, (m, th) in enumerate(fits):
-        ax.plot(grid, m(th, grid), lw=2.0 if i == 0 else 1.2, ls="-" if i == 0 else "--", label=m.name)
+    for i, (name, f) in enumerate(fits):
+        ax.plot(grid, f(grid), lw=2.0 if i == 0 else 1.2, ls="-" if i == 0 else "--", label=name)
     ax.set_ylabel(label)
     ax.legend(fontsize=8)
     if title:
         import textwrap
 
         ax.set_title(textwrap.shorten(title, 270, placeholder=" ..."), fontsize=8, wrap=True)
-    m0, th0 = fits[0]
-    axr.plot(vs, ys - m0(th0, vs), ".", ms=2, alpha=0.4, color="C0")
+    name0, f0 = fits[0]
+    axr.plot(vs, ys - f0(vs), ".", ms=2, alpha=0.4, color="C0")
     axr.axhline(0.0, color="k", lw=0.8)
-    axr.set_xlabel("sliding speed v [m/s]")
-    axr.set_ylabel(f"residual of {m0.name}")
+    axr.set_xlabel(f"velocity v [{units.get('velocity', 'm s-1')}]")
+    axr.set_ylabel(f"residual of {name0}")
     fig.tight_layout()
     with atomic_path(path) as tmp:
         fig.savefig(tmp, dpi=120, format="png")

@@ -73,7 +73,10 @@ class SelectSettings:
     ``alpha_limit``: level of the likelihood-ratio tests of the limits; ``agree_deviance``:
     starts whose whitened deviance is within this of the best agree; ``min_agree``: starts that
     must agree; ``bound_rtol``: a coordinate within this fraction of its box width of a bound is
-    on it; ``profile_steps``: profile-likelihood steps per side; ``seed``: of the extra starts.
+    on it; ``profile_steps``: profile-likelihood steps per side; ``seed``: of the extra starts;
+    ``bounds``: ``(parameter, low, high)`` boxes the user gives (``--bounds``, in the
+    parameter's units) for every candidate with that parameter as a coordinate; a user bound is
+    no physical limit, a fit that ends on it has failed.
     """
 
     folds: int = 5
@@ -85,6 +88,7 @@ class SelectSettings:
     bound_rtol: float = 1e-4
     profile_steps: int = 30
     seed: int = 0
+    bounds: tuple[tuple[str, float, float], ...] = ()
 
     def __post_init__(self) -> None:
         checks = [
@@ -153,6 +157,21 @@ class CandidateFit:
         return {n: float(x) for n, x in zip(self.cand.law.names, self.theta, strict=True)}
 
 
+def _box(
+    cand: Candidate, scale: Scale, coords: tuple[Coord, ...], s: SelectSettings
+) -> tuple[Array, Array, set[str]]:
+    """The candidate's box narrowed by the user's bounds (``SelectSettings.bounds``), and the
+    coordinates the user bounded."""
+    lo, hi = cand.box(scale, coords)
+    user = set()
+    for name, a, b in s.bounds:
+        for i, c in enumerate(coords):
+            if c.param == name and c.kind not in ("excess", "deficit"):
+                lo[i], hi[i] = (math.log(max(a, 1e-300)), math.log(max(b, 1e-300))) if c.log else (a, b)
+                user.add(name)
+    return lo, hi, user
+
+
 def _solve(cand: Candidate, coords, v, y, nm: NoiseModel, z0, lo, hi, max_nfev=None, fixed=None):
     from scipy.optimize import least_squares
 
@@ -192,7 +211,7 @@ def fit_candidate(
     v = np.asarray(v, dtype=float)
     y = np.asarray(y, dtype=float)
     coords = cand.coords()
-    lo, hi = cand.box(scale, coords)
+    lo, hi, user = _box(cand, scale, coords, settings)
     z0s = list(starts) if starts is not None else cand.starts(v, y, scale, seed=settings.seed)
     if len(z0s) > SCREEN_KEEP and v.size > 2 * SCREEN_POINTS:
         # screen the starts by ordinary least squares on an evenly strided subsample; polish the
@@ -226,10 +245,11 @@ def fit_candidate(
     width = hi - lo
     at = []
     for i, c in enumerate(coords):
+        side = "user " if c.param in user else ""
         if z_best[i] - lo[i] <= settings.bound_rtol * width[i]:
-            at.append((c, "lower", float(lo[i])))
+            at.append((c, side + "lower", float(lo[i])))
         elif hi[i] - z_best[i] <= settings.bound_rtol * width[i]:
-            at.append((c, "upper", float(hi[i])))
+            at.append((c, side + "upper", float(hi[i])))
     unsupported = []
     jac = None
     if sol_best is not None:
@@ -288,6 +308,8 @@ def _lr(full: CandidateFit, red: CandidateFit, lim: Limit) -> dict[str, Any]:
 
 
 def _side_limit(c: Coord, side: str) -> Limit | str | None:
+    if side.startswith("user"):
+        return None  # a bound the user set is no physical limit
     return c.lower if side == "lower" else c.upper
 
 
@@ -326,7 +348,10 @@ def _gates(
         elif what == "physical":
             findings.append(f"{where}: the physical limit {c.param} >= 0")
         else:
-            failures.append(f"{where} {math.exp(b) if c.log else b:.6g}, which is no physical limit")
+            failures.append(
+                f"{where} {math.exp(b) if c.log else b:.6g}, which is no physical limit"
+                + (" (--bounds)" if side.startswith("user") else "")
+            )
     if f.agree < s.min_agree:
         failures.append(
             f"not converged: {f.agree} of {f.starts} starts reached the best fit (need {s.min_agree})"
@@ -434,7 +459,7 @@ def profile_intervals(
         alt = cand.coords(primary=hump.param)
         jobs.append((hump.param, alt, next(i for i, c in enumerate(alt) if c.param == hump.param)))
     for label, coords, j in jobs:
-        lo, hi = cand.box(scale, coords)
+        lo, hi, _ = _box(cand, scale, coords, s)
         z_opt = cand.z_of(f.theta, coords)
         z_opt = np.clip(z_opt, lo, hi)
         s_min = max(f.ssr_w, 1e-300)
@@ -629,6 +654,7 @@ def select_law(
     quantity: str = "mu",
     velocity: str = "linear",
     intervals: bool = True,
+    extra_starts: dict[str, list[ArrayLike]] | None = None,
 ) -> Selection:
     """Select a friction law for ``(v, y)`` (module docstring).
 
@@ -647,6 +673,9 @@ def select_law(
         what ``y`` and ``v`` are (:func:`brakefiv.laws.param_unit`): the units of the output.
     intervals
         compute the profile intervals of the selected law.
+    extra_starts
+        law name -> further starting points (law parameters in law order, e.g. a GA's best)
+        of the law's own candidate (no parameter held).
     """
     import time
 
@@ -660,7 +689,14 @@ def select_law(
     for cand in lattice(laws):
         if cand.k >= v.size:
             continue
-        fits[cand.name] = fit_candidate(cand, v, y, nm, scale, settings)
+        z0s = None
+        if extra_starts and cand.law.name in extra_starts and not cand.fixed:
+            lo, hi, _ = _box(cand, scale, cand.coords(), settings)
+            eps = 1e-6 * (hi - lo)
+            z0s = cand.starts(v, y, scale, seed=settings.seed) + [
+                np.clip(cand.z_of(th), lo + eps, hi - eps) for th in extra_starts[cand.law.name]
+            ]
+        fits[cand.name] = fit_candidate(cand, v, y, nm, scale, settings, starts=z0s)
     clock["fits"] = time.perf_counter()
     # gates in order of size: a reduced form is judged before the forms it reduces
     for name in sorted(fits, key=lambda k: fits[k].cand.k):
@@ -719,3 +755,114 @@ def select_law(
     return Selection(
         fits, nm, heldout, unit_name, n_units, selected, rule, ivs, quantity, velocity, r2, settings
     )
+
+
+# ------------------------------------------------------------------ all rows, bootstrap
+def _coord_se(f: CandidateFit) -> Array | None:
+    if f.jac is None:
+        return None
+    cov = np.linalg.pinv(f.jac.T @ f.jac) * f.ssr_w / max(f.n - f.cand.k, 1)
+    return np.sqrt(np.clip(np.diag(cov), 0.0, None))
+
+
+def rows_phi(v: ArrayLike, y: ArrayLike, runs: ArrayLike | None, window: int, windows: int = 3) -> float:
+    """AR(1) coefficient of the noise of consecutive rows of a large record: the median over
+    ``windows`` contiguous windows of ``window`` rows (spread over the file) of
+    :func:`brakefiv.identify.noise.noise_model`'s estimate (a strided subsample cannot see it)."""
+    v = np.asarray(v, dtype=float)
+    y = np.asarray(y, dtype=float)
+    n = v.size
+    window = int(min(window, n))
+    phis = []
+    for a in np.linspace(0, n - window, windows).round().astype(np.int64):
+        sl = slice(int(a), int(a) + window)
+        phis.append(noise_model(v[sl], y[sl], None if runs is None else np.asarray(runs)[sl]).phi)
+    return float(np.median(phis))
+
+
+def refit_all(
+    sel: Selection, v: ArrayLike, y: ArrayLike, runs: ArrayLike | None, phi: float
+) -> tuple[CandidateFit, dict[str, dict[str, Any]]]:
+    """The selected law refitted on every row when the selection ran on an evenly strided
+    subsample, with the AR(1) coefficient ``phi`` of consecutive rows (:func:`rows_phi`).
+
+    The intervals of the subsample are rescaled about the new estimate by the ratio of the
+    Gauss-Newton standard errors (all rows / subsample, both whitened) of each coordinate.
+    """
+    from brakefiv.identify.noise import run_starts
+
+    f = sel.best
+    assert f is not None
+    v = np.asarray(v, dtype=float)
+    y = np.asarray(y, dtype=float)
+    nm = NoiseModel(
+        phi, sel.noise.sigma, run_starts(v.size, runs), sel.noise.groups, sel.noise.ss_sat, v.size, 0
+    )
+    scale = Scale.of(v, y)
+    g = fit_candidate(f.cand, v, y, nm, scale, sel.settings, starts=[f.z, f.z])
+    se_sub, se_all = _coord_se(f), _coord_se(g)
+    out: dict[str, dict[str, Any]] = {}
+    coords = f.cand.coords()
+    label_of = {(f"{c.param} - {c.base}" if c.kind == "excess" else c.param): i for i, c in enumerate(coords)}
+    hump = f.cand.hump()
+    if hump is not None:
+        label_of[hump.param] = label_of.get(f"{hump.param} - {hump.at}", 0)
+    prm_sub, prm_all = f.params(), g.params()
+    for label, iv in sel.intervals.items():
+        i = label_of.get(label)
+        if i is None or se_sub is None or se_all is None or se_sub[i] <= 0:
+            out[label] = dict(iv)
+            continue
+        c = coords[i]
+        ratio = float(se_all[i] / se_sub[i])
+        if " - " in label:
+            a, b = label.split(" - ")
+            x_sub, x_all = prm_sub[a] - prm_sub[b], prm_all[a] - prm_all[b]
+        else:
+            x_sub, x_all = prm_sub[label], prm_all[label]
+        log = c.log and label in prm_sub
+        tz = math.log if log else (lambda q: q)
+        fz = math.exp if log else (lambda q: q)
+        new = dict(iv)
+        for key in ("low", "high"):
+            new[key] = fz(tz(x_all) + ratio * (tz(max(iv[key], 1e-300) if log else iv[key]) - tz(x_sub)))
+        new["value"] = x_all
+        new["rescaled_by"] = ratio
+        out[label] = new
+    return g, out
+
+
+def bootstrap(
+    sel: Selection, v: ArrayLike, y: ArrayLike, runs: ArrayLike | None, n_boot: int, rng: np.random.Generator
+) -> dict[str, dict[str, float]]:
+    """Percentile 95 % intervals of the selected law's parameters over resampled runs or contiguous
+    blocks (the held-out units; whole units keep their noise's correlation)."""
+    f = sel.best
+    assert f is not None and n_boot > 0
+    v = np.asarray(v, dtype=float)
+    y = np.asarray(y, dtype=float)
+    unit, _ = _units(v.size, runs, sel.settings.blocks)
+    groups = [np.flatnonzero(unit == u) for u in range(int(unit.max()) + 1)]
+    scale = Scale.of(v, y)
+    samples = []
+    for _ in range(n_boot):
+        pick = rng.integers(0, len(groups), len(groups))
+        idx = np.concatenate([groups[i] for i in pick])
+        starts = np.zeros(idx.size, dtype=bool)
+        starts[np.cumsum([0] + [groups[i].size for i in pick[:-1]])] = True
+        nm = NoiseModel(
+            sel.noise.phi, sel.noise.sigma, starts, sel.noise.groups, sel.noise.ss_sat, idx.size, 0
+        )
+        g = fit_candidate(f.cand, v[idx], y[idx], nm, scale, sel.settings, starts=[f.z], max_nfev=200)
+        samples.append(g.theta)
+    arr = np.array(samples)
+    held = f.cand.held
+    return {
+        name: {
+            "q025": float(np.quantile(arr[:, j], 0.025)),
+            "q975": float(np.quantile(arr[:, j], 0.975)),
+            "std": float(np.std(arr[:, j], ddof=1)),
+        }
+        for j, name in enumerate(f.cand.law.names)
+        if name not in held
+    } | {"n_boot": n_boot}  # type: ignore[dict-item]

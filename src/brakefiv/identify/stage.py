@@ -28,8 +28,10 @@ from brakefiv.errors import ConfigError, InputDataError
 from brakefiv.identify.ga import GAConfig, run_ga
 from brakefiv.identify.models import MODELS, PAPER_MODELS, FrictionModel, with_bounds
 from brakefiv.identify.quality import QualitySettings, binned_bias, gate_fit
+from brakefiv.identify.select import SelectSettings
 from brakefiv.identify.settings import IdentifySettings
 from brakefiv.identify.stats import describe, fit_measures
+from brakefiv.laws import Friction
 from brakefiv.seeds import rng as make_rng
 
 __all__ = [
@@ -68,6 +70,7 @@ class StageConfig:
     de: dict[str, Any] = field(default_factory=dict)
     box: str = "paper"
     quality: QualitySettings = field(default_factory=QualitySettings)
+    select: SelectSettings = field(default_factory=SelectSettings)
 
     @classmethod
     def from_dict(cls, d: dict[str, Any] | None) -> StageConfig:
@@ -103,6 +106,7 @@ class StageConfig:
             de=dict(d.get("de", {})),
             box=str(d.get("box", "paper")),
             quality=QualitySettings.from_dict(d.get("quality")),
+            select=SelectSettings.from_dict(d.get("select")),
         )
 
     def model_obj(self, name: str | None = None) -> FrictionModel:
@@ -266,7 +270,10 @@ def de_job(cond: str, cfg: StageConfig, campaign: str, temp: str) -> dict[str, A
 
 
 def compare_job(cond: str, cfg: StageConfig, campaign: str, temp: str) -> dict[str, Any]:
-    """Held-out comparison of paper A's law and its viscous extension (simplest first) on the stops.
+    """Held-out comparison of paper A's law and its viscous extension (simplest first) on the stops
+    (``identify.box: paper``), or the selection among every law of the registry and its nested
+    forms (``identify.box: data``, :func:`brakefiv.identify.select.select_law`, held-out unit:
+    the stop runs).
 
     Parameters
     ----------
@@ -282,6 +289,15 @@ def compare_job(cond: str, cfg: StageConfig, campaign: str, temp: str) -> dict[s
     Output of :func:`brakefiv.identify.compare.heldout_compare` plus its settings.
     """
     d = load_mu_v(cond, cfg.velocity)
+    if cfg.box == "data":
+        from brakefiv.identify.select import select_law
+
+        sel = select_law(d["v"], d["mu"], d["runs"], cfg.select, quantity="mu", velocity="linear")
+        out = sel.to_dict()
+        out["rule"].pop("seconds", None)  # wall times stay in the log: outputs are bit-identical
+        log.info("selection: %s", out["verdict"])
+        out["settings"] = {k: getattr(cfg.select, k) for k in cfg.select.__dataclass_fields__}
+        return out
     models = sorted((cfg.model_obj(n) for n in PAPER_MODELS), key=lambda m: m.k)
     rng = _rng(cfg, campaign, temp, "compare")
     from brakefiv.identify.compare import heldout_compare
@@ -411,16 +427,26 @@ def summary_job(
             "de_evaluations": de["evaluations"],
             "refined_ssr": res["refined"]["ssr"],
         },
-        "model_comparison": {
-            k: compare[k]
-            for k in ("preferred", "aic_preferred", "bic_preferred", "heldout_rmse", "pairs", "unit", "folds")
-        },
+        "model_comparison": (
+            _selection_summary(compare)
+            if cfg.box == "data"
+            else {
+                k: compare[k]
+                for k in (
+                    "preferred",
+                    "aic_preferred",
+                    "bic_preferred",
+                    "heldout_rmse",
+                    "pairs",
+                    "unit",
+                    "folds",
+                )
+            }
+        ),
     }
-    params = {
-        "model": model.name,
-        "params": res["refined"]["params"],
-        "velocity": VELOCITY,
-        "units": dict(zip(model.params, model.units, strict=True)),
+    law = Friction.of(model.name, res["refined"]["params"])
+    params = law.to_document() | {
+        "velocity_meaning": VELOCITY,
         "estimate": "least-squares refinement of the best of the seed-spread GA runs on the pooled mu-v data",
         "se": res["refined"]["se"],
         "ga_best": model.as_dict(x_best),
@@ -430,7 +456,63 @@ def summary_job(
         "temperature": float(temp),
         "campaign": campaign,
     }
+    if cfg.box == "data":
+        params = _selected_params(compare, params, v, mu)
     return summary, params
+
+
+def _selection_summary(doc: dict[str, Any]) -> dict[str, Any]:
+    """The selection's result for ``summary.json`` (``identify.box: data``)."""
+    keys = ("selected", "verdict", "aic_preferred", "bic_preferred", "heldout_unit", "n_units", "rule")
+    out = {k: doc.get(k) for k in keys}
+    out["heldout_mse"] = {k: c["heldout"]["mse"] for k, c in doc["candidates"].items() if c.get("heldout")}
+    return out
+
+
+def _selected_params(
+    doc: dict[str, Any], paper: dict[str, Any], v: np.ndarray, mu: np.ndarray
+) -> dict[str, Any]:
+    """``params.json`` of the law the selection chose (``identify.box: data``).
+
+    The law block is :meth:`brakefiv.laws.Friction.to_document` of the selected form (its held
+    parameters at their values); with no adequate law, the eq. (1) fit of the stage stands with
+    ``quality.passed: false`` and the selection's verdict as the reason.
+    """
+    sel = doc.get("selected")
+    if sel is None:
+        return paper | {
+            "selection": {"selected": None, "verdict": doc["verdict"]},
+            "quality": {"passed": False, "reasons": [doc["verdict"]]},
+        }
+    c = doc["candidates"][sel]
+    law = Friction.from_document(doc["friction"], "selection")
+    ivs = doc.get("intervals_95", {})
+    yhat = law(v)
+    sst = float(np.sum((mu - mu.mean()) ** 2))
+    return law.to_document() | {
+        "velocity_meaning": VELOCITY,
+        "estimate": (
+            "generalised least squares (AR(1) noise) of the law selected among the registry's laws and their "
+            "nested forms on the pooled mu-v data (identify.box: data; held-out unit: the stops)"
+        ),
+        "form": sel,
+        "held": c["held"],
+        "intervals_95": ivs,
+        "terms": c["terms"],
+        "fit": {
+            "r2_pct": float(100.0 * (1.0 - np.sum((mu - yhat) ** 2) / sst)) if sst > 0 else None,
+            "rmse": c["rmse"],
+            "n": int(mu.size),
+        },
+        "identifiable": {
+            p: not (iv["open_low"] or iv["open_high"]) for p, iv in ivs.items() if " - " not in p
+        },
+        "quality": {"passed": True, "reasons": []},
+        "selection": {"selected": sel, "verdict": doc["verdict"], "findings": c["findings"]},
+        "eq1_fit": {"params": paper["params"], "quality": paper["quality"]},
+        "temperature": paper["temperature"],
+        "campaign": paper["campaign"],
+    }
 
 
 @dataclass(frozen=True)
