@@ -548,9 +548,21 @@ class Selection:
     def passed(self) -> bool:
         return self.selected is not None
 
-    def verdict(self) -> str:
-        """One line: law, parameters with 95 % intervals and units, hump, viscous, adequacy."""
-        f = self.best
+    def verdict(
+        self,
+        fit: CandidateFit | None = None,
+        intervals: dict[str, dict[str, Any]] | None = None,
+        r2_pct: float | None = None,
+        phi: float | None = None,
+        note: str = "",
+    ) -> str:
+        """One line: law, parameters with 95 % intervals and units, hump, viscous, adequacy.
+
+        ``fit``, ``intervals``, ``r2_pct``, ``phi``: those of a refit of the selected law on all
+        rows (:func:`refit_all`) instead of the selection's; ``note`` is appended.
+        """
+        f = fit or self.best
+        ivs_all = self.intervals if intervals is None else intervals
         if f is None:
             sound = [k for k, g in self.fits.items() if g.gates.get("sound")]
             best = min(sound or self.fits, key=lambda k: self.fits[k].ssr_w)
@@ -569,7 +581,7 @@ class Selection:
                     continue
                 parts.append(f"{name} = {x:.4g}{unit} (held)")
                 continue
-            iv = self.intervals.get(name)
+            iv = ivs_all.get(name)
             rng = ""
             if iv:
                 lo = "..." if iv["open_low"] else f"{iv['low']:.4g}"
@@ -579,7 +591,7 @@ class Selection:
         terms = cand.terms()
         hump = cand.hump()
         if terms["hump"] and hump is not None:
-            iv = self.intervals.get(f"{hump.param} - {hump.at}")
+            iv = ivs_all.get(f"{hump.param} - {hump.at}")
             h = f.params()[hump.param] - f.params()[hump.at]
             hu = u[hump.param]
             hump_txt = (
@@ -591,13 +603,14 @@ class Selection:
         else:
             hump_txt = "hump absent"
         visc = "viscous present" if terms["viscous"] else "viscous absent"
-        ad = f.gates["adequacy"]
+        ad = (self.best or f).gates["adequacy"]
         lof, runs = ad["lack_of_fit"], ad["runs"]
         lof_txt = f"lack of fit p = {lof['p']:.2g}" if lof["checked"] else "lack of fit not checked"
         runs_txt = f"runs p = {runs['p']:.2g}" if runs["checked"] else "runs not checked"
         return (
             f"{cand.name}: " + ", ".join(parts) + f"; {hump_txt}; {visc}; adequate ({lof_txt}, {runs_txt}, "
-            f"AR(1) noise phi = {self.noise.phi:.2f}); R2 = {self.r2_pct:.4g} %"
+            f"AR(1) noise phi = {self.noise.phi if phi is None else phi:.2f}); "
+            f"R2 = {self.r2_pct if r2_pct is None else r2_pct:.4g} %{note}"
         )
 
     def to_dict(self) -> dict[str, Any]:
