@@ -316,6 +316,10 @@ class Limit:
     rename
         For ``law != ""``: this law's parameter -> the reduced law's parameter (same meaning;
         parameters not named lose their meaning at the limit).
+    requires
+        Pairs ``(a, b)``: the term is physical only with ``a > b`` (eq. (1): the hump is seen only
+        where ``tanh(beta v)`` has risen before ``exp(-alpha |v|)`` has decayed, ``beta > alpha``;
+        with ``beta < alpha`` the static level ``mu_s`` is never approached).
     """
 
     param: str
@@ -324,6 +328,7 @@ class Limit:
     law: str = ""
     fixed: Mapping[str, float | str] = field(default_factory=dict)
     rename: Mapping[str, str] = field(default_factory=dict)
+    requires: tuple[tuple[str, str], ...] = ()
 
     @property
     def tie(self) -> bool:
@@ -333,11 +338,11 @@ class Limit:
 
 #: what a :class:`Limit` removes from a law
 LIMIT_TERMS = {
-    "hump": "the Stribeck hump above the Coulomb level",
-    "viscous": "the viscous term linear in v",
-    "regularisation": "the tanh regularisation at v = 0 (the sign function remains)",
-    "coulomb": "the Coulomb level",
-    "asymmetry": "the direction dependence",
+    "hump": "Stribeck hump above the Coulomb level",
+    "viscous": "viscous term linear in v",
+    "regularisation": "tanh regularisation at v = 0 resolved (the sign function)",
+    "coulomb": "Coulomb level",
+    "asymmetry": "direction dependence",
 }
 
 
@@ -487,7 +492,7 @@ LAWS: dict[str, FrictionLaw] = {
         scalar=stribeck_scalar,
         jit=stribeck_jit,
         limits=(
-            Limit("mu_s", "mu_k", "hump", fixed=_EQ1_FLAT),
+            Limit("mu_s", "mu_k", "hump", fixed=_EQ1_FLAT, requires=(("beta", "alpha"),)),
             Limit("alpha", "inf", "hump", fixed=_EQ1_FLAT),
             Limit("alpha", "0", "hump", fixed=_EQ1_FLAT),
             # exp(-alpha |v|) = exp(-|v / v_s|) with v_s = 1 / alpha
@@ -514,7 +519,7 @@ LAWS: dict[str, FrictionLaw] = {
             Limit(
                 "c_v", "0", "viscous", "stribeck", rename={n: n for n in ("mu_k", "mu_s", "alpha", "beta")}
             ),
-            Limit("mu_s", "mu_k", "hump", fixed=_EQ1_FLAT),
+            Limit("mu_s", "mu_k", "hump", fixed=_EQ1_FLAT, requires=(("beta", "alpha"),)),
             Limit("alpha", "inf", "hump", fixed=_EQ1_FLAT),
             Limit("alpha", "0", "hump", fixed=_EQ1_FLAT),
             Limit("beta", "inf", "regularisation", "armstrong", {"delta": 1.0}, _EQ1_TO_EXP | {"c_v": "F_v"}),

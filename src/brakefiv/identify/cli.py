@@ -519,13 +519,16 @@ def run(args: argparse.Namespace) -> dict[str, Any]:
             req = doc["candidates"][requested]
             reasons += [f"{requested}: {x}" for x in req["failures"] + req["adequacy"]["reasons"]]
     reasons = list(dict.fromkeys(reasons))
-    line = (
-        doc["verdict"]
-        if fit is None
-        else sel.verdict()
-        if fit is sel.best
-        else _line_all_rows(sel, fit, ivs, v, y)
-    )
+    if fit is None or fit is sel.best:
+        line = doc["verdict"]
+    else:
+        line = sel.verdict(
+            fit,
+            ivs,
+            result["preferred"]["fit"]["r2_pct"],
+            doc["noise"]["phi_rows"],
+            f" (all {v.size} rows; selection on {sub.size})",
+        )
     result["verdict"] = {
         "passed": not reasons,
         "line": line,
@@ -536,20 +539,6 @@ def run(args: argparse.Namespace) -> dict[str, Any]:
     result["_plot"] = (v, y, sel, fit, requested)
     progress("done")
     return result
-
-
-def _line_all_rows(sel: Selection, fit, ivs: dict, v: np.ndarray, y: np.ndarray) -> str:
-    """The verdict line of the all-rows refit (same form as :meth:`Selection.verdict`)."""
-    keep = sel.fits[sel.selected], sel.intervals, sel.r2_pct  # type: ignore[index]
-    sel.fits[sel.selected] = fit  # type: ignore[index]
-    sel.intervals = ivs
-    yhat = fit.cand(fit.z, v)
-    sel.r2_pct = float(100.0 * (1.0 - np.sum((y - yhat) ** 2) / np.sum((y - y.mean()) ** 2)))
-    fit.gates = keep[0].gates
-    try:
-        return sel.verdict() + f" (all {v.size} rows; selection on {keep[0].n})"
-    finally:
-        sel.fits[sel.selected], sel.intervals, sel.r2_pct = keep  # type: ignore[index]
 
 
 def _write_plot(args: argparse.Namespace, result: dict[str, Any], where: str) -> None:

@@ -21,9 +21,11 @@ For a record ``(v, y)`` in file order (optional run labels), :func:`select_law`
 5. among the candidates that pass (converged, identifiable, no failing bound, adequate, not
    superseded), takes the best held-out error over ``folds`` folds of whole runs (a ``run``
    column) or of ``blocks`` contiguous blocks (dealt to the folds in turn), and then the
-   **simplest** candidate whose held-out error is within one standard error of the best (the
-   spread of the fold errors); a tie in size goes to the lower held-out error. AIC and BIC of the
-   whitened fits stand beside it;
+   **simplest** candidate whose held-out error is within one standard error of the best's: its
+   excess over the best, averaged over the folds, is at most the standard error of that excess
+   (the spread over the folds of the per-fold difference; the folds are the same for every law,
+   so the noise they share cancels); a tie in size goes to the lower held-out error. AIC and
+   BIC of the whitened fits stand beside it;
 6. gives the selected law's profile-likelihood 95 % intervals (whitened deviance; the hump
    height and the hump parameter itself included) and one verdict line a user can paste.
 
@@ -62,7 +64,9 @@ CHI2_1_95 = 3.841458820694124
 SCREEN_POINTS = 400
 """Points of the subsample on which the starts of a candidate are screened (records > 800 points)."""
 SCREEN_KEEP = 3
-"""Distinct screened optima polished on all points (their agreement is the convergence check)."""
+"""Best screened starts polished on all points (their agreement is the convergence check)."""
+EXTRA_STARTS = 4
+"""Starts drawn over the box when the best fit was reached from one start only."""
 
 
 @dataclass(frozen=True)
@@ -215,7 +219,7 @@ def fit_candidate(
     z0s = list(starts) if starts is not None else cand.starts(v, y, scale, seed=settings.seed)
     if len(z0s) > SCREEN_KEEP and v.size > 2 * SCREEN_POINTS:
         # screen the starts by ordinary least squares on an evenly strided subsample; polish the
-        # best few (distinct) on all points: their agreement is the convergence check
+        # best few on all points: their agreement is the convergence check
         idx = np.unique(np.linspace(0, v.size - 1, SCREEN_POINTS).round().astype(np.int64))
         flat = NoiseModel(0.0, nm.sigma, np.ones(idx.size, dtype=bool), nm.groups, nm.ss_sat, idx.size, 0)
         screened = sorted(
@@ -225,22 +229,32 @@ def fit_candidate(
             ),
             key=lambda t: t[0],
         )
-        keep: list[Array] = []
-        for _, z in screened:
-            if not any(np.allclose(z, k, rtol=1e-3, atol=1e-6 * float(np.max(hi - lo))) for k in keep):
-                keep.append(z)
-            if len(keep) == SCREEN_KEEP:
-                break
-        z0s = keep + [np.asarray(z0s[0], dtype=float)] if len(keep) < 2 else keep
+        z0s = [z for _, z in screened[:SCREEN_KEEP]]
     results = []
     for z0 in z0s:
         z, s, sol = _solve(cand, coords, v, y, nm, z0, lo, hi, max_nfev=max_nfev)
         results.append((s, z, sol))
-    results.sort(key=lambda t: t[0])
-    s_best, z_best, sol_best = results[0]
     n = v.size
-    dev = [n * math.log(max(s, 1e-300) / max(s_best, 1e-300)) for s, _, _ in results]
-    agree = sum(d <= settings.agree_deviance for d in dev)
+
+    def agreement() -> tuple[list[float], int]:
+        results.sort(key=lambda t: t[0])
+        s0 = max(results[0][0], 1e-300)
+        dev = [n * math.log(max(s, 1e-300) / s0) for s, _, _ in results]
+        return dev, sum(d <= settings.agree_deviance for d in dev)
+
+    dev, agree = agreement()
+    if agree < settings.min_agree and starts is None:
+        # found once: more starts, drawn over the box, before the fit is called unconfirmed
+        rng = np.random.default_rng(settings.seed + 7919)
+        for _ in range(EXTRA_STARTS):
+            z0 = lo + (hi - lo) * rng.uniform(0.05, 0.95, lo.size)
+            for i, c in enumerate(coords):
+                if not c.log:  # levels and slopes: within the data's scale, not the wide box
+                    z0[i] = results[0][1][i] * rng.uniform(0.5, 1.5)
+            z, s, sol = _solve(cand, coords, v, y, nm, z0, lo, hi, max_nfev=max_nfev)
+            results.append((s, z, sol))
+        dev, agree = agreement()
+    s_best, z_best, sol_best = results[0]
     second = next((z for (s, z, _), d in zip(results, dev, strict=True) if d > settings.agree_deviance), None)
     width = hi - lo
     at = []
@@ -298,7 +312,7 @@ def _lr(full: CandidateFit, red: CandidateFit, lim: Limit) -> dict[str, Any]:
     return {
         "limit": _limit_text(lim),
         "term": lim.term,
-        "meaning": f"no {LIMIT_TERMS[lim.term]}" if lim.term != "regularisation" else LIMIT_TERMS[lim.term],
+        "meaning": f"no {LIMIT_TERMS[lim.term]}",
         "reduced": red.cand.name,
         "lr": float(d),
         "df": int(df),
@@ -352,6 +366,15 @@ def _gates(
                 f"{where} {math.exp(b) if c.log else b:.6g}, which is no physical limit"
                 + (" (--bounds)" if side.startswith("user") else "")
             )
+    hump = f.cand.hump()
+    if hump is not None:
+        prm = f.params()
+        for a, b in hump.requires:
+            if a in prm and b in prm and not prm[a] > prm[b]:
+                failures.append(
+                    f"not a Stribeck hump: {a} = {prm[a]:.4g} <= {b} = {prm[b]:.4g} (the law's hump needs "
+                    f"{a} > {b}; {hump.param} is never approached)"
+                )
     if f.agree < s.min_agree:
         failures.append(
             f"not converged: {f.agree} of {f.starts} starts reached the best fit (need {s.min_agree})"
@@ -438,6 +461,22 @@ def _heldout(
 
 
 # ------------------------------------------------------------------ intervals
+def _coord_se_at(
+    cand: Candidate, coords, v: Array, y: Array, nm: NoiseModel, z: Array, ssr: float, n: int
+) -> Array:
+    """Gauss-Newton standard errors of the coordinates at ``z`` (whitened, central differences)."""
+    k = len(coords)
+    jac = np.empty((v.size, k))
+    for i in range(k):
+        h = 1e-6 * max(abs(z[i]), 1.0)
+        zp, zm = z.copy(), z.copy()
+        zp[i] += h
+        zm[i] -= h
+        jac[:, i] = (nm.whiten(cand(zp, v, coords)) - nm.whiten(cand(zm, v, coords))) / (2 * h)
+    cov = np.linalg.pinv(jac.T @ jac) * ssr / max(n - k, 1)
+    return np.sqrt(np.clip(np.diag(cov), 0.0, None))
+
+
 def profile_intervals(
     f: CandidateFit, v: Array, y: Array, nm: NoiseModel, scale: Scale, s: SelectSettings
 ) -> dict[str, dict[str, Any]]:
@@ -460,40 +499,51 @@ def profile_intervals(
         jobs.append((hump.param, alt, next(i for i, c in enumerate(alt) if c.param == hump.param)))
     for label, coords, j in jobs:
         lo, hi, _ = _box(cand, scale, coords, s)
-        z_opt = cand.z_of(f.theta, coords)
-        z_opt = np.clip(z_opt, lo, hi)
+        z_opt = np.clip(cand.z_of(f.theta, coords), lo, hi)
         s_min = max(f.ssr_w, 1e-300)
         c = coords[j]
         width = hi[j] - lo[j]
-        step0 = 0.01 * width if not c.log else 0.05
-        if f.jac is not None and coords is base:
-            try:
-                cov = np.linalg.pinv(f.jac.T @ f.jac) * s_min / max(f.n - cand.k, 1)
-                se = math.sqrt(max(cov[j, j], 0.0))
-                if se > 0:
-                    step0 = float(np.clip(se, 1e-4 * width, 0.05 * width))
-            except np.linalg.LinAlgError:
-                pass
+        se = _coord_se_at(cand, coords, v, y, nm, z_opt, s_min, f.n)[j]
+        step0 = float(np.clip(se, 1e-4 * width, 0.05 * width)) if se > 0 else 0.01 * width
+
+        def deviance(
+            x: float, z0: Array, coords=coords, j=j, lo=lo, hi=hi, s_min=s_min
+        ) -> tuple[float, Array]:
+            z0 = z0.copy()
+            z0[j] = x
+            z1, ss, _ = _solve(cand, coords, v, y, nm, z0, lo, hi, max_nfev=200, fixed={j: x})
+            return f.n * math.log(max(ss, 1e-300) / s_min), z1
+
         ends = {}
         for direction in (-1, 1):
             z = z_opt.copy()
-            x, prev_x, prev_d = float(z_opt[j]), float(z_opt[j]), 0.0
+            x, prev_x, prev_d, prev_z = float(z_opt[j]), float(z_opt[j]), 0.0, z_opt.copy()
             h, end, is_open = step0, (lo[j] if direction < 0 else hi[j]), True
             for _ in range(s.profile_steps):
                 x_new = x + direction * h
                 hit = x_new <= lo[j] if direction < 0 else x_new >= hi[j]
                 if hit:
                     x_new = float(lo[j] if direction < 0 else hi[j])
-                z[j] = x_new
-                z, ss, _ = _solve(cand, coords, v, y, nm, z, lo, hi, max_nfev=200, fixed={j: x_new})
-                d = f.n * math.log(max(ss, 1e-300) / s_min)
+                d, z = deviance(x_new, z)
                 if d >= CHI2_1_95:
-                    frac = (CHI2_1_95 - prev_d) / (d - prev_d) if d > prev_d else 1.0
+                    # bracket the crossing more tightly, then interpolate sqrt(D) (linear near a
+                    # quadratic optimum; a linear interpolation of D across a long step falls short)
+                    for _ in range(4):
+                        if d <= 2.0 * CHI2_1_95:
+                            break
+                        mid = 0.5 * (prev_x + x_new)
+                        dm, zm = deviance(mid, prev_z)
+                        if dm >= CHI2_1_95:
+                            x_new, d = mid, dm
+                        else:
+                            prev_x, prev_d, prev_z = mid, dm, zm
+                    a, b = math.sqrt(max(prev_d, 0.0)), math.sqrt(d)
+                    frac = (math.sqrt(CHI2_1_95) - a) / (b - a) if b > a else 1.0
                     end, is_open = prev_x + frac * (x_new - prev_x), False
                     break
                 if hit:
                     break
-                prev_x, prev_d, x = x_new, d, x_new
+                prev_x, prev_d, prev_z, x = x_new, d, z.copy(), x_new
                 h *= 1.6
             else:
                 end, is_open = x, True
@@ -739,7 +789,8 @@ def select_law(
         "text": (
             "the simplest law (fewest free parameters) among those that converged, are identifiable, "
             "end on no binding non-physical bound, are adequate and reduce to no simpler form, whose "
-            "held-out mean squared error is within one standard error (spread over folds) of the best"
+            "held-out mean squared error exceeds the best's by at most one standard error (the spread "
+            "over the folds of the per-fold difference to the best; the folds are the same for every law)"
         ),
         "eligible": eligible,
         "superseded": superseded,
@@ -748,10 +799,14 @@ def select_law(
         ranked = [k for k in eligible if k in heldout] or eligible
         if heldout and all(k in heldout for k in ranked):
             best = min(ranked, key=lambda k: heldout[k]["mse"])
-            limit = heldout[best]["mse"] + heldout[best]["se"]
-            within = [k for k in ranked if heldout[k]["mse"] <= limit]
+            fb = np.array(heldout[best]["fold_mse"])
+            for k in ranked:
+                d = np.array(heldout[k]["fold_mse"]) - fb
+                se = float(np.std(d, ddof=1) / math.sqrt(d.size)) if d.size > 1 else float("inf")
+                heldout[k] |= {"excess_over_best": float(np.mean(d)), "se_excess": se}
+            within = [k for k in ranked if heldout[k]["excess_over_best"] <= heldout[k]["se_excess"]]
             selected = min(within, key=lambda k: (fits[k].cand.k, heldout[k]["mse"]))
-            rule |= {"best_heldout": best, "threshold_mse": limit, "within_one_se": within}
+            rule |= {"best_heldout": best, "within_one_se": within}
         else:
             selected = min(ranked, key=lambda k: (fits[k].cand.k, fits[k].ssr_w))
             rule |= {"note": "fewer than two held-out units: the simplest eligible law"}

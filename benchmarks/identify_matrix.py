@@ -1,0 +1,206 @@
+"""Selection matrix of the friction identifier (docs/identification.md, "Selection matrix").
+
+Writes CSV files of the generator families of ``tests/identify_generators.py`` (every law of the
+registry and four curves outside it; velocity profiles; white and AR(1) noise at several R2;
+linear and rotary units), runs ``python -m brakefiv identify --compare`` on each in process,
+and compares the answer with the truth kept apart from the files (test side only):
+
+* right law: the selected form holds the true curve (the true law's family, with the same
+  terms), and its hump / viscous verdicts agree with the curve's physics;
+* coverage: the fraction of true parameters inside the selected law's 95 % intervals (registry
+  curves whose law was chosen);
+* for curves outside the registry: the hump and viscous verdicts, and whether the adequacy
+  tests flag the misfit.
+
+Usage: ``.venv/bin/python benchmarks/identify_matrix.py [--quick] [--out results.json]``;
+prints the Markdown tables for docs/identification.md.
+"""
+
+from __future__ import annotations
+
+import argparse
+import contextlib
+import io
+import json
+import math
+import sys
+import tempfile
+import time
+from pathlib import Path
+
+import numpy as np
+
+sys.path.insert(0, str(Path(__file__).resolve().parents[1] / "tests"))
+
+import identify_generators as gen  # noqa: E402
+
+from brakefiv.identify.cli import main as identify_main  # noqa: E402
+
+#: the law families that hold a registry curve (any of them is the right law)
+FAMILY = {
+    "stribeck": {"stribeck", "stribeck_viscous", "armstrong"},
+    "stribeck_viscous": {"stribeck_viscous", "armstrong"},
+    "coulomb_viscous": {"coulomb_viscous", "coulomb_viscous_asym", "stribeck_viscous", "armstrong"},
+    "coulomb_viscous_asym": {"coulomb_viscous_asym"},
+    "armstrong": {"armstrong", "stribeck_viscous"},
+}
+
+
+def cases(quick: bool) -> list[dict]:
+    curves = list(gen.CURVES)
+    profiles = ["sweep", "one_sided", "setpoints", "positioning", "sparse"]
+    noises = [(0.0, "white"), (0.8, "AR(1) 0.8")]
+    r2s = [0.5, 0.9, 0.99, 0.999]
+    if quick:
+        profiles, r2s = ["sweep", "sparse"], [0.9, 0.999]
+    out = []
+    for c in curves:
+        cur = gen.CURVES[c]
+        for prof in profiles:
+            if cur.two_sided_only and prof not in gen.TWO_SIDED:
+                continue
+            for phi, noise in noises:
+                if prof == "sparse" and phi > 0:
+                    continue  # a hand-made table in random order has no time structure
+                for r2 in r2s:
+                    out.append({"curve": c, "profile": prof, "phi": phi, "noise": noise, "r2": r2})
+    return out
+
+
+def right_law(selected: dict, curve: gen.Curve, truth_law: str | None) -> bool:
+    """The selected form holds the curve's law (family) and states its hump/viscous physics."""
+    terms = selected["terms"]
+    physics = terms["hump"] == curve.hump and terms["viscous"] == curve.viscous
+    if truth_law is None:
+        return physics
+    return physics and selected["model"] in FAMILY[truth_law]
+
+
+def truth_in_form(selected: dict, curve: gen.Curve) -> dict[str, float] | None:
+    """The true values of the selected form's free parameters when the form holds the truth
+    exactly (the curve's own law, its held parameters at their true values), else None."""
+    if selected["model"] != curve.law:
+        return None
+    p = dict(curve.params)
+    for k, x in selected["held"].items():
+        want = p[x] if isinstance(x, str) else x
+        if not math.isclose(p[k], want, rel_tol=1e-12, abs_tol=1e-12):
+            return None
+    return {k: x for k, x in p.items() if k not in selected["held"]}
+
+
+def run_case(case: dict, root: Path, seed: int) -> dict:
+    cur = gen.CURVES[case["curve"]]
+    n = 80 if case["profile"] == "sparse" else 1200
+    rotary = seed % 2 == 1 and cur.quantity != "mu"
+    rec = gen.make_record(cur, case["profile"], n=n, r2=case["r2"], phi=case["phi"], seed=seed, rotary=rotary)
+    vu = "deg/s" if rotary else "m/s"
+    path = gen.write_csv(rec, root / f"case{seed}.csv", v_unit=vu)
+    out = root / f"case{seed}.json"
+    t0 = time.perf_counter()
+    with contextlib.redirect_stderr(io.StringIO()), contextlib.redirect_stdout(io.StringIO()):
+        code = identify_main(
+            ["--input", str(path), "--compare", "--output", str(out), "--quiet", "--seed", str(seed)]
+        )
+    dt = time.perf_counter() - t0
+    res = json.loads(out.read_text())
+    row = case | {"seed": seed, "rotary": rotary, "exit": code, "seconds": dt, "law": cur.law}
+    pref = res.get("preferred")
+    row["selected"] = pref["form"] if pref else None
+    row["phi_hat"] = res["selection"]["noise"]["phi"]
+    if pref is None:
+        row["right"] = False
+        return row
+    row["right"] = right_law(pref, cur, cur.law)
+    row["hump_ok"] = pref["terms"]["hump"] == cur.hump
+    row["viscous_ok"] = pref["terms"]["viscous"] == cur.viscous
+    truth = truth_in_form(pref, cur) if cur.law is not None and row["right"] else None
+    if truth is not None:
+        cover = []
+        for k, x in truth.items():
+            iv = pref["intervals_95"].get(k)
+            if iv is None:
+                continue
+            cover.append(bool(iv["low"] <= x <= iv["high"]))
+        row["covered"], row["n_params"] = int(sum(cover)), len(cover)
+    return row
+
+
+def summarise(rows: list[dict]) -> str:
+    lines = []
+
+    def rate(sel: list[dict], key: str) -> str:
+        if not sel:
+            return "-"
+        return f"{sum(bool(r.get(key)) for r in sel)}/{len(sel)}"
+
+    lines += [
+        "| curve | law of the registry | right law chosen | hump right | viscous right | no law passed |"
+        " truth inside 95 % intervals |",
+        "|---|---|---|---|---|---|---|",
+    ]
+    for c in gen.CURVES:
+        sel = [r for r in rows if r["curve"] == c]
+        if not sel:
+            continue
+        cov = [r for r in sel if "covered" in r]
+        cv = f"{sum(r['covered'] for r in cov)}/{sum(r['n_params'] for r in cov)}" if cov else "-"
+        none = sum(r["selected"] is None for r in sel)
+        lines.append(
+            f"| {c} | {gen.CURVES[c].law or '(outside)'} | {rate(sel, 'right')} | {rate(sel, 'hump_ok')} | "
+            f"{rate(sel, 'viscous_ok')} | {none}/{len(sel)} | {cv} |"
+        )
+    lines += ["", "| R2 | noise | right law chosen | truth inside 95 % intervals |", "|---|---|---|---|"]
+    for r2 in sorted({r["r2"] for r in rows}):
+        for noise in sorted({r["noise"] for r in rows}):
+            sel = [r for r in rows if r["r2"] == r2 and r["noise"] == noise and r["law"] is not None]
+            cov = [r for r in sel if "covered" in r]
+            cv = f"{sum(r['covered'] for r in cov)}/{sum(r['n_params'] for r in cov)}" if cov else "-"
+            lines.append(f"| {100 * r2:g} % | {noise} | {rate(sel, 'right')} | {cv} |")
+    lines += [
+        "",
+        "| profile | right law chosen (registry curves) | hump and viscous right (outside) |",
+        "|---|---|---|",
+    ]
+    for prof in sorted({r["profile"] for r in rows}):
+        reg = [r for r in rows if r["profile"] == prof and r["law"] is not None]
+        out = [r for r in rows if r["profile"] == prof and r["law"] is None]
+        phys = (
+            f"{sum(bool(r.get('hump_ok') and r.get('viscous_ok')) for r in out)}/{len(out)}" if out else "-"
+        )
+        lines.append(f"| {prof} | {rate(reg, 'right')} | {phys} |")
+    secs = [r["seconds"] for r in rows]
+    lines += ["", f"{len(rows)} records; {np.median(secs):.1f} s median per record (wall, this machine)."]
+    return "\n".join(lines)
+
+
+def main() -> int:
+    ap = argparse.ArgumentParser()
+    ap.add_argument("--quick", action="store_true")
+    ap.add_argument("--out", type=Path)
+    ap.add_argument("--seeds", type=int, default=1)
+    args = ap.parse_args()
+    rows = []
+    with tempfile.TemporaryDirectory() as tmp:
+        root = Path(tmp)
+        todo = cases(args.quick)
+        for i, case in enumerate(todo):
+            for s in range(args.seeds):
+                seed = 1000 * s + i
+                rows.append(run_case(case, root, seed))
+                r = rows[-1]
+                print(
+                    f"[{len(rows)}/{len(todo) * args.seeds}] {case['curve']} {case['profile']} "
+                    f"{case['noise']} R2={case['r2']}: {r['selected']} right={r['right']} {r.get('covered', '-')}/"
+                    f"{r.get('n_params', '-')} {r['seconds']:.1f}s",
+                    file=sys.stderr,
+                    flush=True,
+                )
+                if args.out:
+                    args.out.write_text(json.dumps(rows, indent=1, default=float))
+    print(summarise(rows))
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())
