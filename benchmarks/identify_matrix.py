@@ -191,8 +191,8 @@ def main() -> int:
                 r = rows[-1]
                 print(
                     f"[{len(rows)}/{len(todo) * args.seeds}] {case['curve']} {case['profile']} "
-                    f"{case['noise']} R2={case['r2']}: {r['selected']} right={r['right']} {r.get('covered', '-')}/"
-                    f"{r.get('n_params', '-')} {r['seconds']:.1f}s",
+                    f"{case['noise']} R2={case['r2']}: {r['selected']} right={r['right']} "
+                    f"{r.get('covered', '-')}/{r.get('n_params', '-')} {r['seconds']:.1f}s",
                     file=sys.stderr,
                     flush=True,
                 )
