@@ -109,9 +109,13 @@ def run_case(case: dict, root: Path, seed: int) -> dict:
     row["selected"] = pref["form"] if pref else None
     row["phi_hat"] = res["selection"]["noise"]["phi"]
     if pref is None:
-        row["right"] = False
+        row["right"] = row["right_paired"] = False
         return row
     row["right"] = right_law(pref, cur, cur.law)
+    other = res["selection"]["rule"].get("with_the_other_standard_error")
+    if other:  # the same fits under the paired standard error of the one-standard-error rule
+        o = res["selection"]["candidates"][other["selected"]]
+        row["right_paired"] = right_law({"terms": o["terms"], "model": o["law"]}, cur, cur.law)
     row["hump_ok"] = pref["terms"]["hump"] == cur.hump
     row["viscous_ok"] = pref["terms"]["viscous"] == cur.viscous
     truth = truth_in_form(pref, cur) if cur.law is not None and row["right"] else None
@@ -147,8 +151,9 @@ def summarise(rows: list[dict]) -> str:
         cv = f"{sum(r['covered'] for r in cov)}/{sum(r['n_params'] for r in cov)}" if cov else "-"
         none = sum(r["selected"] is None for r in sel)
         lines.append(
-            f"| {c} | {gen.CURVES[c].law or '(outside)'} | {rate(sel, 'right')} | {rate(sel, 'hump_ok')} | "
-            f"{rate(sel, 'viscous_ok')} | {none}/{len(sel)} | {cv} |"
+            f"| {c} | {gen.CURVES[c].law or '(outside)'} | {rate(sel, 'right')} "
+            f"({rate(sel, 'right_paired')}) | {rate(sel, 'hump_ok')} | {rate(sel, 'viscous_ok')} | "
+            f"{none}/{len(sel)} | {cv} |"
         )
     lines += ["", "| R2 | noise | right law chosen | truth inside 95 % intervals |", "|---|---|---|---|"]
     for r2 in sorted({r["r2"] for r in rows}):

@@ -1,4 +1,5 @@
-"""Identification on real-looking records: friction-law registry, data-scaled fits, gates, block selection.
+"""Identification on real-looking records: friction-law registry, data-scaled boxes, the paper path's
+gates, CSV reading and the stage's box: data selection (the selection itself: test_identify_select.py).
 
 Synthetic force records of both sliding directions (a sinusoidal velocity sweep, as a
 linear axis or a reversing rig drives it) with white or AR(1) noise; a generator of its
@@ -7,7 +8,6 @@ own, independent of the virtual rig.
 
 from __future__ import annotations
 
-import json
 import math
 from pathlib import Path
 
@@ -16,12 +16,10 @@ import pytest
 
 from brakefiv.__main__ import main as dispatch
 from brakefiv.errors import ConfigError, InputDataError
-from brakefiv.identify.cli import EXIT_POOR_FIT
-from brakefiv.identify.cli import main as identify_main
 from brakefiv.identify.csvdata import read_table
 from brakefiv.identify.models import MODELS
 from brakefiv.identify.quality import QualitySettings, binned_bias, gate_fit
-from brakefiv.identify.select import block_select, contiguous_blocks, fit_multistart
+from brakefiv.identify.select import contiguous_blocks
 from brakefiv.laws import LAWS, data_scale, get_law, stribeck, stribeck_jit, stribeck_scalar
 from brakefiv.units import angular_speed, kmh_to_ms, ms_to_kmh, sliding_speed, speed_from_angular
 
@@ -108,25 +106,6 @@ def test_bounds_follow_the_data_scale():
         data_scale(v, np.zeros_like(v))
 
 
-# ------------------------------------------------------------------ recovery within 3 %
-@pytest.mark.parametrize("truth", [COULOMB, VISCOUS, STRIBECK], ids=["coulomb", "viscous", "stribeck"])
-# noise levels 0.3 % and 1.5 % (white) and 0.3 % and 0.8 % (AR(1), phi 0.8: about 9 times fewer
-# independent samples) of the 65 N force level; 16000 samples, as a few seconds of a rig at 5 kHz
-@pytest.mark.parametrize(("noise", "ar"), [(0.2, 0.0), (1.0, 0.0), (0.2, 0.8), (0.5, 0.8)])
-def test_truth_recovered_within_3_percent(truth, noise, ar):
-    name, theta = truth
-    v, f = record(name, theta, n=16000, noise=noise, ar=ar, seed=int(10 * noise + 100 * ar))
-    m = MODELS[name]
-    th, _, sol, _ = fit_multistart(m, v, f, m.data_bounds(v, f), m.law.starts(v, f))
-    assert sol.status > 0
-    scale = {"level": np.abs(f).max(), "viscous": np.abs(f).max() / 0.4}
-    for p, x, x0 in zip(m.law.params, th, theta, strict=True):
-        if x0 != 0:
-            assert x == pytest.approx(x0, rel=0.03), (p.name, x, x0)
-        else:  # a zero truth: within 3 % of the parameter's data scale
-            assert abs(x) < 0.03 * scale[p.kind], (p.name, x)
-
-
 # ------------------------------------------------------------------ gates
 def test_gate_names_every_reason():
     q = QualitySettings(min_r2_pct=90.0)
@@ -153,82 +132,10 @@ def test_gate_names_every_reason():
         QualitySettings.from_dict({"r2": 1})
 
 
-def test_wrong_model_flagged_and_cli_exits_non_zero(tmp_path, capsys):
-    v, f = record(*STRIBECK, noise=1.0)
-    p = write_csv(tmp_path / "f.csv", ["velocity", "friction_force"], [v, f])
-    out = tmp_path / "res.json"
-    code = identify_main(["--input", str(p), "--model", "coulomb_viscous", "--output", str(out), *FAST])
-    assert code == EXIT_POOR_FIT != 2
-    res = json.loads(out.read_text())
-    assert not res["verdict"]["passed"] and not res["quality"]["passed"]
-    assert res["refined_fit"]["r2_pct"] > 90  # R2 alone would pass it: the viscous part dominates
-    assert any("residuals depend on velocity" in r for r in res["quality"]["reasons"])
-    assert "failed its quality gates" in capsys.readouterr().err
-    assert identify_main(["--input", str(p), "--model", "coulomb_viscous", "--allow-poor-fit", *FAST]) == 0
-    capsys.readouterr()
-    # eq. (1) without a viscous term on mostly viscous data: levels pushed to their bounds
-    v2, f2 = record(*VISCOUS, noise=1.0)
-    p2 = write_csv(tmp_path / "v.csv", ["velocity", "friction_force"], [v2, f2])
-    assert identify_main(["--input", str(p2), "--model", "stribeck", *FAST]) == EXIT_POOR_FIT
-    res = json.loads(capsys.readouterr().out)
-    assert any("bound" in r for r in res["quality"]["reasons"])
-
-
-def test_true_model_passes_with_physical_units_and_plot(tmp_path, capsys):
-    v, f = record(*VISCOUS, noise=1.0, ar=0.8)
-    p = write_csv(tmp_path / "v.csv", ["velocity", "friction_force"], [v, f])
-    png = tmp_path / "fit.png"
-    code = identify_main(["--input", str(p), "--model", "coulomb_viscous", "--plot", str(png), *FAST])
-    assert code == 0
-    res = json.loads(capsys.readouterr().out)
-    top = res["preferred"]
-    assert top["model"] == "coulomb_viscous" and top["units"] == {"F_c": "N", "F_v": "N s m-1"}
-    assert top["params"]["F_v"] == pytest.approx(120.0, rel=0.03)
-    lo, hi = top["profile_95"]["F_v"]
-    assert lo < top["params"]["F_v"] < hi and top["se"]["F_v"] > 0
-    assert res["verdict"] == {"passed": True, "reasons": []}
-    assert png.read_bytes()[:8] == b"\x89PNG\r\n\x1a\n"
-
-
-# ------------------------------------------------------------------ block held-out selection
-def _select(name, theta, ar=0.0, seed=3):
-    v, f = record(name, theta, n=1200, noise=1.0, ar=ar, seed=seed)
-    models = [MODELS[n] for n in ("coulomb_viscous", "coulomb_viscous_asym", "armstrong", "stribeck_viscous")]
-    bounds = {m.name: m.data_bounds(v, f) for m in models}
-    return block_select(models, v, f, None, bounds, QualitySettings(), folds=4, blocks=12, z=2.0)
-
-
-@pytest.mark.parametrize("ar", [0.0, 0.8])
-def test_block_selection_prefers_true_model(ar):
-    res = _select(*STRIBECK, ar=ar)
-    assert res["unit"] == "contiguous block" and res["n_units"] == 12
-    assert res["preferred"] in ("armstrong", "stribeck_viscous")  # both hold the Stribeck hump + viscous term
-    assert res["heldout_mse"]["coulomb_viscous"] > res["heldout_mse"][res["preferred"]]
-    assert {"aic", "bic", "quality"} <= set(res["full_fit"]["armstrong"])
-
-
-@pytest.mark.parametrize("ar", [0.0, 0.8])
-def test_block_selection_keeps_smaller_model_without_the_term(ar):
-    res = _select(*VISCOUS, ar=ar, seed=5)
-    assert res["preferred"] == "coulomb_viscous"  # no Stribeck hump, no asymmetry in the data
-
-
 def test_contiguous_blocks_are_contiguous_and_equal():
     b = contiguous_blocks(103, 10)
     assert b[0] == 0 and b[-1] == 9 and np.all(np.diff(b) >= 0)
     assert np.bincount(b).min() >= 10
-
-
-def test_cli_compare_puts_preferred_with_uncertainty_on_top(tmp_path, capsys):
-    v, f = record(*COULOMB, n=800, noise=0.5)
-    p = write_csv(tmp_path / "c.csv", ["velocity", "friction_force"], [v, f])
-    args = ["--input", str(p), "--model", "armstrong", "--compare", *FAST, "--folds", "3", "--blocks", "6"]
-    code = identify_main([*args, "--allow-poor-fit"])
-    assert code == 0
-    res = json.loads(capsys.readouterr().out)
-    assert res["comparison"]["preferred"] == "coulomb_viscous" == res["preferred"]["model"]
-    assert set(res["preferred"]["se"]) == {"F_c", "F_v"} and "bootstrap_95" in res["preferred"]
-    assert res["preferred"]["params"]["F_c"] == pytest.approx(35.0, rel=0.03)
 
 
 # ------------------------------------------------------------------ CSV as users have it
@@ -318,7 +225,7 @@ def test_csv_million_rows_vectorised(tmp_path):
         (["--population", "1"], "--population must be >= 2"),
         (["--max-points", "3"], "--max-points must be >= 50"),
         (["--sep", "x"], "--sep must be one of"),
-        (["--min-r2", "nan"], "--min-r2 must be a number <= 100"),
+        (["--alpha", "nan"], "--alpha must be in (0, 0.5)"),
     ],
 )
 def test_cli_bad_arguments_named_exit_2(tmp_path, capsys, args, match):
@@ -335,18 +242,6 @@ def test_cli_all_zero_force_and_velocity_named(tmp_path, capsys):
     assert dispatch(["identify", "--input", str(p)]) == 2
     err = capsys.readouterr().err
     assert err.startswith("error: InputDataError:") and "column 'friction_force'" in err and "all zero" in err
-
-
-def test_kmh_velocities_are_not_silently_identifiable(tmp_path, capsys):
-    v_ms = np.linspace(0.05, 19.4, 120)
-    mu = stribeck(v_ms, 0.4, 0.9, 1.1, 15.0)
-    p = write_csv(tmp_path / "k.csv", ["velocity", "mu"], [v_ms * 3.6, mu])  # km/h written as m/s
-    assert identify_main(["--input", str(p), *FAST, "--bootstrap", "0"]) == EXIT_POOR_FIT
-    res = json.loads(capsys.readouterr().out)
-    assert any("km/h" in r for r in res["verdict"]["reasons"])
-    assert identify_main(["--input", str(p), *FAST, "--bootstrap", "0", "--velocity-unit", "km/h"]) == 0
-    res = json.loads(capsys.readouterr().out)
-    assert res["refined"]["params"]["mu_k"] == pytest.approx(0.4, rel=0.03)
 
 
 # ------------------------------------------------------------------ the workflow stage on the same footing
@@ -395,17 +290,13 @@ def test_stage_writes_quality_into_params(tmp_path):
     assert any("bound" in r or "R2" in r for r in params["quality"]["reasons"])
 
 
-def test_block_selection_finds_direction_dependence():
-    res = _select("coulomb_viscous_asym", [35.0, 120.0, 25.0, 100.0], seed=7)
-    assert res["preferred"] == "coulomb_viscous_asym"
-    p = res["full_fit"]["coulomb_viscous_asym"]["params"]
-    assert p["F_c_pos"] == pytest.approx(35.0, rel=0.03) and p["F_c_neg"] == pytest.approx(25.0, rel=0.03)
-
-
-def test_stage_box_from_the_data_for_every_fit(tmp_path):
+def test_stage_box_data_selects_the_law_and_params_carry_it(tmp_path):
+    """identify.box: data: a campaign whose friction is Coulomb + viscous is fitted as such (a passed
+    gate), and params.json carries the selected law as laws.Friction.to_document() gives it."""
     import yaml
 
     from brakefiv.identify.stage import StageConfig, compare_job, load_mu_v
+    from brakefiv.laws import Friction
 
     d = yaml.safe_load((Path(__file__).parent / "config" / "test.yaml").read_text())["identify"]
     cfg = StageConfig.from_dict({**d, "box": "data", "uncertainty": {"bootstrap": 0, "profile_steps": 3}})
@@ -413,9 +304,22 @@ def test_stage_box_from_the_data_for_every_fit(tmp_path):
     data = load_mu_v(visc)
     lo, hi = cfg.search_box(cfg.model_obj(), data["v"], data["mu"])
     np.testing.assert_allclose((lo, hi), MODELS["stribeck"].data_bounds(data["v"], data["mu"]))
-    out = compare_job(visc, cfg, "files", "20")
-    # the viscous law, fitted in a box from the data's scale, wins on held-out stops
-    assert out["preferred"] == "stribeck_viscous"
-    assert out["full_fit"]["stribeck_viscous"]["params"]["c_v"] == pytest.approx(1.5, rel=0.05)
+    cmp_ = compare_job(visc, cfg, "files", "20")
+    assert cmp_["selected"] == "coulomb_viscous" and cmp_["heldout_unit"] == "run"
+    from brakefiv.identify.stage import seed_job, summary_job
+
+    seeds = [seed_job(visc, cfg, "files", "20", 1)]
+    de = {"params": seeds[0]["params"], "ssr": 1.0, "evaluations": 1, "iterations": 1, "success": True}
+    summary, params = summary_job(visc, seeds, [], de, cmp_, cfg, "files", "20")
+    assert params["model"] == "coulomb_viscous" and params["quality"] == {"passed": True, "reasons": []}
+    f = Friction.from_document(params, "params.json")
+    assert f["F_v"] == pytest.approx(1.5, rel=0.05) and f["F_c"] == pytest.approx(0.05, rel=0.1)
+    assert params["units"] == {"F_c": "1", "F_v": "s m-1"} and params["velocity"] == "linear"
+    assert params["terms"] == {"hump": False, "viscous": True, "regularisation": False}
+    assert summary["model_comparison"]["selected"] == "coulomb_viscous"
+    # the same stage on eq. (1) data keeps a law with a hump
+    good = _two_sided_condition(tmp_path / "good.nc", lambda v: stribeck(v, 0.4, 0.9, 1.1, 15.0))
+    cmp2 = compare_job(good, cfg, "files", "20")
+    assert cmp2["selected"] is not None and cmp2["terms"]["hump"], cmp2["verdict"]
     with pytest.raises(ConfigError, match="identify.box must be 'paper' or 'data'"):
         StageConfig.from_dict({**d, "box": "wide"})

@@ -262,8 +262,8 @@ def test_curves_outside_the_registry_get_the_physics_right_or_no_law(curve):
         return
     terms = sel.best.cand.terms()
     assert terms["hump"] == rec.curve.hump, sel.verdict()
-    if curve == "lugre_gauss":
-        assert sel.best.params()["delta"] == pytest.approx(2.0, rel=0.2)
+    if curve == "lugre_gauss":  # the Gaussian hump is held by Armstrong-Helouvry's map (delta free or 1)
+        assert terms["viscous"] and sel.best.cand.law.name == "armstrong"
 
 
 def test_ar1_intervals_are_wider_than_white_noise_ones_and_cover():

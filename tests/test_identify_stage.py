@@ -134,7 +134,11 @@ def test_stage_jobs_and_params_contract(tmp_path, cfg):
     summary, params = summary_job(p, seeds, [*runs, {**skipped, "run": 9}], de, cmp_, cfg, "test", "20")
     assert summary["run_spread"]["skipped_runs"] == [9]
     assert params["model"] == "stribeck"
-    assert params["velocity"] == "sliding speed at the friction radius, m/s"
+    assert params["velocity"] == "linear" and params["quantity"] == "mu"  # laws.Friction.to_document()
+    assert params["velocity_meaning"] == "sliding speed at the friction radius, m/s"
+    from brakefiv.laws import Friction
+
+    assert Friction.from_document(params, "params.json").as_dict() == params["params"]
     assert set(params["params"]) == {"mu_s", "mu_k", "alpha", "beta"}
     assert params["units"] == {"mu_k": "1", "mu_s": "1", "alpha": "s m-1", "beta": "s m-1"}
     assert params["params"]["mu_k"] == pytest.approx(0.4012, abs=0.01)

@@ -33,7 +33,7 @@ def test_params_contract_and_recovery(built: Path, temp: str) -> None:
     d = built / f"results/test/identify/T{temp}"
     p = json.loads((d / "params.json").read_text())
     assert p["model"] == "stribeck"
-    assert p["velocity"] == "sliding speed at the friction radius, m/s"
+    assert p["velocity"] == "linear" and p["velocity_meaning"] == "sliding speed at the friction radius, m/s"
     assert set(p["params"]) == {"mu_s", "mu_k", "alpha", "beta"}
     truth = _truth(temp)
     # the virtual rig scatters friction run to run by a few per cent: loose tolerances

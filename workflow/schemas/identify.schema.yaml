@@ -109,6 +109,7 @@ properties:
       bound_rtol: {type: number, minimum: 0, exclusiveMaximum: 0.1, description: "a coordinate within this fraction of its box width of a bound is on it (default 1e-4)"}
       profile_steps: {type: integer, minimum: 1, description: "profile-likelihood steps per side (default 30)"}
       seed: {type: integer, minimum: 0, description: "seed of the extra starts (default 0)"}
+      one_se: {enum: [fold, paired], description: "standard error of the one-standard-error rule: fold = of the best law's held-out error over the folds (default), paired = of each law's per-fold excess over the best"}
   de:
     type: object
     additionalProperties: false

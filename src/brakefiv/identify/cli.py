@@ -513,10 +513,9 @@ def run(args: argparse.Namespace) -> dict[str, Any]:
         findings += [f"{sel.selected}: {x}" for x in sel_fit.gates["findings"]]
     else:
         reasons.append(doc["verdict"])
-    if requested and not args.compare and sel.selected is not None:
-        if sel.selected != requested and doc["candidates"][requested].get("superseded_by") is None:
-            # the requested law failed; a nested form of it passed
-            req = doc["candidates"][requested]
+    if requested and not args.compare:
+        req = doc["candidates"][requested]
+        if req.get("superseded_by") is None:  # the requested law's own failures fail the verdict
             reasons += [f"{requested}: {x}" for x in req["failures"] + req["adequacy"]["reasons"]]
     reasons = list(dict.fromkeys(reasons))
     if fit is None or fit is sel.best:

@@ -222,6 +222,7 @@ def read_table(
     sep_used = sep if sep is not None else _detect_sep(header_line)
     if sep_used == "\\t":
         sep_used = "\t"
+    csv.field_size_limit(2**31 - 1)  # a huge cell is named below, not a csv module error
     header, header_units = _split_header(next(csv.reader([header_line], delimiter=sep_used), [""]))
     found = [h for h in header]
     hint = ""

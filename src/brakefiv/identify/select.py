@@ -21,11 +21,11 @@ For a record ``(v, y)`` in file order (optional run labels), :func:`select_law`
 5. among the candidates that pass (converged, identifiable, no failing bound, adequate, not
    superseded), takes the best held-out error over ``folds`` folds of whole runs (a ``run``
    column) or of ``blocks`` contiguous blocks (dealt to the folds in turn), and then the
-   **simplest** candidate whose held-out error is within one standard error of the best's: its
-   excess over the best, averaged over the folds, is at most the standard error of that excess
-   (the spread over the folds of the per-fold difference; the folds are the same for every law,
-   so the noise they share cancels); a tie in size goes to the lower held-out error. AIC and
-   BIC of the whitened fits stand beside it;
+   **simplest** candidate whose held-out error is within one standard error of the best's
+   (``one_se = "fold"``: the standard error of the best law's held-out error from its spread over
+   the folds, the classic rule; ``"paired"``: of each law's per-fold excess over the best, which
+   cancels the noise the folds share and keeps small real terms more often); a tie in size goes
+   to the lower held-out error. The other rule's choice is reported beside it, and AIC and BIC;
 6. gives the selected law's profile-likelihood 95 % intervals (whitened deviance; the hump
    height and the hump parameter itself included) and one verdict line a user can paste.
 
@@ -78,7 +78,9 @@ class SelectSettings:
     starts whose whitened deviance is within this of the best agree; ``min_agree``: starts that
     must agree; ``bound_rtol``: a coordinate within this fraction of its box width of a bound is
     on it; ``profile_steps``: profile-likelihood steps per side; ``seed``: of the extra starts;
-    ``bounds``: ``(parameter, low, high)`` boxes the user gives (``--bounds``, in the
+    ``one_se``: the standard error of the one-standard-error rule, ``"fold"`` (of the best law's
+    held-out error, from its spread over the folds) or ``"paired"`` (of each law's per-fold
+    excess over the best); ``bounds``: ``(parameter, low, high)`` boxes the user gives (``--bounds``, in the
     parameter's units) for every candidate with that parameter as a coordinate; a user bound is
     no physical limit, a fit that ends on it has failed.
     """
@@ -92,6 +94,7 @@ class SelectSettings:
     bound_rtol: float = 1e-4
     profile_steps: int = 30
     seed: int = 0
+    one_se: str = "fold"
     bounds: tuple[tuple[str, float, float], ...] = ()
 
     def __post_init__(self) -> None:
@@ -104,6 +107,7 @@ class SelectSettings:
             ("min_agree", self.min_agree >= 1, ">= 1"),
             ("bound_rtol", 0.0 <= self.bound_rtol < 0.1, "in [0, 0.1)"),
             ("profile_steps", self.profile_steps >= 1, ">= 1"),
+            ("one_se", self.one_se in ("fold", "paired"), "'fold' or 'paired'"),
         ]
         for name, ok, what in checks:
             if not ok:
@@ -116,7 +120,8 @@ class SelectSettings:
         if bad:
             raise ConfigError(f"identify.select: unknown keys {sorted(bad)}")
         ints = ("folds", "blocks", "min_agree", "profile_steps", "seed")
-        return cls(**{k: (int(v) if k in ints else float(v)) for k, v in d.items()})
+        conv = {k: (int if k in ints else str if k == "one_se" else float) for k in d}
+        return cls(**{k: conv[k](v) for k, v in d.items()})
 
 
 def contiguous_blocks(n: int, n_blocks: int) -> NDArray[np.int64]:
@@ -789,8 +794,8 @@ def select_law(
         "text": (
             "the simplest law (fewest free parameters) among those that converged, are identifiable, "
             "end on no binding non-physical bound, are adequate and reduce to no simpler form, whose "
-            "held-out mean squared error exceeds the best's by at most one standard error (the spread "
-            "over the folds of the per-fold difference to the best; the folds are the same for every law)"
+            "held-out mean squared error is within one standard error of the best's (one_se: fold = the "
+            "best law's spread over the folds; paired = the spread of each law's per-fold excess)"
         ),
         "eligible": eligible,
         "superseded": superseded,
@@ -804,9 +809,21 @@ def select_law(
                 d = np.array(heldout[k]["fold_mse"]) - fb
                 se = float(np.std(d, ddof=1) / math.sqrt(d.size)) if d.size > 1 else float("inf")
                 heldout[k] |= {"excess_over_best": float(np.mean(d)), "se_excess": se}
-            within = [k for k in ranked if heldout[k]["excess_over_best"] <= heldout[k]["se_excess"]]
-            selected = min(within, key=lambda k: (fits[k].cand.k, heldout[k]["mse"]))
-            rule |= {"best_heldout": best, "within_one_se": within}
+            within = {
+                "fold": [
+                    k for k in ranked if heldout[k]["mse"] <= heldout[best]["mse"] + heldout[best]["se"]
+                ],
+                "paired": [k for k in ranked if heldout[k]["excess_over_best"] <= heldout[k]["se_excess"]],
+            }
+            pick = {r: min(w, key=lambda k: (fits[k].cand.k, heldout[k]["mse"])) for r, w in within.items()}
+            selected = pick[settings.one_se]
+            other = "paired" if settings.one_se == "fold" else "fold"
+            rule |= {
+                "best_heldout": best,
+                "standard_error": settings.one_se,
+                "within_one_se": within[settings.one_se],
+                "with_the_other_standard_error": {"standard_error": other, "selected": pick[other]},
+            }
         else:
             selected = min(ranked, key=lambda k: (fits[k].cand.k, fits[k].ssr_w))
             rule |= {"note": "fewer than two held-out units: the simplest eligible law"}
