@@ -1084,3 +1084,123 @@ PLAUSIBILITY_CASES: list[PlausibilityCase] = [
     ),
 ]
 """Cases of issue 20 at the ``rig_index`` stage, with their behaviour before and after."""
+
+
+# ---------------------------------------------------------------- CLI safety and units (issue 30)
+def _stop_rows(scale_v: float = 1.0, scale_mu: float = 1.0, units_row: str | None = "m/s,1") -> str:
+    """A noisy eq. (1) stop from 6 m/s (60 rows), optionally scaled and without a units row."""
+    rng = np.random.default_rng(30)
+    v = np.linspace(6.0, 0.06, 60)
+    mu = (0.4 + 0.5 * np.exp(-1.1 * v)) * np.tanh(15.6 * v) + rng.normal(0.0, 0.004, v.size)
+    head = "velocity,mu\n" + (units_row + "\n" if units_row else "")
+    return head + "".join(f"{a * scale_v:.9g},{b * scale_mu:.9g}\n" for a, b in zip(v, mu, strict=True))
+
+
+@dataclass(frozen=True)
+class CliCase:
+    """A CLI run of ``python -m brakefiv identify`` with a defect of its arguments or input.
+
+    ``args(csv, out)`` gives the arguments after ``identify`` (``csv``: the written input,
+    ``out``: a result path in a fresh directory); ``error`` the named error class (``None``: the
+    run succeeds) and ``fragment`` a message fragment, or for a success a fragment of stderr;
+    ``before`` what the same run did on commit 738376d (measured with that commit's CLI).
+    """
+
+    name: str
+    description: str
+    text: str
+    args: Callable[[Path, Path], list[str]]
+    error: str | None
+    fragment: str
+    before: str
+
+    def write(self, path: Path) -> None:
+        path.parent.mkdir(parents=True, exist_ok=True)
+        path.write_text(self.text)
+
+
+CLI_CASES: list[CliCase] = [
+    CliCase(
+        "output-is-input",
+        "`--output` names the input file",
+        _stop_rows(),
+        lambda c, o: ["--input", str(c), "--output", str(c)],
+        "ConfigError",
+        "is the input file",
+        "exit 0: the input CSV is overwritten by the JSON",
+    ),
+    CliCase(
+        "output-is-directory",
+        "`--output` names a directory",
+        _stop_rows(),
+        lambda c, o: ["--input", str(c), "--output", str(o.parent)],
+        "ConfigError",
+        "is a directory; give the name of a file to write",
+        "traceback (IsADirectoryError) after the whole fit",
+    ),
+    CliCase(
+        "plot-unwritable",
+        "`--plot` under a path that is a file",
+        _stop_rows(),
+        lambda c, o: ["--input", str(c), "--output", str(o), "--plot", str(c) + "/fit.png"],
+        "ConfigError",
+        "is not a directory",
+        "traceback after the whole fit, no JSON written",
+    ),
+    CliCase(
+        "velocity-1e300",
+        "every velocity x 1e300",
+        _stop_rows(scale_v=1e300),
+        lambda c, o: ["--input", str(c), "--output", str(o)],
+        "InputDataError",
+        "line 3, column 'velocity': value 6e+300 is beyond any physical magnitude",
+        "traceback (ValueError)",
+    ),
+    CliCase(
+        "mu-1e300",
+        "every mu x 1e300",
+        _stop_rows(scale_mu=1e300),
+        lambda c, o: ["--input", str(c), "--output", str(o)],
+        "InputDataError",
+        "column 'mu': value",
+        "traceback (ValueError)",
+    ),
+    CliCase(
+        "negative-mu",
+        "mu of the opposite sign (force on the moving body)",
+        _stop_rows(scale_mu=-1.0),
+        lambda c, o: ["--input", str(c), "--output", str(o)],
+        "InputDataError",
+        "the friction opposes the velocity's sign in 100 % of the rows",
+        "exit 3: 'mu_k on its lower bound 0', no hint about the sign",
+    ),
+    CliCase(
+        "kmh-without-unit",
+        "velocity in km/h (up to 21.6), no units row",
+        _stop_rows(scale_v=3.6, units_row=None),
+        lambda c, o: ["--input", str(c), "--output", str(o)],
+        "InputDataError",
+        "states no unit and reaches 21.6",
+        "exit 0 with alpha / 3.6: km/h read as m/s (--max-speed 40 fires only above 40)",
+    ),
+    CliCase(
+        "quoted-header",
+        'a quoted header `"velocity","mu"`',
+        _stop_rows().replace("velocity,mu\n", '"velocity","mu"\n', 1),
+        lambda c, o: ["--input", str(c), "--output", str(o)],
+        None,
+        "verdict: stribeck",
+        "InputDataError: missing column 'velocity'",
+    ),
+    CliCase(
+        "rows-repeated-5x",
+        "every data row written 5 times",
+        "".join(
+            line + "\n" if i < 2 else (line + "\n") * 5 for i, line in enumerate(_stop_rows().splitlines())
+        ),
+        lambda c, o: ["--input", str(c), "--output", str(o)],
+        None,
+        "every row appears 5 times: the file holds 60 distinct measurements, each is used once",
+        "exit 0, standard errors 2.2 x too small (sqrt 5)",
+    ),
+]

@@ -32,6 +32,7 @@ from conftest import REPO, TEST_CONFIG, run_snakemake
 from reliability_cases import (
     ANALYSIS_CASES,
     CAMPAIGN_CASES,
+    CLI_CASES,
     CODE,
     CSV_CASES,
     MODE,
@@ -472,6 +473,34 @@ def test_csv_defect_through_python_dash_m(tmp_path: Path) -> None:
     assert not out.exists() and not (tmp_path / "PWNED").exists() and _tmp_files(tmp_path) == []
 
 
+# ---------------------------------------------------------------- CLI safety and units (issue 30)
+def _cli(case, tmp: Path) -> tuple[int, str, Path, bytes]:
+    from brakefiv.__main__ import main as dispatch
+
+    csv = tmp / "data.csv"
+    case.write(csv)
+    out = tmp / "out" / "result.json"
+    out.parent.mkdir(parents=True, exist_ok=True)
+    fast = ["--population", "10", "--generations", "5", "--folds", "3", "--blocks", "6", "--quiet"]
+    err = io.StringIO()
+    with redirect_stderr(err), redirect_stdout(io.StringIO()):
+        code = dispatch(["identify", *case.args(csv, out), *fast])
+    return code, err.getvalue(), out, csv.read_bytes()
+
+
+@pytest.mark.parametrize("case", CLI_CASES, ids=lambda c: c.name)
+def test_cli_case(tmp_path: Path, case) -> None:
+    code, err, out, after = _cli(case, tmp_path)
+    assert after == case.text.encode(), "the input file was changed"
+    if case.error:
+        assert code == 2 and err.startswith(f"error: {case.error}: "), err
+        assert case.fragment in err and "Traceback" not in err, err
+        assert not out.exists() and _tmp_files(tmp_path) == []
+    else:
+        assert code == 0, err
+        assert case.fragment in err and out.exists()
+
+
 # ---------------------------------------------------------------- config defects (rendered only)
 def _config_message(cfg: dict) -> str:
     """The parse-time message of common.smk for a config (same validation call)."""
@@ -727,6 +756,31 @@ def generated_block(tmp: Path) -> str:
         cls, msg = err.strip().removeprefix("error: ").split(": ", 1)
         rows.append((f"`{csv_case.name}`", csv_case.description, cls, normalise(msg, {str(csv): "data.csv"})))
     lines += _table(("case", "defect", "error", "message"), rows)
+
+    lines += [
+        "### CLI safety and units of `python -m brakefiv identify` (issue 30): before and after",
+        "",
+        "Command: `python -m brakefiv identify --input data.csv --output result.json` with the arguments "
+        "shown. *Before*: the CLI of commit 738376d on the same input. *After*: the named error (exit 2, "
+        "nothing written, the input unchanged) or the accepted run (exit 0) and what it says.",
+        "",
+    ]
+    rows = []
+    for cli_case in CLI_CASES:
+        d = tmp / "cli" / cli_case.name
+        d.mkdir(parents=True)
+        code, err, _, _ = _cli(cli_case, d)
+        if cli_case.error:
+            assert code == 2, err
+            cls, msg = err.strip().splitlines()[0].removeprefix("error: ").split(": ", 1)
+            after = f"named ({cls})"
+        else:
+            assert code == 0, err
+            msg = next(line for line in err.splitlines() if cli_case.fragment in line)
+            after = "accepted"
+        msg = normalise(msg, {str(d / "data.csv"): "data.csv", str(d / "out"): "out", str(d): "<dir>"})
+        rows.append((f"`{cli_case.name}`", cli_case.description, cli_case.before, after, msg))
+    lines += _table(("case", "input", "before (738376d)", "after", "message"), rows)
 
     lines += [
         "### Config defects (parse time, before any job)",

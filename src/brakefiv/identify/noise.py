@@ -46,7 +46,13 @@ __all__ = ["Groups", "NoiseModel", "groups", "lack_of_fit", "noise_model", "runs
 Array = NDArray[np.float64]
 
 MIN_BIN = 6
-"""Fewest points of a velocity bin of the saturated model."""
+"""Fewest points of a velocity bin of the saturated model (before refinement)."""
+MIN_REFINED = 3
+"""Fewest points of a refined bin (a line through 3 points leaves one degree of freedom)."""
+REFINE_ALPHA = 1e-4
+"""Bins are halved while the F-test of the halving is significant at this level (strict: a
+refinement chosen on the same data lowers the saturated sum of squares and would inflate the
+lack-of-fit statistic; only a curvature error far above the noise refines)."""
 MAX_PHI = 0.99
 
 
@@ -68,8 +74,9 @@ class Groups:
         return int(self.slope.size + self.slope.sum())
 
 
-def groups(v: ArrayLike, max_bins: int | None = None) -> Groups:
-    """Replicate velocities, or velocity bins (never across ``v = 0``) with a line in each."""
+def groups(v: ArrayLike, max_bins: int | None = None, min_bin: int | None = None) -> Groups:
+    """Replicate velocities, or velocity bins (never across ``v = 0``; at least ``min_bin`` points,
+    default :data:`MIN_BIN`) with a line in each."""
     v = np.asarray(v, dtype=float)
     n = v.size
     uniq, inv, counts = np.unique(v, return_inverse=True, return_counts=True)
@@ -88,14 +95,14 @@ def groups(v: ArrayLike, max_bins: int | None = None) -> Groups:
             slope.append(False)
             g0 += 1
             continue
-        nb = int(max(1, min(round(total * m / n), m // MIN_BIN)))
+        nb = int(max(1, min(round(total * m / n), m // (min_bin or MIN_BIN))))
         pos = np.flatnonzero(side)
         order = pos[np.argsort(v[pos], kind="stable")]
         b = (np.arange(m) * nb) // m
         index[order] = g0 + b
         for j in range(nb):
             vv = v[order[b == j]]
-            slope.append(bool(vv.size >= 4 and np.ptp(vv) > 0))
+            slope.append(bool(vv.size >= 3 and np.ptp(vv) > 0))
         g0 += nb
     return Groups("bins", index, np.array(slope, dtype=bool))
 
@@ -231,7 +238,15 @@ def _ar1_unbiased(x, d: Array, starts: NDArray[np.bool_]) -> float:
     if dd <= 0 or np.all(starts):
         return 0.0
     lag = _lag_operator(starts)
-    rho = float(d @ (lag @ d)) / dd
+    # pairs with a gross deviation (a jump no bin line follows, e.g. tanh(beta v) rising within one
+    # sample) would dominate the sums; they are left out (both members within 4 robust sigmas)
+    mad = 1.4826 * float(np.median(np.abs(d - np.median(d))))
+    keep = (np.abs(d) <= 4.0 * mad) if mad > 0 else np.ones(d.size, dtype=bool)
+    dk = np.where(keep, d, 0.0)
+    dd = float(dk @ dk)
+    if dd <= 0:
+        return 0.0
+    rho = float(dk @ (lag @ dk)) / dd
     xd = x.toarray()
     xt = x.T.tocsr()
     pxt = (lag @ x).T.tocsr()
@@ -266,30 +281,52 @@ def _lstsq(x, y: Array) -> Array:
     return np.linalg.pinv((xt @ x).toarray()) @ (xt @ y)
 
 
+def _gls_ss(x, y: Array, phi: float, starts: NDArray[np.bool_]) -> float:
+    """Whitened residual sum of squares of the saturated design ``x`` (AR(1) ``phi`` within runs)."""
+    if phi == 0.0:
+        r = y - x @ _lstsq(x, y)
+        return float(r @ r)
+    from scipy import sparse
+
+    c = math.sqrt(1.0 - phi * phi)
+    w = sparse.diags(np.where(starts, 1.0, 1.0 / c)) - sparse.diags(np.where(starts[1:], 0.0, phi / c), -1)
+    xw, yw = (w @ x).tocsr(), w @ y
+    r = yw - xw @ _lstsq(xw, yw)
+    return float(r @ r)
+
+
 def noise_model(v: ArrayLike, y: ArrayLike, runs: ArrayLike | None = None) -> NoiseModel:
-    """The AR(1) noise of ``(v, y)`` in file order from the saturated model (module docstring)."""
+    """The AR(1) noise of ``(v, y)`` in file order from the saturated model (module docstring).
+
+    The bins are halved while the halving explains significantly more (F-test at
+    :data:`REFINE_ALPHA` on the whitened sums of squares with the current ``phi``): a curved,
+    nearly noise-free record needs narrow bins, or their curvature error would pose as noise;
+    correlated noise alone does not refine them (it is whitened first).
+    """
+    from scipy.stats import f as f_dist
+
     v = np.asarray(v, dtype=float)
     y = np.asarray(y, dtype=float)
     n = v.size
+    starts = run_starts(n, runs)
     g = groups(v)
     x = _design(v, g)
-    starts = run_starts(n, runs)
     d = y - x @ _lstsq(x, y)
-    pair = ~starts[1:]
     phi = _ar1_unbiased(x, d, starts)
-    nm = NoiseModel(phi, 0.0, starts, g, 0.0, n, int(pair.sum()))
-    if phi > 0:
-        from scipy import sparse
-
-        c = math.sqrt(1.0 - phi * phi)
-        w = sparse.diags(np.where(starts, 1.0, 1.0 / c)) - sparse.diags(
-            np.where(starts[1:], 0.0, phi / c), -1
-        )
-        xw, yw = (w @ x).tocsr(), nm.whiten(y)
-        rw = yw - xw @ _lstsq(xw, yw)
-    else:
-        rw = d
-    ss = float(rw @ rw)
+    while g.kind == "bins":
+        g2 = groups(v, max_bins=2 * g.n_groups, min_bin=MIN_REFINED)
+        if g2.p <= g.p or n - g2.p < 10:
+            break
+        x2 = _design(v, g2)
+        ss, ss2 = _gls_ss(x, y, phi, starts), _gls_ss(x2, y, phi, starts)
+        stat = ((ss - ss2) / (g2.p - g.p)) / max(ss2 / (n - g2.p), 1e-300)
+        if f_dist.sf(stat, g2.p - g.p, n - g2.p) >= REFINE_ALPHA:
+            break
+        g, x = g2, x2
+        d = y - x @ _lstsq(x, y)
+        phi = _ar1_unbiased(x, d, starts)
+    pair = ~starts[1:]
+    ss = _gls_ss(x, y, phi, starts)
     sigma = math.sqrt(ss / max(n - g.p, 1))
     return NoiseModel(phi, sigma, starts, g, ss, n, int(pair.sum()))
 
