@@ -9,9 +9,11 @@ Modules:
 ``refine``           least-squares polishing with Gauss-Newton covariance
 ``uncertainty``      profile likelihood and bootstrap over test runs
 ``identifiability``  flags for what the data cannot identify
-``quality``          quality gates: on a bound, R2, convergence, velocity-dependent residuals
-``compare``          the stage's held-out comparison of eq. (1) and eq. (1) + viscous on stops
-``select``           model selection for real records: held-out runs or contiguous blocks, AIC/BIC
+``quality``          quality gates of paper A's path: on a bound, R2, convergence, velocity-dependent residuals
+``compare``          the stage's held-out comparison of eq. (1) and eq. (1) + viscous on stops (box: paper)
+``candidates``       the registry's laws and the nested forms their limits give (laws.Limit), boxes
+``noise``            the record's AR(1) noise without a law; lack-of-fit and runs tests
+``select``           law selection for measured data: limits, gates, one-standard-error rule, intervals
 ``de``               scipy ``differential_evolution`` on the same objective and bounds
 ``stats``            paper A's fit measures e and R2, AIC/BIC, summary statistics
 ``api``              GA + refinement + uncertainty in one call
@@ -29,6 +31,7 @@ Readings of the paper and measured numbers: ``docs/identification.md``.
 
 __all__ = [
     "api",
+    "candidates",
     "cli",
     "compare",
     "csvdata",
@@ -36,6 +39,7 @@ __all__ = [
     "ga",
     "identifiability",
     "models",
+    "noise",
     "plot",
     "quality",
     "refine",
