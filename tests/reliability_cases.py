@@ -1103,7 +1103,7 @@ class CliCase:
     ``args(csv, out)`` gives the arguments after ``identify`` (``csv``: the written input,
     ``out``: a result path in a fresh directory); ``error`` the named error class (``None``: the
     run succeeds) and ``fragment`` a message fragment, or for a success a fragment of stderr;
-    ``before`` what the same run did on commit 738376d (measured with that commit's CLI).
+    ``before`` what the same run did with the CLI of commit 738376d (measured, GA N = 10, T = 5).
     """
 
     name: str
@@ -1145,7 +1145,7 @@ CLI_CASES: list[CliCase] = [
         lambda c, o: ["--input", str(c), "--output", str(o), "--plot", str(c) + "/fit.png"],
         "ConfigError",
         "is not a directory",
-        "traceback after the whole fit, no JSON written",
+        "traceback (FileExistsError) after the whole fit, no JSON written",
     ),
     CliCase(
         "velocity-1e300",
@@ -1172,7 +1172,7 @@ CLI_CASES: list[CliCase] = [
         lambda c, o: ["--input", str(c), "--output", str(o)],
         "InputDataError",
         "the friction opposes the velocity's sign in 100 % of the rows",
-        "exit 3: 'mu_k on its lower bound 0', no hint about the sign",
+        "exit 3: 'mu_k = 5.7e-12 on its lower bound 0', 'mu_s ... on its lower bound 0', R2 -2095 %; no hint about the sign",
     ),
     CliCase(
         "kmh-without-unit",
@@ -1181,7 +1181,7 @@ CLI_CASES: list[CliCase] = [
         lambda c, o: ["--input", str(c), "--output", str(o)],
         "InputDataError",
         "states no unit and reaches 21.6",
-        "exit 0 with alpha / 3.6: km/h read as m/s (--max-speed 40 fires only above 40)",
+        "exit 0, passed: alpha 0.307 for 1.1 (km/h read as m/s; --max-speed 40 fires only above 40)",
     ),
     CliCase(
         "quoted-header",
@@ -1201,6 +1201,6 @@ CLI_CASES: list[CliCase] = [
         lambda c, o: ["--input", str(c), "--output", str(o)],
         None,
         "every row appears 5 times: the file holds 60 distinct measurements, each is used once",
-        "exit 0, standard errors 2.2 x too small (sqrt 5)",
+        "exit 0, passed: standard errors 2.30 x smaller than those of the 60 distinct rows",
     ),
 ]
