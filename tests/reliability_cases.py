@@ -1172,7 +1172,8 @@ CLI_CASES: list[CliCase] = [
         lambda c, o: ["--input", str(c), "--output", str(o)],
         "InputDataError",
         "the friction opposes the velocity's sign in 100 % of the rows",
-        "exit 3: 'mu_k = 5.7e-12 on its lower bound 0', 'mu_s ... on its lower bound 0', R2 -2095 %; no hint about the sign",
+        "exit 3: 'mu_k = 5.7e-12 on its lower bound 0', 'mu_s ... on its lower bound 0', R2 -2095 %; "
+        "no hint about the sign",
     ),
     CliCase(
         "kmh-without-unit",
