@@ -466,6 +466,12 @@ def _selection_summary(doc: dict[str, Any]) -> dict[str, Any]:
     keys = ("selected", "verdict", "aic_preferred", "bic_preferred", "heldout_unit", "n_units", "rule")
     out = {k: doc.get(k) for k in keys}
     out["heldout_mse"] = {k: c["heldout"]["mse"] for k, c in doc["candidates"].items() if c.get("heldout")}
+    # the keys of the paper path's comparison that the methods table reads
+    out |= {
+        "preferred": doc.get("selected"),
+        "unit": doc.get("heldout_unit"),
+        "heldout_rmse": {k: float(np.sqrt(x)) for k, x in out["heldout_mse"].items()},
+    }
     return out
 
 
