@@ -215,14 +215,18 @@ def make_record(
     """One record of ``curve`` over ``profile`` with noise scaled to the coefficient of determination ``r2``.
 
     The noise standard deviation is ``sigma = std(y_true) sqrt((1 - r2) / r2)``, so that the
-    true law explains the fraction ``r2`` of the record's variance.
+    true law explains the fraction ``r2`` of the record's variance; a curve without variance over
+    the record (Coulomb friction on one side) takes its mean level instead of ``std(y_true)``.
     """
     c = CURVES[curve] if isinstance(curve, str) else curve
     rng = np.random.default_rng(seed)
     vm = c.v_max if v_max is None else v_max
     v = PROFILES[profile](n, vm, rng)
     f = c(v)
-    sigma = float(np.std(f) * math.sqrt((1.0 - r2) / r2))
+    spread = float(np.std(f))
+    if spread <= 1e-9 * float(np.max(np.abs(f))):
+        spread = float(np.mean(np.abs(f)))
+    sigma = spread * math.sqrt((1.0 - r2) / r2)
     y = f + sigma * ar1(v.size, phi, rng)
     truth = {"curve": c.name, "law": c.law, "params": dict(c.params), "hump": c.hump, "viscous": c.viscous}
     truth |= {"sigma": sigma, "phi": phi, "r2": r2}

@@ -247,6 +247,10 @@ def test_selection_finds_the_right_law_with_intervals_covering_the_truth(
     assert (
         line.startswith(sel.selected + ":") and ("hump present" if rec.curve.hump else "hump absent") in line
     )
+    if profile == "one_sided":  # the direction-dependent law has no data for v < 0: not identifiable
+        asym = sel.fits["coulomb_viscous_asym"].gates
+        assert any("no sensitivity to F_c_neg" in x for x in asym["failures"] + asym["findings"])
+        assert "coulomb_viscous_asym" not in sel.rule["eligible"]
     if rotary:
         assert "N m s rad-1" in line or not terms["viscous"]
 

@@ -14,7 +14,10 @@ import sys
 from brakefiv.errors import BrakefivError
 
 COMMANDS: dict[str, tuple[str, str]] = {
-    "identify": ("brakefiv.identify.cli", "identify a Stribeck friction law from a CSV file"),
+    "identify": (
+        "brakefiv.identify.cli",
+        "identify a friction law (eq. (1) or a selected law) from a CSV file",
+    ),
 }
 
 

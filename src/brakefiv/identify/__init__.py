@@ -9,7 +9,7 @@ Modules:
 ``refine``           least-squares polishing with Gauss-Newton covariance
 ``uncertainty``      profile likelihood and bootstrap over test runs
 ``identifiability``  flags for what the data cannot identify
-``quality``          quality gates of paper A's path: on a bound, R2, convergence, velocity-dependent residuals
+``quality``          gates of paper A's path: on a bound, R2, convergence, velocity-dependent residuals
 ``compare``          the stage's held-out comparison of eq. (1) and eq. (1) + viscous on stops (box: paper)
 ``candidates``       the registry's laws and the nested forms their limits give (laws.Limit), boxes
 ``noise``            the record's AR(1) noise without a law; lack-of-fit and runs tests

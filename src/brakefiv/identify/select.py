@@ -65,6 +65,9 @@ SCREEN_POINTS = 400
 """Points of the subsample on which the starts of a candidate are screened (records > 800 points)."""
 SCREEN_KEEP = 3
 """Best screened starts polished on all points (their agreement is the convergence check)."""
+PRECISION = 1e-9
+"""Residuals below this fraction of the data's scale are numerical: a noise-free record's deviance
+differences are taken against this floor, not against a sum of squares at machine precision."""
 EXTRA_STARTS = 4
 """Starts drawn over the box when the best fit was reached from one start only."""
 
@@ -148,6 +151,7 @@ class CandidateFit:
     unsupported: list[str]
     jac: Array | None = None
     second: Array | None = None  # the best start that did not agree (for warm starts)
+    eps: float = 0.0  # floor of the sums of squares (PRECISION at the data's scale)
     gates: dict[str, Any] = field(default_factory=dict)
 
     @property
@@ -241,10 +245,12 @@ def fit_candidate(
         results.append((s, z, sol))
     n = v.size
 
+    eps = n * (PRECISION * scale.y) ** 2  # residuals at the precision of the data's scale
+
     def agreement() -> tuple[list[float], int]:
         results.sort(key=lambda t: t[0])
-        s0 = max(results[0][0], 1e-300)
-        dev = [n * math.log(max(s, 1e-300) / s0) for s, _, _ in results]
+        s0 = results[0][0] + eps
+        dev = [n * math.log((s + eps) / s0) for s, _, _ in results]
         return dev, sum(d <= settings.agree_deviance for d in dev)
 
     dev, agree = agreement()
@@ -295,6 +301,7 @@ def fit_candidate(
         unsupported=unsupported,
         jac=jac,
         second=second,
+        eps=eps,
     )
 
 
@@ -308,7 +315,7 @@ def _lr(full: CandidateFit, red: CandidateFit, lim: Limit) -> dict[str, Any]:
     from scipy.stats import chi2
 
     df = max(full.cand.k - red.cand.k, 1)
-    d = full.n * math.log(max(red.ssr_w, 1e-300) / max(full.ssr_w, 1e-300))
+    d = full.n * math.log((red.ssr_w + full.eps) / (full.ssr_w + full.eps))
     d_eff = max(d, 0.0)
     p = float(chi2.sf(d_eff, df))
     boundary = df == 1
