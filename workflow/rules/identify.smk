@@ -1,6 +1,8 @@
 # identify stage rules (see common.smk for paths and input functions)
 # Paper A sec. 3.2 (Wang et al. 2026): Stribeck identification by the paper's GA on the
-# preprocessed stop mu-v curves, repeated over seeds and over runs, refined, compared.
+# preprocessed stop mu-v curves, repeated over seeds and over runs, refined, compared;
+# with identify.box: data the comparison is the law selection (identify/select.py) and
+# params.json carries the selected law.
 # Definitions and readings: docs/identification.md.
 
 ID_SEEDS_JSON = "results/{campaign}/identify/T{temp}/seeds.json"
@@ -65,7 +67,9 @@ for _name, _campaign, _constraints, _runs in stop_groups():
             settings={
                 "fit": ID_CFG(*ID_FIT_KEYS),
                 "de": ID_CFG("seed", "model", "velocity", "bounds", "box", "de"),
-                "compare": ID_CFG("seed", "velocity", "bounds", "box", "compare", "select"),
+                "compare": ID_CFG(
+                    "seed", "velocity", "bounds", "box", "compare", "select"
+                ),
                 "summary": ID_CFG(
                     *ID_FIT_KEYS, "uncertainty", "identifiability", "quality"
                 ),
