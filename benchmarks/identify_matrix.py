@@ -13,7 +13,10 @@ and compares the answer with the truth kept apart from the files (test side only
   tests flag the misfit.
 
 Usage: ``.venv/bin/python benchmarks/identify_matrix.py [--quick] [--out results.json]``;
-prints the Markdown tables for docs/identification.md.
+prints the Markdown tables for docs/identification.md. ``--issue-cases DIR`` instead writes the
+three records of docs/identification.md's "before and after" (A: a two-sided Stribeck sweep; B:
+Coulomb + viscous under positioning moves with AR(1) noise; C: a rotary robot joint at constant
+speeds, 18 962 rows) to ``DIR`` and prints the verdict of each.
 """
 
 from __future__ import annotations
@@ -179,12 +182,42 @@ def summarise(rows: list[dict]) -> str:
     return "\n".join(lines)
 
 
+def issue_cases(root: Path) -> int:
+    """The issue's three situations on our generators (docs/identification.md, before and after)."""
+    import dataclasses
+
+    root.mkdir(parents=True, exist_ok=True)
+    a = gen.make_record("exp_stribeck", "sweep", n=1400, r2=0.9995, phi=0.0, seed=11)
+    b = gen.make_record("coulomb_viscous", "positioning", n=2480, r2=0.99, phi=0.7, seed=12)
+    robot = dataclasses.replace(gen.CURVES["coulomb_viscous"], name="robot", params={"F_c": 0.9, "F_v": 0.5})
+    c = gen.make_record(robot, "setpoints", n=18962, r2=0.857, phi=0.3, seed=13, rotary=True, v_max=1.5)
+    files = {
+        "A": gen.write_csv(a, root / "a.csv", units_row=False),
+        "B": gen.write_csv(b, root / "b.csv", units_row=False),
+        "C": gen.write_csv(c, root / "c.csv"),
+    }
+    for name, path in files.items():
+        out = root / f"{name}.json"
+        with contextlib.redirect_stderr(io.StringIO()), contextlib.redirect_stdout(io.StringIO()):
+            code = identify_main(["--input", str(path), "--compare", "--output", str(out), "--quiet"])
+        res = json.loads(out.read_text())
+        print(f"{name} ({path.name}): exit {code}: {res['verdict']['line']}")
+        for k, cand in res["selection"]["candidates"].items():
+            if cand.get("superseded_by"):
+                acc = [t for t in cand["reductions"] if t["accepted"]]
+                print(f"    {k} superseded by {cand['superseded_by']}: " + "; ".join(t["limit"] for t in acc))
+    return 0
+
+
 def main() -> int:
     ap = argparse.ArgumentParser()
     ap.add_argument("--quick", action="store_true")
     ap.add_argument("--out", type=Path)
     ap.add_argument("--seeds", type=int, default=1)
+    ap.add_argument("--issue-cases", type=Path)
     args = ap.parse_args()
+    if args.issue_cases:
+        return issue_cases(args.issue_cases)
     rows = []
     with tempfile.TemporaryDirectory() as tmp:
         root = Path(tmp)
