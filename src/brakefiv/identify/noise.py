@@ -45,8 +45,12 @@ __all__ = ["Groups", "NoiseModel", "groups", "lack_of_fit", "noise_model", "runs
 
 Array = NDArray[np.float64]
 
+PRECISION = 1e-9
+"""Residuals below this fraction of the data's scale are numerical (a noise-free record)."""
 MIN_BIN = 6
 """Fewest points of a velocity bin of the saturated model (before refinement)."""
+MAX_GROUPS = 400
+"""Most velocity bins of a refined saturated model."""
 MIN_REFINED = 3
 """Fewest points of a refined bin (a line through 3 points leaves one degree of freedom)."""
 REFINE_ALPHA = 1e-4
@@ -140,6 +144,7 @@ class NoiseModel:
     ss_sat: float  # whitened residual sum of squares of the saturated model
     n: int
     pairs: int
+    floor: float = 0.0  # sums of squares below this are numerical (PRECISION at the data's scale)
 
     def whiten(self, r: ArrayLike) -> Array:
         """Prais-Winsten whitening of residuals ``r`` (last axis in file order)."""
@@ -315,7 +320,7 @@ def noise_model(v: ArrayLike, y: ArrayLike, runs: ArrayLike | None = None) -> No
     phi = _ar1_unbiased(x, d, starts)
     while g.kind == "bins":
         g2 = groups(v, max_bins=2 * g.n_groups, min_bin=MIN_REFINED)
-        if g2.p <= g.p or n - g2.p < 10:
+        if g2.p <= g.p or n - g2.p < 10 or g2.n_groups > MAX_GROUPS:
             break
         x2 = _design(v, g2)
         ss, ss2 = _gls_ss(x, y, phi, starts), _gls_ss(x2, y, phi, starts)
@@ -328,7 +333,8 @@ def noise_model(v: ArrayLike, y: ArrayLike, runs: ArrayLike | None = None) -> No
     pair = ~starts[1:]
     ss = _gls_ss(x, y, phi, starts)
     sigma = math.sqrt(ss / max(n - g.p, 1))
-    return NoiseModel(phi, sigma, starts, g, ss, n, int(pair.sum()))
+    floor = n * (PRECISION * float(np.max(np.abs(y)))) ** 2 if n else 0.0
+    return NoiseModel(phi, sigma, starts, g, ss, n, int(pair.sum()), floor)
 
 
 def lack_of_fit(nm: NoiseModel, ss_law: float, k: int) -> dict[str, Any]:
@@ -336,9 +342,11 @@ def lack_of_fit(nm: NoiseModel, ss_law: float, k: int) -> dict[str, Any]:
     from scipy.stats import f as f_dist
 
     df1, df2 = nm.groups.p - k, nm.n - nm.groups.p
-    if df1 < 1 or df2 < 1 or nm.ss_sat <= 0:
+    if df1 < 1 or df2 < 1:
         return {"checked": False, "reason": f"{nm.groups.n_groups} velocity groups for {k} parameters"}
-    stat = max((ss_law - nm.ss_sat) / df1, 0.0) / (nm.ss_sat / df2)
+    # a noise-free record: both sums at machine precision; compare them above the numerical floor
+    sat, law = nm.ss_sat + nm.floor, ss_law + nm.floor
+    stat = max((law - sat) / df1, 0.0) / (sat / df2)
     return {
         "checked": True,
         "F": float(stat),

@@ -46,7 +46,7 @@ from numpy.typing import ArrayLike, NDArray
 
 from brakefiv.errors import ConfigError
 from brakefiv.identify.candidates import Candidate, Coord, Scale, lattice, reduce
-from brakefiv.identify.noise import NoiseModel, lack_of_fit, noise_model, runs_test
+from brakefiv.identify.noise import PRECISION, NoiseModel, lack_of_fit, noise_model, runs_test
 from brakefiv.laws import LIMIT_TERMS, Friction, Limit, param_unit
 
 __all__ = [
@@ -65,9 +65,6 @@ SCREEN_POINTS = 400
 """Points of the subsample on which the starts of a candidate are screened (records > 800 points)."""
 SCREEN_KEEP = 3
 """Best screened starts polished on all points (their agreement is the convergence check)."""
-PRECISION = 1e-9
-"""Residuals below this fraction of the data's scale are numerical: a noise-free record's deviance
-differences are taken against this floor, not against a sum of squares at machine precision."""
 EXTRA_STARTS = 4
 """Starts drawn over the box when the best fit was reached from one start only."""
 
@@ -435,7 +432,7 @@ def _subset_noise(nm: NoiseModel, mask: NDArray[np.bool_]) -> NoiseModel:
     if idx.size:
         starts[0] = True
         starts[1:] |= np.diff(idx) != 1
-    return NoiseModel(nm.phi, nm.sigma, starts, nm.groups, nm.ss_sat, int(idx.size), 0)
+    return NoiseModel(nm.phi, nm.sigma, starts, nm.groups, nm.ss_sat, int(idx.size), 0, nm.floor)
 
 
 def _heldout(
