@@ -70,12 +70,33 @@ def cases(quick: bool) -> list[dict]:
     return out
 
 
+def held_of(form: str) -> dict[str, float | str]:
+    """The held parameters of a form's name, ``law[p=0, q=r]`` -> ``{"p": 0.0, "q": "r"}``."""
+    if "[" not in form:
+        return {}
+    out: dict[str, float | str] = {}
+    for part in form[form.index("[") + 1 : -1].split(", "):
+        k, x = part.split("=")
+        try:
+            out[k] = float(x)
+        except ValueError:
+            out[k] = x
+    return out
+
+
 def right_law(selected: dict, curve: gen.Curve, truth_law: str | None) -> bool:
-    """The selected form holds the curve's law (family) and states its hump/viscous physics."""
+    """The selected form holds the curve's law (family) and states its hump/viscous physics; a form of
+    the curve's own law must not hold a parameter away from its true value (F_c = 0 for F_c = 12)."""
     terms = selected["terms"]
     physics = terms["hump"] == curve.hump and terms["viscous"] == curve.viscous
     if truth_law is None:
         return physics
+    if selected["model"] == truth_law:
+        p = curve.params
+        for k, x in selected["held"].items():
+            want = p[x] if isinstance(x, str) else x
+            if k in p and not math.isclose(p[k], want, abs_tol=1e-12):
+                return False
     return physics and selected["model"] in FAMILY[truth_law]
 
 
@@ -134,6 +155,13 @@ def run_case(case: dict, root: Path, seed: int) -> dict:
 
 
 def summarise(rows: list[dict]) -> str:
+    for r in rows:  # a form of the curve's own law that holds a parameter away from the truth is wrong
+        if r["selected"] and r["law"] and r["selected"].split("[")[0] == r["law"]:
+            p = gen.CURVES[r["curve"]].params
+            for k, x in held_of(r["selected"]).items():
+                want = p[x] if isinstance(x, str) else x
+                if k in p and not math.isclose(p[k], want, abs_tol=1e-12):
+                    r["right"] = False
     lines = []
 
     def rate(sel: list[dict], key: str) -> str:
