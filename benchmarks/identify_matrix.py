@@ -139,7 +139,10 @@ def run_case(case: dict, root: Path, seed: int) -> dict:
     other = res["selection"]["rule"].get("with_the_other_standard_error")
     if other:  # the same fits under the paired standard error of the one-standard-error rule
         o = res["selection"]["candidates"][other["selected"]]
-        row["right_paired"] = right_law({"terms": o["terms"], "model": o["law"]}, cur, cur.law)
+        row["selected_paired"] = other["selected"]
+        row["right_paired"] = right_law(
+            {"terms": o["terms"], "model": o["law"], "held": o["held"]}, cur, cur.law
+        )
     row["hump_ok"] = pref["terms"]["hump"] == cur.hump
     row["viscous_ok"] = pref["terms"]["viscous"] == cur.viscous
     truth = truth_in_form(pref, cur) if cur.law is not None and row["right"] else None
@@ -243,14 +246,22 @@ def main() -> int:
     ap.add_argument("--out", type=Path)
     ap.add_argument("--seeds", type=int, default=1)
     ap.add_argument("--issue-cases", type=Path)
+    ap.add_argument("--shard", default="0/1", help="I/N: run every N-th case from the I-th (parallel runs)")
+    ap.add_argument("--summarise", type=Path, nargs="*", help="only print the tables of these result files")
     args = ap.parse_args()
+    if args.summarise:
+        print(summarise([r for f in args.summarise for r in json.loads(f.read_text())]))
+        return 0
     if args.issue_cases:
         return issue_cases(args.issue_cases)
     rows = []
     with tempfile.TemporaryDirectory() as tmp:
         root = Path(tmp)
         todo = cases(args.quick)
+        shard, shards = (int(x) for x in args.shard.split("/"))
         for i, case in enumerate(todo):
+            if i % shards != shard:
+                continue
             for s in range(args.seeds):
                 seed = 1000 * s + i
                 rows.append(run_case(case, root, seed))
