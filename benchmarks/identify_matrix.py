@@ -213,6 +213,75 @@ def summarise(rows: list[dict]) -> str:
     return "\n".join(lines)
 
 
+#: (curve, the form that holds it exactly) of the coverage study
+COVERAGE_FORMS = [
+    ("coulomb_viscous", "coulomb_viscous", {}),
+    ("exp_stribeck", "armstrong", {"delta": 1.0}),
+    ("eq1", "stribeck", {}),
+    ("asym", "coulomb_viscous_asym", {}),
+]
+
+
+def coverage(seeds: int, shard: int = 0, shards: int = 1) -> list[dict]:
+    """Coverage of the true parameters by the 95 % profile intervals of the true form, fitted alone
+    (no selection), over ``seeds`` records per case: sweeps and positioning moves, white and AR(1)
+    noise at R2 = 90 % and 99 %."""
+    from brakefiv.identify.candidates import Candidate, Scale
+    from brakefiv.identify.noise import noise_model
+    from brakefiv.identify.select import SelectSettings, fit_candidate, profile_intervals
+
+    rows = []
+    k = 0
+    for curve, law, held in COVERAGE_FORMS:
+        for prof in ("sweep", "positioning"):
+            for phi in (0.0, 0.8):
+                for r2 in (0.9, 0.99):
+                    for _ in range(seeds):
+                        k += 1
+                        if k % shards != shard:
+                            continue
+                        rec = gen.make_record(curve, prof, n=1000, r2=r2, phi=phi, seed=50_000 + k)
+                        nm = noise_model(rec.v, rec.y)
+                        cand = Candidate.of(law, held)
+                        sc = Scale.of(rec.v, rec.y)
+                        f = fit_candidate(cand, rec.v, rec.y, nm, sc)
+                        ivs = profile_intervals(f, rec.v, rec.y, nm, sc, SelectSettings())
+                        for name, x in rec.curve.params.items():
+                            if name in held:
+                                continue
+                            iv = ivs[name]
+                            rows.append(
+                                {"curve": curve, "profile": prof, "phi": phi, "r2": r2, "param": name,
+                                 "covered": bool(iv["low"] <= x <= iv["high"])}
+                            )  # fmt: skip
+    return rows
+
+
+def coverage_table(rows: list[dict]) -> str:
+    lines = ["| form (curve) | noise | R2 | parameters covered | rate |", "|---|---|---|---|---|"]
+    for curve, law, held in COVERAGE_FORMS:
+        form = Candidate_name(law, held)
+        for phi in (0.0, 0.8):
+            for r2 in (0.9, 0.99):
+                sel = [r for r in rows if r["curve"] == curve and r["phi"] == phi and r["r2"] == r2]
+                if sel:
+                    c = sum(r["covered"] for r in sel)
+                    noise = "white" if phi == 0 else f"AR(1) {phi:g}"
+                    lines.append(
+                        f"| {form} ({curve}) | {noise} | {100 * r2:g} % | {c}/{len(sel)} | "
+                        f"{c / len(sel):.1%} |"
+                    )
+    c = sum(r["covered"] for r in rows)
+    lines.append(f"| all | | | {c}/{len(rows)} | {c / len(rows):.1%} |")
+    return "\n".join(lines)
+
+
+def Candidate_name(law: str, held: dict) -> str:  # noqa: N802 - the form's name as the selection writes it
+    from brakefiv.identify.candidates import Candidate
+
+    return Candidate.of(law, held).name
+
+
 def issue_cases(root: Path) -> int:
     """The issue's three situations on our generators (docs/identification.md, before and after)."""
     import dataclasses
@@ -248,7 +317,20 @@ def main() -> int:
     ap.add_argument("--issue-cases", type=Path)
     ap.add_argument("--shard", default="0/1", help="I/N: run every N-th case from the I-th (parallel runs)")
     ap.add_argument("--summarise", type=Path, nargs="*", help="only print the tables of these result files")
+    ap.add_argument(
+        "--coverage", type=int, metavar="SEEDS", help="the coverage study with SEEDS records per case"
+    )
     args = ap.parse_args()
+    if args.coverage:
+        shard, shards = (int(x) for x in args.shard.split("/"))
+        rows = coverage(args.coverage, shard, shards)
+        if args.out:
+            args.out.write_text(json.dumps(rows))
+        print(coverage_table(rows))
+        return 0
+    if args.summarise and all("param" in r for f in args.summarise for r in json.loads(f.read_text())):
+        print(coverage_table([r for f in args.summarise for r in json.loads(f.read_text())]))
+        return 0
     if args.summarise:
         print(summarise([r for f in args.summarise for r in json.loads(f.read_text())]))
         return 0
