@@ -7,8 +7,13 @@ from snakemake.utils import min_version
 min_version("9.0")
 
 
-# absolute, so that --directory elsewhere still finds the default config
-configfile: str(Path(workflow.basedir) / "config" / "config.yaml")
+# The config is the --configfile files of the command line (merged in their order), or
+# config/config.yaml when none is given: a job that a cluster executor starts in its own
+# Snakemake process gets the same --configfile files, so it sees the planner's config
+# (docs/cluster.md). Absolute, so that --directory elsewhere still finds the default.
+if not workflow.overwrite_configfiles:
+
+    configfile: str(Path(workflow.basedir) / "config" / "config.yaml")
 
 
 report: "workflow/report/workflow.rst"
@@ -30,7 +35,7 @@ declare_script_imports()
 
 
 onstart:
-    remove_stale_temporaries("results")
+    start_build()
 
 
 rule all:

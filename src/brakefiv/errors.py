@@ -60,3 +60,9 @@ class ImplausibleCampaignError(CampaignError):
     def __init__(self, check: str, problem: str) -> None:
         self.check = check
         super().__init__(f"implausible [{check}]: {problem}")
+
+
+class OutputWriteError(BrakefivError):
+    """An output could not be written for a reason outside the data: a full file system, a
+    disk quota, the process's file-size limit (``ulimit -f``). The message names the file,
+    the limit and the value found."""

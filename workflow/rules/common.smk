@@ -1,22 +1,42 @@
-# common.smk: config validation, campaign enumeration, wildcard constraints and
-# every input function of the workflow. Stage files (rules/<stage>.smk) hold rules only.
-import math
-import re
+# common.smk: config validation, wildcard constraints and the input functions of the
+# workflow. What a campaign holds (conditions, runs, the rules that build them) is asked of
+# brakefiv.campaigns.Campaigns; every output path comes from brakefiv.paths. Stage files
+# (rules/<stage>.smk) hold rules only.
+import os
+import sys
 from pathlib import Path
-
-import numpy as np
 
 from snakemake.exceptions import WorkflowError
 from snakemake.utils import validate
+from snakemake_interface_executor_plugins.settings import ExecMode
 
+from brakefiv import paths
+from brakefiv.campaigns import (
+    WILDCARDS,
+    Campaigns,
+    Targets,
+    check_campaigns,
+    condition_settings,
+)
 from brakefiv.config import (
+    check_config_files,
+    check_job_config,
+    config_digest,
     criteria_from_config,
     explain_validation_error,
     find_validation_error,
+    record_planned_config,
 )
 from brakefiv.errors import ConfigError
 from brakefiv.io import remove_stale_temporaries
+from brakefiv.paths import fmt
 
+# ---------------------------------------------------------------- validation
+# the files the config came from (the --configfile files, or config/config.yaml)
+CONFIG_FILES = [
+    str(f) for f in (workflow.overwrite_configfiles or workflow.configfiles)
+]
+check_config_files(CONFIG_FILES)  # e.g. a key given twice (YAML keeps the last one)
 try:
     validate(config, "../schemas/config.schema.yaml")
 except WorkflowError as err:
@@ -24,39 +44,33 @@ except WorkflowError as err:
     if _verr is None:
         raise
     raise ConfigError(explain_validation_error(_verr)) from None
+check_campaigns(config, os.getcwd())
+
+# One config everywhere: every process that parses this workflow (the planner and, on a
+# cluster, every job's own Snakemake) computes the digest of the config it sees. The planner
+# records it when it starts its jobs (onstart); a job whose config was never planned stops
+# with a named error (docs/cluster.md, "The config of a cluster job").
+CONFIG_DIGEST = config_digest(config)
+if workflow.exec_mode != ExecMode.DEFAULT:  # a job in its own Snakemake process
+    print(
+        f"brakefiv: job config sha256 {CONFIG_DIGEST} from {CONFIG_FILES}",
+        file=sys.stderr,
+    )
+    check_job_config(config, CONFIG_DIGEST, os.getcwd())
 
 REPO = Path(workflow.basedir)
 PKG = REPO / "src" / "brakefiv"
 CAMPAIGNS = config["campaigns"]
-if config["report"]["scorecard_campaign"] not in CAMPAIGNS:
-    raise ConfigError(
-        f"invalid config: key 'report.scorecard_campaign': campaign "
-        f"{config['report']['scorecard_campaign']!r} is not in 'campaigns' "
-        f"({', '.join(CAMPAIGNS)})"
-    )
 
 
 wildcard_constraints:
-    campaign=r"[A-Za-z][A-Za-z0-9_\-]*",
-    temp=r"-?\d+(\.\d+)?",
-    speed=r"\d+(\.\d+)?",
-    mode=r"stop|drag",
-    run=r"\d+",
-    seed=r"\d+",
+    **WILDCARDS,
 
 
 # Scheduling priority of the chain every temperature's results wait for: its stop
 # condition, identification, calibration and stop simulation (a partial rerun of one
 # temperature is as long as this chain; docs/performance.md). Order only, never results.
 CRITICAL_PATH = 10
-
-
-def fmt(x):
-    """Number -> wildcard string: 20 -> '20', -20.0 -> '-20', 12.5 -> '12.5', 1e-7 -> '0.0000001'."""
-    x = float(x)
-    if x.is_integer():
-        return str(int(x))
-    return np.format_float_positional(x, trim="-")
 
 
 def pkg(*modules):
@@ -71,14 +85,27 @@ def resource(path):
     return str(REPO / "resources" / path)
 
 
+def start_build():
+    """The onstart hook: record the planned config, remove the temporaries of killed writers."""
+    record_planned_config(config, CONFIG_DIGEST, os.getcwd())
+    print(
+        f"brakefiv: planned config sha256 {CONFIG_DIGEST} from {CONFIG_FILES}",
+        file=sys.stderr,
+    )
+    removed, kept = remove_stale_temporaries(paths.RESULTS)
+    for p in removed:
+        print(f"brakefiv: removed {p} (its writer is gone)", file=sys.stderr)
+    if kept:
+        print(
+            f"brakefiv: kept {len(kept)} temporaries of live or remote writers, e.g. {kept[0]}",
+            file=sys.stderr,
+        )
+
+
 # ---------------------------------------------------------------- campaigns
 # the data settings of the condition jobs only: figure settings, the plausibility tolerances
 # and the condition grouping must not rerun the preprocessing
-PRE_SETTINGS = {
-    k: v
-    for k, v in config["preprocess"].items()
-    if k not in ("figures", "plausibility", "temperature_tolerance")
-}
+PRE_SETTINGS = condition_settings(config["preprocess"])
 
 
 def temperature_tolerance():
@@ -87,12 +114,6 @@ def temperature_tolerance():
 
     return config["preprocess"].get("temperature_tolerance", TEMPERATURE_TOLERANCE)
 
-
-def is_files(campaign):
-    return CAMPAIGNS[campaign]["source"] == "files"
-
-
-FILES_CAMPAIGNS = [c for c in CAMPAIGNS if is_files(c)]
 
 # A files campaign's conditions and runs are those of its validated index, written by the
 # rig_index checkpoint (check_campaign reads every file); parsing only lists names. The
@@ -116,6 +137,25 @@ def files_index(campaign):
     return _INDEX_CACHE[key]
 
 
+CAMP = Campaigns(CAMPAIGNS, files_index)
+FILES_CAMPAIGNS = CAMP.files
+
+# the names other rule files use (brakefiv.campaigns.Campaigns has the documentation)
+is_files = CAMP.is_files
+files_conditions = CAMP.files_conditions
+conditions = CAMP.conditions
+temperatures = CAMP.temperatures
+condition_runs = CAMP.condition_runs
+stop_speed = CAMP.stop_speed
+stop_temperatures = CAMP.stop_temperatures
+drag_speeds = CAMP.drag_speeds
+condition_groups = CAMP.condition_groups
+files_condition_groups = CAMP.files_condition_groups
+stop_groups = CAMP.stop_groups
+condition_files = CAMP.condition_files
+sim_stop_temps = CAMP.stop_temperatures
+
+
 def files_index_ready(wildcards):
     """Input function: no file, but a job of a files campaign whose params (not its
     inputs) come from the index waits for the campaign's rig_index checkpoint."""
@@ -124,97 +164,21 @@ def files_index_ready(wildcards):
     return []
 
 
-def files_conditions(campaign):
-    """[(temp, mode, speed, [rig file paths in run order])] of a files campaign's index."""
-    return [
-        (
-            fmt(c["ambient_temperature"]),
-            c["test_mode"],
-            fmt(c["nominal_speed"]),
-            [r["path"] for r in c["runs"]],
-        )
-        for c in files_index(campaign)["conditions"]
-    ]
-
-
-def conditions(campaign):
-    """List of (temp, mode, speed, [run ids]) of a campaign, all as wildcard strings."""
-    c = CAMPAIGNS[campaign]
-    if is_files(campaign):
-        return [
-            (t, mode, v, [str(i) for i in range(1, len(files) + 1)])
-            for t, mode, v, files in files_conditions(campaign)
-        ]
-    out = []
-    for tcfg in c["temperatures"]:
-        t = fmt(tcfg["ambient"])
-        stops = c["stops"]
-        if stops["runs"] > 0:
-            out.append(
-                (
-                    t,
-                    "stop",
-                    fmt(stops["speed"]),
-                    [str(r) for r in range(1, stops["runs"] + 1)],
-                )
-            )
-        drags = c["drags"]
-        for v in drags["speeds"]:
-            if drags["runs"] > 0:
-                out.append(
-                    (t, "drag", fmt(v), [str(r) for r in range(1, drags["runs"] + 1)])
-                )
-    return out
-
-
-def temperatures(campaign):
-    """Ambient temperatures of a campaign (wildcard strings), in config/file order."""
-    seen = []
-    for t, _, _, _ in conditions(campaign):
-        if t not in seen:
-            seen.append(t)
-    return seen
-
-
-def condition_runs(campaign, temp, mode, speed):
-    for t, m, v, runs in conditions(campaign):
-        if (t, m, v) == (temp, mode, speed):
-            return runs
-    return []
-
-
-def stop_speed(campaign, temp):
-    """Nominal speed (wildcard string) of the stops at a temperature, or None."""
-    for t, m, v, _ in conditions(campaign):
-        if t == temp and m == "stop":
-            return v
-    return None
-
-
-def stop_temperatures(campaign):
-    """Temperatures (wildcard strings) that have a stop condition: what is identified,
-    simulated and compared with the rig's stops."""
-    return [t for t in temperatures(campaign) if stop_speed(campaign, t) is not None]
-
-
-def drag_speeds(campaign, temp):
-    return [v for t, m, v, _ in conditions(campaign) if t == temp and m == "drag"]
-
-
 # ---------------------------------------------------------------- paths
-RIG = "results/{campaign}/rig/T{temp}/{mode}_v{speed}/run{run}.nc"
-TRUTH = "results/{campaign}/truth/T{temp}/{mode}_v{speed}/run{run}.json"
-RIG_INDEX = "results/{campaign}/rig/index.json"
-PRE_RUN = "results/{campaign}/preprocessed/runs/T{temp}/{mode}_v{speed}/run{run}.nc"
-PRE_COND = "results/{campaign}/preprocessed/T{temp}/{mode}_v{speed}.nc"
+RIG = paths.RIG
+TRUTH = paths.TRUTH
+RIG_INDEX = paths.RIG_INDEX
+PRE_RUN = paths.PRE_RUN
+PRE_COND = paths.PRE_COND
+CONDITION_LOG = paths.CONDITION_LOG
+PRE_RUN_DIR = paths.PRE_RUN_DIR
 
 
 def files_condition_paths(wildcards):
     """The rig files of one condition of a files campaign, in run order (from its index)."""
-    for t, m, v, files in files_conditions(wildcards.campaign):
-        if (t, m, v) == (wildcards.temp, wildcards.mode, wildcards.speed):
-            return files
-    return []
+    return CAMP.files_condition_paths(
+        wildcards.campaign, wildcards.temp, wildcards.mode, wildcards.speed
+    )
 
 
 def run_preprocessed(wildcards):
@@ -227,80 +191,8 @@ def run_preprocessed(wildcards):
 
 # ------------------------------------------------ condition jobs (docs/performance.md)
 # The job unit is the condition: one job generates (synthetic) or reads (files) and
-# preprocesses every run of one campaign x temperature x mode x speed. A rule's outputs
-# are fixed lists, so the conditions of a synthetic campaign are grouped into rules whose
-# conditions have the same runs; each rule's wildcard constraints select exactly its
-# conditions. A files campaign's runs are known only after its rig_index checkpoint: one
-# rule per campaign and mode writes the condition's runs into a directory (PRE_RUN_DIR).
-CONDITION_LOG = "results/{campaign}/logs/condition/T{temp}/{mode}_v{speed}.log"
-PRE_RUN_DIR = "results/{campaign}/preprocessed/runs/T{temp}/{mode}_v{speed}"
-
-
-def _rule_part(s):
-    return re.sub(r"\W", "_", str(s).replace("-", "m").replace(".", "p"))
-
-
-def _unique(name, names):
-    while name in names:
-        name = f"{name}_"
-    names.add(name)
-    return name
-
-
-# names of the condition rules of the files campaigns (taken first, the synthetic ones yield)
-_FILES_CONDITION_RULES = {}
-for _c in FILES_CAMPAIGNS:
-    for _mode in ("stop", "drag"):
-        _FILES_CONDITION_RULES[
-            _unique(
-                f"condition_{_rule_part(f'{_c}_{_mode}')}", set(_FILES_CONDITION_RULES)
-            )
-        ] = (_c, _mode)
-
-
-def condition_groups():
-    """Rules of the condition jobs of the synthetic campaigns: [(rule name, campaign,
-    wildcard constraints, run ids)].
-
-    One rule per campaign and mode when all its conditions have the same runs, else one
-    rule per condition (for files campaigns see files_condition_groups).
-    """
-    groups, names = [], set(_FILES_CONDITION_RULES)
-    for c in CAMPAIGNS:
-        if is_files(c):
-            continue
-        conds = conditions(c)
-        for mode in ("stop", "drag"):
-            cm = [x for x in conds if x[1] == mode]
-            runsets = {tuple(x[3]) for x in cm}
-            if len(runsets) == 1:
-                parts = [(f"{c}_{mode}", {"mode": mode}, list(runsets.pop()))]
-            else:
-                parts = [
-                    (
-                        f"{c}_T{t}_{mode}_v{v}",
-                        {"temp": re.escape(t), "mode": mode, "speed": re.escape(v)},
-                        list(runs),
-                    )
-                    for t, _, v, runs in cm
-                ]
-            for label, constraints, runs in parts:
-                name = _unique(f"condition_{_rule_part(label)}", names)
-                constraints = {"campaign": re.escape(c), **constraints}
-                groups.append((name, c, constraints, runs))
-    return groups
-
-
-def files_condition_groups():
-    """Rules of the condition jobs of the files campaigns: [(rule name, wildcard
-    constraints)], one per campaign and mode (the runs come from the index at job time).
-    """
-    return [
-        (name, {"campaign": re.escape(c), "mode": mode})
-        for name, (c, mode) in _FILES_CONDITION_RULES.items()
-    ]
-
-
+# preprocesses every run of one campaign x temperature x mode x speed; the grouping of
+# conditions into rules is Campaigns.condition_groups / files_condition_groups.
 def files_condition_inputs(wildcards):
     """Input function: the rig files of one condition of a files campaign, in run order."""
     files = files_condition_paths(wildcards)
@@ -315,6 +207,15 @@ def files_condition_inputs(wildcards):
 def files_runs(wildcards):
     """Params function: the run ids of one condition of a files campaign."""
     return condition_runs(
+        wildcards.campaign, wildcards.temp, wildcards.mode, wildcards.speed
+    )
+
+
+def files_run_digests(wildcards):
+    """Params function: the content digests of a files condition's rig files (from the
+    index): a file replaced by another with an older modification time still reruns it.
+    """
+    return CAMP.files_run_digests(
         wildcards.campaign, wildcards.temp, wildcards.mode, wildcards.speed
     )
 
@@ -344,33 +245,6 @@ def condition_run_settings(runs):
     return fn
 
 
-def stop_groups():
-    """Rules of the identification jobs: [(rule name, campaign, wildcard constraints, stop runs)].
-
-    Synthetic campaigns: one rule per campaign when the stops of all its temperatures
-    have the same runs, else one rule per temperature. A files campaign has one rule,
-    with stop runs ``None`` (from the campaign's index at job time).
-    """
-    groups, names = [], set()
-    for c in CAMPAIGNS:
-        if is_files(c):
-            name = _unique(f"identify_temperature_{_rule_part(c)}", names)
-            groups.append((name, c, {"campaign": re.escape(c)}, None))
-            continue
-        temps = stop_temperatures(c)
-        runs = {t: condition_runs(c, t, "stop", stop_speed(c, t)) for t in temps}
-        if not temps:
-            continue
-        if len({tuple(r) for r in runs.values()}) == 1:
-            parts = [(c, {}, runs[temps[0]])]
-        else:
-            parts = [(f"{c}_T{t}", {"temp": re.escape(t)}, runs[t]) for t in temps]
-        for label, constraints, rr in parts:
-            name = _unique(f"identify_temperature_{_rule_part(label)}", names)
-            groups.append((name, c, {"campaign": re.escape(c), **constraints}, rr))
-    return groups
-
-
 def condition_run_outputs(campaigns=None):
     """Every per-run output of the condition jobs (rig and truth files of synthetic
     campaigns, PRE_RUN files; a files campaign's PRE_RUN_DIR), requested by the default
@@ -378,57 +252,19 @@ def condition_run_outputs(campaigns=None):
     is requested (Snakemake compares params and inputs only while every output has its
     metadata). Default: the synthetic campaigns (parse time); a files campaign's come
     through its checkpoint (:func:`files_targets`)."""
-    out = []
-    if campaigns is None:
-        campaigns = [c for c in CAMPAIGNS if not is_files(c)]
-    for c in campaigns:
-        for t, m, v, runs in conditions(c):
-            if is_files(c):
-                out.append(PRE_RUN_DIR.format(campaign=c, temp=t, mode=m, speed=v))
-                continue
-            for r in runs:
-                wc = dict(campaign=c, temp=t, mode=m, speed=v, run=r)
-                out += [PRE_RUN.format(**wc), RIG.format(**wc), TRUTH.format(**wc)]
-    return out
-
-
-def condition_files(campaign, mode=None):
-    """All per-condition preprocessed files of a campaign (optionally one mode)."""
-    return [
-        PRE_COND.format(campaign=campaign, temp=t, mode=m, speed=v)
-        for t, m, v, _ in conditions(campaign)
-        if mode is None or m == mode
-    ]
+    return CAMP.condition_run_outputs(campaigns)
 
 
 # ---------------------------------------------------------------- targets
-_TARGETS = []
-
-
-def register_targets(fn):
-    """Register a target function of the default target (one per stage): ``fn()`` ->
-    paths independent of the campaigns, or ``fn(campaigns)`` -> the paths of those
-    campaigns (a function of one argument)."""
-    _TARGETS.append((fn.__code__.co_argcount == 1, fn))
-    return fn
-
-
-def targets_of(campaigns, independent=True):
-    """The registered targets of ``campaigns`` (and the campaign-independent ones),
-    in registration order. A files campaign's need its index: input functions only."""
-    out = []
-    for per_campaign, fn in _TARGETS:
-        if per_campaign:
-            out.extend(fn(campaigns))
-        elif independent:
-            out.extend(fn())
-    return out
+TARGETS = Targets()
+register_targets = TARGETS.register
+targets_of = TARGETS.of
 
 
 def all_targets():
     """Parse-time targets of the default target: the synthetic campaigns' and the
     campaign-independent ones (a files campaign's come from files_targets)."""
-    return targets_of([c for c in CAMPAIGNS if not is_files(c)])
+    return targets_of(CAMP.synthetic)
 
 
 def files_targets():
@@ -448,6 +284,9 @@ def _dir_targets(directory):
 
 
 # ---------------------------------------------------------------- report
+MANIFEST = paths.MANIFEST
+
+
 def results_dir_outputs(wildcards):
     """Every registered final output under results/<campaign>/ (manifest excluded)."""
     prefix = f"results/{wildcards.campaign}/"
@@ -460,13 +299,13 @@ def results_dir_outputs(wildcards):
 
 @register_targets
 def _manifest_targets(campaigns):
-    return [f"results/{c}/MANIFEST.sha256" for c in campaigns]
+    return [MANIFEST.format(campaign=c) for c in campaigns]
 
 
 @register_targets
 def _manifest_paperb_target():
     if config.get("paperB", {}).get("enabled", False):
-        return ["results/paperB/MANIFEST.sha256"]
+        return [paths.PAPERB_MANIFEST]
     return []
 
 
@@ -482,7 +321,7 @@ def scorecard_stop_files():
 def scorecard_inputs(wildcards):
     """Every final output of the scorecard campaign and of paper B."""
     c = config["report"]["scorecard_campaign"]
-    prefixes = (f"results/{c}/", "results/paperB/", "results/plausible/")
+    prefixes = (f"results/{c}/", paths.PAPERB + "/", paths.PLAUSIBLE + "/")
     outs = [
         t
         for t in _dir_targets(c)
@@ -493,16 +332,16 @@ def scorecard_inputs(wildcards):
 
 @register_targets
 def _scorecard_targets():
-    return ["results/REPRODUCTION.md", "results/REPRODUCTION.csv"]
+    return [paths.REPRODUCTION_MD, paths.REPRODUCTION_CSV]
 
 
 # ---------------------------------------------------------------- simulate
-SIM_FRICTION = "results/{campaign}/identify/T{temp}/params.json"
-SIM_CONST = "results/{campaign}/simulate/T{temp}/v{speed}.nc"
-SIM_STOP = "results/{campaign}/simulate/T{temp}/stop.nc"
-SIM_VIB = "results/{campaign}/identify/T{temp}/vibration.json"
-SIM_CAMPAIGN = "results/{campaign}/simulate/{kind}.nc"
-SIM_FIG = "results/{campaign}/figures/{name}.png"
+SIM_FRICTION = paths.SIM_FRICTION
+SIM_CONST = paths.SIM_CONST
+SIM_STOP = paths.SIM_STOP
+SIM_VIB = paths.SIM_VIB
+SIM_CAMPAIGN = paths.SIM_CAMPAIGN
+SIM_FIG = paths.SIM_FIG
 SIM_SPEEDS = [
     fmt(config["simulate"]["constant"]["high_speed"]),
     fmt(config["simulate"]["constant"]["low_speed"]),
@@ -531,11 +370,6 @@ SIM_MODULES = (
 def sim_cfg(*keys):
     """The parts of the simulate config a rule uses (params changes rerun only what they affect)."""
     return {k: config["simulate"][k] for k in keys}
-
-
-def sim_stop_temps(campaign):
-    """Temperatures of a campaign that have a stop condition (Fig 11 needs one)."""
-    return stop_temperatures(campaign)
 
 
 def sim_stop_condition(wildcards):
@@ -613,8 +447,8 @@ def _simulate_targets(campaigns):
             continue
         names = [n for n in SIM_FIGURES if n != "paperA_fig11" or sim_stop_temps(c)]
         out += [SIM_FIG.format(campaign=c, name=n) for n in names]
-        out.append(f"results/{c}/tables/paperA_claims.csv")
-        out.append(f"results/{c}/tables/paperA_claims.md")
+        out.append(paths.CLAIMS_CSV.format(campaign=c))
+        out.append(paths.CLAIMS_MD.format(campaign=c))
     return out
 
 
@@ -622,13 +456,13 @@ def _simulate_targets(campaigns):
 # Paper A sec. 4.2 over the plausible space (docs/plausible-space.md); campaign independent
 # (paper A's Table 1 laws), one job per reading so that the readings run in parallel and a
 # change of one reading's factors reruns only that reading.
-PLAUSIBLE = "results/plausible"
-PLAUSIBLE_READING = "results/plausible/readings/{reading}.nc"
-PLAUSIBLE_CLAIMS = "results/plausible/claims.csv"
-PLAUSIBLE_CLAIMS_MD = "results/plausible/claims.md"
-PLAUSIBLE_BEST_JSON = "results/plausible/best.json"
-PLAUSIBLE_BEST = "results/plausible/best.nc"
-PLAUSIBLE_FIG = "results/plausible/figures/claim_fractions.png"
+PLAUSIBLE = paths.PLAUSIBLE
+PLAUSIBLE_READING = paths.PLAUSIBLE_READING
+PLAUSIBLE_CLAIMS = paths.PLAUSIBLE_CLAIMS
+PLAUSIBLE_CLAIMS_MD = paths.PLAUSIBLE_CLAIMS_MD
+PLAUSIBLE_BEST_JSON = paths.PLAUSIBLE_BEST_JSON
+PLAUSIBLE_BEST = paths.PLAUSIBLE_BEST
+PLAUSIBLE_FIG = paths.PLAUSIBLE_FIG
 PLAUSIBLE_MODULES = (*SIM_MODULES, "simulate/plausible.py", "simulate/claims.py")
 
 
@@ -672,12 +506,12 @@ def _plausible_targets():
         PLAUSIBLE_CLAIMS_MD,
         PLAUSIBLE_BEST,
         PLAUSIBLE_FIG,
-        "results/plausible/MANIFEST.sha256",
+        paths.PLAUSIBLE_MANIFEST,
     ]
 
 
 # ---------------------------------------------------------------- diagnose
-DIAGNOSIS = "results/{campaign}/diagnosis"
+DIAGNOSIS = paths.DIAGNOSIS
 DIAGNOSIS_FIGURES = ("residuals_mu_v", "residuals_vibration", "gains")
 
 
@@ -685,7 +519,7 @@ def diagnose_params_files(wildcards):
     if not config["diagnose"]["baseline_from_identify"]:
         return []
     return [
-        f"results/{wildcards.campaign}/identify/T{t}/params.json"
+        paths.ID_PARAMS.format(campaign=wildcards.campaign, temp=t)
         for t in sim_stop_temps(wildcards.campaign)
     ]
 
@@ -699,7 +533,7 @@ def diagnose_sim_temperatures(campaign):
 
 def diagnose_sim_files(wildcards):
     return [
-        f"results/{wildcards.campaign}/simulate/T{fmt(t)}/stop.nc"
+        SIM_STOP.format(campaign=wildcards.campaign, temp=fmt(t))
         for t in diagnose_sim_temperatures(wildcards.campaign)
     ]
 
@@ -709,10 +543,12 @@ def _diagnose_targets(campaigns):
     out = []
     for c in campaigns:
         out += [
-            f"results/{c}/diagnosis/diagnosis.json",
-            f"results/{c}/diagnosis/diagnosis.md",
+            paths.DIAGNOSIS_JSON.format(campaign=c),
+            paths.DIAGNOSIS_MD.format(campaign=c),
         ]
-        out += [f"results/{c}/diagnosis/{n}.png" for n in DIAGNOSIS_FIGURES]
+        out += [
+            paths.DIAGNOSIS_FIGURE.format(campaign=c, name=n) for n in DIAGNOSIS_FIGURES
+        ]
     return out
 
 

@@ -82,6 +82,9 @@ for _name, _constraints in files_condition_groups():
             runtime=10,
         params:
             runs=files_runs,
+            # the runs' content digests (index): new content reruns the condition whatever
+            # the files' modification times
+            digests=files_run_digests,
             pre_runs=files_run_outputs,
             settings=PRE_SETTINGS,
             campaign="{campaign}",

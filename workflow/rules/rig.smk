@@ -1,5 +1,5 @@
 # rig stage rules (see common.smk for paths and input functions)
-from brakefiv.rig.format import usable_rig_files
+from brakefiv.rig.format import entry_fingerprints, usable_rig_files
 from brakefiv.rig.settings import run_settings
 
 # Fill the virtual-rig defaults of campaign.schema.yaml into every synthetic campaign
@@ -27,6 +27,10 @@ checkpoint rig_index:
     params:
         campaign="{campaign}",
         path=lambda wc: CAMPAIGNS[wc.campaign]["path"],
+        # every entry of the directory by name, size and modification and change times (a
+        # stat, no file opened): a file replaced by an older copy, or a new entry that is
+        # not read, reruns the index, which identifies each run by its content digest
+        entries=lambda wc: entry_fingerprints(CAMPAIGNS[wc.campaign]["path"]),
         settings=PRE_SETTINGS,
         plausibility=config["preprocess"].get("plausibility", {}),
         accept=lambda wc: CAMPAIGNS[wc.campaign].get("accept", {}),

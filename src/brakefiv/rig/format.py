@@ -31,6 +31,7 @@ import logging
 import math
 import os
 from collections.abc import Callable, Iterable, Mapping
+from dataclasses import dataclass
 from pathlib import Path
 from typing import Any
 
@@ -55,14 +56,21 @@ __all__ = [
     "TIME_UNITS",
     "UNIFORM_RTOL",
     "VARIABLES",
+    "Listing",
+    "NOMINAL_DIGITS",
+    "RIG_SUFFIX",
     "check_campaign",
+    "entry_fingerprints",
     "entry_problem",
+    "file_digest",
     "list_rig_files",
+    "nominal_value",
     "parse_attributes",
     "read_attributes",
     "read_rig",
     "sample_rate",
     "scan_directory",
+    "scan_entries",
     "temperature_groups",
     "time_precision",
     "usable_rig_files",
@@ -136,18 +144,40 @@ def _scalar(value: Any) -> Any:
     return value
 
 
-def _number(path: object, attrs: Mapping[str, Any], name: str, *, positive: bool = False) -> float:
+NOMINAL_DIGITS = 6
+"""Resolution of the numeric global attributes: significant digits (float32 holds 7), so that
+float noise (``30.100000381469727``, the float32 of 30.1 read as float64) is one value."""
+
+
+def nominal_value(value: Any) -> float:
+    """An attribute number at the format's resolution: the shortest decimal of its stored
+    type (a float32 30.1 is 30.1, not 30.100000381469727), rounded to :data:`NOMINAL_DIGITS`
+    significant digits."""
+    if isinstance(value, np.floating) and value.dtype.itemsize < 8:
+        value = float(np.format_float_positional(value, unique=True, trim="-"))
+    value = float(value)
+    if value == 0.0 or not math.isfinite(value):
+        return value + 0.0
+    return float(f"{value:.{NOMINAL_DIGITS}g}") + 0.0
+
+
+def _number(
+    path: object, attrs: Mapping[str, Any], name: str, *, positive: bool = False, nominal: bool = False
+) -> float:
     try:
-        value = _scalar(attrs[name])
+        raw = attrs[name]
+        if isinstance(raw, np.ndarray) and raw.size == 1:
+            raw = raw.reshape(())[()]
+        value = raw if isinstance(raw, np.floating) else _scalar(raw)
     except KeyError:
         raise RigFormatError(path, f"missing global attribute {name!r}") from None
     except ValueError as exc:
         raise RigFormatError(path, f"global attribute {name!r} {exc}") from None
-    if isinstance(value, bool) or not isinstance(value, int | float):
+    if isinstance(value, bool | np.bool_) or not isinstance(value, int | float | np.floating):
         raise RigFormatError(path, f"global attribute {name!r} must be a number, got {value!r}")
-    value = float(value)
-    if not math.isfinite(value):
-        raise RigFormatError(path, f"global attribute {name!r} is not finite ({value})")
+    if not math.isfinite(float(value)):
+        raise RigFormatError(path, f"global attribute {name!r} is not finite ({float(value)})")
+    value = nominal_value(value) if nominal else float(value)
     if positive and value <= 0:
         raise RigFormatError(path, f"global attribute {name!r} must be > 0, got {value}")
     return value
@@ -186,7 +216,8 @@ def parse_attributes(attrs: Mapping[str, Any], path: object = "<dataset>") -> di
     -------
     ``format`` (str), ``ambient_temperature`` [degC], ``test_mode`` (str),
     ``nominal_speed`` [km/h], ``nominal_normal_force`` [N], ``run`` (int),
-    ``friction_radius`` [m], ``wheel_radius`` [m], ``pads`` (int).
+    ``friction_radius`` [m], ``wheel_radius`` [m], ``pads`` (int). The five real numbers
+    are read at the format's resolution (:func:`nominal_value`: a float32 ``30.1`` is 30.1).
 
     Raises
     ------
@@ -201,13 +232,13 @@ def parse_attributes(attrs: Mapping[str, Any], path: object = "<dataset>") -> di
         raise RigFormatError(path, f"global attribute 'test_mode' is {mode!r}, expected one of {TEST_MODES}")
     return {
         "format": fmt,
-        "ambient_temperature": _number(path, attrs, "ambient_temperature"),
+        "ambient_temperature": _number(path, attrs, "ambient_temperature", nominal=True),
         "test_mode": mode,
-        "nominal_speed": _number(path, attrs, "nominal_speed", positive=True),
-        "nominal_normal_force": _number(path, attrs, "nominal_normal_force", positive=True),
+        "nominal_speed": _number(path, attrs, "nominal_speed", positive=True, nominal=True),
+        "nominal_normal_force": _number(path, attrs, "nominal_normal_force", positive=True, nominal=True),
         "run": _integer(path, attrs, "run", 1),
-        "friction_radius": _number(path, attrs, "friction_radius", positive=True),
-        "wheel_radius": _number(path, attrs, "wheel_radius", positive=True),
+        "friction_radius": _number(path, attrs, "friction_radius", positive=True, nominal=True),
+        "wheel_radius": _number(path, attrs, "wheel_radius", positive=True, nominal=True),
         "pads": _integer(path, attrs, "pads", 1),
     }
 
@@ -295,7 +326,41 @@ def _check_variable(path: object, ds: xr.Dataset, name: str, units: str) -> None
     if not np.all(finite):
         n_nan = int(np.count_nonzero(np.isnan(values)))
         n_inf = int(values.size - np.count_nonzero(finite) - n_nan)
+        fill = _fill_hits(path, name, da)
+        if fill is not None and fill[0] == n_nan and n_inf == 0:
+            count, first, value, attr = fill
+            raise RigFormatError(
+                path,
+                f"variable {name!r} has {count} sample(s) equal to its {attr} {value!r} (first at sample "
+                f"{first}), which netCDF reads as missing; the format allows no missing values: if they "
+                f"are measured samples, write the file without {attr} (as brakefiv.rig.format.write_rig "
+                "does) or with one outside the data's range",
+            )
         raise RigFormatError(path, f"variable {name!r} contains {n_nan} NaN and {n_inf} Inf values")
+
+
+def _fill_hits(path: object, name: str, da: xr.DataArray) -> tuple[int, int, Any, str] | None:
+    """``(count, first index, value, attribute)`` of the stored samples of ``name`` equal to its
+    ``_FillValue`` or ``missing_value`` (which xarray decodes as NaN), read raw from the file;
+    None if the variable has neither or ``path`` is not a readable file."""
+    attr = next((a for a in ("_FillValue", "missing_value") if a in da.encoding or a in da.attrs), None)
+    if attr is None or not isinstance(path, str | os.PathLike) or not os.path.isfile(path):
+        return None
+    import netCDF4
+
+    try:
+        with netCDF4.Dataset(os.fspath(path), "r") as nc:
+            var = nc.variables[name]
+            var.set_auto_maskandscale(False)
+            raw = np.asarray(var[:])
+            value = var.getncattr(attr)
+    except Exception:  # noqa: BLE001 - only a better message is at stake
+        return None
+    hits = np.flatnonzero(np.isin(raw, np.atleast_1d(value)))
+    if hits.size == 0:
+        return None
+    shown = _scalar(np.atleast_1d(value)[:1])
+    return int(hits.size), int(hits[0]), shown, attr
 
 
 def validate_rig(ds: xr.Dataset, path: object = "<dataset>") -> dict[str, Any]:
@@ -344,12 +409,34 @@ def validate_rig(ds: xr.Dataset, path: object = "<dataset>") -> dict[str, Any]:
 
 
 # ---------------------------------------------------------------- reading / writing
+def _unreadable(p: Path) -> str | None:
+    """Why this process may not read ``p`` (permissions), or None."""
+    if os.access(p, os.R_OK):
+        return None
+    try:
+        st = p.stat()
+        who = f"mode {stat_mode(st.st_mode)}, owner uid {st.st_uid}"
+    except OSError:
+        who = "mode unknown"
+    return f"cannot be read: permission denied ({who}; this process runs as uid {os.geteuid()})"
+
+
+def stat_mode(mode: int) -> str:
+    """``-rw-r-----`` of a file mode."""
+    import stat
+
+    return stat.filemode(mode)
+
+
 def _open(path: str | os.PathLike[str]) -> xr.Dataset:
     p = Path(path)
     if not p.exists():
         raise RigFormatError(p, "file does not exist")
     if not p.is_file():
         raise RigFormatError(p, "not a regular file")
+    problem = _unreadable(p)
+    if problem is not None:
+        raise RigFormatError(p, problem)
     try:
         with xr.open_dataset(
             p, engine="netcdf4", decode_times=False, decode_timedelta=False, cache=False
@@ -357,6 +444,8 @@ def _open(path: str | os.PathLike[str]) -> xr.Dataset:
             return ds.load()
     except RigFormatError:
         raise
+    except PermissionError as exc:
+        raise RigFormatError(p, f"cannot be read: permission denied ({exc.strerror})") from None
     except Exception as exc:  # netCDF4/HDF5 raise OSError, RuntimeError, ValueError, ...
         raise RigFormatError(p, f"not a readable NetCDF4 file (truncated or wrong format): {exc}") from None
 
@@ -425,41 +514,126 @@ def _inside(root: Path, path: Path) -> bool:
     return True
 
 
+RIG_SUFFIX = ".nc"
+"""Suffix of a rig file, compared without case (``RUN3.NC`` is a run)."""
+
+
+@dataclass(frozen=True)
+class Listing:
+    """Every entry below a campaign directory, sorted: the candidate rig files and the
+    entries not read, each with the reason.
+
+    Attributes
+    ----------
+    files
+        ``*.nc`` entries (any case of the suffix), as paths joined onto the directory as given;
+        symlinks included even if they dangle, loop or leave the directory, so that
+        :func:`check_campaign` can reject them by name.
+    skipped
+        ``(path, reason)`` of every other entry: hidden files and directories (names starting
+        with ``.``), files that are not ``*.nc``, symlinked directories (not followed).
+    unlistable
+        ``(directory, reason)`` of directories that could not be listed (their runs would be
+        missing).
+    """
+
+    files: list[str]
+    skipped: list[tuple[str, str]]
+    unlistable: list[tuple[str, str]]
+
+
+SKIP_HIDDEN = (
+    "hidden (the name starts with '.': a copy in progress, an editor's or the system's file): not read"
+)
+SKIP_SUFFIX = "not a rig file (*.nc): not read"
+SKIP_LINKED_DIR = "a symlinked directory: not followed (its files may lie outside the campaign)"
+
+
+def scan_entries(directory: str | os.PathLike[str]) -> Listing:
+    """List every entry below ``directory`` (recursive) without opening any file.
+
+    Only names and ``lstat`` are used. A missing directory gives an empty listing.
+    """
+    root = os.fspath(directory)
+    files: list[str] = []
+    skipped: list[tuple[str, str]] = []
+    unlistable: list[tuple[str, str]] = []
+
+    def onerror(exc: OSError) -> None:
+        name = exc.filename if exc.filename is not None else root
+        reason = "permission denied" if isinstance(exc, PermissionError) else (exc.strerror or str(exc))
+        unlistable.append((os.fspath(name), f"cannot be listed: {reason}"))
+
+    if not os.path.isdir(root):
+        return Listing([], [], [])
+    for here, dirs, names in os.walk(root, onerror=onerror, followlinks=False):
+        for d in sorted(dirs):
+            full = os.path.join(here, d)
+            if d.startswith("."):
+                skipped.append((full, SKIP_HIDDEN))
+            elif os.path.islink(full):
+                skipped.append((full, SKIP_LINKED_DIR))
+        dirs[:] = sorted(
+            d for d in dirs if not d.startswith(".") and not os.path.islink(os.path.join(here, d))
+        )
+        for n in sorted(names):
+            full = os.path.join(here, n)
+            if n.startswith("."):
+                skipped.append((full, SKIP_HIDDEN))
+            elif n.lower().endswith(RIG_SUFFIX):
+                files.append(full)
+            else:
+                skipped.append((full, SKIP_SUFFIX))
+    return Listing(sorted(files), sorted(skipped), sorted(unlistable))
+
+
+def entry_fingerprints(directory: str | os.PathLike[str]) -> list[tuple[str, int, int, int]]:
+    """``(path, size, mtime_ns, ctime_ns)`` of every entry of :func:`scan_entries` (read or
+    skipped), from ``lstat`` only: what changes when a file is replaced, even by a copy with
+    an older modification time (its change time is set by the system, not by the copy)."""
+    listing = scan_entries(directory)
+    out = []
+    for p in [*listing.files, *(q for q, _ in listing.skipped), *(q for q, _ in listing.unlistable)]:
+        try:
+            st = os.lstat(p)
+            out.append((p, st.st_size, st.st_mtime_ns, st.st_ctime_ns))
+        except OSError:
+            out.append((p, -1, 0, 0))
+    return sorted(out)
+
+
 def list_rig_files(directory: str | os.PathLike[str]) -> list[str]:
-    """All ``*.nc`` entries below ``directory`` (recursive), sorted, as paths joined onto
-    ``directory`` as given (relative stays relative).
+    """All ``*.nc`` entries (any case of the suffix) below ``directory`` (recursive), sorted,
+    as paths joined onto ``directory`` as given (relative stays relative).
 
     Only lists (never opens or resolves): symlinks are listed even if they leave the
     directory, dangle or loop, so that :func:`check_campaign` can reject them by name.
-    Returns ``[]`` if the directory does not exist or cannot be listed.
+    Hidden entries and symlinked directories are not listed (:func:`scan_entries` gives
+    them with the reason). Returns ``[]`` if the directory does not exist or cannot be listed.
     """
-    root = Path(directory)
-    try:
-        if not root.is_dir():
-            return []
-        found = sorted(root.rglob("*.nc"))
-    except (OSError, RuntimeError):
-        return []
-    out = []
-    for p in found:
-        try:
-            if p.name.startswith(".") or not (p.is_symlink() or p.is_file()):
-                continue
-        except (OSError, RuntimeError):
-            pass  # listed: check_campaign names the entry
-        out.append(os.path.join(os.fspath(directory), os.fspath(p.relative_to(root))))
-    return out
+    return scan_entries(directory).files
 
 
-def entry_problem(path: str | os.PathLike[str], real_root: Path | None) -> str | None:
+def entry_problem(
+    path: str | os.PathLike[str], real_root: Path | None, root: str | None = None
+) -> str | None:
     """Why a listed ``*.nc`` entry cannot be a run (``None`` if it can be read).
 
-    Names: braces in the name (the workflow cannot use such a path), a symlink loop, a
-    dangling symlink, not a regular file, or a path resolving outside ``real_root``.
+    Names: braces in the file name or in the name of a directory on its way below ``root``
+    (the workflow cannot use such a path), a symlink loop, a dangling symlink, not a regular
+    file, a path resolving outside ``real_root``, or a file this process may not read.
     """
     name = os.fspath(path)
-    if "{" in name or "}" in name:
+    rel = os.path.relpath(name, root) if root is not None else os.path.basename(name)
+    parts = Path(rel).parts
+    if "{" in parts[-1] or "}" in parts[-1]:
         return "file name contains '{' or '}', which the workflow cannot use in a path; rename the file"
+    for d in parts[:-1]:
+        if "{" in d or "}" in d:
+            return (
+                f"the name of its directory {d!r} contains '{{' or '}}', which the workflow cannot use in a "
+                "path; rename the directory"
+            )
     p = Path(name)
     try:
         p.resolve(strict=True)
@@ -473,7 +647,7 @@ def entry_problem(path: str | os.PathLike[str], real_root: Path | None) -> str |
         return "not a regular file"
     if real_root is not None and not _inside(real_root, p):
         return "resolves outside the campaign directory"
-    return None
+    return _unreadable(p)
 
 
 def usable_rig_files(directory: str | os.PathLike[str]) -> list[str]:
@@ -485,7 +659,7 @@ def usable_rig_files(directory: str | os.PathLike[str]) -> list[str]:
         real_root = root.resolve()
     except (OSError, RuntimeError):
         return []
-    return [p for p in list_rig_files(directory) if entry_problem(p, real_root) is None]
+    return [p for p in list_rig_files(directory) if entry_problem(p, real_root, os.fspath(directory)) is None]
 
 
 def read_attributes(path: str | os.PathLike[str]) -> dict[str, Any]:
@@ -507,6 +681,9 @@ def read_attributes(path: str | os.PathLike[str]) -> dict[str, Any]:
     """
     import netCDF4
 
+    problem = _unreadable(Path(path))
+    if problem is not None and Path(path).exists():
+        raise RigFormatError(path, problem)
     try:
         with netCDF4.Dataset(os.fspath(path), "r") as nc:
             attrs = {k: nc.getncattr(k) for k in nc.ncattrs()}
@@ -618,7 +795,9 @@ def check_campaign(
         The campaign index: shared attributes and, per condition (nominal temperature,
         mode, speed), the runs in the order the workflow numbers them (by ``run``
         attribute, then path; the workflow plans every job of a files campaign from this
-        index), each with its ``measured_ambient_temperature``.
+        index), each with its ``measured_ambient_temperature`` and ``file_sha256`` (the
+        digest of its bytes), and ``files``: the number of files read and every other entry
+        of the directory with the reason it was not read (``skipped``).
 
     Raises
     ------
@@ -626,32 +805,46 @@ def check_campaign(
         For a defective file, or an entry that cannot be a run (:func:`entry_problem`:
         braces in the name, symlink loop, dangling link, escape from the directory).
     CampaignError
-        If the directory does not exist, holds no runs, the runs disagree in
+        If the directory does not exist, cannot be listed (or one of its subdirectories
+        cannot), holds no runs, the runs disagree in
         ``friction_radius``, ``wheel_radius`` or ``pads``, two files of one condition carry
         the same ``run``, the temperatures do not separate into conditions within the
         tolerance, or one temperature holds stops at two nominal speeds (identification
         takes one stop condition per temperature; the second would be left out).
     """
+    skipped: list[tuple[str, str]] = []
+    root_name: str | None = None
     if isinstance(source, str | os.PathLike):
         root = Path(source)
+        root_name = os.fspath(source)
         if not root.exists():
-            raise CampaignError(f"campaign directory {os.fspath(source)!r} does not exist")
+            raise CampaignError(f"campaign directory {root_name!r} does not exist")
         if not root.is_dir():
-            raise CampaignError(f"campaign path {os.fspath(source)!r} is not a directory")
-        files = list_rig_files(source)
+            raise CampaignError(f"campaign path {root_name!r} is not a directory")
+        if not os.access(root, os.R_OK | os.X_OK):
+            raise CampaignError(f"campaign directory {root_name!r} cannot be listed: permission denied")
+        listing = scan_entries(source)
+        if listing.unlistable:
+            d, why = listing.unlistable[0]
+            raise CampaignError(
+                f"campaign directory {root_name!r}: {d} {why}; the runs it may hold would be left out "
+                "(fix its permissions, or move it out of the campaign)"
+            )
+        files, skipped = listing.files, listing.skipped
         real_root: Path | None = root.resolve()
-        where = f"campaign directory {os.fspath(source)!r}"
+        where = f"campaign directory {root_name!r}"
     else:
         files = [os.fspath(p) for p in source]
         real_root = None
         where = "campaign file list"
     if not files:
-        raise CampaignError(f"{where} holds no rig runs (*.nc)")
+        extra = f" ({len(skipped)} other entries, e.g. {skipped[0][0]}: {skipped[0][1]})" if skipped else ""
+        raise CampaignError(f"{where} holds no rig runs (*.nc){extra}")
     shared: dict[str, Any] = {}
     first: str | None = None
     found: list[tuple[dict[str, Any], dict[str, Any]]] = []
     for p in files:
-        problem = entry_problem(p, real_root)
+        problem = entry_problem(p, real_root, root_name)
         if problem is not None:
             if problem.startswith("resolves outside"):
                 problem = f"resolves outside the campaign directory {os.fspath(source)!r}"
@@ -660,6 +853,7 @@ def check_campaign(
         a = parse_attributes(ds.attrs, p)
         info = {
             "path": p,
+            "file_sha256": file_digest(p),
             "run": a["run"],
             "samples": int(ds.sizes["time"]),
             "duration": float(ds.time[-1] - ds.time[0]),
@@ -730,4 +924,20 @@ def check_campaign(
                 f"({', '.join(examples)}): identification and simulation take one stop condition "
                 "per temperature, so all but one would be left out; put each stop speed in its own campaign"
             )
-    return {"format": "brakefiv-rig-index/1", **shared, "conditions": conditions}
+    return {
+        "format": "brakefiv-rig-index/1",
+        **shared,
+        "conditions": conditions,
+        "files": {"read": len(found), "skipped": [{"path": p, "reason": r} for p, r in skipped]},
+    }
+
+
+def file_digest(path: str | os.PathLike[str]) -> str:
+    """SHA-256 of a file's bytes: what identifies a rig file (not its modification time)."""
+    import hashlib
+
+    h = hashlib.sha256()
+    with open(path, "rb") as f:
+        for block in iter(lambda: f.read(1 << 20), b""):
+            h.update(block)
+    return h.hexdigest()
