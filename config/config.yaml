@@ -84,11 +84,16 @@ preprocess:
   plausibility:               # data acceptance of files campaigns (docs/rig-data-format.md, "Plausibility")
     ambient_temperature: {min: -60, max: 80}         # degC: climate chambers of brake rigs
     friction_radius: {min: 0.02, max: 1.0}           # m: road and rail brake discs
-    wheel_radius: {min: 0.1, max: 1.5}               # m
+    wheel_radius: {min: 0.1, max: 1.5, largest: 0.65}  # m; largest wheel radius in service (diameter check)
     sample_rate: {min: 500, max: 1.0e+6, min_window_samples: 32}  # Hz; samples per RMS window
     normal_force: {tolerance: 0.25}                  # median clamp force within +-25 % of nominal
     speed: {tolerance: 0.1, rest_fraction: 0.1}      # stop/drag within +-10 % of nominal; rest < 0.1 x
-    mu: {min: 0.0, max: 2.0, outlier_fraction: 0.01} # 0 < mu < 2 over the analysed samples
+    mu: {min: 0.0, max: 2.0, outlier_fraction: 0.01, typical_max: 0.65}  # 0 < mu < 2; brake materials <= 0.65
+    saturation: {min_fraction: 0.001, pileup: 5.0, min_samples: 10}  # clipped vibration channel
+    dropout: {min_samples: 32, max_fraction: 0.01}   # held values in a vibration channel
+    resolution: {min_levels: 8}                      # distinct values of a vibration channel
+    duplicate: {correlation: 0.5}                    # near-duplicate runs: noise correlation to examine
+    mixed_units: {microphone: 2.0}                   # one run's accelerations in g: the microphone agrees
     constant_rtol: 1.0e-6     # dead channel: peak-to-peak <= 1e-6 x max |value|
     unit_tolerance: 0.15      # within 15 % of a unit factor (1/3.6, 1/1000) x nominal: a unit error
   rms:

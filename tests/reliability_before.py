@@ -1,9 +1,11 @@
-"""Measure what the code of another commit does with the issue-20 cases (the *before*
+"""Measure what the code of another commit does with the plausibility cases (the *before*
 column of ``docs/reliability.md``). Not a test: run by hand against a copy of the old
 package, e.g.::
 
     git archive bf680a1 src | tar -x -C /tmp/old
-    PYTHONPATH=/tmp/old/src .venv/bin/python tests/reliability_before.py
+    PYTHONPATH=/tmp/old/src .venv/bin/python tests/reliability_before.py         # issue 20
+    git archive 738376d src | tar -x -C /tmp/old30
+    PYTHONPATH=/tmp/old30/src .venv/bin/python tests/reliability_before.py 30    # issue 30
 
 For each case it builds the campaign directory and runs the stages in process as the
 workflow would: the parse-time scan (``scan_directory``), the ``rig_index`` job
@@ -58,7 +60,8 @@ def main() -> None:
     settings = Settings.from_config(cfg["preprocess"])
     print(f"# package: {brakefiv.__file__}")
     with tempfile.TemporaryDirectory() as tmp:
-        for case in PLAUSIBILITY_CASES:
+        issue = int(sys.argv[1]) if len(sys.argv) > 1 else 20
+        for case in (c for c in PLAUSIBILITY_CASES if c.issue == issue):
             root = Path(tmp) / case.name
             case.make(root)
             print(f"{case.name}: {outcome(root, settings)}")

@@ -7,9 +7,11 @@ that names the file, variable, column or key at fault.
 
 from __future__ import annotations
 
+import functools
 import os
 import re
 import shutil
+import sys
 from collections.abc import Callable
 from dataclasses import dataclass
 from pathlib import Path
@@ -18,6 +20,8 @@ import numpy as np
 import xarray as xr
 
 from brakefiv.rig import format as rf
+
+sys.path.insert(0, str(Path(__file__).resolve().parent))
 
 # ---------------------------------------------------------------- a small valid run
 FS = 2000.0
@@ -721,6 +725,8 @@ class PlausibilityCase:
     """Also built through snakemake in the workflow matrix (rig_index of its campaign)."""
     condition: str = f"T{TEMP:g}/{MODE}_v{SPEED:g}"
     """The one condition an accepted campaign (``error`` empty) is grouped into."""
+    issue: int = 20
+    """The issue that added the case (20: base commit bf680a1; 30: base commit 738376d)."""
 
 
 PLAUSIBILITY_CASES: list[PlausibilityCase] = [
@@ -1084,3 +1090,336 @@ PLAUSIBILITY_CASES: list[PlausibilityCase] = [
     ),
 ]
 """Cases of issue 20 at the ``rig_index`` stage, with their behaviour before and after."""
+
+
+# ---------------------------------------------------------------- channels and geometry (issue 30)
+# Runs of tests/reliability_generators.py (a stick-slip drag of a one-degree-of-freedom pad and a
+# squealing stop, both through a 16-bit converter model): physics of their own, not the virtual rig.
+def _gen():
+    import reliability_generators as gen
+
+    return gen
+
+
+@functools.cache
+def _cached(kind: str, frozen: tuple[tuple[str, object], ...]) -> xr.Dataset:
+    g = _gen()
+    kw = {k: dict(v) if k == "full_scale" else v for k, v in frozen}
+    return {"stick": g.stick_slip_drag, "squeal": g.squeal_stop}[kind](**kw)
+
+
+def _frozen(kw: dict[str, object]) -> tuple[tuple[str, object], ...]:
+    return tuple(sorted((k, tuple(sorted(v.items())) if isinstance(v, dict) else v) for k, v in kw.items()))
+
+
+def stick(run: int = 1, **kw: object) -> xr.Dataset:
+    """A stick-slip drag at 2 km/h (a copy: callers may edit it)."""
+    return _cached("stick", _frozen({"run": run, **kw})).copy(deep=True)
+
+
+def squeal(run: int = 1, **kw: object) -> xr.Dataset:
+    """A squealing stop from 70 km/h at 20 km/h per s (a copy)."""
+    kw.setdefault("deceleration", 20.0)
+    return _cached("squeal", _frozen({"run": run, **kw})).copy(deep=True)
+
+
+def _edit(ds: xr.Dataset, name: str, fn: Callable[[np.ndarray], np.ndarray]) -> xr.Dataset:
+    v = fn(np.asarray(ds[name].values, dtype=np.float64).copy())
+    ds[name] = ("time", v.astype(ds[name].dtype), ds[name].attrs)
+    return ds
+
+
+def _three(make_run: Callable[[int], xr.Dataset], third: Callable[[], xr.Dataset] | None = None):
+    def make(root: Path) -> None:
+        runs = [make_run(1), make_run(2), third() if third is not None else make_run(3)]
+        for i, ds in enumerate(runs, 1):
+            rf.write_rig(ds, root / f"run{i}.nc")
+
+    return make
+
+
+def _lsb_toggle(v: np.ndarray) -> np.ndarray:
+    step = 2 * 2000.0 / 2**16
+    return np.random.default_rng(7).integers(-1, 2, v.size) * step
+
+
+def _bit3_stuck(v: np.ndarray) -> np.ndarray:
+    step = 2 * 2000.0 / 2**16
+    return (np.round(v / step).astype(np.int64) & ~np.int64(8)) * step
+
+
+def _middle_third_zero(v: np.ndarray) -> np.ndarray:
+    v[v.size // 3 : 2 * v.size // 3] = 0.0
+    return v
+
+
+def _in_g(ds: xr.Dataset) -> xr.Dataset:
+    for n in ("acc_tangential", "acc_normal"):
+        _edit(ds, n, lambda v: v / 9.80665)
+    return ds
+
+
+def _level_db(v: np.ndarray) -> np.ndarray:
+    """A sound pressure level trace [dB re 20 uPa] over 20 ms windows instead of the pressure."""
+    ms = np.convolve(v * v, np.ones(400) / 400, mode="same")
+    return 10 * np.log10(np.maximum(ms, 1e-12) / (20e-6) ** 2)
+
+
+def _shifted_copy(root: Path) -> None:
+    """run3 = run1 delayed by 0.1 s, its first 0.1 s taken from run2."""
+    a, b = stick(1), stick(2)
+    c = stick(1)
+    k = 2000
+    for n in (*rf.VARIABLES,):
+        c[n] = ("time", np.concatenate([b[n].values[:k], a[n].values[:-k]]), a[n].attrs)
+    c.attrs["run"] = np.int32(3)
+    for i, ds in enumerate((a, b, c), 1):
+        rf.write_rig(ds, root / f"run{i}.nc")
+
+
+def _one_sample_copy(root: Path) -> None:
+    """run3 = run1 with one sample of acc_tangential changed (a different sample digest)."""
+    a, b = squeal(1), squeal(2)
+    c = squeal(1)
+    _edit(c, "acc_tangential", lambda v: np.where(np.arange(v.size) == 5000, v + 3.0, v))
+    c.attrs["run"] = np.int32(3)
+    for i, ds in enumerate((a, b, c), 1):
+        rf.write_rig(ds, root / f"run{i}.nc")
+
+
+def _float32_speed(root: Path) -> None:
+    """Drags at 30.1 km/h; one file stores nominal_speed as float32 (30.100000381469727)."""
+    for r in (1, 2, 3):
+        ds = valid_run(r)
+        ds["speed"] = ("time", np.full(N, 30.1), {"units": "km/h"})
+        ds.attrs["nominal_speed"] = np.float32(30.1) if r == 2 else 30.1
+        rf.write_rig(ds, root / f"run{r}.nc")
+
+
+def _two_loud_one_quiet(root: Path) -> None:
+    _three(lambda r: squeal(r), lambda: squeal(3, amplitude=3.0))(root)
+
+
+ISSUE30_CASES: list[PlausibilityCase] = [
+    # ------------------------------------------------ valid data that must pass
+    PlausibilityCase(
+        "strong-stick-slip",
+        "three drags at 2 km/h whose pad sticks and slips (torque 30-78 N m, acc +-500 m s-2, 16 bit)",
+        _three(stick),
+        "",
+        "",
+        "accepted",
+        "accepted",
+        "accepted",
+        condition="T20/drag_v2",
+        issue=30,
+    ),
+    PlausibilityCase(
+        "loud-squeal",
+        "three stops with an 800 m s-2 squeal (82 g) and 80 Pa at the microphone (132 dB), 16 bit",
+        _three(lambda r: squeal(r, amplitude=800.0)),
+        "",
+        "",
+        "accepted",
+        "accepted",
+        "accepted",
+        condition="T20/stop_v70",
+        issue=30,
+    ),
+    PlausibilityCase(
+        "cold-high-mu",
+        "three stops at -20 degC with mu from 0.62 (kinetic) to 0.84 (static)",
+        _three(lambda r: squeal(r, ambient=-20.0, mu_k=0.62, mu_s=0.84, amplitude=20.0)),
+        "",
+        "",
+        "accepted",
+        "accepted",
+        "accepted",
+        condition="T-20/stop_v70",
+        issue=30,
+    ),
+    PlausibilityCase(
+        "one-contact-tribometer",
+        "`pads = 1` with mu 0.42-0.84 (a pin on a disc: one contact)",
+        _three(lambda r: squeal(r, pads=1, amplitude=20.0)),
+        "",
+        "",
+        "accepted",
+        "accepted",
+        "accepted",
+        condition="T20/stop_v70",
+        issue=30,
+    ),
+    PlausibilityCase(
+        "dc-accelerometer",
+        "a DC-coupled tangential accelerometer that reads gravity, 9.81 m s-2",
+        _three(lambda r: squeal(r, gravity=9.80665)),
+        "",
+        "",
+        "accepted",
+        "accepted",
+        "accepted",
+        condition="T20/stop_v70",
+        issue=30,
+    ),
+    PlausibilityCase(
+        "two-squealing-one-quiet",
+        "two stops squeal at 300 m s-2, the third does not (3 m s-2): levels 40 dB apart",
+        _two_loud_one_quiet,
+        "",
+        "",
+        "accepted",
+        "accepted",
+        "accepted",
+        condition="T20/stop_v70",
+        issue=30,
+    ),
+    PlausibilityCase(
+        "nominal-speed-float32",
+        "drags at 30.1 km/h, one file storing `nominal_speed` as float32 (30.100000381469727)",
+        _float32_speed,
+        "",
+        "",
+        "one condition T20 drag 30.1 km/h",
+        "silent",
+        "two conditions, drag_v30.1 (2 runs) and drag_v30.100000381469727 (1 run)",
+        condition="T20/drag_v30.1",
+        issue=30,
+    ),
+    # ------------------------------------------------ defects that must be named
+    PlausibilityCase(
+        "acc-clipped",
+        "a squeal of 300 m s-2 recorded with a +-150 m s-2 converter on `acc_tangential`",
+        _three(lambda r: squeal(r), lambda: squeal(3, full_scale={"acc_tangential": 150.0})),
+        "ImplausibleDataError",
+        "channel_saturated",
+        "at its upper extreme 149.99",
+        "silent",
+        "accepted; the run's `acc_tangential` RMS 0.68 x",
+        issue=30,
+    ),
+    PlausibilityCase(
+        "acc-clipped-stick-slip",
+        "stick-slip accelerations clipped at 60 % of their peaks",
+        _three(stick, lambda: _edit(stick(3), "acc_tangential", lambda v: np.clip(v, -250.0, 250.0))),
+        "ImplausibleDataError",
+        "channel_saturated",
+        "extreme 250, in",
+        "silent",
+        "accepted; the run's `acc_tangential` RMS 0.64 x",
+        issue=30,
+    ),
+    PlausibilityCase(
+        "acc-dropout",
+        "`acc_normal` reads 0 for the middle third of a stop",
+        _three(squeal, lambda: _edit(squeal(3), "acc_normal", _middle_third_zero)),
+        "ImplausibleDataError",
+        "channel_dropout",
+        "held in 1 stretches, the longest",
+        "silent",
+        "accepted; the run's `acc_normal` RMS 0.62 x",
+        issue=30,
+    ),
+    PlausibilityCase(
+        "acc-stuck-lsb",
+        "`acc_tangential` toggles between -1, 0 and +1 converter step",
+        _three(squeal, lambda: _edit(squeal(3), "acc_tangential", _lsb_toggle)),
+        "ImplausibleDataError",
+        "channel_stuck",
+        "found 3 distinct values",
+        "silent",
+        "accepted; the run's `acc_tangential` RMS 0.0005 x (converter steps)",
+        issue=30,
+    ),
+    PlausibilityCase(
+        "acc-stuck-bit",
+        "bit 3 of the `acc_tangential` converter word stuck at 0",
+        _three(squeal, lambda: _edit(squeal(3), "acc_tangential", _bit3_stuck)),
+        "ImplausibleDataError",
+        "channel_stuck",
+        "bit 3 of the code",
+        "silent",
+        "accepted; RMS 1.00 x with half of the codes missing",
+        issue=30,
+    ),
+    PlausibilityCase(
+        "acc-in-g-dc",
+        "DC-coupled accelerations stored in g (gravity reads 1)",
+        _three(lambda r: _in_g(squeal(r, gravity=9.80665))),
+        "ImplausibleDataError",
+        "acc_units",
+        "gravity read as 1: accelerations in g",
+        "silent",
+        "accepted; every acceleration RMS 0.102 x",
+        issue=30,
+    ),
+    PlausibilityCase(
+        "acc-in-g-one-run",
+        "AC-coupled accelerations of one of three stops stored in g",
+        _three(squeal, lambda: _in_g(squeal(3))),
+        "ImplausibleCampaignError",
+        "acc_units_mixed",
+        "the median of the other 2 runs of its condition (1/g = 0.102",
+        "silent",
+        "accepted; the run's acceleration RMS 0.102 x",
+        issue=30,
+    ),
+    PlausibilityCase(
+        "sound-in-db",
+        "`sound_pressure` of one stop holds its level in dB (20 ms windows), not the pressure",
+        _three(squeal, lambda: _edit(squeal(3), "sound_pressure", _level_db)),
+        "ImplausibleDataError",
+        "sound_units",
+        "a sound pressure level in dB, not the pressure in Pa?",
+        "silent",
+        "accepted; the run's sound RMS 0.095 x (dB fluctuations read as Pa)",
+        issue=30,
+    ),
+    PlausibilityCase(
+        "wheel-diameter",
+        "`wheel_radius` 0.92 m: the 920 mm wheel's diameter",
+        _three(lambda r: _with_attrs(squeal(r, amplitude=20.0), wheel_radius=0.92)),
+        "ImplausibleDataError",
+        "radius_diameter",
+        "the diameter written as the radius? (0.46 m)",
+        "silent",
+        "accepted; sliding speed 0.5 x",
+        issue=30,
+    ),
+    PlausibilityCase(
+        "pads-one",
+        "`pads = 1` for a disc clamped from both sides (mu 2 x)",
+        _three(lambda r: _with_attrs(squeal(r, amplitude=20.0), pads=np.int32(1))),
+        "ImplausibleDataError",
+        "pads_count",
+        "pads = 2? (median mu 0.4",
+        "silent",
+        "accepted; mu 2.0 x (median 0.83)",
+        issue=30,
+    ),
+    PlausibilityCase(
+        "near-duplicate-shifted",
+        "`run3.nc` is `run1.nc` delayed by 0.1 s (other bytes, other samples digest)",
+        _shifted_copy,
+        "ImplausibleCampaignError",
+        "near_duplicate",
+        "share their sensor noise: at a lag of 2000 samples (+0.1 s",
+        "silent",
+        "accepted; one run counted twice",
+        issue=30,
+    ),
+    PlausibilityCase(
+        "near-duplicate-one-sample",
+        "`run3.nc` is `run1.nc` with one sample changed",
+        _one_sample_copy,
+        "ImplausibleCampaignError",
+        "near_duplicate",
+        "share their sensor noise: at a lag of 0 samples",
+        "silent",
+        "accepted; one run counted twice",
+        issue=30,
+    ),
+]
+"""Cases of issue 30 (vibration and geometry channels) at the ``rig_index`` stage."""
+
+PLAUSIBILITY_CASES += ISSUE30_CASES

@@ -318,7 +318,13 @@ def test_plausibility_case_named_by_rig_index(tmp_path: Path, case) -> None:
         index = _acceptance(root, case.accept)
         assert len(index["conditions"]) == 1
         cond = index["conditions"][0]
-        assert cond["ambient_temperature"] == (293.0 if case.accept else TEMP)
+        temp, rest = case.condition.removeprefix("T").split("/")
+        mode, speed = rest.split("_v")
+        assert (cond["ambient_temperature"], cond["test_mode"], cond["nominal_speed"]) == (
+            float(temp),
+            mode,
+            float(speed),
+        )
         rates = {r["sample_rate"] for r in cond["runs"]}
         assert len(rates) == 1 and rates.pop() in (2000.0, 20000.0)
         accepted = index["plausibility"]["accepted"]

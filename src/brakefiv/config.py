@@ -206,9 +206,9 @@ def _differences(a: Any, b: Any, prefix: str = "") -> list[str]:
         for k in sorted(set(a) | set(b), key=str):
             key = f"{prefix}.{k}" if prefix else str(k)
             if k not in a:
-                out.append(f"{key} (only in this job's)")
-            elif k not in b:
                 out.append(f"{key} (only in the planned)")
+            elif k not in b:
+                out.append(f"{key} (only in this job's)")
             else:
                 out += _differences(a[k], b[k], key)
         return out

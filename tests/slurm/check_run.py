@@ -6,6 +6,10 @@ Checks, and exits 1 with a message naming the first problem:
 * every job of the SLURM run that is not a local rule was submitted with sbatch
   (a "submitted with SLURM jobid" line) and ended COMPLETED in ``squeue``, and the
   per-rule counts of those SLURM jobs equal the per-rule job counts of the local run;
+* every job saw the config its build was planned with: the planner of each run logs
+  ``brakefiv: planned config sha256 <digest>``, every SLURM job's log (under
+  ``.snakemake/slurm_logs``) ``brakefiv: job config sha256 <digest>``, and all digests are equal
+  (the local and the SLURM build plan the same config);
 * every file under ``results/`` except logs is bit-identical (sha256) between the two.
 
 Prints a JSON summary (job counts, jobs through sbatch, local rules, wall times).
@@ -27,6 +31,8 @@ JOB_STATS = re.compile(r"^Job stats:\n.*?\n-+\s+-+\n(?P<body>.*?)^total\s+(?P<to
 RULE_HEADER = re.compile(r"^(?P<local>local)?rule (?P<rule>[A-Za-z_][A-Za-z0-9_]*):$", re.M)
 SUBMITTED = re.compile(r"^Job (?P<job>\d+) has been submitted with SLURM jobid (?P<slurm>\d+)", re.M)
 RUN_ID = re.compile(r"SLURM run ID: (?P<id>\S+)")
+PLANNED = re.compile(r"^brakefiv: planned config sha256 (?P<digest>[0-9a-f]{64})", re.M)
+JOB_CONFIG = re.compile(r"^brakefiv: job config sha256 (?P<digest>[0-9a-f]{64})", re.M)
 
 
 class CheckError(Exception):
@@ -68,6 +74,24 @@ def slurm_jobs(run_id: str) -> list[tuple[str, str, str, float, float]]:
             wait = run = float("nan")
         jobs.append((jobid, state, rule, wait, run))
     return jobs
+
+
+def job_configs(slurm_workdir: Path, planned: str) -> dict[str, int]:
+    """Check the config digest every SLURM job logged against the planner's; returns the number
+    of job logs and of digest lines read."""
+    logs = sorted((slurm_workdir / ".snakemake" / "slurm_logs").rglob("*.log"))
+    if not logs:
+        raise CheckError(f"no SLURM job logs under {slurm_workdir}/.snakemake/slurm_logs")
+    lines = 0
+    for log in logs:
+        found = JOB_CONFIG.findall(log.read_text(errors="replace"))
+        if not found:
+            raise CheckError(f"{log}: no 'brakefiv: job config sha256' line: the job did not log its config")
+        other = sorted(set(found) - {planned})
+        if other:
+            raise CheckError(f"{log}: a job saw config {other[0][:12]}, its build planned {planned[:12]}")
+        lines += len(found)
+    return {"job_logs": len(logs), "job_config_lines": lines}
 
 
 def digests(workdir: Path) -> dict[str, str]:
@@ -121,6 +145,14 @@ def check(args: argparse.Namespace) -> dict:
             f"{sum(local.values())} jobs of the local run"
         )
 
+    planned = {name: PLANNED.findall(text) for name, text in (("local", local_log), ("SLURM", slurm_log))}
+    for name, found in planned.items():
+        if len(set(found)) != 1:
+            raise CheckError(f"{name} run: expected one 'brakefiv: planned config sha256', found {found}")
+    if planned["local"] != planned["SLURM"]:
+        raise CheckError(f"the local and the SLURM run planned different configs: {planned}")
+    configs = job_configs(Path(args.slurm), planned["SLURM"][0])
+
     a, b = digests(Path(args.local)), digests(Path(args.slurm))
     if not a:
         raise CheckError(f"no result files under {args.local}/results")
@@ -144,6 +176,8 @@ def check(args: argparse.Namespace) -> dict:
         "wall_s_local": args.local_seconds,
         "wall_s_slurm": args.slurm_seconds,
         "slurm_run_id": m.group("id"),
+        "config_sha256": planned["SLURM"][0],
+        **configs,
     }
 
 

@@ -2,6 +2,7 @@
 # workflow. What a campaign holds (conditions, runs, the rules that build them) is asked of
 # brakefiv.campaigns.Campaigns; every output path comes from brakefiv.paths. Stage files
 # (rules/<stage>.smk) hold rules only.
+import copy
 import os
 import sys
 from pathlib import Path
@@ -51,6 +52,7 @@ check_campaigns(config, os.getcwd())
 # records it when it starts its jobs (onstart); a job whose config was never planned stops
 # with a named error (docs/cluster.md, "The config of a cluster job").
 CONFIG_DIGEST = config_digest(config)
+CONFIG_AT_DIGEST = copy.deepcopy(config)  # rig.smk fills campaign defaults in later
 if workflow.exec_mode != ExecMode.DEFAULT:  # a job in its own Snakemake process
     print(
         f"brakefiv: job config sha256 {CONFIG_DIGEST} from {CONFIG_FILES}",
@@ -87,7 +89,7 @@ def resource(path):
 
 def start_build():
     """The onstart hook: record the planned config, remove the temporaries of killed writers."""
-    record_planned_config(config, CONFIG_DIGEST, os.getcwd())
+    record_planned_config(CONFIG_AT_DIGEST, CONFIG_DIGEST, os.getcwd())
     print(
         f"brakefiv: planned config sha256 {CONFIG_DIGEST} from {CONFIG_FILES}",
         file=sys.stderr,

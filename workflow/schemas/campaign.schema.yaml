@@ -36,8 +36,9 @@ then:
       propertyNames:
         enum: [temperature_units, ambient_temperature, radius_units, radius_range, time_units,
                sample_rate, channel_dead, normal_force_units, normal_force_nominal, speed_units,
-               test_mode, stop_speed, drag_speed, torque_sign, mu_range, duplicate_content,
-               torque_sign_mixed]
+               test_mode, stop_speed, drag_speed, torque_sign, mu_range, radius_diameter, pads_count,
+               channel_saturated, channel_dropout, channel_stuck, acc_units, sound_units,
+               duplicate_content, near_duplicate, acc_units_mixed, torque_sign_mixed]
       additionalProperties: {type: string, minLength: 1, description: "why the data are right anyway"}
 else:
   additionalProperties: false

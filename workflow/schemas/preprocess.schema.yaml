@@ -219,6 +219,13 @@ properties:
         properties:
           min: {type: number, exclusiveMinimum: 0, default: 0.1, description: "smallest wheel radius [m]"}
           max: {type: number, exclusiveMinimum: 0, default: 1.5, description: "largest wheel radius [m]"}
+          largest:
+            type: number
+            exclusiveMinimum: 0
+            default: 0.65
+            description: >-
+              largest wheel radius in service [m] (locomotive wheels: 1.25 m diameter); above it, a
+              wheel_radius whose half is a plausible radius is named as the diameter (radius_diameter)
       sample_rate:
         description: "plausible acquisition rates [Hz] of vibration data, and samples an RMS window must hold"
         type: object
@@ -274,6 +281,82 @@ properties:
             maximum: 1
             default: 0.01
             description: "fraction of analysed samples allowed outside (min, max) (noise spikes)"
+          typical_max:
+            type: number
+            exclusiveMinimum: 0
+            default: 0.65
+            description: >-
+              highest kinetic friction of brake materials (SAE J866 class H, above 0.55): an odd pad
+              count with a median mu above it, that an even count brings below it, is named (pads_count)
+      saturation:
+        description: "clipping of a vibration channel (flat tops at its extreme; channel_saturated)"
+        type: object
+        additionalProperties: false
+        default: {}
+        properties:
+          min_fraction:
+            type: number
+            exclusiveMinimum: 0
+            maximum: 1
+            default: 0.001
+            description: "fraction of the samples at one extreme (0.1 %: one sample in a thousand at the rail)"
+          pileup:
+            type: number
+            exclusiveMinimum: 1
+            default: 5.0
+            description: >-
+              the extreme holds this many times the samples of the next quantisation level inside
+              (a pure tone holds at most ~2.4 x: its samples crowd towards its peaks; a clipped one far more)
+          min_samples: {type: integer, minimum: 2, default: 10, description: "at least this many samples at the extreme"}
+      dropout:
+        description: "a vibration channel holding one value (channel_dropout)"
+        type: object
+        additionalProperties: false
+        default: {}
+        properties:
+          min_samples:
+            type: integer
+            minimum: 2
+            default: 32
+            description: "a held stretch: this many consecutive equal samples (noise of one step holds 32 with p < 1e-12)"
+          max_fraction:
+            type: number
+            minimum: 0
+            maximum: 1
+            default: 0.01
+            description: "fraction of the analysed samples that held stretches may cover"
+      resolution:
+        description: "distinct values of a vibration channel (channel_stuck; a stuck converter bit is always named)"
+        type: object
+        additionalProperties: false
+        default: {}
+        properties:
+          min_levels: {type: integer, minimum: 2, default: 8, description: "fewer distinct values (3 bits) record the converter, not the vibration"}
+      duplicate:
+        description: "near-duplicate runs of one condition (near_duplicate)"
+        type: object
+        additionalProperties: false
+        default: {}
+        properties:
+          correlation:
+            type: number
+            exclusiveMinimum: 0
+            maximum: 1
+            default: 0.5
+            description: >-
+              normalised cross-correlation of the acc_tangential innovations above which the pair is
+              examined (independent white noise of N samples: about sqrt(2 ln N / N) < 0.02)
+      mixed_units:
+        description: "a run whose accelerations are 1/g (or g) x those of the other runs of its condition (acc_units_mixed)"
+        type: object
+        additionalProperties: false
+        default: {}
+        properties:
+          microphone:
+            type: number
+            exclusiveMinimum: 1
+            default: 2.0
+            description: "the run's microphone floor must lie within this factor of the others' (the rig was not just quieter)"
       constant_rtol:
         type: number
         minimum: 0

@@ -39,6 +39,8 @@ __all__ = [
     "accept_campaign",
     "campaign_findings",
     "content_digest",
+    "mixed_acceleration_units",
+    "near_duplicates",
     "run_findings",
 ]
 
@@ -112,9 +114,64 @@ CHECKS: dict[str, tuple[str, str]] = {
         "more than `mu.outlier_fraction` of the analysed samples with mu outside (`mu.min`, `mu.max`)",
         "dry friction coefficients of brake pairs lie in (0, 2)",
     ),
+    "radius_diameter": (
+        "`wheel_radius` above `wheel_radius.largest` (the largest wheel radius in service) while half "
+        "of it is a plausible radius (the diameter written as the radius)",
+        "v_r = speed / 3.6 x friction_radius / wheel_radius: a diameter halves every sliding speed",
+    ),
+    "pads_count": (
+        "an odd `pads` with a median mu above `mu.typical_max` (the kinetic friction of brake "
+        "materials) that an even count of pad faces would bring into the typical range",
+        "a disc is clamped from both sides, so its pad faces come in pairs: pads = 1 doubles mu",
+    ),
+    "channel_saturated": (
+        "`acc_tangential`, `acc_normal` or `sound_pressure` holds at least `saturation.min_fraction` of "
+        "its samples at its extreme value, in flat tops, `saturation.pileup` x more than the next level "
+        "inside (a sensor or converter at the end of its range)",
+        "clipping cuts the peaks: the RMS and the spectrum of the clipped channel are too small",
+    ),
+    "channel_dropout": (
+        "a vibration channel holds one value for stretches of at least `dropout.min_samples` consecutive "
+        "samples covering more than `dropout.max_fraction` of the analysed samples",
+        "a live sensor's noise changes the value at almost every sample; a held value is a drop-out "
+        "that lowers the RMS of its windows",
+    ),
+    "channel_stuck": (
+        "a vibration channel takes fewer than `resolution.min_levels` distinct values over the "
+        "analysed samples, or one bit of its converter word never changes (half of the codes unused)",
+        "a channel toggling between a few codes, or with a stuck bit, records the converter, not the "
+        "vibration",
+    ),
+    "acc_units": (
+        "the mean of the accelerations (the gravity a DC-coupled accelerometer reads) is within "
+        "`unit_tolerance` of 1 in every eighth of the record (g written as m s-2)",
+        "an accelerometer at rest reads g = 9.81 m s-2 along the vertical; 1 is gravity in g: every "
+        "acceleration would be 9.81 x too small",
+    ),
+    "sound_units": (
+        "`sound_pressure` never crosses zero and its median lies in the range of sound pressure levels "
+        "in dB (0-194), or of the absolute air pressure (50-120 kPa)",
+        "sound pressure is the fluctuation about the static pressure: a waveform about zero in Pa",
+    ),
     "duplicate_content": (
         "two files of a campaign hold the same samples (one run copied under a second name or run number)",
         "a copied run would be counted twice",
+    ),
+    "near_duplicate": (
+        "two runs of one condition share their sensor noise: at the lag where the innovations of "
+        "`acc_tangential` (what a linear predictor cannot predict) correlate above "
+        "`duplicate.correlation`, most samples of every vibration channel of one run equal those of "
+        "the other up to scale and offset, within the stored resolution (a copy shifted, cut, "
+        "rescaled or edited)",
+        "genuine runs may share their squeal or their stick-slip, never their noise; a near-copy "
+        "would be counted twice",
+    ),
+    "acc_units_mixed": (
+        "the spectral floor of a run's accelerations is 1/9.81 (or 9.81) x the median of the other runs "
+        "of its condition (within `unit_tolerance`) while its microphone's floor is within a factor "
+        "`mixed_units.microphone` of theirs",
+        "a unit error scales the whole spectrum by g; a squealing or a quiet run leaves the broadband "
+        "floor where it was",
     ),
     "torque_sign_mixed": (
         "the sign of the median torque differs between runs of a campaign",
@@ -125,6 +182,18 @@ CHECKS: dict[str, tuple[str, str]] = {
 
 ALIVE = ("torque", "acc_tangential", "acc_normal", "sound_pressure")
 """Channels that must not be constant in any run (``speed`` also in a stop)."""
+
+VIBRATION = ("acc_tangential", "acc_normal", "sound_pressure")
+"""Channels checked for saturation, drop-outs and resolution (:mod:`brakefiv.preprocess.sensors`)."""
+
+ACCELERATIONS = ("acc_tangential", "acc_normal")
+
+STANDARD_GRAVITY = 9.80665
+"""g [m s-2]."""
+
+SPL_MAX_DB = 194.0
+"""Sound pressure level [dB re 20 uPa] of a wave whose amplitude equals the static air pressure:
+no undistorted sound in air is louder."""
 
 
 @dataclass(frozen=True)
@@ -149,6 +218,16 @@ class Limits:
     mu_max: float = 2.0
     mu_outlier_fraction: float = 0.01
     unit_tolerance: float = 0.15
+    wheel_radius_largest: float = 0.65
+    mu_typical_max: float = 0.65
+    saturation_min_fraction: float = 0.001
+    saturation_pileup: float = 5.0
+    saturation_min_samples: int = 10
+    dropout_min_samples: int = 32
+    dropout_max_fraction: float = 0.01
+    min_levels: int = 8
+    duplicate_correlation: float = 0.5
+    mixed_units_microphone: float = 2.0
 
     @classmethod
     def from_config(cls, cfg: Mapping[str, Any] | None) -> Limits:
@@ -159,7 +238,10 @@ class Limits:
         for section, keys in (
             ("ambient_temperature", {"min": "ambient_min", "max": "ambient_max"}),
             ("friction_radius", {"min": "friction_radius_min", "max": "friction_radius_max"}),
-            ("wheel_radius", {"min": "wheel_radius_min", "max": "wheel_radius_max"}),
+            (
+                "wheel_radius",
+                {"min": "wheel_radius_min", "max": "wheel_radius_max", "largest": "wheel_radius_largest"},
+            ),
             (
                 "sample_rate",
                 {
@@ -170,7 +252,27 @@ class Limits:
             ),
             ("normal_force", {"tolerance": "force_tolerance"}),
             ("speed", {"tolerance": "speed_tolerance", "rest_fraction": "rest_fraction"}),
-            ("mu", {"min": "mu_min", "max": "mu_max", "outlier_fraction": "mu_outlier_fraction"}),
+            (
+                "mu",
+                {
+                    "min": "mu_min",
+                    "max": "mu_max",
+                    "outlier_fraction": "mu_outlier_fraction",
+                    "typical_max": "mu_typical_max",
+                },
+            ),
+            (
+                "saturation",
+                {
+                    "min_fraction": "saturation_min_fraction",
+                    "pileup": "saturation_pileup",
+                    "min_samples": "saturation_min_samples",
+                },
+            ),
+            ("dropout", {"min_samples": "dropout_min_samples", "max_fraction": "dropout_max_fraction"}),
+            ("resolution", {"min_levels": "min_levels"}),
+            ("duplicate", {"correlation": "duplicate_correlation"}),
+            ("mixed_units", {"microphone": "mixed_units_microphone"}),
         ):
             for k, name in keys.items():
                 if k in cfg.get(section, {}):
@@ -257,6 +359,21 @@ def _attribute_findings(attrs: Mapping[str, Any], lim: Limits) -> list[Finding]:
         ("wheel_radius", lim.wheel_radius_min, lim.wheel_radius_max),
     ):
         r = float(attrs[name])
+        if (
+            name == "wheel_radius"
+            and lim.wheel_radius_largest < r <= hi
+            and lo <= r / 2 <= lim.wheel_radius_largest
+        ):
+            out.append(
+                Finding(
+                    "radius_diameter",
+                    "global attribute 'wheel_radius'",
+                    f"a wheel radius up to {lim.wheel_radius_largest:g} m (the largest wheels in service)",
+                    f"{r:g} m",
+                    f"the diameter written as the radius? ({r / 2:g} m)",
+                )
+            )
+            continue
         if lo <= r <= hi:
             continue
         rng = f"{lo:g} to {hi:g} m"
@@ -321,6 +438,114 @@ def _dead_findings(ds: xr.Dataset, mode: str, lim: Limits) -> list[Finding]:
                     f"constant {x[0]:g} (peak-to-peak {ptp:g})",
                 )
             )
+    return out
+
+
+def _channel_findings(ds: xr.Dataset, segment: slice, dead: set[str], lim: Limits) -> list[Finding]:
+    """Saturation, drop-outs and resolution of the vibration channels, and their units."""
+    from brakefiv.preprocess import sensors
+
+    out = []
+    values = {n: np.asarray(ds[n].values, dtype=np.float64) for n in VIBRATION}
+    for name in VIBRATION:
+        if name in dead:
+            continue
+        x = values[name]
+        q = sensors.quantisation_step(x)
+        for sat in sensors.saturation(x, q):
+            if (
+                sat.fraction >= lim.saturation_min_fraction
+                and sat.count >= lim.saturation_min_samples
+                and sat.stretches >= 1
+                and sat.pileup >= lim.saturation_pileup
+            ):
+                pile = "no sample" if sat.pileup == float("inf") else f"{sat.pileup:.3g} x fewer"
+                out.append(
+                    Finding(
+                        "channel_saturated",
+                        f"variable {name!r}",
+                        "a signal that reaches its extremes in single peaks",
+                        f"{sat.count} samples ({100 * sat.fraction:.3g} %) at its {sat.side} extreme "
+                        f"{sat.value:g}, in {sat.stretches} flat tops ({pile} at the next level inside)",
+                        "clipped: the sensor or its amplifier at the end of its range?",
+                    )
+                )
+                break
+        window = x[segment]
+        held, count, longest, value = sensors.held_stretches(window, lim.dropout_min_samples, q)
+        if window.size and held / window.size > lim.dropout_max_fraction:
+            out.append(
+                Finding(
+                    "channel_dropout",
+                    f"variable {name!r} (analysed samples)",
+                    f"a value held for {lim.dropout_min_samples} samples or more in at most "
+                    f"{100 * lim.dropout_max_fraction:g} % of the samples",
+                    f"{held} samples ({100 * held / window.size:.3g} %) held in {count} stretches, the "
+                    f"longest {longest} samples at {value:g}",
+                    "a drop-out (loose connector, channel off for part of the run)?",
+                )
+            )
+            continue
+        res = sensors.resolution(window)
+        if res.levels < lim.min_levels:
+            out.append(
+                Finding(
+                    "channel_stuck",
+                    f"variable {name!r} (analysed samples)",
+                    f">= {lim.min_levels} distinct values",
+                    f"{res.levels} distinct values",
+                    "a stuck sensor toggling between a few converter codes?",
+                )
+            )
+        elif res.stuck_bit is not None:
+            out.append(
+                Finding(
+                    "channel_stuck",
+                    f"variable {name!r} (analysed samples)",
+                    "every code of the converter in use",
+                    f"bit {res.stuck_bit} of the code (step {res.q:g}) never changes: half the codes unused",
+                    "a stuck converter bit?",
+                )
+            )
+    acc = [n for n in ACCELERATIONS if n not in dead]
+    if acc:
+        # the gravity a DC-coupled sensor reads is the same in every part of the record; the
+        # mean of a large random vibration is not (8 blocks must agree)
+        blocks = [np.array_split(values[n], 8) for n in acc]
+        dc = [float(np.sqrt(sum(float(np.mean(b[i])) ** 2 for b in blocks))) for i in range(8)]
+        if all(_near(d, 1.0, lim.unit_tolerance) for d in dc):
+            out.append(
+                Finding(
+                    "acc_units",
+                    "variables " + ", ".join(repr(n) for n in acc) + " (mean: the gravity read)",
+                    f"a mean near 0 (AC-coupled) or up to g = {STANDARD_GRAVITY} m s-2 (DC-coupled)",
+                    f"{float(np.median(dc)):.4g} in each eighth of the record",
+                    "gravity read as 1: accelerations in g, not m s-2?",
+                )
+            )
+    if "sound_pressure" not in dead:
+        p = values["sound_pressure"][segment]
+        if p.size:
+            one_side = max(float(np.mean(p > 0)), float(np.mean(p < 0)))
+            med = float(np.median(p))
+            hint = ""
+            if one_side >= 0.99 and 0.0 < med <= SPL_MAX_DB:
+                hint = "a sound pressure level in dB, not the pressure in Pa?"
+            elif one_side >= 0.99 and 5e4 <= med <= 1.2e5:
+                hint = "the absolute air pressure, not the sound pressure?"
+            elif float(np.max(np.abs(p))) > 1e5:
+                hint = "beyond any sound in air (194 dB): units?"
+            if hint:
+                out.append(
+                    Finding(
+                        "sound_units",
+                        "variable 'sound_pressure' (analysed samples)",
+                        "a pressure fluctuation about 0 Pa, below 1e5 Pa",
+                        f"median {med:.4g}, {100 * one_side:.3g} % of the samples on one side of 0, "
+                        f"max |p| {float(np.max(np.abs(p))):.4g}",
+                        hint,
+                    )
+                )
     return out
 
 
@@ -390,10 +615,19 @@ def _speed_findings(
                 f"{start:.4g} km/h at the brake onset, {end:.4g} km/h at the end (a stop)",
             )
         ]
+    diameter = (
+        "the speed computed with the wheel diameter for its radius?" if _near(start, 2 * nominal, tol) else ""
+    )
     if mode == "stop":
         if not _near(start, nominal, tol):
             return [
-                Finding("stop_speed", "variable 'speed' at the brake onset", expected, f"{start:.4g} km/h")
+                Finding(
+                    "stop_speed",
+                    "variable 'speed' at the brake onset",
+                    expected,
+                    f"{start:.4g} km/h",
+                    diameter,
+                )
             ]
         if end > rest:
             return [
@@ -409,15 +643,32 @@ def _speed_findings(
     if not _near(med, nominal, tol):
         return [
             Finding(
-                "drag_speed", "variable 'speed' (median from the brake onset)", expected, f"{med:.4g} km/h"
+                "drag_speed",
+                "variable 'speed' (median from the brake onset)",
+                expected,
+                f"{med:.4g} km/h",
+                "the speed computed with the wheel diameter for its radius?"
+                if _near(med, 2 * nominal, tol)
+                else "",
             )
         ]
     return []
 
 
-def _mu_findings(mu: np.ndarray, mask: np.ndarray, lim: Limits) -> list[Finding]:
+def _mu_findings(mu: np.ndarray, mask: np.ndarray, lim: Limits, pads: int = 2) -> list[Finding]:
     m = mu[mask]
     med = _median(m)
+    if pads % 2 == 1 and med > lim.mu_typical_max and med * pads / (pads + 1) <= lim.mu_typical_max:
+        return [
+            Finding(
+                "pads_count",
+                "global attribute 'pads' (median mu over the analysed samples)",
+                f"mu <= {lim.mu_typical_max:g} (the kinetic friction of brake materials) with pad faces "
+                "in pairs (a disc is clamped from both sides)",
+                f"pads = {pads}, median mu {med:.4g}",
+                f"pads = {pads + 1}? (median mu {med * pads / (pads + 1):.4g})",
+            )
+        ]
     if med < 0:
         return [
             Finding(
@@ -484,6 +735,7 @@ def run_findings(
     if any(f.check in ("time_units", "sample_rate") for f in out):
         return [Finding(**{**f.__dict__, "path": str(path)}) for f in out]
     out += _dead_findings(ds, str(attrs["test_mode"]), limits)
+    dead = {f.variable.split("'")[1] for f in out if f.check == "channel_dead"}
     from brakefiv.preprocess.signals import brake_onset_index
 
     nominal_force = float(attrs["nominal_normal_force"])
@@ -493,13 +745,14 @@ def run_findings(
     out += _speed_findings(
         ch.speed, onset, str(attrs["test_mode"]), float(attrs["nominal_speed"]), nw, limits
     )
-    if not any(f.check.endswith("_units") or f.check == "channel_dead" for f in out):
-        try:
-            an = analysis_window(ch, settings, path)
-        except RigFormatError:
-            pass  # nothing to analyse: preprocess_run names it
-        else:
-            out += _mu_findings(ch.mu, an.mask, limits)
+    try:
+        an = analysis_window(ch, settings, path)
+    except RigFormatError:
+        an = None  # nothing to analyse: preprocess_run names it
+    out += _channel_findings(ds, an.segment if an is not None else slice(None), dead, limits)
+    skip_mu = {"temperature_units", "radius_units", "normal_force_units", "speed_units", "channel_dead"}
+    if an is not None and not any(f.check in skip_mu for f in out):
+        out += _mu_findings(ch.mu, an.mask, limits, int(attrs["pads"]))
     return [Finding(**{**f.__dict__, "path": str(path)}) for f in out]
 
 
@@ -532,6 +785,88 @@ def campaign_findings(runs: list[Mapping[str, Any]]) -> list[tuple[str, str]]:
                 f"{len(neg)} negative runs (the minority: {few})",
             )
         )
+    return out
+
+
+def near_duplicates(
+    runs: list[Mapping[str, Any]],
+    fingerprints: Mapping[str, tuple[np.ndarray, np.ndarray]],
+    limits: Limits,
+    skip: set[str] | frozenset[str] = frozenset(),
+) -> list[tuple[str, str]]:
+    """``near_duplicate`` findings among the runs of one condition (:mod:`~brakefiv.preprocess.duplicates`).
+
+    ``fingerprints``: path -> (``acc_tangential`` as stored, its innovations). A pair whose
+    innovations correlate above ``duplicate.correlation`` at some lag, and whose
+    ``acc_tangential`` shares more than half of its samples there (up to scale and offset, within
+    the stored resolution), is read again and confirmed on ``acc_normal`` and ``sound_pressure``.
+    Runs in ``skip`` (exact copies, named by ``duplicate_content``) are not compared.
+    """
+    from brakefiv.preprocess import duplicates
+    from brakefiv.rig.format import read_rig, sample_rate
+
+    out = []
+    paths = [r["path"] for r in runs if r["path"] in fingerprints and r["path"] not in skip]
+    for i, a in enumerate(paths):
+        for b in paths[i + 1 :]:
+            (xa, ea), (xb, eb) = fingerprints[a], fingerprints[b]
+            rho, lag = duplicates.best_match(ea, eb)
+            if abs(rho) < limits.duplicate_correlation:
+                continue
+            shared, overlap = duplicates.shared_noise(xa, xb, lag)
+            if shared < 0.5:
+                continue
+            da, db = read_rig(a), read_rig(b)
+            others = {n: duplicates.shared_noise(da[n].values, db[n].values, lag)[0] for n in VIBRATION[1:]}
+            if min(others.values()) < 0.5:
+                continue
+            fs = sample_rate(da["time"].values)
+            shown = ", ".join(f"{n} {100 * v:.3g} %" for n, v in others.items())
+            out.append(
+                (
+                    "near_duplicate",
+                    f"{a} and {b} share their sensor noise: at a lag of {lag} samples ({lag / fs:+.4g} s; "
+                    f"noise correlation {rho:.3f}, expected below {limits.duplicate_correlation:g} for "
+                    f"independent runs) {100 * shared:.3g} % of the acc_tangential samples ({shown}) of "
+                    f"their overlap ({100 * overlap:.3g} % of a run) agree within the stored resolution: "
+                    "one is a copy of the other, shifted, cut, rescaled or edited; remove one",
+                )
+            )
+    return out
+
+
+def mixed_acceleration_units(runs: list[Mapping[str, Any]], limits: Limits) -> list[tuple[str, str]]:
+    """``acc_units_mixed`` findings among the runs of one condition (3 runs or more): a run
+    whose acceleration floor (:func:`~brakefiv.preprocess.sensors.spectral_floor`) is 1/g or g
+    times the median of the others' while its microphone's is like theirs."""
+    out = []
+    if len(runs) < 3:
+        return out
+    floors = [r.get("spectral_floor", {}) for r in runs]
+    for i, r in enumerate(runs):
+        rest = floors[:i] + floors[i + 1 :]
+
+        def ratio(name: str, i: int = i, rest: list = rest) -> float:
+            other = float(np.median([f.get(name, np.nan) for f in rest]))
+            own = float(floors[i].get(name, np.nan))
+            return float(np.sqrt(own / other)) if other > 0 and own >= 0 else float("nan")
+
+        mic = ratio("sound_pressure")
+        if not (1 / limits.mixed_units_microphone <= mic <= limits.mixed_units_microphone):
+            continue
+        for name in ACCELERATIONS:
+            k = ratio(name)
+            for factor, hint in ((1 / STANDARD_GRAVITY, "in g?"), (STANDARD_GRAVITY, "the others in g?")):
+                if _near(k, factor, limits.unit_tolerance):
+                    out.append(
+                        (
+                            "acc_units_mixed",
+                            f"{r['path']}: variable {name!r}: its spectral floor is {k:.4g} x the median "
+                            f"of the other {len(rest)} runs of its condition (1/g = "
+                            f"{1 / STANDARD_GRAVITY:.4g}, g = {STANDARD_GRAVITY}), its microphone's "
+                            f"{mic:.3g} x theirs: {hint}",
+                        )
+                    )
     return out
 
 
@@ -584,17 +919,45 @@ def accept_campaign(
         )
     warnings: list[dict[str, str]] = []
 
+    from brakefiv.preprocess import duplicates, sensors
+
+    fingerprints: dict[str, tuple[np.ndarray, np.ndarray]] = {}
+    predictors: dict[tuple[str, float], np.ndarray] = {}
+
     def inspect(ds: xr.Dataset, attrs: Mapping[str, Any], path: str) -> dict[str, Any]:
         for f in run_findings(ds, attrs, settings, limits, path):
             if f.check not in accepted:
                 raise f.error()
             warnings.append(f.record(accepted[f.check]))
         torque = float(np.median(np.asarray(ds["torque"].values, dtype=np.float64)))
-        return {"content_sha256": content_digest(ds), "torque_sign": int(np.sign(torque))}
+        # the runs of one test mode and speed share one predictor (duplicates module)
+        acc = np.asarray(ds["acc_tangential"].values, dtype=np.float64)
+        key = (str(attrs["test_mode"]), float(attrs["nominal_speed"]))
+        if key not in predictors:
+            predictors[key] = duplicates.predictor(acc)
+        fingerprints[path] = (
+            np.asarray(ds["acc_tangential"].values),
+            duplicates.fingerprint(acc, predictors[key]),
+        )
+        fs = channels(ds).fs
+        floors = {
+            n: sensors.spectral_floor(np.asarray(ds[n].values, dtype=np.float64), fs) for n in VIBRATION
+        }
+        return {
+            "content_sha256": content_digest(ds),
+            "torque_sign": int(np.sign(torque)),
+            "spectral_floor": floors,
+        }
 
     index = check_campaign(source, temperature_tolerance=temperature_tolerance, inspect=inspect)
     runs = [r for c in index["conditions"] for r in c["runs"]]
-    for check, problem in campaign_findings(runs):
+    found = campaign_findings(runs)
+    exact = {r["path"] for r in runs if sum(q["content_sha256"] == r["content_sha256"] for q in runs) > 1}
+    for cond in index["conditions"]:
+        found += near_duplicates(cond["runs"], fingerprints, limits, exact)
+        found += mixed_acceleration_units(cond["runs"], limits)
+    fingerprints.clear()
+    for check, problem in found:
         if check not in accepted:
             raise ImplausibleCampaignError(check, f"campaign directory {os.fspath(source)!r}: {problem}")
         warnings.append(
