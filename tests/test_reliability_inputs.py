@@ -540,12 +540,6 @@ CONFIG_CASES = [
         "campaigns",
         "'../escape' does not match",
     ),
-    (
-        "campaign name `paperB` (paper B's results directory)",
-        {"paperB": {"source": "files", "path": "/tmp"}},
-        "campaigns",
-        "'paperB' should not be valid",
-    ),
 ]
 """Config defects of files campaigns and campaign names: (case, campaigns added, key, fragment)."""
 

@@ -87,8 +87,30 @@ def resource(path):
     return str(REPO / "resources" / path)
 
 
+def keep_other_builds_locks():
+    """Snakemake 9.27 (FilePersistence._delete_locks) removes the whole .snakemake/locks
+    directory when a build ends, the locks of other builds still running in the same
+    directory with it: a third build of the first one's targets was then not refused
+    (docs/reliability.md). This build removes only its own lock files."""
+    p = workflow.persistence
+    if not (hasattr(p, "_lockfile") and hasattr(p, "_lockdir")):
+        return
+
+    def delete_own_locks():
+        for lockfile in p._lockfile.values():
+            if os.path.exists(lockfile):
+                os.remove(lockfile)
+        p._lockfile.clear()
+        if os.path.isdir(p._lockdir) and not os.listdir(p._lockdir):
+            os.rmdir(p._lockdir)
+
+    p._delete_locks = delete_own_locks
+
+
 def start_build():
-    """The onstart hook: record the planned config, remove the temporaries of killed writers."""
+    """The onstart hook: keep other builds' locks, record the planned config, remove the
+    temporaries of killed writers."""
+    keep_other_builds_locks()
     record_planned_config(CONFIG_AT_DIGEST, CONFIG_DIGEST, os.getcwd())
     print(
         f"brakefiv: planned config sha256 {CONFIG_DIGEST} from {CONFIG_FILES}",

@@ -10,9 +10,10 @@ properties:
     description: named campaigns, the unit of input data (results/<campaign>/...)
     type: object
     minProperties: 1
+    # names of the pipeline's own results directories (plausible, paperB, logs) are refused by
+    # brakefiv.campaigns.check_campaigns, derived from brakefiv.paths
     propertyNames:
       pattern: "^[A-Za-z][A-Za-z0-9_-]*$"
-      not: {const: paperB}
     additionalProperties:
       $ref: campaign.schema.yaml
   preprocess:
