@@ -1113,13 +1113,14 @@ def _frozen(kw: dict[str, object]) -> tuple[tuple[str, object], ...]:
 
 
 def stick(run: int = 1, **kw: object) -> xr.Dataset:
-    """A stick-slip drag at 2 km/h (a copy: callers may edit it)."""
+    """A stick-slip drag at 2 km/h, 0.8 s (a copy: callers may edit it)."""
+    kw.setdefault("duration", 0.8)
     return _cached("stick", _frozen({"run": run, **kw})).copy(deep=True)
 
 
 def squeal(run: int = 1, **kw: object) -> xr.Dataset:
-    """A squealing stop from 70 km/h at 20 km/h per s (a copy)."""
-    kw.setdefault("deceleration", 20.0)
+    """A squealing stop from 70 km/h at 35 km/h per s (a copy)."""
+    kw.setdefault("deceleration", 35.0)
     return _cached("squeal", _frozen({"run": run, **kw})).copy(deep=True)
 
 
@@ -1193,6 +1194,14 @@ def _float32_speed(root: Path) -> None:
         ds = valid_run(r)
         ds["speed"] = ("time", np.full(N, 30.1), {"units": "km/h"})
         ds.attrs["nominal_speed"] = np.float32(30.1) if r == 2 else 30.1
+        rf.write_rig(ds, root / f"run{r}.nc")
+
+
+def _float32_stop_speed(root: Path) -> None:
+    """Stops from 70.1 km/h; one file stores nominal_speed as float32 (70.0999984741211)."""
+    for r in (1, 2, 3):
+        ds = stop_run(r, start=70.1, nominal=70.1)
+        ds.attrs["nominal_speed"] = np.float32(70.1) if r == 3 else 70.1
         rf.write_rig(ds, root / f"run{r}.nc")
 
 
@@ -1284,6 +1293,18 @@ ISSUE30_CASES: list[PlausibilityCase] = [
         "silent",
         "two conditions, drag_v30.1 (2 runs) and drag_v30.100000381469727 (1 run)",
         condition="T20/drag_v30.1",
+        issue=30,
+    ),
+    PlausibilityCase(
+        "nominal-stop-speed-float32",
+        "stops from 70.1 km/h, one file storing `nominal_speed` as float32 (70.0999984741211)",
+        _float32_stop_speed,
+        "",
+        "",
+        "one condition T20 stop 70.1 km/h",
+        "named (wrong cause)",
+        "CampaignError 'T=20 degC holds stops at 2 nominal speeds (70.1 km/h ..., 70.1 km/h ...)'",
+        condition="T20/stop_v70.1",
         issue=30,
     ),
     # ------------------------------------------------ defects that must be named
@@ -1423,3 +1444,166 @@ ISSUE30_CASES: list[PlausibilityCase] = [
 """Cases of issue 30 (vibration and geometry channels) at the ``rig_index`` stage."""
 
 PLAUSIBILITY_CASES += ISSUE30_CASES
+
+
+# ---------------------------------------------------------------- files, builds, cluster (issue 30)
+@dataclass(frozen=True)
+class OtherCase:
+    """A case of issue 30 outside the plausibility catalogue: its input, what the base commit
+    738376d did (``before``) and what happens now (``after``: a text, or a function of a
+    scratch directory that runs the case in process and returns the message), and the tests
+    that check it (``tests``: test function names)."""
+
+    name: str
+    description: str
+    before: str
+    after: str | Callable[[Path], str]
+    tests: tuple[str, ...]
+
+
+def _listed(root: Path, entry: str, make: Callable[[Path], None]) -> str:
+    rf.write_rig(valid_run(1), root / "run1.nc")
+    make(root)
+    index = rf.check_campaign(root)
+    read = [Path(r["path"]).name for c in index["conditions"] for r in c["runs"]]
+    skipped = {Path(s["path"]).name: s["reason"] for s in index["files"]["skipped"]}
+    if entry in read:
+        return f"read as a run ({len(read)} files read)"
+    return f"skipped, listed in index.json `files.skipped` and the rig_index log: {skipped[entry]}"
+
+
+def _error(fn: Callable[[], object], root: Path) -> str:
+    from brakefiv.errors import BrakefivError
+
+    try:
+        fn()
+    except BrakefivError as exc:
+        return f"{type(exc).__name__}: {normalise(str(exc), {str(root): '<campaign>'})}"
+    raise AssertionError("no error")
+
+
+def _braces_dir(root: Path) -> str:
+    rf.write_rig(valid_run(1), root / "run1.nc")
+    rf.write_rig(valid_run(2), root / "day{2}" / "run2.nc")
+    return _error(lambda: rf.check_campaign(root), root)
+
+
+def _fill_value(root: Path) -> str:
+    ds = valid_run(1)
+    v = ds["acc_normal"].values.copy()
+    v[17] = -999.0
+    ds["acc_normal"] = ("time", v, ds["acc_normal"].attrs)
+    root.mkdir(parents=True, exist_ok=True)
+    ds.to_netcdf(root / "run1.nc", engine="netcdf4", encoding={"acc_normal": {"_FillValue": -999.0}})
+    return _error(lambda: rf.read_rig(root / "run1.nc"), root)
+
+
+OTHER_CASES: list[OtherCase] = [
+    OtherCase(
+        "upper-case-suffix",
+        "a run named `RUN3.NC`",
+        "silent: not listed, the run dropped",
+        lambda root: _listed(root, "RUN3.NC", lambda r: rf.write_rig(valid_run(3), r / "RUN3.NC")),
+        ("test_every_entry_is_read_or_skipped_with_its_reason",),
+    ),
+    OtherCase(
+        "hidden-file",
+        "a run named `.run3.nc`",
+        "silent: not listed, the run dropped",
+        lambda root: _listed(root, ".run3.nc", lambda r: rf.write_rig(valid_run(3), r / ".run3.nc")),
+        ("test_every_entry_is_read_or_skipped_with_its_reason",),
+    ),
+    OtherCase(
+        "other-file",
+        "`notes.txt` in the campaign directory",
+        "silent: not listed",
+        lambda root: _listed(root, "notes.txt", lambda r: (r / "notes.txt").write_text("x")),
+        ("test_every_entry_is_read_or_skipped_with_its_reason",),
+    ),
+    OtherCase(
+        "braces-in-directory",
+        "a run in the directory `day{2}`",
+        "named (wrong cause): RigFormatError 'file name contains '{' or '}''",
+        _braces_dir,
+        ("test_braces_in_a_directory_name_are_named_as_the_directory",),
+    ),
+    OtherCase(
+        "fill-value-sample",
+        "`acc_normal` with `_FillValue = -999` and one sample of -999",
+        "named (wrong cause): RigFormatError 'variable 'acc_normal' contains 1 NaN and 0 Inf values'",
+        _fill_value,
+        ("test_a_fill_value_equal_to_a_sample_is_named",),
+    ),
+    OtherCase(
+        "permission-denied",
+        "a run the build's user may not read (mode `--w-------`)",
+        "named (wrong cause): RigFormatError 'not a readable NetCDF4 file (truncated or wrong format): "
+        "[Errno 13] Permission denied'",
+        "RigFormatError '<file>: cannot be read: permission denied (mode --w-------, owner uid <uid>; this "
+        "process runs as uid <uid>)' (also for a subdirectory that cannot be listed: CampaignError)",
+        ("test_permission_denied_is_named_not_a_wrong_format",),
+    ),
+    OtherCase(
+        "file-size-limit",
+        "`ulimit -f 256` (kB) and a NetCDF output of 1.6 MB",
+        "crash: RuntimeError 'NetCDF: HDF error'",
+        "OutputWriteError '<file>: cannot be written: it reached the file-size limit of this process (262144 "
+        "bytes, `ulimit -f` = 256 KiB; ...)'; no output, no temporary",
+        ("test_the_file_size_limit_is_a_named_error",),
+    ),
+    OtherCase(
+        "full-disk",
+        "a 128 kB file system and a NetCDF output of 1.6 MB",
+        "crash: RuntimeError 'NetCDF: HDF error'",
+        "OutputWriteError '<file>: cannot be written: no space left on the file system holding <dir> (<n> "
+        "bytes free, <n> bytes written); ...'",
+        ("test_a_full_file_system_is_a_named_error", "test_write_errors_are_named_only_for_space_and_size"),
+    ),
+    OtherCase(
+        "older-mtime-copy",
+        "a run replaced by a file of other content with an older modification time",
+        "silent: 'Nothing to be done', the old run's results kept",
+        "rig_index reruns (the entry's size and change time are its params), the condition reruns (the "
+        "runs' content digests are its params); a build where nothing changed does nothing",
+        ("test_a_replaced_or_removed_run_is_seen_by_its_content",),
+    ),
+    OtherCase(
+        "removed-run",
+        "the only run of a condition removed from the directory",
+        "silent: the condition's file stays beside the new index",
+        "rig_index removes the condition's file, runs directory and log, and names each in its log",
+        ("test_a_replaced_or_removed_run_is_seen_by_its_content",),
+    ),
+    OtherCase(
+        "second-build-temporaries",
+        "a build of campaign B started while a build of campaign A writes (the issue's reproduction)",
+        "crash: A failed with FileNotFoundError, its outputs removed (B's start removed every `.*.tmp*`)",
+        "both succeed: a temporary names its writer (host, pid, start time); B keeps A's and says so",
+        (
+            "test_a_second_build_leaves_a_live_builds_temporaries_and_the_same_targets_are_locked",
+            "test_only_the_temporaries_of_writers_that_are_gone_are_removed",
+        ),
+    ),
+    OtherCase(
+        "same-targets-after-another-build",
+        "a build of A's targets while A runs, after a build of other targets ended",
+        "silent: ran A's jobs a second time (Snakemake 9.27 removes all of .snakemake/locks when a build "
+        "ends)",
+        "Snakemake's LockException 'Directory cannot be locked' (a build removes only its own lock files)",
+        ("test_a_second_build_leaves_a_live_builds_temporaries_and_the_same_targets_are_locked",),
+    ),
+    OtherCase(
+        "cluster-config",
+        "`--configfile tests/config/test.yaml --replace-workflow-config` through a cluster executor",
+        "silent: each job parsed config/config.yaml under it (4 extra plausible-space readings); "
+        "`make test-slurm` failed",
+        "every job's config is its planner's (the --configfile files alone; digest logged by every job and "
+        "compared by `make test-slurm`); a job whose config differs stops with ConfigError",
+        (
+            "test_a_job_in_its_own_snakemake_process_sees_the_planners_config",
+            "test_a_job_whose_config_file_changed_after_planning_stops_with_a_named_error",
+            "test_the_configfiles_alone_are_the_config",
+        ),
+    ),
+]
+"""Issue 30 outside the plausibility catalogue."""

@@ -17,6 +17,7 @@ schema (wrong type, out of range, unknown key) are run through snakemake in
 from __future__ import annotations
 
 import copy
+import functools
 import hashlib
 import io
 import os
@@ -35,6 +36,7 @@ from reliability_cases import (
     CODE,
     CSV_CASES,
     MODE,
+    OTHER_CASES,
     PLAUSIBILITY_CASES,
     RIG_CASES,
     SPEED,
@@ -297,8 +299,14 @@ def test_implausible_campaign_fails_its_rig_index_alone(matrix: Matrix, case) ->
     assert _tmp_files(matrix.wd / "results" / name) == []
 
 
+@functools.cache
+def _test_config() -> dict:
+    """The test config, read once (PyYAML is slow enough to matter here)."""
+    return yaml.safe_load(TEST_CONFIG.read_text())
+
+
 def _acceptance(root: Path, accept: dict[str, str] | None = None) -> dict:
-    cfg = yaml.safe_load(TEST_CONFIG.read_text())["preprocess"]
+    cfg = copy.deepcopy(_test_config()["preprocess"])
     return accept_campaign(
         root,
         Settings.from_config(cfg),
@@ -308,14 +316,45 @@ def _acceptance(root: Path, accept: dict[str, str] | None = None) -> dict:
     )
 
 
+@dataclass(frozen=True)
+class Outcome:
+    """What ``accept_campaign`` did with one plausibility case: the index, or the error."""
+
+    root: Path
+    index: dict | None
+    error: BaseException | None
+
+
+_OUTCOMES: dict[str, Outcome] = {}
+_SCRATCH: list[Path] = []
+
+
+def outcome(case) -> Outcome:  # noqa: ANN001
+    """The case built and accepted once per session (the tests and the docs table share it)."""
+    if case.name not in _OUTCOMES:
+        import tempfile
+
+        if not _SCRATCH:
+            _SCRATCH.append(Path(tempfile.mkdtemp(prefix="plausibility-cases-")))
+        root = _SCRATCH[0] / case.name
+        case.make(root)
+        try:
+            _OUTCOMES[case.name] = Outcome(root, _acceptance(root, case.accept), None)
+        except BrakefivError as exc:
+            _OUTCOMES[case.name] = Outcome(root, None, exc)
+    return _OUTCOMES[case.name]
+
+
 @pytest.mark.parametrize("case", PLAUSIBILITY_CASES, ids=lambda c: c.name)
-def test_plausibility_case_named_by_rig_index(tmp_path: Path, case) -> None:
-    """Every case of issue 20 at the rig_index stage, in process: a named error with the
-    catalogue code, the file, the variable, the expected value and the value found."""
-    root = tmp_path / "camp"
-    case.make(root)
+def test_plausibility_case_named_by_rig_index(case) -> None:  # noqa: ANN001
+    """Every plausibility case (issues 20 and 30) at the rig_index stage, in process: a named error
+    with the catalogue code, the file, the variable, the expected value and the value found; valid
+    data accepted into the one expected condition."""
+    out = outcome(case)
+    root = out.root
     if not case.error:
-        index = _acceptance(root, case.accept)
+        assert out.error is None, str(out.error)
+        index = out.index
         assert len(index["conditions"]) == 1
         cond = index["conditions"][0]
         temp, rest = case.condition.removeprefix("T").split("/")
@@ -334,13 +373,12 @@ def test_plausibility_case_named_by_rig_index(tmp_path: Path, case) -> None:
         else:
             assert accepted == []
         return
-    with pytest.raises(BrakefivError) as err:
-        _acceptance(root, case.accept)
-    msg = str(err.value)
-    assert type(err.value).__name__ == case.error, msg
+    assert out.error is not None, f"{case.name}: accepted"
+    msg = str(out.error)
+    assert type(out.error).__name__ == case.error, msg
     assert case.fragment in msg, msg
     if case.check:
-        assert err.value.check == case.check and f"implausible [{case.check}]: " in msg
+        assert out.error.check == case.check and f"implausible [{case.check}]: " in msg
     if case.error == "ImplausibleDataError":
         assert msg.startswith(str(root)) and ": expected " in msg and ", found " in msg
 
@@ -495,23 +533,58 @@ def _config_message(cfg: dict) -> str:
     raise AssertionError("config unexpectedly valid")
 
 
-def _config_rows() -> list[tuple[str, str, str, str]]:
+def _config_rows(tmp: Path | None = None) -> list[tuple[str, str, str, str]]:
+    import tempfile
+
     import test_config
 
-    base = yaml.safe_load(TEST_CONFIG.read_text())
+    from brakefiv.campaigns import check_campaigns
+    from brakefiv.config import check_config_files
+    from brakefiv.errors import ConfigError
+
+    base = _test_config()
     rows = []
+    scratch = Path(tempfile.mkdtemp()) if tmp is None else tmp / "config"
+    scratch.mkdir(parents=True, exist_ok=True)
+    for name, (added, fragment) in test_config.CAMPAIGN_CHECKS.items():
+        cfg = copy.deepcopy(base)
+        for c, path in added.items():
+            cfg["campaigns"][c] = {
+                "source": "files",
+                "path": str(scratch / "data" if path == "FILES" else path),
+            }
+        try:
+            check_campaigns(cfg, scratch)
+        except ConfigError as exc:
+            msg = str(exc)
+        else:
+            raise AssertionError(f"{name}: no error")
+        assert fragment in msg, msg
+        msg = normalise(msg, {str(scratch): "<workdir>"})
+        rows.append((name, "tests/test_config.py (check_campaigns)", "ConfigError", msg))
+    twice = scratch / "twice.yaml"
+    twice.write_text(
+        TEST_CONFIG.read_text().replace("campaigns:\n", "campaigns:\n  test:\n    source: files\n", 1)
+    )
+    try:
+        check_config_files([twice])
+    except ConfigError as exc:
+        msg = normalise(str(exc), {str(scratch): "<dir>"})
+    else:
+        raise AssertionError("duplicate key: no error")
+    rows.append(("a campaign key given twice", "tests/test_config.py (snakemake -n)", "ConfigError", msg))
     for name, (mutate, key, fragment) in test_config.CASES.items():
         cfg = copy.deepcopy(base)
         mutate(cfg)
         msg = _config_message(cfg)
         assert f"key '{key}'" in msg and fragment in msg
-        rows.append((name, "tests/test_config.py (snakemake -n)", "WorkflowError", msg))
+        rows.append((name, "tests/test_config.py (snakemake -n)", "ConfigError", msg))
     for name, campaigns, key, fragment in CONFIG_CASES:
         cfg = copy.deepcopy(base)
         cfg["campaigns"].update(copy.deepcopy(campaigns))
         msg = _config_message(cfg)
         assert f"key '{key}'" in msg and fragment in msg, msg
-        rows.append((name, "this file (schema)", "WorkflowError", msg))
+        rows.append((name, "this file (schema)", "ConfigError", msg))
     return rows
 
 
@@ -567,6 +640,15 @@ def _table(header: tuple[str, ...], rows: list[tuple[str, ...]]) -> list[str]:
     out = ["| " + " | ".join(header) + " |", "|" + "---|" * len(header)]
     out += ["| " + " | ".join(r) + " |" for r in rows]
     return out + [""]
+
+
+def _test_names() -> set[str]:
+    """Every test function of the suite (``def test_...``)."""
+    return {
+        m.group(1)
+        for p in (REPO / "tests").glob("test_*.py")
+        for m in re.finditer(r"^def (test_\w+)", p.read_text(), re.M)
+    }
 
 
 def generated_block(tmp: Path) -> str:
@@ -642,7 +724,7 @@ def generated_block(tmp: Path) -> str:
         "",
     ]
     rows = []
-    settings = Settings.from_config(yaml.safe_load(TEST_CONFIG.read_text())["preprocess"])
+    settings = Settings.from_config(_test_config()["preprocess"])
     pre = f"results/<campaign>/preprocessed/runs/{COND}"
     for acase in ANALYSIS_CASES:
         try:
@@ -663,52 +745,87 @@ def generated_block(tmp: Path) -> str:
             raise AssertionError(f"{acase.name}: no error")
     lines += _table(("case", "content", "failing job", "error", "message"), rows)
 
+    for issue, base, title, intro in (
+        (
+            20,
+            "bf680a1",
+            "### Physical plausibility, conditions and directory entries (issue 20): before and after",
+            "Input: a files campaign directory (usually two valid runs and a third one with the defect).",
+        ),
+        (
+            30,
+            "738376d",
+            "### Vibration and geometry channels, near-duplicates, nominal values (issue 30): before, after",
+            "Input: a files campaign of three runs made by `tests/reliability_generators.py` (a stick-slip "
+            "drag of a one-degree-of-freedom pad, a squealing stop; 16-bit converter model, 20 kHz) or by "
+            "the format fixture; the first seven are valid data that must be accepted.",
+        ),
+    ):
+        lines += [
+            title,
+            "",
+            f"{intro} *After*: `accept_campaign` of the `rig_index` job with the settings of "
+            "`tests/config/test.yaml` (every case in process; the ones marked *build* also through "
+            f"snakemake, beside the other campaigns of the matrix). *Before*: the code of the base commit "
+            f"{base} (`tests/reliability_before.py` runs the same stages in process; the effect further "
+            "downstream of an input that went through is the one measured by the issue or, for issue 30, "
+            "with the preprocessing of the base commit). `silent` = turned into a number without a word, "
+            "`named` = a named error of the right cause, `named (wrong cause)`, `crash` = a traceback of "
+            "an unnamed exception; valid data must be `accepted`. The catalogue of checks is in "
+            "`docs/rig-data-format.md`.",
+            "",
+        ]
+        rows = []
+        for pcase in (c for c in PLAUSIBILITY_CASES if c.issue == issue):
+            out = outcome(pcase)
+            index = out.index
+            if out.error is not None:
+                after, cls = "named", type(out.error).__name__
+                msg = normalise(str(out.error), {str(out.root): "<campaign>"})
+            else:
+                after, cls = "accepted", "-"
+                conds = ", ".join(
+                    f"T{c['ambient_temperature']:g} {c['test_mode']} {c['nominal_speed']:g} km/h "
+                    f"({len(c['runs'])} runs, {c['runs'][0]['sample_rate']:g} Hz)"
+                    for c in index["conditions"]
+                )
+                warned = sorted({w["check"] for w in index["plausibility"]["accepted"]})
+                msg = f"{conds}" + (f"; warnings in index.json: {', '.join(warned)}" if warned else "")
+            assert (after == "named") == bool(pcase.error), pcase.name
+            rows.append(
+                (
+                    f"`{pcase.name}`",
+                    pcase.description + (f" (accepts `{', '.join(pcase.accept)}`)" if pcase.accept else ""),
+                    f"{pcase.before}: {pcase.before_detail}",
+                    after + (", build" if pcase.workflow else ""),
+                    cls + (f" `{pcase.check}`" if pcase.check and pcase.error else ""),
+                    msg.replace("|", "\\|"),
+                )
+            )
+        lines += _table(("case", "input", f"before ({base})", "after", "error [check]", "message"), rows)
+
     lines += [
-        "### Physical plausibility, conditions and directory entries (issue 20): before and after",
+        "### Files, builds, cluster jobs and outputs (issue 30): before and after",
         "",
-        "Input: a files campaign directory (usually two valid runs and a third one with the defect). "
-        "*After*: `accept_campaign` of the `rig_index` job with the settings of `tests/config/test.yaml` "
-        "(every case in process; the ones marked *build* also through snakemake, beside the other "
-        "campaigns of the matrix). *Before*: the code of the base commit bf680a1 "
-        "(`tests/reliability_before.py` runs the same stages in process; the effect further "
-        "downstream of an input that went through is the one measured in issue 20). "
-        "`silent` = turned into a number without a word, `named` = a named error of the right "
-        "cause, `named (wrong cause)`, `crash` = a traceback of an unnamed exception; valid data "
-        "must be `accepted`. The catalogue of checks is in `docs/rig-data-format.md`.",
+        "*Before*: the base commit 738376d. *After*: where the message is shown in full it is computed "
+        "here, in process; every row is checked by the tests named (`tests/test_reliability_*.py`).",
         "",
     ]
     rows = []
-    limits_cfg = yaml.safe_load(TEST_CONFIG.read_text())["preprocess"]
-    limits = Limits.from_config(limits_cfg["plausibility"])
-    for pcase in PLAUSIBILITY_CASES:
-        root = tmp / "plausibility" / pcase.name
-        pcase.make(root)
-        try:
-            index = accept_campaign(root, settings, limits, pcase.accept, limits_cfg["temperature_tolerance"])
-        except BrakefivError as exc:
-            after, cls = "named", type(exc).__name__
-            msg = normalise(str(exc), {str(root): "<campaign>"})
-        else:
-            after, cls = "accepted", "-"
-            conds = ", ".join(
-                f"T{c['ambient_temperature']:g} {c['test_mode']} {c['nominal_speed']:g} km/h "
-                f"({len(c['runs'])} runs, {c['runs'][0]['sample_rate']:g} Hz)"
-                for c in index["conditions"]
-            )
-            warned = sorted({w["check"] for w in index["plausibility"]["accepted"]})
-            msg = f"{conds}" + (f"; warnings in index.json: {', '.join(warned)}" if warned else "")
-        assert (after == "named") == bool(pcase.error), pcase.name
+    names = _test_names()
+    for ocase in OTHER_CASES:
+        assert set(ocase.tests) <= names, sorted(set(ocase.tests) - names)
+        after = ocase.after(tmp / "other" / ocase.name) if callable(ocase.after) else ocase.after
         rows.append(
             (
-                f"`{pcase.name}`",
-                pcase.description + (f" (accepts `{', '.join(pcase.accept)}`)" if pcase.accept else ""),
-                f"{pcase.before}: {pcase.before_detail}",
-                after + (", build" if pcase.workflow else ""),
-                cls + (f" `{pcase.check}`" if pcase.check and pcase.error else ""),
-                msg.replace("|", "\\|"),
+                f"`{ocase.name}`",
+                ocase.description,
+                ocase.before,
+                after.replace("|", "\\|"),
+                ", ".join(f"`{t}`" for t in ocase.tests),
             )
         )
-    lines += _table(("case", "input", "before (bf680a1)", "after", "error [check]", "message"), rows)
+    lines += _table(("case", "input", "before (738376d)", "after", "tests"), rows)
 
     lines += [
         "### CSV defects of `python -m brakefiv identify`",
@@ -731,12 +848,13 @@ def generated_block(tmp: Path) -> str:
     lines += [
         "### Config defects (parse time, before any job)",
         "",
-        "Snakemake stops with a `WorkflowError` carrying this message; `results/` is not created.",
+        "The workflow stops while it is parsed, with `brakefiv.errors.ConfigError` carrying this message "
+        "(schema violations and the checks beyond the schema alike); `results/` is not created.",
         "",
     ]
     lines += _table(
         ("case", "tested in", "error", "message"),
-        [(name, where, cls, msg.replace("|", "\\|")) for name, where, cls, msg in _config_rows()],
+        [(name, where, cls, msg.replace("|", "\\|")) for name, where, cls, msg in _config_rows(tmp)],
     )
     lines.append(END)
     return "\n".join(lines)
