@@ -1,9 +1,10 @@
 # brakefiv sweep: a config that multiplies the work of the default build, for a cluster
-# (docs/cluster.md). It is merged ON TOP of config/config.yaml (do NOT pass
-# --replace-workflow-config): every section not given here keeps its default, and two
-# campaigns are added beside `paper`:
+# (docs/cluster.md). It is merged ON TOP of config/config.yaml (pass both files, in this
+# order): every section not given here keeps its default, and two campaigns are added
+# beside `paper`:
 #
-#   .venv/bin/snakemake --profile profiles/slurm --latency-wait 60 --configfile config/sweep.yaml -n
+#   .venv/bin/snakemake --profile profiles/slurm --latency-wait 60 \
+#       --configfile config/config.yaml config/sweep.yaml -n
 #
 # Per campaign: 5 ambient temperatures x (20 stops + 3 drag speeds x 3 drags) = 145 virtual-rig
 # runs, each with its own random stream brakefiv.seeds.rng(seed, campaign, T, mode, speed, run),

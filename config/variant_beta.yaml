@@ -1,10 +1,11 @@
 # brakefiv Table 1 variant: paper A's run-together beta cell "15.622.3361" read as 15.62 | 2.3361
 # (the reading before the evidence of results/<campaign>/tables/paperA_table1_readings.csv adopted
-# 15.6 | 22.3361; docs/identification.md). Merged ON TOP of config/config.yaml, it adds the campaign
-# `paper_beta_variant` beside `paper`: same rig and programme, only the beta of both temperatures
-# differs, so the scorecard and the diagnosis can show what this reading implies:
+# 15.6 | 22.3361; docs/identification.md). Merged ON TOP of config/config.yaml (pass both files),
+# it adds the campaign `paper_beta_variant` beside `paper`: same rig and programme, only the beta of
+# both temperatures differs, so the scorecard and the diagnosis can show what this reading implies:
 #
-#   .venv/bin/snakemake -j2 --configfile config/variant_beta.yaml -- results/paper_beta_variant/...
+#   .venv/bin/snakemake -j2 --configfile config/config.yaml config/variant_beta.yaml \
+#       -- results/paper_beta_variant/...
 #
 # Other keys of the campaign take the schema defaults (= campaign paper's rig).
 
