@@ -76,22 +76,46 @@ def fingerprint(x: np.ndarray, coef: np.ndarray | None = None) -> np.ndarray:
     return innovations(x, coef)
 
 
+BLOCK = 16
+"""The lag search runs on sums of this many innovations (a 16 x shorter transform), then at full
+resolution around the best coarse lag."""
+
+
+def _correlation(a: np.ndarray, b: np.ndarray) -> np.ndarray:
+    """``sum a[i] b[i + lag]`` for every lag, via FFT (lags ``0, 1, ..., -2, -1`` in order)."""
+    n = a.size + b.size - 1
+    size = 1 << (n - 1).bit_length()
+    return np.fft.irfft(np.conj(np.fft.rfft(a, size)) * np.fft.rfft(b, size), size)
+
+
 def best_match(a: np.ndarray, b: np.ndarray) -> tuple[float, int]:
     """``(correlation, lag)``: the largest normalised cross-correlation of two fingerprints
     over all lags, ``sum a[i] b[i + lag] / sqrt(sum a^2 sum b^2)`` (1 for identical records,
-    the shared fraction of the samples for a shifted or cut copy)."""
-    n = a.size + b.size - 1
-    size = 1 << (n - 1).bit_length()
-    fa = np.fft.rfft(a.astype(np.float64), size)
-    fb = np.fft.rfft(b.astype(np.float64), size)
-    cc = np.fft.irfft(np.conj(fa) * fb, size)
+    the shared fraction of the samples for a shifted or cut copy).
+
+    The lag is found on block sums of :data:`BLOCK` innovations (white noise stays white, and a
+    copy's blocks still correlate by at least half at the nearest block lag), then refined over
+    the lags within one block of it.
+    """
     a64, b64 = a.astype(np.float64), b.astype(np.float64)
     norm = float(np.sqrt(np.sum(a64 * a64) * np.sum(b64 * b64)))
-    if norm == 0:
+    if norm == 0 or min(a.size, b.size) < 4 * BLOCK:
         return 0.0, 0
+    ka, kb = a.size // BLOCK, b.size // BLOCK
+    sa = a64[: ka * BLOCK].reshape(ka, BLOCK).sum(axis=1)
+    sb = b64[: kb * BLOCK].reshape(kb, BLOCK).sum(axis=1)
+    cc = _correlation(sa, sb)
     i = int(np.argmax(np.abs(cc)))
-    lag = i if i < size // 2 else i - size
-    return float(cc[i] / norm), lag
+    coarse = i if i <= kb else i - cc.size
+    best = (0.0, 0)
+    for lag in range(coarse * BLOCK - BLOCK, coarse * BLOCK + BLOCK + 1):
+        xa, xb = _overlap(a64, b64, lag)
+        if xa.size == 0:
+            continue
+        rho = float(np.sum(xa * xb)) / norm
+        if abs(rho) > abs(best[0]):
+            best = (rho, lag)
+    return best
 
 
 def _overlap(a: np.ndarray, b: np.ndarray, lag: int) -> tuple[np.ndarray, np.ndarray]:
