@@ -21,7 +21,7 @@ from __future__ import annotations
 
 import numpy as np
 
-__all__ = ["AR_ORDER", "best_match", "fingerprint", "innovations", "predictor", "shared_noise"]
+__all__ = ["AR_ORDER", "best_match", "fingerprint", "innovations", "matches", "predictor", "shared_noise"]
 
 AR_ORDER = 24
 """Order of the linear predictor (removes up to 12 tones and the colour of the noise)."""
@@ -88,34 +88,46 @@ def _correlation(a: np.ndarray, b: np.ndarray) -> np.ndarray:
     return np.fft.irfft(np.conj(np.fft.rfft(a, size)) * np.fft.rfft(b, size), size)
 
 
-def best_match(a: np.ndarray, b: np.ndarray) -> tuple[float, int]:
-    """``(correlation, lag)``: the largest normalised cross-correlation of two fingerprints
-    over all lags, ``sum a[i] b[i + lag] / sqrt(sum a^2 sum b^2)`` (1 for identical records,
-    the shared fraction of the samples for a shifted or cut copy).
+CANDIDATES = 5
+"""Coarse lags examined (the strongest peaks of the block correlation): a stick-slip or squeal
+period gives genuine runs peaks of their own, which must not hide a copy's lag."""
 
-    The lag is found on block sums of :data:`BLOCK` innovations (white noise stays white, and a
-    copy's blocks still correlate by at least half at the nearest block lag), then refined over
-    the lags within one block of it.
+
+def matches(a: np.ndarray, b: np.ndarray, count: int = CANDIDATES) -> list[tuple[float, int]]:
+    """``[(correlation, lag)]`` at the ``count`` strongest peaks of the normalised
+    cross-correlation of two fingerprints, ``sum a[i] b[i + lag] / sqrt(sum a^2 sum b^2)``
+    (1 for identical records, the shared fraction of the samples for a shifted or cut copy),
+    strongest first.
+
+    The peaks are found on block sums of :data:`BLOCK` innovations (white noise stays white, and
+    a copy's blocks still correlate by at least half at the nearest block lag), then refined
+    over the lags within one block of each.
     """
     a64, b64 = a.astype(np.float64), b.astype(np.float64)
     norm = float(np.sqrt(np.sum(a64 * a64) * np.sum(b64 * b64)))
     if norm == 0 or min(a.size, b.size) < 4 * BLOCK:
-        return 0.0, 0
+        return [(0.0, 0)]
     ka, kb = a.size // BLOCK, b.size // BLOCK
     sa = a64[: ka * BLOCK].reshape(ka, BLOCK).sum(axis=1)
     sb = b64[: kb * BLOCK].reshape(kb, BLOCK).sum(axis=1)
-    cc = _correlation(sa, sb)
-    i = int(np.argmax(np.abs(cc)))
-    coarse = i if i <= kb else i - cc.size
-    best = (0.0, 0)
-    for lag in range(coarse * BLOCK - BLOCK, coarse * BLOCK + BLOCK + 1):
-        xa, xb = _overlap(a64, b64, lag)
-        if xa.size == 0:
-            continue
-        rho = float(np.sum(xa * xb)) / norm
-        if abs(rho) > abs(best[0]):
-            best = (rho, lag)
-    return best
+    cc = np.abs(_correlation(sa, sb))
+    out = []
+    for i in np.argsort(cc)[::-1][:count]:
+        coarse = int(i) if i <= kb else int(i) - cc.size
+        best = (0.0, 0)
+        for lag in range(coarse * BLOCK - BLOCK, coarse * BLOCK + BLOCK + 1):
+            xa, xb = _overlap(a64, b64, lag)
+            if xa.size:
+                rho = float(np.sum(xa * xb)) / norm
+                if abs(rho) > abs(best[0]):
+                    best = (rho, lag)
+        out.append(best)
+    return sorted(set(out), key=lambda m: -abs(m[0]))
+
+
+def best_match(a: np.ndarray, b: np.ndarray) -> tuple[float, int]:
+    """``(correlation, lag)`` of the strongest of :func:`matches`."""
+    return matches(a, b)[0]
 
 
 def _overlap(a: np.ndarray, b: np.ndarray, lag: int) -> tuple[np.ndarray, np.ndarray]:

@@ -150,7 +150,7 @@ CHECKS: dict[str, tuple[str, str]] = {
     ),
     "sound_units": (
         "`sound_pressure` never crosses zero and its median lies in the range of sound pressure levels "
-        "in dB (0-194), or of the absolute air pressure (50-120 kPa)",
+        "in dB (20-194), or of the absolute air pressure (50-120 kPa)",
         "sound pressure is the fluctuation about the static pressure: a waveform about zero in Pa",
     ),
     "duplicate_content": (
@@ -190,6 +190,11 @@ ACCELERATIONS = ("acc_tangential", "acc_normal")
 
 STANDARD_GRAVITY = 9.80665
 """g [m s-2]."""
+
+SPL_MIN_DB = 20.0
+"""Sound pressure level [dB re 20 uPa] of a very quiet room: a level trace of a brake rig never lies
+below it, while a pressure channel's DC offset (harmless: preprocessing removes window means) is a
+small fraction of a pascal."""
 
 SPL_MAX_DB = 194.0
 """Sound pressure level [dB re 20 uPa] of a wave whose amplitude equals the static air pressure:
@@ -529,7 +534,7 @@ def _channel_findings(ds: xr.Dataset, segment: slice, dead: set[str], lim: Limit
             one_side = max(float(np.mean(p > 0)), float(np.mean(p < 0)))
             med = float(np.median(p))
             hint = ""
-            if one_side >= 0.99 and 0.0 < med <= SPL_MAX_DB:
+            if one_side >= 0.99 and SPL_MIN_DB <= med <= SPL_MAX_DB:
                 hint = "a sound pressure level in dB, not the pressure in Pa?"
             elif one_side >= 0.99 and 5e4 <= med <= 1.2e5:
                 hint = "the absolute air pressure, not the sound pressure?"
@@ -810,12 +815,17 @@ def near_duplicates(
     for i, a in enumerate(paths):
         for b in paths[i + 1 :]:
             (xa, ea), (xb, eb) = fingerprints[a], fingerprints[b]
-            rho, lag = duplicates.best_match(ea, eb)
-            if abs(rho) < limits.duplicate_correlation:
+            found = None
+            for rho, lag in duplicates.matches(ea, eb):
+                if abs(rho) < limits.duplicate_correlation:
+                    break
+                shared, overlap = duplicates.shared_noise(xa, xb, lag)
+                if shared >= 0.5:
+                    found = (rho, lag, shared, overlap)
+                    break
+            if found is None:
                 continue
-            shared, overlap = duplicates.shared_noise(xa, xb, lag)
-            if shared < 0.5:
-                continue
+            rho, lag, shared, overlap = found
             da, db = read_rig(a), read_rig(b)
             others = {n: duplicates.shared_noise(da[n].values, db[n].values, lag)[0] for n in VIBRATION[1:]}
             if min(others.values()) < 0.5:

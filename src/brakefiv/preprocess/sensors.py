@@ -153,16 +153,30 @@ def resolution(x: np.ndarray, max_bit: int = 15) -> Resolution:
     A bit ``b`` >= 1 of the step grid is stuck when the codes ``k = (x - min x) / q`` take only
     half of the residues modulo ``2^(b+1)``, a contiguous half (the unknown converter offset
     only rotates it), while the channel spans at least 4 periods of that pattern and takes at
-    least twice as many distinct values as the period (a live signal then uses every residue). Bit 0 stuck
-    cannot be told from a converter with twice the step (and costs only resolution). Data not
-    on a grid (continuous values) are not tested for stuck bits.
+    least twice as many distinct values as the period (a live signal then uses every residue).
+    Bit 0 stuck cannot be told from a converter with twice the step (and costs only
+    resolution). Data not on a grid (continuous values; float32 rounding of a calibrated step
+    allowed) are not tested for stuck bits.
     """
     u = np.unique(x)
     if u.size < 2:
         return Resolution(int(u.size), 0.0)
-    q = float(np.min(np.diff(u)))
+    # the step: first from the one-step differences, then refined by least squares over codes
+    # that the current estimate places without doubt (float32 storage rounds every value)
+    d = np.diff(u)
+    q = float(np.median(d[d <= 1.5 * np.min(d)]))
+    for reach in (1e3, 1e5, np.inf):
+        k = np.round((u - u[0]) / q)
+        sure = (k <= reach) & (k > 0)
+        if not sure.any():
+            break
+        q = float(np.sum(k[sure] * (u[sure] - u[0])) / np.sum(k[sure] ** 2))
     k = (u - u[0]) / q
-    if not np.all(np.abs(k - np.round(k)) <= 1e-3):
+    # on the grid within float32 rounding of the stored values (a calibrated, non-dyadic step)
+    stored32 = bool(np.all(u.astype(np.float32) == u))  # values held in float32
+    eps = float(np.finfo(np.float32 if stored32 else np.float64).eps)
+    rounding = 4 * eps * (np.abs(u) + np.abs(u[0])) / q
+    if rounding.max() > 0.25 or not np.all(np.abs(k - np.round(k)) <= 1e-3 + rounding):
         return Resolution(int(u.size), 0.0)
     codes = np.round(k).astype(np.int64)
     span = int(codes[-1])
