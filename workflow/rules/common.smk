@@ -345,7 +345,7 @@ def scorecard_stop_files():
 def scorecard_inputs(wildcards):
     """Every final output of the scorecard campaign and of paper B."""
     c = config["report"]["scorecard_campaign"]
-    prefixes = (f"results/{c}/", paths.PAPERB + "/", paths.PLAUSIBLE + "/")
+    prefixes = (f"results/{c}/", "results/paperB/", "results/plausible/")
     outs = [
         t
         for t in _dir_targets(c)
