@@ -64,3 +64,9 @@ class ImplausibleCampaignError(CampaignError):
 
 class OutputError(BrakefivError):
     """An output cannot be written (an unwritable path, a failed figure); names the option or file."""
+
+
+class OutputWriteError(BrakefivError):
+    """An output could not be written for a reason outside the data: a full file system, a
+    disk quota, the process's file-size limit (``ulimit -f``). The message names the file,
+    the limit and the value found."""

@@ -472,6 +472,7 @@ class FrictionLaw:
             for p, x in zip(self.params, values, strict=True)
             if p.floor is not None and x < p.floor
         ]
+
     limits: tuple[Limit, ...] = ()
 
     @property
