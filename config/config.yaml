@@ -375,6 +375,7 @@ diagnose:
     runout_min_amplitude: 0.005  # smallest relative clamp-force ripple named
     dominant_min_frequency: 100.0  # Hz; band of the dominant vibration frequency
     dominant_max_frequency: 5000.0
+    self_excited_db: 15.0     # dB above stable sliding (a stop's fastest speeds): self-excited windows (a limit cycle)
     runout_simulation: {discard: 0.3, min_duration: 0.5, periods: 2}  # runout pad-model runs [s]
 
 # ----------------------------------------------------------------- report

@@ -15,7 +15,7 @@ from collections.abc import Mapping, Sequence
 import numpy as np
 import xarray as xr
 
-from brakefiv.diagnose.friction import stribeck
+from brakefiv.laws import stribeck
 from brakefiv.seeds import rng
 
 BASE = {"mu_k": 0.40, "mu_s": 0.75, "alpha": 0.9, "beta": 25.0}

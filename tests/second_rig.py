@@ -16,7 +16,15 @@ the virtual rig, on purpose:
   noise, white force noise, a quantised speed encoder;
 * hidden effects: viscous friction (+ c_v v_r), thermal fade as an exponential factor
   exp(-gamma (T_disc - T_amb)) of a one-node disc with its own heat capacity and cooling, a
-  first-order friction lag of time constant ``tau``.
+  first-order friction lag of time constant ``tau``; optional, off by default: a pad stiffness
+  that changes with the ambient temperature (every pad mode's frequency scaled by
+  sqrt(1 + coefficient (T_ref - T_amb))) and a disc runout (clamp force
+  F (1 + A cos(n theta)) of the disc angle theta);
+* optional rig option ``stick_slip`` (off by default): the pad's first tangential mode as a
+  degree of freedom of its own, m x'' + c x' + k x = N mu(v_r - x'), driven by the friction at
+  the relative sliding speed. Where N |d mu / d v| exceeds c the sliding is unstable and the
+  pad stick-slips (a limit cycle, recorded in torque and acceleration); elsewhere it rides
+  along.
 
 Ground truth is returned apart from the files (``truth`` dict); the analysis never sees it.
 Everything is computed on a coarse integration grid ``dt_int`` and interpolated to the sample
@@ -75,6 +83,48 @@ def _mode(force: np.ndarray, fs: float, f0: float, zeta: float) -> np.ndarray:
     return lfilter(b, a, force)
 
 
+def _stick_slip_kernel(v_r, nf, g_fac, eps, law, c_v, mass, stiff, damp, fs, substeps):
+    """Pad tangential degree of freedom driven by friction at the relative sliding speed.
+
+    m x'' + c x' + k x = F, F = N g (mu(v_r - x') + c_v (v_r - x')) (1 + eps) with the rational
+    law (odd in the relative speed) and the friction fluctuation ``eps`` (per sample);
+    semi-implicit Euler with ``substeps`` steps per sample.
+    Returns the friction coefficient F / N and the pad acceleration [m s-2] at every sample.
+    """
+    mu_0, mu_d, v_s, v_e = law
+    n = v_r.size
+    mu_out = np.empty(n)
+    acc_out = np.empty(n)
+    h = 1.0 / fs / substeps
+    x = 0.0
+    xd = 0.0
+    for i in range(n):
+        f_sum = 0.0
+        a_sum = 0.0
+        for _ in range(substeps):
+            vr = v_r[i] - xd
+            av = abs(vr)
+            mu = (mu_d + (mu_0 - mu_d) / (1.0 + (av / v_s) ** 2)) * (1.0 - math.exp(-av / v_e))
+            mu = g_fac[i] * ((mu if vr >= 0.0 else -mu) + c_v * vr)
+            f = nf[i] * mu * (1.0 + eps[i])
+            a = (f - stiff * x - damp * xd) / mass
+            xd += h * a
+            x += h * xd
+            f_sum += f
+            a_sum += a
+        mu_out[i] = f_sum / substeps / max(nf[i], 1e-9)
+        acc_out[i] = a_sum / substeps
+    return mu_out, acc_out
+
+
+try:  # numba is in the locked environment; the kernel runs millions of substeps per run
+    import numba
+
+    _stick_slip = numba.njit(cache=False)(_stick_slip_kernel)
+except ImportError:  # pragma: no cover
+    _stick_slip = _stick_slip_kernel
+
+
 def simulate_run(
     rig: Mapping[str, Any],
     temp: Mapping[str, Any],
@@ -89,7 +139,14 @@ def simulate_run(
 
     ``rig``: sample_rate [Hz], friction_radius, wheel_radius [m], pads, inertia [kg m2],
     actuator_tau [s], preload [N], lead [s], modes [[f Hz, zeta], ...], heat_capacity [J K-1],
-    cooling [W K-1], scatter (run level, relative), wander (relative), record_disc_temperature.
+    cooling [W K-1], scatter (run level, relative), wander (relative), record_disc_temperature;
+    optional ``stick_slip`` {mass [kg], frequency [Hz] and damping_ratio of the pad's tangential
+    degree of freedom (default: the first mode's), substeps per sample, fluctuation (relative
+    std of the friction force per sample, default 0.05), modes: test modes it applies to
+    (default both)}: that degree of freedom is then the first mode of every channel, and the
+    second mode is forced by the same friction-force fluctuation.
+    ``effects`` may also hold ``pad_stiffness_temperature`` {coefficient [K-1],
+    reference_temperature [degC], default 15} and ``disc_runout`` {order, amplitude}.
     ``temp``: ambient [degC] and the friction law's parameters. ``mode`` stop|drag at
     ``speed`` [km/h], clamp force ``force`` [N]; ``duration`` [s] of a drag.
     """
@@ -112,11 +169,27 @@ def simulate_run(
     tau_m = effects.get("friction_memory", {}).get("tau")
     c_v = effects.get("viscous_friction", {}).get("c_v", 0.0)
     gamma = effects.get("thermal_fade", {}).get("gamma", 0.0)
+    runout = effects.get("disc_runout")
+    theta = 0.0
+    modes = [(float(f), float(z)) for f, z in rig["modes"]]
+    if "pad_stiffness_temperature" in effects:
+        e = effects["pad_stiffness_temperature"]
+        ratio = max(1.0 + e["coefficient"] * (e.get("reference_temperature", 15.0) - amb), 0.2)
+        modes = [(f * math.sqrt(ratio), z) for f, z in modes]
+    stick = rig.get("stick_slip")
+    if stick and mode not in stick.get("modes", ("stop", "drag")):
+        stick = None
+    if stick and tau_m:
+        raise ValueError("second rig: stick_slip does not model friction memory")
     for i in range(n_max):
         t = i * dt
         target = force if t >= lead else 0.0
         n_act += (target - n_act) * (1 - math.exp(-dt / rig["actuator_tau"]))
         nf = float(rig["preload"]) + n_act
+        if runout:
+            nf = float(rig["preload"]) + n_act * (
+                1.0 + runout["amplitude"] * math.cos(int(runout["order"]) * theta)
+            )
         v_r = omega * rf
         mu_ss = (law["mu_d"] + (law["mu_0"] - law["mu_d"]) / (1.0 + (v_r / law["v_s"]) ** 2)) * (
             1.0 - math.exp(-v_r / law["v_e"])
@@ -130,11 +203,13 @@ def simulate_run(
             mu = mu_lag
         else:
             mu = mu_ss
+        g_fac = level * (1 + wander[i]) * math.exp(-gamma * (temp_disc - amb))
         mu = mu * level * (1 + wander[i]) * math.exp(-gamma * (temp_disc - amb))
         torque = pads * mu * nf * rf
         power = torque * omega
         temp_disc += dt * (power - rig["cooling"] * (temp_disc - amb)) / rig["heat_capacity"]
-        rows.append((t, omega, nf, torque, temp_disc, mu))
+        theta += omega * dt
+        rows.append((t, omega, nf, torque, temp_disc, mu, g_fac))
         if mode == "stop" and t > lead:
             omega = max(omega - dt * torque / rig["inertia"], 0.0)
             if omega * rw * 3.6 < 0.3:
@@ -145,8 +220,33 @@ def simulate_run(
     n = int(arr[-1, 0] * fs) + 1
     time = np.arange(n) / fs
     col = {
-        k: np.interp(time, arr[:, 0], arr[:, j]) for j, k in enumerate(("t", "w", "n", "T", "disc", "mu"), 0)
+        k: np.interp(time, arr[:, 0], arr[:, j])
+        for j, k in enumerate(("t", "w", "n", "T", "disc", "mu", "g"), 0)
     }
+    acc_stick = None
+    if stick:
+        f_t, z_t = modes[0]
+        f_t = float(stick.get("frequency", f_t))
+        z_t = float(stick.get("damping_ratio", z_t))
+        m_t = float(stick["mass"])
+        w_t = 2 * math.pi * f_t
+        law_v = np.array([law["mu_0"], law["mu_d"], law["v_s"], law["v_e"]])
+        # friction without the level factors: they are applied inside the kernel (g)
+        eps = np.random.default_rng(seed + 1).normal(0.0, float(stick.get("fluctuation", 0.05)), n)
+        mu_i, acc_stick = _stick_slip(
+            col["w"] * rf,
+            col["n"],
+            col["g"],
+            eps,
+            law_v,
+            float(c_v),
+            m_t,
+            m_t * w_t * w_t,
+            2 * z_t * m_t * w_t,
+            fs,
+            int(stick.get("substeps", 20)),
+        )
+        col["T"] = pads * mu_i * col["n"] * rf
     spd = col["w"] * rw * 3.6
     spd = np.round(spd / 0.02) * 0.02  # encoder quantisation, 0.02 km/h
     nf = col["n"] * (1 + g.normal(0, 0.004, n))
@@ -155,7 +255,14 @@ def simulate_run(
     tq = col["T"] + tq_noise
     # friction-force fluctuation drives the pad modes; more excitation at higher sliding speed
     excite = g.normal(0, 1, n) * (0.2 + col["w"] * rf) * np.sqrt(np.maximum(col["n"], 0) / 1000)
-    accs = [_mode(excite, fs, f, z) for f, z in rig["modes"]]
+    accs = [_mode(excite, fs, f, z) for f, z in modes]
+    if acc_stick is not None:
+        # the first tangential mode is the pad's degree of freedom (forced by the friction-force
+        # fluctuation, self-excited where the sliding is unstable); the second mode is forced by
+        # the same physical force, so that both are on one scale
+        # (_mode's gain is per sample: / fs for the response to a force [N] on the mass m_t)
+        force_fluct = mu_i * col["n"] * eps / (1.0 + eps)
+        accs = [acc_stick, _mode(force_fluct / m_t, fs, *modes[1]) / fs]
     acc_t = 0.8 * accs[0] + 0.3 * accs[1] + g.normal(0, 0.05, n)
     acc_n = 0.3 * accs[0] + 0.9 * accs[1] + g.normal(0, 0.05, n)
     sound = 0.02 * (accs[0] + accs[1]) + g.normal(0, 0.002, n)

@@ -12,17 +12,15 @@ from diagnose_synthetic import BASE, make_condition
 
 from brakefiv.diagnose import FORMAT, VOCABULARY
 from brakefiv.diagnose.document import diagnose_campaign
-from brakefiv.diagnose.friction import (
-    FrictionModel,
-    energy_state,
-    first_order_lag,
-    fit_friction,
-    stribeck,
-)
+from brakefiv.diagnose.fade import energy_state
+from brakefiv.diagnose.friction import FrictionModel, fit_friction
 from brakefiv.diagnose.heldout import paired_gain
+from brakefiv.diagnose.memory import first_order_lag
 from brakefiv.diagnose.series import condition_from_dataset
+from brakefiv.diagnose.viscous import VISCOUS
 from brakefiv.errors import InputDataError
 from brakefiv.io import write_json, write_netcdf
+from brakefiv.laws import stribeck
 
 _TEST_CONFIG = yaml.safe_load((Path(__file__).parent / "config" / "test.yaml").read_text())
 #: the diagnose settings of the test config (one source of the numbers), bootstrap kept small
@@ -124,7 +122,7 @@ def test_viscous_term_is_recovered(c_v):
         )
         for m, s in (("stop", 70.0), ("drag", 8.0), ("drag", 30.0))
     ]
-    fit = fit_friction(FrictionModel(frozenset({"viscous_friction"})), conds, dict(BASE))
+    fit = fit_friction(FrictionModel(terms=(VISCOUS,)), conds, dict(BASE))
     assert fit.params["c_v"] == pytest.approx(c_v, abs=0.005)
 
 

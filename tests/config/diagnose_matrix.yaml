@@ -4,6 +4,7 @@
 # below (the diagnosis' documented detectable range, inside the rig catalogue's own range)
 # with a master seed (env BRAKEFIV_DIAGNOSE_SEED, default below); campaign seeds likewise.
 master_seed: 20261213
+master_seeds: [20261213, 11, 12]   # benchmarks/diagnose_matrix.py: the multi-seed matrix of docs/diagnosis.md
 programme:                    # small test programme of every campaign
   sample_rate: 5000
   # stops at two clamp forces, i.e. two deceleration rates (x ~2.8): a lag of friction shifts
@@ -90,11 +91,69 @@ second_rig:
       programme:
         stops: {runs: 8, speed: 44, normal_force: [1200, 3400]}
         drags: {runs: 3, speeds: [18, 40], duration: 12.0, normal_force: 1200}
+    # rig a as the issue-29 campaigns: drags at 12 and 40 km/h (the 12 km/h ones on the falling
+    # branch of the rig's law) and, in the drags, the pad's tangential mode as a degree of freedom
+    # of its own: at 15 degC N |d mu / d v| at 12 km/h exceeds its damping and those drags
+    # stick-slip (their mean mu 7 % above the steady curve); at -30 degC they do not
+    c:
+      sample_rate: 10000
+      dt_int: 0.001
+      friction_radius: 0.16
+      wheel_radius: 0.5
+      pads: 2
+      inertia: 30.0
+      actuator_tau: 0.08
+      preload: 5.0
+      lead: 0.3
+      modes: [[730.0, 0.03], [2650.0, 0.025]]
+      heat_capacity: 2500.0
+      cooling: 8.0
+      scatter: 0.03
+      wander: 0.004
+      record_disc_temperature: true
+      stick_slip: {mass: 0.5, modes: [drag]}
+      temperatures:
+        - {ambient: 15.0, mu_0: 0.72, mu_d: 0.36, v_s: 0.9, v_e: 0.01}
+        - {ambient: -30.0, mu_0: 0.66, mu_d: 0.41, v_s: 1.4, v_e: 0.02}
+      programme:
+        stops: {runs: 8, speed: 60, normal_force: [900, 2600]}
+        drags: {runs: 3, speeds: [12, 40], duration: 15.0, normal_force: 900}
+    # rig c with the stops stick-slipping too, wherever N |d mu / d v| exceeds the pad's damping
+    # (below ~16 km/h at 900 N, ~28 km/h at 2600 N, 15 degC): a friction effect outside the
+    # vocabulary that depends on the clamp force (benchmark only)
+    d:
+      sample_rate: 10000
+      dt_int: 0.001
+      friction_radius: 0.16
+      wheel_radius: 0.5
+      pads: 2
+      inertia: 30.0
+      actuator_tau: 0.08
+      preload: 5.0
+      lead: 0.3
+      modes: [[730.0, 0.03], [2650.0, 0.025]]
+      heat_capacity: 2500.0
+      cooling: 8.0
+      scatter: 0.03
+      wander: 0.004
+      record_disc_temperature: true
+      stick_slip: {mass: 0.5}
+      temperatures:
+        - {ambient: 15.0, mu_0: 0.72, mu_d: 0.36, v_s: 0.9, v_e: 0.01}
+        - {ambient: -30.0, mu_0: 0.66, mu_d: 0.41, v_s: 1.4, v_e: 0.02}
+      programme:
+        stops: {runs: 8, speed: 60, normal_force: [900, 2600]}
+        drags: {runs: 3, speeds: [12, 40], duration: 15.0, normal_force: 900}
   ranges:
     viscous_friction: {c_v: [0.02, 0.04]}
     thermal_fade: {gamma: [0.004, 0.008]}
     friction_memory: {tau: [0.3, 0.8]}
-  # [name, rig, [hidden effects], overrides of the rig]
+    pad_stiffness_temperature: {coefficient: [0.006, 0.012]}
+    disc_runout: {order: [2, 5], amplitude: [0.05, 0.12]}
+  # the cases tests/test_diagnose_second_rig.py builds (one seed); benchmarks/diagnose_matrix.py
+  # builds every case below over the three master seeds (docs/diagnosis.md)
+  ci_cases: [none_a, viscous_b, fadenc_a, memory_a, memory1_b, none_c, viscous_c, fadestrong_c, fadestrongnc_c, viscousstiff_c]
+  # [name, rig, [hidden effects], overrides of the rig(, fixed effect parameters)]
   cases:
     - [none_a, a, [], {}]
     - [none_b, b, [], {}]
@@ -107,3 +166,18 @@ second_rig:
     - [memory_b, b, [friction_memory], {}]
     # one clamp force: one deceleration rate, the memory's direct test cannot run
     - [memory1_b, b, [friction_memory], {programme: {stops: {runs: 6, speed: 44, normal_force: 2200}}}]
+    # the campaigns of issue 29 (rig c: drags on the falling branch, stick-slip at 15 degC); only
+    # benchmarks/diagnose_matrix.py builds them all, the test builds a few (docs/diagnosis.md)
+    - [none_c, c, [], {}]
+    - [viscous_c, c, [viscous_friction], {}, {viscous_friction: {c_v: 0.025}}]
+    - [viscousstiff_c, c, [viscous_friction, pad_stiffness_temperature], {}, {viscous_friction: {c_v: 0.02}, pad_stiffness_temperature: {coefficient: 0.008}}]
+    - [fadestrong_c, c, [thermal_fade], {}, {thermal_fade: {gamma: 0.006}}]
+    - [fadestrongnc_c, c, [thermal_fade], {record_disc_temperature: false}, {thermal_fade: {gamma: 0.006}}]
+    - [fadeweak_c, c, [thermal_fade], {}, {thermal_fade: {gamma: 0.0015}}]
+    - [memory_c, c, [friction_memory], {stick_slip: null}]
+    - [stiffness_c, c, [pad_stiffness_temperature], {}]
+    - [runout_c, c, [disc_runout], {}]
+    - [none_d, d, [], {}]
+    - [viscous_d, d, [viscous_friction], {}, {viscous_friction: {c_v: 0.025}}]
+    - [fadestrong_d, d, [thermal_fade], {}, {thermal_fade: {gamma: 0.006}}]
+    - [stiffness_d, d, [pad_stiffness_temperature], {}]

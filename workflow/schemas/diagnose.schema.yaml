@@ -64,12 +64,12 @@ properties:
       much per unit of the cause's parameter on the campaign's own programme (else "does not respond")
   detectability_probe:
     type: object
-    additionalProperties: false
-    required: [c_v, gamma, kappa, tau]
+    additionalProperties: {type: number, exclusiveMinimum: 0}
     description: >-
-      probe magnitudes of the friction causes' parameters used to measure each direct test's
-      response on the campaign's own test programme (detection limit = signature_z x standard
-      error / response); c_v [s m-1], gamma [K-1], kappa [kJ-1], tau [s]
+      probe magnitudes of the friction causes' parameters used to measure each test's response on
+      the campaign's own test programme (detection limit = signature_z x standard error /
+      response), overriding each cause's own default (a cause object's ``probe``); c_v [s m-1],
+      gamma [K-1], kappa [kJ-1], tau [s]
     properties:
       c_v: {type: number, exclusiveMinimum: 0, description: "s m-1; viscous friction coefficient of the probe"}
       gamma: {type: number, exclusiveMinimum: 0, description: "K-1; fade per kelvin of disc temperature rise"}
@@ -100,18 +100,22 @@ properties:
   baseline_from_identify:
     type: boolean
     description: >
-      start the baseline from the identification stage's params.json (GA + least squares); when
-      false the baseline is a least-squares Stribeck refit of the fit runs from baseline_start
+      start the baseline from the identification stage's params.json (GA + least squares, any law
+      of the registry); when false the baseline is a least-squares refit of baseline_law to the fit
+      runs from baseline_start
+  baseline_law:
+    type: string
+    default: stribeck
+    description: >-
+      law of the registry (brakefiv.laws.LAWS) of the baseline when baseline_from_identify is false
+      (with an identification stage the baseline is the law of its params.json)
   baseline_start:
     type: object
-    additionalProperties: false
-    required: [mu_k, mu_s, alpha, beta]
-    description: Stribeck start values (Wang et al. 2026 eq. 1) when baseline_from_identify is false
-    properties:
-      mu_k: {type: number, exclusiveMinimum: 0, description: "start value of the kinetic friction coefficient [1]"}
-      mu_s: {type: number, exclusiveMinimum: 0, description: "start value of the static friction coefficient [1]"}
-      alpha: {type: number, exclusiveMinimum: 0, description: "start value of the decay factor alpha [s m-1]"}
-      beta: {type: number, exclusiveMinimum: 0, description: "start value of the smoothing factor beta [s m-1]"}
+    additionalProperties: {type: number}
+    description: >-
+      start values of baseline_law's parameters when baseline_from_identify is false (for eq. 1:
+      mu_k, mu_s [1], alpha, beta [s m-1]); when they do not name the law's parameters, the law's
+      data-derived starts are used
   level_adjusted:
     type: boolean
     description: >
@@ -137,7 +141,7 @@ properties:
     description: spectral features of the vibration causes and measurement artefacts
     required: [background_bins, line_db, line_min_frequency, line_max_frequency, harmonic_tolerance_bins,
                line_half_width, max_order, min_window_gain, runout_z, runout_min_amplitude,
-               dominant_min_frequency, dominant_max_frequency, runout_simulation]
+               dominant_min_frequency, dominant_max_frequency, self_excited_db, runout_simulation]
     properties:
       background_bins: {type: integer, minimum: 3, description: running-median width of the spectral background (bins)}
       line_db: {type: number, exclusiveMinimum: 0, description: dB above the background for a line}
@@ -151,6 +155,13 @@ properties:
       runout_min_amplitude: {type: number, minimum: 0, description: smallest relative clamp-force ripple named}
       dominant_min_frequency: {type: number, minimum: 0, description: Hz, band of the dominant frequency}
       dominant_max_frequency: {type: number, exclusiveMinimum: 0, description: Hz, band of the dominant frequency}
+      self_excited_db:
+        type: number
+        exclusiveMinimum: 0
+        description: >-
+          dB; windows whose tangential vibration lies this far above that of stable sliding (a
+          stop's fastest speeds; for a drag, the stops at its clamp force) are self-excited (a limit
+          cycle) and left out of every friction fit and test
       runout_simulation:
         type: object
         additionalProperties: false

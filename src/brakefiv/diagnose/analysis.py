@@ -1,109 +1,163 @@
-"""Steps 2-5 of the diagnosis for the friction-law causes: candidate tests, forward selection,
-extension and held-out gain.
+"""Steps 2-7 of the diagnosis for the friction-law causes: fits, tests, detection limits, naming.
 
 Procedure (documented in ``docs/diagnosis.md``):
 
-1. Refit the baseline Stribeck law per temperature on the fit runs, starting from the
-   GA-identified parameters of the identification stage.
-2. For every friction cause: fit baseline + extension on the fit runs, measure the error of
-   mu(t) on the held-out runs of all temperatures (paired with the baseline) and run the cause's
-   signature test.
-3. A cause is *eligible* when its held-out gain is significant and its signature test passes
-   (z >= ``signature_z``) or cannot be run with the test programme at hand (then it is flagged).
-4. Forward selection: the eligible cause with the largest gain is named first; every further
-   eligible cause is named only if adding it to the named ones gives a further significant
-   held-out gain and its signature still passes against the named model.
-5. Nothing eligible -> no cause is named.
+1. Refit the baseline law per temperature on the fit runs, starting from the identified law of
+   the identification stage (any law of :data:`brakefiv.laws.LAWS`).
+2. For every friction cause of the registry: fit baseline + its term on the fit runs, measure
+   the error of mu(t) on the held-out runs of all temperatures (paired with the baseline) and
+   run its tests (each on the runs it can use).
+3. Measure how every test responds to every cause on this campaign's own programme (a probe),
+   the detection limits (the strongest test, the held-out gain included) and whether each
+   cause's own fitted extension predicts what its direct test measures.
+4. Name causes (:mod:`brakefiv.diagnose.naming`): by their direct test, or by elimination of
+   every rival that could produce their signature; report the rest as look-alikes or as
+   "one of {...}" with the experiment the campaign lacks.
 """
 
 from __future__ import annotations
 
-from collections.abc import Mapping, Sequence
+from collections.abc import Iterable, Mapping, Sequence
 from dataclasses import replace
 
 import numpy as np
 
-from brakefiv.diagnose.candidates import CAUSES, friction_gain, judge
+from brakefiv.diagnose.candidates import FrictionCause, Programme, judge
 from brakefiv.diagnose.friction import (
-    FRICTION_CAUSES,
     FitResult,
     FrictionModel,
+    FrictionTerm,
     fit_friction,
     level_scatter_estimate,
 )
+from brakefiv.diagnose.naming import name_causes
+from brakefiv.diagnose.registry import FRICTION_REGISTRY
+from brakefiv.diagnose.runs import mark_self_excited, steady_drag_runs
 from brakefiv.diagnose.series import Condition
+from brakefiv.diagnose.shape import ShapeTerm
+from brakefiv.laws import Friction
 
-__all__ = ["detectability", "diagnose_friction"]
-
-
-def _errors(
-    fits: Mapping[float, FitResult], conds: Mapping[float, Sequence[Condition]], level_adjusted: bool
-) -> list[dict]:
-    out = []
-    for temp, cs in conds.items():
-        for e in fits[temp].run_errors(cs, heldout=True, level_adjusted=level_adjusted):
-            out.append({**e, "temperature": temp})
-    return out
+__all__ = ["FitCache", "detectability", "diagnose_friction"]
 
 
-def _free_levels(terms, cfg: Mapping) -> bool:
-    """Whether the fits of a comparison involving ``terms`` profile the run levels out.
+class FitCache:
+    """Fits of the baseline law plus any set of terms, per temperature, and their held-out errors.
 
-    Models with friction memory or thermal fade do, as a random effect (with
-    ``level_adjusted``; run-to-run scatter measured on the drag runs,
-    :func:`level_scatter_estimate`): their evidence is the shape of each run's mu(t) (the shift
-    of a stop's curve with deceleration, the drift at constant speed), while a chance level
-    difference between groups of runs biases them (memory's tau 1.36 s fitted for a truth of
-    0.87 s; fade's held-out gain interval reaching below zero in one of three seeds). Viscous
-    friction keeps the levels fixed: its evidence is the level of the drag runs against speed,
-    which free levels would absorb (its c_v at -20 degC then traded off against the Stribeck
-    alpha: 0.049 for a truth of 0.03). Both sides of a comparison are fitted the same way, so
-    that a gain is that of the extension, not of the fitting method.
+    ``baselines``: the baseline law with its start values per temperature (None: the law's
+    data-derived starts, law ``stribeck``); ``terms``: the terms by name (the registry's friction
+    causes and the diagnosis' own rivals). Fits of the same set of terms and level treatment are
+    made once.
     """
-    return bool(cfg["level_adjusted"]) and bool({"friction_memory", "thermal_fade"} & set(terms))
 
+    def __init__(
+        self,
+        conds: Mapping[float, Sequence[Condition]],
+        baselines: Mapping[float, Friction | None],
+        terms: Mapping[str, FrictionTerm],
+        use_temp: bool,
+        cfg: Mapping,
+    ) -> None:
+        self.conds = conds
+        self.terms = dict(terms)
+        self.use_temp = use_temp
+        self.cfg = cfg
+        self.models = {
+            t: FrictionModel(b.law if b is not None else FrictionModel().law, (), use_temp)
+            for t, b in baselines.items()
+        }
+        self._starts: dict[float, dict[str, float] | None] = {
+            t: (b.as_dict() if b is not None else None) for t, b in baselines.items()
+        }
+        self._cache: dict[tuple, tuple[dict[float, FitResult], list[dict]]] = {}
+        self.base, self.base_err = self.get((), False)
+        # every later fit starts from the refitted baseline
+        self._starts = {t: dict(self.base[t].params) for t in conds}
 
-def _signature_ok(sig: Mapping, cfg: Mapping) -> bool:
-    """A signature passes (z >= ``signature_z``) or cannot be tested with the runs at hand."""
-    return (not sig["testable"]) or bool(np.isfinite(sig["z"]) and sig["z"] >= cfg["signature_z"])
+    def free_levels(self, names: Iterable[str]) -> bool:
+        """Whether a comparison involving ``names`` treats the run levels as a random effect.
 
+        Terms whose evidence is the shape of each run's mu(t) (friction memory, thermal fade:
+        ``free_levels``) do, with ``level_adjusted``: a chance level difference between groups
+        of runs otherwise biases them (memory's tau 1.36 s fitted for a truth of 0.87 s). Viscous
+        friction keeps the levels fixed: its evidence is the level of the drag runs against
+        speed. Both sides of a comparison are fitted the same way.
+        """
+        return bool(self.cfg["level_adjusted"]) and any(
+            getattr(self.terms[n], "free_levels", False) for n in names
+        )
 
-def _fit_all(terms, conds, starts, use_temp, cfg, free_levels: bool = False) -> dict[float, FitResult]:
-    """Fit baseline + ``terms`` per temperature (run levels fixed, or a random effect)."""
-    model = FrictionModel(frozenset(terms), use_disc_temperature=use_temp)
-    out = {}
-    for temp, cs in conds.items():
-        scatter = level_scatter_estimate(cs, cfg["level_scatter_floor"]) if free_levels else None
-        out[temp] = fit_friction(model, cs, starts[temp], level_scatter=scatter)
-    return out
+    def errors(self, fits: Mapping[float, FitResult]) -> list[dict]:
+        """Held-out errors (level-adjusted with ``level_adjusted``) of ``fits``, all temperatures."""
+        out = []
+        for temp, cs in self.conds.items():
+            for e in fits[temp].run_errors(cs, heldout=True, level_adjusted=self.cfg["level_adjusted"]):
+                out.append({**e, "temperature": temp})
+        return out
 
+    def get(self, names: Iterable[str], free: bool) -> tuple[dict[float, FitResult], list[dict]]:
+        """Fits and held-out errors of baseline + the terms ``names`` (cached)."""
+        key = (tuple(sorted(set(names))), bool(free))
+        if key not in self._cache:
+            out = {}
+            for temp, cs in self.conds.items():
+                model = self.models[temp].with_terms([self.terms[n] for n in key[0]])
+                scatter = level_scatter_estimate(cs, self.cfg["level_scatter_floor"]) if free else None
+                out[temp] = fit_friction(model, cs, self._starts[temp], level_scatter=scatter)
+            self._cache[key] = (out, self.errors(out))
+        return self._cache[key]
 
-def _predicted_drift_test(table: dict, singles: dict, cfg: Mapping) -> None:
-    """Add fade's contradiction test: the measured drift against the one its fit predicts.
-
-    The fitted thermal extension predicts a drift of mu at constant speed of slope -gamma (per K
-    of the recorded disc temperature rise) or -kappa (per kJ). When the measured drift is
-    significantly smaller (z_ruled_out = (measured - predicted) / se), the data contradict the
-    fitted fade (``thermal_ruled_out``, reported; fade's own direct test is the drift).
-    """
-    th = table["thermal_fade"]
-    sig = th["signature"]
-    key = "gamma" if sig.get("slope_units") == "K-1" else "kappa"
-    pred = [f.params[key] for f in singles["thermal_fade"].values() if key in f.params]
-    predicted = -float(np.mean(pred)) if pred else float("nan")
-    se = sig.get("slope_se", float("nan"))
-    z_rule = (sig["slope"] - predicted) / se if np.isfinite(se) and se > 0 else float("nan")
-    sig["predicted_slope"] = predicted
-    sig["z_ruled_out"] = float(z_rule)
-    th["thermal_confirmed"] = bool(
-        sig["testable"] and np.isfinite(sig["z"]) and sig["z"] >= cfg["signature_z"]
-    )
-    th["thermal_ruled_out"] = bool(np.isfinite(z_rule) and z_rule >= cfg["signature_z"])
+    def pair(self, ref: Iterable[str], ext: Iterable[str]) -> tuple[list[dict], list[dict]]:
+        """Held-out errors of the reference and the extended set, fitted the same way."""
+        ref, ext = tuple(ref), tuple(ext)
+        free = self.free_levels((*ref, *ext))
+        return self.get(ref, free)[1], self.get(ext, free)[1]
 
 
 def _probe_conditions(model: FrictionModel, params: Mapping, cs: Sequence[Condition]) -> list[Condition]:
     """The conditions with mu replaced by the noise-free prediction of ``model``."""
     return [replace(c, mu=np.where(c.mask, model.predict(dict(params), c), np.nan)) for c in cs]
+
+
+def _probe(
+    cause: FrictionCause,
+    par: str,
+    value: float,
+    conds: Mapping[float, Sequence[Condition]],
+    base,
+    use_temp: bool,
+) -> tuple[dict, dict]:
+    """The campaign's runs as the baseline predicts them plus ``cause`` at ``par`` = ``value``
+    (noise free), and the baseline refitted to them: (probe conditions, probe baseline fits)."""
+    probe_conds, probe_base = {}, {}
+    for temp, cs in conds.items():
+        model = base[temp].model.baseline().with_terms([cause])
+        params = {**base[temp].params, **cause.probe_params(par, value, use_temp)}
+        probe_conds[temp] = _probe_conditions(model, params, cs)
+        probe_base[temp] = fit_friction(base[temp].model.baseline(), probe_conds[temp], base[temp].params)
+    return probe_conds, probe_base
+
+
+def _gain_limit(cause, par, value, probe_conds, probe_base, gain: Mapping, cfg: Mapping) -> dict:
+    """Smallest effect whose extension would reach a significant held-out gain here.
+
+    On the noise-free probe the baseline's held-out (level-adjusted) RMS error is k p (the
+    cause's signal per unit of its parameter p on the held-out runs); on the campaign's own runs
+    the extension leaves the error e0 (its held-out error). The relative reduction at size p is
+    then r(p) = 1 - e0 / sqrt(e0^2 + (k p)^2); significant needs r >= r* = max(
+    ``min_relative_reduction``, 1.96 x the bootstrap std of the measured reduction), so the
+    limit is p* = (e0 / k) sqrt(1 / (1 - r*)^2 - 1).
+    """
+    errs = []
+    for temp, cs in probe_conds.items():
+        errs += [e["mse"] for e in probe_base[temp].run_errors(cs, True, cfg["level_adjusted"])]
+    k = float(np.sqrt(np.mean(errs))) / value if errs else float("nan")
+    e0 = float(gain.get("extended", float("nan")))
+    sd = float(gain.get("relative_reduction_std", float("nan")))
+    r_star = max(cfg["min_relative_reduction"], 1.96 * sd if np.isfinite(sd) else 0.0)
+    lim = float("nan")
+    if np.isfinite(k) and k > 0 and np.isfinite(e0) and r_star < 1:
+        lim = float(e0 / k * np.sqrt(1.0 / (1.0 - r_star) ** 2 - 1.0))
+    return {"limit": lim, "signal_per_unit": k, "heldout_error": e0, "relative_reduction_needed": r_star}
 
 
 def detectability(
@@ -113,287 +167,80 @@ def detectability(
     sig: Mapping,
     use_temp: bool,
     cfg: Mapping,
+    gain: Mapping | None = None,
 ) -> dict:
-    """Smallest effect of cause ``name`` that its direct test can detect in this campaign.
+    """Smallest effect of cause ``name`` this campaign can detect, by its strongest test.
 
-    The direct test's statistic (``sig["statistic"]``: drag-level slope for viscous friction,
-    drift per K or kJ for thermal fade, the deceleration-shift slope for friction memory) has a
-    standard error measured on the campaign's own runs (run-to-run scatter, number of runs).
-    Its response to the cause is measured on the campaign's own test programme: the baseline
-    prediction of every run plus the extension at the probe magnitude
-    ``detectability_probe[<parameter>]``, noise free, the baseline refitted to it and the test
-    rerun; the response per unit of the parameter is k = statistic / probe. The limit is
-    ``signature_z`` x se / |k|, in the parameter's units: an effect below it is "not named"
-    because it is below the limit, not because it is absent.
+    Every test's statistic has a standard error measured on the campaign's own runs (run-to-run
+    scatter, number of runs). Its response to the cause is measured on the campaign's own test
+    programme: the baseline prediction of every run plus the cause at the probe magnitude
+    (``detectability_probe``, else the cause's own ``probe``), noise free, the baseline
+    refitted to it and every test rerun; the response per unit of the parameter is
+    k = statistic / probe, and that test's limit is ``signature_z`` x se / |k| (a test whose
+    |k| is below ``min_response`` has none). The held-out gain has a limit too
+    (:func:`_gain_limit`). The cause's ``limit`` is the smallest of them (``limit_test`` says
+    which); ``direct_limit`` is that of its direct test.
 
-    Parameters
-    ----------
-    name : str
-        A friction cause of the vocabulary.
-    conds : mapping of float to sequence of Condition
-        Conditions per ambient temperature [degC].
-    base : mapping of float to FitResult
-        The baseline fit per temperature.
-    sig : mapping
-        The cause's signature against the baseline (with ``statistic``).
-    use_temp : bool
-        Whether the campaign records the disc temperature.
-    cfg : mapping
-        The ``diagnose`` config section.
-
-    Returns
-    -------
-    dict
-        ``parameter``, ``units``, ``limit`` (NaN when the direct test cannot run),
-        ``statistic_se``, ``response_per_unit``, ``probe`` and a plain-language ``test``.
+    Returns ``parameter``, ``units``, ``limit``, ``limit_test``, ``limits`` (per test),
+    ``direct_limit``, ``statistic_se``, ``response_per_unit``, ``test_response_per_unit``,
+    ``probe``, ``test`` and ``reason`` (why the direct test has no limit), and ``response``
+    (per test, for :func:`~brakefiv.diagnose.candidates.judge`).
     """
+    cause = FRICTION_REGISTRY[name]
     st = sig.get("statistic", {})
     par = st.get("parameter")
-    probe_cfg = cfg["detectability_probe"]
+    value = {**cause.probe, **cfg.get("detectability_probe", {})}.get(par)
+    direct = next((t for t in sig.get("tests", []) if t["role"] == "direct"), None)
+    se = st.get("se", float("nan"))
     out = {
         "parameter": par,
         "units": st.get("units"),
         "limit": float("nan"),
-        "statistic_se": st.get("se", float("nan")),
+        "limit_test": None,
+        "limits": {},
+        "direct_limit": float("nan"),
+        "statistic_se": se,
         "response_per_unit": float("nan"),
-        "probe": probe_cfg.get(par),
-        "test": next((t["measures"] for t in sig.get("tests", []) if t["role"] == "direct"), None),
+        "probe": value,
+        "test": None if direct is None else direct["measures"],
+        "response": {},
     }
-    se = st.get("se", float("nan"))
-    out["response"] = {}
-    if par is None or not np.isfinite(se) or se <= 0:
-        out["reason"] = "the direct test cannot be run with these runs"
+    if par is None or value is None:
+        out["reason"] = "the cause has no parameter to probe"
         return out
-    model = FrictionModel(frozenset((name,)), use_disc_temperature=use_temp)
-    probe_conds, probe_base = {}, {}
-    for temp, cs in conds.items():
-        params = {**base[temp].params, par: probe_cfg[par]}
-        if name == "thermal_fade" and not use_temp:
-            # the drift test integrates the dissipated energy without cooling
-            params["tau_thermal"] = 1e12
-        probe_conds[temp] = _probe_conditions(model, params, cs)
-        probe_base[temp] = fit_friction(FrictionModel(), probe_conds[temp], base[temp].params)
-    psig = CAUSES[name].signature(probe_conds, probe_base, cfg)
-    value = psig.get("statistic", {}).get("value", float("nan"))
-    k = value / probe_cfg[par] if np.isfinite(value) else float("nan")
-    out["response_per_unit"] = float(k)
-    out["response"] = {t["name"]: float(t["value"] / probe_cfg[par]) for t in psig.get("tests", [])}
+    probe_conds, probe_base = _probe(cause, par, value, conds, base, use_temp)
+    psig = cause.signature(probe_conds, probe_base, cfg)
+    pvals = {t["name"]: t["value"] for t in psig.get("tests", [])}
+    out["response"] = {n: float(v / value) for n, v in pvals.items()}
     out["test_response_per_unit"] = dict(out["response"])
-    if np.isfinite(k) and abs(k) >= cfg["min_response"]:
-        out["limit"] = float(cfg["signature_z"] * se / abs(k))
+    for t in sig.get("tests", []):
+        k = out["response"].get(t["name"], float("nan"))
+        z = t["z"]
+        t_se = abs(t["value"] / z) if np.isfinite(z) and z != 0 and np.isfinite(t["value"]) else float("nan")
+        if t["name"] == (direct or {}).get("name"):
+            t_se = se if np.isfinite(se) else t_se
+            out["response_per_unit"] = float(k)
+        if np.isfinite(k) and abs(k) >= cfg["min_response"] and np.isfinite(t_se) and t_se > 0:
+            out["limits"][t["name"]] = float(cfg["signature_z"] * t_se / abs(k))
+    if direct is not None and direct["name"] in out["limits"]:
+        out["direct_limit"] = out["limits"][direct["name"]]
+    elif direct is None or not direct["testable"] or not np.isfinite(se) or se <= 0:
+        why = (direct or {}).get("reason")
+        out["reason"] = "the direct test cannot be run with these runs" + (f": {why}" if why else "")
     else:
         out["reason"] = "the direct test does not respond to the cause with this programme"
+    if gain is not None:
+        gl = _gain_limit(cause, par, value, probe_conds, probe_base, gain, cfg)
+        out["heldout_gain"] = gl
+        if np.isfinite(gl["limit"]):
+            out["limits"]["heldout_gain"] = gl["limit"]
+    if out["limits"]:
+        best = min(out["limits"], key=out["limits"].get)
+        out["limit"], out["limit_test"] = out["limits"][best], best
     return out
 
 
-def diagnose_friction(
-    conds: Mapping[float, Sequence[Condition]],
-    starts: Mapping[float, Mapping[str, float]],
-    cfg: Mapping,
-) -> dict:
-    """Run the friction-law diagnosis; returns findings, candidate table and fitted models.
-
-    Naming rule (``docs/diagnosis.md``): every friction cause is fitted alone (its held-out gain
-    against the baseline) and its tests are judged one by one (:func:`judge`: the direct test
-    agrees, no test contradicts beyond ``contradiction_z``). The causes with a significant gain
-    alone are the competitors; they are fitted jointly, and each competitor is named only if
-    (a) its tests pass against the baseline, (b) dropping it from the joint model loses a
-    significant held-out gain, and (c) its tests still pass against the model of the other
-    competitors. Competitors that are not named and whose tests are not contradicted, while
-    together they add a significant gain to the named model, are reported as ``unresolved``:
-    "one of {A, B}" with the gain and the tests that would separate them.
-
-    Parameters
-    ----------
-    conds : mapping of float to sequence of Condition
-        Ambient temperature [degC] -> its conditions.
-    starts : mapping of float to mapping of str to float
-        Ambient temperature -> start values of the baseline Stribeck refit (mu_k, mu_s [1];
-        alpha, beta [s m-1]).
-    cfg : mapping
-        The ``diagnose`` config section.
-
-    Returns
-    -------
-    dict
-        ``findings``, ``candidates``, ``lookalikes``, ``unresolved``, ``detectability``,
-        ``combined_gain``, ``baseline_fits``, ``final_fits``, ``selected``,
-        ``uses_disc_temperature``.
-    """
-    use_temp = all(c.disc_temperature is not None for cs in conds.values() for c in cs)
-    lvl = cfg["level_adjusted"]
-    base = _fit_all((), conds, starts, use_temp, cfg)
-    base_err = _errors(base, conds, lvl)
-    starts2 = {t: base[t].params for t in conds}
-    fits_cache: dict[tuple, tuple[dict, list]] = {}
-
-    def fitted(terms, free: bool) -> tuple[dict[float, FitResult], list[dict]]:
-        """Fits and held-out errors of baseline + ``terms`` (cached)."""
-        key = (tuple(sorted(terms)), bool(free))
-        if not key[0]:
-            if not free:
-                return base, base_err
-        if key not in fits_cache:
-            f = _fit_all(key[0], conds, starts2, use_temp, cfg, free_levels=free)
-            fits_cache[key] = (f, _errors(f, conds, lvl))
-        return fits_cache[key]
-
-    table = {}
-    singles = {}
-    for name in FRICTION_CAUSES:
-        cause = CAUSES[name]
-        free = _free_levels((name,), cfg)
-        fits, err = fitted((name,), free)
-        singles[name] = fits
-        ref_err = fitted((), free)[1]
-        gain = cause.gain(ref_err, err, cfg)
-        sig = cause.signature(conds, base, cfg)
-        params = {f"{t:g}": f.params for t, f in fits.items()}
-        table[name] = {"gain": gain, "signature": sig, "params": params}
-    _predicted_drift_test(table, singles, cfg)
-    # the direction and size of every test's response to each cause, on this programme
-    detect = {n: detectability(n, conds, base, table[n]["signature"], use_temp, cfg) for n in FRICTION_CAUSES}
-    for name in FRICTION_CAUSES:
-        _fitted_prediction_test(name, conds, singles[name], table[name]["signature"], detect[name], cfg)
-    for name in FRICTION_CAUSES:
-        v = judge(table[name]["signature"], cfg, detect[name]["response"])
-        table[name]["tests"] = v
-        table[name]["signature_passed"] = v["passed"]
-    for name in FRICTION_CAUSES:
-        # the fitted extension must be the cause it names: c_v > 0 (friction rising with speed),
-        # gamma or kappa > 0 (friction falling as the disc heats); tau is positive by its bounds
-        est, _ = CAUSES[name].estimate(singles[name])
-        table[name]["tests"]["physical_sign"] = bool(est) and all(v > 0 for v in est.values())
-    for name in FRICTION_CAUSES:
-        # named by its direct test, or by elimination of its look-alikes (see _eliminated)
-        v = table[name]["tests"]
-        v["eliminated"] = _eliminated(name, table, cfg)
-        v["named_by"] = "direct test" if v["passed"] else ("elimination" if v["eliminated"] else None)
-        table[name]["eligible"] = bool(
-            table[name]["gain"]["significant"] and v["named_by"] and v["physical_sign"]
-        )
-    competitors = [n for n in FRICTION_CAUSES if table[n]["gain"]["significant"]]
-    order = sorted(competitors, key=lambda n: -table[n]["gain"]["relative_reduction"])
-    selected: list[str] = []
-    # look-alikes no test can exclude (direct test impossible or unresponsive) stay in every
-    # reference model; causes a test has excluded do not
-    untestable = [
-        n
-        for n in competitors
-        if not table[n]["tests"]["direct_testable"] and not table[n]["tests"]["contradicted_by"]
-    ]
-    plausible = [n for n in order if table[n]["eligible"]]
-    while plausible:
-        # every plausible cause's tests against the model of the other competitors still in play;
-        # the one whose direct test fails worst there leaves, and the rest are judged again
-        worst: tuple[str, float] | None = None
-        for name in plausible:
-            others = [n for n in (*plausible, *untestable) if n != name]
-            if not others:
-                continue
-            o_fits, _ = fitted(others, _free_levels((*others, name), cfg))
-            sig = CAUSES[name].signature(conds, o_fits, cfg)
-            v = judge(sig, cfg, detect[name]["response"])
-            v["eliminated"] = _eliminated(name, {**table, name: {**table[name], "tests": v}}, cfg)
-            table[name]["signature_over_others"] = sig
-            table[name]["tests_over_others"] = v
-            if not (v["passed"] or v["eliminated"]):
-                z = v["direct_z"] if np.isfinite(v["direct_z"]) else -np.inf
-                if worst is None or z < worst[1]:
-                    worst = (name, z)
-        if worst is None:
-            break
-        plausible.remove(worst[0])
-    for name in plausible:
-        # drop-one: the cause must keep a significant held-out gain with the others in the model
-        others = [n for n in (*plausible, *untestable) if n != name]
-        if others:
-            free = _free_levels((*others, name), cfg)
-            g = friction_gain(
-                fitted(others, free)[1], fitted((*others, name), free)[1], cfg, "drop-one:" + name
-            )
-            table[name]["gain_drop_one"] = g
-        else:
-            g = table[name]["gain"]
-        if g["significant"]:
-            selected.append(name)
-    if selected:
-        final, final_err = fitted(selected, _free_levels(selected, cfg))
-        if len(selected) == 1:
-            final = singles[selected[0]]
-            final_err = _errors(final, conds, lvl)
-    else:
-        final, final_err = base, base_err
-    # competitors not named: contradicted ones are look-alikes; the others, when together they
-    # still add a significant gain to the named model, are "one of {...}"
-    rest = [n for n in order if n not in selected]
-    open_set = [n for n in rest if not table[n]["tests"]["contradicted_by"]]
-    unresolved = []
-    if len(open_set) >= 2:
-        terms = (*selected, *open_set)
-        free = _free_levels(terms, cfg)
-        ref_err = fitted(tuple(selected), free)[1]
-        g = friction_gain(ref_err, fitted(terms, free)[1], cfg, "unresolved:" + "+".join(open_set))
-        if g["significant"]:
-            unresolved.append(
-                {
-                    "one_of": open_set,
-                    "gain": g,
-                    "reason": (
-                        "the data cannot separate these causes: "
-                        + "; ".join(f"{n}: {_why_not(table[n])}" for n in open_set)
-                    ),
-                    "separating_test": "; ".join(CAUSES[n].separating_test for n in open_set),
-                }
-            )
-    findings = []
-    for name in selected:
-        ev = {
-            "signature": table[name]["signature"],
-            "signature_passed": table[name]["signature_passed"],
-            "tests": table[name]["tests"],
-            "gain_added_to_named": table[name].get("gain_drop_one", table[name]["gain"]),
-            "rank_by_gain": order.index(name) + 1,
-        }
-        findings.append(CAUSES[name].finding(final, table[name]["gain"], ev))
-    lookalikes = [
-        {
-            "cause": n,
-            "reason": "held-out gain significant but not named: " + _why_not(table[n]),
-            "separating_test": CAUSES[n].separating_test,
-        }
-        for n in rest
-    ]
-    for u in unresolved:
-        if len(u["one_of"]) >= 2:
-            lookalikes.append(
-                {
-                    "cause": " / ".join(u["one_of"]),
-                    "reason": "together they reduce the held-out error, and no test tells them apart: "
-                    "not separable with these runs",
-                    "separating_test": u["separating_test"],
-                }
-            )
-    combined = None
-    if selected:
-        ref_err = fitted((), _free_levels(selected, cfg))[1]
-        combined = friction_gain(ref_err, final_err, cfg, "combined-friction")
-    detect = {n: {k: v for k, v in d.items() if k != "response"} for n, d in detect.items()}
-    return {
-        "findings": findings,
-        "candidates": table,
-        "lookalikes": lookalikes,
-        "unresolved": unresolved,
-        "detectability": detect,
-        "combined_gain": combined,
-        "baseline_fits": base,
-        "final_fits": final,
-        "selected": selected,
-        "uses_disc_temperature": use_temp,
-    }
-
-
-def _fitted_prediction_test(
+def fitted_prediction_test(
     name: str,
     conds: Mapping[float, Sequence[Condition]],
     fits: Mapping[float, FitResult],
@@ -405,12 +252,14 @@ def _fitted_prediction_test(
     what the cause's own fitted extension predicts?
 
     The direct test is rerun on the noise-free prediction of the fitted extension (the
-    baseline refitted to it, as for :func:`detectability`). When that predicted signal reaches
-    ``signature_z`` standard errors of the measured test while the measured one does not, and
-    the measured one lies ``contradiction_z`` or more below the prediction, the fitted extension
-    is ruled out by the test that isolates it: z = (measured - predicted) / se, read in the
-    direction of the cause.
+    baseline refitted to it, as for :func:`detectability`); its z there (``fitted_prediction_z``)
+    is the test's *power* against the fitted effect. When that predicted signal reaches
+    ``contradiction_z`` standard errors of the measured test (the power to veto) while the
+    measured one does not reach ``signature_z``, and the measured one lies ``contradiction_z``
+    or more below the prediction, the fitted extension is ruled out by the test that isolates
+    it: z = (measured - predicted) / se, read in the direction of the cause.
     """
+    cause = FRICTION_REGISTRY[name]
     st = sig.get("statistic", {})
     se = st.get("se", float("nan"))
     direct = next((t for t in sig.get("tests", []) if t["role"] == "direct"), None)
@@ -422,15 +271,16 @@ def _fitted_prediction_test(
             probe, probe_base = {}, {}
             for temp, cs in conds.items():
                 probe[temp] = _probe_conditions(fits[temp].model, fits[temp].params, cs)
-                probe_base[temp] = fit_friction(FrictionModel(), probe[temp], fits[temp].params)
-            psig = CAUSES[name].signature(probe, probe_base, cfg)
+                probe_base[temp] = fit_friction(fits[temp].model.baseline(), probe[temp], fits[temp].params)
+            psig = cause.signature(probe, probe_base, cfg)
             pv = psig.get("statistic", {}).get("value", float("nan"))
             if np.isfinite(pv):
                 z_pred = float(np.sign(k) * pv / se)
                 z_meas = float(np.sign(k) * direct["z"])
-                # a ruling-out test: only when the direct test does not itself agree (a large
-                # effect measured a little below a prediction of another law is no contradiction)
-                if z_pred >= cfg["signature_z"] and z_meas < cfg["signature_z"]:
+                # a ruling-out test: when the test has the power to veto (the predicted signal
+                # reaches contradiction_z) and does not itself agree (a large effect measured a
+                # little below a prediction of another law is no contradiction)
+                if z_pred >= cfg["contradiction_z"] and z_meas < cfg["signature_z"]:
                     z = z_meas - z_pred
     sig["fitted_prediction_z"] = z_pred
     sig["tests"] = [t for t in sig["tests"] if t["name"] != "fitted_prediction"] + [
@@ -445,53 +295,113 @@ def _fitted_prediction_test(
     ]
 
 
-def _eliminated(name: str, table: Mapping, cfg: Mapping) -> bool:
-    """Whether ``name`` may be named by elimination when its direct test does not agree.
+def _none_gain(reason: str) -> dict:
+    nan = float("nan")
+    return {
+        "metric": "n/a",
+        "baseline": nan,
+        "extended": nan,
+        "relative_reduction": 0.0,
+        "relative_reduction_ci": [nan, nan],
+        "significant": False,
+        "reason": reason,
+    }
 
-    Allowed only when (a) no test contradicts it and its fitted extension has the cause's
-    sign; (b) its direct test can be run and responds to the cause, and what it measures
-    agrees in sign and size (within ``contradiction_z``) with what the fitted extension
-    predicts there (predicted z > 0); (c) its indirect tests that can be run all reach
-    ``signature_z`` (at least one); and (d) every look-alike (the causes that produce the
-    same indirect pattern, ``CAUSES[name].lookalikes``) either has no significant held-out
-    gain alone (its extension does not explain the residual) or is contradicted by its own
-    direct test (``fitted_prediction``: its fitted extension predicts a signal there that the
-    data do not show).
+
+def programme(
+    conds: Mapping[float, Sequence[Condition]], base: Mapping[float, FitResult], use_temp: bool, cfg: Mapping
+) -> Programme:
+    """What the campaign's test programme has (for the separating tests it lacks)."""
+    ratio, drag, steady, dur = 1.0, {}, {}, 0.0
+    for temp, cs in conds.items():
+        rates = []
+        for c in cs:
+            if c.mode == "stop":
+                f = np.unique(c.nominal_force)
+                rates.append(float(f.max() / f.min()) if f.size and f.min() > 0 else 1.0)
+            else:
+                dur = max(dur, float(np.nansum(c.mask, axis=1).max() * c.dt) if c.runs.size else 0.0)
+        ratio = max([ratio, *rates])
+        use, _ = steady_drag_runs(cs, base[temp].model, base[temp].params, cfg)
+        drag[temp] = tuple(sorted(c.nominal_speed for c in cs if c.mode == "drag"))
+        steady[temp] = tuple(sorted(c.nominal_speed for c in cs if c.mode == "drag" and use[c.name].any()))
+    return Programme(tuple(conds), use_temp, ratio, drag, steady, dur, cfg["memory_rate_ratio"])
+
+
+def _cause_entry(name: str, fc: FitCache, cfg: Mapping) -> tuple[dict, dict]:
+    """A cause's row of the candidate table (alone against the baseline) and its fits."""
+    cause = FRICTION_REGISTRY[name]
+    free = fc.free_levels((name,))
+    fits, err = fc.get((name,), free)
+    gain = cause.gain(fc.get((), free)[1], err, cfg)
+    sig = cause.signature(fc.conds, fc.base, cfg)
+    return {"gain": gain, "signature": sig, "params": {f"{t:g}": f.params for t, f in fits.items()}}, fits
+
+
+def diagnose_friction(
+    conds: Mapping[float, Sequence[Condition]],
+    baselines: Mapping[float, Friction | None],
+    cfg: Mapping,
+) -> dict:
+    """Run the friction-law diagnosis; returns findings, candidate table and fitted models.
+
+    Parameters
+    ----------
+    conds : mapping of float to sequence of Condition
+        Ambient temperature [degC] -> its conditions.
+    baselines : mapping of float to Friction or None
+        Ambient temperature -> the baseline law with its start values (the identification
+        stage's ``params.json``); None: law ``stribeck`` from its data-derived starts.
+    cfg : mapping
+        The ``diagnose`` config section.
+
+    Returns
+    -------
+    dict
+        ``findings``, ``candidates``, ``lookalikes``, ``unresolved``, ``detectability``,
+        ``combined_gain``, ``baseline_fits``, ``final_fits``, ``selected``,
+        ``uses_disc_temperature``, ``programme``.
     """
-    v = table[name]["tests"]
-    if v["contradicted_by"] or v["passed"] or not table[name]["tests"].get("physical_sign", True):
-        return False
-    # the direct test must be able to see the cause, and see what the fitted extension
-    # predicts there (same sign, within contradiction_z)
-    z_pred = table[name]["signature"].get("fitted_prediction_z", float("nan"))
-    z_meas = v["direct_z"]
-    if not (v["direct_testable"] and np.isfinite(z_pred) and np.isfinite(z_meas)):
-        return False
-    if not (z_pred > 0 and z_meas >= 0 and abs(z_meas - z_pred) < cfg["contradiction_z"]):
-        return False
-    ind = [
-        z
-        for t, z in v["z_oriented"].items()
-        if t != v["direct"] and t != "fitted_prediction" and np.isfinite(z)
-    ]
-    if not ind or min(ind) < cfg["signature_z"]:
-        return False
-    for other in CAUSES[name].lookalikes:
-        o = table[other]
-        if o["gain"]["significant"] and "fitted_prediction" not in o["tests"]["contradicted_by"]:
-            return False
-    return True
-
-
-def _why_not(entry: Mapping) -> str:
-    """Plain-language reason why a competitor with a significant gain was not named."""
-    v = entry["tests"]
-    if not v.get("physical_sign", True):
-        return "the fitted extension has the wrong sign for this cause"
-    if not v["passed"] and not v.get("eliminated"):
-        return v["verdict"] + f" (direct test {v['direct']}, z = {v['direct_z']:.3g})"
-    if "gain_drop_one" in entry and not entry["gain_drop_one"]["significant"]:
-        return "no significant held-out gain with the other candidates in the model (drop-one)"
-    if "tests_over_others" in entry and not entry["tests_over_others"]["passed"]:
-        return "against the model of the other candidates: " + entry["tests_over_others"]["verdict"]
-    return "not named"
+    use_temp = all(c.disc_temperature is not None for cs in conds.values() for c in cs)
+    if any(c.self_excited is None for cs in conds.values() for c in cs):
+        mark_self_excited(conds, cfg["spectral"])
+    terms: dict[str, FrictionTerm] = dict(FRICTION_REGISTRY)
+    fc0 = FitCache(conds, baselines, terms, use_temp, cfg)
+    terms["baseline_shape"] = ShapeTerm.for_campaign(conds)
+    fc0.terms = terms
+    prog = programme(conds, fc0.base, use_temp, cfg)
+    laws = {m.law.name: m.law for m in fc0.models.values()}.values()
+    table: dict[str, dict] = {}
+    singles: dict[str, dict[float, FitResult]] = {}
+    detect: dict[str, dict] = {}
+    for name, cause in FRICTION_REGISTRY.items():
+        why = next((r for law in laws if (r := cause.in_baseline(law))), None)
+        if why:
+            table[name] = {
+                "gain": _none_gain(why),
+                "signature": {"z": float("nan"), "testable": False, "tests": []},
+                "params": {},
+                "in_baseline": why,
+            }
+            detect[name] = {"parameter": None, "limit": float("nan"), "reason": why, "response": {}}
+            continue
+        table[name], singles[name] = _cause_entry(name, fc0, cfg)
+        detect[name] = detectability(
+            name, conds, fc0.base, table[name]["signature"], use_temp, cfg, table[name]["gain"]
+        )
+        fitted_prediction_test(name, conds, singles[name], table[name]["signature"], detect[name], cfg)
+        v = judge(table[name]["signature"], cfg, detect[name]["response"])
+        est, _ = cause.estimate(singles[name])
+        v["physical_sign"] = cause.physical_sign(est)
+        table[name]["tests"] = v
+        table[name]["signature_passed"] = v["passed"]
+    named = name_causes(table, singles, detect, fc0, prog, cfg)
+    detect = {n: {k: v for k, v in d.items() if k != "response"} for n, d in detect.items()}
+    return {
+        **named,
+        "candidates": table,
+        "detectability": detect,
+        "baseline_fits": fc0.base,
+        "uses_disc_temperature": use_temp,
+        "programme": prog,
+    }

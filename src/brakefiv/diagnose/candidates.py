@@ -1,18 +1,24 @@
-"""One small object per cause of the fixed vocabulary: its signature test and its extension.
+"""What every cause object shares: the base classes, the tests' bookkeeping and their verdict.
 
-Each :class:`Cause` knows
+Each :class:`Cause` of the fixed vocabulary knows
 
 * ``name``: the cause's name, shared with the virtual rig's effect catalogue
   (:mod:`brakefiv.rig.effects`);
 * ``kind``: ``friction`` (shows in the friction curve, extension = extra term of the friction
   law), ``vibration`` (shows in spectra, extension = change of the vibration model) or
   ``artefact`` (a measurement artefact, extension = removal in preprocessing);
-* ``signature(...)``: a model-free or baseline-residual test that returns a z-like statistic
-  judged against run-to-run scatter, and a plain-language description;
-* ``separating_test``: the extra test that tells the cause apart from its look-alikes.
+* ``signature(...)``: its tests (one *direct* test that isolates it, any *indirect* ones), each
+  a statistic judged against run-to-run scatter;
+* ``extend(...)``, ``gain(...)``, ``finding(...)``: the extended model, its held-out gain and
+  the ``findings`` entry;
+* ``separating_test``: the experiment that would tell it apart from its look-alikes.
 
-The friction causes' extensions are the terms of :class:`brakefiv.diagnose.friction.FrictionModel`;
-the spectral causes' are in :mod:`brakefiv.diagnose.spectral`.
+A friction cause (:class:`FrictionCause`) is one self-contained object: its term of the
+friction model (stage, parameters with bounds and start values, :meth:`FrictionCause.apply`),
+its tests, the runs each test can use, the rivals that produce its indirect pattern, its
+probe magnitude for the detection limit and the experiments that would separate it. The
+causes live one per module (:mod:`.viscous`, :mod:`.fade`, :mod:`.memory`) and are listed in
+:mod:`brakefiv.diagnose.registry`; adding one touches that registry and its own module only.
 """
 
 from __future__ import annotations
@@ -23,25 +29,25 @@ from typing import Any
 
 import numpy as np
 
-from brakefiv.diagnose.friction import FitResult, FrictionModel, energy_state, fit_friction, stribeck
+from brakefiv.diagnose.friction import FitResult, FrictionModel, Parameter
 from brakefiv.diagnose.heldout import paired_gain
 from brakefiv.diagnose.series import Condition
+from brakefiv.laws import FrictionLaw
 
 __all__ = [
-    "CAUSES",
     "Cause",
     "FrictionCause",
-    "FrictionMemoryCause",
-    "ThermalFadeCause",
-    "ViscousFrictionCause",
+    "Programme",
     "across_run_z",
     "friction_gain",
+    "friction_metric",
     "judge",
-    "stop_shifts",
+    "make_test",
+    "ols_slope",
 ]
 
 
-def _ols_slope(x: np.ndarray, y: np.ndarray) -> tuple[float, float]:
+def ols_slope(x: np.ndarray, y: np.ndarray) -> tuple[float, float]:
     """Slope of y on x and its standard error (white-noise OLS)."""
     x = np.asarray(x, float)
     y = np.asarray(y, float)
@@ -75,14 +81,24 @@ def across_run_z(slopes: Sequence[float], ses: Sequence[float]) -> tuple[float, 
     return mean, mean / se, int(s.size)
 
 
-def _test(name: str, role: str, z: float, what: str, value: float = float("nan")) -> dict:
+def make_test(
+    name: str,
+    role: str,
+    z: float,
+    what: str,
+    value: float = float("nan"),
+    runs: Mapping[str, Any] | None = None,
+    reason: str | None = None,
+) -> dict:
     """One test of a cause: ``role`` direct (isolates the cause) or indirect.
 
     ``value`` is the test's statistic and ``z`` = value / its standard error; which sign
-    supports the cause is measured on the campaign's own programme (:func:`judge`).
+    supports the cause is measured on the campaign's own programme (:func:`judge`). ``runs``
+    says which of the campaign's runs the test used (and which it left out, and why);
+    ``reason`` why the test cannot run, when it cannot.
     """
     z = float(z)
-    return {
+    out = {
         "name": name,
         "role": role,
         "z": z,
@@ -90,10 +106,15 @@ def _test(name: str, role: str, z: float, what: str, value: float = float("nan")
         "testable": bool(np.isfinite(z)),
         "measures": what,
     }
+    if runs is not None:
+        out["runs"] = dict(runs)
+    if reason and not np.isfinite(z):
+        out["reason"] = reason
+    return out
 
 
 def judge(sig: Mapping, cfg: Mapping, response: Mapping[str, float] | None = None) -> dict:
-    """Verdict of a cause's tests: the direct test must agree and no test may contradict.
+    """Verdict of a cause's tests: does the direct test agree, does any test contradict?
 
     ``response`` maps a test's name to its response per unit of the cause's parameter on this
     campaign's programme (:func:`brakefiv.diagnose.analysis.detectability`): its sign is the
@@ -131,6 +152,8 @@ def judge(sig: Mapping, cfg: Mapping, response: Mapping[str, float] | None = Non
         verdict = "contradicted by " + ", ".join(contra)
     elif direct is None or not direct["testable"]:
         verdict = "direct test not possible with these runs"
+        if direct is not None and direct.get("reason"):
+            verdict += f" ({direct['reason']})"
     elif not responsive:
         verdict = "direct test does not respond to the cause with this programme"
     elif not d_ok:
@@ -228,17 +251,77 @@ def friction_gain(base_err: Sequence[Mapping], ext_err: Sequence[Mapping], cfg: 
     )
 
 
+@dataclass(frozen=True)
+class Programme:
+    """What the campaign's test programme has, for the separating tests it lacks.
+
+    ``temperatures`` [degC]; ``disc_temperature``: the channel is recorded; ``rate_ratio``: the
+    largest span of the stops' deceleration rates within a temperature (max / min, 1 with one
+    clamp force); ``drag_speeds``: the distinct drag sliding speeds [m s-1] per temperature;
+    ``steady_drag_speeds``: those a steady-level test can use (outside the Stribeck region,
+    not self-excited); ``drag_duration``: the longest drag run [s]; ``min_rate_ratio``: the span
+    of deceleration rates a rate test needs (``memory_rate_ratio``).
+    """
+
+    temperatures: tuple[float, ...]
+    disc_temperature: bool
+    rate_ratio: float
+    drag_speeds: Mapping[float, tuple[float, ...]]
+    steady_drag_speeds: Mapping[float, tuple[float, ...]]
+    drag_duration: float
+    min_rate_ratio: float = 1.3
+
+
 class FrictionCause(Cause):
-    """A friction-law cause: its extension is a term of :class:`FrictionModel` of its name."""
+    """A friction-law cause: one term of the friction model, with its tests.
 
-    #: the parameters of the term, estimated when the cause is named
+    Class attributes a cause sets: ``stage`` (where its term enters, :data:`~.friction.STAGES`),
+    ``estimate_keys`` (the parameters reported when it is named), ``lookalikes`` (causes whose
+    extensions produce the same indirect pattern: its rivals beyond those with a significant
+    gain), ``free_levels`` (comparisons involving it treat the run levels as a random effect:
+    its evidence is the shape of each run's mu(t), not the run levels), ``probe`` (the probe
+    magnitude of its direct test's parameter, ``detectability_probe`` overrides it).
+    """
+
+    stage: str = "steady"
     estimate_keys: tuple[str, ...] = ()
-    #: causes that produce the same indirect pattern (see ``analysis._eliminated``)
     lookalikes: tuple[str, ...] = ()
+    free_levels: bool = False
+    probe: Mapping[str, float] = {}
 
+    # ------------------------------------------------------------------ the model term
+    def parameters(self, use_disc_temperature: bool) -> dict[str, Parameter]:
+        """The term's fitted parameters (bounds, start values)."""
+        raise NotImplementedError
+
+    def apply(
+        self, s: np.ndarray, params: Mapping[str, float], cond: Condition, use_disc_temperature: bool
+    ) -> np.ndarray:
+        """The prediction (run, t) with this cause's term applied at its stage."""
+        raise NotImplementedError
+
+    def in_baseline(self, law: FrictionLaw) -> str | None:
+        """Why the baseline law already contains this cause (then it is no discrepancy), or None."""
+        return None
+
+    def probe_params(self, parameter: str, value: float, use_disc_temperature: bool) -> dict[str, float]:
+        """The term's parameters of the detection-limit probe (``parameter`` at ``value``)."""
+        return {parameter: value}
+
+    def physical_sign(self, estimate: Mapping[str, float]) -> bool:
+        """Whether the fitted term is the cause it names (sign of its parameters)."""
+        return bool(estimate) and all(v > 0 for v in estimate.values())
+
+    def separating_tests(self, programme: Programme) -> list[str]:
+        """The experiments that would isolate this cause and that the campaign lacks."""
+        return [self.separating_test]
+
+    # ------------------------------------------------------------------ the cause
     def extend(self, model: FrictionModel) -> FrictionModel:
         """``model`` with this cause's term added."""
-        return FrictionModel(model.terms | {self.name}, use_disc_temperature=model.use_disc_temperature)
+        if self.name in model.names:
+            return model
+        return model.with_terms((*model.terms, self))
 
     def gain(
         self, ref_err: Sequence[Mapping], ext_err: Sequence[Mapping], cfg: Mapping, key: str = ""
@@ -268,333 +351,3 @@ class FrictionCause(Cause):
         g.update({k: v for k, v in gain.items() if k not in g})
         ev = {**evidence, "estimate_per_temperature": per_t, "extension": self.description}
         return {"cause": self.name, "ambient_temperature": None, "estimate": est, "gain": g, "evidence": ev}
-
-
-class ViscousFrictionCause(FrictionCause):
-    """mu grows linearly with sliding speed: baseline residual rises with v at high speed."""
-
-    estimate_keys = ("c_v",)
-    #: causes that also make the stops' residual rise with speed (the indirect test)
-    lookalikes = ("thermal_fade", "friction_memory")
-
-    def signature(self, conds, base, cfg):
-        slopes, ses = [], []
-        drag_pts: list[tuple[float, float, float]] = []
-        for temp, cs in conds.items():
-            fit = base[temp]
-            for c in cs:
-                pred = fit.model.predict(fit.params, c)
-                for i in range(c.runs.size):
-                    m = c.mask[i]
-                    if m.sum() < 5:
-                        continue
-                    r = c.mu[i, m] - pred[i, m]
-                    if c.mode == "stop":
-                        hi = c.v[i, m] > cfg["kinetic_speed_factor"] / max(fit.params["alpha"], 1e-3)
-                        if hi.sum() >= 5:
-                            s, e = _ols_slope(c.v[i, m][hi], r[hi])
-                            slopes.append(s)
-                            ses.append(e)
-        for temp, cs in conds.items():
-            # drag levels against the steady curve the stops imply (a Stribeck law fitted to the
-            # stops alone): the drags are then out of sample, and no refit absorbs their levels
-            stops = [c for c in cs if c.mode == "stop"]
-            drags = [c for c in cs if c.mode == "drag"]
-            if not stops or not drags:
-                continue
-            # (the model passed in: the baseline, or the model of other causes)
-            fs = fit_friction(base[temp].model, stops, base[temp].params)
-            for c in drags:
-                pred = fs.model.predict(fs.params, c)
-                for i in range(c.runs.size):
-                    m = c.mask[i]
-                    if m.sum() < 5:
-                        continue
-                    drag_pts.append(
-                        (float(np.mean(c.v[i, m])), float(np.mean(c.mu[i, m] - pred[i, m])), temp)
-                    )
-        mean, z, n = across_run_z(slopes, ses)
-        zd, sd, ed = float("nan"), float("nan"), float("nan")
-        if len({round(p[0], 6) for p in drag_pts}) >= 2 and len(drag_pts) >= 3:
-            x = np.array([p[0] for p in drag_pts])
-            y = np.array([p[1] for p in drag_pts])
-            sd, ed = _ols_slope(x, y)
-            zd = sd / ed if ed > 0 else float("nan")
-        zs = [x for x in (z, zd) if np.isfinite(x)]
-        zc = float(np.sum(zs) / np.sqrt(len(zs))) if zs else float("nan")
-        return {
-            "test": "baseline residual against sliding speed (stops above the Stribeck region; drag levels)",
-            "residual_slope_per_m_s": mean,
-            "z_stops": z,
-            "z_drag_levels": zd,
-            "drag_level_slope": sd,
-            "drag_level_slope_se": ed,
-            "z": zc,
-            "runs": n,
-            "testable": bool(zs),
-            "tests": [
-                _test(
-                    "drag_levels", "direct", zd, "friction level of drags at different constant speeds", sd
-                ),
-                _test("stop_slope", "indirect", z, "residual slope against v_r within the stops", mean),
-            ],
-            "statistic": {"value": sd, "se": ed, "units": "s m-1", "parameter": "c_v"},
-        }
-
-
-class ThermalFadeCause(FrictionCause):
-    """mu drifts down at constant speed with the dissipated energy (or with disc temperature).
-
-    Only drag runs are tested: at constant speed the Stribeck curve cannot absorb a drift, while
-    in a stop the disc temperature is a smooth function of the falling speed, which a Stribeck
-    curve of other parameters largely absorbs. The regressor is the recorded disc temperature
-    rise when the campaign has the channel, else the dissipated energy of the run (the drift of
-    mu per kJ).
-    """
-
-    estimate_keys = ("gamma", "kappa", "tau_thermal")
-    lookalikes: tuple[str, ...] = ()  # no indirect test: named by its direct test only
-
-    def signature(self, conds, base, cfg):
-        slopes, ses = [], []
-        use_temp = all(c.disc_temperature is not None for cs in conds.values() for c in cs)
-        for cs in conds.values():
-            for c in cs:
-                if c.mode != "drag":
-                    continue
-                q = None if use_temp else energy_state(c.power, c.dt, 1e12)
-                for i in range(c.runs.size):
-                    m = c.mask[i] & (c.t - c.t[0] >= cfg["drift_skip"])
-                    if m.sum() < 5:
-                        continue
-                    x = c.disc_temperature[i, m] - c.ambient_temperature if use_temp else q[i, m]
-                    y = c.mu[i, m] / np.mean(c.mu[i, m])
-                    s, e = _ols_slope(x, y)
-                    slopes.append(s)
-                    ses.append(e)
-        mean, z, n = across_run_z(slopes, ses)
-        zf = -z if np.isfinite(z) else z
-        se = float(abs(mean / z)) if np.isfinite(z) and z != 0 else float("nan")
-        return {
-            "test": (
-                "relative drift of mu at constant speed against the recorded disc temperature rise "
-                "(drag runs)"
-                if use_temp
-                else "relative drift of mu at constant speed against dissipated energy (drag runs)"
-            ),
-            "slope": mean,
-            "slope_se": se,
-            "slope_units": "K-1" if use_temp else "kJ-1",
-            "z": zf,
-            "runs": n,
-            "testable": n >= 2,
-            "tests": [
-                _test(
-                    "drift",
-                    "direct",
-                    zf if n >= 2 else float("nan"),
-                    "drift of mu at constant speed with the disc temperature"
-                    + (" (recorded channel)" if use_temp else " (dissipated energy)"),
-                    -mean,
-                )
-            ],
-            "statistic": {
-                "value": -mean,
-                "se": se,
-                "units": "K-1" if use_temp else "kJ-1",
-                "parameter": "gamma" if use_temp else "kappa",
-            },
-        }
-
-
-def stop_shifts(conds: Mapping[float, Sequence[Condition]], base: Mapping[float, FitResult]) -> list[dict]:
-    """Speed shift of every stop's mu-v curve against the baseline, and its deceleration rate.
-
-    Each stop run's fitted windows are matched to the baseline curve displaced along v and
-    scaled, mu = g S(v + shift) (least squares over g and ``shift``): ``g`` absorbs the run's
-    friction level and ``shift`` [m s-1] is how far the run's curve lies along v from the
-    baseline. The deceleration ``rate`` [m s-2] is the run's mean -dv_r/dt over the same
-    windows.
-    """
-    from scipy.optimize import least_squares
-
-    out = []
-    for temp, cs in conds.items():
-        p = {k: base[temp].params[k] for k in ("mu_k", "mu_s", "alpha", "beta")}
-        for c in cs:
-            if c.mode != "stop":
-                continue
-            for i in range(c.runs.size):
-                m = c.mask[i]
-                if m.sum() < 10:
-                    continue
-                v, mu, t = c.v[i, m], c.mu[i, m], c.t[m]
-
-                def resid(x: np.ndarray, v=v, mu=mu, p=p) -> np.ndarray:
-                    return x[0] * stribeck(np.maximum(v + x[1], 0.0), **p) - mu
-
-                sol = least_squares(resid, np.array([1.0, 0.0]), x_scale=np.array([0.1, 0.1]))
-                s2 = 2.0 * float(sol.cost) / max(v.size - 2, 1)
-                try:
-                    cov = np.linalg.inv(sol.jac.T @ sol.jac) * s2
-                    se = float(np.sqrt(max(cov[1, 1], 0.0)))
-                except np.linalg.LinAlgError:
-                    se = float("nan")
-                out.append(
-                    {
-                        "temperature": temp,
-                        "condition": c.name,
-                        "run": int(c.runs[i]),
-                        "rate": float((v[0] - v[-1]) / max(t[-1] - t[0], 1e-9)),
-                        "shift": float(sol.x[1]),
-                        "shift_se": se,
-                        "level": float(sol.x[0]),
-                    }
-                )
-    return out
-
-
-class FrictionMemoryCause(FrictionCause):
-    """mu lags the steady curve: a stop's mu-v curve shifts with its deceleration rate.
-
-    A first-order lag of time constant tau gives, during a stop, mu(v) ~ S(v + tau |dv/dt|):
-    the curve is displaced along v by tau times the deceleration rate. With stops at two or more
-    deceleration rates (clamp forces) the test regresses each stop's speed shift against the
-    baseline (:func:`stop_shifts`) on its deceleration rate across runs; the slope estimates tau
-    and is judged against the across-run scatter of the shifts. Thermal fade does not produce
-    this slope (a stop dissipates the same energy at any deceleration rate, so the disc is about
-    as hot at the same speed), nor does viscous friction. With one deceleration rate the test
-    falls back to the drag runs: their mu against the Stribeck curve of the stops alone, per
-    unit of -dS/dv (a weaker test that thermal fade also passes).
-    """
-
-    estimate_keys = ("tau",)
-    #: with one deceleration rate, fade also moves the drag runs off the stops' curve
-    lookalikes = ("thermal_fade",)
-
-    def signature(self, conds, base, cfg):
-        rows = stop_shifts(conds, base)
-        # temperatures whose stops span deceleration rates of at least memory_rate_ratio
-        groups = {}
-        for temp in conds:
-            sub = [r for r in rows if r["temperature"] == temp]
-            x = np.array([r["rate"] for r in sub])
-            if len(sub) >= 4 and x.min() > 0 and x.max() / x.min() >= cfg["memory_rate_ratio"]:
-                groups[temp] = sub
-        if groups:
-            rates = np.array([r["rate"] for sub in groups.values() for r in sub])
-            zs, slopes, ses, n = [], [], [], 0
-            for sub in groups.values():
-                x = np.array([r["rate"] for r in sub])
-                y = np.array([r["shift"] for r in sub])
-                sl, se = _ols_slope(x, y)
-                if np.isfinite(sl) and se > 0:
-                    slopes.append(sl)
-                    ses.append(se)
-                    zs.append(sl / se)
-                    n += len(sub)
-            z = float(np.sum(zs) / np.sqrt(len(zs))) if zs else float("nan")
-            tau_s = float(np.mean(slopes)) if slopes else float("nan")
-            tau_se = float(np.sqrt(np.sum(np.square(ses))) / len(ses)) if ses else float("nan")
-            return {
-                "test": "speed shift of each stop's mu-v curve against its deceleration rate (slope = tau)",
-                "tau_from_slope_s": tau_s,
-                "tau_from_slope_se_s": tau_se,
-                "deceleration_rates_m_s2": [float(rates.min()), float(rates.max())],
-                "z": z,
-                "runs": n,
-                "testable": bool(zs),
-                "deceleration_rates": True,
-                "tests": [
-                    _test(
-                        "deceleration_shift",
-                        "direct",
-                        z,
-                        "shift of the stops' mu-v curve with their deceleration rate",
-                        tau_s,
-                    )
-                ],
-                "statistic": {"value": tau_s, "se": tau_se, "units": "s", "parameter": "tau"},
-            }
-        sig = self._drag_offset(conds, base, cfg)
-        sig["deceleration_rates"] = False
-        sig["tests"] = [
-            _test(
-                "deceleration_shift",
-                "direct",
-                float("nan"),
-                "shift of the stops' mu-v curve with their deceleration rate (needs stops at two "
-                "or more deceleration rates)",
-            ),
-            _test(
-                "drag_offset",
-                "indirect",
-                sig["z"],
-                "drag-run mu against the stops' Stribeck curve",
-                sig["offset_per_slope_m_s"],
-            ),
-        ]
-        sig["statistic"] = {"value": float("nan"), "se": float("nan"), "units": "s", "parameter": "tau"}
-        return sig
-
-    def _drag_offset(self, conds, base, cfg):
-        vals, ses = [], []
-        for temp, cs in conds.items():
-            stops = [c for c in cs if c.mode == "stop"]
-            drags = [c for c in cs if c.mode == "drag"]
-            if not stops or not drags:
-                continue
-            fs = fit_friction(FrictionModel(), stops, base[temp].params)
-            p = fs.params
-            for c in drags:
-                pred = fs.model.predict(p, c)
-                for i in range(c.runs.size):
-                    m = c.mask[i]
-                    if m.sum() < 5:
-                        continue
-                    v = float(np.mean(c.v[i, m]))
-                    h = 1e-4
-                    slope = (
-                        stribeck(v + h, **{k: p[k] for k in ("mu_k", "mu_s", "alpha", "beta")})
-                        - stribeck(v - h, **{k: p[k] for k in ("mu_k", "mu_s", "alpha", "beta")})
-                    ) / (2 * h)
-                    d = c.mu[i, m] - pred[i, m]
-                    # matched filter: a lag offsets the steady level by ~ tau |dv/dt| (-dS/dv), so
-                    # each run's offset is divided by -dS/dv (runs where the curve is flat weigh little)
-                    x = -slope if abs(slope) > 1e-6 else 1e-6
-                    vals.append(float(np.mean(d)) / x)
-                    ses.append(float(np.std(d, ddof=1) / np.sqrt(m.sum())) / abs(x))
-        mean, z, n = across_run_z(vals, ses)
-        return {
-            "test": "drag-run mu against the Stribeck curve of the stops alone, per unit of -dS/dv "
-            "(one deceleration rate)",
-            "offset_per_slope_m_s": mean,
-            "z": z,
-            "runs": n,
-            "testable": n >= 2,
-        }
-
-
-CAUSES: dict[str, Cause] = {
-    c.name: c
-    for c in (
-        ViscousFrictionCause(
-            "viscous_friction",
-            "friction",
-            "mu gains a term linear in sliding speed, c_v v_r",
-            "drag runs at two or more speeds above the Stribeck region",
-        ),
-        ThermalFadeCause(
-            "thermal_fade",
-            "friction",
-            "mu falls with disc temperature, which rises with the dissipated friction energy",
-            "longer drag runs at constant speed (mu drifts with energy), or recording disc_temperature",
-        ),
-        FrictionMemoryCause(
-            "friction_memory",
-            "friction",
-            "mu relaxes to the steady Stribeck curve with a first-order lag of time constant tau",
-            "stops at a second deceleration rate (normal force): the mu-v curve shifts by tau dv/dt",
-        ),
-    )
-}

@@ -16,6 +16,7 @@ from __future__ import annotations
 
 import os
 from collections.abc import Mapping, Sequence
+from dataclasses import asdict
 from typing import Any
 
 import numpy as np
@@ -27,23 +28,49 @@ from brakefiv.diagnose.calibration import calibration_section, compare_drags, co
 from brakefiv.diagnose.registry import VibrationContext, evaluate_vibration
 from brakefiv.diagnose.registry import names as cause_names
 from brakefiv.diagnose.residuals import drag_residuals, drag_summary, mu_v_residuals
+from brakefiv.diagnose.runs import mark_self_excited
 from brakefiv.diagnose.series import condition_from_dataset, group_by_temperature
 from brakefiv.errors import InputDataError
 from brakefiv.io import read_json
+from brakefiv.laws import V_UNITS, Friction, get_law
 
 __all__ = [
     "combined_gains",
     "diagnose_campaign",
     "diagnose_vibration",
-    "load_baseline_params",
+    "load_baseline",
     "markdown",
 ]
 
 
-def load_baseline_params(
-    path: str | os.PathLike[str],
-) -> tuple[float | None, dict[str, float], dict[str, float]]:
-    """Baseline Stribeck parameters from an identification ``params.json``.
+def _law_document(d: Mapping[str, Any], path: str) -> dict[str, Any]:
+    """The law block of a ``params.json`` for :meth:`brakefiv.laws.Friction.from_document`.
+
+    The identification stage writes ``velocity`` as a description ("sliding speed at the
+    friction radius, m/s"): a linear sliding speed in the laws' terms.
+    """
+    out = {k: d[k] for k in ("model", "params", "quantity") if k in d}
+    out.setdefault("model", "stribeck")
+    vel = d.get("velocity", "linear")
+    if vel not in V_UNITS:
+        text = str(vel).lower()
+        vel = (
+            "rotary"
+            if "rad/s" in text or "rad s-1" in text
+            else "linear"
+            if "m/s" in text or "m s-1" in text
+            else vel
+        )
+    out["velocity"] = vel
+    return out
+
+
+def load_baseline(path: str | os.PathLike[str]) -> tuple[float | None, Friction, Friction, dict | None]:
+    """Baseline friction law with its values from an identification ``params.json``.
+
+    Any law of the registry (``model``: eq. (1), eq. (1) + viscous, Coulomb + viscous, ...),
+    read by :meth:`brakefiv.laws.Friction.from_document`; the diagnosis fits mu(t), so the law
+    must be on the friction-coefficient scale (``quantity: mu``) of the sliding speed.
 
     Parameters
     ----------
@@ -54,18 +81,138 @@ def load_baseline_params(
     -------
     temperature : float or None
         Ambient temperature [degC] of the file, None when it does not say.
-    params : dict
-        Identified mu_k, mu_s [1], alpha, beta [s m-1].
-    ga_start : dict
-        The GA's best parameters (same keys and units), the refit's start.
+    friction : Friction
+        The identified law and values.
+    start : Friction
+        The same law at the GA's best values (``ga_best``, when it names the law's parameters),
+        the start of the refit.
+    quality : dict or None
+        The identification's quality gate (``passed``, ``reasons``), when the file has one.
     """
+    src = os.fspath(path)
     d = read_json(path)
-    if "params" not in d:
-        raise InputDataError(f"{path}: identification result lacks key 'params'")
-    p = {k: float(d["params"][k]) for k in ("mu_k", "mu_s", "alpha", "beta")}
-    ga = {k: float(d.get("ga_best", d["params"])[k]) for k in ("mu_k", "mu_s", "alpha", "beta")}
+    friction = Friction.from_document(_law_document(d, src), src)
+    if friction.quantity != "mu" or friction.velocity != "linear":
+        raise InputDataError(
+            f"{src}: the diagnosis fits the friction coefficient against sliding speed; the law is "
+            f"on quantity {friction.quantity!r}, velocity {friction.velocity!r}"
+        )
+    ga = d.get("ga_best")
+    start = friction
+    if isinstance(ga, Mapping) and set(friction.names) <= set(ga):
+        start = friction.replace(**{k: float(ga[k]) for k in friction.names})
     temp = d.get("temperature")
-    return (None if temp is None else float(temp)), p, ga
+    gate = d.get("quality")
+    quality = (
+        None
+        if gate is None
+        else {"passed": bool(gate.get("passed")), "reasons": list(gate.get("reasons", []))}
+    )
+    return (None if temp is None else float(temp)), friction, start, quality
+
+
+def _conditions(
+    condition_paths: Sequence[str | os.PathLike[str]], cfg: Mapping[str, Any]
+) -> dict[float, list]:
+    """The preprocessed condition files, as conditions grouped by ambient temperature."""
+    conds = []
+    for p in condition_paths:
+        with xr.open_dataset(p, engine="netcdf4") as ds:
+            ds = ds.load()
+        conds.append(
+            condition_from_dataset(
+                ds, cfg["heldout_every"], cfg["min_sliding_speed"], cfg["min_force_fraction"], os.fspath(p)
+            )
+        )
+    return group_by_temperature(conds)
+
+
+def _config_baseline(cfg: Mapping[str, Any]) -> Friction | None:
+    """The baseline start without an identification stage: law ``baseline_law`` (default eq. 1)
+    at ``baseline_start``, or None (the law's data-derived starts) when those do not name its
+    parameters."""
+    law = get_law(str(cfg.get("baseline_law", "stribeck")))
+    start = cfg.get("baseline_start") or {}
+    if set(law.names) <= set(start):
+        return Friction.of(law.name, {k: float(start[k]) for k in law.names}, where="diagnose.baseline_start")
+    return None
+
+
+def _baselines(
+    by_t: Mapping[float, Sequence], params_paths: Sequence[str | os.PathLike[str]], cfg: Mapping[str, Any]
+) -> tuple[dict[float, Friction | None], dict[float, Friction], dict[str, Any]]:
+    """(start law per temperature, identified law per temperature, quality gates) from the
+    identification's ``params.json`` files (empty: the config's start, identified = None)."""
+    temps = list(by_t)
+    starts: dict[float, Friction | None] = {}
+    identified: dict[float, Friction] = {}
+    quality: dict[str, Any] = {}
+    for i, p in enumerate(params_paths):
+        temp, friction, start, gate = load_baseline(p)
+        temp = temps[i] if temp is None else temp
+        identified[temp], starts[temp] = friction, start
+        if gate is not None:
+            # the identification stage's quality gate: a failed fit is reported, it does not
+            # flow on silently as a baseline
+            quality[f"{temp:g}"] = gate
+    if not params_paths:
+        starts = {t: _config_baseline(cfg) for t in temps}
+    missing = [t for t in temps if t not in starts]
+    if missing:
+        raise InputDataError(f"no identification params.json for ambient temperature(s) {missing}")
+    return starts, identified, quality
+
+
+def _baseline_section(
+    by_t: Mapping[float, Sequence],
+    laws: Mapping[float, Friction],
+    simulation_paths: Mapping[float, str | os.PathLike[str]],
+    drag_paths: Mapping[float, str | os.PathLike[str]] | None,
+    cfg: Mapping[str, Any],
+    source: str,
+) -> tuple[dict[str, Any], list[xr.Dataset], list[dict]]:
+    """Step 1, what the baseline gets wrong: per temperature the mu-v and drag residuals of the
+    baseline law and the vibration against the (calibrated) baseline; (section, residual
+    datasets, unexplained residuals)."""
+    baseline: dict[str, Any] = {"source": source}
+    res_parts, unexplained = [], []
+    for temp, cs in by_t.items():
+        stop = next((c.ds for c in cs if c.mode == "stop"), None)
+        drags = [c.ds for c in cs if c.mode == "drag"]
+        law = laws[temp]
+        entry: dict[str, Any] = {"params": law.as_dict(), "law": law.name}
+        if stop is not None:
+            rds, summ = mu_v_residuals(stop, law)
+            entry["mu_v"] = summ
+            vds, vib_entry, vib_unexplained = compare_vibration(stop, simulation_paths.get(temp), temp, cfg)
+            entry.update(vib_entry)
+            unexplained += vib_unexplained
+            res_parts.append(xr.merge([rds, vds]).expand_dims(ambient_temperature=[temp]))
+        rows = drag_residuals(drags, law)
+        entry["drag"] = {"runs": rows, "summary": drag_summary(rows)}
+        if drag_paths and temp in drag_paths:
+            dv, drag_unexplained = compare_drags(drag_paths[temp], temp, cfg)
+            if dv:
+                entry["drag_vibration"] = dv
+            unexplained += drag_unexplained
+        excited = {
+            c.name: [int(r) for r in c.runs[c.self_excited]]
+            for c in cs
+            if c.self_excited is not None and c.self_excited.any()
+        }
+        if excited:
+            entry["self_excited_drags"] = excited
+        baseline[f"{temp:g}"] = entry
+    return baseline, res_parts, unexplained
+
+
+def _refitted_laws(fr: Mapping[str, Any]) -> dict[float, Friction]:
+    """The baseline law of every temperature at its refitted values (no identification stage)."""
+    out = {}
+    for t, f in fr["baseline_fits"].items():
+        law = f.model.law
+        out[t] = Friction.of(law.name, {k: f.params[k] for k in law.names})
+    return out
 
 
 def diagnose_campaign(
@@ -79,8 +226,7 @@ def diagnose_campaign(
 ) -> tuple[dict, xr.Dataset, str]:
     """Diagnose one campaign from its preprocessed condition files and baseline outputs.
 
-    Nothing here reads truth files or the virtual rig's configuration. The document is
-    assembled in one place (``doc = {...}`` below, the hook for further sections).
+    Nothing here reads truth files or the virtual rig's configuration.
 
     Parameters
     ----------
@@ -90,8 +236,8 @@ def diagnose_campaign(
         Preprocessed per-condition files ``PRE_COND`` (``mu_t`` [1], ``sliding_speed_t``
         [m s-1], ``friction_power_t`` [W], ``normal_force_t`` [N], PSDs, ...).
     params_paths : sequence of path
-        The identification stage's ``params.json`` per temperature (Stribeck mu_k, mu_s [1],
-        alpha, beta [s m-1]); empty with ``baseline_from_identify: false``.
+        The identification stage's ``params.json`` per temperature (any law of the registry,
+        :func:`load_baseline`); empty with ``baseline_from_identify: false``.
     simulation_paths : mapping of float to path
         Ambient temperature [degC] -> the simulate stage's ``stop.nc`` (may be empty).
     cfg : mapping
@@ -113,74 +259,36 @@ def diagnose_campaign(
     markdown : str
         The report section.
     """
-    datasets = []
-    for p in condition_paths:
-        with xr.open_dataset(p, engine="netcdf4") as ds:
-            datasets.append((os.fspath(p), ds.load()))
-    conds = [
-        condition_from_dataset(
-            ds, cfg["heldout_every"], cfg["min_sliding_speed"], cfg["min_force_fraction"], src
-        )
-        for src, ds in datasets
-    ]
-    by_t = group_by_temperature(conds)
-    params: dict[float, dict[str, float]] = {}
-    starts: dict[float, dict[str, float]] = {}
-    temps = list(by_t)
-    quality: dict[str, Any] = {}
-    for i, p in enumerate(params_paths):
-        temp, prm, ga = load_baseline_params(p)
-        temp = temps[i] if temp is None else temp
-        params[temp], starts[temp] = prm, ga
-        # the identification stage's quality gate (identify/quality.py): a failed fit is reported,
-        # it does not flow on silently as a baseline
-        gate = read_json(p).get("quality")
-        if gate is not None:
-            quality[f"{temp:g}"] = {
-                "passed": bool(gate.get("passed")),
-                "reasons": list(gate.get("reasons", [])),
-            }
-    if not params_paths:
-        # no identification stage in the loop (config diagnose.baseline_from_identify: false):
-        # the baseline is the least-squares Stribeck refit of the fit runs from baseline_start
-        starts = {t: {k: float(v) for k, v in cfg["baseline_start"].items()} for t in temps}
-        fr = diagnose_friction(by_t, starts, cfg)
-        params = {t: dict(fr["baseline_fits"][t].params) for t in temps}
-    missing = [t for t in temps if t not in params]
-    if missing:
-        raise InputDataError(f"no identification params.json for ambient temperature(s) {missing}")
+    by_t = _conditions(condition_paths, cfg)
+    mark_self_excited(by_t, cfg["spectral"])
+    starts, identified, quality = _baselines(by_t, params_paths, cfg)
+    fr = diagnose_friction(by_t, starts, cfg)
+    laws = identified if params_paths else _refitted_laws(fr)
+    source = (
+        "identification stage (GA + least squares)" if params_paths else "least-squares refit of fit runs"
+    )
+    baseline, res_parts, unexplained = _baseline_section(
+        by_t, laws, simulation_paths, drag_paths, cfg, source
+    )
+    vib = diagnose_vibration(by_t, cfg, laws, model_cfg, _calibrations(simulation_paths))
+    doc = _document(campaign, by_t, cfg, fr, vib, baseline, unexplained, quality, simulation_paths)
+    resid = xr.concat(res_parts, dim="ambient_temperature") if res_parts else xr.Dataset()
+    resid.attrs = {"campaign": campaign, "format": "brakefiv-diagnosis-residuals/1"}
+    return doc, resid, markdown(doc)
 
-    baseline: dict[str, Any] = {
-        "source": "identification stage (GA + least squares)"
-        if params_paths
-        else "least-squares refit of fit runs"
-    }
-    res_parts = []
-    unexplained = []
-    for temp, cs in by_t.items():
-        tkey = f"{temp:g}"
-        stop = next((c.ds for c in cs if c.mode == "stop"), None)
-        drags = [c.ds for c in cs if c.mode == "drag"]
-        entry: dict[str, Any] = {"params": params[temp]}
-        if stop is not None:
-            rds, summ = mu_v_residuals(stop, params[temp])
-            entry["mu_v"] = summ
-            vds, vib_entry, vib_unexplained = compare_vibration(stop, simulation_paths.get(temp), temp, cfg)
-            entry.update(vib_entry)
-            unexplained += vib_unexplained
-            res_parts.append(xr.merge([rds, vds]).expand_dims(ambient_temperature=[temp]))
-        rows = drag_residuals(drags, params[temp])
-        entry["drag"] = {"runs": rows, "summary": drag_summary(rows)}
-        if drag_paths and temp in drag_paths:
-            dv, drag_unexplained = compare_drags(drag_paths[temp], temp, cfg)
-            if dv:
-                entry["drag_vibration"] = dv
-            unexplained += drag_unexplained
-        baseline[tkey] = entry
 
-    if params_paths:
-        fr = diagnose_friction(by_t, starts, cfg)
-    vib = diagnose_vibration(by_t, cfg, params, model_cfg, _calibrations(simulation_paths))
+def _document(
+    campaign: str,
+    by_t: Mapping[float, Sequence],
+    cfg: Mapping[str, Any],
+    fr: Mapping[str, Any],
+    vib: Mapping[str, Any],
+    baseline: Mapping[str, Any],
+    unexplained: list[dict],
+    quality: Mapping[str, Any],
+    simulation_paths: Mapping[float, str | os.PathLike[str]],
+) -> dict:
+    """The ``brakefiv-diagnosis/1`` document: findings first, then every section."""
     findings = fr["findings"] + vib["findings"]
     assert all(f["cause"] in VOCABULARY for f in findings)
     candidates = {
@@ -188,7 +296,7 @@ def diagnose_campaign(
         for n, c in fr["candidates"].items()
     }
     candidates.update(vib["candidates"])
-    doc = {
+    return {
         "format": FORMAT,
         "campaign": campaign,
         "findings": findings,
@@ -201,16 +309,14 @@ def diagnose_campaign(
         "detectability": {**fr["detectability"], **vib.get("detectability", {})},
         "unexplained": unexplained,
         "calibration": calibration_section(simulation_paths),
-        "identification_quality": quality,
+        "identification_quality": dict(quality),
         "uses_disc_temperature": fr["uses_disc_temperature"],
+        "programme": asdict(fr["programme"]),
         "heldout_runs": {
             f"{t:g}": {c.name: [int(r) for r in c.runs[c.heldout]] for c in cs} for t, cs in by_t.items()
         },
         "settings": dict(cfg),
     }
-    resid = xr.concat(res_parts, dim="ambient_temperature") if res_parts else xr.Dataset()
-    resid.attrs = {"campaign": campaign, "format": "brakefiv-diagnosis-residuals/1"}
-    return doc, resid, markdown(doc)
 
 
 def _spectral_cfg(cfg: Mapping[str, Any]) -> dict[str, Any]:
@@ -221,7 +327,7 @@ def _spectral_cfg(cfg: Mapping[str, Any]) -> dict[str, Any]:
 def diagnose_vibration(
     by_t: Mapping[float, Sequence],
     cfg: Mapping[str, Any],
-    friction: Mapping[float, Mapping[str, float]] | None = None,
+    friction: Mapping[float, Friction] | None = None,
     model_cfg: Mapping[str, Any] | None = None,
     calibration: Mapping[float, Mapping[str, Any]] | None = None,
 ) -> dict:
@@ -236,7 +342,7 @@ def diagnose_vibration(
     cfg : mapping
         The ``diagnose`` config section.
     friction : mapping, optional
-        Baseline Stribeck parameters per temperature (for the runout re-simulation).
+        The baseline law with its values per temperature (for the runout re-simulation).
     model_cfg : mapping, optional
         The ``simulate`` section's ``rig`` and ``numerics``.
     calibration : mapping, optional
@@ -344,7 +450,11 @@ def _fmt(x: Any) -> str:
 def markdown(doc: Mapping[str, Any]) -> str:
     """Markdown section of the report for one diagnosis document."""
     lines = [f"## Discrepancy analysis: campaign `{doc['campaign']}`", ""]
-    lines.append("Baseline: Stribeck law identified by the GA (Wang et al. 2026 eq. 1) per temperature.")
+    laws = sorted({e.get("law", "stribeck") for t, e in doc["baseline"].items() if t != "source"})
+    lines.append(
+        f"Baseline: friction law {', '.join(laws)} per temperature ({doc['baseline']['source']}; "
+        "eq. 1 of Wang et al. 2026 is `stribeck`)."
+    )
     lines.append("")
     lines.append(
         "| T [degC] | mu-v RMS residual | chi2 / dof (p) | drag residual (z) | vibration level diff [dB] |"

@@ -1,104 +1,165 @@
-"""Time-domain friction model of the diagnosis: the baseline Stribeck law and its extensions.
+"""Time-domain friction model of the diagnosis: the baseline law and the causes' terms.
 
-Baseline (Wang et al. 2026, eq. 1), sliding speed v [m s-1] at the friction radius::
+Baseline: any friction law of the registry (:data:`brakefiv.laws.LAWS`) as identified by the
+identification stage (``params.json``, read into a :class:`brakefiv.laws.Friction`), for
+instance Wang et al. (2026) eq. (1), S(v) = (mu_k + (mu_s - mu_k) exp(-alpha |v|)) tanh(beta v),
+with the sliding speed v [m s-1] at the friction radius.
 
-    S(v) = (mu_k + (mu_s - mu_k) exp(-alpha |v|)) tanh(beta v)
+Extensions are the terms of the friction causes (:class:`FrictionTerm`, implemented by the
+cause objects of :mod:`brakefiv.diagnose.registry`); each enters at one *stage* of
 
-Extensions, each switched on by the name of its cause (the fixed vocabulary):
+    mu(t) = factor_terms[ dynamic_terms[ S(v(t)) + steady_terms(v(t)) ] ]
 
-* ``viscous_friction``: S(v) + c_v v, with c_v [s m-1];
-* ``friction_memory``: mu relaxes to the steady curve with a first-order lag,
-  d mu / dt = (S(v) - mu) / tau, tau [s], starting on the steady curve at the first window;
-* ``thermal_fade``: mu * (1 - gamma (T_disc - T_amb)). Without a recorded disc temperature the
-  temperature rise is replaced by the lumped thermal state of the disc,
-  gamma (T_disc - T_amb) = kappa Q(t), dQ/dt = P(t) - Q / tau_thermal, Q(0) = 0, where P [W]
-  is the measured friction power, kappa [kJ-1] the fade per dissipated energy (gamma / C for a
-  disc of heat capacity C [J K-1]) and tau_thermal = C / h [s] the convective cooling time.
-
-The composition is ``(1 - fade) * lag[S(v) + c_v v]``. The model is evaluated on the window
-grid of the preprocessed files (exact discretisation of the linear filters with
-:func:`scipy.signal.lfilter`) and fitted by bounded least squares
-(:func:`scipy.optimize.least_squares`) to the runs not held out, every run weighted equally.
+(``steady``: a term of the steady curve, e.g. viscous friction's c_v v; ``dynamic``: a
+filter of the steady curve in time, e.g. a first-order lag; ``factor``: a multiplicative
+factor, e.g. thermal fade). The model is evaluated on the window grid of the preprocessed
+files and fitted by bounded least squares (:func:`scipy.optimize.least_squares`) to the runs
+not held out, every run weighted equally.
 """
 
 from __future__ import annotations
 
-from collections.abc import Sequence
-from dataclasses import dataclass
+from collections.abc import Mapping, Sequence
+from dataclasses import dataclass, field
+from typing import Protocol
 
 import numpy as np
 
 from brakefiv.diagnose.series import Condition
-from brakefiv.laws import stribeck  # Wang et al. (2026) eq. (1), (v, mu_k, mu_s, alpha, beta)
+from brakefiv.laws import LAWS, FrictionLaw, data_scale
 
-FRICTION_CAUSES = ("viscous_friction", "thermal_fade", "friction_memory")
+__all__ = [
+    "STAGES",
+    "FitResult",
+    "FrictionModel",
+    "FrictionTerm",
+    "Parameter",
+    "fit_friction",
+    "law_parameters",
+    "level_scatter_estimate",
+    "window_noise_variance",
+]
 
-#: parameter -> (lower, upper, fitted on a log10 scale, units)
-PARAMETERS: dict[str, tuple[float, float, bool, str]] = {
-    "mu_k": (0.02, 2.0, False, "1"),
-    "mu_s": (0.02, 3.0, False, "1"),
-    "alpha": (1e-3, 50.0, False, "s m-1"),
-    "beta": (0.05, 2000.0, True, "s m-1"),
-    "c_v": (-0.2, 0.2, False, "s m-1"),
-    "kappa": (-2.0, 2.0, False, "kJ-1"),
-    "tau_thermal": (1.0, 1e5, True, "s"),
-    "gamma": (-0.1, 0.1, False, "K-1"),
-    "tau": (1e-3, 30.0, True, "s"),
-}
-
-
-def energy_state(power: np.ndarray, dt: float, tau_thermal: float) -> np.ndarray:
-    """Lumped thermal state Q [kJ] of dQ/dt = P - Q/tau along axis 1 (P [W], NaN read as 0)."""
-    from scipy.signal import lfilter
-
-    p = np.nan_to_num(np.asarray(power, dtype=float)) * 1e-3
-    decay = np.exp(-dt / tau_thermal)
-    return lfilter([dt], [1.0, -decay], p, axis=-1)
-
-
-def first_order_lag(s: np.ndarray, dt: float, tau: float) -> np.ndarray:
-    """Exact first-order lag of ``s`` (run, t) with time constant tau [s], y(0) = s(0)."""
-    from scipy.signal import lfilter
-
-    s = np.nan_to_num(np.asarray(s, dtype=float))
-    a = 1.0 - np.exp(-dt / tau)
-    zi = (1.0 - a) * s[..., :1]
-    y, _ = lfilter([a], [1.0, -(1.0 - a)], s, axis=-1, zi=zi)
-    return y
+#: the stages of the composition, in the order they are applied
+STAGES = ("steady", "dynamic", "factor")
 
 
 @dataclass(frozen=True)
-class FrictionModel:
-    """Baseline Stribeck law extended by a set of friction-law causes."""
+class Parameter:
+    """A fitted parameter: bounds, whether it is fitted on a log10 scale, units, start values."""
 
-    terms: frozenset[str] = frozenset()
+    name: str
+    lower: float
+    upper: float
+    log: bool
+    units: str
+    starts: tuple[float, ...] = ()
+
+    def clip(self, x: float) -> float:
+        """``x`` inside the bounds."""
+        return float(np.clip(x, self.lower, self.upper))
+
+
+#: bounds of a baseline law's parameters by kind (:data:`brakefiv.laws.KINDS`) on the
+#: friction-coefficient scale (the diagnosis fits mu(t)): (lower, upper, log scale)
+KIND_BOUNDS: dict[str, tuple[float, float, bool]] = {
+    "level": (0.02, 3.0, False),
+    "viscous": (-1.0, 1.0, False),
+    "inv_speed": (1e-3, 2000.0, True),
+    "speed": (1e-4, 100.0, True),
+    "shape": (0.2, 5.0, False),
+}
+
+
+def law_parameters(law: FrictionLaw) -> dict[str, Parameter]:
+    """The fitted parameters of a baseline law (bounds by kind, units on the mu scale)."""
+    units = law.units("mu")
+    out = {}
+    for p in law.params:
+        lo, hi, log = KIND_BOUNDS[p.kind]
+        out[p.name] = Parameter(p.name, lo, hi, log, units[p.name])
+    return out
+
+
+class FrictionTerm(Protocol):
+    """What the model needs of a cause's term (the friction causes implement it)."""
+
+    name: str
+    stage: str
+
+    def parameters(self, use_disc_temperature: bool) -> dict[str, Parameter]:
+        """The term's parameters (names, bounds, start values)."""
+        ...
+
+    def apply(
+        self, s: np.ndarray, params: Mapping[str, float], cond: Condition, use_disc_temperature: bool
+    ) -> np.ndarray:
+        """The prediction (run, t) with the term applied at its stage."""
+        ...
+
+
+def _stage_order(t: FrictionTerm) -> int:
+    return STAGES.index(t.stage)
+
+
+@dataclass(frozen=True, eq=False)
+class FrictionModel:
+    """A baseline law extended by the terms of a set of friction causes.
+
+    ``law`` is the registry law of the baseline (its values live in the fit's parameters);
+    ``terms`` the cause objects (any order: they are applied stage by stage);
+    ``use_disc_temperature`` whether a recorded disc temperature drives the terms that use it.
+    """
+
+    law: FrictionLaw = field(default_factory=lambda: LAWS["stribeck"])
+    terms: tuple[FrictionTerm, ...] = ()
     use_disc_temperature: bool = False
+
+    def __post_init__(self) -> None:
+        object.__setattr__(self, "terms", tuple(sorted(self.terms, key=_stage_order)))
+
+    @property
+    def names(self) -> frozenset[str]:
+        """Names of the causes in the model."""
+        return frozenset(t.name for t in self.terms)
+
+    def baseline(self) -> FrictionModel:
+        """The same baseline law without any cause term."""
+        return FrictionModel(self.law, (), self.use_disc_temperature)
+
+    def with_terms(self, terms: Sequence[FrictionTerm]) -> FrictionModel:
+        """The same baseline law with ``terms``."""
+        return FrictionModel(self.law, tuple(terms), self.use_disc_temperature)
+
+    @property
+    def parameters(self) -> dict[str, Parameter]:
+        """Every fitted parameter: the law's, then each term's."""
+        out = law_parameters(self.law)
+        for t in self.terms:
+            out.update(t.parameters(self.use_disc_temperature))
+        return out
 
     @property
     def param_names(self) -> list[str]:
-        names = ["mu_k", "mu_s", "alpha", "beta"]
-        if "viscous_friction" in self.terms:
-            names.append("c_v")
-        if "thermal_fade" in self.terms:
-            names += ["gamma"] if self.use_disc_temperature else ["kappa", "tau_thermal"]
-        if "friction_memory" in self.terms:
-            names.append("tau")
-        return names
+        return list(self.parameters)
 
-    def predict(self, params: dict[str, float], cond: Condition) -> np.ndarray:
+    def steady_curve(self, params: Mapping[str, float], v: np.ndarray) -> np.ndarray:
+        """The baseline law at sliding speed ``v`` [m s-1] (any shape): the steady curve S(v)."""
+        theta = np.array([params[n] for n in self.law.names], dtype=float)
+        vv = np.asarray(v, dtype=float)
+        return np.asarray(self.law.func(theta, vv.ravel()), dtype=float).reshape(vv.shape)
+
+    def steady_slope(self, params: Mapping[str, float], v: np.ndarray) -> np.ndarray:
+        """d S / d v [s m-1] of the baseline law at ``v``."""
+        theta = np.array([params[n] for n in self.law.names], dtype=float)
+        vv = np.asarray(v, dtype=float)
+        return np.asarray(self.law.slope(theta, vv.ravel()), dtype=float).reshape(vv.shape)
+
+    def predict(self, params: Mapping[str, float], cond: Condition) -> np.ndarray:
         """Predicted mu (run, t) of every run of ``cond``."""
-        v = np.nan_to_num(cond.v)
-        s = stribeck(v, params["mu_k"], params["mu_s"], params["alpha"], params["beta"])
-        if "viscous_friction" in self.terms:
-            s = s + params["c_v"] * v
-        if "friction_memory" in self.terms:
-            s = first_order_lag(s, cond.dt, params["tau"])
-        if "thermal_fade" in self.terms:
-            if self.use_disc_temperature and cond.disc_temperature is not None:
-                rise = np.nan_to_num(cond.disc_temperature) - cond.ambient_temperature
-                s = s * (1.0 - params["gamma"] * rise)
-            else:
-                s = s * (1.0 - params["kappa"] * energy_state(cond.power, cond.dt, params["tau_thermal"]))
+        s = self.steady_curve(params, np.nan_to_num(cond.v))
+        for t in self.terms:
+            s = t.apply(s, params, cond, self.use_disc_temperature)
         return s
 
 
@@ -149,17 +210,17 @@ class FitResult:
         return out
 
 
-def _to_x(names: list[str], params: dict[str, float]) -> np.ndarray:
-    return np.array([np.log10(params[n]) if PARAMETERS[n][2] else params[n] for n in names])
+def _to_x(pars: Mapping[str, Parameter], values: Mapping[str, float]) -> np.ndarray:
+    return np.array([np.log10(values[n]) if p.log else values[n] for n, p in pars.items()])
 
 
-def _from_x(names: list[str], x: np.ndarray) -> dict[str, float]:
-    return {n: float(10**xi if PARAMETERS[n][2] else xi) for n, xi in zip(names, x, strict=True)}
+def _from_x(pars: Mapping[str, Parameter], x: np.ndarray) -> dict[str, float]:
+    return {n: float(10**xi if p.log else xi) for (n, p), xi in zip(pars.items(), x, strict=True)}
 
 
-def _bounds(names: list[str]) -> tuple[np.ndarray, np.ndarray]:
-    lo = [np.log10(PARAMETERS[n][0]) if PARAMETERS[n][2] else PARAMETERS[n][0] for n in names]
-    hi = [np.log10(PARAMETERS[n][1]) if PARAMETERS[n][2] else PARAMETERS[n][1] for n in names]
+def _bounds(pars: Mapping[str, Parameter]) -> tuple[np.ndarray, np.ndarray]:
+    lo = [np.log10(p.lower) if p.log else p.lower for p in pars.values()]
+    hi = [np.log10(p.upper) if p.log else p.upper for p in pars.values()]
     return np.array(lo), np.array(hi)
 
 
@@ -206,28 +267,41 @@ def level_scatter_estimate(conds: Sequence[Condition], floor: float) -> float:
     return max(float(np.sqrt(ss / dof)) if dof else 0.0, floor)
 
 
-#: start values of the extension parameters (several for the time constants)
-STARTS: dict[str, Sequence[float]] = {
-    "c_v": (0.0,),
-    "kappa": (0.0,),
-    "gamma": (0.0,),
-    "tau_thermal": (1e2, 1e4),
-    "tau": (0.05, 0.3, 1.5),
-}
+def _law_starts(model: FrictionModel, fit: Sequence[Condition]) -> list[dict[str, float]]:
+    """Start values of the baseline law from the fit data (the law's own data-derived starts)."""
+    v = np.concatenate([c.v[c.mask] for c in fit])
+    mu = np.concatenate([c.mu[c.mask] for c in fit])
+    sc = data_scale(v, mu)
+    return [dict(zip(model.law.names, x, strict=True)) for x in model.law.starts(v, mu, sc)]
+
+
+def _start_point(
+    pars: Mapping[str, Parameter], law: FrictionLaw, start: Mapping[str, float], combo: Mapping[str, float]
+) -> dict[str, float]:
+    """One start point: the law's values from ``start``, the terms' from ``combo``, inside the
+    bounds and satisfying the law's order constraints (``greater``)."""
+    p0 = {n: p.clip(start.get(n, combo.get(n, 0.5 * (p.lower + p.upper)))) for n, p in pars.items()}
+    p0.update({n: pars[n].clip(x) for n, x in combo.items()})
+    for a, b in law.greater:
+        if p0[a] <= p0[b]:
+            p0[a] = pars[a].clip(p0[b] + 0.05 * max(abs(p0[b]), 1.0))
+    return p0
 
 
 def fit_friction(
     model: FrictionModel,
     conds: Sequence[Condition],
-    start: dict[str, float],
+    start: Mapping[str, float] | None,
     max_nfev: int = 400,
     level_scatter: float | None = None,
 ) -> FitResult:
     """Fit ``model`` to the runs of ``conds`` that are not held out.
 
-    ``start`` gives the Stribeck start values (e.g. the GA-identified baseline of the
-    identification stage); extension parameters start from :data:`STARTS` (every
-    combination of the listed values; the best local optimum is kept).
+    ``start`` gives the baseline law's start values (e.g. the identified law of the
+    identification stage, or a previous fit); None: the law's data-derived starts
+    (:meth:`brakefiv.laws.FrictionLaw.starts`, every one tried). The terms' parameters start
+    from their ``starts`` (every combination of the listed values; the best local optimum is
+    kept).
 
     ``level_scatter`` treats every run's overall friction level as a random effect: the
     prediction of run i is g_i times the model, with a Gaussian prior g_i ~ N(1, level_scatter^2)
@@ -245,8 +319,8 @@ def fit_friction(
     fit = [c.select(False) for c in conds]
     fit = [c for c in fit if c.runs.size]
     weights = _weights(fit)
-    names = model.param_names
-    lo, hi = _bounds(names)
+    pars = model.parameters
+    lo, hi = _bounds(pars)
 
     lam = []
     if level_scatter is not None:
@@ -264,7 +338,7 @@ def fit_friction(
         return (num / den)[:, None]
 
     def resid(x: np.ndarray) -> np.ndarray:
-        p = _from_x(names, x)
+        p = _from_x(pars, x)
         parts = []
         for k, (c, w) in enumerate(zip(fit, weights, strict=True)):
             pred = model.predict(p, c)
@@ -277,35 +351,34 @@ def fit_friction(
                 parts.append(np.sqrt(lam[k]) * (g[:, 0] - 1.0))
         return np.concatenate(parts)
 
-    ext = [n for n in names if n in STARTS]
-    grids = np.meshgrid(*[np.asarray(STARTS[n], dtype=float) for n in ext], indexing="ij") if ext else []
+    ext = [n for n, p in pars.items() if p.starts]
+    grids = np.meshgrid(*[np.asarray(pars[n].starts, dtype=float) for n in ext], indexing="ij") if ext else []
     combos = np.stack([g.ravel() for g in grids], axis=1) if ext else np.zeros((1, 0))
+    law_starts = [dict(start)] if start is not None else _law_starts(model, fit)
     best = None
-    for combo in combos:
-        p0 = {n: float(np.clip(start.get(n, 0.5), PARAMETERS[n][0], PARAMETERS[n][1])) for n in names}
-        if p0["mu_s"] <= p0["mu_k"]:
-            p0["mu_s"] = min(p0["mu_k"] + 0.05, PARAMETERS["mu_s"][1])
-        p0.update(dict(zip(ext, combo, strict=True)))
-        x0 = np.clip(_to_x(names, p0), lo + 1e-9, hi - 1e-9)
-        sol = least_squares(resid, x0, bounds=(lo, hi), method="trf", x_scale="jac", max_nfev=max_nfev)
-        if best is None or sol.cost < best.cost:
-            best = sol
+    for s0 in law_starts:
+        for combo in combos:
+            p0 = _start_point(pars, model.law, s0, dict(zip(ext, combo, strict=True)))
+            x0 = np.clip(_to_x(pars, p0), lo + 1e-9, hi - 1e-9)
+            sol = least_squares(resid, x0, bounds=(lo, hi), method="trf", x_scale="jac", max_nfev=max_nfev)
+            if best is None or sol.cost < best.cost:
+                best = sol
     assert best is not None
     n = best.fun.size
-    dof = max(n - len(names), 1)
+    dof = max(n - len(pars), 1)
     s2 = 2.0 * best.cost / dof
     try:
         cov = np.linalg.pinv(best.jac.T @ best.jac) * s2
         sd_x = np.sqrt(np.clip(np.diag(cov), 0.0, None))
     except np.linalg.LinAlgError:
-        sd_x = np.full(len(names), np.nan)
-    params = _from_x(names, best.x)
+        sd_x = np.full(len(pars), np.nan)
+    params = _from_x(pars, best.x)
     stderr = {}
-    for i, nme in enumerate(names):
+    for i, (nme, p) in enumerate(pars.items()):
         # delta method for log-scaled parameters
-        stderr[nme] = float(sd_x[i] * params[nme] * np.log(10)) if PARAMETERS[nme][2] else float(sd_x[i])
+        stderr[nme] = float(sd_x[i] * params[nme] * np.log(10)) if p.log else float(sd_x[i])
     span = hi - lo
     at_bound = [
-        nme for i, nme in enumerate(names) if min(best.x[i] - lo[i], hi[i] - best.x[i]) < 1e-3 * span[i]
+        nme for i, nme in enumerate(pars) if min(best.x[i] - lo[i], hi[i] - best.x[i]) < 1e-3 * span[i]
     ]
     return FitResult(model, params, stderr, float(best.cost), int(n), at_bound)

@@ -7,7 +7,9 @@ Every cause is one :class:`~brakefiv.diagnose.candidates.Cause` object with
 * ``gain(...)``: the held-out gain of that extension;
 * ``finding(...)``: the ``findings`` entry when the cause is named.
 
-The friction causes (kind ``friction``: :mod:`.candidates`) share a joint fit and are named by
+The friction causes (kind ``friction``: one self-contained object per module, :mod:`.viscous`,
+:mod:`.fade`, :mod:`.memory`, each with its model term, tests, rivals and probe; listed in
+:data:`FRICTION_REGISTRY`) share a joint fit and are named by
 :func:`brakefiv.diagnose.analysis.diagnose_friction`; the vibration causes and the artefact
 (kinds ``vibration`` and ``artefact``, below) are evaluated one after the other by
 :func:`evaluate_vibration` on a shared :class:`VibrationContext` (the hum lines a named
@@ -31,8 +33,9 @@ from typing import Any
 
 import numpy as np
 
-from brakefiv.diagnose.candidates import CAUSES as FRICTION_REGISTRY
-from brakefiv.diagnose.candidates import Cause
+from brakefiv.diagnose.candidates import Cause, FrictionCause
+from brakefiv.diagnose.fade import FADE
+from brakefiv.diagnose.memory import MEMORY
 from brakefiv.diagnose.series import Condition
 from brakefiv.diagnose.spectral import (
     detect_fixed_lines,
@@ -42,9 +45,12 @@ from brakefiv.diagnose.spectral import (
     runout_model_gain,
     stiffness_analysis,
 )
+from brakefiv.diagnose.viscous import VISCOUS
+from brakefiv.laws import Friction
 
 __all__ = [
     "CALIBRATION_REGISTRY",
+    "FRICTION_REGISTRY",
     "REGISTRY",
     "CalibrationContext",
     "MissingExcitationCause",
@@ -74,7 +80,7 @@ class VibrationContext:
     """What the vibration causes share: the conditions, settings and earlier results.
 
     ``sc`` is the spectral settings (``diagnose.spectral`` plus the gain and signature keys),
-    ``friction`` the baseline Stribeck parameters per temperature and ``model_cfg`` the
+    ``friction`` the baseline law with its values per temperature and ``model_cfg`` the
     ``simulate`` section (for the disc-runout re-simulation); ``hum_lines`` [Hz] are the lines
     of a named sensor hum (removed by the later analyses), ``alone`` the gains of extensions
     alone where they differ from their named gain. ``calibration`` holds the calibrated
@@ -85,7 +91,7 @@ class VibrationContext:
 
     by_t: Mapping[float, Sequence[Condition]]
     sc: Mapping[str, Any]
-    friction: Mapping[float, Mapping[str, float]] | None = None
+    friction: Mapping[float, Friction] | None = None
     model_cfg: Mapping[str, Any] | None = None
     hum_lines: list[float] = field(default_factory=list)
     alone: dict[str, dict] = field(default_factory=dict)
@@ -369,6 +375,9 @@ VIBRATION_REGISTRY: dict[str, Cause] = {
         ),
     )
 }
+
+#: the friction causes, one object per module (adding one: its module and this line)
+FRICTION_REGISTRY: dict[str, FrictionCause] = {c.name: c for c in (VISCOUS, FADE, MEMORY)}
 
 #: every cause of the vocabulary, in the vocabulary's order
 REGISTRY: dict[str, Cause] = {**FRICTION_REGISTRY, **VIBRATION_REGISTRY}

@@ -1,7 +1,7 @@
 """Step 1 of the diagnosis: what the baseline gets wrong, judged against run-to-run scatter.
 
-Residuals of the baseline (the GA-identified Stribeck law of Wang et al. 2026 eq. 1, as
-written by the identification stage) against the measurements, per ambient temperature:
+Residuals of the baseline (the law identified by the identification stage, any law of the
+registry, e.g. Wang et al. 2026 eq. 1) against the measurements, per ambient temperature:
 
 * the mu-v curve of the stops: ``mu_v(run, sliding_speed) - S(v)``; per bin the across-run
   mean residual, its standard error (across-run std / sqrt(n)) and z = mean / se; overall
@@ -13,26 +13,22 @@ written by the identification stage) against the measurements, per ambient tempe
 
 from __future__ import annotations
 
-from collections.abc import Mapping, Sequence
+from collections.abc import Sequence
 
 import numpy as np
 import xarray as xr
 
-from brakefiv.diagnose.friction import stribeck
+from brakefiv.laws import Friction
 
 __all__ = ["drag_residuals", "drag_summary", "mu_v_residuals", "rms_residuals"]
 
 
-def _params(p: Mapping[str, float]) -> dict[str, float]:
-    return {k: float(p[k]) for k in ("mu_k", "mu_s", "alpha", "beta")}
-
-
-def mu_v_residuals(stop: xr.Dataset, params: Mapping[str, float]) -> tuple[xr.Dataset, dict]:
-    """Binned mu-v residuals of the stops of one temperature and their significance."""
+def mu_v_residuals(stop: xr.Dataset, law: Friction) -> tuple[xr.Dataset, dict]:
+    """Binned mu-v residuals of the stops of one temperature against the baseline ``law``."""
     from scipy import stats
 
     v = stop["sliding_speed"].values.astype(float)
-    pred = stribeck(v, **_params(params))
+    pred = law(v)
     res = stop["mu_v"].transpose("run", "sliding_speed").values - pred[None, :]
     n = np.sum(np.isfinite(res), axis=0)
     with np.errstate(invalid="ignore", divide="ignore"):
@@ -58,7 +54,11 @@ def mu_v_residuals(stop: xr.Dataset, params: Mapping[str, float]) -> tuple[xr.Da
                 se,
                 {"units": "1", "long_name": "standard error of the mean residual (run-to-run scatter)"},
             ),
-            "mu_v_baseline": ("sliding_speed", pred, {"units": "1", "long_name": "baseline Stribeck mu"}),
+            "mu_v_baseline": (
+                "sliding_speed",
+                pred,
+                {"units": "1", "long_name": f"baseline mu ({law.name})"},
+            ),
             "mu_v_measured": (
                 "sliding_speed",
                 stop["mu_v"].mean("run").values,
@@ -83,14 +83,14 @@ def mu_v_residuals(stop: xr.Dataset, params: Mapping[str, float]) -> tuple[xr.Da
     return ds, summary
 
 
-def drag_residuals(drags: Sequence[xr.Dataset], params: Mapping[str, float]) -> list[dict]:
-    """Mean residual and drift of mu(t) in every drag run of one temperature."""
+def drag_residuals(drags: Sequence[xr.Dataset], law: Friction) -> list[dict]:
+    """Mean residual against the baseline ``law`` and drift of mu(t) in every drag run of one temperature."""
     out = []
     for ds in drags:
         mu = ds["mu_t"].transpose("run", "t").values
         v = ds["sliding_speed_t"].transpose("run", "t").values
         t = ds["t"].values
-        pred = stribeck(np.nan_to_num(v), **_params(params))
+        pred = law(np.nan_to_num(v))
         for i, run in enumerate(ds["run"].values):
             m = np.isfinite(mu[i]) & np.isfinite(v[i])
             if m.sum() < 3:

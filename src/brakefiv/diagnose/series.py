@@ -32,7 +32,9 @@ class Condition:
 
     Attributes are in SI units except ``nominal_speed`` [km/h] and temperatures [degC].
     ``mask`` marks windows used in fits (finite, sliding, braked); ``heldout`` flags runs
-    that no fit may use; ``nominal_force`` [N] is every run's nominal clamp force.
+    that no fit may use; ``nominal_force`` [N] is every run's nominal clamp force;
+    ``self_excited`` flags drag runs in a friction-excited limit cycle (set by
+    :func:`brakefiv.diagnose.runs.mark_self_excited`, None before).
     """
 
     name: str
@@ -50,6 +52,9 @@ class Condition:
     heldout: np.ndarray
     ds: xr.Dataset = field(repr=False)
     nominal_force: np.ndarray
+    #: per run: a friction-excited limit cycle (:func:`brakefiv.diagnose.runs.mark_self_excited`)
+    self_excited: np.ndarray | None = None
+    excitation: dict = field(default_factory=dict, repr=False)
 
     @property
     def dt(self) -> float:
@@ -75,6 +80,8 @@ class Condition:
             heldout=self.heldout[keep],
             ds=self.ds,
             nominal_force=self.nominal_force[keep],
+            self_excited=None if self.self_excited is None else self.self_excited[keep],
+            excitation=self.excitation,
         )
 
 

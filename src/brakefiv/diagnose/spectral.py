@@ -322,10 +322,17 @@ def runout_gain(det: Mapping, cfg: Mapping) -> dict:
     )
 
 
+def _model_friction(friction: Any) -> Any:
+    """The baseline law as the brake model takes it: the eq. (1) mapping, or the law object."""
+    if getattr(friction, "name", None) == "stribeck":
+        return friction.as_dict()
+    return friction
+
+
 def runout_model_gain(
     det: Mapping,
     by_t: Mapping[float, Sequence[Condition]],
-    friction: Mapping[float, Mapping[str, float]],
+    friction: Mapping[float, Any],
     model_cfg: Mapping,
     cfg: Mapping,
     calibration: Mapping[float, Mapping[str, Any]] | None = None,
@@ -349,7 +356,7 @@ def runout_model_gain(
     judged against the calibrated baseline; each row names the pad model it used.
     """
     from brakefiv.simulate.calibrated import calibrated_model
-    from brakefiv.simulate.forcing import runout_response
+    from brakefiv.simulate.forcing import ForcingError, runout_response
     from brakefiv.simulate.model import rig_model
     from brakefiv.simulate.runs import Numerics
 
@@ -373,9 +380,20 @@ def runout_model_gain(
             f_rot = angular_speed(c.nominal_speed, float(c.ds.attrs["wheel_radius"])) / (2 * np.pi)
             sim = cfg["runout_simulation"]
             duration = sim["discard"] + max(sim["min_duration"], sim["periods"] / (n * f_rot))
-            r = runout_response(
-                model, friction[temp], c.nominal_speed, n, amp, numerics, duration, sim["discard"]
-            )
+            try:
+                r = runout_response(
+                    model,
+                    _model_friction(friction[temp]),
+                    c.nominal_speed,
+                    n,
+                    amp,
+                    numerics,
+                    duration,
+                    sim["discard"],
+                )
+            except ForcingError:
+                # the brake model takes this baseline law only once the simulate stage takes any law
+                return None
             pred = float(r["power_ripple"])
             rows.append(
                 {
