@@ -1,7 +1,9 @@
 """Hidden-effect tests of the diagnosis (issues 6 and 7).
 
-All cases of ``tests/config/diagnose_matrix.yaml`` become small synthetic campaigns of one
-generated config, built with ONE snakemake call up to the diagnose outputs (module fixture).
+The cases ``ci_cases`` of ``tests/config/diagnose_matrix.yaml`` become small synthetic campaigns
+of one generated config, built with ONE snakemake call up to the diagnose outputs (module
+fixture); ``benchmarks/diagnose_matrix.py`` builds every case over three master seeds in-process
+for docs/diagnosis.md.
 Each test reads the diagnosis (analysis side) and the truth files (test side only) and asserts
 that exactly the hidden causes are named (nothing on the null cases), that the estimates are
 within tolerance of the truth and that the held-out gains exceed their thresholds.
@@ -26,7 +28,7 @@ from diagnose_matrix import confusion  # noqa: E402
 HERE = Path(__file__).resolve().parent
 MATRIX = yaml.safe_load((HERE / "config" / "diagnose_matrix.yaml").read_text())
 SEED = int(os.environ.get("BRAKEFIV_DIAGNOSE_SEED", MATRIX["master_seed"]))
-CASES = {name: effects for name, effects, _ in MATRIX["cases"]}
+CASES = {name: effects for name, effects, _ in MATRIX["cases"] if name in MATRIX["ci_cases"]}
 N_TEMPS = {name: n for name, _, n in MATRIX["cases"]}
 
 #: tolerances of the estimates against the truth
@@ -174,7 +176,7 @@ def test_null_cases_name_nothing_and_report_confusion(matrix_build):
     (work / "confusion.json").write_text(json.dumps(table, indent=1, sort_keys=True))
     print(json.dumps(table, sort_keys=True))
     nulls = [named for hidden, named in cases if not hidden]
-    assert len(nulls) >= 3, "the matrix needs several null seeds"
+    assert len(nulls) >= 2, "the matrix needs several null seeds (the benchmark runs nine)"
     assert all(not n for n in nulls), f"false positives on null cases: {nulls}"
     assert set(table["null case"]) == {"nothing"}
     # no miss, misattribution or extra cause anywhere in the matrix

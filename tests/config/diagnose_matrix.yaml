@@ -24,6 +24,9 @@ record_disc_temperature: [thermal, thermalrunout]   # these cases record the cha
 # One temperature is enough for every cause but pad_stiffness_temperature (a between-temperature
 # cause), so the first null case and the stiffness case get two; this keeps the build to 15
 # temperature blocks of 18 runs (12 stops, 2 x 3 drags); three null seeds.
+# The snakemake build of tests/test_diagnose_hidden.py runs ci_cases (11 temperature blocks);
+# benchmarks/diagnose_matrix.py runs every case in-process over master_seeds (docs/diagnosis.md).
+ci_cases: [none, none2, viscous, thermalnc, memory, stiffness, viscoushum, thermalrunout, runouthum]
 cases:
   - [none, [], 2]
   - [none2, [], 1]

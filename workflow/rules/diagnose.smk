@@ -12,18 +12,9 @@ rule diagnose:
             SIM_DRAGS.format(campaign=w.campaign, temp=fmt(t))
             for t in diagnose_sim_temperatures(w.campaign)
         ],
+        # the diagnose package comes with the script's imports (declare_script_imports);
+        # these are the brake model's modules the runout re-simulation runs
         code=pkg(
-            "diagnose/__init__.py",
-            "diagnose/series.py",
-            "diagnose/friction.py",
-            "diagnose/candidates.py",
-            "diagnose/analysis.py",
-            "diagnose/calibration.py",
-            "diagnose/heldout.py",
-            "diagnose/residuals.py",
-            "diagnose/document.py",
-            "diagnose/registry.py",
-            "diagnose/spectral.py",
             *SIM_MODULES,
             "simulate/forcing.py",
             "simulate/stability.py",
@@ -45,7 +36,14 @@ rule diagnose:
         mem_mb=1500,
         runtime=20,
     params:
-        cfg=config["diagnose"],
+        # the held-out split is the calibration's (calibrate.heldout_every) where that section
+        # sets it, so that both stages hold out the same runs
+        cfg={
+            **config["diagnose"],
+            "heldout_every": config.get("calibrate", {}).get(
+                "heldout_every", config["diagnose"].get("heldout_every")
+            ),
+        },
         # the baseline model's rig parameters and numerics: the disc-runout extension
         # re-simulates paper A's pad model with the diagnosed clamp-force forcing
         model={k: config["simulate"][k] for k in ("rig", "numerics")},

@@ -316,6 +316,14 @@ class FrictionCause(Cause):
         """The experiments that would isolate this cause and that the campaign lacks."""
         return [self.separating_test]
 
+    def beyond_shape(
+        self, fits: Mapping[float, FitResult], conds: Mapping[float, Sequence[Condition]], heldout_rms: float
+    ) -> dict | None:
+        """What the fitted term shows that no reshaping of the baseline's falling branch can
+        (``{"eliminated", "by"}``), for causes whose term is itself a steady curve; None: the
+        held-out gain over the reshaped baseline decides alone."""
+        return None
+
     # ------------------------------------------------------------------ the cause
     def extend(self, model: FrictionModel) -> FrictionModel:
         """``model`` with this cause's term added."""

@@ -447,19 +447,16 @@ def _fmt(x: Any) -> str:
     return str(x)
 
 
-def markdown(doc: Mapping[str, Any]) -> str:
-    """Markdown section of the report for one diagnosis document."""
-    lines = [f"## Discrepancy analysis: campaign `{doc['campaign']}`", ""]
+def _md_baseline(doc: Mapping[str, Any]) -> list[str]:
+    """Step 1: the baseline's residuals per temperature, its quality gate, self-excited drags."""
     laws = sorted({e.get("law", "stribeck") for t, e in doc["baseline"].items() if t != "source"})
-    lines.append(
+    lines = [
         f"Baseline: friction law {', '.join(laws)} per temperature ({doc['baseline']['source']}; "
-        "eq. 1 of Wang et al. 2026 is `stribeck`)."
-    )
-    lines.append("")
-    lines.append(
-        "| T [degC] | mu-v RMS residual | chi2 / dof (p) | drag residual (z) | vibration level diff [dB] |"
-    )
-    lines.append("|---|---|---|---|---|")
+        "eq. 1 of Wang et al. 2026 is `stribeck`).",
+        "",
+        "| T [degC] | mu-v RMS residual | chi2 / dof (p) | drag residual (z) | vibration level diff [dB] |",
+        "|---|---|---|---|---|",
+    ]
     nan = float("nan")
     for t, e in doc["baseline"].items():
         if t == "source":
@@ -468,10 +465,10 @@ def markdown(doc: Mapping[str, Any]) -> str:
         dr = e["drag"]["summary"]
         vr = e.get("vibration_rms", {})
         lines.append(
-            f"| {t} | {_fmt(mv.get('rms_residual', float('nan')))} | "
+            f"| {t} | {_fmt(mv.get('rms_residual', nan))} | "
             f"{_fmt(mv.get('chi2', nan))} / {mv.get('dof', 0)} ({_fmt(mv.get('p_value', nan))}) | "
             f"{_fmt(dr.get('mean_residual', nan))} ({_fmt(dr.get('z_mean_residual', nan))}) | "
-            f"{_fmt(vr.get('mean_level_difference_db', float('nan')))} |"
+            f"{_fmt(vr.get('mean_level_difference_db', nan))} |"
         )
     lines.append("")
     for t, q in doc.get("identification_quality", {}).items():
@@ -481,51 +478,109 @@ def markdown(doc: Mapping[str, Any]) -> str:
                 f"({'; '.join(q['reasons'])}): its residuals may be the law's misfit, not a physical cause."
             )
             lines.append("")
-    lines.append("### Candidate causes (held-out gain, signature)")
-    lines.append("")
-    lines.append(
-        "| cause | held-out baseline | extended | relative reduction [95% CI] | signature z | named |"
-    )
-    lines.append("|---|---|---|---|---|---|")
-    named = {f["cause"] for f in doc["findings"]}
+    for t, e in doc["baseline"].items():
+        if t != "source" and e.get("self_excited_drags"):
+            runs = "; ".join(f"{c} runs {r}" for c, r in e["self_excited_drags"].items())
+            lines.append(
+                f"Self-excited drags at {t} degC (a limit cycle far above stable sliding; left out of "
+                f"every friction fit and test): {runs}."
+            )
+            lines.append("")
+    return lines
+
+
+def _md_candidates(doc: Mapping[str, Any]) -> list[str]:
+    """Every candidate's held-out gain and signature, and whether (and how) it is named."""
+    lines = [
+        "### Candidate causes (held-out gain, signature)",
+        "",
+        "| cause | held-out baseline | extended | relative reduction [95% CI] | signature z | named |",
+        "|---|---|---|---|---|---|",
+    ]
+    named = {f["cause"]: f for f in doc["findings"]}
     for n, c in doc["candidates"].items():
         g = c["gain"]
         ci = g.get("relative_reduction_ci", [float("nan")] * 2)
+        how = named[n]["evidence"].get("named_by") if n in named else None
+        mark = (
+            ("yes" + (f" ({how})" if how else ""))
+            if n in named
+            else ("in baseline" if c.get("in_baseline") else "no")
+        )
         lines.append(
             f"| {n} | {_fmt(g['baseline'])} | {_fmt(g['extended'])} | {_fmt(g['relative_reduction'])} "
-            f"[{_fmt(ci[0])}, {_fmt(ci[1])}] | {_fmt(c['signature']['z'])} | "
-            f"{'yes' if n in named else 'no'} |"
+            f"[{_fmt(ci[0])}, {_fmt(ci[1])}] | {_fmt(c['signature']['z'])} | {mark} |"
         )
     lines.append("")
-    if doc["findings"]:
-        lines.append("### Findings")
-        lines.append("")
-        for f in doc["findings"]:
-            est = ", ".join(f"{k} = {_fmt(v)}" for k, v in f["estimate"].items())
-            g = f["gain"]
-            ext = f["evidence"].get("extension", "")
-            art = " Measurement artefact, not physics." if f["evidence"].get("artefact") else ""
-            lines.append(
-                f"- **{f['cause']}** ({est}).{art} Extension: {ext}. Gain on held-out runs: "
-                f"{g['metric']} {_fmt(g['baseline'])} -> {_fmt(g['extended'])} "
-                f"(relative reduction {_fmt(g['relative_reduction'])})."
+    return lines
+
+
+def _md_findings(doc: Mapping[str, Any]) -> list[str]:
+    """The named causes with their verdicts and confidence, and the gains alone and together."""
+    lines = ["### Findings", ""]
+    for f in doc["findings"]:
+        est = ", ".join(f"{k} = {_fmt(v)}" for k, v in f["estimate"].items())
+        g = f["gain"]
+        ev = f["evidence"]
+        art = " Measurement artefact, not physics." if ev.get("artefact") else ""
+        how = ""
+        if ev.get("verdict"):
+            conf = ev.get("confidence") or {}
+            how = f" Named: {ev['verdict']}"
+            if conf:
+                how += f"; confidence {conf['value']:.4g} (limited by {conf['limited_by']})"
+            how += "."
+        lines.append(
+            f"- **{f['cause']}** ({est}).{art} Extension: {ev.get('extension', '')}. Gain on held-out runs: "
+            f"{g['metric']} {_fmt(g['baseline'])} -> {_fmt(g['extended'])} "
+            f"(relative reduction {_fmt(g['relative_reduction'])}).{how}"
+        )
+    comb = doc.get("combined")
+    if comb:
+        lines += ["", "### Each extension alone and all together (held-out relative reduction)", ""]
+        heads = " | ".join(f"{n} alone" for n in comb["causes"])
+        lines.append(f"| metric | baseline | {heads} | together |")
+        lines.append("|---|---|" + "---|" * len(comb["causes"]) + "---|")
+        for r in comb["metrics"]:
+            cells = " | ".join(
+                _fmt((r["alone"].get(n) or {}).get("relative_reduction", float("nan")))
+                for n in comb["causes"]
             )
-        comb = doc.get("combined")
-        if comb:
-            lines.append("")
-            lines.append("### Each extension alone and all together (held-out relative reduction)")
-            lines.append("")
-            heads = " | ".join(f"{n} alone" for n in comb["causes"])
-            lines.append(f"| metric | baseline | {heads} | together |")
-            lines.append("|---|---|" + "---|" * len(comb["causes"]) + "---|")
-            for r in comb["metrics"]:
-                cells = " | ".join(
-                    _fmt((r["alone"].get(n) or {}).get("relative_reduction", float("nan")))
-                    for n in comb["causes"]
-                )
-                together = _fmt(r["together"]["relative_reduction"])
-                lines.append(f"| {r['metric']} | {_fmt(r['baseline'])} | {cells} | {together} |")
-            lines.append("")
+            together = _fmt(r["together"]["relative_reduction"])
+            lines.append(f"| {r['metric']} | {_fmt(r['baseline'])} | {cells} | {together} |")
+        lines.append("")
+    return lines
+
+
+def _md_limits(doc: Mapping[str, Any]) -> list[str]:
+    """The detection limit of every cause, by its strongest test."""
+    det = doc.get("detectability", {})
+    if not det:
+        return []
+    lines = [
+        "",
+        "### Detection limits (smallest effect this campaign can detect, by the strongest test)",
+        "",
+        "| cause | parameter | limit | by | direct test |",
+        "|---|---|---|---|---|",
+    ]
+    for n, d in det.items():
+        lim = d.get("limit")
+        lim_s = "-" if lim is None or not np.isfinite(lim) else f"{_fmt(float(lim))} {d.get('units', '')}"
+        why = f" ({d['reason']})" if d.get("reason") else ""
+        lines.append(
+            f"| {n} | {d.get('parameter')} | {lim_s} | {d.get('limit_test') or '-'} | {d.get('test')}{why} |"
+        )
+    return lines
+
+
+def markdown(doc: Mapping[str, Any]) -> str:
+    """Markdown section of the report for one diagnosis document."""
+    lines = [f"## Discrepancy analysis: campaign `{doc['campaign']}`", ""]
+    lines += _md_baseline(doc)
+    lines += _md_candidates(doc)
+    if doc["findings"]:
+        lines += _md_findings(doc)
     elif not any(r for cs in doc.get("heldout_runs", {}).values() for r in cs.values()):
         lines.append(
             "No held-out gain can be measured: no condition has enough runs to hold one out "
@@ -537,32 +592,17 @@ def markdown(doc: Mapping[str, Any]) -> str:
         lines.append(f"- {lk['cause']}: {lk['reason']}; separating test: {lk['separating_test']}.")
     for u in doc.get("unresolved", []):
         g = u["gain"]
+        members = u["one_of"] + u.get("or", [])
         lines.append(
-            f"- **one of {{{', '.join(u['one_of'])}}}** (not separable with these runs): held-out "
+            f"- **one of {{{', '.join(members)}}}** (not separable with these runs): held-out "
             f"relative reduction {_fmt(g['relative_reduction'])}; separating test: {u['separating_test']}."
         )
-    det = doc.get("detectability", {})
-    if det:
-        lines.append("")
-        lines.append("### Detection limits (smallest effect each cause's test can detect here)")
-        lines.append("")
-        lines.append("| cause | parameter | limit | test |")
-        lines.append("|---|---|---|---|")
-        for n, d in det.items():
-            lim = d.get("limit")
-            lim_s = "-" if lim is None or not np.isfinite(lim) else f"{_fmt(float(lim))} {d.get('units', '')}"
-            why = f" ({d['reason']})" if d.get("reason") else ""
-            lines.append(f"| {n} | {d.get('parameter')} | {lim_s}{why} | {d.get('test')} |")
+    lines += _md_limits(doc)
     if doc.get("unexplained"):
-        lines.append("")
-        lines.append("### Unexplained residuals")
-        lines.append("")
+        lines += ["", "### Unexplained residuals", ""]
         for u in doc["unexplained"]:
-            s = u["size"]
-            size = ", ".join(f"{k} = {_fmt(v)}" for k, v in s.items())
-            lines.append(
-                f"- T = {u['ambient_temperature']:g} degC, {u['quantity']}: {size}; "
-                "no catalogue cause explains it."
-            )
+            size = ", ".join(f"{k} = {_fmt(v)}" for k, v in u["size"].items())
+            where = f"T = {u['ambient_temperature']:g} degC, {u['quantity']}"
+            lines.append(f"- {where}: {size}; no catalogue cause explains it.")
     lines.append("")
     return "\n".join(lines)

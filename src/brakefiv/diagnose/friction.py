@@ -19,9 +19,9 @@ not held out, every run weighted equally.
 
 from __future__ import annotations
 
-from collections.abc import Mapping, Sequence
+from collections.abc import Callable, Mapping, Sequence
 from dataclasses import dataclass, field
-from typing import Protocol
+from typing import Any, Protocol
 
 import numpy as np
 
@@ -288,40 +288,13 @@ def _start_point(
     return p0
 
 
-def fit_friction(
-    model: FrictionModel,
-    conds: Sequence[Condition],
-    start: Mapping[str, float] | None,
-    max_nfev: int = 400,
-    level_scatter: float | None = None,
-) -> FitResult:
-    """Fit ``model`` to the runs of ``conds`` that are not held out.
-
-    ``start`` gives the baseline law's start values (e.g. the identified law of the
-    identification stage, or a previous fit); None: the law's data-derived starts
-    (:meth:`brakefiv.laws.FrictionLaw.starts`, every one tried). The terms' parameters start
-    from their ``starts`` (every combination of the listed values; the best local optimum is
-    kept).
-
-    ``level_scatter`` treats every run's overall friction level as a random effect: the
-    prediction of run i is g_i times the model, with a Gaussian prior g_i ~ N(1, level_scatter^2)
-    (relative std). The g_i are profiled out in closed form (penalised least squares, the penalty
-    weighted by the window-noise variance of the fit runs, :func:`window_noise_variance`, so that
-    prior and data weigh as in the likelihood). A run's level can then follow the run-to-run
-    scatter, which no model predicts and which otherwise pulls the shape parameters (a chance
-    level difference between two groups of stops biases tau of friction memory by some 50 % in
-    the hidden-effect tests), but a systematic offset many times that scatter (the stops of a
-    fading disc against its cold drag runs) is still explained by the model. ``None``: levels
-    fixed at one.
-    """
-    from scipy.optimize import least_squares
-
-    fit = [c.select(False) for c in conds]
-    fit = [c for c in fit if c.runs.size]
+def _residual_function(
+    model: FrictionModel, fit: Sequence[Condition], level_scatter: float | None
+) -> Callable[[np.ndarray], np.ndarray]:
+    """The weighted residuals of ``model`` on the fit runs, with the run levels profiled out as a
+    random effect when ``level_scatter`` is given (see :func:`fit_friction`)."""
     weights = _weights(fit)
     pars = model.parameters
-    lo, hi = _bounds(pars)
-
     lam = []
     if level_scatter is not None:
         var_e = window_noise_variance(fit)
@@ -351,6 +324,61 @@ def fit_friction(
                 parts.append(np.sqrt(lam[k]) * (g[:, 0] - 1.0))
         return np.concatenate(parts)
 
+    return resid
+
+
+def _fit_result(model: FrictionModel, sol: Any, lo: np.ndarray, hi: np.ndarray) -> FitResult:
+    """Parameters, standard errors (delta method on log scales) and bounds hit of a solution."""
+    pars = model.parameters
+    n = sol.fun.size
+    s2 = 2.0 * sol.cost / max(n - len(pars), 1)
+    try:
+        cov = np.linalg.pinv(sol.jac.T @ sol.jac) * s2
+        sd_x = np.sqrt(np.clip(np.diag(cov), 0.0, None))
+    except np.linalg.LinAlgError:
+        sd_x = np.full(len(pars), np.nan)
+    params = _from_x(pars, sol.x)
+    stderr = {
+        nme: float(sd_x[i] * params[nme] * np.log(10)) if p.log else float(sd_x[i])
+        for i, (nme, p) in enumerate(pars.items())
+    }
+    span = hi - lo
+    at_bound = [nme for i, nme in enumerate(pars) if min(sol.x[i] - lo[i], hi[i] - sol.x[i]) < 1e-3 * span[i]]
+    return FitResult(model, params, stderr, float(sol.cost), int(n), at_bound)
+
+
+def fit_friction(
+    model: FrictionModel,
+    conds: Sequence[Condition],
+    start: Mapping[str, float] | None,
+    max_nfev: int = 400,
+    level_scatter: float | None = None,
+) -> FitResult:
+    """Fit ``model`` to the runs of ``conds`` that are not held out.
+
+    ``start`` gives the baseline law's start values (e.g. the identified law of the
+    identification stage, or a previous fit); None: the law's data-derived starts
+    (:meth:`brakefiv.laws.FrictionLaw.starts`, every one tried). The terms' parameters start
+    from their ``starts`` (every combination of the listed values; the best local optimum is
+    kept).
+
+    ``level_scatter`` treats every run's overall friction level as a random effect: the
+    prediction of run i is g_i times the model, with a Gaussian prior g_i ~ N(1, level_scatter^2)
+    (relative std). The g_i are profiled out in closed form (penalised least squares, the penalty
+    weighted by the window-noise variance of the fit runs, :func:`window_noise_variance`, so that
+    prior and data weigh as in the likelihood). A run's level can then follow the run-to-run
+    scatter, which no model predicts and which otherwise pulls the shape parameters (a chance
+    level difference between two groups of stops biases tau of friction memory by some 50 % in
+    the hidden-effect tests), but a systematic offset many times that scatter (the stops of a
+    fading disc against its cold drag runs) is still explained by the model. ``None``: levels
+    fixed at one.
+    """
+    from scipy.optimize import least_squares
+
+    fit = [c for c in (c.select(False) for c in conds) if c.runs.size]
+    pars = model.parameters
+    lo, hi = _bounds(pars)
+    resid = _residual_function(model, fit, level_scatter)
     ext = [n for n, p in pars.items() if p.starts]
     grids = np.meshgrid(*[np.asarray(pars[n].starts, dtype=float) for n in ext], indexing="ij") if ext else []
     combos = np.stack([g.ravel() for g in grids], axis=1) if ext else np.zeros((1, 0))
@@ -364,21 +392,4 @@ def fit_friction(
             if best is None or sol.cost < best.cost:
                 best = sol
     assert best is not None
-    n = best.fun.size
-    dof = max(n - len(pars), 1)
-    s2 = 2.0 * best.cost / dof
-    try:
-        cov = np.linalg.pinv(best.jac.T @ best.jac) * s2
-        sd_x = np.sqrt(np.clip(np.diag(cov), 0.0, None))
-    except np.linalg.LinAlgError:
-        sd_x = np.full(len(pars), np.nan)
-    params = _from_x(pars, best.x)
-    stderr = {}
-    for i, (nme, p) in enumerate(pars.items()):
-        # delta method for log-scaled parameters
-        stderr[nme] = float(sd_x[i] * params[nme] * np.log(10)) if p.log else float(sd_x[i])
-    span = hi - lo
-    at_bound = [
-        nme for i, nme in enumerate(pars) if min(best.x[i] - lo[i], hi[i] - best.x[i]) < 1e-3 * span[i]
-    ]
-    return FitResult(model, params, stderr, float(best.cost), int(n), at_bound)
+    return _fit_result(model, best, lo, hi)

@@ -204,6 +204,19 @@ class Namer:
             rec["rivals"][SHAPE]["why_not"] = (
                 "the baseline with a reshaped falling branch explains it as well"
             )
+        fits, errs = self.fits.get((*named, name), self.fits.free_levels((*named, name)))
+        rms = float(np.sqrt(np.mean([e["mse"] for e in errs]))) if errs else float("nan")
+        beyond = cause.beyond_shape(fits, self.fits.conds, rms)
+        if beyond is not None:
+            rec["rivals"][SHAPE]["beyond_shape"] = beyond
+            if beyond["eliminated"]:
+                rec["rivals"][SHAPE]["by"] += "; " + beyond["by"]
+            else:
+                rec["rivals"][SHAPE].update(
+                    eliminated=False,
+                    p=1.0,
+                    why_not="the fitted term only bends the falling branch: " + beyond["by"],
+                )
         ok = all(r["eliminated"] for r in rec["rivals"].values())
         if named:
             g = self.gain(named, (*named, name), "over-named:" + name)

@@ -78,6 +78,23 @@ def _stable_level(db: np.ndarray) -> np.ndarray:
     return out
 
 
+def _hysteresis(excess: np.ndarray, limit: float) -> np.ndarray:
+    """Speed bins (run, bin) in a limit cycle: ``limit`` dB above stable sliding, and the
+    contiguous bins next to them still a third of that above (the cycle grows and decays
+    across bin edges)."""
+    loud = excess >= limit
+    near = excess >= limit / 3.0
+    for _ in range(excess.shape[1]):
+        side = np.zeros_like(loud)
+        side[:, 1:] |= loud[:, :-1]
+        side[:, :-1] |= loud[:, 1:]
+        grown = loud | (near & side)
+        if (grown == loud).all():
+            break
+        loud = grown
+    return loud
+
+
 def _window_bins(c: Condition) -> np.ndarray:
     """Index of the speed bin of every window (run, t); -1 outside the bins."""
     centres = np.asarray(c.ds["speed_bin"].values, float)
@@ -114,8 +131,7 @@ def mark_self_excited(by_t: Mapping[float, Sequence[Condition]], sc: Mapping) ->
             for f, r in zip(c.nominal_force, ref, strict=True):
                 if np.isfinite(r):
                     ref_force.setdefault(float(f), []).append(float(r))
-            excess = db - ref[:, None]
-            loud = np.nan_to_num(excess, nan=-np.inf) >= limit
+            loud = _hysteresis(np.nan_to_num(db - ref[:, None], nan=-np.inf), limit)
             bins = _window_bins(c)
             windows = np.take_along_axis(
                 np.c_[loud, np.zeros((loud.shape[0], 1), bool)],

@@ -329,6 +329,49 @@ def _model_friction(friction: Any) -> Any:
     return friction
 
 
+def _runout_row(
+    c: Condition,
+    temp: float,
+    n: int,
+    amp: float,
+    friction: Any,
+    model_cfg: Mapping,
+    numerics: Any,
+    cfg: Mapping,
+    calibration: Mapping[str, Any] | None,
+) -> dict | None:
+    """Paper A's pad model at the speed of drag condition ``c`` with the runout forcing of order
+    ``n`` and amplitude ``amp``: its predicted ripples (None when the model cannot take the law)."""
+    from brakefiv.simulate.calibrated import calibrated_model
+    from brakefiv.simulate.forcing import ForcingError, runout_response
+    from brakefiv.simulate.model import rig_model
+
+    model = rig_model(dict(model_cfg["rig"]), dict(c.ds.attrs), c.name)
+    pad_model = "published"
+    if calibration is not None:
+        model = calibrated_model(model, calibration)
+        pad_model = "calibrated"
+    f_rot = angular_speed(c.nominal_speed, float(c.ds.attrs["wheel_radius"])) / (2 * np.pi)
+    sim = cfg["runout_simulation"]
+    duration = sim["discard"] + max(sim["min_duration"], sim["periods"] / (n * f_rot))
+    try:
+        r = runout_response(
+            model, _model_friction(friction), c.nominal_speed, n, amp, numerics, duration, sim["discard"]
+        )
+    except ForcingError:
+        return None
+    return {
+        "ambient_temperature": temp,
+        "condition": c.name,
+        "pad_model": pad_model,
+        "frequency_hz": float(r["frequency"]),
+        "predicted_power_ripple": float(r["power_ripple"]),
+        "quasi_static_ripple": float(r["quasi_static_ripple"]),
+        "predicted_shaft_torque_ripple": float(r["shaft_torque_ripple"]),
+        "predicted_pad_acceleration_m_s2": float(r["pad_acceleration_amplitude"]),
+    }
+
+
 def runout_model_gain(
     det: Mapping,
     by_t: Mapping[float, Sequence[Condition]],
@@ -355,62 +398,29 @@ def runout_model_gain(
     damping, :func:`brakefiv.simulate.calibrated.calibrated_model`), so the extension is
     judged against the calibrated baseline; each row names the pad model it used.
     """
-    from brakefiv.simulate.calibrated import calibrated_model
-    from brakefiv.simulate.forcing import ForcingError, runout_response
-    from brakefiv.simulate.model import rig_model
     from brakefiv.simulate.runs import Numerics
 
     n, amp = int(det["order"]), float(det["amplitude"])
-    orders = np.array([n])
     numerics = Numerics.from_config(model_cfg["numerics"])
     base, ext, strata, rows = [], [], [], []
     for temp, cs in by_t.items():
         for c in cs:
             if c.mode != "drag":
                 continue
-            a = order_amplitudes(c, orders, c.dt, cfg["min_window_gain"], signal="power")[:, 0]
+            a = order_amplitudes(c, np.array([n]), c.dt, cfg["min_window_gain"], signal="power")[:, 0]
             held = c.heldout & np.isfinite(a)
             if not held.any():
                 continue
-            model = rig_model(dict(model_cfg["rig"]), dict(c.ds.attrs), c.name)
-            pad_model = "published"
-            if calibration and temp in calibration:
-                model = calibrated_model(model, calibration[temp])
-                pad_model = "calibrated"
-            f_rot = angular_speed(c.nominal_speed, float(c.ds.attrs["wheel_radius"])) / (2 * np.pi)
-            sim = cfg["runout_simulation"]
-            duration = sim["discard"] + max(sim["min_duration"], sim["periods"] / (n * f_rot))
-            try:
-                r = runout_response(
-                    model,
-                    _model_friction(friction[temp]),
-                    c.nominal_speed,
-                    n,
-                    amp,
-                    numerics,
-                    duration,
-                    sim["discard"],
-                )
-            except ForcingError:
+            cal = calibration.get(temp) if calibration else None
+            row = _runout_row(c, temp, n, amp, friction[temp], model_cfg, numerics, cfg, cal)
+            if row is None:
                 # the brake model takes this baseline law only once the simulate stage takes any law
                 return None
-            pred = float(r["power_ripple"])
-            rows.append(
-                {
-                    "ambient_temperature": temp,
-                    "condition": c.name,
-                    "pad_model": pad_model,
-                    "frequency_hz": float(r["frequency"]),
-                    "predicted_power_ripple": pred,
-                    "quasi_static_ripple": float(r["quasi_static_ripple"]),
-                    "predicted_shaft_torque_ripple": float(r["shaft_torque_ripple"]),
-                    "predicted_pad_acceleration_m_s2": float(r["pad_acceleration_amplitude"]),
-                    "measured_power_ripple_heldout": [float(x) for x in a[held]],
-                }
-            )
+            row["measured_power_ripple_heldout"] = [float(x) for x in a[held]]
+            rows.append(row)
             for x in a[held]:
                 base.append(float(x**2))
-                ext.append(float((x - pred) ** 2))
+                ext.append(float((x - row["predicted_power_ripple"]) ** 2))
                 strata.append(f"{temp:g}/{c.name}")
     if not base:
         return None

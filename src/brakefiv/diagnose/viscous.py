@@ -61,6 +61,35 @@ class ViscousFrictionCause(FrictionCause):
             ]
         return ["more drag runs at the speeds above the Stribeck region, or a wider span of drag speeds"]
 
+    def beyond_shape(self, fits, conds, heldout_rms: float) -> dict:
+        """Does the fitted curve rise with speed within the measured speeds?
+
+        Viscous friction is friction that rises with sliding speed. A fitted c_v v that only
+        bends the falling branch (the curve still falls, or rises by less than the extended
+        model's own held-out RMS error, at every measured speed) is a reshaped branch, which a
+        wrong law family leaves too (c_v up to 0.035 s m-1 with a rise below 0.002 on the second
+        generator's fade and null campaigns). Per temperature: the rise of the fitted steady
+        curve from its minimum beyond its peak to the fastest stop speed.
+        """
+        rises = {}
+        for temp, f in fits.items():
+            vs = [c.v[c.mask] for c in conds[temp] if c.mode == "stop" and c.mask.any()]
+            if not vs:
+                continue
+            v_all = np.concatenate(vs)
+            v = np.geomspace(max(float(v_all.min()), 1e-3), float(v_all.max()), 400)
+            s = f.model.steady_curve(f.params, v) + f.params.get("c_v", 0.0) * v
+            ip = int(np.argmax(s))
+            rises[f"{temp:g}"] = float(s[-1] - s[ip:].min())
+        ok = bool(rises) and all(r >= heldout_rms for r in rises.values())
+        text = ", ".join(f"{r:.3g} at {t} degC" for t, r in rises.items())
+        return {
+            "eliminated": ok,
+            "by": f"the fitted curve rises with speed by {text} (resolved above {heldout_rms:.3g}, "
+            "the extended model's held-out RMS error)",
+            "rise": rises,
+        }
+
     def _stop_slopes(self, conds, base, cfg) -> tuple[list[float], list[float]]:
         slopes, ses = [], []
         for temp, cs in conds.items():
