@@ -160,3 +160,53 @@ def test_baseline_law_must_be_a_friction_coefficient(tmp_path):
     write_json(p, {**STRIBECK, "velocity": "sliding speed at the friction radius, m/s", "temperature": 5.0})
     temp, law, start, quality = load_baseline(p)
     assert temp == 5.0 and law.velocity == "linear" and start == law and quality is None
+
+
+def test_a_new_friction_cause_needs_its_own_object_and_a_registry_entry_only(tmp_path, monkeypatch):
+    """Issue 32: a friction cause is one self-contained object. A cause defined here (a constant
+    offset of the drag runs' friction, with a direct test of its own) joins the fits, the
+    tests, the detection limits and the naming through the registry alone."""
+    from brakefiv.diagnose import registry
+    from brakefiv.diagnose.candidates import FrictionCause, make_test
+    from brakefiv.diagnose.friction import Parameter
+
+    class DragOffset(FrictionCause):
+        stage = "factor"
+        estimate_keys = ("drag_offset",)
+        probe = {"drag_offset": 0.02}
+
+        def parameters(self, use_disc_temperature):
+            return {"drag_offset": Parameter("drag_offset", -0.5, 0.5, False, "1", (0.0,))}
+
+        def apply(self, s, params, cond, use_disc_temperature):
+            return s * (1.0 + params["drag_offset"]) if cond.mode == "drag" else s
+
+        def signature(self, conds, base, cfg):
+            r = [
+                float(np.nanmean(np.where(c.mask, c.mu - base[t].model.predict(base[t].params, c), np.nan)))
+                for t, cs in conds.items()
+                for c in cs
+                if c.mode == "drag"
+            ]
+            z = float(np.mean(r) / (np.std(r, ddof=1) / np.sqrt(len(r))))
+            return {
+                "z": z,
+                "testable": True,
+                "tests": [make_test("drag_mean", "direct", z, "mean drag residual", float(np.mean(r)))],
+                "statistic": {
+                    "value": float(np.mean(r)),
+                    "se": float(np.mean(r) / z),
+                    "units": "1",
+                    "parameter": "drag_offset",
+                },
+            }
+
+    cause = DragOffset("drag_offset", "friction", "drag runs rub at another level", "more drag runs")
+    monkeypatch.setitem(registry.FRICTION_REGISTRY, cause.name, cause)
+    paths, params = _campaign(tmp_path, {})
+    doc, _, _ = diagnose_campaign("s", paths, params, {}, CFG)
+    row = doc["candidates"]["drag_offset"]
+    assert {"gain", "signature", "tests", "status"} <= set(row)
+    assert "drag_mean" in row["tests"]["z_oriented"] and "fitted_prediction" in row["tests"]["z_oriented"]
+    assert np.isfinite(doc["detectability"]["drag_offset"]["response_per_unit"])
+    assert doc["findings"] == []  # no effect hidden: nothing named

@@ -28,7 +28,11 @@ def test_schema_and_no_cause_without_hidden_effect(built):
     # issue 19: a detection limit for every cause, nothing unresolved without a hidden effect
     assert set(doc["detectability"]) == set(VOCABULARY)
     assert doc["unresolved"] == []
-    assert doc["detectability"]["friction_memory"]["limit"] is None  # one deceleration rate
+    # one deceleration rate: memory's direct test has no limit (and says why); the cause's limit
+    # comes from its strongest test that can run (here the held-out gain, or none)
+    mem = doc["detectability"]["friction_memory"]
+    assert mem["direct_limit"] is None and "cannot be run" in mem["reason"]
+    assert mem["limit"] is None or mem["limit_test"] in mem["limits"]
     for c in doc["candidates"].values():
         g = c["gain"]
         assert {"metric", "baseline", "extended", "relative_reduction"} <= set(g)

@@ -155,7 +155,7 @@ second_rig:
     disc_runout: {order: [2, 5], amplitude: [0.05, 0.12]}
   # the cases tests/test_diagnose_second_rig.py builds (one seed); benchmarks/diagnose_matrix.py
   # builds every case below over the three master seeds (docs/diagnosis.md)
-  ci_cases: [none_a, viscous_b, fadenc_a, memory_a, memory1_b, none_c, viscous_c, fadestrong_c, fadestrongnc_c, viscousstiff_c]
+  ci_cases: [none_a, viscous_b, memory_a, memory1_b, none_c, viscous_c, fadestrong_c, fadestrongnc_c, viscousstiff_c]
   # [name, rig, [hidden effects], overrides of the rig(, fixed effect parameters)]
   cases:
     - [none_a, a, [], {}]

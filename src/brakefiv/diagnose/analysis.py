@@ -98,11 +98,16 @@ class FitCache:
         """Fits and held-out errors of baseline + the terms ``names`` (cached)."""
         key = (tuple(sorted(set(names))), bool(free))
         if key not in self._cache:
+            # nested: warm starts from the fitted models with one term fewer (that term neutral)
+            subsets = (
+                [self.get([n for n in key[0] if n != x], free)[0] for x in key[0]] if len(key[0]) > 1 else []
+            )
             out = {}
             for temp, cs in self.conds.items():
                 model = self.models[temp].with_terms([self.terms[n] for n in key[0]])
                 scatter = level_scatter_estimate(cs, self.cfg["level_scatter_floor"]) if free else None
-                out[temp] = fit_friction(model, cs, self._starts[temp], level_scatter=scatter)
+                warm = [f[temp].params for f in subsets]
+                out[temp] = fit_friction(model, cs, self._starts[temp], level_scatter=scatter, warm=warm)
             self._cache[key] = (out, self.errors(out))
         return self._cache[key]
 

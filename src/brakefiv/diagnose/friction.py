@@ -54,6 +54,8 @@ class Parameter:
     log: bool
     units: str
     starts: tuple[float, ...] = ()
+    #: the value at which the term does nothing (a warm start from a model without it)
+    neutral: float | None = None
 
     def clip(self, x: float) -> float:
         """``x`` inside the bounds."""
@@ -210,18 +212,47 @@ class FitResult:
         return out
 
 
-def _to_x(pars: Mapping[str, Parameter], values: Mapping[str, float]) -> np.ndarray:
-    return np.array([np.log10(values[n]) if p.log else values[n] for n, p in pars.items()])
+class _Coordinates:
+    """The fitted coordinates x of a model's parameters: log10 for log-scaled ones, and for
+    every order constraint ``a > b`` of the baseline law (``FrictionLaw.greater``: for eq. (1)
+    mu_s > mu_k) the difference a - b >= 0 instead of a, so that the law keeps its shape (a
+    falling branch cannot turn into a rising one)."""
 
+    def __init__(self, model: FrictionModel) -> None:
+        self.pars = model.parameters
+        self.names = list(self.pars)
+        self.pairs = [
+            (a, b)
+            for a, b in model.law.greater
+            if a in self.pars and b in self.pars and not self.pars[a].log and not self.pars[b].log
+        ]
 
-def _from_x(pars: Mapping[str, Parameter], x: np.ndarray) -> dict[str, float]:
-    return {n: float(10**xi if p.log else xi) for (n, p), xi in zip(pars.items(), x, strict=True)}
+    def to_x(self, values: Mapping[str, float]) -> np.ndarray:
+        v = dict(values)
+        for a, b in self.pairs:
+            v[a] = max(v[a] - v[b], 0.0)
+        return np.array([np.log10(v[n]) if p.log else v[n] for n, p in self.pars.items()])
 
+    def from_x(self, x: np.ndarray) -> dict[str, float]:
+        v = {n: float(10**xi if p.log else xi) for (n, p), xi in zip(self.pars.items(), x, strict=True)}
+        for a, b in self.pairs:
+            v[a] = v[a] + v[b]
+        return v
 
-def _bounds(pars: Mapping[str, Parameter]) -> tuple[np.ndarray, np.ndarray]:
-    lo = [np.log10(p.lower) if p.log else p.lower for p in pars.values()]
-    hi = [np.log10(p.upper) if p.log else p.upper for p in pars.values()]
-    return np.array(lo), np.array(hi)
+    def bounds(self) -> tuple[np.ndarray, np.ndarray]:
+        lo = {n: np.log10(p.lower) if p.log else p.lower for n, p in self.pars.items()}
+        hi = {n: np.log10(p.upper) if p.log else p.upper for n, p in self.pars.items()}
+        for a, b in self.pairs:
+            lo[a], hi[a] = 0.0, self.pars[a].upper - self.pars[b].lower
+        return np.array([lo[n] for n in self.names]), np.array([hi[n] for n in self.names])
+
+    def jacobian(self, x: np.ndarray) -> np.ndarray:
+        """d(parameter values) / dx at ``x`` (for the standard errors)."""
+        vals = self.from_x(x)
+        j = np.diag([vals[n] * np.log(10) if p.log else 1.0 for n, p in self.pars.items()])
+        for a, b in self.pairs:
+            j[self.names.index(a), self.names.index(b)] = 1.0
+        return j
 
 
 def _weights(conds: Sequence[Condition]) -> list[np.ndarray]:
@@ -294,7 +325,7 @@ def _residual_function(
     """The weighted residuals of ``model`` on the fit runs, with the run levels profiled out as a
     random effect when ``level_scatter`` is given (see :func:`fit_friction`)."""
     weights = _weights(fit)
-    pars = model.parameters
+    coords = _Coordinates(model)
     lam = []
     if level_scatter is not None:
         var_e = window_noise_variance(fit)
@@ -311,7 +342,7 @@ def _residual_function(
         return (num / den)[:, None]
 
     def resid(x: np.ndarray) -> np.ndarray:
-        p = _from_x(pars, x)
+        p = coords.from_x(x)
         parts = []
         for k, (c, w) in enumerate(zip(fit, weights, strict=True)):
             pred = model.predict(p, c)
@@ -328,22 +359,22 @@ def _residual_function(
 
 
 def _fit_result(model: FrictionModel, sol: Any, lo: np.ndarray, hi: np.ndarray) -> FitResult:
-    """Parameters, standard errors (delta method on log scales) and bounds hit of a solution."""
-    pars = model.parameters
+    """Parameters, standard errors (delta method through the coordinates) and bounds hit."""
+    coords = _Coordinates(model)
     n = sol.fun.size
-    s2 = 2.0 * sol.cost / max(n - len(pars), 1)
+    s2 = 2.0 * sol.cost / max(n - len(coords.names), 1)
     try:
-        cov = np.linalg.pinv(sol.jac.T @ sol.jac) * s2
-        sd_x = np.sqrt(np.clip(np.diag(cov), 0.0, None))
+        j = coords.jacobian(sol.x)
+        cov = j @ np.linalg.pinv(sol.jac.T @ sol.jac) @ j.T * s2
+        sd = np.sqrt(np.clip(np.diag(cov), 0.0, None))
     except np.linalg.LinAlgError:
-        sd_x = np.full(len(pars), np.nan)
-    params = _from_x(pars, sol.x)
-    stderr = {
-        nme: float(sd_x[i] * params[nme] * np.log(10)) if p.log else float(sd_x[i])
-        for i, (nme, p) in enumerate(pars.items())
-    }
+        sd = np.full(len(coords.names), np.nan)
+    params = coords.from_x(sol.x)
+    stderr = {nme: float(sd[i]) for i, nme in enumerate(coords.names)}
     span = hi - lo
-    at_bound = [nme for i, nme in enumerate(pars) if min(sol.x[i] - lo[i], hi[i] - sol.x[i]) < 1e-3 * span[i]]
+    at_bound = [
+        nme for i, nme in enumerate(coords.names) if min(sol.x[i] - lo[i], hi[i] - sol.x[i]) < 1e-3 * span[i]
+    ]
     return FitResult(model, params, stderr, float(sol.cost), int(n), at_bound)
 
 
@@ -353,6 +384,7 @@ def fit_friction(
     start: Mapping[str, float] | None,
     max_nfev: int = 400,
     level_scatter: float | None = None,
+    warm: Sequence[Mapping[str, float]] = (),
 ) -> FitResult:
     """Fit ``model`` to the runs of ``conds`` that are not held out.
 
@@ -360,7 +392,9 @@ def fit_friction(
     identification stage, or a previous fit); None: the law's data-derived starts
     (:meth:`brakefiv.laws.FrictionLaw.starts`, every one tried). The terms' parameters start
     from their ``starts`` (every combination of the listed values; the best local optimum is
-    kept).
+    kept). ``warm``: further start points, e.g. the optimum of a model without one of the
+    terms with that term at its ``neutral`` value, so that a nested extension fits at least as
+    well as the model it extends.
 
     ``level_scatter`` treats every run's overall friction level as a random effect: the
     prediction of run i is g_i times the model, with a Gaussian prior g_i ~ N(1, level_scatter^2)
@@ -377,7 +411,8 @@ def fit_friction(
 
     fit = [c for c in (c.select(False) for c in conds) if c.runs.size]
     pars = model.parameters
-    lo, hi = _bounds(pars)
+    coords = _Coordinates(model)
+    lo, hi = coords.bounds()
     resid = _residual_function(model, fit, level_scatter)
     ext = [n for n, p in pars.items() if p.starts]
     grids = np.meshgrid(*[np.asarray(pars[n].starts, dtype=float) for n in ext], indexing="ij") if ext else []
@@ -387,9 +422,18 @@ def fit_friction(
     for s0 in law_starts:
         for combo in combos:
             p0 = _start_point(pars, model.law, s0, dict(zip(ext, combo, strict=True)))
-            x0 = np.clip(_to_x(pars, p0), lo + 1e-9, hi - 1e-9)
+            x0 = np.clip(coords.to_x(p0), lo + 1e-9, hi - 1e-9)
             sol = least_squares(resid, x0, bounds=(lo, hi), method="trf", x_scale="jac", max_nfev=max_nfev)
             if best is None or sol.cost < best.cost:
                 best = sol
+    for w in warm:
+        p0 = {
+            n: p.clip(w[n]) if n in w else p.clip(p.neutral if p.neutral is not None else p.starts[0])
+            for n, p in pars.items()
+        }
+        x0 = np.clip(coords.to_x(p0), lo + 1e-9, hi - 1e-9)
+        sol = least_squares(resid, x0, bounds=(lo, hi), method="trf", x_scale="jac", max_nfev=max_nfev)
+        if best is None or sol.cost < best.cost:
+            best = sol
     assert best is not None
     return _fit_result(model, best, lo, hi)

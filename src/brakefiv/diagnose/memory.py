@@ -97,7 +97,7 @@ class FrictionMemoryCause(FrictionCause):
     probe = {"tau": 0.5}
 
     def parameters(self, use_disc_temperature: bool) -> dict[str, Parameter]:
-        return {"tau": Parameter("tau", 1e-3, 30.0, True, "s", (0.05, 0.3, 1.5))}
+        return {"tau": Parameter("tau", 1e-3, 30.0, True, "s", (0.05, 0.3, 1.5), neutral=1e-3)}
 
     def apply(self, s, params, cond: Condition, use_disc_temperature: bool) -> np.ndarray:
         return first_order_lag(s, cond.dt, params["tau"])

@@ -43,7 +43,7 @@ class ShapeTerm:
     def parameters(self, use_disc_temperature: bool) -> dict[str, Parameter]:
         mid = float(np.sqrt(self.v_lo * self.v_hi))
         return {
-            "shape_amplitude": Parameter("shape_amplitude", 0.0, 1.0, False, "1", (0.02,)),
+            "shape_amplitude": Parameter("shape_amplitude", 0.0, 1.0, False, "1", (0.02,), neutral=0.0),
             # a short and a long tail: the fit of a second decay has local optima
             "shape_speed": Parameter(
                 "shape_speed", self.v_lo, self.v_hi, True, "m s-1", (mid, 0.5 * self.v_hi)
