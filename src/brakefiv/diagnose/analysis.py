@@ -317,7 +317,7 @@ def programme(
     conds: Mapping[float, Sequence[Condition]], base: Mapping[float, FitResult], use_temp: bool, cfg: Mapping
 ) -> Programme:
     """What the campaign's test programme has (for the separating tests it lacks)."""
-    ratio, drag, steady, dur = 1.0, {}, {}, 0.0
+    ratio, drag, steady, dur, end = 1.0, {}, {}, 0.0, {}
     for temp, cs in conds.items():
         rates = []
         for c in cs:
@@ -327,10 +327,14 @@ def programme(
             else:
                 dur = max(dur, float(np.nansum(c.mask, axis=1).max() * c.dt) if c.runs.size else 0.0)
         ratio = max([ratio, *rates])
-        use, _ = steady_drag_runs(cs, base[temp].model, base[temp].params, cfg)
+        use, rec = steady_drag_runs(cs, base[temp].model, base[temp].params, cfg)
         drag[temp] = tuple(sorted(c.nominal_speed for c in cs if c.mode == "drag"))
         steady[temp] = tuple(sorted(c.nominal_speed for c in cs if c.mode == "drag" and use[c.name].any()))
-    return Programme(tuple(conds), use_temp, ratio, drag, steady, dur, cfg["memory_rate_ratio"])
+        attrs = cs[0].ds.attrs
+        if "friction_radius" in attrs and "wheel_radius" in attrs:
+            ratio_r = float(attrs["wheel_radius"]) / float(attrs["friction_radius"])
+            end[temp] = float(rec["stribeck_region_end_m_s"]) * 3.6 * ratio_r
+    return Programme(tuple(conds), use_temp, ratio, drag, steady, dur, cfg["memory_rate_ratio"], end)
 
 
 def _cause_entry(name: str, fc: FitCache, cfg: Mapping) -> tuple[dict, dict]:

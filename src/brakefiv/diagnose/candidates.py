@@ -24,7 +24,7 @@ causes live one per module (:mod:`.viscous`, :mod:`.fade`, :mod:`.memory`) and a
 from __future__ import annotations
 
 from collections.abc import Mapping, Sequence
-from dataclasses import dataclass
+from dataclasses import dataclass, field
 from typing import Any
 
 import numpy as np
@@ -270,6 +270,8 @@ class Programme:
     steady_drag_speeds: Mapping[float, tuple[float, ...]]
     drag_duration: float
     min_rate_ratio: float = 1.3
+    #: per temperature: the end of the baseline law's Stribeck region, as a vehicle speed [km/h]
+    region_end_km_h: Mapping[float, float] = field(default_factory=dict)
 
 
 class FrictionCause(Cause):

@@ -54,8 +54,10 @@ class ViscousFrictionCause(FrictionCause):
     def separating_tests(self, programme: Programme) -> list[str]:
         short = [t for t in programme.temperatures if len(programme.steady_drag_speeds.get(t, ())) < 2]
         if short:
+            ends = [programme.region_end_km_h[t] for t in short if t in programme.region_end_km_h]
+            above = f" (above {max(ends):.0f} km/h)" if ends else ""
             return [
-                "drag runs at two or more speeds above the Stribeck region, free of stick-slip "
+                f"drag runs at two or more speeds above the Stribeck region{above}, free of stick-slip "
                 f"(at {', '.join(f'{t:g}' for t in short)} degC the campaign has "
                 f"{min(len(programme.steady_drag_speeds.get(t, ())) for t in short)})"
             ]
