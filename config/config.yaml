@@ -262,11 +262,19 @@ simulate:
       mu_m: {low: 0.10, high: 0.35, scale: linear}               # peak adhesion
       s_m: {low: 0.005, high: 0.04, scale: log}                  # critical slip
       k_mu: {low: -0.3, high: -0.01, scale: linear}              # sliding-regime slope
-    run:                        # nonlinear runs of the linearly unstable sets only
-      duration: 1.0             # [s]
-      discard: 0.5              # [s] measures over the last 0.5 s (the stuck start reaches the cycle within it)
-      start: 1.0                # pad velocity offset x v_r0 (pad moving with the disc): reaches the cycle fast
-      skid_fraction: 0.5        # mean wheelset speed < 0.5 x steady (mean slip > ~50 %, steady: ~1 %): a skid, excluded
+    run:                        # every set from two starts, batched, early stop (docs/plausible-space.md sec. 3)
+      duration: 1.5             # [s] longest run; most stop far earlier (converged, decayed, skid)
+      discard: 0.5              # [s] a run that reaches `duration` is judged over t >= 0.5 s (two halves)
+      start: 1.0                # stuck start: pad velocity offset x v_r0 (pad moving with the disc)
+      skid_fraction: 0.5        # mean wheelset speed < 0.5 (or > 1.5) x steady: a skid (or spin), excluded
+      window: 0.05              # [s] envelope window: >= 1.5 periods of the slowest mode (torsion >= 35 Hz)
+      converge_windows: 2       # converged: the last 2 x 2 windows within the tolerance below (0.2 s)
+      converge_tolerance: 0.05  # ... max / min of their pad RMS <= 1.05 (an envelope decaying slower than 0.3/s)
+      sustain_ratio: 0.9        # sustained: late-half RMS >= 0.9 x early-half RMS (the bifurcation stage's rule)
+      grow: 2.0                 # a small start converges only after growing 2x over its first window
+      decay: 0.5                # a small start of a linearly stable set has decayed at half its first window
+      max_step: 5.0e-4          # [s] largest step (no output grid to resolve: the error control sets the step) ...
+      stability_margin: 0.8     # ... and h |lambda|_max <= 0.8, far inside DOPRI5's stability region (~3.3)
     confidence: 0.95            # Wilson interval of each fraction
     drivers: 3                  # parameters listed per claim (largest |Spearman rho|)
     verdict:                    # on the pooled fraction's interval
@@ -322,7 +330,7 @@ paperB:
       on_grid_bins: 0.02         # a print within 0.02 bin of a centre is on the grid (0.04 Hz)
       scale: [0.95, 1.0, 0.0005]   # factor on f_n searched
       order: [18.0, 24.0, 0.01]    # multiple of f_rot searched (17 bins per 100 rpm = 21 f_rot)
-      n_null: 20                 # chance baseline: whole search repeated on random prints
+      n_null: 200                # chance baseline: whole search repeated on random prints (per speed)
     table7:
       sample_rates: [1050, 2100] # [Hz] all 37 predictions are multiples of 1050/1024 Hz; R3's of 2100/1024
       n_fft: 1024
@@ -331,7 +339,7 @@ paperB:
       spacing: [39.5, 41.5, 0.005]  # [Hz] comb spacing searched (R2, R3 steps ~40.35 Hz)
       offset: [-5.0, 5.0, 0.05]     # [Hz]
       fmax: 1000.0               # [Hz] analysed band (as paperB.matching.band)
-      n_null: 20
+      n_null: 200                # drawn per speed; a Clopper-Pearson bound at 5 % needs >= 59 draws
   verification:
     n_modal: 10000             # modal-sum truncation error ~ N^-3: < 1e-9 relative
     frequency_fractions: [0.05, 0.5, 1.5, 2.0, 4.1]   # x first flexural frequency (avoid the roots)
@@ -399,3 +407,6 @@ report:
     figure_match_fraction: 0.9   # B Fig. 3: 90 % of the paper's peaks within one of its FFT bins of ours
     comb_spacing_tolerance: 0.1  # B Fig. 9: our median peak spacing within 10 % of the paper's comb
     mass_ratio_tolerance: 0.25   # B Table 6: rho A L within 25 % of the stated pad mass
+    chance_confidence: 0.95      # one-sided Clopper-Pearson bound of a chance baseline's hit share (<= chance_fraction)
+    frequency_tolerance: 10.0    # %; A Fig. 11, drags: dominant frequency within 10 % (a mode of the rig, not a side band)
+    psd_band_tolerance_db: 6.0   # dB; A Fig. 11: band level within a factor 4 in power of the measured

@@ -181,7 +181,9 @@ simulate:
       mu_m: {low: 0.10, high: 0.35, scale: linear}
       s_m: {low: 0.005, high: 0.04, scale: log}
       k_mu: {low: -0.3, high: -0.01, scale: linear}
-    run: {duration: 0.5, discard: 0.3, start: 1.0, skid_fraction: 0.5}
+    run: {duration: 0.5, discard: 0.3, start: 1.0, skid_fraction: 0.5, window: 0.05, converge_windows: 2,
+          converge_tolerance: 0.05, sustain_ratio: 0.9, grow: 2.0, decay: 0.5, max_step: 5.0e-4,
+          stability_margin: 0.8}
     confidence: 0.95
     drivers: 3
     verdict: {supported: 0.9, not_supported: 0.01}
@@ -310,3 +312,6 @@ report:
     figure_match_fraction: 0.9   # B Fig. 3: 90 % of the paper's peaks within one of its FFT bins of ours
     comb_spacing_tolerance: 0.1  # B Fig. 9: our median peak spacing within 10 % of the paper's comb
     mass_ratio_tolerance: 0.25   # B Table 6: rho A L within 25 % of the stated pad mass
+    chance_confidence: 0.95      # one-sided Clopper-Pearson bound of a chance baseline's hit share (<= chance_fraction)
+    frequency_tolerance: 10.0    # %; A Fig. 11, drags: dominant frequency within 10 % (a mode of the rig, not a side band)
+    psd_band_tolerance_db: 6.0   # dB; A Fig. 11: band level within a factor 4 in power of the measured
