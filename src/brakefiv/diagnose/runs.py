@@ -78,21 +78,26 @@ def _stable_level(db: np.ndarray) -> np.ndarray:
     return out
 
 
+def _neighbours(mask: np.ndarray) -> np.ndarray:
+    """Bins (run, bin) next to a marked one."""
+    side = np.zeros_like(mask)
+    side[:, 1:] |= mask[:, :-1]
+    side[:, :-1] |= mask[:, 1:]
+    return side
+
+
 def _hysteresis(excess: np.ndarray, limit: float) -> np.ndarray:
-    """Speed bins (run, bin) in a limit cycle: ``limit`` dB above stable sliding, and the
-    contiguous bins next to them still a third of that above (the cycle grows and decays
-    across bin edges)."""
+    """Speed bins (run, bin) in a limit cycle: ``limit`` dB above stable sliding, the contiguous
+    bins still a fifth of that above (the cycle grows and decays across bin edges), and one
+    guard bin on either side (a bin without a complete RMS window, or the tail of the decay)."""
     loud = excess >= limit
-    near = excess >= limit / 3.0
+    near = excess >= limit / 5.0
     for _ in range(excess.shape[1]):
-        side = np.zeros_like(loud)
-        side[:, 1:] |= loud[:, :-1]
-        side[:, :-1] |= loud[:, 1:]
-        grown = loud | (near & side)
+        grown = loud | (near & _neighbours(loud))
         if (grown == loud).all():
             break
         loud = grown
-    return loud
+    return loud | _neighbours(loud)
 
 
 def _window_bins(c: Condition) -> np.ndarray:
