@@ -143,6 +143,38 @@ identify:
     rise_factor: 1.5          # "near 30 km/h" = within 20-45 km/h
     beta_cell: "15.622.3361"  # Table 1 beta row as extracted; its splits are the readings
 
+# ----------------------------------------------------------------- calibrate
+# Calibrated vibration baseline (docs/calibration.md): the pad mode, its structural damping and a
+# stochastic forcing identified from the training runs of each stop condition, with the friction
+# law identified on those runs only; predictions with intervals, scored on the held-out runs and
+# on the drags (results/<campaign>/calibrate/T<t>/validation.json).
+calibrate:
+  enabled: true
+  heldout_every: 2            # runs 2, 4, ... of every condition (and clamp force) are held out of every fit
+  seed: 20260614              # fits' folds, the predictive draws and the forcing realisations
+  families:                   # forcing families compared by held-out likelihood (docs/calibration.md)
+    - spatial
+    - temporal
+    - roughness+fluctuation
+    - roughness+fluctuation+floor
+    - broadband+fluctuation
+  default_family: roughness+fluctuation  # only with fewer than two training runs (no held-out fold)
+  cv_folds: 5                 # folds of the training runs (by run number) for the family choice
+  band: {min_frequency: 50.0, max_fraction: 0.35}  # fit and forcing band: 50 Hz .. 0.35 x sampling rate (below a rig's anti-alias filter)
+  mode_band: {low: 0.5, high: 2.0}  # integrated with the model: 0.5 x lowest .. 2 x highest mode; outside it the linear gain
+  peak: {min_frequency: 100.0, max_frequency: 5000.0, prominence_db: 6.0}  # dominant-peak search [Hz]; a second tangential peak beside the normal imprint needs 6 dB (4x the Welch scatter)
+  psd_bands_per_octave: 12    # the PSD's shape weighs every 1/12-octave band once
+  speed_subdivisions: 12      # the response of an RMS bin is averaged over 12 speeds (the slope changes sign within 0-2.5 km/h)
+  damping: {min: 1.0e-4, max: 0.5, search_min: 3.0e-3, search_max: 0.3, points: 7}  # bounds of zeta_s (a fit at one fails) and its profile grid
+  draws: 200                 # predictive draws: friction bootstrap samples x the model's covariance
+  predictive: {level: 0.9, branch_min_probability: 0.05, draws: 100}  # central 90 % intervals; a branch counts from P = 0.05; draws propagated per prediction
+  stops: 10                    # calibrated stops per temperature (time domain, central parameters)
+  drags: 6                    # calibrated drags per drag condition, drawn from both branches where both are plausible (0 = none)
+  forcing_samples_per_period: 10  # forcing step = 1 / (10 x mode band top); the integrator step is capped at it
+  rms_window: 0.1             # s; only if a condition file lacks preprocess_settings
+  psd_segment: 0.1024         # s; likewise
+  validation: {level_db: 3.0, frequency_tolerance: 0.05}  # |measured - predicted| band and drag levels [dB]; relative dominant-frequency tolerance
+
 # ----------------------------------------------------------------- simulate
 # Paper A sec. 4 brake dynamics (docs/brake-model.md). Train parameters: a high-speed
 # trailer axle with three axle-mounted discs; reference [36] of paper A is not available,
@@ -192,24 +224,6 @@ simulate:
     end_speed: 1.0              # [km/h] the stop simulation ends here
     max_duration: 120.0         # [s] safety limit
     output_step: 2.0e-4         # [s] output sampling of the 70 -> 0 stop (5 kHz)
-  calibration:                # calibrated vibration baseline, docs/brake-model.md "Calibrated vibration baseline"
-    enabled: true
-    seed: 20260614
-    bootstrap: 50               # resamples over the training runs: the parameters' uncertainties
-    band: {low: 0.5, high: 2.0}   # fit and forcing band: 0.5 x lowest .. 2 x highest mode frequency
-    max_frequency_fraction: 0.35  # band cap, x sampling rate: below a rig's anti-alias filter (~0.4 fs)
-    min_frequency: 100.0        # Hz; search band of the dominant peak (as diagnose.spectral)
-    max_frequency: 5000.0
-    stable_damping_fraction: 0.5  # forcing level fitted where zeta_eff(v) >= 0.5 zeta_s (stable sliding)
-    fluctuation_speed_exponent: -1.0  # friction fluctuation white in space: temporal PSD ~ 1/v
-    peak_prominence_db: 6.0     # dB; a second tangential peak beside the normal imprint: 4x the Welch scatter
-    stops: 10                    # calibrated stops per temperature (the run-to-run spread)
-    drags: 5                    # calibrated drags per drag condition (rule simulate_drags; 0 = none)
-    forcing_samples_per_period: 10  # forcing step = 1 / (10 x band top); the integrator step is capped at it
-    rms_window: 0.1             # s; only if a condition file lacks preprocess_settings
-    psd_segment: 0.1024         # s; likewise
-    speed_subdivisions: 12      # friction slope averaged over 12 speeds per RMS bin (it changes sign within 0-2.5 km/h)
-    damping_search: {min: 1.0e-3, max: 0.5, points: 40}  # log grid of the structural damping ratio zeta_s (then refined)
   sweep:
     start: -40                  # [degC] the rig's range (paper A sec. 2.1)
     stop: 20
@@ -340,7 +354,6 @@ paperB:
 # ----------------------------------------------------------------- diagnose
 diagnose:
   # Discrepancy analysis (docs/diagnosis.md): inputs are preprocessed files + baseline outputs only.
-  heldout_every: 2            # runs 2, 4, ... of every condition (and clamp force) are held out of every fit
   min_sliding_speed: 0.05     # m/s; mu(t) windows below are not fitted (stick / standstill)
   min_force_fraction: 0.5     # windows below 0.5 x nominal normal force are not fitted
   kinetic_speed_factor: 2.0   # viscous signature: stop windows with v_r > 2/alpha (exp(-2) = 0.14)

@@ -500,7 +500,10 @@ def _scorecard_targets():
 SIM_FRICTION = "results/{campaign}/identify/T{temp}/params.json"
 SIM_CONST = "results/{campaign}/simulate/T{temp}/v{speed}.nc"
 SIM_STOP = "results/{campaign}/simulate/T{temp}/stop.nc"
-SIM_VIB = "results/{campaign}/identify/T{temp}/vibration.json"
+SIM_VIB = "results/{campaign}/calibrate/T{temp}/vibration.json"
+SIM_DRAGS = "results/{campaign}/simulate/T{temp}/drags.nc"
+CAL_FRICTION = "results/{campaign}/calibrate/T{temp}/params_train.json"
+CAL_VALIDATION = "results/{campaign}/calibrate/T{temp}/validation.json"
 SIM_CAMPAIGN = "results/{campaign}/simulate/{kind}.nc"
 SIM_FIG = "results/{campaign}/figures/{name}.png"
 SIM_SPEEDS = [
@@ -550,8 +553,8 @@ def sim_stop_condition(wildcards):
 
 
 def sim_vibration(wildcards):
-    """The stop's vibration calibration, if simulate.calibration.enabled (else no input)."""
-    if not config["simulate"]["calibration"]["enabled"]:
+    """The stop's vibration calibration, if calibrate.enabled (else no input)."""
+    if not config["calibrate"]["enabled"]:
         return []
     return SIM_VIB.format(campaign=wildcards.campaign, temp=wildcards.temp)
 
@@ -602,6 +605,18 @@ def sim_figure_inputs(wildcards, fig):
             "figures/dynamics.py", "figures/style.py", "simulate/adhesion.py", "laws.py"
         ),
     }
+
+
+@register_targets
+def _calibrate_targets(campaigns):
+    """The calibration's validation document of every temperature with a stop."""
+    if not config["calibrate"]["enabled"]:
+        return []
+    return [
+        CAL_VALIDATION.format(campaign=c, temp=t)
+        for c in campaigns
+        for t in sim_stop_temps(c)
+    ]
 
 
 @register_targets

@@ -45,7 +45,8 @@ rule diagnose:
         mem_mb=1500,
         runtime=20,
     params:
-        cfg=config["diagnose"],
+        # the held-out split is the calibration's (calibrate.heldout_every)
+        cfg={**config["diagnose"], "heldout_every": config["calibrate"]["heldout_every"]},
         # the baseline model's rig parameters and numerics: the disc-runout extension
         # re-simulates paper A's pad model with the diagnosed clamp-force forcing
         model={k: config["simulate"][k] for k in ("rig", "numerics")},

@@ -23,36 +23,9 @@ rule simulate_constant:
         "../scripts/simulate_constant.py"
 
 
-rule calibrate_vibration:
-    input:
-        params=SIM_FRICTION,
-        pre=sim_stop_condition,
-        code=pkg("identify/vibration.py", "simulate/adhesion.py", "simulate/stage.py"),
-    output:
-        SIM_VIB,
-    log:
-        "results/{campaign}/logs/calibrate_vibration/T{temp}.log",
-    priority: CRITICAL_PATH
-    # the bootstrap runs in parallel processes (results independent of it, tested)
-    threads: 2
-    resources:
-        mem_mb=1000,
-        runtime=10,
-    params:
-        cfg=lambda wc: {
-            **config["simulate"]["calibration"],
-            "pad_mass": config["simulate"]["rig"]["pad_mass"],
-        },
-        heldout_every=config["diagnose"]["heldout_every"],
-        campaign="{campaign}",
-    script:
-        "../scripts/calibrate_vibration.py"
-
-
 # the calibrated drags of one temperature (every drag condition of that temperature), made
 # by the stop's job (same calibration, one job per temperature); drags.nc is empty when the
 # campaign has no drags at that temperature or the calibration is off
-SIM_DRAGS = "results/{campaign}/simulate/T{temp}/drags.nc"
 SIM_DRAG_CONDITIONS = lambda wc: [
     PRE_COND.format(campaign=wc.campaign, temp=wc.temp, mode="drag", speed=v)
     for v in drag_speeds(wc.campaign, wc.temp)
@@ -66,14 +39,8 @@ rule simulate_stop:
         calibration=sim_vibration,
         drags=lambda wc: (
             SIM_DRAG_CONDITIONS(wc)
-            if sim_vibration(wc) and config["simulate"]["calibration"]["drags"] > 0
+            if sim_vibration(wc) and config["calibrate"]["drags"] > 0
             else []
-        ),
-        code=pkg(
-            *SIM_MODULES,
-            "simulate/calibrated.py",
-            "identify/vibration.py",
-            "simulate/stage.py",
         ),
     output:
         stop=SIM_STOP,
@@ -88,7 +55,8 @@ rule simulate_stop:
         runtime=30,
     params:
         cfg=lambda wc: {
-            **sim_cfg("rig", "numerics", "constant", "stop", "calibration"),
+            **sim_cfg("rig", "numerics", "constant", "stop"),
+            "calibrate": config["calibrate"],
             # the Fig. 11 criterion, recorded in stop.nc next to the scores
             "verdict": {
                 k: config["simulate"]["claims"][k]

@@ -4,7 +4,7 @@ description: >
   schema file beside this one; unknown keys are rejected everywhere.
 type: object
 additionalProperties: false
-required: [campaigns, preprocess, identify, simulate, paperB, diagnose, report]
+required: [campaigns, preprocess, identify, calibrate, simulate, paperB, diagnose, report]
 properties:
   campaigns:
     description: named campaigns, the unit of input data (results/<campaign>/...)
@@ -19,6 +19,8 @@ properties:
     $ref: preprocess.schema.yaml
   identify:
     $ref: identify.schema.yaml
+  calibrate:
+    $ref: calibrate.schema.yaml
   simulate:
     $ref: simulate.schema.yaml
   paperB:

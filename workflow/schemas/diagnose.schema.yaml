@@ -4,18 +4,12 @@ description: >
   preprocessed files and the baseline model outputs.
 type: object
 additionalProperties: false
-required: [heldout_every, min_sliding_speed, min_force_fraction, kinetic_speed_factor, drift_skip,
+required: [min_sliding_speed, min_force_fraction, kinetic_speed_factor, drift_skip,
            memory_rate_ratio, level_scatter_floor,
            signature_z, contradiction_z, min_response, detectability_probe, min_relative_reduction, confidence, bootstrap, seed, rms_window, unexplained_db, unexplained_frequency, spectral,
            use_simulation, level_adjusted,
            baseline_from_identify, baseline_start]
 properties:
-  heldout_every:
-    type: integer
-    minimum: 2
-    description: >-
-      within every condition and nominal clamp force, every heldout_every-th run (by run number) is
-      held out (used in no fit): runs 2, 4, ... of a condition with one force
   min_sliding_speed:
     type: number
     minimum: 0

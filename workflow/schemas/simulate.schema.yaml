@@ -4,7 +4,7 @@ description: >
   See docs/brake-model.md for the model and the reasons for each parameter.
 type: object
 additionalProperties: false
-required: [train, rig, numerics, constant, stop, calibration, sweep, stability, bifurcation, claims, plausible]
+required: [train, rig, numerics, constant, stop, sweep, stability, bifurcation, claims, plausible]
 $defs:
   pos: {type: number, exclusiveMinimum: 0}
   range:
@@ -99,56 +99,6 @@ properties:
       end_speed: {type: number, exclusiveMinimum: 0, description: "[km/h]"}
       max_duration: {type: number, exclusiveMinimum: 0, maximum: 600, description: "[s]"}
       output_step: {type: number, exclusiveMinimum: 0, maximum: 0.01, description: "[s]"}
-  calibration:
-    description: >-
-      calibrated vibration baseline (docs/brake-model.md, "Calibrated vibration baseline"): pad tangential
-      mode and stochastic pad forcing identified per campaign and temperature from the training runs of
-      the stop condition (rule calibrate_vibration, identify/T<t>/vibration.json), then simulated in the
-      stops of Fig. 11 (rule simulate_stop)
-    type: object
-    additionalProperties: false
-    required: [enabled, seed, bootstrap, band, max_frequency_fraction, min_frequency, max_frequency,
-               stable_damping_fraction, fluctuation_speed_exponent, peak_prominence_db, stops, forcing_samples_per_period, rms_window, psd_segment,
-               speed_subdivisions, damping_search, drags]
-    properties:
-      enabled: {type: boolean, description: "false: Fig. 11 shows the model as published only (no calibration rule)"}
-      seed: {type: integer, minimum: 0, description: "seed of the bootstrap and of the forcing realisations"}
-      bootstrap: {type: integer, minimum: 0, maximum: 1000, description: "bootstrap resamples over the training runs (uncertainties)"}
-      band:
-        type: object
-        additionalProperties: false
-        required: [low, high]
-        description: "fit and forcing band, x the mode frequency (lowest mode for low, highest for high)"
-        properties:
-          low: {type: number, exclusiveMinimum: 0, exclusiveMaximum: 1, description: "[1]"}
-          high: {type: number, exclusiveMinimum: 1, maximum: 10, description: "[1]"}
-      max_frequency_fraction: {type: number, exclusiveMinimum: 0, maximum: 0.5,
-                               description: "band cap, x sampling rate (below a rig's anti-alias filter) [1]"}
-      min_frequency: {type: number, minimum: 0, description: "[Hz] search band of the dominant peak"}
-      max_frequency: {type: number, exclusiveMinimum: 0, description: "[Hz] search band of the dominant peak"}
-      stable_damping_fraction: {type: number, exclusiveMinimum: 0, maximum: 1,
-                                description: "speed bins with zeta_eff >= this x zeta_s count as stable sliding (forcing-level fit) [1]"}
-      fluctuation_speed_exponent: {type: number, minimum: -3, maximum: 0,
-                                   description: "speed exponent of the friction-fluctuation forcing PSD (white in space: -1); the roughness exponent is fitted [1]"}
-      peak_prominence_db: {type: number, exclusiveMinimum: 0,
-                           description: "[dB] a tangential PSD peak beside the normal mode's imprint needs this prominence to be taken for the tangential mode"}
-      stops: {type: integer, minimum: 1, maximum: 100, description: "calibrated stops simulated per temperature (run-to-run spread)"}
-      drags: {type: integer, minimum: 0, maximum: 100, description: "calibrated drags simulated per drag condition (0: none; rule simulate_drags)"}
-      forcing_samples_per_period: {type: number, minimum: 4, maximum: 100,
-                                   description: "forcing samples per period of the band's top frequency [1]"}
-      rms_window: {type: number, exclusiveMinimum: 0, description: "[s] RMS window if the condition file lacks preprocess_settings"}
-      speed_subdivisions: {type: integer, minimum: 1, maximum: 200,
-                           description: "speeds per RMS speed bin over which the friction slope and the mode's response are averaged (the slope of eq. 1 changes within one low-speed bin)"}
-      damping_search:
-        type: object
-        additionalProperties: false
-        required: [min, max, points]
-        description: "log grid of the structural damping ratio zeta_s profiled against the stop's PSD and RMS-vs-speed (then refined)"
-        properties:
-          min: {type: number, exclusiveMinimum: 0, maximum: 1, description: "[1]"}
-          max: {type: number, exclusiveMinimum: 0, maximum: 1, description: "[1]"}
-          points: {type: integer, minimum: 3, maximum: 500, description: "[1]"}
-      psd_segment: {type: number, exclusiveMinimum: 0, description: "[s] Welch segment if the condition file lacks preprocess_settings"}
   sweep:
     description: "ambient-temperature sweep: identified friction parameters interpolated between the identified temperatures"
     type: object

@@ -3,7 +3,7 @@ the calibrated drags of the same temperature against the measured drags."""
 
 import brakefiv.runlog
 from brakefiv.io import write_netcdf
-from brakefiv.simulate.stage import no_drags, simulate_drags, simulate_stop
+from brakefiv.simulate.stop import no_drags, simulate_drags, simulate_stop
 
 with brakefiv.runlog.job_log(snakemake.log[0]) as log:  # noqa: F821
     i, p, o = snakemake.input, snakemake.params, snakemake.output  # noqa: F821
@@ -19,24 +19,26 @@ with brakefiv.runlog.job_log(snakemake.log[0]) as log:  # noqa: F821
         ds.attrs["nrmse_range_percent_zero_all"],
     )
     if cal is not None and len(i.drags):
-        dr = simulate_drags(i.params, list(i.drags), p.cfg, float(p.temp), p.campaign, cal, workers)
-        for v, d, fm, fs in zip(
+        dr = simulate_drags(i.params, list(i.drags), p.cfg, float(p.temp), p.campaign, cal, i.pre, workers)
+        for v, d, pse, fm, fs in zip(
             dr["drag_speed"].values,
             dr["level_difference_db"].values,
+            dr["p_self_excited"].values,
             dr["dominant_frequency_exp"].values,
             dr["dominant_frequency_sim"].values,
             strict=True,
         ):
             log.info(
-                "T=%s degC, drag %g km/h: measured - calibrated %.2f dB, f_dom %.1f / %.1f Hz",
+                "T=%s degC, drag %g km/h: measured - calibrated %.2f dB, P(self-excited) %.2f, f_dom %.1f / %.1f Hz",
                 p.temp,
                 v,
                 d,
+                pse,
                 fm,
                 fs,
             )
     else:
-        reason = "no calibration" if cal is None else "no drag condition (or simulate.calibration.drags = 0)"
+        reason = "no calibration" if cal is None else "no drag condition (or calibrate.drags = 0)"
         dr = no_drags(float(p.temp), p.campaign, reason)
     # the drags first: stop.nc, the figures' input, is written last
     write_netcdf(dr, o.drags, compress=4)

@@ -18,9 +18,16 @@ both the model as published and the calibrated model, docs/brake-model.md sectio
   against the calibrated model.
 
 :func:`compare_vibration` is the diagnosis' vibration-level / dominant-frequency comparison:
-measured stop against the baseline simulation (the calibrated one when present), reported
-``unexplained`` only beyond ``unexplained_db`` [dB] in level or ``unexplained_frequency``
-(relative) in dominant frequency.
+measured stop against the baseline simulation. Against the calibrated baseline a residual is
+``unexplained`` only when the measurement lies outside the baseline's predictive interval
+widened by the run-to-run scatter (docs/calibration.md, "Predictive distribution"): the
+interval of the mean level difference measured - model that ``stop.nc`` carries
+(``level_difference_db_interval_all``), and for the dominant frequency the predicted dominant
+peaks of probability ``>= predictive_branch_min_probability`` (``dominant_frequency_predicted``),
+within ``unexplained_frequency`` (relative). :func:`compare_drags` likewise against every
+plausible branch (quiet or self-excited) of the drags' predictions. A baseline without
+intervals (the model as published, or an older stop file) keeps the fixed criteria
+``unexplained_db`` [dB] and ``unexplained_frequency``.
 """
 
 from __future__ import annotations
@@ -80,18 +87,34 @@ def compare_vibration(
     vsum["baseline_model"] = which
     entry: dict[str, Any] = {"vibration_rms": vsum}
     unexplained: list[dict[str, Any]] = []
-    if vsum["bins_compared"] and abs(vsum["mean_level_difference_db"]) > cfg["unexplained_db"]:
+    interval = _interval(sim, "level_difference_db_interval_all")
+    if interval is not None:
+        vsum["predictive_interval_db"] = interval
+        vsum["predictive_level"] = float(sim.attrs.get("predictive_level", float("nan")))
+        vsum["baseline_status"] = sim.attrs.get("calibration_status", "ok")
+    d_lev = vsum["mean_level_difference_db"]
+    if interval is not None:
+        outside = bool(vsum["bins_compared"]) and not (interval[0] <= d_lev <= interval[1])
+        criterion = (
+            f"mean level difference outside the baseline's {100 * vsum['predictive_level']:g} % predictive "
+            f"interval [{interval[0]:.3g}, {interval[1]:.3g}] dB (parameter uncertainty and run-to-run scatter)"
+        )
+    else:
+        outside = bool(vsum["bins_compared"]) and abs(d_lev) > cfg["unexplained_db"]
+        criterion = f"|mean level difference| > {cfg['unexplained_db']:g} dB"
+    if outside:
         unexplained.append(
             {
                 "label": "unexplained",
                 "quantity": "RMS of pad tangential acceleration against speed (stops), measured - baseline",
                 "ambient_temperature": temp,
                 "baseline_model": which,
-                "criterion": f"|mean level difference| > {cfg['unexplained_db']:g} dB",
+                "criterion": criterion,
                 "size": {
-                    "mean_level_difference_db": vsum["mean_level_difference_db"],
+                    "mean_level_difference_db": d_lev,
                     "rms_level_difference_db": vsum["rms_level_difference_db"],
                     "run_to_run_std_db": vsum["run_to_run_std_db"],
+                    **({"predictive_interval_db": interval} if interval is not None else {}),
                 },
             }
         )
@@ -115,6 +138,30 @@ def compare_vibration(
         "relative_difference": rel,
         "baseline_model": which,
     }
+    peaks = _json_attr(sim, "dominant_frequency_predicted")
+    if peaks is not None:
+        p_min = float(sim.attrs.get("predictive_branch_min_probability", 0.05))
+        entry["dominant_frequency"]["predicted_peaks"] = peaks
+        match = _peak_match(f_meas, peaks, tol, p_min)
+        entry["dominant_frequency"]["predicted_peak"] = match
+        if match is None:
+            unexplained.append(
+                {
+                    "label": "unexplained",
+                    "quantity": "dominant frequency of the pad tangential acceleration (stops), measured vs baseline",
+                    "ambient_temperature": temp,
+                    "baseline_model": which,
+                    "criterion": f"the measured dominant frequency is not within {tol:g} (relative) of a predicted "
+                    f"dominant peak of probability >= {p_min:g}",
+                    "size": {
+                        "measured_hz": f_meas,
+                        "baseline_hz": f_base,
+                        "relative_difference": rel,
+                        "predicted_peaks": peaks,
+                    },
+                }
+            )
+        return vds, entry, unexplained
     if abs(rel) <= tol:
         return vds, entry, unexplained
 
@@ -165,6 +212,34 @@ def compare_vibration(
             }
         )
     return vds, entry, unexplained
+
+
+def _json_attr(ds: xr.Dataset | None, name: str) -> Any:
+    """A JSON-encoded attribute of ``ds`` (None when absent or unreadable)."""
+    if ds is None or name not in ds.attrs:
+        return None
+    try:
+        return json.loads(ds.attrs[name])
+    except (TypeError, ValueError):
+        return None
+
+
+def _interval(ds: xr.Dataset | None, name: str) -> list[float] | None:
+    """A ``[lower, upper]`` attribute of ``ds`` with finite ends (None otherwise)."""
+    v = _json_attr(ds, name)
+    if isinstance(v, list) and len(v) == 2 and all(isinstance(x, int | float) and np.isfinite(x) for x in v):
+        return [float(v[0]), float(v[1])]
+    return None
+
+
+def _peak_match(f: float, peaks: list[dict[str, float]], tol: float, p_min: float) -> dict[str, float] | None:
+    """The predicted peak of probability ``>= p_min`` within ``tol`` (relative) of ``f``, or None."""
+    near = [
+        p
+        for p in peaks
+        if p.get("probability", 0.0) >= p_min and abs(f - p["frequency"]) <= tol * p["frequency"]
+    ]
+    return max(near, key=lambda p: p["probability"]) if near else None
 
 
 def _db(a: float, b: float) -> float:
@@ -244,11 +319,14 @@ def compare_drags(
     """Measured drags against the calibrated drags of one temperature (``simulate/T<t>/drags.nc``).
 
     Per drag speed: the level difference measured - calibrated [dB] (means over runs of
-    20 log10 RMS) with the measured run-to-run std, and the dominant frequencies. Unexplained
-    (same criterion as the stops, ``unexplained_db``, ``unexplained_frequency``): a level
-    difference beyond the criterion, or a dominant-frequency difference beyond it where the
-    calibrated PSD has no peak at the measured frequency within ``unexplained_db`` of its
-    maximum (two nearly equal peaks make the dominant frequency ambiguous).
+    20 log10 RMS) with the measured run-to-run std, the dominant frequencies, and from the
+    predictive distribution ``P(self-excited)`` with each plausible branch's level and
+    interval. Unexplained only when the measured mean level lies outside every plausible
+    branch's predictive interval, or the measured dominant frequency matches no predicted
+    dominant peak of a plausible branch (within ``unexplained_frequency``). A drags file without
+    predictions keeps the fixed criteria (``unexplained_db``; ``unexplained_frequency`` where
+    the calibrated PSD has no peak at the measured frequency within ``unexplained_db`` of its
+    maximum).
     """
     ds = _open(drag_path)
     out: dict[str, Any] = {}
@@ -256,6 +334,9 @@ def compare_drags(
     if ds.sizes.get("drag_speed", 0) == 0:  # no calibrated drags at this temperature
         return out, unexplained
     tol, db = float(cfg["unexplained_frequency"]), float(cfg["unexplained_db"])
+    preds = _json_attr(ds, "predictions") or {}
+    p_min = float(ds.attrs.get("predictive_branch_min_probability", 0.05))
+    level = float(ds.attrs.get("predictive_level", float("nan")))
     f = ds["frequency"].values
     for i, v in enumerate(ds["drag_speed"].values):
         meas = ds["rms_acc_tangential_exp_runs"].values[i]
@@ -267,9 +348,11 @@ def compare_drags(
         near = (np.abs(f - fm) <= 0.5 * tol * fm) & np.isfinite(ps)
         lvl_at = float(10.0 * np.log10(np.nanmax(ps[near]) / np.nanmax(ps))) if near.any() else float("-inf")
         key = f"{v:g}"
+        m_db = float(np.mean(20 * np.log10(meas))) if meas.size else float("nan")
         out[key] = {
             "speed_kmh": float(v),
             "level_difference_db": lev,
+            "measured_level_db": m_db,
             "run_to_run_std_db": float(np.std(20 * np.log10(meas), ddof=1))
             if meas.size > 1
             else float("nan"),
@@ -283,6 +366,62 @@ def compare_drags(
             },
         }
         common = {"ambient_temperature": temp, "baseline_model": "calibrated", "drag_speed_kmh": float(v)}
+        pr = preds.get(key)
+        if pr is not None:
+            branches = {n: b for n, b in pr.get("branches", {}).items() if b.get("probability", 0.0) >= p_min}
+            inside = [n for n, b in branches.items() if b["interval_db"][0] <= m_db <= b["interval_db"][1]]
+            out[key].update(
+                {
+                    "p_self_excited": pr.get("p_self_excited"),
+                    "prediction": pr.get("summary"),
+                    "branches": {
+                        n: {k: b[k] for k in ("probability", "level_db", "interval_db")}
+                        for n, b in branches.items()
+                    },
+                    "explained_by": inside[0] if inside else None,
+                }
+            )
+            if not inside:
+                unexplained.append(
+                    {
+                        "label": "unexplained",
+                        "quantity": "RMS of pad tangential acceleration (drags), measured - baseline",
+                        **common,
+                        "criterion": f"measured mean level outside the {100 * level:g} % predictive interval of every "
+                        f"branch of probability >= {p_min:g} ({pr.get('summary')})",
+                        "size": {
+                            "measured_level_db": m_db,
+                            "level_difference_db": lev,
+                            "branches": out[key]["branches"],
+                            "run_to_run_std_db": out[key]["run_to_run_std_db"],
+                        },
+                    }
+                )
+            pks = [
+                dict(p, branch=n)
+                for n, b in branches.items()
+                for p in b.get("dominant_frequency", [])
+                if p["probability"] * b["probability"] >= p_min
+            ]
+            match = _peak_match(fm, pks, tol, 0.0)
+            out[key]["dominant_frequency"]["predicted_peak"] = match
+            if pks and match is None:
+                unexplained.append(
+                    {
+                        "label": "unexplained",
+                        "quantity": "dominant frequency of the pad tangential acceleration (drags), measured vs baseline",
+                        **common,
+                        "criterion": f"the measured dominant frequency is not within {tol:g} (relative) of a predicted "
+                        f"dominant peak of probability >= {p_min:g}",
+                        "size": {
+                            "measured_hz": fm,
+                            "baseline_hz": fs_,
+                            "relative_difference": rel,
+                            "predicted_peaks": pks,
+                        },
+                    }
+                )
+            continue
         if abs(lev) > db:
             unexplained.append(
                 {

@@ -6,6 +6,7 @@ rule scripts save it with :func:`brakefiv.figures.style.save_figure`.
 
 from __future__ import annotations
 
+import json
 from typing import Any
 
 import numpy as np
@@ -32,97 +33,122 @@ def fig10_adhesion(mu_m: float, s_m: float, k_mu: float) -> Any:
 
 
 def fig11_stop(stops: dict[float, xr.Dataset]) -> Any:
-    """Fig. 11: measured vs simulated RMS pad tangential acceleration against speed, as
-    distributions over runs (left), and the mean PSDs (right).
+    """Fig. 11 out of sample: the calibrated model against the held-out stops (left), and the
+    held-out runs' mean PSD against the predicted one (right), one row per temperature.
 
-    Left: measured across-run mean +- std (band) and the held-out runs' mean; the calibrated
-    model's mean +- std over its simulated stops; the constant-mean predictor. The model as
-    published (config modes, no forcing) is silent: it is reported in the title with its
-    RMSE and largest bin RMS, not drawn as a trend. Right: measured and simulated mean PSD of
-    the pad tangential acceleration with the published model's pad frequency marked.
+    Left: the held-out runs' mean RMS per speed bin (dots), the training runs' mean (grey, the
+    strongest null: copied, it predicts the exchangeable held-out runs), the calibrated model's
+    mean over its simulated stops (line) with the predictive interval of the held-out mean
+    (band), and the bins where the mode may self-excite (``P(self-excited) >= p_min``, ticks).
+    The title gives the held-out RMSE / range next to every null. The model as published
+    (config modes, no forcing) is silent: reported in the title, not drawn as a trend. Right:
+    held-out mean PSD against the calibrated mean PSD and its predictive band, the published
+    pad mode marked.
     """
+    from brakefiv.calibrate.scores import null_curves, rmse_percent
+
     temps = sorted(stops)
-    fig, axes = plt.subplots(len(temps), 2, figsize=(11, 3.4 * len(temps)), squeeze=False)
+    fig, axes = plt.subplots(len(temps), 2, figsize=(12, 4.6 * len(temps)), squeeze=False)
     for (ax, ax2), t in zip(axes, temps, strict=True):
         ds = stops[t]
         a = ds.attrs
         col = temperature_colour(t)
         vb = ds["speed_bin"].values
-        m = ds["rms_acc_tangential_exp"].values
-        sd = ds["rms_acc_tangential_exp_std"].values
-        ax.fill_between(vb, m - sd, m + sd, color="0.8", label="rig, measured: mean +- std over runs")
-        ax.plot(vb, m, "-", color="0.35", lw=1)
-        calibrated = a.get("prediction") == "calibrated"
-        if calibrated:
-            if np.isfinite(ds["rms_acc_tangential_exp_heldout"].values).any():
-                ax.plot(
-                    vb,
-                    ds["rms_acc_tangential_exp_heldout"].values,
-                    "k.",
-                    ms=4,
-                    label="rig, held-out runs (mean)",
-                )
-            sm = ds["rms_acc_tangential_sim"].values
-            ss = np.nan_to_num(ds["rms_acc_tangential_sim_std"].values)
-            ax.fill_between(vb, sm - ss, sm + ss, color=col, alpha=0.25)
-            ax.plot(
-                vb,
-                sm,
-                "s-",
-                ms=3,
-                color=col,
-                label=f"calibrated model: mean +- std over {a['calibrated_stops']} stops",
-            )
-            ax.axhline(a["constant_predictor"], color="0.5", ls="--", lw=0.8, label="constant-mean predictor")
-            pub = ds["rms_acc_tangential_published"].values
-            ax.set_title(
-                f"{t:g} degC: RMSE {a['nrmse_range_percent']:.3g} % (held-out "
-                f"{a.get('nrmse_range_percent_calibrated_heldout', float('nan')):.3g} %); zero predictor "
-                f"{a['nrmse_range_percent_zero_all']:.3g} %, "
-                f"constant {a['nrmse_range_percent_constant_all']:.3g} %\n"
-                f"as published (config modes, no forcing): no sustained vibration, max bin RMS "
-                f"{np.nanmax(pub):.2g} m s-2, RMSE {a['nrmse_range_percent_published_all']:.3g} %",
-                fontsize=7,
-            )
-            f = ds["frequency"].values
-            ax2.semilogy(
-                f, ds["psd_acc_tangential_exp"].values, color="0.35", lw=0.8, label="rig, mean over runs"
-            )
-            ax2.semilogy(
-                f,
-                ds["psd_acc_tangential_sim"].values,
-                color=col,
-                lw=0.8,
-                label="calibrated model, mean over stops",
-            )
-            ax2.axvline(
-                a["published_pad_frequency"], color="k", ls=":", lw=0.8, label="pad mode as published"
-            )
-            ax2.set_xlabel("frequency [Hz]")
-            ax2.set_ylabel("PSD pad tangential acc. [m2 s-4 Hz-1]")
-            ax2.set_title(
-                f"dominant frequency: measured {a['dominant_frequency_measured_all']:.4g} Hz, calibrated "
-                f"{a['dominant_frequency_calibrated']:.4g} Hz, "
-                f"as published {a['published_pad_frequency']:.4g} Hz",
-                fontsize=7,
-            )
-            ax2.legend(fontsize=6)
-        else:
+        if a.get("prediction") != "calibrated":
+            ax.plot(vb, ds["rms_acc_tangential_exp"].values, "k.", ms=4, label="rig, mean over runs")
             ax.set_title(
                 f"{t:g} degC, model as published: no sustained vibration (max bin RMS "
                 f"{np.nanmax(ds['rms_acc_tangential_sim'].values):.2g} m s-2); RMSE "
                 f"{a['nrmse_range_percent']:.3g} %, zero predictor {a['nrmse_range_percent_zero_all']:.3g} %",
-                fontsize=7,
+                fontsize=9,
             )
             ax2.plot(ds["speed"].values, ds["pad_acceleration"].values, color=col, lw=0.4)
             ax2.set_xlim(vb.max() + 1, 0)
             ax2.set_xlabel("speed [km/h]")
             ax2.set_ylabel("simulated pad tangential acc. [m s-2]")
+        else:
+            held = ds["rms_acc_tangential_exp_heldout"].values
+            train = (
+                ds["rms_acc_tangential_exp_train"].values if "rms_acc_tangential_exp_train" in ds else None
+            )
+            sm = ds["rms_acc_tangential_sim"].values
+            lvl = 100 * float(a.get("predictive_level", 0.9))
+            if "rms_acc_tangential_pred_lower" in ds:
+                ax.fill_between(
+                    vb,
+                    ds["rms_acc_tangential_pred_lower"].values,
+                    ds["rms_acc_tangential_pred_upper"].values,
+                    color=col,
+                    alpha=0.22,
+                    lw=0,
+                    label=f"{lvl:g} % predictive interval (held-out mean)",
+                )
+            ax.plot(vb, sm, "-", color=col, lw=1.6, label="calibrated model (mean of its stops)")
+            if train is not None:
+                ax.plot(vb, train, "-", color="0.55", lw=1.0, label="training runs' mean (null)")
+            ax.plot(vb, held, "ko", ms=3.5, label="rig, held-out runs' mean")
+            if "p_self_excited" in ds:
+                pse = ds["p_self_excited"].values
+                p_min = float(a.get("predictive_branch_min_probability", 0.05))
+                hot = np.isfinite(pse) & (pse >= p_min)
+                if hot.any():
+                    ax.plot(
+                        vb[hot],
+                        np.zeros(hot.sum()),
+                        "^",
+                        color="k",
+                        ms=6,
+                        clip_on=False,
+                        label="P(self-excited) >= p_min",
+                    )
+            parts = [f"model {rmse_percent(sm, held)['nrmse_range']:.3g} %"]
+            if train is not None:
+                for name, curve in null_curves(vb, train).items():
+                    parts.append(f"{name.replace('_', ' ')} {rmse_percent(curve, held)['nrmse_range']:.3g} %")
+            status = a.get("calibration_status", "ok")
+            ax.set_title(
+                f"{t:g} degC, held-out RMSE / range: "
+                + ", ".join(parts[:3])
+                + ("\n" + ", ".join(parts[3:]) if len(parts) > 3 else "")
+                + f"\nas published (config mode, no forcing): no sustained vibration, max bin RMS "
+                f"{np.nanmax(ds['rms_acc_tangential_published'].values):.2g} m s-2"
+                + ("" if status == "ok" else f"; CALIBRATION FAILED ({status})"),
+                fontsize=8.5,
+            )
+            f = ds["frequency"].values
+            ph = (
+                ds["psd_acc_tangential_exp_heldout"].values
+                if "psd_acc_tangential_exp_heldout" in ds
+                else ds["psd_acc_tangential_exp"].values
+            )
+            if "psd_acc_tangential_pred_lower" in ds:
+                ax2.fill_between(
+                    f,
+                    ds["psd_acc_tangential_pred_lower"].values,
+                    ds["psd_acc_tangential_pred_upper"].values,
+                    color=col,
+                    alpha=0.22,
+                    lw=0,
+                    label=f"{lvl:g} % predictive interval",
+                )
+            ax2.semilogy(f, ds["psd_acc_tangential_sim"].values, color=col, lw=1.0, label="calibrated model")
+            ax2.semilogy(f, ph, color="k", lw=0.7, label="rig, held-out runs' mean")
+            ax2.axvline(
+                a["published_pad_frequency"], color="k", ls=":", lw=0.9, label="pad mode as published"
+            )
+            ax2.set_xlabel("frequency [Hz]")
+            ax2.set_ylabel("PSD pad tangential acc. [m2 s-4 Hz-1]")
+            ax2.set_title(
+                f"dominant frequency: measured {a['dominant_frequency_measured_heldout']:.4g} Hz (held-out), calibrated "
+                f"{a['dominant_frequency_calibrated']:.4g} Hz, as published {a['published_pad_frequency']:.4g} Hz",
+                fontsize=8.5,
+            )
+            ax2.legend(fontsize=8, loc="lower left", framealpha=0.85)
         ax.set_xlabel("speed [km/h]")
         ax.set_ylabel("RMS pad tangential acc. [m s-2]")
         ax.set_xlim(vb.max() + 1, 0)
         ax.set_ylim(bottom=0)
-        ax.legend(fontsize=6)
+        ax.legend(fontsize=8, loc="upper right", framealpha=0.85)
     fig.tight_layout()
     return fig
 

@@ -1,0 +1,227 @@
+"""The calibrated baseline's predictive distribution (docs/calibration.md, "Predictive distribution").
+
+A measured quantity ``y`` (the log of a mean RMS over ``n`` runs, a PSD band level, a dominant
+frequency) is predicted as ``y = g(theta) + e``: ``theta`` the calibration's draws (the
+training-run friction law's bootstrap samples and the model's parameters moved along their
+sensitivity to it, plus their own covariance: :mod:`brakefiv.calibrate.condition`), ``g`` the
+model, and ``e`` the run-to-run scatter of a mean of ``n`` runs, estimated from the training
+runs (``t`` distributed with their degrees of freedom). The linear response
+(:mod:`brakefiv.calibrate.model`) gives ``g`` for every draw at the cost of a spectrum; the
+time-domain model (:mod:`brakefiv.simulate.calibrated`) gives the centre where the two may
+differ (the friction nonlinearity) and the level of a self-excited mode, which the linear
+response cannot give. Intervals are central, of probability ``predictive.level``.
+
+**Stability.** A drag at speed ``v`` is self-excited under a draw when its effective damping
+ratio ``zeta_eff(v) < 0``; ``P(self-excited)`` is the fraction of draws. A stop's speed bin
+likewise, somewhere within the bin. A case with ``p_min <= P <= 1 - p_min``
+(``predictive.branch_min_probability``) is reported with both branches, each with its own
+predicted level and interval; a measurement is *explained* when it lies inside the interval
+of a branch of probability ``>= p_min``.
+"""
+
+from __future__ import annotations
+
+import math
+import warnings
+from collections.abc import Sequence
+from typing import Any
+
+import numpy as np
+
+from brakefiv.calibrate.model import Mode, StopGeometry, drag_response, stop_psd, stop_response
+
+
+def analytic_stop(
+    modes: Sequence[Mode],
+    geom: StopGeometry,
+    f: np.ndarray,
+    df: float,
+    band: tuple[float, float],
+    window: str = "hann",
+) -> dict[str, np.ndarray]:
+    """Linear response of every draw over the stop: ``rms`` (draws, bins) [m s-2], ``zeta_min``
+    (draws, bins) [1], ``psd`` (draws, f) the stop's expected Welch PSD [m2 s-4 Hz-1]."""
+    rms, zmin, psd = [], [], []
+    for m in modes:
+        r = stop_response(m, geom, f, df, band, None, window)
+        rms.append(np.sqrt(r.rms2))
+        zmin.append(r.zeta_min)
+        psd.append(stop_psd(r, geom.tau))
+    return {"rms": np.array(rms), "zeta_min": np.array(zmin), "psd": np.array(psd)}
+
+
+def analytic_drag(
+    modes: Sequence[Mode],
+    geom: StopGeometry,
+    v_kmh: float,
+    duration: float,
+    f: np.ndarray,
+    df: float,
+    band: tuple[float, float],
+    window: str = "hann",
+) -> dict[str, np.ndarray]:
+    """Linear response of every draw at constant speed: ``zeta_eff`` (draws,), ``rms`` (draws,)
+    [m s-2] (the quiet branch: damping floored at the record's build-up limit), ``psd``
+    (draws, f)."""
+    out = [drag_response(m, geom, v_kmh, duration, f, df, band, window) for m in modes]
+    return {
+        "zeta_eff": np.array([o["zeta_eff"] for o in out]),
+        "rms": np.sqrt(np.array([o["rms2"] for o in out])),
+        "psd": np.array([o["psd"] for o in out]),
+    }
+
+
+def stratified_draws(unstable: np.ndarray, n: int, p_min: float) -> list[int]:
+    """Draw indices for ``n`` time-domain runs: in proportion to ``P(self-excited)`` (the mean
+    of ``unstable``) but at least one run of every branch of probability ``>= p_min`` (when
+    ``n >= 2``); within a branch, the draws in their order."""
+    unstable = np.asarray(unstable, dtype=bool)
+    p = float(unstable.mean()) if unstable.size else 0.0
+    n_se = int(round(p * n))
+    if n >= 2:
+        if p >= p_min:
+            n_se = max(n_se, 1)
+        if 1.0 - p >= p_min:
+            n_se = min(n_se, n - 1)
+    n_se = int(np.clip(n_se, 0, n))
+    se, q = np.flatnonzero(unstable), np.flatnonzero(~unstable)
+    if se.size == 0:
+        n_se = 0
+    if q.size == 0:
+        n_se = n
+    pick_se = [int(se[i % se.size]) for i in range(n_se)] if n_se else []
+    pick_q = [int(q[i % q.size]) for i in range(n - n_se)] if n - n_se else []
+    return pick_q + pick_se
+
+
+def run_scatter(values: np.ndarray) -> tuple[np.ndarray, int]:
+    """Run-to-run scatter of the natural log of ``values`` (runs, ...): the std over runs
+    (ddof 1; NaN where fewer than two runs) and the degrees of freedom (runs - 1)."""
+    with warnings.catch_warnings():
+        warnings.simplefilter("ignore", RuntimeWarning)
+        lv = np.log(np.where(np.asarray(values) > 0, values, np.nan))
+        sd = np.nanstd(lv, axis=0, ddof=1)
+        n = np.sum(np.isfinite(lv), axis=0)
+    return np.where(n >= 2, sd, np.nan), int(max(np.max(n) - 1, 1)) if np.size(n) else 1
+
+
+def pooled(sd: np.ndarray) -> float:
+    """Root mean square of the finite values of ``sd`` (NaN if none)."""
+    x = np.asarray(sd, dtype=float)
+    x = x[np.isfinite(x)]
+    return float(np.sqrt(np.mean(x**2))) if x.size else float("nan")
+
+
+def interval(samples: np.ndarray, level: float, axis: int = 0) -> tuple[np.ndarray, np.ndarray]:
+    """Central interval of probability ``level`` of ``samples`` along ``axis``."""
+    a = 0.5 * (1.0 - level)
+    with warnings.catch_warnings():
+        warnings.simplefilter("ignore", RuntimeWarning)
+        return np.nanquantile(samples, a, axis=axis), np.nanquantile(samples, 1.0 - a, axis=axis)
+
+
+def scatter_noise(
+    rng: np.random.Generator, shape: tuple[int, ...], sd: np.ndarray | float, n: int, dof: int
+) -> np.ndarray:
+    """Samples of the run-to-run scatter of a mean of ``n`` runs: ``sd / sqrt(n) t_dof``."""
+    t = rng.standard_t(max(int(dof), 1), size=shape)
+    return np.nan_to_num(np.asarray(sd, dtype=float)) / math.sqrt(max(n, 1)) * t
+
+
+def log_interval(
+    center: np.ndarray,
+    shifts: np.ndarray,
+    sd: np.ndarray,
+    n: int,
+    dof: int,
+    level: float,
+    rng: np.random.Generator,
+    replicates: int = 20,
+) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+    """Predictive interval of ``log`` of a mean of ``n`` runs: ``center`` (..., the model's log
+    level) plus the draws' ``shifts`` (draws, ...) plus the scatter. Returns (samples, lower,
+    upper) in log units."""
+    s = center[None, ...] + np.nan_to_num(shifts)
+    s = np.repeat(s, replicates, axis=0)
+    s = s + scatter_noise(rng, s.shape, sd, n, dof)
+    lo, hi = interval(s, level)
+    return s, lo, hi
+
+
+def peaks(
+    psd: np.ndarray, f: np.ndarray, fmin: float, fmax: float, prominence_db: float = 3.0, top: int = 3
+) -> list[float]:
+    """Frequencies [Hz] of the ``top`` highest peaks of ``psd`` in ``[fmin, fmax]`` with at least
+    ``prominence_db`` prominence (the maximum if none)."""
+    from scipy.signal import find_peaks
+
+    sel = (f >= fmin) & (f <= fmax) & np.isfinite(psd) & (psd > 0)
+    if not sel.any():
+        return []
+    ff, pp = f[sel], 10.0 * np.log10(psd[sel])
+    idx, _ = find_peaks(pp, prominence=prominence_db)
+    if idx.size == 0:
+        return [float(ff[int(np.argmax(pp))])]
+    idx = idx[np.argsort(pp[idx])[::-1][:top]]
+    return [float(ff[i]) for i in idx]
+
+
+def dominant_distribution(
+    psd_draws: np.ndarray,
+    f: np.ndarray,
+    fmin: float,
+    fmax: float,
+    sd_db: np.ndarray,
+    n: int,
+    dof: int,
+    rng: np.random.Generator,
+    tolerance: float,
+    replicates: int = 20,
+) -> list[dict[str, float]]:
+    """Predictive distribution of the dominant frequency of a mean PSD of ``n`` runs.
+
+    Every draw's PSD (draws, f), each frequency perturbed by the run-to-run scatter of the PSD
+    level (``sd_db`` [dB] per frequency, of a mean of ``n`` runs), its maximum in ``[fmin,
+    fmax]``; the maxima are grouped within ``tolerance`` (relative) of each other. Returns
+    ``[{frequency, probability}, ...]`` by decreasing probability (the frequency: the group's
+    median).
+    """
+    band = (f >= fmin) & (f <= fmax)
+    if not band.any() or psd_draws.size == 0:
+        return []
+    ff = f[band]
+    lp = 10.0 * np.log10(np.maximum(psd_draws[:, band], 1e-300))
+    lp = np.repeat(lp, replicates, axis=0)
+    lp = lp + scatter_noise(rng, lp.shape, np.asarray(sd_db)[band], n, dof)
+    fm = ff[np.nanargmax(lp, axis=1)]
+    fm = np.sort(fm)
+    groups: list[list[float]] = []
+    for x in fm:
+        if groups and x <= groups[-1][0] * (1.0 + tolerance):
+            groups[-1].append(float(x))
+        else:
+            groups.append([float(x)])
+    out = [{"frequency": float(np.median(g)), "probability": len(g) / fm.size} for g in groups]
+    return sorted(out, key=lambda d: -d["probability"])
+
+
+def within(
+    value: float, peaks_: Sequence[dict[str, float]], tolerance: float, p_min: float, df: float
+) -> dict[str, Any] | None:
+    """The most probable predicted peak of probability ``>= p_min`` within ``tolerance``
+    (relative, at least one Welch bin ``df``) of ``value``, or None."""
+    for pk in peaks_:
+        if pk["probability"] >= p_min and abs(value - pk["frequency"]) <= max(
+            tolerance * pk["frequency"], df
+        ):
+            return pk
+    return None
+
+
+def branch_summary(p_se: float, p_min: float) -> str:
+    """``quiet``, ``self-excited`` or ``quiet or self-excited, P(self-excited) = 0.4``."""
+    if p_se < p_min:
+        return "quiet"
+    if p_se > 1.0 - p_min:
+        return "self-excited"
+    return f"quiet or self-excited, P(self-excited) = {p_se:.2g}"

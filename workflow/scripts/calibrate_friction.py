@@ -1,0 +1,17 @@
+"""Rule calibrate_friction: the friction law of a stop condition's training runs."""
+
+import brakefiv.runlog
+from brakefiv.calibrate.stage import calibrate_friction
+from brakefiv.io import write_json
+
+with brakefiv.runlog.job_log(snakemake.log[0]) as log:  # noqa: F821
+    i, p = snakemake.input, snakemake.params  # noqa: F821
+    doc = calibrate_friction(i.pre, dict(p.identify), dict(p.cfg), p.campaign)
+    log.info(
+        "T=%s degC: %s on runs %s, R2 %.4g %%",
+        doc["temperature"],
+        doc["params"],
+        doc["training_runs"],
+        doc["fit"]["r2_pct"],
+    )
+    write_json(snakemake.output[0], doc)  # noqa: F821

@@ -1,0 +1,16 @@
+"""Rule calibrate_validation: the calibrated baseline scored out of sample (validation.json)."""
+
+import brakefiv.runlog
+from brakefiv.calibrate.condition import read_calibration
+from brakefiv.calibrate.validate import validation
+from brakefiv.io import write_json
+
+with brakefiv.runlog.job_log(snakemake.log[0]) as log:  # noqa: F821
+    i, p = snakemake.input, snakemake.params  # noqa: F821
+    cal = read_calibration(i.calibration)
+    doc = validation(cal, i.friction, i.pre, i.stop, i.drags, dict(p.cfg), p.campaign, p.source)
+    for c in doc["criteria"]:
+        log.info(
+            "%s: %s %s (threshold %s; nulls %s)", c["id"], c["value"], c["unit"], c["threshold"], c["nulls"]
+        )
+    write_json(snakemake.output[0], doc)  # noqa: F821
