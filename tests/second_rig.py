@@ -18,6 +18,19 @@ the virtual rig, on purpose:
   exp(-gamma (T_disc - T_amb)) of a one-node disc with its own heat capacity and cooling, a
   first-order friction lag of time constant ``tau``.
 
+Options (absent: off, the defaults others' tests rely on):
+
+* ``feedback = {mass, forcing, gain, substeps}``: the first pad mode is a mass ``mass`` [kg]
+  held by the friction contact, ``x'' + 2 zeta w x' + w^2 x = u + N (mu(v_r - x') - mu(v_r)) / m``
+  (the friction law odd-extended through zero, so the pad can stick and slip): its negative
+  slope de-damps the mode and self-excites it where ``N mu' / (2 m w) < -zeta``; ``u`` is the
+  excitation below times ``forcing`` [m s-2], the recorded ``acc_tangential`` is ``gain x''``
+  plus ``second`` (default 0.3) times the second mode and noise (``acc_normal``: 0.3 ``gain
+  x''`` plus three times that of the second mode). Integrated by RK4 with ``substeps`` steps
+  per sample;
+* ``excitation = {kind: band, low, high}``: the excitation is white noise band-limited to
+  ``low .. high`` [Hz] (a temporal, band-limited process) instead of the default white noise.
+
 Ground truth is returned apart from the files (``truth`` dict); the analysis never sees it.
 Everything is computed on a coarse integration grid ``dt_int`` and interpolated to the sample
 rate, which keeps a 10 kHz campaign cheap.
@@ -25,6 +38,7 @@ rate, which keeps a 10 kHz campaign cheap.
 
 from __future__ import annotations
 
+import functools
 import math
 from collections.abc import Mapping, Sequence
 from pathlib import Path
@@ -73,6 +87,43 @@ def _mode(force: np.ndarray, fs: float, f0: float, zeta: float) -> np.ndarray:
     b = [0.0, r * math.sin(wd * dt) / wd * w * w]
     a = [1.0, -2 * r * math.cos(wd * dt), r * r]
     return lfilter(b, a, force)
+
+
+@functools.cache
+def _feedback_kernel():
+    """The compiled RK4 loop of the ``feedback`` option (numba; built on first use)."""
+    import numba
+
+    @numba.njit(cache=False)
+    def run(u, vr, nf, fs, f0, zeta, mass, mu_0, mu_d, v_s, v_e, level, sub):  # pragma: no cover - compiled
+        w = 2.0 * math.pi * f0
+        h = 1.0 / (fs * sub)
+        n = u.size
+        out = np.empty(n)
+        x, v = 0.0, 0.0
+
+        def mu(s):
+            a = abs(s)
+            m = (mu_d + (mu_0 - mu_d) / (1.0 + (a / v_s) ** 2)) * (1.0 - math.exp(-a / v_e)) * level
+            return m if s >= 0.0 else -m
+
+        for i in range(n):
+            ui, vri, ki = u[i], vr[i], nf[i] / mass
+            m0 = mu(vri)
+            for _ in range(sub):
+                a1 = -2.0 * zeta * w * v - w * w * x + ui + ki * (mu(vri - v) - m0)
+                x2, v2 = x + 0.5 * h * v, v + 0.5 * h * a1
+                a2 = -2.0 * zeta * w * v2 - w * w * x2 + ui + ki * (mu(vri - v2) - m0)
+                x3, v3 = x + 0.5 * h * v2, v + 0.5 * h * a2
+                a3 = -2.0 * zeta * w * v3 - w * w * x3 + ui + ki * (mu(vri - v3) - m0)
+                x4, v4 = x + h * v3, v + h * a3
+                a4 = -2.0 * zeta * w * v4 - w * w * x4 + ui + ki * (mu(vri - v4) - m0)
+                x += h / 6.0 * (v + 2.0 * v2 + 2.0 * v3 + v4)
+                v += h / 6.0 * (a1 + 2.0 * a2 + 2.0 * a3 + a4)
+            out[i] = -2.0 * zeta * w * v - w * w * x + ui + ki * (mu(vri - v) - m0)
+        return out
+
+    return run
 
 
 def simulate_run(
@@ -154,10 +205,44 @@ def simulate_run(
     tq_noise = _ar1(g, n, 1 / fs, 0.02 * force * rf * 0.4, 0.002) + g.normal(0, 0.01 * force * rf * 0.4, n)
     tq = col["T"] + tq_noise
     # friction-force fluctuation drives the pad modes; more excitation at higher sliding speed
-    excite = g.normal(0, 1, n) * (0.2 + col["w"] * rf) * np.sqrt(np.maximum(col["n"], 0) / 1000)
+    white = g.normal(0, 1, n)
+    exc = rig.get("excitation")
+    if exc is not None and exc.get("kind") == "band":
+        spec = np.fft.rfft(white)
+        fr = np.fft.rfftfreq(n, 1.0 / fs)
+        spec[(fr < float(exc["low"])) | (fr > float(exc["high"]))] = 0.0
+        white = np.fft.irfft(spec, n) * math.sqrt(fs / 2.0 / max(float(exc["high"]) - float(exc["low"]), 1.0))
+    excite = white * (0.2 + col["w"] * rf) * np.sqrt(np.maximum(col["n"], 0) / 1000)
     accs = [_mode(excite, fs, f, z) for f, z in rig["modes"]]
-    acc_t = 0.8 * accs[0] + 0.3 * accs[1] + g.normal(0, 0.05, n)
-    acc_n = 0.3 * accs[0] + 0.9 * accs[1] + g.normal(0, 0.05, n)
+    fb = rig.get("feedback")
+    if fb is not None:
+        f0, z0 = rig["modes"][0]
+        kernel = _feedback_kernel()
+        mode1 = kernel(
+            np.ascontiguousarray(excite * float(fb["forcing"])),
+            np.ascontiguousarray(col["w"] * rf),
+            np.ascontiguousarray(np.maximum(col["n"], 0.0)),
+            fs,
+            float(f0),
+            float(z0),
+            float(fb["mass"]),
+            law["mu_0"],
+            law["mu_d"],
+            law["v_s"],
+            law["v_e"],
+            level,
+            int(fb.get("substeps", 16)),
+        )
+        acc_t = (
+            float(fb.get("gain", 1.0)) * mode1 + float(fb.get("second", 0.3)) * accs[1] + g.normal(0, 0.05, n)
+        )
+    else:
+        acc_t = 0.8 * accs[0] + 0.3 * accs[1] + g.normal(0, 0.05, n)
+    if fb is not None:  # the normal channel sees the same first mode and three times the second
+        acc_n = 0.3 * float(fb.get("gain", 1.0)) * mode1 + 3.0 * float(fb.get("second", 0.3)) * accs[1]
+        acc_n = acc_n + g.normal(0, 0.05, n)
+    else:
+        acc_n = 0.3 * accs[0] + 0.9 * accs[1] + g.normal(0, 0.05, n)
     sound = 0.02 * (accs[0] + accs[1]) + g.normal(0, 0.002, n)
     data = {
         "speed": spd,

@@ -4,17 +4,23 @@
 
 1. the training runs of the held-out split (:func:`brakefiv.split.heldout_split`,
    ``calibrate.heldout_every``) and the friction law identified on them (``params_train.json``);
-2. the central fit of every forcing family of ``calibrate.families``
+2. the assignment of the spectral peaks to the tangential mode and the normal mode's imprint
+   (:func:`brakefiv.calibrate.data.starts`) and the speed bins where the mode self-excites (a
+   limit cycle: the linear response cannot give its level), from a first fit of
+   ``default_family`` over every bin per candidate assignment (the lowest BIC wins): bins with
+   an effective damping ratio below zero somewhere in them are left out of every RMS fit
+   (``self_excited_bins``), the same bins for every family;
+3. the central fit of every forcing family of ``calibrate.families``
    (:func:`brakefiv.calibrate.fit.profile_fit`);
-3. the family chosen by held-out likelihood: ``cv_folds`` folds of the training runs (by run
+4. the family chosen by held-out likelihood: ``cv_folds`` folds of the training runs (by run
    number), each family refitted on the other folds and scored on the held-out fold's mean PSD
    and RMS per bin (their Gaussian log-likelihood ``-(n_1 ln s_1^2 + n_2 ln s_2^2) / 2``,
    summed over folds); a family whose fit puts a damping ratio, a level or the floor at its
    bound is not chosen while another is left;
-4. the predictive draws: the friction law's bootstrap samples over the training runs, and for
+5. the predictive draws: the friction law's bootstrap samples over the training runs, and for
    each the model's parameters moved along their sensitivity to the law plus a normal draw of
    their covariance (:func:`brakefiv.calibrate.fit.laplace`);
-5. the checks: a damping ratio, a level or the floor at its bound is a failed calibration
+6. the checks: a damping ratio, a level or the floor at its bound is a failed calibration
    (``status: failed`` with the reasons), not a result.
 
 Nothing measured enters a prediction except these numbers: no spectrum or envelope is copied.
@@ -29,7 +35,7 @@ from typing import Any
 
 import numpy as np
 
-from brakefiv.calibrate.data import Condition, read_condition, stop_data
+from brakefiv.calibrate.data import Condition, read_condition, starts, stop_data
 from brakefiv.calibrate.fit import FitResult, Layout, Problem, fit_at, laplace, profile_fit
 from brakefiv.calibrate.forcing import Forcing, parse_family
 from brakefiv.calibrate.friction import friction_draws, load_law
@@ -198,9 +204,24 @@ def calibrate_condition(
     rows = np.flatnonzero(train)
     law = load_law(friction_doc)
     try:
-        data, start = stop_data(cond, rows, cfg)
         grid = _grid(cfg)
         fams = list(cfg["families"])
+        # the assignment of the peaks to the modes, and the bins where the mode self-excites,
+        # from a first fit of the default family over every bin per candidate assignment
+        best_first = None
+        for cand in starts(cond, rows, cfg):
+            dc, _ = stop_data(cond, rows, cfg, cand)
+            fc = profile_fit(Problem(dc, _layout(str(cfg["default_family"]), dc, cfg), law), grid)
+            n = dc.n_bands + int(dc.measured.sum())
+            score = fc.objective + fc.layout.size * math.log(n)
+            cand["first_fit_bic"] = score
+            if best_first is None or score < best_first[0]:
+                best_first = (score, cand, dc, fc)
+        _, start, data, first = best_first
+        resp = Problem(data, first.layout, law).response(first.x)
+        self_excited = np.isfinite(resp.zeta_min) & (resp.zeta_min < 0.0)
+        start["rms_mask"] = (~self_excited).tolist()
+        data, start = stop_data(cond, rows, cfg, start)
 
         def central(fam: str) -> FitResult:
             return profile_fit(Problem(data, _layout(fam, data, cfg), law), grid)
@@ -291,11 +312,15 @@ def calibrate_condition(
         "forcing": fdoc,
         "uncertainty": unc,
         "selection": selection,
+        "self_excited_bins": [
+            float(v) for v, e in zip(cond.speed, np.logical_not(start["rms_mask"]), strict=True) if e
+        ],
         "draws": dr,
         "settings": {
             "speed_subdivisions": int(cfg["speed_subdivisions"]),
             "psd_bands_per_octave": float(cfg["psd_bands_per_octave"]),
             "damping_bounds": [float(cfg["damping"]["min"]), float(cfg["damping"]["max"])],
+            "normal_start": None if data.normal is None else [float(data.normal[0]), float(data.normal[1])],
         },
         "units": {
             "frequency": "Hz",
@@ -360,11 +385,12 @@ def draw_modes(cal: Mapping[str, Any], n: int | None = None) -> list[Mode]:
         raise InputDataError(
             f"calibration draws: parameter names {dr['names']} do not match family {f0.family!r}"
         )
-    normal = None if f0.normal is None else (f0.normal[0], f0.normal[1])
+    ns = cal["settings"].get("normal_start")
+    normal = None if ns is None else (float(ns[0]), float(ns[1]))
     law = central.friction
     out = []
     rows = list(zip(dr["x"], dr["friction"], strict=True))
     for x, th in rows[: n if n is not None else len(rows)]:
         fr = Friction(law.law, tuple(float(v) for v in th), law.quantity, law.velocity)
-        out.append(lay.mode(np.asarray(x, dtype=float), fr, normal, f0.v_ref))
+        out.append(lay.mode(np.asarray(x, dtype=float), fr, normal, f0.v_ref, f0.speed_range))
     return out

@@ -192,9 +192,12 @@ def _nanmean(x: np.ndarray, axis: int = 0) -> np.ndarray:
         return np.nanmean(x, axis=axis)
 
 
-def normal_mode(cond: Condition, rows: np.ndarray, cfg: Mapping[str, Any]) -> tuple[float, float] | None:
+def normal_mode(
+    cond: Condition, rows: np.ndarray, cfg: Mapping[str, Any], exclude: float | None = None
+) -> tuple[float, float] | None:
     """``(f_nn, zeta_n)`` of the normal mode from the runs' mean ``acc_normal`` PSD (a single
-    SDOF fit around its dominant peak), None without a usable normal channel."""
+    SDOF fit around its highest peak, or its highest peak more than 3 % from ``exclude`` [Hz]:
+    a normal accelerometer also sees the tangential mode), None without a usable normal channel."""
     if cond.psd_normal is None:
         return None
     pn = _nanmean(cond.psd_normal[rows])
@@ -202,7 +205,18 @@ def normal_mode(cond: Condition, rows: np.ndarray, cfg: Mapping[str, Any]) -> tu
         return None
     pk = cfg["peak"]
     try:
-        fpn = dominant_peak(cond.f, pn, pk["min_frequency"], pk["max_frequency"])
+        if exclude is None:
+            fpn = dominant_peak(cond.f, pn, pk["min_frequency"], pk["max_frequency"])
+        else:
+            from scipy.signal import find_peaks
+
+            sel = (cond.f >= pk["min_frequency"]) & (cond.f <= pk["max_frequency"]) & (pn > 0)
+            ff, pp = cond.f[sel], 10.0 * np.log10(pn[sel])
+            idx, _ = find_peaks(pp, prominence=float(pk["prominence_db"]))
+            idx = [i for i in idx if abs(ff[i] - exclude) > 0.03 * exclude]
+            if not idx:
+                return None
+            fpn = float(ff[max(idx, key=lambda i: pp[i])])
         band = mode_band(fpn, fpn, cfg, cond.sampling_rate)
         nfit = fit_mode(cond.f, pn, fpn, band)
     except InputDataError:
@@ -220,15 +234,76 @@ def mode_band(lo_f: float, hi_f: float, cfg: Mapping[str, Any], fs: float) -> tu
     return lo, hi
 
 
+def _start(
+    cond: Condition, psd: np.ndarray, cfg: Mapping[str, Any], f_t: float, normal: tuple[float, float] | None
+) -> dict[str, Any]:
+    pk = cfg["peak"]
+    f_dom = dominant_peak(cond.f, psd, pk["min_frequency"], pk["max_frequency"])
+    lo_f = min(f_t, f_dom, normal[0]) if normal else min(f_t, f_dom)
+    hi_f = max(f_t, f_dom, normal[0]) if normal else max(f_t, f_dom)
+    mband = mode_band(lo_f, hi_f, cfg, cond.sampling_rate)
+    single = fit_mode(cond.f, psd, f_t, mband, normal)
+    return {
+        "normal": normal,
+        "frequency": single["frequency"],
+        "damping_ratio": single["damping_ratio"],
+        "ratio": single["ratio"] if normal else 0.0,
+        "dominant_frequency": f_dom,
+        "tangential_peak": f_t,
+        "mode_band": mband,
+        "single_sdof": single,
+    }
+
+
+def starts(
+    cond: Condition, rows: np.ndarray, cfg: Mapping[str, Any], psd: np.ndarray | None = None
+) -> list[dict[str, Any]]:
+    """The candidate assignments of the peaks to the pad's tangential mode and the normal mode's
+    imprint, each with a single-SDOF start fit (the calibration keeps the one its first fit
+    explains best, :func:`brakefiv.calibrate.condition.calibrate_condition`):
+
+    1. the normal mode at the normal channel's highest peak, the tangential mode at the highest
+       tangential peak of ``peak.prominence_db`` beside its imprint (or, without one, the
+       tangential PSD's dominant peak and no imprint) — where the normal channel sees mostly
+       the normal mode;
+    2. the tangential mode at the tangential PSD's dominant peak, the normal mode at the normal
+       channel's highest peak away from it — where the normal channel sees the tangential
+       mode best (a self-exciting pad, say);
+    3. the dominant peak and no imprint.
+    """
+    if psd is None:
+        psd = _nanmean(cond.psd[rows])
+    pk = cfg["peak"]
+    f_dom = dominant_peak(cond.f, psd, pk["min_frequency"], pk["max_frequency"])
+    out: list[dict[str, Any]] = []
+    normal = normal_mode(cond, rows, cfg)
+    f_peak = tangential_peak(
+        cond.f, psd, pk["min_frequency"], pk["max_frequency"], normal, float(pk["prominence_db"])
+    )
+    if f_peak is not None and normal is not None:
+        out.append(_start(cond, psd, cfg, f_peak, normal))
+    other = normal_mode(cond, rows, cfg, exclude=f_dom)
+    if other is not None:
+        out.append(_start(cond, psd, cfg, f_dom, other))
+    out.append(_start(cond, psd, cfg, f_dom, None))
+    uniq: list[dict[str, Any]] = []
+    for c in out:
+        key = (round(c["tangential_peak"]), None if c["normal"] is None else round(c["normal"][0], -1))
+        if all(
+            key != (round(u["tangential_peak"]), None if u["normal"] is None else round(u["normal"][0], -1))
+            for u in uniq
+        ):
+            uniq.append(c)
+    return uniq
+
+
 def stop_data(
     cond: Condition, rows: np.ndarray, cfg: Mapping[str, Any], start: dict[str, Any] | None = None
 ) -> tuple[StopData, dict[str, Any]]:
     """The data of one estimate from the runs ``rows`` (indices into ``cond.runs``, repeats allowed).
 
-    ``start`` (from the central estimate) fixes the peak decisions and the normal mode of a
-    resample, so that every resample fits the same model; without it they are made here:
-    the dominant peak, the normal mode, whether a tangential peak stands beside the normal
-    mode's imprint (``peak.prominence_db``), and a single-SDOF fit for the start values.
+    ``start`` (one of :func:`starts`) fixes the peak decisions and the normal mode, so that
+    every subset of runs fits the same model; default: the first of :func:`starts`.
     """
     band = fit_band(cond, cfg)
     sel = (cond.f >= band[0]) & (cond.f <= band[1])
@@ -246,41 +321,8 @@ def stop_data(
         rms2 = np.nanmean(np.where(win > 0, rms**2, np.nan), axis=0)
     energy = np.nansum(rms**2 * win, axis=0)
     geom = geometry(cond, rows, cfg["pad_mass"], cfg["speed_subdivisions"])
-    pk = cfg["peak"]
     if start is None:
-        normal = normal_mode(cond, rows, cfg)
-        f_dom = dominant_peak(cond.f, psd, pk["min_frequency"], pk["max_frequency"])
-        f_peak = tangential_peak(
-            cond.f, psd, pk["min_frequency"], pk["max_frequency"], normal, float(pk["prominence_db"])
-        )
-        if f_peak is None:
-            normal, f_peak = None, f_dom
-        lo_f = min(f_peak, f_dom, normal[0]) if normal else f_dom
-        hi_f = max(f_peak, f_dom, normal[0]) if normal else f_dom
-        mband = mode_band(lo_f, hi_f, cfg, cond.sampling_rate)
-        single = fit_mode(cond.f, psd, f_dom, mband)
-        if normal is not None:
-            # with the normal-mode imprint, started off the normal peak; kept if the BIC (same
-            # band, one parameter more) says so (a rig whose normal accelerometer sees the
-            # tangential mode keeps the plain fit)
-            with_n = fit_mode(cond.f, psd, f_peak, mband, normal)
-            n = int(np.sum((cond.f >= mband[0]) & (cond.f <= mband[1])))
-            if n * math.log(with_n["log_rms_residual"] ** 2) + 5 * math.log(n) < n * math.log(
-                single["log_rms_residual"] ** 2
-            ) + 4 * math.log(n):
-                single = with_n
-            else:
-                normal = None
-        start = {
-            "normal": normal,
-            "frequency": single["frequency"],
-            "damping_ratio": single["damping_ratio"],
-            "ratio": single["ratio"] if normal else 0.0,
-            "dominant_frequency": f_dom,
-            "tangential_peak": f_peak,
-            "mode_band": mband,
-            "single_sdof": single,
-        }
+        start = starts(cond, rows, cfg, psd)[0]
     normal = start["normal"]
     return StopData(
         geom=geom,
@@ -296,4 +338,5 @@ def stop_data(
         fn_start=float(start["frequency"]),
         zeta_start=float(start["damping_ratio"]),
         rho_start=max(float(start.get("ratio", 0.0)), 1e-4),
+        rms_mask=None if start.get("rms_mask") is None else np.asarray(start["rms_mask"], dtype=bool),
     ), start

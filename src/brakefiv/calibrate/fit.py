@@ -2,7 +2,8 @@
 
 Data (docs/calibration.md, "Fit"): the training runs' mean Welch PSD of ``acc_tangential``
 over the band and their mean rms^2 per speed bin. The model (:mod:`brakefiv.calibrate.model`)
-gives both from ``f_n``, ``zeta_s``, the forcing's shape, the normal-mode share ``w``, the
+gives both from ``f_n``, ``zeta_s``, the forcing's shape, the normal-mode share ``w`` (and the
+normal mode itself, started from the normal channel's estimate), the
 measurement floor ``N_0`` and the speed laws, with the slope of the identified friction law.
 
 * **Shape step**: ``f_n``, the shape parameters, ``w`` and ``N_0`` from the PSD's *shape*,
@@ -12,8 +13,9 @@ measurement floor ``N_0`` and the speed laws, with the slope of the identified f
   every band counts once: neighbouring Welch bins share their window's leakage, and a smooth
   misfit would make hundreds of them err together, yet the peak keeps the grid's resolution.
 * **Law step**: the speed laws from the bins' rms^2 (``L(v_b) int <|H_a|^2>_b Phi df + N_0 B``),
-  every measured bin through a soft-L1 loss beyond three times the residual scale (a bin the
-  linear response cannot carry, e.g. one that self-excites, must not pull the mode).
+  through a soft-L1 loss beyond three times the residual scale, over the bins of ``rms_mask``:
+  the calibration leaves out the bins where the mode self-excites (a limit cycle, which the
+  linear response cannot give: :mod:`brakefiv.calibrate.condition`).
 * **Damping**: ``zeta_s`` profiled on a log grid (the steps alternated twice at each point,
   warm-started along the grid), then refined at the vertex of the parabola through the best
   point and its neighbours, for the
@@ -78,11 +80,12 @@ class StopData:
     log_psd: np.ndarray  # ln of the runs' mean PSD on f
     rms2: np.ndarray  # (bins,) runs' mean rms^2 [m2 s-4] (NaN where no run has a window)
     energy: np.ndarray  # (bins,) sum over runs of rms^2 x windows (mixture weights)
-    normal: tuple[float, float] | None  # (f_nn, zeta_n) of the normal mode
+    normal: tuple[float, float] | None  # (f_nn, zeta_n) of the normal mode: the normal channel's estimate
     groups: np.ndarray  # (nf,) fractional-octave band of each frequency of f
     fn_start: float
     zeta_start: float
     rho_start: float = 1e-2
+    rms_mask: np.ndarray | None = None  # bins whose rms^2 the fit uses (None: every measured bin)
     weights: np.ndarray = field(init=False)
 
     def __post_init__(self) -> None:
@@ -92,13 +95,24 @@ class StopData:
         self.weights = 1.0 / counts[self.groups]
 
     @property
+    def speed_range(self) -> tuple[float, float] | None:
+        """Lowest and highest bin centre [km/h] the RMS fit uses: the laws hold their values
+        beyond them (no extrapolation into self-excited or unmeasured speeds)."""
+        m = self.measured
+        if not m.any():
+            return None
+        v = np.asarray(self.geom.v_bin, dtype=float)[m]
+        return float(v.min()), float(v.max())
+
+    @property
     def n_bands(self) -> int:
         return int(self.groups.max()) + 1
 
     @property
     def measured(self) -> np.ndarray:
-        """Bins with a measured rms^2."""
-        return np.isfinite(self.rms2) & (self.rms2 > 0)
+        """Bins whose measured rms^2 the fit uses: measured, and in ``rms_mask``."""
+        m = np.isfinite(self.rms2) & (self.rms2 > 0)
+        return m if self.rms_mask is None else m & np.asarray(self.rms_mask, dtype=bool)
 
 
 @dataclass(frozen=True)
@@ -132,7 +146,7 @@ class Layout:
         out = ["log_frequency", "log_structural_damping_ratio"]
         out += [f"shape.{n}" for n in SHAPES[self.shape_kind][0]]
         if self.normal:
-            out.append("logit_normal_share")
+            out += ["logit_normal_share", "log_normal_frequency_ratio", "log_normal_damping_ratio"]
         if self.floor:
             out.append("log_floor")
         if self.law_kind == "two":
@@ -173,6 +187,10 @@ class Layout:
                 a, b = SHAPES[self.shape_kind][1][k], SHAPES[self.shape_kind][2][k]
             elif n == "logit_normal_share":
                 a, b = SHARE_BOUNDS
+            elif n == "log_normal_frequency_ratio":  # f_nn / the normal channel's estimate
+                a, b = math.log(0.8), math.log(1.25)
+            elif n == "log_normal_damping_ratio":
+                a, b = math.log(self.zeta_bounds[0]), math.log(self.zeta_bounds[1])
             elif n.startswith(("log_level", "log_floor")):
                 a, b = LOG_LEVEL_BOUNDS
             else:
@@ -183,22 +201,30 @@ class Layout:
 
     def bound_checked(self) -> list[int]:
         """Indices whose value at a bound fails the calibration: the damping ratio, the levels
-        and the floor (the normal share's ends, 0 and 1, are physical limits)."""
+        and the floor (the normal share's ends, 0 and 1, are physical limits; a speed exponent or
+        a shape parameter at its bound is reported, not a failure: the laws are not extrapolated
+        beyond the fitted speeds, :attr:`brakefiv.calibrate.forcing.Forcing.speed_range`)."""
         return [
             i
             for i, n in enumerate(self.names)
             if n in ("log_structural_damping_ratio", "log_floor") or n.startswith("log_level")
         ]
 
-    def forcing(self, x: np.ndarray, normal: tuple[float, float] | None, v_ref: float) -> Forcing:
+    def forcing(
+        self,
+        x: np.ndarray,
+        normal: tuple[float, float] | None,
+        v_ref: float,
+        speed_range: tuple[float, float] | None = None,
+    ) -> Forcing:
         nm = self.names
         fn = math.exp(x[0])
         shape = tuple(float(x[nm.index(f"shape.{n}")]) for n in SHAPES[self.shape_kind][0])
         imprint = None
         if self.normal and normal is not None:
             imprint = (
-                float(normal[0]),
-                float(normal[1]),
+                float(normal[0]) * math.exp(x[nm.index("log_normal_frequency_ratio")]),
+                math.exp(x[nm.index("log_normal_damping_ratio")]),
                 1.0 / (1.0 + math.exp(-x[nm.index("logit_normal_share")])),
             )
         floor = math.exp(x[nm.index("log_floor")]) if self.floor else 0.0
@@ -211,12 +237,17 @@ class Layout:
             laws = ((math.exp(x[nm.index("log_level_1")]), float(x[nm.index("speed_exponent_1")])),)
         else:  # tied: a surface process with wavenumber spectrum k^-w: S ~ v^(w - 1) f^-w
             laws = ((math.exp(x[nm.index("log_level_1")]), float(x[nm.index("shape.exponent")]) - 1.0),)
-        return Forcing(self.family, shape, laws, floor, fn, v_ref, self.band, imprint)
+        return Forcing(self.family, shape, laws, floor, fn, v_ref, self.band, imprint, speed_range)
 
     def mode(
-        self, x: np.ndarray, friction: Friction, normal: tuple[float, float] | None, v_ref: float
+        self,
+        x: np.ndarray,
+        friction: Friction,
+        normal: tuple[float, float] | None,
+        v_ref: float,
+        speed_range: tuple[float, float] | None = None,
     ) -> Mode:
-        return Mode(math.exp(x[0]), math.exp(x[1]), self.forcing(x, normal, v_ref), friction)
+        return Mode(math.exp(x[0]), math.exp(x[1]), self.forcing(x, normal, v_ref, speed_range), friction)
 
 
 @dataclass
@@ -255,7 +286,9 @@ class Problem:
             raise InputDataError("no speed bin with measured vibration energy inside the records")
 
     def response(self, x: np.ndarray) -> Any:
-        mode = self.layout.mode(x, self.friction, self.data.normal, self.data.geom.v_ref)
+        mode = self.layout.mode(
+            x, self.friction, self.data.normal, self.data.geom.v_ref, self.data.speed_range
+        )
         d = self.data
         return stop_response(mode, d.geom, d.f, d.df, d.band, self.slopes, d.window)
 
@@ -272,7 +305,7 @@ class Problem:
         """ln(model / measured) rms^2 of the measured bins, from a response's gain integrals
         (the laws and floor of ``x``: no new response needed)."""
         d = self.data
-        forcing = self.layout.forcing(x, d.normal, d.geom.v_ref)
+        forcing = self.layout.forcing(x, d.normal, d.geom.v_ref, d.speed_range)
         model = forcing.law(d.geom.v_bin) * resp.gain_integral + forcing.floor * (d.band[1] - d.band[0])
         m = d.measured
         with np.errstate(divide="ignore", invalid="ignore"):
@@ -297,6 +330,7 @@ def start_vector(problem: Problem) -> np.ndarray:
     if lay.normal:
         w = float(np.clip(d.rho_start / (1.0 + d.rho_start), 1e-4, 1.0 - 1e-4))
         x[nm.index("logit_normal_share")] = math.log(w / (1.0 - w))
+        x[nm.index("log_normal_damping_ratio")] = math.log(np.clip(d.normal[1], *lay.zeta_bounds))
     if lay.floor:
         x[nm.index("log_floor")] = float(np.min(d.log_psd)) + math.log(0.1)
     if lay.law_kind == "two":
@@ -403,7 +437,9 @@ def profile_fit(problem: Problem, grid: Sequence[float], x0: np.ndarray | None =
     return FitResult(
         layout=lay,
         x=x,
-        mode=lay.mode(x, problem.friction, problem.data.normal, problem.data.geom.v_ref),
+        mode=lay.mode(
+            x, problem.friction, problem.data.normal, problem.data.geom.v_ref, problem.data.speed_range
+        ),
         objective=objective(problem, s1, s2),
         s_psd=s1,
         s_rms=s2,

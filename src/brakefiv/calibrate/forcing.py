@@ -46,7 +46,7 @@ from brakefiv.errors import ConfigError, InputDataError
 
 #: natural-log level bounds [ln(m2 s-4 Hz-1)]: a fitted level at either is a failed calibration
 LOG_LEVEL_BOUNDS = (math.log(1e-16), math.log(1e8))
-#: bounds of a speed exponent [1]
+#: bounds of a speed exponent [1] (a surface process with a wavenumber spectrum k^-w has b = w - 1)
 SPEED_EXPONENT_BOUNDS = (-6.0, 6.0)
 
 #: family -> (shape, law): shape ``power`` | ``band``; law ``tied`` (one law, exponent w - 1 of
@@ -102,6 +102,7 @@ class Forcing:
     v_ref: float
     band: tuple[float, float]
     normal: tuple[float, float, float] | None = None
+    speed_range: tuple[float, float] | None = None
 
     @property
     def shape_kind(self) -> str:
@@ -127,8 +128,12 @@ class Forcing:
         return np.where((f >= self.band[0]) & (f <= self.band[1]), out, 0.0)
 
     def law(self, v: np.ndarray | float) -> np.ndarray:
-        """``L(v)`` [m2 s-4 Hz-1] at vehicle speeds ``v`` [km/h]."""
-        x = np.maximum(np.asarray(v, dtype=float), 1e-6) / self.v_ref
+        """``L(v)`` [m2 s-4 Hz-1] at vehicle speeds ``v`` [km/h], held at its values at the ends
+        of ``speed_range`` beyond them (the laws are not extrapolated)."""
+        vv = np.asarray(v, dtype=float)
+        if self.speed_range is not None:
+            vv = np.clip(vv, self.speed_range[0], self.speed_range[1])
+        x = np.maximum(vv, 1e-6) / self.v_ref
         return np.sum([a * x**b for a, b in self.laws], axis=0)
 
     def psd(self, f: np.ndarray, v: np.ndarray | float) -> np.ndarray:
@@ -151,10 +156,13 @@ class Forcing:
             "reference_frequency": float(self.fn),
             "reference_speed": float(self.v_ref),
             "band": [float(self.band[0]), float(self.band[1])],
+            "speed_range": None
+            if self.speed_range is None
+            else [float(self.speed_range[0]), float(self.speed_range[1])],
             "normal_imprint": None
             if self.normal is None
             else dict(
-                zip(("frequency", "damping_ratio", "ratio"), (float(v) for v in self.normal), strict=True)
+                zip(("frequency", "damping_ratio", "share"), (float(v) for v in self.normal), strict=True)
             ),
             "units": {
                 "level": "m2 s-4 Hz-1 (acceleration-equivalent force PSD at f_n and v_ref)",
@@ -163,6 +171,7 @@ class Forcing:
                 "reference_frequency": "Hz",
                 "reference_speed": "km/h",
                 "band": "Hz",
+                "speed_range": "km/h (the laws hold their end values beyond it)",
             },
         }
 
@@ -177,8 +186,9 @@ class Forcing:
             normal = (
                 None
                 if ni is None
-                else (float(ni["frequency"]), float(ni["damping_ratio"]), float(ni["ratio"]))
+                else (float(ni["frequency"]), float(ni["damping_ratio"]), float(ni["share"]))
             )
+            sr = doc.get("speed_range")
             return cls(
                 fam,
                 sp,
@@ -188,6 +198,7 @@ class Forcing:
                 float(doc["reference_speed"]),
                 (float(doc["band"][0]), float(doc["band"][1])),
                 normal,
+                None if sr is None else (float(sr[0]), float(sr[1])),
             )
         except (KeyError, TypeError, ValueError, IndexError, ConfigError) as exc:
             raise InputDataError(f"{where}: malformed forcing block ({exc})") from None
@@ -214,7 +225,8 @@ def forcing_series(
     lo, hi = band if band is not None else forcing.band
     sel = (fr >= lo) & (fr <= hi) & (fr > 0)
     shape = np.where(sel, forcing.shape(np.where(sel, fr, forcing.fn)), 0.0)
-    x = v / forcing.v_ref
+    vc = v if forcing.speed_range is None else np.clip(v, forcing.speed_range[0], forcing.speed_range[1])
+    x = vc / forcing.v_ref
     out = np.zeros(n)
     for level, expo in forcing.laws:
         spec = np.fft.rfft(rng.standard_normal(nfft)) * np.sqrt(shape * float(level) / (2.0 * dt))
