@@ -11,7 +11,7 @@
    an effective damping ratio below zero somewhere in them are left out of every RMS fit
    (``self_excited_bins``), the same bins for every family;
 3. the central fit of every forcing family of ``calibrate.families``
-   (:func:`brakefiv.calibrate.fit.profile_fit`);
+   (:func:`brakefiv.calibrate.fit.profile_fit`), its damping profiled around the first fit's;
 4. the family chosen by held-out likelihood: ``cv_folds`` folds of the training runs (by run
    number), each family refitted on the other folds and scored on the held-out fold's mean PSD
    and RMS per bin (their Gaussian log-likelihood ``-(n_1 ln s_1^2 + n_2 ln s_2^2) / 2``,
@@ -223,8 +223,13 @@ def calibrate_condition(
         start["rms_mask"] = (~self_excited).tolist()
         data, start = stop_data(cond, rows, cfg, start)
 
+        # every family profiled around the first fit's damping (the profile's shape is the
+        # damping's, barely the family's): three points a factor 1.5 apart and the parabola
+        z0 = first.mode.structural_damping_ratio
+        local = [z0 / 1.5, z0, z0 * 1.5]
+
         def central(fam: str) -> FitResult:
-            return profile_fit(Problem(data, _layout(fam, data, cfg), law), grid)
+            return profile_fit(Problem(data, _layout(fam, data, cfg), law), local)
 
         fits = dict(zip(fams, fork_map(central, fams, workers), strict=True))
         family, selection = select_family(cond, rows, start, fits, law, cfg, workers)

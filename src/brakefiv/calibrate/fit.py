@@ -17,8 +17,8 @@ measurement floor ``N_0`` and the speed laws, with the slope of the identified f
   the calibration leaves out the bins where the mode self-excites (a limit cycle, which the
   linear response cannot give: :mod:`brakefiv.calibrate.condition`).
 * **Damping**: ``zeta_s`` profiled on a log grid (the steps alternated twice at each point,
-  warm-started along the grid), then refined at the vertex of the parabola through the best
-  point and its neighbours, for the
+  warm-started along the grid), refined at the vertex of the parabola through the best point
+  and its neighbours and finally jointly with every other parameter, for the
   joint Gaussian likelihood of the two sets of log residuals, ``n_1 ln s_1^2 + n_2 ln s_2^2``.
 
 :func:`laplace` gives the parameters' covariance from the Jacobian of the stacked, scaled
@@ -42,7 +42,7 @@ from brakefiv.calibrate.forcing import (
     Forcing,
     parse_family,
 )
-from brakefiv.calibrate.model import Mode, StopGeometry, stop_response
+from brakefiv.calibrate.model import Mode, StopGeometry, combine, stop_gains
 from brakefiv.errors import InputDataError
 from brakefiv.laws import Friction
 
@@ -282,15 +282,31 @@ class Problem:
     def __init__(self, data: StopData, layout: Layout, friction: Friction) -> None:
         self.data, self.layout, self.friction = data, layout, friction
         self.slopes = data.geom.slopes(friction)
+        self._gains: tuple[tuple[float, float], Any] | None = None
         if not (data.energy > 0).any():
             raise InputDataError("no speed bin with measured vibration energy inside the records")
 
     def response(self, x: np.ndarray) -> Any:
-        mode = self.layout.mode(
-            x, self.friction, self.data.normal, self.data.geom.v_ref, self.data.speed_range
-        )
+        """The response at ``x``; the gains are cached on ``(f_n, zeta_s)`` (the other
+        parameters change only the forcing: a finite-difference Jacobian then costs one gain
+        evaluation per step in ``f_n`` or ``zeta_s``)."""
         d = self.data
-        return stop_response(mode, d.geom, d.f, d.df, d.band, self.slopes, d.window)
+        mode = self.layout.mode(x, self.friction, d.normal, d.geom.v_ref, d.speed_range)
+        key = (float(x[0]), float(x[1]))
+        if self._gains is None or self._gains[0] != key:
+            g = stop_gains(
+                mode.frequency,
+                mode.structural_damping_ratio,
+                mode.coupling(d.geom),
+                d.geom,
+                self.slopes,
+                d.f,
+                d.df,
+                d.band,
+                d.window,
+            )
+            self._gains = (key, g)
+        return combine(self._gains[1], mode.forcing, d.geom, d.f, d.band)
 
     def psd_residuals(self, x: np.ndarray, resp: Any | None = None) -> np.ndarray:
         d = self.data
@@ -407,8 +423,9 @@ def objective(problem: Problem, s_psd: float, s_rms: float) -> float:
 
 def profile_fit(problem: Problem, grid: Sequence[float], x0: np.ndarray | None = None) -> FitResult:
     """Central fit of a family: ``zeta_s`` profiled on ``grid`` (the steps at each point,
-    warm-started along the grid), then refined at the vertex of the parabola through the best
-    point and its neighbours."""
+    warm-started along the grid; extended by its spacing while the minimum is at an end),
+    refined at the vertex of the parabola through the best point and its neighbours, then
+    every parameter together (:func:`joint`)."""
     lay = problem.layout
     lo, hi = lay.bounds()
     x = start_vector(problem) if x0 is None else np.asarray(x0, dtype=float).copy()
@@ -419,6 +436,22 @@ def profile_fit(problem: Problem, grid: Sequence[float], x0: np.ndarray | None =
         x, s1, s2, _ = fit_at(problem, x)
         prof.append(objective(problem, s1, s2))
         xs.append(x.copy())
+    # a minimum at an end of the grid: the grid is extended by its spacing until it is inside
+    step = float(lg[1] - lg[0]) if lg.size > 1 else math.log(1.5)
+    for _ in range(8):
+        i = int(np.argmin(prof))
+        if 0 < i < lg.size - 1:
+            break
+        z = lg[0] - step if i == 0 else lg[-1] + step
+        if not lo[1] <= z <= hi[1]:
+            break
+        y = xs[i].copy()
+        y[1] = z
+        y, s1, s2, _ = fit_at(problem, y)
+        if i == 0:
+            lg, prof, xs = np.concatenate([[z], lg]), [objective(problem, s1, s2), *prof], [y, *xs]
+        else:
+            lg, prof, xs = np.concatenate([lg, [z]]), [*prof, objective(problem, s1, s2)], [*xs, y]
     i = int(np.argmin(prof))
     best_x, best = xs[i], prof[i]
     if 0 < i < lg.size - 1:
@@ -434,6 +467,7 @@ def profile_fit(problem: Problem, grid: Sequence[float], x0: np.ndarray | None =
             if objective(problem, s1, s2) < best:
                 best_x = y
     x, s1, s2, _ = fit_at(problem, best_x)
+    x, s1, s2 = joint(problem, x, s1, s2)
     return FitResult(
         layout=lay,
         x=x,
@@ -448,6 +482,23 @@ def profile_fit(problem: Problem, grid: Sequence[float], x0: np.ndarray | None =
         at_bound=binding(lay, x),
         profile={"grid": [float(math.exp(z)) for z in lg], "objective": [float(v) for v in prof]},
     )
+
+
+def joint(
+    problem: Problem, x0: np.ndarray, s1: float, s2: float, max_nfev: int = 60
+) -> tuple[np.ndarray, float, float]:
+    """Every parameter refined together from ``x0`` (the profile's best point: the alternated
+    steps at a fixed damping stop short of the joint optimum), the residuals scaled by that
+    point's ``s_1``, ``s_2`` (soft-L1 beyond three of them); kept if the objective improves.
+    Returns (x, s_psd, s_rms)."""
+    lay = problem.layout
+    lo, hi = lay.bounds()
+    x = _lsq(lambda y: stacked(problem, y, s1, s2), x0, lo, hi, max_nfev, loss="soft_l1")
+    resp = problem.response(x)
+    n1, n2 = rms(problem.psd_residuals(x, resp), problem.data.n_bands), rms(problem.rms_residuals(x, resp))
+    if objective(problem, n1, n2) < objective(problem, s1, s2):
+        return x, n1, n2
+    return np.asarray(x0, dtype=float), s1, s2
 
 
 def binding(layout: Layout, x: np.ndarray, rtol: float = 1e-3) -> list[str]:

@@ -144,6 +144,79 @@ def _zeta_table(
     return grid, j, a
 
 
+@dataclass
+class Gains:
+    """The mode's gains over a stop's bins, for one ``f_n``, ``zeta_s`` and friction slope (what
+    does not depend on the forcing: :func:`stop_gains`)."""
+
+    zeta_min: np.ndarray  # (bins,) unfloored smallest effective damping ratio
+    zeta: np.ndarray  # (bins, speeds) floored
+    has: np.ndarray  # (bins,) bins with speeds
+    fine: np.ndarray  # integration grid [Hz]
+    w_fine: np.ndarray  # its trapezoid weights
+    gain_fine: np.ndarray  # (bins, fine) bin-mean |H_a|^2
+    gain_welch: np.ndarray  # (bins, f) bin-mean expected Welch gain
+
+
+def stop_gains(
+    fn: float,
+    zeta_s: float,
+    coupling: float,
+    geom: StopGeometry,
+    slopes: np.ndarray,
+    f: np.ndarray,
+    df: float,
+    band: tuple[float, float],
+    window: str = "hann",
+) -> Gains:
+    """The bins' mean gains (module docstring): the sub-speeds' gains interpolated (linearly in
+    ``log zeta``, grid points 12 % apart) from a table over the damping ratios that occur."""
+    wn = 2.0 * math.pi * fn
+    z_raw = zeta_s + coupling * slopes
+    floor = build_up_floor(wn, geom.bin_time)
+    z = np.maximum(z_raw, np.maximum(floor, 1e-7)[:, None])
+    valid = np.isfinite(z)
+    nb = z.shape[0]
+    counts = valid.sum(axis=1)
+    has = counts > 0
+    with np.errstate(invalid="ignore"):
+        zmin = np.where(has, np.nanmin(np.where(valid, z_raw, np.inf), axis=1), np.nan)
+    if not has.any():
+        fine = np.asarray(band, dtype=float)
+        return Gains(
+            zmin,
+            np.where(valid, z, np.nan),
+            has,
+            fine,
+            trapezoid_weights(fine),
+            np.zeros((nb, 2)),
+            np.zeros((nb, f.size)),
+        )
+    rows_b, _ = np.nonzero(valid)
+    zr = z[valid]
+    grid, j, a = _zeta_table(zr)
+    # per bin, weights of the table's damping values (the mean over the bin's speeds)
+    wts = np.zeros((nb, grid.size))
+    np.add.at(wts, (rows_b, j), (1.0 - a) / counts[rows_b])
+    np.add.at(wts, (rows_b, j + 1), a / counts[rows_b])
+    fine = fine_grid(band, fn, f, float(grid[0]))
+    gain_fine = wts @ sdof_gain(fine[None, :], fn, grid[:, None])
+    gain_welch = wts @ welch_gain(f, fn, grid, df, window)
+    return Gains(zmin, np.where(valid, z, np.nan), has, fine, trapezoid_weights(fine), gain_fine, gain_welch)
+
+
+def combine(
+    g: Gains, forcing: Forcing, geom: StopGeometry, f: np.ndarray, band: tuple[float, float]
+) -> Response:
+    """The response of the gains ``g`` to ``forcing``."""
+    gi = g.gain_fine @ (forcing.shape(g.fine) * g.w_fine)
+    law = forcing.law(geom.v_bin)
+    n0 = forcing.floor
+    rms2 = np.where(g.has, law * gi + n0 * (band[1] - band[0]), np.nan)
+    psd = np.where(g.has[:, None], law[:, None] * g.gain_welch * forcing.shape(f)[None, :] + n0, np.nan)
+    return Response(rms2, psd, g.zeta_min, g.zeta, np.where(g.has, gi, np.nan), law)
+
+
 def stop_response(
     mode: Mode,
     geom: StopGeometry,
@@ -155,43 +228,13 @@ def stop_response(
 ) -> Response:
     """The model's response over the stop's bins (module docstring); ``f`` the Welch grid [Hz]
     on which the bins' PSDs are returned, ``df`` [Hz] its bin width, ``band`` [Hz] of the RMS
-    integral.
-
-    The gains of the bins' sub-speeds are interpolated (linearly in ``log zeta``, grid points
-    8 % apart) from a table over the damping ratios that occur, and so is the integral
-    ``int |H_a|^2 Phi df`` (``Phi`` the forcing's shape).
-    """
+    integral (:func:`stop_gains`, then :func:`combine`)."""
     if slopes is None:
         slopes = geom.slopes(mode.friction)
-    fn, wn = mode.frequency, mode.wn
-    z_raw = mode.zeta_eff(geom, slopes)
-    floor = build_up_floor(wn, geom.bin_time)
-    z = np.maximum(z_raw, np.maximum(floor, 1e-7)[:, None])
-    valid = np.isfinite(z)
-    nb = z.shape[0]
-    counts = valid.sum(axis=1)
-    has = counts > 0
-    nan = np.full(nb, np.nan)
-    with np.errstate(invalid="ignore"):
-        zmin = np.where(has, np.nanmin(np.where(valid, z_raw, np.inf), axis=1), np.nan)
-    if not has.any():
-        return Response(nan, np.full((nb, f.size), np.nan), zmin, np.where(valid, z, np.nan), nan, nan)
-    rows_b, _ = np.nonzero(valid)
-    zr = z[valid]
-    grid, j, a = _zeta_table(zr)
-    # per bin, weights of the table's damping values (the mean over the bin's speeds)
-    wts = np.zeros((nb, grid.size))
-    np.add.at(wts, (rows_b, j), (1.0 - a) / counts[rows_b])
-    np.add.at(wts, (rows_b, j + 1), a / counts[rows_b])
-    fine = fine_grid(band, fn, f, float(grid[0]))
-    g_fine = sdof_gain(fine[None, :], fn, grid[:, None])  # (grid, fine)
-    gi = wts @ (g_fine @ (mode.forcing.shape(fine) * trapezoid_weights(fine)))
-    g_welch = wts @ welch_gain(f, fn, grid, df, window)  # (bins, f)
-    law = mode.forcing.law(geom.v_bin)
-    n0 = mode.forcing.floor
-    rms2 = np.where(has, law * gi + n0 * (band[1] - band[0]), np.nan)
-    psd = np.where(has[:, None], law[:, None] * g_welch * mode.forcing.shape(f)[None, :] + n0, np.nan)
-    return Response(rms2, psd, zmin, np.where(valid, z, np.nan), np.where(has, gi, np.nan), law)
+    g = stop_gains(
+        mode.frequency, mode.structural_damping_ratio, mode.coupling(geom), geom, slopes, f, df, band, window
+    )
+    return combine(g, mode.forcing, geom, f, band)
 
 
 def stop_psd(resp: Response, tau: np.ndarray) -> np.ndarray:
