@@ -24,6 +24,9 @@ from brakefiv.calibrate.modes import dominant_peak, fit_mode, tangential_peak
 from brakefiv.errors import InputDataError
 from brakefiv.split import heldout_split
 
+#: the PSD's bands are this many times finer inside the mode band (the mode's width is there)
+MODE_BAND_REFINEMENT = 4.0
+
 
 @dataclass
 class Condition:
@@ -331,7 +334,9 @@ def stop_data(
         window=cond.psd_window,
         band=band,
         log_psd=np.log(psd[sel]),
-        groups=octave_groups(cond.f[sel], float(cfg["psd_bands_per_octave"])),
+        groups=octave_groups(
+            cond.f[sel], float(cfg["psd_bands_per_octave"]), tuple(start["mode_band"]), MODE_BAND_REFINEMENT
+        ),
         rms2=rms2,
         energy=energy,
         normal=None if normal is None else (float(normal[0]), float(normal[1])),

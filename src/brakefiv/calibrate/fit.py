@@ -51,11 +51,18 @@ from brakefiv.laws import Friction
 SHARE_BOUNDS = (-12.0, 12.0)
 
 
-def octave_groups(f: np.ndarray, per_octave: float) -> np.ndarray:
-    """Index of the fractional-octave band (``per_octave`` bands per octave, counted from the
-    lowest frequency) of every frequency of ``f``, renumbered 0..K-1 over the bands that hold
-    a frequency."""
-    k = np.floor(per_octave * np.log2(np.asarray(f, dtype=float) / float(f[0]))).astype(int)
+def octave_groups(
+    f: np.ndarray, per_octave: float, fine_band: tuple[float, float] | None = None, refine: float = 1.0
+) -> np.ndarray:
+    """Index of the fractional-octave band (``per_octave`` bands per octave from the lowest
+    frequency; ``refine`` times finer inside ``fine_band`` [Hz]) of every frequency of ``f``,
+    renumbered 0..K-1 over the bands that hold a frequency."""
+    f = np.asarray(f, dtype=float)
+    oct_ = np.log2(f / float(f[0]))
+    k = np.floor(per_octave * oct_).astype(np.int64) * int(round(refine * 4))
+    if fine_band is not None and refine > 1.0:
+        inside = (f >= fine_band[0]) & (f <= fine_band[1])
+        k = np.where(inside, np.floor(per_octave * refine * oct_).astype(np.int64) * 4 + 1, k)
     _, idx = np.unique(k, return_inverse=True)
     return idx
 
