@@ -18,7 +18,13 @@ from scipy.signal import cont2discrete, lfilter, ss2tf, welch
 
 from brakefiv.calibrate import predict as P
 from brakefiv.calibrate import spectra
-from brakefiv.calibrate.condition import FORMAT, calibrate_condition, central_mode, draw_modes, read_calibration
+from brakefiv.calibrate.condition import (
+    FORMAT,
+    calibrate_condition,
+    central_mode,
+    draw_modes,
+    read_calibration,
+)
 from brakefiv.calibrate.forcing import Forcing, forcing_series
 from brakefiv.calibrate.validate import validation
 from brakefiv.errors import InputDataError
@@ -141,7 +147,9 @@ def test_calibration_recovers_known_mode_damping_and_forcing(calibrated):
     # the forcing: white in frequency at the generator's level, its law in speed v^0.8, whatever
     # the family chosen (no exponent fixed in advance)
     fc = Forcing.from_document(doc["forcing"])
-    assert float(fc.psd(np.array([TRUTH["frequency"]]), V0)[0]) == pytest.approx(TRUTH["forcing_level"], rel=0.15)
+    assert float(fc.psd(np.array([TRUTH["frequency"]]), V0)[0]) == pytest.approx(
+        TRUTH["forcing_level"], rel=0.15
+    )
     for v in (20.0, 40.0):
         assert float(fc.law(v) / fc.law(V0)) == pytest.approx((v / V0) ** TRUTH["speed_exponent"], rel=0.15)
     lo, hi = (float(fc.psd(np.array([f]), V0)[0]) for f in (400.0, 4000.0))
@@ -203,7 +211,9 @@ def test_forcing_series_has_the_calibrated_psd():
     assert np.median(p[band] / expect) == pytest.approx(1.0, rel=0.05)
     assert np.mean(p[(f > 100) & (f < 300)]) < 1e-3 * np.mean(expect)  # nothing outside the band
     # beyond the fitted speeds the law holds its end value (no extrapolation)
-    held = Forcing("temporal", (1.0,), ((3.0e-3, 4.0),), 0.0, 1000.0, 50.0, (400.0, 2500.0), None, (20.0, 60.0))
+    held = Forcing(
+        "temporal", (1.0,), ((3.0e-3, 4.0),), 0.0, 1000.0, 50.0, (400.0, 2500.0), None, (20.0, 60.0)
+    )
     assert float(held.law(5.0)) == pytest.approx(float(held.law(20.0)))
 
 
@@ -308,20 +318,31 @@ def _vib_files(tmp_path, gain_db, f_sim, second, interval=None, peaks=None):
     rng = np.random.default_rng(2)
     n = 6  # peak heights scatter over runs by ~1.3 dB (lognormal 0.3)
     psd = np.array(
-        [mode(1000.0) * rng.lognormal(0, 0.3) + second * mode(1500.0) * rng.lognormal(0, 0.3) for _ in range(n)]
+        [
+            mode(1000.0) * rng.lognormal(0, 0.3) + second * mode(1500.0) * rng.lognormal(0, 0.3)
+            for _ in range(n)
+        ]
     )
     rms = np.tile(8.0 + 0.02 * vb, (n, 1))
     stop = xr.Dataset(
-        {"rms_acc_tangential": (("run", "speed_bin"), rms), "psd_acc_tangential": (("run", "frequency"), psd)},
+        {
+            "rms_acc_tangential": (("run", "speed_bin"), rms),
+            "psd_acc_tangential": (("run", "frequency"), psd),
+        },
         coords={"run": np.arange(1, n + 1), "speed_bin": vb, "frequency": f},
     )
     attrs = {"prediction": "calibrated", "dominant_frequency_calibrated": f_sim}
     if interval is not None:
         attrs |= {"level_difference_db_interval_all": json.dumps(interval), "predictive_level": 0.9}
     if peaks is not None:
-        attrs |= {"dominant_frequency_predicted": json.dumps(peaks), "predictive_branch_min_probability": 0.05}
+        attrs |= {
+            "dominant_frequency_predicted": json.dumps(peaks),
+            "predictive_branch_min_probability": 0.05,
+        }
     sim = xr.Dataset(
-        {"rms_acc_tangential_sim": ("speed_bin", rms[0] * 10 ** (-gain_db / 20))}, coords={"speed_bin": vb}, attrs=attrs
+        {"rms_acc_tangential_sim": ("speed_bin", rms[0] * 10 ** (-gain_db / 20))},
+        coords={"speed_bin": vb},
+        attrs=attrs,
     )
     write_netcdf(sim, tmp_path / "stop.nc")
     d = TEST_CFG["diagnose"]
@@ -343,10 +364,22 @@ def _vib_files(tmp_path, gain_db, f_sim, second, interval=None, peaks=None):
         # with the predictive interval, only outside it: a 4 dB residual inside a wide interval
         # is explained, a 1 dB residual outside a narrow one is not
         (4.0, [-6.0, 6.0], None, set()),
-        (1.0, [-0.5, 0.5], None, {"RMS"}),
+        (4.0, [-0.5, 0.5], None, {"RMS"}),
+        # ... and a 1 dB residual outside a narrow one is within the model-form tolerance (3 dB)
+        (1.0, [-0.5, 0.5], None, set()),
         # the dominant frequency: explained by any predicted peak of probability >= 0.05
-        (0.0, [-1.0, 1.0], [{"frequency": 1500.0, "probability": 0.7}, {"frequency": 1000.0, "probability": 0.3}], set()),
-        (0.0, [-1.0, 1.0], [{"frequency": 1500.0, "probability": 0.98}, {"frequency": 1000.0, "probability": 0.02}], {"dominant"}),
+        (
+            0.0,
+            [-1.0, 1.0],
+            [{"frequency": 1500.0, "probability": 0.7}, {"frequency": 1000.0, "probability": 0.3}],
+            set(),
+        ),
+        (
+            0.0,
+            [-1.0, 1.0],
+            [{"frequency": 1500.0, "probability": 0.98}, {"frequency": 1000.0, "probability": 0.02}],
+            {"dominant"},
+        ),
     ],
 )
 def test_unexplained_only_outside_the_predictive_interval(tmp_path, gain_db, interval, peaks, flags):
@@ -374,8 +407,18 @@ def test_drag_explained_by_either_plausible_branch(tmp_path):
                 "p_self_excited": p_se,
                 "summary": P.branch_summary(p_se, 0.05),
                 "branches": {
-                    "quiet": {"probability": 1 - p_se, "level_db": 30.0, "interval_db": [27.0, 33.0], "dominant_frequency": [{"frequency": 410.0, "probability": 1.0}]},
-                    "self-excited": {"probability": p_se, "level_db": 64.0, "interval_db": [61.0, 67.0], "dominant_frequency": [{"frequency": 410.0, "probability": 1.0}]},
+                    "quiet": {
+                        "probability": 1 - p_se,
+                        "level_db": 30.0,
+                        "interval_db": [27.0, 33.0],
+                        "dominant_frequency": [{"frequency": 410.0, "probability": 1.0}],
+                    },
+                    "self-excited": {
+                        "probability": p_se,
+                        "level_db": 64.0,
+                        "interval_db": [61.0, 67.0],
+                        "dominant_frequency": [{"frequency": 410.0, "probability": 1.0}],
+                    },
                 },
             }
         }
@@ -388,7 +431,11 @@ def test_drag_explained_by_either_plausible_branch(tmp_path):
                 "psd_acc_tangential_sim": (("drag_speed", "frequency"), np.ones((1, f.size))),
             },
             coords={"drag_speed": [12.0], "frequency": f, "sim_run": [1, 2], "run_index": [1, 2, 3]},
-            attrs={"predictions": json.dumps(pred), "predictive_branch_min_probability": 0.05, "predictive_level": 0.9},
+            attrs={
+                "predictions": json.dumps(pred),
+                "predictive_branch_min_probability": 0.05,
+                "predictive_level": 0.9,
+            },
         )
         write_netcdf(ds, tmp_path / name)
         return tmp_path / name
@@ -415,13 +462,25 @@ def test_heldout_headline_moves_with_heldout_runs_only(calibrated, synthetic, tm
             "psd_acc_tangential_sim": ("frequency", np.nanmean(ds["psd_acc_tangential"].values, axis=0)),
         },
         coords={"speed_bin": ds["speed_bin"].values, "frequency": ds["frequency"].values},
-        attrs={"published_pad_frequency": 950.0, "dominant_frequency_predicted": json.dumps([{"frequency": 1230.0, "probability": 1.0}])},
+        attrs={
+            "published_pad_frequency": 950.0,
+            "dominant_frequency_predicted": json.dumps([{"frequency": 1230.0, "probability": 1.0}]),
+        },
     )
     write_netcdf(sim, d / "stop.nc")
     cfg = {**CAL_CFG, "rmse_threshold": 10.0}
 
     def headline(path):
-        v = validation(read_calibration(d / "vibration.json"), str(d / "params_train.json"), str(path), str(d / "stop.nc"), None, cfg, "synth", "synthetic")
+        v = validation(
+            read_calibration(d / "vibration.json"),
+            str(d / "params_train.json"),
+            str(path),
+            str(d / "stop.nc"),
+            None,
+            cfg,
+            "synth",
+            "synthetic",
+        )
         c = next(c for c in v["criteria"] if c["id"] == "stop_rms_nrmse_range")
         return c["value"], {n["name"]: n["value"] for n in c["nulls"]}, v
 
@@ -437,7 +496,7 @@ def test_heldout_headline_moves_with_heldout_runs_only(calibrated, synthetic, tm
         write_netcdf(mod, d / f"m{run}.nc")
         value, nl, _ = headline(d / f"m{run}.nc")
         assert (value != pytest.approx(base, rel=1e-9)) is moves
-        assert (nl["training_mean_curve"] != pytest.approx(nulls["training_mean_curve"], rel=1e-9))
+        assert nl["training_mean_curve"] != pytest.approx(nulls["training_mean_curve"], rel=1e-9)
 
 
 STAGES = ["rig", "preprocess", "identify", "calibrate", "paperb", "simulate", "diagnose", "figures", "report"]

@@ -225,3 +225,33 @@ def branch_summary(p_se: float, p_min: float) -> str:
     if p_se > 1.0 - p_min:
         return "self-excited"
     return f"quiet or self-excited, P(self-excited) = {p_se:.2g}"
+
+
+def stop_base_samples(
+    sims_log: np.ndarray,
+    shifts: np.ndarray,
+    p_self_excited: np.ndarray,
+    p_min: float,
+    rng: np.random.Generator,
+    replicates: int = 20,
+) -> np.ndarray:
+    """Samples of the model's log RMS per speed bin of a stop, without the run-to-run scatter.
+
+    ``sims_log`` (stops, bins): log RMS of the time-domain stops (each its own draw);
+    ``shifts`` (draws, bins): each draw's analytic change of the log RMS. Where the mode may
+    self-excite (``P >= p_min``) the samples are the stops' (the linear response has no limit
+    cycle), elsewhere the stops' mean moved by the draws' shifts; both plus the Monte Carlo
+    error of the stops' mean (their std / sqrt(stops)). Returns (draws x replicates, bins).
+    """
+    ns = sims_log.shape[0]
+    with warnings.catch_warnings():
+        warnings.simplefilter("ignore", RuntimeWarning)
+        center = np.nanmean(sims_log, axis=0)
+        mc = np.nanstd(sims_log, axis=0, ddof=1) / math.sqrt(ns) if ns > 1 else np.zeros_like(center)
+    n = shifts.shape[0] * replicates
+    base = np.repeat(center[None, :] + np.nan_to_num(shifts), replicates, axis=0)
+    cyc = np.asarray(p_self_excited) >= p_min
+    if cyc.any():
+        pick = rng.integers(0, ns, size=n)
+        base[:, cyc] = sims_log[pick][:, cyc]
+    return base + rng.standard_normal(base.shape) * np.nan_to_num(mc)[None, :]

@@ -151,10 +151,18 @@ def validation(
     an0 = P.analytic_stop([central_mode(cal)], geom, cond.f, cond.df, band, cond.psd_window)
     with np.errstate(divide="ignore", invalid="ignore"):
         shift = np.log(an["rms"]) - np.log(an0["rms"])
-        eps = np.log(_resampled_means(rms_runs[rows_t], max(rows_h.size, 1), shift.shape[0], gen)) - np.log(
+        sims_log = (
+            np.log(st["rms_acc_tangential_sim_runs"].values)
+            if "rms_acc_tangential_sim_runs" in st
+            else np.log(model_curve)[None, :]
+        )
+    pse = st["p_self_excited"].values if "p_self_excited" in st else np.zeros(cond.speed.size)
+    base = P.stop_base_samples(sims_log, shift, pse, p_min, gen, replicates=1)
+    with np.errstate(divide="ignore", invalid="ignore"):
+        eps = np.log(_resampled_means(rms_runs[rows_t], max(rows_h.size, 1), base.shape[0], gen)) - np.log(
             train_curve
         )
-    synth = model_curve[None, :] * np.exp(np.nan_to_num(shift) + np.nan_to_num(eps))
+    synth = np.exp(base + np.nan_to_num(eps))
     crit = []
     for norm, key in (("range", "nrmse_range"), ("mean", "nrmse_mean")):
         value = S.rmse_percent(model_curve, held_curve)[key]

@@ -20,7 +20,9 @@ both the model as published and the calibrated model, docs/brake-model.md sectio
 :func:`compare_vibration` is the diagnosis' vibration-level / dominant-frequency comparison:
 measured stop against the baseline simulation. Against the calibrated baseline a residual is
 ``unexplained`` only when the measurement lies outside the baseline's predictive interval
-widened by the run-to-run scatter (docs/calibration.md, "Predictive distribution"): the
+widened by the run-to-run scatter (docs/calibration.md, "Predictive distribution") and beyond
+the model-form tolerance ``unexplained_db`` (the interval is the parameters' and the runs'
+uncertainty, not the model's form: a well-measured 0.5 dB misfit is not a missing effect): the
 interval of the mean level difference measured - model that ``stop.nc`` carries
 (``level_difference_db_interval_all``), and for the dominant frequency the predicted dominant
 peaks of probability ``>= predictive_branch_min_probability`` (``dominant_frequency_predicted``),
@@ -93,11 +95,15 @@ def compare_vibration(
         vsum["predictive_level"] = float(sim.attrs.get("predictive_level", float("nan")))
         vsum["baseline_status"] = sim.attrs.get("calibration_status", "ok")
     d_lev = vsum["mean_level_difference_db"]
+    tol_db = float(cfg["unexplained_db"])
     if interval is not None:
-        outside = bool(vsum["bins_compared"]) and not (interval[0] <= d_lev <= interval[1])
+        outside = (
+            bool(vsum["bins_compared"]) and not (interval[0] <= d_lev <= interval[1]) and abs(d_lev) > tol_db
+        )
         criterion = (
             f"mean level difference outside the baseline's {100 * vsum['predictive_level']:g} % predictive "
-            f"interval [{interval[0]:.3g}, {interval[1]:.3g}] dB (parameter uncertainty and run-to-run scatter)"
+            f"interval [{interval[0]:.3g}, {interval[1]:.3g}] dB (parameter uncertainty and run-to-run scatter) "
+            f"and beyond the model-form tolerance of {tol_db:g} dB"
         )
     else:
         outside = bool(vsum["bins_compared"]) and abs(d_lev) > cfg["unexplained_db"]
@@ -369,7 +375,11 @@ def compare_drags(
         pr = preds.get(key)
         if pr is not None:
             branches = {n: b for n, b in pr.get("branches", {}).items() if b.get("probability", 0.0) >= p_min}
-            inside = [n for n, b in branches.items() if b["interval_db"][0] <= m_db <= b["interval_db"][1]]
+            inside = [
+                n
+                for n, b in branches.items()
+                if b["interval_db"][0] <= m_db <= b["interval_db"][1] or abs(m_db - b["level_db"]) <= db
+            ]
             out[key].update(
                 {
                     "p_self_excited": pr.get("p_self_excited"),
@@ -388,7 +398,8 @@ def compare_drags(
                         "quantity": "RMS of pad tangential acceleration (drags), measured - baseline",
                         **common,
                         "criterion": f"measured mean level outside the {100 * level:g} % predictive interval of every "
-                        f"branch of probability >= {p_min:g} ({pr.get('summary')})",
+                        f"branch of probability >= {p_min:g} ({pr.get('summary')}) and beyond {db:g} dB of "
+                        "its predicted level (the model-form tolerance)",
                         "size": {
                             "measured_level_db": m_db,
                             "level_difference_db": lev,

@@ -4,8 +4,8 @@ Split by concern:
 
 * :func:`published_stop`: the model as published (pad mode from config ``simulate.rig``, no
   forcing) over the measured stop;
-* :func:`calibrated_stop`: ``calibrate.stops`` stops of the calibrated model (the central
-  parameter set, each stop its own forcing realisation) and the predictive distribution of the
+* :func:`calibrated_stop`: ``calibrate.stops`` stops of the calibrated model (each stop its
+  own parameter draw and forcing realisation) and the predictive distribution of the
   stop's RMS per speed bin, PSD and dominant frequency (:mod:`brakefiv.calibrate.predict`);
 * :func:`stop_dataset`: the ``stop.nc`` it writes, with the in-sample scores the diagnosis
   reads (the held-out headline is the calibration's ``validation.json``);
@@ -98,10 +98,10 @@ def calibrated_stop(
             raise InputDataError(f"{path}: missing variable {var!r} (calibrated stop)")
     fs = float(np.nanmedian(pre["sampling_rate"].values))
     s = cfg["stop"]
-    central = central_mode(cal)
+    # each stop its own draw: near the stability boundary the stops take both branches
     sims = C.simulate_stops(
         pub["model"],
-        [central] * int(c["stops"]),
+        draw_modes(cal, int(c["stops"])),
         cal,
         pub["v_start"],
         s["end_speed"],
@@ -139,7 +139,8 @@ def stop_prediction(
     """Predictive distribution of the stop (:mod:`brakefiv.calibrate.predict`): per speed bin
     the interval of the held-out runs' mean RMS and of one run's, ``P(self-excited)``; the
     interval of the held-out mean PSD; the dominant frequency's distribution; the interval of
-    the mean level difference of all runs (the diagnosis' criterion)."""
+    the mean level difference of all runs (the diagnosis' criterion). The stops' samples:
+    :func:`brakefiv.calibrate.predict.stop_base_samples` plus the training runs' scatter."""
     c = cfg["calibrate"]
     pred = c["predictive"]
     level, p_min = float(pred["level"]), float(pred["branch_min_probability"])
@@ -158,16 +159,18 @@ def stop_prediction(
     sd_b, dof = P.run_scatter(rms_train)
     sd_b = np.where(np.isfinite(sd_b), sd_b, P.pooled(sd_b))
     with np.errstate(divide="ignore", invalid="ignore"):
+        sims_log = np.log(sim_runs)
         center = np.log(S.nanmean(sim_runs))
         shifts = np.log(an["rms"]) - np.log(an0["rms"])
     n_held = max(int(held.sum()), 1)
     out: dict[str, Any] = {"level": level, "n_heldout": n_held, "dof": dof}
-    _, lo, hi = P.log_interval(center, shifts, sd_b, n_held, dof, level, gen)
-    out["heldout_lower"], out["heldout_upper"] = np.exp(lo), np.exp(hi)
-    _, lo1, hi1 = P.log_interval(center, shifts, sd_b, 1, dof, level, gen)
-    out["run_lower"], out["run_upper"] = np.exp(lo1), np.exp(hi1)
     with np.errstate(invalid="ignore"):
         out["p_self_excited"] = np.mean(an["zeta_min"] < 0.0, axis=0)
+    base = P.stop_base_samples(sims_log, shifts, out["p_self_excited"], p_min, gen)
+    for key, n in (("heldout", n_held), ("run", 1)):
+        s = base + P.scatter_noise(gen, base.shape, sd_b, n, dof)
+        lo, hi = P.interval(s, level)
+        out[f"{key}_lower"], out[f"{key}_upper"] = np.exp(lo), np.exp(hi)
     # PSD: the time-domain mean PSD moved by each draw's analytic change, and the runs' scatter
     psd_train = cond.psd[rows]
     sd_f, dof_f = P.run_scatter(psd_train)
@@ -197,11 +200,9 @@ def stop_prediction(
         else float("nan")
     )
     ok = np.isfinite(center)
-    dshift = 20.0 / math.log(10.0) * np.nanmean(np.where(ok[None, :], shifts, np.nan), axis=1)
+    dshift = 20.0 / math.log(10.0) * np.nanmean(np.where(ok[None, :], base - center[None, :], np.nan), axis=1)
     n_all = int(cond.runs.size)
-    samples = np.repeat(dshift, 20) + 20.0 / math.log(10.0) * P.scatter_noise(
-        gen, (dshift.size * 20,), sd_l, n_all, dof
-    )
+    samples = dshift + 20.0 / math.log(10.0) * P.scatter_noise(gen, dshift.shape, sd_l, n_all, dof)
     lo_d, hi_d = P.interval(samples, level)
     out["level_difference_interval_db"] = [float(lo_d), float(hi_d)]  # measured - model
     out["run_level_scatter_db"] = 20.0 / math.log(10.0) * sd_l
