@@ -6,9 +6,10 @@
 2. Whole campaign, calibrated: for each of two temperatures, one stop condition like the
    default campaign's (20 stops of 20 s at 20 kHz; generated here by an SDOF driven by
    amplitude-modulated white noise, not the virtual rig), the calibration
-   (``calibrate_condition``, with the default config's bootstrap) and the calibrated stop
-   simulation (``simulate_stop`` with ``simulate.calibration.stops`` stops). CPU time of the
-   process and peak RSS.
+   (:func:`brakefiv.calibrate.condition.calibrate_condition` with the default config's
+   families, folds and draws) and the calibrated stop simulation
+   (:func:`brakefiv.simulate.stop.simulate_stop` with ``calibrate.stops`` stops). CPU time of
+   the process and peak RSS.
 
 Run: .venv/bin/python benchmarks/bench_calibration.py [--quick]   (--quick: 2 stops, 5 runs)
 """
@@ -29,7 +30,9 @@ from scipy.signal import cont2discrete, lfilter, ss2tf, welch
 
 from brakefiv.io import write_json, write_netcdf
 from brakefiv.simulate import kernel as K
-from brakefiv.simulate import runs, stage
+from brakefiv.calibrate.condition import calibrate_condition
+from brakefiv.simulate import runs
+from brakefiv.simulate.stop import simulate_stop
 from brakefiv.simulate.model import Friction, rig_model
 
 REPO = Path(__file__).resolve().parents[1]
@@ -77,7 +80,7 @@ def synthetic_condition(path: Path, runs_n: int, fs: float, fn: float, zeta: flo
             np.array([[1.0]]),
         ),
         1 / fs,
-        method="zoh",
+        method="foh",  # the zero-order hold leaves a spurious f^2 floor below the mode
     )
     num, den = ss2tf(*sys_d[:4])
     centres = np.arange(1.25, 75, 2.5)
@@ -112,10 +115,10 @@ def synthetic_condition(path: Path, runs_n: int, fs: float, fn: float, zeta: flo
 
 def campaign(quick: bool) -> dict[str, float]:
     cfg = {k: SIM[k] for k in ("rig", "numerics", "constant", "stop")}
-    cal_cfg = dict(SIM["calibration"])
+    cal_cfg = dict(CFG["calibrate"])
     if quick:
         cal_cfg["stops"] = 2
-    cfg["calibration"] = cal_cfg
+    cfg["calibrate"] = cal_cfg
     runs_n = 5 if quick else 20
     out = {"calibrate_s": 0.0, "simulate_s": 0.0}
     with tempfile.TemporaryDirectory() as d:
@@ -125,18 +128,17 @@ def campaign(quick: bool) -> dict[str, float]:
             params = Path(d) / f"params{temp:g}.json"
             write_json(params, {"model": "stribeck", "params": FRICTION})
             t0 = time.process_time()
-            doc = stage.calibrate_vibration(
-                str(params),
+            doc = calibrate_condition(
                 str(pre),
+                {"model": "stribeck", "params": FRICTION},
                 {**cal_cfg, "pad_mass": SIM["rig"]["pad_mass"]},
                 "bench",
-                CFG["diagnose"]["heldout_every"],
             )
             out["calibrate_s"] += time.process_time() - t0
             vib = Path(d) / f"vib{temp:g}.json"
             write_json(vib, doc)
             t0 = time.process_time()
-            ds = stage.simulate_stop(str(params), str(pre), cfg, temp, "bench", str(vib))
+            ds = simulate_stop(str(params), str(pre), cfg, temp, "bench", str(vib))
             out["simulate_s"] += time.process_time() - t0
             out[f"nrmse_{temp:g}"] = ds.attrs["nrmse_range_percent"]
             out[f"nrmse_zero_{temp:g}"] = ds.attrs["nrmse_range_percent_zero_all"]

@@ -1,10 +1,12 @@
-"""Calibrated vibration baseline in the workflow (issue 13): Fig. 11 on the test build beats
-the zero predictor, and a null campaign with non-default geometry, pad modes and sample rate
-leaves no unexplained vibration residual."""
+"""Calibrated vibration baseline in the workflow: Fig. 11 scored out of sample on the test build
+(validation.json), and a null campaign of the second generator whose drags sit on both sides
+of the stability boundary: nothing is "unexplained", and every drag is predicted within its
+interval, the self-excited one as such."""
 
 from __future__ import annotations
 
 import json
+import sys
 from pathlib import Path
 
 import numpy as np
@@ -13,30 +15,46 @@ import xarray as xr
 import yaml
 from conftest import TEST_CONFIG, background, prebuilt, run_snakemake
 
+sys.path.insert(0, str(Path(__file__).resolve().parent))
+import second_rig  # noqa: E402
+
 pytestmark = pytest.mark.workflow
 
 CFG = yaml.safe_load(TEST_CONFIG.read_text())
-
-# both temperatures: at -20 degC the adopted law (beta = 22.3361 s/m) takes the pad mode to the edge of
-# self-excitation at 2-3 km/h, which the calibration must carry into the model without a limit cycle
 TEMPS = [pytest.param(20.0, id="20"), pytest.param(-20.0, id="-20")]
 
-# a null campaign (no hidden effect) on a rig unlike the default one: geometry, clamp force,
-# start speed, pad modes and sample rate all differ from the defaults
-NULL = {
-    "source": "synthetic",
-    "seed": 777,
+# the second generator (tests/second_rig.py: its own friction law, rig dynamics and noise) with
+# its pad mode held by the friction contact: at 15 degC the rational law's slope makes the mode
+# self-excite between about 4 and 11 km/h (true effective damping -0.007 at 6 km/h, +0.003 at
+# 12 km/h, +0.028 at 40 km/h), at -30 degC nowhere; the excitation is band-limited (100-2000 Hz),
+# not a family of the calibration; no hidden effect. Truth (for this test only): pad mode
+# 410 Hz, damping ratio 0.03, mass 1 kg (the experimenter's, given to the model in config).
+FB_RIG = {
     "sample_rate": 8000,
-    "temperatures": [{"ambient": 5, "friction": {"mu_s": 0.75, "mu_k": 0.42, "alpha": 1.5, "beta": 8.0}}],
-    "stops": {"runs": 4, "speed": 50, "normal_force": 700},
-    "drags": {"runs": 2, "speeds": [20], "duration": 1.0, "normal_force": 700},
-    "rig": {
-        "friction_radius": 0.15,
-        "wheel_radius": 0.40,
-        "inertia": 15.0,
-        "pad_tangential": {"frequency": 1250.0, "damping_ratio": 0.04},
-        "pad_normal": {"frequency": 1900.0, "damping_ratio": 0.03},
-    },
+    "dt_int": 0.001,
+    "friction_radius": 0.15,
+    "wheel_radius": 0.40,
+    "pads": 2,
+    "inertia": 15.0,
+    "actuator_tau": 0.05,
+    "preload": 5.0,
+    "lead": 0.3,
+    "modes": [[410.0, 0.03], [1150.0, 0.03]],
+    "heat_capacity": 2500.0,
+    "cooling": 8.0,
+    "scatter": 0.03,
+    "wander": 0.003,
+    "record_disc_temperature": False,
+    "feedback": {"mass": 1.0, "forcing": 4.0, "gain": 1.0, "substeps": 16, "second": 2.0e-4},
+    "excitation": {"kind": "band", "low": 100.0, "high": 2000.0},
+}
+FB_TEMPS = [
+    {"ambient": 15.0, "mu_0": 0.75, "mu_d": 0.40, "v_s": 1.2, "v_e": 0.01},
+    {"ambient": -30.0, "mu_0": 0.62, "mu_d": 0.42, "v_s": 1.5, "v_e": 0.02},
+]
+FB_PROGRAMME = {
+    "stops": {"runs": 4, "speed": 60, "normal_force": 1000},
+    "drags": {"runs": 2, "speeds": [6, 12, 40], "duration": 2.0, "normal_force": 1000},
 }
 
 
@@ -49,60 +67,51 @@ def _stops(built: Path, campaign: str) -> dict[float, xr.Dataset]:
 
 
 @pytest.mark.parametrize("temp", TEMPS)
-def test_fig11_calibrated_model_beats_zero_and_constant_predictors(built, temp):
-    stops = _stops(built, "test")
-    assert set(stops) == {20.0, -20.0}
-    margin = CFG["simulate"]["claims"]["zero_margin"]
-    for ds in (stops[temp],):
-        a = ds.attrs
-        assert a["prediction"] == "calibrated"
-        # the published model is silent: it scores what the zero predictor scores
-        assert a["nrmse_range_percent_published_all"] == pytest.approx(
-            a["nrmse_range_percent_zero_all"], rel=0.02
-        )
-        assert a["nrmse_range_percent"] < margin * a["nrmse_range_percent_zero_all"], temp
-        assert a["nrmse_range_percent_calibrated_heldout"] < margin * a["nrmse_range_percent_zero_heldout"], (
-            temp
-        )
-        assert a["nrmse_range_percent"] < a["nrmse_range_percent_constant_all"], temp
-        assert ds["rms_acc_tangential_sim_runs"].sizes["sim_run"] == CFG["simulate"]["calibration"]["stops"]
-        assert ds["rms_acc_tangential_sim"].attrs["units"] == "m s-2"
+def test_fig11_is_scored_out_of_sample_against_every_null(built, temp):
+    v = json.loads((built / "results" / "test" / "calibrate" / f"T{temp:g}" / "validation.json").read_text())
+    assert v["schema"] == "brakefiv-validation/1" and v["source"] == "synthetic"
+    assert v["friction"]["fitted_on"] == "training runs only" and v["calibration"]["status"] == "ok"
+    train = json.loads(
+        (built / "results" / "test" / "calibrate" / f"T{temp:g}" / "params_train.json").read_text()
+    )
+    assert train["training_runs"] == v["training_runs"] and not set(train["training_runs"]) & set(
+        v["heldout_runs"]
+    )
+    crit = {c["id"]: c for c in v["criteria"]}
+    head = crit["stop_rms_nrmse_range"]
+    nulls = {n["name"]: n["value"] for n in head["nulls"]}
+    assert set(nulls) == {"zero", "constant_mean", "training_mean_curve", "exponential_3p"}
+    # the calibrated model beats the silent and the constant predictors on the held-out runs
+    assert head["value"] < 0.5 * nulls["zero"] and head["value"] < nulls["constant_mean"], (head, nulls)
+    assert "stop_rms_nrmse_mean" in crit and "stop_dominant_frequency" in crit
+    assert any(k.startswith("stop_psd_band_") for k in crit)
+    drags = [c for k, c in crit.items() if k.startswith("drag_level_v")]
+    assert len(drags) == len(CFG["campaigns"]["test"]["drags"]["speeds"])
+    for c in drags:
+        assert c["exchangeable"] is False and c["p_self_excited"] is not None
+        lo, hi = c["interval"]
+        assert lo <= c["measured"] <= hi or c["value"] <= CFG["diagnose"]["unexplained_db"], c
+    ds = _stops(built, "test")[temp]
+    assert ds.attrs["prediction"] == "calibrated"
+    # the published model is silent: it scores what the zero predictor scores
+    assert ds.attrs["nrmse_range_percent_published_all"] == pytest.approx(
+        ds.attrs["nrmse_range_percent_zero_all"], rel=0.02
+    )
+    lo, hi = ds["rms_acc_tangential_pred_lower"].values, ds["rms_acc_tangential_pred_upper"].values
+    ok = np.isfinite(lo) & np.isfinite(hi)
+    assert ok.sum() > 10 and np.all(lo[ok] <= hi[ok])
+    assert ds["rms_acc_tangential_sim_runs"].sizes["sim_run"] == CFG["calibrate"]["stops"]
 
 
 @pytest.mark.parametrize("temp", TEMPS)
-def test_calibrated_drags_predict_the_measured_drags(built, temp):
-    # the calibration sees the stop condition only: every drag is a prediction at constant speed
-    with xr.open_dataset(built / "results" / "test" / "simulate" / f"T{temp:g}" / "drags.nc") as ds:
-        ds = ds.load()
-    assert list(ds["drag_speed"].values) == sorted(CFG["campaigns"]["test"]["drags"]["speeds"])
-    assert ds.sizes["sim_run"] == CFG["simulate"]["calibration"]["drags"]
-    assert ds["rms_acc_tangential_sim_runs"].attrs["units"] == "m s-2"
-    sim = ds["rms_acc_tangential_sim_runs"].values
-    assert np.all(np.isfinite(sim)) and np.all(sim > 1.0)  # a forced response, not residue (m s-2)
-    lev = ds["level_difference_db"].values
-    assert np.all(np.abs(lev) <= 3.0), lev
-    rel = np.abs(ds["dominant_frequency_exp"].values / ds["dominant_frequency_sim"].values - 1.0)
-    assert np.all(rel <= 0.05), rel
+def test_diagnosis_has_the_calibration_chain_and_nothing_unexplained(built, temp):
     doc = json.loads((built / "results" / "test" / "diagnosis" / "diagnosis.json").read_text())
-    dv = doc["baseline"][f"{temp:g}"]["drag_vibration"]
-    assert set(dv) == {f"{v:g}" for v in CFG["campaigns"]["test"]["drags"]["speeds"]}
-    assert [u for u in doc["unexplained"] if "drags" in u["quantity"]] == []
-
-
-@pytest.mark.parametrize("temp", TEMPS)
-def test_diagnosis_has_the_calibration_chain(built, temp):
-    doc = json.loads((built / "results" / "test" / "diagnosis" / "diagnosis.json").read_text())
-    cal = doc["calibration"]
-    assert cal["chain"] == ["baseline", "wrong", "causes", "extension", "gain"]
-    for key in (f"{temp:g}",):
-        c = cal[key]
-        assert c["calibrated"] is True
-        assert c["wrong"]["silence"]["level_difference_db"] > 20.0  # the published model is silent
-        assert set(c["causes"]) == {"uncalibrated_modes", "missing_excitation"}
-        g = c["gain"]
-        assert g["calibrated"] < g["published"] and g["relative_reduction"] > 0.5
-        assert abs(g["level_difference_db"]["calibrated"]) < abs(g["level_difference_db"]["published"])
-    # the test campaign has no hidden effect: nothing unexplained about the vibration
+    c = doc["calibration"][f"{temp:g}"]
+    assert c["calibrated"] is True
+    assert c["wrong"]["silence"]["level_difference_db"] > 20.0  # the published model is silent
+    assert set(c["causes"]) == {"uncalibrated_modes", "missing_excitation"}
+    g = c["gain"]
+    assert g["calibrated"] < g["published"] and g["relative_reduction"] > 0.5
     vib = [
         u
         for u in doc["unexplained"]
@@ -112,47 +121,58 @@ def test_diagnosis_has_the_calibration_chain(built, temp):
 
 
 @pytest.fixture(scope="module")
-def null_build(tmp_path_factory):
-    return prebuilt("null_build", tmp_path_factory)
+def fb_build(tmp_path_factory):
+    return prebuilt("fb_build", tmp_path_factory)
 
 
-@background("null_build", nice=5)
-def _build_null(work: Path) -> Path:
+@background("fb_build", nice=5)
+def _build_fb(work: Path) -> Path:
+    truth = second_rig.write_campaign(work / "rigdata", FB_RIG, FB_TEMPS, FB_PROGRAMME, {}, 20261222)
+    (work / "truth.json").write_text(json.dumps(truth))  # kept apart from the files
     cfg = yaml.safe_load(TEST_CONFIG.read_text())
-    cfg["campaigns"] = {"nullgeo": NULL}
-    cfg["report"]["scorecard_campaign"] = "nullgeo"
+    cfg["campaigns"] = {"fbnull": {"source": "files", "path": str(work / "rigdata")}}
+    cfg["report"]["scorecard_campaign"] = "fbnull"
+    cfg["simulate"]["rig"]["pad_mass"] = FB_RIG["feedback"]["mass"]  # the rig's, known to its user
     path = work / "config.yaml"
     path.write_text(yaml.safe_dump(cfg, sort_keys=False))
     run_snakemake(
         work,
-        "results/nullgeo/diagnosis/diagnosis.json",
-        "results/nullgeo/identify/T5/vibration.json",
+        "results/fbnull/diagnosis/diagnosis.json",
+        "results/fbnull/calibrate/T15/validation.json",
+        "results/fbnull/calibrate/T-30/validation.json",
         config=path,
         cores=1,
     )
     return work
 
 
-def test_null_campaign_with_other_rig_has_no_unexplained_vibration(null_build):
-    r = null_build / "results" / "nullgeo"
-    cal = json.loads((r / "identify" / "T5" / "vibration.json").read_text())
-    # the identified modes are the rig's (truth known to the test only, never to the analysis)
-    assert cal["tangential"]["frequency"] == pytest.approx(1250.0, rel=0.03)
-    assert cal["tangential"]["normal_frequency"] == pytest.approx(1900.0, rel=0.03)
-    # damping: profiled against the stop's PSD as the mixture of the speeds' spectra and its
-    # RMS against speed (the friction feedback removed through the identified slope); the
-    # forcing shape's slope trades off against the mode's width (measured: 0.051, +28 %)
-    assert cal["tangential"]["structural_damping_ratio"] == pytest.approx(0.04, rel=0.3)
-    assert cal["geometry"]["sampling_rate"] == 8000.0 and cal["geometry"]["friction_radius"] == 0.15
+def test_null_campaign_near_the_stability_boundary_has_nothing_unexplained(fb_build):
+    r = fb_build / "results" / "fbnull"
+    for t in ("15", "-30"):
+        cal = json.loads((r / "calibrate" / f"T{t}" / "vibration.json").read_text())
+        assert cal["status"] == "ok", cal["reasons"]
+        assert cal["tangential"]["frequency"] == pytest.approx(410.0, rel=0.02)
+        assert cal["tangential"]["structural_damping_ratio"] == pytest.approx(0.03, rel=0.3)
     doc = json.loads((r / "diagnosis" / "diagnosis.json").read_text())
-    base = doc["baseline"]["5"]
-    assert abs(base["vibration_rms"]["mean_level_difference_db"]) <= 3.0
-    assert abs(base["dominant_frequency"]["relative_difference"]) <= 0.05
-    assert [u for u in doc["unexplained"] if "pad tangential" in u["quantity"]] == []
-    # the drags (20 km/h, never seen by the calibration) are predicted within the criterion too
-    drag = base["drag_vibration"]["20"]
-    assert abs(drag["level_difference_db"]) <= 3.0, drag
-    assert abs(drag["dominant_frequency"]["relative_difference"]) <= 0.05, drag
-    chain = doc["calibration"]["5"]
-    assert chain["gain"]["calibrated"] < chain["gain"]["published"]
-    assert abs(chain["wrong"]["frequency"]["relative_difference"]) > 0.05  # config mode 950 Hz is wrong here
+    vib = [u for u in doc["unexplained"] if "pad tangential" in u["quantity"]]
+    assert vib == [], vib
+    v15 = {
+        c["id"]: c for c in json.loads((r / "calibrate" / "T15" / "validation.json").read_text())["criteria"]
+    }
+    v30 = {
+        c["id"]: c for c in json.loads((r / "calibrate" / "T-30" / "validation.json").read_text())["criteria"]
+    }
+    # 6 km/h at 15 degC self-excites (a limit cycle far above the quiet drags) and is predicted so
+    six = v15["drag_level_v6"]
+    assert six["measured"] > v15["drag_level_v40"]["measured"] + 15.0
+    assert six["p_self_excited"] >= 0.5 and "self-excited" in six["predicted"]
+    assert six["interval"][0] <= six["measured"] <= six["interval"][1], six
+    # every drag, on either side of the boundary, inside its branch's predictive interval
+    for c in [*v15.values(), *v30.values()]:
+        if c["id"].startswith("drag_level_v"):
+            assert c["interval"][0] <= c["measured"] <= c["interval"][1], c
+    # the stable side: quiet at -30 degC, and at 15 degC the mode's stability less certain at
+    # 12 km/h (true effective damping +0.003) than at 40 km/h
+    assert all(v30[f"drag_level_v{s}"]["p_self_excited"] < 0.5 for s in (6, 12, 40))
+    assert v15["drag_level_v12"]["p_self_excited"] >= v15["drag_level_v40"]["p_self_excited"]
+    assert v15["drag_level_v40"]["p_self_excited"] < 0.05

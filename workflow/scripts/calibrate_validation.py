@@ -1,9 +1,14 @@
 """Rule calibrate_validation: the calibrated baseline scored out of sample (validation.json)."""
 
-import brakefiv.runlog
-from brakefiv.calibrate.condition import read_calibration
-from brakefiv.calibrate.validate import validation
-from brakefiv.io import write_json
+import os
+
+# one BLAS thread: the calibration's matrices are small, and OpenBLAS's threads spin on them
+# (6x the CPU of one thread for the same result, docs/performance.md); set before numpy loads
+os.environ.setdefault("OPENBLAS_NUM_THREADS", "1")
+import brakefiv.runlog  # noqa: E402
+from brakefiv.calibrate.condition import read_calibration  # noqa: E402
+from brakefiv.calibrate.validate import validation  # noqa: E402
+from brakefiv.io import write_json  # noqa: E402
 
 with brakefiv.runlog.job_log(snakemake.log[0]) as log:  # noqa: F821
     i, p = snakemake.input, snakemake.params  # noqa: F821

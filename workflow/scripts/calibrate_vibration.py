@@ -1,8 +1,13 @@
 """Rule calibrate_vibration: pad mode, damping and stochastic forcing of one stop condition."""
 
-import brakefiv.runlog
-from brakefiv.calibrate.stage import calibrate_vibration
-from brakefiv.io import write_json
+import os
+
+# one BLAS thread: the calibration's matrices are small, and OpenBLAS's threads spin on them
+# (6x the CPU of one thread for the same result, docs/performance.md); set before numpy loads
+os.environ.setdefault("OPENBLAS_NUM_THREADS", "1")
+import brakefiv.runlog  # noqa: E402
+from brakefiv.calibrate.stage import calibrate_vibration  # noqa: E402
+from brakefiv.io import write_json  # noqa: E402
 
 with brakefiv.runlog.job_log(snakemake.log[0]) as log:  # noqa: F821
     i, p = snakemake.input, snakemake.params  # noqa: F821

@@ -1,9 +1,14 @@
 """Rule simulate_stop: deceleration of the rig model against the measured stop (Fig 11), and
 the calibrated drags of the same temperature against the measured drags."""
 
-import brakefiv.runlog
-from brakefiv.io import write_netcdf
-from brakefiv.simulate.stop import no_drags, simulate_drags, simulate_stop
+import os
+
+# one BLAS thread: the calibration's matrices are small, and OpenBLAS's threads spin on them
+# (6x the CPU of one thread for the same result, docs/performance.md); set before numpy loads
+os.environ.setdefault("OPENBLAS_NUM_THREADS", "1")
+import brakefiv.runlog  # noqa: E402
+from brakefiv.io import write_netcdf  # noqa: E402
+from brakefiv.simulate.stop import no_drags, simulate_drags, simulate_stop  # noqa: E402
 
 with brakefiv.runlog.job_log(snakemake.log[0]) as log:  # noqa: F821
     i, p, o = snakemake.input, snakemake.params, snakemake.output  # noqa: F821

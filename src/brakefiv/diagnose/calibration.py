@@ -26,7 +26,9 @@ uncertainty, not the model's form: a well-measured 0.5 dB misfit is not a missin
 interval of the mean level difference measured - model that ``stop.nc`` carries
 (``level_difference_db_interval_all``), and for the dominant frequency the predicted dominant
 peaks of probability ``>= predictive_branch_min_probability`` (``dominant_frequency_predicted``),
-within ``unexplained_frequency`` (relative). :func:`compare_drags` likewise against every
+within ``unexplained_frequency`` (relative), unless the baseline's mean PSD has the measured
+peak within ``unexplained_db`` of its maximum (two peaks of nearly equal height: a level
+residual within the tolerance, not a frequency one). :func:`compare_drags` likewise against every
 plausible branch (quiet or self-excited) of the drags' predictions. A baseline without
 intervals (the model as published, or an older stop file) keeps the fixed criteria
 ``unexplained_db`` [dB] and ``unexplained_frequency``.
@@ -150,7 +152,10 @@ def compare_vibration(
         entry["dominant_frequency"]["predicted_peaks"] = peaks
         match = _peak_match(f_meas, peaks, tol, p_min)
         entry["dominant_frequency"]["predicted_peak"] = match
-        if match is None:
+        lvl_at = _level_at(sim, f_meas, tol)
+        entry["dominant_frequency"]["baseline_level_at_measured_db"] = lvl_at
+        # two peaks within the model-form tolerance of each other: a level residual, not a frequency one
+        if match is None and not lvl_at >= -float(cfg["unexplained_db"]):
             unexplained.append(
                 {
                     "label": "unexplained",
@@ -246,6 +251,18 @@ def _peak_match(f: float, peaks: list[dict[str, float]], tol: float, p_min: floa
         if p.get("probability", 0.0) >= p_min and abs(f - p["frequency"]) <= tol * p["frequency"]
     ]
     return max(near, key=lambda p: p["probability"]) if near else None
+
+
+def _level_at(sim: xr.Dataset, f0: float, tol: float) -> float:
+    """Level [dB] of the simulated mean PSD's highest value within ``tol / 2`` (relative) of ``f0``
+    against its maximum (-inf without a simulated PSD there)."""
+    if "psd_acc_tangential_sim" not in sim or "frequency" not in sim.coords:
+        return float("-inf")
+    fs_, ps_ = sim["frequency"].values, sim["psd_acc_tangential_sim"].values
+    near = (np.abs(fs_ - f0) <= 0.5 * tol * f0) & np.isfinite(ps_)
+    if not near.any():
+        return float("-inf")
+    return float(10.0 * np.log10(np.nanmax(ps_[near]) / np.nanmax(ps_)))
 
 
 def _db(a: float, b: float) -> float:
@@ -416,7 +433,7 @@ def compare_drags(
             ]
             match = _peak_match(fm, pks, tol, 0.0)
             out[key]["dominant_frequency"]["predicted_peak"] = match
-            if pks and match is None:
+            if pks and match is None and lvl_at < -db:
                 unexplained.append(
                     {
                         "label": "unexplained",

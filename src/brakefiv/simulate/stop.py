@@ -178,6 +178,8 @@ def stop_prediction(
     with np.errstate(divide="ignore", invalid="ignore"):
         pc = np.log(S.nanmean(sim_psd))
         pshift = np.log(np.maximum(an["psd"], 1e-300)) - np.log(np.maximum(an0["psd"][0], 1e-300))
+    # the draws move the spectrum inside the calibrated band (outside it the model has no forcing)
+    pshift[:, (cond.f < band[0]) | (cond.f > band[1])] = 0.0
     _, plo, phi = P.log_interval(pc, pshift, sd_f, n_held, dof_f, level, gen, replicates=4)
     out["psd_lower"], out["psd_upper"] = np.exp(plo), np.exp(phi)
     pk = c["peak"]
@@ -185,7 +187,7 @@ def stop_prediction(
         np.exp(pc[None, :] + np.nan_to_num(pshift)),
         cond.f,
         float(pk["min_frequency"]),
-        float(pk["max_frequency"]),
+        min(float(pk["max_frequency"]), band[1]),
         10.0 / math.log(10.0) * sd_f,
         n_held,
         dof_f,
@@ -628,18 +630,27 @@ def drag_prediction(
         s = np.repeat(centre + shifts, 50)
         s = s + P.scatter_noise(rng, s.shape, sd_db, n_meas, dof)
         lo, hi = P.interval(s, level)
+        band_hi = float(cal["tangential"]["band_high"])
         if name == "quiet":
+            # the draws' linear spectra, moved to the time-domain drags' mean inside the band
             psd_d = an["psd"][mask]
             if sims.any():
-                ratio = np.nanmean(sim_psd[sims], axis=0) / np.maximum(np.nanmedian(psd_d, axis=0), 1e-300)
-                psd_d = psd_d * np.where(np.isfinite(ratio), ratio, 1.0)[None, :]
+                mean_sim = np.nanmean(sim_psd[sims], axis=0)
+                inband = (freq >= float(cal["tangential"]["band_low"])) & (freq <= band_hi)
+                with np.errstate(divide="ignore", invalid="ignore"):
+                    ratio = mean_sim / np.maximum(np.nanmedian(psd_d, axis=0), 1e-300)
+                psd_d = np.where(
+                    inband[None, :],
+                    psd_d * np.where(np.isfinite(ratio), ratio, 1.0)[None, :],
+                    mean_sim[None, :],
+                )
         else:
             psd_d = sim_psd[sims]
         peaks = P.dominant_distribution(
             psd_d,
             freq,
             float(pk["min_frequency"]),
-            float(pk["max_frequency"]),
+            min(float(pk["max_frequency"]), band_hi),
             psd_sd_db,
             n_meas,
             dof,
