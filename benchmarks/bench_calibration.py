@@ -28,12 +28,12 @@ import xarray as xr
 import yaml
 from scipy.signal import cont2discrete, lfilter, ss2tf, welch
 
+from brakefiv.calibrate.condition import calibrate_condition
 from brakefiv.io import write_json, write_netcdf
 from brakefiv.simulate import kernel as K
-from brakefiv.calibrate.condition import calibrate_condition
 from brakefiv.simulate import runs
-from brakefiv.simulate.stop import simulate_stop
 from brakefiv.simulate.model import Friction, rig_model
+from brakefiv.simulate.stop import simulate_stop
 
 REPO = Path(__file__).resolve().parents[1]
 CFG = yaml.safe_load((REPO / "config" / "config.yaml").read_text())

@@ -153,7 +153,7 @@ def campaign(work: Path, seed: int, cfg_all: dict) -> tuple[dict, dict]:
 
 def score(docs: dict) -> dict[str, list[bool]]:
     hits: dict[str, list[bool]] = defaultdict(list)
-    for t, d in docs.items():
+    for d in docs.values():
         s, v = d["stop"], d["validation"]
         held, lo, hi = (
             s[k].values

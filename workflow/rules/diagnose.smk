@@ -46,7 +46,10 @@ rule diagnose:
         runtime=20,
     params:
         # the held-out split is the calibration's (calibrate.heldout_every)
-        cfg={**config["diagnose"], "heldout_every": config["calibrate"]["heldout_every"]},
+        cfg={
+            **config["diagnose"],
+            "heldout_every": config["calibrate"]["heldout_every"],
+        },
         # the baseline model's rig parameters and numerics: the disc-runout extension
         # re-simulates paper A's pad model with the diagnosed clamp-force forcing
         model={k: config["simulate"][k] for k in ("rig", "numerics")},

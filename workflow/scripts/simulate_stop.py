@@ -34,7 +34,8 @@ with brakefiv.runlog.job_log(snakemake.log[0]) as log:  # noqa: F821
             strict=True,
         ):
             log.info(
-                "T=%s degC, drag %g km/h: measured - calibrated %.2f dB, P(self-excited) %.2f, f_dom %.1f / %.1f Hz",
+                "T=%s degC, drag %g km/h: measured - calibrated %.2f dB, P(self-excited) %.2f, "
+                "f_dom %.1f / %.1f Hz",
                 p.temp,
                 v,
                 d,

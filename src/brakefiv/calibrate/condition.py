@@ -337,7 +337,8 @@ def calibrate_condition(
             "gamma": "1 (S_ex ~ f^-gamma)",
             "reference_speed": "km/h",
             "draws.x": "the fit's parameter vector (names in draws.names: natural logs of f_n [Hz], "
-            "zeta_s, N_0, levels [m2 s-4 Hz-1]; the logit of the normal share; shape and speed exponents [1])",
+            "zeta_s, N_0, levels [m2 s-4 Hz-1]; the logit of the normal share; shape and speed "
+            "exponents [1])",
         },
     }
 

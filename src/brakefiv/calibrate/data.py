@@ -64,7 +64,8 @@ class Condition:
         held = heldout_split(self.runs, self.nominal_force, int(every))
         if held.all():
             raise InputDataError(
-                f"{self.path}: no training run left after the held-out split (calibrate.heldout_every={every})"
+                f"{self.path}: no training run left after the held-out split "
+                f"(calibrate.heldout_every={every})"
             )
         return ~held
 

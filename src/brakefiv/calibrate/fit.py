@@ -409,7 +409,7 @@ def fit_at(
         resp = problem.response(x)
         scale = rms(problem.rms_residuals(x, resp))
 
-        def law_res(xl: np.ndarray, scale: float = scale) -> np.ndarray:
+        def law_res(xl: np.ndarray, scale: float = scale, resp: Any = resp) -> np.ndarray:
             y = x.copy()
             y[li] = xl
             return problem.rms_residuals(y, resp) / scale

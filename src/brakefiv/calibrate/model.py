@@ -89,7 +89,8 @@ def sub_speeds(lower: np.ndarray, upper: np.ndarray, span: tuple[float, float], 
 
 
 def build_up_floor(wn: float, time: np.ndarray) -> np.ndarray:
-    """``1 / (2 w_n T)`` [1]: the lowest damping ratio a response of duration ``T`` [s] shows (0 where T <= 0)."""
+    """``1 / (2 w_n T)`` [1]: the lowest damping ratio a response of duration ``T`` [s] shows
+    (0 where T <= 0)."""
     t = np.asarray(time, dtype=float)
     with np.errstate(divide="ignore"):
         return np.where(t > 0, 1.0 / (2.0 * wn * np.where(t > 0, t, 1.0)), 0.0)

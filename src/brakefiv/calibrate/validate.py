@@ -170,8 +170,8 @@ def validation(
         crit.append(
             _criterion(
                 id=f"stop_rms_nrmse_{norm}",
-                description=f"RMS against speed of the held-out stops, RMSE over the speed bins / {norm} of the "
-                "measured curve (the calibrated model: mean of its simulated stops)",
+                description=f"RMS against speed of the held-out stops, RMSE over the speed bins / {norm} "
+                "of the measured curve (the calibrated model: mean of its simulated stops)",
                 scored_on=held_desc,
                 value=value,
                 unit="%",
@@ -182,10 +182,11 @@ def validation(
                 + (
                     "paper A's criterion (RMSE <= threshold), our reading of its normalisation"
                     if norm == "range"
-                    else "the same RMSE normalised by the measured curve's mean (paper A states one normalisation)"
+                    else "the same RMSE normalised by the measured curve's mean (paper A states one "
+                    "normalisation)"
                 )
-                + f"; interval: the score's {100 * level:g} % predictive interval (calibration draws, held-out "
-                "means resampled from the training runs)",
+                + f"; interval: the score's {100 * level:g} % predictive interval (calibration draws, "
+                "held-out means resampled from the training runs)",
             )
         )
 
@@ -204,8 +205,8 @@ def validation(
     crit.append(
         _criterion(
             id="stop_dominant_frequency",
-            description="dominant frequency of the held-out stops' mean PSD of acc_tangential against the predicted "
-            "dominant peaks (probability >= branch_min_probability)",
+            description="dominant frequency of the held-out stops' mean PSD of acc_tangential against the "
+            "predicted dominant peaks (probability >= branch_min_probability)",
             scored_on=held_desc,
             value=abs(f_meas - nearest["frequency"]) if nearest else None,
             unit="Hz",
@@ -308,8 +309,9 @@ def validation(
                 crit.append(
                     _criterion(
                         id=f"drag_level_v{vd:g}",
-                        description=f"mean over the drag runs of 20 log10 RMS of acc_tangential at {vd:g} km/h [dB re 1 m s-2], "
-                        "|measured - predicted| (the branch whose interval holds it, else the nearest)",
+                        description="mean over the drag runs of 20 log10 RMS of acc_tangential at "
+                        f"{vd:g} km/h [dB re 1 m s-2], |measured - predicted| (the branch whose interval "
+                        "holds it, else the nearest)",
                         scored_on=desc_runs,
                         exchangeable=False,
                         value=abs(m_db - br["level_db"]) if br else None,
@@ -357,8 +359,8 @@ def validation(
                 crit.append(
                     _criterion(
                         id=f"drag_frequency_v{vd:g}",
-                        description=f"dominant frequency of the drag runs' mean PSD at {vd:g} km/h against the predicted "
-                        "dominant peaks of the plausible branches",
+                        description=f"dominant frequency of the drag runs' mean PSD at {vd:g} km/h against "
+                        "the predicted dominant peaks of the plausible branches",
                         scored_on=desc_runs,
                         exchangeable=False,
                         value=abs(fm - nr["frequency"]) if nr else None,

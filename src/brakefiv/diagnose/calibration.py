@@ -104,8 +104,8 @@ def compare_vibration(
         )
         criterion = (
             f"mean level difference outside the baseline's {100 * vsum['predictive_level']:g} % predictive "
-            f"interval [{interval[0]:.3g}, {interval[1]:.3g}] dB (parameter uncertainty and run-to-run scatter) "
-            f"and beyond the model-form tolerance of {tol_db:g} dB"
+            f"interval [{interval[0]:.3g}, {interval[1]:.3g}] dB (parameter uncertainty and run-to-run "
+            f"scatter) and beyond the model-form tolerance of {tol_db:g} dB"
         )
     else:
         outside = bool(vsum["bins_compared"]) and abs(d_lev) > cfg["unexplained_db"]
@@ -159,11 +159,12 @@ def compare_vibration(
             unexplained.append(
                 {
                     "label": "unexplained",
-                    "quantity": "dominant frequency of the pad tangential acceleration (stops), measured vs baseline",
+                    "quantity": "dominant frequency of the pad tangential acceleration (stops), "
+                    "measured vs baseline",
                     "ambient_temperature": temp,
                     "baseline_model": which,
-                    "criterion": f"the measured dominant frequency is not within {tol:g} (relative) of a predicted "
-                    f"dominant peak of probability >= {p_min:g}",
+                    "criterion": f"the measured dominant frequency is not within {tol:g} (relative) of a "
+                    f"predicted dominant peak of probability >= {p_min:g}",
                     "size": {
                         "measured_hz": f_meas,
                         "baseline_hz": f_base,
@@ -414,9 +415,9 @@ def compare_drags(
                         "label": "unexplained",
                         "quantity": "RMS of pad tangential acceleration (drags), measured - baseline",
                         **common,
-                        "criterion": f"measured mean level outside the {100 * level:g} % predictive interval of every "
-                        f"branch of probability >= {p_min:g} ({pr.get('summary')}) and beyond {db:g} dB of "
-                        "its predicted level (the model-form tolerance)",
+                        "criterion": f"measured mean level outside the {100 * level:g} % predictive interval "
+                        f"of every branch of probability >= {p_min:g} ({pr.get('summary')}) and beyond "
+                        f"{db:g} dB of its predicted level (the model-form tolerance)",
                         "size": {
                             "measured_level_db": m_db,
                             "level_difference_db": lev,
@@ -437,10 +438,11 @@ def compare_drags(
                 unexplained.append(
                     {
                         "label": "unexplained",
-                        "quantity": "dominant frequency of the pad tangential acceleration (drags), measured vs baseline",
+                        "quantity": "dominant frequency of the pad tangential acceleration (drags), "
+                        "measured vs baseline",
                         **common,
-                        "criterion": f"the measured dominant frequency is not within {tol:g} (relative) of a predicted "
-                        f"dominant peak of probability >= {p_min:g}",
+                        "criterion": f"the measured dominant frequency is not within {tol:g} (relative) of a "
+                        f"predicted dominant peak of probability >= {p_min:g}",
                         "size": {
                             "measured_hz": fm,
                             "baseline_hz": fs_,

@@ -136,11 +136,15 @@ def fig11_stop(stops: dict[float, xr.Dataset]) -> Any:
             ax2.axvline(
                 a["published_pad_frequency"], color="k", ls=":", lw=0.9, label="pad mode as published"
             )
+            if "calibration" in a:
+                band_hi = json.loads(a["calibration"])["tangential"]["band_high"]
+                ax2.axvline(band_hi, color="0.4", ls="--", lw=0.9, label="top of the calibrated band")
             ax2.set_xlabel("frequency [Hz]")
             ax2.set_ylabel("PSD pad tangential acc. [m2 s-4 Hz-1]")
             ax2.set_title(
-                f"dominant frequency: measured {a['dominant_frequency_measured_heldout']:.4g} Hz (held-out), calibrated "
-                f"{a['dominant_frequency_calibrated']:.4g} Hz, as published {a['published_pad_frequency']:.4g} Hz",
+                f"dominant frequency: measured {a['dominant_frequency_measured_heldout']:.4g} Hz "
+                f"(held-out), calibrated {a['dominant_frequency_calibrated']:.4g} Hz, "
+                f"as published {a['published_pad_frequency']:.4g} Hz",
                 fontsize=8.5,
             )
             ax2.legend(fontsize=8, loc="lower left", framealpha=0.85)

@@ -354,7 +354,8 @@ def stop_dataset(
                 pred["p_self_excited"],
                 {
                     "units": "1",
-                    "long_name": "probability that the mode is linearly unstable somewhere in the speed bin (calibration draws)",
+                    "long_name": "probability that the mode is linearly unstable somewhere in the speed bin "
+                    "(calibration draws)",
                 },
             ),
             "psd_acc_tangential_sim": (
@@ -811,7 +812,8 @@ def simulate_drags(
                 col("branch"),
                 {
                     "units": "1",
-                    "long_name": "branch of each calibrated drag's draw: 1 linearly unstable (self-excited), 0 stable",
+                    "long_name": "branch of each calibrated drag's draw: 1 linearly unstable (self-excited), "
+                    "0 stable",
                 },
             ),
             "sim_draw": (
@@ -852,7 +854,8 @@ def simulate_drags(
                 np.array([r["pred"]["p_self_excited"] for r in rows]),
                 {
                     "units": "1",
-                    "long_name": "probability that the mode is self-excited at the drag speed (calibration draws)",
+                    "long_name": "probability that the mode is self-excited at the drag speed "
+                    "(calibration draws)",
                 },
             ),
             "level_quiet_db": (
