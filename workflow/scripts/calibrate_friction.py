@@ -2,9 +2,10 @@
 
 import os
 
-# one BLAS thread: the calibration's matrices are small, and OpenBLAS's threads spin on them
-# (6x the CPU of one thread for the same result, docs/performance.md); set before numpy loads
-os.environ.setdefault("OPENBLAS_NUM_THREADS", "1")
+# one BLAS thread (Snakemake sets OPENBLAS_NUM_THREADS to the rule's threads, which the job uses
+# as processes): the calibration's matrices are small and OpenBLAS's threads spin on them, 7x
+# the CPU of one thread for the same result (docs/performance.md); set before numpy loads
+os.environ["OPENBLAS_NUM_THREADS"] = "1"
 import brakefiv.runlog  # noqa: E402
 from brakefiv.calibrate.stage import calibrate_friction  # noqa: E402
 from brakefiv.io import write_json  # noqa: E402
