@@ -27,7 +27,8 @@ from diagnose_synthetic import make_condition  # noqa: E402
 
 
 def main() -> None:
-    cfg = yaml.safe_load((REPO / "config" / "config.yaml").read_text())["diagnose"]
+    full = yaml.safe_load((REPO / "config" / "config.yaml").read_text())
+    cfg = {**full["diagnose"], "heldout_every": full["calibrate"]["heldout_every"]}  # the calibration's split
     effects = {"viscous_friction": {"c_v": 0.025}, "disc_runout": {"order": 3, "amplitude": 0.05}}
     with tempfile.TemporaryDirectory() as tmp:
         paths, params = [], []

@@ -82,7 +82,12 @@ def build_case(work: Path, seed: int, case: str) -> dict:
     for key, paths in sorted(groups.items()):
         conds.append(Path(key + ".nc"))
         aggregate_condition_files(paths, conds[-1], case)
-    cfg = {**TEST_CONFIG["diagnose"], "baseline_from_identify": False, "use_simulation": False}
+    cfg = {
+        **TEST_CONFIG["diagnose"],
+        "heldout_every": TEST_CONFIG["calibrate"]["heldout_every"],  # the split is the calibration's key
+        "baseline_from_identify": False,
+        "use_simulation": False,
+    }
     doc, _, _ = diagnose_campaign(case, conds, [], {}, cfg)
     for c in truth["effects"]:
         if c["name"] == "thermal_fade":

@@ -26,7 +26,13 @@ from brakefiv.io import write_json, write_netcdf
 
 _TEST_CONFIG = yaml.safe_load((Path(__file__).parent / "config" / "test.yaml").read_text())
 #: the diagnose settings of the test config (one source of the numbers), bootstrap kept small
-CFG = {**_TEST_CONFIG["diagnose"], "bootstrap": 500, "seed": 3}
+# the held-out split is the calibration's key (calibrate.heldout_every)
+CFG = {
+    **_TEST_CONFIG["diagnose"],
+    "heldout_every": _TEST_CONFIG["calibrate"]["heldout_every"],
+    "bootstrap": 500,
+    "seed": 3,
+}
 #: the baseline model's settings (rig parameters, numerics) for the pad-model extension
 MODEL = {k: _TEST_CONFIG["simulate"][k] for k in ("rig", "numerics")}
 
