@@ -295,7 +295,13 @@ def build_case(work: Path, generator: str, seed: int, case: str, rebuild: bool =
 
 def diagnosis_config() -> dict:
     """The diagnose settings of the matrices: the test config's, baseline refitted (no GA)."""
-    return {**test_config()["diagnose"], "baseline_from_identify": False, "use_simulation": False}
+    full = test_config()
+    return {
+        **full["diagnose"],
+        "heldout_every": full["calibrate"]["heldout_every"],  # the split is the calibration's key
+        "baseline_from_identify": False,
+        "use_simulation": False,
+    }
 
 
 def diagnose_case(case_dir: Path, case: str) -> dict:

@@ -32,6 +32,8 @@ from pathlib import Path
 import numpy as np
 
 __all__ = [
+    "CAL_FRICTION",
+    "CAL_VALIDATION",
     "CLAIMS_CSV",
     "CLAIMS_MD",
     "CONDITION_LOG",
@@ -125,7 +127,12 @@ SIM_FRICTION = ID_PARAMS
 SIM_CONST = "results/{campaign}/simulate/T{temp}/v{speed}.nc"
 SIM_STOP = "results/{campaign}/simulate/T{temp}/stop.nc"
 SIM_DRAGS = "results/{campaign}/simulate/T{temp}/drags.nc"
-SIM_VIB = "results/{campaign}/identify/T{temp}/vibration.json"
+SIM_VIB = "results/{campaign}/calibrate/T{temp}/vibration.json"
+"""The vibration calibration of one stop temperature (the calibrate stage)."""
+CAL_FRICTION = "results/{campaign}/calibrate/T{temp}/params_train.json"
+"""The friction law identified from the training runs only (the calibration's input)."""
+CAL_VALIDATION = "results/{campaign}/calibrate/T{temp}/validation.json"
+"""The held-out validation of the calibrated model (``brakefiv-validation/1``)."""
 SIM_CAMPAIGN = "results/{campaign}/simulate/{kind}.nc"
 SIM_FIG = "results/{campaign}/figures/{name}.png"
 CLAIMS_CSV = "results/{campaign}/tables/paperA_claims.csv"

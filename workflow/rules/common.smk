@@ -366,6 +366,9 @@ SIM_STOP = paths.SIM_STOP
 SIM_VIB = paths.SIM_VIB
 SIM_CAMPAIGN = paths.SIM_CAMPAIGN
 SIM_FIG = paths.SIM_FIG
+SIM_DRAGS = paths.SIM_DRAGS
+CAL_FRICTION = paths.CAL_FRICTION
+CAL_VALIDATION = paths.CAL_VALIDATION
 SIM_SPEEDS = [
     fmt(config["simulate"]["constant"]["high_speed"]),
     fmt(config["simulate"]["constant"]["low_speed"]),
@@ -408,8 +411,8 @@ def sim_stop_condition(wildcards):
 
 
 def sim_vibration(wildcards):
-    """The stop's vibration calibration, if simulate.calibration.enabled (else no input)."""
-    if not config["simulate"]["calibration"]["enabled"]:
+    """The stop's vibration calibration, if calibrate.enabled (else no input)."""
+    if not config["calibrate"]["enabled"]:
         return []
     return SIM_VIB.format(campaign=wildcards.campaign, temp=wildcards.temp)
 
@@ -460,6 +463,18 @@ def sim_figure_inputs(wildcards, fig):
             "figures/dynamics.py", "figures/style.py", "simulate/adhesion.py", "laws.py"
         ),
     }
+
+
+@register_targets
+def _calibrate_targets(campaigns):
+    """The calibration's validation document of every temperature with a stop."""
+    if not config["calibrate"]["enabled"]:
+        return []
+    return [
+        CAL_VALIDATION.format(campaign=c, temp=t)
+        for c in campaigns
+        for t in sim_stop_temps(c)
+    ]
 
 
 @register_targets

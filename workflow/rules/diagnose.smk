@@ -36,13 +36,10 @@ rule diagnose:
         mem_mb=1500,
         runtime=20,
     params:
-        # the held-out split is the calibration's (calibrate.heldout_every) where that section
-        # sets it, so that both stages hold out the same runs
+        # the held-out split is the calibration's (calibrate.heldout_every)
         cfg={
             **config["diagnose"],
-            "heldout_every": config.get("calibrate", {}).get(
-                "heldout_every", config["diagnose"].get("heldout_every")
-            ),
+            "heldout_every": config["calibrate"]["heldout_every"],
         },
         # the baseline model's rig parameters and numerics: the disc-runout extension
         # re-simulates paper A's pad model with the diagnosed clamp-force forcing

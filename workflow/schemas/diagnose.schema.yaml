@@ -4,18 +4,12 @@ description: >
   preprocessed files and the baseline model outputs.
 type: object
 additionalProperties: false
-required: [heldout_every, min_sliding_speed, min_force_fraction, kinetic_speed_factor, drift_skip,
+required: [min_sliding_speed, min_force_fraction, kinetic_speed_factor, drift_skip,
            memory_rate_ratio, level_scatter_floor,
            signature_z, contradiction_z, min_response, detectability_probe, min_relative_reduction, confidence, bootstrap, seed, rms_window, unexplained_db, unexplained_frequency, spectral,
            use_simulation, level_adjusted,
            baseline_from_identify, baseline_start]
 properties:
-  heldout_every:
-    type: integer
-    minimum: 2
-    description: >-
-      within every condition and nominal clamp force, every heldout_every-th run (by run number) is
-      held out (used in no fit): runs 2, 4, ... of a condition with one force
   min_sliding_speed:
     type: number
     minimum: 0
@@ -64,7 +58,7 @@ properties:
       much per unit of the cause's parameter on the campaign's own programme (else "does not respond")
   detectability_probe:
     type: object
-    additionalProperties: {type: number, exclusiveMinimum: 0}
+    additionalProperties: {type: number, exclusiveMinimum: 0, description: probe magnitude of one cause parameter (its unit)}
     description: >-
       probe magnitudes of the friction causes' parameters used to measure each test's response on
       the campaign's own test programme (detection limit = signature_z x standard error /
@@ -111,7 +105,7 @@ properties:
       (with an identification stage the baseline is the law of its params.json)
   baseline_start:
     type: object
-    additionalProperties: {type: number}
+    additionalProperties: {type: number, description: start value of one parameter of baseline_law (its unit)}
     description: >-
       start values of baseline_law's parameters when baseline_from_identify is false (for eq. 1:
       mu_k, mu_s [1], alpha, beta [s m-1]); when they do not name the law's parameters, the law's

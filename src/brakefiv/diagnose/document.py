@@ -584,7 +584,7 @@ def markdown(doc: Mapping[str, Any]) -> str:
     elif not any(r for cs in doc.get("heldout_runs", {}).values() for r in cs.values()):
         lines.append(
             "No held-out gain can be measured: no condition has enough runs to hold one out "
-            "(`diagnose.heldout_every`), so no cause is named. Record more runs per condition."
+            "(`calibrate.heldout_every`), so no cause is named. Record more runs per condition."
         )
     else:
         lines.append("No cause of the catalogue improves the held-out error significantly: none is named.")
