@@ -70,7 +70,7 @@ def _bad() -> Check:
             Record("r", "consistency", (_ok(),)),
             E.REPRODUCED,
         ),
-        (E.DIFFERS, Record("r", "measured", (_bad(),)), Record("r", "measured", (_ok(),)), E.REPRODUCED),
+        (E.DIFFERS, Record("r", "measured", (_bad(),)), Record("r", "measured", (_ok(),)), E.REPLICATED),
         (E.CANNOT, Record("r", "schematic", none="a photograph"), None, None),
         (
             E.INPUT,
@@ -95,7 +95,7 @@ def test_the_strongest_null_must_be_beaten_not_the_weakest() -> None:
     shown = evaluate(
         Record("r", "measured", (head,), (Null("training_mean_curve", 5.6), Null("exponential_3p", 6.3)))
     )
-    assert shown.status == E.REPRODUCED and "strongest null: training_mean_curve = 5.6" in shown.criterion
+    assert shown.status == E.REPLICATED and "strongest null: training_mean_curve = 5.6" in shown.criterion
     lost = evaluate(
         Record("r", "measured", (head,), (Null("zero", 100.0), Null("constant_mean", 20.1), Null("exp", 4.0)))
     )

@@ -114,7 +114,9 @@ def test_a_virtual_rig_row_can_never_be_reproduced(built: Path, card: pd.DataFra
     measured = sc.Sources(**{**vars(src), "campaign_source": "files"})
     rows = {r.item: r for r in sc.build(measured)}
     assert rows["Table 1 mu_s (20 degC)"].evidence == "measured"
-    assert rows["Table 1 mu_s (20 degC)"].status in (E.REPRODUCED, E.DIFFERS)
+    assert rows["Table 1 mu_s (20 degC)"].status in (E.REPLICATED, E.DIFFERS)
+    # measured data of our own replicate the paper at best; they never reproduce it
+    assert not any(r.status == E.REPRODUCED for r in rows.values() if r.evidence == "measured")
 
     def forged(_src: sc.Sources) -> list[sc.Row]:
         return [
@@ -403,11 +405,17 @@ def test_validation_rows_beat_the_strongest_null_and_are_out_of_sample() -> None
     assert "exchangeable with the training runs" in note
     drag, (_, dnote) = rows["Fig. 11 drag level at 30 km/h (-20 degC)"]
     assert drag.status == E.RECOVERED and "never fitted" in dnote and "P(self-excited) = 0.02" in dnote
-    # measured data: the same rows are reproductions
+    # measured data of our own: the same rows replicate the paper's statement, never reproduce it
     assert (
         _validation_rows(_document(source="files"))["Fig. 11 RMSE, range-normalised (-20 degC)"][0].status
-        == E.REPRODUCED
+        == E.REPLICATED
     )
+    # a failed calibration fails every row scored with it, whatever its value
+    failed = _document()
+    failed["calibration"] = {"status": "failed", "reasons": ["pad mode not found in the mode band"]}
+    frows = _validation_rows(failed)
+    assert all(r.status == E.DIFFERS for r, _ in frows.values())
+    assert "failed: pad mode not found" in frows["Fig. 11 RMSE, range-normalised (-20 degC)"][0].criterion
     # a null that beats the model (the issue's -20 degC exponential at 4.0 %) makes it differ
     doc = _document()
     doc["criteria"][0]["nulls"][3]["value"] = 4.0

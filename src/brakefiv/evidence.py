@@ -52,6 +52,7 @@ __all__ = [
     "NOT_SUPPORTED",
     "OPS",
     "RECOVERED",
+    "REPLICATED",
     "REPRODUCED",
     "STATUSES",
     "Baseline",
@@ -70,6 +71,7 @@ __all__ = [
 
 # ----------------------------------------------------------------- statuses
 REPRODUCED = "reproduced"
+REPLICATED = "replicated on measured data"
 RECOVERED = "recovered on the virtual rig"
 DESCRIPTION = "description of printed values"
 NOT_SUPPORTED = "not supported by the paper's own model"
@@ -82,8 +84,11 @@ MISSING = "missing"
 
 #: every status and its definition (docs/evidence.md repeats them; a test ties the two)
 STATUSES: dict[str, str] = {
-    REPRODUCED: "recomputed from the paper's published inputs (or tested on measured rig data), every check "
-    "of the criterion holds and every null is beaten",
+    REPRODUCED: "recomputed from the paper's published inputs, every check of the criterion holds and every "
+    "null is beaten",
+    REPLICATED: "the paper's statement tested on measured rig files of our own (a files campaign): every "
+    "check holds and every null is beaten on data the paper never saw; a replication, not a reproduction "
+    "of the paper's numbers",
     RECOVERED: "the virtual rig's own truth recovered, or our model fitted to the virtual rig's runs, and "
     "every check holds: self-consistency of the pipeline, never a reproduction of the paper",
     DESCRIPTION: "a fit to the paper's printed outputs that beats chance; the row lists its free parameters "
@@ -134,7 +139,7 @@ KINDS: dict[str, Kind] = {
         Kind(
             "measured",
             "the paper's statement tested on measured rig files (a files campaign)",
-            REPRODUCED,
+            REPLICATED,
             DIFFERS,
         ),
         Kind(

@@ -34,7 +34,10 @@ SIM_DRAG_CONDITIONS = lambda wc: [
 
 rule simulate_stop:
     input:
-        params=SIM_FRICTION,
+        # with the calibration, every prediction scored on the held-out runs (the published
+        # model too, and the speed history the calibrated stops' forcing follows) uses the
+        # friction law of the training runs only
+        params=CAL_FRICTION if config["calibrate"]["enabled"] else SIM_FRICTION,
         pre=sim_stop_condition,
         calibration=sim_vibration,
         drags=lambda wc: (

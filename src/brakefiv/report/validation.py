@@ -106,6 +106,21 @@ def records(doc: Mapping[str, Any], source: str) -> list[tuple[Record, Mapping[s
         unit = str(c.get("unit", ""))
         value = float(c["value"]) if c["value"] is not None else float("nan")
         checks = [Check(str(c.get("description", c["id"])), value, c["pass_if"], _threshold(c), source, unit)]
+        cal = doc.get("calibration")
+        if cal is not None:
+            # a failed calibration fails every criterion scored with it, whatever the value
+            reasons = "; ".join(str(r) for r in cal.get("reasons", [])) or "none given"
+            checks.append(
+                Check(
+                    "the calibration succeeded (1 = yes; "
+                    + ("status ok" if cal.get("status", "ok") == "ok" else f"failed: {reasons}")
+                    + ")",
+                    1.0 if cal.get("status", "ok") == "ok" else 0.0,
+                    ">=",
+                    1.0,
+                    source,
+                )
+            )
         if c.get("exchangeable", True):
             checks.append(
                 Check(
