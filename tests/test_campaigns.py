@@ -207,3 +207,34 @@ def test_paths_name_the_files_the_rules_wrote(built: Path) -> None:
         assert p.exists(), (key, p)
         checked += 1
     assert checked >= 40
+
+
+def test_the_manifest_hashes_the_workflows_outputs_only(tmp_path: Path) -> None:
+    """A file that no rule writes (an earlier layout's leftover) is listed apart, not hashed,
+    so that an incremental and a clean build of one config give the same manifest; a file
+    under a directory output is a result."""
+    from snakemake.io import regex_from_filepattern
+
+    from brakefiv.report.manifest import write_manifest
+
+    root = tmp_path / "results" / "paper"
+    for rel, text in (
+        ("calibrate/T20/vibration.json", "{}"),
+        ("identify/T20/vibration.json", "{}"),  # the former layout's calibration
+        ("preprocessed/runs/T20/stop_v70/run1.nc", "x"),
+    ):
+        (root / rel).parent.mkdir(parents=True, exist_ok=True)
+        (root / rel).write_text(text)
+    pats = [
+        regex_from_filepattern(p)
+        for p in (
+            (tmp_path / "results/{campaign}/calibrate/T{temp}/vibration.json").as_posix(),
+            (tmp_path / "results/{campaign}/preprocessed/runs/T{temp}/{mode}_v{speed}").as_posix(),
+        )
+    ]
+    n, unlisted = write_manifest(root, root / "MANIFEST.sha256", pats)
+    listed = [line.split("  ", 1)[1] for line in (root / "MANIFEST.sha256").read_text().splitlines()]
+    assert (n, unlisted) == (2, ["identify/T20/vibration.json"])
+    assert listed == ["calibrate/T20/vibration.json", "preprocessed/runs/T20/stop_v70/run1.nc"]
+    # without patterns every file is a result
+    assert write_manifest(root, root / "MANIFEST.sha256")[0] == 3

@@ -321,6 +321,15 @@ def results_dir_outputs(wildcards):
     ]
 
 
+def output_patterns():
+    """Regular expressions of every output of every rule (the manifest hashes only these)."""
+    from snakemake.io import regex_from_filepattern
+
+    return sorted(
+        {regex_from_filepattern(str(f)) for r in workflow.rules for f in r.output}
+    )
+
+
 @register_targets
 def _manifest_targets(campaigns):
     return [MANIFEST.format(campaign=c) for c in campaigns]

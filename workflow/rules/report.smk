@@ -14,6 +14,9 @@ rule manifest:
     resources:
         mem_mb=500,
         runtime=5,
+    params:
+        # a file no rule writes (an earlier layout's leftover) is not a result
+        outputs=lambda wc: output_patterns(),
     script:
         "../scripts/report_manifest.py"
 

@@ -7,5 +7,7 @@ from brakefiv.runlog import job_log
 
 with job_log(snakemake.log[0]) as log:
     out = Path(snakemake.output[0])
-    n = write_manifest(out.parent, out)
+    n, unlisted = write_manifest(out.parent, out, snakemake.params.outputs)
     log.info("hashed %d files under %s", n, out.parent)
+    for rel in unlisted:
+        log.warning("not a result of this workflow (no rule writes it), not hashed: %s/%s", out.parent, rel)
