@@ -14,4 +14,31 @@ The package mirrors the pipeline stages:
 No module imports Snakemake: rule scripts in ``workflow/scripts`` are thin adapters.
 """
 
+__all__ = [
+    "__version__",
+    "calibrate",
+    "campaigns",
+    "config",
+    "configdoc",
+    "deps",
+    "diagnose",
+    "errors",
+    "evidence",
+    "figures",
+    "identify",
+    "io",
+    "laws",
+    "paperb",
+    "parallel",
+    "paths",
+    "preprocess",
+    "report",
+    "rig",
+    "runlog",
+    "seeds",
+    "simulate",
+    "split",
+    "units",
+]
+
 __version__ = "0.1.0"

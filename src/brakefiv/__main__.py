@@ -13,6 +13,8 @@ import sys
 
 from brakefiv.errors import BrakefivError
 
+__all__ = ["COMMANDS", "usage", "main"]
+
 COMMANDS: dict[str, tuple[str, str]] = {
     "identify": (
         "brakefiv.identify.cli",

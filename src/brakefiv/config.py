@@ -26,6 +26,19 @@ import yaml
 
 from brakefiv.errors import ConfigError
 
+__all__ = [
+    "key_path",
+    "explain_validation_error",
+    "find_validation_error",
+    "criteria_from_config",
+    "check_config_files",
+    "PLANNED_CONFIGS",
+    "KEEP_PLANNED",
+    "config_digest",
+    "record_planned_config",
+    "check_job_config",
+]
+
 
 def _leaf(err: jsonschema.ValidationError) -> jsonschema.ValidationError:
     """The most specific error below ``oneOf``/``anyOf`` branches."""

@@ -17,6 +17,17 @@ from typing import Any
 
 import yaml
 
+__all__ = [
+    "BEGIN",
+    "END",
+    "key_rows",
+    "render_table",
+    "update_readme",
+    "documented_keys",
+    "config_keys",
+    "main",
+]
+
 BEGIN = "<!-- BEGIN GENERATED KEY TABLE (python -m brakefiv.configdoc) -->"
 END = "<!-- END GENERATED KEY TABLE -->"
 

@@ -23,6 +23,8 @@ import os
 import re
 from pathlib import Path
 
+__all__ = ["PACKAGE", "module_closure"]
+
 PACKAGE = "brakefiv"
 
 

@@ -6,6 +6,18 @@ config key and the problem, so that a user can fix the input without reading cod
 
 from __future__ import annotations
 
+__all__ = [
+    "BrakefivError",
+    "RigFormatError",
+    "CampaignError",
+    "ConfigError",
+    "InputDataError",
+    "ImplausibleDataError",
+    "ImplausibleCampaignError",
+    "OutputError",
+    "OutputWriteError",
+]
+
 
 class BrakefivError(Exception):
     """Base class of all brakefiv errors."""

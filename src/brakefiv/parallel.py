@@ -21,6 +21,8 @@ from typing import Any, TypeVar
 
 from brakefiv.errors import BrakefivError
 
+__all__ = ["fork_map"]
+
 T = TypeVar("T")
 R = TypeVar("R")
 

@@ -25,6 +25,8 @@ from collections.abc import Iterator
 
 from brakefiv.errors import BrakefivError
 
+__all__ = ["job_log", "RESOURCE_PREFIX", "resource_line"]
+
 
 @contextlib.contextmanager
 def job_log(path: str | os.PathLike[str] | None) -> Iterator[logging.Logger]:

@@ -12,6 +12,8 @@ import hashlib
 
 import numpy as np
 
+__all__ = ["seed_sequence", "rng"]
+
 
 def _key_int(key: object) -> int:
     digest = hashlib.sha256(repr(key).encode()).digest()

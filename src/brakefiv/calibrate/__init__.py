@@ -21,3 +21,18 @@ It imports nothing from the stages above it (simulate, diagnose, figures, report
 time-domain runs of the calibrated model are the simulate stage's
 (:mod:`brakefiv.simulate.calibrated`).
 """
+
+__all__ = [
+    "condition",
+    "data",
+    "fit",
+    "forcing",
+    "friction",
+    "model",
+    "modes",
+    "predict",
+    "scores",
+    "spectra",
+    "stage",
+    "validate",
+]

@@ -45,6 +45,17 @@ from brakefiv.laws import Friction
 from brakefiv.parallel import fork_map
 from brakefiv.seeds import rng as make_rng
 
+__all__ = [
+    "FORMAT",
+    "folds",
+    "select_family",
+    "draws",
+    "calibrate_condition",
+    "read_calibration",
+    "central_mode",
+    "draw_modes",
+]
+
 FORMAT = "brakefiv-vibration-calibration/2"
 
 

@@ -24,6 +24,18 @@ from brakefiv.calibrate.modes import dominant_peak, fit_mode, tangential_peak
 from brakefiv.errors import InputDataError
 from brakefiv.split import heldout_split
 
+__all__ = [
+    "MODE_BAND_REFINEMENT",
+    "Condition",
+    "read_condition",
+    "fit_band",
+    "geometry",
+    "normal_mode",
+    "mode_band",
+    "starts",
+    "stop_data",
+]
+
 #: the PSD's bands are this many times finer inside the mode band (the mode's width is there)
 MODE_BAND_REFINEMENT = 4.0
 

@@ -44,6 +44,16 @@ import numpy as np
 from brakefiv.calibrate.spectra import normal_imprint
 from brakefiv.errors import ConfigError, InputDataError
 
+__all__ = [
+    "LOG_LEVEL_BOUNDS",
+    "SPEED_EXPONENT_BOUNDS",
+    "FAMILIES",
+    "SHAPES",
+    "parse_family",
+    "Forcing",
+    "forcing_series",
+]
+
 #: natural-log level bounds [ln(m2 s-4 Hz-1)]: a fitted level at either is a failed calibration
 LOG_LEVEL_BOUNDS = (math.log(1e-16), math.log(1e8))
 #: bounds of a speed exponent [1] (a surface process with a wavenumber spectrum k^-w has b = w - 1)

@@ -22,6 +22,8 @@ from brakefiv.errors import InputDataError
 from brakefiv.laws import Friction
 from brakefiv.seeds import rng as make_rng
 
+__all__ = ["FORMAT", "load_law", "training_points", "identify_training", "friction_draws"]
+
 FORMAT = "brakefiv-friction-train/1"
 
 

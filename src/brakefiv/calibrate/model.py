@@ -38,6 +38,20 @@ from brakefiv.calibrate.spectra import fine_grid, sdof_gain, trapezoid_weights, 
 from brakefiv.laws import Friction
 from brakefiv.units import sliding_speed
 
+__all__ = [
+    "StopGeometry",
+    "sub_speeds",
+    "build_up_floor",
+    "Mode",
+    "Response",
+    "Gains",
+    "stop_gains",
+    "combine",
+    "stop_response",
+    "stop_psd",
+    "drag_response",
+]
+
 
 @dataclass
 class StopGeometry:

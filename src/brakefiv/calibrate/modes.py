@@ -11,6 +11,8 @@ import numpy as np
 from brakefiv.calibrate.spectra import normal_imprint, sdof_gain
 from brakefiv.errors import InputDataError
 
+__all__ = ["fit_mode", "tangential_peak", "dominant_peak"]
+
 
 def _sdof_psd(
     f: np.ndarray,

@@ -13,6 +13,21 @@ import warnings
 
 import numpy as np
 
+__all__ = [
+    "nanmean",
+    "nanstd",
+    "run_mean",
+    "rmse_percent",
+    "scores",
+    "exponential_fit",
+    "null_curves",
+    "level_difference_db",
+    "welch_psd",
+    "dominant",
+    "band_power",
+    "run_rms",
+]
+
 
 def nanmean(x: np.ndarray, axis: int = 0) -> np.ndarray:
     """``np.nanmean`` without the warning for all-NaN slices (bins no run reaches: NaN)."""

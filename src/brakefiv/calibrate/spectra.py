@@ -24,6 +24,17 @@ import math
 
 import numpy as np
 
+__all__ = [
+    "SMOOTH_HALF_WIDTH",
+    "MAX_SMOOTH_EPS",
+    "sdof_gain",
+    "normal_imprint",
+    "window_kernel",
+    "welch_gain",
+    "fine_grid",
+    "trapezoid_weights",
+]
+
 #: half width [bins] of the region around the mode in which the Welch smoothing is applied
 SMOOTH_HALF_WIDTH = 16.0
 #: a resonance wider than this [bins, half width] is not smoothed (the kernel changes it < 0.5 %)

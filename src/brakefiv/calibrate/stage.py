@@ -12,6 +12,8 @@ from brakefiv.calibrate.data import read_condition
 from brakefiv.calibrate.friction import identify_training
 from brakefiv.io import read_json
 
+__all__ = ["calibrate_friction", "calibrate_vibration"]
+
 
 def calibrate_friction(
     pre_cond_path: str, identify_cfg: Mapping[str, Any], cfg: Mapping[str, Any], campaign: str

@@ -40,6 +40,8 @@ from brakefiv.calibrate.condition import central_mode, draw_modes
 from brakefiv.calibrate.data import geometry, read_condition
 from brakefiv.seeds import rng as make_rng
 
+__all__ = ["SCHEMA", "octave_bands", "validation"]
+
 SCHEMA = "brakefiv-validation/1"
 
 

@@ -47,6 +47,8 @@ import xarray as xr
 from brakefiv.diagnose.registry import CALIBRATION_REGISTRY, CALIBRATION_WRONG, CalibrationContext
 from brakefiv.diagnose.residuals import rms_residuals
 
+__all__ = ["compare_vibration", "calibration_section", "compare_drags"]
+
 
 def _open(path: str | os.PathLike[str]) -> xr.Dataset:
     with xr.open_dataset(path, engine="netcdf4") as ds:

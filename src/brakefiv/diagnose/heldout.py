@@ -16,6 +16,8 @@ import numpy as np
 
 from brakefiv.seeds import rng
 
+__all__ = ["paired_gain"]
+
 
 def paired_gain(
     baseline: Sequence[float],

@@ -12,6 +12,8 @@ import xarray as xr
 from brakefiv.figures.style import save_figure, temperature_colour
 from brakefiv.io import read_json
 
+__all__ = ["residuals_mu_v", "residuals_vibration", "gains", "draw_all"]
+
 
 def residuals_mu_v(resid: xr.Dataset, path: str | os.PathLike[str]) -> None:
     """mu-v residual of the baseline per temperature with its run-to-run standard error."""

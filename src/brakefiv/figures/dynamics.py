@@ -15,6 +15,21 @@ import xarray as xr
 from brakefiv.figures.style import plt, temperature_colour
 from brakefiv.simulate import adhesion as adh
 
+__all__ = [
+    "fig10_adhesion",
+    "fig11_stop",
+    "NO_VIBRATION",
+    "FIGURE_CLAIMS",
+    "rank_line",
+    "segment_rms",
+    "fig_time_signals",
+    "fig14_stick_slip",
+    "fig_rms_vs_temperature",
+    "fig_stability_map",
+    "fig_bifurcation",
+    "draw",
+]
+
 
 def fig10_adhesion(mu_m: float, s_m: float, k_mu: float) -> Any:
     """Wheel-rail adhesion characteristic mu_a(s) (paper A Fig. 10, eq. 13): full range and zoom."""

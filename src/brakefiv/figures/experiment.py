@@ -27,6 +27,8 @@ import xarray as xr
 from brakefiv.figures.style import plt, save_figure, temperature_colour
 from brakefiv.units import kmh_to_ms, ms_to_kmh
 
+__all__ = ["load_conditions", "figure3", "figure4", "figure5", "figure6", "FIGURES", "experiment_figure"]
+
 
 def load_conditions(paths: Sequence[str | os.PathLike[str]]) -> list[xr.Dataset]:
     """Open PRE_COND files, warmest temperature first."""

@@ -11,6 +11,8 @@ import numpy as np
 from brakefiv.figures.style import plt, save_figure, temperature_colour
 from brakefiv.identify.models import MODELS
 
+__all__ = ["fig8", "ga_convergence"]
+
 
 def fig8(
     data: Mapping[str, Mapping[str, Any]],

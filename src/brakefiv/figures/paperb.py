@@ -14,6 +14,23 @@ from brakefiv.figures.style import plt
 from brakefiv.figures.style import save_figure as _save_figure
 from brakefiv.paperb.tables import PadParameters
 
+__all__ = [
+    "SPEED_COLOURS",
+    "save_figure",
+    "fig1_ema",
+    "fig2_oscillation",
+    "fig3_spectra",
+    "fig4_combined",
+    "fig5_accuracy",
+    "fig6_schematic",
+    "fig7_loop",
+    "fig8_conditions",
+    "fig9_pad_spectra",
+    "fig10_experiment",
+    "fig11_accuracy",
+    "fig_null_baseline",
+]
+
 Path = str | os.PathLike[str]
 SPEED_COLOURS = {"R1": "tab:blue", "R2": "tab:orange", "R3": "tab:green", "R4": "tab:red"}
 

@@ -7,6 +7,8 @@ from typing import Any
 
 import matplotlib
 
+__all__ = ["TEMPERATURE_COLOURS", "temperature_colour", "save_figure"]
+
 matplotlib.use("Agg")
 
 import matplotlib.pyplot as plt  # noqa: E402

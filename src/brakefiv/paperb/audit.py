@@ -18,6 +18,8 @@ from brakefiv.paperb import greens
 from brakefiv.paperb.pad import PadModel, PadModelError
 from brakefiv.paperb.tables import PadParameters
 
+__all__ = ["build_model", "audit", "audit_table"]
+
 
 def build_model(
     table6: PadParameters, points: np.ndarray, variant: dict[str, Any], k_g: float, c_ds: float

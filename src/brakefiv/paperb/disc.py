@@ -15,6 +15,17 @@ from __future__ import annotations
 import numpy as np
 import pandas as pd
 
+__all__ = [
+    "wave_table",
+    "table3_check",
+    "disc_response",
+    "disc_velocity",
+    "analytic_lines",
+    "amplitude_spectrum",
+    "spectral_peaks",
+    "table4_analogue",
+]
+
 
 def wave_table(modes: np.ndarray, diameter: float, pi: float = np.pi) -> pd.DataFrame:
     """Table 3 from the disc diameter [m] and the mode orders (paper B, text before Table 3).

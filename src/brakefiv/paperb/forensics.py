@@ -32,6 +32,26 @@ import pandas as pd
 
 from brakefiv.errors import InputDataError
 
+__all__ = [
+    "bin_index",
+    "exact_prints",
+    "grid_audit",
+    "digit_swap",
+    "fold",
+    "table4_lines",
+    "match_counts",
+    "Fit",
+    "Table4Search",
+    "fit_table4",
+    "comb_lines",
+    "CombSearch",
+    "fit_comb",
+    "null_counts",
+    "table4_forensics",
+    "COMB_PARAMETERS",
+    "table7_forensics",
+]
+
 
 def bin_index(values_hz: np.ndarray, resolution: float) -> np.ndarray:
     """Fractional bin index f / df of frequencies [Hz] on a grid of resolution df [Hz]."""

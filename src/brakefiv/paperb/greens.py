@@ -23,6 +23,17 @@ from __future__ import annotations
 
 import numpy as np
 
+__all__ = [
+    "wavenumber",
+    "greens",
+    "paper_coefficients",
+    "eval_paper_form",
+    "free_free_roots",
+    "mode_shapes",
+    "natural_frequencies",
+    "greens_modal",
+]
+
 
 def wavenumber(omega: np.ndarray | float, rho_a: float, ei: float) -> np.ndarray:
     """Frequency parameter q [1/m] of eq. 17 (with rho restored): q^4 = rho A w^2 / (E I)."""

@@ -13,6 +13,16 @@ import pandas as pd
 
 from brakefiv.errors import InputDataError
 
+__all__ = [
+    "nearest_peak",
+    "mean_error_batch",
+    "comb",
+    "comb_baseline",
+    "random_baseline",
+    "paper_comb_spacing",
+    "match_table",
+]
+
 
 def nearest_peak(experiment_hz: np.ndarray, predicted_hz: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
     """Nearest predicted line for every experimental line and its error [%].

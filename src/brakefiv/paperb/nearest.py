@@ -14,6 +14,8 @@ from __future__ import annotations
 import numba
 import numpy as np
 
+__all__ = ["nearest_distance", "nearest_distance_sorted", "sorted_match_counts"]
+
 
 @numba.njit(cache=True)
 def nearest_distance(targets: np.ndarray, lines: np.ndarray) -> np.ndarray:

@@ -30,6 +30,20 @@ import numpy as np
 from brakefiv.errors import ConfigError
 from brakefiv.paperb import greens
 
+__all__ = [
+    "PadModelError",
+    "PadModel",
+    "friction_operator",
+    "piston_friction",
+    "line_response",
+    "line_response_full",
+    "disc_line_amplitudes",
+    "ModalSystem",
+    "modal_system",
+    "closed_loop_eigenvalues",
+    "simulate",
+]
+
 
 class PadModelError(ConfigError):
     """The pad model parameters are unusable (e.g. non-positive stiffness, points off the pad)."""

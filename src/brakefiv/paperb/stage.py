@@ -19,6 +19,18 @@ from brakefiv.paperb import audit as audit_mod
 from brakefiv.paperb import disc, forensics, greens, matching, pad, tables
 from brakefiv.seeds import rng
 
+__all__ = [
+    "write_table",
+    "run_disc",
+    "disc_tables",
+    "run_pad",
+    "run_matching",
+    "long_summary",
+    "run_audit",
+    "run_verification",
+    "run_forensics",
+]
+
 Path = str | os.PathLike[str]
 
 

@@ -17,6 +17,19 @@ import pandas as pd
 
 from brakefiv.errors import InputDataError
 
+__all__ = [
+    "SPEEDS",
+    "PaperBTableError",
+    "load_ema",
+    "load_speeds",
+    "load_modes",
+    "load_table4",
+    "load_points",
+    "PadParameters",
+    "load_pad",
+    "load_dynamometer",
+]
+
 #: the four rotational speeds of paper B (Table 2) in order
 SPEEDS = ("R1", "R2", "R3", "R4")
 

@@ -24,6 +24,8 @@ from typing import Any
 
 from brakefiv.preprocess.settings import Settings
 
+__all__ = ["RunFiles", "generate_run", "condition_job"]
+
 log = logging.getLogger(__name__)
 
 

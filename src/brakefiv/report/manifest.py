@@ -12,6 +12,8 @@ from pathlib import Path
 
 from brakefiv.io import write_text
 
+__all__ = ["EXCLUDED_DIRS", "sha256_file", "manifest_lines", "write_manifest"]
+
 #: directories under a results/<campaign>/ tree that are not results
 EXCLUDED_DIRS = ("logs", "benchmarks")
 

@@ -44,6 +44,22 @@ from brakefiv.evidence import Baseline, Chance, Check, Record
 from brakefiv.laws import LAWS
 from brakefiv.report import validation as V
 
+__all__ = [
+    "EQ1_PARAMETERS",
+    "STATUSES",
+    "Row",
+    "Sources",
+    "SELF_CONSISTENCY",
+    "row",
+    "judged",
+    "analogue",
+    "ITEMS",
+    "build",
+    "to_frame",
+    "status_counts",
+    "to_markdown",
+]
+
 #: the parameters of paper A Table 1 (eq. 1), from the law registry
 EQ1_PARAMETERS = LAWS["stribeck"].names
 

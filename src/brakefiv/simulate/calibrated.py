@@ -31,6 +31,16 @@ from brakefiv.simulate import runs
 from brakefiv.simulate.model import BrakeModel
 from brakefiv.units import speed_from_angular
 
+__all__ = [
+    "calibrated_model",
+    "published_frequency",
+    "mode_band",
+    "forced_numerics",
+    "outside_response",
+    "simulate_stops",
+    "simulate_drags",
+]
+
 
 def calibrated_model(
     model: BrakeModel, cal: Mapping[str, Any] | Mode, pad_mass: float | None = None

@@ -37,6 +37,17 @@ from brakefiv.simulate.model import rig_model
 from brakefiv.simulate.stage import load_friction, regularisation
 from brakefiv.units import speed_from_angular
 
+__all__ = [
+    "published_stop",
+    "calibrated_stop",
+    "stop_prediction",
+    "stop_dataset",
+    "simulate_stop",
+    "no_drags",
+    "drag_prediction",
+    "simulate_drags",
+]
+
 
 def _settings(attrs: Mapping[str, Any], c: Mapping[str, Any]) -> dict[str, Any]:
     st = json.loads(attrs.get("preprocess_settings", "{}") or "{}")
