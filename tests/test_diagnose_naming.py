@@ -16,7 +16,7 @@ import yaml
 from diagnose_synthetic import make_condition
 
 from brakefiv.diagnose.document import diagnose_campaign, load_baseline
-from brakefiv.diagnose.friction import FrictionModel
+from brakefiv.diagnose.friction import ExtendedLaw
 from brakefiv.diagnose.runs import mark_self_excited, stribeck_region_end
 from brakefiv.diagnose.series import condition_from_dataset, group_by_temperature
 from brakefiv.errors import InputDataError
@@ -57,7 +57,7 @@ def _named(doc):
 
 
 def test_stribeck_region_ends_where_the_falling_branch_has_decayed_for_any_law():
-    model = FrictionModel(LAWS["stribeck"])
+    model = ExtendedLaw(LAWS["stribeck"])
     v = np.geomspace(0.05, 20.0, 4000)
     for alpha in (0.6, 1.1, 2.1):
         p = {"mu_k": 0.4, "mu_s": 0.8, "alpha": alpha, "beta": 20.0}
@@ -65,10 +65,10 @@ def test_stribeck_region_ends_where_the_falling_branch_has_decayed_for_any_law()
         v_peak = v[np.argmax(model.steady_curve(p, v))]
         assert stribeck_region_end(model, p, 0.05, 20.0, 2.0) == pytest.approx(v_peak + 2.0 / alpha, rel=0.06)
     # a law without a falling branch has no Stribeck region
-    cv = FrictionModel(LAWS["coulomb_viscous"])
+    cv = ExtendedLaw(LAWS["coulomb_viscous"])
     assert stribeck_region_end(cv, {"F_c": 0.4, "F_v": 0.01}, 0.05, 6.0, 2.0) == 0.05
     # a viscous term: the region ends before the curve's minimum, where it rises again
-    sv = FrictionModel(LAWS["stribeck_viscous"])
+    sv = ExtendedLaw(LAWS["stribeck_viscous"])
     p = {"mu_k": 0.4, "mu_s": 0.8, "alpha": 1.1, "beta": 20.0, "c_v": 0.03}
     v_end = stribeck_region_end(sv, p, 0.05, 6.0, 2.0)
     v = np.geomspace(0.05, 6.0, 400)

@@ -13,7 +13,7 @@ from diagnose_synthetic import BASE, make_condition
 from brakefiv.diagnose import FORMAT, VOCABULARY
 from brakefiv.diagnose.document import diagnose_campaign
 from brakefiv.diagnose.fade import energy_state
-from brakefiv.diagnose.friction import FrictionModel, fit_friction
+from brakefiv.diagnose.friction import ExtendedLaw, fit_friction
 from brakefiv.diagnose.heldout import paired_gain
 from brakefiv.diagnose.memory import first_order_lag
 from brakefiv.diagnose.series import condition_from_dataset
@@ -128,7 +128,7 @@ def test_viscous_term_is_recovered(c_v):
         )
         for m, s in (("stop", 70.0), ("drag", 8.0), ("drag", 30.0))
     ]
-    fit = fit_friction(FrictionModel(terms=(VISCOUS,)), conds, dict(BASE))
+    fit = fit_friction(ExtendedLaw(terms=(VISCOUS,)), conds, dict(BASE))
     assert fit.params["c_v"] == pytest.approx(c_v, abs=0.005)
 
 

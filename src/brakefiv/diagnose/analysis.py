@@ -24,8 +24,8 @@ import numpy as np
 
 from brakefiv.diagnose.candidates import FrictionCause, Programme, judge
 from brakefiv.diagnose.friction import (
+    ExtendedLaw,
     FitResult,
-    FrictionModel,
     FrictionTerm,
     fit_friction,
     level_scatter_estimate,
@@ -62,7 +62,7 @@ class FitCache:
         self.use_temp = use_temp
         self.cfg = cfg
         self.models = {
-            t: FrictionModel(b.law if b is not None else FrictionModel().law, (), use_temp)
+            t: ExtendedLaw(b.law if b is not None else ExtendedLaw().law, (), use_temp)
             for t, b in baselines.items()
         }
         self._starts: dict[float, dict[str, float] | None] = {
@@ -118,7 +118,7 @@ class FitCache:
         return self.get(ref, free)[1], self.get(ext, free)[1]
 
 
-def _probe_conditions(model: FrictionModel, params: Mapping, cs: Sequence[Condition]) -> list[Condition]:
+def _probe_conditions(model: ExtendedLaw, params: Mapping, cs: Sequence[Condition]) -> list[Condition]:
     """The conditions with mu replaced by the noise-free prediction of ``model``."""
     return [replace(c, mu=np.where(c.mask, model.predict(dict(params), c), np.nan)) for c in cs]
 

@@ -29,7 +29,7 @@ from typing import Any
 
 import numpy as np
 
-from brakefiv.diagnose.friction import FitResult, FrictionModel, Parameter
+from brakefiv.diagnose.friction import ExtendedLaw, FitResult, Parameter
 from brakefiv.diagnose.heldout import paired_gain
 from brakefiv.diagnose.series import Condition
 from brakefiv.laws import FrictionLaw
@@ -327,7 +327,7 @@ class FrictionCause(Cause):
         return None
 
     # ------------------------------------------------------------------ the cause
-    def extend(self, model: FrictionModel) -> FrictionModel:
+    def extend(self, model: ExtendedLaw) -> ExtendedLaw:
         """``model`` with this cause's term added."""
         if self.name in model.names:
             return model

@@ -31,7 +31,7 @@ from brakefiv.laws import LAWS, FrictionLaw, data_scale
 __all__ = [
     "STAGES",
     "FitResult",
-    "FrictionModel",
+    "ExtendedLaw",
     "FrictionTerm",
     "Parameter",
     "fit_friction",
@@ -105,7 +105,7 @@ def _stage_order(t: FrictionTerm) -> int:
 
 
 @dataclass(frozen=True, eq=False)
-class FrictionModel:
+class ExtendedLaw:
     """A baseline law extended by the terms of a set of friction causes.
 
     ``law`` is the registry law of the baseline (its values live in the fit's parameters);
@@ -125,13 +125,13 @@ class FrictionModel:
         """Names of the causes in the model."""
         return frozenset(t.name for t in self.terms)
 
-    def baseline(self) -> FrictionModel:
+    def baseline(self) -> ExtendedLaw:
         """The same baseline law without any cause term."""
-        return FrictionModel(self.law, (), self.use_disc_temperature)
+        return ExtendedLaw(self.law, (), self.use_disc_temperature)
 
-    def with_terms(self, terms: Sequence[FrictionTerm]) -> FrictionModel:
+    def with_terms(self, terms: Sequence[FrictionTerm]) -> ExtendedLaw:
         """The same baseline law with ``terms``."""
-        return FrictionModel(self.law, tuple(terms), self.use_disc_temperature)
+        return ExtendedLaw(self.law, tuple(terms), self.use_disc_temperature)
 
     @property
     def parameters(self) -> dict[str, Parameter]:
@@ -167,9 +167,9 @@ class FrictionModel:
 
 @dataclass
 class FitResult:
-    """Least-squares fit of a :class:`FrictionModel` to the fit runs of one temperature."""
+    """Least-squares fit of a :class:`ExtendedLaw` to the fit runs of one temperature."""
 
-    model: FrictionModel
+    model: ExtendedLaw
     params: dict[str, float]
     stderr: dict[str, float]
     cost: float
@@ -218,7 +218,7 @@ class _Coordinates:
     mu_s > mu_k) the difference a - b >= 0 instead of a, so that the law keeps its shape (a
     falling branch cannot turn into a rising one)."""
 
-    def __init__(self, model: FrictionModel) -> None:
+    def __init__(self, model: ExtendedLaw) -> None:
         self.pars = model.parameters
         self.names = list(self.pars)
         self.pairs = [
@@ -298,7 +298,7 @@ def level_scatter_estimate(conds: Sequence[Condition], floor: float) -> float:
     return max(float(np.sqrt(ss / dof)) if dof else 0.0, floor)
 
 
-def _law_starts(model: FrictionModel, fit: Sequence[Condition]) -> list[dict[str, float]]:
+def _law_starts(model: ExtendedLaw, fit: Sequence[Condition]) -> list[dict[str, float]]:
     """Start values of the baseline law from the fit data (the law's own data-derived starts)."""
     v = np.concatenate([c.v[c.mask] for c in fit])
     mu = np.concatenate([c.mu[c.mask] for c in fit])
@@ -320,7 +320,7 @@ def _start_point(
 
 
 def _residual_function(
-    model: FrictionModel, fit: Sequence[Condition], level_scatter: float | None
+    model: ExtendedLaw, fit: Sequence[Condition], level_scatter: float | None
 ) -> Callable[[np.ndarray], np.ndarray]:
     """The weighted residuals of ``model`` on the fit runs, with the run levels profiled out as a
     random effect when ``level_scatter`` is given (see :func:`fit_friction`)."""
@@ -358,7 +358,7 @@ def _residual_function(
     return resid
 
 
-def _fit_result(model: FrictionModel, sol: Any, lo: np.ndarray, hi: np.ndarray) -> FitResult:
+def _fit_result(model: ExtendedLaw, sol: Any, lo: np.ndarray, hi: np.ndarray) -> FitResult:
     """Parameters, standard errors (delta method through the coordinates) and bounds hit."""
     coords = _Coordinates(model)
     n = sol.fun.size
@@ -379,7 +379,7 @@ def _fit_result(model: FrictionModel, sol: Any, lo: np.ndarray, hi: np.ndarray) 
 
 
 def fit_friction(
-    model: FrictionModel,
+    model: ExtendedLaw,
     conds: Sequence[Condition],
     start: Mapping[str, float] | None,
     max_nfev: int = 400,

@@ -30,14 +30,14 @@ from collections.abc import Mapping, Sequence
 
 import numpy as np
 
-from brakefiv.diagnose.friction import FrictionModel
+from brakefiv.diagnose.friction import ExtendedLaw
 from brakefiv.diagnose.series import Condition
 
 __all__ = ["mark_self_excited", "stribeck_region_end", "steady_drag_runs"]
 
 
 def stribeck_region_end(
-    model: FrictionModel, params: Mapping[str, float], v_lo: float, v_hi: float, factor: float
+    model: ExtendedLaw, params: Mapping[str, float], v_lo: float, v_hi: float, factor: float
 ) -> float:
     """Sliding speed [m s-1] above which the baseline law's falling branch has decayed.
 
@@ -191,7 +191,7 @@ def _mark(c: Condition, windows: np.ndarray, evidence: dict, limit: float) -> No
 
 
 def steady_drag_runs(
-    cs: Sequence[Condition], model: FrictionModel, params: Mapping[str, float], cfg: Mapping
+    cs: Sequence[Condition], model: ExtendedLaw, params: Mapping[str, float], cfg: Mapping
 ) -> tuple[dict[str, np.ndarray], dict]:
     """The drag runs of one temperature a steady-level test can use, and why the others cannot.
 

@@ -47,7 +47,7 @@ import xarray as xr
 
 from brakefiv import evidence
 from brakefiv.errors import ConfigError, InputDataError
-from brakefiv.laws import Friction
+from brakefiv.laws import LAWS, Friction
 from brakefiv.simulate import batch, runs
 from brakefiv.simulate import claims as claims_mod
 from brakefiv.simulate import kernel as K
@@ -183,14 +183,13 @@ def table1_laws(table1: pd.DataFrame, split: str, path: str = "<table1>") -> dic
     for t in sorted(table1["temperature"].unique()):
         sub = table1[table1["temperature"] == t]
         vals = {}
-        for k in ("mu_s", "mu_k", "alpha", "beta"):
+        for k in LAWS["stribeck"].names:
             want = split if k == "beta" else "primary"
             row = sub[(sub["parameter"] == k) & (sub["reading"] == want)]
             if row.empty:
                 raise InputDataError(f"{path}: no {k} row with reading {want!r} at {t} degC")
             vals[k] = float(row["value"].iloc[0])
-        if all(k in vals for k in ("mu_s", "mu_k", "alpha", "beta")):
-            out[float(t)] = Friction.of("stribeck", vals, where=path)
+        out[float(t)] = Friction.of("stribeck", vals, where=path)
     return out
 
 
