@@ -138,6 +138,48 @@ def calibrated_stop(
     return {"sims": sims, "sim_runs": sim_runs, "sim_psd": sim_psd, "freq": freq, "settings": st}
 
 
+def _psd_prediction(
+    cond: Any,
+    rows: np.ndarray,
+    sim_psd: np.ndarray,
+    an: Mapping[str, Any],
+    an0: Mapping[str, Any],
+    band: tuple[float, float],
+    n_held: int,
+    level: float,
+    gen: np.random.Generator,
+    c: Mapping[str, Any],
+) -> dict[str, Any]:
+    """The stop's predictive PSD interval (held-out mean) and the dominant frequency's
+    distribution: the simulated mean PSD moved by each draw's analytic change inside the
+    calibrated band, plus the training runs' scatter."""
+    out: dict[str, Any] = {}
+    # PSD: the time-domain mean PSD moved by each draw's analytic change, and the runs' scatter
+    psd_train = cond.psd[rows]
+    sd_f, dof_f = P.run_scatter(psd_train)
+    sd_f = np.where(np.isfinite(sd_f), sd_f, P.pooled(sd_f))
+    with np.errstate(divide="ignore", invalid="ignore"):
+        pc = np.log(S.nanmean(sim_psd))
+        pshift = np.log(np.maximum(an["psd"], 1e-300)) - np.log(np.maximum(an0["psd"][0], 1e-300))
+    # the draws move the spectrum inside the calibrated band (outside it the model has no forcing)
+    pshift[:, (cond.f < band[0]) | (cond.f > band[1])] = 0.0
+    _, plo, phi = P.log_interval(pc, pshift, sd_f, n_held, dof_f, level, gen, replicates=4)
+    out["psd_lower"], out["psd_upper"] = np.exp(plo), np.exp(phi)
+    pk = c["peak"]
+    out["dominant_peaks"] = P.dominant_distribution(
+        np.exp(pc[None, :] + np.nan_to_num(pshift)),
+        cond.f,
+        float(pk["min_frequency"]),
+        min(float(pk["max_frequency"]), band[1]),
+        10.0 / math.log(10.0) * sd_f,
+        n_held,
+        dof_f,
+        gen,
+        float(c["validation"]["frequency_tolerance"]),
+    )
+    return out
+
+
 def stop_prediction(
     cal: Mapping[str, Any],
     path: str,
@@ -182,29 +224,7 @@ def stop_prediction(
         s = base + P.scatter_noise(gen, base.shape, sd_b, n, dof)
         lo, hi = P.interval(s, level)
         out[f"{key}_lower"], out[f"{key}_upper"] = np.exp(lo), np.exp(hi)
-    # PSD: the time-domain mean PSD moved by each draw's analytic change, and the runs' scatter
-    psd_train = cond.psd[rows]
-    sd_f, dof_f = P.run_scatter(psd_train)
-    sd_f = np.where(np.isfinite(sd_f), sd_f, P.pooled(sd_f))
-    with np.errstate(divide="ignore", invalid="ignore"):
-        pc = np.log(S.nanmean(sim_psd))
-        pshift = np.log(np.maximum(an["psd"], 1e-300)) - np.log(np.maximum(an0["psd"][0], 1e-300))
-    # the draws move the spectrum inside the calibrated band (outside it the model has no forcing)
-    pshift[:, (cond.f < band[0]) | (cond.f > band[1])] = 0.0
-    _, plo, phi = P.log_interval(pc, pshift, sd_f, n_held, dof_f, level, gen, replicates=4)
-    out["psd_lower"], out["psd_upper"] = np.exp(plo), np.exp(phi)
-    pk = c["peak"]
-    out["dominant_peaks"] = P.dominant_distribution(
-        np.exp(pc[None, :] + np.nan_to_num(pshift)),
-        cond.f,
-        float(pk["min_frequency"]),
-        min(float(pk["max_frequency"]), band[1]),
-        10.0 / math.log(10.0) * sd_f,
-        n_held,
-        dof_f,
-        gen,
-        float(c["validation"]["frequency_tolerance"]),
-    )
+    out.update(_psd_prediction(cond, rows, sim_psd, an, an0, band, n_held, level, gen, c))
     # mean level of all runs against the model (diagnosis): per-run mean log level's scatter
     lv = np.log(np.where(rms_train > 0, rms_train, np.nan))
     sd_l = (
@@ -221,6 +241,332 @@ def stop_prediction(
     out["run_level_scatter_db"] = 20.0 / math.log(10.0) * sd_l
     out["p_min"] = p_min
     return out
+
+
+def _calibrated_scores(
+    pub: Mapping[str, Any],
+    pre: xr.Dataset,
+    cal: Mapping[str, Any],
+    calib: Mapping[str, Any],
+    pred: Mapping[str, Any],
+    cfg: Mapping[str, Any],
+    exp_rms: np.ndarray,
+) -> tuple[dict[str, Any], dict[str, Any]]:
+    """Scores of the calibrated stops against the measured curves (all, training and held-out
+    runs) and against the nulls, the dominant frequencies and the calibration's summary: the
+    attributes of ``stop.nc``, in their order, and what the variables need (the measured
+    reference curves, the held-out mask, the measured PSDs)."""
+    extra_attrs: dict[str, Any] = {}
+    c = cfg["calibrate"]
+    sim_runs, sim_psd, freq = calib["sim_runs"], calib["sim_psd"], calib["freq"]
+    meas_runs = np.asarray(pre["rms_acc_tangential"].transpose("run", "speed_bin").values, dtype=float)
+    held = np.isin(np.asarray(pre["run"].values, dtype=int), cal["heldout_runs"])
+    train = ~held
+    sim_mean = S.nanmean(sim_runs)
+    const = float(np.nanmean(S.run_mean(meas_runs, train)))
+    curves = {
+        "calibrated": sim_mean,
+        "published": pub["rms"],
+        "zero": np.zeros_like(exp_rms),
+        "constant": np.full_like(exp_rms, const),
+    }
+    ref = {"all": exp_rms, "train": S.run_mean(meas_runs, train)}
+    if held.any():
+        ref["heldout"] = S.run_mean(meas_runs, held)
+    for rname, rcurve in ref.items():
+        for pname, sc in S.scores(curves, rcurve).items():
+            extra_attrs[f"nrmse_range_percent_{pname}_{rname}"] = sc["nrmse_range"]
+            extra_attrs[f"nrmse_mean_percent_{pname}_{rname}"] = sc["nrmse_mean"]
+    psd_meas = np.asarray(pre["psd_acc_tangential"].transpose("run", "frequency").values, dtype=float)
+    pk = c["peak"]
+    for rname, rows in (("all", np.ones(held.size, bool)), ("train", train), ("heldout", held)):
+        if rows.any():
+            pm = S.nanmean(psd_meas[rows])
+            extra_attrs[f"dominant_frequency_measured_{rname}"] = S.dominant(
+                freq, pm, pk["min_frequency"], pk["max_frequency"]
+            )
+            extra_attrs[f"level_difference_db_{rname}"] = S.level_difference_db(meas_runs[rows], sim_runs)[
+                "mean_db"
+            ]
+    extra_attrs["dominant_frequency_calibrated"] = S.dominant(
+        freq, S.nanmean(sim_psd), pk["min_frequency"], pk["max_frequency"]
+    )
+    extra_attrs["constant_predictor"] = const
+    extra_attrs["calibrated_stops"] = len(calib["sims"])
+    extra_attrs["calibration"] = json.dumps({k: v for k, v in cal.items() if k != "draws"}, sort_keys=True)
+    extra_attrs["calibration_status"] = cal.get("status", "ok")
+    extra_attrs["heldout_runs"] = json.dumps(cal["heldout_runs"])
+    extra_attrs["predictive_level"] = pred["level"]
+    extra_attrs["predictive_branch_min_probability"] = pred["p_min"]
+    extra_attrs["dominant_frequency_predicted"] = json.dumps(pred["dominant_peaks"])
+    extra_attrs["level_difference_db_interval_all"] = json.dumps(pred["level_difference_interval_db"])
+    extra_attrs["run_level_scatter_db"] = pred["run_level_scatter_db"]
+    measured = {"ref": ref, "held": held, "psd_meas": psd_meas, "sim_mean": sim_mean}
+    return extra_attrs, measured
+
+
+def _rms_interval_variables(pred: Mapping[str, Any]) -> dict[str, Any]:
+    """Predictive intervals of ``stop.nc``'s RMS curve (held-out mean and one run) and the
+    probability of self-excitation per speed bin."""
+    lvl = f"{100 * pred['level']:g} %"
+    return {
+        "rms_acc_tangential_pred_lower": (
+            "speed_bin",
+            pred["heldout_lower"],
+            {
+                "units": "m s-2",
+                "long_name": f"lower end of the {lvl} predictive interval of the held-out runs' mean RMS",
+            },
+        ),
+        "rms_acc_tangential_pred_upper": (
+            "speed_bin",
+            pred["heldout_upper"],
+            {
+                "units": "m s-2",
+                "long_name": f"upper end of the {lvl} predictive interval of the held-out runs' mean RMS",
+            },
+        ),
+        "rms_acc_tangential_pred_run_lower": (
+            "speed_bin",
+            pred["run_lower"],
+            {
+                "units": "m s-2",
+                "long_name": f"lower end of the {lvl} predictive interval of one run's RMS",
+            },
+        ),
+        "rms_acc_tangential_pred_run_upper": (
+            "speed_bin",
+            pred["run_upper"],
+            {
+                "units": "m s-2",
+                "long_name": f"upper end of the {lvl} predictive interval of one run's RMS",
+            },
+        ),
+        "p_self_excited": (
+            "speed_bin",
+            pred["p_self_excited"],
+            {
+                "units": "1",
+                "long_name": "probability that the mode is linearly unstable somewhere in the speed bin "
+                "(calibration draws)",
+            },
+        ),
+    }
+
+
+def _calibrated_rms_variables(
+    pub: Mapping[str, Any],
+    calib: Mapping[str, Any],
+    pred: Mapping[str, Any],
+    measured: Mapping[str, Any],
+    exp_rms: np.ndarray,
+) -> dict[str, Any]:
+    """The calibrated stops' RMS variables of ``stop.nc``: per-stop RMS curves, the published
+    model's curve, the measured training/held-out means, the predictive intervals of the RMS
+    and the probability of self-excitation."""
+    sim_runs = calib["sim_runs"]
+    sim_mean, ref = measured["sim_mean"], measured["ref"]
+    sim_std = S.nanstd(sim_runs) if len(calib["sims"]) > 1 else np.full_like(sim_mean, np.nan)
+    return {
+        "rms_acc_tangential_sim_runs": (
+            ("sim_run", "speed_bin"),
+            sim_runs,
+            {
+                "units": "m s-2",
+                "long_name": "RMS pad tangential acceleration per speed bin, each calibrated stop",
+            },
+        ),
+        "rms_acc_tangential_sim_std": (
+            "speed_bin",
+            sim_std,
+            {"units": "m s-2", "long_name": "std over the calibrated stops of the RMS per speed bin"},
+        ),
+        "rms_acc_tangential_published": (
+            "speed_bin",
+            pub["rms"],
+            {
+                "units": "m s-2",
+                "long_name": "RMS pad tangential acceleration, model as published (no forcing)",
+            },
+        ),
+        "rms_acc_tangential_exp_train": (
+            "speed_bin",
+            ref["train"],
+            {
+                "units": "m s-2",
+                "long_name": "measured RMS pad tangential acceleration, mean over training runs",
+            },
+        ),
+        "rms_acc_tangential_exp_heldout": (
+            "speed_bin",
+            ref.get("heldout", np.full_like(exp_rms, np.nan)),
+            {
+                "units": "m s-2",
+                "long_name": "measured RMS pad tangential acceleration, mean over held-out runs",
+            },
+        ),
+        **_rms_interval_variables(pred),
+    }
+
+
+def _calibrated_psd_variables(
+    calib: Mapping[str, Any], pred: Mapping[str, Any], measured: Mapping[str, Any]
+) -> dict[str, Any]:
+    """The calibrated stops' PSD variables of ``stop.nc``: the simulated mean, the predictive
+    interval of the held-out runs' mean PSD and the measured means."""
+    sim_psd, freq = calib["sim_psd"], calib["freq"]
+    held, psd_meas = measured["held"], measured["psd_meas"]
+    lvl = f"{100 * pred['level']:g} %"
+    return {
+        "psd_acc_tangential_sim": (
+            "frequency",
+            S.nanmean(sim_psd),
+            {
+                "units": "m2 s-4 Hz-1",
+                "long_name": "Welch PSD of the pad tangential acceleration, mean over calibrated stops",
+            },
+        ),
+        "psd_acc_tangential_pred_lower": (
+            "frequency",
+            pred["psd_lower"],
+            {
+                "units": "m2 s-4 Hz-1",
+                "long_name": f"lower end of the {lvl} predictive interval of the held-out runs' mean PSD",
+            },
+        ),
+        "psd_acc_tangential_pred_upper": (
+            "frequency",
+            pred["psd_upper"],
+            {
+                "units": "m2 s-4 Hz-1",
+                "long_name": f"upper end of the {lvl} predictive interval of the held-out runs' mean PSD",
+            },
+        ),
+        "psd_acc_tangential_exp": (
+            "frequency",
+            S.nanmean(psd_meas),
+            {"units": "m2 s-4 Hz-1", "long_name": "measured Welch PSD of acc_tangential, mean over runs"},
+        ),
+        "psd_acc_tangential_exp_heldout": (
+            "frequency",
+            S.nanmean(psd_meas[held]) if held.any() else np.full(freq.size, np.nan),
+            {
+                "units": "m2 s-4 Hz-1",
+                "long_name": "measured Welch PSD of acc_tangential, mean over held-out runs",
+            },
+        ),
+    }
+
+
+def _published_scores(pub: Mapping[str, Any], exp_rms: np.ndarray) -> dict[str, Any]:
+    """Scores of the model as published (no calibration) and of the nulls, all runs."""
+    extra_attrs: dict[str, Any] = {}
+    for pname, sc in S.scores(
+        {
+            "published": pub["rms"],
+            "zero": np.zeros_like(exp_rms),
+            "constant": np.full_like(exp_rms, float(np.nanmean(exp_rms))),
+        },
+        exp_rms,
+    ).items():
+        extra_attrs[f"nrmse_range_percent_{pname}_all"] = sc["nrmse_range"]
+    return extra_attrs
+
+
+def _stop_coords(
+    t: np.ndarray, centres: np.ndarray, pre: xr.Dataset, calib: Mapping[str, Any] | None
+) -> dict:
+    """Coordinates of ``stop.nc``: time and speed bins, and with a calibration the frequency
+    grid and the calibrated stops."""
+    coords: dict[str, Any] = {
+        "time": ("time", t, {"units": "s", "long_name": "time"}),
+        "speed_bin": ("speed_bin", centres, {"units": "km/h", "long_name": "speed bin centre"}),
+    }
+    if calib is not None:
+        coords["frequency"] = (
+            "frequency",
+            pre["frequency"].values,
+            {"units": "Hz", "long_name": "frequency"},
+        )
+        coords["sim_run"] = (
+            "sim_run",
+            np.arange(1, len(calib["sims"]) + 1),
+            {"units": "1", "long_name": "calibrated stop"},
+        )
+    return coords
+
+
+def _stop_attrs(
+    pub: Mapping[str, Any],
+    cfg: Mapping[str, Any],
+    res: Mapping[str, Any],
+    err: Mapping[str, Any],
+    extra_attrs: Mapping[str, Any],
+    calibrated: bool,
+    temp: float,
+    campaign: str,
+) -> dict[str, Any]:
+    """Global attributes of ``stop.nc``: the condition, the model's geometry and friction, the
+    integrator's counts and the scores."""
+    model = pub["model"]
+    t = res["t"]
+    fr = pub["friction"]
+    return {
+        "campaign": campaign,
+        "ambient_temperature": float(temp),
+        "model": model.name,
+        "prediction": "calibrated" if calibrated else "published",
+        "start_speed": pub["v_start"],
+        "end_speed": float(cfg["stop"]["end_speed"]),
+        "stop_duration": float(t[-1]),
+        "integrator_steps": res["steps"],
+        "integrator_rejected": res["rejected"],
+        "rmse": err["rmse"],
+        "nrmse_range_percent": err["nrmse_range"],
+        "nrmse_mean_percent": err["nrmse_mean"],
+        "rmse_bins": err["bins"],
+        "friction_radius": model.friction_radius,
+        "wheel_radius": model.rolling_radius,
+        "pads": model.faces,
+        "clamp_force": model.clamp_force,
+        **runs.friction_attrs(fr),
+        **extra_attrs,
+        **{k: float(v) for k, v in cfg.get("verdict", {}).items()},
+    }
+
+
+def _time_series_variables(res: Mapping[str, Any], model: Any, which: str, acc: np.ndarray) -> dict[str, Any]:
+    """Time series of ``stop.nc`` (one integrated stop, ``which``): speed, pad velocity and
+    acceleration, disc acceleration, sliding speed."""
+    y, f = res["y"], res["f"]
+    speed = speed_from_angular(y[:, 5], model.rolling_radius)
+    return {
+        "speed": (
+            "time",
+            speed,
+            {"units": "km/h", "long_name": "mean-motion speed omega0 * wheel_radius"},
+        ),
+        "pad_velocity": (
+            "time",
+            y[:, 1],
+            {"units": "m s-1", "long_name": f"pad tangential velocity ({which})"},
+        ),
+        "pad_acceleration": (
+            "time",
+            acc,
+            {"units": "m s-2", "long_name": f"pad tangential acceleration ({which})"},
+        ),
+        "disc_acceleration": (
+            "time",
+            f[:, 3],
+            {"units": "rad s-2", "long_name": "disc torsional acceleration"},
+        ),
+        "sliding_speed": (
+            "time",
+            (y[:, 5] + y[:, 3]) * model.friction_radius - y[:, 1],
+            {"units": "m s-1", "long_name": "disc-pad relative velocity"},
+        ),
+    }
 
 
 def stop_dataset(
@@ -242,232 +588,25 @@ def stop_dataset(
     extra_attrs: dict[str, Any] = {"published_pad_frequency": C.published_frequency(model)}
     res = pub["res"]
     if calib is not None and cal is not None and pred is not None:
-        c = cfg["calibrate"]
-        sim_runs, sim_psd, freq = calib["sim_runs"], calib["sim_psd"], calib["freq"]
-        meas_runs = np.asarray(pre["rms_acc_tangential"].transpose("run", "speed_bin").values, dtype=float)
-        held = np.isin(np.asarray(pre["run"].values, dtype=int), cal["heldout_runs"])
-        train = ~held
-        sim_mean = S.nanmean(sim_runs)
-        const = float(np.nanmean(S.run_mean(meas_runs, train)))
-        curves = {
-            "calibrated": sim_mean,
-            "published": pub["rms"],
-            "zero": np.zeros_like(exp_rms),
-            "constant": np.full_like(exp_rms, const),
-        }
-        ref = {"all": exp_rms, "train": S.run_mean(meas_runs, train)}
-        if held.any():
-            ref["heldout"] = S.run_mean(meas_runs, held)
-        for rname, rcurve in ref.items():
-            for pname, sc in S.scores(curves, rcurve).items():
-                extra_attrs[f"nrmse_range_percent_{pname}_{rname}"] = sc["nrmse_range"]
-                extra_attrs[f"nrmse_mean_percent_{pname}_{rname}"] = sc["nrmse_mean"]
-        psd_meas = np.asarray(pre["psd_acc_tangential"].transpose("run", "frequency").values, dtype=float)
-        pk = c["peak"]
-        for rname, rows in (("all", np.ones(held.size, bool)), ("train", train), ("heldout", held)):
-            if rows.any():
-                pm = S.nanmean(psd_meas[rows])
-                extra_attrs[f"dominant_frequency_measured_{rname}"] = S.dominant(
-                    freq, pm, pk["min_frequency"], pk["max_frequency"]
-                )
-                extra_attrs[f"level_difference_db_{rname}"] = S.level_difference_db(
-                    meas_runs[rows], sim_runs
-                )["mean_db"]
-        extra_attrs["dominant_frequency_calibrated"] = S.dominant(
-            freq, S.nanmean(sim_psd), pk["min_frequency"], pk["max_frequency"]
-        )
-        extra_attrs["constant_predictor"] = const
-        extra_attrs["calibrated_stops"] = len(calib["sims"])
-        extra_attrs["calibration"] = json.dumps(
-            {k: v for k, v in cal.items() if k != "draws"}, sort_keys=True
-        )
-        extra_attrs["calibration_status"] = cal.get("status", "ok")
-        extra_attrs["heldout_runs"] = json.dumps(cal["heldout_runs"])
-        extra_attrs["predictive_level"] = pred["level"]
-        extra_attrs["predictive_branch_min_probability"] = pred["p_min"]
-        extra_attrs["dominant_frequency_predicted"] = json.dumps(pred["dominant_peaks"])
-        extra_attrs["level_difference_db_interval_all"] = json.dumps(pred["level_difference_interval_db"])
-        extra_attrs["run_level_scatter_db"] = pred["run_level_scatter_db"]
-        sim_std = S.nanstd(sim_runs) if len(calib["sims"]) > 1 else np.full_like(sim_mean, np.nan)
-        lvl = f"{100 * pred['level']:g} %"
+        scores, measured = _calibrated_scores(pub, pre, cal, calib, pred, cfg, exp_rms)
+        extra_attrs.update(scores)
         extra = {
-            "rms_acc_tangential_sim_runs": (
-                ("sim_run", "speed_bin"),
-                sim_runs,
-                {
-                    "units": "m s-2",
-                    "long_name": "RMS pad tangential acceleration per speed bin, each calibrated stop",
-                },
-            ),
-            "rms_acc_tangential_sim_std": (
-                "speed_bin",
-                sim_std,
-                {"units": "m s-2", "long_name": "std over the calibrated stops of the RMS per speed bin"},
-            ),
-            "rms_acc_tangential_published": (
-                "speed_bin",
-                pub["rms"],
-                {
-                    "units": "m s-2",
-                    "long_name": "RMS pad tangential acceleration, model as published (no forcing)",
-                },
-            ),
-            "rms_acc_tangential_exp_train": (
-                "speed_bin",
-                ref["train"],
-                {
-                    "units": "m s-2",
-                    "long_name": "measured RMS pad tangential acceleration, mean over training runs",
-                },
-            ),
-            "rms_acc_tangential_exp_heldout": (
-                "speed_bin",
-                ref.get("heldout", np.full_like(exp_rms, np.nan)),
-                {
-                    "units": "m s-2",
-                    "long_name": "measured RMS pad tangential acceleration, mean over held-out runs",
-                },
-            ),
-            "rms_acc_tangential_pred_lower": (
-                "speed_bin",
-                pred["heldout_lower"],
-                {
-                    "units": "m s-2",
-                    "long_name": f"lower end of the {lvl} predictive interval of the held-out runs' mean RMS",
-                },
-            ),
-            "rms_acc_tangential_pred_upper": (
-                "speed_bin",
-                pred["heldout_upper"],
-                {
-                    "units": "m s-2",
-                    "long_name": f"upper end of the {lvl} predictive interval of the held-out runs' mean RMS",
-                },
-            ),
-            "rms_acc_tangential_pred_run_lower": (
-                "speed_bin",
-                pred["run_lower"],
-                {
-                    "units": "m s-2",
-                    "long_name": f"lower end of the {lvl} predictive interval of one run's RMS",
-                },
-            ),
-            "rms_acc_tangential_pred_run_upper": (
-                "speed_bin",
-                pred["run_upper"],
-                {
-                    "units": "m s-2",
-                    "long_name": f"upper end of the {lvl} predictive interval of one run's RMS",
-                },
-            ),
-            "p_self_excited": (
-                "speed_bin",
-                pred["p_self_excited"],
-                {
-                    "units": "1",
-                    "long_name": "probability that the mode is linearly unstable somewhere in the speed bin "
-                    "(calibration draws)",
-                },
-            ),
-            "psd_acc_tangential_sim": (
-                "frequency",
-                S.nanmean(sim_psd),
-                {
-                    "units": "m2 s-4 Hz-1",
-                    "long_name": "Welch PSD of the pad tangential acceleration, mean over calibrated stops",
-                },
-            ),
-            "psd_acc_tangential_pred_lower": (
-                "frequency",
-                pred["psd_lower"],
-                {
-                    "units": "m2 s-4 Hz-1",
-                    "long_name": f"lower end of the {lvl} predictive interval of the held-out runs' mean PSD",
-                },
-            ),
-            "psd_acc_tangential_pred_upper": (
-                "frequency",
-                pred["psd_upper"],
-                {
-                    "units": "m2 s-4 Hz-1",
-                    "long_name": f"upper end of the {lvl} predictive interval of the held-out runs' mean PSD",
-                },
-            ),
-            "psd_acc_tangential_exp": (
-                "frequency",
-                S.nanmean(psd_meas),
-                {"units": "m2 s-4 Hz-1", "long_name": "measured Welch PSD of acc_tangential, mean over runs"},
-            ),
-            "psd_acc_tangential_exp_heldout": (
-                "frequency",
-                S.nanmean(psd_meas[held]) if held.any() else np.full(freq.size, np.nan),
-                {
-                    "units": "m2 s-4 Hz-1",
-                    "long_name": "measured Welch PSD of acc_tangential, mean over held-out runs",
-                },
-            ),
+            **_calibrated_rms_variables(pub, calib, pred, measured, exp_rms),
+            **_calibrated_psd_variables(calib, pred, measured),
         }
         res = calib["sims"][0]
-        sim_rms = sim_mean
+        sim_rms = measured["sim_mean"]
     else:
         sim_rms = pub["rms"]
-        for pname, sc in S.scores(
-            {
-                "published": pub["rms"],
-                "zero": np.zeros_like(exp_rms),
-                "constant": np.full_like(exp_rms, float(np.nanmean(exp_rms))),
-            },
-            exp_rms,
-        ).items():
-            extra_attrs[f"nrmse_range_percent_{pname}_all"] = sc["nrmse_range"]
-    t, y, f = res["t"], res["y"], res["f"]
-    speed = speed_from_angular(y[:, 5], model.rolling_radius)
+        extra_attrs.update(_published_scores(pub, exp_rms))
     err = S.rmse_percent(sim_rms, exp_rms)
-    coords: dict[str, Any] = {
-        "time": ("time", t, {"units": "s", "long_name": "time"}),
-        "speed_bin": ("speed_bin", centres, {"units": "km/h", "long_name": "speed bin centre"}),
-    }
+    coords = _stop_coords(res["t"], centres, pre, calib)
     calibrated = calib is not None
-    if calibrated:
-        coords["frequency"] = (
-            "frequency",
-            pre["frequency"].values,
-            {"units": "Hz", "long_name": "frequency"},
-        )
-        coords["sim_run"] = (
-            "sim_run",
-            np.arange(1, len(calib["sims"]) + 1),
-            {"units": "1", "long_name": "calibrated stop"},
-        )
     which = "calibrated model, first stop" if calibrated else "model as published"
-    acc = res["acc"] if calibrated else f[:, 1]
+    acc = res["acc"] if calibrated else res["f"][:, 1]
     ds = xr.Dataset(
         {
-            "speed": (
-                "time",
-                speed,
-                {"units": "km/h", "long_name": "mean-motion speed omega0 * wheel_radius"},
-            ),
-            "pad_velocity": (
-                "time",
-                y[:, 1],
-                {"units": "m s-1", "long_name": f"pad tangential velocity ({which})"},
-            ),
-            "pad_acceleration": (
-                "time",
-                acc,
-                {"units": "m s-2", "long_name": f"pad tangential acceleration ({which})"},
-            ),
-            "disc_acceleration": (
-                "time",
-                f[:, 3],
-                {"units": "rad s-2", "long_name": "disc torsional acceleration"},
-            ),
-            "sliding_speed": (
-                "time",
-                (y[:, 5] + y[:, 3]) * model.friction_radius - y[:, 1],
-                {"units": "m s-1", "long_name": "disc-pad relative velocity"},
-            ),
+            **_time_series_variables(res, model, which, acc),
             "rms_acc_tangential_sim": (
                 "speed_bin",
                 sim_rms,
@@ -491,31 +630,7 @@ def stop_dataset(
         },
         coords=coords,
     )
-    fr = pub["friction"]
-    ds.attrs.update(
-        {
-            "campaign": campaign,
-            "ambient_temperature": float(temp),
-            "model": model.name,
-            "prediction": "calibrated" if calibrated else "published",
-            "start_speed": pub["v_start"],
-            "end_speed": float(cfg["stop"]["end_speed"]),
-            "stop_duration": float(t[-1]),
-            "integrator_steps": res["steps"],
-            "integrator_rejected": res["rejected"],
-            "rmse": err["rmse"],
-            "nrmse_range_percent": err["nrmse_range"],
-            "nrmse_mean_percent": err["nrmse_mean"],
-            "rmse_bins": err["bins"],
-            "friction_radius": model.friction_radius,
-            "wheel_radius": model.rolling_radius,
-            "pads": model.faces,
-            "clamp_force": model.clamp_force,
-            **runs.friction_attrs(fr),
-            **extra_attrs,
-            **{k: float(v) for k, v in cfg.get("verdict", {}).items()},
-        }
-    )
+    ds.attrs.update(_stop_attrs(pub, cfg, res, err, extra_attrs, calibrated, temp, campaign))
     return ds
 
 
@@ -582,6 +697,37 @@ def _db(x: np.ndarray) -> np.ndarray:
         return 20.0 * np.log10(np.where(np.asarray(x) > 0, x, np.nan))
 
 
+def _branch_spectra(
+    name: str,
+    mask: np.ndarray,
+    sims: np.ndarray,
+    an: Mapping[str, np.ndarray],
+    sim_psd: np.ndarray,
+    freq: np.ndarray,
+    cal: Mapping[str, Any],
+) -> np.ndarray:
+    """PSDs of one branch's draws at a drag speed: for the quiet branch the draws' linear
+    spectra moved to the time-domain drags' mean inside the calibrated band (the drags'
+    mean outside it); for the self-excited branch the simulated drags' spectra."""
+    band_hi = float(cal["tangential"]["band_high"])
+    if name == "quiet":
+        # the draws' linear spectra, moved to the time-domain drags' mean inside the band
+        psd_d = an["psd"][mask]
+        if sims.any():
+            mean_sim = np.nanmean(sim_psd[sims], axis=0)
+            inband = (freq >= float(cal["tangential"]["band_low"])) & (freq <= band_hi)
+            with np.errstate(divide="ignore", invalid="ignore"):
+                ratio = mean_sim / np.maximum(np.nanmedian(psd_d, axis=0), 1e-300)
+            psd_d = np.where(
+                inband[None, :],
+                psd_d * np.where(np.isfinite(ratio), ratio, 1.0)[None, :],
+                mean_sim[None, :],
+            )
+    else:
+        psd_d = sim_psd[sims]
+    return psd_d
+
+
 def drag_prediction(
     cal: Mapping[str, Any],
     stop_path: str,
@@ -639,21 +785,7 @@ def drag_prediction(
         s = s + P.scatter_noise(rng, s.shape, sd_db, n_meas, dof)
         lo, hi = P.interval(s, level)
         band_hi = float(cal["tangential"]["band_high"])
-        if name == "quiet":
-            # the draws' linear spectra, moved to the time-domain drags' mean inside the band
-            psd_d = an["psd"][mask]
-            if sims.any():
-                mean_sim = np.nanmean(sim_psd[sims], axis=0)
-                inband = (freq >= float(cal["tangential"]["band_low"])) & (freq <= band_hi)
-                with np.errstate(divide="ignore", invalid="ignore"):
-                    ratio = mean_sim / np.maximum(np.nanmedian(psd_d, axis=0), 1e-300)
-                psd_d = np.where(
-                    inband[None, :],
-                    psd_d * np.where(np.isfinite(ratio), ratio, 1.0)[None, :],
-                    mean_sim[None, :],
-                )
-        else:
-            psd_d = sim_psd[sims]
+        psd_d = _branch_spectra(name, mask, sims, an, sim_psd, freq, cal)
         peaks = P.dominant_distribution(
             psd_d,
             freq,
@@ -675,6 +807,272 @@ def drag_prediction(
     out["scatter_db"] = sd_db
     out["dof"] = dof
     return out
+
+
+def _simulated_drags(
+    pre: xr.Dataset,
+    path: str,
+    draws: list[Any],
+    cal: Mapping[str, Any],
+    v: float,
+    duration: float,
+    st: Mapping[str, Any],
+    freq: np.ndarray,
+    cfg: Mapping[str, Any],
+    temp: float,
+    campaign: str,
+    workers: int,
+) -> tuple[np.ndarray, np.ndarray]:
+    """The calibrated drags of the mode draws ``draws`` at speed ``v`` [km/h], integrated on the
+    rig model of the measured file at its sampling rate and analysed like the measurement:
+    RMS per drag [m s-2] and Welch PSD per drag [m2 s-4 Hz-1] on ``freq``."""
+    c = cfg["calibrate"]
+    attrs = dict(pre.attrs)
+    model = rig_model(cfg["rig"], attrs, path, regularisation(cfg))
+    fs = float(np.nanmedian(pre["sampling_rate"].values))
+    num = runs.Numerics.from_config({**cfg["numerics"], "output_step": 1.0 / fs})
+    res = C.simulate_drags(
+        model,
+        draws,
+        cal,
+        v,
+        duration,
+        st["transient"],
+        num,
+        cfg["constant"]["perturbation"],
+        c,
+        campaign,
+        temp,
+        fs,
+        workers,
+    )
+    sim_rms = np.array([S.run_rms(r["t"], r["acc"], st["window"]) for r in res])
+    sp = np.array(
+        [S.welch_psd(r["t"], r["acc"], st["segment"], st["overlap"], freq, st["window_name"]) for r in res]
+    )
+    return sim_rms, sp
+
+
+def _drag_condition(
+    path: str,
+    freq: np.ndarray | None,
+    cal: Mapping[str, Any],
+    modes: list[Any],
+    geom: Any,
+    band: tuple[float, float],
+    stop_path: str,
+    cfg: Mapping[str, Any],
+    temp: float,
+    campaign: str,
+    workers: int,
+) -> tuple[dict[str, Any], np.ndarray]:
+    """One measured drag condition against its calibrated drags: the measured per-run RMS,
+    the analytic branch probabilities, the simulated drags of stratified draws, their PSDs
+    and the predictive distribution (:func:`drag_prediction`). Returns the condition's row
+    and the frequency grid (``freq``, or the file's when ``freq`` is None; a file on another
+    grid raises InputDataError)."""
+    c = cfg["calibrate"]
+    p_min = float(c["predictive"]["branch_min_probability"])
+    with xr.open_dataset(path) as pre:
+        pre.load()
+    attrs = dict(pre.attrs)
+    if "nominal_speed" not in attrs:
+        raise InputDataError(f"{path}: missing global attribute 'nominal_speed' (drag speed)")
+    v = float(attrs["nominal_speed"])
+    st = _settings(attrs, c)
+    per_run, n_win = _drag_measured(pre, path)
+    f = np.asarray(pre["frequency"].values, dtype=float)
+    if freq is None:
+        freq = f
+    elif f.size != freq.size or not np.allclose(f, freq):
+        raise InputDataError(f"{path}: frequency grid differs from the other drag conditions")
+    duration = n_win * st["window"]
+    df = float(np.median(np.diff(f)))
+    an = P.analytic_drag(modes, geom, v, duration, f, df, band, st["window_name"])
+    unstable = an["zeta_eff"] < 0.0
+    pick = P.stratified_draws(unstable, int(c["drags"]), p_min)
+    sim_rms, sp = _simulated_drags(
+        pre, path, [modes[i] for i in pick], cal, v, duration, st, freq, cfg, temp, campaign, workers
+    )
+    branch = np.array([1 if unstable[i] else 0 for i in pick])
+    gen = make_rng(int(c["seed"]), "predictive-drag", campaign, float(temp), v)
+    n_meas = int(np.sum(np.isfinite(per_run) & (per_run > 0)))
+    pr = drag_prediction(
+        cal,
+        stop_path,
+        v,
+        duration,
+        n_meas,
+        freq,
+        df,
+        st["window_name"],
+        _db(sim_rms),
+        branch,
+        sp,
+        an,
+        cfg,
+        gen,
+    )
+    pm = S.nanmean(np.asarray(pre["psd_acc_tangential"].transpose("run", "frequency").values, dtype=float))
+    pk = c["peak"]
+    row = {
+        "v": v,
+        "meas": per_run,
+        "sim": sim_rms,
+        "branch": branch,
+        "draw": np.array(pick),
+        "psd_m": pm,
+        "psd_s": S.nanmean(sp),
+        "fdom_m": S.dominant(freq, pm, pk["min_frequency"], pk["max_frequency"]),
+        "fdom_s": S.dominant(freq, S.nanmean(sp), pk["min_frequency"], pk["max_frequency"]),
+        "lev": float(np.nanmean(_db(per_run)) - np.nanmean(_db(sim_rms))),
+        "pred": pr,
+        "duration": duration,
+    }
+    return row, freq
+
+
+def _col(rows: list[dict[str, Any]], key: str) -> np.ndarray:
+    """One field of every drag condition's row, stacked over the drag speeds."""
+    return np.array([r[key] for r in rows])
+
+
+def _branch_field(rows: list[dict[str, Any]], name: str, key: str, k: int | None = None) -> np.ndarray:
+    """Field ``key`` (element ``k``) of branch ``name`` of each row's prediction; NaN where
+    the branch has no prediction."""
+    vals = []
+    for r in rows:
+        b = r["pred"]["branches"].get(name)
+        vals.append(np.nan if b is None else (b[key] if k is None else b[key][k]))
+    return np.array(vals, dtype=float)
+
+
+def _drag_run_variables(rows: list[dict[str, Any]], m_arr: np.ndarray) -> dict[str, Any]:
+    """Measured and calibrated drags of ``drags.nc``: RMS per run, branch and draw of each
+    calibrated drag, mean PSDs, level differences and dominant frequencies."""
+    return {
+        "rms_acc_tangential_exp_runs": (
+            ("drag_speed", "run_index"),
+            m_arr,
+            {"units": "m s-2", "long_name": "measured RMS pad tangential acceleration of each drag run"},
+        ),
+        "rms_acc_tangential_sim_runs": (
+            ("drag_speed", "sim_run"),
+            _col(rows, "sim"),
+            {"units": "m s-2", "long_name": "RMS pad tangential acceleration of each calibrated drag"},
+        ),
+        "sim_branch": (
+            ("drag_speed", "sim_run"),
+            _col(rows, "branch"),
+            {
+                "units": "1",
+                "long_name": "branch of each calibrated drag's draw: 1 linearly unstable (self-excited), "
+                "0 stable",
+            },
+        ),
+        "sim_draw": (
+            ("drag_speed", "sim_run"),
+            _col(rows, "draw"),
+            {"units": "1", "long_name": "index of each calibrated drag's parameter draw"},
+        ),
+        "psd_acc_tangential_exp": (
+            ("drag_speed", "frequency"),
+            _col(rows, "psd_m"),
+            {"units": "m2 s-4 Hz-1", "long_name": "measured Welch PSD of acc_tangential, mean over runs"},
+        ),
+        "psd_acc_tangential_sim": (
+            ("drag_speed", "frequency"),
+            _col(rows, "psd_s"),
+            {
+                "units": "m2 s-4 Hz-1",
+                "long_name": "Welch PSD of the calibrated drags' pad acceleration, mean",
+            },
+        ),
+        "level_difference_db": (
+            "drag_speed",
+            _col(rows, "lev"),
+            {"units": "dB", "long_name": "measured - calibrated mean level of 20 log10 RMS over runs"},
+        ),
+        "dominant_frequency_exp": (
+            "drag_speed",
+            _col(rows, "fdom_m"),
+            {"units": "Hz", "long_name": "dominant frequency of the measured mean PSD"},
+        ),
+        "dominant_frequency_sim": (
+            "drag_speed",
+            _col(rows, "fdom_s"),
+            {"units": "Hz", "long_name": "dominant frequency of the calibrated drags' mean PSD"},
+        ),
+    }
+
+
+def _drag_level_variables(rows: list[dict[str, Any]], lvl: str) -> dict[str, Any]:
+    """Predictive distribution of ``drags.nc``: probability of self-excitation and the
+    predicted levels with their intervals per branch, and the analysed durations."""
+    return {
+        "p_self_excited": (
+            "drag_speed",
+            np.array([r["pred"]["p_self_excited"] for r in rows]),
+            {
+                "units": "1",
+                "long_name": "probability that the mode is self-excited at the drag speed "
+                "(calibration draws)",
+            },
+        ),
+        "level_quiet_db": (
+            "drag_speed",
+            _branch_field(rows, "quiet", "level_db"),
+            {
+                "units": "dB re 1 m s-2",
+                "long_name": "predicted mean of 20 log10 RMS over the measured runs, quiet branch",
+            },
+        ),
+        "level_quiet_lower_db": (
+            "drag_speed",
+            _branch_field(rows, "quiet", "interval_db", 0),
+            {
+                "units": "dB re 1 m s-2",
+                "long_name": f"lower end of the {lvl} predictive interval, quiet branch",
+            },
+        ),
+        "level_quiet_upper_db": (
+            "drag_speed",
+            _branch_field(rows, "quiet", "interval_db", 1),
+            {
+                "units": "dB re 1 m s-2",
+                "long_name": f"upper end of the {lvl} predictive interval, quiet branch",
+            },
+        ),
+        "level_self_excited_db": (
+            "drag_speed",
+            _branch_field(rows, "self-excited", "level_db"),
+            {
+                "units": "dB re 1 m s-2",
+                "long_name": "predicted mean of 20 log10 RMS over the measured runs, self-excited branch",
+            },
+        ),
+        "level_self_excited_lower_db": (
+            "drag_speed",
+            _branch_field(rows, "self-excited", "interval_db", 0),
+            {
+                "units": "dB re 1 m s-2",
+                "long_name": f"lower end of the {lvl} predictive interval, self-excited branch",
+            },
+        ),
+        "level_self_excited_upper_db": (
+            "drag_speed",
+            _branch_field(rows, "self-excited", "interval_db", 1),
+            {
+                "units": "dB re 1 m s-2",
+                "long_name": f"upper end of the {lvl} predictive interval, self-excited branch",
+            },
+        ),
+        "record_duration": (
+            "drag_speed",
+            _col(rows, "duration"),
+            {"units": "s", "long_name": "analysed duration of a measured drag run"},
+        ),
+    }
 
 
 def simulate_drags(
@@ -703,224 +1101,24 @@ def simulate_drags(
     rows: list[dict[str, Any]] = []
     freq = None
     for path in drag_paths:
-        with xr.open_dataset(path) as pre:
-            pre.load()
-        attrs = dict(pre.attrs)
-        if "nominal_speed" not in attrs:
-            raise InputDataError(f"{path}: missing global attribute 'nominal_speed' (drag speed)")
-        v = float(attrs["nominal_speed"])
-        st = _settings(attrs, c)
-        per_run, n_win = _drag_measured(pre, path)
-        f = np.asarray(pre["frequency"].values, dtype=float)
-        if freq is None:
-            freq = f
-        elif f.size != freq.size or not np.allclose(f, freq):
-            raise InputDataError(f"{path}: frequency grid differs from the other drag conditions")
-        duration = n_win * st["window"]
-        df = float(np.median(np.diff(f)))
-        an = P.analytic_drag(modes, geom, v, duration, f, df, band, st["window_name"])
-        unstable = an["zeta_eff"] < 0.0
-        pick = P.stratified_draws(unstable, int(c["drags"]), p_min)
-        model = rig_model(cfg["rig"], attrs, path, regularisation(cfg))
-        fs = float(np.nanmedian(pre["sampling_rate"].values))
-        num = runs.Numerics.from_config({**cfg["numerics"], "output_step": 1.0 / fs})
-        res = C.simulate_drags(
-            model,
-            [modes[i] for i in pick],
-            cal,
-            v,
-            duration,
-            st["transient"],
-            num,
-            cfg["constant"]["perturbation"],
-            c,
-            campaign,
-            temp,
-            fs,
-            workers,
+        row, freq = _drag_condition(
+            path, freq, cal, modes, geom, band, stop_path, cfg, temp, campaign, workers
         )
-        sim_rms = np.array([S.run_rms(r["t"], r["acc"], st["window"]) for r in res])
-        sp = np.array(
-            [
-                S.welch_psd(r["t"], r["acc"], st["segment"], st["overlap"], freq, st["window_name"])
-                for r in res
-            ]
-        )
-        branch = np.array([1 if unstable[i] else 0 for i in pick])
-        gen = make_rng(int(c["seed"]), "predictive-drag", campaign, float(temp), v)
-        n_meas = int(np.sum(np.isfinite(per_run) & (per_run > 0)))
-        pr = drag_prediction(
-            cal,
-            stop_path,
-            v,
-            duration,
-            n_meas,
-            freq,
-            df,
-            st["window_name"],
-            _db(sim_rms),
-            branch,
-            sp,
-            an,
-            cfg,
-            gen,
-        )
-        pm = S.nanmean(
-            np.asarray(pre["psd_acc_tangential"].transpose("run", "frequency").values, dtype=float)
-        )
-        pk = c["peak"]
-        rows.append(
-            {
-                "v": v,
-                "meas": per_run,
-                "sim": sim_rms,
-                "branch": branch,
-                "draw": np.array(pick),
-                "psd_m": pm,
-                "psd_s": S.nanmean(sp),
-                "fdom_m": S.dominant(freq, pm, pk["min_frequency"], pk["max_frequency"]),
-                "fdom_s": S.dominant(freq, S.nanmean(sp), pk["min_frequency"], pk["max_frequency"]),
-                "lev": float(np.nanmean(_db(per_run)) - np.nanmean(_db(sim_rms))),
-                "pred": pr,
-                "duration": duration,
-            }
-        )
+        rows.append(row)
     rows.sort(key=lambda r: r["v"])
     n_meas = max(r["meas"].size for r in rows)
     m_arr = np.full((len(rows), n_meas), np.nan)
     for i, r in enumerate(rows):
         m_arr[i, : r["meas"].size] = r["meas"]
 
-    def col(key: str) -> np.ndarray:
-        return np.array([r[key] for r in rows])
-
-    def branch_field(name: str, key: str, k: int | None = None) -> np.ndarray:
-        vals = []
-        for r in rows:
-            b = r["pred"]["branches"].get(name)
-            vals.append(np.nan if b is None else (b[key] if k is None else b[key][k]))
-        return np.array(vals, dtype=float)
-
     lvl = f"{100 * float(pred['level']):g} %"
     ds = xr.Dataset(
         {
-            "rms_acc_tangential_exp_runs": (
-                ("drag_speed", "run_index"),
-                m_arr,
-                {"units": "m s-2", "long_name": "measured RMS pad tangential acceleration of each drag run"},
-            ),
-            "rms_acc_tangential_sim_runs": (
-                ("drag_speed", "sim_run"),
-                col("sim"),
-                {"units": "m s-2", "long_name": "RMS pad tangential acceleration of each calibrated drag"},
-            ),
-            "sim_branch": (
-                ("drag_speed", "sim_run"),
-                col("branch"),
-                {
-                    "units": "1",
-                    "long_name": "branch of each calibrated drag's draw: 1 linearly unstable (self-excited), "
-                    "0 stable",
-                },
-            ),
-            "sim_draw": (
-                ("drag_speed", "sim_run"),
-                col("draw"),
-                {"units": "1", "long_name": "index of each calibrated drag's parameter draw"},
-            ),
-            "psd_acc_tangential_exp": (
-                ("drag_speed", "frequency"),
-                col("psd_m"),
-                {"units": "m2 s-4 Hz-1", "long_name": "measured Welch PSD of acc_tangential, mean over runs"},
-            ),
-            "psd_acc_tangential_sim": (
-                ("drag_speed", "frequency"),
-                col("psd_s"),
-                {
-                    "units": "m2 s-4 Hz-1",
-                    "long_name": "Welch PSD of the calibrated drags' pad acceleration, mean",
-                },
-            ),
-            "level_difference_db": (
-                "drag_speed",
-                col("lev"),
-                {"units": "dB", "long_name": "measured - calibrated mean level of 20 log10 RMS over runs"},
-            ),
-            "dominant_frequency_exp": (
-                "drag_speed",
-                col("fdom_m"),
-                {"units": "Hz", "long_name": "dominant frequency of the measured mean PSD"},
-            ),
-            "dominant_frequency_sim": (
-                "drag_speed",
-                col("fdom_s"),
-                {"units": "Hz", "long_name": "dominant frequency of the calibrated drags' mean PSD"},
-            ),
-            "p_self_excited": (
-                "drag_speed",
-                np.array([r["pred"]["p_self_excited"] for r in rows]),
-                {
-                    "units": "1",
-                    "long_name": "probability that the mode is self-excited at the drag speed "
-                    "(calibration draws)",
-                },
-            ),
-            "level_quiet_db": (
-                "drag_speed",
-                branch_field("quiet", "level_db"),
-                {
-                    "units": "dB re 1 m s-2",
-                    "long_name": "predicted mean of 20 log10 RMS over the measured runs, quiet branch",
-                },
-            ),
-            "level_quiet_lower_db": (
-                "drag_speed",
-                branch_field("quiet", "interval_db", 0),
-                {
-                    "units": "dB re 1 m s-2",
-                    "long_name": f"lower end of the {lvl} predictive interval, quiet branch",
-                },
-            ),
-            "level_quiet_upper_db": (
-                "drag_speed",
-                branch_field("quiet", "interval_db", 1),
-                {
-                    "units": "dB re 1 m s-2",
-                    "long_name": f"upper end of the {lvl} predictive interval, quiet branch",
-                },
-            ),
-            "level_self_excited_db": (
-                "drag_speed",
-                branch_field("self-excited", "level_db"),
-                {
-                    "units": "dB re 1 m s-2",
-                    "long_name": "predicted mean of 20 log10 RMS over the measured runs, self-excited branch",
-                },
-            ),
-            "level_self_excited_lower_db": (
-                "drag_speed",
-                branch_field("self-excited", "interval_db", 0),
-                {
-                    "units": "dB re 1 m s-2",
-                    "long_name": f"lower end of the {lvl} predictive interval, self-excited branch",
-                },
-            ),
-            "level_self_excited_upper_db": (
-                "drag_speed",
-                branch_field("self-excited", "interval_db", 1),
-                {
-                    "units": "dB re 1 m s-2",
-                    "long_name": f"upper end of the {lvl} predictive interval, self-excited branch",
-                },
-            ),
-            "record_duration": (
-                "drag_speed",
-                col("duration"),
-                {"units": "s", "long_name": "analysed duration of a measured drag run"},
-            ),
+            **_drag_run_variables(rows, m_arr),
+            **_drag_level_variables(rows, lvl),
         },
         coords={
-            "drag_speed": ("drag_speed", col("v"), {"units": "km/h", "long_name": "drag speed"}),
+            "drag_speed": ("drag_speed", _col(rows, "v"), {"units": "km/h", "long_name": "drag speed"}),
             "frequency": ("frequency", freq, {"units": "Hz", "long_name": "frequency"}),
             "sim_run": (
                 "sim_run",
