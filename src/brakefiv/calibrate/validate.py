@@ -110,61 +110,19 @@ def octave_bands(lo: float, hi: float, edges: list[float] | None = None) -> list
     return out
 
 
-def validation(
-    cal: Mapping[str, Any],
-    friction_path: str,
-    stop_cond_path: str,
-    stop_path: str,
-    drags_path: str | None,
+def _rms_criteria(
+    model_curve: np.ndarray,
+    held_curve: np.ndarray,
+    synth: np.ndarray,
+    nulls: Mapping[str, np.ndarray],
+    held_desc: str,
+    fail_note: str,
+    level: float,
     cfg: Mapping[str, Any],
-    campaign: str,
-    source: str,
-) -> dict[str, Any]:
-    """The validation document of one campaign and temperature (module docstring).
-
-    ``cfg``: the ``calibrate:`` section plus ``rmse_threshold`` [%] (``simulate.claims``, paper
-    A's Fig. 11 criterion).
-    """
-    v = cfg["validation"]
-    pred_cfg = cfg["predictive"]
-    level, p_min = float(pred_cfg["level"]), float(pred_cfg["branch_min_probability"])
-    tol, tol_db = float(v["frequency_tolerance"]), float(v["level_db"])
-    cond = read_condition(stop_cond_path, cfg)
-    held = np.isin(cond.runs, np.asarray(cal["heldout_runs"], dtype=int))
-    train = ~held
-    rows_t, rows_h = np.flatnonzero(train), np.flatnonzero(held)
-    gen = make_rng(int(cfg["seed"]), "validation", campaign, cond.ambient_temperature)
-    with xr.open_dataset(stop_path) as st:
-        st = st.load()
-    rms_runs = np.where(cond.windows > 0, cond.rms, np.nan)
-    train_curve = S.run_mean(rms_runs, train)
-    held_curve = S.run_mean(rms_runs, held) if held.any() else np.full(cond.speed.size, np.nan)
-    model_curve = np.asarray(st["rms_acc_tangential_sim"].values, dtype=float)
-    nulls = S.null_curves(cond.speed, train_curve)
-    held_desc = f"held-out stops (runs {', '.join(str(int(r)) for r in cond.runs[held])})"
-    status = cal.get("status", "ok")
-    fail_note = "" if status == "ok" else f"calibration failed: {'; '.join(cal.get('reasons', []))}. "
-
-    # predictive distribution of the held-out mean curve: draws' analytic change + resampled runs
-    geom = geometry(cond, rows_t, float(cal["pad_mass"]), int(cfg["speed_subdivisions"]))
-    band = (float(cal["tangential"]["band_low"]), float(cal["tangential"]["band_high"]))
-    modes = draw_modes(cal, int(pred_cfg["draws"]))
-    an = P.analytic_stop(modes, geom, cond.f, cond.df, band, cond.psd_window)
-    an0 = P.analytic_stop([central_mode(cal)], geom, cond.f, cond.df, band, cond.psd_window)
-    with np.errstate(divide="ignore", invalid="ignore"):
-        shift = np.log(an["rms"]) - np.log(an0["rms"])
-        sims_log = (
-            np.log(st["rms_acc_tangential_sim_runs"].values)
-            if "rms_acc_tangential_sim_runs" in st
-            else np.log(model_curve)[None, :]
-        )
-    pse = st["p_self_excited"].values if "p_self_excited" in st else np.zeros(cond.speed.size)
-    base = P.stop_base_samples(sims_log, shift, pse, p_min, gen, replicates=1)
-    with np.errstate(divide="ignore", invalid="ignore"):
-        eps = np.log(_resampled_means(rms_runs[rows_t], max(rows_h.size, 1), base.shape[0], gen)) - np.log(
-            train_curve
-        )
-    synth = np.exp(base + np.nan_to_num(eps))
+) -> list[dict[str, Any]]:
+    """Paper A's Fig. 11 criterion on the held-out stops: NRMSE of the RMS-speed curve, by
+    range and by mean, with the predictive interval of the score (``synth``: synthetic
+    held-out means) and the nulls."""
     crit = []
     for norm, key in (("range", "nrmse_range"), ("mean", "nrmse_mean")):
         value = S.rmse_percent(model_curve, held_curve)[key]
@@ -191,7 +149,23 @@ def validation(
                 "held-out means resampled from the training runs)",
             )
         )
+    return crit
 
+
+def _frequency_criterion(
+    cond: Any,
+    rows_t: np.ndarray,
+    rows_h: np.ndarray,
+    st: xr.Dataset,
+    held_desc: str,
+    fail_note: str,
+    cfg: Mapping[str, Any],
+) -> tuple[dict[str, Any], dict[str, Any]]:
+    """The dominant frequency of the held-out stops' mean PSD against the predicted dominant
+    peaks; also returns what the band and drag criteria reuse (the measured mean PSDs, the
+    training and published frequencies)."""
+    p_min = float(cfg["predictive"]["branch_min_probability"])
+    tol = float(cfg["validation"]["frequency_tolerance"])
     # dominant frequency of the held-out mean PSD
     pk = cfg["peak"]
     fmin, fmax = float(pk["min_frequency"]), float(pk["max_frequency"])
@@ -204,34 +178,55 @@ def validation(
     nearest = min(plausible, key=lambda p: abs(p["frequency"] - f_meas)) if plausible else None
     f_train = S.dominant(cond.f, psd_t, fmin, fmax)
     f_pub = float(st.attrs.get("published_pad_frequency", math.nan))
-    crit.append(
-        _criterion(
-            id="stop_dominant_frequency",
-            description="dominant frequency of the held-out stops' mean PSD of acc_tangential against the "
-            "predicted dominant peaks (probability >= branch_min_probability)",
-            scored_on=held_desc,
-            value=abs(f_meas - nearest["frequency"]) if nearest else None,
-            unit="Hz",
-            threshold=tol * f_meas,
-            interval=[nearest["frequency"] * (1 - tol), nearest["frequency"] * (1 + tol)]
-            if nearest
-            else None,
-            nulls=[
-                {"name": "training_mean_psd", "value": abs(f_meas - f_train)},
-                {"name": "published_pad_mode", "value": abs(f_meas - f_pub)},
-            ],
-            measured=f_meas,
-            predicted=peaks,
-            note=fail_note
-            + (
-                "the measured dominant peak is a predicted one"
-                if best
-                else "the measured dominant peak is not among the predicted ones"
-            )
-            + f"; predicted peaks with their probability of being dominant in a mean of {rows_h.size} runs",
+    criterion = _criterion(
+        id="stop_dominant_frequency",
+        description="dominant frequency of the held-out stops' mean PSD of acc_tangential against the "
+        "predicted dominant peaks (probability >= branch_min_probability)",
+        scored_on=held_desc,
+        value=abs(f_meas - nearest["frequency"]) if nearest else None,
+        unit="Hz",
+        threshold=tol * f_meas,
+        interval=[nearest["frequency"] * (1 - tol), nearest["frequency"] * (1 + tol)] if nearest else None,
+        nulls=[
+            {"name": "training_mean_psd", "value": abs(f_meas - f_train)},
+            {"name": "published_pad_mode", "value": abs(f_meas - f_pub)},
+        ],
+        measured=f_meas,
+        predicted=peaks,
+        note=fail_note
+        + (
+            "the measured dominant peak is a predicted one"
+            if best
+            else "the measured dominant peak is not among the predicted ones"
         )
+        + f"; predicted peaks with their probability of being dominant in a mean of {rows_h.size} runs",
     )
+    shared = {"psd_h": psd_h, "psd_t": psd_t, "f_train": f_train, "f_pub": f_pub}
+    return criterion, shared
 
+
+def _band_criteria(
+    cond: Any,
+    cal: Mapping[str, Any],
+    st: xr.Dataset,
+    an: Mapping[str, Any],
+    an0: Mapping[str, Any],
+    band: tuple[float, float],
+    rows_t: np.ndarray,
+    rows_h: np.ndarray,
+    shared: Mapping[str, Any],
+    gen: np.random.Generator,
+    held_desc: str,
+    fail_note: str,
+    cfg: Mapping[str, Any],
+) -> list[dict[str, Any]]:
+    """Band levels of the held-out stops' mean PSD against the calibrated model's, one
+    criterion per band (octaves above the calibrated band's lower edge, up to 0.45 x the
+    sampling rate), with the predictive bound of |measured - predicted| and the nulls."""
+    v = cfg["validation"]
+    level, tol_db = float(cfg["predictive"]["level"]), float(v["level_db"])
+    psd_h, psd_t = shared["psd_h"], shared["psd_t"]
+    crit = []
     # PSD band levels of the held-out mean PSD
     lo_b = float(v.get("psd_min_frequency", band[0]))
     bands = octave_bands(
@@ -279,106 +274,233 @@ def validation(
                 + f"; interval: the {100 * level:g} % predictive bound of |measured - predicted|",
             )
         )
+    return crit
 
-    # drags
-    if drags_path is not None and os.path.exists(drags_path):
-        with xr.open_dataset(drags_path) as dr:
-            dr = dr.load()
-        if dr.sizes.get("drag_speed", 0):
-            preds = json.loads(dr.attrs.get("predictions", "{}"))
-            a, b, c = S.exponential_fit(cond.speed, train_curve)
-            const = float(np.nanmean(train_curve))
-            for i, vd in enumerate(dr["drag_speed"].values):
-                vd = float(vd)
-                pr = preds.get(f"{vd:g}", {})
-                meas_runs = dr["rms_acc_tangential_exp_runs"].values[i]
-                meas_runs = meas_runs[np.isfinite(meas_runs) & (meas_runs > 0)]
-                m_db = float(np.mean(_db(meas_runs)))
-                branches = pr.get("branches", {})
-                inside = [
-                    n for n, br in branches.items() if br["interval_db"][0] <= m_db <= br["interval_db"][1]
-                ]
-                pick = (
-                    inside[0]
-                    if inside
-                    else (
-                        min(branches, key=lambda n: abs(branches[n]["level_db"] - m_db)) if branches else None
-                    )
-                )
-                br = branches.get(pick) if pick else None
-                bi = int(np.argmin(np.abs(cond.speed - vd)))
-                desc_runs = f"{meas_runs.size} drag runs at {vd:g} km/h (never fitted)"
-                crit.append(
-                    _criterion(
-                        id=f"drag_level_v{vd:g}",
-                        description="mean over the drag runs of 20 log10 RMS of acc_tangential at "
-                        f"{vd:g} km/h [dB re 1 m s-2], |measured - predicted| (the branch whose interval "
-                        "holds it, else the nearest)",
-                        scored_on=desc_runs,
-                        exchangeable=False,
-                        value=abs(m_db - br["level_db"]) if br else None,
-                        unit="dB",
-                        threshold=tol_db,
-                        interval=br["interval_db"] if br else None,
-                        nulls=[
-                            {
-                                "name": "training_stops_at_speed",
-                                "value": abs(m_db - float(_db(train_curve[bi]))),
-                            },
-                            {"name": "constant_mean", "value": abs(m_db - float(_db(const)))},
-                            {
-                                "name": "exponential_3p",
-                                "value": abs(m_db - float(_db(a + b * math.exp(-vd / c)))),
-                            },
-                        ],
-                        measured=m_db,
-                        predicted={
-                            n: {
-                                "probability": br_["probability"],
-                                "level_db": br_["level_db"],
-                                "interval_db": br_["interval_db"],
-                            }
-                            for n, br_ in branches.items()
-                        },
-                        p_self_excited=pr.get("p_self_excited"),
-                        note=fail_note
-                        + f"{pr.get('summary', '')}; "
-                        + (
-                            f"explained: inside the {pick} branch's {100 * level:g} % predictive interval"
-                            if inside
-                            else "outside every plausible branch's predictive interval"
-                        ),
-                    )
-                )
-                fm = float(dr["dominant_frequency_exp"].values[i])
-                pks = [
-                    dict(p, branch=n)
-                    for n, br_ in branches.items()
-                    for p in br_.get("dominant_frequency", [])
-                ]
-                pl = [p for p in pks if p["probability"] * branches[p["branch"]]["probability"] >= p_min]
-                nr = min(pl, key=lambda p: abs(p["frequency"] - fm)) if pl else None
-                crit.append(
-                    _criterion(
-                        id=f"drag_frequency_v{vd:g}",
-                        description=f"dominant frequency of the drag runs' mean PSD at {vd:g} km/h against "
-                        "the predicted dominant peaks of the plausible branches",
-                        scored_on=desc_runs,
-                        exchangeable=False,
-                        value=abs(fm - nr["frequency"]) if nr else None,
-                        unit="Hz",
-                        threshold=tol * fm,
-                        interval=[nr["frequency"] * (1 - tol), nr["frequency"] * (1 + tol)] if nr else None,
-                        nulls=[
-                            {"name": "training_mean_psd", "value": abs(fm - f_train)},
-                            {"name": "published_pad_mode", "value": abs(fm - f_pub)},
-                        ],
-                        measured=fm,
-                        predicted=pks,
-                        p_self_excited=pr.get("p_self_excited"),
-                        note=fail_note + pr.get("summary", ""),
-                    )
-                )
+
+def _drag_level_criterion(
+    vd: float,
+    pr: Mapping[str, Any],
+    meas_runs: np.ndarray,
+    cond: Any,
+    train_curve: np.ndarray,
+    trend: tuple[float, float, float],
+    fail_note: str,
+    cfg: Mapping[str, Any],
+) -> dict[str, Any]:
+    """The mean level of the drag runs at ``vd`` [km/h] against the branch whose predictive
+    interval holds it (else the nearest branch), with the training stops at that speed, the
+    constant mean and the exponential trend ``trend`` of the training curve as nulls."""
+    level = float(cfg["predictive"]["level"])
+    tol_db = float(cfg["validation"]["level_db"])
+    a, b, c = trend
+    const = float(np.nanmean(train_curve))
+    m_db = float(np.mean(_db(meas_runs)))
+    branches = pr.get("branches", {})
+    inside = [n for n, br in branches.items() if br["interval_db"][0] <= m_db <= br["interval_db"][1]]
+    pick = (
+        inside[0]
+        if inside
+        else (min(branches, key=lambda n: abs(branches[n]["level_db"] - m_db)) if branches else None)
+    )
+    br = branches.get(pick) if pick else None
+    bi = int(np.argmin(np.abs(cond.speed - vd)))
+    desc_runs = f"{meas_runs.size} drag runs at {vd:g} km/h (never fitted)"
+    return _criterion(
+        id=f"drag_level_v{vd:g}",
+        description="mean over the drag runs of 20 log10 RMS of acc_tangential at "
+        f"{vd:g} km/h [dB re 1 m s-2], |measured - predicted| (the branch whose interval "
+        "holds it, else the nearest)",
+        scored_on=desc_runs,
+        exchangeable=False,
+        value=abs(m_db - br["level_db"]) if br else None,
+        unit="dB",
+        threshold=tol_db,
+        interval=br["interval_db"] if br else None,
+        nulls=[
+            {
+                "name": "training_stops_at_speed",
+                "value": abs(m_db - float(_db(train_curve[bi]))),
+            },
+            {"name": "constant_mean", "value": abs(m_db - float(_db(const)))},
+            {
+                "name": "exponential_3p",
+                "value": abs(m_db - float(_db(a + b * math.exp(-vd / c)))),
+            },
+        ],
+        measured=m_db,
+        predicted={
+            n: {
+                "probability": br_["probability"],
+                "level_db": br_["level_db"],
+                "interval_db": br_["interval_db"],
+            }
+            for n, br_ in branches.items()
+        },
+        p_self_excited=pr.get("p_self_excited"),
+        note=fail_note
+        + f"{pr.get('summary', '')}; "
+        + (
+            f"explained: inside the {pick} branch's {100 * level:g} % predictive interval"
+            if inside
+            else "outside every plausible branch's predictive interval"
+        ),
+    )
+
+
+def _drag_frequency_criterion(
+    vd: float,
+    fm: float,
+    pr: Mapping[str, Any],
+    n_runs: int,
+    shared: Mapping[str, Any],
+    fail_note: str,
+    cfg: Mapping[str, Any],
+) -> dict[str, Any]:
+    """The dominant frequency ``fm`` [Hz] of the drag runs' mean PSD at ``vd`` [km/h] against the
+    predicted dominant peaks of the plausible branches, with the training stops' and the
+    published pad mode's frequencies as nulls."""
+    p_min = float(cfg["predictive"]["branch_min_probability"])
+    tol = float(cfg["validation"]["frequency_tolerance"])
+    f_train, f_pub = shared["f_train"], shared["f_pub"]
+    branches = pr.get("branches", {})
+    desc_runs = f"{n_runs} drag runs at {vd:g} km/h (never fitted)"
+    pks = [dict(p, branch=n) for n, br_ in branches.items() for p in br_.get("dominant_frequency", [])]
+    pl = [p for p in pks if p["probability"] * branches[p["branch"]]["probability"] >= p_min]
+    nr = min(pl, key=lambda p: abs(p["frequency"] - fm)) if pl else None
+    return _criterion(
+        id=f"drag_frequency_v{vd:g}",
+        description=f"dominant frequency of the drag runs' mean PSD at {vd:g} km/h against "
+        "the predicted dominant peaks of the plausible branches",
+        scored_on=desc_runs,
+        exchangeable=False,
+        value=abs(fm - nr["frequency"]) if nr else None,
+        unit="Hz",
+        threshold=tol * fm,
+        interval=[nr["frequency"] * (1 - tol), nr["frequency"] * (1 + tol)] if nr else None,
+        nulls=[
+            {"name": "training_mean_psd", "value": abs(fm - f_train)},
+            {"name": "published_pad_mode", "value": abs(fm - f_pub)},
+        ],
+        measured=fm,
+        predicted=pks,
+        p_self_excited=pr.get("p_self_excited"),
+        note=fail_note + pr.get("summary", ""),
+    )
+
+
+def _drag_criteria(
+    drags_path: str | None,
+    cond: Any,
+    train_curve: np.ndarray,
+    shared: Mapping[str, Any],
+    fail_note: str,
+    cfg: Mapping[str, Any],
+) -> list[dict[str, Any]]:
+    """Criteria of the calibrated drags (never fitted): per drag speed the mean level against
+    the branch whose predictive interval holds it (else the nearest), and the dominant
+    frequency against the plausible branches' predicted peaks."""
+    crit: list[dict[str, Any]] = []
+    if drags_path is None or not os.path.exists(drags_path):
+        return crit
+    with xr.open_dataset(drags_path) as dr:
+        dr = dr.load()
+    if dr.sizes.get("drag_speed", 0):
+        preds = json.loads(dr.attrs.get("predictions", "{}"))
+        a, b, c = S.exponential_fit(cond.speed, train_curve)
+        for i, vd in enumerate(dr["drag_speed"].values):
+            vd = float(vd)
+            pr = preds.get(f"{vd:g}", {})
+            meas_runs = dr["rms_acc_tangential_exp_runs"].values[i]
+            meas_runs = meas_runs[np.isfinite(meas_runs) & (meas_runs > 0)]
+            crit.append(
+                _drag_level_criterion(vd, pr, meas_runs, cond, train_curve, (a, b, c), fail_note, cfg)
+            )
+            fm = float(dr["dominant_frequency_exp"].values[i])
+            crit.append(_drag_frequency_criterion(vd, fm, pr, meas_runs.size, shared, fail_note, cfg))
+    return crit
+
+
+def _synthetic_heldout(
+    an: Mapping[str, Any],
+    an0: Mapping[str, Any],
+    st: xr.Dataset,
+    model_curve: np.ndarray,
+    rms_runs: np.ndarray,
+    rows_t: np.ndarray,
+    n_held: int,
+    train_curve: np.ndarray,
+    p_min: float,
+    gen: np.random.Generator,
+) -> np.ndarray:
+    """Synthetic held-out mean RMS curves (one per calibration draw): the simulated stops moved
+    by each draw's analytic change, times the scatter of means of ``n_held`` training runs
+    resampled around the training mean."""
+    with np.errstate(divide="ignore", invalid="ignore"):
+        shift = np.log(an["rms"]) - np.log(an0["rms"])
+        sims_log = (
+            np.log(st["rms_acc_tangential_sim_runs"].values)
+            if "rms_acc_tangential_sim_runs" in st
+            else np.log(model_curve)[None, :]
+        )
+    pse = st["p_self_excited"].values if "p_self_excited" in st else np.zeros(train_curve.size)
+    base = P.stop_base_samples(sims_log, shift, pse, p_min, gen, replicates=1)
+    with np.errstate(divide="ignore", invalid="ignore"):
+        eps = np.log(_resampled_means(rms_runs[rows_t], max(n_held, 1), base.shape[0], gen)) - np.log(
+            train_curve
+        )
+    synth = np.exp(base + np.nan_to_num(eps))
+    return synth
+
+
+def validation(
+    cal: Mapping[str, Any],
+    friction_path: str,
+    stop_cond_path: str,
+    stop_path: str,
+    drags_path: str | None,
+    cfg: Mapping[str, Any],
+    campaign: str,
+    source: str,
+) -> dict[str, Any]:
+    """The validation document of one campaign and temperature (module docstring).
+
+    ``cfg``: the ``calibrate:`` section plus ``rmse_threshold`` [%] (``simulate.claims``, paper
+    A's Fig. 11 criterion).
+    """
+    pred_cfg = cfg["predictive"]
+    level, p_min = float(pred_cfg["level"]), float(pred_cfg["branch_min_probability"])
+    cond = read_condition(stop_cond_path, cfg)
+    held = np.isin(cond.runs, np.asarray(cal["heldout_runs"], dtype=int))
+    train = ~held
+    rows_t, rows_h = np.flatnonzero(train), np.flatnonzero(held)
+    gen = make_rng(int(cfg["seed"]), "validation", campaign, cond.ambient_temperature)
+    with xr.open_dataset(stop_path) as st:
+        st = st.load()
+    rms_runs = np.where(cond.windows > 0, cond.rms, np.nan)
+    train_curve = S.run_mean(rms_runs, train)
+    held_curve = S.run_mean(rms_runs, held) if held.any() else np.full(cond.speed.size, np.nan)
+    model_curve = np.asarray(st["rms_acc_tangential_sim"].values, dtype=float)
+    nulls = S.null_curves(cond.speed, train_curve)
+    held_desc = f"held-out stops (runs {', '.join(str(int(r)) for r in cond.runs[held])})"
+    status = cal.get("status", "ok")
+    fail_note = "" if status == "ok" else f"calibration failed: {'; '.join(cal.get('reasons', []))}. "
+
+    # predictive distribution of the held-out mean curve: draws' analytic change + resampled runs
+    geom = geometry(cond, rows_t, float(cal["pad_mass"]), int(cfg["speed_subdivisions"]))
+    band = (float(cal["tangential"]["band_low"]), float(cal["tangential"]["band_high"]))
+    modes = draw_modes(cal, int(pred_cfg["draws"]))
+    an = P.analytic_stop(modes, geom, cond.f, cond.df, band, cond.psd_window)
+    an0 = P.analytic_stop([central_mode(cal)], geom, cond.f, cond.df, band, cond.psd_window)
+    synth = _synthetic_heldout(
+        an, an0, st, model_curve, rms_runs, rows_t, rows_h.size, train_curve, p_min, gen
+    )
+    crit = _rms_criteria(model_curve, held_curve, synth, nulls, held_desc, fail_note, level, cfg)
+    criterion, shared = _frequency_criterion(cond, rows_t, rows_h, st, held_desc, fail_note, cfg)
+    crit.append(criterion)
+    crit += _band_criteria(
+        cond, cal, st, an, an0, band, rows_t, rows_h, shared, gen, held_desc, fail_note, cfg
+    )
+    crit += _drag_criteria(drags_path, cond, train_curve, shared, fail_note, cfg)
     return {
         "schema": SCHEMA,
         "campaign": campaign,
