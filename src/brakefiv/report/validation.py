@@ -202,36 +202,10 @@ def _band_db(f: np.ndarray, psd: np.ndarray, lo: float, hi: float) -> float:
     return 10.0 * math.log10(p) if p > 0 else float("-inf")
 
 
-def legacy_document(
-    stop_path: str | Path, drags_path: str | Path | None, criteria: Mapping[str, Any], source: str
-) -> dict[str, Any]:
-    """A ``brakefiv-validation/1`` document from the simulate stage's ``stop.nc`` (and
-    ``drags.nc``), marked ``legacy`` (in-sample: its friction law was identified on all runs).
-
-    Criteria: the range- and mean-normalised RMSE of the held-out stops (nulls: zero predictor,
-    constant mean of the training runs, model as published), the dominant frequency (null: the
-    published model's pad frequency), the PSD band levels of the calibrated against the measured
-    spectrum in the forcing band, below and above it (null: a flat spectrum of the measured
-    total power), and per drag speed the level (the measured mean inside the calibrated drags'
-    range widened by the measured run-to-run scatter; null: the measured stop curve at that
-    speed) and the dominant frequency (null: the stop's measured dominant frequency).
-    ``criteria``: ``report.criteria`` (``frequency_tolerance`` [%], ``psd_band_tolerance_db``);
-    ``source``: ``synthetic`` or ``files``.
-    """
-    import json
-
-    import xarray as xr
-
-    with xr.open_dataset(stop_path) as ds:
-        ds = ds.load()
-    a = dict(ds.attrs)
-    if a.get("prediction") != "calibrated":
-        return _published_document(a, str(stop_path), source)
-    held = json.loads(a.get("heldout_runs", "[]"))
-    runs = [int(x) for x in ds.attrs.get("runs", [])] if "runs" in ds.attrs else []
-    thr = _attr(a, "rmse_threshold")
+def _legacy_rms_criteria(a: Mapping[str, Any], heldout: str, thr: float) -> list[dict[str, Any]]:
+    """The held-out stops' range- and mean-normalised RMSE of a legacy ``stop.nc`` (attributes
+    ``a``), with the zero, constant and published nulls."""
     crit: list[dict[str, Any]] = []
-    heldout = f"held-out stops (runs {', '.join(str(r) for r in held[:3])}, ...)"
     for norm, word in (("range", "range"), ("mean", "mean")):
         key = f"nrmse_{norm}_percent"
         crit.append(
@@ -253,27 +227,38 @@ def legacy_document(
                 ],
             }
         )
-    tol = float(criteria["frequency_tolerance"])
+    return crit
+
+
+def _legacy_frequency_criterion(a: Mapping[str, Any], heldout: str, tol: float) -> dict[str, Any]:
+    """The calibrated stops' dominant frequency against the held-out stops' of a legacy
+    ``stop.nc``, with the published pad frequency as null; ``tol`` [%]."""
     f_meas = _attr(a, "dominant_frequency_measured_heldout")
     f_cal = _attr(a, "dominant_frequency_calibrated")
     f_pub = _attr(a, "published_pad_frequency")
-    crit.append(
-        {
-            "id": "stop_dominant_frequency",
-            "description": "dominant frequency of the calibrated stops' mean PSD, |predicted - measured| "
-            "/ measured",
-            "scored_on": heldout,
-            "exchangeable": True,
-            "value": 100.0 * abs(f_cal - f_meas) / f_meas,
-            "unit": "%",
-            "threshold": tol,
-            "pass_if": "<=",
-            "measured": f_meas,
-            "predicted": f_cal,
-            "measured_unit": "Hz",
-            "nulls": [{"name": "published_pad_frequency", "value": 100.0 * abs(f_pub - f_meas) / f_meas}],
-        }
-    )
+    return {
+        "id": "stop_dominant_frequency",
+        "description": "dominant frequency of the calibrated stops' mean PSD, |predicted - measured| "
+        "/ measured",
+        "scored_on": heldout,
+        "exchangeable": True,
+        "value": 100.0 * abs(f_cal - f_meas) / f_meas,
+        "unit": "%",
+        "threshold": tol,
+        "pass_if": "<=",
+        "measured": f_meas,
+        "predicted": f_cal,
+        "measured_unit": "Hz",
+        "nulls": [{"name": "published_pad_frequency", "value": 100.0 * abs(f_pub - f_meas) / f_meas}],
+    }
+
+
+def _legacy_band_criteria(ds: Any, a: Mapping[str, Any], criteria: Mapping[str, Any]) -> list[dict[str, Any]]:
+    """PSD band levels of a legacy ``stop.nc``'s calibrated spectrum against the measured one,
+    below, in and above the forcing band, with a flat spectrum of the measured power as null."""
+    import json
+
+    crit: list[dict[str, Any]] = []
     cal = json.loads(a.get("calibration", "{}"))
     tang = cal.get("tangential", {})
     if "psd_acc_tangential_sim" in ds and "band_low" in tang:
@@ -311,64 +296,112 @@ def legacy_document(
                     "nulls": [{"name": "flat_spectrum_of_the_measured_power", "value": abs(flat - m)}],
                 }
             )
-    if drags_path is not None:
-        with xr.open_dataset(drags_path) as dd:
-            dd = dd.load()
-        stop_v = ds["speed_bin"].values.astype(float)
-        stop_rms = ds["rms_acc_tangential_exp"].values.astype(float)
-        f_stop = _attr(a, "dominant_frequency_measured_all")
-        for i, v in enumerate(dd["drag_speed"].values.astype(float) if "drag_speed" in dd.dims else []):
-            meas_runs = dd["rms_acc_tangential_exp_runs"].values[i].astype(float)
-            sim_runs = dd["rms_acc_tangential_sim_runs"].values[i].astype(float)
-            mdb = 20.0 * np.log10(meas_runs[np.isfinite(meas_runs) & (meas_runs > 0)])
-            sdb = 20.0 * np.log10(sim_runs[np.isfinite(sim_runs) & (sim_runs > 0)])
-            scatter = float(np.std(mdb, ddof=1)) if mdb.size > 1 else 0.0
-            interval = (
-                [float(sdb.min()) - scatter, float(sdb.max()) + scatter] if sdb.size else [np.nan, np.nan]
-            )
-            j = int(np.argmin(np.abs(stop_v - v)))
-            crit.append(
-                {
-                    "id": f"drag_level_v{v:g}",
-                    "description": f"mean measured 20 log10 RMS of the {v:g} km/h drags in the calibrated "
-                    "drags' "
-                    "range widened by the measured run-to-run scatter",
-                    "scored_on": f"{mdb.size} measured drags at {v:g} km/h",
-                    "exchangeable": False,
-                    "value": float(np.mean(mdb)) if mdb.size else float("nan"),
-                    "unit": "dB re 1 m s-2",
-                    "threshold": None,
-                    "pass_if": "in",
-                    "interval": interval,
-                    "measured": float(np.mean(mdb)) if mdb.size else float("nan"),
-                    "predicted": float(np.mean(sdb)) if sdb.size else float("nan"),
-                    "nulls": [
-                        {
-                            "name": "measured_stop_curve_at_the_drag_speed",
-                            "value": 20.0 * math.log10(stop_rms[j]),
-                        }
-                    ],
-                }
-            )
-            fm = float(dd["dominant_frequency_exp"].values[i])
-            fs_ = float(dd["dominant_frequency_sim"].values[i])
-            crit.append(
-                {
-                    "id": f"drag_frequency_v{v:g}",
-                    "description": f"dominant frequency of the {v:g} km/h drags, |predicted - measured| / "
-                    "measured",
-                    "scored_on": f"{mdb.size} measured drags at {v:g} km/h",
-                    "exchangeable": False,
-                    "value": 100.0 * abs(fs_ - fm) / fm,
-                    "unit": "%",
-                    "threshold": tol,
-                    "pass_if": "<=",
-                    "measured": fm,
-                    "predicted": fs_,
-                    "measured_unit": "Hz",
-                    "nulls": [{"name": "stop_dominant_frequency", "value": 100.0 * abs(f_stop - fm) / fm}],
-                }
-            )
+    return crit
+
+
+def _legacy_drag_criteria(
+    ds: Any, a: Mapping[str, Any], drags_path: str | Path | None, tol: float
+) -> list[dict[str, Any]]:
+    """Per drag speed of a legacy ``drags.nc``: the measured level in the calibrated drags'
+    range widened by the run-to-run scatter, and the dominant frequency."""
+    import xarray as xr
+
+    crit: list[dict[str, Any]] = []
+    if drags_path is None:
+        return crit
+    with xr.open_dataset(drags_path) as dd:
+        dd = dd.load()
+    stop_v = ds["speed_bin"].values.astype(float)
+    stop_rms = ds["rms_acc_tangential_exp"].values.astype(float)
+    f_stop = _attr(a, "dominant_frequency_measured_all")
+    for i, v in enumerate(dd["drag_speed"].values.astype(float) if "drag_speed" in dd.dims else []):
+        meas_runs = dd["rms_acc_tangential_exp_runs"].values[i].astype(float)
+        sim_runs = dd["rms_acc_tangential_sim_runs"].values[i].astype(float)
+        mdb = 20.0 * np.log10(meas_runs[np.isfinite(meas_runs) & (meas_runs > 0)])
+        sdb = 20.0 * np.log10(sim_runs[np.isfinite(sim_runs) & (sim_runs > 0)])
+        scatter = float(np.std(mdb, ddof=1)) if mdb.size > 1 else 0.0
+        interval = [float(sdb.min()) - scatter, float(sdb.max()) + scatter] if sdb.size else [np.nan, np.nan]
+        j = int(np.argmin(np.abs(stop_v - v)))
+        crit.append(
+            {
+                "id": f"drag_level_v{v:g}",
+                "description": f"mean measured 20 log10 RMS of the {v:g} km/h drags in the calibrated "
+                "drags' "
+                "range widened by the measured run-to-run scatter",
+                "scored_on": f"{mdb.size} measured drags at {v:g} km/h",
+                "exchangeable": False,
+                "value": float(np.mean(mdb)) if mdb.size else float("nan"),
+                "unit": "dB re 1 m s-2",
+                "threshold": None,
+                "pass_if": "in",
+                "interval": interval,
+                "measured": float(np.mean(mdb)) if mdb.size else float("nan"),
+                "predicted": float(np.mean(sdb)) if sdb.size else float("nan"),
+                "nulls": [
+                    {
+                        "name": "measured_stop_curve_at_the_drag_speed",
+                        "value": 20.0 * math.log10(stop_rms[j]),
+                    }
+                ],
+            }
+        )
+        fm = float(dd["dominant_frequency_exp"].values[i])
+        fs_ = float(dd["dominant_frequency_sim"].values[i])
+        crit.append(
+            {
+                "id": f"drag_frequency_v{v:g}",
+                "description": f"dominant frequency of the {v:g} km/h drags, |predicted - measured| / "
+                "measured",
+                "scored_on": f"{mdb.size} measured drags at {v:g} km/h",
+                "exchangeable": False,
+                "value": 100.0 * abs(fs_ - fm) / fm,
+                "unit": "%",
+                "threshold": tol,
+                "pass_if": "<=",
+                "measured": fm,
+                "predicted": fs_,
+                "measured_unit": "Hz",
+                "nulls": [{"name": "stop_dominant_frequency", "value": 100.0 * abs(f_stop - fm) / fm}],
+            }
+        )
+    return crit
+
+
+def legacy_document(
+    stop_path: str | Path, drags_path: str | Path | None, criteria: Mapping[str, Any], source: str
+) -> dict[str, Any]:
+    """A ``brakefiv-validation/1`` document from the simulate stage's ``stop.nc`` (and
+    ``drags.nc``), marked ``legacy`` (in-sample: its friction law was identified on all runs).
+
+    Criteria: the range- and mean-normalised RMSE of the held-out stops (nulls: zero predictor,
+    constant mean of the training runs, model as published), the dominant frequency (null: the
+    published model's pad frequency), the PSD band levels of the calibrated against the measured
+    spectrum in the forcing band, below and above it (null: a flat spectrum of the measured
+    total power), and per drag speed the level (the measured mean inside the calibrated drags'
+    range widened by the measured run-to-run scatter; null: the measured stop curve at that
+    speed) and the dominant frequency (null: the stop's measured dominant frequency).
+    ``criteria``: ``report.criteria`` (``frequency_tolerance`` [%], ``psd_band_tolerance_db``);
+    ``source``: ``synthetic`` or ``files``.
+    """
+    import json
+
+    import xarray as xr
+
+    with xr.open_dataset(stop_path) as ds:
+        ds = ds.load()
+    a = dict(ds.attrs)
+    if a.get("prediction") != "calibrated":
+        return _published_document(a, str(stop_path), source)
+    held = json.loads(a.get("heldout_runs", "[]"))
+    runs = [int(x) for x in ds.attrs.get("runs", [])] if "runs" in ds.attrs else []
+    thr = _attr(a, "rmse_threshold")
+    crit: list[dict[str, Any]] = []
+    heldout = f"held-out stops (runs {', '.join(str(r) for r in held[:3])}, ...)"
+    crit += _legacy_rms_criteria(a, heldout, thr)
+    tol = float(criteria["frequency_tolerance"])
+    crit.append(_legacy_frequency_criterion(a, heldout, tol))
+    crit += _legacy_band_criteria(ds, a, criteria)
+    crit += _legacy_drag_criteria(ds, a, drags_path, tol)
     return {
         "schema": SCHEMA,
         "legacy": True,
