@@ -171,6 +171,193 @@ def _fast_columns(
     return out
 
 
+def _decoded_text(path: Path) -> tuple[str, int]:
+    """The file's text from its first non-blank line, with universal newlines, and the number
+    of that line; an unreadable, non-UTF-8 or empty file raises InputDataError."""
+    try:
+        raw = path.read_bytes()
+    except OSError as exc:
+        raise InputDataError(f"{path}: cannot read input file ({exc.strerror})") from None
+    try:
+        text = raw.decode("utf-8-sig")  # a spreadsheet's byte-order mark is not a column name
+    except UnicodeDecodeError as exc:
+        raise InputDataError(
+            f"{path}: not a UTF-8 text file (byte {exc.start}: {exc.object[exc.start : exc.start + 1]!r})"
+        ) from None
+    text = text.replace("\r\n", "\n").replace("\r", "\n")
+    if not text.strip():
+        raise InputDataError(f"{path}: empty file, expected a header line with column 'velocity'")
+    # header = first non-blank line; leading blank lines keep their numbers
+    lead = len(text) - len(text.lstrip("\n"))
+    first_line = text[:lead].count("\n") + 1
+    text = text[lead:]
+    return text, first_line
+
+
+def _read_header(path: Path, text: str, sep: str | None) -> tuple[list[str], dict[str, str], str, str]:
+    """Header of the file: column names, units stated in the names, the separator and the
+    measured quantity (``mu``, ``friction_force`` or ``friction_torque``); a missing or
+    repeated column raises InputDataError."""
+    header_line = text.split("\n", 1)[0]
+    sep_used = sep if sep is not None else _detect_sep(header_line)
+    if sep_used == "\\t":
+        sep_used = "\t"
+    csv.field_size_limit(2**31 - 1)  # a huge cell is named below, not a csv module error
+    header, header_units = _split_header(next(csv.reader([header_line], delimiter=sep_used), [""]))
+    found = [h for h in header]
+    hint = ""
+    if len(header) == 1 and any(s in header_line for s in SEPARATORS if s != sep_used):
+        other = next(s for s in SEPARATORS if s in header_line and s != sep_used)
+        hint = f"; the header looks {SEPARATORS[other]}-separated: try --sep {other!r}"
+    if "velocity" not in header:
+        raise InputDataError(
+            f"{path}: missing column 'velocity' (found columns {found}; names are matched "
+            f"case-insensitively, separator {SEPARATORS.get(sep_used, repr(sep_used))}{hint})"
+        )
+    quantity = next((q for q in ("mu", "friction_force", "friction_torque") if q in header), None)
+    if quantity is None:
+        raise InputDataError(
+            f"{path}: missing column 'mu' or 'friction_force' (or 'friction_torque' [N m] for rotary data; "
+            f"found columns {found}; names are matched case-insensitively{hint})"
+        )
+    dup = sorted({h for h in header if h in KNOWN and header.count(h) > 1})
+    if dup:
+        raise InputDataError(f"{path}: column {dup[0]!r} appears more than once in the header")
+    return header, header_units, sep_used, quantity
+
+
+def _stated_units(
+    path: Path,
+    text: str,
+    header: list[str],
+    header_units: dict[str, str],
+    wanted: list[str],
+    blank: np.ndarray,
+    first_line: int,
+    sep_used: str,
+    units: dict[str, str] | None,
+    quantity: str,
+) -> tuple[dict[str, str | None], int | None, np.ndarray, int]:
+    """Units of the wanted columns (header names, an optional units row below the header, the
+    caller's ``units``; a contradiction raises InputDataError), the units row's line, the
+    indices of the data lines and the number of lines before the data."""
+    units_in_file = {c: header_units.get(c) for c in wanted}
+    data_idx = np.flatnonzero(~blank)
+    data_idx = data_idx[data_idx > 0]  # line 0 is the header
+    # optional units row directly below the header: its velocity is not a number but a known unit
+    unit_line = None
+    skip = 1
+    if data_idx.size and data_idx[0] == 1:
+        row1 = next(csv.reader([text.split("\n", 2)[1]], delimiter=sep_used))
+        cell = row1[header.index("velocity")].strip()
+        if not _is_number(cell) and _looks_like_unit(cell):
+            for c in wanted:
+                units_in_file[c] = row1[header.index(c)].strip()
+            unit_line = first_line + 1
+            data_idx = data_idx[1:]
+            skip = 2
+    given = {"velocity": (units or {}).get("velocity")} if units else {}
+    if units and units.get("y"):
+        given[quantity] = units["y"]
+    for c, u in given.items():
+        if u is None:
+            continue
+        if units_in_file[c] is not None and unit_key(units_in_file[c]) != unit_key(u):
+            raise InputDataError(
+                f"{path}: column '{c}': --units says {u!r}, the file states {units_in_file[c]!r}"
+            )
+        units_in_file[c] = u
+    return units_in_file, unit_line, data_idx, skip
+
+
+def _values(
+    path: Path,
+    text: str,
+    sep_used: str,
+    skip: int,
+    header: list[str],
+    wanted: list[str],
+    factors: dict[str, float],
+    lines: np.ndarray,
+    blank: np.ndarray,
+) -> dict[str, np.ndarray]:
+    """The wanted columns as SI floats (the fast reader, else a text read that names the first
+    cell that is not a finite number)."""
+    idx = sorted({header.index(c) for c in wanted})
+    fast = _fast_columns(text, sep_used, skip, idx, lines.size)
+    if fast is not None:
+        cols = {c: fast[header.index(c)] * factors[c] for c in wanted}
+    else:  # some cell is not a finite number: read as text and name the first defect
+        try:
+            df = pd.read_csv(
+                io.StringIO(text),
+                sep=sep_used,
+                header=None,
+                skiprows=skip,
+                usecols=idx,
+                dtype=str,
+                na_filter=False,
+                skip_blank_lines=False,
+                engine="c",
+            )
+        except pd.errors.EmptyDataError:
+            df = pd.DataFrame({i: pd.Series([], dtype=str) for i in idx})
+        except (pd.errors.ParserError, ValueError) as exc:
+            raise InputDataError(f"{path}: cannot parse the file: {exc}") from None
+        df = df.iloc[: blank.size - skip][~blank[skip : skip + df.shape[0]]]
+        cols = {
+            c: _to_float(path, c, df[header.index(c)].astype(str).str.strip(), lines) * factors[c]
+            for c in wanted
+        }
+    return cols
+
+
+def _run_column(text: str, sep_used: str, skip: int, header: list[str]) -> np.ndarray | None:
+    """The ``run`` column as stripped strings, or None without one."""
+    runs = None
+    if "run" in header:
+        ri = header.index("run")
+        rdf = pd.read_csv(
+            io.StringIO(text),
+            sep=sep_used,
+            header=None,
+            skiprows=skip,
+            usecols=[ri],
+            dtype=str,
+            na_filter=False,
+            skip_blank_lines=True,
+            engine="c",
+        )
+        runs = rdf[ri].astype(str).str.strip().to_numpy()
+    return runs
+
+
+def _checked_friction(
+    path: Path, cols: dict[str, np.ndarray], wanted: list[str], quantity: str, lines: np.ndarray
+) -> tuple[np.ndarray, str]:
+    """The friction values (``mu`` from force and normal force when both are given) after the
+    magnitude and positive-normal-force checks, and their quantity."""
+    for c in wanted:
+        big = np.flatnonzero(~(np.abs(cols[c]) <= MAX_MAGNITUDE))
+        if big.size:
+            i = int(big[0])
+            raise InputDataError(
+                f"{path}: line {int(lines[i])}, column '{c}': value {cols[c][i]:.6g} is beyond any physical "
+                f"magnitude (|x| <= {MAX_MAGNITUDE:g} in SI units)"
+            )
+    y = cols[quantity]
+    if "normal_force" in cols:
+        fn = cols["normal_force"]
+        badn = np.flatnonzero(fn <= 0)
+        if badn.size:
+            raise InputDataError(
+                f"{path}: line {int(lines[badn[0]])}, column 'normal_force': not positive ({fn[badn[0]]})"
+            )
+        y = y / fn
+        quantity = "mu"
+    return y, quantity
+
+
 def read_table(
     path: str | Path, sep: str | None = None, units: dict[str, str] | None = None
 ) -> dict[str, Any]:
@@ -201,48 +388,8 @@ def read_table(
         naming the file, line and column of the first defect.
     """
     path = Path(path)
-    try:
-        raw = path.read_bytes()
-    except OSError as exc:
-        raise InputDataError(f"{path}: cannot read input file ({exc.strerror})") from None
-    try:
-        text = raw.decode("utf-8-sig")  # a spreadsheet's byte-order mark is not a column name
-    except UnicodeDecodeError as exc:
-        raise InputDataError(
-            f"{path}: not a UTF-8 text file (byte {exc.start}: {exc.object[exc.start : exc.start + 1]!r})"
-        ) from None
-    text = text.replace("\r\n", "\n").replace("\r", "\n")
-    if not text.strip():
-        raise InputDataError(f"{path}: empty file, expected a header line with column 'velocity'")
-    # header = first non-blank line; leading blank lines keep their numbers
-    lead = len(text) - len(text.lstrip("\n"))
-    first_line = text[:lead].count("\n") + 1
-    text = text[lead:]
-    header_line = text.split("\n", 1)[0]
-    sep_used = sep if sep is not None else _detect_sep(header_line)
-    if sep_used == "\\t":
-        sep_used = "\t"
-    csv.field_size_limit(2**31 - 1)  # a huge cell is named below, not a csv module error
-    header, header_units = _split_header(next(csv.reader([header_line], delimiter=sep_used), [""]))
-    found = [h for h in header]
-    hint = ""
-    if len(header) == 1 and any(s in header_line for s in SEPARATORS if s != sep_used):
-        other = next(s for s in SEPARATORS if s in header_line and s != sep_used)
-        hint = f"; the header looks {SEPARATORS[other]}-separated: try --sep {other!r}"
-    if "velocity" not in header:
-        raise InputDataError(
-            f"{path}: missing column 'velocity' (found columns {found}; names are matched "
-            f"case-insensitively, separator {SEPARATORS.get(sep_used, repr(sep_used))}{hint})"
-        )
-    quantity = next((q for q in ("mu", "friction_force", "friction_torque") if q in header), None)
-    if quantity is None:
-        raise InputDataError(
-            f"{path}: missing column 'mu' or 'friction_force' (or 'friction_torque' [N m] for rotary data; "
-            f"found columns {found}; names are matched case-insensitively{hint})"
-        )
-    dup = sorted({h for h in header if h in KNOWN and header.count(h) > 1})
-    if dup:
-        raise InputDataError(f"{path}: column {dup[0]!r} appears more than once in the header")
+    text, first_line = _decoded_text(path)
+    header, header_units, sep_used, quantity = _read_header(path, text, sep)
     n_fields, blank = _field_counts(text, sep_used)
     bad = np.flatnonzero((n_fields != len(header)) & ~blank)
     if bad.size:
@@ -253,97 +400,18 @@ def read_table(
     wanted = ["velocity", quantity]
     if quantity == "friction_force" and "normal_force" in header:
         wanted.append("normal_force")
-    units_in_file = {c: header_units.get(c) for c in wanted}
-    data_idx = np.flatnonzero(~blank)
-    data_idx = data_idx[data_idx > 0]  # line 0 is the header
-    # optional units row directly below the header: its velocity is not a number but a known unit
-    unit_line = None
-    skip = 1
-    if data_idx.size and data_idx[0] == 1:
-        row1 = next(csv.reader([text.split("\n", 2)[1]], delimiter=sep_used))
-        cell = row1[header.index("velocity")].strip()
-        if not _is_number(cell) and _looks_like_unit(cell):
-            for c in wanted:
-                units_in_file[c] = row1[header.index(c)].strip()
-            unit_line = first_line + 1
-            data_idx = data_idx[1:]
-            skip = 2
-    given = {"velocity": (units or {}).get("velocity")} if units else {}
-    if units and units.get("y"):
-        given[quantity] = units["y"]
-    for c, u in given.items():
-        if u is None:
-            continue
-        if units_in_file[c] is not None and unit_key(units_in_file[c]) != unit_key(u):
-            raise InputDataError(
-                f"{path}: column '{c}': --units says {u!r}, the file states {units_in_file[c]!r}"
-            )
-        units_in_file[c] = u
+    units_in_file, unit_line, data_idx, skip = _stated_units(
+        path, text, header, header_units, wanted, blank, first_line, sep_used, units, quantity
+    )
     lines = data_idx + first_line
     factors = {
         c: (_unit_factor(path, unit_line, c, units_in_file[c]) if units_in_file[c] is not None else 1.0)
         for c in wanted
     }
-    idx = sorted({header.index(c) for c in wanted})
-    fast = _fast_columns(text, sep_used, skip, idx, lines.size)
-    if fast is not None:
-        cols = {c: fast[header.index(c)] * factors[c] for c in wanted}
-    else:  # some cell is not a finite number: read as text and name the first defect
-        try:
-            df = pd.read_csv(
-                io.StringIO(text),
-                sep=sep_used,
-                header=None,
-                skiprows=skip,
-                usecols=idx,
-                dtype=str,
-                na_filter=False,
-                skip_blank_lines=False,
-                engine="c",
-            )
-        except pd.errors.EmptyDataError:
-            df = pd.DataFrame({i: pd.Series([], dtype=str) for i in idx})
-        except (pd.errors.ParserError, ValueError) as exc:
-            raise InputDataError(f"{path}: cannot parse the file: {exc}") from None
-        df = df.iloc[: blank.size - skip][~blank[skip : skip + df.shape[0]]]
-        cols = {
-            c: _to_float(path, c, df[header.index(c)].astype(str).str.strip(), lines) * factors[c]
-            for c in wanted
-        }
-    runs = None
-    if "run" in header:
-        ri = header.index("run")
-        rdf = pd.read_csv(
-            io.StringIO(text),
-            sep=sep_used,
-            header=None,
-            skiprows=skip,
-            usecols=[ri],
-            dtype=str,
-            na_filter=False,
-            skip_blank_lines=True,
-            engine="c",
-        )
-        runs = rdf[ri].astype(str).str.strip().to_numpy()
-    for c in wanted:
-        big = np.flatnonzero(~(np.abs(cols[c]) <= MAX_MAGNITUDE))
-        if big.size:
-            i = int(big[0])
-            raise InputDataError(
-                f"{path}: line {int(lines[i])}, column '{c}': value {cols[c][i]:.6g} is beyond any physical "
-                f"magnitude (|x| <= {MAX_MAGNITUDE:g} in SI units)"
-            )
+    cols = _values(path, text, sep_used, skip, header, wanted, factors, lines, blank)
+    runs = _run_column(text, sep_used, skip, header)
     v = cols["velocity"]
-    y = cols[quantity]
-    if "normal_force" in cols:
-        fn = cols["normal_force"]
-        badn = np.flatnonzero(fn <= 0)
-        if badn.size:
-            raise InputDataError(
-                f"{path}: line {int(lines[badn[0]])}, column 'normal_force': not positive ({fn[badn[0]]})"
-            )
-        y = y / fn
-        quantity = "mu"
+    y, quantity = _checked_friction(path, cols, wanted, quantity, lines)
     return {
         "velocity": v,
         "y": y,
