@@ -371,23 +371,14 @@ def _law_block(sel: Selection, fit, intervals: dict, v: np.ndarray, y: np.ndarra
     }
 
 
-def run(args: argparse.Namespace) -> dict[str, Any]:
-    """Execute an identification from parsed arguments; returns the JSON-ready result.
-
-    ``preferred`` is the law that passed (selected by ``--compare``, else the ``--model`` law
-    or the simpler form it reduces to), with its parameters, 95 % intervals, units, terms and
-    fit measures; ``selection`` has every candidate with its gates; ``verdict`` =
-    ``{"passed", "line", "reasons", "findings", "warnings"}``.
-    """
-    _check_args(args)
-    _check_paths(args)
-    units = parse_units(args.units, args.velocity_unit)
-    user = parse_bounds(args.bounds)
-    if args.model and args.model not in LAWS:  # pragma: no cover - argparse choices
-        raise ConfigError(f"--model: unknown law {args.model!r}")
-    t_read = time.perf_counter()
+def _read_input(
+    args: argparse.Namespace, units: dict[str, str], user: dict[str, tuple[float, float]]
+) -> tuple[dict[str, Any], list[str]]:
+    """The input table (:func:`read_table`) and the laws to fit, after the checks that need the
+    data: ``--bounds`` names parameters of those laws, enough rows for the largest law, some
+    non-zero friction and velocity (each a named ConfigError or InputDataError)."""
     table = read_table(args.input, args.sep, units=units or None)
-    v, y, runs = table["velocity"], table["y"], table["runs"]
+    v, y = table["velocity"], table["y"]
     laws = list(LAWS) if args.compare else [args.model or "stribeck"]
     unknown = sorted(set(user) - {p for n in laws for p in LAWS[n].names})
     if unknown:
@@ -410,10 +401,17 @@ def run(args: argparse.Namespace) -> dict[str, Any]:
         raise InputDataError(
             f"{args.input}: column 'velocity': the velocities are all zero: no sliding to fit a law to"
         )
-    reasons = _plausibility(table, v, y, args)
+    return table, laws
+
+
+def _drop_duplicates(
+    v: np.ndarray, y: np.ndarray, runs: np.ndarray | None, keep_duplicates: bool
+) -> tuple[np.ndarray, np.ndarray, np.ndarray | None, dict[str, Any], list[str]]:
+    """Rows without the copies of a file whose every row repeats (unless ``keep_duplicates``),
+    the duplicate counts and the warnings (also written to stderr)."""
     warnings: list[str] = []
     dup = repeated_rows(v, y, runs)
-    if dup["every_row_times"] and not args.keep_duplicates:
+    if dup["every_row_times"] and not keep_duplicates:
         keep = dup["first"]
         warnings.append(
             f"every row appears {dup['every_row_times']} times: the file holds {dup['distinct']} distinct "
@@ -428,10 +426,68 @@ def run(args: argparse.Namespace) -> dict[str, Any]:
         )
     for w in warnings:
         sys.stderr.write(f"warning: {w}\n")
-    quantity, velocity = _quantity(table), table["velocity_kind"]
-    progress = _Progress(not args.quiet and v.size > args.max_points)
-    progress(f"read {v.size} rows in {time.perf_counter() - t_read:.1f} s")
-    settings = SelectSettings(
+    return v, y, runs, dup, warnings
+
+
+def _input_block(
+    args: argparse.Namespace,
+    table: dict[str, Any],
+    quantity: str,
+    velocity: str,
+    v: np.ndarray,
+    dup: dict[str, Any],
+    sub: np.ndarray,
+) -> dict[str, Any]:
+    """The result's ``input`` block: file, quantity, units, separator, seed and row counts."""
+    col = table["quantity"]
+    return {
+        "file": str(args.input),
+        "quantity": col,
+        "velocity": velocity,
+        "units": {
+            "velocity": param_unit("speed", quantity, velocity),
+            "friction": Y_UNITS[quantity],
+        },
+        "units_in_file": table["units"],
+        "units_stated": bool(table["stated"]),
+        "separator": table["sep"],
+        "seed": args.seed,
+        "n_rows": int(table["velocity"].size),
+        "n_used": int(v.size),
+        "repeated_rows": {k: x for k, x in dup.items() if k != "first"},
+        "subsample": int(sub.size),
+    }
+
+
+def _requested_block(doc: dict[str, Any], requested: str) -> tuple[dict[str, Any], list[str]]:
+    """The result's ``requested`` block (the ``--model`` law's fit, failures and reductions)
+    and its findings."""
+    findings: list[str] = []
+    req = doc["candidates"][requested]
+    requested_doc = {
+        "model": requested,
+        "params": req["params"],
+        "units": req["units"],
+        "failures": req["failures"],
+        "findings": req["findings"],
+        "reductions": req["reductions"],
+        "adequacy": req["adequacy"],
+        "superseded_by": req.get("superseded_by"),
+    }
+    findings += [f"{requested}: {x}" for x in req["findings"]]
+    for t in req["reductions"]:
+        if t["accepted"]:
+            findings.append(
+                f"{requested}: {t['limit']} ({t['meaning']}; LR {t['lr']:.3g}, p = {t['p']:.2g}): "
+                f"reduces to {t['reduced']}"
+            )
+    return requested_doc, findings
+
+
+def _settings(args: argparse.Namespace, user: dict[str, tuple[float, float]]) -> SelectSettings:
+    """The law selection's settings from the command line (folds, blocks, test levels, seed,
+    ``--bounds``)."""
+    return SelectSettings(
         folds=args.folds,
         blocks=args.blocks,
         alpha_adequacy=args.alpha,
@@ -439,6 +495,74 @@ def run(args: argparse.Namespace) -> dict[str, Any]:
         seed=args.seed,
         bounds=tuple((k, a, b) for k, (a, b) in user.items()),
     )
+
+
+def _verdict_line(
+    sel: Any, fit: Any, ivs: Any, result: dict[str, Any], doc: dict[str, Any], n_rows: int, n_sub: int
+) -> str:
+    """The verdict's one line: the selection's, or the final fit's on all rows when the
+    selection ran on a subsample."""
+    if fit is None or fit is sel.best:
+        return doc["verdict"]
+    return sel.verdict(
+        fit,
+        ivs,
+        result["preferred"]["fit"]["r2_pct"],
+        doc["noise"]["phi_rows"],
+        f" (all {n_rows} rows; selection on {n_sub})",
+    )
+
+
+def _preferred_block(
+    args: argparse.Namespace,
+    sel: Any,
+    fit: Any,
+    ivs: Any,
+    v: np.ndarray,
+    y: np.ndarray,
+    sample: tuple[np.ndarray, np.ndarray, np.ndarray | None],
+    requested: str | None,
+    rng: np.random.Generator,
+    progress: Any,
+) -> tuple[dict[str, Any], list[str]]:
+    """The result's ``preferred`` block (the law that passed, with how it was selected and the
+    optional bootstrap on the selection's ``sample``) and the selected fit's findings."""
+    vs, ys, rs = sample
+    preferred = _law_block(sel, fit, ivs, v, y) | {
+        "selected_by": "held-out one-standard-error rule over the registry's laws and nested forms"
+        if args.compare
+        else f"--model {requested} (or the nested form it reduces to)",
+    }
+    if args.bootstrap > 0:
+        progress(f"{fit.cand.name}: bootstrap, {args.bootstrap} resamples")
+        preferred["bootstrap_95"] = bootstrap(sel, vs, ys, rs, args.bootstrap, rng)
+    sel_fit = sel.fits[sel.selected]  # type: ignore[index]
+    return preferred, [f"{sel.selected}: {x}" for x in sel_fit.gates["findings"]]
+
+
+def run(args: argparse.Namespace) -> dict[str, Any]:
+    """Execute an identification from parsed arguments; returns the JSON-ready result.
+
+    ``preferred`` is the law that passed (selected by ``--compare``, else the ``--model`` law
+    or the simpler form it reduces to), with its parameters, 95 % intervals, units, terms and
+    fit measures; ``selection`` has every candidate with its gates; ``verdict`` =
+    ``{"passed", "line", "reasons", "findings", "warnings"}``.
+    """
+    _check_args(args)
+    _check_paths(args)
+    units = parse_units(args.units, args.velocity_unit)
+    user = parse_bounds(args.bounds)
+    if args.model and args.model not in LAWS:  # pragma: no cover - argparse choices
+        raise ConfigError(f"--model: unknown law {args.model!r}")
+    t_read = time.perf_counter()
+    table, laws = _read_input(args, units, user)
+    v, y, runs = table["velocity"], table["y"], table["runs"]
+    reasons = _plausibility(table, v, y, args)
+    v, y, runs, dup, warnings = _drop_duplicates(v, y, runs, args.keep_duplicates)
+    quantity, velocity = _quantity(table), table["velocity_kind"]
+    progress = _Progress(not args.quiet and v.size > args.max_points)
+    progress(f"read {v.size} rows in {time.perf_counter() - t_read:.1f} s")
+    settings = _settings(args, user)
     rng = make_rng(args.seed, "cli", "identify")
     sub = _subsample(v.size, args.max_points)
     vs, ys, rs = v[sub], y[sub], (runs[sub] if runs is not None else None)
@@ -460,57 +584,19 @@ def run(args: argparse.Namespace) -> dict[str, Any]:
         fit, ivs = refit_all(sel, v, y, runs, phi_rows)
         doc["noise"]["phi_rows"] = phi_rows
     result: dict[str, Any] = {
-        "input": {
-            "file": str(args.input),
-            "quantity": col,
-            "velocity": velocity,
-            "units": {
-                "velocity": param_unit("speed", quantity, velocity),
-                "friction": Y_UNITS[quantity],
-            },
-            "units_in_file": table["units"],
-            "units_stated": bool(table["stated"]),
-            "separator": table["sep"],
-            "seed": args.seed,
-            "n_rows": int(table["velocity"].size),
-            "n_used": int(v.size),
-            "repeated_rows": {k: x for k, x in dup.items() if k != "first"},
-            "subsample": int(sub.size),
-        },
+        "input": _input_block(args, table, quantity, velocity, v, dup, sub),
         "selection": doc,
     }
     if ga_doc is not None:
         result["ga"] = ga_doc
     if requested:
-        req = doc["candidates"][requested]
-        result["requested"] = {
-            "model": requested,
-            "params": req["params"],
-            "units": req["units"],
-            "failures": req["failures"],
-            "findings": req["findings"],
-            "reductions": req["reductions"],
-            "adequacy": req["adequacy"],
-            "superseded_by": req.get("superseded_by"),
-        }
-        findings += [f"{requested}: {x}" for x in req["findings"]]
-        for t in req["reductions"]:
-            if t["accepted"]:
-                findings.append(
-                    f"{requested}: {t['limit']} ({t['meaning']}; LR {t['lr']:.3g}, p = {t['p']:.2g}): "
-                    f"reduces to {t['reduced']}"
-                )
+        result["requested"], req_findings = _requested_block(doc, requested)
+        findings += req_findings
     if fit is not None:
-        result["preferred"] = _law_block(sel, fit, ivs, v, y) | {
-            "selected_by": "held-out one-standard-error rule over the registry's laws and nested forms"
-            if args.compare
-            else f"--model {requested} (or the nested form it reduces to)",
-        }
-        if args.bootstrap > 0:
-            progress(f"{fit.cand.name}: bootstrap, {args.bootstrap} resamples")
-            result["preferred"]["bootstrap_95"] = bootstrap(sel, vs, ys, rs, args.bootstrap, rng)
-        sel_fit = sel.fits[sel.selected]  # type: ignore[index]
-        findings += [f"{sel.selected}: {x}" for x in sel_fit.gates["findings"]]
+        result["preferred"], fit_findings = _preferred_block(
+            args, sel, fit, ivs, v, y, (vs, ys, rs), requested, rng, progress
+        )
+        findings += fit_findings
     else:
         reasons.append(doc["verdict"])
     if requested and not args.compare:
@@ -518,16 +604,7 @@ def run(args: argparse.Namespace) -> dict[str, Any]:
         if req.get("superseded_by") is None:  # the requested law's own failures fail the verdict
             reasons += [f"{requested}: {x}" for x in req["failures"] + req["adequacy"]["reasons"]]
     reasons = list(dict.fromkeys(reasons))
-    if fit is None or fit is sel.best:
-        line = doc["verdict"]
-    else:
-        line = sel.verdict(
-            fit,
-            ivs,
-            result["preferred"]["fit"]["r2_pct"],
-            doc["noise"]["phi_rows"],
-            f" (all {v.size} rows; selection on {sub.size})",
-        )
+    line = _verdict_line(sel, fit, ivs, result, doc, v.size, sub.size)
     result["verdict"] = {
         "passed": not reasons,
         "line": line,
