@@ -192,28 +192,14 @@ def draws(
     }
 
 
-def calibrate_condition(
-    path: str | os.PathLike[str],
-    friction_doc: Mapping[str, Any],
-    cfg: Mapping[str, Any],
-    campaign: str,
-    workers: int = 1,
-) -> dict[str, Any]:
-    """Calibration document (``brakefiv-vibration-calibration/2``) of one stop condition file.
-
-    ``friction_doc`` the training-run friction document (``params_train.json``); ``cfg`` the
-    ``calibrate:`` section plus ``pad_mass`` [kg] (the model's, ``simulate.rig.pad_mass``);
-    ``workers`` processes for the families' fits and folds (the document does not depend on
-    it). InputDataError names the file and the variable for a file that lacks what it needs.
-    """
-    for fam in cfg["families"]:
-        parse_family(fam)
-    if str(cfg["default_family"]) not in cfg["families"]:
-        raise ConfigError(f"calibrate.default_family {cfg['default_family']!r} is not in calibrate.families")
-    cond = read_condition(path, cfg)
-    train = cond.train_mask(int(cfg["heldout_every"]))
-    rows = np.flatnonzero(train)
-    law = load_law(friction_doc)
+def _fit_families(
+    cond: Any, rows: np.ndarray, law: Any, cfg: Mapping[str, Any], workers: int
+) -> tuple[str, dict[str, Any], dict[str, FitResult], Any, dict[str, Any]]:
+    """The fits of a stop condition's training ``rows``: the assignment of the peaks to the
+    modes and the self-excited bins from a first fit of the default family (lowest BIC over
+    the candidate assignments), then every family profiled around the first fit's damping and
+    the family chosen by held-out likelihood (:func:`select_family`). Returns the family, the
+    selection document, the fits by family, the fitted data and the start."""
     try:
         grid = _grid(cfg)
         fams = list(cfg["families"])
@@ -246,24 +232,21 @@ def calibrate_condition(
         family, selection = select_family(cond, rows, start, fits, law, cfg, workers)
     except InputDataError as exc:
         raise InputDataError(f"{cond.path}: {exc}") from exc
-    best = fits[family]
-    gen = make_rng(int(cfg["seed"]), "vibration-calibration", campaign, cond.ambient_temperature)
-    dr = draws(data, best, law, friction_doc, int(cfg["draws"]), gen)
-    mode = best.mode
-    m = float(cfg["pad_mass"])
+    return family, selection, fits, data, start
+
+
+def _tangential_block(
+    mode: Any,
+    best: FitResult,
+    start: Mapping[str, Any],
+    data: Any,
+    family: str,
+    m: float,
+    zmin: float,
+) -> dict[str, Any]:
+    """The calibration's ``tangential`` block: the pad mode (frequency, damping, stiffness for
+    the pad mass ``m`` [kg]), the peaks and bands of the start, and the forcing's parameters."""
     wn = mode.wn
-    geom = data.geom
-    slopes = geom.slopes(law)
-    with np.errstate(invalid="ignore"):
-        zmin = float(np.nanmin(mode.zeta_eff(geom, slopes)))
-    fdoc = mode.forcing.to_document()
-    x = np.array(dr["x"])
-    sd = (
-        dict(zip(best.layout.names, np.std(x, axis=0, ddof=1).tolist(), strict=True))
-        if x.shape[0] > 1
-        else {}
-    )
-    reasons = [f"{n} at its bound" for n in best.at_bound]
     laws = mode.forcing.laws
     tangential = {
         "frequency": mode.frequency,
@@ -297,7 +280,14 @@ def calibrate_condition(
     if mode.forcing.normal is not None:
         tangential["normal_frequency"] = float(mode.forcing.normal[0])
         tangential["normal_damping_ratio"] = float(mode.forcing.normal[1])
-    unc = {
+    return tangential
+
+
+def _uncertainty_block(best: FitResult, mode: Any, sd: Mapping[str, float]) -> dict[str, Any]:
+    """Standard deviations of the main parameters from the draws' spread ``sd`` of the fit's
+    log parameters."""
+    laws = mode.forcing.laws
+    return {
         "frequency": math.exp(best.x[0]) * sd.get("log_frequency", math.nan),
         "structural_damping_ratio": mode.structural_damping_ratio
         * sd.get("log_structural_damping_ratio", math.nan),
@@ -305,6 +295,66 @@ def calibrate_condition(
         "speed_exponent": sd.get("speed_exponent_1", math.nan),
         "log_parameters": sd,
     }
+
+
+#: Units of the calibration document's quantities.
+_DOCUMENT_UNITS = {
+    "frequency": "Hz",
+    "damping_ratio": "1",
+    "structural_damping": "N s m-1",
+    "stiffness": "N m-1",
+    "forcing_level": "m2 s-4 Hz-1 (acceleration-equivalent force PSD at f_n and v_ref)",
+    "speed_exponent": "1 (S_ex ~ v^b)",
+    "gamma": "1 (S_ex ~ f^-gamma)",
+    "reference_speed": "km/h",
+    "draws.x": "the fit's parameter vector (names in draws.names: natural logs of f_n [Hz], "
+    "zeta_s, N_0, levels [m2 s-4 Hz-1]; the logit of the normal share; shape and speed "
+    "exponents [1])",
+}
+
+
+def calibrate_condition(
+    path: str | os.PathLike[str],
+    friction_doc: Mapping[str, Any],
+    cfg: Mapping[str, Any],
+    campaign: str,
+    workers: int = 1,
+) -> dict[str, Any]:
+    """Calibration document (``brakefiv-vibration-calibration/2``) of one stop condition file.
+
+    ``friction_doc`` the training-run friction document (``params_train.json``); ``cfg`` the
+    ``calibrate:`` section plus ``pad_mass`` [kg] (the model's, ``simulate.rig.pad_mass``);
+    ``workers`` processes for the families' fits and folds (the document does not depend on
+    it). InputDataError names the file and the variable for a file that lacks what it needs.
+    """
+    for fam in cfg["families"]:
+        parse_family(fam)
+    if str(cfg["default_family"]) not in cfg["families"]:
+        raise ConfigError(f"calibrate.default_family {cfg['default_family']!r} is not in calibrate.families")
+    cond = read_condition(path, cfg)
+    train = cond.train_mask(int(cfg["heldout_every"]))
+    rows = np.flatnonzero(train)
+    law = load_law(friction_doc)
+    family, selection, fits, data, start = _fit_families(cond, rows, law, cfg, workers)
+    best = fits[family]
+    gen = make_rng(int(cfg["seed"]), "vibration-calibration", campaign, cond.ambient_temperature)
+    dr = draws(data, best, law, friction_doc, int(cfg["draws"]), gen)
+    mode = best.mode
+    m = float(cfg["pad_mass"])
+    geom = data.geom
+    slopes = geom.slopes(law)
+    with np.errstate(invalid="ignore"):
+        zmin = float(np.nanmin(mode.zeta_eff(geom, slopes)))
+    fdoc = mode.forcing.to_document()
+    x = np.array(dr["x"])
+    sd = (
+        dict(zip(best.layout.names, np.std(x, axis=0, ddof=1).tolist(), strict=True))
+        if x.shape[0] > 1
+        else {}
+    )
+    reasons = [f"{n} at its bound" for n in best.at_bound]
+    tangential = _tangential_block(mode, best, start, data, family, m, zmin)
+    unc = _uncertainty_block(best, mode, sd)
     return {
         "format": FORMAT,
         "campaign": campaign,
@@ -338,19 +388,7 @@ def calibrate_condition(
             "damping_bounds": [float(cfg["damping"]["min"]), float(cfg["damping"]["max"])],
             "normal_start": None if data.normal is None else [float(data.normal[0]), float(data.normal[1])],
         },
-        "units": {
-            "frequency": "Hz",
-            "damping_ratio": "1",
-            "structural_damping": "N s m-1",
-            "stiffness": "N m-1",
-            "forcing_level": "m2 s-4 Hz-1 (acceleration-equivalent force PSD at f_n and v_ref)",
-            "speed_exponent": "1 (S_ex ~ v^b)",
-            "gamma": "1 (S_ex ~ f^-gamma)",
-            "reference_speed": "km/h",
-            "draws.x": "the fit's parameter vector (names in draws.names: natural logs of f_n [Hz], "
-            "zeta_s, N_0, levels [m2 s-4 Hz-1]; the logit of the normal share; shape and speed "
-            "exponents [1])",
-        },
+        "units": dict(_DOCUMENT_UNITS),
     }
 
 
