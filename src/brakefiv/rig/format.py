@@ -771,47 +771,13 @@ Inspector = Callable[[xr.Dataset, Mapping[str, Any], str], Mapping[str, Any]]
 entries of the run's index record`` (e.g. plausibility findings); may raise."""
 
 
-def check_campaign(
+def _campaign_files(
     source: str | os.PathLike[str] | Iterable[str | os.PathLike[str]],
-    temperature_tolerance: float = TEMPERATURE_TOLERANCE,
-    inspect: Inspector | None = None,
-) -> dict[str, Any]:
-    """Validate every file of a files campaign and the campaign's consistency.
-
-    Parameters
-    ----------
-    source
-        The campaign directory (read recursively for ``*.nc``) or an explicit list of files.
-    temperature_tolerance
-        Half-width [K] within which measured ambient temperatures form one condition
-        (:func:`temperature_groups`).
-    inspect
-        Optional per-file hook (:data:`Inspector`) called on every validated file while it
-        is in memory (one file at a time); its result is merged into the run's record.
-
-    Returns
-    -------
-    dict
-        The campaign index: shared attributes and, per condition (nominal temperature,
-        mode, speed), the runs in the order the workflow numbers them (by ``run``
-        attribute, then path; the workflow plans every job of a files campaign from this
-        index), each with its ``measured_ambient_temperature`` and ``file_sha256`` (the
-        digest of its bytes), and ``files``: the number of files read and every other entry
-        of the directory with the reason it was not read (``skipped``).
-
-    Raises
-    ------
-    RigFormatError
-        For a defective file, or an entry that cannot be a run (:func:`entry_problem`:
-        braces in the name, symlink loop, dangling link, escape from the directory).
-    CampaignError
-        If the directory does not exist, cannot be listed (or one of its subdirectories
-        cannot), holds no runs, the runs disagree in
-        ``friction_radius``, ``wheel_radius`` or ``pads``, two files of one condition carry
-        the same ``run``, the temperatures do not separate into conditions within the
-        tolerance, or one temperature holds stops at two nominal speeds (identification
-        takes one stop condition per temperature; the second would be left out).
-    """
+) -> tuple[list[str], list[tuple[str, str]], Path | None, str | None, str]:
+    """The rig files of a campaign directory (recursive scan) or file list, the directory's
+    entries that are not read (with the reason), the resolved directory, its name as given and
+    how messages name the campaign. CampaignError for a directory that is missing, not
+    listable or holds no runs."""
     skipped: list[tuple[str, str]] = []
     root_name: str | None = None
     if isinstance(source, str | os.PathLike):
@@ -840,6 +806,19 @@ def check_campaign(
     if not files:
         extra = f" ({len(skipped)} other entries, e.g. {skipped[0][0]}: {skipped[0][1]})" if skipped else ""
         raise CampaignError(f"{where} holds no rig runs (*.nc){extra}")
+    return files, skipped, real_root, root_name, where
+
+
+def _read_runs(
+    files: list[str],
+    source: Any,
+    real_root: Path | None,
+    root_name: str | None,
+    inspect: Inspector | None,
+    where: str,
+) -> tuple[dict[str, Any], list[tuple[dict[str, Any], dict[str, Any]]]]:
+    """Every file validated (:func:`read_rig`, one at a time), with the campaign's shared
+    attributes (they must agree across files) and per file its attributes and record."""
     shared: dict[str, Any] = {}
     first: str | None = None
     found: list[tuple[dict[str, Any], dict[str, Any]]] = []
@@ -874,6 +853,15 @@ def check_campaign(
                         f"{where}: runs disagree in {k!r}: {first} has {shared[k]}, {p} has {a[k]}"
                     )
         found.append((a, info))
+    return shared, found
+
+
+def _conditions(
+    found: list[tuple[dict[str, Any], dict[str, Any]]], temperature_tolerance: float, where: str
+) -> list[dict[str, Any]]:
+    """The runs grouped into conditions (nominal temperature, mode, speed), runs ordered by
+    number then path; CampaignError for temperatures that do not separate, duplicate run
+    numbers in a condition, or stops at two speeds at one temperature."""
     labels, wide = temperature_groups((a["ambient_temperature"] for a, _ in found), temperature_tolerance)
     if wide:
         g = wide[0]
@@ -924,6 +912,53 @@ def check_campaign(
                 f"({', '.join(examples)}): identification and simulation take one stop condition "
                 "per temperature, so all but one would be left out; put each stop speed in its own campaign"
             )
+    return conditions
+
+
+def check_campaign(
+    source: str | os.PathLike[str] | Iterable[str | os.PathLike[str]],
+    temperature_tolerance: float = TEMPERATURE_TOLERANCE,
+    inspect: Inspector | None = None,
+) -> dict[str, Any]:
+    """Validate every file of a files campaign and the campaign's consistency.
+
+    Parameters
+    ----------
+    source
+        The campaign directory (read recursively for ``*.nc``) or an explicit list of files.
+    temperature_tolerance
+        Half-width [K] within which measured ambient temperatures form one condition
+        (:func:`temperature_groups`).
+    inspect
+        Optional per-file hook (:data:`Inspector`) called on every validated file while it
+        is in memory (one file at a time); its result is merged into the run's record.
+
+    Returns
+    -------
+    dict
+        The campaign index: shared attributes and, per condition (nominal temperature,
+        mode, speed), the runs in the order the workflow numbers them (by ``run``
+        attribute, then path; the workflow plans every job of a files campaign from this
+        index), each with its ``measured_ambient_temperature`` and ``file_sha256`` (the
+        digest of its bytes), and ``files``: the number of files read and every other entry
+        of the directory with the reason it was not read (``skipped``).
+
+    Raises
+    ------
+    RigFormatError
+        For a defective file, or an entry that cannot be a run (:func:`entry_problem`:
+        braces in the name, symlink loop, dangling link, escape from the directory).
+    CampaignError
+        If the directory does not exist, cannot be listed (or one of its subdirectories
+        cannot), holds no runs, the runs disagree in
+        ``friction_radius``, ``wheel_radius`` or ``pads``, two files of one condition carry
+        the same ``run``, the temperatures do not separate into conditions within the
+        tolerance, or one temperature holds stops at two nominal speeds (identification
+        takes one stop condition per temperature; the second would be left out).
+    """
+    files, skipped, real_root, root_name, where = _campaign_files(source)
+    shared, found = _read_runs(files, source, real_root, root_name, inspect, where)
+    conditions = _conditions(found, temperature_tolerance, where)
     return {
         "format": "brakefiv-rig-index/1",
         **shared,
