@@ -68,30 +68,12 @@ def _welch_peak(ds: xr.Dataset, min_frequency: float) -> float | None:
     return float(f[band][np.argmax(p[band])])
 
 
-def compare_vibration(
-    stop: xr.Dataset, sim_path: str | os.PathLike[str] | None, temp: float, cfg: Mapping[str, Any]
-) -> tuple[xr.Dataset, dict[str, Any], list[dict[str, Any]]]:
-    """Measured stop vibration against the baseline simulation ``sim_path`` (None: none).
-
-    Returns (residual Dataset of :func:`brakefiv.diagnose.residuals.rms_residuals`, entries
-    for the diagnosis' ``baseline`` section, ``unexplained`` items). ``cfg`` the diagnose
-    config (``unexplained_db``, ``unexplained_frequency``, ``signature_z``,
-    ``spectral.dominant_min/max_frequency``). A frequency mismatch counts only when the
-    measured dominant peak is significantly higher (over runs) than the measured PSD at the
-    baseline's dominant frequency (two nearly equal peaks make the dominant frequency
-    ambiguous) and the baseline's PSD has no peak at the measured frequency within
-    ``unexplained_db`` of its maximum.
-    """
-    sim = None if sim_path is None else _open(sim_path)
-    has = sim is not None and "rms_acc_tangential_sim" in sim
-    vds, vsum = rms_residuals(
-        stop,
-        sim["speed_bin"].values if has else None,
-        sim["rms_acc_tangential_sim"].values if has else None,
-    )
-    which = sim.attrs.get("prediction", "published") if sim is not None else None
-    vsum["baseline_model"] = which
-    entry: dict[str, Any] = {"vibration_rms": vsum}
+def _level_unexplained(
+    sim: xr.Dataset | None, vsum: dict[str, Any], temp: float, which: str | None, cfg: Mapping[str, Any]
+) -> list[dict[str, Any]]:
+    """The stops' mean level difference against the baseline: outside its predictive interval
+    and beyond the model-form tolerance (``unexplained_db``), or beyond the tolerance alone
+    without an interval. Adds the interval to ``vsum``; returns the unexplained items."""
     unexplained: list[dict[str, Any]] = []
     interval = _interval(sim, "level_difference_db_interval_all")
     if interval is not None:
@@ -128,56 +110,70 @@ def compare_vibration(
                 },
             }
         )
-    if sim is None:
-        return vds, entry, unexplained
-    fmin = cfg["spectral"]["dominant_min_frequency"]
-    f_base = sim.attrs.get("dominant_frequency_calibrated")
-    f_base = float(f_base) if f_base is not None else _welch_peak(sim, fmin)
-    if f_base is None or not np.isfinite(f_base):
-        return vds, entry, unexplained
-    f = stop["frequency"].values
-    runs_psd = stop["psd_acc_tangential"].transpose("run", "frequency").values
-    pm = np.nanmean(runs_psd, axis=0)
-    band = (f >= fmin) & (f <= cfg["spectral"]["dominant_max_frequency"])
-    f_meas = float(f[band][np.argmax(pm[band])])
-    rel = (f_meas - f_base) / f_base
+    return unexplained
+
+
+def _predicted_peak_unexplained(
+    entry: dict[str, Any],
+    sim: xr.Dataset,
+    peaks: list[dict[str, Any]],
+    f_meas: float,
+    f_base: float,
+    rel: float,
+    temp: float,
+    which: str | None,
+    cfg: Mapping[str, Any],
+) -> list[dict[str, Any]]:
+    """The measured dominant frequency against the baseline's predicted dominant peaks: a
+    mismatch unless a plausible peak is within ``unexplained_frequency`` or the baseline's PSD
+    at the measured frequency is within ``unexplained_db`` of its maximum."""
     tol = cfg["unexplained_frequency"]
-    entry["dominant_frequency"] = {
-        "measured_hz": f_meas,
-        "baseline_hz": f_base,
-        "relative_difference": rel,
-        "baseline_model": which,
-    }
-    peaks = _json_attr(sim, "dominant_frequency_predicted")
-    if peaks is not None:
-        p_min = float(sim.attrs.get("predictive_branch_min_probability", 0.05))
-        entry["dominant_frequency"]["predicted_peaks"] = peaks
-        match = _peak_match(f_meas, peaks, tol, p_min)
-        entry["dominant_frequency"]["predicted_peak"] = match
-        lvl_at = _level_at(sim, f_meas, tol)
-        entry["dominant_frequency"]["baseline_level_at_measured_db"] = lvl_at
-        # two peaks within the model-form tolerance of each other: a level residual, not a frequency one
-        if match is None and not lvl_at >= -float(cfg["unexplained_db"]):
-            unexplained.append(
-                {
-                    "label": "unexplained",
-                    "quantity": "dominant frequency of the pad tangential acceleration (stops), "
-                    "measured vs baseline",
-                    "ambient_temperature": temp,
-                    "baseline_model": which,
-                    "criterion": f"the measured dominant frequency is not within {tol:g} (relative) of a "
-                    f"predicted dominant peak of probability >= {p_min:g}",
-                    "size": {
-                        "measured_hz": f_meas,
-                        "baseline_hz": f_base,
-                        "relative_difference": rel,
-                        "predicted_peaks": peaks,
-                    },
-                }
-            )
-        return vds, entry, unexplained
-    if abs(rel) <= tol:
-        return vds, entry, unexplained
+    unexplained: list[dict[str, Any]] = []
+    p_min = float(sim.attrs.get("predictive_branch_min_probability", 0.05))
+    entry["dominant_frequency"]["predicted_peaks"] = peaks
+    match = _peak_match(f_meas, peaks, tol, p_min)
+    entry["dominant_frequency"]["predicted_peak"] = match
+    lvl_at = _level_at(sim, f_meas, tol)
+    entry["dominant_frequency"]["baseline_level_at_measured_db"] = lvl_at
+    # two peaks within the model-form tolerance of each other: a level residual, not a frequency one
+    if match is None and not lvl_at >= -float(cfg["unexplained_db"]):
+        unexplained.append(
+            {
+                "label": "unexplained",
+                "quantity": "dominant frequency of the pad tangential acceleration (stops), "
+                "measured vs baseline",
+                "ambient_temperature": temp,
+                "baseline_model": which,
+                "criterion": f"the measured dominant frequency is not within {tol:g} (relative) of a "
+                f"predicted dominant peak of probability >= {p_min:g}",
+                "size": {
+                    "measured_hz": f_meas,
+                    "baseline_hz": f_base,
+                    "relative_difference": rel,
+                    "predicted_peaks": peaks,
+                },
+            }
+        )
+    return unexplained
+
+
+def _peak_preference_unexplained(
+    entry: dict[str, Any],
+    sim: xr.Dataset,
+    f: np.ndarray,
+    runs_psd: np.ndarray,
+    f_meas: float,
+    f_base: float,
+    rel: float,
+    temp: float,
+    which: str | None,
+    cfg: Mapping[str, Any],
+) -> list[dict[str, Any]]:
+    """A baseline without predicted peaks: the frequency mismatch counts only when the measured
+    peak is significantly higher over runs than the one at the baseline's frequency
+    (``signature_z``) and the baseline's PSD has no peak at the measured frequency."""
+    tol = cfg["unexplained_frequency"]
+    unexplained: list[dict[str, Any]] = []
 
     # is the measured preference for f_meas over f_base real? Per run, the level of the PSD
     # peak near f_meas over the one near f_base [dB]; its mean must exceed signature_z
@@ -225,6 +221,74 @@ def compare_vibration(
                 },
             }
         )
+    return unexplained
+
+
+def _frequency_unexplained(
+    stop: xr.Dataset,
+    sim: xr.Dataset,
+    entry: dict[str, Any],
+    temp: float,
+    which: str | None,
+    cfg: Mapping[str, Any],
+) -> list[dict[str, Any]]:
+    """The measured stops' dominant frequency against the baseline's (its calibrated dominant
+    frequency, else its Welch peak); adds ``dominant_frequency`` to ``entry`` and returns the
+    unexplained items."""
+    fmin = cfg["spectral"]["dominant_min_frequency"]
+    f_base = sim.attrs.get("dominant_frequency_calibrated")
+    f_base = float(f_base) if f_base is not None else _welch_peak(sim, fmin)
+    if f_base is None or not np.isfinite(f_base):
+        return []
+    f = stop["frequency"].values
+    runs_psd = stop["psd_acc_tangential"].transpose("run", "frequency").values
+    pm = np.nanmean(runs_psd, axis=0)
+    band = (f >= fmin) & (f <= cfg["spectral"]["dominant_max_frequency"])
+    f_meas = float(f[band][np.argmax(pm[band])])
+    rel = (f_meas - f_base) / f_base
+    tol = cfg["unexplained_frequency"]
+    entry["dominant_frequency"] = {
+        "measured_hz": f_meas,
+        "baseline_hz": f_base,
+        "relative_difference": rel,
+        "baseline_model": which,
+    }
+    peaks = _json_attr(sim, "dominant_frequency_predicted")
+    if peaks is not None:
+        return _predicted_peak_unexplained(entry, sim, peaks, f_meas, f_base, rel, temp, which, cfg)
+    if abs(rel) <= tol:
+        return []
+    return _peak_preference_unexplained(entry, sim, f, runs_psd, f_meas, f_base, rel, temp, which, cfg)
+
+
+def compare_vibration(
+    stop: xr.Dataset, sim_path: str | os.PathLike[str] | None, temp: float, cfg: Mapping[str, Any]
+) -> tuple[xr.Dataset, dict[str, Any], list[dict[str, Any]]]:
+    """Measured stop vibration against the baseline simulation ``sim_path`` (None: none).
+
+    Returns (residual Dataset of :func:`brakefiv.diagnose.residuals.rms_residuals`, entries
+    for the diagnosis' ``baseline`` section, ``unexplained`` items). ``cfg`` the diagnose
+    config (``unexplained_db``, ``unexplained_frequency``, ``signature_z``,
+    ``spectral.dominant_min/max_frequency``). A frequency mismatch counts only when the
+    measured dominant peak is significantly higher (over runs) than the measured PSD at the
+    baseline's dominant frequency (two nearly equal peaks make the dominant frequency
+    ambiguous) and the baseline's PSD has no peak at the measured frequency within
+    ``unexplained_db`` of its maximum.
+    """
+    sim = None if sim_path is None else _open(sim_path)
+    has = sim is not None and "rms_acc_tangential_sim" in sim
+    vds, vsum = rms_residuals(
+        stop,
+        sim["speed_bin"].values if has else None,
+        sim["rms_acc_tangential_sim"].values if has else None,
+    )
+    which = sim.attrs.get("prediction", "published") if sim is not None else None
+    vsum["baseline_model"] = which
+    entry: dict[str, Any] = {"vibration_rms": vsum}
+    unexplained = _level_unexplained(sim, vsum, temp, which, cfg)
+    if sim is None:
+        return vds, entry, unexplained
+    unexplained += _frequency_unexplained(stop, sim, entry, temp, which, cfg)
     return vds, entry, unexplained
 
 
@@ -339,6 +403,149 @@ def calibration_section(simulation_paths: Mapping[float, str | os.PathLike[str]]
     return out
 
 
+def _drag_entry(ds: xr.Dataset, i: int, v: float, f: np.ndarray, tol: float) -> dict[str, Any]:
+    """The diagnosis entry of drag speed ``v`` (index ``i``): measured level and its run-to-run
+    std, level difference, dominant frequencies and the calibrated PSD's level at the
+    measured one."""
+    meas = ds["rms_acc_tangential_exp_runs"].values[i]
+    meas = meas[np.isfinite(meas) & (meas > 0)]
+    lev = float(ds["level_difference_db"].values[i])
+    fm, fs_ = float(ds["dominant_frequency_exp"].values[i]), float(ds["dominant_frequency_sim"].values[i])
+    rel = (fm - fs_) / fs_ if fs_ > 0 else float("nan")
+    ps = ds["psd_acc_tangential_sim"].values[i]
+    near = (np.abs(f - fm) <= 0.5 * tol * fm) & np.isfinite(ps)
+    lvl_at = float(10.0 * np.log10(np.nanmax(ps[near]) / np.nanmax(ps))) if near.any() else float("-inf")
+    m_db = float(np.mean(20 * np.log10(meas))) if meas.size else float("nan")
+    return {
+        "speed_kmh": float(v),
+        "level_difference_db": lev,
+        "measured_level_db": m_db,
+        "run_to_run_std_db": float(np.std(20 * np.log10(meas), ddof=1)) if meas.size > 1 else float("nan"),
+        "measured_runs": int(meas.size),
+        "calibrated_drags": int(ds.sizes["sim_run"]),
+        "dominant_frequency": {
+            "measured_hz": fm,
+            "baseline_hz": fs_,
+            "relative_difference": rel,
+            "baseline_level_at_measured_db": lvl_at,
+        },
+    }
+
+
+def _predicted_drag_unexplained(
+    entry: dict[str, Any],
+    pr: Mapping[str, Any],
+    common: Mapping[str, Any],
+    p_min: float,
+    level: float,
+    cfg: Mapping[str, Any],
+) -> list[dict[str, Any]]:
+    """A drag speed with a predictive distribution ``pr``: the measured level outside every
+    plausible branch's interval (and beyond ``unexplained_db`` of its level), and the measured
+    dominant frequency far from every plausible predicted peak. Adds the branches to ``entry``."""
+    tol, db = float(cfg["unexplained_frequency"]), float(cfg["unexplained_db"])
+    m_db, lev = entry["measured_level_db"], entry["level_difference_db"]
+    dom = entry["dominant_frequency"]
+    fm, fs_, rel = dom["measured_hz"], dom["baseline_hz"], dom["relative_difference"]
+    lvl_at = dom["baseline_level_at_measured_db"]
+    unexplained: list[dict[str, Any]] = []
+    branches = {n: b for n, b in pr.get("branches", {}).items() if b.get("probability", 0.0) >= p_min}
+    inside = [
+        n
+        for n, b in branches.items()
+        if b["interval_db"][0] <= m_db <= b["interval_db"][1] or abs(m_db - b["level_db"]) <= db
+    ]
+    entry.update(
+        {
+            "p_self_excited": pr.get("p_self_excited"),
+            "prediction": pr.get("summary"),
+            "branches": {
+                n: {k: b[k] for k in ("probability", "level_db", "interval_db")} for n, b in branches.items()
+            },
+            "explained_by": inside[0] if inside else None,
+        }
+    )
+    if not inside:
+        unexplained.append(
+            {
+                "label": "unexplained",
+                "quantity": "RMS of pad tangential acceleration (drags), measured - baseline",
+                **common,
+                "criterion": f"measured mean level outside the {100 * level:g} % predictive interval "
+                f"of every branch of probability >= {p_min:g} ({pr.get('summary')}) and beyond "
+                f"{db:g} dB of its predicted level (the model-form tolerance)",
+                "size": {
+                    "measured_level_db": m_db,
+                    "level_difference_db": lev,
+                    "branches": entry["branches"],
+                    "run_to_run_std_db": entry["run_to_run_std_db"],
+                },
+            }
+        )
+    pks = [
+        dict(p, branch=n)
+        for n, b in branches.items()
+        for p in b.get("dominant_frequency", [])
+        if p["probability"] * b["probability"] >= p_min
+    ]
+    match = _peak_match(fm, pks, tol, 0.0)
+    entry["dominant_frequency"]["predicted_peak"] = match
+    if pks and match is None and lvl_at < -db:
+        unexplained.append(
+            {
+                "label": "unexplained",
+                "quantity": "dominant frequency of the pad tangential acceleration (drags), "
+                "measured vs baseline",
+                **common,
+                "criterion": f"the measured dominant frequency is not within {tol:g} (relative) of a "
+                f"predicted dominant peak of probability >= {p_min:g}",
+                "size": {
+                    "measured_hz": fm,
+                    "baseline_hz": fs_,
+                    "relative_difference": rel,
+                    "predicted_peaks": pks,
+                },
+            }
+        )
+    return unexplained
+
+
+def _fixed_drag_unexplained(
+    entry: dict[str, Any], common: Mapping[str, Any], cfg: Mapping[str, Any]
+) -> list[dict[str, Any]]:
+    """A drag speed without predictions: the fixed criteria (``unexplained_db`` on the level,
+    ``unexplained_frequency`` where the calibrated PSD has no peak at the measured frequency)."""
+    tol, db = float(cfg["unexplained_frequency"]), float(cfg["unexplained_db"])
+    lev = entry["level_difference_db"]
+    dom = entry["dominant_frequency"]
+    fm, fs_, rel = dom["measured_hz"], dom["baseline_hz"], dom["relative_difference"]
+    lvl_at = dom["baseline_level_at_measured_db"]
+    unexplained: list[dict[str, Any]] = []
+    if abs(lev) > db:
+        unexplained.append(
+            {
+                "label": "unexplained",
+                "quantity": "RMS of pad tangential acceleration (drags), measured - baseline",
+                **common,
+                "criterion": f"|level difference| > {db:g} dB",
+                "size": {"level_difference_db": lev, "run_to_run_std_db": entry["run_to_run_std_db"]},
+            }
+        )
+    if abs(rel) > tol and lvl_at < -db:
+        unexplained.append(
+            {
+                "label": "unexplained",
+                "quantity": "dominant frequency of the pad tangential acceleration (drags), "
+                "measured vs baseline",
+                **common,
+                "criterion": f"|relative difference| > {tol:g} and no baseline peak there within "
+                f"{db:g} dB of its maximum",
+                "size": {"measured_hz": fm, "baseline_hz": fs_, "relative_difference": rel},
+            }
+        )
+    return unexplained
+
+
 def compare_drags(
     drag_path: str | os.PathLike[str], temp: float, cfg: Mapping[str, Any]
 ) -> tuple[dict[str, Any], list[dict[str, Any]]]:
@@ -359,121 +566,18 @@ def compare_drags(
     unexplained: list[dict[str, Any]] = []
     if ds.sizes.get("drag_speed", 0) == 0:  # no calibrated drags at this temperature
         return out, unexplained
-    tol, db = float(cfg["unexplained_frequency"]), float(cfg["unexplained_db"])
+    tol = float(cfg["unexplained_frequency"])
     preds = _json_attr(ds, "predictions") or {}
     p_min = float(ds.attrs.get("predictive_branch_min_probability", 0.05))
     level = float(ds.attrs.get("predictive_level", float("nan")))
     f = ds["frequency"].values
     for i, v in enumerate(ds["drag_speed"].values):
-        meas = ds["rms_acc_tangential_exp_runs"].values[i]
-        meas = meas[np.isfinite(meas) & (meas > 0)]
-        lev = float(ds["level_difference_db"].values[i])
-        fm, fs_ = float(ds["dominant_frequency_exp"].values[i]), float(ds["dominant_frequency_sim"].values[i])
-        rel = (fm - fs_) / fs_ if fs_ > 0 else float("nan")
-        ps = ds["psd_acc_tangential_sim"].values[i]
-        near = (np.abs(f - fm) <= 0.5 * tol * fm) & np.isfinite(ps)
-        lvl_at = float(10.0 * np.log10(np.nanmax(ps[near]) / np.nanmax(ps))) if near.any() else float("-inf")
         key = f"{v:g}"
-        m_db = float(np.mean(20 * np.log10(meas))) if meas.size else float("nan")
-        out[key] = {
-            "speed_kmh": float(v),
-            "level_difference_db": lev,
-            "measured_level_db": m_db,
-            "run_to_run_std_db": float(np.std(20 * np.log10(meas), ddof=1))
-            if meas.size > 1
-            else float("nan"),
-            "measured_runs": int(meas.size),
-            "calibrated_drags": int(ds.sizes["sim_run"]),
-            "dominant_frequency": {
-                "measured_hz": fm,
-                "baseline_hz": fs_,
-                "relative_difference": rel,
-                "baseline_level_at_measured_db": lvl_at,
-            },
-        }
+        out[key] = _drag_entry(ds, i, v, f, tol)
         common = {"ambient_temperature": temp, "baseline_model": "calibrated", "drag_speed_kmh": float(v)}
         pr = preds.get(key)
         if pr is not None:
-            branches = {n: b for n, b in pr.get("branches", {}).items() if b.get("probability", 0.0) >= p_min}
-            inside = [
-                n
-                for n, b in branches.items()
-                if b["interval_db"][0] <= m_db <= b["interval_db"][1] or abs(m_db - b["level_db"]) <= db
-            ]
-            out[key].update(
-                {
-                    "p_self_excited": pr.get("p_self_excited"),
-                    "prediction": pr.get("summary"),
-                    "branches": {
-                        n: {k: b[k] for k in ("probability", "level_db", "interval_db")}
-                        for n, b in branches.items()
-                    },
-                    "explained_by": inside[0] if inside else None,
-                }
-            )
-            if not inside:
-                unexplained.append(
-                    {
-                        "label": "unexplained",
-                        "quantity": "RMS of pad tangential acceleration (drags), measured - baseline",
-                        **common,
-                        "criterion": f"measured mean level outside the {100 * level:g} % predictive interval "
-                        f"of every branch of probability >= {p_min:g} ({pr.get('summary')}) and beyond "
-                        f"{db:g} dB of its predicted level (the model-form tolerance)",
-                        "size": {
-                            "measured_level_db": m_db,
-                            "level_difference_db": lev,
-                            "branches": out[key]["branches"],
-                            "run_to_run_std_db": out[key]["run_to_run_std_db"],
-                        },
-                    }
-                )
-            pks = [
-                dict(p, branch=n)
-                for n, b in branches.items()
-                for p in b.get("dominant_frequency", [])
-                if p["probability"] * b["probability"] >= p_min
-            ]
-            match = _peak_match(fm, pks, tol, 0.0)
-            out[key]["dominant_frequency"]["predicted_peak"] = match
-            if pks and match is None and lvl_at < -db:
-                unexplained.append(
-                    {
-                        "label": "unexplained",
-                        "quantity": "dominant frequency of the pad tangential acceleration (drags), "
-                        "measured vs baseline",
-                        **common,
-                        "criterion": f"the measured dominant frequency is not within {tol:g} (relative) of a "
-                        f"predicted dominant peak of probability >= {p_min:g}",
-                        "size": {
-                            "measured_hz": fm,
-                            "baseline_hz": fs_,
-                            "relative_difference": rel,
-                            "predicted_peaks": pks,
-                        },
-                    }
-                )
-            continue
-        if abs(lev) > db:
-            unexplained.append(
-                {
-                    "label": "unexplained",
-                    "quantity": "RMS of pad tangential acceleration (drags), measured - baseline",
-                    **common,
-                    "criterion": f"|level difference| > {db:g} dB",
-                    "size": {"level_difference_db": lev, "run_to_run_std_db": out[key]["run_to_run_std_db"]},
-                }
-            )
-        if abs(rel) > tol and lvl_at < -db:
-            unexplained.append(
-                {
-                    "label": "unexplained",
-                    "quantity": "dominant frequency of the pad tangential acceleration (drags), "
-                    "measured vs baseline",
-                    **common,
-                    "criterion": f"|relative difference| > {tol:g} and no baseline peak there within "
-                    f"{db:g} dB of its maximum",
-                    "size": {"measured_hz": fm, "baseline_hz": fs_, "relative_difference": rel},
-                }
-            )
+            unexplained += _predicted_drag_unexplained(out[key], pr, common, p_min, level, cfg)
+        else:
+            unexplained += _fixed_drag_unexplained(out[key], common, cfg)
     return out, unexplained
