@@ -252,22 +252,12 @@ def _held(check: Check) -> dict[str, Any]:
     return {"criterion": check.rule(), "holds": bool(check.holds)}
 
 
-def consistency(
-    paper: pd.DataFrame,
-    friction_radius: float,
-    wheel_radius: float,
-    top_speed: float = 70.0,
-    max_tolerance: float = 0.03,
-    rise_fraction: float = 0.1,
-    rise_factor: float = 1.5,
-) -> tuple[pd.DataFrame, dict[str, Any]]:
-    """Check Table 1 against the paper's own statements (issue 3, 'Consistency of the paper').
-
-    Returns the table of checks and a summary (supported velocity reading, beta reading).
-    """
+def _maximum_checks(
+    paper: pd.DataFrame, temps: list[float], max_tolerance: float
+) -> tuple[list[dict[str, Any]], dict[tuple[float, str], float]]:
+    """The maximum of eq. (1) per temperature and beta reading against the measured maximum
+    friction coefficient (within ``max_tolerance``); returns the rows and the maxima."""
     rows: list[dict[str, Any]] = []
-    temps = sorted({float(t) for t in paper["temperature"]}, reverse=True)
-    readings = velocity_readings(friction_radius, wheel_radius)
     maxima: dict[tuple[float, str], float] = {}
     for t in temps:
         for rd in table_readings(paper):
@@ -292,6 +282,15 @@ def consistency(
                     ),
                 }
             )
+    return rows, maxima
+
+
+def _temperature_order_checks(
+    paper: pd.DataFrame, temps: list[float], maxima: Mapping[tuple[float, str], float]
+) -> list[dict[str, Any]]:
+    """The paper's statements on the effect of low temperature (mu_s, measured maximum, maximum
+    of eq. (1), mu_k, alpha), cold against warm."""
+    rows: list[dict[str, Any]] = []
     cold, warm = min(temps), max(temps)
     ms_w, ms_c = paper_value(paper, warm, "mu_s"), paper_value(paper, cold, "mu_s")
     rows.append(
@@ -350,6 +349,20 @@ def consistency(
                 "note": f"{a:g} -> {b:g}",
             }
         )
+    return rows
+
+
+def _rise_checks(
+    paper: pd.DataFrame,
+    temps: list[float],
+    readings: Mapping[str, float],
+    top_speed: float,
+    rise_fraction: float,
+    rise_factor: float,
+) -> tuple[list[dict[str, Any]], dict[str, list[float]]]:
+    """The sharp rise of mu near 30 km/h per temperature and velocity reading; returns the rows
+    and per reading the log errors of the onset speed."""
+    rows: list[dict[str, Any]] = []
     score: dict[str, list[float]] = {}
     for t in temps:
         th = reading_law(paper, t, "primary")
@@ -374,6 +387,30 @@ def consistency(
                     ),
                 }
             )
+    return rows, score
+
+
+def consistency(
+    paper: pd.DataFrame,
+    friction_radius: float,
+    wheel_radius: float,
+    top_speed: float = 70.0,
+    max_tolerance: float = 0.03,
+    rise_fraction: float = 0.1,
+    rise_factor: float = 1.5,
+) -> tuple[pd.DataFrame, dict[str, Any]]:
+    """Check Table 1 against the paper's own statements (issue 3, 'Consistency of the paper').
+
+    Returns the table of checks and a summary (supported velocity reading, beta reading).
+    """
+    rows: list[dict[str, Any]] = []
+    temps = sorted({float(t) for t in paper["temperature"]}, reverse=True)
+    readings = velocity_readings(friction_radius, wheel_radius)
+    maxima_rows, maxima = _maximum_checks(paper, temps, max_tolerance)
+    rows += maxima_rows
+    rows += _temperature_order_checks(paper, temps, maxima)
+    rise_rows, score = _rise_checks(paper, temps, readings, top_speed, rise_fraction, rise_factor)
+    rows += rise_rows
     best = min(score, key=lambda k: float(np.mean(score[k])))
     beta_ok = {
         rd: float(
@@ -856,6 +893,77 @@ STATEMENT_TESTS: dict[str, Callable[[_ReadingContext], list[_Row]]] = {
 }
 
 
+def _split_of(
+    paper: pd.DataFrame,
+    readings: list[str],
+    cell: str,
+    splits: list[tuple[str, str]],
+    warm: float,
+    cold: float,
+) -> dict[str, str]:
+    """The split of the extracted beta cell that each reading of Table 1 is; InputDataError
+    for a reading that is no split, or a split without a reading."""
+    split_of: dict[str, str] = {}
+    for rd in readings:
+        bw, bc = paper_value(paper, warm, "beta", rd), paper_value(paper, cold, "beta", rd)
+        match = [s for s in splits if float(s[0]) == bw and float(s[1]) == bc]
+        if not match:
+            raise InputDataError(
+                f"Table 1 reading {rd!r}: beta {bw:g} / {bc:g} is not a split of the cell {cell!r}"
+            )
+        split_of[rd] = f"{match[0][0]} / {match[0][1]}"
+    missing = [f"{a} / {b}" for a, b in splits if f"{a} / {b}" not in split_of.values()]
+    if missing:
+        raise InputDataError(f"resources Table 1: no reading for the split(s) {missing} of {cell!r}")
+    return split_of
+
+
+def _statement_rows(
+    paper: pd.DataFrame,
+    rd: str,
+    split: str,
+    temps: list[float],
+    settings: Mapping[str, Any],
+    beta_box: tuple[float, float],
+) -> list[dict[str, Any]]:
+    """The rows of one reading ``rd``: every statement's checks (:data:`STATEMENT_TESTS`) on
+    the reading's laws."""
+    top = float(settings["top_speed"])
+    rows: list[dict[str, Any]] = []
+    ctx = _ReadingContext(
+        paper=paper,
+        laws={t: reading_law(paper, t, rd) for t in temps},
+        split=split,
+        kmh=float(sliding_speed(1.0, float(settings["friction_radius"]), float(settings["wheel_radius"]))),
+        speeds=np.linspace(top / 70000.0, top, 70000),
+        top=top,
+        tol=float(settings["max_tolerance"]),
+        frac=float(settings["rise_fraction"]),
+        fac=float(settings["rise_factor"]),
+        beta_box=(float(beta_box[0]), float(beta_box[1])),
+    )
+    for sid, test in STATEMENT_TESTS.items():
+        src, quote = STATEMENTS[sid]
+        for temp, qty, unit, ref, chk in test(ctx):
+            rows.append(
+                {
+                    "reading": rd,
+                    "split": split,
+                    "statement": sid,
+                    "source": src,
+                    "quote": quote,
+                    "temperature": temp,
+                    "quantity": qty,
+                    "unit": unit,
+                    "value": float(chk.value),
+                    "paper_value": float(ref),
+                    "criterion": chk.rule(),
+                    "holds": bool(chk.holds),
+                }
+            )
+    return rows
+
+
 def reading_evidence(
     paper: pd.DataFrame,
     settings: Mapping[str, Any],
@@ -901,55 +1009,10 @@ def reading_evidence(
     temps = sorted({float(t) for t in paper["temperature"]}, reverse=True)
     warm, cold = max(temps), min(temps)
     readings = table_readings(paper)
-    split_of: dict[str, str] = {}
-    for rd in readings:
-        bw, bc = paper_value(paper, warm, "beta", rd), paper_value(paper, cold, "beta", rd)
-        match = [s for s in splits if float(s[0]) == bw and float(s[1]) == bc]
-        if not match:
-            raise InputDataError(
-                f"Table 1 reading {rd!r}: beta {bw:g} / {bc:g} is not a split of the cell {cell!r}"
-            )
-        split_of[rd] = f"{match[0][0]} / {match[0][1]}"
-    missing = [f"{a} / {b}" for a, b in splits if f"{a} / {b}" not in split_of.values()]
-    if missing:
-        raise InputDataError(f"resources Table 1: no reading for the split(s) {missing} of {cell!r}")
-
-    top = float(settings["top_speed"])
+    split_of = _split_of(paper, readings, cell, splits, warm, cold)
     rows: list[dict[str, Any]] = []
     for rd in readings:
-        ctx = _ReadingContext(
-            paper=paper,
-            laws={t: reading_law(paper, t, rd) for t in temps},
-            split=split_of[rd],
-            kmh=float(
-                sliding_speed(1.0, float(settings["friction_radius"]), float(settings["wheel_radius"]))
-            ),
-            speeds=np.linspace(top / 70000.0, top, 70000),
-            top=top,
-            tol=float(settings["max_tolerance"]),
-            frac=float(settings["rise_fraction"]),
-            fac=float(settings["rise_factor"]),
-            beta_box=(float(beta_box[0]), float(beta_box[1])),
-        )
-        for sid, test in STATEMENT_TESTS.items():
-            src, quote = STATEMENTS[sid]
-            for temp, qty, unit, ref, chk in test(ctx):
-                rows.append(
-                    {
-                        "reading": rd,
-                        "split": split_of[rd],
-                        "statement": sid,
-                        "source": src,
-                        "quote": quote,
-                        "temperature": temp,
-                        "quantity": qty,
-                        "unit": unit,
-                        "value": float(chk.value),
-                        "paper_value": float(ref),
-                        "criterion": chk.rule(),
-                        "holds": bool(chk.holds),
-                    }
-                )
+        rows += _statement_rows(paper, rd, split_of[rd], temps, settings, beta_box)
 
     df = pd.DataFrame(rows)
     # a statement decides between readings when it holds for some and fails for others
