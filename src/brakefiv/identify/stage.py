@@ -17,6 +17,7 @@ from __future__ import annotations
 
 import logging
 import time
+from collections.abc import Mapping
 from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Any
@@ -321,6 +322,117 @@ def _spread(model: FrictionModel, items: list[dict[str, Any]], key: str, best_i:
     return out
 
 
+def _seed_spread(model: Any, seeds: list[dict[str, Any]], best_seed: int) -> dict[str, Any]:
+    """Statistics of the seed-spread GA runs (parameters, fit measures, cost)."""
+    seed_fit = [s["fit"] for s in seeds]
+    return {
+        "n": len(seeds),
+        "best_seed": int(seeds[best_seed]["seed_index"]),
+        "params": _spread(model, seeds, "", best_seed),
+        "e_pct": describe([f["e_pct"] for f in seed_fit], best=seed_fit[best_seed]["e_pct"]),
+        "e_sum_pct": describe([f["e_sum_pct"] for f in seed_fit], best=seed_fit[best_seed]["e_sum_pct"]),
+        "r2_pct": describe([f["r2_pct"] for f in seed_fit], best=seed_fit[best_seed]["r2_pct"]),
+        "ssr": describe([s["ssr"] for s in seeds], best=seeds[best_seed]["ssr"]),
+        "generations": describe([s["generations"] for s in seeds]),
+        "evaluations": describe([s["evaluations"] for s in seeds]),
+    }
+
+
+def _run_spread(model: Any, runs: list[dict[str, Any]], skipped: list[Any], best_run: int) -> dict[str, Any]:
+    """Statistics of the per-run identifications (refined parameters, fit measures)."""
+    run_fit = [r["fit"] for r in runs]
+    return {
+        "n": len(runs),
+        "skipped_runs": skipped,
+        "params": _spread(model, runs, "refined", best_run) if runs else {},
+        "e_pct": describe([f["e_pct"] for f in run_fit]) if runs else {},
+        "e_sum_pct": describe([f["e_sum_pct"] for f in run_fit]) if runs else {},
+        "r2_pct": describe([f["r2_pct"] for f in run_fit]) if runs else {},
+    }
+
+
+def _comparison(compare: dict[str, Any], cfg: StageConfig) -> dict[str, Any]:
+    """The model comparison's summary: the law selection's with a data box, else the
+    information criteria and held-out RMSE of the registry laws."""
+    return (
+        _selection_summary(compare)
+        if cfg.box == "data"
+        else {
+            k: compare[k]
+            for k in (
+                "preferred",
+                "aic_preferred",
+                "bic_preferred",
+                "heldout_rmse",
+                "pairs",
+                "unit",
+                "folds",
+            )
+        }
+    )
+
+
+def _refine(
+    model: Any, d: Mapping[str, Any], x_best: np.ndarray, cfg: StageConfig, rng: np.random.Generator
+) -> tuple[dict[str, Any], dict[str, Any]]:
+    """The least-squares refinement of the best GA individual on the pooled data, with its
+    uncertainty and identifiability (:func:`brakefiv.identify.api.identify`, the GA is not
+    rerun), and its quality gate."""
+    v, mu = d["v"], d["mu"]
+    # GA is not rerun: refine + uncertainty from the best GA individual of the seeds
+    settings = cfg.settings
+    from brakefiv.identify.api import identify
+
+    box = cfg.search_box(model, v, mu)
+    res = identify(model, v, mu, d["runs"], settings, rng, box, ga_start=x_best)
+    quality = gate_fit(
+        model.params,
+        np.array([res["refined"]["params"][p] for p in model.params]),
+        box,
+        res["refined_fit"]["r2_pct"],
+        bool(res["refined"]["success"]),
+        cfg.quality,
+        bias=binned_bias(
+            v,
+            mu - model(np.array(list(res["refined"]["params"].values())), v),
+            cfg.quality.bias_bins,
+            cfg.quality.bias_floor * float(np.max(np.abs(mu))),
+        ),
+    )
+    return res, quality
+
+
+def _params_document(
+    model: Any,
+    res: Mapping[str, Any],
+    quality: Mapping[str, Any],
+    x_best: np.ndarray,
+    compare: dict[str, Any],
+    v: np.ndarray,
+    mu: np.ndarray,
+    cfg: StageConfig,
+    campaign: str,
+    temp: str,
+) -> dict[str, Any]:
+    """``params.json``, the dynamics stage's contract: the refined law with its standard errors,
+    fit, identifiability and quality gate (with a data box: the selected law's)."""
+    law = Friction.of(model.name, res["refined"]["params"])
+    params = law.to_document() | {
+        "velocity_meaning": VELOCITY,
+        "estimate": "least-squares refinement of the best of the seed-spread GA runs on the pooled mu-v data",
+        "se": res["refined"]["se"],
+        "ga_best": model.as_dict(x_best),
+        "fit": {k: res["refined_fit"][k] for k in ("e_pct", "e_sum_pct", "r2_pct", "rmse", "n")},
+        "identifiable": {p: res["identifiability"][p]["identifiable"] for p in model.params},
+        "quality": {"passed": quality["passed"], "reasons": quality["reasons"]},
+        "temperature": float(temp),
+        "campaign": campaign,
+    }
+    if cfg.box == "data":
+        params = _selected_params(compare, params, v, mu)
+    return params
+
+
 def summary_job(
     cond: str,
     seeds: list[dict[str, Any]],
@@ -361,28 +473,7 @@ def summary_job(
     best_seed = int(np.argmin([s["ssr"] for s in seeds]))
     x_best = np.array([seeds[best_seed]["params"][p] for p in model.params])
     rng = _rng(cfg, campaign, temp, "summary")
-    # GA is not rerun: refine + uncertainty from the best GA individual of the seeds
-    settings = cfg.settings
-    from brakefiv.identify.api import identify
-
-    box = cfg.search_box(model, v, mu)
-    res = identify(model, v, mu, d["runs"], settings, rng, box, ga_start=x_best)
-    quality = gate_fit(
-        model.params,
-        np.array([res["refined"]["params"][p] for p in model.params]),
-        box,
-        res["refined_fit"]["r2_pct"],
-        bool(res["refined"]["success"]),
-        cfg.quality,
-        bias=binned_bias(
-            v,
-            mu - model(np.array(list(res["refined"]["params"].values())), v),
-            cfg.quality.bias_bins,
-            cfg.quality.bias_floor * float(np.max(np.abs(mu))),
-        ),
-    )
-    seed_fit = [s["fit"] for s in seeds]
-    run_fit = [r["fit"] for r in runs]
+    res, quality = _refine(model, d, x_best, cfg, rng)
     best_run = int(np.argmin([r["fit"]["ssr"] / r["fit"]["n"] for r in runs])) if runs else 0
     summary: dict[str, Any] = {
         "model": model.name,
@@ -391,25 +482,8 @@ def summary_job(
         "velocity": VELOCITY,
         "n_points": int(v.size),
         "n_runs": len(d["run_ids"]),
-        "seed_spread": {
-            "n": len(seeds),
-            "best_seed": int(seeds[best_seed]["seed_index"]),
-            "params": _spread(model, seeds, "", best_seed),
-            "e_pct": describe([f["e_pct"] for f in seed_fit], best=seed_fit[best_seed]["e_pct"]),
-            "e_sum_pct": describe([f["e_sum_pct"] for f in seed_fit], best=seed_fit[best_seed]["e_sum_pct"]),
-            "r2_pct": describe([f["r2_pct"] for f in seed_fit], best=seed_fit[best_seed]["r2_pct"]),
-            "ssr": describe([s["ssr"] for s in seeds], best=seeds[best_seed]["ssr"]),
-            "generations": describe([s["generations"] for s in seeds]),
-            "evaluations": describe([s["evaluations"] for s in seeds]),
-        },
-        "run_spread": {
-            "n": len(runs),
-            "skipped_runs": skipped,
-            "params": _spread(model, runs, "refined", best_run) if runs else {},
-            "e_pct": describe([f["e_pct"] for f in run_fit]) if runs else {},
-            "e_sum_pct": describe([f["e_sum_pct"] for f in run_fit]) if runs else {},
-            "r2_pct": describe([f["r2_pct"] for f in run_fit]) if runs else {},
-        },
+        "seed_spread": _seed_spread(model, seeds, best_seed),
+        "run_spread": _run_spread(model, runs, skipped, best_run),
         "ga_best": {"params": model.as_dict(x_best), "fit": seeds[best_seed]["fit"]},
         "refined": res["refined"],
         "refined_fit": res["refined_fit"],
@@ -427,37 +501,9 @@ def summary_job(
             "de_evaluations": de["evaluations"],
             "refined_ssr": res["refined"]["ssr"],
         },
-        "model_comparison": (
-            _selection_summary(compare)
-            if cfg.box == "data"
-            else {
-                k: compare[k]
-                for k in (
-                    "preferred",
-                    "aic_preferred",
-                    "bic_preferred",
-                    "heldout_rmse",
-                    "pairs",
-                    "unit",
-                    "folds",
-                )
-            }
-        ),
+        "model_comparison": _comparison(compare, cfg),
     }
-    law = Friction.of(model.name, res["refined"]["params"])
-    params = law.to_document() | {
-        "velocity_meaning": VELOCITY,
-        "estimate": "least-squares refinement of the best of the seed-spread GA runs on the pooled mu-v data",
-        "se": res["refined"]["se"],
-        "ga_best": model.as_dict(x_best),
-        "fit": {k: res["refined_fit"][k] for k in ("e_pct", "e_sum_pct", "r2_pct", "rmse", "n")},
-        "identifiable": {p: res["identifiability"][p]["identifiable"] for p in model.params},
-        "quality": {"passed": quality["passed"], "reasons": quality["reasons"]},
-        "temperature": float(temp),
-        "campaign": campaign,
-    }
-    if cfg.box == "data":
-        params = _selected_params(compare, params, v, mu)
+    params = _params_document(model, res, quality, x_best, compare, v, mu, cfg, campaign, temp)
     return summary, params
 
 
