@@ -50,6 +50,7 @@ from brakefiv.identify.noise import PRECISION, NoiseModel, lack_of_fit, noise_mo
 from brakefiv.laws import LIMIT_TERMS, Friction, Limit, param_unit
 
 __all__ = [
+    "ONE_SE_RULE",
     "CandidateFit",
     "SelectSettings",
     "Selection",
@@ -207,6 +208,68 @@ def _solve(cand: Candidate, coords, v, y, nm: NoiseModel, z0, lo, hi, max_nfev=N
     return z, float(sol.fun @ sol.fun), sol
 
 
+def _screened_starts(
+    cand: Candidate,
+    coords: Any,
+    v: Array,
+    y: Array,
+    nm: NoiseModel,
+    z0s: list[Any],
+    lo: Array,
+    hi: Array,
+    max_nfev: int | None,
+) -> list[Any]:
+    """With many starts and many points: the best ``SCREEN_KEEP`` starts by ordinary least
+    squares on an evenly strided subsample (they are polished on all points, and their
+    agreement is the convergence check); otherwise ``z0s``."""
+    if len(z0s) > SCREEN_KEEP and v.size > 2 * SCREEN_POINTS:
+        # screen the starts by ordinary least squares on an evenly strided subsample; polish the
+        # best few on all points: their agreement is the convergence check
+        idx = np.unique(np.linspace(0, v.size - 1, SCREEN_POINTS).round().astype(np.int64))
+        flat = NoiseModel(0.0, nm.sigma, np.ones(idx.size, dtype=bool), nm.groups, nm.ss_sat, idx.size, 0)
+        screened = sorted(
+            (
+                _solve(cand, coords, v[idx], y[idx], flat, z0, lo, hi, max_nfev=max_nfev)[:2][::-1]
+                for z0 in z0s
+            ),
+            key=lambda t: t[0],
+        )
+        z0s = [z for _, z in screened[:SCREEN_KEEP]]
+    return z0s
+
+
+def _bounds_and_support(
+    coords: Any,
+    z_best: Array,
+    lo: Array,
+    hi: Array,
+    user: Any,
+    settings: SelectSettings,
+    sol_best: Any,
+) -> tuple[list[tuple[Any, str, float]], list[str], Array | None]:
+    """The coordinates that end at a bound of the box (``user`` ones named so), the parameters
+    the data do not support (a vanishing Jacobian column away from a bound) and the Jacobian."""
+    width = hi - lo
+    at = []
+    for i, c in enumerate(coords):
+        side = "user " if c.param in user else ""
+        if z_best[i] - lo[i] <= settings.bound_rtol * width[i]:
+            at.append((c, side + "lower", float(lo[i])))
+        elif hi[i] - z_best[i] <= settings.bound_rtol * width[i]:
+            at.append((c, side + "upper", float(hi[i])))
+    unsupported = []
+    jac = None
+    if sol_best is not None:
+        jac = np.asarray(sol_best.jac, dtype=float)
+        norms = np.sqrt((jac * jac).sum(axis=0))
+        top = float(norms.max()) if norms.size else 0.0
+        bound_set = {c.param for c, _, _ in at}
+        for i, c in enumerate(coords):
+            if c.param not in bound_set and norms[i] <= 1e-7 * max(top, 1e-300):
+                unsupported.append(c.param)
+    return at, unsupported, jac
+
+
 def fit_candidate(
     cand: Candidate,
     v: ArrayLike,
@@ -223,19 +286,7 @@ def fit_candidate(
     coords = cand.coords()
     lo, hi, user = _box(cand, scale, coords, settings)
     z0s = list(starts) if starts is not None else cand.starts(v, y, scale, seed=settings.seed)
-    if len(z0s) > SCREEN_KEEP and v.size > 2 * SCREEN_POINTS:
-        # screen the starts by ordinary least squares on an evenly strided subsample; polish the
-        # best few on all points: their agreement is the convergence check
-        idx = np.unique(np.linspace(0, v.size - 1, SCREEN_POINTS).round().astype(np.int64))
-        flat = NoiseModel(0.0, nm.sigma, np.ones(idx.size, dtype=bool), nm.groups, nm.ss_sat, idx.size, 0)
-        screened = sorted(
-            (
-                _solve(cand, coords, v[idx], y[idx], flat, z0, lo, hi, max_nfev=max_nfev)[:2][::-1]
-                for z0 in z0s
-            ),
-            key=lambda t: t[0],
-        )
-        z0s = [z for _, z in screened[:SCREEN_KEEP]]
+    z0s = _screened_starts(cand, coords, v, y, nm, z0s, lo, hi, max_nfev)
     results = []
     for z0 in z0s:
         z, s, sol = _solve(cand, coords, v, y, nm, z0, lo, hi, max_nfev=max_nfev)
@@ -264,24 +315,7 @@ def fit_candidate(
         dev, agree = agreement()
     s_best, z_best, sol_best = results[0]
     second = next((z for (s, z, _), d in zip(results, dev, strict=True) if d > settings.agree_deviance), None)
-    width = hi - lo
-    at = []
-    for i, c in enumerate(coords):
-        side = "user " if c.param in user else ""
-        if z_best[i] - lo[i] <= settings.bound_rtol * width[i]:
-            at.append((c, side + "lower", float(lo[i])))
-        elif hi[i] - z_best[i] <= settings.bound_rtol * width[i]:
-            at.append((c, side + "upper", float(hi[i])))
-    unsupported = []
-    jac = None
-    if sol_best is not None:
-        jac = np.asarray(sol_best.jac, dtype=float)
-        norms = np.sqrt((jac * jac).sum(axis=0))
-        top = float(norms.max()) if norms.size else 0.0
-        bound_set = {c.param for c, _, _ in at}
-        for i, c in enumerate(coords):
-            if c.param not in bound_set and norms[i] <= 1e-7 * max(top, 1e-300):
-                unsupported.append(c.param)
+    at, unsupported, jac = _bounds_and_support(coords, z_best, lo, hi, user, settings, sol_best)
     theta = cand.theta(z_best, coords)
     raw = cand(z_best, v, coords) - y
     return CandidateFit(
@@ -486,6 +520,46 @@ def _coord_se_at(
     return np.sqrt(np.clip(np.diag(cov), 0.0, None))
 
 
+def _profile_end(
+    deviance: Any, z_opt: Array, j: int, lo: Array, hi: Array, step0: float, direction: int, steps: int
+) -> tuple[float, bool]:
+    """Where the profile deviance of coordinate ``j`` crosses chi2_1(0.95) in ``direction``
+    (steps growing by 1.6 from ``step0``, the crossing bracketed and interpolated in sqrt(D));
+    ``(box end, True)`` when it does not cross before the box or within ``steps``."""
+    z = z_opt.copy()
+    x, prev_x, prev_d, prev_z = float(z_opt[j]), float(z_opt[j]), 0.0, z_opt.copy()
+    h, end, is_open = step0, (lo[j] if direction < 0 else hi[j]), True
+    for _ in range(steps):
+        x_new = x + direction * h
+        hit = x_new <= lo[j] if direction < 0 else x_new >= hi[j]
+        if hit:
+            x_new = float(lo[j] if direction < 0 else hi[j])
+        d, z = deviance(x_new, z)
+        if d >= CHI2_1_95:
+            # bracket the crossing more tightly, then interpolate sqrt(D) (linear near a
+            # quadratic optimum; a linear interpolation of D across a long step falls short)
+            for _ in range(4):
+                if d <= 2.0 * CHI2_1_95:
+                    break
+                mid = 0.5 * (prev_x + x_new)
+                dm, zm = deviance(mid, prev_z)
+                if dm >= CHI2_1_95:
+                    x_new, d = mid, dm
+                else:
+                    prev_x, prev_d, prev_z = mid, dm, zm
+            a, b = math.sqrt(max(prev_d, 0.0)), math.sqrt(d)
+            frac = (math.sqrt(CHI2_1_95) - a) / (b - a) if b > a else 1.0
+            end, is_open = prev_x + frac * (x_new - prev_x), False
+            break
+        if hit:
+            break
+        prev_x, prev_d, prev_z, x = x_new, d, z.copy(), x_new
+        h *= 1.6
+    else:
+        end, is_open = x, True
+    return end, is_open
+
+
 def profile_intervals(
     f: CandidateFit, v: Array, y: Array, nm: NoiseModel, scale: Scale, s: SelectSettings
 ) -> dict[str, dict[str, Any]]:
@@ -523,40 +597,10 @@ def profile_intervals(
             z1, ss, _ = _solve(cand, coords, v, y, nm, z0, lo, hi, max_nfev=200, fixed={j: x})
             return f.n * math.log(max(ss, 1e-300) / s_min), z1
 
-        ends = {}
-        for direction in (-1, 1):
-            z = z_opt.copy()
-            x, prev_x, prev_d, prev_z = float(z_opt[j]), float(z_opt[j]), 0.0, z_opt.copy()
-            h, end, is_open = step0, (lo[j] if direction < 0 else hi[j]), True
-            for _ in range(s.profile_steps):
-                x_new = x + direction * h
-                hit = x_new <= lo[j] if direction < 0 else x_new >= hi[j]
-                if hit:
-                    x_new = float(lo[j] if direction < 0 else hi[j])
-                d, z = deviance(x_new, z)
-                if d >= CHI2_1_95:
-                    # bracket the crossing more tightly, then interpolate sqrt(D) (linear near a
-                    # quadratic optimum; a linear interpolation of D across a long step falls short)
-                    for _ in range(4):
-                        if d <= 2.0 * CHI2_1_95:
-                            break
-                        mid = 0.5 * (prev_x + x_new)
-                        dm, zm = deviance(mid, prev_z)
-                        if dm >= CHI2_1_95:
-                            x_new, d = mid, dm
-                        else:
-                            prev_x, prev_d, prev_z = mid, dm, zm
-                    a, b = math.sqrt(max(prev_d, 0.0)), math.sqrt(d)
-                    frac = (math.sqrt(CHI2_1_95) - a) / (b - a) if b > a else 1.0
-                    end, is_open = prev_x + frac * (x_new - prev_x), False
-                    break
-                if hit:
-                    break
-                prev_x, prev_d, prev_z, x = x_new, d, z.copy(), x_new
-                h *= 1.6
-            else:
-                end, is_open = x, True
-            ends[direction] = (end, is_open)
+        ends = {
+            direction: _profile_end(deviance, z_opt, j, lo, hi, step0, direction, s.profile_steps)
+            for direction in (-1, 1)
+        }
 
         def nat(zv: float, c: Coord = c) -> float:
             return math.exp(zv) if c.log else zv
@@ -717,6 +761,95 @@ def _r2(y: Array, yhat: Array) -> float:
     return float(100.0 * (1.0 - float(np.sum((y - yhat) ** 2)) / sst)) if sst > 0 else float("nan")
 
 
+def _fit_lattice(
+    v: Array,
+    y: Array,
+    nm: NoiseModel,
+    scale: Scale,
+    laws: list[str] | None,
+    settings: SelectSettings,
+    extra_starts: dict[str, list[ArrayLike]] | None,
+) -> dict[str, CandidateFit]:
+    """Every candidate of the lattice of ``laws`` with fewer parameters than points, fitted
+    (with the further starting points of ``extra_starts`` for a law's own candidate)."""
+    fits: dict[str, CandidateFit] = {}
+    for cand in lattice(laws):
+        if cand.k >= v.size:
+            continue
+        z0s = None
+        if extra_starts and cand.law.name in extra_starts and not cand.fixed:
+            lo, hi, _ = _box(cand, scale, cand.coords(), settings)
+            eps = 1e-6 * (hi - lo)
+            z0s = cand.starts(v, y, scale, seed=settings.seed) + [
+                np.clip(cand.z_of(th), lo + eps, hi - eps) for th in extra_starts[cand.law.name]
+            ]
+        fits[cand.name] = fit_candidate(cand, v, y, nm, scale, settings, starts=z0s)
+    return fits
+
+
+def _superseded(fits: dict[str, CandidateFit]) -> dict[str, str]:
+    """Candidate -> the simpler form it reduces to, when the reduction test accepts and the
+    reduced form is sound and adequate (or itself superseded); smallest candidates first."""
+    superseded: dict[str, str] = {}
+    for name in sorted(fits, key=lambda k: fits[k].cand.k):
+        f = fits[name]
+        for t in f.gates["reductions"]:
+            red = t["reduced"]
+            ok = red in fits and fits[red].gates["sound"] and fits[red].gates["adequacy"]["adequate"]
+            ok = ok or (red in superseded)
+            if t["accepted"] and ok:
+                superseded[name] = red
+                f.gates["superseded_by"] = red
+                break
+    return superseded
+
+
+def _one_se_selection(
+    eligible: list[str],
+    heldout: dict[str, dict[str, Any]],
+    fits: dict[str, CandidateFit],
+    settings: SelectSettings,
+    rule: dict[str, Any],
+) -> str:
+    """The simplest eligible law whose held-out error is within one standard error of the
+    best's (``settings.one_se``: per fold or paired), the simplest eligible law without two
+    held-out units; records the rule's quantities in ``heldout`` and ``rule``."""
+    ranked = [k for k in eligible if k in heldout] or eligible
+    if heldout and all(k in heldout for k in ranked):
+        best = min(ranked, key=lambda k: heldout[k]["mse"])
+        fb = np.array(heldout[best]["fold_mse"])
+        for k in ranked:
+            d = np.array(heldout[k]["fold_mse"]) - fb
+            se = float(np.std(d, ddof=1) / math.sqrt(d.size)) if d.size > 1 else float("inf")
+            heldout[k] |= {"excess_over_best": float(np.mean(d)), "se_excess": se}
+        within = {
+            "fold": [k for k in ranked if heldout[k]["mse"] <= heldout[best]["mse"] + heldout[best]["se"]],
+            "paired": [k for k in ranked if heldout[k]["excess_over_best"] <= heldout[k]["se_excess"]],
+        }
+        pick = {r: min(w, key=lambda k: (fits[k].cand.k, heldout[k]["mse"])) for r, w in within.items()}
+        selected = pick[settings.one_se]
+        other = "paired" if settings.one_se == "fold" else "fold"
+        rule |= {
+            "best_heldout": best,
+            "standard_error": settings.one_se,
+            "within_one_se": within[settings.one_se],
+            "with_the_other_standard_error": {"standard_error": other, "selected": pick[other]},
+        }
+    else:
+        selected = min(ranked, key=lambda k: (fits[k].cand.k, fits[k].ssr_w))
+        rule |= {"note": "fewer than two held-out units: the simplest eligible law"}
+    return selected
+
+
+#: The selection rule, as the selection document states it.
+ONE_SE_RULE = (
+    "the simplest law (fewest free parameters) among those that converged, are identifiable, "
+    "end on no binding non-physical bound, are adequate and reduce to no simpler form, whose "
+    "held-out mean squared error is within one standard error of the best's (one_se: fold = the "
+    "best law's spread over the folds; paired = the spread of each law's per-fold excess)"
+)
+
+
 def select_law(
     v: ArrayLike,
     y: ArrayLike,
@@ -757,33 +890,12 @@ def select_law(
     nm = noise_model(v, y, runs)
     clock["noise"] = time.perf_counter()
     scale = Scale.of(v, y)
-    fits: dict[str, CandidateFit] = {}
-    for cand in lattice(laws):
-        if cand.k >= v.size:
-            continue
-        z0s = None
-        if extra_starts and cand.law.name in extra_starts and not cand.fixed:
-            lo, hi, _ = _box(cand, scale, cand.coords(), settings)
-            eps = 1e-6 * (hi - lo)
-            z0s = cand.starts(v, y, scale, seed=settings.seed) + [
-                np.clip(cand.z_of(th), lo + eps, hi - eps) for th in extra_starts[cand.law.name]
-            ]
-        fits[cand.name] = fit_candidate(cand, v, y, nm, scale, settings, starts=z0s)
+    fits = _fit_lattice(v, y, nm, scale, laws, settings, extra_starts)
     clock["fits"] = time.perf_counter()
     # gates in order of size: a reduced form is judged before the forms it reduces
     for name in sorted(fits, key=lambda k: fits[k].cand.k):
         _gates(fits[name], fits, nm, v, y, settings)
-    superseded: dict[str, str] = {}
-    for name in sorted(fits, key=lambda k: fits[k].cand.k):
-        f = fits[name]
-        for t in f.gates["reductions"]:
-            red = t["reduced"]
-            ok = red in fits and fits[red].gates["sound"] and fits[red].gates["adequacy"]["adequate"]
-            ok = ok or (red in superseded)
-            if t["accepted"] and ok:
-                superseded[name] = red
-                f.gates["superseded_by"] = red
-                break
+    superseded = _superseded(fits)
     eligible = [
         k
         for k, f in fits.items()
@@ -795,42 +907,12 @@ def select_law(
     clock["heldout"] = time.perf_counter()
     selected = None
     rule: dict[str, Any] = {
-        "text": (
-            "the simplest law (fewest free parameters) among those that converged, are identifiable, "
-            "end on no binding non-physical bound, are adequate and reduce to no simpler form, whose "
-            "held-out mean squared error is within one standard error of the best's (one_se: fold = the "
-            "best law's spread over the folds; paired = the spread of each law's per-fold excess)"
-        ),
+        "text": ONE_SE_RULE,
         "eligible": eligible,
         "superseded": superseded,
     }
     if eligible:
-        ranked = [k for k in eligible if k in heldout] or eligible
-        if heldout and all(k in heldout for k in ranked):
-            best = min(ranked, key=lambda k: heldout[k]["mse"])
-            fb = np.array(heldout[best]["fold_mse"])
-            for k in ranked:
-                d = np.array(heldout[k]["fold_mse"]) - fb
-                se = float(np.std(d, ddof=1) / math.sqrt(d.size)) if d.size > 1 else float("inf")
-                heldout[k] |= {"excess_over_best": float(np.mean(d)), "se_excess": se}
-            within = {
-                "fold": [
-                    k for k in ranked if heldout[k]["mse"] <= heldout[best]["mse"] + heldout[best]["se"]
-                ],
-                "paired": [k for k in ranked if heldout[k]["excess_over_best"] <= heldout[k]["se_excess"]],
-            }
-            pick = {r: min(w, key=lambda k: (fits[k].cand.k, heldout[k]["mse"])) for r, w in within.items()}
-            selected = pick[settings.one_se]
-            other = "paired" if settings.one_se == "fold" else "fold"
-            rule |= {
-                "best_heldout": best,
-                "standard_error": settings.one_se,
-                "within_one_se": within[settings.one_se],
-                "with_the_other_standard_error": {"standard_error": other, "selected": pick[other]},
-            }
-        else:
-            selected = min(ranked, key=lambda k: (fits[k].cand.k, fits[k].ssr_w))
-            rule |= {"note": "fewer than two held-out units: the simplest eligible law"}
+        selected = _one_se_selection(eligible, heldout, fits, settings, rule)
     ivs = {}
     r2 = float("nan")
     if selected is not None:
