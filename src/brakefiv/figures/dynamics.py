@@ -47,6 +47,118 @@ def fig10_adhesion(mu_m: float, s_m: float, k_mu: float) -> Any:
     return fig
 
 
+def _fig11_published(ax: Any, ax2: Any, ds: xr.Dataset, t: float, col: Any) -> None:
+    """Fig. 11 row of a stop simulated as published: the measured curve, the silent model in
+    the title, the simulated pad acceleration against speed."""
+    a = ds.attrs
+    vb = ds["speed_bin"].values
+    ax.plot(vb, ds["rms_acc_tangential_exp"].values, "k.", ms=4, label="rig, mean over runs")
+    ax.set_title(
+        f"{t:g} degC, model as published: no sustained vibration (max bin RMS "
+        f"{np.nanmax(ds['rms_acc_tangential_sim'].values):.2g} m s-2); RMSE "
+        f"{a['nrmse_range_percent']:.3g} %, zero predictor {a['nrmse_range_percent_zero_all']:.3g} %",
+        fontsize=9,
+    )
+    ax2.plot(ds["speed"].values, ds["pad_acceleration"].values, color=col, lw=0.4)
+    ax2.set_xlim(vb.max() + 1, 0)
+    ax2.set_xlabel("speed [km/h]")
+    ax2.set_ylabel("simulated pad tangential acc. [m s-2]")
+
+
+def _fig11_rms(ax: Any, ds: xr.Dataset, t: float, col: Any) -> None:
+    """Fig. 11 left panel of a calibrated stop: held-out mean RMS, training mean (null), the
+    calibrated model with its predictive band, the bins that may self-excite; the held-out
+    RMSE / range of the model and every null in the title."""
+    from brakefiv.calibrate.scores import null_curves, rmse_percent
+
+    a = ds.attrs
+    vb = ds["speed_bin"].values
+    held = ds["rms_acc_tangential_exp_heldout"].values
+    train = ds["rms_acc_tangential_exp_train"].values if "rms_acc_tangential_exp_train" in ds else None
+    sm = ds["rms_acc_tangential_sim"].values
+    lvl = 100 * float(a.get("predictive_level", 0.9))
+    if "rms_acc_tangential_pred_lower" in ds:
+        ax.fill_between(
+            vb,
+            ds["rms_acc_tangential_pred_lower"].values,
+            ds["rms_acc_tangential_pred_upper"].values,
+            color=col,
+            alpha=0.22,
+            lw=0,
+            label=f"{lvl:g} % predictive interval (held-out mean)",
+        )
+    ax.plot(vb, sm, "-", color=col, lw=1.6, label="calibrated model (mean of its stops)")
+    if train is not None:
+        ax.plot(vb, train, "-", color="0.55", lw=1.0, label="training runs' mean (null)")
+    ax.plot(vb, held, "ko", ms=3.5, label="rig, held-out runs' mean")
+    if "p_self_excited" in ds:
+        pse = ds["p_self_excited"].values
+        p_min = float(a.get("predictive_branch_min_probability", 0.05))
+        hot = np.isfinite(pse) & (pse >= p_min)
+        if hot.any():
+            ax.plot(
+                vb[hot],
+                np.zeros(hot.sum()),
+                "^",
+                color="k",
+                ms=6,
+                clip_on=False,
+                label="P(self-excited) >= p_min",
+            )
+    parts = [f"model {rmse_percent(sm, held)['nrmse_range']:.3g} %"]
+    if train is not None:
+        for name, curve in null_curves(vb, train).items():
+            parts.append(f"{name.replace('_', ' ')} {rmse_percent(curve, held)['nrmse_range']:.3g} %")
+    status = a.get("calibration_status", "ok")
+    ax.set_title(
+        f"{t:g} degC, held-out RMSE / range: "
+        + ", ".join(parts[:3])
+        + ("\n" + ", ".join(parts[3:]) if len(parts) > 3 else "")
+        + f"\nas published (config mode, no forcing): no sustained vibration, max bin RMS "
+        f"{np.nanmax(ds['rms_acc_tangential_published'].values):.2g} m s-2"
+        + ("" if status == "ok" else f"; CALIBRATION FAILED ({status})"),
+        fontsize=8.5,
+    )
+
+
+def _fig11_psd(ax2: Any, ds: xr.Dataset, col: Any) -> None:
+    """Fig. 11 right panel of a calibrated stop: held-out mean PSD against the calibrated mean
+    PSD and its predictive band, the published pad mode and the calibrated band's top."""
+    a = ds.attrs
+    lvl = 100 * float(a.get("predictive_level", 0.9))
+    f = ds["frequency"].values
+    ph = (
+        ds["psd_acc_tangential_exp_heldout"].values
+        if "psd_acc_tangential_exp_heldout" in ds
+        else ds["psd_acc_tangential_exp"].values
+    )
+    if "psd_acc_tangential_pred_lower" in ds:
+        ax2.fill_between(
+            f,
+            ds["psd_acc_tangential_pred_lower"].values,
+            ds["psd_acc_tangential_pred_upper"].values,
+            color=col,
+            alpha=0.22,
+            lw=0,
+            label=f"{lvl:g} % predictive interval",
+        )
+    ax2.semilogy(f, ds["psd_acc_tangential_sim"].values, color=col, lw=1.0, label="calibrated model")
+    ax2.semilogy(f, ph, color="k", lw=0.7, label="rig, held-out runs' mean")
+    ax2.axvline(a["published_pad_frequency"], color="k", ls=":", lw=0.9, label="pad mode as published")
+    if "calibration" in a:
+        band_hi = json.loads(a["calibration"])["tangential"]["band_high"]
+        ax2.axvline(band_hi, color="0.4", ls="--", lw=0.9, label="top of the calibrated band")
+    ax2.set_xlabel("frequency [Hz]")
+    ax2.set_ylabel("PSD pad tangential acc. [m2 s-4 Hz-1]")
+    ax2.set_title(
+        f"dominant frequency: measured {a['dominant_frequency_measured_heldout']:.4g} Hz "
+        f"(held-out), calibrated {a['dominant_frequency_calibrated']:.4g} Hz, "
+        f"as published {a['published_pad_frequency']:.4g} Hz",
+        fontsize=8.5,
+    )
+    ax2.legend(fontsize=8, loc="lower left", framealpha=0.85)
+
+
 def fig11_stop(stops: dict[float, xr.Dataset]) -> Any:
     """Fig. 11 out of sample: the calibrated model against the held-out stops (left), and the
     held-out runs' mean PSD against the predicted one (right), one row per temperature.
@@ -60,8 +172,6 @@ def fig11_stop(stops: dict[float, xr.Dataset]) -> Any:
     held-out mean PSD against the calibrated mean PSD and its predictive band, the published
     pad mode marked.
     """
-    from brakefiv.calibrate.scores import null_curves, rmse_percent
-
     temps = sorted(stops)
     fig, axes = plt.subplots(len(temps), 2, figsize=(12, 4.6 * len(temps)), squeeze=False)
     for (ax, ax2), t in zip(axes, temps, strict=True):
@@ -70,99 +180,10 @@ def fig11_stop(stops: dict[float, xr.Dataset]) -> Any:
         col = temperature_colour(t)
         vb = ds["speed_bin"].values
         if a.get("prediction") != "calibrated":
-            ax.plot(vb, ds["rms_acc_tangential_exp"].values, "k.", ms=4, label="rig, mean over runs")
-            ax.set_title(
-                f"{t:g} degC, model as published: no sustained vibration (max bin RMS "
-                f"{np.nanmax(ds['rms_acc_tangential_sim'].values):.2g} m s-2); RMSE "
-                f"{a['nrmse_range_percent']:.3g} %, zero predictor {a['nrmse_range_percent_zero_all']:.3g} %",
-                fontsize=9,
-            )
-            ax2.plot(ds["speed"].values, ds["pad_acceleration"].values, color=col, lw=0.4)
-            ax2.set_xlim(vb.max() + 1, 0)
-            ax2.set_xlabel("speed [km/h]")
-            ax2.set_ylabel("simulated pad tangential acc. [m s-2]")
+            _fig11_published(ax, ax2, ds, t, col)
         else:
-            held = ds["rms_acc_tangential_exp_heldout"].values
-            train = (
-                ds["rms_acc_tangential_exp_train"].values if "rms_acc_tangential_exp_train" in ds else None
-            )
-            sm = ds["rms_acc_tangential_sim"].values
-            lvl = 100 * float(a.get("predictive_level", 0.9))
-            if "rms_acc_tangential_pred_lower" in ds:
-                ax.fill_between(
-                    vb,
-                    ds["rms_acc_tangential_pred_lower"].values,
-                    ds["rms_acc_tangential_pred_upper"].values,
-                    color=col,
-                    alpha=0.22,
-                    lw=0,
-                    label=f"{lvl:g} % predictive interval (held-out mean)",
-                )
-            ax.plot(vb, sm, "-", color=col, lw=1.6, label="calibrated model (mean of its stops)")
-            if train is not None:
-                ax.plot(vb, train, "-", color="0.55", lw=1.0, label="training runs' mean (null)")
-            ax.plot(vb, held, "ko", ms=3.5, label="rig, held-out runs' mean")
-            if "p_self_excited" in ds:
-                pse = ds["p_self_excited"].values
-                p_min = float(a.get("predictive_branch_min_probability", 0.05))
-                hot = np.isfinite(pse) & (pse >= p_min)
-                if hot.any():
-                    ax.plot(
-                        vb[hot],
-                        np.zeros(hot.sum()),
-                        "^",
-                        color="k",
-                        ms=6,
-                        clip_on=False,
-                        label="P(self-excited) >= p_min",
-                    )
-            parts = [f"model {rmse_percent(sm, held)['nrmse_range']:.3g} %"]
-            if train is not None:
-                for name, curve in null_curves(vb, train).items():
-                    parts.append(f"{name.replace('_', ' ')} {rmse_percent(curve, held)['nrmse_range']:.3g} %")
-            status = a.get("calibration_status", "ok")
-            ax.set_title(
-                f"{t:g} degC, held-out RMSE / range: "
-                + ", ".join(parts[:3])
-                + ("\n" + ", ".join(parts[3:]) if len(parts) > 3 else "")
-                + f"\nas published (config mode, no forcing): no sustained vibration, max bin RMS "
-                f"{np.nanmax(ds['rms_acc_tangential_published'].values):.2g} m s-2"
-                + ("" if status == "ok" else f"; CALIBRATION FAILED ({status})"),
-                fontsize=8.5,
-            )
-            f = ds["frequency"].values
-            ph = (
-                ds["psd_acc_tangential_exp_heldout"].values
-                if "psd_acc_tangential_exp_heldout" in ds
-                else ds["psd_acc_tangential_exp"].values
-            )
-            if "psd_acc_tangential_pred_lower" in ds:
-                ax2.fill_between(
-                    f,
-                    ds["psd_acc_tangential_pred_lower"].values,
-                    ds["psd_acc_tangential_pred_upper"].values,
-                    color=col,
-                    alpha=0.22,
-                    lw=0,
-                    label=f"{lvl:g} % predictive interval",
-                )
-            ax2.semilogy(f, ds["psd_acc_tangential_sim"].values, color=col, lw=1.0, label="calibrated model")
-            ax2.semilogy(f, ph, color="k", lw=0.7, label="rig, held-out runs' mean")
-            ax2.axvline(
-                a["published_pad_frequency"], color="k", ls=":", lw=0.9, label="pad mode as published"
-            )
-            if "calibration" in a:
-                band_hi = json.loads(a["calibration"])["tangential"]["band_high"]
-                ax2.axvline(band_hi, color="0.4", ls="--", lw=0.9, label="top of the calibrated band")
-            ax2.set_xlabel("frequency [Hz]")
-            ax2.set_ylabel("PSD pad tangential acc. [m2 s-4 Hz-1]")
-            ax2.set_title(
-                f"dominant frequency: measured {a['dominant_frequency_measured_heldout']:.4g} Hz "
-                f"(held-out), calibrated {a['dominant_frequency_calibrated']:.4g} Hz, "
-                f"as published {a['published_pad_frequency']:.4g} Hz",
-                fontsize=8.5,
-            )
-            ax2.legend(fontsize=8, loc="lower left", framealpha=0.85)
+            _fig11_rms(ax, ds, t, col)
+            _fig11_psd(ax2, ds, col)
         ax.set_xlabel("speed [km/h]")
         ax.set_ylabel("RMS pad tangential acc. [m s-2]")
         ax.set_xlim(vb.max() + 1, 0)
