@@ -378,27 +378,20 @@ def _print_truncated(bins: np.ndarray, resolution: float, decimals: int) -> np.n
     return np.floor(bins * resolution * scale + 1e-9) / scale
 
 
-def table4_forensics(
-    paper: pd.DataFrame, ema_hz: np.ndarray, omegas: Mapping[str, float], cfg: Mapping[str, object], seed_rng
-) -> tuple[pd.DataFrame, dict[str, object]]:
-    """The Table 4 "paper procedure": per printed value, its grid audit and the fitted line
-    model's nearest line; and a summary (parameters, counts, chance baseline).
-
-    ``paper`` is the transcribed Table 4 (columns ``n``, ``{speed}_hz``), ``omegas`` the
-    rotation [rad/s] per speed (Table 2), ``seed_rng`` a :class:`numpy.random.Generator`.
-    The slot rule assigns to mode n the model line nearest to its EMA frequency f_n.
-    """
-    speeds = list(omegas)
-    p = np.stack([paper[f"{s}_hz"].to_numpy(float) for s in speeds])  # (S, T)
-    f_rot = np.array([omegas[s] / (2.0 * np.pi) for s in speeds])
-    search = Table4Search(ema_hz, f_rot, cfg)
-    fit = search.fit(p)
-    fs, res, dec = (
-        float(cfg["sample_rate"]),
-        float(cfg["sample_rate"]) / int(cfg["n_fft"]),
-        int(cfg["decimals"]),
-    )
-    aud = grid_audit(p.ravel(), res, dec, float(cfg["on_grid_bins"]))
+def _table4_rows(
+    p: np.ndarray,
+    speeds: list,
+    f_rot: np.ndarray,
+    ema_hz: np.ndarray,
+    fit: Fit,
+    aud: pd.DataFrame,
+    res: float,
+    fs: float,
+    dec: int,
+) -> tuple[list[dict[str, object]], int]:
+    """Per printed value of Table 4: its grid audit, the fitted line model's nearest line and
+    whether the slot rule (mode n takes the line nearest its EMA frequency) reproduces it;
+    returns the rows and the slot rule's count."""
     rows = []
     slot_hits = 0
     for si, s in enumerate(speeds):
@@ -435,6 +428,31 @@ def table4_forensics(
                     "slot_rule_reproduced": bool(slot_ok),
                 }
             )
+    return rows, slot_hits
+
+
+def table4_forensics(
+    paper: pd.DataFrame, ema_hz: np.ndarray, omegas: Mapping[str, float], cfg: Mapping[str, object], seed_rng
+) -> tuple[pd.DataFrame, dict[str, object]]:
+    """The Table 4 "paper procedure": per printed value, its grid audit and the fitted line
+    model's nearest line; and a summary (parameters, counts, chance baseline).
+
+    ``paper`` is the transcribed Table 4 (columns ``n``, ``{speed}_hz``), ``omegas`` the
+    rotation [rad/s] per speed (Table 2), ``seed_rng`` a :class:`numpy.random.Generator`.
+    The slot rule assigns to mode n the model line nearest to its EMA frequency f_n.
+    """
+    speeds = list(omegas)
+    p = np.stack([paper[f"{s}_hz"].to_numpy(float) for s in speeds])  # (S, T)
+    f_rot = np.array([omegas[s] / (2.0 * np.pi) for s in speeds])
+    search = Table4Search(ema_hz, f_rot, cfg)
+    fit = search.fit(p)
+    fs, res, dec = (
+        float(cfg["sample_rate"]),
+        float(cfg["sample_rate"]) / int(cfg["n_fft"]),
+        int(cfg["decimals"]),
+    )
+    aud = grid_audit(p.ravel(), res, dec, float(cfg["on_grid_bins"]))
+    rows, slot_hits = _table4_rows(p, speeds, f_rot, ema_hz, fit, aud, res, fs, dec)
     table = pd.DataFrame(rows)
     kmin, kmax = int(aud["bin"].min()), int(aud["bin"].max())
 
@@ -483,6 +501,95 @@ def table4_forensics(
 COMB_PARAMETERS = 3
 
 
+def _comb_speed(
+    s: object, g: pd.DataFrame, search: CombSearch, dec: int, n_fft: int, cfg: Mapping[str, object]
+):
+    """One speed of Table 7: the best comb and grid (:class:`CombSearch`), the grid audit of its
+    prints, the comb distance and digit swaps; returns the speed's rows, its fit and a line
+    describing it."""
+    v = g["prediction_hz"].to_numpy(float)
+    fs, fit = search.best(v)
+    res = fs / n_fft
+    aud = grid_audit(v, res, dec, float(cfg["on_grid_bins"])).drop(columns="printed_hz")
+    t = pd.concat([g[["speed", "n", "prediction_hz"]].reset_index(drop=True), aud], axis=1)
+    t["sample_rate_hz"] = fs
+    t["comb_spacing_hz"] = fit.params["spacing"]
+    t["comb_offset_hz"] = fit.params["offset"]
+    t["comb_index"] = np.round((v - fit.params["offset"]) / fit.params["spacing"]).astype(int)
+    t["comb_distance_bins"] = fit.distance_bins
+    t["comb_bin_matched"] = (fit.distance_bins == 0) & t["on_grid"]
+    t["comb_reproduced"] = t["comb_bin_matched"] & (t["truncated"] | t["rounded"])
+    t["adjacent_digit_swap"] = [digit_swap(x, res, _decimals(x, dec)) for x in v]
+    line = (
+        f"{s}: fs {fs:g} Hz, spacing {fit.params['spacing']:.4g} Hz, "
+        f"offset {fit.params['offset']:.3g} Hz, {fit.reproduced}/{fit.total}"
+    )
+    return t, fit, line
+
+
+def _per_speed_null(
+    seed_rng,
+    speeds: list,
+    sizes: dict,
+    lo: int,
+    hi: int,
+    fine: float,
+    dec: int,
+    search: CombSearch,
+    n_null: int,
+) -> np.ndarray:
+    """The chance baseline per speed: in each draw every speed gets as many random prints as it
+    has (integer bins of the finest grid, uniform in the printed range, sorted, printed
+    truncated), searched with the same freedom as the real one; reproduced counts per draw and speed."""
+    null = np.empty((n_null, len(speeds)), dtype=int)
+    for i in range(n_null):
+        for j, s in enumerate(speeds):
+            b = np.sort(seed_rng.integers(lo, hi + 1, size=sizes[s]))
+            null[i, j] = search.best(_print_truncated(b, fine, dec))[1].reproduced
+    return null
+
+
+def _speed_summaries(
+    speeds: list, sizes: dict, real: np.ndarray, inf: np.ndarray, null: np.ndarray
+) -> dict[str, object]:
+    """Per speed of Table 7: values, reproduced prints, parameters, whether it is informative,
+    and its chance baseline."""
+    summary: dict[str, object] = {}
+    for j, s in enumerate(speeds):
+        summary.update(
+            {
+                f"speed_{s}_values": sizes[s],
+                f"speed_{s}_reproduced": int(real[j]),
+                f"speed_{s}_parameters": COMB_PARAMETERS,
+                f"speed_{s}_informative": bool(inf[j]),
+                f"speed_{s}_null_mean": float(null[:, j].mean()),
+                f"speed_{s}_null_max": int(null[:, j].max()),
+                f"speed_{s}_null_hits_ge": int(np.sum(null[:, j] >= real[j])),
+            }
+        )
+    return summary
+
+
+def _table7_freedom(
+    cfg: Mapping[str, object], search: CombSearch, n_fft: int, desc: list[str]
+) -> dict[str, str]:
+    """What the Table 7 procedure is and the freedom it spends (continuous and discrete)."""
+    return {
+        "procedure": "one comb offset + j spacing per speed on the fs/n_fft grid; " + "; ".join(desc),
+        "free_continuous": (
+            f"spacing (searched {', '.join(f'{x:g}' for x in cfg['spacing'])} Hz) and offset (searched "
+            f"{', '.join(f'{x:g}' for x in cfg['offset'])} Hz) per speed [start, stop, step]; the ranges "
+            "were chosen after seeing the printed values"
+        ),
+        "free_discrete": (
+            "the grid per speed (fs among "
+            + ", ".join(f"{x:g}" for x in search.rates)
+            + f" Hz, n_fft {n_fft}); "
+            "which comb lines are printed; each print the bin centre truncated or rounded"
+        ),
+    }
+
+
 def table7_forensics(
     table7: pd.DataFrame, cfg: Mapping[str, object], seed_rng
 ) -> tuple[pd.DataFrame, dict[str, object]]:
@@ -503,25 +610,9 @@ def table7_forensics(
     groups = {s: g for s, g in table7.groupby("speed", sort=True)}
     parts, fits, desc = [], {}, []
     for s, g in groups.items():
-        v = g["prediction_hz"].to_numpy(float)
-        fs, fit = search.best(v)
-        res = fs / n_fft
-        fits[s] = fit
-        aud = grid_audit(v, res, dec, float(cfg["on_grid_bins"])).drop(columns="printed_hz")
-        t = pd.concat([g[["speed", "n", "prediction_hz"]].reset_index(drop=True), aud], axis=1)
-        t["sample_rate_hz"] = fs
-        t["comb_spacing_hz"] = fit.params["spacing"]
-        t["comb_offset_hz"] = fit.params["offset"]
-        t["comb_index"] = np.round((v - fit.params["offset"]) / fit.params["spacing"]).astype(int)
-        t["comb_distance_bins"] = fit.distance_bins
-        t["comb_bin_matched"] = (fit.distance_bins == 0) & t["on_grid"]
-        t["comb_reproduced"] = t["comb_bin_matched"] & (t["truncated"] | t["rounded"])
-        t["adjacent_digit_swap"] = [digit_swap(x, res, _decimals(x, dec)) for x in v]
+        t, fits[s], line = _comb_speed(s, g, search, dec, n_fft, cfg)
         parts.append(t)
-        desc.append(
-            f"{s}: fs {fs:g} Hz, spacing {fit.params['spacing']:.4g} Hz, "
-            f"offset {fit.params['offset']:.3g} Hz, {fit.reproduced}/{fit.total}"
-        )
+        desc.append(line)
     table = pd.concat(parts, ignore_index=True)
     fine = min(search.rates) / n_fft
     kb = np.round(table["prediction_hz"].to_numpy(float) / fine)
@@ -530,11 +621,7 @@ def table7_forensics(
     sizes = {s: int(g.shape[0]) for s, g in groups.items()}
     informative = [s for s in speeds if sizes[s] > COMB_PARAMETERS]
     n_null = int(cfg["n_null"])
-    null = np.empty((n_null, len(speeds)), dtype=int)
-    for i in range(n_null):
-        for j, s in enumerate(speeds):
-            b = np.sort(seed_rng.integers(lo, hi + 1, size=sizes[s]))
-            null[i, j] = search.best(_print_truncated(b, fine, dec))[1].reproduced
+    null = _per_speed_null(seed_rng, speeds, sizes, lo, hi, fine, dec, search, n_null)
     rep = int(sum(f.reproduced for f in fits.values()))
     real = np.array([fits[s].reproduced for s in speeds])
     inf = np.array([s in informative for s in speeds])
@@ -543,18 +630,7 @@ def table7_forensics(
     rep_inf = int(real[inf].sum())
     summary: dict[str, object] = {
         "table": "Table 7",
-        "procedure": "one comb offset + j spacing per speed on the fs/n_fft grid; " + "; ".join(desc),
-        "free_continuous": (
-            f"spacing (searched {', '.join(f'{x:g}' for x in cfg['spacing'])} Hz) and offset (searched "
-            f"{', '.join(f'{x:g}' for x in cfg['offset'])} Hz) per speed [start, stop, step]; the ranges "
-            "were chosen after seeing the printed values"
-        ),
-        "free_discrete": (
-            "the grid per speed (fs among "
-            + ", ".join(f"{x:g}" for x in search.rates)
-            + f" Hz, n_fft {n_fft}); "
-            "which comb lines are printed; each print the bin centre truncated or rounded"
-        ),
+        **_table7_freedom(cfg, search, n_fft, desc),
         "n_parameters": COMB_PARAMETERS * len(speeds),
         "sample_rate_hz": min(search.rates),
         "n_fft": n_fft,
@@ -583,16 +659,5 @@ def table7_forensics(
         "null_max_informative": int(pooled.max()) if inf.any() else -1,
         "null_hits_ge_informative": int(np.sum(pooled >= rep_inf)) if inf.any() else n_null,
     }
-    for j, s in enumerate(speeds):
-        summary.update(
-            {
-                f"speed_{s}_values": sizes[s],
-                f"speed_{s}_reproduced": int(real[j]),
-                f"speed_{s}_parameters": COMB_PARAMETERS,
-                f"speed_{s}_informative": bool(inf[j]),
-                f"speed_{s}_null_mean": float(null[:, j].mean()),
-                f"speed_{s}_null_max": int(null[:, j].max()),
-                f"speed_{s}_null_hits_ge": int(np.sum(null[:, j] >= real[j])),
-            }
-        )
+    summary.update(_speed_summaries(speeds, sizes, real, inf, null))
     return table, summary
