@@ -44,6 +44,104 @@ def _starts(
     return []
 
 
+def _units_and_folds(
+    runs: np.ndarray, n: int, folds: int, rng: np.random.Generator
+) -> tuple[np.ndarray, int, str, int, np.ndarray]:
+    """Held-out units (runs, or random point blocks with fewer than two runs) and their random
+    assignment to folds: unit of each point, number of units, unit name, folds, fold of each point."""
+    labels = np.unique(runs)
+    if labels.size >= 2:
+        unit_of = np.searchsorted(labels, runs)
+        n_units, unit = labels.size, "run"
+    else:
+        n_units = min(folds * 4, n)
+        unit_of = rng.permutation(n) % n_units
+        unit = "point block"
+    k_folds = int(min(folds, n_units))
+    fold_of_unit = rng.permutation(n_units) % k_folds
+    fold = fold_of_unit[unit_of]
+    return unit_of, n_units, unit, k_folds, fold
+
+
+def _heldout_mse(
+    models: list[FrictionModel],
+    v: np.ndarray,
+    mu: np.ndarray,
+    fold: np.ndarray,
+    unit_of: np.ndarray,
+    n_units: int,
+    k_folds: int,
+    ga: GAConfig,
+    rng: np.random.Generator,
+    box_of: Callable[..., Any],
+) -> dict[str, np.ndarray]:
+    """Per model the held-out mean squared error of each unit: every fold's training points fitted
+    (each model started from the simpler ones' fits), scored on the fold's units."""
+    by_name = {m.name: m for m in models}
+    mse = {m.name: np.full(n_units, np.nan) for m in models}
+    for f in range(k_folds):
+        tr, te = fold != f, fold == f
+        fitted: dict[str, np.ndarray] = {}
+        for m in models:
+            b = box_of(m, v[tr], mu[tr])
+            _, ref = fit(m, v[tr], mu[tr], ga, rng, b, _starts(m, fitted, by_name, b))
+            fitted[m.name] = ref.params
+            r = m(ref.params, v[te]) - mu[te]
+            for u in np.unique(unit_of[te]):
+                sel = unit_of[te] == u
+                mse[m.name][u] = float(np.mean(r[sel] ** 2))
+    return mse
+
+
+def _full_fits(
+    models: list[FrictionModel],
+    v: np.ndarray,
+    mu: np.ndarray,
+    ga: GAConfig,
+    rng: np.random.Generator,
+    box_of: Callable[..., Any],
+) -> dict[str, Any]:
+    """Every model fitted on all data, with its fit measures and information criteria."""
+    by_name = {m.name: m for m in models}
+    # fits on all data for the information criteria
+    full: dict[str, Any] = {}
+    fitted_all: dict[str, np.ndarray] = {}
+    for m in models:
+        b = box_of(m, v, mu)
+        _, ref = fit(m, v, mu, ga, rng, b, _starts(m, fitted_all, by_name, b))
+        fitted_all[m.name] = ref.params
+        full[m.name] = {"params": m.as_dict(ref.params), **fit_measures(mu, m(ref.params, v), m.k)}
+    return full
+
+
+def _pairwise(
+    models: list[FrictionModel], mse: dict[str, np.ndarray], z: float
+) -> tuple[list[dict[str, Any]], str]:
+    """Simplest first, a richer model is preferred when its held-out gain over the preferred
+    one exceeds ``z`` standard errors over the units; the tests and the preferred model."""
+    preferred = models[0].name
+    pairs = []
+    for m in models[1:]:
+        d = mse[preferred] - mse[m.name]
+        d = d[np.isfinite(d)]
+        mean_d = float(np.mean(d))
+        se_d = float(np.std(d, ddof=1) / np.sqrt(d.size)) if d.size > 1 else float("inf")
+        better = mean_d > 0 and mean_d > z * se_d
+        pairs.append(
+            {
+                "simple": preferred,
+                "complex": m.name,
+                "mean_improvement_mse": mean_d,
+                "se_improvement_mse": se_d,
+                "z": float(z),
+                "complex_preferred": bool(better),
+            }
+        )
+        if better:
+            preferred = m.name
+    return pairs, preferred
+
+
 def heldout_compare(
     models: list[FrictionModel],
     v: ArrayLike,
@@ -85,59 +183,11 @@ def heldout_compare(
     v = np.asarray(v, dtype=float)
     mu = np.asarray(mu, dtype=float)
     runs = np.asarray(runs)
-    by_name = {m.name: m for m in models}
     box_of = box or (lambda m, _v, _mu: m.bounds())
-    labels = np.unique(runs)
-    if labels.size >= 2:
-        unit_of = np.searchsorted(labels, runs)
-        n_units, unit = labels.size, "run"
-    else:
-        n_units = min(folds * 4, v.size)
-        unit_of = rng.permutation(v.size) % n_units
-        unit = "point block"
-    k_folds = int(min(folds, n_units))
-    fold_of_unit = rng.permutation(n_units) % k_folds
-    fold = fold_of_unit[unit_of]
-    mse = {m.name: np.full(n_units, np.nan) for m in models}
-    for f in range(k_folds):
-        tr, te = fold != f, fold == f
-        fitted: dict[str, np.ndarray] = {}
-        for m in models:
-            b = box_of(m, v[tr], mu[tr])
-            _, ref = fit(m, v[tr], mu[tr], ga, rng, b, _starts(m, fitted, by_name, b))
-            fitted[m.name] = ref.params
-            r = m(ref.params, v[te]) - mu[te]
-            for u in np.unique(unit_of[te]):
-                sel = unit_of[te] == u
-                mse[m.name][u] = float(np.mean(r[sel] ** 2))
-    # fits on all data for the information criteria
-    full: dict[str, Any] = {}
-    fitted_all: dict[str, np.ndarray] = {}
-    for m in models:
-        b = box_of(m, v, mu)
-        _, ref = fit(m, v, mu, ga, rng, b, _starts(m, fitted_all, by_name, b))
-        fitted_all[m.name] = ref.params
-        full[m.name] = {"params": m.as_dict(ref.params), **fit_measures(mu, m(ref.params, v), m.k)}
-    preferred = models[0].name
-    pairs = []
-    for m in models[1:]:
-        d = mse[preferred] - mse[m.name]
-        d = d[np.isfinite(d)]
-        mean_d = float(np.mean(d))
-        se_d = float(np.std(d, ddof=1) / np.sqrt(d.size)) if d.size > 1 else float("inf")
-        better = mean_d > 0 and mean_d > z * se_d
-        pairs.append(
-            {
-                "simple": preferred,
-                "complex": m.name,
-                "mean_improvement_mse": mean_d,
-                "se_improvement_mse": se_d,
-                "z": float(z),
-                "complex_preferred": bool(better),
-            }
-        )
-        if better:
-            preferred = m.name
+    unit_of, n_units, unit, k_folds, fold = _units_and_folds(runs, v.size, folds, rng)
+    mse = _heldout_mse(models, v, mu, fold, unit_of, n_units, k_folds, ga, rng, box_of)
+    full = _full_fits(models, v, mu, ga, rng, box_of)
+    pairs, preferred = _pairwise(models, mse, z)
     return {
         "unit": unit,
         "n_units": int(n_units),
