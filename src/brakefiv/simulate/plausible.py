@@ -921,6 +921,100 @@ def _claim_meta(
     return meta
 
 
+def _claim_samples(
+    datasets: list[xr.Dataset], cfg: dict[str, Any], meta: dict[str, Any]
+) -> dict[str, list[tuple]]:
+    """Per claim and reading: the reading's name and factor levels, and over its valid sets the
+    claim's truth, whether the quantity is quiet, the parameters, and the chance baseline's
+    counts of the temperature comparison."""
+    per: dict[str, list[tuple[str, tuple, np.ndarray, np.ndarray, dict, tuple[int, int]]]] = {
+        k: [] for k in meta
+    }
+    for ds in datasets:
+        ok = ds["valid"].values.astype(bool).all(axis=(1, 2))
+        h = claim_holds(ds, cfg)
+        prm = {p: ds[p].values for p in PARAMETERS}
+        for cid, (c, q, _text, t) in meta.items():
+            quiet = _quiet(ds, q, cfg, t)
+            levels = (
+                f"beta {ds.attrs['beta_split']}",
+                f"velocity {ds.attrs['velocity_reading']}",
+                f"branch {ds.attrs['adhesion_branch']}",
+            )
+            per[cid].append(
+                (
+                    ds.attrs["reading"],
+                    levels,
+                    h[cid][ok],
+                    quiet[ok],
+                    {p: v[ok] for p, v in prm.items()},
+                    _both(ds, c, q, cfg, h[cid], ok),
+                )
+            )
+    return per
+
+
+def _claim_rows(
+    cid: str,
+    c: Any,
+    text: str,
+    per: list[tuple],
+    adopted: str,
+    conf: float,
+    pc: dict[str, Any],
+    top: int,
+) -> list[dict[str, Any]]:
+    """The rows of one claim: one per reading (drivers on the adopted one) and the pooled row
+    (``reading = all``) with the fraction at each level of each reading factor."""
+    rows = []
+    pooled_h, pooled_p, pooled_q = [], {p: [] for p in PARAMETERS}, []
+    factor_counts: dict[str, list[int]] = {}
+    kb = nb = 0
+    for rname, levels, hv, qv, pv, (k2, n2) in per:
+        k, n = int(hv.sum()), int(hv.size)
+        lo_, hi_ = wilson(k, n, conf)
+        frac = k / n if n else float("nan")
+        drivers = _drivers(hv, pv, top) if rname == adopted else []
+        rows.append(
+            _row(cid, c, text, rname, rname == adopted, n, k, frac, lo_, hi_, pc, drivers, "", qv, (k2, n2))
+        )
+        pooled_h.append(hv)
+        pooled_q.append(qv)
+        if n2 >= 0:
+            kb, nb = kb + k2, nb + n2
+        for p in PARAMETERS:
+            pooled_p[p].append(pv[p])
+        for lev in levels:
+            fc = factor_counts.setdefault(lev, [0, 0])
+            fc[0] += k
+            fc[1] += n
+    hv = np.concatenate(pooled_h)
+    pv = {p: np.concatenate(v) for p, v in pooled_p.items()}
+    k, n = int(hv.sum()), int(hv.size)
+    lo_, hi_ = wilson(k, n, conf)
+    factors = "; ".join(f"{lev}: {100 * a / b:.1f} %" for lev, (a, b) in factor_counts.items() if b)
+    rows.append(
+        _row(
+            cid,
+            c,
+            text,
+            "all",
+            False,
+            n,
+            k,
+            k / n if n else float("nan"),
+            lo_,
+            hi_,
+            pc,
+            _drivers(hv, pv, top),
+            factors,
+            np.concatenate(pooled_q),
+            (kb, nb) if any(b[1] >= 0 for *_, b in per) else (0, -1),
+        )
+    )
+    return rows
+
+
 def claim_fractions(datasets: list[xr.Dataset], cfg: dict[str, Any]) -> pd.DataFrame:
     """Fraction of the plausible space in which each claim holds, per reading and pooled.
 
@@ -947,80 +1041,11 @@ def claim_fractions(datasets: list[xr.Dataset], cfg: dict[str, Any]) -> pd.DataF
     conf = float(pc["confidence"])
     adopted = adopted_reading(cfg)
     meta = _claim_meta(cfg, datasets[0]["temperature"].values)
-    per: dict[str, list[tuple[str, tuple, np.ndarray, np.ndarray, dict, tuple[int, int]]]] = {
-        k: [] for k in meta
-    }
-    for ds in datasets:
-        ok = ds["valid"].values.astype(bool).all(axis=(1, 2))
-        h = claim_holds(ds, cfg)
-        prm = {p: ds[p].values for p in PARAMETERS}
-        for cid, (c, q, _text, t) in meta.items():
-            quiet = _quiet(ds, q, cfg, t)
-            levels = (
-                f"beta {ds.attrs['beta_split']}",
-                f"velocity {ds.attrs['velocity_reading']}",
-                f"branch {ds.attrs['adhesion_branch']}",
-            )
-            per[cid].append(
-                (
-                    ds.attrs["reading"],
-                    levels,
-                    h[cid][ok],
-                    quiet[ok],
-                    {p: v[ok] for p, v in prm.items()},
-                    _both(ds, c, q, cfg, h[cid], ok),
-                )
-            )
+    per = _claim_samples(datasets, cfg, meta)
     top = int(pc["drivers"])
     rows = []
     for cid, (c, _q, text, _) in meta.items():
-        pooled_h, pooled_p, pooled_q = [], {p: [] for p in PARAMETERS}, []
-        factor_counts: dict[str, list[int]] = {}
-        kb = nb = 0
-        for rname, levels, hv, qv, pv, (k2, n2) in per[cid]:
-            k, n = int(hv.sum()), int(hv.size)
-            lo_, hi_ = wilson(k, n, conf)
-            frac = k / n if n else float("nan")
-            drivers = _drivers(hv, pv, top) if rname == adopted else []
-            rows.append(
-                _row(
-                    cid, c, text, rname, rname == adopted, n, k, frac, lo_, hi_, pc, drivers, "", qv, (k2, n2)
-                )
-            )
-            pooled_h.append(hv)
-            pooled_q.append(qv)
-            if n2 >= 0:
-                kb, nb = kb + k2, nb + n2
-            for p in PARAMETERS:
-                pooled_p[p].append(pv[p])
-            for lev in levels:
-                fc = factor_counts.setdefault(lev, [0, 0])
-                fc[0] += k
-                fc[1] += n
-        hv = np.concatenate(pooled_h)
-        pv = {p: np.concatenate(v) for p, v in pooled_p.items()}
-        k, n = int(hv.sum()), int(hv.size)
-        lo_, hi_ = wilson(k, n, conf)
-        factors = "; ".join(f"{lev}: {100 * a / b:.1f} %" for lev, (a, b) in factor_counts.items() if b)
-        rows.append(
-            _row(
-                cid,
-                c,
-                text,
-                "all",
-                False,
-                n,
-                k,
-                k / n if n else float("nan"),
-                lo_,
-                hi_,
-                pc,
-                _drivers(hv, pv, top),
-                factors,
-                np.concatenate(pooled_q),
-                (kb, nb) if any(b[1] >= 0 for *_, b in per[cid]) else (0, -1),
-            )
-        )
+        rows += _claim_rows(cid, c, text, per[cid], adopted, conf, pc, top)
     return pd.DataFrame(rows)
 
 
@@ -1435,6 +1460,52 @@ def _pct(x: float) -> str:
     return f"{100 * x:.1f} %" if np.isfinite(x) else "-"
 
 
+def _sensitivity_lines(df: pd.DataFrame) -> list[str]:
+    """Markdown table of every claim's fraction under every reading (adopted first) and pooled."""
+    lines: list[str] = []
+    ids = list(dict.fromkeys(df["id"]))
+    lines += [
+        "",
+        "## Sensitivity: the readings the pipeline rejects",
+        "",
+        "Fraction in which each claim holds under every reading (adopted first) and pooled over all",
+        "readings (every valid (reading, set) cell weighing the same; cells of one set are not",
+        "independent). A reading with few valid sets gives a noisy fraction: see its `n`.",
+        "",
+        "| reading | n | " + " | ".join(ids) + " |",
+        "|---|---|" + "---|" * len(ids),
+    ]
+    order = list(dict.fromkeys(df.sort_values("adopted", ascending=False, kind="stable")["reading"]))
+    order = [r for r in order if r != "all"] + ["all"]
+    for name in order:
+        g = df[df["reading"] == name].set_index("id")
+        cells = [f"{100 * g.loc[i, 'fraction']:.1f} %" if g.loc[i, "n"] else "" for i in ids]
+        label = "pooled" if name == "all" else f"{name}{' (adopted)' if bool(g['adopted'].iloc[0]) else ''}"
+        lines.append(f"| {label} | {int(g['n'].max())} | " + " | ".join(cells) + " |")
+    return lines
+
+
+def _reading_lines(summary: pd.DataFrame) -> list[str]:
+    """Markdown table of the readings with the measured reasons the pipeline rejects the others."""
+    lines: list[str] = []
+    lines += [
+        "",
+        "## The readings and why the pipeline rejects the others",
+        "",
+        "| reading | adopted | valid sets | simulated sets ending in a wheel skid "
+        "| valid sets that vibrate | bistable valid sets |",
+        "|---|---|---|---|---|---|",
+    ]
+    for _, r in summary.iterrows():
+        bi = f"{100 * r['bistable_share']:.1f} %" if np.isfinite(r["bistable_share"]) else "not evaluated"
+        vib = f"{100 * r['vibrating_share']:.1f} %" if np.isfinite(r["vibrating_share"]) else ""
+        lines.append(
+            f"| {r['reading']} | {'yes' if r['adopted'] else ''} | {r['valid']} of {r['sets']} | "
+            f"{_pct(r['skid_share'])} of {r['simulated']} | {vib} | {bi} |"
+        )
+    return lines
+
+
 def to_markdown(
     df: pd.DataFrame,
     best: dict[str, Any],
@@ -1472,41 +1543,9 @@ def to_markdown(
             f"[{100 * r['ci_low']:.1f}, {100 * r['ci_high']:.1f}] % | {r['verdict']} | "
             f"{100 * r['no_vibration']:.1f} % | {both(r)} | {r['drivers']} |"
         )
-    ids = list(dict.fromkeys(df["id"]))
-    lines += [
-        "",
-        "## Sensitivity: the readings the pipeline rejects",
-        "",
-        "Fraction in which each claim holds under every reading (adopted first) and pooled over all",
-        "readings (every valid (reading, set) cell weighing the same; cells of one set are not",
-        "independent). A reading with few valid sets gives a noisy fraction: see its `n`.",
-        "",
-        "| reading | n | " + " | ".join(ids) + " |",
-        "|---|---|" + "---|" * len(ids),
-    ]
-    order = list(dict.fromkeys(df.sort_values("adopted", ascending=False, kind="stable")["reading"]))
-    order = [r for r in order if r != "all"] + ["all"]
-    for name in order:
-        g = df[df["reading"] == name].set_index("id")
-        cells = [f"{100 * g.loc[i, 'fraction']:.1f} %" if g.loc[i, "n"] else "" for i in ids]
-        label = "pooled" if name == "all" else f"{name}{' (adopted)' if bool(g['adopted'].iloc[0]) else ''}"
-        lines.append(f"| {label} | {int(g['n'].max())} | " + " | ".join(cells) + " |")
+    lines += _sensitivity_lines(df)
     if summary is not None and len(summary):
-        lines += [
-            "",
-            "## The readings and why the pipeline rejects the others",
-            "",
-            "| reading | adopted | valid sets | simulated sets ending in a wheel skid "
-            "| valid sets that vibrate | bistable valid sets |",
-            "|---|---|---|---|---|---|",
-        ]
-        for _, r in summary.iterrows():
-            bi = f"{100 * r['bistable_share']:.1f} %" if np.isfinite(r["bistable_share"]) else "not evaluated"
-            vib = f"{100 * r['vibrating_share']:.1f} %" if np.isfinite(r["vibrating_share"]) else ""
-            lines.append(
-                f"| {r['reading']} | {'yes' if r['adopted'] else ''} | {r['valid']} of {r['sets']} | "
-                f"{_pct(r['skid_share'])} of {r['simulated']} | {vib} | {bi} |"
-            )
+        lines += _reading_lines(summary)
     if dropped:
         lines += [
             "",
