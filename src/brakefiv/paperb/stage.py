@@ -125,6 +125,58 @@ def disc_tables(
 
 
 # ---------------------------------------------------------------- pad
+def _closed_loop_run(
+    model: Any, system: Any, u: Any, a: Any, k: Any, f: Any, om1: float, c: Mapping[str, Any]
+) -> tuple[np.ndarray, np.ndarray, np.ndarray, float]:
+    """The closed-loop time simulation of the pad on the travelling-wave disc at rotation
+    ``om1`` [rad/s] (Fig. 7): time [s], pad displacement at ``x_obs`` [m], ``x_obs`` and the
+    sample rate [Hz]."""
+    fs = float(c["sample_rate"])
+    t = np.arange(int(round(c["duration"] * fs))) / fs
+    wd = disc.disc_response(u, t, a, k, f, om1)
+    wd_t = disc.disc_velocity(u, t, a, k, f, om1)
+    x_obs = np.array([float(c["x_obs"])])
+    shear = model.k_g > 0 or model.c_ds > 0
+    wd_xx = _curv(u, t, a, k, f, om1) if shear else np.zeros_like(wd)
+    wd_xxt = _curv_t(u, t, a, k, f, om1) if shear else np.zeros_like(wd)
+    wb = pad.simulate(model, system, t, wd, wd_t, wd_xx, wd_xxt, x_obs)[0]
+    return t, wb, x_obs, fs
+
+
+def _forced_lines(model: Any, u: Any, a: Any, k: Any, f: Any, om1: float, x_obs: np.ndarray) -> tuple:
+    """The steady forced lines f_n -/+ om1/2pi [Hz] and their amplitudes at ``x_obs`` [m] from the
+    closed-form Green's function (the loop's fixed point), sorted by frequency."""
+    # steady forced lines from the closed-form Green's function (the loop's fixed point)
+    lines = pad.disc_line_amplitudes(u, a, k, f, om1)
+    lf = np.array([ln[0] / (2 * np.pi) for ln in lines])
+    la = np.array([abs(pad.line_response_full(model, ln[0], ln[2], ln[3], x_obs)[0]) for ln in lines])
+    order = np.argsort(lf)
+    return lf[order], la[order]
+
+
+def _pad_attrs(
+    speed: str, variant: str, om1: float, c: Mapping[str, Any], ev: np.ndarray, model: Any, system: Any
+) -> dict:
+    """Attributes of a pad run: the condition, the closed loop's largest growth rate and its
+    frequency, stability and the pad's properties."""
+    growth = ev.real.max()
+    i_max = int(np.argmax(ev.real))
+    return {
+        "speed": speed,
+        "variant": variant,
+        "omega1_rad_s": om1,
+        "x_obs_m": float(c["x_obs"]),
+        "max_growth_rate_s-1": float(growth),
+        "growth_frequency_hz": float(abs(ev[i_max].imag) / (2 * np.pi)),
+        "stable": int(growth < 0),
+        "rho_A_kg_per_m": model.rho_a,
+        "EI_N_m2": model.ei,
+        "k_p_N_per_m2": model.k_p,
+        "c_d_N_s_per_m2": model.c_d,
+        "n_modes": int(system.omegas.size),
+    }
+
+
 def run_pad(
     ema_csv: Path,
     speeds_csv: Path,
@@ -144,24 +196,10 @@ def run_pad(
     model = audit_mod.build_model(t6, u, c["variants"][variant], c["shear_stiffness"], c["shear_damping"])
     system = pad.modal_system(model, int(c["n_flex_modes"]))
     ev = pad.closed_loop_eigenvalues(system)
-    fs = float(c["sample_rate"])
-    t = np.arange(int(round(c["duration"] * fs))) / fs
-    wd = disc.disc_response(u, t, a, k, f, om1)
-    wd_t = disc.disc_velocity(u, t, a, k, f, om1)
-    x_obs = np.array([float(c["x_obs"])])
-    shear = model.k_g > 0 or model.c_ds > 0
-    wd_xx = _curv(u, t, a, k, f, om1) if shear else np.zeros_like(wd)
-    wd_xxt = _curv_t(u, t, a, k, f, om1) if shear else np.zeros_like(wd)
-    wb = pad.simulate(model, system, t, wd, wd_t, wd_xx, wd_xxt, x_obs)[0]
+    t, wb, x_obs, fs = _closed_loop_run(model, system, u, a, k, f, om1, c)
     freq, amp = disc.amplitude_spectrum(wb, fs)
     pk = disc.spectral_peaks(freq, amp, c["peak_rel_height"], c["fmax"])
-    # steady forced lines from the closed-form Green's function (the loop's fixed point)
-    lines = pad.disc_line_amplitudes(u, a, k, f, om1)
-    lf = np.array([ln[0] / (2 * np.pi) for ln in lines])
-    la = np.array([abs(pad.line_response_full(model, ln[0], ln[2], ln[3], x_obs)[0]) for ln in lines])
-    order = np.argsort(lf)
-    growth = ev.real.max()
-    i_max = int(np.argmax(ev.real))
+    lf_sorted, la_sorted = _forced_lines(model, u, a, k, f, om1, x_obs)
     keep = freq <= c["fmax"]
     return xr.Dataset(
         {
@@ -185,10 +223,10 @@ def run_pad(
                 pk["amplitude"].to_numpy(),
                 {"units": "m", "long_name": "FFT peak amplitude"},
             ),
-            "line_frequency": ("line", lf[order], {"units": "Hz", "long_name": "forced line f_n -/+ w1/2pi"}),
+            "line_frequency": ("line", lf_sorted, {"units": "Hz", "long_name": "forced line f_n -/+ w1/2pi"}),
             "line_amplitude": (
                 "line",
-                la[order],
+                la_sorted,
                 {
                     "units": "m",
                     "long_name": "steady forced amplitude at x_obs from the closed-form Green's function",
@@ -209,20 +247,7 @@ def run_pad(
             "time": ("time", t, {"units": "s", "long_name": "time"}),
             "frequency": ("frequency", freq[keep], {"units": "Hz", "long_name": "frequency"}),
         },
-        attrs={
-            "speed": speed,
-            "variant": variant,
-            "omega1_rad_s": om1,
-            "x_obs_m": float(c["x_obs"]),
-            "max_growth_rate_s-1": float(growth),
-            "growth_frequency_hz": float(abs(ev[i_max].imag) / (2 * np.pi)),
-            "stable": int(growth < 0),
-            "rho_A_kg_per_m": model.rho_a,
-            "EI_N_m2": model.ei,
-            "k_p_N_per_m2": model.k_p,
-            "c_d_N_s_per_m2": model.c_d,
-            "n_modes": int(system.omegas.size),
-        },
+        attrs=_pad_attrs(speed, variant, om1, c, ev, model, system),
     )
 
 
@@ -240,6 +265,36 @@ def _curv_t(
 
 
 # ---------------------------------------------------------------- matching
+def _density_baselines(
+    row: dict[str, Any],
+    exp: np.ndarray,
+    s: str,
+    dens: Mapping[str, float],
+    band: tuple[float, float],
+    c: Mapping[str, Any],
+    dists: dict[tuple[str, str], np.ndarray],
+) -> None:
+    """The null baselines of one speed at each line density ``dens`` (name -> spacing [Hz]):
+    the best comb (harmonic and over offsets) and random lines; written into ``row``, the random
+    draws into ``dists``."""
+    width = band[1] - band[0]
+    for name, spacing in dens.items():
+        harm, mean_off, worst = matching.comb_baseline(exp, spacing, band, int(c["n_offsets"]))
+        count = max(int(round(width / spacing)), 1)
+        draws = matching.random_baseline(
+            exp, count, band, int(c["n_random"]), rng(int(c["seed"]), "paperB", s, name)
+        )
+        dists[(name, s)] = draws
+        row[f"{name}_density_spacing_hz"] = spacing
+        row[f"{name}_density_count"] = count
+        row[f"comb_{name}_harmonic_percent"] = harm
+        row[f"comb_{name}_offset_mean_percent"] = mean_off
+        row[f"random_{name}_mean_percent"] = float(draws.mean())
+        row[f"random_{name}_p05_percent"] = float(np.percentile(draws, 5))
+        row[f"random_{name}_p50_percent"] = float(np.percentile(draws, 50))
+        row[f"random_{name}_p95_percent"] = float(np.percentile(draws, 95))
+
+
 def run_matching(
     table7_csv: Path, pad_files: Mapping[tuple[str, str], Path], cfg: Mapping[str, Any]
 ) -> tuple[pd.DataFrame, pd.DataFrame, xr.Dataset]:
@@ -284,21 +339,7 @@ def run_matching(
             row[f"{v}_stable"] = int(meta[(v, s)]["stable"])
         # baselines at the paper's density and at the density of each variant
         dens = {"paper": paper_spacing} | {v: width / max(preds[v][s].size, 1) for v in variants}
-        for name, spacing in dens.items():
-            harm, mean_off, worst = matching.comb_baseline(exp, spacing, band, int(c["n_offsets"]))
-            count = max(int(round(width / spacing)), 1)
-            draws = matching.random_baseline(
-                exp, count, band, int(c["n_random"]), rng(int(c["seed"]), "paperB", s, name)
-            )
-            dists[(name, s)] = draws
-            row[f"{name}_density_spacing_hz"] = spacing
-            row[f"{name}_density_count"] = count
-            row[f"comb_{name}_harmonic_percent"] = harm
-            row[f"comb_{name}_offset_mean_percent"] = mean_off
-            row[f"random_{name}_mean_percent"] = float(draws.mean())
-            row[f"random_{name}_p05_percent"] = float(np.percentile(draws, 5))
-            row[f"random_{name}_p50_percent"] = float(np.percentile(draws, 50))
-            row[f"random_{name}_p95_percent"] = float(np.percentile(draws, 95))
+        _density_baselines(row, exp, s, dens, band, c, dists)
         row["random_paper_fraction_le_paper"] = float(
             np.mean(dists[("paper", s)] <= row["paper_average_recomputed_percent"])
         )
