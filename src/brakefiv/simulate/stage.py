@@ -145,6 +145,66 @@ def simulate_stop(*args: Any, **kwargs: Any) -> xr.Dataset:
     return run(*args, **kwargs)
 
 
+def _sweep_measures(
+    cfg: dict[str, Any], model: Any, fr: list[Friction], speeds: np.ndarray, names: list[str]
+) -> tuple[dict[str, np.ndarray], np.ndarray]:
+    """The constant-speed measures ``names`` and the linear growth rate [s-1] of every law of
+    ``fr`` (one per temperature) at every speed [km/h]."""
+    temps_n = len(fr)
+    out = {n: np.full((temps_n, speeds.size), np.nan) for n in names}
+    growth = np.full((temps_n, speeds.size), np.nan)
+    for i, f in enumerate(fr):
+        for j, v in enumerate(speeds):
+            _, meas = _constant_measures(cfg, model, f, float(v))
+            for n in names:
+                out[n][i, j] = meas[n]
+            growth[i, j] = stability.growth_rate(model, f, float(v))
+    return out, growth
+
+
+def _sweep_flags(
+    ds: xr.Dataset,
+    growth: np.ndarray,
+    temps: np.ndarray,
+    extrap: np.ndarray,
+    clipped: np.ndarray,
+    ident: dict[float, Any],
+) -> None:
+    """Adds the growth rate and the flags ``extrapolated``, ``clipped``, ``identified`` to the sweep."""
+    ds["growth_rate"] = (
+        ("temperature", "speed"),
+        growth,
+        {"units": "s-1", "long_name": "largest real part of the linear eigenvalues"},
+    )
+    ds["extrapolated"] = (
+        "temperature",
+        extrap.astype(np.int8),
+        {"units": "1", "long_name": "1: friction parameters extrapolated beyond the identified temperatures"},
+    )
+    ds["clipped"] = (
+        "temperature",
+        clipped.astype(np.int8),
+        {"units": "1", "long_name": "1: interpolated friction parameters clipped to physical bounds"},
+    )
+    ds["identified"] = (
+        "temperature",
+        np.isin(temps, list(ident)).astype(np.int8),
+        {"units": "1", "long_name": "1: identified temperature"},
+    )
+
+
+def _law_variables(ds: xr.Dataset, fr: list[Friction]) -> None:
+    """Adds the law's parameters against temperature (units of the law) to the sweep."""
+    law = fr[0].law
+    units = fr[0].units
+    for k in law.table_names:
+        ds[k] = (
+            "temperature",
+            np.array([f[k] for f in fr]),
+            {"units": units[k], "long_name": f"{law.title} {k}"},
+        )
+
+
 def temperature_sweep(params_paths: dict[float, str], cfg: dict[str, Any], campaign: str) -> xr.Dataset:
     """RMS measures over a temperature grid x {high, low} speed (Figs 13, 15 as curves).
 
@@ -175,14 +235,7 @@ def temperature_sweep(params_paths: dict[float, str], cfg: dict[str, Any], campa
     speeds = np.array([cfg["constant"]["high_speed"], cfg["constant"]["low_speed"]], dtype=float)
     model = train_model(cfg["train"], regularisation(cfg))
     names = ["rms_pad", "rms_disc", "rms_wheel", "slide_amplitude", "stick_fraction", "p2p_pad_velocity"]
-    out = {n: np.full((temps.size, speeds.size), np.nan) for n in names}
-    growth = np.full((temps.size, speeds.size), np.nan)
-    for i, f in enumerate(fr):
-        for j, v in enumerate(speeds):
-            _, meas = _constant_measures(cfg, model, f, float(v))
-            for n in names:
-                out[n][i, j] = meas[n]
-            growth[i, j] = stability.growth_rate(model, f, float(v))
+    out, growth = _sweep_measures(cfg, model, fr, speeds, names)
     units = {
         "rms_pad": "m s-2",
         "rms_disc": "rad s-2",
@@ -201,34 +254,9 @@ def temperature_sweep(params_paths: dict[float, str], cfg: dict[str, Any], campa
             "speed": ("speed", speeds, {"units": "km/h", "long_name": "train speed"}),
         },
     )
-    ds["growth_rate"] = (
-        ("temperature", "speed"),
-        growth,
-        {"units": "s-1", "long_name": "largest real part of the linear eigenvalues"},
-    )
-    ds["extrapolated"] = (
-        "temperature",
-        extrap.astype(np.int8),
-        {"units": "1", "long_name": "1: friction parameters extrapolated beyond the identified temperatures"},
-    )
-    ds["clipped"] = (
-        "temperature",
-        clipped.astype(np.int8),
-        {"units": "1", "long_name": "1: interpolated friction parameters clipped to physical bounds"},
-    )
-    ds["identified"] = (
-        "temperature",
-        np.isin(temps, list(ident)).astype(np.int8),
-        {"units": "1", "long_name": "1: identified temperature"},
-    )
+    _sweep_flags(ds, growth, temps, extrap, clipped, ident)
+    _law_variables(ds, fr)
     law = fr[0].law
-    units = fr[0].units
-    for k in law.table_names:
-        ds[k] = (
-            "temperature",
-            np.array([f[k] for f in fr]),
-            {"units": units[k], "long_name": f"{law.title} {k}"},
-        )
     spaces = sweep.parameter_spaces(fr[0], sw["space"])
     ds.attrs.update(
         {
