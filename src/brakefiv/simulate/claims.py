@@ -569,6 +569,54 @@ def _yes(x: Any) -> str:
     return "yes" if bool(x) else "no"
 
 
+def _sweep_row(cl: Claim, q: Quantity, ctx: RunContext, base: dict[str, Any]) -> dict[str, Any]:
+    """The row of a ``raised_by_cooling`` claim on the temperature sweep: the quantity at the
+    cold and warm ends and whether it is monotone."""
+    t = ctx.sweep["temperature"].values
+    y = ctx.sweep[q.name].sel(speed=ctx.speed(q.speed)).values
+    mono = bool(np.all(np.diff(y) <= 0))
+    row = {
+        **base,
+        "id": _fmt_cfg(cl.id, ctx),
+        "quantity": f"RMS pad acc. at {t.min():g} / at {t.max():g} degC; monotone: {mono}",
+        "T_warm": float(t.max()),
+        "value_warm": float(y[-1]),
+        "T_cold": float(t.min()),
+        "value_cold": float(y[0]),
+        "holds": _yes(holds(cl, ctx)),
+        "vibration": _sweep_note(ctx, q, t, y),
+    }
+    return row
+
+
+def _per_temperature_rows(
+    cl: Claim, q: Quantity, ctx: RunContext, base: dict[str, Any]
+) -> list[dict[str, Any]]:
+    """The rows of a per-temperature claim, one per temperature (not testable where the
+    quantity is missing)."""
+    nan = float("nan")
+    rows: list[dict[str, Any]] = []
+    for t in ctx.temps:
+        row = {**base, "id": f"{cl.id}@{t:g}", "T_warm": t, "T_cold": nan, "value_cold": nan}
+        try:
+            row["value_warm"] = ctx.raw(q, t)
+        except KeyError as err:
+            why = "no stop" if q.source == "stop" else str(err).strip("'")
+            rows.append({**row, "value_warm": nan, "criterion": "", "holds": f"not testable ({why})"})
+            continue
+        if cl.quantity == "onset_agreement":
+            sub = next(o for o in ctx.onset or [] if o["temperature"] == t)["subcritical_speeds"]
+            if sub:
+                row["quantity"] += (
+                    f"; subcritical (large start only) at {', '.join(f'{x:g}' for x in sub)} km/h"
+                )
+        v = ctx.value(q, t)
+        row["holds"] = _yes(holds_at(cl, ctx, t)) if np.isfinite(v) or np.isinf(v) else "no"
+        row["vibration"] = ctx.vibration_note(q, [t])
+        rows.append(row)
+    return rows
+
+
 def evaluate(claims: list[Claim], ctx: RunContext) -> pd.DataFrame:
     """Evaluate claim records on one parameter set: one table row per claim (and temperature).
 
@@ -611,43 +659,11 @@ def evaluate(claims: list[Claim], ctx: RunContext) -> pd.DataFrame:
         ):
             continue
         if cl.predicate == "raised_by_cooling":
-            if ctx.sweep is None:
-                continue
-            t = ctx.sweep["temperature"].values
-            y = ctx.sweep[q.name].sel(speed=ctx.speed(q.speed)).values
-            mono = bool(np.all(np.diff(y) <= 0))
-            row = {
-                **base,
-                "id": _fmt_cfg(cl.id, ctx),
-                "quantity": f"RMS pad acc. at {t.min():g} / at {t.max():g} degC; monotone: {mono}",
-                "T_warm": float(t.max()),
-                "value_warm": float(y[-1]),
-                "T_cold": float(t.min()),
-                "value_cold": float(y[0]),
-                "holds": _yes(holds(cl, ctx)),
-                "vibration": _sweep_note(ctx, q, t, y),
-            }
-            rows.append(row)
+            if ctx.sweep is not None:
+                rows.append(_sweep_row(cl, q, ctx, base))
             continue
         if cl.per_temperature:
-            for t in temps:
-                row = {**base, "id": f"{cl.id}@{t:g}", "T_warm": t, "T_cold": nan, "value_cold": nan}
-                try:
-                    row["value_warm"] = ctx.raw(q, t)
-                except KeyError as err:
-                    why = "no stop" if q.source == "stop" else str(err).strip("'")
-                    rows.append({**row, "value_warm": nan, "criterion": "", "holds": f"not testable ({why})"})
-                    continue
-                if cl.quantity == "onset_agreement":
-                    sub = next(o for o in ctx.onset or [] if o["temperature"] == t)["subcritical_speeds"]
-                    if sub:
-                        row["quantity"] += (
-                            f"; subcritical (large start only) at {', '.join(f'{x:g}' for x in sub)} km/h"
-                        )
-                v = ctx.value(q, t)
-                row["holds"] = _yes(holds_at(cl, ctx, t)) if np.isfinite(v) or np.isinf(v) else "no"
-                row["vibration"] = ctx.vibration_note(q, [t])
-                rows.append(row)
+            rows += _per_temperature_rows(cl, q, ctx, base)
             continue
         if q.source == "identified" and not two:
             continue
