@@ -802,14 +802,9 @@ def _repeats() -> dict[str, str]:
     return {b: a.split("@")[0] for a, b in duplicates(CLAIMS, 2).items()}
 
 
-def _plausible_row(src: Sources, item: str, out: str, r: pd.Series, others: pd.DataFrame) -> Row:
-    """One claim over the plausible space, headline = the adopted reading: fraction, Wilson
-    interval, the chance baseline of a temperature comparison and the refutation bound; the
-    other readings as its sensitivity."""
-    where = _rel(src, src.results / "plausible" / "claims.csv")
-    conf = src.c("plausible_confidence")
-    pct = f"{100 * conf:g} %"
-    interval = f"[{100 * r['ci_low']:.1f}, {100 * r['ci_high']:.1f}] %"
+def _plausible_note(r: pd.Series, others: pd.DataFrame) -> str:
+    """The note of a plausible-space claim: the adopted reading, the share without sustained
+    vibration, drivers, the other readings' range and the pooled fraction, repeats."""
     note = (
         f"{r['id']}: {r['claim']}; adopted reading {r['reading']} (n = {r['n']} valid sets); "
         f"no sustained vibration in {100 * r['no_vibration']:.1f} %"
@@ -833,6 +828,17 @@ def _plausible_row(src: Sources, item: str, out: str, r: pd.Series, others: pd.D
         note += (
             f"; also tests {rep} (section 5 (3)), dropped as the same check on the two Table 1 temperatures"
         )
+    return note
+
+
+def _plausible_checks(
+    src: Sources, r: pd.Series, where: str
+) -> tuple[list[Check], tuple[Baseline, ...], list[Check]]:
+    """The checks of a plausible-space claim: the Wilson interval's lower bound against the
+    support threshold, the chance baseline of a temperature comparison, and the refutations
+    (upper bound, the opposite order)."""
+    conf = src.c("plausible_confidence")
+    pct = f"{100 * conf:g} %"
     checks = [
         Check(
             f"lower bound of the {pct} Wilson interval of the share of the plausible space where it holds",
@@ -880,6 +886,17 @@ def _plausible_row(src: Sources, item: str, out: str, r: pd.Series, others: pd.D
                 where,
             )
         )
+    return checks, baselines, refutes
+
+
+def _plausible_row(src: Sources, item: str, out: str, r: pd.Series, others: pd.DataFrame) -> Row:
+    """One claim over the plausible space, headline = the adopted reading: fraction, Wilson
+    interval, the chance baseline of a temperature comparison and the refutation bound; the
+    other readings as its sensitivity."""
+    where = _rel(src, src.results / "plausible" / "claims.csv")
+    interval = f"[{100 * r['ci_low']:.1f}, {100 * r['ci_high']:.1f}] %"
+    note = _plausible_note(r, others)
+    checks, baselines, refutes = _plausible_checks(src, r, where)
     rec = Record(
         f"A {item} {r['id']}", "own_model", tuple(checks), baselines=baselines, refutes=tuple(refutes)
     )
@@ -1152,6 +1169,37 @@ def _b_table4(src: Sources) -> list[Row]:
     return rows
 
 
+def _informative_counts(
+    r: pd.Series, k: int, n: int, n_par: int, hits: int
+) -> tuple[int, int, int, int, str]:
+    """Counts of a paper-procedure row on the informative speeds (those with more values than
+    parameters; all values when the row has no speeds): matched, values, parameters, chance
+    hits, and the per-speed text."""
+    k_inf, n_inf, p_inf = k, n, n_par
+    per_speed = ""
+    if isinstance(r.get("speeds"), str) and r["speeds"]:
+        speeds = r["speeds"].split()
+        inform = str(r.get("informative_speeds", "") or "").split()
+        k_inf, n_inf = int(r["informative_reproduced"]), int(r["informative_values"])
+        p_inf = int(r["informative_parameters"])
+        hits = int(r["null_hits_ge_informative"])
+        per_speed = "; ".join(
+            f"{sp}: {int(r[f'speed_{sp}_reproduced'])} of {int(r[f'speed_{sp}_values'])} with "
+            f"{int(r[f'speed_{sp}_parameters'])} parameters (chance mean "
+            f"{_fmt(float(r[f'speed_{sp}_null_mean']), 3)}, max {int(r[f'speed_{sp}_null_max'])})"
+            for sp in speeds
+        )
+        empty = [sp for sp in speeds if sp not in inform]
+        if empty:
+            nv = sum(int(r[f"speed_{sp}_values"]) for sp in empty)
+            npar = sum(int(r[f"speed_{sp}_parameters"]) for sp in empty)
+            per_speed += (
+                f"; {' and '.join(empty)} carry no information: {nv} values against {npar} parameters, "
+                "left out of the count below"
+            )
+    return k_inf, n_inf, p_inf, hits, per_speed
+
+
 def _b_procedure(table: str) -> Callable[[Sources], list[Row]]:
     """The "paper procedure" of Table 4 or 7 as what it is: a fit to the printed values. Its
     status is at best *description of printed values*; the row lists the free parameters
@@ -1172,28 +1220,7 @@ def _b_procedure(table: str) -> Callable[[Sources], list[Row]]:
             if c.startswith("param_") and math.isfinite(float(r[c]))
         )
         hits, draws = int(r["null_hits_ge"]), int(r["null_draws"])
-        k_inf, n_inf, p_inf = k, n, n_par
-        per_speed = ""
-        if isinstance(r.get("speeds"), str) and r["speeds"]:
-            speeds = r["speeds"].split()
-            inform = str(r.get("informative_speeds", "") or "").split()
-            k_inf, n_inf = int(r["informative_reproduced"]), int(r["informative_values"])
-            p_inf = int(r["informative_parameters"])
-            hits = int(r["null_hits_ge_informative"])
-            per_speed = "; ".join(
-                f"{sp}: {int(r[f'speed_{sp}_reproduced'])} of {int(r[f'speed_{sp}_values'])} with "
-                f"{int(r[f'speed_{sp}_parameters'])} parameters (chance mean "
-                f"{_fmt(float(r[f'speed_{sp}_null_mean']), 3)}, max {int(r[f'speed_{sp}_null_max'])})"
-                for sp in speeds
-            )
-            empty = [sp for sp in speeds if sp not in inform]
-            if empty:
-                nv = sum(int(r[f"speed_{sp}_values"]) for sp in empty)
-                npar = sum(int(r[f"speed_{sp}_parameters"]) for sp in empty)
-                per_speed += (
-                    f"; {' and '.join(empty)} carry no information: {nv} values against {npar} parameters, "
-                    "left out of the count below"
-                )
+        k_inf, n_inf, p_inf, hits, per_speed = _informative_counts(r, k, n, n_par, hits)
         checks = [
             Check(
                 f"printed values matched beyond the fit's {p_inf} continuous and grid parameters "
