@@ -158,9 +158,9 @@ def _functions(tree: ast.AST, prefix: str = "", compiled: bool = False, names=fr
             yield from _functions(node, prefix, compiled, names)
 
 
-def long_functions(mods: list[Module], limit: int = 80) -> list[tuple[int, str, int]]:
-    """(lines, "module:function", first line) of the non-compiled functions over ``limit`` lines,
-    longest first."""
+def long_functions(mods: list[Module], limit: int = 80) -> list[tuple[int, str, int, int]]:
+    """(lines, "module:function", first line, docstring lines) of the non-compiled functions
+    over ``limit`` lines, longest first."""
     out = []
     for mod in mods:
         names = _compiled_names(mod.tree)
@@ -168,8 +168,17 @@ def long_functions(mods: list[Module], limit: int = 80) -> list[tuple[int, str, 
             length = node.end_lineno - node.lineno + 1
             if not compiled and length > limit:
                 rel = mod.path.relative_to(SRC / PACKAGE)
-                out.append((length, f"{rel}:{qual}", node.lineno))
+                out.append((length, f"{rel}:{qual}", node.lineno, _docstring_lines(node)))
     return sorted(out, reverse=True)
+
+
+def _docstring_lines(node: ast.AST) -> int:
+    """Lines of a function's docstring (0 without one)."""
+    body = getattr(node, "body", [])
+    if body and isinstance(body[0], ast.Expr) and isinstance(getattr(body[0], "value", None), ast.Constant):
+        if isinstance(body[0].value.value, str):
+            return body[0].end_lineno - body[0].lineno + 1
+    return 0
 
 
 def _resolve(mod: Module, node: ast.ImportFrom) -> str:
@@ -343,9 +352,9 @@ def numpydoc_missing(node: ast.FunctionDef) -> list[str]:
 def _report_lengths(mods: list[Module], limit: int) -> None:
     rows = long_functions(mods, limit)
     print(f"## Functions over {limit} lines outside compiled kernels: {len(rows)}\n")
-    print("| lines | function | line |\n|---:|---|---:|")
-    for length, name, line in rows:
-        print(f"| {length} | `{name}` | {line} |")
+    print("| lines | of which docstring | function | line |\n|---:|---:|---|---:|")
+    for length, name, line, doc in rows:
+        print(f"| {length} | {doc} | `{name}` | {line} |")
     print()
 
 

@@ -19,6 +19,25 @@ from brakefiv.seeds import rng
 __all__ = ["paired_gain"]
 
 
+def _stratified_indices(g: np.random.Generator, strata: Sequence[object], n_boot: int) -> np.ndarray:
+    """Bootstrap indices (``n_boot`` x runs) resampled within each stratum; strata of one run
+    are pooled into one (a lone leftover run joins the largest stratum)."""
+    labels = np.asarray([str(x) for x in strata], dtype=object)
+    # a stratum of one run has no resampling variance: pool such runs into one stratum
+    # (and a lone leftover run into the largest stratum)
+    counts = {lab: int(np.sum(labels == lab)) for lab in set(labels.tolist())}
+    small = [lab for lab, n in counts.items() if n < 2]
+    labels = np.array(["<pooled>" if lab in small else lab for lab in labels], dtype=object)
+    if np.sum(labels == "<pooled>") == 1:
+        big = max((lab for lab in counts if lab not in small), key=lambda x: counts[x], default=None)
+        labels[labels == "<pooled>"] = big if big is not None else "<pooled>"
+    cols = []
+    for lab in sorted(set(labels.tolist())):
+        members = np.flatnonzero(labels == lab)
+        cols.append(members[g.integers(0, members.size, size=(n_boot, members.size))])
+    return np.concatenate(cols, axis=1)
+
+
 def paired_gain(
     baseline: Sequence[float],
     extended: Sequence[float],
@@ -65,20 +84,7 @@ def paired_gain(
     if strata is None:
         idx = g.integers(0, b.size, size=(n_boot, b.size))
     else:
-        labels = np.asarray([str(x) for x in strata], dtype=object)
-        # a stratum of one run has no resampling variance: pool such runs into one stratum
-        # (and a lone leftover run into the largest stratum)
-        counts = {lab: int(np.sum(labels == lab)) for lab in set(labels.tolist())}
-        small = [lab for lab, n in counts.items() if n < 2]
-        labels = np.array(["<pooled>" if lab in small else lab for lab in labels], dtype=object)
-        if np.sum(labels == "<pooled>") == 1:
-            big = max((lab for lab in counts if lab not in small), key=lambda x: counts[x], default=None)
-            labels[labels == "<pooled>"] = big if big is not None else "<pooled>"
-        cols = []
-        for lab in sorted(set(labels.tolist())):
-            members = np.flatnonzero(labels == lab)
-            cols.append(members[g.integers(0, members.size, size=(n_boot, members.size))])
-        idx = np.concatenate(cols, axis=1)
+        idx = _stratified_indices(g, strata, n_boot)
     bb, be = pool(b[idx]), pool(e[idx])
     with np.errstate(invalid="ignore", divide="ignore"):
         rb = 1.0 - be / bb

@@ -17,6 +17,37 @@ __all__ = ["fig_claim_fractions"]
 MIN_SETS = 100
 
 
+def _sensitivity_marks(
+    ax: Any, head: pd.DataFrame, others: pd.DataFrame, pooled: pd.DataFrame, y: np.ndarray
+) -> None:
+    """Per claim, below the headline: the range over the other readings (grey bar) and the
+    pooled fraction (open diamond)."""
+    for i, cid in enumerate(head["id"]):
+        o = 100 * others.loc[others["id"] == cid, "fraction"].to_numpy(float)
+        if o.size:
+            ax.plot(
+                [o.min(), o.max()],
+                [y[i] - 0.22] * 2,
+                color="0.55",
+                lw=5,
+                solid_capstyle="butt",
+                marker="|",
+                ms=12,
+                mew=2,
+                label=f"range over the other readings (>= {MIN_SETS} valid sets)" if i == 0 else None,
+            )
+        if cid in pooled.index:
+            ax.plot(
+                100 * float(pooled.loc[cid, "fraction"]),
+                y[i] - 0.22,
+                "D",
+                mfc="white",
+                mec="k",
+                ms=6,
+                label="pooled over all readings" if i == 0 else None,
+            )
+
+
 def fig_claim_fractions(df: pd.DataFrame, pcfg: dict[str, Any]) -> Any:
     """Fraction (with Wilson interval) of the plausible space where each claim holds.
 
@@ -52,30 +83,7 @@ def fig_claim_fractions(df: pd.DataFrame, pcfg: dict[str, Any]) -> Any:
     ax.axvspan(
         0, 100 * float(v["not_supported"]), color="tab:red", alpha=0.25, lw=0, label="'not supported' band"
     )
-    for i, cid in enumerate(head["id"]):
-        o = 100 * others.loc[others["id"] == cid, "fraction"].to_numpy(float)
-        if o.size:
-            ax.plot(
-                [o.min(), o.max()],
-                [y[i] - 0.22] * 2,
-                color="0.55",
-                lw=5,
-                solid_capstyle="butt",
-                marker="|",
-                ms=12,
-                mew=2,
-                label=f"range over the other readings (>= {MIN_SETS} valid sets)" if i == 0 else None,
-            )
-        if cid in pooled.index:
-            ax.plot(
-                100 * float(pooled.loc[cid, "fraction"]),
-                y[i] - 0.22,
-                "D",
-                mfc="white",
-                mec="k",
-                ms=6,
-                label="pooled over all readings" if i == 0 else None,
-            )
+    _sensitivity_marks(ax, head, others, pooled, y)
     f = 100 * head["fraction"].to_numpy(float)
     lo, hi = 100 * head["ci_low"].to_numpy(float), 100 * head["ci_high"].to_numpy(float)
     ax.errorbar(
