@@ -17,6 +17,10 @@ Four readings of ``src/brakefiv``, printed as Markdown (``docs/architecture.md``
     return annotation other than ``None``).
 ``all``
     Modules with and without a module-level ``__all__``.
+``code``
+    A digest of every module's code without its docstrings (``ast.dump`` of the tree with the
+    docstrings removed): two trees whose digests agree differ in docstrings and comments only,
+    so a documentation-only commit cannot change an output.
 ``graph``
     The import graph between stages: edges ``A -> B`` (how many import statements of a
     module of ``A`` name a module of ``B``), and edges against the pipeline order
@@ -40,6 +44,7 @@ from pathlib import Path
 __all__ = [
     "STAGE_ORDER",
     "Module",
+    "code_digests",
     "cross_stage_functions",
     "import_edges",
     "long_functions",
@@ -428,10 +433,40 @@ def _report_graph(mods: list[Module]) -> None:
     print()
 
 
+def code_digests(mods: list[Module]) -> dict[str, str]:
+    """Module -> sha256 of its syntax tree without docstrings."""
+    import hashlib
+
+    out = {}
+    for mod in mods:
+        tree = ast.parse(mod.path.read_text())
+        for node in ast.walk(tree):
+            body = getattr(node, "body", None)
+            if (
+                isinstance(node, (ast.Module, ast.FunctionDef, ast.AsyncFunctionDef, ast.ClassDef))
+                and body
+                and isinstance(body[0], ast.Expr)
+                and isinstance(body[0].value, ast.Constant)
+                and isinstance(body[0].value.value, str)
+            ):
+                node.body = body[1:] or [ast.Pass()]
+        out[mod.name] = hashlib.sha256(ast.dump(tree).encode()).hexdigest()
+    return out
+
+
+def _report_code(mods: list[Module]) -> None:
+    digests = code_digests(mods)
+    total = __import__("hashlib").sha256("".join(f"{k} {v}\n" for k, v in sorted(digests.items())).encode())
+    print(f"## Code without docstrings: {total.hexdigest()}\n")
+    for name, digest in sorted(digests.items()):
+        print(f"{digest}  {name}")
+    print()
+
+
 def main(argv: list[str] | None = None) -> int:
     """Print the readings named on the command line (all four by default)."""
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
-    parser.add_argument("what", nargs="*", help="lengths, docs, all, graph (default: all four)")
+    parser.add_argument("what", nargs="*", help="lengths, docs, all, graph, code (default: the first four)")
     parser.add_argument("--limit", type=int, default=80)
     args = parser.parse_args(argv)
     mods = modules()
@@ -443,6 +478,8 @@ def main(argv: list[str] | None = None) -> int:
             _report_docs(mods)
         elif what == "all":
             _report_all(mods)
+        elif what == "code":
+            _report_code(mods)
         else:
             _report_graph(mods)
     return 0

@@ -442,6 +442,11 @@ def stale_outputs(results: str | os.PathLike[str], campaign: str, index: Mapping
     index
         Its new index (``conditions`` with ``ambient_temperature``, ``test_mode``,
         ``nominal_speed``).
+
+    Returns
+    -------
+    list of pathlib.Path
+        The stale outputs (files and directories) under ``results``, sorted.
     """
     keep = {
         (fmt(c["ambient_temperature"]), c["test_mode"], fmt(c["nominal_speed"])) for c in index["conditions"]

@@ -170,7 +170,20 @@ FIXED_KINDS = ("input", "schematic", "untestable")
 
 # ----------------------------------------------------------------- formatting
 def fmt(x: Any, digits: int = 4) -> str:
-    """A number as the scorecard prints it ("" for None / NaN)."""
+    """A number as the scorecard prints it ("" for None / NaN).
+
+    Parameters
+    ----------
+    x : Any
+        A number (or None).
+    digits : int
+        Significant digits.
+
+    Returns
+    -------
+    str
+        The formatted number, ``""`` for None or NaN.
+    """
     if x is None:
         return ""
     try:
@@ -257,7 +270,18 @@ class Check:
 
 
 def holds_all(checks: Iterable[Check]) -> Any:
-    """Element-wise conjunction of the checks (bool for scalar checks, array otherwise)."""
+    """Element-wise conjunction of the checks (bool for scalar checks, array otherwise).
+
+    Parameters
+    ----------
+    checks : iterable of Check
+        The checks.
+
+    Returns
+    -------
+    bool or numpy.ndarray
+        Whether every check holds (element-wise for array checks).
+    """
     out: Any = True
     for c in checks:
         out = np.logical_and(out, c.holds)
@@ -411,6 +435,16 @@ def evaluate(record: Record) -> Verdict:
     """The verdict of one record; the status follows from its kind and outcome only.
 
     Raises ``ValueError`` when a record of a judged kind has no check (a verdict needs one).
+
+    Parameters
+    ----------
+    record : Record
+        The evidence record (checks, baselines, refutations, chance).
+
+    Returns
+    -------
+    Verdict
+        Status, criterion text and measured values of the record.
     """
     kind = KINDS[record.kind]
     if record.kind in FIXED_KINDS and not record.checks:
@@ -455,7 +489,22 @@ def clopper_pearson_upper(k: int, n: int, confidence: float = 0.95) -> float:
 
 
 def wilson(k: int, n: int, confidence: float) -> tuple[float, float]:
-    """Two-sided Wilson score interval of ``k / n`` (scipy); NaN if n = 0."""
+    """Two-sided Wilson score interval of ``k / n`` (scipy); NaN if n = 0.
+
+    Parameters
+    ----------
+    k : int
+        Successes.
+    n : int
+        Trials.
+    confidence : float
+        Confidence level, e.g. 0.95.
+
+    Returns
+    -------
+    tuple of float
+        Lower and upper end of the interval.
+    """
     from scipy import stats
 
     if n == 0:

@@ -128,6 +128,18 @@ def atomic_path(path: str | os.PathLike[str], suffix: str | None = None) -> Iter
     that a second build in the same directory never removes a live writer's temporary
     (:func:`remove_stale_temporaries`). A failure for lack of space or by the file-size limit
     is an :class:`~brakefiv.errors.OutputWriteError` naming the file and the limit.
+
+    Parameters
+    ----------
+    path : str or os.PathLike
+        The final path.
+    suffix : str or None
+        Suffix of the temporary name (default: the final one).
+
+    Returns
+    -------
+    Iterator[pathlib.Path]
+        The temporary path, for the ``with`` block.
     """
     final = Path(path)
     final.parent.mkdir(parents=True, exist_ok=True)
@@ -227,7 +239,15 @@ def _json_default(obj: Any) -> Any:
 
 
 def write_json(path: str | os.PathLike[str], data: Any) -> None:
-    """Write ``data`` as sorted, indented JSON, atomically. NaN is written as ``null``."""
+    """Write ``data`` as sorted, indented JSON, atomically. NaN is written as ``null``.
+
+    Parameters
+    ----------
+    path : str or os.PathLike
+        File to write.
+    data : Any
+        JSON-serialisable data (numpy scalars and arrays allowed).
+    """
 
     def clean(x: Any) -> Any:
         if isinstance(x, dict):
@@ -243,7 +263,18 @@ def write_json(path: str | os.PathLike[str], data: Any) -> None:
 
 
 def read_json(path: str | os.PathLike[str]) -> Any:
-    """Read a JSON file written by :func:`write_json`."""
+    """Read a JSON file written by :func:`write_json`.
+
+    Parameters
+    ----------
+    path : str or os.PathLike
+        JSON file.
+
+    Returns
+    -------
+    Any
+        The parsed document (``null`` as None).
+    """
     return json.loads(Path(path).read_text())
 
 
@@ -252,6 +283,15 @@ def write_netcdf(ds: Any, path: str | os.PathLike[str], compress: int = 0) -> No
 
     No ``history`` attribute is added; ``compress`` > 0 enables zlib on every data
     variable at that level. NetCDF4/HDF5 output of the same Dataset is bit-identical.
+
+    Parameters
+    ----------
+    ds : xarray.Dataset
+        The dataset.
+    path : str or os.PathLike
+        File to write.
+    compress : int
+        zlib level of every data variable (0: none).
     """
     encoding = {}
     if compress:
@@ -262,7 +302,17 @@ def write_netcdf(ds: Any, path: str | os.PathLike[str], compress: int = 0) -> No
 
 
 def write_csv(df: Any, path: str | os.PathLike[str], **kwargs: Any) -> None:
-    """Write a pandas DataFrame to CSV atomically (``index=False`` unless given)."""
+    """Write a pandas DataFrame to CSV atomically (``index=False`` unless given).
+
+    Parameters
+    ----------
+    df : pandas.DataFrame
+        The table.
+    path : str or os.PathLike
+        CSV to write.
+    **kwargs
+        Passed to :meth:`pandas.DataFrame.to_csv`.
+    """
     kwargs.setdefault("index", False)
     kwargs.setdefault("float_format", "%.10g")
     with atomic_path(path) as tmp:
@@ -270,14 +320,28 @@ def write_csv(df: Any, path: str | os.PathLike[str], **kwargs: Any) -> None:
 
 
 def write_text(path: str | os.PathLike[str], text: str) -> None:
-    """Write text atomically."""
+    """Write text atomically.
+
+    Parameters
+    ----------
+    path : str or os.PathLike
+        File to write.
+    text : str
+        The text.
+    """
     with atomic_path(path) as tmp:
         tmp.write_text(text)
 
 
 def remove_output(path: str | os.PathLike[str]) -> None:
     """Remove an output of the workflow that no input stands for any more: a file, or a
-    ``directory()`` output with its content. A missing path is no error."""
+    ``directory()`` output with its content. A missing path is no error.
+
+    Parameters
+    ----------
+    path : str or os.PathLike
+        File or directory to remove.
+    """
     import shutil
 
     p = Path(path)

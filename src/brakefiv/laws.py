@@ -326,7 +326,20 @@ class DataScale:
 
 
 def data_scale(v: ArrayLike, y: ArrayLike) -> DataScale:
-    """:class:`DataScale` of ``(v [m/s], y)``; raises :class:`ValueError` on zero scales."""
+    """:class:`DataScale` of ``(v [m/s], y)``; raises :class:`ValueError` on zero scales.
+
+    Parameters
+    ----------
+    v : array_like
+        Velocities [m/s].
+    y : array_like
+        Friction values (coefficient, force or torque).
+
+    Returns
+    -------
+    DataScale
+        The velocity and friction scales of the data.
+    """
     v = np.asarray(v, dtype=float)
     y = np.asarray(y, dtype=float)
     av = np.abs(v)
@@ -704,7 +717,18 @@ LAWS: dict[str, FrictionLaw] = {
 
 
 def get_law(name: str) -> FrictionLaw:
-    """Look a law up by name; raises :class:`ConfigError` naming the choices."""
+    """Look a law up by name; raises :class:`ConfigError` naming the choices.
+
+    Parameters
+    ----------
+    name : str
+        Registry name of the law.
+
+    Returns
+    -------
+    FrictionLaw
+        The registry entry.
+    """
     try:
         return LAWS[name]
     except KeyError:
@@ -734,6 +758,24 @@ def law_smooth_jit(code: int, v: float, p: Array, i0: int, v_e: float) -> float:
     has its own ``tanh(beta v)`` and ignores it. Eq. (1) calls :func:`stribeck_jit` with the
     operation order of every former kernel, so that moving a kernel to this dispatch changes no
     result bit.
+
+    Parameters
+    ----------
+    code : int
+        Kernel code of the law (:data:`KERNEL_CODES`).
+    v : float
+        Sliding speed [m s-1].
+    p : numpy.ndarray
+        Parameter slots (law values from ``i0``).
+    i0 : int
+        First slot of the law's values.
+    v_e : float
+        Regularisation velocity [m s-1] of the sign function (0: exact).
+
+    Returns
+    -------
+    float
+        The friction value (coefficient or force, as the law's quantity).
     """
     if code == 0:
         return stribeck_jit(v, p[i0], p[i0 + 1], p[i0 + 2], p[i0 + 3])

@@ -58,6 +58,20 @@ def fork_map(func: Callable[[T], R], items: Iterable[T], workers: int = 1) -> li
 
     ``workers <= 1`` (or fewer than two items) runs in this process. Not reentrant: ``func``
     must not call :func:`fork_map` itself.
+
+    Parameters
+    ----------
+    func : callable
+        Function of one item (must not call :func:`fork_map`).
+    items : iterable
+        The items.
+    workers : int
+        Forked processes (<= 1: this process).
+
+    Returns
+    -------
+    list
+        ``func(item)`` for every item, in order.
     """
     global _TASK
     todo = list(items)

@@ -30,7 +30,18 @@ __all__ = ["job_log", "RESOURCE_PREFIX", "resource_line"]
 
 @contextlib.contextmanager
 def job_log(path: str | os.PathLike[str] | None) -> Iterator[logging.Logger]:
-    """Route ``logging`` and warnings to ``path`` (and stderr) for one job."""
+    """Route ``logging`` and warnings to ``path`` (and stderr) for one job.
+
+    Parameters
+    ----------
+    path : str or os.PathLike or None
+        The job's log file (None: stderr only).
+
+    Returns
+    -------
+    Iterator[logging.Logger]
+        The package logger, for the ``with`` block.
+    """
     handlers: list[logging.Handler] = [logging.StreamHandler(sys.stderr)]
     if path:
         os.makedirs(os.path.dirname(os.fspath(path)) or ".", exist_ok=True)

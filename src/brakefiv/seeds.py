@@ -30,6 +30,18 @@ def rng(seed: int, *keys: object) -> np.random.Generator:
 
     ``keys`` are normalised (floats that are integers become ints) so that
     ``rng(1, 20.0)`` and ``rng(1, 20)`` are the same stream.
+
+    Parameters
+    ----------
+    seed : int
+        The config's seed.
+    *keys
+        What the stream is for (stage, campaign, temperature, ...).
+
+    Returns
+    -------
+    numpy.random.Generator
+        A PCG64 generator independent of every other (seed, keys).
     """
     norm = [int(k) if isinstance(k, float) and k.is_integer() else k for k in keys]
     return np.random.default_rng(seed_sequence(seed, *norm))

@@ -33,12 +33,34 @@ KMH_PER_MS = 3.6
 
 
 def kmh_to_ms(speed_kmh):  # noqa: ANN001, ANN201 - scalars and arrays alike
-    """Speed in km/h -> m/s (``speed / 3.6``); works on floats and numpy arrays."""
+    """Speed in km/h -> m/s (``speed / 3.6``); works on floats and numpy arrays.
+
+    Parameters
+    ----------
+    speed_kmh : float or numpy.ndarray
+        Speed [km/h].
+
+    Returns
+    -------
+    float or numpy.ndarray
+        Speed [m/s].
+    """
     return speed_kmh / KMH_PER_MS
 
 
 def ms_to_kmh(speed_ms):  # noqa: ANN001, ANN201
-    """Speed in m/s -> km/h (``speed * 3.6``); works on floats and numpy arrays."""
+    """Speed in m/s -> km/h (``speed * 3.6``); works on floats and numpy arrays.
+
+    Parameters
+    ----------
+    speed_ms : float or numpy.ndarray
+        Speed [m/s].
+
+    Returns
+    -------
+    float or numpy.ndarray
+        Speed [km/h].
+    """
     return speed_ms * KMH_PER_MS
 
 
@@ -60,7 +82,20 @@ def angular_speed(speed_kmh, wheel_radius):  # noqa: ANN001, ANN201
 
 
 def speed_from_angular(omega, wheel_radius):  # noqa: ANN001, ANN201
-    """Vehicle-equivalent speed ``V = omega r_w 3.6`` [km/h] from disc angular speed [rad/s]."""
+    """Vehicle-equivalent speed ``V = omega r_w 3.6`` [km/h] from disc angular speed [rad/s].
+
+    Parameters
+    ----------
+    omega : float or numpy.ndarray
+        Disc angular speed [rad/s].
+    wheel_radius : float
+        Wheel radius [m].
+
+    Returns
+    -------
+    float or numpy.ndarray
+        Vehicle-equivalent speed [km/h].
+    """
     return omega * wheel_radius * KMH_PER_MS
 
 

@@ -393,7 +393,18 @@ def calibrate_condition(
 
 
 def read_calibration(path: str | os.PathLike[str]) -> dict[str, Any]:
-    """A calibration document written by :func:`calibrate_condition` (InputDataError if not)."""
+    """A calibration document written by :func:`calibrate_condition` (InputDataError if not).
+
+    Parameters
+    ----------
+    path : str or os.PathLike
+        ``vibration.json`` of the calibration stage.
+
+    Returns
+    -------
+    dict
+        The calibration document (``brakefiv-vibration-calibration/2``).
+    """
     from brakefiv.io import read_json
 
     try:
@@ -415,7 +426,18 @@ def read_calibration(path: str | os.PathLike[str]) -> dict[str, Any]:
 
 
 def central_mode(cal: Mapping[str, Any]) -> Mode:
-    """The calibration's central parameter set as a :class:`~brakefiv.calibrate.model.Mode`."""
+    """The calibration's central parameter set as a :class:`~brakefiv.calibrate.model.Mode`.
+
+    Parameters
+    ----------
+    cal : Mapping
+        A calibration document (:func:`read_calibration`).
+
+    Returns
+    -------
+    Mode
+        The pad mode of the calibration's central parameter set.
+    """
     t = cal["tangential"]
     return Mode(
         float(t["frequency"]),
@@ -426,7 +448,20 @@ def central_mode(cal: Mapping[str, Any]) -> Mode:
 
 
 def draw_modes(cal: Mapping[str, Any], n: int | None = None) -> list[Mode]:
-    """The calibration's predictive draws as modes (the first ``n``; all by default)."""
+    """The calibration's predictive draws as modes (the first ``n``; all by default).
+
+    Parameters
+    ----------
+    cal : Mapping
+        A calibration document.
+    n : int or None
+        Number of draws (all when None).
+
+    Returns
+    -------
+    list of Mode
+        One pad mode per predictive draw, in the document's order.
+    """
     dr = cal["draws"]
     central = central_mode(cal)
     f0 = central.forcing

@@ -92,7 +92,20 @@ def _settings(ds: xr.Dataset) -> dict[str, Any]:
 def read_condition(path: str | os.PathLike[str], cfg: Mapping[str, Any]) -> Condition:
     """Read a stop condition file; InputDataError naming the file and the variable or attribute
     it lacks. ``cfg`` gives the RMS window and Welch segment of files without
-    ``preprocess_settings``."""
+    ``preprocess_settings``.
+
+    Parameters
+    ----------
+    path : str or os.PathLike
+        Per-condition preprocessed stop file.
+    cfg : Mapping
+        The ``calibrate:`` section (RMS window and Welch segment of older files).
+
+    Returns
+    -------
+    Condition
+        Runs, RMS and PSD per run, geometry and settings of the stop condition.
+    """
     src = os.fspath(path)
     try:
         with xr.open_dataset(src) as ds:
@@ -185,7 +198,24 @@ def fit_band(cond: Condition, cfg: Mapping[str, Any]) -> tuple[float, float]:
 
 
 def geometry(cond: Condition, rows: np.ndarray, mass: float, subdivisions: int) -> StopGeometry:
-    """The speed bins as the runs ``rows`` saw them: speeds per bin, time per run and fraction."""
+    """The speed bins as the runs ``rows`` saw them: speeds per bin, time per run and fraction.
+
+    Parameters
+    ----------
+    cond : Condition
+        The stop condition (:func:`read_condition`).
+    rows : numpy.ndarray
+        Indices of the runs (usually the training runs).
+    mass : float
+        Pad mass [kg].
+    subdivisions : int
+        Speed points per bin.
+
+    Returns
+    -------
+    StopGeometry
+        Speeds per bin [km/h], time per run and fraction, for the runs ``rows``.
+    """
     win = cond.windows[rows]
     n_runs = max(int(np.sum(np.any(win > 0, axis=1))), 1)
     total = np.sum(win, axis=0)

@@ -227,6 +227,24 @@ def forcing_series(
     Per law: Gaussian white noise shaped in the frequency domain to ``level x shape`` and
     modulated by ``sqrt((v / v_ref)^b)`` (the speed changes little over a period of the mode).
     One-sided PSD of unit white noise at step ``dt`` is ``2 dt``.
+
+    Parameters
+    ----------
+    forcing : Forcing
+        The calibrated forcing family and its parameters.
+    speed_kmh : sequence of float
+        Speed [km/h] at every sample.
+    dt : float
+        Sample interval [s].
+    rng : numpy.random.Generator
+        Random generator of the noise.
+    band : tuple of float or None
+        Frequency band [Hz] (default: the forcing's).
+
+    Returns
+    -------
+    numpy.ndarray
+        Acceleration-equivalent pad forcing [m s-2], one value per sample.
     """
     v = np.clip(np.asarray(speed_kmh, dtype=float), 1e-6, None)
     n = v.size

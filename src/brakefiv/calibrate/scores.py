@@ -30,21 +30,60 @@ __all__ = [
 
 
 def nanmean(x: np.ndarray, axis: int = 0) -> np.ndarray:
-    """``np.nanmean`` without the warning for all-NaN slices (bins no run reaches: NaN)."""
+    """``np.nanmean`` without the warning for all-NaN slices (bins no run reaches: NaN).
+
+    Parameters
+    ----------
+    x : numpy.ndarray
+        Values with NaN.
+    axis : int
+        Axis of the mean.
+
+    Returns
+    -------
+    numpy.ndarray
+        The mean, NaN where a slice has no value.
+    """
     with warnings.catch_warnings():
         warnings.simplefilter("ignore", RuntimeWarning)
         return np.nanmean(x, axis=axis)
 
 
 def nanstd(x: np.ndarray, axis: int = 0) -> np.ndarray:
-    """Sample std (ddof = 1) ignoring NaN, NaN (no warning) where fewer than two values."""
+    """Sample std (ddof = 1) ignoring NaN, NaN (no warning) where fewer than two values.
+
+    Parameters
+    ----------
+    x : numpy.ndarray
+        Values with NaN.
+    axis : int
+        Axis of the std.
+
+    Returns
+    -------
+    numpy.ndarray
+        The sample std, NaN where a slice has fewer than two values.
+    """
     with warnings.catch_warnings():
         warnings.simplefilter("ignore", RuntimeWarning)
         return np.nanstd(x, axis=axis, ddof=1)
 
 
 def run_mean(rms_runs: np.ndarray, rows: np.ndarray) -> np.ndarray:
-    """Across-run mean per bin of the rows ``rows`` (NaN where no run has a value)."""
+    """Across-run mean per bin of the rows ``rows`` (NaN where no run has a value).
+
+    Parameters
+    ----------
+    rms_runs : numpy.ndarray
+        RMS (run x speed bin), NaN where a run has no value.
+    rows : numpy.ndarray
+        Runs to average (indices or a boolean mask).
+
+    Returns
+    -------
+    numpy.ndarray
+        Mean per speed bin.
+    """
     x = np.asarray(rms_runs, dtype=float)[rows]
     n = np.sum(np.isfinite(x), axis=0)
     s = np.nansum(x, axis=0)
@@ -58,6 +97,18 @@ def rmse_percent(sim: np.ndarray, exp: np.ndarray) -> dict[str, float]:
     ``rmse = sqrt(mean_b (sim_b - exp_b)^2)`` over the speed bins b where both are finite;
     as a percentage of the range of the measured curve (``nrmse_range``) and of its mean
     (``nrmse_mean``).
+
+    Parameters
+    ----------
+    sim : numpy.ndarray
+        Predicted RMS per speed bin [m s-2].
+    exp : numpy.ndarray
+        Measured RMS per speed bin [m s-2].
+
+    Returns
+    -------
+    dict
+        ``rmse`` [m s-2], ``nrmse_range`` and ``nrmse_mean`` [%], ``bins`` compared.
     """
     sim, exp = np.asarray(sim, dtype=float), np.asarray(exp, dtype=float)
     ok = np.isfinite(sim) & np.isfinite(exp)
@@ -75,7 +126,20 @@ def rmse_percent(sim: np.ndarray, exp: np.ndarray) -> dict[str, float]:
 
 
 def scores(curves: dict[str, np.ndarray], measured: np.ndarray) -> dict[str, dict[str, float]]:
-    """:func:`rmse_percent` of every predictor curve against one measured curve."""
+    """:func:`rmse_percent` of every predictor curve against one measured curve.
+
+    Parameters
+    ----------
+    curves : dict
+        Predictor name -> curve per speed bin.
+    measured : numpy.ndarray
+        Measured curve per speed bin.
+
+    Returns
+    -------
+    dict
+        Predictor name -> :func:`rmse_percent` result.
+    """
     return {name: rmse_percent(np.asarray(c, dtype=float), measured) for name, c in curves.items()}
 
 
@@ -111,7 +175,20 @@ def exponential_fit(v: np.ndarray, y: np.ndarray) -> tuple[float, float, float]:
 def null_curves(speed: np.ndarray, train_curve: np.ndarray) -> dict[str, np.ndarray]:
     """The null predictors of an RMS-vs-speed curve, fitted on the training runs' mean curve:
     ``zero``, ``constant_mean`` (its mean over bins), ``training_mean_curve`` (copied) and
-    ``exponential_3p`` (``a + b exp(-v / c)``)."""
+    ``exponential_3p`` (``a + b exp(-v / c)``).
+
+    Parameters
+    ----------
+    speed : numpy.ndarray
+        Speed bin centres [km/h].
+    train_curve : numpy.ndarray
+        Training runs' mean RMS per bin [m s-2].
+
+    Returns
+    -------
+    dict
+        Null name -> predicted curve on ``speed``.
+    """
     t = np.asarray(train_curve, dtype=float)
     a, b, c = exponential_fit(speed, t)
     const = float(np.nanmean(t)) if np.isfinite(t).any() else math.nan
@@ -125,7 +202,20 @@ def null_curves(speed: np.ndarray, train_curve: np.ndarray) -> dict[str, np.ndar
 
 def level_difference_db(measured_runs: np.ndarray, sim_runs: np.ndarray) -> dict[str, float]:
     """Measured minus simulated level [dB]: mean over runs of 20 log10 RMS in each bin, then
-    the mean (and RMS) over the bins where both have a value."""
+    the mean (and RMS) over the bins where both have a value.
+
+    Parameters
+    ----------
+    measured_runs : numpy.ndarray
+        Measured RMS (run x speed bin) [m s-2].
+    sim_runs : numpy.ndarray
+        Simulated RMS (stop x speed bin) [m s-2].
+
+    Returns
+    -------
+    dict
+        ``mean_db``, ``rms_db`` and ``bins`` (bins compared).
+    """
     with np.errstate(divide="ignore", invalid="ignore"):
         md = nanmean(np.where(measured_runs > 0, 20 * np.log10(measured_runs), np.nan))
         sd = nanmean(np.where(sim_runs > 0, 20 * np.log10(sim_runs), np.nan))
@@ -144,7 +234,28 @@ def welch_psd(
     t: np.ndarray, a: np.ndarray, segment: float, overlap: float, freq: np.ndarray, window: str = "hann"
 ) -> np.ndarray:
     """One-sided Welch PSD [m2 s-4 Hz-1] of ``a`` (``window``, ``segment`` [s], ``overlap``
-    fraction) interpolated onto ``freq`` [Hz] (NaN above the Nyquist frequency)."""
+    fraction) interpolated onto ``freq`` [Hz] (NaN above the Nyquist frequency).
+
+    Parameters
+    ----------
+    t : numpy.ndarray
+        Time [s] (uniform).
+    a : numpy.ndarray
+        Acceleration [m s-2].
+    segment : float
+        Welch segment [s].
+    overlap : float
+        Segment overlap fraction.
+    freq : numpy.ndarray
+        Output frequencies [Hz].
+    window : str
+        Window name (scipy).
+
+    Returns
+    -------
+    numpy.ndarray
+        PSD [m2 s-4 Hz-1] on ``freq``.
+    """
     from scipy.signal import welch
 
     fs = 1.0 / float(t[1] - t[0])
@@ -154,7 +265,24 @@ def welch_psd(
 
 
 def dominant(freq: np.ndarray, psd: np.ndarray, fmin: float, fmax: float) -> float:
-    """Frequency [Hz] of the PSD maximum in ``[fmin, fmax]`` (NaN if none)."""
+    """Frequency [Hz] of the PSD maximum in ``[fmin, fmax]`` (NaN if none).
+
+    Parameters
+    ----------
+    freq : numpy.ndarray
+        Frequencies [Hz].
+    psd : numpy.ndarray
+        PSD on ``freq``.
+    fmin : float
+        Lower end of the search band [Hz].
+    fmax : float
+        Upper end [Hz].
+
+    Returns
+    -------
+    float
+        Frequency of the maximum [Hz], NaN without finite values in the band.
+    """
     band = (freq >= fmin) & (freq <= fmax) & np.isfinite(psd)
     return float(freq[band][np.argmax(psd[band])]) if band.any() else math.nan
 
@@ -171,7 +299,22 @@ def band_power(freq: np.ndarray, psd: np.ndarray, lo: float, hi: float) -> np.nd
 
 def run_rms(t: np.ndarray, a: np.ndarray, window: float) -> float:
     """RMS [m s-2] of a constant-speed record as the preprocessing computes it: windows of
-    ``window`` [s] with their mean removed, ``sqrt(mean of the windows' rms^2)``."""
+    ``window`` [s] with their mean removed, ``sqrt(mean of the windows' rms^2)``.
+
+    Parameters
+    ----------
+    t : numpy.ndarray
+        Time [s].
+    a : numpy.ndarray
+        Acceleration [m s-2].
+    window : float
+        RMS window [s].
+
+    Returns
+    -------
+    float
+        RMS [m s-2].
+    """
     dt = float(t[1] - t[0])
     n = max(int(round(window / dt)), 2)
     k = a.size // n

@@ -19,7 +19,24 @@ def calibrate_friction(
     pre_cond_path: str, identify_cfg: Mapping[str, Any], cfg: Mapping[str, Any], campaign: str
 ) -> dict[str, Any]:
     """Rule ``calibrate_friction``: the friction law of the stop condition's training runs
-    (``params_train.json``, :func:`brakefiv.calibrate.friction.identify_training`)."""
+    (``params_train.json``, :func:`brakefiv.calibrate.friction.identify_training`).
+
+    Parameters
+    ----------
+    pre_cond_path : str
+        Per-condition preprocessed stop file (PRE_COND).
+    identify_cfg : Mapping
+        The ``identify:`` config section (law, GA and refinement settings).
+    cfg : Mapping
+        The ``calibrate:`` config section (``heldout_every``, seed).
+    campaign : str
+        Campaign name (seeds, document).
+
+    Returns
+    -------
+    dict
+        ``params_train.json``: the law identified on the training runs only, with ``fitted_on``.
+    """
     cond = read_condition(pre_cond_path, cfg)
     train = cond.train_mask(int(cfg["heldout_every"]))
     runs = [int(r) for r in cond.runs[np.flatnonzero(train)]]
@@ -32,5 +49,24 @@ def calibrate_vibration(
     pre_cond_path: str, friction_path: str, cfg: Mapping[str, Any], campaign: str, workers: int = 1
 ) -> dict[str, Any]:
     """Rule ``calibrate_vibration``: the calibration document of one stop condition
-    (:func:`brakefiv.calibrate.condition.calibrate_condition`)."""
+    (:func:`brakefiv.calibrate.condition.calibrate_condition`).
+
+    Parameters
+    ----------
+    pre_cond_path : str
+        Per-condition preprocessed stop file (PRE_COND).
+    friction_path : str
+        ``params_train.json`` of :func:`calibrate_friction`.
+    cfg : Mapping
+        The ``calibrate:`` config section plus ``pad_mass`` [kg].
+    campaign : str
+        Campaign name (seeds, document).
+    workers : int
+        Processes for the families' fits and folds (the document does not depend on it).
+
+    Returns
+    -------
+    dict
+        The calibration document ``vibration.json``.
+    """
     return calibrate_condition(pre_cond_path, read_json(friction_path), cfg, campaign, workers)

@@ -466,6 +466,31 @@ def validation(
 
     ``cfg``: the ``calibrate:`` section plus ``rmse_threshold`` [%] (``simulate.claims``, paper
     A's Fig. 11 criterion).
+
+    Parameters
+    ----------
+    cal : Mapping
+        The calibration document (:func:`brakefiv.calibrate.condition.read_calibration`).
+    friction_path : str
+        ``params_train.json`` the calibration used (cited in the document).
+    stop_cond_path : str
+        Per-condition preprocessed stop file.
+    stop_path : str
+        ``stop.nc`` of the simulate stage (calibrated stops and predictive intervals).
+    drags_path : str or None
+        ``drags.nc`` of the simulate stage, or None without drags.
+    cfg : Mapping
+        The ``calibrate:`` section plus ``rmse_threshold`` [%].
+    campaign : str
+        Campaign name.
+    source : str
+        ``synthetic`` or ``files``.
+
+    Returns
+    -------
+    dict
+        ``validation.json`` (``brakefiv-validation/1``): training and held-out runs, and one
+        criterion per check with its value, threshold, interval and nulls.
     """
     pred_cfg = cfg["predictive"]
     level, p_min = float(pred_cfg["level"]), float(pred_cfg["branch_min_probability"])

@@ -86,7 +86,17 @@ def gains(doc: Mapping, path: str | os.PathLike[str]) -> None:
 
 
 def draw_all(json_path: str, residuals_path: str, outputs: Mapping[str, str]) -> None:
-    """Draw every diagnosis figure; ``outputs`` maps figure name -> PNG path."""
+    """Draw every diagnosis figure; ``outputs`` maps figure name -> PNG path.
+
+    Parameters
+    ----------
+    json_path : str
+        ``diagnosis.json`` of the diagnose stage.
+    residuals_path : str
+        ``residuals.nc`` of the diagnose stage.
+    outputs : Mapping[str, str]
+        Figure name -> PNG path.
+    """
     doc = read_json(json_path)
     with xr.open_dataset(residuals_path, engine="netcdf4") as ds:
         resid = ds.load()

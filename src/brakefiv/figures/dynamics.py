@@ -485,7 +485,24 @@ def _open(path: str) -> xr.Dataset:
 
 def draw(figure: str, inputs: dict[str, Any], cfg: dict[str, Any], temps: list[float]) -> Any:
     """Dispatch for the figure rules: ``figure`` is fig10 ... fig15, stability or bifurcation;
-    ``inputs`` maps the rule's named inputs to paths, ``cfg`` is the simulate config section."""
+    ``inputs`` maps the rule's named inputs to paths, ``cfg`` is the simulate config section.
+
+    Parameters
+    ----------
+    figure : str
+        ``fig10`` ... ``fig15``, ``stability`` or ``bifurcation``.
+    inputs : dict
+        The rule's named inputs -> paths.
+    cfg : dict
+        The ``simulate`` config section.
+    temps : list of float
+        Identified temperatures [degC] of the campaign.
+
+    Returns
+    -------
+    matplotlib.figure.Figure
+        The figure (saved by the rule script).
+    """
     hi, lo = float(cfg["constant"]["high_speed"]), float(cfg["constant"]["low_speed"])
     if figure == "fig10":
         a = cfg["train"]["adhesion"]

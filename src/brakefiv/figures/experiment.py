@@ -220,7 +220,19 @@ def experiment_figure(
     out_path: str | os.PathLike[str],
     settings: Mapping[str, Any],
 ) -> None:
-    """Draw paper A Fig. ``number`` (3-6) from the stop PRE_COND files and save it as PNG."""
+    """Draw paper A Fig. ``number`` (3-6) from the stop PRE_COND files and save it as PNG.
+
+    Parameters
+    ----------
+    number : int
+        Paper A figure number, 3 to 6.
+    condition_paths : sequence of str or os.PathLike
+        The stop PRE_COND files, one per temperature.
+    out_path : str or os.PathLike
+        PNG to write.
+    settings : Mapping
+        The figure's config (``figures`` section).
+    """
     if number not in FIGURES:
         raise ValueError(f"paper A experimental figures are 3-6, got {number}")
     conds = load_conditions(condition_paths)

@@ -23,6 +23,15 @@ def fig8(
 
     ``data[temp]`` holds ``v`` [m/s] and ``mu`` [1]; ``summaries[temp]`` the stage
     summary (refined parameters and paper A's e and R2).
+
+    Parameters
+    ----------
+    data : Mapping
+        Temperature -> ``{'v': [m/s], 'mu': [1]}`` (all stops).
+    summaries : Mapping
+        Temperature -> the identify stage's summary (refined parameters, e and R2).
+    path : str or os.PathLike
+        PNG to write.
     """
     temps = list(data)
     fig, axes = plt.subplots(1, len(temps), figsize=(4.2 * len(temps), 3.4), squeeze=False, sharey=True)
@@ -56,7 +65,15 @@ def ga_convergence(
     histories: Mapping[str, Sequence[Sequence[float]]],
     path: str | os.PathLike[str],
 ) -> None:
-    """Best SSR against generation for every GA seed (stand-in for paper A Fig. 7)."""
+    """Best SSR against generation for every GA seed (stand-in for paper A Fig. 7).
+
+    Parameters
+    ----------
+    histories : Mapping
+        Temperature -> per GA seed the best SSR of every generation.
+    path : str or os.PathLike
+        PNG to write.
+    """
     temps = list(histories)
     fig, axes = plt.subplots(1, len(temps), figsize=(4.2 * len(temps), 3.2), squeeze=False)
     for ax, t in zip(axes[0], temps, strict=True):

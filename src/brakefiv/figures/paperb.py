@@ -42,7 +42,15 @@ def save_figure(fig: plt.Figure, path: Path) -> None:
 
 
 def fig1_ema(ema: pd.DataFrame, path: Path) -> None:
-    """Stand-in for Fig. 1 (EMA spectrum): the eight EMA lines of Table 1 as a stem plot."""
+    """Stand-in for Fig. 1 (EMA spectrum): the eight EMA lines of Table 1 as a stem plot.
+
+    Parameters
+    ----------
+    ema : pandas.DataFrame
+        Table 1 (:func:`brakefiv.paperb.tables.load_ema`).
+    path : str or os.PathLike
+        PNG to write.
+    """
     fig, ax = plt.subplots(figsize=(6, 3))
     ax.stem(ema["frequency_hz"], ema["amplitude_m"] * 1e6, basefmt=" ")
     for _, r in ema.iterrows():
@@ -60,7 +68,17 @@ def fig1_ema(ema: pd.DataFrame, path: Path) -> None:
 
 
 def fig2_oscillation(disc: Mapping[str, xr.Dataset], plot_duration: float, path: Path) -> None:
-    """Fig. 2 analogue: disc oscillation w_d(x_obs, t) for R1-R4."""
+    """Fig. 2 analogue: disc oscillation w_d(x_obs, t) for R1-R4.
+
+    Parameters
+    ----------
+    disc : Mapping[str, xarray.Dataset]
+        Speed -> disc result of :func:`brakefiv.paperb.stage.run_disc`.
+    plot_duration : float
+        Time span drawn [s].
+    path : str or os.PathLike
+        PNG to write.
+    """
     fig, axes = plt.subplots(len(disc), 1, figsize=(7, 1.8 * len(disc)), sharex=True)
     for ax, (s, ds) in zip(np.atleast_1d(axes), disc.items(), strict=True):
         sel = ds["time"].values <= plot_duration
@@ -72,7 +90,15 @@ def fig2_oscillation(disc: Mapping[str, xr.Dataset], plot_duration: float, path:
 
 
 def fig3_spectra(disc: Mapping[str, xr.Dataset], path: Path) -> None:
-    """Fig. 3 analogue: amplitude spectra per speed with the analytic lines f_n -/+ w1/2pi."""
+    """Fig. 3 analogue: amplitude spectra per speed with the analytic lines f_n -/+ w1/2pi.
+
+    Parameters
+    ----------
+    disc : Mapping[str, xarray.Dataset]
+        Speed -> disc result of :func:`brakefiv.paperb.stage.run_disc`.
+    path : str or os.PathLike
+        PNG to write.
+    """
     fig, axes = plt.subplots(len(disc), 1, figsize=(7, 1.9 * len(disc)), sharex=True)
     for ax, (s, ds) in zip(np.atleast_1d(axes), disc.items(), strict=True):
         ax.plot(ds["frequency"], ds["amplitude"] * 1e6, lw=0.7, color=SPEED_COLOURS.get(s))
@@ -85,7 +111,17 @@ def fig3_spectra(disc: Mapping[str, xr.Dataset], path: Path) -> None:
 
 
 def fig4_combined(disc: Mapping[str, xr.Dataset], ema: pd.DataFrame, path: Path) -> None:
-    """Fig. 4 analogue: the four spectra overlaid, EMA lines in grey."""
+    """Fig. 4 analogue: the four spectra overlaid, EMA lines in grey.
+
+    Parameters
+    ----------
+    disc : Mapping[str, xarray.Dataset]
+        Speed -> disc result of :func:`brakefiv.paperb.stage.run_disc`.
+    ema : pandas.DataFrame
+        Table 1 (EMA lines).
+    path : str or os.PathLike
+        PNG to write.
+    """
     fig, ax = plt.subplots(figsize=(7, 3.2))
     for f in ema["frequency_hz"]:
         ax.axvline(f, color="0.7", lw=0.8)
@@ -99,7 +135,15 @@ def fig4_combined(disc: Mapping[str, xr.Dataset], ema: pd.DataFrame, path: Path)
 
 
 def fig5_accuracy(t4: pd.DataFrame, path: Path) -> None:
-    """Fig. 5 analogue: simulated peak frequency against EMA, ours and the paper's Table 4."""
+    """Fig. 5 analogue: simulated peak frequency against EMA, ours and the paper's Table 4.
+
+    Parameters
+    ----------
+    t4 : pandas.DataFrame
+        Table 4 analogue of :func:`brakefiv.paperb.stage.disc_tables`.
+    path : str or os.PathLike
+        PNG to write.
+    """
     fig, ax = plt.subplots(figsize=(5, 4.5))
     lim = [0, t4["ema_hz"].max() * 1.15]
     ax.plot(lim, lim, color="k", lw=0.8, label="y = x")
@@ -117,7 +161,17 @@ def fig5_accuracy(t4: pd.DataFrame, path: Path) -> None:
 
 
 def fig6_schematic(t6: PadParameters, points: np.ndarray, path: Path) -> None:
-    """Stand-in for Fig. 6: the pad beam, the 18 points of Table 5, the pistons and foundation."""
+    """Stand-in for Fig. 6: the pad beam, the 18 points of Table 5, the pistons and foundation.
+
+    Parameters
+    ----------
+    t6 : PadParameters
+        Table 6 (:func:`brakefiv.paperb.tables.load_pad`).
+    points : numpy.ndarray
+        Table 5's points u [m].
+    path : str or os.PathLike
+        PNG to write.
+    """
     fig, ax = plt.subplots(figsize=(7, 2.6))
     L = t6.length * 1e3
     ax.add_patch(plt.Rectangle((0, 0), L, 4, color="0.75"))
@@ -146,7 +200,15 @@ def fig6_schematic(t6: PadParameters, points: np.ndarray, path: Path) -> None:
 
 
 def fig7_loop(pad: Mapping[tuple[str, str], xr.Dataset], path: Path) -> None:
-    """Fig. 7 analogue: the closed-loop time simulation, w_b(x_obs, t) per speed and variant."""
+    """Fig. 7 analogue: the closed-loop time simulation, w_b(x_obs, t) per speed and variant.
+
+    Parameters
+    ----------
+    pad : Mapping[tuple[str, str], xarray.Dataset]
+        (variant, speed) -> pad result of :func:`brakefiv.paperb.stage.run_pad`.
+    path : str or os.PathLike
+        PNG to write.
+    """
     speeds = sorted({s for _, s in pad})
     variants = sorted({v for v, _ in pad})
     fig, axes = plt.subplots(
@@ -176,7 +238,15 @@ def fig7_loop(pad: Mapping[tuple[str, str], xr.Dataset], path: Path) -> None:
 
 
 def fig8_conditions(speeds: Mapping[str, float], path: Path) -> None:
-    """Stand-in for Fig. 8 (dynamometer photo): the test conditions R1-R4 of Table 2."""
+    """Stand-in for Fig. 8 (dynamometer photo): the test conditions R1-R4 of Table 2.
+
+    Parameters
+    ----------
+    speeds : Mapping[str, float]
+        Table 2: speed name -> rotation [rad/s].
+    path : str or os.PathLike
+        PNG to write.
+    """
     fig, ax = plt.subplots(figsize=(5, 3))
     names = list(speeds)
     vals = np.array([speeds[s] for s in names])
@@ -198,7 +268,17 @@ def fig8_conditions(speeds: Mapping[str, float], path: Path) -> None:
 
 
 def fig9_pad_spectra(pad: Mapping[tuple[str, str], xr.Dataset], t7: pd.DataFrame, path: Path) -> None:
-    """Fig. 9 analogue: FFT of the pad motion per speed and variant, Table 7 lines as ticks."""
+    """Fig. 9 analogue: FFT of the pad motion per speed and variant, Table 7 lines as ticks.
+
+    Parameters
+    ----------
+    pad : Mapping[tuple[str, str], xarray.Dataset]
+        (variant, speed) -> pad result of :func:`brakefiv.paperb.stage.run_pad`.
+    t7 : pandas.DataFrame
+        Table 7 (dynamometer lines).
+    path : str or os.PathLike
+        PNG to write.
+    """
     speeds = sorted({s for _, s in pad})
     variants = sorted({v for v, _ in pad})
     fig, axes = plt.subplots(len(speeds), 1, figsize=(7, 2.0 * len(speeds)), sharex=True)
@@ -220,7 +300,15 @@ def fig9_pad_spectra(pad: Mapping[tuple[str, str], xr.Dataset], t7: pd.DataFrame
 
 
 def fig10_experiment(t7: pd.DataFrame, path: Path) -> None:
-    """Stand-in for Fig. 10: Table 7's dynamometer lines drawn as a line spectrum per speed."""
+    """Stand-in for Fig. 10: Table 7's dynamometer lines drawn as a line spectrum per speed.
+
+    Parameters
+    ----------
+    t7 : pandas.DataFrame
+        Table 7 (:func:`brakefiv.paperb.tables.load_dynamometer`).
+    path : str or os.PathLike
+        PNG to write.
+    """
     speeds = sorted(t7["speed"].unique())
     fig, axes = plt.subplots(len(speeds), 1, figsize=(7, 1.5 * len(speeds)), sharex=True)
     for ax, s in zip(np.atleast_1d(axes), speeds, strict=True):
@@ -234,7 +322,15 @@ def fig10_experiment(t7: pd.DataFrame, path: Path) -> None:
 
 
 def fig11_accuracy(match: pd.DataFrame, path: Path) -> None:
-    """Fig. 11 analogue: experiment vs nearest prediction per speed, ours and the paper's."""
+    """Fig. 11 analogue: experiment vs nearest prediction per speed, ours and the paper's.
+
+    Parameters
+    ----------
+    match : pandas.DataFrame
+        Table 7 analogue of :func:`brakefiv.paperb.stage.run_matching`.
+    path : str or os.PathLike
+        PNG to write.
+    """
     speeds = sorted(match["speed"].unique())
     fig, axes = plt.subplots(1, len(speeds), figsize=(3 * len(speeds), 3.2))
     for ax, s in zip(np.atleast_1d(axes), speeds, strict=True):
@@ -255,7 +351,19 @@ def fig11_accuracy(match: pd.DataFrame, path: Path) -> None:
 
 
 def fig_null_baseline(dist: xr.Dataset, summary: pd.DataFrame, variants: list[str], path: Path) -> None:
-    """Null baseline: distribution of the mean error of random lines, with paper/ours/comb marked."""
+    """Null baseline: distribution of the mean error of random lines, with paper/ours/comb marked.
+
+    Parameters
+    ----------
+    dist : xarray.Dataset
+        Random-line distributions of :func:`brakefiv.paperb.stage.run_matching`.
+    summary : pandas.DataFrame
+        Per-speed summary of :func:`brakefiv.paperb.stage.run_matching`.
+    variants : list of str
+        Pad variants drawn.
+    path : str or os.PathLike
+        PNG to write.
+    """
     speeds = list(dist["speed"].values)
     fig, axes = plt.subplots(1, len(speeds), figsize=(3 * len(speeds), 3.0))
     for ax, s in zip(np.atleast_1d(axes), speeds, strict=True):

@@ -40,7 +40,15 @@ def temperature_colour(temp: float) -> str:
 
 
 def save_figure(fig: Any, path: str | os.PathLike[str]) -> None:
-    """Save ``fig`` atomically as PNG with fixed metadata (bit-identical rebuilds)."""
+    """Save ``fig`` atomically as PNG with fixed metadata (bit-identical rebuilds).
+
+    Parameters
+    ----------
+    fig : matplotlib.figure.Figure
+        The figure (closed after saving).
+    path : str or os.PathLike
+        PNG to write.
+    """
     with atomic_path(path) as tmp:
         fig.savefig(tmp, format="png", metadata={"Software": None})
     plt.close(fig)

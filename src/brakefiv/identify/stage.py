@@ -130,6 +130,19 @@ def load_mu_v(path: str | Path, velocity: str = "bin_mean") -> dict[str, Any]:
     ``velocity = "bin_mean"`` uses ``mu_v_sliding_speed(run, sliding_speed)`` (mean
     sliding speed of the samples in each bin) when the file has it, else the bin
     centres ``sliding_speed``; ``"bin_centre"`` always uses the centres.
+
+    Parameters
+    ----------
+    path : str or pathlib.Path
+        Per-condition preprocessed stop file.
+    velocity : str
+        ``bin_mean`` or ``bin_centre`` (above).
+
+    Returns
+    -------
+    dict
+        ``v`` [m/s], ``mu`` [1], ``runs`` (run of each point), ``run_ids``, the file's
+        ``attrs`` and the bin ``centres`` [m/s].
     """
     path = Path(path)
     with xr.open_dataset(path) as ds:

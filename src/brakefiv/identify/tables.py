@@ -52,7 +52,18 @@ MEASURES = ("e_pct", "e_sum_pct", "r2_pct")
 
 
 def read_paper_table(path: str | Path) -> pd.DataFrame:
-    """Transcribed paper A Table 1 (``resources/paperA_table1.csv``)."""
+    """Transcribed paper A Table 1 (``resources/paperA_table1.csv``).
+
+    Parameters
+    ----------
+    path : str or pathlib.Path
+        ``resources/paperA_table1.csv``.
+
+    Returns
+    -------
+    pandas.DataFrame
+        Columns ``temperature``, ``parameter``, ``reading``, ``value`` (and the text's statements).
+    """
     df = pd.read_csv(path)
     need = {"temperature", "parameter", "value", "reading"}
     if not need <= set(df.columns):
@@ -494,7 +505,21 @@ def table1_outputs(
     outputs: Mapping[str, str],
     campaign: str,
 ) -> None:
-    """Write ``paperA_table1.csv/.md`` and ``identify_methods.csv/.md`` (rule identify_table1)."""
+    """Write ``paperA_table1.csv/.md`` and ``identify_methods.csv/.md`` (rule identify_table1).
+
+    Parameters
+    ----------
+    summaries : Mapping
+        Temperature -> the identify stage's summary.
+    paper : pandas.DataFrame
+        Transcribed Table 1 (:func:`read_paper_table`).
+    truth_files : list of str
+        Ground-truth files of a synthetic campaign (scorecard only; may be empty).
+    outputs : Mapping[str, str]
+        Paths of the CSV and Markdown outputs.
+    campaign : str
+        Campaign name.
+    """
     from brakefiv.io import write_csv, write_text
 
     truth: dict[str, Any] = {}

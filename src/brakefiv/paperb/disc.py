@@ -90,6 +90,26 @@ def disc_response(
 
     ``x`` [m] scalar or shape (X,), ``t`` [s] shape (T,); returns shape (T,) or (X, T).
     ``omega1`` [rad/s] is the rotational frequency, ``freqs_hz`` the EMA frequencies.
+
+    Parameters
+    ----------
+    x : float or numpy.ndarray
+        Position(s) [m].
+    t : numpy.ndarray
+        Time [s].
+    amplitudes : numpy.ndarray
+        Modal amplitudes [m].
+    wavenumbers : numpy.ndarray
+        Wavenumbers [1/m].
+    freqs_hz : numpy.ndarray
+        EMA frequencies [Hz].
+    omega1 : float
+        Rotational frequency [rad/s].
+
+    Returns
+    -------
+    numpy.ndarray
+        w_d [m], shape (T,) or (X, T).
     """
     x_arr = np.atleast_1d(np.asarray(x, dtype=float))
     t = np.asarray(t, dtype=float)

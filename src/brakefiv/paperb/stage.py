@@ -35,7 +35,21 @@ Path = str | os.PathLike[str]
 
 
 def write_table(df: pd.DataFrame, csv_path: Path, md_path: Path, title: str, notes: str = "") -> None:
-    """Write a table as CSV and as Markdown (title, table, notes)."""
+    """Write a table as CSV and as Markdown (title, table, notes).
+
+    Parameters
+    ----------
+    df : pandas.DataFrame
+        The table.
+    csv_path : pathlib.Path
+        CSV to write.
+    md_path : pathlib.Path
+        Markdown to write.
+    title : str
+        Markdown title.
+    notes : str
+        Text below the table.
+    """
     io.write_csv(df, csv_path)
     body = df.to_markdown(index=False, floatfmt=".6g")
     text = f"# {title}\n\n{body}\n"
@@ -55,7 +69,26 @@ def _disc_inputs(ema_csv: Path, modes_csv: Path, diameter: float) -> tuple[np.nd
 def run_disc(
     ema_csv: Path, speeds_csv: Path, modes_csv: Path, speed: str, cfg: Mapping[str, Any]
 ) -> xr.Dataset:
-    """Disc oscillation (eq. 5) at ``x_obs`` for one speed, its spectrum and peaks (Figs 2-3)."""
+    """Disc oscillation (eq. 5) at ``x_obs`` for one speed, its spectrum and peaks (Figs 2-3).
+
+    Parameters
+    ----------
+    ema_csv : pathlib.Path
+        Table 1.
+    speeds_csv : pathlib.Path
+        Table 2.
+    modes_csv : pathlib.Path
+        Table 3.
+    speed : str
+        R1 ... R4.
+    cfg : Mapping
+        The ``paperB`` config section.
+
+    Returns
+    -------
+    xarray.Dataset
+        Disc displacement at ``x_obs`` against time, its amplitude spectrum and peaks, the analytic lines.
+    """
     c = cfg["disc"]
     f, a, k = _disc_inputs(ema_csv, modes_csv, c["diameter"])
     om1 = tables.load_speeds(speeds_csv)[speed]
@@ -111,7 +144,26 @@ def run_disc(
 def disc_tables(
     ema_csv: Path, modes_csv: Path, table4_csv: Path, disc_files: Mapping[str, Path], cfg: Mapping[str, Any]
 ) -> tuple[pd.DataFrame, pd.DataFrame]:
-    """Table 3 recomputed and the Table 4 analogue from the per-speed disc results."""
+    """Table 3 recomputed and the Table 4 analogue from the per-speed disc results.
+
+    Parameters
+    ----------
+    ema_csv : pathlib.Path
+        Table 1 (EMA modes).
+    modes_csv : pathlib.Path
+        Table 3 (nodal diameters).
+    table4_csv : pathlib.Path
+        Table 4 as printed.
+    disc_files : Mapping[str, pathlib.Path]
+        Speed -> disc result file.
+    cfg : Mapping
+        The ``paperB`` config section.
+
+    Returns
+    -------
+    tuple of pandas.DataFrame
+        Table 3 recomputed and the Table 4 analogue.
+    """
     c = cfg["disc"]
     t3 = disc.table3_check(tables.load_modes(modes_csv), c["diameter"], c["pi_hand"])
     ema = tables.load_ema(ema_csv)
@@ -187,7 +239,33 @@ def run_pad(
     variant: str,
     cfg: Mapping[str, Any],
 ) -> xr.Dataset:
-    """Closed-loop time simulation (Fig. 7) of one variant at one speed, FFT and peaks (Fig. 9)."""
+    """Closed-loop time simulation (Fig. 7) of one variant at one speed, FFT and peaks (Fig. 9).
+
+    Parameters
+    ----------
+    ema_csv : pathlib.Path
+        Table 1.
+    speeds_csv : pathlib.Path
+        Table 2.
+    modes_csv : pathlib.Path
+        Table 3.
+    points_csv : pathlib.Path
+        Table 5.
+    pad_csv : pathlib.Path
+        Table 6.
+    speed : str
+        R1 ... R4.
+    variant : str
+        Pad variant (config ``paperB.pad.variants``).
+    cfg : Mapping
+        The ``paperB`` config section.
+
+    Returns
+    -------
+    xarray.Dataset
+        Pad displacement at ``x_obs``, its spectrum and peaks, the forced lines and the
+        closed-loop eigenvalues.
+    """
     c = cfg["pad"]
     f, a, k = _disc_inputs(ema_csv, modes_csv, cfg["disc"]["diameter"])
     om1 = tables.load_speeds(speeds_csv)[speed]
@@ -301,6 +379,21 @@ def run_matching(
     """Table 7 analogue (rows), per-speed summary with null baselines, random-line distributions.
 
     ``pad_files`` maps (variant, speed) to the pad result files.
+
+    Parameters
+    ----------
+    table7_csv : pathlib.Path
+        Table 7.
+    pad_files : Mapping[tuple[str, str], pathlib.Path]
+        (variant, speed) -> pad result file.
+    cfg : Mapping
+        The ``paperB`` config section (``matching``).
+
+    Returns
+    -------
+    tuple
+        The Table 7 analogue (pandas.DataFrame), the per-speed summary with null baselines
+        (pandas.DataFrame), the random-line distributions (xarray.Dataset).
     """
     c = cfg["matching"]
     band = (float(c["band"][0]), float(c["band"][1]))
@@ -365,7 +458,20 @@ def run_matching(
 
 
 def long_summary(summ: pd.DataFrame, variants: list[str]) -> pd.DataFrame:
-    """Compact per-speed table: ours beside the paper's and the baselines."""
+    """Compact per-speed table: ours beside the paper's and the baselines.
+
+    Parameters
+    ----------
+    summ : pandas.DataFrame
+        Per-speed summary of :func:`run_matching`.
+    variants : list of str
+        Pad variants.
+
+    Returns
+    -------
+    pandas.DataFrame
+        The compact columns that exist in ``summ``.
+    """
     cols = ["speed", "paper_average_printed_percent", "paper_average_recomputed_percent"]
     cols += [f"{v}_average_percent" for v in variants]
     cols += [
@@ -382,7 +488,24 @@ def long_summary(summ: pd.DataFrame, variants: list[str]) -> pd.DataFrame:
 
 # ---------------------------------------------------------------- audit and verification
 def run_audit(pad_csv: Path, points_csv: Path, table7_csv: Path, cfg: Mapping[str, Any]) -> pd.DataFrame:
-    """Parameter audit of Table 6 for every variant (rows = quantities)."""
+    """Parameter audit of Table 6 for every variant (rows = quantities).
+
+    Parameters
+    ----------
+    pad_csv : pathlib.Path
+        Table 6.
+    points_csv : pathlib.Path
+        Table 5.
+    table7_csv : pathlib.Path
+        Table 7 (measured lines).
+    cfg : Mapping
+        The ``paperB`` config section.
+
+    Returns
+    -------
+    pandas.DataFrame
+        One row per variant and audited quantity.
+    """
     c = cfg["pad"]
     t6 = tables.load_pad(pad_csv)
     u = tables.load_points(points_csv)
@@ -395,7 +518,22 @@ def run_audit(pad_csv: Path, points_csv: Path, table7_csv: Path, cfg: Mapping[st
 
 
 def run_verification(pad_csv: Path, points_csv: Path, cfg: Mapping[str, Any]) -> pd.DataFrame:
-    """Closed form vs modal sum, reciprocity, free-end and jump conditions, beta_n L, per variant."""
+    """Closed form vs modal sum, reciprocity, free-end and jump conditions, beta_n L, per variant.
+
+    Parameters
+    ----------
+    pad_csv : pathlib.Path
+        Table 6.
+    points_csv : pathlib.Path
+        Table 5.
+    cfg : Mapping
+        The ``paperB`` config section (``verification``).
+
+    Returns
+    -------
+    pandas.DataFrame
+        One row per variant with the verification measures.
+    """
     c = cfg["verification"]
     t6 = tables.load_pad(pad_csv)
     u = tables.load_points(points_csv)
@@ -445,6 +583,22 @@ def run_forensics(
     """The "paper procedure" variants of Tables 4 and 7 (:mod:`brakefiv.paperb.forensics`).
 
     Returns (Table 4 per value, Table 7 per value, summary with one row per table).
+
+    Parameters
+    ----------
+    table4_csv : pathlib.Path
+        Table 4 as printed.
+    speeds_csv : pathlib.Path
+        Table 2.
+    table7_csv : pathlib.Path
+        Table 7.
+    cfg : Mapping
+        The ``paperB`` config section (``forensics``).
+
+    Returns
+    -------
+    tuple of pandas.DataFrame
+        Table 4 per value, Table 7 per value, the summary (one row per table).
     """
     c = cfg["forensics"]
     t4 = tables.load_table4(table4_csv)

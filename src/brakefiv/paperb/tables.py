@@ -63,7 +63,18 @@ def _read(path: str | os.PathLike[str], columns: dict[str, str]) -> pd.DataFrame
 
 
 def load_ema(path: str | os.PathLike[str]) -> pd.DataFrame:
-    """Table 1: EMA modes n, ``frequency_hz`` [Hz] and ``amplitude_m`` [m]."""
+    """Table 1: EMA modes n, ``frequency_hz`` [Hz] and ``amplitude_m`` [m].
+
+    Parameters
+    ----------
+    path : str or os.PathLike
+        ``resources/paperB_table1.csv``.
+
+    Returns
+    -------
+    pandas.DataFrame
+        Columns ``n``, ``frequency_hz``, ``amplitude_m``.
+    """
     df = _read(path, {"n": "int", "frequency_hz": "float", "amplitude_m": "float"})
     if (df["frequency_hz"] <= 0).any() or (df["amplitude_m"] <= 0).any():
         raise PaperBTableError(path, "columns 'frequency_hz' and 'amplitude_m' must be > 0")
@@ -71,7 +82,18 @@ def load_ema(path: str | os.PathLike[str]) -> pd.DataFrame:
 
 
 def load_speeds(path: str | os.PathLike[str]) -> dict[str, float]:
-    """Table 2: rotational frequencies R1..R4 [rad/s] as ``{name: omega}``."""
+    """Table 2: rotational frequencies R1..R4 [rad/s] as ``{name: omega}``.
+
+    Parameters
+    ----------
+    path : str or os.PathLike
+        ``resources/paperB_table2.csv``.
+
+    Returns
+    -------
+    dict
+        Speed name -> rotation [rad/s].
+    """
     df = _read(path, {"speed": "str", "omega_rad_s": "float"})
     out = dict(zip(df["speed"], df["omega_rad_s"], strict=True))
     missing = [s for s in SPEEDS if s not in out]
@@ -103,7 +125,18 @@ def load_table4(path: str | os.PathLike[str]) -> pd.DataFrame:
 
 
 def load_points(path: str | os.PathLike[str]) -> np.ndarray:
-    """Table 5: the 18 points u [m] on the pad, sorted."""
+    """Table 5: the 18 points u [m] on the pad, sorted.
+
+    Parameters
+    ----------
+    path : str or os.PathLike
+        ``resources/paperB_table5.csv``.
+
+    Returns
+    -------
+    numpy.ndarray
+        Points u [m], sorted.
+    """
     df = _read(path, {"point": "int", "u_m": "float"})
     u = df.sort_values("point")["u_m"].to_numpy()
     if np.any(np.diff(u) <= 0):
@@ -141,7 +174,18 @@ class PadParameters:
 
 
 def load_pad(path: str | os.PathLike[str]) -> PadParameters:
-    """Table 6: pad parameters (keys as in :class:`PadParameters`)."""
+    """Table 6: pad parameters (keys as in :class:`PadParameters`).
+
+    Parameters
+    ----------
+    path : str or os.PathLike
+        ``resources/paperB_table6.csv``.
+
+    Returns
+    -------
+    PadParameters
+        The pad's parameters.
+    """
     df = _read(path, {"key": "str", "value": "float"})
     vals = dict(zip(df["key"], df["value"], strict=True))
     names = list(PadParameters.__dataclass_fields__)
@@ -152,7 +196,18 @@ def load_pad(path: str | os.PathLike[str]) -> PadParameters:
 
 
 def load_dynamometer(path: str | os.PathLike[str]) -> pd.DataFrame:
-    """Table 7 (reference): experimental lines [Hz], the paper's predictions and errors."""
+    """Table 7 (reference): experimental lines [Hz], the paper's predictions and errors.
+
+    Parameters
+    ----------
+    path : str or os.PathLike
+        ``resources/paperB_table7.csv``.
+
+    Returns
+    -------
+    pandas.DataFrame
+        Columns ``speed``, ``n``, ``experiment_hz``, ``prediction_hz``, the printed errors.
+    """
     df = _read(
         path,
         {

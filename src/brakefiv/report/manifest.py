@@ -46,7 +46,20 @@ def manifest_lines(root: str | os.PathLike[str], exclude: tuple[str, ...] = ()) 
 
 
 def write_manifest(root: str | os.PathLike[str], output: str | os.PathLike[str]) -> int:
-    """Write the manifest of ``root`` to ``output`` (which is itself excluded); return the file count."""
+    """Write the manifest of ``root`` to ``output`` (which is itself excluded); return the file count.
+
+    Parameters
+    ----------
+    root : str or os.PathLike
+        Results directory.
+    output : str or os.PathLike
+        ``MANIFEST.sha256`` to write.
+
+    Returns
+    -------
+    int
+        Number of files listed.
+    """
     out = Path(output)
     exclude = (
         (out.relative_to(root).as_posix(),) if out.resolve().is_relative_to(Path(root).resolve()) else ()

@@ -1552,6 +1552,16 @@ def build(src: Sources) -> list[Row]:
 
     Raises ``ValueError`` (an engine guard) if a row is ``reproduced`` without a criterion, or
     if a row of the virtual rig is ``reproduced``.
+
+    Parameters
+    ----------
+    src : Sources
+        Where the outputs are and the criteria (``report.criteria``).
+
+    Returns
+    -------
+    list of Row
+        Every scorecard row, in the scorecard's order.
     """
     rows: list[Row] = []
     for fn in ITEMS:
@@ -1574,6 +1584,18 @@ def build(src: Sources) -> list[Row]:
 
 
 def to_frame(rows: list[Row]) -> pd.DataFrame:
+    """The scorecard rows as a table (``scorecard.csv``), one column per field of :class:`Row`.
+
+    Parameters
+    ----------
+    rows : list of Row
+        Rows of :func:`build`.
+
+    Returns
+    -------
+    pandas.DataFrame
+        One line per row (``scorecard.csv``).
+    """
     return pd.DataFrame([asdict(r) for r in rows], columns=[f.name for f in fields(Row)])
 
 
@@ -1586,7 +1608,20 @@ def status_counts(rows: list[Row]) -> dict[str, int]:
 
 
 def to_markdown(rows: list[Row], campaign: str) -> str:
-    """``results/REPRODUCTION.md``: the status counts and their definitions, then every row."""
+    """``results/REPRODUCTION.md``: the status counts and their definitions, then every row.
+
+    Parameters
+    ----------
+    rows : list of Row
+        Rows of :func:`build`.
+    campaign : str
+        Campaign of the headline rows.
+
+    Returns
+    -------
+    str
+        The Markdown text.
+    """
     counts = status_counts(rows)
     head = [
         "# Reproduction scorecard",

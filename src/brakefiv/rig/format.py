@@ -302,6 +302,16 @@ def sample_rate(time: Any) -> float:
     support (:func:`time_precision`), so that records of different lengths on a float32 or
     epoch-offset axis give the same rate. A float64 axis starting near 0 keeps full
     precision (no rounding).
+
+    Parameters
+    ----------
+    time : array_like
+        Uniform time axis [s].
+
+    Returns
+    -------
+    float
+        Sampling rate [Hz].
     """
     t = np.asarray(time)
     t64 = t.astype(np.float64)

@@ -194,6 +194,15 @@ def stability_outputs(campaign: Mapping[str, Any], path: str, step: float = 0.25
     """Write :func:`campaign_stability` from ``stops.end_speed`` to ``stops.speed`` in ``step`` [km/h].
 
     Rule ``rig_stability``; the table is written atomically as CSV to ``path``.
+
+    Parameters
+    ----------
+    campaign : Mapping
+        The campaign's config (``stops``, rig).
+    path : str
+        CSV to write.
+    step : float
+        Speed step [km/h].
     """
     from brakefiv.io import write_csv
 

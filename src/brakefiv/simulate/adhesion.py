@@ -33,6 +33,22 @@ def adhesion_coefficient(s: ArrayLike, mu_m: float, s_m: float, k_mu: float) -> 
     """Wheel-rail adhesion coefficient [1] at slip ratio ``s`` (paper A eq. 13, Fig. 10).
 
     Continuous at ``s = s_m`` by construction (both branches give ``mu_m``).
+
+    Parameters
+    ----------
+    s : array_like
+        Slip ratio [1].
+    mu_m : float
+        Peak adhesion coefficient [1].
+    s_m : float
+        Slip ratio of the peak [1].
+    k_mu : float
+        Slope of the branch beyond ``s_m`` [1] (negative: falling).
+
+    Returns
+    -------
+    numpy.ndarray
+        Adhesion coefficient [1] at ``s``.
     """
     s = np.asarray(s, dtype=float)
     a = np.minimum(np.abs(s), 1.0)

@@ -47,7 +47,22 @@ def calibrated_model(
 ) -> BrakeModel:
     """``model`` with the calibrated pad tangential stiffness and structural damping: of a
     calibration document (its central set) or of a :class:`~brakefiv.calibrate.model.Mode`
-    (then ``pad_mass`` [kg] is the calibration's)."""
+    (then ``pad_mass`` [kg] is the calibration's).
+
+    Parameters
+    ----------
+    model : BrakeModel
+        The rig model.
+    cal : Mapping or Mode
+        A calibration document or one of its modes.
+    pad_mass : float or None
+        Pad mass [kg] of the calibration (with a Mode).
+
+    Returns
+    -------
+    BrakeModel
+        ``model`` with the calibrated pad stiffness and structural damping.
+    """
     if isinstance(cal, Mode):
         m = float(pad_mass if pad_mass is not None else model.pad_mass)
         wn = cal.wn

@@ -416,6 +416,18 @@ def duplicates(claims: list[Claim], n_temperatures: int) -> dict[str, str]:
     quantity) is "X is larger at the cold temperature" (``cold_gt_warm`` on the constant-speed
     quantity of the same variable and speed): the same check on the same values. Returns
     ``{repeating id: repeated id}`` (ids as written, ``{hi}``/``{lo}`` unformatted).
+
+    Parameters
+    ----------
+    claims : list of Claim
+        The claim records.
+    n_temperatures : int
+        Temperatures of the context.
+
+    Returns
+    -------
+    dict
+        Repeating claim id -> the id of the claim it repeats.
     """
     if n_temperatures != 2:
         return {}

@@ -848,7 +848,20 @@ def space_claims(n_temperatures: int = 2) -> list[Claim]:
 
 
 def dropped_claims(cfg: dict[str, Any], n_temperatures: int = 2) -> dict[str, str]:
-    """``{dropped id: the id of the claim it repeats}`` (speeds formatted), see :func:`space_claims`."""
+    """``{dropped id: the id of the claim it repeats}`` (speeds formatted), see :func:`space_claims`.
+
+    Parameters
+    ----------
+    cfg : dict
+        The ``simulate`` config section.
+    n_temperatures : int
+        Number of temperatures of the readings.
+
+    Returns
+    -------
+    dict
+        Dropped claim id -> the id of the claim it repeats.
+    """
     hi, lo = float(cfg["constant"]["high_speed"]), float(cfg["constant"]["low_speed"])
     ok = [c for c in CLAIMS if QUANTITIES[c.quantity].source in ("constant", "sweep")]
     return {
@@ -1036,6 +1049,13 @@ def claim_fractions(datasets: list[xr.Dataset], cfg: dict[str, Any]) -> pd.DataF
         samples with no sustained vibration in the claim's quantity at every temperature),
         ``argument``, and the chance baseline of the temperature comparisons
         (``both_vibrating``, ``fraction_both``, ``p_null``, :func:`_null_baseline`).
+
+    Parameters
+    ----------
+    datasets : list of xarray.Dataset
+        The per-reading datasets (:func:`open_readings`).
+    cfg : dict
+        The ``simulate`` config section (``plausible``, ``claims``, ``train``).
     """
     pc = cfg["plausible"]
     conf = float(pc["confidence"])
@@ -1155,6 +1175,18 @@ def reading_summary(datasets: list[xr.Dataset], cfg: dict[str, Any]) -> pd.DataF
     the share with sustained pad vibration somewhere, :func:`vibrating`) and, where the reading
     carries the per-set variable ``bistable``, ``bistable_share`` (of the valid sets, the share
     with two coexisting states somewhere; NaN otherwise).
+
+    Parameters
+    ----------
+    datasets : list of xarray.Dataset
+        The per-reading datasets.
+    cfg : dict
+        The ``simulate`` config section.
+
+    Returns
+    -------
+    pandas.DataFrame
+        One row per reading (columns above).
     """
     adopted = adopted_reading(cfg)
     rows = []
@@ -1436,7 +1468,18 @@ def best_runs(
 
 # ----------------------------------------------------------------- stage functions (one per rule)
 def read_table1(path: str) -> pd.DataFrame:
-    """``resources/paperA_table1.csv``; InputDataError naming the file and the missing column."""
+    """``resources/paperA_table1.csv``; InputDataError naming the file and the missing column.
+
+    Parameters
+    ----------
+    path : str
+        ``resources/paperA_table1.csv``.
+
+    Returns
+    -------
+    pandas.DataFrame
+        The transcribed Table 1.
+    """
     try:
         t = pd.read_csv(path)
     except (OSError, ValueError) as exc:
@@ -1448,7 +1491,18 @@ def read_table1(path: str) -> pd.DataFrame:
 
 
 def open_readings(paths: list[str]) -> list[xr.Dataset]:
-    """The per-reading datasets, in the order given."""
+    """The per-reading datasets, in the order given.
+
+    Parameters
+    ----------
+    paths : list of str
+        Per-reading NetCDF files.
+
+    Returns
+    -------
+    list of xarray.Dataset
+        The datasets, loaded, in the order given.
+    """
     out = []
     for p in paths:
         with xr.open_dataset(p) as ds:
@@ -1514,7 +1568,24 @@ def to_markdown(
 ) -> str:
     """The claims of :func:`claim_fractions` as markdown: the headline (adopted reading), the
     sensitivity to the readings the pipeline rejects, the readings' measured reasons
-    (:func:`reading_summary`), the claims dropped as repeats and the chosen set."""
+    (:func:`reading_summary`), the claims dropped as repeats and the chosen set.
+
+    Parameters
+    ----------
+    df : pandas.DataFrame
+        Output of :func:`claim_fractions`.
+    best : dict
+        The set Figs 12-15 are drawn with (``reading``, ``sample``, claim counts).
+    summary : pandas.DataFrame or None
+        Output of :func:`reading_summary`.
+    dropped : dict or None
+        Output of :func:`dropped_claims`.
+
+    Returns
+    -------
+    str
+        The Markdown text.
+    """
     head = df[df["adopted"].astype(bool)]
     reading = str(head["reading"].iloc[0]) if len(head) else "?"
     lines = [

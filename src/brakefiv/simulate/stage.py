@@ -358,6 +358,20 @@ def bifurcation(params_paths: dict[float, str], cfg: dict[str, Any], campaign: s
     offset ``bifurcation.large_perturbation`` x v_r0 (a pad moving with the disc, i.e. a
     stuck start) which can find stick-slip cycles that coexist with a linearly stable
     steady sliding (subcritical range). Also the linear growth rate at each speed.
+
+    Parameters
+    ----------
+    params_paths : dict
+        Identified temperature [degC] -> ``params.json``.
+    cfg : dict
+        The ``simulate`` config section (``bifurcation``, ``constant``, ``train``, ``numerics``).
+    campaign : str
+        Campaign name (an attribute).
+
+    Returns
+    -------
+    xarray.Dataset
+        Per temperature, speed and start the nonlinear measures, and the linear boundary.
     """
     ident = load_identified(params_paths)
     b = cfg["bifurcation"]

@@ -650,6 +650,28 @@ def simulate_stop(
     ``cfg['calibrate']['stops']`` stops of the calibrated model and the predictive intervals;
     the time series are then those of the first calibrated stop. ``workers``: processes for the
     calibrated stops (the result does not depend on it).
+
+    Parameters
+    ----------
+    params_path : str
+        ``params.json`` of the temperature (the model as published).
+    pre_cond_path : str
+        Per-condition preprocessed stop file.
+    cfg : dict
+        The ``simulate`` config section plus ``calibrate``.
+    temp : float
+        Ambient temperature [degC].
+    campaign : str
+        Campaign name.
+    calibration_path : str or None
+        ``vibration.json`` of the calibration stage, or None.
+    workers : int
+        Processes for the calibrated stops.
+
+    Returns
+    -------
+    xarray.Dataset
+        ``stop.nc``: time series, RMS curves and PSDs, predictive intervals and scores.
     """
     with xr.open_dataset(pre_cond_path) as pre:
         pre.load()
@@ -682,7 +704,22 @@ def _drag_measured(pre: xr.Dataset, path: str) -> tuple[np.ndarray, float]:
 
 def no_drags(temp: float, campaign: str, reason: str) -> xr.Dataset:
     """The drags file of a temperature without calibrated drags (``reason``): zero drag speeds,
-    so that every temperature's stop job has the same outputs."""
+    so that every temperature's stop job has the same outputs.
+
+    Parameters
+    ----------
+    temp : float
+        Ambient temperature [degC].
+    campaign : str
+        Campaign name.
+    reason : str
+        Why there are no calibrated drags (an attribute).
+
+    Returns
+    -------
+    xarray.Dataset
+        ``drags.nc`` with zero drag speeds.
+    """
     ds = xr.Dataset(
         coords={"drag_speed": ("drag_speed", np.zeros(0), {"units": "km/h", "long_name": "drag speed"})}
     )
@@ -1088,7 +1125,32 @@ def simulate_drags(
     """Calibrated drags of one temperature against the measured drag conditions (module
     docstring). The calibration comes from the stop condition's training runs only, so every
     drag is a prediction at a speed the calibration did not see as a stationary record, and
-    no drag run is ever fitted."""
+    no drag run is ever fitted.
+
+    Parameters
+    ----------
+    params_path : str
+        ``params.json`` of the temperature (kept for the rule's interface).
+    drag_paths : list of str
+        Per-condition preprocessed drag files of the temperature.
+    cfg : dict
+        The ``simulate`` config section plus ``calibrate``.
+    temp : float
+        Ambient temperature [degC].
+    campaign : str
+        Campaign name.
+    calibration_path : str
+        ``vibration.json`` of the calibration stage.
+    stop_path : str
+        Per-condition preprocessed stop file (the training runs' scatter).
+    workers : int
+        Processes for the drags.
+
+    Returns
+    -------
+    xarray.Dataset
+        ``drags.nc``: measured and calibrated drags per speed, their PSDs and the predictive distribution.
+    """
     cal = read_calibration(calibration_path)
     c = cfg["calibrate"]
     pred = c["predictive"]
