@@ -172,7 +172,8 @@ def long_functions(mods: list[Module], limit: int = 80) -> list[tuple[int, str, 
         for qual, node, compiled in _functions(mod.tree, names=names):
             length = node.end_lineno - node.lineno + 1
             if not compiled and length > limit:
-                rel = mod.path.relative_to(SRC / PACKAGE)
+                parts = mod.path.parts
+                rel = Path(*parts[len(parts) - 1 - parts[::-1].index(PACKAGE) + 1 :])
                 out.append((length, f"{rel}:{qual}", node.lineno, _docstring_lines(node)))
     return sorted(out, reverse=True)
 
@@ -356,7 +357,9 @@ def numpydoc_missing(node: ast.FunctionDef) -> list[str]:
 
 def _report_lengths(mods: list[Module], limit: int) -> None:
     rows = long_functions(mods, limit)
+    code = [r for r in rows if r[0] - r[3] > limit]
     print(f"## Functions over {limit} lines outside compiled kernels: {len(rows)}\n")
+    print(f"Over {limit} lines without their docstring: {len(code)}.\n")
     print("| lines | of which docstring | function | line |\n|---:|---:|---|---:|")
     for length, name, line, doc in rows:
         print(f"| {length} | {doc} | `{name}` | {line} |")
