@@ -446,7 +446,8 @@ def stale_outputs(results: str | os.PathLike[str], campaign: str, index: Mapping
     Returns
     -------
     list of pathlib.Path
-        The stale outputs (files and directories) under ``results``, sorted.
+        The stale outputs (files and directories) under ``results``, per output template
+        in path order.
     """
     keep = {
         (fmt(c["ambient_temperature"]), c["test_mode"], fmt(c["nominal_speed"])) for c in index["conditions"]
