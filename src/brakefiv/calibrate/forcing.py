@@ -44,6 +44,16 @@ import numpy as np
 from brakefiv.calibrate.spectra import normal_imprint
 from brakefiv.errors import ConfigError, InputDataError
 
+__all__ = [
+    "LOG_LEVEL_BOUNDS",
+    "SPEED_EXPONENT_BOUNDS",
+    "FAMILIES",
+    "SHAPES",
+    "parse_family",
+    "Forcing",
+    "forcing_series",
+]
+
 #: natural-log level bounds [ln(m2 s-4 Hz-1)]: a fitted level at either is a failed calibration
 LOG_LEVEL_BOUNDS = (math.log(1e-16), math.log(1e8))
 #: bounds of a speed exponent [1] (a surface process with a wavenumber spectrum k^-w has b = w - 1)
@@ -217,6 +227,24 @@ def forcing_series(
     Per law: Gaussian white noise shaped in the frequency domain to ``level x shape`` and
     modulated by ``sqrt((v / v_ref)^b)`` (the speed changes little over a period of the mode).
     One-sided PSD of unit white noise at step ``dt`` is ``2 dt``.
+
+    Parameters
+    ----------
+    forcing : Forcing
+        The calibrated forcing family and its parameters.
+    speed_kmh : sequence of float
+        Speed [km/h] at every sample.
+    dt : float
+        Sample interval [s].
+    rng : numpy.random.Generator
+        Random generator of the noise.
+    band : tuple of float or None
+        Frequency band [Hz] (default: the forcing's).
+
+    Returns
+    -------
+    numpy.ndarray
+        Acceleration-equivalent pad forcing [m s-2], one value per sample.
     """
     v = np.clip(np.asarray(speed_kmh, dtype=float), 1e-6, None)
     n = v.size

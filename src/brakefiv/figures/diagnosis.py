@@ -12,6 +12,8 @@ import xarray as xr
 from brakefiv.figures.style import save_figure, temperature_colour
 from brakefiv.io import read_json
 
+__all__ = ["residuals_mu_v", "residuals_vibration", "gains", "draw_all"]
+
 
 def residuals_mu_v(resid: xr.Dataset, path: str | os.PathLike[str]) -> None:
     """mu-v residual of the baseline per temperature with its run-to-run standard error."""
@@ -84,7 +86,17 @@ def gains(doc: Mapping, path: str | os.PathLike[str]) -> None:
 
 
 def draw_all(json_path: str, residuals_path: str, outputs: Mapping[str, str]) -> None:
-    """Draw every diagnosis figure; ``outputs`` maps figure name -> PNG path."""
+    """Draw every diagnosis figure; ``outputs`` maps figure name -> PNG path.
+
+    Parameters
+    ----------
+    json_path : str
+        ``diagnosis.json`` of the diagnose stage.
+    residuals_path : str
+        ``residuals.nc`` of the diagnose stage.
+    outputs : Mapping[str, str]
+        Figure name -> PNG path.
+    """
     doc = read_json(json_path)
     with xr.open_dataset(residuals_path, engine="netcdf4") as ds:
         resid = ds.load()

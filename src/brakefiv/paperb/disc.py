@@ -15,6 +15,17 @@ from __future__ import annotations
 import numpy as np
 import pandas as pd
 
+__all__ = [
+    "wave_table",
+    "table3_check",
+    "disc_response",
+    "disc_velocity",
+    "analytic_lines",
+    "amplitude_spectrum",
+    "spectral_peaks",
+    "table4_analogue",
+]
+
 
 def wave_table(modes: np.ndarray, diameter: float, pi: float = np.pi) -> pd.DataFrame:
     """Table 3 from the disc diameter [m] and the mode orders (paper B, text before Table 3).
@@ -79,6 +90,26 @@ def disc_response(
 
     ``x`` [m] scalar or shape (X,), ``t`` [s] shape (T,); returns shape (T,) or (X, T).
     ``omega1`` [rad/s] is the rotational frequency, ``freqs_hz`` the EMA frequencies.
+
+    Parameters
+    ----------
+    x : float or numpy.ndarray
+        Position(s) [m].
+    t : numpy.ndarray
+        Time [s].
+    amplitudes : numpy.ndarray
+        Modal amplitudes [m].
+    wavenumbers : numpy.ndarray
+        Wavenumbers [1/m].
+    freqs_hz : numpy.ndarray
+        EMA frequencies [Hz].
+    omega1 : float
+        Rotational frequency [rad/s].
+
+    Returns
+    -------
+    numpy.ndarray
+        w_d [m], shape (T,) or (X, T).
     """
     x_arr = np.atleast_1d(np.asarray(x, dtype=float))
     t = np.asarray(t, dtype=float)

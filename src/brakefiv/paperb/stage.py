@@ -19,11 +19,37 @@ from brakefiv.paperb import audit as audit_mod
 from brakefiv.paperb import disc, forensics, greens, matching, pad, tables
 from brakefiv.seeds import rng
 
+__all__ = [
+    "write_table",
+    "run_disc",
+    "disc_tables",
+    "run_pad",
+    "run_matching",
+    "long_summary",
+    "run_audit",
+    "run_verification",
+    "run_forensics",
+]
+
 Path = str | os.PathLike[str]
 
 
 def write_table(df: pd.DataFrame, csv_path: Path, md_path: Path, title: str, notes: str = "") -> None:
-    """Write a table as CSV and as Markdown (title, table, notes)."""
+    """Write a table as CSV and as Markdown (title, table, notes).
+
+    Parameters
+    ----------
+    df : pandas.DataFrame
+        The table.
+    csv_path : pathlib.Path
+        CSV to write.
+    md_path : pathlib.Path
+        Markdown to write.
+    title : str
+        Markdown title.
+    notes : str
+        Text below the table.
+    """
     io.write_csv(df, csv_path)
     body = df.to_markdown(index=False, floatfmt=".6g")
     text = f"# {title}\n\n{body}\n"
@@ -43,7 +69,26 @@ def _disc_inputs(ema_csv: Path, modes_csv: Path, diameter: float) -> tuple[np.nd
 def run_disc(
     ema_csv: Path, speeds_csv: Path, modes_csv: Path, speed: str, cfg: Mapping[str, Any]
 ) -> xr.Dataset:
-    """Disc oscillation (eq. 5) at ``x_obs`` for one speed, its spectrum and peaks (Figs 2-3)."""
+    """Disc oscillation (eq. 5) at ``x_obs`` for one speed, its spectrum and peaks (Figs 2-3).
+
+    Parameters
+    ----------
+    ema_csv : pathlib.Path
+        Table 1.
+    speeds_csv : pathlib.Path
+        Table 2.
+    modes_csv : pathlib.Path
+        Table 3.
+    speed : str
+        R1 ... R4.
+    cfg : Mapping
+        The ``paperB`` config section.
+
+    Returns
+    -------
+    xarray.Dataset
+        Disc displacement at ``x_obs`` against time, its amplitude spectrum and peaks, the analytic lines.
+    """
     c = cfg["disc"]
     f, a, k = _disc_inputs(ema_csv, modes_csv, c["diameter"])
     om1 = tables.load_speeds(speeds_csv)[speed]
@@ -99,7 +144,26 @@ def run_disc(
 def disc_tables(
     ema_csv: Path, modes_csv: Path, table4_csv: Path, disc_files: Mapping[str, Path], cfg: Mapping[str, Any]
 ) -> tuple[pd.DataFrame, pd.DataFrame]:
-    """Table 3 recomputed and the Table 4 analogue from the per-speed disc results."""
+    """Table 3 recomputed and the Table 4 analogue from the per-speed disc results.
+
+    Parameters
+    ----------
+    ema_csv : pathlib.Path
+        Table 1 (EMA modes).
+    modes_csv : pathlib.Path
+        Table 3 (nodal diameters).
+    table4_csv : pathlib.Path
+        Table 4 as printed.
+    disc_files : Mapping[str, pathlib.Path]
+        Speed -> disc result file.
+    cfg : Mapping
+        The ``paperB`` config section.
+
+    Returns
+    -------
+    tuple of pandas.DataFrame
+        Table 3 recomputed and the Table 4 analogue.
+    """
     c = cfg["disc"]
     t3 = disc.table3_check(tables.load_modes(modes_csv), c["diameter"], c["pi_hand"])
     ema = tables.load_ema(ema_csv)
@@ -113,6 +177,58 @@ def disc_tables(
 
 
 # ---------------------------------------------------------------- pad
+def _closed_loop_run(
+    model: Any, system: Any, u: Any, a: Any, k: Any, f: Any, om1: float, c: Mapping[str, Any]
+) -> tuple[np.ndarray, np.ndarray, np.ndarray, float]:
+    """The closed-loop time simulation of the pad on the travelling-wave disc at rotation
+    ``om1`` [rad/s] (Fig. 7): time [s], pad displacement at ``x_obs`` [m], ``x_obs`` and the
+    sample rate [Hz]."""
+    fs = float(c["sample_rate"])
+    t = np.arange(int(round(c["duration"] * fs))) / fs
+    wd = disc.disc_response(u, t, a, k, f, om1)
+    wd_t = disc.disc_velocity(u, t, a, k, f, om1)
+    x_obs = np.array([float(c["x_obs"])])
+    shear = model.k_g > 0 or model.c_ds > 0
+    wd_xx = _curv(u, t, a, k, f, om1) if shear else np.zeros_like(wd)
+    wd_xxt = _curv_t(u, t, a, k, f, om1) if shear else np.zeros_like(wd)
+    wb = pad.simulate(model, system, t, wd, wd_t, wd_xx, wd_xxt, x_obs)[0]
+    return t, wb, x_obs, fs
+
+
+def _forced_lines(model: Any, u: Any, a: Any, k: Any, f: Any, om1: float, x_obs: np.ndarray) -> tuple:
+    """The steady forced lines f_n -/+ om1/2pi [Hz] and their amplitudes at ``x_obs`` [m] from the
+    closed-form Green's function (the loop's fixed point), sorted by frequency."""
+    # steady forced lines from the closed-form Green's function (the loop's fixed point)
+    lines = pad.disc_line_amplitudes(u, a, k, f, om1)
+    lf = np.array([ln[0] / (2 * np.pi) for ln in lines])
+    la = np.array([abs(pad.line_response_full(model, ln[0], ln[2], ln[3], x_obs)[0]) for ln in lines])
+    order = np.argsort(lf)
+    return lf[order], la[order]
+
+
+def _pad_attrs(
+    speed: str, variant: str, om1: float, c: Mapping[str, Any], ev: np.ndarray, model: Any, system: Any
+) -> dict:
+    """Attributes of a pad run: the condition, the closed loop's largest growth rate and its
+    frequency, stability and the pad's properties."""
+    growth = ev.real.max()
+    i_max = int(np.argmax(ev.real))
+    return {
+        "speed": speed,
+        "variant": variant,
+        "omega1_rad_s": om1,
+        "x_obs_m": float(c["x_obs"]),
+        "max_growth_rate_s-1": float(growth),
+        "growth_frequency_hz": float(abs(ev[i_max].imag) / (2 * np.pi)),
+        "stable": int(growth < 0),
+        "rho_A_kg_per_m": model.rho_a,
+        "EI_N_m2": model.ei,
+        "k_p_N_per_m2": model.k_p,
+        "c_d_N_s_per_m2": model.c_d,
+        "n_modes": int(system.omegas.size),
+    }
+
+
 def run_pad(
     ema_csv: Path,
     speeds_csv: Path,
@@ -123,7 +239,33 @@ def run_pad(
     variant: str,
     cfg: Mapping[str, Any],
 ) -> xr.Dataset:
-    """Closed-loop time simulation (Fig. 7) of one variant at one speed, FFT and peaks (Fig. 9)."""
+    """Closed-loop time simulation (Fig. 7) of one variant at one speed, FFT and peaks (Fig. 9).
+
+    Parameters
+    ----------
+    ema_csv : pathlib.Path
+        Table 1.
+    speeds_csv : pathlib.Path
+        Table 2.
+    modes_csv : pathlib.Path
+        Table 3.
+    points_csv : pathlib.Path
+        Table 5.
+    pad_csv : pathlib.Path
+        Table 6.
+    speed : str
+        R1 ... R4.
+    variant : str
+        Pad variant (config ``paperB.pad.variants``).
+    cfg : Mapping
+        The ``paperB`` config section.
+
+    Returns
+    -------
+    xarray.Dataset
+        Pad displacement at ``x_obs``, its spectrum and peaks, the forced lines and the
+        closed-loop eigenvalues.
+    """
     c = cfg["pad"]
     f, a, k = _disc_inputs(ema_csv, modes_csv, cfg["disc"]["diameter"])
     om1 = tables.load_speeds(speeds_csv)[speed]
@@ -132,24 +274,10 @@ def run_pad(
     model = audit_mod.build_model(t6, u, c["variants"][variant], c["shear_stiffness"], c["shear_damping"])
     system = pad.modal_system(model, int(c["n_flex_modes"]))
     ev = pad.closed_loop_eigenvalues(system)
-    fs = float(c["sample_rate"])
-    t = np.arange(int(round(c["duration"] * fs))) / fs
-    wd = disc.disc_response(u, t, a, k, f, om1)
-    wd_t = disc.disc_velocity(u, t, a, k, f, om1)
-    x_obs = np.array([float(c["x_obs"])])
-    shear = model.k_g > 0 or model.c_ds > 0
-    wd_xx = _curv(u, t, a, k, f, om1) if shear else np.zeros_like(wd)
-    wd_xxt = _curv_t(u, t, a, k, f, om1) if shear else np.zeros_like(wd)
-    wb = pad.simulate(model, system, t, wd, wd_t, wd_xx, wd_xxt, x_obs)[0]
+    t, wb, x_obs, fs = _closed_loop_run(model, system, u, a, k, f, om1, c)
     freq, amp = disc.amplitude_spectrum(wb, fs)
     pk = disc.spectral_peaks(freq, amp, c["peak_rel_height"], c["fmax"])
-    # steady forced lines from the closed-form Green's function (the loop's fixed point)
-    lines = pad.disc_line_amplitudes(u, a, k, f, om1)
-    lf = np.array([ln[0] / (2 * np.pi) for ln in lines])
-    la = np.array([abs(pad.line_response_full(model, ln[0], ln[2], ln[3], x_obs)[0]) for ln in lines])
-    order = np.argsort(lf)
-    growth = ev.real.max()
-    i_max = int(np.argmax(ev.real))
+    lf_sorted, la_sorted = _forced_lines(model, u, a, k, f, om1, x_obs)
     keep = freq <= c["fmax"]
     return xr.Dataset(
         {
@@ -173,10 +301,10 @@ def run_pad(
                 pk["amplitude"].to_numpy(),
                 {"units": "m", "long_name": "FFT peak amplitude"},
             ),
-            "line_frequency": ("line", lf[order], {"units": "Hz", "long_name": "forced line f_n -/+ w1/2pi"}),
+            "line_frequency": ("line", lf_sorted, {"units": "Hz", "long_name": "forced line f_n -/+ w1/2pi"}),
             "line_amplitude": (
                 "line",
-                la[order],
+                la_sorted,
                 {
                     "units": "m",
                     "long_name": "steady forced amplitude at x_obs from the closed-form Green's function",
@@ -197,20 +325,7 @@ def run_pad(
             "time": ("time", t, {"units": "s", "long_name": "time"}),
             "frequency": ("frequency", freq[keep], {"units": "Hz", "long_name": "frequency"}),
         },
-        attrs={
-            "speed": speed,
-            "variant": variant,
-            "omega1_rad_s": om1,
-            "x_obs_m": float(c["x_obs"]),
-            "max_growth_rate_s-1": float(growth),
-            "growth_frequency_hz": float(abs(ev[i_max].imag) / (2 * np.pi)),
-            "stable": int(growth < 0),
-            "rho_A_kg_per_m": model.rho_a,
-            "EI_N_m2": model.ei,
-            "k_p_N_per_m2": model.k_p,
-            "c_d_N_s_per_m2": model.c_d,
-            "n_modes": int(system.omegas.size),
-        },
+        attrs=_pad_attrs(speed, variant, om1, c, ev, model, system),
     )
 
 
@@ -228,12 +343,57 @@ def _curv_t(
 
 
 # ---------------------------------------------------------------- matching
+def _density_baselines(
+    row: dict[str, Any],
+    exp: np.ndarray,
+    s: str,
+    dens: Mapping[str, float],
+    band: tuple[float, float],
+    c: Mapping[str, Any],
+    dists: dict[tuple[str, str], np.ndarray],
+) -> None:
+    """The null baselines of one speed at each line density ``dens`` (name -> spacing [Hz]):
+    the best comb (harmonic and over offsets) and random lines; written into ``row``, the random
+    draws into ``dists``."""
+    width = band[1] - band[0]
+    for name, spacing in dens.items():
+        harm, mean_off, worst = matching.comb_baseline(exp, spacing, band, int(c["n_offsets"]))
+        count = max(int(round(width / spacing)), 1)
+        draws = matching.random_baseline(
+            exp, count, band, int(c["n_random"]), rng(int(c["seed"]), "paperB", s, name)
+        )
+        dists[(name, s)] = draws
+        row[f"{name}_density_spacing_hz"] = spacing
+        row[f"{name}_density_count"] = count
+        row[f"comb_{name}_harmonic_percent"] = harm
+        row[f"comb_{name}_offset_mean_percent"] = mean_off
+        row[f"random_{name}_mean_percent"] = float(draws.mean())
+        row[f"random_{name}_p05_percent"] = float(np.percentile(draws, 5))
+        row[f"random_{name}_p50_percent"] = float(np.percentile(draws, 50))
+        row[f"random_{name}_p95_percent"] = float(np.percentile(draws, 95))
+
+
 def run_matching(
     table7_csv: Path, pad_files: Mapping[tuple[str, str], Path], cfg: Mapping[str, Any]
 ) -> tuple[pd.DataFrame, pd.DataFrame, xr.Dataset]:
     """Table 7 analogue (rows), per-speed summary with null baselines, random-line distributions.
 
     ``pad_files`` maps (variant, speed) to the pad result files.
+
+    Parameters
+    ----------
+    table7_csv : pathlib.Path
+        Table 7.
+    pad_files : Mapping[tuple[str, str], pathlib.Path]
+        (variant, speed) -> pad result file.
+    cfg : Mapping
+        The ``paperB`` config section (``matching``).
+
+    Returns
+    -------
+    tuple
+        The Table 7 analogue (pandas.DataFrame), the per-speed summary with null baselines
+        (pandas.DataFrame), the random-line distributions (xarray.Dataset).
     """
     c = cfg["matching"]
     band = (float(c["band"][0]), float(c["band"][1]))
@@ -272,21 +432,7 @@ def run_matching(
             row[f"{v}_stable"] = int(meta[(v, s)]["stable"])
         # baselines at the paper's density and at the density of each variant
         dens = {"paper": paper_spacing} | {v: width / max(preds[v][s].size, 1) for v in variants}
-        for name, spacing in dens.items():
-            harm, mean_off, worst = matching.comb_baseline(exp, spacing, band, int(c["n_offsets"]))
-            count = max(int(round(width / spacing)), 1)
-            draws = matching.random_baseline(
-                exp, count, band, int(c["n_random"]), rng(int(c["seed"]), "paperB", s, name)
-            )
-            dists[(name, s)] = draws
-            row[f"{name}_density_spacing_hz"] = spacing
-            row[f"{name}_density_count"] = count
-            row[f"comb_{name}_harmonic_percent"] = harm
-            row[f"comb_{name}_offset_mean_percent"] = mean_off
-            row[f"random_{name}_mean_percent"] = float(draws.mean())
-            row[f"random_{name}_p05_percent"] = float(np.percentile(draws, 5))
-            row[f"random_{name}_p50_percent"] = float(np.percentile(draws, 50))
-            row[f"random_{name}_p95_percent"] = float(np.percentile(draws, 95))
+        _density_baselines(row, exp, s, dens, band, c, dists)
         row["random_paper_fraction_le_paper"] = float(
             np.mean(dists[("paper", s)] <= row["paper_average_recomputed_percent"])
         )
@@ -312,7 +458,20 @@ def run_matching(
 
 
 def long_summary(summ: pd.DataFrame, variants: list[str]) -> pd.DataFrame:
-    """Compact per-speed table: ours beside the paper's and the baselines."""
+    """Compact per-speed table: ours beside the paper's and the baselines.
+
+    Parameters
+    ----------
+    summ : pandas.DataFrame
+        Per-speed summary of :func:`run_matching`.
+    variants : list of str
+        Pad variants.
+
+    Returns
+    -------
+    pandas.DataFrame
+        The compact columns that exist in ``summ``.
+    """
     cols = ["speed", "paper_average_printed_percent", "paper_average_recomputed_percent"]
     cols += [f"{v}_average_percent" for v in variants]
     cols += [
@@ -329,7 +488,24 @@ def long_summary(summ: pd.DataFrame, variants: list[str]) -> pd.DataFrame:
 
 # ---------------------------------------------------------------- audit and verification
 def run_audit(pad_csv: Path, points_csv: Path, table7_csv: Path, cfg: Mapping[str, Any]) -> pd.DataFrame:
-    """Parameter audit of Table 6 for every variant (rows = quantities)."""
+    """Parameter audit of Table 6 for every variant (rows = quantities).
+
+    Parameters
+    ----------
+    pad_csv : pathlib.Path
+        Table 6.
+    points_csv : pathlib.Path
+        Table 5.
+    table7_csv : pathlib.Path
+        Table 7 (measured lines).
+    cfg : Mapping
+        The ``paperB`` config section.
+
+    Returns
+    -------
+    pandas.DataFrame
+        One row per variant and audited quantity.
+    """
     c = cfg["pad"]
     t6 = tables.load_pad(pad_csv)
     u = tables.load_points(points_csv)
@@ -342,7 +518,22 @@ def run_audit(pad_csv: Path, points_csv: Path, table7_csv: Path, cfg: Mapping[st
 
 
 def run_verification(pad_csv: Path, points_csv: Path, cfg: Mapping[str, Any]) -> pd.DataFrame:
-    """Closed form vs modal sum, reciprocity, free-end and jump conditions, beta_n L, per variant."""
+    """Closed form vs modal sum, reciprocity, free-end and jump conditions, beta_n L, per variant.
+
+    Parameters
+    ----------
+    pad_csv : pathlib.Path
+        Table 6.
+    points_csv : pathlib.Path
+        Table 5.
+    cfg : Mapping
+        The ``paperB`` config section (``verification``).
+
+    Returns
+    -------
+    pandas.DataFrame
+        One row per variant with the verification measures.
+    """
     c = cfg["verification"]
     t6 = tables.load_pad(pad_csv)
     u = tables.load_points(points_csv)
@@ -392,6 +583,22 @@ def run_forensics(
     """The "paper procedure" variants of Tables 4 and 7 (:mod:`brakefiv.paperb.forensics`).
 
     Returns (Table 4 per value, Table 7 per value, summary with one row per table).
+
+    Parameters
+    ----------
+    table4_csv : pathlib.Path
+        Table 4 as printed.
+    speeds_csv : pathlib.Path
+        Table 2.
+    table7_csv : pathlib.Path
+        Table 7.
+    cfg : Mapping
+        The ``paperB`` config section (``forensics``).
+
+    Returns
+    -------
+    tuple of pandas.DataFrame
+        Table 4 per value, Table 7 per value, the summary (one row per table).
     """
     c = cfg["forensics"]
     t4 = tables.load_table4(table4_csv)

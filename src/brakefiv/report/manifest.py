@@ -18,6 +18,8 @@ from pathlib import Path
 
 from brakefiv.io import write_text
 
+__all__ = ["EXCLUDED_DIRS", "sha256_file", "manifest_lines", "write_manifest"]
+
 #: directories under a results/<campaign>/ tree that are not results
 EXCLUDED_DIRS = ("logs", "benchmarks")
 
@@ -89,8 +91,20 @@ def write_manifest(
 ) -> tuple[int, list[str]]:
     """Write the manifest of ``root`` to ``output`` (itself excluded).
 
-    ``outputs``: the workflow's output patterns (regular expressions), see
-    :func:`manifest_lines`. Returns the number of files hashed and the unlisted files.
+    Parameters
+    ----------
+    root : str or os.PathLike
+        Results directory.
+    output : str or os.PathLike
+        ``MANIFEST.sha256`` to write.
+    outputs : sequence of str or re.Pattern, optional
+        The workflow's output patterns (regular expressions), see :func:`manifest_lines`;
+        ``None``: every file is a result.
+
+    Returns
+    -------
+    (int, list of str)
+        Number of files hashed, and the files that match no output pattern (not hashed).
     """
     out = Path(output)
     exclude = (

@@ -44,6 +44,22 @@ from brakefiv.evidence import Baseline, Chance, Check, Record
 from brakefiv.laws import LAWS
 from brakefiv.report import validation as V
 
+__all__ = [
+    "EQ1_PARAMETERS",
+    "STATUSES",
+    "Row",
+    "Sources",
+    "SELF_CONSISTENCY",
+    "row",
+    "judged",
+    "analogue",
+    "ITEMS",
+    "build",
+    "to_frame",
+    "status_counts",
+    "to_markdown",
+]
+
 #: the parameters of paper A Table 1 (eq. 1), from the law registry
 EQ1_PARAMETERS = LAWS["stribeck"].names
 
@@ -786,14 +802,9 @@ def _repeats() -> dict[str, str]:
     return {b: a.split("@")[0] for a, b in duplicates(CLAIMS, 2).items()}
 
 
-def _plausible_row(src: Sources, item: str, out: str, r: pd.Series, others: pd.DataFrame) -> Row:
-    """One claim over the plausible space, headline = the adopted reading: fraction, Wilson
-    interval, the chance baseline of a temperature comparison and the refutation bound; the
-    other readings as its sensitivity."""
-    where = _rel(src, src.results / "plausible" / "claims.csv")
-    conf = src.c("plausible_confidence")
-    pct = f"{100 * conf:g} %"
-    interval = f"[{100 * r['ci_low']:.1f}, {100 * r['ci_high']:.1f}] %"
+def _plausible_note(r: pd.Series, others: pd.DataFrame) -> str:
+    """The note of a plausible-space claim: the adopted reading, the share without sustained
+    vibration, drivers, the other readings' range and the pooled fraction, repeats."""
     note = (
         f"{r['id']}: {r['claim']}; adopted reading {r['reading']} (n = {r['n']} valid sets); "
         f"no sustained vibration in {100 * r['no_vibration']:.1f} %"
@@ -817,6 +828,17 @@ def _plausible_row(src: Sources, item: str, out: str, r: pd.Series, others: pd.D
         note += (
             f"; also tests {rep} (section 5 (3)), dropped as the same check on the two Table 1 temperatures"
         )
+    return note
+
+
+def _plausible_checks(
+    src: Sources, r: pd.Series, where: str
+) -> tuple[list[Check], tuple[Baseline, ...], list[Check]]:
+    """The checks of a plausible-space claim: the Wilson interval's lower bound against the
+    support threshold, the chance baseline of a temperature comparison, and the refutations
+    (upper bound, the opposite order)."""
+    conf = src.c("plausible_confidence")
+    pct = f"{100 * conf:g} %"
     checks = [
         Check(
             f"lower bound of the {pct} Wilson interval of the share of the plausible space where it holds",
@@ -864,6 +886,17 @@ def _plausible_row(src: Sources, item: str, out: str, r: pd.Series, others: pd.D
                 where,
             )
         )
+    return checks, baselines, refutes
+
+
+def _plausible_row(src: Sources, item: str, out: str, r: pd.Series, others: pd.DataFrame) -> Row:
+    """One claim over the plausible space, headline = the adopted reading: fraction, Wilson
+    interval, the chance baseline of a temperature comparison and the refutation bound; the
+    other readings as its sensitivity."""
+    where = _rel(src, src.results / "plausible" / "claims.csv")
+    interval = f"[{100 * r['ci_low']:.1f}, {100 * r['ci_high']:.1f}] %"
+    note = _plausible_note(r, others)
+    checks, baselines, refutes = _plausible_checks(src, r, where)
     rec = Record(
         f"A {item} {r['id']}", "own_model", tuple(checks), baselines=baselines, refutes=tuple(refutes)
     )
@@ -1136,6 +1169,37 @@ def _b_table4(src: Sources) -> list[Row]:
     return rows
 
 
+def _informative_counts(
+    r: pd.Series, k: int, n: int, n_par: int, hits: int
+) -> tuple[int, int, int, int, str]:
+    """Counts of a paper-procedure row on the informative speeds (those with more values than
+    parameters; all values when the row has no speeds): matched, values, parameters, chance
+    hits, and the per-speed text."""
+    k_inf, n_inf, p_inf = k, n, n_par
+    per_speed = ""
+    if isinstance(r.get("speeds"), str) and r["speeds"]:
+        speeds = r["speeds"].split()
+        inform = str(r.get("informative_speeds", "") or "").split()
+        k_inf, n_inf = int(r["informative_reproduced"]), int(r["informative_values"])
+        p_inf = int(r["informative_parameters"])
+        hits = int(r["null_hits_ge_informative"])
+        per_speed = "; ".join(
+            f"{sp}: {int(r[f'speed_{sp}_reproduced'])} of {int(r[f'speed_{sp}_values'])} with "
+            f"{int(r[f'speed_{sp}_parameters'])} parameters (chance mean "
+            f"{_fmt(float(r[f'speed_{sp}_null_mean']), 3)}, max {int(r[f'speed_{sp}_null_max'])})"
+            for sp in speeds
+        )
+        empty = [sp for sp in speeds if sp not in inform]
+        if empty:
+            nv = sum(int(r[f"speed_{sp}_values"]) for sp in empty)
+            npar = sum(int(r[f"speed_{sp}_parameters"]) for sp in empty)
+            per_speed += (
+                f"; {' and '.join(empty)} carry no information: {nv} values against {npar} parameters, "
+                "left out of the count below"
+            )
+    return k_inf, n_inf, p_inf, hits, per_speed
+
+
 def _b_procedure(table: str) -> Callable[[Sources], list[Row]]:
     """The "paper procedure" of Table 4 or 7 as what it is: a fit to the printed values. Its
     status is at best *description of printed values*; the row lists the free parameters
@@ -1156,28 +1220,7 @@ def _b_procedure(table: str) -> Callable[[Sources], list[Row]]:
             if c.startswith("param_") and math.isfinite(float(r[c]))
         )
         hits, draws = int(r["null_hits_ge"]), int(r["null_draws"])
-        k_inf, n_inf, p_inf = k, n, n_par
-        per_speed = ""
-        if isinstance(r.get("speeds"), str) and r["speeds"]:
-            speeds = r["speeds"].split()
-            inform = str(r.get("informative_speeds", "") or "").split()
-            k_inf, n_inf = int(r["informative_reproduced"]), int(r["informative_values"])
-            p_inf = int(r["informative_parameters"])
-            hits = int(r["null_hits_ge_informative"])
-            per_speed = "; ".join(
-                f"{sp}: {int(r[f'speed_{sp}_reproduced'])} of {int(r[f'speed_{sp}_values'])} with "
-                f"{int(r[f'speed_{sp}_parameters'])} parameters (chance mean "
-                f"{_fmt(float(r[f'speed_{sp}_null_mean']), 3)}, max {int(r[f'speed_{sp}_null_max'])})"
-                for sp in speeds
-            )
-            empty = [sp for sp in speeds if sp not in inform]
-            if empty:
-                nv = sum(int(r[f"speed_{sp}_values"]) for sp in empty)
-                npar = sum(int(r[f"speed_{sp}_parameters"]) for sp in empty)
-                per_speed += (
-                    f"; {' and '.join(empty)} carry no information: {nv} values against {npar} parameters, "
-                    "left out of the count below"
-                )
+        k_inf, n_inf, p_inf, hits, per_speed = _informative_counts(r, k, n, n_par, hits)
         checks = [
             Check(
                 f"printed values matched beyond the fit's {p_inf} continuous and grid parameters "
@@ -1509,6 +1552,16 @@ def build(src: Sources) -> list[Row]:
 
     Raises ``ValueError`` (an engine guard) if a row is ``reproduced`` without a criterion, or
     if a row of the virtual rig is ``reproduced``.
+
+    Parameters
+    ----------
+    src : Sources
+        Where the outputs are and the criteria (``report.criteria``).
+
+    Returns
+    -------
+    list of Row
+        Every scorecard row, in the scorecard's order.
     """
     rows: list[Row] = []
     for fn in ITEMS:
@@ -1531,6 +1584,18 @@ def build(src: Sources) -> list[Row]:
 
 
 def to_frame(rows: list[Row]) -> pd.DataFrame:
+    """The scorecard rows as a table (``scorecard.csv``), one column per field of :class:`Row`.
+
+    Parameters
+    ----------
+    rows : list of Row
+        Rows of :func:`build`.
+
+    Returns
+    -------
+    pandas.DataFrame
+        One line per row (``scorecard.csv``).
+    """
     return pd.DataFrame([asdict(r) for r in rows], columns=[f.name for f in fields(Row)])
 
 
@@ -1543,7 +1608,20 @@ def status_counts(rows: list[Row]) -> dict[str, int]:
 
 
 def to_markdown(rows: list[Row], campaign: str) -> str:
-    """``results/REPRODUCTION.md``: the status counts and their definitions, then every row."""
+    """``results/REPRODUCTION.md``: the status counts and their definitions, then every row.
+
+    Parameters
+    ----------
+    rows : list of Row
+        Rows of :func:`build`.
+    campaign : str
+        Campaign of the headline rows.
+
+    Returns
+    -------
+    str
+        The Markdown text.
+    """
     counts = status_counts(rows)
     head = [
         "# Reproduction scorecard",

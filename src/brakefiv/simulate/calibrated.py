@@ -31,13 +31,38 @@ from brakefiv.simulate import runs
 from brakefiv.simulate.model import BrakeModel
 from brakefiv.units import speed_from_angular
 
+__all__ = [
+    "calibrated_model",
+    "published_frequency",
+    "mode_band",
+    "forced_numerics",
+    "outside_response",
+    "simulate_stops",
+    "simulate_drags",
+]
+
 
 def calibrated_model(
     model: BrakeModel, cal: Mapping[str, Any] | Mode, pad_mass: float | None = None
 ) -> BrakeModel:
     """``model`` with the calibrated pad tangential stiffness and structural damping: of a
     calibration document (its central set) or of a :class:`~brakefiv.calibrate.model.Mode`
-    (then ``pad_mass`` [kg] is the calibration's)."""
+    (then ``pad_mass`` [kg] is the calibration's).
+
+    Parameters
+    ----------
+    model : BrakeModel
+        The rig model.
+    cal : Mapping or Mode
+        A calibration document or one of its modes.
+    pad_mass : float or None
+        Pad mass [kg] of the calibration (with a Mode).
+
+    Returns
+    -------
+    BrakeModel
+        ``model`` with the calibrated pad stiffness and structural damping.
+    """
     if isinstance(cal, Mode):
         m = float(pad_mass if pad_mass is not None else model.pad_mass)
         wn = cal.wn

@@ -47,7 +47,7 @@ import xarray as xr
 
 from brakefiv import evidence
 from brakefiv.errors import ConfigError, InputDataError
-from brakefiv.laws import Friction
+from brakefiv.laws import LAWS, Friction
 from brakefiv.simulate import batch, runs
 from brakefiv.simulate import claims as claims_mod
 from brakefiv.simulate import kernel as K
@@ -183,14 +183,13 @@ def table1_laws(table1: pd.DataFrame, split: str, path: str = "<table1>") -> dic
     for t in sorted(table1["temperature"].unique()):
         sub = table1[table1["temperature"] == t]
         vals = {}
-        for k in ("mu_s", "mu_k", "alpha", "beta"):
+        for k in LAWS["stribeck"].names:
             want = split if k == "beta" else "primary"
             row = sub[(sub["parameter"] == k) & (sub["reading"] == want)]
             if row.empty:
                 raise InputDataError(f"{path}: no {k} row with reading {want!r} at {t} degC")
             vals[k] = float(row["value"].iloc[0])
-        if all(k in vals for k in ("mu_s", "mu_k", "alpha", "beta")):
-            out[float(t)] = Friction.of("stribeck", vals, where=path)
+        out[float(t)] = Friction.of("stribeck", vals, where=path)
     return out
 
 
@@ -849,7 +848,20 @@ def space_claims(n_temperatures: int = 2) -> list[Claim]:
 
 
 def dropped_claims(cfg: dict[str, Any], n_temperatures: int = 2) -> dict[str, str]:
-    """``{dropped id: the id of the claim it repeats}`` (speeds formatted), see :func:`space_claims`."""
+    """``{dropped id: the id of the claim it repeats}`` (speeds formatted), see :func:`space_claims`.
+
+    Parameters
+    ----------
+    cfg : dict
+        The ``simulate`` config section.
+    n_temperatures : int
+        Number of temperatures of the readings.
+
+    Returns
+    -------
+    dict
+        Dropped claim id -> the id of the claim it repeats.
+    """
     hi, lo = float(cfg["constant"]["high_speed"]), float(cfg["constant"]["low_speed"])
     ok = [c for c in CLAIMS if QUANTITIES[c.quantity].source in ("constant", "sweep")]
     return {
@@ -922,32 +934,12 @@ def _claim_meta(
     return meta
 
 
-def claim_fractions(datasets: list[xr.Dataset], cfg: dict[str, Any]) -> pd.DataFrame:
-    """Fraction of the plausible space in which each claim holds, per reading and pooled.
-
-    A sample counts where steady sliding exists at every temperature and speed of the reading
-    (``valid``). The interval is Wilson's at ``plausible.confidence``. The **headline** of a
-    claim is its row of the adopted reading (:func:`adopted_reading`, column ``adopted``); the
-    rows of the other readings and the pooled row (``reading = all``, every valid (reading,
-    set) cell weighing the same) are its sensitivity to the readings the pipeline rejects.
-    The drivers are the parameters with the largest |Spearman rank correlation| between the
-    parameter and the claim's truth, and ``factors`` the fraction at each level of each
-    reading factor (pooled row).
-
-    Returns
-    -------
-    pandas.DataFrame
-        One row per (claim, reading) and per claim for ``reading = all``: ``id``, ``section``,
-        ``claim``, ``reading``, ``adopted``, ``n``, ``holds``, ``fraction``, ``ci_low``,
-        ``ci_high``, ``verdict``, ``drivers``, ``factors``, ``no_vibration`` (share of valid
-        samples with no sustained vibration in the claim's quantity at every temperature),
-        ``argument``, and the chance baseline of the temperature comparisons
-        (``both_vibrating``, ``fraction_both``, ``p_null``, :func:`_null_baseline`).
-    """
-    pc = cfg["plausible"]
-    conf = float(pc["confidence"])
-    adopted = adopted_reading(cfg)
-    meta = _claim_meta(cfg, datasets[0]["temperature"].values)
+def _claim_samples(
+    datasets: list[xr.Dataset], cfg: dict[str, Any], meta: dict[str, Any]
+) -> dict[str, list[tuple]]:
+    """Per claim and reading: the reading's name and factor levels, and over its valid sets the
+    claim's truth, whether the quantity is quiet, the parameters, and the chance baseline's
+    counts of the temperature comparison."""
     per: dict[str, list[tuple[str, tuple, np.ndarray, np.ndarray, dict, tuple[int, int]]]] = {
         k: [] for k in meta
     }
@@ -972,56 +964,108 @@ def claim_fractions(datasets: list[xr.Dataset], cfg: dict[str, Any]) -> pd.DataF
                     _both(ds, c, q, cfg, h[cid], ok),
                 )
             )
+    return per
+
+
+def _claim_rows(
+    cid: str,
+    c: Any,
+    text: str,
+    per: list[tuple],
+    adopted: str,
+    conf: float,
+    pc: dict[str, Any],
+    top: int,
+) -> list[dict[str, Any]]:
+    """The rows of one claim: one per reading (drivers on the adopted one) and the pooled row
+    (``reading = all``) with the fraction at each level of each reading factor."""
+    rows = []
+    pooled_h, pooled_p, pooled_q = [], {p: [] for p in PARAMETERS}, []
+    factor_counts: dict[str, list[int]] = {}
+    kb = nb = 0
+    for rname, levels, hv, qv, pv, (k2, n2) in per:
+        k, n = int(hv.sum()), int(hv.size)
+        lo_, hi_ = wilson(k, n, conf)
+        frac = k / n if n else float("nan")
+        drivers = _drivers(hv, pv, top) if rname == adopted else []
+        rows.append(
+            _row(cid, c, text, rname, rname == adopted, n, k, frac, lo_, hi_, pc, drivers, "", qv, (k2, n2))
+        )
+        pooled_h.append(hv)
+        pooled_q.append(qv)
+        if n2 >= 0:
+            kb, nb = kb + k2, nb + n2
+        for p in PARAMETERS:
+            pooled_p[p].append(pv[p])
+        for lev in levels:
+            fc = factor_counts.setdefault(lev, [0, 0])
+            fc[0] += k
+            fc[1] += n
+    hv = np.concatenate(pooled_h)
+    pv = {p: np.concatenate(v) for p, v in pooled_p.items()}
+    k, n = int(hv.sum()), int(hv.size)
+    lo_, hi_ = wilson(k, n, conf)
+    factors = "; ".join(f"{lev}: {100 * a / b:.1f} %" for lev, (a, b) in factor_counts.items() if b)
+    rows.append(
+        _row(
+            cid,
+            c,
+            text,
+            "all",
+            False,
+            n,
+            k,
+            k / n if n else float("nan"),
+            lo_,
+            hi_,
+            pc,
+            _drivers(hv, pv, top),
+            factors,
+            np.concatenate(pooled_q),
+            (kb, nb) if any(b[1] >= 0 for *_, b in per) else (0, -1),
+        )
+    )
+    return rows
+
+
+def claim_fractions(datasets: list[xr.Dataset], cfg: dict[str, Any]) -> pd.DataFrame:
+    """Fraction of the plausible space in which each claim holds, per reading and pooled.
+
+    A sample counts where steady sliding exists at every temperature and speed of the reading
+    (``valid``). The interval is Wilson's at ``plausible.confidence``. The **headline** of a
+    claim is its row of the adopted reading (:func:`adopted_reading`, column ``adopted``); the
+    rows of the other readings and the pooled row (``reading = all``, every valid (reading,
+    set) cell weighing the same) are its sensitivity to the readings the pipeline rejects.
+    The drivers are the parameters with the largest |Spearman rank correlation| between the
+    parameter and the claim's truth, and ``factors`` the fraction at each level of each
+    reading factor (pooled row).
+
+    Returns
+    -------
+    pandas.DataFrame
+        One row per (claim, reading) and per claim for ``reading = all``: ``id``, ``section``,
+        ``claim``, ``reading``, ``adopted``, ``n``, ``holds``, ``fraction``, ``ci_low``,
+        ``ci_high``, ``verdict``, ``drivers``, ``factors``, ``no_vibration`` (share of valid
+        samples with no sustained vibration in the claim's quantity at every temperature),
+        ``argument``, and the chance baseline of the temperature comparisons
+        (``both_vibrating``, ``fraction_both``, ``p_null``, :func:`_null_baseline`).
+
+    Parameters
+    ----------
+    datasets : list of xarray.Dataset
+        The per-reading datasets (:func:`open_readings`).
+    cfg : dict
+        The ``simulate`` config section (``plausible``, ``claims``, ``train``).
+    """
+    pc = cfg["plausible"]
+    conf = float(pc["confidence"])
+    adopted = adopted_reading(cfg)
+    meta = _claim_meta(cfg, datasets[0]["temperature"].values)
+    per = _claim_samples(datasets, cfg, meta)
     top = int(pc["drivers"])
     rows = []
     for cid, (c, _q, text, _) in meta.items():
-        pooled_h, pooled_p, pooled_q = [], {p: [] for p in PARAMETERS}, []
-        factor_counts: dict[str, list[int]] = {}
-        kb = nb = 0
-        for rname, levels, hv, qv, pv, (k2, n2) in per[cid]:
-            k, n = int(hv.sum()), int(hv.size)
-            lo_, hi_ = wilson(k, n, conf)
-            frac = k / n if n else float("nan")
-            drivers = _drivers(hv, pv, top) if rname == adopted else []
-            rows.append(
-                _row(
-                    cid, c, text, rname, rname == adopted, n, k, frac, lo_, hi_, pc, drivers, "", qv, (k2, n2)
-                )
-            )
-            pooled_h.append(hv)
-            pooled_q.append(qv)
-            if n2 >= 0:
-                kb, nb = kb + k2, nb + n2
-            for p in PARAMETERS:
-                pooled_p[p].append(pv[p])
-            for lev in levels:
-                fc = factor_counts.setdefault(lev, [0, 0])
-                fc[0] += k
-                fc[1] += n
-        hv = np.concatenate(pooled_h)
-        pv = {p: np.concatenate(v) for p, v in pooled_p.items()}
-        k, n = int(hv.sum()), int(hv.size)
-        lo_, hi_ = wilson(k, n, conf)
-        factors = "; ".join(f"{lev}: {100 * a / b:.1f} %" for lev, (a, b) in factor_counts.items() if b)
-        rows.append(
-            _row(
-                cid,
-                c,
-                text,
-                "all",
-                False,
-                n,
-                k,
-                k / n if n else float("nan"),
-                lo_,
-                hi_,
-                pc,
-                _drivers(hv, pv, top),
-                factors,
-                np.concatenate(pooled_q),
-                (kb, nb) if any(b[1] >= 0 for *_, b in per[cid]) else (0, -1),
-            )
-        )
+        rows += _claim_rows(cid, c, text, per[cid], adopted, conf, pc, top)
     return pd.DataFrame(rows)
 
 
@@ -1131,6 +1175,18 @@ def reading_summary(datasets: list[xr.Dataset], cfg: dict[str, Any]) -> pd.DataF
     the share with sustained pad vibration somewhere, :func:`vibrating`) and, where the reading
     carries the per-set variable ``bistable``, ``bistable_share`` (of the valid sets, the share
     with two coexisting states somewhere; NaN otherwise).
+
+    Parameters
+    ----------
+    datasets : list of xarray.Dataset
+        The per-reading datasets.
+    cfg : dict
+        The ``simulate`` config section.
+
+    Returns
+    -------
+    pandas.DataFrame
+        One row per reading (columns above).
     """
     adopted = adopted_reading(cfg)
     rows = []
@@ -1412,7 +1468,18 @@ def best_runs(
 
 # ----------------------------------------------------------------- stage functions (one per rule)
 def read_table1(path: str) -> pd.DataFrame:
-    """``resources/paperA_table1.csv``; InputDataError naming the file and the missing column."""
+    """``resources/paperA_table1.csv``; InputDataError naming the file and the missing column.
+
+    Parameters
+    ----------
+    path : str
+        ``resources/paperA_table1.csv``.
+
+    Returns
+    -------
+    pandas.DataFrame
+        The transcribed Table 1.
+    """
     try:
         t = pd.read_csv(path)
     except (OSError, ValueError) as exc:
@@ -1424,7 +1491,18 @@ def read_table1(path: str) -> pd.DataFrame:
 
 
 def open_readings(paths: list[str]) -> list[xr.Dataset]:
-    """The per-reading datasets, in the order given."""
+    """The per-reading datasets, in the order given.
+
+    Parameters
+    ----------
+    paths : list of str
+        Per-reading NetCDF files.
+
+    Returns
+    -------
+    list of xarray.Dataset
+        The datasets, loaded, in the order given.
+    """
     out = []
     for p in paths:
         with xr.open_dataset(p) as ds:
@@ -1436,6 +1514,52 @@ def _pct(x: float) -> str:
     return f"{100 * x:.1f} %" if np.isfinite(x) else "-"
 
 
+def _sensitivity_lines(df: pd.DataFrame) -> list[str]:
+    """Markdown table of every claim's fraction under every reading (adopted first) and pooled."""
+    lines: list[str] = []
+    ids = list(dict.fromkeys(df["id"]))
+    lines += [
+        "",
+        "## Sensitivity: the readings the pipeline rejects",
+        "",
+        "Fraction in which each claim holds under every reading (adopted first) and pooled over all",
+        "readings (every valid (reading, set) cell weighing the same; cells of one set are not",
+        "independent). A reading with few valid sets gives a noisy fraction: see its `n`.",
+        "",
+        "| reading | n | " + " | ".join(ids) + " |",
+        "|---|---|" + "---|" * len(ids),
+    ]
+    order = list(dict.fromkeys(df.sort_values("adopted", ascending=False, kind="stable")["reading"]))
+    order = [r for r in order if r != "all"] + ["all"]
+    for name in order:
+        g = df[df["reading"] == name].set_index("id")
+        cells = [f"{100 * g.loc[i, 'fraction']:.1f} %" if g.loc[i, "n"] else "" for i in ids]
+        label = "pooled" if name == "all" else f"{name}{' (adopted)' if bool(g['adopted'].iloc[0]) else ''}"
+        lines.append(f"| {label} | {int(g['n'].max())} | " + " | ".join(cells) + " |")
+    return lines
+
+
+def _reading_lines(summary: pd.DataFrame) -> list[str]:
+    """Markdown table of the readings with the measured reasons the pipeline rejects the others."""
+    lines: list[str] = []
+    lines += [
+        "",
+        "## The readings and why the pipeline rejects the others",
+        "",
+        "| reading | adopted | valid sets | simulated sets ending in a wheel skid "
+        "| valid sets that vibrate | bistable valid sets |",
+        "|---|---|---|---|---|---|",
+    ]
+    for _, r in summary.iterrows():
+        bi = f"{100 * r['bistable_share']:.1f} %" if np.isfinite(r["bistable_share"]) else "not evaluated"
+        vib = f"{100 * r['vibrating_share']:.1f} %" if np.isfinite(r["vibrating_share"]) else ""
+        lines.append(
+            f"| {r['reading']} | {'yes' if r['adopted'] else ''} | {r['valid']} of {r['sets']} | "
+            f"{_pct(r['skid_share'])} of {r['simulated']} | {vib} | {bi} |"
+        )
+    return lines
+
+
 def to_markdown(
     df: pd.DataFrame,
     best: dict[str, Any],
@@ -1444,7 +1568,24 @@ def to_markdown(
 ) -> str:
     """The claims of :func:`claim_fractions` as markdown: the headline (adopted reading), the
     sensitivity to the readings the pipeline rejects, the readings' measured reasons
-    (:func:`reading_summary`), the claims dropped as repeats and the chosen set."""
+    (:func:`reading_summary`), the claims dropped as repeats and the chosen set.
+
+    Parameters
+    ----------
+    df : pandas.DataFrame
+        Output of :func:`claim_fractions`.
+    best : dict
+        The set Figs 12-15 are drawn with (``reading``, ``sample``, claim counts).
+    summary : pandas.DataFrame or None
+        Output of :func:`reading_summary`.
+    dropped : dict or None
+        Output of :func:`dropped_claims`.
+
+    Returns
+    -------
+    str
+        The Markdown text.
+    """
     head = df[df["adopted"].astype(bool)]
     reading = str(head["reading"].iloc[0]) if len(head) else "?"
     lines = [
@@ -1473,41 +1614,9 @@ def to_markdown(
             f"[{100 * r['ci_low']:.1f}, {100 * r['ci_high']:.1f}] % | {r['verdict']} | "
             f"{100 * r['no_vibration']:.1f} % | {both(r)} | {r['drivers']} |"
         )
-    ids = list(dict.fromkeys(df["id"]))
-    lines += [
-        "",
-        "## Sensitivity: the readings the pipeline rejects",
-        "",
-        "Fraction in which each claim holds under every reading (adopted first) and pooled over all",
-        "readings (every valid (reading, set) cell weighing the same; cells of one set are not",
-        "independent). A reading with few valid sets gives a noisy fraction: see its `n`.",
-        "",
-        "| reading | n | " + " | ".join(ids) + " |",
-        "|---|---|" + "---|" * len(ids),
-    ]
-    order = list(dict.fromkeys(df.sort_values("adopted", ascending=False, kind="stable")["reading"]))
-    order = [r for r in order if r != "all"] + ["all"]
-    for name in order:
-        g = df[df["reading"] == name].set_index("id")
-        cells = [f"{100 * g.loc[i, 'fraction']:.1f} %" if g.loc[i, "n"] else "" for i in ids]
-        label = "pooled" if name == "all" else f"{name}{' (adopted)' if bool(g['adopted'].iloc[0]) else ''}"
-        lines.append(f"| {label} | {int(g['n'].max())} | " + " | ".join(cells) + " |")
+    lines += _sensitivity_lines(df)
     if summary is not None and len(summary):
-        lines += [
-            "",
-            "## The readings and why the pipeline rejects the others",
-            "",
-            "| reading | adopted | valid sets | simulated sets ending in a wheel skid "
-            "| valid sets that vibrate | bistable valid sets |",
-            "|---|---|---|---|---|---|",
-        ]
-        for _, r in summary.iterrows():
-            bi = f"{100 * r['bistable_share']:.1f} %" if np.isfinite(r["bistable_share"]) else "not evaluated"
-            vib = f"{100 * r['vibrating_share']:.1f} %" if np.isfinite(r["vibrating_share"]) else ""
-            lines.append(
-                f"| {r['reading']} | {'yes' if r['adopted'] else ''} | {r['valid']} of {r['sets']} | "
-                f"{_pct(r['skid_share'])} of {r['simulated']} | {vib} | {bi} |"
-            )
+        lines += _reading_lines(summary)
     if dropped:
         lines += [
             "",
