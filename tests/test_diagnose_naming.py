@@ -23,8 +23,11 @@ from brakefiv.errors import InputDataError
 from brakefiv.io import write_json, write_netcdf
 from brakefiv.laws import LAWS
 
+_TEST_CONFIG = yaml.safe_load((Path(__file__).parent / "config" / "test.yaml").read_text())
+#: the test config's diagnose settings; the held-out split is the calibration's key
 CFG = {
-    **yaml.safe_load((Path(__file__).parent / "config" / "test.yaml").read_text())["diagnose"],
+    **_TEST_CONFIG["diagnose"],
+    "heldout_every": _TEST_CONFIG["calibrate"]["heldout_every"],
     "bootstrap": 500,
 }
 STRIBECK = {"model": "stribeck", "params": {"mu_k": 0.42, "mu_s": 0.78, "alpha": 1.1, "beta": 20.0}}
