@@ -1,14 +1,12 @@
-"""Identification stage on synthetic per-condition files (PRE_COND contract), package and workflow.
+"""Identification stage on synthetic per-condition files (PRE_COND contract): the package functions.
 
-The workflow test plants PRE_COND and truth files of a small synthetic campaign in a
-work directory and runs only the identification rules (``--allowed-rules``), so it
-does not depend on the rig and preprocessing stages.
+The identification rules in the workflow are tested on the session build of the test config
+(``tests/test_identify_workflow.py``), their determinism by its rebuild (``tests/test_reliability.py``).
 """
 
 from __future__ import annotations
 
 import json
-import shutil
 from pathlib import Path
 
 import numpy as np
@@ -16,7 +14,7 @@ import pandas as pd
 import pytest
 import xarray as xr
 import yaml
-from conftest import REPO, TEST_CONFIG, run_snakemake
+from conftest import REPO, TEST_CONFIG
 
 from brakefiv.errors import InputDataError
 from brakefiv.identify.models import stribeck
@@ -238,60 +236,3 @@ def test_reading_evidence_names_a_table_without_the_split():
         reading_evidence(short, CONSISTENCY, (0.1, 30.0))
     with pytest.raises(InputDataError, match="not a split"):
         reading_evidence(paper, {**CONSISTENCY, "beta_cell": "15.622.3362"}, (0.1, 30.0))
-
-
-@pytest.mark.workflow
-def test_identify_rules_on_planted_conditions(tmp_path):
-    """Run the identification rules on planted PRE_COND and truth files of campaign 'test'."""
-    conf = yaml.safe_load(TEST_CONFIG.read_text())
-    camp = conf["campaigns"]["test"]
-    n_runs, speed = camp["stops"]["runs"], camp["stops"]["speed"]
-    for t, theta in TRUTH.items():
-        make_condition(
-            tmp_path / f"results/test/preprocessed/T{t}/stop_v{speed}.nc",
-            theta,
-            runs=n_runs,
-            seed=int(t) + 50,
-        )
-        for r in range(1, n_runs + 1):
-            tp = tmp_path / f"results/test/truth/T{t}/stop_v{speed}/run{r}.json"
-            tp.parent.mkdir(parents=True, exist_ok=True)
-            tp.write_text(
-                json.dumps({"friction": dict(zip(["mu_k", "mu_s", "alpha", "beta"], theta, strict=True))})
-            )
-    rules = [
-        "identify_temperature_test",
-        "identify_table1",
-        "identify_consistency",
-        "identify_fig8",
-        "identify_convergence",
-    ]
-    targets = [
-        "results/test/identify/T20/params.json",
-        "results/test/identify/T-20/params.json",
-        "results/test/tables/paperA_table1.csv",
-        "results/test/tables/paperA_consistency.csv",
-        "results/test/figures/paperA_fig8.png",
-        "results/test/figures/ga_convergence.png",
-    ]
-    run_snakemake(tmp_path, "--allowed-rules", *rules, "--", *targets)
-    for t in TRUTH:
-        p = json.loads((tmp_path / f"results/test/identify/T{t}/params.json").read_text())
-        assert p["model"] == "stribeck" and set(p["params"]) == {"mu_s", "mu_k", "alpha", "beta"}
-        assert p["params"]["mu_k"] == pytest.approx(TRUTH[t][0], abs=0.01)
-        seeds = json.loads((tmp_path / f"results/test/identify/T{t}/seeds.json").read_text())
-        runs = json.loads((tmp_path / f"results/test/identify/T{t}/runs.json").read_text())
-        assert len(seeds) == conf["identify"]["seeds"] and len(runs) == n_runs
-    tab = pd.read_csv(tmp_path / "results/test/tables/paperA_table1.csv")
-    assert len(tab) == 2 * 7
-    mu_s20 = tab[(tab.temperature == 20) & (tab.parameter == "mu_s")].iloc[0]
-    assert mu_s20["paper"] == 0.8965 and mu_s20["truth"] == 0.8965
-    assert mu_s20["ours_minus_truth"] == pytest.approx(mu_s20["ours"] - 0.8965)
-    assert (tmp_path / "results/test/tables/paperA_table1.md").read_text().startswith("## Paper A Table 1")
-    # determinism: a second build in another directory gives bit-identical JSON and tables
-    other = tmp_path / "again"
-    shutil.copytree(tmp_path / "results/test/preprocessed", other / "results/test/preprocessed")
-    shutil.copytree(tmp_path / "results/test/truth", other / "results/test/truth")
-    run_snakemake(other, "--allowed-rules", *rules, "--", targets[0])  # one temperature suffices
-    for rel in ("identify/T20/params.json", "identify/T20/summary.json", "identify/T20/seeds.json"):
-        assert (tmp_path / "results/test" / rel).read_bytes() == (other / "results/test" / rel).read_bytes()

@@ -10,7 +10,7 @@ import pytest
 import yaml
 from conftest import REPO, TEST_CONFIG, run_snakemake
 
-from brakefiv.identify.tables import read_paper_table, table1
+from brakefiv.identify.tables import paper_value, read_paper_table, table1
 
 CONF = yaml.safe_load(TEST_CONFIG.read_text())
 CAMP = CONF["campaigns"]["test"]
@@ -62,9 +62,12 @@ def test_params_contract_and_recovery(built: Path, temp: str) -> None:
 def test_table1_paper_ours_truth_differences(built: Path) -> None:
     tab = pd.read_csv(built / "results/test/tables/paperA_table1.csv")
     assert set(tab["temperature"]) == {float(t) for t in TEMPS}
+    assert len(tab) == 7 * len(TEMPS)  # four parameters and three fit measures per temperature
+    paper = read_paper_table(REPO / "resources" / "paperA_table1.csv")
     for t in TEMPS:
         for name in ("mu_s", "mu_k", "alpha", "beta"):
             row = tab[(tab.temperature == float(t)) & (tab.parameter == name)].iloc[0]
+            assert row["paper"] == paper_value(paper, float(t), name)  # the primary reading
             assert row["truth"] == pytest.approx(_truth(t)[name])
             assert row["ours_minus_truth"] == pytest.approx(row["ours"] - row["truth"])
             assert row["ours_minus_paper"] == pytest.approx(row["ours"] - row["paper"])

@@ -213,9 +213,10 @@ def test_files_campaign_matches_synthetic(built: Path, tmp_path: Path) -> None:
     rig_dir = built / "results" / CAMPAIGN / "rig"
     config = files_config(tmp_path, rig_dir)
     work = tmp_path / "work"
-    targets = [str(_cond_path(Path("."), "lab", t, m, v)) for t, m, v, _ in CONDITIONS] + [
-        f"results/lab/figures/paperA_fig{n}.png" for n in (3, 4, 5, 6)
-    ]
+    # one figure: the figure rules take a files campaign's stop conditions from its index (the
+    # figures read only the condition files compared below, so the other three add nothing)
+    targets = [str(_cond_path(Path("."), "lab", t, m, v)) for t, m, v, _ in CONDITIONS]
+    targets.append("results/lab/figures/paperA_fig3.png")
     run_snakemake(work, *targets, config=config)
     for t, m, v, runs in CONDITIONS:
         a = _open(_cond_path(built, CAMPAIGN, t, m, v))
@@ -231,6 +232,8 @@ def test_files_campaign_matches_synthetic(built: Path, tmp_path: Path) -> None:
             ra.attrs.pop("campaign")
             rb.attrs.pop("campaign")
             xr.testing.assert_identical(ra, rb)
+    fig = (work / targets[-1]).read_bytes()
+    assert fig[:8] == b"\x89PNG\r\n\x1a\n" and len(fig) > 20_000
     # the synthetic campaign was not built in the second work directory
     assert not (work / "results" / CAMPAIGN).exists()
 

@@ -1,8 +1,9 @@
-"""Determinism and interruption: a rebuild from scratch with -j1, and a build killed with
-SIGKILL and resumed with --rerun-incomplete, both give bit-identical results."""
+"""Determinism and interruption: a build killed with SIGKILL and resumed with
+--rerun-incomplete at another job count gives bit-identical results."""
 
 from __future__ import annotations
 
+import hashlib
 import os
 import signal
 import subprocess
@@ -13,12 +14,27 @@ from pathlib import Path
 import pytest
 from conftest import REPO, background, niced, prebuilt, run_snakemake, snakemake_cmd
 
+#: the rebuilt target: every output of campaign ``test`` (its manifest), with the rules that run
+#: parallel workers (identification, calibration, calibrated stops) and the plausible-space
+#: readings it reads; paper B's outputs are rebuilt by tests/test_paperb_workflow.py
+REBUILT = "results/test/MANIFEST.sha256"
+
 
 def manifests(workdir: Path) -> dict[str, str]:
     out = {}
     for m in sorted((workdir / "results").glob("*/MANIFEST.sha256")):
         out[m.parent.name] = m.read_text()
     return out
+
+
+def _results(workdir: Path) -> dict[str, str]:
+    """sha256 of every result file under ``workdir/results`` (job logs and benchmarks excluded)."""
+    root = workdir / "results"
+    return {
+        p.relative_to(root).as_posix(): hashlib.sha256(p.read_bytes()).hexdigest()
+        for p in root.rglob("*")
+        if p.is_file() and not {"logs", "benchmarks"} & set(p.relative_to(root).parts)
+    }
 
 
 def _no_half_files(workdir: Path) -> list[Path]:
@@ -28,13 +44,13 @@ def _no_half_files(workdir: Path) -> list[Path]:
 
 @pytest.fixture(scope="module")
 def interrupted_then_resumed(tmp_path_factory: pytest.TempPathFactory) -> Path:
-    """Build killed (SIGKILL, snakemake and its jobs) mid-way, then resumed with -j1."""
+    """Build of ``REBUILT`` killed (SIGKILL, snakemake and its jobs) mid-way, then resumed with -j1."""
     return prebuilt("interrupted_then_resumed", tmp_path_factory)
 
 
 @background("interrupted_then_resumed")
 def _interrupt_and_resume(wd: Path) -> Path:
-    cmd = snakemake_cmd(wd, "--cores", "2")
+    cmd = snakemake_cmd(wd, "--cores", "2", "--", REBUILT)
     proc = subprocess.Popen(
         niced(cmd),
         cwd=REPO,
@@ -55,20 +71,21 @@ def _interrupt_and_resume(wd: Path) -> Path:
     # SIGKILL leaves Snakemake's directory lock behind (it cannot tell the process died):
     # release it, then resume.
     run_snakemake(wd, "--unlock")
-    run_snakemake(wd, "--rerun-incomplete", cores=1)
+    run_snakemake(wd, "--rerun-incomplete", "--", REBUILT, cores=1)
     return wd
 
 
 def test_rebuild_is_bit_identical_and_job_count_independent(
     built: Path, interrupted_then_resumed: Path
 ) -> None:
-    a, b = manifests(built), manifests(interrupted_then_resumed)
-    assert a, "the build wrote no manifests"
-    assert a.keys() == b.keys()
-    for name in a:
-        la, lb = a[name].splitlines(), b[name].splitlines()
-        diff = sorted(set(la) ^ set(lb))
-        assert not diff, f"{name}: {len(diff)} differing manifest lines, e.g. {diff[:4]}"
+    """Every file the interrupted -j1 rebuild made equals the -j2 session build's, and the
+    rebuild made every file of the campaign (its manifest is the session build's)."""
+    a, b = _results(built), _results(interrupted_then_resumed)
+    assert REBUILT.removeprefix("results/") in b, "the rebuild did not finish"
+    campaign = {k for k in a if k.startswith("test/")}
+    assert campaign <= b.keys(), sorted(campaign - b.keys())[:4]
+    diff = sorted(k for k in b if a.get(k) != b[k])
+    assert not diff, f"{len(diff)} files differ from the session build's (or are not in it), e.g. {diff[:4]}"
 
 
 def test_no_half_written_files_remain(interrupted_then_resumed: Path) -> None:

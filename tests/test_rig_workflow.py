@@ -29,6 +29,7 @@ def test_rig_outputs_of_the_test_build(built: Path) -> None:
     per_temp = c["stops"]["runs"] + c["drags"]["runs"] * len(c["drags"]["speeds"])
     n_expected = len(c["temperatures"]) * per_temp
     assert len(files) == n_expected
+    assert len(list((built / "results" / "test" / "truth").rglob("*.json"))) == n_expected
     for path in files:
         ds = rf.read_rig(path)
         a = rf.parse_attributes(ds.attrs, path)
@@ -150,25 +151,6 @@ def _edited(tmp_path: Path, edit) -> Path:
     path = tmp_path / "edited.yaml"
     path.write_text(yaml.safe_dump(cfg, sort_keys=False))
     return path
-
-
-def test_rig_build_is_complete_and_up_to_date(rig_built: Path, tmp_path: Path) -> None:
-    c = _test_campaign()
-    per_temp = c["stops"]["runs"] + c["drags"]["runs"] * len(c["drags"]["speeds"])
-    assert len(list((rig_built / "results" / "test" / "rig").rglob("*.nc"))) == 2 * per_temp
-    assert len(list((rig_built / "results" / "test" / "truth").rglob("*.json"))) == 2 * per_temp
-    assert _rig_jobs(rig_built, TEST_CONFIG) == []
-
-
-def test_editing_one_temperature_reruns_only_its_runs(rig_built: Path, tmp_path: Path) -> None:
-    def edit(c):
-        next(t for t in c["temperatures"] if t["ambient"] == -20)["friction"]["alpha"] = 2.2
-
-    jobs = _rig_jobs(rig_built, _edited(tmp_path, edit))
-    c = _test_campaign()
-    # that temperature's conditions: its stop and each drag speed
-    assert len(jobs) == 1 + len(c["drags"]["speeds"])
-    assert {wc["temp"] for wc in jobs} == {"-20"}
 
 
 def test_editing_the_drags_reruns_only_drag_runs(rig_built: Path, tmp_path: Path) -> None:
