@@ -40,6 +40,34 @@ def snakemake_env() -> dict[str, str]:
     return dict(os.environ, PYTHONHASHSEED="0", MPLBACKEND="Agg")
 
 
+#: scales the time limits of the suite's Snakemake calls (``BRAKEFIV_TEST_TIMEOUT_FACTOR``, default 1):
+#: the limits hold on an idle 2-core machine; a machine loaded by other work may need more
+TIMEOUT_FACTOR = float(os.environ.get("BRAKEFIV_TEST_TIMEOUT_FACTOR", "1"))
+
+
+def _run_group(cmd: list[str], env: dict[str, str], timeout: float) -> subprocess.CompletedProcess[str]:
+    """``subprocess.run`` of ``cmd`` in its own process group; past ``timeout`` the whole group
+    (Snakemake and its jobs) is killed, so that no job outlives its call."""
+    import signal
+
+    with subprocess.Popen(
+        cmd,
+        cwd=REPO,
+        stdout=subprocess.PIPE,
+        stderr=subprocess.PIPE,
+        text=True,
+        env=env,
+        start_new_session=True,
+    ) as proc:
+        try:
+            out, err = proc.communicate(timeout=timeout)
+        except subprocess.TimeoutExpired:
+            os.killpg(proc.pid, signal.SIGKILL)
+            proc.communicate()
+            raise
+    return subprocess.CompletedProcess(cmd, proc.returncode, out, err)
+
+
 def run_snakemake(
     workdir: Path,
     *args: str,
@@ -52,16 +80,18 @@ def run_snakemake(
 
     The config replaces config/config.yaml entirely (``--replace-workflow-config``).
     Returns the completed process; with ``check`` a non-zero exit fails the test
-    and shows snakemake's output.
+    and shows snakemake's output. Past ``timeout`` seconds (times ``TIMEOUT_FACTOR``) the
+    call and its jobs are killed (``subprocess.TimeoutExpired``).
     """
     workdir = Path(workdir)
     workdir.mkdir(parents=True, exist_ok=True)
     cmd = snakemake_cmd(workdir, "--cores", str(cores), *args, config=config)
     env = snakemake_env()
+    timeout *= TIMEOUT_FACTOR
     if getattr(_LOCAL, "nice", 0) == 0 and threading.current_thread() is threading.main_thread():
         proc = _SERVER.run(cmd, env, timeout)
     else:
-        proc = subprocess.run(niced(cmd), cwd=REPO, capture_output=True, text=True, env=env, timeout=timeout)
+        proc = _run_group(niced(cmd), env, timeout)
     if check and proc.returncode != 0:
         pytest.fail(
             f"snakemake failed ({proc.returncode}): {' '.join(cmd)}\n"
@@ -132,7 +162,7 @@ class _SnakemakeServer:
                 try:
                     code = self._reply(proc, timeout)["returncode"]
                 except TimeoutError:
-                    os.kill(pid, signal.SIGKILL)
+                    os.killpg(pid, signal.SIGKILL)  # the call's own group: Snakemake and its jobs
                     self._reply(proc, 60)
                     raise subprocess.TimeoutExpired(cmd, timeout) from None
             except BaseException:

@@ -4,7 +4,8 @@ Most of the suite's Snakemake calls are plans (``snakemake -n``) of about 2 s of
 1.1 s is the interpreter start and the import of Snakemake's command line. This server
 imports :func:`snakemake.cli.main` once; for each request it forks a child that runs
 ``main(args)`` exactly as the ``snakemake`` command would (its own process, working
-directory, environment and exit status; stdout and stderr to the files the request names).
+directory, environment and exit status; stdout and stderr to the files the request names),
+in a process group of its own, so that a call past its timeout is killed with its jobs.
 The server is single-threaded, so forking it is safe, and a child never outlives its call.
 
 Protocol (one JSON object per line): the client writes ``{"args", "cwd", "env", "stdout",
@@ -24,6 +25,7 @@ def _child(req: dict, reply_fd: int) -> int:
     """Run one Snakemake call in this (forked) process; its exit status."""
     code = 1
     try:
+        os.setpgid(0, 0)  # its own process group, killed as a whole past the call's timeout
         os.close(reply_fd)
         devnull = os.open(os.devnull, os.O_RDONLY)
         os.dup2(devnull, 0)
@@ -63,6 +65,10 @@ def serve() -> None:
         pid = os.fork()
         if pid == 0:
             _child(req, reply.fileno())
+        try:
+            os.setpgid(pid, pid)  # as the child does: the group exists before the client may kill it
+        except OSError:  # the child has already set it (or ended)
+            pass
         reply.write(json.dumps({"pid": pid}) + "\n")
         reply.flush()
         _, status = os.waitpid(pid, 0)
