@@ -18,8 +18,14 @@
    summed over folds); a family whose fit puts a damping ratio, a level or the floor at its
    bound is not chosen while another is left;
 5. the predictive draws: the friction law's bootstrap samples over the training runs, and for
-   each the model's parameters moved along their sensitivity to the law plus a normal draw of
-   their covariance (:func:`brakefiv.calibrate.fit.laplace`);
+   each the model's parameters moved along their sensitivity to the law
+   (:func:`brakefiv.calibrate.fit.laplace`) plus their own bootstrap over the training runs
+   (:func:`run_bootstrap`: the fitted means resampled by run, the fit linearised). The fit's
+   curvature (``(J^T J)^-1`` with the residuals' own scale) is not the parameters' sampling
+   error: a run's level scatters as a whole (about 1 dB on the virtual rig, 0.2 dB within a
+   run), so the training mean's error is common to every bin and band, and a smooth model
+   fitted to it takes it up in its level while its residuals stay small; only a resampling of
+   the runs sees it (docs/calibration.md, "Predictive distribution");
 6. the checks: a damping ratio, a level or the floor at its bound is a failed calibration
    (``status: failed`` with the reasons), not a result.
 
@@ -30,7 +36,9 @@ from __future__ import annotations
 
 import math
 import os
+import warnings
 from collections.abc import Mapping
+from dataclasses import replace
 from typing import Any
 
 import numpy as np
@@ -152,6 +160,62 @@ def select_family(
     }
 
 
+def run_bootstrap(
+    cond: Condition,
+    rows: np.ndarray,
+    data: Any,
+    fitted: FitResult,
+    law: Friction,
+    jacobian: np.ndarray,
+    n: int,
+    rng: np.random.Generator,
+) -> np.ndarray:
+    """``n`` bootstrap changes of the fitted parameters over the training runs ``rows``.
+
+    Each replicate resamples the training runs with replacement, forms the fit's means again
+    (the mean PSD, the mean rms^2 per bin, the bins' energies; the geometry, the peak
+    assignment, the fitted bins and the family kept) and moves the parameters by the
+    linearised refit ``dx = -J^+ (r_b - r_0)`` (``J`` the Jacobian of the scaled residuals,
+    :func:`brakefiv.calibrate.fit.laplace`; parameters at a bound stay there). Returns (n,
+    parameters); zeros with fewer than two training runs.
+    """
+    lay = fitted.layout
+    out = np.zeros((n, lay.size))
+    free = np.flatnonzero(np.any(jacobian != 0.0, axis=0))
+    if rows.size < 2 or free.size == 0 or n <= 0:
+        return out
+    prob = Problem(data, lay, law)
+    resp = prob.response(fitted.x)
+
+    def resid(d: Any) -> np.ndarray:
+        prob.data = d
+        return np.concatenate(
+            [
+                prob.psd_residuals(fitted.x, resp) / fitted.s_psd,
+                prob.rms_residuals(fitted.x, resp) / fitted.s_rms,
+            ]
+        )
+
+    r0 = resid(data)
+    pinv = np.linalg.pinv(jacobian[:, free])
+    sel = (cond.f >= data.band[0]) & (cond.f <= data.band[1])
+    m0 = data.measured
+    for b in range(n):
+        rb = rows[rng.integers(0, rows.size, size=rows.size)]
+        with warnings.catch_warnings():
+            warnings.simplefilter("ignore", RuntimeWarning)
+            psd = np.nanmean(cond.psd[rb][:, sel], axis=0)
+            win, rms = cond.windows[rb], cond.rms[rb]
+            rms2 = np.nanmean(np.where(win > 0, rms**2, np.nan), axis=0)
+        log_psd = np.where(np.isfinite(psd) & (psd > 0), np.log(np.where(psd > 0, psd, 1.0)), data.log_psd)
+        rms2 = np.where(m0 & np.isfinite(rms2) & (rms2 > 0), rms2, data.rms2)
+        energy = np.nansum(rms**2 * win, axis=0)
+        db = replace(data, log_psd=log_psd, rms2=rms2, energy=energy)
+        out[b, free] = -pinv @ (resid(db) - r0)
+    prob.data = data
+    return out
+
+
 def draws(
     data: Any,
     fitted: FitResult,
@@ -159,24 +223,39 @@ def draws(
     friction_doc: Mapping[str, Any],
     n: int,
     rng: np.random.Generator,
+    cond: Condition | None = None,
+    rows: np.ndarray | None = None,
 ) -> dict[str, Any]:
-    """``n`` draws of (friction law, model parameters) (module docstring, item 4)."""
+    """``n`` draws of (friction law, model parameters) (module docstring, item 5).
+
+    With the condition ``cond`` and its training rows ``rows`` (two or more runs) the model's
+    own part is :func:`run_bootstrap`; otherwise (one training run) a normal draw of the fit's
+    curvature covariance, the only estimate left.
+    """
     lap = laplace(data, fitted, law)
     _, theta = friction_draws(friction_doc, n, rng)
     dtheta = theta - law.theta[None, :]
     cov = lap["covariance"]
-    w, v = np.linalg.eigh(0.5 * (cov + cov.T))
-    root = v * np.sqrt(np.clip(w, 0.0, None))[None, :]
-    z = rng.standard_normal((n, cov.shape[0]))
-    x = fitted.x[None, :] + dtheta @ lap["sensitivity"].T + z @ root.T
+    if cond is not None and rows is not None and rows.size >= 2:
+        own = run_bootstrap(cond, rows, data, fitted, law, lap["jacobian"], n, rng)
+        method = "bootstrap over the training runs (linearised refit)"
+    else:
+        w, v = np.linalg.eigh(0.5 * (cov + cov.T))
+        root = v * np.sqrt(np.clip(w, 0.0, None))[None, :]
+        own = rng.standard_normal((n, cov.shape[0])) @ root.T
+        method = "normal draws of the fit's curvature covariance (fewer than two training runs)"
+    x = fitted.x[None, :] + dtheta @ lap["sensitivity"].T + own
     lo, hi = fitted.layout.bounds()
     x = np.clip(x, lo + 1e-9, hi - 1e-9)
+    own_cov = np.cov(own, rowvar=False) if n > 1 else np.zeros_like(cov)
     return {
         "names": fitted.layout.names,
         "friction_names": list(law.names),
         "friction": theta.tolist(),
         "x": x.tolist(),
-        "covariance": cov.tolist(),
+        "covariance": np.atleast_2d(own_cov).tolist(),
+        "covariance_method": method,
+        "curvature_covariance": cov.tolist(),
         "friction_sensitivity": lap["sensitivity"].tolist(),
     }
 
@@ -237,7 +316,7 @@ def calibrate_condition(
         raise InputDataError(f"{cond.path}: {exc}") from exc
     best = fits[family]
     gen = make_rng(int(cfg["seed"]), "vibration-calibration", campaign, cond.ambient_temperature)
-    dr = draws(data, best, law, friction_doc, int(cfg["draws"]), gen)
+    dr = draws(data, best, law, friction_doc, int(cfg["draws"]), gen, cond, rows)
     mode = best.mode
     m = float(cfg["pad_mass"])
     wn = mode.wn

@@ -5,7 +5,11 @@ frequency) is predicted as ``y = g(theta) + e``: ``theta`` the calibration's dra
 training-run friction law's bootstrap samples and the model's parameters moved along their
 sensitivity to it, plus their own covariance: :mod:`brakefiv.calibrate.condition`), ``g`` the
 model, and ``e`` the run-to-run scatter of a mean of ``n`` runs, estimated from the training
-runs (``t`` distributed with their degrees of freedom). The linear response
+runs (``t`` distributed with their degrees of freedom), plus the model-form error of the
+calibration's fit (:func:`form_sd`: the model's residual scale on the training runs). The
+draws carry the parameters' sampling error from the training runs' finite number (their
+bootstrap over runs), so an interval is that of a *new* set of runs, not of the held-out runs
+around a model that knew the truth. The linear response
 (:mod:`brakefiv.calibrate.model`) gives ``g`` for every draw at the cost of a spectrum; the
 time-domain model (:mod:`brakefiv.simulate.calibrated`) gives the centre where the two may
 differ (the friction nonlinearity) and the level of a self-excited mode, which the linear
@@ -23,7 +27,7 @@ from __future__ import annotations
 
 import math
 import warnings
-from collections.abc import Sequence
+from collections.abc import Mapping, Sequence
 from typing import Any
 
 import numpy as np
@@ -126,6 +130,23 @@ def scatter_noise(
     """Samples of the run-to-run scatter of a mean of ``n`` runs: ``sd / sqrt(n) t_dof``."""
     t = rng.standard_t(max(int(dof), 1), size=shape)
     return np.nan_to_num(np.asarray(sd, dtype=float)) / math.sqrt(max(n, 1)) * t
+
+
+def form_sd(cal: Mapping[str, Any], quantity: str) -> float:
+    """The model-form error of the calibration in natural-log units, from its fit to the
+    training runs: ``rms`` the log RMS of a speed bin (half the fit's residual scale of log
+    rms^2, ``tangential.level_log_rms_residual``), ``psd`` the log PSD of a band (the fit's
+    residual scale of the log PSD over its fractional-octave bands,
+    ``tangential.psd_log_rms_residual``); 0 where the calibration lacks it. A prediction of
+    new runs carries it beside the parameters' and the runs' scatter (docs/calibration.md,
+    "Predictive distribution")."""
+    t = cal.get("tangential", {})
+    key, scale = {
+        "rms": ("level_log_rms_residual", 0.5),
+        "psd": ("psd_log_rms_residual", 1.0),
+    }[quantity]
+    v = t.get(key)
+    return scale * float(v) if isinstance(v, int | float) and math.isfinite(v) else 0.0
 
 
 def log_interval(

@@ -72,6 +72,7 @@ def _criterion(**kw: Any) -> dict[str, Any]:
         "measured": None,
         "predicted": None,
         "p_self_excited": None,
+        "inside_interval": None,
         "note": "",
     }
     base.update(kw)
@@ -81,7 +82,22 @@ def _criterion(**kw: Any) -> dict[str, Any]:
     if base["interval"] is not None:
         base["interval"] = [_num(base["interval"][0]), _num(base["interval"][1])]
     base["nulls"] = [{"name": n["name"], "value": _num(n["value"])} for n in base["nulls"]]
+    if base["inside_interval"] is not None:
+        base["inside_interval"] = bool(base["inside_interval"])
+        if not base["inside_interval"]:
+            base["note"] = (base["note"] + "; " if base["note"] else "") + (
+                "OUTSIDE its predictive interval: not explained by the parameters' uncertainty, the "
+                "runs' scatter or the model-form error of the fit"
+            )
     return base
+
+
+def _inside(x: float | None, lo: float | None, hi: float | None) -> bool | None:
+    """``lo <= x <= hi`` (None where any is missing or not finite)."""
+    vals = [_num(x), _num(lo), _num(hi)]
+    if any(v is None for v in vals):
+        return None
+    return bool(vals[1] <= vals[0] <= vals[2])
 
 
 def _resampled_means(rows_values: np.ndarray, n: int, k: int, rng: np.random.Generator) -> np.ndarray:
@@ -162,11 +178,14 @@ def validation(
         eps = np.log(_resampled_means(rms_runs[rows_t], max(rows_h.size, 1), base.shape[0], gen)) - np.log(
             train_curve
         )
-    synth = np.exp(base + np.nan_to_num(eps))
+    # plus the model-form error of the fit, per bin (predict.form_sd)
+    form = P.form_sd(cal, "rms") * gen.standard_normal(base.shape)
+    synth = np.exp(base + np.nan_to_num(eps) + form)
     crit = []
     for norm, key in (("range", "nrmse_range"), ("mean", "nrmse_mean")):
         value = S.rmse_percent(model_curve, held_curve)[key]
         dist = np.array([S.rmse_percent(model_curve, y)[key] for y in synth])
+        iv = list(P.interval(dist, level))
         crit.append(
             _criterion(
                 id=f"stop_rms_nrmse_{norm}",
@@ -176,7 +195,8 @@ def validation(
                 value=value,
                 unit="%",
                 threshold=float(cfg["rmse_threshold"]),
-                interval=list(P.interval(dist, level)),
+                interval=iv,
+                inside_interval=_inside(value, *iv),
                 nulls=[{"name": n, "value": S.rmse_percent(c, held_curve)[key]} for n, c in nulls.items()],
                 note=fail_note
                 + (
@@ -185,8 +205,9 @@ def validation(
                     else "the same RMSE normalised by the measured curve's mean (paper A states one "
                     "normalisation)"
                 )
-                + f"; interval: the score's {100 * level:g} % predictive interval (calibration draws, "
-                "held-out means resampled from the training runs)",
+                + f"; interval: the score's {100 * level:g} % predictive interval (calibration draws "
+                "with the parameters' bootstrap over the training runs, held-out means resampled from "
+                "the training runs, the fit's model-form error)",
             )
         )
 
@@ -214,6 +235,11 @@ def validation(
             interval=[nearest["frequency"] * (1 - tol), nearest["frequency"] * (1 + tol)]
             if nearest
             else None,
+            inside_interval=_inside(
+                f_meas, nearest["frequency"] * (1 - tol), nearest["frequency"] * (1 + tol)
+            )
+            if nearest
+            else False,
             nulls=[
                 {"name": "training_mean_psd", "value": abs(f_meas - f_train)},
                 {"name": "published_pad_mode", "value": abs(f_meas - f_pub)},
@@ -241,12 +267,28 @@ def validation(
     psd_boot = _resampled_means(cond.psd[rows_t], max(rows_h.size, 1), pshift.shape[0], gen)
     mb = (float(cal["tangential"]["mode_band_low"]), float(cal["tangential"]["mode_band_high"]))
     total_t = S.band_power(cond.f, psd_t, band[0], band[1])
+    # the model-form error of a band level: the model's band levels against the training runs'
+    # mean PSD, their RMS over the bands [dB] (training runs only)
+    with np.errstate(divide="ignore", invalid="ignore"):
+        form_db = np.array(
+            [
+                10.0 * math.log10(max(float(S.band_power(cond.f, sim_psd, lo, hi)), 1e-300))
+                - 10.0 * math.log10(max(float(S.band_power(cond.f, psd_t, lo, hi)), 1e-300))
+                for lo, hi in bands
+            ]
+        )
+    form_db = float(np.sqrt(np.nanmean(form_db**2))) if bands and np.isfinite(form_db).any() else 0.0
     for lo, hi in bands:
         meas = 10.0 * math.log10(max(float(S.band_power(cond.f, psd_h, lo, hi)), 1e-300))
         model = 10.0 * math.log10(max(float(S.band_power(cond.f, sim_psd, lo, hi)), 1e-300))
         ptr = float(S.band_power(cond.f, psd_t, lo, hi))
         syn = sim_psd[None, :] * np.exp(np.nan_to_num(pshift)) * psd_boot / np.maximum(psd_t, 1e-300)[None, :]
-        dist = np.abs(10.0 * np.log10(np.maximum(S.band_power(cond.f, syn, lo, hi), 1e-300)) - model)
+        dist = np.abs(
+            10.0 * np.log10(np.maximum(S.band_power(cond.f, syn, lo, hi), 1e-300))
+            - model
+            + form_db * gen.standard_normal(syn.shape[0])
+        )
+        bound = float(np.quantile(dist, level))
         white = total_t / (band[1] - band[0]) * (hi - lo)
         outside = hi <= mb[0] or lo >= mb[1]
         crit.append(
@@ -258,7 +300,8 @@ def validation(
                 value=abs(meas - model),
                 unit="dB",
                 threshold=tol_db,
-                interval=[0.0, float(np.quantile(dist, level))],
+                interval=[0.0, bound],
+                inside_interval=abs(meas - model) <= bound,
                 nulls=[
                     {"name": "training_mean_psd", "value": abs(meas - 10.0 * math.log10(max(ptr, 1e-300)))},
                     {
@@ -274,7 +317,9 @@ def validation(
                     if outside
                     else "inside the mode band"
                 )
-                + f"; interval: the {100 * level:g} % predictive bound of |measured - predicted|",
+                + f"; interval: the {100 * level:g} % predictive bound of |measured - predicted| "
+                f"(with the model-form error of a band level, {form_db:.2g} dB RMS over the bands on the "
+                "training runs)",
             )
         )
 
@@ -318,6 +363,7 @@ def validation(
                         unit="dB",
                         threshold=tol_db,
                         interval=br["interval_db"] if br else None,
+                        inside_interval=bool(inside),
                         nulls=[
                             {
                                 "name": "training_stops_at_speed",
@@ -367,6 +413,9 @@ def validation(
                         unit="Hz",
                         threshold=tol * fm,
                         interval=[nr["frequency"] * (1 - tol), nr["frequency"] * (1 + tol)] if nr else None,
+                        inside_interval=_inside(fm, nr["frequency"] * (1 - tol), nr["frequency"] * (1 + tol))
+                        if nr
+                        else False,
                         nulls=[
                             {"name": "training_mean_psd", "value": abs(fm - f_train)},
                             {"name": "published_pad_mode", "value": abs(fm - f_pub)},

@@ -167,8 +167,9 @@ def stop_prediction(
     with np.errstate(invalid="ignore"):
         out["p_self_excited"] = np.mean(an["zeta_min"] < 0.0, axis=0)
     base = P.stop_base_samples(sims_log, shifts, out["p_self_excited"], p_min, gen)
+    form = P.form_sd(cal, "rms")
     for key, n in (("heldout", n_held), ("run", 1)):
-        s = base + P.scatter_noise(gen, base.shape, sd_b, n, dof)
+        s = base + P.scatter_noise(gen, base.shape, sd_b, n, dof) + form * gen.standard_normal(base.shape)
         lo, hi = P.interval(s, level)
         out[f"{key}_lower"], out[f"{key}_upper"] = np.exp(lo), np.exp(hi)
     # PSD: the time-domain mean PSD moved by each draw's analytic change, and the runs' scatter
@@ -180,7 +181,9 @@ def stop_prediction(
         pshift = np.log(np.maximum(an["psd"], 1e-300)) - np.log(np.maximum(an0["psd"][0], 1e-300))
     # the draws move the spectrum inside the calibrated band (outside it the model has no forcing)
     pshift[:, (cond.f < band[0]) | (cond.f > band[1])] = 0.0
-    _, plo, phi = P.log_interval(pc, pshift, sd_f, n_held, dof_f, level, gen, replicates=4)
+    ps, _, _ = P.log_interval(pc, pshift, sd_f, n_held, dof_f, level, gen, replicates=4)
+    ps = ps + P.form_sd(cal, "psd") * gen.standard_normal(ps.shape)
+    plo, phi = P.interval(ps, level)
     out["psd_lower"], out["psd_upper"] = np.exp(plo), np.exp(phi)
     pk = c["peak"]
     out["dominant_peaks"] = P.dominant_distribution(
