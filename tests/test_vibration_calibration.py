@@ -531,3 +531,48 @@ def test_no_import_runs_from_a_lower_stage_up_to_a_higher_one():
                 if src is None or STAGES.index(dst) > STAGES.index(src):
                     up.append((mod, name))
     assert up == []
+
+
+def _mu_v_condition(path: Path, mu_of_run: dict, noise: float = 0.004, seed: int = 5) -> Path:
+    """A condition file of mu_v(run, sliding_speed) only (both directions), each run its own law."""
+    rng = np.random.default_rng(seed)
+    half = np.geomspace(0.005, 0.4, 12)
+    v = np.concatenate([-half[::-1], half])
+    runs = sorted(mu_of_run)
+    mu = np.array([mu_of_run[r](v) + rng.normal(0.0, noise, v.size) for r in runs])
+    xr.Dataset(
+        {"mu_v": (("run", "sliding_speed"), mu, {"units": "1"})},
+        coords={"run": np.array(runs), "sliding_speed": v},
+    ).to_netcdf(path)
+    return path
+
+
+def test_training_friction_follows_the_selection_of_identify_box_data(tmp_path):
+    """identify.box: data: the calibration's friction law is the law selected on the training runs
+    only (Coulomb + viscous here, not eq. (1)), with its bootstrap over the training runs as the
+    predictive draws; the held-out runs (here of another law) change nothing."""
+    from brakefiv.calibrate.friction import friction_draws, identify_training
+
+    d = yaml.safe_load((REPO / "tests" / "config" / "test.yaml").read_text())["identify"]
+    cfg = {**d, "box": "data", "uncertainty": {"bootstrap": 12, "profile_steps": 3}}
+
+    def visc(v):
+        return 0.05 * np.sign(v) + 1.5 * v
+
+    def hump(v):  # eq. (1)-like with a hump: what a peeking selection would see
+        return np.sign(v) * (0.4 + 0.5 * np.exp(-np.abs(v) / 0.02))
+
+    train = [1, 3, 5, 7]
+    a = _mu_v_condition(tmp_path / "a.nc", {r: (visc if r in train else hump) for r in range(1, 9)})
+    b = _mu_v_condition(tmp_path / "b.nc", {r: visc for r in range(1, 9)})
+    doc = identify_training(a, train, cfg, 11, "t", 20.0)
+    assert doc["model"] == "coulomb_viscous" and doc["form"] == "coulomb_viscous", doc.get("selection")
+    assert doc["fitted_on"] == "training runs only" and doc["training_runs"] == train
+    assert doc["params"]["F_v"] == pytest.approx(1.5, rel=0.05)
+    assert doc["params"]["F_c"] == pytest.approx(0.05, rel=0.15)
+    # the held-out runs never enter: another law in them gives the same document
+    assert identify_training(b, train, cfg, 11, "t", 20.0)["params"] == doc["params"]
+    law, draws = friction_draws(doc, 50, np.random.default_rng(0))
+    assert law.law.name == "coulomb_viscous" and draws.shape == (50, 2)
+    sd = np.std(draws, axis=0, ddof=1)
+    assert np.all(sd > 0) and sd[list(law.names).index("F_v")] < 0.05

@@ -27,6 +27,7 @@ rule calibrate_friction:
                 "box",
                 "uncertainty",
                 "identifiability",
+                "select",
             )
             if k in config["identify"]
         },

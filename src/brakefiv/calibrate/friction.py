@@ -6,8 +6,13 @@ pad's low-speed damping, so the calibration does not take the identification sta
 stage's own method (:func:`brakefiv.identify.api.identify`: paper A's GA, least-squares
 polishing, profile likelihood and a bootstrap over runs) on the mu-v points of the training
 runs of the stop condition, with the ``identify:`` settings, and writes the result as a
-``params.json``-style document (``params_train.json``). :func:`load_law` reads either kind as a
-:class:`brakefiv.laws.Friction` (any law of the registry).
+``params.json``-style document (``params_train.json``). With ``identify.box: data`` the
+identification selects the law from the data (:func:`brakefiv.identify.select.select_law`), and
+so does the calibration: the same selection on the training runs' points only (the held-out
+runs never enter the choice), the selected law (any law of the registry, a nested form with its
+held parameters at their values) and its bootstrap over the training runs
+(:func:`brakefiv.identify.select.bootstrap_samples`). :func:`load_law` reads either kind as a
+:class:`brakefiv.laws.Friction`.
 """
 
 from __future__ import annotations
@@ -86,6 +91,15 @@ def identify_training(
 
     cfg = StageConfig.from_dict(dict(identify_cfg))
     pts = training_points(cond_path, train_runs, cfg.velocity)
+    selection = None
+    if cfg.box == "data":
+        doc = _selected_training(pts, cfg, seed, campaign, temperature)
+        if doc is not None:
+            return doc
+        selection = {
+            "selected": None,
+            "verdict": "no adequate law on the training runs: identify.model fitted instead",
+        }
     model = cfg.model_obj()
     box = cfg.search_box(model, pts["v"], pts["mu"])
     gen = make_rng(int(seed), "calibrate-friction", campaign, float(temperature))
@@ -115,6 +129,53 @@ def identify_training(
         "temperature": float(temperature),
         "estimate": "paper A's GA then least-squares polishing on the training runs' mu-v points "
         "(brakefiv.identify.api.identify)",
+    } | ({"selection": selection} if selection else {})
+
+
+def _selected_training(
+    pts: Mapping[str, np.ndarray], cfg: Any, seed: int, campaign: str, temperature: float
+) -> dict[str, Any] | None:
+    """``params_train.json`` of the law selected on the training runs' points (``identify.box:
+    data``), or None when no law is adequate (the config's ``identify.model`` is then fitted, and
+    the document says why)."""
+    from brakefiv.identify.select import bootstrap_samples, select_law
+    from brakefiv.identify.stats import fit_measures
+
+    sel = select_law(pts["v"], pts["mu"], pts["runs"], cfg.select, quantity="mu", velocity="linear")
+    law = sel.friction()
+    if law is None:
+        return None
+    best = sel.best
+    assert best is not None
+    gen = make_rng(int(seed), "calibrate-friction-select", campaign, float(temperature))
+    samples = bootstrap_samples(
+        sel, pts["v"], pts["mu"], pts["runs"], max(int(cfg.settings.bootstrap), 2), gen
+    )
+    names = list(law.names)
+    cov = (
+        np.atleast_2d(np.cov(samples, rowvar=False)) if samples.shape[0] > 1 else np.zeros((len(names),) * 2)
+    )
+    held = dict(best.cand.held)
+    k = len(names) - len(held)
+    doc = law.to_document()
+    return {
+        "format": FORMAT,
+        **doc,
+        "se": {p: float(np.sqrt(max(cov[i, i], 0.0))) for i, p in enumerate(names)},
+        "covariance": cov.tolist(),
+        "bootstrap": {p: [float(x) for x in samples[:, i]] for i, p in enumerate(names)},
+        "fit": fit_measures(pts["mu"], law(pts["v"]), k),
+        "form": sel.selected,
+        "held": {p: x if isinstance(x, str) else float(x) for p, x in held.items()},
+        "selection": {"selected": sel.selected, "verdict": sel.verdict()},
+        "fitted_on": "training runs only",
+        "training_runs": sorted(int(r) for r in set(pts["runs"].tolist())),
+        "n_points": int(pts["v"].size),
+        "campaign": campaign,
+        "temperature": float(temperature),
+        "estimate": "the law selected among the registry's laws and their nested forms on the training "
+        "runs' mu-v points (identify.box: data, brakefiv.identify.select.select_law), its bootstrap over "
+        "the training runs",
     }
 
 

@@ -921,11 +921,12 @@ def refit_all(
     return g, out
 
 
-def bootstrap(
+def bootstrap_samples(
     sel: Selection, v: ArrayLike, y: ArrayLike, runs: ArrayLike | None, n_boot: int, rng: np.random.Generator
-) -> dict[str, dict[str, float]]:
-    """Percentile 95 % intervals of the selected law's parameters over resampled runs or contiguous
-    blocks (the held-out units; whole units keep their noise's correlation)."""
+) -> NDArray[np.float64]:
+    """The selected law's parameter vectors (n_boot, law parameters; held ones at their values)
+    refitted on resampled runs or contiguous blocks (the held-out units; whole units keep their
+    noise's correlation)."""
     f = sel.best
     assert f is not None and n_boot > 0
     v = np.asarray(v, dtype=float)
@@ -944,7 +945,17 @@ def bootstrap(
         )
         g = fit_candidate(f.cand, v[idx], y[idx], nm, scale, sel.settings, starts=[f.z], max_nfev=200)
         samples.append(g.theta)
-    arr = np.array(samples)
+    return np.array(samples)
+
+
+def bootstrap(
+    sel: Selection, v: ArrayLike, y: ArrayLike, runs: ArrayLike | None, n_boot: int, rng: np.random.Generator
+) -> dict[str, dict[str, float]]:
+    """Percentile 95 % intervals of the selected law's parameters over resampled runs or contiguous
+    blocks (:func:`bootstrap_samples`)."""
+    arr = bootstrap_samples(sel, v, y, runs, n_boot, rng)
+    f = sel.best
+    assert f is not None
     held = f.cand.held
     return {
         name: {

@@ -148,6 +148,8 @@ def describe(c: Mapping[str, Any], doc: Mapping[str, Any]) -> tuple[str, str]:
     iv = c.get("interval")
     if iv is not None and all(x is not None for x in iv):
         ours += f" [{fmt(iv[0])}, {fmt(iv[1])}]"
+        if c.get("inside_interval") is False:
+            ours += " (outside its predictive interval)"
     parts = [f"scored on {c.get('scored_on', 'held-out runs')}"]
     if c.get("exchangeable", True):
         parts.append("held-out runs exchangeable with the training runs (same condition)")
