@@ -99,6 +99,8 @@ def compare_vibration(
     d_lev = vsum["mean_level_difference_db"]
     tol_db = float(cfg["unexplained_db"])
     if interval is not None:
+        # said whether or not the model-form tolerance makes it "unexplained"
+        vsum["inside_predictive_interval"] = bool(interval[0] <= d_lev <= interval[1])
         outside = (
             bool(vsum["bins_compared"]) and not (interval[0] <= d_lev <= interval[1]) and abs(d_lev) > tol_db
         )
