@@ -111,43 +111,81 @@ def campaign(work: Path, seed: int, cfg_all: dict) -> tuple[dict, dict]:
     docs, cpu = {}, defaultdict(float)
     for stop in [c for c in conds if c.name.startswith("stop_")]:
         t = stop.parent.name
-        d = work / "out" / t
-        d.mkdir(parents=True, exist_ok=True)
-        c0 = time.process_time()
-        fd = calibrate_friction(str(stop), cfg_all["identify"], cal_cfg, "cov")
-        write_json(d / "params_train.json", fd)
-        c1 = time.process_time()
-        write_json(
-            d / "vibration.json", calibrate_vibration(str(stop), str(d / "params_train.json"), cal_cfg, "cov")
-        )
-        c2 = time.process_time()
-        temp = float(t[1:])
-        ds = simulate_stop(
-            str(d / "params_train.json"), str(stop), sim_cfg, temp, "cov", str(d / "vibration.json")
-        )
-        write_netcdf(ds, d / "stop.nc")
         drags = sorted(str(c) for c in conds if c.parent.name == t and c.name.startswith("drag_"))
-        dr = simulate_drags(
-            str(d / "params_train.json"), drags, sim_cfg, temp, "cov", str(d / "vibration.json"), str(stop)
-        )
-        write_netcdf(dr, d / "drags.nc")
-        c3 = time.process_time()
-        v = validation(
-            read_calibration(d / "vibration.json"),
-            str(d / "params_train.json"),
-            str(stop),
-            str(d / "stop.nc"),
-            str(d / "drags.nc"),
-            {**cal_cfg, "rmse_threshold": float(cfg_all["simulate"]["claims"]["rmse_threshold"])},
-            "cov",
-            "files",
-        )
-        cpu["friction"] += c1 - c0
-        cpu["calibrate"] += c2 - c1
-        cpu["simulate"] += c3 - c2
-        with xr.open_dataset(d / "stop.nc") as s:
-            s = s.load()
-        docs[t] = {"validation": v, "stop": s}
+        docs[t] = one_condition(stop, drags, work / "out" / t, cfg_all, cal_cfg, sim_cfg, cpu)
+    return docs, dict(cpu)
+
+
+def one_condition(
+    stop: Path, drags: list[str], d: Path, cfg_all: dict, cal_cfg: dict, sim_cfg: dict, cpu: dict
+) -> dict:
+    """The calibration chain of one stop condition (and its drags) into ``d``: the validation
+    document and the stop dataset."""
+    d.mkdir(parents=True, exist_ok=True)
+    temp = float(stop.parent.name[1:])
+    c0 = time.process_time()
+    fd = calibrate_friction(str(stop), cfg_all["identify"], cal_cfg, "cov")
+    write_json(d / "params_train.json", fd)
+    c1 = time.process_time()
+    write_json(
+        d / "vibration.json", calibrate_vibration(str(stop), str(d / "params_train.json"), cal_cfg, "cov")
+    )
+    c2 = time.process_time()
+    ds = simulate_stop(
+        str(d / "params_train.json"), str(stop), sim_cfg, temp, "cov", str(d / "vibration.json")
+    )
+    write_netcdf(ds, d / "stop.nc")
+    dr = simulate_drags(
+        str(d / "params_train.json"), drags, sim_cfg, temp, "cov", str(d / "vibration.json"), str(stop)
+    )
+    write_netcdf(dr, d / "drags.nc")
+    c3 = time.process_time()
+    v = validation(
+        read_calibration(d / "vibration.json"),
+        str(d / "params_train.json"),
+        str(stop),
+        str(d / "stop.nc"),
+        str(d / "drags.nc"),
+        {**cal_cfg, "rmse_threshold": float(cfg_all["simulate"]["claims"]["rmse_threshold"])},
+        "cov",
+        "files",
+    )
+    cpu["friction"] += c1 - c0
+    cpu["calibrate"] += c2 - c1
+    cpu["simulate"] += c3 - c2
+    with xr.open_dataset(d / "stop.nc") as s:
+        s = s.load()
+    return {"validation": v, "stop": s}
+
+
+def relabelled(src: Path, dst: Path, seed: int) -> Path:
+    """``src`` (a preprocessed stop condition) with its run numbers permuted (seeded): the
+    held-out split (every other run) then takes another half of the same runs."""
+    with xr.open_dataset(src) as ds:
+        ds = ds.load()
+    runs = ds["run"].values
+    perm = np.random.default_rng(seed).permutation(runs)
+    out = ds.assign_coords(run=perm).sortby("run")
+    dst.parent.mkdir(parents=True, exist_ok=True)
+    write_netcdf(out, dst)
+    return dst
+
+
+def splits(results: Path, campaign_name: str, seed: int, cfg_all: dict, work: Path) -> tuple[dict, dict]:
+    """One random held-out split of every temperature of a built campaign (its preprocessed
+    stop and drag conditions under ``results/<campaign>/preprocessed``): the virtual rig's own
+    run-to-run scatter, which the second generator lacks."""
+    cal_cfg = {**cfg_all["calibrate"], "pad_mass": cfg_all["simulate"]["rig"]["pad_mass"]}
+    sim_cfg = {k: cfg_all["simulate"][k] for k in ("rig", "numerics", "constant", "stop")}
+    sim_cfg["calibrate"] = cal_cfg
+    docs, cpu = {}, defaultdict(float)
+    for tdir in sorted((results / campaign_name / "preprocessed").glob("T*")):
+        stops = sorted(tdir.glob("stop_*.nc"))
+        if not stops:
+            continue
+        stop = relabelled(stops[0], work / "pre" / tdir.name / stops[0].name, seed)
+        drags = sorted(str(p) for p in tdir.glob("drag_*.nc"))
+        docs[tdir.name] = one_condition(stop, drags, work / "out" / tdir.name, cfg_all, cal_cfg, sim_cfg, cpu)
     return docs, dict(cpu)
 
 
@@ -188,6 +226,12 @@ def main() -> None:
     ap.add_argument("--seeds", type=int, default=12)
     ap.add_argument("--first-seed", type=int, default=1)
     ap.add_argument("--out", default=str(REPO / "benchmarks" / "out" / "coverage.json"))
+    ap.add_argument(
+        "--splits",
+        default=None,
+        help="instead of new campaigns of the second generator: random held-out splits (one per seed) of "
+        "the built campaign RESULTS/CAMPAIGN (e.g. results/paper), the virtual rig's own scatter",
+    )
     args = ap.parse_args()
     cfg_all = yaml.safe_load((REPO / "config" / "config.yaml").read_text())
     level = float(cfg_all["calibrate"]["predictive"]["level"])
@@ -197,7 +241,11 @@ def main() -> None:
     for seed in range(args.first_seed, args.first_seed + args.seeds):
         t0 = time.time()
         with tempfile.TemporaryDirectory() as d:
-            docs, c = campaign(Path(d), seed, cfg_all)
+            if args.splits:
+                res = Path(args.splits)
+                docs, c = splits(res.parent, res.name, seed, cfg_all, Path(d))
+            else:
+                docs, c = campaign(Path(d), seed, cfg_all)
         h = score(docs)
         for k, v in h.items():
             hits[k] += v
@@ -219,6 +267,9 @@ def main() -> None:
     out = {
         "nominal": level,
         "seeds": args.seeds,
+        "generator": f"held-out splits of {args.splits}"
+        if args.splits
+        else "second generator (tests/second_rig.py)",
         "summary": summary,
         "per_seed": per_seed,
         "cpu_s_per_temperature": {k: v / (2 * args.seeds) for k, v in cpu.items()},

@@ -576,3 +576,33 @@ def test_training_friction_follows_the_selection_of_identify_box_data(tmp_path):
     assert law.law.name == "coulomb_viscous" and draws.shape == (50, 2)
     sd = np.std(draws, axis=0, ddof=1)
     assert np.all(sd > 0) and sd[list(law.names).index("F_v")] < 0.05
+
+
+def test_parameter_draws_carry_the_training_means_run_level_scatter(synthetic, tmp_path):
+    """A run's level scatters as a whole (a gain per run, common to every bin and band): the
+    training mean's error is then common to every bin, the fit's residuals do not see it, and
+    only the bootstrap over the training runs does. The draws' spread of the predicted log RMS
+    is that of a mean of the training runs' gains (exact for the bootstrap: their s.d. / sqrt(n))."""
+    from brakefiv.calibrate.data import geometry, read_condition
+
+    with xr.open_dataset(synthetic) as ds:
+        ds = ds.load()
+    gain = np.exp(np.random.default_rng(4).normal(0.0, 0.25, ds.sizes["run"]))  # power, ~1.1 dB s.d.
+    ds["psd_acc_tangential"] = ds["psd_acc_tangential"] * gain[:, None]
+    ds["rms_acc_tangential"] = ds["rms_acc_tangential"] * np.sqrt(gain)[:, None]
+    write_netcdf(ds, tmp_path / "gain.nc")
+    cal = calibrate_condition(tmp_path / "gain.nc", FLAT, CAL_CFG, "synth")
+    assert cal["draws"]["covariance_method"].startswith("bootstrap over the training runs")
+    cond = read_condition(tmp_path / "gain.nc", CAL_CFG)
+    rows = np.flatnonzero(np.isin(cond.runs, cal["training_runs"]))
+    geom = geometry(cond, rows, cal["pad_mass"], int(CAL_CFG["speed_subdivisions"]))
+    band = (cal["tangential"]["band_low"], cal["tangential"]["band_high"])
+    an = P.analytic_stop(draw_modes(cal), geom, cond.f, cond.df, band, cond.psd_window)
+    spread = np.nanmedian(np.std(np.log(an["rms"][:, 3:-3]), axis=0))
+    expected = 0.5 * np.std(np.log(gain[rows])) / math.sqrt(rows.size)
+    assert spread == pytest.approx(expected, rel=0.4), (spread, expected)
+    # the fit's curvature alone gives a fraction of it
+    names = cal["draws"]["names"]
+    curv = np.array(cal["draws"]["curvature_covariance"])
+    i = names.index("log_level_1")
+    assert math.sqrt(curv[i, i]) < 0.7 * math.sqrt(np.array(cal["draws"]["covariance"])[i, i])
