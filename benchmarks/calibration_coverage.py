@@ -21,6 +21,11 @@ Coverage is reported with its Wilson 95 % interval (the stop bins of one campaig
 independent: read their interval as a lower bound on the uncertainty). Run::
 
     .venv/bin/python benchmarks/calibration_coverage.py [--seeds 12] [--out benchmarks/out/coverage.json]
+    .venv/bin/python benchmarks/calibration_coverage.py --splits results/paper --seeds 4
+
+(``--splits``: random held-out splits of a built campaign's stop conditions instead, the run
+numbers permuted per seed: the virtual rig's own run-to-run scatter, about 1 dB of a run's level
+as a whole, which the second generator lacks.) The document is rewritten after every seed.
 """
 
 from __future__ import annotations
@@ -251,33 +256,41 @@ def main() -> None:
             hits[k] += v
         for k, v in c.items():
             cpu[k] += v
-        per_seed.append({k: float(np.mean(v)) for k, v in h.items()})
+        per_seed.append({k: {"covered": int(np.sum(v)), "n": len(v)} for k, v in h.items()})
         print(
             f"seed {seed}: "
-            + ", ".join(f"{k} {np.mean(v):.2f}" for k, v in sorted(h.items()))
+            + ", ".join(f"{k} {int(np.sum(v))}/{len(v)}" for k, v in sorted(h.items()))
             + f" ({time.time() - t0:.0f} s)",
             flush=True,
         )
+        write(args, level, hits, per_seed, cpu, final=seed == args.first_seed + args.seeds - 1)
+
+
+def write(args: argparse.Namespace, level: float, hits: dict, per_seed: list, cpu: dict, final: bool) -> None:
+    """The coverage document so far (written after every seed: a long run can be stopped)."""
     summary = {}
     for k, v in sorted(hits.items()):
         n, m = len(v), int(np.sum(v))
         lo, hi = wilson(m, n)
         summary[k] = {"covered": m, "n": n, "coverage": m / n if n else math.nan, "wilson95": [lo, hi]}
-        print(f"{k}: {m}/{n} = {m / n:.3f} (Wilson 95 % {lo:.3f}-{hi:.3f}), nominal {level:g}")
+        if final:
+            print(f"{k}: {m}/{n} = {m / n:.3f} (Wilson 95 % {lo:.3f}-{hi:.3f}), nominal {level:g}")
+    done = len(per_seed)
     out = {
         "nominal": level,
-        "seeds": args.seeds,
+        "seeds": done,
         "generator": f"held-out splits of {args.splits}"
         if args.splits
         else "second generator (tests/second_rig.py)",
         "summary": summary,
         "per_seed": per_seed,
-        "cpu_s_per_temperature": {k: v / (2 * args.seeds) for k, v in cpu.items()},
+        "cpu_s_per_temperature": {k: v / (2 * done) for k, v in cpu.items()},
         "peak_rss_mb": resource.getrusage(resource.RUSAGE_SELF).ru_maxrss / 1024,
     }
     Path(args.out).parent.mkdir(parents=True, exist_ok=True)
     Path(args.out).write_text(json.dumps(out, indent=1))
-    print("CPU per temperature [s]:", {k: round(v, 1) for k, v in out["cpu_s_per_temperature"].items()})
+    if final:
+        print("CPU per temperature [s]:", {k: round(v, 1) for k, v in out["cpu_s_per_temperature"].items()})
 
 
 if __name__ == "__main__":
