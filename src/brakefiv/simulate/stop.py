@@ -149,10 +149,11 @@ def _psd_prediction(
     level: float,
     gen: np.random.Generator,
     c: Mapping[str, Any],
+    cal: Mapping[str, Any],
 ) -> dict[str, Any]:
     """The stop's predictive PSD interval (held-out mean) and the dominant frequency's
     distribution: the simulated mean PSD moved by each draw's analytic change inside the
-    calibrated band, plus the training runs' scatter."""
+    calibrated band, plus the training runs' scatter and the fit's model-form error."""
     out: dict[str, Any] = {}
     # PSD: the time-domain mean PSD moved by each draw's analytic change, and the runs' scatter
     psd_train = cond.psd[rows]
@@ -163,7 +164,9 @@ def _psd_prediction(
         pshift = np.log(np.maximum(an["psd"], 1e-300)) - np.log(np.maximum(an0["psd"][0], 1e-300))
     # the draws move the spectrum inside the calibrated band (outside it the model has no forcing)
     pshift[:, (cond.f < band[0]) | (cond.f > band[1])] = 0.0
-    _, plo, phi = P.log_interval(pc, pshift, sd_f, n_held, dof_f, level, gen, replicates=4)
+    ps, _, _ = P.log_interval(pc, pshift, sd_f, n_held, dof_f, level, gen, replicates=4)
+    ps = ps + P.form_sd(cal, "psd") * gen.standard_normal(ps.shape)
+    plo, phi = P.interval(ps, level)
     out["psd_lower"], out["psd_upper"] = np.exp(plo), np.exp(phi)
     pk = c["peak"]
     out["dominant_peaks"] = P.dominant_distribution(
@@ -220,11 +223,12 @@ def stop_prediction(
     with np.errstate(invalid="ignore"):
         out["p_self_excited"] = np.mean(an["zeta_min"] < 0.0, axis=0)
     base = P.stop_base_samples(sims_log, shifts, out["p_self_excited"], p_min, gen)
+    form = P.form_sd(cal, "rms")
     for key, n in (("heldout", n_held), ("run", 1)):
-        s = base + P.scatter_noise(gen, base.shape, sd_b, n, dof)
+        s = base + P.scatter_noise(gen, base.shape, sd_b, n, dof) + form * gen.standard_normal(base.shape)
         lo, hi = P.interval(s, level)
         out[f"{key}_lower"], out[f"{key}_upper"] = np.exp(lo), np.exp(hi)
-    out.update(_psd_prediction(cond, rows, sim_psd, an, an0, band, n_held, level, gen, c))
+    out.update(_psd_prediction(cond, rows, sim_psd, an, an0, band, n_held, level, gen, c, cal))
     # mean level of all runs against the model (diagnosis): per-run mean log level's scatter
     lv = np.log(np.where(rms_train > 0, rms_train, np.nan))
     sd_l = (
