@@ -157,6 +157,31 @@ def test_same_seed_same_result_and_reference_loop_agrees():
     np.testing.assert_allclose(ref.history, a.history, rtol=1e-12)
 
 
+@pytest.mark.parametrize("name", ["stribeck_viscous", "armstrong", "coulomb_viscous_asym"])
+def test_compiled_ga_is_the_numpy_ga(name):
+    """The compiled GA (any registry law through law_jit) draws the same uniforms as the numpy GA
+    and follows the same trajectory up to the objective's rounding; an unchanged copy keeps its
+    parent's SSR; a model whose function is not the registry's takes the numpy path."""
+    v, mu, _ = synthetic([0.42, 0.85, 2.0, 5.0], runs=4, sigma=0.01)
+    model = get_model(name)
+    box = model.data_bounds(v, mu) if model.lower is None else model.bounds()
+    cfg = G.GAConfig(population=30, generations=150, stall_generations=40, stall_rtol=1e-6)
+    ra, rb = np.random.default_rng(5), np.random.default_rng(5)
+    a = G.run_ga(model, v, mu, cfg, ra, box)
+    b = G.run_ga_numpy(model, v, mu, cfg, rb, box)
+    assert G.compiled_code(model) is not None
+    assert ra.random() == rb.random()  # the same number of uniforms consumed
+    assert (a.generations, a.evaluations, a.converged) == (b.generations, b.evaluations, b.converged)
+    np.testing.assert_allclose(a.history, b.history, rtol=1e-10)
+    np.testing.assert_allclose(a.params, b.params, rtol=1e-9, atol=1e-12)
+    np.testing.assert_allclose(a.population_ssr, G.population_ssr(model, a.population, v, mu), rtol=1e-10)
+    other = with_bounds(VISCOUS, VISCOUS.lower, VISCOUS.span)
+    assert G.compiled_code(other) is not None
+    from dataclasses import replace
+
+    assert G.compiled_code(replace(VISCOUS, func=lambda th, vv: VISCOUS.func(th, vv))) is None
+
+
 def test_convergence_criterion_stops_early():
     v, mu, _ = synthetic([0.4, 0.9, 1.1, 15.0], runs=3)
     cfg = G.GAConfig(population=30, generations=5000, stall_generations=30, stall_rtol=1e-3)

@@ -21,10 +21,18 @@ Readings of the extracted text (argued in ``docs/identification.md``):
   improved by less than ``stall_rtol`` (relative) over the last
   ``stall_generations`` generations (0 disables it).
 
-:func:`run_ga` is vectorised over the population (one ``(N, n)`` model evaluation
-per generation). :func:`run_ga_reference` is the per-individual loop that consumes
-the same random numbers in the same order; a test ties the two together and the
-benchmark (``benchmarks/bench_ga.py``) compares their wall times.
+:func:`run_ga` runs the whole GA in one compiled loop (:func:`_ga_compiled`, numba): the
+objective of every individual through the registry's compiled law
+(:func:`brakefiv.laws.law_jit`), sorting, selection, crossover, mutation and repair, drawing
+its uniforms from the caller's generator in the order of the loop below (numba's
+``Generator.random`` is numpy's stream). :func:`run_ga_numpy` is the same GA vectorised over
+the population in numpy (one ``(N, n)`` model evaluation per generation; also the path of a
+model without a compiled law), :func:`run_ga_reference` the per-individual Python loop. All
+three consume the same random numbers in the same order; they differ only in the rounding of
+the objective (the compiled law's ``exp``/``tanh`` and a sequential sum instead of numpy's
+pairwise one), so their trajectories agree until a near-tie of two individuals' SSR sorts
+differently; a test ties them together and the benchmark (``benchmarks/bench_ga.py``)
+compares their CPU times (docs/performance.md).
 """
 
 from __future__ import annotations
@@ -32,11 +40,13 @@ from __future__ import annotations
 from dataclasses import asdict, dataclass, field
 from typing import Any
 
+import numba
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
 from brakefiv.errors import ConfigError
 from brakefiv.identify.models import FrictionModel
+from brakefiv.laws import KERNEL_CODES, LAWS, law_jit, stribeck_jit
 
 __all__ = [
     "GAConfig",
@@ -48,6 +58,7 @@ __all__ = [
     "rank_probabilities",
     "repair_order",
     "run_ga",
+    "run_ga_numpy",
     "run_ga_reference",
     "select",
 ]
@@ -226,7 +237,8 @@ def run_ga(
     rng: np.random.Generator,
     bounds: tuple[ArrayLike, ArrayLike] | None = None,
 ) -> GAResult:
-    """Paper A's GA, vectorised over the population.
+    """Paper A's GA in one compiled loop (module docstring); :func:`run_ga_numpy` for a model
+    without a compiled law.
 
     Parameters
     ----------
@@ -237,10 +249,65 @@ def run_ga(
     cfg
         GA settings.
     rng
-        random generator (``brakefiv.seeds.rng``).
+        random generator (``brakefiv.seeds.rng``); advanced as by :func:`run_ga_numpy`.
     bounds
         ``(lo, hi)``; default the model's ``[L, L + U]``.
     """
+    code = compiled_code(model)
+    if code is None:
+        return run_ga_numpy(model, v, mu, cfg, rng, bounds)
+    v, mu = _check_data(model, v, mu)
+    lo, hi = (np.ascontiguousarray(b, dtype=float) for b in (bounds or model.bounds()))
+    pairs = np.array([(model.index(g), model.index(le)) for g, le in model.greater], dtype=np.int64).reshape(
+        -1, 2
+    )
+    pop, s, hist, gen, evals, conv = _ga_compiled(
+        code,
+        lo,
+        hi,
+        v,
+        mu,
+        rng,
+        cfg.population,
+        cfg.generations,
+        cfg.elites,
+        float(cfg.crossover_rate),
+        float(cfg.mutation_rate),
+        cfg.stall_generations,
+        float(cfg.stall_rtol),
+        pairs,
+    )
+    return GAResult(
+        params=pop[0].copy(),
+        ssr=float(s[0]),
+        history=hist.tolist(),
+        generations=int(gen),
+        evaluations=int(evals),
+        converged=bool(conv),
+        population=pop,
+        population_ssr=s,
+    )
+
+
+def compiled_code(model: FrictionModel) -> int | None:
+    """The compiled-law code of ``model`` (:data:`brakefiv.laws.KERNEL_CODES`), or None when its
+    function is not the registry law's (then only the numpy GA evaluates it)."""
+    law = LAWS.get(model.name)
+    if law is None or model.func is not law.func or model.name not in KERNEL_CODES:
+        return None
+    return KERNEL_CODES[model.name]
+
+
+def run_ga_numpy(
+    model: FrictionModel,
+    v: ArrayLike,
+    mu: ArrayLike,
+    cfg: GAConfig,
+    rng: np.random.Generator,
+    bounds: tuple[ArrayLike, ArrayLike] | None = None,
+) -> GAResult:
+    """The same GA vectorised over the population in numpy (one ``(N, n)`` model evaluation
+    per generation); parameters as :func:`run_ga`."""
     return _ga(model, v, mu, cfg, rng, bounds, vectorised=True)
 
 
@@ -331,6 +398,144 @@ def _ga(
         population=pop,
         population_ssr=s,
     )
+
+
+@numba.njit(cache=True)
+def _ssr_compiled(code, pop, v, mu, out, start):
+    """SSR of eq. (3) of rows ``start:`` of ``pop`` into ``out`` (sequential sum over points; a
+    NaN SSR counts as +inf, the worst rank)."""
+    for i in range(start, pop.shape[0]):
+        p = pop[i]
+        acc = 0.0
+        if code == 0 or code == 1:  # eq. (1) (+ c_v v): the law's dispatch hoisted out of the points
+            mk, ms, a, b = p[0], p[1], p[2], p[3]
+            cv = p[4] if code == 1 else 0.0
+            for j in range(v.size):
+                r = stribeck_jit(v[j], mk, ms, a, b) + cv * v[j] - mu[j]
+                acc += r * r
+        else:
+            for j in range(v.size):
+                r = law_jit(code, v[j], p, 0) - mu[j]
+                acc += r * r
+        out[i] = acc if acc == acc else np.inf
+
+
+@numba.njit(cache=True)
+def _repair_row(x, lo, hi, pairs, u):
+    """:func:`repair_order` of one individual ``x`` (in place) with its uniform ``u``."""
+    w = 1.0 - u
+    for q in range(pairs.shape[0]):
+        g, le = pairs[q, 0], pairs[q, 1]
+        if x[g] > x[le]:
+            continue
+        a = max(x[le], lo[g])
+        if hi[g] > a:
+            x[g] = a + (hi[g] - a) * w
+        else:
+            b = min(x[g], hi[le])
+            x[le] = lo[le] + (b - lo[le]) * (1.0 - w)
+
+
+@numba.njit(cache=True)
+def _ga_compiled(code, lo, hi, v, mu, rng, n_pop, generations, n_el, pc, pm, stall, stall_rtol, pairs):
+    """The loop of :func:`_ga` compiled, every individual through :func:`law_jit`; the uniforms
+    are drawn from ``rng`` in the same order and shapes. A child that is its first parent bit
+    for bit (no crossover, no effective mutation or repair: about a sixth of them with paper
+    A's rates) takes its parent's SSR instead of a new evaluation: the same number, so the
+    count ``evaluations`` keeps counting it as the other GAs do. Returns (sorted population,
+    its SSR, history, generations, evaluations, converged)."""
+    k = lo.size
+    m = n_pop - n_el
+    # eq. (4) as a cumulative table (select)
+    c = np.empty(n_pop)
+    acc = 0.0
+    for r in range(n_pop):
+        acc += 2.0 * (n_pop - (r + 1) + 1.0) / (n_pop * (n_pop + 1.0))
+        c[r] = acc
+    c[n_pop - 1] = 1.0
+    # eq. (2)
+    u0 = rng.random((n_pop, k))
+    pop = np.empty((n_pop, k))
+    for i in range(n_pop):
+        for j in range(k):
+            pop[i, j] = lo[j] + (hi[j] - lo[j]) * u0[i, j]
+    u_rep0 = rng.random(n_pop)
+    for i in range(n_pop):
+        _repair_row(pop[i], lo, hi, pairs, u_rep0[i])
+    s = np.empty(n_pop)
+    _ssr_compiled(code, pop, v, mu, s, 0)
+    evals = n_pop
+    hist = np.empty(generations + 1)
+    nh = 0
+    converged = False
+    gen = 0
+    nxt = np.empty((n_pop, k))
+    s_nxt = np.empty(n_pop)
+    fit = np.empty(n_pop)
+    work = np.empty((m, k))  # the children that need an evaluation
+    s_work = np.empty(m)
+    slot = np.empty(m, dtype=np.int64)
+    while True:
+        order = np.argsort(s, kind="mergesort")
+        for i in range(n_pop):
+            nxt[i] = pop[order[i]]
+            s_nxt[i] = s[order[i]]
+        pop, nxt = nxt, pop
+        s, s_nxt = s_nxt, s
+        hist[nh] = s[0]
+        nh += 1
+        if gen >= generations:
+            break
+        if stall > 0 and nh > stall:
+            old, new = hist[nh - 1 - stall], hist[nh - 1]
+            if old - new <= stall_rtol * max(old, _TINY):
+                converged = True
+                break
+        gen += 1
+        for i in range(n_pop):
+            fit[i] = 1.0 / max(s[i], _TINY)
+        u_sel = rng.random((m, 2))
+        u_x = rng.random(m)
+        u_mut = rng.random((m, k))
+        u_side = rng.random((m, k))
+        u_rep = rng.random(m)
+        for i in range(n_el):
+            nxt[i] = pop[i]
+            s_nxt[i] = s[i]
+        nnew = 0
+        for jc in range(m):
+            i1 = min(np.searchsorted(c, u_sel[jc, 0], side="right"), n_pop - 1)
+            i2 = min(np.searchsorted(c, u_sel[jc, 1], side="right"), n_pop - 1)
+            child = work[nnew]
+            same = True  # the child is its first parent, bit for bit
+            if u_x[jc] < pc:
+                lam = fit[i1] / (fit[i1] + fit[i2])
+                for j in range(k):
+                    child[j] = lam * pop[i1, j] + (1.0 - lam) * pop[i2, j]
+                    same = same and child[j] == pop[i1, j]
+            else:
+                for j in range(k):
+                    child[j] = pop[i1, j]
+            for j in range(k):
+                if u_mut[jc, j] < pm:
+                    child[j] = lo[j] if u_side[jc, j] < 0.5 else hi[j]
+                    same = same and child[j] == pop[i1, j]
+            _repair_row(child, lo, hi, pairs, u_rep[jc])
+            for j in range(k):
+                same = same and child[j] == pop[i1, j]
+                nxt[n_el + jc, j] = child[j]
+            if same:  # an unchanged copy keeps its parent's SSR (no evaluation: the same number)
+                s_nxt[n_el + jc] = s[i1]
+            else:
+                slot[nnew] = n_el + jc
+                nnew += 1
+        _ssr_compiled(code, work[:nnew], v, mu, s_work, 0)
+        for q in range(nnew):
+            s_nxt[slot[q]] = s_work[q]
+        evals += m
+        pop, nxt = nxt, pop
+        s, s_nxt = s_nxt, s
+    return pop, s, hist[:nh].copy(), gen, evals, converged
 
 
 def config_dict(cfg: GAConfig) -> dict[str, Any]:

@@ -15,6 +15,7 @@ Input is the per-condition preprocessed stop file (``PRE_COND``): variable
 
 from __future__ import annotations
 
+import copy
 import logging
 import time
 from dataclasses import dataclass, field
@@ -131,6 +132,20 @@ def load_mu_v(path: str | Path, velocity: str = "bin_mean") -> dict[str, Any]:
     centres ``sliding_speed``; ``"bin_centre"`` always uses the centres.
     """
     path = Path(path)
+    st = path.stat()
+    key = (str(path.resolve()), velocity, st.st_mtime_ns, st.st_size)
+    if key not in _MU_V_CACHE:
+        _MU_V_CACHE.clear()  # one file at a time: a job reads one condition
+        _MU_V_CACHE[key] = _read_mu_v(path, velocity)
+    cached = _MU_V_CACHE[key]
+    return {k: (v.copy() if isinstance(v, np.ndarray) else copy.deepcopy(v)) for k, v in cached.items()}
+
+
+#: the last file :func:`load_mu_v` read (a temperature job's steps read the same file 40 times)
+_MU_V_CACHE: dict[tuple[str, str, int, int], dict[str, Any]] = {}
+
+
+def _read_mu_v(path: Path, velocity: str) -> dict[str, Any]:
     with xr.open_dataset(path) as ds:
         if "mu_v" not in ds:
             raise InputDataError(f"{path}: variable 'mu_v' missing")
@@ -602,6 +617,7 @@ def temperature_job(
     from brakefiv.parallel import fork_map
 
     steps = [("seed", i) for i in seeds] + [("run", r) for r in run_ids]
+    load_mu_v(cond, fit.velocity)  # read once; the forked workers inherit it
     fits = fork_map(lambda step: _fit_step(step, (cond, fit, campaign, temp)), steps, workers)
     seed_fits, run_fits = fits[: len(seeds)], fits[len(seeds) :]
     write_json(files.seeds, seed_fits)
