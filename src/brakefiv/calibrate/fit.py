@@ -289,18 +289,24 @@ class Problem:
     def __init__(self, data: StopData, layout: Layout, friction: Friction) -> None:
         self.data, self.layout, self.friction = data, layout, friction
         self.slopes = data.geom.slopes(friction)
-        self._gains: tuple[tuple[float, float], Any] | None = None
+        self._gains: dict[tuple[float, float], Any] = {}
         if not (data.energy > 0).any():
             raise InputDataError("no speed bin with measured vibration energy inside the records")
+
+    #: gains kept per ``(f_n, zeta_s)``: a finite-difference Jacobian steps ``f_n`` and then
+    #: returns to the base point for the other parameters; with one cached key it recomputed
+    #: the base point's gains after every step in ``f_n`` (the same numbers, twice the work)
+    GAIN_CACHE = 4
 
     def response(self, x: np.ndarray) -> Any:
         """The response at ``x``; the gains are cached on ``(f_n, zeta_s)`` (the other
         parameters change only the forcing: a finite-difference Jacobian then costs one gain
-        evaluation per step in ``f_n`` or ``zeta_s``)."""
+        evaluation per step in ``f_n`` or ``zeta_s``), the last :attr:`GAIN_CACHE` of them."""
         d = self.data
         mode = self.layout.mode(x, self.friction, d.normal, d.geom.v_ref, d.speed_range)
         key = (float(x[0]), float(x[1]))
-        if self._gains is None or self._gains[0] != key:
+        g = self._gains.pop(key, None)
+        if g is None:
             g = stop_gains(
                 mode.frequency,
                 mode.structural_damping_ratio,
@@ -312,8 +318,10 @@ class Problem:
                 d.band,
                 d.window,
             )
-            self._gains = (key, g)
-        return combine(self._gains[1], mode.forcing, d.geom, d.f, d.band)
+        self._gains[key] = g  # most recent last
+        while len(self._gains) > self.GAIN_CACHE:
+            self._gains.pop(next(iter(self._gains)))
+        return combine(g, mode.forcing, d.geom, d.f, d.band)
 
     def psd_residuals(self, x: np.ndarray, resp: Any | None = None) -> np.ndarray:
         d = self.data
