@@ -247,7 +247,12 @@ def job_stats(text: str) -> dict[str, int]:
     return counts
 
 
-def bench_builds(config: Path, jobs1: bool, campaign: str, temperature: float) -> dict:
+def bench_builds(
+    config: Path, jobs1: bool, campaign: str, temperature: float, keep: Path | None = None
+) -> dict:
+    """The from-scratch builds and the partial rerun; ``keep``: where the ``-j2`` build's
+    ``results/`` is copied before the rerun changes it (the old-against-new comparison of
+    ``benchmarks/compare_results.py``)."""
     res: dict = {}
     base = Path(tempfile.mkdtemp(prefix="brakefiv-bench-"))
     env = dict(os.environ, BRAKEFIV_BENCHMARK="1", PYTHONHASHSEED="0")
@@ -270,6 +275,9 @@ def bench_builds(config: Path, jobs1: bool, campaign: str, temperature: float) -
                 keep.parent.mkdir(parents=True, exist_ok=True)
                 shutil.copyfile(m, keep)
             print(name, r, flush=True)
+        if keep is not None:
+            shutil.rmtree(keep, ignore_errors=True)
+            shutil.copytree(base / "j2" / "results", keep, symlinks=True)
         if jobs1:
             res["speedup_j2_over_j1"] = round(res["full_j1"]["wall_s"] / res["full_j2"]["wall_s"], 2)
         # partial rerun: one temperature's friction setting in one campaign
@@ -412,6 +420,7 @@ def main() -> int:
     ap.add_argument("--skip-builds", action="store_true")
     ap.add_argument("--skip-stages", action="store_true")
     ap.add_argument("--jobs1", action="store_true", help="also time the -j1 build")
+    ap.add_argument("--keep", type=Path, default=None, help="copy the -j2 build's results/ here")
     args = ap.parse_args()
     OUT.mkdir(parents=True, exist_ok=True)
     result: dict = {"machine": {"cpus": os.cpu_count(), "load_avg_start": os.getloadavg()}}
@@ -419,7 +428,7 @@ def main() -> int:
     print("startup", result["startup"], flush=True)
     if not args.skip_builds:
         result["config"] = str(args.config)
-        result["builds"] = bench_builds(args.config, args.jobs1, args.campaign, args.temperature)
+        result["builds"] = bench_builds(args.config, args.jobs1, args.campaign, args.temperature, args.keep)
         result["shares"] = shares(result["builds"], result["startup"], args.config)
     if not args.skip_stages:
         result["stages"] = bench_stages()
