@@ -1,9 +1,9 @@
 """Benchmark of the identification stage (issue 3, Performance).
 
 Part 1 (always): one GA run of paper A (N = 100, T = 2000, no early stop) on ~500
-mu-v points, vectorised over the population vs the per-individual reference loop,
-and scipy's differential_evolution on the same data and bounds -- wall times,
-ratios, SSR and evaluations, measured in one run.
+mu-v points: the compiled loop, the numpy GA vectorised over the population and the
+per-individual reference loop, and scipy's differential_evolution on the same data and
+bounds -- CPU per generation, ratios, SSR and evaluations, measured in one run.
 
 Part 2 (``--stage``): wall time of the whole identification stage of the default
 config (``config/config.yaml``, campaign ``paper``: 2 temperatures x (20 seeds +
@@ -11,13 +11,14 @@ config (``config/config.yaml``, campaign ``paper``: 2 temperatures x (20 seeds +
 on planted preprocessed stop files (20 runs x 25 bins, Table 1 parameters), so the
 rig and preprocessing stages are not part of the timing.
 
-    .venv/bin/python benchmarks/bench_ga.py [--stage] [--points 500] [--repeat 1]
+    .venv/bin/python benchmarks/bench_ga.py [--stage] [--points 500] [--repeat 3] [--generations 2000]
 """
 
 from __future__ import annotations
 
 import argparse
 import json
+import math
 import os
 import resource
 import shutil
@@ -32,7 +33,7 @@ import xarray as xr
 import yaml
 
 from brakefiv.identify.de import run_de
-from brakefiv.identify.ga import GAConfig, run_ga, run_ga_reference
+from brakefiv.identify.ga import GAConfig, run_ga, run_ga_numpy, run_ga_reference
 from brakefiv.identify.models import MODELS, stribeck
 
 REPO = Path(__file__).resolve().parents[1]
@@ -47,18 +48,36 @@ def data(n: int, seed: int = 0):
     return v, mu
 
 
-def bench_ga(n_points: int, repeat: int) -> dict:
+def bench_ga(n_points: int, repeat: int, generations: int = 2000) -> dict:
+    """One GA run (N = 100, no early stop) three ways on the same data and seed, interleaved,
+    CPU time of the process, best of ``repeat``: the compiled loop (``run_ga``), the numpy GA
+    vectorised over the population (``run_ga_numpy``) and the per-individual loop
+    (``run_ga_reference``, at most 200 generations: it is slow), per generation."""
     model = MODELS["stribeck"]
     v, mu = data(n_points)
-    cfg = GAConfig(population=100, generations=2000, stall_generations=0)
+    cfg = GAConfig(population=100, generations=generations, stall_generations=0)
+    ref_cfg = GAConfig(population=100, generations=min(generations, 200), stall_generations=0)
     out = {"points": int(v.size), "population": cfg.population, "generations": cfg.generations}
-    for name, fn in (("vectorised", run_ga), ("reference_loop", run_ga_reference)):
-        times = []
-        for _ in range(repeat):
-            t0 = time.perf_counter()
-            res = fn(model, v, mu, cfg, np.random.default_rng(1))
-            times.append(time.perf_counter() - t0)
-        out[name] = {"wall_s": min(times), "ssr": res.ssr, "evaluations": res.evaluations}
+    run_ga(model, v, mu, GAConfig(population=10, generations=2), np.random.default_rng(1))  # compiled
+    paths = (
+        ("compiled", run_ga, cfg),
+        ("numpy", run_ga_numpy, cfg),
+        ("reference_loop", run_ga_reference, ref_cfg),
+    )
+    best = {name: math.inf for name, _, _ in paths}
+    res = {}
+    for _ in range(repeat):
+        for name, fn, c in paths:
+            t0 = time.process_time()
+            res[name] = fn(model, v, mu, c, np.random.default_rng(1))
+            best[name] = min(best[name], (time.process_time() - t0) / c.generations)
+    for name, _, c in paths:
+        out[name] = {
+            "cpu_per_generation_ms": 1e3 * best[name],
+            "generations_timed": c.generations,
+            "ssr": res[name].ssr,
+            "evaluations": res[name].evaluations,
+        }
     de_times, de = [], None
     for _ in range(repeat):
         de = run_de(model, v, mu, model.bounds(), seed=1, maxiter=1000, popsize=25, tol=1e-10)
@@ -69,8 +88,9 @@ def bench_ga(n_points: int, repeat: int) -> dict:
         "evaluations": de["evaluations"],
         "iterations": de["iterations"],
     }
-    out["ratio_loop_over_vectorised"] = out["reference_loop"]["wall_s"] / out["vectorised"]["wall_s"]
-    out["ratio_de_over_vectorised"] = out["differential_evolution"]["wall_s"] / out["vectorised"]["wall_s"]
+    out["ratio_numpy_over_compiled"] = best["numpy"] / best["compiled"]
+    out["ratio_loop_over_compiled"] = best["reference_loop"] / best["compiled"]
+    out["compiled_minus_numpy_ssr"] = res["compiled"].ssr - res["numpy"].ssr
     out["peak_rss_mb"] = resource.getrusage(resource.RUSAGE_SELF).ru_maxrss / 1024
     return out
 
@@ -166,10 +186,11 @@ def bench_stage(cores: int = 2) -> dict:
 def main() -> None:
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("--points", type=int, default=500)
-    ap.add_argument("--repeat", type=int, default=1)
+    ap.add_argument("--repeat", type=int, default=3)
+    ap.add_argument("--generations", type=int, default=2000)
     ap.add_argument("--stage", action="store_true", help="also time the identification stage (snakemake -j2)")
     args = ap.parse_args()
-    res = {"ga": bench_ga(args.points, args.repeat)}
+    res = {"ga": bench_ga(args.points, args.repeat, args.generations)}
     if args.stage:
         res["stage"] = bench_stage()
     print(json.dumps(res, indent=2))
