@@ -248,9 +248,9 @@ def job_stats(text: str) -> dict[str, int]:
 
 
 def bench_builds(
-    config: Path, jobs1: bool, campaign: str, temperature: float, keep: Path | None = None
+    config: Path, jobs1: bool, campaign: str, temperature: float, keep_results: Path | None = None
 ) -> dict:
-    """The from-scratch builds and the partial rerun; ``keep``: where the ``-j2`` build's
+    """The from-scratch builds and the partial rerun; ``keep_results``: where the ``-j2`` build's
     ``results/`` is copied before the rerun changes it (the old-against-new comparison of
     ``benchmarks/compare_results.py``)."""
     res: dict = {}
@@ -275,9 +275,9 @@ def bench_builds(
                 keep.parent.mkdir(parents=True, exist_ok=True)
                 shutil.copyfile(m, keep)
             print(name, r, flush=True)
-        if keep is not None:
-            shutil.rmtree(keep, ignore_errors=True)
-            shutil.copytree(base / "j2" / "results", keep, symlinks=True)
+        if keep_results is not None:
+            shutil.rmtree(keep_results, ignore_errors=True)
+            shutil.copytree(base / "j2" / "results", keep_results, symlinks=True)
         if jobs1:
             res["speedup_j2_over_j1"] = round(res["full_j1"]["wall_s"] / res["full_j2"]["wall_s"], 2)
         # partial rerun: one temperature's friction setting in one campaign
