@@ -43,19 +43,31 @@ __all__ = [
     "DIAGNOSIS_MD",
     "FIG_EXPERIMENT",
     "ID_COMPARE",
+    "ID_CONVERGENCE_FIG",
     "ID_DE",
+    "ID_FIG8",
     "ID_PARAMS",
     "ID_RUNS_JSON",
     "ID_SEEDS_JSON",
     "ID_SUMMARY",
+    "ID_TABLE1",
+    "ID_TABLE1_READINGS",
     "LOGS",
     "MANIFEST",
     "PAPERB",
+    "PAPERB_AUDIT",
     "PAPERB_DISC",
+    "PAPERB_FIG",
     "PAPERB_FIGURE",
     "PAPERB_MANIFEST",
+    "PAPERB_NULL_BASELINE",
     "PAPERB_PAD",
+    "PAPERB_PROCEDURE_SUMMARY",
+    "PAPERB_RANDOM_BASELINE",
     "PAPERB_TABLE",
+    "PAPERB_TABLE3",
+    "PAPERB_TABLE4",
+    "PAPERB_TABLE7_SUMMARY",
     "PLAUSIBLE",
     "PLAUSIBLE_BEST",
     "PLAUSIBLE_BEST_JSON",
@@ -85,6 +97,7 @@ __all__ = [
     "TRUTH",
     "at",
     "fmt",
+    "pattern",
     "reserved_names",
     "template_fields",
     "template_regex",
@@ -120,7 +133,13 @@ ID_SUMMARY = "results/{campaign}/identify/T{temp}/summary.json"
 ID_PARAMS = "results/{campaign}/identify/T{temp}/params.json"
 """The identified friction law of one stop temperature (the simulation's input)."""
 TABLE = "results/{campaign}/tables/{name}"
-"""A campaign table by file name, e.g. ``name="paperA_table1.csv"``."""
+"""A campaign table by file name, e.g. ``name="identify_methods.csv"``."""
+ID_TABLE1 = "results/{campaign}/tables/paperA_table1.csv"
+"""Paper A Table 1: the identified Stribeck parameters against the paper's."""
+ID_TABLE1_READINGS = "results/{campaign}/tables/paperA_table1_readings.csv"
+"""The readings of paper A's Table 1 (the consistency stage)."""
+ID_FIG8 = "results/{campaign}/figures/paperA_fig8.png"
+ID_CONVERGENCE_FIG = "results/{campaign}/figures/ga_convergence.png"
 
 # ---------------------------------------------------------------- simulate
 SIM_FRICTION = ID_PARAMS
@@ -160,6 +179,15 @@ PAPERB_DISC = "results/paperB/disc/{rspeed}.nc"
 PAPERB_PAD = "results/paperB/pad/{variant}/{rspeed}.nc"
 PAPERB_TABLE = "results/paperB/tables/{name}"
 PAPERB_FIGURE = "results/paperB/figures/{name}"
+PAPERB_FIG = "results/paperB/figures/paperB_fig{n}.png"
+"""Paper B Figs 1-11."""
+PAPERB_TABLE3 = "results/paperB/tables/paperB_table3.csv"
+PAPERB_TABLE4 = "results/paperB/tables/paperB_table4.csv"
+PAPERB_TABLE7_SUMMARY = "results/paperB/tables/paperB_table7_summary.csv"
+PAPERB_NULL_BASELINE = "results/paperB/tables/paperB_null_baseline.csv"
+PAPERB_RANDOM_BASELINE = "results/paperB/matching/random_baseline.nc"
+PAPERB_AUDIT = "results/paperB/tables/paperB_audit.csv"
+PAPERB_PROCEDURE_SUMMARY = "results/paperB/tables/paperB_paper_procedure_summary.csv"
 PAPERB_MANIFEST = "results/paperB/MANIFEST.sha256"
 
 # ---------------------------------------------------------------- report
@@ -223,6 +251,17 @@ def at(results: str | os.PathLike[str] | None, template: str, **wildcards: objec
     if results is None:
         return Path(rel)
     return Path(results) / Path(rel).relative_to(RESULTS)
+
+
+def pattern(template: str, **wildcards: object) -> str:
+    """A rule's file pattern: ``template`` with some of its wildcards filled and the others
+    kept in braces (``pattern(FIG_EXPERIMENT, n=3)`` ->
+    ``"results/{campaign}/figures/paperA_fig3.png"``); numbers as in :func:`at`."""
+    values: dict[str, str] = {f: "{" + f + "}" for f in template_fields(template)}
+    values.update(
+        {k: fmt(v) if k in _NUMERIC and not isinstance(v, str) else str(v) for k, v in wildcards.items()}
+    )
+    return template.format(**values)
 
 
 def reserved_names(templates: Iterable[str] | None = None) -> frozenset[str]:

@@ -5,12 +5,12 @@
 # params.json carries the selected law.
 # Definitions and readings: docs/identification.md.
 
-ID_SEEDS_JSON = "results/{campaign}/identify/T{temp}/seeds.json"
-ID_RUNS_JSON = "results/{campaign}/identify/T{temp}/runs.json"
-ID_DE = "results/{campaign}/identify/T{temp}/de.json"
-ID_COMPARE = "results/{campaign}/identify/T{temp}/compare.json"
-ID_SUMMARY = "results/{campaign}/identify/T{temp}/summary.json"
-ID_PARAMS = "results/{campaign}/identify/T{temp}/params.json"
+ID_SEEDS_JSON = paths.ID_SEEDS_JSON
+ID_RUNS_JSON = paths.ID_RUNS_JSON
+ID_DE = paths.ID_DE
+ID_COMPARE = paths.ID_COMPARE
+ID_SUMMARY = paths.ID_SUMMARY
+ID_PARAMS = paths.ID_PARAMS
 
 # code inputs: derived from each rule's script (declare_script_imports, common.smk)
 
@@ -103,7 +103,7 @@ rule identify_table1:
         ),
     output:
         csv=report(
-            "results/{campaign}/tables/paperA_table1.csv",
+            paths.ID_TABLE1,
             caption="../report/paperA_table1.rst",
             category="Paper A",
             subcategory="Identification (Table 1, Figs 7-8)",
@@ -135,7 +135,7 @@ rule identify_consistency:
         ),
         md="results/{campaign}/tables/paperA_consistency.md",
         readings_csv=report(
-            "results/{campaign}/tables/paperA_table1_readings.csv",
+            paths.ID_TABLE1_READINGS,
             caption="../report/paperA_table1_readings.rst",
             category="Paper A",
             subcategory="Identification (Table 1, Figs 7-8)",
@@ -168,7 +168,7 @@ rule identify_fig8:
         ],
     output:
         report(
-            "results/{campaign}/figures/paperA_fig8.png",
+            paths.ID_FIG8,
             caption="../report/paperA_fig8.rst",
             category="Paper A",
             subcategory="Identification (Table 1, Figs 7-8)",
@@ -194,7 +194,7 @@ rule identify_convergence:
         ],
     output:
         report(
-            "results/{campaign}/figures/ga_convergence.png",
+            paths.ID_CONVERGENCE_FIG,
             caption="../report/ga_convergence.rst",
             category="Paper A",
             subcategory="Identification (Table 1, Figs 7-8)",
@@ -222,18 +222,18 @@ register_targets(
         for path in [
             *(ID_PARAMS.format(campaign=c, temp=t) for t in ID_TEMPS(c)),
             *(ID_SUMMARY.format(campaign=c, temp=t) for t in ID_TEMPS(c)),
+            paths.ID_TABLE1.format(campaign=c),
             *(
-                f"results/{c}/tables/{name}"
+                paths.TABLE.format(campaign=c, name=name)
                 for name in (
-                    "paperA_table1.csv",
                     "paperA_table1.md",
                     "identify_methods.csv",
                     "paperA_consistency.csv",
-                    "paperA_table1_readings.csv",
                 )
             ),
-            f"results/{c}/figures/paperA_fig8.png",
-            f"results/{c}/figures/ga_convergence.png",
+            paths.ID_TABLE1_READINGS.format(campaign=c),
+            paths.ID_FIG8.format(campaign=c),
+            paths.ID_CONVERGENCE_FIG.format(campaign=c),
         ]
     ]
 )

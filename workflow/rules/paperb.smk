@@ -6,9 +6,9 @@
 PB_SPEEDS = ["R1", "R2", "R3", "R4"]
 PB_CFG = config["paperB"]
 PB_VARIANTS = list(PB_CFG.get("pad", {}).get("variants", {}))
-PB_DISC_FILES = {s: f"results/paperB/disc/{s}.nc" for s in PB_SPEEDS}
+PB_DISC_FILES = {s: paths.PAPERB_DISC.format(rspeed=s) for s in PB_SPEEDS}
 PB_PAD_FILES = {
-    f"{v}__{s}": f"results/paperB/pad/{v}/{s}.nc"
+    f"{v}__{s}": paths.PAPERB_PAD.format(variant=v, rspeed=s)
     for v in PB_VARIANTS
     for s in PB_SPEEDS
 }
@@ -24,10 +24,10 @@ PB_PAD_PKG = pkg(
 PB_MATCH_PKG = pkg("paperb/tables.py", "paperb/matching.py", "paperb/stage.py")
 PB_FIG_PKG = pkg("figures/paperb.py", "figures/style.py")
 PB_TARGETS = (
-    [f"results/paperB/figures/paperB_fig{i}.png" for i in range(1, 12)]
-    + ["results/paperB/figures/paperB_null_baseline.png"]
+    [paths.PAPERB_FIG.format(n=i) for i in range(1, 12)]
+    + [paths.PAPERB_FIGURE.format(name="paperB_null_baseline.png")]
     + [
-        f"results/paperB/tables/paperB_{t}.{ext}"
+        paths.PAPERB_TABLE.format(name=f"paperB_{t}.{ext}")
         for t in [
             "table3",
             "table4",
@@ -58,7 +58,7 @@ rule paperb_disc:
         modes=resource("paperB_table3.csv"),
         pkg=PB_DISC_PKG,
     output:
-        "results/paperB/disc/{rspeed}.nc",
+        paths.PAPERB_DISC,
     log:
         "results/paperB/logs/paperb_disc/{rspeed}.log",
     wildcard_constraints:
@@ -82,14 +82,14 @@ rule paperb_disc_tables:
         pkg=PB_DISC_PKG,
     output:
         t3=report(
-            "results/paperB/tables/paperB_table3.csv",
+            paths.PAPERB_TABLE3,
             caption="../report/paperB_table3.rst",
             category="Paper B",
             subcategory="Disc (Tables 3-4, Figs 2-5)",
         ),
         t3md="results/paperB/tables/paperB_table3.md",
         t4=report(
-            "results/paperB/tables/paperB_table4.csv",
+            paths.PAPERB_TABLE4,
             caption="../report/paperB_table4.rst",
             category="Paper B",
             subcategory="Disc (Tables 3-4, Figs 2-5)",
@@ -112,35 +112,35 @@ rule paperb_disc_figures:
     input:
         **PB_DISC_FILES,
         ema=resource("paperB_table1.csv"),
-        t4="results/paperB/tables/paperB_table4.csv",
+        t4=paths.PAPERB_TABLE4,
         pkg=PB_FIG_PKG,
     output:
         fig1=report(
-            "results/paperB/figures/paperB_fig1.png",
+            paths.PAPERB_FIG.format(n=1),
             caption="../report/paperB_fig1.rst",
             category="Paper B",
             subcategory="Disc (Tables 3-4, Figs 2-5)",
         ),
         fig2=report(
-            "results/paperB/figures/paperB_fig2.png",
+            paths.PAPERB_FIG.format(n=2),
             caption="../report/paperB_fig2.rst",
             category="Paper B",
             subcategory="Disc (Tables 3-4, Figs 2-5)",
         ),
         fig3=report(
-            "results/paperB/figures/paperB_fig3.png",
+            paths.PAPERB_FIG.format(n=3),
             caption="../report/paperB_fig3.rst",
             category="Paper B",
             subcategory="Disc (Tables 3-4, Figs 2-5)",
         ),
         fig4=report(
-            "results/paperB/figures/paperB_fig4.png",
+            paths.PAPERB_FIG.format(n=4),
             caption="../report/paperB_fig4.rst",
             category="Paper B",
             subcategory="Disc (Tables 3-4, Figs 2-5)",
         ),
         fig5=report(
-            "results/paperB/figures/paperB_fig5.png",
+            paths.PAPERB_FIG.format(n=5),
             caption="../report/paperB_fig5.rst",
             category="Paper B",
             subcategory="Disc (Tables 3-4, Figs 2-5)",
@@ -167,7 +167,7 @@ rule paperb_pad:
         pad=resource("paperB_table6.csv"),
         pkg=PB_PAD_PKG,
     output:
-        "results/paperB/pad/{variant}/{rspeed}.nc",
+        paths.PAPERB_PAD,
     log:
         "results/paperB/logs/paperb_pad/{variant}_{rspeed}.log",
     wildcard_constraints:
@@ -197,20 +197,20 @@ rule paperb_match:
         ),
         t7md="results/paperB/tables/paperB_table7.md",
         summary=report(
-            "results/paperB/tables/paperB_table7_summary.csv",
+            paths.PAPERB_TABLE7_SUMMARY,
             caption="../report/paperB_table7_summary.rst",
             category="Paper B",
             subcategory="Pad (Table 7, Figs 9-11)",
         ),
         summary_md="results/paperB/tables/paperB_table7_summary.md",
         baseline=report(
-            "results/paperB/tables/paperB_null_baseline.csv",
+            paths.PAPERB_NULL_BASELINE,
             caption="../report/paperB_null_baseline.rst",
             category="Paper B",
             subcategory="Honest error analysis",
         ),
         baseline_md="results/paperB/tables/paperB_null_baseline.md",
-        dist="results/paperB/matching/random_baseline.nc",
+        dist=paths.PAPERB_RANDOM_BASELINE,
     log:
         "results/paperB/logs/paperb_match/match.log",
     threads: 1
@@ -232,7 +232,7 @@ rule paperb_audit:
         pkg=pkg("paperb/audit.py", "paperb/greens.py", "paperb/stage.py"),
     output:
         csv=report(
-            "results/paperB/tables/paperB_audit.csv",
+            paths.PAPERB_AUDIT,
             caption="../report/paperB_audit.rst",
             category="Paper B",
             subcategory="Honest error analysis",
@@ -262,7 +262,7 @@ rule paperb_forensics:
         t7="results/paperB/tables/paperB_table7_paper_procedure.csv",
         t7md="results/paperB/tables/paperB_table7_paper_procedure.md",
         summary=report(
-            "results/paperB/tables/paperB_paper_procedure_summary.csv",
+            paths.PAPERB_PROCEDURE_SUMMARY,
             caption="../report/paperB_paper_procedure.rst",
             category="Paper B",
             subcategory="Honest error analysis",
@@ -313,42 +313,42 @@ rule paperb_pad_figures:
         speeds=resource("paperB_table2.csv"),
         table7=resource("paperB_table7.csv"),
         match="results/paperB/tables/paperB_table7.csv",
-        summary="results/paperB/tables/paperB_table7_summary.csv",
-        dist="results/paperB/matching/random_baseline.nc",
+        summary=paths.PAPERB_TABLE7_SUMMARY,
+        dist=paths.PAPERB_RANDOM_BASELINE,
         pkg=PB_FIG_PKG,
     output:
         fig6=report(
-            "results/paperB/figures/paperB_fig6.png",
+            paths.PAPERB_FIG.format(n=6),
             caption="../report/paperB_fig6.rst",
             category="Paper B",
             subcategory="Pad (Table 7, Figs 9-11)",
         ),
         fig7=report(
-            "results/paperB/figures/paperB_fig7.png",
+            paths.PAPERB_FIG.format(n=7),
             caption="../report/paperB_fig7.rst",
             category="Paper B",
             subcategory="Pad (Table 7, Figs 9-11)",
         ),
         fig8=report(
-            "results/paperB/figures/paperB_fig8.png",
+            paths.PAPERB_FIG.format(n=8),
             caption="../report/paperB_fig8.rst",
             category="Paper B",
             subcategory="Pad (Table 7, Figs 9-11)",
         ),
         fig9=report(
-            "results/paperB/figures/paperB_fig9.png",
+            paths.PAPERB_FIG.format(n=9),
             caption="../report/paperB_fig9.rst",
             category="Paper B",
             subcategory="Pad (Table 7, Figs 9-11)",
         ),
         fig10=report(
-            "results/paperB/figures/paperB_fig10.png",
+            paths.PAPERB_FIG.format(n=10),
             caption="../report/paperB_fig10.rst",
             category="Paper B",
             subcategory="Pad (Table 7, Figs 9-11)",
         ),
         fig11=report(
-            "results/paperB/figures/paperB_fig11.png",
+            paths.PAPERB_FIG.format(n=11),
             caption="../report/paperB_fig11.rst",
             category="Paper B",
             subcategory="Pad (Table 7, Figs 9-11)",

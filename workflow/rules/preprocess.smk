@@ -2,7 +2,7 @@
 # Rig runs -> per-run NetCDF (PRE_RUN) -> per-condition NetCDF (PRE_COND) -> paper A Figs 3-6.
 # Definitions: docs/preprocessing.md.
 
-FIG_EXPERIMENT = "results/{campaign}/figures/paperA_fig{n}.png"
+FIG_EXPERIMENT = paths.FIG_EXPERIMENT
 # paper A Figs 3-6 and the figure settings each one gets (only its own: a figure
 # setting reruns only its figure; PRE_SETTINGS in common.smk holds the data settings)
 FIG_EXPERIMENT_SETTINGS = {
@@ -105,7 +105,7 @@ for _n, _keys in FIG_EXPERIMENT_SETTINGS.items():
             conditions=STOP_CONDITIONS,
         output:
             report(
-                f"results/{{campaign}}/figures/paperA_fig{_n}.png",
+                paths.pattern(FIG_EXPERIMENT, n=_n),
                 caption=f"../report/paperA_fig{_n}.rst",
                 category="Paper A",
                 subcategory="Experiment (Figs 3-6)",

@@ -6,7 +6,7 @@ rule manifest:
     input:
         results_dir_outputs,
     output:
-        "results/{campaign}/MANIFEST.sha256",
+        paths.MANIFEST,
     log:
         "results/logs/manifest/{campaign}.log",
     localrule: True
@@ -36,11 +36,11 @@ rule scorecard:
         ],
     output:
         md=report(
-            "results/REPRODUCTION.md",
+            paths.REPRODUCTION_MD,
             caption="../report/scorecard.rst",
             category="Scorecard",
         ),
-        csv="results/REPRODUCTION.csv",
+        csv=paths.REPRODUCTION_CSV,
     log:
         "results/logs/scorecard.log",
     localrule: True
