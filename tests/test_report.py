@@ -166,6 +166,73 @@ def test_no_temperature_or_threshold_literal_in_the_scorecard() -> None:
     assert "0.05" not in text and "1.2" not in text, "thresholds belong in config report.criteria"
 
 
+def _hand_built_output_paths(text: str) -> list[str]:
+    """Output paths of ``text`` (Python source) spelled by hand: a ``/`` join with a string
+    literal, or a string literal that is an output's file name (a file name of a
+    brakefiv.paths template: ``params.json``, ``stop.nc``, ``paperA_fig{n}.png``, ...) or starts
+    with ``results/``. Docstrings and joins onto a ``resources`` directory (shipped inputs) are
+    not paths built."""
+    import ast
+    import re
+
+    from brakefiv import paths
+
+    names, patterns = set(), []
+    for template in paths.TEMPLATES.values():
+        for part in template.split("/")[1:]:
+            if "." not in part:
+                continue  # a directory: caught by the join
+            if "{" in part:
+                patterns.append(re.compile(paths.template_regex(part).pattern.removesuffix("$")))
+            else:
+                names.add(part)
+
+    def onto_resources(node: ast.expr) -> bool:
+        while isinstance(node, ast.BinOp):
+            node = node.left
+        return isinstance(node, ast.Attribute) and node.attr == "resources"
+
+    tree = ast.parse(text)
+    exempt = set()
+    for node in ast.walk(tree):
+        body = getattr(node, "body", None)
+        if isinstance(body, list) and body and isinstance(body[0], ast.Expr):
+            exempt.add(id(body[0].value))
+        if isinstance(node, ast.BinOp) and isinstance(node.op, ast.Div) and onto_resources(node.left):
+            exempt.add(id(node.right))
+    found = []
+    for node in ast.walk(tree):
+        if isinstance(node, ast.BinOp) and isinstance(node.op, ast.Div) and not onto_resources(node.left):
+            if any(isinstance(x, ast.Constant) and isinstance(x.value, str) for x in (node.left, node.right)):
+                found.append(f"{node.lineno}: {ast.unparse(node)}")
+        elif isinstance(node, ast.Constant) and isinstance(node.value, str) and id(node) not in exempt:
+            v = node.value
+            if v in names or v.startswith("results/") or any(p.fullmatch(v) for p in patterns):
+                found.append(f"{node.lineno}: {v!r}")
+    return found
+
+
+def test_the_report_takes_every_output_path_from_brakefiv_paths() -> None:
+    """The scorecard reads every pipeline output through the brakefiv.paths template its rule
+    writes it with (``Sources.at``); no output path is spelled by hand in the report package."""
+    import brakefiv.report as report
+
+    caught = _hand_built_output_paths(
+        'a = src.camp / "figures" / "paperA_fig3.png"\n'
+        'b = root / t / "params.json"\n'
+        'c = f"T{t}"\n'
+        'd = glob("R1.nc")\n'
+        'e = src.resources / "paperA_table1.csv"\n'
+    )
+    assert {c.split(":")[0] for c in caught} == {"1", "2", "4"}, caught  # the scan sees them
+    found = {
+        f.name: hits
+        for f in sorted(Path(report.__file__).parent.glob("*.py"))
+        if (hits := _hand_built_output_paths(f.read_text()))
+    }
+    assert not found, f"output paths spelled by hand (use brakefiv.paths): {found}"
+
+
 def _sources(root: Path, criteria: dict | None = None):
     """Scorecard sources of the test build under ``root`` (campaign, stop files from the config)."""
     import yaml

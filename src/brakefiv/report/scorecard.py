@@ -40,6 +40,7 @@ import pandas as pd
 import xarray as xr
 
 from brakefiv import evidence as E
+from brakefiv import paths
 from brakefiv.evidence import Baseline, Chance, Check, Record
 from brakefiv.laws import LAWS
 from brakefiv.report import validation as V
@@ -100,13 +101,10 @@ class Sources:
     criteria: Mapping[str, Any] = field(default_factory=dict)  # config report.criteria
     campaign_source: str = "synthetic"
 
-    @property
-    def camp(self) -> Path:
-        return self.results / self.campaign
-
-    @property
-    def paperb(self) -> Path:
-        return self.results / "paperB"
+    def at(self, template: str, **wildcards: Any) -> Path:
+        """The path of an output under :attr:`results` from its :mod:`brakefiv.paths` template
+        (the one the rule that writes it uses; ``campaign`` is this scorecard's)."""
+        return paths.at(self.results, template, campaign=self.campaign, **wildcards)
 
     @property
     def warm(self) -> str:
@@ -267,7 +265,7 @@ def _stop_source(src: Sources, temp: str) -> str:
 
 
 def _a_fig3(src: Sources) -> list[Row]:
-    out = src.camp / "figures" / "paperA_fig3.png"
+    out = src.at(paths.FIG_EXPERIMENT, n=3)
     stops = _open_stops(src)
     split, ratio, window = src.c("split_speed"), src.c("rise_ratio"), src.c("rise_window")
     checks = []
@@ -364,7 +362,7 @@ def _stft_concentration(ds: xr.Dataset, split: float, half_band: float) -> dict[
 
 
 def _a_fig4(src: Sources) -> list[Row]:
-    out = src.camp / "figures" / "paperA_fig4.png"
+    out = src.at(paths.FIG_EXPERIMENT, n=4)
     split, half = src.c("split_speed"), src.c("stft_band_halfwidth")
     conc = {t: _stft_concentration(ds, split, half) for t, ds in _open_stops(src).items()}
     w, c = conc[src.warm], conc[src.cold]
@@ -417,7 +415,7 @@ def _a_fig4(src: Sources) -> list[Row]:
 
 
 def _a_fig5(src: Sources) -> list[Row]:
-    out = src.camp / "figures" / "paperA_fig5.png"
+    out = src.at(paths.FIG_EXPERIMENT, n=5)
     stops = _open_stops(src)
     means = {t: float(np.nanmean(ds["rms_sound_pressure_mean"].values)) for t, ds in stops.items()}
     stds = {t: float(np.nanmean(ds["rms_sound_pressure_std"].values)) for t, ds in stops.items()}
@@ -458,7 +456,7 @@ def _paper_a_table(src: Sources) -> pd.DataFrame:
 
 
 def _a_fig6(src: Sources) -> list[Row]:
-    out = src.camp / "figures" / "paperA_fig6.png"
+    out = src.at(paths.FIG_EXPERIMENT, n=6)
     ref = _paper_a_table(src)
     split, tol = src.c("split_speed"), src.c("mu_max_tolerance")
     deciding = _deciding_statements(src)
@@ -510,7 +508,7 @@ def _a_fig6(src: Sources) -> list[Row]:
 def _deciding_statements(src: Sources) -> set[tuple[str, float]]:
     """(statement, temperature) pairs of paper A that decided the Table 1 beta reading (empty
     when the readings table is absent)."""
-    path = src.camp / "tables" / "paperA_table1_readings.csv"
+    path = src.at(paths.ID_TABLE1_READINGS)
     if not path.exists():
         return set()
     ev = _csv(path)
@@ -519,14 +517,14 @@ def _deciding_statements(src: Sources) -> set[tuple[str, float]]:
 
 
 def _table1(src: Sources) -> pd.DataFrame:
-    return _csv(src.camp / "tables" / "paperA_table1.csv")
+    return _csv(src.at(paths.ID_TABLE1))
 
 
 def _quality_gate(src: Sources, temperature: Any) -> Check | None:
     """The identification stage's quality gate at one temperature (``params.json``
     ``quality``: a parameter on a bound, R2 below the threshold, no convergence, ...) as a
     check; None when the file carries no gate."""
-    path = src.camp / "identify" / f"T{float(temperature):g}" / "params.json"
+    path = src.at(paths.ID_PARAMS, temp=float(temperature))
     if not path.exists():
         return None
     import json
@@ -546,7 +544,7 @@ def _quality_gate(src: Sources, temperature: Any) -> Check | None:
 
 def _a_table1(src: Sources) -> list[Row]:
     """Table 1: every Stribeck parameter against the paper within max(k s.d., floor x paper)."""
-    path = src.camp / "tables" / "paperA_table1.csv"
+    path = src.at(paths.ID_TABLE1)
     t1 = _table1(src)
     k, floor = src.c("table1_sd_factor"), src.c("table1_rel_floor")
     rows = []
@@ -611,7 +609,7 @@ def _a_table1_readings(src: Sources) -> list[Row]:
     reading (which is why ``primary`` is adopted), and it names the deciding statements that
     fail under it. Whether Table 1 agrees with the text at all is :func:`_a_table1_text`.
     """
-    path = src.camp / "tables" / "paperA_table1_readings.csv"
+    path = src.at(paths.ID_TABLE1_READINGS)
     ev = _csv(path)
     dec = ev[ev["decides"].map(_truthy)]
     counts = {r: int(g["holds"].map(_truthy).sum()) for r, g in dec.groupby("reading", sort=False)}
@@ -660,7 +658,7 @@ def _a_table1_text(src: Sources) -> list[Row]:
     internally inconsistent*; the note names the statements that fail under every reading
     (no reading of the cell resolves them).
     """
-    path = src.camp / "tables" / "paperA_table1_readings.csv"
+    path = src.at(paths.ID_TABLE1_READINGS)
     ev = _csv(path)
     ev["ok"] = ev["holds"].map(_truthy)
     adopted = ev[ev["reading"] == "primary"]
@@ -702,8 +700,8 @@ def _a_table1_text(src: Sources) -> list[Row]:
 
 
 def _a_fig8(src: Sources) -> list[Row]:
-    out = src.camp / "figures" / "paperA_fig8.png"
-    path = src.camp / "tables" / "paperA_table1.csv"
+    out = src.at(paths.ID_FIG8)
+    path = src.at(paths.ID_TABLE1)
     t1 = _table1(src)
     rep = _csv(src.resources / "paperA_reported.csv")
     rep = rep[rep["item"] == "Fig. 8"]
@@ -739,14 +737,13 @@ def _validation_document(src: Sources, temp: str) -> tuple[dict[str, Any], Path]
     """The Fig. 11 validation document of one temperature and its path: the calibration's
     ``calibrate/T<t>/validation.json`` where it exists, else the in-sample document built from
     the simulate stage's ``stop.nc`` and ``drags.nc`` (:func:`brakefiv.report.validation.legacy_document`)."""
-    t = f"T{float(temp):g}"
-    path = src.camp / "calibrate" / t / "validation.json"
+    path = src.at(paths.CAL_VALIDATION, temp=float(temp))
     if path.exists():
         doc = json.loads(path.read_text())
         V.validate(doc, _rel(src, path))
         return doc, path
-    stop = src.camp / "simulate" / t / "stop.nc"
-    drags = src.camp / "simulate" / t / "drags.nc"
+    stop = src.at(paths.SIM_STOP, temp=float(temp))
+    drags = src.at(paths.SIM_DRAGS, temp=float(temp))
     if drags.exists():
         with xr.open_dataset(drags) as dd:
             has = "drag_speed" in dd.dims and dd.sizes["drag_speed"] > 0
@@ -760,7 +757,7 @@ def _a_fig11(src: Sources) -> list[Row]:
     """Fig. 11 and the drags: one row per criterion of the validation document of each stop
     temperature (held-out stops, exchangeable with the training runs; drags, never fitted); the
     model must beat the strongest null of each; the RMSE rows carry the paper's values."""
-    out = src.camp / "figures" / "paperA_fig11.png"
+    out = src.at(paths.SIM_FIG, name="paperA_fig11")
     rep = _csv(src.resources / "paperA_reported.csv")
     rep = rep[rep["item"] == "Fig. 11"]
     paper = {float(t): float(v) for t, v in zip(rep["temperature"], rep["value"], strict=True)}
@@ -792,7 +789,7 @@ def _a_fig11(src: Sources) -> list[Row]:
 
 def _plausible_claims(src: Sources) -> pd.DataFrame:
     """The plausible-space claims table (``results/plausible/claims.csv``), every reading."""
-    return _csv(src.results / "plausible" / "claims.csv")
+    return _csv(src.at(paths.PLAUSIBLE_CLAIMS))
 
 
 def _repeats() -> dict[str, str]:
@@ -893,7 +890,7 @@ def _plausible_row(src: Sources, item: str, out: str, r: pd.Series, others: pd.D
     """One claim over the plausible space, headline = the adopted reading: fraction, Wilson
     interval, the chance baseline of a temperature comparison and the refutation bound; the
     other readings as its sensitivity."""
-    where = _rel(src, src.results / "plausible" / "claims.csv")
+    where = _rel(src, src.at(paths.PLAUSIBLE_CLAIMS))
     interval = f"[{100 * r['ci_low']:.1f}, {100 * r['ci_high']:.1f}] %"
     note = _plausible_note(r, others)
     checks, baselines, refutes = _plausible_checks(src, r, where)
@@ -918,11 +915,7 @@ def _a_claims(src: Sources, item: str, figure: str, pattern: str) -> list[Row]:
     """Rows of the claims of one figure (or of section 5): the share of the plausible parameter
     space in which each holds under the adopted reading, its interval, chance baseline and the
     other readings as sensitivity."""
-    out = (
-        _rel(src, src.camp / "figures" / figure)
-        if figure
-        else _rel(src, src.results / "plausible" / "figures" / "claim_fractions.png")
-    )
+    out = _rel(src, src.at(paths.SIM_FIG, name=figure)) if figure else _rel(src, src.at(paths.PLAUSIBLE_FIG))
     pl = _plausible_claims(src)
     head = pl[pl["adopted"].map(_truthy)]
     sel = head[head["section"].astype(str).str.contains(pattern, regex=False)]
@@ -933,7 +926,7 @@ def _a_claims(src: Sources, item: str, figure: str, pattern: str) -> list[Row]:
 
 
 def _a_fig10(src: Sources) -> list[Row]:
-    out = src.camp / "figures" / "paperA_fig10.png"
+    out = src.at(paths.SIM_FIG, name="paperA_fig10")
     return [
         analogue(
             src,
@@ -956,10 +949,11 @@ def _b_input(item: str, resource: str, what: str) -> Callable[[Sources], list[Ro
     return rows
 
 
-def _b_schematic(item: str, name: str, what: str) -> Callable[[Sources], list[Row]]:
+def _b_schematic(item: str, n: int, what: str) -> Callable[[Sources], list[Row]]:
     def rows(src: Sources) -> list[Row]:
-        out = _rel(src, src.paperb / "figures" / name)
-        if not (src.paperb / "figures" / name).exists():
+        path = src.at(paths.PAPERB_FIG, n=n)
+        out = _rel(src, path)
+        if not path.exists():
             raise FileNotFoundError(out)
         rec = Record(f"B {item}", "schematic", none="a schematic or photograph has no data")
         return [row(src, "B", item, "schematic", out, rec, note=f"{what}; stands in: {out}")]
@@ -967,17 +961,23 @@ def _b_schematic(item: str, name: str, what: str) -> Callable[[Sources], list[Ro
     return rows
 
 
-def _pb_files(src: Sources, sub: str) -> dict[str, Path]:
-    """Per-speed result files of paper B (``disc`` or ``pad/<variant>``), speed -> path."""
-    return {p.stem: p for p in sorted((src.paperb / sub).glob("R*.nc"))}
+def _pb_files(src: Sources, variant: str | None = None) -> dict[str, Path]:
+    """Per-speed result files of paper B (the disc's, or a pad variant's), speed -> path."""
+    if variant is None:
+        files = src.at(paths.PAPERB_DISC, rspeed="R*")
+    else:
+        files = src.at(paths.PAPERB_PAD, variant=variant, rspeed="R*")
+    return {p.stem: p for p in sorted(files.parent.glob(files.name))}
 
 
 def _variants(src: Sources) -> list[str]:
-    return sorted(p.name for p in (src.paperb / "pad").iterdir() if p.is_dir())
+    """The pad variants of paper B (the directories of :data:`brakefiv.paths.PAPERB_PAD`)."""
+    pad = src.at(paths.PAPERB_PAD, variant="*", rspeed="*").parent.parent
+    return sorted(p.name for p in pad.iterdir() if p.is_dir())
 
 
 def _b_table3(src: Sources) -> list[Row]:
-    path = src.paperb / "tables" / "paperB_table3.csv"
+    path = src.at(paths.PAPERB_TABLE3)
     t = _csv(path)
     hand = ("wavenumber_match_hand", "wavelength_match_truncated")
     naive = ("wavenumber_match_rounded", "wavelength_match_rounded")
@@ -1012,7 +1012,7 @@ def _b_table3(src: Sources) -> list[Row]:
 
 
 def _b_fig2(src: Sources) -> list[Row]:
-    out = src.paperb / "figures" / "paperB_fig2.png"
+    out = src.at(paths.PAPERB_FIG, n=2)
     return [
         analogue(
             src,
@@ -1027,17 +1027,17 @@ def _b_fig2(src: Sources) -> list[Row]:
 
 def _table4_bins(src: Sources) -> float:
     """Resolution [Hz] of the paper's Table 4 grid, from the paper-procedure summary."""
-    s = _csv(src.paperb / "tables" / "paperB_paper_procedure_summary.csv")
+    s = _csv(src.at(paths.PAPERB_PROCEDURE_SUMMARY))
     return float(s.loc[s["table"] == "Table 4", "resolution_hz"].iloc[0])
 
 
 def _b_fig3(src: Sources) -> list[Row]:
     """Per speed: the paper's Table 4 peaks against the peaks of our disc spectrum."""
-    out = src.paperb / "figures" / "paperB_fig3.png"
+    out = src.at(paths.PAPERB_FIG, n=3)
     paper = _csv(src.resources / "paperB_table4.csv")
     res = _table4_bins(src)
     rows = []
-    for s, p in _pb_files(src, "disc").items():
+    for s, p in _pb_files(src).items():
         with xr.open_dataset(p) as ds:
             pk = ds["peak_frequency"].values
         v = paper[f"{s}_hz"].to_numpy(float)
@@ -1078,8 +1078,8 @@ def _b_fig3(src: Sources) -> list[Row]:
 
 def _b_fig4(src: Sources) -> list[Row]:
     """The paper: the whole spectrum shifts up with speed; ours: centroid per speed."""
-    out = src.paperb / "figures" / "paperB_fig4.png"
-    cent, files = {}, _pb_files(src, "disc")
+    out = src.at(paths.PAPERB_FIG, n=4)
+    cent, files = {}, _pb_files(src)
     for s, p in files.items():
         with xr.open_dataset(p) as ds:
             a, f = ds["amplitude"].values, ds["frequency"].values
@@ -1113,7 +1113,7 @@ def _b_fig4(src: Sources) -> list[Row]:
 
 
 def _t4_checks(src: Sources) -> tuple[pd.DataFrame, list[Check], Path]:
-    path = src.paperb / "tables" / "paperB_table4.csv"
+    path = src.at(paths.PAPERB_TABLE4)
     t = _csv(path)
     tol = src.c("table4_mean_tolerance")
     checks = []
@@ -1126,7 +1126,7 @@ def _t4_checks(src: Sources) -> tuple[pd.DataFrame, list[Check], Path]:
 
 
 def _b_fig5(src: Sources) -> list[Row]:
-    out = src.paperb / "figures" / "paperB_fig5.png"
+    out = src.at(paths.PAPERB_FIG, n=5)
     t, checks, _ = _t4_checks(src)
     return [
         judged(
@@ -1208,7 +1208,7 @@ def _b_procedure(table: str) -> Callable[[Sources], list[Row]]:
     random printed tables (drawn per speed), certified by a Clopper-Pearson bound."""
 
     def rows(src: Sources) -> list[Row]:
-        path = src.paperb / "tables" / "paperB_paper_procedure_summary.csv"
+        path = src.at(paths.PAPERB_PROCEDURE_SUMMARY)
         where = _rel(src, path)
         s = _csv(path)
         r = s[s["table"] == table].iloc[0]
@@ -1273,7 +1273,7 @@ def _b_procedure(table: str) -> Callable[[Sources], list[Row]]:
 def _random_hits(src: Sources, density: str, speed: str, value: float) -> tuple[int, int]:
     """(draws at least as good as ``value``, draws) of the random-line baseline of one density and
     speed (``matching/random_baseline.nc``: mean nearest-peak errors [%] per draw)."""
-    with xr.open_dataset(src.paperb / "matching" / "random_baseline.nc") as ds:
+    with xr.open_dataset(src.at(paths.PAPERB_RANDOM_BASELINE)) as ds:
         d = ds["mean_error"].sel(density=density, speed=speed).values
     return int(np.sum(d <= value)), int(d.size)
 
@@ -1292,13 +1292,13 @@ def _t7_check(src: Sources, r: pd.Series, col: str, v: str, path: Path) -> tuple
         draws,
         src.c("chance_fraction"),
         src.c("chance_confidence"),
-        _rel(src, src.paperb / "matching" / "random_baseline.nc"),
+        _rel(src, src.at(paths.PAPERB_RANDOM_BASELINE)),
     )
     return chk, chance
 
 
 def _b_table7(src: Sources) -> list[Row]:
-    path = src.paperb / "tables" / "paperB_table7_summary.csv"
+    path = src.at(paths.PAPERB_TABLE7_SUMMARY)
     t = _csv(path)
     rows = []
     for _, r in t.iterrows():
@@ -1332,8 +1332,8 @@ def _b_table7_headline(src: Sources) -> list[Row]:
     random line sets with the density of the paper's predictions, drawn per speed and scored
     by the paper's nearest-peak rule, must do as well in fewer than ``chance_fraction`` of
     the draws (one-sided Clopper-Pearson bound)."""
-    path = src.paperb / "tables" / "paperB_table7_summary.csv"
-    base = _rel(src, src.paperb / "matching" / "random_baseline.nc")
+    path = src.at(paths.PAPERB_TABLE7_SUMMARY)
+    base = _rel(src, src.at(paths.PAPERB_RANDOM_BASELINE))
     t = _csv(path)
     rows = []
     for _, r in t.iterrows():
@@ -1379,13 +1379,13 @@ def _b_table7_headline(src: Sources) -> list[Row]:
 
 
 def _b_fig9(src: Sources) -> list[Row]:
-    out = src.paperb / "figures" / "paperB_fig9.png"
-    base = src.paperb / "tables" / "paperB_null_baseline.csv"
+    out = src.at(paths.PAPERB_FIG, n=9)
+    base = src.at(paths.PAPERB_NULL_BASELINE)
     spacing = float(_csv(base)["paper_density_spacing_hz"].median())
     pred = _csv(src.resources / "paperB_table7.csv")
     rows = []
     for v in _variants(src):
-        files = _pb_files(src, f"pad/{v}")
+        files = _pb_files(src, v)
         gaps, counts, dist = [], [], []
         for s, p in files.items():
             with xr.open_dataset(p) as ds:
@@ -1437,8 +1437,8 @@ def _b_fig9(src: Sources) -> list[Row]:
 
 
 def _b_fig11(src: Sources) -> list[Row]:
-    out = src.paperb / "figures" / "paperB_fig11.png"
-    path = src.paperb / "tables" / "paperB_table7_summary.csv"
+    out = src.at(paths.PAPERB_FIG, n=11)
+    path = src.at(paths.PAPERB_TABLE7_SUMMARY)
     t = _csv(path)
     rows = []
     for v in _variants(src):
@@ -1464,7 +1464,7 @@ def _b_fig11(src: Sources) -> list[Row]:
 
 
 def _b_audit(src: Sources) -> list[Row]:
-    path = src.paperb / "tables" / "paperB_audit.csv"
+    path = src.at(paths.PAPERB_AUDIT)
     t = _csv(path).set_index("quantity")
     ratio = float(t.loc["mass_ratio", "printed"])
     tol = src.c("mass_ratio_tolerance")
@@ -1504,7 +1504,7 @@ ITEMS: list[Callable[[Sources], list[Row]]] = [
     _a_fig4,
     _a_fig5,
     _a_fig6,
-    _schematic("A", "Fig. 7", "results/<campaign>/figures/ga_convergence.png", "GA flowchart"),
+    _schematic("A", "Fig. 7", paths.pattern(paths.ID_CONVERGENCE_FIG, campaign="<campaign>"), "GA flowchart"),
     _a_fig8,
     _a_table1,
     _a_table1_readings,
@@ -1512,12 +1512,12 @@ ITEMS: list[Callable[[Sources], list[Row]]] = [
     _schematic("A", "Fig. 9", "docs/brake-model.md", "brake-system model (schematic)"),
     _a_fig10,
     _a_fig11,
-    lambda s: _a_claims(s, "Fig. 12", "paperA_fig12.png", "Fig. 12"),
-    lambda s: _a_claims(s, "Fig. 13", "paperA_fig13.png", "Fig. 13"),
-    lambda s: _a_claims(s, "Fig. 14", "paperA_fig14.png", "Fig. 14"),
-    lambda s: _a_claims(s, "Fig. 15", "paperA_fig15.png", "Fig. 15"),
+    lambda s: _a_claims(s, "Fig. 12", "paperA_fig12", "Fig. 12"),
+    lambda s: _a_claims(s, "Fig. 13", "paperA_fig13", "Fig. 13"),
+    lambda s: _a_claims(s, "Fig. 14", "paperA_fig14", "Fig. 14"),
+    lambda s: _a_claims(s, "Fig. 15", "paperA_fig15", "Fig. 15"),
     lambda s: _a_claims(s, "Sec. 5", "", "5 ("),
-    _b_schematic("Fig. 1", "paperB_fig1.png", "disc-pad set-up (schematic)"),
+    _b_schematic("Fig. 1", 1, "disc-pad set-up (schematic)"),
     _b_input("Table 1", "paperB_table1.csv", "EMA modes"),
     _b_input("Table 2", "paperB_table2.csv", "rotational speeds"),
     _b_table3,
@@ -1530,13 +1530,13 @@ ITEMS: list[Callable[[Sources], list[Row]]] = [
     _b_input("Table 5", "paperB_table5.csv", "selected points u"),
     _b_input("Table 6", "paperB_table6.csv", "pad parameters"),
     _b_audit,
-    _b_schematic("Fig. 6", "paperB_fig6.png", "friction-pair modelling (schematic)"),
-    _b_schematic("Fig. 7", "paperB_fig7.png", "closed-loop block diagram (schematic)"),
-    _b_schematic("Fig. 8", "paperB_fig8.png", "dynamometer overview (picture)"),
+    _b_schematic("Fig. 6", 6, "friction-pair modelling (schematic)"),
+    _b_schematic("Fig. 7", 7, "closed-loop block diagram (schematic)"),
+    _b_schematic("Fig. 8", 8, "dynamometer overview (picture)"),
     _b_fig9,
     _b_schematic(
         "Fig. 10",
-        "paperB_fig10.png",
+        10,
         "dynamometer spectra, published as a picture only; "
         "the Table 7 experimental lines drawn as a spectrum",
     ),
