@@ -507,6 +507,223 @@ def run_starts(
     return out
 
 
+def _reading_runs(
+    prm: dict[str, np.ndarray],
+    tab: dict[float, Friction],
+    temps: np.ndarray,
+    speeds: np.ndarray,
+    rd: Reading,
+    cfg: dict[str, Any],
+) -> tuple[np.ndarray, np.ndarray, dict[str, dict[str, np.ndarray]]]:
+    """Linear stability of every sample at every (temperature, speed) and the batched runs from
+    both starts (:func:`run_starts`) of the samples with steady braking.
+
+    Returns the growth rate [1/s], whether steady braking exists, and per start the verdicts,
+    measures and run statistics (dims sample, temperature, speed; not-run cells keep their fill).
+    """
+    discs = int(cfg["train"]["discs"])
+    n = int(cfg["plausible"]["samples"])
+    c = rd.factor(prm["rolling_radius"], prm["friction_radius"])
+    shape = (n, temps.size, speeds.size)
+    growth = np.empty(shape)
+    static = np.zeros(shape, dtype=bool)
+    per = {
+        s: {
+            "sustained": np.zeros(shape, dtype=bool),
+            "left_braking": np.zeros(shape, dtype=bool),
+            "decay_ratio": np.full(shape, np.nan),
+            "rms_pad": np.full(shape, np.nan),
+            "status": np.full(shape, -1, dtype=np.int8),
+            "duration": np.zeros(shape),
+            "steps": np.zeros(shape, dtype=np.int64),
+            **{k: np.zeros(shape) for k in MEASURES if k != "rms_pad"},
+        }
+        for s in STARTS
+    }
+    for it, t in enumerate(temps):
+        for iv, v in enumerate(speeds):
+            op = batched_growth(prm, tab[float(t)], c, float(v), discs, rd.branch)
+            growth[:, it, iv] = op["growth"]
+            static[:, it, iv] = op["valid"]
+            idx = np.flatnonzero(op["valid"])
+            if idx.size == 0:
+                continue
+            res = run_starts(prm, idx, op, tab[float(t)], c, cfg, rd.branch)
+            for s in STARTS:
+                for k, arr in per[s].items():
+                    arr[idx, it, iv] = res[s][k]
+    return growth, static, per
+
+
+def _start_variables(
+    s: str,
+    dims: tuple[str, ...],
+    sus: np.ndarray,
+    per: dict[str, np.ndarray],
+    static: np.ndarray,
+) -> dict[str, tuple]:
+    """The variables of one start ``s`` of a reading dataset: its verdict (``sus``, valid cells
+    only), decay ratio, pad RMS, wheel lock, how the run ended, run time and steps."""
+    flag = {
+        "flag_values": np.array([-1, *batch.STATUS], dtype=np.int8),
+        "flag_meanings": " ".join(
+            ["not_run"] + [v.split(" (")[0].replace(" ", "_") for v in batch.STATUS.values()]
+        ),
+    }
+    what = f"{s} start (" + (
+        "steady sliding, pad velocity + constant.perturbation)"
+        if s == "perturbed"
+        else "pad moving with the disc)"
+    )
+    return {
+        f"sustained_{s}": (
+            dims,
+            sus.astype(np.int8),
+            {"units": "1", "long_name": f"1: sustained (non-decaying) vibration from the {what}"},
+        ),
+        f"decay_ratio_{s}": (
+            dims,
+            per["decay_ratio"],
+            {
+                "units": "1",
+                "long_name": f"pad RMS of the late over the early half of the judged span, {s} start "
+                "(sustained needs >= plausible.run.sustain_ratio)",
+            },
+        ),
+        f"rms_pad_{s}": (
+            dims,
+            per["rms_pad"],
+            {
+                "units": "m s-2",
+                "long_name": f"pad RMS over the late half of the judged span, {s} start "
+                f"(not floored: a decaying run's residue; see sustained_{s})",
+            },
+        ),
+        f"wheel_lock_{s}": (
+            dims,
+            (static & per["left_braking"]).astype(np.int8),
+            {
+                "units": "1",
+                "long_name": f"1: the {s} start leaves steady braking (skid or spin)",
+            },
+        ),
+        f"stop_{s}": (
+            dims,
+            per["status"],
+            {"long_name": f"how the {s} start's run ended", **flag},
+        ),
+        f"run_time_{s}": (
+            dims,
+            per["duration"],
+            {"units": "s", "long_name": f"time integrated from the {s} start (early stop)"},
+        ),
+        f"steps_{s}": (
+            dims,
+            per["steps"].astype(np.int32),
+            {"units": "1", "long_name": f"integrator steps (accepted + rejected), {s} start"},
+        ),
+    }
+
+
+def _reading_outcome(
+    static: np.ndarray, per: dict[str, dict[str, np.ndarray]]
+) -> tuple[np.ndarray, np.ndarray, dict[str, np.ndarray], np.ndarray, dict[str, np.ndarray]]:
+    """The judgement of every cell of a reading: wheel lock (the perturbed start leaves steady
+    braking), validity (steady braking that holds), sustained per start and from either start on
+    the valid cells, and the measures of the sustained vibration (the stuck start's where it is
+    sustained, else the perturbed start's, else 0)."""
+    lock = static & per["perturbed"]["left_braking"]
+    valid = static & ~lock
+    sus = {s: valid & per[s]["sustained"] for s in STARTS}
+    sustained = sus["perturbed"] | sus["stuck"]
+    meas = {}
+    for k in MEASURES:
+        meas[k] = np.where(
+            sus["stuck"],
+            per["stuck"][k],
+            np.where(sus["perturbed"], per["perturbed"][k], 0.0),
+        )
+    return lock, valid, sus, sustained, meas
+
+
+def _reading_variables(
+    dims: tuple[str, ...],
+    growth: np.ndarray,
+    static: np.ndarray,
+    per: dict[str, dict[str, np.ndarray]],
+    prm: dict[str, np.ndarray],
+) -> dict[str, tuple]:
+    """The data variables of a reading dataset, in the dataset's order: growth rate, the measures
+    of the sustained vibration, the verdicts from either start and per start
+    (:func:`_start_variables`), the validity masks (:func:`_reading_outcome`) and the sampled
+    parameters."""
+    lock, valid, sus, sustained, meas = _reading_outcome(static, per)
+    units = {"rms_pad": "m s-2", "rms_disc": "rad s-2", "rms_wheel": "rad s-2", "slide_amplitude": "m s-1"}
+    start_vars: dict[str, tuple] = {}
+    for s in STARTS:
+        start_vars.update(_start_variables(s, dims, sus[s], per[s], static))
+    return {
+        "growth_rate": (
+            dims,
+            growth,
+            {"units": "s-1", "long_name": "largest real part of the eigenvalues"},
+        ),
+        **{
+            k: (
+                dims,
+                meas[k],
+                {
+                    "units": units.get(k, "1"),
+                    "long_name": f"{k.replace('_', ' ')} of the sustained vibration (stuck start's "
+                    "where sustained, else perturbed start's; 0: no sustained vibration)",
+                },
+            )
+            for k in MEASURES
+        },
+        "sustained": (
+            dims,
+            sustained.astype(np.int8),
+            {"units": "1", "long_name": "1: sustained (non-decaying) vibration from either start"},
+        ),
+        "bistable": (
+            dims,
+            (valid & (sus["perturbed"] != sus["stuck"])).astype(np.int8),
+            {
+                "units": "1",
+                "long_name": "1: the two starts disagree (one decays, the other ends on a sustained "
+                "vibration: coexisting attractors)",
+            },
+        ),
+        **start_vars,
+        "simulated": (
+            dims,
+            static.astype(np.int8),
+            {"units": "1", "long_name": "1: steady braking exists; integrated from both starts"},
+        ),
+        "valid": (
+            dims,
+            valid.astype(np.int8),
+            {
+                "units": "1",
+                "long_name": "1: steady braking exists and holds from the perturbed start (no wheel "
+                "slide, skid or spin)",
+            },
+        ),
+        "wheel_lock": (
+            dims,
+            lock.astype(np.int8),
+            {
+                "units": "1",
+                "long_name": "1: the perturbed start leaves steady braking (skid or spin; excluded)",
+            },
+        ),
+        **{
+            p: ("sample", prm[p], {"units": UNITS[p], "long_name": f"sampled {p.replace('_', ' ')}"})
+            for p in PARAMETERS
+        },
+    }
+
+
 def evaluate_reading(
     table1: pd.DataFrame, cfg: dict[str, Any], reading: str, path: str = "<table1>"
 ) -> xr.Dataset:
@@ -541,174 +758,11 @@ def evaluate_reading(
     tab = table1_laws(table1, rd.split, path)
     temps = np.array(sorted(tab))
     speeds = np.array([cfg["constant"]["high_speed"], cfg["constant"]["low_speed"]], dtype=float)
-    discs = int(cfg["train"]["discs"])
     n = int(pc["samples"])
-    c = rd.factor(prm["rolling_radius"], prm["friction_radius"])
-    shape = (n, temps.size, speeds.size)
-    growth = np.empty(shape)
-    static = np.zeros(shape, dtype=bool)
-    per = {
-        s: {
-            "sustained": np.zeros(shape, dtype=bool),
-            "left_braking": np.zeros(shape, dtype=bool),
-            "decay_ratio": np.full(shape, np.nan),
-            "rms_pad": np.full(shape, np.nan),
-            "status": np.full(shape, -1, dtype=np.int8),
-            "duration": np.zeros(shape),
-            "steps": np.zeros(shape, dtype=np.int64),
-            **{k: np.zeros(shape) for k in MEASURES if k != "rms_pad"},
-        }
-        for s in STARTS
-    }
-    for it, t in enumerate(temps):
-        for iv, v in enumerate(speeds):
-            op = batched_growth(prm, tab[float(t)], c, float(v), discs, rd.branch)
-            growth[:, it, iv] = op["growth"]
-            static[:, it, iv] = op["valid"]
-            idx = np.flatnonzero(op["valid"])
-            if idx.size == 0:
-                continue
-            res = run_starts(prm, idx, op, tab[float(t)], c, cfg, rd.branch)
-            for s in STARTS:
-                for k, arr in per[s].items():
-                    arr[idx, it, iv] = res[s][k]
-    lock = static & per["perturbed"]["left_braking"]
-    valid = static & ~lock
-    sus = {s: valid & per[s]["sustained"] for s in STARTS}
-    sustained = sus["perturbed"] | sus["stuck"]
-    meas = {}
-    for k in MEASURES:
-        meas[k] = np.where(
-            sus["stuck"],
-            per["stuck"][k],
-            np.where(sus["perturbed"], per["perturbed"][k], 0.0),
-        )
+    growth, static, per = _reading_runs(prm, tab, temps, speeds, rd, cfg)
     dims = ("sample", "temperature", "speed")
-    units = {"rms_pad": "m s-2", "rms_disc": "rad s-2", "rms_wheel": "rad s-2", "slide_amplitude": "m s-1"}
-    flag = {
-        "flag_values": np.array([-1, *batch.STATUS], dtype=np.int8),
-        "flag_meanings": " ".join(
-            ["not_run"] + [v.split(" (")[0].replace(" ", "_") for v in batch.STATUS.values()]
-        ),
-    }
-    start_vars: dict[str, tuple] = {}
-    for s in STARTS:
-        what = f"{s} start (" + (
-            "steady sliding, pad velocity + constant.perturbation)"
-            if s == "perturbed"
-            else "pad moving with the disc)"
-        )
-        start_vars.update(
-            {
-                f"sustained_{s}": (
-                    dims,
-                    sus[s].astype(np.int8),
-                    {"units": "1", "long_name": f"1: sustained (non-decaying) vibration from the {what}"},
-                ),
-                f"decay_ratio_{s}": (
-                    dims,
-                    per[s]["decay_ratio"],
-                    {
-                        "units": "1",
-                        "long_name": f"pad RMS of the late over the early half of the judged span, {s} start "
-                        "(sustained needs >= plausible.run.sustain_ratio)",
-                    },
-                ),
-                f"rms_pad_{s}": (
-                    dims,
-                    per[s]["rms_pad"],
-                    {
-                        "units": "m s-2",
-                        "long_name": f"pad RMS over the late half of the judged span, {s} start "
-                        f"(not floored: a decaying run's residue; see sustained_{s})",
-                    },
-                ),
-                f"wheel_lock_{s}": (
-                    dims,
-                    (static & per[s]["left_braking"]).astype(np.int8),
-                    {
-                        "units": "1",
-                        "long_name": f"1: the {s} start leaves steady braking (skid or spin)",
-                    },
-                ),
-                f"stop_{s}": (
-                    dims,
-                    per[s]["status"],
-                    {"long_name": f"how the {s} start's run ended", **flag},
-                ),
-                f"run_time_{s}": (
-                    dims,
-                    per[s]["duration"],
-                    {"units": "s", "long_name": f"time integrated from the {s} start (early stop)"},
-                ),
-                f"steps_{s}": (
-                    dims,
-                    per[s]["steps"].astype(np.int32),
-                    {"units": "1", "long_name": f"integrator steps (accepted + rejected), {s} start"},
-                ),
-            }
-        )
     ds = xr.Dataset(
-        {
-            "growth_rate": (
-                dims,
-                growth,
-                {"units": "s-1", "long_name": "largest real part of the eigenvalues"},
-            ),
-            **{
-                k: (
-                    dims,
-                    meas[k],
-                    {
-                        "units": units.get(k, "1"),
-                        "long_name": f"{k.replace('_', ' ')} of the sustained vibration (stuck start's "
-                        "where sustained, else perturbed start's; 0: no sustained vibration)",
-                    },
-                )
-                for k in MEASURES
-            },
-            "sustained": (
-                dims,
-                sustained.astype(np.int8),
-                {"units": "1", "long_name": "1: sustained (non-decaying) vibration from either start"},
-            ),
-            "bistable": (
-                dims,
-                (valid & (sus["perturbed"] != sus["stuck"])).astype(np.int8),
-                {
-                    "units": "1",
-                    "long_name": "1: the two starts disagree (one decays, the other ends on a sustained "
-                    "vibration: coexisting attractors)",
-                },
-            ),
-            **start_vars,
-            "simulated": (
-                dims,
-                static.astype(np.int8),
-                {"units": "1", "long_name": "1: steady braking exists; integrated from both starts"},
-            ),
-            "valid": (
-                dims,
-                valid.astype(np.int8),
-                {
-                    "units": "1",
-                    "long_name": "1: steady braking exists and holds from the perturbed start (no wheel "
-                    "slide, skid or spin)",
-                },
-            ),
-            "wheel_lock": (
-                dims,
-                lock.astype(np.int8),
-                {
-                    "units": "1",
-                    "long_name": "1: the perturbed start leaves steady braking (skid or spin; excluded)",
-                },
-            ),
-            **{
-                p: ("sample", prm[p], {"units": UNITS[p], "long_name": f"sampled {p.replace('_', ' ')}"})
-                for p in PARAMETERS
-            },
-        },
+        _reading_variables(dims, growth, static, per, prm),
         coords={
             "sample": ("sample", np.arange(n), {"long_name": "Sobol sample index"}),
             "temperature": (
@@ -1280,29 +1334,45 @@ SIGNALS = {
 }
 
 
-def best_runs(
-    table1: pd.DataFrame, cfg: dict[str, Any], best: dict[str, Any], path: str = "<table1>"
-) -> xr.Dataset:
-    """Time signals of the chosen set (:func:`best_set`) from both starts at each Table 1
-    temperature and both speeds (Figs 12-15).
+def _signal_record(
+    model: BrakeModel, law: Friction, y: np.ndarray, duration: float, num: runs.Numerics
+) -> tuple[np.ndarray, dict[str, np.ndarray]]:
+    """The dense record of one run of the general kernel from ``y``: its time grid and the
+    signals of :data:`SIGNALS`."""
+    tt, yy, ff, _, _ = K.integrate(
+        y, model.to_array(law), duration, num.dt_out, num.rtol, num.atol_vector(), num.h_max
+    )
+    rec = {
+        "pad_acceleration": ff[:, 1],
+        "pad_velocity": yy[:, 1],
+        "sliding_speed": runs.sliding_speed(model, yy),
+        "disc_acceleration": ff[:, 3],
+        "wheel_acceleration": ff[:, 4],
+    }
+    return tt, rec
 
-    The verdicts and measures are those of the reading (:func:`run_starts`, the same batched
-    runs); the signals are dense records of the general kernel
-    (:func:`brakefiv.simulate.kernel.integrate`) over ``plausible.run.duration`` from the same
-    starts. ``drawn`` names the start whose record a figure draws: the stuck start where it is
-    sustained, else the perturbed start.
+
+def _best_conditions(
+    prm: dict[str, np.ndarray],
+    tab: dict[float, Friction],
+    temps: list[float],
+    speeds: list[float],
+    rd: Reading,
+    cfg: dict[str, Any],
+    duration: float,
+) -> tuple[dict[str, list], dict[str, np.ndarray], np.ndarray, np.ndarray, np.ndarray, np.ndarray, Any]:
+    """Both starts of one set at every (temperature, speed): the batched verdicts and measures
+    (:func:`run_starts`) and the dense records (:func:`_signal_record`) where steady braking exists.
+
+    Returns the records (``None`` where not run), the per-start measures and decay ratio, the
+    per-start sustained and wheel-lock flags (dims temperature, start, speed), the growth rate
+    and validity (temperature, speed), and the records' time grid (``None`` if nothing ran).
     """
     pc = cfg["plausible"]
-    rd = reading_by_name(pc, best["reading"])
-    prm = {p: np.array([v]) for p, v in best["parameters"].items()}
-    tab = table1_laws(table1, rd.split, path)
     discs = int(cfg["train"]["discs"])
     model = model_of(prm, 0, discs, rd.branch)
     c = rd.factor(prm["rolling_radius"], prm["friction_radius"])
     num = runs.Numerics.from_config(cfg["numerics"])
-    speeds = [float(cfg["constant"]["high_speed"]), float(cfg["constant"]["low_speed"])]
-    temps = sorted(tab)
-    duration = float(pc["run"]["duration"])
     nt, nv, ns = len(temps), len(speeds), len(STARTS)
     data = {k: [[[None] * nv for _ in range(ns)] for _ in range(nt)] for k in SIGNALS}
     per = {k: np.zeros((nt, ns, nv)) for k in ("decay_ratio", *MEASURES)}
@@ -1333,22 +1403,18 @@ def best_runs(
                     per[k][it, js, iv] = r[k][0]
                 y = y0.copy()
                 y[1] += offsets[start]
-                tt, yy, ff, _, _ = K.integrate(
-                    y, model.to_array(law), duration, num.dt_out, num.rtol, num.atol_vector(), num.h_max
-                )
-                rec = {
-                    "pad_acceleration": ff[:, 1],
-                    "pad_velocity": yy[:, 1],
-                    "sliding_speed": runs.sliding_speed(model, yy),
-                    "disc_acceleration": ff[:, 3],
-                    "wheel_acceleration": ff[:, 4],
-                }
+                tt, rec = _signal_record(model, law, y, duration, num)
                 for k in SIGNALS:
                     data[k][it][js][iv] = rec[k]
-    if tt is None:
-        raise ConfigError(
-            f"simulate.plausible: set {best['sample']} of {best['reading']!r} has no steady braking"
-        )
+    return data, per, sus, left, growth, valid, tt
+
+
+def _signal_dataset(
+    data: dict[str, list], temps: list[float], speeds: list[float], tt: np.ndarray
+) -> xr.Dataset:
+    """The records of :data:`SIGNALS` on (temperature, start, time, speed); conditions without
+    steady braking get NaN records."""
+    nt, nv, ns = len(temps), len(speeds), len(STARTS)
     for k in SIGNALS:  # conditions without steady braking: NaN records
         for it in range(nt):
             for js in range(ns):
@@ -1356,7 +1422,7 @@ def best_runs(
                     if data[k][it][js][iv] is None:
                         data[k][it][js][iv] = np.full(tt.size, np.nan)
     dims = ("temperature", "start", "time", "speed")
-    ds = xr.Dataset(
+    return xr.Dataset(
         {
             k: (
                 dims,
@@ -1380,6 +1446,19 @@ def best_runs(
             "speed": ("speed", np.array(speeds), {"units": "km/h", "long_name": "train speed"}),
         },
     )
+
+
+def _add_verdicts(
+    ds: xr.Dataset,
+    per: dict[str, np.ndarray],
+    sus: np.ndarray,
+    left: np.ndarray,
+    growth: np.ndarray,
+    valid: np.ndarray,
+) -> None:
+    """Add to ``ds`` the verdicts of the batched runs: per start, per condition (either start,
+    the starts disagree, the start the figures draw), the growth rate, validity and the measures
+    of the sustained vibration (the drawn start's)."""
     mu = {
         "rms_pad": "m s-2",
         "rms_disc": "rad s-2",
@@ -1442,6 +1521,34 @@ def best_runs(
                 "long_name": f"{k.replace('_', ' ')} of the sustained vibration (0: none)",
             },
         )
+
+
+def best_runs(
+    table1: pd.DataFrame, cfg: dict[str, Any], best: dict[str, Any], path: str = "<table1>"
+) -> xr.Dataset:
+    """Time signals of the chosen set (:func:`best_set`) from both starts at each Table 1
+    temperature and both speeds (Figs 12-15).
+
+    The verdicts and measures are those of the reading (:func:`run_starts`, the same batched
+    runs); the signals are dense records of the general kernel
+    (:func:`brakefiv.simulate.kernel.integrate`) over ``plausible.run.duration`` from the same
+    starts. ``drawn`` names the start whose record a figure draws: the stuck start where it is
+    sustained, else the perturbed start.
+    """
+    pc = cfg["plausible"]
+    rd = reading_by_name(pc, best["reading"])
+    prm = {p: np.array([v]) for p, v in best["parameters"].items()}
+    tab = table1_laws(table1, rd.split, path)
+    speeds = [float(cfg["constant"]["high_speed"]), float(cfg["constant"]["low_speed"])]
+    temps = sorted(tab)
+    duration = float(pc["run"]["duration"])
+    data, per, sus, left, growth, valid, tt = _best_conditions(prm, tab, temps, speeds, rd, cfg, duration)
+    if tt is None:
+        raise ConfigError(
+            f"simulate.plausible: set {best['sample']} of {best['reading']!r} has no steady braking"
+        )
+    ds = _signal_dataset(data, temps, speeds, tt)
+    _add_verdicts(ds, per, sus, left, growth, valid)
     floor = cfg["claims"]["rms_floor"]
     ds.attrs.update(
         {
