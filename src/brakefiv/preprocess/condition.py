@@ -77,6 +77,75 @@ def _stats(da: xr.DataArray, name: str) -> dict[str, xr.DataArray]:
     return {f"{name}_mean": mean, f"{name}_std": std, f"{name}_count": count}
 
 
+def _check_runs(runs: Sequence[xr.Dataset], names: Sequence[str], campaign: str) -> list[int]:
+    """The run numbers of one condition's runs after the checks that they can be stacked: at least
+    one run, shared geometry and condition, distinct run numbers, one sampling rate, the same bins
+    and frequencies (CampaignError otherwise)."""
+    if not runs:
+        raise CampaignError(f"campaign {campaign!r}: a condition has no preprocessed runs")
+    _agree(runs, names, MUST_AGREE)
+    _agree(runs, names, CONDITION_KEYS)
+    numbers = [int(ds.attrs["run"]) for ds in runs]
+    if len(set(numbers)) != len(numbers):
+        dup = sorted({n for n in numbers if numbers.count(n) > 1})
+        raise CampaignError(f"campaign {campaign!r}: duplicate run numbers {dup} in {list(names)}")
+    fs = [float(ds["sampling_rate"]) for ds in runs]
+    for f, name in zip(fs, names, strict=True):
+        if f != fs[0] and not np.isclose(f, fs[0], rtol=1e-9):
+            raise CampaignError(
+                f"runs of one condition differ in sampling rate: {names[0]} has {fs[0]:g} Hz, "
+                f"{name} has {f:g} Hz"
+            )
+    for coord in ("sliding_speed", "speed_bin", "frequency"):
+        for ds, name in zip(runs[1:], names[1:], strict=True):
+            if ds[coord].size != runs[0][coord].size or not np.allclose(
+                ds[coord].values, runs[0][coord].values
+            ):
+                raise CampaignError(f"coordinate {coord!r} of {name} differs from that of {names[0]}")
+    return numbers
+
+
+def _across_run(stacked: xr.Dataset) -> dict[str, xr.DataArray]:
+    """The across-run ``_mean``/``_std``/``_count`` of :data:`CURVES` and :data:`TOTALS` and the
+    across-run ``_mean`` of :data:`PSDS` of the stacked runs."""
+    extra: dict[str, xr.DataArray] = {}
+    for name in (*CURVES, *TOTALS):
+        extra.update(_stats(stacked[name], name))
+    for name in PSDS:
+        m = stacked[name].mean("run")
+        m.attrs = {
+            "units": stacked[name].attrs["units"],
+            "long_name": f"across-run mean of {stacked[name].attrs['long_name']}",
+        }
+        extra[f"{name}_mean"] = m
+    return extra
+
+
+def _run_variables(runs: Sequence[xr.Dataset]) -> tuple[np.ndarray, dict[str, xr.DataArray]]:
+    """The per-run attributes kept as variables along ``run``: every run's nominal clamp force
+    (also returned as an array) and, if any run has one, its measured ambient temperature."""
+    out: dict[str, xr.DataArray] = {}
+    # a condition may hold stops at several clamp forces (deceleration rates): every run's
+    # nominal force is kept, and the attribute is their median (the common value when they agree)
+    forces = np.array([float(ds.attrs["nominal_normal_force"]) for ds in runs])
+    out["nominal_normal_force_run"] = xr.DataArray(
+        forces,
+        dims="run",
+        attrs={"units": "N", "long_name": "nominal clamp force per pad of the run"},
+    )
+    if any("measured_ambient_temperature" in ds.attrs for ds in runs):
+        # a files campaign groups measured chamber temperatures into one nominal condition
+        out["measured_ambient_temperature_run"] = xr.DataArray(
+            [
+                float(ds.attrs.get("measured_ambient_temperature", ds.attrs["ambient_temperature"]))
+                for ds in runs
+            ],
+            dims="run",
+            attrs={"units": "degC", "long_name": "measured ambient (chamber) temperature of the run"},
+        )
+    return forces, out
+
+
 def aggregate_runs(runs: Sequence[xr.Dataset], names: Sequence[str], campaign: str) -> xr.Dataset:
     """Stack per-run Datasets (same condition) into one condition Dataset.
 
@@ -105,28 +174,7 @@ def aggregate_runs(runs: Sequence[xr.Dataset], names: Sequence[str], campaign: s
         ``friction_radius``/``wheel_radius``/``pads``, in the condition attributes, in the
         sampling rate or in the bin/frequency coordinates.
     """
-    if not runs:
-        raise CampaignError(f"campaign {campaign!r}: a condition has no preprocessed runs")
-    _agree(runs, names, MUST_AGREE)
-    _agree(runs, names, CONDITION_KEYS)
-    numbers = [int(ds.attrs["run"]) for ds in runs]
-    if len(set(numbers)) != len(numbers):
-        dup = sorted({n for n in numbers if numbers.count(n) > 1})
-        raise CampaignError(f"campaign {campaign!r}: duplicate run numbers {dup} in {list(names)}")
-    fs = [float(ds["sampling_rate"]) for ds in runs]
-    for f, name in zip(fs, names, strict=True):
-        if f != fs[0] and not np.isclose(f, fs[0], rtol=1e-9):
-            raise CampaignError(
-                f"runs of one condition differ in sampling rate: {names[0]} has {fs[0]:g} Hz, "
-                f"{name} has {f:g} Hz"
-            )
-    for coord in ("sliding_speed", "speed_bin", "frequency"):
-        for ds, name in zip(runs[1:], names[1:], strict=True):
-            if ds[coord].size != runs[0][coord].size or not np.allclose(
-                ds[coord].values, runs[0][coord].values
-            ):
-                raise CampaignError(f"coordinate {coord!r} of {name} differs from that of {names[0]}")
-
+    numbers = _check_runs(runs, names, campaign)
     order = np.argsort(numbers, kind="stable")
     runs = [runs[i] for i in order]
     numbers = [numbers[i] for i in order]
@@ -149,37 +197,12 @@ def aggregate_runs(runs: Sequence[xr.Dataset], names: Sequence[str], campaign: s
     )
     stacked = stacked.sortby("t")
     stacked["run"].attrs = {"units": "1", "long_name": "run number within the condition"}
-    extra: dict[str, xr.DataArray] = {}
-    for name in (*CURVES, *TOTALS):
-        extra.update(_stats(stacked[name], name))
-    for name in PSDS:
-        m = stacked[name].mean("run")
-        m.attrs = {
-            "units": stacked[name].attrs["units"],
-            "long_name": f"across-run mean of {stacked[name].attrs['long_name']}",
-        }
-        extra[f"{name}_mean"] = m
-    out = stacked.assign(extra)
+    out = stacked.assign(_across_run(stacked))
     out["stft_acc_tangential"] = stft["stft_acc_tangential"]
     out["stft_acc_tangential"].attrs["long_name"] += f" (representative run {numbers[0]})"
-    # a condition may hold stops at several clamp forces (deceleration rates): every run's
-    # nominal force is kept, and the attribute is their median (the common value when they agree)
-    forces = np.array([float(ds.attrs["nominal_normal_force"]) for ds in runs])
-    out["nominal_normal_force_run"] = xr.DataArray(
-        forces,
-        dims="run",
-        attrs={"units": "N", "long_name": "nominal clamp force per pad of the run"},
-    )
-    if any("measured_ambient_temperature" in ds.attrs for ds in runs):
-        # a files campaign groups measured chamber temperatures into one nominal condition
-        out["measured_ambient_temperature_run"] = xr.DataArray(
-            [
-                float(ds.attrs.get("measured_ambient_temperature", ds.attrs["ambient_temperature"]))
-                for ds in runs
-            ],
-            dims="run",
-            attrs={"units": "degC", "long_name": "measured ambient (chamber) temperature of the run"},
-        )
+    forces, per_run = _run_variables(runs)
+    for name, da in per_run.items():
+        out[name] = da
     out.attrs = {k: runs[0].attrs[k] for k in (*CONDITION_KEYS, *MUST_AGREE)}
     out.attrs["nominal_normal_force"] = float(np.median(forces))
     out.attrs["campaign"] = campaign
