@@ -21,7 +21,7 @@ from __future__ import annotations
 
 import hashlib
 import os
-from collections.abc import Mapping
+from collections.abc import Callable, Mapping
 from dataclasses import dataclass, field
 from typing import Any
 
@@ -446,111 +446,132 @@ def _dead_findings(ds: xr.Dataset, mode: str, lim: Limits) -> list[Finding]:
     return out
 
 
-def _channel_findings(ds: xr.Dataset, segment: slice, dead: set[str], lim: Limits) -> list[Finding]:
-    """Saturation, drop-outs and resolution of the vibration channels, and their units."""
+def _vibration_findings(name: str, x: np.ndarray, segment: slice, lim: Limits) -> list[Finding]:
+    """Saturation (whole record), then a drop-out or else the resolution (analysed samples) of
+    one live vibration channel ``x``."""
     from brakefiv.preprocess import sensors
 
+    out = []
+    q = sensors.quantisation_step(x)
+    for sat in sensors.saturation(x, q):
+        if (
+            sat.fraction >= lim.saturation_min_fraction
+            and sat.count >= lim.saturation_min_samples
+            and sat.stretches >= 1
+            and sat.pileup >= lim.saturation_pileup
+        ):
+            pile = "no sample" if sat.pileup == float("inf") else f"{sat.pileup:.3g} x fewer"
+            out.append(
+                Finding(
+                    "channel_saturated",
+                    f"variable {name!r}",
+                    "a signal that reaches its extremes in single peaks",
+                    f"{sat.count} samples ({100 * sat.fraction:.3g} %) at its {sat.side} extreme "
+                    f"{sat.value:g}, in {sat.stretches} flat tops ({pile} at the next level inside)",
+                    "clipped: the sensor or its amplifier at the end of its range?",
+                )
+            )
+            break
+    window = x[segment]
+    held, count, longest, value = sensors.held_stretches(window, lim.dropout_min_samples, q)
+    if window.size and held / window.size > lim.dropout_max_fraction:
+        out.append(
+            Finding(
+                "channel_dropout",
+                f"variable {name!r} (analysed samples)",
+                f"a value held for {lim.dropout_min_samples} samples or more in at most "
+                f"{100 * lim.dropout_max_fraction:g} % of the samples",
+                f"{held} samples ({100 * held / window.size:.3g} %) held in {count} stretches, the "
+                f"longest {longest} samples at {value:g}",
+                "a drop-out (loose connector, channel off for part of the run)?",
+            )
+        )
+        return out
+    res = sensors.resolution(window)
+    if res.levels < lim.min_levels:
+        out.append(
+            Finding(
+                "channel_stuck",
+                f"variable {name!r} (analysed samples)",
+                f">= {lim.min_levels} distinct values",
+                f"{res.levels} distinct values",
+                "a stuck sensor toggling between a few converter codes?",
+            )
+        )
+    elif res.stuck_bit is not None:
+        out.append(
+            Finding(
+                "channel_stuck",
+                f"variable {name!r} (analysed samples)",
+                "every code of the converter in use",
+                f"bit {res.stuck_bit} of the code (step {res.q:g}) never changes: half the codes unused",
+                "a stuck converter bit?",
+            )
+        )
+    return out
+
+
+def _acc_unit_findings(values: Mapping[str, np.ndarray], acc: list[str], lim: Limits) -> list[Finding]:
+    """Accelerations in g: the live accelerometers ``acc`` read a gravity of 1 in every eighth of
+    the record."""
+    # the gravity a DC-coupled sensor reads is the same in every part of the record; the
+    # mean of a large random vibration is not (8 blocks must agree)
+    blocks = [np.array_split(values[n], 8) for n in acc]
+    dc = [float(np.sqrt(sum(float(np.mean(b[i])) ** 2 for b in blocks))) for i in range(8)]
+    if all(_near(d, 1.0, lim.unit_tolerance) for d in dc):
+        return [
+            Finding(
+                "acc_units",
+                "variables " + ", ".join(repr(n) for n in acc) + " (mean: the gravity read)",
+                f"a mean near 0 (AC-coupled) or up to g = {STANDARD_GRAVITY} m s-2 (DC-coupled)",
+                f"{float(np.median(dc)):.4g} in each eighth of the record",
+                "gravity read as 1: accelerations in g, not m s-2?",
+            )
+        ]
+    return []
+
+
+def _sound_unit_findings(p: np.ndarray) -> list[Finding]:
+    """A sound pressure ``p`` (analysed samples) that is a level in dB, the absolute air pressure
+    or beyond any sound in air."""
+    if not p.size:
+        return []
+    one_side = max(float(np.mean(p > 0)), float(np.mean(p < 0)))
+    med = float(np.median(p))
+    hint = ""
+    if one_side >= 0.99 and SPL_MIN_DB <= med <= SPL_MAX_DB:
+        hint = "a sound pressure level in dB, not the pressure in Pa?"
+    elif one_side >= 0.99 and 5e4 <= med <= 1.2e5:
+        hint = "the absolute air pressure, not the sound pressure?"
+    elif float(np.max(np.abs(p))) > 1e5:
+        hint = "beyond any sound in air (194 dB): units?"
+    if not hint:
+        return []
+    return [
+        Finding(
+            "sound_units",
+            "variable 'sound_pressure' (analysed samples)",
+            "a pressure fluctuation about 0 Pa, below 1e5 Pa",
+            f"median {med:.4g}, {100 * one_side:.3g} % of the samples on one side of 0, "
+            f"max |p| {float(np.max(np.abs(p))):.4g}",
+            hint,
+        )
+    ]
+
+
+def _channel_findings(ds: xr.Dataset, segment: slice, dead: set[str], lim: Limits) -> list[Finding]:
+    """Saturation, drop-outs and resolution of the vibration channels, and their units."""
     out = []
     values = {n: np.asarray(ds[n].values, dtype=np.float64) for n in VIBRATION}
     for name in VIBRATION:
         if name in dead:
             continue
-        x = values[name]
-        q = sensors.quantisation_step(x)
-        for sat in sensors.saturation(x, q):
-            if (
-                sat.fraction >= lim.saturation_min_fraction
-                and sat.count >= lim.saturation_min_samples
-                and sat.stretches >= 1
-                and sat.pileup >= lim.saturation_pileup
-            ):
-                pile = "no sample" if sat.pileup == float("inf") else f"{sat.pileup:.3g} x fewer"
-                out.append(
-                    Finding(
-                        "channel_saturated",
-                        f"variable {name!r}",
-                        "a signal that reaches its extremes in single peaks",
-                        f"{sat.count} samples ({100 * sat.fraction:.3g} %) at its {sat.side} extreme "
-                        f"{sat.value:g}, in {sat.stretches} flat tops ({pile} at the next level inside)",
-                        "clipped: the sensor or its amplifier at the end of its range?",
-                    )
-                )
-                break
-        window = x[segment]
-        held, count, longest, value = sensors.held_stretches(window, lim.dropout_min_samples, q)
-        if window.size and held / window.size > lim.dropout_max_fraction:
-            out.append(
-                Finding(
-                    "channel_dropout",
-                    f"variable {name!r} (analysed samples)",
-                    f"a value held for {lim.dropout_min_samples} samples or more in at most "
-                    f"{100 * lim.dropout_max_fraction:g} % of the samples",
-                    f"{held} samples ({100 * held / window.size:.3g} %) held in {count} stretches, the "
-                    f"longest {longest} samples at {value:g}",
-                    "a drop-out (loose connector, channel off for part of the run)?",
-                )
-            )
-            continue
-        res = sensors.resolution(window)
-        if res.levels < lim.min_levels:
-            out.append(
-                Finding(
-                    "channel_stuck",
-                    f"variable {name!r} (analysed samples)",
-                    f">= {lim.min_levels} distinct values",
-                    f"{res.levels} distinct values",
-                    "a stuck sensor toggling between a few converter codes?",
-                )
-            )
-        elif res.stuck_bit is not None:
-            out.append(
-                Finding(
-                    "channel_stuck",
-                    f"variable {name!r} (analysed samples)",
-                    "every code of the converter in use",
-                    f"bit {res.stuck_bit} of the code (step {res.q:g}) never changes: half the codes unused",
-                    "a stuck converter bit?",
-                )
-            )
+        out += _vibration_findings(name, values[name], segment, lim)
     acc = [n for n in ACCELERATIONS if n not in dead]
     if acc:
-        # the gravity a DC-coupled sensor reads is the same in every part of the record; the
-        # mean of a large random vibration is not (8 blocks must agree)
-        blocks = [np.array_split(values[n], 8) for n in acc]
-        dc = [float(np.sqrt(sum(float(np.mean(b[i])) ** 2 for b in blocks))) for i in range(8)]
-        if all(_near(d, 1.0, lim.unit_tolerance) for d in dc):
-            out.append(
-                Finding(
-                    "acc_units",
-                    "variables " + ", ".join(repr(n) for n in acc) + " (mean: the gravity read)",
-                    f"a mean near 0 (AC-coupled) or up to g = {STANDARD_GRAVITY} m s-2 (DC-coupled)",
-                    f"{float(np.median(dc)):.4g} in each eighth of the record",
-                    "gravity read as 1: accelerations in g, not m s-2?",
-                )
-            )
+        out += _acc_unit_findings(values, acc, lim)
     if "sound_pressure" not in dead:
-        p = values["sound_pressure"][segment]
-        if p.size:
-            one_side = max(float(np.mean(p > 0)), float(np.mean(p < 0)))
-            med = float(np.median(p))
-            hint = ""
-            if one_side >= 0.99 and SPL_MIN_DB <= med <= SPL_MAX_DB:
-                hint = "a sound pressure level in dB, not the pressure in Pa?"
-            elif one_side >= 0.99 and 5e4 <= med <= 1.2e5:
-                hint = "the absolute air pressure, not the sound pressure?"
-            elif float(np.max(np.abs(p))) > 1e5:
-                hint = "beyond any sound in air (194 dB): units?"
-            if hint:
-                out.append(
-                    Finding(
-                        "sound_units",
-                        "variable 'sound_pressure' (analysed samples)",
-                        "a pressure fluctuation about 0 Pa, below 1e5 Pa",
-                        f"median {med:.4g}, {100 * one_side:.3g} % of the samples on one side of 0, "
-                        f"max |p| {float(np.max(np.abs(p))):.4g}",
-                        hint,
-                    )
-                )
+        out += _sound_unit_findings(values["sound_pressure"][segment])
     return out
 
 
@@ -880,6 +901,84 @@ def mixed_acceleration_units(runs: list[Mapping[str, Any]], limits: Limits) -> l
     return out
 
 
+def _run_inspector(
+    settings: Settings,
+    limits: Limits,
+    accepted: Mapping[str, str],
+    warnings: list[dict[str, str]],
+    fingerprints: dict[str, tuple[np.ndarray, np.ndarray]],
+) -> Callable[[xr.Dataset, Mapping[str, Any], str], dict[str, Any]]:
+    """The ``inspect`` hook of :func:`brakefiv.rig.format.check_campaign`: the file checks of one
+    run (a failure the campaign does not accept raises, an accepted one goes to ``warnings``), its
+    duplicate fingerprint (into ``fingerprints``) and the run's index fields (content digest,
+    torque sign, spectral floors)."""
+    from brakefiv.preprocess import duplicates, sensors
+
+    predictors: dict[tuple[str, float], np.ndarray] = {}
+
+    def inspect(ds: xr.Dataset, attrs: Mapping[str, Any], path: str) -> dict[str, Any]:
+        for f in run_findings(ds, attrs, settings, limits, path):
+            if f.check not in accepted:
+                raise f.error()
+            warnings.append(f.record(accepted[f.check]))
+        torque = float(np.median(np.asarray(ds["torque"].values, dtype=np.float64)))
+        # the runs of one test mode and speed share one predictor (duplicates module)
+        acc = np.asarray(ds["acc_tangential"].values, dtype=np.float64)
+        key = (str(attrs["test_mode"]), float(attrs["nominal_speed"]))
+        if key not in predictors:
+            predictors[key] = duplicates.predictor(acc)
+        fingerprints[path] = (
+            np.asarray(ds["acc_tangential"].values),
+            duplicates.fingerprint(acc, predictors[key]),
+        )
+        fs = channels(ds).fs
+        floors = {
+            n: sensors.spectral_floor(np.asarray(ds[n].values, dtype=np.float64), fs) for n in VIBRATION
+        }
+        return {
+            "content_sha256": content_digest(ds),
+            "torque_sign": int(np.sign(torque)),
+            "spectral_floor": floors,
+        }
+
+    return inspect
+
+
+def _campaign_level(
+    index: dict[str, Any],
+    source: str | os.PathLike[str],
+    fingerprints: dict[str, tuple[np.ndarray, np.ndarray]],
+    limits: Limits,
+    accepted: Mapping[str, str],
+    warnings: list[dict[str, str]],
+) -> None:
+    """The campaign-level checks over the indexed runs (:func:`campaign_findings`, per condition
+    :func:`near_duplicates` and :func:`mixed_acceleration_units`): a failure the campaign does not
+    accept raises ImplausibleCampaignError, an accepted one goes to ``warnings``. Empties
+    ``fingerprints``."""
+    runs = [r for c in index["conditions"] for r in c["runs"]]
+    found = campaign_findings(runs)
+    exact = {r["path"] for r in runs if sum(q["content_sha256"] == r["content_sha256"] for q in runs) > 1}
+    for cond in index["conditions"]:
+        found += near_duplicates(cond["runs"], fingerprints, limits, exact)
+        found += mixed_acceleration_units(cond["runs"], limits)
+    fingerprints.clear()
+    for check, problem in found:
+        if check not in accepted:
+            raise ImplausibleCampaignError(check, f"campaign directory {os.fspath(source)!r}: {problem}")
+        warnings.append(
+            {
+                "check": check,
+                "file": "",
+                "variable": "",
+                "expected": "",
+                "found": problem,
+                "hint": "",
+                "accepted_because": accepted[check],
+            }
+        )
+
+
 def accept_campaign(
     source: str | os.PathLike[str],
     settings: Settings,
@@ -928,58 +1027,9 @@ def accept_campaign(
             f"campaign 'accept': unknown plausibility check(s) {unknown}; known: {sorted(CHECKS)}"
         )
     warnings: list[dict[str, str]] = []
-
-    from brakefiv.preprocess import duplicates, sensors
-
     fingerprints: dict[str, tuple[np.ndarray, np.ndarray]] = {}
-    predictors: dict[tuple[str, float], np.ndarray] = {}
-
-    def inspect(ds: xr.Dataset, attrs: Mapping[str, Any], path: str) -> dict[str, Any]:
-        for f in run_findings(ds, attrs, settings, limits, path):
-            if f.check not in accepted:
-                raise f.error()
-            warnings.append(f.record(accepted[f.check]))
-        torque = float(np.median(np.asarray(ds["torque"].values, dtype=np.float64)))
-        # the runs of one test mode and speed share one predictor (duplicates module)
-        acc = np.asarray(ds["acc_tangential"].values, dtype=np.float64)
-        key = (str(attrs["test_mode"]), float(attrs["nominal_speed"]))
-        if key not in predictors:
-            predictors[key] = duplicates.predictor(acc)
-        fingerprints[path] = (
-            np.asarray(ds["acc_tangential"].values),
-            duplicates.fingerprint(acc, predictors[key]),
-        )
-        fs = channels(ds).fs
-        floors = {
-            n: sensors.spectral_floor(np.asarray(ds[n].values, dtype=np.float64), fs) for n in VIBRATION
-        }
-        return {
-            "content_sha256": content_digest(ds),
-            "torque_sign": int(np.sign(torque)),
-            "spectral_floor": floors,
-        }
-
+    inspect = _run_inspector(settings, limits, accepted, warnings, fingerprints)
     index = check_campaign(source, temperature_tolerance=temperature_tolerance, inspect=inspect)
-    runs = [r for c in index["conditions"] for r in c["runs"]]
-    found = campaign_findings(runs)
-    exact = {r["path"] for r in runs if sum(q["content_sha256"] == r["content_sha256"] for q in runs) > 1}
-    for cond in index["conditions"]:
-        found += near_duplicates(cond["runs"], fingerprints, limits, exact)
-        found += mixed_acceleration_units(cond["runs"], limits)
-    fingerprints.clear()
-    for check, problem in found:
-        if check not in accepted:
-            raise ImplausibleCampaignError(check, f"campaign directory {os.fspath(source)!r}: {problem}")
-        warnings.append(
-            {
-                "check": check,
-                "file": "",
-                "variable": "",
-                "expected": "",
-                "found": problem,
-                "hint": "",
-                "accepted_because": accepted[check],
-            }
-        )
+    _campaign_level(index, source, fingerprints, limits, accepted, warnings)
     index["plausibility"] = {"checks": sorted(CHECKS), "accepted": warnings}
     return index
