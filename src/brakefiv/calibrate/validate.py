@@ -227,6 +227,47 @@ def _frequency_criterion(
     return criterion, shared
 
 
+def _band_form_error(
+    f: np.ndarray, sim_psd: np.ndarray, psd_t: np.ndarray, bands: list[tuple[float, float]]
+) -> float:
+    """The model-form error of a band level [dB]: the RMS over the bands of the model's band
+    levels against the training runs' mean PSD ``psd_t`` (training runs only; 0 without bands)."""
+    with np.errstate(divide="ignore", invalid="ignore"):
+        form_db = np.array(
+            [
+                10.0 * math.log10(max(float(S.band_power(f, sim_psd, lo, hi)), 1e-300))
+                - 10.0 * math.log10(max(float(S.band_power(f, psd_t, lo, hi)), 1e-300))
+                for lo, hi in bands
+            ]
+        )
+    return float(np.sqrt(np.nanmean(form_db**2))) if bands and np.isfinite(form_db).any() else 0.0
+
+
+def _band_bound(
+    f: np.ndarray,
+    sim_psd: np.ndarray,
+    pshift: np.ndarray,
+    psd_boot: np.ndarray,
+    psd_t: np.ndarray,
+    edges: tuple[float, float],
+    model: float,
+    form_db: float,
+    gen: np.random.Generator,
+    level: float,
+) -> float:
+    """The ``level`` predictive bound of |measured - predicted| [dB] of the band level in
+    ``edges``: the model's PSD with each parameter draw's shift ``pshift`` and the resampled
+    training means ``psd_boot``, plus a normal model-form error of ``form_db`` per draw."""
+    lo, hi = edges
+    syn = sim_psd[None, :] * np.exp(np.nan_to_num(pshift)) * psd_boot / np.maximum(psd_t, 1e-300)[None, :]
+    dist = np.abs(
+        10.0 * np.log10(np.maximum(S.band_power(f, syn, lo, hi), 1e-300))
+        - model
+        + form_db * gen.standard_normal(syn.shape[0])
+    )
+    return float(np.quantile(dist, level))
+
+
 def _band_criteria(
     cond: Any,
     cal: Mapping[str, Any],
@@ -260,28 +301,12 @@ def _band_criteria(
     psd_boot = _resampled_means(cond.psd[rows_t], max(rows_h.size, 1), pshift.shape[0], gen)
     mb = (float(cal["tangential"]["mode_band_low"]), float(cal["tangential"]["mode_band_high"]))
     total_t = S.band_power(cond.f, psd_t, band[0], band[1])
-    # the model-form error of a band level: the model's band levels against the training runs'
-    # mean PSD, their RMS over the bands [dB] (training runs only)
-    with np.errstate(divide="ignore", invalid="ignore"):
-        form_db = np.array(
-            [
-                10.0 * math.log10(max(float(S.band_power(cond.f, sim_psd, lo, hi)), 1e-300))
-                - 10.0 * math.log10(max(float(S.band_power(cond.f, psd_t, lo, hi)), 1e-300))
-                for lo, hi in bands
-            ]
-        )
-    form_db = float(np.sqrt(np.nanmean(form_db**2))) if bands and np.isfinite(form_db).any() else 0.0
+    form_db = _band_form_error(cond.f, sim_psd, psd_t, bands)
     for lo, hi in bands:
         meas = 10.0 * math.log10(max(float(S.band_power(cond.f, psd_h, lo, hi)), 1e-300))
         model = 10.0 * math.log10(max(float(S.band_power(cond.f, sim_psd, lo, hi)), 1e-300))
         ptr = float(S.band_power(cond.f, psd_t, lo, hi))
-        syn = sim_psd[None, :] * np.exp(np.nan_to_num(pshift)) * psd_boot / np.maximum(psd_t, 1e-300)[None, :]
-        dist = np.abs(
-            10.0 * np.log10(np.maximum(S.band_power(cond.f, syn, lo, hi), 1e-300))
-            - model
-            + form_db * gen.standard_normal(syn.shape[0])
-        )
-        bound = float(np.quantile(dist, level))
+        bound = _band_bound(cond.f, sim_psd, pshift, psd_boot, psd_t, (lo, hi), model, form_db, gen, level)
         white = total_t / (band[1] - band[0]) * (hi - lo)
         outside = hi <= mb[0] or lo >= mb[1]
         crit.append(
