@@ -89,6 +89,51 @@ def _settings(ds: xr.Dataset) -> dict[str, Any]:
         return {}
 
 
+def _open_condition(src: str) -> xr.Dataset:
+    """The condition file ``src``, loaded, after the check that it holds the variables and global
+    attributes :func:`read_condition` reads (InputDataError naming the first one missing)."""
+    try:
+        with xr.open_dataset(src) as ds:
+            ds = ds.load()
+    except (OSError, ValueError) as exc:
+        raise InputDataError(f"{src}: cannot read condition file ({exc})") from exc
+    for var in ("psd_acc_tangential", "rms_acc_tangential", "rms_window_count", "sampling_rate"):
+        if var not in ds:
+            raise InputDataError(f"{src}: missing variable {var!r}")
+    for key in (
+        "friction_radius",
+        "wheel_radius",
+        "nominal_normal_force",
+        "nominal_speed",
+        "ambient_temperature",
+    ):
+        if key not in ds.attrs:
+            raise InputDataError(f"{src}: missing global attribute {key!r}")
+    return ds
+
+
+def _speed_bins(ds: xr.Dataset, speed: np.ndarray) -> tuple[np.ndarray, np.ndarray, tuple[float, float]]:
+    """The lower and upper edges of the speed bins (the file's, else halfway between the bin
+    centres ``speed``) and the speed span of the stops (of ``speed_t`` where the file has it,
+    else of the bin centres)."""
+    if "speed_bin_lower" in ds.variables and "speed_bin_upper" in ds.variables:
+        lower = np.asarray(ds["speed_bin_lower"].values, dtype=float)
+        upper = np.asarray(ds["speed_bin_upper"].values, dtype=float)
+    elif speed.size >= 2:
+        mid = 0.5 * (speed[1:] + speed[:-1])
+        lower = np.concatenate([[speed[0] - (mid[0] - speed[0])], mid])
+        upper = np.concatenate([mid, [speed[-1] + (speed[-1] - mid[-1])]])
+    else:
+        lower, upper = speed.copy(), speed.copy()
+    span = (float(np.min(speed)), float(np.max(speed)))
+    if "speed_t" in ds:
+        vt = np.asarray(ds["speed_t"].values, dtype=float)
+        vt = vt[np.isfinite(vt)]
+        if vt.size:
+            span = (float(vt.min()), float(vt.max()))
+    return lower, upper, span
+
+
 def read_condition(path: str | os.PathLike[str], cfg: Mapping[str, Any]) -> Condition:
     """Read a stop condition file; InputDataError naming the file and the variable or attribute
     it lacks. ``cfg`` gives the RMS window and Welch segment of files without
@@ -107,23 +152,7 @@ def read_condition(path: str | os.PathLike[str], cfg: Mapping[str, Any]) -> Cond
         Runs, RMS and PSD per run, geometry and settings of the stop condition.
     """
     src = os.fspath(path)
-    try:
-        with xr.open_dataset(src) as ds:
-            ds = ds.load()
-    except (OSError, ValueError) as exc:
-        raise InputDataError(f"{src}: cannot read condition file ({exc})") from exc
-    for var in ("psd_acc_tangential", "rms_acc_tangential", "rms_window_count", "sampling_rate"):
-        if var not in ds:
-            raise InputDataError(f"{src}: missing variable {var!r}")
-    for key in (
-        "friction_radius",
-        "wheel_radius",
-        "nominal_normal_force",
-        "nominal_speed",
-        "ambient_temperature",
-    ):
-        if key not in ds.attrs:
-            raise InputDataError(f"{src}: missing global attribute {key!r}")
+    ds = _open_condition(src)
     runs = np.asarray(ds["run"].values, dtype=int)
     if "nominal_normal_force_run" in ds:
         fnom = np.asarray(ds["nominal_normal_force_run"].values, dtype=float)
@@ -136,21 +165,7 @@ def read_condition(path: str | os.PathLike[str], cfg: Mapping[str, Any]) -> Cond
     win = np.asarray(ds["rms_window_count"].transpose("run", "speed_bin").values, dtype=float)
     win = np.where(np.isfinite(win) & np.isfinite(rms), win, 0.0)
     rms = np.where(win > 0, rms, 0.0)
-    if "speed_bin_lower" in ds.variables and "speed_bin_upper" in ds.variables:
-        lower = np.asarray(ds["speed_bin_lower"].values, dtype=float)
-        upper = np.asarray(ds["speed_bin_upper"].values, dtype=float)
-    elif speed.size >= 2:
-        mid = 0.5 * (speed[1:] + speed[:-1])
-        lower = np.concatenate([[speed[0] - (mid[0] - speed[0])], mid])
-        upper = np.concatenate([mid, [speed[-1] + (speed[-1] - mid[-1])]])
-    else:
-        lower, upper = speed.copy(), speed.copy()
-    span = (float(np.min(speed)), float(np.max(speed)))
-    if "speed_t" in ds:
-        vt = np.asarray(ds["speed_t"].values, dtype=float)
-        vt = vt[np.isfinite(vt)]
-        if vt.size:
-            span = (float(vt.min()), float(vt.max()))
+    lower, upper, span = _speed_bins(ds, speed)
     st = _settings(ds)
     pn = None
     if "psd_acc_normal" in ds:
