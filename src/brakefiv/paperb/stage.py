@@ -229,6 +229,72 @@ def _pad_attrs(
     }
 
 
+def _pad_dataset(
+    t: np.ndarray,
+    wb: np.ndarray,
+    freq: np.ndarray,
+    amp: np.ndarray,
+    fmax: float,
+    pk: pd.DataFrame,
+    lines: tuple[np.ndarray, np.ndarray],
+    ev: np.ndarray,
+    attrs: dict[str, Any],
+) -> xr.Dataset:
+    """The dataset of one pad run: the displacement ``wb`` at x_obs over ``t``, its amplitude
+    spectrum up to ``fmax`` and peaks ``pk``, the forced ``lines`` (frequencies, amplitudes) and
+    the closed-loop eigenvalues ``ev``."""
+    lf_sorted, la_sorted = lines
+    keep = freq <= fmax
+    return xr.Dataset(
+        {
+            "w_b": (
+                "time",
+                wb,
+                {"units": "m", "long_name": "pad displacement at x_obs (closed loop, Fig. 7)"},
+            ),
+            "amplitude": (
+                "frequency",
+                amp[keep],
+                {"units": "m", "long_name": "one-sided Hann amplitude spectrum of w_b"},
+            ),
+            "peak_frequency": (
+                "peak",
+                pk["frequency_hz"].to_numpy(),
+                {"units": "Hz", "long_name": "FFT peak frequency"},
+            ),
+            "peak_amplitude": (
+                "peak",
+                pk["amplitude"].to_numpy(),
+                {"units": "m", "long_name": "FFT peak amplitude"},
+            ),
+            "line_frequency": ("line", lf_sorted, {"units": "Hz", "long_name": "forced line f_n -/+ w1/2pi"}),
+            "line_amplitude": (
+                "line",
+                la_sorted,
+                {
+                    "units": "m",
+                    "long_name": "steady forced amplitude at x_obs from the closed-form Green's function",
+                },
+            ),
+            "eig_real": (
+                "mode",
+                np.sort_complex(ev).real,
+                {"units": "s-1", "long_name": "closed-loop eigenvalue real part"},
+            ),
+            "eig_imag": (
+                "mode",
+                np.sort_complex(ev).imag,
+                {"units": "rad s-1", "long_name": "closed-loop eigenvalue imaginary part"},
+            ),
+        },
+        coords={
+            "time": ("time", t, {"units": "s", "long_name": "time"}),
+            "frequency": ("frequency", freq[keep], {"units": "Hz", "long_name": "frequency"}),
+        },
+        attrs=attrs,
+    )
+
+
 def run_pad(
     ema_csv: Path,
     speeds_csv: Path,
@@ -278,55 +344,8 @@ def run_pad(
     freq, amp = disc.amplitude_spectrum(wb, fs)
     pk = disc.spectral_peaks(freq, amp, c["peak_rel_height"], c["fmax"])
     lf_sorted, la_sorted = _forced_lines(model, u, a, k, f, om1, x_obs)
-    keep = freq <= c["fmax"]
-    return xr.Dataset(
-        {
-            "w_b": (
-                "time",
-                wb,
-                {"units": "m", "long_name": "pad displacement at x_obs (closed loop, Fig. 7)"},
-            ),
-            "amplitude": (
-                "frequency",
-                amp[keep],
-                {"units": "m", "long_name": "one-sided Hann amplitude spectrum of w_b"},
-            ),
-            "peak_frequency": (
-                "peak",
-                pk["frequency_hz"].to_numpy(),
-                {"units": "Hz", "long_name": "FFT peak frequency"},
-            ),
-            "peak_amplitude": (
-                "peak",
-                pk["amplitude"].to_numpy(),
-                {"units": "m", "long_name": "FFT peak amplitude"},
-            ),
-            "line_frequency": ("line", lf_sorted, {"units": "Hz", "long_name": "forced line f_n -/+ w1/2pi"}),
-            "line_amplitude": (
-                "line",
-                la_sorted,
-                {
-                    "units": "m",
-                    "long_name": "steady forced amplitude at x_obs from the closed-form Green's function",
-                },
-            ),
-            "eig_real": (
-                "mode",
-                np.sort_complex(ev).real,
-                {"units": "s-1", "long_name": "closed-loop eigenvalue real part"},
-            ),
-            "eig_imag": (
-                "mode",
-                np.sort_complex(ev).imag,
-                {"units": "rad s-1", "long_name": "closed-loop eigenvalue imaginary part"},
-            ),
-        },
-        coords={
-            "time": ("time", t, {"units": "s", "long_name": "time"}),
-            "frequency": ("frequency", freq[keep], {"units": "Hz", "long_name": "frequency"}),
-        },
-        attrs=_pad_attrs(speed, variant, om1, c, ev, model, system),
-    )
+    attrs = _pad_attrs(speed, variant, om1, c, ev, model, system)
+    return _pad_dataset(t, wb, freq, amp, c["fmax"], pk, (lf_sorted, la_sorted), ev, attrs)
 
 
 def _curv(
