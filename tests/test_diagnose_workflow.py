@@ -49,7 +49,16 @@ def test_vibration_compared_with_calibrated_baseline_leaves_nothing_unexplained(
         assert b["vibration_rms"]["bins_compared"] > 10
         assert abs(b["vibration_rms"]["mean_level_difference_db"]) <= cfg["unexplained_db"]
         dom = b["dominant_frequency"]
-        if abs(dom["relative_difference"]) > cfg["unexplained_frequency"]:
+        if "predicted_peaks" in dom:
+            # a calibrated baseline predicts its dominant peaks with their probabilities: the
+            # measured dominant frequency is explained by a plausible predicted peak within
+            # unexplained_frequency, or the baseline has the measured peak within the level
+            # criterion (two peaks of nearly equal height), with the sizes carried
+            assert (
+                dom["predicted_peak"] is not None
+                or dom["baseline_level_at_measured_db"] >= -cfg["unexplained_db"]
+            ), dom
+        elif abs(dom["relative_difference"]) > cfg["unexplained_frequency"]:
             # two nearly equal measured peaks (tangential mode, normal-mode imprint): the dominant
             # frequency is ambiguous over runs and the baseline has the measured peak within the
             # level criterion (the documented rule of compare_vibration), with the sizes carried

@@ -151,7 +151,11 @@ def test_null_campaign_near_the_stability_boundary_has_nothing_unexplained(fb_bu
     for t in ("15", "-30"):
         cal = json.loads((r / "calibrate" / f"T{t}" / "vibration.json").read_text())
         assert cal["status"] == "ok", cal["reasons"]
-        assert cal["tangential"]["frequency"] == pytest.approx(410.0, rel=0.02)
+        # the mode within 2 %, or within one bin of the campaign's Welch grid where that is coarser
+        # (8 kHz records: 9.77 Hz, 2.4 % of 410 Hz; two training runs cannot place a peak inside a bin)
+        with xr.open_dataset(r / "preprocessed" / f"T{t}" / "stop_v60.nc") as ds:
+            df = float(np.diff(ds["frequency"].values[:2])[0])
+        assert cal["tangential"]["frequency"] == pytest.approx(410.0, abs=max(0.02 * 410.0, df))
         assert cal["tangential"]["structural_damping_ratio"] == pytest.approx(0.03, rel=0.3)
     doc = json.loads((r / "diagnosis" / "diagnosis.json").read_text())
     vib = [u for u in doc["unexplained"] if "pad tangential" in u["quantity"]]
