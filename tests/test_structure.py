@@ -21,11 +21,8 @@ def test_no_stage_imports_a_later_stage() -> None:
 
 
 def test_every_module_names_its_public_api() -> None:
-    build_cost = {"brakefiv.calibrate.fit", "brakefiv.calibrate.predict"}
     missing = []
     for mod in cs.modules():
-        if mod.name in build_cost:
-            continue
         names = {t.id for n in mod.tree.body if hasattr(n, "targets") for t in n.targets if hasattr(t, "id")}
         if "__all__" not in names:
             missing.append(mod.name)

@@ -847,6 +847,22 @@ def law_jit(code: int, v: float, p: Array, i0: int) -> float:
     """Friction of law ``code`` at ``v`` with the exact sign function (:func:`law_smooth_jit`, ``v_e = 0``).
 
     ``p[i0 : i0 + k]`` hold the law's parameters in its argument order (:meth:`Friction.kernel_vector`).
+
+    Parameters
+    ----------
+    code : int
+        Kernel code of the law (:data:`KERNEL_CODES`).
+    v : float
+        Sliding speed [m s-1].
+    p : numpy.ndarray
+        Parameter slots (law values from ``i0``).
+    i0 : int
+        First slot of the law's values.
+
+    Returns
+    -------
+    float
+        The friction value (coefficient or force, as the law's quantity).
     """
     return law_smooth_jit(code, v, p, i0, 0.0)
 

@@ -238,6 +238,12 @@ def at(results: str | os.PathLike[str] | None, template: str, **wildcards: objec
     **wildcards
         Its wildcards; ``temp`` and ``speed`` may be numbers (formatted by :func:`fmt`).
 
+    Returns
+    -------
+    pathlib.Path
+        ``results / <template filled, without its results/ prefix>``, or the filled template
+        when ``results`` is ``None``.
+
     Raises
     ------
     KeyError
@@ -256,7 +262,20 @@ def at(results: str | os.PathLike[str] | None, template: str, **wildcards: objec
 def pattern(template: str, **wildcards: object) -> str:
     """A rule's file pattern: ``template`` with some of its wildcards filled and the others
     kept in braces (``pattern(FIG_EXPERIMENT, n=3)`` ->
-    ``"results/{campaign}/figures/paperA_fig3.png"``); numbers as in :func:`at`."""
+    ``"results/{campaign}/figures/paperA_fig3.png"``); numbers as in :func:`at`.
+
+    Parameters
+    ----------
+    template : str
+        One of the templates of this module.
+    **wildcards
+        The wildcards to fill; ``temp`` and ``speed`` may be numbers (formatted by :func:`fmt`).
+
+    Returns
+    -------
+    str
+        The template with those wildcards filled and the others as ``{name}``.
+    """
     values: dict[str, str] = {f: "{" + f + "}" for f in template_fields(template)}
     values.update(
         {k: fmt(v) if k in _NUMERIC and not isinstance(v, str) else str(v) for k, v in wildcards.items()}

@@ -46,6 +46,25 @@ from brakefiv.calibrate.model import Mode, StopGeometry, combine, stop_gains
 from brakefiv.errors import InputDataError
 from brakefiv.laws import Friction
 
+__all__ = [
+    "SHARE_BOUNDS",
+    "octave_groups",
+    "band_mean",
+    "StopData",
+    "Layout",
+    "FitResult",
+    "rms",
+    "Problem",
+    "start_vector",
+    "fit_at",
+    "objective",
+    "profile_fit",
+    "joint",
+    "binding",
+    "stacked",
+    "laplace",
+]
+
 #: bounds of the logit of the normal-mode share w [1] (w from 6e-6 to 1 - 6e-6; either end is a
 #: physical limit, not a failed fit)
 SHARE_BOUNDS = (-12.0, 12.0)

@@ -34,6 +34,23 @@ import numpy as np
 
 from brakefiv.calibrate.model import Mode, StopGeometry, drag_response, stop_psd, stop_response
 
+__all__ = [
+    "analytic_stop",
+    "analytic_drag",
+    "stratified_draws",
+    "run_scatter",
+    "pooled",
+    "interval",
+    "scatter_noise",
+    "form_sd",
+    "log_interval",
+    "peaks",
+    "dominant_distribution",
+    "within",
+    "branch_summary",
+    "stop_base_samples",
+]
+
 
 def analytic_stop(
     modes: Sequence[Mode],
@@ -44,7 +61,29 @@ def analytic_stop(
     window: str = "hann",
 ) -> dict[str, np.ndarray]:
     """Linear response of every draw over the stop: ``rms`` (draws, bins) [m s-2], ``zeta_min``
-    (draws, bins) [1], ``psd`` (draws, f) the stop's expected Welch PSD [m2 s-4 Hz-1]."""
+    (draws, bins) [1], ``psd`` (draws, f) the stop's expected Welch PSD [m2 s-4 Hz-1].
+
+    Parameters
+    ----------
+    modes : sequence of Mode
+        The draws (one parameter set each, :class:`brakefiv.calibrate.model.Mode`).
+    geom : StopGeometry
+        The stop's speed bins and rig numbers.
+    f : numpy.ndarray
+        Welch frequency grid [Hz], shape (f,), on which the PSDs are returned.
+    df : float
+        Its bin width [Hz].
+    band : tuple of float
+        ``(low, high)`` [Hz] of the RMS integral.
+    window : str
+        Welch window name.
+
+    Returns
+    -------
+    dict of str to numpy.ndarray
+        ``rms`` (draws, bins) [m s-2], ``zeta_min`` (draws, bins) [1] (the smallest unfloored
+        effective damping ratio within each bin), ``psd`` (draws, f) [m2 s-4 Hz-1].
+    """
     rms, zmin, psd = [], [], []
     for m in modes:
         r = stop_response(m, geom, f, df, band, None, window)
@@ -66,7 +105,33 @@ def analytic_drag(
 ) -> dict[str, np.ndarray]:
     """Linear response of every draw at constant speed: ``zeta_eff`` (draws,), ``rms`` (draws,)
     [m s-2] (the quiet branch: damping floored at the record's build-up limit), ``psd``
-    (draws, f)."""
+    (draws, f).
+
+    Parameters
+    ----------
+    modes : sequence of Mode
+        The draws (one parameter set each, :class:`brakefiv.calibrate.model.Mode`).
+    geom : StopGeometry
+        The rig numbers (friction and wheel radii, clamp force, pad mass).
+    v_kmh : float
+        The drag's constant speed [km/h].
+    duration : float
+        Duration [s] of the record (sets the damping floor ``1 / (2 w_n T)``).
+    f : numpy.ndarray
+        Welch frequency grid [Hz], shape (f,), on which the PSDs are returned.
+    df : float
+        Its bin width [Hz].
+    band : tuple of float
+        ``(low, high)`` [Hz] of the RMS integral.
+    window : str
+        Welch window name.
+
+    Returns
+    -------
+    dict of str to numpy.ndarray
+        ``zeta_eff`` (draws,) [1] (unfloored; < 0: self-excited), ``rms`` (draws,) [m s-2],
+        ``psd`` (draws, f) [m2 s-4 Hz-1].
+    """
     out = [drag_response(m, geom, v_kmh, duration, f, df, band, window) for m in modes]
     return {
         "zeta_eff": np.array([o["zeta_eff"] for o in out]),
@@ -78,7 +143,23 @@ def analytic_drag(
 def stratified_draws(unstable: np.ndarray, n: int, p_min: float) -> list[int]:
     """Draw indices for ``n`` time-domain runs: in proportion to ``P(self-excited)`` (the mean
     of ``unstable``) but at least one run of every branch of probability ``>= p_min`` (when
-    ``n >= 2``); within a branch, the draws in their order."""
+    ``n >= 2``); within a branch, the draws in their order.
+
+    Parameters
+    ----------
+    unstable : numpy.ndarray
+        Boolean, shape (draws,): the draw is self-excited.
+    n : int
+        Number of time-domain runs.
+    p_min : float
+        Smallest probability of a branch that gets a run (``predictive.branch_min_probability``).
+
+    Returns
+    -------
+    list of int
+        ``n`` draw indices: the quiet branch's, then the self-excited branch's (a branch's
+        draws repeat cyclically when it has fewer than its runs).
+    """
     unstable = np.asarray(unstable, dtype=bool)
     p = float(unstable.mean()) if unstable.size else 0.0
     n_se = int(round(p * n))
@@ -100,7 +181,20 @@ def stratified_draws(unstable: np.ndarray, n: int, p_min: float) -> list[int]:
 
 def run_scatter(values: np.ndarray) -> tuple[np.ndarray, int]:
     """Run-to-run scatter of the natural log of ``values`` (runs, ...): the std over runs
-    (ddof 1; NaN where fewer than two runs) and the degrees of freedom (runs - 1)."""
+    (ddof 1; NaN where fewer than two runs) and the degrees of freedom (runs - 1).
+
+    Parameters
+    ----------
+    values : numpy.ndarray
+        Positive values, shape (runs, ...) (non-positive and NaN entries are left out).
+
+    Returns
+    -------
+    sd : numpy.ndarray
+        Std of the log over runs, shape ``values.shape[1:]``, natural-log units.
+    dof : int
+        Degrees of freedom: the largest number of finite runs minus one, at least 1.
+    """
     with warnings.catch_warnings():
         warnings.simplefilter("ignore", RuntimeWarning)
         lv = np.log(np.where(np.asarray(values) > 0, values, np.nan))
@@ -110,14 +204,41 @@ def run_scatter(values: np.ndarray) -> tuple[np.ndarray, int]:
 
 
 def pooled(sd: np.ndarray) -> float:
-    """Root mean square of the finite values of ``sd`` (NaN if none)."""
+    """Root mean square of the finite values of ``sd`` (NaN if none).
+
+    Parameters
+    ----------
+    sd : numpy.ndarray
+        Standard deviations, any shape (e.g. :func:`run_scatter`'s per bin).
+
+    Returns
+    -------
+    float
+        The pooled standard deviation, in the units of ``sd``.
+    """
     x = np.asarray(sd, dtype=float)
     x = x[np.isfinite(x)]
     return float(np.sqrt(np.mean(x**2))) if x.size else float("nan")
 
 
 def interval(samples: np.ndarray, level: float, axis: int = 0) -> tuple[np.ndarray, np.ndarray]:
-    """Central interval of probability ``level`` of ``samples`` along ``axis``."""
+    """Central interval of probability ``level`` of ``samples`` along ``axis``.
+
+    Parameters
+    ----------
+    samples : numpy.ndarray
+        Samples (NaN ignored).
+    level : float
+        Probability of the interval, in (0, 1).
+    axis : int
+        Axis of the samples.
+
+    Returns
+    -------
+    lower, upper : numpy.ndarray
+        The ``(1 - level) / 2`` and ``(1 + level) / 2`` quantiles, ``samples``' shape without
+        ``axis``, in the units of ``samples``.
+    """
     a = 0.5 * (1.0 - level)
     with warnings.catch_warnings():
         warnings.simplefilter("ignore", RuntimeWarning)
@@ -127,7 +248,26 @@ def interval(samples: np.ndarray, level: float, axis: int = 0) -> tuple[np.ndarr
 def scatter_noise(
     rng: np.random.Generator, shape: tuple[int, ...], sd: np.ndarray | float, n: int, dof: int
 ) -> np.ndarray:
-    """Samples of the run-to-run scatter of a mean of ``n`` runs: ``sd / sqrt(n) t_dof``."""
+    """Samples of the run-to-run scatter of a mean of ``n`` runs: ``sd / sqrt(n) t_dof``.
+
+    Parameters
+    ----------
+    rng : numpy.random.Generator
+        Random generator.
+    shape : tuple of int
+        Shape of the samples.
+    sd : numpy.ndarray or float
+        One run's scatter (broadcast against ``shape``; NaN counts as 0).
+    n : int
+        Number of runs in the mean (at least 1 is used).
+    dof : int
+        Degrees of freedom of the ``t`` distribution (at least 1 is used).
+
+    Returns
+    -------
+    numpy.ndarray
+        Samples of shape ``shape``, in the units of ``sd``.
+    """
     t = rng.standard_t(max(int(dof), 1), size=shape)
     return np.nan_to_num(np.asarray(sd, dtype=float)) / math.sqrt(max(n, 1)) * t
 
@@ -139,7 +279,20 @@ def form_sd(cal: Mapping[str, Any], quantity: str) -> float:
     residual scale of the log PSD over its fractional-octave bands,
     ``tangential.psd_log_rms_residual``); 0 where the calibration lacks it. A prediction of
     new runs carries it beside the parameters' and the runs' scatter (docs/calibration.md,
-    "Predictive distribution")."""
+    "Predictive distribution").
+
+    Parameters
+    ----------
+    cal : mapping
+        The calibration document (its ``tangential`` block).
+    quantity : str
+        ``"rms"`` or ``"psd"``.
+
+    Returns
+    -------
+    float
+        The model-form standard deviation [natural-log units]; 0 where the calibration lacks it.
+    """
     t = cal.get("tangential", {})
     key, scale = {
         "rms": ("level_log_rms_residual", 0.5),
@@ -161,7 +314,34 @@ def log_interval(
 ) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
     """Predictive interval of ``log`` of a mean of ``n`` runs: ``center`` (..., the model's log
     level) plus the draws' ``shifts`` (draws, ...) plus the scatter. Returns (samples, lower,
-    upper) in log units."""
+    upper) in log units.
+
+    Parameters
+    ----------
+    center : numpy.ndarray
+        The model's log level, shape (...).
+    shifts : numpy.ndarray
+        Each draw's change of the log level, shape (draws, ...) (NaN counts as 0).
+    sd : numpy.ndarray
+        One run's log scatter, broadcast against (...) (:func:`run_scatter`).
+    n : int
+        Number of runs in the mean.
+    dof : int
+        Degrees of freedom of the scatter.
+    level : float
+        Probability of the interval.
+    rng : numpy.random.Generator
+        Random generator.
+    replicates : int
+        Scatter samples per draw.
+
+    Returns
+    -------
+    samples : numpy.ndarray
+        Shape (draws x replicates, ...), natural-log units.
+    lower, upper : numpy.ndarray
+        The central interval of ``samples`` (:func:`interval`), shape (...).
+    """
     s = center[None, ...] + np.nan_to_num(shifts)
     s = np.repeat(s, replicates, axis=0)
     s = s + scatter_noise(rng, s.shape, sd, n, dof)
@@ -206,6 +386,33 @@ def dominant_distribution(
     fmax]``; the maxima are grouped within ``tolerance`` (relative) of each other. Returns
     ``[{frequency, probability}, ...]`` by decreasing probability (the frequency: the group's
     median).
+
+    Parameters
+    ----------
+    psd_draws : numpy.ndarray
+        Every draw's PSD, shape (draws, f) [m2 s-4 Hz-1].
+    f : numpy.ndarray
+        Frequency grid [Hz], shape (f,).
+    fmin, fmax : float
+        The band [Hz] searched for the maximum.
+    sd_db : numpy.ndarray
+        One run's scatter of the PSD level [dB], shape (f,).
+    n : int
+        Number of runs in the mean PSD.
+    dof : int
+        Degrees of freedom of the scatter.
+    rng : numpy.random.Generator
+        Random generator.
+    tolerance : float
+        Relative width of a group of maxima.
+    replicates : int
+        Scatter samples per draw.
+
+    Returns
+    -------
+    list of dict
+        ``{"frequency" [Hz], "probability" [1]}`` per group, by decreasing probability; empty
+        when the band has no frequency or there are no draws.
     """
     band = (f >= fmin) & (f <= fmax)
     if not band.any() or psd_draws.size == 0:
@@ -240,7 +447,21 @@ def within(
 
 
 def branch_summary(p_se: float, p_min: float) -> str:
-    """``quiet``, ``self-excited`` or ``quiet or self-excited, P(self-excited) = 0.4``."""
+    """``quiet``, ``self-excited`` or ``quiet or self-excited, P(self-excited) = 0.4``.
+
+    Parameters
+    ----------
+    p_se : float
+        ``P(self-excited)``.
+    p_min : float
+        Smallest probability of a branch that is reported.
+
+    Returns
+    -------
+    str
+        ``"quiet"`` when ``p_se < p_min``, ``"self-excited"`` when ``p_se > 1 - p_min``, else
+        both branches with ``P(self-excited)``.
+    """
     if p_se < p_min:
         return "quiet"
     if p_se > 1.0 - p_min:
@@ -263,6 +484,26 @@ def stop_base_samples(
     self-excite (``P >= p_min``) the samples are the stops' (the linear response has no limit
     cycle), elsewhere the stops' mean moved by the draws' shifts; both plus the Monte Carlo
     error of the stops' mean (their std / sqrt(stops)). Returns (draws x replicates, bins).
+
+    Parameters
+    ----------
+    sims_log : numpy.ndarray
+        Log RMS of the time-domain stops, shape (stops, bins) [natural log of m s-2].
+    shifts : numpy.ndarray
+        Each draw's analytic change of the log RMS, shape (draws, bins) (NaN counts as 0).
+    p_self_excited : numpy.ndarray
+        ``P(self-excited)`` per bin, shape (bins,).
+    p_min : float
+        Smallest probability of the self-excited branch for which the stops' samples are used.
+    rng : numpy.random.Generator
+        Random generator.
+    replicates : int
+        Samples per draw.
+
+    Returns
+    -------
+    numpy.ndarray
+        Samples of the log RMS, shape (draws x replicates, bins) [natural log of m s-2].
     """
     ns = sims_log.shape[0]
     with warnings.catch_warnings():

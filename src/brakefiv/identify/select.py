@@ -881,6 +881,13 @@ def select_law(
     extra_starts
         law name -> further starting points (law parameters in law order, e.g. a GA's best)
         of the law's own candidate (no parameter held).
+
+    Returns
+    -------
+    Selection
+        Every candidate's fit, the noise model, the held-out scores, the selected law (or
+        ``None`` when no candidate is eligible), the rule with its timings and, with
+        ``intervals``, the selected law's profile intervals.
     """
     import time
 
@@ -1008,7 +1015,27 @@ def bootstrap_samples(
 ) -> NDArray[np.float64]:
     """The selected law's parameter vectors (n_boot, law parameters; held ones at their values)
     refitted on resampled runs or contiguous blocks (the held-out units; whole units keep their
-    noise's correlation)."""
+    noise's correlation).
+
+    Parameters
+    ----------
+    sel : Selection
+        A selection with a selected law (:func:`select_law`).
+    v, y : array_like
+        The velocity and friction the selection was made on (units as in :func:`select_law`).
+    runs : array_like or None
+        Run label of each sample, or ``None`` (contiguous blocks of ``sel.settings.blocks``).
+    n_boot : int
+        Number of bootstrap samples (> 0).
+    rng : numpy.random.Generator
+        Random generator of the resampling.
+
+    Returns
+    -------
+    numpy.ndarray
+        Shape (n_boot, law parameters), in the law's parameter order and units
+        (:meth:`Selection.units`).
+    """
     f = sel.best
     assert f is not None and n_boot > 0
     v = np.asarray(v, dtype=float)

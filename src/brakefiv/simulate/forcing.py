@@ -175,49 +175,73 @@ def runout_response(
 ) -> dict[str, Any]:
     """Simulate the model at constant speed with the clamp force ``F_b (1 + A cos(n omega0 t + phi))``.
 
-    Parameters: ``model`` (normally :func:`brakefiv.simulate.model.rig_model`: the drive holds
-    the flywheel speed); ``friction`` the law with its values (:class:`brakefiv.laws.Friction`,
-    any law of the registry, velocity = sliding speed in m/s) or its config mapping (without
-    ``law``: the Stribeck parameters ``mu_s, mu_k, alpha [s/m], beta [s/m]``); ``speed_kmh`` the
-    vehicle-equivalent speed [km/h] (rig: omega0 = speed / 3.6 / wheel_radius);
-    ``order`` n >= 1; ``amplitude`` A in [0, 1); ``numerics`` the integrator settings;
-    ``duration`` [s] of the run, of which the first ``discard`` [s] are dropped; ``phase``
-    phi [rad]. The run starts on the linear periodic solution (:func:`linear_response`), so
-    only the nonlinear correction has to decay. The line is fitted (:func:`line_fit`) at
-    Omega = n omega0 over the largest whole number of forcing periods that ends at the last
-    sample after ``discard``.
+    The run starts on the linear periodic solution (:func:`linear_response`), so only the
+    nonlinear correction has to decay. The line is fitted (:func:`line_fit`) at Omega = n omega0
+    over the largest whole number of forcing periods that ends at the last sample after
+    ``discard``.
 
-    Returns (floats unless stated):
+    Parameters
+    ----------
+    model : BrakeModel
+        Normally :func:`brakefiv.simulate.model.rig_model` (the drive holds the flywheel speed).
+    friction : Friction or mapping
+        The law with its values (:class:`brakefiv.laws.Friction`, any law of the registry,
+        velocity = sliding speed in m/s) or its config mapping (without ``law``: the Stribeck
+        parameters ``mu_s, mu_k, alpha [s/m], beta [s/m]``).
+    speed_kmh : float
+        The vehicle-equivalent speed [km/h] (rig: omega0 = speed / 3.6 / wheel_radius).
+    order : int
+        n >= 1.
+    amplitude : float
+        A in [0, 1).
+    numerics : Numerics
+        The integrator settings.
+    duration : float
+        [s] of the run, of which the first ``discard`` [s] are dropped.
+    discard : float
+        [s], in [0, duration).
+    phase : float
+        phi [rad].
+    series : bool
+        Also return the time series (below).
 
-    * ``frequency`` n f_rot [Hz]; ``rotation_frequency`` f_rot [Hz]; ``omega0`` [rad/s];
-      ``order`` (int), ``amplitude``, ``phase`` [rad] (the forcing);
-    * ``torque_ripple`` [1], ``torque_phase`` [rad]: friction torque n_f r F_b(t) mu(v_r),
-      line amplitude relative to its mean, phase relative to the forcing (positive: leads);
-      ``mean_torque`` [N m];
-    * ``power_ripple`` [1], ``power_phase`` [rad], ``mean_power`` [W]: friction power =
-      friction torque x disc angular speed (omega0 + theta1'), the rig's definition;
-    * ``shaft_torque_ripple`` [1], ``shaft_torque_phase`` [rad]: torque in the disc-flywheel
-      shaft T0 - k2 q - c2 (w1 - w2) (q measured from the static twist -T0/k2), relative to
-      the mean torque T0 (what a shaft torque transducer would record);
-    * ``pad_acceleration_amplitude`` [m s-2], ``pad_acceleration_phase`` [rad]: pad
-      tangential acceleration z'' (absolute);
-    * ``quasi_static_ripple`` = A (ripple of every torque/power channel when the forcing is
-      far below the modes); ``quasi_static_pad_acceleration`` = Omega^2 F_b mu0 A / k1
-      [m s-2] (pad following the friction force statically);
-    * ``linear_*``: the same eight amplitude/phase quantities from :func:`linear_response`;
-    * ``growth_rate`` [1/s] and ``linearly_stable`` (bool): stability of steady sliding; if
-      unstable, a self-excited oscillation adds to the forced line;
-    * ``torque_residual`` [1]: RMS of the friction-torque residual after the line fit relative
-      to the mean torque (non-sinusoidal content: harmonics, self-excitation);
-    * ``periods`` (int), ``fit_span`` [s]: forcing periods and time used by the fit;
-      ``steps``, ``rejected`` (int): integrator statistics;
-    * with ``series=True`` also ``t`` [s], ``torque`` [N m], ``power`` [W],
-      ``pad_acceleration`` [m s-2], ``clamp_force`` [N] (numpy arrays over the whole run).
+    Returns
+    -------
+    dict
+        Floats unless stated:
 
-    Raises :class:`~brakefiv.simulate.model.ForcingError` (a ValueError and ConfigError)
-    naming the input for order < 1, amplitude outside [0, 1), non-finite or non-positive
-    speed, duration or numerics, ``discard`` outside [0, duration), fewer than one forcing
-    period after ``discard``, or a missing friction key.
+        * ``frequency`` n f_rot [Hz]; ``rotation_frequency`` f_rot [Hz]; ``omega0`` [rad/s];
+          ``order`` (int), ``amplitude``, ``phase`` [rad] (the forcing);
+        * ``torque_ripple`` [1], ``torque_phase`` [rad]: friction torque n_f r F_b(t) mu(v_r),
+          line amplitude relative to its mean, phase relative to the forcing (positive: leads);
+          ``mean_torque`` [N m];
+        * ``power_ripple`` [1], ``power_phase`` [rad], ``mean_power`` [W]: friction power =
+          friction torque x disc angular speed (omega0 + theta1'), the rig's definition;
+        * ``shaft_torque_ripple`` [1], ``shaft_torque_phase`` [rad]: torque in the disc-flywheel
+          shaft T0 - k2 q - c2 (w1 - w2) (q measured from the static twist -T0/k2), relative to
+          the mean torque T0 (what a shaft torque transducer would record);
+        * ``pad_acceleration_amplitude`` [m s-2], ``pad_acceleration_phase`` [rad]: pad
+          tangential acceleration z'' (absolute);
+        * ``quasi_static_ripple`` = A (ripple of every torque/power channel when the forcing is
+          far below the modes); ``quasi_static_pad_acceleration`` = Omega^2 F_b mu0 A / k1
+          [m s-2] (pad following the friction force statically);
+        * ``linear_*``: the same eight amplitude/phase quantities from :func:`linear_response`;
+        * ``growth_rate`` [1/s] and ``linearly_stable`` (bool): stability of steady sliding; if
+          unstable, a self-excited oscillation adds to the forced line;
+        * ``torque_residual`` [1]: RMS of the friction-torque residual after the line fit
+          relative to the mean torque (non-sinusoidal content: harmonics, self-excitation);
+        * ``periods`` (int), ``fit_span`` [s]: forcing periods and time used by the fit;
+          ``steps``, ``rejected`` (int): integrator statistics;
+        * with ``series=True`` also ``t`` [s], ``torque`` [N m], ``power`` [W],
+          ``pad_acceleration`` [m s-2], ``clamp_force`` [N] (numpy arrays over the whole run).
+
+    Raises
+    ------
+    ForcingError
+        :class:`~brakefiv.simulate.model.ForcingError` (a ValueError and ConfigError) naming
+        the input for order < 1, amplitude outside [0, 1), non-finite or non-positive speed,
+        duration or numerics, ``discard`` outside [0, duration), fewer than one forcing period
+        after ``discard``, or a missing friction key.
     """
     fr = _friction(friction)
     speed, n, a, ph = _check_common(speed_kmh, order, amplitude, phase)

@@ -1280,6 +1280,25 @@ def best_set(datasets: list[xr.Dataset], cfg: dict[str, Any]) -> dict[str, Any]:
     1 of ``candidates`` sets; ``claims``: per claim id whether it holds in the set and the share
     of the reading's valid sets in which it holds; ``sustained_sets``: per condition
     ``"<temperature>@<speed>"`` how many valid sets are sustained there.
+
+    Parameters
+    ----------
+    datasets : list of xarray.Dataset
+        The per-reading datasets (:func:`open_readings`); the adopted reading's must be among
+        them.
+    cfg : dict
+        The ``simulate`` config section (``plausible``, ``claims``, ``train``).
+
+    Returns
+    -------
+    dict
+        The chosen set (keys above; ``sample`` its index in the reading, ``parameters`` its
+        values of :data:`PARAMETERS`).
+
+    Raises
+    ------
+    ConfigError
+        The adopted reading is not among ``datasets``, or none of its sets has steady braking.
     """
     name = adopted_reading(cfg)
     ds = next((d for d in datasets if d.attrs.get("reading") == name), None)
@@ -1534,6 +1553,30 @@ def best_runs(
     (:func:`brakefiv.simulate.kernel.integrate`) over ``plausible.run.duration`` from the same
     starts. ``drawn`` names the start whose record a figure draws: the stuck start where it is
     sustained, else the perturbed start.
+
+    Parameters
+    ----------
+    table1 : pandas.DataFrame
+        Paper A's Table 1 (:func:`read_table1`).
+    cfg : dict
+        The ``simulate`` config section (``plausible``, ``constant``, ``claims``).
+    best : dict
+        The chosen set (:func:`best_set`).
+    path : str
+        The Table 1 file, named in errors.
+
+    Returns
+    -------
+    xarray.Dataset
+        The signals of :data:`SIGNALS` on (temperature, start, time, speed), the batched runs'
+        verdicts and measures, and the set's choice, claims and parameters as attributes.
+
+    Raises
+    ------
+    ConfigError
+        The set has no steady braking at any condition.
+    InputDataError
+        Table 1 lacks a parameter of a temperature (:func:`table1_laws`).
     """
     pc = cfg["plausible"]
     rd = reading_by_name(pc, best["reading"])
