@@ -1050,7 +1050,7 @@ def _drag_run_variables(rows: list[dict[str, Any]], m_arr: np.ndarray) -> dict[s
 def _drag_level_variables(rows: list[dict[str, Any]], lvl: str) -> dict[str, Any]:
     """Predictive distribution of ``drags.nc``: probability of self-excitation and the
     predicted levels with their intervals per branch, and the analysed durations."""
-    return {
+    out: dict[str, Any] = {
         "p_self_excited": (
             "drag_speed",
             np.array([r["pred"]["p_self_excited"] for r in rows]),
@@ -1060,60 +1060,31 @@ def _drag_level_variables(rows: list[dict[str, Any]], lvl: str) -> dict[str, Any
                 "(calibration draws)",
             },
         ),
-        "level_quiet_db": (
-            "drag_speed",
-            _branch_field(rows, "quiet", "level_db"),
-            {
-                "units": "dB re 1 m s-2",
-                "long_name": "predicted mean of 20 log10 RMS over the measured runs, quiet branch",
-            },
-        ),
-        "level_quiet_lower_db": (
-            "drag_speed",
-            _branch_field(rows, "quiet", "interval_db", 0),
-            {
-                "units": "dB re 1 m s-2",
-                "long_name": f"lower end of the {lvl} predictive interval, quiet branch",
-            },
-        ),
-        "level_quiet_upper_db": (
-            "drag_speed",
-            _branch_field(rows, "quiet", "interval_db", 1),
-            {
-                "units": "dB re 1 m s-2",
-                "long_name": f"upper end of the {lvl} predictive interval, quiet branch",
-            },
-        ),
-        "level_self_excited_db": (
-            "drag_speed",
-            _branch_field(rows, "self-excited", "level_db"),
-            {
-                "units": "dB re 1 m s-2",
-                "long_name": "predicted mean of 20 log10 RMS over the measured runs, self-excited branch",
-            },
-        ),
-        "level_self_excited_lower_db": (
-            "drag_speed",
-            _branch_field(rows, "self-excited", "interval_db", 0),
-            {
-                "units": "dB re 1 m s-2",
-                "long_name": f"lower end of the {lvl} predictive interval, self-excited branch",
-            },
-        ),
-        "level_self_excited_upper_db": (
-            "drag_speed",
-            _branch_field(rows, "self-excited", "interval_db", 1),
-            {
-                "units": "dB re 1 m s-2",
-                "long_name": f"upper end of the {lvl} predictive interval, self-excited branch",
-            },
-        ),
-        "record_duration": (
-            "drag_speed",
-            _col(rows, "duration"),
-            {"units": "s", "long_name": "analysed duration of a measured drag run"},
-        ),
     }
+    for branch, label in (("quiet", "quiet"), ("self-excited", "self_excited")):
+        out[f"level_{label}_db"] = (
+            "drag_speed",
+            _branch_field(rows, branch, "level_db"),
+            {
+                "units": "dB re 1 m s-2",
+                "long_name": f"predicted mean of 20 log10 RMS over the measured runs, {branch} branch",
+            },
+        )
+        for end, k in (("lower", 0), ("upper", 1)):
+            out[f"level_{label}_{end}_db"] = (
+                "drag_speed",
+                _branch_field(rows, branch, "interval_db", k),
+                {
+                    "units": "dB re 1 m s-2",
+                    "long_name": f"{end} end of the {lvl} predictive interval, {branch} branch",
+                },
+            )
+    out["record_duration"] = (
+        "drag_speed",
+        _col(rows, "duration"),
+        {"units": "s", "long_name": "analysed duration of a measured drag run"},
+    )
+    return out
 
 
 def simulate_drags(
