@@ -12,8 +12,12 @@ the benchmark counts how often the measurement lies inside its predictive interv
 * ``stop bin``: the held-out runs' mean RMS per speed bin (every bin of every stop);
 * ``drag level``: the drag runs' mean of 20 log10 RMS against the interval of the branch that
   holds it (the measured drag counted once, at every speed and temperature);
-* ``stop RMSE``: the held-out RMSE / range inside the predictive interval of that score;
+* ``stop RMSE``: the held-out RMSE / range inside the predictive interval of that score (and how
+  often it lies below, above it);
 * ``PSD band``: |measured - predicted| band level below its predictive bound;
+* ``dominant frequency, stop`` / ``drag``: the measured dominant frequency within
+  ``frequency_tolerance`` of a plausible predicted peak; its nominal coverage (``nominal`` in the
+  summary) is the predicted probability mass of those peaks, averaged over the cases;
 * ``stability``: the self-excited drags (measured 15 dB above the quiet ones at the same
   temperature) predicted with P(self-excited) >= 0.5, and the quiet ones with P < 0.5.
 
@@ -194,6 +198,25 @@ def splits(results: Path, campaign_name: str, seed: int, cfg_all: dict, work: Pa
     return docs, dict(cpu)
 
 
+def _set_mass(c: dict, v: dict) -> float:
+    """Predicted probability that the measured dominant frequency is one of the plausible peaks
+    of criterion ``c`` (the nominal coverage of that prediction set)."""
+    p_min = float(v["branch_min_probability"])
+    pks = c.get("predicted") or []
+    if "p_self_excited" not in c:
+        return float(sum(p["probability"] for p in pks if p["probability"] >= p_min))
+    pse = float(c["p_self_excited"] or 0.0)
+    w = {"self-excited": pse, "quiet": 1.0 - pse}
+    tot = 0.0
+    for p in pks:
+        m = p["probability"] * w.get(p.get("branch"), 1.0)
+        tot += m if m >= p_min else 0.0
+    return float(tot)
+
+
+masses: dict[str, list[float]] = defaultdict(list)
+
+
 def score(docs: dict) -> dict[str, list[bool]]:
     hits: dict[str, list[bool]] = defaultdict(list)
     for d in docs.values():
@@ -211,6 +234,16 @@ def score(docs: dict) -> dict[str, list[bool]]:
         crit = {c["id"]: c for c in v["criteria"]}
         head = crit["stop_rms_nrmse_range"]
         hits["stop RMSE"].append(bool(head["interval"][0] <= head["value"] <= head["interval"][1]))
+        hits["stop RMSE, below its interval"].append(bool(head["value"] < head["interval"][0]))
+        hits["stop RMSE, above its interval"].append(bool(head["value"] > head["interval"][1]))
+        for cid, c in crit.items():
+            if cid == "stop_dominant_frequency" or cid.startswith("drag_frequency_v"):
+                # the prediction set: the plausible peaks (probability of being dominant, times the
+                # branch's for a drag, >= branch_min_probability) within frequency_tolerance; its
+                # nominal coverage is its predicted probability mass
+                kind = "stop" if cid.startswith("stop") else "drag"
+                hits[f"dominant frequency, {kind}"].append(bool(c["inside_interval"]))
+                masses[f"dominant frequency, {kind}"].append(_set_mass(c, v))
         for cid, c in crit.items():
             if cid.startswith("stop_psd_band_"):
                 hits["PSD band"].append(bool(c["value"] <= c["interval"][1]))
@@ -273,6 +306,8 @@ def write(args: argparse.Namespace, level: float, hits: dict, per_seed: list, cp
         n, m = len(v), int(np.sum(v))
         lo, hi = wilson(m, n)
         summary[k] = {"covered": m, "n": n, "coverage": m / n if n else math.nan, "wilson95": [lo, hi]}
+        if masses.get(k):
+            summary[k]["nominal"] = float(np.mean(masses[k]))
         if final:
             print(f"{k}: {m}/{n} = {m / n:.3f} (Wilson 95 % {lo:.3f}-{hi:.3f}), nominal {level:g}")
     done = len(per_seed)

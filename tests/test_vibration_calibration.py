@@ -606,3 +606,72 @@ def test_parameter_draws_carry_the_training_means_run_level_scatter(synthetic, t
     curv = np.array(cal["draws"]["curvature_covariance"])
     i = names.index("log_level_1")
     assert math.sqrt(curv[i, i]) < 0.7 * math.sqrt(np.array(cal["draws"]["covariance"])[i, i])
+
+
+def test_heldout_mean_scatter_has_the_run_level_and_the_independent_part():
+    """The held-out score's scatter term: a run level common to every bin (t with the runs'
+    degrees of freedom) plus an independent part per bin, each from the training runs."""
+    rng = np.random.default_rng(3)
+    log_runs = rng.normal(0.0, 0.1, (6, 1)) + rng.normal(0.0, 0.04, (6, 40))
+    z = P.heldout_mean_scatter(np.random.default_rng(0), 100_000, log_runs, 4)
+    dev = log_runs - log_runs.mean(axis=0)
+    level = dev.mean(axis=1)
+    sd_level = np.std(level, ddof=1)
+    sd_bin = np.sqrt(np.sum((dev - level[:, None]) ** 2, axis=0) / 5)
+    common = z.mean(axis=1)  # the independent part averages out over 40 bins
+    assert np.std(common) == pytest.approx(sd_level / 2.0 * math.sqrt(5 / 3), rel=0.05)
+    # each bin: the level's t_5 variance plus its own independent part (chi2 scale with 195 dof)
+    total = np.sqrt(sd_level**2 * 5 / 3 + sd_bin**2 * 195 / 193) / 2.0
+    np.testing.assert_allclose(np.std(z, axis=0), total, rtol=0.03)
+    assert P.independent_scatter(np.exp(log_runs)) == pytest.approx(P.pooled(sd_bin), rel=1e-12)
+    # the fit's residual beyond the training mean's own scatter is the model's error
+    cal = {"tangential": {"level_log_rms_residual": 0.1}}
+    assert P.form_sd(cal, "rms") == pytest.approx(0.05)
+    assert P.form_sd(cal, "rms", 0.03) == pytest.approx(0.04)
+    assert P.form_sd(cal, "rms", 0.06) == 0.0
+    assert P.form_sd(cal, "rms", float("nan")) == pytest.approx(0.05)
+
+
+@pytest.mark.parametrize(
+    "level_sd, bin_sd",
+    [(0.1, 0.05), (0.0, 0.15)],
+    ids=["run-level scatter dominates", "independent bins"],
+)
+def test_heldout_score_interval_covers_with_few_training_runs(level_sd, bin_sd):
+    """The RMSE score's predictive interval (validate._synthetic_heldout's construction) on a
+    Gaussian toy with 4 training and 4 held-out runs over 22 bins: within a few points of its
+    nominal 90 % whether a run's level scatters as a whole or the bins independently. Neither
+    earlier construction is: a bootstrap of the 4 training runs for the held-out means
+    under-covers with a run level, and one multivariate-t scale for all bins over-covers with
+    independent bins (the second generator's case: there the misses fell below the interval)."""
+    rng = np.random.default_rng(1)
+    nt = nh = 4
+    k, trials = 2000, 300
+    hits = dict.fromkeys(("bootstrap", "one t scale", "two-level"), 0)
+    for _ in range(trials):
+        runs = np.exp(
+            rng.normal(0.0, level_sd, (nt + nh, 1))
+            + rng.normal(0.0, bin_sd, (nt + nh, 22))
+            + np.linspace(0, 1, 22)
+        )
+        tr, he = runs[:nt], runs[nt:]
+        model = tr.mean(axis=0)  # the fit to the training mean
+        value = np.sqrt(np.mean((model - he.mean(axis=0)) ** 2))
+        base = np.log(tr[rng.integers(0, nt, (k, nt))].mean(axis=1)) - np.log(model)  # parameters' bootstrap
+        lt = np.log(tr)
+        r = (rng.standard_normal((k, nt)) @ (lt - lt.mean(axis=0))) / math.sqrt(nt - 1)
+        eps = {
+            "bootstrap": np.log(tr[rng.integers(0, nt, (k, nh))].mean(axis=1)) - np.log(model),
+            "one t scale": r * np.sqrt((nt - 1) / rng.chisquare(nt - 1, (k, 1))) / math.sqrt(nh),
+            "two-level": P.heldout_mean_scatter(rng, k, lt, nh),
+        }
+        for name, e in eps.items():
+            d = np.sqrt(np.mean((model * (1.0 - np.exp(base + e))) ** 2, axis=1))
+            lo, hi = P.interval(d, 0.9)
+            hits[name] += bool(lo <= value <= hi)
+    cover = {n: h / trials for n, h in hits.items()}
+    assert 0.85 <= cover["two-level"] <= 0.97, cover
+    if level_sd > 0:
+        assert cover["bootstrap"] < 0.87, cover
+    else:
+        assert cover["one t scale"] > 0.98, cover

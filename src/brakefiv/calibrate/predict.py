@@ -42,6 +42,8 @@ __all__ = [
     "pooled",
     "interval",
     "scatter_noise",
+    "independent_scatter",
+    "heldout_mean_scatter",
     "form_sd",
     "log_interval",
     "peaks",
@@ -272,7 +274,93 @@ def scatter_noise(
     return np.nan_to_num(np.asarray(sd, dtype=float)) / math.sqrt(max(n, 1)) * t
 
 
-def form_sd(cal: Mapping[str, Any], quantity: str) -> float:
+def _level_and_bins(x: np.ndarray) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+    """Each run's common deviation (runs,), the independent scatter per bin (bins,) and the
+    finite runs per bin, of the log values ``x`` (runs, bins)."""
+    ok = np.isfinite(x)
+    m = ok.sum(axis=0)
+    with warnings.catch_warnings():
+        warnings.simplefilter("ignore", RuntimeWarning)
+        dev = x - np.nanmean(x, axis=0)
+        level = np.nanmean(np.where(m >= 2, dev, np.nan), axis=1)
+        resid = dev - level[:, None]
+        sd_bin = np.sqrt(np.nansum(resid**2, axis=0) / np.maximum(m - 1, 1))
+    return level, np.where(m >= 2, sd_bin, np.nan), m
+
+
+def independent_scatter(values: np.ndarray) -> float:
+    """One run's scatter of the log of ``values`` (runs, bins) that is independent from bin to
+    bin: what remains after each run's common level (pooled over the bins, natural-log units;
+    NaN with fewer than two runs). The training mean's part of it, this over ``sqrt(runs)``, is
+    what a smooth model cannot follow (:func:`form_sd`).
+
+    Parameters
+    ----------
+    values : numpy.ndarray
+        Positive values, shape (runs, bins) (non-positive and NaN entries are left out).
+
+    Returns
+    -------
+    float
+        The pooled independent scatter [natural-log units].
+    """
+    with warnings.catch_warnings():
+        warnings.simplefilter("ignore", RuntimeWarning)
+        x = np.log(np.where(np.asarray(values) > 0, values, np.nan))
+    return pooled(_level_and_bins(x)[1])
+
+
+def heldout_mean_scatter(
+    rng: np.random.Generator, k: int, log_runs: np.ndarray, n: int, fill_sd: float = 0.0
+) -> np.ndarray:
+    """``k`` samples of the run-to-run scatter of a mean of ``n`` new runs over all bins at once
+    (the held-out curve of a score such as the RMSE over the speed bins).
+
+    Two components, estimated from the training runs ``log_runs`` (runs, bins): a **run level**
+    common to every bin (each run's mean deviation from the runs' mean; a run's level scatters as
+    a whole) and an **independent** part per bin (what remains). A new mean's noise is the
+    level's ``sd_level / sqrt(n) t_(runs - 1)``, one per sample and common to all bins, plus
+    per bin ``sd_bin / sqrt(n)`` times a normal deviate, scaled by one ``sqrt(d / chi2_d)`` per
+    sample with the pooled degrees of freedom ``d = (runs - 1) (bins - 1)``. Neither a bootstrap of
+    few runs (no ``t`` tails, variance shrunk by ``(runs - 1) / runs``: under-covers when the level
+    dominates) nor one ``t`` scale for all bins (the score of independent bins is then far more
+    spread than a mean of many bins is: over-covers, misses below) has the score's distribution
+    (docs/calibration.md, "Coverage over seeds").
+
+    Parameters
+    ----------
+    rng : numpy.random.Generator
+        Random generator.
+    k : int
+        Number of samples.
+    log_runs : numpy.ndarray
+        Natural log of one value per run and bin, shape (runs, bins) (NaN: the run lacks it).
+    n : int
+        Number of runs in the mean (at least 1 is used).
+    fill_sd : float
+        One run's independent scatter used in bins with fewer than two finite runs.
+
+    Returns
+    -------
+    numpy.ndarray
+        Samples of shape (k, bins), natural-log units.
+    """
+    x = np.asarray(log_runs, dtype=float)
+    nr = x.shape[0]
+    level, sd_bin, m = _level_and_bins(x)
+    level = level[np.isfinite(level)]
+    sd_level = float(np.std(level, ddof=1)) if level.size > 1 else 0.0
+    sd_bin = np.where(m >= 2, sd_bin, float(np.nan_to_num(fill_sd)))
+    nb = int(np.sum(m >= 2))
+    dof_level = max(int(level.size) - 1, 1)
+    dof_bin = max((max(nr, 2) - 1) * max(nb - 1, 1), 1)
+    common = sd_level * rng.standard_t(dof_level, size=(k, 1))
+    scale = np.sqrt(dof_bin / rng.chisquare(dof_bin, size=(k, 1)))
+    indep = sd_bin[None, :] * rng.standard_normal((k, x.shape[1])) * scale
+    return (common + indep) / math.sqrt(max(n, 1))
+
+
+def form_sd(cal: Mapping[str, Any], quantity: str, noise_sd: float = 0.0) -> float:
     """The model-form error of the calibration in natural-log units, from its fit to the
     training runs: ``rms`` the log RMS of a speed bin (half the fit's residual scale of log
     rms^2, ``tangential.level_log_rms_residual``), ``psd`` the log PSD of a band (the fit's
@@ -281,12 +369,21 @@ def form_sd(cal: Mapping[str, Any], quantity: str) -> float:
     new runs carries it beside the parameters' and the runs' scatter (docs/calibration.md,
     "Predictive distribution").
 
+    The fit's residual holds the training mean's own scatter besides the model's error; with
+    ``noise_sd`` (that scatter's expected scale in the residual, e.g. the training runs'
+    :func:`independent_scatter` over ``sqrt(runs)``) only the excess is the model's:
+    ``sqrt(max(residual^2 - noise_sd^2, 0))``. Otherwise the new runs' scatter would be counted
+    twice (docs/calibration.md, "Coverage over seeds").
+
     Parameters
     ----------
     cal : mapping
         The calibration document (its ``tangential`` block).
     quantity : str
         ``"rms"`` or ``"psd"``.
+    noise_sd : float
+        Expected scale of the training mean's scatter in the fit's residual [natural-log units
+        of ``quantity``]; 0 (default) keeps the whole residual; NaN counts as 0.
 
     Returns
     -------
@@ -299,7 +396,10 @@ def form_sd(cal: Mapping[str, Any], quantity: str) -> float:
         "psd": ("psd_log_rms_residual", 1.0),
     }[quantity]
     v = t.get(key)
-    return scale * float(v) if isinstance(v, int | float) and math.isfinite(v) else 0.0
+    if not (isinstance(v, int | float) and math.isfinite(v)):
+        return 0.0
+    noise = float(noise_sd) if math.isfinite(float(noise_sd)) else 0.0
+    return math.sqrt(max((scale * float(v)) ** 2 - noise**2, 0.0))
 
 
 def log_interval(

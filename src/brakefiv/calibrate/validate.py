@@ -504,8 +504,9 @@ def _synthetic_heldout(
     cal: Mapping[str, Any],
 ) -> np.ndarray:
     """Synthetic held-out mean RMS curves (one per calibration draw): the simulated stops moved
-    by each draw's analytic change, times the scatter of means of ``n_held`` training runs
-    resampled around the training mean and the fit's model-form error per bin."""
+    by each draw's analytic change, times the scatter of a mean of ``n_held`` new runs
+    (:func:`brakefiv.calibrate.predict.heldout_mean_scatter` of the training runs) and the fit's
+    model-form error per bin."""
     with np.errstate(divide="ignore", invalid="ignore"):
         shift = np.log(an["rms"]) - np.log(an0["rms"])
         sims_log = (
@@ -515,12 +516,15 @@ def _synthetic_heldout(
         )
     pse = st["p_self_excited"].values if "p_self_excited" in st else np.zeros(train_curve.size)
     base = P.stop_base_samples(sims_log, shift, pse, p_min, gen, replicates=1)
+    # the scatter of a mean of n_held new runs over all bins: the training runs' run level
+    # (common to every bin) and independent part per bin (predict.heldout_mean_scatter)
     with np.errstate(divide="ignore", invalid="ignore"):
-        eps = np.log(_resampled_means(rms_runs[rows_t], max(n_held, 1), base.shape[0], gen)) - np.log(
-            train_curve
-        )
-    # plus the model-form error of the fit, per bin (predict.form_sd)
-    form = P.form_sd(cal, "rms") * gen.standard_normal(base.shape)
+        log_train = np.log(np.where(rms_runs[rows_t] > 0, rms_runs[rows_t], np.nan))
+    sd_b, _ = P.run_scatter(rms_runs[rows_t])
+    eps = P.heldout_mean_scatter(gen, base.shape[0], log_train, max(n_held, 1), P.pooled(sd_b))
+    # plus the model-form error of the fit beyond the training mean's own scatter, per bin
+    noise = P.independent_scatter(rms_runs[rows_t]) / math.sqrt(max(rows_t.size, 1))
+    form = P.form_sd(cal, "rms", noise) * gen.standard_normal(base.shape)
     synth = np.exp(base + np.nan_to_num(eps) + form)
     return synth
 
