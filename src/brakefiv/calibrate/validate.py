@@ -164,8 +164,9 @@ def _rms_criteria(
                     "normalisation)"
                 )
                 + f"; interval: the score's {100 * level:g} % predictive interval (calibration draws "
-                "with the parameters' bootstrap over the training runs, held-out means resampled from "
-                "the training runs, the fit's model-form error)",
+                "with the parameters' bootstrap over the training runs, the held-out mean's scatter "
+                "from the training runs' run level and independent bins, the fit's model-form error "
+                "beyond the training mean's own scatter)",
             )
         )
     return crit
