@@ -19,8 +19,10 @@ Each criterion carries the nulls fitted on the training runs and scored on the s
 data: zero, the training runs' constant mean level, their mean curve copied, and ``a + b
 exp(-v / c)`` in speed (the drags: the training stops' values at the drag's speed); a model
 must beat the strongest of them. ``interval`` is the value's predictive interval: the
-distribution of the score if the world were the model (the draws, and held-out means
-resampled from the training runs for the run-to-run scatter).
+distribution of the score if the world were the model (the draws, the held-out mean's
+run-to-run scatter from the training runs: for the RMS score their run level and independent
+bins, :func:`brakefiv.calibrate.predict.heldout_mean_scatter`; for the PSD bands resampled
+runs; and the fit's model-form error beyond the training mean's own scatter).
 """
 
 from __future__ import annotations
