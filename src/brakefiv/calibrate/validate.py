@@ -22,7 +22,7 @@ must beat the strongest of them. ``interval`` is the value's predictive interval
 distribution of the score if the world were the model (the draws, the held-out mean's
 run-to-run scatter from the training runs: for the RMS score their run level and independent
 bins, :func:`brakefiv.calibrate.predict.heldout_mean_scatter`; for the PSD bands resampled
-runs; and the fit's model-form error beyond the training mean's own scatter).
+runs; and the fit's model-form error, for the RMS beyond the training mean's own scatter).
 """
 
 from __future__ import annotations
