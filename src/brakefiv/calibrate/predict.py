@@ -43,6 +43,7 @@ __all__ = [
     "interval",
     "scatter_noise",
     "independent_scatter",
+    "training_mean_noise",
     "heldout_mean_scatter",
     "form_sd",
     "log_interval",
@@ -308,6 +309,24 @@ def independent_scatter(values: np.ndarray) -> float:
         warnings.simplefilter("ignore", RuntimeWarning)
         x = np.log(np.where(np.asarray(values) > 0, values, np.nan))
     return pooled(_level_and_bins(x)[1])
+
+
+def training_mean_noise(values: np.ndarray) -> float:
+    """The bin-to-bin scatter of the mean of the runs ``values`` (runs, bins) [natural-log units]:
+    :func:`independent_scatter` over ``sqrt(runs)``, the part of a smooth model's residual on
+    that mean which is the runs' scatter, not the model's error (``noise_sd`` of :func:`form_sd`).
+
+    Parameters
+    ----------
+    values : numpy.ndarray
+        Positive values, shape (runs, bins) (non-positive and NaN entries are left out).
+
+    Returns
+    -------
+    float
+        The scatter of the runs' mean [natural-log units].
+    """
+    return independent_scatter(values) / math.sqrt(max(np.shape(values)[0], 1))
 
 
 def heldout_mean_scatter(

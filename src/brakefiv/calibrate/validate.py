@@ -526,8 +526,7 @@ def _synthetic_heldout(
     sd_b, _ = P.run_scatter(rms_runs[rows_t])
     eps = P.heldout_mean_scatter(gen, base.shape[0], log_train, max(n_held, 1), P.pooled(sd_b))
     # plus the model-form error of the fit beyond the training mean's own scatter, per bin
-    noise = P.independent_scatter(rms_runs[rows_t]) / math.sqrt(max(rows_t.size, 1))
-    form = P.form_sd(cal, "rms", noise) * gen.standard_normal(base.shape)
+    form = P.form_sd(cal, "rms", P.training_mean_noise(rms_runs[rows_t])) * gen.standard_normal(base.shape)
     synth = np.exp(base + np.nan_to_num(eps) + form)
     return synth
 

@@ -223,7 +223,7 @@ def stop_prediction(
     with np.errstate(invalid="ignore"):
         out["p_self_excited"] = np.mean(an["zeta_min"] < 0.0, axis=0)
     base = P.stop_base_samples(sims_log, shifts, out["p_self_excited"], p_min, gen)
-    form = P.form_sd(cal, "rms", P.independent_scatter(rms_train) / math.sqrt(max(rows.size, 1)))
+    form = P.form_sd(cal, "rms", P.training_mean_noise(rms_train))
     for key, n in (("heldout", n_held), ("run", 1)):
         s = base + P.scatter_noise(gen, base.shape, sd_b, n, dof) + form * gen.standard_normal(base.shape)
         lo, hi = P.interval(s, level)
