@@ -16,7 +16,7 @@ from brakefiv.diagnose.fade import energy_state
 from brakefiv.diagnose.friction import ExtendedLaw, fit_friction
 from brakefiv.diagnose.heldout import paired_gain
 from brakefiv.diagnose.memory import first_order_lag
-from brakefiv.diagnose.series import condition_from_dataset
+from brakefiv.diagnose.series import condition_from_dataset, nan_as_zero
 from brakefiv.diagnose.viscous import VISCOUS
 from brakefiv.errors import InputDataError
 from brakefiv.io import write_json, write_netcdf
@@ -110,6 +110,18 @@ def test_first_order_lag_and_energy_state_are_exact():
     assert np.allclose(y[0, 100:], 1 - np.exp(-(k + 1) * dt / 0.2), atol=1e-12)
     q = energy_state(np.full((1, 100), 1000.0), dt, 1e12)
     assert q[0, -1] == pytest.approx(1.0, rel=1e-6)  # 1 kW for 1 s = 1 kJ
+
+
+def test_nan_as_zero_is_nan_to_num():
+    """The fits' cheap NaN filling gives numpy's values, NaN, infinities and all; a finite array
+    is passed through unchanged, and a NaN inside a run is read as zero by the energy state."""
+    x = np.array([[1.0, np.nan, -np.inf, np.inf, 2.5]])
+    assert np.array_equal(nan_as_zero(x), np.nan_to_num(x))
+    y = np.arange(6.0).reshape(2, 3)
+    assert nan_as_zero(y) is y
+    p = np.full((1, 100), 1000.0)
+    p[0, 50:] = np.nan
+    assert energy_state(p, 0.01, 1e12)[0, -1] == pytest.approx(0.5, rel=1e-6)
 
 
 def test_stribeck_limits():

@@ -21,7 +21,7 @@ import numpy as np
 
 from brakefiv.diagnose.candidates import FrictionCause, Programme, across_run_z, make_test, ols_slope
 from brakefiv.diagnose.friction import Parameter
-from brakefiv.diagnose.series import Condition
+from brakefiv.diagnose.series import Condition, nan_as_zero
 
 __all__ = ["FADE", "ThermalFadeCause", "energy_state"]
 
@@ -30,7 +30,7 @@ def energy_state(power: np.ndarray, dt: float, tau_thermal: float) -> np.ndarray
     """Lumped thermal state Q [kJ] of dQ/dt = P - Q/tau along axis 1 (P [W], NaN read as 0)."""
     from scipy.signal import lfilter
 
-    p = np.nan_to_num(np.asarray(power, dtype=float)) * 1e-3
+    p = nan_as_zero(power) * 1e-3
     decay = np.exp(-dt / tau_thermal)
     return lfilter([dt], [1.0, -decay], p, axis=-1)
 
@@ -54,9 +54,9 @@ class ThermalFadeCause(FrictionCause):
 
     def apply(self, s, params, cond: Condition, use_disc_temperature: bool) -> np.ndarray:
         if use_disc_temperature and cond.disc_temperature is not None:
-            rise = np.nan_to_num(cond.disc_temperature) - cond.ambient_temperature
+            rise = cond.disc_temperature_filled - cond.ambient_temperature
             return s * (1.0 - params["gamma"] * rise)
-        return s * (1.0 - params["kappa"] * energy_state(cond.power, cond.dt, params["tau_thermal"]))
+        return s * (1.0 - params["kappa"] * energy_state(cond.power_filled, cond.dt, params["tau_thermal"]))
 
     def probe_params(self, parameter: str, value: float, use_disc_temperature: bool) -> dict[str, float]:
         if use_disc_temperature:

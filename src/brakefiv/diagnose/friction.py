@@ -159,7 +159,7 @@ class ExtendedLaw:
 
     def predict(self, params: Mapping[str, float], cond: Condition) -> np.ndarray:
         """Predicted mu (run, t) of every run of ``cond``."""
-        s = self.steady_curve(params, np.nan_to_num(cond.v))
+        s = self.steady_curve(params, cond.v_filled)
         for t in self.terms:
             s = t.apply(s, params, cond, self.use_disc_temperature)
         return s
@@ -270,7 +270,7 @@ def window_noise_variance(conds: Sequence[Condition]) -> float:
     num, den = 0.0, 0
     for c in conds:
         both = c.mask[:, 1:] & c.mask[:, :-1]
-        d = np.diff(np.nan_to_num(c.mu), axis=1)[both]
+        d = np.diff(c.mu_filled, axis=1)[both]
         num += float(np.sum(d**2))
         den += int(d.size)
     return num / (2.0 * den) if den else 1e-6
@@ -333,12 +333,16 @@ def _residual_function(
             n = np.maximum(c.mask.sum(axis=1), 1)
             lam.append(var_e / (n * level_scatter**2))
 
-    def levels(pred: np.ndarray, c: Condition, w: np.ndarray, lam_c: np.ndarray) -> np.ndarray:
-        """Penalised least-squares level g of every run (run, 1)."""
-        y = np.where(c.mask, np.nan_to_num(c.mu), 0.0)
+    # what does not change between evaluations, once per condition
+    ys = [np.where(c.mask, c.mu_filled, 0.0) for c in fit]
+    w2s = [w**2 for w in weights]
+
+    def levels(pred: np.ndarray, k: int) -> np.ndarray:
+        """Penalised least-squares level g of every run of condition k (run, 1)."""
+        c, w2, lam_c = fit[k], w2s[k], lam[k]
         q = np.where(c.mask, pred, 0.0)
-        num = np.sum(w**2 * q * y, axis=1) + lam_c
-        den = np.maximum(np.sum(w**2 * q * q, axis=1) + lam_c, 1e-300)
+        num = np.sum(w2 * q * ys[k], axis=1) + lam_c
+        den = np.maximum(np.sum(w2 * q * q, axis=1) + lam_c, 1e-300)
         return (num / den)[:, None]
 
     def resid(x: np.ndarray) -> np.ndarray:
@@ -347,9 +351,9 @@ def _residual_function(
         for k, (c, w) in enumerate(zip(fit, weights, strict=True)):
             pred = model.predict(p, c)
             if level_scatter is not None:
-                g = levels(pred, c, w, lam[k])
+                g = levels(pred, k)
                 pred = pred * g
-            r = (pred - np.nan_to_num(c.mu)) * w
+            r = (pred - c.mu_filled) * w
             parts.append(r[c.mask])
             if level_scatter is not None:
                 parts.append(np.sqrt(lam[k]) * (g[:, 0] - 1.0))

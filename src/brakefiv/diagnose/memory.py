@@ -23,7 +23,7 @@ import numpy as np
 
 from brakefiv.diagnose.candidates import FrictionCause, Programme, across_run_z, make_test, ols_slope
 from brakefiv.diagnose.friction import FitResult, Parameter, fit_friction
-from brakefiv.diagnose.series import Condition
+from brakefiv.diagnose.series import Condition, nan_as_zero
 
 __all__ = ["MEMORY", "FrictionMemoryCause", "first_order_lag", "stop_shifts"]
 
@@ -32,7 +32,7 @@ def first_order_lag(s: np.ndarray, dt: float, tau: float) -> np.ndarray:
     """Exact first-order lag of ``s`` (run, t) with time constant tau [s], y(0) = s(0)."""
     from scipy.signal import lfilter
 
-    s = np.nan_to_num(np.asarray(s, dtype=float))
+    s = nan_as_zero(s)
     a = 1.0 - np.exp(-dt / tau)
     zi = (1.0 - a) * s[..., :1]
     y, _ = lfilter([a], [1.0, -(1.0 - a)], s, axis=-1, zi=zi)

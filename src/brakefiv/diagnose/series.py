@@ -14,6 +14,7 @@ from __future__ import annotations
 
 from collections.abc import Iterable, Sequence
 from dataclasses import dataclass, field
+from functools import cached_property
 
 import numpy as np
 import xarray as xr
@@ -21,9 +22,17 @@ import xarray as xr
 from brakefiv.errors import InputDataError
 from brakefiv.split import heldout_split
 
-__all__ = ["Condition", "condition_from_dataset", "group_by_temperature"]
+__all__ = ["Condition", "condition_from_dataset", "group_by_temperature", "nan_as_zero"]
 
 REQUIRED_TIME_VARS = ("mu_t", "sliding_speed_t", "friction_power_t", "normal_force_t")
+
+
+def nan_as_zero(x: np.ndarray) -> np.ndarray:
+    """``np.nan_to_num(x)`` (NaN as 0, infinities as the largest finite floats), without its cost
+    when every value is already finite: ``x`` itself is then returned, so the caller must not
+    write into the result. The fits of the diagnosis call this some 10^6 times per campaign."""
+    x = np.asarray(x, dtype=float)
+    return x if np.isfinite(x).all() else np.nan_to_num(x)
 
 
 @dataclass
@@ -55,6 +64,28 @@ class Condition:
     #: per run: a friction-excited limit cycle (:func:`brakefiv.diagnose.runs.mark_self_excited`)
     self_excited: np.ndarray | None = None
     excitation: dict = field(default_factory=dict, repr=False)
+
+    # The series with NaN read as 0 (after a run ends), computed once per condition: the models
+    # of the diagnosis read them at every evaluation of a fit. The arrays are never written to.
+    @cached_property
+    def v_filled(self) -> np.ndarray:
+        """``v`` with NaN as 0 [m s-1]."""
+        return np.nan_to_num(self.v)
+
+    @cached_property
+    def mu_filled(self) -> np.ndarray:
+        """``mu`` with NaN as 0 [1]."""
+        return np.nan_to_num(self.mu)
+
+    @cached_property
+    def power_filled(self) -> np.ndarray:
+        """``power`` with NaN as 0 [W]."""
+        return np.nan_to_num(np.asarray(self.power, dtype=float))
+
+    @cached_property
+    def disc_temperature_filled(self) -> np.ndarray | None:
+        """``disc_temperature`` with NaN as 0 [degC] (None when not recorded)."""
+        return None if self.disc_temperature is None else np.nan_to_num(self.disc_temperature)
 
     @property
     def dt(self) -> float:

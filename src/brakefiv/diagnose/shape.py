@@ -54,7 +54,7 @@ class ShapeTerm:
     def apply(
         self, s, params: Mapping[str, float], cond: Condition, use_disc_temperature: bool
     ) -> np.ndarray:
-        x = np.maximum(np.nan_to_num(cond.v), 0.0) / params["shape_speed"]
+        x = np.maximum(cond.v_filled, 0.0) / params["shape_speed"]
         return s + params["shape_amplitude"] * np.exp(-(x ** params["shape_exponent"]))
 
     @classmethod

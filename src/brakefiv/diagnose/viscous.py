@@ -43,7 +43,7 @@ class ViscousFrictionCause(FrictionCause):
         return {"c_v": Parameter("c_v", -0.2, 0.2, False, "s m-1", (0.0,))}
 
     def apply(self, s, params, cond: Condition, use_disc_temperature: bool) -> np.ndarray:
-        return s + params["c_v"] * np.nan_to_num(cond.v)
+        return s + params["c_v"] * cond.v_filled
 
     def in_baseline(self, law: FrictionLaw) -> str | None:
         visc = [p.name for p in law.params if p.kind == "viscous"]
