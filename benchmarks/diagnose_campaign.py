@@ -9,6 +9,12 @@ Run: ``.venv/bin/python benchmarks/diagnose_campaign.py``
 
 from __future__ import annotations
 
+import os
+
+# one BLAS thread (before numpy loads; an explicit setting is kept): the in-process fits multiply
+# small matrices, on which a second OpenBLAS thread only spins (docs/performance.md)
+os.environ.setdefault("OPENBLAS_NUM_THREADS", "1")
+
 import resource
 import sys
 import tempfile

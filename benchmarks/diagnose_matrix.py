@@ -29,6 +29,12 @@ named causes, misses and their reasons); ``report`` prints the Markdown of docs/
 
 from __future__ import annotations
 
+import os
+
+# one BLAS thread (before numpy loads; an explicit setting is kept): the in-process fits multiply
+# small matrices, on which a second OpenBLAS thread only spins (docs/performance.md)
+os.environ.setdefault("OPENBLAS_NUM_THREADS", "1")
+
 import argparse
 import json
 import sys

@@ -3,7 +3,16 @@
 from __future__ import annotations
 
 import os
-import shutil
+
+# One BLAS thread for the suite's own process (set before numpy loads; an explicit setting is
+# kept). The fits that the tests run in-process (the diagnosis, the calibration) multiply small
+# matrices, on which OpenBLAS's second thread only spins: the second rig's diagnoses took 128.6 s
+# of CPU with two threads and 65.3 s with one, every document byte-identical
+# (docs/performance.md). The workflow's jobs are unaffected: Snakemake sets each job's
+# OPENBLAS_NUM_THREADS to the rule's threads.
+os.environ.setdefault("OPENBLAS_NUM_THREADS", "1")
+
+import shutil  # noqa: E402
 import subprocess
 import sys
 import threading
